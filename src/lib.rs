@@ -1,8 +1,14 @@
 //! retrorig: parachute and retrorocket catalogues in, validated rigging charts out.
 //!
-//! Data flows one way: data files → [`catalogue`] → solver → validate → chart.
+//! Data flows one way: data files → catalogue → solver → validate → chart.
 //! The physics is [`atmosphere`] and [`descent`]; the Monte Carlo engine is
-//! [`sampling`], [`stats`] and [`engine`].
+//! [`sampling`], [`stats`] and [`engine`]; [`calibrate`] tunes the design constants.
 
 pub mod atmosphere;
+pub mod calibrate;
+pub mod cli;
+pub mod descent;
+pub mod engine;
+pub mod sampling;
+pub mod stats;
 pub mod units;

@@ -1,0 +1,318 @@
+//! Calibration of the four design constants (report, section Statistical Analysis;
+//! SPEC §4), the report's two design conditions, and quantiles of any dependent
+//! variable over a run.
+//!
+//! Every search uses the same seed at every trial value (common random numbers), so
+//! the objective is a smooth function of the constant rather than Monte Carlo noise.
+
+use serde::Serialize;
+
+use crate::descent::{Conditions, Landing, SlopeForm};
+use crate::engine::{for_each_case, run_chunks, RunPlan};
+use crate::sampling::{Dist, LhsBuffer, Sample, Scenario, Var};
+use crate::stats::{Histogram, Moments};
+use crate::units::G;
+
+/// Quantiles (`fractions`, ascending) and mean of one dependent variable over a run,
+/// through a histogram of `width` over `[lo, lo + width·bins)`.
+#[allow(clippy::too_many_arguments)]
+pub fn quantiles_of(
+    scenario: &Scenario,
+    cond: &Conditions,
+    plan: &RunPlan,
+    field: fn(&Landing) -> f64,
+    lo: f64,
+    width: f64,
+    bins: usize,
+    fractions: &[f64],
+) -> (Vec<f64>, f64) {
+    let mut m = Moments::default();
+    let workers = run_chunks(
+        plan,
+        || (Histogram::new(lo, width, bins), LhsBuffer::default()),
+        |(h, buf), k, len| {
+            let mut mk = Moments::default();
+            for_each_case(scenario, cond, plan, k, len, buf, |_, l| {
+                let x = field(l);
+                h.add(x);
+                mk.add(x);
+            });
+            mk
+        },
+        |mk| m.merge(&mk),
+    );
+    let mut it = workers.into_iter().map(|w| w.0);
+    let mut h = it.next().unwrap_or_else(|| Histogram::new(lo, width, bins));
+    it.for_each(|o| h.merge(&o));
+    (h.quantiles(fractions), m.mean())
+}
+
+/// The report's design conditions (Figures 2 and 3): every variable that drives the
+/// burnout height pushed 3.5 σ (or to the end of its range) one way.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize)]
+pub enum DesignCondition {
+    /// Condition 1: fastest descent, least thrust, probe tipped, fastest upslope travel
+    /// — the primary burns out lowest.
+    #[value(name = "1")]
+    One,
+    /// Condition 2: slowest descent, most thrust, probe square to the ground, travelling
+    /// downslope — the load climbs most at burnout.
+    #[value(name = "2")]
+    Two,
+}
+
+/// Value at 3.5 σ above (`up`) or below the mean, or at the end of a uniform range.
+fn extreme(d: Dist, up: bool) -> f64 {
+    match d {
+        Dist::Normal { mean, sd } => {
+            if up {
+                mean + 3.5 * sd
+            } else {
+                mean - 3.5 * sd
+            }
+        }
+        Dist::Uniform { min, max } => {
+            if up {
+                max
+            } else {
+                min
+            }
+        }
+    }
+}
+
+/// The sample of a design condition; variables it does not name stay at their means.
+pub fn design_condition(scenario: &Scenario, dc: DesignCondition) -> Sample {
+    let mut s = scenario.mean_sample();
+    let one = dc == DesignCondition::One;
+    let set = |s: &mut Sample, v: Var, up: bool| s.0[v.index()] = extreme(scenario.dist(v), up);
+    // Descent velocity: heavy, low pressure, small drag area, high drop zone (low Af).
+    set(&mut s, Var::Mass, one);
+    set(&mut s, Var::SeaLevelPressure, !one);
+    set(&mut s, Var::DragArea, !one);
+    set(&mut s, Var::AltitudeFactor, !one);
+    set(&mut s, Var::PrimaryThrust, !one);
+    set(&mut s, Var::HorizontalVelocity, true);
+    // Upslope travel with the probe tipped away (H0 lowest) in condition 1; downslope
+    // travel with the probe tipped so that H0 = L in condition 2.
+    set(&mut s, Var::Slope, one);
+    set(&mut s, Var::Swing, false);
+    s
+}
+
+/// One calibrated constant.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Calibration {
+    /// Variable key.
+    pub variable: &'static str,
+    /// Value the data held.
+    pub before: f64,
+    /// Value found.
+    pub value: f64,
+    /// The criterion, in words.
+    pub criterion: String,
+    /// What the criterion measured at the value found.
+    pub reached: String,
+}
+
+/// Result of `tune`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Tuning {
+    pub cases: u64,
+    pub seed: u64,
+    pub calibrations: Vec<Calibration>,
+}
+
+fn set_mean(s: &mut Scenario, v: Var, mean: f64) {
+    let d = match s.dist(v) {
+        Dist::Normal { mean: old, sd } => {
+            // Keep a relative σ relative (tpn and tsn have σ = 0.018 × mean).
+            let sd = if old != 0.0 && (v == Var::PrimaryBurnTime || v == Var::SustainerBurnTime) {
+                sd * mean / old
+            } else {
+                sd
+            };
+            Dist::Normal { mean, sd }
+        }
+        Dist::Uniform { min, max } => {
+            let h = 0.5 * (max - min);
+            Dist::Uniform {
+                min: mean - h,
+                max: mean + h,
+            }
+        }
+    };
+    s.set_dist(v, d);
+}
+
+/// Temperatures of the calibration: the envelope's cold and hot ends.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Envelope {
+    pub cold_k: f64,
+    pub hot_k: f64,
+}
+
+/// Run the four calibrations of SPEC §4 in the report's order — L, tpn (then L again,
+/// since H2 depends on the burn time), td, tsn — starting from `scenario`'s means.
+/// Returns the calibrations and the tuned scenario.
+pub fn tune(
+    scenario: &Scenario,
+    env: Envelope,
+    plan: &RunPlan,
+    slope_form: SlopeForm,
+) -> (Tuning, Scenario) {
+    let mut s = scenario.clone();
+    let tm = s.temperature_model;
+    let cold = Conditions::new(env.cold_k, &tm, slope_form);
+    let hot = Conditions::new(env.hot_k, &tm, slope_form);
+    let mut out = Vec::new();
+
+    let tune_probe = |s: &mut Scenario| -> Calibration {
+        let before = s.dist(Var::ProbeLength).mean();
+        let mut p = f64::NAN;
+        for _ in 0..6 {
+            let (q, _) = quantiles_of(s, &hot, plan, |l| l.h2, -20.0, 1e-4, 400_000, &[0.025]);
+            p = q[0];
+            // H2 moves one-for-one with L (H0 = L·(cos θ + sin θ tan α) ≈ L).
+            let l = s.dist(Var::ProbeLength).mean() - p;
+            set_mean(s, Var::ProbeLength, l);
+            if p.abs() < 2e-4 {
+                break;
+            }
+        }
+        Calibration {
+            variable: Var::ProbeLength.key(),
+            before,
+            value: s.dist(Var::ProbeLength).mean(),
+            criterion: format!("2.5th percentile of H2 at {} K is zero", env.hot_k),
+            reached: format!("H2 p2.5 = {:+.4} m before the last step", p),
+        }
+    };
+    out.push(tune_probe(&mut s));
+
+    // tpn: minimise the worse of the mean impact velocities at the two extremes; at the
+    // optimum they are about equal (the report's criterion).
+    let before = s.dist(Var::PrimaryBurnTime).mean();
+    let mean_vi = |s: &Scenario, c: &Conditions| {
+        quantiles_of(s, c, plan, |l| l.vi, -10.0, 1e-3, 40_000, &[0.5]).1
+    };
+    let objective = |tp: f64| {
+        let mut t = s.clone();
+        set_mean(&mut t, Var::PrimaryBurnTime, tp);
+        let (a, b) = (mean_vi(&t, &cold), mean_vi(&t, &hot));
+        (a.max(b), a, b)
+    };
+    let tp = golden_min(|x| objective(x).0, 0.5 * before, 1.5 * before, 1e-4);
+    let (_, vc, vh) = objective(tp);
+    set_mean(&mut s, Var::PrimaryBurnTime, tp);
+    out.push(Calibration {
+        variable: Var::PrimaryBurnTime.key(),
+        before,
+        value: tp,
+        criterion: format!(
+            "mean impact velocity at {} K and {} K about equal and minimal",
+            env.cold_k, env.hot_k
+        ),
+        reached: format!(
+            "mean Vi {vc:.3} m/s at {} K, {vh:.3} m/s at {} K",
+            env.cold_k, env.hot_k
+        ),
+    });
+    out.push(tune_probe(&mut s));
+
+    // td: 70 % of the time gravity takes to stop the 2.5th-percentile (most upward) V2
+    // at the cold end.
+    let before = s.dist(Var::Delay).mean();
+    let (q, _) = quantiles_of(&s, &cold, plan, |l| l.v2, -20.0, 1e-4, 400_000, &[0.025]);
+    let v2 = q[0];
+    let td = if v2 < 0.0 { 0.7 * (-v2) / G } else { 0.0 };
+    set_mean(&mut s, Var::Delay, td);
+    out.push(Calibration {
+        variable: Var::Delay.key(),
+        before,
+        value: td,
+        criterion: format!(
+            "70 % of the time that brings the 2.5th-percentile V2 at {} K to zero",
+            env.cold_k
+        ),
+        reached: format!(
+            "V2 p2.5 = {v2:+.3} m/s, stopped in {:.4} s",
+            (-v2).max(0.0) / G
+        ),
+    });
+
+    // tsn: the sustainer must still burn at the 99th percentile of ti at the cold end
+    // (ti measured with a sustainer that never burns out).
+    let before = s.dist(Var::SustainerBurnTime).mean();
+    let mut long = s.clone();
+    set_mean(&mut long, Var::SustainerBurnTime, 1e3);
+    let (q, _) = quantiles_of(&long, &cold, plan, |l| l.ti, 0.0, 1e-4, 400_000, &[0.99]);
+    let tsn = q[0] / cold.burn_factor;
+    set_mean(&mut s, Var::SustainerBurnTime, tsn);
+    out.push(Calibration {
+        variable: Var::SustainerBurnTime.key(),
+        before,
+        value: tsn,
+        criterion: format!(
+            "sustainer burn at {} K covers the 99th percentile of ti",
+            env.cold_k
+        ),
+        reached: format!("ti p99 = {:.4} s = tsn × {:.4}", q[0], cold.burn_factor),
+    });
+
+    (
+        Tuning {
+            cases: plan.cases,
+            seed: plan.seed,
+            calibrations: out,
+        },
+        s,
+    )
+}
+
+/// Golden-section minimum of a unimodal `f` on [a, b], to `tol`.
+fn golden_min(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, tol: f64) -> f64 {
+    let r = (5f64.sqrt() - 1.0) / 2.0;
+    let mut c = b - r * (b - a);
+    let mut d = a + r * (b - a);
+    let (mut fc, mut fd) = (f(c), f(d));
+    while b - a > tol {
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - r * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + r * (b - a);
+            fd = f(d);
+        }
+    }
+    0.5 * (a + b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn golden_section_finds_a_parabola_minimum() {
+        let x = golden_min(|x| (x - 0.3).powi(2), 0.0, 1.0, 1e-8);
+        assert!((x - 0.3).abs() < 1e-6);
+    }
+
+    #[test]
+    fn design_condition_one_pushes_every_variable_the_adverse_way() {
+        let s = Scenario::embedded();
+        let one = design_condition(&s, DesignCondition::One);
+        let two = design_condition(&s, DesignCondition::Two);
+        assert_eq!(one.0[Var::Mass.index()], 3300.0);
+        assert_eq!(two.0[Var::Mass.index()], 2650.0);
+        assert!((one.0[Var::PrimaryThrust.index()] - (7.0 - 3.5 * 0.29)).abs() < 1e-12);
+        assert!((one.0[Var::Slope.index()] - 5.005).abs() < 1e-9);
+        assert!((one.0[Var::Swing.index()] + 10.01).abs() < 1e-9);
+    }
+}

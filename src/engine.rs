@@ -1,0 +1,400 @@
+//! The Monte Carlo engine: cases in fixed-size chunks spread over worker threads, each
+//! chunk with its own random stream, results merged so that the output is identical
+//! whatever the number of threads.
+//!
+//! Two kinds of result leave a chunk: integer tallies (histogram bins, counts), kept
+//! per worker and summed at the end — exact in any order — and small floating-point
+//! summaries (moments), folded strictly in chunk order. Memory is one set of histograms
+//! per worker plus a few pending chunk summaries: flat in the number of cases.
+
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::mpsc;
+
+use serde::Serialize;
+
+use crate::descent::{land, Conditions, Landing, Regime};
+use crate::sampling::{ChunkSampler, Design, LhsBuffer, Sample, Scenario, N_VARS};
+use crate::stats::{wilson95, Distribution, Histogram, Moments};
+
+/// Cases per chunk: the unit of seeding, of Latin hypercube stratification and of
+/// work distribution.
+pub const CHUNK: usize = 8192;
+
+/// How many cases, from which seed, sampled how, on how many threads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunPlan {
+    /// Number of cases (≥ 1).
+    pub cases: u64,
+    /// Master seed.
+    pub seed: u64,
+    /// Sampling design.
+    pub design: Design,
+    /// Worker threads (≥ 1); the result does not depend on it.
+    pub threads: usize,
+}
+
+impl RunPlan {
+    /// A plan on every available core.
+    pub fn new(cases: u64, seed: u64, design: Design) -> RunPlan {
+        RunPlan {
+            cases,
+            seed,
+            design,
+            threads: default_threads(),
+        }
+    }
+
+    fn chunks(&self) -> u64 {
+        self.cases.div_ceil(CHUNK as u64)
+    }
+
+    fn chunk_len(&self, k: u64) -> usize {
+        let start = k * CHUNK as u64;
+        (self.cases - start).min(CHUNK as u64) as usize
+    }
+}
+
+/// Number of cores available to this process.
+pub fn default_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// Run every chunk of `plan`. `init` makes one worker state per thread; `chunk` does one
+/// chunk (index, length) and returns its ordered summary, which `fold` receives in chunk
+/// order. Returns the worker states for an order-independent merge.
+pub fn run_chunks<W, T>(
+    plan: &RunPlan,
+    init: impl Fn() -> W + Sync,
+    chunk: impl Fn(&mut W, u64, usize) -> T + Sync,
+    mut fold: impl FnMut(T),
+) -> Vec<W>
+where
+    W: Send,
+    T: Send,
+{
+    let n_chunks = plan.chunks();
+    let threads = plan.threads.max(1).min(n_chunks.max(1) as usize);
+    if threads == 1 {
+        let mut w = init();
+        for k in 0..n_chunks {
+            fold(chunk(&mut w, k, plan.chunk_len(k)));
+        }
+        return vec![w];
+    }
+    let next = AtomicU64::new(0);
+    let (tx, rx) = mpsc::channel::<(u64, T)>();
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|_| {
+                let tx = tx.clone();
+                let (next, init, chunk) = (&next, &init, &chunk);
+                scope.spawn(move || {
+                    let mut w = init();
+                    loop {
+                        let k = next.fetch_add(1, Ordering::Relaxed);
+                        if k >= n_chunks {
+                            break;
+                        }
+                        let t = chunk(&mut w, k, plan.chunk_len(k));
+                        if tx.send((k, t)).is_err() {
+                            break;
+                        }
+                    }
+                    w
+                })
+            })
+            .collect();
+        drop(tx);
+        let mut pending = BTreeMap::new();
+        let mut want = 0u64;
+        for (k, t) in rx {
+            pending.insert(k, t);
+            while let Some(t) = pending.remove(&want) {
+                fold(t);
+                want += 1;
+            }
+        }
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            .collect()
+    })
+}
+
+/// Visit every case of one chunk: sample, land, and hand both to `f`. The sampler,
+/// sample and landing live on the stack; nothing is allocated per case.
+#[inline]
+pub fn for_each_case(
+    scenario: &Scenario,
+    cond: &Conditions,
+    plan: &RunPlan,
+    chunk: u64,
+    len: usize,
+    buf: &mut LhsBuffer,
+    mut f: impl FnMut(&Sample, &Landing),
+) {
+    let mut sampler = ChunkSampler::new(scenario, plan.design, plan.seed, chunk, len, buf);
+    let mut s = Sample([0.0; N_VARS]);
+    while sampler.next_into(buf, &mut s) {
+        let case = scenario.case(&s);
+        let l = land(&case, cond);
+        f(&s, &l);
+    }
+}
+
+/// Per-worker integer tallies of a run.
+struct Tally {
+    vi: Histogram,
+    ti: Histogram,
+    above: Vec<u64>,
+    regimes: [u64; Regime::ALL.len()],
+    climbing: u64,
+    lhs: LhsBuffer,
+}
+
+/// Everything one run measured.
+#[derive(Debug, Clone)]
+pub struct RunStats {
+    /// Impact velocity histogram.
+    pub vi: Histogram,
+    /// Time-to-impact histogram.
+    pub ti: Histogram,
+    /// Impact velocity moments.
+    pub vi_moments: Moments,
+    /// Time-to-impact moments.
+    pub ti_moments: Moments,
+    /// Exceedance limits, m/s.
+    pub limits: Vec<f64>,
+    /// Cases strictly above each limit.
+    pub above: Vec<u64>,
+    /// Cases per regime, index [`Regime::index`].
+    pub regimes: [u64; Regime::ALL.len()],
+    /// Cases climbing at primary burnout.
+    pub climbing: u64,
+    /// Cases run.
+    pub cases: u64,
+}
+
+/// Simulate `plan.cases` landings of `scenario` under `cond`, counting exceedance of
+/// each of `limits` (m/s).
+pub fn simulate(
+    scenario: &Scenario,
+    cond: &Conditions,
+    plan: &RunPlan,
+    limits: &[f64],
+) -> RunStats {
+    let mut vi_m = Moments::default();
+    let mut ti_m = Moments::default();
+    let workers = run_chunks(
+        plan,
+        || Tally {
+            vi: Histogram::impact_velocity(),
+            ti: Histogram::time_to_impact(),
+            above: vec![0; limits.len()],
+            regimes: [0; Regime::ALL.len()],
+            climbing: 0,
+            lhs: LhsBuffer::default(),
+        },
+        |t, k, len| {
+            let (mut mv, mut mt) = (Moments::default(), Moments::default());
+            let Tally {
+                vi,
+                ti,
+                above,
+                regimes,
+                climbing,
+                lhs,
+            } = t;
+            for_each_case(scenario, cond, plan, k, len, lhs, |_, l| {
+                vi.add(l.vi);
+                ti.add(l.ti);
+                mv.add(l.vi);
+                mt.add(l.ti);
+                for (a, &lim) in above.iter_mut().zip(limits) {
+                    *a += u64::from(l.vi > lim);
+                }
+                regimes[l.regime.index()] += 1;
+                *climbing += u64::from(l.climbing);
+            });
+            (mv, mt)
+        },
+        |(mv, mt)| {
+            vi_m.merge(&mv);
+            ti_m.merge(&mt);
+        },
+    );
+    let mut it = workers.into_iter();
+    let mut acc = it.next().unwrap_or_else(|| Tally {
+        vi: Histogram::impact_velocity(),
+        ti: Histogram::time_to_impact(),
+        above: vec![0; limits.len()],
+        regimes: [0; Regime::ALL.len()],
+        climbing: 0,
+        lhs: LhsBuffer::default(),
+    });
+    for w in it {
+        acc.vi.merge(&w.vi);
+        acc.ti.merge(&w.ti);
+        for (a, b) in acc.above.iter_mut().zip(&w.above) {
+            *a += b;
+        }
+        for (a, b) in acc.regimes.iter_mut().zip(&w.regimes) {
+            *a += b;
+        }
+        acc.climbing += w.climbing;
+    }
+    RunStats {
+        vi: acc.vi,
+        ti: acc.ti,
+        vi_moments: vi_m,
+        ti_moments: ti_m,
+        limits: limits.to_vec(),
+        above: acc.above,
+        regimes: acc.regimes,
+        climbing: acc.climbing,
+        cases: plan.cases,
+    }
+}
+
+/// Fraction of cases above one limit, with its 95 % Wilson interval.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Exceedance {
+    pub limit_mps: f64,
+    pub count: u64,
+    pub fraction: f64,
+    pub ci95: [f64; 2],
+}
+
+/// Time-to-impact summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TimeSummary {
+    pub mean: f64,
+    pub p99: f64,
+    pub max: f64,
+}
+
+/// Cases per regime, by name.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RegimeCounts {
+    pub sustainer: u64,
+    pub delay: u64,
+    pub primary_burn: u64,
+    pub after_sustainer_burnout: u64,
+    pub before_ignition: u64,
+}
+
+/// One run's summary in the JSON shape of `simulate --json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    pub temperature_k: f64,
+    pub cases: u64,
+    pub impact_velocity_mps: Distribution,
+    pub exceedance: Vec<Exceedance>,
+    /// Fraction of cases whose primary burned out below ground (impact before burnout).
+    pub burnout_below_ground_fraction: f64,
+    pub burnout_below_ground_ci95: [f64; 2],
+    pub time_to_impact_s: TimeSummary,
+    pub regimes: RegimeCounts,
+    /// Fraction of cases moving upward at primary burnout.
+    pub climbing_fraction: f64,
+}
+
+impl RunStats {
+    /// Cases in `r`.
+    pub fn regime(&self, r: Regime) -> u64 {
+        self.regimes[r.index()]
+    }
+
+    /// Cases whose primary burned out below ground.
+    pub fn burnout_below_ground(&self) -> u64 {
+        self.regime(Regime::PrimaryBurn) + self.regime(Regime::BeforeIgnition)
+    }
+
+    /// Exceedance of each limit with its interval.
+    pub fn exceedance(&self) -> Vec<Exceedance> {
+        self.limits
+            .iter()
+            .zip(&self.above)
+            .map(|(&limit_mps, &count)| {
+                let (lo, hi) = wilson95(count, self.cases);
+                Exceedance {
+                    limit_mps,
+                    count,
+                    fraction: count as f64 / self.cases as f64,
+                    ci95: [lo, hi],
+                }
+            })
+            .collect()
+    }
+
+    /// The summary at `temperature_k`.
+    pub fn summary(&self, temperature_k: f64) -> RunSummary {
+        let below = self.burnout_below_ground();
+        let (blo, bhi) = wilson95(below, self.cases);
+        let n = self.cases as f64;
+        RunSummary {
+            temperature_k,
+            cases: self.cases,
+            impact_velocity_mps: Distribution::from_parts(&self.vi, &self.vi_moments),
+            exceedance: self.exceedance(),
+            burnout_below_ground_fraction: below as f64 / n,
+            burnout_below_ground_ci95: [blo, bhi],
+            time_to_impact_s: TimeSummary {
+                mean: self.ti_moments.mean(),
+                p99: self.ti.quantiles(&[0.99])[0],
+                max: self.ti.max(),
+            },
+            regimes: RegimeCounts {
+                sustainer: self.regime(Regime::Sustainer),
+                delay: self.regime(Regime::Delay),
+                primary_burn: self.regime(Regime::PrimaryBurn),
+                after_sustainer_burnout: self.regime(Regime::AfterSustainerBurnout),
+                before_ignition: self.regime(Regime::BeforeIgnition),
+            },
+            climbing_fraction: self.climbing as f64 / n,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::descent::{SlopeForm, TemperatureModel};
+
+    fn cond(t: f64) -> Conditions {
+        Conditions::new(t, &TemperatureModel::default(), SlopeForm::Corrected)
+    }
+
+    #[test]
+    fn result_does_not_depend_on_thread_count() {
+        let s = Scenario::embedded();
+        for design in [Design::Random, Design::Lhs] {
+            let mut plan = RunPlan {
+                cases: 50_000,
+                seed: 9,
+                design,
+                threads: 1,
+            };
+            let one = simulate(&s, &cond(233.0), &plan, &[3.0, 3.5]).summary(233.0);
+            plan.threads = 3;
+            let three = simulate(&s, &cond(233.0), &plan, &[3.0, 3.5]).summary(233.0);
+            assert_eq!(one, three, "{design:?}");
+        }
+    }
+
+    #[test]
+    fn every_case_is_counted_once() {
+        let s = Scenario::embedded();
+        let plan = RunPlan {
+            cases: 20_001,
+            seed: 1,
+            design: Design::Random,
+            threads: 2,
+        };
+        let r = simulate(&s, &cond(288.0), &plan, &[3.5]);
+        assert_eq!(r.vi.count(), 20_001);
+        assert_eq!(r.vi_moments.count(), 20_001);
+        assert_eq!(r.regimes.iter().sum::<u64>(), 20_001);
+    }
+}

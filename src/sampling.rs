@@ -1,0 +1,726 @@
+//! The 14 independent variables (SPEC §3), their distributions, and seeded streams of
+//! samples: plain random sampling or Latin hypercube, stratified within each chunk.
+//!
+//! Distributions are data (`data/variables.json`), never constants in code. A sample is
+//! the 14 independent draws in the units of that file; [`Scenario::case`] turns one into
+//! a model [`Case`](crate::descent::Case). In the report's aggregate mode the thrust/mass
+//! ratios are themselves drawn; for a chart row they are derived from the pack's thrust,
+//! a drawn thrust factor and the drawn mass, so mass, descent velocity and thrust ratio
+//! stay correlated as they are in the air.
+//!
+//! Reproducibility: chunk `k` of a run draws from its own generator seeded from the
+//! master seed and `k`, so the samples do not depend on how chunks are spread over
+//! threads.
+
+use rand::{RngExt, SeedableRng};
+use rand_distr::StandardNormal;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ContinuousCDF, Normal as StatrsNormal};
+
+use crate::descent::{Case, TemperatureModel};
+use crate::units::{deg_to_rad, G};
+
+/// Number of independent variables.
+pub const N_VARS: usize = 14;
+
+/// The independent variables, in the report's order of description.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Var {
+    /// M, system mass, kg.
+    Mass,
+    /// P0, sea-level pressure, kPa.
+    SeaLevelPressure,
+    /// NFCDS, drag area, m².
+    DragArea,
+    /// Af, altitude factor.
+    AltitudeFactor,
+    /// Vh, horizontal velocity, m/s.
+    HorizontalVelocity,
+    /// α, terrain slope, degrees.
+    Slope,
+    /// θ, oscillation angle, degrees.
+    Swing,
+    /// L, probe length, m.
+    ProbeLength,
+    /// tr, sensor delay and thrust build-up, s.
+    SensorDelay,
+    /// tpn, primary burn time at 288 K, s.
+    PrimaryBurnTime,
+    /// Rp/M at 288 K in G (aggregate mode) or the primary pack's thrust factor (row mode).
+    PrimaryThrust,
+    /// Rs/M at 288 K in G (aggregate mode) or the sustainer pack's thrust factor.
+    SustainerThrust,
+    /// tsn, sustainer burn time at 288 K, s.
+    SustainerBurnTime,
+    /// td, delay after primary burnout, s.
+    Delay,
+}
+
+impl Var {
+    /// All variables, index order.
+    pub const ALL: [Var; N_VARS] = [
+        Var::Mass,
+        Var::SeaLevelPressure,
+        Var::DragArea,
+        Var::AltitudeFactor,
+        Var::HorizontalVelocity,
+        Var::Slope,
+        Var::Swing,
+        Var::ProbeLength,
+        Var::SensorDelay,
+        Var::PrimaryBurnTime,
+        Var::PrimaryThrust,
+        Var::SustainerThrust,
+        Var::SustainerBurnTime,
+        Var::Delay,
+    ];
+
+    /// Position in a sample.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Key in `variables.json` and in `--set KEY.FIELD=VALUE`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Var::Mass => "mass_kg",
+            Var::SeaLevelPressure => "sea_level_pressure_kpa",
+            Var::DragArea => "drag_area_m2",
+            Var::AltitudeFactor => "altitude_factor",
+            Var::HorizontalVelocity => "horizontal_velocity_mps",
+            Var::Slope => "slope_deg",
+            Var::Swing => "swing_deg",
+            Var::ProbeLength => "probe_length_m",
+            Var::SensorDelay => "sensor_delay_s",
+            Var::PrimaryBurnTime => "primary_burn_time_s",
+            Var::PrimaryThrust => "primary_tmr_g",
+            Var::SustainerThrust => "sustainer_tmr_g",
+            Var::SustainerBurnTime => "sustainer_burn_time_s",
+            Var::Delay => "delay_s",
+        }
+    }
+
+    /// The report's symbol, also accepted on the command line.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Var::Mass => "M",
+            Var::SeaLevelPressure => "P0",
+            Var::DragArea => "NFCDS",
+            Var::AltitudeFactor => "Af",
+            Var::HorizontalVelocity => "Vh",
+            Var::Slope => "alpha",
+            Var::Swing => "theta",
+            Var::ProbeLength => "L",
+            Var::SensorDelay => "tr",
+            Var::PrimaryBurnTime => "tpn",
+            Var::PrimaryThrust => "Rp/M",
+            Var::SustainerThrust => "Rs/M",
+            Var::SustainerBurnTime => "tsn",
+            Var::Delay => "td",
+        }
+    }
+
+    /// Find a variable by key or symbol (case-insensitive).
+    pub fn parse(name: &str) -> Option<Var> {
+        Var::ALL
+            .into_iter()
+            .find(|v| v.key().eq_ignore_ascii_case(name) || v.symbol().eq_ignore_ascii_case(name))
+    }
+}
+
+/// A checked distribution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Dist {
+    /// Normal with mean and standard deviation (σ ≥ 0; σ = 0 is a constant).
+    Normal { mean: f64, sd: f64 },
+    /// Uniform on [min, max] (min ≤ max).
+    Uniform { min: f64, max: f64 },
+}
+
+impl Dist {
+    /// Mean of the distribution.
+    pub fn mean(&self) -> f64 {
+        match *self {
+            Dist::Normal { mean, .. } => mean,
+            Dist::Uniform { min, max } => 0.5 * (min + max),
+        }
+    }
+
+    /// Standard deviation of the distribution.
+    pub fn sd(&self) -> f64 {
+        match *self {
+            Dist::Normal { sd, .. } => sd,
+            Dist::Uniform { min, max } => (max - min) / 12f64.sqrt(),
+        }
+    }
+
+    /// Draw one value.
+    #[inline]
+    pub fn draw<R: rand::Rng + ?Sized>(&self, rng: &mut R) -> f64 {
+        match *self {
+            Dist::Normal { mean, sd } => {
+                let z: f64 = rng.sample(StandardNormal);
+                mean + sd * z
+            }
+            Dist::Uniform { min, max } => min + (max - min) * rng.random::<f64>(),
+        }
+    }
+
+    /// The value at cumulative probability `u` in (0, 1): used by Latin hypercube sampling.
+    pub fn quantile(&self, u: f64) -> f64 {
+        match *self {
+            Dist::Normal { mean, sd } => {
+                if sd == 0.0 {
+                    return mean;
+                }
+                // statrs' inverse CDF; the construction cannot fail for sd > 0.
+                match StatrsNormal::new(mean, sd) {
+                    Ok(n) => n.inverse_cdf(u),
+                    Err(_) => mean,
+                }
+            }
+            Dist::Uniform { min, max } => min + (max - min) * u,
+        }
+    }
+
+    fn check(&self, key: &str) -> Result<(), String> {
+        let finite = |x: f64| x.is_finite();
+        match *self {
+            Dist::Normal { mean, sd } => {
+                if !finite(mean) || !finite(sd) {
+                    return Err(format!("{key}: mean and sd must be finite numbers"));
+                }
+                if sd < 0.0 {
+                    return Err(format!("{key}: sd must not be negative (got {sd})"));
+                }
+            }
+            Dist::Uniform { min, max } => {
+                if !finite(min) || !finite(max) {
+                    return Err(format!("{key}: min and max must be finite numbers"));
+                }
+                if min > max {
+                    return Err(format!("{key}: min {min} is above max {max}"));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A distribution as written in `variables.json`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawDist {
+    dist: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    mean: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    sd: Option<f64>,
+    /// σ as a fraction of the mean (the report's 0.018·tpn).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    sd_rel: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    min: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    max: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    note: Option<String>,
+}
+
+impl RawDist {
+    fn resolve(&self, key: &str) -> Result<Dist, String> {
+        let need = |v: Option<f64>, f: &str| {
+            v.ok_or_else(|| format!("{key}: a {} distribution needs `{f}`", self.dist))
+        };
+        let d = match self.dist.as_str() {
+            "normal" => {
+                let mean = need(self.mean, "mean")?;
+                let sd = match (self.sd, self.sd_rel) {
+                    (Some(sd), None) => sd,
+                    (None, Some(rel)) => rel * mean.abs(),
+                    (Some(_), Some(_)) => {
+                        return Err(format!("{key}: give `sd` or `sd_rel`, not both"))
+                    }
+                    (None, None) => {
+                        return Err(format!(
+                            "{key}: a normal distribution needs `sd` or `sd_rel`"
+                        ))
+                    }
+                };
+                if self.min.is_some() || self.max.is_some() {
+                    return Err(format!(
+                        "{key}: `min`/`max` belong to a uniform distribution"
+                    ));
+                }
+                Dist::Normal { mean, sd }
+            }
+            "uniform" => {
+                if self.mean.is_some() || self.sd.is_some() || self.sd_rel.is_some() {
+                    return Err(format!(
+                        "{key}: a uniform distribution takes `min` and `max` only"
+                    ));
+                }
+                Dist::Uniform {
+                    min: need(self.min, "min")?,
+                    max: need(self.max, "max")?,
+                }
+            }
+            other => {
+                return Err(format!(
+                    "{key}: unknown distribution `{other}` (normal or uniform)"
+                ))
+            }
+        };
+        d.check(key)?;
+        Ok(d)
+    }
+}
+
+/// Contents of `variables.json`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawVariables {
+    #[serde(default)]
+    #[allow(dead_code)]
+    description: Option<String>,
+    temperature_model: TemperatureModel,
+    variables: std::collections::BTreeMap<String, RawDist>,
+}
+
+/// How a pack's thrust enters the model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Thrust {
+    /// Aggregate mode: thrust/mass at 288 K is drawn directly, in G.
+    RatioG(Dist),
+    /// Chart-row mode: a pack of `thrust_n` newtons (288 K) whose thrust is multiplied
+    /// by a drawn factor; thrust/mass is then thrust / drawn mass.
+    Pack { thrust_n: f64, factor: Dist },
+}
+
+impl Thrust {
+    fn dist(&self) -> Dist {
+        match *self {
+            Thrust::RatioG(d) => d,
+            Thrust::Pack { factor, .. } => factor,
+        }
+    }
+}
+
+/// The distributions of all 14 variables plus the propellant temperature model: what
+/// one Monte Carlo run samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    dists: [Dist; N_VARS],
+    /// Primary pack thrust model.
+    pub primary: Thrust,
+    /// Sustainer pack thrust model.
+    pub sustainer: Thrust,
+    /// Propellant temperature sensitivities.
+    pub temperature_model: TemperatureModel,
+}
+
+/// Error in a variables file or an override, as one line.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct VariableError(pub String);
+
+/// The report's variables, compiled in.
+pub const EMBEDDED_VARIABLES: &str = include_str!("../data/variables.json");
+
+impl Scenario {
+    /// Parse `variables.json` text; `file` names it in errors.
+    ///
+    /// # Errors
+    /// A one-line message `FILE:LINE: KEY: what is wrong` for malformed JSON, unknown or
+    /// missing variables, or an invalid distribution.
+    pub fn from_json(text: &str, file: &str) -> Result<Scenario, VariableError> {
+        let raw: RawVariables = serde_json::from_str(text)
+            .map_err(|e| VariableError(format!("{file}:{}: {}", e.line(), e)))?;
+        let line_of = |key: &str| {
+            let needle = format!("\"{key}\"");
+            text.lines()
+                .position(|l| l.contains(&needle))
+                .map_or(1, |i| i + 1)
+        };
+        for key in raw.variables.keys() {
+            if Var::ALL.iter().all(|v| v.key() != key) {
+                let known: Vec<_> = Var::ALL.iter().map(|v| v.key()).collect();
+                return Err(VariableError(format!(
+                    "{file}:{}: {key}: unknown variable (known: {})",
+                    line_of(key),
+                    known.join(", ")
+                )));
+            }
+        }
+        let mut dists = [Dist::Normal { mean: 0.0, sd: 0.0 }; N_VARS];
+        for v in Var::ALL {
+            let raw_d = raw
+                .variables
+                .get(v.key())
+                .ok_or_else(|| VariableError(format!("{file}:1: {}: missing variable", v.key())))?;
+            dists[v.index()] = raw_d
+                .resolve(v.key())
+                .map_err(|m| VariableError(format!("{file}:{}: {m}", line_of(v.key()))))?;
+        }
+        let tm = raw.temperature_model;
+        if !tm.thrust_per_k.is_finite() || !tm.burn_time_per_k.is_finite() {
+            return Err(VariableError(format!(
+                "{file}:{}: temperature_model: coefficients must be finite",
+                line_of("temperature_model")
+            )));
+        }
+        Ok(Scenario {
+            primary: Thrust::RatioG(dists[Var::PrimaryThrust.index()]),
+            sustainer: Thrust::RatioG(dists[Var::SustainerThrust.index()]),
+            dists,
+            temperature_model: tm,
+        })
+    }
+
+    /// The report's standard case (system I), from the embedded data.
+    pub fn embedded() -> Scenario {
+        // The embedded file is tested to parse; failing here is a build defect.
+        Scenario::from_json(EMBEDDED_VARIABLES, "variables.json")
+            .expect("embedded variables.json parses")
+    }
+
+    /// The distribution of variable `v` (for the thrusts: ratio in G, or pack factor).
+    pub fn dist(&self, v: Var) -> Dist {
+        match v {
+            Var::PrimaryThrust => self.primary.dist(),
+            Var::SustainerThrust => self.sustainer.dist(),
+            _ => self.dists[v.index()],
+        }
+    }
+
+    /// Replace the distribution of `v` (for the thrusts this keeps the mode: in pack
+    /// mode `d` is the thrust factor's distribution).
+    pub fn set_dist(&mut self, v: Var, d: Dist) {
+        match (v, &mut self.primary, &mut self.sustainer) {
+            (Var::PrimaryThrust, Thrust::RatioG(x), _) => *x = d,
+            (Var::PrimaryThrust, Thrust::Pack { factor, .. }, _) => *factor = d,
+            (Var::SustainerThrust, _, Thrust::RatioG(x)) => *x = d,
+            (Var::SustainerThrust, _, Thrust::Pack { factor, .. }) => *factor = d,
+            _ => {}
+        }
+        self.dists[v.index()] = d;
+    }
+
+    /// Apply one override `KEY.FIELD=VALUE`, FIELD one of mean, sd, min, max,
+    /// `sd_scale` (multiply σ), or `dist=normal|uniform` is not supported: the shape of
+    /// a variable stays as the data defines it.
+    ///
+    /// # Errors
+    /// A message naming the override and what it accepts.
+    pub fn apply_override(&mut self, spec: &str) -> Result<(), VariableError> {
+        let err = |m: String| VariableError(format!("--set {spec}: {m}"));
+        let (lhs, value) = spec
+            .split_once('=')
+            .ok_or_else(|| err("expected VARIABLE.FIELD=VALUE, e.g. M.sd=250".into()))?;
+        let (name, field) = lhs
+            .rsplit_once('.')
+            .ok_or_else(|| err("expected VARIABLE.FIELD=VALUE, e.g. L.sd=0.05".into()))?;
+        let var = Var::parse(name).ok_or_else(|| {
+            let names: Vec<_> = Var::ALL.iter().map(|v| v.symbol()).collect();
+            err(format!(
+                "unknown variable `{name}` (one of {})",
+                names.join(", ")
+            ))
+        })?;
+        let x: f64 = value
+            .trim()
+            .parse()
+            .ok()
+            .filter(|x: &f64| x.is_finite())
+            .ok_or_else(|| err(format!("`{value}` is not a number")))?;
+        let d = match (self.dist(var), field) {
+            (Dist::Normal { sd, .. }, "mean") => Dist::Normal { mean: x, sd },
+            (Dist::Normal { mean, .. }, "sd") => Dist::Normal { mean, sd: x },
+            (Dist::Normal { mean, sd }, "sd_scale") => Dist::Normal { mean, sd: sd * x },
+            (Dist::Uniform { max, .. }, "min") => Dist::Uniform { min: x, max },
+            (Dist::Uniform { min, .. }, "max") => Dist::Uniform { min, max: x },
+            (Dist::Uniform { min, max }, "sd_scale") => {
+                // Scale the half-width about the centre: σ of a uniform is width/√12.
+                let (c, h) = (0.5 * (min + max), 0.5 * (max - min) * x);
+                Dist::Uniform {
+                    min: c - h,
+                    max: c + h,
+                }
+            }
+            (Dist::Uniform { min, max }, "mean") => {
+                let h = 0.5 * (max - min);
+                Dist::Uniform {
+                    min: x - h,
+                    max: x + h,
+                }
+            }
+            (Dist::Normal { .. }, f) => {
+                return Err(err(format!(
+                    "`{f}`: a normal variable takes mean, sd or sd_scale"
+                )))
+            }
+            (Dist::Uniform { .. }, f) => {
+                return Err(err(format!(
+                    "`{f}`: a uniform variable takes min, max, mean or sd_scale"
+                )))
+            }
+        };
+        d.check(var.key()).map_err(err)?;
+        self.set_dist(var, d);
+        Ok(())
+    }
+
+    /// Turn one sample of independent draws into a model case.
+    #[inline]
+    pub fn case(&self, s: &Sample) -> Case {
+        let x = &s.0;
+        let mass = x[Var::Mass.index()];
+        let accel = |t: &Thrust, draw: f64| match *t {
+            Thrust::RatioG(_) => draw * G,
+            Thrust::Pack { thrust_n, .. } => thrust_n * draw / mass,
+        };
+        Case {
+            mass_kg: mass,
+            p0_kpa: x[Var::SeaLevelPressure.index()],
+            drag_area_m2: x[Var::DragArea.index()],
+            altitude_factor: x[Var::AltitudeFactor.index()],
+            horizontal_velocity_mps: x[Var::HorizontalVelocity.index()],
+            slope_rad: deg_to_rad(x[Var::Slope.index()]),
+            swing_rad: deg_to_rad(x[Var::Swing.index()]),
+            probe_length_m: x[Var::ProbeLength.index()],
+            sensor_delay_s: x[Var::SensorDelay.index()],
+            primary_burn_time_s: x[Var::PrimaryBurnTime.index()],
+            primary_accel_mps2: accel(&self.primary, x[Var::PrimaryThrust.index()]),
+            sustainer_accel_mps2: accel(&self.sustainer, x[Var::SustainerThrust.index()]),
+            sustainer_burn_time_s: x[Var::SustainerBurnTime.index()],
+            delay_s: x[Var::Delay.index()],
+        }
+    }
+
+    /// A sample with every variable at its mean.
+    pub fn mean_sample(&self) -> Sample {
+        let mut s = Sample([0.0; N_VARS]);
+        for v in Var::ALL {
+            s.0[v.index()] = self.dist(v).mean();
+        }
+        s
+    }
+
+    /// Draw one sample by plain random sampling.
+    #[inline]
+    pub fn draw<R: rand::Rng + ?Sized>(&self, rng: &mut R, out: &mut Sample) {
+        for v in Var::ALL {
+            out.0[v.index()] = self.dist(v).draw(rng);
+        }
+    }
+}
+
+/// The 14 independent draws of one case, indexed by [`Var::index`], in the units of
+/// `variables.json` (degrees, G or pack factor).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample(pub [f64; N_VARS]);
+
+/// Sampling design.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Design {
+    /// Independent random draws.
+    #[default]
+    Random,
+    /// Latin hypercube, stratified within each chunk of cases.
+    Lhs,
+}
+
+/// Generator for chunk `chunk` of a run with master seed `seed`.
+pub fn chunk_rng(seed: u64, chunk: u64) -> Xoshiro256PlusPlus {
+    // SplitMix64 finaliser of (seed, chunk): distinct chunks get unrelated states.
+    let mut z = seed ^ chunk.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    Xoshiro256PlusPlus::seed_from_u64(z)
+}
+
+/// Samples of one chunk. Random design draws on demand; Latin hypercube fills the
+/// chunk's columns up front (one buffer, reused across chunks by the caller).
+pub struct ChunkSampler<'a> {
+    scenario: &'a Scenario,
+    rng: Xoshiro256PlusPlus,
+    design: Design,
+    len: usize,
+    next: usize,
+}
+
+/// Reusable buffers for Latin hypercube chunks (one per worker, not per case).
+#[derive(Default)]
+pub struct LhsBuffer {
+    columns: Vec<f64>,
+    perm: Vec<u32>,
+}
+
+impl<'a> ChunkSampler<'a> {
+    /// Start chunk `chunk` of `len` cases.
+    pub fn new(
+        scenario: &'a Scenario,
+        design: Design,
+        seed: u64,
+        chunk: u64,
+        len: usize,
+        buf: &mut LhsBuffer,
+    ) -> ChunkSampler<'a> {
+        let mut rng = chunk_rng(seed, chunk);
+        if design == Design::Lhs {
+            fill_lhs(scenario, &mut rng, len, buf);
+        }
+        ChunkSampler {
+            scenario,
+            rng,
+            design,
+            len,
+            next: 0,
+        }
+    }
+
+    /// Write the next sample into `out`; false when the chunk is exhausted.
+    #[inline]
+    pub fn next_into(&mut self, buf: &LhsBuffer, out: &mut Sample) -> bool {
+        if self.next >= self.len {
+            return false;
+        }
+        match self.design {
+            Design::Random => self.scenario.draw(&mut self.rng, out),
+            Design::Lhs => {
+                for j in 0..N_VARS {
+                    out.0[j] = buf.columns[j * self.len + self.next];
+                }
+            }
+        }
+        self.next += 1;
+        true
+    }
+}
+
+/// Latin hypercube over `len` cases: for each variable an independent random
+/// permutation of the `len` equal-probability strata, one uniform draw inside each.
+fn fill_lhs(scenario: &Scenario, rng: &mut Xoshiro256PlusPlus, len: usize, buf: &mut LhsBuffer) {
+    buf.columns.resize(N_VARS * len, 0.0);
+    buf.perm.clear();
+    buf.perm.extend(0..len as u32);
+    let n = len as f64;
+    for v in Var::ALL {
+        let d = scenario.dist(v);
+        for i in (1..len).rev() {
+            let j = rng.random_range(0..=i);
+            buf.perm.swap(i, j);
+        }
+        let col = &mut buf.columns[v.index() * len..(v.index() + 1) * len];
+        for (slot, &stratum) in col.iter_mut().zip(buf.perm.iter()) {
+            // (stratum + U)/n with U in (0, 1): never exactly 0 or 1.
+            let u: f64 = rng.random::<f64>().max(f64::EPSILON);
+            *slot = d.quantile((f64::from(stratum) + u) / n);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_variables_hold_the_report_defaults() {
+        let s = Scenario::embedded();
+        let m = s.dist(Var::Mass);
+        assert_eq!(
+            m,
+            Dist::Uniform {
+                min: 2650.0,
+                max: 3300.0
+            }
+        );
+        // Report Table 5: σ of M over 2650–3300 kg is 187.6 kg.
+        assert!((m.sd() - 187.6).abs() < 0.05);
+        assert_eq!(
+            s.dist(Var::PrimaryThrust),
+            Dist::Normal {
+                mean: 7.0,
+                sd: 0.29
+            }
+        );
+        // σ of tpn is 0.018·tpn.
+        let tp = s.dist(Var::PrimaryBurnTime);
+        assert!((tp.sd() - 0.018 * 0.26).abs() < 1e-12);
+        assert_eq!(s.temperature_model, TemperatureModel::default());
+    }
+
+    #[test]
+    fn overrides_change_one_field_and_refuse_nonsense() {
+        let mut s = Scenario::embedded();
+        s.apply_override("M.sd_scale=1.5").unwrap();
+        assert!((s.dist(Var::Mass).sd() - 1.5 * 187.6).abs() < 0.1);
+        assert_eq!(s.dist(Var::Mass).mean(), 2975.0);
+        s.apply_override("L.sd=0.058").unwrap();
+        assert_eq!(s.dist(Var::ProbeLength).sd(), 0.058);
+        let e = s.apply_override("L.sd=-1").unwrap_err();
+        assert!(e.0.contains("sd must not be negative"), "{e}");
+        assert!(s
+            .apply_override("nope.sd=1")
+            .unwrap_err()
+            .0
+            .contains("unknown variable"));
+        assert!(s
+            .apply_override("L.min=1")
+            .unwrap_err()
+            .0
+            .contains("normal variable"));
+        assert!(s
+            .apply_override("L.sd=abc")
+            .unwrap_err()
+            .0
+            .contains("not a number"));
+    }
+
+    #[test]
+    fn bad_variable_files_name_file_line_and_key() {
+        let good = EMBEDDED_VARIABLES;
+        let bad = good.replacen("\"sd\": 0.029", "\"sd\": -0.029", 1);
+        let e = Scenario::from_json(&bad, "variables.json").unwrap_err().0;
+        assert!(
+            e.starts_with("variables.json:") && e.contains("probe_length_m: sd"),
+            "{e}"
+        );
+        let bad = good.replacen("\"delay_s\"", "\"delay_ms\"", 1);
+        let e = Scenario::from_json(&bad, "v.json").unwrap_err().0;
+        assert!(e.contains("delay_ms: unknown variable"), "{e}");
+        let e = Scenario::from_json("{", "v.json").unwrap_err().0;
+        assert!(e.starts_with("v.json:1:"), "{e}");
+    }
+
+    #[test]
+    fn lhs_puts_exactly_one_draw_in_each_stratum() {
+        let s = Scenario::embedded();
+        let mut buf = LhsBuffer::default();
+        let n = 1000;
+        let mut cs = ChunkSampler::new(&s, Design::Lhs, 7, 0, n, &mut buf);
+        let mut sample = Sample([0.0; N_VARS]);
+        let mut seen = vec![false; n];
+        let (lo, hi) = (2650.0, 3300.0);
+        while cs.next_into(&buf, &mut sample) {
+            let m = sample.0[Var::Mass.index()];
+            let k = ((m - lo) / (hi - lo) * n as f64) as usize;
+            assert!(!seen[k], "stratum {k} twice");
+            seen[k] = true;
+        }
+        assert!(seen.iter().all(|&b| b));
+    }
+
+    #[test]
+    fn chunk_streams_are_reproducible_and_distinct() {
+        use rand::Rng;
+        let a: Vec<u64> = (0..4).map(|_| chunk_rng(1, 0).next_u64()).collect();
+        assert!(a.windows(2).all(|w| w[0] == w[1]));
+        assert_ne!(chunk_rng(1, 0).next_u64(), chunk_rng(1, 1).next_u64());
+        assert_ne!(chunk_rng(1, 0).next_u64(), chunk_rng(2, 0).next_u64());
+    }
+}

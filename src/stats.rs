@@ -1,0 +1,409 @@
+//! Bounded-memory statistics for Monte Carlo runs: fixed-width histograms (mergeable,
+//! integer counts, so merging is exact in any order), central moments merged with
+//! Pébay's formulas, percentiles, and binomial confidence intervals.
+//!
+//! Precision: a histogram of bin width `h` locates every percentile within `h/2`
+//! (values are interpolated linearly inside a bin). Impact velocity uses 0.1 mm/s bins
+//! over −10…30 m/s; values outside land in under/overflow counters and the exact
+//! minimum and maximum are kept separately.
+
+use serde::Serialize;
+
+/// Fixed-width histogram with under/overflow counters and the exact extremes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Histogram {
+    lo: f64,
+    width: f64,
+    counts: Vec<u32>,
+    under: u64,
+    over: u64,
+    n: u64,
+    min: f64,
+    max: f64,
+}
+
+impl Histogram {
+    /// `bins` bins of `width` starting at `lo`.
+    pub fn new(lo: f64, width: f64, bins: usize) -> Histogram {
+        Histogram {
+            lo,
+            width,
+            counts: vec![0; bins],
+            under: 0,
+            over: 0,
+            n: 0,
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+        }
+    }
+
+    /// Impact velocity: −10…30 m/s at 0.1 mm/s.
+    pub fn impact_velocity() -> Histogram {
+        Histogram::new(-10.0, 1e-4, 400_000)
+    }
+
+    /// Time to impact: 0…20 s at 0.1 ms.
+    pub fn time_to_impact() -> Histogram {
+        Histogram::new(0.0, 1e-4, 200_000)
+    }
+
+    /// Bin width.
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+
+    /// Record one value.
+    #[inline]
+    pub fn add(&mut self, x: f64) {
+        self.n += 1;
+        self.min = self.min.min(x);
+        self.max = self.max.max(x);
+        let k = (x - self.lo) / self.width;
+        if k < 0.0 {
+            self.under += 1;
+        } else if let Some(c) = self.counts.get_mut(k as usize) {
+            *c += 1;
+        } else {
+            self.over += 1;
+        }
+    }
+
+    /// Add another histogram of the same shape.
+    pub fn merge(&mut self, other: &Histogram) {
+        debug_assert!(self.counts.len() == other.counts.len() && self.lo == other.lo);
+        for (a, b) in self.counts.iter_mut().zip(&other.counts) {
+            *a += *b;
+        }
+        self.under += other.under;
+        self.over += other.over;
+        self.n += other.n;
+        self.min = self.min.min(other.min);
+        self.max = self.max.max(other.max);
+    }
+
+    /// Number of values recorded.
+    pub fn count(&self) -> u64 {
+        self.n
+    }
+
+    /// Exact minimum (NaN when empty).
+    pub fn min(&self) -> f64 {
+        if self.n == 0 {
+            f64::NAN
+        } else {
+            self.min
+        }
+    }
+
+    /// Exact maximum (NaN when empty).
+    pub fn max(&self) -> f64 {
+        if self.n == 0 {
+            f64::NAN
+        } else {
+            self.max
+        }
+    }
+
+    /// Values at the given cumulative fractions (each in [0, 1], ascending), in one
+    /// pass over the bins. The 0 and 1 fractions give the exact min and max.
+    pub fn quantiles(&self, fractions: &[f64]) -> Vec<f64> {
+        let mut out = Vec::with_capacity(fractions.len());
+        if self.n == 0 {
+            out.resize(fractions.len(), f64::NAN);
+            return out;
+        }
+        let n = self.n as f64;
+        let mut cum = self.under as f64;
+        let mut bin = 0usize;
+        for &f in fractions {
+            let target = (f * n).clamp(0.0, n);
+            if f <= 0.0 {
+                out.push(self.min);
+                continue;
+            }
+            if f >= 1.0 {
+                out.push(self.max);
+                continue;
+            }
+            if target <= self.under as f64 {
+                out.push(self.min);
+                continue;
+            }
+            while bin < self.counts.len() && cum + f64::from(self.counts[bin]) < target {
+                cum += f64::from(self.counts[bin]);
+                bin += 1;
+            }
+            if bin >= self.counts.len() {
+                out.push(self.max);
+                continue;
+            }
+            let c = f64::from(self.counts[bin]).max(1.0);
+            let x = self.lo + self.width * (bin as f64 + (target - cum) / c);
+            out.push(x.clamp(self.min, self.max));
+        }
+        out
+    }
+}
+
+/// Running central moments up to the fourth (Welford update, Pébay merge).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Moments {
+    n: f64,
+    mean: f64,
+    m2: f64,
+    m3: f64,
+    m4: f64,
+}
+
+impl Moments {
+    /// Record one value.
+    #[inline]
+    pub fn add(&mut self, x: f64) {
+        let n1 = self.n;
+        self.n += 1.0;
+        let n = self.n;
+        let delta = x - self.mean;
+        let dn = delta / n;
+        let dn2 = dn * dn;
+        let t1 = delta * dn * n1;
+        self.mean += dn;
+        self.m4 += t1 * dn2 * (n * n - 3.0 * n + 3.0) + 6.0 * dn2 * self.m2 - 4.0 * dn * self.m3;
+        self.m3 += t1 * dn * (n - 2.0) - 3.0 * dn * self.m2;
+        self.m2 += t1;
+    }
+
+    /// Combine with another set (order matters only in the last bits; callers merge in a
+    /// fixed order for reproducibility).
+    pub fn merge(&mut self, o: &Moments) {
+        if o.n == 0.0 {
+            return;
+        }
+        if self.n == 0.0 {
+            *self = *o;
+            return;
+        }
+        let (na, nb) = (self.n, o.n);
+        let n = na + nb;
+        let d = o.mean - self.mean;
+        let d2 = d * d;
+        let d3 = d2 * d;
+        let d4 = d2 * d2;
+        let m2 = self.m2 + o.m2 + d2 * na * nb / n;
+        let m3 = self.m3
+            + o.m3
+            + d3 * na * nb * (na - nb) / (n * n)
+            + 3.0 * d * (na * o.m2 - nb * self.m2) / n;
+        let m4 = self.m4
+            + o.m4
+            + d4 * na * nb * (na * na - na * nb + nb * nb) / (n * n * n)
+            + 6.0 * d2 * (na * na * o.m2 + nb * nb * self.m2) / (n * n)
+            + 4.0 * d * (na * o.m3 - nb * self.m3) / n;
+        *self = Moments {
+            n,
+            mean: self.mean + d * nb / n,
+            m2,
+            m3,
+            m4,
+        };
+    }
+
+    /// Number of values.
+    pub fn count(&self) -> u64 {
+        self.n as u64
+    }
+
+    /// Sample mean.
+    pub fn mean(&self) -> f64 {
+        if self.n == 0.0 {
+            f64::NAN
+        } else {
+            self.mean
+        }
+    }
+
+    /// Sample standard deviation (n − 1 denominator).
+    pub fn std(&self) -> f64 {
+        if self.n < 2.0 {
+            0.0
+        } else {
+            (self.m2 / (self.n - 1.0)).sqrt()
+        }
+    }
+
+    /// Skewness g1 = m3 / m2^1.5 (population moments; 0 for a constant).
+    pub fn skewness(&self) -> f64 {
+        if self.m2 <= 0.0 {
+            0.0
+        } else {
+            self.n.sqrt() * self.m3 / self.m2.powf(1.5)
+        }
+    }
+
+    /// Excess kurtosis g2 = m4/m2² − 3 (0 for a normal; 0 for a constant by convention).
+    pub fn excess_kurtosis(&self) -> f64 {
+        if self.m2 <= 0.0 {
+            0.0
+        } else {
+            self.n * self.m4 / (self.m2 * self.m2) - 3.0
+        }
+    }
+}
+
+/// Wilson score interval for a binomial proportion at 95 % (z = 1.959964).
+pub fn wilson95(successes: u64, trials: u64) -> (f64, f64) {
+    if trials == 0 {
+        return (0.0, 1.0);
+    }
+    let z = 1.959_963_984_540_054_f64;
+    let n = trials as f64;
+    let p = successes as f64 / n;
+    let z2 = z * z;
+    let denom = 1.0 + z2 / n;
+    let centre = (p + z2 / (2.0 * n)) / denom;
+    let half = z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / denom;
+    let lo = if successes == 0 {
+        0.0
+    } else {
+        (centre - half).max(0.0)
+    };
+    let hi = if successes == trials {
+        1.0
+    } else {
+        (centre + half).min(1.0)
+    };
+    (lo, hi)
+}
+
+/// Summary of one distribution, in the JSON shape `simulate --json` prints.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Distribution {
+    pub mean: f64,
+    pub std: f64,
+    pub min: f64,
+    pub max: f64,
+    pub p2_5: f64,
+    pub p25: f64,
+    pub p50: f64,
+    pub p75: f64,
+    pub p97_5: f64,
+    pub p99: f64,
+    pub skewness: f64,
+    pub kurtosis: f64,
+    /// Percentile resolution of the histogram behind it.
+    pub resolution: f64,
+}
+
+impl Distribution {
+    /// From a histogram (percentiles) and the matching moments.
+    pub fn from_parts(h: &Histogram, m: &Moments) -> Distribution {
+        let q = h.quantiles(&[0.025, 0.25, 0.5, 0.75, 0.975, 0.99]);
+        Distribution {
+            mean: m.mean(),
+            std: m.std(),
+            min: h.min(),
+            max: h.max(),
+            p2_5: q[0],
+            p25: q[1],
+            p50: q[2],
+            p75: q[3],
+            p97_5: q[4],
+            p99: q[5],
+            skewness: m.skewness(),
+            kurtosis: m.excess_kurtosis(),
+            resolution: h.width(),
+        }
+    }
+}
+
+/// The report's frequency table: the value at every 0.2 % from 0 to 100 %.
+pub fn frequency_table(h: &Histogram) -> Vec<(f64, f64)> {
+    let fr: Vec<f64> = (0..=500).map(|i| f64::from(i) / 500.0).collect();
+    let q = h.quantiles(&fr);
+    fr.into_iter().map(|f| f * 100.0).zip(q).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn moments_of_known_data() {
+        let xs = [2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0];
+        let mut m = Moments::default();
+        xs.iter().for_each(|&x| m.add(x));
+        assert!((m.mean() - 5.0).abs() < 1e-12);
+        // Sample variance 32/7.
+        assert!((m.std() - (32.0f64 / 7.0).sqrt()).abs() < 1e-12);
+        // Population central moments: m2 = 4, m3 = 5.25, m4 = 44.5.
+        assert!((m.skewness() - 5.25 / 8.0).abs() < 1e-12);
+        assert!((m.excess_kurtosis() - (44.5 / 16.0 - 3.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn merged_moments_equal_sequential_moments() {
+        let xs: Vec<f64> = (0..1000)
+            .map(|i| ((i * 7919) % 1000) as f64 / 37.0)
+            .collect();
+        let mut all = Moments::default();
+        xs.iter().for_each(|&x| all.add(x));
+        let mut parts = Moments::default();
+        for chunk in xs.chunks(77) {
+            let mut p = Moments::default();
+            chunk.iter().for_each(|&x| p.add(x));
+            parts.merge(&p);
+        }
+        for (a, b) in [
+            (all.mean(), parts.mean()),
+            (all.std(), parts.std()),
+            (all.skewness(), parts.skewness()),
+            (all.excess_kurtosis(), parts.excess_kurtosis()),
+        ] {
+            assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn histogram_quantiles_within_half_a_bin() {
+        let mut h = Histogram::new(0.0, 0.01, 1000);
+        for i in 0..10_000 {
+            h.add(f64::from(i) / 1000.0); // 0 .. 9.999, uniform
+        }
+        let q = h.quantiles(&[0.0, 0.25, 0.5, 0.99, 1.0]);
+        assert_eq!(q[0], 0.0);
+        assert_eq!(q[4], 9.999);
+        for (got, want) in [(q[1], 2.5), (q[2], 5.0), (q[3], 9.9)] {
+            assert!((got - want).abs() <= 0.005 + 1e-3, "{got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn histogram_merge_is_exact() {
+        let mut a = Histogram::new(-1.0, 0.5, 8);
+        let mut b = a.clone();
+        let mut whole = a.clone();
+        for (i, x) in [-3.0, 0.1, 0.2, 1.7, 2.9, 5.0].iter().enumerate() {
+            whole.add(*x);
+            if i % 2 == 0 {
+                a.add(*x)
+            } else {
+                b.add(*x)
+            }
+        }
+        a.merge(&b);
+        assert_eq!(a, whole);
+    }
+
+    #[test]
+    fn wilson_interval_brackets_and_is_exactish() {
+        // Known value: 10 of 100 → (0.0552, 0.1744).
+        let (lo, hi) = wilson95(10, 100);
+        assert!(
+            (lo - 0.0552).abs() < 1e-4 && (hi - 0.1744).abs() < 1e-4,
+            "{lo} {hi}"
+        );
+        let (lo, hi) = wilson95(0, 1000);
+        assert_eq!(lo, 0.0);
+        // Rule of three: upper bound near 3/n for zero events (Wilson gives ~3.83/n).
+        assert!(hi > 0.003 && hi < 0.004, "{hi}");
+    }
+}
