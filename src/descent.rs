@@ -285,7 +285,8 @@ fn first_ground_contact(h: f64, u: f64, g: f64) -> Option<f64> {
 
 /// Land one case: regions I–IV and the regimes between them.
 pub fn land(case: &Case, cond: &Conditions) -> Landing {
-    let w = case.horizontal_velocity_mps * case.slope_rad.tan();
+    let tan_a = case.slope_rad.tan();
+    let w = case.horizontal_velocity_mps * tan_a;
     let (sin_t, cos_t) = case.swing_rad.sin_cos();
 
     // Region I: probe contact and sensor delay.
@@ -296,7 +297,7 @@ pub fn land(case: &Case, cond: &Conditions) -> Landing {
         case.drag_area_m2,
         case.altitude_factor,
     );
-    let h0 = case.probe_length_m * (cos_t + sin_t * case.slope_rad.tan());
+    let h0 = case.probe_length_m * (cos_t + sin_t * tan_a);
     let h1 = h0 - (v0 + w) * case.sensor_delay_s;
     let mut out = Landing {
         h0,

@@ -15,7 +15,7 @@ use serde::Serialize;
 
 use crate::descent::{land, Conditions, Landing, Regime};
 use crate::sampling::{ChunkSampler, Design, LhsBuffer, Sample, Scenario, N_VARS};
-use crate::stats::{wilson95, Distribution, Histogram, Moments};
+use crate::stats::{wilson95, Distribution, Histogram, Moments, PowerSums};
 
 /// Cases per chunk: the unit of seeding, of Latin hypercube stratification and of
 /// work distribution.
@@ -197,7 +197,7 @@ pub fn simulate(
             lhs: LhsBuffer::default(),
         },
         |t, k, len| {
-            let (mut mv, mut mt) = (Moments::default(), Moments::default());
+            let (mut mv, mut mt) = (PowerSums::default(), PowerSums::default());
             let Tally {
                 vi,
                 ti,
@@ -217,7 +217,7 @@ pub fn simulate(
                 regimes[l.regime.index()] += 1;
                 *climbing += u64::from(l.climbing);
             });
-            (mv, mt)
+            (mv.moments(), mt.moments())
         },
         |(mv, mt)| {
             vi_m.merge(&mv);

@@ -511,8 +511,9 @@ impl Scenario {
     /// Draw one sample by plain random sampling.
     #[inline]
     pub fn draw<R: rand::Rng + ?Sized>(&self, rng: &mut R, out: &mut Sample) {
-        for v in Var::ALL {
-            out.0[v.index()] = self.dist(v).draw(rng);
+        // `dists` mirrors the thrust models' distributions (kept so by `set_dist`).
+        for (slot, d) in out.0.iter_mut().zip(&self.dists) {
+            *slot = d.draw(rng);
         }
     }
 }

@@ -14,6 +14,7 @@ use serde::Serialize;
 pub struct Histogram {
     lo: f64,
     width: f64,
+    inv_width: f64,
     counts: Vec<u32>,
     under: u64,
     over: u64,
@@ -28,6 +29,7 @@ impl Histogram {
         Histogram {
             lo,
             width,
+            inv_width: 1.0 / width,
             counts: vec![0; bins],
             under: 0,
             over: 0,
@@ -58,7 +60,7 @@ impl Histogram {
         self.n += 1;
         self.min = self.min.min(x);
         self.max = self.max.max(x);
-        let k = (x - self.lo) / self.width;
+        let k = (x - self.lo) * self.inv_width;
         if k < 0.0 {
             self.under += 1;
         } else if let Some(c) = self.counts.get_mut(k as usize) {
@@ -249,6 +251,57 @@ impl Moments {
     }
 }
 
+/// Power sums about a pivot (the first value): the cheap per-case accumulator of a
+/// chunk, with no division per value. Converted to [`Moments`] once per chunk; with
+/// the pivot inside the data the sums stay well conditioned.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PowerSums {
+    pivot: f64,
+    n: u64,
+    s1: f64,
+    s2: f64,
+    s3: f64,
+    s4: f64,
+}
+
+impl PowerSums {
+    /// Record one value.
+    #[inline]
+    pub fn add(&mut self, x: f64) {
+        if self.n == 0 {
+            self.pivot = x;
+        }
+        self.n += 1;
+        let d = x - self.pivot;
+        let d2 = d * d;
+        self.s1 += d;
+        self.s2 += d2;
+        self.s3 += d2 * d;
+        self.s4 += d2 * d2;
+    }
+
+    /// Central moments of the recorded values.
+    pub fn moments(&self) -> Moments {
+        if self.n == 0 {
+            return Moments::default();
+        }
+        let n = self.n as f64;
+        let m = self.s1 / n;
+        let (m2, m3, m4) = (self.s2 / n, self.s3 / n, self.s4 / n);
+        // Raw moments about the pivot → central moments about the mean (times n).
+        let c2 = (m2 - m * m).max(0.0);
+        let c3 = m3 - 3.0 * m * m2 + 2.0 * m * m * m;
+        let c4 = m4 - 4.0 * m * m3 + 6.0 * m * m * m2 - 3.0 * m * m * m * m;
+        Moments {
+            n,
+            mean: self.pivot + m,
+            m2: c2 * n,
+            m3: c3 * n,
+            m4: c4.max(0.0) * n,
+        }
+    }
+}
+
 /// Wilson score interval for a binomial proportion at 95 % (z = 1.959964).
 pub fn wilson95(successes: u64, trials: u64) -> (f64, f64) {
     if trials == 0 {
@@ -359,6 +412,28 @@ mod tests {
             (all.excess_kurtosis(), parts.excess_kurtosis()),
         ] {
             assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn power_sums_give_the_same_moments_as_welford() {
+        let xs: Vec<f64> = (0..5000)
+            .map(|i| 2.5 + (((i * 7919) % 1000) as f64 / 300.0).powi(2))
+            .collect();
+        let mut w = Moments::default();
+        let mut p = PowerSums::default();
+        for &x in &xs {
+            w.add(x);
+            p.add(x);
+        }
+        let q = p.moments();
+        for (a, b) in [
+            (w.mean(), q.mean()),
+            (w.std(), q.std()),
+            (w.skewness(), q.skewness()),
+            (w.excess_kurtosis(), q.excess_kurtosis()),
+        ] {
+            assert!((a - b).abs() < 1e-9 * a.abs().max(1.0), "{a} vs {b}");
         }
     }
 
