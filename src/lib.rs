@@ -5,4 +5,5 @@
 //! [`sampling`], [`stats`] and [`engine`].
 
 pub mod atmosphere;
+pub mod chart;
 pub mod units;

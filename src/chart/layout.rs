@@ -1,0 +1,997 @@
+//! The page layout and standard notes of the PDF chart, read from `templates/`.
+//!
+//! A handbook editor changes the chart's look and wording without recompiling:
+//!
+//! - `chart-layout.json`: page size, margins, font sizes, table columns (set, order,
+//!   titles, widths, alignment), rows per page, header and footer text with
+//!   placeholders, plot resolution. Unknown fields are rejected so a typo is caught.
+//! - `notes.md`: the standard notes, in two sections, `## Title page` and
+//!   `## Chart pages`; each `- ` line starts a note and indented lines continue it.
+//!
+//! Both files are embedded as defaults ([`Layout::embedded`]); [`Layout::load_dir`]
+//! reads an edited copy. Every error names the file, the line and the field, on one
+//! line, e.g. `chart-layout.json:3: margins_mm.top: must be positive`.
+//!
+//! Placeholders (`{name}`) are checked when loading. Anywhere: `{title}`, `{system}`,
+//! `{tool_version}`, `{seed}`, `{cases}`, `{data_hash}`, `{limit}` (the exceedance
+//! limit, m/s) and `{max_percent}` (the allowed share above it, %). Header and footer
+//! only: `{page}` and `{pages}`.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::Deserialize;
+
+use super::model::FileHash;
+
+/// File name of the layout template.
+pub const LAYOUT_FILE: &str = "chart-layout.json";
+/// File name of the notes template.
+pub const NOTES_FILE: &str = "notes.md";
+
+const EMBEDDED_LAYOUT: &str = include_str!("../../templates/chart-layout.json");
+const EMBEDDED_NOTES: &str = include_str!("../../templates/notes.md");
+
+/// Placeholders allowed in every template text.
+pub const DOCUMENT_PLACEHOLDERS: &[&str] = &[
+    "title",
+    "system",
+    "tool_version",
+    "seed",
+    "cases",
+    "data_hash",
+    "limit",
+    "max_percent",
+];
+/// Placeholders allowed only in the page header and footer.
+pub const PAGE_PLACEHOLDERS: &[&str] = &["page", "pages"];
+
+/// Smallest font size accepted anywhere, pt: the chart must stay legible in print.
+pub const MIN_FONT_PT: f64 = 8.0;
+/// Smallest plot resolution accepted, dots per inch.
+pub const MIN_PLOT_DPI: u32 = 200;
+
+/// A template could not be read or is invalid. The message is one line naming the
+/// file, line (when known) and field.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{file}{}: {}{message}", line.map(|l| format!(":{l}")).unwrap_or_default(), field.as_ref().map(|f| format!("{f}: ")).unwrap_or_default())]
+pub struct LayoutError {
+    /// File as named to the user.
+    pub file: String,
+    /// 1-based line, when known.
+    pub line: Option<usize>,
+    /// Field path, e.g. `columns[3].width_mm`, when known.
+    pub field: Option<String>,
+    /// What is wrong and, where possible, how to fix it.
+    pub message: String,
+}
+
+/// Page dimensions, mm (portrait).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PageSize {
+    /// Width, mm.
+    pub width_mm: f64,
+    /// Height, mm.
+    pub height_mm: f64,
+}
+
+/// Page margins, mm.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Margins {
+    /// Top margin (above the running header), mm.
+    pub top: f64,
+    /// Bottom margin (below the running footer), mm.
+    pub bottom: f64,
+    /// Left margin, mm.
+    pub left: f64,
+    /// Right margin, mm.
+    pub right: f64,
+}
+
+/// Font sizes, pt.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FontSizes {
+    /// Title on the title page.
+    pub title: f64,
+    /// Section headings.
+    pub heading: f64,
+    /// Running text and notes.
+    pub body: f64,
+    /// The chart table.
+    pub table: f64,
+    /// Running header and footer.
+    pub header_footer: f64,
+}
+
+/// Left and right text of a running header or footer (placeholders allowed).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Running {
+    /// Text aligned to the left margin.
+    #[serde(default)]
+    pub left: String,
+    /// Text aligned to the right margin.
+    #[serde(default)]
+    pub right: String,
+}
+
+/// What a chart column shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ColumnKey {
+    /// Row number, 1-based (referenced by the failure reasons).
+    Row,
+    /// Mass range, lb.
+    MassLb,
+    /// Mass range, kg.
+    MassKg,
+    /// Parachute cluster.
+    Parachutes,
+    /// Primary rocket pack.
+    Primary,
+    /// Sustainer rocket pack.
+    Sustainer,
+    /// Probe length, m.
+    ProbeM,
+    /// Ignition delay, s.
+    DelayS,
+    /// Worst temperature, K.
+    WorstT,
+    /// Mean impact velocity at the worst temperature (and that temperature).
+    MeanVi,
+    /// Fraction above the limit at the worst temperature, with the upper 95 % bound.
+    PExceed,
+    /// PASS / FAIL / UNDECIDED.
+    Verdict,
+}
+
+/// Horizontal alignment of a column's cells.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Align {
+    /// Flush left.
+    Left,
+    /// Centred.
+    Center,
+    /// Flush right (numbers).
+    Right,
+}
+
+/// One column of the chart table.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Column {
+    /// What the column shows.
+    pub key: ColumnKey,
+    /// Header text; `\n` splits it into two lines (placeholders allowed).
+    pub title: String,
+    /// Width, mm.
+    pub width_mm: f64,
+    /// Cell alignment.
+    pub align: Align,
+}
+
+/// The standard notes from `notes.md`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Notes {
+    /// Notes printed on the title page.
+    pub title_page: Vec<String>,
+    /// Notes printed under the table on every chart page.
+    pub chart_pages: Vec<String>,
+}
+
+/// The complete, checked layout of a chart document.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layout {
+    /// Page size.
+    pub page: PageSize,
+    /// Margins.
+    pub margins: Margins,
+    /// Font sizes.
+    pub fonts: FontSizes,
+    /// Chart rows on one chart page.
+    pub rows_per_page: usize,
+    /// Height of one chart row, mm.
+    pub row_height_mm: f64,
+    /// Running header.
+    pub header: Running,
+    /// Running footer.
+    pub footer: Running,
+    /// Chart columns, in print order.
+    pub columns: Vec<Column>,
+    /// Resolution plots are rasterised at, dpi.
+    pub plot_dpi: u32,
+    /// Standard notes.
+    pub notes: Notes,
+    /// The template files this layout was read from, with their hashes (for provenance).
+    pub template_files: Vec<FileHash>,
+}
+
+/// The raw shape of `chart-layout.json`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLayout {
+    page_size: PageSizeName,
+    #[serde(default)]
+    page_width_mm: Option<f64>,
+    #[serde(default)]
+    page_height_mm: Option<f64>,
+    margins_mm: Margins,
+    font_pt: FontSizes,
+    rows_per_page: usize,
+    row_height_mm: f64,
+    header: Running,
+    footer: Running,
+    columns: Vec<Column>,
+    plot_dpi: u32,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum PageSizeName {
+    /// ISO A4, 210 × 297 mm.
+    A4,
+    /// US Letter, 215.9 × 279.4 mm.
+    Letter,
+    /// 210 × 279 mm: fits on both A4 and US Letter without scaling.
+    Handbook,
+    /// `page_width_mm` × `page_height_mm`.
+    Custom,
+}
+
+impl Layout {
+    /// The layout and notes embedded in the binary (the repository's `templates/`).
+    ///
+    /// # Errors
+    /// Only if the embedded templates are invalid, which a unit test rules out.
+    pub fn embedded() -> Result<Self, LayoutError> {
+        Self::from_sources(LAYOUT_FILE, EMBEDDED_LAYOUT, NOTES_FILE, EMBEDDED_NOTES)
+    }
+
+    /// Reads `chart-layout.json` and `notes.md` from `dir`.
+    ///
+    /// # Errors
+    /// A file that cannot be read, or any [`Layout::from_sources`] error; the file is
+    /// named as `dir/chart-layout.json`.
+    pub fn load_dir(dir: &Path) -> Result<Self, LayoutError> {
+        let read = |name: &str| {
+            let path = dir.join(name);
+            let shown = path.display().to_string();
+            std::fs::read_to_string(&path)
+                .map(|text| (shown.clone(), text))
+                .map_err(|e| LayoutError {
+                    file: shown,
+                    line: None,
+                    field: None,
+                    message: format!("could not read: {e}"),
+                })
+        };
+        let (layout_name, layout_text) = read(LAYOUT_FILE)?;
+        let (notes_name, notes_text) = read(NOTES_FILE)?;
+        Self::from_sources(&layout_name, &layout_text, &notes_name, &notes_text)
+    }
+
+    /// Parses and checks a layout from the texts of the two templates; `*_name` is how
+    /// each file is named in errors. Pure: no I/O.
+    ///
+    /// # Errors
+    /// Invalid JSON, an unknown or missing field, a value out of range, an unknown
+    /// placeholder, columns wider than the page, or a malformed notes file.
+    pub fn from_sources(
+        layout_name: &str,
+        layout_text: &str,
+        notes_name: &str,
+        notes_text: &str,
+    ) -> Result<Self, LayoutError> {
+        let raw: RawLayout = serde_json::from_str(layout_text)
+            .map_err(|e| serde_error(layout_name, layout_text, &e))?;
+        let lines = JsonLines::scan(layout_text);
+        let fail = |field: &str, message: String| LayoutError {
+            file: layout_name.to_string(),
+            line: lines.line_of(field),
+            field: Some(field.to_string()),
+            message,
+        };
+        let layout = build(raw, &fail)?;
+        let notes = parse_notes(notes_name, notes_text)?;
+        let template_files = vec![
+            FileHash::of_bytes(&base_name(layout_name), layout_text.as_bytes()),
+            FileHash::of_bytes(&base_name(notes_name), notes_text.as_bytes()),
+        ];
+        Ok(Layout {
+            notes,
+            template_files,
+            ..layout
+        })
+    }
+
+    /// Width between the left and right margins, mm.
+    pub fn text_width_mm(&self) -> f64 {
+        self.page.width_mm - self.margins.left - self.margins.right
+    }
+}
+
+fn base_name(shown: &str) -> String {
+    Path::new(shown)
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| shown.to_string())
+}
+
+/// Turns a serde error into a one-line message naming the line and, when the line
+/// holds a key, the field.
+fn serde_error(file: &str, text: &str, e: &serde_json::Error) -> LayoutError {
+    let full = e.to_string();
+    let message = match full.rfind(" at line ") {
+        Some(i) => full[..i].to_string(),
+        None => full,
+    };
+    let line = (e.line() > 0).then_some(e.line());
+    let field = line
+        .and_then(|l| text.lines().nth(l - 1))
+        .and_then(key_on_line);
+    LayoutError {
+        file: file.to_string(),
+        line,
+        field,
+        message,
+    }
+}
+
+/// The last `"key":` on a source line, if any.
+fn key_on_line(line: &str) -> Option<String> {
+    let colon = line.rfind("\":")?;
+    let start = line[..colon].rfind('"')?;
+    Some(line[start + 1..colon].to_string())
+}
+
+type Fail<'a> = &'a dyn Fn(&str, String) -> LayoutError;
+
+fn build(raw: RawLayout, fail: Fail) -> Result<Layout, LayoutError> {
+    let page = page_size(&raw, fail)?;
+    check_margins(&raw.margins_mm, page, fail)?;
+    check_fonts(&raw.font_pt, fail)?;
+    if raw.rows_per_page == 0 {
+        return Err(fail("rows_per_page", "must be at least 1".into()));
+    }
+    let needed_mm = raw.font_pt.table * 1.25 * MM_PER_PT;
+    if !(raw.row_height_mm >= needed_mm) {
+        return Err(fail(
+            "row_height_mm",
+            format!(
+                "{} mm is too low for {} pt table text; use at least {:.1} mm",
+                raw.row_height_mm, raw.font_pt.table, needed_mm
+            ),
+        ));
+    }
+    check_running("header", &raw.header, fail)?;
+    check_running("footer", &raw.footer, fail)?;
+    let text_width = page.width_mm - raw.margins_mm.left - raw.margins_mm.right;
+    check_columns(&raw.columns, text_width, fail)?;
+    if raw.plot_dpi < MIN_PLOT_DPI || raw.plot_dpi > 1200 {
+        return Err(fail(
+            "plot_dpi",
+            format!(
+                "{} is out of range; use {MIN_PLOT_DPI} to 1200 (300 prints well)",
+                raw.plot_dpi
+            ),
+        ));
+    }
+    Ok(Layout {
+        page,
+        margins: raw.margins_mm,
+        fonts: raw.font_pt,
+        rows_per_page: raw.rows_per_page,
+        row_height_mm: raw.row_height_mm,
+        header: raw.header,
+        footer: raw.footer,
+        columns: raw.columns,
+        plot_dpi: raw.plot_dpi,
+        notes: Notes::default(),
+        template_files: Vec::new(),
+    })
+}
+
+/// Millimetres per PostScript point.
+pub const MM_PER_PT: f64 = 25.4 / 72.0;
+
+fn page_size(raw: &RawLayout, fail: Fail) -> Result<PageSize, LayoutError> {
+    let size = |width_mm, height_mm| PageSize {
+        width_mm,
+        height_mm,
+    };
+    let page = match raw.page_size {
+        PageSizeName::A4 => size(210.0, 297.0),
+        PageSizeName::Letter => size(215.9, 279.4),
+        PageSizeName::Handbook => size(210.0, 279.0),
+        PageSizeName::Custom => {
+            let get = |field: &str, v: Option<f64>| match v {
+                Some(v) if v >= 100.0 && v <= 1000.0 => Ok(v),
+                Some(v) => Err(fail(field, format!("{v} mm is out of range (100 to 1000)"))),
+                None => Err(fail(
+                    "page_size",
+                    format!("\"custom\" needs {field}; or use \"a4\", \"letter\" or \"handbook\""),
+                )),
+            };
+            size(
+                get("page_width_mm", raw.page_width_mm)?,
+                get("page_height_mm", raw.page_height_mm)?,
+            )
+        }
+    };
+    Ok(page)
+}
+
+fn check_margins(m: &Margins, page: PageSize, fail: Fail) -> Result<(), LayoutError> {
+    for (name, v) in [
+        ("top", m.top),
+        ("bottom", m.bottom),
+        ("left", m.left),
+        ("right", m.right),
+    ] {
+        if !(v > 0.0) {
+            return Err(fail(
+                &format!("margins_mm.{name}"),
+                "must be positive".into(),
+            ));
+        }
+    }
+    if m.left + m.right > page.width_mm * 0.5 || m.top + m.bottom > page.height_mm * 0.5 {
+        return Err(fail(
+            "margins_mm",
+            "margins take more than half the page; make them smaller".into(),
+        ));
+    }
+    Ok(())
+}
+
+fn check_fonts(f: &FontSizes, fail: Fail) -> Result<(), LayoutError> {
+    for (name, v) in [
+        ("title", f.title),
+        ("heading", f.heading),
+        ("body", f.body),
+        ("table", f.table),
+        ("header_footer", f.header_footer),
+    ] {
+        if !(v >= MIN_FONT_PT && v <= 48.0) {
+            return Err(fail(
+                &format!("font_pt.{name}"),
+                format!(
+                    "{v} pt is out of range; use {MIN_FONT_PT} to 48 pt so print stays legible"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn check_running(name: &str, r: &Running, fail: Fail) -> Result<(), LayoutError> {
+    let mut allowed: Vec<&str> = DOCUMENT_PLACEHOLDERS.to_vec();
+    allowed.extend_from_slice(PAGE_PLACEHOLDERS);
+    for (side, text) in [("left", &r.left), ("right", &r.right)] {
+        check_placeholders(text, &allowed).map_err(|m| fail(&format!("{name}.{side}"), m))?;
+    }
+    Ok(())
+}
+
+fn check_columns(cols: &[Column], text_width: f64, fail: Fail) -> Result<(), LayoutError> {
+    if cols.is_empty() {
+        return Err(fail("columns", "must list at least one column".into()));
+    }
+    let mut seen = BTreeMap::new();
+    for (i, c) in cols.iter().enumerate() {
+        if !(c.width_mm > 0.0) {
+            return Err(fail(
+                &format!("columns[{i}].width_mm"),
+                "must be positive".into(),
+            ));
+        }
+        if seen.insert(c.key, i).is_some() {
+            return Err(fail(
+                &format!("columns[{i}].key"),
+                "appears twice; list each column once".into(),
+            ));
+        }
+        if c.title.split('\n').count() > 2 {
+            return Err(fail(
+                &format!("columns[{i}].title"),
+                "has more than two lines; use at most one \\n".into(),
+            ));
+        }
+        check_placeholders(&c.title, DOCUMENT_PLACEHOLDERS)
+            .map_err(|m| fail(&format!("columns[{i}].title"), m))?;
+    }
+    for (key, name) in [
+        (ColumnKey::MassLb, "mass_lb"),
+        (ColumnKey::MassKg, "mass_kg"),
+        (ColumnKey::Verdict, "verdict"),
+    ] {
+        if !seen.contains_key(&key) {
+            return Err(fail(
+                "columns",
+                format!("must include \"{name}\": the chart shows both units and every verdict"),
+            ));
+        }
+    }
+    let total: f64 = cols.iter().map(|c| c.width_mm).sum();
+    if total > text_width + 0.05 {
+        return Err(fail(
+            "columns",
+            format!(
+                "widths add up to {total:.1} mm but the page has {text_width:.1} mm between margins"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Checks that every `{name}` in `text` is in `allowed`; `{{` and `}}` are literal braces.
+pub(crate) fn check_placeholders(text: &str, allowed: &[&str]) -> Result<(), String> {
+    for name in placeholders(text)? {
+        if !allowed.contains(&name.as_str()) {
+            return Err(format!(
+                "unknown placeholder {{{name}}}; known: {}",
+                allowed
+                    .iter()
+                    .map(|a| format!("{{{a}}}"))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The placeholder names in `text`, in order.
+fn placeholders(text: &str) -> Result<Vec<String>, String> {
+    let mut names = Vec::new();
+    let mut rest = text;
+    while let Some(open) = rest.find('{') {
+        let after = &rest[open + 1..];
+        if let Some(stripped) = after.strip_prefix('{') {
+            rest = stripped;
+            continue;
+        }
+        let close = after
+            .find('}')
+            .ok_or_else(|| "a '{' is not closed; write {{ for a literal brace".to_string())?;
+        names.push(after[..close].to_string());
+        rest = &after[close + 1..];
+    }
+    Ok(names)
+}
+
+/// Replaces each `{name}` in `text` by `values[name]` (unknown names are left as they
+/// are, since loading already rejected them); `{{`/`}}` become braces.
+pub(crate) fn fill(text: &str, values: &BTreeMap<&str, String>) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(i) = rest.find(['{', '}']) {
+        out.push_str(&rest[..i]);
+        let tail = &rest[i..];
+        if tail.starts_with("{{") || tail.starts_with("}}") {
+            out.push_str(&tail[..1]);
+            rest = &tail[2..];
+        } else if let (true, Some(close)) = (tail.starts_with('{'), tail.find('}')) {
+            let name = &tail[1..close];
+            match values.get(name) {
+                Some(v) => out.push_str(v),
+                None => out.push_str(&tail[..=close]),
+            }
+            rest = &tail[close + 1..];
+        } else {
+            out.push_str(&tail[..1]);
+            rest = &tail[1..];
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Which section of `notes.md` a line belongs to.
+#[derive(Clone, Copy, PartialEq)]
+enum Section {
+    None,
+    TitlePage,
+    ChartPages,
+}
+
+/// Parses `notes.md`.
+fn parse_notes(file: &str, text: &str) -> Result<Notes, LayoutError> {
+    let err = |line: usize, message: String| LayoutError {
+        file: file.to_string(),
+        line: Some(line),
+        field: None,
+        message,
+    };
+    let mut notes = Notes::default();
+    let mut section = Section::None;
+    let mut in_comment = false;
+    for (i, raw_line) in text.lines().enumerate() {
+        let n = i + 1;
+        let line = raw_line.trim_end();
+        if in_comment || line.trim_start().starts_with("<!--") {
+            in_comment = !line.contains("-->");
+            continue;
+        }
+        if line.trim().is_empty() || (line.starts_with("# ") && section == Section::None) {
+            continue;
+        }
+        if let Some(name) = line.strip_prefix("## ") {
+            section = match name.trim().to_lowercase().as_str() {
+                "title page" => Section::TitlePage,
+                "chart pages" => Section::ChartPages,
+                other => return Err(err(
+                    n,
+                    format!(
+                        "unknown section \"{other}\"; use \"## Title page\" or \"## Chart pages\""
+                    ),
+                )),
+            };
+            continue;
+        }
+        let list = match section {
+            Section::TitlePage => &mut notes.title_page,
+            Section::ChartPages => &mut notes.chart_pages,
+            Section::None => return Err(err(
+                n,
+                "text before the first section; start with \"## Title page\" or \"## Chart pages\""
+                    .into(),
+            )),
+        };
+        if let Some(item) = line.strip_prefix("- ").or_else(|| line.strip_prefix("* ")) {
+            list.push(item.trim().to_string());
+        } else if line.starts_with(' ') || line.starts_with('\t') {
+            match list.last_mut() {
+                Some(last) => {
+                    last.push(' ');
+                    last.push_str(line.trim());
+                }
+                None => {
+                    return Err(err(
+                        n,
+                        "indented line continues no note; start notes with \"- \"".into(),
+                    ))
+                }
+            }
+        } else {
+            return Err(err(
+                n,
+                "a note must start with \"- \" (continuation lines are indented)".into(),
+            ));
+        }
+        if let Some(last) = list.last() {
+            check_placeholders(last, DOCUMENT_PLACEHOLDERS).map_err(|m| err(n, m))?;
+        }
+    }
+    Ok(notes)
+}
+
+/// Line numbers of the keys of a (valid) JSON text, by field path such as
+/// `margins_mm.top` or `columns[3].width_mm`.
+struct JsonLines {
+    lines: BTreeMap<String, usize>,
+}
+
+impl JsonLines {
+    /// Scans `text`; on malformed input the map is simply incomplete.
+    fn scan(text: &str) -> Self {
+        let mut scanner = Scanner {
+            chars: text.chars().collect(),
+            pos: 0,
+            line: 1,
+            lines: BTreeMap::new(),
+        };
+        scanner.value("");
+        Self {
+            lines: scanner.lines,
+        }
+    }
+
+    /// The line of `path`, or of its nearest enclosing field.
+    fn line_of(&self, path: &str) -> Option<usize> {
+        let mut p = path;
+        loop {
+            if let Some(&l) = self.lines.get(p) {
+                return Some(l);
+            }
+            let cut = p.rfind(['.', '['])?;
+            p = &p[..cut];
+        }
+    }
+}
+
+struct Scanner {
+    chars: Vec<char>,
+    pos: usize,
+    line: usize,
+    lines: BTreeMap<String, usize>,
+}
+
+impl Scanner {
+    fn peek(&self) -> Option<char> {
+        self.chars.get(self.pos).copied()
+    }
+
+    fn bump(&mut self) -> Option<char> {
+        let c = self.peek()?;
+        self.pos += 1;
+        if c == '\n' {
+            self.line += 1;
+        }
+        Some(c)
+    }
+
+    fn skip_ws(&mut self) {
+        while matches!(self.peek(), Some(c) if c.is_whitespace()) {
+            self.bump();
+        }
+    }
+
+    fn string(&mut self) -> String {
+        let mut s = String::new();
+        self.bump();
+        while let Some(c) = self.bump() {
+            match c {
+                '"' => break,
+                '\\' => {
+                    self.bump();
+                }
+                _ => s.push(c),
+            }
+        }
+        s
+    }
+
+    fn value(&mut self, path: &str) {
+        self.skip_ws();
+        match self.peek() {
+            Some('{') => self.object(path),
+            Some('[') => self.array(path),
+            Some('"') => {
+                self.string();
+            }
+            Some(_) => {
+                while matches!(self.peek(), Some(c) if !",]}".contains(c) && !c.is_whitespace()) {
+                    self.bump();
+                }
+            }
+            None => {}
+        }
+    }
+
+    fn object(&mut self, path: &str) {
+        self.bump();
+        loop {
+            self.skip_ws();
+            match self.peek() {
+                Some('"') => {
+                    let line = self.line;
+                    let key = self.string();
+                    let child = if path.is_empty() {
+                        key
+                    } else {
+                        format!("{path}.{key}")
+                    };
+                    self.lines.entry(child.clone()).or_insert(line);
+                    self.skip_ws();
+                    self.bump(); // ':'
+                    self.value(&child);
+                }
+                Some(',') => {
+                    self.bump();
+                }
+                Some('}') | None => {
+                    self.bump();
+                    return;
+                }
+                Some(_) => {
+                    self.bump();
+                }
+            }
+        }
+    }
+
+    fn array(&mut self, path: &str) {
+        self.bump();
+        let mut index = 0;
+        loop {
+            self.skip_ws();
+            match self.peek() {
+                Some(']') | None => {
+                    self.bump();
+                    return;
+                }
+                Some(',') => {
+                    self.bump();
+                    index += 1;
+                }
+                Some(_) => {
+                    let child = format!("{path}[{index}]");
+                    self.lines.entry(child.clone()).or_insert(self.line);
+                    self.value(&child);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn load(layout: &str) -> Result<Layout, LayoutError> {
+        Layout::from_sources(LAYOUT_FILE, layout, NOTES_FILE, EMBEDDED_NOTES)
+    }
+
+    fn error_of(layout: &str) -> String {
+        match load(layout) {
+            Ok(_) => "loaded without error".to_string(),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    #[test]
+    fn embedded_templates_load() {
+        let layout = Layout::embedded().expect("embedded templates must be valid");
+        assert_eq!(layout.page.width_mm, 210.0);
+        assert!(!layout.notes.title_page.is_empty());
+        assert!(!layout.notes.chart_pages.is_empty());
+        assert_eq!(layout.template_files.len(), 2);
+        assert_eq!(layout.template_files[0].name, LAYOUT_FILE);
+    }
+
+    #[test]
+    fn non_positive_margin_names_line_and_field() {
+        let text = EMBEDDED_LAYOUT.replace("\"top\": 12", "\"top\": 0");
+        let line = text
+            .lines()
+            .position(|l| l.contains("\"top\": 0"))
+            .map(|i| i + 1);
+        let expected = format!(
+            "chart-layout.json:{}: margins_mm.top: must be positive",
+            line.unwrap_or(0)
+        );
+        assert_eq!(error_of(&text), expected);
+    }
+
+    #[test]
+    fn column_width_error_names_the_column() {
+        let text = EMBEDDED_LAYOUT.replace("\"width_mm\": 17,", "\"width_mm\": -1,");
+        let line = text.lines().position(|l| l.contains("-1")).map(|i| i + 1);
+        let msg = error_of(&text);
+        assert_eq!(
+            msg,
+            format!(
+                "chart-layout.json:{}: columns[3].width_mm: must be positive",
+                line.unwrap_or(0)
+            )
+        );
+    }
+
+    #[test]
+    fn wrong_type_names_line_and_field() {
+        let text = EMBEDDED_LAYOUT.replace("\"rows_per_page\": 36", "\"rows_per_page\": \"many\"");
+        let msg = error_of(&text);
+        assert!(
+            msg.starts_with("chart-layout.json:11: rows_per_page: invalid type"),
+            "{msg}"
+        );
+        assert!(!msg.contains('\n'), "one line: {msg}");
+    }
+
+    #[test]
+    fn unknown_field_is_rejected() {
+        let text = EMBEDDED_LAYOUT.replace("\"rows_per_page\"", "\"rows_per_pag\"");
+        let msg = error_of(&text);
+        assert!(msg.starts_with("chart-layout.json:11: "), "{msg}");
+        assert!(msg.contains("unknown field `rows_per_pag`"), "{msg}");
+    }
+
+    #[test]
+    fn syntax_error_names_line() {
+        let text = EMBEDDED_LAYOUT.replacen(
+            "\"page_size\": \"handbook\",",
+            "\"page_size\": \"handbook\"",
+            1,
+        );
+        let msg = error_of(&text);
+        assert!(msg.starts_with("chart-layout.json:3: "), "{msg}");
+    }
+
+    #[test]
+    fn small_font_is_rejected() {
+        let text = EMBEDDED_LAYOUT.replace("\"table\": 8.5", "\"table\": 6");
+        let msg = error_of(&text);
+        assert!(msg.contains("font_pt.table: 6 pt is out of range"), "{msg}");
+    }
+
+    #[test]
+    fn too_wide_columns_are_rejected() {
+        let text = EMBEDDED_LAYOUT.replace("\"width_mm\": 24,", "\"width_mm\": 60,");
+        let msg = error_of(&text);
+        assert!(
+            msg.contains("columns: widths add up to 220.0 mm but the page has 184.0 mm"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn unknown_placeholder_is_rejected() {
+        let text = EMBEDDED_LAYOUT.replace("Page {page} of {pages}", "Page {page} of {total}");
+        let msg = error_of(&text);
+        assert!(
+            msg.contains("footer.right: unknown placeholder {total}"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn verdict_column_is_required() {
+        let text: String = EMBEDDED_LAYOUT
+            .lines()
+            .filter(|l| !l.contains("\"verdict\""))
+            .collect::<Vec<_>>()
+            .join("\n")
+            .replace("\"align\": \"right\" }\n  ]", "\"align\": \"right\" }\n  ]");
+        // Removing the last column leaves a trailing comma: fix it.
+        let text = text.replace(
+            "\"align\": \"right\" },\n  ]",
+            "\"align\": \"right\" }\n  ]",
+        );
+        let msg = error_of(&text);
+        assert!(msg.contains("columns: must include \"verdict\""), "{msg}");
+    }
+
+    #[test]
+    fn notes_errors_name_line() {
+        let bad = "# Notes\n\nstray text\n";
+        let e = parse_notes("notes.md", bad).err().map(|e| e.to_string());
+        assert_eq!(
+            e.as_deref(),
+            Some("notes.md:3: text before the first section; start with \"## Title page\" or \"## Chart pages\"")
+        );
+        let unknown = "## Cover\n- x\n";
+        let e = parse_notes("notes.md", unknown)
+            .err()
+            .map(|e| e.to_string());
+        assert!(e
+            .unwrap_or_default()
+            .starts_with("notes.md:1: unknown section \"cover\""));
+        let placeholder = "## Chart pages\n- limit {speed}\n";
+        let e = parse_notes("notes.md", placeholder)
+            .err()
+            .map(|e| e.to_string());
+        assert!(e
+            .unwrap_or_default()
+            .starts_with("notes.md:2: unknown placeholder {speed}"));
+    }
+
+    #[test]
+    fn notes_continuation_lines_join() {
+        let text = "## Title page\n- first\n  continued\n- second\n## Chart pages\n- third\n";
+        let notes = parse_notes("notes.md", text).unwrap_or_default();
+        assert_eq!(notes.title_page, vec!["first continued", "second"]);
+        assert_eq!(notes.chart_pages, vec!["third"]);
+    }
+
+    #[test]
+    fn load_dir_reports_missing_file() {
+        let dir = std::env::temp_dir().join("retrorig-layout-missing-test");
+        let _ = std::fs::create_dir_all(&dir);
+        let e = Layout::load_dir(&dir)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(e.contains("chart-layout.json: could not read"), "{e}");
+    }
+
+    #[test]
+    fn fill_replaces_placeholders_and_braces() {
+        let mut v = BTreeMap::new();
+        v.insert("page", "2".to_string());
+        assert_eq!(fill("Page {page} {{x}}", &v), "Page 2 {x}");
+    }
+}

@@ -1,0 +1,318 @@
+//! The render model: plain data that a chart renderer draws.
+//!
+//! Validation fills a [`ChartDoc`]; the PDF, plot (and later CSV/JSON) renderers read
+//! it and nothing else. Every number is already decided here: renderers format, they
+//! never compute or judge. Masses are given in both units so no renderer converts, and
+//! text such as a parachute cluster ("4 × 9.8 m") arrives ready to print.
+//!
+//! All types are `serde` Serialize + Deserialize, so a model can be written as JSON,
+//! stored as a golden file and rendered again later.
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+/// Everything one rigging-chart document shows.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChartDoc {
+    /// Document title, e.g. "Rigging chart — retrorocket soft landing".
+    pub title: String,
+    /// One line naming the system (aircraft, platform, parachute and motor family).
+    pub system_description: String,
+    /// The environment envelope the chart holds over, as (label, value) pairs in print
+    /// order, e.g. ("Ground temperature", "233 K to 311 K (−40 °C to +38 °C)").
+    pub envelope: Vec<(String, String)>,
+    /// The acceptance criteria in the wording printed on the title page.
+    pub criteria: Vec<String>,
+    /// The exceedance criterion drawn on the plots and named in the chart header.
+    pub exceedance_criterion: ExceedanceCriterion,
+    /// Where the chart came from: tool, seed, case count and file hashes.
+    pub provenance: Provenance,
+    /// The rigging rows, lightest first.
+    pub rows: Vec<ChartRow>,
+    /// Impact-velocity percentile bands against temperature, one series each.
+    pub temperature_bands: Vec<TemperatureBand>,
+    /// Exceedance of every row against mass, one point per row and temperature.
+    pub exceedance: Vec<ExceedancePoint>,
+    /// What changed against a previous chart; `None` when no comparison was asked for.
+    pub changes: Option<Vec<ChangeLine>>,
+}
+
+impl ChartDoc {
+    /// Counts of rows by verdict, derived from [`ChartDoc::rows`] so it cannot disagree.
+    pub fn summary(&self) -> Summary {
+        let count = |v: Verdict| self.rows.iter().filter(|r| r.verdict == v).count();
+        Summary {
+            rows: self.rows.len(),
+            passed: count(Verdict::Pass),
+            failed: count(Verdict::Fail),
+            undecided: count(Verdict::Undecided),
+        }
+    }
+}
+
+/// The impact-velocity exceedance criterion: at most `max_fraction` of landings faster
+/// than `limit_mps`, judged on the upper bound of the 95 % interval.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ExceedanceCriterion {
+    /// Impact-velocity limit, m/s (default 3.5).
+    pub limit_mps: f64,
+    /// Largest allowed fraction above the limit, 0–1 (default 0.01).
+    pub max_fraction: f64,
+}
+
+/// Provenance printed on the title page and, in short form, in every page footer.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Provenance {
+    /// Version of the tool that made the chart, e.g. "retrorig 0.1.0".
+    pub tool_version: String,
+    /// Master seed of the Monte Carlo run.
+    pub seed: u64,
+    /// Cases simulated per row and temperature (before any extension of undecided rows).
+    pub cases_per_row_temperature: u64,
+    /// Every data file read, with the SHA-256 of its bytes (lower-case hex).
+    pub data_files: Vec<FileHash>,
+    /// Every template file read (layout, notes), with its SHA-256.
+    pub template_files: Vec<FileHash>,
+}
+
+impl Provenance {
+    /// A short hash naming the whole set of data files: the first 12 hex digits of the
+    /// SHA-256 of their `name:sha256` lines in the given order.
+    pub fn short_data_hash(&self) -> String {
+        let mut hasher = Sha256::new();
+        for file in &self.data_files {
+            hasher.update(file.name.as_bytes());
+            hasher.update(b":");
+            hasher.update(file.sha256.as_bytes());
+            hasher.update(b"\n");
+        }
+        hex(&hasher.finalize())[..12].to_string()
+    }
+}
+
+/// Lower-case hexadecimal of a byte string.
+pub(crate) fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// A file name and the SHA-256 of its contents.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FileHash {
+    /// File name as the user knows it (relative to the data or template directory).
+    pub name: String,
+    /// SHA-256 of the bytes, lower-case hex (64 digits).
+    pub sha256: String,
+}
+
+impl FileHash {
+    /// Hashes `bytes` under `name`.
+    pub fn of_bytes(name: &str, bytes: &[u8]) -> Self {
+        Self {
+            name: name.to_string(),
+            sha256: hex(&Sha256::digest(bytes)),
+        }
+    }
+}
+
+/// The outcome of validating one rigging row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Verdict {
+    /// Every criterion holds on the upper bound of its interval.
+    Pass,
+    /// At least one criterion fails.
+    Fail,
+    /// An interval still straddles a limit at the case cap.
+    Undecided,
+}
+
+impl Verdict {
+    /// The word printed in the chart: "PASS", "FAIL" or "UNDECIDED".
+    pub fn label(self) -> &'static str {
+        match self {
+            Verdict::Pass => "PASS",
+            Verdict::Fail => "FAIL",
+            Verdict::Undecided => "UNDECIDED",
+        }
+    }
+}
+
+/// One line of the rigging chart: a mass range and the rig for it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChartRow {
+    /// Lightest rigged weight of the row, lb.
+    pub from_lb: f64,
+    /// Heaviest rigged weight of the row, lb.
+    pub to_lb: f64,
+    /// Lightest rigged mass of the row, kg.
+    pub from_kg: f64,
+    /// Heaviest rigged mass of the row, kg.
+    pub to_kg: f64,
+    /// Parachute cluster as printed, e.g. "4 × 9.8 m".
+    pub parachutes: String,
+    /// Primary pack as printed, e.g. "2 × 100 kN + 2 × 10 kN".
+    pub primary: String,
+    /// Sustainer pack as printed, e.g. "3 × 4 kN".
+    pub sustainer: String,
+    /// Ground-sensing probe length, m.
+    pub probe_length_m: f64,
+    /// Ignition delay after probe contact, s.
+    pub delay_s: f64,
+    /// Temperature at which the row does worst, K.
+    pub worst_temperature_k: f64,
+    /// Mean impact velocity at the worst temperature, m/s.
+    pub worst_mean_vi_mps: f64,
+    /// Fraction of landings above the exceedance limit at the worst temperature.
+    pub worst_p_exceed: Proportion,
+    /// Pass, fail or undecided.
+    pub verdict: Verdict,
+    /// Why the row failed or is undecided: what, where and by how much. Empty on pass.
+    pub reasons: Vec<String>,
+}
+
+/// An estimated fraction with its 95 % confidence interval, all as fractions 0–1.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Proportion {
+    /// Point estimate.
+    pub fraction: f64,
+    /// Lower bound of the 95 % interval.
+    pub ci95_low: f64,
+    /// Upper bound of the 95 % interval (the value criteria are judged on).
+    pub ci95_high: f64,
+}
+
+/// One series of impact-velocity percentiles against temperature (for one
+/// representative row, or aggregated over rows).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TemperatureBand {
+    /// Series label, e.g. "Row 12 · 2,994–3,266 kg".
+    pub label: String,
+    /// One point per envelope temperature, coldest first.
+    pub points: Vec<BandPoint>,
+}
+
+/// Impact-velocity percentiles (m/s) at one temperature.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BandPoint {
+    /// Ground temperature, K.
+    pub temperature_k: f64,
+    /// Smallest impact velocity.
+    pub p0: f64,
+    /// 2.5th percentile.
+    pub p2_5: f64,
+    /// 25th percentile.
+    pub p25: f64,
+    /// Median.
+    pub p50: f64,
+    /// 75th percentile.
+    pub p75: f64,
+    /// 97.5th percentile.
+    pub p97_5: f64,
+    /// Largest impact velocity.
+    pub p100: f64,
+}
+
+/// Fraction of landings above the exceedance limit for one row at one temperature.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ExceedancePoint {
+    /// Mid-mass of the row, kg.
+    pub mid_mass_kg: f64,
+    /// Ground temperature, K.
+    pub temperature_k: f64,
+    /// Point estimate, 0–1.
+    pub fraction: f64,
+    /// Lower bound of the 95 % interval, 0–1.
+    pub ci_low: f64,
+    /// Upper bound of the 95 % interval, 0–1.
+    pub ci_high: f64,
+}
+
+/// What kind of difference a [`ChangeLine`] reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ChangeKind {
+    /// The row's rig (parachutes, packs, probe, delay) changed.
+    RigChanged,
+    /// The verdict changed (pass ↔ fail, or to/from undecided).
+    ResultChanged,
+    /// The exceedance moved beyond its interval.
+    ExceedanceMoved,
+    /// A row exists now that did not before.
+    Added,
+    /// A row existed before that does not now.
+    Removed,
+}
+
+impl ChangeKind {
+    /// Short label printed in the change table.
+    pub fn label(self) -> &'static str {
+        match self {
+            ChangeKind::RigChanged => "rig changed",
+            ChangeKind::ResultChanged => "result changed",
+            ChangeKind::ExceedanceMoved => "exceedance moved",
+            ChangeKind::Added => "added",
+            ChangeKind::Removed => "removed",
+        }
+    }
+}
+
+/// One difference against a previous chart.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChangeLine {
+    /// Kind of change.
+    pub kind: ChangeKind,
+    /// Lightest mass of the row concerned, kg.
+    pub from_kg: f64,
+    /// Heaviest mass of the row concerned, kg.
+    pub to_kg: f64,
+    /// What changed, before → after, as printed.
+    pub detail: String,
+}
+
+/// Row counts by verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Summary {
+    /// All rows.
+    pub rows: usize,
+    /// Rows that pass.
+    pub passed: usize,
+    /// Rows that fail.
+    pub failed: usize,
+    /// Rows still undecided at the case cap.
+    pub undecided: usize,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_data_hash_depends_on_names_and_hashes() {
+        let mut p = Provenance {
+            tool_version: "retrorig 0.1.0".into(),
+            seed: 1,
+            cases_per_row_temperature: 10,
+            data_files: vec![FileHash::of_bytes("a.csv", b"x")],
+            template_files: vec![],
+        };
+        let first = p.short_data_hash();
+        assert_eq!(first.len(), 12);
+        p.data_files[0].name = "b.csv".into();
+        assert_ne!(first, p.short_data_hash());
+    }
+
+    #[test]
+    fn file_hash_is_sha256_hex() {
+        let h = FileHash::of_bytes("empty", b"");
+        assert_eq!(
+            h.sha256,
+            "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"
+        );
+    }
+
+    #[test]
+    fn verdict_serialises_lowercase() {
+        let s = serde_json::to_string(&Verdict::Undecided).unwrap_or_default();
+        assert_eq!(s, "\"undecided\"");
+    }
+}

@@ -1,0 +1,449 @@
+//! The chart table: cell text for each column, fitting cells to their widths
+//! (squeezing slightly, then wrapping at " + " or spaces), pagination by height,
+//! and drawing one page of rows with a repeated column header.
+
+use crate::chart::layout::{Align, Column, ColumnKey, Layout, MM_PER_PT};
+use crate::chart::model::{ChartDoc, ChartRow, Verdict};
+use crate::chart::plots::group_thousands;
+
+use super::canvas::{Canvas, Face, Metrics, Rgb, TextRun};
+use super::RenderError;
+
+/// Narrowest horizontal squeeze used before a cell wraps, percent.
+const SQUEEZE_BEFORE_WRAP: f64 = 88.0;
+/// Narrowest horizontal squeeze allowed at all, percent.
+const MIN_SQUEEZE: f64 = 72.0;
+/// Most lines a cell may wrap to.
+const MAX_CELL_LINES: usize = 3;
+/// Padding left and right inside a cell, mm.
+pub(crate) const CELL_PAD_MM: f64 = 1.0;
+
+/// One line of a cell: text and horizontal squeeze (percent).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct CellLine {
+    pub text: String,
+    pub scale: f64,
+}
+
+/// A row with its cells fitted to the columns.
+#[derive(Debug, Clone)]
+pub(crate) struct FittedRow {
+    /// Index into `doc.rows`.
+    pub index: usize,
+    /// One entry per layout column.
+    pub cells: Vec<Vec<CellLine>>,
+}
+
+impl FittedRow {
+    /// Lines of the tallest cell.
+    pub(crate) fn lines(&self) -> usize {
+        self.cells.iter().map(Vec::len).max().unwrap_or(1).max(1)
+    }
+}
+
+/// Table geometry derived from the layout.
+pub(crate) struct TableGeometry {
+    pub font_pt: f64,
+    pub row_h: f64,
+    pub line_pitch: f64,
+    pub header_h: f64,
+    /// Height the rows of one page may take, mm.
+    pub budget: f64,
+}
+
+impl TableGeometry {
+    /// Geometry for `layout` with `room_mm` of page height for the rows.
+    pub(crate) fn new(layout: &Layout, room_mm: f64) -> Self {
+        let font_pt = layout.fonts.table;
+        let line_pitch = font_pt * 1.2 * MM_PER_PT;
+        Self {
+            font_pt,
+            row_h: layout.row_height_mm,
+            line_pitch,
+            header_h: 2.0 * line_pitch + 2.2,
+            budget: room_mm + 1e-6,
+        }
+    }
+
+    /// Height of a row of `lines` lines, mm.
+    pub(crate) fn row_height(&self, lines: usize) -> f64 {
+        self.row_h + (lines.saturating_sub(1)) as f64 * self.line_pitch
+    }
+}
+
+/// Formats a mass range as "1,234–1,456".
+fn range(from: f64, to: f64) -> String {
+    format!("{}–{}", group_thousands(from, 0), group_thousands(to, 0))
+}
+
+/// A percentage with two decimals below 10 % and one above.
+pub(crate) fn percent(fraction: f64) -> String {
+    let v = fraction * 100.0;
+    if v < 9.995 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.1}")
+    }
+}
+
+/// The text of `row` (1-based number `number`) in column `key`.
+pub(crate) fn cell_text(key: ColumnKey, number: usize, row: &ChartRow) -> String {
+    match key {
+        ColumnKey::Row => number.to_string(),
+        ColumnKey::MassLb => range(row.from_lb, row.to_lb),
+        ColumnKey::MassKg => range(row.from_kg, row.to_kg),
+        ColumnKey::Parachutes => row.parachutes.clone(),
+        ColumnKey::Primary => row.primary.clone(),
+        ColumnKey::Sustainer => row.sustainer.clone(),
+        ColumnKey::ProbeM => format!("{:.2}", row.probe_length_m),
+        ColumnKey::DelayS => format!("{:.2}", row.delay_s),
+        ColumnKey::WorstT => format!("{:.0}", row.worst_temperature_k),
+        ColumnKey::MeanVi => format!(
+            "{:.2} ({:.0} K)",
+            row.worst_mean_vi_mps, row.worst_temperature_k
+        ),
+        ColumnKey::PExceed => format!(
+            "{} (≤{})",
+            percent(row.worst_p_exceed.fraction),
+            percent(row.worst_p_exceed.ci95_high)
+        ),
+        ColumnKey::Verdict => row.verdict.label().to_string(),
+    }
+}
+
+/// The face a cell is set in: the verdict of a row that does not pass is bold.
+fn cell_face(key: ColumnKey, row: &ChartRow) -> Face {
+    if key == ColumnKey::Verdict && row.verdict != Verdict::Pass {
+        Face::CondensedBold
+    } else {
+        Face::Condensed
+    }
+}
+
+/// Fits every row's cells to the columns.
+pub(crate) fn fit_rows(
+    doc: &ChartDoc,
+    layout: &Layout,
+    m: &Metrics,
+) -> Result<Vec<FittedRow>, RenderError> {
+    let font = layout.fonts.table;
+    doc.rows
+        .iter()
+        .enumerate()
+        .map(|(index, row)| {
+            let cells = layout
+                .columns
+                .iter()
+                .map(|col| {
+                    let text = cell_text(col.key, index + 1, row);
+                    fit_cell(&text, cell_face(col.key, row), font, col, m).ok_or_else(|| {
+                        RenderError::CellTooWide {
+                            column: col.title.replace('\n', " "),
+                            row: index + 1,
+                            text: text.clone(),
+                            width_mm: col.width_mm,
+                        }
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            Ok(FittedRow { index, cells })
+        })
+        .collect()
+}
+
+/// Fits `text` into `col`: one line squeezed at most to [`SQUEEZE_BEFORE_WRAP`], else
+/// wrapped at " + " (then spaces) with each line squeezed at most to [`MIN_SQUEEZE`].
+/// `None` if even that does not fit.
+pub(crate) fn fit_cell(
+    text: &str,
+    face: Face,
+    font: f64,
+    col: &Column,
+    m: &Metrics,
+) -> Option<Vec<CellLine>> {
+    let avail = col.width_mm - 2.0 * CELL_PAD_MM;
+    let scale_for = |t: &str| {
+        let w = m.width_mm(t, face, font);
+        if w <= avail {
+            100.0
+        } else {
+            avail / w * 100.0
+        }
+    };
+    let single = scale_for(text);
+    if single >= SQUEEZE_BEFORE_WRAP {
+        return Some(vec![CellLine {
+            text: text.to_string(),
+            scale: single,
+        }]);
+    }
+    for lines in [
+        wrap_at(text, " + ", face, font, avail, m),
+        wrap_at(text, " ", face, font, avail, m),
+    ] {
+        let fitted: Vec<CellLine> = lines
+            .iter()
+            .map(|t| CellLine {
+                text: t.clone(),
+                scale: scale_for(t),
+            })
+            .collect();
+        if fitted.len() <= MAX_CELL_LINES && fitted.iter().all(|l| l.scale >= MIN_SQUEEZE) {
+            return Some(fitted);
+        }
+    }
+    None
+}
+
+/// Greedy wrap of `text` at `sep`; the separator's non-space part (e.g. "+") ends the
+/// broken line so a reader sees the cell continues.
+fn wrap_at(text: &str, sep: &str, face: Face, font: f64, avail: f64, m: &Metrics) -> Vec<String> {
+    let mark = sep.trim();
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for part in text.split(sep) {
+        let candidate = if line.is_empty() {
+            part.to_string()
+        } else {
+            format!("{line}{sep}{part}")
+        };
+        if line.is_empty() || m.width_mm(&candidate, face, font) <= avail {
+            line = candidate;
+        } else {
+            let done = if mark.is_empty() {
+                line.clone()
+            } else {
+                format!("{line} {mark}")
+            };
+            lines.push(done);
+            line = part.to_string();
+        }
+    }
+    lines.push(line);
+    lines
+}
+
+/// Splits fitted rows into pages: `rows_per_page` rows a page, fewer when wrapped
+/// rows would overrun the room on the page.
+pub(crate) fn paginate(rows: &[FittedRow], layout: &Layout, g: &TableGeometry) -> Vec<Vec<usize>> {
+    let mut pages: Vec<Vec<usize>> = Vec::new();
+    let mut used = 0.0;
+    for (i, row) in rows.iter().enumerate() {
+        let h = g.row_height(row.lines());
+        let full = pages
+            .last()
+            .is_none_or(|p| p.len() >= layout.rows_per_page || used + h > g.budget);
+        if full {
+            pages.push(Vec::new());
+            used = 0.0;
+        }
+        if let Some(page) = pages.last_mut() {
+            page.push(i);
+        }
+        used += h;
+    }
+    pages
+}
+
+/// The x position of each column's left edge, mm.
+fn column_lefts(layout: &Layout) -> Vec<f64> {
+    let mut x = layout.margins.left;
+    layout
+        .columns
+        .iter()
+        .map(|c| {
+            let left = x;
+            x += c.width_mm;
+            left
+        })
+        .collect()
+}
+
+/// The anchor x of text aligned `align` in a column at `left`, `width` wide.
+fn anchor(align: Align, left: f64, width: f64) -> f64 {
+    match align {
+        Align::Left => left + CELL_PAD_MM,
+        Align::Center => left + width / 2.0,
+        Align::Right => left + width - CELL_PAD_MM,
+    }
+}
+
+/// Draws the column header with its top at `y`; returns the y below it.
+pub(crate) fn draw_header(
+    c: &mut Canvas<'_>,
+    layout: &Layout,
+    titles: &[String],
+    g: &TableGeometry,
+    y: f64,
+) -> f64 {
+    let width = layout.text_width_mm();
+    c.fill_rect(layout.margins.left, y, width, g.header_h, Rgb::HEADER_FILL);
+    let lefts = column_lefts(layout);
+    for ((col, left), title) in layout.columns.iter().zip(&lefts).zip(titles) {
+        let lines: Vec<&str> = title.split('\n').collect();
+        // Single-line titles sit on the lower line, next to the units of the others.
+        let first_line = 2 - lines.len().min(2);
+        for (k, line) in lines.iter().enumerate() {
+            let baseline = y + 1.1 + g.line_pitch * ((first_line + k) as f64 + 0.8);
+            let mut run = TextRun::new(line, Face::CondensedBold, g.font_pt);
+            run.scale_percent = squeeze(
+                c.metrics(),
+                line,
+                Face::CondensedBold,
+                g.font_pt,
+                col.width_mm,
+            );
+            c.text(
+                anchor(col.align, *left, col.width_mm),
+                baseline,
+                col.align,
+                &run,
+            );
+        }
+    }
+    let bottom = y + g.header_h;
+    c.rule(
+        (layout.margins.left, bottom),
+        (layout.margins.left + width, bottom),
+        0.8,
+        Rgb::BLACK,
+    );
+    bottom
+}
+
+/// The squeeze that fits `text` into a column `width_mm` wide (100 if it fits).
+fn squeeze(m: &Metrics, text: &str, face: Face, font: f64, width_mm: f64) -> f64 {
+    let w = m.width_mm(text, face, font);
+    let avail = width_mm - 2.0 * CELL_PAD_MM;
+    if w <= avail {
+        100.0
+    } else {
+        (avail / w * 100.0).max(MIN_SQUEEZE)
+    }
+}
+
+/// Draws the rows `page` of `fitted` with the first at `y`; returns the y below.
+pub(crate) fn draw_rows(
+    c: &mut Canvas<'_>,
+    doc: &ChartDoc,
+    layout: &Layout,
+    fitted: &[FittedRow],
+    page: &[usize],
+    g: &TableGeometry,
+    mut y: f64,
+) -> f64 {
+    let lefts = column_lefts(layout);
+    let width = layout.text_width_mm();
+    for &i in page {
+        let Some(fr) = fitted.get(i) else { continue };
+        let Some(row) = doc.rows.get(fr.index) else {
+            continue;
+        };
+        let h = g.row_height(fr.lines());
+        match row.verdict {
+            Verdict::Fail => c.fill_rect(layout.margins.left, y, width, h, Rgb::FAIL_FILL),
+            Verdict::Undecided => {
+                c.fill_rect(layout.margins.left, y, width, h, Rgb::UNDECIDED_FILL)
+            }
+            Verdict::Pass => {}
+        }
+        let first_baseline = y + (g.row_h + g.font_pt * 0.72 * MM_PER_PT) / 2.0;
+        for ((col, left), lines) in layout.columns.iter().zip(&lefts).zip(&fr.cells) {
+            let face = cell_face(col.key, row);
+            let color = if face == Face::CondensedBold && row.verdict == Verdict::Fail {
+                Rgb::FAIL_TEXT
+            } else {
+                Rgb::BLACK
+            };
+            for (k, line) in lines.iter().enumerate() {
+                let mut run = TextRun::new(&line.text, face, g.font_pt).colored(color);
+                run.scale_percent = line.scale;
+                let baseline = first_baseline + k as f64 * g.line_pitch;
+                c.text(
+                    anchor(col.align, *left, col.width_mm),
+                    baseline,
+                    col.align,
+                    &run,
+                );
+            }
+        }
+        y += h;
+        c.rule(
+            (layout.margins.left, y),
+            (layout.margins.left + width, y),
+            0.3,
+            Rgb::RULE,
+        );
+    }
+    y
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::chart::layout::Layout;
+
+    fn column(width_mm: f64) -> Column {
+        Column {
+            key: ColumnKey::Primary,
+            title: "Primary".into(),
+            width_mm,
+            align: Align::Left,
+        }
+    }
+
+    #[test]
+    fn short_text_fits_on_one_unsqueezed_line() {
+        let m = Metrics::load().expect("fonts");
+        let lines =
+            fit_cell("2 × 100 kN", Face::Condensed, 8.5, &column(30.0), &m).unwrap_or_default();
+        assert_eq!(lines.len(), 1);
+        assert_eq!(lines[0].scale, 100.0);
+    }
+
+    #[test]
+    fn long_pack_wraps_at_plus() {
+        let m = Metrics::load().expect("fonts");
+        let text = "6 × 100 kN + 3 × 50 kN + 3 × 10 kN";
+        let lines = fit_cell(text, Face::Condensed, 8.5, &column(28.0), &m).unwrap_or_default();
+        assert!(lines.len() >= 2, "{lines:?}");
+        assert!(lines[0].text.ends_with(" +"), "{lines:?}");
+    }
+
+    #[test]
+    fn impossible_cell_is_none() {
+        let m = Metrics::load().expect("fonts");
+        assert!(fit_cell(
+            "WWWWWWWWWWWWWWWWWWWW",
+            Face::Condensed,
+            8.5,
+            &column(10.0),
+            &m
+        )
+        .is_none());
+    }
+
+    #[test]
+    fn pagination_respects_rows_per_page() {
+        let layout = Layout::embedded().expect("layout");
+        let g = TableGeometry::new(&layout, 1000.0);
+        let rows: Vec<FittedRow> = (0..70)
+            .map(|index| FittedRow {
+                index,
+                cells: vec![vec![CellLine {
+                    text: "x".into(),
+                    scale: 100.0,
+                }]],
+            })
+            .collect();
+        let pages = paginate(&rows, &layout, &g);
+        assert_eq!(pages.len(), 70usize.div_ceil(layout.rows_per_page));
+        assert_eq!(pages.iter().map(Vec::len).sum::<usize>(), 70);
+    }
+
+    #[test]
+    fn percent_formats() {
+        assert_eq!(percent(0.0042), "0.42");
+        assert_eq!(percent(0.1234), "12.3");
+    }
+}

@@ -1,0 +1,415 @@
+//! The PDF chart parsed back: determinism, pagination, the text of every row in both
+//! units, verdict markers, running headers and footers, symbols, embedded fonts.
+//!
+//! Needs poppler-utils (`pdftotext`, `pdffonts`); the test fails with a clear message
+//! when they are missing rather than passing silently.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use retrorig::chart::layout::Layout;
+use retrorig::chart::model::{
+    BandPoint, ChangeKind, ChangeLine, ChartDoc, ChartRow, ExceedanceCriterion, ExceedancePoint,
+    FileHash, Proportion, Provenance, TemperatureBand, Verdict,
+};
+use retrorig::chart::pdf;
+use retrorig::units::kg_to_lb;
+
+const ROWS: usize = 70;
+const TEMPERATURES: [f64; 5] = [233.0, 250.0, 260.0, 288.0, 311.0];
+
+fn verdict_of(i: usize) -> Verdict {
+    if i == 40 {
+        Verdict::Undecided
+    } else if i % 9 == 4 {
+        Verdict::Fail
+    } else {
+        Verdict::Pass
+    }
+}
+
+fn row(i: usize) -> ChartRow {
+    let from_kg = 1000.0 + 115.0 * i as f64;
+    let to_kg = from_kg + 115.0;
+    let verdict = verdict_of(i);
+    let fraction = match verdict {
+        Verdict::Pass => 0.001 + 0.0001 * (i % 7) as f64,
+        Verdict::Fail => 0.02 + 0.001 * i as f64,
+        Verdict::Undecided => 0.0085,
+    };
+    let reasons = match verdict {
+        Verdict::Pass => Vec::new(),
+        Verdict::Fail => vec![format!(
+            "P(Vi > 3.5 m/s) = {:.2} % (95 % upper bound {:.2} %) at 233 K exceeds 1 % by {:.2} points",
+            fraction * 100.0,
+            fraction * 110.0,
+            fraction * 110.0 - 1.0
+        )],
+        Verdict::Undecided => vec![
+            "upper bound 1.04 % straddles the 1 % limit at 233 K after 160,000 cases (cap)".into(),
+        ],
+    };
+    ChartRow {
+        from_lb: kg_to_lb(from_kg),
+        to_lb: kg_to_lb(to_kg),
+        from_kg,
+        to_kg,
+        parachutes: format!("{} × 9.8 m", 3 + i / 20),
+        // One row has a two-size pack, which wraps onto a second line.
+        primary: if i == 10 {
+            "2 × 100 kN + 1 × 50 kN".to_string()
+        } else {
+            format!("{} × 100 kN", 1 + i / 12)
+        },
+        sustainer: format!("{} × 4 kN", 2 + i / 25),
+        probe_length_m: 1.5 + 0.05 * (i / 10) as f64,
+        delay_s: 0.05,
+        worst_temperature_k: 233.0,
+        worst_mean_vi_mps: 2.1 + 0.01 * (i % 13) as f64,
+        worst_p_exceed: Proportion {
+            fraction,
+            ci95_low: fraction * 0.9,
+            ci95_high: fraction * 1.1,
+        },
+        verdict,
+        reasons,
+    }
+}
+
+fn bands() -> Vec<TemperatureBand> {
+    [5usize, 25, 45, 65]
+        .iter()
+        .map(|&i| TemperatureBand {
+            label: format!(
+                "Row {} · {:.0}–{:.0} kg",
+                i + 1,
+                1000.0 + 115.0 * i as f64,
+                1115.0 + 115.0 * i as f64
+            ),
+            points: TEMPERATURES
+                .iter()
+                .map(|&t| {
+                    let m = 2.0 + (288.0 - t).abs() * 0.01;
+                    BandPoint {
+                        temperature_k: t,
+                        p0: m - 1.6,
+                        p2_5: m - 0.9,
+                        p25: m - 0.35,
+                        p50: m,
+                        p75: m + 0.35,
+                        p97_5: m + 1.0,
+                        p100: m + 2.1,
+                    }
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+fn exceedance(rows: &[ChartRow]) -> Vec<ExceedancePoint> {
+    rows.iter()
+        .flat_map(|r| {
+            TEMPERATURES.iter().map(move |&t| {
+                let f = r.worst_p_exceed.fraction * (1.0 - (t - 233.0) / 200.0);
+                ExceedancePoint {
+                    mid_mass_kg: (r.from_kg + r.to_kg) / 2.0,
+                    temperature_k: t,
+                    fraction: f,
+                    ci_low: f * 0.85,
+                    ci_high: f * 1.15 + 0.0005,
+                }
+            })
+        })
+        .collect()
+}
+
+fn sample_doc(layout: &Layout) -> ChartDoc {
+    let rows: Vec<ChartRow> = (0..ROWS).map(row).collect();
+    ChartDoc {
+        title: "Rigging chart — retrorocket soft landing".into(),
+        system_description: "Synthetic test system: G-11 class parachutes, 100 kN and 10 kN primary motors".into(),
+        envelope: vec![
+            ("Ground temperature".into(), "233 K to 311 K (−40 °C to +38 °C)".into()),
+            ("Ground wind".into(), "≤ 10 m/s".into()),
+            ("Drop-zone altitude".into(), "0 m to 1,500 m".into()),
+            ("Motor thrust tolerance".into(), "± 1.8 % (1 σ) per pack".into()),
+        ],
+        criteria: vec![
+            "At most 1 % of landings with Vi > 3.5 m/s at every temperature, judged on the upper 95 % bound.".into(),
+            "Sustainer burn time ≥ the 99th percentile of time to impact.".into(),
+        ],
+        exceedance_criterion: ExceedanceCriterion {
+            limit_mps: 3.5,
+            max_fraction: 0.01,
+        },
+        provenance: Provenance {
+            tool_version: "retrorig 0.1.0".into(),
+            seed: 20_240_611,
+            cases_per_row_temperature: 20_000,
+            data_files: vec![
+                FileHash::of_bytes("parachutes.csv", b"p"),
+                FileHash::of_bytes("primary-motors.csv", b"m"),
+                FileHash::of_bytes("envelope.json", b"e"),
+            ],
+            template_files: layout.template_files.clone(),
+        },
+        temperature_bands: bands(),
+        exceedance: exceedance(&rows),
+        rows,
+        changes: Some(vec![
+            ChangeLine {
+                kind: ChangeKind::RigChanged,
+                from_kg: 2150.0,
+                to_kg: 2265.0,
+                detail: "primary 2 × 100 kN → 2 × 100 kN + 1 × 10 kN".into(),
+            },
+            ChangeLine {
+                kind: ChangeKind::ResultChanged,
+                from_kg: 5600.0,
+                to_kg: 5715.0,
+                detail: "PASS → FAIL (upper bound 0.84 % → 1.31 %)".into(),
+            },
+        ]),
+    }
+}
+
+fn tool(name: &str) -> PathBuf {
+    let found = Command::new(name).arg("-v").output().is_ok();
+    assert!(
+        found,
+        "`{name}` is not installed: the PDF test needs poppler-utils \
+         (apt-get install -y poppler-utils); it refuses to pass without checking the PDF"
+    );
+    PathBuf::from(name)
+}
+
+fn write_temp(name: &str, bytes: &[u8]) -> PathBuf {
+    let dir = std::env::temp_dir().join("retrorig-chart-pdf-test");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join(name);
+    std::fs::write(&path, bytes).expect("write pdf");
+    path
+}
+
+fn pdftotext(path: &Path) -> Vec<String> {
+    let out = Command::new(tool("pdftotext"))
+        .arg("-layout")
+        .arg(path)
+        .arg("-")
+        .output()
+        .expect("pdftotext runs");
+    assert!(
+        out.status.success(),
+        "pdftotext failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Pages are separated by form feeds.
+    String::from_utf8_lossy(&out.stdout)
+        .split('\u{c}')
+        .map(str::to_string)
+        .filter(|p| !p.trim().is_empty())
+        .collect()
+}
+
+fn grouped(v: f64) -> String {
+    let s = format!("{:.0}", v);
+    let mut out = String::new();
+    for (i, c) in s.chars().enumerate() {
+        if i > 0 && (s.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// Title 1 + chart pages + reasons 1 + band plots 1 + exceedance 1 + changes 1.
+fn expected_pages(layout: &Layout) -> usize {
+    1 + ROWS.div_ceil(layout.rows_per_page) + 1 + 1 + 1 + 1
+}
+
+#[test]
+fn chart_pdf_is_deterministic_and_complete() {
+    let layout = Layout::embedded().expect("embedded layout");
+    let doc = sample_doc(&layout);
+    let first = pdf::render(&doc, &layout).expect("render");
+    let second = pdf::render(&doc, &layout).expect("render again");
+    assert!(first == second, "two renders of the same chart differ");
+    let path = write_temp("chart.pdf", &first);
+    eprintln!(
+        "sample chart written to {} ({} bytes)",
+        path.display(),
+        first.len()
+    );
+
+    let pages = pdftotext(&path);
+    let total = expected_pages(&layout);
+    assert_eq!(pages.len(), total, "page count");
+    for (i, page) in pages.iter().enumerate() {
+        assert!(
+            page.contains(&doc.title),
+            "page {} lacks the title header",
+            i + 1
+        );
+        assert!(
+            page.contains(&format!("Page {} of {}", i + 1, total)),
+            "page {} lacks its number",
+            i + 1
+        );
+        assert!(
+            page.contains("seed 20240611"),
+            "page {} lacks provenance",
+            i + 1
+        );
+        assert!(
+            page.contains(&doc.provenance.short_data_hash()),
+            "page {} lacks the data hash",
+            i + 1
+        );
+    }
+    check_rows(&doc, &pages, &layout);
+    let all = pages.join("\n");
+    for symbol in ["×", "°", "±", "≤", "≥", "σ", "−40 °C"] {
+        assert!(
+            all.contains(symbol),
+            "symbol {symbol} missing from the text"
+        );
+    }
+    assert!(all.contains("Rows that do not pass"), "reasons page");
+    assert!(
+        all.contains("straddles the 1 % limit"),
+        "undecided reason printed"
+    );
+    assert!(
+        all.contains("Changes against the previous chart"),
+        "change page"
+    );
+    assert!(all.contains("PASS → FAIL"), "change detail");
+    assert!(
+        all.contains("Weigh the rigged load"),
+        "standard notes from templates/notes.md"
+    );
+    for f in &doc.provenance.data_files {
+        assert!(
+            all.contains(&f.sha256),
+            "hash of {} on the title page",
+            f.name
+        );
+    }
+    check_fonts(&path);
+}
+
+/// Every row appears on one chart line with both units and its verdict.
+fn check_rows(doc: &ChartDoc, pages: &[String], layout: &Layout) {
+    let chart_pages = &pages[1..1 + ROWS.div_ceil(layout.rows_per_page)];
+    for (p, page) in chart_pages.iter().enumerate() {
+        assert!(
+            page.contains("Parachutes") && page.contains("Primary"),
+            "column header repeated on chart page {}",
+            p + 1
+        );
+    }
+    let lines: Vec<&str> = chart_pages.iter().flat_map(|p| p.lines()).collect();
+    for (i, r) in doc.rows.iter().enumerate() {
+        let lb = format!("{}–{}", grouped(r.from_lb), grouped(r.to_lb));
+        let kg = format!("{}–{}", grouped(r.from_kg), grouped(r.to_kg));
+        let line = lines
+            .iter()
+            .find(|l| l.contains(&lb) && l.contains(&kg))
+            .unwrap_or_else(|| panic!("row {} ({lb} lb, {kg} kg) not on one chart line", i + 1));
+        assert!(
+            line.contains(r.verdict.label()),
+            "row {} verdict {} missing: {line}",
+            i + 1,
+            r.verdict.label()
+        );
+        assert!(
+            line.contains(&r.parachutes),
+            "row {} parachutes: {line}",
+            i + 1
+        );
+    }
+    let fails = lines
+        .iter()
+        .filter(|l| l.trim_end().ends_with("FAIL"))
+        .count();
+    let expected = doc
+        .rows
+        .iter()
+        .filter(|r| r.verdict == Verdict::Fail)
+        .count();
+    assert_eq!(fails, expected, "FAIL markers in the chart");
+    let undecided = lines
+        .iter()
+        .filter(|l| l.trim_end().ends_with("UNDECIDED"))
+        .count();
+    assert_eq!(undecided, 1, "UNDECIDED markers in the chart");
+}
+
+/// Only embedded DejaVu fonts.
+fn check_fonts(path: &Path) {
+    let out = Command::new(tool("pdffonts"))
+        .arg(path)
+        .output()
+        .expect("pdffonts runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    let fonts: Vec<&str> = text
+        .lines()
+        .skip(2)
+        .filter(|l| !l.trim().is_empty())
+        .collect();
+    assert!(!fonts.is_empty(), "no fonts listed: {text}");
+    for f in fonts {
+        assert!(f.contains("DejaVu"), "non-DejaVu font: {f}");
+        let cols: Vec<&str> = f.split_whitespace().collect();
+        // name type [type] encoding emb sub uni object ID: "emb" is 5th from the end.
+        let emb = cols
+            .get(cols.len().saturating_sub(5))
+            .copied()
+            .unwrap_or("");
+        assert_eq!(emb, "yes", "font not embedded: {f}");
+    }
+}
+
+#[test]
+fn rows_per_page_from_the_template_drives_pagination() {
+    let text = include_str!("../templates/chart-layout.json")
+        .replace("\"rows_per_page\": 36", "\"rows_per_page\": 20");
+    let notes = include_str!("../templates/notes.md");
+    let layout =
+        Layout::from_sources("chart-layout.json", &text, "notes.md", notes).expect("layout");
+    let doc = sample_doc(&layout);
+    let bytes = pdf::render(&doc, &layout).expect("render");
+    let path = write_temp("chart-20-rows.pdf", &bytes);
+    let pages = pdftotext(&path);
+    assert_eq!(pages.len(), expected_pages(&layout));
+    assert!(pages[1].contains("rows 1–20 of 70"), "{}", pages[1]);
+    assert!(pages[4].contains("rows 61–70 of 70"), "{}", pages[4]);
+}
+
+#[test]
+fn chart_without_failures_or_changes_has_no_reason_or_change_page() {
+    let layout = Layout::embedded().expect("layout");
+    let mut doc = sample_doc(&layout);
+    for r in &mut doc.rows {
+        r.verdict = Verdict::Pass;
+        r.reasons.clear();
+    }
+    doc.changes = None;
+    let bytes = pdf::render(&doc, &layout).expect("render");
+    let pages = pdftotext(&write_temp("chart-all-pass.pdf", &bytes));
+    assert_eq!(pages.len(), expected_pages(&layout) - 2);
+    assert!(!pages.join("").contains("Rows that do not pass"));
+}
+
+#[test]
+fn a_character_outside_dejavu_is_an_error_not_a_blank() {
+    let layout = Layout::embedded().expect("layout");
+    let mut doc = sample_doc(&layout);
+    doc.rows[3].parachutes = "4 × 9.8 m \u{1F4A5}".into();
+    let err = pdf::render(&doc, &layout)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(err.contains("U+1F4A5"), "{err}");
+}
