@@ -159,12 +159,16 @@ fn sample_doc(layout: &Layout) -> ChartDoc {
         changes: Some(vec![
             ChangeLine {
                 kind: ChangeKind::RigChanged,
+                from_lb: kg_to_lb(2150.0),
+                to_lb: kg_to_lb(2265.0),
                 from_kg: 2150.0,
                 to_kg: 2265.0,
                 detail: "primary 2 × 100 kN → 2 × 100 kN + 1 × 10 kN".into(),
             },
             ChangeLine {
                 kind: ChangeKind::ResultChanged,
+                from_lb: kg_to_lb(5600.0),
+                to_lb: kg_to_lb(5715.0),
                 from_kg: 5600.0,
                 to_kg: 5715.0,
                 detail: "PASS → FAIL (upper bound 0.84 % → 1.31 %)".into(),
@@ -412,4 +416,39 @@ fn a_character_outside_dejavu_is_an_error_not_a_blank() {
         .map(|e| e.to_string())
         .unwrap_or_default();
     assert!(err.contains("U+1F4A5"), "{err}");
+}
+
+/// Writes the sample chart to `$RETRORIG_RENDER_TO`; run by the test below in a fresh
+/// process, so hash-map seeds and process-wide counters differ from this one.
+#[test]
+#[ignore = "helper: run by same_bytes_in_another_process"]
+fn helper_render_to_env_path() {
+    if let Ok(path) = std::env::var("RETRORIG_RENDER_TO") {
+        let layout = Layout::embedded().expect("layout");
+        let bytes = pdf::render(&sample_doc(&layout), &layout).expect("render");
+        std::fs::write(path, bytes).expect("write");
+    }
+}
+
+#[test]
+fn same_bytes_in_another_process() {
+    let layout = Layout::embedded().expect("layout");
+    let here = pdf::render(&sample_doc(&layout), &layout).expect("render");
+    let path = std::env::temp_dir()
+        .join("retrorig-chart-pdf-test")
+        .join("other-process.pdf");
+    let _ = std::fs::create_dir_all(path.parent().unwrap_or(Path::new(".")));
+    let _ = std::fs::remove_file(&path);
+    let exe = std::env::current_exe().expect("test binary");
+    let status = Command::new(exe)
+        .args(["--ignored", "--exact", "helper_render_to_env_path"])
+        .env("RETRORIG_RENDER_TO", &path)
+        .status()
+        .expect("rerun test binary");
+    assert!(status.success());
+    let there = std::fs::read(&path).expect("other process wrote the chart");
+    assert!(
+        here == there,
+        "a render in another process gave different bytes"
+    );
 }

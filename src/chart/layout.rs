@@ -623,12 +623,14 @@ fn parse_notes(file: &str, text: &str) -> Result<Notes, LayoutError> {
             section = match name.trim().to_lowercase().as_str() {
                 "title page" => Section::TitlePage,
                 "chart pages" => Section::ChartPages,
-                other => return Err(err(
-                    n,
-                    format!(
+                other => {
+                    return Err(err(
+                        n,
+                        format!(
                         "unknown section \"{other}\"; use \"## Title page\" or \"## Chart pages\""
                     ),
-                )),
+                    ))
+                }
             };
             continue;
         }

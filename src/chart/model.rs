@@ -261,6 +261,10 @@ impl ChangeKind {
 pub struct ChangeLine {
     /// Kind of change.
     pub kind: ChangeKind,
+    /// Lightest weight of the row concerned, lb.
+    pub from_lb: f64,
+    /// Heaviest weight of the row concerned, lb.
+    pub to_lb: f64,
     /// Lightest mass of the row concerned, kg.
     pub from_kg: f64,
     /// Heaviest mass of the row concerned, kg.

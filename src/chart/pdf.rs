@@ -548,10 +548,10 @@ fn reason_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     flow.gap(2.0);
     for (i, row) in failing {
         let title = format!(
-            "Row {} · {} kg ({} lb) · {}",
+            "Row {} · {} lb ({} kg) · {}",
             i + 1,
-            table::cell_text(super::layout::ColumnKey::MassKg, i + 1, row),
             table::cell_text(super::layout::ColumnKey::MassLb, i + 1, row),
+            table::cell_text(super::layout::ColumnKey::MassKg, i + 1, row),
             row.verdict.label()
         );
         flow.room(f.body * MM_PER_PT * 4.0);
@@ -615,10 +615,10 @@ fn band_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), RenderError>
         "Impact velocity of representative rows at each temperature of the envelope. Light band: 2.5 to 97.5 percentile; dark band: 25 to 75 percentile; line: median; dashed: smallest and largest; red: the {} m/s limit.",
         ctx.values.get("limit").cloned().unwrap_or_default()
     );
-    let cols = 2usize;
+    let cols = if specs.len() == 1 { 1 } else { 2 };
     let rows_per_page = 3usize;
     let gap = 4.0;
-    let w = (ctx.width() - gap) / cols as f64;
+    let w = (ctx.width() - gap * (cols - 1) as f64) / cols as f64;
     for (page_i, chunk) in specs.chunks(cols * rows_per_page).enumerate() {
         let mut flow = Flow::new(ctx);
         let heading = if page_i == 0 {
@@ -635,7 +635,8 @@ fn band_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), RenderError>
             continue;
         };
         book.pages.extend(pages);
-        let h = ((ctx.bottom - top) / rows_per_page as f64 - gap).min(w * 0.78);
+        let rows = chunk.len().div_ceil(cols).max(1);
+        let h = ((ctx.bottom - top) / rows as f64 - gap).min(w * 0.8);
         for (k, spec) in chunk.iter().enumerate() {
             let x = ctx.left() + (k % cols) as f64 * (w + gap);
             let y = top + (k / cols) as f64 * (h + gap);
@@ -721,6 +722,9 @@ fn change_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
             0.0,
             None,
         );
+    } else {
+        flow.paragraph(&change_summary(changes), Face::Regular, f.body, 0.0, None);
+        flow.gap(2.0);
     }
     for change in changes {
         flow.paragraph(&change_title(change), Face::Bold, f.body, 0.0, None);
@@ -732,14 +736,31 @@ fn change_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
 
 fn change_title(c: &ChangeLine) -> String {
     format!(
-        "{} kg · {}",
-        format_args!(
-            "{}–{}",
-            group_thousands(c.from_kg, 0),
-            group_thousands(c.to_kg, 0)
-        ),
+        "{}–{} lb ({}–{} kg) · {}",
+        group_thousands(c.from_lb, 0),
+        group_thousands(c.to_lb, 0),
+        group_thousands(c.from_kg, 0),
+        group_thousands(c.to_kg, 0),
         c.kind.label()
     )
+}
+
+/// "3 changes: 2 rig changed, 1 result changed".
+fn change_summary(changes: &[ChangeLine]) -> String {
+    let mut counts: Vec<(&str, usize)> = Vec::new();
+    for c in changes {
+        match counts.iter_mut().find(|(k, _)| *k == c.kind.label()) {
+            Some(entry) => entry.1 += 1,
+            None => counts.push((c.kind.label(), 1)),
+        }
+    }
+    let parts: Vec<String> = counts.iter().map(|(k, n)| format!("{n} {k}")).collect();
+    let noun = if changes.len() == 1 {
+        "change"
+    } else {
+        "changes"
+    };
+    format!("{} {noun}: {}.", changes.len(), parts.join(", "))
 }
 
 // ---------------------------------------------------------------------------------
@@ -803,9 +824,9 @@ fn running_texts(ctx: &Ctx<'_>, c: &mut Canvas<'_>, page: usize, pages: usize) {
     );
 }
 
-/// Draws `left` flush left and `right` flush right on one baseline, shortening the
-/// left text with "…" if both do not fit (the right text — page numbers, system —
-/// is kept whole when it can be).
+/// Draws `left` flush left and `right` flush right on one baseline. When both do
+/// not fit, the longer one is shortened with "…" (the full texts are on the title
+/// page; page numbers are short and so survive).
 fn pair(
     ctx: &Ctx<'_>,
     c: &mut Canvas<'_>,
@@ -815,12 +836,24 @@ fn pair(
 ) {
     let size = ctx.layout.fonts.header_footer;
     let m = ctx.metrics;
-    let gap = 6.0;
-    let right_w = m
-        .width_mm(right, Face::Regular, size)
-        .min(ctx.width() * 0.6);
-    let right_text = shorten(m, right, Face::Regular, size, right_w);
-    let left_text = shorten(m, left, left_face, size, ctx.width() - right_w - gap);
+    let room = ctx.width() - 6.0;
+    let left_w = m.width_mm(left, left_face, size);
+    let right_w = m.width_mm(right, Face::Regular, size);
+    let (left_text, right_text) = if left_w + right_w <= room {
+        (left.to_string(), right.to_string())
+    } else if left_w >= right_w {
+        let keep = right_w.min(room / 2.0);
+        (
+            shorten(m, left, left_face, size, room - keep),
+            shorten(m, right, Face::Regular, size, keep),
+        )
+    } else {
+        let keep = left_w.min(room / 2.0);
+        (
+            shorten(m, left, left_face, size, keep),
+            shorten(m, right, Face::Regular, size, room - keep),
+        )
+    };
     c.text(
         ctx.left(),
         baseline,

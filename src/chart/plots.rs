@@ -893,10 +893,19 @@ fn draw_swatch<DB: DrawingBackend>(
             [(x0, cy - half), (x0 + w, cy + half)],
             c.filled(),
         )),
-        Shape::Line { width, .. } => area.draw(&PathElement::new(
-            vec![(x0, cy), (x0 + w, cy)],
-            style(s.color, *width),
-        )),
+        Shape::Line { width, dashed, .. } => {
+            let st = style(s.color, *width);
+            if *dashed {
+                let third = w / 3;
+                area.draw(&PathElement::new(vec![(x0, cy), (x0 + third, cy)], st))?;
+                area.draw(&PathElement::new(
+                    vec![(x0 + 2 * third, cy), (x0 + w, cy)],
+                    st,
+                ))
+            } else {
+                area.draw(&PathElement::new(vec![(x0, cy), (x0 + w, cy)], st))
+            }
+        }
         Shape::Points { marker, size, .. } | Shape::ErrorBars { marker, size, .. } => {
             let r = size.round().max(1.0) as i32;
             let mid = (x0 + w / 2, cy);
