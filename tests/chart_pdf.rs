@@ -452,3 +452,41 @@ fn same_bytes_in_another_process() {
         "a render in another process gave different bytes"
     );
 }
+
+#[test]
+fn a4_and_letter_page_sizes_render() {
+    let notes = include_str!("../templates/notes.md");
+    for (size, width_pt, height_pt) in [
+        ("a4", 595, 842),
+        ("letter", 612, 792),
+        ("handbook", 595, 791),
+    ] {
+        let text = include_str!("../templates/chart-layout.json").replace(
+            "\"page_size\": \"handbook\"",
+            &format!("\"page_size\": \"{size}\""),
+        );
+        let layout =
+            Layout::from_sources("chart-layout.json", &text, "notes.md", notes).expect("layout");
+        let bytes = pdf::render(&sample_doc(&layout), &layout).expect("render");
+        let path = write_temp(&format!("chart-{size}.pdf"), &bytes);
+        let info = Command::new(tool("pdfinfo"))
+            .arg(&path)
+            .output()
+            .expect("pdfinfo runs");
+        let info = String::from_utf8_lossy(&info.stdout);
+        let line = info
+            .lines()
+            .find(|l| l.starts_with("Page size:"))
+            .unwrap_or_default();
+        let dims: Vec<f64> = line
+            .split_whitespace()
+            .filter_map(|w| w.parse::<f64>().ok())
+            .collect();
+        assert_eq!(dims.len(), 2, "{line}");
+        assert_eq!(
+            (dims[0].round() as i64, dims[1].round() as i64),
+            (width_pt, height_pt),
+            "{size}: {line}"
+        );
+    }
+}

@@ -357,7 +357,7 @@ fn build(raw: RawLayout, fail: Fail) -> Result<Layout, LayoutError> {
         return Err(fail("rows_per_page", "must be at least 1".into()));
     }
     let needed_mm = raw.font_pt.table * 1.25 * MM_PER_PT;
-    if !(raw.row_height_mm >= needed_mm) {
+    if raw.row_height_mm.is_nan() || raw.row_height_mm < needed_mm {
         return Err(fail(
             "row_height_mm",
             format!(
@@ -408,7 +408,7 @@ fn page_size(raw: &RawLayout, fail: Fail) -> Result<PageSize, LayoutError> {
         PageSizeName::Handbook => size(210.0, 279.0),
         PageSizeName::Custom => {
             let get = |field: &str, v: Option<f64>| match v {
-                Some(v) if v >= 100.0 && v <= 1000.0 => Ok(v),
+                Some(v) if (100.0..=1000.0).contains(&v) => Ok(v),
                 Some(v) => Err(fail(field, format!("{v} mm is out of range (100 to 1000)"))),
                 None => Err(fail(
                     "page_size",
@@ -431,7 +431,7 @@ fn check_margins(m: &Margins, page: PageSize, fail: Fail) -> Result<(), LayoutEr
         ("left", m.left),
         ("right", m.right),
     ] {
-        if !(v > 0.0) {
+        if v.is_nan() || v <= 0.0 {
             return Err(fail(
                 &format!("margins_mm.{name}"),
                 "must be positive".into(),
@@ -455,7 +455,7 @@ fn check_fonts(f: &FontSizes, fail: Fail) -> Result<(), LayoutError> {
         ("table", f.table),
         ("header_footer", f.header_footer),
     ] {
-        if !(v >= MIN_FONT_PT && v <= 48.0) {
+        if !(MIN_FONT_PT..=48.0).contains(&v) {
             return Err(fail(
                 &format!("font_pt.{name}"),
                 format!(
@@ -482,7 +482,7 @@ fn check_columns(cols: &[Column], text_width: f64, fail: Fail) -> Result<(), Lay
     }
     let mut seen = BTreeMap::new();
     for (i, c) in cols.iter().enumerate() {
-        if !(c.width_mm > 0.0) {
+        if c.width_mm.is_nan() || c.width_mm <= 0.0 {
             return Err(fail(
                 &format!("columns[{i}].width_mm"),
                 "must be positive".into(),
@@ -936,8 +936,7 @@ mod tests {
             .lines()
             .filter(|l| !l.contains("\"verdict\""))
             .collect::<Vec<_>>()
-            .join("\n")
-            .replace("\"align\": \"right\" }\n  ]", "\"align\": \"right\" }\n  ]");
+            .join("\n");
         // Removing the last column leaves a trailing comma: fix it.
         let text = text.replace(
             "\"align\": \"right\" },\n  ]",

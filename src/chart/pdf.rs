@@ -636,7 +636,7 @@ fn band_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), RenderError>
         };
         book.pages.extend(pages);
         let rows = chunk.len().div_ceil(cols).max(1);
-        let h = ((ctx.bottom - top) / rows as f64 - gap).min(w * 0.8);
+        let h = ((ctx.bottom - top) / rows as f64 - gap).min(w * 0.95);
         for (k, spec) in chunk.iter().enumerate() {
             let x = ctx.left() + (k % cols) as f64 * (w + gap);
             let y = top + (k / cols) as f64 * (h + gap);
