@@ -490,3 +490,58 @@ fn a4_and_letter_page_sizes_render() {
         );
     }
 }
+
+/// Long packs wrap onto extra lines, many band series spill onto a second plot page,
+/// and a long file list spills the title page: every row must still be printed.
+#[test]
+fn long_content_wraps_and_paginates() {
+    let layout = Layout::embedded().expect("layout");
+    let mut doc = sample_doc(&layout);
+    for (i, r) in doc.rows.iter_mut().enumerate() {
+        r.primary = format!("{} × 100 kN + 3 × 50 kN + 2 × 10 kN", 1 + i % 7);
+        r.sustainer = "4 × 4 kN + 2 × 2 kN".into();
+    }
+    doc.system_description = "A deliberately long system description that cannot fit in the running header beside the title, so the header must shorten it".into();
+    doc.provenance.data_files = (0..40)
+        .map(|i| FileHash::of_bytes(&format!("catalogue/part-{i:02}.csv"), &[i as u8]))
+        .collect();
+    let mut bands = bands();
+    bands.extend(bands.clone());
+    bands.extend(bands.clone());
+    doc.temperature_bands = bands;
+    let bytes = pdf::render(&doc, &layout).expect("render");
+    let path = write_temp("chart-long.pdf", &bytes);
+    let pages = pdftotext(&path);
+    let all = pages.join("\n");
+    for (i, r) in doc.rows.iter().enumerate() {
+        let lb = format!("{}–{}", grouped(r.from_lb), grouped(r.to_lb));
+        assert!(
+            all.lines()
+                .any(|l| l.contains(&lb) && l.contains(r.verdict.label())),
+            "row {} missing",
+            i + 1
+        );
+    }
+    assert!(all.contains("continued"), "second band-plot page");
+    assert!(all.contains("part-39.csv"), "last data file listed");
+    let total = pages.len();
+    assert!(all.contains(&format!("Page {total} of {total}")));
+}
+
+#[test]
+fn an_empty_model_still_renders() {
+    let layout = Layout::embedded().expect("layout");
+    let mut doc = sample_doc(&layout);
+    doc.rows.clear();
+    doc.temperature_bands.clear();
+    doc.exceedance.clear();
+    doc.envelope.clear();
+    doc.criteria.clear();
+    doc.changes = Some(Vec::new());
+    let bytes = pdf::render(&doc, &layout).expect("render");
+    let pages = pdftotext(&write_temp("chart-empty.pdf", &bytes));
+    // Title, the empty chart page, the (empty) change page.
+    assert_eq!(pages.len(), 3);
+    assert!(pages[1].contains("no rows"));
+    assert!(pages[2].contains("No row changed"));
+}

@@ -122,7 +122,11 @@ pub(super) fn chart_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), 
     }
     let g = TableGeometry::new(layout, room);
     let fitted = table::fit_rows(ctx.doc, layout, ctx.metrics)?;
-    let pages = table::paginate(&fitted, layout, &g);
+    let mut pages = table::paginate(&fitted, layout, &g);
+    if pages.is_empty() {
+        // Still print the (empty) chart page, so a chart without rows says so.
+        pages.push(Vec::new());
+    }
     let titles: Vec<String> = layout.columns.iter().map(|c| ctx.fill(&c.title)).collect();
     let reasons_page = book.pages.len() + pages.len() + 1;
     let total = ctx.doc.rows.len();
@@ -130,7 +134,11 @@ pub(super) fn chart_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), 
         let mut c = ctx.canvas();
         let first = page_rows.first().map_or(0, |i| i + 1);
         let last = page_rows.last().map_or(0, |i| i + 1);
-        let heading = format!("Rigging chart — rows {first}–{last} of {total}");
+        let heading = if total == 0 {
+            "Rigging chart — no rows: the catalogue gave no rigging rows".to_string()
+        } else {
+            format!("Rigging chart — rows {first}–{last} of {total}")
+        };
         let baseline = ctx.top + layout.fonts.heading * MM_PER_PT * 0.95;
         c.text(
             ctx.left(),
@@ -182,7 +190,9 @@ fn draw_chart_notes(
         .filter(|(_, r)| r.verdict != Verdict::Pass)
         .map(|(i, r)| format!("{} ({})", i + 1, r.verdict.label()))
         .collect();
-    let line = if not_passing.is_empty() {
+    let line = if page_rows.is_empty() {
+        String::new()
+    } else if not_passing.is_empty() {
         "Every row on this page passes.".to_string()
     } else {
         format!(

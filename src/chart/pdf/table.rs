@@ -195,8 +195,9 @@ pub(crate) fn fit_cell(
     None
 }
 
-/// Greedy wrap of `text` at `sep`; the separator's non-space part (e.g. "+") ends the
-/// broken line so a reader sees the cell continues.
+/// Greedy wrap of `text` at `sep`, joining parts while the line fits squeezed to
+/// [`SQUEEZE_BEFORE_WRAP`]; the separator's non-space part (e.g. "+") ends a broken
+/// line so a reader sees the cell continues.
 fn wrap_at(text: &str, sep: &str, face: Face, font: f64, avail: f64, m: &Metrics) -> Vec<String> {
     let mark = sep.trim();
     let mut lines: Vec<String> = Vec::new();
@@ -207,7 +208,9 @@ fn wrap_at(text: &str, sep: &str, face: Face, font: f64, avail: f64, m: &Metrics
         } else {
             format!("{line}{sep}{part}")
         };
-        if line.is_empty() || m.width_mm(&candidate, face, font) <= avail {
+        // A joined line may be squeezed as much as a single-line cell.
+        let fits = m.width_mm(&candidate, face, font) <= avail * 100.0 / SQUEEZE_BEFORE_WRAP;
+        if line.is_empty() || fits {
             line = candidate;
         } else {
             let done = if mark.is_empty() {
