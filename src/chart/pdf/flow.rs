@@ -29,8 +29,7 @@ impl<'c, 'a> Flow<'c, 'a> {
             self.pages.push(self.ctx.canvas());
             self.y = self.ctx.top;
         }
-        let last = self.pages.len() - 1;
-        &mut self.pages[last]
+        self.pages_last()
     }
 
     pub(super) fn gap(&mut self, mm: f64) {
@@ -52,7 +51,11 @@ impl<'c, 'a> Flow<'c, 'a> {
         self.y += lh + 0.8;
     }
 
+    /// The page being filled.
     pub(super) fn pages_last(&mut self) -> &mut Canvas<'a> {
+        if self.pages.is_empty() {
+            self.pages.push(self.ctx.canvas());
+        }
         let last = self.pages.len() - 1;
         &mut self.pages[last]
     }
