@@ -100,12 +100,13 @@ impl Metrics {
             .find(|&c| !c.is_control() && f.glyph_index(c).is_none())
     }
 
-    /// Splits `text` into lines no wider than `width_mm`, breaking at spaces; a word
-    /// wider than the line stands alone on its line.
+    /// Splits `text` into lines no wider than `width_mm`, breaking at ASCII spaces
+    /// only (a no-break space U+00A0 holds words together); a word wider than the
+    /// line stands alone on its line.
     pub(crate) fn wrap(&self, text: &str, face: Face, size_pt: f64, width_mm: f64) -> Vec<String> {
         let mut lines = Vec::new();
         let mut line = String::new();
-        for word in text.split_whitespace() {
+        for word in text.split([' ', '\n', '\t']).filter(|w| !w.is_empty()) {
             let candidate = if line.is_empty() {
                 word.to_string()
             } else {

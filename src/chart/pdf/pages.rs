@@ -196,7 +196,7 @@ fn draw_chart_notes(
         "Every row on this page passes.".to_string()
     } else {
         format!(
-            "Not passing on this page: row {}. Reasons on page {reasons_page}.",
+            "Not passing on this page: row {}. Reasons on page\u{a0}{reasons_page}.",
             not_passing.join(", ")
         )
     };
