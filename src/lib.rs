@@ -6,6 +6,7 @@
 
 pub mod atmosphere;
 pub mod calibrate;
+pub mod chart;
 pub mod cli;
 pub mod descent;
 pub mod engine;

@@ -1,0 +1,404 @@
+//! The rigging chart as a PDF for the field handbook.
+//!
+//! [`render`] is pure: the same [`ChartDoc`] and [`Layout`] give the same bytes, with
+//! no clock, no randomness and no I/O. Pages, in order:
+//!
+//! 1. title page: system, environment envelope, acceptance criteria, summary,
+//!    provenance (every data and template file with its SHA-256), standard notes;
+//! 2. the chart: one line per rigging row, column headers repeated on every page,
+//!    rows that fail or are undecided shaded and marked, with the standard chart notes
+//!    under the table;
+//! 3. the reasons of every row that does not pass (omitted when all pass);
+//! 4. plots: impact-velocity percentile bands against temperature, and exceedance of
+//!    every row against mass (full range and close to the criterion);
+//! 5. the changes against a previous chart, when the model has them.
+//!
+//! Every page has a running header (title, system) and footer (provenance short form,
+//! "Page N of M"). Text is set in embedded, subset DejaVu Sans faces.
+//!
+//! Determinism: printpdf names fonts and images with a process-wide counter and
+//! writes a random document ID. Here fonts and images get fixed resource names, the
+//! document ID is derived from a SHA-256 of the model and layout, and the Info
+//! dictionary carries no dates.
+
+mod canvas;
+mod flow;
+mod pages;
+mod table;
+
+use std::collections::BTreeMap;
+
+use printpdf::{
+    Mm, ParsedFont, PdfDocument, PdfFont, PdfPage, PdfSaveOptions, RawImage, RawImageData,
+    RawImageFormat, XObject, XObjectId,
+};
+use sha2::{Digest, Sha256};
+
+use super::layout::{fill, Align, Layout, MM_PER_PT};
+use super::model::{hex, ChartDoc};
+use super::plots::{self, group_thousands, PlotError};
+use canvas::{Canvas, Face, Metrics, Rgb, TextRun};
+
+/// Version of this renderer, part of the document-ID hash.
+const RENDERER: &str = concat!("retrorig-pdf/", env!("CARGO_PKG_VERSION"));
+
+/// Why a chart could not be rendered.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RenderError {
+    /// An embedded font could not be used.
+    #[error("font: {0}")]
+    Font(String),
+    /// Some text uses a character the embedded fonts do not have.
+    #[error("character {ch:?} (U+{code:04X}) in \"{text}\" is not in DejaVu Sans; replace it", code = *ch as u32)]
+    MissingGlyph {
+        /// The character.
+        ch: char,
+        /// The text it appeared in.
+        text: String,
+    },
+    /// A chart cell does not fit its column even squeezed and wrapped.
+    #[error("row {row}: \"{text}\" does not fit column \"{column}\" ({width_mm} mm); widen it in chart-layout.json")]
+    CellTooWide {
+        /// Column title.
+        column: String,
+        /// 1-based row number.
+        row: usize,
+        /// The cell text.
+        text: String,
+        /// Column width, mm.
+        width_mm: f64,
+    },
+    /// The layout leaves too little room for something.
+    #[error("layout: {0}")]
+    DoesNotFit(String),
+    /// A plot could not be drawn.
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+    /// printpdf or lopdf reported a problem while writing the file.
+    #[error("PDF writer: {0}")]
+    Pdf(String),
+}
+
+/// Renders `doc` as PDF bytes using `layout`.
+///
+/// # Errors
+/// See [`RenderError`]; printpdf warnings are errors too, so a chart with a dropped
+/// glyph or broken resource is never written.
+pub fn render(doc: &ChartDoc, layout: &Layout) -> Result<Vec<u8>, RenderError> {
+    let metrics = Metrics::load().map_err(RenderError::Font)?;
+    let ctx = Ctx::new(doc, layout, &metrics);
+    let mut book = Book::default();
+    pages::title_pages(&ctx, &mut book);
+    pages::chart_pages(&ctx, &mut book)?;
+    pages::reason_pages(&ctx, &mut book);
+    pages::band_pages(&ctx, &mut book)?;
+    pages::exceedance_page(&ctx, &mut book)?;
+    pages::change_pages(&ctx, &mut book);
+    let pages = finish_pages(&ctx, book.pages)?;
+    write_pdf(doc, layout, pages, book.images)
+}
+
+/// Everything page builders share.
+struct Ctx<'a> {
+    doc: &'a ChartDoc,
+    layout: &'a Layout,
+    metrics: &'a Metrics,
+    values: BTreeMap<&'static str, String>,
+    /// Content area between running header and footer, mm from the top.
+    top: f64,
+    bottom: f64,
+}
+
+impl<'a> Ctx<'a> {
+    fn new(doc: &'a ChartDoc, layout: &'a Layout, metrics: &'a Metrics) -> Self {
+        let hf = layout.fonts.header_footer * MM_PER_PT;
+        let top = layout.margins.top + hf * 1.3 + 5.0;
+        let bottom = layout.page.height_mm - layout.margins.bottom - hf * 1.3 - 4.0;
+        Self {
+            doc,
+            layout,
+            metrics,
+            values: placeholder_values(doc),
+            top,
+            bottom,
+        }
+    }
+
+    fn left(&self) -> f64 {
+        self.layout.margins.left
+    }
+
+    fn width(&self) -> f64 {
+        self.layout.text_width_mm()
+    }
+
+    fn canvas(&self) -> Canvas<'a> {
+        Canvas::new(self.metrics, self.layout.page.height_mm)
+    }
+
+    fn fill(&self, text: &str) -> String {
+        fill(text, &self.values)
+    }
+}
+
+/// Trims a number to at most `decimals` digits, without trailing zeros.
+fn trim_number(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+fn placeholder_values(doc: &ChartDoc) -> BTreeMap<&'static str, String> {
+    let p = &doc.provenance;
+    let c = doc.exceedance_criterion;
+    BTreeMap::from([
+        ("title", doc.title.clone()),
+        ("system", doc.system_description.clone()),
+        ("tool_version", p.tool_version.clone()),
+        ("seed", p.seed.to_string()),
+        (
+            "cases",
+            group_thousands(p.cases_per_row_temperature as f64, 0),
+        ),
+        ("data_hash", p.short_data_hash()),
+        ("limit", trim_number(c.limit_mps, 3)),
+        ("max_percent", trim_number(c.max_fraction * 100.0, 3)),
+    ])
+}
+
+/// Pages and images built so far.
+#[derive(Default)]
+struct Book<'m> {
+    pages: Vec<Canvas<'m>>,
+    images: Vec<(XObjectId, RawImage)>,
+}
+
+impl<'m> Book<'m> {
+    fn add_image(&mut self, img: plots::RgbImage) -> XObjectId {
+        let id = XObjectId(format!("RRPLOT{:03}", self.images.len() + 1));
+        let raw = RawImage {
+            pixels: RawImageData::U8(img.pixels),
+            width: img.width as usize,
+            height: img.height as usize,
+            data_format: RawImageFormat::RGB8,
+            tag: Vec::new(),
+        };
+        self.images.push((id.clone(), raw));
+        id
+    }
+}
+
+// ---------------------------------------------------------------------------------
+// Running header and footer, and writing the file
+// ---------------------------------------------------------------------------------
+
+fn finish_pages(ctx: &Ctx<'_>, pages: Vec<Canvas<'_>>) -> Result<Vec<PdfPage>, RenderError> {
+    let total = pages.len();
+    let page = ctx.layout.page;
+    pages
+        .into_iter()
+        .enumerate()
+        .map(|(i, mut c)| {
+            running_texts(ctx, &mut c, i + 1, total);
+            let ops = c
+                .finish()
+                .map_err(|(ch, text)| RenderError::MissingGlyph { ch, text })?;
+            Ok(PdfPage::new(
+                Mm(page.width_mm as f32),
+                Mm(page.height_mm as f32),
+                ops,
+            ))
+        })
+        .collect()
+}
+
+fn running_texts(ctx: &Ctx<'_>, c: &mut Canvas<'_>, page: usize, pages: usize) {
+    let layout = ctx.layout;
+    let size = layout.fonts.header_footer;
+    let mut values = ctx.values.clone();
+    values.insert("page", page.to_string());
+    values.insert("pages", pages.to_string());
+    let lh = size * MM_PER_PT * 1.3;
+    let left = ctx.left();
+    let right = left + ctx.width();
+    let header_base = layout.margins.top + size * MM_PER_PT * 0.95;
+    let header = &layout.header;
+    pair(
+        ctx,
+        c,
+        header_base,
+        (&fill(&header.left, &values), Face::Bold),
+        &fill(&header.right, &values),
+    );
+    c.rule(
+        (left, layout.margins.top + lh + 1.0),
+        (right, layout.margins.top + lh + 1.0),
+        0.5,
+        Rgb::GREY,
+    );
+    let footer_base = layout.page.height_mm - layout.margins.bottom;
+    let rule_y = footer_base - lh - 0.6;
+    c.rule((left, rule_y), (right, rule_y), 0.5, Rgb::GREY);
+    let footer = &layout.footer;
+    pair(
+        ctx,
+        c,
+        footer_base,
+        (&fill(&footer.left, &values), Face::Regular),
+        &fill(&footer.right, &values),
+    );
+}
+
+/// Draws `left` flush left and `right` flush right on one baseline. When both do
+/// not fit, the longer one is shortened with "…" (the full texts are on the title
+/// page; page numbers are short and so survive).
+fn pair(
+    ctx: &Ctx<'_>,
+    c: &mut Canvas<'_>,
+    baseline: f64,
+    (left, left_face): (&str, Face),
+    right: &str,
+) {
+    let size = ctx.layout.fonts.header_footer;
+    let m = ctx.metrics;
+    let room = ctx.width() - 6.0;
+    let left_w = m.width_mm(left, left_face, size);
+    let right_w = m.width_mm(right, Face::Regular, size);
+    let (left_text, right_text) = if left_w + right_w <= room {
+        (left.to_string(), right.to_string())
+    } else if left_w >= right_w {
+        let keep = right_w.min(room / 2.0);
+        (
+            shorten(m, left, left_face, size, room - keep),
+            shorten(m, right, Face::Regular, size, keep),
+        )
+    } else {
+        let keep = left_w.min(room / 2.0);
+        (
+            shorten(m, left, left_face, size, keep),
+            shorten(m, right, Face::Regular, size, room - keep),
+        )
+    };
+    c.text(
+        ctx.left(),
+        baseline,
+        Align::Left,
+        &TextRun::new(&left_text, left_face, size),
+    );
+    c.text(
+        ctx.left() + ctx.width(),
+        baseline,
+        Align::Right,
+        &TextRun::new(&right_text, Face::Regular, size),
+    );
+}
+
+/// `text`, cut with "…" to fit `width_mm`.
+fn shorten(m: &Metrics, text: &str, face: Face, size: f64, width_mm: f64) -> String {
+    if m.width_mm(text, face, size) <= width_mm {
+        return text.to_string();
+    }
+    let mut chars: Vec<char> = text.chars().collect();
+    while !chars.is_empty() {
+        chars.pop();
+        let candidate: String = chars.iter().collect::<String>().trim_end().to_string() + "…";
+        if m.width_mm(&candidate, face, size) <= width_mm {
+            return candidate;
+        }
+    }
+    String::new()
+}
+
+fn write_pdf(
+    doc: &ChartDoc,
+    layout: &Layout,
+    pages: Vec<PdfPage>,
+    images: Vec<(XObjectId, RawImage)>,
+) -> Result<Vec<u8>, RenderError> {
+    let mut pdf = PdfDocument::new(&doc.title);
+    pdf.metadata.info.subject = doc.system_description.clone();
+    pdf.metadata.info.creator = doc.provenance.tool_version.clone();
+    pdf.metadata.info.producer = RENDERER.to_string();
+    for face in Face::ALL {
+        let mut font_warnings = Vec::new();
+        let parsed = ParsedFont::from_bytes(face.bytes(), 0, &mut font_warnings)
+            .ok_or_else(|| RenderError::Font(format!("{face:?} does not parse")))?;
+        pdf.resources
+            .fonts
+            .map
+            .insert(face.resource_id(), PdfFont::new(parsed));
+    }
+    for (id, image) in images {
+        pdf.resources.xobjects.map.insert(id, XObject::Image(image));
+    }
+    pdf.pages = pages;
+    let options = PdfSaveOptions {
+        optimize: true,
+        subset_fonts: true,
+        secure: true,
+        image_optimization: None,
+    };
+    let mut warnings = Vec::new();
+    let mut lo = pdf.to_lopdf_document(&options, &mut warnings);
+    if let Some(w) = warnings.first() {
+        return Err(RenderError::Pdf(format!(
+            "{} warning(s), first on page {}: {}",
+            warnings.len(),
+            w.page,
+            w.msg
+        )));
+    }
+    fix_metadata(&mut lo, &document_id(doc, layout))?;
+    lo.compress();
+    let mut bytes = Vec::new();
+    lo.save_to(&mut bytes)
+        .map_err(|e| RenderError::Pdf(format!("could not serialise: {e}")))?;
+    Ok(bytes)
+}
+
+/// 16 bytes naming this exact content: SHA-256 of the model, the layout and the
+/// renderer version.
+fn document_id(doc: &ChartDoc, layout: &Layout) -> Vec<u8> {
+    let mut h = Sha256::new();
+    h.update(RENDERER.as_bytes());
+    h.update(serde_json::to_vec(doc).unwrap_or_default());
+    h.update(format!("{layout:?}").as_bytes());
+    h.finalize()[..16].to_vec()
+}
+
+/// Replaces printpdf's random trailer ID with `id` and drops the Info entries that
+/// carry dates or nothing.
+fn fix_metadata(lo: &mut lopdf::Document, id: &[u8]) -> Result<(), RenderError> {
+    use lopdf::{Object, StringFormat};
+    let id_string = || Object::String(id.to_vec(), StringFormat::Hexadecimal);
+    lo.trailer
+        .set("ID", Object::Array(vec![id_string(), id_string()]));
+    let info_ref = lo
+        .trailer
+        .get(b"Info")
+        .and_then(Object::as_reference)
+        .map_err(|e| RenderError::Pdf(format!("no Info dictionary: {e}")))?;
+    let info = lo
+        .get_object_mut(info_ref)
+        .and_then(Object::as_dict_mut)
+        .map_err(|e| RenderError::Pdf(format!("bad Info dictionary: {e}")))?;
+    for key in [
+        "CreationDate",
+        "ModDate",
+        "GTS_PDFXVersion",
+        "Trapped",
+        "Identifier",
+        "Keywords",
+        "Author",
+    ] {
+        info.remove(key.as_bytes());
+    }
+    info.set(
+        "Keywords",
+        Object::string_literal(format!("retrorig; id {}", hex(id))),
+    );
+    Ok(())
+}
