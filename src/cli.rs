@@ -54,17 +54,19 @@ enum Command {
     Tune(TuneArgs),
     /// Measure the Monte Carlo throughput (sampling, model and statistics).
     Bench(BenchArgs),
+    /// Engineering studies: what drives impact velocity, and what to change.
+    Study(crate::study::cli::StudyArgs),
 }
 
 /// Options shared by every Monte Carlo command.
 #[derive(Args, Debug, Clone)]
-struct McArgs {
+pub(crate) struct McArgs {
     /// Number of landing cases per temperature (a whole number ≥ 1).
     #[arg(long, default_value_t = 100_000, value_parser = parse_cases)]
-    cases: u64,
+    pub(crate) cases: u64,
     /// Master seed: the same seed gives the same output whatever the thread count.
     #[arg(long, default_value_t = 1)]
-    seed: u64,
+    pub(crate) seed: u64,
     /// Sampling design.
     #[arg(long, value_enum, default_value_t = Design::Random)]
     sampling: Design,
@@ -74,7 +76,7 @@ struct McArgs {
 }
 
 impl McArgs {
-    fn plan(&self) -> RunPlan {
+    pub(crate) fn plan(&self) -> RunPlan {
         RunPlan {
             cases: self.cases,
             seed: self.seed,
@@ -86,21 +88,21 @@ impl McArgs {
 
 /// Options that pick and modify the variables.
 #[derive(Args, Debug, Clone)]
-struct ScenarioArgs {
+pub(crate) struct ScenarioArgs {
     /// A variables file to use instead of the embedded report defaults.
     #[arg(long, value_name = "FILE")]
     variables: Option<PathBuf>,
     /// Override one distribution: VAR.FIELD=VALUE, FIELD one of mean, sd, sd_scale
     /// (normal) or min, max, mean, sd_scale (uniform); VAR a key or symbol (M, L, tr, Rp/M…).
     #[arg(long = "set", value_name = "VAR.FIELD=VALUE")]
-    set: Vec<String>,
+    pub(crate) set: Vec<String>,
     /// Slope term of the sustainer equation: the corrected closing speed or the printed eq. 14.
     #[arg(long, value_enum, default_value_t = Eq14::Corrected)]
-    eq14: Eq14,
+    pub(crate) eq14: Eq14,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-enum Eq14 {
+pub(crate) enum Eq14 {
     Corrected,
     Printed,
 }
@@ -283,7 +285,7 @@ pub const PRESETS: [Preset; 6] = [
     },
 ];
 
-fn parse_system(s: &str) -> Result<Preset, String> {
+pub(crate) fn parse_system(s: &str) -> Result<Preset, String> {
     PRESETS
         .iter()
         .find(|p| p.name.eq_ignore_ascii_case(s.trim()))
@@ -310,7 +312,7 @@ fn parse_threads(s: &str) -> Result<usize, String> {
     }
 }
 
-fn parse_temperature(s: &str) -> Result<f64, String> {
+pub(crate) fn parse_temperature(s: &str) -> Result<f64, String> {
     match s.trim().parse::<f64>() {
         Ok(t) if (150.0..=400.0).contains(&t) => Ok(t),
         Ok(t) => Err(format!("{t} K is outside 150–400 K")),
@@ -362,10 +364,11 @@ pub fn run(args: impl IntoIterator<Item = std::ffi::OsString>) -> Result<(), Fai
         Command::Case(a) => cmd_case(a),
         Command::Tune(a) => cmd_tune(a),
         Command::Bench(a) => cmd_bench(a),
+        Command::Study(a) => crate::study::cli::run(a),
     }
 }
 
-fn load_scenario(a: &ScenarioArgs) -> Result<Scenario, Failure> {
+pub(crate) fn load_scenario(a: &ScenarioArgs) -> Result<Scenario, Failure> {
     let mut s = match &a.variables {
         None => Scenario::from_json(EMBEDDED_VARIABLES, "variables.json"),
         Some(p) => {
@@ -382,7 +385,7 @@ fn load_scenario(a: &ScenarioArgs) -> Result<Scenario, Failure> {
 }
 
 /// Set σ of the aggregate thrust ratios from a preset, keeping their means.
-fn apply_preset(s: &mut Scenario, p: &Preset) {
+pub(crate) fn apply_preset(s: &mut Scenario, p: &Preset) {
     for (v, sd) in [
         (Var::PrimaryThrust, p.primary_sigma_g),
         (Var::SustainerThrust, p.sustainer_sigma_g),
@@ -470,7 +473,7 @@ fn cmd_simulate(a: SimulateArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-fn to_json<T: Serialize>(v: &T) -> Result<String, Failure> {
+pub(crate) fn to_json<T: Serialize>(v: &T) -> Result<String, Failure> {
     serde_json::to_string_pretty(v).map_err(|e| Failure {
         code: 2,
         message: format!("could not write JSON: {e}"),

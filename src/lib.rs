@@ -12,4 +12,5 @@ pub mod descent;
 pub mod engine;
 pub mod sampling;
 pub mod stats;
+pub mod study;
 pub mod units;

@@ -106,6 +106,35 @@ impl Histogram {
         }
     }
 
+    /// Upper edge of the last bin (values at or above go to the overflow counter).
+    pub fn upper(&self) -> f64 {
+        self.lo + self.width * self.counts.len() as f64
+    }
+
+    /// Values recorded below the first bin or above the last.
+    pub fn outside(&self) -> u64 {
+        self.under + self.over
+    }
+
+    /// Counts in `bins` equal bins over `[lo, hi]` (for display): each fine bin goes
+    /// to the coarse bin holding its centre; fine bins outside `[lo, hi]` and the
+    /// under/overflow counters are left out.
+    pub fn rebin(&self, lo: f64, hi: f64, bins: usize) -> Vec<u64> {
+        let mut out = vec![0u64; bins];
+        if bins == 0 || !(hi > lo) {
+            return out;
+        }
+        let scale = bins as f64 / (hi - lo);
+        for (i, &c) in self.counts.iter().enumerate() {
+            let centre = self.lo + self.width * (i as f64 + 0.5);
+            let k = (centre - lo) * scale;
+            if c > 0 && k >= 0.0 && centre <= hi {
+                out[(k as usize).min(bins - 1)] += u64::from(c);
+            }
+        }
+        out
+    }
+
     /// Values at the given cumulative fractions (each in [0, 1], ascending), in one
     /// pass over the bins. The 0 and 1 fractions give the exact min and max.
     pub fn quantiles(&self, fractions: &[f64]) -> Vec<f64> {
@@ -449,6 +478,19 @@ mod tests {
         for (got, want) in [(q[1], 2.5), (q[2], 5.0), (q[3], 9.9)] {
             assert!((got - want).abs() <= 0.005 + 1e-3, "{got} vs {want}");
         }
+    }
+
+    #[test]
+    fn rebin_keeps_every_count_inside_the_range() {
+        let mut h = Histogram::new(0.0, 0.01, 1000);
+        for i in 0..1000 {
+            h.add(f64::from(i) / 100.0 + 0.005);
+        }
+        let coarse = h.rebin(0.0, 10.0, 4);
+        assert_eq!(coarse, vec![250, 250, 250, 250]);
+        assert_eq!(h.rebin(2.5, 5.0, 1), vec![250]);
+        assert_eq!(h.outside(), 0);
+        assert_eq!(h.upper(), 10.0);
     }
 
     #[test]

@@ -261,6 +261,9 @@ pub struct PlotSpec {
     pub series: Vec<Series>,
     /// Horizontal reference lines.
     pub reference_lines: Vec<ReferenceLine>,
+    /// Category names for a categorical x axis: name `i` labels x = `i` and other
+    /// ticks are blank. Empty for a numeric axis.
+    pub x_categories: Vec<String>,
 }
 
 impl PlotSpec {
@@ -277,7 +280,23 @@ impl PlotSpec {
             font_size: 10.0,
             series: Vec::new(),
             reference_lines: Vec::new(),
+            x_categories: Vec::new(),
         }
+    }
+
+    /// The label of x tick `v`: a category name at a whole index, or the number.
+    fn x_tick(&self, v: f64) -> String {
+        if self.x_categories.is_empty() {
+            return self.x_ticks.format(v);
+        }
+        let i = v.round();
+        if (v - i).abs() > 1e-6 || i < 0.0 {
+            return String::new();
+        }
+        self.x_categories
+            .get(i as usize)
+            .cloned()
+            .unwrap_or_default()
     }
 
     fn spec_error(&self, message: impl Into<String>) -> PlotError {
@@ -352,6 +371,57 @@ pub fn render_png(spec: &PlotSpec, width: u32, height: u32) -> Result<Vec<u8>, P
     let svg = render_svg(spec, width, height)?;
     let pixmap = rasterize(&svg, 1.0)?;
     pixmap
+        .encode_png()
+        .map_err(|e| PlotError::Raster(format!("PNG encoding failed: {e}")))
+}
+
+/// Draws several specs as one SVG: a grid of `cols` columns of `panel_w` × `panel_h`
+/// panels, filled row by row (a multi-panel figure such as the report's Figure 8).
+///
+/// # Errors
+/// As [`render_svg`], for the first panel that fails.
+pub fn render_panels_svg(
+    specs: &[PlotSpec],
+    cols: u32,
+    panel_w: u32,
+    panel_h: u32,
+) -> Result<String, PlotError> {
+    register_fonts()?;
+    let first = specs
+        .first()
+        .ok_or_else(|| PlotError::Raster("no panels to draw".into()))?;
+    if panel_w < 50 || panel_h < 50 || cols == 0 {
+        return Err(first.spec_error(format!("panel {panel_w} × {panel_h} is too small")));
+    }
+    let cols = cols.min(specs.len() as u32);
+    let rows = (specs.len() as u32).div_ceil(cols);
+    let mut svg = String::new();
+    {
+        let root =
+            SVGBackend::with_string(&mut svg, (cols * panel_w, rows * panel_h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| first.draw_error(e))?;
+        let areas = root.split_evenly((rows as usize, cols as usize));
+        for (spec, area) in specs.iter().zip(&areas) {
+            let (x_range, y_range) = ranges(spec)?;
+            draw(spec, area, x_range, y_range)?;
+        }
+        root.present().map_err(|e| first.draw_error(e))?;
+    }
+    Ok(svg)
+}
+
+/// [`render_panels_svg`] rasterised to PNG bytes.
+///
+/// # Errors
+/// As [`render_panels_svg`] and [`rasterize`].
+pub fn render_panels_png(
+    specs: &[PlotSpec],
+    cols: u32,
+    panel_w: u32,
+    panel_h: u32,
+) -> Result<Vec<u8>, PlotError> {
+    let svg = render_panels_svg(specs, cols, panel_w, panel_h)?;
+    rasterize(&svg, 1.0)?
         .encode_png()
         .map_err(|e| PlotError::Raster(format!("PNG encoding failed: {e}")))
 }
@@ -616,7 +686,7 @@ fn draw<DB: DrawingBackend>(
     let mut chart = builder
         .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
         .map_err(|e| spec.draw_error(e))?;
-    let x_fmt = |v: &f64| spec.x_ticks.format(*v);
+    let x_fmt = |v: &f64| spec.x_tick(*v);
     let y_fmt = |v: &f64| spec.y_ticks.format(*v);
     chart
         .configure_mesh()
@@ -626,7 +696,11 @@ fn draw<DB: DrawingBackend>(
         .axis_desc_style(text_style(fs * 1.05, false))
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&y_fmt)
-        .x_labels(8)
+        .x_labels(if spec.x_categories.is_empty() {
+            8
+        } else {
+            spec.x_categories.len() + 1
+        })
         .y_labels(8)
         .light_line_style(RGBColor(235, 235, 235))
         .bold_line_style(RGBColor(200, 200, 200))
@@ -966,76 +1040,111 @@ pub fn temperature_band_plots(doc: &ChartDoc, font_size: f64) -> Vec<PlotSpec> {
 }
 
 fn band_plot(band: &TemperatureBand, limit: f64, font_size: f64) -> PlotSpec {
-    let mut spec = PlotSpec::new(&band.label, "Ground temperature, K", "Impact velocity, m/s");
-    spec.font_size = font_size;
+    let points: Vec<PercentilePoint> = band
+        .points
+        .iter()
+        .map(|p| PercentilePoint {
+            x: p.temperature_k,
+            p0: p.p0,
+            p2_5: p.p2_5,
+            p25: p.p25,
+            p50: p.p50,
+            p75: p.p75,
+            p97_5: p.p97_5,
+            p100: p.p100,
+        })
+        .collect();
+    let mut spec = percentile_band_plot(
+        &band.label,
+        "Ground temperature, K",
+        "Impact velocity, m/s",
+        &points,
+        font_size,
+    );
     spec.x_ticks = TickFormat {
         decimals: 0,
         ..TickFormat::default()
     };
-    let pts = &band.points;
-    let blue = PALETTE[0];
-    let line = |points: Vec<(f64, f64)>, width: f64, dashed: bool| Shape::Line {
-        points,
-        width,
-        dashed,
-    };
-    spec.series = vec![
-        Series {
-            label: Some("2.5–97.5 %".into()),
-            color: blue,
-            shape: Shape::Band {
-                points: pts
-                    .iter()
-                    .map(|p| (p.temperature_k, p.p2_5, p.p97_5))
-                    .collect(),
-                opacity: 0.18,
-            },
-        },
-        Series {
-            label: Some("25–75 %".into()),
-            color: blue,
-            shape: Shape::Band {
-                points: pts
-                    .iter()
-                    .map(|p| (p.temperature_k, p.p25, p.p75))
-                    .collect(),
-                opacity: 0.40,
-            },
-        },
-        Series {
-            label: Some("median".into()),
-            color: blue,
-            shape: line(
-                pts.iter().map(|p| (p.temperature_k, p.p50)).collect(),
-                font_size * 0.22,
-                false,
-            ),
-        },
-        Series {
-            label: Some("min / max".into()),
-            color: Rgb(90, 90, 90),
-            shape: line(
-                pts.iter().map(|p| (p.temperature_k, p.p100)).collect(),
-                font_size * 0.12,
-                true,
-            ),
-        },
-        Series {
-            label: None,
-            color: Rgb(90, 90, 90),
-            shape: line(
-                pts.iter().map(|p| (p.temperature_k, p.p0)).collect(),
-                font_size * 0.12,
-                true,
-            ),
-        },
-    ];
     spec.reference_lines = vec![ReferenceLine {
         y: limit,
         label: format!("limit {limit} m/s"),
         color: Rgb(200, 0, 0),
         dashed: false,
     }];
+    spec
+}
+
+/// Percentiles of one quantity at one abscissa (temperature, mass, scale factor…).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PercentilePoint {
+    /// Abscissa.
+    pub x: f64,
+    /// Smallest value.
+    pub p0: f64,
+    /// 2.5th percentile.
+    pub p2_5: f64,
+    /// 25th percentile.
+    pub p25: f64,
+    /// Median.
+    pub p50: f64,
+    /// 75th percentile.
+    pub p75: f64,
+    /// 97.5th percentile.
+    pub p97_5: f64,
+    /// Largest value.
+    pub p100: f64,
+}
+
+/// The band chart of percentiles against x: the 2.5–97.5 % band, the interquartile
+/// band, the median and the extremes (dashed). Add reference lines and ranges after.
+pub fn percentile_band_plot(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    pts: &[PercentilePoint],
+    font_size: f64,
+) -> PlotSpec {
+    let mut spec = PlotSpec::new(title, x_label, y_label);
+    spec.font_size = font_size;
+    let blue = PALETTE[0];
+    let line = |f: fn(&PercentilePoint) -> f64, width: f64, dashed: bool| Shape::Line {
+        points: pts.iter().map(|p| (p.x, f(p))).collect(),
+        width,
+        dashed,
+    };
+    let band =
+        |lo: fn(&PercentilePoint) -> f64, hi: fn(&PercentilePoint) -> f64, opacity| Shape::Band {
+            points: pts.iter().map(|p| (p.x, lo(p), hi(p))).collect(),
+            opacity,
+        };
+    let grey = Rgb(90, 90, 90);
+    spec.series = vec![
+        Series {
+            label: Some("2.5–97.5 %".into()),
+            color: blue,
+            shape: band(|p| p.p2_5, |p| p.p97_5, 0.18),
+        },
+        Series {
+            label: Some("25–75 %".into()),
+            color: blue,
+            shape: band(|p| p.p25, |p| p.p75, 0.40),
+        },
+        Series {
+            label: Some("median".into()),
+            color: blue,
+            shape: line(|p| p.p50, font_size * 0.22, false),
+        },
+        Series {
+            label: Some("min / max".into()),
+            color: grey,
+            shape: line(|p| p.p100, font_size * 0.12, true),
+        },
+        Series {
+            label: None,
+            color: grey,
+            shape: line(|p| p.p0, font_size * 0.12, true),
+        },
+    ];
     spec
 }
 

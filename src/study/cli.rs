@@ -1,0 +1,350 @@
+//! `retrorig study <kind>`: flags parsed and checked here, turned into scenarios and a
+//! [`Budget`], the study run, and its [`Report`] printed as text, JSON or CSV, with the
+//! figure written to `--plot FILE` (PNG or SVG by extension). Only this module touches
+//! stdout and the file system.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Subcommand};
+
+use super::histogram::histogram_study;
+use super::min_mass::{min_mass_study, MinMassSystem};
+use super::sensitivity::sensitivity_study;
+use super::temperature::{default_grid, temperature_study};
+use super::vary::{vary_study, Sweep};
+use super::{Budget, Report};
+use crate::chart::plots::{render_panels_png, render_panels_svg};
+use crate::cli::{
+    apply_preset, load_scenario, parse_system, parse_temperature, to_json, Failure, McArgs, Preset,
+    ScenarioArgs, PRESETS,
+};
+use crate::sampling::Scenario;
+
+/// Engineering studies: what drives impact velocity, and what to change.
+#[derive(Args, Debug)]
+pub struct StudyArgs {
+    #[command(subcommand)]
+    kind: Kind,
+}
+
+#[derive(Subcommand, Debug)]
+enum Kind {
+    /// Vi percentiles and exceedance against ambient temperature (report Figures 9–12).
+    Temperature(Common),
+    /// Vi percentiles and P(Vi > 3.0), P(Vi > 3.5) against system minimum mass (Figure 7).
+    MinMass(MinMassArgs),
+    /// Rank correlations and Sobol indices of the 14 variables; what drives P(Vi > 3.5).
+    /// `--cases` is the number of rows of each of the samples A and B (16 model runs a row).
+    Sensitivity(SensitivityArgs),
+    /// Sweep one distribution parameter, e.g. --set-range M.sd_scale=1:1.5:6.
+    Vary(VaryArgs),
+    /// Histograms and moments of M, Rp/M, V2, H2, Vi and ti (report Figure 8).
+    Histogram(HistogramArgs),
+}
+
+/// Options every study takes.
+#[derive(Args, Debug)]
+struct Common {
+    /// Print JSON instead of the table.
+    #[arg(long, conflicts_with = "csv")]
+    json: bool,
+    /// Print the table as CSV.
+    #[arg(long)]
+    csv: bool,
+    /// Write the figure to FILE: PNG or SVG by extension.
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+    /// The report's aggregate systems I–VI (comma-separated or repeated; default I, or
+    /// all six for min-mass).
+    #[arg(long, value_parser = parse_system, value_delimiter = ',')]
+    system: Vec<Preset>,
+    /// Ambient temperatures, K (comma-separated, each 150–400; each study has a default).
+    #[arg(long, value_delimiter = ',', value_parser = parse_temperature)]
+    temperature: Vec<f64>,
+    /// Double the cases until the 95 % interval of P(Vi > 3.5) is narrower than this
+    /// many percentage points (temperature, min-mass, vary).
+    #[arg(long, value_name = "PP", value_parser = parse_precision)]
+    precision: Option<f64>,
+    /// Cap on the cases of one run when --precision doubles them.
+    #[arg(long, default_value_t = 1 << 24, value_parser = parse_max_cases)]
+    max_cases: u64,
+    #[command(flatten)]
+    mc: McArgs,
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+}
+
+#[derive(Args, Debug)]
+struct MinMassArgs {
+    /// The honest way: the chart rows above each Msm, each with its own rig.
+    #[arg(long)]
+    honest: bool,
+    #[command(flatten)]
+    common: Common,
+}
+
+#[derive(Args, Debug)]
+struct SensitivityArgs {
+    /// Bootstrap resamples for the 95 % intervals of the indices.
+    #[arg(long, default_value_t = 200, value_parser = parse_bootstrap)]
+    bootstrap: usize,
+    #[command(flatten)]
+    common: Common,
+}
+
+#[derive(Args, Debug)]
+struct VaryArgs {
+    /// The sweep: VAR.FIELD=FROM:TO:STEPS, FIELD one of mean, sd, sd_scale, min, max
+    /// (as --set), e.g. M.sd_scale=1:1.5:6 or L.sd_scale=1:2:5.
+    #[arg(long, value_name = "VAR.FIELD=FROM:TO:STEPS")]
+    set_range: String,
+    #[command(flatten)]
+    common: Common,
+}
+
+#[derive(Args, Debug)]
+struct HistogramArgs {
+    /// Bins per histogram.
+    #[arg(long, default_value_t = 40, value_parser = parse_bins)]
+    bins: usize,
+    #[command(flatten)]
+    common: Common,
+}
+
+fn parse_precision(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(p) if p > 0.0 && p <= 100.0 => Ok(p),
+        _ => Err(format!(
+            "`{s}` is not a precision: percentage points, above 0 and at most 100"
+        )),
+    }
+}
+
+fn whole_in(s: &str, lo: u64, hi: u64, what: &str) -> Result<u64, String> {
+    match s.trim().parse::<u64>() {
+        Ok(n) if (lo..=hi).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "`{s}` is not {what}: a whole number from {lo} to {hi}"
+        )),
+    }
+}
+
+fn parse_max_cases(s: &str) -> Result<u64, String> {
+    whole_in(s, 1, u64::from(u32::MAX), "a case count")
+}
+
+fn parse_bootstrap(s: &str) -> Result<usize, String> {
+    whole_in(s, 10, 10_000, "a number of resamples").map(|n| n as usize)
+}
+
+fn parse_bins(s: &str) -> Result<usize, String> {
+    whole_in(s, 2, 500, "a number of bins").map(|n| n as usize)
+}
+
+/// Run one study.
+///
+/// # Errors
+/// Exit code 2 with a one-line message naming the flag for bad input; the message of a
+/// file that cannot be written.
+pub fn run(args: StudyArgs) -> Result<(), Failure> {
+    match args.kind {
+        Kind::Temperature(c) => {
+            let systems = systems(&c, &[PRESETS[0]])?;
+            let temps = temperatures(&c, &default_grid());
+            let budget = budget(&c, true)?;
+            emit(&temperature_study(&systems, &temps, &budget), &c)
+        }
+        Kind::MinMass(a) => run_min_mass(a),
+        Kind::Sensitivity(a) => {
+            let c = &a.common;
+            let scenario = one_system(c, "sensitivity")?;
+            let t = one_temperature(c, 233.0, "sensitivity")?;
+            let budget = budget(c, false)?;
+            emit(&sensitivity_study(&scenario, t, &budget, a.bootstrap), c)
+        }
+        Kind::Vary(a) => {
+            let c = &a.common;
+            let scenario = one_system(c, "vary")?;
+            let sweep = Sweep::parse(&a.set_range, &scenario).map_err(|e| Failure::usage(e.0))?;
+            let temps = temperatures(c, &[233.0, 311.0]);
+            let budget = budget(c, true)?;
+            let study =
+                vary_study(&scenario, &sweep, &temps, &budget).map_err(|e| Failure::usage(e.0))?;
+            emit(&study, c)
+        }
+        Kind::Histogram(a) => {
+            let c = &a.common;
+            let scenario = one_system(c, "histogram")?;
+            let t = one_temperature(c, 288.0, "histogram")?;
+            let budget = budget(c, false)?;
+            emit(&histogram_study(&scenario, t, &budget, a.bins), c)
+        }
+    }
+}
+
+fn run_min_mass(a: MinMassArgs) -> Result<(), Failure> {
+    let c = &a.common;
+    if a.honest {
+        return Err(Failure::usage(
+            "--honest: needs per-row validation of the chart rows (crate::validate), not yet in this build; the report's way runs without --honest",
+        ));
+    }
+    let systems: Vec<MinMassSystem> = systems(c, &PRESETS)?
+        .into_iter()
+        .zip(chosen(c, &PRESETS))
+        .map(|((_, scenario), p)| MinMassSystem {
+            name: p.name.to_string(),
+            min_mass_kg: p.min_mass_kg,
+            scenario,
+        })
+        .collect();
+    let temps = temperatures(c, &[233.0, 260.0, 288.0, 311.0]);
+    let budget = budget(c, true)?;
+    emit(&min_mass_study(&systems, &temps, &budget), c)
+}
+
+/// The systems asked for, or `default`.
+fn chosen(c: &Common, default: &[Preset]) -> Vec<Preset> {
+    if c.system.is_empty() {
+        default.to_vec()
+    } else {
+        c.system.clone()
+    }
+}
+
+/// One scenario per chosen system: the variables (file or embedded), the preset's σ
+/// of the thrust ratios, then every `--set` (so an override wins over the preset).
+fn systems(c: &Common, default: &[Preset]) -> Result<Vec<(String, Scenario)>, Failure> {
+    let mut base_args = c.scenario.clone();
+    base_args.set.clear();
+    let base = load_scenario(&base_args)?;
+    chosen(c, default)
+        .iter()
+        .map(|p| {
+            let mut s = base.clone();
+            apply_preset(&mut s, p);
+            for o in &c.scenario.set {
+                s.apply_override(o).map_err(|e| Failure::usage(e.0))?;
+            }
+            Ok((format!("system {}", p.name), s))
+        })
+        .collect()
+}
+
+fn one_system(c: &Common, study: &str) -> Result<Scenario, Failure> {
+    if c.system.len() > 1 {
+        return Err(Failure::usage(format!(
+            "--system: `study {study}` takes one system (got {})",
+            c.system.len()
+        )));
+    }
+    let mut all = systems(c, &[PRESETS[0]])?;
+    Ok(all.remove(0).1)
+}
+
+fn temperatures(c: &Common, default: &[f64]) -> Vec<f64> {
+    if c.temperature.is_empty() {
+        default.to_vec()
+    } else {
+        c.temperature.clone()
+    }
+}
+
+fn one_temperature(c: &Common, default: f64, study: &str) -> Result<f64, Failure> {
+    match c.temperature.as_slice() {
+        [] => Ok(default),
+        [t] => Ok(*t),
+        many => Err(Failure::usage(format!(
+            "--temperature: `study {study}` takes one temperature (got {})",
+            many.len()
+        ))),
+    }
+}
+
+/// The budget from the flags; `--precision` only where `precise` studies use it.
+fn budget(c: &Common, precise: bool) -> Result<Budget, Failure> {
+    if c.precision.is_some() && !precise {
+        return Err(Failure::usage(
+            "--precision: applies to the temperature, min-mass and vary studies; raise --cases here",
+        ));
+    }
+    plot_format(c)?;
+    let plan = c.mc.plan();
+    Ok(Budget {
+        plan,
+        precision_pp: c.precision,
+        max_cases: c.max_cases.max(plan.cases),
+        slope_form: c.scenario.eq14.into(),
+    })
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum PlotFormat {
+    Png,
+    Svg,
+}
+
+fn plot_format(c: &Common) -> Result<Option<PlotFormat>, Failure> {
+    let Some(p) = &c.plot else { return Ok(None) };
+    let ext = p
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("png") => Ok(Some(PlotFormat::Png)),
+        Some("svg") => Ok(Some(PlotFormat::Svg)),
+        _ => Err(Failure::usage(format!(
+            "--plot {}: the file name must end in .png or .svg",
+            p.display()
+        ))),
+    }
+}
+
+/// Print the report and write its figure.
+fn emit(report: &impl Report, c: &Common) -> Result<(), Failure> {
+    if let (Some(path), Some(format)) = (&c.plot, plot_format(c)?) {
+        write_plot(report, path, format)?;
+    }
+    if c.json {
+        println!("{}", to_json(report)?);
+    } else if c.csv {
+        print!("{}", csv_text(report)?);
+    } else {
+        print!("{}", report.text());
+    }
+    Ok(())
+}
+
+fn csv_text(report: &impl Report) -> Result<String, Failure> {
+    let t = report.table();
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let fail = |e: &dyn std::fmt::Display| Failure {
+        code: 2,
+        message: format!("could not write CSV: {e}"),
+    };
+    w.write_record(&t.header).map_err(|e| fail(&e))?;
+    for r in &t.rows {
+        w.write_record(r).map_err(|e| fail(&e))?;
+    }
+    let bytes = w.into_inner().map_err(|e| fail(&e))?;
+    String::from_utf8(bytes).map_err(|e| fail(&e))
+}
+
+/// Render the panels and write them through a temporary file, renamed into place.
+fn write_plot(report: &impl Report, path: &Path, format: PlotFormat) -> Result<(), Failure> {
+    let specs = report.plots();
+    let (w, h) = report.panel_size();
+    let cols = report.plot_columns();
+    let fail = |m: String| Failure {
+        code: 2,
+        message: format!("--plot {}: {m}", path.display()),
+    };
+    let bytes = match format {
+        PlotFormat::Png => render_panels_png(&specs, cols, w, h),
+        PlotFormat::Svg => render_panels_svg(&specs, cols, w, h).map(String::into_bytes),
+    }
+    .map_err(|e| fail(e.to_string()))?;
+    let tmp = path.with_extension("part");
+    std::fs::write(&tmp, bytes).map_err(|e| fail(format!("could not write: {e}")))?;
+    std::fs::rename(&tmp, path).map_err(|e| fail(format!("could not write: {e}")))
+}

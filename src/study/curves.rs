@@ -1,0 +1,240 @@
+//! The shape three studies share: impact-velocity percentiles and exceedance along
+//! one abscissa (temperature, system minimum mass, or a swept parameter), one curve
+//! per system or temperature. One report type draws them all: per curve, a band chart
+//! of the percentiles and a chart of P(Vi > 3.0) and P(Vi > 3.5) with 95 % whiskers.
+
+use serde::Serialize;
+
+use super::{num, pct_ci, Report, Table, ViPoint, LIMITS, TAIL_LIMIT};
+use crate::chart::plots::{
+    percentile_band_plot, ErrorPoint, PercentilePoint, PlotSpec, ReferenceLine, Rgb, Series, Shape,
+    TickFormat, MARKERS, PALETTE,
+};
+
+/// One point of a curve.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CurvePoint {
+    /// Abscissa (see [`CurveStudy::x_name`]).
+    pub x: f64,
+    /// Ambient temperature of the run, K.
+    pub temperature_k: f64,
+    /// Impact velocity statistics.
+    #[serde(flatten)]
+    pub vi: ViPoint,
+}
+
+/// One curve: a system, or one temperature.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Curve {
+    /// Legend and panel title, e.g. "system I" or "233 K".
+    pub label: String,
+    /// Points in abscissa order.
+    pub points: Vec<CurvePoint>,
+}
+
+/// Percentiles and exceedance along one abscissa.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CurveStudy {
+    /// Study name (`temperature`, `min-mass`, `vary`).
+    pub study: &'static str,
+    /// What was run, in words.
+    pub description: String,
+    /// Name of the abscissa, with unit.
+    pub x_name: String,
+    /// Decimals to print the abscissa with.
+    #[serde(skip)]
+    pub x_decimals: usize,
+    /// Master seed.
+    pub seed: u64,
+    /// Precision target on the 95 % interval of P(Vi > 3.5), percentage points.
+    pub precision_pp: Option<f64>,
+    /// The curves.
+    pub curves: Vec<Curve>,
+    /// Extra notes printed after the table.
+    pub notes: Vec<String>,
+}
+
+impl CurveStudy {
+    fn points(&self) -> impl Iterator<Item = (&Curve, &CurvePoint)> {
+        self.curves
+            .iter()
+            .flat_map(|c| c.points.iter().map(move |p| (c, p)))
+    }
+
+    fn band_panel(&self, c: &Curve, y_max: f64) -> PlotSpec {
+        let pts: Vec<PercentilePoint> = c
+            .points
+            .iter()
+            .map(|p| PercentilePoint {
+                x: p.x,
+                p0: p.vi.p0,
+                p2_5: p.vi.p2_5,
+                p25: p.vi.p25,
+                p50: p.vi.p50,
+                p75: p.vi.p75,
+                p97_5: p.vi.p97_5,
+                p100: p.vi.p100,
+            })
+            .collect();
+        let mut spec = percentile_band_plot(
+            &format!("Impact velocity — {}", c.label),
+            &self.x_name,
+            "Impact velocity Vi, m/s",
+            &pts,
+            13.0,
+        );
+        spec.x_ticks = ticks(self.x_decimals);
+        let y_min = pts.iter().map(|p| p.p0).fold(0.0, f64::min);
+        spec.y_range = Some((y_min, y_max));
+        spec.reference_lines = vec![ReferenceLine {
+            y: TAIL_LIMIT,
+            label: format!("{TAIL_LIMIT} m/s"),
+            color: Rgb(200, 0, 0),
+            dashed: false,
+        }];
+        spec
+    }
+
+    fn exceedance_panel(&self, c: &Curve) -> PlotSpec {
+        let mut spec = PlotSpec::new(
+            &format!("Landings above the limits — {}", c.label),
+            &self.x_name,
+            "P(Vi > limit), % (95 % interval)",
+        );
+        spec.font_size = 13.0;
+        spec.x_ticks = ticks(self.x_decimals);
+        spec.y_ticks = TickFormat {
+            decimals: 1,
+            ..TickFormat::default()
+        };
+        for (k, &limit) in LIMITS.iter().enumerate() {
+            let points: Vec<ErrorPoint> = c
+                .points
+                .iter()
+                .filter_map(|p| p.vi.above(limit).map(|e| (p.x, e)))
+                .map(|(x, e)| ErrorPoint {
+                    x,
+                    y: 100.0 * e.fraction,
+                    low: 100.0 * e.ci95[0],
+                    high: 100.0 * e.ci95[1],
+                })
+                .collect();
+            let color = PALETTE[(k + 1) % PALETTE.len()];
+            spec.series.push(Series {
+                label: None,
+                color,
+                shape: Shape::Line {
+                    points: points.iter().map(|p| (p.x, p.y)).collect(),
+                    width: 1.5,
+                    dashed: false,
+                },
+            });
+            spec.series.push(Series {
+                label: Some(format!("Vi > {limit} m/s")),
+                color,
+                shape: Shape::ErrorBars {
+                    points,
+                    marker: MARKERS[k % MARKERS.len()],
+                    size: 4.0,
+                },
+            });
+        }
+        let top = self
+            .points()
+            .filter_map(|(_, p)| p.vi.exceedance.first().map(|e| 100.0 * e.ci95[1]))
+            .fold(1.0, f64::max);
+        spec.y_range = Some((0.0, top * 1.1));
+        spec
+    }
+}
+
+fn ticks(decimals: usize) -> TickFormat {
+    TickFormat {
+        decimals,
+        ..TickFormat::default()
+    }
+}
+
+impl Report for CurveStudy {
+    fn heading(&self) -> Vec<String> {
+        let cases: Vec<u64> = self.points().map(|(_, p)| p.vi.cases).collect();
+        let (lo, hi) = (
+            cases.iter().min().copied().unwrap_or(0),
+            cases.iter().max().copied().unwrap_or(0),
+        );
+        let per_run = if lo == hi {
+            format!("{lo} cases per run")
+        } else {
+            format!("{lo}–{hi} cases per run")
+        };
+        let precision = self.precision_pp.map_or(String::new(), |p| {
+            format!(", doubled until the 95 % interval of P(Vi > {TAIL_LIMIT}) is under {p} pp")
+        });
+        vec![
+            format!("study {}: {}", self.study, self.description),
+            format!("{per_run} (seed {}){precision}.", self.seed),
+            "Vi in m/s; ± is the standard error of the mean; P(Vi > limit) in % with its 95 % Wilson interval.".into(),
+        ]
+    }
+
+    fn table(&self) -> Table {
+        let mut t = Table::new(&[
+            "curve",
+            &self.x_name,
+            "T K",
+            "cases",
+            "mean ± se",
+            "min",
+            "p2.5",
+            "p25",
+            "p50",
+            "p75",
+            "p97.5",
+            "max",
+            "P(Vi>3.0) %",
+            "P(Vi>3.5) %",
+        ]);
+        for (c, p) in self.points() {
+            let v = &p.vi;
+            let mut row = vec![
+                c.label.clone(),
+                num(p.x, self.x_decimals),
+                num(p.temperature_k, 0),
+                v.cases.to_string(),
+                format!("{:.3} ± {:.4}", v.mean, v.mean_se),
+            ];
+            row.extend(
+                [v.p0, v.p2_5, v.p25, v.p50, v.p75, v.p97_5, v.p100]
+                    .iter()
+                    .map(|&x| num(x, 3)),
+            );
+            row.extend(
+                LIMITS
+                    .iter()
+                    .map(|&l| v.above(l).map_or("—".to_string(), pct_ci)),
+            );
+            t.rows.push(row);
+        }
+        t
+    }
+
+    fn notes(&self) -> Vec<String> {
+        self.notes.clone()
+    }
+
+    fn plots(&self) -> Vec<PlotSpec> {
+        let y_max = self
+            .points()
+            .map(|(_, p)| p.vi.p100)
+            .fold(TAIL_LIMIT, f64::max)
+            * 1.08;
+        self.curves
+            .iter()
+            .flat_map(|c| [self.band_panel(c, y_max), self.exceedance_panel(c)])
+            .collect()
+    }
+
+    fn plot_columns(&self) -> u32 {
+        2
+    }
+}

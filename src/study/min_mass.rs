@@ -1,0 +1,139 @@
+//! `study min-mass`: impact-velocity percentiles and the fractions above 3.0 and
+//! 3.5 m/s against the system minimum mass Msm (the report's Figure 7 and Table 13
+//! layout), one curve per temperature.
+//!
+//! Two ways:
+//! - the report's way ([`min_mass_study`]): one aggregate scenario per Msm, whose σ of
+//!   Rp/M and Rs/M stand for every class at or above it (the presets I–VI);
+//! - the honest way ([`honest_min_mass_study`]): every chart row at or above Msm with
+//!   its own rig, through [`RowScenarios`]; a point is the worst of those rows (the
+//!   highest P(Vi > 3.5)), since every row of a chart must hold on its own.
+
+use super::curves::{Curve, CurvePoint, CurveStudy};
+use super::{vi_point, Budget, ViPoint, TAIL_LIMIT};
+use crate::sampling::Scenario;
+
+/// One system of the report's way: its name, Msm (kg) and aggregate scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MinMassSystem {
+    /// Name, e.g. "I".
+    pub name: String,
+    /// System minimum mass, kg.
+    pub min_mass_kg: f64,
+    /// Aggregate scenario with the thrust-ratio σ for this Msm.
+    pub scenario: Scenario,
+}
+
+/// The report's way: one curve per temperature, x = Msm.
+pub fn min_mass_study(
+    systems: &[MinMassSystem],
+    temperatures_k: &[f64],
+    budget: &Budget,
+) -> CurveStudy {
+    let curves = per_temperature(temperatures_k, |t| {
+        systems
+            .iter()
+            .map(|s| (s.min_mass_kg, vi_point(&s.scenario, t, budget)))
+            .collect()
+    });
+    let names: Vec<&str> = systems.iter().map(|s| s.name.as_str()).collect();
+    study(
+        format!(
+            "the report's way: aggregate σ presets of systems {} against system minimum mass (Figure 7, Table 13)",
+            names.join(", ")
+        ),
+        curves,
+        budget,
+    )
+}
+
+/// Chart rows, each with its own rig, by minimum mass: the boundary the honest way
+/// needs from the catalogue, solver and per-row validation.
+pub trait RowScenarios {
+    /// Every chart row whose masses lie at or above `min_mass_kg`, as (label, scenario).
+    ///
+    /// # Errors
+    /// A one-line message if the rows cannot be built.
+    fn rows_at_or_above(&self, min_mass_kg: f64) -> Result<Vec<(String, Scenario)>, String>;
+}
+
+/// The honest way: at each Msm, every chart row at or above it is run with its own
+/// rig, and the point is the worst row (highest P(Vi > 3.5)); its label is in the notes.
+///
+/// # Errors
+/// The first error of `rows`, or a message if an Msm has no rows above it.
+pub fn honest_min_mass_study(
+    rows: &dyn RowScenarios,
+    min_masses_kg: &[f64],
+    temperatures_k: &[f64],
+    budget: &Budget,
+) -> Result<CurveStudy, String> {
+    let mut row_sets = Vec::new();
+    for &m in min_masses_kg {
+        let set = rows.rows_at_or_above(m)?;
+        if set.is_empty() {
+            return Err(format!("no chart row lies at or above {m} kg"));
+        }
+        row_sets.push((m, set));
+    }
+    let mut notes = Vec::new();
+    let curves = per_temperature(temperatures_k, |t| {
+        row_sets
+            .iter()
+            .filter_map(|(m, set)| {
+                let (label, worst) = worst_row(set, t, budget)?;
+                notes.push(format!("{t:.0} K, Msm {m:.0} kg: worst row {label}"));
+                Some((*m, worst))
+            })
+            .collect()
+    });
+    let mut s = study(
+        "the honest way: the worst chart row at or above each system minimum mass, each row with its own rig".into(),
+        curves,
+        budget,
+    );
+    s.notes = notes;
+    Ok(s)
+}
+
+/// The row with the highest P(Vi > 3.5) at `t`, and its statistics (`None` if `set`
+/// is empty).
+fn worst_row(set: &[(String, Scenario)], t: f64, budget: &Budget) -> Option<(String, ViPoint)> {
+    let tail = |v: &ViPoint| v.above(TAIL_LIMIT).map_or(0.0, |e| e.fraction);
+    set.iter()
+        .map(|(label, s)| (label.clone(), vi_point(s, t, budget)))
+        .max_by(|a, b| tail(&a.1).total_cmp(&tail(&b.1)))
+}
+
+fn per_temperature(
+    temperatures_k: &[f64],
+    mut points: impl FnMut(f64) -> Vec<(f64, ViPoint)>,
+) -> Vec<Curve> {
+    temperatures_k
+        .iter()
+        .map(|&t| Curve {
+            label: format!("{t:.0} K"),
+            points: points(t)
+                .into_iter()
+                .map(|(x, vi)| CurvePoint {
+                    x,
+                    temperature_k: t,
+                    vi,
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+fn study(description: String, curves: Vec<Curve>, budget: &Budget) -> CurveStudy {
+    CurveStudy {
+        study: "min-mass",
+        description,
+        x_name: "System minimum mass Msm, kg".into(),
+        x_decimals: 0,
+        seed: budget.plan.seed,
+        precision_pp: budget.precision_pp,
+        curves,
+        notes: Vec::new(),
+    }
+}

@@ -1,0 +1,260 @@
+//! Engineering studies: what drives impact velocity, and what to change in the catalogue
+//! (issue 5). Each study is a pure function of a [`Scenario`] (the report's aggregate
+//! mode or a chart row's own rig) and a [`Budget`], built on the engine's chunked,
+//! seeded Monte Carlo ([`crate::engine`]); none has its own sampling loop or its own
+//! statistics.
+//!
+//! - [`temperature`]: Vi percentiles against ambient temperature (report Figures 9–12);
+//! - [`min_mass`]: Vi percentiles and exceedance against system minimum mass (Figure 7);
+//! - [`sensitivity`]: rank correlations, Sobol indices, and what drives the tail;
+//! - [`vary`]: one distribution parameter swept over a range;
+//! - [`histogram`]: histograms and moments of M, Rp/M, V2, H2, Vi, ti (Figure 8).
+//!
+//! Every result states the cases it used and the Monte Carlo error of what it prints;
+//! the curve studies can run until the 95 % interval of P(Vi > 3.5) is narrow enough
+//! ([`Budget::precision_pp`]). Results implement [`Report`]: a heading, one table
+//! (text and CSV), notes, and plot panels; the CLI ([`cli`]) only formats and writes.
+
+pub mod cli;
+pub mod curves;
+pub mod histogram;
+pub mod min_mass;
+pub mod sensitivity;
+pub mod temperature;
+pub mod vary;
+
+use serde::Serialize;
+
+use crate::chart::plots::PlotSpec;
+use crate::descent::{Conditions, SlopeForm};
+use crate::engine::{simulate, Exceedance, RunPlan, RunSummary};
+use crate::sampling::Scenario;
+
+/// The impact-velocity limits every study counts exceedance of, m/s.
+pub const LIMITS: [f64; 2] = [3.0, 3.5];
+
+/// The limit whose exceedance the acceptance criterion judges and precision targets.
+pub const TAIL_LIMIT: f64 = 3.5;
+
+/// How much Monte Carlo a study may spend.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Budget {
+    /// Cases, seed, design and threads of each run (the starting cases when a
+    /// precision is asked for).
+    pub plan: RunPlan,
+    /// Target width of the 95 % interval of P(Vi > 3.5), percentage points; cases
+    /// are doubled until it is reached or [`Budget::max_cases`] is.
+    pub precision_pp: Option<f64>,
+    /// Cap on the cases of one run when doubling.
+    pub max_cases: u64,
+    /// Slope term of the sustainer equation.
+    pub slope_form: SlopeForm,
+}
+
+impl Budget {
+    /// A fixed budget: `plan` as given, no precision target, corrected eq. 14.
+    pub fn fixed(plan: RunPlan) -> Budget {
+        Budget {
+            plan,
+            precision_pp: None,
+            max_cases: plan.cases,
+            slope_form: SlopeForm::Corrected,
+        }
+    }
+
+    /// The model conditions of `scenario` at `temperature_k`.
+    pub fn conditions(&self, scenario: &Scenario, temperature_k: f64) -> Conditions {
+        Conditions::new(temperature_k, &scenario.temperature_model, self.slope_form)
+    }
+
+    /// Run `run` with the budget's cases, doubling them (same seed, so the first
+    /// cases are reused) while `width_pp` of the result exceeds the precision target
+    /// and the cap allows.
+    pub fn until_precise<T>(
+        &self,
+        mut run: impl FnMut(&RunPlan) -> T,
+        width_pp: impl Fn(&T) -> f64,
+    ) -> T {
+        let mut plan = self.plan;
+        loop {
+            let r = run(&plan);
+            match self.precision_pp {
+                Some(p) if width_pp(&r) > p && plan.cases < self.max_cases => {
+                    plan.cases = plan.cases.saturating_mul(2).min(self.max_cases);
+                }
+                _ => return r,
+            }
+        }
+    }
+}
+
+/// Impact-velocity statistics of one run, with their Monte Carlo error.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ViPoint {
+    /// Cases run.
+    pub cases: u64,
+    /// Mean impact velocity, m/s.
+    pub mean: f64,
+    /// Standard error of the mean, m/s (σ/√n).
+    pub mean_se: f64,
+    /// Standard deviation, m/s.
+    pub std: f64,
+    /// Smallest impact velocity (0th percentile), m/s.
+    pub p0: f64,
+    /// 2.5th percentile, m/s.
+    pub p2_5: f64,
+    /// 25th percentile, m/s.
+    pub p25: f64,
+    /// Median, m/s.
+    pub p50: f64,
+    /// 75th percentile, m/s.
+    pub p75: f64,
+    /// 97.5th percentile, m/s.
+    pub p97_5: f64,
+    /// Largest impact velocity (100th percentile), m/s.
+    pub p100: f64,
+    /// Fraction above each of [`LIMITS`] with its 95 % Wilson interval.
+    pub exceedance: Vec<Exceedance>,
+}
+
+impl ViPoint {
+    /// From the summary `engine::simulate` gives (the same numbers `simulate --json`
+    /// prints).
+    pub fn from_summary(s: &RunSummary) -> ViPoint {
+        let d = &s.impact_velocity_mps;
+        ViPoint {
+            cases: s.cases,
+            mean: d.mean,
+            mean_se: d.std / (s.cases as f64).sqrt(),
+            std: d.std,
+            p0: d.min,
+            p2_5: d.p2_5,
+            p25: d.p25,
+            p50: d.p50,
+            p75: d.p75,
+            p97_5: d.p97_5,
+            p100: d.max,
+            exceedance: s.exceedance.clone(),
+        }
+    }
+
+    /// Exceedance of `limit` (one of [`LIMITS`]).
+    pub fn above(&self, limit: f64) -> Option<&Exceedance> {
+        self.exceedance.iter().find(|e| e.limit_mps == limit)
+    }
+
+    /// Width of the 95 % interval of P(Vi > 3.5), percentage points.
+    pub fn tail_width_pp(&self) -> f64 {
+        self.above(TAIL_LIMIT)
+            .map_or(f64::INFINITY, |e| 100.0 * (e.ci95[1] - e.ci95[0]))
+    }
+}
+
+/// One run of `scenario` at `temperature_k` within `budget` (doubling cases to the
+/// precision target if one is set).
+pub fn vi_point(scenario: &Scenario, temperature_k: f64, budget: &Budget) -> ViPoint {
+    let cond = budget.conditions(scenario, temperature_k);
+    budget.until_precise(
+        |plan| {
+            ViPoint::from_summary(&simulate(scenario, &cond, plan, &LIMITS).summary(temperature_k))
+        },
+        ViPoint::tail_width_pp,
+    )
+}
+
+/// A table: header and rows of already formatted cells (text and CSV share it).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Table {
+    /// Column names.
+    pub header: Vec<String>,
+    /// Rows, each as long as the header.
+    pub rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    /// A table with these column names and no rows.
+    pub fn new(header: &[&str]) -> Table {
+        Table {
+            header: header.iter().map(|h| h.to_string()).collect(),
+            rows: Vec::new(),
+        }
+    }
+
+    /// Right-aligned plain text, one line per row.
+    pub fn text(&self) -> String {
+        let mut widths: Vec<usize> = self.header.iter().map(|h| h.chars().count()).collect();
+        for r in &self.rows {
+            for (w, c) in widths.iter_mut().zip(r) {
+                *w = (*w).max(c.chars().count());
+            }
+        }
+        let line = |cells: &[String]| {
+            let padded: Vec<String> = cells
+                .iter()
+                .zip(&widths)
+                .map(|(c, &w)| format!("{c:>w$}"))
+                .collect();
+            padded.join("  ").trim_end().to_string() + "\n"
+        };
+        let mut s = line(&self.header);
+        for r in &self.rows {
+            s.push_str(&line(r));
+        }
+        s
+    }
+}
+
+/// What every study result offers the CLI.
+pub trait Report: Serialize {
+    /// What was run, on how many cases, and how the Monte Carlo error is stated.
+    fn heading(&self) -> Vec<String>;
+    /// The result as one table.
+    fn table(&self) -> Table;
+    /// Lines printed after the table (method notes, warnings).
+    fn notes(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// Plot panels.
+    fn plots(&self) -> Vec<PlotSpec>;
+    /// Panels per row of the figure.
+    fn plot_columns(&self) -> u32 {
+        1
+    }
+    /// Size of one panel, pixels.
+    fn panel_size(&self) -> (u32, u32) {
+        (640, 420)
+    }
+
+    /// Heading, aligned table and notes as text.
+    fn text(&self) -> String {
+        let mut s = self.heading().join("\n");
+        s.push_str("\n\n");
+        s.push_str(&self.table().text());
+        let notes = self.notes();
+        if !notes.is_empty() {
+            s.push('\n');
+            s.push_str(&notes.join("\n"));
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// `x` with `decimals` digits, or "—" when not a number.
+pub(crate) fn num(x: f64, decimals: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.decimals$}")
+    } else {
+        "—".to_string()
+    }
+}
+
+/// A percentage with its interval: "1.23 [1.10, 1.37]".
+pub(crate) fn pct_ci(e: &Exceedance) -> String {
+    format!(
+        "{:.2} [{:.2}, {:.2}]",
+        100.0 * e.fraction,
+        100.0 * e.ci95[0],
+        100.0 * e.ci95[1]
+    )
+}
