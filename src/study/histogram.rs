@@ -187,7 +187,16 @@ pub fn histogram_study(
 }
 
 fn summarise(q: &Quantity, h: &Histogram, m: &Moments, display_bins: usize) -> QuantityHistogram {
-    let (lo, hi) = (h.min().max(q.lo), h.max().min(h.upper()));
+    // Snap the observed range out to fine-bin edges, so every fine bin that holds a
+    // value has its centre inside.
+    let edge = |x: f64, up: bool| {
+        let k = ((x - q.lo) / q.width).floor();
+        q.lo + q.width * if up { k + 1.0 } else { k }
+    };
+    let (lo, hi) = (
+        edge(h.min().max(q.lo), false),
+        edge(h.max().min(h.upper()), true),
+    );
     let (lo, hi) = if hi > lo {
         (lo, hi)
     } else {
