@@ -5,4 +5,7 @@
 //! [`sampling`], [`stats`] and [`engine`].
 
 pub mod atmosphere;
+pub mod catalogue;
+pub mod lookup;
+pub mod solver;
 pub mod units;

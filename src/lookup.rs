@@ -1,0 +1,365 @@
+//! The rigger's question: "my load weighs 6,600 lb: what do I rig?"
+//!
+//! Pure functions: [`parse_weight`] reads a weight as a rigger writes it
+//! (`6600 lb`, `6,600 lbs`, `2994 kg`, `6600lb`; units case-insensitive, a unit is
+//! required), [`find_row`] finds the rigging row (a weight on a boundary belongs to
+//! the heavier row — the field manuals' rule: take the larger equipment) and
+//! [`describe`] says the rig in words. [`lookup`] does all three and attaches the
+//! chart's range, in kg and lb, to every error.
+
+use std::fmt;
+
+use serde::Serialize;
+
+use crate::solver::{fmt_kg, fmt_kn, fmt_motors, fmt_parachutes, RiggingRow, Tables};
+use crate::units::{kg_to_lb, lb_to_kg};
+
+/// The unit a weight was given in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WeightUnit {
+    /// Kilograms.
+    Kg,
+    /// Pounds (avoirdupois).
+    Lb,
+}
+
+/// A parsed weight.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Weight {
+    /// The number as given.
+    pub value: f64,
+    /// The unit as given.
+    pub unit: WeightUnit,
+    /// The weight in kilograms.
+    pub kg: f64,
+}
+
+/// The mass range a chart covers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChartRange {
+    /// Lightest load, kg.
+    pub min_kg: f64,
+    /// Heaviest load, kg.
+    pub max_kg: f64,
+}
+
+impl fmt::Display for ChartRange {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // Pounds rounded inwards, so every whole-pound weight shown is in the chart.
+        write!(
+            f,
+            "{}–{} kg ({:.0}–{:.0} lb)",
+            fmt_kg(self.min_kg),
+            fmt_kg(self.max_kg),
+            kg_to_lb(self.min_kg).ceil(),
+            kg_to_lb(self.max_kg).floor()
+        )
+    }
+}
+
+/// The chart's range.
+pub fn chart_range(t: &Tables) -> ChartRange {
+    ChartRange {
+        min_kg: t.min_mass_kg,
+        max_kg: t.max_mass_kg,
+    }
+}
+
+/// Why a weight could not be looked up.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LookupError {
+    /// Nothing was given.
+    #[error("no weight given (write e.g. `6600 lb` or `2994 kg`)")]
+    Empty,
+    /// The number part is not a number.
+    #[error("{0:?} is not a weight (write e.g. `6600 lb`, `6,600 lb` or `2994 kg`)")]
+    NotANumber(String),
+    /// The weight is negative.
+    #[error("{0:?} is negative: a load weighs more than nothing")]
+    Negative(String),
+    /// The weight is zero.
+    #[error("{0:?} is zero: a load weighs more than nothing")]
+    Zero(String),
+    /// No unit after the number.
+    #[error("{0:?} has no unit: write `kg` or `lb` after the number")]
+    MissingUnit(String),
+    /// A unit other than kg or lb.
+    #[error("unknown unit {0:?}: use `kg` or `lb`")]
+    UnknownUnit(String),
+    /// The weight is outside the chart.
+    #[error("{} kg ({:.1} lb) is outside the chart, which covers {range}", fmt_kg(round1(*mass_kg)), kg_to_lb(*mass_kg))]
+    OutOfChart {
+        /// The weight, kg.
+        mass_kg: f64,
+        /// The chart's range.
+        range: ChartRange,
+    },
+}
+
+fn round1(x: f64) -> f64 {
+    (x * 10.0).round() / 10.0
+}
+
+/// A [`LookupError`] with the chart's range, as the CLI prints it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub struct LookupFailure {
+    /// What went wrong.
+    pub error: LookupError,
+    /// The chart's range.
+    pub range: ChartRange,
+}
+
+impl fmt::Display for LookupFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.error {
+            LookupError::OutOfChart { .. } => write!(f, "{}", self.error),
+            _ => write!(f, "{}; the chart covers {}", self.error, self.range),
+        }
+    }
+}
+
+/// The answer to a lookup, serialisable as `{"mass_kg", "row"}`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Answer<'a> {
+    /// The load, kg.
+    pub mass_kg: f64,
+    /// Its rigging row.
+    pub row: &'a RiggingRow,
+}
+
+/// Parses a weight such as `6600 lb`, `6,600 lbs`, `6600lb` or `2994 kg`.
+///
+/// Units: `kg`, `kgs`, `kilogram(s)`, `lb`, `lbs`, `pound(s)`, any case. Commas are
+/// accepted only as thousands separators (`6,600`); a unit is required.
+///
+/// # Errors
+/// [`LookupError`] naming what is wrong with the text.
+///
+/// # Examples
+/// ```
+/// let w = retrorig::lookup::parse_weight("6,600 LBS").unwrap();
+/// assert!((w.kg - 2993.709).abs() < 1e-3);
+/// ```
+pub fn parse_weight(input: &str) -> Result<Weight, LookupError> {
+    let text = input.trim();
+    if text.is_empty() {
+        return Err(LookupError::Empty);
+    }
+    if text.starts_with('-') || text.starts_with('−') {
+        return Err(LookupError::Negative(text.to_string()));
+    }
+    let split = text
+        .find(|c: char| !(c.is_ascii_digit() || c == ',' || c == '.'))
+        .unwrap_or(text.len());
+    let (number, unit) = text.split_at(split);
+    let value = parse_number(number).ok_or_else(|| LookupError::NotANumber(text.to_string()))?;
+    let unit = match unit.trim().to_lowercase().as_str() {
+        "kg" | "kgs" | "kilogram" | "kilograms" => WeightUnit::Kg,
+        "lb" | "lbs" | "pound" | "pounds" => WeightUnit::Lb,
+        "" => return Err(LookupError::MissingUnit(text.to_string())),
+        other => return Err(LookupError::UnknownUnit(other.to_string())),
+    };
+    if value == 0.0 {
+        return Err(LookupError::Zero(text.to_string()));
+    }
+    let kg = match unit {
+        WeightUnit::Kg => value,
+        WeightUnit::Lb => lb_to_kg(value),
+    };
+    Ok(Weight { value, unit, kg })
+}
+
+/// Digits with at most one decimal point; commas only between groups of three digits.
+fn parse_number(s: &str) -> Option<f64> {
+    let (whole, fraction) = match s.split_once('.') {
+        Some((w, f)) => (w, Some(f)),
+        None => (s, None),
+    };
+    if fraction.is_some_and(|f| f.is_empty() || !f.bytes().all(|b| b.is_ascii_digit())) {
+        return None;
+    }
+    let groups: Vec<&str> = whole.split(',').collect();
+    let grouped_ok = groups.len() == 1
+        || (matches!(groups[0].len(), 1..=3) && groups[1..].iter().all(|g| g.len() == 3));
+    if whole.is_empty()
+        || !grouped_ok
+        || !groups.iter().all(|g| g.bytes().all(|b| b.is_ascii_digit()))
+    {
+        return None;
+    }
+    let plain = format!("{}.{}", groups.concat(), fraction.unwrap_or("0"));
+    plain.parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// The rigging row for a load of `kg`: `from_kg ≤ kg < to_kg`, so a weight on a
+/// boundary belongs to the heavier row; the chart's maximum belongs to the last row.
+///
+/// # Errors
+/// [`LookupError::OutOfChart`] outside the chart, [`LookupError::Zero`] or
+/// [`LookupError::Negative`] for such masses, [`LookupError::NotANumber`] for NaN.
+pub fn find_row(t: &Tables, kg: f64) -> Result<&RiggingRow, LookupError> {
+    if kg.is_nan() {
+        return Err(LookupError::NotANumber(kg.to_string()));
+    }
+    if kg < 0.0 {
+        return Err(LookupError::Negative(format!("{kg} kg")));
+    }
+    if kg == 0.0 {
+        return Err(LookupError::Zero(format!("{kg} kg")));
+    }
+    let out = || LookupError::OutOfChart {
+        mass_kg: kg,
+        range: chart_range(t),
+    };
+    let last = t.rigging_rows.last().ok_or_else(out)?;
+    if kg == last.to_kg {
+        return Ok(last);
+    }
+    t.rigging_rows
+        .iter()
+        .find(|r| r.from_kg <= kg && kg < r.to_kg)
+        .ok_or_else(out)
+}
+
+/// Parses `input` and finds its row; every error carries the chart's range.
+///
+/// # Errors
+/// [`LookupFailure`] for a bad weight or one outside the chart.
+pub fn lookup<'a>(t: &'a Tables, input: &str) -> Result<(Weight, &'a RiggingRow), LookupFailure> {
+    let fail = |error| LookupFailure {
+        error,
+        range: chart_range(t),
+    };
+    let weight = parse_weight(input).map_err(fail)?;
+    let row = find_row(t, weight.kg).map_err(fail)?;
+    Ok((weight, row))
+}
+
+/// The rig of `row` for a load of `kg`, in words a rigger reads at a glance.
+pub fn describe(row: &RiggingRow, kg: f64) -> String {
+    let (from_lb, to_lb) = row.lb_range();
+    let pack = |p: &crate::solver::PackRig| {
+        format!("{:<22} ({} kN in all)", fmt_motors(p), fmt_kn(p.thrust_kn))
+    };
+    format!(
+        "Load {} kg ({:.1} lb): rig for {}–{} kg ({:.0}–{:.0} lb)\n\
+         \x20 Parachutes: {:<22} ({}, drag area {:.1} m²)\n\
+         \x20 Primary:    {}\n\
+         \x20 Sustainer:  {}\n\
+         \x20 Probe:      {} m\n\
+         \x20 Delay:      {} s\n",
+        fmt_kg(round1(kg)),
+        kg_to_lb(kg),
+        fmt_kg(row.from_kg),
+        fmt_kg(row.to_kg),
+        from_lb,
+        to_lb,
+        fmt_parachutes(&row.parachutes),
+        row.parachutes.canopy,
+        row.parachutes.drag_area_m2,
+        pack(&row.primary),
+        pack(&row.sustainer),
+        row.probe_length_m,
+        row.delay_s
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::catalogue::Catalogue;
+    use crate::solver::solve;
+
+    fn tables() -> Tables {
+        let cat = Catalogue::embedded().expect("embedded catalogue");
+        solve(&cat, 900.0).expect("solves")
+    }
+
+    #[test]
+    fn weights_as_riggers_write_them() {
+        for (text, kg) in [
+            ("6600 lb", lb_to_kg(6600.0)),
+            ("6600lb", lb_to_kg(6600.0)),
+            ("6600 LBS", lb_to_kg(6600.0)),
+            ("6,600 lb", lb_to_kg(6600.0)),
+            ("2994 kg", 2994.0),
+            (" 2994.5Kg ", 2994.5),
+            ("12,345.5 pounds", lb_to_kg(12_345.5)),
+        ] {
+            let w = parse_weight(text).unwrap_or_else(|e| panic!("{text}: {e}"));
+            assert!((w.kg - kg).abs() < 1e-9, "{text}");
+        }
+    }
+
+    #[test]
+    fn bad_weights_are_refused_with_the_reason() {
+        assert_eq!(parse_weight(""), Err(LookupError::Empty));
+        assert!(matches!(
+            parse_weight("-5 kg"),
+            Err(LookupError::Negative(_))
+        ));
+        assert!(matches!(parse_weight("0 lb"), Err(LookupError::Zero(_))));
+        assert!(matches!(
+            parse_weight("6600"),
+            Err(LookupError::MissingUnit(_))
+        ));
+        assert!(matches!(
+            parse_weight("6600 st"),
+            Err(LookupError::UnknownUnit(_))
+        ));
+        for bad in [
+            "abc kg", "6,6 kg", "66,00 lb", "1.2.3 kg", ". kg", "1e3 kg", "inf kg", "NaN lb",
+            "6600. kg",
+        ] {
+            assert!(
+                matches!(
+                    parse_weight(bad),
+                    Err(LookupError::NotANumber(_) | LookupError::UnknownUnit(_))
+                ),
+                "{bad}"
+            );
+        }
+    }
+
+    #[test]
+    fn boundary_weight_takes_the_heavier_row() {
+        let t = tables();
+        for pair in t.rigging_rows.windows(2) {
+            let row = find_row(&t, pair[0].to_kg).expect("inside the chart");
+            assert_eq!(row, &pair[1]);
+            let below = find_row(&t, pair[0].to_kg - 0.01).expect("inside the chart");
+            assert_eq!(below, &pair[0]);
+        }
+        let last = t.rigging_rows.last().expect("rows");
+        assert_eq!(find_row(&t, t.max_mass_kg), Ok(last));
+    }
+
+    #[test]
+    fn out_of_chart_gives_the_range_in_both_units() {
+        let t = tables();
+        for input in ["899 kg", "25001 kg", "60000 lb"] {
+            let msg = lookup(&t, input).expect_err(input).to_string();
+            assert!(
+                msg.contains("900–25000 kg") && msg.contains("1985–55115 lb"),
+                "{msg}"
+            );
+        }
+        let msg = lookup(&t, "heavy").expect_err("not a number").to_string();
+        assert!(
+            msg.contains("900–25000 kg") && msg.contains(" lb)"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn rigger_reads_the_report_example() {
+        // Report §(c): a 2975 kg load rigs four 9.8 m canopies.
+        let t = tables();
+        let (w, row) = lookup(&t, "6600 lb").expect("in the chart");
+        let text = describe(row, w.kg);
+        assert!(text.contains("4 × 9.8 m"), "{text}");
+        assert!(text.contains("3.42 m") && text.contains("0.15 s"), "{text}");
+        assert!(text.contains(" lb)"), "{text}");
+    }
+}

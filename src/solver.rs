@@ -1,0 +1,992 @@
+//! The rigging-chart solver (SPEC §5): parachute classes, thrust classes, rigging rows.
+//!
+//! Every table is a *nearest-target* partition of the mass range:
+//!
+//! - **Parachute classes** (report Table 4): for each mass, the cluster (canopy ×
+//!   allowed count) whose standard-atmosphere descent velocity V0 is nearest the
+//!   target. Because V0 ∝ √M for every cluster, the switch between two clusters whose
+//!   V0 at 1 kg are w₁ > w₂ is where V0₁ − v* = v* − V0₂, i.e. at
+//!   M = (2·v* / (w₁ + w₂))² — closed form, no search.
+//! - **Thrust classes** (Tables 8, 9): for each mass, the realisable level R whose
+//!   thrust/mass ratio R/(M·G) is nearest the target k G; between levels R₁ < R₂ the
+//!   boundary is M = (R₁ + R₂)/(2·k·G).
+//!
+//! A level of the schedule that no motor combination realises is *skipped*: its
+//! neighbours meet at their own midpoint and the level is listed in
+//! [`Tables::skipped_levels`]. The first class starts at the minimum mass and the last
+//! reaches the maximum mass.
+//!
+//! **Boundaries are whole kilograms.** Interior class boundaries are rounded to the
+//! nearest kilogram before anything else is derived from them (V0 and thrust/mass at
+//! the ends, the rigging rows), so that the printed chart and [`crate::lookup`] agree
+//! for every load: a class holds `from_kg ≤ M < to_kg`, the last one also `M = to_kg`.
+//! Rounding moves a boundary by at most 0.5 kg (Table 8 is matched to ±1 kg).
+//!
+//! **Band check.** A parachute class is in band if V0 at both ends, rounded to
+//! `descent_velocity.band_resolution_mps` of `system.json` (0.1 m/s by default, the
+//! precision the report prints), lies inside `band_mps`. The exact V0 is what the
+//! tables report: e.g. 3 × 6.5 m at 900 kg is 14.97 m/s, printed 15.0 by the report,
+//! and in band at 0.1 m/s resolution. A class out of band is kept in the tables with
+//! `in_band: false` (see [`Tables::out_of_band`]) so the chart can show it; it is not
+//! an error of the solver.
+
+use std::io::Write;
+
+use serde::{Deserialize, Serialize};
+
+use crate::atmosphere::{altitude_factor, descent_velocity, nominal_area};
+use crate::catalogue::{n_to_kn, Catalogue, LevelOption, MotorUse, Pack};
+use crate::units::{kg_to_lb, G, P0_STANDARD_KPA, T_STANDARD_K};
+
+/// Why the solver could not build the tables.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolveError {
+    /// The requested minimum mass is outside the catalogue's mass range.
+    #[error("minimum mass {min_mass_kg} kg is outside the catalogue's range: it must be at least {catalogue_min_kg} kg and below {max_mass_kg} kg")]
+    MinMass {
+        /// The requested minimum mass, kg.
+        min_mass_kg: f64,
+        /// The catalogue's minimum mass, kg.
+        catalogue_min_kg: f64,
+        /// The catalogue's maximum mass, kg.
+        max_mass_kg: f64,
+    },
+    /// No cluster of the parachute catalogue is usable.
+    #[error("the parachute catalogue offers no cluster")]
+    NoParachute,
+    /// No level of a pack can be realised (the loader normally refuses this).
+    #[error("{pack}: no thrust level can be made by the motors under the pack rules")]
+    NoLevel {
+        /// `primary` or `sustainer`.
+        pack: &'static str,
+    },
+    /// A table does not cover the mass range exactly once (a bug if it ever shows).
+    #[error("{table} classes do not cover the mass range without gaps or overlaps: {detail}")]
+    Coverage {
+        /// Which table.
+        table: &'static str,
+        /// Where it fails.
+        detail: String,
+    },
+}
+
+/// The parachute part of a rig.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParachuteRig {
+    /// Number of canopies N.
+    pub count: u32,
+    /// Nominal diameter of each canopy, m.
+    pub diameter_m: f64,
+    /// Canopy name from the catalogue.
+    pub canopy: String,
+    /// Drag coefficient CD.
+    pub drag_coefficient: f64,
+    /// Cluster factor F for this count.
+    pub cluster_factor: f64,
+    /// Nominal drag area N·F·CD·S, m².
+    pub drag_area_m2: f64,
+}
+
+/// Motors of one size in a pack.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MotorCount {
+    /// Motor name from the catalogue.
+    pub name: String,
+    /// Thrust of one motor at 288 K, kN.
+    pub thrust_kn: f64,
+    /// How many of them.
+    pub count: u32,
+}
+
+/// One rocket pack of a rig.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PackRig {
+    /// Total thrust at 288 K, kN.
+    pub thrust_kn: f64,
+    /// The motors, largest first.
+    pub motors: Vec<MotorCount>,
+    /// Total number of motors.
+    pub motor_count: u32,
+    /// Burn time at 288 K, s: thrust-weighted mean of the motors'.
+    pub burn_time_s: f64,
+    /// 1-σ relative thrust tolerance: thrust-weighted mean of the motors'.
+    pub thrust_sigma_frac: f64,
+}
+
+/// One class of Table 4.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParachuteClass {
+    /// Lightest load, kg (inclusive).
+    pub from_kg: f64,
+    /// Heaviest load, kg (exclusive, except for the last class).
+    pub to_kg: f64,
+    /// The cluster.
+    #[serde(flatten)]
+    pub rig: ParachuteRig,
+    /// Standard-atmosphere descent velocity at `from_kg`, m/s.
+    pub v0_from_mps: f64,
+    /// Standard-atmosphere descent velocity at `to_kg`, m/s.
+    pub v0_to_mps: f64,
+    /// Whether both V0 lie in the band at the band resolution.
+    pub in_band: bool,
+}
+
+/// One class of Table 8 or 9.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ThrustClass {
+    /// Lightest load, kg (inclusive).
+    pub from_kg: f64,
+    /// Heaviest load, kg (exclusive, except for the last class).
+    pub to_kg: f64,
+    /// The pack.
+    #[serde(flatten)]
+    pub pack: PackRig,
+    /// Thrust/mass ratio at `from_kg`, G.
+    pub tmr_from_g: f64,
+    /// Thrust/mass ratio at `to_kg`, G.
+    pub tmr_to_g: f64,
+}
+
+/// Levels of the schedule or list that no combination realises, per pack, kN.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct SkippedLevels {
+    /// Primary levels skipped, kN.
+    pub primary_kn: Vec<f64>,
+    /// Sustainer levels skipped, kN.
+    pub sustainer_kn: Vec<f64>,
+}
+
+/// Extreme thrust/mass ratios over a table and the aggregate σ (SPEC §3).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RatioSummary {
+    /// Smallest thrust/mass ratio over all classes, G.
+    pub min_g: f64,
+    /// Largest thrust/mass ratio over all classes, G.
+    pub max_g: f64,
+    /// σ = (max − min)/7: the extremes taken as ±3.5 σ.
+    pub sigma_g: f64,
+}
+
+/// [`RatioSummary`] of both packs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ThrustRatioSummary {
+    /// Primary pack.
+    pub primary: RatioSummary,
+    /// Sustainer pack.
+    pub sustainer: RatioSummary,
+}
+
+/// One row of the rigging chart: one complete rig for loads `from_kg ≤ M < to_kg`
+/// (the last row also holds `M = to_kg`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RiggingRow {
+    /// Lightest load, kg (inclusive).
+    pub from_kg: f64,
+    /// Heaviest load, kg (exclusive, except for the last row).
+    pub to_kg: f64,
+    /// The parachute cluster.
+    pub parachutes: ParachuteRig,
+    /// The primary pack.
+    pub primary: PackRig,
+    /// The sustainer pack.
+    pub sustainer: PackRig,
+    /// Ground-sensing probe length, m.
+    pub probe_length_m: f64,
+    /// Delay from primary burnout to sustainer ignition, s.
+    pub delay_s: f64,
+}
+
+impl RiggingRow {
+    /// The row's range in whole pounds, `(from, to)`: a load of a whole number of
+    /// pounds `w` is in the row exactly when `from ≤ w < to` (both rounded up from
+    /// the kilogram bounds, so the printed pounds never contradict the kilograms).
+    pub fn lb_range(&self) -> (f64, f64) {
+        (kg_to_lb(self.from_kg).ceil(), kg_to_lb(self.to_kg).ceil())
+    }
+}
+
+/// The solver's output: the three tables, the summary and the rigging chart.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Tables {
+    /// Lightest load of the chart (the system minimum mass Msm), kg.
+    pub min_mass_kg: f64,
+    /// Heaviest load of the chart, kg.
+    pub max_mass_kg: f64,
+    /// Target descent velocity, m/s.
+    pub target_v0_mps: f64,
+    /// Band of V0 and the resolution it is judged at, m/s.
+    pub v0_band_mps: [f64; 2],
+    /// Resolution of the band check, m/s.
+    pub v0_band_resolution_mps: f64,
+    /// Target thrust/mass ratios, G: primary, sustainer.
+    pub target_ratio_g: [f64; 2],
+    /// Table 4.
+    pub parachute_classes: Vec<ParachuteClass>,
+    /// Table 8.
+    pub primary_classes: Vec<ThrustClass>,
+    /// Table 9.
+    pub sustainer_classes: Vec<ThrustClass>,
+    /// Levels nothing realises that would otherwise have had a class.
+    pub skipped_levels: SkippedLevels,
+    /// Thrust/mass extremes and σ over the classes from `min_mass_kg` up.
+    pub thrust_ratio_summary: ThrustRatioSummary,
+    /// The rigging chart: the union of all class boundaries.
+    pub rigging_rows: Vec<RiggingRow>,
+}
+
+impl Tables {
+    /// Parachute classes whose V0 leaves the band.
+    pub fn out_of_band(&self) -> impl Iterator<Item = &ParachuteClass> {
+        self.parachute_classes.iter().filter(|c| !c.in_band)
+    }
+}
+
+/// Solves the catalogue for a chart starting at `min_mass_kg` (the system minimum
+/// mass Msm) and ending at the catalogue's maximum mass.
+///
+/// # Errors
+/// [`SolveError::MinMass`] if `min_mass_kg` is below the catalogue's minimum or not
+/// below its maximum; the other variants only for catalogues the loader would refuse.
+///
+/// # Examples
+/// ```
+/// let cat = retrorig::catalogue::Catalogue::embedded().unwrap();
+/// let tables = retrorig::solver::solve(&cat, 900.0).unwrap();
+/// assert_eq!(tables.primary_classes[0].pack.thrust_kn, 60.0);
+/// ```
+pub fn solve(cat: &Catalogue, min_mass_kg: f64) -> Result<Tables, SolveError> {
+    let sys = cat.system();
+    let max = sys.max_mass_kg;
+    if !(min_mass_kg.is_finite() && min_mass_kg >= sys.min_mass_kg && min_mass_kg < max) {
+        return Err(SolveError::MinMass {
+            min_mass_kg,
+            catalogue_min_kg: sys.min_mass_kg,
+            max_mass_kg: max,
+        });
+    }
+    let parachute_classes = parachute_classes(cat, min_mass_kg, max)?;
+    let (primary_classes, primary_skipped) =
+        thrust_classes(cat.primary(), "primary", min_mass_kg, max)?;
+    let (sustainer_classes, sustainer_skipped) =
+        thrust_classes(cat.sustainer(), "sustainer", min_mass_kg, max)?;
+    check_coverage(
+        "parachute",
+        parachute_classes.iter().map(|c| (c.from_kg, c.to_kg)),
+        min_mass_kg,
+        max,
+    )?;
+    check_coverage(
+        "primary",
+        primary_classes.iter().map(|c| (c.from_kg, c.to_kg)),
+        min_mass_kg,
+        max,
+    )?;
+    check_coverage(
+        "sustainer",
+        sustainer_classes.iter().map(|c| (c.from_kg, c.to_kg)),
+        min_mass_kg,
+        max,
+    )?;
+    let rigging_rows = rigging_rows(
+        &parachute_classes,
+        &primary_classes,
+        &sustainer_classes,
+        sys.probe_length_m,
+        sys.delay_s,
+    )?;
+    Ok(Tables {
+        min_mass_kg,
+        max_mass_kg: max,
+        target_v0_mps: sys.descent_velocity.target_mps,
+        v0_band_mps: sys.descent_velocity.band_mps,
+        v0_band_resolution_mps: sys.descent_velocity.band_resolution_mps,
+        target_ratio_g: [cat.primary().target_ratio_g, cat.sustainer().target_ratio_g],
+        thrust_ratio_summary: ThrustRatioSummary {
+            primary: ratio_summary(&primary_classes),
+            sustainer: ratio_summary(&sustainer_classes),
+        },
+        parachute_classes,
+        primary_classes,
+        sustainer_classes,
+        skipped_levels: SkippedLevels {
+            primary_kn: primary_skipped,
+            sustainer_kn: sustainer_skipped,
+        },
+        rigging_rows,
+    })
+}
+
+/// Standard-atmosphere descent velocity, m/s, of `mass_kg` under `drag_area_m2`.
+pub fn standard_v0(mass_kg: f64, drag_area_m2: f64) -> f64 {
+    descent_velocity(
+        mass_kg,
+        T_STANDARD_K,
+        P0_STANDARD_KPA,
+        drag_area_m2,
+        altitude_factor(0.0),
+    )
+}
+
+/// Interior boundaries are whole kilograms (see the module documentation).
+fn round_kg(kg: f64) -> f64 {
+    kg.round()
+}
+
+/// Spans of candidates 0..=n separated by the ascending `boundaries` (n of them):
+/// candidate i holds `[b[i-1], b[i])`, clipped to `[min, max]`; `None` if empty.
+fn spans(boundaries: &[f64], min: f64, max: f64) -> Vec<Option<(f64, f64)>> {
+    (0..=boundaries.len())
+        .map(|i| {
+            let from = if i == 0 {
+                min
+            } else {
+                round_kg(boundaries[i - 1]).max(min)
+            };
+            let to = boundaries.get(i).map_or(max, |&b| round_kg(b).min(max));
+            (from < to).then_some((from, to))
+        })
+        .collect()
+}
+
+fn parachute_clusters(cat: &Catalogue) -> Vec<ParachuteRig> {
+    let mut clusters: Vec<ParachuteRig> = cat
+        .parachutes()
+        .iter()
+        .flat_map(|canopy| {
+            canopy
+                .cluster_factors
+                .iter()
+                .map(move |(&count, &factor)| ParachuteRig {
+                    count,
+                    diameter_m: canopy.diameter_m,
+                    canopy: canopy.name.clone(),
+                    drag_coefficient: canopy.drag_coefficient,
+                    cluster_factor: factor,
+                    drag_area_m2: f64::from(count)
+                        * factor
+                        * canopy.drag_coefficient
+                        * nominal_area(canopy.diameter_m),
+                })
+        })
+        .collect();
+    // Ascending drag area; of clusters with the same area keep the one with fewer canopies.
+    clusters.sort_by(|a, b| {
+        a.drag_area_m2
+            .total_cmp(&b.drag_area_m2)
+            .then(a.count.cmp(&b.count))
+            .then(a.diameter_m.total_cmp(&b.diameter_m))
+    });
+    clusters.dedup_by(|later, kept| {
+        (later.drag_area_m2 - kept.drag_area_m2).abs() <= 1e-9 * kept.drag_area_m2
+    });
+    clusters
+}
+
+fn parachute_classes(
+    cat: &Catalogue,
+    min: f64,
+    max: f64,
+) -> Result<Vec<ParachuteClass>, SolveError> {
+    let clusters = parachute_clusters(cat);
+    if clusters.is_empty() {
+        return Err(SolveError::NoParachute);
+    }
+    let dv = &cat.system().descent_velocity;
+    let target = dv.target_mps;
+    let w: Vec<f64> = clusters
+        .iter()
+        .map(|c| standard_v0(1.0, c.drag_area_m2))
+        .collect();
+    let boundaries: Vec<f64> = w
+        .windows(2)
+        .map(|p| (2.0 * target / (p[0] + p[1])).powi(2))
+        .collect();
+    let in_band = |v: f64| {
+        let judged = |x: f64| {
+            let r = dv.band_resolution_mps;
+            if r > 0.0 {
+                (x / r).round() * r
+            } else {
+                x
+            }
+        };
+        // A tolerance of 1e-9 m/s absorbs the float error of `round × resolution`.
+        let v = judged(v);
+        v >= dv.band_mps[0] - 1e-9 && v <= dv.band_mps[1] + 1e-9
+    };
+    Ok(spans(&boundaries, min, max)
+        .into_iter()
+        .zip(clusters)
+        .filter_map(|(span, rig)| span.map(|s| (s, rig)))
+        .map(|((from, to), rig)| {
+            let v0_from_mps = standard_v0(from, rig.drag_area_m2);
+            let v0_to_mps = standard_v0(to, rig.drag_area_m2);
+            ParachuteClass {
+                from_kg: from,
+                to_kg: to,
+                in_band: in_band(v0_from_mps) && in_band(v0_to_mps),
+                v0_from_mps,
+                v0_to_mps,
+                rig,
+            }
+        })
+        .collect())
+}
+
+/// Builds the [`PackRig`] of a combination.
+pub fn pack_rig(pack: &Pack, combination: &[MotorUse]) -> PackRig {
+    let mut thrust_n = 0_i64;
+    let (mut burn, mut sigma) = (0.0, 0.0);
+    let mut motors = Vec::with_capacity(combination.len());
+    for used in combination {
+        let Some(motor) = pack.motors.get(used.motor) else {
+            continue;
+        };
+        let part = motor.thrust_n * i64::from(used.count);
+        thrust_n += part;
+        burn += part as f64 * motor.burn_time_s;
+        sigma += part as f64 * motor.thrust_sigma_frac;
+        motors.push(MotorCount {
+            name: motor.name.clone(),
+            thrust_kn: motor.thrust_kn(),
+            count: used.count,
+        });
+    }
+    let weight = (thrust_n as f64).max(f64::MIN_POSITIVE);
+    PackRig {
+        thrust_kn: n_to_kn(thrust_n),
+        motor_count: motors.iter().map(|m| m.count).sum(),
+        motors,
+        burn_time_s: burn / weight,
+        thrust_sigma_frac: sigma / weight,
+    }
+}
+
+/// Mass at which levels `a_n < b_n` are equally near the target ratio, kg.
+fn thrust_boundary(a_n: i64, b_n: i64, target_ratio_g: f64) -> f64 {
+    (a_n + b_n) as f64 / (2.0 * target_ratio_g * G)
+}
+
+fn boundaries_of(levels: &[i64], target_ratio_g: f64) -> Vec<f64> {
+    levels
+        .windows(2)
+        .map(|p| thrust_boundary(p[0], p[1], target_ratio_g))
+        .collect()
+}
+
+/// The classes of one pack and the levels skipped, kN.
+fn thrust_classes(
+    pack: &Pack,
+    name: &'static str,
+    min: f64,
+    max: f64,
+) -> Result<(Vec<ThrustClass>, Vec<f64>), SolveError> {
+    let options = pack.level_options(max);
+    let realised: Vec<(&LevelOption, &Vec<MotorUse>)> = options
+        .iter()
+        .filter_map(|o| o.combination.as_ref().map(|c| (o, c)))
+        .collect();
+    if realised.is_empty() {
+        return Err(SolveError::NoLevel { pack: name });
+    }
+    let k = pack.target_ratio_g;
+    let levels: Vec<i64> = realised.iter().map(|(o, _)| o.thrust_n).collect();
+    let classes = spans(&boundaries_of(&levels, k), min, max)
+        .into_iter()
+        .zip(&realised)
+        .filter_map(|(span, (opt, combo))| span.map(|(from, to)| (from, to, opt.thrust_n, *combo)))
+        .map(|(from, to, thrust_n, combo)| ThrustClass {
+            from_kg: from,
+            to_kg: to,
+            tmr_from_g: thrust_n as f64 / (from * G),
+            tmr_to_g: thrust_n as f64 / (to * G),
+            pack: pack_rig(pack, combo),
+        })
+        .collect();
+    let all: Vec<i64> = options.iter().map(|o| o.thrust_n).collect();
+    let skipped = spans(&boundaries_of(&all, k), min, max)
+        .into_iter()
+        .zip(&options)
+        .filter(|(span, opt)| span.is_some() && opt.combination.is_none())
+        .map(|(_, opt)| n_to_kn(opt.thrust_n))
+        .collect();
+    Ok((classes, skipped))
+}
+
+fn check_coverage(
+    table: &'static str,
+    spans: impl Iterator<Item = (f64, f64)>,
+    min: f64,
+    max: f64,
+) -> Result<(), SolveError> {
+    let mut reached = min;
+    for (from, to) in spans {
+        if from != reached || to <= from {
+            let detail = if from > reached {
+                format!("gap from {reached} to {from} kg")
+            } else {
+                format!("class {from}–{to} kg overlaps or is empty (expected it to start at {reached} kg)")
+            };
+            return Err(SolveError::Coverage { table, detail });
+        }
+        reached = to;
+    }
+    if reached != max {
+        return Err(SolveError::Coverage {
+            table,
+            detail: format!("ends at {reached} kg, not {max} kg"),
+        });
+    }
+    Ok(())
+}
+
+fn ratio_summary(classes: &[ThrustClass]) -> RatioSummary {
+    let max_g = classes
+        .iter()
+        .map(|c| c.tmr_from_g)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let min_g = classes
+        .iter()
+        .map(|c| c.tmr_to_g)
+        .fold(f64::INFINITY, f64::min);
+    RatioSummary {
+        min_g,
+        max_g,
+        sigma_g: (max_g - min_g) / 7.0,
+    }
+}
+
+/// The class of `table` holding `mass` (`from ≤ mass < to`).
+fn holding<T>(table: &[T], span: impl Fn(&T) -> (f64, f64), mass: f64) -> Option<&T> {
+    table.iter().find(|c| {
+        let (from, to) = span(c);
+        from <= mass && mass < to
+    })
+}
+
+fn rigging_rows(
+    parachutes: &[ParachuteClass],
+    primary: &[ThrustClass],
+    sustainer: &[ThrustClass],
+    probe_length_m: f64,
+    delay_s: f64,
+) -> Result<Vec<RiggingRow>, SolveError> {
+    let mut cuts: Vec<f64> = parachutes
+        .iter()
+        .map(|c| (c.from_kg, c.to_kg))
+        .chain(
+            primary
+                .iter()
+                .chain(sustainer)
+                .map(|c| (c.from_kg, c.to_kg)),
+        )
+        .flat_map(|(a, b)| [a, b])
+        .collect();
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup();
+    let thrust_span = |c: &ThrustClass| (c.from_kg, c.to_kg);
+    cuts.windows(2)
+        .map(|w| {
+            let (from, to) = (w[0], w[1]);
+            let missing = |table| SolveError::Coverage {
+                table,
+                detail: format!("no class holds {from} kg"),
+            };
+            let chute = holding(parachutes, |c| (c.from_kg, c.to_kg), from)
+                .ok_or_else(|| missing("parachute"))?;
+            let p = holding(primary, thrust_span, from).ok_or_else(|| missing("primary"))?;
+            let s = holding(sustainer, thrust_span, from).ok_or_else(|| missing("sustainer"))?;
+            Ok(RiggingRow {
+                from_kg: from,
+                to_kg: to,
+                parachutes: chute.rig.clone(),
+                primary: p.pack.clone(),
+                sustainer: s.pack.clone(),
+                probe_length_m,
+                delay_s,
+            })
+        })
+        .collect()
+}
+
+// ---------------------------------------------------------------------------
+// Output
+// ---------------------------------------------------------------------------
+
+/// A mass for people: whole kilograms without decimals, anything else to 0.1 kg.
+pub fn fmt_kg(kg: f64) -> String {
+    if kg.fract() == 0.0 {
+        format!("{kg:.0}")
+    } else {
+        format!("{kg:.1}")
+    }
+}
+
+/// A thrust for people: `100`, `3.6`, `167.2` (no trailing zeros).
+pub fn fmt_kn(kn: f64) -> String {
+    let s = format!("{kn:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// A pack in words: `2 × 100 kN + 2 × 50 kN`.
+pub fn fmt_motors(pack: &PackRig) -> String {
+    pack.motors
+        .iter()
+        .map(|m| format!("{} × {} kN", m.count, fmt_kn(m.thrust_kn)))
+        .collect::<Vec<_>>()
+        .join(" + ")
+}
+
+/// A cluster in words: `4 × 9.8 m`.
+pub fn fmt_parachutes(rig: &ParachuteRig) -> String {
+    format!("{} × {} m", rig.count, fmt_kn(rig.diameter_m))
+}
+
+/// The tables as readable text with the report's columns.
+pub fn tables_text(t: &Tables) -> String {
+    let mut s = String::new();
+    let [lo, hi] = t.v0_band_mps;
+    s += &format!(
+        "Parachute classes (Table 4): standard-atmosphere V0, target {} m/s, band {lo:.1}–{hi:.1} m/s judged at {} m/s\n",
+        t.target_v0_mps, t.v0_band_resolution_mps
+    );
+    s += &format!(
+        "{:>8} {:>8}  {:<12} {:>9} {:>9} {:>8}\n",
+        "from kg", "to kg", "parachutes", "V0 from", "V0 to", "band"
+    );
+    for c in &t.parachute_classes {
+        s += &format!(
+            "{:>8} {:>8}  {:<12} {:>9.2} {:>9.2} {:>8}\n",
+            fmt_kg(c.from_kg),
+            fmt_kg(c.to_kg),
+            fmt_parachutes(&c.rig),
+            c.v0_from_mps,
+            c.v0_to_mps,
+            if c.in_band { "ok" } else { "OUT" }
+        );
+    }
+    let [kp, ks] = t.target_ratio_g;
+    s += &thrust_table_text(
+        "Primary rocket classes (Table 8)",
+        kp,
+        &t.primary_classes,
+        &t.skipped_levels.primary_kn,
+    );
+    s += &thrust_table_text(
+        "Sustainer rocket classes (Table 9)",
+        ks,
+        &t.sustainer_classes,
+        &t.skipped_levels.sustainer_kn,
+    );
+    let (p, q) = (
+        t.thrust_ratio_summary.primary,
+        t.thrust_ratio_summary.sustainer,
+    );
+    s += &format!(
+        "\nThrust/mass ratio over all classes from {} kg (σ = (max − min)/7):\n  primary   {:.2}–{:.2} G, σ {:.3} G\n  sustainer {:.2}–{:.2} G, σ {:.3} G\n",
+        fmt_kg(t.min_mass_kg), p.min_g, p.max_g, p.sigma_g, q.min_g, q.max_g, q.sigma_g
+    );
+    s += "\nRigging chart (a load on a boundary takes the heavier row)\n";
+    s += &format!(
+        "{:>8} {:>8} {:>8} {:>8}  {:<11} {:<32} {:<28} {:>7} {:>7}\n",
+        "from kg",
+        "to kg",
+        "from lb",
+        "to lb",
+        "parachutes",
+        "primary",
+        "sustainer",
+        "probe m",
+        "delay s"
+    );
+    for r in &t.rigging_rows {
+        let (from_lb, to_lb) = r.lb_range();
+        s += &format!(
+            "{:>8} {:>8} {:>8} {:>8}  {:<11} {:<32} {:<28} {:>7} {:>7}\n",
+            fmt_kg(r.from_kg),
+            fmt_kg(r.to_kg),
+            from_lb,
+            to_lb,
+            fmt_parachutes(&r.parachutes),
+            format!(
+                "{} kN: {}",
+                fmt_kn(r.primary.thrust_kn),
+                fmt_motors(&r.primary)
+            ),
+            format!(
+                "{} kN: {}",
+                fmt_kn(r.sustainer.thrust_kn),
+                fmt_motors(&r.sustainer)
+            ),
+            r.probe_length_m,
+            r.delay_s
+        );
+    }
+    s
+}
+
+fn thrust_table_text(
+    title: &str,
+    target_g: f64,
+    classes: &[ThrustClass],
+    skipped: &[f64],
+) -> String {
+    let mut s = format!("\n{title}: target thrust/mass {target_g} G\n");
+    s += &format!(
+        "{:>10} {:>8} {:>8} {:>10} {:>10}  motors\n",
+        "thrust kN", "from kg", "to kg", "R/M from G", "R/M to G"
+    );
+    for c in classes {
+        s += &format!(
+            "{:>10} {:>8} {:>8} {:>10.2} {:>10.2}  {}\n",
+            fmt_kn(c.pack.thrust_kn),
+            fmt_kg(c.from_kg),
+            fmt_kg(c.to_kg),
+            c.tmr_from_g,
+            c.tmr_to_g,
+            fmt_motors(&c.pack)
+        );
+    }
+    if !skipped.is_empty() {
+        let list: Vec<String> = skipped.iter().map(|&kn| fmt_kn(kn)).collect();
+        s += &format!(
+            "  skipped levels (no motor combination): {} kN\n",
+            list.join(", ")
+        );
+    }
+    s
+}
+
+/// Columns of [`write_tables_csv`].
+pub const CSV_HEADER: [&str; 15] = [
+    "table",
+    "from_kg",
+    "to_kg",
+    "parachute_count",
+    "parachute_diameter_m",
+    "v0_from_mps",
+    "v0_to_mps",
+    "primary_thrust_kn",
+    "primary_motors",
+    "sustainer_thrust_kn",
+    "sustainer_motors",
+    "tmr_from_g",
+    "tmr_to_g",
+    "probe_length_m",
+    "delay_s",
+];
+
+/// Writes all tables as one CSV in long form: the `table` column is `parachute`,
+/// `primary`, `sustainer` or `rig`, and each row fills the columns that apply to it
+/// (the others are empty). Motors are written `2x100+2x50` (count x kN).
+///
+/// # Errors
+/// Any error of the writer.
+pub fn write_tables_csv(t: &Tables, out: impl Write) -> std::io::Result<()> {
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record(CSV_HEADER)?;
+    let num = |v: f64| v.to_string();
+    let motors = |p: &PackRig| {
+        p.motors
+            .iter()
+            .map(|m| format!("{}x{}", m.count, fmt_kn(m.thrust_kn)))
+            .collect::<Vec<_>>()
+            .join("+")
+    };
+    let e = String::new;
+    for c in &t.parachute_classes {
+        w.write_record([
+            "parachute".into(),
+            num(c.from_kg),
+            num(c.to_kg),
+            c.rig.count.to_string(),
+            num(c.rig.diameter_m),
+            num(c.v0_from_mps),
+            num(c.v0_to_mps),
+            e(),
+            e(),
+            e(),
+            e(),
+            e(),
+            e(),
+            e(),
+            e(),
+        ])?;
+    }
+    for c in &t.primary_classes {
+        w.write_record([
+            "primary".into(),
+            num(c.from_kg),
+            num(c.to_kg),
+            e(),
+            e(),
+            e(),
+            e(),
+            num(c.pack.thrust_kn),
+            motors(&c.pack),
+            e(),
+            e(),
+            num(c.tmr_from_g),
+            num(c.tmr_to_g),
+            e(),
+            e(),
+        ])?;
+    }
+    for c in &t.sustainer_classes {
+        w.write_record([
+            "sustainer".into(),
+            num(c.from_kg),
+            num(c.to_kg),
+            e(),
+            e(),
+            e(),
+            e(),
+            e(),
+            e(),
+            num(c.pack.thrust_kn),
+            motors(&c.pack),
+            num(c.tmr_from_g),
+            num(c.tmr_to_g),
+            e(),
+            e(),
+        ])?;
+    }
+    for r in &t.rigging_rows {
+        w.write_record([
+            "rig".into(),
+            num(r.from_kg),
+            num(r.to_kg),
+            r.parachutes.count.to_string(),
+            num(r.parachutes.diameter_m),
+            e(),
+            e(),
+            num(r.primary.thrust_kn),
+            motors(&r.primary),
+            num(r.sustainer.thrust_kn),
+            motors(&r.sustainer),
+            e(),
+            e(),
+            num(r.probe_length_m),
+            num(r.delay_s),
+        ])?;
+    }
+    w.flush()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tables() -> Tables {
+        let cat = Catalogue::embedded().expect("embedded catalogue");
+        solve(&cat, 900.0).expect("embedded catalogue solves")
+    }
+
+    #[test]
+    fn spans_clip_and_drop_empty() {
+        let s = spans(&[500.2, 1000.4, 1000.6, 3000.0], 900.0, 2000.0);
+        assert_eq!(
+            s,
+            vec![
+                None,
+                Some((900.0, 1000.0)),
+                Some((1000.0, 1001.0)),
+                Some((1001.0, 2000.0)),
+                None
+            ]
+        );
+    }
+
+    #[test]
+    fn boundary_is_equal_ratio_distance() {
+        // At the boundary both levels are equally far from the target ratio.
+        let m = thrust_boundary(60_000, 80_000, 7.0);
+        let (r1, r2) = (60_000.0 / (m * G), 80_000.0 / (m * G));
+        assert!((7.0 - r1 - (r2 - 7.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn parachute_boundary_is_equal_v0_distance() {
+        let t = tables();
+        for pair in t.parachute_classes.windows(2) {
+            let m = pair[0].to_kg;
+            let (lighter, heavier) = (
+                standard_v0(m, pair[0].rig.drag_area_m2),
+                standard_v0(m, pair[1].rig.drag_area_m2),
+            );
+            // Within the rounding of the boundary to whole kg: dV0/dM = V0/(2M).
+            let slack = lighter / (2.0 * m) + heavier / (2.0 * m);
+            assert!(
+                ((lighter - 16.0) - (16.0 - heavier)).abs() <= slack,
+                "at {m}: {lighter} {heavier}"
+            );
+        }
+    }
+
+    #[test]
+    fn first_parachute_class_is_in_band_only_at_printed_precision() {
+        let t = tables();
+        let first = &t.parachute_classes[0];
+        assert!(
+            first.v0_from_mps < 15.0 && first.v0_from_mps >= 14.95,
+            "{}",
+            first.v0_from_mps
+        );
+        assert!(first.in_band);
+    }
+
+    #[test]
+    fn pack_means_are_thrust_weighted() {
+        let cat = Catalogue::embedded().expect("embedded");
+        let pack = cat.primary();
+        let rig = pack_rig(
+            pack,
+            &[
+                MotorUse { motor: 0, count: 2 },
+                MotorUse { motor: 1, count: 2 },
+            ],
+        );
+        assert_eq!(rig.thrust_kn, 120.0);
+        assert!((rig.burn_time_s - 0.26).abs() < 1e-12);
+        assert_eq!(rig.motor_count, 4);
+    }
+
+    #[test]
+    fn min_mass_outside_range_is_refused() {
+        let cat = Catalogue::embedded().expect("embedded");
+        assert!(matches!(
+            solve(&cat, 899.0),
+            Err(SolveError::MinMass { .. })
+        ));
+        assert!(matches!(
+            solve(&cat, 25_000.0),
+            Err(SolveError::MinMass { .. })
+        ));
+        assert!(matches!(
+            solve(&cat, f64::NAN),
+            Err(SolveError::MinMass { .. })
+        ));
+    }
+
+    #[test]
+    fn csv_has_one_header_and_every_row() {
+        let t = tables();
+        let mut out = Vec::new();
+        write_tables_csv(&t, &mut out).expect("write to memory");
+        let mut reader = csv::Reader::from_reader(out.as_slice());
+        let rows = reader.records().count();
+        let expected = t.parachute_classes.len()
+            + t.primary_classes.len()
+            + t.sustainer_classes.len()
+            + t.rigging_rows.len();
+        assert_eq!(rows, expected);
+    }
+
+    #[test]
+    fn text_names_every_table() {
+        let s = tables_text(&tables());
+        for title in ["Table 4", "Table 8", "Table 9", "Rigging chart", "σ"] {
+            assert!(s.contains(title), "{title}");
+        }
+    }
+}

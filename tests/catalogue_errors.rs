@@ -1,0 +1,313 @@
+//! Every bad catalogue is refused with `FILE:LINE: FIELD:`; a changed but valid
+//! catalogue regenerates consistently.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use retrorig::catalogue::{Catalogue, CatalogueError};
+use retrorig::solver::solve;
+
+const FILES: [&str; 4] = [
+    "parachutes.csv",
+    "primary-motors.csv",
+    "sustainer-motors.csv",
+    "system.json",
+];
+
+fn data_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data")
+}
+
+fn default_text(file: &str) -> String {
+    fs::read_to_string(data_dir().join(file)).expect("default data file")
+}
+
+/// A temporary copy of the default catalogue with `file` replaced by `content`.
+fn catalogue_with(
+    file: &str,
+    content: &[u8],
+) -> (tempfile::TempDir, Result<Catalogue, CatalogueError>) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    for name in FILES {
+        fs::copy(data_dir().join(name), dir.path().join(name)).expect("copy data file");
+    }
+    fs::write(dir.path().join(file), content).expect("write changed file");
+    let result = Catalogue::load_dir(dir.path());
+    (dir, result)
+}
+
+/// 1-based line of the first occurrence of `needle` in `text`.
+fn line_of(text: &str, needle: &str) -> usize {
+    let at = text
+        .find(needle)
+        .unwrap_or_else(|| panic!("{needle} in text"));
+    text[..at].matches('\n').count() + 1
+}
+
+fn replace_json(from: &str, to: &str) -> (String, String) {
+    let text = default_text("system.json");
+    assert!(text.contains(from), "{from}");
+    (text.replacen(from, to, 1), to.to_string())
+}
+
+#[test]
+fn the_default_data_directory_loads_like_the_embedded_catalogue() {
+    let loaded = Catalogue::load_dir(&data_dir()).expect("data/ loads");
+    let embedded = Catalogue::embedded().expect("embedded loads");
+    assert_eq!(loaded, embedded);
+}
+
+#[test]
+fn bad_catalogues_are_refused_with_file_line_and_field() {
+    let motors = "name,thrust_kn,burn_time_s,thrust_sigma_frac\nP-10,10,0.26,0.018\n";
+    let chutes = "name,diameter_m,drag_coefficient,factor_3,factor_4\nA,6.5,0.75,0.86,0.825\n";
+    let system = default_text("system.json");
+    // (file, content, expected message prefix)
+    let mut cases: Vec<(&str, Vec<u8>, String)> = vec![
+        ("primary-motors.csv", format!("{motors}P-50,-50,0.26,0.018\n").into(), "primary-motors.csv:3: thrust_kn:".into()),
+        ("primary-motors.csv", format!("{motors}P-50,fifty,0.26,0.018\n").into(), "primary-motors.csv:3: thrust_kn:".into()),
+        ("primary-motors.csv", format!("{motors}P-50,50.00001,0.26,0.018\n").into(), "primary-motors.csv:3: thrust_kn:".into()),
+        ("primary-motors.csv", format!("{motors}P-50,10,0.26,0.018\n").into(), "primary-motors.csv:3: thrust_kn: duplicate".into()),
+        ("primary-motors.csv", format!("{motors}P-10,50,0.26,0.018\n").into(), "primary-motors.csv:3: name: duplicate".into()),
+        ("primary-motors.csv", format!("{motors}P-50,50,0,0.018\n").into(), "primary-motors.csv:3: burn_time_s:".into()),
+        ("primary-motors.csv", format!("{motors}P-50,50,0.26,0.5\n").into(), "primary-motors.csv:3: thrust_sigma_frac:".into()),
+        ("primary-motors.csv", format!("{motors}P-50,50,0.26\n").into(), "primary-motors.csv:3: row:".into()),
+        ("primary-motors.csv", format!("{motors}P-50,50,0.26,\n").into(), "primary-motors.csv:3: thrust_sigma_frac: empty".into()),
+        ("primary-motors.csv", b"name,thrust_kn,burn_time_s,thrust_sigma_frac,colour\nP-10,10,0.26,0.018,red\n".to_vec(), "primary-motors.csv:1: colour: unknown column".into()),
+        ("primary-motors.csv", b"name,thrust_kn,burn_time_s\nP-10,10,0.26\n".to_vec(), "primary-motors.csv:1: thrust_sigma_frac: required column missing".into()),
+        ("primary-motors.csv", Vec::new(), "primary-motors.csv:1: header: file is empty".into()),
+        ("primary-motors.csv", b"name,thrust_kn,burn_time_s,thrust_sigma_frac\n".to_vec(), "primary-motors.csv:1: rows:".into()),
+        ("sustainer-motors.csv", b"name,thrust_kn,burn_time_s,thrust_sigma_frac\nS-3.6,3.6,1.1,0.018\nS-\xff,20,1.1,0.018\n".to_vec(), "sustainer-motors.csv:3: row: not valid UTF-8".into()),
+        ("parachutes.csv", format!("{chutes}B,9.8,3.5,0.86,0.825\n").into(), "parachutes.csv:3: drag_coefficient:".into()),
+        ("parachutes.csv", format!("{chutes}B,9.8,0.75,0.86,1.2\n").into(), "parachutes.csv:3: factor_4:".into()),
+        ("parachutes.csv", format!("{chutes}B,9.8,0.75,,\n").into(), "parachutes.csv:3: factor_N: no cluster count allowed".into()),
+        ("parachutes.csv", format!("{chutes}B,6.5,0.75,0.86,0.825\n").into(), "parachutes.csv:3: diameter_m: duplicate".into()),
+        ("parachutes.csv", format!("{chutes}B,0,0.75,0.86,0.825\n").into(), "parachutes.csv:3: diameter_m:".into()),
+        ("parachutes.csv", b"name,diameter_m,drag_coefficient,factor_13\nA,6.5,0.75,0.8\n".to_vec(), "parachutes.csv:1: factor_13: unknown column".into()),
+    ];
+    let json_cases = [
+        // (replace, with, expected field, needle whose line the error names)
+        (
+            "\"max_mass_kg\": 25000",
+            "\"max_mass_kg\": 800",
+            "max_mass_kg",
+            "\"max_mass_kg\"",
+        ),
+        (
+            "\"delay_s\": 0.15,",
+            "\"delay_s\": 0.15, \"colour\": 1,",
+            "colour",
+            "\"colour\"",
+        ),
+        (
+            "\"target_thrust_ratio_g\": 0.7",
+            "\"target_thrust_ratio_g\": -0.7",
+            "sustainer.target_thrust_ratio_g",
+            "\"target_thrust_ratio_g\": -0.7",
+        ),
+        (
+            "\"band_mps\": [15.0, 17.0]",
+            "\"band_mps\": [16.5, 17.0]",
+            "descent_velocity.band_mps",
+            "\"band_mps\"",
+        ),
+        (
+            "\"explicit_kn\": [\n        7.2,",
+            "\"explicit_kn\": [\n        7.2, 7.2,",
+            "sustainer.levels.explicit_kn[1]",
+            "7.2, 7.2",
+        ),
+        (
+            "{ \"step_kn\": 20, \"up_to_kn\": 300 }",
+            "{ \"step_kn\": 20 }",
+            "primary.levels.schedule[0]",
+            "{ \"step_kn\": 20 }",
+        ),
+        (
+            "{ \"limit_mps\": 3.5,",
+            "{ \"limit_mps\": 4.0,",
+            "acceptance.criteria[0].limit_mps",
+            "\"limit_mps\"",
+        ),
+        (
+            "{ \"name\": \"II\", \"min_mass_kg\": 1364",
+            "{ \"name\": \"II\", \"min_mass_kg\": 136400",
+            "aggregate_presets[1].min_mass_kg",
+            "\"II\"",
+        ),
+        (
+            "\"temperatures_k\": [233, 250,",
+            "\"temperatures_k\": [250, 233,",
+            "environment.temperatures_k",
+            "\"temperatures_k\"",
+        ),
+        (
+            "\"max_motors\": 12,",
+            "\"max_motors\": 0,",
+            "primary.pack.max_motors",
+            "\"max_motors\": 0",
+        ),
+        (
+            "\"allowed_counts\": [2, 3,",
+            "\"allowed_counts\": [0, 3,",
+            "primary.pack.allowed_counts",
+            "\"allowed_counts\": [0",
+        ),
+        (
+            "\"probe_length_m\": 3.42,",
+            "\"probe_length_m\": 3.42",
+            "json",
+            "\"delay_s\"",
+        ),
+    ];
+    for (from, to, field, needle) in json_cases {
+        let (text, _) = replace_json(from, to);
+        let line = line_of(&text, needle);
+        cases.push((
+            "system.json",
+            text.into_bytes(),
+            format!("system.json:{line}: {field}:"),
+        ));
+    }
+    // A sustainer level list no combination of 3.6 and 20 kN motors can make.
+    let unrealisable = system.replace(
+        &system[system.find("\"explicit_kn\"").expect("list")
+            ..system.find("      ]\n    }\n  },\n  \"probe").expect("end")],
+        "\"explicit_kn\": [1.0, 2.0\n",
+    );
+    let line = line_of(&unrealisable, "\"levels\": {\n      \"explicit_kn\"");
+    cases.push((
+        "system.json",
+        unrealisable.into_bytes(),
+        format!("system.json:{line}: sustainer.levels: no level"),
+    ));
+
+    for (file, content, prefix) in &cases {
+        let (_dir, result) = catalogue_with(file, content);
+        match result {
+            Err(e) => assert!(
+                e.to_string().starts_with(prefix.as_str()),
+                "expected `{prefix}`, got `{e}`"
+            ),
+            Ok(_) => panic!("expected `{prefix}`, the catalogue loaded"),
+        }
+    }
+    assert!(cases.len() >= 30, "{} cases", cases.len());
+}
+
+#[test]
+fn a_missing_file_is_named() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    for name in &FILES[..3] {
+        fs::copy(data_dir().join(name), dir.path().join(name)).expect("copy");
+    }
+    let err = Catalogue::load_dir(dir.path()).expect_err("system.json is missing");
+    assert!(matches!(err, CatalogueError::Io { .. }));
+    assert!(err.to_string().contains("system.json"), "{err}");
+}
+
+#[test]
+fn sources_hash_the_file_bytes() {
+    let (_dir, result) = catalogue_with(
+        "sustainer-motors.csv",
+        default_text("sustainer-motors.csv")
+            .replace("1.1,", "1.2,")
+            .as_bytes(),
+    );
+    let changed = result.expect("still valid");
+    let embedded = Catalogue::embedded().expect("embedded");
+    let hash = |c: &Catalogue, f: &str| {
+        c.sources()
+            .iter()
+            .find(|s| s.file == f)
+            .map(|s| s.sha256.clone())
+    };
+    assert_ne!(
+        hash(&changed, "sustainer-motors.csv"),
+        hash(&embedded, "sustainer-motors.csv")
+    );
+    assert_eq!(
+        hash(&changed, "system.json"),
+        hash(&embedded, "system.json")
+    );
+}
+
+#[test]
+fn a_30_kn_primary_motor_regenerates_consistently() {
+    let motors = format!("{}P-30,30,0.26,0.018\n", default_text("primary-motors.csv"));
+    let (_dir, result) = catalogue_with("primary-motors.csv", motors.as_bytes());
+    let cat = result.expect("valid catalogue");
+    let changed = solve(&cat, 900.0).expect("solves");
+    let original = solve(&Catalogue::embedded().expect("embedded"), 900.0).expect("solves");
+    // Levels and boundaries depend on the schedule only, not on the motors.
+    let spans = |t: &retrorig::solver::Tables| -> Vec<(f64, f64, f64)> {
+        t.primary_classes
+            .iter()
+            .map(|c| (c.pack.thrust_kn, c.from_kg, c.to_kg))
+            .collect()
+    };
+    assert_eq!(spans(&changed), spans(&original));
+    assert_eq!(changed.parachute_classes, original.parachute_classes);
+    assert_eq!(changed.sustainer_classes, original.sustainer_classes);
+    for (new, old) in changed
+        .primary_classes
+        .iter()
+        .zip(&original.primary_classes)
+    {
+        // A larger catalogue can only keep or reduce the motor count.
+        assert!(
+            new.pack.motor_count <= old.pack.motor_count,
+            "{} kN",
+            new.pack.thrust_kn
+        );
+        let sum: f64 = new
+            .pack
+            .motors
+            .iter()
+            .map(|m| m.thrust_kn * f64::from(m.count))
+            .sum();
+        assert!((sum - new.pack.thrust_kn).abs() < 1e-9);
+    }
+    // 60 kN: 6 × 10 before, 2 × 30 now.
+    assert_eq!(changed.primary_classes[0].pack.motor_count, 2);
+    // The rigging rows follow the new packs.
+    for row in &changed.rigging_rows {
+        let class = changed
+            .primary_classes
+            .iter()
+            .find(|c| c.from_kg <= row.from_kg && row.to_kg <= c.to_kg)
+            .expect("class");
+        assert_eq!(row.primary, class.pack);
+    }
+}
+
+#[test]
+fn unrealisable_levels_are_skipped_and_reported() {
+    // Without the 10 kN motor, 60, 80, 120 … kN cannot be made from 50/100/200 kN motors.
+    let motors = default_text("primary-motors.csv").replace("P-10,10,0.26,0.018\n", "");
+    let (_dir, result) = catalogue_with("primary-motors.csv", motors.as_bytes());
+    let cat = result.expect("valid catalogue");
+    let t = solve(&cat, 900.0).expect("solves");
+    for level in [60.0, 80.0, 120.0, 140.0] {
+        assert!(
+            t.skipped_levels.primary_kn.contains(&level),
+            "{level} kN reported"
+        );
+    }
+    assert!(t
+        .primary_classes
+        .iter()
+        .all(|c| !t.skipped_levels.primary_kn.contains(&c.pack.thrust_kn)));
+    // 100 kN (2 × 50) now holds the lightest loads; the next level made is 200 kN
+    // (120 … 180 kN are skipped), and the two meet at their midpoint: no gap.
+    let (first, second) = (&t.primary_classes[0], &t.primary_classes[1]);
+    assert_eq!((first.pack.thrust_kn, first.from_kg), (100.0, 900.0));
+    assert_eq!(second.pack.thrust_kn, 200.0);
+    assert_eq!(
+        first.to_kg,
+        ((100.0e3 + 200.0e3) / (2.0 * 7.0 * retrorig::units::G)).round()
+    );
+    assert_eq!(first.to_kg, second.from_kg);
+    let text = retrorig::solver::tables_text(&t);
+    assert!(text.contains("skipped levels"), "{text}");
+}
