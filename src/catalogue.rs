@@ -42,9 +42,9 @@ pub const SYSTEM_FILE: &str = "system.json";
 /// Largest cluster count a `factor_N` column may name.
 pub const MAX_CLUSTER_COUNT: u32 = 12;
 /// Most motor sizes one motor file may list (bounds the combination search).
-pub const MAX_MOTOR_SIZES: usize = 12;
+pub const MAX_MOTOR_SIZES: usize = 8;
 /// Most motors a pack rule may allow (bounds the combination search).
-pub const MAX_MOTORS_PER_PACK: u32 = 24;
+pub const MAX_MOTORS_PER_PACK: u32 = 16;
 /// Most thrust levels a schedule may generate before it is refused as too fine.
 pub const MAX_LEVELS: usize = 5_000;
 
@@ -429,30 +429,53 @@ impl Pack {
         largest.saturating_mul(i64::from(self.rules.max_motors))
     }
 
-    /// The best motor combination summing exactly to `thrust_n`, or `None`.
+    /// The best motor combination summing exactly to `thrust_n`, or `None`
+    /// (see [`Pack::combinations`]).
+    pub fn combination(&self, thrust_n: i64) -> Option<Vec<MotorUse>> {
+        self.combinations(&[thrust_n]).pop().flatten()
+    }
+
+    /// The best motor combination for each of `levels` (N), in the same order.
     ///
     /// Rules: each size is used 0 times or an allowed count; at most `max_motors` in
     /// all. Best means fewest motors, then fewest distinct sizes, then more of the
-    /// larger motors (compared from the largest size down). The result lists the sizes
-    /// used, largest first.
-    pub fn combination(&self, thrust_n: i64) -> Option<Vec<MotorUse>> {
+    /// larger motors (compared from the largest size down). Each result lists the
+    /// sizes used, largest first; `None` where nothing sums exactly to the level.
+    ///
+    /// Every combination the rules allow is enumerated once (at most
+    /// C(`max_motors` + sizes, sizes) of them, 1,820 for the report's packs), so the
+    /// answer is exact and the cost does not grow with the number of levels.
+    pub fn combinations(&self, levels: &[i64]) -> Vec<Option<Vec<MotorUse>>> {
         let mut order: Vec<usize> = (0..self.motors.len()).collect();
         order.sort_by(|&a, &b| self.motors[b].thrust_n.cmp(&self.motors[a].thrust_n));
-        let mut search = Search {
-            pack: self,
-            order: &order,
-            counts: vec![0; order.len()],
-            best: None,
-        };
-        search.descend(0, thrust_n, 0);
-        search.best.map(|counts| {
-            order
-                .iter()
-                .zip(counts)
-                .filter(|(_, c)| *c > 0)
-                .map(|(&motor, count)| MotorUse { motor, count })
-                .collect()
-        })
+        let thrusts: Vec<i64> = order.iter().map(|&i| self.motors[i].thrust_n).collect();
+        let mut best: HashMap<i64, Vec<u32>> = HashMap::new();
+        let wanted: std::collections::HashSet<i64> =
+            levels.iter().copied().filter(|&l| l > 0).collect();
+        if thrusts.iter().all(|&t| t > 0) {
+            let mut enumeration = Enumeration {
+                thrusts: &thrusts,
+                rules: &self.rules,
+                wanted: &wanted,
+                ceiling: wanted.iter().copied().max().unwrap_or(0),
+                counts: vec![0; thrusts.len()],
+                best: &mut best,
+            };
+            enumeration.visit(0, 0, 0);
+        }
+        levels
+            .iter()
+            .map(|level| {
+                best.get(level).map(|counts| {
+                    order
+                        .iter()
+                        .zip(counts)
+                        .filter(|(_, c)| **c > 0)
+                        .map(|(&motor, &count)| MotorUse { motor, count })
+                        .collect()
+                })
+            })
+            .collect()
     }
 
     /// The candidate levels, ascending, each with its best combination.
@@ -463,26 +486,84 @@ impl Pack {
     /// nearest the target ratio for any mass of the chart) — whichever comes first.
     /// At most [`MAX_LEVELS`] levels are returned.
     pub fn level_options(&self, max_mass_kg: f64) -> Vec<LevelOption> {
-        let option = |thrust_n| LevelOption {
-            thrust_n,
-            combination: self.combination(thrust_n),
+        let options = |levels: &[i64]| -> Vec<LevelOption> {
+            levels
+                .iter()
+                .zip(self.combinations(levels))
+                .map(|(&thrust_n, combination)| LevelOption {
+                    thrust_n,
+                    combination,
+                })
+                .collect()
         };
-        match &self.levels {
-            Levels::Explicit(list) => list.iter().take(MAX_LEVELS).map(|&t| option(t)).collect(),
-            Levels::Schedule(increments) => {
-                let enough = 2.0 * self.target_ratio_g * G * max_mass_kg;
-                let cap = self.max_thrust_n();
-                let mut out = Vec::new();
-                for level in schedule_levels(increments, cap) {
-                    let opt = option(level);
-                    let done = opt.combination.is_some() && level as f64 >= enough;
-                    out.push(opt);
-                    if done || out.len() >= MAX_LEVELS {
-                        break;
-                    }
-                }
-                out
+        let increments = match &self.levels {
+            Levels::Explicit(list) => return options(&list[..list.len().min(MAX_LEVELS)]),
+            Levels::Schedule(increments) => increments,
+        };
+        let enough = 2.0 * self.target_ratio_g * G * max_mass_kg;
+        let mut levels = schedule_levels(increments, self.max_thrust_n())
+            .take(MAX_LEVELS)
+            .peekable();
+        // First every level below `enough`; if none at or above it is made by then,
+        // the rest in one go (two enumerations at most), cut after the first made.
+        let below: Vec<i64> =
+            std::iter::from_fn(|| levels.next_if(|&l| (l as f64) < enough)).collect();
+        let mut out = options(&below);
+        let rest: Vec<i64> = levels.collect();
+        for option in options(&rest) {
+            let made = option.combination.is_some();
+            out.push(option);
+            if made {
+                break;
             }
+        }
+        out
+    }
+}
+
+/// Enumerates every combination the pack rules allow whose sum does not exceed
+/// `ceiling`, keeping the best one for each wanted sum.
+struct Enumeration<'a> {
+    /// Thrust of each size, N, largest first.
+    thrusts: &'a [i64],
+    rules: &'a PackRules,
+    wanted: &'a std::collections::HashSet<i64>,
+    ceiling: i64,
+    counts: Vec<u32>,
+    best: &'a mut HashMap<i64, Vec<u32>>,
+}
+
+impl Enumeration<'_> {
+    fn visit(&mut self, depth: usize, sum: i64, used: u32) {
+        let Some(&thrust) = self.thrusts.get(depth) else {
+            self.offer(sum);
+            return;
+        };
+        self.visit(depth + 1, sum, used);
+        for &count in &self.rules.allowed_counts {
+            if used + count > self.rules.max_motors {
+                break;
+            }
+            let total = sum.saturating_add(thrust.saturating_mul(i64::from(count)));
+            if total > self.ceiling {
+                break;
+            }
+            self.counts[depth] = count;
+            self.visit(depth + 1, total, used + count);
+        }
+        self.counts[depth] = 0;
+    }
+
+    fn offer(&mut self, sum: i64) {
+        if !self.wanted.contains(&sum) {
+            return;
+        }
+        let better = self
+            .best
+            .get(&sum)
+            .is_none_or(|kept| combination_key(&self.counts) < combination_key(kept));
+        if better {
+            self.best.insert(sum, self.counts.clone());
         }
     }
 }
@@ -504,60 +585,6 @@ fn schedule_levels(increments: &[Increment], cap_n: i64) -> impl Iterator<Item =
         level = next;
         return Some(level);
     })
-}
-
-struct Search<'a> {
-    pack: &'a Pack,
-    order: &'a [usize],
-    counts: Vec<u32>,
-    best: Option<Vec<u32>>,
-}
-
-impl Search<'_> {
-    fn descend(&mut self, depth: usize, remaining: i64, used: u32) {
-        if remaining == 0 {
-            self.offer();
-            return;
-        }
-        let Some(&motor) = self.order.get(depth) else {
-            return;
-        };
-        let thrust = self.pack.motors[motor].thrust_n;
-        let room = self.pack.rules.max_motors.saturating_sub(used);
-        // Sizes are visited largest first: if even `room` of this size cannot reach
-        // the remainder, nothing below can.
-        if thrust.saturating_mul(i64::from(room)) < remaining {
-            return;
-        }
-        if let Some(best_total) = self.best.as_ref().map(|b| b.iter().sum::<u32>()) {
-            if used > best_total {
-                return;
-            }
-        }
-        self.descend(depth + 1, remaining, used);
-        for &count in &self.pack.rules.allowed_counts {
-            if count == 0 || count > room {
-                continue;
-            }
-            let part = thrust.saturating_mul(i64::from(count));
-            if part > remaining {
-                break;
-            }
-            self.counts[depth] = count;
-            self.descend(depth + 1, remaining - part, used + count);
-            self.counts[depth] = 0;
-        }
-    }
-
-    fn offer(&mut self) {
-        let better = match &self.best {
-            None => true,
-            Some(best) => combination_key(&self.counts) < combination_key(best),
-        };
-        if better {
-            self.best = Some(self.counts.clone());
-        }
-    }
 }
 
 /// Ordering key of a combination given as counts largest size first: smaller is better.
@@ -822,8 +849,8 @@ fn parse_motors(file: &'static str, bytes: &[u8]) -> Result<Vec<Motor>, Catalogu
         let name = cell(&table, line, row, name_col, "name").text()?;
         let thrust = cell(&table, line, row, thrust_col, "thrust_kn");
         let thrust_kn = thrust.number_in(0.0, false, 1e6, true)?;
-        let thrust_n =
-            kn_to_n(thrust_kn).ok_or_else(|| thrust.err("not a whole number of newtons"))?;
+        let thrust_n = kn_to_n(thrust_kn)
+            .ok_or_else(|| thrust.err(format!("{thrust_kn} is not a whole number of newtons")))?;
         let burn_time_s =
             cell(&table, line, row, burn_col, "burn_time_s").number_in(0.0, false, 100.0, true)?;
         let thrust_sigma_frac = cell(&table, line, row, sigma_col, "thrust_sigma_frac")
