@@ -611,6 +611,8 @@ struct CsvTable {
 
 impl CsvTable {
     fn read(file: &'static str, bytes: &[u8]) -> Result<CsvTable, CatalogueError> {
+        // Spreadsheets often save CSV with a UTF-8 byte-order mark.
+        let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
         let mut reader = csv::ReaderBuilder::new()
             .trim(csv::Trim::All)
             .from_reader(bytes);

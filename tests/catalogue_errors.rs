@@ -84,6 +84,7 @@ fn bad_catalogues_are_refused_with_file_line_and_field() {
         ("parachutes.csv", format!("{chutes}B,6.5,0.75,0.86,0.825\n").into(), "parachutes.csv:3: diameter_m: duplicate".into()),
         ("parachutes.csv", format!("{chutes}B,0,0.75,0.86,0.825\n").into(), "parachutes.csv:3: diameter_m:".into()),
         ("parachutes.csv", b"name,diameter_m,drag_coefficient,factor_13\nA,6.5,0.75,0.8\n".to_vec(), "parachutes.csv:1: factor_13: unknown column".into()),
+        ("primary-motors.csv", nine_motors().into(), "primary-motors.csv:10: name: more than 8 motor sizes".into()),
     ];
     let json_cases = [
         // (replace, with, expected field, needle whose line the error names)
@@ -182,6 +183,15 @@ fn bad_catalogues_are_refused_with_file_line_and_field() {
         format!("system.json:{line}: sustainer.levels: no level"),
     ));
 
+    // A missing key: serde names it at the end of the object that lacks it.
+    let without_delay = system.replacen("  \"delay_s\": 0.15,\n", "", 1);
+    let last_line = without_delay.trim_end().lines().count();
+    cases.push((
+        "system.json",
+        without_delay.into_bytes(),
+        format!("system.json:{last_line}: delay_s: missing field"),
+    ));
+
     for (file, content, prefix) in &cases {
         let (_dir, result) = catalogue_with(file, content);
         match result {
@@ -193,6 +203,22 @@ fn bad_catalogues_are_refused_with_file_line_and_field() {
         }
     }
     assert!(cases.len() >= 30, "{} cases", cases.len());
+}
+
+fn nine_motors() -> String {
+    let mut s = String::from("name,thrust_kn,burn_time_s,thrust_sigma_frac\n");
+    for i in 1..=9 {
+        s += &format!("P-{i}0,{i}0,0.26,0.018\n");
+    }
+    s
+}
+
+#[test]
+fn a_spreadsheet_byte_order_mark_is_accepted() {
+    let with_bom = format!("\u{feff}{}", default_text("parachutes.csv"));
+    let (_dir, result) = catalogue_with("parachutes.csv", with_bom.as_bytes());
+    let cat = result.expect("a BOM before the header is not part of the first column name");
+    assert_eq!(cat.parachutes().len(), 4);
 }
 
 #[test]

@@ -8,7 +8,8 @@
 //!   (3433, 3958) and its last class, which stops at 24,898 kg.
 //! - Table 4 boundaries within 2.5 %: the report rounded them by hand to 10–50 kg.
 
-use std::collections::HashMap;
+mod common;
+
 use std::path::Path;
 
 use retrorig::catalogue::{Catalogue, Pack};
@@ -198,43 +199,8 @@ fn table4_erratum_five_canopies() {
     assert!(c.v0_to_mps < 17.0 && c.to_kg > 1700.0, "{c:?}");
 }
 
-/// Least number of motors reaching each total thrust, by enumerating every count
-/// vector the rules allow.
-fn brute_force(pack: &Pack) -> HashMap<i64, u32> {
-    let mut best: HashMap<i64, u32> = HashMap::new();
-    let choices: Vec<u32> = std::iter::once(0)
-        .chain(pack.rules.allowed_counts.iter().copied())
-        .collect();
-    let mut counts = vec![0_usize; pack.motors.len()];
-    loop {
-        let total: u32 = counts.iter().map(|&i| choices[i]).sum();
-        if total <= pack.rules.max_motors {
-            let thrust: i64 = counts
-                .iter()
-                .zip(&pack.motors)
-                .map(|(&i, m)| i64::from(choices[i]) * m.thrust_n)
-                .sum();
-            let entry = best.entry(thrust).or_insert(total);
-            *entry = (*entry).min(total);
-        }
-        // Next count vector (odometer).
-        let mut k = 0;
-        loop {
-            if k == counts.len() {
-                return best;
-            }
-            counts[k] += 1;
-            if counts[k] < choices.len() {
-                break;
-            }
-            counts[k] = 0;
-            k += 1;
-        }
-    }
-}
-
 fn check_combinations(pack: &Pack, classes: &[ThrustClass]) {
-    let best = brute_force(pack);
+    let best = common::fewest_motors(pack);
     for c in classes {
         let thrust_n = (c.pack.thrust_kn * 1e3).round() as i64;
         let sum: i64 = c

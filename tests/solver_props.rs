@@ -1,6 +1,8 @@
 //! Property tests: any valid catalogue gives contiguous classes covering the mass
 //! range and a consistent rigging chart; the loader never panics, whatever the bytes.
 
+mod common;
+
 use proptest::prelude::*;
 use retrorig::catalogue::Catalogue;
 use retrorig::lookup::find_row;
@@ -28,9 +30,10 @@ struct Spec {
     primary_hn: Vec<u32>,
     sustainer_hn: Vec<u32>,
     max_motors: u32,
-    extra_count: u32,
+    extra_counts: Vec<u32>,
     min_mass_kg: u32,
-    span_kg: u32,
+    /// Heaviest load as a fraction of what the largest primary pack lifts at the target ratio.
+    reach: f64,
     ratio_p: f64,
     ratio_s: f64,
     explicit_sustainer: bool,
@@ -41,25 +44,27 @@ fn spec() -> impl Strategy<Value = Spec> {
         prop::collection::btree_set(20_u32..300, 1..=4),
         50_u32..120,
         prop::collection::btree_set(1_u32..=8, 1..=4),
-        prop::collection::btree_set(10_u32..3000, 1..=4),
-        prop::collection::btree_set(10_u32..500, 1..=3),
+        (10_u32..300, prop::collection::btree_set(1_u32..=24, 1..=4)),
+        (10_u32..100, prop::collection::btree_set(1_u32..=10, 1..=3)),
         2_u32..=12,
-        1_u32..=12,
-        (100_u32..5000, 100_u32..30_000),
+        prop::collection::btree_set(1_u32..=12, 1..=8),
+        (100_u32..1000, 0.3_f64..1.5),
         (2.0_f64..10.0, 0.3_f64..0.9),
         any::<bool>(),
     )
         .prop_map(
-            |(d, cd, counts, p, s, max_motors, extra, (min, span), (rp, rs), explicit)| Spec {
+            |(d, cd, counts, p, s, max_motors, extra, (min, reach), (rp, rs), explicit)| Spec {
                 diameters_dm: d.into_iter().collect(),
                 drag_coefficient: f64::from(cd) / 100.0,
                 counts: counts.into_iter().collect(),
-                primary_hn: p.into_iter().collect(),
-                sustainer_hn: s.into_iter().collect(),
+                // Motor sizes are multiples of a base, as catalogues tend to be
+                // (the report's 10/50/100/200 kN), so that many levels are made.
+                primary_hn: p.1.into_iter().map(|m| m * p.0).collect(),
+                sustainer_hn: s.1.into_iter().map(|m| m * s.0).collect(),
                 max_motors,
-                extra_count: extra.min(max_motors),
+                extra_counts: extra.into_iter().filter(|&c| c <= max_motors).collect(),
                 min_mass_kg: min,
-                span_kg: span,
+                reach,
                 ratio_p: rp,
                 ratio_s: rs,
                 explicit_sustainer: explicit,
@@ -91,16 +96,17 @@ fn files(spec: &Spec) -> [String; 4] {
             factors.join(",")
         );
     }
-    // Count 2 (or the only count the pack allows) of the smallest motor is always a level.
-    let counts = |extra: u32| {
-        let mut c = vec![2.min(spec.max_motors), extra];
+    // The smallest allowed count of the smallest motor is always a level.
+    let counts = |extra: &[u32]| {
+        let mut c = vec![2.min(spec.max_motors)];
+        c.extend_from_slice(extra);
         c.sort_unstable();
         c.dedup();
         c
     };
-    let primary_counts = counts(spec.extra_count);
+    let primary_counts = counts(&spec.extra_counts);
     let step_p = f64::from(spec.primary_hn[0] * primary_counts[0]) / 10.0;
-    let sustainer_counts = counts(spec.extra_count);
+    let sustainer_counts = counts(&spec.extra_counts);
     let step_s = f64::from(spec.sustainer_hn[0] * sustainer_counts[0]) / 10.0;
     let sustainer_levels = if spec.explicit_sustainer {
         let list: Vec<String> = (1..=40)
@@ -114,6 +120,11 @@ fn files(spec: &Spec) -> [String; 4] {
             step_s * 2.0
         )
     };
+    let largest_kn = f64::from(spec.primary_hn[spec.primary_hn.len() - 1]) / 10.0;
+    let lifted_kg = largest_kn * 1e3 * f64::from(spec.max_motors) / (spec.ratio_p * 9.8);
+    let max_mass_kg = (lifted_kg * spec.reach)
+        .round()
+        .max(f64::from(spec.min_mass_kg) + 100.0);
     let system = format!(
         r#"{{
   "min_mass_kg": {min}, "max_mass_kg": {max},
@@ -130,7 +141,7 @@ fn files(spec: &Spec) -> [String; 4] {
   "aggregate_presets": []
 }}"#,
         min = spec.min_mass_kg,
-        max = spec.min_mass_kg + spec.span_kg,
+        max = max_mass_kg,
         rp = spec.ratio_p,
         rs = spec.ratio_s,
         mm = spec.max_motors,
@@ -228,6 +239,14 @@ proptest! {
         let cat = load(&texts).map_err(|e| TestCaseError::fail(format!("refused: {e}")))?;
         let t = solve(&cat, cat.system().min_mass_kg).map_err(|e| TestCaseError::fail(e.to_string()))?;
         assert_consistent(&t)?;
+        // Every class uses the fewest motors any legal pack needs for its level.
+        for (pack, classes) in [(cat.primary(), &t.primary_classes), (cat.sustainer(), &t.sustainer_classes)] {
+            let fewest = common::fewest_motors(pack);
+            for c in classes {
+                let level = (c.pack.thrust_kn * 1e3).round() as i64;
+                prop_assert_eq!(Some(&c.pack.motor_count), fewest.get(&level));
+            }
+        }
     }
 
     #[test]

@@ -1,0 +1,39 @@
+//! Helpers shared by the integration tests.
+
+use std::collections::HashMap;
+
+use retrorig::catalogue::Pack;
+
+/// Least number of motors reaching each total thrust (N), by enumerating every
+/// count vector the pack rules allow (an odometer over {0} ∪ allowed counts per size).
+pub fn fewest_motors(pack: &Pack) -> HashMap<i64, u32> {
+    let mut best: HashMap<i64, u32> = HashMap::new();
+    let choices: Vec<u32> = std::iter::once(0)
+        .chain(pack.rules.allowed_counts.iter().copied())
+        .collect();
+    let mut digits = vec![0_usize; pack.motors.len()];
+    loop {
+        let total: u32 = digits.iter().map(|&i| choices[i]).sum();
+        if total <= pack.rules.max_motors {
+            let thrust: i64 = digits
+                .iter()
+                .zip(&pack.motors)
+                .map(|(&i, m)| i64::from(choices[i]) * m.thrust_n)
+                .sum();
+            let entry = best.entry(thrust).or_insert(total);
+            *entry = (*entry).min(total);
+        }
+        let mut k = 0;
+        loop {
+            if k == digits.len() {
+                return best;
+            }
+            digits[k] += 1;
+            if digits[k] < choices.len() {
+                break;
+            }
+            digits[k] = 0;
+            k += 1;
+        }
+    }
+}
