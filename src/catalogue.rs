@@ -697,25 +697,40 @@ impl Cell<'_> {
         }
     }
 
-    /// A number in `lo < v <= hi` (or `lo <= v` when `lo_inclusive`).
-    fn number_in(
-        &self,
-        lo: f64,
-        lo_inclusive: bool,
-        hi: f64,
-        hi_inclusive: bool,
-    ) -> Result<f64, CatalogueError> {
+    /// A number inside `allowed`.
+    fn number_in(&self, allowed: Interval) -> Result<f64, CatalogueError> {
         let v = self.number()?;
-        let above = if lo_inclusive { v >= lo } else { v > lo };
-        let below = if hi_inclusive { v <= hi } else { v < hi };
-        if above && below {
+        if allowed.contains(v) {
             Ok(v)
         } else {
-            let (l, h) = (
-                if lo_inclusive { "[" } else { "(" },
-                if hi_inclusive { "]" } else { ")" },
-            );
-            Err(self.err(format!("{v} is outside {l}{lo}, {hi}{h}")))
+            Err(self.err(format!("{v} is outside {allowed}")))
+        }
+    }
+}
+
+/// An interval of allowed values, printed as `(0, 3]` or `[0, 0.5)`.
+#[derive(Clone, Copy)]
+enum Interval {
+    /// `lo < v ≤ hi`.
+    OpenClosed(f64, f64),
+    /// `lo ≤ v < hi`.
+    ClosedOpen(f64, f64),
+}
+
+impl Interval {
+    fn contains(self, v: f64) -> bool {
+        match self {
+            Interval::OpenClosed(lo, hi) => lo < v && v <= hi,
+            Interval::ClosedOpen(lo, hi) => lo <= v && v < hi,
+        }
+    }
+}
+
+impl std::fmt::Display for Interval {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Interval::OpenClosed(lo, hi) => write!(f, "({lo}, {hi}]"),
+            Interval::ClosedOpen(lo, hi) => write!(f, "[{lo}, {hi})"),
         }
     }
 }
@@ -774,14 +789,14 @@ fn parse_parachutes(bytes: &[u8]) -> Result<Vec<Canopy>, CatalogueError> {
         let line = *line;
         let name = cell(&table, line, row, name_col, "name").text()?;
         let diameter_m = cell(&table, line, row, diameter_col, "diameter_m")
-            .number_in(0.0, false, 100.0, true)?;
-        let drag_coefficient =
-            cell(&table, line, row, cd_col, "drag_coefficient").number_in(0.0, false, 3.0, true)?;
+            .number_in(Interval::OpenClosed(0.0, 100.0))?;
+        let drag_coefficient = cell(&table, line, row, cd_col, "drag_coefficient")
+            .number_in(Interval::OpenClosed(0.0, 3.0))?;
         let mut cluster_factors = BTreeMap::new();
         for &(col, count, header) in &factor_cols {
             let c = cell(&table, line, row, col, header);
             if !c.text.is_empty() {
-                cluster_factors.insert(count, c.number_in(0.0, false, 1.0, true)?);
+                cluster_factors.insert(count, c.number_in(Interval::OpenClosed(0.0, 1.0))?);
             }
         }
         if cluster_factors.is_empty() {
@@ -833,30 +848,22 @@ fn parse_motors(file: &'static str, bytes: &[u8]) -> Result<Vec<Motor>, Catalogu
             "unknown column (expected name, thrust_kn, burn_time_s, thrust_sigma_frac)",
         ));
     }
-    let cols = COLUMNS.map(|c| table.column(c));
-    let [name_col, thrust_col, burn_col, sigma_col] = match cols {
-        [Ok(a), Ok(b), Ok(c), Ok(d)] => [a, b, c, d],
-        _ => {
-            let missing = COLUMNS
-                .iter()
-                .zip(&cols)
-                .find(|(_, c)| c.is_err())
-                .map_or("name", |(n, _)| *n);
-            return Err(invalid(file, 1, missing, "required column missing"));
-        }
-    };
+    let name_col = table.column("name")?;
+    let thrust_col = table.column("thrust_kn")?;
+    let burn_col = table.column("burn_time_s")?;
+    let sigma_col = table.column("thrust_sigma_frac")?;
     let mut motors: Vec<Motor> = Vec::new();
     for (line, row) in &table.rows {
         let line = *line;
         let name = cell(&table, line, row, name_col, "name").text()?;
         let thrust = cell(&table, line, row, thrust_col, "thrust_kn");
-        let thrust_kn = thrust.number_in(0.0, false, 1e6, true)?;
+        let thrust_kn = thrust.number_in(Interval::OpenClosed(0.0, 1e6))?;
         let thrust_n = kn_to_n(thrust_kn)
             .ok_or_else(|| thrust.err(format!("{thrust_kn} is not a whole number of newtons")))?;
-        let burn_time_s =
-            cell(&table, line, row, burn_col, "burn_time_s").number_in(0.0, false, 100.0, true)?;
+        let burn_time_s = cell(&table, line, row, burn_col, "burn_time_s")
+            .number_in(Interval::OpenClosed(0.0, 100.0))?;
         let thrust_sigma_frac = cell(&table, line, row, sigma_col, "thrust_sigma_frac")
-            .number_in(0.0, true, 0.5, false)?;
+            .number_in(Interval::ClosedOpen(0.0, 0.5))?;
         if motors.iter().any(|m| m.name == name) {
             return Err(invalid(
                 file,

@@ -214,12 +214,14 @@ pub struct Tables {
     pub max_mass_kg: f64,
     /// Target descent velocity, m/s.
     pub target_v0_mps: f64,
-    /// Band of V0 and the resolution it is judged at, m/s.
+    /// Lowest and highest acceptable V0 of a parachute class, m/s.
     pub v0_band_mps: [f64; 2],
     /// Resolution of the band check, m/s.
     pub v0_band_resolution_mps: f64,
-    /// Target thrust/mass ratios, G: primary, sustainer.
-    pub target_ratio_g: [f64; 2],
+    /// Target thrust/mass ratio of the primary pack, G.
+    pub primary_target_ratio_g: f64,
+    /// Target thrust/mass ratio of the sustainer pack, G.
+    pub sustainer_target_ratio_g: f64,
     /// Table 4.
     pub parachute_classes: Vec<ParachuteClass>,
     /// Table 8.
@@ -300,7 +302,8 @@ pub fn solve(cat: &Catalogue, min_mass_kg: f64) -> Result<Tables, SolveError> {
         target_v0_mps: sys.descent_velocity.target_mps,
         v0_band_mps: sys.descent_velocity.band_mps,
         v0_band_resolution_mps: sys.descent_velocity.band_resolution_mps,
-        target_ratio_g: [cat.primary().target_ratio_g, cat.sustainer().target_ratio_g],
+        primary_target_ratio_g: cat.primary().target_ratio_g,
+        sustainer_target_ratio_g: cat.sustainer().target_ratio_g,
         thrust_ratio_summary: ThrustRatioSummary {
             primary: ratio_summary(&primary_classes),
             sustainer: ratio_summary(&sustainer_classes),
@@ -665,7 +668,7 @@ pub fn tables_text(t: &Tables) -> String {
             if c.in_band { "ok" } else { "OUT" }
         );
     }
-    let [kp, ks] = t.target_ratio_g;
+    let (kp, ks) = (t.primary_target_ratio_g, t.sustainer_target_ratio_g);
     s += &thrust_table_text(
         "Primary rocket classes (Table 8)",
         kp,
