@@ -1,11 +1,19 @@
 //! retrorig: parachute and retrorocket catalogues in, validated rigging charts out.
 //!
-//! Data flows one way: data files → [`catalogue`] → solver → validate → chart.
+//! Data flows one way: data files → [`catalogue`] → [`solver`] → validate → chart.
 //! The physics is [`atmosphere`] and [`descent`]; the Monte Carlo engine is
-//! [`sampling`], [`stats`] and [`engine`].
+//! [`sampling`], [`stats`] and [`engine`]; [`calibrate`] tunes the design constants.
+//! [`lookup`] answers the rigger's question from the solved chart.
 
 pub mod atmosphere;
+pub mod calibrate;
 pub mod catalogue;
+pub mod chart;
+pub mod cli;
+pub mod descent;
+pub mod engine;
 pub mod lookup;
+pub mod sampling;
 pub mod solver;
+pub mod stats;
 pub mod units;
