@@ -238,12 +238,13 @@ pub fn lookup<'a>(t: &'a Tables, input: &str) -> Result<(Weight, &'a RiggingRow)
 
 /// The rig of `row` for a load of `kg`, in words a rigger reads at a glance.
 pub fn describe(row: &RiggingRow, kg: f64) -> String {
-    let (from_lb, to_lb) = row.lb_range();
+    // Pounds to 0.1 lb, like the load itself, so the two never seem to disagree.
+    let (from_lb, to_lb) = (kg_to_lb(row.from_kg), kg_to_lb(row.to_kg));
     let pack = |p: &crate::solver::PackRig| {
         format!("{:<22} ({} kN in all)", fmt_motors(p), fmt_kn(p.thrust_kn))
     };
     format!(
-        "Load {} kg ({:.1} lb): rig for {}–{} kg ({:.0}–{:.0} lb)\n\
+        "Load {} kg ({:.1} lb): rig for {}–{} kg ({:.1}–{:.1} lb)\n\
          \x20 Parachutes: {:<22} ({}, drag area {:.1} m²)\n\
          \x20 Primary:    {}\n\
          \x20 Sustainer:  {}\n\
