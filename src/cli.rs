@@ -11,9 +11,13 @@ use clap::{Args, Parser, Subcommand};
 use serde::Serialize;
 
 use crate::calibrate::{self, DesignCondition, Envelope};
+use crate::catalogue::Preset;
+use crate::dataset::Dataset;
 use crate::descent::{land, Conditions, Landing, SlopeForm};
 use crate::engine::{default_threads, simulate, RunPlan, RunSummary};
-use crate::sampling::{Design, Dist, Scenario, Var, EMBEDDED_VARIABLES};
+use crate::lookup::{describe, lookup, Answer};
+use crate::sampling::{Design, Dist, Scenario, Var};
+use crate::solver::{solve, tables_text, write_tables_csv, Tables};
 
 /// A failure to report: one line on stderr and an exit code.
 #[derive(Debug)]
@@ -54,6 +58,84 @@ enum Command {
     Tune(TuneArgs),
     /// Measure the Monte Carlo throughput (sampling, model and statistics).
     Bench(BenchArgs),
+    /// Solve the mass-class tables (parachutes, primary and sustainer packs) and the rigging rows.
+    Tables(TablesArgs),
+    /// The rig for one load: `lookup 6600 lb`, `lookup 2994 kg`.
+    Lookup(LookupArgs),
+    /// Validate every rigging row by Monte Carlo and write the chart (PDF, CSV, JSON).
+    Chart(ChartArgs),
+}
+
+#[derive(Args, Debug)]
+struct TablesArgs {
+    /// Data directory instead of the embedded report system.
+    #[arg(long, value_name = "DIR")]
+    data: Option<PathBuf>,
+    /// System minimum mass Msm, kg (default: the data's minimum).
+    #[arg(long, value_name = "KG", value_parser = parse_mass)]
+    min_mass: Option<f64>,
+    /// Print CSV.
+    #[arg(long, conflicts_with = "json")]
+    csv: bool,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args, Debug)]
+struct LookupArgs {
+    /// The load's weight and unit: `6600 lb`, `6600lb`, `2994 kg`.
+    #[arg(required = true, num_args = 1..=2, value_name = "WEIGHT [UNIT]", allow_hyphen_values = true)]
+    weight: Vec<String>,
+    /// Data directory instead of the embedded report system.
+    #[arg(long, value_name = "DIR")]
+    data: Option<PathBuf>,
+    /// System minimum mass Msm, kg (default: the data's minimum).
+    #[arg(long, value_name = "KG", value_parser = parse_mass)]
+    min_mass: Option<f64>,
+    /// Print JSON `{"mass_kg", "row"}`.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args, Debug)]
+struct ChartArgs {
+    /// Data directory instead of the embedded report system.
+    #[arg(long, value_name = "DIR")]
+    data: Option<PathBuf>,
+    /// Templates directory (chart-layout.json, notes.md) instead of the embedded ones.
+    #[arg(long, value_name = "DIR")]
+    templates: Option<PathBuf>,
+    /// System minimum mass Msm, kg (default: the data's minimum).
+    #[arg(long, value_name = "KG", value_parser = parse_mass)]
+    min_mass: Option<f64>,
+    /// Output directory.
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    out: PathBuf,
+    /// Cases per row and temperature (more, up to --max-cases, where an interval straddles a limit).
+    #[arg(long, default_value_t = 20_000, value_parser = parse_cases)]
+    cases: u64,
+    /// Cap on the cases per row and temperature (default 16 × --cases).
+    #[arg(long, value_parser = parse_cases)]
+    max_cases: Option<u64>,
+    /// Master seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Sampling design.
+    #[arg(long, value_enum, default_value_t = Design::Random)]
+    sampling: Design,
+    /// Worker threads (default: all cores). Does not change the results.
+    #[arg(long, value_parser = parse_threads)]
+    threads: Option<usize>,
+    /// Compare with the chart previously written in OLD_DIR (its validation.json).
+    #[arg(long, value_name = "OLD_DIR")]
+    compare: Option<PathBuf>,
+    /// Exit with code 1 (after writing everything) if any row fails or is undecided.
+    #[arg(long)]
+    strict: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
 }
 
 /// Options shared by every Monte Carlo command.
@@ -87,9 +169,10 @@ impl McArgs {
 /// Options that pick and modify the variables.
 #[derive(Args, Debug, Clone)]
 struct ScenarioArgs {
-    /// A variables file to use instead of the embedded report defaults.
-    #[arg(long, value_name = "FILE")]
-    variables: Option<PathBuf>,
+    /// Data directory (parachutes.csv, primary-motors.csv, sustainer-motors.csv,
+    /// system.json, optional variables.json) instead of the embedded report system.
+    #[arg(long, value_name = "DIR")]
+    data: Option<PathBuf>,
     /// Override one distribution: VAR.FIELD=VALUE, FIELD one of mean, sd, sd_scale
     /// (normal) or min, max, mean, sd_scale (uniform); VAR a key or symbol (M, L, tr, Rp/M…).
     #[arg(long = "set", value_name = "VAR.FIELD=VALUE")]
@@ -116,9 +199,9 @@ impl From<Eq14> for SlopeForm {
 
 #[derive(Args, Debug)]
 struct SimulateArgs {
-    /// One of the report's systems I–VI (SPEC §3 presets of σ of Rp/M and Rs/M).
-    #[arg(long, value_parser = parse_system, conflicts_with = "min_mass")]
-    system: Option<Preset>,
+    /// One of the data's aggregate presets: the report's systems I–VI (SPEC §3 σ of Rp/M and Rs/M).
+    #[arg(long, conflicts_with = "min_mass")]
+    system: Option<String>,
     /// System minimum mass, kg: σ of the thrust ratios from the rocket tables above it.
     #[arg(long, value_name = "KG", value_parser = parse_mass)]
     min_mass: Option<f64>,
@@ -199,9 +282,9 @@ struct CaseArgs {
 
 #[derive(Args, Debug)]
 struct TuneArgs {
-    /// One of the report's systems I–VI.
-    #[arg(long, value_parser = parse_system, default_value = "I")]
-    system: Preset,
+    /// One of the data's aggregate presets (the report's systems I–VI).
+    #[arg(long, default_value = "I")]
+    system: String,
     /// Cold end of the envelope, K.
     #[arg(long, default_value_t = 233.0, value_parser = parse_temperature)]
     cold: f64,
@@ -228,67 +311,6 @@ struct BenchArgs {
     /// Sampling design.
     #[arg(long, value_enum, default_value_t = Design::Random)]
     sampling: Design,
-}
-
-/// An aggregate-mode preset: the report's systems I–VI.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Preset {
-    /// Roman numeral.
-    pub name: &'static str,
-    /// System minimum mass, kg.
-    pub min_mass_kg: f64,
-    /// σ of Rp/M, G.
-    pub primary_sigma_g: f64,
-    /// σ of Rs/M, G.
-    pub sustainer_sigma_g: f64,
-}
-
-/// SPEC §3: the σ the report used for its systems I–VI.
-pub const PRESETS: [Preset; 6] = [
-    Preset {
-        name: "I",
-        min_mass_kg: 900.0,
-        primary_sigma_g: 0.29,
-        sustainer_sigma_g: 0.040,
-    },
-    Preset {
-        name: "II",
-        min_mass_kg: 1364.0,
-        primary_sigma_g: 0.18,
-        sustainer_sigma_g: 0.032,
-    },
-    Preset {
-        name: "III",
-        min_mass_kg: 1900.0,
-        primary_sigma_g: 0.15,
-        sustainer_sigma_g: 0.022,
-    },
-    Preset {
-        name: "IV",
-        min_mass_kg: 2272.0,
-        primary_sigma_g: 0.12,
-        sustainer_sigma_g: 0.022,
-    },
-    Preset {
-        name: "V",
-        min_mass_kg: 2770.0,
-        primary_sigma_g: 0.10,
-        sustainer_sigma_g: 0.017,
-    },
-    Preset {
-        name: "VI",
-        min_mass_kg: 3180.0,
-        primary_sigma_g: 0.09,
-        sustainer_sigma_g: 0.014,
-    },
-];
-
-fn parse_system(s: &str) -> Result<Preset, String> {
-    PRESETS
-        .iter()
-        .find(|p| p.name.eq_ignore_ascii_case(s.trim()))
-        .copied()
-        .ok_or_else(|| format!("unknown system `{s}`: one of I, II, III, IV, V, VI"))
 }
 
 fn parse_cases(s: &str) -> Result<u64, String> {
@@ -362,30 +384,46 @@ pub fn run(args: impl IntoIterator<Item = std::ffi::OsString>) -> Result<(), Fai
         Command::Case(a) => cmd_case(a),
         Command::Tune(a) => cmd_tune(a),
         Command::Bench(a) => cmd_bench(a),
+        Command::Tables(a) => cmd_tables(a),
+        Command::Lookup(a) => cmd_lookup(a),
+        Command::Chart(a) => crate::cli_chart::run(a.into()),
     }
 }
 
-fn load_scenario(a: &ScenarioArgs) -> Result<Scenario, Failure> {
-    let mut s = match &a.variables {
-        None => Scenario::from_json(EMBEDDED_VARIABLES, "variables.json"),
-        Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| Failure::usage(format!("could not read {}: {e}", p.display())))?;
-            Scenario::from_json(&text, &p.display().to_string())
-        }
-    }
-    .map_err(|e| Failure::usage(e.0))?;
+pub(crate) fn load_data(dir: Option<&std::path::Path>) -> Result<Dataset, Failure> {
+    Dataset::load(dir).map_err(|e| Failure::usage(e.to_string()))
+}
+
+/// The data set with the `--set` overrides applied to its variables.
+fn load_scenario(a: &ScenarioArgs) -> Result<(Dataset, Scenario), Failure> {
+    let data = load_data(a.data.as_deref())?;
+    let mut s = data.scenario.clone();
     for o in &a.set {
         s.apply_override(o).map_err(|e| Failure::usage(e.0))?;
     }
-    Ok(s)
+    Ok((data, s))
 }
 
-/// Set σ of the aggregate thrust ratios from a preset, keeping their means.
-fn apply_preset(s: &mut Scenario, p: &Preset) {
+/// The aggregate preset called `name` in the data.
+fn find_preset<'a>(data: &'a Dataset, name: &str) -> Result<&'a Preset, Failure> {
+    let presets = &data.catalogue.system().aggregate_presets;
+    presets
+        .iter()
+        .find(|p| p.name.eq_ignore_ascii_case(name.trim()))
+        .ok_or_else(|| {
+            let names: Vec<&str> = presets.iter().map(|p| p.name.as_str()).collect();
+            Failure::usage(format!(
+                "--system {name}: unknown system; one of {}",
+                names.join(", ")
+            ))
+        })
+}
+
+/// Set σ of the aggregate thrust ratios (in G), keeping their means.
+fn apply_sigmas(s: &mut Scenario, primary_sigma_g: f64, sustainer_sigma_g: f64) {
     for (v, sd) in [
-        (Var::PrimaryThrust, p.primary_sigma_g),
-        (Var::SustainerThrust, p.sustainer_sigma_g),
+        (Var::PrimaryThrust, primary_sigma_g),
+        (Var::SustainerThrust, sustainer_sigma_g),
     ] {
         let mean = s.dist(v).mean();
         s.set_dist(v, Dist::Normal { mean, sd });
@@ -395,7 +433,7 @@ fn apply_preset(s: &mut Scenario, p: &Preset) {
 #[derive(Serialize)]
 struct SimulateOutput {
     mode: &'static str,
-    system: Option<&'static str>,
+    system: Option<String>,
     min_mass_kg: f64,
     cases: u64,
     seed: u64,
@@ -409,15 +447,24 @@ struct SimulateOutput {
 }
 
 fn cmd_simulate(a: SimulateArgs) -> Result<(), Failure> {
-    let mut scenario = load_scenario(&a.scenario)?;
-    let preset = match (a.system, a.min_mass) {
-        (Some(p), _) => p,
-        (None, Some(m)) => {
-            return Err(Failure::usage(format!(
-                "--min-mass {m}: needs the rocket tables (retrorig tables), not yet available in this build; use --system I..VI"
-            )))
+    let (data, mut scenario) = load_scenario(&a.scenario)?;
+    // σ of the thrust ratios: a preset of the data, or the rocket tables above --min-mass.
+    let (system, min_mass_kg, sp, ss) = match (&a.system, a.min_mass) {
+        (_, Some(m)) => {
+            let t = solve(&data.catalogue, m)
+                .map_err(|e| Failure::usage(format!("--min-mass {m}: {e}")))?;
+            let r = t.thrust_ratio_summary;
+            (None, m, r.primary.sigma_g, r.sustainer.sigma_g)
         }
-        (None, None) => PRESETS[0],
+        (name, None) => {
+            let p = find_preset(&data, name.as_deref().unwrap_or("I"))?;
+            (
+                Some(p.name.clone()),
+                p.min_mass_kg,
+                p.primary_sigma_g,
+                p.sustainer_sigma_g,
+            )
+        }
     };
     let overridden = |v: Var| {
         a.scenario
@@ -427,7 +474,7 @@ fn cmd_simulate(a: SimulateArgs) -> Result<(), Failure> {
     };
     // Overrides of the thrust ratios given with --set win over the preset's σ.
     let before = scenario.clone();
-    apply_preset(&mut scenario, &preset);
+    apply_sigmas(&mut scenario, sp, ss);
     for v in [Var::PrimaryThrust, Var::SustainerThrust] {
         if overridden(v) {
             scenario.set_dist(v, before.dist(v));
@@ -447,8 +494,8 @@ fn cmd_simulate(a: SimulateArgs) -> Result<(), Failure> {
     }
     let out = SimulateOutput {
         mode: "aggregate",
-        system: a.system.map(|p| p.name),
-        min_mass_kg: preset.min_mass_kg,
+        system,
+        min_mass_kg,
         cases: plan.cases,
         seed: plan.seed,
         sampling: plan.design,
@@ -481,7 +528,8 @@ fn simulate_text(o: &SimulateOutput) -> String {
     let mut s = String::new();
     let sys = o
         .system
-        .map_or_else(|| "custom".to_string(), |n| format!("system {n}"));
+        .as_ref()
+        .map_or_else(|| "tables-derived σ".to_string(), |n| format!("system {n}"));
     let _ = writeln!(
         s,
         "Aggregate Monte Carlo, {sys} (min mass {} kg): {} cases per temperature, seed {}, {:?} sampling, eq. 14 {}",
@@ -575,7 +623,7 @@ struct CaseOutput {
 }
 
 fn cmd_case(a: CaseArgs) -> Result<(), Failure> {
-    let scenario = load_scenario(&a.scenario)?;
+    let (_, scenario) = load_scenario(&a.scenario)?;
     let mut sample = match a.design_condition {
         Some(dc) => calibrate::design_condition(&scenario, dc),
         None => scenario.mean_sample(),
@@ -711,8 +759,9 @@ fn cmd_tune(a: TuneArgs) -> Result<(), Failure> {
             a.cold, a.hot
         )));
     }
-    let mut scenario = load_scenario(&a.scenario)?;
-    apply_preset(&mut scenario, &a.system);
+    let (data, mut scenario) = load_scenario(&a.scenario)?;
+    let p = find_preset(&data, &a.system)?;
+    apply_sigmas(&mut scenario, p.primary_sigma_g, p.sustainer_sigma_g);
     let plan = a.mc.plan();
     let (t, _) = calibrate::tune(
         &scenario,
@@ -729,7 +778,7 @@ fn cmd_tune(a: TuneArgs) -> Result<(), Failure> {
     }
     println!(
         "Calibration of system {} ({} cases per evaluation, seed {}), in the report's order:\n",
-        a.system.name, t.cases, t.seed
+        p.name, t.cases, t.seed
     );
     for c in &t.calibrations {
         println!(
@@ -742,8 +791,8 @@ fn cmd_tune(a: TuneArgs) -> Result<(), Failure> {
 }
 
 fn cmd_bench(a: BenchArgs) -> Result<(), Failure> {
-    let scenario = load_scenario(&ScenarioArgs {
-        variables: None,
+    let (_, scenario) = load_scenario(&ScenarioArgs {
+        data: None,
         set: vec![],
         eq14: Eq14::Corrected,
     })?;
@@ -773,4 +822,62 @@ fn cmd_bench(a: BenchArgs) -> Result<(), Failure> {
         );
     }
     Ok(())
+}
+
+/// Solve the data's tables from `min_mass` (default: the data's minimum).
+pub(crate) fn solve_tables(data: &Dataset, min_mass: Option<f64>) -> Result<Tables, Failure> {
+    let m = min_mass.unwrap_or(data.catalogue.system().min_mass_kg);
+    solve(&data.catalogue, m).map_err(|e| Failure::usage(format!("--min-mass {m}: {e}")))
+}
+
+fn cmd_tables(a: TablesArgs) -> Result<(), Failure> {
+    let data = load_data(a.data.as_deref())?;
+    let t = solve_tables(&data, a.min_mass)?;
+    if a.json {
+        println!("{}", to_json(&t)?);
+    } else if a.csv {
+        let stdout = std::io::stdout();
+        write_tables_csv(&t, stdout.lock()).map_err(|e| Failure {
+            code: 2,
+            message: format!("could not write CSV: {e}"),
+        })?;
+    } else {
+        print!("{}", tables_text(&t));
+    }
+    Ok(())
+}
+
+fn cmd_lookup(a: LookupArgs) -> Result<(), Failure> {
+    let data = load_data(a.data.as_deref())?;
+    let t = solve_tables(&data, a.min_mass)?;
+    let text = a.weight.join(" ");
+    let (w, row) = lookup(&t, &text).map_err(|e| Failure::usage(format!("lookup {text}: {e}")))?;
+    if a.json {
+        println!("{}", to_json(&Answer { mass_kg: w.kg, row })?);
+    } else {
+        print!("{}", describe(row, w.kg));
+    }
+    Ok(())
+}
+
+impl From<ChartArgs> for crate::cli_chart::ChartOptions {
+    fn from(a: ChartArgs) -> Self {
+        crate::cli_chart::ChartOptions {
+            data: a.data,
+            templates: a.templates,
+            min_mass: a.min_mass,
+            out: a.out,
+            cases: a.cases,
+            max_cases: a
+                .max_cases
+                .unwrap_or(a.cases.saturating_mul(16))
+                .max(a.cases),
+            seed: a.seed,
+            design: a.sampling,
+            threads: a.threads,
+            compare: a.compare,
+            strict: a.strict,
+            quiet: a.quiet,
+        }
+    }
 }

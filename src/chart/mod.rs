@@ -5,7 +5,10 @@
 //! Renderers are pure functions of the model and layout: no I/O, no clock, so the
 //! same inputs give byte-identical files.
 
+pub mod compare;
+pub mod export;
 pub mod layout;
 pub mod model;
 pub mod pdf;
 pub mod plots;
+pub mod report;

@@ -114,28 +114,8 @@ impl FileHash {
     }
 }
 
-/// The outcome of validating one rigging row.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Verdict {
-    /// Every criterion holds on the upper bound of its interval.
-    Pass,
-    /// At least one criterion fails.
-    Fail,
-    /// An interval still straddles a limit at the case cap.
-    Undecided,
-}
-
-impl Verdict {
-    /// The word printed in the chart: "PASS", "FAIL" or "UNDECIDED".
-    pub fn label(self) -> &'static str {
-        match self {
-            Verdict::Pass => "PASS",
-            Verdict::Fail => "FAIL",
-            Verdict::Undecided => "UNDECIDED",
-        }
-    }
-}
+/// The verdict of a row, decided by validation.
+pub use crate::validate::Verdict;
 
 /// One line of the rigging chart: a mass range and the rig for it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,0 +1,266 @@
+//! The chart's files, one exporter each behind one small trait, and the atomic write
+//! that puts them on disk (temporary name, then rename: an interrupted run leaves the
+//! previous chart whole and no partial file).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::chart::layout::Layout;
+use crate::chart::model::{ChangeLine, ChartDoc};
+use crate::chart::report::{rig_words, Report};
+
+/// Error producing or writing a chart file.
+#[derive(Debug, thiserror::Error)]
+pub enum ExportError {
+    #[error("could not render {file}: {message}")]
+    Render { file: String, message: String },
+    #[error("could not write {}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+}
+
+/// One output file of the chart.
+pub trait Exporter {
+    /// File name inside the output directory.
+    fn file_name(&self) -> &'static str;
+    /// The file's bytes: a pure function of the report and its render model.
+    ///
+    /// # Errors
+    /// [`ExportError::Render`] when the content cannot be produced.
+    fn render(&self, report: &Report, doc: &ChartDoc) -> Result<Vec<u8>, ExportError>;
+}
+
+fn render_err(file: &str, e: impl std::fmt::Display) -> ExportError {
+    ExportError::Render {
+        file: file.to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// `rigging-chart.csv`: one line per row, units in the header, provenance in leading
+/// `#` comment lines.
+pub struct CsvChart;
+
+/// Column names of `rigging-chart.csv`.
+pub const CSV_HEADER: [&str; 21] = [
+    "from_lb",
+    "to_lb",
+    "from_kg",
+    "to_kg",
+    "parachute_count",
+    "parachute_diameter_m",
+    "parachutes",
+    "primary_thrust_kn",
+    "primary_pack",
+    "sustainer_thrust_kn",
+    "sustainer_pack",
+    "probe_length_m",
+    "delay_s",
+    "worst_temperature_k",
+    "worst_mean_vi_mps",
+    "worst_p_exceed",
+    "worst_p_exceed_ci95_low",
+    "worst_p_exceed_ci95_high",
+    "verdict",
+    "reasons",
+    "notes",
+];
+
+fn provenance_lines(report: &Report) -> String {
+    let p = &report.provenance;
+    let mut s = format!(
+        "# {}; seed {}; {} cases per row and temperature\n",
+        p.tool_version, p.seed, p.cases_per_row_temperature
+    );
+    for f in p.data_files.iter().chain(&p.template_files) {
+        s += &format!("# sha256 {} {}\n", f.sha256, f.name);
+    }
+    s
+}
+
+impl Exporter for CsvChart {
+    fn file_name(&self) -> &'static str {
+        "rigging-chart.csv"
+    }
+
+    fn render(&self, report: &Report, doc: &ChartDoc) -> Result<Vec<u8>, ExportError> {
+        let mut out = provenance_lines(report).into_bytes();
+        let (limit, _) = report.headline_limit();
+        let e = |x| render_err(self.file_name(), x);
+        {
+            let mut w = csv::Writer::from_writer(&mut out);
+            let mut header: Vec<String> = CSV_HEADER.iter().map(|s| s.to_string()).collect();
+            for h in header
+                .iter_mut()
+                .filter(|h| h.starts_with("worst_p_exceed"))
+            {
+                *h = h.replacen("worst_p_exceed", &format!("worst_p_vi_gt_{limit}_mps"), 1);
+            }
+            w.write_record(&header).map_err(e)?;
+            for (r, c) in report.rows.iter().zip(&doc.rows) {
+                let (parachutes, primary, sustainer) = rig_words(&r.row);
+                let num = |x: f64| format!("{x}");
+                w.write_record([
+                    num(c.from_lb),
+                    num(c.to_lb),
+                    num(r.row.from_kg),
+                    num(r.row.to_kg),
+                    r.row.parachutes.count.to_string(),
+                    num(r.row.parachutes.diameter_m),
+                    parachutes,
+                    num(r.row.primary.thrust_kn),
+                    primary,
+                    num(r.row.sustainer.thrust_kn),
+                    sustainer,
+                    num(r.row.probe_length_m),
+                    num(r.row.delay_s),
+                    num(c.worst_temperature_k),
+                    format!("{:.4}", c.worst_mean_vi_mps),
+                    format!("{:.6}", c.worst_p_exceed.fraction),
+                    format!("{:.6}", c.worst_p_exceed.ci95_low),
+                    format!("{:.6}", c.worst_p_exceed.ci95_high),
+                    r.verdict.label().to_lowercase(),
+                    r.reasons.join("; "),
+                    r.notes.join("; "),
+                ])
+                .map_err(e)?;
+            }
+            w.flush().map_err(|x| render_err(self.file_name(), x))?;
+        }
+        Ok(out)
+    }
+}
+
+/// `validation.json`: criteria, provenance and every row with its statistics per
+/// temperature (the shape of `simulate --json`).
+pub struct JsonValidation;
+
+impl Exporter for JsonValidation {
+    fn file_name(&self) -> &'static str {
+        "validation.json"
+    }
+
+    fn render(&self, report: &Report, _doc: &ChartDoc) -> Result<Vec<u8>, ExportError> {
+        let mut v =
+            serde_json::to_vec_pretty(report).map_err(|e| render_err(self.file_name(), e))?;
+        v.push(b'\n');
+        Ok(v)
+    }
+}
+
+/// `rigging-chart.pdf`: the field-handbook pages.
+pub struct PdfChart<'a> {
+    /// Layout and standard notes from `templates/`.
+    pub layout: &'a Layout,
+}
+
+impl Exporter for PdfChart<'_> {
+    fn file_name(&self) -> &'static str {
+        "rigging-chart.pdf"
+    }
+
+    fn render(&self, _report: &Report, doc: &ChartDoc) -> Result<Vec<u8>, ExportError> {
+        crate::chart::pdf::render(doc, self.layout).map_err(|e| render_err(self.file_name(), e))
+    }
+}
+
+/// `changes.csv`: what changed against a previous chart.
+pub struct ChangesCsv<'a> {
+    /// The changes found.
+    pub changes: &'a [ChangeLine],
+}
+
+impl Exporter for ChangesCsv<'_> {
+    fn file_name(&self) -> &'static str {
+        "changes.csv"
+    }
+
+    fn render(&self, report: &Report, _doc: &ChartDoc) -> Result<Vec<u8>, ExportError> {
+        let mut out = provenance_lines(report).into_bytes();
+        let e = |x| render_err(self.file_name(), x);
+        {
+            let mut w = csv::Writer::from_writer(&mut out);
+            w.write_record(["kind", "from_kg", "to_kg", "from_lb", "to_lb", "detail"])
+                .map_err(e)?;
+            for c in self.changes {
+                w.serialize(ChangeRecord {
+                    kind: c.kind.label(),
+                    from_kg: c.from_kg,
+                    to_kg: c.to_kg,
+                    from_lb: c.from_lb,
+                    to_lb: c.to_lb,
+                    detail: &c.detail,
+                })
+                .map_err(e)?;
+            }
+            w.flush().map_err(|x| render_err(self.file_name(), x))?;
+        }
+        Ok(out)
+    }
+}
+
+#[derive(Serialize)]
+struct ChangeRecord<'a> {
+    kind: &'static str,
+    from_kg: f64,
+    to_kg: f64,
+    from_lb: f64,
+    to_lb: f64,
+    detail: &'a str,
+}
+
+/// Write `bytes` to `dir/name` atomically: a temporary file in the same directory,
+/// flushed and synced, then renamed over the target.
+///
+/// # Errors
+/// [`ExportError::Io`] naming the path.
+pub fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), ExportError> {
+    let path = dir.join(name);
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let io = |p: &Path| {
+        let p = p.to_path_buf();
+        move |source| ExportError::Io { path: p, source }
+    };
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io(&tmp)(e));
+    }
+    std::fs::rename(&tmp, &path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io(&path)(e)
+    })
+}
+
+/// Render every exporter first, then write them all: a rendering failure writes
+/// nothing.
+///
+/// # Errors
+/// The first render or write failure.
+pub fn export_all(
+    dir: &Path,
+    report: &Report,
+    doc: &ChartDoc,
+    exporters: &[&dyn Exporter],
+) -> Result<Vec<PathBuf>, ExportError> {
+    let rendered: Vec<(&'static str, Vec<u8>)> = exporters
+        .iter()
+        .map(|x| x.render(report, doc).map(|b| (x.file_name(), b)))
+        .collect::<Result<_, _>>()?;
+    std::fs::create_dir_all(dir).map_err(|source| ExportError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    rendered
+        .into_iter()
+        .map(|(name, bytes)| write_atomic(dir, name, &bytes).map(|()| dir.join(name)))
+        .collect()
+}
