@@ -85,7 +85,7 @@ struct TablesArgs {
 #[derive(Args, Debug)]
 struct LookupArgs {
     /// The load's weight and unit: `6600 lb`, `6600lb`, `2994 kg`.
-    #[arg(required = true, num_args = 1..=2, value_name = "WEIGHT [UNIT]", allow_hyphen_values = true)]
+    #[arg(required = true, num_args = 1..=2, value_name = "WEIGHT [UNIT]", allow_negative_numbers = true)]
     weight: Vec<String>,
     /// Data directory instead of the embedded report system.
     #[arg(long, value_name = "DIR")]
@@ -113,7 +113,7 @@ struct ChartArgs {
     #[arg(long, value_name = "DIR", default_value = "out")]
     out: PathBuf,
     /// Cases per row and temperature (more, up to --max-cases, where an interval straddles a limit).
-    #[arg(long, default_value_t = 20_000, value_parser = parse_cases)]
+    #[arg(long, default_value_t = 20_000, value_parser = parse_cases, allow_negative_numbers = true)]
     cases: u64,
     /// Cap on the cases per row and temperature (default 16 × --cases).
     #[arg(long, value_parser = parse_cases)]
@@ -142,7 +142,7 @@ struct ChartArgs {
 #[derive(Args, Debug, Clone)]
 struct McArgs {
     /// Number of landing cases per temperature (a whole number ≥ 1).
-    #[arg(long, default_value_t = 100_000, value_parser = parse_cases)]
+    #[arg(long, default_value_t = 100_000, value_parser = parse_cases, allow_negative_numbers = true)]
     cases: u64,
     /// Master seed: the same seed gives the same output whatever the thread count.
     #[arg(long, default_value_t = 1)]
@@ -232,19 +232,19 @@ struct CaseArgs {
     #[arg(long, value_enum)]
     design_condition: Option<DesignCondition>,
     /// System mass M, kg.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     mass_kg: Option<f64>,
     /// Sea-level pressure P0, kPa.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     sea_level_pressure_kpa: Option<f64>,
     /// Drag area NFCDS, m².
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     drag_area_m2: Option<f64>,
     /// Altitude factor Af (1 at sea level, 0.832 at 1525 m).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     altitude_factor: Option<f64>,
     /// Horizontal velocity Vh, m/s.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     horizontal_velocity_mps: Option<f64>,
     /// Terrain slope α, degrees (+ uphill).
     #[arg(long, allow_hyphen_values = true)]
@@ -253,25 +253,25 @@ struct CaseArgs {
     #[arg(long, allow_hyphen_values = true)]
     swing_deg: Option<f64>,
     /// Probe length L, m.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     probe_length_m: Option<f64>,
     /// Sensor delay and thrust build-up tr, s.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     sensor_delay_s: Option<f64>,
     /// Primary burn time at 288 K, s.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     primary_burn_time_s: Option<f64>,
     /// Primary thrust/mass at 288 K, G.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     primary_tmr_g: Option<f64>,
     /// Sustainer thrust/mass at 288 K, G.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     sustainer_tmr_g: Option<f64>,
     /// Sustainer burn time at 288 K, s.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     sustainer_burn_time_s: Option<f64>,
     /// Delay between primary burnout and sustainer ignition, s.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     delay_s: Option<f64>,
     /// Print JSON.
     #[arg(long)]

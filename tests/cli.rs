@@ -1,0 +1,232 @@
+//! The binary as a user drives it: outputs, reproducibility, and one-line errors with
+//! exit code 2 for bad input.
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+fn retrorig() -> Command {
+    Command::cargo_bin("retrorig").expect("binary built")
+}
+
+fn json_of(args: &[&str]) -> Value {
+    let out = retrorig().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// The command fails with exit code 2 and a single stderr line containing `needle`.
+fn refused(args: &[&str], needle: &str) {
+    let out = retrorig().args(args).output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "{args:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{args:?}: not one line: {err}"
+    );
+    assert!(err.contains(needle), "{args:?}: {err}");
+    assert!(out.stdout.is_empty(), "{args:?}: wrote to stdout");
+}
+
+#[test]
+fn bad_input_is_one_line_and_exit_code_2() {
+    refused(&["simulate", "--system", "VII"], "--system");
+    refused(&["simulate", "--cases", "0"], "--cases");
+    refused(&["simulate", "--cases", "-5"], "--cases");
+    refused(&["simulate", "--cases", "many"], "--cases");
+    refused(&["simulate", "--temperature", "500"], "--temperature");
+    refused(&["simulate", "--temperature", "100"], "150–400 K");
+    refused(&["simulate", "--set", "L.sd=-1"], "sd must not be negative");
+    refused(&["simulate", "--set", "Q.sd=1"], "unknown variable");
+    refused(&["simulate", "--bogus"], "--bogus");
+    refused(&["case", "--mass-kg", "-3"], "--mass-kg");
+    refused(&["lookup", "6600", "stone"], "900–25000 kg");
+    refused(&["lookup", "-6600", "lb"], "lookup");
+    refused(&["lookup", "99999", "kg"], "lb");
+    refused(&["tables", "--min-mass", "30000"], "--min-mass");
+    refused(
+        &["chart", "--data", "/nonexistent-dir", "--out", "/tmp/never"],
+        "/nonexistent-dir",
+    );
+}
+
+#[test]
+fn simulate_json_has_the_documented_shape() {
+    let v = json_of(&[
+        "simulate",
+        "--system",
+        "II",
+        "--cases",
+        "20000",
+        "--temperature",
+        "233,311",
+        "--json",
+    ]);
+    assert_eq!(v["mode"], "aggregate");
+    assert_eq!(v["system"], "II");
+    assert_eq!(v["min_mass_kg"], 1364.0);
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    for r in runs {
+        for k in [
+            "mean", "std", "min", "max", "p2_5", "p50", "p97_5", "p99", "skewness", "kurtosis",
+        ] {
+            assert!(r["impact_velocity_mps"][k].is_number(), "{k}");
+        }
+        assert_eq!(r["exceedance"][1]["limit_mps"], 3.5);
+        let reg = &r["regimes"];
+        let total: u64 = [
+            "sustainer",
+            "delay",
+            "primary_burn",
+            "after_sustainer_burnout",
+            "before_ignition",
+        ]
+        .iter()
+        .map(|k| reg[k].as_u64().unwrap())
+        .sum();
+        assert_eq!(total, 20000);
+        assert!(r["time_to_impact_s"]["p99"].is_number());
+    }
+}
+
+#[test]
+fn same_seed_same_bytes_whatever_the_thread_count() {
+    let run = |threads: &str, sampling: &str| {
+        retrorig()
+            .args([
+                "simulate",
+                "--cases",
+                "40000",
+                "--seed",
+                "5",
+                "--threads",
+                threads,
+                "--sampling",
+                sampling,
+                "--json",
+            ])
+            .output()
+            .unwrap()
+            .stdout
+    };
+    for sampling in ["random", "lhs"] {
+        assert_eq!(run("1", sampling), run("2", sampling), "{sampling}");
+        assert_eq!(run("2", sampling), run("5", sampling), "{sampling}");
+    }
+}
+
+#[test]
+fn two_seeds_agree_within_their_confidence_intervals() {
+    // System II, 100000 cases: the two runs are independent estimates of the same
+    // fractions, so each estimate must lie inside the other's 95 % interval widened to
+    // the interval of a difference (√2 × the half-width, about 99.5 % two-sided per
+    // comparison for 8 comparisons).
+    let a = json_of(&["simulate", "--system", "II", "--seed", "1", "--json"]);
+    let b = json_of(&["simulate", "--system", "II", "--seed", "2", "--json"]);
+    for (ra, rb) in a["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(b["runs"].as_array().unwrap())
+    {
+        for (ea, eb) in ra["exceedance"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(rb["exceedance"].as_array().unwrap())
+        {
+            let (fa, fb) = (
+                ea["fraction"].as_f64().unwrap(),
+                eb["fraction"].as_f64().unwrap(),
+            );
+            let half =
+                |e: &Value| (e["ci95"][1].as_f64().unwrap() - e["ci95"][0].as_f64().unwrap()) / 2.0;
+            let tol = 2f64.sqrt() * half(ea).max(half(eb)) * 1.5;
+            assert!(
+                (fa - fb).abs() <= tol,
+                "{} K, limit {}: {fa} vs {fb} (tol {tol})",
+                ra["temperature_k"],
+                ea["limit_mps"]
+            );
+        }
+        // Means: standard error σ/√n each; 4.5 standard errors of the difference.
+        let (ma, mb) = (
+            ra["impact_velocity_mps"]["mean"].as_f64().unwrap(),
+            rb["impact_velocity_mps"]["mean"].as_f64().unwrap(),
+        );
+        let sd = ra["impact_velocity_mps"]["std"].as_f64().unwrap();
+        assert!(
+            (ma - mb).abs() <= 4.5 * sd * (2.0f64 / 100_000.0).sqrt(),
+            "{ma} vs {mb}"
+        );
+    }
+}
+
+#[test]
+fn case_prints_the_nine_dependent_variables_and_the_regime() {
+    let v = json_of(&["case", "--json"]);
+    for k in [
+        "h0_m", "h1_m", "h2_m", "h3_m", "v0_mps", "v2_mps", "v3_mps", "ti_s", "vi_mps",
+    ] {
+        assert!(v[k].is_number(), "{k}");
+    }
+    assert_eq!(v["regime"], "sustainer");
+    // The mean case: H0 = L exactly with no swing and no slope.
+    assert_eq!(v["h0_m"], 3.42);
+    let climbing = json_of(&[
+        "case",
+        "--primary-tmr-g",
+        "9",
+        "--temperature",
+        "233",
+        "--json",
+    ]);
+    assert_eq!(climbing["climbing"], true);
+}
+
+#[test]
+fn tables_and_lookup_answer_from_the_embedded_data() {
+    let t = json_of(&["tables", "--json"]);
+    assert_eq!(t["primary_classes"][0]["thrust_kn"], 60.0);
+    assert!(t["rigging_rows"].as_array().unwrap().len() > 60);
+    let l = json_of(&["lookup", "6600", "lb", "--json"]);
+    let kg = l["mass_kg"].as_f64().unwrap();
+    assert!((kg - 2993.709).abs() < 1e-3);
+    let row = &l["row"];
+    assert!(row["from_kg"].as_f64().unwrap() <= kg && kg < row["to_kg"].as_f64().unwrap());
+    assert_eq!(row["parachutes"]["count"], 4);
+    assert_eq!(row["parachutes"]["diameter_m"], 9.8);
+    let text = retrorig().args(["lookup", "6600lb"]).output().unwrap();
+    let s = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        s.contains("4 × 9.8 m") && s.contains("lb") && s.contains("kg"),
+        "{s}"
+    );
+}
+
+#[test]
+fn tune_reports_each_calibration_and_its_criterion() {
+    let v = json_of(&["tune", "--cases", "20000", "--json"]);
+    let c = v["calibrations"].as_array().unwrap();
+    let names: Vec<&str> = c.iter().map(|x| x["variable"].as_str().unwrap()).collect();
+    assert_eq!(
+        names,
+        [
+            "probe_length_m",
+            "primary_burn_time_s",
+            "probe_length_m",
+            "delay_s",
+            "sustainer_burn_time_s"
+        ]
+    );
+    for x in c {
+        let v = x["value"].as_f64().unwrap();
+        assert!(v.is_finite() && v > 0.0, "{x}");
+        assert!(!x["criterion"].as_str().unwrap().is_empty());
+    }
+}
