@@ -1,0 +1,364 @@
+//! The chart job end to end: golden CSV and JSON for a small catalogue, the PDF read
+//! back, one test per validation outcome, atomic writes, reproducibility, --strict and
+//! --compare.
+//!
+//! Regenerate the golden files with `RETRORIG_BLESS=1 cargo test --test chart`.
+
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+use retrorig::catalogue::{Criterion, JudgedOn};
+use retrorig::dataset::Dataset;
+use retrorig::descent::SlopeForm;
+use retrorig::sampling::Design;
+use retrorig::solver::solve;
+use retrorig::validate::{validate_rows, Plan, Verdict};
+
+fn retrorig() -> Command {
+    Command::cargo_bin("retrorig").expect("binary built")
+}
+
+/// A copy of the embedded data restricted to 2650–3300 kg (the report's standard
+/// class), with `edit` applied to system.json.
+fn small_data(dir: &Path, edit: impl Fn(&mut serde_json::Value)) -> PathBuf {
+    let data = dir.join("data");
+    std::fs::create_dir_all(&data).unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+    for f in [
+        "parachutes.csv",
+        "primary-motors.csv",
+        "sustainer-motors.csv",
+        "variables.json",
+    ] {
+        std::fs::copy(root.join(f), data.join(f)).unwrap();
+    }
+    let mut sys: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(root.join("system.json")).unwrap()).unwrap();
+    sys["min_mass_kg"] = 2650.into();
+    sys["max_mass_kg"] = 3300.into();
+    sys["aggregate_presets"] = serde_json::json!([
+        {"name": "I", "min_mass_kg": 2650, "primary_sigma_g": 0.29, "sustainer_sigma_g": 0.040}
+    ]);
+    edit(&mut sys);
+    std::fs::write(
+        data.join("system.json"),
+        serde_json::to_string_pretty(&sys).unwrap(),
+    )
+    .unwrap();
+    data
+}
+
+fn chart(data: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "chart",
+        "--quiet",
+        "--cases",
+        "4000",
+        "--data",
+        data.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    retrorig().args(&args).output().unwrap()
+}
+
+fn golden(name: &str, actual: &[u8]) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(name);
+    if std::env::var_os("RETRORIG_BLESS").is_some() {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(&path, actual).unwrap();
+    }
+    let want = std::fs::read(&path)
+        .unwrap_or_else(|_| panic!("{} missing: run with RETRORIG_BLESS=1", path.display()));
+    assert!(
+        want == actual,
+        "{name} differs from tests/golden (regenerate with RETRORIG_BLESS=1 if intended)"
+    );
+}
+
+#[test]
+fn small_catalogue_matches_the_golden_csv_and_json() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    let out = tmp.path().join("out");
+    let o = chart(&data, &out, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    golden(
+        "small-rigging-chart.csv",
+        &std::fs::read(out.join("rigging-chart.csv")).unwrap(),
+    );
+    golden(
+        "small-validation.json",
+        &std::fs::read(out.join("validation.json")).unwrap(),
+    );
+}
+
+#[test]
+fn same_seed_same_bytes_whatever_the_thread_count() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    assert!(chart(&data, &a, &["--threads", "1"]).status.success());
+    assert!(chart(&data, &b, &["--threads", "2"]).status.success());
+    for f in ["rigging-chart.pdf", "rigging-chart.csv", "validation.json"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+}
+
+fn pdftotext(pdf: &Path) -> String {
+    let out = std::process::Command::new("pdftotext")
+        .args(["-layout", pdf.to_str().unwrap(), "-"])
+        .output()
+        .expect("pdftotext (poppler-utils) is needed by this test: apt-get install poppler-utils");
+    assert!(out.status.success());
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn the_default_chart_pdf_reads_back_with_every_row_in_both_units() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let o = retrorig()
+        .args([
+            "chart",
+            "--quiet",
+            "--cases",
+            "2000",
+            "--max-cases",
+            "2000",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = pdftotext(&out.join("rigging-chart.pdf"));
+    let data = Dataset::embedded().unwrap();
+    let tables = solve(&data.catalogue, 900.0).unwrap();
+    let thousands = |x: f64| {
+        let s = format!("{}", x.round() as i64);
+        let mut o = String::new();
+        for (i, c) in s.chars().enumerate() {
+            if i > 0 && (s.len() - i) % 3 == 0 {
+                o.push(',');
+            }
+            o.push(c);
+        }
+        o
+    };
+    for r in &tables.rigging_rows {
+        let (lb0, lb1) = r.lb_range();
+        let lb = format!("{}–{}", thousands(lb0), thousands(lb1));
+        let kg = format!("{}–{}", thousands(r.from_kg), thousands(r.to_kg));
+        assert!(
+            text.contains(&lb),
+            "row {kg} kg: pounds {lb} not in the PDF"
+        );
+        assert!(text.contains(&kg), "row {kg} kg not in the PDF");
+    }
+    assert!(text.contains("FAIL") && text.contains("× 9.8 m"));
+    let pages = text.matches('\u{c}').count();
+    assert!(
+        text.contains(&format!("Page {pages} of {pages}")),
+        "page numbers"
+    );
+    // Provenance on every page: tool version in each footer.
+    assert_eq!(text.matches("retrorig 0.").count() >= pages, true);
+}
+
+fn small_plan(cases: u64, max_cases: u64) -> Plan {
+    Plan {
+        cases,
+        max_cases,
+        seed: 7,
+        design: Design::Random,
+        temperatures_k: vec![233.0, 311.0],
+        slope_form: SlopeForm::Corrected,
+    }
+}
+
+#[test]
+fn each_validation_outcome_pass_fail_and_undecided() {
+    let data = Dataset::embedded().unwrap();
+    let sys = data.catalogue.system();
+    let tables = solve(&data.catalogue, 900.0).unwrap();
+    let rows = &tables.rigging_rows[..3];
+    let mut acc = sys.acceptance.clone();
+    let crit = |max_fraction: f64| Criterion {
+        limit_mps: 3.5,
+        max_fraction,
+        judged_on: JudgedOn::UpperBound,
+    };
+    let run = |acc: &retrorig::catalogue::Acceptance, plan: &Plan| {
+        validate_rows(&data.scenario, rows, &sys.environment, acc, plan, &|| {})
+    };
+    // Pass: every upper bound is below 100 %.
+    acc.criteria = vec![crit(1.0)];
+    let r = run(&acc, &small_plan(3000, 3000));
+    assert!(r
+        .iter()
+        .all(|x| x.verdict == Verdict::Pass && x.pass && x.reasons.is_empty()));
+    // Fail: no landing may exceed 3.5 m/s, and the first rows do so in tens of percent.
+    acc.criteria = vec![crit(0.0)];
+    let r = run(&acc, &small_plan(3000, 3000));
+    let first = &r[0];
+    assert_eq!(first.verdict, Verdict::Fail);
+    assert!(
+        first
+            .reasons
+            .iter()
+            .any(|s| s.contains("P(Vi > 3.5 m/s)") && s.contains("K") && s.contains("exceeds")),
+        "{:?}",
+        first.reasons
+    );
+    // Undecided: the limit set at the row's own estimate lies inside its interval, and
+    // the cap allows no more cases.
+    let f = first.temperatures[0].summary.exceedance[1].fraction;
+    assert!(f > 0.0 && f < 1.0);
+    acc.criteria = vec![crit(f)];
+    let r = run(&acc, &small_plan(3000, 3000));
+    assert_eq!(
+        r[0].temperatures[0].judgements[0].verdict,
+        Verdict::Undecided
+    );
+    assert_ne!(r[0].verdict, Verdict::Pass);
+    assert!(r[0].reasons.iter().any(|s| s.contains("straddles")));
+    // With a higher cap the straddling temperature gets more cases.
+    let r = run(&acc, &small_plan(3000, 12000));
+    assert!(r[0].temperatures[0].summary.cases > 3000);
+}
+
+#[test]
+fn strict_exits_1_after_writing_everything() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    let out = tmp.path().join("out");
+    let o = chart(&data, &out, &["--strict"]);
+    let csv = std::fs::read_to_string(out.join("rigging-chart.csv")).unwrap();
+    if csv.contains(",fail,") || csv.contains(",undecided,") {
+        assert_eq!(o.status.code(), Some(1));
+    } else {
+        assert_eq!(o.status.code(), Some(0));
+    }
+    for f in ["rigging-chart.pdf", "rigging-chart.csv", "validation.json"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+}
+
+#[test]
+fn a_bad_catalogue_writes_nothing_and_keeps_the_old_chart() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    let out = tmp.path().join("out");
+    assert!(chart(&data, &out, &[]).status.success());
+    let before = std::fs::read(out.join("rigging-chart.pdf")).unwrap();
+    std::fs::write(
+        data.join("primary-motors.csv"),
+        "name,thrust_kn,burn_time_s,thrust_sigma_frac\nx,-1,0.26,0.018\n",
+    )
+    .unwrap();
+    let o = chart(&data, &out, &[]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("primary-motors.csv:2"), "{err}");
+    assert_eq!(
+        std::fs::read(out.join("rigging-chart.pdf")).unwrap(),
+        before
+    );
+    let stray: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(stray.is_empty());
+}
+
+#[test]
+fn a_failed_render_writes_nothing() {
+    use retrorig::chart::export::{export_all, CsvChart, ExportError, Exporter};
+    use retrorig::chart::model::ChartDoc;
+    use retrorig::chart::report::Report;
+    struct Broken;
+    impl Exporter for Broken {
+        fn file_name(&self) -> &'static str {
+            "broken.bin"
+        }
+        fn render(&self, _: &Report, _: &ChartDoc) -> Result<Vec<u8>, ExportError> {
+            Err(ExportError::Render {
+                file: "broken.bin".into(),
+                message: "interrupted".into(),
+            })
+        }
+    }
+    let data = Dataset::embedded().unwrap();
+    let sys = data.catalogue.system();
+    let tables = solve(&data.catalogue, 20_000.0).unwrap();
+    let results = validate_rows(
+        &data.scenario,
+        &tables.rigging_rows,
+        &sys.environment,
+        &sys.acceptance,
+        &small_plan(500, 500),
+        &|| {},
+    );
+    let prov = retrorig::chart::report::provenance(1, 500, &data.sources, &[]);
+    let report = Report::new(
+        &tables,
+        results,
+        sys.acceptance.clone(),
+        sys.environment.clone(),
+        prov,
+    );
+    let doc = report.to_doc(None);
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("rigging-chart.csv"), b"old chart").unwrap();
+    let err = export_all(tmp.path(), &report, &doc, &[&CsvChart, &Broken]).unwrap_err();
+    assert!(err.to_string().contains("broken.bin"));
+    assert_eq!(
+        std::fs::read(tmp.path().join("rigging-chart.csv")).unwrap(),
+        b"old chart"
+    );
+    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 1);
+}
+
+#[test]
+fn compare_lists_the_rows_a_catalogue_change_touched() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    let old = tmp.path().join("old");
+    assert!(chart(&data, &old, &[]).status.success());
+    // Same data again: nothing changes (each row's random numbers follow its mass range).
+    let same = tmp.path().join("same");
+    let o = chart(&data, &same, &["--compare", old.to_str().unwrap()]);
+    assert!(o.status.success());
+    let changes = std::fs::read_to_string(same.join("changes.csv")).unwrap();
+    assert_eq!(
+        changes.lines().filter(|l| !l.starts_with('#')).count(),
+        1,
+        "{changes}"
+    );
+    // A longer probe changes every rig.
+    let data2 = small_data(&tmp.path().join("v2"), |s| s["probe_length_m"] = 3.6.into());
+    let new = tmp.path().join("new");
+    let o = chart(&data2, &new, &["--compare", old.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let changes = std::fs::read_to_string(new.join("changes.csv")).unwrap();
+    assert!(
+        changes.contains("rig changed") && changes.contains("probe 3.42 → 3.6 m"),
+        "{changes}"
+    );
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("Changes against the previous chart"));
+    let text = pdftotext(&new.join("rigging-chart.pdf"));
+    assert!(
+        text.contains("probe 3.42 → 3.6 m"),
+        "change page in the PDF"
+    );
+}
