@@ -190,16 +190,17 @@ pub fn tune(
     };
     out.push(tune_probe(&mut s));
 
-    // tpn: minimise the worse of the mean impact velocities at the two extremes; at the
-    // optimum they are about equal (the report's criterion).
+    // tpn: minimise the worse of the 97.5th-percentile impact velocities at the two
+    // extremes (the tail the acceptance criteria judge); at the optimum they are about
+    // equal — the report's criterion.
     let before = s.dist(Var::PrimaryBurnTime).mean();
-    let mean_vi = |s: &Scenario, c: &Conditions| {
-        quantiles_of(s, c, plan, |l| l.vi, -10.0, 1e-3, 40_000, &[0.5]).1
+    let p97_5 = |s: &Scenario, c: &Conditions| {
+        quantiles_of(s, c, plan, |l| l.vi, -10.0, 1e-3, 40_000, &[0.975]).0[0]
     };
     let objective = |tp: f64| {
         let mut t = s.clone();
         set_mean(&mut t, Var::PrimaryBurnTime, tp);
-        let (a, b) = (mean_vi(&t, &cold), mean_vi(&t, &hot));
+        let (a, b) = (p97_5(&t, &cold), p97_5(&t, &hot));
         (a.max(b), a, b)
     };
     let tp = golden_min(|x| objective(x).0, 0.5 * before, 1.5 * before, 1e-4);
@@ -210,11 +211,11 @@ pub fn tune(
         before,
         value: tp,
         criterion: format!(
-            "mean impact velocity at {} K and {} K about equal and minimal",
+            "97.5th-percentile impact velocity at {} K and {} K about equal and minimal",
             env.cold_k, env.hot_k
         ),
         reached: format!(
-            "mean Vi {vc:.3} m/s at {} K, {vh:.3} m/s at {} K",
+            "Vi p97.5 {vc:.3} m/s at {} K, {vh:.3} m/s at {} K",
             env.cold_k, env.hot_k
         ),
     });
