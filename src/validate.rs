@@ -284,11 +284,13 @@ fn pct(x: f64) -> String {
     format!("{:.2} %", 100.0 * x)
 }
 
-/// Combine a row's temperature results into its verdict, reasons and notes.
+/// Combine a row's temperature results into its verdict, reasons and notes. Reasons
+/// name each failing criterion, where and by how much; notes (not criteria) are
+/// gathered into one line per kind with the temperatures they hold at.
 fn conclude(row: &RiggingRow, temps: Vec<TemperatureResult>) -> RowResult {
     let mut reasons = Vec::new();
-    let mut notes = Vec::new();
     let mut verdict = Verdict::Pass;
+    let (mut late_sustainer, mut low_burnout) = (Vec::new(), Vec::new());
     for t in &temps {
         let k = t.summary.temperature_k;
         for j in &t.judgements {
@@ -304,9 +306,9 @@ fn conclude(row: &RiggingRow, temps: Vec<TemperatureResult>) -> RowResult {
                 Verdict::Fail => {
                     verdict = Verdict::Fail;
                     reasons.push(format!(
-                        "{what} exceeds {} by {} points",
+                        "{what}: over the {} limit by {:.2} points (upper bound)",
                         pct(j.max_fraction),
-                        format_args!("{:.2}", 100.0 * (j.ci95[1] - j.max_fraction))
+                        100.0 * (j.ci95[1] - j.max_fraction)
                     ));
                 }
                 Verdict::Undecided => {
@@ -314,7 +316,7 @@ fn conclude(row: &RiggingRow, temps: Vec<TemperatureResult>) -> RowResult {
                         verdict = Verdict::Undecided;
                     }
                     reasons.push(format!(
-                        "{what}: interval straddles {} at the case cap",
+                        "{what}: interval straddles the {} limit at the case cap",
                         pct(j.max_fraction)
                     ));
                 }
@@ -322,17 +324,21 @@ fn conclude(row: &RiggingRow, temps: Vec<TemperatureResult>) -> RowResult {
             }
         }
         if t.summary.time_to_impact_s.p99 > t.sustainer_burn_time_s {
-            notes.push(format!(
-                "ti p99 {:.3} s beyond the sustainer burn {:.3} s at {k} K",
+            late_sustainer.push(format!(
+                "{k} K ({:.2} > {:.2} s)",
                 t.summary.time_to_impact_s.p99, t.sustainer_burn_time_s
             ));
         }
         if t.summary.burnout_below_ground_fraction > 0.025 {
-            notes.push(format!(
-                "primary burnout below ground in {} at {k} K",
-                pct(t.summary.burnout_below_ground_fraction)
-            ));
+            low_burnout.push(format!("{k} K ({})", pct(t.summary.burnout_below_ground_fraction)));
         }
+    }
+    let mut notes = Vec::new();
+    if !late_sustainer.is_empty() {
+        notes.push(format!("ti p99 beyond the sustainer burn at {}", late_sustainer.join(", ")));
+    }
+    if !low_burnout.is_empty() {
+        notes.push(format!("primary burnout below ground in over 2.5 % at {}", low_burnout.join(", ")));
     }
     RowResult {
         row: row.clone(),

@@ -214,7 +214,7 @@ fn each_validation_outcome_pass_fail_and_undecided() {
         first
             .reasons
             .iter()
-            .any(|s| s.contains("P(Vi > 3.5 m/s)") && s.contains("K") && s.contains("exceeds")),
+            .any(|s| s.contains("P(Vi > 3.5 m/s)") && s.contains("K") && s.contains("over the 0.00 % limit")),
         "{:?}",
         first.reasons
     );
