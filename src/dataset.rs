@@ -129,8 +129,9 @@ mod tests {
             Var::Swing,
         ] {
             let (a, b) = (d.scenario.dist(v), s.dist(v));
+            // The report prints σ rounded to 0.01 (2.86° for 10°/3.5 = 2.857°).
             assert!(
-                (a.mean() - b.mean()).abs() < 1e-3 && (a.sd() - b.sd()).abs() < 2e-3,
+                (a.mean() - b.mean()).abs() < 1e-3 && (a.sd() - b.sd()).abs() <= 0.005,
                 "{v:?}: {a:?} vs {b:?}"
             );
         }

@@ -330,15 +330,24 @@ fn conclude(row: &RiggingRow, temps: Vec<TemperatureResult>) -> RowResult {
             ));
         }
         if t.summary.burnout_below_ground_fraction > 0.025 {
-            low_burnout.push(format!("{k} K ({})", pct(t.summary.burnout_below_ground_fraction)));
+            low_burnout.push(format!(
+                "{k} K ({})",
+                pct(t.summary.burnout_below_ground_fraction)
+            ));
         }
     }
     let mut notes = Vec::new();
     if !late_sustainer.is_empty() {
-        notes.push(format!("ti p99 beyond the sustainer burn at {}", late_sustainer.join(", ")));
+        notes.push(format!(
+            "ti p99 beyond the sustainer burn at {}",
+            late_sustainer.join(", ")
+        ));
     }
     if !low_burnout.is_empty() {
-        notes.push(format!("primary burnout below ground in over 2.5 % at {}", low_burnout.join(", ")));
+        notes.push(format!(
+            "primary burnout below ground in over 2.5 % at {}",
+            low_burnout.join(", ")
+        ));
     }
     RowResult {
         row: row.clone(),

@@ -211,10 +211,9 @@ fn each_validation_outcome_pass_fail_and_undecided() {
     let first = &r[0];
     assert_eq!(first.verdict, Verdict::Fail);
     assert!(
-        first
-            .reasons
-            .iter()
-            .any(|s| s.contains("P(Vi > 3.5 m/s)") && s.contains("K") && s.contains("over the 0.00 % limit")),
+        first.reasons.iter().any(|s| s.contains("P(Vi > 3.5 m/s)")
+            && s.contains("K")
+            && s.contains("over the 0.00 % limit")),
         "{:?}",
         first.reasons
     );
