@@ -14,7 +14,7 @@ use std::sync::mpsc;
 use serde::Serialize;
 
 use crate::descent::{land, Conditions, Landing, Regime};
-use crate::sampling::{ChunkSampler, Design, LhsBuffer, Sample, Scenario, N_VARS};
+use crate::sampling::{for_each_sample, Design, LhsBuffer, Sample, Scenario};
 use crate::stats::{wilson95, Distribution, Histogram, Moments, PowerSums};
 
 /// Cases per chunk: the unit of seeding, of Latin hypercube stratification and of
@@ -122,8 +122,8 @@ where
     })
 }
 
-/// Visit every case of one chunk: sample, land, and hand both to `f`. The sampler,
-/// sample and landing live on the stack; nothing is allocated per case.
+/// Visit every case of one chunk: sample, land, and hand both to `f`. Nothing is
+/// allocated per case.
 #[inline]
 pub fn for_each_case(
     scenario: &Scenario,
@@ -134,13 +134,10 @@ pub fn for_each_case(
     buf: &mut LhsBuffer,
     mut f: impl FnMut(&Sample, &Landing),
 ) {
-    let mut sampler = ChunkSampler::new(scenario, plan.design, plan.seed, chunk, len, buf);
-    let mut s = Sample([0.0; N_VARS]);
-    while sampler.next_into(buf, &mut s) {
-        let case = scenario.case(&s);
-        let l = land(&case, cond);
-        f(&s, &l);
-    }
+    for_each_sample(scenario, plan.design, plan.seed, chunk, len, buf, |s| {
+        let l = land(&scenario.case(s), cond);
+        f(s, &l);
+    });
 }
 
 /// Per-worker integer tallies of a run.

@@ -544,16 +544,6 @@ pub fn chunk_rng(seed: u64, chunk: u64) -> Xoshiro256PlusPlus {
     Xoshiro256PlusPlus::seed_from_u64(z)
 }
 
-/// Samples of one chunk. Random design draws on demand; Latin hypercube fills the
-/// chunk's columns up front (one buffer, reused across chunks by the caller).
-pub struct ChunkSampler<'a> {
-    scenario: &'a Scenario,
-    rng: Xoshiro256PlusPlus,
-    design: Design,
-    len: usize,
-    next: usize,
-}
-
 /// Reusable buffers for Latin hypercube chunks (one per worker, not per case).
 #[derive(Default)]
 pub struct LhsBuffer {
@@ -561,45 +551,38 @@ pub struct LhsBuffer {
     perm: Vec<u32>,
 }
 
-impl<'a> ChunkSampler<'a> {
-    /// Start chunk `chunk` of `len` cases.
-    pub fn new(
-        scenario: &'a Scenario,
-        design: Design,
-        seed: u64,
-        chunk: u64,
-        len: usize,
-        buf: &mut LhsBuffer,
-    ) -> ChunkSampler<'a> {
-        let mut rng = chunk_rng(seed, chunk);
-        if design == Design::Lhs {
-            fill_lhs(scenario, &mut rng, len, buf);
-        }
-        ChunkSampler {
-            scenario,
-            rng,
-            design,
-            len,
-            next: 0,
-        }
-    }
-
-    /// Write the next sample into `out`; false when the chunk is exhausted.
-    #[inline]
-    pub fn next_into(&mut self, buf: &LhsBuffer, out: &mut Sample) -> bool {
-        if self.next >= self.len {
-            return false;
-        }
-        match self.design {
-            Design::Random => self.scenario.draw(&mut self.rng, out),
-            Design::Lhs => {
-                for j in 0..N_VARS {
-                    out.0[j] = buf.columns[j * self.len + self.next];
-                }
+/// Visit the `len` samples of chunk `chunk` of a run seeded with `seed`. The random
+/// design draws each sample on the spot, with the generator held in a local (the hot
+/// path keeps its state in registers); Latin hypercube fills the chunk's columns into
+/// `buf` first. Nothing is allocated per sample.
+#[inline]
+pub fn for_each_sample(
+    scenario: &Scenario,
+    design: Design,
+    seed: u64,
+    chunk: u64,
+    len: usize,
+    buf: &mut LhsBuffer,
+    mut f: impl FnMut(&Sample),
+) {
+    let mut rng = chunk_rng(seed, chunk);
+    let mut s = Sample([0.0; N_VARS]);
+    match design {
+        Design::Random => {
+            for _ in 0..len {
+                scenario.draw(&mut rng, &mut s);
+                f(&s);
             }
         }
-        self.next += 1;
-        true
+        Design::Lhs => {
+            fill_lhs(scenario, &mut rng, len, buf);
+            for i in 0..len {
+                for (j, x) in s.0.iter_mut().enumerate() {
+                    *x = buf.columns[j * len + i];
+                }
+                f(&s);
+            }
+        }
     }
 }
 
@@ -703,16 +686,14 @@ mod tests {
         let s = Scenario::embedded();
         let mut buf = LhsBuffer::default();
         let n = 1000;
-        let mut cs = ChunkSampler::new(&s, Design::Lhs, 7, 0, n, &mut buf);
-        let mut sample = Sample([0.0; N_VARS]);
         let mut seen = vec![false; n];
         let (lo, hi) = (2650.0, 3300.0);
-        while cs.next_into(&buf, &mut sample) {
+        for_each_sample(&s, Design::Lhs, 7, 0, n, &mut buf, |sample| {
             let m = sample.0[Var::Mass.index()];
             let k = ((m - lo) / (hi - lo) * n as f64) as usize;
             assert!(!seen[k], "stratum {k} twice");
             seen[k] = true;
-        }
+        });
         assert!(seen.iter().all(|&b| b));
     }
 
