@@ -170,7 +170,7 @@ fn the_default_chart_pdf_reads_back_with_every_row_in_both_units() {
         "page numbers"
     );
     // Provenance on every page: tool version in each footer.
-    assert_eq!(text.matches("retrorig 0.").count() >= pages, true);
+    assert!(text.matches("retrorig 0.").count() >= pages);
 }
 
 fn small_plan(cases: u64, max_cases: u64) -> Plan {
