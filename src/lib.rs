@@ -14,6 +14,7 @@ pub mod cli_chart;
 pub mod dataset;
 pub mod descent;
 pub mod engine;
+pub mod jsonlines;
 pub mod lookup;
 pub mod sampling;
 pub mod solver;

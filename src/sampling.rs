@@ -338,11 +338,14 @@ impl Scenario {
     pub fn from_json(text: &str, file: &str) -> Result<Scenario, VariableError> {
         let raw: RawVariables = serde_json::from_str(text)
             .map_err(|e| VariableError(format!("{file}:{}: {}", e.line(), e)))?;
+        let lines = crate::jsonlines::key_lines(text);
         let line_of = |key: &str| {
-            let needle = format!("\"{key}\"");
-            text.lines()
-                .position(|l| l.contains(&needle))
-                .map_or(1, |i| i + 1)
+            let path = if key == "temperature_model" {
+                key.to_string()
+            } else {
+                format!("variables.{key}")
+            };
+            crate::jsonlines::line_of(&lines, &path).unwrap_or(1)
         };
         for key in raw.variables.keys() {
             if Var::ALL.iter().all(|v| v.key() != key) {

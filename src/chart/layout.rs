@@ -674,149 +674,20 @@ fn parse_notes(file: &str, text: &str) -> Result<Notes, LayoutError> {
 /// Line numbers of the keys of a (valid) JSON text, by field path such as
 /// `margins_mm.top` or `columns[3].width_mm`.
 struct JsonLines {
-    lines: BTreeMap<String, usize>,
+    lines: std::collections::HashMap<String, usize>,
 }
 
 impl JsonLines {
     /// Scans `text`; on malformed input the map is simply incomplete.
     fn scan(text: &str) -> Self {
-        let mut scanner = Scanner {
-            chars: text.chars().collect(),
-            pos: 0,
-            line: 1,
-            lines: BTreeMap::new(),
-        };
-        scanner.value("");
         Self {
-            lines: scanner.lines,
+            lines: crate::jsonlines::key_lines(text),
         }
     }
 
     /// The line of `path`, or of its nearest enclosing field.
     fn line_of(&self, path: &str) -> Option<usize> {
-        let mut p = path;
-        loop {
-            if let Some(&l) = self.lines.get(p) {
-                return Some(l);
-            }
-            let cut = p.rfind(['.', '['])?;
-            p = &p[..cut];
-        }
-    }
-}
-
-struct Scanner {
-    chars: Vec<char>,
-    pos: usize,
-    line: usize,
-    lines: BTreeMap<String, usize>,
-}
-
-impl Scanner {
-    fn peek(&self) -> Option<char> {
-        self.chars.get(self.pos).copied()
-    }
-
-    fn bump(&mut self) -> Option<char> {
-        let c = self.peek()?;
-        self.pos += 1;
-        if c == '\n' {
-            self.line += 1;
-        }
-        Some(c)
-    }
-
-    fn skip_ws(&mut self) {
-        while matches!(self.peek(), Some(c) if c.is_whitespace()) {
-            self.bump();
-        }
-    }
-
-    fn string(&mut self) -> String {
-        let mut s = String::new();
-        self.bump();
-        while let Some(c) = self.bump() {
-            match c {
-                '"' => break,
-                '\\' => {
-                    self.bump();
-                }
-                _ => s.push(c),
-            }
-        }
-        s
-    }
-
-    fn value(&mut self, path: &str) {
-        self.skip_ws();
-        match self.peek() {
-            Some('{') => self.object(path),
-            Some('[') => self.array(path),
-            Some('"') => {
-                self.string();
-            }
-            Some(_) => {
-                while matches!(self.peek(), Some(c) if !",]}".contains(c) && !c.is_whitespace()) {
-                    self.bump();
-                }
-            }
-            None => {}
-        }
-    }
-
-    fn object(&mut self, path: &str) {
-        self.bump();
-        loop {
-            self.skip_ws();
-            match self.peek() {
-                Some('"') => {
-                    let line = self.line;
-                    let key = self.string();
-                    let child = if path.is_empty() {
-                        key
-                    } else {
-                        format!("{path}.{key}")
-                    };
-                    self.lines.entry(child.clone()).or_insert(line);
-                    self.skip_ws();
-                    self.bump(); // ':'
-                    self.value(&child);
-                }
-                Some(',') => {
-                    self.bump();
-                }
-                Some('}') | None => {
-                    self.bump();
-                    return;
-                }
-                Some(_) => {
-                    self.bump();
-                }
-            }
-        }
-    }
-
-    fn array(&mut self, path: &str) {
-        self.bump();
-        let mut index = 0;
-        loop {
-            self.skip_ws();
-            match self.peek() {
-                Some(']') | None => {
-                    self.bump();
-                    return;
-                }
-                Some(',') => {
-                    self.bump();
-                    index += 1;
-                }
-                Some(_) => {
-                    let child = format!("{path}[{index}]");
-                    self.lines.entry(child.clone()).or_insert(self.line);
-                    self.value(&child);
-                }
-            }
-        }
+        crate::jsonlines::line_of(&self.lines, path)
     }
 }
 
