@@ -150,6 +150,19 @@ struct Tally {
     lhs: LhsBuffer,
 }
 
+impl Tally {
+    fn new(limits: usize) -> Tally {
+        Tally {
+            vi: Histogram::impact_velocity(),
+            ti: Histogram::time_to_impact(),
+            above: vec![0; limits],
+            regimes: [0; Regime::ALL.len()],
+            climbing: 0,
+            lhs: LhsBuffer::default(),
+        }
+    }
+}
+
 /// Everything one run measured.
 #[derive(Debug, Clone)]
 pub struct RunStats {
@@ -185,14 +198,7 @@ pub fn simulate(
     let mut ti_m = Moments::default();
     let workers = run_chunks(
         plan,
-        || Tally {
-            vi: Histogram::impact_velocity(),
-            ti: Histogram::time_to_impact(),
-            above: vec![0; limits.len()],
-            regimes: [0; Regime::ALL.len()],
-            climbing: 0,
-            lhs: LhsBuffer::default(),
-        },
+        || Tally::new(limits.len()),
         |t, k, len| {
             let (mut mv, mut mt) = (PowerSums::default(), PowerSums::default());
             let Tally {
@@ -222,14 +228,7 @@ pub fn simulate(
         },
     );
     let mut it = workers.into_iter();
-    let mut acc = it.next().unwrap_or_else(|| Tally {
-        vi: Histogram::impact_velocity(),
-        ti: Histogram::time_to_impact(),
-        above: vec![0; limits.len()],
-        regimes: [0; Regime::ALL.len()],
-        climbing: 0,
-        lhs: LhsBuffer::default(),
-    });
+    let mut acc = it.next().unwrap_or_else(|| Tally::new(limits.len()));
     for w in it {
         acc.vi.merge(&w.vi);
         acc.ti.merge(&w.ti);
