@@ -14,7 +14,7 @@ use std::sync::mpsc;
 use serde::Serialize;
 
 use crate::descent::{land, Conditions, Landing, Regime};
-use crate::sampling::{ChunkSampler, Design, LhsBuffer, Sample, Scenario, N_VARS};
+use crate::sampling::{for_each_sample, Design, LhsBuffer, Sample, Scenario};
 use crate::stats::{wilson95, Distribution, Histogram, Moments, PowerSums};
 
 /// Cases per chunk: the unit of seeding, of Latin hypercube stratification and of
@@ -122,8 +122,8 @@ where
     })
 }
 
-/// Visit every case of one chunk: sample, land, and hand both to `f`. The sampler,
-/// sample and landing live on the stack; nothing is allocated per case.
+/// Visit every case of one chunk: sample, land, and hand both to `f`. Nothing is
+/// allocated per case.
 #[inline]
 pub fn for_each_case(
     scenario: &Scenario,
@@ -134,13 +134,10 @@ pub fn for_each_case(
     buf: &mut LhsBuffer,
     mut f: impl FnMut(&Sample, &Landing),
 ) {
-    let mut sampler = ChunkSampler::new(scenario, plan.design, plan.seed, chunk, len, buf);
-    let mut s = Sample([0.0; N_VARS]);
-    while sampler.next_into(buf, &mut s) {
-        let case = scenario.case(&s);
-        let l = land(&case, cond);
-        f(&s, &l);
-    }
+    for_each_sample(scenario, plan.design, plan.seed, chunk, len, buf, |s| {
+        let l = land(&scenario.case(s), cond);
+        f(s, &l);
+    });
 }
 
 /// Per-worker integer tallies of a run.
@@ -151,6 +148,19 @@ struct Tally {
     regimes: [u64; Regime::ALL.len()],
     climbing: u64,
     lhs: LhsBuffer,
+}
+
+impl Tally {
+    fn new(limits: usize) -> Tally {
+        Tally {
+            vi: Histogram::impact_velocity(),
+            ti: Histogram::time_to_impact(),
+            above: vec![0; limits],
+            regimes: [0; Regime::ALL.len()],
+            climbing: 0,
+            lhs: LhsBuffer::default(),
+        }
+    }
 }
 
 /// Everything one run measured.
@@ -188,14 +198,7 @@ pub fn simulate(
     let mut ti_m = Moments::default();
     let workers = run_chunks(
         plan,
-        || Tally {
-            vi: Histogram::impact_velocity(),
-            ti: Histogram::time_to_impact(),
-            above: vec![0; limits.len()],
-            regimes: [0; Regime::ALL.len()],
-            climbing: 0,
-            lhs: LhsBuffer::default(),
-        },
+        || Tally::new(limits.len()),
         |t, k, len| {
             let (mut mv, mut mt) = (PowerSums::default(), PowerSums::default());
             let Tally {
@@ -225,14 +228,7 @@ pub fn simulate(
         },
     );
     let mut it = workers.into_iter();
-    let mut acc = it.next().unwrap_or_else(|| Tally {
-        vi: Histogram::impact_velocity(),
-        ti: Histogram::time_to_impact(),
-        above: vec![0; limits.len()],
-        regimes: [0; Regime::ALL.len()],
-        climbing: 0,
-        lhs: LhsBuffer::default(),
-    });
+    let mut acc = it.next().unwrap_or_else(|| Tally::new(limits.len()));
     for w in it {
         acc.vi.merge(&w.vi);
         acc.ti.merge(&w.ti);

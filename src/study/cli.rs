@@ -8,16 +8,17 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Subcommand};
 
 use super::histogram::histogram_study;
-use super::min_mass::{min_mass_study, MinMassSystem};
+use super::min_mass::{honest_min_mass_study, min_mass_study, row_label, ChartRows, MinMassSystem};
 use super::sensitivity::sensitivity_study;
 use super::temperature::{default_grid, temperature_study};
 use super::vary::{vary_study, Sweep};
 use super::{Budget, Report};
 use crate::chart::plots::{render_panels_png, render_panels_svg};
 use crate::cli::{
-    apply_preset, load_scenario, parse_system, parse_temperature, to_json, Failure, McArgs, Preset,
-    ScenarioArgs, PRESETS,
+    apply_sigmas, find_preset, load_data, parse_mass, parse_temperature, solve_tables, to_json,
+    Failure, McArgs, ScenarioArgs,
 };
+use crate::dataset::Dataset;
 use crate::sampling::Scenario;
 
 /// Engineering studies: what drives impact velocity, and what to change.
@@ -54,10 +55,18 @@ struct Common {
     /// Write the figure to FILE: PNG or SVG by extension.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
-    /// The report's aggregate systems I–VI (comma-separated or repeated; default I, or
-    /// all six for min-mass).
-    #[arg(long, value_parser = parse_system, value_delimiter = ',')]
-    system: Vec<Preset>,
+    /// Aggregate systems by name, I–VI in the report's data (comma-separated or
+    /// repeated; default I, or every preset for min-mass).
+    #[arg(long, value_delimiter = ',')]
+    system: Vec<String>,
+    /// A chart row (1-based, as `tables` numbers them) with its own rig, instead of an
+    /// aggregate system.
+    #[arg(long, value_name = "N", conflicts_with = "system")]
+    row: Option<usize>,
+    /// System minimum mass of the chart --row and --honest rows come from, kg
+    /// (default: the data's minimum).
+    #[arg(long, value_name = "KG", value_parser = parse_mass)]
+    min_mass: Option<f64>,
     /// Ambient temperatures, K (comma-separated, each 150–400; each study has a default).
     #[arg(long, value_delimiter = ',', value_parser = parse_temperature)]
     temperature: Vec<f64>,
@@ -149,10 +158,12 @@ fn parse_bins(s: &str) -> Result<usize, String> {
 pub fn run(args: StudyArgs) -> Result<(), Failure> {
     match args.kind {
         Kind::Temperature(c) => {
-            let systems = systems(&c, &[PRESETS[0]])?;
+            let systems = scenarios(&c, false)?;
             let temps = temperatures(&c, &default_grid());
             let budget = budget(&c, true)?;
-            emit(&temperature_study(&systems, &temps, &budget), &c)
+            let study: Vec<(String, Scenario)> =
+                systems.into_iter().map(|s| (s.label, s.scenario)).collect();
+            emit(&temperature_study(&study, &temps, &budget), &c)
         }
         Kind::MinMass(a) => run_min_mass(a),
         Kind::Sensitivity(a) => {
@@ -184,51 +195,101 @@ pub fn run(args: StudyArgs) -> Result<(), Failure> {
 
 fn run_min_mass(a: MinMassArgs) -> Result<(), Failure> {
     let c = &a.common;
-    if a.honest {
-        return Err(Failure::usage(
-            "--honest: needs per-row validation of the chart rows (crate::validate), not yet in this build; the report's way runs without --honest",
-        ));
-    }
-    let systems: Vec<MinMassSystem> = systems(c, &PRESETS)?
-        .into_iter()
-        .zip(chosen(c, &PRESETS))
-        .map(|((_, scenario), p)| MinMassSystem {
-            name: p.name.to_string(),
-            min_mass_kg: p.min_mass_kg,
-            scenario,
-        })
-        .collect();
     let temps = temperatures(c, &[233.0, 260.0, 288.0, 311.0]);
     let budget = budget(c, true)?;
+    if c.row.is_some() {
+        return Err(Failure::usage(
+            "--row: `study min-mass` runs systems or, with --honest, every chart row",
+        ));
+    }
+    let systems = scenarios(c, true)?;
+    if a.honest {
+        let data = load_data(c.scenario.data.as_deref())?;
+        let rows = ChartRows {
+            catalogue: &data.catalogue,
+            base: &data.scenario,
+            overrides: &c.scenario.set,
+        };
+        let msm: Vec<f64> = systems.iter().map(|s| s.min_mass_kg).collect();
+        let study = honest_min_mass_study(&rows, &msm, &temps, &budget)
+            .map_err(|m| Failure::usage(format!("--honest: {m}")))?;
+        return emit(&study, c);
+    }
+    let systems: Vec<MinMassSystem> = systems
+        .into_iter()
+        .map(|s| MinMassSystem {
+            name: s.label,
+            min_mass_kg: s.min_mass_kg,
+            scenario: s.scenario,
+        })
+        .collect();
     emit(&min_mass_study(&systems, &temps, &budget), c)
 }
 
-/// The systems asked for, or `default`.
-fn chosen(c: &Common, default: &[Preset]) -> Vec<Preset> {
-    if c.system.is_empty() {
-        default.to_vec()
-    } else {
-        c.system.clone()
-    }
+/// A scenario to study: an aggregate preset or a chart row.
+struct Subject {
+    label: String,
+    min_mass_kg: f64,
+    scenario: Scenario,
 }
 
-/// One scenario per chosen system: the variables (file or embedded), the preset's σ
-/// of the thrust ratios, then every `--set` (so an override wins over the preset).
-fn systems(c: &Common, default: &[Preset]) -> Result<Vec<(String, Scenario)>, Failure> {
-    let mut base_args = c.scenario.clone();
-    base_args.set.clear();
-    let base = load_scenario(&base_args)?;
-    chosen(c, default)
+/// The scenarios asked for: the chart row of `--row`, or each `--system` (default the
+/// first preset, or every preset when `all`), each with the preset's σ of the thrust
+/// ratios and then every `--set` (so an override wins over the preset).
+fn scenarios(c: &Common, all: bool) -> Result<Vec<Subject>, Failure> {
+    let data = load_data(c.scenario.data.as_deref())?;
+    if let Some(n) = c.row {
+        return row_subject(c, &data, n).map(|s| vec![s]);
+    }
+    let presets = &data.catalogue.system().aggregate_presets;
+    let names: Vec<String> = match (c.system.is_empty(), all) {
+        (false, _) => c.system.clone(),
+        (true, true) => presets.iter().map(|p| p.name.clone()).collect(),
+        (true, false) => presets.iter().take(1).map(|p| p.name.clone()).collect(),
+    };
+    names
         .iter()
-        .map(|p| {
-            let mut s = base.clone();
-            apply_preset(&mut s, p);
-            for o in &c.scenario.set {
-                s.apply_override(o).map_err(|e| Failure::usage(e.0))?;
-            }
-            Ok((format!("system {}", p.name), s))
+        .map(|name| {
+            let p = find_preset(&data, name)?;
+            let mut s = data.scenario.clone();
+            apply_sigmas(&mut s, p.primary_sigma_g, p.sustainer_sigma_g);
+            overrides(&mut s, &c.scenario.set)?;
+            Ok(Subject {
+                label: format!("system {}", p.name),
+                min_mass_kg: p.min_mass_kg,
+                scenario: s,
+            })
         })
         .collect()
+}
+
+fn overrides(s: &mut Scenario, set: &[String]) -> Result<(), Failure> {
+    for o in set {
+        s.apply_override(o).map_err(|e| Failure::usage(e.0))?;
+    }
+    Ok(())
+}
+
+fn row_subject(c: &Common, data: &Dataset, n: usize) -> Result<Subject, Failure> {
+    let tables = solve_tables(data, c.min_mass)?;
+    let rows = &tables.rigging_rows;
+    let row = n.checked_sub(1).and_then(|i| rows.get(i)).ok_or_else(|| {
+        Failure::usage(format!(
+            "--row {n}: the chart from {} kg has rows 1 to {}",
+            tables.min_mass_kg,
+            rows.len()
+        ))
+    })?;
+    let chart = ChartRows {
+        catalogue: &data.catalogue,
+        base: &data.scenario,
+        overrides: &c.scenario.set,
+    };
+    Ok(Subject {
+        label: row_label(n - 1, row),
+        min_mass_kg: tables.min_mass_kg,
+        scenario: chart.scenario(row).map_err(Failure::usage)?,
+    })
 }
 
 fn one_system(c: &Common, study: &str) -> Result<Scenario, Failure> {
@@ -238,8 +299,8 @@ fn one_system(c: &Common, study: &str) -> Result<Scenario, Failure> {
             c.system.len()
         )));
     }
-    let mut all = systems(c, &[PRESETS[0]])?;
-    Ok(all.remove(0).1)
+    let mut all = scenarios(c, false)?;
+    Ok(all.remove(0).scenario)
 }
 
 fn temperatures(c: &Common, default: &[f64]) -> Vec<f64> {

@@ -11,7 +11,10 @@
 
 use super::curves::{Curve, CurvePoint, CurveStudy};
 use super::{vi_point, Budget, ViPoint, TAIL_LIMIT};
+use crate::catalogue::Catalogue;
 use crate::sampling::Scenario;
+use crate::solver::{solve, RiggingRow};
+use crate::validate::row_scenario;
 
 /// One system of the report's way: its name, Msm (kg) and aggregate scenario.
 #[derive(Debug, Clone, PartialEq)]
@@ -57,6 +60,49 @@ pub trait RowScenarios {
     fn rows_at_or_above(&self, min_mass_kg: f64) -> Result<Vec<(String, Scenario)>, String>;
 }
 
+/// The chart rows of a catalogue: solved from each Msm, each row's scenario as
+/// per-row validation builds it ([`row_scenario`]), then `overrides` (`--set`) applied.
+pub struct ChartRows<'a> {
+    /// The catalogue to solve.
+    pub catalogue: &'a Catalogue,
+    /// The variables the rows start from.
+    pub base: &'a Scenario,
+    /// `VAR.FIELD=VALUE` overrides applied to every row's scenario.
+    pub overrides: &'a [String],
+}
+
+impl ChartRows<'_> {
+    /// The scenario of one row.
+    ///
+    /// # Errors
+    /// The message of an override that does not apply.
+    pub fn scenario(&self, row: &RiggingRow) -> Result<Scenario, String> {
+        let mut s = row_scenario(self.base, row, &self.catalogue.system().environment);
+        for o in self.overrides {
+            s.apply_override(o).map_err(|e| e.0)?;
+        }
+        Ok(s)
+    }
+}
+
+/// "row 3 (1,364–1,576 kg)": 1-based, as the chart numbers them.
+pub fn row_label(index: usize, row: &RiggingRow) -> String {
+    format!("row {} ({:.0}–{:.0} kg)", index + 1, row.from_kg, row.to_kg)
+}
+
+impl RowScenarios for ChartRows<'_> {
+    fn rows_at_or_above(&self, min_mass_kg: f64) -> Result<Vec<(String, Scenario)>, String> {
+        let tables =
+            solve(self.catalogue, min_mass_kg).map_err(|e| format!("Msm {min_mass_kg} kg: {e}"))?;
+        tables
+            .rigging_rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| Ok((row_label(i, r), self.scenario(r)?)))
+            .collect()
+    }
+}
+
 /// The honest way: at each Msm, every chart row at or above it is run with its own
 /// rig, and the point is the worst row (highest P(Vi > 3.5)); its label is in the notes.
 ///
@@ -82,7 +128,7 @@ pub fn honest_min_mass_study(
             .iter()
             .filter_map(|(m, set)| {
                 let (label, worst) = worst_row(set, t, budget)?;
-                notes.push(format!("{t:.0} K, Msm {m:.0} kg: worst row {label}"));
+                notes.push(format!("{t:.0} K, Msm {m:.0} kg: worst is {label}"));
                 Some((*m, worst))
             })
             .collect()
