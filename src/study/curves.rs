@@ -178,6 +178,8 @@ impl Report for CurveStudy {
     }
 
     fn table(&self) -> Table {
+        // When the abscissa is the temperature, the "T K" column would repeat it.
+        let x_is_t = self.points().all(|(_, p)| p.x == p.temperature_k);
         let mut t = Table::new(&[
             "curve",
             &self.x_name,
@@ -194,6 +196,9 @@ impl Report for CurveStudy {
             "P(Vi>3.0) %",
             "P(Vi>3.5) %",
         ]);
+        if x_is_t {
+            t.header.remove(2);
+        }
         for (c, p) in self.points() {
             let v = &p.vi;
             let mut row = vec![
@@ -203,6 +208,9 @@ impl Report for CurveStudy {
                 v.cases.to_string(),
                 format!("{:.3} ± {:.4}", v.mean, v.mean_se),
             ];
+            if x_is_t {
+                row.remove(2);
+            }
             row.extend(
                 [v.p0, v.p2_5, v.p25, v.p50, v.p75, v.p97_5, v.p100]
                     .iter()

@@ -250,7 +250,7 @@ impl Report for HistogramStudy {
             "max",
         ]);
         for q in &self.quantities {
-            let d = if q.std.abs() >= 10.0 { 1 } else { 4 };
+            let d = decimals(q);
             t.rows.push(vec![
                 q.name.to_string(),
                 q.unit.to_string(),
@@ -295,11 +295,25 @@ impl Report for HistogramStudy {
     }
 }
 
+/// Decimals for a quantity's statistics: 1 for spreads of ten units or more, else 4.
+fn decimals(q: &QuantityHistogram) -> usize {
+    if q.std.abs() >= 10.0 {
+        1
+    } else {
+        4
+    }
+}
+
 fn histogram_panel(q: &QuantityHistogram, cases: u64, i: usize) -> PlotSpec {
+    let d = decimals(q);
     let mut spec = PlotSpec::new(
         &format!(
-            "{}: mean {:.4}, σ {:.4}, g1 {:.2}, g2 {:.2}",
-            q.name, q.mean, q.std, q.skewness, q.excess_kurtosis
+            "{}: mean {}, σ {}, g1 {:.2}, g2 {:.2}",
+            q.name,
+            num(q.mean, d),
+            num(q.std, d),
+            q.skewness,
+            q.excess_kurtosis
         ),
         &format!("{}, {}", q.name, q.unit),
         "Cases, %",

@@ -6,7 +6,7 @@
 
 use super::curves::{Curve, CurvePoint, CurveStudy};
 use super::{vi_point, Budget};
-use crate::sampling::{Scenario, Var, VariableError};
+use crate::sampling::{Dist, Scenario, Var, VariableError};
 
 /// A parameter sweep: `VAR.FIELD` from `from` to `to` in `steps` values.
 #[derive(Debug, Clone, PartialEq)]
@@ -85,6 +85,16 @@ impl Sweep {
     }
 }
 
+/// "uniform 2650–3300 (mean 2975, σ 187.6)" or "normal, mean 3.42, σ 0.029".
+fn describe(d: Dist) -> String {
+    match d {
+        Dist::Uniform { min, max } => {
+            format!("uniform {min}–{max}, mean {:.4}, σ {:.4}", d.mean(), d.sd())
+        }
+        Dist::Normal { mean, sd } => format!("normal, mean {mean:.4}, σ {sd:.4}"),
+    }
+}
+
 /// Run `scenario` at every value of `sweep` and every temperature.
 ///
 /// # Errors
@@ -118,15 +128,13 @@ pub fn vary_study(
     Ok(CurveStudy {
         study: "vary",
         description: format!(
-            "{} from {} to {} in {} steps ({} is {:?} with mean {:.4}, σ {:.4}); same seed at every value",
+            "{} from {} to {} in {} steps ({} is {}); same seed at every value",
             sweep.name(),
             sweep.values.first().copied().unwrap_or(f64::NAN),
             sweep.values.last().copied().unwrap_or(f64::NAN),
             sweep.values.len(),
             sweep.var.symbol(),
-            base,
-            base.mean(),
-            base.sd()
+            describe(base)
         ),
         x_name: sweep.name(),
         x_decimals: 3,

@@ -1,0 +1,218 @@
+//! `retrorig study` as a user drives it: the numbers agree with `simulate`, are
+//! reproducible by seed, precision is reached, figures are written, and bad input is
+//! one line with exit code 2.
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+fn retrorig() -> Command {
+    Command::cargo_bin("retrorig").expect("binary built")
+}
+
+fn stdout_of(args: &[&str]) -> Vec<u8> {
+    let out = retrorig().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
+
+fn json_of(args: &[&str]) -> Value {
+    serde_json::from_slice(&stdout_of(args)).unwrap()
+}
+
+/// The command fails with exit code 2 and a single stderr line containing `needle`.
+fn refused(args: &[&str], needle: &str) {
+    let out = retrorig().args(args).output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "{args:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: {err}");
+    assert!(out.stdout.is_empty(), "{args:?}: wrote to stdout");
+}
+
+#[test]
+fn temperature_percentiles_equal_those_of_simulate_for_the_same_seed() {
+    let common = ["--cases", "20000", "--seed", "7", "--temperature", "233"];
+    let sim = json_of(&[&["simulate", "--json", "--system", "II"][..], &common].concat());
+    let study = json_of(
+        &[
+            &["study", "temperature", "--json", "--system", "II"][..],
+            &common,
+        ]
+        .concat(),
+    );
+    let d = &sim["runs"][0]["impact_velocity_mps"];
+    let p = &study["curves"][0]["points"][0];
+    for (sk, dk) in [
+        ("p0", "min"),
+        ("p2_5", "p2_5"),
+        ("p25", "p25"),
+        ("p50", "p50"),
+        ("p75", "p75"),
+        ("p97_5", "p97_5"),
+        ("p100", "max"),
+        ("mean", "mean"),
+    ] {
+        assert_eq!(p[sk], d[dk], "{sk}");
+    }
+    assert_eq!(p["exceedance"], sim["runs"][0]["exceedance"]);
+}
+
+#[test]
+fn every_study_is_reproducible_by_seed() {
+    for args in [
+        &[
+            "study",
+            "sensitivity",
+            "--cases",
+            "2000",
+            "--bootstrap",
+            "20",
+        ][..],
+        &["study", "histogram", "--cases", "5000"],
+        &[
+            "study",
+            "vary",
+            "--set-range",
+            "L.sd_scale=1:2:3",
+            "--cases",
+            "5000",
+        ],
+        &[
+            "study",
+            "min-mass",
+            "--cases",
+            "3000",
+            "--temperature",
+            "311",
+        ],
+    ] {
+        let a = stdout_of(&[args, &["--json", "--seed", "3"]].concat());
+        let b = stdout_of(&[args, &["--json", "--seed", "3", "--threads", "1"]].concat());
+        assert_eq!(a, b, "{args:?}");
+    }
+}
+
+#[test]
+fn precision_doubles_cases_until_the_tail_interval_is_narrow_enough() {
+    let v = json_of(&[
+        "study",
+        "temperature",
+        "--json",
+        "--temperature",
+        "311",
+        "--cases",
+        "1000",
+        "--precision",
+        "1.0",
+    ]);
+    let p = &v["curves"][0]["points"][0];
+    let ci = &p["exceedance"][1]["ci95"];
+    let width = 100.0 * (ci[1].as_f64().unwrap() - ci[0].as_f64().unwrap());
+    assert!(p["cases"].as_u64().unwrap() > 1000, "{p}");
+    assert!(width < 1.0, "{width}");
+}
+
+#[test]
+fn figures_are_written_as_png_or_svg() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("h.png");
+    let svg = dir.path().join("t.svg");
+    stdout_of(&[
+        "study",
+        "histogram",
+        "--cases",
+        "3000",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    stdout_of(&[
+        "study",
+        "temperature",
+        "--cases",
+        "2000",
+        "--temperature",
+        "233,311",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("<svg") && text.contains("DejaVu Sans"));
+}
+
+#[test]
+fn csv_has_the_table_header() {
+    let out = stdout_of(&[
+        "study",
+        "vary",
+        "--set-range",
+        "M.sd_scale=1:1.5:2",
+        "--cases",
+        "2000",
+        "--csv",
+    ]);
+    let text = String::from_utf8(out).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(
+        header.starts_with("curve,M.sd_scale,T K,cases,"),
+        "{header}"
+    );
+    assert_eq!(text.lines().count(), 1 + 2 * 2);
+}
+
+#[test]
+fn a_chart_row_can_be_studied() {
+    let v = json_of(&[
+        "study",
+        "histogram",
+        "--row",
+        "5",
+        "--cases",
+        "2000",
+        "--json",
+    ]);
+    let m = &v["quantities"][0];
+    assert!(
+        m["min"].as_f64().unwrap() >= 1444.0 && m["max"].as_f64().unwrap() <= 1603.0,
+        "{m}"
+    );
+}
+
+#[test]
+fn bad_study_input_is_one_line_and_exit_code_2() {
+    refused(
+        &["study", "vary", "--set-range", "M.sd_scale=1:2"],
+        "--set-range",
+    );
+    refused(
+        &["study", "vary", "--set-range", "Q.sd=1:2:3"],
+        "--set-range",
+    );
+    refused(
+        &["study", "vary", "--set-range", "L.sd=-1:1:3"],
+        "--set-range",
+    );
+    refused(
+        &["study", "sensitivity", "--precision", "0.1"],
+        "--precision",
+    );
+    refused(&["study", "temperature", "--precision", "0"], "--precision");
+    refused(&["study", "temperature", "--plot", "out.txt"], "--plot");
+    refused(&["study", "temperature", "--system", "VII"], "--system");
+    refused(&["study", "sensitivity", "--system", "I,II"], "--system");
+    refused(
+        &["study", "histogram", "--temperature", "233,311"],
+        "--temperature",
+    );
+    refused(
+        &["study", "temperature", "--temperature", "500"],
+        "--temperature",
+    );
+    refused(&["study", "temperature", "--row", "999"], "--row");
+    refused(&["study", "temperature", "--set", "L.sd=-1"], "--set");
+    refused(&["study", "sensitivity", "--bootstrap", "1"], "--bootstrap");
+}
