@@ -227,7 +227,23 @@ impl Report for CurveStudy {
     }
 
     fn notes(&self) -> Vec<String> {
-        self.notes.clone()
+        let mut notes = self.notes.clone();
+        if let Some(p) = self.precision_pp {
+            notes.extend(
+                self.points()
+                    .filter(|(_, pt)| pt.vi.tail_width_pp() > p)
+                    .map(|(c, pt)| {
+                        format!(
+                            "{} at {}: precision {p} pp not reached at the --max-cases cap ({} cases, interval {:.3} pp wide)",
+                            c.label,
+                            num(pt.x, self.x_decimals),
+                            pt.vi.cases,
+                            pt.vi.tail_width_pp()
+                        )
+                    }),
+            );
+        }
+        notes
     }
 
     fn plots(&self) -> Vec<PlotSpec> {

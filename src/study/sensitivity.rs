@@ -278,18 +278,23 @@ pub struct VariableSensitivity {
     pub symbol: &'static str,
     /// Spearman rank correlation with Vi and its 95 % interval.
     pub spearman: f64,
+    /// 95 % Fisher-z interval of `spearman`.
     pub spearman_ci95: [f64; 2],
     /// First-order Sobol index of Vi and its bootstrap 95 % interval.
     pub first: f64,
+    /// Bootstrap 95 % interval of `first`.
     pub first_ci95: [f64; 2],
     /// Total Sobol index of Vi and its bootstrap 95 % interval.
     pub total: f64,
+    /// Bootstrap 95 % interval of `total`.
     pub total_ci95: [f64; 2],
     /// First-order index of 1{Vi > 3.5} and its bootstrap interval.
     pub tail_first: f64,
+    /// Bootstrap 95 % interval of `tail_first`.
     pub tail_first_ci95: [f64; 2],
     /// Total index of 1{Vi > 3.5} and its bootstrap interval.
     pub tail_total: f64,
+    /// Bootstrap 95 % interval of `tail_total`.
     pub tail_total_ci95: [f64; 2],
     /// P(Vi > 3.5) in each quintile of the variable, lowest first, with intervals.
     pub exceedance_by_quintile: Vec<(f64, [f64; 2])>,
@@ -308,10 +313,11 @@ pub struct SensitivityStudy {
     pub seed: u64,
     /// Bootstrap resamples.
     pub bootstrap: usize,
-    /// Mean and variance of Vi over A and B.
+    /// Variance of Vi over A and B, m²/s².
     pub vi_variance: f64,
     /// P(Vi > 3.5) over A with its Wilson interval.
     pub tail_fraction: f64,
+    /// 95 % Wilson interval of `tail_fraction`.
     pub tail_ci95: [f64; 2],
     /// Methods, in words.
     pub method: Vec<String>,
