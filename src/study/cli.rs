@@ -247,6 +247,11 @@ fn scenarios(c: &Common, all: bool) -> Result<Vec<Subject>, Failure> {
         (true, true) => presets.iter().map(|p| p.name.clone()).collect(),
         (true, false) => presets.iter().take(1).map(|p| p.name.clone()).collect(),
     };
+    if names.is_empty() {
+        return Err(Failure::usage(
+            "--system: the data define no aggregate preset; use --row N",
+        ));
+    }
     names
         .iter()
         .map(|name| {
@@ -299,8 +304,11 @@ fn one_system(c: &Common, study: &str) -> Result<Scenario, Failure> {
             c.system.len()
         )));
     }
-    let mut all = scenarios(c, false)?;
-    Ok(all.remove(0).scenario)
+    scenarios(c, false)?
+        .into_iter()
+        .next()
+        .map(|s| s.scenario)
+        .ok_or_else(|| Failure::usage("--system: the data define no aggregate preset; use --row N"))
 }
 
 fn temperatures(c: &Common, default: &[f64]) -> Vec<f64> {

@@ -130,7 +130,7 @@ impl CurveStudy {
                 },
             });
             spec.series.push(Series {
-                label: Some(format!("Vi > {limit} m/s")),
+                label: Some(format!("Vi > {limit:.1} m/s")),
                 color,
                 shape: Shape::ErrorBars {
                     points,

@@ -42,7 +42,7 @@ pub fn min_mass_study(
     let names: Vec<&str> = systems.iter().map(|s| s.name.as_str()).collect();
     study(
         format!(
-            "the report's way: aggregate σ presets of systems {} against system minimum mass (Figure 7, Table 13)",
+            "the report's way: aggregate σ presets ({}) against system minimum mass (Figure 7, Table 13)",
             names.join(", ")
         ),
         curves,
