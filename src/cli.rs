@@ -535,8 +535,12 @@ fn simulate_text(o: &SimulateOutput) -> String {
         .map_or_else(|| "tables-derived σ".to_string(), |n| format!("system {n}"));
     let _ = writeln!(
         s,
-        "Aggregate Monte Carlo, {sys} (min mass {} kg): {} cases per temperature, seed {}, {:?} sampling, eq. 14 {}",
-        o.min_mass_kg, o.cases, o.seed, o.sampling, o.eq14
+        "Aggregate Monte Carlo, {sys} (min mass {} kg): {} cases per temperature, seed {}, {} sampling, eq. 14 {}",
+        o.min_mass_kg,
+        o.cases,
+        o.seed,
+        if o.sampling == Design::Lhs { "Latin hypercube" } else { "random" },
+        o.eq14
     );
     let _ = writeln!(
         s,
@@ -731,7 +735,11 @@ fn case_output(
 fn case_text(o: &CaseOutput) -> String {
     let mut s = format!("One landing at {} K\n\ninputs:\n", o.temperature_k);
     for (k, v) in &o.inputs {
-        let _ = writeln!(s, "  {k:<24} {v}");
+        // Round away binary noise (0.916 rather than 0.9159999999999999).
+        let shown = v
+            .as_f64()
+            .map_or(v.to_string(), |x| format!("{}", (x * 1e9).round() / 1e9));
+        let _ = writeln!(s, "  {k:<24} {shown}");
     }
     let _ = writeln!(s, "\n  H0 {:>8.4} m    height at probe contact", o.h0_m);
     let _ = writeln!(s, "  H1 {:>8.4} m    height at primary ignition", o.h1_m);
