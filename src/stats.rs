@@ -121,7 +121,7 @@ impl Histogram {
     /// under/overflow counters are left out.
     pub fn rebin(&self, lo: f64, hi: f64, bins: usize) -> Vec<u64> {
         let mut out = vec![0u64; bins];
-        if bins == 0 || !(hi > lo) {
+        if bins == 0 || hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
             return out;
         }
         let scale = bins as f64 / (hi - lo);

@@ -522,13 +522,11 @@ impl Report for SensitivityStudy {
     }
 }
 
+/// One bar group of an index panel: legend label and (value, 95 % interval) per variable.
+type BarGroup<'a> = (&'a str, Vec<(f64, [f64; 2])>);
+
 /// Grouped bars over the variables with interval whiskers.
-fn index_panel(
-    title: &str,
-    names: &[String],
-    groups: &[(&str, Vec<(f64, [f64; 2])>)],
-    y_label: &str,
-) -> PlotSpec {
+fn index_panel(title: &str, names: &[String], groups: &[BarGroup<'_>], y_label: &str) -> PlotSpec {
     let mut spec = PlotSpec::new(title, "Independent variable", y_label);
     spec.font_size = 13.0;
     spec.x_categories = names.to_vec();
@@ -605,20 +603,20 @@ mod tests {
         let (design, exact) = toy(&a, &sd, 20_000, 11);
         let all: Vec<usize> = (0..design.rows).collect();
         let ix = sobol_indices(&design, &all, |v| v);
-        for i in 0..a.len() {
+        for (i, &want) in exact.iter().enumerate() {
             // 4 standard errors: a false alarm once in ~16,000 runs per index.
             let (e1, et) = (4.0 * ix.first_se[i], 4.0 * ix.total_se[i]);
             assert!(
-                (ix.first[i] - exact[i]).abs() <= e1 + 1e-12,
+                (ix.first[i] - want).abs() <= e1 + 1e-12,
                 "S1[{i}] {} vs {}",
                 ix.first[i],
-                exact[i]
+                want
             );
             assert!(
-                (ix.total[i] - exact[i]).abs() <= et + 1e-12,
+                (ix.total[i] - want).abs() <= et + 1e-12,
                 "ST[{i}] {} vs {}",
                 ix.total[i],
-                exact[i]
+                want
             );
         }
     }
