@@ -165,6 +165,32 @@ fn csv_has_the_table_header() {
 }
 
 #[test]
+fn several_chart_rows_give_one_curve_each() {
+    let v = json_of(&[
+        "study",
+        "temperature",
+        "--row",
+        "5,32",
+        "--temperature",
+        "233",
+        "--cases",
+        "2000",
+        "--json",
+    ]);
+    let labels: Vec<&str> = v["curves"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["label"].as_str().unwrap())
+        .collect();
+    assert_eq!(labels.len(), 2);
+    assert!(
+        labels[0].starts_with("row 5 (") && labels[1].starts_with("row 32 ("),
+        "{labels:?}"
+    );
+}
+
+#[test]
 fn a_chart_row_can_be_studied() {
     let v = json_of(&[
         "study",
@@ -213,6 +239,9 @@ fn bad_study_input_is_one_line_and_exit_code_2() {
         "--temperature",
     );
     refused(&["study", "temperature", "--row", "999"], "--row");
+    refused(&["study", "temperature", "--row", "0"], "--row");
+    refused(&["study", "sensitivity", "--row", "3,4"], "--row");
+    refused(&["study", "min-mass", "--row", "3"], "--row");
     refused(&["study", "temperature", "--set", "L.sd=-1"], "--set");
     refused(&["study", "sensitivity", "--bootstrap", "1"], "--bootstrap");
 }

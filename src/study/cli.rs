@@ -20,6 +20,7 @@ use crate::cli::{
 };
 use crate::dataset::Dataset;
 use crate::sampling::Scenario;
+use crate::solver::Tables;
 
 /// Engineering studies: what drives impact velocity, and what to change.
 #[derive(Args, Debug)]
@@ -59,10 +60,15 @@ struct Common {
     /// repeated; default I, or every preset for min-mass).
     #[arg(long, value_delimiter = ',')]
     system: Vec<String>,
-    /// A chart row (1-based, as `tables` numbers them) with its own rig, instead of an
-    /// aggregate system.
-    #[arg(long, value_name = "N", conflicts_with = "system")]
-    row: Option<usize>,
+    /// Chart rows (1-based, as `tables` numbers them), each with its own rig, instead of
+    /// aggregate systems (comma-separated or repeated; one for sensitivity, vary, histogram).
+    #[arg(
+        long,
+        value_name = "N",
+        value_delimiter = ',',
+        conflicts_with = "system"
+    )]
+    row: Vec<usize>,
     /// System minimum mass of the chart --row and --honest rows come from, kg
     /// (default: the data's minimum).
     #[arg(long, value_name = "KG", value_parser = parse_mass)]
@@ -197,7 +203,7 @@ fn run_min_mass(a: MinMassArgs) -> Result<(), Failure> {
     let c = &a.common;
     let temps = temperatures(c, &[233.0, 260.0, 288.0, 311.0]);
     let budget = budget(c, true)?;
-    if c.row.is_some() {
+    if !c.row.is_empty() {
         return Err(Failure::usage(
             "--row: `study min-mass` runs systems or, with --honest, every chart row",
         ));
@@ -238,8 +244,13 @@ struct Subject {
 /// ratios and then every `--set` (so an override wins over the preset).
 fn scenarios(c: &Common, all: bool) -> Result<Vec<Subject>, Failure> {
     let data = load_data(c.scenario.data.as_deref())?;
-    if let Some(n) = c.row {
-        return row_subject(c, &data, n).map(|s| vec![s]);
+    if !c.row.is_empty() {
+        let tables = solve_tables(&data, c.min_mass)?;
+        return c
+            .row
+            .iter()
+            .map(|&n| row_subject(c, &data, &tables, n))
+            .collect();
     }
     let presets = &data.catalogue.system().aggregate_presets;
     let names: Vec<String> = match (c.system.is_empty(), all) {
@@ -275,8 +286,7 @@ fn overrides(s: &mut Scenario, set: &[String]) -> Result<(), Failure> {
     Ok(())
 }
 
-fn row_subject(c: &Common, data: &Dataset, n: usize) -> Result<Subject, Failure> {
-    let tables = solve_tables(data, c.min_mass)?;
+fn row_subject(c: &Common, data: &Dataset, tables: &Tables, n: usize) -> Result<Subject, Failure> {
     let rows = &tables.rigging_rows;
     let row = n.checked_sub(1).and_then(|i| rows.get(i)).ok_or_else(|| {
         Failure::usage(format!(
@@ -298,11 +308,12 @@ fn row_subject(c: &Common, data: &Dataset, n: usize) -> Result<Subject, Failure>
 }
 
 fn one_system(c: &Common, study: &str) -> Result<Scenario, Failure> {
-    if c.system.len() > 1 {
-        return Err(Failure::usage(format!(
-            "--system: `study {study}` takes one system (got {})",
-            c.system.len()
-        )));
+    for (flag, count) in [("--system", c.system.len()), ("--row", c.row.len())] {
+        if count > 1 {
+            return Err(Failure::usage(format!(
+                "{flag}: `study {study}` takes one system or row (got {count})"
+            )));
+        }
     }
     scenarios(c, false)?
         .into_iter()
