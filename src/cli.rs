@@ -398,7 +398,7 @@ pub(crate) fn load_data(dir: Option<&std::path::Path>) -> Result<Dataset, Failur
 }
 
 /// The data set with the `--set` overrides applied to its variables.
-pub(crate) fn load_scenario(a: &ScenarioArgs) -> Result<(Dataset, Scenario), Failure> {
+fn load_scenario(a: &ScenarioArgs) -> Result<(Dataset, Scenario), Failure> {
     let data = load_data(a.data.as_deref())?;
     let mut s = data.scenario.clone();
     for o in &a.set {

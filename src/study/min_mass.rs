@@ -183,3 +183,62 @@ fn study(description: String, curves: Vec<Curve>, budget: &Budget) -> CurveStudy
         notes: Vec::new(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::RunPlan;
+    use crate::sampling::Design;
+
+    /// Two fixed rows above every Msm: the report's case and one with a weak primary.
+    struct TwoRows;
+
+    impl RowScenarios for TwoRows {
+        fn rows_at_or_above(&self, m: f64) -> Result<Vec<(String, Scenario)>, String> {
+            if m > 5000.0 {
+                return Ok(Vec::new());
+            }
+            let good = Scenario::embedded();
+            let mut weak = good.clone();
+            weak.apply_override("Rp/M.mean=6.0").map_err(|e| e.0)?;
+            Ok(vec![("good".into(), good), ("weak".into(), weak)])
+        }
+    }
+
+    #[test]
+    fn the_honest_way_reports_the_worst_row_and_names_it() {
+        let budget = Budget::fixed(RunPlan::new(5_000, 1, Design::Random));
+        let s = honest_min_mass_study(&TwoRows, &[900.0, 2000.0], &[288.0], &budget).unwrap();
+        let weak = vi_point(
+            &TwoRows.rows_at_or_above(900.0).unwrap()[1].1,
+            288.0,
+            &budget,
+        );
+        assert_eq!(s.curves[0].points[0].vi, weak);
+        assert!(
+            s.notes.iter().all(|n| n.ends_with("worst is weak")),
+            "{:?}",
+            s.notes
+        );
+        let e = honest_min_mass_study(&TwoRows, &[6000.0], &[288.0], &budget).unwrap_err();
+        assert!(e.contains("6000"), "{e}");
+    }
+
+    #[test]
+    fn the_reports_way_puts_one_point_per_system_at_its_min_mass() {
+        let budget = Budget::fixed(RunPlan::new(2_000, 1, Design::Random));
+        let systems: Vec<MinMassSystem> = [900.0, 3180.0]
+            .iter()
+            .map(|&m| MinMassSystem {
+                name: format!("Msm {m}"),
+                min_mass_kg: m,
+                scenario: Scenario::embedded(),
+            })
+            .collect();
+        let s = min_mass_study(&systems, &[233.0, 311.0], &budget);
+        assert_eq!(s.curves.len(), 2);
+        let xs: Vec<f64> = s.curves[1].points.iter().map(|p| p.x).collect();
+        assert_eq!(xs, [900.0, 3180.0]);
+        assert_eq!(s.curves[1].points[0].temperature_k, 311.0);
+    }
+}
