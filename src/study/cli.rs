@@ -13,6 +13,7 @@ use super::sensitivity::sensitivity_study;
 use super::temperature::{default_grid, temperature_study};
 use super::vary::{vary_study, Sweep};
 use super::{Budget, Report};
+use crate::catalogue::Criterion;
 use crate::chart::plots::{render_panels_png, render_panels_svg};
 use crate::cli::{
     apply_sigmas, find_preset, load_data, parse_mass, parse_temperature, solve_tables, to_json,
@@ -169,7 +170,11 @@ pub fn run(args: StudyArgs) -> Result<(), Failure> {
             let budget = budget(&c, true)?;
             let study: Vec<(String, Scenario)> =
                 systems.into_iter().map(|s| (s.label, s.scenario)).collect();
-            emit(&temperature_study(&study, &temps, &budget), &c)
+            let criteria = criteria(&c)?;
+            emit(
+                &temperature_study(&study, &temps, &budget).with_criteria(&criteria),
+                &c,
+            )
         }
         Kind::MinMass(a) => run_min_mass(a),
         Kind::Sensitivity(a) => {
@@ -187,7 +192,7 @@ pub fn run(args: StudyArgs) -> Result<(), Failure> {
             let budget = budget(c, true)?;
             let study =
                 vary_study(&scenario, &sweep, &temps, &budget).map_err(|e| Failure::usage(e.0))?;
-            emit(&study, c)
+            emit(&study.with_criteria(&criteria(c)?), c)
         }
         Kind::Histogram(a) => {
             let c = &a.common;
@@ -219,7 +224,10 @@ fn run_min_mass(a: MinMassArgs) -> Result<(), Failure> {
         let msm: Vec<f64> = systems.iter().map(|s| s.min_mass_kg).collect();
         let study = honest_min_mass_study(&rows, &msm, &temps, &budget)
             .map_err(|m| Failure::usage(format!("--honest: {m}")))?;
-        return emit(&study, c);
+        return emit(
+            &study.with_criteria(&data.catalogue.system().acceptance.criteria),
+            c,
+        );
     }
     let systems: Vec<MinMassSystem> = systems
         .into_iter()
@@ -229,7 +237,14 @@ fn run_min_mass(a: MinMassArgs) -> Result<(), Failure> {
             scenario: s.scenario,
         })
         .collect();
-    emit(&min_mass_study(&systems, &temps, &budget), c)
+    let study = min_mass_study(&systems, &temps, &budget);
+    emit(&study.with_criteria(&criteria(c)?), c)
+}
+
+/// The acceptance criteria of the data.
+fn criteria(c: &Common) -> Result<Vec<Criterion>, Failure> {
+    let data = load_data(c.scenario.data.as_deref())?;
+    Ok(data.catalogue.system().acceptance.criteria.clone())
 }
 
 /// A scenario to study: an aggregate preset or a chart row.

@@ -6,6 +6,7 @@
 use serde::Serialize;
 
 use super::{num, pct_ci, Report, Table, ViPoint, LIMITS, TAIL_LIMIT};
+use crate::catalogue::Criterion;
 use crate::chart::plots::{
     percentile_band_plot, ErrorPoint, PercentilePoint, PlotSpec, ReferenceLine, Rgb, Series, Shape,
     TickFormat, MARKERS, PALETTE,
@@ -52,9 +53,17 @@ pub struct CurveStudy {
     pub curves: Vec<Curve>,
     /// Extra notes printed after the table.
     pub notes: Vec<String>,
+    /// Acceptance criteria drawn on the exceedance panels (from the data; empty for none).
+    pub criteria: Vec<Criterion>,
 }
 
 impl CurveStudy {
+    /// The same study with the acceptance `criteria` drawn on its exceedance panels.
+    pub fn with_criteria(mut self, criteria: &[Criterion]) -> CurveStudy {
+        self.criteria = criteria.to_vec();
+        self
+    }
+
     fn points(&self) -> impl Iterator<Item = (&Curve, &CurvePoint)> {
         self.curves
             .iter()
@@ -143,7 +152,34 @@ impl CurveStudy {
             .points()
             .filter_map(|(_, p)| p.vi.exceedance.first().map(|e| 100.0 * e.ci95[1]))
             .fold(1.0, f64::max);
+        let top = self
+            .criteria
+            .iter()
+            .map(|c| 100.0 * c.max_fraction)
+            .fold(top, f64::max);
         spec.y_range = Some((0.0, top * 1.1));
+        // The criterion goes in the legend, not as a label over the data points.
+        let (x0, x1) = c
+            .points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                (a.min(p.x), b.max(p.x))
+            });
+        for k in &self.criteria {
+            spec.series.push(Series {
+                label: Some(format!(
+                    "criterion: at most {} % above {} m/s",
+                    100.0 * k.max_fraction,
+                    k.limit_mps
+                )),
+                color: Rgb(200, 0, 0),
+                shape: Shape::Line {
+                    points: vec![(x0, 100.0 * k.max_fraction), (x1, 100.0 * k.max_fraction)],
+                    width: 1.5,
+                    dashed: true,
+                },
+            });
+        }
         spec
     }
 }

@@ -181,6 +181,7 @@ fn study(description: String, curves: Vec<Curve>, budget: &Budget) -> CurveStudy
         precision_pp: budget.precision_pp,
         curves,
         notes: Vec::new(),
+        criteria: Vec::new(),
     }
 }
 

@@ -41,6 +41,7 @@ pub fn temperature_study(
         precision_pp: budget.precision_pp,
         curves,
         notes: Vec::new(),
+        criteria: Vec::new(),
     }
 }
 

@@ -142,6 +142,7 @@ pub fn vary_study(
         precision_pp: budget.precision_pp,
         curves,
         notes: Vec::new(),
+        criteria: Vec::new(),
     })
 }
 
