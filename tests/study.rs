@@ -242,6 +242,10 @@ fn bad_study_input_is_one_line_and_exit_code_2() {
     refused(&["study", "temperature", "--row", "0"], "--row");
     refused(&["study", "sensitivity", "--row", "3,4"], "--row");
     refused(&["study", "min-mass", "--row", "3"], "--row");
+    refused(
+        &["study", "min-mass", "--honest", "--min-mass", "1000"],
+        "--min-mass",
+    );
     refused(&["study", "temperature", "--set", "L.sd=-1"], "--set");
     refused(&["study", "sensitivity", "--bootstrap", "1"], "--bootstrap");
 }

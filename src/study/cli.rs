@@ -70,8 +70,7 @@ struct Common {
         conflicts_with = "system"
     )]
     row: Vec<usize>,
-    /// System minimum mass of the chart --row and --honest rows come from, kg
-    /// (default: the data's minimum).
+    /// System minimum mass of the chart --row numbers, kg (default: the data's minimum).
     #[arg(long, value_name = "KG", value_parser = parse_mass)]
     min_mass: Option<f64>,
     /// Ambient temperatures, K (comma-separated, each 150–400; each study has a default).
@@ -259,6 +258,11 @@ struct Subject {
 /// ratios and then every `--set` (so an override wins over the preset).
 fn scenarios(c: &Common, all: bool) -> Result<Vec<Subject>, Failure> {
     let data = load_data(c.scenario.data.as_deref())?;
+    if c.min_mass.is_some() && c.row.is_empty() {
+        return Err(Failure::usage(
+            "--min-mass: picks the chart that --row numbers; give --row N, or --system for presets",
+        ));
+    }
     if !c.row.is_empty() {
         let tables = solve_tables(&data, c.min_mass)?;
         return c
