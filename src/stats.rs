@@ -356,6 +356,34 @@ pub fn wilson95(successes: u64, trials: u64) -> (f64, f64) {
     (lo, hi)
 }
 
+/// The seven percentiles a band chart draws: 0, 2.5, 25, 50, 75, 97.5 and 100 %.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+pub struct Spread {
+    /// Smallest value.
+    pub p0: f64,
+    /// 2.5th percentile.
+    pub p2_5: f64,
+    /// 25th percentile.
+    pub p25: f64,
+    /// Median.
+    pub p50: f64,
+    /// 75th percentile.
+    pub p75: f64,
+    /// 97.5th percentile.
+    pub p97_5: f64,
+    /// Largest value.
+    pub p100: f64,
+}
+
+impl Spread {
+    /// The seven values, lowest first.
+    pub fn values(&self) -> [f64; 7] {
+        [
+            self.p0, self.p2_5, self.p25, self.p50, self.p75, self.p97_5, self.p100,
+        ]
+    }
+}
+
 /// Summary of one distribution, in the JSON shape `simulate --json` prints.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Distribution {
@@ -376,6 +404,19 @@ pub struct Distribution {
 }
 
 impl Distribution {
+    /// Its band-chart percentiles.
+    pub fn spread(&self) -> Spread {
+        Spread {
+            p0: self.min,
+            p2_5: self.p2_5,
+            p25: self.p25,
+            p50: self.p50,
+            p75: self.p75,
+            p97_5: self.p97_5,
+            p100: self.max,
+        }
+    }
+
     /// From a histogram (percentiles) and the matching moments.
     pub fn from_parts(h: &Histogram, m: &Moments) -> Distribution {
         let q = h.quantiles(&[0.025, 0.25, 0.5, 0.75, 0.975, 0.99]);

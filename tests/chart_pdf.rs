@@ -92,13 +92,15 @@ fn bands() -> Vec<TemperatureBand> {
                     let m = 2.0 + (288.0 - t).abs() * 0.01;
                     BandPoint {
                         temperature_k: t,
-                        p0: m - 1.6,
-                        p2_5: m - 0.9,
-                        p25: m - 0.35,
-                        p50: m,
-                        p75: m + 0.35,
-                        p97_5: m + 1.0,
-                        p100: m + 2.1,
+                        spread: retrorig::stats::Spread {
+                            p0: m - 1.6,
+                            p2_5: m - 0.9,
+                            p25: m - 0.35,
+                            p50: m,
+                            p75: m + 0.35,
+                            p97_5: m + 1.0,
+                            p100: m + 2.1,
+                        },
                     }
                 })
                 .collect(),

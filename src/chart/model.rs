@@ -176,20 +176,9 @@ pub struct TemperatureBand {
 pub struct BandPoint {
     /// Ground temperature, K.
     pub temperature_k: f64,
-    /// Smallest impact velocity.
-    pub p0: f64,
-    /// 2.5th percentile.
-    pub p2_5: f64,
-    /// 25th percentile.
-    pub p25: f64,
-    /// Median.
-    pub p50: f64,
-    /// 75th percentile.
-    pub p75: f64,
-    /// 97.5th percentile.
-    pub p97_5: f64,
-    /// Largest impact velocity.
-    pub p100: f64,
+    /// Impact-velocity percentiles, m/s.
+    #[serde(flatten)]
+    pub spread: crate::stats::Spread,
 }
 
 /// Fraction of landings above the exceedance limit for one row at one temperature.

@@ -1016,7 +1016,7 @@ pub fn temperature_band_plots(doc: &ChartDoc, font_size: f64) -> Vec<PlotSpec> {
     let y_max = doc
         .temperature_bands
         .iter()
-        .flat_map(|b| b.points.iter().map(|p| p.p100))
+        .flat_map(|b| b.points.iter().map(|p| p.spread.p100))
         .fold(limit, f64::max);
     let t: Vec<f64> = doc
         .temperature_bands
@@ -1045,13 +1045,7 @@ fn band_plot(band: &TemperatureBand, limit: f64, font_size: f64) -> PlotSpec {
         .iter()
         .map(|p| PercentilePoint {
             x: p.temperature_k,
-            p0: p.p0,
-            p2_5: p.p2_5,
-            p25: p.p25,
-            p50: p.p50,
-            p75: p.p75,
-            p97_5: p.p97_5,
-            p100: p.p100,
+            spread: p.spread,
         })
         .collect();
     let mut spec = percentile_band_plot(
@@ -1079,20 +1073,8 @@ fn band_plot(band: &TemperatureBand, limit: f64, font_size: f64) -> PlotSpec {
 pub struct PercentilePoint {
     /// Abscissa.
     pub x: f64,
-    /// Smallest value.
-    pub p0: f64,
-    /// 2.5th percentile.
-    pub p2_5: f64,
-    /// 25th percentile.
-    pub p25: f64,
-    /// Median.
-    pub p50: f64,
-    /// 75th percentile.
-    pub p75: f64,
-    /// 97.5th percentile.
-    pub p97_5: f64,
-    /// Largest value.
-    pub p100: f64,
+    /// Percentiles of the quantity.
+    pub spread: crate::stats::Spread,
 }
 
 /// The band chart of percentiles against x: the 2.5–97.5 % band, the interquartile
@@ -1122,27 +1104,27 @@ pub fn percentile_band_plot(
         Series {
             label: Some("2.5–97.5 %".into()),
             color: blue,
-            shape: band(|p| p.p2_5, |p| p.p97_5, 0.18),
+            shape: band(|p| p.spread.p2_5, |p| p.spread.p97_5, 0.18),
         },
         Series {
             label: Some("25–75 %".into()),
             color: blue,
-            shape: band(|p| p.p25, |p| p.p75, 0.40),
+            shape: band(|p| p.spread.p25, |p| p.spread.p75, 0.40),
         },
         Series {
             label: Some("median".into()),
             color: blue,
-            shape: line(|p| p.p50, font_size * 0.22, false),
+            shape: line(|p| p.spread.p50, font_size * 0.22, false),
         },
         Series {
             label: Some("min / max".into()),
             color: grey,
-            shape: line(|p| p.p100, font_size * 0.12, true),
+            shape: line(|p| p.spread.p100, font_size * 0.12, true),
         },
         Series {
             label: None,
             color: grey,
-            shape: line(|p| p.p0, font_size * 0.12, true),
+            shape: line(|p| p.spread.p0, font_size * 0.12, true),
         },
     ];
     spec

@@ -201,18 +201,9 @@ impl Report {
                 let points = r
                     .temperatures
                     .iter()
-                    .map(|t| {
-                        let d = &t.summary.impact_velocity_mps;
-                        BandPoint {
-                            temperature_k: t.summary.temperature_k,
-                            p0: d.min,
-                            p2_5: d.p2_5,
-                            p25: d.p25,
-                            p50: d.p50,
-                            p75: d.p75,
-                            p97_5: d.p97_5,
-                            p100: d.max,
-                        }
+                    .map(|t| BandPoint {
+                        temperature_k: t.summary.temperature_k,
+                        spread: t.summary.impact_velocity_mps.spread(),
                     })
                     .collect();
                 TemperatureBand { label, points }

@@ -76,13 +76,7 @@ impl CurveStudy {
             .iter()
             .map(|p| PercentilePoint {
                 x: p.x,
-                p0: p.vi.p0,
-                p2_5: p.vi.p2_5,
-                p25: p.vi.p25,
-                p50: p.vi.p50,
-                p75: p.vi.p75,
-                p97_5: p.vi.p97_5,
-                p100: p.vi.p100,
+                spread: p.vi.spread,
             })
             .collect();
         let mut spec = percentile_band_plot(
@@ -93,7 +87,7 @@ impl CurveStudy {
             13.0,
         );
         spec.x_ticks = ticks(self.x_decimals);
-        let y_min = pts.iter().map(|p| p.p0).fold(0.0, f64::min);
+        let y_min = pts.iter().map(|p| p.spread.p0).fold(0.0, f64::min);
         spec.y_range = Some((y_min, y_max));
         spec.reference_lines = vec![ReferenceLine {
             y: TAIL_LIMIT,
@@ -247,11 +241,7 @@ impl Report for CurveStudy {
             if x_is_t {
                 row.remove(2);
             }
-            row.extend(
-                [v.p0, v.p2_5, v.p25, v.p50, v.p75, v.p97_5, v.p100]
-                    .iter()
-                    .map(|&x| num(x, 3)),
-            );
+            row.extend(v.spread.values().iter().map(|&x| num(x, 3)));
             row.extend(
                 LIMITS
                     .iter()
@@ -285,7 +275,7 @@ impl Report for CurveStudy {
     fn plots(&self) -> Vec<PlotSpec> {
         let y_max = self
             .points()
-            .map(|(_, p)| p.vi.p100)
+            .map(|(_, p)| p.vi.spread.p100)
             .fold(TAIL_LIMIT, f64::max)
             * 1.08;
         self.curves

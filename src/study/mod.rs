@@ -99,20 +99,9 @@ pub struct ViPoint {
     pub mean_se: f64,
     /// Standard deviation, m/s.
     pub std: f64,
-    /// Smallest impact velocity (0th percentile), m/s.
-    pub p0: f64,
-    /// 2.5th percentile, m/s.
-    pub p2_5: f64,
-    /// 25th percentile, m/s.
-    pub p25: f64,
-    /// Median, m/s.
-    pub p50: f64,
-    /// 75th percentile, m/s.
-    pub p75: f64,
-    /// 97.5th percentile, m/s.
-    pub p97_5: f64,
-    /// Largest impact velocity (100th percentile), m/s.
-    pub p100: f64,
+    /// Impact-velocity percentiles (0 … 100 %), m/s.
+    #[serde(flatten)]
+    pub spread: crate::stats::Spread,
     /// Fraction above each of [`LIMITS`] with its 95 % Wilson interval.
     pub exceedance: Vec<Exceedance>,
 }
@@ -127,13 +116,7 @@ impl ViPoint {
             mean: d.mean,
             mean_se: d.std / (s.cases as f64).sqrt(),
             std: d.std,
-            p0: d.min,
-            p2_5: d.p2_5,
-            p25: d.p25,
-            p50: d.p50,
-            p75: d.p75,
-            p97_5: d.p97_5,
-            p100: d.max,
+            spread: d.spread(),
             exceedance: s.exceedance.clone(),
         }
     }

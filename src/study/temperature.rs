@@ -63,7 +63,7 @@ mod tests {
             let d = simulate(&s, &cond, &plan, &LIMITS).summary(p.temperature_k);
             let v = &d.impact_velocity_mps;
             assert_eq!(
-                [p.vi.p0, p.vi.p2_5, p.vi.p25, p.vi.p50, p.vi.p75, p.vi.p97_5, p.vi.p100],
+                p.vi.spread.values(),
                 [v.min, v.p2_5, v.p25, v.p50, v.p75, v.p97_5, v.max]
             );
             assert_eq!(p.vi.mean, v.mean);
