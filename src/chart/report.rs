@@ -148,11 +148,12 @@ impl Report {
         ChartDoc {
             title: "Retrorocket soft-landing rigging chart".to_string(),
             system_description: format!(
+                // Whole pounds inside the chart, as the rows and `lookup` count them.
                 "Loads {}–{} kg ({:.0}–{:.0} lb); {} rigging rows",
                 fmt_kg(self.min_mass_kg),
                 fmt_kg(self.max_mass_kg),
-                kg_to_lb(self.min_mass_kg),
-                kg_to_lb(self.max_mass_kg),
+                kg_to_lb(self.min_mass_kg).ceil(),
+                kg_to_lb(self.max_mass_kg).floor(),
                 self.rows.len()
             ),
             envelope,
