@@ -184,6 +184,18 @@ pub struct ReferenceLine {
     pub dashed: bool,
 }
 
+impl ReferenceLine {
+    /// The red line of a limit or criterion at `y`, solid or dashed.
+    pub fn limit(y: f64, label: impl Into<String>, dashed: bool) -> ReferenceLine {
+        ReferenceLine {
+            y,
+            label: label.into(),
+            color: Rgb(200, 0, 0),
+            dashed,
+        }
+    }
+}
+
 /// How tick labels of an axis are printed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TickFormat {
@@ -1059,12 +1071,11 @@ fn band_plot(band: &TemperatureBand, limit: f64, font_size: f64) -> PlotSpec {
         decimals: 0,
         ..TickFormat::default()
     };
-    spec.reference_lines = vec![ReferenceLine {
-        y: limit,
-        label: format!("limit {limit} m/s"),
-        color: Rgb(200, 0, 0),
-        dashed: false,
-    }];
+    spec.reference_lines = vec![ReferenceLine::limit(
+        limit,
+        format!("limit {limit} m/s"),
+        false,
+    )];
     spec
 }
 
@@ -1192,12 +1203,11 @@ pub fn exceedance_plot(
         });
     }
     let max_pct = criterion.max_fraction * 100.0;
-    spec.reference_lines.push(ReferenceLine {
-        y: max_pct,
-        label: format!("criterion: at most {max_pct} %"),
-        color: Rgb(200, 0, 0),
-        dashed: true,
-    });
+    spec.reference_lines.push(ReferenceLine::limit(
+        max_pct,
+        format!("criterion: at most {max_pct} %"),
+        true,
+    ));
     if let Some(top) = y_max_percent {
         spec.y_range = Some((0.0, top));
     } else {
@@ -1269,12 +1279,8 @@ mod tests {
                 size: 3.0,
             },
         });
-        spec.reference_lines.push(ReferenceLine {
-            y: 2.5,
-            label: "limit".into(),
-            color: Rgb(200, 0, 0),
-            dashed: false,
-        });
+        spec.reference_lines
+            .push(ReferenceLine::limit(2.5, "limit", false));
         spec.y_range = Some((0.0, 4.0));
         spec
     }

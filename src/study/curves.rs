@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use super::{num, pct_ci, Report, Table, ViPoint, LIMITS, TAIL_LIMIT};
+use super::{num, pct_ci, Budget, Report, Table, ViPoint, LIMITS, TAIL_LIMIT};
 use crate::catalogue::Criterion;
 use crate::chart::plots::{
     percentile_band_plot, ErrorPoint, PercentilePoint, PlotSpec, ReferenceLine, Rgb, Series, Shape,
@@ -58,6 +58,29 @@ pub struct CurveStudy {
 }
 
 impl CurveStudy {
+    /// A study of `curves` against the abscissa `x_name`, with the seed and precision
+    /// of `budget`, no notes and no criteria.
+    pub fn new(
+        study: &'static str,
+        description: String,
+        x_name: String,
+        x_decimals: usize,
+        curves: Vec<Curve>,
+        budget: &Budget,
+    ) -> CurveStudy {
+        CurveStudy {
+            study,
+            description,
+            x_name,
+            x_decimals,
+            seed: budget.plan.seed,
+            precision_pp: budget.precision_pp,
+            curves,
+            notes: Vec::new(),
+            criteria: Vec::new(),
+        }
+    }
+
     /// The same study with the acceptance `criteria` drawn on its exceedance panels.
     pub fn with_criteria(mut self, criteria: &[Criterion]) -> CurveStudy {
         self.criteria = criteria.to_vec();
@@ -89,12 +112,11 @@ impl CurveStudy {
         spec.x_ticks = ticks(self.x_decimals);
         let y_min = pts.iter().map(|p| p.spread.p0).fold(0.0, f64::min);
         spec.y_range = Some((y_min, y_max));
-        spec.reference_lines = vec![ReferenceLine {
-            y: TAIL_LIMIT,
-            label: format!("{TAIL_LIMIT} m/s"),
-            color: Rgb(200, 0, 0),
-            dashed: false,
-        }];
+        spec.reference_lines = vec![ReferenceLine::limit(
+            TAIL_LIMIT,
+            format!("{TAIL_LIMIT} m/s"),
+            false,
+        )];
         spec
     }
 

@@ -172,17 +172,14 @@ fn per_temperature(
 }
 
 fn study(description: String, curves: Vec<Curve>, budget: &Budget) -> CurveStudy {
-    CurveStudy {
-        study: "min-mass",
+    CurveStudy::new(
+        "min-mass",
         description,
-        x_name: "System minimum mass Msm, kg".into(),
-        x_decimals: 0,
-        seed: budget.plan.seed,
-        precision_pp: budget.precision_pp,
+        "System minimum mass Msm, kg".into(),
+        0,
         curves,
-        notes: Vec::new(),
-        criteria: Vec::new(),
-    }
+        budget,
+    )
 }
 
 #[cfg(test)]

@@ -32,17 +32,14 @@ pub fn temperature_study(
                 .collect(),
         })
         .collect();
-    CurveStudy {
-        study: "temperature",
-        description: "impact velocity against ambient temperature (report Figures 9–12)".into(),
-        x_name: "Ambient temperature, K".into(),
-        x_decimals: 0,
-        seed: budget.plan.seed,
-        precision_pp: budget.precision_pp,
+    CurveStudy::new(
+        "temperature",
+        "impact velocity against ambient temperature (report Figures 9–12)".into(),
+        "Ambient temperature, K".into(),
+        0,
         curves,
-        notes: Vec::new(),
-        criteria: Vec::new(),
-    }
+        budget,
+    )
 }
 
 #[cfg(test)]

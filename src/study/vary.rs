@@ -125,9 +125,9 @@ pub fn vary_study(
         })
         .collect();
     let base = scenario.dist(sweep.var);
-    Ok(CurveStudy {
-        study: "vary",
-        description: format!(
+    Ok(CurveStudy::new(
+        "vary",
+        format!(
             "{} from {} to {} in {} steps ({} is {}); same seed at every value",
             sweep.name(),
             sweep.values.first().copied().unwrap_or(f64::NAN),
@@ -136,14 +136,11 @@ pub fn vary_study(
             sweep.var.symbol(),
             describe(base)
         ),
-        x_name: sweep.name(),
-        x_decimals: 3,
-        seed: budget.plan.seed,
-        precision_pp: budget.precision_pp,
+        sweep.name(),
+        3,
         curves,
-        notes: Vec::new(),
-        criteria: Vec::new(),
-    })
+        budget,
+    ))
 }
 
 #[cfg(test)]
