@@ -203,12 +203,7 @@ fn check_combinations(pack: &Pack, classes: &[ThrustClass]) {
     let best = common::fewest_motors(pack);
     for c in classes {
         let thrust_n = (c.pack.thrust_kn * 1e3).round() as i64;
-        let sum: i64 = c
-            .pack
-            .motors
-            .iter()
-            .map(|m| (m.thrust_kn * 1e3).round() as i64 * i64::from(m.count))
-            .sum();
+        let sum = common::motors_sum_n(&c.pack);
         assert_eq!(sum, thrust_n, "{} kN sums exactly", c.pack.thrust_kn);
         assert!(c.pack.motor_count <= pack.rules.max_motors);
         for m in &c.pack.motors {

@@ -210,12 +210,7 @@ fn assert_consistent(t: &Tables) -> Result<(), TestCaseError> {
     assert_contiguous("sustainer", &sustainer, min, max)?;
     assert_contiguous("rigging", &rows, min, max)?;
     for c in t.primary_classes.iter().chain(&t.sustainer_classes) {
-        let sum: i64 = c
-            .pack
-            .motors
-            .iter()
-            .map(|m| (m.thrust_kn * 1e3).round() as i64 * i64::from(m.count))
-            .sum();
+        let sum = common::motors_sum_n(&c.pack);
         prop_assert_eq!(sum, (c.pack.thrust_kn * 1e3).round() as i64);
     }
     for row in &t.rigging_rows {

@@ -3,6 +3,7 @@
 use std::collections::HashMap;
 
 use retrorig::catalogue::Pack;
+use retrorig::solver::PackRig;
 
 /// Least number of motors reaching each total thrust (N), by enumerating every
 /// count vector the pack rules allow (an odometer over {0} ∪ allowed counts per size).
@@ -36,4 +37,12 @@ pub fn fewest_motors(pack: &Pack) -> HashMap<i64, u32> {
             k += 1;
         }
     }
+}
+
+/// Total thrust of a pack's motors in whole newtons (count × motor thrust, summed).
+pub fn motors_sum_n(pack: &PackRig) -> i64 {
+    pack.motors
+        .iter()
+        .map(|m| (m.thrust_kn * 1e3).round() as i64 * i64::from(m.count))
+        .sum()
 }
