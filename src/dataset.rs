@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use crate::catalogue::{Catalogue, CatalogueError, Source};
+use crate::catalogue::{sha256_hex, Catalogue, CatalogueError, Source};
 use crate::sampling::{Scenario, EMBEDDED_VARIABLES};
 
 /// File name of the variable distributions inside a data directory.
@@ -30,14 +30,6 @@ pub enum DatasetError {
     /// The variables file is wrong or unreadable.
     #[error("{0}")]
     Variables(String),
-}
-
-fn sha256_hex(bytes: &[u8]) -> String {
-    use sha2::{Digest, Sha256};
-    Sha256::digest(bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
 }
 
 impl Dataset {
