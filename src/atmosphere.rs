@@ -9,6 +9,7 @@ pub fn altitude_factor(altitude_m: f64) -> f64 {
 
 /// Steady descent velocity V0 (m/s, positive downward), report eq. 3:
 /// V0 = sqrt(0.574·M·G·T / (P0·NFCDS·Af)), with P0 in kPa and the drag area in m².
+#[inline]
 pub fn descent_velocity(
     mass_kg: f64,
     temperature_k: f64,

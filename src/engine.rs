@@ -13,8 +13,8 @@ use std::sync::mpsc;
 
 use serde::Serialize;
 
-use crate::descent::{land, Conditions, Landing, Regime};
-use crate::sampling::{for_each_sample, Design, LhsBuffer, Sample, Scenario};
+use crate::descent::{land_batch, Conditions, Landing, LandingBatch, Regime};
+use crate::sampling::{for_each_batch, Design, LhsBuffer, Sample, Scenario};
 use crate::stats::{wilson95, Distribution, Histogram, Moments, PowerSums};
 
 /// Cases per chunk: the unit of seeding, of Latin hypercube stratification and of
@@ -122,7 +122,8 @@ where
     })
 }
 
-/// Visit every case of one chunk: sample, land, and hand both to `f`. Nothing is
+/// Visit every case of one chunk: sample, land, and hand both to `f`, in case order.
+/// Cases are sampled and landed [`BATCH`] at a time ([`land_batch`]); nothing is
 /// allocated per case.
 #[inline]
 pub fn for_each_case(
@@ -134,10 +135,21 @@ pub fn for_each_case(
     buf: &mut LhsBuffer,
     mut f: impl FnMut(&Sample, &Landing),
 ) {
-    for_each_sample(scenario, plan.design, plan.seed, chunk, len, buf, |s| {
-        let l = land(&scenario.case(s), cond);
-        f(s, &l);
-    });
+    let mut landed = LandingBatch::default();
+    for_each_batch(
+        scenario,
+        plan.design,
+        plan.seed,
+        chunk,
+        len,
+        buf,
+        |samples| {
+            land_batch(&samples.cases(scenario), cond, &mut landed);
+            for i in 0..samples.len() {
+                f(&samples.get(i), &landed.get(i));
+            }
+        },
+    );
 }
 
 /// Per-worker integer tallies of a run.

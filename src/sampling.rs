@@ -12,13 +12,12 @@
 //! master seed and `k`, so the samples do not depend on how chunks are spread over
 //! threads.
 
-use rand::{RngExt, SeedableRng};
-use rand_distr::StandardNormal;
-use rand_xoshiro::Xoshiro256PlusPlus;
+use rand::RngExt;
 use serde::{Deserialize, Serialize};
 use statrs::distribution::{ContinuousCDF, Normal as StatrsNormal};
 
-use crate::descent::{Case, TemperatureModel};
+use crate::descent::{Case, CaseSource, TemperatureModel, BATCH};
+use crate::rng::Streams;
 use crate::units::{deg_to_rad, G};
 
 /// Number of independent variables.
@@ -158,13 +157,19 @@ impl Dist {
 
     /// Draw one value.
     #[inline]
-    pub fn draw<R: rand::Rng + ?Sized>(&self, rng: &mut R) -> f64 {
+    pub fn draw(&self, rng: &mut Streams) -> f64 {
         match *self {
-            Dist::Normal { mean, sd } => {
-                let z: f64 = rng.sample(StandardNormal);
-                mean + sd * z
-            }
-            Dist::Uniform { min, max } => min + (max - min) * rng.random::<f64>(),
+            Dist::Normal { mean, sd } => mean + sd * rng.normal(),
+            Dist::Uniform { min, max } => min + (max - min) * rng.uniform(),
+        }
+    }
+
+    /// Fill `out` with independent draws.
+    #[inline]
+    pub fn fill(&self, rng: &mut Streams, out: &mut [f64]) {
+        match *self {
+            Dist::Normal { mean, sd } => rng.fill_normal(out, mean, sd),
+            Dist::Uniform { min, max } => rng.fill_uniform(out, min, max),
         }
     }
 
@@ -513,7 +518,7 @@ impl Scenario {
 
     /// Draw one sample by plain random sampling.
     #[inline]
-    pub fn draw<R: rand::Rng + ?Sized>(&self, rng: &mut R, out: &mut Sample) {
+    pub fn draw(&self, rng: &mut Streams, out: &mut Sample) {
         // `dists` mirrors the thrust models' distributions (kept so by `set_dist`).
         for (slot, d) in out.0.iter_mut().zip(&self.dists) {
             *slot = d.draw(rng);
@@ -537,14 +542,14 @@ pub enum Design {
     Lhs,
 }
 
-/// Generator for chunk `chunk` of a run with master seed `seed`.
-pub fn chunk_rng(seed: u64, chunk: u64) -> Xoshiro256PlusPlus {
+/// The random streams of chunk `chunk` of a run with master seed `seed`.
+pub fn chunk_rng(seed: u64, chunk: u64) -> Streams {
     // SplitMix64 finaliser of (seed, chunk): distinct chunks get unrelated states.
     let mut z = seed ^ chunk.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^= z >> 31;
-    Xoshiro256PlusPlus::seed_from_u64(z)
+    Streams::new(z)
 }
 
 /// Reusable buffers for Latin hypercube chunks (one per worker, not per case).
@@ -554,44 +559,106 @@ pub struct LhsBuffer {
     perm: Vec<u32>,
 }
 
-/// Visit the `len` samples of chunk `chunk` of a run seeded with `seed`. The random
-/// design draws each sample on the spot, with the generator held in a local (the hot
-/// path keeps its state in registers); Latin hypercube fills the chunk's columns into
-/// `buf` first. Nothing is allocated per sample.
+/// Up to [`BATCH`] samples, one column per variable.
+#[derive(Debug, Clone)]
+pub struct SampleBatch {
+    len: usize,
+    columns: [[f64; BATCH]; N_VARS],
+}
+
+impl Default for SampleBatch {
+    fn default() -> Self {
+        SampleBatch {
+            len: 0,
+            columns: [[0.0; BATCH]; N_VARS],
+        }
+    }
+}
+
+impl SampleBatch {
+    /// Samples held.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// No sample held.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Sample `i` (< `len`).
+    #[inline(always)]
+    pub fn get(&self, i: usize) -> Sample {
+        Sample(std::array::from_fn(|j| self.columns[j][i]))
+    }
+
+    /// The cases these samples make under `scenario`, for [`crate::descent::land_batch`].
+    pub fn cases<'a>(&'a self, scenario: &'a Scenario) -> BatchCases<'a> {
+        BatchCases {
+            scenario,
+            samples: self,
+        }
+    }
+}
+
+/// A [`SampleBatch`] read as model cases through [`Scenario::case`].
+#[derive(Clone, Copy)]
+pub struct BatchCases<'a> {
+    scenario: &'a Scenario,
+    samples: &'a SampleBatch,
+}
+
+impl CaseSource for BatchCases<'_> {
+    fn len(&self) -> usize {
+        self.samples.len
+    }
+
+    #[inline(always)]
+    fn case(&self, i: usize) -> Case {
+        self.scenario.case(&self.samples.get(i))
+    }
+}
+
+/// Visit the `len` samples of chunk `chunk` of a run seeded with `seed`, [`BATCH`] at a
+/// time. The random design fills each batch column by column (variable by variable)
+/// from the chunk's streams; Latin hypercube fills the chunk's columns into `buf`
+/// first. Nothing is allocated per sample.
 #[inline]
-pub fn for_each_sample(
+pub fn for_each_batch(
     scenario: &Scenario,
     design: Design,
     seed: u64,
     chunk: u64,
     len: usize,
     buf: &mut LhsBuffer,
-    mut f: impl FnMut(&Sample),
+    mut f: impl FnMut(&SampleBatch),
 ) {
     let mut rng = chunk_rng(seed, chunk);
-    let mut s = Sample([0.0; N_VARS]);
-    match design {
-        Design::Random => {
-            for _ in 0..len {
-                scenario.draw(&mut rng, &mut s);
-                f(&s);
-            }
-        }
-        Design::Lhs => {
-            fill_lhs(scenario, &mut rng, len, buf);
-            for i in 0..len {
-                for (j, x) in s.0.iter_mut().enumerate() {
-                    *x = buf.columns[j * len + i];
+    let mut batch = SampleBatch::default();
+    if design == Design::Lhs {
+        fill_lhs(scenario, &mut rng, len, buf);
+    }
+    let mut start = 0;
+    while start < len {
+        let n = (len - start).min(BATCH);
+        for (j, col) in batch.columns.iter_mut().enumerate() {
+            match design {
+                Design::Random => scenario.dists[j].fill(&mut rng, &mut col[..n]),
+                Design::Lhs => {
+                    col[..n].copy_from_slice(&buf.columns[j * len + start..j * len + start + n])
                 }
-                f(&s);
             }
         }
+        batch.len = n;
+        f(&batch);
+        start += n;
     }
 }
 
 /// Latin hypercube over `len` cases: for each variable an independent random
 /// permutation of the `len` equal-probability strata, one uniform draw inside each.
-fn fill_lhs(scenario: &Scenario, rng: &mut Xoshiro256PlusPlus, len: usize, buf: &mut LhsBuffer) {
+fn fill_lhs(scenario: &Scenario, streams: &mut Streams, len: usize, buf: &mut LhsBuffer) {
+    let rng = streams.spare();
     buf.columns.resize(N_VARS * len, 0.0);
     buf.perm.clear();
     buf.perm.extend(0..len as u32);
@@ -691,18 +758,19 @@ mod tests {
         let n = 1000;
         let mut seen = vec![false; n];
         let (lo, hi) = (2650.0, 3300.0);
-        for_each_sample(&s, Design::Lhs, 7, 0, n, &mut buf, |sample| {
-            let m = sample.0[Var::Mass.index()];
-            let k = ((m - lo) / (hi - lo) * n as f64) as usize;
-            assert!(!seen[k], "stratum {k} twice");
-            seen[k] = true;
+        for_each_batch(&s, Design::Lhs, 7, 0, n, &mut buf, |batch| {
+            for i in 0..batch.len() {
+                let m = batch.get(i).0[Var::Mass.index()];
+                let k = ((m - lo) / (hi - lo) * n as f64) as usize;
+                assert!(!seen[k], "stratum {k} twice");
+                seen[k] = true;
+            }
         });
         assert!(seen.iter().all(|&b| b));
     }
 
     #[test]
     fn chunk_streams_are_reproducible_and_distinct() {
-        use rand::Rng;
         let a: Vec<u64> = (0..4).map(|_| chunk_rng(1, 0).next_u64()).collect();
         assert!(a.windows(2).all(|w| w[0] == w[1]));
         assert_ne!(chunk_rng(1, 0).next_u64(), chunk_rng(1, 1).next_u64());

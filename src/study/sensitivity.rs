@@ -21,13 +21,13 @@
 //! thread count.
 
 use rand::RngExt;
-use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::Serialize;
 
 use super::{num, Budget, Report, Table, TAIL_LIMIT};
 use crate::chart::plots::{ErrorPoint, Marker, PlotSpec, Series, Shape, TickFormat, PALETTE};
 use crate::descent::land;
 use crate::engine::{run_chunks, RunPlan};
+use crate::rng::Streams;
 use crate::sampling::{chunk_rng, Sample, Scenario, Var, N_VARS};
 use crate::stats::wilson95;
 
@@ -56,7 +56,7 @@ impl SaltelliDesign {
 pub fn saltelli_design(
     dim: usize,
     plan: &RunPlan,
-    draw: impl Fn(&mut Xoshiro256PlusPlus, &mut [f64]) + Sync,
+    draw: impl Fn(&mut Streams, &mut [f64]) + Sync,
     model: impl Fn(&[f64]) -> f64 + Sync,
 ) -> SaltelliDesign {
     let rows = plan.cases as usize;
@@ -186,6 +186,7 @@ pub fn bootstrap_indices(
         .into_par_iter()
         .map(|b| {
             let mut rng = chunk_rng(seed ^ 0xB007_57A9, b as u64);
+            let rng = rng.spare();
             let rows: Vec<usize> = (0..n).map(|_| rng.random_range(0..n)).collect();
             sobol_indices(design, &rows, &g)
         })
@@ -577,7 +578,6 @@ fn index_panel(title: &str, names: &[String], groups: &[BarGroup<'_>], y_label: 
 mod tests {
     use super::*;
     use crate::sampling::Design;
-    use rand_distr::StandardNormal;
 
     /// Y = Σ a_i X_i with X_i ~ N(0, σ_i): S_i = ST_i = a_i² σ_i² / Σ a_j² σ_j².
     fn toy(a: &[f64], sd: &[f64], n: u64, seed: u64) -> (SaltelliDesign, Vec<f64>) {
@@ -586,8 +586,7 @@ mod tests {
             &RunPlan::new(n, seed, Design::Random),
             |rng, x| {
                 for (xi, s) in x.iter_mut().zip(sd) {
-                    let z: f64 = rng.sample(StandardNormal);
-                    *xi = s * z;
+                    *xi = s * rng.normal();
                 }
             },
             |x| x.iter().zip(a).map(|(xi, ai)| xi * ai).sum(),

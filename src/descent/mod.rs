@@ -21,6 +21,9 @@
 
 use crate::units::G;
 
+mod batch;
+pub use batch::{land_batch, CaseSource, LandingBatch, BATCH};
+
 /// Independent variables of one landing, in SI units (angles in radians,
 /// thrust/mass as accelerations in m/s²). Burn times and thrusts are the nominal
 /// 288 K values; [`Conditions`] applies the temperature.
@@ -201,6 +204,7 @@ struct Burn {
 }
 
 impl Burn {
+    #[inline(always)]
     fn new(v0: f64, primary_accel: f64) -> Burn {
         let a = G - primary_accel;
         let b = G / (v0 * v0);
@@ -216,7 +220,7 @@ impl Burn {
     #[inline]
     fn c_s(&self, t: f64) -> (f64, f64) {
         let x = self.omega * t;
-        if x < 1e-4 {
+        if x < SERIES_MAX {
             // Series about ωt = 0: exact to f64 precision here, and the a = 0 limit.
             let x2 = if self.a < 0.0 { -x * x } else { x * x };
             (1.0 + 0.5 * x2, t * (1.0 + x2 / 6.0))
@@ -230,13 +234,25 @@ impl Burn {
         }
     }
 
+    /// D = C + V0·B·S.
+    #[inline(always)]
+    fn denominator(&self, c: f64, s: f64) -> f64 {
+        c + self.v0 * self.b * s
+    }
+
+    /// Distance fallen and velocity from C, S, D and ln D (D > 0).
+    #[inline(always)]
+    fn state(&self, c: f64, s: f64, d: f64, ln_d: f64) -> (f64, f64) {
+        (ln_d / self.b, (self.v0 * c + self.a * s) / d)
+    }
+
     /// Distance fallen and velocity after burning for `t` seconds.
     #[inline]
     fn at(&self, t: f64) -> (f64, f64) {
         let (c, s) = self.c_s(t);
-        let d = c + self.v0 * self.b * s;
+        let d = self.denominator(c, s);
         if d > 0.0 {
-            (d.ln() / self.b, (self.v0 * c + self.a * s) / d)
+            self.state(c, s, d, d.ln())
         } else {
             self.beyond_reversal(t)
         }
@@ -257,6 +273,9 @@ impl Burn {
         (fallen0 - rise, -u_t * x.tanh())
     }
 }
+
+/// Below this ωt the burn uses its series (see [`Burn::c_s`]).
+const SERIES_MAX: f64 = 1e-4;
 
 /// Smallest positive t with `h − u·t − g·t²/2 = 0`, if any (h ≥ 0).
 #[inline]
@@ -283,35 +302,187 @@ fn first_ground_contact(h: f64, u: f64, g: f64) -> Option<f64> {
     }
 }
 
-/// Land one case: regions I–IV and the regimes between them.
-pub fn land(case: &Case, cond: &Conditions) -> Landing {
-    let tan_a = case.slope_rad.tan();
-    let w = case.horizontal_velocity_mps * tan_a;
-    let (sin_t, cos_t) = case.swing_rad.sin_cos();
+/// Region I: the ground's rise under the drift `w = Vh·tan α`, the descent velocity,
+/// and the heights at probe contact and at ignition (eqs. 1–4).
+#[derive(Debug, Clone, Copy)]
+struct Approach {
+    w: f64,
+    v0: f64,
+    h0: f64,
+    h1: f64,
+}
 
-    // Region I: probe contact and sensor delay.
-    let v0 = crate::atmosphere::descent_velocity(
-        case.mass_kg,
-        cond.temperature_k,
-        case.p0_kpa,
-        case.drag_area_m2,
-        case.altitude_factor,
+impl Approach {
+    #[inline(always)]
+    fn new(case: &Case, cond: &Conditions, tan_a: f64, (sin_t, cos_t): (f64, f64)) -> Approach {
+        let w = case.horizontal_velocity_mps * tan_a;
+        let v0 = crate::atmosphere::descent_velocity(
+            case.mass_kg,
+            cond.temperature_k,
+            case.p0_kpa,
+            case.drag_area_m2,
+            case.altitude_factor,
+        );
+        let h0 = case.probe_length_m * (cos_t + sin_t * tan_a);
+        let h1 = h0 - (v0 + w) * case.sensor_delay_s;
+        Approach { w, v0, h0, h1 }
+    }
+
+    /// A landing that ends here (before ignition) until later regions say otherwise.
+    #[inline(always)]
+    fn landing(&self) -> Landing {
+        Landing {
+            h0: self.h0,
+            h1: self.h1,
+            h2: self.h1,
+            h3: self.h1,
+            v0: self.v0,
+            v2: self.v0,
+            v3: self.v0,
+            ti: 0.0,
+            vi: self.v0,
+            regime: Regime::BeforeIgnition,
+            climbing: false,
+        }
+    }
+}
+
+/// Region III: free fall for `td` from burnout at height `h2`, velocity `v2`
+/// (erratum 2: G·td²/2). Returns (V3, H3).
+#[inline(always)]
+fn coast(v2: f64, h2: f64, w: f64, td: f64) -> (f64, f64) {
+    (v2 + G * td, h2 - v2 * td - 0.5 * G * td * td - w * td)
+}
+
+/// Region IV's constants: burn time ts, net downward acceleration G − Rs/M, and the
+/// closing speed at ignition (eq. 14 in the chosen form).
+#[derive(Debug, Clone, Copy)]
+struct Sustain {
+    ts: f64,
+    g: f64,
+    u: f64,
+}
+
+impl Sustain {
+    #[inline(always)]
+    fn new(case: &Case, cond: &Conditions, v3: f64, w: f64) -> Sustain {
+        Sustain {
+            ts: case.sustainer_burn_time_s * cond.burn_factor,
+            g: G - case.sustainer_accel_mps2 * cond.thrust_factor,
+            u: match cond.slope_form {
+                SlopeForm::Corrected => v3 + w,
+                SlopeForm::Printed => v3 - w,
+            },
+        }
+    }
+}
+
+/// Land one case: regions I–IV and the regimes between them.
+///
+/// Almost every case takes a common path — the sustainer lands it, or the ground is
+/// reached in the delay before it, every argument within the domains of
+/// [`crate::fastmath`] — and is landed by one straight line of
+/// arithmetic that [`land_batch`] runs on many cases at once. Any other case goes
+/// through the general path. A case gives the same bits landed here or in a batch.
+#[inline]
+pub fn land(case: &Case, cond: &Conditions) -> Landing {
+    let (l, common) = land_common(case, cond);
+    if common {
+        l
+    } else {
+        land_general(case, cond)
+    }
+}
+
+/// The common paths without a branch: the landing, and whether it is valid (impact
+/// under the sustainer or in the delay before it, every elementary function within
+/// its polynomial's domain).
+/// Where it is not valid the values are meaningless and [`land_general`] decides.
+#[inline(always)]
+fn land_common(case: &Case, cond: &Conditions) -> (Landing, bool) {
+    use crate::fastmath::{self, LN_MAX, LN_MIN, TRIG_MAX};
+    let r1 = Approach::new(
+        case,
+        cond,
+        fastmath::tan(case.slope_rad),
+        fastmath::sin_cos(case.swing_rad),
     );
-    let h0 = case.probe_length_m * (cos_t + sin_t * tan_a);
-    let h1 = h0 - (v0 + w) * case.sensor_delay_s;
-    let mut out = Landing {
-        h0,
-        h1,
-        h2: h1,
-        h3: h1,
-        v0,
-        v2: v0,
-        v3: v0,
-        ti: 0.0,
-        vi: v0,
-        regime: Regime::BeforeIgnition,
-        climbing: false,
+    let tp = case.primary_burn_time_s * cond.burn_factor;
+    let burn = Burn::new(r1.v0, case.primary_accel_mps2 * cond.thrust_factor);
+    // Burn::c_s's trigonometric branch, with the polynomial sine and cosine.
+    let x = burn.omega * tp;
+    let (sin_x, c) = fastmath::sin_cos(x);
+    let s = sin_x / burn.omega;
+    let d = burn.denominator(c, s);
+    let (fallen, v2) = burn.state(c, s, d, fastmath::ln(d));
+    let h2 = r1.h1 - fallen - r1.w * tp;
+    let (v3, h3) = coast(v2, h2, r1.w, case.delay_s);
+    // Region III: first_ground_contact(h2, v2 + w, G) for h2 > 0 (then disc > 0).
+    let u3 = v2 + r1.w;
+    let root3 = (u3 * u3 + 2.0 * G * h2).sqrt();
+    let t3 = if u3 > 0.0 {
+        2.0 * h2 / (u3 + root3)
+    } else {
+        (root3 - u3) / G
     };
+    // Region IV: first_ground_contact(h3, u, g) for h3 > 0, g ≠ 0, disc ≥ 0.
+    let sus = Sustain::new(case, cond, v3, r1.w);
+    let disc = sus.u * sus.u + 2.0 * sus.g * h3;
+    let root4 = disc.sqrt();
+    let t4 = if sus.u > 0.0 {
+        2.0 * h3 / (sus.u + root4)
+    } else {
+        (root4 - sus.u) / sus.g
+    };
+    let in_delay = h3 < 0.0;
+    let lands_in_delay = h2 > 0.0;
+    let lands_under_sustainer = (h3 > 0.0)
+        & (sus.g != 0.0)
+        & (disc >= 0.0)
+        & ((sus.u > 0.0) | (sus.g > 0.0))
+        & (t4 <= sus.ts);
+    let valid = (case.slope_rad.abs() <= TRIG_MAX)
+        & (case.swing_rad.abs() <= TRIG_MAX)
+        & (r1.h1 >= 0.0)
+        & (burn.a < 0.0)
+        & (x >= SERIES_MAX)
+        & (x <= TRIG_MAX)
+        & (d >= LN_MIN)
+        & (d <= LN_MAX)
+        & (h2 >= 0.0)
+        & if in_delay {
+            lands_in_delay
+        } else {
+            lands_under_sustainer
+        };
+    let l = Landing {
+        h2,
+        h3,
+        v2,
+        v3,
+        ti: if in_delay { t3 } else { t4 },
+        vi: if in_delay {
+            v2 + G * t3
+        } else {
+            v3 + sus.g * t4
+        },
+        regime: if in_delay {
+            Regime::Delay
+        } else {
+            Regime::Sustainer
+        },
+        climbing: v2 < 0.0,
+        ..r1.landing()
+    };
+    (l, valid)
+}
+
+/// Every regime, with the standard library's functions.
+fn land_general(case: &Case, cond: &Conditions) -> Landing {
+    // Region I: probe contact and sensor delay.
+    let r1 = Approach::new(case, cond, case.slope_rad.tan(), case.swing_rad.sin_cos());
+    let (w, v0, h0, h1) = (r1.w, r1.v0, r1.h0, r1.h1);
+    let mut out = r1.landing();
     if h1 < 0.0 {
         out.ti = if v0 + w > 0.0 { h0 / (v0 + w) } else { 0.0 };
         return out;
@@ -335,10 +506,8 @@ pub fn land(case: &Case, cond: &Conditions) -> Landing {
         return out;
     }
 
-    // Region III: free fall during the delay (erratum 2: G·td²/2).
-    let td = case.delay_s;
-    let v3 = v2 + G * td;
-    let h3 = h2 - v2 * td - 0.5 * G * td * td - w * td;
+    // Region III: free fall during the delay.
+    let (v3, h3) = coast(v2, h2, w, case.delay_s);
     out.v3 = v3;
     out.h3 = h3;
     if h3 < 0.0 {
@@ -350,12 +519,7 @@ pub fn land(case: &Case, cond: &Conditions) -> Landing {
     }
 
     // Region IV: sustainer burn, then free fall if it burns out above ground.
-    let ts = case.sustainer_burn_time_s * cond.burn_factor;
-    let g_s = G - case.sustainer_accel_mps2 * cond.thrust_factor;
-    let u = match cond.slope_form {
-        SlopeForm::Corrected => v3 + w,
-        SlopeForm::Printed => v3 - w,
-    };
+    let Sustain { ts, g: g_s, u } = Sustain::new(case, cond, v3, w);
     let ground_w = u - v3;
     match first_ground_contact(h3, u, g_s) {
         Some(t) if t <= ts => {
