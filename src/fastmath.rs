@@ -29,29 +29,24 @@ const fn inv_factorial(n: u32) -> f64 {
     1.0 / f
 }
 
-/// Signed Taylor coefficients (−1)ᵏ/(2k+1)! of sin x / x, k = 1…8.
-const SIN: [f64; 8] = {
+/// (−1)ᵏ/(2k + first)!, k = 1…8: the Taylor coefficients after the leading term of
+/// sin x / x (first = 1) and of cos x (first = 0).
+const fn alternating_series(first: u32) -> [f64; 8] {
     let mut c = [0.0; 8];
     let mut k = 0;
     while k < 8 {
-        let v = inv_factorial(2 * k as u32 + 3);
+        let v = inv_factorial(2 * (k as u32 + 1) + first);
         c[k] = if k % 2 == 0 { -v } else { v };
         k += 1;
     }
     c
-};
+}
 
-/// Signed Taylor coefficients (−1)ᵏ/(2k)! of cos x, k = 1…8.
-const COS: [f64; 8] = {
-    let mut c = [0.0; 8];
-    let mut k = 0;
-    while k < 8 {
-        let v = inv_factorial(2 * k as u32 + 2);
-        c[k] = if k % 2 == 0 { -v } else { v };
-        k += 1;
-    }
-    c
-};
+/// Coefficients of sin x / x in x², after the leading 1.
+const SIN: [f64; 8] = alternating_series(1);
+
+/// Coefficients of cos x in x², after the leading 1.
+const COS: [f64; 8] = alternating_series(0);
 
 /// 1/(2k+1), k = 1…11: the series of atanh f / f.
 const ATANH: [f64; 11] = {
