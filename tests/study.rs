@@ -117,6 +117,51 @@ fn precision_doubles_cases_until_the_tail_interval_is_narrow_enough() {
 }
 
 #[test]
+fn studies_count_the_limits_of_the_data_acceptance_criteria() {
+    // An engineer tightens the criterion to 3.2 m/s and reports 2.8 m/s beside it: the
+    // curve tables, the precision target and the sensitivity tail follow the data.
+    let dir = tempfile::tempdir().unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+    for f in std::fs::read_dir(&root).unwrap() {
+        let f = f.unwrap().path();
+        std::fs::copy(&f, dir.path().join(f.file_name().unwrap())).unwrap();
+    }
+    let sys_path = dir.path().join("system.json");
+    let mut sys: Value =
+        serde_json::from_str(&std::fs::read_to_string(&sys_path).unwrap()).unwrap();
+    sys["acceptance"]["exceedance_limits_mps"] = serde_json::json!([2.8, 3.2]);
+    sys["acceptance"]["criteria"][0]["limit_mps"] = serde_json::json!(3.2);
+    std::fs::write(&sys_path, serde_json::to_string_pretty(&sys).unwrap()).unwrap();
+    let data = dir.path().to_str().unwrap();
+    let common = ["--data", data, "--cases", "4000", "--temperature", "233"];
+
+    let t = json_of(&[&["study", "temperature", "--json"][..], &common].concat());
+    let limits: Vec<f64> = t["curves"][0]["points"][0]["exceedance"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["limit_mps"].as_f64().unwrap())
+        .collect();
+    assert_eq!(limits, [2.8, 3.2]);
+    assert_eq!(t["limits"]["tail"], 3.2);
+    let text = String::from_utf8(stdout_of(
+        &[&["study", "temperature"][..], &common].concat(),
+    ))
+    .unwrap();
+    assert!(
+        text.contains("P(Vi>2.8) %") && text.contains("P(Vi>3.2) %"),
+        "{text}"
+    );
+    assert!(!text.contains("P(Vi>3.5)"), "{text}");
+
+    let s = json_of(&[&["study", "sensitivity", "--json"][..], &common].concat());
+    assert_eq!(s["tail_limit_mps"], 3.2);
+    // The tail fraction is that of the new limit: more cases exceed 3.2 than 3.5 m/s.
+    let at_35 = json_of(&["study", "sensitivity", "--json", "--cases", "4000"]);
+    assert!(s["tail_fraction"].as_f64().unwrap() > at_35["tail_fraction"].as_f64().unwrap());
+}
+
+#[test]
 fn figures_are_written_as_png_or_svg() {
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("h.png");

@@ -12,7 +12,7 @@ use super::min_mass::{honest_min_mass_study, min_mass_study, row_label, ChartRow
 use super::sensitivity::sensitivity_study;
 use super::temperature::{default_grid, temperature_study};
 use super::vary::{vary_study, Sweep};
-use super::{Budget, Report};
+use super::{Budget, Limits, Report};
 use crate::catalogue::Criterion;
 use crate::chart::plots::{render_panels_png, render_panels_svg};
 use crate::cli::{
@@ -34,9 +34,10 @@ pub struct StudyArgs {
 enum Kind {
     /// Vi percentiles and exceedance against ambient temperature (report Figures 9–12).
     Temperature(Common),
-    /// Vi percentiles and P(Vi > 3.0), P(Vi > 3.5) against system minimum mass (Figure 7).
+    /// Vi percentiles and exceedance of the data's limits against system minimum mass (Figure 7).
     MinMass(MinMassArgs),
-    /// Rank correlations and Sobol indices of the 14 variables; what drives P(Vi > 3.5).
+    /// Rank correlations and Sobol indices of the 14 variables; what drives the tail
+    /// (exceedance of the data's criterion limit, 3.5 m/s in the report).
     /// `--cases` is the number of rows of each of the samples A and B (16 model runs a row).
     Sensitivity(SensitivityArgs),
     /// Sweep one distribution parameter, e.g. --set-range M.sd_scale=1:1.5:6.
@@ -76,8 +77,8 @@ struct Common {
     /// Ambient temperatures, K (comma-separated, each 150–400; each study has a default).
     #[arg(long, value_delimiter = ',', value_parser = parse_temperature)]
     temperature: Vec<f64>,
-    /// Double the cases until the 95 % interval of P(Vi > 3.5) is narrower than this
-    /// many percentage points (temperature, min-mass, vary).
+    /// Double the cases until the 95 % interval of P(Vi > the criterion's limit) is
+    /// narrower than this many percentage points (temperature, min-mass, vary).
     #[arg(long, value_name = "PP", value_parser = parse_precision)]
     precision: Option<f64>,
     /// Cap on the cases of one run when --precision doubles them.
@@ -369,11 +370,13 @@ fn budget(c: &Common, precise: bool) -> Result<Budget, Failure> {
     }
     plot_format(c)?;
     let plan = c.mc.plan();
+    let data = load_data(c.scenario.data.as_deref())?;
     Ok(Budget {
         plan,
         precision_pp: c.precision,
         max_cases: c.max_cases.max(plan.cases),
         slope_form: c.scenario.eq14.into(),
+        limits: Limits::from_acceptance(&data.catalogue.system().acceptance),
     })
 }
 

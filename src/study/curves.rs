@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use super::{num, pct_ci, Budget, Report, Table, ViPoint, LIMITS, TAIL_LIMIT};
+use super::{num, pct_ci, Budget, Limits, Report, Table, ViPoint};
 use crate::catalogue::Criterion;
 use crate::chart::plots::{
     percentile_band_plot, ErrorPoint, PercentilePoint, PlotSpec, ReferenceLine, Rgb, Series, Shape,
@@ -47,8 +47,10 @@ pub struct CurveStudy {
     pub x_decimals: usize,
     /// Master seed.
     pub seed: u64,
-    /// Precision target on the 95 % interval of P(Vi > 3.5), percentage points.
+    /// Precision target on the 95 % interval of P(Vi > tail limit), percentage points.
     pub precision_pp: Option<f64>,
+    /// Exceedance limits counted and the tail limit, m/s.
+    pub limits: Limits,
     /// The curves.
     pub curves: Vec<Curve>,
     /// Extra notes printed after the table.
@@ -75,6 +77,7 @@ impl CurveStudy {
             x_decimals,
             seed: budget.plan.seed,
             precision_pp: budget.precision_pp,
+            limits: budget.limits.clone(),
             curves,
             notes: Vec::new(),
             criteria: Vec::new(),
@@ -112,11 +115,8 @@ impl CurveStudy {
         spec.x_ticks = ticks(self.x_decimals);
         let y_min = pts.iter().map(|p| p.spread.p0).fold(0.0, f64::min);
         spec.y_range = Some((y_min, y_max));
-        spec.reference_lines = vec![ReferenceLine::limit(
-            TAIL_LIMIT,
-            format!("{TAIL_LIMIT} m/s"),
-            false,
-        )];
+        let tail = self.limits.tail;
+        spec.reference_lines = vec![ReferenceLine::limit(tail, format!("{tail} m/s"), false)];
         spec
     }
 
@@ -132,7 +132,7 @@ impl CurveStudy {
             decimals: 1,
             ..TickFormat::default()
         };
-        for (k, &limit) in LIMITS.iter().enumerate() {
+        for (k, &limit) in self.limits.all.iter().enumerate() {
             let points: Vec<ErrorPoint> = c
                 .points
                 .iter()
@@ -220,7 +220,10 @@ impl Report for CurveStudy {
             format!("{lo}–{hi} cases per run")
         };
         let precision = self.precision_pp.map_or(String::new(), |p| {
-            format!(", doubled until the 95 % interval of P(Vi > {TAIL_LIMIT}) is under {p} pp")
+            format!(
+                ", doubled until the 95 % interval of P(Vi > {}) is under {p} pp",
+                self.limits.tail
+            )
         });
         vec![
             format!("study {}: {}", self.study, self.description),
@@ -245,9 +248,9 @@ impl Report for CurveStudy {
             "p75",
             "p97.5",
             "max",
-            "P(Vi>3.0) %",
-            "P(Vi>3.5) %",
         ]);
+        t.header
+            .extend(self.limits.all.iter().map(|l| format!("P(Vi>{l:.1}) %")));
         if x_is_t {
             t.header.remove(2);
         }
@@ -265,7 +268,8 @@ impl Report for CurveStudy {
             }
             row.extend(v.spread.values().iter().map(|&x| num(x, 3)));
             row.extend(
-                LIMITS
+                self.limits
+                    .all
                     .iter()
                     .map(|&l| v.above(l).map_or("—".to_string(), pct_ci)),
             );
@@ -279,14 +283,14 @@ impl Report for CurveStudy {
         if let Some(p) = self.precision_pp {
             notes.extend(
                 self.points()
-                    .filter(|(_, pt)| pt.vi.tail_width_pp() > p)
+                    .filter(|(_, pt)| pt.vi.tail_width_pp(self.limits.tail) > p)
                     .map(|(c, pt)| {
                         format!(
                             "{} at {}: precision {p} pp not reached at the --max-cases cap ({} cases, interval {:.3} pp wide)",
                             c.label,
                             num(pt.x, self.x_decimals),
                             pt.vi.cases,
-                            pt.vi.tail_width_pp()
+                            pt.vi.tail_width_pp(self.limits.tail)
                         )
                     }),
             );
@@ -298,7 +302,7 @@ impl Report for CurveStudy {
         let y_max = self
             .points()
             .map(|(_, p)| p.vi.spread.p100)
-            .fold(TAIL_LIMIT, f64::max)
+            .fold(self.limits.tail, f64::max)
             * 1.08;
         self.curves
             .iter()

@@ -10,7 +10,7 @@
 //!   highest P(Vi > 3.5)), since every row of a chart must hold on its own.
 
 use super::curves::{Curve, CurvePoint, CurveStudy};
-use super::{vi_point, Budget, ViPoint, TAIL_LIMIT};
+use super::{vi_point, Budget, ViPoint};
 use crate::catalogue::Catalogue;
 use crate::sampling::Scenario;
 use crate::solver::{solve, RiggingRow};
@@ -145,7 +145,7 @@ pub fn honest_min_mass_study(
 /// The row with the highest P(Vi > 3.5) at `t`, and its statistics (`None` if `set`
 /// is empty).
 fn worst_row(set: &[(String, Scenario)], t: f64, budget: &Budget) -> Option<(String, ViPoint)> {
-    let tail = |v: &ViPoint| v.above(TAIL_LIMIT).map_or(0.0, |e| e.fraction);
+    let tail = |v: &ViPoint| v.above(budget.limits.tail).map_or(0.0, |e| e.fraction);
     set.iter()
         .map(|(label, s)| (label.clone(), vi_point(s, t, budget)))
         .max_by(|a, b| tail(&a.1).total_cmp(&tail(&b.1)))

@@ -11,7 +11,8 @@
 //! - [`histogram`]: histograms and moments of M, Rp/M, V2, H2, Vi, ti (Figure 8).
 //!
 //! Every result states the cases it used and the Monte Carlo error of what it prints;
-//! the curve studies can run until the 95 % interval of P(Vi > 3.5) is narrow enough
+//! the curve studies can run until the 95 % interval of P(Vi > 3.5) (the data's tail
+//! limit, [`Limits`]) is narrow enough
 //! ([`Budget::precision_pp`]). Results implement [`Report`]: a heading, one table
 //! (text and CSV), notes, and plot panels; the CLI ([`cli`]) only formats and writes.
 
@@ -25,40 +26,70 @@ pub mod vary;
 
 use serde::Serialize;
 
+use crate::catalogue::Acceptance;
 use crate::chart::plots::PlotSpec;
 use crate::descent::{Conditions, SlopeForm};
 use crate::engine::{simulate, Exceedance, RunPlan, RunSummary};
 use crate::sampling::Scenario;
 
-/// The impact-velocity limits every study counts exceedance of, m/s.
-pub const LIMITS: [f64; 2] = [3.0, 3.5];
+/// The impact-velocity limits a study counts exceedance of, and the one its tail
+/// analyses and precision target are about: the data's acceptance limits, so a study
+/// follows an engineer's change of the criteria.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Limits {
+    /// Exceedance limits, m/s, ascending (`acceptance.exceedance_limits_mps`).
+    pub all: Vec<f64>,
+    /// The limit of the first judged criterion, m/s (the report's 3.5 m/s).
+    pub tail: f64,
+}
 
-/// The limit whose exceedance the acceptance criterion judges and precision targets.
-pub const TAIL_LIMIT: f64 = 3.5;
+impl Limits {
+    /// The limits of `acceptance` (the catalogue checks it has at least one criterion
+    /// and that each criterion's limit is an exceedance limit).
+    pub fn from_acceptance(acceptance: &Acceptance) -> Limits {
+        let all = acceptance.exceedance_limits_mps.clone();
+        let tail = acceptance
+            .criteria
+            .first()
+            .map_or_else(|| all.last().copied().unwrap_or(f64::NAN), |c| c.limit_mps);
+        Limits { all, tail }
+    }
+
+    /// The limits of the embedded data (3.0 and 3.5 m/s, the tail at 3.5 m/s).
+    pub fn embedded() -> Limits {
+        // The embedded data set is tested to load; failing here is a build defect.
+        let data = crate::dataset::Dataset::embedded().expect("embedded data set loads");
+        Limits::from_acceptance(&data.catalogue.system().acceptance)
+    }
+}
 
 /// How much Monte Carlo a study may spend.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Budget {
     /// Cases, seed, design and threads of each run (the starting cases when a
     /// precision is asked for).
     pub plan: RunPlan,
-    /// Target width of the 95 % interval of P(Vi > 3.5), percentage points; cases
+    /// Target width of the 95 % interval of P(Vi > tail limit), percentage points; cases
     /// are doubled until it is reached or [`Budget::max_cases`] is.
     pub precision_pp: Option<f64>,
     /// Cap on the cases of one run when doubling.
     pub max_cases: u64,
     /// Slope term of the sustainer equation.
     pub slope_form: SlopeForm,
+    /// Exceedance limits counted, and the tail limit.
+    pub limits: Limits,
 }
 
 impl Budget {
-    /// A fixed budget: `plan` as given, no precision target, corrected eq. 14.
+    /// A fixed budget: `plan` as given, no precision target, corrected eq. 14, the
+    /// embedded data's limits.
     pub fn fixed(plan: RunPlan) -> Budget {
         Budget {
             plan,
             precision_pp: None,
             max_cases: plan.cases,
             slope_form: SlopeForm::Corrected,
+            limits: Limits::embedded(),
         }
     }
 
@@ -102,7 +133,7 @@ pub struct ViPoint {
     /// Impact-velocity percentiles (0 … 100 %), m/s.
     #[serde(flatten)]
     pub spread: crate::stats::Spread,
-    /// Fraction above each of [`LIMITS`] with its 95 % Wilson interval.
+    /// Fraction above each of the budget's [`Limits`] with its 95 % Wilson interval.
     pub exceedance: Vec<Exceedance>,
 }
 
@@ -121,14 +152,14 @@ impl ViPoint {
         }
     }
 
-    /// Exceedance of `limit` (one of [`LIMITS`]).
+    /// Exceedance of `limit` (one of the limits run).
     pub fn above(&self, limit: f64) -> Option<&Exceedance> {
         self.exceedance.iter().find(|e| e.limit_mps == limit)
     }
 
-    /// Width of the 95 % interval of P(Vi > 3.5), percentage points.
-    pub fn tail_width_pp(&self) -> f64 {
-        self.above(TAIL_LIMIT)
+    /// Width of the 95 % interval of P(Vi > `tail`), percentage points.
+    pub fn tail_width_pp(&self, tail: f64) -> f64 {
+        self.above(tail)
             .map_or(f64::INFINITY, |e| 100.0 * (e.ci95[1] - e.ci95[0]))
     }
 }
@@ -139,9 +170,10 @@ pub fn vi_point(scenario: &Scenario, temperature_k: f64, budget: &Budget) -> ViP
     let cond = budget.conditions(scenario, temperature_k);
     budget.until_precise(
         |plan| {
-            ViPoint::from_summary(&simulate(scenario, &cond, plan, &LIMITS).summary(temperature_k))
+            let run = simulate(scenario, &cond, plan, &budget.limits.all);
+            ViPoint::from_summary(&run.summary(temperature_k))
         },
-        ViPoint::tail_width_pp,
+        |p| p.tail_width_pp(budget.limits.tail),
     )
 }
 

@@ -23,7 +23,7 @@
 use rand::RngExt;
 use serde::Serialize;
 
-use super::{num, Budget, Report, Table, TAIL_LIMIT};
+use super::{num, Budget, Report, Table};
 use crate::chart::plots::{ErrorPoint, Marker, PlotSpec, Series, Shape, TickFormat, PALETTE};
 use crate::descent::land;
 use crate::engine::{run_chunks, RunPlan};
@@ -316,7 +316,9 @@ pub struct SensitivityStudy {
     pub bootstrap: usize,
     /// Variance of Vi over A and B, m²/s².
     pub vi_variance: f64,
-    /// P(Vi > 3.5) over A with its Wilson interval.
+    /// The tail limit, m/s (the data's criterion limit, 3.5 m/s in the report).
+    pub tail_limit_mps: f64,
+    /// P(Vi > tail limit) over A with its Wilson interval.
     pub tail_fraction: f64,
     /// 95 % Wilson interval of `tail_fraction`.
     pub tail_ci95: [f64; 2],
@@ -351,13 +353,14 @@ pub fn sensitivity_study(
         },
     );
     let all: Vec<usize> = (0..design.rows).collect();
-    let tail = |v: f64| f64::from(u8::from(v > TAIL_LIMIT));
+    let limit = budget.limits.tail;
+    let tail = |v: f64| f64::from(u8::from(v > limit));
     let vi = sobol_indices(&design, &all, |v| v);
     let ti = sobol_indices(&design, &all, tail);
     let (vi_f, vi_t) = bootstrap_indices(&design, |v| v, bootstrap, plan.seed);
     let (ti_f, ti_t) = bootstrap_indices(&design, tail, bootstrap, plan.seed);
     let ya: Vec<f64> = (0..design.rows).map(|r| design.outputs(r)[0]).collect();
-    let hits = ya.iter().filter(|&&v| v > TAIL_LIMIT).count() as u64;
+    let hits = ya.iter().filter(|&&v| v > limit).count() as u64;
     let (lo, hi) = wilson95(hits, design.rows as u64);
     let variables = Var::ALL
         .iter()
@@ -378,7 +381,7 @@ pub fn sensitivity_study(
                 tail_first_ci95: ti_f[i],
                 tail_total: ti.total[i],
                 tail_total_ci95: ti_t[i],
-                exceedance_by_quintile: conditional_exceedance(&x, &ya, TAIL_LIMIT),
+                exceedance_by_quintile: conditional_exceedance(&x, &ya, limit),
             }
         })
         .collect();
@@ -389,20 +392,21 @@ pub fn sensitivity_study(
         seed: plan.seed,
         bootstrap,
         vi_variance: vi.variance,
+        tail_limit_mps: limit,
         tail_fraction: hits as f64 / design.rows.max(1) as f64,
         tail_ci95: [lo, hi],
-        method: method_notes(bootstrap),
+        method: method_notes(bootstrap, limit),
         variables,
     }
 }
 
-fn method_notes(bootstrap: usize) -> Vec<String> {
+fn method_notes(bootstrap: usize, limit: f64) -> Vec<String> {
     vec![
         "rho: Spearman rank correlation with Vi over sample A, 95 % Fisher-z interval (se 1.03/sqrt(n-3)).".into(),
         "S1, ST: first-order (Saltelli 2010) and total (Jansen) Sobol indices of Vi on A, B, AB_i drawn from the scenario's own distributions.".into(),
         format!("Intervals of S1 and ST: bootstrap over rows, {bootstrap} seeded resamples, 2.5–97.5 % order statistics."),
-        format!("Tail S1, ST: the same indices of the indicator 1{{Vi > {TAIL_LIMIT}}} (share of the variance p(1-p) of exceeding the limit)."),
-        format!("P(Vi>{TAIL_LIMIT}) by quintile: exceedance among the fifth of sample A with the lowest … highest value of the variable."),
+        format!("Tail S1, ST: the same indices of the indicator 1{{Vi > {limit}}} (share of the variance p(1-p) of exceeding the limit)."),
+        format!("P(Vi>{limit}) by quintile: exceedance among the fifth of sample A with the lowest … highest value of the variable."),
         "A constant variable (σ = 0) has indices exactly 0 and no rank correlation (—).".into(),
     ]
 }
@@ -420,8 +424,9 @@ impl Report for SensitivityStudy {
                 self.temperature_k, self.rows, self.model_runs, self.seed, self.bootstrap
             ),
             format!(
-                "Var(Vi) = {:.5} m²/s²; P(Vi > {TAIL_LIMIT}) = {:.3} % [{:.3}, {:.3}] over sample A (95 % Wilson).",
+                "Var(Vi) = {:.5} m²/s²; P(Vi > {}) = {:.3} % [{:.3}, {:.3}] over sample A (95 % Wilson).",
                 self.vi_variance,
+                self.tail_limit_mps,
                 100.0 * self.tail_fraction,
                 100.0 * self.tail_ci95[0],
                 100.0 * self.tail_ci95[1]
@@ -430,6 +435,7 @@ impl Report for SensitivityStudy {
     }
 
     fn table(&self) -> Table {
+        let by_quintile = format!("P(Vi>{}) % by quintile Q1…Q5", self.tail_limit_mps);
         let mut t = Table::new(&[
             "var",
             "rho [95 %]",
@@ -437,7 +443,7 @@ impl Report for SensitivityStudy {
             "ST [95 %]",
             "tail S1",
             "tail ST [95 %]",
-            "P(Vi>3.5) % by quintile Q1…Q5",
+            &by_quintile,
         ]);
         for v in &self.variables {
             let q: Vec<String> = v
@@ -472,7 +478,8 @@ impl Report for SensitivityStudy {
             ));
         } else {
             notes.push(format!(
-                "No case of sample A exceeds {TAIL_LIMIT} m/s: tail indices are undefined (—)."
+                "No case of sample A exceeds {} m/s: tail indices are undefined (—).",
+                self.tail_limit_mps
             ));
         }
         notes
@@ -505,7 +512,10 @@ impl Report for SensitivityStudy {
                 "Index",
             ),
             index_panel(
-                &format!("Tail: indices of 1{{Vi > {TAIL_LIMIT}}} (bootstrap 95 %)"),
+                &format!(
+                    "Tail: indices of 1{{Vi > {}}} (bootstrap 95 %)",
+                    self.tail_limit_mps
+                ),
                 &names,
                 &[
                     ("first-order", pick(|v| (v.tail_first, v.tail_first_ci95))),

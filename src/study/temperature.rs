@@ -47,7 +47,6 @@ mod tests {
     use super::*;
     use crate::engine::{simulate, RunPlan};
     use crate::sampling::Design;
-    use crate::study::LIMITS;
 
     #[test]
     fn percentiles_equal_those_of_simulate_for_the_same_seed() {
@@ -57,7 +56,7 @@ mod tests {
         let study = temperature_study(&[("I".into(), s.clone())], &[233.0, 311.0], &budget);
         for p in &study.curves[0].points {
             let cond = budget.conditions(&s, p.temperature_k);
-            let d = simulate(&s, &cond, &plan, &LIMITS).summary(p.temperature_k);
+            let d = simulate(&s, &cond, &plan, &budget.limits.all).summary(p.temperature_k);
             let v = &d.impact_velocity_mps;
             assert_eq!(
                 p.vi.spread.values(),
