@@ -208,7 +208,8 @@ pub fn row_seed(seed: u64, row: &RiggingRow, temperature_k: f64) -> u64 {
     h
 }
 
-fn judge(c: &Criterion, fraction: f64, ci: [f64; 2]) -> Verdict {
+/// The verdict of criterion `c` on an exceedance `fraction` with its 95 % interval `ci`.
+pub fn judge(c: &Criterion, fraction: f64, ci: [f64; 2]) -> Verdict {
     match c.judged_on {
         JudgedOn::Estimate => {
             if fraction <= c.max_fraction {

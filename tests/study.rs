@@ -143,7 +143,7 @@ fn studies_count_the_limits_of_the_data_acceptance_criteria() {
         .map(|e| e["limit_mps"].as_f64().unwrap())
         .collect();
     assert_eq!(limits, [2.8, 3.2]);
-    assert_eq!(t["limits"]["tail"], 3.2);
+    assert_eq!(t["limits"]["criterion"]["limit_mps"], 3.2);
     let text = String::from_utf8(stdout_of(
         &[&["study", "temperature"][..], &common].concat(),
     ))

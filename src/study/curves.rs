@@ -115,7 +115,7 @@ impl CurveStudy {
         spec.x_ticks = ticks(self.x_decimals);
         let y_min = pts.iter().map(|p| p.spread.p0).fold(0.0, f64::min);
         spec.y_range = Some((y_min, y_max));
-        let tail = self.limits.tail;
+        let tail = self.limits.tail();
         spec.reference_lines = vec![ReferenceLine::limit(tail, format!("{tail} m/s"), false)];
         spec
     }
@@ -222,7 +222,7 @@ impl Report for CurveStudy {
         let precision = self.precision_pp.map_or(String::new(), |p| {
             format!(
                 ", doubled until the 95 % interval of P(Vi > {}) is under {p} pp",
-                self.limits.tail
+                self.limits.tail()
             )
         });
         vec![
@@ -283,14 +283,14 @@ impl Report for CurveStudy {
         if let Some(p) = self.precision_pp {
             notes.extend(
                 self.points()
-                    .filter(|(_, pt)| pt.vi.tail_width_pp(self.limits.tail) > p)
+                    .filter(|(_, pt)| pt.vi.tail_width_pp(self.limits.tail()) > p)
                     .map(|(c, pt)| {
                         format!(
                             "{} at {}: precision {p} pp not reached at the --max-cases cap ({} cases, interval {:.3} pp wide)",
                             c.label,
                             num(pt.x, self.x_decimals),
                             pt.vi.cases,
-                            pt.vi.tail_width_pp(self.limits.tail)
+                            pt.vi.tail_width_pp(self.limits.tail())
                         )
                     }),
             );
@@ -302,7 +302,7 @@ impl Report for CurveStudy {
         let y_max = self
             .points()
             .map(|(_, p)| p.vi.spread.p100)
-            .fold(self.limits.tail, f64::max)
+            .fold(self.limits.tail(), f64::max)
             * 1.08;
         self.curves
             .iter()

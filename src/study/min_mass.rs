@@ -12,9 +12,11 @@
 use super::curves::{Curve, CurvePoint, CurveStudy};
 use super::{vi_point, Budget, ViPoint};
 use crate::catalogue::Catalogue;
+use crate::catalogue::JudgedOn;
 use crate::sampling::Scenario;
 use crate::solver::{solve, RiggingRow};
 use crate::validate::row_scenario;
+use crate::validate::{judge, Verdict};
 
 /// One system of the report's way: its name, Msm (kg) and aggregate scenario.
 #[derive(Debug, Clone, PartialEq)]
@@ -127,12 +129,28 @@ pub fn honest_min_mass_study(
         row_sets
             .iter()
             .filter_map(|(m, set)| {
-                let (label, worst) = worst_row(set, t, budget)?;
-                notes.push(format!("{t:.0} K, Msm {m:.0} kg: worst is {label}"));
+                let (label, worst, tally) = worst_row(set, t, budget)?;
+                notes.push(format!(
+                    "{t:.0} K, Msm {m:.0} kg: worst is {label}; of {} rows, {} fail, {} undecided, {} pass",
+                    set.len(),
+                    tally[1],
+                    tally[2],
+                    tally[0]
+                ));
                 Some((*m, worst))
             })
             .collect()
     });
+    let c = &budget.limits.criterion;
+    let on = match c.judged_on {
+        JudgedOn::UpperBound => "the upper bound of its 95 % interval",
+        JudgedOn::Estimate => "its estimate",
+    };
+    notes.push(format!(
+        "Rows judged at each temperature alone on the criterion P(Vi > {} m/s) ≤ {} %, on {on}, at the cases above (the chart doubles the cases of an undecided row).",
+        c.limit_mps,
+        100.0 * c.max_fraction
+    ));
     let mut s = study(
         "the honest way: the worst chart row at or above each system minimum mass, each row with its own rig".into(),
         curves,
@@ -142,13 +160,35 @@ pub fn honest_min_mass_study(
     Ok(s)
 }
 
-/// The row with the highest P(Vi > 3.5) at `t`, and its statistics (`None` if `set`
-/// is empty).
-fn worst_row(set: &[(String, Scenario)], t: f64, budget: &Budget) -> Option<(String, ViPoint)> {
-    let tail = |v: &ViPoint| v.above(budget.limits.tail).map_or(0.0, |e| e.fraction);
-    set.iter()
-        .map(|(label, s)| (label.clone(), vi_point(s, t, budget)))
-        .max_by(|a, b| tail(&a.1).total_cmp(&tail(&b.1)))
+/// The row with the highest P(Vi > tail limit) at `t`, its statistics, and how many
+/// rows of `set` pass, fail and are undecided on the budget's criterion (`None` if
+/// `set` is empty).
+fn worst_row(
+    set: &[(String, Scenario)],
+    t: f64,
+    budget: &Budget,
+) -> Option<(String, ViPoint, [usize; 3])> {
+    let crit = &budget.limits.criterion;
+    let mut tally = [0usize; 3];
+    let worst = set
+        .iter()
+        .map(|(label, s)| {
+            let v = vi_point(s, t, budget);
+            if let Some(e) = v.above(crit.limit_mps) {
+                let k = match judge(crit, e.fraction, e.ci95) {
+                    Verdict::Pass => 0,
+                    Verdict::Fail => 1,
+                    Verdict::Undecided => 2,
+                };
+                tally[k] += 1;
+            }
+            (label.clone(), v)
+        })
+        .max_by(|a, b| {
+            let f = |v: &ViPoint| v.above(crit.limit_mps).map_or(0.0, |e| e.fraction);
+            f(&a.1).total_cmp(&f(&b.1))
+        })?;
+    Some((worst.0, worst.1, tally))
 }
 
 fn per_temperature(
@@ -213,11 +253,19 @@ mod tests {
             &budget,
         );
         assert_eq!(s.curves[0].points[0].vi, weak);
+        // One note per Msm naming the worst row and counting verdicts, then the rule.
+        // Both rows fail at 288 K: the report's system I has P(Vi > 3.5) near 3 % (its
+        // Wilson lower bound at 5,000 cases is above 2 %, over the 1 % allowance), and
+        // the weak primary lands faster still.
+        let (per_msm, rule) = s.notes.split_at(2);
         assert!(
-            s.notes.iter().all(|n| n.ends_with("worst is weak")),
+            per_msm
+                .iter()
+                .all(|n| n.contains("worst is weak; of 2 rows, 2 fail, 0 undecided, 0 pass")),
             "{:?}",
             s.notes
         );
+        assert!(rule[0].contains("P(Vi > 3.5 m/s) ≤ 1 %"), "{rule:?}");
         let e = honest_min_mass_study(&TwoRows, &[6000.0], &[288.0], &budget).unwrap_err();
         assert!(e.contains("6000"), "{e}");
     }

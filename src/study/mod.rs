@@ -26,40 +26,48 @@ pub mod vary;
 
 use serde::Serialize;
 
-use crate::catalogue::Acceptance;
+use crate::catalogue::{Acceptance, Criterion, JudgedOn};
 use crate::chart::plots::PlotSpec;
 use crate::descent::{Conditions, SlopeForm};
 use crate::engine::{simulate, Exceedance, RunPlan, RunSummary};
 use crate::sampling::Scenario;
 
-/// The impact-velocity limits a study counts exceedance of, and the one its tail
-/// analyses and precision target are about: the data's acceptance limits, so a study
-/// follows an engineer's change of the criteria.
+/// The impact-velocity limits a study counts exceedance of, and the criterion its tail
+/// analyses and precision target are about: the data's acceptance, so a study follows
+/// an engineer's change of the criteria.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Limits {
     /// Exceedance limits, m/s, ascending (`acceptance.exceedance_limits_mps`).
     pub all: Vec<f64>,
-    /// The limit of the first judged criterion, m/s (the report's 3.5 m/s).
-    pub tail: f64,
+    /// The first judged criterion (the report's: at most 1 % above 3.5 m/s, on the
+    /// upper bound of the 95 % interval).
+    pub criterion: Criterion,
 }
 
 impl Limits {
     /// The limits of `acceptance` (the catalogue checks it has at least one criterion
-    /// and that each criterion's limit is an exceedance limit).
+    /// and that each criterion's limit is an exceedance limit; without one, the highest
+    /// limit is taken with no allowance).
     pub fn from_acceptance(acceptance: &Acceptance) -> Limits {
         let all = acceptance.exceedance_limits_mps.clone();
-        let tail = acceptance
-            .criteria
-            .first()
-            .map_or_else(|| all.last().copied().unwrap_or(f64::NAN), |c| c.limit_mps);
-        Limits { all, tail }
+        let criterion = acceptance.criteria.first().cloned().unwrap_or(Criterion {
+            limit_mps: all.last().copied().unwrap_or(f64::NAN),
+            max_fraction: 0.0,
+            judged_on: JudgedOn::UpperBound,
+        });
+        Limits { all, criterion }
     }
 
-    /// The limits of the embedded data (3.0 and 3.5 m/s, the tail at 3.5 m/s).
+    /// The limits of the embedded data (3.0 and 3.5 m/s, the criterion at 3.5 m/s).
     pub fn embedded() -> Limits {
         // The embedded data set is tested to load; failing here is a build defect.
         let data = crate::dataset::Dataset::embedded().expect("embedded data set loads");
         Limits::from_acceptance(&data.catalogue.system().acceptance)
+    }
+
+    /// The criterion's limit, m/s: the tail the studies analyse.
+    pub fn tail(&self) -> f64 {
+        self.criterion.limit_mps
     }
 }
 
@@ -173,7 +181,7 @@ pub fn vi_point(scenario: &Scenario, temperature_k: f64, budget: &Budget) -> ViP
             let run = simulate(scenario, &cond, plan, &budget.limits.all);
             ViPoint::from_summary(&run.summary(temperature_k))
         },
-        |p| p.tail_width_pp(budget.limits.tail),
+        |p| p.tail_width_pp(budget.limits.tail()),
     )
 }
 

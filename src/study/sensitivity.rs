@@ -353,7 +353,7 @@ pub fn sensitivity_study(
         },
     );
     let all: Vec<usize> = (0..design.rows).collect();
-    let limit = budget.limits.tail;
+    let limit = budget.limits.tail();
     let tail = |v: f64| f64::from(u8::from(v > limit));
     let vi = sobol_indices(&design, &all, |v| v);
     let ti = sobol_indices(&design, &all, tail);
