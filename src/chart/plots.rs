@@ -171,12 +171,13 @@ pub struct Series {
     pub shape: Shape,
 }
 
-/// A horizontal line across the plot at `y`, labelled at its right end.
+/// A horizontal line across the plot at `y`, drawn over the series and named in the
+/// legend (a label on the line would sit over the data).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReferenceLine {
     /// Height in data units.
     pub y: f64,
-    /// Label printed just above the line, at the right.
+    /// Legend entry.
     pub label: String,
     /// Colour.
     pub color: Rgb,
@@ -678,6 +679,8 @@ fn draw<DB: DrawingBackend>(
 ) -> Result<(), PlotError> {
     let (w, h) = root.dim_in_pixel();
     let fs = spec.font_size;
+    let with_lines = spec_with_reference_series(spec, x_range);
+    let spec = &with_lines;
     let legend = legend_rows(spec, f64::from(w) - 2.0 * fs);
     let legend_h = if legend.is_empty() {
         0.0
@@ -724,9 +727,6 @@ fn draw<DB: DrawingBackend>(
     };
     for s in &spec.series {
         draw_series(spec, &mut chart, s, &clip)?;
-    }
-    for r in &spec.reference_lines {
-        draw_reference(spec, &mut chart, r, x_range)?;
     }
     draw_legend(spec, &legend_area, &legend)
 }
@@ -897,39 +897,22 @@ fn draw_marker<DB: DrawingBackend>(
     Ok(())
 }
 
-fn draw_reference<DB: DrawingBackend>(
-    spec: &PlotSpec,
-    chart: &mut Chart<'_, DB>,
-    r: &ReferenceLine,
-    x_range: Range,
-) -> Result<(), PlotError> {
-    let err = |e: plotters::drawing::DrawingAreaErrorKind<DB::ErrorType>| spec.draw_error(e);
-    let fs = spec.font_size;
-    let st = style(r.color, fs * 0.18);
-    let pts = vec![(x_range.0, r.y), (x_range.1, r.y)];
-    if r.dashed {
-        chart
-            .draw_series(DashedLineSeries::new(pts, fs * 0.9, fs * 0.45, st))
-            .map_err(err)?;
-    } else {
-        chart.draw_series(LineSeries::new(pts, st)).map_err(err)?;
+/// `spec` with each reference line turned into a last series across `x_range`: drawn
+/// over the data and listed in the legend like any series.
+fn spec_with_reference_series(spec: &PlotSpec, x_range: Range) -> PlotSpec {
+    let mut out = spec.clone();
+    for r in out.reference_lines.drain(..) {
+        out.series.push(Series {
+            label: Some(r.label),
+            color: r.color,
+            shape: Shape::Line {
+                points: vec![(x_range.0, r.y), (x_range.1, r.y)],
+                width: spec.font_size * 0.18,
+                dashed: r.dashed,
+            },
+        });
     }
-    let color = r.color.plotters();
-    let label_style =
-        text_style(fs * 0.95, false)
-            .color(&color)
-            .pos(plotters::style::text_anchor::Pos::new(
-                plotters::style::text_anchor::HPos::Right,
-                plotters::style::text_anchor::VPos::Bottom,
-            ));
-    let at = EmptyElement::at((x_range.1, r.y))
-        + Text::new(
-            r.label.clone(),
-            (-(fs * 0.3) as i32, -(fs * 0.25) as i32),
-            label_style,
-        );
-    chart.draw_series(std::iter::once(at)).map_err(err)?;
-    Ok(())
+    out
 }
 
 fn draw_legend<DB: DrawingBackend>(
@@ -1205,7 +1188,10 @@ pub fn exceedance_plot(
     let max_pct = criterion.max_fraction * 100.0;
     spec.reference_lines.push(ReferenceLine::limit(
         max_pct,
-        format!("criterion: at most {max_pct} %"),
+        format!(
+            "criterion: at most {max_pct} % above {} m/s",
+            criterion.limit_mps
+        ),
         true,
     ));
     if let Some(top) = y_max_percent {
@@ -1294,6 +1280,26 @@ mod tests {
             "generic family would drop labels"
         );
         assert!(svg.contains("Test ± ° ×"));
+    }
+
+    #[test]
+    fn reference_lines_are_named_in_the_legend_below_the_axis() {
+        // The label of a reference line must not sit over the data: it is a legend
+        // entry, below the x-axis description, like the series' names.
+        let svg = render_svg(&sample_spec(), 400, 300).expect("svg");
+        let y_of = |text: &str| -> f64 {
+            // plotters writes `<text x=.. y=.. …>`, the text on its own line, `</text>`.
+            let end = svg
+                .find(&format!(">\n{text}\n</text>"))
+                .unwrap_or_else(|| panic!("no text {text}"));
+            let start = svg[..end].rfind("<text").expect("text element");
+            let attrs = &svg[start..end];
+            let y = attrs.split(" y=\"").nth(1).expect("y attribute");
+            y[..y.find('"').expect("quote")].parse().expect("number")
+        };
+        let axis = y_of("x, K");
+        assert!(y_of("limit") > axis, "{svg}");
+        assert_eq!(y_of("limit"), y_of("band"), "same legend row as the series");
     }
 
     #[test]

@@ -8,7 +8,7 @@ use serde::Serialize;
 use super::{num, pct_ci, Budget, Limits, Report, Table, ViPoint};
 use crate::catalogue::Criterion;
 use crate::chart::plots::{
-    percentile_band_plot, ErrorPoint, PercentilePoint, PlotSpec, ReferenceLine, Rgb, Series, Shape,
+    percentile_band_plot, ErrorPoint, PercentilePoint, PlotSpec, ReferenceLine, Series, Shape,
     TickFormat, MARKERS, PALETTE,
 };
 
@@ -116,7 +116,11 @@ impl CurveStudy {
         let y_min = pts.iter().map(|p| p.spread.p0).fold(0.0, f64::min);
         spec.y_range = Some((y_min, y_max));
         let tail = self.limits.tail();
-        spec.reference_lines = vec![ReferenceLine::limit(tail, format!("{tail} m/s"), false)];
+        spec.reference_lines = vec![ReferenceLine::limit(
+            tail,
+            format!("limit {tail} m/s"),
+            false,
+        )];
         spec
     }
 
@@ -174,27 +178,16 @@ impl CurveStudy {
             .map(|c| 100.0 * c.max_fraction)
             .fold(top, f64::max);
         spec.y_range = Some((0.0, top * 1.1));
-        // The criterion goes in the legend, not as a label over the data points.
-        let (x0, x1) = c
-            .points
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-                (a.min(p.x), b.max(p.x))
-            });
         for k in &self.criteria {
-            spec.series.push(Series {
-                label: Some(format!(
+            spec.reference_lines.push(ReferenceLine::limit(
+                100.0 * k.max_fraction,
+                format!(
                     "criterion: at most {} % above {} m/s",
                     100.0 * k.max_fraction,
                     k.limit_mps
-                )),
-                color: Rgb(200, 0, 0),
-                shape: Shape::Line {
-                    points: vec![(x0, 100.0 * k.max_fraction), (x1, 100.0 * k.max_fraction)],
-                    width: 1.5,
-                    dashed: true,
-                },
-            });
+                ),
+                true,
+            ));
         }
         spec
     }
