@@ -445,10 +445,8 @@ fn land_common(case: &Case, cond: &Conditions) -> (Landing, bool) {
         & (case.swing_rad.abs() <= TRIG_MAX)
         & (r1.h1 >= 0.0)
         & (burn.a < 0.0)
-        & (x >= SERIES_MAX)
-        & (x <= TRIG_MAX)
-        & (d >= LN_MIN)
-        & (d <= LN_MAX)
+        & (SERIES_MAX..=TRIG_MAX).contains(&x)
+        & (LN_MIN..=LN_MAX).contains(&d)
         & (h2 >= 0.0)
         & if in_delay {
             lands_in_delay
