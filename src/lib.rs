@@ -1,8 +1,9 @@
 //! retrorig: parachute and retrorocket catalogues in, validated rigging charts out.
 //!
 //! Data flows one way: data files → [`catalogue`] → [`solver`] → validate → chart.
-//! The physics is [`atmosphere`] and [`descent`]; the Monte Carlo engine is
-//! [`sampling`], [`stats`] and [`engine`]; [`calibrate`] tunes the design constants.
+//! The physics is [`atmosphere`] and [`descent`] (with [`fastmath`], the polynomials
+//! of its common path); the Monte Carlo engine is [`rng`], [`sampling`], [`stats`] and
+//! [`engine`]; [`calibrate`] tunes the design constants.
 //! [`lookup`] answers the rigger's question from the solved chart.
 
 pub mod atmosphere;
