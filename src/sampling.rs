@@ -3,7 +3,7 @@
 //!
 //! Distributions are data (`data/variables.json`), never constants in code. A sample is
 //! the 14 independent draws in the units of that file; [`Scenario::case`] turns one into
-//! a model [`Case`](crate::descent::Case). In the report's aggregate mode the thrust/mass
+//! a model [`Case`]. In the report's aggregate mode the thrust/mass
 //! ratios are themselves drawn; for a chart row they are derived from the pack's thrust,
 //! a drawn thrust factor and the drawn mass, so mass, descent velocity and thrust ratio
 //! stay correlated as they are in the air.
