@@ -1,6 +1,7 @@
-//! Many landings at once: cases held as structure-of-arrays, the designed path run as
-//! one loop without branches (which the compiler vectorises, with AVX2 where the
-//! processor has it), and the few cases off that path landed one by one.
+//! Many landings at once: cases held as structure-of-arrays, the common paths (impact
+//! under the sustainer or in the delay) run as one loop without branches, which the
+//! compiler vectorises (with AVX2 where the processor has it; an AVX-512 build measured
+//! no faster), and the few cases off those paths landed one by one.
 //!
 //! The result is bit-for-bit that of [`land`] on each case: the loop body is the same
 //! [`land_common`] function, and vector lanes do the IEEE operations a scalar does, in
@@ -114,7 +115,7 @@ pub fn land_batch<S: CaseSource>(cases: &S, cond: &Conditions, out: &mut Landing
     }
 }
 
-/// The designed path over all `BATCH` slots (stale slots past `len` cost the same as
+/// The common paths over all `BATCH` slots (stale slots past `len` cost the same as
 /// live ones and are never read).
 fn kernel<S: CaseSource>(
     cases: &S,
