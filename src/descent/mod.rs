@@ -266,7 +266,7 @@ impl Burn {
         let abs_a = -self.a;
         let t0 = (self.v0 * self.omega / abs_a).atan() / self.omega;
         let (c0, s0) = self.c_s(t0);
-        let fallen0 = (c0 + self.v0 * self.b * s0).ln() / self.b;
+        let fallen0 = self.denominator(c0, s0).ln() / self.b;
         let x = self.omega * (t - t0);
         let u_t = (abs_a / self.b).sqrt();
         let rise = x.cosh().ln() / self.b;
@@ -290,15 +290,23 @@ fn first_ground_contact(h: f64, u: f64, g: f64) -> Option<f64> {
     if disc < 0.0 {
         return None;
     }
-    let root = disc.sqrt();
-    if u > 0.0 {
-        // Stable form of the smaller positive root; for g < 0 it exists since u > 0.
-        Some(2.0 * h / (u + root))
-    } else if g > 0.0 {
-        Some((root - u) / g)
+    if u > 0.0 || g > 0.0 {
+        Some(contact_time(h, u, g, disc.sqrt()))
     } else {
         // Moving away from the ground while decelerated upward: never meets it.
         None
+    }
+}
+
+/// The first positive root of `h − u·t − g·t²/2 = 0` given `root` = sqrt(u² + 2gh),
+/// for u > 0 or g > 0: the stable form for u > 0 (for g < 0 the root exists since
+/// u > 0), the plain one otherwise. A select, not a branch, in the batch kernel.
+#[inline(always)]
+fn contact_time(h: f64, u: f64, g: f64, root: f64) -> f64 {
+    if u > 0.0 {
+        2.0 * h / (u + root)
+    } else {
+        (root - u) / g
     }
 }
 
@@ -419,21 +427,11 @@ fn land_common(case: &Case, cond: &Conditions) -> (Landing, bool) {
     let (v3, h3) = coast(v2, h2, r1.w, case.delay_s);
     // Region III: first_ground_contact(h2, v2 + w, G) for h2 > 0 (then disc > 0).
     let u3 = v2 + r1.w;
-    let root3 = (u3 * u3 + 2.0 * G * h2).sqrt();
-    let t3 = if u3 > 0.0 {
-        2.0 * h2 / (u3 + root3)
-    } else {
-        (root3 - u3) / G
-    };
+    let t3 = contact_time(h2, u3, G, (u3 * u3 + 2.0 * G * h2).sqrt());
     // Region IV: first_ground_contact(h3, u, g) for h3 > 0, g ≠ 0, disc ≥ 0.
     let sus = Sustain::new(case, cond, v3, r1.w);
     let disc = sus.u * sus.u + 2.0 * sus.g * h3;
-    let root4 = disc.sqrt();
-    let t4 = if sus.u > 0.0 {
-        2.0 * h3 / (sus.u + root4)
-    } else {
-        (root4 - sus.u) / sus.g
-    };
+    let t4 = contact_time(h3, sus.u, sus.g, disc.sqrt());
     let in_delay = h3 < 0.0;
     let lands_in_delay = h2 > 0.0;
     let lands_under_sustainer = (h3 > 0.0)
