@@ -21,14 +21,22 @@ pub const LANES: usize = 4;
 #[derive(Debug, Clone)]
 struct SplitMix64(u64);
 
+/// SplitMix64's increment, the golden ratio in 64 bits.
+pub const GOLDEN_GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
+
 impl SplitMix64 {
     fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.0 = self.0.wrapping_add(GOLDEN_GAMMA);
+        mix64(self.0)
     }
+}
+
+/// SplitMix64's output function: a bijection of 64-bit words that scatters nearby
+/// inputs (seeds, chunk numbers) to unrelated outputs.
+pub fn mix64(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
 }
 
 /// The random streams of one chunk of cases: four xoshiro256++ lanes for the bulk
@@ -117,7 +125,7 @@ impl Streams {
             }
         }
         for x in it.into_remainder() {
-            *x = min + width * unit(self.next_u64());
+            *x = min + width * self.uniform();
         }
     }
 
@@ -133,8 +141,7 @@ impl Streams {
             }
         }
         for x in it.into_remainder() {
-            let b = self.next_u64();
-            *x = mean + sd * z.draw(b, &mut self.spare);
+            *x = mean + sd * self.normal();
         }
     }
 
@@ -207,13 +214,19 @@ impl Ziggurat {
     /// 52 the position across it. About 99 % of draws end at the first comparison.
     #[inline(always)]
     fn draw(&self, bits: u64, spare: &mut Xoshiro256PlusPlus) -> f64 {
+        match self.try_layer(bits) {
+            (_, x, true) => x,
+            (i, x, false) => self.slow(i, x, spare),
+        }
+    }
+
+    /// The layer the bits pick, the point across it, and whether the point lies inside
+    /// the layer's rectangle under the curve (then it is the variate).
+    #[inline(always)]
+    fn try_layer(&self, bits: u64) -> (usize, f64, bool) {
         let i = (bits & 0xFF) as usize;
         let x = signed_unit(bits) * self.x[i];
-        if x.abs() < self.x[i + 1] {
-            x
-        } else {
-            self.slow(i, x, spare)
-        }
+        (i, x, x.abs() < self.x[i + 1])
     }
 
     /// The rest of the ziggurat: the tail beyond r from layer 0, the wedge test in the
@@ -237,10 +250,9 @@ impl Ziggurat {
             if y < (-0.5 * x * x).exp() {
                 return x;
             }
-            let bits = spare.next_u64();
-            i = (bits & 0xFF) as usize;
-            x = signed_unit(bits) * self.x[i];
-            if x.abs() < self.x[i + 1] {
+            let inside;
+            (i, x, inside) = self.try_layer(spare.next_u64());
+            if inside {
                 return x;
             }
         }

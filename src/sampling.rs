@@ -545,11 +545,8 @@ pub enum Design {
 /// The random streams of chunk `chunk` of a run with master seed `seed`.
 pub fn chunk_rng(seed: u64, chunk: u64) -> Streams {
     // SplitMix64 finaliser of (seed, chunk): distinct chunks get unrelated states.
-    let mut z = seed ^ chunk.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    Streams::new(z)
+    let z = seed ^ chunk.wrapping_add(1).wrapping_mul(crate::rng::GOLDEN_GAMMA);
+    Streams::new(crate::rng::mix64(z))
 }
 
 /// Reusable buffers for Latin hypercube chunks (one per worker, not per case).
