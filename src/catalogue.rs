@@ -229,6 +229,20 @@ pub enum JudgedOn {
     Estimate,
 }
 
+impl JudgedOn {
+    /// What a fraction is judged on, in words, for intervals at `confidence_level`
+    /// (e.g. "the upper bound of its 95 % interval").
+    pub fn describe(self, confidence_level: f64) -> String {
+        match self {
+            JudgedOn::UpperBound => format!(
+                "the upper bound of its {:.0} % interval",
+                100.0 * confidence_level
+            ),
+            JudgedOn::Estimate => "its estimate".to_string(),
+        }
+    }
+}
+
 /// One acceptance criterion: at every temperature, the fraction of impacts above
 /// `limit_mps` is at most `max_fraction`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

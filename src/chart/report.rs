@@ -125,18 +125,12 @@ impl Report {
                 ),
             ),
         ];
-        let conf = 100.0 * self.criteria.confidence_level;
         let criteria = self
             .criteria
             .criteria
             .iter()
             .map(|c| {
-                let on = match c.judged_on {
-                    crate::catalogue::JudgedOn::UpperBound => {
-                        format!("the upper bound of its {conf:.0} % interval")
-                    }
-                    crate::catalogue::JudgedOn::Estimate => "its estimate".to_string(),
-                };
+                let on = c.judged_on.describe(self.criteria.confidence_level);
                 format!(
                     "At every temperature, at most {} % of landings above {} m/s, judged on {on}.",
                     100.0 * c.max_fraction,

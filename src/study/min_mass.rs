@@ -12,7 +12,6 @@
 use super::curves::{Curve, CurvePoint, CurveStudy};
 use super::{vi_point, Budget, ViPoint};
 use crate::catalogue::Catalogue;
-use crate::catalogue::JudgedOn;
 use crate::sampling::Scenario;
 use crate::solver::{solve, RiggingRow};
 use crate::validate::row_scenario;
@@ -142,10 +141,8 @@ pub fn honest_min_mass_study(
             .collect()
     });
     let c = &budget.limits.criterion;
-    let on = match c.judged_on {
-        JudgedOn::UpperBound => "the upper bound of its 95 % interval",
-        JudgedOn::Estimate => "its estimate",
-    };
+    // The studies' intervals are Wilson 95 % (stats::wilson95).
+    let on = c.judged_on.describe(0.95);
     notes.push(format!(
         "Rows judged at each temperature alone on the criterion P(Vi > {} m/s) ≤ {} %, on {on}, at the cases above (the chart doubles the cases of an undecided row).",
         c.limit_mps,
