@@ -49,15 +49,13 @@ pub fn quantiles_of(
 
 /// The report's design conditions (Figures 2 and 3): every variable that drives the
 /// burnout height pushed 3.5 σ (or to the end of its range) one way.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum DesignCondition {
     /// Condition 1: fastest descent, least thrust, probe tipped, fastest upslope travel
     /// — the primary burns out lowest.
-    #[value(name = "1")]
     One,
     /// Condition 2: slowest descent, most thrust, probe square to the ground, travelling
     /// downslope — the load climbs most at burnout.
-    #[value(name = "2")]
     Two,
 }
 

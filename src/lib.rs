@@ -4,20 +4,21 @@
 //! The physics is [`atmosphere`] and [`descent`] (with [`fastmath`], the polynomials
 //! of its common path); the Monte Carlo engine is [`rng`], [`sampling`], [`stats`] and
 //! [`engine`]; [`calibrate`] tunes the design constants.
-//! [`lookup`] answers the rigger's question from the solved chart.
+//! [`lookup`] answers the rigger's question from the solved chart; [`overrides`]
+//! are the typed changes to a variable's distribution that studies and `--set` make.
+//! The command line lives in the binary (`src/cli/`): no library module sees clap.
 
 pub mod atmosphere;
 pub mod calibrate;
 pub mod catalogue;
 pub mod chart;
-pub mod cli;
-pub mod cli_chart;
 pub mod dataset;
 pub mod descent;
 pub mod engine;
 pub mod fastmath;
 pub mod jsonlines;
 pub mod lookup;
+pub mod overrides;
 pub mod rng;
 pub mod sampling;
 pub mod solver;

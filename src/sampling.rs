@@ -190,7 +190,8 @@ impl Dist {
         }
     }
 
-    fn check(&self, key: &str) -> Result<(), String> {
+    /// Check the parameters: finite, σ ≥ 0, min ≤ max; the message names `key`.
+    pub(crate) fn check(&self, key: &str) -> Result<(), String> {
         let finite = |x: f64| x.is_finite();
         match *self {
             Dist::Normal { mean, sd } => {
@@ -416,68 +417,16 @@ impl Scenario {
         self.dists[v.index()] = d;
     }
 
-    /// Apply one override `KEY.FIELD=VALUE`, FIELD one of mean, sd, min, max,
-    /// `sd_scale` (multiply σ), or `dist=normal|uniform` is not supported: the shape of
-    /// a variable stays as the data defines it.
-    ///
-    /// # Errors
-    /// A message naming the override and what it accepts.
-    pub fn apply_override(&mut self, spec: &str) -> Result<(), VariableError> {
-        let err = |m: String| VariableError(format!("--set {spec}: {m}"));
-        let (lhs, value) = spec
-            .split_once('=')
-            .ok_or_else(|| err("expected VARIABLE.FIELD=VALUE, e.g. M.sd=250".into()))?;
-        let (name, field) = lhs
-            .rsplit_once('.')
-            .ok_or_else(|| err("expected VARIABLE.FIELD=VALUE, e.g. L.sd=0.05".into()))?;
-        let var = Var::parse(name).ok_or_else(|| {
-            let names: Vec<_> = Var::ALL.iter().map(|v| v.symbol()).collect();
-            err(format!(
-                "unknown variable `{name}` (one of {})",
-                names.join(", ")
-            ))
-        })?;
-        let x: f64 = value
-            .trim()
-            .parse()
-            .ok()
-            .filter(|x: &f64| x.is_finite())
-            .ok_or_else(|| err(format!("`{value}` is not a number")))?;
-        let d = match (self.dist(var), field) {
-            (Dist::Normal { sd, .. }, "mean") => Dist::Normal { mean: x, sd },
-            (Dist::Normal { mean, .. }, "sd") => Dist::Normal { mean, sd: x },
-            (Dist::Normal { mean, sd }, "sd_scale") => Dist::Normal { mean, sd: sd * x },
-            (Dist::Uniform { max, .. }, "min") => Dist::Uniform { min: x, max },
-            (Dist::Uniform { min, .. }, "max") => Dist::Uniform { min, max: x },
-            (Dist::Uniform { min, max }, "sd_scale") => {
-                // Scale the half-width about the centre: σ of a uniform is width/√12.
-                let (c, h) = (0.5 * (min + max), 0.5 * (max - min) * x);
-                Dist::Uniform {
-                    min: c - h,
-                    max: c + h,
-                }
-            }
-            (Dist::Uniform { min, max }, "mean") => {
-                let h = 0.5 * (max - min);
-                Dist::Uniform {
-                    min: x - h,
-                    max: x + h,
-                }
-            }
-            (Dist::Normal { .. }, f) => {
-                return Err(err(format!(
-                    "`{f}`: a normal variable takes mean, sd or sd_scale"
-                )))
-            }
-            (Dist::Uniform { .. }, f) => {
-                return Err(err(format!(
-                    "`{f}`: a uniform variable takes min, max, mean or sd_scale"
-                )))
-            }
-        };
-        d.check(var.key()).map_err(err)?;
-        self.set_dist(var, d);
-        Ok(())
+    /// Set σ of the aggregate thrust ratios Rp/M and Rs/M (in G), keeping their means:
+    /// an aggregate preset's spread of the motor classes.
+    pub fn set_thrust_ratio_sigmas(&mut self, primary_sigma_g: f64, sustainer_sigma_g: f64) {
+        for (v, sd) in [
+            (Var::PrimaryThrust, primary_sigma_g),
+            (Var::SustainerThrust, sustainer_sigma_g),
+        ] {
+            let mean = self.dist(v).mean();
+            self.set_dist(v, Dist::Normal { mean, sd });
+        }
     }
 
     /// Turn one sample of independent draws into a model case.
@@ -532,7 +481,7 @@ impl Scenario {
 pub struct Sample(pub [f64; N_VARS]);
 
 /// Sampling design.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Design {
     /// Independent random draws.
@@ -703,33 +652,6 @@ mod tests {
         let tp = s.dist(Var::PrimaryBurnTime);
         assert!((tp.sd() - 0.018 * 0.26).abs() < 1e-12);
         assert_eq!(s.temperature_model, TemperatureModel::default());
-    }
-
-    #[test]
-    fn overrides_change_one_field_and_refuse_nonsense() {
-        let mut s = Scenario::embedded();
-        s.apply_override("M.sd_scale=1.5").unwrap();
-        assert!((s.dist(Var::Mass).sd() - 1.5 * 187.6).abs() < 0.1);
-        assert_eq!(s.dist(Var::Mass).mean(), 2975.0);
-        s.apply_override("L.sd=0.058").unwrap();
-        assert_eq!(s.dist(Var::ProbeLength).sd(), 0.058);
-        let e = s.apply_override("L.sd=-1").unwrap_err();
-        assert!(e.0.contains("sd must not be negative"), "{e}");
-        assert!(s
-            .apply_override("nope.sd=1")
-            .unwrap_err()
-            .0
-            .contains("unknown variable"));
-        assert!(s
-            .apply_override("L.min=1")
-            .unwrap_err()
-            .0
-            .contains("normal variable"));
-        assert!(s
-            .apply_override("L.sd=abc")
-            .unwrap_err()
-            .0
-            .contains("not a number"));
     }
 
     #[test]

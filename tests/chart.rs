@@ -2,7 +2,7 @@
 //! back, one test per validation outcome, atomic writes, reproducibility, --strict and
 //! --compare.
 //!
-//! Regenerate the golden files with `RETRORIG_BLESS=1 cargo test --test chart`.
+//! Regenerate the golden files with `RETRORIG_BLESS=1 cargo test --release --test chart`.
 
 use std::path::{Path, PathBuf};
 

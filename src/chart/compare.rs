@@ -6,8 +6,6 @@
 //! its mass range, an unchanged rig reproduces its statistics exactly, so every change
 //! reported is a change of the inputs, not Monte Carlo noise.
 
-use std::path::Path;
-
 use serde::Deserialize;
 
 use crate::chart::model::{ChangeKind, ChangeLine};
@@ -41,20 +39,23 @@ struct OldExceedance {
     ci95: [f64; 2],
 }
 
-/// Read the previous chart's `validation.json` in `dir`.
-///
-/// # Errors
-/// A one-line message naming the file.
-fn read_old(dir: &Path) -> Result<OldReport, String> {
-    let path = dir.join("validation.json");
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| format!("--compare: could not read {}: {e}", path.display()))?;
-    serde_json::from_str(&text).map_err(|e| {
-        format!(
-            "--compare: {}:{}: not a retrorig validation.json: {e}",
-            path.display(),
-            e.line()
-        )
+/// A previous chart's `validation.json` that cannot be read as one.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}:{line}: not a retrorig validation.json: {message}")]
+pub struct NotAChart {
+    /// The file as the caller names it.
+    pub file: String,
+    /// 1-based line of the problem.
+    pub line: usize,
+    /// serde's description of it.
+    pub message: String,
+}
+
+fn read_old(text: &str, file: &str) -> Result<OldReport, NotAChart> {
+    serde_json::from_str(text).map_err(|e| NotAChart {
+        file: file.to_string(),
+        line: e.line(),
+        message: e.to_string(),
     })
 }
 
@@ -77,9 +78,10 @@ fn line(kind: ChangeKind, row: &RiggingRow, detail: String) -> ChangeLine {
 /// Changes of `new` against the chart in `old_dir`, lightest row first.
 ///
 /// # Errors
-/// The old chart cannot be read.
-pub fn compare(new: &Report, old_dir: &Path) -> Result<Vec<ChangeLine>, String> {
-    let old = read_old(old_dir)?;
+/// `old_json`, the previous chart's validation.json (named `old_file` in messages), is
+/// not one.
+pub fn compare(new: &Report, old_json: &str, old_file: &str) -> Result<Vec<ChangeLine>, NotAChart> {
+    let old = read_old(old_json, old_file)?;
     let mut out = Vec::new();
     for r in &new.rows {
         let Some(o) = old.rows.iter().find(|o| same_range(&o.row, &r.row)) else {

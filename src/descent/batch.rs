@@ -171,11 +171,15 @@ mod tests {
     fn spread_cases(chunks: u64, mut visit: impl FnMut(&Case, &Conditions, &Landing)) {
         let mut wide = Scenario::embedded();
         for v in crate::sampling::Var::ALL {
-            wide.apply_override(&format!("{}.sd_scale=3", v.key()))
-                .unwrap();
+            wide.apply(&crate::overrides::Override {
+                var: v,
+                field: crate::overrides::Field::SdScale,
+                value: 3.0,
+            })
+            .unwrap();
         }
         let mut late = wide.clone();
-        late.apply_override("tr.mean=0.2").unwrap();
+        late.apply(&"tr.mean=0.2".parse().unwrap()).unwrap();
         let mut buf = LhsBuffer::default();
         let mut out = LandingBatch::default();
         for (s, form) in [

@@ -279,7 +279,7 @@ impl Report for CurveStudy {
                     .filter(|(_, pt)| pt.vi.tail_width_pp(self.limits.tail()) > p)
                     .map(|(c, pt)| {
                         format!(
-                            "{} at {}: precision {p} pp not reached at the --max-cases cap ({} cases, interval {:.3} pp wide)",
+                            "{} at {}: precision {p} pp not reached at the case cap ({} cases, interval {:.3} pp wide)",
                             c.label,
                             num(pt.x, self.x_decimals),
                             pt.vi.cases,

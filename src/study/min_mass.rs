@@ -12,6 +12,7 @@
 use super::curves::{Curve, CurvePoint, CurveStudy};
 use super::{vi_point, Budget, ViPoint};
 use crate::catalogue::Catalogue;
+use crate::overrides::Override;
 use crate::sampling::Scenario;
 use crate::solver::{solve, RiggingRow};
 use crate::validate::row_scenario;
@@ -68,8 +69,8 @@ pub struct ChartRows<'a> {
     pub catalogue: &'a Catalogue,
     /// The variables the rows start from.
     pub base: &'a Scenario,
-    /// `VAR.FIELD=VALUE` overrides applied to every row's scenario.
-    pub overrides: &'a [String],
+    /// Overrides (`VAR.FIELD=VALUE`) applied to every row's scenario.
+    pub overrides: &'a [Override],
 }
 
 impl ChartRows<'_> {
@@ -79,9 +80,8 @@ impl ChartRows<'_> {
     /// The message of an override that does not apply.
     pub fn scenario(&self, row: &RiggingRow) -> Result<Scenario, String> {
         let mut s = row_scenario(self.base, row, &self.catalogue.system().environment);
-        for o in self.overrides {
-            s.apply_override(o).map_err(|e| e.0)?;
-        }
+        s.apply_all(self.overrides)
+            .map_err(|(o, e)| format!("{o}: {e}"))?;
         Ok(s)
     }
 }
@@ -223,6 +223,7 @@ fn study(description: String, curves: Vec<Curve>, budget: &Budget) -> CurveStudy
 mod tests {
     use super::*;
     use crate::engine::RunPlan;
+    use crate::overrides::OverrideError;
     use crate::sampling::Design;
 
     /// Two fixed rows above every Msm: the report's case and one with a weak primary.
@@ -235,7 +236,12 @@ mod tests {
             }
             let good = Scenario::embedded();
             let mut weak = good.clone();
-            weak.apply_override("Rp/M.mean=6.0").map_err(|e| e.0)?;
+            weak.apply(
+                &"Rp/M.mean=6.0"
+                    .parse()
+                    .map_err(|e: OverrideError| e.to_string())?,
+            )
+            .map_err(|e| e.to_string())?;
             Ok(vec![("good".into(), good), ("weak".into(), weak)])
         }
     }

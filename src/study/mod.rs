@@ -1,5 +1,5 @@
-//! Engineering studies: what drives impact velocity, and what to change in the catalogue
-//! (issue 5). Each study is a pure function of a [`Scenario`] (the report's aggregate
+//! Engineering studies: what drives impact velocity, and what to change in the catalogue.
+//! Each study is a pure function of a [`Scenario`] (the report's aggregate
 //! mode or a chart row's own rig) and a [`Budget`], built on the engine's chunked,
 //! seeded Monte Carlo ([`crate::engine`]); none has its own sampling loop or its own
 //! statistics.
@@ -14,9 +14,8 @@
 //! the curve studies can run until the 95 % interval of P(Vi > 3.5) (the data's tail
 //! limit, [`Limits`]) is narrow enough
 //! ([`Budget::precision_pp`]). Results implement [`Report`]: a heading, one table
-//! (text and CSV), notes, and plot panels; the CLI ([`cli`]) only formats and writes.
+//! (text and CSV), notes, and plot panels; the command line only formats and writes.
 
-pub mod cli;
 pub mod curves;
 pub mod histogram;
 pub mod min_mass;

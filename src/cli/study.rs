@@ -1,31 +1,33 @@
-//! `retrorig study <kind>`: flags parsed and checked here, turned into scenarios and a
-//! [`Budget`], the study run, and its [`Report`] printed as text, JSON or CSV, with the
-//! figure written to `--plot FILE` (PNG or SVG by extension). Only this module touches
-//! stdout and the file system.
+//! `retrorig study <kind>`: flags parsed and checked here, the data set loaded once and
+//! turned into scenarios and a [`Budget`], the study run, and its [`Report`] printed as
+//! text, JSON or CSV, with the figure written to `--plot FILE` (PNG or SVG by extension).
 
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand};
 
-use super::histogram::histogram_study;
-use super::min_mass::{honest_min_mass_study, min_mass_study, row_label, ChartRows, MinMassSystem};
-use super::sensitivity::sensitivity_study;
-use super::temperature::{default_grid, temperature_study};
-use super::vary::{vary_study, Sweep};
-use super::{Budget, Limits, Report};
-use crate::catalogue::Criterion;
-use crate::chart::plots::{render_panels_png, render_panels_svg};
-use crate::cli::{
-    apply_sigmas, find_preset, load_data, parse_mass, parse_temperature, solve_tables, to_json,
-    Failure, McArgs, ScenarioArgs,
+use super::{
+    case_count, find_preset, parse_temperature, preset_scenario, solve_tables, to_json,
+    ChartSource, Failure, McArgs, ScenarioArgs,
 };
-use crate::dataset::Dataset;
-use crate::sampling::Scenario;
-use crate::solver::Tables;
+use retrorig::catalogue::Criterion;
+use retrorig::chart::plots::{render_panels_png, render_panels_svg};
+use retrorig::dataset::Dataset;
+use retrorig::overrides::{OverrideError, SweepSpec};
+use retrorig::sampling::Scenario;
+use retrorig::solver::Tables;
+use retrorig::study::histogram::histogram_study;
+use retrorig::study::min_mass::{
+    honest_min_mass_study, min_mass_study, row_label, ChartRows, MinMassSystem,
+};
+use retrorig::study::sensitivity::sensitivity_study;
+use retrorig::study::temperature::{default_grid, temperature_study};
+use retrorig::study::vary::vary_study;
+use retrorig::study::{Budget, Limits, Report};
 
 /// Engineering studies: what drives impact velocity, and what to change.
 #[derive(Args, Debug)]
-pub struct StudyArgs {
+pub(crate) struct StudyArgs {
     #[command(subcommand)]
     kind: Kind,
 }
@@ -71,9 +73,6 @@ struct Common {
         conflicts_with = "system"
     )]
     row: Vec<usize>,
-    /// System minimum mass of the chart --row numbers, kg (default: the data's minimum).
-    #[arg(long, value_name = "KG", value_parser = parse_mass)]
-    min_mass: Option<f64>,
     /// Ambient temperatures, K (comma-separated, each 150–400; each study has a default).
     #[arg(long, value_delimiter = ',', value_parser = parse_temperature)]
     temperature: Vec<f64>,
@@ -82,8 +81,10 @@ struct Common {
     #[arg(long, value_name = "PP", value_parser = parse_precision)]
     precision: Option<f64>,
     /// Cap on the cases of one run when --precision doubles them.
-    #[arg(long, default_value_t = 1 << 24, value_parser = parse_max_cases)]
+    #[arg(long, default_value_t = 1 << 24, value_parser = case_count())]
     max_cases: u64,
+    #[command(flatten)]
+    source: ChartSource,
     #[command(flatten)]
     mc: McArgs,
     #[command(flatten)]
@@ -102,7 +103,7 @@ struct MinMassArgs {
 #[derive(Args, Debug)]
 struct SensitivityArgs {
     /// Bootstrap resamples for the 95 % intervals of the indices.
-    #[arg(long, default_value_t = 200, value_parser = parse_bootstrap)]
+    #[arg(long, default_value_t = 200, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(10..=10_000))]
     bootstrap: usize,
     #[command(flatten)]
     common: Common,
@@ -112,8 +113,8 @@ struct SensitivityArgs {
 struct VaryArgs {
     /// The sweep: VAR.FIELD=FROM:TO:STEPS, FIELD one of mean, sd, sd_scale, min, max
     /// (as --set), e.g. M.sd_scale=1:1.5:6 or L.sd_scale=1:2:5.
-    #[arg(long, value_name = "VAR.FIELD=FROM:TO:STEPS")]
-    set_range: String,
+    #[arg(long, value_name = "VAR.FIELD=FROM:TO:STEPS", value_parser = parse_sweep)]
+    set_range: SweepSpec,
     #[command(flatten)]
     common: Common,
 }
@@ -121,10 +122,14 @@ struct VaryArgs {
 #[derive(Args, Debug)]
 struct HistogramArgs {
     /// Bins per histogram.
-    #[arg(long, default_value_t = 40, value_parser = parse_bins)]
+    #[arg(long, default_value_t = 40, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(2..=500))]
     bins: usize,
     #[command(flatten)]
     common: Common,
+}
+
+fn parse_sweep(s: &str) -> Result<SweepSpec, String> {
+    s.parse().map_err(|e: OverrideError| e.to_string())
 }
 
 fn parse_precision(s: &str) -> Result<f64, String> {
@@ -136,25 +141,33 @@ fn parse_precision(s: &str) -> Result<f64, String> {
     }
 }
 
-fn whole_in(s: &str, lo: u64, hi: u64, what: &str) -> Result<u64, String> {
-    match s.trim().parse::<u64>() {
-        Ok(n) if (lo..=hi).contains(&n) => Ok(n),
-        _ => Err(format!(
-            "`{s}` is not {what}: a whole number from {lo} to {hi}"
-        )),
+/// What every study starts from: the data set, loaded once, and with `--row` the
+/// chart its rows come from.
+struct Context {
+    data: Dataset,
+    tables: Option<Tables>,
+}
+
+impl Context {
+    fn new(c: &Common) -> Result<Context, Failure> {
+        if c.source.min_mass.is_some() && c.row.is_empty() {
+            return Err(Failure::usage(
+                "--min-mass: picks the chart that --row numbers; give --row N, or --system for presets",
+            ));
+        }
+        let data = c.source.data.load()?;
+        let tables = if c.row.is_empty() {
+            None
+        } else {
+            Some(solve_tables(&data, c.source.min_mass)?)
+        };
+        Ok(Context { data, tables })
     }
-}
 
-fn parse_max_cases(s: &str) -> Result<u64, String> {
-    whole_in(s, 1, u64::from(u32::MAX), "a case count")
-}
-
-fn parse_bootstrap(s: &str) -> Result<usize, String> {
-    whole_in(s, 10, 10_000, "a number of resamples").map(|n| n as usize)
-}
-
-fn parse_bins(s: &str) -> Result<usize, String> {
-    whole_in(s, 2, 500, "a number of bins").map(|n| n as usize)
+    /// The acceptance criteria of the data.
+    fn criteria(&self) -> &[Criterion] {
+        &self.data.catalogue.system().acceptance.criteria
+    }
 }
 
 /// Run one study.
@@ -162,43 +175,49 @@ fn parse_bins(s: &str) -> Result<usize, String> {
 /// # Errors
 /// Exit code 2 with a one-line message naming the flag for bad input; the message of a
 /// file that cannot be written.
-pub fn run(args: StudyArgs) -> Result<(), Failure> {
+pub(crate) fn run(args: StudyArgs) -> Result<(), Failure> {
     match args.kind {
         Kind::Temperature(c) => {
-            let systems = scenarios(&c, false)?;
+            let ctx = Context::new(&c)?;
+            let budget = budget(&c, &ctx, true)?;
+            let study: Vec<(String, Scenario)> = scenarios(&c, &ctx, false)?
+                .into_iter()
+                .map(|s| (s.label, s.scenario))
+                .collect();
             let temps = temperatures(&c, &default_grid());
-            let budget = budget(&c, true)?;
-            let study: Vec<(String, Scenario)> =
-                systems.into_iter().map(|s| (s.label, s.scenario)).collect();
-            let criteria = criteria(&c)?;
             emit(
-                &temperature_study(&study, &temps, &budget).with_criteria(&criteria),
+                &temperature_study(&study, &temps, &budget).with_criteria(ctx.criteria()),
                 &c,
             )
         }
         Kind::MinMass(a) => run_min_mass(a),
         Kind::Sensitivity(a) => {
             let c = &a.common;
-            let scenario = one_system(c, "sensitivity")?;
+            let ctx = Context::new(c)?;
+            let budget = budget(c, &ctx, false)?;
+            let scenario = one_system(c, &ctx, "sensitivity")?;
             let t = one_temperature(c, 233.0, "sensitivity")?;
-            let budget = budget(c, false)?;
             emit(&sensitivity_study(&scenario, t, &budget, a.bootstrap), c)
         }
         Kind::Vary(a) => {
             let c = &a.common;
-            let scenario = one_system(c, "vary")?;
-            let sweep = Sweep::parse(&a.set_range, &scenario).map_err(|e| Failure::usage(e.0))?;
+            let ctx = Context::new(c)?;
+            let budget = budget(c, &ctx, true)?;
+            let scenario = one_system(c, &ctx, "vary")?;
+            let sweep = &a.set_range;
+            let sweep_failure =
+                |e: OverrideError| Failure::usage(format!("--set-range {}: {e}", sweep.name()));
+            sweep.check(&scenario).map_err(sweep_failure)?;
             let temps = temperatures(c, &[233.0, 311.0]);
-            let budget = budget(c, true)?;
-            let study =
-                vary_study(&scenario, &sweep, &temps, &budget).map_err(|e| Failure::usage(e.0))?;
-            emit(&study.with_criteria(&criteria(c)?), c)
+            let study = vary_study(&scenario, sweep, &temps, &budget).map_err(sweep_failure)?;
+            emit(&study.with_criteria(ctx.criteria()), c)
         }
         Kind::Histogram(a) => {
             let c = &a.common;
-            let scenario = one_system(c, "histogram")?;
+            let ctx = Context::new(c)?;
+            let budget = budget(c, &ctx, false)?;
+            let scenario = one_system(c, &ctx, "histogram")?;
             let t = one_temperature(c, 288.0, "histogram")?;
-            let budget = budget(c, false)?;
             emit(&histogram_study(&scenario, t, &budget, a.bins), c)
         }
     }
@@ -206,28 +225,25 @@ pub fn run(args: StudyArgs) -> Result<(), Failure> {
 
 fn run_min_mass(a: MinMassArgs) -> Result<(), Failure> {
     let c = &a.common;
-    let temps = temperatures(c, &[233.0, 260.0, 288.0, 311.0]);
-    let budget = budget(c, true)?;
     if !c.row.is_empty() {
         return Err(Failure::usage(
             "--row: `study min-mass` runs systems or, with --honest, every chart row",
         ));
     }
-    let systems = scenarios(c, true)?;
+    let ctx = Context::new(c)?;
+    let budget = budget(c, &ctx, true)?;
+    let temps = temperatures(c, &[233.0, 260.0, 288.0, 311.0]);
+    let systems = scenarios(c, &ctx, true)?;
     if a.honest {
-        let data = load_data(c.scenario.data.as_deref())?;
         let rows = ChartRows {
-            catalogue: &data.catalogue,
-            base: &data.scenario,
+            catalogue: &ctx.data.catalogue,
+            base: &ctx.data.scenario,
             overrides: &c.scenario.set,
         };
         let msm: Vec<f64> = systems.iter().map(|s| s.min_mass_kg).collect();
         let study = honest_min_mass_study(&rows, &msm, &temps, &budget)
             .map_err(|m| Failure::usage(format!("--honest: {m}")))?;
-        return emit(
-            &study.with_criteria(&data.catalogue.system().acceptance.criteria),
-            c,
-        );
+        return emit(&study.with_criteria(ctx.criteria()), c);
     }
     let systems: Vec<MinMassSystem> = systems
         .into_iter()
@@ -238,13 +254,7 @@ fn run_min_mass(a: MinMassArgs) -> Result<(), Failure> {
         })
         .collect();
     let study = min_mass_study(&systems, &temps, &budget);
-    emit(&study.with_criteria(&criteria(c)?), c)
-}
-
-/// The acceptance criteria of the data.
-fn criteria(c: &Common) -> Result<Vec<Criterion>, Failure> {
-    let data = load_data(c.scenario.data.as_deref())?;
-    Ok(data.catalogue.system().acceptance.criteria.clone())
+    emit(&study.with_criteria(ctx.criteria()), c)
 }
 
 /// A scenario to study: an aggregate preset or a chart row.
@@ -257,22 +267,15 @@ struct Subject {
 /// The scenarios asked for: the chart row of `--row`, or each `--system` (default the
 /// first preset, or every preset when `all`), each with the preset's σ of the thrust
 /// ratios and then every `--set` (so an override wins over the preset).
-fn scenarios(c: &Common, all: bool) -> Result<Vec<Subject>, Failure> {
-    let data = load_data(c.scenario.data.as_deref())?;
-    if c.min_mass.is_some() && c.row.is_empty() {
-        return Err(Failure::usage(
-            "--min-mass: picks the chart that --row numbers; give --row N, or --system for presets",
-        ));
-    }
-    if !c.row.is_empty() {
-        let tables = solve_tables(&data, c.min_mass)?;
+fn scenarios(c: &Common, ctx: &Context, all: bool) -> Result<Vec<Subject>, Failure> {
+    if let Some(tables) = &ctx.tables {
         return c
             .row
             .iter()
-            .map(|&n| row_subject(c, &data, &tables, n))
+            .map(|&n| row_subject(c, &ctx.data, tables, n))
             .collect();
     }
-    let presets = &data.catalogue.system().aggregate_presets;
+    let presets = &ctx.data.catalogue.system().aggregate_presets;
     let names: Vec<String> = match (c.system.is_empty(), all) {
         (false, _) => c.system.clone(),
         (true, true) => presets.iter().map(|p| p.name.clone()).collect(),
@@ -286,24 +289,14 @@ fn scenarios(c: &Common, all: bool) -> Result<Vec<Subject>, Failure> {
     names
         .iter()
         .map(|name| {
-            let p = find_preset(&data, name)?;
-            let mut s = data.scenario.clone();
-            apply_sigmas(&mut s, p.primary_sigma_g, p.sustainer_sigma_g);
-            overrides(&mut s, &c.scenario.set)?;
+            let p = find_preset(&ctx.data, name)?;
             Ok(Subject {
                 label: format!("system {}", p.name),
                 min_mass_kg: p.min_mass_kg,
-                scenario: s,
+                scenario: preset_scenario(&ctx.data, p, &c.scenario)?,
             })
         })
         .collect()
-}
-
-fn overrides(s: &mut Scenario, set: &[String]) -> Result<(), Failure> {
-    for o in set {
-        s.apply_override(o).map_err(|e| Failure::usage(e.0))?;
-    }
-    Ok(())
 }
 
 fn row_subject(c: &Common, data: &Dataset, tables: &Tables, n: usize) -> Result<Subject, Failure> {
@@ -323,11 +316,13 @@ fn row_subject(c: &Common, data: &Dataset, tables: &Tables, n: usize) -> Result<
     Ok(Subject {
         label: row_label(n - 1, row),
         min_mass_kg: tables.min_mass_kg,
-        scenario: chart.scenario(row).map_err(Failure::usage)?,
+        scenario: chart
+            .scenario(row)
+            .map_err(|m| Failure::usage(format!("--set {m}")))?,
     })
 }
 
-fn one_system(c: &Common, study: &str) -> Result<Scenario, Failure> {
+fn one_system(c: &Common, ctx: &Context, study: &str) -> Result<Scenario, Failure> {
     for (flag, count) in [("--system", c.system.len()), ("--row", c.row.len())] {
         if count > 1 {
             return Err(Failure::usage(format!(
@@ -335,7 +330,7 @@ fn one_system(c: &Common, study: &str) -> Result<Scenario, Failure> {
             )));
         }
     }
-    scenarios(c, false)?
+    scenarios(c, ctx, false)?
         .into_iter()
         .next()
         .map(|s| s.scenario)
@@ -362,21 +357,20 @@ fn one_temperature(c: &Common, default: f64, study: &str) -> Result<f64, Failure
 }
 
 /// The budget from the flags; `--precision` only where `precise` studies use it.
-fn budget(c: &Common, precise: bool) -> Result<Budget, Failure> {
+fn budget(c: &Common, ctx: &Context, precise: bool) -> Result<Budget, Failure> {
     if c.precision.is_some() && !precise {
         return Err(Failure::usage(
             "--precision: applies to the temperature, min-mass and vary studies; raise --cases here",
         ));
     }
     plot_format(c)?;
-    let plan = c.mc.plan();
-    let data = load_data(c.scenario.data.as_deref())?;
+    let plan = c.mc.plan(100_000);
     Ok(Budget {
         plan,
         precision_pp: c.precision,
         max_cases: c.max_cases.max(plan.cases),
         slope_form: c.scenario.eq14.into(),
-        limits: Limits::from_acceptance(&data.catalogue.system().acceptance),
+        limits: Limits::from_acceptance(&ctx.data.catalogue.system().acceptance),
     })
 }
 

@@ -1,0 +1,227 @@
+//! `retrorig chart`: solve the tables, validate every row with its own rig, write the
+//! chart files (PDF, CSV, validation.json, and with `--compare` the change list), and
+//! summarise what does not pass.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+
+use super::{case_count, ChartSource, Failure, McArgs};
+use retrorig::chart::compare::compare;
+use retrorig::chart::export::{
+    export_all, ChangesCsv, CsvChart, Exporter, JsonValidation, PdfChart,
+};
+use retrorig::chart::layout::Layout;
+use retrorig::chart::model::{ChangeLine, Summary};
+use retrorig::chart::report::{provenance, Report};
+use retrorig::descent::SlopeForm;
+use retrorig::validate::{validate_rows, Plan, Verdict};
+
+#[derive(Args, Debug)]
+pub(crate) struct ChartArgs {
+    #[command(flatten)]
+    source: ChartSource,
+    /// Templates directory (chart-layout.json, notes.md) instead of the embedded ones.
+    #[arg(long, value_name = "DIR")]
+    templates: Option<PathBuf>,
+    /// Output directory.
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    out: PathBuf,
+    #[command(flatten)]
+    mc: McArgs,
+    /// Cap on the cases per row and temperature when an interval straddles a limit
+    /// (default 16 × --cases).
+    #[arg(long, value_name = "N", value_parser = case_count())]
+    max_cases: Option<u64>,
+    /// Compare with the chart previously written in OLD_DIR (its validation.json).
+    #[arg(long, value_name = "OLD_DIR")]
+    compare: Option<PathBuf>,
+    /// Exit with code 1 (after writing everything) if any row fails or is undecided.
+    #[arg(long)]
+    strict: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Cases per row and temperature when `--cases` is not given.
+pub(crate) const DEFAULT_ROW_CASES: u64 = 20_000;
+
+/// The templates of `--templates`, or the embedded ones.
+pub(crate) fn load_layout(dir: Option<&std::path::Path>) -> Result<Layout, Failure> {
+    match dir {
+        None => Layout::embedded(),
+        Some(dir) => Layout::load_dir(dir),
+    }
+    .map_err(|e| Failure::usage(e.to_string()))
+}
+
+/// The validation plan of `mc` and `--max-cases` over the data's envelope temperatures.
+pub(crate) fn validation_plan(mc: &McArgs, max_cases: Option<u64>, temperatures_k: &[f64]) -> Plan {
+    let run = mc.plan(DEFAULT_ROW_CASES);
+    Plan {
+        cases: run.cases,
+        max_cases: max_cases
+            .unwrap_or(run.cases.saturating_mul(16))
+            .max(run.cases),
+        seed: run.seed,
+        design: run.design,
+        temperatures_k: temperatures_k.to_vec(),
+        slope_form: SlopeForm::Corrected,
+    }
+}
+
+/// One rayon pool of `threads` workers for the whole command.
+pub(crate) fn pool(threads: usize) -> Result<rayon::ThreadPool, Failure> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Failure::usage(format!("--threads {threads}: {e}")))
+}
+
+/// A progress bar on stderr, hidden with `--quiet` or when stderr is not a terminal.
+pub(crate) fn progress_bar(total: u64, quiet: bool, what: &str) -> indicatif::ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(total);
+    let template = format!("{what} {{bar:40}} {{pos}}/{{len}}  {{elapsed_precise}}");
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&template) {
+        bar.set_style(style);
+    }
+    bar
+}
+
+pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
+    let started = Instant::now();
+    let (data, tables) = a.source.load()?;
+    let layout = load_layout(a.templates.as_deref())?;
+    let system = data.catalogue.system();
+    for c in tables.out_of_band() {
+        eprintln!(
+            "warning: parachute class {}–{} kg ({} × {} m) leaves the descent-velocity band: {:.2}–{:.2} m/s",
+            c.from_kg, c.to_kg, c.rig.count, c.rig.diameter_m, c.v0_from_mps, c.v0_to_mps
+        );
+    }
+    let plan = validation_plan(&a.mc, a.max_cases, &system.environment.temperatures_k);
+    let rows = &tables.rigging_rows;
+    let bar = progress_bar(
+        (rows.len() * plan.temperatures_k.len()) as u64,
+        a.quiet,
+        "validating row-temperatures",
+    );
+    let tick = || bar.inc(1);
+    let results = pool(a.mc.threads())?.install(|| {
+        validate_rows(
+            &data.scenario,
+            rows,
+            &system.environment,
+            &system.acceptance,
+            &plan,
+            &tick,
+        )
+    });
+    bar.finish_and_clear();
+
+    let prov = provenance(plan.seed, plan.cases, &data.sources, &layout.template_files);
+    let report = Report::new(
+        &tables,
+        results,
+        system.acceptance.clone(),
+        system.environment.clone(),
+        prov,
+    );
+    let changes = match &a.compare {
+        Some(dir) => {
+            let path = dir.join("validation.json");
+            let text = std::fs::read_to_string(&path).map_err(|e| {
+                Failure::usage(format!("--compare: could not read {}: {e}", path.display()))
+            })?;
+            let changes = compare(&report, &text, &path.display().to_string())
+                .map_err(|e| Failure::usage(format!("--compare: {e}")))?;
+            Some(changes)
+        }
+        None => None,
+    };
+    let (written, s) = write_chart(&a.out, &report, &layout, changes.as_deref())?;
+    print_summary(&report, changes.as_deref(), &written);
+    eprintln!(
+        "rows {}, passed {}, failed {}, undecided {} — {:.1} s",
+        s.rows,
+        s.passed,
+        s.failed,
+        s.undecided,
+        started.elapsed().as_secs_f64()
+    );
+    strict_gate(a.strict, s.failed, s.undecided)
+}
+
+/// `--strict`: exit 1 (after everything is written) when a row fails or is undecided.
+pub(crate) fn strict_gate(strict: bool, failed: usize, undecided: usize) -> Result<(), Failure> {
+    if strict && (failed > 0 || undecided > 0) {
+        return Err(Failure {
+            code: 1,
+            message: format!("--strict: {failed} rows failed, {undecided} undecided"),
+        });
+    }
+    Ok(())
+}
+
+/// Render the chart files (PDF, CSV, validation.json, and the change list when there is
+/// one) and write them into `out`; the files written and the rows by verdict.
+pub(crate) fn write_chart(
+    out: &std::path::Path,
+    report: &Report,
+    layout: &Layout,
+    changes: Option<&[ChangeLine]>,
+) -> Result<(Vec<PathBuf>, Summary), Failure> {
+    let doc = report.to_doc(changes.map(<[ChangeLine]>::to_vec));
+    let pdf = PdfChart { layout };
+    let changes_csv = changes.map(|c| ChangesCsv { changes: c });
+    let mut exporters: Vec<&dyn Exporter> = vec![&pdf, &CsvChart, &JsonValidation];
+    if let Some(c) = &changes_csv {
+        exporters.push(c);
+    }
+    let written =
+        export_all(out, report, &doc, &exporters).map_err(|e| Failure::usage(e.to_string()))?;
+    Ok((written, doc.summary()))
+}
+
+fn print_summary(report: &Report, changes: Option<&[ChangeLine]>, written: &[PathBuf]) {
+    for p in written {
+        println!("wrote {}", p.display());
+    }
+    let not_passing: Vec<_> = report
+        .rows
+        .iter()
+        .filter(|r| r.verdict != Verdict::Pass)
+        .collect();
+    if !not_passing.is_empty() {
+        println!("\nRows that do not pass ({}):", not_passing.len());
+        for r in not_passing {
+            println!(
+                "  {:>6}–{:<6} kg  {}",
+                r.row.from_kg,
+                r.row.to_kg,
+                r.verdict.label()
+            );
+            for why in &r.reasons {
+                println!("      {why}");
+            }
+        }
+    }
+    if let Some(c) = changes {
+        println!("\nChanges against the previous chart ({}):", c.len());
+        for l in c {
+            println!(
+                "  {:>6}–{:<6} kg  {}: {}",
+                l.from_kg,
+                l.to_kg,
+                l.kind.label(),
+                l.detail
+            );
+        }
+    }
+}

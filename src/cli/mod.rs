@@ -1,0 +1,371 @@
+//! The command line: clap's flags, checked and turned into the library's plans, run, and
+//! the results printed. The library never sees clap; this module (part of the binary)
+//! is the only code that touches stdout, stderr and the clock, and, with the chart and
+//! design writers, the file system.
+//!
+//! One file per subcommand, each turning its arguments into a plan (the data set loaded
+//! once, the run plan, the outputs) and then running it. The flag groups every command
+//! shares ([`DataArgs`], [`McArgs`], [`ScenarioArgs`]) are declared here once and
+//! flattened. Exit codes: 0 ok, 1 a validation gate failed (`--strict`), 2 bad input or
+//! usage.
+
+mod bench;
+mod case;
+mod chart;
+mod lookup;
+mod simulate;
+mod study;
+mod tables;
+mod tune;
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use serde::Serialize;
+
+use retrorig::calibrate::DesignCondition;
+use retrorig::catalogue::Preset;
+use retrorig::dataset::Dataset;
+use retrorig::descent::SlopeForm;
+use retrorig::engine::{default_threads, RunPlan};
+use retrorig::overrides::{Override, OverrideError};
+use retrorig::sampling::{Design, Scenario};
+use retrorig::solver::{solve, Tables};
+
+/// A failure to report: one line on stderr and an exit code.
+#[derive(Debug)]
+pub struct Failure {
+    pub code: i32,
+    pub message: String,
+}
+
+impl Failure {
+    /// Bad input or usage (exit code 2).
+    pub fn usage(message: impl Into<String>) -> Failure {
+        Failure {
+            code: 2,
+            message: message.into(),
+        }
+    }
+}
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "retrorig",
+    version,
+    about = "Validated rigging charts for the retrorocket soft landing of airdropped cargo",
+    after_help = "Exit codes: 0 ok, 1 a validation gate failed (--strict), 2 bad input or usage."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Monte Carlo of the report's aggregate mode: impact-velocity statistics per temperature.
+    Simulate(simulate::SimulateArgs),
+    /// One deterministic landing: the nine dependent variables and the regime.
+    Case(case::CaseArgs),
+    /// Calibrate probe length, primary burn time, delay and sustainer burn time (the report's four criteria).
+    Tune(tune::TuneArgs),
+    /// Measure the Monte Carlo throughput (sampling, model and statistics).
+    Bench(bench::BenchArgs),
+    /// Solve the mass-class tables (parachutes, primary and sustainer packs) and the rigging rows.
+    Tables(tables::TablesArgs),
+    /// The rig for one load: `lookup 6600 lb`, `lookup 2994 kg`.
+    Lookup(lookup::LookupArgs),
+    /// Validate every rigging row by Monte Carlo and write the chart (PDF, CSV, JSON).
+    Chart(chart::ChartArgs),
+    /// Engineering studies: what drives impact velocity, and what to change.
+    Study(study::StudyArgs),
+}
+
+/// Parse the arguments and run; `Err` carries the message and exit code.
+pub fn run(args: impl IntoIterator<Item = std::ffi::OsString>) -> Result<(), Failure> {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                print!("{e}");
+                return Ok(());
+            }
+            return Err(Failure::usage(clap_error_line(&e.to_string())));
+        }
+    };
+    match cli.command {
+        Command::Simulate(a) => simulate::run(a),
+        Command::Case(a) => case::run(a),
+        Command::Tune(a) => tune::run(a),
+        Command::Bench(a) => bench::run(a),
+        Command::Tables(a) => tables::run(a),
+        Command::Lookup(a) => lookup::run(a),
+        Command::Chart(a) => chart::run(a),
+        Command::Study(a) => study::run(a),
+    }
+}
+
+/// clap's error as one line: its first line names the flag and the reason; where that
+/// line ends in a colon (a list of missing arguments follows), the list is joined on.
+fn clap_error_line(text: &str) -> String {
+    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+    let first = lines.next().unwrap_or("error: bad arguments");
+    let first = first.trim_start_matches("error: ");
+    if let Some(head) = first.strip_suffix(':') {
+        let items: Vec<&str> = lines.take_while(|l| !l.starts_with("Usage:")).collect();
+        if !items.is_empty() {
+            return format!("{head}: {}", items.join(", "));
+        }
+    }
+    first.to_string()
+}
+
+/// Where the data come from: one flag, every command.
+#[derive(Args, Debug, Clone)]
+pub(crate) struct DataArgs {
+    /// Data directory (parachutes.csv, primary-motors.csv, sustainer-motors.csv,
+    /// system.json, optional variables.json) instead of the embedded report system.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) data: Option<PathBuf>,
+}
+
+impl DataArgs {
+    /// The data set, loaded once per command.
+    pub(crate) fn load(&self) -> Result<Dataset, Failure> {
+        Dataset::load(self.data.as_deref()).map_err(|e| Failure::usage(e.to_string()))
+    }
+}
+
+/// The chart a command works on: the data and the system minimum mass it is solved from.
+#[derive(Args, Debug, Clone)]
+pub(crate) struct ChartSource {
+    #[command(flatten)]
+    pub(crate) data: DataArgs,
+    /// System minimum mass Msm, kg: the tables are solved from it (default: the data's minimum).
+    #[arg(long, value_name = "KG", value_parser = parse_mass)]
+    pub(crate) min_mass: Option<f64>,
+}
+
+impl ChartSource {
+    /// The data set and its tables solved from `--min-mass`.
+    pub(crate) fn load(&self) -> Result<(Dataset, Tables), Failure> {
+        let data = self.data.load()?;
+        let tables = solve_tables(&data, self.min_mass)?;
+        Ok((data, tables))
+    }
+}
+
+/// Solve the data's tables from `min_mass` (default: the data's minimum).
+pub(crate) fn solve_tables(data: &Dataset, min_mass: Option<f64>) -> Result<Tables, Failure> {
+    let m = min_mass.unwrap_or(data.catalogue.system().min_mass_kg);
+    solve(&data.catalogue, m).map_err(|e| Failure::usage(format!("--min-mass {m}: {e}")))
+}
+
+/// Options shared by every Monte Carlo command.
+#[derive(Args, Debug, Clone)]
+pub(crate) struct McArgs {
+    /// Landing cases per temperature (default 100,000; for chart rows 20,000 per row
+    /// and temperature).
+    #[arg(long, value_name = "N", value_parser = case_count(), allow_negative_numbers = true)]
+    pub(crate) cases: Option<u64>,
+    /// Master seed: the same seed gives the same output whatever the thread count.
+    #[arg(long, default_value_t = 1, value_name = "S")]
+    pub(crate) seed: u64,
+    /// Sampling design.
+    #[arg(long, value_enum, default_value_t = Sampling::Random)]
+    pub(crate) sampling: Sampling,
+    /// Worker threads (default: all cores). Does not change the results.
+    #[arg(long, value_name = "N", value_parser = thread_count(), allow_negative_numbers = true)]
+    pub(crate) threads: Option<usize>,
+}
+
+impl McArgs {
+    /// The run plan, with `default_cases` where `--cases` is not given.
+    pub(crate) fn plan(&self, default_cases: u64) -> RunPlan {
+        RunPlan {
+            cases: self.cases.unwrap_or(default_cases),
+            seed: self.seed,
+            design: self.sampling.into(),
+            threads: self.threads(),
+        }
+    }
+
+    /// `--threads`, or every core.
+    pub(crate) fn threads(&self) -> usize {
+        self.threads.unwrap_or_else(default_threads)
+    }
+}
+
+/// Options that modify the data's variables and the model.
+#[derive(Args, Debug, Clone)]
+pub(crate) struct ScenarioArgs {
+    /// Override one distribution: VAR.FIELD=VALUE, FIELD one of mean, sd, sd_scale
+    /// (normal) or min, max, mean, sd_scale (uniform); VAR a key or symbol (M, L, tr, Rp/M…).
+    #[arg(long = "set", value_name = "VAR.FIELD=VALUE", value_parser = parse_override)]
+    pub(crate) set: Vec<Override>,
+    /// Slope term of the sustainer equation: the corrected closing speed or the printed eq. 14.
+    #[arg(long, value_enum, default_value_t = Eq14::Corrected)]
+    pub(crate) eq14: Eq14,
+}
+
+impl ScenarioArgs {
+    /// Apply the `--set` overrides to `s`, in order.
+    pub(crate) fn apply(&self, s: &mut Scenario) -> Result<(), Failure> {
+        s.apply_all(&self.set).map_err(|(o, e)| set_failure(&o, &e))
+    }
+}
+
+/// The one-line report of an override that does not apply.
+pub(crate) fn set_failure(o: &Override, e: &OverrideError) -> Failure {
+    Failure::usage(format!("--set {o}: {e}"))
+}
+
+fn parse_override(s: &str) -> Result<Override, String> {
+    s.parse().map_err(|e: OverrideError| e.to_string())
+}
+
+/// The sampling designs (mirrors [`Design`]).
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Sampling {
+    /// Independent random draws.
+    Random,
+    /// Latin hypercube, stratified within each chunk of cases.
+    Lhs,
+}
+
+impl From<Sampling> for Design {
+    fn from(s: Sampling) -> Design {
+        match s {
+            Sampling::Random => Design::Random,
+            Sampling::Lhs => Design::Lhs,
+        }
+    }
+}
+
+/// The slope term of eq. 14 (mirrors [`SlopeForm`]).
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Eq14 {
+    Corrected,
+    Printed,
+}
+
+impl From<Eq14> for SlopeForm {
+    fn from(e: Eq14) -> SlopeForm {
+        match e {
+            Eq14::Corrected => SlopeForm::Corrected,
+            Eq14::Printed => SlopeForm::Printed,
+        }
+    }
+}
+
+/// The report's design conditions (mirrors [`DesignCondition`]).
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Condition {
+    /// Fastest descent, least thrust, probe tipped, fastest upslope travel.
+    #[value(name = "1")]
+    One,
+    /// Slowest descent, most thrust, probe square to the ground, travelling downslope.
+    #[value(name = "2")]
+    Two,
+}
+
+impl From<Condition> for DesignCondition {
+    fn from(c: Condition) -> DesignCondition {
+        match c {
+            Condition::One => DesignCondition::One,
+            Condition::Two => DesignCondition::Two,
+        }
+    }
+}
+
+/// A case count: a whole number from 1 to 2³² − 1.
+pub(crate) fn case_count() -> clap::builder::RangedU64ValueParser<u64> {
+    clap::value_parser!(u64).range(1..=u64::from(u32::MAX))
+}
+
+/// A thread count: a whole number from 1 to 1024.
+pub(crate) fn thread_count() -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024)
+}
+
+pub(crate) fn parse_temperature(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(t) if (150.0..=400.0).contains(&t) => Ok(t),
+        Ok(t) => Err(format!("{t} K is outside 150–400 K")),
+        Err(_) => Err(format!("`{s}` is not a temperature in kelvin (150–400)")),
+    }
+}
+
+pub(crate) fn parse_mass(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(m) if m.is_finite() && m > 0.0 => Ok(m),
+        _ => Err(format!(
+            "`{s}` is not a mass: a positive number of kilograms"
+        )),
+    }
+}
+
+/// The aggregate preset called `name` in the data.
+pub(crate) fn find_preset<'a>(data: &'a Dataset, name: &str) -> Result<&'a Preset, Failure> {
+    let presets = &data.catalogue.system().aggregate_presets;
+    presets
+        .iter()
+        .find(|p| p.name.eq_ignore_ascii_case(name.trim()))
+        .ok_or_else(|| {
+            let names: Vec<&str> = presets.iter().map(|p| p.name.as_str()).collect();
+            Failure::usage(format!(
+                "--system {name}: unknown system; one of {}",
+                names.join(", ")
+            ))
+        })
+}
+
+/// The data's variables as preset `p` runs them (its σ of the thrust ratios), then the
+/// `--set` overrides, so an override wins over the preset.
+pub(crate) fn preset_scenario(
+    data: &Dataset,
+    p: &Preset,
+    args: &ScenarioArgs,
+) -> Result<Scenario, Failure> {
+    let mut s = data.scenario.clone();
+    s.set_thrust_ratio_sigmas(p.primary_sigma_g, p.sustainer_sigma_g);
+    args.apply(&mut s)?;
+    Ok(s)
+}
+
+pub(crate) fn to_json<T: Serialize>(v: &T) -> Result<String, Failure> {
+    serde_json::to_string_pretty(v).map_err(|e| Failure {
+        code: 2,
+        message: format!("could not write JSON: {e}"),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_list_of_missing_arguments_stays_on_the_line() {
+        let text = "error: the following required arguments were not provided:\n  --set-range <VAR.FIELD=FROM:TO:STEPS>\n\nUsage: retrorig study vary --set-range <VAR.FIELD=FROM:TO:STEPS>\n\nFor more information, try '--help'.\n";
+        assert_eq!(
+            clap_error_line(text),
+            "the following required arguments were not provided: --set-range <VAR.FIELD=FROM:TO:STEPS>"
+        );
+        assert_eq!(
+            clap_error_line("error: unexpected argument '--bogus' found\n\nUsage: x\n"),
+            "unexpected argument '--bogus' found"
+        );
+    }
+
+    #[test]
+    fn every_subcommand_parses_its_help() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
+    }
+}

@@ -1,0 +1,227 @@
+//! `retrorig simulate`: the report's aggregate Monte Carlo — one scenario (a preset's σ
+//! of the thrust ratios, or the σ of the rocket tables above `--min-mass`), its
+//! impact-velocity statistics at each temperature, as a table or JSON.
+
+use std::fmt::Write as _;
+
+use clap::Args;
+use serde::Serialize;
+
+use super::{
+    find_preset, parse_temperature, preset_scenario, solve_tables, to_json, ChartSource, Failure,
+    McArgs, ScenarioArgs,
+};
+use retrorig::descent::{Conditions, SlopeForm};
+use retrorig::engine::{simulate, RunPlan, RunSummary};
+use retrorig::sampling::{Design, Scenario, Var};
+
+#[derive(Args, Debug)]
+pub(crate) struct SimulateArgs {
+    /// One of the data's aggregate presets: the report's systems I–VI (their σ of Rp/M and
+    /// Rs/M). With --min-mass instead, σ comes from the rocket tables above that mass.
+    #[arg(long, conflicts_with = "min_mass")]
+    system: Option<String>,
+    /// Ambient temperatures, K (comma-separated, each 150–400).
+    #[arg(long, value_delimiter = ',', default_values_t = [233.0, 260.0, 288.0, 311.0], value_parser = parse_temperature)]
+    temperature: Vec<f64>,
+    /// Exceedance limits for impact velocity, m/s (comma-separated).
+    #[arg(long, value_delimiter = ',', default_values_t = [3.0, 3.5], value_parser = parse_limit)]
+    limits: Vec<f64>,
+    /// Also print the report's frequency table (every 0.2 %) of impact velocity.
+    #[arg(long)]
+    frequency_table: bool,
+    /// Print JSON instead of the table.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    source: ChartSource,
+    #[command(flatten)]
+    mc: McArgs,
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+}
+
+fn parse_limit(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!(
+            "`{s}` is not a velocity limit: a number of m/s ≥ 0"
+        )),
+    }
+}
+
+/// What the command runs: the scenario, its name, the temperatures and the plan.
+struct Plan {
+    system: Option<String>,
+    min_mass_kg: f64,
+    scenario: Scenario,
+    run: RunPlan,
+    slope_form: SlopeForm,
+}
+
+impl Plan {
+    fn new(a: &SimulateArgs) -> Result<Plan, Failure> {
+        let data = a.source.data.load()?;
+        let (system, min_mass_kg, scenario) = match (&a.system, a.source.min_mass) {
+            (_, Some(m)) => {
+                let t = solve_tables(&data, Some(m))?;
+                let r = t.thrust_ratio_summary;
+                let mut s = data.scenario.clone();
+                s.set_thrust_ratio_sigmas(r.primary.sigma_g, r.sustainer.sigma_g);
+                a.scenario.apply(&mut s)?;
+                (None, m, s)
+            }
+            (name, None) => {
+                let p = find_preset(&data, name.as_deref().unwrap_or("I"))?;
+                let s = preset_scenario(&data, p, &a.scenario)?;
+                (Some(p.name.clone()), p.min_mass_kg, s)
+            }
+        };
+        Ok(Plan {
+            system,
+            min_mass_kg,
+            scenario,
+            run: a.mc.plan(100_000),
+            slope_form: a.scenario.eq14.into(),
+        })
+    }
+}
+
+#[derive(Serialize)]
+struct SimulateOutput {
+    mode: &'static str,
+    system: Option<String>,
+    min_mass_kg: f64,
+    cases: u64,
+    seed: u64,
+    sampling: Design,
+    eq14: &'static str,
+    primary_tmr_sigma_g: f64,
+    sustainer_tmr_sigma_g: f64,
+    runs: Vec<RunSummary>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    frequency_tables: Option<Vec<Vec<(f64, f64)>>>,
+}
+
+pub(crate) fn run(a: SimulateArgs) -> Result<(), Failure> {
+    let plan = Plan::new(&a)?;
+    let scenario = &plan.scenario;
+    let mut runs = Vec::new();
+    let mut tables = Vec::new();
+    for &t in &a.temperature {
+        let cond = Conditions::new(t, &scenario.temperature_model, plan.slope_form);
+        let r = simulate(scenario, &cond, &plan.run, &a.limits);
+        if a.frequency_table {
+            tables.push(retrorig::stats::frequency_table(&r.vi));
+        }
+        runs.push(r.summary(t));
+    }
+    let out = SimulateOutput {
+        mode: "aggregate",
+        system: plan.system,
+        min_mass_kg: plan.min_mass_kg,
+        cases: plan.run.cases,
+        seed: plan.run.seed,
+        sampling: plan.run.design,
+        eq14: if plan.slope_form == SlopeForm::Printed {
+            "printed"
+        } else {
+            "corrected"
+        },
+        primary_tmr_sigma_g: scenario.dist(Var::PrimaryThrust).sd(),
+        sustainer_tmr_sigma_g: scenario.dist(Var::SustainerThrust).sd(),
+        runs,
+        frequency_tables: a.frequency_table.then_some(tables),
+    };
+    if a.json {
+        println!("{}", to_json(&out)?);
+    } else {
+        print!("{}", simulate_text(&out));
+    }
+    Ok(())
+}
+
+fn simulate_text(o: &SimulateOutput) -> String {
+    let mut s = String::new();
+    let sys = o
+        .system
+        .as_ref()
+        .map_or_else(|| "tables-derived σ".to_string(), |n| format!("system {n}"));
+    let _ = writeln!(
+        s,
+        "Aggregate Monte Carlo, {sys} (min mass {} kg): {} cases per temperature, seed {}, {} sampling, eq. 14 {}",
+        o.min_mass_kg,
+        o.cases,
+        o.seed,
+        if o.sampling == Design::Lhs { "Latin hypercube" } else { "random" },
+        o.eq14
+    );
+    let _ = writeln!(
+        s,
+        "σ Rp/M {:.3} G, σ Rs/M {:.3} G. Impact velocity Vi in m/s; P(Vi > limit) with 95 % Wilson interval.\n",
+        o.primary_tmr_sigma_g, o.sustainer_tmr_sigma_g
+    );
+    let _ = write!(
+        s,
+        "{:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}",
+        "T K", "mean", "std", "min", "p2.5", "p50", "p97.5", "p99", "max", "skew", "kurt"
+    );
+    for e in o
+        .runs
+        .first()
+        .map(|r| r.exceedance.as_slice())
+        .unwrap_or(&[])
+    {
+        let _ = write!(s, "  {:>22}", format!("P(Vi>{})", e.limit_mps));
+    }
+    let _ = writeln!(s, "  {:>9} {:>8}", "below gnd", "ti p99 s");
+    for r in &o.runs {
+        let d = &r.impact_velocity_mps;
+        let _ = write!(
+            s,
+            "{:>6.0} {:>6.3} {:>6.3} {:>6.3} {:>6.3} {:>6.3} {:>6.3} {:>6.3} {:>6.3} {:>6.2} {:>6.2}",
+            r.temperature_k, d.mean, d.std, d.min, d.p2_5, d.p50, d.p97_5, d.p99, d.max, d.skewness, d.kurtosis
+        );
+        for e in &r.exceedance {
+            let _ = write!(
+                s,
+                "  {:>6.2}% [{:>5.2},{:>5.2}]%",
+                100.0 * e.fraction,
+                100.0 * e.ci95[0],
+                100.0 * e.ci95[1]
+            );
+        }
+        let _ = writeln!(
+            s,
+            "  {:>8.3}% {:>8.3}",
+            100.0 * r.burnout_below_ground_fraction,
+            r.time_to_impact_s.p99
+        );
+    }
+    let _ = writeln!(s, "\nRegimes (cases ending in each):");
+    for r in &o.runs {
+        let g = &r.regimes;
+        let _ = writeln!(
+            s,
+            "{:>6.0} K  sustainer {}  delay {}  primary burn {}  after sustainer burnout {}  before ignition {}  (climbing at burnout {:.2}%)",
+            r.temperature_k, g.sustainer, g.delay, g.primary_burn, g.after_sustainer_burnout, g.before_ignition, 100.0 * r.climbing_fraction
+        );
+    }
+    if let Some(tables) = &o.frequency_tables {
+        for (r, t) in o.runs.iter().zip(tables) {
+            let _ = writeln!(
+                s,
+                "\nFrequency table of Vi at {} K (percent: m/s)",
+                r.temperature_k
+            );
+            for row in t.chunks(5) {
+                let line: Vec<String> = row
+                    .iter()
+                    .map(|(p, v)| format!("{p:5.1}%: {v:7.4}"))
+                    .collect();
+                let _ = writeln!(s, "{}", line.join("   "));
+            }
+        }
+    }
+    s
+}
