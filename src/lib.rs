@@ -13,6 +13,7 @@ pub mod calibrate;
 pub mod catalogue;
 pub mod chart;
 pub mod dataset;
+pub mod decide;
 pub mod descent;
 pub mod engine;
 pub mod fastmath;
