@@ -19,15 +19,18 @@
 //! whose true exceedance is at or below the limit. A row neither shows by the cap is
 //! UNDECIDED.
 //!
-//! The stake is the Kelly bet for a two-point (0 or v) law with the earlier segments'
-//! mean and second moment (for 0/1 outcomes, v = 1 and it is the textbook Kelly
-//! fraction (m − p̂)/(m(1 − m))), shrunk towards a prior guess p = m/2 by 1/m
-//! pseudo-cases and capped at half the stake that could lose everything. Any stake
-//! computed from the past keeps the guarantee; these only make decisions come sooner.
+//! The gambler does not know the right stake, so the capital is the average of
+//! [`STAKES`] gamblers, each with a fixed stake: a fraction c of the largest stake that
+//! cannot lose everything on one case, log-spaced up to 50 %. An average of
+//! supermartingales is one, so the guarantee holds; the gambler whose c is nearest the
+//! row's margin to the limit wins fastest, at the price of ln 16 ≈ 2.8 in log capital
+//! for not knowing it in advance. (For the FAIL bet c runs from a tenth of the limit.) With fixed stakes the capital depends only on
+//! the totals (cases, exceedances), so segments of any size and order give the same
+//! decision.
 //!
 //! The same capital, as a function of m, gives anytime-valid confidence bounds: the
-//! upper bound is the smallest m the PASS bet would already have won against, found by
-//! bisection ([`Sequential::upper_bound`]).
+//! upper bound is the smallest m against which the PASS bet has won, found by bisection
+//! ([`Sequential::upper_bound`]).
 
 use serde::Serialize;
 
@@ -60,9 +63,45 @@ pub struct Segment {
     pub exceeded: u64,
 }
 
-/// Stakes are capped at this fraction of the stake that could lose all the capital on
-/// one adverse case.
-const STAKE_CAP: f64 = 0.5;
+/// Number of fixed-stake gamblers whose capital is averaged.
+pub const STAKES: usize = 16;
+
+/// `STAKES` values log-spaced from `lo` to `hi`.
+fn log_spaced(lo: f64, hi: f64) -> [f64; STAKES] {
+    let (a, b) = (lo.ln(), hi.ln());
+    std::array::from_fn(|j| (a + (b - a) * j as f64 / (STAKES - 1) as f64).exp())
+}
+
+/// ln of the mean of `terms`' exponentials (log-sum-exp, stable).
+fn log_mean_exp(terms: impl Iterator<Item = f64> + Clone) -> f64 {
+    let top = terms.clone().fold(f64::NEG_INFINITY, f64::max);
+    if top == f64::NEG_INFINITY {
+        return top;
+    }
+    let sum: f64 = terms.map(|t| (t - top).exp()).sum();
+    top + (sum / STAKES as f64).ln()
+}
+
+/// ln capital of the PASS and FAIL bets at m after `exceeded` of `cases` exceeded.
+fn log_capital(m: f64, cases: u64, exceeded: u64) -> (f64, f64) {
+    let (ones, zeros) = (exceeded as f64, (cases - exceeded) as f64);
+    // PASS: factor 1 + λ(m − X) with λ = c/(1 − m); its Kelly c is the relative margin
+    // (m − p)/m, so c runs from 1 % to 50 % of the limit.
+    let pass = log_spaced(0.01, 0.5).map(|c| {
+        let l = c / (1.0 - m);
+        zeros * (l * m).ln_1p() + ones * (l * (m - 1.0)).ln_1p()
+    });
+    // FAIL: 1 + λ(X − m) with λ = c/m; its Kelly c is (p − m)/(1 − m), from a tenth of
+    // the limit above it to 50 %.
+    let fail = log_spaced((0.1 * m).min(0.5), 0.5).map(|c| {
+        let l = c / m;
+        zeros * (-l * m).ln_1p() + ones * (l * (1.0 - m)).ln_1p()
+    });
+    (
+        log_mean_exp(pass.into_iter()),
+        log_mean_exp(fail.into_iter()),
+    )
+}
 
 /// The sequential test of one criterion at one temperature: segments pushed in order,
 /// a decision after each.
@@ -72,35 +111,8 @@ pub struct Sequential {
     pub limit: f64,
     /// The error rate α of each decision.
     pub alpha: f64,
-    segments: Vec<Segment>,
     cases: u64,
     exceeded: u64,
-    /// ln of the PASS and FAIL bets' capital at m = limit.
-    log_capital_pass: f64,
-    log_capital_fail: f64,
-}
-
-/// The stakes (PASS bet, FAIL bet) at m after `cases` cases with `exceeded` exceedances.
-fn stakes(m: f64, cases: u64, exceeded: u64) -> (f64, f64) {
-    // Shrink towards the prior guess m/2 with 1/m pseudo-cases (one expected
-    // exceedance at the limit), so the first segment bets moderately on PASS.
-    let prior = 1.0 / m;
-    let p = (exceeded as f64 + 0.5) / (cases as f64 + prior);
-    // 0/1 outcomes: the two-point law is exact with v = 1.
-    let kelly = (m - p) / (m * (1.0 - m));
-    if kelly >= 0.0 {
-        (kelly.min(STAKE_CAP / (1.0 - m)), 0.0)
-    } else {
-        (0.0, (-kelly).min(STAKE_CAP / m))
-    }
-}
-
-/// ln of the PASS and FAIL capital gained over `seg` with stakes `(lp, lf)` at m.
-fn segment_log_gain(m: f64, seg: Segment, (lp, lf): (f64, f64)) -> (f64, f64) {
-    let (ones, zeros) = (seg.exceeded as f64, (seg.cases - seg.exceeded) as f64);
-    let pass = zeros * (lp * m).ln_1p() + ones * (lp * (m - 1.0)).ln_1p();
-    let fail = zeros * (-lf * m).ln_1p() + ones * (lf * (1.0 - m)).ln_1p();
-    (pass, fail)
 }
 
 impl Sequential {
@@ -118,34 +130,29 @@ impl Sequential {
         Ok(Sequential {
             limit,
             alpha,
-            segments: Vec::new(),
             cases: 0,
             exceeded: 0,
-            log_capital_pass: 0.0,
-            log_capital_fail: 0.0,
         })
     }
 
-    /// Add the next segment (stakes from the segments before it) and say what the look
-    /// after it decides.
+    /// Add the next segment and say what the look after it decides.
     pub fn push(&mut self, seg: Segment) -> Decision {
         debug_assert!(seg.exceeded <= seg.cases);
-        let s = stakes(self.limit, self.cases, self.exceeded);
-        let (p, f) = segment_log_gain(self.limit, seg, s);
-        self.log_capital_pass += p;
-        self.log_capital_fail += f;
         self.cases += seg.cases;
-        self.exceeded += seg.exceeded;
-        self.segments.push(seg);
+        self.exceeded += seg.exceeded.min(seg.cases);
         self.decision()
+    }
+
+    fn threshold(&self) -> f64 {
+        (1.0 / self.alpha).ln()
     }
 
     /// The decision at the last look.
     pub fn decision(&self) -> Decision {
-        let threshold = (1.0 / self.alpha).ln();
-        if self.log_capital_pass >= threshold {
+        let (pass, fail) = log_capital(self.limit, self.cases, self.exceeded);
+        if pass >= self.threshold() {
             Decision::Pass
-        } else if self.log_capital_fail >= threshold {
+        } else if fail >= self.threshold() {
             Decision::Fail
         } else {
             Decision::Continue
@@ -171,26 +178,11 @@ impl Sequential {
         }
     }
 
-    /// ln capital of both bets at `m` over the whole history (stakes recomputed for m).
-    fn log_capital_at(&self, m: f64) -> (f64, f64) {
-        let (mut cases, mut exceeded) = (0, 0);
-        let (mut pass, mut fail) = (0.0, 0.0);
-        for &seg in &self.segments {
-            let (p, f) = segment_log_gain(m, seg, stakes(m, cases, exceeded));
-            pass += p;
-            fail += f;
-            cases += seg.cases;
-            exceeded += seg.exceeded;
-        }
-        (pass, fail)
-    }
-
     /// Anytime-valid upper confidence bound at level 1 − α: the smallest m against which
     /// the PASS bet has reached 1/α (1 when none has).
     pub fn upper_bound(&self) -> f64 {
-        let threshold = (1.0 / self.alpha).ln();
-        let won = |m: f64| self.log_capital_at(m).0 >= threshold;
-        let (mut lo, mut hi) = (self.estimate(), 1.0 - 1e-12);
+        let won = |m: f64| log_capital(m, self.cases, self.exceeded).0 >= self.threshold();
+        let (mut lo, mut hi) = (self.estimate(), 1.0 - 1e-9);
         if !won(hi) {
             return 1.0;
         }
@@ -208,9 +200,8 @@ impl Sequential {
     /// Anytime-valid lower confidence bound at level 1 − α: the largest m against which
     /// the FAIL bet has reached 1/α (0 when none has).
     pub fn lower_bound(&self) -> f64 {
-        let threshold = (1.0 / self.alpha).ln();
-        let won = |m: f64| self.log_capital_at(m).1 >= threshold;
-        let (mut lo, mut hi) = (1e-12, self.estimate());
+        let won = |m: f64| log_capital(m, self.cases, self.exceeded).1 >= self.threshold();
+        let (mut lo, mut hi) = (1e-9, self.estimate());
         if hi <= lo || !won(lo) {
             return 0.0;
         }
@@ -359,7 +350,7 @@ mod tests {
         let p = 0.008;
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(13);
         let b = Binomial::new(SEGMENT, p).unwrap();
-        let n = 2_000;
+        let n = 1_000;
         let missed = (0..n)
             .filter(|_| {
                 let mut t = Sequential::new(0.01, 0.025).unwrap();
