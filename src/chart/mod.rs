@@ -7,6 +7,7 @@
 
 pub mod compare;
 pub mod export;
+pub mod held;
 pub mod layout;
 pub mod model;
 pub mod pdf;
