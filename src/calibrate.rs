@@ -1,5 +1,5 @@
 //! Calibration of the four design constants (report, section Statistical Analysis;
-//! SPEC §4), the report's two design conditions, and quantiles of any dependent
+//! docs/model.md §3), the report's two design conditions, and quantiles of any dependent
 //! variable over a run.
 //!
 //! Every search uses the same seed at every trial value (common random numbers), so
@@ -150,7 +150,7 @@ pub struct Envelope {
     pub hot_k: f64,
 }
 
-/// Run the four calibrations of SPEC §4 in the report's order — L, tpn (then L again,
+/// Run the four calibrations of docs/model.md §3 in the report's order — L, tpn (then L again,
 /// since H2 depends on the burn time), td, tsn — starting from `scenario`'s means.
 /// Returns the calibrations and the tuned scenario.
 pub fn tune(

@@ -186,7 +186,7 @@ fn table4_counts_sizes_boundaries_and_band() {
 
 #[test]
 fn table4_erratum_five_canopies() {
-    // SPEC erratum 5: 5 × 6.5 m at its heavy end is ≈ 16.5 m/s, not the printed 17.0.
+    // Erratum 5 (docs/model.md): 5 × 6.5 m at its heavy end is ≈ 16.5 m/s, not the printed 17.0.
     let t = tables();
     let c = t
         .parachute_classes

@@ -1,5 +1,5 @@
 //! The one-body descent model: regions I–IV of the report (eqs. 1–15, Appendix B) with
-//! the errata of SPEC §7 applied, and every regime the report left open resolved.
+//! the errata of docs/model.md §6 applied, and every regime the report left open resolved.
 //!
 //! Sign convention: velocities positive downward, heights above local ground. The load
 //! moves upslope at `Vh`, so the ground rises under it at `w = Vh·tan α` and the closing
@@ -62,7 +62,7 @@ pub struct Case {
 /// How the sustainer equation (report eq. 14) treats the slope term.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SlopeForm {
-    /// Closing speed `V3 + w`, consistent with eqs. 2, 6 and 12 (SPEC erratum 3).
+    /// Closing speed `V3 + w`, consistent with eqs. 2, 6 and 12 (erratum 3 in docs/model.md).
     #[default]
     Corrected,
     /// The printed eq. 14, `(−V3 + Vh·tan α)`: closing speed `V3 − w`. For comparison only.
