@@ -6,10 +6,11 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
+use crate::chart::build::provenance;
 use crate::chart::compare::compare;
 use crate::chart::export::{export_all, ChangesCsv, CsvChart, Exporter, JsonValidation, PdfChart};
 use crate::chart::layout::Layout;
-use crate::chart::report::{provenance, Report};
+use crate::chart::model::Chart;
 use crate::cli::{load_data, solve_tables, Failure};
 use crate::descent::SlopeForm;
 use crate::sampling::Design;
@@ -95,29 +96,26 @@ pub fn run(o: ChartOptions) -> Result<(), Failure> {
     bar.finish_and_clear();
 
     let prov = provenance(o.seed, o.cases, &data.sources, &layout.template_files);
-    let report = Report::new(
+    let mut chart = Chart::new(
         &tables,
         results,
         system.acceptance.clone(),
         system.environment.clone(),
         prov,
     );
-    let changes = match &o.compare {
-        Some(dir) => Some(compare(&report, dir).map_err(Failure::usage)?),
-        None => None,
-    };
-    let doc = report.to_doc(changes.clone());
+    if let Some(dir) = &o.compare {
+        chart.changes = Some(compare(&chart, dir).map_err(Failure::usage)?);
+    }
     let pdf = PdfChart { layout: &layout };
-    let changes_csv = changes.as_deref().map(|c| ChangesCsv { changes: c });
     let mut exporters: Vec<&dyn Exporter> = vec![&pdf, &CsvChart, &JsonValidation];
-    if let Some(c) = &changes_csv {
-        exporters.push(c);
+    if chart.changes.is_some() {
+        exporters.push(&ChangesCsv);
     }
     let written =
-        export_all(&o.out, &report, &doc, &exporters).map_err(|e| Failure::usage(e.to_string()))?;
+        export_all(&o.out, &chart, &exporters).map_err(|e| Failure::usage(e.to_string()))?;
 
-    print_summary(&report, changes.as_deref(), &written);
-    let s = doc.summary();
+    print_summary(&chart, chart.changes.as_deref(), &written);
+    let s = chart.summary();
     eprintln!(
         "rows {}, passed {}, failed {}, undecided {} — {:.1} s",
         s.rows,
@@ -139,14 +137,15 @@ pub fn run(o: ChartOptions) -> Result<(), Failure> {
 }
 
 fn print_summary(
-    report: &Report,
+    chart: &Chart,
     changes: Option<&[crate::chart::model::ChangeLine]>,
     written: &[PathBuf],
 ) {
     for p in written {
         println!("wrote {}", p.display());
     }
-    let not_passing: Vec<_> = report
+    let not_passing: Vec<_> = chart
+        .validation
         .rows
         .iter()
         .filter(|r| r.verdict != Verdict::Pass)

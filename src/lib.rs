@@ -5,6 +5,8 @@
 //! of its common path); the Monte Carlo engine is [`rng`], [`sampling`], [`stats`] and
 //! [`engine`]; [`calibrate`] tunes the design constants.
 //! [`lookup`] answers the rigger's question from the solved chart.
+//! [`wording`] says every number and rig a person reads, one way everywhere; [`table`]
+//! lays text tables out; [`plot`] draws the figures the chart and the studies share.
 
 pub mod atmosphere;
 pub mod calibrate;
@@ -18,10 +20,13 @@ pub mod engine;
 pub mod fastmath;
 pub mod jsonlines;
 pub mod lookup;
+pub mod plot;
 pub mod rng;
 pub mod sampling;
 pub mod solver;
 pub mod stats;
 pub mod study;
+pub mod table;
 pub mod units;
 pub mod validate;
+pub mod wording;

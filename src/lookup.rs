@@ -5,14 +5,18 @@
 //! required), [`find_row`] finds the rigging row (a weight on a boundary belongs to
 //! the heavier row — the field manuals' rule: take the larger equipment) and
 //! [`describe`] says the rig in words. [`lookup`] does all three and attaches the
-//! chart's range, in kg and lb, to every error.
+//! chart's range, in kg and lb, to every error. Masses and ranges are stated as the
+//! chart states them ([`crate::wording`]): the row's pounds are the whole-pound
+//! weights it holds.
 
 use std::fmt;
 
 use serde::Serialize;
 
-use crate::solver::{fmt_kg, fmt_kn, fmt_motors, fmt_parachutes, RiggingRow, Tables};
+use crate::solver::{PackRig, RiggingRow, Tables};
+use crate::table::{Column, Table};
 use crate::units::{kg_to_lb, lb_to_kg};
+use crate::wording::{self, MassRange};
 
 /// The unit a weight was given in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -46,15 +50,7 @@ pub struct ChartRange {
 
 impl fmt::Display for ChartRange {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        // Pounds rounded inwards, so every whole-pound weight shown is in the chart.
-        write!(
-            f,
-            "{}–{} kg ({:.0}–{:.0} lb)",
-            fmt_kg(self.min_kg),
-            fmt_kg(self.max_kg),
-            kg_to_lb(self.min_kg).ceil(),
-            kg_to_lb(self.max_kg).floor()
-        )
+        write!(f, "{}", MassRange::chart(self.min_kg, self.max_kg))
     }
 }
 
@@ -88,17 +84,13 @@ pub enum LookupError {
     #[error("unknown unit {0:?}: use `kg` or `lb`")]
     UnknownUnit(String),
     /// The weight is outside the chart.
-    #[error("{} kg ({:.1} lb) is outside the chart, which covers {range}", fmt_kg(round1(*mass_kg)), kg_to_lb(*mass_kg))]
+    #[error("{} ({}) is outside the chart, which covers {range}", wording::kg(*mass_kg), wording::lb(kg_to_lb(*mass_kg)))]
     OutOfChart {
         /// The weight, kg.
         mass_kg: f64,
         /// The chart's range.
         range: ChartRange,
     },
-}
-
-fn round1(x: f64) -> f64 {
-    (x * 10.0).round() / 10.0
 }
 
 /// A [`LookupError`] with the chart's range, as the CLI prints it.
@@ -238,31 +230,44 @@ pub fn lookup<'a>(t: &'a Tables, input: &str) -> Result<(Weight, &'a RiggingRow)
 
 /// The rig of `row` for a load of `kg`, in words a rigger reads at a glance.
 pub fn describe(row: &RiggingRow, kg: f64) -> String {
-    // Pounds to 0.1 lb, like the load itself, so the two never seem to disagree.
-    let (from_lb, to_lb) = (kg_to_lb(row.from_kg), kg_to_lb(row.to_kg));
-    let pack = |p: &crate::solver::PackRig| {
-        format!("{:<22} ({} kN in all)", fmt_motors(p), fmt_kn(p.thrust_kn))
-    };
+    let mut rig =
+        Table::with_columns(vec![Column::left(""), Column::left(""), Column::left("")]).indented(2);
+    let in_all = |p: &PackRig| format!("({} in all)", wording::kn(p.thrust_kn));
+    let chutes = &row.parachutes;
+    rig.push(vec![
+        "Parachutes:".into(),
+        chutes.words(),
+        format!(
+            "({}, drag area {:.1} m²)",
+            chutes.canopy, chutes.drag_area_m2
+        ),
+    ]);
+    rig.push(vec![
+        "Primary:".into(),
+        row.primary.words(),
+        in_all(&row.primary),
+    ]);
+    rig.push(vec![
+        "Sustainer:".into(),
+        row.sustainer.words(),
+        in_all(&row.sustainer),
+    ]);
+    rig.push(vec![
+        "Probe:".into(),
+        format!("{} m", wording::quantity(row.probe_length_m, 3)),
+        String::new(),
+    ]);
+    rig.push(vec![
+        "Delay:".into(),
+        format!("{} s", wording::quantity(row.delay_s, 3)),
+        String::new(),
+    ]);
     format!(
-        "Load {} kg ({:.1} lb): rig for {}–{} kg ({:.1}–{:.1} lb)\n\
-         \x20 Parachutes: {:<22} ({}, drag area {:.1} m²)\n\
-         \x20 Primary:    {}\n\
-         \x20 Sustainer:  {}\n\
-         \x20 Probe:      {} m\n\
-         \x20 Delay:      {} s\n",
-        fmt_kg(round1(kg)),
-        kg_to_lb(kg),
-        fmt_kg(row.from_kg),
-        fmt_kg(row.to_kg),
-        from_lb,
-        to_lb,
-        fmt_parachutes(&row.parachutes),
-        row.parachutes.canopy,
-        row.parachutes.drag_area_m2,
-        pack(&row.primary),
-        pack(&row.sustainer),
-        row.probe_length_m,
-        row.delay_s
+        "Load {} ({}): rig for {}\n{}",
+        wording::kg(kg),
+        wording::lb(kg_to_lb(kg)),
+        row.mass_range(),
+        rig.text()
     )
 }
 
@@ -342,13 +347,13 @@ mod tests {
         for input in ["899 kg", "25001 kg", "60000 lb"] {
             let msg = lookup(&t, input).expect_err(input).to_string();
             assert!(
-                msg.contains("900–25000 kg") && msg.contains("1985–55115 lb"),
+                msg.contains("900–25,000 kg") && msg.contains("1,985–55,115 lb"),
                 "{msg}"
             );
         }
         let msg = lookup(&t, "heavy").expect_err("not a number").to_string();
         assert!(
-            msg.contains("900–25000 kg") && msg.contains(" lb)"),
+            msg.contains("900–25,000 kg") && msg.contains(" lb)"),
             "{msg}"
         );
     }
@@ -362,5 +367,25 @@ mod tests {
         assert!(text.contains("4 × 9.8 m"), "{text}");
         assert!(text.contains("3.42 m") && text.contains("0.15 s"), "{text}");
         assert!(text.contains(" lb)"), "{text}");
+    }
+
+    #[test]
+    fn the_row_is_stated_in_the_chart_s_whole_pounds() {
+        // The chart prints a row's pounds as the whole-pound weights it holds; lookup
+        // says the same, so a rigger who reads both never sees two ranges.
+        let t = tables();
+        let (w, row) = lookup(&t, "6600 lb").expect("in the chart");
+        let (from_lb, to_lb) = row.lb_range();
+        let text = describe(row, w.kg);
+        let first = text.lines().next().expect("a first line");
+        assert!(
+            first.starts_with("Load 2,993.7 kg (6,600 lb): rig for "),
+            "{first}"
+        );
+        assert!(
+            first.ends_with(&format!("kg ({} lb)", wording::span(from_lb, to_lb))),
+            "{first}"
+        );
+        assert!((from_lb..to_lb).contains(&6600.0));
     }
 }

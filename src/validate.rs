@@ -23,6 +23,7 @@ use crate::descent::{Conditions, SlopeForm};
 use crate::engine::{simulate, RunPlan, RunSummary};
 use crate::sampling::{Design, Dist, Scenario, Thrust, Var};
 use crate::solver::RiggingRow;
+use crate::wording::{percent, percent_interval, percent_number};
 
 /// The outcome of validating one rigging row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -281,10 +282,6 @@ fn validate_at(
     }
 }
 
-fn pct(x: f64) -> String {
-    format!("{:.2} %", 100.0 * x)
-}
-
 /// Combine a row's temperature results into its verdict, reasons and notes. Reasons
 /// name each failing criterion, where and by how much; notes (not criteria) are
 /// gathered into one line per kind with the temperatures they hold at.
@@ -296,20 +293,18 @@ fn conclude(row: &RiggingRow, temps: Vec<TemperatureResult>) -> RowResult {
         let k = t.summary.temperature_k;
         for j in &t.judgements {
             let what = format!(
-                "P(Vi > {} m/s) = {} [{}, {}] at {k} K ({} cases)",
+                "P(Vi > {} m/s) = {} at {k} K ({} cases)",
                 j.limit_mps,
-                pct(j.fraction),
-                pct(j.ci95[0]),
-                pct(j.ci95[1]),
+                percent_interval(j.fraction, j.ci95),
                 t.summary.cases
             );
             match j.verdict {
                 Verdict::Fail => {
                     verdict = Verdict::Fail;
                     reasons.push(format!(
-                        "{what}: over the {} limit by {:.2} points (upper bound)",
-                        pct(j.max_fraction),
-                        100.0 * (j.ci95[1] - j.max_fraction)
+                        "{what}: over the {} limit by {} points (upper bound)",
+                        percent(j.max_fraction),
+                        percent_number(j.ci95[1] - j.max_fraction, 2)
                     ));
                 }
                 Verdict::Undecided => {
@@ -318,7 +313,7 @@ fn conclude(row: &RiggingRow, temps: Vec<TemperatureResult>) -> RowResult {
                     }
                     reasons.push(format!(
                         "{what}: interval straddles the {} limit at the case cap",
-                        pct(j.max_fraction)
+                        percent(j.max_fraction)
                     ));
                 }
                 Verdict::Pass => {}
@@ -333,7 +328,7 @@ fn conclude(row: &RiggingRow, temps: Vec<TemperatureResult>) -> RowResult {
         if t.summary.burnout_below_ground_fraction > 0.025 {
             low_burnout.push(format!(
                 "{k} K ({})",
-                pct(t.summary.burnout_below_ground_fraction)
+                percent(t.summary.burnout_below_ground_fraction)
             ));
         }
     }

@@ -282,14 +282,13 @@ fn a_bad_catalogue_writes_nothing_and_keeps_the_old_chart() {
 #[test]
 fn a_failed_render_writes_nothing() {
     use retrorig::chart::export::{export_all, CsvChart, ExportError, Exporter};
-    use retrorig::chart::model::ChartDoc;
-    use retrorig::chart::report::Report;
+    use retrorig::chart::model::Chart;
     struct Broken;
     impl Exporter for Broken {
         fn file_name(&self) -> &'static str {
             "broken.bin"
         }
-        fn render(&self, _: &Report, _: &ChartDoc) -> Result<Vec<u8>, ExportError> {
+        fn render(&self, _: &Chart) -> Result<Vec<u8>, ExportError> {
             Err(ExportError::Render {
                 file: "broken.bin".into(),
                 message: "interrupted".into(),
@@ -307,18 +306,17 @@ fn a_failed_render_writes_nothing() {
         &small_plan(500, 500),
         &|| {},
     );
-    let prov = retrorig::chart::report::provenance(1, 500, &data.sources, &[]);
-    let report = Report::new(
+    let prov = retrorig::chart::build::provenance(1, 500, &data.sources, &[]);
+    let chart = Chart::new(
         &tables,
         results,
         sys.acceptance.clone(),
         sys.environment.clone(),
         prov,
     );
-    let doc = report.to_doc(None);
     let tmp = tempfile::tempdir().unwrap();
     std::fs::write(tmp.path().join("rigging-chart.csv"), b"old chart").unwrap();
-    let err = export_all(tmp.path(), &report, &doc, &[&CsvChart, &Broken]).unwrap_err();
+    let err = export_all(tmp.path(), &chart, &[&CsvChart, &Broken]).unwrap_err();
     assert!(err.to_string().contains("broken.bin"));
     assert_eq!(
         std::fs::read(tmp.path().join("rigging-chart.csv")).unwrap(),

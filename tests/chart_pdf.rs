@@ -9,11 +9,17 @@ use std::process::Command;
 
 use retrorig::chart::layout::Layout;
 use retrorig::chart::model::{
-    BandPoint, ChangeKind, ChangeLine, ChartDoc, ChartRow, ExceedanceCriterion, ExceedancePoint,
-    FileHash, Proportion, Provenance, TemperatureBand, Verdict,
+    BandPoint, ChangeKind, ChangeLine, Chart, ChartRow, ExceedanceCriterion, ExceedancePoint,
+    FileHash, Proportion, Provenance, TemperatureBand, Validation, Verdict,
 };
 use retrorig::chart::pdf;
 use retrorig::units::kg_to_lb;
+
+/// A row's bounds in whole pounds, as the chart states them: the whole-pound weights
+/// the row holds (both ends rounded up).
+fn whole_lb(kg: f64) -> f64 {
+    kg_to_lb(kg).ceil()
+}
 
 const ROWS: usize = 70;
 const TEMPERATURES: [f64; 5] = [233.0, 250.0, 260.0, 288.0, 311.0];
@@ -49,19 +55,24 @@ fn row(i: usize) -> ChartRow {
             "upper bound 1.04 % straddles the 1 % limit at 233 K after 160,000 cases (cap)".into(),
         ],
     };
+    let (chutes, big, small) = (3 + i / 20, 1 + i / 12, 2 + i / 25);
     ChartRow {
-        from_lb: kg_to_lb(from_kg),
-        to_lb: kg_to_lb(to_kg),
+        from_lb: whole_lb(from_kg),
+        to_lb: whole_lb(to_kg),
         from_kg,
         to_kg,
-        parachutes: format!("{} × 9.8 m", 3 + i / 20),
+        parachute_count: chutes as u32,
+        parachute_diameter_m: 9.8,
+        parachutes: format!("{chutes} × 9.8 m"),
         // One row has a two-size pack, which wraps onto a second line.
+        primary_thrust_kn: if i == 10 { 250.0 } else { 100.0 * big as f64 },
         primary: if i == 10 {
             "2 × 100 kN + 1 × 50 kN".to_string()
         } else {
-            format!("{} × 100 kN", 1 + i / 12)
+            format!("{big} × 100 kN")
         },
-        sustainer: format!("{} × 4 kN", 2 + i / 25),
+        sustainer_thrust_kn: 4.0 * small as f64,
+        sustainer: format!("{small} × 4 kN"),
         probe_length_m: 1.5 + 0.05 * (i / 10) as f64,
         delay_s: 0.05,
         worst_temperature_k: 233.0,
@@ -73,6 +84,7 @@ fn row(i: usize) -> ChartRow {
         },
         verdict,
         reasons,
+        notes: Vec::new(),
     }
 }
 
@@ -125,9 +137,20 @@ fn exceedance(rows: &[ChartRow]) -> Vec<ExceedancePoint> {
         .collect()
 }
 
-fn sample_doc(layout: &Layout) -> ChartDoc {
+fn sample_doc(layout: &Layout) -> Chart {
     let rows: Vec<ChartRow> = (0..ROWS).map(row).collect();
-    ChartDoc {
+    let system = retrorig::catalogue::Catalogue::embedded().expect("embedded catalogue");
+    Chart {
+        // The PDF reads the chart as printed; the statistics behind it are for
+        // validation.json, so the synthetic chart has none.
+        validation: Validation {
+            criteria: system.system().acceptance.clone(),
+            environment: system.system().environment.clone(),
+            min_mass_kg: 1000.0,
+            max_mass_kg: 1000.0 + 115.0 * ROWS as f64,
+            skipped_levels: Default::default(),
+            rows: Vec::new(),
+        },
         title: "Rigging chart — retrorocket soft landing".into(),
         system_description: "Synthetic test system: G-11 class parachutes, 100 kN and 10 kN primary motors".into(),
         envelope: vec![
@@ -161,16 +184,16 @@ fn sample_doc(layout: &Layout) -> ChartDoc {
         changes: Some(vec![
             ChangeLine {
                 kind: ChangeKind::RigChanged,
-                from_lb: kg_to_lb(2150.0),
-                to_lb: kg_to_lb(2265.0),
+                from_lb: whole_lb(2150.0),
+                to_lb: whole_lb(2265.0),
                 from_kg: 2150.0,
                 to_kg: 2265.0,
                 detail: "primary 2 × 100 kN → 2 × 100 kN + 1 × 10 kN".into(),
             },
             ChangeLine {
                 kind: ChangeKind::ResultChanged,
-                from_lb: kg_to_lb(5600.0),
-                to_lb: kg_to_lb(5715.0),
+                from_lb: whole_lb(5600.0),
+                to_lb: whole_lb(5715.0),
                 from_kg: 5600.0,
                 to_kg: 5715.0,
                 detail: "PASS → FAIL (upper bound 0.84 % → 1.31 %)".into(),
@@ -306,7 +329,7 @@ fn chart_pdf_is_deterministic_and_complete() {
 }
 
 /// Every row appears on one chart line with both units and its verdict.
-fn check_rows(doc: &ChartDoc, pages: &[String], layout: &Layout) {
+fn check_rows(doc: &Chart, pages: &[String], layout: &Layout) {
     let chart_pages = &pages[1..1 + ROWS.div_ceil(layout.rows_per_page)];
     for (p, page) in chart_pages.iter().enumerate() {
         assert!(

@@ -44,7 +44,7 @@ fn bad_input_is_one_line_and_exit_code_2() {
     refused(&["simulate", "--set", "Q.sd=1"], "unknown variable");
     refused(&["simulate", "--bogus"], "--bogus");
     refused(&["case", "--mass-kg", "-3"], "--mass-kg");
-    refused(&["lookup", "6600", "stone"], "900–25000 kg");
+    refused(&["lookup", "6600", "stone"], "900–25,000 kg");
     refused(&["lookup", "-6600", "lb"], "lookup");
     refused(&["lookup", "99999", "kg"], "lb");
     refused(&["tables", "--min-mass", "30000"], "--min-mass");

@@ -10,10 +10,10 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::chart::model::{ChangeKind, ChangeLine};
-use crate::chart::report::{rig_words, Report};
+use crate::chart::model::{ChangeKind, ChangeLine, Chart};
 use crate::solver::RiggingRow;
 use crate::validate::Verdict;
+use crate::wording::percent;
 
 #[derive(Debug, Deserialize)]
 struct OldReport {
@@ -62,6 +62,15 @@ fn same_range(a: &RiggingRow, b: &RiggingRow) -> bool {
     (a.from_kg - b.from_kg).abs() < 0.5 && (a.to_kg - b.to_kg).abs() < 0.5
 }
 
+/// The rig of a row in the chart's words: parachutes, primary, sustainer.
+fn rig_words(row: &RiggingRow) -> [String; 3] {
+    [
+        row.parachutes.words(),
+        row.primary.words(),
+        row.sustainer.words(),
+    ]
+}
+
 fn line(kind: ChangeKind, row: &RiggingRow, detail: String) -> ChangeLine {
     let (from_lb, to_lb) = row.lb_range();
     ChangeLine {
@@ -78,12 +87,13 @@ fn line(kind: ChangeKind, row: &RiggingRow, detail: String) -> ChangeLine {
 ///
 /// # Errors
 /// The old chart cannot be read.
-pub fn compare(new: &Report, old_dir: &Path) -> Result<Vec<ChangeLine>, String> {
+pub fn compare(new: &Chart, old_dir: &Path) -> Result<Vec<ChangeLine>, String> {
     let old = read_old(old_dir)?;
+    let new_rows = &new.validation.rows;
     let mut out = Vec::new();
-    for r in &new.rows {
+    for r in new_rows {
         let Some(o) = old.rows.iter().find(|o| same_range(&o.row, &r.row)) else {
-            let (p, pr, s) = rig_words(&r.row);
+            let [p, pr, s] = rig_words(&r.row);
             out.push(line(
                 ChangeKind::Added,
                 &r.row,
@@ -93,11 +103,11 @@ pub fn compare(new: &Report, old_dir: &Path) -> Result<Vec<ChangeLine>, String> 
         };
         let (a, b) = (rig_words(&o.row), rig_words(&r.row));
         let mut rig = Vec::new();
-        for (what, x, y) in [
-            ("parachutes", &a.0, &b.0),
-            ("primary", &a.1, &b.1),
-            ("sustainer", &a.2, &b.2),
-        ] {
+        for ((what, x), y) in ["parachutes", "primary", "sustainer"]
+            .iter()
+            .zip(&a)
+            .zip(&b)
+        {
             if x != y {
                 rig.push(format!("{what} {x} → {y}"));
             }
@@ -127,7 +137,7 @@ pub fn compare(new: &Report, old_dir: &Path) -> Result<Vec<ChangeLine>, String> 
         }
     }
     for o in &old.rows {
-        if !new.rows.iter().any(|r| same_range(&o.row, &r.row)) {
+        if !new_rows.iter().any(|r| same_range(&o.row, &r.row)) {
             out.push(line(
                 ChangeKind::Removed,
                 &o.row,
@@ -161,11 +171,11 @@ fn exceedance_moves(o: &OldRow, r: &crate::validate::RowResult) -> Vec<String> {
                 || oe.fraction > e.ci95[1];
             if outside {
                 out.push(format!(
-                    "P(Vi > {}) at {} K {:.2} % → {:.2} %",
+                    "P(Vi > {}) at {} K {} → {}",
                     e.limit_mps,
                     t.summary.temperature_k,
-                    100.0 * oe.fraction,
-                    100.0 * e.fraction
+                    percent(oe.fraction),
+                    percent(e.fraction)
                 ));
             }
         }

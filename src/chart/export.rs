@@ -1,15 +1,18 @@
 //! The chart's files, one exporter each behind one small trait, and the atomic write
 //! that puts them on disk (temporary name, then rename: an interrupted run leaves the
-//! previous chart whole and no partial file).
+//! previous chart whole and no partial file). Every exporter reads the one chart
+//! model, [`Chart`], and nothing else.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use crate::catalogue::{Acceptance, Environment};
 use crate::chart::layout::Layout;
-use crate::chart::model::{ChangeLine, ChartDoc};
-use crate::chart::report::{rig_words, Report};
+use crate::chart::model::{Chart, Provenance};
+use crate::solver::SkippedLevels;
+use crate::validate::RowResult;
 
 /// Error producing or writing a chart file.
 #[derive(Debug, thiserror::Error)]
@@ -27,11 +30,11 @@ pub enum ExportError {
 pub trait Exporter {
     /// File name inside the output directory.
     fn file_name(&self) -> &'static str;
-    /// The file's bytes: a pure function of the report and its render model.
+    /// The file's bytes: a pure function of the chart.
     ///
     /// # Errors
     /// [`ExportError::Render`] when the content cannot be produced.
-    fn render(&self, report: &Report, doc: &ChartDoc) -> Result<Vec<u8>, ExportError>;
+    fn render(&self, chart: &Chart) -> Result<Vec<u8>, ExportError>;
 }
 
 fn render_err(file: &str, e: impl std::fmt::Display) -> ExportError {
@@ -70,8 +73,7 @@ pub const CSV_HEADER: [&str; 21] = [
     "notes",
 ];
 
-fn provenance_lines(report: &Report) -> String {
-    let p = &report.provenance;
+fn provenance_lines(p: &Provenance) -> String {
     let mut s = format!(
         "# {}; seed {}; {} cases per row and temperature\n",
         p.tool_version, p.seed, p.cases_per_row_temperature
@@ -87,9 +89,9 @@ impl Exporter for CsvChart {
         "rigging-chart.csv"
     }
 
-    fn render(&self, report: &Report, doc: &ChartDoc) -> Result<Vec<u8>, ExportError> {
-        let mut out = provenance_lines(report).into_bytes();
-        let (limit, _) = report.headline_limit();
+    fn render(&self, chart: &Chart) -> Result<Vec<u8>, ExportError> {
+        let mut out = provenance_lines(&chart.provenance).into_bytes();
+        let limit = chart.exceedance_criterion.limit_mps;
         let e = |x| render_err(self.file_name(), x);
         {
             let mut w = csv::Writer::from_writer(&mut out);
@@ -101,31 +103,30 @@ impl Exporter for CsvChart {
                 *h = h.replacen("worst_p_exceed", &format!("worst_p_vi_gt_{limit}_mps"), 1);
             }
             w.write_record(&header).map_err(e)?;
-            for (r, c) in report.rows.iter().zip(&doc.rows) {
-                let (parachutes, primary, sustainer) = rig_words(&r.row);
+            for c in &chart.rows {
                 let num = |x: f64| format!("{x}");
                 w.write_record([
                     num(c.from_lb),
                     num(c.to_lb),
-                    num(r.row.from_kg),
-                    num(r.row.to_kg),
-                    r.row.parachutes.count.to_string(),
-                    num(r.row.parachutes.diameter_m),
-                    parachutes,
-                    num(r.row.primary.thrust_kn),
-                    primary,
-                    num(r.row.sustainer.thrust_kn),
-                    sustainer,
-                    num(r.row.probe_length_m),
-                    num(r.row.delay_s),
+                    num(c.from_kg),
+                    num(c.to_kg),
+                    c.parachute_count.to_string(),
+                    num(c.parachute_diameter_m),
+                    c.parachutes.clone(),
+                    num(c.primary_thrust_kn),
+                    c.primary.clone(),
+                    num(c.sustainer_thrust_kn),
+                    c.sustainer.clone(),
+                    num(c.probe_length_m),
+                    num(c.delay_s),
                     num(c.worst_temperature_k),
                     format!("{:.4}", c.worst_mean_vi_mps),
                     format!("{:.6}", c.worst_p_exceed.fraction),
                     format!("{:.6}", c.worst_p_exceed.ci95_low),
                     format!("{:.6}", c.worst_p_exceed.ci95_high),
-                    r.verdict.label().to_lowercase(),
-                    r.reasons.join("; "),
-                    r.notes.join("; "),
+                    c.verdict.label().to_lowercase(),
+                    c.reasons.join("; "),
+                    c.notes.join("; "),
                 ])
                 .map_err(e)?;
             }
@@ -144,12 +145,35 @@ impl Exporter for JsonValidation {
         "validation.json"
     }
 
-    fn render(&self, report: &Report, _doc: &ChartDoc) -> Result<Vec<u8>, ExportError> {
-        let mut v =
-            serde_json::to_vec_pretty(report).map_err(|e| render_err(self.file_name(), e))?;
-        v.push(b'\n');
-        Ok(v)
+    fn render(&self, chart: &Chart) -> Result<Vec<u8>, ExportError> {
+        let v = &chart.validation;
+        let file = ValidationFile {
+            criteria: &v.criteria,
+            environment: &v.environment,
+            provenance: &chart.provenance,
+            min_mass_kg: v.min_mass_kg,
+            max_mass_kg: v.max_mass_kg,
+            skipped_levels: &v.skipped_levels,
+            rows: &v.rows,
+        };
+        let mut bytes =
+            serde_json::to_vec_pretty(&file).map_err(|e| render_err(self.file_name(), e))?;
+        bytes.push(b'\n');
+        Ok(bytes)
     }
+}
+
+/// The fields of `validation.json`, in file order: the validation with the provenance
+/// after the envelope.
+#[derive(Serialize)]
+struct ValidationFile<'a> {
+    criteria: &'a Acceptance,
+    environment: &'a Environment,
+    provenance: &'a Provenance,
+    min_mass_kg: f64,
+    max_mass_kg: f64,
+    skipped_levels: &'a SkippedLevels,
+    rows: &'a [RowResult],
 }
 
 /// `rigging-chart.pdf`: the field-handbook pages.
@@ -163,30 +187,28 @@ impl Exporter for PdfChart<'_> {
         "rigging-chart.pdf"
     }
 
-    fn render(&self, _report: &Report, doc: &ChartDoc) -> Result<Vec<u8>, ExportError> {
-        crate::chart::pdf::render(doc, self.layout).map_err(|e| render_err(self.file_name(), e))
+    fn render(&self, chart: &Chart) -> Result<Vec<u8>, ExportError> {
+        crate::chart::pdf::render(chart, self.layout).map_err(|e| render_err(self.file_name(), e))
     }
 }
 
-/// `changes.csv`: what changed against a previous chart.
-pub struct ChangesCsv<'a> {
-    /// The changes found.
-    pub changes: &'a [ChangeLine],
-}
+/// `changes.csv`: what changed against a previous chart ([`Chart::changes`]; a chart
+/// compared with nothing has only the header).
+pub struct ChangesCsv;
 
-impl Exporter for ChangesCsv<'_> {
+impl Exporter for ChangesCsv {
     fn file_name(&self) -> &'static str {
         "changes.csv"
     }
 
-    fn render(&self, report: &Report, _doc: &ChartDoc) -> Result<Vec<u8>, ExportError> {
-        let mut out = provenance_lines(report).into_bytes();
+    fn render(&self, chart: &Chart) -> Result<Vec<u8>, ExportError> {
+        let mut out = provenance_lines(&chart.provenance).into_bytes();
         let e = |x| render_err(self.file_name(), x);
         {
             let mut w = csv::Writer::from_writer(&mut out);
             w.write_record(["kind", "from_kg", "to_kg", "from_lb", "to_lb", "detail"])
                 .map_err(e)?;
-            for c in self.changes {
+            for c in chart.changes.iter().flatten() {
                 w.serialize(ChangeRecord {
                     kind: c.kind.label(),
                     from_kg: c.from_kg,
@@ -247,13 +269,12 @@ pub fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), ExportEr
 /// The first render or write failure.
 pub fn export_all(
     dir: &Path,
-    report: &Report,
-    doc: &ChartDoc,
+    chart: &Chart,
     exporters: &[&dyn Exporter],
 ) -> Result<Vec<PathBuf>, ExportError> {
     let rendered: Vec<(&'static str, Vec<u8>)> = exporters
         .iter()
-        .map(|x| x.render(report, doc).map(|b| (x.file_name(), b)))
+        .map(|x| x.render(chart).map(|b| (x.file_name(), b)))
         .collect::<Result<_, _>>()?;
     std::fs::create_dir_all(dir).map_err(|source| ExportError::Io {
         path: dir.to_path_buf(),

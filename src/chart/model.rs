@@ -1,19 +1,23 @@
-//! The render model: plain data that a chart renderer draws.
+//! The chart model: one value, [`Chart`], that every exporter reads — the PDF pages,
+//! the chart CSV and `validation.json` ([`crate::chart::export`]) — and nothing else.
 //!
-//! Validation fills a [`ChartDoc`]; the PDF, plot (and later CSV/JSON) renderers read
-//! it and nothing else. Every number is already decided here: renderers format, they
-//! never compute or judge. Masses are given in both units so no renderer converts, and
-//! text such as a parachute cluster ("4 × 9.8 m") arrives ready to print.
-//!
-//! All types are `serde` Serialize + Deserialize, so a model can be written as JSON,
-//! stored as a golden file and rendered again later.
+//! [`Chart::new`] (in [`crate::chart::build`]) makes it from the solved tables and
+//! their validation. Every number is already decided here: exporters format, they
+//! never compute or judge. Masses are given in both units so no exporter converts, and
+//! text such as a parachute cluster ("4 × 9.8 m") arrives ready to print, in the words
+//! of [`crate::wording`]. [`Chart::validation`] keeps the statistics of every row as
+//! `validation.json` records them; the rest is the chart as printed.
 
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-/// Everything one rigging-chart document shows.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ChartDoc {
+use crate::catalogue::{Acceptance, Environment};
+use crate::solver::SkippedLevels;
+use crate::validate::RowResult;
+
+/// Everything the chart's files say.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Chart {
     /// Document title, e.g. "Rigging chart — retrorocket soft landing".
     pub title: String,
     /// One line naming the system (aircraft, platform, parachute and motor family).
@@ -35,10 +39,31 @@ pub struct ChartDoc {
     pub exceedance: Vec<ExceedancePoint>,
     /// What changed against a previous chart; `None` when no comparison was asked for.
     pub changes: Option<Vec<ChangeLine>>,
+    /// The validation the rows come from, with every row's statistics.
+    pub validation: Validation,
 }
 
-impl ChartDoc {
-    /// Counts of rows by verdict, derived from [`ChartDoc::rows`] so it cannot disagree.
+/// The validation behind a chart, as `validation.json` records it (with the chart's
+/// provenance): the criteria, the envelope, the mass range and every row with its
+/// statistics per temperature.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Validation {
+    /// The acceptance criteria the rows were judged on.
+    pub criteria: Acceptance,
+    /// The envelope they were validated over.
+    pub environment: Environment,
+    /// Lightest load of the chart, kg.
+    pub min_mass_kg: f64,
+    /// Heaviest load of the chart, kg.
+    pub max_mass_kg: f64,
+    /// Levels of the schedule no motor combination realises, kN.
+    pub skipped_levels: SkippedLevels,
+    /// The validated rows, lightest first (the same rows as [`Chart::rows`]).
+    pub rows: Vec<RowResult>,
+}
+
+impl Chart {
+    /// Counts of rows by verdict, derived from [`Chart::rows`] so it cannot disagree.
     pub fn summary(&self) -> Summary {
         let count = |v: Verdict| self.rows.iter().filter(|r| r.verdict == v).count();
         Summary {
@@ -120,18 +145,26 @@ pub use crate::validate::Verdict;
 /// One line of the rigging chart: a mass range and the rig for it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChartRow {
-    /// Lightest rigged weight of the row, lb.
+    /// Lightest rigged weight of the row, whole lb ([`crate::wording::MassRange::row`]).
     pub from_lb: f64,
-    /// Heaviest rigged weight of the row, lb.
+    /// First whole-pound weight of the next row, lb.
     pub to_lb: f64,
     /// Lightest rigged mass of the row, kg.
     pub from_kg: f64,
-    /// Heaviest rigged mass of the row, kg.
+    /// Heaviest rigged mass of the row, kg (exclusive, except for the last row).
     pub to_kg: f64,
+    /// Number of canopies.
+    pub parachute_count: u32,
+    /// Nominal diameter of each canopy, m.
+    pub parachute_diameter_m: f64,
     /// Parachute cluster as printed, e.g. "4 × 9.8 m".
     pub parachutes: String,
+    /// Total thrust of the primary pack at 288 K, kN.
+    pub primary_thrust_kn: f64,
     /// Primary pack as printed, e.g. "2 × 100 kN + 2 × 10 kN".
     pub primary: String,
+    /// Total thrust of the sustainer pack at 288 K, kN.
+    pub sustainer_thrust_kn: f64,
     /// Sustainer pack as printed, e.g. "3 × 4 kN".
     pub sustainer: String,
     /// Ground-sensing probe length, m.
@@ -148,6 +181,8 @@ pub struct ChartRow {
     pub verdict: Verdict,
     /// Why the row failed or is undecided: what, where and by how much. Empty on pass.
     pub reasons: Vec<String>,
+    /// Observations that are not criteria (e.g. ti p99 beyond the sustainer burn).
+    pub notes: Vec<String>,
 }
 
 /// An estimated fraction with its 95 % confidence interval, all as fractions 0–1.

@@ -1,6 +1,6 @@
 //! The rigging chart as a PDF for the field handbook.
 //!
-//! [`render`] is pure: the same [`ChartDoc`] and [`Layout`] give the same bytes, with
+//! [`render`] is pure: the same [`Chart`] and [`Layout`] give the same bytes, with
 //! no clock, no randomness and no I/O. Pages, in order:
 //!
 //! 1. title page: system, environment envelope, acceptance criteria, summary,
@@ -35,8 +35,9 @@ use printpdf::{
 use sha2::{Digest, Sha256};
 
 use super::layout::{fill, Align, Layout, MM_PER_PT};
-use super::model::{hex, ChartDoc};
-use super::plots::{self, group_thousands, PlotError};
+use super::model::{hex, Chart};
+use crate::plot::{self, PlotError};
+use crate::wording;
 use canvas::{Canvas, Face, Metrics, Rgb, TextRun};
 
 /// Version of this renderer, part of the document-ID hash.
@@ -84,7 +85,7 @@ pub enum RenderError {
 /// # Errors
 /// See [`RenderError`]; printpdf warnings are errors too, so a chart with a dropped
 /// glyph or broken resource is never written.
-pub fn render(doc: &ChartDoc, layout: &Layout) -> Result<Vec<u8>, RenderError> {
+pub fn render(doc: &Chart, layout: &Layout) -> Result<Vec<u8>, RenderError> {
     let metrics = Metrics::load().map_err(RenderError::Font)?;
     let ctx = Ctx::new(doc, layout, &metrics);
     let mut book = Book::default();
@@ -100,7 +101,7 @@ pub fn render(doc: &ChartDoc, layout: &Layout) -> Result<Vec<u8>, RenderError> {
 
 /// Everything page builders share.
 struct Ctx<'a> {
-    doc: &'a ChartDoc,
+    doc: &'a Chart,
     layout: &'a Layout,
     metrics: &'a Metrics,
     values: BTreeMap<&'static str, String>,
@@ -110,7 +111,7 @@ struct Ctx<'a> {
 }
 
 impl<'a> Ctx<'a> {
-    fn new(doc: &'a ChartDoc, layout: &'a Layout, metrics: &'a Metrics) -> Self {
+    fn new(doc: &'a Chart, layout: &'a Layout, metrics: &'a Metrics) -> Self {
         let hf = layout.fonts.header_footer * MM_PER_PT;
         let top = layout.margins.top + hf * 1.3 + 5.0;
         let bottom = layout.page.height_mm - layout.margins.bottom - hf * 1.3 - 4.0;
@@ -141,17 +142,7 @@ impl<'a> Ctx<'a> {
     }
 }
 
-/// Trims a number to at most `decimals` digits, without trailing zeros.
-fn trim_number(v: f64, decimals: usize) -> String {
-    let s = format!("{v:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
-}
-
-fn placeholder_values(doc: &ChartDoc) -> BTreeMap<&'static str, String> {
+fn placeholder_values(doc: &Chart) -> BTreeMap<&'static str, String> {
     let p = &doc.provenance;
     let c = doc.exceedance_criterion;
     BTreeMap::from([
@@ -159,13 +150,10 @@ fn placeholder_values(doc: &ChartDoc) -> BTreeMap<&'static str, String> {
         ("system", doc.system_description.clone()),
         ("tool_version", p.tool_version.clone()),
         ("seed", p.seed.to_string()),
-        (
-            "cases",
-            group_thousands(p.cases_per_row_temperature as f64, 0),
-        ),
+        ("cases", wording::count(p.cases_per_row_temperature)),
         ("data_hash", p.short_data_hash()),
-        ("limit", trim_number(c.limit_mps, 3)),
-        ("max_percent", trim_number(c.max_fraction * 100.0, 3)),
+        ("limit", wording::quantity(c.limit_mps, 3)),
+        ("max_percent", wording::quantity(c.max_fraction * 100.0, 3)),
     ])
 }
 
@@ -177,7 +165,7 @@ struct Book<'m> {
 }
 
 impl<'m> Book<'m> {
-    fn add_image(&mut self, img: plots::RgbImage) -> XObjectId {
+    fn add_image(&mut self, img: plot::RgbImage) -> XObjectId {
         let id = XObjectId(format!("RRPLOT{:03}", self.images.len() + 1));
         let raw = RawImage {
             pixels: RawImageData::U8(img.pixels),
@@ -313,7 +301,7 @@ fn shorten(m: &Metrics, text: &str, face: Face, size: f64, width_mm: f64) -> Str
 }
 
 fn write_pdf(
-    doc: &ChartDoc,
+    doc: &Chart,
     layout: &Layout,
     pages: Vec<PdfPage>,
     images: Vec<(XObjectId, RawImage)>,
@@ -361,7 +349,7 @@ fn write_pdf(
 
 /// 16 bytes naming this exact content: SHA-256 of the model, the layout and the
 /// renderer version.
-fn document_id(doc: &ChartDoc, layout: &Layout) -> Vec<u8> {
+fn document_id(doc: &Chart, layout: &Layout) -> Vec<u8> {
     let mut h = Sha256::new();
     h.update(RENDERER.as_bytes());
     h.update(serde_json::to_vec(doc).unwrap_or_default());

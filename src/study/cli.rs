@@ -14,12 +14,12 @@ use super::temperature::{default_grid, temperature_study};
 use super::vary::{vary_study, Sweep};
 use super::{Budget, Limits, Report};
 use crate::catalogue::Criterion;
-use crate::chart::plots::{render_panels_png, render_panels_svg};
 use crate::cli::{
     apply_sigmas, find_preset, load_data, parse_mass, parse_temperature, solve_tables, to_json,
     Failure, McArgs, ScenarioArgs,
 };
 use crate::dataset::Dataset;
+use crate::plot::{render_panels_png, render_panels_svg};
 use crate::sampling::Scenario;
 use crate::solver::Tables;
 
@@ -418,17 +418,12 @@ fn emit(report: &impl Report, c: &Common) -> Result<(), Failure> {
 }
 
 fn csv_text(report: &impl Report) -> Result<String, Failure> {
-    let t = report.table();
-    let mut w = csv::Writer::from_writer(Vec::new());
     let fail = |e: &dyn std::fmt::Display| Failure {
         code: 2,
         message: format!("could not write CSV: {e}"),
     };
-    w.write_record(&t.header).map_err(|e| fail(&e))?;
-    for r in &t.rows {
-        w.write_record(r).map_err(|e| fail(&e))?;
-    }
-    let bytes = w.into_inner().map_err(|e| fail(&e))?;
+    let mut bytes = Vec::new();
+    report.table().write_csv(&mut bytes).map_err(|e| fail(&e))?;
     String::from_utf8(bytes).map_err(|e| fail(&e))
 }
 

@@ -5,12 +5,14 @@
 
 use serde::Serialize;
 
-use super::{num, pct_ci, Budget, Limits, Report, Table, ViPoint};
+use super::{pct_ci, Budget, Limits, Report, Table, ViPoint};
 use crate::catalogue::Criterion;
-use crate::chart::plots::{
+use crate::plot::{
     percentile_band_plot, ErrorPoint, PercentilePoint, PlotSpec, ReferenceLine, Series, Shape,
     TickFormat, MARKERS, PALETTE,
 };
+use crate::table::Column;
+use crate::wording::{self, decimal};
 
 /// One point of a curve.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -182,9 +184,8 @@ impl CurveStudy {
             spec.reference_lines.push(ReferenceLine::limit(
                 100.0 * k.max_fraction,
                 format!(
-                    "criterion: at most {} % above {} m/s",
-                    100.0 * k.max_fraction,
-                    k.limit_mps
+                    "criterion: {}",
+                    wording::criterion(k.limit_mps, k.max_fraction)
                 ),
                 true,
             ));
@@ -242,24 +243,28 @@ impl Report for CurveStudy {
             "p97.5",
             "max",
         ]);
-        t.header
-            .extend(self.limits.all.iter().map(|l| format!("P(Vi>{l:.1}) %")));
+        t.columns.extend(
+            self.limits
+                .all
+                .iter()
+                .map(|l| Column::right(format!("P(Vi>{l:.1}) %"))),
+        );
         if x_is_t {
-            t.header.remove(2);
+            t.columns.remove(2);
         }
         for (c, p) in self.points() {
             let v = &p.vi;
             let mut row = vec![
                 c.label.clone(),
-                num(p.x, self.x_decimals),
-                num(p.temperature_k, 0),
+                decimal(p.x, self.x_decimals),
+                decimal(p.temperature_k, 0),
                 v.cases.to_string(),
                 format!("{:.3} ± {:.4}", v.mean, v.mean_se),
             ];
             if x_is_t {
                 row.remove(2);
             }
-            row.extend(v.spread.values().iter().map(|&x| num(x, 3)));
+            row.extend(v.spread.values().iter().map(|&x| decimal(x, 3)));
             row.extend(
                 self.limits
                     .all
@@ -281,7 +286,7 @@ impl Report for CurveStudy {
                         format!(
                             "{} at {}: precision {p} pp not reached at the --max-cases cap ({} cases, interval {:.3} pp wide)",
                             c.label,
-                            num(pt.x, self.x_decimals),
+                            decimal(pt.x, self.x_decimals),
                             pt.vi.cases,
                             pt.vi.tail_width_pp(self.limits.tail())
                         )

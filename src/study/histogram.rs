@@ -7,13 +7,14 @@
 
 use serde::Serialize;
 
-use super::{num, Budget, Report, Table};
-use crate::chart::plots::{PlotSpec, Series, Shape, TickFormat, PALETTE};
+use super::{Budget, Report, Table};
 use crate::descent::Landing;
 use crate::engine::{for_each_case, run_chunks};
+use crate::plot::{PlotSpec, Series, Shape, TickFormat, PALETTE};
 use crate::sampling::{LhsBuffer, Sample, Scenario};
 use crate::stats::{Histogram, Moments, PowerSums};
 use crate::units::G;
+use crate::wording::decimal;
 
 /// One quantity of the study: name, unit, how to read it, and its fine histogram.
 struct Quantity {
@@ -254,12 +255,12 @@ impl Report for HistogramStudy {
             t.rows.push(vec![
                 q.name.to_string(),
                 q.unit.to_string(),
-                format!("{} ± {}", num(q.mean, d), num(q.mean_se, d + 1)),
-                num(q.std, d),
-                num(q.skewness, 3),
-                num(q.excess_kurtosis, 3),
-                num(q.min, d),
-                num(q.max, d),
+                format!("{} ± {}", decimal(q.mean, d), decimal(q.mean_se, d + 1)),
+                decimal(q.std, d),
+                decimal(q.skewness, 3),
+                decimal(q.excess_kurtosis, 3),
+                decimal(q.min, d),
+                decimal(q.max, d),
             ]);
         }
         t
@@ -310,8 +311,8 @@ fn histogram_panel(q: &QuantityHistogram, cases: u64, i: usize) -> PlotSpec {
         &format!(
             "{}: mean {}, σ {}, g1 {:.2}, g2 {:.2}",
             q.name,
-            num(q.mean, d),
-            num(q.std, d),
+            decimal(q.mean, d),
+            decimal(q.std, d),
             q.skewness,
             q.excess_kurtosis
         ),

@@ -16,6 +16,7 @@ use crate::sampling::Scenario;
 use crate::solver::{solve, RiggingRow};
 use crate::validate::row_scenario;
 use crate::validate::{judge, Verdict};
+use crate::wording;
 
 /// One system of the report's way: its name, Msm (kg) and aggregate scenario.
 #[derive(Debug, Clone, PartialEq)]
@@ -88,13 +89,13 @@ impl ChartRows<'_> {
 
 /// "row 3 (1,364–1,576 kg)": 1-based, as the chart numbers them.
 pub fn row_label(index: usize, row: &RiggingRow) -> String {
-    format!("row {} ({:.0}–{:.0} kg)", index + 1, row.from_kg, row.to_kg)
+    format!("row {} ({})", index + 1, row.mass_range().kg())
 }
 
 impl RowScenarios for ChartRows<'_> {
     fn rows_at_or_above(&self, min_mass_kg: f64) -> Result<Vec<(String, Scenario)>, String> {
-        let tables =
-            solve(self.catalogue, min_mass_kg).map_err(|e| format!("Msm {min_mass_kg} kg: {e}"))?;
+        let tables = solve(self.catalogue, min_mass_kg)
+            .map_err(|e| format!("Msm {}: {e}", wording::kg(min_mass_kg)))?;
         tables
             .rigging_rows
             .iter()
@@ -119,7 +120,7 @@ pub fn honest_min_mass_study(
     for &m in min_masses_kg {
         let set = rows.rows_at_or_above(m)?;
         if set.is_empty() {
-            return Err(format!("no chart row lies at or above {m} kg"));
+            return Err(format!("no chart row lies at or above {}", wording::kg(m)));
         }
         row_sets.push((m, set));
     }
@@ -130,7 +131,8 @@ pub fn honest_min_mass_study(
             .filter_map(|(m, set)| {
                 let (label, worst, tally) = worst_row(set, t, budget)?;
                 notes.push(format!(
-                    "{t:.0} K, Msm {m:.0} kg: worst is {label}; of {} rows, {} fail, {} undecided, {} pass",
+                    "{t:.0} K, Msm {}: worst is {label}; of {} rows, {} fail, {} undecided, {} pass",
+                    wording::kg(*m),
                     set.len(),
                     tally[1],
                     tally[2],
@@ -144,9 +146,8 @@ pub fn honest_min_mass_study(
     // The studies' intervals are Wilson 95 % (stats::wilson95).
     let on = c.judged_on.describe(0.95);
     notes.push(format!(
-        "Rows judged at each temperature alone on the criterion P(Vi > {} m/s) ≤ {} %, on {on}, at the cases above (the chart doubles the cases of an undecided row).",
-        c.limit_mps,
-        100.0 * c.max_fraction
+        "Rows judged at each temperature alone on the criterion ({}), on {on}, at the cases above (the chart doubles the cases of an undecided row).",
+        wording::criterion(c.limit_mps, c.max_fraction)
     ));
     let mut s = study(
         "the honest way: the worst chart row at or above each system minimum mass, each row with its own rig".into(),
@@ -262,9 +263,12 @@ mod tests {
             "{:?}",
             s.notes
         );
-        assert!(rule[0].contains("P(Vi > 3.5 m/s) ≤ 1 %"), "{rule:?}");
+        assert!(
+            rule[0].contains("at most 1 % of landings above 3.5 m/s"),
+            "{rule:?}"
+        );
         let e = honest_min_mass_study(&TwoRows, &[6000.0], &[288.0], &budget).unwrap_err();
-        assert!(e.contains("6000"), "{e}");
+        assert!(e.contains("6,000 kg"), "{e}");
     }
 
     #[test]

@@ -14,7 +14,8 @@
 //! the curve studies can run until the 95 % interval of P(Vi > 3.5) (the data's tail
 //! limit, [`Limits`]) is narrow enough
 //! ([`Budget::precision_pp`]). Results implement [`Report`]: a heading, one table
-//! (text and CSV), notes, and plot panels; the CLI ([`cli`]) only formats and writes.
+//! ([`crate::table::Table`], printed as text or CSV), notes, and plot panels; the CLI
+//! ([`cli`]) only formats and writes.
 
 pub mod cli;
 pub mod curves;
@@ -27,10 +28,11 @@ pub mod vary;
 use serde::Serialize;
 
 use crate::catalogue::{Acceptance, Criterion, JudgedOn};
-use crate::chart::plots::PlotSpec;
 use crate::descent::{Conditions, SlopeForm};
 use crate::engine::{simulate, Exceedance, RunPlan, RunSummary};
+use crate::plot::PlotSpec;
 use crate::sampling::Scenario;
+pub use crate::table::Table;
 
 /// The impact-velocity limits a study counts exceedance of, and the criterion its tail
 /// analyses and precision target are about: the data's acceptance, so a study follows
@@ -185,48 +187,6 @@ pub fn vi_point(scenario: &Scenario, temperature_k: f64, budget: &Budget) -> ViP
     )
 }
 
-/// A table: header and rows of already formatted cells (text and CSV share it).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Table {
-    /// Column names.
-    pub header: Vec<String>,
-    /// Rows, each as long as the header.
-    pub rows: Vec<Vec<String>>,
-}
-
-impl Table {
-    /// A table with these column names and no rows.
-    pub fn new(header: &[&str]) -> Table {
-        Table {
-            header: header.iter().map(|h| h.to_string()).collect(),
-            rows: Vec::new(),
-        }
-    }
-
-    /// Right-aligned plain text, one line per row.
-    pub fn text(&self) -> String {
-        let mut widths: Vec<usize> = self.header.iter().map(|h| h.chars().count()).collect();
-        for r in &self.rows {
-            for (w, c) in widths.iter_mut().zip(r) {
-                *w = (*w).max(c.chars().count());
-            }
-        }
-        let line = |cells: &[String]| {
-            let padded: Vec<String> = cells
-                .iter()
-                .zip(&widths)
-                .map(|(c, &w)| format!("{c:>w$}"))
-                .collect();
-            padded.join("  ").trim_end().to_string() + "\n"
-        };
-        let mut s = line(&self.header);
-        for r in &self.rows {
-            s.push_str(&line(r));
-        }
-        s
-    }
-}
-
 /// What every study result offers the CLI.
 pub trait Report: Serialize {
     /// What was run, on how many cases, and how the Monte Carlo error is stated.
@@ -263,21 +223,7 @@ pub trait Report: Serialize {
     }
 }
 
-/// `x` with `decimals` digits, or "—" when not a number.
-pub(crate) fn num(x: f64, decimals: usize) -> String {
-    if x.is_finite() {
-        format!("{x:.decimals$}")
-    } else {
-        "—".to_string()
-    }
-}
-
-/// A percentage with its interval: "1.23 [1.10, 1.37]".
+/// A percentage with its interval, for a cell whose header says %: "1.23 [1.10, 1.37]".
 pub(crate) fn pct_ci(e: &Exceedance) -> String {
-    format!(
-        "{:.2} [{:.2}, {:.2}]",
-        100.0 * e.fraction,
-        100.0 * e.ci95[0],
-        100.0 * e.ci95[1]
-    )
+    crate::wording::percent_interval_number(e.fraction, e.ci95)
 }

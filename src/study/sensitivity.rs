@@ -23,13 +23,14 @@
 use rand::RngExt;
 use serde::Serialize;
 
-use super::{num, Budget, Report, Table};
-use crate::chart::plots::{ErrorPoint, Marker, PlotSpec, Series, Shape, TickFormat, PALETTE};
+use super::{Budget, Report, Table};
 use crate::descent::land;
 use crate::engine::{run_chunks, RunPlan};
+use crate::plot::{ErrorPoint, Marker, PlotSpec, Series, Shape, TickFormat, PALETTE};
 use crate::rng::Streams;
 use crate::sampling::{chunk_rng, Sample, Scenario, Var, N_VARS};
 use crate::stats::wilson95;
+use crate::wording::{decimal, percent_number};
 
 /// Model runs on Saltelli's design.
 #[derive(Debug, Clone, PartialEq)]
@@ -413,7 +414,12 @@ fn method_notes(bootstrap: usize, limit: f64) -> Vec<String> {
 
 /// "0.123 [0.100, 0.150]".
 fn with_ci(x: f64, ci: [f64; 2]) -> String {
-    format!("{} [{}, {}]", num(x, 3), num(ci[0], 3), num(ci[1], 3))
+    format!(
+        "{} [{}, {}]",
+        decimal(x, 3),
+        decimal(ci[0], 3),
+        decimal(ci[1], 3)
+    )
 }
 
 impl Report for SensitivityStudy {
@@ -424,12 +430,12 @@ impl Report for SensitivityStudy {
                 self.temperature_k, self.rows, self.model_runs, self.seed, self.bootstrap
             ),
             format!(
-                "Var(Vi) = {:.5} m²/s²; P(Vi > {}) = {:.3} % [{:.3}, {:.3}] over sample A (95 % Wilson).",
+                "Var(Vi) = {:.5} m²/s²; P(Vi > {}) = {} % [{}, {}] over sample A (95 % Wilson).",
                 self.vi_variance,
                 self.tail_limit_mps,
-                100.0 * self.tail_fraction,
-                100.0 * self.tail_ci95[0],
-                100.0 * self.tail_ci95[1]
+                percent_number(self.tail_fraction, 3),
+                percent_number(self.tail_ci95[0], 3),
+                percent_number(self.tail_ci95[1], 3)
             ),
         ]
     }
@@ -449,14 +455,14 @@ impl Report for SensitivityStudy {
             let q: Vec<String> = v
                 .exceedance_by_quintile
                 .iter()
-                .map(|(p, _)| num(100.0 * p, 2))
+                .map(|(p, _)| decimal(100.0 * p, 2))
                 .collect();
             t.rows.push(vec![
                 v.symbol.to_string(),
                 with_ci(v.spearman, v.spearman_ci95),
                 with_ci(v.first, v.first_ci95),
                 with_ci(v.total, v.total_ci95),
-                num(v.tail_first, 3),
+                decimal(v.tail_first, 3),
                 with_ci(v.tail_total, v.tail_total_ci95),
                 q.join(" "),
             ]);

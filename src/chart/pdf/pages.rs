@@ -1,14 +1,16 @@
 //! The pages of the chart document: title, chart table, reasons, plots and changes.
 //! Each builder appends its pages to the [`Book`].
 
+use crate::chart::figures;
 use crate::chart::layout::{Align, ColumnKey, MM_PER_PT};
-use crate::chart::model::{ChangeLine, ChartDoc, Verdict};
-use crate::chart::plots::{self, group_thousands, PlotSpec};
+use crate::chart::model::{ChangeLine, Chart, Verdict};
+use crate::plot::{self, PlotSpec};
+use crate::wording::{self, MassRange};
 
 use super::canvas::{Canvas, Face, Rgb, TextRun};
 use super::flow::Flow;
 use super::table::{self, TableGeometry};
-use super::{trim_number, Book, Ctx, RenderError};
+use super::{Book, Ctx, RenderError};
 
 /// Plot canvases use this many SVG units per point (finer than 1 pt for thin lines).
 const PLOT_UNITS_PER_PT: f64 = 2.0;
@@ -49,7 +51,7 @@ pub(super) fn title_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     book.pages.extend(flow.finish());
 }
 
-fn summary_pairs(doc: &ChartDoc) -> Vec<(String, String)> {
+fn summary_pairs(doc: &Chart) -> Vec<(String, String)> {
     let s = doc.summary();
     let mut pairs = vec![
         ("Rigging rows".to_string(), s.rows.to_string()),
@@ -69,7 +71,7 @@ fn summary_pairs(doc: &ChartDoc) -> Vec<(String, String)> {
     pairs
 }
 
-fn provenance_pairs(doc: &ChartDoc) -> Vec<(String, String)> {
+fn provenance_pairs(doc: &Chart) -> Vec<(String, String)> {
     let p = &doc.provenance;
     vec![
         ("Tool".to_string(), p.tool_version.clone()),
@@ -78,7 +80,7 @@ fn provenance_pairs(doc: &ChartDoc) -> Vec<(String, String)> {
             "Cases".to_string(),
             format!(
                 "{} per row and temperature",
-                group_thousands(p.cases_per_row_temperature as f64, 0)
+                wording::count(p.cases_per_row_temperature)
             ),
         ),
         ("Data set hash".to_string(), p.short_data_hash()),
@@ -86,7 +88,7 @@ fn provenance_pairs(doc: &ChartDoc) -> Vec<(String, String)> {
 }
 
 /// File hashes, one per line, in a smaller size so a SHA-256 fits beside its name.
-fn provenance_files(flow: &mut Flow<'_, '_>, doc: &ChartDoc, label_w: f64) {
+fn provenance_files(flow: &mut Flow<'_, '_>, doc: &Chart, label_w: f64) {
     let size = flow.ctx.layout.fonts.header_footer;
     for (title, files) in [
         ("Data files (SHA-256)", &doc.provenance.data_files),
@@ -280,7 +282,7 @@ pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
             row.parachutes, row.primary, row.sustainer, row.probe_length_m, row.delay_s
         );
         flow.paragraph(&rig, Face::Regular, f.body, 4.5, None);
-        if row.reasons.is_empty() {
+        if row.reasons.is_empty() && row.notes.is_empty() {
             flow.paragraph(
                 "(no reason given by the validation)",
                 Face::Regular,
@@ -291,6 +293,10 @@ pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
         }
         for reason in &row.reasons {
             flow.paragraph(reason, Face::Regular, f.body, 8.0, Some("–"));
+        }
+        for note in &row.notes {
+            let note = format!("note: {note}");
+            flow.paragraph(&note, Face::Regular, f.body, 8.0, Some("–"));
         }
         flow.gap(2.0);
     }
@@ -313,7 +319,7 @@ fn place_plot(
     let to_units = |mm: f64| (mm / MM_PER_PT * PLOT_UNITS_PER_PT).round() as u32;
     let dpi = f64::from(ctx.layout.plot_dpi);
     let scale = (dpi / 72.0 / PLOT_UNITS_PER_PT) as f32;
-    let img = plots::render_rgb(spec, to_units(w_mm), to_units(h_mm), scale)?;
+    let img = plot::render_rgb(spec, to_units(w_mm), to_units(h_mm), scale)?;
     let id = book.add_image(img);
     page.image(&id, x, y, h_mm, dpi);
     Ok(())
@@ -325,7 +331,7 @@ fn plot_font(ctx: &Ctx<'_>) -> f64 {
 }
 
 pub(super) fn band_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), RenderError> {
-    let specs = plots::temperature_band_plots(ctx.doc, plot_font(ctx));
+    let specs = figures::temperature_band_plots(ctx.doc, plot_font(ctx));
     if specs.is_empty() {
         return Ok(());
     }
@@ -391,13 +397,13 @@ pub(super) fn exceedance_page<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<
     let gap = 4.0;
     let h = (ctx.bottom - top - gap) / 2.0;
     let font = plot_font(ctx);
-    let full = plots::exceedance_plot(ctx.doc, "All rows, full range", None, font);
+    let full = figures::exceedance_plot(ctx.doc, "All rows, full range", None, font);
     let zoom_top = max_pct * 4.0;
-    let zoom = plots::exceedance_plot(
+    let zoom = figures::exceedance_plot(
         ctx.doc,
         &format!(
             "Close to the criterion (0 to {} %)",
-            trim_number(zoom_top, 2)
+            wording::quantity(zoom_top, 2)
         ),
         Some(zoom_top),
         font,
@@ -454,14 +460,14 @@ pub(super) fn change_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
 }
 
 fn change_title(c: &ChangeLine) -> String {
-    format!(
-        "{}–{} lb ({}–{} kg) · {}",
-        group_thousands(c.from_lb, 0),
-        group_thousands(c.to_lb, 0),
-        group_thousands(c.from_kg, 0),
-        group_thousands(c.to_kg, 0),
-        c.kind.label()
-    )
+    let range = MassRange {
+        from_kg: c.from_kg,
+        to_kg: c.to_kg,
+        from_lb: c.from_lb,
+        to_lb: c.to_lb,
+    };
+    // Pounds first, as the chart's columns.
+    format!("{} ({}) · {}", range.lb(), range.kg(), c.kind.label())
 }
 
 /// "3 changes: 2 rig changed, 1 result changed".

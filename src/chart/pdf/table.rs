@@ -3,8 +3,8 @@
 //! and drawing one page of rows with a repeated column header.
 
 use crate::chart::layout::{Align, Column, ColumnKey, Layout, MM_PER_PT};
-use crate::chart::model::{ChartDoc, ChartRow, Verdict};
-use crate::chart::plots::group_thousands;
+use crate::chart::model::{Chart, ChartRow, Verdict};
+use crate::wording;
 
 use super::canvas::{Canvas, Face, Metrics, Rgb, TextRun};
 use super::RenderError;
@@ -71,27 +71,12 @@ impl TableGeometry {
     }
 }
 
-/// Formats a mass range as "1,234–1,456".
-fn range(from: f64, to: f64) -> String {
-    format!("{}–{}", group_thousands(from, 0), group_thousands(to, 0))
-}
-
-/// A percentage with two decimals below 10 % and one above.
-pub(crate) fn percent(fraction: f64) -> String {
-    let v = fraction * 100.0;
-    if v < 9.995 {
-        format!("{v:.2}")
-    } else {
-        format!("{v:.1}")
-    }
-}
-
 /// The text of `row` (1-based number `number`) in column `key`.
 pub(crate) fn cell_text(key: ColumnKey, number: usize, row: &ChartRow) -> String {
     match key {
         ColumnKey::Row => number.to_string(),
-        ColumnKey::MassLb => range(row.from_lb, row.to_lb),
-        ColumnKey::MassKg => range(row.from_kg, row.to_kg),
+        ColumnKey::MassLb => wording::span(row.from_lb, row.to_lb),
+        ColumnKey::MassKg => wording::span(row.from_kg, row.to_kg),
         ColumnKey::Parachutes => row.parachutes.clone(),
         ColumnKey::Primary => row.primary.clone(),
         ColumnKey::Sustainer => row.sustainer.clone(),
@@ -104,8 +89,8 @@ pub(crate) fn cell_text(key: ColumnKey, number: usize, row: &ChartRow) -> String
         ),
         ColumnKey::PExceed => format!(
             "{} (≤{})",
-            percent(row.worst_p_exceed.fraction),
-            percent(row.worst_p_exceed.ci95_high)
+            wording::percent_brief(row.worst_p_exceed.fraction),
+            wording::percent_brief(row.worst_p_exceed.ci95_high)
         ),
         ColumnKey::Verdict => row.verdict.label().to_string(),
     }
@@ -122,7 +107,7 @@ fn cell_face(key: ColumnKey, row: &ChartRow) -> Face {
 
 /// Fits every row's cells to the columns.
 pub(crate) fn fit_rows(
-    doc: &ChartDoc,
+    doc: &Chart,
     layout: &Layout,
     m: &Metrics,
 ) -> Result<Vec<FittedRow>, RenderError> {
@@ -328,7 +313,7 @@ fn squeeze(m: &Metrics, text: &str, face: Face, font: f64, width_mm: f64) -> f64
 /// Draws the rows `page` of `fitted` with the first at `y`; returns the y below.
 pub(crate) fn draw_rows(
     c: &mut Canvas<'_>,
-    doc: &ChartDoc,
+    doc: &Chart,
     layout: &Layout,
     fitted: &[FittedRow],
     page: &[usize],
@@ -442,11 +427,5 @@ mod tests {
         let pages = paginate(&rows, &layout, &g);
         assert_eq!(pages.len(), 70usize.div_ceil(layout.rows_per_page));
         assert_eq!(pages.iter().map(Vec::len).sum::<usize>(), 70);
-    }
-
-    #[test]
-    fn percent_formats() {
-        assert_eq!(percent(0.0042), "0.42");
-        assert_eq!(percent(0.1234), "12.3");
     }
 }

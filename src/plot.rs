@@ -1,10 +1,12 @@
-//! Plots: a small, reusable description of a 2-D chart ([`PlotSpec`]) drawn with
-//! plotters to SVG, and rasterised with resvg to PNG or RGB pixels.
+//! Plots that the chart and the studies share: a small, reusable description of a 2-D
+//! chart ([`PlotSpec`]) drawn with plotters to SVG, and rasterised with resvg to PNG or
+//! RGB pixels.
 //!
 //! Any command can build a [`PlotSpec`] (lines, points, shaded bands, bars, error
-//! bars, horizontal reference lines) and call [`render_svg`] or [`render_png`]. The
-//! chart builders at the bottom ([`temperature_band_plots`], [`exceedance_plot`])
-//! turn the render model into specs for the PDF.
+//! bars, horizontal reference lines) and call [`render_svg`] or [`render_png`];
+//! [`percentile_band_plot`] is the percentile band that the chart's figures
+//! (`chart::figures`) and the studies both draw. This module knows no chart or study
+//! type: they build specs, it draws them.
 //!
 //! Text is drawn in DejaVu Sans, registered with plotters under the family name
 //! [`FONT_FAMILY`] and loaded into resvg's font database, so no system font is ever
@@ -13,7 +15,6 @@
 //! convention (it writes `size / 1.24`) is compensated here, so `font_size: 10.0`
 //! means 10-unit text in the SVG.
 
-use std::collections::BTreeMap;
 use std::sync::{Arc, OnceLock};
 
 use plotters::coord::Shift;
@@ -26,7 +27,7 @@ use plotters::style::{Color as _, FontFamily, FontStyle, IntoFont, RGBColor, Tex
 use resvg::tiny_skia;
 use resvg::usvg;
 
-use super::model::{ChartDoc, ExceedancePoint, TemperatureBand};
+use crate::wording::thousands;
 
 /// Font family name used in every plot (registered with plotters and resvg).
 pub const FONT_FAMILY: &str = "DejaVu Sans";
@@ -221,34 +222,12 @@ impl Default for TickFormat {
 impl TickFormat {
     fn format(&self, v: f64) -> String {
         let text = if self.thousands {
-            group_thousands(v, self.decimals)
+            thousands(v, self.decimals)
         } else {
             format!("{v:.*}", self.decimals)
         };
         format!("{}{}", text.replace('-', "−"), self.suffix)
     }
-}
-
-/// Formats `v` with `decimals` digits and commas between thousands.
-pub fn group_thousands(v: f64, decimals: usize) -> String {
-    let text = format!("{:.*}", decimals, v.abs());
-    let (int, frac) = match text.split_once('.') {
-        Some((i, f)) => (i.to_string(), format!(".{f}")),
-        None => (text.clone(), String::new()),
-    };
-    let mut grouped = String::new();
-    for (i, c) in int.chars().enumerate() {
-        if i > 0 && (int.len() - i) % 3 == 0 {
-            grouped.push(',');
-        }
-        grouped.push(c);
-    }
-    let sign = if v < 0.0 && text.chars().any(|c| c.is_ascii_digit() && c != '0') {
-        "-"
-    } else {
-        ""
-    };
-    format!("{sign}{grouped}{frac}")
 }
 
 /// A complete 2-D chart description.
@@ -1000,67 +979,8 @@ fn draw_swatch<DB: DrawingBackend>(
 }
 
 // ---------------------------------------------------------------------------------
-// Chart builders: the render model as plot specs.
+// Shared builders
 // ---------------------------------------------------------------------------------
-
-/// One plot per [`TemperatureBand`] series: the 2.5–97.5 % band, the interquartile
-/// band, the median, the extremes (dashed), and the exceedance limit as a reference
-/// line. `font_size` is in canvas units. All plots share one y range so panels compare.
-pub fn temperature_band_plots(doc: &ChartDoc, font_size: f64) -> Vec<PlotSpec> {
-    let limit = doc.exceedance_criterion.limit_mps;
-    let y_max = doc
-        .temperature_bands
-        .iter()
-        .flat_map(|b| b.points.iter().map(|p| p.spread.p100))
-        .fold(limit, f64::max);
-    let t: Vec<f64> = doc
-        .temperature_bands
-        .iter()
-        .flat_map(|b| b.points.iter().map(|p| p.temperature_k))
-        .collect();
-    let t_lo = t.iter().copied().fold(f64::INFINITY, f64::min);
-    let t_hi = t.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let pad = ((t_hi - t_lo) * 0.03).max(1.0);
-    doc.temperature_bands
-        .iter()
-        .map(|band| {
-            let mut spec = band_plot(band, limit, font_size);
-            spec.y_range = Some((0.0, (y_max * 1.08).max(limit * 1.2)));
-            if t_lo.is_finite() {
-                spec.x_range = Some((t_lo - pad, t_hi + pad));
-            }
-            spec
-        })
-        .collect()
-}
-
-fn band_plot(band: &TemperatureBand, limit: f64, font_size: f64) -> PlotSpec {
-    let points: Vec<PercentilePoint> = band
-        .points
-        .iter()
-        .map(|p| PercentilePoint {
-            x: p.temperature_k,
-            spread: p.spread,
-        })
-        .collect();
-    let mut spec = percentile_band_plot(
-        &band.label,
-        "Ground temperature, K",
-        "Impact velocity, m/s",
-        &points,
-        font_size,
-    );
-    spec.x_ticks = TickFormat {
-        decimals: 0,
-        ..TickFormat::default()
-    };
-    spec.reference_lines = vec![ReferenceLine::limit(
-        limit,
-        format!("limit {limit} m/s"),
-        false,
-    )];
-    spec
-}
 
 /// Percentiles of one quantity at one abscissa (temperature, mass, scale factor…).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -1122,103 +1042,6 @@ pub fn percentile_band_plot(
         },
     ];
     spec
-}
-
-/// Exceedance against mid-row mass, one series per temperature (colour and marker),
-/// with 95 % whiskers and the criterion as a reference line. `y_max_percent` caps the
-/// y axis (points above are clipped, whiskers run to the top edge); `None` fits all.
-pub fn exceedance_plot(
-    doc: &ChartDoc,
-    title: &str,
-    y_max_percent: Option<f64>,
-    font_size: f64,
-) -> PlotSpec {
-    let criterion = doc.exceedance_criterion;
-    let mut spec = PlotSpec::new(
-        title,
-        "Mid-row mass, kg",
-        &format!("Landings with Vi > {} m/s, %", criterion.limit_mps),
-    );
-    spec.font_size = font_size;
-    spec.x_ticks = TickFormat {
-        decimals: 0,
-        thousands: true,
-        suffix: String::new(),
-    };
-    spec.y_ticks = TickFormat {
-        decimals: if y_max_percent.is_some_and(|m| m <= 10.0) {
-            1
-        } else {
-            0
-        },
-        ..TickFormat::default()
-    };
-    let by_t = group_by_temperature(&doc.exceedance);
-    let masses: Vec<f64> = doc.exceedance.iter().map(|p| p.mid_mass_kg).collect();
-    let m_lo = masses.iter().copied().fold(f64::INFINITY, f64::min);
-    let m_hi = masses.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    // Spread the temperatures a little sideways so whiskers do not hide each other.
-    let dodge = if m_hi > m_lo {
-        (m_hi - m_lo) * 0.0025
-    } else {
-        0.0
-    };
-    let n = by_t.len() as f64;
-    for (i, (t_key, points)) in by_t.iter().enumerate() {
-        let offset = (i as f64 - (n - 1.0) / 2.0) * dodge;
-        let t = *t_key as f64 / 10.0;
-        spec.series.push(Series {
-            label: Some(format!("{t:.0} K ({:+.0} °C)", t - 273.15).replace('-', "−")),
-            color: PALETTE[i % PALETTE.len()],
-            shape: Shape::ErrorBars {
-                points: points
-                    .iter()
-                    .map(|p| ErrorPoint {
-                        x: p.mid_mass_kg + offset,
-                        y: p.fraction * 100.0,
-                        low: p.ci_low * 100.0,
-                        high: p.ci_high * 100.0,
-                    })
-                    .collect(),
-                marker: MARKERS[i % MARKERS.len()],
-                size: font_size * 0.28,
-            },
-        });
-    }
-    let max_pct = criterion.max_fraction * 100.0;
-    spec.reference_lines.push(ReferenceLine::limit(
-        max_pct,
-        format!(
-            "criterion: at most {max_pct} % above {} m/s",
-            criterion.limit_mps
-        ),
-        true,
-    ));
-    if let Some(top) = y_max_percent {
-        spec.y_range = Some((0.0, top));
-    } else {
-        let top = doc
-            .exceedance
-            .iter()
-            .map(|p| p.ci_high * 100.0)
-            .fold(max_pct * 1.5, f64::max);
-        spec.y_range = Some((0.0, top * 1.05));
-    }
-    if m_lo.is_finite() {
-        let pad = ((m_hi - m_lo) * 0.03).max(10.0);
-        spec.x_range = Some((m_lo - pad, m_hi + pad));
-    }
-    spec
-}
-
-/// Exceedance points grouped by temperature (keyed in tenths of a kelvin), coldest first.
-fn group_by_temperature(points: &[ExceedancePoint]) -> BTreeMap<i64, Vec<ExceedancePoint>> {
-    let mut map: BTreeMap<i64, Vec<ExceedancePoint>> = BTreeMap::new();
-    for p in points {
-        let key = (p.temperature_k * 10.0).round() as i64;
-        map.entry(key).or_default().push(*p);
-    }
-    map
 }
 
 #[cfg(test)]
@@ -1329,12 +1152,5 @@ mod tests {
             render_svg(&spec, 400, 300),
             Err(PlotError::Spec { .. })
         ));
-    }
-
-    #[test]
-    fn thousands_are_grouped() {
-        assert_eq!(group_thousands(1234567.0, 0), "1,234,567");
-        assert_eq!(group_thousands(999.0, 0), "999");
-        assert_eq!(group_thousands(-1234.5, 1), "-1,234.5");
     }
 }

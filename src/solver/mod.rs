@@ -30,19 +30,22 @@
 //! `in_band: false` (see [`Tables::out_of_band`]) so the chart can show it; it is not
 //! an error of the solver.
 
-use std::io::Write;
-
 use serde::{Deserialize, Serialize};
 
 use crate::atmosphere::{altitude_factor, descent_velocity, nominal_area};
 use crate::catalogue::{n_to_kn, Catalogue, LevelOption, MotorUse, Pack};
-use crate::units::{kg_to_lb, G, P0_STANDARD_KPA, T_STANDARD_K};
+use crate::units::{G, P0_STANDARD_KPA, T_STANDARD_K};
+use crate::wording::{self, MassRange};
+
+pub mod text;
+
+pub use text::{tables_text, write_tables_csv};
 
 /// Why the solver could not build the tables.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolveError {
     /// The requested minimum mass is outside the catalogue's mass range.
-    #[error("minimum mass {min_mass_kg} kg is outside the catalogue's range: it must be at least {catalogue_min_kg} kg and below {max_mass_kg} kg")]
+    #[error("minimum mass {} is outside the catalogue's range: it must be at least {} and below {}", wording::kg(*min_mass_kg), wording::kg(*catalogue_min_kg), wording::kg(*max_mass_kg))]
     MinMass {
         /// The requested minimum mass, kg.
         min_mass_kg: f64,
@@ -87,6 +90,13 @@ pub struct ParachuteRig {
     pub drag_area_m2: f64,
 }
 
+impl ParachuteRig {
+    /// The cluster in words: `4 × 9.8 m`.
+    pub fn words(&self) -> String {
+        wording::cluster(self.count, self.diameter_m)
+    }
+}
+
 /// Motors of one size in a pack.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MotorCount {
@@ -111,6 +121,13 @@ pub struct PackRig {
     pub burn_time_s: f64,
     /// 1-σ relative thrust tolerance: thrust-weighted mean of the motors'.
     pub thrust_sigma_frac: f64,
+}
+
+impl PackRig {
+    /// The motors in words, largest first: `2 × 50 kN + 2 × 10 kN`.
+    pub fn words(&self) -> String {
+        wording::motors(self.motors.iter().map(|m| (m.count, m.thrust_kn)))
+    }
 }
 
 /// One class of Table 4.
@@ -197,11 +214,17 @@ pub struct RiggingRow {
 }
 
 impl RiggingRow {
+    /// The row's range in kilograms and whole pounds ([`MassRange::row`]).
+    pub fn mass_range(&self) -> MassRange {
+        MassRange::row(self.from_kg, self.to_kg)
+    }
+
     /// The row's range in whole pounds, `(from, to)`: a load of a whole number of
     /// pounds `w` is in the row exactly when `from ≤ w < to` (both rounded up from
     /// the kilogram bounds, so the printed pounds never contradict the kilograms).
     pub fn lb_range(&self) -> (f64, f64) {
-        (kg_to_lb(self.from_kg).ceil(), kg_to_lb(self.to_kg).ceil())
+        let r = self.mass_range();
+        (r.from_lb, r.to_lb)
     }
 }
 
@@ -612,275 +635,12 @@ fn rigging_rows(
         .collect()
 }
 
-// ---------------------------------------------------------------------------
-// Output
-// ---------------------------------------------------------------------------
-
-/// A mass for people: whole kilograms without decimals, anything else to 0.1 kg.
-pub fn fmt_kg(kg: f64) -> String {
-    if kg.fract() == 0.0 {
-        format!("{kg:.0}")
-    } else {
-        format!("{kg:.1}")
-    }
-}
-
-/// A thrust for people: `100`, `3.6`, `167.2` (no trailing zeros).
-pub fn fmt_kn(kn: f64) -> String {
-    let s = format!("{kn:.3}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
-}
-
-/// A pack in words: `2 × 100 kN + 2 × 50 kN`.
-pub fn fmt_motors(pack: &PackRig) -> String {
-    pack.motors
-        .iter()
-        .map(|m| format!("{} × {} kN", m.count, fmt_kn(m.thrust_kn)))
-        .collect::<Vec<_>>()
-        .join(" + ")
-}
-
-/// A cluster in words: `4 × 9.8 m`.
-pub fn fmt_parachutes(rig: &ParachuteRig) -> String {
-    format!("{} × {} m", rig.count, fmt_kn(rig.diameter_m))
-}
-
-/// The tables as readable text with the report's columns.
-pub fn tables_text(t: &Tables) -> String {
-    let mut s = String::new();
-    let [lo, hi] = t.v0_band_mps;
-    s += &format!(
-        "Parachute classes (Table 4): standard-atmosphere V0, target {} m/s, band {lo:.1}–{hi:.1} m/s judged at {} m/s\n",
-        t.target_v0_mps, t.v0_band_resolution_mps
-    );
-    s += &format!(
-        "{:>8} {:>8}  {:<12} {:>9} {:>9} {:>8}\n",
-        "from kg", "to kg", "parachutes", "V0 from", "V0 to", "band"
-    );
-    for c in &t.parachute_classes {
-        s += &format!(
-            "{:>8} {:>8}  {:<12} {:>9.2} {:>9.2} {:>8}\n",
-            fmt_kg(c.from_kg),
-            fmt_kg(c.to_kg),
-            fmt_parachutes(&c.rig),
-            c.v0_from_mps,
-            c.v0_to_mps,
-            if c.in_band { "ok" } else { "OUT" }
-        );
-    }
-    let (kp, ks) = (t.primary_target_ratio_g, t.sustainer_target_ratio_g);
-    s += &thrust_table_text(
-        "Primary rocket classes (Table 8)",
-        kp,
-        &t.primary_classes,
-        &t.skipped_levels.primary_kn,
-    );
-    s += &thrust_table_text(
-        "Sustainer rocket classes (Table 9)",
-        ks,
-        &t.sustainer_classes,
-        &t.skipped_levels.sustainer_kn,
-    );
-    let (p, q) = (
-        t.thrust_ratio_summary.primary,
-        t.thrust_ratio_summary.sustainer,
-    );
-    s += &format!(
-        "\nThrust/mass ratio over all classes from {} kg (σ = (max − min)/7):\n  primary   {:.2}–{:.2} G, σ {:.3} G\n  sustainer {:.2}–{:.2} G, σ {:.3} G\n",
-        fmt_kg(t.min_mass_kg), p.min_g, p.max_g, p.sigma_g, q.min_g, q.max_g, q.sigma_g
-    );
-    s += "\nRigging chart (a load on a boundary takes the heavier row)\n";
-    s += &format!(
-        "{:>8} {:>8} {:>8} {:>8}  {:<11} {:<32} {:<28} {:>7} {:>7}\n",
-        "from kg",
-        "to kg",
-        "from lb",
-        "to lb",
-        "parachutes",
-        "primary",
-        "sustainer",
-        "probe m",
-        "delay s"
-    );
-    for r in &t.rigging_rows {
-        let (from_lb, to_lb) = r.lb_range();
-        s += &format!(
-            "{:>8} {:>8} {:>8} {:>8}  {:<11} {:<32} {:<28} {:>7} {:>7}\n",
-            fmt_kg(r.from_kg),
-            fmt_kg(r.to_kg),
-            from_lb,
-            to_lb,
-            fmt_parachutes(&r.parachutes),
-            format!(
-                "{} kN: {}",
-                fmt_kn(r.primary.thrust_kn),
-                fmt_motors(&r.primary)
-            ),
-            format!(
-                "{} kN: {}",
-                fmt_kn(r.sustainer.thrust_kn),
-                fmt_motors(&r.sustainer)
-            ),
-            r.probe_length_m,
-            r.delay_s
-        );
-    }
-    s
-}
-
-fn thrust_table_text(
-    title: &str,
-    target_g: f64,
-    classes: &[ThrustClass],
-    skipped: &[f64],
-) -> String {
-    let mut s = format!("\n{title}: target thrust/mass {target_g} G\n");
-    s += &format!(
-        "{:>10} {:>8} {:>8} {:>10} {:>10}  motors\n",
-        "thrust kN", "from kg", "to kg", "R/M from G", "R/M to G"
-    );
-    for c in classes {
-        s += &format!(
-            "{:>10} {:>8} {:>8} {:>10.2} {:>10.2}  {}\n",
-            fmt_kn(c.pack.thrust_kn),
-            fmt_kg(c.from_kg),
-            fmt_kg(c.to_kg),
-            c.tmr_from_g,
-            c.tmr_to_g,
-            fmt_motors(&c.pack)
-        );
-    }
-    if !skipped.is_empty() {
-        let list: Vec<String> = skipped.iter().map(|&kn| fmt_kn(kn)).collect();
-        s += &format!(
-            "  skipped levels (no motor combination): {} kN\n",
-            list.join(", ")
-        );
-    }
-    s
-}
-
-/// Columns of [`write_tables_csv`].
-pub const CSV_HEADER: [&str; 15] = [
-    "table",
-    "from_kg",
-    "to_kg",
-    "parachute_count",
-    "parachute_diameter_m",
-    "v0_from_mps",
-    "v0_to_mps",
-    "primary_thrust_kn",
-    "primary_motors",
-    "sustainer_thrust_kn",
-    "sustainer_motors",
-    "tmr_from_g",
-    "tmr_to_g",
-    "probe_length_m",
-    "delay_s",
-];
-
-/// Writes all tables as one CSV in long form: the `table` column is `parachute`,
-/// `primary`, `sustainer` or `rig`, and each row fills the columns that apply to it
-/// (the others are empty). Motors are written `2x100+2x50` (count x kN).
-///
-/// # Errors
-/// Any error of the writer.
-pub fn write_tables_csv(t: &Tables, out: impl Write) -> std::io::Result<()> {
-    let mut w = csv::Writer::from_writer(out);
-    w.write_record(CSV_HEADER)?;
-    let num = |v: f64| v.to_string();
-    let motors = |p: &PackRig| {
-        p.motors
-            .iter()
-            .map(|m| format!("{}x{}", m.count, fmt_kn(m.thrust_kn)))
-            .collect::<Vec<_>>()
-            .join("+")
-    };
-    let e = String::new;
-    for c in &t.parachute_classes {
-        w.write_record([
-            "parachute".into(),
-            num(c.from_kg),
-            num(c.to_kg),
-            c.rig.count.to_string(),
-            num(c.rig.diameter_m),
-            num(c.v0_from_mps),
-            num(c.v0_to_mps),
-            e(),
-            e(),
-            e(),
-            e(),
-            e(),
-            e(),
-            e(),
-            e(),
-        ])?;
-    }
-    for c in &t.primary_classes {
-        w.write_record([
-            "primary".into(),
-            num(c.from_kg),
-            num(c.to_kg),
-            e(),
-            e(),
-            e(),
-            e(),
-            num(c.pack.thrust_kn),
-            motors(&c.pack),
-            e(),
-            e(),
-            num(c.tmr_from_g),
-            num(c.tmr_to_g),
-            e(),
-            e(),
-        ])?;
-    }
-    for c in &t.sustainer_classes {
-        w.write_record([
-            "sustainer".into(),
-            num(c.from_kg),
-            num(c.to_kg),
-            e(),
-            e(),
-            e(),
-            e(),
-            e(),
-            e(),
-            num(c.pack.thrust_kn),
-            motors(&c.pack),
-            num(c.tmr_from_g),
-            num(c.tmr_to_g),
-            e(),
-            e(),
-        ])?;
-    }
-    for r in &t.rigging_rows {
-        w.write_record([
-            "rig".into(),
-            num(r.from_kg),
-            num(r.to_kg),
-            r.parachutes.count.to_string(),
-            num(r.parachutes.diameter_m),
-            e(),
-            e(),
-            num(r.primary.thrust_kn),
-            motors(&r.primary),
-            num(r.sustainer.thrust_kn),
-            motors(&r.sustainer),
-            e(),
-            e(),
-            num(r.probe_length_m),
-            num(r.delay_s),
-        ])?;
-    }
-    w.flush()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn tables() -> Tables {
+    /// The embedded catalogue's tables from 900 kg (the text tests use them too).
+    pub(super) fn tables() -> Tables {
         let cat = Catalogue::embedded().expect("embedded catalogue");
         solve(&cat, 900.0).expect("embedded catalogue solves")
     }
@@ -969,27 +729,5 @@ mod tests {
             solve(&cat, f64::NAN),
             Err(SolveError::MinMass { .. })
         ));
-    }
-
-    #[test]
-    fn csv_has_one_header_and_every_row() {
-        let t = tables();
-        let mut out = Vec::new();
-        write_tables_csv(&t, &mut out).expect("write to memory");
-        let mut reader = csv::Reader::from_reader(out.as_slice());
-        let rows = reader.records().count();
-        let expected = t.parachute_classes.len()
-            + t.primary_classes.len()
-            + t.sustainer_classes.len()
-            + t.rigging_rows.len();
-        assert_eq!(rows, expected);
-    }
-
-    #[test]
-    fn text_names_every_table() {
-        let s = tables_text(&tables());
-        for title in ["Table 4", "Table 8", "Table 9", "Rigging chart", "σ"] {
-            assert!(s.contains(title), "{title}");
-        }
     }
 }

@@ -1,0 +1,224 @@
+//! From the solved tables and their validation to the chart model: [`Chart::new`]
+//! puts the rows in the chart's words, the criteria and envelope as printed, the data
+//! of the figures and the provenance into one [`Chart`].
+
+use crate::catalogue::{Acceptance, Environment, Source};
+use crate::chart::model::{
+    BandPoint, Chart, ChartRow, ExceedanceCriterion, ExceedancePoint, FileHash, Proportion,
+    Provenance, TemperatureBand, Validation,
+};
+use crate::solver::Tables;
+use crate::validate::{RowResult, TemperatureResult};
+use crate::wording::{self, MassRange};
+
+/// Provenance from the data sources and the layout's templates.
+pub fn provenance(seed: u64, cases: u64, data: &[Source], templates: &[FileHash]) -> Provenance {
+    Provenance {
+        tool_version: format!("retrorig {}", env!("CARGO_PKG_VERSION")),
+        seed,
+        cases_per_row_temperature: cases,
+        data_files: data
+            .iter()
+            .map(|s| FileHash {
+                name: s.file.clone(),
+                sha256: s.sha256.clone(),
+            })
+            .collect(),
+        template_files: templates.to_vec(),
+    }
+}
+
+impl Chart {
+    /// The chart of the solved `tables` whose rigging rows validated as `rows`, on
+    /// `criteria` over `environment`; no comparison yet ([`Chart::changes`] is `None`).
+    pub fn new(
+        tables: &Tables,
+        rows: Vec<RowResult>,
+        criteria: Acceptance,
+        environment: Environment,
+        provenance: Provenance,
+    ) -> Chart {
+        let (limit, max_fraction) = criteria
+            .criteria
+            .first()
+            .map_or((3.5, 0.01), |c| (c.limit_mps, c.max_fraction));
+        let env = &environment;
+        let temps: Vec<String> = env.temperatures_k.iter().map(|t| format!("{t}")).collect();
+        let (t_lo, t_hi) = (
+            env.temperatures_k.first().copied().unwrap_or(f64::NAN),
+            env.temperatures_k.last().copied().unwrap_or(f64::NAN),
+        );
+        let f = |k: f64| (k - 273.15) * 9.0 / 5.0 + 32.0;
+        let envelope = vec![
+            (
+                "Ambient temperature".to_string(),
+                format!(
+                    "{t_lo}–{t_hi} K ({:.0} to {:.0} °F); validated at {} K",
+                    f(t_lo),
+                    f(t_hi),
+                    temps.join(", ")
+                ),
+            ),
+            (
+                "Drop-zone altitude".to_string(),
+                format!(
+                    "{}–{} m ({:.0}–{:.0} ft)",
+                    env.altitude_m[0],
+                    env.altitude_m[1],
+                    env.altitude_m[0] / 0.3048,
+                    env.altitude_m[1] / 0.3048
+                ),
+            ),
+            (
+                "Horizontal velocity (wind, swing)".to_string(),
+                format!("{}–{} m/s, uniform", env.wind_mps[0], env.wind_mps[1]),
+            ),
+            (
+                "Terrain slope".to_string(),
+                format!(
+                    "{}° to {}° (ends at 3.5 σ)",
+                    env.slope_deg[0], env.slope_deg[1]
+                ),
+            ),
+            (
+                "Oscillation angle".to_string(),
+                format!(
+                    "{}° to {}° (ends at 3.5 σ)",
+                    env.swing_deg[0], env.swing_deg[1]
+                ),
+            ),
+        ];
+        let criteria_text = criteria
+            .criteria
+            .iter()
+            .map(|c| {
+                let on = c.judged_on.describe(criteria.confidence_level);
+                format!(
+                    "At every temperature, {}, judged on {on}.",
+                    wording::criterion(c.limit_mps, c.max_fraction)
+                )
+            })
+            .collect();
+        Chart {
+            title: "Retrorocket soft-landing rigging chart".to_string(),
+            system_description: format!(
+                "Loads {}; {} rigging rows",
+                MassRange::chart(tables.min_mass_kg, tables.max_mass_kg),
+                rows.len()
+            ),
+            envelope,
+            criteria: criteria_text,
+            exceedance_criterion: ExceedanceCriterion {
+                limit_mps: limit,
+                max_fraction,
+            },
+            provenance,
+            rows: rows.iter().map(|r| chart_row(r, limit)).collect(),
+            temperature_bands: bands(&rows, limit),
+            exceedance: exceedance_points(&rows, limit),
+            changes: None,
+            validation: Validation {
+                criteria,
+                environment,
+                min_mass_kg: tables.min_mass_kg,
+                max_mass_kg: tables.max_mass_kg,
+                skipped_levels: tables.skipped_levels.clone(),
+                rows,
+            },
+        }
+    }
+}
+
+/// Percentile bands against temperature for the lightest, middle, heaviest and worst row.
+fn bands(rows: &[RowResult], limit: f64) -> Vec<TemperatureBand> {
+    let n = rows.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let worst = (0..n)
+        .max_by(|&a, &b| {
+            let w = |i: usize| rows[i].worst(limit).map_or(0.0, |t| exceed(t, limit).0);
+            w(a).partial_cmp(&w(b)).unwrap_or(std::cmp::Ordering::Equal)
+        })
+        .unwrap_or(0);
+    let mut pick = vec![0, n / 2, n - 1, worst];
+    pick.sort_unstable();
+    pick.dedup();
+    pick.into_iter()
+        .map(|i| {
+            let r = &rows[i];
+            let label = format!(
+                "{}{}",
+                r.row.mass_range().kg(),
+                if i == worst { " (worst)" } else { "" }
+            );
+            let points = r
+                .temperatures
+                .iter()
+                .map(|t| BandPoint {
+                    temperature_k: t.summary.temperature_k,
+                    spread: t.summary.impact_velocity_mps.spread(),
+                })
+                .collect();
+            TemperatureBand { label, points }
+        })
+        .collect()
+}
+
+fn exceedance_points(rows: &[RowResult], limit: f64) -> Vec<ExceedancePoint> {
+    rows.iter()
+        .flat_map(|r| {
+            let mid = 0.5 * (r.row.from_kg + r.row.to_kg);
+            r.temperatures.iter().map(move |t| {
+                let (fraction, ci) = exceed(t, limit);
+                ExceedancePoint {
+                    mid_mass_kg: mid,
+                    temperature_k: t.summary.temperature_k,
+                    fraction,
+                    ci_low: ci[0],
+                    ci_high: ci[1],
+                }
+            })
+        })
+        .collect()
+}
+
+/// Fraction above `limit` at one temperature with its interval.
+pub fn exceed(t: &TemperatureResult, limit: f64) -> (f64, [f64; 2]) {
+    t.summary
+        .exceedance
+        .iter()
+        .find(|e| e.limit_mps == limit)
+        .map_or((0.0, [0.0, 0.0]), |e| (e.fraction, e.ci95))
+}
+
+fn chart_row(r: &RowResult, limit: f64) -> ChartRow {
+    let (from_lb, to_lb) = r.row.lb_range();
+    let worst = r.worst(limit);
+    let (fraction, ci) = worst.map_or((0.0, [0.0, 0.0]), |t| exceed(t, limit));
+    ChartRow {
+        from_lb,
+        to_lb,
+        from_kg: r.row.from_kg,
+        to_kg: r.row.to_kg,
+        parachute_count: r.row.parachutes.count,
+        parachute_diameter_m: r.row.parachutes.diameter_m,
+        parachutes: r.row.parachutes.words(),
+        primary_thrust_kn: r.row.primary.thrust_kn,
+        primary: r.row.primary.words(),
+        sustainer_thrust_kn: r.row.sustainer.thrust_kn,
+        sustainer: r.row.sustainer.words(),
+        probe_length_m: r.row.probe_length_m,
+        delay_s: r.row.delay_s,
+        worst_temperature_k: worst.map_or(f64::NAN, |t| t.summary.temperature_k),
+        worst_mean_vi_mps: worst.map_or(f64::NAN, |t| t.summary.impact_velocity_mps.mean),
+        worst_p_exceed: Proportion {
+            fraction,
+            ci95_low: ci[0],
+            ci95_high: ci[1],
+        },
+        verdict: r.verdict,
+        reasons: r.reasons.clone(),
+        notes: r.notes.clone(),
+    }
+}

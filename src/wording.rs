@@ -1,0 +1,324 @@
+//! Numbers and rigs in words: every mass, thrust, pack, parachute cluster, percentage
+//! and thousands separator that a person reads is written here, so that the chart, the
+//! `lookup` answer, the `tables`, the studies and the error messages say one quantity
+//! one way. The module knows numbers only (no catalogue or solver type), so every
+//! module can use it.
+//!
+//! The rules:
+//!
+//! - **Quantities** (masses, thrusts, diameters, limits) are grouped by thousands with
+//!   commas and carry no trailing zeros: `25,000 kg`, `3.6 kN`, `1,700 kN` ([`quantity`]).
+//! - **A mass** is given to 0.1 kg or 0.1 lb, a whole number without decimals:
+//!   `2,993.7 kg`, `6,600 lb` ([`mass`], [`kg`], [`lb`]).
+//! - **A mass range** (a chart row, the whole chart) is stated in kilograms and in whole
+//!   pounds, kilograms first: `2,886–3,061 kg (6,363–6,749 lb)` ([`MassRange`]). The
+//!   pounds are the whole-pound weights the range holds. A row holds `from ≤ M < to`, so
+//!   both ends are rounded up: a weight on a boundary belongs to the heavier row in pounds
+//!   as in kilograms. The whole chart also holds its maximum, so its upper end is rounded
+//!   down. `lookup`, `tables`, the chart and its PDF all state ranges this way.
+//! - **Packs and clusters**: `2 × 50 kN + 2 × 10 kN` (largest motor first, as the solver
+//!   lists them) and `4 × 9.8 m` ([`motors`], [`cluster`]).
+//! - **Percentages** of an estimate or an interval bound have two decimals, `1.77 %`
+//!   ([`percent`], [`percent_interval`]; in a table cell whose header says %,
+//!   [`percent_interval_number`]: `1.77 [1.41, 2.23]`); a setting such as a criterion's allowance is written as given, `1 %`
+//!   ([`percent_setting`]); the chart's narrow cells take two decimals below 10 % and one
+//!   above, without the sign ([`percent_brief`]).
+//! - **Counts** of cases are written as the flags take them (`20000 cases`), except on
+//!   the chart's printed pages, where they are grouped ([`count`]: `20,000`).
+//! - Files for programs (the CSV columns of numbers, JSON) carry plain numbers; only
+//!   their text cells use these words.
+
+use std::fmt;
+
+use crate::units::kg_to_lb;
+
+/// Commas between groups of three digits of a run of ASCII digits: `1234567` → `1,234,567`.
+fn group(digits: &str) -> String {
+    let mut grouped = String::with_capacity(digits.len() + digits.len() / 3);
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            grouped.push(',');
+        }
+        grouped.push(c);
+    }
+    grouped
+}
+
+/// `v` with `decimals` digits and commas between thousands: `-1,234.5`. A value that
+/// rounds to zero has no sign.
+pub fn thousands(v: f64, decimals: usize) -> String {
+    let text = format!("{:.*}", decimals, v.abs());
+    let (int, frac) = text.split_at(text.find('.').unwrap_or(text.len()));
+    let sign = if v < 0.0 && text.bytes().any(|b| b.is_ascii_digit() && b != b'0') {
+        "-"
+    } else {
+        ""
+    };
+    format!("{sign}{}{frac}", group(int))
+}
+
+/// A quantity for people: at most `max_decimals` digits, trailing zeros dropped,
+/// thousands grouped: `3.6`, `100`, `1,715.25`.
+pub fn quantity(v: f64, max_decimals: usize) -> String {
+    let s = thousands(v, max_decimals);
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// A mass (or weight) as a number: to 0.1, a whole number without decimals, thousands
+/// grouped: `2,993.7`, `6,600`.
+pub fn mass(v: f64) -> String {
+    quantity(v, 1)
+}
+
+/// A mass in kilograms: `2,993.7 kg`.
+pub fn kg(v: f64) -> String {
+    format!("{} kg", mass(v))
+}
+
+/// A weight in pounds: `6,600 lb`.
+pub fn lb(v: f64) -> String {
+    format!("{} lb", mass(v))
+}
+
+/// A thrust in kilonewtons: `3.6 kN`, `1,700 kN`.
+pub fn kn(v: f64) -> String {
+    format!("{} kN", quantity(v, 3))
+}
+
+/// A count with thousands grouped, for the printed chart: `20,000`.
+pub fn count(n: u64) -> String {
+    group(&n.to_string())
+}
+
+/// Two numbers as a range, without a unit: `2,886–3,061` (a table cell whose header
+/// names the unit).
+pub fn span(from: f64, to: f64) -> String {
+    format!("{}–{}", mass(from), mass(to))
+}
+
+/// A mass range in kilograms and whole pounds (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassRange {
+    /// Lightest mass, kg.
+    pub from_kg: f64,
+    /// Heaviest mass, kg.
+    pub to_kg: f64,
+    /// Lightest whole-pound weight in the range, lb.
+    pub from_lb: f64,
+    /// The whole-pound bound at the heavy end, lb: the first weight of the next row
+    /// for a row, the heaviest weight held for the whole chart.
+    pub to_lb: f64,
+}
+
+impl MassRange {
+    /// A chart row, `from_kg ≤ M < to_kg`: a whole-pound weight `w` is in it exactly
+    /// when `from_lb ≤ w < to_lb` (both ends rounded up).
+    pub fn row(from_kg: f64, to_kg: f64) -> MassRange {
+        MassRange {
+            from_kg,
+            to_kg,
+            from_lb: kg_to_lb(from_kg).ceil(),
+            to_lb: kg_to_lb(to_kg).ceil(),
+        }
+    }
+
+    /// The whole chart, `min_kg ≤ M ≤ max_kg`: pounds rounded inwards, so every
+    /// whole-pound weight shown is in the chart.
+    pub fn chart(min_kg: f64, max_kg: f64) -> MassRange {
+        MassRange {
+            from_kg: min_kg,
+            to_kg: max_kg,
+            from_lb: kg_to_lb(min_kg).ceil(),
+            to_lb: kg_to_lb(max_kg).floor(),
+        }
+    }
+
+    /// The kilograms: `2,886–3,061 kg`.
+    pub fn kg(&self) -> String {
+        format!("{} kg", span(self.from_kg, self.to_kg))
+    }
+
+    /// The pounds: `6,363–6,749 lb`.
+    pub fn lb(&self) -> String {
+        format!("{} lb", span(self.from_lb, self.to_lb))
+    }
+}
+
+impl fmt::Display for MassRange {
+    /// `2,886–3,061 kg (6,363–6,749 lb)`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} ({})", self.kg(), self.lb())
+    }
+}
+
+/// A rocket pack from its motors as (count, thrust of one motor in kN), in the order
+/// given: `2 × 50 kN + 2 × 10 kN`.
+pub fn motors(motors: impl IntoIterator<Item = (u32, f64)>) -> String {
+    motors
+        .into_iter()
+        .map(|(n, thrust_kn)| format!("{n} × {}", kn(thrust_kn)))
+        .collect::<Vec<_>>()
+        .join(" + ")
+}
+
+/// A parachute cluster: `4 × 9.8 m`.
+pub fn cluster(count: u32, diameter_m: f64) -> String {
+    format!("{count} × {} m", quantity(diameter_m, 3))
+}
+
+/// A fraction as a percentage number with `decimals` digits, without the sign:
+/// `0.0177` → `1.77`.
+pub fn percent_number(fraction: f64, decimals: usize) -> String {
+    format!("{:.*}", decimals, 100.0 * fraction)
+}
+
+/// An estimated fraction or an interval bound as a percentage: `1.77 %`.
+pub fn percent(fraction: f64) -> String {
+    format!("{} %", percent_number(fraction, 2))
+}
+
+/// An estimate with its interval: `1.77 % [1.41 %, 2.23 %]`.
+pub fn percent_interval(fraction: f64, ci: [f64; 2]) -> String {
+    format!(
+        "{} [{}, {}]",
+        percent(fraction),
+        percent(ci[0]),
+        percent(ci[1])
+    )
+}
+
+/// An estimate with its interval for a cell whose header says %, without the signs:
+/// `1.77 [1.41, 2.23]`.
+pub fn percent_interval_number(fraction: f64, ci: [f64; 2]) -> String {
+    format!(
+        "{} [{}, {}]",
+        percent_number(fraction, 2),
+        percent_number(ci[0], 2),
+        percent_number(ci[1], 2)
+    )
+}
+
+/// A set fraction (a criterion's allowance, a confidence level) as a percentage, as
+/// given: `1 %`, `0.5 %`.
+pub fn percent_setting(fraction: f64) -> String {
+    format!("{} %", quantity(100.0 * fraction, 3))
+}
+
+/// A percentage for a narrow cell, without the sign: two decimals below 10 %, one
+/// above (`0.42`, `12.3`).
+pub fn percent_brief(fraction: f64) -> String {
+    let v = fraction * 100.0;
+    if v < 9.995 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.1}")
+    }
+}
+
+/// An exceedance criterion in words: `at most 1 % of landings above 3.5 m/s`.
+pub fn criterion(limit_mps: f64, max_fraction: f64) -> String {
+    format!(
+        "at most {} of landings above {} m/s",
+        percent_setting(max_fraction),
+        quantity(limit_mps, 3)
+    )
+}
+
+/// `x` with `decimals` digits, or `—` when it is not a finite number (a table cell of
+/// a statistic that a run could not estimate).
+pub fn decimal(x: f64, decimals: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.decimals$}")
+    } else {
+        "—".to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::units::lb_to_kg;
+
+    #[test]
+    fn thousands_are_grouped_and_signed() {
+        assert_eq!(thousands(1_234_567.0, 0), "1,234,567");
+        assert_eq!(thousands(999.0, 0), "999");
+        assert_eq!(thousands(-1234.5, 1), "-1,234.5");
+        assert_eq!(thousands(-0.0004, 3), "0.000");
+        assert_eq!(count(20_000), "20,000");
+        assert_eq!(count(100), "100");
+    }
+
+    #[test]
+    fn quantities_drop_trailing_zeros() {
+        assert_eq!(quantity(3.6, 3), "3.6");
+        assert_eq!(quantity(100.0, 3), "100");
+        assert_eq!(quantity(1715.25, 3), "1,715.25");
+        assert_eq!(kn(167.2), "167.2 kN");
+        assert_eq!(kn(1700.0), "1,700 kN");
+    }
+
+    #[test]
+    fn a_mass_is_given_to_a_tenth_and_whole_without_decimals() {
+        assert_eq!(kg(2993.709), "2,993.7 kg");
+        assert_eq!(kg(2886.04), "2,886 kg");
+        assert_eq!(kg(900.0), "900 kg");
+        // 6600 lb converted and back is not exactly 6600: it still reads 6,600 lb.
+        assert_eq!(lb(kg_to_lb(lb_to_kg(6600.0))), "6,600 lb");
+    }
+
+    #[test]
+    fn row_pounds_hold_exactly_the_whole_pound_weights_of_the_row() {
+        let r = MassRange::row(2886.0, 3061.0);
+        assert_eq!(r.to_string(), "2,886–3,061 kg (6,363–6,749 lb)");
+        // The bounds are whole pounds, and the weights from_lb … to_lb − 1 are in the
+        // row in kilograms while the neighbours outside are not.
+        let in_row = |w: f64| (r.from_kg..r.to_kg).contains(&lb_to_kg(w));
+        assert!(in_row(r.from_lb) && in_row(r.to_lb - 1.0));
+        assert!(!in_row(r.from_lb - 1.0) && !in_row(r.to_lb));
+    }
+
+    #[test]
+    fn chart_pounds_are_rounded_inwards() {
+        let c = MassRange::chart(900.0, 25_000.0);
+        assert_eq!(c.to_string(), "900–25,000 kg (1,985–55,115 lb)");
+        let in_chart = |w: f64| (c.from_kg..=c.to_kg).contains(&lb_to_kg(w));
+        assert!(in_chart(c.from_lb) && in_chart(c.to_lb));
+        assert!(!in_chart(c.from_lb - 1.0) && !in_chart(c.to_lb + 1.0));
+    }
+
+    #[test]
+    fn packs_and_clusters() {
+        assert_eq!(motors([(2, 50.0), (2, 10.0)]), "2 × 50 kN + 2 × 10 kN");
+        assert_eq!(motors([(6, 3.6)]), "6 × 3.6 kN");
+        assert_eq!(cluster(4, 9.8), "4 × 9.8 m");
+    }
+
+    #[test]
+    fn percentages() {
+        assert_eq!(percent(0.0177), "1.77 %");
+        assert_eq!(percent_number(0.1424, 2), "14.24");
+        let ci = [0.0141, 0.0223];
+        assert_eq!(percent_interval(0.0177, ci), "1.77 % [1.41 %, 2.23 %]");
+        assert_eq!(percent_interval_number(0.0177, ci), "1.77 [1.41, 2.23]");
+        assert_eq!(percent_setting(0.01), "1 %");
+        // 100 × 0.07 is 7.000000000000001 in binary: a setting still reads as given.
+        assert_eq!(percent_setting(0.07), "7 %");
+        assert_eq!(percent_brief(0.0042), "0.42");
+        assert_eq!(percent_brief(0.1234), "12.3");
+        assert_eq!(
+            criterion(3.5, 0.01),
+            "at most 1 % of landings above 3.5 m/s"
+        );
+    }
+
+    #[test]
+    fn a_statistic_that_is_not_a_number_is_a_dash() {
+        assert_eq!(decimal(f64::NAN, 3), "—");
+        assert_eq!(decimal(2.5, 2), "2.50");
+    }
+}
