@@ -7,6 +7,8 @@
 //! [`lookup`] answers the rigger's question from the solved chart; [`overrides`]
 //! are the typed changes to a variable's distribution that studies and `--set` make.
 //! The command line lives in the binary (`src/cli/`): no library module sees clap.
+//! [`wording`] says every number and rig a person reads, one way everywhere; [`table`]
+//! lays text tables out; [`plot`] draws the figures the chart and the studies share.
 
 pub mod atmosphere;
 pub mod calibrate;
@@ -20,10 +22,13 @@ pub mod fastmath;
 pub mod jsonlines;
 pub mod lookup;
 pub mod overrides;
+pub mod plot;
 pub mod rng;
 pub mod sampling;
 pub mod solver;
 pub mod stats;
 pub mod study;
+pub mod table;
 pub mod units;
 pub mod validate;
+pub mod wording;

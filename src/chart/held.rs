@@ -7,7 +7,7 @@
 use serde::Deserialize;
 
 use crate::chart::model::FileHash;
-use crate::solver::{fmt_motors, fmt_parachutes, RiggingRow};
+use crate::solver::RiggingRow;
 use crate::validate::Verdict;
 
 /// The rig of a held row as the chart prints it.
@@ -103,13 +103,13 @@ impl HeldRig {
     /// The words of a solved or designed rig.
     pub fn of(row: &RiggingRow) -> HeldRig {
         HeldRig {
-            parachutes: fmt_parachutes(&row.parachutes),
+            parachutes: row.parachutes.words(),
             parachute_detail: Some(format!(
                 "{}, drag area {:.1} m²",
                 row.parachutes.canopy, row.parachutes.drag_area_m2
             )),
-            primary: (fmt_motors(&row.primary), row.primary.thrust_kn),
-            sustainer: (fmt_motors(&row.sustainer), row.sustainer.thrust_kn),
+            primary: (row.primary.words(), row.primary.thrust_kn),
+            sustainer: (row.sustainer.words(), row.sustainer.thrust_kn),
             probe_length_m: row.probe_length_m,
             delay_s: row.delay_s,
         }

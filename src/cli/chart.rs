@@ -9,15 +9,16 @@ use std::time::Instant;
 use clap::Args;
 
 use super::{case_count, ChartSource, Failure, McArgs};
+use retrorig::chart::build::provenance;
 use retrorig::chart::compare::compare;
 use retrorig::chart::export::{
     export_all, ChangesCsv, CsvChart, Exporter, JsonValidation, PdfChart,
 };
 use retrorig::chart::layout::Layout;
-use retrorig::chart::model::{ChangeLine, Summary};
-use retrorig::chart::report::{provenance, Report};
+use retrorig::chart::model::{Chart, Summary};
 use retrorig::descent::SlopeForm;
 use retrorig::validate::{validate_rows, Plan, Verdict};
+use retrorig::wording::MassRange;
 
 #[derive(Args, Debug)]
 pub(crate) struct ChartArgs {
@@ -101,8 +102,11 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
     let system = data.catalogue.system();
     for c in tables.out_of_band() {
         eprintln!(
-            "warning: parachute class {}–{} kg ({} × {} m) leaves the descent-velocity band: {:.2}–{:.2} m/s",
-            c.from_kg, c.to_kg, c.rig.count, c.rig.diameter_m, c.v0_from_mps, c.v0_to_mps
+            "warning: parachute class {} ({}) leaves the descent-velocity band: {:.2}–{:.2} m/s",
+            MassRange::row(c.from_kg, c.to_kg).kg(),
+            c.rig.words(),
+            c.v0_from_mps,
+            c.v0_to_mps
         );
     }
     let plan = validation_plan(&a.mc, a.max_cases, &system.environment.temperatures_k);
@@ -126,27 +130,24 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
     bar.finish_and_clear();
 
     let prov = provenance(plan.seed, plan.cases, &data.sources, &layout.template_files);
-    let report = Report::new(
+    let mut chart = Chart::new(
         &tables,
         results,
         system.acceptance.clone(),
         system.environment.clone(),
         prov,
     );
-    let changes = match &a.compare {
-        Some(dir) => {
-            let path = dir.join("validation.json");
-            let text = std::fs::read_to_string(&path).map_err(|e| {
-                Failure::usage(format!("--compare: could not read {}: {e}", path.display()))
-            })?;
-            let changes = compare(&report, &text, &path.display().to_string())
-                .map_err(|e| Failure::usage(format!("--compare: {e}")))?;
-            Some(changes)
-        }
-        None => None,
-    };
-    let (written, s) = write_chart(&a.out, &report, &layout, changes.as_deref())?;
-    print_summary(&report, changes.as_deref(), &written);
+    if let Some(dir) = &a.compare {
+        let path = dir.join("validation.json");
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            Failure::usage(format!("--compare: could not read {}: {e}", path.display()))
+        })?;
+        let changes = compare(&chart, &text, &path.display().to_string())
+            .map_err(|e| Failure::usage(format!("--compare: {e}")))?;
+        chart.changes = Some(changes);
+    }
+    let (written, s) = write_chart(&a.out, &chart, &layout)?;
+    print_summary(&chart, &written);
     eprintln!(
         "rows {}, passed {}, failed {}, undecided {} — {:.1} s",
         s.rows,
@@ -173,27 +174,24 @@ pub(crate) fn strict_gate(strict: bool, failed: usize, undecided: usize) -> Resu
 /// one) and write them into `out`; the files written and the rows by verdict.
 pub(crate) fn write_chart(
     out: &std::path::Path,
-    report: &Report,
+    chart: &Chart,
     layout: &Layout,
-    changes: Option<&[ChangeLine]>,
 ) -> Result<(Vec<PathBuf>, Summary), Failure> {
-    let doc = report.to_doc(changes.map(<[ChangeLine]>::to_vec));
     let pdf = PdfChart { layout };
-    let changes_csv = changes.map(|c| ChangesCsv { changes: c });
     let mut exporters: Vec<&dyn Exporter> = vec![&pdf, &CsvChart, &JsonValidation];
-    if let Some(c) = &changes_csv {
-        exporters.push(c);
+    if chart.changes.is_some() {
+        exporters.push(&ChangesCsv);
     }
-    let written =
-        export_all(out, report, &doc, &exporters).map_err(|e| Failure::usage(e.to_string()))?;
-    Ok((written, doc.summary()))
+    let written = export_all(out, chart, &exporters).map_err(|e| Failure::usage(e.to_string()))?;
+    Ok((written, chart.summary()))
 }
 
-fn print_summary(report: &Report, changes: Option<&[ChangeLine]>, written: &[PathBuf]) {
+fn print_summary(chart: &Chart, written: &[PathBuf]) {
     for p in written {
         println!("wrote {}", p.display());
     }
-    let not_passing: Vec<_> = report
+    let not_passing: Vec<_> = chart
+        .validation
         .rows
         .iter()
         .filter(|r| r.verdict != Verdict::Pass)
@@ -212,7 +210,7 @@ fn print_summary(report: &Report, changes: Option<&[ChangeLine]>, written: &[Pat
             }
         }
     }
-    if let Some(c) = changes {
+    if let Some(c) = &chart.changes {
         println!("\nChanges against the previous chart ({}):", c.len());
         for l in c {
             println!(

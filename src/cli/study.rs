@@ -11,9 +11,9 @@ use super::{
     ChartSource, Failure, McArgs, ScenarioArgs,
 };
 use retrorig::catalogue::Criterion;
-use retrorig::chart::plots::{render_panels_png, render_panels_svg};
 use retrorig::dataset::Dataset;
 use retrorig::overrides::{OverrideError, SweepSpec};
+use retrorig::plot::{render_panels_png, render_panels_svg};
 use retrorig::sampling::Scenario;
 use retrorig::solver::Tables;
 use retrorig::study::histogram::histogram_study;
@@ -412,17 +412,12 @@ fn emit(report: &impl Report, c: &Common) -> Result<(), Failure> {
 }
 
 fn csv_text(report: &impl Report) -> Result<String, Failure> {
-    let t = report.table();
-    let mut w = csv::Writer::from_writer(Vec::new());
     let fail = |e: &dyn std::fmt::Display| Failure {
         code: 2,
         message: format!("could not write CSV: {e}"),
     };
-    w.write_record(&t.header).map_err(|e| fail(&e))?;
-    for r in &t.rows {
-        w.write_record(r).map_err(|e| fail(&e))?;
-    }
-    let bytes = w.into_inner().map_err(|e| fail(&e))?;
+    let mut bytes = Vec::new();
+    report.table().write_csv(&mut bytes).map_err(|e| fail(&e))?;
     String::from_utf8(bytes).map_err(|e| fail(&e))
 }
 
