@@ -307,7 +307,9 @@ mod tests {
 
     #[test]
     fn design_condition_one_pushes_every_variable_the_adverse_way() {
-        let s = Scenario::embedded();
+        let s = crate::data::Dataset::embedded()
+            .expect("embedded data")
+            .scenario;
         let one = design_condition(&s, DesignCondition::One);
         let two = design_condition(&s, DesignCondition::Two);
         assert_eq!(one.0[Var::Mass.index()], 3300.0);

@@ -11,13 +11,13 @@ use clap::{Args, Parser, Subcommand};
 use serde::Serialize;
 
 use crate::calibrate::{self, DesignCondition, Envelope};
-use crate::catalogue::Preset;
-use crate::dataset::Dataset;
+use crate::data::Dataset;
+use crate::data::Preset;
 use crate::descent::{land, Conditions, Landing, SlopeForm};
 use crate::engine::{default_threads, simulate, RunPlan, RunSummary};
 use crate::lookup::{describe, lookup, Answer};
 use crate::sampling::{Design, Dist, Scenario, Var};
-use crate::solver::{solve, tables_text, write_tables_csv, Tables};
+use crate::solver::{solve, tables_text, write_tables_csv, SolveError, Tables};
 
 /// A failure to report: one line on stderr and an exit code.
 #[derive(Debug)]
@@ -454,8 +454,7 @@ fn cmd_simulate(a: SimulateArgs) -> Result<(), Failure> {
     // σ of the thrust ratios: a preset of the data, or the rocket tables above --min-mass.
     let (system, min_mass_kg, sp, ss) = match (&a.system, a.min_mass) {
         (_, Some(m)) => {
-            let t = solve(&data.catalogue, m)
-                .map_err(|e| Failure::usage(format!("--min-mass {m}: {e}")))?;
+            let t = solve(&data.catalogue, m).map_err(|e| solve_failure(m, e))?;
             let r = t.thrust_ratio_summary;
             (None, m, r.primary.sigma_g, r.sustainer.sigma_g)
         }
@@ -838,7 +837,16 @@ fn cmd_bench(a: BenchArgs) -> Result<(), Failure> {
 /// Solve the data's tables from `min_mass` (default: the data's minimum).
 pub(crate) fn solve_tables(data: &Dataset, min_mass: Option<f64>) -> Result<Tables, Failure> {
     let m = min_mass.unwrap_or(data.catalogue.system().min_mass_kg);
-    solve(&data.catalogue, m).map_err(|e| Failure::usage(format!("--min-mass {m}: {e}")))
+    solve(&data.catalogue, m).map_err(|e| solve_failure(m, e))
+}
+
+/// A solver error as the command line reports it: the flag for a bad minimum mass,
+/// the data file's line for unusable levels.
+fn solve_failure(min_mass: f64, e: SolveError) -> Failure {
+    match e {
+        SolveError::MinMass { .. } => Failure::usage(format!("--min-mass {min_mass}: {e}")),
+        other => Failure::usage(other.to_string()),
+    }
 }
 
 fn cmd_tables(a: TablesArgs) -> Result<(), Failure> {

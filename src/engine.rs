@@ -376,7 +376,9 @@ mod tests {
 
     #[test]
     fn result_does_not_depend_on_thread_count() {
-        let s = Scenario::embedded();
+        let s = crate::data::Dataset::embedded()
+            .expect("embedded data")
+            .scenario;
         for design in [Design::Random, Design::Lhs] {
             let mut plan = RunPlan {
                 cases: 50_000,
@@ -393,7 +395,9 @@ mod tests {
 
     #[test]
     fn every_case_is_counted_once() {
-        let s = Scenario::embedded();
+        let s = crate::data::Dataset::embedded()
+            .expect("embedded data")
+            .scenario;
         let plan = RunPlan {
             cases: 20_001,
             seed: 1,

@@ -1,6 +1,6 @@
 //! retrorig: parachute and retrorocket catalogues in, validated rigging charts out.
 //!
-//! Data flows one way: data files → [`catalogue`] → [`solver`] → validate → chart.
+//! Data flows one way: data files → [`data`] → [`solver`] → validate → chart.
 //! The physics is [`atmosphere`] and [`descent`] (with [`fastmath`], the polynomials
 //! of its common path); the Monte Carlo engine is [`rng`], [`sampling`], [`stats`] and
 //! [`engine`]; [`calibrate`] tunes the design constants.
@@ -8,15 +8,13 @@
 
 pub mod atmosphere;
 pub mod calibrate;
-pub mod catalogue;
 pub mod chart;
 pub mod cli;
 pub mod cli_chart;
-pub mod dataset;
+pub mod data;
 pub mod descent;
 pub mod engine;
 pub mod fastmath;
-pub mod jsonlines;
 pub mod lookup;
 pub mod rng;
 pub mod sampling;

@@ -269,7 +269,7 @@ pub fn describe(row: &RiggingRow, kg: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::catalogue::Catalogue;
+    use crate::data::Catalogue;
     use crate::solver::solve;
 
     fn tables() -> Tables {

@@ -1,8 +1,9 @@
-//! The 14 independent variables (SPEC §3), their distributions, and seeded streams of
+//! The 14 independent variables of the report's standard case, their distributions, and seeded streams of
 //! samples: plain random sampling or Latin hypercube, stratified within each chunk.
 //!
-//! Distributions are data (`data/variables.json`), never constants in code. A sample is
-//! the 14 independent draws in the units of that file; [`Scenario::case`] turns one into
+//! Distributions are data (`data/variables.json`, read by [`crate::data::variables`]),
+//! never constants in code. A sample is the 14 independent draws in the units of that
+//! file; [`Scenario::case`] turns one into
 //! a model [`Case`]. In the report's aggregate mode the thrust/mass
 //! ratios are themselves drawn; for a chart row they are derived from the pack's thrust,
 //! a drawn thrust factor and the drawn mass, so mass, descent velocity and thrust ratio
@@ -13,7 +14,7 @@
 //! threads.
 
 use rand::RngExt;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use statrs::distribution::{ContinuousCDF, Normal as StatrsNormal};
 
 use crate::descent::{Case, CaseSource, TemperatureModel, BATCH};
@@ -214,86 +215,6 @@ impl Dist {
     }
 }
 
-/// A distribution as written in `variables.json`.
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-struct RawDist {
-    dist: String,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    mean: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    sd: Option<f64>,
-    /// σ as a fraction of the mean (the report's 0.018·tpn).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    sd_rel: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    min: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    max: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    note: Option<String>,
-}
-
-impl RawDist {
-    fn resolve(&self, key: &str) -> Result<Dist, String> {
-        let need = |v: Option<f64>, f: &str| {
-            v.ok_or_else(|| format!("{key}: a {} distribution needs `{f}`", self.dist))
-        };
-        let d = match self.dist.as_str() {
-            "normal" => {
-                let mean = need(self.mean, "mean")?;
-                let sd = match (self.sd, self.sd_rel) {
-                    (Some(sd), None) => sd,
-                    (None, Some(rel)) => rel * mean.abs(),
-                    (Some(_), Some(_)) => {
-                        return Err(format!("{key}: give `sd` or `sd_rel`, not both"))
-                    }
-                    (None, None) => {
-                        return Err(format!(
-                            "{key}: a normal distribution needs `sd` or `sd_rel`"
-                        ))
-                    }
-                };
-                if self.min.is_some() || self.max.is_some() {
-                    return Err(format!(
-                        "{key}: `min`/`max` belong to a uniform distribution"
-                    ));
-                }
-                Dist::Normal { mean, sd }
-            }
-            "uniform" => {
-                if self.mean.is_some() || self.sd.is_some() || self.sd_rel.is_some() {
-                    return Err(format!(
-                        "{key}: a uniform distribution takes `min` and `max` only"
-                    ));
-                }
-                Dist::Uniform {
-                    min: need(self.min, "min")?,
-                    max: need(self.max, "max")?,
-                }
-            }
-            other => {
-                return Err(format!(
-                    "{key}: unknown distribution `{other}` (normal or uniform)"
-                ))
-            }
-        };
-        d.check(key)?;
-        Ok(d)
-    }
-}
-
-/// Contents of `variables.json`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawVariables {
-    #[serde(default)]
-    #[allow(dead_code)]
-    description: Option<String>,
-    temperature_model: TemperatureModel,
-    variables: std::collections::BTreeMap<String, RawDist>,
-}
-
 /// How a pack's thrust enters the model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Thrust {
@@ -326,72 +247,22 @@ pub struct Scenario {
     pub temperature_model: TemperatureModel,
 }
 
-/// Error in a variables file or an override, as one line.
+/// Error in an override of a distribution, as one line.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{0}")]
 pub struct VariableError(pub String);
 
-/// The report's variables, compiled in.
-pub const EMBEDDED_VARIABLES: &str = include_str!("../data/variables.json");
-
 impl Scenario {
-    /// Parse `variables.json` text; `file` names it in errors.
-    ///
-    /// # Errors
-    /// A one-line message `FILE:LINE: KEY: what is wrong` for malformed JSON, unknown or
-    /// missing variables, or an invalid distribution.
-    pub fn from_json(text: &str, file: &str) -> Result<Scenario, VariableError> {
-        let raw: RawVariables = serde_json::from_str(text)
-            .map_err(|e| VariableError(format!("{file}:{}: {}", e.line(), e)))?;
-        let lines = crate::jsonlines::key_lines(text);
-        let line_of = |key: &str| {
-            let path = if key == "temperature_model" {
-                key.to_string()
-            } else {
-                format!("variables.{key}")
-            };
-            crate::jsonlines::line_of(&lines, &path).unwrap_or(1)
-        };
-        for key in raw.variables.keys() {
-            if Var::ALL.iter().all(|v| v.key() != key) {
-                let known: Vec<_> = Var::ALL.iter().map(|v| v.key()).collect();
-                return Err(VariableError(format!(
-                    "{file}:{}: {key}: unknown variable (known: {})",
-                    line_of(key),
-                    known.join(", ")
-                )));
-            }
-        }
-        let mut dists = [Dist::Normal { mean: 0.0, sd: 0.0 }; N_VARS];
-        for v in Var::ALL {
-            let raw_d = raw
-                .variables
-                .get(v.key())
-                .ok_or_else(|| VariableError(format!("{file}:1: {}: missing variable", v.key())))?;
-            dists[v.index()] = raw_d
-                .resolve(v.key())
-                .map_err(|m| VariableError(format!("{file}:{}: {m}", line_of(v.key()))))?;
-        }
-        let tm = raw.temperature_model;
-        if !tm.thrust_per_k.is_finite() || !tm.burn_time_per_k.is_finite() {
-            return Err(VariableError(format!(
-                "{file}:{}: temperature_model: coefficients must be finite",
-                line_of("temperature_model")
-            )));
-        }
-        Ok(Scenario {
+    /// A scenario of the report's aggregate mode: the 14 distributions, indexed by
+    /// [`Var::index`] (the thrusts as thrust/mass ratios in G), and the temperature
+    /// model. [`crate::data::Dataset`] builds the one of the data files.
+    pub fn new(dists: [Dist; N_VARS], temperature_model: TemperatureModel) -> Scenario {
+        Scenario {
             primary: Thrust::RatioG(dists[Var::PrimaryThrust.index()]),
             sustainer: Thrust::RatioG(dists[Var::SustainerThrust.index()]),
             dists,
-            temperature_model: tm,
-        })
-    }
-
-    /// The report's standard case (system I), from the embedded data.
-    pub fn embedded() -> Scenario {
-        // The embedded file is tested to parse; failing here is a build defect.
-        Scenario::from_json(EMBEDDED_VARIABLES, "variables.json")
-            .expect("embedded variables.json parses")
+            temperature_model,
+        }
     }
 
     /// The distribution of variable `v` (for the thrusts: ratio in G, or pack factor).
@@ -679,35 +550,15 @@ fn fill_lhs(scenario: &Scenario, streams: &mut Streams, len: usize, buf: &mut Lh
 mod tests {
     use super::*;
 
-    #[test]
-    fn embedded_variables_hold_the_report_defaults() {
-        let s = Scenario::embedded();
-        let m = s.dist(Var::Mass);
-        assert_eq!(
-            m,
-            Dist::Uniform {
-                min: 2650.0,
-                max: 3300.0
-            }
-        );
-        // Report Table 5: σ of M over 2650–3300 kg is 187.6 kg.
-        assert!((m.sd() - 187.6).abs() < 0.05);
-        assert_eq!(
-            s.dist(Var::PrimaryThrust),
-            Dist::Normal {
-                mean: 7.0,
-                sd: 0.29
-            }
-        );
-        // σ of tpn is 0.018·tpn.
-        let tp = s.dist(Var::PrimaryBurnTime);
-        assert!((tp.sd() - 0.018 * 0.26).abs() < 1e-12);
-        assert_eq!(s.temperature_model, TemperatureModel::default());
+    fn embedded() -> Scenario {
+        crate::data::Dataset::embedded()
+            .expect("embedded data set")
+            .scenario
     }
 
     #[test]
     fn overrides_change_one_field_and_refuse_nonsense() {
-        let mut s = Scenario::embedded();
+        let mut s = embedded();
         s.apply_override("M.sd_scale=1.5").unwrap();
         assert!((s.dist(Var::Mass).sd() - 1.5 * 187.6).abs() < 0.1);
         assert_eq!(s.dist(Var::Mass).mean(), 2975.0);
@@ -733,24 +584,8 @@ mod tests {
     }
 
     #[test]
-    fn bad_variable_files_name_file_line_and_key() {
-        let good = EMBEDDED_VARIABLES;
-        let bad = good.replacen("\"sd\": 0.029", "\"sd\": -0.029", 1);
-        let e = Scenario::from_json(&bad, "variables.json").unwrap_err().0;
-        assert!(
-            e.starts_with("variables.json:") && e.contains("probe_length_m: sd"),
-            "{e}"
-        );
-        let bad = good.replacen("\"delay_s\"", "\"delay_ms\"", 1);
-        let e = Scenario::from_json(&bad, "v.json").unwrap_err().0;
-        assert!(e.contains("delay_ms: unknown variable"), "{e}");
-        let e = Scenario::from_json("{", "v.json").unwrap_err().0;
-        assert!(e.starts_with("v.json:1:"), "{e}");
-    }
-
-    #[test]
     fn lhs_puts_exactly_one_draw_in_each_stratum() {
-        let s = Scenario::embedded();
+        let s = embedded();
         let mut buf = LhsBuffer::default();
         let n = 1000;
         let mut seen = vec![false; n];

@@ -18,7 +18,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::atmosphere::altitude_factor;
-use crate::catalogue::{Acceptance, Criterion, Environment, JudgedOn};
+use crate::data::{Acceptance, Criterion, Environment, JudgedOn};
 use crate::descent::{Conditions, SlopeForm};
 use crate::engine::{simulate, RunPlan, RunSummary};
 use crate::sampling::{Design, Dist, Scenario, Thrust, Var};

@@ -1,10 +1,13 @@
 //! Every bad catalogue is refused with `FILE:LINE: FIELD:`; a changed but valid
 //! catalogue regenerates consistently.
+//!
+//! The line is the line of the key (or array element) the field names; a fault of the
+//! text itself names `json` and serde_json's line.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use retrorig::catalogue::{Catalogue, CatalogueError};
+use retrorig::data::{Catalogue, DataError};
 use retrorig::solver::solve;
 
 const FILES: [&str; 4] = [
@@ -23,10 +26,7 @@ fn default_text(file: &str) -> String {
 }
 
 /// A temporary copy of the default catalogue with `file` replaced by `content`.
-fn catalogue_with(
-    file: &str,
-    content: &[u8],
-) -> (tempfile::TempDir, Result<Catalogue, CatalogueError>) {
+fn catalogue_with(file: &str, content: &[u8]) -> (tempfile::TempDir, Result<Catalogue, DataError>) {
     let dir = tempfile::tempdir().expect("temp dir");
     for name in FILES {
         fs::copy(data_dir().join(name), dir.path().join(name)).expect("copy data file");
@@ -170,27 +170,61 @@ fn bad_catalogues_are_refused_with_file_line_and_field() {
             format!("system.json:{line}: {field}:"),
         ));
     }
-    // A sustainer level list no combination of 3.6 and 20 kN motors can make.
-    let unrealisable = system.replace(
-        &system[system.find("\"explicit_kn\"").expect("list")
-            ..system.find("      ]\n    }\n  },\n  \"probe").expect("end")],
-        "\"explicit_kn\": [1.0, 2.0\n",
-    );
-    let line = line_of(&unrealisable, "\"levels\": {\n      \"explicit_kn\"");
-    cases.push((
-        "system.json",
-        unrealisable.into_bytes(),
-        format!("system.json:{line}: sustainer.levels: no level"),
-    ));
-
     // A missing key: serde names it at the end of the object that lacks it.
     let without_delay = system.replacen("  \"delay_s\": 0.15,\n", "", 1);
     let last_line = without_delay.trim_end().lines().count();
     cases.push((
         "system.json",
         without_delay.into_bytes(),
-        format!("system.json:{last_line}: delay_s: missing field"),
+        format!("system.json:{last_line}: (top level): missing field `delay_s`"),
     ));
+    // Values checked while they are read, each at the line of its key.
+    for (from, to, field) in [
+        ("\"delay_s\": 0.15,", "\"delay_s\": 12,", "delay_s"),
+        (
+            "\"probe_length_m\": 3.42,",
+            "\"probe_length_m\": \"long\",",
+            "probe_length_m",
+        ),
+        (
+            "\"confidence_level\": 0.95,",
+            "\"confidence_level\": 1.5,",
+            "acceptance.confidence_level",
+        ),
+        (
+            "\"judged_on\": \"upper_bound\"",
+            "\"judged_on\": \"upper\"",
+            "acceptance.criteria[0].judged_on",
+        ),
+        (
+            "\"swing_deg\": [-10, 10]",
+            "\"swing_deg\": [10, -10]",
+            "environment.swing_deg",
+        ),
+        (
+            "\"band_resolution_mps\": 0.1",
+            "\"band_resolution_mps\": 2",
+            "descent_velocity.band_resolution_mps",
+        ),
+        (
+            "{ \"step_kn\": 50, \"up_to_kn\": 700 }",
+            "{ \"step_kn\": 50, \"up_to_kn\": 200 }",
+            "primary.levels.schedule[1].up_to_kn",
+        ),
+        (
+            "{ \"name\": \"II\", \"min_mass_kg\": 1364",
+            "{ \"name\": \"I\", \"min_mass_kg\": 1364",
+            "aggregate_presets[1].name",
+        ),
+    ] {
+        let (text, needle) = replace_json(from, to);
+        let line = line_of(&text, &needle);
+        cases.push((
+            "system.json",
+            text.into_bytes(),
+            format!("system.json:{line}: {field}:"),
+        ));
+    }
 
     for (file, content, prefix) in &cases {
         let (_dir, result) = catalogue_with(file, content);
@@ -202,7 +236,29 @@ fn bad_catalogues_are_refused_with_file_line_and_field() {
             Ok(_) => panic!("expected `{prefix}`, the catalogue loaded"),
         }
     }
-    assert!(cases.len() >= 30, "{} cases", cases.len());
+    assert!(cases.len() >= 40, "{} cases", cases.len());
+}
+
+#[test]
+fn levels_no_motor_combination_can_make_are_refused_where_the_levels_are_stated() {
+    // A sustainer level list no combination of 3.6 and 20 kN motors can make: the
+    // catalogue reads (each value is fine), and the solver refuses the pack, naming
+    // the line of its levels in system.json.
+    let system = default_text("system.json");
+    let unrealisable = system.replace(
+        &system[system.find("\"explicit_kn\"").expect("list")
+            ..system.find("      ]\n    }\n  },\n  \"probe").expect("end")],
+        "\"explicit_kn\": [1.0, 2.0\n",
+    );
+    let line = line_of(&unrealisable, "\"levels\": {\n      \"explicit_kn\"");
+    let (_dir, result) = catalogue_with("system.json", unrealisable.as_bytes());
+    let cat = result.expect("every value is in range");
+    let e = solve(&cat, 900.0).expect_err("no sustainer level can be made");
+    let prefix = format!("system.json:{line}: sustainer.levels: no level");
+    assert!(
+        e.to_string().starts_with(&prefix),
+        "expected `{prefix}`, got `{e}`"
+    );
 }
 
 fn nine_motors() -> String {
@@ -228,7 +284,7 @@ fn a_missing_file_is_named() {
         fs::copy(data_dir().join(name), dir.path().join(name)).expect("copy");
     }
     let err = Catalogue::load_dir(dir.path()).expect_err("system.json is missing");
-    assert!(matches!(err, CatalogueError::Io { .. }));
+    assert!(matches!(err, DataError::Io { .. }));
     assert!(err.to_string().contains("system.json"), "{err}");
 }
 

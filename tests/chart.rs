@@ -7,8 +7,8 @@
 use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
-use retrorig::catalogue::{Criterion, JudgedOn};
-use retrorig::dataset::Dataset;
+use retrorig::data::Dataset;
+use retrorig::data::{Criterion, JudgedOn};
 use retrorig::descent::SlopeForm;
 use retrorig::sampling::Design;
 use retrorig::solver::solve;
@@ -196,7 +196,7 @@ fn each_validation_outcome_pass_fail_and_undecided() {
         max_fraction,
         judged_on: JudgedOn::UpperBound,
     };
-    let run = |acc: &retrorig::catalogue::Acceptance, plan: &Plan| {
+    let run = |acc: &retrorig::data::Acceptance, plan: &Plan| {
         validate_rows(&data.scenario, rows, &sys.environment, acc, plan, &|| {})
     };
     // Pass: every upper bound is below 100 %.

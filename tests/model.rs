@@ -54,7 +54,9 @@ fn design_condition_one_is_the_lowest_burnout_in_the_envelope() {
     // down), with less thrust and with upslope travel, and H0 = L(cos θ + sin θ tan α)
     // is smallest at θ = −10°, α = +5° over the box: so design condition 1 bounds H2
     // from below for every case whose other variables sit at their means.
-    let s = Scenario::embedded();
+    let s = retrorig::data::Dataset::embedded()
+        .expect("embedded data")
+        .scenario;
     for t in [233.0, 288.0, 311.0] {
         let dc1 = land(
             &s.case(&design_condition(&s, DesignCondition::One)),
@@ -91,7 +93,9 @@ fn design_condition_one_is_the_lowest_burnout_in_the_envelope() {
 
 #[test]
 fn design_condition_two_climbs_at_burnout() {
-    let s = Scenario::embedded();
+    let s = retrorig::data::Dataset::embedded()
+        .expect("embedded data")
+        .scenario;
     for t in [233.0, 288.0, 311.0] {
         let dc2 = land(
             &s.case(&design_condition(&s, DesignCondition::Two)),
@@ -113,7 +117,9 @@ fn design_condition_two_climbs_at_burnout() {
 fn more_primary_thrust_never_lowers_the_burnout_height() {
     // (The issue words it "never raises"; physically more thrust decelerates harder, so
     // the load falls less during the burn: H2 can only go up.)
-    let s = Scenario::embedded();
+    let s = retrorig::data::Dataset::embedded()
+        .expect("embedded data")
+        .scenario;
     let mut x = s.mean_sample();
     for t in [233.0, 311.0] {
         let mut last = f64::NEG_INFINITY;
@@ -133,7 +139,9 @@ fn more_primary_thrust_never_lowers_the_burnout_height() {
 
 #[test]
 fn a_heavier_load_descends_faster() {
-    let s = Scenario::embedded();
+    let s = retrorig::data::Dataset::embedded()
+        .expect("embedded data")
+        .scenario;
     let mut x = s.mean_sample();
     let mut last = 0.0;
     for m in (900..=25_000).step_by(100) {
@@ -148,7 +156,9 @@ fn a_heavier_load_descends_faster() {
 fn no_nan_or_infinity_anywhere_in_the_documented_ranges() {
     // Every corner of the 3.5 σ box (2^14 cases) at the envelope's temperatures, plus
     // thrust ratios a study can reach (primary at or below G, sustainer at or above G).
-    let s = Scenario::embedded();
+    let s = retrorig::data::Dataset::embedded()
+        .expect("embedded data")
+        .scenario;
     let box_of = |v: Var| match s.dist(v) {
         Dist::Normal { mean, sd } => (mean - 3.5 * sd, mean + 3.5 * sd),
         Dist::Uniform { min, max } => (min, max),

@@ -12,7 +12,7 @@ mod common;
 
 use std::path::Path;
 
-use retrorig::catalogue::{Catalogue, Pack};
+use retrorig::data::{Catalogue, Pack};
 use retrorig::solver::{solve, Tables, ThrustClass};
 use retrorig::units::G;
 

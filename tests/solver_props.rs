@@ -4,7 +4,7 @@
 mod common;
 
 use proptest::prelude::*;
-use retrorig::catalogue::Catalogue;
+use retrorig::data::Catalogue;
 use retrorig::lookup::find_row;
 use retrorig::solver::{solve, Tables};
 
@@ -156,7 +156,7 @@ fn files(spec: &Spec) -> [String; 4] {
     ]
 }
 
-fn load(texts: &[Vec<u8>; 4]) -> Result<Catalogue, retrorig::catalogue::CatalogueError> {
+fn load(texts: &[Vec<u8>; 4]) -> Result<Catalogue, retrorig::data::DataError> {
     let pairs: Vec<(&str, &[u8])> = FILES
         .iter()
         .zip(texts)

@@ -10,7 +10,8 @@
 //!
 //! Both files are embedded as defaults ([`Layout::embedded`]); [`Layout::load_dir`]
 //! reads an edited copy. Every error names the file, the line and the field, on one
-//! line, e.g. `chart-layout.json:3: margins_mm.top: must be positive`.
+//! line, e.g. `chart-layout.json:3: margins_mm.top: must be positive`; the JSON is read
+//! as the data files are ([`crate::data::json`]).
 //!
 //! Placeholders (`{name}`) are checked when loading. Anywhere: `{title}`, `{system}`,
 //! `{tool_version}`, `{seed}`, `{cases}`, `{data_hash}`, `{limit}` (the exceedance
@@ -23,6 +24,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::model::FileHash;
+use crate::data::json;
 
 /// File name of the layout template.
 pub const LAYOUT_FILE: &str = "chart-layout.json";
@@ -285,12 +287,15 @@ impl Layout {
         notes_name: &str,
         notes_text: &str,
     ) -> Result<Self, LayoutError> {
-        let raw: RawLayout = serde_json::from_str(layout_text)
-            .map_err(|e| serde_error(layout_name, layout_text, &e))?;
-        let lines = JsonLines::scan(layout_text);
+        let raw: RawLayout = json::parse(layout_text).map_err(|f| LayoutError {
+            file: layout_name.to_string(),
+            line: Some(f.line),
+            field: Some(f.field),
+            message: f.message,
+        })?;
         let fail = |field: &str, message: String| LayoutError {
             file: layout_name.to_string(),
-            line: lines.line_of(field),
+            line: Some(json::line_of(layout_text, field)),
             field: Some(field.to_string()),
             message,
         };
@@ -318,33 +323,6 @@ fn base_name(shown: &str) -> String {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| shown.to_string())
-}
-
-/// Turns a serde error into a one-line message naming the line and, when the line
-/// holds a key, the field.
-fn serde_error(file: &str, text: &str, e: &serde_json::Error) -> LayoutError {
-    let full = e.to_string();
-    let message = match full.rfind(" at line ") {
-        Some(i) => full[..i].to_string(),
-        None => full,
-    };
-    let line = (e.line() > 0).then_some(e.line());
-    let field = line
-        .and_then(|l| text.lines().nth(l - 1))
-        .and_then(key_on_line);
-    LayoutError {
-        file: file.to_string(),
-        line,
-        field,
-        message,
-    }
-}
-
-/// The last `"key":` on a source line, if any.
-fn key_on_line(line: &str) -> Option<String> {
-    let colon = line.rfind("\":")?;
-    let start = line[..colon].rfind('"')?;
-    Some(line[start + 1..colon].to_string())
 }
 
 type Fail<'a> = &'a dyn Fn(&str, String) -> LayoutError;
@@ -669,26 +647,6 @@ fn parse_notes(file: &str, text: &str) -> Result<Notes, LayoutError> {
         }
     }
     Ok(notes)
-}
-
-/// Line numbers of the keys of a (valid) JSON text, by field path such as
-/// `margins_mm.top` or `columns[3].width_mm`.
-struct JsonLines {
-    lines: std::collections::HashMap<String, usize>,
-}
-
-impl JsonLines {
-    /// Scans `text`; on malformed input the map is simply incomplete.
-    fn scan(text: &str) -> Self {
-        Self {
-            lines: crate::jsonlines::key_lines(text),
-        }
-    }
-
-    /// The line of `path`, or of its nearest enclosing field.
-    fn line_of(&self, path: &str) -> Option<usize> {
-        crate::jsonlines::line_of(&self.lines, path)
-    }
 }
 
 #[cfg(test)]

@@ -109,7 +109,7 @@ impl FileHash {
     pub fn of_bytes(name: &str, bytes: &[u8]) -> Self {
         Self {
             name: name.to_string(),
-            sha256: crate::catalogue::sha256_hex(bytes),
+            sha256: crate::data::sha256_hex(bytes),
         }
     }
 }

@@ -4,11 +4,11 @@
 
 use serde::Serialize;
 
-use crate::catalogue::{Acceptance, Environment, Source};
 use crate::chart::model::{
     BandPoint, ChangeLine, ChartDoc, ChartRow, ExceedanceCriterion, ExceedancePoint, FileHash,
     Proportion, Provenance, TemperatureBand,
 };
+use crate::data::{Acceptance, Environment, Source};
 use crate::solver::{fmt_kg, fmt_motors, fmt_parachutes, RiggingRow, Tables};
 use crate::units::kg_to_lb;
 use crate::validate::{RowResult, TemperatureResult};

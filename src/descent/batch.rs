@@ -163,13 +163,15 @@ fn kernel_body<S: CaseSource>(
 mod tests {
     use super::super::{land, SlopeForm, TemperatureModel};
     use super::*;
-    use crate::sampling::{for_each_batch, Design, LhsBuffer, Scenario};
+    use crate::sampling::{for_each_batch, Design, LhsBuffer};
 
     /// The embedded scenario with every σ tripled, so that every regime turns up (and
     /// once more with a sensor delay long enough to meet the ground before ignition),
     /// and the cases of its first `chunks` chunks at each temperature and slope form.
     fn spread_cases(chunks: u64, mut visit: impl FnMut(&Case, &Conditions, &Landing)) {
-        let mut wide = Scenario::embedded();
+        let mut wide = crate::data::Dataset::embedded()
+            .expect("embedded data")
+            .scenario;
         for v in crate::sampling::Var::ALL {
             wide.apply_override(&format!("{}.sd_scale=3", v.key()))
                 .unwrap();
@@ -216,7 +218,9 @@ mod tests {
         // On a processor with AVX2 `land_batch` runs the AVX2 build; the baseline build
         // (SSE2 on x86-64) must agree with it to the bit, or output would depend on the
         // machine.
-        let s = Scenario::embedded();
+        let s = crate::data::Dataset::embedded()
+            .expect("embedded data")
+            .scenario;
         let cond = Conditions::new(311.0, &TemperatureModel::default(), SlopeForm::Corrected);
         let mut buf = LhsBuffer::default();
         let (mut a, mut b) = (LandingBatch::default(), LandingBatch::default());

@@ -1,4 +1,4 @@
-//! The rigging-chart solver (SPEC §5): parachute classes, thrust classes, rigging rows.
+//! The rigging-chart solver: parachute classes, thrust classes, rigging rows.
 //!
 //! Every table is a *nearest-target* partition of the mass range:
 //!
@@ -35,8 +35,12 @@ use std::io::Write;
 use serde::{Deserialize, Serialize};
 
 use crate::atmosphere::{altitude_factor, descent_velocity, nominal_area};
-use crate::catalogue::{n_to_kn, Catalogue, LevelOption, MotorUse, Pack};
+use crate::data::{n_to_kn, Catalogue, Pack, Place, MAX_LEVELS};
 use crate::units::{kg_to_lb, G, P0_STANDARD_KPA, T_STANDARD_K};
+
+pub mod packs;
+
+use packs::{LevelOption, MotorUse};
 
 /// Why the solver could not build the tables.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -54,11 +58,14 @@ pub enum SolveError {
     /// No cluster of the parachute catalogue is usable.
     #[error("the parachute catalogue offers no cluster")]
     NoParachute,
-    /// No level of a pack can be realised (the loader normally refuses this).
-    #[error("{pack}: no thrust level can be made by the motors under the pack rules")]
-    NoLevel {
-        /// `primary` or `sustainer`.
-        pack: &'static str,
+    /// A pack's levels are unusable: none can be made by its motors under the pack
+    /// rules, or there are too many. Named where the data state the levels.
+    #[error("{at}: {message}")]
+    Levels {
+        /// Where the levels are stated (`system.json`, line, `primary.levels`).
+        at: Place,
+        /// What is wrong.
+        message: String,
     },
     /// A table does not cover the mass range exactly once (a bug if it ever shows).
     #[error("{table} classes do not cover the mass range without gaps or overlaps: {detail}")]
@@ -252,7 +259,7 @@ impl Tables {
 ///
 /// # Examples
 /// ```
-/// let cat = retrorig::catalogue::Catalogue::embedded().unwrap();
+/// let cat = retrorig::data::Catalogue::embedded().unwrap();
 /// let tables = retrorig::solver::solve(&cat, 900.0).unwrap();
 /// assert_eq!(tables.primary_classes[0].pack.thrust_kn, 60.0);
 /// ```
@@ -267,10 +274,8 @@ pub fn solve(cat: &Catalogue, min_mass_kg: f64) -> Result<Tables, SolveError> {
         });
     }
     let parachute_classes = parachute_classes(cat, min_mass_kg, max)?;
-    let (primary_classes, primary_skipped) =
-        thrust_classes(cat.primary(), "primary", min_mass_kg, max)?;
-    let (sustainer_classes, sustainer_skipped) =
-        thrust_classes(cat.sustainer(), "sustainer", min_mass_kg, max)?;
+    let (primary_classes, primary_skipped) = thrust_classes(cat.primary(), min_mass_kg, max)?;
+    let (sustainer_classes, sustainer_skipped) = thrust_classes(cat.sustainer(), min_mass_kg, max)?;
     check_coverage(
         "parachute",
         parachute_classes.iter().map(|c| (c.from_kg, c.to_kg)),
@@ -480,17 +485,27 @@ fn boundaries_of(levels: &[i64], target_ratio_g: f64) -> Vec<f64> {
 /// The classes of one pack and the levels skipped, kN.
 fn thrust_classes(
     pack: &Pack,
-    name: &'static str,
     min: f64,
     max: f64,
 ) -> Result<(Vec<ThrustClass>, Vec<f64>), SolveError> {
+    let refuse = |message: String| SolveError::Levels {
+        at: pack.levels_place.clone(),
+        message,
+    };
     let options = pack.level_options(max);
+    if options.len() >= MAX_LEVELS {
+        return Err(refuse(format!(
+            "more than {MAX_LEVELS} levels: the step is too fine"
+        )));
+    }
     let realised: Vec<(&LevelOption, &Vec<MotorUse>)> = options
         .iter()
         .filter_map(|o| o.combination.as_ref().map(|c| (o, c)))
         .collect();
     if realised.is_empty() {
-        return Err(SolveError::NoLevel { pack: name });
+        return Err(refuse(
+            "no level can be made by any combination of the motors under the pack rules".into(),
+        ));
     }
     let k = pack.target_ratio_g;
     let levels: Vec<i64> = realised.iter().map(|(o, _)| o.thrust_n).collect();

@@ -13,13 +13,13 @@ use super::sensitivity::sensitivity_study;
 use super::temperature::{default_grid, temperature_study};
 use super::vary::{vary_study, Sweep};
 use super::{Budget, Limits, Report};
-use crate::catalogue::Criterion;
 use crate::chart::plots::{render_panels_png, render_panels_svg};
 use crate::cli::{
     apply_sigmas, find_preset, load_data, parse_mass, parse_temperature, solve_tables, to_json,
     Failure, McArgs, ScenarioArgs,
 };
-use crate::dataset::Dataset;
+use crate::data::Criterion;
+use crate::data::Dataset;
 use crate::sampling::Scenario;
 use crate::solver::Tables;
 

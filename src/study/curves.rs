@@ -6,11 +6,11 @@
 use serde::Serialize;
 
 use super::{num, pct_ci, Budget, Limits, Report, Table, ViPoint};
-use crate::catalogue::Criterion;
 use crate::chart::plots::{
     percentile_band_plot, ErrorPoint, PercentilePoint, PlotSpec, ReferenceLine, Series, Shape,
     TickFormat, MARKERS, PALETTE,
 };
+use crate::data::Criterion;
 
 /// One point of a curve.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -347,7 +347,9 @@ mod tests {
 
     #[test]
     fn histograms_count_every_case_and_mass_moments_match_the_uniform() {
-        let s = Scenario::embedded();
+        let s = crate::data::Dataset::embedded()
+            .expect("embedded data")
+            .scenario;
         let n = 40_000;
         let study = histogram_study(
             &s,

@@ -11,7 +11,7 @@
 
 use super::curves::{Curve, CurvePoint, CurveStudy};
 use super::{vi_point, Budget, ViPoint};
-use crate::catalogue::Catalogue;
+use crate::data::Catalogue;
 use crate::sampling::Scenario;
 use crate::solver::{solve, RiggingRow};
 use crate::validate::row_scenario;
@@ -233,7 +233,9 @@ mod tests {
             if m > 5000.0 {
                 return Ok(Vec::new());
             }
-            let good = Scenario::embedded();
+            let good = crate::data::Dataset::embedded()
+                .expect("embedded data")
+                .scenario;
             let mut weak = good.clone();
             weak.apply_override("Rp/M.mean=6.0").map_err(|e| e.0)?;
             Ok(vec![("good".into(), good), ("weak".into(), weak)])
@@ -275,7 +277,9 @@ mod tests {
             .map(|&m| MinMassSystem {
                 name: format!("Msm {m}"),
                 min_mass_kg: m,
-                scenario: Scenario::embedded(),
+                scenario: crate::data::Dataset::embedded()
+                    .expect("embedded data")
+                    .scenario,
             })
             .collect();
         let s = min_mass_study(&systems, &[233.0, 311.0], &budget);

@@ -26,8 +26,8 @@ pub mod vary;
 
 use serde::Serialize;
 
-use crate::catalogue::{Acceptance, Criterion, JudgedOn};
 use crate::chart::plots::PlotSpec;
+use crate::data::{Acceptance, Criterion, JudgedOn};
 use crate::descent::{Conditions, SlopeForm};
 use crate::engine::{simulate, Exceedance, RunPlan, RunSummary};
 use crate::sampling::Scenario;
@@ -61,7 +61,7 @@ impl Limits {
     /// The limits of the embedded data (3.0 and 3.5 m/s, the criterion at 3.5 m/s).
     pub fn embedded() -> Limits {
         // The embedded data set is tested to load; failing here is a build defect.
-        let data = crate::dataset::Dataset::embedded().expect("embedded data set loads");
+        let data = crate::data::Dataset::embedded().expect("embedded data set loads");
         Limits::from_acceptance(&data.catalogue.system().acceptance)
     }
 

@@ -676,7 +676,9 @@ mod tests {
 
     #[test]
     fn results_do_not_depend_on_thread_count() {
-        let s = Scenario::embedded();
+        let s = crate::data::Dataset::embedded()
+            .expect("embedded data")
+            .scenario;
         let mut plan = RunPlan::new(10_000, 2, Design::Random);
         plan.threads = 1;
         let one = sensitivity_study(&s, 233.0, &Budget::fixed(plan), 20);

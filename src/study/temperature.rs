@@ -50,7 +50,9 @@ mod tests {
 
     #[test]
     fn percentiles_equal_those_of_simulate_for_the_same_seed() {
-        let s = Scenario::embedded();
+        let s = crate::data::Dataset::embedded()
+            .expect("embedded data")
+            .scenario;
         let plan = RunPlan::new(20_000, 42, Design::Random);
         let budget = Budget::fixed(plan);
         let study = temperature_study(&[("I".into(), s.clone())], &[233.0, 311.0], &budget);

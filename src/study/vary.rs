@@ -149,7 +149,9 @@ mod tests {
 
     #[test]
     fn sweep_parses_and_names_its_flag_on_error() {
-        let s = Scenario::embedded();
+        let s = crate::data::Dataset::embedded()
+            .expect("embedded data")
+            .scenario;
         let w = Sweep::parse("M.sd_scale=1:1.5:6", &s).unwrap();
         assert_eq!(w.var, Var::Mass);
         assert_eq!(w.values.len(), 6);
@@ -169,7 +171,9 @@ mod tests {
 
     #[test]
     fn scaling_sigma_of_mass_widens_the_mass_spread_only() {
-        let s = Scenario::embedded();
+        let s = crate::data::Dataset::embedded()
+            .expect("embedded data")
+            .scenario;
         let w = Sweep::parse("M.sd_scale=1:1.5:2", &s).unwrap();
         let wide = w.at(&s, 1.5).unwrap();
         assert!((wide.dist(Var::Mass).sd() - 1.5 * s.dist(Var::Mass).sd()).abs() < 1e-9);

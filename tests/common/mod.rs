@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 
-use retrorig::catalogue::Pack;
+use retrorig::data::Pack;
 use retrorig::solver::PackRig;
 
 /// Least number of motors reaching each total thrust (N), by enumerating every

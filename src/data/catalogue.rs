@@ -1,0 +1,364 @@
+//! The catalogue's domain types: canopies, motors, packs and the system settings, as
+//! the readers of [`super::csv_files`] and [`super::system`] check and build them.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::{
+    csv_files, n_to_kn, sha256_hex, system, DataError, Place, Source, PARACHUTES_FILE,
+    PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE, SYSTEM_FILE,
+};
+
+const EMBEDDED: [(&str, &str); 4] = [
+    (PARACHUTES_FILE, include_str!("../../data/parachutes.csv")),
+    (
+        PRIMARY_MOTORS_FILE,
+        include_str!("../../data/primary-motors.csv"),
+    ),
+    (
+        SUSTAINER_MOTORS_FILE,
+        include_str!("../../data/sustainer-motors.csv"),
+    ),
+    (SYSTEM_FILE, include_str!("../../data/system.json")),
+];
+
+/// One canopy type and the cluster counts it may be rigged in.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Canopy {
+    /// Catalogue name.
+    pub name: String,
+    /// Nominal diameter, m.
+    pub diameter_m: f64,
+    /// Drag coefficient CD (on the nominal area).
+    pub drag_coefficient: f64,
+    /// Cluster factor F for each allowed count N (only allowed counts are present).
+    pub cluster_factors: BTreeMap<u32, f64>,
+}
+
+/// One rocket motor size.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Motor {
+    /// Catalogue name.
+    pub name: String,
+    /// Thrust at 288 K, whole newtons.
+    pub thrust_n: i64,
+    /// Burn time at 288 K, s.
+    pub burn_time_s: f64,
+    /// 1-σ relative thrust tolerance.
+    pub thrust_sigma_frac: f64,
+}
+
+impl Motor {
+    /// Thrust at 288 K in kN.
+    pub fn thrust_kn(&self) -> f64 {
+        n_to_kn(self.thrust_n)
+    }
+}
+
+/// Which counts of one motor size a pack may hold, and how many motors in all.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PackRules {
+    /// Most motors in the pack.
+    pub max_motors: u32,
+    /// Allowed counts of one motor size (ascending, no duplicates); 0 is always allowed.
+    pub allowed_counts: Vec<u32>,
+}
+
+/// One step of a thrust schedule: add `step_n` until `up_to_n` (or without end).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Increment {
+    /// Thrust step, N.
+    pub step_n: i64,
+    /// Last level of this step, N; `None` only for the last increment.
+    pub up_to_n: Option<i64>,
+}
+
+/// How a pack's total-thrust levels are given.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Levels {
+    /// Levels step from zero by each increment in turn (Table 8).
+    Schedule(Vec<Increment>),
+    /// An explicit ascending list of levels, N (Table 9).
+    Explicit(Vec<i64>),
+}
+
+/// A pack: its motors, its rules, its thrust levels and its target thrust/mass ratio.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Pack {
+    /// Target thrust/mass ratio at 288 K, in G.
+    pub target_ratio_g: f64,
+    /// Motor sizes, ascending by thrust.
+    pub motors: Vec<Motor>,
+    /// Pack rules.
+    pub rules: PackRules,
+    /// Thrust levels.
+    pub levels: Levels,
+    /// Where the levels are stated, to refuse them if no motor combination can make one.
+    #[serde(skip)]
+    pub levels_place: Place,
+}
+
+/// Target descent velocity and its band.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DescentVelocity {
+    /// Nominal standard-atmosphere descent velocity, m/s.
+    pub target_mps: f64,
+    /// Lowest and highest acceptable V0 in a class, m/s.
+    pub band_mps: [f64; 2],
+    /// Resolution at which V0 is judged against the band, m/s: V0 is rounded to this
+    /// step (the chart's printed precision) before the comparison; 0 judges exactly.
+    pub band_resolution_mps: f64,
+}
+
+/// Environment envelope of the drop zone.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Environment {
+    /// Temperatures at which every row is validated, K (ascending).
+    pub temperatures_k: Vec<f64>,
+    /// Drop-zone altitude range, m.
+    pub altitude_m: [f64; 2],
+    /// Horizontal (wind) velocity range, m/s.
+    pub wind_mps: [f64; 2],
+    /// Terrain slope range, degrees.
+    pub slope_deg: [f64; 2],
+    /// Oscillation (swing) angle range, degrees.
+    pub swing_deg: [f64; 2],
+}
+
+/// What an acceptance criterion is judged on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JudgedOn {
+    /// The upper bound of the confidence interval of the fraction.
+    UpperBound,
+    /// The point estimate of the fraction.
+    Estimate,
+}
+
+impl JudgedOn {
+    /// What a fraction is judged on, in words, for intervals at `confidence_level`
+    /// (e.g. "the upper bound of its 95 % interval").
+    pub fn describe(self, confidence_level: f64) -> String {
+        match self {
+            JudgedOn::UpperBound => format!(
+                "the upper bound of its {:.0} % interval",
+                100.0 * confidence_level
+            ),
+            JudgedOn::Estimate => "its estimate".to_string(),
+        }
+    }
+}
+
+/// One acceptance criterion: at every temperature, the fraction of impacts above
+/// `limit_mps` is at most `max_fraction`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Criterion {
+    /// Impact-velocity limit, m/s (one of the exceedance limits).
+    pub limit_mps: f64,
+    /// Largest acceptable fraction above the limit.
+    pub max_fraction: f64,
+    /// Judged on the interval's upper bound or on the estimate.
+    pub judged_on: JudgedOn,
+}
+
+/// Acceptance criteria of the per-row validation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Acceptance {
+    /// Impact-velocity limits whose exceedance fraction is reported, m/s (ascending).
+    pub exceedance_limits_mps: Vec<f64>,
+    /// Confidence level of the reported intervals, e.g. 0.95.
+    pub confidence_level: f64,
+    /// The criteria that are judged (each limit must be an exceedance limit).
+    pub criteria: Vec<Criterion>,
+}
+
+/// An aggregate-mode preset: the report's systems I–VI, each a system minimum mass
+/// and the σ of the two thrust/mass ratios above it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Preset {
+    /// Preset name, e.g. `I`.
+    pub name: String,
+    /// System minimum mass Msm, kg.
+    pub min_mass_kg: f64,
+    /// σ of the primary thrust/mass ratio, G.
+    pub primary_sigma_g: f64,
+    /// σ of the sustainer thrust/mass ratio, G.
+    pub sustainer_sigma_g: f64,
+}
+
+/// System settings from `system.json` (the packs are in [`Catalogue`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct System {
+    /// Lightest load of the chart, kg.
+    pub min_mass_kg: f64,
+    /// Heaviest load of the chart, kg.
+    pub max_mass_kg: f64,
+    /// Descent-velocity target and band.
+    pub descent_velocity: DescentVelocity,
+    /// Ground-sensing probe length, m.
+    pub probe_length_m: f64,
+    /// Delay from primary burnout to sustainer ignition, s.
+    pub delay_s: f64,
+    /// Environment envelope.
+    pub environment: Environment,
+    /// Acceptance criteria.
+    pub acceptance: Acceptance,
+    /// Aggregate presets.
+    pub aggregate_presets: Vec<Preset>,
+}
+
+/// A checked catalogue: every value in range, every name unique, every list in order.
+///
+/// Only the loaders construct one, so a `Catalogue` always holds sensible data. Whether
+/// a pack's levels can be made by its motors is the solver's question
+/// ([`crate::solver::packs`]); it refuses a pack that can make none, naming
+/// [`Pack::levels_place`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Catalogue {
+    parachutes: Vec<Canopy>,
+    primary: Pack,
+    sustainer: Pack,
+    system: System,
+    sources: Vec<Source>,
+}
+
+impl Catalogue {
+    /// The report's system, compiled into the binary from `data/`.
+    ///
+    /// # Errors
+    /// Only if the embedded data were broken (a test guards against it).
+    pub fn embedded() -> Result<Catalogue, DataError> {
+        let files = EMBEDDED.map(|(name, text)| (name, text.as_bytes()));
+        Catalogue::from_bytes(&files)
+    }
+
+    /// Reads the four data files from `dir`.
+    ///
+    /// # Errors
+    /// [`DataError::Io`] naming a missing or unreadable file, or
+    /// [`DataError::Invalid`] for bad content.
+    pub fn load_dir(dir: &Path) -> Result<Catalogue, DataError> {
+        let mut contents = Vec::with_capacity(EMBEDDED.len());
+        for (name, _) in EMBEDDED {
+            let path = dir.join(name);
+            let bytes = std::fs::read(&path).map_err(|source| DataError::Io {
+                path: path.clone(),
+                source,
+            })?;
+            contents.push((name, bytes));
+        }
+        let files: Vec<(&str, &[u8])> = contents.iter().map(|(n, b)| (*n, b.as_slice())).collect();
+        Catalogue::from_bytes(&files)
+    }
+
+    /// Builds a catalogue from `(file name, bytes)` pairs; all four names must be present.
+    ///
+    /// # Errors
+    /// [`DataError::Invalid`] for a missing file or bad content.
+    pub fn from_bytes(files: &[(&str, &[u8])]) -> Result<Catalogue, DataError> {
+        let get = |name: &str| {
+            files
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, b)| *b)
+                .ok_or_else(|| DataError::invalid(name, 1, "file", "missing"))
+        };
+        let parachutes = csv_files::parachutes(get(PARACHUTES_FILE)?)?;
+        let primary_motors = csv_files::motors(PRIMARY_MOTORS_FILE, get(PRIMARY_MOTORS_FILE)?)?;
+        let sustainer_motors =
+            csv_files::motors(SUSTAINER_MOTORS_FILE, get(SUSTAINER_MOTORS_FILE)?)?;
+        let (system, primary, sustainer) =
+            system::read(get(SYSTEM_FILE)?, primary_motors, sustainer_motors)?;
+        let sources = EMBEDDED
+            .iter()
+            .filter_map(|(name, _)| get(name).ok().map(|b| (name, b)))
+            .map(|(name, bytes)| Source {
+                file: name.to_string(),
+                sha256: sha256_hex(bytes),
+            })
+            .collect();
+        Ok(Catalogue {
+            parachutes,
+            primary,
+            sustainer,
+            system,
+            sources,
+        })
+    }
+
+    /// The canopies, in file order.
+    pub fn parachutes(&self) -> &[Canopy] {
+        &self.parachutes
+    }
+    /// The primary pack.
+    pub fn primary(&self) -> &Pack {
+        &self.primary
+    }
+    /// The sustainer pack.
+    pub fn sustainer(&self) -> &Pack {
+        &self.sustainer
+    }
+    /// The system settings.
+    pub fn system(&self) -> &System {
+        &self.system
+    }
+    /// The files read and the SHA-256 of each, for provenance.
+    pub fn sources(&self) -> &[Source] {
+        &self.sources
+    }
+}
+
+impl Pack {
+    /// The burn time at 288 K of this kind of motor in the report's aggregate case (the
+    /// mean of tpn or tsn), s: the one burn time the motors share; where they differ,
+    /// their thrust-weighted mean, one motor of each size — the rule a chart pack
+    /// applies to its own motors ([`crate::solver::pack_rig`]), applied to the whole
+    /// catalogue. `None` only for a pack without motors (the loader refuses one).
+    pub fn aggregate_burn_time_s(&self) -> Option<f64> {
+        let first = self.motors.first()?.burn_time_s;
+        if self.motors.iter().all(|m| m.burn_time_s == first) {
+            return Some(first);
+        }
+        let thrust: f64 = self.motors.iter().map(|m| m.thrust_n as f64).sum();
+        let weighted: f64 = self
+            .motors
+            .iter()
+            .map(|m| m.thrust_n as f64 * m.burn_time_s)
+            .sum();
+        Some(weighted / thrust)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_catalogue_loads() {
+        let cat = Catalogue::embedded().expect("embedded data must be valid");
+        assert_eq!(cat.parachutes().len(), 4);
+        assert_eq!(cat.primary().motors.len(), 4);
+        assert_eq!(cat.sustainer().motors.len(), 2);
+        assert_eq!(cat.sources().len(), 4);
+        assert!(cat.sources().iter().all(|s| s.sha256.len() == 64));
+    }
+
+    #[test]
+    fn aggregate_burn_time_is_the_shared_one_or_the_thrust_weighted_mean() {
+        let cat = Catalogue::embedded().expect("embedded");
+        // Every report motor of a kind burns equally long: that value, exactly.
+        assert_eq!(cat.primary().aggregate_burn_time_s(), Some(0.26));
+        assert_eq!(cat.sustainer().aggregate_burn_time_s(), Some(1.1));
+        // 10 kN at 0.20 s and 50 kN at 0.32 s: (10·0.20 + 50·0.32)/60 = 0.30 s.
+        let mut pack = cat.primary().clone();
+        pack.motors.truncate(2);
+        pack.motors[0].burn_time_s = 0.20;
+        pack.motors[1].burn_time_s = 0.32;
+        let t = pack.aggregate_burn_time_s().expect("motors");
+        assert!((t - 0.30).abs() < 1e-12, "{t}");
+        pack.motors.clear();
+        assert_eq!(pack.aggregate_burn_time_s(), None);
+    }
+}

@@ -1,0 +1,282 @@
+//! Checked values of the JSON data files: each newtype refuses a bad value while it is
+//! deserialised (`#[serde(try_from = ...)]`), so a value that is read is in range. The
+//! refusal says what the value must be; [`super::json`] adds the file, line and field.
+//!
+//! JSON has no NaN or infinity (serde_json refuses `1e999`), so every number read is
+//! finite before it gets here.
+
+use serde::Deserialize;
+
+use super::kn_to_n;
+
+/// A number in an interval: the newtype, its test and the words for what it must be.
+macro_rules! interval {
+    ($(#[$doc:meta])* $name:ident, |$v:ident| $ok:expr, $must:literal) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+        #[serde(try_from = "f64")]
+        pub struct $name(pub f64);
+
+        impl TryFrom<f64> for $name {
+            type Error = String;
+
+            fn try_from($v: f64) -> Result<Self, String> {
+                if $ok {
+                    Ok($name($v))
+                } else {
+                    Err(format!("{} must be {}", $v, $must))
+                }
+            }
+        }
+    };
+}
+
+interval!(
+    /// A positive number.
+    Positive,
+    |v| v > 0.0,
+    "positive"
+);
+interval!(
+    /// A number ≥ 0 (a standard deviation).
+    NonNegative,
+    |v| v >= 0.0,
+    "at least 0"
+);
+interval!(
+    /// A mass of the chart, kg: (0, 1e6].
+    MassKg,
+    |v| v > 0.0 && v <= 1e6,
+    "within (0, 1e6] kg"
+);
+interval!(
+    /// The delay from primary burnout to sustainer ignition, s: [0, 10].
+    DelayS,
+    |v| (0.0..=10.0).contains(&v),
+    "within [0, 10] s"
+);
+interval!(
+    /// The step V0 is rounded to before the band check, m/s: [0, 1].
+    ResolutionMps,
+    |v| (0.0..=1.0).contains(&v),
+    "within [0, 1] m/s"
+);
+interval!(
+    /// A target thrust/mass ratio, G: (0, 100].
+    RatioG,
+    |v| v > 0.0 && v <= 100.0,
+    "within (0, 100] G"
+);
+interval!(
+    /// A σ of a thrust/mass ratio, G: [0, 10).
+    SigmaG,
+    |v| (0.0..10.0).contains(&v),
+    "within [0, 10)"
+);
+interval!(
+    /// A confidence level: (0, 1).
+    Confidence,
+    |v| v > 0.0 && v < 1.0,
+    "within (0, 1)"
+);
+interval!(
+    /// A fraction: [0, 1].
+    Fraction,
+    |v| (0.0..=1.0).contains(&v),
+    "within [0, 1]"
+);
+
+/// A `[low, high]` range inside fixed bounds.
+macro_rules! span {
+    ($(#[$doc:meta])* $name:ident, $lo:expr, $hi:expr) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+        #[serde(try_from = "[f64; 2]")]
+        pub struct $name(pub [f64; 2]);
+
+        impl TryFrom<[f64; 2]> for $name {
+            type Error = String;
+
+            fn try_from([a, b]: [f64; 2]) -> Result<Self, String> {
+                let (lo, hi): (f64, f64) = ($lo, $hi);
+                if lo <= a && a <= b && b <= hi {
+                    Ok($name([a, b]))
+                } else {
+                    Err(format!("[{a}, {b}] must be [low, high] within [{lo}, {hi}]"))
+                }
+            }
+        }
+    };
+}
+
+span!(
+    /// Drop-zone altitudes, m.
+    AltitudeRange,
+    -500.0,
+    10_000.0
+);
+span!(
+    /// Wind speeds, m/s.
+    WindRange,
+    0.0,
+    100.0
+);
+span!(
+    /// Terrain slopes, degrees.
+    SlopeRange,
+    -45.0,
+    45.0
+);
+span!(
+    /// Swing angles, degrees.
+    SwingRange,
+    -60.0,
+    60.0
+);
+
+/// A thrust given in kN, held as whole newtons.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(try_from = "f64")]
+pub struct Newtons(pub i64);
+
+impl TryFrom<f64> for Newtons {
+    type Error = String;
+
+    fn try_from(kn: f64) -> Result<Self, String> {
+        kn_to_n(kn)
+            .map(Newtons)
+            .ok_or_else(|| format!("{kn} must be a positive whole number of newtons"))
+    }
+}
+
+/// Most motors of a pack: 1 to [`super::MAX_MOTORS_PER_PACK`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(try_from = "u32")]
+pub struct MaxMotors(pub u32);
+
+impl TryFrom<u32> for MaxMotors {
+    type Error = String;
+
+    fn try_from(n: u32) -> Result<Self, String> {
+        let most = super::MAX_MOTORS_PER_PACK;
+        if (1..=most).contains(&n) {
+            Ok(MaxMotors(n))
+        } else {
+            Err(format!("{n} must be within 1..={most}"))
+        }
+    }
+}
+
+/// Allowed counts of one motor size: at least one, each ≥ 1, none twice; held ascending.
+#[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
+#[serde(try_from = "Vec<u32>")]
+pub struct Counts(pub Vec<u32>);
+
+impl TryFrom<Vec<u32>> for Counts {
+    type Error = String;
+
+    fn try_from(mut counts: Vec<u32>) -> Result<Self, String> {
+        if counts.is_empty() {
+            return Err("empty: no count of a motor size is allowed".into());
+        }
+        if counts.contains(&0) {
+            return Err("0 is not a count: list the counts of one size a pack may hold (0 is always allowed)".into());
+        }
+        counts.sort_unstable();
+        if let Some(w) = counts.windows(2).find(|w| w[0] == w[1]) {
+            return Err(format!("{} is listed twice", w[0]));
+        }
+        Ok(Counts(counts))
+    }
+}
+
+fn ascending(values: &[f64]) -> bool {
+    values.windows(2).all(|w| w[0] < w[1])
+}
+
+/// The validation temperatures, K: a non-empty ascending list within [150, 400].
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(try_from = "Vec<f64>")]
+pub struct Temperatures(pub Vec<f64>);
+
+impl TryFrom<Vec<f64>> for Temperatures {
+    type Error = String;
+
+    fn try_from(t: Vec<f64>) -> Result<Self, String> {
+        if !t.is_empty() && ascending(&t) && t.iter().all(|v| (150.0..=400.0).contains(v)) {
+            Ok(Temperatures(t))
+        } else {
+            Err("must be a non-empty ascending list within [150, 400] K".into())
+        }
+    }
+}
+
+/// Impact-velocity limits, m/s: a non-empty ascending list of positive speeds.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(try_from = "Vec<f64>")]
+pub struct Limits(pub Vec<f64>);
+
+impl TryFrom<Vec<f64>> for Limits {
+    type Error = String;
+
+    fn try_from(l: Vec<f64>) -> Result<Self, String> {
+        if !l.is_empty() && ascending(&l) && l.iter().all(|&v| v > 0.0) {
+            Ok(Limits(l))
+        } else {
+            Err("must be a non-empty ascending list of positive speeds".into())
+        }
+    }
+}
+
+/// A name that is not blank.
+#[derive(Debug, Clone, PartialEq, Eq, Deserialize)]
+#[serde(try_from = "String")]
+pub struct Name(pub String);
+
+impl TryFrom<String> for Name {
+    type Error = String;
+
+    fn try_from(s: String) -> Result<Self, String> {
+        if s.trim().is_empty() {
+            Err("empty".into())
+        } else {
+            Ok(Name(s))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_newtype_keeps_good_values_and_says_what_a_bad_one_must_be() {
+        assert_eq!(Positive::try_from(3.42), Ok(Positive(3.42)));
+        assert_eq!(
+            Positive::try_from(0.0),
+            Err("0 must be positive".to_string())
+        );
+        assert_eq!(
+            DelayS::try_from(11.0),
+            Err("11 must be within [0, 10] s".to_string())
+        );
+        assert!(MassKg::try_from(2e6).is_err());
+        assert!(Confidence::try_from(1.0).is_err());
+        assert_eq!(Newtons::try_from(3.6), Ok(Newtons(3600)));
+        assert!(Newtons::try_from(50.00001).is_err());
+        assert_eq!(
+            SlopeRange::try_from([5.0, -5.0]),
+            Err("[5, -5] must be [low, high] within [-45, 45]".to_string())
+        );
+        assert_eq!(Counts::try_from(vec![4, 2, 3]), Ok(Counts(vec![2, 3, 4])));
+        assert_eq!(
+            Counts::try_from(vec![2, 3, 2]),
+            Err("2 is listed twice".to_string())
+        );
+        assert!(Counts::try_from(vec![0, 2]).is_err());
+        assert!(MaxMotors::try_from(17).is_err());
+        assert!(Temperatures::try_from(vec![250.0, 233.0]).is_err());
+        assert!(Limits::try_from(vec![]).is_err());
+        assert!(Name::try_from("  ".to_string()).is_err());
+    }
+}

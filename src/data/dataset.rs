@@ -1,0 +1,166 @@
+//! One data set: the catalogue (parachutes, motors, system) and the variable
+//! distributions, from the embedded defaults or a directory, with the hash of every file
+//! for provenance.
+//!
+//! The data set is where each design setting gets its one value: the scenario's probe
+//! length and delay are the system's, its burn times the motor catalogues'
+//! ([`crate::data::Pack::aggregate_burn_time_s`]), each with the spread `variables.json`
+//! gives it.
+
+use std::path::Path;
+
+use super::variables::{DesignSettings, EMBEDDED_VARIABLES};
+use super::{
+    sha256_hex, Catalogue, DataError, Source, Variables, PRIMARY_MOTORS_FILE,
+    SUSTAINER_MOTORS_FILE, VARIABLES_FILE,
+};
+use crate::sampling::Scenario;
+
+/// Everything the tool reads from `data/`.
+#[derive(Debug, Clone)]
+pub struct Dataset {
+    /// Catalogues and system settings.
+    pub catalogue: Catalogue,
+    /// The report's standard case: the 14 variables' distributions, the design
+    /// settings about their values in the catalogue.
+    pub scenario: Scenario,
+    /// Every file read, with its SHA-256.
+    pub sources: Vec<Source>,
+}
+
+impl Dataset {
+    /// The embedded report system.
+    ///
+    /// # Errors
+    /// Only if the embedded data were broken (tests guard against it).
+    pub fn embedded() -> Result<Dataset, DataError> {
+        let catalogue = Catalogue::embedded()?;
+        let variables = Variables::embedded()?;
+        Dataset::assemble(catalogue, &variables, EMBEDDED_VARIABLES.as_bytes())
+    }
+
+    /// Read `dir`: the catalogue files are required; `variables.json` is optional and
+    /// falls back to the embedded report defaults.
+    ///
+    /// # Errors
+    /// A one-line message naming the file (and line and field where it applies).
+    pub fn load_dir(dir: &Path) -> Result<Dataset, DataError> {
+        let catalogue = Catalogue::load_dir(dir)?;
+        let path = dir.join(VARIABLES_FILE);
+        let (text, name) = match std::fs::read_to_string(&path) {
+            Ok(t) => (t, path.display().to_string()),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                (EMBEDDED_VARIABLES.to_string(), VARIABLES_FILE.to_string())
+            }
+            Err(source) => return Err(DataError::Io { path, source }),
+        };
+        let variables = Variables::from_json(&text, &name)?;
+        Dataset::assemble(catalogue, &variables, text.as_bytes())
+    }
+
+    /// Load `dir` if given, else the embedded data.
+    ///
+    /// # Errors
+    /// As [`Dataset::load_dir`].
+    pub fn load(dir: Option<&Path>) -> Result<Dataset, DataError> {
+        dir.map_or_else(Dataset::embedded, Dataset::load_dir)
+    }
+
+    fn assemble(
+        catalogue: Catalogue,
+        variables: &Variables,
+        variables_bytes: &[u8],
+    ) -> Result<Dataset, DataError> {
+        let scenario = variables.scenario(&design_settings(&catalogue)?);
+        let mut sources = catalogue.sources().to_vec();
+        sources.push(Source {
+            file: VARIABLES_FILE.to_string(),
+            sha256: sha256_hex(variables_bytes),
+        });
+        Ok(Dataset {
+            catalogue,
+            scenario,
+            sources,
+        })
+    }
+}
+
+/// The design settings from their one source each.
+fn design_settings(cat: &Catalogue) -> Result<DesignSettings, DataError> {
+    // The motor readers refuse a file without rows, so both packs have motors.
+    let burn = |pack: &super::Pack, file: &str| {
+        pack.aggregate_burn_time_s()
+            .ok_or_else(|| DataError::invalid(file, 1, "rows", "no data rows under the header"))
+    };
+    let system = cat.system();
+    Ok(DesignSettings {
+        probe_length_m: system.probe_length_m,
+        delay_s: system.delay_s,
+        primary_burn_time_s: burn(cat.primary(), PRIMARY_MOTORS_FILE)?,
+        sustainer_burn_time_s: burn(cat.sustainer(), SUSTAINER_MOTORS_FILE)?,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampling::Var;
+
+    #[test]
+    fn embedded_dataset_loads_and_hashes_five_files() {
+        let d = Dataset::embedded().unwrap();
+        assert_eq!(d.sources.len(), 5);
+        assert!(d.sources.iter().all(|s| s.sha256.len() == 64));
+    }
+
+    #[test]
+    fn the_scenario_takes_each_design_setting_from_the_catalogue() {
+        let d = Dataset::embedded().unwrap();
+        let sys = d.catalogue.system();
+        let s = &d.scenario;
+        assert_eq!(s.dist(Var::ProbeLength).mean(), sys.probe_length_m);
+        assert_eq!(s.dist(Var::Delay).mean(), sys.delay_s);
+        let motors =
+            |p: &super::super::Pack| p.motors.iter().map(|m| m.burn_time_s).collect::<Vec<_>>();
+        assert!(motors(d.catalogue.primary())
+            .iter()
+            .all(|&t| t == s.dist(Var::PrimaryBurnTime).mean()));
+        assert!(motors(d.catalogue.sustainer())
+            .iter()
+            .all(|&t| t == s.dist(Var::SustainerBurnTime).mean()));
+        // The report's standard case: L 3.42 m σ 0.029, td 0.15 s σ 0.008,
+        // tpn 0.26 s and tsn 1.1 s with σ 0.018 of the value.
+        assert_eq!(
+            s.dist(Var::ProbeLength),
+            crate::sampling::Dist::Normal {
+                mean: 3.42,
+                sd: 0.029
+            }
+        );
+        assert!((s.dist(Var::PrimaryBurnTime).sd() - 0.018 * 0.26).abs() < 1e-15);
+        assert!((s.dist(Var::SustainerBurnTime).sd() - 0.018 * 1.1).abs() < 1e-15);
+        assert_eq!(s.dist(Var::Delay).sd(), 0.008);
+    }
+
+    #[test]
+    fn envelope_of_the_system_matches_the_report_variables() {
+        // variables.json (aggregate mode) and system.json (chart validation) describe
+        // the same drop-zone envelope: guard against the two drifting apart.
+        let d = Dataset::embedded().unwrap();
+        let mut s = d.scenario.clone();
+        crate::validate::apply_environment(&mut s, &d.catalogue.system().environment);
+        for v in [
+            Var::AltitudeFactor,
+            Var::HorizontalVelocity,
+            Var::Slope,
+            Var::Swing,
+        ] {
+            let (a, b) = (d.scenario.dist(v), s.dist(v));
+            // The report prints σ rounded to 0.01 (2.86° for 10°/3.5 = 2.857°).
+            assert!(
+                (a.mean() - b.mean()).abs() < 1e-3 && (a.sd() - b.sd()).abs() <= 0.005,
+                "{v:?}: {a:?} vs {b:?}"
+            );
+        }
+    }
+}

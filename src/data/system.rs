@@ -1,0 +1,318 @@
+//! `system.json`: the mass range, the descent-velocity band, the two packs' rules and
+//! thrust levels, the probe length and delay, the envelope, the acceptance criteria
+//! and the aggregate presets.
+//!
+//! Read in two steps. Deserialising checks every value on its own (the newtypes of
+//! [`super::checked`]) and refuses unknown keys; then the checks that compare values —
+//! the maximum mass above the minimum, each criterion's limit among the exceedance
+//! limits, a schedule's increments in order — run on the read values, each refusal
+//! naming the line of the key it concerns.
+
+use serde::Deserialize;
+
+use super::checked::{
+    AltitudeRange, Confidence, Counts, DelayS, Fraction, Limits, MassKg, MaxMotors, Name, Newtons,
+    Positive, RatioG, ResolutionMps, SigmaG, SlopeRange, SwingRange, Temperatures, WindRange,
+};
+use super::json;
+use super::{
+    n_to_kn, Acceptance, Criterion, DataError, DescentVelocity, Environment, Increment, JudgedOn,
+    Levels, Motor, Pack, PackRules, Place, Preset, System, MAX_LEVELS, SYSTEM_FILE,
+};
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSystem {
+    min_mass_kg: MassKg,
+    max_mass_kg: MassKg,
+    descent_velocity: RawDescentVelocity,
+    primary: RawPack,
+    sustainer: RawPack,
+    probe_length_m: Positive,
+    delay_s: DelayS,
+    environment: RawEnvironment,
+    acceptance: RawAcceptance,
+    aggregate_presets: Vec<RawPreset>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDescentVelocity {
+    target_mps: Positive,
+    band_mps: [f64; 2],
+    band_resolution_mps: ResolutionMps,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPack {
+    target_thrust_ratio_g: RatioG,
+    pack: RawRules,
+    levels: RawLevels,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRules {
+    max_motors: MaxMotors,
+    allowed_counts: Counts,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+enum RawLevels {
+    Schedule(Vec<RawIncrement>),
+    ExplicitKn(Vec<Newtons>),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawIncrement {
+    step_kn: Newtons,
+    up_to_kn: Option<Newtons>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEnvironment {
+    temperatures_k: Temperatures,
+    altitude_m: AltitudeRange,
+    wind_mps: WindRange,
+    slope_deg: SlopeRange,
+    swing_deg: SwingRange,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawAcceptance {
+    exceedance_limits_mps: Limits,
+    confidence_level: Confidence,
+    criteria: Vec<RawCriterion>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCriterion {
+    limit_mps: f64,
+    max_fraction: Fraction,
+    judged_on: JudgedOn,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPreset {
+    name: Name,
+    min_mass_kg: MassKg,
+    primary_sigma_g: SigmaG,
+    sustainer_sigma_g: SigmaG,
+}
+
+/// Reads `system.json` and builds the system and the two packs from it and the motors.
+///
+/// # Errors
+/// The first bad value, named by line and key path.
+pub fn read(
+    bytes: &[u8],
+    primary_motors: Vec<Motor>,
+    sustainer_motors: Vec<Motor>,
+) -> Result<(System, Pack, Pack), DataError> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        let line = bytes[..e.valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+            + 1;
+        DataError::invalid(SYSTEM_FILE, line, json::SYNTAX_FIELD, "not valid UTF-8")
+    })?;
+    let raw: RawSystem = json::parse(text).map_err(|f| DataError::from_json(SYSTEM_FILE, f))?;
+    let c = Check { text };
+    let system = system(&c, &raw)?;
+    let primary = pack(&c, "primary", raw.primary, primary_motors)?;
+    let sustainer = pack(&c, "sustainer", raw.sustainer, sustainer_motors)?;
+    Ok((system, primary, sustainer))
+}
+
+/// Refuses a value of `system.json` at the line of its key.
+struct Check<'a> {
+    text: &'a str,
+}
+
+impl Check<'_> {
+    fn err(&self, path: &str, message: impl Into<String>) -> DataError {
+        DataError::invalid(SYSTEM_FILE, json::line_of(self.text, path), path, message)
+    }
+
+    fn ensure(
+        &self,
+        ok: bool,
+        path: &str,
+        message: impl FnOnce() -> String,
+    ) -> Result<(), DataError> {
+        if ok {
+            Ok(())
+        } else {
+            Err(self.err(path, message()))
+        }
+    }
+
+    fn place(&self, path: &str) -> Place {
+        Place {
+            file: SYSTEM_FILE.to_string(),
+            line: json::line_of(self.text, path),
+            field: path.to_string(),
+        }
+    }
+}
+
+fn system(c: &Check, raw: &RawSystem) -> Result<System, DataError> {
+    let (min, max) = (raw.min_mass_kg.0, raw.max_mass_kg.0);
+    c.ensure(max > min, "max_mass_kg", || {
+        format!("{max} must exceed min_mass_kg {min}")
+    })?;
+    let dv = &raw.descent_velocity;
+    let (target, [lo, hi]) = (dv.target_mps.0, dv.band_mps);
+    c.ensure(
+        lo <= target && target <= hi,
+        "descent_velocity.band_mps",
+        || format!("[{lo}, {hi}] must hold the target {target}"),
+    )?;
+    let acceptance = acceptance(c, &raw.acceptance)?;
+    let aggregate_presets = presets(c, &raw.aggregate_presets, min, max)?;
+    let env = &raw.environment;
+    Ok(System {
+        min_mass_kg: min,
+        max_mass_kg: max,
+        descent_velocity: DescentVelocity {
+            target_mps: target,
+            band_mps: dv.band_mps,
+            band_resolution_mps: dv.band_resolution_mps.0,
+        },
+        probe_length_m: raw.probe_length_m.0,
+        delay_s: raw.delay_s.0,
+        environment: Environment {
+            temperatures_k: env.temperatures_k.0.clone(),
+            altitude_m: env.altitude_m.0,
+            wind_mps: env.wind_mps.0,
+            slope_deg: env.slope_deg.0,
+            swing_deg: env.swing_deg.0,
+        },
+        acceptance,
+        aggregate_presets,
+    })
+}
+
+fn acceptance(c: &Check, raw: &RawAcceptance) -> Result<Acceptance, DataError> {
+    let limits = &raw.exceedance_limits_mps.0;
+    c.ensure(!raw.criteria.is_empty(), "acceptance.criteria", || {
+        "no criterion".into()
+    })?;
+    for (i, crit) in raw.criteria.iter().enumerate() {
+        c.ensure(
+            limits.contains(&crit.limit_mps),
+            &format!("acceptance.criteria[{i}].limit_mps"),
+            || format!("{} is not one of exceedance_limits_mps", crit.limit_mps),
+        )?;
+    }
+    Ok(Acceptance {
+        exceedance_limits_mps: limits.clone(),
+        confidence_level: raw.confidence_level.0,
+        criteria: raw
+            .criteria
+            .iter()
+            .map(|crit| Criterion {
+                limit_mps: crit.limit_mps,
+                max_fraction: crit.max_fraction.0,
+                judged_on: crit.judged_on,
+            })
+            .collect(),
+    })
+}
+
+fn presets(c: &Check, raw: &[RawPreset], min: f64, max: f64) -> Result<Vec<Preset>, DataError> {
+    let mut presets: Vec<Preset> = Vec::with_capacity(raw.len());
+    for (i, p) in raw.iter().enumerate() {
+        let name = &p.name.0;
+        c.ensure(
+            presets.iter().all(|q| &q.name != name),
+            &format!("aggregate_presets[{i}].name"),
+            || format!("duplicate preset {name:?}"),
+        )?;
+        let m = p.min_mass_kg.0;
+        c.ensure(
+            m >= min && m < max,
+            &format!("aggregate_presets[{i}].min_mass_kg"),
+            || format!("{m} must be within [{min}, {max})"),
+        )?;
+        presets.push(Preset {
+            name: name.clone(),
+            min_mass_kg: m,
+            primary_sigma_g: p.primary_sigma_g.0,
+            sustainer_sigma_g: p.sustainer_sigma_g.0,
+        });
+    }
+    Ok(presets)
+}
+
+fn pack(c: &Check, name: &str, raw: RawPack, motors: Vec<Motor>) -> Result<Pack, DataError> {
+    let max_motors = raw.pack.max_motors.0;
+    let counts = raw.pack.allowed_counts.0;
+    if let Some(bad) = counts.iter().find(|&&n| n > max_motors) {
+        return Err(c.err(
+            &format!("{name}.pack.allowed_counts"),
+            format!("{bad} must be within 1..={max_motors}"),
+        ));
+    }
+    let levels_path = format!("{name}.levels");
+    Ok(Pack {
+        target_ratio_g: raw.target_thrust_ratio_g.0,
+        motors,
+        rules: PackRules {
+            max_motors,
+            allowed_counts: counts,
+        },
+        levels: levels(c, &levels_path, raw.levels)?,
+        levels_place: c.place(&levels_path),
+    })
+}
+
+fn levels(c: &Check, levels_path: &str, raw: RawLevels) -> Result<Levels, DataError> {
+    match raw {
+        RawLevels::ExplicitKn(list) => {
+            let path = format!("{levels_path}.explicit_kn");
+            c.ensure(!list.is_empty(), &path, || "empty".into())?;
+            c.ensure(list.len() <= MAX_LEVELS, &path, || {
+                format!("more than {MAX_LEVELS} levels")
+            })?;
+            for (i, pair) in list.windows(2).enumerate() {
+                c.ensure(pair[0].0 < pair[1].0, &format!("{path}[{}]", i + 1), || {
+                    format!("{} must exceed the level before it", n_to_kn(pair[1].0))
+                })?;
+            }
+            Ok(Levels::Explicit(list.iter().map(|n| n.0).collect()))
+        }
+        RawLevels::Schedule(list) => {
+            let path = format!("{levels_path}.schedule");
+            c.ensure(!list.is_empty(), &path, || "empty".into())?;
+            let last = list.len() - 1;
+            let mut increments: Vec<Increment> = Vec::with_capacity(list.len());
+            for (i, inc) in list.iter().enumerate() {
+                let here = format!("{path}[{i}]");
+                let up_to_n = inc.up_to_kn.map(|n| n.0);
+                c.ensure(up_to_n.is_some() || i == last, &here, || {
+                    "up_to_kn is missing (only the last increment may run without end)".into()
+                })?;
+                let previous_end = increments.last().and_then(|p| p.up_to_n).unwrap_or(0);
+                c.ensure(
+                    up_to_n.is_none_or(|end| end > previous_end),
+                    &format!("{here}.up_to_kn"),
+                    || "must exceed the previous increment's up_to_kn".into(),
+                )?;
+                increments.push(Increment {
+                    step_n: inc.step_kn.0,
+                    up_to_n,
+                });
+            }
+            Ok(Levels::Schedule(increments))
+        }
+    }
+}
