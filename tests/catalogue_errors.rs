@@ -229,10 +229,14 @@ fn bad_catalogues_are_refused_with_file_line_and_field() {
     for (file, content, prefix) in &cases {
         let (_dir, result) = catalogue_with(file, content);
         match result {
-            Err(e) => assert!(
-                e.to_string().starts_with(prefix.as_str()),
-                "expected `{prefix}`, got `{e}`"
-            ),
+            Err(e) => {
+                let e = e.to_string();
+                assert!(
+                    e.starts_with(prefix.as_str()),
+                    "expected `{prefix}`, got `{e}`"
+                );
+                assert!(!e.contains('\n'), "one line: {e}");
+            }
             Ok(_) => panic!("expected `{prefix}`, the catalogue loaded"),
         }
     }
@@ -255,6 +259,20 @@ fn levels_no_motor_combination_can_make_are_refused_where_the_levels_are_stated(
     let cat = result.expect("every value is in range");
     let e = solve(&cat, 900.0).expect_err("no sustainer level can be made");
     let prefix = format!("system.json:{line}: sustainer.levels: no level");
+    assert!(
+        e.to_string().starts_with(&prefix),
+        "expected `{prefix}`, got `{e}`"
+    );
+
+    // A schedule so fine that it has more levels than the solver enumerates.
+    let (fine, _) = replace_json(
+        "{ \"step_kn\": 20, \"up_to_kn\": 300 }",
+        "{ \"step_kn\": 0.001, \"up_to_kn\": 300 }",
+    );
+    let line = line_of(&fine, "\"levels\": {\n      \"schedule\"");
+    let (_dir, result) = catalogue_with("system.json", fine.as_bytes());
+    let e = solve(&result.expect("every value is in range"), 900.0).expect_err("too fine");
+    let prefix = format!("system.json:{line}: primary.levels: more than 5000 levels");
     assert!(
         e.to_string().starts_with(&prefix),
         "expected `{prefix}`, got `{e}`"

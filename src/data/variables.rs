@@ -55,30 +55,54 @@ pub struct DesignSettings {
 }
 
 impl DesignSettings {
-    /// The value of `v` if it is a design setting.
-    pub fn get(&self, v: Var) -> Option<f64> {
-        match v {
-            Var::ProbeLength => Some(self.probe_length_m),
-            Var::Delay => Some(self.delay_s),
-            Var::PrimaryBurnTime => Some(self.primary_burn_time_s),
-            Var::SustainerBurnTime => Some(self.sustainer_burn_time_s),
-            _ => None,
+    /// The value of `setting`.
+    pub fn value(&self, setting: Setting) -> f64 {
+        match setting {
+            Setting::ProbeLength => self.probe_length_m,
+            Setting::Delay => self.delay_s,
+            Setting::PrimaryBurnTime => self.primary_burn_time_s,
+            Setting::SustainerBurnTime => self.sustainer_burn_time_s,
         }
     }
 }
 
-/// Where the value of a design setting lives, in words, or `None` for the other variables.
-pub fn source_of(v: Var) -> Option<&'static str> {
-    match v {
-        Var::ProbeLength => Some("the probe length is `probe_length_m` in system.json"),
-        Var::Delay => Some("the delay is `delay_s` in system.json"),
-        Var::PrimaryBurnTime => {
-            Some("the primary burn time is `burn_time_s` in primary-motors.csv")
+/// The four design settings among the variables.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Setting {
+    /// L.
+    ProbeLength,
+    /// td.
+    Delay,
+    /// tpn.
+    PrimaryBurnTime,
+    /// tsn.
+    SustainerBurnTime,
+}
+
+impl Setting {
+    /// The design setting variable `v` is, if it is one.
+    pub fn of(v: Var) -> Option<Setting> {
+        match v {
+            Var::ProbeLength => Some(Setting::ProbeLength),
+            Var::Delay => Some(Setting::Delay),
+            Var::PrimaryBurnTime => Some(Setting::PrimaryBurnTime),
+            Var::SustainerBurnTime => Some(Setting::SustainerBurnTime),
+            _ => None,
         }
-        Var::SustainerBurnTime => {
-            Some("the sustainer burn time is `burn_time_s` in sustainer-motors.csv")
+    }
+
+    /// Where its value lives, in words.
+    pub fn source(self) -> &'static str {
+        match self {
+            Setting::ProbeLength => "the probe length is `probe_length_m` in system.json",
+            Setting::Delay => "the delay is `delay_s` in system.json",
+            Setting::PrimaryBurnTime => {
+                "the primary burn time is `burn_time_s` in primary-motors.csv"
+            }
+            Setting::SustainerBurnTime => {
+                "the sustainer burn time is `burn_time_s` in sustainer-motors.csv"
+            }
         }
-        _ => None,
     }
 }
 
@@ -86,7 +110,7 @@ pub fn source_of(v: Var) -> Option<&'static str> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Given {
     Whole(Dist),
-    Spread(Spread),
+    Spread(Setting, Spread),
 }
 
 /// The contents of a checked `variables.json`.
@@ -105,7 +129,7 @@ impl Variables {
     /// variable, an invalid distribution, or a design setting's value given here.
     pub fn from_json(text: &str, file: &str) -> Result<Variables, DataError> {
         let raw: RawVariables = json::parse(text).map_err(|f| DataError::from_json(file, f))?;
-        let mut given = [Given::Spread(Spread::Sd(0.0)); N_VARS];
+        let mut given = [Given::Whole(Dist::Normal { mean: 0.0, sd: 0.0 }); N_VARS];
         for v in Var::ALL {
             let path = format!("variables.{}", v.key());
             let err = |field: &str, message: String| {
@@ -135,7 +159,7 @@ impl Variables {
     /// The spread of design setting `v`, or `None` for a variable given whole.
     pub fn spread(&self, v: Var) -> Option<Spread> {
         match self.given[v.index()] {
-            Given::Spread(s) => Some(s),
+            Given::Spread(_, s) => Some(s),
             Given::Whole(_) => None,
         }
     }
@@ -143,14 +167,9 @@ impl Variables {
     /// The scenario: the variables given whole, and each design setting's spread about
     /// its value in `settings`.
     pub fn scenario(&self, settings: &DesignSettings) -> Scenario {
-        let dists = std::array::from_fn(|i| {
-            let v = Var::ALL[i];
-            match self.given[i] {
-                Given::Whole(d) => d,
-                // Every design setting has a value: `DesignSettings::get` covers the
-                // four variables `source_of` names, the only ones given as a spread.
-                Given::Spread(s) => s.about(settings.get(v).unwrap_or_default()),
-            }
+        let dists = self.given.map(|g| match g {
+            Given::Whole(d) => d,
+            Given::Spread(setting, s) => s.about(settings.value(setting)),
         });
         Scenario::new(dists, self.temperature_model)
     }
@@ -240,7 +259,8 @@ impl RawDist {
             }
             (None, None) => None,
         };
-        if let Some(source) = source_of(v) {
+        if let Some(setting) = Setting::of(v) {
+            let source = setting.source();
             for (key, given) in [
                 ("mean", self.mean.is_some()),
                 ("min", self.min.is_some()),
@@ -260,7 +280,7 @@ impl RawDist {
                 ));
             }
             return spread
-                .map(Given::Spread)
+                .map(|s| Given::Spread(setting, s))
                 .ok_or_else(|| err("", "needs `sd` or `sd_rel`".into()));
         }
         match self.dist {
