@@ -324,7 +324,9 @@ mod tests {
 
     #[test]
     fn a_field_must_fit_the_shape_and_the_result_must_be_valid() {
-        let mut s = Scenario::embedded();
+        let mut s = crate::data::Dataset::embedded()
+            .expect("embedded data set")
+            .scenario;
         let before = s.clone();
         // L is normal: no min; M is uniform: no sd.
         for bad in ["L.min=3", "M.sd=3", "L.sd=-1", "M.min=4000"] {
@@ -350,7 +352,9 @@ mod tests {
         assert_eq!(s.values.len(), 6);
         assert!((s.values[5] - 1.5).abs() < 1e-12 && (s.values[1] - 1.1).abs() < 1e-12);
         assert_eq!(s.name(), "M.sd_scale");
-        let scen = Scenario::embedded();
+        let scen = crate::data::Dataset::embedded()
+            .expect("embedded data set")
+            .scenario;
         assert!(s.check(&scen).is_ok());
         for bad in [
             "M.sd_scale",

@@ -139,7 +139,7 @@ fn exceedance(rows: &[ChartRow]) -> Vec<ExceedancePoint> {
 
 fn sample_doc(layout: &Layout) -> Chart {
     let rows: Vec<ChartRow> = (0..ROWS).map(row).collect();
-    let system = retrorig::catalogue::Catalogue::embedded().expect("embedded catalogue");
+    let system = retrorig::data::Catalogue::embedded().expect("embedded catalogue");
     Chart {
         // The PDF reads the chart as printed; the statistics behind it are for
         // validation.json, so the synthetic chart has none.

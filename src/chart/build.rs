@@ -2,11 +2,11 @@
 //! puts the rows in the chart's words, the criteria and envelope as printed, the data
 //! of the figures and the provenance into one [`Chart`].
 
-use crate::catalogue::{Acceptance, Environment, Source};
 use crate::chart::model::{
     BandPoint, Chart, ChartRow, ExceedanceCriterion, ExceedancePoint, FileHash, Proportion,
     Provenance, TemperatureBand, Validation,
 };
+use crate::data::{Acceptance, Environment, Source};
 use crate::solver::Tables;
 use crate::validate::{RowResult, TemperatureResult};
 use crate::wording::{self, MassRange};

@@ -8,9 +8,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::catalogue::{Acceptance, Environment};
 use crate::chart::layout::Layout;
 use crate::chart::model::{Chart, Provenance};
+use crate::data::{Acceptance, Environment};
 use crate::solver::SkippedLevels;
 use crate::validate::RowResult;
 

@@ -11,7 +11,7 @@
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use crate::catalogue::{Acceptance, Environment};
+use crate::data::{Acceptance, Environment};
 use crate::solver::SkippedLevels;
 use crate::validate::RowResult;
 
@@ -134,7 +134,7 @@ impl FileHash {
     pub fn of_bytes(name: &str, bytes: &[u8]) -> Self {
         Self {
             name: name.to_string(),
-            sha256: crate::catalogue::sha256_hex(bytes),
+            sha256: crate::data::sha256_hex(bytes),
         }
     }
 }

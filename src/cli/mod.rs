@@ -24,8 +24,8 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
 use retrorig::calibrate::DesignCondition;
-use retrorig::catalogue::Preset;
-use retrorig::dataset::Dataset;
+use retrorig::data::Dataset;
+use retrorig::data::Preset;
 use retrorig::descent::SlopeForm;
 use retrorig::engine::{default_threads, RunPlan};
 use retrorig::overrides::{Override, OverrideError};

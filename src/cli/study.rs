@@ -10,8 +10,8 @@ use super::{
     case_count, find_preset, parse_temperature, preset_scenario, solve_tables, to_json,
     ChartSource, Failure, McArgs, ScenarioArgs,
 };
-use retrorig::catalogue::Criterion;
-use retrorig::dataset::Dataset;
+use retrorig::data::Criterion;
+use retrorig::data::Dataset;
 use retrorig::overrides::{OverrideError, SweepSpec};
 use retrorig::plot::{render_panels_png, render_panels_svg};
 use retrorig::sampling::Scenario;

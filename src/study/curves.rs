@@ -6,7 +6,7 @@
 use serde::Serialize;
 
 use super::{pct_ci, Budget, Limits, Report, Table, ViPoint};
-use crate::catalogue::Criterion;
+use crate::data::Criterion;
 use crate::plot::{
     percentile_band_plot, ErrorPoint, PercentilePoint, PlotSpec, ReferenceLine, Series, Shape,
     TickFormat, MARKERS, PALETTE,

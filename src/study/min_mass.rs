@@ -11,7 +11,7 @@
 
 use super::curves::{Curve, CurvePoint, CurveStudy};
 use super::{vi_point, Budget, ViPoint};
-use crate::catalogue::Catalogue;
+use crate::data::Catalogue;
 use crate::overrides::Override;
 use crate::sampling::Scenario;
 use crate::solver::{solve, RiggingRow};
@@ -235,7 +235,9 @@ mod tests {
             if m > 5000.0 {
                 return Ok(Vec::new());
             }
-            let good = Scenario::embedded();
+            let good = crate::data::Dataset::embedded()
+                .expect("embedded data")
+                .scenario;
             let mut weak = good.clone();
             weak.apply(
                 &"Rp/M.mean=6.0"
@@ -285,7 +287,9 @@ mod tests {
             .map(|&m| MinMassSystem {
                 name: format!("Msm {m}"),
                 min_mass_kg: m,
-                scenario: Scenario::embedded(),
+                scenario: crate::data::Dataset::embedded()
+                    .expect("embedded data")
+                    .scenario,
             })
             .collect();
         let s = min_mass_study(&systems, &[233.0, 311.0], &budget);

@@ -78,7 +78,9 @@ mod tests {
 
     #[test]
     fn each_value_of_the_sweep_is_run_on_its_own_scenario() {
-        let s = Scenario::embedded();
+        let s = crate::data::Dataset::embedded()
+            .expect("embedded data set")
+            .scenario;
         let sweep: SweepSpec = "M.sd_scale=1:1.5:2".parse().unwrap();
         let budget = Budget::fixed(RunPlan::new(2_000, 1, Design::Random));
         let study = vary_study(&s, &sweep, &[288.0], &budget).unwrap();
@@ -92,7 +94,9 @@ mod tests {
 
     #[test]
     fn a_value_the_field_refuses_is_an_error() {
-        let s = Scenario::embedded();
+        let s = crate::data::Dataset::embedded()
+            .expect("embedded data set")
+            .scenario;
         let sweep: SweepSpec = "L.sd=-1:1:3".parse().unwrap();
         let budget = Budget::fixed(RunPlan::new(100, 1, Design::Random));
         assert!(vary_study(&s, &sweep, &[288.0], &budget).is_err());
