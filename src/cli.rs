@@ -14,7 +14,7 @@ use crate::calibrate::{self, DesignCondition, Envelope};
 use crate::catalogue::Preset;
 use crate::dataset::Dataset;
 use crate::descent::{land, Conditions, Landing, SlopeForm};
-use crate::engine::{default_threads, simulate, RunPlan, RunSummary};
+use crate::engine::{default_threads, simulate, thread_pool, RunPlan, RunSummary};
 use crate::lookup::{describe, lookup, Answer};
 use crate::sampling::{Design, Dist, Scenario, Var};
 use crate::solver::{solve, tables_text, write_tables_csv, Tables};
@@ -163,8 +163,12 @@ impl McArgs {
             cases: self.cases,
             seed: self.seed,
             design: self.sampling,
-            threads: self.threads.unwrap_or_else(default_threads),
         }
+    }
+
+    /// `--threads`: the size of the command's pool.
+    pub(crate) fn threads(&self) -> Option<usize> {
+        self.threads
     }
 }
 
@@ -381,15 +385,36 @@ pub fn run(args: impl IntoIterator<Item = std::ffi::OsString>) -> Result<(), Fai
             return Err(Failure::usage(first.trim_start_matches("error: ")));
         }
     };
-    match cli.command {
-        Command::Simulate(a) => cmd_simulate(a),
-        Command::Case(a) => cmd_case(a),
-        Command::Tune(a) => cmd_tune(a),
-        Command::Bench(a) => cmd_bench(a),
-        Command::Tables(a) => cmd_tables(a),
-        Command::Lookup(a) => cmd_lookup(a),
-        Command::Chart(a) => crate::cli_chart::run(a.into()),
-        Command::Study(a) => crate::study::cli::run(a),
+    // One pool for the whole command, sized by its --threads: the engine and
+    // validation run on it and start no threads of their own.
+    let pool = thread_pool(cli.command.threads())
+        .map_err(|e| Failure::usage(format!("--threads: could not start the workers: {e}")))?;
+    pool.install(|| cli.command.run())
+}
+
+impl Command {
+    /// `--threads` of the commands that run the Monte Carlo.
+    fn threads(&self) -> Option<usize> {
+        match self {
+            Command::Simulate(a) => a.mc.threads(),
+            Command::Tune(a) => a.mc.threads(),
+            Command::Chart(a) => a.threads,
+            Command::Study(a) => a.threads(),
+            Command::Case(_) | Command::Bench(_) | Command::Tables(_) | Command::Lookup(_) => None,
+        }
+    }
+
+    fn run(self) -> Result<(), Failure> {
+        match self {
+            Command::Simulate(a) => cmd_simulate(a),
+            Command::Case(a) => cmd_case(a),
+            Command::Tune(a) => cmd_tune(a),
+            Command::Bench(a) => cmd_bench(a),
+            Command::Tables(a) => cmd_tables(a),
+            Command::Lookup(a) => cmd_lookup(a),
+            Command::Chart(a) => crate::cli_chart::run(a.into()),
+            Command::Study(a) => crate::study::cli::run(a),
+        }
     }
 }
 
@@ -810,16 +835,13 @@ fn cmd_bench(a: BenchArgs) -> Result<(), Failure> {
     let cond = Conditions::new(288.0, &scenario.temperature_model, SlopeForm::Corrected);
     println!("Whole path: sample 14 variables, land, histogram + moments + exceedance counts.");
     for threads in [1, default_threads()] {
-        let plan = RunPlan {
-            cases: a.cases,
-            seed: 1,
-            design: a.sampling,
-            threads,
-        };
+        let plan = RunPlan::new(a.cases, 1, a.sampling);
+        let pool = thread_pool(Some(threads))
+            .map_err(|e| Failure::usage(format!("could not start {threads} workers: {e}")))?;
         let mut best = f64::INFINITY;
         for _ in 0..a.repeat.max(1) {
             let t0 = Instant::now();
-            let r = simulate(&scenario, &cond, &plan, &[3.0, 3.5]);
+            let r = pool.install(|| simulate(&scenario, &cond, &plan, &[3.0, 3.5]));
             let dt = t0.elapsed().as_secs_f64();
             std::hint::black_box(r.vi_moments.mean());
             best = best.min(dt);
@@ -885,7 +907,6 @@ impl From<ChartArgs> for crate::cli_chart::ChartOptions {
                 .max(a.cases),
             seed: a.seed,
             design: a.sampling,
-            threads: a.threads,
             compare: a.compare,
             strict: a.strict,
             quiet: a.quiet,

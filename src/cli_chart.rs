@@ -26,7 +26,6 @@ pub struct ChartOptions {
     pub max_cases: u64,
     pub seed: u64,
     pub design: Design,
-    pub threads: Option<usize>,
     pub compare: Option<PathBuf>,
     pub strict: bool,
     pub quiet: bool,
@@ -76,22 +75,17 @@ pub fn run(o: ChartOptions) -> Result<(), Failure> {
     };
     let rows = &tables.rigging_rows;
     let bar = progress_bar((rows.len() * plan.temperatures_k.len()) as u64, o.quiet);
-    let threads = o.threads.unwrap_or_else(crate::engine::default_threads);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Failure::usage(format!("--threads {threads}: {e}")))?;
     let tick = || bar.inc(1);
-    let results = pool.install(|| {
-        validate_rows(
-            &data.scenario,
-            rows,
-            &system.environment,
-            &system.acceptance,
-            &plan,
-            &tick,
-        )
-    });
+    // Rows and temperatures run in parallel on the pool this is called in (the
+    // command's --threads pool).
+    let results = validate_rows(
+        &data.scenario,
+        rows,
+        &system.environment,
+        &system.acceptance,
+        &plan,
+        &tick,
+    );
     bar.finish_and_clear();
 
     let prov = provenance(o.seed, o.cases, &data.sources, &layout.template_files);

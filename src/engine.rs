@@ -1,16 +1,21 @@
-//! The Monte Carlo engine: cases in fixed-size chunks spread over worker threads, each
-//! chunk with its own random stream, results merged so that the output is identical
-//! whatever the number of threads.
+//! The Monte Carlo engine: cases in fixed-size chunks spread over the threads of a rayon
+//! pool, each chunk with its own random stream, results merged so that the output is
+//! identical whatever the number of threads.
+//!
+//! The engine starts no thread of its own: it runs on the pool it is called in. A
+//! command builds one pool from `--threads` ([`thread_pool`]) and runs everything
+//! inside it, so validation's parallel rows and each row's chunks share the same
+//! workers.
 //!
 //! Two kinds of result leave a chunk: integer tallies (histogram bins, counts), kept
-//! per worker and summed at the end — exact in any order — and small floating-point
-//! summaries (moments), folded strictly in chunk order. Memory is one set of histograms
-//! per worker plus a few pending chunk summaries: flat in the number of cases.
+//! per worker state and summed at the end — exact in any order — and small
+//! floating-point summaries (moments), folded strictly in chunk order. Memory is a few
+//! sets of histograms plus one wave of pending chunk summaries: flat in the number of
+//! cases.
 
-use std::collections::BTreeMap;
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::mpsc;
+use std::sync::{Mutex, PoisonError};
 
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::descent::{land_batch, Conditions, Landing, LandingBatch, Regime};
@@ -21,7 +26,8 @@ use crate::stats::{wilson95, Distribution, Histogram, Moments, PowerSums};
 /// work distribution.
 pub const CHUNK: usize = 8192;
 
-/// How many cases, from which seed, sampled how, on how many threads.
+/// How many cases, from which seed, sampled how. The threads are those of the pool
+/// the run is called in; the result does not depend on them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunPlan {
     /// Number of cases (≥ 1).
@@ -30,18 +36,15 @@ pub struct RunPlan {
     pub seed: u64,
     /// Sampling design.
     pub design: Design,
-    /// Worker threads (≥ 1); the result does not depend on it.
-    pub threads: usize,
 }
 
 impl RunPlan {
-    /// A plan on every available core.
+    /// A plan of `cases` cases from `seed`.
     pub fn new(cases: u64, seed: u64, design: Design) -> RunPlan {
         RunPlan {
             cases,
             seed,
             design,
-            threads: default_threads(),
         }
     }
 
@@ -60,9 +63,31 @@ pub fn default_threads() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
-/// Run every chunk of `plan`. `init` makes one worker state per thread; `chunk` does one
-/// chunk (index, length) and returns its ordered summary, which `fold` receives in chunk
-/// order. Returns the worker states for an order-independent merge.
+/// The pool a command runs in: `threads` workers, or one per core.
+///
+/// # Errors
+/// When the operating system refuses to start the threads.
+pub fn thread_pool(
+    threads: Option<usize>,
+) -> Result<rayon::ThreadPool, rayon::ThreadPoolBuildError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or_else(default_threads))
+        .thread_name(|i| format!("retrorig-{i}"))
+        .build()
+}
+
+/// Chunks handed to the pool at a time: the floating-point summaries of one wave are
+/// folded (in chunk order) before the next wave starts, so only a wave's worth of them
+/// is ever pending. Large enough that the wait for a wave's last chunk costs nothing
+/// measurable (a wave is 8.4 million cases).
+const WAVE: u64 = 1024;
+
+/// Run every chunk of `plan` on the current rayon pool (the one the caller is
+/// [installed](rayon::ThreadPool::install) in, else rayon's global pool). `init` makes
+/// a worker state; `chunk` does one chunk (index, length) with one of them and returns
+/// its ordered summary, which `fold` receives in chunk order. Returns the worker states
+/// for an order-independent merge: how many there are, and which chunks each one saw,
+/// depends on the scheduling, so only exact (integer) tallies belong in them.
 pub fn run_chunks<W, T>(
     plan: &RunPlan,
     init: impl Fn() -> W + Sync,
@@ -73,53 +98,55 @@ where
     W: Send,
     T: Send,
 {
+    // One worker state per thread of the pool, made when the thread runs its first
+    // chunk. Each chunk is a task of its own (any idle thread can take it, however
+    // loaded the machine); it moves its thread's state onto its own stack while it
+    // runs (the per-case counters of two threads never share a cache line) and puts it
+    // back after.
+    let slots: Vec<Slot<W>> = (0..rayon::current_num_threads())
+        .map(|_| Slot(Mutex::new(None)))
+        .collect();
+    // States that found their slot taken: only if `chunk` itself waits on rayon work,
+    // and so runs another chunk of this run on the same thread meanwhile.
+    let extra = Mutex::new(Vec::new());
+    let run = |k: u64| {
+        let slot = rayon::current_thread_index().and_then(|i| slots.get(i));
+        let mut w = slot.and_then(|s| lock(&s.0).take()).unwrap_or_else(&init);
+        let t = chunk(&mut w, k, plan.chunk_len(k));
+        match slot.map(|s| lock(&s.0)) {
+            Some(mut own) if own.is_none() => *own = Some(w),
+            _ => lock(&extra).push(w),
+        }
+        t
+    };
     let n_chunks = plan.chunks();
-    let threads = plan.threads.max(1).min(n_chunks.max(1) as usize);
-    if threads == 1 {
-        let mut w = init();
-        for k in 0..n_chunks {
-            fold(chunk(&mut w, k, plan.chunk_len(k)));
-        }
-        return vec![w];
+    let mut done = Vec::new();
+    let mut start = 0;
+    while start < n_chunks {
+        let end = (start + WAVE).min(n_chunks);
+        // Collected in index order, whichever thread ran each chunk.
+        (0..(end - start) as usize)
+            .into_par_iter()
+            .with_max_len(1)
+            .map(|i| run(start + i as u64))
+            .collect_into_vec(&mut done);
+        done.drain(..).for_each(&mut fold);
+        start = end;
     }
-    let next = AtomicU64::new(0);
-    let (tx, rx) = mpsc::channel::<(u64, T)>();
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..threads)
-            .map(|_| {
-                let tx = tx.clone();
-                let (next, init, chunk) = (&next, &init, &chunk);
-                scope.spawn(move || {
-                    let mut w = init();
-                    loop {
-                        let k = next.fetch_add(1, Ordering::Relaxed);
-                        if k >= n_chunks {
-                            break;
-                        }
-                        let t = chunk(&mut w, k, plan.chunk_len(k));
-                        if tx.send((k, t)).is_err() {
-                            break;
-                        }
-                    }
-                    w
-                })
-            })
-            .collect();
-        drop(tx);
-        let mut pending = BTreeMap::new();
-        let mut want = 0u64;
-        for (k, t) in rx {
-            pending.insert(k, t);
-            while let Some(t) = pending.remove(&want) {
-                fold(t);
-                want += 1;
-            }
-        }
-        handles
-            .into_iter()
-            .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
-            .collect()
-    })
+    slots
+        .into_iter()
+        .filter_map(|s| s.0.into_inner().unwrap_or_else(PoisonError::into_inner))
+        .chain(extra.into_inner().unwrap_or_else(PoisonError::into_inner))
+        .collect()
+}
+
+/// A worker state's place between chunks, alone on its cache lines (128 bytes: two
+/// lines, as adjacent-line prefetching pairs them).
+#[repr(align(128))]
+struct Slot<W>(Mutex<Option<W>>);
+
+fn lock<V>(m: &Mutex<V>) -> std::sync::MutexGuard<'_, V> {
+    m.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
 /// Visit every case of one chunk: sample, land, and hand both to `f`, in case order.
@@ -374,33 +401,51 @@ mod tests {
         Conditions::new(t, &TemperatureModel::default(), SlopeForm::Corrected)
     }
 
+    fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+        thread_pool(Some(threads)).expect("pool").install(f)
+    }
+
     #[test]
     fn result_does_not_depend_on_thread_count() {
         let s = Scenario::embedded();
         for design in [Design::Random, Design::Lhs] {
-            let mut plan = RunPlan {
-                cases: 50_000,
-                seed: 9,
-                design,
-                threads: 1,
-            };
-            let one = simulate(&s, &cond(233.0), &plan, &[3.0, 3.5]).summary(233.0);
-            plan.threads = 3;
-            let three = simulate(&s, &cond(233.0), &plan, &[3.0, 3.5]).summary(233.0);
+            let plan = RunPlan::new(50_000, 9, design);
+            let run = || simulate(&s, &cond(233.0), &plan, &[3.0, 3.5]).summary(233.0);
+            let one = in_pool(1, run);
+            let three = in_pool(3, run);
             assert_eq!(one, three, "{design:?}");
+        }
+    }
+
+    /// More chunks than one wave, on more threads than chunks in the last wave: the
+    /// chunk summaries still reach `fold` in chunk order, and every chunk once.
+    #[test]
+    fn chunk_summaries_are_folded_in_chunk_order() {
+        let plan = RunPlan::new(CHUNK as u64 * (WAVE + 3) - 5, 1, Design::Random);
+        for threads in [1, 2, 5] {
+            let mut seen = Vec::new();
+            let workers = in_pool(threads, || {
+                run_chunks(
+                    &plan,
+                    || 0u64,
+                    |cases, k, len| {
+                        *cases += len as u64;
+                        k
+                    },
+                    |k| seen.push(k),
+                )
+            });
+            let want: Vec<u64> = (0..WAVE + 3).collect();
+            assert_eq!(seen, want, "{threads} threads");
+            assert_eq!(workers.iter().sum::<u64>(), plan.cases, "{threads} threads");
         }
     }
 
     #[test]
     fn every_case_is_counted_once() {
         let s = Scenario::embedded();
-        let plan = RunPlan {
-            cases: 20_001,
-            seed: 1,
-            design: Design::Random,
-            threads: 2,
-        };
-        let r = simulate(&s, &cond(288.0), &plan, &[3.5]);
+        let plan = RunPlan::new(20_001, 1, Design::Random);
+        let r = in_pool(2, || simulate(&s, &cond(288.0), &plan, &[3.5]));
         assert_eq!(r.vi.count(), 20_001);
         assert_eq!(r.vi_moments.count(), 20_001);
         assert_eq!(r.regimes.iter().sum::<u64>(), 20_001);

@@ -243,12 +243,7 @@ fn validate_at(
     let seed = row_seed(plan.seed, row, temperature_k);
     let mut cases = plan.cases;
     loop {
-        let run = RunPlan {
-            cases,
-            seed,
-            design: plan.design,
-            threads: 1,
-        };
+        let run = RunPlan::new(cases, seed, plan.design);
         let summary =
             simulate(scenario, &cond, &run, &acc.exceedance_limits_mps).summary(temperature_k);
         let judgements: Vec<Judgement> = acc

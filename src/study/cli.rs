@@ -30,6 +30,20 @@ pub struct StudyArgs {
     kind: Kind,
 }
 
+impl StudyArgs {
+    /// `--threads`: the size of the command's pool.
+    pub(crate) fn threads(&self) -> Option<usize> {
+        let c = match &self.kind {
+            Kind::Temperature(c) => c,
+            Kind::MinMass(a) => &a.common,
+            Kind::Sensitivity(a) => &a.common,
+            Kind::Vary(a) => &a.common,
+            Kind::Histogram(a) => &a.common,
+        };
+        c.mc.threads()
+    }
+}
+
 #[derive(Subcommand, Debug)]
 enum Kind {
     /// Vi percentiles and exceedance against ambient temperature (report Figures 9–12).

@@ -677,11 +677,13 @@ mod tests {
     #[test]
     fn results_do_not_depend_on_thread_count() {
         let s = Scenario::embedded();
-        let mut plan = RunPlan::new(10_000, 2, Design::Random);
-        plan.threads = 1;
-        let one = sensitivity_study(&s, 233.0, &Budget::fixed(plan), 20);
-        plan.threads = 3;
-        let three = sensitivity_study(&s, 233.0, &Budget::fixed(plan), 20);
+        let budget = Budget::fixed(RunPlan::new(10_000, 2, Design::Random));
+        let run = |threads| {
+            crate::engine::thread_pool(Some(threads))
+                .expect("pool")
+                .install(|| sensitivity_study(&s, 233.0, &budget, 20))
+        };
+        let (one, three) = (run(1), run(3));
         assert_eq!(one, three);
     }
 }
