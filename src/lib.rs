@@ -7,6 +7,7 @@
 //! [`lookup`] answers the rigger's question from the solved chart.
 
 pub mod atmosphere;
+pub mod atomic;
 pub mod calibrate;
 pub mod catalogue;
 pub mod chart;

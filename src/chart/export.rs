@@ -1,11 +1,12 @@
-//! The chart's files, one exporter each behind one small trait, and the atomic write
-//! that puts them on disk (temporary name, then rename: an interrupted run leaves the
-//! previous chart whole and no partial file).
+//! The chart's files, one exporter each behind one small trait, rendered first and
+//! then written atomically ([`write_atomic`]: an interrupted run leaves the previous
+//! chart whole and no partial file).
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
+
+use crate::atomic::{write_atomic, WriteError};
 
 use crate::chart::layout::Layout;
 use crate::chart::model::{ChangeLine, ChartDoc};
@@ -21,6 +22,12 @@ pub enum ExportError {
         path: PathBuf,
         source: std::io::Error,
     },
+}
+
+impl From<WriteError> for ExportError {
+    fn from(WriteError { path, source }: WriteError) -> ExportError {
+        ExportError::Io { path, source }
+    }
 }
 
 /// One output file of the chart.
@@ -213,33 +220,6 @@ struct ChangeRecord<'a> {
     detail: &'a str,
 }
 
-/// Write `bytes` to `dir/name` atomically: a temporary file in the same directory,
-/// flushed and synced, then renamed over the target.
-///
-/// # Errors
-/// [`ExportError::Io`] naming the path.
-pub fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), ExportError> {
-    let path = dir.join(name);
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let io = |p: &Path| {
-        let p = p.to_path_buf();
-        move |source| ExportError::Io { path: p, source }
-    };
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io(&tmp)(e));
-    }
-    std::fs::rename(&tmp, &path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        io(&path)(e)
-    })
-}
-
 /// Render every exporter first, then write them all: a rendering failure writes
 /// nothing.
 ///
@@ -261,6 +241,10 @@ pub fn export_all(
     })?;
     rendered
         .into_iter()
-        .map(|(name, bytes)| write_atomic(dir, name, &bytes).map(|()| dir.join(name)))
+        .map(|(name, bytes)| {
+            let path = dir.join(name);
+            write_atomic(&path, &bytes)?;
+            Ok(path)
+        })
         .collect()
 }

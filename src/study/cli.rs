@@ -446,7 +446,7 @@ fn csv_text(report: &impl Report) -> Result<String, Failure> {
     String::from_utf8(bytes).map_err(|e| fail(&e))
 }
 
-/// Render the panels and write them through a temporary file, renamed into place.
+/// Render the panels and write them atomically.
 fn write_plot(report: &impl Report, path: &Path, format: PlotFormat) -> Result<(), Failure> {
     let specs = report.plots();
     let (w, h) = report.panel_size();
@@ -460,7 +460,5 @@ fn write_plot(report: &impl Report, path: &Path, format: PlotFormat) -> Result<(
         PlotFormat::Svg => render_panels_svg(&specs, cols, w, h).map(String::into_bytes),
     }
     .map_err(|e| fail(e.to_string()))?;
-    let tmp = path.with_extension("part");
-    std::fs::write(&tmp, bytes).map_err(|e| fail(format!("could not write: {e}")))?;
-    std::fs::rename(&tmp, path).map_err(|e| fail(format!("could not write: {e}")))
+    crate::atomic::write_atomic(path, &bytes).map_err(|e| fail(e.to_string()))
 }
