@@ -234,21 +234,81 @@ fn each_validation_outcome_pass_fail_and_undecided() {
     assert!(r[0].temperatures[0].summary.cases > 3000);
 }
 
+/// The report's own rig misses the report's own criterion (at most 1 % of landings
+/// above 3.5 m/s) in this class: every row of 2650–3300 kg fails, several times over
+/// the limit (the README's chart: 67 of 68 rows fail; the golden CSV above pins these
+/// five). So `--strict` must exit 1 — and only after writing every file.
 #[test]
 fn strict_exits_1_after_writing_everything() {
     let tmp = tempfile::tempdir().unwrap();
     let data = small_data(tmp.path(), |_| {});
     let out = tmp.path().join("out");
     let o = chart(&data, &out, &["--strict"]);
-    let csv = std::fs::read_to_string(out.join("rigging-chart.csv")).unwrap();
-    if csv.contains(",fail,") || csv.contains(",undecided,") {
-        assert_eq!(o.status.code(), Some(1));
-    } else {
-        assert_eq!(o.status.code(), Some(0));
-    }
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("--strict:"), "{stderr}");
     for f in ["rigging-chart.pdf", "rigging-chart.csv", "validation.json"] {
         assert!(out.join(f).exists(), "{f}");
     }
+    let csv = std::fs::read_to_string(out.join("rigging-chart.csv")).unwrap();
+    assert!(csv.contains(",fail,"), "{csv}");
+}
+
+/// The counterpart: with a criterion no row can miss (up to 100 % of landings above
+/// the limit) every row passes, and `--strict` exits 0.
+#[test]
+fn strict_exits_0_when_every_row_passes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |sys| {
+        sys["acceptance"]["criteria"][0]["max_fraction"] = 1.0.into();
+    });
+    let out = tmp.path().join("out");
+    let o = chart(&data, &out, &["--strict"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let csv = std::fs::read_to_string(out.join("rigging-chart.csv")).unwrap();
+    assert!(
+        !csv.contains(",fail,") && !csv.contains(",undecided,"),
+        "{csv}"
+    );
+}
+
+/// The default chart (embedded data and templates) keeps its fonts subset. It sets
+/// four DejaVu faces (Sans, Bold, Condensed, Condensed Bold): 0.66–0.76 MB of TrueType
+/// each, 328–380 KB deflated. printpdf embeds a face whole unless it subsets it, so a
+/// single face embedded whole adds over 300 KB. Subset, the four take about 45 KB of a
+/// file of about 0.78 MB, most of it the raster plots: 1 MB leaves the plots room to
+/// grow and still fails if even one face goes in whole.
+#[test]
+fn the_default_chart_pdf_subsets_its_fonts() {
+    const MAX_BYTES: u64 = 1_000_000;
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let o = retrorig()
+        .args([
+            "chart",
+            "--quiet",
+            "--cases",
+            "500",
+            "--max-cases",
+            "500",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let size = std::fs::metadata(out.join("rigging-chart.pdf"))
+        .unwrap()
+        .len();
+    assert!(
+        size < MAX_BYTES,
+        "rigging-chart.pdf is {size} bytes (bound {MAX_BYTES}): are its fonts still subset?"
+    );
 }
 
 #[test]

@@ -189,12 +189,25 @@ fn tool(name: &str) -> PathBuf {
     PathBuf::from(name)
 }
 
-fn write_temp(name: &str, bytes: &[u8]) -> PathBuf {
-    let dir = std::env::temp_dir().join("retrorig-chart-pdf-test");
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let path = dir.join(name);
+/// A PDF written for the poppler tools into a directory of its own, removed with it:
+/// tests running at the same time (here or in another checkout) never share a file.
+struct TempPdf {
+    path: PathBuf,
+    _dir: tempfile::TempDir,
+}
+
+impl std::ops::Deref for TempPdf {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.path
+    }
+}
+
+fn write_temp(name: &str, bytes: &[u8]) -> TempPdf {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join(name);
     std::fs::write(&path, bytes).expect("write pdf");
-    path
+    TempPdf { path, _dir: dir }
 }
 
 fn pdftotext(path: &Path) -> Vec<String> {
@@ -242,11 +255,6 @@ fn chart_pdf_is_deterministic_and_complete() {
     let second = pdf::render(&doc, &layout).expect("render again");
     assert!(first == second, "two renders of the same chart differ");
     let path = write_temp("chart.pdf", &first);
-    eprintln!(
-        "sample chart written to {} ({} bytes)",
-        path.display(),
-        first.len()
-    );
 
     let pages = pdftotext(&path);
     let total = expected_pages(&layout);
@@ -352,7 +360,7 @@ fn check_rows(doc: &ChartDoc, pages: &[String], layout: &Layout) {
     assert_eq!(undecided, 1, "UNDECIDED markers in the chart");
 }
 
-/// Only embedded DejaVu fonts.
+/// Only embedded, subset DejaVu fonts.
 fn check_fonts(path: &Path) {
     let out = Command::new(tool("pdffonts"))
         .arg(path)
@@ -374,6 +382,11 @@ fn check_fonts(path: &Path) {
             .copied()
             .unwrap_or("");
         assert_eq!(emb, "yes", "font not embedded: {f}");
+        let sub = cols
+            .get(cols.len().saturating_sub(4))
+            .copied()
+            .unwrap_or("");
+        assert_eq!(sub, "yes", "font embedded whole, not subset: {f}");
     }
 }
 
@@ -421,33 +434,35 @@ fn a_character_outside_dejavu_is_an_error_not_a_blank() {
 }
 
 /// Writes the sample chart to `$RETRORIG_RENDER_TO`; run by the test below in a fresh
-/// process, so hash-map seeds and process-wide counters differ from this one.
+/// process, so hash-map seeds and process-wide counters differ from this one. Run any
+/// other way (`cargo test -- --ignored`) it fails: it has nothing to check on its own.
 #[test]
 #[ignore = "helper: run by same_bytes_in_another_process"]
 fn helper_render_to_env_path() {
-    if let Ok(path) = std::env::var("RETRORIG_RENDER_TO") {
-        let layout = Layout::embedded().expect("layout");
-        let bytes = pdf::render(&sample_doc(&layout), &layout).expect("render");
-        std::fs::write(path, bytes).expect("write");
-    }
+    let path = std::env::var_os("RETRORIG_RENDER_TO").unwrap_or_else(|| {
+        panic!(
+            "RETRORIG_RENDER_TO is not set: this helper only writes a chart for \
+             same_bytes_in_another_process and checks nothing on its own"
+        )
+    });
+    let layout = Layout::embedded().expect("layout");
+    let bytes = pdf::render(&sample_doc(&layout), &layout).expect("render");
+    std::fs::write(path, bytes).expect("write");
 }
 
 #[test]
 fn same_bytes_in_another_process() {
     let layout = Layout::embedded().expect("layout");
     let here = pdf::render(&sample_doc(&layout), &layout).expect("render");
-    let path = std::env::temp_dir()
-        .join("retrorig-chart-pdf-test")
-        .join("other-process.pdf");
-    let _ = std::fs::create_dir_all(path.parent().unwrap_or(Path::new(".")));
-    let _ = std::fs::remove_file(&path);
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("other-process.pdf");
     let exe = std::env::current_exe().expect("test binary");
     let status = Command::new(exe)
         .args(["--ignored", "--exact", "helper_render_to_env_path"])
         .env("RETRORIG_RENDER_TO", &path)
         .status()
         .expect("rerun test binary");
-    assert!(status.success());
+    assert!(status.success(), "the helper process failed");
     let there = std::fs::read(&path).expect("other process wrote the chart");
     assert!(
         here == there,
@@ -472,7 +487,7 @@ fn a4_and_letter_page_sizes_render() {
         let bytes = pdf::render(&sample_doc(&layout), &layout).expect("render");
         let path = write_temp(&format!("chart-{size}.pdf"), &bytes);
         let info = Command::new(tool("pdfinfo"))
-            .arg(&path)
+            .arg(&*path)
             .output()
             .expect("pdfinfo runs");
         let info = String::from_utf8_lossy(&info.stdout);

@@ -48,10 +48,20 @@ fn bad_input_is_one_line_and_exit_code_2() {
     refused(&["lookup", "-6600", "lb"], "lookup");
     refused(&["lookup", "99999", "kg"], "lb");
     refused(&["tables", "--min-mass", "30000"], "--min-mass");
+    // Bad data is refused before anything is written.
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("never");
     refused(
-        &["chart", "--data", "/nonexistent-dir", "--out", "/tmp/never"],
+        &[
+            "chart",
+            "--data",
+            "/nonexistent-dir",
+            "--out",
+            out.to_str().unwrap(),
+        ],
         "/nonexistent-dir",
     );
+    assert!(!out.exists(), "chart wrote {}", out.display());
 }
 
 #[test]
