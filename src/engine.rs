@@ -112,7 +112,7 @@ where
     let run = |k: u64| {
         let slot = rayon::current_thread_index().and_then(|i| slots.get(i));
         let mut w = slot.and_then(|s| lock(&s.0).take()).unwrap_or_else(&init);
-        let t = chunk(&mut w, k, plan.chunk_len(k));
+        let t = one_chunk(&chunk, &mut w, k, plan.chunk_len(k));
         match slot.map(|s| lock(&s.0)) {
             Some(mut own) if own.is_none() => *own = Some(w),
             _ => lock(&extra).push(w),
@@ -138,6 +138,15 @@ where
         .filter_map(|s| s.0.into_inner().unwrap_or_else(PoisonError::into_inner))
         .chain(extra.into_inner().unwrap_or_else(PoisonError::into_inner))
         .collect()
+}
+
+/// One chunk, compiled on its own: inlined into the task closure instead, the
+/// per-case loop of `simulate` came out about 7 % longer (10 instructions a case,
+/// counted by cachegrind); as a function of its own it is the same code as when
+/// each thread looped over chunks itself.
+#[inline(never)]
+fn one_chunk<W, T>(chunk: &impl Fn(&mut W, u64, usize) -> T, w: &mut W, k: u64, len: usize) -> T {
+    chunk(w, k, len)
 }
 
 /// A worker state's place between chunks, alone on its cache lines (128 bytes: two
