@@ -11,6 +11,7 @@
 //! lays text tables out; [`plot`] draws the figures the chart and the studies share.
 
 pub mod atmosphere;
+pub mod atomic;
 pub mod calibrate;
 pub mod chart;
 pub mod data;

@@ -8,7 +8,7 @@ use clap::Args;
 
 use super::{case_count, DataArgs, Failure, Sampling};
 use retrorig::descent::{Conditions, SlopeForm};
-use retrorig::engine::{default_threads, simulate, RunPlan};
+use retrorig::engine::{default_threads, simulate, thread_pool, RunPlan};
 
 #[derive(Args, Debug)]
 pub(crate) struct BenchArgs {
@@ -29,17 +29,14 @@ pub(crate) fn run(a: BenchArgs) -> Result<(), Failure> {
     let scenario = a.data.load()?.scenario;
     let cond = Conditions::new(288.0, &scenario.temperature_model, SlopeForm::Corrected);
     println!("Whole path: sample 14 variables, land, histogram + moments + exceedance counts.");
+    let plan = RunPlan::new(a.cases, 1, a.sampling.into());
     for threads in [1, default_threads()] {
-        let plan = RunPlan {
-            cases: a.cases,
-            seed: 1,
-            design: a.sampling.into(),
-            threads,
-        };
+        let pool = thread_pool(Some(threads))
+            .map_err(|e| Failure::usage(format!("could not start {threads} workers: {e}")))?;
         let mut best = f64::INFINITY;
         for _ in 0..a.repeat {
             let t0 = Instant::now();
-            let r = simulate(&scenario, &cond, &plan, &[3.0, 3.5]);
+            let r = pool.install(|| simulate(&scenario, &cond, &plan, &[3.0, 3.5]));
             let dt = t0.elapsed().as_secs_f64();
             std::hint::black_box(r.vi_moments.mean());
             best = best.min(dt);

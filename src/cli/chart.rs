@@ -31,7 +31,7 @@ pub(crate) struct ChartArgs {
     #[arg(long, value_name = "DIR", default_value = "out")]
     out: PathBuf,
     #[command(flatten)]
-    mc: McArgs,
+    pub(crate) mc: McArgs,
     /// Cap on the cases per row and temperature when an interval straddles a limit
     /// (default 16 × --cases).
     #[arg(long, value_name = "N", value_parser = case_count())]
@@ -74,14 +74,6 @@ pub(crate) fn validation_plan(mc: &McArgs, max_cases: Option<u64>, temperatures_
     }
 }
 
-/// One rayon pool of `threads` workers for the whole command.
-pub(crate) fn pool(threads: usize) -> Result<rayon::ThreadPool, Failure> {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| Failure::usage(format!("--threads {threads}: {e}")))
-}
-
 /// A progress bar on stderr, hidden with `--quiet` or when stderr is not a terminal.
 pub(crate) fn progress_bar(total: u64, quiet: bool, what: &str) -> indicatif::ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
@@ -117,16 +109,15 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
         "validating row-temperatures",
     );
     let tick = || bar.inc(1);
-    let results = pool(a.mc.threads())?.install(|| {
-        validate_rows(
-            &data.scenario,
-            rows,
-            &system.environment,
-            &system.acceptance,
-            &plan,
-            &tick,
-        )
-    });
+    // Rows and temperatures run in parallel on the command's pool.
+    let results = validate_rows(
+        &data.scenario,
+        rows,
+        &system.environment,
+        &system.acceptance,
+        &plan,
+        &tick,
+    );
     bar.finish_and_clear();
 
     let prov = provenance(plan.seed, plan.cases, &data.sources, &layout.template_files);

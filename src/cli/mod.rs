@@ -27,7 +27,7 @@ use retrorig::calibrate::DesignCondition;
 use retrorig::data::Dataset;
 use retrorig::data::Preset;
 use retrorig::descent::SlopeForm;
-use retrorig::engine::{default_threads, RunPlan};
+use retrorig::engine::{thread_pool, RunPlan};
 use retrorig::overrides::{Override, OverrideError};
 use retrorig::sampling::{Design, Scenario};
 use retrorig::solver::{solve, Tables};
@@ -99,15 +99,36 @@ pub fn run(args: impl IntoIterator<Item = std::ffi::OsString>) -> Result<(), Fai
             return Err(Failure::usage(clap_error_line(&e.to_string())));
         }
     };
-    match cli.command {
-        Command::Simulate(a) => simulate::run(a),
-        Command::Case(a) => case::run(a),
-        Command::Tune(a) => tune::run(a),
-        Command::Bench(a) => bench::run(a),
-        Command::Tables(a) => tables::run(a),
-        Command::Lookup(a) => lookup::run(a),
-        Command::Chart(a) => chart::run(a),
-        Command::Study(a) => study::run(a),
+    // One pool for the whole command, sized by its --threads: the engine and the
+    // validation run on it and start no threads of their own.
+    let pool = thread_pool(cli.command.threads())
+        .map_err(|e| Failure::usage(format!("--threads: could not start the workers: {e}")))?;
+    pool.install(|| cli.command.run())
+}
+
+impl Command {
+    /// `--threads` of the commands that run the Monte Carlo.
+    fn threads(&self) -> Option<usize> {
+        match self {
+            Command::Simulate(a) => a.mc.threads,
+            Command::Tune(a) => a.mc.threads,
+            Command::Chart(a) => a.mc.threads,
+            Command::Study(a) => a.threads(),
+            Command::Case(_) | Command::Bench(_) | Command::Tables(_) | Command::Lookup(_) => None,
+        }
+    }
+
+    fn run(self) -> Result<(), Failure> {
+        match self {
+            Command::Simulate(a) => simulate::run(a),
+            Command::Case(a) => case::run(a),
+            Command::Tune(a) => tune::run(a),
+            Command::Bench(a) => bench::run(a),
+            Command::Tables(a) => tables::run(a),
+            Command::Lookup(a) => lookup::run(a),
+            Command::Chart(a) => chart::run(a),
+            Command::Study(a) => study::run(a),
+        }
     }
 }
 
@@ -186,19 +207,14 @@ pub(crate) struct McArgs {
 }
 
 impl McArgs {
-    /// The run plan, with `default_cases` where `--cases` is not given.
+    /// The run plan, with `default_cases` where `--cases` is not given. (`--threads`
+    /// sizes the command's pool, which every run uses.)
     pub(crate) fn plan(&self, default_cases: u64) -> RunPlan {
-        RunPlan {
-            cases: self.cases.unwrap_or(default_cases),
-            seed: self.seed,
-            design: self.sampling.into(),
-            threads: self.threads(),
-        }
-    }
-
-    /// `--threads`, or every core.
-    pub(crate) fn threads(&self) -> usize {
-        self.threads.unwrap_or_else(default_threads)
+        RunPlan::new(
+            self.cases.unwrap_or(default_cases),
+            self.seed,
+            self.sampling.into(),
+        )
     }
 }
 

@@ -36,7 +36,7 @@ pub(crate) struct SimulateArgs {
     #[command(flatten)]
     source: ChartSource,
     #[command(flatten)]
-    mc: McArgs,
+    pub(crate) mc: McArgs,
     #[command(flatten)]
     scenario: ScenarioArgs,
 }

@@ -48,6 +48,20 @@ enum Kind {
     Histogram(HistogramArgs),
 }
 
+impl StudyArgs {
+    /// `--threads`: the size of the command's pool.
+    pub(crate) fn threads(&self) -> Option<usize> {
+        let c = match &self.kind {
+            Kind::Temperature(c) => c,
+            Kind::MinMass(a) => &a.common,
+            Kind::Sensitivity(a) => &a.common,
+            Kind::Vary(a) => &a.common,
+            Kind::Histogram(a) => &a.common,
+        };
+        c.mc.threads
+    }
+}
+
 /// Options every study takes.
 #[derive(Args, Debug)]
 struct Common {
@@ -421,7 +435,7 @@ fn csv_text(report: &impl Report) -> Result<String, Failure> {
     String::from_utf8(bytes).map_err(|e| fail(&e))
 }
 
-/// Render the panels and write them through a temporary file, renamed into place.
+/// Render the panels and write them atomically.
 fn write_plot(report: &impl Report, path: &Path, format: PlotFormat) -> Result<(), Failure> {
     let specs = report.plots();
     let (w, h) = report.panel_size();
@@ -435,7 +449,5 @@ fn write_plot(report: &impl Report, path: &Path, format: PlotFormat) -> Result<(
         PlotFormat::Svg => render_panels_svg(&specs, cols, w, h).map(String::into_bytes),
     }
     .map_err(|e| fail(e.to_string()))?;
-    let tmp = path.with_extension("part");
-    std::fs::write(&tmp, bytes).map_err(|e| fail(format!("could not write: {e}")))?;
-    std::fs::rename(&tmp, path).map_err(|e| fail(format!("could not write: {e}")))
+    retrorig::atomic::write_atomic(path, &bytes).map_err(|e| fail(e.to_string()))
 }

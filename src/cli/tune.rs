@@ -26,7 +26,7 @@ pub(crate) struct TuneArgs {
     #[command(flatten)]
     data: DataArgs,
     #[command(flatten)]
-    mc: McArgs,
+    pub(crate) mc: McArgs,
     #[command(flatten)]
     scenario: ScenarioArgs,
 }
