@@ -301,6 +301,8 @@ pub struct System {
     pub acceptance: Acceptance,
     /// Aggregate presets.
     pub aggregate_presets: Vec<Preset>,
+    /// What the design may change, and what it minimises.
+    pub design: crate::design::space::DesignSpace,
 }
 
 /// A data file the catalogue was read from, for provenance.
@@ -931,6 +933,9 @@ struct RawSystem {
     environment: Environment,
     acceptance: Acceptance,
     aggregate_presets: Vec<Preset>,
+    /// Checked by [`crate::design::space`]; absent, the embedded section applies.
+    #[serde(default)]
+    design: Option<serde_json::Value>,
 }
 
 #[derive(Deserialize)]
@@ -1122,6 +1127,11 @@ fn check_system(c: &JsonChecker, raw: &RawSystem) -> Result<System, CatalogueErr
     check_environment(c, &raw.environment)?;
     check_acceptance(c, &raw.acceptance)?;
     check_presets(c, &raw.aggregate_presets, raw.min_mass_kg, raw.max_mass_kg)?;
+    let design = crate::design::space::DesignSpace::from_section(
+        raw.design.as_ref(),
+        raw.max_mass_kg - raw.min_mass_kg,
+    )
+    .map_err(|e| c.err(&e.path, e.message))?;
     Ok(System {
         min_mass_kg: raw.min_mass_kg,
         max_mass_kg: raw.max_mass_kg,
@@ -1131,6 +1141,7 @@ fn check_system(c: &JsonChecker, raw: &RawSystem) -> Result<System, CatalogueErr
         environment: raw.environment.clone(),
         acceptance: raw.acceptance.clone(),
         aggregate_presets: raw.aggregate_presets.clone(),
+        design,
     })
 }
 

@@ -66,6 +66,47 @@ enum Command {
     Chart(ChartArgs),
     /// Engineering studies: what drives impact velocity, and what to change.
     Study(crate::study::cli::StudyArgs),
+    /// Find a rig for every row that passes at every temperature, and write the chart (PDF, CSV, JSON) and design.json.
+    Design(DesignArgs),
+}
+
+/// `retrorig design`: the options of `chart` that apply, read into the library's
+/// [`crate::design::driver::DesignOptions`].
+#[derive(Args, Debug)]
+struct DesignArgs {
+    /// Data directory instead of the embedded report system.
+    #[arg(long, value_name = "DIR")]
+    data: Option<PathBuf>,
+    /// Templates directory (chart-layout.json, notes.md) instead of the embedded ones.
+    #[arg(long, value_name = "DIR")]
+    templates: Option<PathBuf>,
+    /// System minimum mass Msm, kg (default: the data's minimum).
+    #[arg(long, value_name = "KG", value_parser = parse_mass)]
+    min_mass: Option<f64>,
+    /// Output directory.
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    out: PathBuf,
+    /// Cases per row and temperature of the confirmation; the search's budget follows it.
+    #[arg(long, default_value_t = 20_000, value_parser = parse_cases, allow_negative_numbers = true)]
+    cases: u64,
+    /// Cap on the confirmation's cases per row and temperature (default 16 × --cases).
+    #[arg(long, value_parser = parse_cases)]
+    max_cases: Option<u64>,
+    /// Master seed (the search draws from an independent stream derived from it).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Sampling design.
+    #[arg(long, value_enum, default_value_t = Design::Random)]
+    sampling: Design,
+    /// Worker threads (default: all cores). Does not change the results.
+    #[arg(long, value_parser = parse_threads)]
+    threads: Option<usize>,
+    /// Exit with code 1 (after writing everything) if any row fails or is undecided.
+    #[arg(long)]
+    strict: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
 }
 
 #[derive(Args, Debug)]
@@ -390,6 +431,24 @@ pub fn run(args: impl IntoIterator<Item = std::ffi::OsString>) -> Result<(), Fai
         Command::Lookup(a) => cmd_lookup(a),
         Command::Chart(a) => crate::cli_chart::run(a.into()),
         Command::Study(a) => crate::study::cli::run(a),
+        Command::Design(a) => crate::design::driver::run(&crate::design::driver::DesignOptions {
+            data: a.data,
+            templates: a.templates,
+            min_mass: a.min_mass,
+            out: a.out,
+            cases: a.cases,
+            max_cases: a.max_cases.unwrap_or(a.cases.saturating_mul(16)),
+            seed: a.seed,
+            design: a.sampling,
+            threads: a.threads,
+            strict: a.strict,
+            quiet: a.quiet,
+        })
+        .map(|_| ())
+        .map_err(|e| Failure {
+            code: e.exit_code(),
+            message: e.to_string(),
+        }),
     }
 }
 

@@ -14,6 +14,7 @@ pub mod cli;
 pub mod cli_chart;
 pub mod dataset;
 pub mod descent;
+pub mod design;
 pub mod engine;
 pub mod fastmath;
 pub mod jsonlines;

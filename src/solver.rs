@@ -35,7 +35,7 @@ use std::io::Write;
 use serde::{Deserialize, Serialize};
 
 use crate::atmosphere::{altitude_factor, descent_velocity, nominal_area};
-use crate::catalogue::{n_to_kn, Catalogue, LevelOption, MotorUse, Pack};
+use crate::catalogue::{n_to_kn, Catalogue, DescentVelocity, LevelOption, MotorUse, Pack};
 use crate::units::{kg_to_lb, G, P0_STANDARD_KPA, T_STANDARD_K};
 
 /// Why the solver could not build the tables.
@@ -351,7 +351,9 @@ fn spans(boundaries: &[f64], min: f64, max: f64) -> Vec<Option<(f64, f64)>> {
         .collect()
 }
 
-fn parachute_clusters(cat: &Catalogue) -> Vec<ParachuteRig> {
+/// Every cluster the parachute catalogue allows, ascending by drag area (of clusters
+/// with the same area, the one with fewer canopies).
+pub fn parachute_clusters(cat: &Catalogue) -> Vec<ParachuteRig> {
     let mut clusters: Vec<ParachuteRig> = cat
         .parachutes()
         .iter()
@@ -404,19 +406,7 @@ fn parachute_classes(
         .windows(2)
         .map(|p| (2.0 * target / (p[0] + p[1])).powi(2))
         .collect();
-    let in_band = |v: f64| {
-        let judged = |x: f64| {
-            let r = dv.band_resolution_mps;
-            if r > 0.0 {
-                (x / r).round() * r
-            } else {
-                x
-            }
-        };
-        // A tolerance of 1e-9 m/s absorbs the float error of `round × resolution`.
-        let v = judged(v);
-        v >= dv.band_mps[0] - 1e-9 && v <= dv.band_mps[1] + 1e-9
-    };
+    let in_band = |v: f64| v0_in_band(dv, v);
     Ok(spans(&boundaries, min, max)
         .into_iter()
         .zip(clusters)
@@ -434,6 +424,18 @@ fn parachute_classes(
             }
         })
         .collect())
+}
+
+/// Whether a descent velocity `v0_mps`, rounded to the band resolution, lies in the band.
+pub fn v0_in_band(dv: &DescentVelocity, v0_mps: f64) -> bool {
+    let r = dv.band_resolution_mps;
+    let judged = if r > 0.0 {
+        (v0_mps / r).round() * r
+    } else {
+        v0_mps
+    };
+    // A tolerance of 1e-9 m/s absorbs the float error of `round × resolution`.
+    judged >= dv.band_mps[0] - 1e-9 && judged <= dv.band_mps[1] + 1e-9
 }
 
 /// Builds the [`PackRig`] of a combination.

@@ -1,0 +1,329 @@
+//! The search's own Monte Carlo: exceedance counts of a candidate rig at every
+//! temperature of the envelope, on random numbers the chart's validation never sees.
+//!
+//! A candidate is judged on the row's scenario ([`row_scenario`]) with the engine's
+//! sampling and landing ([`for_each_case`]) chunk by chunk, so that `n` cases here are
+//! exactly the `n` cases [`crate::engine::simulate`] would run with the same seed;
+//! only the exceedance of the criteria's limits is counted (the search needs nothing
+//! else, and the histograms of a full run would cost more than a small run's landings).
+//! Full chunks are kept, so adding cases to an estimate runs only the new ones.
+//!
+//! **Seeds.** Every candidate of one row and temperature draws the same numbers
+//! (common random numbers: differences between candidates are the rig's, not noise).
+//! The search's master seed is [`search_seed`] of the chart's seed: an independent
+//! domain, so the confirmation by the chart's validation, seeded from the chart's seed,
+//! never reuses a number the search chose on.
+
+use crate::catalogue::{Acceptance, Environment};
+use crate::descent::{Conditions, SlopeForm};
+use crate::engine::{for_each_case, RunPlan, CHUNK};
+use crate::rng::mix64;
+use crate::sampling::{Design, LhsBuffer, Scenario, Var};
+use crate::solver::RiggingRow;
+use crate::stats::wilson95;
+use crate::validate::{judge, row_scenario, row_seed, Verdict};
+
+/// Domain of the search's random numbers ("design-s" in ASCII), mixed into the chart's
+/// seed so that the search and the confirmation draw from unrelated streams.
+const SEARCH_DOMAIN: u64 = 0x6465_7369_676E_2D73;
+
+/// The search's master seed for a chart seeded with `seed`.
+pub fn search_seed(seed: u64) -> u64 {
+    mix64(seed ^ SEARCH_DOMAIN)
+}
+
+/// Slices of a row's mass range the counts are also kept in (equal widths, lightest
+/// first): the mass is uniform over the row, so the cases of a run of slices are a
+/// sample of the same rig on that narrower row.
+pub const MASS_SLICES: usize = 16;
+
+/// Cases and cases above each criterion's limit, in all and per mass slice.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Counts {
+    /// Cases counted.
+    pub cases: u64,
+    /// Cases above each criterion's limit.
+    pub above: Vec<u64>,
+    /// Cases per mass slice.
+    pub slice_cases: [u64; MASS_SLICES],
+    /// Cases above each criterion's limit (outer) per mass slice (inner).
+    pub slice_above: Vec<[u64; MASS_SLICES]>,
+}
+
+impl Counts {
+    fn zero(criteria: usize) -> Counts {
+        Counts {
+            above: vec![0; criteria],
+            slice_above: vec![[0; MASS_SLICES]; criteria],
+            ..Counts::default()
+        }
+    }
+
+    fn add(&mut self, o: &Counts) {
+        self.cases += o.cases;
+        for (a, b) in self.above.iter_mut().zip(&o.above) {
+            *a += b;
+        }
+        for (a, b) in self.slice_cases.iter_mut().zip(&o.slice_cases) {
+            *a += b;
+        }
+        for (a, b) in self.slice_above.iter_mut().zip(&o.slice_above) {
+            for (x, y) in a.iter_mut().zip(b) {
+                *x += y;
+            }
+        }
+    }
+
+    /// The counts of the slices `range` only: (cases, above each limit).
+    pub fn slices(&self, range: std::ops::Range<usize>) -> (u64, Vec<u64>) {
+        let cases = self.slice_cases[range.clone()].iter().sum();
+        let above = self
+            .slice_above
+            .iter()
+            .map(|s| s[range.clone()].iter().sum())
+            .collect();
+        (cases, above)
+    }
+}
+
+/// The counts after some cases at one temperature, kept so that more cases can be
+/// added without counting the full chunks again.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Tally {
+    /// Cases counted.
+    pub cases: u64,
+    /// Cases above each criterion's limit.
+    pub above: Vec<u64>,
+    /// Everything counted, also per mass slice.
+    pub counts: Counts,
+    /// Full chunks counted in `full`.
+    full_chunks: u64,
+    full: Counts,
+}
+
+/// What the search judges a rig on: the base scenario, the envelope, the criteria.
+#[derive(Debug, Clone)]
+pub struct Judge<'a> {
+    /// The data's variables (the row's rig and the envelope are applied to them).
+    pub base: &'a Scenario,
+    /// The envelope.
+    pub environment: &'a Environment,
+    /// The criteria.
+    pub acceptance: &'a Acceptance,
+    /// Sampling design (the chart's).
+    pub design: Design,
+    /// Slope term of eq. 14 (the chart's).
+    pub slope_form: SlopeForm,
+    /// The search's master seed ([`search_seed`]).
+    pub seed: u64,
+}
+
+/// A row's rig under evaluation: its scenario and its conditions at each temperature.
+#[derive(Debug, Clone)]
+pub struct Trial {
+    scenario: Scenario,
+    from_kg: f64,
+    to_kg: f64,
+    /// (temperature, conditions, seed) per temperature of the envelope.
+    temperatures: Vec<(f64, Conditions, u64)>,
+}
+
+impl Judge<'_> {
+    /// The limits counted: one per criterion.
+    pub fn limits(&self) -> Vec<f64> {
+        self.acceptance
+            .criteria
+            .iter()
+            .map(|c| c.limit_mps)
+            .collect()
+    }
+
+    /// A trial of `row`. The seeds depend on the row's mass range and the temperature
+    /// only, so every rig of the same range draws the same numbers.
+    pub fn trial(&self, row: &RiggingRow) -> Trial {
+        let scenario = row_scenario(self.base, row, self.environment);
+        let temperatures = self
+            .environment
+            .temperatures_k
+            .iter()
+            .map(|&t| {
+                (
+                    t,
+                    Conditions::new(t, &scenario.temperature_model, self.slope_form),
+                    row_seed(self.seed, row, t),
+                )
+            })
+            .collect();
+        Trial {
+            scenario,
+            from_kg: row.from_kg,
+            to_kg: row.to_kg,
+            temperatures,
+        }
+    }
+
+    /// Bring `tally` (of temperature index `ti` of `trial`) to `cases` cases; fewer
+    /// cases than it holds leave it as it is. The counts equal those of
+    /// [`crate::engine::simulate`] with the same seed and cases.
+    pub fn extend(&self, trial: &Trial, ti: usize, tally: &mut Tally, cases: u64) {
+        if cases <= tally.cases {
+            return;
+        }
+        let limits = self.limits();
+        let Some(&(_, cond, seed)) = trial.temperatures.get(ti) else {
+            return;
+        };
+        if tally.full.above.len() != limits.len() {
+            *tally = Tally {
+                full: Counts::zero(limits.len()),
+                ..Tally::default()
+            };
+        }
+        let plan = RunPlan {
+            cases,
+            seed,
+            design: self.design,
+            threads: 1,
+        };
+        let (from, width) = (
+            trial.from_kg,
+            (trial.to_kg - trial.from_kg).max(f64::MIN_POSITIVE),
+        );
+        let mut buf = LhsBuffer::default();
+        let chunk = CHUNK as u64;
+        let count = |k: u64, len: usize, buf: &mut LhsBuffer| {
+            let mut c = Counts::zero(limits.len());
+            for_each_case(&trial.scenario, &cond, &plan, k, len, buf, |s, l| {
+                let m = s.0[Var::Mass.index()];
+                let slice =
+                    (((m - from) / width * MASS_SLICES as f64) as usize).min(MASS_SLICES - 1);
+                c.cases += 1;
+                c.slice_cases[slice] += 1;
+                for ((a, sa), &lim) in c.above.iter_mut().zip(&mut c.slice_above).zip(&limits) {
+                    let over = u64::from(l.vi > lim);
+                    *a += over;
+                    sa[slice] += over;
+                }
+            });
+            c
+        };
+        let full = cases / chunk;
+        for k in tally.full_chunks..full {
+            let c = count(k, CHUNK, &mut buf);
+            tally.full.add(&c);
+        }
+        tally.full_chunks = tally.full_chunks.max(full);
+        let rest = (cases % chunk) as usize;
+        let mut total = tally.full.clone();
+        if rest > 0 {
+            total.add(&count(full, rest, &mut buf));
+        }
+        tally.cases = total.cases;
+        tally.above = total.above.clone();
+        tally.counts = total;
+    }
+
+    /// Temperatures of `trial`, K.
+    pub fn temperatures(trial: &Trial) -> impl Iterator<Item = f64> + '_ {
+        trial.temperatures.iter().map(|(t, _, _)| *t)
+    }
+
+    /// The verdict of the criteria on `tally` (judged as the chart judges).
+    pub fn verdict(&self, tally: &Tally) -> Verdict {
+        self.verdict_of(tally.cases, &tally.above)
+    }
+
+    /// The verdict of the criteria on `above` of `cases`.
+    pub fn verdict_of(&self, cases: u64, above: &[u64]) -> Verdict {
+        let mut v = Verdict::Pass;
+        for (c, &k) in self.acceptance.criteria.iter().zip(above) {
+            let n = cases.max(1);
+            let ci = wilson95(k, n);
+            match judge(c, k as f64 / n as f64, [ci.0, ci.1]) {
+                Verdict::Fail => return Verdict::Fail,
+                Verdict::Undecided => v = Verdict::Undecided,
+                Verdict::Pass => {}
+            }
+        }
+        v
+    }
+
+    /// How far `tally` is over the criteria: the largest estimate minus allowance over
+    /// the criteria, in fraction points (negative: under every limit).
+    pub fn excess(&self, tally: &Tally) -> f64 {
+        let n = tally.cases.max(1) as f64;
+        self.acceptance
+            .criteria
+            .iter()
+            .zip(&tally.above)
+            .map(|(c, &k)| k as f64 / n - c.max_fraction)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dataset::Dataset;
+    use crate::engine::simulate;
+
+    #[test]
+    fn counts_equal_the_engines_and_grow_without_recounting() {
+        let data = Dataset::embedded().expect("embedded data");
+        let tables = crate::solver::solve(&data.catalogue, 900.0).expect("solves");
+        let sys = data.catalogue.system();
+        let judge = Judge {
+            base: &data.scenario,
+            environment: &sys.environment,
+            acceptance: &sys.acceptance,
+            design: Design::Random,
+            slope_form: SlopeForm::Corrected,
+            seed: search_seed(7),
+        };
+        let row = &tables.rigging_rows[0];
+        let trial = judge.trial(row);
+        let mut tally = Tally::default();
+        for cases in [512, 8192, 8192 + 640, 3 * 8192 + 64] {
+            judge.extend(&trial, 0, &mut tally, cases);
+            let (t, cond, seed) = trial.temperatures[0];
+            let plan = RunPlan {
+                cases,
+                seed,
+                design: Design::Random,
+                threads: 1,
+            };
+            let full = simulate(&trial.scenario, &cond, &plan, &judge.limits());
+            assert_eq!(tally.above, full.above, "{cases} cases at {t} K");
+            assert_eq!(tally.cases, cases);
+        }
+    }
+
+    #[test]
+    fn the_search_draws_other_numbers_than_the_chart() {
+        let data = Dataset::embedded().expect("embedded data");
+        let tables = crate::solver::solve(&data.catalogue, 900.0).expect("solves");
+        let row = &tables.rigging_rows[3];
+        for seed in [0, 1, 2, 42, u64::MAX] {
+            for t in [233.0, 311.0] {
+                let chart = row_seed(seed, row, t);
+                let search = row_seed(search_seed(seed), row, t);
+                assert_ne!(chart, search, "seed {seed} at {t} K");
+                // Nor does the search use the chart stream of a neighbouring seed.
+                for other in [seed.wrapping_add(1), seed.wrapping_sub(1)] {
+                    assert_ne!(row_seed(other, row, t), search);
+                }
+            }
+        }
+        // Different seeds give different first draws: the streams differ, not only
+        // their names.
+        let (a, b) = (
+            row_seed(1, row, 233.0),
+            row_seed(search_seed(1), row, 233.0),
+        );
+        let mut sa = crate::sampling::chunk_rng(a, 0);
+        let mut sb = crate::sampling::chunk_rng(b, 0);
+        let da: Vec<u64> = (0..8).map(|_| sa.next_u64()).collect();
+        let db: Vec<u64> = (0..8).map(|_| sb.next_u64()).collect();
+        assert!(da.iter().zip(&db).all(|(x, y)| x != y));
+    }
+}

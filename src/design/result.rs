@@ -1,0 +1,346 @@
+//! What the design did, row by row — `design.json`: the solver's rig, the chosen rig,
+//! what changed, the margin to each criterion (from the confirmation, the chart's own
+//! figures), the candidates tried and the cases spent; and the totals.
+//!
+//! Nothing here depends on the clock or the thread count: the same inputs and seed
+//! give the same bytes.
+
+use serde::Serialize;
+
+use crate::catalogue::{Criterion, JudgedOn};
+use crate::chart::model::Provenance;
+use crate::design::search::Found;
+use crate::design::space::DesignSpace;
+use crate::solver::{fmt_kg, fmt_kn, fmt_motors, fmt_parachutes, PackRig, RiggingRow};
+use crate::validate::{RowResult, Verdict};
+
+/// What the search last found for the chosen rig, on its own stream (for the record:
+/// the chart's figures are the confirmation's).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SearchFigures {
+    /// The verdict of the search's test.
+    pub verdict: Verdict,
+    /// Largest estimate minus allowance over criteria and temperatures, fraction points.
+    pub excess: f64,
+    /// Where that excess was, K.
+    pub worst_temperature_k: f64,
+    /// Cases per temperature behind it (the most at any temperature).
+    pub cases: u64,
+}
+
+impl SearchFigures {
+    /// The figures of a search result.
+    pub fn of(f: &Found) -> SearchFigures {
+        SearchFigures {
+            verdict: f.verdict,
+            excess: f.excess,
+            worst_temperature_k: f.worst_temperature_k,
+            cases: f.cases,
+        }
+    }
+}
+
+/// How far one criterion is from its limit in the confirmation, at its worst
+/// temperature.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Margin {
+    /// Impact-velocity limit, m/s.
+    pub limit_mps: f64,
+    /// Largest fraction allowed above it.
+    pub max_fraction: f64,
+    /// What is judged.
+    pub judged_on: JudgedOn,
+    /// The temperature where the judged value is highest, K.
+    pub worst_temperature_k: f64,
+    /// Fraction above the limit there.
+    pub fraction: f64,
+    /// Its 95 % interval.
+    pub ci95: [f64; 2],
+    /// `max_fraction` minus the judged value (upper bound or estimate), fraction
+    /// points: positive is room left, negative is by how much the row fails.
+    pub margin: f64,
+}
+
+/// One row of the designed chart.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignedRow {
+    /// Lightest load, kg.
+    pub from_kg: f64,
+    /// Heaviest load, kg.
+    pub to_kg: f64,
+    /// The confirmation's verdict: the chart's.
+    pub verdict: Verdict,
+    /// The solver's rig of the row this one is (or was cut from), with its range.
+    pub solver_rig: RiggingRow,
+    /// The chosen rig.
+    pub rig: RiggingRow,
+    /// What differs from the solver's rig, in words; empty when nothing does.
+    pub changes: Vec<String>,
+    /// The margin to each criterion, from the confirmation.
+    pub margins: Vec<Margin>,
+    /// What the search found for the chosen rig.
+    pub search: SearchFigures,
+    /// Distinct rigs the search evaluated for this row (and for parts of it that were
+    /// tried and given up).
+    pub candidates_tried: usize,
+    /// Cases the search simulated, over all temperatures.
+    pub search_cases: u64,
+    /// Cases the confirmations simulated, over all temperatures.
+    pub confirmation_cases: u64,
+    /// Rigs confirmed on the chart's stream (the last is the chosen one).
+    pub confirmations: usize,
+    /// The row was cut into parts and none passed, so it was kept whole.
+    pub split_tried: bool,
+    /// Its probe length or delay was moved onto a value more rows use.
+    pub gathered: bool,
+}
+
+impl DesignedRow {
+    /// The record of a row whose chosen rig was confirmed as `result`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        solver_rig: &RiggingRow,
+        result: &RowResult,
+        criteria: &[Criterion],
+        search: SearchFigures,
+        candidates_tried: usize,
+        search_cases: u64,
+        confirmation_cases: u64,
+        confirmations: usize,
+    ) -> DesignedRow {
+        let rig = result.row.clone();
+        DesignedRow {
+            from_kg: rig.from_kg,
+            to_kg: rig.to_kg,
+            verdict: result.verdict,
+            changes: changes(solver_rig, &rig),
+            margins: margins(result, criteria),
+            solver_rig: solver_rig.clone(),
+            rig,
+            search,
+            candidates_tried,
+            search_cases,
+            confirmation_cases,
+            confirmations,
+            split_tried: false,
+            gathered: false,
+        }
+    }
+
+    /// Whether the rig or the range differs from the solver's.
+    pub fn changed(&self) -> bool {
+        !self.changes.is_empty()
+    }
+}
+
+fn pack_words(p: &PackRig) -> String {
+    format!("{} kN ({})", fmt_kn(p.thrust_kn), fmt_motors(p))
+}
+
+/// What differs between the solver's rig and `rig`, one phrase a setting.
+pub fn changes(solver: &RiggingRow, rig: &RiggingRow) -> Vec<String> {
+    let mut out = Vec::new();
+    if (solver.from_kg, solver.to_kg) != (rig.from_kg, rig.to_kg) {
+        out.push(format!(
+            "rows {}–{} kg cut from the solver's {}–{} kg",
+            fmt_kg(rig.from_kg),
+            fmt_kg(rig.to_kg),
+            fmt_kg(solver.from_kg),
+            fmt_kg(solver.to_kg)
+        ));
+    }
+    if solver.parachutes != rig.parachutes {
+        out.push(format!(
+            "parachutes {} → {}",
+            fmt_parachutes(&solver.parachutes),
+            fmt_parachutes(&rig.parachutes)
+        ));
+    }
+    if solver.primary != rig.primary {
+        out.push(format!(
+            "primary {} → {}",
+            pack_words(&solver.primary),
+            pack_words(&rig.primary)
+        ));
+    }
+    if solver.sustainer != rig.sustainer {
+        out.push(format!(
+            "sustainer {} → {}",
+            pack_words(&solver.sustainer),
+            pack_words(&rig.sustainer)
+        ));
+    }
+    if solver.probe_length_m != rig.probe_length_m {
+        out.push(format!(
+            "probe {} → {} m",
+            solver.probe_length_m, rig.probe_length_m
+        ));
+    }
+    if solver.delay_s != rig.delay_s {
+        out.push(format!("delay {} → {} s", solver.delay_s, rig.delay_s));
+    }
+    out
+}
+
+/// The margin of each criterion at its worst temperature in `result`.
+pub fn margins(result: &RowResult, criteria: &[Criterion]) -> Vec<Margin> {
+    criteria
+        .iter()
+        .enumerate()
+        .filter_map(|(i, c)| {
+            let judged = |j: &crate::validate::Judgement| match c.judged_on {
+                JudgedOn::UpperBound => j.ci95[1],
+                JudgedOn::Estimate => j.fraction,
+            };
+            result
+                .temperatures
+                .iter()
+                .filter_map(|t| t.judgements.get(i).map(|j| (t.summary.temperature_k, j)))
+                .max_by(|a, b| judged(a.1).total_cmp(&judged(b.1)))
+                .map(|(k, j)| Margin {
+                    limit_mps: c.limit_mps,
+                    max_fraction: c.max_fraction,
+                    judged_on: c.judged_on,
+                    worst_temperature_k: k,
+                    fraction: j.fraction,
+                    ci95: j.ci95,
+                    margin: c.max_fraction - judged(j),
+                })
+        })
+        .collect()
+}
+
+/// The search's spending, as the design ran it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BudgetRecord {
+    /// Cases of a screening evaluation, per temperature.
+    pub screen_cases: u64,
+    /// Cases of a refining evaluation, per temperature.
+    pub refine_cases: u64,
+    /// First and most cases of the search's sequential test, per temperature.
+    pub test_cases: [u64; 2],
+    /// Most level combinations refined per row.
+    pub refine_combos: usize,
+    /// Most confirmations per row before a split.
+    pub confirmations: usize,
+    /// Most cuts from a solver row to one of its parts.
+    pub max_depth: usize,
+}
+
+/// Sums over the chart.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Totals {
+    /// Rows of the designed chart.
+    pub rows: usize,
+    /// Rows of the solver's chart.
+    pub solver_rows: usize,
+    /// Rows that pass, fail, are undecided (the confirmations' verdicts).
+    pub passed: usize,
+    pub failed: usize,
+    pub undecided: usize,
+    /// Rows whose rig or range differs from the solver's.
+    pub rows_changed: usize,
+    /// Solver rows cut into parts.
+    pub solver_rows_split: usize,
+    /// Rigs the search evaluated.
+    pub candidates_tried: usize,
+    /// Cases the search simulated.
+    pub search_cases: u64,
+    /// Cases the confirmations simulated.
+    pub confirmation_cases: u64,
+    /// Cases spent choosing a setting held for the chart (0 when none is held).
+    pub held_setting_cases: u64,
+    /// Motors in the packs, summed over the rows.
+    pub motors: u32,
+    /// Distinct probe lengths in the chart.
+    pub distinct_probe_lengths: usize,
+    /// Distinct delays in the chart.
+    pub distinct_delays: usize,
+    /// The smallest margin of any row (the worst exceedance), fraction points.
+    pub worst_margin: f64,
+    /// The row and temperature of it.
+    pub worst_margin_at: String,
+}
+
+/// Held settings: one value for every row.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Held {
+    /// Probe length held, m.
+    pub probe_length_m: Option<f64>,
+    /// Delay held, s.
+    pub delay_s: Option<f64>,
+}
+
+/// `design.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignReport {
+    /// Tool, seed, cases and the hash of every input (as the chart's).
+    pub provenance: Provenance,
+    /// The search's master seed (an independent domain of the chart's seed).
+    pub search_seed: u64,
+    /// The design space the search ran over.
+    pub space: DesignSpace,
+    /// Settings held for the chart.
+    pub held: Held,
+    /// The search's spending.
+    pub budget: BudgetRecord,
+    /// Sums over the chart.
+    pub totals: Totals,
+    /// Every row, in mass order.
+    pub rows: Vec<DesignedRow>,
+}
+
+impl Totals {
+    /// The totals of `rows` (of a chart solved into `solver_rows` rows).
+    pub fn of(rows: &[DesignedRow], solver_rows: &[RiggingRow], held_setting_cases: u64) -> Totals {
+        let count = |v: Verdict| rows.iter().filter(|r| r.verdict == v).count();
+        let distinct = |f: &dyn Fn(&RiggingRow) -> f64| {
+            let mut v: Vec<f64> = rows.iter().map(|r| f(&r.rig)).collect();
+            v.sort_by(f64::total_cmp);
+            v.dedup();
+            v.len()
+        };
+        let worst = rows
+            .iter()
+            .flat_map(|r| r.margins.iter().map(move |m| (r, m)))
+            .min_by(|a, b| a.1.margin.total_cmp(&b.1.margin));
+        let split = solver_rows
+            .iter()
+            .filter(|s| {
+                rows.iter()
+                    .filter(|r| r.solver_rig.from_kg == s.from_kg && r.solver_rig.to_kg == s.to_kg)
+                    .count()
+                    > 1
+            })
+            .count();
+        Totals {
+            rows: rows.len(),
+            solver_rows: solver_rows.len(),
+            passed: count(Verdict::Pass),
+            failed: count(Verdict::Fail),
+            undecided: count(Verdict::Undecided),
+            rows_changed: rows.iter().filter(|r| r.changed()).count(),
+            solver_rows_split: split,
+            candidates_tried: rows.iter().map(|r| r.candidates_tried).sum(),
+            search_cases: rows.iter().map(|r| r.search_cases).sum(),
+            confirmation_cases: rows.iter().map(|r| r.confirmation_cases).sum(),
+            held_setting_cases,
+            motors: rows
+                .iter()
+                .map(|r| r.rig.primary.motor_count + r.rig.sustainer.motor_count)
+                .sum(),
+            distinct_probe_lengths: distinct(&|r| r.probe_length_m),
+            distinct_delays: distinct(&|r| r.delay_s),
+            worst_margin: worst.map_or(0.0, |(_, m)| m.margin),
+            worst_margin_at: worst.map_or_else(String::new, |(r, m)| {
+                format!(
+                    "{}–{} kg at {} K (P(Vi > {} m/s))",
+                    fmt_kg(r.from_kg),
+                    fmt_kg(r.to_kg),
+                    m.worst_temperature_k,
+                    m.limit_mps
+                )
+            }),
+        }
+    }
+}

@@ -1,0 +1,520 @@
+//! The design of a whole chart: every solver row searched ([`RowSearch`]), its chosen
+//! rig confirmed by the chart's own validation on the chart's random numbers, split
+//! where nothing passes it whole, and the settings gathered onto the values most rows
+//! use.
+//!
+//! **Honest selection.** The search picks among many rigs on its own stream, and the
+//! best of many noisy estimates is biased low; so no figure of the search reaches the
+//! chart. Every row's verdict and figures are those of [`validate_rows`] with the
+//! chart's [`Plan`], whose stream the search never saw. A chosen rig whose confirmation
+//! fails sends the row back: the next rig that passed the search, then a split. A row
+//! that nothing passes keeps its best rig and its confirmation's FAIL, with where and
+//! by how much.
+//!
+//! **Splits.** Where nothing passes a row whole, it is cut around the widest part that
+//! one of its tested rigs passes with room ([`RowSearch::best_part`]: the mass is
+//! uniform over the row, so the cases of a run of mass slices are a sample of that
+//! rig on the narrower row). Cuts are whole kilograms and no part is narrower than the
+//! space allows; every part is designed afresh with its own levels and settings,
+//! starting from the settings that passed it. Where a row's levels are too coarse for
+//! its loads, no part passes and the row stays whole and fails: splitting never
+//! scatters a failure into many narrow rows.
+
+use rayon::prelude::*;
+
+use crate::dataset::Dataset;
+use crate::design::eval::{search_seed, Judge};
+use crate::design::options::{Catalog, Choice, Options};
+use crate::design::result::{DesignedRow, SearchFigures};
+use crate::design::search::{Found, Outcome, Part, RowSearch};
+use crate::design::space::{DesignSpace, Objective};
+use crate::solver::{RiggingRow, Tables};
+use crate::validate::{validate_rows, Plan, RowResult, Verdict};
+
+pub use crate::design::search::Budget as SearchBudget;
+
+/// The search's spending and its splitting rule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Budget {
+    /// Cases of each stage of a row's search.
+    pub search: SearchBudget,
+    /// Most confirmations of one row before it is split or failed.
+    pub confirmations: usize,
+    /// Most cuts from a solver row to one of its parts.
+    pub max_depth: usize,
+}
+
+impl Budget {
+    /// The budget for a chart of `cases` per row and temperature.
+    pub fn for_cases(cases: u64) -> Budget {
+        Budget {
+            search: SearchBudget::for_cases(cases),
+            confirmations: 2,
+            max_depth: 12,
+        }
+    }
+}
+
+/// One row of the designed chart: its design record and its confirmation.
+#[derive(Debug, Clone)]
+pub struct Row {
+    /// What the design did and spent.
+    pub design: DesignedRow,
+    /// The chart's validation of the chosen rig: the row's verdict and figures.
+    pub result: RowResult,
+}
+
+/// The designed chart, rows in mass order, and the cases spent on held settings.
+#[derive(Debug, Clone)]
+pub struct Designed {
+    /// The rows.
+    pub rows: Vec<Row>,
+    /// Probe length held for every row, m, when the space holds it.
+    pub held_probe_m: Option<f64>,
+    /// Delay held for every row, s, when the space holds it.
+    pub held_delay_s: Option<f64>,
+    /// Cases spent choosing the held values (a first design with them free).
+    pub held_cases: u64,
+}
+
+/// Everything a design reads.
+pub struct Designer<'a> {
+    data: &'a Dataset,
+    plan: &'a Plan,
+    budget: Budget,
+    space: &'a DesignSpace,
+    judge: Judge<'a>,
+    catalog: Catalog,
+    progress: &'a (dyn Fn() + Sync),
+}
+
+/// Design the chart of `tables` (solved from `data`), confirming with `plan`.
+/// `progress` is called once per solver row designed.
+pub fn design(
+    data: &Dataset,
+    tables: &Tables,
+    plan: &Plan,
+    budget: Budget,
+    progress: &(dyn Fn() + Sync),
+) -> Designed {
+    let sys = data.catalogue.system();
+    let space = &sys.design;
+    let probes = space.probe_length_m.with(sys.probe_length_m);
+    let delays = space.delay_s.with(sys.delay_s);
+    let free = Designer::new(data, plan, budget, probes.clone(), delays.clone(), progress);
+    if space.probe_length_m.per_row && space.delay_s.per_row {
+        return Designed {
+            rows: free.chart(&tables.rigging_rows),
+            held_probe_m: None,
+            held_delay_s: None,
+            held_cases: 0,
+        };
+    }
+    // A setting held for the chart takes the value most rows chose when it was free
+    // (ties: nearest the system's value, then the smaller).
+    let first = free.chart(&tables.rigging_rows);
+    let held_cases = first
+        .iter()
+        .map(|r| r.design.search_cases + r.design.confirmation_cases)
+        .sum();
+    let most = |values: &[f64], pick: &dyn Fn(&RiggingRow) -> f64, system: f64| {
+        let count = |v: f64| first.iter().filter(|r| pick(&r.result.row) == v).count();
+        values
+            .iter()
+            .copied()
+            .max_by(|&a, &b| {
+                count(a)
+                    .cmp(&count(b))
+                    .then((b - system).abs().total_cmp(&(a - system).abs()))
+                    .then(b.total_cmp(&a))
+            })
+            .unwrap_or(system)
+    };
+    let held_probe_m = (!space.probe_length_m.per_row)
+        .then(|| most(&probes, &|r| r.probe_length_m, sys.probe_length_m));
+    let held_delay_s = (!space.delay_s.per_row).then(|| most(&delays, &|r| r.delay_s, sys.delay_s));
+    let held = Designer::new(
+        data,
+        plan,
+        budget,
+        held_probe_m.map_or(probes, |v| vec![v]),
+        held_delay_s.map_or(delays, |v| vec![v]),
+        progress,
+    );
+    Designed {
+        rows: held.chart(&tables.rigging_rows),
+        held_probe_m,
+        held_delay_s,
+        held_cases,
+    }
+}
+
+impl<'a> Designer<'a> {
+    fn new(
+        data: &'a Dataset,
+        plan: &'a Plan,
+        budget: Budget,
+        probes: Vec<f64>,
+        delays: Vec<f64>,
+        progress: &'a (dyn Fn() + Sync),
+    ) -> Designer<'a> {
+        let sys = data.catalogue.system();
+        Designer {
+            data,
+            plan,
+            budget,
+            space: &sys.design,
+            judge: Judge {
+                base: &data.scenario,
+                environment: &sys.environment,
+                acceptance: &sys.acceptance,
+                design: plan.design,
+                slope_form: plan.slope_form,
+                seed: search_seed(plan.seed),
+            },
+            catalog: Catalog::new(&data.catalogue, &sys.design, probes, delays),
+            progress,
+        }
+    }
+
+    /// Every solver row designed (in parallel), then the settings gathered.
+    fn chart(&self, solver_rows: &[RiggingRow]) -> Vec<Row> {
+        let rows: Vec<Row> = solver_rows
+            .par_iter()
+            .map(|r| {
+                let rows = self.segment(r.from_kg, r.to_kg, r, None, 0);
+                (self.progress)();
+                rows
+            })
+            .collect::<Vec<_>>()
+            .into_iter()
+            .flatten()
+            .collect();
+        if self.space.objective.contains(&Objective::Settings) {
+            self.gather_settings(rows)
+        } else {
+            rows
+        }
+    }
+
+    /// The chart's validation of one rig.
+    fn confirm(&self, row: &RiggingRow) -> RowResult {
+        let sys = self.data.catalogue.system();
+        let mut r = validate_rows(
+            &self.data.scenario,
+            std::slice::from_ref(row),
+            &sys.environment,
+            &sys.acceptance,
+            self.plan,
+            &|| {},
+        );
+        // One row in, one row out.
+        r.swap_remove(0)
+    }
+
+    /// Design the loads `from`–`to` cut from the solver row `solver`, the searches
+    /// starting near `start` (probe, delay) when given; `depth` cuts made so far.
+    fn segment(
+        &self,
+        from: f64,
+        to: f64,
+        solver: &RiggingRow,
+        start: Option<(f64, f64)>,
+        depth: usize,
+    ) -> Vec<Row> {
+        let options = self.catalog.options(from, to, solver);
+        let mut search = RowSearch::new(
+            &self.judge,
+            &options,
+            self.budget.search,
+            &self.space.objective,
+        );
+        if let Some((p, d)) = start {
+            search = search.start_near(p, d);
+        }
+        let outcome = search.run();
+        let mut tried: Vec<(Found, RowResult)> = Vec::new();
+        for f in outcome.passed.iter().take(self.budget.confirmations) {
+            let result = self.confirm(&options.row(f.choice));
+            let pass = result.verdict == Verdict::Pass;
+            tried.push((f.clone(), result));
+            if pass {
+                return vec![self.row(&options, &outcome, tried)];
+            }
+        }
+        // Cut around the widest part a rig of the search passes; failing that, at the
+        // geometric middle, once for a row cut from a solver row's pass and again only
+        // while the row comes close (its best excess within the allowance).
+        let min = self.space.min_row_kg;
+        let allowance = self
+            .judge
+            .acceptance
+            .criteria
+            .iter()
+            .map(|c| c.max_fraction)
+            .fold(0.0, f64::max);
+        let close = depth == 0 || outcome.best.excess <= allowance;
+        let best_rig = options.row(outcome.best.choice);
+        let cut = (depth < self.budget.max_depth)
+            .then(|| {
+                search.best_part(min).or_else(|| {
+                    close
+                        .then(|| middle(from, to, min))
+                        .flatten()
+                        .map(|m| Part {
+                            from_kg: from,
+                            to_kg: m,
+                            probe_m: best_rig.probe_length_m,
+                            delay_s: best_rig.delay_s,
+                        })
+                })
+            })
+            .flatten();
+        if let Some(part) = cut {
+            let hint = Some((part.probe_m, part.delay_s));
+            let pieces = [
+                (from, part.from_kg),
+                (part.from_kg, part.to_kg),
+                (part.to_kg, to),
+            ];
+            let parts: Vec<Row> = pieces
+                .iter()
+                .filter(|(a, b)| b > a)
+                .flat_map(|&(a, b)| self.segment(a, b, solver, hint, depth + 1))
+                .collect();
+            if parts.iter().any(|r| r.result.verdict == Verdict::Pass) {
+                return parts;
+            }
+            // No part passes: the row stays whole (fewer rows, same truth); the parts'
+            // search is spent all the same.
+            let mut whole = self.failed(&options, &outcome, tried);
+            for p in &parts {
+                whole.design.search_cases += p.design.search_cases;
+                whole.design.confirmation_cases += p.design.confirmation_cases;
+                whole.design.confirmations += p.design.confirmations;
+                whole.design.candidates_tried += p.design.candidates_tried;
+            }
+            whole.design.split_tried = true;
+            return vec![whole];
+        }
+        vec![self.failed(&options, &outcome, tried)]
+    }
+
+    /// The row kept with its best rig when nothing confirmed: the confirmed rig with
+    /// the smallest excess, or the search's best, confirmed now.
+    fn failed(
+        &self,
+        options: &Options,
+        outcome: &Outcome,
+        mut tried: Vec<(Found, RowResult)>,
+    ) -> Row {
+        if !tried.iter().any(|(f, _)| f.choice == outcome.best.choice) {
+            let result = self.confirm(&options.row(outcome.best.choice));
+            tried.push((outcome.best.clone(), result));
+        }
+        let limit = self
+            .judge
+            .acceptance
+            .criteria
+            .first()
+            .map_or(f64::NAN, |c| c.limit_mps);
+        let worst = |r: &RowResult| {
+            r.worst(limit)
+                .and_then(|t| t.judgements.first())
+                .map_or(f64::INFINITY, |j| j.ci95[1] - j.max_fraction)
+        };
+        let best = (0..tried.len())
+            .min_by(|&a, &b| worst(&tried[a].1).total_cmp(&worst(&tried[b].1)))
+            .unwrap_or(0);
+        let last = tried.len() - 1;
+        tried.swap(best, last);
+        self.row(options, outcome, tried)
+    }
+
+    /// The row of the last rig of `tried` (its confirmation is the chart's).
+    fn row(&self, options: &Options, outcome: &Outcome, tried: Vec<(Found, RowResult)>) -> Row {
+        let confirmation_cases = tried
+            .iter()
+            .map(|(_, r)| r.temperatures.iter().map(|t| t.summary.cases).sum::<u64>())
+            .sum();
+        let confirmations = tried.len();
+        let (found, result) = tried
+            .into_iter()
+            .last()
+            .unwrap_or_else(|| unreachable!("a row is built from at least one confirmation"));
+        let design = DesignedRow::new(
+            options.solver_rig(),
+            &result,
+            &self.judge.acceptance.criteria,
+            SearchFigures::of(&found),
+            outcome.candidates,
+            outcome.cases,
+            confirmation_cases,
+            confirmations,
+        );
+        Row { design, result }
+    }
+
+    /// Move rows onto the probe lengths and delays most rows use, where the rig still
+    /// passes the search's test and then its confirmation; the objectives ranked before
+    /// `settings` are never worsened (only the settings change, so motors stay; when
+    /// `exceedance` ranks first, settings are left alone).
+    fn gather_settings(&self, rows: Vec<Row>) -> Vec<Row> {
+        let objective = &self.space.objective;
+        let settings_at = objective.iter().position(|o| *o == Objective::Settings);
+        let exceedance_at = objective.iter().position(|o| *o == Objective::Exceedance);
+        if exceedance_at < settings_at {
+            return rows;
+        }
+        let probes: Vec<f64> = rows.iter().map(|r| r.result.row.probe_length_m).collect();
+        let delays: Vec<f64> = rows.iter().map(|r| r.result.row.delay_s).collect();
+        let count = |values: &[f64], v: f64| values.iter().filter(|&&x| x == v).count();
+        // Values by how many rows use them, most first (ties: the smaller value).
+        let ranked = |values: &[f64]| {
+            let mut distinct: Vec<f64> = values.to_vec();
+            distinct.sort_by(f64::total_cmp);
+            distinct.dedup();
+            distinct.sort_by(|&a, &b| {
+                count(values, b)
+                    .cmp(&count(values, a))
+                    .then(a.total_cmp(&b))
+            });
+            distinct
+        };
+        let (top_p, top_d) = (ranked(&probes), ranked(&delays));
+        rows.into_par_iter()
+            .map(|row| {
+                if row.result.verdict != Verdict::Pass {
+                    return row;
+                }
+                let (p, d) = (row.result.row.probe_length_m, row.result.row.delay_s);
+                let better_p: Vec<f64> = top_p
+                    .iter()
+                    .copied()
+                    .filter(|&v| count(&probes, v) > count(&probes, p))
+                    .take(2)
+                    .collect();
+                let better_d: Vec<f64> = top_d
+                    .iter()
+                    .copied()
+                    .filter(|&v| count(&delays, v) > count(&delays, d))
+                    .take(2)
+                    .collect();
+                let mut pairs: Vec<(f64, f64)> = Vec::new();
+                for &bp in &better_p {
+                    for &bd in &better_d {
+                        pairs.push((bp, bd));
+                    }
+                }
+                pairs.extend(better_p.iter().map(|&bp| (bp, d)));
+                pairs.extend(better_d.iter().map(|&bd| (p, bd)));
+                pairs.truncate(3);
+                self.regather(row, &pairs)
+            })
+            .collect()
+    }
+
+    /// `row` with the first of `pairs` (probe, delay) that passes the search's test and
+    /// its confirmation, or `row` as it was.
+    fn regather(&self, mut row: Row, pairs: &[(f64, f64)]) -> Row {
+        if pairs.is_empty() {
+            return row;
+        }
+        let r = &row.result.row;
+        let solver = &row.design.solver_rig;
+        let options = self.catalog.options(r.from_kg, r.to_kg, solver);
+        let index = |values: &[f64], v: f64| values.iter().position(|&x| x == v);
+        let Some(base) = (|| {
+            Some(Choice {
+                parachutes: options.parachutes.iter().position(|c| *c == r.parachutes)?,
+                primary: options.primary.iter().position(|p| *p == r.primary)?,
+                sustainer: options.sustainer.iter().position(|p| *p == r.sustainer)?,
+                probe: index(&options.probes_m, r.probe_length_m)?,
+                delay: index(&options.delays_s, r.delay_s)?,
+            })
+        })() else {
+            return row;
+        };
+        let mut search = RowSearch::new(
+            &self.judge,
+            &options,
+            self.budget.search,
+            &self.space.objective,
+        );
+        for &(p, d) in pairs {
+            let (Some(probe), Some(delay)) =
+                (index(&options.probes_m, p), index(&options.delays_s, d))
+            else {
+                continue;
+            };
+            let c = Choice {
+                probe,
+                delay,
+                ..base
+            };
+            let found = search.test(c);
+            if found.verdict != Verdict::Pass {
+                continue;
+            }
+            let result = self.confirm(&options.row(c));
+            let cases: u64 = result.temperatures.iter().map(|t| t.summary.cases).sum();
+            row.design.confirmation_cases += cases;
+            row.design.confirmations += 1;
+            if result.verdict == Verdict::Pass {
+                let mut design = DesignedRow::new(
+                    solver,
+                    &result,
+                    &self.judge.acceptance.criteria,
+                    SearchFigures::of(&found),
+                    row.design.candidates_tried,
+                    row.design.search_cases,
+                    row.design.confirmation_cases,
+                    row.design.confirmations,
+                );
+                design.split_tried = row.design.split_tried;
+                design.gathered = true;
+                row = Row { design, result };
+                break;
+            }
+        }
+        row.design.search_cases += search.spent();
+        row.design.candidates_tried += search.candidates();
+        row
+    }
+}
+
+/// The whole kilogram nearest the geometric middle of `from`–`to` (which halves the
+/// spread of the thrust/mass ratio) such that both parts are at least `min` wide;
+/// `None` if the row is narrower than `2 × min`.
+pub fn middle(from: f64, to: f64, min: f64) -> Option<f64> {
+    if to - from < 2.0 * min {
+        return None;
+    }
+    let lo = (from + min).ceil();
+    let hi = (to - min).floor();
+    (lo <= hi).then(|| (from * to).sqrt().round().clamp(lo, hi))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn middles_are_whole_kilograms_and_never_narrower_than_allowed() {
+        assert_eq!(middle(900.0, 1020.0, 10.0), Some(958.0));
+        assert_eq!(middle(900.0, 919.0, 10.0), None);
+        assert_eq!(middle(900.0, 920.0, 10.0), Some(910.0));
+        for (a, b, m) in [
+            (900.0, 1020.0, 50.0),
+            (4738.0, 4752.0, 3.0),
+            (1000.0, 1000.5, 0.1),
+        ] {
+            if let Some(c) = middle(a, b, m) {
+                assert!(
+                    c - a >= m && b - c >= m && c.fract() == 0.0,
+                    "{a} {b} {m}: {c}"
+                );
+            }
+        }
+    }
+}

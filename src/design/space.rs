@@ -1,0 +1,553 @@
+//! The design space: the `design` section of `system.json` — which settings of a rig
+//! the design may change from row to row, over which values, how narrow a row may get,
+//! and what it minimises, in order.
+//!
+//! ```json
+//! "design": {
+//!   "probe_length_m": { "from": 2.6, "to": 4.4, "step": 0.02, "per_row": true },
+//!   "delay_s": { "values": [0.05, 0.1, 0.15, 0.2], "per_row": false },
+//!   "primary": { "ratio_within_g": 1.5 },
+//!   "sustainer": { "ratio_within_g": 0.15 },
+//!   "parachutes": { "any_in_band": true },
+//!   "min_row_kg": 10,
+//!   "objective": ["rows", "motors", "settings", "exceedance"]
+//! }
+//! ```
+//!
+//! The section is read as a JSON value and checked here, key by key, so every refusal
+//! names its key path (`design.delay_s.step`) and what is accepted; the catalogue
+//! loader turns the path into the line of `system.json`. Without a `design` section the
+//! embedded data's section applies. The system's own probe length and delay always
+//! belong to the space (the solver's rig is always a candidate), whatever the grid.
+
+use serde::Serialize;
+use serde_json::{Map, Value};
+
+/// The embedded `system.json`, whose `design` section is the default.
+const EMBEDDED_SYSTEM: &str = include_str!("../../data/system.json");
+
+/// Most values one setting may take (a grid finer than this is refused as too fine).
+pub const MAX_SETTING_VALUES: usize = 1_000;
+
+/// A refused value of the `design` section: its key path and what is accepted.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{path}: {message}")]
+pub struct SpaceError {
+    /// Key path, e.g. `design.probe_length_m.step`.
+    pub path: String,
+    /// What is wrong and what is accepted.
+    pub message: String,
+}
+
+/// The values the design may give one continuous setting (probe length or delay).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SettingSpace {
+    /// The values allowed, ascending; the system's own value is added by
+    /// [`SettingSpace::with`].
+    pub values: Vec<f64>,
+    /// Each row its own value (`true`), or one value for every row of the chart.
+    pub per_row: bool,
+}
+
+impl SettingSpace {
+    /// The values with `system` (the system's own setting) added, ascending, no two
+    /// within 1e-9 of each other.
+    pub fn with(&self, system: f64) -> Vec<f64> {
+        let mut v = self.values.clone();
+        v.push(system);
+        v.sort_by(f64::total_cmp);
+        v.dedup_by(|a, b| (*a - *b).abs() <= 1e-9);
+        v
+    }
+}
+
+/// Which levels of a pack the design may choose for a row.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LevelSpace {
+    /// A level is allowed for a row when its thrust/mass ratio at both ends of the row
+    /// lies within this many G of the pack's target; the solver's level is always
+    /// allowed, so 0 keeps it.
+    pub ratio_within_g: f64,
+}
+
+/// What the design minimises, in the order of [`DesignSpace::objective`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// The number of rows of the chart.
+    Rows,
+    /// The motors in the packs, summed over the rows.
+    Motors,
+    /// The number of distinct probe lengths and delays in the chart.
+    Settings,
+    /// The worst exceedance of a criterion over rows and temperatures.
+    Exceedance,
+}
+
+impl Objective {
+    const ALL: [(&'static str, Objective); 4] = [
+        ("rows", Objective::Rows),
+        ("motors", Objective::Motors),
+        ("settings", Objective::Settings),
+        ("exceedance", Objective::Exceedance),
+    ];
+
+    /// Its name in `system.json`.
+    pub fn name(self) -> &'static str {
+        Objective::ALL
+            .iter()
+            .find(|(_, o)| *o == self)
+            .map_or("rows", |(n, _)| n)
+    }
+}
+
+/// The checked design space.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignSpace {
+    /// Probe lengths, m.
+    pub probe_length_m: SettingSpace,
+    /// Delays from primary burnout to sustainer ignition, s.
+    pub delay_s: SettingSpace,
+    /// Primary levels.
+    pub primary: LevelSpace,
+    /// Sustainer levels.
+    pub sustainer: LevelSpace,
+    /// Any cluster whose descent velocity is in the band over the row (`true`), or
+    /// only the solver's cluster.
+    pub any_cluster_in_band: bool,
+    /// The narrowest row a split may make, kg.
+    pub min_row_kg: f64,
+    /// What to minimise, in order; `rows` first.
+    pub objective: Vec<Objective>,
+}
+
+impl DesignSpace {
+    /// The design space of the embedded data.
+    ///
+    /// # Errors
+    /// Only if the embedded data were broken (a test guards against it).
+    pub fn embedded(mass_range_kg: f64) -> Result<DesignSpace, SpaceError> {
+        let root: Value = serde_json::from_str(EMBEDDED_SYSTEM).map_err(|e| SpaceError {
+            path: "design".into(),
+            message: format!("the embedded system.json does not parse: {e}"),
+        })?;
+        let section = root.get("design").ok_or_else(|| SpaceError {
+            path: "design".into(),
+            message: "the embedded system.json has no design section".into(),
+        })?;
+        DesignSpace::check(section, mass_range_kg)
+    }
+
+    /// The space of a `design` section, or the embedded one when there is none.
+    /// `mass_range_kg` is the width of the system's mass range.
+    ///
+    /// # Errors
+    /// [`SpaceError`] naming the first refused key and what it accepts.
+    pub fn from_section(
+        section: Option<&Value>,
+        mass_range_kg: f64,
+    ) -> Result<DesignSpace, SpaceError> {
+        match section {
+            Some(v) => DesignSpace::check(v, mass_range_kg),
+            None => DesignSpace::embedded(mass_range_kg),
+        }
+    }
+
+    fn check(v: &Value, mass_range_kg: f64) -> Result<DesignSpace, SpaceError> {
+        const KEYS: [&str; 7] = [
+            "probe_length_m",
+            "delay_s",
+            "primary",
+            "sustainer",
+            "parachutes",
+            "min_row_kg",
+            "objective",
+        ];
+        let d = object(v, "design", &KEYS)?;
+        let probe_length_m = setting(
+            required(d, "design", "probe_length_m")?,
+            "design.probe_length_m",
+            (0.0, 20.0),
+            "m",
+        )?;
+        let delay_s = setting(
+            required(d, "design", "delay_s")?,
+            "design.delay_s",
+            (0.0, 10.0),
+            "s",
+        )?;
+        let primary = level(required(d, "design", "primary")?, "design.primary")?;
+        let sustainer = level(required(d, "design", "sustainer")?, "design.sustainer")?;
+        let chutes = object(
+            required(d, "design", "parachutes")?,
+            "design.parachutes",
+            &["any_in_band"],
+        )?;
+        let any_cluster_in_band = boolean(
+            required(chutes, "design.parachutes", "any_in_band")?,
+            "design.parachutes.any_in_band",
+        )?;
+        let path = "design.min_row_kg";
+        let min_row_kg = number(required(d, "design", "min_row_kg")?, path)?;
+        if !(min_row_kg > 0.0 && min_row_kg < mass_range_kg) {
+            return Err(err(
+                path,
+                format!("{min_row_kg} must be a positive mass below the chart's range of {mass_range_kg} kg"),
+            ));
+        }
+        let objective = objective(required(d, "design", "objective")?)?;
+        Ok(DesignSpace {
+            probe_length_m,
+            delay_s,
+            primary,
+            sustainer,
+            any_cluster_in_band,
+            min_row_kg,
+            objective,
+        })
+    }
+}
+
+fn err(path: &str, message: impl Into<String>) -> SpaceError {
+    SpaceError {
+        path: path.to_string(),
+        message: message.into(),
+    }
+}
+
+fn kind(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "a list",
+        Value::Object(_) => "an object",
+    }
+}
+
+/// `v` as an object whose keys are all among `keys`.
+fn object<'a>(
+    v: &'a Value,
+    path: &str,
+    keys: &[&str],
+) -> Result<&'a Map<String, Value>, SpaceError> {
+    let m = v.as_object().ok_or_else(|| {
+        err(
+            path,
+            format!(
+                "{} given; an object with {} is accepted",
+                kind(v),
+                keys.join(", ")
+            ),
+        )
+    })?;
+    if let Some(k) = m.keys().find(|k| !keys.contains(&k.as_str())) {
+        return Err(err(
+            &format!("{path}.{k}"),
+            format!("unknown key; one of {} is accepted", keys.join(", ")),
+        ));
+    }
+    Ok(m)
+}
+
+fn required<'a>(m: &'a Map<String, Value>, path: &str, key: &str) -> Result<&'a Value, SpaceError> {
+    m.get(key)
+        .ok_or_else(|| err(&format!("{path}.{key}"), "missing"))
+}
+
+fn number(v: &Value, path: &str) -> Result<f64, SpaceError> {
+    v.as_f64()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| err(path, format!("{} given; a number is accepted", kind(v))))
+}
+
+fn boolean(v: &Value, path: &str) -> Result<bool, SpaceError> {
+    v.as_bool().ok_or_else(|| {
+        err(
+            path,
+            format!("{} given; true or false is accepted", kind(v)),
+        )
+    })
+}
+
+/// A setting: `{from, to, step}` or `{values}`, and an optional `per_row` (default true),
+/// every value within `[lo, hi]` (`unit` for messages); a probe length must be positive.
+fn setting(
+    v: &Value,
+    path: &str,
+    (lo, hi): (f64, f64),
+    unit: &str,
+) -> Result<SettingSpace, SpaceError> {
+    let m = object(v, path, &["from", "to", "step", "values", "per_row"])?;
+    let per_row = match m.get("per_row") {
+        Some(p) => boolean(p, &format!("{path}.per_row"))?,
+        None => true,
+    };
+    let positive = lo == 0.0 && unit == "m";
+    let accepted = |x: f64| x.is_finite() && (if positive { x > lo } else { x >= lo }) && x <= hi;
+    let interval = if positive {
+        format!("({lo}, {hi}] {unit}")
+    } else {
+        format!("[{lo}, {hi}] {unit}")
+    };
+    let grid = ["from", "to", "step"].map(|k| m.get(k));
+    let values = match (m.get("values"), grid) {
+        (Some(list), [None, None, None]) => {
+            let here = format!("{path}.values");
+            let items = list.as_array().ok_or_else(|| {
+                err(
+                    &here,
+                    format!("{} given; a list of numbers is accepted", kind(list)),
+                )
+            })?;
+            if items.is_empty() || items.len() > MAX_SETTING_VALUES {
+                return Err(err(
+                    &here,
+                    format!(
+                        "{} values; 1 to {MAX_SETTING_VALUES} are accepted",
+                        items.len()
+                    ),
+                ));
+            }
+            let mut values: Vec<f64> = Vec::with_capacity(items.len());
+            for (i, item) in items.iter().enumerate() {
+                let p = format!("{here}[{i}]");
+                let x = number(item, &p)?;
+                if !accepted(x) {
+                    return Err(err(&p, format!("{x} is outside {interval}")));
+                }
+                if values.last().is_some_and(|&prev| prev >= x) {
+                    return Err(err(
+                        &p,
+                        format!("{x} must exceed the value before it (ascending)"),
+                    ));
+                }
+                values.push(x);
+            }
+            values
+        }
+        (None, [Some(from), Some(to), Some(step)]) => {
+            let from_v = number(from, &format!("{path}.from"))?;
+            let to_v = number(to, &format!("{path}.to"))?;
+            let step_v = number(step, &format!("{path}.step"))?;
+            if !accepted(from_v) {
+                return Err(err(
+                    &format!("{path}.from"),
+                    format!("{from_v} is outside {interval}"),
+                ));
+            }
+            if !(accepted(to_v) && to_v >= from_v) {
+                return Err(err(
+                    &format!("{path}.to"),
+                    format!("{to_v} must be within {interval} and at least from ({from_v})"),
+                ));
+            }
+            let count = ((to_v - from_v) / step_v + 1e-9).floor() + 1.0;
+            if !(step_v > 0.0 && count <= MAX_SETTING_VALUES as f64) {
+                return Err(err(
+                    &format!("{path}.step"),
+                    format!(
+                        "{step_v} must be positive and make at most {MAX_SETTING_VALUES} values from {from_v} to {to_v}"
+                    ),
+                ));
+            }
+            // Values on the grid, rounded to 1e-9 so that 2.6 + 41 × 0.02 is 3.42.
+            (0..count as usize)
+                .map(|i| ((from_v + i as f64 * step_v) * 1e9).round() / 1e9)
+                .collect()
+        }
+        _ => {
+            return Err(err(
+                path,
+                "give either from, to and step, or values (a list), not both or a part",
+            ))
+        }
+    };
+    Ok(SettingSpace { values, per_row })
+}
+
+fn level(v: &Value, path: &str) -> Result<LevelSpace, SpaceError> {
+    let m = object(v, path, &["ratio_within_g"])?;
+    let here = format!("{path}.ratio_within_g");
+    let d = number(required(m, path, "ratio_within_g")?, &here)?;
+    if !(0.0..=10.0).contains(&d) {
+        return Err(err(
+            &here,
+            format!("{d} is outside [0, 10] G (0 keeps the solver's level)"),
+        ));
+    }
+    Ok(LevelSpace { ratio_within_g: d })
+}
+
+fn objective(v: &Value) -> Result<Vec<Objective>, SpaceError> {
+    let path = "design.objective";
+    let names: Vec<&str> = Objective::ALL.iter().map(|(n, _)| *n).collect();
+    let accepted = format!(
+        "a list of distinct names among {}, starting with rows (a row is split only when no rig passes it whole)",
+        names.join(", ")
+    );
+    let items = v
+        .as_array()
+        .ok_or_else(|| err(path, format!("{} given; {accepted}", kind(v))))?;
+    let mut out: Vec<Objective> = Vec::with_capacity(items.len());
+    for (i, item) in items.iter().enumerate() {
+        let p = format!("{path}[{i}]");
+        let name = item.as_str().unwrap_or_default();
+        let o = Objective::ALL
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, o)| *o)
+            .ok_or_else(|| err(&p, format!("{item} is not accepted; {accepted}")))?;
+        if out.contains(&o) {
+            return Err(err(&p, format!("{name} is listed twice; {accepted}")));
+        }
+        out.push(o);
+    }
+    if out.first() != Some(&Objective::Rows) {
+        return Err(err(path, format!("must start with rows; {accepted}")));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn section() -> Value {
+        let root: Value = serde_json::from_str(EMBEDDED_SYSTEM).expect("embedded parses");
+        root["design"].clone()
+    }
+
+    fn refused(edit: impl FnOnce(&mut Value)) -> SpaceError {
+        let mut s = section();
+        edit(&mut s);
+        DesignSpace::check(&s, 24_100.0).expect_err("refused")
+    }
+
+    #[test]
+    fn embedded_section_is_valid_and_holds_the_system_settings() {
+        let s = DesignSpace::embedded(24_100.0).expect("embedded design space");
+        assert_eq!(s.objective.first(), Some(&Objective::Rows));
+        // The report's probe and delay are on the grids (or added to them).
+        assert!(s
+            .probe_length_m
+            .with(3.42)
+            .iter()
+            .any(|&v| (v - 3.42).abs() < 1e-12));
+        assert!(s
+            .delay_s
+            .with(0.15)
+            .iter()
+            .any(|&v| (v - 0.15).abs() < 1e-12));
+        assert!(s.min_row_kg > 0.0);
+    }
+
+    #[test]
+    fn grid_values_are_exact_decimals() {
+        let v = serde_json::json!({"from": 2.6, "to": 2.7, "step": 0.02});
+        let s = setting(&v, "p", (0.0, 20.0), "m").expect("grid");
+        assert_eq!(s.values, vec![2.6, 2.62, 2.64, 2.66, 2.68, 2.7]);
+        assert!(s.per_row);
+    }
+
+    #[test]
+    fn the_system_value_joins_the_grid_once() {
+        let s = SettingSpace {
+            values: vec![0.1, 0.15, 0.2],
+            per_row: true,
+        };
+        assert_eq!(s.with(0.15), vec![0.1, 0.15, 0.2]);
+        assert_eq!(s.with(0.12), vec![0.1, 0.12, 0.15, 0.2]);
+    }
+
+    #[test]
+    fn every_bad_value_names_its_key_and_what_is_accepted() {
+        type Edit = Box<dyn FnOnce(&mut Value)>;
+        let cases: Vec<(&str, Edit)> = vec![
+            (
+                "design.probe_length_m.step",
+                Box::new(|s| s["probe_length_m"]["step"] = (-0.1).into()),
+            ),
+            (
+                "design.probe_length_m.from",
+                Box::new(|s| s["probe_length_m"]["from"] = 0.0.into()),
+            ),
+            (
+                "design.probe_length_m.to",
+                Box::new(|s| s["probe_length_m"]["to"] = 1.0.into()),
+            ),
+            (
+                "design.probe_length_m.step",
+                Box::new(|s| s["probe_length_m"]["step"] = 1e-6.into()),
+            ),
+            (
+                "design.probe_length_m",
+                Box::new(|s| s["probe_length_m"]["values"] = serde_json::json!([3.0])),
+            ),
+            (
+                "design.delay_s.values[1]",
+                Box::new(|s| s["delay_s"] = serde_json::json!({"values": [0.2, 0.1]})),
+            ),
+            (
+                "design.delay_s.values[0]",
+                Box::new(|s| s["delay_s"] = serde_json::json!({"values": [-0.1]})),
+            ),
+            (
+                "design.delay_s.values",
+                Box::new(|s| s["delay_s"] = serde_json::json!({"values": []})),
+            ),
+            (
+                "design.delay_s.per_row",
+                Box::new(|s| s["delay_s"]["per_row"] = "yes".into()),
+            ),
+            (
+                "design.delay_s.colour",
+                Box::new(|s| s["delay_s"]["colour"] = 1.into()),
+            ),
+            (
+                "design.primary.ratio_within_g",
+                Box::new(|s| s["primary"]["ratio_within_g"] = (-1.0).into()),
+            ),
+            (
+                "design.sustainer.ratio_within_g",
+                Box::new(|s| s["sustainer"]["ratio_within_g"] = "far".into()),
+            ),
+            (
+                "design.parachutes.any_in_band",
+                Box::new(|s| s["parachutes"] = serde_json::json!({})),
+            ),
+            (
+                "design.min_row_kg",
+                Box::new(|s| s["min_row_kg"] = 0.into()),
+            ),
+            (
+                "design.min_row_kg",
+                Box::new(|s| s["min_row_kg"] = 1e9.into()),
+            ),
+            (
+                "design.objective",
+                Box::new(|s| s["objective"] = serde_json::json!(["motors", "rows"])),
+            ),
+            (
+                "design.objective[2]",
+                Box::new(|s| s["objective"] = serde_json::json!(["rows", "motors", "motors"])),
+            ),
+            (
+                "design.objective[1]",
+                Box::new(|s| s["objective"] = serde_json::json!(["rows", "cost"])),
+            ),
+            (
+                "design.objective",
+                Box::new(|s| s["objective"] = "rows".into()),
+            ),
+            ("design.extra", Box::new(|s| s["extra"] = 1.into())),
+            ("design", Box::new(|s| *s = serde_json::json!([1]))),
+        ];
+        for (path, edit) in cases {
+            let e = refused(edit);
+            assert_eq!(e.path, path, "{e}");
+            assert!(!e.message.is_empty() && !e.message.contains('\n'), "{e}");
+        }
+    }
+}

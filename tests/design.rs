@@ -1,0 +1,429 @@
+//! The design: what it keeps, what it cannot hide, what it promises, and the chart it
+//! writes. Each test designs a narrow mass range of the default catalogue (a test data
+//! directory whose `system.json` is edited), with few cases, so that it runs in
+//! seconds.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use retrorig::catalogue::Catalogue;
+use retrorig::dataset::Dataset;
+use retrorig::descent::SlopeForm;
+use retrorig::design::driver::{run, DesignOptions};
+use retrorig::design::run::{design, Budget, Designed};
+use retrorig::design::space::Objective;
+use retrorig::sampling::Design;
+use retrorig::solver::{pack_rig, parachute_clusters, solve, standard_v0, v0_in_band, Tables};
+use retrorig::validate::{validate_rows, Plan, Verdict};
+use serde_json::Value;
+
+const FILES: [&str; 5] = [
+    "parachutes.csv",
+    "primary-motors.csv",
+    "sustainer-motors.csv",
+    "system.json",
+    "variables.json",
+];
+
+fn data_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data")
+}
+
+/// A copy of the default data for loads of 2770–3061 kg (two solver rows: 4 × 9.8 m,
+/// 180 and 200 kN) with `edit` applied to `system.json`.
+fn data_with(edit: impl FnOnce(&mut Value)) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("temp dir");
+    for name in FILES {
+        fs::copy(data_dir().join(name), dir.path().join(name)).expect("copy data file");
+    }
+    let path = dir.path().join("system.json");
+    let mut sys: Value =
+        serde_json::from_str(&fs::read_to_string(&path).expect("read")).expect("json");
+    sys["min_mass_kg"] = 2770.into();
+    sys["max_mass_kg"] = 3061.into();
+    sys["aggregate_presets"] = Value::Array(Vec::new());
+    edit(&mut sys);
+    fs::write(&path, serde_json::to_string_pretty(&sys).expect("json")).expect("write");
+    dir
+}
+
+fn plan(cases: u64, seed: u64, data: &Dataset) -> Plan {
+    Plan {
+        cases,
+        max_cases: 16 * cases,
+        seed,
+        design: Design::Random,
+        temperatures_k: data.catalogue.system().environment.temperatures_k.clone(),
+        slope_form: SlopeForm::Corrected,
+    }
+}
+
+fn designed(dir: &Path, cases: u64, seed: u64) -> (Dataset, Tables, Designed) {
+    let data = Dataset::load_dir(dir).expect("test data loads");
+    let tables = solve(&data.catalogue, data.catalogue.system().min_mass_kg).expect("solves");
+    let plan = plan(cases, seed, &data);
+    let d = design(&data, &tables, &plan, Budget::for_cases(cases), &|| {});
+    (data, tables, d)
+}
+
+/// A criterion relaxed until the solver's own rigs pass.
+fn relaxed(sys: &mut Value) {
+    sys["acceptance"]["criteria"][0]["max_fraction"] = 0.25.into();
+}
+
+#[test]
+fn a_rig_that_already_passes_is_kept() {
+    // No change for nothing: where the solver's rig passes, the design keeps it, the
+    // rows are the solver's and nothing is listed as changed.
+    let dir = data_with(relaxed);
+    let (_, tables, d) = designed(dir.path(), 2000, 1);
+    assert_eq!(d.rows.len(), tables.rigging_rows.len());
+    for (row, solver) in d.rows.iter().zip(&tables.rigging_rows) {
+        assert_eq!(row.result.verdict, Verdict::Pass);
+        assert_eq!(&row.result.row, solver);
+        assert!(row.design.changes.is_empty(), "{:?}", row.design.changes);
+        // Only the solver's rig was tried.
+        assert_eq!(row.design.candidates_tried, 1);
+    }
+}
+
+#[test]
+fn rows_that_cannot_pass_are_failed_with_their_best_rig_and_nothing_hidden() {
+    // At most 0.01 % above 3.5 m/s on the upper bound of the 95 % interval: no rig of
+    // the space gets there with a few thousand cases, so every row fails — kept in the
+    // chart with its best rig, where and by how much.
+    let dir = data_with(|s| s["acceptance"]["criteria"][0]["max_fraction"] = 0.0001.into());
+    let (data, tables, d) = designed(dir.path(), 2000, 1);
+    assert!(!d.rows.is_empty());
+    assert_eq!(
+        d.rows.first().map(|r| r.result.row.from_kg),
+        Some(tables.min_mass_kg)
+    );
+    assert_eq!(
+        d.rows.last().map(|r| r.result.row.to_kg),
+        Some(tables.max_mass_kg)
+    );
+    for r in &d.rows {
+        assert_ne!(
+            r.result.verdict,
+            Verdict::Pass,
+            "{}–{}",
+            r.result.row.from_kg,
+            r.result.row.to_kg
+        );
+        assert!(!r.result.reasons.is_empty());
+        let m = &r.design.margins[0];
+        assert!(m.margin < 0.0, "{m:?}");
+        assert!(data
+            .catalogue
+            .system()
+            .environment
+            .temperatures_k
+            .contains(&m.worst_temperature_k));
+        assert!(r.design.candidates_tried > 1, "the space was searched");
+    }
+}
+
+#[test]
+fn every_designed_verdict_reproduces_on_another_seed() {
+    // The chart's rows are re-validated by the chart's validation with a seed neither
+    // the search nor the confirmation used. Each exceedance agrees with the design's
+    // within 4 standard errors of the difference of two independent estimates (a
+    // false alarm about once in 16,000 comparisons), and no passing row turns into a
+    // clear failure (its new lower bound above the limit).
+    let dir = data_with(|_| {});
+    let (data, _, d) = designed(dir.path(), 4000, 1);
+    let rows: Vec<_> = d.rows.iter().map(|r| r.result.row.clone()).collect();
+    let sys = data.catalogue.system();
+    let again = validate_rows(
+        &data.scenario,
+        &rows,
+        &sys.environment,
+        &sys.acceptance,
+        &plan(4000, 77, &data),
+        &|| {},
+    );
+    assert!(
+        d.rows.iter().any(|r| r.result.verdict == Verdict::Pass),
+        "something passes"
+    );
+    for (first, second) in d.rows.iter().map(|r| &r.result).zip(&again) {
+        for (a, b) in first.temperatures.iter().zip(&second.temperatures) {
+            let (ja, jb) = (&a.judgements[0], &b.judgements[0]);
+            let (na, nb) = (a.summary.cases as f64, b.summary.cases as f64);
+            let p = (ja.fraction * na + jb.fraction * nb) / (na + nb);
+            let se = (p * (1.0 - p) * (1.0 / na + 1.0 / nb)).sqrt().max(1e-12);
+            assert!(
+                (ja.fraction - jb.fraction).abs() <= 4.0 * se,
+                "{}–{} kg at {} K: {} vs {}",
+                first.row.from_kg,
+                first.row.to_kg,
+                a.summary.temperature_k,
+                ja.fraction,
+                jb.fraction
+            );
+        }
+        if first.verdict == Verdict::Pass {
+            assert_ne!(
+                second.verdict,
+                Verdict::Fail,
+                "{}–{} kg",
+                first.row.from_kg,
+                first.row.to_kg
+            );
+        }
+    }
+}
+
+#[test]
+fn the_chart_covers_the_range_inside_the_design_space() {
+    let dir = data_with(|_| {});
+    let (data, tables, d) = designed(dir.path(), 2000, 3);
+    let cat: &Catalogue = &data.catalogue;
+    let sys = cat.system();
+    let space = &sys.design;
+    // Contiguous rows from the lightest to the heaviest load.
+    let mut reached = tables.min_mass_kg;
+    for r in &d.rows {
+        let row = &r.result.row;
+        assert_eq!(row.from_kg, reached, "contiguous");
+        assert!(row.to_kg > row.from_kg);
+        reached = row.to_kg;
+        // A cut row is never narrower than allowed (the solver's own rows stand as
+        // the solver made them).
+        if row.from_kg != r.design.solver_rig.from_kg || row.to_kg != r.design.solver_rig.to_kg {
+            assert!(
+                row.to_kg - row.from_kg >= space.min_row_kg,
+                "{}–{}",
+                row.from_kg,
+                row.to_kg
+            );
+            assert!(
+                row.from_kg.fract() == 0.0 && row.to_kg.fract() == 0.0,
+                "whole kg"
+            );
+        }
+        // Settings inside the space: on the grid or the system's own.
+        let probes = space.probe_length_m.with(sys.probe_length_m);
+        let delays = space.delay_s.with(sys.delay_s);
+        assert!(
+            probes.contains(&row.probe_length_m),
+            "{}",
+            row.probe_length_m
+        );
+        assert!(delays.contains(&row.delay_s), "{}", row.delay_s);
+        // The cluster is in the band at both ends, or the solver's.
+        let band = &sys.descent_velocity;
+        assert!(parachute_clusters(cat).contains(&row.parachutes));
+        assert!(
+            row.parachutes == r.design.solver_rig.parachutes
+                || (v0_in_band(band, standard_v0(row.from_kg, row.parachutes.drag_area_m2))
+                    && v0_in_band(band, standard_v0(row.to_kg, row.parachutes.drag_area_m2)))
+        );
+        // Every pack is a combination the pack rules allow, within the ratio window
+        // or the solver's.
+        for (pack, rig, solver, window) in [
+            (
+                cat.primary(),
+                &row.primary,
+                &r.design.solver_rig.primary,
+                space.primary.ratio_within_g,
+            ),
+            (
+                cat.sustainer(),
+                &row.sustainer,
+                &r.design.solver_rig.sustainer,
+                space.sustainer.ratio_within_g,
+            ),
+        ] {
+            let n = (rig.thrust_kn * 1e3).round() as i64;
+            let combo = pack
+                .combination(n)
+                .expect("realisable under the pack rules");
+            assert_eq!(&pack_rig(pack, &combo), rig);
+            let g = retrorig::units::G;
+            let within = (n as f64 / (row.to_kg * g) - pack.target_ratio_g) >= -window - 1e-9
+                && (n as f64 / (row.from_kg * g) - pack.target_ratio_g) <= window + 1e-9;
+            assert!(
+                rig == solver || within,
+                "{} kN for {}–{}",
+                rig.thrust_kn,
+                row.from_kg,
+                row.to_kg
+            );
+        }
+    }
+    assert_eq!(reached, tables.max_mass_kg);
+    assert_eq!(space.objective.first(), Some(&Objective::Rows));
+}
+
+fn options(data: &Path, out: &Path, threads: usize) -> DesignOptions {
+    DesignOptions {
+        data: Some(data.to_path_buf()),
+        templates: None,
+        min_mass: None,
+        out: out.to_path_buf(),
+        cases: 1000,
+        max_cases: 8000,
+        seed: 5,
+        design: Design::Random,
+        threads: Some(threads),
+        strict: false,
+        quiet: true,
+    }
+}
+
+#[test]
+fn same_seed_same_bytes_whatever_the_thread_count() {
+    let dir = data_with(|_| {});
+    let (one, two) = (
+        tempfile::tempdir().expect("out"),
+        tempfile::tempdir().expect("out"),
+    );
+    let a = run(&options(dir.path(), one.path(), 1)).expect("design with 1 thread");
+    run(&options(dir.path(), two.path(), 2)).expect("design with 2 threads");
+    assert_eq!(a.written.len(), 4);
+    for name in [
+        "design.json",
+        "validation.json",
+        "rigging-chart.csv",
+        "rigging-chart.pdf",
+    ] {
+        let x = fs::read(one.path().join(name)).expect("written");
+        let y = fs::read(two.path().join(name)).expect("written");
+        assert!(x == y, "{name} differs between 1 and 2 threads");
+    }
+    // design.json holds, per row, both rigs, the changes, the margins and the spending.
+    let v: Value = serde_json::from_slice(&fs::read(one.path().join("design.json")).expect("read"))
+        .expect("json");
+    for key in [
+        "provenance",
+        "search_seed",
+        "space",
+        "budget",
+        "totals",
+        "rows",
+    ] {
+        assert!(v.get(key).is_some(), "{key}");
+    }
+    let row = &v["rows"][0];
+    for key in [
+        "solver_rig",
+        "rig",
+        "changes",
+        "margins",
+        "candidates_tried",
+        "search_cases",
+        "confirmation_cases",
+    ] {
+        assert!(row.get(key).is_some(), "{key}");
+    }
+    // The chart's rows are the design's rows.
+    let chart: Value =
+        serde_json::from_slice(&fs::read(one.path().join("validation.json")).expect("read"))
+            .expect("json");
+    assert_eq!(
+        chart["rows"].as_array().map(Vec::len),
+        v["rows"].as_array().map(Vec::len)
+    );
+}
+
+#[test]
+fn a_setting_held_for_the_chart_is_one_value_in_every_row() {
+    let dir = data_with(|s| {
+        s["design"]["probe_length_m"]["per_row"] = false.into();
+    });
+    let (_, _, d) = designed(dir.path(), 1000, 2);
+    let held = d.held_probe_m.expect("the probe length is held");
+    assert!(d.rows.iter().all(|r| r.result.row.probe_length_m == held));
+    assert!(d.held_cases > 0);
+}
+
+#[test]
+fn bad_design_values_are_refused_with_line_and_key() {
+    let text = fs::read_to_string(data_dir().join("system.json")).expect("read");
+    for (from, to, key) in [
+        (
+            "\"step\": 0.02",
+            "\"step\": -0.02",
+            "design.probe_length_m.step",
+        ),
+        (
+            "\"min_row_kg\": 10",
+            "\"min_row_kg\": 0",
+            "design.min_row_kg",
+        ),
+        (
+            "\"ratio_within_g\": 1.5",
+            "\"ratio_within_g\": \"wide\"",
+            "design.primary.ratio_within_g",
+        ),
+        (
+            "[\"rows\", \"motors\"",
+            "[\"motors\", \"rows\"",
+            "design.objective",
+        ),
+    ] {
+        assert!(text.contains(from), "{from}");
+        let changed = text.replacen(from, to, 1);
+        let line = changed[..changed.find(to).expect("edited")]
+            .matches('\n')
+            .count()
+            + 1;
+        let dir = tempfile::tempdir().expect("temp dir");
+        for name in FILES {
+            fs::copy(data_dir().join(name), dir.path().join(name)).expect("copy");
+        }
+        fs::write(dir.path().join("system.json"), &changed).expect("write");
+        let e = Catalogue::load_dir(dir.path())
+            .expect_err("refused")
+            .to_string();
+        assert!(
+            e.starts_with(&format!("system.json:{line}: {key}: ")),
+            "{e}"
+        );
+        assert_eq!(e.lines().count(), 1, "{e}");
+    }
+    // Without a design section the embedded one applies.
+    let mut sys: Value = serde_json::from_str(&text).expect("json");
+    sys.as_object_mut().map(|o| o.remove("design"));
+    let dir = tempfile::tempdir().expect("temp dir");
+    for name in FILES {
+        fs::copy(data_dir().join(name), dir.path().join(name)).expect("copy");
+    }
+    fs::write(dir.path().join("system.json"), sys.to_string()).expect("write");
+    let loaded = Catalogue::load_dir(dir.path()).expect("loads without a design section");
+    let embedded = Catalogue::embedded().expect("embedded");
+    assert_eq!(loaded.system().design, embedded.system().design);
+}
+
+#[test]
+fn the_design_command_writes_the_chart_and_fails_strictly() {
+    let dir = data_with(|s| s["acceptance"]["criteria"][0]["max_fraction"] = 0.0001.into());
+    let out = tempfile::tempdir().expect("out");
+    let o = assert_cmd::Command::cargo_bin("retrorig")
+        .expect("binary")
+        .args(["design", "--data"])
+        .arg(dir.path())
+        .arg("--out")
+        .arg(out.path())
+        .args(["--cases", "1000", "--seed", "3", "--quiet", "--strict"])
+        .output()
+        .expect("runs");
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for name in [
+        "design.json",
+        "validation.json",
+        "rigging-chart.csv",
+        "rigging-chart.pdf",
+    ] {
+        assert!(out.path().join(name).exists(), "{name}");
+    }
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("FAIL"), "{stdout}");
+}
