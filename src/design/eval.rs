@@ -299,6 +299,47 @@ mod tests {
     }
 
     #[test]
+    fn mass_slices_are_samples_of_the_narrower_row() {
+        // The mass is uniform over the row and drawn independently of everything else,
+        // so the cases of the lighter half of a row are a sample of the same rig on
+        // that half: the two estimates agree within 4 standard errors of their
+        // difference.
+        let data = Dataset::embedded().expect("embedded data");
+        let tables = crate::solver::solve(&data.catalogue, 900.0).expect("solves");
+        let sys = data.catalogue.system();
+        let judge = Judge {
+            base: &data.scenario,
+            environment: &sys.environment,
+            acceptance: &sys.acceptance,
+            design: Design::Random,
+            slope_form: SlopeForm::Corrected,
+            seed: search_seed(3),
+        };
+        let row = tables.rigging_rows[0].clone();
+        let mid = row.from_kg + (row.to_kg - row.from_kg) / 2.0;
+        let half = RiggingRow {
+            to_kg: mid,
+            ..row.clone()
+        };
+        let last = sys.environment.temperatures_k.len() - 1;
+        let (whole, part) = (judge.trial(&row), judge.trial(&half));
+        let (mut a, mut b) = (Tally::default(), Tally::default());
+        judge.extend(&whole, last, &mut a, 40_000);
+        judge.extend(&part, last, &mut b, 20_000);
+        assert_eq!(a.counts.slice_cases.iter().sum::<u64>(), a.cases);
+        let (n1, k1) = a.counts.slices(0..MASS_SLICES / 2);
+        let (n2, k2) = (b.cases, b.above[0]);
+        let (p1, p2) = (k1[0] as f64 / n1 as f64, k2 as f64 / n2 as f64);
+        let p = (k1[0] + k2) as f64 / (n1 + n2) as f64;
+        let se = (p * (1.0 - p) * (1.0 / n1 as f64 + 1.0 / n2 as f64)).sqrt();
+        assert!(
+            p > 0.01,
+            "the row fails at its hot end, so the test has a signal: {p}"
+        );
+        assert!((p1 - p2).abs() <= 4.0 * se, "{p1} vs {p2} (se {se})");
+    }
+
+    #[test]
     fn the_search_draws_other_numbers_than_the_chart() {
         let data = Dataset::embedded().expect("embedded data");
         let tables = crate::solver::solve(&data.catalogue, 900.0).expect("solves");

@@ -2,21 +2,26 @@
 //! temperature, found with few cases where the answer is plain and more where it is
 //! close.
 //!
-//! 1. **Screen** every level combination (cluster × primary × sustainer) with a pattern
-//!    search over probe length and delay on the index grids, at the screening budget:
-//!    eight neighbours at a time, moving to the best strictly better one, halving the
-//!    steps when none is, down to one grid step. Every candidate of the row draws the
-//!    same random numbers, so the comparisons are of rigs, not of noise.
-//! 2. **Refine** the combinations whose best screened excess is within reach of the
-//!    limit (at most [`Budget::refine_combos`], fewest motors first among the closest):
-//!    the pattern search again from the screened optimum, with the refining budget.
+//! 0. The **solver's rig** first: screened, and tested when it comes close; kept when
+//!    it passes (no change for nothing).
+//! 1. **Screen** with a pattern search over probe length and delay on the index grids,
+//!    at the screening budget: the four axis neighbours, then the four diagonal ones,
+//!    moving to the best strictly better rig, halving the steps when none is, down to
+//!    one grid step. Every cluster × primary level is screened with the solver's
+//!    sustainer level, then every sustainer level for the closest of those; each search
+//!    starts from the best settings so far and is given up when it stays far above the
+//!    best. Every rig of the row draws the same random numbers (common random
+//!    numbers), so the comparisons are of rigs, not of noise.
+//! 2. **Refine** the closest combinations (at most [`Budget::refine_combos`], fewest
+//!    motors first): the pattern search again from the screened optimum, one grid step
+//!    at a time, with the refining budget.
 //! 3. **Test** each refined optimum sequentially on the search's stream as the chart
 //!    judges it — the upper bound of the interval — doubling the cases while it
 //!    straddles a limit, up to [`Budget::test_max_cases`].
 //!
 //! The rigs that pass the test are ranked by the objective (motors, settings changed,
-//! excess, in the data's order). The solver's own rig is tried first and kept whenever
-//! it passes: no change for nothing.
+//! excess, in the data's order). When none passes, [`RowSearch::best_part`] tells where
+//! a rig passes part of the row, from the mass slices of the cases already run.
 
 use std::collections::HashMap;
 
