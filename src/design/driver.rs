@@ -196,7 +196,14 @@ pub fn run(o: &DesignOptions) -> Result<DesignRun, DesignError> {
         .num_threads(threads)
         .build()
         .map_err(|e| DesignError::Input(format!("--threads {threads}: {e}")))?;
-    let bar = progress_bar(tables.rigging_rows.len() as u64, o.quiet);
+    // A setting held for the chart designs every row twice (free, then held).
+    let space = &sys.design;
+    let passes = if space.probe_length_m.per_row && space.delay_s.per_row {
+        1
+    } else {
+        2
+    };
+    let bar = progress_bar(passes * tables.rigging_rows.len() as u64, o.quiet);
     let tick = || bar.inc(1);
     let designed = pool.install(|| design(&data, &tables, &plan, budget, &tick));
     bar.finish_and_clear();
@@ -239,7 +246,7 @@ fn print_summary(d: &DesignReport, written: &[PathBuf], seconds: f64) {
         .collect();
     if !not_passing.is_empty() {
         println!(
-            "\nRows no rig of the design space passes ({}):",
+            "\nRows that do not pass with any rig of the design space ({}):",
             not_passing.len()
         );
         for r in not_passing {
