@@ -17,6 +17,7 @@ pub mod chart;
 pub mod data;
 pub mod decide;
 pub mod descent;
+pub mod design;
 pub mod engine;
 pub mod fastmath;
 pub mod lookup;

@@ -137,7 +137,7 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
             .map_err(|e| Failure::usage(format!("--compare: {e}")))?;
         chart.changes = Some(changes);
     }
-    let (written, s) = write_chart(&a.out, &chart, &layout)?;
+    let (written, s) = write_chart(&a.out, &chart, &layout, &[])?;
     print_summary(&chart, &written);
     eprintln!(
         "rows {}, passed {}, failed {}, undecided {} — {:.1} s",
@@ -161,18 +161,21 @@ pub(crate) fn strict_gate(strict: bool, failed: usize, undecided: usize) -> Resu
     Ok(())
 }
 
-/// Render the chart files (PDF, CSV, validation.json, and the change list when there is
-/// one) and write them into `out`; the files written and the rows by verdict.
+/// Render the chart files (PDF, CSV, validation.json, the change list when there is
+/// one, and `extra`) and write them into `out`; the files written and the rows by
+/// verdict.
 pub(crate) fn write_chart(
     out: &std::path::Path,
     chart: &Chart,
     layout: &Layout,
+    extra: &[&dyn Exporter],
 ) -> Result<(Vec<PathBuf>, Summary), Failure> {
     let pdf = PdfChart { layout };
     let mut exporters: Vec<&dyn Exporter> = vec![&pdf, &CsvChart, &JsonValidation];
     if chart.changes.is_some() {
         exporters.push(&ChangesCsv);
     }
+    exporters.extend_from_slice(extra);
     let written = export_all(out, chart, &exporters).map_err(|e| Failure::usage(e.to_string()))?;
     Ok((written, chart.summary()))
 }

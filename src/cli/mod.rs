@@ -12,6 +12,7 @@
 mod bench;
 mod case;
 mod chart;
+mod design;
 mod lookup;
 mod simulate;
 mod study;
@@ -79,6 +80,9 @@ enum Command {
     Chart(chart::ChartArgs),
     /// Engineering studies: what drives impact velocity, and what to change.
     Study(study::StudyArgs),
+    /// The main job: find a rig for every row that passes at every temperature, confirm
+    /// it on fresh random numbers, and write the chart (PDF, CSV, JSON) and design.json.
+    Design(design::DesignArgs),
 }
 
 /// Parse the arguments and run; `Err` carries the message and exit code.
@@ -113,6 +117,7 @@ impl Command {
             Command::Simulate(a) => a.mc.threads,
             Command::Tune(a) => a.mc.threads,
             Command::Chart(a) => a.mc.threads,
+            Command::Design(a) => a.mc.threads,
             Command::Study(a) => a.threads(),
             Command::Case(_) | Command::Bench(_) | Command::Tables(_) | Command::Lookup(_) => None,
         }
@@ -128,6 +133,7 @@ impl Command {
             Command::Lookup(a) => lookup::run(a),
             Command::Chart(a) => chart::run(a),
             Command::Study(a) => study::run(a),
+            Command::Design(a) => design::run(a),
         }
     }
 }

@@ -207,6 +207,8 @@ pub struct System {
     pub acceptance: Acceptance,
     /// Aggregate presets.
     pub aggregate_presets: Vec<Preset>,
+    /// What the design may change, and what it minimises.
+    pub design: crate::design::space::DesignSpace,
 }
 
 /// A checked catalogue: every value in range, every name unique, every list in order.

@@ -33,6 +33,10 @@ struct RawSystem {
     environment: RawEnvironment,
     acceptance: RawAcceptance,
     aggregate_presets: Vec<RawPreset>,
+    /// What `design` may change; checked by [`crate::design::space`]. Absent, the
+    /// embedded data's section applies.
+    #[serde(default)]
+    design: Option<serde_json::Value>,
 }
 
 #[derive(Deserialize)]
@@ -178,6 +182,8 @@ fn system(c: &Check, raw: &RawSystem) -> Result<System, DataError> {
     )?;
     let acceptance = acceptance(c, &raw.acceptance)?;
     let aggregate_presets = presets(c, &raw.aggregate_presets, min, max)?;
+    let design = crate::design::space::DesignSpace::from_section(raw.design.as_ref(), max - min)
+        .map_err(|e| c.err(&e.path, e.message))?;
     let env = &raw.environment;
     Ok(System {
         min_mass_kg: min,
@@ -198,6 +204,7 @@ fn system(c: &Check, raw: &RawSystem) -> Result<System, DataError> {
         },
         acceptance,
         aggregate_presets,
+        design,
     })
 }
 
