@@ -208,7 +208,7 @@ pub struct System {
     /// Aggregate presets.
     pub aggregate_presets: Vec<Preset>,
     /// What the design may change, and what it minimises.
-    pub design: crate::design::space::DesignSpace,
+    pub design: crate::data::design_space::DesignSpace,
 }
 
 /// A checked catalogue: every value in range, every name unique, every list in order.

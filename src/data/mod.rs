@@ -32,6 +32,7 @@ use sha2::{Digest, Sha256};
 mod catalogue;
 pub mod checked;
 pub mod csv_files;
+pub mod design_space;
 mod dataset;
 pub mod json;
 pub mod system;

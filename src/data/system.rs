@@ -182,7 +182,7 @@ fn system(c: &Check, raw: &RawSystem) -> Result<System, DataError> {
     )?;
     let acceptance = acceptance(c, &raw.acceptance)?;
     let aggregate_presets = presets(c, &raw.aggregate_presets, min, max)?;
-    let design = crate::design::space::DesignSpace::from_section(raw.design.as_ref(), max - min)
+    let design = crate::data::design_space::DesignSpace::from_section(raw.design.as_ref(), max - min)
         .map_err(|e| c.err(&e.path, e.message))?;
     let env = &raw.environment;
     Ok(System {

@@ -3,12 +3,12 @@
 //!
 //! The solver's rig of a row is the nearest-target choice of each table; the chart's
 //! validation judges it as it is. The design searches what the data allow a row to
-//! change ([`space`]: levels near the target ratio, clusters in the band, probe length,
+//! change ([`crate::data::design_space`]: levels near the target ratio, clusters in the band, probe length,
 //! delay, the narrowest row) for a rig that meets the acceptance criteria at every
 //! temperature of the envelope, splits a row where nothing passes it whole, and keeps
 //! the solver's rig wherever it already passes.
 //!
-//! - [`space`]: the `design` section of `system.json`, checked on load;
+//! - [`crate::data::design_space`]: the `design` section of `system.json`, checked on load by the data layer;
 //! - [`options`]: what one row may choose;
 //! - [`eval`]: the search's own Monte Carlo on an independent stream;
 //! - [`search`]: screening, refinement and the sequential test of one row;
@@ -22,4 +22,4 @@ pub mod output;
 pub mod result;
 pub mod run;
 pub mod search;
-pub mod space;
+

@@ -9,7 +9,7 @@
 use serde::Serialize;
 
 use crate::data::{Catalogue, Pack};
-use crate::design::space::{DesignSpace, LevelSpace};
+use crate::data::design_space::{DesignSpace, LevelSpace};
 use crate::solver::{
     pack_rig, parachute_clusters, standard_v0, v0_in_band, PackRig, ParachuteRig, RiggingRow,
 };

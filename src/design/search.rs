@@ -29,7 +29,7 @@ use rayon::prelude::*;
 
 use crate::design::eval::{Judge, Tally, Trial, MASS_SLICES};
 use crate::design::options::{Choice, Options};
-use crate::design::space::Objective;
+use crate::data::design_space::Objective;
 use crate::validate::Verdict;
 
 /// How many cases the search spends at each stage (per row and temperature).
