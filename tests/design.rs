@@ -6,10 +6,10 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
+use retrorig::data::design_space::Objective;
 use retrorig::data::{Catalogue, Dataset};
 use retrorig::descent::SlopeForm;
 use retrorig::design::run::{design, Budget, Designed};
-use retrorig::data::design_space::Objective;
 use retrorig::sampling::Design;
 use retrorig::solver::{pack_rig, parachute_clusters, solve, standard_v0, v0_in_band, Tables};
 use retrorig::validate::{validate_rows, Plan, Verdict};

@@ -182,8 +182,9 @@ fn system(c: &Check, raw: &RawSystem) -> Result<System, DataError> {
     )?;
     let acceptance = acceptance(c, &raw.acceptance)?;
     let aggregate_presets = presets(c, &raw.aggregate_presets, min, max)?;
-    let design = crate::data::design_space::DesignSpace::from_section(raw.design.as_ref(), max - min)
-        .map_err(|e| c.err(&e.path, e.message))?;
+    let design =
+        crate::data::design_space::DesignSpace::from_section(raw.design.as_ref(), max - min)
+            .map_err(|e| c.err(&e.path, e.message))?;
     let env = &raw.environment;
     Ok(System {
         min_mass_kg: min,

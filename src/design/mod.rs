@@ -22,4 +22,3 @@ pub mod output;
 pub mod result;
 pub mod run;
 pub mod search;
-

@@ -8,8 +8,8 @@
 
 use serde::Serialize;
 
-use crate::data::{Catalogue, Pack};
 use crate::data::design_space::{DesignSpace, LevelSpace};
+use crate::data::{Catalogue, Pack};
 use crate::solver::{
     pack_rig, parachute_clusters, standard_v0, v0_in_band, PackRig, ParachuteRig, RiggingRow,
 };

@@ -8,9 +8,9 @@
 use serde::Serialize;
 
 use crate::chart::model::Provenance;
+use crate::data::design_space::DesignSpace;
 use crate::data::{Criterion, JudgedOn};
 use crate::design::search::Found;
-use crate::data::design_space::DesignSpace;
 use crate::solver::{PackRig, RiggingRow};
 use crate::validate::{RowResult, Verdict};
 use crate::wording;

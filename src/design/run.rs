@@ -22,12 +22,12 @@
 
 use rayon::prelude::*;
 
+use crate::data::design_space::{DesignSpace, Objective};
 use crate::data::Dataset;
 use crate::design::eval::{search_seed, Judge};
 use crate::design::options::{Catalog, Choice, Options};
 use crate::design::result::{DesignedRow, SearchFigures};
 use crate::design::search::{Found, Outcome, Part, RowSearch};
-use crate::data::design_space::{DesignSpace, Objective};
 use crate::solver::{RiggingRow, Tables};
 use crate::validate::{validate_rows, Plan, RowResult, Verdict};
 

@@ -27,9 +27,9 @@ use std::collections::HashMap;
 
 use rayon::prelude::*;
 
+use crate::data::design_space::Objective;
 use crate::design::eval::{Judge, Tally, Trial, MASS_SLICES};
 use crate::design::options::{Choice, Options};
-use crate::data::design_space::Objective;
 use crate::validate::Verdict;
 
 /// How many cases the search spends at each stage (per row and temperature).
