@@ -1,4 +1,4 @@
-//! Per-row validation (SPEC §6): every rigging row simulated with its own rig at every
+//! Per-row validation (docs/model.md §5): every rigging row simulated with its own rig at every
 //! temperature of the envelope, judged against the acceptance criteria of the data.
 //!
 //! A row's scenario: mass uniform over the row; drag area normal about the cluster's

@@ -180,7 +180,7 @@ pub struct SkippedLevels {
     pub sustainer_kn: Vec<f64>,
 }
 
-/// Extreme thrust/mass ratios over a table and the aggregate σ (SPEC §3).
+/// Extreme thrust/mass ratios over a table and the aggregate σ (docs/model.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RatioSummary {
     /// Smallest thrust/mass ratio over all classes, G.
