@@ -13,7 +13,8 @@ use std::fmt;
 
 use serde::Serialize;
 
-use crate::solver::{PackRig, RiggingRow, Tables};
+use crate::chart::held::{HeldChart, HeldRig, HeldRow};
+use crate::solver::{RiggingRow, Tables};
 use crate::table::{Column, Table};
 use crate::units::{kg_to_lb, lb_to_kg};
 use crate::wording::{self, MassRange};
@@ -184,13 +185,14 @@ fn parse_number(s: &str) -> Option<f64> {
     plain.parse::<f64>().ok().filter(|v| v.is_finite())
 }
 
-/// The rigging row for a load of `kg`: `from_kg ≤ kg < to_kg`, so a weight on a
-/// boundary belongs to the heavier row; the chart's maximum belongs to the last row.
+/// The index of the row holding `kg` among contiguous `ranges` (from, to), lightest
+/// first: `from ≤ kg < to`, so a weight on a boundary belongs to the heavier row; the
+/// chart's maximum belongs to the last row.
 ///
 /// # Errors
-/// [`LookupError::OutOfChart`] outside the chart, [`LookupError::Zero`] or
+/// [`LookupError::OutOfChart`] outside the rows, [`LookupError::Zero`] or
 /// [`LookupError::Negative`] for such masses, [`LookupError::NotANumber`] for NaN.
-pub fn find_row(t: &Tables, kg: f64) -> Result<&RiggingRow, LookupError> {
+pub fn find_index(ranges: &[(f64, f64)], kg: f64) -> Result<usize, LookupError> {
     if kg.is_nan() {
         return Err(LookupError::NotANumber(kg.to_string()));
     }
@@ -202,16 +204,60 @@ pub fn find_row(t: &Tables, kg: f64) -> Result<&RiggingRow, LookupError> {
     }
     let out = || LookupError::OutOfChart {
         mass_kg: kg,
-        range: chart_range(t),
+        range: ChartRange {
+            min_kg: ranges.first().map_or(f64::NAN, |r| r.0),
+            max_kg: ranges.last().map_or(f64::NAN, |r| r.1),
+        },
     };
-    let last = t.rigging_rows.last().ok_or_else(out)?;
-    if kg == last.to_kg {
+    let last = ranges.len().checked_sub(1).ok_or_else(out)?;
+    if kg == ranges[last].1 {
         return Ok(last);
     }
-    t.rigging_rows
+    ranges
         .iter()
-        .find(|r| r.from_kg <= kg && kg < r.to_kg)
+        .position(|&(from, to)| from <= kg && kg < to)
         .ok_or_else(out)
+}
+
+/// The rigging row of `t` for a load of `kg` (see [`find_index`]).
+///
+/// # Errors
+/// As [`find_index`].
+pub fn find_row(t: &Tables, kg: f64) -> Result<&RiggingRow, LookupError> {
+    let ranges: Vec<(f64, f64)> = t
+        .rigging_rows
+        .iter()
+        .map(|r| (r.from_kg, r.to_kg))
+        .collect();
+    find_index(&ranges, kg)
+        .map(|i| &t.rigging_rows[i])
+        .map_err(|e| match e {
+            LookupError::OutOfChart { mass_kg, .. } => LookupError::OutOfChart {
+                mass_kg,
+                range: chart_range(t),
+            },
+            e => e,
+        })
+}
+
+/// Parses `input` and finds its row in a held chart; every error carries the chart's
+/// range.
+///
+/// # Errors
+/// [`LookupFailure`] for a bad weight or one outside the chart.
+pub fn lookup_held<'a>(
+    c: &'a HeldChart,
+    input: &str,
+) -> Result<(Weight, &'a HeldRow), LookupFailure> {
+    let ranges: Vec<(f64, f64)> = c.rows.iter().map(|r| (r.from_kg, r.to_kg)).collect();
+    let range = ChartRange {
+        min_kg: ranges.first().map_or(f64::NAN, |r| r.0),
+        max_kg: ranges.last().map_or(f64::NAN, |r| r.1),
+    };
+    let fail = |error| LookupFailure { error, range };
+    let weight = parse_weight(input).map_err(fail)?;
+    let i = find_index(&ranges, weight.kg).map_err(fail)?;
+    Ok((weight, &c.rows[i]))
 }
 
 /// Parses `input` and finds its row; every error carries the chart's range.
@@ -230,43 +276,46 @@ pub fn lookup<'a>(t: &'a Tables, input: &str) -> Result<(Weight, &'a RiggingRow)
 
 /// The rig of `row` for a load of `kg`, in words a rigger reads at a glance.
 pub fn describe(row: &RiggingRow, kg: f64) -> String {
+    describe_rig(row.from_kg, row.to_kg, &HeldRig::of(row), kg)
+}
+
+/// The rig of the row `from_kg`–`to_kg` for a load of `kg`, in words.
+pub fn describe_rig(from_kg: f64, to_kg: f64, r: &HeldRig, kg: f64) -> String {
     let mut rig =
         Table::with_columns(vec![Column::left(""), Column::left(""), Column::left("")]).indented(2);
-    let in_all = |p: &PackRig| format!("({} in all)", wording::kn(p.thrust_kn));
-    let chutes = &row.parachutes;
+    let in_all = |kn: f64| format!("({} in all)", wording::kn(kn));
     rig.push(vec![
         "Parachutes:".into(),
-        chutes.words(),
-        format!(
-            "({}, drag area {:.1} m²)",
-            chutes.canopy, chutes.drag_area_m2
-        ),
+        r.parachutes.clone(),
+        r.parachute_detail
+            .as_ref()
+            .map_or_else(String::new, |d| format!("({d})")),
     ]);
     rig.push(vec![
         "Primary:".into(),
-        row.primary.words(),
-        in_all(&row.primary),
+        r.primary.0.clone(),
+        in_all(r.primary.1),
     ]);
     rig.push(vec![
         "Sustainer:".into(),
-        row.sustainer.words(),
-        in_all(&row.sustainer),
+        r.sustainer.0.clone(),
+        in_all(r.sustainer.1),
     ]);
     rig.push(vec![
         "Probe:".into(),
-        format!("{} m", wording::quantity(row.probe_length_m, 3)),
+        format!("{} m", wording::quantity(r.probe_length_m, 3)),
         String::new(),
     ]);
     rig.push(vec![
         "Delay:".into(),
-        format!("{} s", wording::quantity(row.delay_s, 3)),
+        format!("{} s", wording::quantity(r.delay_s, 3)),
         String::new(),
     ]);
     format!(
         "Load {} ({}): rig for {}\n{}",
         wording::kg(kg),
         wording::lb(kg_to_lb(kg)),
-        row.mass_range(),
+        MassRange::row(from_kg, to_kg),
         rig.text()
     )
 }

@@ -4,8 +4,12 @@
 use assert_cmd::Command;
 use serde_json::Value;
 
+/// The binary, run in `tests/` so that no `out/validation.json` of an earlier run
+/// answers `lookup` in place of the solved tables.
 fn retrorig() -> Command {
-    Command::cargo_bin("retrorig").expect("binary built")
+    let mut c = Command::cargo_bin("retrorig").expect("binary built");
+    c.current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/tests"));
+    c
 }
 
 fn json_of(args: &[&str]) -> Value {

@@ -446,3 +446,67 @@ fn the_design_command_writes_the_chart_and_fails_strictly() {
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(stdout.contains("FAIL"), "{stdout}");
 }
+
+/// `retrorig lookup WEIGHT` with `args`, run where no `out/validation.json` lies about.
+fn lookup(args: &[&str]) -> std::process::Output {
+    assert_cmd::Command::cargo_bin("retrorig")
+        .expect("binary built")
+        .current_dir(env!("CARGO_MANIFEST_DIR").to_string() + "/tests")
+        .args(["lookup"].iter().chain(args))
+        .output()
+        .expect("runs")
+}
+
+#[test]
+fn lookup_answers_from_the_chart_the_rigger_holds_and_warns_on_a_row_that_does_not_pass() {
+    // A relaxed criterion: every row of the small chart passes (the solver's rig is kept).
+    let easy = data_with(|s| s["acceptance"]["criteria"][0]["max_fraction"] = 0.25.into());
+    let out = tempfile::tempdir().expect("out");
+    assert!(run_design(easy.path(), out.path(), 2).status.success());
+    let data = easy.path().to_str().expect("utf-8");
+    for file in ["validation.json", "rigging-chart.csv"] {
+        let chart = out.path().join(file);
+        let o = lookup(&[
+            "3000",
+            "kg",
+            "--chart",
+            chart.to_str().expect("utf-8"),
+            "--data",
+            data,
+        ]);
+        let s = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(o.status.code(), Some(0), "{file}: {s}");
+        assert!(
+            s.contains("Verdict:     PASS") && s.contains("upper bound"),
+            "{file}: {s}"
+        );
+    }
+    // An impossible criterion: the row is FAIL or UNDECIDED, and lookup says so plainly
+    // (exit 1, one line) after showing the row.
+    let hard = data_with(|s| s["acceptance"]["criteria"][0]["max_fraction"] = 0.0001.into());
+    let out = tempfile::tempdir().expect("out");
+    run_design(hard.path(), out.path(), 2);
+    let chart = out.path().join("validation.json");
+    let chart = chart.to_str().expect("utf-8");
+    let hard_data = hard.path().to_str().expect("utf-8");
+    let o = lookup(&["3000", "kg", "--chart", chart, "--data", hard_data]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("do not rig — refer to the engineering authority"),
+        "{err}"
+    );
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    // A chart made from other data is refused, naming the file that differs.
+    let o = lookup(&["3000", "kg", "--chart", chart, "--data", data]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--chart") && err.contains("system.json"),
+        "{err}"
+    );
+    // Without a chart the rig is solved and said to be unvalidated.
+    let o = lookup(&["3000", "kg", "--data", data]);
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success() && s.contains("UNVALIDATED"), "{s}");
+}

@@ -4,14 +4,14 @@
 //! so `lookup --chart` answers from the chart itself and refuses one made from other
 //! data. Pure: the caller reads the file and passes its text.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use crate::chart::model::FileHash;
 use crate::solver::RiggingRow;
 use crate::validate::Verdict;
 
 /// The rig of a held row as the chart prints it.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HeldRig {
     /// "4 × 9.8 m".
     pub parachutes: String,
@@ -26,7 +26,7 @@ pub struct HeldRig {
 }
 
 /// The worst exceedance of a held row: the temperature with the highest upper bound.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct HeldBound {
     /// The criterion's velocity limit, m/s.
     pub limit_mps: f64,
@@ -37,7 +37,7 @@ pub struct HeldBound {
 }
 
 /// One row of a held chart.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HeldRow {
     pub from_kg: f64,
     pub to_kg: f64,
@@ -321,31 +321,14 @@ impl HeldChart {
         Ok(self)
     }
 
-    /// The data files whose hash differs from `sources` (or that `sources` lacks), by
-    /// name; empty when the chart was made from exactly these data.
+    /// The data files of `sources` whose hash the chart does not record (a different
+    /// hash, or the file absent), by name; empty when the chart was made from exactly
+    /// these data. Files the chart names beyond them (its templates) are not data.
     pub fn data_mismatch(&self, sources: &[FileHash]) -> Vec<String> {
-        let mut names: Vec<String> = self
-            .data_files
+        sources
             .iter()
-            .filter(|f| !sources.iter().any(|s| s == *f))
-            .map(|f| f.name.clone())
-            .collect();
-        names.extend(
-            sources
-                .iter()
-                .filter(|s| !self.data_files.iter().any(|f| f.name == s.name))
-                .map(|s| s.name.clone()),
-        );
-        names
-    }
-
-    /// The row holding `kg`: `from_kg ≤ kg < to_kg`, the chart's maximum in the last row
-    /// (a weight on a boundary belongs to the heavier row).
-    pub fn row_for(&self, kg: f64) -> Option<&HeldRow> {
-        let last = self.rows.last()?;
-        if kg == last.to_kg {
-            return Some(last);
-        }
-        self.rows.iter().find(|r| r.from_kg <= kg && kg < r.to_kg)
+            .filter(|s| !self.data_files.iter().any(|f| f == *s))
+            .map(|s| s.name.clone())
+            .collect()
     }
 }

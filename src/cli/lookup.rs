@@ -1,31 +1,140 @@
-//! `retrorig lookup 6600 lb`: the rigger's question — the row a load's weight falls in
-//! and its rig.
+//! `retrorig lookup 6600 lb`: the rigger's question — the row a load's weight falls in,
+//! its rig, and the verdict the chart gives it. With `--chart FILE` (a validation.json
+//! or rigging-chart.csv), or `out/validation.json` where one exists, the answer comes
+//! from that chart, which must have been made from the data given; otherwise the rig is
+//! solved from the data and said to be unvalidated.
+
+use std::path::{Path, PathBuf};
 
 use clap::Args;
+use serde::Serialize;
 
 use super::{to_json, ChartSource, Failure};
-use retrorig::lookup::{describe, lookup, Answer};
+use retrorig::chart::held::{HeldBound, HeldChart, HeldRig};
+use retrorig::chart::model::FileHash;
+use retrorig::lookup::{describe, describe_rig, lookup, lookup_held, Answer};
+use retrorig::validate::Verdict;
+use retrorig::wording::{self, MassRange};
+
+/// The chart `lookup` reads when `--chart` is not given, where it exists.
+const DEFAULT_CHART: &str = "out/validation.json";
 
 #[derive(Args, Debug)]
 pub(crate) struct LookupArgs {
     /// The load's weight and unit: `6600 lb`, `6600lb`, `2994 kg`.
     #[arg(required = true, num_args = 1..=2, value_name = "WEIGHT [UNIT]", allow_negative_numbers = true)]
     weight: Vec<String>,
+    /// The chart the rigger holds: its validation.json or rigging-chart.csv (default:
+    /// out/validation.json where it exists; else the rig is solved and unvalidated).
+    #[arg(long, value_name = "FILE", conflicts_with = "min_mass")]
+    chart: Option<PathBuf>,
     #[command(flatten)]
     source: ChartSource,
-    /// Print JSON `{"mass_kg", "row"}`.
+    /// Print JSON.
     #[arg(long)]
     json: bool,
 }
 
+/// The answer from a held chart, as `--json` prints it.
+#[derive(Serialize)]
+struct HeldAnswer<'a> {
+    mass_kg: f64,
+    chart: &'a str,
+    from_kg: f64,
+    to_kg: f64,
+    rig: &'a HeldRig,
+    verdict: Verdict,
+    worst: Option<HeldBound>,
+}
+
 pub(crate) fn run(a: LookupArgs) -> Result<(), Failure> {
-    let (_, t) = a.source.load()?;
     let text = a.weight.join(" ");
-    let (w, row) = lookup(&t, &text).map_err(|e| Failure::usage(format!("lookup {text}: {e}")))?;
+    let chart = a.chart.clone().or_else(|| {
+        let p = PathBuf::from(DEFAULT_CHART);
+        p.is_file().then_some(p)
+    });
+    match chart {
+        Some(path) => from_chart(&a, &path, &text),
+        None => {
+            let (_, t) = a.source.load()?;
+            let (w, row) =
+                lookup(&t, &text).map_err(|e| Failure::usage(format!("lookup {text}: {e}")))?;
+            if a.json {
+                println!("{}", to_json(&Answer { mass_kg: w.kg, row })?);
+            } else {
+                print!("{}", describe(row, w.kg));
+                println!(
+                    "\n  UNVALIDATED: solved from the catalogue, not read from a validated chart.\n  Do not rig from this answer; use the chart (`retrorig design`, then `lookup --chart`)."
+                );
+            }
+            Ok(())
+        }
+    }
+}
+
+fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
+    let shown = path.display().to_string();
+    let body = std::fs::read_to_string(path)
+        .map_err(|e| Failure::usage(format!("--chart {shown}: could not read: {e}")))?;
+    let held =
+        HeldChart::parse(&body, &shown).map_err(|e| Failure::usage(format!("--chart {e}")))?;
+    let data = a.source.data.load()?;
+    let sources: Vec<FileHash> = data
+        .sources
+        .iter()
+        .map(|s| FileHash {
+            name: s.file.clone(),
+            sha256: s.sha256.clone(),
+        })
+        .collect();
+    let differ = held.data_mismatch(&sources);
+    if !differ.is_empty() {
+        let which = a.source.data.data.as_ref().map_or_else(
+            || "the embedded data".to_string(),
+            |d| d.display().to_string(),
+        );
+        return Err(Failure::usage(format!(
+            "--chart {shown}: made from other data than {which} (different: {}); give the --data it was made from, or make the chart again",
+            differ.join(", ")
+        )));
+    }
+    let (w, row) =
+        lookup_held(&held, text).map_err(|e| Failure::usage(format!("lookup {text}: {e}")))?;
     if a.json {
-        println!("{}", to_json(&Answer { mass_kg: w.kg, row })?);
+        let answer = HeldAnswer {
+            mass_kg: w.kg,
+            chart: &shown,
+            from_kg: row.from_kg,
+            to_kg: row.to_kg,
+            rig: &row.rig,
+            verdict: row.verdict,
+            worst: row.worst,
+        };
+        println!("{}", to_json(&answer)?);
     } else {
-        print!("{}", describe(row, w.kg));
+        print!("{}", describe_rig(row.from_kg, row.to_kg, &row.rig, w.kg));
+        let bound = row.worst.map_or_else(String::new, |b| {
+            format!(
+                ": P(Vi > {} m/s) at most {} (upper bound, worst at {} K)",
+                b.limit_mps,
+                wording::percent(b.upper),
+                b.temperature_k
+            )
+        });
+        println!(
+            "  Verdict:     {}{bound}, from {shown}",
+            row.verdict.label()
+        );
+    }
+    if row.verdict != Verdict::Pass {
+        return Err(Failure {
+            code: 1,
+            message: format!(
+                "{} is {} in {shown}: do not rig — refer to the engineering authority",
+                MassRange::row(row.from_kg, row.to_kg).kg(),
+                row.verdict.label()
+            ),
+        });
     }
     Ok(())
 }
