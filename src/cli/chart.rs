@@ -20,31 +20,39 @@ use retrorig::descent::SlopeForm;
 use retrorig::validate::{validate_rows, Plan, Verdict};
 use retrorig::wording::MassRange;
 
+/// The flags of every command that validates rows and writes a chart (`chart`,
+/// `design`), declared once.
 #[derive(Args, Debug)]
-pub(crate) struct ChartArgs {
+pub(crate) struct ChartJobArgs {
     #[command(flatten)]
-    source: ChartSource,
+    pub(crate) source: ChartSource,
     /// Templates directory (chart-layout.json, notes.md) instead of the embedded ones.
     #[arg(long, value_name = "DIR")]
-    templates: Option<PathBuf>,
+    pub(crate) templates: Option<PathBuf>,
     /// Output directory.
     #[arg(long, value_name = "DIR", default_value = "out")]
-    out: PathBuf,
+    pub(crate) out: PathBuf,
     #[command(flatten)]
     pub(crate) mc: McArgs,
     /// Cap on the cases per row and temperature when an interval straddles a limit
     /// (default 16 × --cases).
     #[arg(long, value_name = "N", value_parser = case_count())]
-    max_cases: Option<u64>,
+    pub(crate) max_cases: Option<u64>,
+    /// Exit with code 1 (after writing everything) if any row fails or is undecided.
+    #[arg(long)]
+    pub(crate) strict: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub(crate) quiet: bool,
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct ChartArgs {
+    #[command(flatten)]
+    pub(crate) job: ChartJobArgs,
     /// Compare with the chart previously written in OLD_DIR (its validation.json).
     #[arg(long, value_name = "OLD_DIR")]
     compare: Option<PathBuf>,
-    /// Exit with code 1 (after writing everything) if any row fails or is undecided.
-    #[arg(long)]
-    strict: bool,
-    /// No progress bar.
-    #[arg(long)]
-    quiet: bool,
 }
 
 /// Cases per row and temperature when `--cases` is not given.
@@ -89,8 +97,8 @@ pub(crate) fn progress_bar(total: u64, quiet: bool, what: &str) -> indicatif::Pr
 
 pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
     let started = Instant::now();
-    let (data, tables) = a.source.load()?;
-    let layout = load_layout(a.templates.as_deref())?;
+    let (data, tables) = a.job.source.load()?;
+    let layout = load_layout(a.job.templates.as_deref())?;
     let system = data.catalogue.system();
     for c in tables.out_of_band() {
         eprintln!(
@@ -101,11 +109,15 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
             c.v0_to_mps
         );
     }
-    let plan = validation_plan(&a.mc, a.max_cases, &system.environment.temperatures_k);
+    let plan = validation_plan(
+        &a.job.mc,
+        a.job.max_cases,
+        &system.environment.temperatures_k,
+    );
     let rows = &tables.rigging_rows;
     let bar = progress_bar(
         (rows.len() * plan.temperatures_k.len()) as u64,
-        a.quiet,
+        a.job.quiet,
         "validating row-temperatures",
     );
     let tick = || bar.inc(1);
@@ -137,7 +149,7 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
             .map_err(|e| Failure::usage(format!("--compare: {e}")))?;
         chart.changes = Some(changes);
     }
-    let (written, s) = write_chart(&a.out, &chart, &layout, &[])?;
+    let (written, s) = write_chart(&a.job.out, &chart, &layout, &[])?;
     print_summary(&chart, &written);
     eprintln!(
         "rows {}, passed {}, failed {}, undecided {} — {:.1} s",
@@ -147,7 +159,7 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
         s.undecided,
         started.elapsed().as_secs_f64()
     );
-    strict_gate(a.strict, s.failed, s.undecided)
+    strict_gate(a.job.strict, s.failed, s.undecided)
 }
 
 /// `--strict`: exit 1 (after everything is written) when a row fails or is undecided.

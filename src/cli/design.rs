@@ -8,8 +8,10 @@ use std::time::Instant;
 
 use clap::Args;
 
-use super::chart::{load_layout, progress_bar, strict_gate, validation_plan, write_chart};
-use super::{case_count, ChartSource, Failure, McArgs};
+use super::chart::{
+    load_layout, progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs,
+};
+use super::Failure;
 use retrorig::chart::export::Exporter;
 use retrorig::design::output::{assemble, DesignJson};
 use retrorig::design::result::DesignReport;
@@ -19,33 +21,18 @@ use retrorig::wording::{self, MassRange};
 
 #[derive(Args, Debug)]
 pub(crate) struct DesignArgs {
+    // --cases are the confirmation's (the search's budget follows them); the search
+    // draws from a stream independent of --seed's.
     #[command(flatten)]
-    source: ChartSource,
-    /// Templates directory (chart-layout.json, notes.md) instead of the embedded ones.
-    #[arg(long, value_name = "DIR")]
-    templates: Option<PathBuf>,
-    /// Output directory.
-    #[arg(long, value_name = "DIR", default_value = "out")]
-    out: PathBuf,
-    #[command(flatten)]
-    pub(crate) mc: McArgs,
-    /// Cap on the confirmation's cases per row and temperature (default 16 × --cases).
-    #[arg(long, value_name = "N", value_parser = case_count())]
-    max_cases: Option<u64>,
-    /// Exit with code 1 (after writing everything) if any row fails or is undecided.
-    #[arg(long)]
-    strict: bool,
-    /// No progress bar.
-    #[arg(long)]
-    quiet: bool,
+    pub(crate) job: ChartJobArgs,
 }
 
 pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let started = Instant::now();
-    let (data, tables) = a.source.load()?;
-    let layout = load_layout(a.templates.as_deref())?;
+    let (data, tables) = a.job.source.load()?;
+    let layout = load_layout(a.job.templates.as_deref())?;
     let sys = data.catalogue.system();
-    let plan = validation_plan(&a.mc, a.max_cases, &sys.environment.temperatures_k);
+    let plan = validation_plan(&a.job.mc, a.job.max_cases, &sys.environment.temperatures_k);
     let budget = Budget::for_cases(plan.cases);
     // A setting held for the chart designs every row twice (free, then held).
     let space = &sys.design;
@@ -56,7 +43,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     };
     let bar = progress_bar(
         passes * tables.rigging_rows.len() as u64,
-        a.quiet,
+        a.job.quiet,
         "designing solver rows",
     );
     let tick = || bar.inc(1);
@@ -72,9 +59,9 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     );
     let json = DesignJson { design: &record };
     let extra: [&dyn Exporter; 1] = [&json];
-    let (written, _) = write_chart(&a.out, &chart, &layout, &extra)?;
+    let (written, _) = write_chart(&a.job.out, &chart, &layout, &extra)?;
     print_summary(&record, &written, started.elapsed().as_secs_f64());
-    strict_gate(a.strict, record.totals.failed, record.totals.undecided)
+    strict_gate(a.job.strict, record.totals.failed, record.totals.undecided)
 }
 
 fn print_summary(d: &DesignReport, written: &[PathBuf], seconds: f64) {

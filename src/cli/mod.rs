@@ -116,8 +116,8 @@ impl Command {
         match self {
             Command::Simulate(a) => a.mc.threads,
             Command::Tune(a) => a.mc.threads,
-            Command::Chart(a) => a.mc.threads,
-            Command::Design(a) => a.mc.threads,
+            Command::Chart(a) => a.job.mc.threads,
+            Command::Design(a) => a.job.mc.threads,
             Command::Study(a) => a.threads(),
             Command::Case(_) | Command::Bench(_) | Command::Tables(_) | Command::Lookup(_) => None,
         }
