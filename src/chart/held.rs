@@ -266,10 +266,7 @@ impl HeldChart {
                     ))
                 }
             };
-            let fraction = fraction_col
-                .map(|k| num(k))
-                .transpose()?
-                .unwrap_or(f64::NAN);
+            let fraction = fraction_col.map(&num).transpose()?.unwrap_or(f64::NAN);
             rows.push(HeldRow {
                 from_kg: num(c[0])?,
                 to_kg: num(c[1])?,
