@@ -15,13 +15,8 @@ use retrorig::solver::{pack_rig, parachute_clusters, solve, standard_v0, v0_in_b
 use retrorig::validate::{validate_rows, Plan, Verdict};
 use serde_json::Value;
 
-const FILES: [&str; 5] = [
-    "parachutes.csv",
-    "primary-motors.csv",
-    "sustainer-motors.csv",
-    "system.json",
-    "variables.json",
-];
+mod common;
+use common::DATA_FILES as FILES;
 
 fn data_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("data")

@@ -11,13 +11,8 @@ fn retrorig() -> Command {
     Command::cargo_bin("retrorig").expect("binary built")
 }
 
-const FILES: [&str; 5] = [
-    "parachutes.csv",
-    "primary-motors.csv",
-    "sustainer-motors.csv",
-    "system.json",
-    "variables.json",
-];
+mod common;
+use common::DATA_FILES as FILES;
 
 /// A copy of `data/` in `dir` with `file`'s text replaced from `from` to `to` (once).
 fn data_with(dir: &Path, file: &str, from: &str, to: &str) -> PathBuf {

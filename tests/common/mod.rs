@@ -1,9 +1,21 @@
-//! Helpers shared by the integration tests.
+//! Helpers shared by the integration tests. Each test binary uses some of them.
+#![allow(dead_code)]
 
 use std::collections::HashMap;
 
-use retrorig::data::Pack;
+use retrorig::data::{
+    Pack, PARACHUTES_FILE, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE, SYSTEM_FILE, VARIABLES_FILE,
+};
 use retrorig::solver::PackRig;
+
+/// The five files of a data directory, as the loader names them.
+pub const DATA_FILES: [&str; 5] = [
+    PARACHUTES_FILE,
+    PRIMARY_MOTORS_FILE,
+    SUSTAINER_MOTORS_FILE,
+    SYSTEM_FILE,
+    VARIABLES_FILE,
+];
 
 /// Least number of motors reaching each total thrust (N), by enumerating every
 /// count vector the pack rules allow (an odometer over {0} ∪ allowed counts per size).
