@@ -262,19 +262,24 @@ mod tests {
     use crate::data::Dataset;
     use crate::engine::simulate;
 
-    #[test]
-    fn counts_equal_the_engines_and_grow_without_recounting() {
-        let data = Dataset::embedded().expect("embedded data");
-        let tables = crate::solver::solve(&data.catalogue, 900.0).expect("solves");
+    /// The search's judge of `data` on the search stream of master seed `seed`.
+    fn judge_of(data: &Dataset, seed: u64) -> Judge<'_> {
         let sys = data.catalogue.system();
-        let judge = Judge {
+        Judge {
             base: &data.scenario,
             environment: &sys.environment,
             acceptance: &sys.acceptance,
             design: Design::Random,
             slope_form: SlopeForm::Corrected,
-            seed: search_seed(7),
-        };
+            seed: search_seed(seed),
+        }
+    }
+
+    #[test]
+    fn counts_equal_the_engines_and_grow_without_recounting() {
+        let data = Dataset::embedded().expect("embedded data");
+        let tables = crate::solver::solve(&data.catalogue, 900.0).expect("solves");
+        let judge = judge_of(&data, 7);
         let row = &tables.rigging_rows[0];
         let trial = judge.trial(row);
         let mut tally = Tally::default();
@@ -296,22 +301,14 @@ mod tests {
         // difference.
         let data = Dataset::embedded().expect("embedded data");
         let tables = crate::solver::solve(&data.catalogue, 900.0).expect("solves");
-        let sys = data.catalogue.system();
-        let judge = Judge {
-            base: &data.scenario,
-            environment: &sys.environment,
-            acceptance: &sys.acceptance,
-            design: Design::Random,
-            slope_form: SlopeForm::Corrected,
-            seed: search_seed(3),
-        };
+        let judge = judge_of(&data, 3);
         let row = tables.rigging_rows[0].clone();
         let mid = row.from_kg + (row.to_kg - row.from_kg) / 2.0;
         let half = RiggingRow {
             to_kg: mid,
             ..row.clone()
         };
-        let last = sys.environment.temperatures_k.len() - 1;
+        let last = data.catalogue.system().environment.temperatures_k.len() - 1;
         let (whole, part) = (judge.trial(&row), judge.trial(&half));
         let (mut a, mut b) = (Tally::default(), Tally::default());
         judge.extend(&whole, last, &mut a, 40_000);
