@@ -332,6 +332,7 @@ fn same_seed_same_bytes_whatever_the_thread_count() {
     ] {
         assert!(row.get(key).is_some(), "{key}");
     }
+    design_page_tells_what_changed_and_spent(&one.path().join("rigging-chart.pdf"), &v);
     // The chart's rows are the design's rows.
     let chart: Value =
         serde_json::from_slice(&fs::read(one.path().join("validation.json")).expect("read"))
@@ -340,6 +341,70 @@ fn same_seed_same_bytes_whatever_the_thread_count() {
         chart["rows"].as_array().map(Vec::len),
         v["rows"].as_array().map(Vec::len)
     );
+}
+
+/// The PDF text of `pdf`, as a reader's tool extracts it.
+fn pdf_text(pdf: &Path) -> String {
+    let o = std::process::Command::new("pdftotext")
+        .args(["-layout"])
+        .arg(pdf)
+        .arg("-")
+        .output()
+        .expect("pdftotext (poppler-utils) is installed");
+    assert!(o.status.success(), "pdftotext failed");
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// The design page says what the design spent and lists every changed row with what
+/// changed, in the figures of `design.json` (`record`).
+fn design_page_tells_what_changed_and_spent(pdf: &Path, record: &Value) {
+    let text = pdf_text(pdf);
+    let page = text
+        .split('\u{c}')
+        .skip_while(|p| !p.contains("Design space and search budget"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(!page.is_empty(), "the PDF has a design page");
+    let t = &record["totals"];
+    let count = |key: &str| retrorig::wording::count(t[key].as_u64().expect("count"));
+    for (label, key) in [
+        ("Candidates tried", "candidates_tried"),
+        ("Search cases", "search_cases"),
+        ("Confirmation cases", "confirmation_cases"),
+    ] {
+        let line = page
+            .lines()
+            .find(|l| l.trim_start().starts_with(label))
+            .unwrap_or_else(|| panic!("{label} on the design page"));
+        assert!(line.contains(&count(key)), "{line} ≠ {}", count(key));
+    }
+    let rows = record["rows"].as_array().expect("rows");
+    let flat: String = page.split_whitespace().collect::<Vec<_>>().join(" ");
+    let mut listed = 0;
+    for (i, row) in rows.iter().enumerate() {
+        let changes: Vec<&str> = row["changes"]
+            .as_array()
+            .expect("changes")
+            .iter()
+            .filter_map(Value::as_str)
+            .collect();
+        let title = format!("Row {} ·", i + 1);
+        if changes.is_empty() {
+            assert!(!flat.contains(&title), "unchanged row {} listed", i + 1);
+            continue;
+        }
+        listed += 1;
+        let at = flat
+            .find(&title)
+            .unwrap_or_else(|| panic!("changed row {} listed", i + 1));
+        assert!(
+            flat[at..].contains(&changes.join("; ")),
+            "row {}: {:?}",
+            i + 1,
+            changes
+        );
+    }
+    assert_eq!(Some(listed), t["rows_changed"].as_u64().map(|n| n as usize));
 }
 
 #[test]

@@ -117,6 +117,7 @@ impl Chart {
             temperature_bands: bands(&rows, limit),
             exceedance: exceedance_points(&rows, limit),
             changes: None,
+            design: None,
             validation: Validation {
                 criteria,
                 environment,

@@ -39,6 +39,9 @@ pub struct Chart {
     pub exceedance: Vec<ExceedancePoint>,
     /// What changed against a previous chart; `None` when no comparison was asked for.
     pub changes: Option<Vec<ChangeLine>>,
+    /// What `retrorig design` changed and spent; `None` for a chart that judges the
+    /// solver's rigs as they are.
+    pub design: Option<DesignPage>,
     /// The validation the rows come from, with every row's statistics.
     pub validation: Validation,
 }
@@ -275,6 +278,37 @@ pub struct ChangeLine {
     pub to_kg: f64,
     /// What changed, before → after, as printed.
     pub detail: String,
+}
+
+/// The design page: what the design changed from the solver's rigs and what its search
+/// spent, every figure already worded.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignPage {
+    /// Sentences saying what was designed and how the verdicts were reached.
+    pub summary: Vec<String>,
+    /// The search's budget and spending, as (label, value) pairs in print order.
+    pub budget: Vec<(String, String)>,
+    /// The rows whose rig or range differs from the solver's, in chart order.
+    pub changed: Vec<DesignChange>,
+}
+
+/// One chart row the design changed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignChange {
+    /// 1-based row number, as the chart prints it.
+    pub row: usize,
+    /// The row's weights, lb and kg.
+    pub from_lb: f64,
+    /// First whole-pound weight of the next row, lb.
+    pub to_lb: f64,
+    /// Lightest mass, kg.
+    pub from_kg: f64,
+    /// Heaviest mass, kg.
+    pub to_kg: f64,
+    /// The row's verdict (the confirmation's).
+    pub verdict: Verdict,
+    /// What differs from the solver's rig, one phrase a setting.
+    pub changes: Vec<String>,
 }
 
 /// Row counts by verdict.

@@ -11,7 +11,9 @@
 //! 3. the reasons of every row that does not pass (omitted when all pass);
 //! 4. plots: impact-velocity percentile bands against temperature, and exceedance of
 //!    every row against mass (full range and close to the criterion);
-//! 5. the changes against a previous chart, when the model has them.
+//! 5. for a designed chart, the design: what changed from the solver's rigs, the
+//!    design space and what the search spent;
+//! 6. the changes against a previous chart, when the model has them.
 //!
 //! Every page has a running header (title, system) and footer (provenance short form,
 //! "Page N of M"). Text is set in embedded, subset DejaVu Sans faces.
@@ -94,6 +96,7 @@ pub fn render(doc: &Chart, layout: &Layout) -> Result<Vec<u8>, RenderError> {
     pages::reason_pages(&ctx, &mut book);
     pages::band_pages(&ctx, &mut book)?;
     pages::exceedance_page(&ctx, &mut book)?;
+    pages::design_pages(&ctx, &mut book);
     pages::change_pages(&ctx, &mut book);
     let pages = finish_pages(&ctx, book.pages)?;
     write_pdf(doc, layout, pages, book.images)

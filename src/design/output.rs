@@ -4,12 +4,14 @@
 
 use crate::chart::build::provenance;
 use crate::chart::export::{ExportError, Exporter};
-use crate::chart::model::Chart;
+use crate::chart::model::{Chart, DesignChange, DesignPage};
+use crate::data::design_space::SettingSpace;
 use crate::data::Dataset;
 use crate::design::eval::search_seed;
 use crate::design::result::{BudgetRecord, DesignReport, Held, Totals};
 use crate::design::run::{Budget, Designed};
 use crate::validate::Plan;
+use crate::wording;
 
 /// `design.json`.
 pub struct DesignJson<'a> {
@@ -53,6 +55,7 @@ pub fn assemble(
         prov.clone(),
     );
     let s = budget.search;
+    let mut chart = chart;
     let design = DesignReport {
         provenance: prov,
         search_seed: search_seed(plan.seed),
@@ -72,5 +75,154 @@ pub fn assemble(
         totals: Totals::of(&rows, &tables.rigging_rows, designed.held_cases),
         rows,
     };
+    chart.design = Some(design_page(&chart, &design));
     (chart, design)
+}
+
+/// The design page of `chart`, designed as `d` records.
+pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
+    let t = &d.totals;
+    let p = &d.provenance;
+    let mut summary = vec![format!(
+        "This chart was designed by retrorig design. The solver gave {} rows; each was searched for a rig that meets the acceptance criteria at every temperature of the envelope, and {} were split where no rig passed the whole row, giving {} rows, {} of them changed from the solver's rig.",
+        t.solver_rows, t.solver_rows_split, t.rows, t.rows_changed
+    ),
+    format!(
+        "The search ran on random numbers of its own (seed {}). Every verdict and figure in this chart comes from a confirmation of the chosen rig with {} cases per row and temperature on the chart's random numbers (seed {}), which the search never used, so picking the best of many noisy estimates does not flatter the chart.",
+        d.search_seed,
+        wording::count(p.cases_per_row_temperature),
+        p.seed
+    )];
+    let not_passing = t.failed + t.undecided;
+    if not_passing > 0 {
+        summary.push(format!(
+            "{not_passing} row(s) pass with no rig the design space allows: each keeps the best rig found, is shaded in the chart and must not be rigged; its reasons follow the chart. retrorig design --suggest tries catalogue changes for them."
+        ));
+    }
+    for (name, held, unit) in [
+        ("Probe length", d.held.probe_length_m, "m"),
+        ("Delay", d.held.delay_s, "s"),
+    ] {
+        if let Some(v) = held {
+            summary.push(format!("{name} held at {v} {unit} for every row."));
+        }
+    }
+    let space = &d.space;
+    let setting = |s: &SettingSpace, unit: &str| match (s.values.first(), s.values.last()) {
+        (Some(a), Some(b)) => format!(
+            "{a} to {b} {unit}, {} values{}",
+            s.values.len(),
+            if s.per_row {
+                ", per row"
+            } else {
+                ", one for the chart"
+            }
+        ),
+        _ => "the system's value".to_string(),
+    };
+    let b = &d.budget;
+    let mut budget = vec![
+        (
+            "Rows".to_string(),
+            format!(
+                "{} designed from {} solver rows: {} pass, {} fail, {} undecided",
+                t.rows, t.solver_rows, t.passed, t.failed, t.undecided
+            ),
+        ),
+        (
+            "Candidates tried".to_string(),
+            wording::count(t.candidates_tried as u64),
+        ),
+        ("Search cases".to_string(), wording::count(t.search_cases)),
+        (
+            "Confirmation cases".to_string(),
+            wording::count(t.confirmation_cases),
+        ),
+    ];
+    if t.held_setting_cases > 0 {
+        budget.push((
+            "Held-setting cases".to_string(),
+            wording::count(t.held_setting_cases),
+        ));
+    }
+    budget.extend([
+        (
+            "Search stages".to_string(),
+            format!(
+                "screening {}, refining {}, test {} to {} cases per temperature; up to {} level combinations refined per row",
+                wording::count(b.screen_cases),
+                wording::count(b.refine_cases),
+                wording::count(b.test_cases[0]),
+                wording::count(b.test_cases[1]),
+                b.refine_combos
+            ),
+        ),
+        (
+            "Confirmations".to_string(),
+            format!(
+                "up to {} per row before it is split; up to {} cuts from a solver row",
+                b.confirmations, b.max_depth
+            ),
+        ),
+        ("Probe length".to_string(), setting(&space.probe_length_m, "m")),
+        ("Delay".to_string(), setting(&space.delay_s, "s")),
+        (
+            "Levels".to_string(),
+            format!(
+                "primary within {} G and sustainer within {} G of the target ratio",
+                space.primary.ratio_within_g, space.sustainer.ratio_within_g
+            ),
+        ),
+        (
+            "Parachutes".to_string(),
+            if space.any_cluster_in_band {
+                "any cluster in the descent-velocity band".to_string()
+            } else {
+                "the solver's cluster".to_string()
+            },
+        ),
+        (
+            "Narrowest row".to_string(),
+            format!("{} kg", wording::mass(space.min_row_kg)),
+        ),
+        (
+            "Minimised".to_string(),
+            space
+                .objective
+                .iter()
+                .map(|o| o.name())
+                .collect::<Vec<_>>()
+                .join(", then "),
+        ),
+        (
+            "Chart".to_string(),
+            format!(
+                "{} motors in the packs; {} probe lengths and {} delays",
+                wording::count(u64::from(t.motors)),
+                t.distinct_probe_lengths,
+                t.distinct_delays
+            ),
+        ),
+    ]);
+    let changed = d
+        .rows
+        .iter()
+        .zip(&chart.rows)
+        .enumerate()
+        .filter(|(_, (r, _))| r.changed())
+        .map(|(i, (r, c))| DesignChange {
+            row: i + 1,
+            from_lb: c.from_lb,
+            to_lb: c.to_lb,
+            from_kg: c.from_kg,
+            to_kg: c.to_kg,
+            verdict: r.verdict,
+            changes: r.changes.clone(),
+        })
+        .collect();
+    DesignPage {
+        summary,
+        budget,
+        changed,
+    }
 }

@@ -143,7 +143,7 @@ pub fn changes(solver: &RiggingRow, rig: &RiggingRow) -> Vec<String> {
     let mut out = Vec::new();
     if (solver.from_kg, solver.to_kg) != (rig.from_kg, rig.to_kg) {
         out.push(format!(
-            "rows {}–{} kg cut from the solver's {}–{} kg",
+            "loads {}–{} kg cut from the solver's row {}–{} kg",
             wording::mass(rig.from_kg),
             wording::mass(rig.to_kg),
             wording::mass(solver.from_kg),

@@ -1,4 +1,5 @@
-//! The pages of the chart document: title, chart table, reasons, plots and changes.
+//! The pages of the chart document: title, chart table, reasons, plots, design and
+//! changes.
 //! Each builder appends its pages to the [`Book`].
 
 use crate::chart::figures;
@@ -431,6 +432,66 @@ pub(super) fn exceedance_page<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<
 // ---------------------------------------------------------------------------------
 // Changes
 // ---------------------------------------------------------------------------------
+
+// ---------------------------------------------------------------------------------
+// Design page
+// ---------------------------------------------------------------------------------
+
+/// What the design changed and spent (a designed chart only).
+pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
+    let Some(design) = &ctx.doc.design else {
+        return;
+    };
+    let f = &ctx.layout.fonts;
+    let mut flow = Flow::new(ctx);
+    flow.heading("Design", f.heading);
+    for s in &design.summary {
+        flow.paragraph(s, Face::Regular, f.body, 0.0, None);
+        flow.gap(1.5);
+    }
+    flow.gap(2.5);
+    flow.heading("Design space and search budget", f.heading);
+    flow.key_values(&design.budget, f.body, 40.0);
+    flow.gap(4.0);
+    flow.heading("Rows changed from the solver's rig", f.heading);
+    if design.changed.is_empty() {
+        flow.paragraph(
+            "None: every row keeps the solver's rig.",
+            Face::Regular,
+            f.body,
+            0.0,
+            None,
+        );
+    }
+    let lh = f.body * MM_PER_PT * 1.3;
+    let indent = 4.5;
+    for c in &design.changed {
+        let range = MassRange {
+            from_kg: c.from_kg,
+            to_kg: c.to_kg,
+            from_lb: c.from_lb,
+            to_lb: c.to_lb,
+        };
+        let title = format!(
+            "Row {} · {} ({}) · {}",
+            c.row,
+            range.lb(),
+            range.kg(),
+            c.verdict.label()
+        );
+        let detail = c.changes.join("; ");
+        // Keep an entry on one page: its title never sits alone at a page's foot.
+        let lines = ctx
+            .metrics
+            .wrap(&detail, Face::Regular, f.body, ctx.width() - indent)
+            .len();
+        flow.room(lh * (1 + lines) as f64 + 0.8);
+        flow.paragraph(&title, Face::Bold, f.body, 0.0, None);
+        flow.paragraph(&detail, Face::Regular, f.body, indent, None);
+        flow.gap(0.8);
+    }
+    book.pages.extend(flow.finish());
+}
 
 pub(super) fn change_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     let Some(changes) = &ctx.doc.changes else {
