@@ -199,6 +199,7 @@ fn sample_doc(layout: &Layout) -> Chart {
                 detail: "PASS → FAIL (upper bound 0.84 % → 1.31 %)".into(),
             },
         ]),
+        design: None,
     }
 }
 
