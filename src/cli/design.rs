@@ -12,11 +12,15 @@ use super::chart::{
     load_layout, progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs,
 };
 use super::Failure;
-use retrorig::chart::export::Exporter;
-use retrorig::design::output::{assemble, DesignJson};
+use retrorig::atomic::write_atomic;
+use retrorig::chart::layout::Layout;
+use retrorig::data::{DataFiles, Dataset};
+use retrorig::design::output::{assemble, JsonFile};
 use retrorig::design::result::DesignReport;
 use retrorig::design::run::{design, Budget};
-use retrorig::validate::Verdict;
+use retrorig::design::suggest::{suggest, suggested_chart, Suggestions, Trial};
+use retrorig::solver::Tables;
+use retrorig::validate::{Plan, Verdict};
 use retrorig::wording::{self, MassRange};
 
 #[derive(Args, Debug)]
@@ -25,11 +29,30 @@ pub(crate) struct DesignArgs {
     // draws from a stream independent of --seed's.
     #[command(flatten)]
     pub(crate) job: ChartJobArgs,
+    /// Where rows cannot pass, try the catalogue changes of system.json's
+    /// design.suggest, smallest first; write suggestions.json, and the chart of the
+    /// first change that certifies those rows, with its data, to OUT/suggested/.
+    #[arg(long)]
+    pub(crate) suggest: bool,
 }
 
 pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let started = Instant::now();
     let (data, tables) = a.job.source.load()?;
+    // The bytes a suggestion edits: the very files `data` was read from.
+    let files = if a.suggest {
+        let files = DataFiles::load(a.job.source.data.data.as_deref())
+            .map_err(|e| Failure::usage(e.to_string()))?;
+        let again = Dataset::from_files(&files).map_err(|e| Failure::usage(e.to_string()))?;
+        if again.sources != data.sources {
+            return Err(Failure::usage(
+                "--data: the data files changed while they were read; run again".to_string(),
+            ));
+        }
+        Some(files)
+    } else {
+        None
+    };
     let layout = load_layout(a.job.templates.as_deref())?;
     let sys = data.catalogue.system();
     let plan = validation_plan(&a.job.mc, a.job.max_cases, &sys.environment.temperatures_k);
@@ -49,6 +72,15 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let tick = || bar.inc(1);
     let designed = design(&data, &tables, &plan, budget, &tick);
     bar.finish_and_clear();
+    let suggestions = files.as_ref().map(|files| {
+        let quiet = a.job.quiet;
+        let report = |t: &Trial| {
+            if !quiet {
+                eprintln!("suggest: {}", trial_words(t));
+            }
+        };
+        suggest(files, &data, &tables, &designed, &plan, budget, &report)
+    });
     let (chart, record) = assemble(
         &data,
         &tables,
@@ -57,11 +89,146 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         designed,
         &layout.template_files,
     );
-    let json = DesignJson { design: &record };
-    let extra: [&dyn Exporter; 1] = [&json];
-    let (written, _) = write_chart(&a.job.out, &chart, &layout, &extra)?;
+    let json = JsonFile {
+        name: "design.json",
+        value: &record,
+    };
+    let (written, _) = match &suggestions {
+        Some(s) => {
+            let sj = JsonFile {
+                name: "suggestions.json",
+                value: s,
+            };
+            write_chart(&a.job.out, &chart, &layout, &[&json, &sj])?
+        }
+        None => write_chart(&a.job.out, &chart, &layout, &[&json])?,
+    };
     print_summary(&record, &written, started.elapsed().as_secs_f64());
+    if let (Some(s), Some(files)) = (&suggestions, &files) {
+        write_suggestion(&a, s, files, &data, &tables, &plan, budget, &layout)?;
+    }
     strict_gate(a.job.strict, record.totals.failed, record.totals.undecided)
+}
+
+/// "add a 5 kN primary motor: 3 of 12 rows pass (40 kg not passing)".
+fn trial_words(t: &Trial) -> String {
+    match &t.refused {
+        Some(why) => format!("{}: not possible ({why})", t.words),
+        None if t.certifies() => format!("{}: every row passes", t.words),
+        None => format!(
+            "{}: {} of {} rows pass ({} kg not passing)",
+            t.words,
+            t.passed,
+            t.rows,
+            wording::mass(t.kg_not_passing)
+        ),
+    }
+}
+
+/// Print what `--suggest` found and write the suggested chart, with its data, to
+/// OUT/suggested/.
+#[allow(clippy::too_many_arguments)]
+fn write_suggestion(
+    a: &DesignArgs,
+    s: &Suggestions,
+    files: &DataFiles,
+    data: &Dataset,
+    tables: &Tables,
+    plan: &Plan,
+    budget: Budget,
+    layout: &Layout,
+) -> Result<(), Failure> {
+    if s.not_passing.is_empty() {
+        println!("\nEvery row passes: no catalogue change to suggest.");
+        return Ok(());
+    }
+    println!(
+        "\nCatalogue changes tried for the {} row(s) that do not pass:",
+        s.not_passing.len()
+    );
+    for t in &s.trials {
+        println!("  {}", trial_words(t));
+    }
+    let Some(change) = s.suggestion else {
+        let best = s
+            .trials
+            .iter()
+            .filter(|t| t.refused.is_none())
+            .min_by(|x, y| x.kg_not_passing.total_cmp(&y.kg_not_passing));
+        match best {
+            Some(b) => println!(
+                "No change of the list certifies those rows; the closest, {}, leaves {} kg not passing.",
+                b.words,
+                wording::mass(b.kg_not_passing)
+            ),
+            None => println!("No change of the list could be made to this catalogue."),
+        }
+        return Ok(());
+    };
+    let bar = progress_bar(
+        tables.rigging_rows.len() as u64,
+        a.job.quiet,
+        "designing the suggested chart",
+    );
+    let tick = || bar.inc(1);
+    let sugg = suggested_chart(change, files, data, tables, plan, budget, &tick)
+        .map_err(|e| Failure::usage(format!("--suggest: {}: {e}", change.words())))?;
+    bar.finish_and_clear();
+    let (chart, record) = assemble(
+        &sugg.data,
+        &sugg.tables,
+        &sugg.plan,
+        &budget,
+        sugg.designed,
+        &layout.template_files,
+    );
+    let dir = a.job.out.join("suggested");
+    let data_dir = dir.join("data");
+    std::fs::create_dir_all(&data_dir)
+        .map_err(|e| Failure::usage(format!("{}: {e}", data_dir.display())))?;
+    for (name, bytes) in sugg.files.iter() {
+        let path = data_dir.join(name);
+        write_atomic(&path, bytes).map_err(|e| Failure::usage(e.to_string()))?;
+    }
+    let json = JsonFile {
+        name: "design.json",
+        value: &record,
+    };
+    let (written, summary) = write_chart(&dir, &chart, layout, &[&json])?;
+    let t = &record.totals;
+    println!(
+        "Suggestion: {}. Its chart, designed anew and confirmed on random numbers of its own (seed {}): {} rows, {} pass, {} fail, {} undecided.",
+        change.words(),
+        sugg.plan.seed,
+        summary.rows,
+        summary.passed,
+        t.failed,
+        t.undecided
+    );
+    println!("wrote {}/ (the changed data files)", data_dir.display());
+    for p in written {
+        println!("wrote {}", p.display());
+    }
+    let cases = a
+        .job
+        .mc
+        .cases
+        .map_or_else(String::new, |c| format!(" --cases {c}"));
+    let max = a
+        .job
+        .max_cases
+        .map_or_else(String::new, |c| format!(" --max-cases {c}"));
+    let min = a
+        .job
+        .source
+        .min_mass
+        .map_or_else(String::new, |m| format!(" --min-mass {m}"));
+    println!(
+        "Regenerate it with: retrorig design --data {} --seed {}{cases}{max}{min}",
+        data_dir.display(),
+        sugg.plan.seed
+    );
+    Ok(())
 }
 
 fn print_summary(d: &DesignReport, written: &[PathBuf], seconds: f64) {

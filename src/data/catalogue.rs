@@ -226,6 +226,14 @@ pub struct Catalogue {
     sources: Vec<Source>,
 }
 
+/// The embedded text of the catalogue file `name` (empty for another name).
+pub(crate) fn embedded_text(name: &str) -> &'static str {
+    EMBEDDED
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map_or("", |(_, t)| t)
+}
+
 impl Catalogue {
     /// The report's system, compiled into the binary from `data/`.
     ///

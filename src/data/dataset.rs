@@ -58,6 +58,23 @@ impl Dataset {
         Dataset::assemble(catalogue, &variables, text.as_bytes())
     }
 
+    /// The data set of `files` (as [`DataFiles`] holds them: the catalogue's four and
+    /// `variables.json`).
+    ///
+    /// # Errors
+    /// A one-line message naming the file (and line and field where it applies).
+    pub fn from_files(files: &DataFiles) -> Result<Dataset, DataError> {
+        let pairs: Vec<(&str, &[u8])> = files.iter().collect();
+        let catalogue = Catalogue::from_bytes(&pairs)?;
+        let bytes = files
+            .get(VARIABLES_FILE)
+            .unwrap_or(EMBEDDED_VARIABLES.as_bytes());
+        let text = std::str::from_utf8(bytes)
+            .map_err(|e| DataError::invalid(VARIABLES_FILE, 1, "file", e.to_string()))?;
+        let variables = Variables::from_json(text, VARIABLES_FILE)?;
+        Dataset::assemble(catalogue, &variables, bytes)
+    }
+
     /// Load `dir` if given, else the embedded data.
     ///
     /// # Errors
@@ -85,6 +102,87 @@ impl Dataset {
     }
 }
 
+/// The bytes of a data set's five files, by file name: what a data set is read from,
+/// and what a catalogue change edits ([`crate::design::suggest`]) before reading it
+/// again with [`Dataset::from_files`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DataFiles {
+    files: Vec<(&'static str, Vec<u8>)>,
+}
+
+/// The data files, in the order a data set lists them.
+pub const DATA_FILE_NAMES: [&str; 5] = [
+    super::PARACHUTES_FILE,
+    PRIMARY_MOTORS_FILE,
+    SUSTAINER_MOTORS_FILE,
+    super::SYSTEM_FILE,
+    VARIABLES_FILE,
+];
+
+impl DataFiles {
+    /// The embedded report system's files.
+    pub fn embedded() -> DataFiles {
+        let text = |name: &str| match name {
+            VARIABLES_FILE => EMBEDDED_VARIABLES,
+            _ => super::catalogue::embedded_text(name),
+        };
+        DataFiles {
+            files: DATA_FILE_NAMES
+                .iter()
+                .map(|&n| (n, text(n).as_bytes().to_vec()))
+                .collect(),
+        }
+    }
+
+    /// The files of `dir`; a `variables.json` it lacks is the embedded one.
+    ///
+    /// # Errors
+    /// [`DataError::Io`] naming a file that is missing or unreadable.
+    pub fn read_dir(dir: &Path) -> Result<DataFiles, DataError> {
+        let mut files = Vec::with_capacity(DATA_FILE_NAMES.len());
+        for name in DATA_FILE_NAMES {
+            let path = dir.join(name);
+            let bytes = match std::fs::read(&path) {
+                Ok(b) => b,
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound && name == VARIABLES_FILE => {
+                    EMBEDDED_VARIABLES.as_bytes().to_vec()
+                }
+                Err(source) => return Err(DataError::Io { path, source }),
+            };
+            files.push((name, bytes));
+        }
+        Ok(DataFiles { files })
+    }
+
+    /// The files of `dir` if given, else the embedded ones.
+    ///
+    /// # Errors
+    /// As [`DataFiles::read_dir`].
+    pub fn load(dir: Option<&Path>) -> Result<DataFiles, DataError> {
+        dir.map_or_else(|| Ok(DataFiles::embedded()), DataFiles::read_dir)
+    }
+
+    /// The bytes of `name`.
+    pub fn get(&self, name: &str) -> Option<&[u8]> {
+        self.files
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, b)| b.as_slice())
+    }
+
+    /// Replace the bytes of `name` (one of [`DATA_FILE_NAMES`]; another name is ignored).
+    pub fn set(&mut self, name: &str, bytes: Vec<u8>) {
+        if let Some(f) = self.files.iter_mut().find(|(n, _)| *n == name) {
+            f.1 = bytes;
+        }
+    }
+
+    /// (name, bytes) of every file, in [`DATA_FILE_NAMES`] order.
+    pub fn iter(&self) -> impl Iterator<Item = (&str, &[u8])> {
+        self.files.iter().map(|(n, b)| (*n, b.as_slice()))
+    }
+}
+
 /// The design settings from their one source each.
 fn design_settings(cat: &Catalogue) -> Result<DesignSettings, DataError> {
     // The motor readers refuse a file without rows, so both packs have motors.
@@ -105,6 +203,16 @@ fn design_settings(cat: &Catalogue) -> Result<DesignSettings, DataError> {
 mod tests {
     use super::*;
     use crate::sampling::Var;
+
+    #[test]
+    fn the_embedded_files_read_as_the_embedded_data_set() {
+        let from_files = Dataset::from_files(&DataFiles::embedded()).unwrap();
+        let embedded = Dataset::embedded().unwrap();
+        assert_eq!(from_files.catalogue, embedded.catalogue);
+        assert_eq!(from_files.sources, embedded.sources);
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+        assert_eq!(DataFiles::read_dir(&dir).unwrap(), DataFiles::embedded());
+    }
 
     #[test]
     fn embedded_dataset_loads_and_hashes_five_files() {

@@ -68,6 +68,10 @@ pub struct LevelSpace {
     /// lies within this many G of the pack's target; the solver's level is always
     /// allowed, so 0 keeps it.
     pub ratio_within_g: f64,
+    /// Where no rig of the level table passes a row, the design may also try every
+    /// pack the motors make (any sum the pack rules allow) within the same window,
+    /// before it splits the row.
+    pub any_pack: bool,
 }
 
 /// What the design minimises, in the order of [`DesignSpace::objective`].
@@ -101,6 +105,56 @@ impl Objective {
     }
 }
 
+/// A kind of catalogue change `design --suggest` may try where rows cannot pass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ChangeKind {
+    /// One more primary motor size, of the thrust given (kN).
+    AddPrimaryMotor,
+    /// One more sustainer motor size, of the thrust given (kN).
+    AddSustainerMotor,
+    /// Every primary motor's burn time times the factor given.
+    PrimaryBurnTime,
+    /// Every sustainer motor's burn time times the factor given.
+    SustainerBurnTime,
+}
+
+impl ChangeKind {
+    const ALL: [(&'static str, ChangeKind, &'static str); 4] = [
+        ("add_primary_motor", ChangeKind::AddPrimaryMotor, "thrust_kn"),
+        ("add_sustainer_motor", ChangeKind::AddSustainerMotor, "thrust_kn"),
+        ("primary_burn_time", ChangeKind::PrimaryBurnTime, "factor"),
+        ("sustainer_burn_time", ChangeKind::SustainerBurnTime, "factor"),
+    ];
+
+    /// Its name in `system.json`.
+    pub fn name(self) -> &'static str {
+        ChangeKind::ALL
+            .iter()
+            .find(|(_, k, _)| *k == self)
+            .map_or("", |(n, _, _)| n)
+    }
+
+    /// The key of its values: `thrust_kn` or `factor`.
+    pub fn value_key(self) -> &'static str {
+        ChangeKind::ALL
+            .iter()
+            .find(|(_, k, _)| *k == self)
+            .map_or("", |(_, _, v)| v)
+    }
+}
+
+/// One entry of `design.suggest`: a kind of change and the values it may take, in the
+/// order they are tried — the smallest change first (an added motor's thrust ascending;
+/// a burn-time factor nearest 1 first, the shorter of two as near).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SuggestStep {
+    /// The kind of change.
+    pub change: ChangeKind,
+    /// Thrusts (kN) or factors, in trial order.
+    pub values: Vec<f64>,
+}
+
 /// The checked design space.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DesignSpace {
@@ -119,6 +173,8 @@ pub struct DesignSpace {
     pub min_row_kg: f64,
     /// What to minimise, in order; `rows` first.
     pub objective: Vec<Objective>,
+    /// The catalogue changes `design --suggest` tries, in the data's order.
+    pub suggest: Vec<SuggestStep>,
 }
 
 impl DesignSpace {
@@ -154,7 +210,7 @@ impl DesignSpace {
     }
 
     fn check(v: &Value, mass_range_kg: f64) -> Result<DesignSpace, SpaceError> {
-        const KEYS: [&str; 7] = [
+        const KEYS: [&str; 8] = [
             "probe_length_m",
             "delay_s",
             "primary",
@@ -162,6 +218,7 @@ impl DesignSpace {
             "parachutes",
             "min_row_kg",
             "objective",
+            "suggest",
         ];
         let d = object(v, "design", &KEYS)?;
         let probe_length_m = setting(
@@ -196,6 +253,10 @@ impl DesignSpace {
             ));
         }
         let objective = objective(required(d, "design", "objective")?)?;
+        let suggest = match d.get("suggest") {
+            Some(v) => suggest(v)?,
+            None => DesignSpace::embedded(mass_range_kg)?.suggest,
+        };
         Ok(DesignSpace {
             probe_length_m,
             delay_s,
@@ -204,6 +265,7 @@ impl DesignSpace {
             any_cluster_in_band,
             min_row_kg,
             objective,
+            suggest,
         })
     }
 }
@@ -284,7 +346,19 @@ fn setting(
         Some(p) => boolean(p, &format!("{path}.per_row"))?,
         None => true,
     };
-    let positive = lo == 0.0 && unit == "m";
+    let values = grid(m, path, (lo, hi), lo == 0.0 && unit == "m", unit)?;
+    Ok(SettingSpace { values, per_row })
+}
+
+/// The values of `{from, to, step}` or `{values}` in `m`, each within `[lo, hi]` (or
+/// `(lo, hi]` when `positive`), ascending.
+fn grid(
+    m: &Map<String, Value>,
+    path: &str,
+    (lo, hi): (f64, f64),
+    positive: bool,
+    unit: &str,
+) -> Result<Vec<f64>, SpaceError> {
     let accepted = |x: f64| x.is_finite() && (if positive { x > lo } else { x >= lo }) && x <= hi;
     let interval = if positive {
         format!("({lo}, {hi}] {unit}")
@@ -364,11 +438,11 @@ fn setting(
             ))
         }
     };
-    Ok(SettingSpace { values, per_row })
+    Ok(values)
 }
 
 fn level(v: &Value, path: &str) -> Result<LevelSpace, SpaceError> {
-    let m = object(v, path, &["ratio_within_g"])?;
+    let m = object(v, path, &["ratio_within_g", "any_pack"])?;
     let here = format!("{path}.ratio_within_g");
     let d = number(required(m, path, "ratio_within_g")?, &here)?;
     if !(0.0..=10.0).contains(&d) {
@@ -377,7 +451,71 @@ fn level(v: &Value, path: &str) -> Result<LevelSpace, SpaceError> {
             format!("{d} is outside [0, 10] G (0 keeps the solver's level)"),
         ));
     }
-    Ok(LevelSpace { ratio_within_g: d })
+    let any_pack = match m.get("any_pack") {
+        Some(b) => boolean(b, &format!("{path}.any_pack"))?,
+        None => false,
+    };
+    Ok(LevelSpace {
+        ratio_within_g: d,
+        any_pack,
+    })
+}
+
+/// `design.suggest`: a list of `{"change": KIND, "thrust_kn" | "factor": grid}`.
+fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
+    let path = "design.suggest";
+    let names: Vec<&str> = ChangeKind::ALL.iter().map(|(n, _, _)| *n).collect();
+    let items = v.as_array().ok_or_else(|| {
+        err(
+            path,
+            format!("{} given; a list of catalogue changes is accepted", kind(v)),
+        )
+    })?;
+    let mut out: Vec<SuggestStep> = Vec::with_capacity(items.len());
+    for (i, item) in items.iter().enumerate() {
+        let here = format!("{path}[{i}]");
+        let m = object(item, &here, &["change", "thrust_kn", "factor"])?;
+        let name = required(m, &here, "change")?;
+        let change = ChangeKind::ALL
+            .iter()
+            .find(|(n, _, _)| Some(*n) == name.as_str())
+            .map(|(_, k, _)| *k)
+            .ok_or_else(|| {
+                err(
+                    &format!("{here}.change"),
+                    format!("{name} is not accepted; one of {} is", names.join(", ")),
+                )
+            })?;
+        if out.iter().any(|s| s.change == change) {
+            return Err(err(
+                &format!("{here}.change"),
+                format!("{} is listed twice", change.name()),
+            ));
+        }
+        let key = change.value_key();
+        let other = if key == "factor" { "thrust_kn" } else { "factor" };
+        if m.contains_key(other) {
+            return Err(err(
+                &format!("{here}.{other}"),
+                format!("{} takes {key}, not {other}", change.name()),
+            ));
+        }
+        let vpath = format!("{here}.{key}");
+        let g = object(required(m, &here, key)?, &vpath, &["from", "to", "step", "values"])?;
+        let mut values = if key == "factor" {
+            grid(g, &vpath, (0.0, 5.0), true, "")?
+        } else {
+            grid(g, &vpath, (0.0, 100_000.0), true, "kN")?
+        };
+        if key == "factor" {
+            // Nearest 1 first; a factor of 1 is no change.
+            values.retain(|f| (f - 1.0).abs() > 1e-9);
+            let off = |f: &f64| ((f - 1.0).abs() * 1e9).round();
+            values.sort_by(|a, b| off(a).total_cmp(&off(b)).then(a.total_cmp(b)));
+        }
+        out.push(SuggestStep { change, values });
+    }
+    Ok(out)
 }
 
 fn objective(v: &Value) -> Result<Vec<Objective>, SpaceError> {

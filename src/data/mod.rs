@@ -42,7 +42,7 @@ pub use catalogue::{
     Acceptance, Canopy, Catalogue, Criterion, DescentVelocity, Environment, Increment, JudgedOn,
     Levels, Motor, Pack, PackRules, Preset, System,
 };
-pub use dataset::Dataset;
+pub use dataset::{DataFiles, Dataset, DATA_FILE_NAMES};
 pub use variables::{Spread, Variables};
 
 /// File name of the parachute catalogue.

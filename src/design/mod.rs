@@ -14,7 +14,8 @@
 //! - [`search`]: screening, refinement and the sequential test of one row;
 //! - [`run`]: the whole chart — confirmation, splits, settings gathered;
 //! - [`result`]: the record written as `design.json`;
-//! - [`output`]: the chart and `design.json` a design produces (the command line writes them).
+//! - [`output`]: the chart and `design.json` a design produces (the command line writes them);
+//! - [`suggest`]: catalogue changes tried where no rig of the space passes a row.
 
 pub mod eval;
 pub mod options;
@@ -22,3 +23,4 @@ pub mod output;
 pub mod result;
 pub mod run;
 pub mod search;
+pub mod suggest;

@@ -21,6 +21,9 @@ pub struct PackLevels {
     target_ratio_g: f64,
     window_g: f64,
     packs: Vec<PackRig>,
+    /// Every pack the motors make (when the space allows it), the table's levels
+    /// among them.
+    every: Vec<PackRig>,
 }
 
 impl PackLevels {
@@ -31,22 +34,38 @@ impl PackLevels {
             .iter()
             .filter_map(|o| o.combination.as_ref().map(|c| pack_rig(pack, c)))
             .collect();
+        let every = if space.any_pack {
+            // No pack above the window's top at the heaviest load is ever allowed.
+            let top = (pack.target_ratio_g + space.ratio_within_g) * G * max_mass_kg;
+            pack.every_pack(top.ceil() as i64)
+                .iter()
+                .filter_map(|o| o.combination.as_ref().map(|c| pack_rig(pack, c)))
+                .collect()
+        } else {
+            Vec::new()
+        };
         PackLevels {
             target_ratio_g: pack.target_ratio_g,
             window_g: space.ratio_within_g,
             packs,
+            every,
         }
     }
 
     /// The levels allowed for loads `from_kg`–`to_kg`: thrust/mass within the window at
     /// both ends, plus `solver` (the solver's pack for the row). Ascending by thrust.
-    fn allowed(&self, from_kg: f64, to_kg: f64, solver: &PackRig) -> Vec<PackRig> {
+    /// `every`: from every pack the motors make, not only the table's levels.
+    fn allowed(&self, from_kg: f64, to_kg: f64, solver: &PackRig, every: bool) -> Vec<PackRig> {
         let (lo, hi) = (
             self.target_ratio_g - self.window_g,
             self.target_ratio_g + self.window_g,
         );
-        let mut out: Vec<PackRig> = self
-            .packs
+        let list = if every && !self.every.is_empty() {
+            &self.every
+        } else {
+            &self.packs
+        };
+        let mut out: Vec<PackRig> = list
             .iter()
             .filter(|p| {
                 let n = p.thrust_kn * 1e3;
@@ -97,8 +116,24 @@ impl Catalog {
         }
     }
 
+    /// Whether the space allows packs between the table's levels
+    /// ([`Catalog::options_every_pack`] differs from [`Catalog::options`]).
+    pub fn has_every_pack(&self) -> bool {
+        !self.primary.every.is_empty() || !self.sustainer.every.is_empty()
+    }
+
     /// The options of a row `from_kg`–`to_kg` whose solver rig is `solver`.
     pub fn options(&self, from_kg: f64, to_kg: f64, solver: &RiggingRow) -> Options {
+        self.options_of(from_kg, to_kg, solver, false)
+    }
+
+    /// As [`Catalog::options`], with every pack the motors make within the window
+    /// (for a pack whose space has `any_pack`).
+    pub fn options_every_pack(&self, from_kg: f64, to_kg: f64, solver: &RiggingRow) -> Options {
+        self.options_of(from_kg, to_kg, solver, true)
+    }
+
+    fn options_of(&self, from_kg: f64, to_kg: f64, solver: &RiggingRow, every: bool) -> Options {
         let mut parachutes: Vec<ParachuteRig> = if self.any_cluster_in_band {
             self.clusters
                 .iter()
@@ -119,8 +154,8 @@ impl Catalog {
         Options {
             from_kg,
             to_kg,
-            primary: self.primary.allowed(from_kg, to_kg, &solver.primary),
-            sustainer: self.sustainer.allowed(from_kg, to_kg, &solver.sustainer),
+            primary: self.primary.allowed(from_kg, to_kg, &solver.primary, every),
+            sustainer: self.sustainer.allowed(from_kg, to_kg, &solver.sustainer, every),
             parachutes,
             probes_m: self.probes_m.clone(),
             delays_s: self.delays_s.clone(),

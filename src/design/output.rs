@@ -1,6 +1,8 @@
 //! What a design produces, without writing anything: the chart built from the
 //! confirmations (the same [`Chart`] `chart` writes) and the `design.json` record, and
-//! the exporter of `design.json`. The command line writes them.
+//! the exporter of `design.json` and `suggestions.json`. The command line writes them.
+
+use serde::Serialize;
 
 use crate::chart::build::provenance;
 use crate::chart::export::{ExportError, Exporter};
@@ -13,19 +15,22 @@ use crate::design::run::{Budget, Designed};
 use crate::validate::Plan;
 use crate::wording;
 
-/// `design.json`.
-pub struct DesignJson<'a> {
+/// A record a design writes beside the chart as pretty JSON: `design.json` (the
+/// [`DesignReport`]), `suggestions.json` (the [`crate::design::suggest::Suggestions`]).
+pub struct JsonFile<'a, T: Serialize> {
+    /// Its file name.
+    pub name: &'static str,
     /// The record written.
-    pub design: &'a DesignReport,
+    pub value: &'a T,
 }
 
-impl Exporter for DesignJson<'_> {
+impl<T: Serialize> Exporter for JsonFile<'_, T> {
     fn file_name(&self) -> &'static str {
-        "design.json"
+        self.name
     }
 
     fn render(&self, _chart: &Chart) -> Result<Vec<u8>, ExportError> {
-        let mut v = serde_json::to_vec_pretty(self.design).map_err(|e| ExportError::Render {
+        let mut v = serde_json::to_vec_pretty(self.value).map_err(|e| ExportError::Render {
             file: self.file_name().to_string(),
             message: e.to_string(),
         })?;

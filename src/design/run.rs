@@ -55,6 +55,33 @@ impl Budget {
     }
 }
 
+/// Cases the confirmations of `tried` simulated, over all temperatures.
+fn confirmation_cases(tried: &[(Found, RowResult)]) -> u64 {
+    tried
+        .iter()
+        .map(|(_, r)| r.temperatures.iter().map(|t| t.summary.cases).sum::<u64>())
+        .sum()
+}
+
+/// What earlier searches of a row spent, carried into the row they end in.
+#[derive(Debug, Clone, Copy, Default)]
+struct Spent {
+    candidates: usize,
+    search_cases: u64,
+    confirmation_cases: u64,
+    confirmations: usize,
+}
+
+impl Spent {
+    fn add_to(self, row: &mut Row) {
+        let d = &mut row.design;
+        d.candidates_tried += self.candidates;
+        d.search_cases += self.search_cases;
+        d.confirmation_cases += self.confirmation_cases;
+        d.confirmations += self.confirmations;
+    }
+}
+
 /// One row of the designed chart: its design record and its confirmation.
 #[derive(Debug, Clone)]
 pub struct Row {
@@ -149,6 +176,49 @@ pub fn design(
     }
 }
 
+/// Design the loads of `ranges` only, each cut at the boundaries of the rows of
+/// `tables` it overlaps and searched from that solver row, with the settings `held`
+/// holds for the chart (the others free): the loads `design --suggest` tries a
+/// catalogue change on. No settings are gathered (that is a whole chart's business).
+pub fn design_ranges(
+    data: &Dataset,
+    tables: &Tables,
+    ranges: &[(f64, f64)],
+    plan: &Plan,
+    budget: Budget,
+    held: &crate::design::result::Held,
+    progress: &(dyn Fn() + Sync),
+) -> Vec<Row> {
+    let sys = data.catalogue.system();
+    let space = &sys.design;
+    let probes = held.probe_length_m.map_or_else(
+        || space.probe_length_m.with(sys.probe_length_m),
+        |v| vec![v],
+    );
+    let delays = held
+        .delay_s
+        .map_or_else(|| space.delay_s.with(sys.delay_s), |v| vec![v]);
+    let designer = Designer::new(data, plan, budget, probes, delays, progress);
+    let pieces: Vec<(f64, f64, &RiggingRow)> = ranges
+        .iter()
+        .flat_map(|&(from, to)| {
+            tables
+                .rigging_rows
+                .iter()
+                .filter(move |s| s.from_kg < to && s.to_kg > from)
+                .map(move |s| (from.max(s.from_kg), to.min(s.to_kg), s))
+        })
+        .filter(|(a, b, _)| b > a)
+        .collect();
+    pieces
+        .par_iter()
+        .map(|&(a, b, s)| designer.segment(a, b, s, None, 0))
+        .collect::<Vec<_>>()
+        .into_iter()
+        .flatten()
+        .collect()
+}
+
 impl<'a> Designer<'a> {
     fn new(
         data: &'a Dataset,
@@ -214,6 +284,10 @@ impl<'a> Designer<'a> {
 
     /// Design the loads `from`–`to` cut from the solver row `solver`, the searches
     /// starting near `start` (probe, delay) when given; `depth` cuts made so far.
+    ///
+    /// The row is searched over the level table's packs first; where nothing passes
+    /// and the space allows every pack the motors make (`any_pack`), over those too,
+    /// before it is cut. Every search's spending lands in the rows it produced.
     fn segment(
         &self,
         from: f64,
@@ -222,29 +296,65 @@ impl<'a> Designer<'a> {
         start: Option<(f64, f64)>,
         depth: usize,
     ) -> Vec<Row> {
-        let options = self.catalog.options(from, to, solver);
-        let mut search = RowSearch::new(
-            &self.judge,
-            &options,
-            self.budget.search,
-            &self.space.objective,
-        );
-        if let Some((p, d)) = start {
-            search = search.start_near(p, d);
-        }
-        let outcome = search.run();
-        let mut tried: Vec<(Found, RowResult)> = Vec::new();
-        for f in outcome.passed.iter().take(self.budget.confirmations) {
-            let result = self.confirm(&options.row(f.choice));
-            let pass = result.verdict == Verdict::Pass;
-            tried.push((f.clone(), result));
-            if pass {
-                return vec![self.row(&options, &outcome, tried)];
+        let table = self.catalog.options(from, to, solver);
+        let every = self
+            .catalog
+            .has_every_pack()
+            .then(|| self.catalog.options_every_pack(from, to, solver))
+            .filter(|e| e.size() > table.size());
+        let attempts: Vec<&Options> = std::iter::once(&table).chain(every.as_ref()).collect();
+        let mut spent = Spent::default();
+        for (k, &options) in attempts.iter().enumerate() {
+            let mut search = RowSearch::new(
+                &self.judge,
+                options,
+                self.budget.search,
+                &self.space.objective,
+            );
+            if let Some((p, d)) = start {
+                search = search.start_near(p, d);
             }
+            let outcome = search.run();
+            let mut tried: Vec<(Found, RowResult)> = Vec::new();
+            for f in outcome.passed.iter().take(self.budget.confirmations) {
+                let result = self.confirm(&options.row(f.choice));
+                let pass = result.verdict == Verdict::Pass;
+                tried.push((f.clone(), result));
+                if pass {
+                    let mut row = self.row(options, &outcome, tried);
+                    spent.add_to(&mut row);
+                    return vec![row];
+                }
+            }
+            if k + 1 < attempts.len() {
+                spent.candidates += outcome.candidates;
+                spent.search_cases += outcome.cases;
+                spent.confirmation_cases += confirmation_cases(&tried);
+                spent.confirmations += tried.len();
+                continue;
+            }
+            return self.cut(from, to, solver, depth, options, &search, &outcome, tried, spent);
         }
-        // Cut around the widest part a rig of the search passes; failing that, at the
-        // geometric middle, once for a row cut from a solver row's pass and again only
-        // while the row comes close (its best excess within the allowance).
+        unreachable!("the level table's options are always searched")
+    }
+
+    /// After no rig of `options` confirmed: cut around the widest part a rig of the
+    /// search passes; failing that, at the geometric middle, once for a row cut from a
+    /// solver row's pass and again only while the row comes close (its best excess
+    /// within the allowance). A row none of whose parts passes stays whole and fails.
+    #[allow(clippy::too_many_arguments)]
+    fn cut(
+        &self,
+        from: f64,
+        to: f64,
+        solver: &RiggingRow,
+        depth: usize,
+        options: &Options,
+        search: &RowSearch<'_>,
+        outcome: &Outcome,
+        tried: Vec<(Found, RowResult)>,
+        mut spent: Spent,
+    ) -> Vec<Row> {
         let min = self.space.min_row_kg;
         let allowance = self
             .judge
@@ -270,34 +380,46 @@ impl<'a> Designer<'a> {
                 })
             })
             .flatten();
-        if let Some(part) = cut {
-            let hint = Some((part.probe_m, part.delay_s));
-            let pieces = [
-                (from, part.from_kg),
-                (part.from_kg, part.to_kg),
-                (part.to_kg, to),
-            ];
-            let parts: Vec<Row> = pieces
-                .iter()
-                .filter(|(a, b)| b > a)
-                .flat_map(|&(a, b)| self.segment(a, b, solver, hint, depth + 1))
-                .collect();
-            if parts.iter().any(|r| r.result.verdict == Verdict::Pass) {
-                return parts;
+        let Some(part) = cut else {
+            let mut row = self.failed(options, outcome, tried);
+            spent.add_to(&mut row);
+            return vec![row];
+        };
+        let hint = Some((part.probe_m, part.delay_s));
+        let pieces = [
+            (from, part.from_kg),
+            (part.from_kg, part.to_kg),
+            (part.to_kg, to),
+        ];
+        let mut parts: Vec<Row> = pieces
+            .iter()
+            .filter(|(a, b)| b > a)
+            .flat_map(|&(a, b)| self.segment(a, b, solver, hint, depth + 1))
+            .collect();
+        if parts.iter().any(|r| r.result.verdict == Verdict::Pass) {
+            // The whole row's search and confirmations were spent on the way to its
+            // parts: the first part carries them.
+            spent.candidates += outcome.candidates;
+            spent.search_cases += outcome.cases;
+            spent.confirmation_cases += confirmation_cases(&tried);
+            spent.confirmations += tried.len();
+            if let Some(first) = parts.first_mut() {
+                spent.add_to(first);
             }
-            // No part passes: the row stays whole (fewer rows, same truth); the parts'
-            // search is spent all the same.
-            let mut whole = self.failed(&options, &outcome, tried);
-            for p in &parts {
-                whole.design.search_cases += p.design.search_cases;
-                whole.design.confirmation_cases += p.design.confirmation_cases;
-                whole.design.confirmations += p.design.confirmations;
-                whole.design.candidates_tried += p.design.candidates_tried;
-            }
-            whole.design.split_tried = true;
-            return vec![whole];
+            return parts;
         }
-        vec![self.failed(&options, &outcome, tried)]
+        // No part passes: the row stays whole (fewer rows, same truth); the parts'
+        // search is spent all the same.
+        let mut whole = self.failed(options, outcome, tried);
+        for p in &parts {
+            whole.design.search_cases += p.design.search_cases;
+            whole.design.confirmation_cases += p.design.confirmation_cases;
+            whole.design.confirmations += p.design.confirmations;
+            whole.design.candidates_tried += p.design.candidates_tried;
+        }
+        whole.design.split_tried = true;
+        spent.add_to(&mut whole);
+        vec![whole]
     }
 
     /// The row kept with its best rig when nothing confirmed: the confirmed rig with
@@ -333,10 +455,7 @@ impl<'a> Designer<'a> {
 
     /// The row of the last rig of `tried` (its confirmation is the chart's).
     fn row(&self, options: &Options, outcome: &Outcome, tried: Vec<(Found, RowResult)>) -> Row {
-        let confirmation_cases = tried
-            .iter()
-            .map(|(_, r)| r.temperatures.iter().map(|t| t.summary.cases).sum::<u64>())
-            .sum();
+        let confirmation_cases = confirmation_cases(&tried);
         let confirmations = tried.len();
         let (found, result) = tried
             .into_iter()

@@ -81,6 +81,33 @@ impl Pack {
             .collect()
     }
 
+    /// Every thrust the pack rules can make up to `ceiling_n`, ascending, each with its
+    /// best combination: the sums of the motors' thrusts (multiples of their greatest
+    /// common divisor), whatever the level table says — the packs a design may use
+    /// between the table's levels.
+    pub fn every_pack(&self, ceiling_n: i64) -> Vec<LevelOption> {
+        let step = self
+            .motors
+            .iter()
+            .map(|m| m.thrust_n)
+            .filter(|&t| t > 0)
+            .fold(0, gcd);
+        if step == 0 {
+            return Vec::new();
+        }
+        let top = ceiling_n.min(self.max_thrust_n());
+        let sums: Vec<i64> = (1..=top / step).map(|k| k * step).collect();
+        sums.iter()
+            .zip(self.combinations(&sums))
+            .filter_map(|(&thrust_n, c)| {
+                c.map(|c| LevelOption {
+                    thrust_n,
+                    combination: Some(c),
+                })
+            })
+            .collect()
+    }
+
     /// The candidate levels, ascending, each with its best combination.
     ///
     /// For an explicit list, the list. For a schedule, the levels it generates, ending
@@ -121,6 +148,14 @@ impl Pack {
             }
         }
         out
+    }
+}
+
+fn gcd(a: i64, b: i64) -> i64 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
     }
 }
 
