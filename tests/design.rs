@@ -570,3 +570,145 @@ fn lookup_answers_from_the_chart_the_rigger_holds_and_warns_on_a_row_that_does_n
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success() && s.contains("UNVALIDATED"), "{s}");
 }
+
+/// A copy of the default data for the lightest loads, 900–1100 kg, where the report's
+/// catalogue leaves rows that no rig of the design space passes, with `suggest` as
+/// the catalogue changes to try.
+fn light_data(suggest: Value) -> tempfile::TempDir {
+    let dir = data_with(|s| {
+        s["min_mass_kg"] = 900.into();
+        s["max_mass_kg"] = 1100.into();
+        s["design"]["suggest"] = suggest;
+    });
+    dir
+}
+
+#[test]
+fn suggest_has_nothing_to_do_where_every_row_passes() {
+    let dir = data_with(relaxed);
+    let out = tempfile::tempdir().expect("out");
+    let o = run_suggest(dir.path(), out.path(), "1000");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: Value =
+        serde_json::from_slice(&fs::read(out.path().join("suggestions.json")).expect("written"))
+            .expect("json");
+    assert_eq!(s["not_passing"].as_array().map(Vec::len), Some(0));
+    assert_eq!(s["trials"].as_array().map(Vec::len), Some(0));
+    assert!(s["suggestion"].is_null());
+    assert!(!out.path().join("suggested").exists());
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("no catalogue change to suggest"),
+        "{stdout}"
+    );
+}
+
+/// `retrorig design --suggest` on `data` into `out` with `cases`.
+fn run_suggest(data: &Path, out: &Path, cases: &str) -> std::process::Output {
+    assert_cmd::Command::cargo_bin("retrorig")
+        .expect("binary built")
+        .args(["design", "--data"])
+        .arg(data)
+        .arg("--out")
+        .arg(out)
+        .args(["--cases", cases, "--seed", "11", "--quiet", "--suggest"])
+        .output()
+        .expect("runs")
+}
+
+#[test]
+fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_chart() {
+    // Two added primary sizes: 10 kN is in the catalogue already (refused, and said
+    // so), 5 kN gives packs between the 10 kN steps.
+    let suggest = serde_json::json!([
+        { "change": "add_primary_motor", "thrust_kn": { "values": [5, 10] } },
+        { "change": "primary_burn_time", "factor": { "values": [1.1] } }
+    ]);
+    let dir = light_data(suggest);
+    let out = tempfile::tempdir().expect("out");
+    let o = run_suggest(dir.path(), out.path(), "20000");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: Value =
+        serde_json::from_slice(&fs::read(out.path().join("suggestions.json")).expect("written"))
+            .expect("json");
+    // The rows it works on are the main chart's rows that do not pass.
+    let chart: Value =
+        serde_json::from_slice(&fs::read(out.path().join("validation.json")).expect("written"))
+            .expect("json");
+    let not_passing = chart["rows"]
+        .as_array()
+        .expect("rows")
+        .iter()
+        .filter(|r| r["verdict"] != "pass")
+        .count();
+    assert_eq!(s["not_passing"].as_array().map(Vec::len), Some(not_passing));
+    // The report's catalogue leaves rows here that no rig passes (its level steps are
+    // too coarse for the lightest loads).
+    assert!(not_passing > 0, "{stdout}");
+    let trials = s["trials"].as_array().expect("trials");
+    // In the data's order, smallest change first; the run stops at the first that
+    // certifies, and that one is the suggestion.
+    let words: Vec<&str> = trials.iter().filter_map(|t| t["words"].as_str()).collect();
+    let order = [
+        "add a 5 kN primary motor",
+        "add a 10 kN primary motor",
+        "primary burn time × 1.1",
+    ];
+    assert_eq!(words, order[..words.len()]);
+    let certifies = |t: &Value| t["refused"].is_null() && t["rows"] == t["passed"];
+    let first = trials.iter().position(certifies);
+    assert_eq!(
+        first.map(|i| i + 1),
+        first.map(|_| trials.len()),
+        "trials stop at the first that certifies"
+    );
+    if let Some(t) = trials.get(1) {
+        assert!(
+            t["refused"].as_str().is_some_and(|r| r.contains("10 kN")),
+            "{t}"
+        );
+    }
+    let Some(i) = first else {
+        assert!(s["suggestion"].is_null());
+        assert!(
+            stdout.contains("No change of the list certifies"),
+            "{stdout}"
+        );
+        return;
+    };
+    assert_eq!(s["suggestion"], trials[i]["change"]);
+    // The suggested chart is published with the changed data, and regenerates from
+    // them with the seed it names: the same bytes.
+    let sugg = out.path().join("suggested");
+    let csv = fs::read_to_string(sugg.join("data/primary-motors.csv")).expect("data written");
+    if words[i].starts_with("add a 5 kN") {
+        assert!(csv.lines().any(|l| l.starts_with("P-5-added,5,")), "{csv}");
+    }
+    let regen = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("Regenerate it with: retrorig "))
+        .expect("the command that regenerates it");
+    let seed_of = |v: &Value| v["provenance"]["seed"].as_u64();
+    let published: Value =
+        serde_json::from_slice(&fs::read(sugg.join("validation.json")).expect("chart written"))
+            .expect("json");
+    assert_ne!(seed_of(&published), Some(11), "a chart stream of its own");
+    let again = tempfile::tempdir().expect("out");
+    let o = assert_cmd::Command::cargo_bin("retrorig")
+        .expect("binary")
+        .args(regen.split_whitespace())
+        .arg("--out")
+        .arg(again.path())
+        .arg("--quiet")
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for name in ["validation.json", "rigging-chart.csv", "design.json"] {
+        assert!(
+            fs::read(sugg.join(name)).expect("published")
+                == fs::read(again.path().join(name)).expect("regenerated"),
+            "{name} regenerates from the published data and seed"
+        );
+    }
+}

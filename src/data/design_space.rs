@@ -121,10 +121,22 @@ pub enum ChangeKind {
 
 impl ChangeKind {
     const ALL: [(&'static str, ChangeKind, &'static str); 4] = [
-        ("add_primary_motor", ChangeKind::AddPrimaryMotor, "thrust_kn"),
-        ("add_sustainer_motor", ChangeKind::AddSustainerMotor, "thrust_kn"),
+        (
+            "add_primary_motor",
+            ChangeKind::AddPrimaryMotor,
+            "thrust_kn",
+        ),
+        (
+            "add_sustainer_motor",
+            ChangeKind::AddSustainerMotor,
+            "thrust_kn",
+        ),
         ("primary_burn_time", ChangeKind::PrimaryBurnTime, "factor"),
-        ("sustainer_burn_time", ChangeKind::SustainerBurnTime, "factor"),
+        (
+            "sustainer_burn_time",
+            ChangeKind::SustainerBurnTime,
+            "factor",
+        ),
     ];
 
     /// Its name in `system.json`.
@@ -493,7 +505,11 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
             ));
         }
         let key = change.value_key();
-        let other = if key == "factor" { "thrust_kn" } else { "factor" };
+        let other = if key == "factor" {
+            "thrust_kn"
+        } else {
+            "factor"
+        };
         if m.contains_key(other) {
             return Err(err(
                 &format!("{here}.{other}"),
@@ -501,7 +517,11 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
             ));
         }
         let vpath = format!("{here}.{key}");
-        let g = object(required(m, &here, key)?, &vpath, &["from", "to", "step", "values"])?;
+        let g = object(
+            required(m, &here, key)?,
+            &vpath,
+            &["from", "to", "step", "values"],
+        )?;
         let mut values = if key == "factor" {
             grid(g, &vpath, (0.0, 5.0), true, "")?
         } else {

@@ -155,7 +155,9 @@ impl Catalog {
             from_kg,
             to_kg,
             primary: self.primary.allowed(from_kg, to_kg, &solver.primary, every),
-            sustainer: self.sustainer.allowed(from_kg, to_kg, &solver.sustainer, every),
+            sustainer: self
+                .sustainer
+                .allowed(from_kg, to_kg, &solver.sustainer, every),
             parachutes,
             probes_m: self.probes_m.clone(),
             delays_s: self.delays_s.clone(),

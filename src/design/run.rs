@@ -333,7 +333,9 @@ impl<'a> Designer<'a> {
                 spent.confirmations += tried.len();
                 continue;
             }
-            return self.cut(from, to, solver, depth, options, &search, &outcome, tried, spent);
+            return self.cut(
+                from, to, solver, depth, options, &search, &outcome, tried, spent,
+            );
         }
         unreachable!("the level table's options are always searched")
     }

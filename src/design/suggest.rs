@@ -64,9 +64,7 @@ impl Change {
     fn file(&self) -> &'static str {
         match self.kind {
             ChangeKind::AddPrimaryMotor | ChangeKind::PrimaryBurnTime => PRIMARY_MOTORS_FILE,
-            ChangeKind::AddSustainerMotor | ChangeKind::SustainerBurnTime => {
-                SUSTAINER_MOTORS_FILE
-            }
+            ChangeKind::AddSustainerMotor | ChangeKind::SustainerBurnTime => SUSTAINER_MOTORS_FILE,
         }
     }
 
@@ -146,10 +144,7 @@ fn added_motor(
 ) -> Result<csv::StringRecord, String> {
     let n = (kn * 1e3).round() as i64;
     if pack.motors.iter().any(|m| m.thrust_n == n) {
-        return Err(format!(
-            "{file} has a {} motor already",
-            wording::kn(kn)
-        ));
+        return Err(format!("{file} has a {} motor already", wording::kn(kn)));
     }
     let nearest = pack
         .motors
@@ -157,7 +152,7 @@ fn added_motor(
         .min_by_key(|m| (m.thrust_n - n).abs())
         .ok_or_else(|| format!("{file} has no motor to take a burn time from"))?;
     let prefix = nearest.name.split('-').next().unwrap_or("M");
-    let name = format!("{prefix}-{}-added", wording::kn(kn));
+    let name = format!("{prefix}-{}-added", wording::quantity(kn, 3));
     let cell = |h: &str| match h.trim() {
         "name" => Ok(name.clone()),
         "thrust_kn" => Ok(kn.to_string()),
@@ -444,8 +439,8 @@ mod tests {
             kind: ChangeKind::SustainerBurnTime,
             value: 1.3,
         };
-        let again = Dataset::from_files(&change.apply(&files, &data).expect("applies"))
-            .expect("reads");
+        let again =
+            Dataset::from_files(&change.apply(&files, &data).expect("applies")).expect("reads");
         for (a, b) in again
             .catalogue
             .sustainer()
@@ -482,7 +477,11 @@ mod tests {
         assert_eq!(s[0].values, [5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0]);
         let f = &s[2].values;
         assert_eq!(f.len(), 8, "{f:?}");
-        assert!(f.windows(2).all(|w| (w[0] - 1.0).abs() <= (w[1] - 1.0).abs() + 1e-12));
-        assert!(f.iter().all(|&x| (0.8 - 1e-9..=1.2 + 1e-9).contains(&x) && x != 1.0));
+        assert!(f
+            .windows(2)
+            .all(|w| (w[0] - 1.0).abs() <= (w[1] - 1.0).abs() + 1e-12));
+        assert!(f
+            .iter()
+            .all(|&x| (0.8 - 1e-9..=1.2 + 1e-9).contains(&x) && x != 1.0));
     }
 }
