@@ -575,12 +575,11 @@ fn lookup_answers_from_the_chart_the_rigger_holds_and_warns_on_a_row_that_does_n
 /// catalogue leaves rows that no rig of the design space passes, with `suggest` as
 /// the catalogue changes to try.
 fn light_data(suggest: Value) -> tempfile::TempDir {
-    let dir = data_with(|s| {
+    data_with(|s| {
         s["min_mass_kg"] = 900.into();
         s["max_mass_kg"] = 1100.into();
         s["design"]["suggest"] = suggest;
-    });
-    dir
+    })
 }
 
 #[test]
@@ -677,7 +676,7 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
         );
         return;
     };
-    assert_eq!(s["suggestion"], trials[i]["change"]);
+    assert_eq!(s["suggestion"], trials[i]["changes"]);
     // The suggested chart is published with the changed data, and regenerates from
     // them with the seed it names: the same bytes.
     let sugg = out.path().join("suggested");

@@ -18,7 +18,7 @@ use retrorig::data::{DataFiles, Dataset};
 use retrorig::design::output::{assemble, JsonFile};
 use retrorig::design::result::DesignReport;
 use retrorig::design::run::{design, Budget};
-use retrorig::design::suggest::{suggest, suggested_chart, Suggestions, Trial};
+use retrorig::design::suggest::{suggest, suggested_chart, words, Suggestions, Trial};
 use retrorig::solver::Tables;
 use retrorig::validate::{Plan, Verdict};
 use retrorig::wording::{self, MassRange};
@@ -149,7 +149,7 @@ fn write_suggestion(
     for t in &s.trials {
         println!("  {}", trial_words(t));
     }
-    let Some(change) = s.suggestion else {
+    let Some(changes) = &s.suggestion else {
         let best = s
             .trials
             .iter()
@@ -157,7 +157,7 @@ fn write_suggestion(
             .min_by(|x, y| x.kg_not_passing.total_cmp(&y.kg_not_passing));
         match best {
             Some(b) => println!(
-                "No change of the list certifies those rows; the closest, {}, leaves {} kg not passing.",
+                "No change of the list, alone or paired, certifies those rows; the closest, {}, leaves {} kg not passing.",
                 b.words,
                 wording::mass(b.kg_not_passing)
             ),
@@ -171,8 +171,8 @@ fn write_suggestion(
         "designing the suggested chart",
     );
     let tick = || bar.inc(1);
-    let sugg = suggested_chart(change, files, data, tables, plan, budget, &tick)
-        .map_err(|e| Failure::usage(format!("--suggest: {}: {e}", change.words())))?;
+    let sugg = suggested_chart(changes, files, data, tables, plan, budget, &tick)
+        .map_err(|e| Failure::usage(format!("--suggest: {}: {e}", words(changes))))?;
     bar.finish_and_clear();
     let (chart, record) = assemble(
         &sugg.data,
@@ -198,7 +198,7 @@ fn write_suggestion(
     let t = &record.totals;
     println!(
         "Suggestion: {}. Its chart, designed anew and confirmed on random numbers of its own (seed {}): {} rows, {} pass, {} fail, {} undecided.",
-        change.words(),
+        words(changes),
         sugg.plan.seed,
         summary.rows,
         summary.passed,

@@ -173,10 +173,22 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
         ("Delay".to_string(), setting(&space.delay_s, "s")),
         (
             "Levels".to_string(),
-            format!(
-                "primary within {} G and sustainer within {} G of the target ratio",
-                space.primary.ratio_within_g, space.sustainer.ratio_within_g
-            ),
+            {
+                let every = |l: &crate::data::design_space::LevelSpace| {
+                    if l.any_pack {
+                        " (any pack the motors make, where the table's levels fail)"
+                    } else {
+                        ""
+                    }
+                };
+                format!(
+                    "primary within {} G{} and sustainer within {} G{} of the target ratio",
+                    space.primary.ratio_within_g,
+                    every(&space.primary),
+                    space.sustainer.ratio_within_g,
+                    every(&space.sustainer)
+                )
+            },
         ),
         (
             "Parachutes".to_string(),

@@ -135,7 +135,7 @@ impl DesignedRow {
 }
 
 fn pack_words(p: &PackRig) -> String {
-    format!("{} kN ({})", wording::kn(p.thrust_kn), p.words())
+    format!("{} ({})", wording::kn(p.thrust_kn), p.words())
 }
 
 /// What differs between the solver's rig and `rig`, one phrase a setting.

@@ -5,7 +5,9 @@
 //!
 //! **Order.** Changes are tried in the data's order, each kind's values smallest change
 //! first (see [`SuggestStep`]); the first change under which every row the design could
-//! not pass is confirmed PASS is the suggestion, and the trial stops there. A change is
+//! not pass is confirmed PASS is the suggestion, and the trial stops there. Where no
+//! single change does, the closest change of each kind is paired with the closest of
+//! each other kind, closest pairs first, and tried the same way. A change is
 //! tried on the failing rows' loads only: the catalogue is edited
 //! ([`Change::apply`], the same text a user would write), read again by the data layer
 //! (so it is checked like any data set), solved, and those loads designed as
@@ -174,11 +176,11 @@ pub struct Unpassed {
     pub verdict: Verdict,
 }
 
-/// What one change did to the rows the design could not pass.
+/// What one change (or a pair of changes) did to the rows the design could not pass.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Trial {
-    /// The change.
-    pub change: Change,
+    /// The change, or the two changes made together.
+    pub changes: Vec<Change>,
     /// In words.
     pub words: String,
     /// Why it could not be tried, when it could not (the catalogue refused it).
@@ -207,14 +209,14 @@ pub struct Suggestions {
     pub not_passing: Vec<Unpassed>,
     /// Every change tried, in order.
     pub trials: Vec<Trial>,
-    /// The first change that certifies every row of `not_passing`, if any.
-    pub suggestion: Option<Change>,
+    /// The first change (or pair) that certifies every row of `not_passing`, if any.
+    pub suggestion: Option<Vec<Change>>,
 }
 
 /// A suggestion's whole chart: the changed data and its design.
 pub struct Suggested {
-    /// The change.
-    pub change: Change,
+    /// The changes.
+    pub changes: Vec<Change>,
     /// The changed data files (write them to adopt the change).
     pub files: DataFiles,
     /// The changed data set.
@@ -268,15 +270,21 @@ pub fn suggest(
         delay_s: designed.held_delay_s,
     };
     let space = &data.catalogue.system().design;
-    let changes = space.suggest.iter().flat_map(|s: &SuggestStep| {
-        s.values.iter().map(move |&value| Change {
-            kind: s.change,
-            value,
+    let singles: Vec<Vec<Change>> = space
+        .suggest
+        .iter()
+        .flat_map(|s: &SuggestStep| {
+            s.values.iter().map(move |&value| {
+                vec![Change {
+                    kind: s.change,
+                    value,
+                }]
+            })
         })
-    });
-    for change in changes {
-        let trial = try_change(
-            change,
+        .collect();
+    let run = |changes: Vec<Change>, out: &mut Suggestions| {
+        let trial = try_changes(
+            &changes,
             files,
             data,
             tables.min_mass_kg,
@@ -289,29 +297,82 @@ pub fn suggest(
         let certifies = trial.certifies();
         out.trials.push(trial);
         if certifies {
-            out.suggestion = Some(change);
-            break;
+            out.suggestion = Some(changes);
+        }
+        certifies
+    };
+    for changes in singles {
+        if run(changes, &mut out) {
+            return out;
+        }
+    }
+    // No single change: the closest change of each kind, two kinds at a time.
+    for pair in closest_pairs(&out.trials) {
+        if run(pair, &mut out) {
+            return out;
         }
     }
     out
 }
 
-/// A change's data set and tables, or why the catalogue refuses it.
+/// For the trials of single changes: the closest change of each kind (fewest kg left
+/// not passing; the earlier tried on a tie), paired two kinds at a time, the closest
+/// pairs first (fewest kg left by the two alone, summed).
+fn closest_pairs(trials: &[Trial]) -> Vec<Vec<Change>> {
+    let mut best: Vec<&Trial> = Vec::new();
+    for t in trials
+        .iter()
+        .filter(|t| t.refused.is_none() && t.changes.len() == 1)
+    {
+        let kind = t.changes[0].kind;
+        match best.iter_mut().find(|b| b.changes[0].kind == kind) {
+            Some(b) if t.kg_not_passing < b.kg_not_passing => *b = t,
+            Some(_) => {}
+            None => best.push(t),
+        }
+    }
+    let mut pairs: Vec<(f64, Vec<Change>)> = Vec::new();
+    for (i, a) in best.iter().enumerate() {
+        for b in &best[i + 1..] {
+            pairs.push((
+                a.kg_not_passing + b.kg_not_passing,
+                vec![a.changes[0], b.changes[0]],
+            ));
+        }
+    }
+    // Stable: equal sums keep the data's order.
+    pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+    pairs.into_iter().map(|(_, p)| p).collect()
+}
+
+/// The words of `changes`: "add a 5 kN primary motor and primary burn time × 0.9".
+pub fn words(changes: &[Change]) -> String {
+    changes
+        .iter()
+        .map(Change::words)
+        .collect::<Vec<_>>()
+        .join(" and ")
+}
+
+/// The data set and tables of `changes` made in turn, or why the catalogue refuses them.
 fn changed(
-    change: Change,
+    changes: &[Change],
     files: &DataFiles,
     data: &Dataset,
     min_mass_kg: f64,
 ) -> Result<(DataFiles, Dataset, Tables), String> {
-    let files = change.apply(files, data)?;
+    let mut files = files.clone();
+    for change in changes {
+        files = change.apply(&files, data)?;
+    }
     let data = Dataset::from_files(&files).map_err(|e| e.to_string())?;
     let tables = solve(&data.catalogue, min_mass_kg).map_err(|e| e.to_string())?;
     Ok((files, data, tables))
 }
 
 #[allow(clippy::too_many_arguments)]
-fn try_change(
-    change: Change,
+fn try_changes(
+    changes: &[Change],
     files: &DataFiles,
     data: &Dataset,
     min_mass_kg: f64,
@@ -321,15 +382,15 @@ fn try_change(
     held: &Held,
 ) -> Trial {
     let mut trial = Trial {
-        change,
-        words: change.words(),
+        changes: changes.to_vec(),
+        words: words(changes),
         refused: None,
         rows: 0,
         passed: 0,
         kg_not_passing: ranges.iter().map(|(a, b)| b - a).sum(),
         cases: 0,
     };
-    let (_, data, tables) = match changed(change, files, data, min_mass_kg) {
+    let (_, data, tables) = match changed(changes, files, data, min_mass_kg) {
         Ok(c) => c,
         Err(why) => {
             trial.refused = Some(why);
@@ -360,7 +421,7 @@ fn try_change(
 /// # Errors
 /// Why the catalogue refuses the change (not for a change [`suggest`] returned).
 pub fn suggested_chart(
-    change: Change,
+    changes: &[Change],
     files: &DataFiles,
     data: &Dataset,
     tables: &Tables,
@@ -368,14 +429,14 @@ pub fn suggested_chart(
     budget: Budget,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Suggested, String> {
-    let (files, data, tables) = changed(change, files, data, tables.min_mass_kg)?;
+    let (files, data, tables) = changed(changes, files, data, tables.min_mass_kg)?;
     let plan = Plan {
         seed: suggestion_seed(plan.seed),
         ..plan.clone()
     };
     let designed = crate::design::run::design(&data, &tables, &plan, budget, progress);
     Ok(Suggested {
-        change,
+        changes: changes.to_vec(),
         files,
         data,
         tables,
@@ -458,6 +519,44 @@ mod tests {
             .dist(crate::sampling::Var::SustainerBurnTime)
             .mean();
         assert!((tsn - 1.43).abs() < 1e-12, "{tsn}");
+    }
+
+    fn trial(kind: ChangeKind, value: f64, kg: f64, refused: bool) -> Trial {
+        let changes = vec![Change { kind, value }];
+        Trial {
+            words: words(&changes),
+            changes,
+            refused: refused.then(|| "no".to_string()),
+            rows: 2,
+            passed: 1,
+            kg_not_passing: kg,
+            cases: 0,
+        }
+    }
+
+    #[test]
+    fn pairs_join_the_closest_change_of_each_kind_closest_first() {
+        use ChangeKind::*;
+        let trials = [
+            trial(AddPrimaryMotor, 5.0, 40.0, false),
+            trial(AddPrimaryMotor, 10.0, 0.0, true),
+            trial(AddPrimaryMotor, 15.0, 30.0, false),
+            trial(PrimaryBurnTime, 0.95, 50.0, false),
+            trial(PrimaryBurnTime, 1.05, 50.0, false),
+            trial(SustainerBurnTime, 1.1, 10.0, false),
+        ];
+        let pairs = closest_pairs(&trials);
+        let values: Vec<Vec<f64>> = pairs
+            .iter()
+            .map(|p| p.iter().map(|c| c.value).collect())
+            .collect();
+        // Closest per kind: 15 kN (30 kg; the refused 10 kN never), 0.95 (the earlier
+        // of two at 50 kg), 1.1 (10 kg). Pairs by the kg the two leave alone, summed.
+        assert_eq!(values, [vec![15.0, 1.1], vec![0.95, 1.1], vec![15.0, 0.95]]);
+        assert_eq!(
+            words(&pairs[0]),
+            "add a 15 kN primary motor and sustainer burn time × 1.1"
+        );
     }
 
     #[test]
