@@ -1,15 +1,44 @@
-//! Atomic file writes for every output file (the chart's files, study figures): the
-//! bytes go to a fresh temporary file beside the target, are synced, and the
-//! temporary is then renamed over the target. An interrupted run leaves the previous
-//! file whole, never a partial one.
+//! Atomic writes of every output file.
 //!
-//! The temporary is created by `tempfile` in the target's own directory (so the rename
-//! stays on one file system and is atomic) under a new random name that it refuses to
-//! share with any existing file: a user's `fig.part` or `.rigging-chart.pdf.tmp` is
-//! never overwritten, and a failed write removes the temporary.
+//! * One file ([`write_atomic`], the study figures): the bytes go to a fresh temporary
+//!   beside the target, are synced, and the temporary is renamed over the target. An
+//!   interrupted run leaves the previous file whole, never a partial one.
+//! * A set of files ([`publish_set`], the chart): every file is written and synced in a
+//!   fresh staging directory inside the output directory, then renamed into place, and
+//!   the set's manifest ([`MANIFEST`], each file's name and SHA-256) is renamed in
+//!   last. The manifest is the commit point: until it is replaced it names the old set,
+//!   whose files stay either in place or (once replaced) as saved copies in the staging
+//!   directory; after it, the new set is in place. A reader that follows the manifest
+//!   ([`read_set`], [`vouch`]) finds the complete old set or the complete new one,
+//!   never a mix. A failure before the commit puts every replaced or removed file back.
+//!
+//! Temporaries and staging directories carry this tool's name (`.NAME.retrorig-XXXXXX.tmp`,
+//! `.retrorig-staging-XXXXXX`, random suffixes created fresh, never shared with an
+//! existing file): a user's `fig.part` or `.rigging-chart.pdf.tmp` is never touched.
+//! A writer holds an exclusive lock on the directory (`flock` on Unix) while it writes,
+//! so the next writer knows that any such temporary it finds was left by a killed run
+//! and removes it.
 
+use std::collections::BTreeSet;
+use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+/// The manifest of a file set, written last into its directory.
+pub const MANIFEST: &str = "chart-set.json";
+
+/// Prefix of a staging directory's name.
+const STAGING_PREFIX: &str = ".retrorig-staging-";
+/// What a temporary's name carries between the target's name and the random part.
+const TEMP_TAG: &str = ".retrorig-";
+const TEMP_SUFFIX: &str = ".tmp";
+/// Length of the random part of a temporary's or staging directory's name.
+const RAND_LEN: usize = 6;
+/// Inside a staging directory: the saved copies of the files a publish replaces.
+const PREVIOUS: &str = "previous";
 
 /// A file that could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -21,10 +50,92 @@ pub struct WriteError {
     pub source: std::io::Error,
 }
 
+fn fail(path: &Path) -> impl FnOnce(std::io::Error) -> WriteError {
+    let path = path.to_path_buf();
+    move |source| WriteError { path, source }
+}
+
+fn dir_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
+/// An exclusive lock on a directory, held by the writer until dropped (and released
+/// by the kernel when the process dies).
+struct DirLock {
+    #[cfg(unix)]
+    _file: File,
+}
+
+fn lock_dir(dir: &Path) -> std::io::Result<DirLock> {
+    #[cfg(unix)]
+    {
+        let file = File::open(dir)?;
+        file.lock()?;
+        Ok(DirLock { _file: file })
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = dir;
+        Ok(DirLock {})
+    }
+}
+
+fn is_random(s: &str) -> bool {
+    s.len() == RAND_LEN && s.bytes().all(|b| b.is_ascii_alphanumeric())
+}
+
+/// Whether `name` is one of this tool's temporaries (`.NAME.retrorig-XXXXXX.tmp`).
+fn is_our_temporary(name: &str) -> bool {
+    name.strip_prefix('.')
+        .and_then(|n| n.strip_suffix(TEMP_SUFFIX))
+        .and_then(|n| n.rsplit_once(TEMP_TAG))
+        .is_some_and(|(target, random)| !target.is_empty() && is_random(random))
+}
+
+/// Whether `name` is one of this tool's staging directories.
+fn is_our_staging(name: &str) -> bool {
+    name.strip_prefix(STAGING_PREFIX).is_some_and(is_random)
+}
+
+/// Remove the temporaries and staging directories killed runs left in `dir`. Call
+/// with the directory's lock held: no live writer then owns any of them. Best effort:
+/// what cannot be removed now is tried again by the next run.
+fn clean_stale(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let Ok(kind) = e.file_type() else { continue };
+        if kind.is_file() && is_our_temporary(name) {
+            let _ = std::fs::remove_file(e.path());
+        } else if kind.is_dir() && is_our_staging(name) {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
+}
+
+fn sync_dir(dir: &Path) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        File::open(dir)?.sync_all()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = dir;
+        Ok(())
+    }
+}
+
 /// Write `bytes` to `path` atomically; the directory must exist.
 ///
 /// The file gets the permissions of a newly created file (read-write for everyone
-/// the umask allows), not the owner-only ones of a temporary.
+/// the umask allows), not the owner-only ones of a temporary. Temporaries that killed
+/// runs left beside it are removed.
 ///
 /// # Errors
 /// [`WriteError`] naming `path` (or the temporary) when the temporary cannot be
@@ -39,23 +150,24 @@ pub struct WriteError {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
-    let fail = |path: &Path| {
-        let path = path.to_path_buf();
-        move |source| WriteError { path, source }
-    };
+    let dir = dir_of(path);
+    let _lock = lock_dir(dir).map_err(fail(dir))?;
+    clean_stale(dir);
+    write_atomic_locked(path, bytes)
+}
+
+/// [`write_atomic`] with the directory's lock already held.
+fn write_atomic_locked(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     let name = path.file_name().ok_or_else(|| {
         fail(path)(std::io::Error::new(
             std::io::ErrorKind::InvalidInput,
             "not a file name",
         ))
     })?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
+    let dir = dir_of(path);
     let mut prefix = std::ffi::OsString::from(".");
     prefix.push(name);
-    prefix.push(".");
+    prefix.push(TEMP_TAG);
     let mut tmp = temp_builder(&prefix)
         .tempfile_in(dir)
         .map_err(fail(&dir.join(&prefix)))?;
@@ -69,13 +181,451 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
 
 fn temp_builder(prefix: &std::ffi::OsStr) -> tempfile::Builder<'_, 'static> {
     let mut b = tempfile::Builder::new();
-    b.prefix(prefix).suffix(".tmp");
+    b.prefix(prefix).suffix(TEMP_SUFFIX).rand_bytes(RAND_LEN);
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;
         b.permissions(std::fs::Permissions::from_mode(0o666));
     }
     b
+}
+
+/// The manifest of a published set: each file's name and SHA-256, in the order
+/// written. A manifest with no files vouches for nothing (a set is being replaced
+/// where none was vouched for before).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// Always `"retrorig file set"`.
+    pub format: String,
+    /// The files of the set.
+    pub files: Vec<ManifestEntry>,
+}
+
+/// One file of a [`Manifest`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ManifestEntry {
+    /// File name inside the set's directory.
+    pub name: String,
+    /// SHA-256 of its bytes, lower-case hex.
+    pub sha256: String,
+}
+
+const MANIFEST_FORMAT: &str = "retrorig file set";
+
+fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+impl Manifest {
+    fn of(files: &[(&str, &[u8])]) -> Manifest {
+        Manifest {
+            format: MANIFEST_FORMAT.to_string(),
+            files: files
+                .iter()
+                .map(|(name, bytes)| ManifestEntry {
+                    name: (*name).to_string(),
+                    sha256: sha256_hex(bytes),
+                })
+                .collect(),
+        }
+    }
+
+    fn bytes(&self) -> Vec<u8> {
+        let mut b = serde_json::to_vec_pretty(self).unwrap_or_default();
+        b.push(b'\n');
+        b
+    }
+
+    /// The entry naming `name`.
+    pub fn entry(&self, name: &str) -> Option<&ManifestEntry> {
+        self.files.iter().find(|e| e.name == name)
+    }
+}
+
+/// A set's manifest or file that a reader cannot trust.
+#[derive(Debug, thiserror::Error)]
+pub enum SetError {
+    /// The manifest or a file could not be read.
+    #[error("could not read {}: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    /// The manifest is not one this tool wrote.
+    #[error("{} is not a file-set manifest: {message}", path.display())]
+    BadManifest { path: PathBuf, message: String },
+    /// The file is not the one the manifest names.
+    #[error("{} is not the file {} names (a run replacing the chart was interrupted or is under way): make the chart again", path.display(), manifest.display())]
+    NotVouched { path: PathBuf, manifest: PathBuf },
+}
+
+/// The manifest in `dir`, or `None` when there is none.
+///
+/// # Errors
+/// [`SetError`] when it exists but cannot be read or is not a manifest.
+pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, SetError> {
+    let path = dir.join(MANIFEST);
+    let text = match std::fs::read(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(source) => return Err(SetError::Read { path, source }),
+    };
+    let m: Manifest = serde_json::from_slice(&text).map_err(|e| SetError::BadManifest {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
+    if m.format != MANIFEST_FORMAT {
+        return Err(SetError::BadManifest {
+            path,
+            message: format!("format is {:?}", m.format),
+        });
+    }
+    Ok(Some(m))
+}
+
+/// Check that `bytes`, read from `path`, are the file the manifest beside it names.
+/// A directory with no manifest (a chart written before manifests) vouches for any file.
+///
+/// # Errors
+/// [`SetError::NotVouched`] when a manifest exists and does not name these bytes;
+/// [`SetError`] when the manifest cannot be read.
+pub fn vouch(path: &Path, bytes: &[u8]) -> Result<(), SetError> {
+    let dir = dir_of(path);
+    let Some(m) = read_manifest(dir)? else {
+        return Ok(());
+    };
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    let sha = sha256_hex(bytes);
+    match m.entry(name) {
+        Some(e) if e.sha256 == sha => Ok(()),
+        _ => Err(SetError::NotVouched {
+            path: path.to_path_buf(),
+            manifest: dir.join(MANIFEST),
+        }),
+    }
+}
+
+/// Read the set the manifest in `dir` names, every file checked against it: the
+/// file in place, or, while a run replacing the set is under way or was killed
+/// before its commit, the saved copy in its staging directory. `None` when the
+/// directory has no manifest or one that vouches for no file.
+///
+/// # Errors
+/// [`SetError`] when the manifest cannot be read or a named file is found nowhere
+/// with the bytes it names.
+pub fn read_set(dir: &Path) -> Result<Option<Vec<(String, Vec<u8>)>>, SetError> {
+    let Some(m) = read_manifest(dir)? else {
+        return Ok(None);
+    };
+    if m.files.is_empty() {
+        return Ok(None);
+    }
+    let saved = saved_copies(dir);
+    m.files
+        .iter()
+        .map(|e| {
+            let candidates = std::iter::once(dir.join(&e.name))
+                .chain(saved.iter().map(|s| s.join(&e.name)))
+                .filter(|_| is_plain_name(&e.name));
+            for p in candidates {
+                if let Ok(b) = std::fs::read(&p) {
+                    if sha256_hex(&b) == e.sha256 {
+                        return Ok((e.name.clone(), b));
+                    }
+                }
+            }
+            Err(SetError::NotVouched {
+                path: dir.join(&e.name),
+                manifest: dir.join(MANIFEST),
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map(Some)
+}
+
+/// The directories of saved copies in `dir`'s staging directories.
+fn saved_copies(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut v: Vec<PathBuf> = entries
+        .flatten()
+        .filter(|e| e.file_name().to_str().is_some_and(is_our_staging))
+        .map(|e| e.path().join(PREVIOUS))
+        .collect();
+    v.sort();
+    v
+}
+
+/// Undo what a run killed before its commit did: put back, from its saved copies,
+/// every file of the set the manifest names that is no longer in place. Call with the
+/// directory's lock held, before [`clean_stale`] removes the copies.
+fn recover(dir: &Path) {
+    let Ok(Some(m)) = read_manifest(dir) else {
+        return;
+    };
+    let saved = saved_copies(dir);
+    for e in m.files.iter().filter(|e| is_plain_name(&e.name)) {
+        let target = dir.join(&e.name);
+        let holds = |p: &Path| std::fs::read(p).is_ok_and(|b| sha256_hex(&b) == e.sha256);
+        if holds(&target) {
+            continue;
+        }
+        if let Some(copy) = saved.iter().map(|s| s.join(&e.name)).find(|p| holds(p)) {
+            let _ = std::fs::rename(copy, &target);
+        }
+    }
+    let _ = sync_dir(dir);
+}
+
+/// A step of [`publish_set_with`], passed to its hook just before the step is taken.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage<'a> {
+    /// Write and sync this file in the staging directory.
+    Stage(&'a str),
+    /// Sync the staging directory. Nothing in the target directory has changed yet.
+    Sync,
+    /// Save a copy of this file of the old set in the staging directory.
+    Save(&'a str),
+    /// No manifest vouched for the old files: write one that vouches for nothing.
+    Withdraw,
+    /// Rename this new file into place.
+    Replace(&'a str),
+    /// Remove this file of the old set that the new set does not have.
+    Remove(&'a str),
+    /// Rename the new manifest into place: the commit.
+    Publish,
+    /// Remove the staging directory (a failure here leaves it for the next run).
+    Clean,
+}
+
+impl std::fmt::Display for Stage<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Stage::Stage(n) => write!(f, "stage:{n}"),
+            Stage::Sync => f.write_str("sync"),
+            Stage::Save(n) => write!(f, "save:{n}"),
+            Stage::Withdraw => f.write_str("withdraw"),
+            Stage::Replace(n) => write!(f, "replace:{n}"),
+            Stage::Remove(n) => write!(f, "remove:{n}"),
+            Stage::Publish => f.write_str("publish"),
+            Stage::Clean => f.write_str("clean"),
+        }
+    }
+}
+
+/// [`publish_set_with`] with no hook.
+///
+/// # Errors
+/// As [`publish_set_with`].
+pub fn publish_set(
+    dir: &Path,
+    files: &[(&str, &[u8])],
+    known: &[&str],
+) -> Result<Vec<PathBuf>, WriteError> {
+    publish_set_with(dir, files, known, &mut |_| Ok(()))
+}
+
+/// Replace the set of files in `dir` (created if missing) with `files` as a whole,
+/// and write its [`MANIFEST`] last; the paths written, in order.
+///
+/// Files of the old set that the new one lacks are removed with it: the names the
+/// old manifest lists and the names in `known` (every file the tool can write
+/// there), never any other file. `hook` is called before each [`Stage`]; an error it
+/// returns fails that step as the operating system's would (tests inject faults
+/// through it).
+///
+/// # Errors
+/// [`WriteError`] naming the file or directory that could not be written, or the
+/// name that a directory or other non-file holds. Every file is then as before the
+/// call, and no temporary is left.
+pub fn publish_set_with(
+    dir: &Path,
+    files: &[(&str, &[u8])],
+    known: &[&str],
+    hook: &mut dyn FnMut(Stage<'_>) -> std::io::Result<()>,
+) -> Result<Vec<PathBuf>, WriteError> {
+    std::fs::create_dir_all(dir).map_err(fail(dir))?;
+    let _lock = lock_dir(dir).map_err(fail(dir))?;
+    recover(dir);
+    clean_stale(dir);
+    // A manifest that cannot be read is replaced; its names are then unknown.
+    let old = read_manifest(dir).ok().flatten();
+    let new_names: BTreeSet<&str> = files.iter().map(|(n, _)| *n).collect();
+    let mut stale: Vec<&str> = known
+        .iter()
+        .copied()
+        .chain(
+            old.iter()
+                .flat_map(|m| m.files.iter().map(|e| e.name.as_str())),
+        )
+        .filter(|n| !new_names.contains(n) && *n != MANIFEST && is_plain_name(n))
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    stale.retain(|n| dir.join(n).symlink_metadata().is_ok());
+    for n in new_names.iter().chain(&stale).chain(&[MANIFEST]) {
+        in_the_way(&dir.join(n))?;
+    }
+    let staging = tempfile::Builder::new()
+        .prefix(STAGING_PREFIX)
+        .rand_bytes(RAND_LEN)
+        .tempdir_in(dir)
+        .map_err(fail(&dir.join(STAGING_PREFIX)))?
+        .keep();
+    let staged = stage(&staging, files, hook);
+    let result = staged.and_then(|()| swap(dir, &staging, files, &stale, old.is_none(), hook));
+    match result {
+        Ok(()) => {
+            if hook(Stage::Clean).is_ok() {
+                let _ = std::fs::remove_dir_all(&staging);
+            }
+            Ok(files.iter().map(|(n, _)| dir.join(n)).collect())
+        }
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&staging);
+            Err(e)
+        }
+    }
+}
+
+/// A name directly inside the directory (the old manifest's names are not trusted
+/// to be).
+fn is_plain_name(n: &str) -> bool {
+    !n.is_empty() && n != "." && n != ".." && !n.contains(['/', '\\'])
+}
+
+/// An error when `path` holds something a file cannot be renamed over.
+fn in_the_way(path: &Path) -> Result<(), WriteError> {
+    match path.symlink_metadata() {
+        Ok(m) if m.is_dir() => Err(fail(path)(std::io::Error::new(
+            std::io::ErrorKind::IsADirectory,
+            "a directory is in the way",
+        ))),
+        Ok(m) if !m.is_file() && !m.file_type().is_symlink() => {
+            Err(fail(path)(std::io::Error::other("not a regular file")))
+        }
+        _ => Ok(()),
+    }
+}
+
+fn stage(
+    staging: &Path,
+    files: &[(&str, &[u8])],
+    hook: &mut dyn FnMut(Stage<'_>) -> std::io::Result<()>,
+) -> Result<(), WriteError> {
+    for (name, bytes) in files {
+        let path = staging.join(name);
+        hook(Stage::Stage(name))
+            .and_then(|()| {
+                let mut f = File::create_new(&path)?;
+                f.write_all(bytes)?;
+                f.sync_all()
+            })
+            .map_err(fail(&dir_of(staging).join(name)))?;
+    }
+    let manifest = Manifest::of(files).bytes();
+    hook(Stage::Sync)
+        .and_then(|()| {
+            let mut f = File::create_new(staging.join(MANIFEST))?;
+            f.write_all(&manifest)?;
+            f.sync_all()?;
+            sync_dir(staging)
+        })
+        .map_err(fail(staging))
+}
+
+/// What the swap changed so far, to be undone on failure.
+#[derive(Default)]
+struct Undo {
+    /// Names now holding a new file or removed, and whether a saved copy exists.
+    touched: Vec<(String, bool)>,
+    withdrawn: bool,
+}
+
+fn swap(
+    dir: &Path,
+    staging: &Path,
+    files: &[(&str, &[u8])],
+    stale: &[&str],
+    unvouched: bool,
+    hook: &mut dyn FnMut(Stage<'_>) -> std::io::Result<()>,
+) -> Result<(), WriteError> {
+    let saved = staging.join(PREVIOUS);
+    let mut undo = Undo::default();
+    let result = (|| {
+        std::fs::create_dir(&saved).map_err(fail(&saved))?;
+        let mut had = BTreeSet::new();
+        for n in files.iter().map(|(n, _)| *n).chain(stale.iter().copied()) {
+            let target = dir.join(n);
+            if target.symlink_metadata().is_err() {
+                continue;
+            }
+            hook(Stage::Save(n))
+                .and_then(|()| save_copy(&target, &saved.join(n)))
+                .map_err(fail(&target))?;
+            had.insert(n);
+        }
+        sync_dir(&saved).map_err(fail(&saved))?;
+        if unvouched {
+            let path = dir.join(MANIFEST);
+            hook(Stage::Withdraw).map_err(fail(&path))?;
+            let none = Manifest::of(&[]).bytes();
+            write_atomic_locked(&path, &none)?;
+            undo.withdrawn = true;
+        }
+        for (n, _) in files {
+            let target = dir.join(n);
+            hook(Stage::Replace(n))
+                .and_then(|()| std::fs::rename(staging.join(n), &target))
+                .map_err(fail(&target))?;
+            undo.touched.push(((*n).to_string(), had.contains(n)));
+        }
+        for n in stale {
+            let target = dir.join(n);
+            hook(Stage::Remove(n))
+                .and_then(|()| std::fs::remove_file(&target))
+                .map_err(fail(&target))?;
+            undo.touched.push(((*n).to_string(), true));
+        }
+        sync_dir(dir).map_err(fail(dir))?;
+        let manifest = dir.join(MANIFEST);
+        hook(Stage::Publish)
+            .and_then(|()| std::fs::rename(staging.join(MANIFEST), &manifest))
+            .map_err(fail(&manifest))?;
+        // Committed: the new set is in place whether or not this sync succeeds.
+        let _ = sync_dir(dir);
+        Ok(())
+    })();
+    if result.is_err() {
+        // Put the old set back: its saved copies over the new files, and no file
+        // where there was none.
+        for (n, had) in undo.touched.iter().rev() {
+            let target = dir.join(n);
+            let _ = if *had {
+                std::fs::rename(saved.join(n), &target)
+            } else {
+                std::fs::remove_file(&target)
+            };
+        }
+        if undo.withdrawn {
+            let _ = std::fs::remove_file(dir.join(MANIFEST));
+        }
+        let _ = sync_dir(dir);
+    }
+    result
+}
+
+/// A copy of `from` at `to`: a hard link where the file system allows, else the bytes.
+fn save_copy(from: &Path, to: &Path) -> std::io::Result<()> {
+    if std::fs::hard_link(from, to).is_ok() {
+        return Ok(());
+    }
+    std::fs::copy(from, to)?;
+    File::open(to)?.sync_all()
 }
 
 #[cfg(test)]
