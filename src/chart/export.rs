@@ -1,13 +1,13 @@
 //! The chart's files, one exporter each behind one small trait, rendered first and
-//! then written atomically ([`write_atomic`]: an interrupted run leaves the previous
-//! chart whole and no partial file). Every exporter reads the one chart model,
+//! then published as one set ([`publish_set`](crate::atomic::publish_set): the set is
+//! replaced as a whole or not at all, its manifest `chart-set.json` written last). Every exporter reads the one chart model,
 //! [`Chart`], and nothing else.
 
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::atomic::{write_atomic, WriteError};
+use crate::atomic::{publish_set_with, Stage, WriteError};
 
 use crate::chart::layout::Layout;
 use crate::chart::model::{Chart, Provenance};
@@ -242,8 +242,20 @@ struct ChangeRecord<'a> {
     detail: &'a str,
 }
 
-/// Render every exporter first, then write them all: a rendering failure writes
-/// nothing.
+/// Every file the chart writers can put in an output directory (with `--compare`,
+/// and `design`'s design.json): a run removes those of an earlier run that it does
+/// not write itself, so the directory holds one chart's set and nothing stale.
+pub const KNOWN_FILES: [&str; 5] = [
+    "rigging-chart.pdf",
+    "rigging-chart.csv",
+    "validation.json",
+    "changes.csv",
+    "design.json",
+];
+
+/// Render every exporter first, then replace the chart's set in `dir` as a whole
+/// ([`publish_set`](crate::atomic::publish_set)): a rendering failure writes nothing, a write failure leaves the
+/// previous set as it was.
 ///
 /// # Errors
 /// The first render or write failure.
@@ -252,20 +264,24 @@ pub fn export_all(
     chart: &Chart,
     exporters: &[&dyn Exporter],
 ) -> Result<Vec<PathBuf>, ExportError> {
+    export_all_with(dir, chart, exporters, &mut |_| Ok(()))
+}
+
+/// [`export_all`] with a hook called before each step of the write
+/// ([`publish_set_with`]; tests inject faults through it).
+///
+/// # Errors
+/// The first render or write failure, or the hook's.
+pub fn export_all_with(
+    dir: &Path,
+    chart: &Chart,
+    exporters: &[&dyn Exporter],
+    hook: &mut dyn FnMut(Stage<'_>) -> std::io::Result<()>,
+) -> Result<Vec<PathBuf>, ExportError> {
     let rendered: Vec<(&'static str, Vec<u8>)> = exporters
         .iter()
         .map(|x| x.render(chart).map(|b| (x.file_name(), b)))
         .collect::<Result<_, _>>()?;
-    std::fs::create_dir_all(dir).map_err(|source| ExportError::Io {
-        path: dir.to_path_buf(),
-        source,
-    })?;
-    rendered
-        .into_iter()
-        .map(|(name, bytes)| {
-            let path = dir.join(name);
-            write_atomic(&path, &bytes)?;
-            Ok(path)
-        })
-        .collect()
+    let files: Vec<(&str, &[u8])> = rendered.iter().map(|(n, b)| (*n, b.as_slice())).collect();
+    Ok(publish_set_with(dir, &files, &KNOWN_FILES, hook)?)
 }

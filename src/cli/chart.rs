@@ -9,10 +9,11 @@ use std::time::Instant;
 use clap::Args;
 
 use super::{case_count, ChartSource, Failure, McArgs};
+use retrorig::atomic::Stage;
 use retrorig::chart::build::provenance;
 use retrorig::chart::compare::compare;
 use retrorig::chart::export::{
-    export_all, ChangesCsv, CsvChart, Exporter, JsonValidation, PdfChart,
+    export_all_with, ChangesCsv, CsvChart, Exporter, JsonValidation, PdfChart,
 };
 use retrorig::chart::layout::Layout;
 use retrorig::chart::model::{Chart, Summary};
@@ -174,8 +175,9 @@ pub(crate) fn strict_gate(strict: bool, failed: usize, undecided: usize) -> Resu
 }
 
 /// Render the chart files (PDF, CSV, validation.json, the change list when there is
-/// one, and `extra`) and write them into `out`; the files written and the rows by
-/// verdict.
+/// one, and `extra`) and replace the set in `out` with them as a whole (manifest
+/// `chart-set.json` last; files of an earlier set this one lacks removed); the files
+/// written and the rows by verdict.
 pub(crate) fn write_chart(
     out: &std::path::Path,
     chart: &Chart,
@@ -188,8 +190,34 @@ pub(crate) fn write_chart(
         exporters.push(&ChangesCsv);
     }
     exporters.extend_from_slice(extra);
-    let written = export_all(out, chart, &exporters).map_err(|e| Failure::usage(e.to_string()))?;
+    let fault = std::env::var(FAULT_VAR).ok();
+    let mut hook = |stage: Stage<'_>| fault_at(fault.as_deref(), stage);
+    let written = export_all_with(out, chart, &exporters, &mut hook)
+        .map_err(|e| Failure::usage(e.to_string()))?;
     Ok((written, chart.summary()))
+}
+
+/// Fault injection for the tests of an interrupted write: `kill@STAGE` aborts the
+/// process just before that step (as SIGKILL would: no clean-up), `enospc@STAGE` fails
+/// the step with "no space left on device". STAGE as [`Stage`] prints it
+/// (`stage:validation.json`, `sync`, `replace:rigging-chart.csv`, `publish`, …).
+const FAULT_VAR: &str = "RETRORIG_FAULT";
+
+fn fault_at(fault: Option<&str>, stage: Stage<'_>) -> std::io::Result<()> {
+    let Some((action, at)) = fault.and_then(|f| f.split_once('@')) else {
+        return Ok(());
+    };
+    if at != stage.to_string() {
+        return Ok(());
+    }
+    match action {
+        "kill" => std::process::abort(),
+        "enospc" => Err(std::io::Error::new(
+            std::io::ErrorKind::StorageFull,
+            "No space left on device (injected)",
+        )),
+        _ => Ok(()),
+    }
 }
 
 fn print_summary(chart: &Chart, written: &[PathBuf]) {
