@@ -76,6 +76,8 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
     let shown = path.display().to_string();
     let body = std::fs::read_to_string(path)
         .map_err(|e| Failure::usage(format!("--chart {shown}: could not read: {e}")))?;
+    retrorig::atomic::vouch(path, body.as_bytes())
+        .map_err(|e| Failure::usage(format!("--chart {e}")))?;
     let held =
         HeldChart::parse(&body, &shown).map_err(|e| Failure::usage(format!("--chart {e}")))?;
     let data = a.source.data.load()?;
