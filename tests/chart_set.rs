@@ -1,0 +1,481 @@
+//! The chart is replaced as a whole or not at all (src/atomic.rs `publish_set`): a
+//! write interrupted or failing at any step leaves a reader the complete old set or
+//! the complete new one, never a mix; the next run leaves no temporary behind; files
+//! of an earlier set that a run does not write go with it, and no other file does.
+
+use std::collections::BTreeMap;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+use retrorig::atomic::{publish_set, publish_set_with, read_set, vouch, Stage, MANIFEST};
+use retrorig::chart::export::KNOWN_FILES;
+
+type Set = BTreeMap<String, Vec<u8>>;
+
+fn set(files: &[(&str, &str)]) -> Set {
+    files
+        .iter()
+        .map(|(n, b)| ((*n).to_string(), b.as_bytes().to_vec()))
+        .collect()
+}
+
+fn as_files(s: &Set) -> Vec<(&str, &[u8])> {
+    s.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect()
+}
+
+fn old_set() -> Set {
+    set(&[
+        ("rigging-chart.pdf", "old pdf"),
+        ("rigging-chart.csv", "old csv"),
+        ("validation.json", "old json"),
+        ("changes.csv", "old changes"),
+    ])
+}
+
+fn new_set() -> Set {
+    set(&[
+        ("rigging-chart.pdf", "new pdf"),
+        ("rigging-chart.csv", "new csv"),
+        ("validation.json", "new json"),
+    ])
+}
+
+fn names(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .expect("read dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// The names a complete set leaves in its directory: its files and the manifest.
+fn names_of(s: &Set) -> Vec<String> {
+    let mut v: Vec<String> = s.keys().cloned().chain([MANIFEST.to_string()]).collect();
+    v.sort();
+    v
+}
+
+fn strays(dir: &Path) -> Vec<String> {
+    names(dir)
+        .into_iter()
+        .filter(|n| n.contains("retrorig-") || n.ends_with(".tmp"))
+        .collect()
+}
+
+/// What a reader following the manifest finds.
+fn read(dir: &Path) -> Option<Set> {
+    read_set(dir)
+        .expect("the manifest's set is found whole")
+        .map(|v| v.into_iter().collect())
+}
+
+/// The stages of one publish of `new` over `old`.
+fn stages(old: Option<&Set>, new: &Set) -> Vec<String> {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    seed(tmp.path(), old);
+    let mut seen = Vec::new();
+    publish_set_with(tmp.path(), &as_files(new), &KNOWN_FILES, &mut |s| {
+        seen.push(s.to_string());
+        Ok(())
+    })
+    .expect("publish");
+    seen
+}
+
+/// `old` in `dir`: published with its manifest, or `None` for an empty directory.
+fn seed(dir: &Path, old: Option<&Set>) {
+    if let Some(old) = old {
+        publish_set(dir, &as_files(old), &KNOWN_FILES).expect("old set");
+    }
+}
+
+/// Every file in place that the manifest vouches for belongs to `expected`.
+fn vouched_files_belong_to(dir: &Path, expected: &Set) {
+    for n in names(dir).iter().filter(|n| n.as_str() != MANIFEST) {
+        let path = dir.join(n);
+        let Ok(bytes) = std::fs::read(&path) else {
+            continue;
+        };
+        if vouch(&path, &bytes).is_ok() {
+            assert_eq!(
+                expected.get(n),
+                Some(&bytes),
+                "{n} is vouched for but not of the set read"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_run_killed_at_any_step_leaves_the_old_set_or_the_new_one_and_the_next_run_no_stray() {
+    let (old, new) = (old_set(), new_set());
+    let all = stages(Some(&old), &new);
+    assert!(all.len() > 8, "{all:?}");
+    for at in &all {
+        let tmp = tempfile::tempdir().expect("temp dir");
+        let dir = tmp.path();
+        seed(dir, Some(&old));
+        // A panic skips every clean-up the writer would do, as SIGKILL does.
+        let r = catch_unwind(AssertUnwindSafe(|| {
+            publish_set_with(dir, &as_files(&new), &KNOWN_FILES, &mut |s| {
+                if s.to_string() == *at {
+                    panic!("killed before {s}");
+                }
+                Ok(())
+            })
+        }));
+        assert!(r.is_err(), "{at}: not interrupted");
+        let found = read(dir).unwrap_or_else(|| panic!("{at}: no set found"));
+        assert!(found == old || found == new, "{at}: a mix: {found:?}");
+        vouched_files_belong_to(dir, &found);
+        // The next run replaces it and leaves nothing else.
+        publish_set(dir, &as_files(&new), &KNOWN_FILES).expect("next run");
+        assert_eq!(read(dir), Some(new.clone()), "{at}");
+        assert_eq!(names(dir), names_of(&new), "{at}: strays");
+    }
+}
+
+#[test]
+fn a_run_killed_over_an_unvouched_chart_leaves_it_untouched_or_vouches_for_nothing() {
+    // A chart written before manifests existed: files, no chart-set.json.
+    let (old, new) = (old_set(), new_set());
+    let plant = |dir: &Path| {
+        for (n, b) in &old {
+            std::fs::write(dir.join(n), b).expect("old file");
+        }
+    };
+    let tmp = tempfile::tempdir().expect("temp dir");
+    plant(tmp.path());
+    let mut all = Vec::new();
+    publish_set_with(tmp.path(), &as_files(&new), &KNOWN_FILES, &mut |s| {
+        all.push(s.to_string());
+        Ok(())
+    })
+    .expect("publish");
+    assert!(all.contains(&"withdraw".to_string()), "{all:?}");
+    for at in &all {
+        let tmp = tempfile::tempdir().expect("temp dir");
+        let dir = tmp.path();
+        plant(dir);
+        let r = catch_unwind(AssertUnwindSafe(|| {
+            publish_set_with(dir, &as_files(&new), &KNOWN_FILES, &mut |s| {
+                if s.to_string() == *at {
+                    panic!("killed before {s}");
+                }
+                Ok(())
+            })
+        }));
+        assert!(r.is_err(), "{at}");
+        if dir.join(MANIFEST).exists() {
+            match read(dir) {
+                Some(found) => assert_eq!(found, new, "{at}"),
+                None => {
+                    for n in old.keys() {
+                        let path = dir.join(n);
+                        // Removed already (changes.csv), or any file in place:
+                        // nothing is vouched for.
+                        let Ok(b) = std::fs::read(&path) else {
+                            continue;
+                        };
+                        assert!(vouch(&path, &b).is_err(), "{at}: {n} vouched for");
+                    }
+                }
+            }
+        } else {
+            for (n, b) in &old {
+                assert_eq!(&std::fs::read(dir.join(n)).expect("old"), b, "{at}: {n}");
+            }
+        }
+        publish_set(dir, &as_files(&new), &KNOWN_FILES).expect("next run");
+        assert_eq!(names(dir), names_of(&new), "{at}: strays");
+    }
+}
+
+#[test]
+fn a_step_failing_with_a_full_disk_leaves_the_old_set_whole_and_no_temporary() {
+    let (old, new) = (old_set(), new_set());
+    for at in stages(Some(&old), &new) {
+        let tmp = tempfile::tempdir().expect("temp dir");
+        let dir = tmp.path();
+        seed(dir, Some(&old));
+        let r = publish_set_with(dir, &as_files(&new), &KNOWN_FILES, &mut |s| {
+            if s.to_string() == at {
+                return Err(std::io::Error::from_raw_os_error(28)); // ENOSPC
+            }
+            Ok(())
+        });
+        if at == "clean" {
+            // After the commit: the new set is in place; its staging directory is left
+            // for the next run to remove.
+            r.expect("committed");
+            assert_eq!(read(dir), Some(new.clone()));
+            publish_set(dir, &as_files(&new), &KNOWN_FILES).expect("next run");
+            assert_eq!(names(dir), names_of(&new));
+            continue;
+        }
+        let e = r.expect_err(&at);
+        assert!(e.path.starts_with(dir), "{at}: {e}");
+        assert!(e.to_string().contains("No space left"), "{at}: {e}");
+        assert_eq!(names(dir), names_of(&old), "{at}");
+        for (n, b) in &old {
+            assert_eq!(&std::fs::read(dir.join(n)).expect("old"), b, "{at}: {n}");
+        }
+        assert_eq!(read(dir), Some(old.clone()), "{at}");
+    }
+}
+
+#[test]
+fn a_directory_in_the_way_leaves_the_old_set_and_names_the_path() {
+    let (old, new) = (old_set(), new_set());
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let dir = tmp.path();
+    seed(dir, Some(&old));
+    std::fs::remove_file(dir.join("validation.json")).expect("rm");
+    std::fs::create_dir(dir.join("validation.json")).expect("mkdir");
+    let e = publish_set(dir, &as_files(&new), &KNOWN_FILES).expect_err("in the way");
+    assert_eq!(e.path, dir.join("validation.json"));
+    for n in ["rigging-chart.pdf", "rigging-chart.csv", "changes.csv"] {
+        assert_eq!(std::fs::read(dir.join(n)).expect("old"), old[n], "{n}");
+    }
+    assert!(strays(dir).is_empty(), "{:?}", strays(dir));
+}
+
+#[test]
+fn files_of_the_earlier_set_go_with_it_and_no_other_file_does() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let dir = tmp.path();
+    // The earlier set: a `design` run's, with design.json and a change list. Beside
+    // it, files of the user's own, some named like temporaries of other tools or of
+    // older versions of this one.
+    let mut old = old_set();
+    old.insert("design.json".into(), b"old design".to_vec());
+    seed(dir, Some(&old));
+    let theirs = [
+        "notes.txt",
+        "fig.part",
+        ".rigging-chart.pdf.tmp-123",
+        ".retrorig-staging-mine",
+    ];
+    for n in theirs {
+        std::fs::write(dir.join(n), "user data").expect("user file");
+    }
+    let new = new_set();
+    publish_set(dir, &as_files(&new), &KNOWN_FILES).expect("publish");
+    let mut expected = names_of(&new);
+    expected.extend(theirs.iter().map(|s| (*s).to_string()));
+    expected.sort();
+    assert_eq!(names(dir), expected);
+    for n in theirs {
+        assert_eq!(
+            std::fs::read(dir.join(n)).expect("kept"),
+            b"user data",
+            "{n}"
+        );
+    }
+}
+
+#[test]
+fn a_temporary_a_killed_figure_write_left_is_removed_and_a_users_part_file_kept() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let dir = tmp.path();
+    std::fs::write(dir.join(".fig.png.retrorig-Ab12Cd.tmp"), "half a png").expect("stray");
+    std::fs::write(dir.join("fig.part"), "user data").expect("user file");
+    retrorig::atomic::write_atomic(&dir.join("fig.png"), b"png").expect("write");
+    assert_eq!(names(dir), ["fig.part", "fig.png"]);
+}
+
+// The command line.
+
+fn retrorig() -> Command {
+    Command::cargo_bin("retrorig").expect("binary built")
+}
+
+/// A copy of the embedded data restricted to 2650–3300 kg.
+fn small_data(dir: &Path) -> PathBuf {
+    let data = dir.join("data");
+    std::fs::create_dir_all(&data).expect("data dir");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+    for f in [
+        "parachutes.csv",
+        "primary-motors.csv",
+        "sustainer-motors.csv",
+        "variables.json",
+    ] {
+        std::fs::copy(root.join(f), data.join(f)).expect("copy");
+    }
+    let text = std::fs::read_to_string(root.join("system.json")).expect("system.json");
+    let mut sys: serde_json::Value = serde_json::from_str(&text).expect("json");
+    sys["min_mass_kg"] = 2650.into();
+    sys["max_mass_kg"] = 3300.into();
+    sys["aggregate_presets"] = serde_json::json!([
+        {"name": "I", "min_mass_kg": 2650, "primary_sigma_g": 0.29, "sustainer_sigma_g": 0.040}
+    ]);
+    std::fs::write(
+        data.join("system.json"),
+        serde_json::to_string_pretty(&sys).expect("json"),
+    )
+    .expect("write");
+    data
+}
+
+fn chart(data: &Path, out: &Path, seed: &str, fault: Option<&str>) -> std::process::Output {
+    let mut cmd = retrorig();
+    cmd.args(["chart", "--quiet", "--cases", "2000", "--seed", seed])
+        .arg("--data")
+        .arg(data)
+        .arg("--out")
+        .arg(out);
+    if let Some(f) = fault {
+        cmd.env("RETRORIG_FAULT", f);
+    }
+    cmd.output().expect("run")
+}
+
+fn files(dir: &Path) -> Set {
+    names(dir)
+        .into_iter()
+        .filter(|n| !n.starts_with('.') && dir.join(n).is_file())
+        .map(|n| {
+            let b = std::fs::read(dir.join(&n)).expect("read");
+            (n, b)
+        })
+        .collect()
+}
+
+fn one_line_naming(o: &std::process::Output, path: &Path) -> String {
+    assert_eq!(o.status.code(), Some(2), "{o:?}");
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains(&path.display().to_string()), "{err}");
+    err
+}
+
+#[test]
+fn cli_a_directory_in_the_way_exits_2_naming_it_and_keeps_the_old_chart() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let data = small_data(tmp.path());
+    let out = tmp.path().join("D");
+    assert!(chart(&data, &out, "1", None).status.success());
+    std::fs::remove_file(out.join("validation.json")).expect("rm");
+    std::fs::create_dir(out.join("validation.json")).expect("mkdir");
+    let before = files(&out);
+    let o = chart(&data, &out, "2", None);
+    one_line_naming(&o, &out.join("validation.json"));
+    assert_eq!(files(&out), before);
+    assert!(strays(&out).is_empty(), "{:?}", strays(&out));
+}
+
+#[test]
+fn cli_a_full_disk_exits_2_naming_the_file_and_keeps_the_old_chart() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let data = small_data(tmp.path());
+    let out = tmp.path().join("D");
+    assert!(chart(&data, &out, "1", None).status.success());
+    let before = files(&out);
+    assert!(before.contains_key(MANIFEST));
+    // While staging, and half-way through the renames (after the PDF and the CSV).
+    for at in ["stage:validation.json", "replace:validation.json"] {
+        let o = chart(&data, &out, "2", Some(&format!("enospc@{at}")));
+        let err = one_line_naming(&o, &out.join("validation.json"));
+        assert!(err.contains("No space left"), "{err}");
+        assert_eq!(files(&out), before, "{at}");
+        assert!(strays(&out).is_empty(), "{at}: {:?}", strays(&out));
+    }
+}
+
+#[test]
+fn cli_a_run_killed_mid_swap_leaves_lookup_the_old_chart_and_the_next_run_cleans_up() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let data = small_data(tmp.path());
+    let out = tmp.path().join("D");
+    assert!(chart(&data, &out, "1", None).status.success());
+    let old = files(&out);
+    // Killed after the new PDF and CSV replaced the old ones, before validation.json.
+    let o = chart(&data, &out, "2", Some("kill@replace:validation.json"));
+    assert!(!o.status.success() && o.status.code().is_none(), "{o:?}");
+    assert_ne!(files(&out)["rigging-chart.csv"], old["rigging-chart.csv"]);
+    let found = read(&out).expect("a set");
+    let old_set: Set = old
+        .clone()
+        .into_iter()
+        .filter(|(n, _)| n != MANIFEST)
+        .collect();
+    assert_eq!(
+        found, old_set,
+        "the manifest still names the old set, found whole"
+    );
+    let lookup = |file: &str| {
+        retrorig()
+            .args(["lookup", "3000", "kg", "--data"])
+            .arg(&data)
+            .arg("--chart")
+            .arg(out.join(file))
+            .output()
+            .expect("lookup")
+    };
+    // The new CSV is refused; the old validation.json is still the chart's.
+    let o = lookup("rigging-chart.csv");
+    let err = one_line_naming(&o, &out.join("rigging-chart.csv"));
+    assert!(err.contains(MANIFEST), "{err}");
+    let o = lookup("validation.json");
+    assert!(o.status.code() != Some(2), "{o:?}");
+    // The next run publishes the whole new set and leaves no temporary.
+    assert!(chart(&data, &out, "2", None).status.success());
+    assert!(strays(&out).is_empty(), "{:?}", strays(&out));
+    let clean = tmp.path().join("clean");
+    assert!(chart(&data, &clean, "2", None).status.success());
+    assert_eq!(files(&out), files(&clean));
+}
+
+#[test]
+fn cli_a_later_run_without_compare_removes_the_stale_change_list() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let data = small_data(tmp.path());
+    let (a, b) = (tmp.path().join("A"), tmp.path().join("B"));
+    assert!(chart(&data, &a, "1", None).status.success());
+    let mut cmd = retrorig();
+    let o = cmd
+        .args([
+            "chart", "--quiet", "--cases", "2000", "--seed", "1", "--data",
+        ])
+        .arg(&data)
+        .arg("--out")
+        .arg(&b)
+        .arg("--compare")
+        .arg(&a)
+        .output()
+        .expect("run");
+    assert!(o.status.success(), "{o:?}");
+    assert!(b.join("changes.csv").is_file());
+    assert!(chart(&data, &b, "1", None).status.success());
+    assert!(!b.join("changes.csv").exists(), "{:?}", names(&b));
+    assert_eq!(
+        names(&b),
+        [
+            MANIFEST,
+            "rigging-chart.csv",
+            "rigging-chart.pdf",
+            "validation.json"
+        ]
+    );
+    // The manifest names each file with its SHA-256, and the reader finds them all.
+    let found = read(&b).expect("set");
+    assert_eq!(found.len(), 3);
+}
+
+#[test]
+fn cli_a_chart_run_removes_the_design_json_of_an_earlier_design_run() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let data = small_data(tmp.path());
+    let out = tmp.path().join("D");
+    assert!(chart(&data, &out, "1", None).status.success());
+    // What a `design` run leaves: the chart's files and design.json, in its manifest.
+    let mut earlier = files(&out);
+    earlier.remove(MANIFEST);
+    earlier.insert("design.json".into(), b"{}\n".to_vec());
+    publish_set(&out, &as_files(&earlier), &KNOWN_FILES).expect("design's set");
+    assert!(chart(&data, &out, "1", None).status.success());
+    assert!(!out.join("design.json").exists(), "{:?}", names(&out));
+}
