@@ -69,17 +69,21 @@ struct DirLock {
     _file: File,
 }
 
-fn lock_dir(dir: &Path) -> std::io::Result<DirLock> {
+/// The directory's lock, or `None` where the file system or platform has no locks;
+/// without it no leftover can be told from a live writer's, and none is removed.
+fn lock_dir(dir: &Path) -> Option<DirLock> {
     #[cfg(unix)]
     {
-        let file = File::open(dir)?;
-        file.lock()?;
-        Ok(DirLock { _file: file })
+        use std::os::fd::AsRawFd;
+        let file = File::open(dir).ok()?;
+        // SAFETY: flock on a descriptor this function owns; no memory is involved.
+        let locked = unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX) } == 0;
+        locked.then_some(DirLock { _file: file })
     }
     #[cfg(not(unix))]
     {
         let _ = dir;
-        Ok(DirLock {})
+        None
     }
 }
 
@@ -151,12 +155,14 @@ fn sync_dir(dir: &Path) -> std::io::Result<()> {
 /// ```
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     let dir = dir_of(path);
-    let _lock = lock_dir(dir).map_err(fail(dir))?;
-    clean_stale(dir);
+    let lock = lock_dir(dir);
+    if lock.is_some() {
+        clean_stale(dir);
+    }
     write_atomic_locked(path, bytes)
 }
 
-/// [`write_atomic`] with the directory's lock already held.
+/// [`write_atomic`] with the directory's lock already held (or unavailable).
 fn write_atomic_locked(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     let name = path.file_name().ok_or_else(|| {
         fail(path)(std::io::Error::new(
@@ -308,6 +314,9 @@ pub fn vouch(path: &Path, bytes: &[u8]) -> Result<(), SetError> {
     }
 }
 
+/// The files of a set read back: each name with its bytes, in the manifest's order.
+pub type SetFiles = Vec<(String, Vec<u8>)>;
+
 /// Read the set the manifest in `dir` names, every file checked against it: the
 /// file in place, or, while a run replacing the set is under way or was killed
 /// before its commit, the saved copy in its staging directory. `None` when the
@@ -316,7 +325,7 @@ pub fn vouch(path: &Path, bytes: &[u8]) -> Result<(), SetError> {
 /// # Errors
 /// [`SetError`] when the manifest cannot be read or a named file is found nowhere
 /// with the bytes it names.
-pub fn read_set(dir: &Path) -> Result<Option<Vec<(String, Vec<u8>)>>, SetError> {
+pub fn read_set(dir: &Path) -> Result<Option<SetFiles>, SetError> {
     let Some(m) = read_manifest(dir)? else {
         return Ok(None);
     };
@@ -449,9 +458,11 @@ pub fn publish_set_with(
     hook: &mut dyn FnMut(Stage<'_>) -> std::io::Result<()>,
 ) -> Result<Vec<PathBuf>, WriteError> {
     std::fs::create_dir_all(dir).map_err(fail(dir))?;
-    let _lock = lock_dir(dir).map_err(fail(dir))?;
-    recover(dir);
-    clean_stale(dir);
+    let lock = lock_dir(dir);
+    if lock.is_some() {
+        recover(dir);
+        clean_stale(dir);
+    }
     // A manifest that cannot be read is replaced; its names are then unknown.
     let old = read_manifest(dir).ok().flatten();
     let new_names: BTreeSet<&str> = files.iter().map(|(n, _)| *n).collect();

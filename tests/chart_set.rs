@@ -8,7 +8,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
-use retrorig::atomic::{publish_set, publish_set_with, read_set, vouch, Stage, MANIFEST};
+use retrorig::atomic::{publish_set, publish_set_with, read_set, vouch, MANIFEST};
 use retrorig::chart::export::KNOWN_FILES;
 
 type Set = BTreeMap<String, Vec<u8>>;
