@@ -710,4 +710,9 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
             "{name} regenerates from the published data and seed"
         );
     }
+    // A later run without --suggest takes the suggestion away with the set it belonged to.
+    let o = run_design(dir.path(), out.path(), 2);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!out.path().join("suggestions.json").exists());
+    assert!(!sugg.exists(), "the earlier suggested chart is removed");
 }

@@ -245,12 +245,13 @@ struct ChangeRecord<'a> {
 /// Every file the chart writers can put in an output directory (with `--compare`,
 /// and `design`'s design.json): a run removes those of an earlier run that it does
 /// not write itself, so the directory holds one chart's set and nothing stale.
-pub const KNOWN_FILES: [&str; 5] = [
+pub const KNOWN_FILES: [&str; 6] = [
     "rigging-chart.pdf",
     "rigging-chart.csv",
     "validation.json",
     "changes.csv",
     "design.json",
+    "suggestions.json",
 ];
 
 /// Render every exporter first, then replace the chart's set in `dir` as a whole

@@ -13,8 +13,9 @@ use super::chart::{
 };
 use super::Failure;
 use retrorig::atomic::write_atomic;
+use retrorig::chart::export::KNOWN_FILES;
 use retrorig::chart::layout::Layout;
-use retrorig::data::{DataFiles, Dataset};
+use retrorig::data::{DataFiles, Dataset, DATA_FILE_NAMES};
 use retrorig::design::output::{assemble, JsonFile};
 use retrorig::design::result::DesignReport;
 use retrorig::design::run::{design, Budget};
@@ -104,10 +105,45 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         None => write_chart(&a.job.out, &chart, &layout, &[&json])?,
     };
     print_summary(&record, &written, started.elapsed().as_secs_f64());
+    // A suggested chart of an earlier run describes another chart: it goes.
+    remove_suggested(&a.job.out.join("suggested"))?;
     if let (Some(s), Some(files)) = (&suggestions, &files) {
         write_suggestion(&a, s, files, &data, &tables, &plan, budget, &layout)?;
     }
     strict_gate(a.job.strict, record.totals.failed, record.totals.undecided)
+}
+
+/// Remove the suggested chart an earlier `--suggest` wrote in `dir`: only the names
+/// this tool writes there (the chart's set, its manifest, the data files), and the
+/// directories when they are left empty; a directory without the manifest is not ours.
+fn remove_suggested(dir: &std::path::Path) -> Result<(), Failure> {
+    let manifest = dir.join("chart-set.json");
+    if !manifest.is_file() {
+        return Ok(());
+    }
+    let fail = |p: &std::path::Path, e: std::io::Error| {
+        Failure::usage(format!(
+            "{}: cannot remove the earlier suggestion: {e}",
+            p.display()
+        ))
+    };
+    let data = dir.join("data");
+    let ours = KNOWN_FILES
+        .iter()
+        .map(|n| dir.join(n))
+        .chain(DATA_FILE_NAMES.iter().map(|n| data.join(n)))
+        .chain(std::iter::once(manifest));
+    for p in ours {
+        match std::fs::remove_file(&p) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(fail(&p, e)),
+        }
+    }
+    // Left only when something of the user's is in them.
+    let _ = std::fs::remove_dir(&data);
+    let _ = std::fs::remove_dir(dir);
+    Ok(())
 }
 
 /// "add a 5 kN primary motor: 3 of 12 rows pass (40 kg not passing)".
