@@ -195,6 +195,7 @@ struct Tally {
     above: Vec<u64>,
     regimes: [u64; Regime::ALL.len()],
     climbing: u64,
+    non_finite: u64,
     lhs: LhsBuffer,
 }
 
@@ -206,6 +207,7 @@ impl Tally {
             above: vec![0; limits],
             regimes: [0; Regime::ALL.len()],
             climbing: 0,
+            non_finite: 0,
             lhs: LhsBuffer::default(),
         }
     }
@@ -230,6 +232,9 @@ pub struct RunStats {
     pub regimes: [u64; Regime::ALL.len()],
     /// Cases climbing at primary burnout.
     pub climbing: u64,
+    /// Cases whose impact velocity or time was not a finite number: left out of every
+    /// statistic ([`RunStats::check_finite`] refuses a run with any).
+    pub non_finite: u64,
     /// Cases run.
     pub cases: u64,
 }
@@ -255,9 +260,14 @@ pub fn simulate(
                 above,
                 regimes,
                 climbing,
+                non_finite,
                 lhs,
             } = t;
             for_each_case(scenario, cond, plan, k, len, lhs, |_, l| {
+                if !(l.vi.is_finite() && l.ti.is_finite()) {
+                    *non_finite += 1;
+                    return;
+                }
                 vi.add(l.vi);
                 ti.add(l.ti);
                 mv.add(l.vi);
@@ -287,6 +297,7 @@ pub fn simulate(
             *a += b;
         }
         acc.climbing += w.climbing;
+        acc.non_finite += w.non_finite;
     }
     RunStats {
         vi: acc.vi,
@@ -297,6 +308,7 @@ pub fn simulate(
         above: acc.above,
         regimes: acc.regimes,
         climbing: acc.climbing,
+        non_finite: acc.non_finite,
         cases: plan.cases,
     }
 }
@@ -348,6 +360,21 @@ impl RunStats {
     /// Cases in `r`.
     pub fn regime(&self, r: Regime) -> u64 {
         self.regimes[r.index()]
+    }
+
+    /// The run, if every case gave a finite impact velocity and time.
+    ///
+    /// # Errors
+    /// How many cases did not, in words.
+    pub fn check_finite(&self) -> Result<&RunStats, String> {
+        if self.non_finite == 0 {
+            Ok(self)
+        } else {
+            Err(format!(
+                "{} of {} cases gave an impact velocity or time that is not a finite number (the model has no answer for their inputs)",
+                self.non_finite, self.cases
+            ))
+        }
     }
 
     /// Cases whose primary burned out below ground.

@@ -8,7 +8,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use crate::sampling::{Dist, Scenario, Var};
+use crate::sampling::{Dist, Range, Scenario, Var};
 
 /// The parameter of a distribution an override changes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -145,18 +145,25 @@ impl FromStr for Override {
 
 impl fmt::Display for Override {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}.{}={}", self.var.symbol(), self.field, self.value)
+        write!(
+            f,
+            "{}.{}={}",
+            self.var.symbol(),
+            self.field,
+            crate::wording::number(self.value)
+        )
     }
 }
 
 impl Override {
-    /// `dist` with this override applied.
+    /// `dist` with this override applied; the result must lie in `range`, the
+    /// variable's physical range ([`Scenario::range`]).
     ///
     /// # Errors
     /// The field does not fit the distribution's shape (a normal variable takes mean,
     /// sd or sd_scale; a uniform one min, max, mean or sd_scale), or the result is not
-    /// a valid distribution (negative σ, min above max, …).
-    pub fn applied_to(&self, dist: Dist) -> Result<Dist, OverrideError> {
+    /// a valid distribution (negative σ, min above max, …) or leaves the range.
+    pub fn applied_to(&self, dist: Dist, range: &Range) -> Result<Dist, OverrideError> {
         let x = self.value;
         let d = match (dist, self.field) {
             (Dist::Normal { sd, .. }, Field::Mean) => Dist::Normal { mean: x, sd },
@@ -196,7 +203,8 @@ impl Override {
                 })
             }
         };
-        d.check(self.var.key()).map_err(OverrideError::Invalid)?;
+        d.check_in(self.var.key(), range)
+            .map_err(OverrideError::Invalid)?;
         Ok(d)
     }
 }
@@ -208,7 +216,7 @@ impl Scenario {
     /// # Errors
     /// As [`Override::applied_to`]; the scenario is unchanged on error.
     pub fn apply(&mut self, o: &Override) -> Result<(), OverrideError> {
-        let d = o.applied_to(self.dist(o.var))?;
+        let d = o.applied_to(self.dist(o.var), &self.range(o.var))?;
         self.set_dist(o.var, d);
         Ok(())
     }
@@ -285,9 +293,9 @@ impl SweepSpec {
     /// # Errors
     /// The first value the field does not accept.
     pub fn check(&self, scenario: &Scenario) -> Result<(), OverrideError> {
-        let d = scenario.dist(self.var);
+        let (d, range) = (scenario.dist(self.var), scenario.range(self.var));
         for &x in &self.values {
-            self.at(x).applied_to(d)?;
+            self.at(x).applied_to(d, &range)?;
         }
         Ok(())
     }

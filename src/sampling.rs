@@ -20,6 +20,7 @@ use statrs::distribution::{ContinuousCDF, Normal as StatrsNormal};
 use crate::descent::{Case, CaseSource, TemperatureModel, BATCH};
 use crate::rng::Streams;
 use crate::units::{deg_to_rad, G};
+use crate::wording::number;
 
 /// Number of independent variables.
 pub const N_VARS: usize = 14;
@@ -130,6 +131,107 @@ impl Var {
     }
 }
 
+/// The physical range of a variable's values: what a distribution of it may describe
+/// and where every draw is held ([`Scenario::case`]). Ranges are closed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    /// Lowest value.
+    pub lo: f64,
+    /// Highest value.
+    pub hi: f64,
+    /// The unit, as written after a number (`kg`, `°`, or empty).
+    pub unit: &'static str,
+    /// Why the range ends where it does, in words.
+    pub reason: &'static str,
+}
+
+impl Range {
+    /// Whether `x` is a finite number in the range.
+    pub fn contains(&self, x: f64) -> bool {
+        x.is_finite() && self.lo <= x && x <= self.hi
+    }
+
+    /// `[lo, hi] unit (reason)`, as a refusal says what is accepted.
+    pub fn accepted(&self) -> String {
+        let unit = if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        };
+        format!(
+            "[{}, {}]{unit} ({})",
+            number(self.lo),
+            number(self.hi),
+            self.reason
+        )
+    }
+}
+
+/// A normal distribution is accepted when its mean ± this many σ lies in the variable's
+/// range: a draw outside it (a chance below 2e-9) is held at the range's end.
+pub const NORMAL_SIGMAS_IN_RANGE: f64 = 6.0;
+
+impl Var {
+    /// The physical range of the variable in aggregate mode (the thrusts as
+    /// thrust/mass ratios in G). See `data/README.md`.
+    pub fn range(self) -> Range {
+        let (unit, reason) = match self {
+            Var::Mass => ("kg", "a load that is carried and landed"),
+            Var::SeaLevelPressure => ("kPa", "sea-level pressures on Earth lie within 87–109 kPa"),
+            Var::DragArea => ("m²", "a parachute cluster's drag area"),
+            Var::AltitudeFactor => (
+                "",
+                "(1 − A/44334)^5.2561 for drop zones from −500 m to 12,000 m",
+            ),
+            Var::HorizontalVelocity => ("m/s", "the wind speeds of system.json"),
+            Var::Slope => ("°", "the slopes of system.json"),
+            Var::Swing => ("°", "the swing angles of system.json"),
+            Var::ProbeLength => ("m", "the probe lengths of the design"),
+            Var::SensorDelay => ("s", "a delay from probe contact to thrust"),
+            Var::PrimaryBurnTime | Var::SustainerBurnTime => {
+                ("s", "the burn times of the motor files")
+            }
+            Var::PrimaryThrust | Var::SustainerThrust => {
+                ("G", "the thrust/mass ratios of system.json")
+            }
+            Var::Delay => ("s", "the delays of system.json"),
+        };
+        let (lo, hi) = BOUNDS[self.index()];
+        Range {
+            lo,
+            hi,
+            unit,
+            reason,
+        }
+    }
+}
+
+/// `(lo, hi)` of [`Var::range`] by [`Var::index`], for holding draws cheaply.
+const BOUNDS: [(f64, f64); N_VARS] = [
+    (1.0, 1e6),
+    (50.0, 150.0),
+    (0.01, 1e5),
+    (0.2, 1.1),
+    (0.0, 100.0),
+    (-45.0, 45.0),
+    (-60.0, 60.0),
+    (0.01, 20.0),
+    (0.0, 10.0),
+    (0.001, 100.0),
+    (0.0, 100.0),
+    (0.0, 100.0),
+    (0.001, 100.0),
+    (0.0, 10.0),
+];
+
+/// The range of a chart-row pack's thrust factor (its thrust over the nominal).
+pub const PACK_FACTOR_RANGE: Range = Range {
+    lo: 0.0,
+    hi: 10.0,
+    unit: "",
+    reason: "a multiple of the pack's nominal thrust",
+};
+
 /// A checked distribution.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Dist {
@@ -191,6 +293,37 @@ impl Dist {
         }
     }
 
+    /// Check the parameters against the variable's physical range: a uniform's ends
+    /// within it, a normal's mean ± [`NORMAL_SIGMAS_IN_RANGE`] σ within it. The
+    /// message names `key` and says what is accepted.
+    pub(crate) fn check_in(&self, key: &str, range: &Range) -> Result<(), String> {
+        self.check(key)?;
+        let (lo, hi, what) = match *self {
+            Dist::Normal { mean, sd } => {
+                if !range.contains(mean) {
+                    return Err(format!(
+                        "{key}: mean {} is outside {}",
+                        number(mean),
+                        range.accepted()
+                    ));
+                }
+                let k = NORMAL_SIGMAS_IN_RANGE;
+                (mean - k * sd, mean + k * sd, format!("mean ± {k} sd"))
+            }
+            Dist::Uniform { min, max } => (min, max, "[min, max]".to_string()),
+        };
+        if range.contains(lo) && range.contains(hi) {
+            Ok(())
+        } else {
+            Err(format!(
+                "{key}: {what} = [{}, {}] leaves {}",
+                number(lo),
+                number(hi),
+                range.accepted()
+            ))
+        }
+    }
+
     /// Check the parameters: finite, σ ≥ 0, min ≤ max; the message names `key`.
     pub(crate) fn check(&self, key: &str) -> Result<(), String> {
         let finite = |x: f64| x.is_finite();
@@ -233,6 +366,14 @@ impl Thrust {
             Thrust::Pack { factor, .. } => factor,
         }
     }
+
+    /// The range of the drawn value: a ratio in G, or a pack's thrust factor.
+    fn range(&self, v: Var) -> Range {
+        match self {
+            Thrust::RatioG(_) => v.range(),
+            Thrust::Pack { .. } => PACK_FACTOR_RANGE,
+        }
+    }
 }
 
 /// The distributions of all 14 variables plus the propellant temperature model: what
@@ -270,6 +411,28 @@ impl Scenario {
         }
     }
 
+    /// The physical range of the values of `v` in this scenario (for the thrusts: the
+    /// ratio's range in aggregate mode, the factor's in pack mode).
+    pub fn range(&self, v: Var) -> Range {
+        match v {
+            Var::PrimaryThrust => self.primary.range(v),
+            Var::SustainerThrust => self.sustainer.range(v),
+            _ => v.range(),
+        }
+    }
+
+    /// Check every distribution against its variable's physical range, and the
+    /// temperature model.
+    ///
+    /// # Errors
+    /// The first variable out of range, named by key, with what is accepted.
+    pub fn check(&self) -> Result<(), String> {
+        for v in Var::ALL {
+            self.dist(v).check_in(v.key(), &self.range(v))?;
+        }
+        self.temperature_model.check()
+    }
+
     /// Replace the distribution of `v` (for the thrusts this keeps the mode: in pack
     /// mode `d` is the thrust factor's distribution).
     pub fn set_dist(&mut self, v: Var, d: Dist) {
@@ -298,7 +461,22 @@ impl Scenario {
     /// Turn one sample of independent draws into a model case.
     #[inline]
     pub fn case(&self, s: &Sample) -> Case {
-        let x = &s.0;
+        // Every draw held within its variable's physical range: the parameters are
+        // checked to keep mean ± 6 σ inside it, so this only cuts a normal's far tail
+        // (a negative mass, a pressure of zero), which the model has no answer for.
+        let mut x = s.0;
+        for (i, slot) in x.iter_mut().enumerate() {
+            *slot = slot.clamp(BOUNDS[i].0, BOUNDS[i].1);
+        }
+        for (v, t) in [
+            (Var::PrimaryThrust, &self.primary),
+            (Var::SustainerThrust, &self.sustainer),
+        ] {
+            if let Thrust::Pack { .. } = t {
+                let slot = &mut x[v.index()];
+                *slot = s.0[v.index()].clamp(PACK_FACTOR_RANGE.lo, PACK_FACTOR_RANGE.hi);
+            }
+        }
         let mass = x[Var::Mass.index()];
         let accel = |t: &Thrust, draw: f64| match *t {
             Thrust::RatioG(_) => draw * G,

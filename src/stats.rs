@@ -170,7 +170,8 @@ impl Histogram {
             }
             let c = f64::from(self.counts[bin]).max(1.0);
             let x = self.lo + self.width * (bin as f64 + (target - cum) / c);
-            out.push(x.clamp(self.min, self.max));
+            // max/min, not clamp: never a panic, whatever was recorded.
+            out.push(x.max(self.min).min(self.max));
         }
         out
     }

@@ -44,6 +44,16 @@ fn group(digits: &str) -> String {
     grouped
 }
 
+/// A number as a user wrote it, short: `3.42`, `-3000`, `1e300`, `1e-9` (the exponent
+/// form only where the plain one would run to hundreds of digits).
+pub fn number(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-6..1e15).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// `v` with `decimals` digits and commas between thousands: `-1,234.5`. A value that
 /// rounds to zero has no sign.
 pub fn thousands(v: f64, decimals: usize) -> String {

@@ -161,17 +161,33 @@ pub enum Align {
     Right,
 }
 
+/// A name from a fixed list (a column key, an alignment, a page size): read as a string
+/// first, so that a number or `null` in its place is refused under its own field
+/// (`columns[0].key: invalid type: …, expected a string`), not as a syntax error of
+/// the file.
+fn named<'de, D, T>(d: D) -> Result<T, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: serde::de::DeserializeOwned,
+{
+    let name = String::deserialize(d)?;
+    T::deserialize(serde::de::value::StrDeserializer::<serde::de::value::Error>::new(&name))
+        .map_err(serde::de::Error::custom)
+}
+
 /// One column of the chart table.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Column {
     /// What the column shows.
+    #[serde(deserialize_with = "named")]
     pub key: ColumnKey,
     /// Header text; `\n` splits it into two lines (placeholders allowed).
     pub title: String,
     /// Width, mm.
     pub width_mm: f64,
     /// Cell alignment.
+    #[serde(deserialize_with = "named")]
     pub align: Align,
 }
 
@@ -215,6 +231,7 @@ pub struct Layout {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawLayout {
+    #[serde(deserialize_with = "named")]
     page_size: PageSizeName,
     #[serde(default)]
     page_width_mm: Option<f64>,

@@ -13,10 +13,10 @@ use retrorig::engine::{default_threads, simulate, thread_pool, RunPlan};
 #[derive(Args, Debug)]
 pub(crate) struct BenchArgs {
     /// Cases per measurement.
-    #[arg(long, default_value_t = 20_000_000, value_parser = case_count())]
+    #[arg(long, default_value_t = 20_000_000, value_parser = case_count(), allow_negative_numbers = true)]
     cases: u64,
     /// Repetitions; the best is reported.
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=100))]
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=100), allow_negative_numbers = true)]
     repeat: u32,
     /// Sampling design.
     #[arg(long, value_enum, default_value_t = Sampling::Random)]

@@ -14,7 +14,7 @@ use retrorig::sampling::Var;
 #[derive(Args, Debug)]
 pub(crate) struct CaseArgs {
     /// Ambient temperature, K (150–400).
-    #[arg(long, default_value_t = 288.0, value_parser = parse_temperature)]
+    #[arg(long, default_value_t = 288.0, value_parser = parse_temperature, allow_hyphen_values = true)]
     temperature: f64,
     /// Start from one of the report's design conditions instead of the means.
     #[arg(long, value_enum)]
@@ -129,6 +129,24 @@ pub(crate) fn run(a: CaseArgs) -> Result<(), Failure> {
         a.scenario.eq14.into(),
     );
     let l = land(&scenario.case(&sample), &cond);
+    if let Some((name, _)) = [
+        ("H0", l.h0),
+        ("H1", l.h1),
+        ("H2", l.h2),
+        ("H3", l.h3),
+        ("V0", l.v0),
+        ("V2", l.v2),
+        ("V3", l.v3),
+        ("ti", l.ti),
+        ("Vi", l.vi),
+    ]
+    .into_iter()
+    .find(|(_, x)| !x.is_finite())
+    {
+        return Err(Failure::usage(format!(
+            "case: {name} is not a finite number: the model has no answer for these inputs"
+        )));
+    }
     let mut inputs = serde_json::Map::new();
     for v in Var::ALL {
         inputs.insert(v.key().to_string(), serde_json::json!(sample.0[v.index()]));
@@ -144,36 +162,16 @@ pub(crate) fn run(a: CaseArgs) -> Result<(), Failure> {
 
 fn check_case_value(v: Var, x: f64) -> Result<(), Failure> {
     let flag = format!("--{}", v.key().replace('_', "-"));
-    if !x.is_finite() {
-        return Err(Failure::usage(format!("{flag}: must be a finite number")));
+    let range = v.range();
+    if range.contains(x) {
+        Ok(())
+    } else {
+        Err(Failure::usage(format!(
+            "{flag}: {} is outside {}",
+            retrorig::wording::number(x),
+            range.accepted()
+        )))
     }
-    let positive = matches!(
-        v,
-        Var::Mass | Var::SeaLevelPressure | Var::DragArea | Var::AltitudeFactor | Var::ProbeLength
-    );
-    if positive && x <= 0.0 {
-        return Err(Failure::usage(format!(
-            "{flag}: must be positive (got {x})"
-        )));
-    }
-    let nonneg = matches!(
-        v,
-        Var::SensorDelay
-            | Var::PrimaryBurnTime
-            | Var::SustainerBurnTime
-            | Var::Delay
-            | Var::PrimaryThrust
-            | Var::SustainerThrust
-    );
-    if nonneg && x < 0.0 {
-        return Err(Failure::usage(format!(
-            "{flag}: must not be negative (got {x})"
-        )));
-    }
-    if matches!(v, Var::Slope | Var::Swing) && x.abs() >= 60.0 {
-        return Err(Failure::usage(format!("{flag}: {x}° is outside ±60°")));
-    }
-    Ok(())
 }
 
 fn case_output(

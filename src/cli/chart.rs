@@ -36,7 +36,7 @@ pub(crate) struct ChartJobArgs {
     pub(crate) mc: McArgs,
     /// Cap on the cases per row and temperature when an interval straddles a limit
     /// (default 16 × --cases).
-    #[arg(long, value_name = "N", value_parser = case_count())]
+    #[arg(long, value_name = "N", value_parser = case_count(), allow_negative_numbers = true)]
     pub(crate) max_cases: Option<u64>,
     /// Exit with code 1 (after writing everything) if any row fails or is undecided.
     #[arg(long)]

@@ -21,9 +21,13 @@ const DEFAULT_CHART: &str = "out/validation.json";
 
 #[derive(Args, Debug)]
 pub(crate) struct LookupArgs {
-    /// The load's weight and unit: `6600 lb`, `6600lb`, `2994 kg`.
-    #[arg(required = true, num_args = 1..=2, value_name = "WEIGHT [UNIT]", allow_negative_numbers = true)]
-    weight: Vec<String>,
+    /// The load's weight and unit: `6600 lb`, `6600lb`, `2994 kg`. (A weight that
+    /// starts with `-` reaches the weight check, which says what is accepted.)
+    #[arg(value_name = "WEIGHT", allow_hyphen_values = true)]
+    weight: String,
+    /// The unit, when not written with the weight: `lb` or `kg`.
+    #[arg(value_name = "UNIT")]
+    unit: Option<String>,
     /// The chart the rigger holds: its validation.json or rigging-chart.csv (default:
     /// out/validation.json where it exists; else the rig is solved and unvalidated).
     #[arg(long, value_name = "FILE", conflicts_with = "min_mass")]
@@ -48,7 +52,10 @@ struct HeldAnswer<'a> {
 }
 
 pub(crate) fn run(a: LookupArgs) -> Result<(), Failure> {
-    let text = a.weight.join(" ");
+    let text = match &a.unit {
+        Some(unit) => format!("{} {unit}", a.weight),
+        None => a.weight.clone(),
+    };
     let chart = a.chart.clone().or_else(|| {
         let p = PathBuf::from(DEFAULT_CHART);
         p.is_file().then_some(p)

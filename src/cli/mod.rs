@@ -31,7 +31,7 @@ use retrorig::descent::SlopeForm;
 use retrorig::engine::{thread_pool, RunPlan};
 use retrorig::overrides::{Override, OverrideError};
 use retrorig::sampling::{Design, Scenario};
-use retrorig::solver::{solve, Tables};
+use retrorig::solver::{solve, SolveError, Tables};
 
 /// A failure to report: one line on stderr and an exit code.
 #[derive(Debug)]
@@ -100,7 +100,7 @@ pub fn run(args: impl IntoIterator<Item = std::ffi::OsString>) -> Result<(), Fai
                 print!("{e}");
                 return Ok(());
             }
-            return Err(Failure::usage(clap_error_line(&e.to_string())));
+            return Err(Failure::usage(clap_error_line(&escaped_inputs(&e))));
         }
     };
     // One pool for the whole command, sized by its --threads: the engine and the
@@ -136,6 +136,44 @@ impl Command {
             Command::Design(a) => design::run(a),
         }
     }
+}
+
+/// clap's error text with every input it echoes (a value, an argument) written with
+/// its control characters escaped, so that a newline typed into a value does not cut
+/// the error in two.
+fn escaped_inputs(e: &clap::Error) -> String {
+    use clap::error::ContextValue;
+    let mut text = e.to_string();
+    let escape = |raw: &str| -> String {
+        raw.chars()
+            .map(|c| {
+                if c.is_control() {
+                    c.escape_default().to_string()
+                } else {
+                    c.to_string()
+                }
+            })
+            .collect()
+    };
+    // A value parser's own message echoes the value too.
+    if let Some(source) = std::error::Error::source(e).map(ToString::to_string) {
+        if source.chars().any(char::is_control) {
+            text = text.replace(&source, &escape(&source));
+        }
+    }
+    for (_, value) in e.context() {
+        let inputs: Vec<&String> = match value {
+            ContextValue::String(s) => vec![s],
+            ContextValue::Strings(list) => list.iter().collect(),
+            _ => Vec::new(),
+        };
+        for raw in inputs {
+            if raw.chars().any(char::is_control) {
+                text = text.replace(raw.as_str(), &escape(raw));
+            }
+        }
+    }
+    text
 }
 
 /// clap's error as one line: its first line names the flag and the reason; where that
@@ -175,7 +213,7 @@ pub(crate) struct ChartSource {
     #[command(flatten)]
     pub(crate) data: DataArgs,
     /// System minimum mass Msm, kg: the tables are solved from it (default: the data's minimum).
-    #[arg(long, value_name = "KG", value_parser = parse_mass)]
+    #[arg(long, value_name = "KG", value_parser = parse_mass, allow_hyphen_values = true)]
     pub(crate) min_mass: Option<f64>,
 }
 
@@ -191,7 +229,11 @@ impl ChartSource {
 /// Solve the data's tables from `min_mass` (default: the data's minimum).
 pub(crate) fn solve_tables(data: &Dataset, min_mass: Option<f64>) -> Result<Tables, Failure> {
     let m = min_mass.unwrap_or(data.catalogue.system().min_mass_kg);
-    solve(&data.catalogue, m).map_err(|e| Failure::usage(format!("--min-mass {m}: {e}")))
+    solve(&data.catalogue, m).map_err(|e| match e {
+        // Only the minimum mass is the flag's; the rest is the data's, named by place.
+        SolveError::MinMass { .. } => Failure::usage(format!("--min-mass {m}: {e}")),
+        _ => Failure::usage(e.to_string()),
+    })
 }
 
 /// Options shared by every Monte Carlo command.
@@ -199,16 +241,16 @@ pub(crate) fn solve_tables(data: &Dataset, min_mass: Option<f64>) -> Result<Tabl
 pub(crate) struct McArgs {
     /// Landing cases per temperature (default 100,000; for chart rows 20,000 per row
     /// and temperature).
-    #[arg(long, value_name = "N", value_parser = case_count(), allow_negative_numbers = true)]
+    #[arg(long, value_name = "N", value_parser = case_count(), allow_hyphen_values = true)]
     pub(crate) cases: Option<u64>,
     /// Master seed: the same seed gives the same output whatever the thread count.
-    #[arg(long, default_value_t = 1, value_name = "S")]
+    #[arg(long, default_value_t = 1, value_name = "S", value_parser = parse_seed, allow_hyphen_values = true)]
     pub(crate) seed: u64,
     /// Sampling design.
     #[arg(long, value_enum, default_value_t = Sampling::Random)]
     pub(crate) sampling: Sampling,
     /// Worker threads (default: all cores). Does not change the results.
-    #[arg(long, value_name = "N", value_parser = thread_count(), allow_negative_numbers = true)]
+    #[arg(long, value_name = "N", value_parser = thread_count(), allow_hyphen_values = true)]
     pub(crate) threads: Option<usize>,
 }
 
@@ -239,7 +281,11 @@ pub(crate) struct ScenarioArgs {
 impl ScenarioArgs {
     /// Apply the `--set` overrides to `s`, in order.
     pub(crate) fn apply(&self, s: &mut Scenario) -> Result<(), Failure> {
-        s.apply_all(&self.set).map_err(|(o, e)| set_failure(&o, &e))
+        s.apply_all(&self.set).map_err(|(o, e)| set_failure(&o, &e))?;
+        // Each override is checked as it applies; this catches what came before them
+        // (a preset's or the tables' σ of the thrust ratios).
+        s.check()
+            .map_err(|m| Failure::usage(format!("the scenario to run: {m}")))
     }
 }
 
@@ -306,14 +352,26 @@ impl From<Condition> for DesignCondition {
     }
 }
 
+/// A whole number in `lo..=hi`, else what `what` accepts.
+fn whole_in(s: &str, lo: u64, hi: u64, what: &str) -> Result<u64, String> {
+    match s.trim().parse::<u64>() {
+        Ok(n) if (lo..=hi).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "`{s}` is not {what}: a whole number from {lo} to {hi}"
+        )),
+    }
+}
+
 /// A case count: a whole number from 1 to 2³² − 1.
-pub(crate) fn case_count() -> clap::builder::RangedU64ValueParser<u64> {
-    clap::value_parser!(u64).range(1..=u64::from(u32::MAX))
+pub(crate) fn case_count() -> impl Fn(&str) -> Result<u64, String> + Clone + Send + Sync + 'static
+{
+    |s| whole_in(s, 1, u64::from(u32::MAX), "a case count")
 }
 
 /// A thread count: a whole number from 1 to 1024.
-pub(crate) fn thread_count() -> clap::builder::RangedU64ValueParser<usize> {
-    clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024)
+pub(crate) fn thread_count(
+) -> impl Fn(&str) -> Result<usize, String> + Clone + Send + Sync + 'static {
+    |s| whole_in(s, 1, 1024, "a thread count").map(|n| n as usize)
 }
 
 pub(crate) fn parse_temperature(s: &str) -> Result<f64, String> {
@@ -321,6 +379,26 @@ pub(crate) fn parse_temperature(s: &str) -> Result<f64, String> {
         Ok(t) if (150.0..=400.0).contains(&t) => Ok(t),
         Ok(t) => Err(format!("{t} K is outside 150–400 K")),
         Err(_) => Err(format!("`{s}` is not a temperature in kelvin (150–400)")),
+    }
+}
+
+/// A master seed: a whole number from 0 to 2⁶⁴ − 1.
+pub(crate) fn parse_seed(s: &str) -> Result<u64, String> {
+    s.trim().parse::<u64>().map_err(|_| {
+        format!(
+            "`{s}` is not a seed: a whole number from 0 to {}",
+            u64::MAX
+        )
+    })
+}
+
+/// A chart row: a whole number from 1, as `tables` numbers the rows.
+pub(crate) fn parse_row(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!(
+            "`{s}` is not a chart row: a whole number from 1 (as `tables` numbers them)"
+        )),
     }
 }
 

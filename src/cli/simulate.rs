@@ -22,10 +22,10 @@ pub(crate) struct SimulateArgs {
     #[arg(long, conflicts_with = "min_mass")]
     system: Option<String>,
     /// Ambient temperatures, K (comma-separated, each 150–400).
-    #[arg(long, value_delimiter = ',', default_values_t = [233.0, 260.0, 288.0, 311.0], value_parser = parse_temperature)]
+    #[arg(long, value_delimiter = ',', default_values_t = [233.0, 260.0, 288.0, 311.0], value_parser = parse_temperature, allow_hyphen_values = true)]
     temperature: Vec<f64>,
     /// Exceedance limits for impact velocity, m/s (comma-separated).
-    #[arg(long, value_delimiter = ',', default_values_t = [3.0, 3.5], value_parser = parse_limit)]
+    #[arg(long, value_delimiter = ',', default_values_t = [3.0, 3.5], value_parser = parse_limit, allow_hyphen_values = true)]
     limits: Vec<f64>,
     /// Also print the report's frequency table (every 0.2 %) of impact velocity.
     #[arg(long)]
@@ -111,6 +111,8 @@ pub(crate) fn run(a: SimulateArgs) -> Result<(), Failure> {
     for &t in &a.temperature {
         let cond = Conditions::new(t, &scenario.temperature_model, plan.slope_form);
         let r = simulate(scenario, &cond, &plan.run, &a.limits);
+        r.check_finite()
+            .map_err(|m| Failure::usage(format!("simulate at {t} K: {m}")))?;
         if a.frequency_table {
             tables.push(retrorig::stats::frequency_table(&r.vi));
         }

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Subcommand};
 
 use super::{
-    case_count, find_preset, parse_temperature, preset_scenario, solve_tables, to_json,
+    case_count, find_preset, parse_row, parse_temperature, preset_scenario, solve_tables, to_json,
     ChartSource, Failure, McArgs, ScenarioArgs,
 };
 use retrorig::data::Criterion;
@@ -84,18 +84,20 @@ struct Common {
         long,
         value_name = "N",
         value_delimiter = ',',
-        conflicts_with = "system"
+        conflicts_with = "system",
+        value_parser = parse_row,
+        allow_hyphen_values = true
     )]
     row: Vec<usize>,
     /// Ambient temperatures, K (comma-separated, each 150–400; each study has a default).
-    #[arg(long, value_delimiter = ',', value_parser = parse_temperature)]
+    #[arg(long, value_delimiter = ',', value_parser = parse_temperature, allow_hyphen_values = true)]
     temperature: Vec<f64>,
     /// Double the cases until the 95 % interval of P(Vi > the criterion's limit) is
     /// narrower than this many percentage points (temperature, min-mass, vary).
-    #[arg(long, value_name = "PP", value_parser = parse_precision)]
+    #[arg(long, value_name = "PP", value_parser = parse_precision, allow_hyphen_values = true)]
     precision: Option<f64>,
     /// Cap on the cases of one run when --precision doubles them.
-    #[arg(long, default_value_t = 1 << 24, value_parser = case_count())]
+    #[arg(long, default_value_t = 1 << 24, value_parser = case_count(), allow_negative_numbers = true)]
     max_cases: u64,
     #[command(flatten)]
     source: ChartSource,
@@ -117,7 +119,7 @@ struct MinMassArgs {
 #[derive(Args, Debug)]
 struct SensitivityArgs {
     /// Bootstrap resamples for the 95 % intervals of the indices.
-    #[arg(long, default_value_t = 200, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(10..=10_000))]
+    #[arg(long, default_value_t = 200, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(10..=10_000), allow_negative_numbers = true)]
     bootstrap: usize,
     #[command(flatten)]
     common: Common,
@@ -127,7 +129,7 @@ struct SensitivityArgs {
 struct VaryArgs {
     /// The sweep: VAR.FIELD=FROM:TO:STEPS, FIELD one of mean, sd, sd_scale, min, max
     /// (as --set), e.g. M.sd_scale=1:1.5:6 or L.sd_scale=1:2:5.
-    #[arg(long, value_name = "VAR.FIELD=FROM:TO:STEPS", value_parser = parse_sweep)]
+    #[arg(long, value_name = "VAR.FIELD=FROM:TO:STEPS", value_parser = parse_sweep, allow_hyphen_values = true)]
     set_range: SweepSpec,
     #[command(flatten)]
     common: Common,
@@ -136,7 +138,7 @@ struct VaryArgs {
 #[derive(Args, Debug)]
 struct HistogramArgs {
     /// Bins per histogram.
-    #[arg(long, default_value_t = 40, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(2..=500))]
+    #[arg(long, default_value_t = 40, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(2..=500), allow_negative_numbers = true)]
     bins: usize,
     #[command(flatten)]
     common: Common,

@@ -15,10 +15,10 @@ pub(crate) struct TuneArgs {
     #[arg(long, default_value = "I")]
     system: String,
     /// Cold end of the envelope, K.
-    #[arg(long, default_value_t = 233.0, value_parser = parse_temperature)]
+    #[arg(long, default_value_t = 233.0, value_parser = parse_temperature, allow_hyphen_values = true)]
     cold: f64,
     /// Hot end of the envelope, K.
-    #[arg(long, default_value_t = 311.0, value_parser = parse_temperature)]
+    #[arg(long, default_value_t = 311.0, value_parser = parse_temperature, allow_hyphen_values = true)]
     hot: f64,
     /// Print JSON.
     #[arg(long)]

@@ -48,6 +48,9 @@ pub struct Motor {
     pub burn_time_s: f64,
     /// 1-σ relative thrust tolerance.
     pub thrust_sigma_frac: f64,
+    /// Line of its row in the motor file (0: not read from a file).
+    #[serde(skip)]
+    pub line: usize,
 }
 
 impl Motor {
@@ -98,6 +101,10 @@ pub struct Pack {
     /// Where the levels are stated, to refuse them if no motor combination can make one.
     #[serde(skip)]
     pub levels_place: Place,
+    /// `allow_dropped_rows` of the pack's section: levels of an explicit list that no
+    /// motor combination makes are skipped rather than refused (default false).
+    #[serde(skip)]
+    pub allow_dropped_rows: bool,
 }
 
 /// Target descent velocity and its band.
@@ -110,6 +117,13 @@ pub struct DescentVelocity {
     /// Resolution at which V0 is judged against the band, m/s: V0 is rounded to this
     /// step (the chart's printed precision) before the comparison; 0 judges exactly.
     pub band_resolution_mps: f64,
+    /// `allow_out_of_band`: a parachute class whose V0 leaves the band is kept and
+    /// flagged rather than refused (default false).
+    #[serde(skip)]
+    pub allow_out_of_band: bool,
+    /// Where the band is stated, to refuse a class that leaves it.
+    #[serde(skip)]
+    pub band_place: Place,
 }
 
 /// Environment envelope of the drop zone.

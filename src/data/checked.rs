@@ -44,10 +44,12 @@ interval!(
     "at least 0"
 );
 interval!(
-    /// A mass of the chart, kg: (0, 1e6].
+    /// A mass of the chart, kg: [10, 1e6]. Below 10 kg no parachute cluster and
+    /// retrorocket pack is rigged, and the tables' descent velocities (a few cm/s at
+    /// grams) and times to impact lose meaning.
     MassKg,
-    |v| v > 0.0 && v <= 1e6,
-    "within (0, 1e6] kg"
+    |v| (10.0..=1e6).contains(&v),
+    "within [10, 1e6] kg (10 kg: the lightest load a parachute cluster and a retrorocket pack are rigged for)"
 );
 interval!(
     /// The delay from primary burnout to sustainer ignition, s: [0, 10].

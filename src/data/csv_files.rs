@@ -312,6 +312,7 @@ pub fn motors(file: &'static str, bytes: &[u8]) -> Result<Vec<Motor>, DataError>
             thrust_n,
             burn_time_s,
             thrust_sigma_frac,
+            line,
         });
     }
     motors.sort_by_key(|m| m.thrust_n);

@@ -47,8 +47,15 @@ impl Dataset {
     pub fn load_dir(dir: &Path) -> Result<Dataset, DataError> {
         let catalogue = Catalogue::load_dir(dir)?;
         let path = dir.join(VARIABLES_FILE);
-        let (text, name) = match std::fs::read_to_string(&path) {
-            Ok(t) => (t, path.display().to_string()),
+        let (text, name) = match std::fs::read(&path) {
+            Ok(bytes) => {
+                let name = path.display().to_string();
+                let text = String::from_utf8(bytes).map_err(|e| {
+                    let line = super::line_at_byte(e.as_bytes(), e.utf8_error().valid_up_to());
+                    DataError::invalid(&name, line, super::json::SYNTAX_FIELD, "not valid UTF-8")
+                })?;
+                (text, name)
+            }
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
                 (EMBEDDED_VARIABLES.to_string(), VARIABLES_FILE.to_string())
             }
@@ -71,7 +78,7 @@ impl Dataset {
         variables: &Variables,
         variables_bytes: &[u8],
     ) -> Result<Dataset, DataError> {
-        let scenario = variables.scenario(&design_settings(&catalogue)?);
+        let scenario = variables.checked_scenario(&design_settings(&catalogue)?)?;
         let mut sources = catalogue.sources().to_vec();
         sources.push(Source {
             file: VARIABLES_FILE.to_string(),

@@ -130,6 +130,15 @@ impl std::fmt::Display for Place {
     }
 }
 
+/// The 1-based line of byte `at` of `bytes`.
+pub(crate) fn line_at_byte(bytes: &[u8], at: usize) -> usize {
+    bytes[..at.min(bytes.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
 /// A data file the data set was read from, for provenance.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct Source {

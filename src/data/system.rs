@@ -45,6 +45,9 @@ struct RawDescentVelocity {
     target_mps: Positive,
     band_mps: [f64; 2],
     band_resolution_mps: ResolutionMps,
+    /// A parachute class whose V0 leaves the band is kept (flagged) instead of refused.
+    #[serde(default)]
+    allow_out_of_band: bool,
 }
 
 #[derive(Deserialize)]
@@ -53,6 +56,10 @@ struct RawPack {
     target_thrust_ratio_g: RatioG,
     pack: RawRules,
     levels: RawLevels,
+    /// Levels of an explicit list no motor combination makes are skipped (their masses
+    /// go to the neighbouring levels) instead of refused.
+    #[serde(default)]
+    allow_dropped_rows: bool,
 }
 
 #[derive(Deserialize)]
@@ -121,18 +128,15 @@ pub fn read(
     sustainer_motors: Vec<Motor>,
 ) -> Result<(System, Pack, Pack), DataError> {
     let text = std::str::from_utf8(bytes).map_err(|e| {
-        let line = bytes[..e.valid_up_to()]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
-            + 1;
+        let line = super::line_at_byte(bytes, e.valid_up_to());
         DataError::invalid(SYSTEM_FILE, line, json::SYNTAX_FIELD, "not valid UTF-8")
     })?;
     let raw: RawSystem = json::parse(text).map_err(|f| DataError::from_json(SYSTEM_FILE, f))?;
     let c = Check { text };
     let system = system(&c, &raw)?;
-    let primary = pack(&c, "primary", raw.primary, primary_motors)?;
-    let sustainer = pack(&c, "sustainer", raw.sustainer, sustainer_motors)?;
+    let max_mass_kg = raw.max_mass_kg.0;
+    let primary = pack(&c, "primary", raw.primary, primary_motors, max_mass_kg)?;
+    let sustainer = pack(&c, "sustainer", raw.sustainer, sustainer_motors, max_mass_kg)?;
     Ok((system, primary, sustainer))
 }
 
@@ -170,8 +174,8 @@ impl Check<'_> {
 
 fn system(c: &Check, raw: &RawSystem) -> Result<System, DataError> {
     let (min, max) = (raw.min_mass_kg.0, raw.max_mass_kg.0);
-    c.ensure(max > min, "max_mass_kg", || {
-        format!("{max} must exceed min_mass_kg {min}")
+    c.ensure(max >= min + 1.0, "max_mass_kg", || {
+        format!("{max} must exceed min_mass_kg {min} by at least 1 kg (the chart's rows are whole kilograms)")
     })?;
     let dv = &raw.descent_velocity;
     let (target, [lo, hi]) = (dv.target_mps.0, dv.band_mps);
@@ -193,6 +197,8 @@ fn system(c: &Check, raw: &RawSystem) -> Result<System, DataError> {
             target_mps: target,
             band_mps: dv.band_mps,
             band_resolution_mps: dv.band_resolution_mps.0,
+            allow_out_of_band: dv.allow_out_of_band,
+            band_place: c.place("descent_velocity.band_mps"),
         },
         probe_length_m: raw.probe_length_m.0,
         delay_s: raw.delay_s.0,
@@ -261,13 +267,45 @@ fn presets(c: &Check, raw: &[RawPreset], min: f64, max: f64) -> Result<Vec<Prese
     Ok(presets)
 }
 
-fn pack(c: &Check, name: &str, raw: RawPack, motors: Vec<Motor>) -> Result<Pack, DataError> {
+fn pack(
+    c: &Check,
+    name: &str,
+    raw: RawPack,
+    motors: Vec<Motor>,
+    max_mass_kg: f64,
+) -> Result<Pack, DataError> {
     let max_motors = raw.pack.max_motors.0;
     let counts = raw.pack.allowed_counts.0;
     if let Some(bad) = counts.iter().find(|&&n| n > max_motors) {
         return Err(c.err(
             &format!("{name}.pack.allowed_counts"),
             format!("{bad} must be within 1..={max_motors}"),
+        ));
+    }
+    // A motor whose smallest pack gives the heaviest load of the chart more than twice
+    // its target thrust/mass ratio can be in no row (the solver looks no further for
+    // levels): it is the motor file's error, not the levels'.
+    let k = raw.target_thrust_ratio_g.0;
+    let most_n = 2.0 * k * crate::units::G * max_mass_kg;
+    let least_count = counts.first().copied().unwrap_or(1);
+    if let Some(m) = motors
+        .iter()
+        .find(|m| m.thrust_n as f64 * f64::from(least_count) > most_n)
+    {
+        let file = if name == "primary" {
+            super::PRIMARY_MOTORS_FILE
+        } else {
+            super::SUSTAINER_MOTORS_FILE
+        };
+        return Err(DataError::invalid(
+            file,
+            m.line,
+            "thrust_kn",
+            format!(
+                "{} kN is too much for any row: its smallest pack ({least_count} of it) exceeds {} kN, twice the thrust {name}.target_thrust_ratio_g {k} G gives the heaviest load, max_mass_kg {max_mass_kg} kg, in system.json",
+                m.thrust_kn(),
+                n_to_kn((most_n).floor() as i64)
+            ),
         ));
     }
     let levels_path = format!("{name}.levels");
@@ -280,6 +318,7 @@ fn pack(c: &Check, name: &str, raw: RawPack, motors: Vec<Motor>) -> Result<Pack,
         },
         levels: levels(c, &levels_path, raw.levels)?,
         levels_place: c.place(&levels_path),
+        allow_dropped_rows: raw.allow_dropped_rows,
     })
 }
 

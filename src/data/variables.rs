@@ -117,6 +117,8 @@ enum Given {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variables {
     given: [Given; N_VARS],
+    /// Where each design setting's spread is written: the file, its line and field.
+    spread_at: [Option<(String, usize, String)>; N_VARS],
     /// Propellant temperature sensitivities.
     pub temperature_model: TemperatureModel,
 }
@@ -130,6 +132,7 @@ impl Variables {
     pub fn from_json(text: &str, file: &str) -> Result<Variables, DataError> {
         let raw: RawVariables = json::parse(text).map_err(|f| DataError::from_json(file, f))?;
         let mut given = [Given::Whole(Dist::Normal { mean: 0.0, sd: 0.0 }); N_VARS];
+        let mut spread_at: [Option<(String, usize, String)>; N_VARS] = Default::default();
         for v in Var::ALL {
             let path = format!("variables.{}", v.key());
             let err = |field: &str, message: String| {
@@ -140,10 +143,25 @@ impl Variables {
                 };
                 DataError::invalid(file, json::line_of(text, &field), &field, message)
             };
-            given[v.index()] = raw.variables.get(v).resolve(v, err)?;
+            let raw_dist = raw.variables.get(v);
+            let g = raw_dist.resolve(v, &err)?;
+            if let Given::Whole(d) = g {
+                d.check_in(v.key(), &v.range())
+                    .map_err(|m| err(raw_dist.blamed(&d, &v.range()), unkeyed(&m, v)))?;
+            }
+            if let Given::Spread(..) = g {
+                let field = format!("{path}.{}", raw_dist.spread_key());
+                spread_at[v.index()] = Some((file.to_string(), json::line_of(text, &field), field));
+            }
+            given[v.index()] = g;
         }
+        raw.temperature_model.check().map_err(|m| {
+            let (field, message) = m.split_once(": ").unwrap_or(("temperature_model", &m));
+            DataError::invalid(file, json::line_of(text, field), field, message)
+        })?;
         Ok(Variables {
             given,
+            spread_at,
             temperature_model: raw.temperature_model,
         })
     }
@@ -172,6 +190,23 @@ impl Variables {
             Given::Spread(setting, s) => s.about(settings.value(setting)),
         });
         Scenario::new(dists, self.temperature_model)
+    }
+
+    /// [`Variables::scenario`], each design setting's spread about its value checked
+    /// against the variable's physical range.
+    ///
+    /// # Errors
+    /// `FILE:LINE: variables.KEY.sd: …` for a spread that leaves the range.
+    pub fn checked_scenario(&self, settings: &DesignSettings) -> Result<Scenario, DataError> {
+        let s = self.scenario(settings);
+        for v in Var::ALL {
+            if let Some((file, line, field)) = &self.spread_at[v.index()] {
+                s.dist(v)
+                    .check_in(v.key(), &v.range())
+                    .map_err(|m| DataError::invalid(file, *line, field, unkeyed(&m, v)))?;
+            }
+        }
+        Ok(s)
     }
 }
 
@@ -247,10 +282,44 @@ struct RawDist {
     _note: Option<IgnoredAny>,
 }
 
+/// A check's message without the `KEY: ` it starts with (the field names the key).
+pub(crate) fn unkeyed(message: &str, v: Var) -> String {
+    let prefix = format!("{}: ", v.key());
+    message
+        .strip_prefix(&prefix)
+        .unwrap_or(message)
+        .to_string()
+}
+
 impl RawDist {
+    /// The key to blame when `d`, read from this entry, leaves `range`: the mean of a
+    /// normal outside it, else its spread; the end of a uniform outside it.
+    fn blamed(&self, d: &Dist, range: &crate::sampling::Range) -> &'static str {
+        match *d {
+            Dist::Normal { mean, .. } if !range.contains(mean) => "mean",
+            Dist::Normal { .. } if self.sd_rel.is_some() => "sd_rel",
+            Dist::Normal { .. } => "sd",
+            Dist::Uniform { min, .. } if !range.contains(min) => "min",
+            Dist::Uniform { .. } => "max",
+        }
+    }
+
+    /// The key of the spread given (`sd` or `sd_rel`).
+    pub(crate) fn spread_key(&self) -> &'static str {
+        if self.sd_rel.is_some() {
+            "sd_rel"
+        } else {
+            "sd"
+        }
+    }
+
     /// The checked distribution of `v`; `err(key, message)` refuses key `key` of the
     /// variable (`""`: the variable as a whole).
-    fn resolve(&self, v: Var, err: impl Fn(&str, String) -> DataError) -> Result<Given, DataError> {
+    fn resolve(
+        &self,
+        v: Var,
+        err: &impl Fn(&str, String) -> DataError,
+    ) -> Result<Given, DataError> {
         let spread = match (self.sd, self.sd_rel) {
             (Some(sd), None) => Some(Spread::Sd(sd.0)),
             (None, Some(rel)) => Some(Spread::Relative(rel.0)),

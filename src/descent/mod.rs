@@ -79,6 +79,33 @@ pub struct TemperatureModel {
     pub burn_time_per_k: f64,
 }
 
+/// Largest |sensitivity| of the temperature model, per K: keeps the factors
+/// 1 + k·(T − 288) within [0.31, 1.69] over 150–400 K (the report's are 0.00198 and
+/// −0.0013).
+pub const MAX_SENSITIVITY_PER_K: f64 = 0.005;
+
+impl TemperatureModel {
+    /// Check both sensitivities against [`MAX_SENSITIVITY_PER_K`].
+    ///
+    /// # Errors
+    /// The key of the first one out of range, with what is accepted.
+    pub fn check(&self) -> Result<(), String> {
+        for (key, k) in [
+            ("thrust_per_k", self.thrust_per_k),
+            ("burn_time_per_k", self.burn_time_per_k),
+        ] {
+            if !(k.is_finite() && k.abs() <= MAX_SENSITIVITY_PER_K) {
+                return Err(format!(
+                    "temperature_model.{key}: {} is outside [-{m}, {m}] per K (a thrust or burn time that changes by 1 + k·(T − 288) must stay positive over 150–400 K)",
+                    crate::wording::number(k),
+                    m = MAX_SENSITIVITY_PER_K
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Default for TemperatureModel {
     fn default() -> Self {
         TemperatureModel {
@@ -249,6 +276,14 @@ impl Burn {
     /// Distance fallen and velocity after burning for `t` seconds.
     #[inline]
     fn at(&self, t: f64) -> (f64, f64) {
+        if self.a > 0.0 && self.omega * t > EXP_MAX {
+            // Thrust below weight for so long that cosh ωt would overflow: the load
+            // has reached its terminal speed u = sqrt(a/B). With e^(−2ωt) = 0,
+            // D = e^(ωt)/2 · (1 + V0/u) and V = u exactly.
+            let u = (self.a / self.b).sqrt();
+            let ln_d = self.omega * t - std::f64::consts::LN_2 + (self.v0 / u).ln_1p();
+            return (ln_d / self.b, u);
+        }
         let (c, s) = self.c_s(t);
         let d = self.denominator(c, s);
         if d > 0.0 {
@@ -269,10 +304,20 @@ impl Burn {
         let fallen0 = self.denominator(c0, s0).ln() / self.b;
         let x = self.omega * (t - t0);
         let u_t = (abs_a / self.b).sqrt();
-        let rise = x.cosh().ln() / self.b;
+        // ln cosh x without overflow: |x| − ln 2 + ln(1 + e^(−2|x|)) far out.
+        let ln_cosh = if x.abs() > EXP_MAX {
+            x.abs() - std::f64::consts::LN_2 + (-2.0 * x.abs()).exp().ln_1p()
+        } else {
+            x.cosh().ln()
+        };
+        let rise = ln_cosh / self.b;
         (fallen0 - rise, -u_t * x.tanh())
     }
 }
+
+/// Above this argument `exp` and `cosh` come near overflow (e^709.8 is the largest
+/// f64); the burn takes its limiting forms there.
+const EXP_MAX: f64 = 700.0;
 
 /// Below this ωt the burn uses its series (see [`Burn::c_s`]).
 const SERIES_MAX: f64 = 1e-4;

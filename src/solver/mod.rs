@@ -45,11 +45,14 @@ pub mod packs;
 
 use packs::{LevelOption, MotorUse};
 
+/// The narrowest chart the solver makes, kg: its rows are whole kilograms.
+pub const MIN_CHART_KG: f64 = 1.0;
+
 /// Why the solver could not build the tables.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolveError {
     /// The requested minimum mass is outside the catalogue's mass range.
-    #[error("minimum mass {} is outside the catalogue's range: it must be at least {} and below {}", wording::kg(*min_mass_kg), wording::kg(*catalogue_min_kg), wording::kg(*max_mass_kg))]
+    #[error("minimum mass {} is outside the catalogue's range: it must be at least {} and at most {}, a whole kilogram below the maximum {}", wording::kg(*min_mass_kg), wording::kg(*catalogue_min_kg), wording::kg(*max_mass_kg - MIN_CHART_KG), wording::kg(*max_mass_kg))]
     MinMass {
         /// The requested minimum mass, kg.
         min_mass_kg: f64,
@@ -68,6 +71,15 @@ pub enum SolveError {
         /// Where the levels are stated (`system.json`, line, `primary.levels`).
         at: Place,
         /// What is wrong.
+        message: String,
+    },
+    /// The data forbid what the tables would hold: a parachute class out of the band,
+    /// or an explicit level no combination makes (unless `system.json` allows it).
+    #[error("{at}: {message}")]
+    Refused {
+        /// Where the data state the rule (`system.json`, line, field).
+        at: Place,
+        /// What is wrong and what would be accepted.
         message: String,
     },
     /// A table does not cover the mass range exactly once (a bug if it ever shows).
@@ -289,7 +301,11 @@ impl Tables {
 pub fn solve(cat: &Catalogue, min_mass_kg: f64) -> Result<Tables, SolveError> {
     let sys = cat.system();
     let max = sys.max_mass_kg;
-    if !(min_mass_kg.is_finite() && min_mass_kg >= sys.min_mass_kg && min_mass_kg < max) {
+    // A chart narrower than a kilogram has no whole-kilogram (or whole-pound) row.
+    if !(min_mass_kg.is_finite()
+        && min_mass_kg >= sys.min_mass_kg
+        && min_mass_kg <= max - MIN_CHART_KG)
+    {
         return Err(SolveError::MinMass {
             min_mass_kg,
             catalogue_min_kg: sys.min_mass_kg,
@@ -297,8 +313,41 @@ pub fn solve(cat: &Catalogue, min_mass_kg: f64) -> Result<Tables, SolveError> {
         });
     }
     let parachute_classes = parachute_classes(cat, min_mass_kg, max)?;
+    let dv = &sys.descent_velocity;
+    if let Some(c) = parachute_classes.iter().find(|c| !c.in_band) {
+        if !dv.allow_out_of_band {
+            return Err(SolveError::Refused {
+                at: dv.band_place.clone(),
+                message: format!(
+                    "the parachute class {} ({}) descends at {:.2}–{:.2} m/s, outside [{}, {}] m/s; change the canopies or the band, or set descent_velocity.allow_out_of_band to true to chart it flagged",
+                    MassRange::row(c.from_kg, c.to_kg).kg(),
+                    c.rig.words(),
+                    c.v0_from_mps,
+                    c.v0_to_mps,
+                    dv.band_mps[0],
+                    dv.band_mps[1]
+                ),
+            });
+        }
+    }
     let (primary_classes, primary_skipped) = thrust_classes(cat.primary(), min_mass_kg, max)?;
     let (sustainer_classes, sustainer_skipped) = thrust_classes(cat.sustainer(), min_mass_kg, max)?;
+    for (name, pack, skipped) in [
+        ("primary", cat.primary(), &primary_skipped),
+        ("sustainer", cat.sustainer(), &sustainer_skipped),
+    ] {
+        let explicit = matches!(pack.levels, crate::data::Levels::Explicit(_));
+        if explicit && !pack.allow_dropped_rows && !skipped.is_empty() {
+            let list: Vec<String> = skipped.iter().map(|&kn| wording::quantity(kn, 3)).collect();
+            return Err(SolveError::Refused {
+                at: pack.levels_place.clone(),
+                message: format!(
+                    "no motor combination makes {} kN, so the chart would lose its row; list only levels the motors make, or set {name}.allow_dropped_rows to true",
+                    list.join(", ")
+                ),
+            });
+        }
+    }
     check_coverage(
         "parachute",
         parachute_classes.iter().map(|c| (c.from_kg, c.to_kg)),

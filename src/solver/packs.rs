@@ -216,6 +216,7 @@ mod tests {
                     thrust_n: kn_to_n(kn).unwrap_or(1),
                     burn_time_s: 0.26,
                     thrust_sigma_frac: 0.018,
+                    line: 0,
                 })
                 .collect(),
             rules: PackRules {
@@ -228,6 +229,7 @@ mod tests {
                 line: 1,
                 field: "primary.levels".into(),
             },
+            allow_dropped_rows: false,
         }
     }
 
