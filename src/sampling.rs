@@ -168,8 +168,9 @@ impl Range {
 }
 
 /// A normal distribution is accepted when its mean ± this many σ lies in the variable's
-/// range: a draw outside it (a chance below 2e-9) is held at the range's end.
-pub const NORMAL_SIGMAS_IN_RANGE: f64 = 6.0;
+/// range: a draw beyond the range (a chance below 0.14 %, and none for any spread of
+/// the report's) is held at the range's end.
+pub const NORMAL_SIGMAS_IN_RANGE: f64 = 3.0;
 
 impl Var {
     /// The physical range of the variable in aggregate mode (the thrusts as
@@ -181,9 +182,12 @@ impl Var {
             Var::DragArea => ("m²", "a parachute cluster's drag area"),
             Var::AltitudeFactor => (
                 "",
-                "(1 − A/44334)^5.2561 for drop zones from −500 m to 12,000 m",
+                "(1 − A/44334)^5.2561 for drop zones from −1,500 m to 12,000 m",
             ),
-            Var::HorizontalVelocity => ("m/s", "the wind speeds of system.json"),
+            Var::HorizontalVelocity => (
+                "m/s",
+                "the wind speeds of system.json, upslope (+) or downslope (−)",
+            ),
             Var::Slope => ("°", "the slopes of system.json"),
             Var::Swing => ("°", "the swing angles of system.json"),
             Var::ProbeLength => ("m", "the probe lengths of the design"),
@@ -211,8 +215,8 @@ const BOUNDS: [(f64, f64); N_VARS] = [
     (1.0, 1e6),
     (50.0, 150.0),
     (0.01, 1e5),
-    (0.2, 1.1),
-    (0.0, 100.0),
+    (0.2, 1.2),
+    (-100.0, 100.0),
     (-45.0, 45.0),
     (-60.0, 60.0),
     (0.01, 20.0),
@@ -462,7 +466,7 @@ impl Scenario {
     #[inline]
     pub fn case(&self, s: &Sample) -> Case {
         // Every draw held within its variable's physical range: the parameters are
-        // checked to keep mean ± 6 σ inside it, so this only cuts a normal's far tail
+        // checked to keep mean ± 3 σ inside it, so this only cuts a normal's far tail
         // (a negative mass, a pressure of zero), which the model has no answer for.
         let mut x = s.0;
         for (i, slot) in x.iter_mut().enumerate() {

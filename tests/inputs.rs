@@ -98,11 +98,11 @@ fn a_negative_mass_mean_is_refused_by_every_monte_carlo_command() {
 fn an_override_that_leaves_the_physical_range_is_refused() {
     refused(
         &["simulate", "--set", "Af.min=-1", "--cases", "1000"],
-        &["--set Af.min=-1", "altitude_factor", "[0.2, 1.1]"],
+        &["--set Af.min=-1", "altitude_factor", "[0.2, 1.2]"],
     );
     refused(
         &["simulate", "--set", "P0.sd=100", "--cases", "1000"],
-        &["--set P0.sd=100", "mean ± 6 sd", "[50, 150] kPa"],
+        &["--set P0.sd=100", "mean ± 3 sd", "[50, 150] kPa"],
     );
     // Inside the range the run goes ahead.
     succeeds(&["simulate", "--set", "Af.min=0.5", "--cases", "2000", "--json"]);
@@ -112,7 +112,7 @@ fn an_override_that_leaves_the_physical_range_is_refused() {
 fn case_flags_outside_the_physical_range_are_refused() {
     refused(
         &["case", "--altitude-factor", "1e300"],
-        &["--altitude-factor", "1e300 is outside [0.2, 1.1]"],
+        &["--altitude-factor", "1e300 is outside [0.2, 1.2]"],
     );
     refused(
         &["case", "--primary-tmr-g", "1e300"],
