@@ -105,7 +105,14 @@ fn an_override_that_leaves_the_physical_range_is_refused() {
         &["--set P0.sd=100", "mean ± 3 sd", "[50, 150] kPa"],
     );
     // Inside the range the run goes ahead.
-    succeeds(&["simulate", "--set", "Af.min=0.5", "--cases", "2000", "--json"]);
+    succeeds(&[
+        "simulate",
+        "--set",
+        "Af.min=0.5",
+        "--cases",
+        "2000",
+        "--json",
+    ]);
 }
 
 #[test]
@@ -118,7 +125,10 @@ fn case_flags_outside_the_physical_range_are_refused() {
         &["case", "--primary-tmr-g", "1e300"],
         &["--primary-tmr-g", "is outside [0, 100] G"],
     );
-    refused(&["case", "--slope-deg", "-50"], &["--slope-deg", "[-45, 45]"]);
+    refused(
+        &["case", "--slope-deg", "-50"],
+        &["--slope-deg", "[-45, 45]"],
+    );
     let out = succeeds(&["case", "--altitude-factor", "0.2", "--primary-tmr-g", "100"]);
     assert!(!out.contains("NaN") && !out.contains("inf"), "{out}");
 }
@@ -136,7 +146,11 @@ fn variables_json_values_outside_their_range_are_refused_at_their_line() {
             "[50, 150] kPa",
         ],
     );
-    let bad = replaced(&good, "\"thrust_per_k\": 0.00198", "\"thrust_per_k\": 1e300");
+    let bad = replaced(
+        &good,
+        "\"thrust_per_k\": 0.00198",
+        "\"thrust_per_k\": 1e300",
+    );
     let d = data_with("variables.json", bad.as_bytes());
     let line = line_of(&bad, "1e300");
     refused(
@@ -152,7 +166,9 @@ fn variables_json_values_outside_their_range_are_refused_at_their_line() {
     let line = line_of(&bad, "\"sd\": 5");
     refused(
         &["case", "--data", path_str(&d)],
-        &[&format!("variables.json:{line}: variables.probe_length_m.sd: ")],
+        &[&format!(
+            "variables.json:{line}: variables.probe_length_m.sd: "
+        )],
     );
     // A key twice is refused.
     let bad = replaced(&good, "\"sd\": 0.029", "\"sd\": 0.029, \"sd\": 0.03");
@@ -182,7 +198,14 @@ fn negative_looking_values_reach_the_value_checks() {
         &["--min-mass", "a positive number of kilograms"],
     );
     refused(
-        &["study", "vary", "--set-range", "M.sd_scale=1:2:3", "--row", "-1"],
+        &[
+            "study",
+            "vary",
+            "--set-range",
+            "M.sd_scale=1:2:3",
+            "--row",
+            "-1",
+        ],
         &["--row", "a whole number from 1"],
     );
     refused(
@@ -218,8 +241,8 @@ fn a_motor_no_row_can_use_is_blamed_on_its_csv_line() {
     refused(
         &["tables", "--data", path_str(&d)],
         &[
-            &format!("primary-motors.csv:{line}: thrust_kn: 999999 kN"),
-            "max_mass_kg",
+            &format!("primary-motors.csv:{line}: thrust_kn: 999,999 kN"),
+            "25,000 kg",
         ],
     );
 }
@@ -295,7 +318,10 @@ fn a_column_key_that_is_not_a_name_is_refused_under_its_field() {
             "100",
         ],
         &[
-            &format!("chart-layout.json:{}: columns[0].key: ", line_of(&bad, "\"key\": 5")),
+            &format!(
+                "chart-layout.json:{}: columns[0].key: ",
+                line_of(&bad, "\"key\": 5")
+            ),
             "expected a string",
         ],
     );
@@ -329,7 +355,11 @@ fn an_explicit_level_no_motor_makes_is_refused_unless_allowed() {
 #[test]
 fn a_parachute_class_out_of_the_band_is_refused_unless_allowed() {
     let good = default_text("system.json");
-    let bad = replaced(&good, "\"band_mps\": [15.0, 17.0]", "\"band_mps\": [15.5, 17.0]");
+    let bad = replaced(
+        &good,
+        "\"band_mps\": [15.0, 17.0]",
+        "\"band_mps\": [15.5, 17.0]",
+    );
     let d = data_with("system.json", bad.as_bytes());
     let line = line_of(&bad, "\"band_mps\"");
     refused(

@@ -128,11 +128,12 @@ fn files(spec: &Spec) -> [String; 4] {
     let system = format!(
         r#"{{
   "min_mass_kg": {min}, "max_mass_kg": {max},
-  "descent_velocity": {{"target_mps": 16.0, "band_mps": [15.0, 17.0], "band_resolution_mps": 0.1}},
+  "descent_velocity": {{"target_mps": 16.0, "band_mps": [15.0, 17.0], "band_resolution_mps": 0.1,
+                        "allow_out_of_band": true}},
   "primary": {{"target_thrust_ratio_g": {rp}, "pack": {{"max_motors": {mm}, "allowed_counts": {pc:?}}},
               "levels": {{"schedule": [{{"step_kn": {step_p}}}]}}}},
   "sustainer": {{"target_thrust_ratio_g": {rs}, "pack": {{"max_motors": {mm}, "allowed_counts": {sc:?}}},
-              "levels": {sustainer_levels}}},
+              "levels": {sustainer_levels}, "allow_dropped_rows": true}},
   "probe_length_m": 3.42, "delay_s": 0.15,
   "environment": {{"temperatures_k": [233, 288, 311], "altitude_m": [0, 1525], "wind_mps": [0, 10],
                   "slope_deg": [-5, 5], "swing_deg": [-10, 10]}},
@@ -268,8 +269,15 @@ proptest! {
             }
         }
         if let Ok(cat) = load(&texts) {
-            let t = solve(&cat, cat.system().min_mass_kg).map_err(|e| TestCaseError::fail(e.to_string()))?;
-            assert_consistent(&t)?;
+            // An edit may move a class out of the band or leave an explicit level
+            // unmade: the data's own rules refuse that, naming the place.
+            match solve(&cat, cat.system().min_mass_kg) {
+                Ok(t) => assert_consistent(&t)?,
+                Err(retrorig::solver::SolveError::Refused { at, .. }) => {
+                    prop_assert!(at.line > 0, "{}", at);
+                }
+                Err(e) => return Err(TestCaseError::fail(e.to_string())),
+            }
         }
     }
 }

@@ -281,7 +281,8 @@ pub(crate) struct ScenarioArgs {
 impl ScenarioArgs {
     /// Apply the `--set` overrides to `s`, in order.
     pub(crate) fn apply(&self, s: &mut Scenario) -> Result<(), Failure> {
-        s.apply_all(&self.set).map_err(|(o, e)| set_failure(&o, &e))?;
+        s.apply_all(&self.set)
+            .map_err(|(o, e)| set_failure(&o, &e))?;
         // Each override is checked as it applies; this catches what came before them
         // (a preset's or the tables' σ of the thrust ratios).
         s.check()
@@ -363,8 +364,7 @@ fn whole_in(s: &str, lo: u64, hi: u64, what: &str) -> Result<u64, String> {
 }
 
 /// A case count: a whole number from 1 to 2³² − 1.
-pub(crate) fn case_count() -> impl Fn(&str) -> Result<u64, String> + Clone + Send + Sync + 'static
-{
+pub(crate) fn case_count() -> impl Fn(&str) -> Result<u64, String> + Clone + Send + Sync + 'static {
     |s| whole_in(s, 1, u64::from(u32::MAX), "a case count")
 }
 
@@ -384,12 +384,9 @@ pub(crate) fn parse_temperature(s: &str) -> Result<f64, String> {
 
 /// A master seed: a whole number from 0 to 2⁶⁴ − 1.
 pub(crate) fn parse_seed(s: &str) -> Result<u64, String> {
-    s.trim().parse::<u64>().map_err(|_| {
-        format!(
-            "`{s}` is not a seed: a whole number from 0 to {}",
-            u64::MAX
-        )
-    })
+    s.trim()
+        .parse::<u64>()
+        .map_err(|_| format!("`{s}` is not a seed: a whole number from 0 to {}", u64::MAX))
 }
 
 /// A chart row: a whole number from 1, as `tables` numbers the rows.

@@ -105,6 +105,9 @@ pub struct Pack {
     /// motor combination makes are skipped rather than refused (default false).
     #[serde(skip)]
     pub allow_dropped_rows: bool,
+    /// The file the motors were read from, to name a motor's row.
+    #[serde(skip)]
+    pub motors_file: &'static str,
 }
 
 /// Target descent velocity and its band.

@@ -134,9 +134,8 @@ pub fn read(
     let raw: RawSystem = json::parse(text).map_err(|f| DataError::from_json(SYSTEM_FILE, f))?;
     let c = Check { text };
     let system = system(&c, &raw)?;
-    let max_mass_kg = raw.max_mass_kg.0;
-    let primary = pack(&c, "primary", raw.primary, primary_motors, max_mass_kg)?;
-    let sustainer = pack(&c, "sustainer", raw.sustainer, sustainer_motors, max_mass_kg)?;
+    let primary = pack(&c, "primary", raw.primary, primary_motors)?;
+    let sustainer = pack(&c, "sustainer", raw.sustainer, sustainer_motors)?;
     Ok((system, primary, sustainer))
 }
 
@@ -267,45 +266,13 @@ fn presets(c: &Check, raw: &[RawPreset], min: f64, max: f64) -> Result<Vec<Prese
     Ok(presets)
 }
 
-fn pack(
-    c: &Check,
-    name: &str,
-    raw: RawPack,
-    motors: Vec<Motor>,
-    max_mass_kg: f64,
-) -> Result<Pack, DataError> {
+fn pack(c: &Check, name: &str, raw: RawPack, motors: Vec<Motor>) -> Result<Pack, DataError> {
     let max_motors = raw.pack.max_motors.0;
     let counts = raw.pack.allowed_counts.0;
     if let Some(bad) = counts.iter().find(|&&n| n > max_motors) {
         return Err(c.err(
             &format!("{name}.pack.allowed_counts"),
             format!("{bad} must be within 1..={max_motors}"),
-        ));
-    }
-    // A motor whose smallest pack gives the heaviest load of the chart more than twice
-    // its target thrust/mass ratio can be in no row (the solver looks no further for
-    // levels): it is the motor file's error, not the levels'.
-    let k = raw.target_thrust_ratio_g.0;
-    let most_n = 2.0 * k * crate::units::G * max_mass_kg;
-    let least_count = counts.first().copied().unwrap_or(1);
-    if let Some(m) = motors
-        .iter()
-        .find(|m| m.thrust_n as f64 * f64::from(least_count) > most_n)
-    {
-        let file = if name == "primary" {
-            super::PRIMARY_MOTORS_FILE
-        } else {
-            super::SUSTAINER_MOTORS_FILE
-        };
-        return Err(DataError::invalid(
-            file,
-            m.line,
-            "thrust_kn",
-            format!(
-                "{} kN is too much for any row: its smallest pack ({least_count} of it) exceeds {} kN, twice the thrust {name}.target_thrust_ratio_g {k} G gives the heaviest load, max_mass_kg {max_mass_kg} kg, in system.json",
-                m.thrust_kn(),
-                n_to_kn((most_n).floor() as i64)
-            ),
         ));
     }
     let levels_path = format!("{name}.levels");
@@ -319,6 +286,11 @@ fn pack(
         levels: levels(c, &levels_path, raw.levels)?,
         levels_place: c.place(&levels_path),
         allow_dropped_rows: raw.allow_dropped_rows,
+        motors_file: if name == "primary" {
+            super::PRIMARY_MOTORS_FILE
+        } else {
+            super::SUSTAINER_MOTORS_FILE
+        },
     })
 }
 

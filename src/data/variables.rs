@@ -285,10 +285,7 @@ struct RawDist {
 /// A check's message without the `KEY: ` it starts with (the field names the key).
 pub(crate) fn unkeyed(message: &str, v: Var) -> String {
     let prefix = format!("{}: ", v.key());
-    message
-        .strip_prefix(&prefix)
-        .unwrap_or(message)
-        .to_string()
+    message.strip_prefix(&prefix).unwrap_or(message).to_string()
 }
 
 impl RawDist {

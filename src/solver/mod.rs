@@ -568,6 +568,31 @@ fn thrust_classes(
     };
     let options = pack.level_options(max);
     if options.len() >= MAX_LEVELS {
+        // Levels run on past what the heaviest load needs (twice its target thrust)
+        // only to reach a motor whose smallest pack lies beyond: that motor is the
+        // cause, named on its row of the motor file.
+        let enough_n = 2.0 * pack.target_ratio_g * G * max;
+        let least = pack.rules.allowed_counts.first().copied().unwrap_or(1);
+        if let Some(m) = pack
+            .motors
+            .iter()
+            .find(|m| m.thrust_n as f64 * f64::from(least) > enough_n)
+        {
+            return Err(SolveError::Refused {
+                at: Place {
+                    file: pack.motors_file.to_string(),
+                    line: m.line,
+                    field: "thrust_kn".to_string(),
+                },
+                message: format!(
+                    "{} kN is more than any row needs: its smallest pack ({least} of it) exceeds {} kN, twice the target thrust of the heaviest load ({} at {} G), and the levels up to it are more than {MAX_LEVELS}",
+                    wording::quantity(m.thrust_kn(), 3),
+                    wording::quantity((enough_n / 1e3).floor(), 0),
+                    wording::kg(max),
+                    pack.target_ratio_g
+                ),
+            });
+        }
         return Err(refuse(format!(
             "more than {MAX_LEVELS} levels: the step is too fine"
         )));

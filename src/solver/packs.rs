@@ -230,6 +230,7 @@ mod tests {
                 field: "primary.levels".into(),
             },
             allow_dropped_rows: false,
+            motors_file: "primary-motors.csv",
         }
     }
 
