@@ -45,6 +45,9 @@ struct RawDescentVelocity {
     target_mps: Positive,
     band_mps: [f64; 2],
     band_resolution_mps: ResolutionMps,
+    /// A parachute class whose V0 leaves the band is kept (flagged) instead of refused.
+    #[serde(default)]
+    allow_out_of_band: bool,
 }
 
 #[derive(Deserialize)]
@@ -53,6 +56,10 @@ struct RawPack {
     target_thrust_ratio_g: RatioG,
     pack: RawRules,
     levels: RawLevels,
+    /// Levels of an explicit list no motor combination makes are skipped (their masses
+    /// go to the neighbouring levels) instead of refused.
+    #[serde(default)]
+    allow_dropped_rows: bool,
 }
 
 #[derive(Deserialize)]
@@ -121,11 +128,7 @@ pub fn read(
     sustainer_motors: Vec<Motor>,
 ) -> Result<(System, Pack, Pack), DataError> {
     let text = std::str::from_utf8(bytes).map_err(|e| {
-        let line = bytes[..e.valid_up_to()]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
-            + 1;
+        let line = super::line_at_byte(bytes, e.valid_up_to());
         DataError::invalid(SYSTEM_FILE, line, json::SYNTAX_FIELD, "not valid UTF-8")
     })?;
     let raw: RawSystem = json::parse(text).map_err(|f| DataError::from_json(SYSTEM_FILE, f))?;
@@ -170,8 +173,8 @@ impl Check<'_> {
 
 fn system(c: &Check, raw: &RawSystem) -> Result<System, DataError> {
     let (min, max) = (raw.min_mass_kg.0, raw.max_mass_kg.0);
-    c.ensure(max > min, "max_mass_kg", || {
-        format!("{max} must exceed min_mass_kg {min}")
+    c.ensure(max >= min + 1.0, "max_mass_kg", || {
+        format!("{max} must exceed min_mass_kg {min} by at least 1 kg (the chart's rows are whole kilograms)")
     })?;
     let dv = &raw.descent_velocity;
     let (target, [lo, hi]) = (dv.target_mps.0, dv.band_mps);
@@ -193,6 +196,8 @@ fn system(c: &Check, raw: &RawSystem) -> Result<System, DataError> {
             target_mps: target,
             band_mps: dv.band_mps,
             band_resolution_mps: dv.band_resolution_mps.0,
+            allow_out_of_band: dv.allow_out_of_band,
+            band_place: c.place("descent_velocity.band_mps"),
         },
         probe_length_m: raw.probe_length_m.0,
         delay_s: raw.delay_s.0,
@@ -280,6 +285,12 @@ fn pack(c: &Check, name: &str, raw: RawPack, motors: Vec<Motor>) -> Result<Pack,
         },
         levels: levels(c, &levels_path, raw.levels)?,
         levels_place: c.place(&levels_path),
+        allow_dropped_rows: raw.allow_dropped_rows,
+        motors_file: if name == "primary" {
+            super::PRIMARY_MOTORS_FILE
+        } else {
+            super::SUSTAINER_MOTORS_FILE
+        },
     })
 }
 
