@@ -4,9 +4,22 @@
 mod cli;
 
 fn main() {
+    restore_sigpipe();
     if let Err(f) = cli::run(std::env::args_os()) {
         eprintln!("error: {}", one_line(&f.message));
         std::process::exit(f.code);
+    }
+}
+
+/// Let a closed pipe end the process quietly, as it does other command-line tools
+/// (`retrorig tables --json | head`): Rust ignores SIGPIPE, which turns the next write
+/// into an error that `println!` panics on.
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called first thing in main, before any thread exists; SIG_DFL is a
+    // valid disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }
 

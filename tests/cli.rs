@@ -244,3 +244,30 @@ fn tune_reports_each_calibration_and_its_criterion() {
         assert!(!x["criterion"].as_str().unwrap().is_empty());
     }
 }
+
+#[test]
+fn a_reader_that_stops_early_ends_the_output_quietly() {
+    // `retrorig tables --json | head -1`: the reader closes the pipe after one line;
+    // the tool must stop without a panic message (it used to die with "failed
+    // printing to stdout: Broken pipe", exit 101).
+    use std::io::{BufRead, BufReader};
+    use std::process::{Command as Std, Stdio};
+    let mut child = Std::new(assert_cmd::cargo::cargo_bin("retrorig"))
+        .args(["tables", "--json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("starts");
+    let mut first = String::new();
+    {
+        let stdout = child.stdout.take().expect("stdout");
+        BufReader::new(stdout)
+            .read_line(&mut first)
+            .expect("one line");
+    } // the read end is closed here
+    let out = child.wait_with_output().expect("ends");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!first.is_empty());
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_ne!(out.status.code(), Some(101), "{stderr}");
+}
