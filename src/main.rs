@@ -6,7 +6,7 @@ mod cli;
 fn main() {
     restore_sigpipe();
     if let Err(f) = cli::run(std::env::args_os()) {
-        eprintln!("error: {}", one_line(&f.message));
+        eprintln!("error: {}", cli::one_line(&f.message));
         std::process::exit(f.code);
     }
 }
@@ -21,19 +21,4 @@ fn restore_sigpipe() {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-}
-
-/// `message` with every control character (a newline or tab from an echoed input)
-/// written as its escape, so the error stays one line.
-fn one_line(message: &str) -> String {
-    message
-        .chars()
-        .map(|c| {
-            if c.is_control() {
-                c.escape_default().to_string()
-            } else {
-                c.to_string()
-            }
-        })
-        .collect()
 }

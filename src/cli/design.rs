@@ -39,21 +39,8 @@ pub(crate) struct DesignArgs {
 
 pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let started = Instant::now();
-    let (data, tables) = a.job.source.load()?;
-    // The bytes a suggestion edits: the very files `data` was read from.
-    let files = if a.suggest {
-        let files = DataFiles::load(a.job.source.data.data.as_deref())
-            .map_err(|e| Failure::usage(e.to_string()))?;
-        let again = Dataset::from_files(&files).map_err(|e| Failure::usage(e.to_string()))?;
-        if again.sources != data.sources {
-            return Err(Failure::usage(
-                "--data: the data files changed while they were read; run again".to_string(),
-            ));
-        }
-        Some(files)
-    } else {
-        None
-    };
+    // The files too: a suggestion edits the very bytes `data` was read from.
+    let (files, data, tables) = a.job.source.load_with_files()?;
     let layout = load_layout(a.job.templates.as_deref())?;
     let sys = data.catalogue.system();
     let plan = validation_plan(&a.job.mc, a.job.max_cases, &sys.environment.temperatures_k);
@@ -73,14 +60,14 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let tick = || bar.inc(1);
     let designed = design(&data, &tables, &plan, budget, &tick);
     bar.finish_and_clear();
-    let suggestions = files.as_ref().map(|files| {
+    let suggestions = a.suggest.then(|| {
         let quiet = a.job.quiet;
         let report = |t: &Trial| {
             if !quiet {
                 eprintln!("suggest: {}", trial_words(t));
             }
         };
-        suggest(files, &data, &tables, &designed, &plan, budget, &report)
+        suggest(&files, &data, &tables, &designed, &plan, budget, &report)
     });
     let (chart, record) = assemble(
         &data,
@@ -107,8 +94,8 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     print_summary(&record, &written, started.elapsed().as_secs_f64());
     // A suggested chart of an earlier run describes another chart: it goes.
     remove_suggested(&a.job.out.join("suggested"))?;
-    if let (Some(s), Some(files)) = (&suggestions, &files) {
-        write_suggestion(&a, s, files, &data, &tables, &plan, budget, &layout)?;
+    if let Some(s) = &suggestions {
+        write_suggestion(&a, s, &files, &data, &tables, &plan, budget, &layout)?;
     }
     strict_gate(a.job.strict, record.totals.failed, record.totals.undecided)
 }
@@ -231,15 +218,14 @@ fn write_suggestion(
         value: &record,
     };
     let (written, summary) = write_chart(&dir, &chart, layout, &[&json])?;
-    let t = &record.totals;
     println!(
         "Suggestion: {}. Its chart, designed anew and confirmed on random numbers of its own (seed {}): {} rows, {} pass, {} fail, {} undecided.",
         words(changes),
         sugg.plan.seed,
         summary.rows,
         summary.passed,
-        t.failed,
-        t.undecided
+        summary.failed,
+        summary.undecided
     );
     println!("wrote {}/ (the changed data files)", data_dir.display());
     for p in written {

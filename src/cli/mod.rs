@@ -25,8 +25,8 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
 use retrorig::calibrate::DesignCondition;
-use retrorig::data::Dataset;
 use retrorig::data::Preset;
+use retrorig::data::{DataFiles, Dataset};
 use retrorig::descent::SlopeForm;
 use retrorig::engine::{thread_pool, RunPlan};
 use retrorig::overrides::{Override, OverrideError};
@@ -138,23 +138,28 @@ impl Command {
     }
 }
 
+/// `message` with every control character (a newline or tab from an echoed input)
+/// written as its escape, so the error stays one line.
+pub(crate) fn one_line(message: &str) -> String {
+    message
+        .chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
 /// clap's error text with every input it echoes (a value, an argument) written with
 /// its control characters escaped, so that a newline typed into a value does not cut
 /// the error in two.
 fn escaped_inputs(e: &clap::Error) -> String {
     use clap::error::ContextValue;
     let mut text = e.to_string();
-    let escape = |raw: &str| -> String {
-        raw.chars()
-            .map(|c| {
-                if c.is_control() {
-                    c.escape_default().to_string()
-                } else {
-                    c.to_string()
-                }
-            })
-            .collect()
-    };
+    let escape = one_line;
     // A value parser's own message echoes the value too.
     if let Some(source) = std::error::Error::source(e).map(ToString::to_string) {
         if source.chars().any(char::is_control) {
@@ -220,9 +225,18 @@ pub(crate) struct ChartSource {
 impl ChartSource {
     /// The data set and its tables solved from `--min-mass`.
     pub(crate) fn load(&self) -> Result<(Dataset, Tables), Failure> {
-        let data = self.data.load()?;
-        let tables = solve_tables(&data, self.min_mass)?;
+        let (_, data, tables) = self.load_with_files()?;
         Ok((data, tables))
+    }
+
+    /// As [`ChartSource::load`], with the bytes the data set was read from (what a
+    /// catalogue suggestion edits).
+    pub(crate) fn load_with_files(&self) -> Result<(DataFiles, Dataset, Tables), Failure> {
+        let usage = |e: retrorig::data::DataError| Failure::usage(e.to_string());
+        let files = DataFiles::load(self.data.data.as_deref()).map_err(usage)?;
+        let data = Dataset::from_files(&files).map_err(usage)?;
+        let tables = solve_tables(&data, self.min_mass)?;
+        Ok((files, data, tables))
     }
 }
 

@@ -45,24 +45,7 @@ impl Dataset {
     /// # Errors
     /// A one-line message naming the file (and line and field where it applies).
     pub fn load_dir(dir: &Path) -> Result<Dataset, DataError> {
-        let catalogue = Catalogue::load_dir(dir)?;
-        let path = dir.join(VARIABLES_FILE);
-        let (text, name) = match std::fs::read(&path) {
-            Ok(bytes) => {
-                let name = path.display().to_string();
-                let text = String::from_utf8(bytes).map_err(|e| {
-                    let line = super::line_at_byte(e.as_bytes(), e.utf8_error().valid_up_to());
-                    DataError::invalid(&name, line, super::json::SYNTAX_FIELD, "not valid UTF-8")
-                })?;
-                (text, name)
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                (EMBEDDED_VARIABLES.to_string(), VARIABLES_FILE.to_string())
-            }
-            Err(source) => return Err(DataError::Io { path, source }),
-        };
-        let variables = Variables::from_json(&text, &name)?;
-        Dataset::assemble(catalogue, &variables, text.as_bytes())
+        Dataset::from_files(&DataFiles::read_dir(dir)?)
     }
 
     /// The data set of `files` (as [`DataFiles`] holds them: the catalogue's four and
@@ -76,9 +59,12 @@ impl Dataset {
         let bytes = files
             .get(VARIABLES_FILE)
             .unwrap_or(EMBEDDED_VARIABLES.as_bytes());
-        let text = std::str::from_utf8(bytes)
-            .map_err(|e| DataError::invalid(VARIABLES_FILE, 1, "file", e.to_string()))?;
-        let variables = Variables::from_json(text, VARIABLES_FILE)?;
+        let name = &files.variables_name;
+        let text = std::str::from_utf8(bytes).map_err(|e| {
+            let line = super::line_at_byte(bytes, e.valid_up_to());
+            DataError::invalid(name, line, super::json::SYNTAX_FIELD, "not valid UTF-8")
+        })?;
+        let variables = Variables::from_json(text, name)?;
         Dataset::assemble(catalogue, &variables, bytes)
     }
 
@@ -115,6 +101,8 @@ impl Dataset {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct DataFiles {
     files: Vec<(&'static str, Vec<u8>)>,
+    /// What messages call `variables.json`: its path when a directory held one.
+    variables_name: String,
 }
 
 /// The data files, in the order a data set lists them.
@@ -138,6 +126,7 @@ impl DataFiles {
                 .iter()
                 .map(|&n| (n, text(n).as_bytes().to_vec()))
                 .collect(),
+            variables_name: VARIABLES_FILE.to_string(),
         }
     }
 
@@ -147,10 +136,16 @@ impl DataFiles {
     /// [`DataError::Io`] naming a file that is missing or unreadable.
     pub fn read_dir(dir: &Path) -> Result<DataFiles, DataError> {
         let mut files = Vec::with_capacity(DATA_FILE_NAMES.len());
+        let mut variables_name = VARIABLES_FILE.to_string();
         for name in DATA_FILE_NAMES {
             let path = dir.join(name);
             let bytes = match std::fs::read(&path) {
-                Ok(b) => b,
+                Ok(b) => {
+                    if name == VARIABLES_FILE {
+                        variables_name = path.display().to_string();
+                    }
+                    b
+                }
                 Err(e) if e.kind() == std::io::ErrorKind::NotFound && name == VARIABLES_FILE => {
                     EMBEDDED_VARIABLES.as_bytes().to_vec()
                 }
@@ -158,7 +153,10 @@ impl DataFiles {
             };
             files.push((name, bytes));
         }
-        Ok(DataFiles { files })
+        Ok(DataFiles {
+            files,
+            variables_name,
+        })
     }
 
     /// The files of `dir` if given, else the embedded ones.
@@ -218,7 +216,8 @@ mod tests {
         assert_eq!(from_files.catalogue, embedded.catalogue);
         assert_eq!(from_files.sources, embedded.sources);
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
-        assert_eq!(DataFiles::read_dir(&dir).unwrap(), DataFiles::embedded());
+        let read = DataFiles::read_dir(&dir).unwrap();
+        assert!(read.iter().eq(DataFiles::embedded().iter()));
     }
 
     #[test]
