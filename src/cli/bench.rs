@@ -8,14 +8,14 @@ use std::time::Instant;
 
 use clap::Args;
 
-use super::chart::DEFAULT_ROW_CASES;
+use super::chart::{row_plan, DEFAULT_ROW_CASES};
 use super::{case_count, solve_tables, DataArgs, Failure, Sampling};
 use retrorig::data::Dataset;
 use retrorig::descent::{Conditions, SlopeForm};
 use retrorig::design::run::{design, Budget};
 use retrorig::engine::{default_threads, simulate, thread_pool, RunPlan};
 use retrorig::sampling::Design;
-use retrorig::validate::{Plan, Verdict};
+use retrorig::validate::Verdict;
 
 #[derive(Args, Debug)]
 pub(crate) struct BenchArgs {
@@ -71,14 +71,12 @@ pub(crate) fn run(a: BenchArgs) -> Result<(), Failure> {
 fn bench_design(data: &Dataset) -> Result<(), Failure> {
     let tables = solve_tables(data, None)?;
     let sys = data.catalogue.system();
-    let plan = Plan {
-        cases: DEFAULT_ROW_CASES,
-        max_cases: 16 * DEFAULT_ROW_CASES,
-        seed: 1,
-        design: Design::Random,
-        temperatures_k: sys.environment.temperatures_k.clone(),
-        slope_form: SlopeForm::Corrected,
-    };
+    // `design`'s defaults: 20,000 cases per row and temperature, seed 1, random sampling.
+    let plan = row_plan(
+        &RunPlan::new(DEFAULT_ROW_CASES, 1, Design::Random),
+        None,
+        &sys.environment.temperatures_k,
+    );
     let threads = default_threads();
     let pool = thread_pool(Some(threads))
         .map_err(|e| Failure::usage(format!("could not start {threads} workers: {e}")))?;

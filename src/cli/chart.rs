@@ -18,6 +18,7 @@ use retrorig::chart::export::{
 use retrorig::chart::layout::Layout;
 use retrorig::chart::model::{Chart, Summary};
 use retrorig::descent::SlopeForm;
+use retrorig::engine::RunPlan;
 use retrorig::validate::{validate_rows, Plan, Verdict};
 use retrorig::wording::MassRange;
 
@@ -70,7 +71,12 @@ pub(crate) fn load_layout(dir: Option<&std::path::Path>) -> Result<Layout, Failu
 
 /// The validation plan of `mc` and `--max-cases` over the data's envelope temperatures.
 pub(crate) fn validation_plan(mc: &McArgs, max_cases: Option<u64>, temperatures_k: &[f64]) -> Plan {
-    let run = mc.plan(DEFAULT_ROW_CASES);
+    row_plan(&mc.plan(DEFAULT_ROW_CASES), max_cases, temperatures_k)
+}
+
+/// The validation plan of `run` (cases, seed, sampling) with the case cap `max_cases`
+/// (default 16 × the cases) over `temperatures_k`.
+pub(crate) fn row_plan(run: &RunPlan, max_cases: Option<u64>, temperatures_k: &[f64]) -> Plan {
     Plan {
         cases: run.cases,
         max_cases: max_cases

@@ -73,6 +73,23 @@ struct Spent {
 }
 
 impl Spent {
+    /// Add what a search (`outcome`) and its confirmations (`tried`) spent.
+    fn add_search(&mut self, outcome: &Outcome, tried: &[(Found, RowResult)]) {
+        self.candidates += outcome.candidates;
+        self.search_cases += outcome.cases;
+        self.confirmation_cases += confirmation_cases(tried);
+        self.confirmations += tried.len();
+    }
+
+    /// Add what the design of `row` spent.
+    fn add_row(&mut self, row: &Row) {
+        let d = &row.design;
+        self.candidates += d.candidates_tried;
+        self.search_cases += d.search_cases;
+        self.confirmation_cases += d.confirmation_cases;
+        self.confirmations += d.confirmations;
+    }
+
     fn add_to(self, row: &mut Row) {
         let d = &mut row.design;
         d.candidates_tried += self.candidates;
@@ -327,10 +344,7 @@ impl<'a> Designer<'a> {
                 }
             }
             if k + 1 < attempts.len() {
-                spent.candidates += outcome.candidates;
-                spent.search_cases += outcome.cases;
-                spent.confirmation_cases += confirmation_cases(&tried);
-                spent.confirmations += tried.len();
+                spent.add_search(&outcome, &tried);
                 continue;
             }
             return self.cut(
@@ -401,10 +415,7 @@ impl<'a> Designer<'a> {
         if parts.iter().any(|r| r.result.verdict == Verdict::Pass) {
             // The whole row's search and confirmations were spent on the way to its
             // parts: the first part carries them.
-            spent.candidates += outcome.candidates;
-            spent.search_cases += outcome.cases;
-            spent.confirmation_cases += confirmation_cases(&tried);
-            spent.confirmations += tried.len();
+            spent.add_search(outcome, &tried);
             if let Some(first) = parts.first_mut() {
                 spent.add_to(first);
             }
@@ -414,10 +425,7 @@ impl<'a> Designer<'a> {
         // search is spent all the same.
         let mut whole = self.failed(options, outcome, tried);
         for p in &parts {
-            whole.design.search_cases += p.design.search_cases;
-            whole.design.confirmation_cases += p.design.confirmation_cases;
-            whole.design.confirmations += p.design.confirmations;
-            whole.design.candidates_tried += p.design.candidates_tried;
+            spent.add_row(p);
         }
         whole.design.split_tried = true;
         spent.add_to(&mut whole);
