@@ -4,7 +4,7 @@
 //!
 //! Regenerate the golden files with `RETRORIG_BLESS=1 cargo test --release --test chart`.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use assert_cmd::Command;
 use retrorig::data::Dataset;
@@ -14,38 +14,11 @@ use retrorig::sampling::Design;
 use retrorig::solver::solve;
 use retrorig::validate::{validate_rows, Plan, Verdict};
 
+mod common;
+use common::small_data;
+
 fn retrorig() -> Command {
     Command::cargo_bin("retrorig").expect("binary built")
-}
-
-/// A copy of the embedded data restricted to 2650–3300 kg (the report's standard
-/// class), with `edit` applied to system.json.
-fn small_data(dir: &Path, edit: impl Fn(&mut serde_json::Value)) -> PathBuf {
-    let data = dir.join("data");
-    std::fs::create_dir_all(&data).unwrap();
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
-    for f in [
-        "parachutes.csv",
-        "primary-motors.csv",
-        "sustainer-motors.csv",
-        "variables.json",
-    ] {
-        std::fs::copy(root.join(f), data.join(f)).unwrap();
-    }
-    let mut sys: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(root.join("system.json")).unwrap()).unwrap();
-    sys["min_mass_kg"] = 2650.into();
-    sys["max_mass_kg"] = 3300.into();
-    sys["aggregate_presets"] = serde_json::json!([
-        {"name": "I", "min_mass_kg": 2650, "primary_sigma_g": 0.29, "sustainer_sigma_g": 0.040}
-    ]);
-    edit(&mut sys);
-    std::fs::write(
-        data.join("system.json"),
-        serde_json::to_string_pretty(&sys).unwrap(),
-    )
-    .unwrap();
-    data
 }
 
 fn chart(data: &Path, out: &Path, extra: &[&str]) -> std::process::Output {

@@ -5,11 +5,14 @@
 
 use std::collections::BTreeMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use assert_cmd::Command;
 use retrorig::atomic::{publish_set, publish_set_with, read_set, vouch, MANIFEST};
 use retrorig::chart::export::KNOWN_FILES;
+
+mod common;
+use common::small_data;
 
 type Set = BTreeMap<String, Vec<u8>>;
 
@@ -292,34 +295,6 @@ fn retrorig() -> Command {
     Command::cargo_bin("retrorig").expect("binary built")
 }
 
-/// A copy of the embedded data restricted to 2650–3300 kg.
-fn small_data(dir: &Path) -> PathBuf {
-    let data = dir.join("data");
-    std::fs::create_dir_all(&data).expect("data dir");
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
-    for f in [
-        "parachutes.csv",
-        "primary-motors.csv",
-        "sustainer-motors.csv",
-        "variables.json",
-    ] {
-        std::fs::copy(root.join(f), data.join(f)).expect("copy");
-    }
-    let text = std::fs::read_to_string(root.join("system.json")).expect("system.json");
-    let mut sys: serde_json::Value = serde_json::from_str(&text).expect("json");
-    sys["min_mass_kg"] = 2650.into();
-    sys["max_mass_kg"] = 3300.into();
-    sys["aggregate_presets"] = serde_json::json!([
-        {"name": "I", "min_mass_kg": 2650, "primary_sigma_g": 0.29, "sustainer_sigma_g": 0.040}
-    ]);
-    std::fs::write(
-        data.join("system.json"),
-        serde_json::to_string_pretty(&sys).expect("json"),
-    )
-    .expect("write");
-    data
-}
-
 fn chart(data: &Path, out: &Path, seed: &str, fault: Option<&str>) -> std::process::Output {
     let mut cmd = retrorig();
     cmd.args(["chart", "--quiet", "--cases", "2000", "--seed", seed])
@@ -355,7 +330,7 @@ fn one_line_naming(o: &std::process::Output, path: &Path) -> String {
 #[test]
 fn cli_a_directory_in_the_way_exits_2_naming_it_and_keeps_the_old_chart() {
     let tmp = tempfile::tempdir().expect("temp dir");
-    let data = small_data(tmp.path());
+    let data = small_data(tmp.path(), |_| {});
     let out = tmp.path().join("D");
     assert!(chart(&data, &out, "1", None).status.success());
     std::fs::remove_file(out.join("validation.json")).expect("rm");
@@ -370,7 +345,7 @@ fn cli_a_directory_in_the_way_exits_2_naming_it_and_keeps_the_old_chart() {
 #[test]
 fn cli_a_full_disk_exits_2_naming_the_file_and_keeps_the_old_chart() {
     let tmp = tempfile::tempdir().expect("temp dir");
-    let data = small_data(tmp.path());
+    let data = small_data(tmp.path(), |_| {});
     let out = tmp.path().join("D");
     assert!(chart(&data, &out, "1", None).status.success());
     let before = files(&out);
@@ -388,7 +363,7 @@ fn cli_a_full_disk_exits_2_naming_the_file_and_keeps_the_old_chart() {
 #[test]
 fn cli_a_run_killed_mid_swap_leaves_lookup_the_old_chart_and_the_next_run_cleans_up() {
     let tmp = tempfile::tempdir().expect("temp dir");
-    let data = small_data(tmp.path());
+    let data = small_data(tmp.path(), |_| {});
     let out = tmp.path().join("D");
     assert!(chart(&data, &out, "1", None).status.success());
     let old = files(&out);
@@ -432,7 +407,7 @@ fn cli_a_run_killed_mid_swap_leaves_lookup_the_old_chart_and_the_next_run_cleans
 #[test]
 fn cli_a_later_run_without_compare_removes_the_stale_change_list() {
     let tmp = tempfile::tempdir().expect("temp dir");
-    let data = small_data(tmp.path());
+    let data = small_data(tmp.path(), |_| {});
     let (a, b) = (tmp.path().join("A"), tmp.path().join("B"));
     assert!(chart(&data, &a, "1", None).status.success());
     let mut cmd = retrorig();
@@ -468,7 +443,7 @@ fn cli_a_later_run_without_compare_removes_the_stale_change_list() {
 #[test]
 fn cli_a_chart_run_removes_the_design_json_of_an_earlier_design_run() {
     let tmp = tempfile::tempdir().expect("temp dir");
-    let data = small_data(tmp.path());
+    let data = small_data(tmp.path(), |_| {});
     let out = tmp.path().join("D");
     assert!(chart(&data, &out, "1", None).status.success());
     // What a `design` run leaves: the chart's files and design.json, in its manifest.

@@ -3,19 +3,44 @@
 
 use std::collections::HashMap;
 
-use retrorig::data::{
-    Pack, PARACHUTES_FILE, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE, SYSTEM_FILE, VARIABLES_FILE,
-};
+use std::path::{Path, PathBuf};
+
+use retrorig::data::Pack;
 use retrorig::solver::PackRig;
 
 /// The five files of a data directory, as the loader names them.
-pub const DATA_FILES: [&str; 5] = [
-    PARACHUTES_FILE,
-    PRIMARY_MOTORS_FILE,
-    SUSTAINER_MOTORS_FILE,
-    SYSTEM_FILE,
-    VARIABLES_FILE,
-];
+#[allow(unused_imports)]
+pub use retrorig::data::DATA_FILE_NAMES as DATA_FILES;
+
+/// A copy of the embedded data restricted to 2650–3300 kg (the report's standard
+/// class), with `edit` applied to system.json.
+pub fn small_data(dir: &Path, edit: impl Fn(&mut serde_json::Value)) -> PathBuf {
+    let data = dir.join("data");
+    std::fs::create_dir_all(&data).unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+    for f in [
+        "parachutes.csv",
+        "primary-motors.csv",
+        "sustainer-motors.csv",
+        "variables.json",
+    ] {
+        std::fs::copy(root.join(f), data.join(f)).unwrap();
+    }
+    let mut sys: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(root.join("system.json")).unwrap()).unwrap();
+    sys["min_mass_kg"] = 2650.into();
+    sys["max_mass_kg"] = 3300.into();
+    sys["aggregate_presets"] = serde_json::json!([
+        {"name": "I", "min_mass_kg": 2650, "primary_sigma_g": 0.29, "sustainer_sigma_g": 0.040}
+    ]);
+    edit(&mut sys);
+    std::fs::write(
+        data.join("system.json"),
+        serde_json::to_string_pretty(&sys).unwrap(),
+    )
+    .unwrap();
+    data
+}
 
 /// Least number of motors reaching each total thrust (N), by enumerating every
 /// count vector the pack rules allow (an odometer over {0} ∪ allowed counts per size).
