@@ -92,6 +92,21 @@ pub fn run_chunks<W, T>(
     plan: &RunPlan,
     init: impl Fn() -> W + Sync,
     chunk: impl Fn(&mut W, u64, usize) -> T + Sync,
+    fold: impl FnMut(T),
+) -> Vec<W>
+where
+    W: Send,
+    T: Send,
+{
+    run_chunk_range(plan, 0..plan.chunks(), init, chunk, fold)
+}
+
+/// [`run_chunks`] over the chunks `chunks` of `plan` only.
+fn run_chunk_range<W, T>(
+    plan: &RunPlan,
+    chunks: std::ops::Range<u64>,
+    init: impl Fn() -> W + Sync,
+    chunk: impl Fn(&mut W, u64, usize) -> T + Sync,
     mut fold: impl FnMut(T),
 ) -> Vec<W>
 where
@@ -119,9 +134,9 @@ where
         }
         t
     };
-    let n_chunks = plan.chunks();
+    let n_chunks = chunks.end;
     let mut done = Vec::new();
-    let mut start = 0;
+    let mut start = chunks.start;
     while start < n_chunks {
         let end = (start + WAVE).min(n_chunks);
         // Collected in index order, whichever thread ran each chunk.
@@ -247,10 +262,27 @@ pub fn simulate(
     plan: &RunPlan,
     limits: &[f64],
 ) -> RunStats {
-    let mut vi_m = Moments::default();
-    let mut ti_m = Moments::default();
-    let workers = run_chunks(
+    let mut stats = RunStats::empty(limits);
+    add_chunks(scenario, cond, plan, 0..plan.chunks(), &mut stats);
+    stats.cases = plan.cases;
+    stats
+}
+
+/// Simulate the chunks `chunks` of `plan` (lengths as `plan.cases` cuts them) into
+/// `stats`: integer tallies added, moments folded after those already there, in chunk
+/// order. `stats.cases` is the caller's to set.
+fn add_chunks(
+    scenario: &Scenario,
+    cond: &Conditions,
+    plan: &RunPlan,
+    chunks: std::ops::Range<u64>,
+    stats: &mut RunStats,
+) {
+    let limits = &stats.limits;
+    let (vi_m, ti_m) = (&mut stats.vi_moments, &mut stats.ti_moments);
+    let workers = run_chunk_range(
         plan,
+        chunks,
         || Tally::new(limits.len()),
         |t, k, len| {
             let (mut mv, mut mt) = (PowerSums::default(), PowerSums::default());
@@ -285,31 +317,82 @@ pub fn simulate(
             ti_m.merge(&mt);
         },
     );
-    let mut it = workers.into_iter();
-    let mut acc = it.next().unwrap_or_else(|| Tally::new(limits.len()));
-    for w in it {
-        acc.vi.merge(&w.vi);
-        acc.ti.merge(&w.ti);
-        for (a, b) in acc.above.iter_mut().zip(&w.above) {
+    for w in workers {
+        stats.vi.merge(&w.vi);
+        stats.ti.merge(&w.ti);
+        for (a, b) in stats.above.iter_mut().zip(&w.above) {
             *a += b;
         }
-        for (a, b) in acc.regimes.iter_mut().zip(&w.regimes) {
+        for (a, b) in stats.regimes.iter_mut().zip(&w.regimes) {
             *a += b;
         }
-        acc.climbing += w.climbing;
-        acc.non_finite += w.non_finite;
+        stats.climbing += w.climbing;
+        stats.non_finite += w.non_finite;
     }
-    RunStats {
-        vi: acc.vi,
-        ti: acc.ti,
-        vi_moments: vi_m,
-        ti_moments: ti_m,
-        limits: limits.to_vec(),
-        above: acc.above,
-        regimes: acc.regimes,
-        climbing: acc.climbing,
-        non_finite: acc.non_finite,
-        cases: plan.cases,
+}
+
+/// A run that grows look by look: every case is simulated once, and the statistics
+/// after `n` cases are exactly those of [`simulate`] with `n` cases (the chunks of
+/// a longer plan begin with the same cases: each chunk has its own stream).
+///
+/// The whole chunks run so far are kept; a look that ends inside a chunk runs that
+/// chunk's first cases on a copy, and the next look runs the chunk whole.
+pub struct GrowingRun<'a> {
+    scenario: &'a Scenario,
+    cond: &'a Conditions,
+    seed: u64,
+    design: Design,
+    whole: RunStats,
+    whole_chunks: u64,
+}
+
+impl<'a> GrowingRun<'a> {
+    /// No cases yet of `scenario` under `cond` on the stream `seed`.
+    pub fn new(
+        scenario: &'a Scenario,
+        cond: &'a Conditions,
+        seed: u64,
+        design: Design,
+        limits: &[f64],
+    ) -> GrowingRun<'a> {
+        GrowingRun {
+            scenario,
+            cond,
+            seed,
+            design,
+            whole: RunStats::empty(limits),
+            whole_chunks: 0,
+        }
+    }
+
+    /// The statistics of the first `cases` cases. Looks only grow: `cases` below the
+    /// whole chunks already run gives those chunks' statistics.
+    pub fn run_to(&mut self, cases: u64) -> RunStats {
+        let plan = RunPlan::new(cases, self.seed, self.design);
+        let whole = cases / CHUNK as u64;
+        if whole > self.whole_chunks {
+            add_chunks(
+                self.scenario,
+                self.cond,
+                &plan,
+                self.whole_chunks..whole,
+                &mut self.whole,
+            );
+            self.whole_chunks = whole;
+            self.whole.cases = whole * CHUNK as u64;
+        }
+        let mut stats = self.whole.clone();
+        if cases > stats.cases {
+            add_chunks(
+                self.scenario,
+                self.cond,
+                &plan,
+                whole..whole + 1,
+                &mut stats,
+            );
+        }
+        stats.cases = cases.max(stats.cases);
+        stats
     }
 }
 
@@ -357,6 +440,23 @@ pub struct RunSummary {
 }
 
 impl RunStats {
+    /// No cases yet, counting exceedance of `limits`.
+    pub fn empty(limits: &[f64]) -> RunStats {
+        let t = Tally::new(0);
+        RunStats {
+            vi: t.vi,
+            ti: t.ti,
+            vi_moments: Moments::default(),
+            ti_moments: Moments::default(),
+            limits: limits.to_vec(),
+            above: vec![0; limits.len()],
+            regimes: t.regimes,
+            climbing: 0,
+            non_finite: 0,
+            cases: 0,
+        }
+    }
+
     /// Cases in `r`.
     pub fn regime(&self, r: Regime) -> u64 {
         self.regimes[r.index()]
@@ -476,6 +576,23 @@ mod tests {
             let want: Vec<u64> = (0..WAVE + 3).collect();
             assert_eq!(seen, want, "{threads} threads");
             assert_eq!(workers.iter().sum::<u64>(), plan.cases, "{threads} threads");
+        }
+    }
+
+    #[test]
+    fn a_growing_run_equals_a_run_of_its_length_at_every_look() {
+        let s = crate::data::Dataset::embedded()
+            .expect("embedded data")
+            .scenario;
+        let c = cond(250.0);
+        for design in [Design::Random, Design::Lhs] {
+            let mut g = GrowingRun::new(&s, &c, 5, design, &[3.0, 3.5]);
+            for cases in [20_000, 3 * CHUNK as u64, 40_000, 40_000, 90_001] {
+                let grown = in_pool(2, || g.run_to(cases)).summary(250.0);
+                let plan = RunPlan::new(cases, 5, design);
+                let once = in_pool(3, || simulate(&s, &c, &plan, &[3.0, 3.5])).summary(250.0);
+                assert_eq!(grown, once, "{design:?}, {cases} cases");
+            }
         }
     }
 

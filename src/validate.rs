@@ -9,18 +9,27 @@
 //! data defines them (altitude and wind uniform over their ranges, slope and swing normal
 //! with the range ends at 3.5 σ).
 //!
-//! A criterion is judged on the upper bound of the 95 % interval (or the estimate, as
-//! the data says). When the interval straddles the limit the run is repeated with twice
-//! the cases — the first cases are the same, since each chunk has its own stream — up to
-//! a cap; a row still straddling then is "undecided".
+//! A criterion is judged by the sequential test of [`crate::decide`] (testing by
+//! betting, anytime-valid) at the per-judgement error rate of the [`Plan`], or on the
+//! estimate where the data say so. The cases grow look by look — each case simulated
+//! once, the first cases of a longer run the same ([`GrowingRun`]) — until every
+//! criterion is decided or the case cap is reached; a criterion still open then is
+//! "undecided". The looks are free: were a row's true exceedance above the limit, the
+//! test says PASS with probability at most α however many looks it took.
+//!
+//! Looks fall on whole batches of [`BATCH`] cases, where a run with random sampling
+//! is exactly the first cases of any longer one; with Latin hypercube sampling the
+//! cases within a chunk are not independent and the stated error rate is that of
+//! random sampling (see [`Claim::holds_for_sampling`]).
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::atmosphere::altitude_factor;
-use crate::data::{Acceptance, Criterion, Environment, JudgedOn};
-use crate::descent::{Conditions, SlopeForm};
-use crate::engine::{simulate, RunPlan, RunSummary};
+use crate::data::{Acceptance, Criterion, Environment, Family, JudgedOn};
+use crate::decide::{Decision, Segment, Sequential};
+use crate::descent::{Conditions, SlopeForm, BATCH};
+use crate::engine::{GrowingRun, RunSummary, CHUNK};
 use crate::sampling::{Design, Dist, Scenario, Thrust, Var};
 use crate::solver::RiggingRow;
 use crate::wording::{percent, percent_interval, percent_number};
@@ -29,11 +38,11 @@ use crate::wording::{percent, percent_interval, percent_number};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Verdict {
-    /// Every criterion holds on the upper bound of its interval.
+    /// Every criterion is shown to hold (by the sequential test, or on the estimate).
     Pass,
-    /// At least one criterion fails.
+    /// At least one criterion is shown not to hold.
     Fail,
-    /// An interval still straddles a limit at the case cap.
+    /// A criterion is shown neither way at the case cap.
     Undecided,
 }
 
@@ -51,10 +60,13 @@ impl Verdict {
 /// How a chart is validated.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
-    /// Cases per row and temperature at first.
+    /// Cases per row and temperature at the first look (a whole number of batches).
     pub cases: u64,
-    /// Most cases per row and temperature when an interval straddles a limit.
+    /// Most cases per row and temperature while a criterion is open.
     pub max_cases: u64,
+    /// Error rate α of each sequential judgement (the data's, or the data's divided
+    /// among the chart's judgements: [`per_judgement_rate`]).
+    pub error_rate: f64,
     /// Master seed.
     pub seed: u64,
     /// Sampling design.
@@ -70,8 +82,13 @@ pub struct Plan {
 pub struct Judgement {
     pub limit_mps: f64,
     pub max_fraction: f64,
+    /// Share of the cases above the limit.
     pub fraction: f64,
-    pub ci95: [f64; 2],
+    /// The sequential test's anytime-valid lower and upper bounds on the share, each
+    /// at level 1 − α (together a 1 − 2α confidence sequence).
+    pub bounds: [f64; 2],
+    /// Cases the judgement rests on.
+    pub cases: u64,
     pub verdict: Verdict,
 }
 
@@ -209,30 +226,77 @@ pub fn row_seed(seed: u64, row: &RiggingRow, temperature_k: f64) -> u64 {
     h
 }
 
-/// The verdict of criterion `c` on an exceedance `fraction` with its 95 % interval `ci`.
-pub fn judge(c: &Criterion, fraction: f64, ci: [f64; 2]) -> Verdict {
+/// The verdict of criterion `c` after `exceeded` of `cases` landings exceeded its
+/// limit, each sequential decision at error rate `alpha`. Cheap: no bounds are
+/// computed.
+pub fn decide(c: &Criterion, alpha: f64, cases: u64, exceeded: u64) -> Verdict {
     match c.judged_on {
         JudgedOn::Estimate => {
-            if fraction <= c.max_fraction {
+            if exceeded as f64 <= c.max_fraction * cases as f64 {
                 Verdict::Pass
             } else {
                 Verdict::Fail
             }
         }
-        JudgedOn::UpperBound => {
-            if ci[1] <= c.max_fraction {
-                Verdict::Pass
-            } else if ci[0] > c.max_fraction {
-                Verdict::Fail
-            } else {
-                Verdict::Undecided
-            }
-        }
+        JudgedOn::UpperBound => match test(c, alpha, cases, exceeded) {
+            Some(t) => match t.decision() {
+                Decision::Pass => Verdict::Pass,
+                Decision::Fail => Verdict::Fail,
+                Decision::Continue => Verdict::Undecided,
+            },
+            None => Verdict::Undecided,
+        },
     }
 }
 
-/// Validate one row at one temperature, doubling the cases while a criterion is
-/// undecided and the cap allows.
+/// The sequential test of `c` after `exceeded` of `cases`; `None` before any case. The
+/// data layer admits only limits a test can take (within (0, 1)) and α within (0, 0.5].
+fn test(c: &Criterion, alpha: f64, cases: u64, exceeded: u64) -> Option<Sequential> {
+    let mut t = Sequential::new(c.max_fraction, alpha).ok()?;
+    (cases > 0).then(|| {
+        t.push(Segment { cases, exceeded });
+        t
+    })
+}
+
+/// The judgement of `c` after `exceeded` of `cases`, with the test's bounds.
+pub fn judgement(c: &Criterion, alpha: f64, cases: u64, exceeded: u64) -> Judgement {
+    let bounds =
+        test(c, alpha, cases, exceeded).map_or([0.0, 1.0], |t| [t.lower_bound(), t.upper_bound()]);
+    Judgement {
+        limit_mps: c.limit_mps,
+        max_fraction: c.max_fraction,
+        fraction: if cases == 0 {
+            0.0
+        } else {
+            exceeded as f64 / cases as f64
+        },
+        bounds,
+        cases,
+        verdict: decide(c, alpha, cases, exceeded),
+    }
+}
+
+/// The next look after `cases`: a quarter more, in whole chunks, at most `max`.
+fn next_look(cases: u64, max: u64) -> u64 {
+    let chunk = CHUNK as u64;
+    (cases + cases / 4)
+        .div_ceil(chunk)
+        .max(cases / chunk + 1)
+        .saturating_mul(chunk)
+        .min(max)
+}
+
+/// `cases` rounded up to a whole number of batches, where looks may fall.
+pub fn whole_batches(cases: u64) -> u64 {
+    cases
+        .max(1)
+        .div_ceil(BATCH as u64)
+        .saturating_mul(BATCH as u64)
+}
+
+/// Validate one row at one temperature: looks at growing case counts until every
+/// criterion is decided or the cap is reached.
 fn validate_at(
     scenario: &Scenario,
     row: &RiggingRow,
@@ -242,38 +306,39 @@ fn validate_at(
 ) -> TemperatureResult {
     let cond = Conditions::new(temperature_k, &scenario.temperature_model, plan.slope_form);
     let seed = row_seed(plan.seed, row, temperature_k);
+    let mut run = GrowingRun::new(
+        scenario,
+        &cond,
+        seed,
+        plan.design,
+        &acc.exceedance_limits_mps,
+    );
+    let above = |stats: &crate::engine::RunStats, c: &Criterion| {
+        stats
+            .limits
+            .iter()
+            .position(|&l| l == c.limit_mps)
+            .map_or(0, |i| stats.above[i])
+    };
     let mut cases = plan.cases;
     loop {
-        let run = RunPlan::new(cases, seed, plan.design);
-        let summary =
-            simulate(scenario, &cond, &run, &acc.exceedance_limits_mps).summary(temperature_k);
-        let judgements: Vec<Judgement> = acc
-            .criteria
-            .iter()
-            .map(|c| {
-                let e = summary
-                    .exceedance
-                    .iter()
-                    .find(|e| e.limit_mps == c.limit_mps);
-                let (fraction, ci95) = e.map_or((0.0, [0.0, 1.0]), |e| (e.fraction, e.ci95));
-                Judgement {
-                    limit_mps: c.limit_mps,
-                    max_fraction: c.max_fraction,
-                    fraction,
-                    ci95,
-                    verdict: judge(c, fraction, ci95),
-                }
-            })
-            .collect();
-        let undecided = judgements.iter().any(|j| j.verdict == Verdict::Undecided);
-        if !undecided || cases >= plan.max_cases {
+        let stats = run.run_to(cases);
+        let open = acc.criteria.iter().any(|c| {
+            decide(c, plan.error_rate, stats.cases, above(&stats, c)) == Verdict::Undecided
+        });
+        if !open || cases >= plan.max_cases {
+            let judgements = acc
+                .criteria
+                .iter()
+                .map(|c| judgement(c, plan.error_rate, stats.cases, above(&stats, c)))
+                .collect();
             return TemperatureResult {
-                summary,
+                summary: stats.summary(temperature_k),
                 sustainer_burn_time_s: row.sustainer.burn_time_s * cond.burn_factor,
                 judgements,
             };
         }
-        cases = (cases * 2).min(plan.max_cases);
+        cases = next_look(cases, plan.max_cases);
     }
 }
 
@@ -290,24 +355,34 @@ fn conclude(row: &RiggingRow, temps: Vec<TemperatureResult>) -> RowResult {
             let what = format!(
                 "P(Vi > {} m/s) = {} at {k} K ({} cases)",
                 j.limit_mps,
-                percent_interval(j.fraction, j.ci95),
-                t.summary.cases
+                percent_interval(j.fraction, j.bounds),
+                j.cases
             );
             match j.verdict {
                 Verdict::Fail => {
                     verdict = Verdict::Fail;
-                    reasons.push(format!(
-                        "{what}: over the {} limit by {} points (upper bound)",
-                        percent(j.max_fraction),
-                        percent_number(j.ci95[1] - j.max_fraction, 2)
-                    ));
+                    reasons.push(
+                        if j.fraction > j.max_fraction && j.bounds[0] > j.max_fraction {
+                            format!(
+                                "{what}: above the {} limit (lower bound over it by {} points)",
+                                percent(j.max_fraction),
+                                percent_number(j.bounds[0] - j.max_fraction, 2)
+                            )
+                        } else {
+                            format!(
+                                "{what}: above the {} limit (estimate over it by {} points)",
+                                percent(j.max_fraction),
+                                percent_number(j.fraction - j.max_fraction, 2)
+                            )
+                        },
+                    );
                 }
                 Verdict::Undecided => {
                     if verdict == Verdict::Pass {
                         verdict = Verdict::Undecided;
                     }
                     reasons.push(format!(
-                        "{what}: interval straddles the {} limit at the case cap",
+                        "{what}: not decided at the case cap (the bounds straddle the {} limit)",
                         percent(j.max_fraction)
                     ));
                 }
@@ -380,4 +455,247 @@ pub fn validate_rows(
             conclude(row, temps)
         })
         .collect()
+}
+
+/// What a chart's verdicts claim as a whole: the method, the error rate of each
+/// judgement, how many judgements were made, and the bound on a wrong PASS anywhere in
+/// the chart that follows (Bonferroni: the chance of any wrong PASS is at most the sum
+/// of the judgements' error rates).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Claim {
+    /// The decision method, in words.
+    pub method: String,
+    /// Where it is described.
+    pub reference: String,
+    /// The data's error rate α.
+    pub error_rate: f64,
+    /// What α is for: each judgement, or the whole chart.
+    pub family: Family,
+    /// The error rate each judgement was made at.
+    pub per_judgement_error_rate: f64,
+    /// Judgements the chart prints: rows × temperatures × criteria decided by the test.
+    pub judgements: u64,
+    /// Judgements made on the chart's random numbers, the printed ones and those of
+    /// rigs tried and set aside (the design's confirmations).
+    pub judgements_made: u64,
+    /// Upper bound on the chance that any PASS of the chart is wrong.
+    pub family_wise_bound: f64,
+    /// The sampling the error rate holds for.
+    pub holds_for_sampling: String,
+}
+
+/// The method's name and reference, as the chart states them.
+pub const METHOD: &str =
+    "sequential test by betting (anytime-valid; a mixture of 16 fixed-stake bets)";
+/// Where the method is described.
+pub const REFERENCE: &str = "Waudby-Smith & Ramdas, J. R. Statist. Soc. B 86 (2024) 1-27; Shafer & Vovk, Game-Theoretic Foundations for Probability and Finance (2019)";
+
+/// Judgements decided by the test in a chart of `rows` rows at `temperatures`
+/// temperatures.
+pub fn judgements(acc: &Acceptance, rows: usize, temperatures: usize) -> u64 {
+    let tested = acc
+        .criteria
+        .iter()
+        .filter(|c| c.judged_on == JudgedOn::UpperBound)
+        .count();
+    (rows * temperatures * tested) as u64
+}
+
+/// The error rate of each judgement when `made` judgements are made: the data's α,
+/// or with `family: chart` α shared among them.
+pub fn per_judgement_rate(acc: &Acceptance, made: u64) -> f64 {
+    match acc.family {
+        Family::PerJudgement => acc.error_rate,
+        Family::Chart => acc.error_rate / made.max(1) as f64,
+    }
+}
+
+impl Claim {
+    /// The claim of a chart printing `judgements` judgements after `made` were made
+    /// on its random numbers, each at `per_judgement` (with `design`'s sampling).
+    pub fn new(
+        acc: &Acceptance,
+        judgements: u64,
+        made: u64,
+        per_judgement: f64,
+        design: Design,
+    ) -> Claim {
+        let made = made.max(judgements);
+        Claim {
+            method: METHOD.to_string(),
+            reference: REFERENCE.to_string(),
+            error_rate: acc.error_rate,
+            family: acc.family,
+            per_judgement_error_rate: per_judgement,
+            judgements,
+            judgements_made: made,
+            family_wise_bound: (made as f64 * per_judgement).min(1.0),
+            holds_for_sampling: match design {
+                Design::Random => "random sampling (as run)".to_string(),
+                Design::Lhs => "random sampling; this chart was run with Latin hypercube sampling, whose cases within a chunk are not independent, so the rate is not claimed exactly".to_string(),
+            },
+        }
+    }
+
+    /// The claim in words, for the chart's title page and the command's summary.
+    pub fn statement(&self) -> String {
+        let made = if self.judgements_made > self.judgements {
+            format!(
+                " ({} made on the chart's random numbers, with those of rigs tried and set aside)",
+                crate::wording::count(self.judgements_made)
+            )
+        } else {
+            String::new()
+        };
+        let family = if self.family_wise_bound >= 1.0 {
+            "together they bound nothing (judgements × error rate ≥ 100 %); acceptance.family: chart makes the claim one for the whole chart".to_string()
+        } else {
+            format!(
+                "the chance that any PASS of the chart is wrong is at most {} (Bonferroni)",
+                rate_words(self.family_wise_bound)
+            )
+        };
+        format!(
+            "Each PASS is decided by a {}: were the true share above the limit, it would say PASS with probability at most {}, however many looks it took. {} judgements{made}; {family}.",
+            METHOD,
+            rate_words(self.per_judgement_error_rate),
+            crate::wording::count(self.judgements),
+        )
+    }
+}
+
+/// A rate as a percentage with three significant digits (never rounded to zero).
+fn rate_words(x: f64) -> String {
+    let pct = 100.0 * x;
+    let decimals = if pct >= 1.0 {
+        2
+    } else {
+        (2.0 - pct.log10().floor()).clamp(2.0, 12.0) as usize
+    };
+    format!("{} %", crate::wording::quantity(pct, decimals))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_distr::{Binomial, Distribution};
+    use rand_xoshiro::Xoshiro256PlusPlus;
+
+    fn criterion(max_fraction: f64) -> Criterion {
+        Criterion {
+            limit_mps: 3.5,
+            max_fraction,
+            judged_on: JudgedOn::UpperBound,
+        }
+    }
+
+    /// One row's judgement as validation runs it — the chart's first look, a quarter
+    /// more each time, the default cap — on Bernoulli cases of true share `p`.
+    fn as_validated(p: f64, c: &Criterion, alpha: f64, rng: &mut Xoshiro256PlusPlus) -> Verdict {
+        let (first, cap) = (16_384, 16 * 16_384);
+        let (mut n, mut k, mut look) = (0u64, 0u64, first);
+        loop {
+            k += Binomial::new(look - n, p).unwrap().sample(rng);
+            n = look;
+            let v = decide(c, alpha, n, k);
+            if v != Verdict::Undecided || n >= cap {
+                return v;
+            }
+            look = next_look(n, cap);
+        }
+    }
+
+    #[test]
+    fn validation_as_run_passes_a_row_at_or_over_the_limit_at_most_alpha_of_the_time() {
+        // 20,000 rows whose true exceedance is exactly the limit (and 1.2 × it), each
+        // judged with every look validation takes: a wrong PASS at most α = 2.5 % of
+        // the time, plus this test's own error (3 standard errors). The same check on
+        // the procedure validation used before (95 % Wilson, doubling) finds 8 %
+        // (decide.rs: the_same_check_sees_the_excess_of_wilson_with_doubling).
+        let streams = 20_000;
+        for (p, seed) in [(0.01, 21), (0.012, 22)] {
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+            let c = criterion(0.01);
+            let pass = (0..streams)
+                .filter(|_| as_validated(p, &c, 0.025, &mut rng) == Verdict::Pass)
+                .count() as f64
+                / streams as f64;
+            let se = (0.025f64 * 0.975 / streams as f64).sqrt();
+            eprintln!("p = {p}: wrong PASS {pass:.4}");
+            assert!(pass <= 0.025 + 3.0 * se, "p = {p}: wrong PASS {pass}");
+        }
+    }
+
+    #[test]
+    fn looks_fall_on_whole_batches_and_grow_to_the_cap() {
+        let cap = 16 * 16_384;
+        let mut n = whole_batches(16_384);
+        let mut looks = vec![n];
+        while n < cap {
+            n = next_look(n, cap);
+            looks.push(n);
+        }
+        assert!(looks.iter().all(|&n| n % BATCH as u64 == 0), "{looks:?}");
+        assert!(looks.windows(2).all(|w| w[1] > w[0]), "{looks:?}");
+        assert_eq!(*looks.last().unwrap(), cap);
+        assert_eq!(whole_batches(20_000), 20_032);
+        assert_eq!(whole_batches(1), 64);
+    }
+
+    #[test]
+    fn the_bounds_agree_with_the_verdict() {
+        let c = criterion(0.01);
+        for (n, k) in [(16_384, 40), (16_384, 160), (16_384, 300), (262_144, 2_600)] {
+            let j = judgement(&c, 0.025, n, k);
+            assert!(
+                j.bounds[0] <= j.fraction && j.fraction <= j.bounds[1],
+                "{j:?}"
+            );
+            match j.verdict {
+                Verdict::Pass => assert!(j.bounds[1] <= 0.01 + 1e-9, "{j:?}"),
+                Verdict::Fail => assert!(j.bounds[0] >= 0.01 - 1e-9, "{j:?}"),
+                Verdict::Undecided => assert!(j.bounds[0] <= 0.01 && j.bounds[1] >= 0.01),
+            }
+        }
+        // A stricter α decides later: what passes at α/340 passes at α.
+        for k in 0..200 {
+            if decide(&c, 0.025 / 340.0, 16_384, k) == Verdict::Pass {
+                assert_eq!(decide(&c, 0.025, 16_384, k), Verdict::Pass, "{k}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_claim_counts_judgements_and_bounds_a_wrong_pass_in_the_chart() {
+        let mut acc = crate::data::Dataset::embedded()
+            .unwrap()
+            .catalogue
+            .system()
+            .acceptance
+            .clone();
+        let j = judgements(&acc, 68, 5);
+        assert_eq!(j, 340);
+        let per = per_judgement_rate(&acc, j);
+        assert_eq!(per, 0.025);
+        let c = Claim::new(&acc, j, j, per, Design::Random);
+        assert_eq!(c.family_wise_bound, 1.0);
+        assert!(c.statement().contains("bound nothing"), "{}", c.statement());
+        acc.family = Family::Chart;
+        let per = per_judgement_rate(&acc, 400);
+        assert!((per - 0.025 / 400.0).abs() < 1e-15);
+        let c = Claim::new(&acc, j, 400, per, Design::Random);
+        assert!((c.family_wise_bound - 0.025).abs() < 1e-12);
+        assert!(c.statement().contains("400 made"), "{}", c.statement());
+        assert!(
+            c.statement().contains("at most 2.5 % (Bonferroni)"),
+            "{}",
+            c.statement()
+        );
+        assert!(
+            c.statement().contains("at most 0.00625 %,"),
+            "{}",
+            c.statement()
+        );
+    }
 }

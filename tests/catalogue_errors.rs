@@ -197,6 +197,21 @@ fn bad_catalogues_are_refused_with_file_line_and_field() {
             "acceptance.criteria[0].judged_on",
         ),
         (
+            "\"error_rate\": 0.025,",
+            "\"error_rate\": 0.6,",
+            "acceptance.error_rate",
+        ),
+        (
+            "\"family\": \"per_judgement\",",
+            "\"family\": \"everything\",",
+            "acceptance.family",
+        ),
+        (
+            "\"max_fraction\": 0.01,",
+            "\"max_fraction\": 0,",
+            "acceptance.criteria[0].max_fraction",
+        ),
+        (
             "\"swing_deg\": [-10, 10]",
             "\"swing_deg\": [10, -10]",
             "environment.swing_deg",

@@ -150,6 +150,7 @@ fn small_plan(cases: u64, max_cases: u64) -> Plan {
     Plan {
         cases,
         max_cases,
+        error_rate: 0.025,
         seed: 7,
         design: Design::Random,
         temperatures_k: vec![233.0, 311.0],
@@ -172,21 +173,22 @@ fn each_validation_outcome_pass_fail_and_undecided() {
     let run = |acc: &retrorig::data::Acceptance, plan: &Plan| {
         validate_rows(&data.scenario, rows, &sys.environment, acc, plan, &|| {})
     };
-    // Pass: every upper bound is below 100 %.
-    acc.criteria = vec![crit(1.0)];
+    // Pass: the rows exceed in tens of percent at most, far below 99 %.
+    acc.criteria = vec![crit(0.99)];
     let r = run(&acc, &small_plan(3000, 3000));
     assert!(r
         .iter()
         .all(|x| x.verdict == Verdict::Pass && x.pass && x.reasons.is_empty()));
-    // Fail: no landing may exceed 3.5 m/s, and the first rows do so in tens of percent.
-    acc.criteria = vec![crit(0.0)];
+    // Fail: at most 0.1 % may exceed 3.5 m/s, and the first rows do so in tens of
+    // percent.
+    acc.criteria = vec![crit(0.001)];
     let r = run(&acc, &small_plan(3000, 3000));
     let first = &r[0];
     assert_eq!(first.verdict, Verdict::Fail);
     assert!(
         first.reasons.iter().any(|s| s.contains("P(Vi > 3.5 m/s)")
             && s.contains("K")
-            && s.contains("over the 0.00 % limit")),
+            && s.contains("above the 0.10 % limit")),
         "{:?}",
         first.reasons
     );
@@ -201,7 +203,7 @@ fn each_validation_outcome_pass_fail_and_undecided() {
         Verdict::Undecided
     );
     assert_ne!(r[0].verdict, Verdict::Pass);
-    assert!(r[0].reasons.iter().any(|s| s.contains("straddles")));
+    assert!(r[0].reasons.iter().any(|s| s.contains("straddle")));
     // With a higher cap the straddling temperature gets more cases.
     let r = run(&acc, &small_plan(3000, 12000));
     assert!(r[0].temperatures[0].summary.cases > 3000);
@@ -227,13 +229,13 @@ fn strict_exits_1_after_writing_everything() {
     assert!(csv.contains(",fail,"), "{csv}");
 }
 
-/// The counterpart: with a criterion no row can miss (up to 100 % of landings above
-/// the limit) every row passes, and `--strict` exits 0.
+/// The counterpart: with a criterion no row misses (up to 99 % of landings above the
+/// limit) every row passes, and `--strict` exits 0.
 #[test]
 fn strict_exits_0_when_every_row_passes() {
     let tmp = tempfile::tempdir().unwrap();
     let data = small_data(tmp.path(), |sys| {
-        sys["acceptance"]["criteria"][0]["max_fraction"] = 1.0.into();
+        sys["acceptance"]["criteria"][0]["max_fraction"] = 0.99.into();
     });
     let out = tmp.path().join("out");
     let o = chart(&data, &out, &["--strict"]);
@@ -340,12 +342,20 @@ fn a_failed_render_writes_nothing() {
         &|| {},
     );
     let prov = retrorig::chart::build::provenance(1, 500, &data.sources, &[]);
+    let rows_judged = retrorig::validate::judgements(&sys.acceptance, results.len(), 2);
     let chart = Chart::new(
         &tables,
         results,
         sys.acceptance.clone(),
         sys.environment.clone(),
         prov,
+        retrorig::validate::Claim::new(
+            &sys.acceptance,
+            rows_judged,
+            rows_judged,
+            0.025,
+            Design::Random,
+        ),
     );
     let tmp = tempfile::tempdir().unwrap();
     std::fs::write(tmp.path().join("rigging-chart.csv"), b"old chart").unwrap();
@@ -391,4 +401,57 @@ fn compare_lists_the_rows_a_catalogue_change_touched() {
         text.contains("probe 3.42 → 3.6 m"),
         "change page in the PDF"
     );
+}
+
+/// validation.json and the title page state what the verdicts claim: the method, the
+/// error rate of each judgement, how many judgements the chart makes (rows ×
+/// temperatures) and the family-wise bound; `acceptance.family: chart` shares the
+/// error rate among the judgements so that the bound is the error rate itself.
+#[test]
+fn the_chart_states_its_claim_per_judgement_and_for_the_whole_chart() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (family, dir) in [("per_judgement", "a"), ("chart", "b")] {
+        let data = small_data(&tmp.path().join(dir), |sys| {
+            sys["acceptance"]["family"] = family.into();
+        });
+        let out = tmp.path().join(dir).join("out");
+        let o = chart(&data, &out, &[]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("validation.json")).unwrap()).unwrap();
+        let claim = &v["claim"];
+        let rows = v["rows"].as_array().unwrap().len() as u64;
+        let temps = v["environment"]["temperatures_k"].as_array().unwrap().len() as u64;
+        let j = claim["judgements"].as_u64().unwrap();
+        assert_eq!(j, rows * temps, "{claim}");
+        let per = claim["per_judgement_error_rate"].as_f64().unwrap();
+        let bound = claim["family_wise_bound"].as_f64().unwrap();
+        match family {
+            "per_judgement" => {
+                assert_eq!(per, 0.025);
+                assert!(
+                    (bound - (j as f64 * 0.025).min(1.0)).abs() < 1e-12,
+                    "{claim}"
+                );
+            }
+            _ => {
+                assert!((per - 0.025 / j as f64).abs() < 1e-15, "{claim}");
+                assert!((bound - 0.025).abs() < 1e-12, "{claim}");
+            }
+        }
+        // Every judgement printed was made at that rate: its bounds agree with it.
+        for r in v["rows"].as_array().unwrap() {
+            for t in r["temperatures"].as_array().unwrap() {
+                let jd = &t["judgements"][0];
+                let up = jd["bounds"][1].as_f64().unwrap();
+                if jd["verdict"] == "pass" {
+                    assert!(up <= jd["max_fraction"].as_f64().unwrap() + 1e-9, "{jd}");
+                }
+            }
+        }
+        let text = pdftotext(&out.join("rigging-chart.pdf")).replace('\n', " ");
+        let text = text.split_whitespace().collect::<Vec<_>>().join(" ");
+        assert!(text.contains("sequential test by betting"), "{family}");
+        assert!(text.contains(&format!("{j} judgements")), "{family}");
+    }
 }

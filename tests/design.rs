@@ -44,6 +44,7 @@ fn plan(cases: u64, seed: u64, data: &Dataset) -> Plan {
     Plan {
         cases,
         max_cases: 16 * cases,
+        error_rate: data.catalogue.system().acceptance.error_rate,
         seed,
         design: Design::Random,
         temperatures_k: data.catalogue.system().environment.temperatures_k.clone(),

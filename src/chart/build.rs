@@ -8,7 +8,7 @@ use crate::chart::model::{
 };
 use crate::data::{Acceptance, Environment, Source};
 use crate::solver::Tables;
-use crate::validate::{RowResult, TemperatureResult};
+use crate::validate::{Claim, RowResult, TemperatureResult};
 use crate::wording::{self, MassRange};
 
 /// Provenance from the data sources and the layout's templates.
@@ -37,6 +37,7 @@ impl Chart {
         criteria: Acceptance,
         environment: Environment,
         provenance: Provenance,
+        claim: Claim,
     ) -> Chart {
         let (limit, max_fraction) = criteria
             .criteria
@@ -88,17 +89,20 @@ impl Chart {
                 ),
             ),
         ];
-        let criteria_text = criteria
+        let mut criteria_text: Vec<String> = criteria
             .criteria
             .iter()
             .map(|c| {
-                let on = c.judged_on.describe(criteria.confidence_level);
+                let on = c.judged_on.describe(claim.per_judgement_error_rate);
                 format!(
-                    "At every temperature, {}, judged on {on}.",
+                    "At every temperature, {}, judged by {on}.",
                     wording::criterion(c.limit_mps, c.max_fraction)
                 )
             })
             .collect();
+        if claim.judgements > 0 {
+            criteria_text.push(claim.statement());
+        }
         Chart {
             title: "Retrorocket soft-landing rigging chart".to_string(),
             system_description: format!(
@@ -124,6 +128,7 @@ impl Chart {
                 min_mass_kg: tables.min_mass_kg,
                 max_mass_kg: tables.max_mass_kg,
                 skipped_levels: tables.skipped_levels.clone(),
+                claim,
                 rows,
             },
         }
@@ -184,8 +189,13 @@ fn exceedance_points(rows: &[RowResult], limit: f64) -> Vec<ExceedancePoint> {
         .collect()
 }
 
-/// Fraction above `limit` at one temperature with its interval.
+/// Fraction above `limit` at one temperature with its interval: the sequential test's
+/// bounds where `limit` is a criterion's (what the verdict was judged on), else the
+/// 95 % Wilson interval.
 pub fn exceed(t: &TemperatureResult, limit: f64) -> (f64, [f64; 2]) {
+    if let Some(j) = t.judgements.iter().find(|j| j.limit_mps == limit) {
+        return (j.fraction, j.bounds);
+    }
     t.summary
         .exceedance
         .iter()
@@ -215,8 +225,8 @@ fn chart_row(r: &RowResult, limit: f64) -> ChartRow {
         worst_mean_vi_mps: worst.map_or(f64::NAN, |t| t.summary.impact_velocity_mps.mean),
         worst_p_exceed: Proportion {
             fraction,
-            ci95_low: ci[0],
-            ci95_high: ci[1],
+            lower: ci[0],
+            upper: ci[1],
         },
         verdict: r.verdict,
         reasons: r.reasons.clone(),

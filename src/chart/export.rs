@@ -13,7 +13,7 @@ use crate::chart::layout::Layout;
 use crate::chart::model::{Chart, Provenance};
 use crate::data::{Acceptance, Environment};
 use crate::solver::SkippedLevels;
-use crate::validate::RowResult;
+use crate::validate::{Claim, RowResult};
 
 /// Error producing or writing a chart file.
 #[derive(Debug, thiserror::Error)]
@@ -73,8 +73,8 @@ pub const CSV_HEADER: [&str; 21] = [
     "worst_temperature_k",
     "worst_mean_vi_mps",
     "worst_p_exceed",
-    "worst_p_exceed_ci95_low",
-    "worst_p_exceed_ci95_high",
+    "worst_p_exceed_lower",
+    "worst_p_exceed_upper",
     "verdict",
     "reasons",
     "notes",
@@ -129,8 +129,8 @@ impl Exporter for CsvChart {
                     num(c.worst_temperature_k),
                     format!("{:.4}", c.worst_mean_vi_mps),
                     format!("{:.6}", c.worst_p_exceed.fraction),
-                    format!("{:.6}", c.worst_p_exceed.ci95_low),
-                    format!("{:.6}", c.worst_p_exceed.ci95_high),
+                    format!("{:.6}", c.worst_p_exceed.lower),
+                    format!("{:.6}", c.worst_p_exceed.upper),
                     c.verdict.label().to_lowercase(),
                     c.reasons.join("; "),
                     c.notes.join("; "),
@@ -156,6 +156,7 @@ impl Exporter for JsonValidation {
         let v = &chart.validation;
         let file = ValidationFile {
             criteria: &v.criteria,
+            claim: &v.claim,
             environment: &v.environment,
             provenance: &chart.provenance,
             min_mass_kg: v.min_mass_kg,
@@ -175,6 +176,7 @@ impl Exporter for JsonValidation {
 #[derive(Serialize)]
 struct ValidationFile<'a> {
     criteria: &'a Acceptance,
+    claim: &'a Claim,
     environment: &'a Environment,
     provenance: &'a Provenance,
     min_mass_kg: f64,

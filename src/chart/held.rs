@@ -231,15 +231,21 @@ impl HeldChart {
             col("delay_s")?,
             col("verdict")?,
             col("worst_temperature_k")?,
-            suffix_col("worst_p_", "_ci95_high")?,
+            suffix_col("worst_p_", "_upper").or_else(|_| suffix_col("worst_p_", "_ci95_high"))?,
         ];
-        let fraction_col = header
-            .iter()
-            .position(|h| h.starts_with("worst_p_") && !h.contains("_ci95_"));
+        let fraction_col = header.iter().position(|h| {
+            h.starts_with("worst_p_")
+                && !h.contains("_ci95_")
+                && !h.ends_with("_lower")
+                && !h.ends_with("_upper")
+        });
         let limit = header
             .get(c[11])
             .and_then(|h| h.strip_prefix("worst_p_vi_gt_"))
-            .and_then(|h| h.strip_suffix("_mps_ci95_high"))
+            .and_then(|h| {
+                h.strip_suffix("_mps_upper")
+                    .or_else(|| h.strip_suffix("_mps_ci95_high"))
+            })
             .and_then(|v| v.parse::<f64>().ok())
             .unwrap_or(f64::NAN);
         let mut rows = Vec::new();

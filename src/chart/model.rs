@@ -13,7 +13,7 @@ use sha2::{Digest, Sha256};
 
 use crate::data::{Acceptance, Environment};
 use crate::solver::SkippedLevels;
-use crate::validate::RowResult;
+use crate::validate::{Claim, RowResult};
 
 /// Everything the chart's files say.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -61,6 +61,9 @@ pub struct Validation {
     pub max_mass_kg: f64,
     /// Levels of the schedule no motor combination realises, kN.
     pub skipped_levels: SkippedLevels,
+    /// What the verdicts claim as a whole: method, error rates, judgements and the
+    /// family-wise bound.
+    pub claim: Claim,
     /// The validated rows, lightest first (the same rows as [`Chart::rows`]).
     pub rows: Vec<RowResult>,
 }
@@ -188,15 +191,17 @@ pub struct ChartRow {
     pub notes: Vec<String>,
 }
 
-/// An estimated fraction with its 95 % confidence interval, all as fractions 0–1.
+/// An estimated fraction with its bounds, all as fractions 0–1: for a criterion's
+/// limit the sequential test's anytime-valid bounds (each at 1 − α), else a 95 %
+/// Wilson interval.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Proportion {
     /// Point estimate.
     pub fraction: f64,
-    /// Lower bound of the 95 % interval.
-    pub ci95_low: f64,
-    /// Upper bound of the 95 % interval (the value criteria are judged on).
-    pub ci95_high: f64,
+    /// Lower bound (a FAIL is shown when it is above the limit).
+    pub lower: f64,
+    /// Upper bound (a PASS is shown when it is at most the limit).
+    pub upper: f64,
 }
 
 /// One series of impact-velocity percentiles against temperature (for one

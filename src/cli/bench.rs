@@ -71,11 +71,11 @@ pub(crate) fn run(a: BenchArgs) -> Result<(), Failure> {
 fn bench_design(data: &Dataset) -> Result<(), Failure> {
     let tables = solve_tables(data, None)?;
     let sys = data.catalogue.system();
-    // `design`'s defaults: 20,000 cases per row and temperature, seed 1, random sampling.
+    // `design`'s defaults: its cases per row and temperature, seed 1, random sampling.
     let plan = row_plan(
         &RunPlan::new(DEFAULT_ROW_CASES, 1, Design::Random),
         None,
-        &sys.environment.temperatures_k,
+        sys,
     );
     let threads = default_threads();
     let pool = thread_pool(Some(threads))

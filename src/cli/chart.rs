@@ -17,9 +17,10 @@ use retrorig::chart::export::{
 };
 use retrorig::chart::layout::Layout;
 use retrorig::chart::model::{Chart, Summary};
+use retrorig::data::System;
 use retrorig::descent::SlopeForm;
 use retrorig::engine::RunPlan;
-use retrorig::validate::{validate_rows, Plan, Verdict};
+use retrorig::validate::{self, validate_rows, whole_batches, Claim, Plan, Verdict};
 use retrorig::wording::MassRange;
 
 /// The flags of every command that validates rows and writes a chart (`chart`,
@@ -36,8 +37,8 @@ pub(crate) struct ChartJobArgs {
     pub(crate) out: PathBuf,
     #[command(flatten)]
     pub(crate) mc: McArgs,
-    /// Cap on the cases per row and temperature when an interval straddles a limit
-    /// (default 16 × --cases).
+    /// Cap on the cases per row and temperature while the sequential test of a criterion
+    /// is still open (default 16 × --cases; rounded up to whole batches of 64).
     #[arg(long, value_name = "N", value_parser = case_count(), allow_negative_numbers = true)]
     pub(crate) max_cases: Option<u64>,
     /// Exit with code 1 (after writing everything) if any row fails or is undecided.
@@ -57,8 +58,9 @@ pub(crate) struct ChartArgs {
     compare: Option<PathBuf>,
 }
 
-/// Cases per row and temperature when `--cases` is not given.
-pub(crate) const DEFAULT_ROW_CASES: u64 = 20_000;
+/// Cases per row and temperature at the first look when `--cases` is not given: two
+/// whole chunks.
+pub(crate) const DEFAULT_ROW_CASES: u64 = 16_384;
 
 /// The templates of `--templates`, or the embedded ones.
 pub(crate) fn load_layout(dir: Option<&std::path::Path>) -> Result<Layout, Failure> {
@@ -69,22 +71,25 @@ pub(crate) fn load_layout(dir: Option<&std::path::Path>) -> Result<Layout, Failu
     .map_err(|e| Failure::usage(e.to_string()))
 }
 
-/// The validation plan of `mc` and `--max-cases` over the data's envelope temperatures.
-pub(crate) fn validation_plan(mc: &McArgs, max_cases: Option<u64>, temperatures_k: &[f64]) -> Plan {
-    row_plan(&mc.plan(DEFAULT_ROW_CASES), max_cases, temperatures_k)
+/// The validation plan of `mc` and `--max-cases` over the data's envelope temperatures,
+/// each judgement at the data's error rate (a chart whose claim is for the whole chart
+/// sets [`Plan::error_rate`] when it knows its judgements).
+pub(crate) fn validation_plan(mc: &McArgs, max_cases: Option<u64>, system: &System) -> Plan {
+    row_plan(&mc.plan(DEFAULT_ROW_CASES), max_cases, system)
 }
 
 /// The validation plan of `run` (cases, seed, sampling) with the case cap `max_cases`
-/// (default 16 × the cases) over `temperatures_k`.
-pub(crate) fn row_plan(run: &RunPlan, max_cases: Option<u64>, temperatures_k: &[f64]) -> Plan {
+/// (default 16 × the cases), both rounded up to whole batches where looks fall, over
+/// the envelope temperatures of `system`.
+pub(crate) fn row_plan(run: &RunPlan, max_cases: Option<u64>, system: &System) -> Plan {
+    let cases = whole_batches(run.cases);
     Plan {
-        cases: run.cases,
-        max_cases: max_cases
-            .unwrap_or(run.cases.saturating_mul(16))
-            .max(run.cases),
+        cases,
+        max_cases: whole_batches(max_cases.unwrap_or(cases.saturating_mul(16)).max(cases)),
+        error_rate: system.acceptance.error_rate,
         seed: run.seed,
         design: run.design,
-        temperatures_k: temperatures_k.to_vec(),
+        temperatures_k: system.environment.temperatures_k.clone(),
         slope_form: SlopeForm::Corrected,
     }
 }
@@ -116,12 +121,11 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
             c.v0_to_mps
         );
     }
-    let plan = validation_plan(
-        &a.job.mc,
-        a.job.max_cases,
-        &system.environment.temperatures_k,
-    );
+    let mut plan = validation_plan(&a.job.mc, a.job.max_cases, system);
     let rows = &tables.rigging_rows;
+    let judgements =
+        validate::judgements(&system.acceptance, rows.len(), plan.temperatures_k.len());
+    plan.error_rate = validate::per_judgement_rate(&system.acceptance, judgements);
     let bar = progress_bar(
         (rows.len() * plan.temperatures_k.len()) as u64,
         a.job.quiet,
@@ -140,12 +144,20 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
     bar.finish_and_clear();
 
     let prov = provenance(plan.seed, plan.cases, &data.sources, &layout.template_files);
+    let claim = Claim::new(
+        &system.acceptance,
+        judgements,
+        judgements,
+        plan.error_rate,
+        plan.design,
+    );
     let mut chart = Chart::new(
         &tables,
         results,
         system.acceptance.clone(),
         system.environment.clone(),
         prov,
+        claim,
     );
     if let Some(dir) = &a.compare {
         let path = dir.join("validation.json");
@@ -230,6 +242,7 @@ fn print_summary(chart: &Chart, written: &[PathBuf]) {
     for p in written {
         println!("wrote {}", p.display());
     }
+    println!("\n{}", chart.validation.claim.statement());
     let not_passing: Vec<_> = chart
         .validation
         .rows

@@ -21,7 +21,7 @@ use retrorig::design::result::DesignReport;
 use retrorig::design::run::{design, Budget};
 use retrorig::design::suggest::{suggest, suggested_chart, words, Suggestions, Trial};
 use retrorig::solver::Tables;
-use retrorig::validate::{Plan, Verdict};
+use retrorig::validate::{Claim, Plan, Verdict};
 use retrorig::wording::{self, MassRange};
 
 #[derive(Args, Debug)]
@@ -43,7 +43,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let (files, data, tables) = a.job.source.load_with_files()?;
     let layout = load_layout(a.job.templates.as_deref())?;
     let sys = data.catalogue.system();
-    let plan = validation_plan(&a.job.mc, a.job.max_cases, &sys.environment.temperatures_k);
+    let plan = validation_plan(&a.job.mc, a.job.max_cases, sys);
     let budget = Budget::for_cases(plan.cases);
     // A setting held for the chart designs every row twice (free, then held).
     let space = &sys.design;
@@ -91,7 +91,12 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         }
         None => write_chart(&a.job.out, &chart, &layout, &[&json])?,
     };
-    print_summary(&record, &written, started.elapsed().as_secs_f64());
+    print_summary(
+        &record,
+        &chart.validation.claim,
+        &written,
+        started.elapsed().as_secs_f64(),
+    );
     // A suggested chart of an earlier run describes another chart: it goes.
     remove_suggested(&a.job.out.join("suggested"))?;
     if let Some(s) = &suggestions {
@@ -253,10 +258,11 @@ fn write_suggestion(
     Ok(())
 }
 
-fn print_summary(d: &DesignReport, written: &[PathBuf], seconds: f64) {
+fn print_summary(d: &DesignReport, claim: &Claim, written: &[PathBuf], seconds: f64) {
     for p in written {
         println!("wrote {}", p.display());
     }
+    println!("\n{}", claim.statement());
     let not_passing: Vec<_> = d
         .rows
         .iter()
@@ -276,7 +282,7 @@ fn print_summary(d: &DesignReport, written: &[PathBuf], seconds: f64) {
                 format!(
                     ": best P(Vi > {} m/s) = {} at {} K",
                     m.limit_mps,
-                    wording::percent_interval(m.fraction, m.ci95),
+                    wording::percent_interval(m.fraction, m.bounds),
                     m.worst_temperature_k
                 )
             });

@@ -253,8 +253,8 @@ pub(crate) fn solve_tables(data: &Dataset, min_mass: Option<f64>) -> Result<Tabl
 /// Options shared by every Monte Carlo command.
 #[derive(Args, Debug, Clone)]
 pub(crate) struct McArgs {
-    /// Landing cases per temperature (default 100,000; for chart rows 20,000 per row
-    /// and temperature).
+    /// Landing cases per temperature (default 100,000; for chart rows 16,384 per row
+    /// and temperature at the first look, rounded up to whole batches of 64).
     #[arg(long, value_name = "N", value_parser = case_count(), allow_hyphen_values = true)]
     pub(crate) cases: Option<u64>,
     /// Master seed: the same seed gives the same output whatever the thread count.

@@ -148,22 +148,24 @@ pub struct Environment {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum JudgedOn {
-    /// The upper bound of the confidence interval of the fraction.
+    /// The sequential test (testing by betting, [`crate::decide`]): PASS when its
+    /// anytime-valid upper bound is at most the limit, FAIL when its lower bound is
+    /// above it.
     UpperBound,
     /// The point estimate of the fraction.
     Estimate,
 }
 
 impl JudgedOn {
-    /// What a fraction is judged on, in words, for intervals at `confidence_level`
-    /// (e.g. "the upper bound of its 95 % interval").
-    pub fn describe(self, confidence_level: f64) -> String {
+    /// What a fraction is judged on, in words, for decisions at error rate
+    /// `error_rate` (e.g. "a sequential test with error rate 2.5 %").
+    pub fn describe(self, error_rate: f64) -> String {
         match self {
             JudgedOn::UpperBound => format!(
-                "the upper bound of its {:.0} % interval",
-                100.0 * confidence_level
+                "a sequential test with error rate {} %",
+                crate::wording::quantity(100.0 * error_rate, 3)
             ),
-            JudgedOn::Estimate => "its estimate".to_string(),
+            JudgedOn::Estimate => "its estimate (no error rate is claimed)".to_string(),
         }
     }
 }
@@ -180,13 +182,44 @@ pub struct Criterion {
     pub judged_on: JudgedOn,
 }
 
+/// The error rate α of each sequential judgement when the data do not give one.
+pub const DEFAULT_ERROR_RATE: f64 = 0.025;
+
+/// Which claim the error rate α is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Family {
+    /// Each judgement (row, temperature, criterion) errs with probability at most α;
+    /// the chart states the family-wise bound that follows (Bonferroni).
+    #[default]
+    PerJudgement,
+    /// The whole chart: every judgement at α divided by the number of judgements made,
+    /// so the chance that any PASS of the chart is wrong is at most α.
+    Chart,
+}
+
+impl Family {
+    /// The data's word for it.
+    pub fn key(self) -> &'static str {
+        match self {
+            Family::PerJudgement => "per_judgement",
+            Family::Chart => "chart",
+        }
+    }
+}
+
 /// Acceptance criteria of the per-row validation.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Acceptance {
     /// Impact-velocity limits whose exceedance fraction is reported, m/s (ascending).
     pub exceedance_limits_mps: Vec<f64>,
-    /// Confidence level of the reported intervals, e.g. 0.95.
+    /// Confidence level of the reported intervals of the limits that are not judged
+    /// (Wilson intervals), e.g. 0.95.
     pub confidence_level: f64,
+    /// Error rate α of the sequential decisions (see [`Family`] for what it bounds).
+    pub error_rate: f64,
+    /// Whether α is per judgement or for the whole chart.
+    pub family: Family,
     /// The criteria that are judged (each limit must be an exceedance limit).
     pub criteria: Vec<Criterion>,
 }

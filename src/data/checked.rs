@@ -82,6 +82,12 @@ interval!(
     "within (0, 1)"
 );
 interval!(
+    /// The error rate of a sequential decision: (0, 0.5].
+    ErrorRate,
+    |v| v > 0.0 && v <= 0.5,
+    "within (0, 0.5]"
+);
+interval!(
     /// A fraction: [0, 1].
     Fraction,
     |v| (0.0..=1.0).contains(&v),

@@ -39,8 +39,8 @@ pub mod system;
 pub mod variables;
 
 pub use catalogue::{
-    Acceptance, Canopy, Catalogue, Criterion, DescentVelocity, Environment, Increment, JudgedOn,
-    Levels, Motor, Pack, PackRules, Preset, System,
+    Acceptance, Canopy, Catalogue, Criterion, DescentVelocity, Environment, Family, Increment,
+    JudgedOn, Levels, Motor, Pack, PackRules, Preset, System, DEFAULT_ERROR_RATE,
 };
 pub use dataset::{DataFiles, Dataset, DATA_FILE_NAMES};
 pub use variables::{Spread, Variables};

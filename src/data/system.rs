@@ -11,13 +11,15 @@
 use serde::Deserialize;
 
 use super::checked::{
-    AltitudeRange, Confidence, Counts, DelayS, Fraction, Limits, MassKg, MaxMotors, Name, Newtons,
-    Positive, RatioG, ResolutionMps, SigmaG, SlopeRange, SwingRange, Temperatures, WindRange,
+    AltitudeRange, Confidence, Counts, DelayS, ErrorRate, Fraction, Limits, MassKg, MaxMotors,
+    Name, Newtons, Positive, RatioG, ResolutionMps, SigmaG, SlopeRange, SwingRange, Temperatures,
+    WindRange,
 };
 use super::json;
 use super::{
-    n_to_kn, Acceptance, Criterion, DataError, DescentVelocity, Environment, Increment, JudgedOn,
-    Levels, Motor, Pack, PackRules, Place, Preset, System, MAX_LEVELS, SYSTEM_FILE,
+    n_to_kn, Acceptance, Criterion, DataError, DescentVelocity, Environment, Family, Increment,
+    JudgedOn, Levels, Motor, Pack, PackRules, Place, Preset, System, DEFAULT_ERROR_RATE,
+    MAX_LEVELS, SYSTEM_FILE,
 };
 
 #[derive(Deserialize)]
@@ -98,6 +100,10 @@ struct RawEnvironment {
 struct RawAcceptance {
     exceedance_limits_mps: Limits,
     confidence_level: Confidence,
+    #[serde(default)]
+    error_rate: Option<ErrorRate>,
+    #[serde(default)]
+    family: Option<Family>,
     criteria: Vec<RawCriterion>,
 }
 
@@ -225,10 +231,23 @@ fn acceptance(c: &Check, raw: &RawAcceptance) -> Result<Acceptance, DataError> {
             &format!("acceptance.criteria[{i}].limit_mps"),
             || format!("{} is not one of exceedance_limits_mps", crit.limit_mps),
         )?;
+        c.ensure(
+            crit.judged_on == JudgedOn::Estimate
+                || (crit.max_fraction.0 > 0.0 && crit.max_fraction.0 < 1.0),
+            &format!("acceptance.criteria[{i}].max_fraction"),
+            || {
+                format!(
+                    "{} cannot be judged on the upper bound: a sequential test needs a limit within (0, 1)",
+                    crit.max_fraction.0
+                )
+            },
+        )?;
     }
     Ok(Acceptance {
         exceedance_limits_mps: limits.clone(),
         confidence_level: raw.confidence_level.0,
+        error_rate: raw.error_rate.map_or(DEFAULT_ERROR_RATE, |e| e.0),
+        family: raw.family.unwrap_or_default(),
         criteria: raw
             .criteria
             .iter()

@@ -20,8 +20,7 @@ use crate::engine::{for_each_case, RunPlan, CHUNK};
 use crate::rng::mix64;
 use crate::sampling::{Design, LhsBuffer, Scenario, Var};
 use crate::solver::RiggingRow;
-use crate::stats::wilson95;
-use crate::validate::{judge, row_scenario, row_seed, Verdict};
+use crate::validate::{decide, row_scenario, row_seed, Verdict};
 
 /// Domain of the search's random numbers ("design-s" in ASCII), mixed into the chart's
 /// seed so that the search and the confirmation draw from unrelated streams.
@@ -116,6 +115,9 @@ pub struct Judge<'a> {
     pub slope_form: SlopeForm,
     /// The search's master seed ([`search_seed`]).
     pub seed: u64,
+    /// Error rate of the search's sequential tests (the chart's per-judgement rate:
+    /// what passes here is what the confirmation is likely to pass).
+    pub error_rate: f64,
 }
 
 /// A row's rig under evaluation: its scenario and its conditions at each temperature.
@@ -232,9 +234,7 @@ impl Judge<'_> {
     pub fn verdict_of(&self, cases: u64, above: &[u64]) -> Verdict {
         let mut v = Verdict::Pass;
         for (c, &k) in self.acceptance.criteria.iter().zip(above) {
-            let n = cases.max(1);
-            let ci = wilson95(k, n);
-            match judge(c, k as f64 / n as f64, [ci.0, ci.1]) {
+            match decide(c, self.error_rate, cases, k) {
                 Verdict::Fail => return Verdict::Fail,
                 Verdict::Undecided => v = Verdict::Undecided,
                 Verdict::Pass => {}
@@ -272,6 +272,7 @@ mod tests {
             design: Design::Random,
             slope_form: SlopeForm::Corrected,
             seed: search_seed(seed),
+            error_rate: 0.025,
         }
     }
 

@@ -51,6 +51,7 @@ pub fn assemble(
     let sys = data.catalogue.system();
     let prov = provenance(plan.seed, plan.cases, &data.sources, templates);
     let rows: Vec<_> = designed.rows.iter().map(|r| r.design.clone()).collect();
+    let claim = designed.claim(data, plan);
     let results = designed.rows.into_iter().map(|r| r.result).collect();
     let chart = Chart::new(
         tables,
@@ -58,6 +59,7 @@ pub fn assemble(
         sys.acceptance.clone(),
         sys.environment.clone(),
         prov.clone(),
+        claim,
     );
     let s = budget.search;
     let mut chart = chart;

@@ -55,8 +55,8 @@ pub struct Margin {
     pub worst_temperature_k: f64,
     /// Fraction above the limit there.
     pub fraction: f64,
-    /// Its 95 % interval.
-    pub ci95: [f64; 2],
+    /// The sequential test's bounds on it (each at 1 − α).
+    pub bounds: [f64; 2],
     /// `max_fraction` minus the judged value (upper bound or estimate), fraction
     /// points: positive is room left, negative is by how much the row fails.
     pub margin: f64,
@@ -190,7 +190,7 @@ pub fn margins(result: &RowResult, criteria: &[Criterion]) -> Vec<Margin> {
         .enumerate()
         .filter_map(|(i, c)| {
             let judged = |j: &crate::validate::Judgement| match c.judged_on {
-                JudgedOn::UpperBound => j.ci95[1],
+                JudgedOn::UpperBound => j.bounds[1],
                 JudgedOn::Estimate => j.fraction,
             };
             result
@@ -204,7 +204,7 @@ pub fn margins(result: &RowResult, criteria: &[Criterion]) -> Vec<Margin> {
                     judged_on: c.judged_on,
                     worst_temperature_k: k,
                     fraction: j.fraction,
-                    ci95: j.ci95,
+                    bounds: j.bounds,
                     margin: c.max_fraction - judged(j),
                 })
         })

@@ -29,7 +29,10 @@ use crate::design::options::{Catalog, Choice, Options};
 use crate::design::result::{DesignedRow, SearchFigures};
 use crate::design::search::{Found, Outcome, Part, RowSearch};
 use crate::solver::{RiggingRow, Tables};
-use crate::validate::{validate_rows, Plan, RowResult, Verdict};
+use crate::validate::{
+    judgements, per_judgement_rate, validate_rows, Claim, Plan, RowResult, Verdict,
+};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 pub use crate::design::search::Budget as SearchBudget;
 
@@ -119,12 +122,36 @@ pub struct Designed {
     pub held_delay_s: Option<f64>,
     /// Cases spent choosing the held values (a first design with them free).
     pub held_cases: u64,
+    /// Rigs validated on the chart's random numbers: every confirmation, of the rigs
+    /// kept and of those set aside (each a judgement at every temperature and
+    /// criterion, counted in the chart's claim).
+    pub confirmations_made: u64,
+    /// The error rate each printed judgement was made at.
+    pub per_judgement_error_rate: f64,
+}
+
+impl Designed {
+    /// The claim of the designed chart: its judgements, and all those made on its
+    /// random numbers.
+    pub fn claim(&self, data: &Dataset, plan: &Plan) -> Claim {
+        let acc = &data.catalogue.system().acceptance;
+        let t = plan.temperatures_k.len();
+        Claim::new(
+            acc,
+            judgements(acc, self.rows.len(), t),
+            judgements(acc, 1, t) * self.confirmations_made,
+            self.per_judgement_error_rate,
+            plan.design,
+        )
+    }
 }
 
 /// Everything a design reads.
 pub struct Designer<'a> {
     data: &'a Dataset,
     plan: &'a Plan,
+    /// Confirmations made so far (any thread).
+    confirmations: AtomicU64,
     budget: Budget,
     space: &'a DesignSpace,
     judge: Judge<'a>,
@@ -147,12 +174,19 @@ pub fn design(
     let delays = space.delay_s.with(sys.delay_s);
     let free = Designer::new(data, plan, budget, probes.clone(), delays.clone(), progress);
     if space.probe_length_m.per_row && space.delay_s.per_row {
-        return Designed {
-            rows: free.chart(&tables.rigging_rows),
-            held_probe_m: None,
-            held_delay_s: None,
-            held_cases: 0,
-        };
+        let rows = free.chart(&tables.rigging_rows);
+        return for_the_chart(
+            data,
+            plan,
+            Designed {
+                rows,
+                held_probe_m: None,
+                held_delay_s: None,
+                held_cases: 0,
+                confirmations_made: free.confirmations.into_inner(),
+                per_judgement_error_rate: plan.error_rate,
+            },
+        );
     }
     // A setting held for the chart takes the value most rows chose when it was free
     // (ties: nearest the system's value, then the smaller).
@@ -185,12 +219,59 @@ pub fn design(
         held_delay_s.map_or(delays, |v| vec![v]),
         progress,
     );
-    Designed {
-        rows: held.chart(&tables.rigging_rows),
-        held_probe_m,
-        held_delay_s,
-        held_cases,
+    let rows = held.chart(&tables.rigging_rows);
+    let confirmations_made = free.confirmations.into_inner() + held.confirmations.into_inner();
+    for_the_chart(
+        data,
+        plan,
+        Designed {
+            rows,
+            held_probe_m,
+            held_delay_s,
+            held_cases,
+            confirmations_made,
+            per_judgement_error_rate: plan.error_rate,
+        },
+    )
+}
+
+/// `designed` with its verdicts at the error rate its claim needs: as confirmed when
+/// α is per judgement; with `acceptance.family: chart`, every row judged again at α
+/// shared among all the judgements made on the chart's random numbers — the same
+/// tests, continued on the same cases (the looks are free), so a row whose test has
+/// not yet reached the stricter threshold runs more cases or becomes UNDECIDED.
+fn for_the_chart(data: &Dataset, plan: &Plan, mut designed: Designed) -> Designed {
+    let sys = data.catalogue.system();
+    let acc = &sys.acceptance;
+    let made = judgements(acc, 1, plan.temperatures_k.len()) * designed.confirmations_made;
+    let rate = per_judgement_rate(acc, made);
+    if rate == plan.error_rate {
+        return designed;
     }
+    let strict = Plan {
+        error_rate: rate,
+        ..plan.clone()
+    };
+    let rows: Vec<RiggingRow> = designed.rows.iter().map(|r| r.result.row.clone()).collect();
+    let results = validate_rows(
+        &data.scenario,
+        &rows,
+        &sys.environment,
+        acc,
+        &strict,
+        &|| {},
+    );
+    for (row, result) in designed.rows.iter_mut().zip(results) {
+        // Run again from the first case: all of them are spent.
+        row.design.confirmation_cases += result
+            .temperatures
+            .iter()
+            .map(|t| t.summary.cases)
+            .sum::<u64>();
+        row.result = result;
+    }
+    designed.per_judgement_error_rate = rate;
+    designed
 }
 
 /// Design the loads of `ranges` only, each cut at the boundaries of the rows of
@@ -249,6 +330,7 @@ impl<'a> Designer<'a> {
         Designer {
             data,
             plan,
+            confirmations: AtomicU64::new(0),
             budget,
             space: &sys.design,
             judge: Judge {
@@ -258,6 +340,7 @@ impl<'a> Designer<'a> {
                 design: plan.design,
                 slope_form: plan.slope_form,
                 seed: search_seed(plan.seed),
+                error_rate: plan.error_rate,
             },
             catalog: Catalog::new(&data.catalogue, &sys.design, probes, delays),
             progress,
@@ -286,6 +369,7 @@ impl<'a> Designer<'a> {
 
     /// The chart's validation of one rig.
     fn confirm(&self, row: &RiggingRow) -> RowResult {
+        self.confirmations.fetch_add(1, Ordering::Relaxed);
         let sys = self.data.catalogue.system();
         let mut r = validate_rows(
             &self.data.scenario,
@@ -453,7 +537,7 @@ impl<'a> Designer<'a> {
         let worst = |r: &RowResult| {
             r.worst(limit)
                 .and_then(|t| t.judgements.first())
-                .map_or(f64::INFINITY, |j| j.ci95[1] - j.max_fraction)
+                .map_or(f64::INFINITY, |j| j.bounds[1] - j.max_fraction)
         };
         let best = (0..tried.len())
             .min_by(|&a, &b| worst(&tried[a].1).total_cmp(&worst(&tried[b].1)))

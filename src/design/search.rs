@@ -15,9 +15,9 @@
 //! 2. **Refine** the closest combinations (at most [`Budget::refine_combos`], fewest
 //!    motors first): the pattern search again from the screened optimum, one grid step
 //!    at a time, with the refining budget.
-//! 3. **Test** each refined optimum sequentially on the search's stream as the chart
-//!    judges it — the upper bound of the interval — doubling the cases while it
-//!    straddles a limit, up to [`Budget::test_max_cases`].
+//! 3. **Test** each refined optimum on the search's stream as the chart judges it — by
+//!    the sequential test at the chart's error rate — doubling the cases while it is
+//!    open, up to [`Budget::test_max_cases`].
 //!
 //! The rigs that pass the test are ranked by the objective (motors, settings changed,
 //! excess, in the data's order). When none passes, [`RowSearch::best_part`] tells where

@@ -16,7 +16,7 @@ use crate::overrides::Override;
 use crate::sampling::Scenario;
 use crate::solver::{solve, RiggingRow};
 use crate::validate::row_scenario;
-use crate::validate::{judge, Verdict};
+use crate::validate::{decide, Verdict};
 use crate::wording;
 
 /// One system of the report's way: its name, Msm (kg) and aggregate scenario.
@@ -143,10 +143,9 @@ pub fn honest_min_mass_study(
             .collect()
     });
     let c = &budget.limits.criterion;
-    // The studies' intervals are Wilson 95 % (stats::wilson95).
-    let on = c.judged_on.describe(0.95);
+    let on = c.judged_on.describe(budget.limits.error_rate);
     notes.push(format!(
-        "Rows judged at each temperature alone on the criterion ({}), on {on}, at the cases above (the chart doubles the cases of an undecided row).",
+        "Rows judged at each temperature alone on the criterion ({}), by {on}, at the cases above (the chart adds cases to an undecided row).",
         wording::criterion(c.limit_mps, c.max_fraction)
     ));
     let mut s = study(
@@ -173,7 +172,7 @@ fn worst_row(
         .map(|(label, s)| {
             let v = vi_point(s, t, budget);
             if let Some(e) = v.above(crit.limit_mps) {
-                let k = match judge(crit, e.fraction, e.ci95) {
+                let k = match decide(crit, budget.limits.error_rate, v.cases, e.count) {
                     Verdict::Pass => 0,
                     Verdict::Fail => 1,
                     Verdict::Undecided => 2,

@@ -40,9 +40,11 @@ pub use crate::table::Table;
 pub struct Limits {
     /// Exceedance limits, m/s, ascending (`acceptance.exceedance_limits_mps`).
     pub all: Vec<f64>,
-    /// The first judged criterion (the report's: at most 1 % above 3.5 m/s, on the
-    /// upper bound of the 95 % interval).
+    /// The first judged criterion (the report's: at most 1 % above 3.5 m/s, decided by
+    /// the sequential test).
     pub criterion: Criterion,
+    /// Error rate of the sequential decisions (`acceptance.error_rate`).
+    pub error_rate: f64,
 }
 
 impl Limits {
@@ -56,7 +58,11 @@ impl Limits {
             max_fraction: 0.0,
             judged_on: JudgedOn::UpperBound,
         });
-        Limits { all, criterion }
+        Limits {
+            all,
+            criterion,
+            error_rate: acceptance.error_rate,
+        }
     }
 
     /// The limits of the embedded data (3.0 and 3.5 m/s, the criterion at 3.5 m/s).

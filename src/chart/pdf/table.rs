@@ -90,7 +90,7 @@ pub(crate) fn cell_text(key: ColumnKey, number: usize, row: &ChartRow) -> String
         ColumnKey::PExceed => format!(
             "{} (≤{})",
             wording::percent_brief(row.worst_p_exceed.fraction),
-            wording::percent_brief(row.worst_p_exceed.ci95_high)
+            wording::percent_brief(row.worst_p_exceed.upper)
         ),
         ColumnKey::Verdict => row.verdict.label().to_string(),
     }
