@@ -487,6 +487,8 @@ pub struct Claim {
 /// The method's name and reference, as the chart states them.
 pub const METHOD: &str =
     "sequential test by betting (anytime-valid; a mixture of 16 fixed-stake bets)";
+/// The method's name in the chart's sentences.
+pub const METHOD_SHORT: &str = "sequential test by betting (anytime-valid)";
 /// Where the method is described.
 pub const REFERENCE: &str = "Waudby-Smith & Ramdas, J. R. Statist. Soc. B 86 (2024) 1-27; Shafer & Vovk, Game-Theoretic Foundations for Probability and Finance (2019)";
 
@@ -548,7 +550,7 @@ impl Claim {
             String::new()
         };
         let family = if self.family_wise_bound >= 1.0 {
-            "together they bound nothing (judgements × error rate ≥ 100 %); acceptance.family: chart makes the claim one for the whole chart".to_string()
+            "together they bound nothing (judgements × error rate ≥ 100 %): acceptance.family chart makes the claim one for the whole chart".to_string()
         } else {
             format!(
                 "the chance that any PASS of the chart is wrong is at most {} (Bonferroni)",
@@ -557,7 +559,7 @@ impl Claim {
         };
         format!(
             "Each PASS is decided by a {}: were the true share above the limit, it would say PASS with probability at most {}, however many looks it took. {} judgements{made}; {family}.",
-            METHOD,
+            METHOD_SHORT,
             rate_words(self.per_judgement_error_rate),
             crate::wording::count(self.judgements),
         )

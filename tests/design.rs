@@ -717,3 +717,51 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
     assert!(!out.path().join("suggestions.json").exists());
     assert!(!sugg.exists(), "the earlier suggested chart is removed");
 }
+
+/// The designed chart's claim counts every confirmation made on the chart's random
+/// numbers — of the rigs kept and of those set aside — and with `acceptance.family:
+/// chart` every printed verdict is made at the error rate shared among all of them, so
+/// the family-wise bound is the data's error rate.
+#[test]
+fn the_design_counts_every_confirmation_in_its_claim() {
+    for family in ["per_judgement", "chart"] {
+        let dir = data_with(|s| {
+            relaxed(s);
+            s["acceptance"]["family"] = family.into();
+        });
+        let (data, _, d) = designed(dir.path(), 2000, 1);
+        let p = plan(2000, 1, &data);
+        let claim = d.claim(&data, &p);
+        let temps = p.temperatures_k.len() as u64;
+        let confirmations: u64 = d.rows.iter().map(|r| r.design.confirmations as u64).sum();
+        assert!(d.confirmations_made >= confirmations, "{family}");
+        assert_eq!(claim.judgements, d.rows.len() as u64 * temps, "{family}");
+        assert_eq!(
+            claim.judgements_made,
+            d.confirmations_made * temps,
+            "{family}"
+        );
+        match family {
+            "chart" => {
+                let per = 0.025 / claim.judgements_made as f64;
+                assert!((claim.per_judgement_error_rate - per).abs() < 1e-15);
+                assert!((claim.family_wise_bound - 0.025).abs() < 1e-12);
+                // Every PASS printed passed at that rate: its upper bound is under the
+                // limit at the stricter level.
+                for r in &d.rows {
+                    for t in &r.result.temperatures {
+                        let j = &t.judgements[0];
+                        let again = retrorig::validate::judgement(
+                            &data.catalogue.system().acceptance.criteria[0],
+                            per,
+                            j.cases,
+                            (j.fraction * j.cases as f64).round() as u64,
+                        );
+                        assert_eq!(again.verdict, j.verdict, "{t:?}");
+                    }
+                }
+            }
+            _ => assert_eq!(claim.per_judgement_error_rate, 0.025),
+        }
+    }
+}
