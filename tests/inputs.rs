@@ -170,10 +170,30 @@ fn variables_json_values_outside_their_range_are_refused_at_their_line() {
             "variables.json:{line}: variables.probe_length_m.sd: "
         )],
     );
-    // A key twice is refused.
+    // A key twice is refused, at the line of the second one, by its whole path.
     let bad = replaced(&good, "\"sd\": 0.029", "\"sd\": 0.029, \"sd\": 0.03");
     let d = data_with("variables.json", bad.as_bytes());
-    refused(&["case", "--data", path_str(&d)], &["duplicate field `sd`"]);
+    let line = line_of(&bad, "\"sd\": 0.03");
+    refused(
+        &["case", "--data", path_str(&d)],
+        &[&format!(
+            "variables.json:{line}: variables.probe_length_m.sd: given twice"
+        )],
+    );
+    // A variable twice, on a line of its own: that line is named, not the object's.
+    let first = good
+        .lines()
+        .find(|l| l.trim_start().starts_with("\"mass_kg\""))
+        .expect("mass_kg line");
+    let bad = good.replacen(first, &format!("{first}\n{first}"), 1);
+    let d = data_with("variables.json", bad.as_bytes());
+    let line = bad.lines().position(|l| l == first).map(|i| i + 2).unwrap();
+    refused(
+        &["case", "--data", path_str(&d)],
+        &[&format!(
+            "variables.json:{line}: variables.mass_kg: given twice"
+        )],
+    );
 }
 
 // Part 3: each error names the flag or place and says what it accepts.

@@ -57,6 +57,22 @@ pub fn parse<T: DeserializeOwned>(text: &str) -> Result<T, JsonFault> {
 fn fault(text: &str, path: &str, e: &serde_json::Error) -> JsonFault {
     let message = message_of(e);
     let own_line = e.line().max(1);
+    // A key given twice: serde stops at the second one, which is the line to name (the
+    // path is that of the object holding it).
+    if let Some(key) = message
+        .strip_prefix("duplicate field `")
+        .and_then(|m| m.strip_suffix('`'))
+    {
+        return JsonFault {
+            line: own_line,
+            field: if path.is_empty() {
+                key.to_string()
+            } else {
+                format!("{path}.{key}")
+            },
+            message: "given twice".to_string(),
+        };
+    }
     match e.classify() {
         Category::Data if !path.is_empty() => JsonFault {
             line: line_at(text, path).unwrap_or(own_line),
