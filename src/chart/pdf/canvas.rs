@@ -101,21 +101,22 @@ impl Metrics {
     }
 
     /// Splits `text` into lines no wider than `width_mm`, breaking at ASCII spaces
-    /// only (a no-break space U+00A0 holds words together); a word wider than the
-    /// line stands alone on its line.
+    /// only (a no-break space U+00A0 holds words together), and never between a number
+    /// and its unit ("0.15 s", "48.57 %", "4 × 9.8 m", "> 3.5 m/s": see [`binds`]); a
+    /// word wider than the line stands alone on its line.
     pub(crate) fn wrap(&self, text: &str, face: Face, size_pt: f64, width_mm: f64) -> Vec<String> {
         let mut lines = Vec::new();
         let mut line = String::new();
-        for word in text.split([' ', '\n', '\t']).filter(|w| !w.is_empty()) {
+        for word in unbreakable(text) {
             let candidate = if line.is_empty() {
-                word.to_string()
+                word.clone()
             } else {
                 format!("{line} {word}")
             };
             if line.is_empty() || self.width_mm(&candidate, face, size_pt) <= width_mm {
                 line = candidate;
             } else {
-                lines.push(std::mem::replace(&mut line, word.to_string()));
+                lines.push(std::mem::replace(&mut line, word));
             }
         }
         if !line.is_empty() {
@@ -123,6 +124,46 @@ impl Metrics {
         }
         lines
     }
+}
+
+/// Units a number is never parted from at a line break.
+const UNITS: [&str; 22] = [
+    "%", "s", "m", "m/s", "K", "kN", "N", "kg", "lb", "G", "°C", "°F", "°", "ft", "mm", "m²",
+    "kPa", "km", "cases", "points", "rows", "row",
+];
+
+/// Signs that stay with the number after them ("> 3.5", "× 9.8", "± 1.8").
+const SIGNS: [&str; 7] = [">", "<", "≤", "≥", "=", "±", "×"];
+
+/// Whether the line breaker keeps `next` on the line of `prev`: a unit after a number,
+/// a number after a sign, a sign after a number.
+fn binds(prev: &str, next: &str) -> bool {
+    let ends_in_digit = prev.chars().last().is_some_and(|c| c.is_ascii_digit());
+    let starts_with_digit = next
+        .trim_start_matches(['(', '[', '−', '-', '+'])
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_digit());
+    let unit = next.trim_end_matches([')', ']', ',', ';', ':', '.']);
+    let last = prev.rsplit(' ').next().unwrap_or(prev);
+    (ends_in_digit && (UNITS.contains(&unit) || SIGNS.contains(&next)))
+        || (SIGNS.contains(&last) && starts_with_digit)
+}
+
+/// The words of `text` (split at ASCII spaces, tabs and newlines), each number joined
+/// to its unit and signs as one unit of line breaking.
+fn unbreakable(text: &str) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for word in text.split([' ', '\n', '\t']).filter(|w| !w.is_empty()) {
+        match out.last_mut() {
+            Some(prev) if binds(prev, word) => {
+                prev.push(' ');
+                prev.push_str(word);
+            }
+            _ => out.push(word.to_string()),
+        }
+    }
+    out
 }
 
 /// An RGB colour with channels 0–1.
@@ -325,5 +366,57 @@ impl<'m> Canvas<'m> {
             Some(m) => Err(m),
             None => Ok(self.ops),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The width at which `head` fits on a line but `head` plus one more word does not.
+    fn just_fits(m: &Metrics, head: &str) -> f64 {
+        m.width_mm(head, Face::Regular, 9.0) + 0.1
+    }
+
+    #[test]
+    fn a_number_is_never_parted_from_its_unit() {
+        let m = Metrics::load().expect("fonts");
+        for (head, unit) in [
+            ("probe 3.42 m · delay 0.15", "s"),
+            ("upper bound 48.57", "%"),
+            ("over the 1.00 % limit by 1.23", "points"),
+            ("at 233 K (4000", "cases):"),
+        ] {
+            let text = format!("{head} {unit} and more");
+            let lines = m.wrap(&text, Face::Regular, 9.0, just_fits(&m, head));
+            for l in &lines {
+                assert!(
+                    !l.starts_with(unit),
+                    "{unit:?} parted from its number: {lines:?}"
+                );
+            }
+            assert_eq!(lines.join(" "), text, "the words are kept as given");
+        }
+    }
+
+    #[test]
+    fn a_sign_stays_with_its_number() {
+        let m = Metrics::load().expect("fonts");
+        let text = "P(Vi > 3.5 m/s) = 1.77 % at 4 × 9.8 m";
+        for width in [10.0, 20.0, 30.0, 45.0] {
+            let lines = m.wrap(text, Face::Regular, 9.0, width);
+            for l in &lines {
+                for bad in ["3.5", "m/s)", "1.77", "%", "9.8", "m"] {
+                    assert!(!l.starts_with(&format!("{bad} ")) && l != bad, "{lines:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn words_without_units_still_break() {
+        let m = Metrics::load().expect("fonts");
+        let lines = m.wrap("row 12 is heavy and long", Face::Regular, 9.0, 12.0);
+        assert!(lines.len() > 2, "{lines:?}");
     }
 }

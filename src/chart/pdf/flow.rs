@@ -3,7 +3,7 @@
 
 use crate::chart::layout::{Align, MM_PER_PT};
 
-use super::canvas::{Canvas, Face, TextRun};
+use super::canvas::{Canvas, Face, Rgb, TextRun};
 use super::Ctx;
 
 /// Flowing text placed top to bottom, starting new pages as needed.
@@ -12,6 +12,9 @@ pub(super) struct Flow<'c, 'a> {
     pages: Vec<Canvas<'a>>,
     /// Where the next line goes, mm from the top.
     pub(super) y: f64,
+    /// Printed at the top of a page the flow starts inside an entry ("Row 5 …
+    /// (continued)"), with its size; `None` between entries.
+    continued: Option<(String, f64)>,
 }
 
 impl<'c, 'a> Flow<'c, 'a> {
@@ -20,16 +23,58 @@ impl<'c, 'a> Flow<'c, 'a> {
             ctx,
             pages: vec![ctx.canvas()],
             y: ctx.top,
+            continued: None,
         }
     }
 
-    /// The current page, after starting a new one if `h` mm do not fit.
+    /// The current page, after starting a new one if `h` mm do not fit (with the
+    /// continuation label, inside an entry).
     pub(super) fn room(&mut self, h: f64) -> &mut Canvas<'a> {
         if self.y + h > self.ctx.bottom && self.y > self.ctx.top {
             self.pages.push(self.ctx.canvas());
             self.y = self.ctx.top;
+            if let Some((label, size)) = self.continued.clone() {
+                let x = self.ctx.left();
+                let baseline = self.y + size * MM_PER_PT * 0.95;
+                self.pages_last().text(
+                    x,
+                    baseline,
+                    Align::Left,
+                    &TextRun::new(&label, Face::Bold, size).colored(Rgb::GREY),
+                );
+                self.y += size * MM_PER_PT * 1.3;
+            }
         }
         self.pages_last()
+    }
+
+    /// Height of a page's content area, mm.
+    pub(super) fn page_height(&self) -> f64 {
+        self.ctx.bottom - self.ctx.top
+    }
+
+    /// Starts an entry `h` mm tall, labelled `label` where it runs onto another page:
+    /// on a new page when it does not fit on this one but fits on a page of its own.
+    /// Returns the index (in [`Flow::finish`]'s pages) of the page it starts on.
+    pub(super) fn entry(&mut self, h: f64, label: String, size: f64) -> usize {
+        self.room(h.min(self.page_height()));
+        self.continued = Some((label, size));
+        self.pages.len() - 1
+    }
+
+    /// Ends the entry begun with [`Flow::entry`].
+    pub(super) fn end_entry(&mut self) {
+        self.continued = None;
+    }
+
+    /// The height of a paragraph of `text` in `face` at `size`, `indent` mm in, mm.
+    pub(super) fn paragraph_height(&self, text: &str, face: Face, size: f64, indent: f64) -> f64 {
+        let lines = self
+            .ctx
+            .metrics
+            .wrap(text, face, size, self.ctx.width() - indent)
+            .len();
+        lines as f64 * size * MM_PER_PT * 1.3
     }
 
     pub(super) fn gap(&mut self, mm: f64) {
