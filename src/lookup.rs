@@ -13,8 +13,8 @@ use std::fmt;
 
 use serde::Serialize;
 
-use crate::chart::held::{HeldChart, HeldRig, HeldRow};
-use crate::solver::{RiggingRow, Tables};
+use crate::chart::held::{HeldChart, HeldRig};
+use crate::solver::{row_number, Numbered, RiggingRow, Tables};
 use crate::table::{Column, Table};
 use crate::units::{kg_to_lb, lb_to_kg};
 use crate::wording::{self, MassRange};
@@ -112,13 +112,27 @@ impl fmt::Display for LookupFailure {
     }
 }
 
-/// The answer to a lookup, serialisable as `{"mass_kg", "row"}`.
+/// The answer to a lookup, serialisable as `{"mass_kg", "row"}`, the row with its
+/// chart number first (`"row": {"row": 17, "from_kg": …}`).
 #[derive(Debug, Clone, Serialize)]
 pub struct Answer<'a> {
     /// The load, kg.
     pub mass_kg: f64,
     /// Its rigging row.
-    pub row: &'a RiggingRow,
+    pub row: Numbered<'a, RiggingRow>,
+}
+
+impl<'a> Answer<'a> {
+    /// The answer for a load of `w` in row `index` of `t` (`None` past the rows).
+    pub fn new(t: &'a Tables, index: usize, w: &Weight) -> Option<Answer<'a>> {
+        Some(Answer {
+            mass_kg: w.kg,
+            row: Numbered {
+                row: row_number(index),
+                value: t.rigging_rows.get(index)?,
+            },
+        })
+    }
 }
 
 /// Parses a weight such as `6600 lb`, `6,600 lbs`, `6600lb` or `2994 kg`.
@@ -224,31 +238,34 @@ pub fn find_index(ranges: &[(f64, f64)], kg: f64) -> Result<usize, LookupError> 
 /// # Errors
 /// As [`find_index`].
 pub fn find_row(t: &Tables, kg: f64) -> Result<&RiggingRow, LookupError> {
+    find_row_index(t, kg).map(|i| &t.rigging_rows[i])
+}
+
+/// The index in `t.rigging_rows` of the row for a load of `kg` (see [`find_index`]).
+///
+/// # Errors
+/// As [`find_index`], with the range of `t`.
+pub fn find_row_index(t: &Tables, kg: f64) -> Result<usize, LookupError> {
     let ranges: Vec<(f64, f64)> = t
         .rigging_rows
         .iter()
         .map(|r| (r.from_kg, r.to_kg))
         .collect();
-    find_index(&ranges, kg)
-        .map(|i| &t.rigging_rows[i])
-        .map_err(|e| match e {
-            LookupError::OutOfChart { mass_kg, .. } => LookupError::OutOfChart {
-                mass_kg,
-                range: chart_range(t),
-            },
-            e => e,
-        })
+    find_index(&ranges, kg).map_err(|e| match e {
+        LookupError::OutOfChart { mass_kg, .. } => LookupError::OutOfChart {
+            mass_kg,
+            range: chart_range(t),
+        },
+        e => e,
+    })
 }
 
-/// Parses `input` and finds its row in a held chart; every error carries the chart's
-/// range.
+/// Parses `input` and finds its row in a held chart: the weight and the row's index;
+/// every error carries the chart's range.
 ///
 /// # Errors
 /// [`LookupFailure`] for a bad weight or one outside the chart.
-pub fn lookup_held<'a>(
-    c: &'a HeldChart,
-    input: &str,
-) -> Result<(Weight, &'a HeldRow), LookupFailure> {
+pub fn lookup_held(c: &HeldChart, input: &str) -> Result<(Weight, usize), LookupFailure> {
     let ranges: Vec<(f64, f64)> = c.rows.iter().map(|r| (r.from_kg, r.to_kg)).collect();
     let range = ChartRange {
         min_kg: ranges.first().map_or(f64::NAN, |r| r.0),
@@ -257,30 +274,58 @@ pub fn lookup_held<'a>(
     let fail = |error| LookupFailure { error, range };
     let weight = parse_weight(input).map_err(fail)?;
     let i = find_index(&ranges, weight.kg).map_err(fail)?;
-    Ok((weight, &c.rows[i]))
+    Ok((weight, i))
 }
 
-/// Parses `input` and finds its row; every error carries the chart's range.
+/// Parses `input` and finds its row: the weight and the row's index in
+/// `t.rigging_rows`; every error carries the chart's range.
 ///
 /// # Errors
 /// [`LookupFailure`] for a bad weight or one outside the chart.
-pub fn lookup<'a>(t: &'a Tables, input: &str) -> Result<(Weight, &'a RiggingRow), LookupFailure> {
+pub fn lookup(t: &Tables, input: &str) -> Result<(Weight, usize), LookupFailure> {
     let fail = |error| LookupFailure {
         error,
         range: chart_range(t),
     };
     let weight = parse_weight(input).map_err(fail)?;
-    let row = find_row(t, weight.kg).map_err(fail)?;
-    Ok((weight, row))
+    let i = find_row_index(t, weight.kg).map_err(fail)?;
+    Ok((weight, i))
 }
 
-/// The rig of `row` for a load of `kg`, in words a rigger reads at a glance.
-pub fn describe(row: &RiggingRow, kg: f64) -> String {
-    describe_rig(row.from_kg, row.to_kg, &HeldRig::of(row), kg)
+/// The rig of row `index` of `t` for a load of `w`, in words a rigger reads at a
+/// glance (empty past the rows).
+pub fn describe(t: &Tables, index: usize, w: &Weight) -> String {
+    match (t.rigging_rows.get(index), t.row_range(index)) {
+        (Some(row), Some(range)) => describe_rig(row_number(index), &range, &HeldRig::of(row), w),
+        _ => String::new(),
+    }
 }
 
-/// The rig of the row `from_kg`–`to_kg` for a load of `kg`, in words.
-pub fn describe_rig(from_kg: f64, to_kg: f64, r: &HeldRig, kg: f64) -> String {
+/// The rig of row `index` of a held chart for a load of `w`, in words (empty past
+/// the rows).
+pub fn describe_held(c: &HeldChart, index: usize, w: &Weight) -> String {
+    let Some(row) = c.rows.get(index) else {
+        return String::new();
+    };
+    let range = MassRange::of_row(row.from_kg, row.to_kg, index + 1 == c.rows.len());
+    describe_rig(row.row, &range, &row.rig, w)
+}
+
+/// The load as given, then in the other unit: `1,019.99 kg (2,248.7 lb)`,
+/// `2,993.7 kg (6,600 lb)` — the number the user typed is echoed with every digit.
+pub fn load_words(w: &Weight) -> String {
+    match w.unit {
+        WeightUnit::Kg => format!(
+            "{} kg ({})",
+            wording::as_given(w.value),
+            wording::lb(kg_to_lb(w.kg))
+        ),
+        WeightUnit::Lb => format!("{} ({} lb)", wording::kg(w.kg), wording::as_given(w.value)),
+    }
+}
+
+/// The rig of chart row `number`, `range`, for a load of `w`, in words.
+fn describe_rig(number: usize, range: &MassRange, r: &HeldRig, w: &Weight) -> String {
     let mut rig =
         Table::with_columns(vec![Column::left(""), Column::left(""), Column::left("")]).indented(2);
     let in_all = |kn: f64| format!("({} in all)", wording::kn(kn));
@@ -312,10 +357,8 @@ pub fn describe_rig(from_kg: f64, to_kg: f64, r: &HeldRig, kg: f64) -> String {
         String::new(),
     ]);
     format!(
-        "Load {} ({}): rig for {}\n{}",
-        wording::kg(kg),
-        wording::lb(kg_to_lb(kg)),
-        MassRange::row(from_kg, to_kg),
+        "Load {}: rig for row {number}, {range}\n{}",
+        load_words(w),
         rig.text()
     )
 }
@@ -411,8 +454,8 @@ mod tests {
     fn rigger_reads_the_report_example() {
         // Report §(c): a 2975 kg load rigs four 9.8 m canopies.
         let t = tables();
-        let (w, row) = lookup(&t, "6600 lb").expect("in the chart");
-        let text = describe(row, w.kg);
+        let (w, i) = lookup(&t, "6600 lb").expect("in the chart");
+        let text = describe(&t, i, &w);
         assert!(text.contains("4 × 9.8 m"), "{text}");
         assert!(text.contains("3.42 m") && text.contains("0.15 s"), "{text}");
         assert!(text.contains(" lb)"), "{text}");
@@ -423,12 +466,16 @@ mod tests {
         // The chart prints a row's pounds as the whole-pound weights it holds; lookup
         // says the same, so a rigger who reads both never sees two ranges.
         let t = tables();
-        let (w, row) = lookup(&t, "6600 lb").expect("in the chart");
-        let (from_lb, to_lb) = row.lb_range();
-        let text = describe(row, w.kg);
+        let (w, i) = lookup(&t, "6600 lb").expect("in the chart");
+        let range = t.row_range(i).expect("a row");
+        let (from_lb, to_lb) = (range.from_lb, range.to_lb);
+        let text = describe(&t, i, &w);
         let first = text.lines().next().expect("a first line");
         assert!(
-            first.starts_with("Load 2,993.7 kg (6,600 lb): rig for "),
+            first.starts_with(&format!(
+                "Load 2,993.7 kg (6,600 lb): rig for row {}, ",
+                row_number(i)
+            )),
             "{first}"
         );
         assert!(
@@ -436,5 +483,38 @@ mod tests {
             "{first}"
         );
         assert!((from_lb..to_lb).contains(&6600.0));
+    }
+
+    #[test]
+    fn every_weight_the_chart_prints_is_looked_up() {
+        // The chart prints each row's ends in whole pounds; each printed weight is
+        // found, in the row that prints it as its lightest or (the last row) heaviest.
+        let t = tables();
+        let n = t.rigging_rows.len();
+        for i in 0..n {
+            let range = t.row_range(i).expect("a row");
+            let (w, found) = lookup(&t, &format!("{} lb", range.from_lb)).expect("from_lb");
+            assert_eq!(found, i, "{w:?}");
+        }
+        let last = t.row_range(n - 1).expect("a last row");
+        assert_eq!(last.lb().rsplit('–').next(), Some("55,115 lb"));
+        let (_, found) = lookup(&t, &format!("{} lb", last.to_lb)).expect("the chart's end");
+        assert_eq!(found, n - 1);
+        assert!(lookup(&t, &format!("{} lb", last.to_lb + 1.0)).is_err());
+    }
+
+    #[test]
+    fn the_load_is_printed_as_given() {
+        let t = tables();
+        let (w, i) = lookup(&t, "1019.99 kg").expect("in the chart");
+        let first = describe(&t, i, &w);
+        let first = first.lines().next().expect("a first line");
+        assert!(
+            first.starts_with("Load 1,019.99 kg (2,248.7 lb): rig for row 1, 900–1,020 kg"),
+            "{first}"
+        );
+        let (w, i) = lookup(&t, "6,600.5 lbs").expect("in the chart");
+        let text = describe(&t, i, &w);
+        assert!(text.starts_with("Load 2,993.9 kg (6,600.5 lb): "), "{text}");
     }
 }

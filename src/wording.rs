@@ -15,7 +15,8 @@
 //!   pounds are the whole-pound weights the range holds. A row holds `from ≤ M < to`, so
 //!   both ends are rounded up: a weight on a boundary belongs to the heavier row in pounds
 //!   as in kilograms. The whole chart also holds its maximum, so its upper end is rounded
-//!   down. `lookup`, `tables`, the chart and its PDF all state ranges this way.
+//!   down, and so is its last row's ([`MassRange::of_row`]). `lookup`, `tables`, the
+//!   chart and its PDF all state ranges this way.
 //! - **Packs and clusters**: `2 × 50 kN + 2 × 10 kN` (largest motor first, as the solver
 //!   lists them) and `4 × 9.8 m` ([`motors`], [`cluster`]).
 //! - **Percentages** of an estimate or an interval bound have two decimals, `1.77 %`
@@ -94,6 +95,37 @@ pub fn lb(v: f64) -> String {
     format!("{} lb", mass(v))
 }
 
+/// A number as a person gave it, every digit kept and thousands grouped: `1,019.99`,
+/// `6,600` (a weight the user typed, echoed without rounding).
+pub fn as_given(v: f64) -> String {
+    let plain = number(v.abs());
+    if plain.contains('e') {
+        return number(v);
+    }
+    let (int, frac) = plain.split_at(plain.find('.').unwrap_or(plain.len()));
+    let sign = if v < 0.0 { "-" } else { "" };
+    format!("{sign}{}{frac}", group(int))
+}
+
+/// Whole numbers in ascending order as a short list, runs joined: `1–12, 15, 17–18`.
+pub fn number_list(numbers: &[usize]) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < numbers.len() {
+        let mut j = i;
+        while j + 1 < numbers.len() && numbers[j + 1] == numbers[j] + 1 {
+            j += 1;
+        }
+        parts.push(if j > i {
+            format!("{}–{}", numbers[i], numbers[j])
+        } else {
+            numbers[i].to_string()
+        });
+        i = j + 1;
+    }
+    parts.join(", ")
+}
+
 /// A thrust in kilonewtons: `3.6 kN`, `1,700 kN`.
 pub fn kn(v: f64) -> String {
     format!("{} kN", quantity(v, 3))
@@ -144,6 +176,19 @@ impl MassRange {
             to_kg: max_kg,
             from_lb: kg_to_lb(min_kg).ceil(),
             to_lb: kg_to_lb(max_kg).floor(),
+        }
+    }
+
+    /// Row `from_kg`–`to_kg` of a chart, `last` when no row follows it: [`MassRange::row`],
+    /// except that the last row also holds the chart's maximum, so its upper pounds
+    /// are rounded down as the whole chart's are ([`MassRange::chart`]) and every
+    /// whole-pound weight the chart prints is a weight it holds. The chart, its CSV,
+    /// `tables`, `lookup` and `--compare` all state a row's range with this.
+    pub fn of_row(from_kg: f64, to_kg: f64, last: bool) -> MassRange {
+        if last {
+            MassRange::chart(from_kg, to_kg)
+        } else {
+            MassRange::row(from_kg, to_kg)
         }
     }
 
@@ -290,6 +335,39 @@ mod tests {
         let in_row = |w: f64| (r.from_kg..r.to_kg).contains(&lb_to_kg(w));
         assert!(in_row(r.from_lb) && in_row(r.to_lb - 1.0));
         assert!(!in_row(r.from_lb - 1.0) && !in_row(r.to_lb));
+    }
+
+    #[test]
+    fn the_last_row_holds_the_chart_s_maximum_in_pounds_too() {
+        // 25,000 kg is 55,115.6 lb: the last row ends at 55,115 lb, a weight it holds,
+        // as the whole chart does; a row with a heavier one after it ends at the first
+        // weight of that row.
+        let last = MassRange::of_row(24_052.0, 25_000.0, true);
+        assert_eq!(last.lb(), "53,026–55,115 lb");
+        assert!(lb_to_kg(last.to_lb) <= 25_000.0);
+        assert_eq!(
+            MassRange::of_row(24_052.0, 25_000.0, false).lb(),
+            "53,026–55,116 lb"
+        );
+        assert_eq!(
+            MassRange::of_row(2886.0, 3061.0, false),
+            MassRange::row(2886.0, 3061.0)
+        );
+    }
+
+    #[test]
+    fn number_lists_join_runs() {
+        assert_eq!(number_list(&[1, 2, 3, 5, 7, 8]), "1–3, 5, 7–8");
+        assert_eq!(number_list(&[4]), "4");
+        assert_eq!(number_list(&[]), "");
+    }
+
+    #[test]
+    fn a_number_as_given_keeps_every_digit() {
+        assert_eq!(as_given(1019.99), "1,019.99");
+        assert_eq!(as_given(6600.0), "6,600");
+        assert_eq!(as_given(2994.5), "2,994.5");
+        assert_eq!(as_given(0.25), "0.25");
     }
 
     #[test]

@@ -126,8 +126,11 @@ fn the_default_chart_pdf_reads_back_with_every_row_in_both_units() {
         }
         o
     };
-    for r in &tables.rigging_rows {
-        let (lb0, lb1) = r.lb_range();
+    for (i, r) in tables.rigging_rows.iter().enumerate() {
+        // The pounds as the chart states them: the last row ends at the heaviest
+        // whole-pound weight the chart holds.
+        let range = tables.row_range(i).unwrap();
+        let (lb0, lb1) = (range.from_lb, range.to_lb);
         let lb = format!("{}–{}", thousands(lb0), thousands(lb1));
         let kg = format!("{}–{}", thousands(r.from_kg), thousands(r.to_kg));
         assert!(
@@ -374,21 +377,351 @@ fn compare_lists_the_rows_a_catalogue_change_touched() {
         1,
         "{changes}"
     );
-    // A longer probe changes every rig.
+    // A longer probe changes every rig, and is named as the cause.
     let data2 = small_data(&tmp.path().join("v2"), |s| s["probe_length_m"] = 3.6.into());
     let new = tmp.path().join("new");
     let o = chart(&data2, &new, &["--compare", old.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let changes = std::fs::read_to_string(new.join("changes.csv")).unwrap();
     assert!(
-        changes.contains("rig changed") && changes.contains("probe 3.42 → 3.6 m"),
+        changes.contains("rig changed") && changes.contains("probe 3.42 → 3.60 m"),
+        "{changes}"
+    );
+    assert!(
+        changes.contains("# data: system.json: probe length 3.42 → 3.60 m"),
         "{changes}"
     );
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(stdout.contains("Changes against the previous chart"));
+    assert!(
+        stdout.contains("system.json: probe length 3.42 → 3.60 m"),
+        "{stdout}"
+    );
     let text = pdftotext(&new.join("rigging-chart.pdf"));
     assert!(
-        text.contains("probe 3.42 → 3.6 m"),
+        text.contains("probe 3.42 → 3.60 m") && text.contains("probe length 3.42 → 3.60 m"),
         "change page in the PDF"
     );
+}
+
+/// An estimate change's "a % [lo %, hi %] → b % [lo %, hi %]" lies beyond both
+/// intervals: b outside the first, a outside the second.
+fn assert_beyond_both(detail: &str) {
+    let nums: Vec<f64> = detail
+        .split(": ")
+        .last()
+        .unwrap()
+        .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    let [a, alo, ahi, b, blo, bhi] = nums[..] else {
+        panic!("not an estimate change: {detail}");
+    };
+    assert!(
+        !(alo..=ahi).contains(&b) && !(blo..=bhi).contains(&a),
+        "{detail}"
+    );
+}
+
+/// The change lines of a changes.csv: (kind, row, detail).
+fn change_records(path: &Path) -> Vec<(String, usize, String)> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let body: String = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let mut r = csv::Reader::from_reader(body.as_bytes());
+    assert_eq!(
+        r.headers().unwrap().iter().collect::<Vec<_>>(),
+        ["kind", "row", "from_kg", "to_kg", "from_lb", "to_lb", "detail"]
+    );
+    r.records()
+        .map(|x| {
+            let x = x.unwrap();
+            (x[0].to_string(), x[1].parse().unwrap(), x[6].to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn changes_csv_has_one_header_and_verdicts_first_and_no_statistic_that_is_not_a_criterion() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    let old = tmp.path().join("old");
+    assert!(chart(&data, &old, &[]).status.success());
+    // A shorter sustainer burn changes estimates and verdicts, not the rigs.
+    let data2 = small_data(&tmp.path().join("v2"), |_| {});
+    let motors = std::fs::read_to_string(data2.join("sustainer-motors.csv")).unwrap();
+    let burn: Vec<String> = motors
+        .lines()
+        .map(|l| l.replace(",1.1,", ",0.8,"))
+        .collect();
+    assert_ne!(
+        burn.join("\n"),
+        motors.trim_end(),
+        "the sustainer data name a 1.1 s burn"
+    );
+    std::fs::write(data2.join("sustainer-motors.csv"), burn.join("\n") + "\n").unwrap();
+    let new = tmp.path().join("new");
+    let o = chart(&data2, &new, &["--compare", old.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let path = new.join("changes.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(text.matches("kind,row,").count(), 1, "one header: {text}");
+    assert!(
+        text.contains("# data: sustainer-motors.csv: sustainer burn time 1.1 → 0.8 s"),
+        "the cause is named: {text}"
+    );
+    let records = change_records(&path);
+    assert!(!records.is_empty(), "{text}");
+    // P(Vi > 3 m/s) is reported by the validation but judged by no criterion.
+    assert!(
+        records.iter().all(|(_, _, d)| !d.contains("P(Vi > 3 m/s)")),
+        "{text}"
+    );
+    let rank = |k: &str| match k {
+        "verdict changed" => 0,
+        "rig changed" => 1,
+        "added" => 2,
+        "removed" => 3,
+        _ => 4,
+    };
+    let ranks: Vec<u8> = records.iter().map(|(k, _, _)| rank(k)).collect();
+    let mut sorted = ranks.clone();
+    sorted.sort_unstable();
+    assert_eq!(
+        ranks, sorted,
+        "verdicts first, then rigs, then estimates: {text}"
+    );
+    // Estimates are listed only where each lies outside the other's interval.
+    for (kind, _, detail) in &records {
+        if kind == "estimate moved" {
+            assert!(detail.contains("] → ") && detail.contains(" K"), "{detail}");
+            assert!(detail.starts_with("P(Vi > 3.5 m/s) "), "{detail}");
+            assert_beyond_both(detail);
+        }
+    }
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let changes_at = stdout.find("Changes against the previous chart").unwrap();
+    let rows_at = stdout.find("Rows that do not pass").unwrap_or(usize::MAX);
+    assert!(
+        changes_at < rows_at,
+        "the change report comes first: {stdout}"
+    );
+}
+
+#[test]
+fn charts_run_with_different_case_counts_say_so() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    let old = tmp.path().join("old");
+    assert!(chart(&data, &old, &[]).status.success());
+    let new = tmp.path().join("new");
+    let o = retrorig()
+        .args([
+            "chart",
+            "--quiet",
+            "--cases",
+            "2000",
+            "--data",
+            data.to_str().unwrap(),
+            "--out",
+            new.to_str().unwrap(),
+            "--compare",
+            old.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(new.join("changes.csv")).unwrap();
+    assert!(
+        text.contains("different case counts: the previous chart ran 4,000 cases per row and temperature, this one 2,000"),
+        "{text}"
+    );
+    assert!(text.contains("sampling noise"), "{text}");
+    // Same data: no data difference is claimed, and no rig changed.
+    assert!(!text.contains("# data:"), "{text}");
+    let records = change_records(&new.join("changes.csv"));
+    assert!(records.iter().all(|(k, _, _)| k != "rig changed"), "{text}");
+    // Sampling noise inside either interval is not a change.
+    for (kind, _, detail) in &records {
+        if kind == "estimate moved" {
+            assert_beyond_both(detail);
+        }
+    }
+    let pdf = pdftotext(&new.join("rigging-chart.pdf"));
+    assert!(pdf.contains("different case counts"), "the PDF says so too");
+}
+
+/// One row number for a row everywhere: the chart CSV, validation.json, `tables` (text
+/// and JSON), `lookup` (solved and from the chart, text and JSON).
+#[test]
+fn rows_have_one_number_in_every_output() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    // Not `out`: lookup without --chart would read out/validation.json there.
+    let out = tmp.path().join("chart-out");
+    assert!(chart(&data, &out, &[]).status.success());
+    let d = data.to_str().unwrap();
+    let csv_path = out.join("rigging-chart.csv");
+    let json_path = out.join("validation.json");
+    let csv_text = std::fs::read_to_string(&csv_path).unwrap();
+    let body: String = csv_text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let mut reader = csv::Reader::from_reader(body.as_bytes());
+    assert_eq!(&reader.headers().unwrap()[0], "row");
+    let csv_rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+    let run = |args: &[&str]| {
+        let o = retrorig()
+            .current_dir(tmp.path())
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        String::from_utf8(o.stdout).unwrap()
+    };
+    let tables: serde_json::Value =
+        serde_json::from_str(&run(&["tables", "--json", "--data", d])).unwrap();
+    let tables_text = run(&["tables", "--data", d]);
+    let rig_lines: Vec<&str> = tables_text
+        .split("Rigging chart")
+        .nth(1)
+        .unwrap()
+        .lines()
+        .skip(2)
+        .collect();
+    assert_eq!(csv_rows.len(), rig_lines.len());
+    for (i, r) in csv_rows.iter().enumerate() {
+        let n = i + 1;
+        assert_eq!(&r[0], n.to_string(), "rigging-chart.csv");
+        assert_eq!(json["rows"][i]["row"], n, "validation.json");
+        assert_eq!(tables["rigging_rows"][i]["row"], n, "tables --json");
+        assert_eq!(
+            rig_lines[i].split_whitespace().next(),
+            Some(n.to_string().as_str()),
+            "tables"
+        );
+        // The row's lightest load.
+        let weight = format!("{} kg", &r[3]);
+        let said = format!("rig for row {n}, ");
+        assert!(
+            run(&["lookup", &weight, "--data", d]).contains(&said),
+            "lookup {weight}"
+        );
+        let l: serde_json::Value =
+            serde_json::from_str(&run(&["lookup", &weight, "--json", "--data", d])).unwrap();
+        assert_eq!(l["row"]["row"], n, "lookup --json");
+        for chart in [&csv_path, &json_path] {
+            let c = chart.to_str().unwrap();
+            // A row that does not pass exits 1 after its answer: the answer is read.
+            let o = retrorig()
+                .current_dir(tmp.path())
+                .args(["lookup", &weight, "--chart", c, "--data", d])
+                .output()
+                .unwrap();
+            let s = String::from_utf8_lossy(&o.stdout);
+            assert!(s.contains(&said), "lookup --chart {c}: {s}");
+            let o = retrorig()
+                .current_dir(tmp.path())
+                .args(["lookup", &weight, "--chart", c, "--data", d, "--json"])
+                .output()
+                .unwrap();
+            let l: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+            assert_eq!(l["row"], n, "lookup --chart {c} --json");
+        }
+    }
+}
+
+/// The chart and lookup state a row's pounds one way, every weight the chart prints is
+/// accepted by lookup, and the weight is echoed as given.
+#[test]
+fn lookup_takes_every_weight_the_chart_prints_and_says_it_as_given() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    // Not `out`: lookup without --chart would read out/validation.json there.
+    let out = tmp.path().join("chart-out");
+    assert!(chart(&data, &out, &[]).status.success());
+    let d = data.to_str().unwrap();
+    let csv_path = out.join("rigging-chart.csv");
+    let csv_text = std::fs::read_to_string(&csv_path).unwrap();
+    let body: String = csv_text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let rows: Vec<csv::StringRecord> = csv::Reader::from_reader(body.as_bytes())
+        .records()
+        .map(|r| r.unwrap())
+        .collect();
+    let pdf = pdftotext(&out.join("rigging-chart.pdf"));
+    let grouped = |x: &str| {
+        let s = x.to_string();
+        let mut o = String::new();
+        for (i, c) in s.chars().enumerate() {
+            if i > 0 && (s.len() - i) % 3 == 0 {
+                o.push(',');
+            }
+            o.push(c);
+        }
+        o
+    };
+    let lookup = |args: &[&str]| {
+        retrorig()
+            .current_dir(tmp.path())
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    for (i, r) in rows.iter().enumerate() {
+        let (from_lb, to_lb) = (&r[1], &r[2]);
+        let lb = format!("{}–{} lb", grouped(from_lb), grouped(to_lb));
+        assert!(
+            pdf.contains(&format!("{}–{}", grouped(from_lb), grouped(to_lb))),
+            "{lb} in the PDF"
+        );
+        // The row's first printed weight, and for the last row its last one too.
+        let mut weights = vec![format!("{from_lb} lb")];
+        if i + 1 == rows.len() {
+            weights.push(format!("{to_lb} lb"));
+        }
+        for w in weights {
+            let o = lookup(&["lookup", &w, "--data", d]);
+            let s = String::from_utf8_lossy(&o.stdout);
+            assert!(
+                o.status.success(),
+                "lookup {w}: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+            assert!(
+                s.lines().next().unwrap().ends_with(&format!("({lb})")),
+                "{w}: {s}"
+            );
+            let o = lookup(&[
+                "lookup",
+                &w,
+                "--chart",
+                csv_path.to_str().unwrap(),
+                "--data",
+                d,
+            ]);
+            let s = String::from_utf8_lossy(&o.stdout);
+            assert!(
+                s.lines().next().unwrap_or("").ends_with(&format!("({lb})")),
+                "{w}: {s}"
+            );
+        }
+    }
+    let o = lookup(&["lookup", "2769.99 kg", "--data", d]);
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(s.starts_with("Load 2,769.99 kg ("), "{s}");
 }

@@ -9,8 +9,8 @@ use std::process::Command;
 
 use retrorig::chart::layout::Layout;
 use retrorig::chart::model::{
-    BandPoint, ChangeKind, ChangeLine, Chart, ChartRow, ExceedanceCriterion, ExceedancePoint,
-    FileHash, Proportion, Provenance, TemperatureBand, Validation, Verdict,
+    BandPoint, ChangeKind, ChangeLine, Changes, Chart, ChartRow, ExceedanceCriterion,
+    ExceedancePoint, FileHash, Proportion, Provenance, TemperatureBand, Validation, Verdict,
 };
 use retrorig::chart::pdf;
 use retrorig::units::kg_to_lb;
@@ -57,6 +57,7 @@ fn row(i: usize) -> ChartRow {
     };
     let (chutes, big, small) = (3 + i / 20, 1 + i / 12, 2 + i / 25);
     ChartRow {
+        row: i + 1,
         from_lb: whole_lb(from_kg),
         to_lb: whole_lb(to_kg),
         from_kg,
@@ -181,24 +182,33 @@ fn sample_doc(layout: &Layout) -> Chart {
         temperature_bands: bands(),
         exceedance: exceedance(&rows),
         rows,
-        changes: Some(vec![
-            ChangeLine {
-                kind: ChangeKind::RigChanged,
-                from_lb: whole_lb(2150.0),
-                to_lb: whole_lb(2265.0),
-                from_kg: 2150.0,
-                to_kg: 2265.0,
-                detail: "primary 2 × 100 kN → 2 × 100 kN + 1 × 10 kN".into(),
-            },
-            ChangeLine {
-                kind: ChangeKind::ResultChanged,
-                from_lb: whole_lb(5600.0),
-                to_lb: whole_lb(5715.0),
-                from_kg: 5600.0,
-                to_kg: 5715.0,
-                detail: "PASS → FAIL (upper bound 0.84 % → 1.31 %)".into(),
-            },
-        ]),
+        changes: Some(Changes {
+            against: "previous/validation.json".into(),
+            data: vec!["primary-motors.csv: primary burn time 0.26 → 0.3 s".into()],
+            runs: Vec::new(),
+            lines: vec![
+                ChangeLine {
+                    kind: ChangeKind::ResultChanged,
+                    row: 41,
+                    from_lb: whole_lb(5600.0),
+                    to_lb: whole_lb(5715.0),
+                    from_kg: 5600.0,
+                    to_kg: 5715.0,
+                    detail: "PASS → FAIL".into(),
+                    verdicts: Some((Verdict::Pass, Verdict::Fail)),
+                },
+                ChangeLine {
+                    kind: ChangeKind::RigChanged,
+                    row: 11,
+                    from_lb: whole_lb(2150.0),
+                    to_lb: whole_lb(2265.0),
+                    from_kg: 2150.0,
+                    to_kg: 2265.0,
+                    detail: "primary 2 × 100 kN → 2 × 100 kN + 1 × 10 kN".into(),
+                    verdicts: None,
+                },
+            ],
+        }),
         design: None,
     }
 }
@@ -578,11 +588,227 @@ fn an_empty_model_still_renders() {
     doc.exceedance.clear();
     doc.envelope.clear();
     doc.criteria.clear();
-    doc.changes = Some(Vec::new());
+    doc.changes = Some(Changes {
+        against: "previous/validation.json".into(),
+        data: Vec::new(),
+        runs: Vec::new(),
+        lines: Vec::new(),
+    });
     let bytes = pdf::render(&doc, &layout).expect("render");
     let pages = pdftotext(&write_temp("chart-empty.pdf", &bytes));
     // Title, the empty chart page, the (empty) change page.
     assert_eq!(pages.len(), 3);
     assert!(pages[1].contains("no rows"));
     assert!(pages[2].contains("No row changed"));
+}
+
+/// A chart whose first `failing` rows fail, each with four reasons ending
+/// "(upper bound)", and row 51 with far more reasons than a page holds.
+fn many_reasons(layout: &Layout, failing: usize) -> Chart {
+    let mut doc = sample_doc(layout);
+    for (i, r) in doc.rows.iter_mut().enumerate() {
+        if i < failing {
+            r.verdict = Verdict::Fail;
+            r.reasons = (0..4)
+                .map(|k| {
+                    format!(
+                        "P(Vi > 3.5 m/s) = 2.{k}5 % [1.6{k} %, 2.9{k} %] at {} K (20000 cases): over the 1.00 % limit by 1.9{k} points (upper bound)",
+                        233 + 10 * k
+                    )
+                })
+                .collect();
+        }
+    }
+    doc.rows[50].verdict = Verdict::Fail;
+    doc.rows[50].reasons = (0..90)
+        .map(|k| {
+            format!("reason {k} of the long entry: over the limit by 0.{k:02} points (upper bound)")
+        })
+        .collect();
+    doc
+}
+
+/// The first line of a page's content, below the running header.
+fn first_content_line(page: &str) -> &str {
+    page.lines()
+        .filter(|l| !l.trim().is_empty())
+        .nth(1)
+        .unwrap_or("")
+        .trim()
+}
+
+/// (rows, pages) pairs of a chart page's reasons line: "Reasons for the shaded rows:
+/// rows 1–3, 5 on page 9, 7 on page 10." or "… rows 1–40 on pages 9–14."
+fn reasons_pointers(page: &str) -> Vec<(Vec<usize>, Vec<usize>)> {
+    let flat = page.split_whitespace().collect::<Vec<_>>().join(" ");
+    let Some(at) = flat.find("Reasons for the shaded rows:") else {
+        return Vec::new();
+    };
+    let rest = &flat[at + "Reasons for the shaded rows:".len()..];
+    let rest = &rest[..rest.find('.').unwrap_or(rest.len())];
+    let mut out = Vec::new();
+    let mut rows = Vec::new();
+    let words: Vec<&str> = rest.split_whitespace().collect();
+    let mut k = 0;
+    while k < words.len() {
+        let w = words[k].trim_end_matches(',');
+        if w == "page" || w == "pages" {
+            let p = words.get(k + 1).map_or("", |p| p.trim_end_matches(','));
+            let pages: Vec<usize> = match p.split_once('–') {
+                Some((a, b)) => (a.parse().unwrap_or(0)..=b.parse().unwrap_or(0)).collect(),
+                None => vec![p.parse().unwrap_or(0)],
+            };
+            out.push((std::mem::take(&mut rows), pages));
+            k += 2;
+            continue;
+        }
+        if let Some((a, b)) = w.split_once('–') {
+            if let (Ok(a), Ok(b)) = (a.parse::<usize>(), b.parse::<usize>()) {
+                rows.extend(a..=b);
+            }
+        } else if let Ok(n) = w.parse::<usize>() {
+            rows.push(n);
+        }
+        k += 1;
+    }
+    out
+}
+
+#[test]
+fn each_chart_page_names_the_page_of_its_rows_reasons() {
+    let layout = Layout::embedded().expect("layout");
+    let doc = many_reasons(&layout, 60);
+    let bytes = pdf::render(&doc, &layout).expect("render");
+    let pages = pdftotext(&write_temp("chart-reasons.pdf", &bytes));
+    let chart_pages: Vec<usize> = (0..pages.len())
+        .filter(|&p| pages[p].contains("Rigging chart — rows"))
+        .collect();
+    assert!(chart_pages.len() >= 2);
+    let mut named = Vec::new();
+    for &p in &chart_pages {
+        let pointers = reasons_pointers(&pages[p]);
+        assert!(
+            !pointers.is_empty(),
+            "chart page {} names no reasons page",
+            p + 1
+        );
+        assert!(
+            !pages[p].contains("(FAIL),") && !pages[p].contains("Not passing on this page"),
+            "the reasons line repeats the Result column: {}",
+            pages[p]
+        );
+        for (rows, at) in pointers {
+            for n in rows {
+                assert!(
+                    at.iter().any(|&page| pages
+                        .get(page.wrapping_sub(1))
+                        .is_some_and(|t| t.contains(&format!("Row {n} ·")))),
+                    "chart page {} sends row {n} to page(s) {at:?}, which do not hold its reasons",
+                    p + 1
+                );
+                named.push(n);
+            }
+        }
+    }
+    let failing: Vec<usize> = doc
+        .rows
+        .iter()
+        .filter(|r| r.verdict != Verdict::Pass)
+        .map(|r| r.row)
+        .collect();
+    named.sort_unstable();
+    assert_eq!(named, failing, "every shaded row is sent to its reasons");
+    // The reasons take several pages, so not every row can be on the first of them.
+    let first_reasons = chart_pages.last().map_or(0, |p| p + 2);
+    assert!(!pages[first_reasons - 1].contains("Row 58 ·"));
+}
+
+#[test]
+fn a_reasons_entry_is_kept_whole_or_continued_under_its_label() {
+    let layout = Layout::embedded().expect("layout");
+    let doc = many_reasons(&layout, 60);
+    let bytes = pdf::render(&doc, &layout).expect("render");
+    let pages = pdftotext(&write_temp("chart-reasons-whole.pdf", &bytes));
+    let reasons: Vec<&String> = pages
+        .iter()
+        .skip_while(|p| !p.contains("Rows that do not pass"))
+        .take_while(|p| !p.contains("Impact velocity against ground temperature"))
+        .collect();
+    assert!(reasons.len() >= 3, "{} reasons pages", reasons.len());
+    for (k, page) in reasons.iter().enumerate() {
+        let first = first_content_line(page);
+        assert!(
+            first.starts_with("Rows that do not pass") || first.starts_with("Row "),
+            "reasons page {} starts inside an entry without its label: {first:?}",
+            k + 1
+        );
+    }
+    // Row 51's entry is longer than a page: it goes on under a label naming it.
+    assert!(
+        reasons
+            .iter()
+            .any(|p| first_content_line(p).starts_with("Row 51 ·")
+                && first_content_line(p).ends_with("(continued)")),
+        "no continuation label for the long entry"
+    );
+}
+
+/// The words of each page with their boxes (points, from the top), from `pdftotext -bbox`.
+fn word_boxes(path: &Path) -> Vec<Vec<(String, f64, f64)>> {
+    let out = Command::new(tool("pdftotext"))
+        .arg("-bbox")
+        .arg(path)
+        .arg("-")
+        .output()
+        .expect("pdftotext runs");
+    let html = String::from_utf8_lossy(&out.stdout).to_string();
+    let attr = |tag: &str, name: &str| -> f64 {
+        let key = format!("{name}=\"");
+        tag.find(&key)
+            .and_then(|at| {
+                let v = &tag[at + key.len()..];
+                v[..v.find('"')?].parse().ok()
+            })
+            .unwrap_or(f64::NAN)
+    };
+    html.split("<page ")
+        .skip(1)
+        .map(|page| {
+            page.split("<word ")
+                .skip(1)
+                .map(|w| {
+                    let (tag, rest) = w.split_once('>').unwrap_or((w, ""));
+                    let text = rest.split('<').next().unwrap_or("").to_string();
+                    (text, attr(tag, "yMin"), attr(tag, "yMax"))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn the_notes_under_a_chart_table_stay_above_the_footer_rule() {
+    let layout = Layout::embedded().expect("layout");
+    // Every row fails: the line about the shaded rows is as long as it gets.
+    let doc = many_reasons(&layout, ROWS);
+    let bytes = pdf::render(&doc, &layout).expect("render");
+    let path = write_temp("chart-notes.pdf", &bytes);
+    let pages = word_boxes(&path);
+    let mm = retrorig::chart::layout::MM_PER_PT;
+    let hf = layout.fonts.header_footer * mm;
+    let rule_mm = layout.page.height_mm - layout.margins.bottom - hf * 1.3 - 0.6;
+    let rule = rule_mm / mm;
+    let chart_pages = ROWS.div_ceil(layout.rows_per_page);
+    for (p, words) in pages.iter().enumerate().skip(1).take(chart_pages) {
+        for (text, top, bottom) in words {
+            // The footer's words lie wholly below the rule; all others wholly above.
+            if *top < rule {
+                assert!(
+                    *bottom <= rule,
+                    "page {}: {text:?} reaches {bottom:.1} pt, the footer rule is at {rule:.1} pt",
+                    p + 1
+                );
+            }
+        }
+    }
 }

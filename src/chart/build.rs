@@ -7,7 +7,7 @@ use crate::chart::model::{
     Provenance, TemperatureBand, Validation,
 };
 use crate::data::{Acceptance, Environment, Source};
-use crate::solver::Tables;
+use crate::solver::{row_number, Tables};
 use crate::validate::{RowResult, TemperatureResult};
 use crate::wording::{self, MassRange};
 
@@ -113,7 +113,11 @@ impl Chart {
                 max_fraction,
             },
             provenance,
-            rows: rows.iter().map(|r| chart_row(r, limit)).collect(),
+            rows: rows
+                .iter()
+                .enumerate()
+                .map(|(i, r)| chart_row(i, i + 1 == rows.len(), r, limit))
+                .collect(),
             temperature_bands: bands(&rows, limit),
             exceedance: exceedance_points(&rows, limit),
             changes: None,
@@ -149,7 +153,8 @@ fn bands(rows: &[RowResult], limit: f64) -> Vec<TemperatureBand> {
         .map(|i| {
             let r = &rows[i];
             let label = format!(
-                "{}{}",
+                "Row {} · {}{}",
+                row_number(i),
                 r.row.mass_range().kg(),
                 if i == worst { " (worst)" } else { "" }
             );
@@ -193,13 +198,15 @@ pub fn exceed(t: &TemperatureResult, limit: f64) -> (f64, [f64; 2]) {
         .map_or((0.0, [0.0, 0.0]), |e| (e.fraction, e.ci95))
 }
 
-fn chart_row(r: &RowResult, limit: f64) -> ChartRow {
-    let (from_lb, to_lb) = r.row.lb_range();
+/// Row `index` of the chart (`last` when no row follows it) in the chart's words.
+fn chart_row(index: usize, last: bool, r: &RowResult, limit: f64) -> ChartRow {
+    let range = MassRange::of_row(r.row.from_kg, r.row.to_kg, last);
     let worst = r.worst(limit);
     let (fraction, ci) = worst.map_or((0.0, [0.0, 0.0]), |t| exceed(t, limit));
     ChartRow {
-        from_lb,
-        to_lb,
+        row: row_number(index),
+        from_lb: range.from_lb,
+        to_lb: range.to_lb,
         from_kg: r.row.from_kg,
         to_kg: r.row.to_kg,
         parachute_count: r.row.parachutes.count,

@@ -1,21 +1,70 @@
 //! `chart --compare OLD_DIR`: what changed against a previous chart's
-//! `validation.json` — rows whose rig changed, rows whose result changed (pass ↔ fail,
-//! or an exceedance that moved beyond its interval), rows added or removed.
+//! `validation.json`, most important first — rows whose verdict changed, rows whose
+//! rig changed, rows added or removed, then rows whose estimate against an acceptance
+//! criterion moved beyond both 95 % intervals (the old estimate outside the new
+//! interval and the new outside the old). Statistics that are not criteria (P(Vi > 3)
+//! where only 3.5 m/s is judged) are never reported as changes.
+//!
+//! With the changes come their causes: what differs in the data the two charts were
+//! made from (the files whose SHA-256 differ, and the quantities the rows show, e.g.
+//! "sustainer burn time 1.1 → 1.3 s"), and how the runs differ (case counts, seeds),
+//! since estimates from different case counts or seeds differ by sampling noise alone.
 //!
 //! Rows are matched by mass range. Because each row's random numbers are seeded from
-//! its mass range, an unchanged rig reproduces its statistics exactly, so every change
-//! reported is a change of the inputs, not Monte Carlo noise.
+//! its mass range, an unchanged rig run with the same seed and cases reproduces its
+//! statistics exactly, so a change reported between such runs is a change of the inputs.
 
 use serde::Deserialize;
 
-use crate::chart::model::{ChangeKind, ChangeLine, Chart};
-use crate::solver::RiggingRow;
+use crate::chart::model::{ChangeKind, ChangeLine, Changes, Chart, FileHash};
+use crate::solver::{row_number, PackRig, RiggingRow};
 use crate::validate::Verdict;
-use crate::wording::percent;
+use crate::wording::{self, percent_interval, MassRange};
 
 #[derive(Debug, Deserialize)]
 struct OldReport {
+    #[serde(default)]
+    criteria: Option<OldAcceptance>,
+    #[serde(default)]
+    environment: Option<OldEnvironment>,
+    #[serde(default)]
+    provenance: Option<OldProvenance>,
+    #[serde(default)]
+    min_mass_kg: Option<f64>,
+    #[serde(default)]
+    max_mass_kg: Option<f64>,
     rows: Vec<OldRow>,
+}
+
+#[derive(Debug, Deserialize)]
+struct OldAcceptance {
+    #[serde(default)]
+    criteria: Vec<OldCriterion>,
+}
+
+#[derive(Debug, Deserialize, PartialEq)]
+struct OldCriterion {
+    limit_mps: f64,
+    max_fraction: f64,
+}
+
+#[derive(Debug, Deserialize)]
+struct OldEnvironment {
+    temperatures_k: Vec<f64>,
+    altitude_m: [f64; 2],
+    wind_mps: [f64; 2],
+    slope_deg: [f64; 2],
+    swing_deg: [f64; 2],
+}
+
+#[derive(Debug, Deserialize)]
+struct OldProvenance {
+    #[serde(default)]
+    tool_version: String,
+    seed: u64,
+    cases_per_row_temperature: u64,
+    #[serde(default)]
+    data_files: Vec<FileHash>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -72,33 +121,60 @@ fn rig_words(row: &RiggingRow) -> [String; 3] {
     ]
 }
 
-fn line(kind: ChangeKind, row: &RiggingRow, detail: String) -> ChangeLine {
-    let (from_lb, to_lb) = row.lb_range();
+fn line(kind: ChangeKind, row: usize, range: MassRange, detail: String) -> ChangeLine {
     ChangeLine {
         kind,
-        from_lb,
-        to_lb,
-        from_kg: row.from_kg,
-        to_kg: row.to_kg,
+        row,
+        from_lb: range.from_lb,
+        to_lb: range.to_lb,
+        from_kg: range.from_kg,
+        to_kg: range.to_kg,
         detail,
+        verdicts: None,
     }
 }
 
-/// Changes of `new` against the chart in `old_dir`, lightest row first.
+/// Where a change kind is listed: verdicts first, then rigs, rows added or removed,
+/// then estimates.
+fn rank(kind: ChangeKind) -> u8 {
+    match kind {
+        ChangeKind::ResultChanged => 0,
+        ChangeKind::RigChanged => 1,
+        ChangeKind::Added => 2,
+        ChangeKind::Removed => 3,
+        ChangeKind::ExceedanceMoved => 4,
+    }
+}
+
+/// Changes of `new` against the previous chart whose `validation.json` is
+/// `old_json` (named `old_file` in messages): most important first, lightest row
+/// first within each kind, with the data and run differences that explain them.
 ///
 /// # Errors
-/// `old_json`, the previous chart's validation.json (named `old_file` in messages), is
-/// not one.
-pub fn compare(new: &Chart, old_json: &str, old_file: &str) -> Result<Vec<ChangeLine>, NotAChart> {
+/// `old_json` is not a retrorig validation.json.
+pub fn compare(new: &Chart, old_json: &str, old_file: &str) -> Result<Changes, NotAChart> {
     let old = read_old(old_json, old_file)?;
     let new_rows = &new.validation.rows;
+    let limits: Vec<f64> = new
+        .validation
+        .criteria
+        .criteria
+        .iter()
+        .map(|c| c.limit_mps)
+        .collect();
     let mut out = Vec::new();
-    for r in new_rows {
+    for (i, r) in new_rows.iter().enumerate() {
+        let range = new
+            .rows
+            .get(i)
+            .map_or_else(|| r.row.mass_range(), chart_range);
+        let number = row_number(i);
         let Some(o) = old.rows.iter().find(|o| same_range(&o.row, &r.row)) else {
             let [p, pr, s] = rig_words(&r.row);
             out.push(line(
                 ChangeKind::Added,
-                &r.row,
+                number,
+                range,
                 format!("new row: {p}; {pr}; {s}; {}", r.verdict.label()),
             ));
             continue;
@@ -114,73 +190,670 @@ pub fn compare(new: &Chart, old_json: &str, old_file: &str) -> Result<Vec<Change
                 rig.push(format!("{what} {x} → {y}"));
             }
         }
-        if (o.row.probe_length_m - r.row.probe_length_m).abs() > 1e-9 {
+        if differs(o.row.probe_length_m, r.row.probe_length_m) {
             rig.push(format!(
-                "probe {} → {} m",
+                "probe {:.2} → {:.2} m",
                 o.row.probe_length_m, r.row.probe_length_m
             ));
         }
-        if (o.row.delay_s - r.row.delay_s).abs() > 1e-9 {
-            rig.push(format!("delay {} → {} s", o.row.delay_s, r.row.delay_s));
-        }
-        if !rig.is_empty() {
-            out.push(line(ChangeKind::RigChanged, &r.row, rig.join("; ")));
-        }
-        if o.verdict != r.verdict {
-            out.push(line(
-                ChangeKind::ResultChanged,
-                &r.row,
-                format!("{} → {}", o.verdict.label(), r.verdict.label()),
+        if differs(o.row.delay_s, r.row.delay_s) {
+            rig.push(format!(
+                "delay {:.2} → {:.2} s",
+                o.row.delay_s, r.row.delay_s
             ));
         }
-        let moved = exceedance_moves(o, r);
+        if o.verdict != r.verdict {
+            let mut l = line(
+                ChangeKind::ResultChanged,
+                number,
+                range,
+                format!("{} → {}", o.verdict.label(), r.verdict.label()),
+            );
+            l.verdicts = Some((o.verdict, r.verdict));
+            out.push(l);
+        }
+        if !rig.is_empty() {
+            out.push(line(ChangeKind::RigChanged, number, range, rig.join("; ")));
+        }
+        let moved = estimate_moves(o, r, &limits);
         if !moved.is_empty() {
-            out.push(line(ChangeKind::ExceedanceMoved, &r.row, moved.join("; ")));
+            out.push(line(
+                ChangeKind::ExceedanceMoved,
+                number,
+                range,
+                moved.join("; "),
+            ));
         }
     }
-    for o in &old.rows {
+    let n_old = old.rows.len();
+    for (i, o) in old.rows.iter().enumerate() {
         if !new_rows.iter().any(|r| same_range(&o.row, &r.row)) {
             out.push(line(
                 ChangeKind::Removed,
-                &o.row,
-                format!("row removed (was {})", o.verdict.label()),
+                row_number(i),
+                MassRange::of_row(o.row.from_kg, o.row.to_kg, i + 1 == n_old),
+                format!(
+                    "row removed (was row {}, {})",
+                    row_number(i),
+                    o.verdict.label()
+                ),
             ));
         }
     }
-    out.sort_by(|a, b| a.from_kg.total_cmp(&b.from_kg));
-    Ok(out)
+    out.sort_by(|a, b| {
+        rank(a.kind)
+            .cmp(&rank(b.kind))
+            .then(a.from_kg.total_cmp(&b.from_kg))
+    });
+    Ok(Changes {
+        against: old_file.to_string(),
+        data: data_differences(new, &old),
+        runs: run_differences(new, &old),
+        lines: out,
+    })
 }
 
-/// Exceedances whose new estimate lies outside the old interval or the old estimate
-/// outside the new interval.
-fn exceedance_moves(o: &OldRow, r: &crate::validate::RowResult) -> Vec<String> {
+/// The range a chart row prints.
+fn chart_range(c: &crate::chart::model::ChartRow) -> MassRange {
+    MassRange {
+        from_kg: c.from_kg,
+        to_kg: c.to_kg,
+        from_lb: c.from_lb,
+        to_lb: c.to_lb,
+    }
+}
+
+fn differs(a: f64, b: f64) -> bool {
+    (a - b).abs() > 1e-9
+}
+
+/// Estimates against the acceptance criteria (the limits `limits`) that moved beyond
+/// both intervals: the new estimate outside the old interval and the old estimate
+/// outside the new one (within either interval, two runs may differ by noise alone).
+/// One phrase a criterion: where it went up or down, and the largest move in full:
+/// "P(Vi > 3.5 m/s) up at 233, 288 K; most at 288 K: 1.77 % [1.41 %, 2.23 %] → …".
+fn estimate_moves(o: &OldRow, r: &crate::validate::RowResult, limits: &[f64]) -> Vec<String> {
     let mut out = Vec::new();
-    for t in &r.temperatures {
-        let Some(ot) = o
-            .temperatures
+    for &limit in limits {
+        // (temperature, old fraction and interval, new fraction and interval)
+        let mut moves: Vec<(f64, f64, [f64; 2], f64, [f64; 2])> = Vec::new();
+        for t in &r.temperatures {
+            let k = t.summary.temperature_k;
+            let Some(ot) = o.temperatures.iter().find(|x| x.temperature_k == k) else {
+                continue;
+            };
+            let Some(e) = t.summary.exceedance.iter().find(|x| x.limit_mps == limit) else {
+                continue;
+            };
+            let Some(oe) = ot.exceedance.iter().find(|x| x.limit_mps == limit) else {
+                continue;
+            };
+            let new_outside_old = e.fraction < oe.ci95[0] || e.fraction > oe.ci95[1];
+            let old_outside_new = oe.fraction < e.ci95[0] || oe.fraction > e.ci95[1];
+            if new_outside_old && old_outside_new {
+                moves.push((k, oe.fraction, oe.ci95, e.fraction, e.ci95));
+            }
+        }
+        let Some(most) = moves
             .iter()
-            .find(|x| x.temperature_k == t.summary.temperature_k)
+            .max_by(|a, b| (a.3 - a.1).abs().total_cmp(&(b.3 - b.1).abs()))
+            .copied()
         else {
             continue;
         };
-        for e in &t.summary.exceedance {
-            let Some(oe) = ot.exceedance.iter().find(|x| x.limit_mps == e.limit_mps) else {
-                continue;
-            };
-            let outside = e.fraction < oe.ci95[0]
-                || e.fraction > oe.ci95[1]
-                || oe.fraction < e.ci95[0]
-                || oe.fraction > e.ci95[1];
-            if outside {
-                out.push(format!(
-                    "P(Vi > {}) at {} K {} → {}",
-                    e.limit_mps,
-                    t.summary.temperature_k,
-                    percent(oe.fraction),
-                    percent(e.fraction)
-                ));
+        let what = format!("P(Vi > {} m/s)", wording::quantity(limit, 3));
+        let full = format!(
+            "{} → {}",
+            percent_interval(most.1, most.2),
+            percent_interval(most.3, most.4)
+        );
+        if moves.len() == 1 {
+            out.push(format!("{what} at {} K: {full}", most.0));
+            continue;
+        }
+        let temps = |up: bool| -> Vec<String> {
+            moves
+                .iter()
+                .filter(|m| (m.3 > m.1) == up)
+                .map(|m| m.0.to_string())
+                .collect()
+        };
+        let mut ways = Vec::new();
+        for (up, word) in [(true, "up"), (false, "down")] {
+            let t = temps(up);
+            if !t.is_empty() {
+                ways.push(format!("{word} at {} K", t.join(", ")));
             }
+        }
+        out.push(format!(
+            "{what} {}; most at {} K: {full}",
+            ways.join(", "),
+            most.0
+        ));
+    }
+    out
+}
+
+/// Distinct `old → new` pairs of one quantity over the matched rows, in row order.
+#[derive(Default)]
+struct Pairs(Vec<(String, String)>);
+
+impl Pairs {
+    fn add(&mut self, old: String, new: String) {
+        if old != new && !self.0.iter().any(|(a, b)| *a == old && *b == new) {
+            self.0.push((old, new));
+        }
+    }
+
+    /// "probe length 3.42 → 3.60 m", or `None` when nothing changed.
+    fn words(&self, what: &str, unit: &str) -> Option<String> {
+        if self.0.is_empty() {
+            return None;
+        }
+        let pairs: Vec<String> = self
+            .0
+            .iter()
+            .map(|(a, b)| format!("{a} → {b}{unit}"))
+            .collect();
+        Some(format!("{what} {}", pairs.join(", ")))
+    }
+}
+
+/// What differs in the data of the two charts: one line per data file whose hash
+/// differs, with the quantities of that file the rows show ("system.json: probe length
+/// 3.42 → 3.60 m"); empty when the data are the same.
+fn data_differences(new: &Chart, old: &OldReport) -> Vec<String> {
+    let Some(op) = &old.provenance else {
+        return vec!["the previous chart records no data files: causes cannot be named".into()];
+    };
+    let mut probe = Pairs::default();
+    let mut delay = Pairs::default();
+    let mut burn = [Pairs::default(), Pairs::default()];
+    let mut sigma = [Pairs::default(), Pairs::default()];
+    let mut drag = Pairs::default();
+    for r in &new.validation.rows {
+        let Some(o) = old.rows.iter().find(|o| same_range(&o.row, &r.row)) else {
+            continue;
+        };
+        probe.add(
+            format!("{:.2}", o.row.probe_length_m),
+            format!("{:.2}", r.row.probe_length_m),
+        );
+        delay.add(
+            format!("{:.2}", o.row.delay_s),
+            format!("{:.2}", r.row.delay_s),
+        );
+        for (k, (a, b)) in [
+            (&o.row.primary, &r.row.primary),
+            (&o.row.sustainer, &r.row.sustainer),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            // A pack of the same motors whose burn time or tolerance differs: the
+            // motors' data changed (another mix of motors has another mean).
+            if same_motors(a, b) {
+                burn[k].add(
+                    wording::quantity(a.burn_time_s, 3),
+                    wording::quantity(b.burn_time_s, 3),
+                );
+                sigma[k].add(
+                    wording::quantity(100.0 * a.thrust_sigma_frac, 2),
+                    wording::quantity(100.0 * b.thrust_sigma_frac, 2),
+                );
+            }
+        }
+        let (a, b) = (&o.row.parachutes, &r.row.parachutes);
+        if a.canopy == b.canopy && a.count == b.count {
+            drag.add(
+                format!("{} {}", a.canopy, wording::quantity(a.drag_coefficient, 3)),
+                wording::quantity(b.drag_coefficient, 3),
+            );
+        }
+    }
+    let mut system = vec![
+        probe.words("probe length", " m"),
+        delay.words("delay", " s"),
+    ];
+    system.extend(criteria_change(new, old));
+    system.extend(environment_change(new, old));
+    if let (Some(lo), Some(hi)) = (old.min_mass_kg, old.max_mass_kg) {
+        let v = &new.validation;
+        if differs(lo, v.min_mass_kg) || differs(hi, v.max_mass_kg) {
+            system.push(Some(format!(
+                "chart range {} → {}",
+                wording::span(lo, hi),
+                MassRange::chart(v.min_mass_kg, v.max_mass_kg).kg()
+            )));
+        }
+    }
+    let [pb, sb] = burn;
+    let [ps, ss] = sigma;
+    let known: Vec<(&str, Vec<Option<String>>)> = vec![
+        ("system.json", system),
+        ("parachutes.csv", vec![drag.words("drag coefficient", "")]),
+        (
+            "primary-motors.csv",
+            vec![
+                pb.words("primary burn time", " s"),
+                ps.words("primary thrust tolerance (1 σ)", " %"),
+            ],
+        ),
+        (
+            "sustainer-motors.csv",
+            vec![
+                sb.words("sustainer burn time", " s"),
+                ss.words("sustainer thrust tolerance (1 σ)", " %"),
+            ],
+        ),
+    ];
+    let now = &new.provenance.data_files;
+    let mut out = Vec::new();
+    let mut names: Vec<&str> = now.iter().map(|f| f.name.as_str()).collect();
+    for f in &op.data_files {
+        if !names.contains(&f.name.as_str()) {
+            names.push(f.name.as_str());
+        }
+    }
+    for name in names {
+        let was = op.data_files.iter().find(|f| f.name == name);
+        let is = now.iter().find(|f| f.name == name);
+        let what = match (was, is) {
+            (Some(a), Some(b)) if a.sha256 == b.sha256 => continue,
+            (None, _) => format!("{name}: new in this chart's data"),
+            (_, None) => format!("{name}: not in this chart's data"),
+            _ => {
+                let seen: Vec<String> = known
+                    .iter()
+                    .filter(|(n, _)| *n == name)
+                    .flat_map(|(_, q)| q.iter().flatten().cloned())
+                    .collect();
+                if seen.is_empty() {
+                    format!("{name} changed (no quantity of it is recorded in validation.json)")
+                } else {
+                    format!("{name}: {}", seen.join("; "))
+                }
+            }
+        };
+        out.push(what);
+    }
+    out
+}
+
+fn same_motors(a: &PackRig, b: &PackRig) -> bool {
+    a.motors.len() == b.motors.len()
+        && a.motors
+            .iter()
+            .zip(&b.motors)
+            .all(|(x, y)| x.name == y.name && x.count == y.count)
+}
+
+fn criteria_change(new: &Chart, old: &OldReport) -> Option<Option<String>> {
+    let oc = old.criteria.as_ref()?;
+    let now: Vec<OldCriterion> = new
+        .validation
+        .criteria
+        .criteria
+        .iter()
+        .map(|c| OldCriterion {
+            limit_mps: c.limit_mps,
+            max_fraction: c.max_fraction,
+        })
+        .collect();
+    if now == oc.criteria {
+        return None;
+    }
+    let words = |cs: &[OldCriterion]| {
+        cs.iter()
+            .map(|c| wording::criterion(c.limit_mps, c.max_fraction))
+            .collect::<Vec<_>>()
+            .join(" and ")
+    };
+    Some(Some(format!(
+        "acceptance criteria {} → {}",
+        words(&oc.criteria),
+        words(&now)
+    )))
+}
+
+fn environment_change(new: &Chart, old: &OldReport) -> Vec<Option<String>> {
+    let Some(oe) = &old.environment else {
+        return Vec::new();
+    };
+    let e = &new.validation.environment;
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|x| wording::quantity(*x, 2))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let span = |v: [f64; 2]| {
+        format!(
+            "{}–{}",
+            wording::quantity(v[0], 2),
+            wording::quantity(v[1], 2)
+        )
+    };
+    let mut out = Vec::new();
+    if oe.temperatures_k != e.temperatures_k {
+        out.push(Some(format!(
+            "validation temperatures {} → {} K",
+            list(&oe.temperatures_k),
+            list(&e.temperatures_k)
+        )));
+    }
+    for (what, unit, a, b) in [
+        ("altitude", " m", oe.altitude_m, e.altitude_m),
+        ("wind", " m/s", oe.wind_mps, e.wind_mps),
+        ("slope", "°", oe.slope_deg, e.slope_deg),
+        ("swing", "°", oe.swing_deg, e.swing_deg),
+    ] {
+        if a != b {
+            out.push(Some(format!("{what} {} → {}{unit}", span(a), span(b))));
         }
     }
     out
+}
+
+/// How the two runs differ beyond their data: case counts, seeds, tool. Empty when
+/// they ran alike.
+fn run_differences(new: &Chart, old: &OldReport) -> Vec<String> {
+    let Some(op) = &old.provenance else {
+        return Vec::new();
+    };
+    let np = &new.provenance;
+    let mut out = Vec::new();
+    let cases = op.cases_per_row_temperature != np.cases_per_row_temperature;
+    let seeds = op.seed != np.seed;
+    if cases {
+        out.push(format!(
+            "different case counts: the previous chart ran {} cases per row and temperature, this one {}",
+            wording::count(op.cases_per_row_temperature),
+            wording::count(np.cases_per_row_temperature)
+        ));
+    }
+    if seeds {
+        out.push(format!(
+            "different seeds: {} before, {} now",
+            op.seed, np.seed
+        ));
+    }
+    if cases || seeds {
+        out.push(
+            "so the estimates differ by sampling noise even where nothing else changed: an estimate is listed only where it moved beyond both 95 % intervals, and a verdict that changed on an unchanged rig and data may be noise".into(),
+        );
+    }
+    if !op.tool_version.is_empty() && op.tool_version != np.tool_version {
+        out.push(format!(
+            "made by {} before, {} now",
+            op.tool_version, np.tool_version
+        ));
+    }
+    out
+}
+
+/// One heading of the change report and its entries.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Section {
+    /// "Verdicts changed (2 rows)".
+    pub heading: String,
+    /// (title, detail) pairs: "Row 5 · 6,363–6,749 lb (2,886–3,061 kg)", "PASS → FAIL".
+    pub entries: Vec<(String, String)>,
+}
+
+/// "Row 5 · 6,363–6,749 lb (2,886–3,061 kg)": pounds first, as the chart's columns.
+fn row_title(c: &ChangeLine) -> String {
+    let range = MassRange {
+        from_kg: c.from_kg,
+        to_kg: c.to_kg,
+        from_lb: c.from_lb,
+        to_lb: c.to_lb,
+    };
+    let which = if c.kind == ChangeKind::Removed {
+        "Previous row"
+    } else {
+        "Row"
+    };
+    format!("{which} {} · {} ({})", c.row, range.lb(), range.kg())
+}
+
+fn rows_noun(n: usize) -> &'static str {
+    if n == 1 {
+        "row"
+    } else {
+        "rows"
+    }
+}
+
+/// The report of `changes` for people, most important first, as stdout and the PDF
+/// print it: the causes (data, runs), then verdicts, rigs (rows with the same change
+/// together), rows added or removed, and estimates.
+pub fn sections(changes: &Changes) -> Vec<Section> {
+    let mut out = Vec::new();
+    if !changes.data.is_empty() {
+        out.push(Section {
+            heading: "The data differ".into(),
+            entries: changes
+                .data
+                .iter()
+                .map(|d| (String::new(), d.clone()))
+                .collect(),
+        });
+    }
+    if !changes.runs.is_empty() {
+        out.push(Section {
+            heading: "The runs differ".into(),
+            entries: changes
+                .runs
+                .iter()
+                .map(|d| (String::new(), d.clone()))
+                .collect(),
+        });
+    }
+    let of = |kind: ChangeKind| -> Vec<&ChangeLine> {
+        changes.lines.iter().filter(|l| l.kind == kind).collect()
+    };
+    let each = |lines: &[&ChangeLine]| -> Vec<(String, String)> {
+        lines
+            .iter()
+            .map(|l| (row_title(l), l.detail.clone()))
+            .collect()
+    };
+    let verdicts = of(ChangeKind::ResultChanged);
+    if !verdicts.is_empty() {
+        out.push(Section {
+            heading: format!(
+                "Verdicts changed ({} {})",
+                verdicts.len(),
+                rows_noun(verdicts.len())
+            ),
+            entries: each(&verdicts),
+        });
+    }
+    let rigs = of(ChangeKind::RigChanged);
+    if !rigs.is_empty() {
+        // Rows with the same change are one entry: "Rows 1–12, 15", "probe 3.42 → 3.60 m".
+        let mut groups: Vec<(String, Vec<&ChangeLine>)> = Vec::new();
+        for &l in &rigs {
+            match groups.iter_mut().find(|(d, _)| *d == l.detail) {
+                Some((_, ls)) => ls.push(l),
+                None => groups.push((l.detail.clone(), vec![l])),
+            }
+        }
+        let entries = groups
+            .into_iter()
+            .map(|(detail, ls)| {
+                let title = match ls.as_slice() {
+                    [one] => row_title(one),
+                    many => {
+                        let numbers: Vec<usize> = many.iter().map(|l| l.row).collect();
+                        format!("Rows {}", wording::number_list(&numbers))
+                    }
+                };
+                (title, detail)
+            })
+            .collect();
+        out.push(Section {
+            heading: format!("Rigs changed ({} {})", rigs.len(), rows_noun(rigs.len())),
+            entries,
+        });
+    }
+    let mut added = of(ChangeKind::Added);
+    added.extend(of(ChangeKind::Removed));
+    if !added.is_empty() {
+        out.push(Section {
+            heading: "Rows added or removed".into(),
+            entries: each(&added),
+        });
+    }
+    let moved = of(ChangeKind::ExceedanceMoved);
+    if !moved.is_empty() {
+        out.push(Section {
+            heading: format!(
+                "Estimates beyond both 95 % intervals ({} {})",
+                moved.len(),
+                rows_noun(moved.len())
+            ),
+            entries: each(&moved),
+        });
+    }
+    out
+}
+
+/// The change report in one sentence, directions stated: "Verdicts: 2 rows PASS →
+/// FAIL, 1 FAIL → PASS. Rigs: 12 rows changed. Estimates: 3 rows moved beyond both
+/// 95 % intervals."
+pub fn summary(changes: &Changes) -> String {
+    if changes.lines.is_empty() {
+        return "No row changed: same rigs, same verdicts, and no estimate moved beyond both 95 % intervals.".into();
+    }
+    let count = |kind: ChangeKind| changes.lines.iter().filter(|l| l.kind == kind).count();
+    let mut parts = Vec::new();
+    let mut directions: Vec<((Verdict, Verdict), usize)> = Vec::new();
+    for l in &changes.lines {
+        if let Some(pair) = l.verdicts {
+            match directions.iter_mut().find(|(p, _)| *p == pair) {
+                Some((_, n)) => *n += 1,
+                None => directions.push((pair, 1)),
+            }
+        }
+    }
+    // Towards not passing first: those are the rows a rigger must stop using.
+    directions.sort_by_key(|((was, now), _)| (*now == Verdict::Pass, *was != Verdict::Pass));
+    if !directions.is_empty() {
+        let words: Vec<String> = directions
+            .iter()
+            .enumerate()
+            .map(|(k, ((was, now), n))| {
+                let noun = if k == 0 {
+                    format!(" {}", rows_noun(*n))
+                } else {
+                    String::new()
+                };
+                format!("{n}{noun} {} → {}", was.label(), now.label())
+            })
+            .collect();
+        parts.push(format!("Verdicts: {}.", words.join(", ")));
+    }
+    let rigs = count(ChangeKind::RigChanged);
+    if rigs > 0 {
+        parts.push(format!("Rigs: {rigs} {} changed.", rows_noun(rigs)));
+    }
+    let (added, removed) = (count(ChangeKind::Added), count(ChangeKind::Removed));
+    if added + removed > 0 {
+        parts.push(format!("Rows: {added} added, {removed} removed."));
+    }
+    let moved = count(ChangeKind::ExceedanceMoved);
+    if moved > 0 {
+        parts.push(format!(
+            "Estimates: {moved} {} moved beyond both 95 % intervals.",
+            rows_noun(moved)
+        ));
+    }
+    parts.join(" ")
+}
+
+/// The change report as text for the terminal: the summary, then every section.
+pub fn report_text(changes: &Changes) -> String {
+    let mut s = format!(
+        "Changes against the previous chart ({}):\n  {}\n",
+        changes.against,
+        summary(changes)
+    );
+    for sec in sections(changes) {
+        s += &format!("\n  {}:\n", sec.heading);
+        for (title, detail) in &sec.entries {
+            if title.is_empty() {
+                s += &format!("    {detail}\n");
+            } else {
+                s += &format!("    {title}: {detail}\n");
+            }
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn change(kind: ChangeKind, row: usize, detail: &str) -> ChangeLine {
+        let r = MassRange::row(1000.0 + 100.0 * row as f64, 1100.0 + 100.0 * row as f64);
+        let mut l = line(kind, row, r, detail.to_string());
+        if kind == ChangeKind::ResultChanged {
+            let (a, b) = detail.split_once(" → ").unwrap_or(("PASS", "FAIL"));
+            let v = |s: &str| match s {
+                "PASS" => Verdict::Pass,
+                "FAIL" => Verdict::Fail,
+                _ => Verdict::Undecided,
+            };
+            l.verdicts = Some((v(a), v(b)));
+        }
+        l
+    }
+
+    fn changes(lines: Vec<ChangeLine>) -> Changes {
+        Changes {
+            against: "old/validation.json".into(),
+            data: vec!["system.json: probe length 3.42 → 3.60 m".into()],
+            runs: Vec::new(),
+            lines,
+        }
+    }
+
+    #[test]
+    fn the_summary_states_the_direction_of_every_verdict_change() {
+        let c = changes(vec![
+            change(ChangeKind::ResultChanged, 2, "FAIL → PASS"),
+            change(ChangeKind::ResultChanged, 5, "PASS → FAIL"),
+            change(ChangeKind::ResultChanged, 7, "PASS → FAIL"),
+            change(ChangeKind::RigChanged, 5, "probe 3.42 → 3.60 m"),
+        ]);
+        let s = summary(&c);
+        assert!(
+            s.starts_with("Verdicts: 2 rows PASS → FAIL, 1 FAIL → PASS."),
+            "{s}"
+        );
+        assert!(s.contains("Rigs: 1 row changed."), "{s}");
+    }
+
+    #[test]
+    fn the_report_puts_causes_and_verdicts_before_rigs_and_groups_equal_rig_changes() {
+        let mut lines: Vec<ChangeLine> = (1..=12)
+            .map(|i| change(ChangeKind::RigChanged, i, "probe 3.42 → 3.60 m"))
+            .collect();
+        lines.push(change(ChangeKind::ResultChanged, 9, "PASS → FAIL"));
+        let text = report_text(&changes(lines));
+        let at = |what: &str| text.find(what).unwrap_or(usize::MAX);
+        assert!(
+            at("probe length 3.42 → 3.60 m") < at("Verdicts changed"),
+            "{text}"
+        );
+        assert!(at("Verdicts changed") < at("Rigs changed"), "{text}");
+        assert!(
+            text.contains("Rows 1–12: probe 3.42 → 3.60 m"),
+            "one entry for the twelve rows: {text}"
+        );
+        assert_eq!(text.matches("probe 3.42 → 3.60 m").count(), 1, "{text}");
+    }
 }

@@ -12,7 +12,7 @@ use crate::atomic::{publish_set_with, Stage, WriteError};
 use crate::chart::layout::Layout;
 use crate::chart::model::{Chart, Provenance};
 use crate::data::{Acceptance, Environment};
-use crate::solver::SkippedLevels;
+use crate::solver::{Numbered, SkippedLevels};
 use crate::validate::RowResult;
 
 /// Error producing or writing a chart file.
@@ -56,7 +56,8 @@ fn render_err(file: &str, e: impl std::fmt::Display) -> ExportError {
 pub struct CsvChart;
 
 /// Column names of `rigging-chart.csv`.
-pub const CSV_HEADER: [&str; 21] = [
+pub const CSV_HEADER: [&str; 22] = [
+    "row",
     "from_lb",
     "to_lb",
     "from_kg",
@@ -113,6 +114,7 @@ impl Exporter for CsvChart {
             for c in &chart.rows {
                 let num = |x: f64| format!("{x}");
                 w.write_record([
+                    c.row.to_string(),
                     num(c.from_lb),
                     num(c.to_lb),
                     num(c.from_kg),
@@ -161,7 +163,7 @@ impl Exporter for JsonValidation {
             min_mass_kg: v.min_mass_kg,
             max_mass_kg: v.max_mass_kg,
             skipped_levels: &v.skipped_levels,
-            rows: &v.rows,
+            rows: Numbered::all(&v.rows),
         };
         let mut bytes =
             serde_json::to_vec_pretty(&file).map_err(|e| render_err(self.file_name(), e))?;
@@ -180,7 +182,8 @@ struct ValidationFile<'a> {
     min_mass_kg: f64,
     max_mass_kg: f64,
     skipped_levels: &'a SkippedLevels,
-    rows: &'a [RowResult],
+    /// Each row with its chart number first (`"row": 1`, …).
+    rows: Vec<Numbered<'a, RowResult>>,
 }
 
 /// `rigging-chart.pdf`: the field-handbook pages.
@@ -199,8 +202,9 @@ impl Exporter for PdfChart<'_> {
     }
 }
 
-/// `changes.csv`: what changed against a previous chart ([`Chart::changes`]; a chart
-/// compared with nothing has only the header).
+/// `changes.csv`: what changed against a previous chart ([`Chart::changes`]), one
+/// header line and one line per row change, most important first; the data and run
+/// differences in leading `#` comment lines.
 pub struct ChangesCsv;
 
 impl Exporter for ChangesCsv {
@@ -210,14 +214,26 @@ impl Exporter for ChangesCsv {
 
     fn render(&self, chart: &Chart) -> Result<Vec<u8>, ExportError> {
         let mut out = provenance_lines(&chart.provenance).into_bytes();
+        if let Some(c) = &chart.changes {
+            out.extend(format!("# compared with {}\n", c.against).into_bytes());
+            for d in &c.data {
+                out.extend(format!("# data: {d}\n").into_bytes());
+            }
+            for r in &c.runs {
+                out.extend(format!("# runs: {r}\n").into_bytes());
+            }
+        }
         let e = |x| render_err(self.file_name(), x);
         {
+            // `serialize` writes the header from the record's fields, once.
             let mut w = csv::Writer::from_writer(&mut out);
-            w.write_record(["kind", "from_kg", "to_kg", "from_lb", "to_lb", "detail"])
-                .map_err(e)?;
-            for c in chart.changes.iter().flatten() {
+            let lines = chart.changes.iter().flat_map(|c| &c.lines);
+            let mut any = false;
+            for c in lines {
+                any = true;
                 w.serialize(ChangeRecord {
                     kind: c.kind.label(),
+                    row: c.row,
                     from_kg: c.from_kg,
                     to_kg: c.to_kg,
                     from_lb: c.from_lb,
@@ -226,15 +242,24 @@ impl Exporter for ChangesCsv {
                 })
                 .map_err(e)?;
             }
+            if !any {
+                w.write_record(CHANGES_HEADER).map_err(e)?;
+            }
             w.flush().map_err(|x| render_err(self.file_name(), x))?;
         }
         Ok(out)
     }
 }
 
+/// Column names of `changes.csv` (the fields of [`ChangeRecord`]).
+pub const CHANGES_HEADER: [&str; 7] = [
+    "kind", "row", "from_kg", "to_kg", "from_lb", "to_lb", "detail",
+];
+
 #[derive(Serialize)]
 struct ChangeRecord<'a> {
     kind: &'static str,
+    row: usize,
     from_kg: f64,
     to_kg: f64,
     from_lb: f64,

@@ -7,7 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::chart::model::FileHash;
-use crate::solver::RiggingRow;
+use crate::solver::{row_number, RiggingRow};
 use crate::validate::Verdict;
 
 /// The rig of a held row as the chart prints it.
@@ -39,6 +39,8 @@ pub struct HeldBound {
 /// One row of a held chart.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HeldRow {
+    /// The row's number as the chart prints it ([`crate::solver::row_number`]).
+    pub row: usize,
     pub from_kg: f64,
     pub to_kg: f64,
     pub rig: HeldRig,
@@ -79,6 +81,9 @@ struct JsonProvenance {
 
 #[derive(Deserialize)]
 struct JsonRow {
+    /// The chart's number (absent in charts written before rows were numbered).
+    #[serde(rename = "row", default)]
+    number: Option<usize>,
     #[serde(flatten)]
     row: RiggingRow,
     verdict: Verdict,
@@ -140,7 +145,8 @@ impl HeldChart {
         let rows = j
             .rows
             .into_iter()
-            .map(|r| {
+            .enumerate()
+            .map(|(i, r)| {
                 let worst = r
                     .temperatures
                     .iter()
@@ -154,6 +160,7 @@ impl HeldChart {
                     })
                     .max_by(|a, b| a.upper.total_cmp(&b.upper));
                 HeldRow {
+                    row: r.number.unwrap_or_else(|| row_number(i)),
                     from_kg: r.row.from_kg,
                     to_kg: r.row.to_kg,
                     rig: HeldRig::of(&r.row),
@@ -233,6 +240,7 @@ impl HeldChart {
             col("worst_temperature_k")?,
             suffix_col("worst_p_", "_ci95_high")?,
         ];
+        let number_col = header.iter().position(|h| h == "row");
         let fraction_col = header
             .iter()
             .position(|h| h.starts_with("worst_p_") && !h.contains("_ci95_"));
@@ -267,7 +275,15 @@ impl HeldChart {
                 }
             };
             let fraction = fraction_col.map(&num).transpose()?.unwrap_or(f64::NAN);
+            let number = match number_col {
+                Some(k) => get(k)
+                    .trim()
+                    .parse::<usize>()
+                    .map_err(|_| err(line, format!("`row`: `{}` is not a row number", get(k))))?,
+                None => row_number(i),
+            };
             rows.push(HeldRow {
+                row: number,
                 from_kg: num(c[0])?,
                 to_kg: num(c[1])?,
                 rig: HeldRig {

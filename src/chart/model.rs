@@ -38,7 +38,7 @@ pub struct Chart {
     /// Exceedance of every row against mass, one point per row and temperature.
     pub exceedance: Vec<ExceedancePoint>,
     /// What changed against a previous chart; `None` when no comparison was asked for.
-    pub changes: Option<Vec<ChangeLine>>,
+    pub changes: Option<Changes>,
     /// What `retrorig design` changed and spent; `None` for a chart that judges the
     /// solver's rigs as they are.
     pub design: Option<DesignPage>,
@@ -148,9 +148,12 @@ pub use crate::validate::Verdict;
 /// One line of the rigging chart: a mass range and the rig for it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChartRow {
-    /// Lightest rigged weight of the row, whole lb ([`crate::wording::MassRange::row`]).
+    /// The row's number, 1 for the lightest ([`crate::solver::row_number`]).
+    pub row: usize,
+    /// Lightest rigged weight of the row, whole lb ([`crate::wording::MassRange::of_row`]).
     pub from_lb: f64,
-    /// First whole-pound weight of the next row, lb.
+    /// First whole-pound weight of the next row, lb; for the last row, the heaviest
+    /// whole-pound weight it holds.
     pub to_lb: f64,
     /// Lightest rigged mass of the row, kg.
     pub from_kg: f64,
@@ -242,7 +245,7 @@ pub enum ChangeKind {
     RigChanged,
     /// The verdict changed (pass ↔ fail, or to/from undecided).
     ResultChanged,
-    /// The exceedance moved beyond its interval.
+    /// An estimate against an acceptance criterion moved beyond both intervals.
     ExceedanceMoved,
     /// A row exists now that did not before.
     Added,
@@ -255,12 +258,27 @@ impl ChangeKind {
     pub fn label(self) -> &'static str {
         match self {
             ChangeKind::RigChanged => "rig changed",
-            ChangeKind::ResultChanged => "result changed",
-            ChangeKind::ExceedanceMoved => "exceedance moved",
+            ChangeKind::ResultChanged => "verdict changed",
+            ChangeKind::ExceedanceMoved => "estimate moved",
             ChangeKind::Added => "added",
             ChangeKind::Removed => "removed",
         }
     }
+}
+
+/// What changed against a previous chart ([`crate::chart::compare`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Changes {
+    /// The previous chart's validation.json, as the user named it.
+    pub against: String,
+    /// What differs in the data the two charts were made from, one data file a line
+    /// with the quantities the rows show ("system.json: probe length 3.42 → 3.60 m").
+    pub data: Vec<String>,
+    /// How the two runs differ beyond their data (case counts, seeds) and what that
+    /// means for the estimates.
+    pub runs: Vec<String>,
+    /// The row changes: verdicts first, then rigs, rows added or removed, estimates.
+    pub lines: Vec<ChangeLine>,
 }
 
 /// One difference against a previous chart.
@@ -268,6 +286,8 @@ impl ChangeKind {
 pub struct ChangeLine {
     /// Kind of change.
     pub kind: ChangeKind,
+    /// The row's number in the new chart (for a removed row, in the previous one).
+    pub row: usize,
     /// Lightest weight of the row concerned, lb.
     pub from_lb: f64,
     /// Heaviest weight of the row concerned, lb.
@@ -278,6 +298,9 @@ pub struct ChangeLine {
     pub to_kg: f64,
     /// What changed, before → after, as printed.
     pub detail: String,
+    /// For a verdict change, the verdicts before and after.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verdicts: Option<(Verdict, Verdict)>,
 }
 
 /// The design page: what the design changed from the solver's rigs and what its search

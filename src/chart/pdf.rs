@@ -92,8 +92,11 @@ pub fn render(doc: &Chart, layout: &Layout) -> Result<Vec<u8>, RenderError> {
     let ctx = Ctx::new(doc, layout, &metrics);
     let mut book = Book::default();
     pages::title_pages(&ctx, &mut book);
-    pages::chart_pages(&ctx, &mut book)?;
-    pages::reason_pages(&ctx, &mut book);
+    // The reasons are laid out first so each chart page can name the page its rows'
+    // reasons are on; they are placed after the chart pages.
+    let reasons = pages::reason_pages(&ctx);
+    pages::chart_pages(&ctx, &mut book, &reasons)?;
+    book.pages.extend(reasons.pages);
     pages::band_pages(&ctx, &mut book)?;
     pages::exceedance_page(&ctx, &mut book)?;
     pages::design_pages(&ctx, &mut book);

@@ -11,7 +11,7 @@ use clap::Args;
 use super::{case_count, ChartSource, Failure, McArgs};
 use retrorig::atomic::Stage;
 use retrorig::chart::build::provenance;
-use retrorig::chart::compare::compare;
+use retrorig::chart::compare::{compare, report_text};
 use retrorig::chart::export::{
     export_all_with, ChangesCsv, CsvChart, Exporter, JsonValidation, PdfChart,
 };
@@ -230,17 +230,22 @@ fn print_summary(chart: &Chart, written: &[PathBuf]) {
     for p in written {
         println!("wrote {}", p.display());
     }
+    // The change report first: its verdict changes are what a re-run is for.
+    if let Some(c) = &chart.changes {
+        print!("\n{}", report_text(c));
+    }
     let not_passing: Vec<_> = chart
-        .validation
         .rows
         .iter()
-        .filter(|r| r.verdict != Verdict::Pass)
+        .zip(&chart.validation.rows)
+        .filter(|(_, r)| r.verdict != Verdict::Pass)
         .collect();
     if !not_passing.is_empty() {
         println!("\nRows that do not pass ({}):", not_passing.len());
-        for r in not_passing {
+        for (c, r) in not_passing {
             println!(
-                "  {:>6}–{:<6} kg  {}",
+                "  row {:<3} {:>6}–{:<6} kg  {}",
+                c.row,
                 r.row.from_kg,
                 r.row.to_kg,
                 r.verdict.label()
@@ -248,18 +253,6 @@ fn print_summary(chart: &Chart, written: &[PathBuf]) {
             for why in &r.reasons {
                 println!("      {why}");
             }
-        }
-    }
-    if let Some(c) = &chart.changes {
-        println!("\nChanges against the previous chart ({}):", c.len());
-        for l in c {
-            println!(
-                "  {:>6}–{:<6} kg  {}: {}",
-                l.from_kg,
-                l.to_kg,
-                l.kind.label(),
-                l.detail
-            );
         }
     }
 }

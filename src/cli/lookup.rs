@@ -12,7 +12,7 @@ use serde::Serialize;
 use super::{to_json, ChartSource, Failure};
 use retrorig::chart::held::{HeldBound, HeldChart, HeldRig};
 use retrorig::chart::model::FileHash;
-use retrorig::lookup::{describe, describe_rig, lookup, lookup_held, Answer};
+use retrorig::lookup::{describe, describe_held, lookup, lookup_held, Answer};
 use retrorig::validate::Verdict;
 use retrorig::wording::{self, MassRange};
 
@@ -43,6 +43,8 @@ pub(crate) struct LookupArgs {
 #[derive(Serialize)]
 struct HeldAnswer<'a> {
     mass_kg: f64,
+    /// The row's number in the chart.
+    row: usize,
     chart: &'a str,
     from_kg: f64,
     to_kg: f64,
@@ -64,12 +66,12 @@ pub(crate) fn run(a: LookupArgs) -> Result<(), Failure> {
         Some(path) => from_chart(&a, &path, &text),
         None => {
             let (_, t) = a.source.load()?;
-            let (w, row) =
+            let (w, i) =
                 lookup(&t, &text).map_err(|e| Failure::usage(format!("lookup {text}: {e}")))?;
             if a.json {
-                println!("{}", to_json(&Answer { mass_kg: w.kg, row })?);
+                println!("{}", to_json(&Answer::new(&t, i, &w))?);
             } else {
-                print!("{}", describe(row, w.kg));
+                print!("{}", describe(&t, i, &w));
                 println!(
                     "\n  UNVALIDATED: solved from the catalogue, not read from a validated chart.\n  Do not rig from this answer; use the chart (`retrorig design`, then `lookup --chart`)."
                 );
@@ -107,11 +109,17 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
             differ.join(", ")
         )));
     }
-    let (w, row) =
+    let (w, i) =
         lookup_held(&held, text).map_err(|e| Failure::usage(format!("lookup {text}: {e}")))?;
+    let Some(row) = held.rows.get(i) else {
+        return Err(Failure::usage(format!(
+            "lookup {text}: no row {i} in {shown}"
+        )));
+    };
     if a.json {
         let answer = HeldAnswer {
             mass_kg: w.kg,
+            row: row.row,
             chart: &shown,
             from_kg: row.from_kg,
             to_kg: row.to_kg,
@@ -121,7 +129,7 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
         };
         println!("{}", to_json(&answer)?);
     } else {
-        print!("{}", describe_rig(row.from_kg, row.to_kg, &row.rig, w.kg));
+        print!("{}", describe_held(&held, i, &w));
         let bound = row.worst.map_or_else(String::new, |b| {
             format!(
                 ": P(Vi > {} m/s) at most {} (upper bound, worst at {} K)",

@@ -233,17 +233,10 @@ pub struct RiggingRow {
 }
 
 impl RiggingRow {
-    /// The row's range in kilograms and whole pounds ([`MassRange::row`]).
+    /// The row's range in kilograms and whole pounds as a row with a heavier one after
+    /// it ([`MassRange::row`]); the chart's last row is [`Tables::row_range`].
     pub fn mass_range(&self) -> MassRange {
         MassRange::row(self.from_kg, self.to_kg)
-    }
-
-    /// The row's range in whole pounds, `(from, to)`: a load of a whole number of
-    /// pounds `w` is in the row exactly when `from ≤ w < to` (both rounded up from
-    /// the kilogram bounds, so the printed pounds never contradict the kilograms).
-    pub fn lb_range(&self) -> (f64, f64) {
-        let r = self.mass_range();
-        (r.from_lb, r.to_lb)
     }
 }
 
@@ -274,11 +267,61 @@ pub struct Tables {
     pub skipped_levels: SkippedLevels,
     /// Thrust/mass extremes and σ over the classes from `min_mass_kg` up.
     pub thrust_ratio_summary: ThrustRatioSummary,
-    /// The rigging chart: the union of all class boundaries.
+    /// The rigging chart: the union of all class boundaries. Serialised with each
+    /// row's chart number first (`"row": 1`, …; [`row_number`]).
+    #[serde(serialize_with = "numbered_rows")]
     pub rigging_rows: Vec<RiggingRow>,
 }
 
+/// The chart's number of the rigging row at `index` (0-based, lightest first): 1, 2, …
+///
+/// The one source of row numbers: the PDF's Row column and its reasons, `tables`,
+/// `rigging-chart.csv`, `validation.json`, `changes.csv`, `lookup` and the chart's
+/// figures all number rows with it, and `--row N` names the row numbered `N` here.
+pub fn row_number(index: usize) -> usize {
+    index + 1
+}
+
+/// A value with the chart number of its row in front: serialised as `"row": N`
+/// followed by the value's own fields.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Numbered<'a, T: Serialize> {
+    /// The row's chart number ([`row_number`]).
+    pub row: usize,
+    /// The row.
+    #[serde(flatten)]
+    pub value: &'a T,
+}
+
+impl<'a, T: Serialize> Numbered<'a, T> {
+    /// Every item of `rows` with its chart number.
+    pub fn all(rows: &'a [T]) -> Vec<Numbered<'a, T>> {
+        rows.iter()
+            .enumerate()
+            .map(|(i, value)| Numbered {
+                row: row_number(i),
+                value,
+            })
+            .collect()
+    }
+}
+
+fn numbered_rows<S: serde::Serializer>(rows: &[RiggingRow], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_seq(Numbered::all(rows))
+}
+
 impl Tables {
+    /// The range of rigging row `index` as the chart prints it
+    /// ([`MassRange::of_row`]: the last row holds the chart's maximum).
+    pub fn row_range(&self, index: usize) -> Option<MassRange> {
+        let r = self.rigging_rows.get(index)?;
+        Some(MassRange::of_row(
+            r.from_kg,
+            r.to_kg,
+            index + 1 == self.rigging_rows.len(),
+        ))
+    }
+
     /// Parachute classes whose V0 leaves the band.
     pub fn out_of_band(&self) -> impl Iterator<Item = &ParachuteClass> {
         self.parachute_classes.iter().filter(|c| !c.in_band)

@@ -7,7 +7,7 @@ use std::io::Write;
 
 use serde::Serialize;
 
-use super::{PackRig, Tables, ThrustClass};
+use super::{row_number, PackRig, Tables, ThrustClass};
 use crate::table::{Column, Table};
 use crate::wording;
 
@@ -64,6 +64,7 @@ pub fn tables_text(t: &Tables) -> String {
     );
     s += "\nRigging chart (a load on a boundary takes the heavier row)\n";
     let mut rig = Table::with_columns(vec![
+        Column::right("row"),
         Column::right("from kg"),
         Column::right("to kg"),
         Column::right("from lb"),
@@ -76,9 +77,10 @@ pub fn tables_text(t: &Tables) -> String {
         Column::right("probe m"),
         Column::right("delay s"),
     ]);
-    for r in &t.rigging_rows {
-        let range = r.mass_range();
+    for (i, r) in t.rigging_rows.iter().enumerate() {
+        let range = t.row_range(i).unwrap_or_else(|| r.mass_range());
         rig.push(vec![
+            row_number(i).to_string(),
             wording::mass(range.from_kg),
             wording::mass(range.to_kg),
             wording::mass(range.from_lb),
@@ -137,6 +139,8 @@ fn thrust_table_text(
 #[derive(Debug, Default, Serialize)]
 struct CsvRecord {
     table: &'static str,
+    /// The rigging row's chart number ([`row_number`]); empty in the class tables.
+    row: String,
     from_kg: String,
     to_kg: String,
     parachute_count: String,
@@ -204,11 +208,12 @@ pub fn write_tables_csv(t: &Tables, out: impl Write) -> csv::Result<()> {
             w.serialize(record)?;
         }
     }
-    for r in &t.rigging_rows {
+    for (i, r) in t.rigging_rows.iter().enumerate() {
         let (primary_thrust_kn, primary_motors) = pack_columns(&r.primary);
         let (sustainer_thrust_kn, sustainer_motors) = pack_columns(&r.sustainer);
         w.serialize(CsvRecord {
             table: "rig",
+            row: row_number(i).to_string(),
             from_kg: num(r.from_kg),
             to_kg: num(r.to_kg),
             parachute_count: r.parachutes.count.to_string(),
@@ -238,8 +243,8 @@ mod tests {
         write_tables_csv(&t, &mut out).expect("write to memory");
         let mut reader = csv::Reader::from_reader(out.as_slice());
         let header = reader.headers().expect("a header").clone();
-        assert_eq!(header.len(), 15);
-        assert_eq!(&header[0], "table");
+        assert_eq!(header.len(), 16);
+        assert_eq!((&header[0], &header[1]), ("table", "row"));
         let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.expect("row")).collect();
         let expected = t.parachute_classes.len()
             + t.primary_classes.len()
@@ -252,8 +257,39 @@ mod tests {
             .iter()
             .find(|r| &r[0] == "primary")
             .expect("a primary class");
-        assert_eq!((&first[7], &first[8]), ("60", "6 × 10 kN"));
-        assert_eq!((&first[9], &first[10]), ("", ""));
+        assert_eq!((&first[8], &first[9]), ("60", "6 × 10 kN"));
+        assert_eq!((&first[10], &first[11]), ("", ""));
+        assert_eq!(&first[1], "", "a class has no chart row number");
+        // The rigging rows carry the chart's numbers, 1 to n.
+        let numbers: Vec<&str> = rows
+            .iter()
+            .filter(|r| &r[0] == "rig")
+            .map(|r| r.get(1).unwrap_or(""))
+            .collect();
+        let want: Vec<String> = (1..=t.rigging_rows.len()).map(|n| n.to_string()).collect();
+        assert_eq!(numbers, want);
+    }
+
+    #[test]
+    fn the_last_row_ends_at_a_weight_the_chart_holds() {
+        // 25,000 kg is 55,115.6 lb: the last line ends at 55,115 lb, not 55,116.
+        let t = tables();
+        let s = tables_text(&t);
+        let last = s.lines().last().expect("a last line");
+        assert!(last.contains(" 55,115 "), "{last}");
+        assert!(!last.contains("55,116"), "{last}");
+    }
+
+    #[test]
+    fn json_numbers_the_rigging_rows_as_the_chart() {
+        let t = tables();
+        let v = serde_json::to_value(&t).expect("serialises");
+        let rows = v["rigging_rows"].as_array().expect("rows");
+        assert_eq!(rows.len(), t.rigging_rows.len());
+        for (i, r) in rows.iter().enumerate() {
+            assert_eq!(r["row"], serde_json::json!(row_number(i)), "{r}");
+            assert_eq!(r["from_kg"], serde_json::json!(t.rigging_rows[i].from_kg));
+        }
     }
 
     #[test]
@@ -274,10 +310,13 @@ mod tests {
         // The rest of the title line, the header, then one line per row.
         let lines: Vec<&str> = rigging.lines().skip(2).collect();
         assert_eq!(lines.len(), t.rigging_rows.len());
-        for (line, r) in lines.iter().zip(&t.rigging_rows) {
-            let range = r.mass_range();
-            let first: Vec<&str> = line.split_whitespace().take(4).collect();
-            let want = [range.from_kg, range.to_kg, range.from_lb, range.to_lb].map(wording::mass);
+        for (i, (line, r)) in lines.iter().zip(&t.rigging_rows).enumerate() {
+            let range = t.row_range(i).expect("a row");
+            let first: Vec<&str> = line.split_whitespace().take(5).collect();
+            let mut want = vec![row_number(i).to_string()];
+            want.extend(
+                [range.from_kg, range.to_kg, range.from_lb, range.to_lb].map(wording::mass),
+            );
             assert_eq!(first, want, "{line}");
             assert!(line.contains(&r.primary.words()), "{line}");
         }

@@ -2,9 +2,10 @@
 //! changes.
 //! Each builder appends its pages to the [`Book`].
 
+use crate::chart::compare;
 use crate::chart::figures;
 use crate::chart::layout::{Align, ColumnKey, MM_PER_PT};
-use crate::chart::model::{ChangeLine, Chart, Verdict};
+use crate::chart::model::{Chart, Verdict};
 use crate::plot::{self, PlotSpec};
 use crate::wording::{self, MassRange};
 
@@ -109,7 +110,14 @@ fn provenance_files(flow: &mut Flow<'_, '_>, doc: &Chart, label_w: f64) {
 // Chart pages
 // ---------------------------------------------------------------------------------
 
-pub(super) fn chart_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), RenderError> {
+/// The chart pages, each saying where the reasons of its rows that do not pass are:
+/// `reasons` is where [`reason_pages`] put each row's entry, and those pages follow
+/// the chart pages.
+pub(super) fn chart_pages<'a>(
+    ctx: &Ctx<'a>,
+    book: &mut Book<'a>,
+    reasons: &Reasons<'a>,
+) -> Result<(), RenderError> {
     let layout = ctx.layout;
     let heading_h = layout.fonts.heading * MM_PER_PT * 1.6;
     let probe = TableGeometry::new(layout, 0.0);
@@ -131,12 +139,14 @@ pub(super) fn chart_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), 
         pages.push(Vec::new());
     }
     let titles: Vec<String> = layout.columns.iter().map(|c| ctx.fill(&c.title)).collect();
-    let reasons_page = book.pages.len() + pages.len() + 1;
+    // 1-based number of the first reasons page: the pages so far, then the chart's.
+    let first_reasons_page = book.pages.len() + pages.len() + 1;
     let total = ctx.doc.rows.len();
     for page_rows in &pages {
         let mut c = ctx.canvas();
-        let first = page_rows.first().map_or(0, |i| i + 1);
-        let last = page_rows.last().map_or(0, |i| i + 1);
+        let number = |i: &usize| ctx.doc.rows.get(*i).map_or(0, |r| r.row);
+        let first = page_rows.first().map_or(0, number);
+        let last = page_rows.last().map_or(0, number);
         let heading = if total == 0 {
             "Rigging chart — no rows: the catalogue gave no rigging rows".to_string()
         } else {
@@ -151,7 +161,8 @@ pub(super) fn chart_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), 
         );
         let y = table::draw_header(&mut c, layout, &titles, &g, ctx.top + heading_h);
         let y = table::draw_rows(&mut c, ctx.doc, layout, &fitted, page_rows, &g, y);
-        draw_chart_notes(ctx, &mut c, page_rows, reasons_page, y + 3.0);
+        let line = reasons_line(ctx, page_rows, reasons, first_reasons_page);
+        draw_chart_notes(ctx, &mut c, page_rows, &line, y + 3.0);
         book.pages.push(c);
     }
     Ok(())
@@ -171,44 +182,95 @@ fn chart_notes_height(ctx: &Ctx<'_>) -> f64 {
                 .len()
         })
         .sum();
-    // Lines of notes, the "not passing" line (up to two lines), gaps.
-    (lines + 2) as f64 * lh + 6.0
+    // Lines of notes, the reasons line (up to two lines), gaps.
+    (lines + REASONS_LINE_MAX) as f64 * lh + 6.0
 }
 
-/// Under the table: which rows on this page do not pass and where their reasons are,
-/// then the standard chart notes.
+/// Lines the reasons line under a chart table may take (its room is reserved by
+/// [`chart_notes_height`]).
+const REASONS_LINE_MAX: usize = 2;
+
+/// Under a chart table: where the reasons of the page's shaded rows are, page by page
+/// ("Reasons for the shaded rows: rows 25–27 on page 9, row 31 on page 10."), or that
+/// every row on the page passes. The verdicts themselves are in the Result column.
+fn reasons_line(
+    ctx: &Ctx<'_>,
+    page_rows: &[usize],
+    reasons: &Reasons<'_>,
+    first_reasons_page: usize,
+) -> String {
+    if page_rows.is_empty() {
+        return String::new();
+    }
+    // (reasons page, row numbers) in page order.
+    let mut by_page: Vec<(usize, Vec<usize>)> = Vec::new();
+    for &i in page_rows {
+        let Some(row) = ctx.doc.rows.get(i).filter(|r| r.verdict != Verdict::Pass) else {
+            continue;
+        };
+        let page = reasons.page_of(i).map_or(0, |p| first_reasons_page + p);
+        match by_page.iter_mut().find(|(p, _)| *p == page) {
+            Some((_, rows)) => rows.push(row.row),
+            None => by_page.push((page, vec![row.row])),
+        }
+    }
+    if by_page.is_empty() {
+        return "Every row on this page passes.".to_string();
+    }
+    // "rows 1–3 on page 5, 4–6 on page 6": the noun once.
+    let parts: Vec<String> = by_page
+        .iter()
+        .enumerate()
+        .map(|(k, (page, rows))| {
+            let noun = match (k, rows.len()) {
+                (0, 1) => "row\u{a0}",
+                (0, _) => "rows\u{a0}",
+                _ => "",
+            };
+            format!("{noun}{} on page\u{a0}{page}", wording::number_list(rows))
+        })
+        .collect();
+    let line = format!("Reasons for the shaded rows: {}.", parts.join(", "));
+    let size = ctx.layout.fonts.body;
+    if ctx.metrics.wrap(&line, Face::Bold, size, ctx.width()).len() <= REASONS_LINE_MAX {
+        return line;
+    }
+    // Too many pages to name each: the span of rows and of pages.
+    let pages: Vec<usize> = by_page.iter().map(|(p, _)| *p).collect();
+    let mut rows: Vec<usize> = by_page
+        .iter()
+        .flat_map(|(_, r)| r.iter().copied())
+        .collect();
+    rows.sort_unstable();
+    format!(
+        "Reasons for the shaded rows: rows\u{a0}{} on pages\u{a0}{}.",
+        wording::number_list(&rows),
+        wording::number_list(&pages)
+    )
+}
+
+/// Under the table: the reasons line (see [`reasons_line`]), then the standard chart
+/// notes.
 fn draw_chart_notes(
     ctx: &Ctx<'_>,
     c: &mut Canvas<'_>,
     page_rows: &[usize],
-    reasons_page: usize,
+    line: &str,
     mut y: f64,
 ) {
     let size = ctx.layout.fonts.body;
     let lh = size * MM_PER_PT * 1.3;
     let x = ctx.left();
-    let not_passing: Vec<String> = page_rows
+    let all_pass = page_rows
         .iter()
-        .filter_map(|&i| ctx.doc.rows.get(i).map(|r| (i, r)))
-        .filter(|(_, r)| r.verdict != Verdict::Pass)
-        .map(|(i, r)| format!("{} ({})", i + 1, r.verdict.label()))
-        .collect();
-    let line = if page_rows.is_empty() {
-        String::new()
-    } else if not_passing.is_empty() {
-        "Every row on this page passes.".to_string()
-    } else {
-        format!(
-            "Not passing on this page: row {}. Reasons on page\u{a0}{reasons_page}.",
-            not_passing.join(", ")
-        )
-    };
-    let (face, color) = if not_passing.is_empty() {
+        .filter_map(|&i| ctx.doc.rows.get(i))
+        .all(|r| r.verdict == Verdict::Pass);
+    let (face, color) = if all_pass {
         (Face::Regular, Rgb::BLACK)
     } else {
         (Face::Bold, Rgb::FAIL_TEXT)
     };
-    for l in ctx.metrics.wrap(&line, face, size, ctx.width()) {
+    for l in ctx.metrics.wrap(line, face, size, ctx.width()) {
         y += lh;
         c.text(
             x,
@@ -246,7 +308,28 @@ fn draw_chart_notes(
 // Reasons
 // ---------------------------------------------------------------------------------
 
-pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
+/// The reasons pages and where each row's entry starts on them.
+pub(super) struct Reasons<'a> {
+    /// The pages, in order.
+    pub(super) pages: Vec<Canvas<'a>>,
+    /// (row index, index of the page in `pages` its entry starts on).
+    starts: Vec<(usize, usize)>,
+}
+
+impl Reasons<'_> {
+    /// The index in [`Reasons::pages`] of the page holding row `index`'s reasons.
+    pub(super) fn page_of(&self, index: usize) -> Option<usize> {
+        self.starts
+            .iter()
+            .find(|(i, _)| *i == index)
+            .map(|(_, p)| *p)
+    }
+}
+
+/// The reasons of every row that does not pass, one entry a row, each kept whole on a
+/// page where it fits one; an entry longer than a page continues under a label naming
+/// it ("Row 5 · … (continued)").
+pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>) -> Reasons<'a> {
     let doc = ctx.doc;
     let f = &ctx.layout.fonts;
     let failing: Vec<_> = doc
@@ -256,7 +339,10 @@ pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
         .filter(|(_, r)| r.verdict != Verdict::Pass)
         .collect();
     if failing.is_empty() {
-        return;
+        return Reasons {
+            pages: Vec::new(),
+            starts: Vec::new(),
+        };
     }
     let mut flow = Flow::new(ctx);
     flow.heading("Rows that do not pass, and why", f.heading);
@@ -268,40 +354,47 @@ pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
         None,
     );
     flow.gap(2.0);
+    let mut starts = Vec::new();
     for (i, row) in failing {
         let title = format!(
             "Row {} · {} lb ({} kg) · {}",
-            i + 1,
-            table::cell_text(ColumnKey::MassLb, i + 1, row),
-            table::cell_text(ColumnKey::MassKg, i + 1, row),
+            row.row,
+            table::cell_text(ColumnKey::MassLb, row),
+            table::cell_text(ColumnKey::MassKg, row),
             row.verdict.label()
         );
-        flow.room(f.body * MM_PER_PT * 4.0);
-        flow.paragraph(&title, Face::Bold, f.body, 0.0, None);
         let rig = format!(
             "Parachutes {} · primary {} · sustainer {} · probe {:.2} m · delay {:.2} s",
             row.parachutes, row.primary, row.sustainer, row.probe_length_m, row.delay_s
         );
+        let mut items: Vec<String> = row.reasons.clone();
+        items.extend(row.notes.iter().map(|n| format!("note: {n}")));
+        let none = items.is_empty();
+        if none {
+            items.push("(no reason given by the validation)".to_string());
+        }
+        let item_indent = if none { 4.5 } else { 8.0 };
+        let gap = 2.0;
+        let h = flow.paragraph_height(&title, Face::Bold, f.body, 0.0)
+            + flow.paragraph_height(&rig, Face::Regular, f.body, 4.5)
+            + items
+                .iter()
+                .map(|t| flow.paragraph_height(t, Face::Regular, f.body, item_indent))
+                .sum::<f64>();
+        let page = flow.entry(h, format!("{title} (continued)"), f.body);
+        starts.push((i, page));
+        flow.paragraph(&title, Face::Bold, f.body, 0.0, None);
         flow.paragraph(&rig, Face::Regular, f.body, 4.5, None);
-        if row.reasons.is_empty() && row.notes.is_empty() {
-            flow.paragraph(
-                "(no reason given by the validation)",
-                Face::Regular,
-                f.body,
-                4.5,
-                Some("–"),
-            );
+        for item in &items {
+            flow.paragraph(item, Face::Regular, f.body, item_indent, Some("–"));
         }
-        for reason in &row.reasons {
-            flow.paragraph(reason, Face::Regular, f.body, 8.0, Some("–"));
-        }
-        for note in &row.notes {
-            let note = format!("note: {note}");
-            flow.paragraph(&note, Face::Regular, f.body, 8.0, Some("–"));
-        }
-        flow.gap(2.0);
+        flow.end_entry();
+        flow.gap(gap);
     }
-    book.pages.extend(flow.finish());
+    Reasons {
+        pages: flow.finish(),
+        starts,
+    }
 }
 
 // ---------------------------------------------------------------------------------
@@ -493,6 +586,9 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     book.pages.extend(flow.finish());
 }
 
+/// The changes against a previous chart: the summary with directions, then each
+/// section of [`compare::sections`] (causes, verdicts, rigs, rows, estimates), every
+/// entry kept whole on a page.
 pub(super) fn change_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     let Some(changes) = &ctx.doc.changes else {
         return;
@@ -500,51 +596,35 @@ pub(super) fn change_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     let f = &ctx.layout.fonts;
     let mut flow = Flow::new(ctx);
     flow.heading("Changes against the previous chart", f.heading);
-    if changes.is_empty() {
-        flow.paragraph(
-            "No row changed: same rigs, same results.",
-            Face::Regular,
-            f.body,
-            0.0,
-            None,
-        );
-    } else {
-        flow.paragraph(&change_summary(changes), Face::Regular, f.body, 0.0, None);
-        flow.gap(2.0);
-    }
-    for change in changes {
-        flow.paragraph(&change_title(change), Face::Bold, f.body, 0.0, None);
-        flow.paragraph(&change.detail, Face::Regular, f.body, 4.5, None);
-        flow.gap(1.0);
-    }
-    book.pages.extend(flow.finish());
-}
-
-fn change_title(c: &ChangeLine) -> String {
-    let range = MassRange {
-        from_kg: c.from_kg,
-        to_kg: c.to_kg,
-        from_lb: c.from_lb,
-        to_lb: c.to_lb,
-    };
-    // Pounds first, as the chart's columns.
-    format!("{} ({}) · {}", range.lb(), range.kg(), c.kind.label())
-}
-
-/// "3 changes: 2 rig changed, 1 result changed".
-fn change_summary(changes: &[ChangeLine]) -> String {
-    let mut counts: Vec<(&str, usize)> = Vec::new();
-    for c in changes {
-        match counts.iter_mut().find(|(k, _)| *k == c.kind.label()) {
-            Some(entry) => entry.1 += 1,
-            None => counts.push((c.kind.label(), 1)),
+    flow.paragraph(&compare::summary(changes), Face::Bold, f.body, 0.0, None);
+    flow.paragraph(
+        &format!("Compared with {}.", changes.against),
+        Face::Regular,
+        f.body,
+        0.0,
+        None,
+    );
+    flow.gap(2.0);
+    let indent = 4.5;
+    for section in compare::sections(changes) {
+        flow.gap(1.5);
+        flow.heading(&section.heading, f.body * 1.1);
+        for (title, detail) in &section.entries {
+            if title.is_empty() {
+                let h = flow.paragraph_height(detail, Face::Regular, f.body, indent);
+                flow.entry(h, String::new(), f.body);
+                flow.end_entry();
+                flow.paragraph(detail, Face::Regular, f.body, indent, Some("•"));
+                continue;
+            }
+            let h = flow.paragraph_height(title, Face::Bold, f.body, 0.0)
+                + flow.paragraph_height(detail, Face::Regular, f.body, indent);
+            flow.entry(h, format!("{title} (continued)"), f.body);
+            flow.paragraph(title, Face::Bold, f.body, 0.0, None);
+            flow.paragraph(detail, Face::Regular, f.body, indent, None);
+            flow.end_entry();
+            flow.gap(1.0);
         }
     }
-    let parts: Vec<String> = counts.iter().map(|(k, n)| format!("{n} {k}")).collect();
-    let noun = if changes.len() == 1 {
-        "change"
-    } else {
-        "changes"
-    };
-    format!("{} {noun}: {}.", changes.len(), parts.join(", "))
+    book.pages.extend(flow.finish());
 }

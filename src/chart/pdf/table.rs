@@ -71,10 +71,10 @@ impl TableGeometry {
     }
 }
 
-/// The text of `row` (1-based number `number`) in column `key`.
-pub(crate) fn cell_text(key: ColumnKey, number: usize, row: &ChartRow) -> String {
+/// The text of `row` in column `key`.
+pub(crate) fn cell_text(key: ColumnKey, row: &ChartRow) -> String {
     match key {
-        ColumnKey::Row => number.to_string(),
+        ColumnKey::Row => row.row.to_string(),
         ColumnKey::MassLb => wording::span(row.from_lb, row.to_lb),
         ColumnKey::MassKg => wording::span(row.from_kg, row.to_kg),
         ColumnKey::Parachutes => row.parachutes.clone(),
@@ -120,11 +120,11 @@ pub(crate) fn fit_rows(
                 .columns
                 .iter()
                 .map(|col| {
-                    let text = cell_text(col.key, index + 1, row);
+                    let text = cell_text(col.key, row);
                     fit_cell(&text, cell_face(col.key, row), font, col, m).ok_or_else(|| {
                         RenderError::CellTooWide {
                             column: col.title.replace('\n', " "),
-                            row: index + 1,
+                            row: row.row,
                             text: text.clone(),
                             width_mm: col.width_mm,
                         }
