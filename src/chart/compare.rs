@@ -267,6 +267,11 @@ fn differs(a: f64, b: f64) -> bool {
     (a - b).abs() > 1e-9
 }
 
+/// An estimate that moved: temperature, old fraction and interval, new fraction and
+/// interval.
+#[derive(Debug, Clone, Copy)]
+struct Move(f64, f64, [f64; 2], f64, [f64; 2]);
+
 /// Estimates against the acceptance criteria (the limits `limits`) that moved beyond
 /// both intervals: the new estimate outside the old interval and the old estimate
 /// outside the new one (within either interval, two runs may differ by noise alone).
@@ -275,8 +280,7 @@ fn differs(a: f64, b: f64) -> bool {
 fn estimate_moves(o: &OldRow, r: &crate::validate::RowResult, limits: &[f64]) -> Vec<String> {
     let mut out = Vec::new();
     for &limit in limits {
-        // (temperature, old fraction and interval, new fraction and interval)
-        let mut moves: Vec<(f64, f64, [f64; 2], f64, [f64; 2])> = Vec::new();
+        let mut moves: Vec<Move> = Vec::new();
         for t in &r.temperatures {
             let k = t.summary.temperature_k;
             let Some(ot) = o.temperatures.iter().find(|x| x.temperature_k == k) else {
@@ -291,7 +295,7 @@ fn estimate_moves(o: &OldRow, r: &crate::validate::RowResult, limits: &[f64]) ->
             let new_outside_old = e.fraction < oe.ci95[0] || e.fraction > oe.ci95[1];
             let old_outside_new = oe.fraction < e.ci95[0] || oe.fraction > e.ci95[1];
             if new_outside_old && old_outside_new {
-                moves.push((k, oe.fraction, oe.ci95, e.fraction, e.ci95));
+                moves.push(Move(k, oe.fraction, oe.ci95, e.fraction, e.ci95));
             }
         }
         let Some(most) = moves
