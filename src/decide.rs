@@ -217,6 +217,345 @@ impl Sequential {
     }
 }
 
+// ---------------------------------------------------------------------------------
+// Bounded observations: the same betting test for importance-sampled cases.
+// ---------------------------------------------------------------------------------
+
+/// A bad parameter or observation of a [`BoundedSequential`] test.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BoundedError {
+    #[error(transparent)]
+    Parameter(#[from] DecideError),
+    #[error("the bound of a group of observations must be a finite number above the limit {limit} (got {bound})")]
+    Bound { bound: f64, limit: f64 },
+    #[error("an observation must be a finite number in [0, {bound}] (got {value})")]
+    Value { value: f64, bound: f64 },
+}
+
+/// A group of observations that share a known bound `B`: each in [0, B], given as the
+/// number equal to 0 and the others as (value, count) pairs. The bound must be fixed
+/// before the group's cases are drawn (it is a property of the proposal they are drawn
+/// from), never from the group itself.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct Bounded {
+    /// Bound B of every observation of the group.
+    pub bound: f64,
+    /// Observations equal to 0.
+    pub zeros: u64,
+    /// Positive observations: (value, how many).
+    pub values: Vec<(f64, u64)>,
+}
+
+impl Bounded {
+    /// Observations in the group.
+    pub fn cases(&self) -> u64 {
+        self.zeros + self.values.iter().map(|&(_, n)| n).sum::<u64>()
+    }
+
+    /// Sum of the observations.
+    pub fn sum(&self) -> f64 {
+        self.values.iter().map(|&(v, n)| v * n as f64).sum()
+    }
+
+    /// Sum of the squared observations.
+    pub fn sum_sq(&self) -> f64 {
+        self.values.iter().map(|&(v, n)| v * v * n as f64).sum()
+    }
+}
+
+/// Stake fractions c of the weighted (bounded) PASS gamblers, stake c/(B − m): from
+/// 1 % to 90 % of the largest stake one observation at the bound cannot ruin. The
+/// Kelly fraction is about (B − m)(m − p)/Var Y: importance-sampled observations have
+/// a variance far below the Bernoulli's, so it is larger than a plain case's.
+const BOUNDED_PASS_C: (f64, f64) = (0.01, 0.9);
+
+/// Stake fractions c of the weighted FAIL gamblers, stake c/m: from 5 % of the limit
+/// to 50 % (the Kelly fraction is about m(p − m)/Var Y).
+fn bounded_fail_c(m: f64) -> (f64, f64) {
+    ((0.05 * m).min(0.5), 0.5)
+}
+
+/// The sequential test of one criterion on observations bounded in [0, B] whose
+/// conditional mean, given everything before them, is the exceedance p: plain cases
+/// (Bernoulli, B = 1) and importance-sampled cases Y = w·1{exceeds} with the
+/// likelihood ratio w ≤ B of a defensive proposal.
+///
+/// **Method: testing by betting for bounded means** (I. Waudby-Smith and A. Ramdas,
+/// "Estimating means of bounded random variables by betting", *J. R. Statist. Soc. B*
+/// 86 (2024) 1–27, §4–5; G. Shafer and V. Vovk, 2019). For H0: p ≥ m, each observation
+/// multiplies a gambler's capital by 1 + λ(m − Y) with 0 ≤ λ < 1/(B − m), which is
+/// positive for every Y in [0, B] and has conditional mean 1 + λ(m − p) ≤ 1 under H0:
+/// the capital is a non-negative supermartingale and by Ville's inequality reaches
+/// 1/α with probability at most α, however often it is looked at — PASS. The mirror
+/// bet 1 + λ(Y − m), 0 ≤ λ < 1/m (positive since Y ≥ 0, whatever B), tests
+/// H0: p ≤ m — FAIL. A stake may depend on anything seen before the observation
+/// (here: on the group's bound B and the candidate m only).
+///
+/// The capital is that of one gambler in two stages. Over the plain cases pushed
+/// first it is exactly [`Sequential`]'s: the average of [`STAKES`] fixed-stake
+/// gamblers on the totals, so a plain first look made with [`Sequential`] is a look at
+/// this same process and costs no error rate. At the first group of bounded
+/// observations the gambler splits whatever it holds equally over [`STAKES`] new
+/// gamblers with stake fractions c ([`BOUNDED_PASS_C`], and 5 % of m to 50 % for FAIL),
+/// stake c/(B − m) (PASS) or c/m (FAIL) for a group of bound B. Each stage is an average of supermartingales, so the
+/// product is one. Plain cases pushed after bounded ones are a group with B = 1.
+///
+/// Cost: a group is kept as its zero count and its distinct positive values with
+/// counts (an importance sampler on a grid of cells has one weight per cell), so a
+/// look costs one log per gambler and distinct value, not per case. Groups of the same
+/// bound (bit for bit) are merged: the capital depends only on their totals.
+///
+/// The anytime-valid bounds invert the test in m: the PASS capital grows with m
+/// and the FAIL capital falls with it (each factor does), so bisection finds the
+/// smallest m the PASS bet rejects and the largest the FAIL bet rejects.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoundedSequential {
+    /// The criterion's limit on the exceedance fraction (e.g. 0.01).
+    pub limit: f64,
+    /// The error rate α of each decision.
+    pub alpha: f64,
+    plain: Segment,
+    groups: Vec<Bounded>,
+}
+
+impl BoundedSequential {
+    /// A test of "exceedance ≤ `limit`" with error rate `alpha` per decision.
+    ///
+    /// # Errors
+    /// `limit` outside (0, 1) or `alpha` outside (0, 0.5].
+    pub fn new(limit: f64, alpha: f64) -> Result<BoundedSequential, BoundedError> {
+        Sequential::new(limit, alpha)?;
+        Ok(BoundedSequential {
+            limit,
+            alpha,
+            plain: Segment {
+                cases: 0,
+                exceeded: 0,
+            },
+            groups: Vec::new(),
+        })
+    }
+
+    /// Add a segment of plain cases (each 1 if it exceeded, else 0) and say what the
+    /// look after it decides.
+    pub fn push_plain(&mut self, seg: Segment) -> Decision {
+        let exceeded = seg.exceeded.min(seg.cases);
+        if self.groups.is_empty() {
+            self.plain.cases += seg.cases;
+            self.plain.exceeded += exceeded;
+        } else {
+            let values = if exceeded > 0 {
+                vec![(1.0, exceeded)]
+            } else {
+                Vec::new()
+            };
+            self.merge(Bounded {
+                bound: 1.0,
+                zeros: seg.cases - exceeded,
+                values,
+            });
+        }
+        self.decision()
+    }
+
+    /// Add a group of bounded observations and say what the look after it decides.
+    ///
+    /// # Errors
+    /// A bound that is not a finite number above the limit, or an observation outside
+    /// [0, bound]; the test is left as it was.
+    pub fn push_bounded(&mut self, group: Bounded) -> Result<Decision, BoundedError> {
+        let b = group.bound;
+        if !(b.is_finite() && b > self.limit) {
+            return Err(BoundedError::Bound {
+                bound: b,
+                limit: self.limit,
+            });
+        }
+        let mut clean = Bounded {
+            bound: b,
+            zeros: group.zeros,
+            values: Vec::with_capacity(group.values.len()),
+        };
+        for &(v, n) in &group.values {
+            if !(v.is_finite() && (0.0..=b).contains(&v)) {
+                return Err(BoundedError::Value { value: v, bound: b });
+            }
+            if n == 0 {
+                continue;
+            }
+            if v == 0.0 {
+                clean.zeros += n;
+            } else {
+                clean.values.push((v, n));
+            }
+        }
+        self.merge(clean);
+        Ok(self.decision())
+    }
+
+    fn merge(&mut self, mut g: Bounded) {
+        if let Some(old) = self
+            .groups
+            .iter_mut()
+            .find(|o| o.bound.to_bits() == g.bound.to_bits())
+        {
+            old.zeros += g.zeros;
+            old.values.append(&mut g.values);
+            old.values.sort_by(|a, b| a.0.total_cmp(&b.0));
+            old.values.dedup_by(|a, b| {
+                let same = a.0.to_bits() == b.0.to_bits();
+                if same {
+                    b.1 += a.1;
+                }
+                same
+            });
+        } else {
+            self.groups.push(Bounded {
+                bound: g.bound,
+                zeros: 0,
+                values: Vec::new(),
+            });
+            // Through the same path, so equal values are merged.
+            self.merge(g);
+        }
+    }
+
+    /// ln capital of the PASS and FAIL bets at `m` (in (0, 1)).
+    pub fn log_capital(&self, m: f64) -> (f64, f64) {
+        let (plain_pass, plain_fail) = log_capital(m, self.plain.cases, self.plain.exceeded);
+        if self.groups.is_empty() {
+            return (plain_pass, plain_fail);
+        }
+        let pass = log_spaced(BOUNDED_PASS_C.0, BOUNDED_PASS_C.1).map(|c| {
+            self.groups
+                .iter()
+                .map(|g| {
+                    let l = c / (g.bound - m);
+                    let mut s = g.zeros as f64 * (l * m).ln_1p();
+                    for &(v, n) in &g.values {
+                        s += n as f64 * (l * (m - v)).ln_1p();
+                    }
+                    s
+                })
+                .sum::<f64>()
+        });
+        let (lo, hi) = bounded_fail_c(m);
+        let fail = log_spaced(lo, hi).map(|c| {
+            let l = c / m;
+            self.groups
+                .iter()
+                .map(|g| {
+                    let mut s = g.zeros as f64 * (-c).ln_1p();
+                    for &(v, n) in &g.values {
+                        s += n as f64 * (l * (v - m)).ln_1p();
+                    }
+                    s
+                })
+                .sum::<f64>()
+        });
+        (
+            plain_pass + log_mean_exp(pass.into_iter()),
+            plain_fail + log_mean_exp(fail.into_iter()),
+        )
+    }
+
+    fn threshold(&self) -> f64 {
+        (1.0 / self.alpha).ln()
+    }
+
+    /// The decision at the last look.
+    pub fn decision(&self) -> Decision {
+        let (pass, fail) = self.log_capital(self.limit);
+        if pass >= self.threshold() {
+            Decision::Pass
+        } else if fail >= self.threshold() {
+            Decision::Fail
+        } else {
+            Decision::Continue
+        }
+    }
+
+    /// Observations seen (plain and bounded).
+    pub fn cases(&self) -> u64 {
+        self.plain.cases + self.groups.iter().map(Bounded::cases).sum::<u64>()
+    }
+
+    /// Plain cases seen before the first bounded group.
+    pub fn plain(&self) -> Segment {
+        self.plain
+    }
+
+    /// Bounded observations seen.
+    pub fn bounded_cases(&self) -> u64 {
+        self.groups.iter().map(Bounded::cases).sum()
+    }
+
+    /// The mean of all observations (0 before any): unbiased for p at a fixed number
+    /// of cases, since every observation has conditional mean p.
+    pub fn estimate(&self) -> f64 {
+        let n = self.cases();
+        if n == 0 {
+            return 0.0;
+        }
+        let sum = self.plain.exceeded as f64 + self.groups.iter().map(Bounded::sum).sum::<f64>();
+        sum / n as f64
+    }
+
+    /// The mean of the bounded observations only (0 before any).
+    pub fn bounded_estimate(&self) -> f64 {
+        let n = self.bounded_cases();
+        if n == 0 {
+            0.0
+        } else {
+            self.groups.iter().map(Bounded::sum).sum::<f64>() / n as f64
+        }
+    }
+
+    /// Anytime-valid upper confidence bound at level 1 − α: the smallest m against
+    /// which the PASS bet has reached 1/α (1 when none has).
+    pub fn upper_bound(&self) -> f64 {
+        let won = |m: f64| self.log_capital(m).0 >= self.threshold();
+        let (mut lo, mut hi) = (self.estimate().clamp(1e-12, 1.0 - 1e-9), 1.0 - 1e-9);
+        if !won(hi) {
+            return 1.0;
+        }
+        if won(lo) {
+            return lo;
+        }
+        for _ in 0..50 {
+            let mid = 0.5 * (lo + hi);
+            if won(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        hi
+    }
+
+    /// Anytime-valid lower confidence bound at level 1 − α: the largest m against
+    /// which the FAIL bet has reached 1/α (0 when none has).
+    pub fn lower_bound(&self) -> f64 {
+        let won = |m: f64| self.log_capital(m).1 >= self.threshold();
+        let (mut lo, mut hi) = (1e-9, self.estimate().min(1.0 - 1e-9));
+        if hi <= lo || !won(lo) {
+            return 0.0;
+        }
+        if won(hi) {
+            return hi;
+        }
+        for _ in 0..50 {
+            let mid = 0.5 * (lo + hi);
+            if won(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -377,5 +716,308 @@ mod tests {
         assert!(Sequential::new(0.01, 0.0).is_err());
         assert!(Sequential::new(0.01, 0.7).is_err());
         assert!(Sequential::new(f64::NAN, 0.025).is_err());
+    }
+}
+
+#[cfg(test)]
+mod bounded_tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_distr::{Binomial, Distribution};
+    use rand_xoshiro::Xoshiro256PlusPlus;
+
+    const GROUP: u64 = 8192;
+    const GROUPS: usize = 20;
+    const STREAMS: u64 = 20_000;
+
+    /// An importance sampler in miniature: cells of f-probability `p_f`, drawn with
+    /// probability `q`, so weight w = p_f/q; a case of cell c exceeds with probability
+    /// `a[c]` (its exceedance under f given the cell). Y = w·1{exceeds}, E[Y] = Σ p_f a.
+    struct Toy {
+        q: Vec<f64>,
+        w: Vec<f64>,
+        a: Vec<f64>,
+        bound: f64,
+    }
+
+    impl Toy {
+        fn new(p_f: &[f64], q: &[f64], a: &[f64]) -> Toy {
+            let w: Vec<f64> = p_f.iter().zip(q).map(|(p, q)| p / q).collect();
+            let bound = w.iter().copied().fold(0.0, f64::max);
+            Toy {
+                q: q.to_vec(),
+                w,
+                a: a.to_vec(),
+                bound,
+            }
+        }
+
+        fn mean(&self) -> f64 {
+            (0..self.q.len())
+                .map(|c| self.q[c] * self.w[c] * self.a[c])
+                .sum()
+        }
+
+        /// The same proposal with every exceedance probability scaled by `k`.
+        fn scaled(&self, k: f64) -> Toy {
+            Toy {
+                a: self.a.iter().map(|a| a * k).collect(),
+                q: self.q.clone(),
+                w: self.w.clone(),
+                bound: self.bound,
+            }
+        }
+
+        /// One group of `n` cases: multinomial counts of "exceeded in cell c".
+        fn group(&self, n: u64, rng: &mut Xoshiro256PlusPlus) -> Bounded {
+            let mut left = n;
+            let mut rest = 1.0;
+            let mut values = Vec::new();
+            for c in 0..self.q.len() {
+                let pc = self.q[c] * self.a[c];
+                let k = if left == 0 || pc <= 0.0 {
+                    0
+                } else {
+                    Binomial::new(left, (pc / rest).min(1.0))
+                        .map(|b| b.sample(rng))
+                        .unwrap_or(0)
+                };
+                rest -= pc;
+                left -= k;
+                if k > 0 {
+                    values.push((self.w[c], k));
+                }
+            }
+            Bounded {
+                bound: self.bound,
+                zeros: left,
+                values,
+            }
+        }
+    }
+
+    /// Cells: a wide defensive cell at the bound (w = 2) that holds much of the
+    /// exceedance, and the proposal's target cells with small weights.
+    fn mixed() -> Toy {
+        Toy::new(
+            &[0.9, 0.08, 0.02],
+            &[0.45, 0.15, 0.40],
+            &[0.005, 0.00625, 0.25],
+        )
+    }
+
+    /// The worst case for a PASS bet: every exceedance at the bound, Y = B·Bernoulli.
+    fn at_the_bound() -> Toy {
+        Toy::new(&[0.5, 0.5], &[0.25, 0.75], &[0.02, 0.0])
+    }
+
+    /// One stream: `plain` Bernoulli groups at the toy's mean, then weighted groups
+    /// until a decision or `GROUPS` groups.
+    fn stream(toy: &Toy, plain: u64, rng: &mut Xoshiro256PlusPlus) -> Decision {
+        let mut t = BoundedSequential::new(0.01, 0.025).unwrap();
+        let b = Binomial::new(GROUP, toy.mean()).unwrap();
+        for _ in 0..plain {
+            let d = t.push_plain(Segment {
+                cases: GROUP,
+                exceeded: b.sample(rng),
+            });
+            if d != Decision::Continue {
+                return d;
+            }
+        }
+        for _ in 0..GROUPS {
+            let d = t.push_bounded(toy.group(GROUP, rng)).unwrap();
+            if d != Decision::Continue {
+                return d;
+            }
+        }
+        Decision::Continue
+    }
+
+    fn rate(toy: &Toy, plain: u64, want: Decision, seed: u64) -> (f64, f64) {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let hits = (0..STREAMS)
+            .filter(|_| stream(toy, plain, &mut rng) == want)
+            .count() as f64;
+        let r = hits / STREAMS as f64;
+        (r, (r * (1.0 - r) / STREAMS as f64).sqrt().max(1e-4))
+    }
+
+    #[test]
+    fn toys_have_the_intended_means() {
+        assert!((mixed().mean() - 0.01).abs() < 1e-15);
+        assert!((at_the_bound().mean() - 0.01).abs() < 1e-15);
+        assert_eq!(mixed().bound, 2.0);
+        assert_eq!(at_the_bound().bound, 2.0);
+    }
+
+    fn false_pass(name: &str, toy: &Toy, seed: u64) {
+        // Weighted observations with mean exactly at the limit (and 1.2 × it), alone
+        // and after a plain prefix: PASS at most α = 2.5 % of the time, plus this
+        // test's own error, however many looks.
+        for (k, plain) in [(1.0, 0), (1.0, 2), (1.2, 0)] {
+            let (r, se) = rate(&toy.scaled(k), plain, Decision::Pass, seed + plain);
+            eprintln!("{name}, p = {k}·m, {plain} plain groups: false PASS {r:.4} ± {se:.4}");
+            assert!(r <= 0.025 + 3.0 * se, "{name} {k} {plain}: {r} ± {se}");
+        }
+    }
+
+    #[test]
+    fn bounded_false_pass_rate_at_the_limit_is_at_most_alpha_mixed() {
+        false_pass("mixed", &mixed(), 21);
+    }
+
+    #[test]
+    fn bounded_false_pass_rate_at_the_limit_is_at_most_alpha_at_the_bound() {
+        false_pass("at the bound", &at_the_bound(), 25);
+    }
+
+    #[test]
+    fn bounded_false_fail_rate_at_the_limit_is_at_most_alpha() {
+        for (name, toy) in [("mixed", mixed()), ("at the bound", at_the_bound())] {
+            let (r, se) = rate(&toy, 1, Decision::Fail, 31);
+            eprintln!("{name}, p = m: false FAIL {r:.4} ± {se:.4}");
+            assert!(r <= 0.025 + 3.0 * se, "{name}: {r} ± {se}");
+        }
+    }
+
+    #[test]
+    fn the_check_sees_the_excess_of_a_normal_interval_looked_at_often() {
+        // Proof the false-PASS check can fail on weighted observations: the usual
+        // normal 97.5 % upper bound (mean + 1.96 standard errors), judged after every
+        // group as if it were the only look, passes the mixed toy at the limit well
+        // over α.
+        let toy = mixed();
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(41);
+        let n = 4_000;
+        let hits = (0..n)
+            .filter(|_| {
+                let (mut cases, mut sum, mut sq) = (0.0, 0.0, 0.0);
+                (0..GROUPS).any(|_| {
+                    let g = toy.group(GROUP, &mut rng);
+                    cases += g.cases() as f64;
+                    sum += g.sum();
+                    sq += g.sum_sq();
+                    let mean = sum / cases;
+                    let sd = ((sq / cases - mean * mean).max(0.0) / cases).sqrt();
+                    mean + 1.96 * sd <= 0.01
+                })
+            })
+            .count() as f64
+            / n as f64;
+        eprintln!("normal interval, a look per group: false PASS {hits:.4}");
+        assert!(hits > 0.025 + 3.0 * (0.025f64 * 0.975 / n as f64).sqrt() + 0.02, "{hits}");
+    }
+
+    #[test]
+    fn weighted_rows_off_the_limit_are_decided() {
+        // Power, not validity: the mixed proposal at 0.8 × and 1.25 × the limit decides
+        // nearly always within `GROUPS` groups.
+        let (pass, _) = rate(&mixed().scaled(0.8), 0, Decision::Pass, 51);
+        let (fail, _) = rate(&mixed().scaled(1.25), 0, Decision::Fail, 52);
+        eprintln!("mixed at 0.8 m: PASS {pass:.4}; at 1.25 m: FAIL {fail:.4}");
+        assert!(pass > 0.9 && fail > 0.9, "{pass} {fail}");
+    }
+
+    #[test]
+    fn plain_only_is_exactly_the_plain_test() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(61);
+        for p in [0.004, 0.009, 0.01, 0.012, 0.03] {
+            let mut a = Sequential::new(0.01, 0.025).unwrap();
+            let mut b = BoundedSequential::new(0.01, 0.025).unwrap();
+            let bin = Binomial::new(GROUP, p).unwrap();
+            for _ in 0..8 {
+                let seg = Segment {
+                    cases: GROUP,
+                    exceeded: bin.sample(&mut rng),
+                };
+                assert_eq!(a.push(seg), b.push_plain(seg), "p {p}");
+                assert_eq!(a.upper_bound(), b.upper_bound(), "p {p}");
+                assert_eq!(a.lower_bound(), b.lower_bound(), "p {p}");
+                assert_eq!(a.estimate(), b.estimate());
+            }
+        }
+    }
+
+    #[test]
+    fn bounded_bounds_cover_the_mean_at_the_stated_rate() {
+        // Anytime-valid: the upper bound stays above the mean at every look in at
+        // least 1 − α of the streams, and so does the lower bound below it.
+        let toy = mixed().scaled(0.9);
+        let p = toy.mean();
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(71);
+        let n = 1_000;
+        let (mut hi_missed, mut lo_missed) = (0, 0);
+        for _ in 0..n {
+            let mut t = BoundedSequential::new(0.01, 0.025).unwrap();
+            let (mut hi, mut lo) = (false, false);
+            for _ in 0..8 {
+                t.push_bounded(toy.group(GROUP, &mut rng)).unwrap();
+                hi |= t.upper_bound() < p;
+                lo |= t.lower_bound() > p;
+            }
+            hi_missed += u64::from(hi);
+            lo_missed += u64::from(lo);
+        }
+        let tol = 0.025 + 3.0 * (0.025f64 * 0.975 / n as f64).sqrt();
+        let (h, l) = (hi_missed as f64 / n as f64, lo_missed as f64 / n as f64);
+        eprintln!("upper bound missed {h:.4}, lower bound missed {l:.4}");
+        assert!(h <= tol && l <= tol, "{h} {l}");
+    }
+
+    #[test]
+    fn bounds_agree_with_the_decision_and_bracket_the_estimate() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(81);
+        for k in [0.3, 0.8, 1.0, 1.3, 3.0] {
+            let toy = mixed().scaled(k);
+            let mut t = BoundedSequential::new(0.01, 0.025).unwrap();
+            for _ in 0..5 {
+                let d = t.push_bounded(toy.group(GROUP, &mut rng)).unwrap();
+                let (lo, hi) = (t.lower_bound(), t.upper_bound());
+                assert!(lo <= t.estimate() && t.estimate() <= hi, "{k}: {lo} {hi}");
+                match d {
+                    Decision::Pass => assert!(hi <= 0.01 + 1e-9, "{k}: PASS, hi {hi}"),
+                    Decision::Fail => assert!(lo >= 0.01 - 1e-9, "{k}: FAIL, lo {lo}"),
+                    Decision::Continue => assert!(lo <= 0.01 + 1e-9 && hi >= 0.01 - 1e-9),
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn bad_bounds_and_observations_are_refused() {
+        let mut t = BoundedSequential::new(0.01, 0.025).unwrap();
+        let g = |bound: f64, v: f64| Bounded {
+            bound,
+            zeros: 10,
+            values: vec![(v, 1)],
+        };
+        assert!(t.push_bounded(g(0.005, 0.001)).is_err());
+        assert!(t.push_bounded(g(f64::NAN, 0.5)).is_err());
+        assert!(t.push_bounded(g(f64::INFINITY, 0.5)).is_err());
+        assert!(t.push_bounded(g(2.0, 2.5)).is_err());
+        assert!(t.push_bounded(g(2.0, -0.1)).is_err());
+        assert!(t.push_bounded(g(2.0, f64::NAN)).is_err());
+        assert_eq!(t.cases(), 0, "a refused group leaves the test as it was");
+        assert!(t.push_bounded(g(2.0, 2.0)).is_ok());
+        assert_eq!(t.cases(), 11);
+        assert!(BoundedSequential::new(0.0, 0.025).is_err());
+        assert!(BoundedSequential::new(0.01, 0.9).is_err());
+    }
+
+    #[test]
+    fn groups_of_one_bound_merge_into_their_totals() {
+        let mut a = BoundedSequential::new(0.01, 0.025).unwrap();
+        let mut b = BoundedSequential::new(0.01, 0.025).unwrap();
+        let one = |z: u64, v: Vec<(f64, u64)>| Bounded {
+            bound: 2.0,
+            zeros: z,
+            values: v,
+        };
+        a.push_bounded(one(100, vec![(0.5, 2), (0.25, 1)])).unwrap();
+        a.push_bounded(one(50, vec![(0.5, 1)])).unwrap();
+        b.push_bounded(one(150, vec![(0.25, 1), (0.5, 3)])).unwrap();
+        assert_eq!(a.log_capital(0.01), b.log_capital(0.01));
+        assert_eq!(a.cases(), 154);
     }
 }

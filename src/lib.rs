@@ -29,6 +29,7 @@ pub mod solver;
 pub mod stats;
 pub mod study;
 pub mod table;
+pub mod tail;
 pub mod units;
 pub mod validate;
 pub mod wording;
