@@ -906,7 +906,10 @@ mod bounded_tests {
             .count() as f64
             / n as f64;
         eprintln!("normal interval, a look per group: false PASS {hits:.4}");
-        assert!(hits > 0.025 + 3.0 * (0.025f64 * 0.975 / n as f64).sqrt() + 0.02, "{hits}");
+        assert!(
+            hits > 0.025 + 3.0 * (0.025f64 * 0.975 / n as f64).sqrt() + 0.02,
+            "{hits}"
+        );
     }
 
     #[test]
@@ -932,8 +935,10 @@ mod bounded_tests {
                     exceeded: bin.sample(&mut rng),
                 };
                 assert_eq!(a.push(seg), b.push_plain(seg), "p {p}");
-                assert_eq!(a.upper_bound(), b.upper_bound(), "p {p}");
-                assert_eq!(a.lower_bound(), b.lower_bound(), "p {p}");
+                assert_eq!(a.decision(), b.decision(), "p {p}");
+                // The same capital; the bounds to the bisections' resolution.
+                assert!((a.upper_bound() - b.upper_bound()).abs() < 1e-12, "p {p}");
+                assert!((a.lower_bound() - b.lower_bound()).abs() < 1e-12, "p {p}");
                 assert_eq!(a.estimate(), b.estimate());
             }
         }

@@ -13,9 +13,9 @@ use rayon::prelude::*;
 use super::chart::{row_plan, DEFAULT_ROW_CASES};
 use super::{case_count, solve_tables, DataArgs, Failure, Sampling};
 use retrorig::data::Dataset;
+use retrorig::decide::{Decision, Segment, Sequential};
 use retrorig::descent::{Conditions, SlopeForm};
 use retrorig::design::run::{design, Budget};
-use retrorig::decide::{Decision, Segment, Sequential};
 use retrorig::engine::{default_threads, for_each_case, simulate, thread_pool, RunPlan, CHUNK};
 use retrorig::sampling::{Design, LhsBuffer, Scenario};
 use retrorig::tail::{decide_tail, TailDecision};
@@ -132,7 +132,9 @@ fn bench_verdicts(data: &Dataset, first_cases: u64) -> Result<(), Failure> {
     let tables = solve_tables(data, None)?;
     let sys = data.catalogue.system();
     let Some(crit) = sys.acceptance.criteria.first() else {
-        return Err(Failure::usage("the data has no acceptance criterion".to_string()));
+        return Err(Failure::usage(
+            "the data has no acceptance criterion".to_string(),
+        ));
     };
     let (limit, m, alpha) = (crit.limit_mps, crit.max_fraction, VERDICT_ALPHA);
     let cap = DEFAULT_ROW_CASES * 16;
