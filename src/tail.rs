@@ -287,7 +287,9 @@ impl Exceeds for Model<'_> {
         let mut landed = LandingBatch::default();
         land_batch(&ColumnCases { scenario, batch }, self.cond, &mut landed);
         for (i, o) in out.iter_mut().enumerate().take(batch.len) {
-            *o = !(landed.get(i).vi <= self.limit_mps);
+            // A landing without a finite velocity counts as exceeding (conservative).
+            let vi = landed.get(i).vi;
+            *o = vi > self.limit_mps || vi.is_nan();
         }
     }
 }
@@ -702,8 +704,13 @@ impl<'a, E: Exceeds> Run<'a, E> {
             let var = (group.sum_sq() - cases as f64 * mean * mean).max(0.0) / (cases - 1) as f64;
             self.var_sum += cases as f64 * var;
         }
-        for c in 0..CELLS {
-            self.mass[c] += above[c] as f64 * prop.weight[c];
+        for ((m, &a), &w) in self
+            .mass
+            .iter_mut()
+            .zip(above.iter())
+            .zip(prop.weight.iter())
+        {
+            *m += a as f64 * w;
         }
         // The proposal's weights are finite, positive and at most its bound, and the
         // bound is above 1 > m: the push cannot be refused.
