@@ -57,9 +57,23 @@ impl Verdict {
     }
 }
 
+/// How an open judgement is carried on after the first look.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Estimator {
+    /// More plain cases, a quarter more each look ([`next_look`]).
+    #[default]
+    Plain,
+    /// Defensive importance sampling of the tail ([`crate::tail::decide_tail`]): the
+    /// same betting test, continued on weighted cases from streams of their own.
+    Tail,
+}
+
 /// How a chart is validated.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
+    /// How a judgement still open after the first look is carried on.
+    pub estimator: Estimator,
     /// Cases per row and temperature at the first look (a whole number of batches).
     pub cases: u64,
     /// Most cases per row and temperature while a criterion is open.
@@ -89,6 +103,9 @@ pub struct Judgement {
     pub bounds: [f64; 2],
     /// Cases the judgement rests on.
     pub cases: u64,
+    /// How they were drawn: "plain", or "defensive importance sampling" after the
+    /// plain first look (`--estimator tail`).
+    pub method: &'static str,
     pub verdict: Verdict,
 }
 
@@ -273,7 +290,49 @@ pub fn judgement(c: &Criterion, alpha: f64, cases: u64, exceeded: u64) -> Judgem
         },
         bounds,
         cases,
+        method: "plain",
         verdict: decide(c, alpha, cases, exceeded),
+    }
+}
+
+/// The judgement of `c`, open after the plain first look (`plain`), carried on by the
+/// tail estimator on `scenario` under `cond` from the row's stream `seed`; the plain
+/// judgement when the estimator refuses its inputs (it takes what the data layer
+/// admits, so it does not).
+#[allow(clippy::too_many_arguments)]
+fn judgement_by_tail(
+    c: &Criterion,
+    alpha: f64,
+    scenario: &Scenario,
+    cond: &Conditions,
+    seed: u64,
+    plain: Segment,
+    max_cases: u64,
+) -> Judgement {
+    match crate::tail::decide_tail(
+        scenario,
+        cond,
+        seed,
+        c.limit_mps,
+        c.max_fraction,
+        alpha,
+        plain,
+        max_cases,
+    ) {
+        Ok(t) => Judgement {
+            limit_mps: c.limit_mps,
+            max_fraction: c.max_fraction,
+            fraction: t.estimate,
+            bounds: t.bounds,
+            cases: t.cases,
+            method: t.method,
+            verdict: match t.decision {
+                Decision::Pass => Verdict::Pass,
+                Decision::Fail => Verdict::Fail,
+                Decision::Continue => Verdict::Undecided,
+            },
+        },
+        Err(_) => judgement(c, alpha, plain.cases, plain.exceeded),
     }
 }
 
@@ -323,9 +382,42 @@ fn validate_at(
     let mut cases = plan.cases;
     loop {
         let stats = run.run_to(cases);
-        let open = acc.criteria.iter().any(|c| {
+        let is_open = |c: &Criterion| {
             decide(c, plan.error_rate, stats.cases, above(&stats, c)) == Verdict::Undecided
-        });
+        };
+        let open = acc.criteria.iter().any(is_open);
+        if open && plan.estimator == Estimator::Tail {
+            // The figures are the plain look's; each open judgement goes on weighted.
+            let judgements = acc
+                .criteria
+                .iter()
+                .map(|c| {
+                    let k = above(&stats, c);
+                    if is_open(c) && c.judged_on == JudgedOn::UpperBound {
+                        let plain = Segment {
+                            cases: stats.cases,
+                            exceeded: k,
+                        };
+                        judgement_by_tail(
+                            c,
+                            plan.error_rate,
+                            scenario,
+                            &cond,
+                            seed,
+                            plain,
+                            plan.max_cases,
+                        )
+                    } else {
+                        judgement(c, plan.error_rate, stats.cases, k)
+                    }
+                })
+                .collect();
+            return TemperatureResult {
+                summary: stats.summary(temperature_k),
+                sustainer_burn_time_s: row.sustainer.burn_time_s * cond.burn_factor,
+                judgements,
+            };
+        }
         if !open || cases >= plan.max_cases {
             let judgements = acc
                 .criteria

@@ -151,6 +151,7 @@ fn the_default_chart_pdf_reads_back_with_every_row_in_both_units() {
 
 fn small_plan(cases: u64, max_cases: u64) -> Plan {
     Plan {
+        estimator: retrorig::validate::Estimator::Plain,
         cases,
         max_cases,
         error_rate: 0.025,
@@ -787,4 +788,54 @@ fn lookup_takes_every_weight_the_chart_prints_and_says_it_as_given() {
     let o = lookup(&["lookup", "2769.99 kg", "--data", d]);
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(s.starts_with("Load 2,769.99 kg ("), "{s}");
+}
+
+/// `--estimator tail` carries the judgements the first look leaves open on by
+/// importance sampling: those judgements say so, rest on more cases than the first
+/// look, keep bounds that agree with their verdict, and the chart is the same bytes
+/// whatever the thread count.
+#[test]
+fn the_tail_estimator_goes_on_where_the_first_look_is_open() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    for (out, threads) in [(&a, "1"), (&b, "2")] {
+        let o = chart(&data, out, &["--estimator", "tail", "--threads", threads]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    for f in ["rigging-chart.csv", "validation.json", "rigging-chart.pdf"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    let v: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(a.join("validation.json")).unwrap()).unwrap();
+    let mut weighted = 0;
+    for r in v["rows"].as_array().unwrap() {
+        for t in r["temperatures"].as_array().unwrap() {
+            let j = &t["judgements"][0];
+            let [lo, hi] = [
+                j["bounds"][0].as_f64().unwrap(),
+                j["bounds"][1].as_f64().unwrap(),
+            ];
+            let m = j["max_fraction"].as_f64().unwrap();
+            match j["verdict"].as_str().unwrap() {
+                "pass" => assert!(hi <= m + 1e-9, "{j}"),
+                "fail" => assert!(lo >= m - 1e-9, "{j}"),
+                _ => assert!(lo <= m && hi >= m, "{j}"),
+            }
+            if j["method"] != "plain" {
+                weighted += 1;
+                assert!(
+                    j["cases"].as_u64().unwrap() > t["cases"].as_u64().unwrap(),
+                    "{j}"
+                );
+            }
+        }
+    }
+    // The small chart's last row is open at its first look at 311 K (the golden CSV:
+    // undecided at the plain cap), so at least one judgement went on weighted.
+    assert!(weighted >= 1);
 }

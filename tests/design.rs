@@ -42,6 +42,7 @@ fn data_with(edit: impl FnOnce(&mut Value)) -> tempfile::TempDir {
 
 fn plan(cases: u64, seed: u64, data: &Dataset) -> Plan {
     Plan {
+        estimator: retrorig::validate::Estimator::Plain,
         cases,
         max_cases: 16 * cases,
         error_rate: data.catalogue.system().acceptance.error_rate,

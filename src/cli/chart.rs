@@ -20,7 +20,7 @@ use retrorig::chart::model::{Chart, Summary};
 use retrorig::data::System;
 use retrorig::descent::SlopeForm;
 use retrorig::engine::RunPlan;
-use retrorig::validate::{self, validate_rows, whole_batches, Claim, Plan, Verdict};
+use retrorig::validate::{self, validate_rows, whole_batches, Claim, Estimator, Plan, Verdict};
 use retrorig::wording::MassRange;
 
 /// The flags of every command that validates rows and writes a chart (`chart`,
@@ -41,6 +41,11 @@ pub(crate) struct ChartJobArgs {
     /// is still open (default 16 × --cases; rounded up to whole batches of 64).
     #[arg(long, value_name = "N", value_parser = case_count(), allow_negative_numbers = true)]
     pub(crate) max_cases: Option<u64>,
+    /// How a judgement still open after the first look goes on: `plain` (more plain
+    /// cases) or `tail` (defensive importance sampling of the tail, the same sequential
+    /// test on weighted cases).
+    #[arg(long, value_enum, value_name = "ESTIMATOR", default_value = "plain")]
+    pub(crate) estimator: EstimatorArg,
     /// Exit with code 1 (after writing everything) if any row fails or is undecided.
     #[arg(long)]
     pub(crate) strict: bool,
@@ -56,6 +61,24 @@ pub(crate) struct ChartArgs {
     /// Compare with the chart previously written in OLD_DIR (its validation.json).
     #[arg(long, value_name = "OLD_DIR")]
     compare: Option<PathBuf>,
+}
+
+/// The estimators of `--estimator` (mirrors [`Estimator`]).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum EstimatorArg {
+    /// More plain cases, a quarter more each look.
+    Plain,
+    /// Defensive importance sampling of the tail.
+    Tail,
+}
+
+impl From<EstimatorArg> for Estimator {
+    fn from(e: EstimatorArg) -> Estimator {
+        match e {
+            EstimatorArg::Plain => Estimator::Plain,
+            EstimatorArg::Tail => Estimator::Tail,
+        }
+    }
 }
 
 /// Cases per row and temperature at the first look when `--cases` is not given: two
@@ -84,6 +107,7 @@ pub(crate) fn validation_plan(mc: &McArgs, max_cases: Option<u64>, system: &Syst
 pub(crate) fn row_plan(run: &RunPlan, max_cases: Option<u64>, system: &System) -> Plan {
     let cases = whole_batches(run.cases);
     Plan {
+        estimator: Estimator::Plain,
         cases,
         max_cases: whole_batches(max_cases.unwrap_or(cases.saturating_mul(16)).max(cases)),
         error_rate: system.acceptance.error_rate,
@@ -122,6 +146,7 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
         );
     }
     let mut plan = validation_plan(&a.job.mc, a.job.max_cases, system);
+    plan.estimator = a.job.estimator.into();
     let rows = &tables.rigging_rows;
     let judgements =
         validate::judgements(&system.acceptance, rows.len(), plan.temperatures_k.len());

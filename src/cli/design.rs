@@ -43,7 +43,8 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let (files, data, tables) = a.job.source.load_with_files()?;
     let layout = load_layout(a.job.templates.as_deref())?;
     let sys = data.catalogue.system();
-    let plan = validation_plan(&a.job.mc, a.job.max_cases, sys);
+    let mut plan = validation_plan(&a.job.mc, a.job.max_cases, sys);
+    plan.estimator = a.job.estimator.into();
     let budget = Budget::for_cases(plan.cases);
     // A setting held for the chart designs every row twice (free, then held).
     let space = &sys.design;
