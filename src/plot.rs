@@ -32,6 +32,11 @@ use crate::wording::thousands;
 /// Font family name used in every plot (registered with plotters and resvg).
 pub const FONT_FAMILY: &str = "DejaVu Sans";
 
+/// The name of every temperature axis: the model's temperature is the ambient air's
+/// (the propellant is taken at it), so plots say "Ambient temperature", as the
+/// commands' `--temperature` does.
+pub const TEMPERATURE_AXIS: &str = "Ambient temperature, K";
+
 /// plotters writes `font-size = size / 1.24` into SVG; we multiply back.
 const PLOTTERS_TEXT_SCALE: f64 = 1.24;
 
@@ -226,7 +231,23 @@ impl TickFormat {
         } else {
             format!("{v:.*}", self.decimals)
         };
+        // A tick a rounding error below zero ("-0.00") is zero.
+        let text = match text.strip_prefix('-') {
+            Some(rest) if rest.bytes().all(|b| matches!(b, b'0' | b'.' | b',')) => rest,
+            _ => &text,
+        };
         format!("{}{}", text.replace('-', "−"), self.suffix)
+    }
+
+    /// The label of a tick at `log10(value)` = `v` on a log axis: the value at whole
+    /// decades (0.1, 1, 10), nothing between them.
+    fn format_log(&self, v: f64) -> String {
+        let k = v.round();
+        if (v - k).abs() > 1e-6 {
+            return String::new();
+        }
+        let decimals = if k < 0.0 { (-k) as usize } else { 0 };
+        format!("{:.*}{}", decimals, 10f64.powf(k), self.suffix)
     }
 }
 
@@ -241,8 +262,13 @@ pub struct PlotSpec {
     pub y_label: String,
     /// X range; `None` fits the data with a small margin.
     pub x_range: Option<(f64, f64)>,
-    /// Y range; `None` fits the data (and reference lines) with a small margin.
+    /// Y range; `None` fits the data (and reference lines) with a small margin. On a
+    /// log axis ([`PlotSpec::y_log`]) in data units too, both ends above zero.
     pub y_range: Option<(f64, f64)>,
+    /// A logarithmic y axis, labelled at whole decades: values from a fraction of a
+    /// percent to most of the cases on one axis. Values at or below zero are not drawn
+    /// (whiskers from them start at the bottom edge).
+    pub y_log: bool,
     /// X tick labels.
     pub x_ticks: TickFormat,
     /// Y tick labels.
@@ -267,6 +293,7 @@ impl PlotSpec {
             y_label: y_label.to_string(),
             x_range: None,
             y_range: None,
+            y_log: false,
             x_ticks: TickFormat::default(),
             y_ticks: TickFormat::default(),
             font_size: 10.0,
@@ -304,6 +331,37 @@ impl PlotSpec {
             message: e.to_string(),
         }
     }
+}
+
+/// The spec as drawn: on a log axis every height is replaced by its base-10 logarithm
+/// (−∞ for zero or less, which the clipping leaves out), and the axis is drawn in
+/// those units with [`TickFormat::format_log`] labels.
+fn drawn_heights(spec: &PlotSpec) -> std::borrow::Cow<'_, PlotSpec> {
+    if !spec.y_log {
+        return std::borrow::Cow::Borrowed(spec);
+    }
+    let log = |y: f64| if y > 0.0 { y.log10() } else { f64::NEG_INFINITY };
+    let mut out = spec.clone();
+    for s in &mut out.series {
+        match &mut s.shape {
+            Shape::Line { points, .. } | Shape::Points { points, .. } => {
+                points.iter_mut().for_each(|p| p.1 = log(p.1));
+            }
+            Shape::Band { points, .. } => points.iter_mut().for_each(|p| {
+                p.1 = log(p.1);
+                p.2 = log(p.2);
+            }),
+            Shape::Bars { bars } => bars.iter_mut().for_each(|b| b.2 = log(b.2)),
+            Shape::ErrorBars { points, .. } => points.iter_mut().for_each(|p| {
+                p.y = log(p.y);
+                p.low = log(p.low);
+                p.high = log(p.high);
+            }),
+        }
+    }
+    out.reference_lines.iter_mut().for_each(|r| r.y = log(r.y));
+    out.y_range = spec.y_range.map(|(lo, hi)| (log(lo), log(hi)));
+    std::borrow::Cow::Owned(out)
 }
 
 /// Registers DejaVu Sans (regular and bold) with plotters once per process.
@@ -344,6 +402,8 @@ pub fn render_svg(spec: &PlotSpec, width: u32, height: u32) -> Result<String, Pl
     if width < 50 || height < 50 {
         return Err(spec.spec_error(format!("canvas {width} × {height} is too small")));
     }
+    let drawn = drawn_heights(spec);
+    let spec = &*drawn;
     let (x_range, y_range) = ranges(spec)?;
     let mut svg = String::new();
     {
@@ -394,6 +454,8 @@ pub fn render_panels_svg(
         root.fill(&WHITE).map_err(|e| first.draw_error(e))?;
         let areas = root.split_evenly((rows as usize, cols as usize));
         for (spec, area) in specs.iter().zip(&areas) {
+            let drawn = drawn_heights(spec);
+            let spec = &*drawn;
             let (x_range, y_range) = ranges(spec)?;
             draw(spec, area, x_range, y_range)?;
         }
@@ -681,7 +743,13 @@ fn draw<DB: DrawingBackend>(
         .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
         .map_err(|e| spec.draw_error(e))?;
     let x_fmt = |v: &f64| spec.x_tick(*v);
-    let y_fmt = |v: &f64| spec.y_ticks.format(*v);
+    let y_fmt = |v: &f64| {
+        if spec.y_log {
+            spec.y_ticks.format_log(*v)
+        } else {
+            spec.y_ticks.format(*v)
+        }
+    };
     chart
         .configure_mesh()
         .x_desc(spec.x_label.as_str())
@@ -695,7 +763,12 @@ fn draw<DB: DrawingBackend>(
         } else {
             spec.x_categories.len() + 1
         })
-        .y_labels(8)
+        .y_labels(if spec.y_log {
+            // One label a decade: plotters then puts its key points on whole decades.
+            (y_range.1 - y_range.0).ceil() as usize + 1
+        } else {
+            8
+        })
         .light_line_style(RGBColor(235, 235, 235))
         .bold_line_style(RGBColor(200, 200, 200))
         .draw()
@@ -1143,6 +1216,49 @@ mod tests {
         let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="50" height="20"><text x="1" y="15" font-family="DejaVu Sans">A&#x6F22;</text></svg>"#;
         let result = rasterize(svg, 1.0).map(|_| ());
         assert!(matches!(result, Err(PlotError::Raster(_))), "{result:?}");
+    }
+
+    #[test]
+    fn a_tick_a_rounding_error_below_zero_is_zero() {
+        let two = TickFormat {
+            decimals: 2,
+            ..TickFormat::default()
+        };
+        assert_eq!(two.format(-1.3e-17), "0.00");
+        assert_eq!(two.format(-0.0), "0.00");
+        assert_eq!(two.format(-0.004), "0.00");
+        assert_eq!(two.format(-0.02), "−0.02");
+        let grouped = TickFormat {
+            decimals: 0,
+            thousands: true,
+            suffix: String::new(),
+        };
+        assert_eq!(grouped.format(-0.2), "0");
+        assert_eq!(grouped.format(-1200.0), "−1,200");
+    }
+
+    #[test]
+    fn no_drawn_tick_reads_minus_zero() {
+        // The sensitivity panels' axes run from a little below zero: plotters' tick at
+        // zero comes out as -1e-17 or so.
+        let mut spec = sample_spec();
+        spec.y_range = Some((-0.0213, 0.4587));
+        spec.y_ticks.decimals = 2;
+        let svg = render_svg(&spec, 400, 300).expect("svg");
+        assert!(!svg.contains("−0.00") && !svg.contains("-0.00"), "{svg}");
+    }
+
+    #[test]
+    fn a_log_axis_is_labelled_at_whole_decades() {
+        let mut spec = sample_spec();
+        spec.y_log = true;
+        spec.y_range = Some((0.1, 100.0));
+        let svg = render_svg(&spec, 400, 300).expect("svg");
+        for label in ["0.1", "1", "10", "100"] {
+            assert!(svg.contains(&format!(">\n{label}\n</text>")), "{label}: {svg}");
+        }
+        assert_eq!(TickFormat::default().format_log(0.5), "");
+        assert_eq!(TickFormat::default().format_log(-2.0), "0.01");
     }
 
     #[test]

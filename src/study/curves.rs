@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use super::{pct_ci, Budget, Limits, Report, Table, ViPoint};
+use super::{csv_exact, csv_number, csv_percent_ci, pct_ci, Budget, Limits, Report, Table, ViPoint};
 use crate::data::Criterion;
 use crate::plot::{
     percentile_band_plot, ErrorPoint, PercentilePoint, PlotSpec, ReferenceLine, Series, Shape,
@@ -44,6 +44,9 @@ pub struct CurveStudy {
     pub description: String,
     /// Name of the abscissa, with unit.
     pub x_name: String,
+    /// Header of the abscissa in the CSV (`temperature_k`, `min_mass_kg`, `M.sd_scale`).
+    #[serde(skip)]
+    pub x_key: String,
     /// Decimals to print the abscissa with.
     #[serde(skip)]
     pub x_decimals: usize,
@@ -62,12 +65,12 @@ pub struct CurveStudy {
 }
 
 impl CurveStudy {
-    /// A study of `curves` against the abscissa `x_name`, with the seed and precision
-    /// of `budget`, no notes and no criteria.
+    /// A study of `curves` against the abscissa `x_name` (`x_key` in the CSV), with the
+    /// seed and precision of `budget`, no notes and no criteria.
     pub fn new(
         study: &'static str,
         description: String,
-        x_name: String,
+        (x_name, x_key): (String, String),
         x_decimals: usize,
         curves: Vec<Curve>,
         budget: &Budget,
@@ -76,6 +79,7 @@ impl CurveStudy {
             study,
             description,
             x_name,
+            x_key,
             x_decimals,
             seed: budget.plan.seed,
             precision_pp: budget.precision_pp,
@@ -90,6 +94,12 @@ impl CurveStudy {
     pub fn with_criteria(mut self, criteria: &[Criterion]) -> CurveStudy {
         self.criteria = criteria.to_vec();
         self
+    }
+
+    /// Whether the abscissa is the run's temperature (then a temperature column would
+    /// repeat it).
+    fn x_is_temperature(&self) -> bool {
+        self.points().all(|(_, p)| p.x == p.temperature_k)
     }
 
     fn points(&self) -> impl Iterator<Item = (&Curve, &CurvePoint)> {
@@ -126,18 +136,41 @@ impl CurveStudy {
         spec
     }
 
+    /// The y range of every exceedance panel, percent, for a log axis: whole decades
+    /// from below the smallest value drawn (estimate, interval end or criterion) to
+    /// above the largest, at most 100 %. The criterion's allowance (1 % in the report)
+    /// and the rare exceedances near it get as much height as the common ones, which a
+    /// linear axis to the 3.0 m/s curve's 80 % would press into its bottom edge.
+    fn exceedance_range(&self) -> (f64, f64) {
+        let mut values: Vec<f64> = self
+            .points()
+            .flat_map(|(_, p)| {
+                p.vi.exceedance
+                    .iter()
+                    .flat_map(|e| [e.fraction, e.ci95[0], e.ci95[1]])
+            })
+            .chain(self.criteria.iter().map(|k| k.max_fraction))
+            .map(|f| 100.0 * f)
+            .filter(|v| v.is_finite() && *v > 0.0)
+            .collect();
+        values.sort_by(f64::total_cmp);
+        let (lo, hi) = match (values.first(), values.last()) {
+            (Some(&lo), Some(&hi)) => (lo, hi),
+            _ => (1.0, 100.0),
+        };
+        let bottom = (lo * 0.8).log10().floor().max(-3.0);
+        let top = (hi * 1.25).log10().ceil().min(2.0).max(bottom + 1.0);
+        (10f64.powf(bottom), 10f64.powf(top))
+    }
+
     fn exceedance_panel(&self, c: &Curve) -> PlotSpec {
         let mut spec = PlotSpec::new(
             &format!("Landings above the limits — {}", c.label),
             &self.x_name,
-            "P(Vi > limit), % (95 % interval)",
+            "P(Vi > limit), % (95 % interval, log scale)",
         );
         spec.font_size = 13.0;
         spec.x_ticks = ticks(self.x_decimals);
-        spec.y_ticks = TickFormat {
-            decimals: 1,
-            ..TickFormat::default()
-        };
         for (k, &limit) in self.limits.all.iter().enumerate() {
             let points: Vec<ErrorPoint> = c
                 .points
@@ -170,16 +203,8 @@ impl CurveStudy {
                 },
             });
         }
-        let top = self
-            .points()
-            .filter_map(|(_, p)| p.vi.exceedance.first().map(|e| 100.0 * e.ci95[1]))
-            .fold(1.0, f64::max);
-        let top = self
-            .criteria
-            .iter()
-            .map(|c| 100.0 * c.max_fraction)
-            .fold(top, f64::max);
-        spec.y_range = Some((0.0, top * 1.1));
+        spec.y_log = true;
+        spec.y_range = Some(self.exceedance_range());
         for k in &self.criteria {
             spec.reference_lines.push(ReferenceLine::limit(
                 100.0 * k.max_fraction,
@@ -191,6 +216,15 @@ impl CurveStudy {
             ));
         }
         spec
+    }
+}
+
+/// A limit as it appears in a CSV header: `3.0`, `3.5`, `3.25`.
+fn limit_key(l: f64) -> String {
+    if (l * 10.0).fract() == 0.0 {
+        format!("{l:.1}")
+    } else {
+        l.to_string()
     }
 }
 
@@ -227,8 +261,7 @@ impl Report for CurveStudy {
     }
 
     fn table(&self) -> Table {
-        // When the abscissa is the temperature, the "T K" column would repeat it.
-        let x_is_t = self.points().all(|(_, p)| p.x == p.temperature_k);
+        let x_is_t = self.x_is_temperature();
         let mut t = Table::new(&[
             "curve",
             &self.x_name,
@@ -276,6 +309,58 @@ impl Report for CurveStudy {
         t
     }
 
+    fn csv_table(&self) -> Table {
+        let x_is_t = self.x_is_temperature();
+        let mut header = vec![
+            "curve".to_string(),
+            self.x_key.clone(),
+            "temperature_k".into(),
+            "cases".into(),
+            "mean_mps".into(),
+            "mean_se_mps".into(),
+            "std_mps".into(),
+        ];
+        if x_is_t {
+            header.remove(2);
+        }
+        header.extend(
+            ["min", "p2_5", "p25", "p50", "p75", "p97_5", "max"].map(|p| format!("{p}_mps")),
+        );
+        for &l in &self.limits.all {
+            let key = limit_key(l);
+            header.extend([
+                format!("p_vi_gt_{key}_pct"),
+                format!("p_vi_gt_{key}_lo_pct"),
+                format!("p_vi_gt_{key}_hi_pct"),
+            ]);
+        }
+        let mut t = Table::with_columns(header.into_iter().map(Column::right).collect());
+        for (c, p) in self.points() {
+            let v = &p.vi;
+            let mut row = vec![
+                c.label.clone(),
+                csv_exact(p.x),
+                csv_exact(p.temperature_k),
+                v.cases.to_string(),
+                csv_number(v.mean, 5),
+                csv_number(v.mean_se, 6),
+                csv_number(v.std, 5),
+            ];
+            if x_is_t {
+                row.remove(2);
+            }
+            row.extend(v.spread.values().iter().map(|&x| csv_number(x, 5)));
+            for &l in &self.limits.all {
+                match v.above(l) {
+                    Some(e) => row.extend(csv_percent_ci(e)),
+                    None => row.extend([String::new(), String::new(), String::new()]),
+                }
+            }
+            t.rows.push(row);
+        }
+        t
+    }
+
     fn notes(&self) -> Vec<String> {
         let mut notes = self.notes.clone();
         if let Some(p) = self.precision_pp {
@@ -310,5 +395,74 @@ impl Report for CurveStudy {
 
     fn plot_columns(&self) -> u32 {
         2
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::RunPlan;
+    use crate::sampling::Design;
+    use crate::study::temperature::temperature_study;
+
+    fn study() -> CurveStudy {
+        let data = crate::data::Dataset::embedded().expect("embedded data");
+        let budget = Budget::fixed(RunPlan::new(4_000, 1, Design::Random));
+        temperature_study(
+            &[("system I".into(), data.scenario.clone())],
+            &[233.0, 311.0],
+            &budget,
+        )
+        .with_criteria(&data.catalogue.system().acceptance.criteria)
+    }
+
+    #[test]
+    fn exceedance_panels_show_the_criterion_well_above_the_bottom_edge() {
+        let s = study();
+        let panel = s.exceedance_panel(&s.curves[0]);
+        assert!(panel.y_log, "a linear axis to the 3.0 m/s curve hides the 1 % line");
+        let (lo, hi) = panel.y_range.expect("a set range");
+        let criterion = panel
+            .reference_lines
+            .iter()
+            .find(|r| r.label.starts_with("criterion"))
+            .expect("the criterion is drawn");
+        let height = (criterion.y.log10() - lo.log10()) / (hi.log10() - lo.log10());
+        assert!(
+            (0.2..=0.9).contains(&height),
+            "criterion {} % at {height:.2} of the axis {lo}–{hi} %",
+            criterion.y
+        );
+        // Every point of the panel is inside the axis.
+        for p in s.points().flat_map(|(_, p)| &p.vi.exceedance) {
+            let v = 100.0 * p.fraction;
+            assert!(v == 0.0 || (lo..=hi).contains(&v), "{v} outside {lo}–{hi}");
+        }
+        crate::plot::render_svg(&panel, 640, 420).expect("draws");
+    }
+
+    #[test]
+    fn the_csv_has_one_number_a_column_under_unit_headers() {
+        let t = study().csv_table();
+        let header: Vec<&str> = t.header().collect();
+        assert_eq!(
+            &header[..6],
+            ["curve", "temperature_k", "cases", "mean_mps", "mean_se_mps", "std_mps"]
+        );
+        for want in [
+            "p2_5_mps",
+            "p_vi_gt_3.5_pct",
+            "p_vi_gt_3.5_lo_pct",
+            "p_vi_gt_3.5_hi_pct",
+        ] {
+            assert!(header.contains(&want), "{want} in {header:?}");
+        }
+        assert_eq!(t.rows.len(), 2);
+        for row in &t.rows {
+            assert_eq!(row.len(), header.len());
+            for (h, cell) in header.iter().zip(row).skip(1) {
+                assert!(cell.parse::<f64>().is_ok(), "{h}: {cell:?} is not one number");
+            }
+        }
     }
 }

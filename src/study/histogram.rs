@@ -7,7 +7,7 @@
 
 use serde::Serialize;
 
-use super::{Budget, Report, Table};
+use super::{csv_number, Budget, Report, Table};
 use crate::descent::Landing;
 use crate::engine::{for_each_case, run_chunks};
 use crate::plot::{PlotSpec, Series, Shape, TickFormat, PALETTE};
@@ -262,6 +262,32 @@ impl Report for HistogramStudy {
                 decimal(q.min, d),
                 decimal(q.max, d),
             ]);
+        }
+        t
+    }
+
+    fn csv_table(&self) -> Table {
+        // Each row has its own unit, so the unit is a column: the statistics are in it.
+        let mut t = Table::new(&[
+            "quantity",
+            "unit",
+            "mean",
+            "mean_se",
+            "std",
+            "skewness",
+            "excess_kurtosis",
+            "min",
+            "max",
+            "cases_outside_bins",
+        ]);
+        for q in &self.quantities {
+            let mut row = vec![q.name.to_string(), q.unit.to_string()];
+            row.extend(
+                [q.mean, q.mean_se, q.std, q.skewness, q.excess_kurtosis, q.min, q.max]
+                    .map(|x| csv_number(x, 6)),
+            );
+            row.push(q.outside.to_string());
+            t.rows.push(row);
         }
         t
     }

@@ -192,6 +192,10 @@ pub trait Report: Serialize {
     fn heading(&self) -> Vec<String>;
     /// The result as one table.
     fn table(&self) -> Table;
+    /// The table as `--csv` writes it: one number a column (an estimate and each end of
+    /// its interval in columns of their own), headers in `snake_case` ending in their
+    /// unit (`mean_mps`, `p_vi_gt_3.5_pct`), so a spreadsheet can plot any column.
+    fn csv_table(&self) -> Table;
     /// Lines printed after the table (method notes, warnings).
     fn notes(&self) -> Vec<String> {
         Vec::new()
@@ -220,6 +224,34 @@ pub trait Report: Serialize {
         }
         s
     }
+}
+
+/// A number for a CSV cell: `decimals` digits, no "-0.000", and an empty cell for a
+/// value that is not finite (an undefined index), never "NaN".
+pub(crate) fn csv_number(x: f64, decimals: usize) -> String {
+    if !x.is_finite() {
+        return String::new();
+    }
+    let s = format!("{x:.decimals$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
+        _ => s,
+    }
+}
+
+/// A set value (a temperature, a mass, a swept parameter) for a CSV cell, as short as
+/// it is exact: `233`, `1.1` (binary noise of a computed step rounded away).
+pub(crate) fn csv_exact(x: f64) -> String {
+    if x.is_finite() {
+        ((x * 1e9).round() / 1e9 + 0.0).to_string()
+    } else {
+        String::new()
+    }
+}
+
+/// The three CSV cells of a fraction with its 95 % interval, in percent.
+pub(crate) fn csv_percent_ci(e: &Exceedance) -> [String; 3] {
+    [e.fraction, e.ci95[0], e.ci95[1]].map(|f| csv_number(100.0 * f, 4))
 }
 
 /// A percentage with its interval, for a cell whose header says %: "1.23 [1.10, 1.37]".

@@ -23,7 +23,7 @@
 use rand::RngExt;
 use serde::Serialize;
 
-use super::{Budget, Report, Table};
+use super::{csv_number, Budget, Report, Table};
 use crate::descent::land;
 use crate::engine::{run_chunks, RunPlan};
 use crate::plot::{ErrorPoint, Marker, PlotSpec, Series, Shape, TickFormat, PALETTE};
@@ -305,6 +305,8 @@ pub struct VariableSensitivity {
 /// The sensitivity study's result.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SensitivityStudy {
+    /// What was run: `system I`, `row 32 (6,195–6,356 kg)`.
+    pub scenario: String,
     /// Ambient temperature, K.
     pub temperature_k: f64,
     /// Rows n of each of A and B.
@@ -329,9 +331,11 @@ pub struct SensitivityStudy {
     pub variables: Vec<VariableSensitivity>,
 }
 
-/// Run the sensitivity study of `scenario` at `temperature_k`: `budget.plan.cases`
-/// rows of A and B, `bootstrap` resamples.
+/// Run the sensitivity study of `scenario` (called `label` in the heading and the plot
+/// titles) at `temperature_k`: `budget.plan.cases` rows of A and B, `bootstrap`
+/// resamples.
 pub fn sensitivity_study(
+    label: &str,
     scenario: &Scenario,
     temperature_k: f64,
     budget: &Budget,
@@ -387,6 +391,7 @@ pub fn sensitivity_study(
         })
         .collect();
     SensitivityStudy {
+        scenario: label.to_string(),
         temperature_k,
         rows: plan.cases,
         model_runs: plan.cases * (N_VARS as u64 + 2),
@@ -426,8 +431,8 @@ impl Report for SensitivityStudy {
     fn heading(&self) -> Vec<String> {
         vec![
             format!(
-                "study sensitivity at {:.0} K: {} rows of A and B, {} model runs (seed {}), {} bootstrap resamples",
-                self.temperature_k, self.rows, self.model_runs, self.seed, self.bootstrap
+                "study sensitivity of {} at {:.0} K: {} rows of A and B, {} model runs (seed {}), {} bootstrap resamples",
+                self.scenario, self.temperature_k, self.rows, self.model_runs, self.seed, self.bootstrap
             ),
             format!(
                 "Var(Vi) = {:.5} m²/s²; P(Vi > {}) = {} % [{}, {}] over sample A (95 % Wilson).",
@@ -470,6 +475,41 @@ impl Report for SensitivityStudy {
         t
     }
 
+    fn csv_table(&self) -> Table {
+        let limit = self.tail_limit_mps;
+        let mut header: Vec<String> = vec!["variable".into(), "symbol".into()];
+        for index in ["rho", "s1", "st", "tail_s1", "tail_st"] {
+            header.extend([index.to_string(), format!("{index}_lo"), format!("{index}_hi")]);
+        }
+        for q in 1..=BINS {
+            let p = format!("p_vi_gt_{limit}_q{q}");
+            header.extend([format!("{p}_pct"), format!("{p}_lo_pct"), format!("{p}_hi_pct")]);
+        }
+        let mut t = Table::with_columns(
+            header
+                .into_iter()
+                .map(crate::table::Column::right)
+                .collect(),
+        );
+        for v in &self.variables {
+            let mut row = vec![v.variable.to_string(), v.symbol.to_string()];
+            for (x, ci) in [
+                (v.spearman, v.spearman_ci95),
+                (v.first, v.first_ci95),
+                (v.total, v.total_ci95),
+                (v.tail_first, v.tail_first_ci95),
+                (v.tail_total, v.tail_total_ci95),
+            ] {
+                row.extend([x, ci[0], ci[1]].map(|y| csv_number(y, 5)));
+            }
+            for (p, ci) in &v.exceedance_by_quintile {
+                row.extend([*p, ci[0], ci[1]].map(|f| csv_number(100.0 * f, 4)));
+            }
+            t.rows.push(row);
+        }
+        t
+    }
+
     fn notes(&self) -> Vec<String> {
         let mut notes = self.method.clone();
         if let Some(top) = self
@@ -507,8 +547,8 @@ impl Report for SensitivityStudy {
         vec![
             index_panel(
                 &format!(
-                    "Sobol indices of Vi at {:.0} K (bootstrap 95 %)",
-                    self.temperature_k
+                    "Sobol indices of Vi — {} at {:.0} K (bootstrap 95 %)",
+                    self.scenario, self.temperature_k
                 ),
                 &names,
                 &[
@@ -519,8 +559,8 @@ impl Report for SensitivityStudy {
             ),
             index_panel(
                 &format!(
-                    "Tail: indices of 1{{Vi > {}}} (bootstrap 95 %)",
-                    self.tail_limit_mps
+                    "Tail: indices of 1{{Vi > {}}} — {} at {:.0} K (bootstrap 95 %)",
+                    self.tail_limit_mps, self.scenario, self.temperature_k
                 ),
                 &names,
                 &[
@@ -530,7 +570,10 @@ impl Report for SensitivityStudy {
                 "Index",
             ),
             index_panel(
-                "Spearman rank correlation with Vi (95 %)",
+                &format!(
+                    "Spearman rank correlation with Vi — {} at {:.0} K (95 %)",
+                    self.scenario, self.temperature_k
+                ),
                 &names,
                 &[("rho", pick(|v| (v.spearman, v.spearman_ci95)))],
                 "rho",
@@ -689,7 +732,7 @@ mod tests {
         let run = |threads| {
             crate::engine::thread_pool(Some(threads))
                 .expect("pool")
-                .install(|| sensitivity_study(&s, 233.0, &budget, 20))
+                .install(|| sensitivity_study("system I", &s, 233.0, &budget, 20))
         };
         let (one, three) = (run(1), run(3));
         assert_eq!(one, three);

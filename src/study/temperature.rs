@@ -5,6 +5,7 @@
 
 use super::curves::{Curve, CurvePoint, CurveStudy};
 use super::{vi_point, Budget};
+use crate::plot::TEMPERATURE_AXIS;
 use crate::sampling::Scenario;
 
 /// The default grid: 233–311 K every 13 K (seven points, both envelope ends).
@@ -35,7 +36,7 @@ pub fn temperature_study(
     CurveStudy::new(
         "temperature",
         "impact velocity against ambient temperature (report Figures 9–12)".into(),
-        "Ambient temperature, K".into(),
+        (TEMPERATURE_AXIS.into(), "temperature_k".into()),
         0,
         curves,
         budget,

@@ -63,7 +63,7 @@ pub fn vary_study(
             sweep.var.symbol(),
             describe(base)
         ),
-        sweep.name(),
+        (sweep.name(), sweep.name()),
         3,
         curves,
         budget,
