@@ -271,3 +271,196 @@ fn a_reader_that_stops_early_ends_the_output_quietly() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert_ne!(out.status.code(), Some(101), "{stderr}");
 }
+
+/// The `--help` text of `args` (a subcommand path).
+fn help_of(args: &[&str]) -> String {
+    let out = retrorig()
+        .args(args)
+        .arg("--help")
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{args:?}");
+    String::from_utf8(out.stdout).expect("utf-8")
+}
+
+const EVERY_COMMAND: [&[&str]; 14] = [
+    &["simulate"],
+    &["case"],
+    &["tune"],
+    &["bench"],
+    &["tables"],
+    &["lookup"],
+    &["chart"],
+    &["design"],
+    &["study", "temperature"],
+    &["study", "min-mass"],
+    &["study", "sensitivity"],
+    &["study", "vary"],
+    &["study", "histogram"],
+    &["study"],
+];
+
+#[test]
+fn help_shows_defaults_as_the_flags_take_them() {
+    for args in EVERY_COMMAND {
+        let help = help_of(args);
+        for d in help.split("[default: ").skip(1) {
+            let value = &d[..d.find(']').expect("closed")];
+            assert!(
+                !value.contains(' '),
+                "{args:?}: default `{value}` is not how the flag is written"
+            );
+        }
+    }
+    let simulate = help_of(&["simulate"]);
+    assert!(simulate.contains("[default: 233,260,288,311]"), "{simulate}");
+    assert!(simulate.contains("[default: 3.0,3.5]"), "{simulate}");
+    assert!(help_of(&["tune"]).contains("[default: 233,311]"));
+    assert!(help_of(&["study", "temperature"]).contains("[default: 233,246,259,272,285,298,311]"));
+    assert!(help_of(&["study", "vary"]).contains("[default: 233,311]"));
+    assert!(help_of(&["study", "histogram"]).contains("[default: 288]"));
+    // Every shown default runs: the lists parse as given.
+    let v = json_of(&["simulate", "--cases", "2000", "--json"]);
+    assert_eq!(v["runs"].as_array().unwrap().len(), 4);
+    assert_eq!(v["runs"][0]["exceedance"][1]["limit_mps"], 3.5);
+}
+
+#[test]
+fn placeholders_name_a_unit_or_a_kind_of_value() {
+    // One style: the unit of a number (KG, K, M/S, S, G, …), N for a whole number, or
+    // the kind of thing (DIR, FILE, NAME, CHOICE, a pattern) — never the flag's name.
+    const ALLOWED: [&str; 20] = [
+        "N",
+        "KG",
+        "K",
+        "M/S",
+        "S",
+        "G",
+        "M",
+        "M2",
+        "KPA",
+        "DEG",
+        "FACTOR",
+        "PP",
+        "DIR",
+        "FILE",
+        "NAME",
+        "CHOICE",
+        "WEIGHT",
+        "UNIT",
+        "VAR.FIELD=VALUE",
+        "VAR.FIELD=FROM:TO:STEPS",
+    ];
+    for args in EVERY_COMMAND {
+        let help = help_of(args);
+        for line in help.lines().filter(|l| l.trim_start().starts_with('-')) {
+            for part in line.split('<').skip(1) {
+                let name = &part[..part.find('>').expect("closed")];
+                assert!(
+                    ALLOWED.contains(&name),
+                    "{args:?}: placeholder <{name}> in {line:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn precision_is_listed_only_by_the_studies_that_take_it() {
+    for study in ["temperature", "min-mass", "vary"] {
+        let help = help_of(&["study", study]);
+        assert!(help.contains("--precision <PP>"), "{study}");
+        assert!(help.contains("--max-cases <N>"), "{study}");
+    }
+    for study in ["sensitivity", "histogram"] {
+        let help = help_of(&["study", study]);
+        assert!(!help.contains("--precision"), "{study}: {help}");
+        assert!(!help.contains("--max-cases"), "{study}: {help}");
+    }
+    // min-mass runs systems (or every row of each chart with --honest), never --row.
+    let mm = help_of(&["study", "min-mass"]);
+    assert!(!mm.contains("--row") && !mm.contains("--min-mass"), "{mm}");
+    refused(&["study", "histogram", "--precision", "1"], "--precision");
+}
+
+#[test]
+fn tune_takes_the_envelope_as_temperature_like_every_command() {
+    let help = help_of(&["tune"]);
+    assert!(help.contains("--temperature <K>"), "{help}");
+    assert!(!help.contains("--cold") && !help.contains("--hot"), "{help}");
+    refused(&["tune", "--temperature", "311,233"], "--temperature");
+    refused(&["tune", "--temperature", "233"], "--temperature");
+    refused(&["tune", "--temperature", "233,260,311"], "--temperature");
+    refused(&["tune", "--temperature", "100,311"], "--temperature");
+    refused(&["tune", "--cold", "233"], "--cold");
+    let v = json_of(&[
+        "tune",
+        "--temperature",
+        "240,300",
+        "--cases",
+        "4000",
+        "--json",
+    ]);
+    let criteria: Vec<&str> = v["calibrations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["criterion"].as_str().unwrap())
+        .collect();
+    assert!(
+        criteria.iter().any(|c| c.contains("300 K")) && criteria.iter().any(|c| c.contains("240 K")),
+        "{criteria:?}"
+    );
+}
+
+#[test]
+fn quiet_prints_only_warnings_and_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |quiet: bool| {
+        let out_dir = tmp.path().join(if quiet { "quiet" } else { "loud" });
+        let mut args = vec![
+            "chart".to_string(),
+            "--cases".into(),
+            "300".into(),
+            "--max-cases".into(),
+            "300".into(),
+            "--out".into(),
+            out_dir.display().to_string(),
+        ];
+        if quiet {
+            args.push("--quiet".into());
+        }
+        let out = retrorig().args(&args).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(out_dir.join("rigging-chart.pdf").is_file());
+        (
+            String::from_utf8(out.stdout).unwrap(),
+            String::from_utf8(out.stderr).unwrap(),
+        )
+    };
+    let (stdout, stderr) = run(false);
+    assert!(stdout.contains("wrote ") && stderr.contains("rows 68"), "{stdout}{stderr}");
+    let (stdout, stderr) = run(true);
+    assert_eq!(stdout, "", "--quiet printed to stdout");
+    assert!(
+        stderr.lines().all(|l| l.starts_with("warning: ")),
+        "--quiet printed more than warnings: {stderr}"
+    );
+    // --strict still says why it exits 1.
+    let out = retrorig()
+        .args(["chart", "--cases", "300", "--max-cases", "300", "--quiet", "--strict", "--out"])
+        .arg(tmp.path().join("strict"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.stdout.is_empty());
+    assert!(
+        stderr.lines().filter(|l| !l.starts_with("warning: ")).count() == 1
+            && stderr.contains("--strict"),
+        "{stderr}"
+    );
+    // The help says what it hides.
+    let help = help_of(&["design"]);
+    assert!(help.contains("no list of the files written"), "{help}");
+}

@@ -203,10 +203,104 @@ fn csv_has_the_table_header() {
     let text = String::from_utf8(out).unwrap();
     let header = text.lines().next().unwrap();
     assert!(
-        header.starts_with("curve,M.sd_scale,T K,cases,"),
+        header.starts_with("curve,M.sd_scale,temperature_k,cases,mean_mps,mean_se_mps,"),
         "{header}"
     );
     assert_eq!(text.lines().count(), 1 + 2 * 2);
+}
+
+/// The CSV of `args` as header and rows (the csv crate reads the quoting).
+fn csv_of(args: &[&str]) -> (Vec<String>, Vec<Vec<String>>) {
+    let out = stdout_of(&[args, &["--csv"]].concat());
+    let mut r = csv::Reader::from_reader(out.as_slice());
+    let header = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|rec| rec.unwrap().iter().map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn study_csvs_hold_one_number_a_column_under_unit_headers() {
+    // Words only in the naming columns; every other cell is one number (or empty for
+    // an undefined value), so a spreadsheet can plot any column.
+    let labels = ["curve", "variable", "symbol", "quantity", "unit"];
+    for args in [
+        &["study", "temperature", "--cases", "2000", "--temperature", "233,311"][..],
+        &["study", "min-mass", "--cases", "2000", "--temperature", "311"],
+        &["study", "min-mass", "--honest", "--cases", "500", "--temperature", "311", "--system", "VI"],
+        &["study", "vary", "--set-range", "L.sd_scale=1:2:3", "--cases", "2000"],
+        &["study", "sensitivity", "--cases", "1000", "--bootstrap", "10"],
+        &["study", "histogram", "--cases", "2000"],
+    ] {
+        let (header, rows) = csv_of(args);
+        assert!(!rows.is_empty(), "{args:?}");
+        for h in &header {
+            assert!(
+                h.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || "_.".contains(c))
+                    || h.contains(".sd_scale"),
+                "{args:?}: header {h:?}"
+            );
+        }
+        for row in &rows {
+            assert_eq!(row.len(), header.len(), "{args:?}");
+            for (h, cell) in header.iter().zip(row) {
+                if labels.contains(&h.as_str()) {
+                    continue;
+                }
+                assert!(
+                    cell.is_empty() || cell.parse::<f64>().is_ok_and(f64::is_finite),
+                    "{args:?}: {h} = {cell:?} is not one number"
+                );
+            }
+        }
+    }
+    let (header, _) = csv_of(&["study", "temperature", "--cases", "2000", "--temperature", "233"]);
+    for h in [
+        "temperature_k",
+        "mean_mps",
+        "mean_se_mps",
+        "p97_5_mps",
+        "p_vi_gt_3.5_pct",
+        "p_vi_gt_3.5_lo_pct",
+        "p_vi_gt_3.5_hi_pct",
+    ] {
+        assert!(header.iter().any(|x| x == h), "{h} in {header:?}");
+    }
+    let (header, _) = csv_of(&["study", "sensitivity", "--cases", "1000", "--bootstrap", "10"]);
+    for h in ["rho", "rho_lo", "rho_hi", "st", "tail_st_hi", "p_vi_gt_3.5_q5_pct"] {
+        assert!(header.iter().any(|x| x == h), "{h} in {header:?}");
+    }
+}
+
+#[test]
+fn the_sensitivity_figure_names_its_scenario_and_temperature() {
+    let dir = tempfile::tempdir().unwrap();
+    for (who, args) in [
+        ("row 5 (", &["--row", "5"][..]),
+        ("system II", &["--system", "II"]),
+    ] {
+        let svg = dir.path().join("s.svg");
+        let text = String::from_utf8(stdout_of(
+            &[
+                &["study", "sensitivity", "--cases", "1000", "--bootstrap", "10"][..],
+                args,
+                &["--temperature", "260", "--plot", svg.to_str().unwrap()],
+            ]
+            .concat(),
+        ))
+        .unwrap();
+        assert!(text.starts_with(&format!("study sensitivity of {who}")), "{text}");
+        let svg = std::fs::read_to_string(&svg).unwrap();
+        for title in ["Sobol indices of Vi — ", "Tail: indices of", "Spearman rank correlation"] {
+            let line = svg
+                .lines()
+                .find(|l| l.starts_with(title))
+                .unwrap_or_else(|| panic!("no title {title}"));
+            assert!(line.contains(who) && line.contains("at 260 K"), "{line}");
+        }
+    }
 }
 
 #[test]

@@ -20,13 +20,13 @@ use retrorig::validate::Verdict;
 #[derive(Args, Debug)]
 pub(crate) struct BenchArgs {
     /// Cases per measurement.
-    #[arg(long, default_value_t = 20_000_000, value_parser = case_count(), allow_negative_numbers = true)]
+    #[arg(long, value_name = "N", default_value_t = 20_000_000, value_parser = case_count(), allow_negative_numbers = true)]
     cases: u64,
     /// Repetitions; the best is reported.
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=100), allow_negative_numbers = true)]
+    #[arg(long, value_name = "N", default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=100), allow_negative_numbers = true)]
     repeat: u32,
     /// Sampling design.
-    #[arg(long, value_enum, default_value_t = Sampling::Random)]
+    #[arg(long, value_enum, value_name = "CHOICE", default_value_t = Sampling::Random)]
     sampling: Sampling,
     /// Also time the whole design of the data (as `retrorig design` with its defaults
     /// runs it, on every core) and report its candidates and cases.

@@ -14,52 +14,52 @@ use retrorig::sampling::Var;
 #[derive(Args, Debug)]
 pub(crate) struct CaseArgs {
     /// Ambient temperature, K (150–400).
-    #[arg(long, default_value_t = 288.0, value_parser = parse_temperature, allow_hyphen_values = true)]
+    #[arg(long, value_name = "K", default_value_t = 288.0, value_parser = parse_temperature, allow_hyphen_values = true)]
     temperature: f64,
     /// Start from one of the report's design conditions instead of the means.
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, value_name = "CHOICE")]
     design_condition: Option<Condition>,
     /// System mass M, kg.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_name = "KG", allow_negative_numbers = true)]
     mass_kg: Option<f64>,
     /// Sea-level pressure P0, kPa.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_name = "KPA", allow_negative_numbers = true)]
     sea_level_pressure_kpa: Option<f64>,
     /// Drag area NFCDS, m².
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M2", allow_negative_numbers = true)]
     drag_area_m2: Option<f64>,
     /// Altitude factor Af (1 at sea level, 0.832 at 1525 m).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_name = "FACTOR", allow_negative_numbers = true)]
     altitude_factor: Option<f64>,
     /// Horizontal velocity Vh, m/s.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M/S", allow_negative_numbers = true)]
     horizontal_velocity_mps: Option<f64>,
     /// Terrain slope α, degrees (+ uphill).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     slope_deg: Option<f64>,
     /// Oscillation angle θ, degrees.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
     swing_deg: Option<f64>,
     /// Probe length L, m.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
     probe_length_m: Option<f64>,
     /// Sensor delay and thrust build-up tr, s.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     sensor_delay_s: Option<f64>,
     /// Primary burn time at 288 K, s.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     primary_burn_time_s: Option<f64>,
     /// Primary thrust/mass at 288 K, G.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_name = "G", allow_negative_numbers = true)]
     primary_tmr_g: Option<f64>,
     /// Sustainer thrust/mass at 288 K, G.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_name = "G", allow_negative_numbers = true)]
     sustainer_tmr_g: Option<f64>,
     /// Sustainer burn time at 288 K, s.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     sustainer_burn_time_s: Option<f64>,
     /// Delay between primary burnout and sustainer ignition, s.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     delay_s: Option<f64>,
     /// Print JSON.
     #[arg(long)]

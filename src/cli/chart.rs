@@ -43,7 +43,9 @@ pub(crate) struct ChartJobArgs {
     /// Exit with code 1 (after writing everything) if any row fails or is undecided.
     #[arg(long)]
     pub(crate) strict: bool,
-    /// No progress bar.
+    /// Print only warnings and errors: no progress bar, no list of the files written,
+    /// no summary of the rows or of the run (all of it is in the files written; with
+    /// --strict the exit code and its error line still tell a failed gate).
     #[arg(long)]
     pub(crate) quiet: bool,
 }
@@ -52,8 +54,8 @@ pub(crate) struct ChartJobArgs {
 pub(crate) struct ChartArgs {
     #[command(flatten)]
     pub(crate) job: ChartJobArgs,
-    /// Compare with the chart previously written in OLD_DIR (its validation.json).
-    #[arg(long, value_name = "OLD_DIR")]
+    /// Compare with the chart previously written in DIR (its validation.json).
+    #[arg(long, value_name = "DIR")]
     compare: Option<PathBuf>,
 }
 
@@ -157,15 +159,17 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
         chart.changes = Some(changes);
     }
     let (written, s) = write_chart(&a.job.out, &chart, &layout, &[])?;
-    print_summary(&chart, &written);
-    eprintln!(
-        "rows {}, passed {}, failed {}, undecided {} — {:.1} s",
-        s.rows,
-        s.passed,
-        s.failed,
-        s.undecided,
-        started.elapsed().as_secs_f64()
-    );
+    if !a.job.quiet {
+        print_summary(&chart, &written);
+        eprintln!(
+            "rows {}, passed {}, failed {}, undecided {} — {:.1} s",
+            s.rows,
+            s.passed,
+            s.failed,
+            s.undecided,
+            started.elapsed().as_secs_f64()
+        );
+    }
     strict_gate(a.job.strict, s.failed, s.undecided)
 }
 

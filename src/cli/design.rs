@@ -91,7 +91,9 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         }
         None => write_chart(&a.job.out, &chart, &layout, &[&json])?,
     };
-    print_summary(&record, &written, started.elapsed().as_secs_f64());
+    if !a.job.quiet {
+        print_summary(&record, &written, started.elapsed().as_secs_f64());
+    }
     // A suggested chart of an earlier run describes another chart: it goes.
     remove_suggested(&a.job.out.join("suggested"))?;
     if let Some(s) = &suggestions {
@@ -161,16 +163,22 @@ fn write_suggestion(
     budget: Budget,
     layout: &Layout,
 ) -> Result<(), Failure> {
+    // --quiet: what is found is in suggestions.json and OUT/suggested/; nothing is said.
+    let say = |line: String| {
+        if !a.job.quiet {
+            println!("{line}");
+        }
+    };
     if s.not_passing.is_empty() {
-        println!("\nEvery row passes: no catalogue change to suggest.");
+        say("\nEvery row passes: no catalogue change to suggest.".into());
         return Ok(());
     }
-    println!(
+    say(format!(
         "\nCatalogue changes tried for the {} row(s) that do not pass:",
         s.not_passing.len()
-    );
+    ));
     for t in &s.trials {
-        println!("  {}", trial_words(t));
+        say(format!("  {}", trial_words(t)));
     }
     let Some(changes) = &s.suggestion else {
         let best = s
@@ -178,14 +186,14 @@ fn write_suggestion(
             .iter()
             .filter(|t| t.refused.is_none())
             .min_by(|x, y| x.kg_not_passing.total_cmp(&y.kg_not_passing));
-        match best {
-            Some(b) => println!(
+        say(match best {
+            Some(b) => format!(
                 "No change of the list, alone or paired, certifies those rows; the closest, {}, leaves {} kg not passing.",
                 b.words,
                 wording::mass(b.kg_not_passing)
             ),
-            None => println!("No change of the list could be made to this catalogue."),
-        }
+            None => "No change of the list could be made to this catalogue.".into(),
+        });
         return Ok(());
     };
     let bar = progress_bar(
@@ -218,7 +226,7 @@ fn write_suggestion(
         value: &record,
     };
     let (written, summary) = write_chart(&dir, &chart, layout, &[&json])?;
-    println!(
+    say(format!(
         "Suggestion: {}. Its chart, designed anew and confirmed on random numbers of its own (seed {}): {} rows, {} pass, {} fail, {} undecided.",
         words(changes),
         sugg.plan.seed,
@@ -226,10 +234,13 @@ fn write_suggestion(
         summary.passed,
         summary.failed,
         summary.undecided
-    );
-    println!("wrote {}/ (the changed data files)", data_dir.display());
+    ));
+    say(format!(
+        "wrote {}/ (the changed data files)",
+        data_dir.display()
+    ));
     for p in written {
-        println!("wrote {}", p.display());
+        say(format!("wrote {}", p.display()));
     }
     let cases = a
         .job
@@ -245,11 +256,11 @@ fn write_suggestion(
         .source
         .min_mass
         .map_or_else(String::new, |m| format!(" --min-mass {m}"));
-    println!(
+    say(format!(
         "Regenerate it with: retrorig design --data {} --seed {}{cases}{max}{min}",
         data_dir.display(),
         sugg.plan.seed
-    );
+    ));
     Ok(())
 }
 

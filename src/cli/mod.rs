@@ -77,13 +77,19 @@ enum Command {
     /// The rig for one load: `lookup 6600 lb`, `lookup 2994 kg`.
     Lookup(lookup::LookupArgs),
     /// Validate every rigging row by Monte Carlo and write the chart (PDF, CSV, JSON).
+    #[command(mut_arg("cases", |a| a.help(ROW_CASES_HELP)))]
     Chart(chart::ChartArgs),
     /// Engineering studies: what drives impact velocity, and what to change.
     Study(study::StudyArgs),
     /// The main job: find a rig for every row that passes at every temperature, confirm
     /// it on fresh random numbers, and write the chart (PDF, CSV, JSON) and design.json.
+    #[command(mut_arg("cases", |a| a.help(ROW_CASES_HELP)))]
     Design(design::DesignArgs),
 }
+
+/// `--cases` of the commands that validate chart rows.
+const ROW_CASES_HELP: &str =
+    "Landing cases per row and temperature (default 20000; doubled where an interval straddles a limit, to --max-cases)";
 
 /// Parse the arguments and run; `Err` carries the message and exit code.
 pub fn run(args: impl IntoIterator<Item = std::ffi::OsString>) -> Result<(), Failure> {
@@ -253,15 +259,14 @@ pub(crate) fn solve_tables(data: &Dataset, min_mass: Option<f64>) -> Result<Tabl
 /// Options shared by every Monte Carlo command.
 #[derive(Args, Debug, Clone)]
 pub(crate) struct McArgs {
-    /// Landing cases per temperature (default 100,000; for chart rows 20,000 per row
-    /// and temperature).
+    /// Landing cases per temperature (default 100000).
     #[arg(long, value_name = "N", value_parser = case_count(), allow_hyphen_values = true)]
     pub(crate) cases: Option<u64>,
     /// Master seed: the same seed gives the same output whatever the thread count.
-    #[arg(long, default_value_t = 1, value_name = "S", value_parser = parse_seed, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = 1, value_name = "N", value_parser = parse_seed, allow_hyphen_values = true)]
     pub(crate) seed: u64,
     /// Sampling design.
-    #[arg(long, value_enum, default_value_t = Sampling::Random)]
+    #[arg(long, value_enum, value_name = "CHOICE", default_value_t = Sampling::Random)]
     pub(crate) sampling: Sampling,
     /// Worker threads (default: all cores). Does not change the results.
     #[arg(long, value_name = "N", value_parser = thread_count(), allow_hyphen_values = true)]
@@ -288,7 +293,7 @@ pub(crate) struct ScenarioArgs {
     #[arg(long = "set", value_name = "VAR.FIELD=VALUE", value_parser = parse_override)]
     pub(crate) set: Vec<Override>,
     /// Slope term of the sustainer equation: the corrected closing speed or the printed eq. 14.
-    #[arg(long, value_enum, default_value_t = Eq14::Corrected)]
+    #[arg(long, value_enum, value_name = "CHOICE", default_value_t = Eq14::Corrected)]
     pub(crate) eq14: Eq14,
 }
 

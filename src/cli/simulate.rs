@@ -19,13 +19,13 @@ use retrorig::sampling::{Design, Scenario, Var};
 pub(crate) struct SimulateArgs {
     /// One of the data's aggregate presets: the report's systems I–VI (their σ of Rp/M and
     /// Rs/M). With --min-mass instead, σ comes from the rocket tables above that mass.
-    #[arg(long, conflicts_with = "min_mass")]
+    #[arg(long, value_name = "NAME", conflicts_with = "min_mass")]
     system: Option<String>,
     /// Ambient temperatures, K (comma-separated, each 150–400).
-    #[arg(long, value_delimiter = ',', default_values_t = [233.0, 260.0, 288.0, 311.0], value_parser = parse_temperature, allow_hyphen_values = true)]
+    #[arg(long, value_name = "K", value_delimiter = ',', default_value = "233,260,288,311", value_parser = parse_temperature, allow_hyphen_values = true)]
     temperature: Vec<f64>,
     /// Exceedance limits for impact velocity, m/s (comma-separated).
-    #[arg(long, value_delimiter = ',', default_values_t = [3.0, 3.5], value_parser = parse_limit, allow_hyphen_values = true)]
+    #[arg(long, value_name = "M/S", value_delimiter = ',', default_value = "3.0,3.5", value_parser = parse_limit, allow_hyphen_values = true)]
     limits: Vec<f64>,
     /// Also print the report's frequency table (every 0.2 %) of impact velocity.
     #[arg(long)]

@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Subcommand};
 
 use super::{
-    case_count, find_preset, parse_row, parse_temperature, preset_scenario, solve_tables, to_json,
-    ChartSource, Failure, McArgs, ScenarioArgs,
+    case_count, find_preset, parse_mass, parse_row, parse_temperature, preset_scenario,
+    solve_tables, to_json, DataArgs, Failure, McArgs, ScenarioArgs,
 };
 use retrorig::data::Criterion;
 use retrorig::data::Dataset;
@@ -32,27 +32,56 @@ pub(crate) struct StudyArgs {
     kind: Kind,
 }
 
+/// `--temperature` of a study that runs one temperature.
+const ONE_TEMPERATURE: &str = "Ambient temperature, K (one, 150–400)";
+/// `--system` of a study that runs one scenario.
+const ONE_SYSTEM: &str = "Aggregate system by name, I–VI in the report's data (one; default I)";
+
 #[derive(Subcommand, Debug)]
 enum Kind {
     /// Vi percentiles and exceedance against ambient temperature (report Figures 9–12).
-    Temperature(Common),
+    #[command(mut_arg("temperature", |a| a
+        .help("Ambient temperatures, K: the points of each curve (comma-separated, each 150–400)")
+        .default_value("233,246,259,272,285,298,311")))]
+    Temperature(TemperatureArgs),
     /// Vi percentiles and exceedance of the data's limits against system minimum mass (Figure 7).
+    #[command(mut_arg("temperature", |a| a
+        .help("Ambient temperatures, K: one curve each (comma-separated, each 150–400)")
+        .default_value("233,260,288,311")))]
+    #[command(mut_arg("system", |a| a.help(
+        "Aggregate systems by name, I–VI in the report's data: the points of each curve (comma-separated or repeated; default every preset)"
+    )))]
     MinMass(MinMassArgs),
     /// Rank correlations and Sobol indices of the 14 variables; what drives the tail
     /// (exceedance of the data's criterion limit, 3.5 m/s in the report).
     /// `--cases` is the number of rows of each of the samples A and B (16 model runs a row).
+    #[command(mut_arg("temperature", |a| a.help(ONE_TEMPERATURE).default_value("233")))]
+    #[command(mut_arg("system", |a| a.help(ONE_SYSTEM)))]
+    #[command(mut_arg("row", |a| a.help(ONE_ROW)))]
     Sensitivity(SensitivityArgs),
     /// Sweep one distribution parameter, e.g. --set-range M.sd_scale=1:1.5:6.
+    #[command(mut_arg("temperature", |a| a
+        .help("Ambient temperatures, K: one curve each (comma-separated, each 150–400)")
+        .default_value("233,311")))]
+    #[command(mut_arg("system", |a| a.help(ONE_SYSTEM)))]
+    #[command(mut_arg("row", |a| a.help(ONE_ROW)))]
     Vary(VaryArgs),
     /// Histograms and moments of M, Rp/M, V2, H2, Vi and ti (report Figure 8).
+    #[command(mut_arg("temperature", |a| a.help(ONE_TEMPERATURE).default_value("288")))]
+    #[command(mut_arg("system", |a| a.help(ONE_SYSTEM)))]
+    #[command(mut_arg("row", |a| a.help(ONE_ROW)))]
     Histogram(HistogramArgs),
 }
+
+/// `--row` of a study that runs one scenario.
+const ONE_ROW: &str =
+    "Chart row (1-based, as `tables` numbers them), run with its own rig, instead of an aggregate system (one)";
 
 impl StudyArgs {
     /// `--threads`: the size of the command's pool.
     pub(crate) fn threads(&self) -> Option<usize> {
         let c = match &self.kind {
-            Kind::Temperature(c) => c,
+            Kind::Temperature(a) => &a.common,
             Kind::MinMass(a) => &a.common,
             Kind::Sensitivity(a) => &a.common,
             Kind::Vary(a) => &a.common,
@@ -68,18 +97,33 @@ struct Common {
     /// Print JSON instead of the table.
     #[arg(long, conflicts_with = "csv")]
     json: bool,
-    /// Print the table as CSV.
+    /// Print the table as CSV: one number a column, headers ending in their unit.
     #[arg(long)]
     csv: bool,
     /// Write the figure to FILE: PNG or SVG by extension.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
     /// Aggregate systems by name, I–VI in the report's data (comma-separated or
-    /// repeated; default I, or every preset for min-mass).
-    #[arg(long, value_delimiter = ',')]
+    /// repeated; default I).
+    #[arg(long, value_name = "NAME", value_delimiter = ',')]
     system: Vec<String>,
-    /// Chart rows (1-based, as `tables` numbers them), each with its own rig, instead of
-    /// aggregate systems (comma-separated or repeated; one for sensitivity, vary, histogram).
+    /// Ambient temperatures, K (comma-separated, each 150–400).
+    #[arg(long, value_name = "K", value_delimiter = ',', value_parser = parse_temperature, allow_hyphen_values = true)]
+    temperature: Vec<f64>,
+    #[command(flatten)]
+    data: DataArgs,
+    #[command(flatten)]
+    mc: McArgs,
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+}
+
+/// The chart rows a study runs instead of aggregate systems (every study but min-mass,
+/// which runs the rows of many charts with `--honest`).
+#[derive(Args, Debug, Default)]
+struct RowArgs {
+    /// Chart rows (1-based, as `tables` numbers them), each run with its own rig,
+    /// instead of aggregate systems (comma-separated or repeated).
     #[arg(
         long,
         value_name = "N",
@@ -89,22 +133,32 @@ struct Common {
         allow_hyphen_values = true
     )]
     row: Vec<usize>,
-    /// Ambient temperatures, K (comma-separated, each 150–400; each study has a default).
-    #[arg(long, value_delimiter = ',', value_parser = parse_temperature, allow_hyphen_values = true)]
-    temperature: Vec<f64>,
+    /// System minimum mass Msm, kg, of the chart --row numbers (default: the data's minimum).
+    #[arg(long, value_name = "KG", value_parser = parse_mass, allow_hyphen_values = true)]
+    min_mass: Option<f64>,
+}
+
+/// A precision target: the studies whose points are single runs of the engine
+/// (temperature, min-mass, vary).
+#[derive(Args, Debug)]
+struct PrecisionArgs {
     /// Double the cases until the 95 % interval of P(Vi > the criterion's limit) is
-    /// narrower than this many percentage points (temperature, min-mass, vary).
+    /// narrower than this many percentage points.
     #[arg(long, value_name = "PP", value_parser = parse_precision, allow_hyphen_values = true)]
     precision: Option<f64>,
     /// Cap on the cases of one run when --precision doubles them.
-    #[arg(long, default_value_t = 1 << 24, value_parser = case_count(), allow_negative_numbers = true)]
+    #[arg(long, value_name = "N", default_value_t = 1 << 24, value_parser = case_count(), allow_negative_numbers = true)]
     max_cases: u64,
+}
+
+#[derive(Args, Debug)]
+struct TemperatureArgs {
     #[command(flatten)]
-    source: ChartSource,
+    common: Common,
     #[command(flatten)]
-    mc: McArgs,
+    rows: RowArgs,
     #[command(flatten)]
-    scenario: ScenarioArgs,
+    precise: PrecisionArgs,
 }
 
 #[derive(Args, Debug)]
@@ -114,15 +168,19 @@ struct MinMassArgs {
     honest: bool,
     #[command(flatten)]
     common: Common,
+    #[command(flatten)]
+    precise: PrecisionArgs,
 }
 
 #[derive(Args, Debug)]
 struct SensitivityArgs {
     /// Bootstrap resamples for the 95 % intervals of the indices.
-    #[arg(long, default_value_t = 200, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(10..=10_000), allow_negative_numbers = true)]
+    #[arg(long, value_name = "N", default_value_t = 200, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(10..=10_000), allow_negative_numbers = true)]
     bootstrap: usize,
     #[command(flatten)]
     common: Common,
+    #[command(flatten)]
+    rows: RowArgs,
 }
 
 #[derive(Args, Debug)]
@@ -133,15 +191,21 @@ struct VaryArgs {
     set_range: SweepSpec,
     #[command(flatten)]
     common: Common,
+    #[command(flatten)]
+    rows: RowArgs,
+    #[command(flatten)]
+    precise: PrecisionArgs,
 }
 
 #[derive(Args, Debug)]
 struct HistogramArgs {
     /// Bins per histogram.
-    #[arg(long, default_value_t = 40, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(2..=500), allow_negative_numbers = true)]
+    #[arg(long, value_name = "N", default_value_t = 40, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(2..=500), allow_negative_numbers = true)]
     bins: usize,
     #[command(flatten)]
     common: Common,
+    #[command(flatten)]
+    rows: RowArgs,
 }
 
 fn parse_sweep(s: &str) -> Result<SweepSpec, String> {
@@ -158,26 +222,31 @@ fn parse_precision(s: &str) -> Result<f64, String> {
 }
 
 /// What every study starts from: the data set, loaded once, and with `--row` the
-/// chart its rows come from.
+/// rows asked for and the chart they come from.
 struct Context {
     data: Dataset,
+    rows: Vec<usize>,
     tables: Option<Tables>,
 }
 
 impl Context {
-    fn new(c: &Common) -> Result<Context, Failure> {
-        if c.source.min_mass.is_some() && c.row.is_empty() {
+    fn new(c: &Common, rows: &RowArgs) -> Result<Context, Failure> {
+        if rows.min_mass.is_some() && rows.row.is_empty() {
             return Err(Failure::usage(
                 "--min-mass: picks the chart that --row numbers; give --row N, or --system for presets",
             ));
         }
-        let data = c.source.data.load()?;
-        let tables = if c.row.is_empty() {
+        let data = c.data.load()?;
+        let tables = if rows.row.is_empty() {
             None
         } else {
-            Some(solve_tables(&data, c.source.min_mass)?)
+            Some(solve_tables(&data, rows.min_mass)?)
         };
-        Ok(Context { data, tables })
+        Ok(Context {
+            data,
+            rows: rows.row.clone(),
+            tables,
+        })
     }
 
     /// The acceptance criteria of the data.
@@ -193,33 +262,37 @@ impl Context {
 /// file that cannot be written.
 pub(crate) fn run(args: StudyArgs) -> Result<(), Failure> {
     match args.kind {
-        Kind::Temperature(c) => {
-            let ctx = Context::new(&c)?;
-            let budget = budget(&c, &ctx, true)?;
-            let study: Vec<(String, Scenario)> = scenarios(&c, &ctx, false)?
+        Kind::Temperature(a) => {
+            let c = &a.common;
+            let ctx = Context::new(c, &a.rows)?;
+            let budget = budget(c, &ctx, Some(&a.precise))?;
+            let study: Vec<(String, Scenario)> = scenarios(c, &ctx, false)?
                 .into_iter()
                 .map(|s| (s.label, s.scenario))
                 .collect();
-            let temps = temperatures(&c, &default_grid());
+            let temps = temperatures(c, &default_grid());
             emit(
                 &temperature_study(&study, &temps, &budget).with_criteria(ctx.criteria()),
-                &c,
+                c,
             )
         }
         Kind::MinMass(a) => run_min_mass(a),
         Kind::Sensitivity(a) => {
             let c = &a.common;
-            let ctx = Context::new(c)?;
-            let budget = budget(c, &ctx, false)?;
-            let scenario = one_system(c, &ctx, "sensitivity")?;
+            let ctx = Context::new(c, &a.rows)?;
+            let budget = budget(c, &ctx, None)?;
+            let subject = one_system(c, &ctx, "sensitivity")?;
             let t = one_temperature(c, 233.0, "sensitivity")?;
-            emit(&sensitivity_study(&scenario, t, &budget, a.bootstrap), c)
+            emit(
+                &sensitivity_study(&subject.label, &subject.scenario, t, &budget, a.bootstrap),
+                c,
+            )
         }
         Kind::Vary(a) => {
             let c = &a.common;
-            let ctx = Context::new(c)?;
-            let budget = budget(c, &ctx, true)?;
-            let scenario = one_system(c, &ctx, "vary")?;
+            let ctx = Context::new(c, &a.rows)?;
+            let budget = budget(c, &ctx, Some(&a.precise))?;
+            let scenario = one_system(c, &ctx, "vary")?.scenario;
             let sweep = &a.set_range;
             let sweep_failure =
                 |e: OverrideError| Failure::usage(format!("--set-range {}: {e}", sweep.name()));
@@ -230,9 +303,9 @@ pub(crate) fn run(args: StudyArgs) -> Result<(), Failure> {
         }
         Kind::Histogram(a) => {
             let c = &a.common;
-            let ctx = Context::new(c)?;
-            let budget = budget(c, &ctx, false)?;
-            let scenario = one_system(c, &ctx, "histogram")?;
+            let ctx = Context::new(c, &a.rows)?;
+            let budget = budget(c, &ctx, None)?;
+            let scenario = one_system(c, &ctx, "histogram")?.scenario;
             let t = one_temperature(c, 288.0, "histogram")?;
             emit(&histogram_study(&scenario, t, &budget, a.bins), c)
         }
@@ -241,13 +314,8 @@ pub(crate) fn run(args: StudyArgs) -> Result<(), Failure> {
 
 fn run_min_mass(a: MinMassArgs) -> Result<(), Failure> {
     let c = &a.common;
-    if !c.row.is_empty() {
-        return Err(Failure::usage(
-            "--row: `study min-mass` runs systems or, with --honest, every chart row",
-        ));
-    }
-    let ctx = Context::new(c)?;
-    let budget = budget(c, &ctx, true)?;
+    let ctx = Context::new(c, &RowArgs::default())?;
+    let budget = budget(c, &ctx, Some(&a.precise))?;
     let temps = temperatures(c, &[233.0, 260.0, 288.0, 311.0]);
     let systems = scenarios(c, &ctx, true)?;
     if a.honest {
@@ -285,8 +353,8 @@ struct Subject {
 /// ratios and then every `--set` (so an override wins over the preset).
 fn scenarios(c: &Common, ctx: &Context, all: bool) -> Result<Vec<Subject>, Failure> {
     if let Some(tables) = &ctx.tables {
-        return c
-            .row
+        return ctx
+            .rows
             .iter()
             .map(|&n| row_subject(c, &ctx.data, tables, n))
             .collect();
@@ -338,8 +406,9 @@ fn row_subject(c: &Common, data: &Dataset, tables: &Tables, n: usize) -> Result<
     })
 }
 
-fn one_system(c: &Common, ctx: &Context, study: &str) -> Result<Scenario, Failure> {
-    for (flag, count) in [("--system", c.system.len()), ("--row", c.row.len())] {
+/// The one system or row of a study that runs one scenario.
+fn one_system(c: &Common, ctx: &Context, study: &str) -> Result<Subject, Failure> {
+    for (flag, count) in [("--system", c.system.len()), ("--row", ctx.rows.len())] {
         if count > 1 {
             return Err(Failure::usage(format!(
                 "{flag}: `study {study}` takes one system or row (got {count})"
@@ -349,7 +418,6 @@ fn one_system(c: &Common, ctx: &Context, study: &str) -> Result<Scenario, Failur
     scenarios(c, ctx, false)?
         .into_iter()
         .next()
-        .map(|s| s.scenario)
         .ok_or_else(|| Failure::usage("--system: the data define no aggregate preset; use --row N"))
 }
 
@@ -372,19 +440,15 @@ fn one_temperature(c: &Common, default: f64, study: &str) -> Result<f64, Failure
     }
 }
 
-/// The budget from the flags; `--precision` only where `precise` studies use it.
-fn budget(c: &Common, ctx: &Context, precise: bool) -> Result<Budget, Failure> {
-    if c.precision.is_some() && !precise {
-        return Err(Failure::usage(
-            "--precision: applies to the temperature, min-mass and vary studies; raise --cases here",
-        ));
-    }
+/// The budget from the flags; a precision target only for the studies that take
+/// `precise` (the others have no such flag).
+fn budget(c: &Common, ctx: &Context, precise: Option<&PrecisionArgs>) -> Result<Budget, Failure> {
     plot_format(c)?;
     let plan = c.mc.plan(100_000);
     Ok(Budget {
         plan,
-        precision_pp: c.precision,
-        max_cases: c.max_cases.max(plan.cases),
+        precision_pp: precise.and_then(|p| p.precision),
+        max_cases: precise.map_or(plan.cases, |p| p.max_cases.max(plan.cases)),
         slope_form: c.scenario.eq14.into(),
         limits: Limits::from_acceptance(&ctx.data.catalogue.system().acceptance),
     })
@@ -433,7 +497,7 @@ fn csv_text(report: &impl Report) -> Result<String, Failure> {
         message: format!("could not write CSV: {e}"),
     };
     let mut bytes = Vec::new();
-    report.table().write_csv(&mut bytes).map_err(|e| fail(&e))?;
+    report.csv_table().write_csv(&mut bytes).map_err(|e| fail(&e))?;
     String::from_utf8(bytes).map_err(|e| fail(&e))
 }
 

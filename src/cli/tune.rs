@@ -12,14 +12,12 @@ use retrorig::calibrate::{self, Envelope};
 #[derive(Args, Debug)]
 pub(crate) struct TuneArgs {
     /// One of the data's aggregate presets (the report's systems I–VI).
-    #[arg(long, default_value = "I")]
+    #[arg(long, value_name = "NAME", default_value = "I")]
     system: String,
-    /// Cold end of the envelope, K.
-    #[arg(long, default_value_t = 233.0, value_parser = parse_temperature, allow_hyphen_values = true)]
-    cold: f64,
-    /// Hot end of the envelope, K.
-    #[arg(long, default_value_t = 311.0, value_parser = parse_temperature, allow_hyphen_values = true)]
-    hot: f64,
+    /// Ambient temperatures of the envelope's cold and hot ends, K (two, comma-separated,
+    /// each 150–400; the calibrations are judged at both).
+    #[arg(long, value_name = "K", value_delimiter = ',', default_value = "233,311", value_parser = parse_temperature, allow_hyphen_values = true)]
+    temperature: Vec<f64>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -31,23 +29,32 @@ pub(crate) struct TuneArgs {
     scenario: ScenarioArgs,
 }
 
-pub(crate) fn run(a: TuneArgs) -> Result<(), Failure> {
-    if a.cold >= a.hot {
-        return Err(Failure::usage(format!(
-            "--cold {} must be below --hot {}",
-            a.cold, a.hot
-        )));
+/// The envelope of `--temperature COLD,HOT`: two temperatures, the colder first.
+fn envelope(temperatures: &[f64]) -> Result<Envelope, Failure> {
+    match *temperatures {
+        [cold, hot] if cold < hot => Ok(Envelope {
+            cold_k: cold,
+            hot_k: hot,
+        }),
+        _ => {
+            let given: Vec<String> = temperatures.iter().map(|t| t.to_string()).collect();
+            Err(Failure::usage(format!(
+                "--temperature {}: `tune` takes the envelope's two ends, the cold one first (e.g. 233,311)",
+                given.join(",")
+            )))
+        }
     }
+}
+
+pub(crate) fn run(a: TuneArgs) -> Result<(), Failure> {
+    let envelope = envelope(&a.temperature)?;
     let data = a.data.load()?;
     let p = find_preset(&data, &a.system)?;
     let scenario = preset_scenario(&data, p, &a.scenario)?;
     let plan = a.mc.plan(100_000);
     let (t, _) = calibrate::tune(
         &scenario,
-        Envelope {
-            cold_k: a.cold,
-            hot_k: a.hot,
-        },
+        envelope,
         &plan,
         a.scenario.eq14.into(),
     );

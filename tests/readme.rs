@@ -1,0 +1,247 @@
+//! Every output the README and docs/studies.md show is what the program prints: each
+//! fenced block that starts with `$ retrorig …` (or `$ cargo run --release -- …`) is
+//! run and compared line by line. A line `...` in a block stands for any number of
+//! lines the block leaves out; everything else must be equal (trailing spaces aside).
+//!
+//! Not run: the blocks whose numbers are the machine's (`bench`, and the closing time
+//! of `chart` and `design`), and `lookup`, which answers from the chart a `design` run
+//! wrote to `out/`; `tests/chart.rs` and `tests/cli.rs` check those outputs' content.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+
+/// Commands whose output is not reproduced here (see the module comment).
+const NOT_RUN: [&str; 4] = ["bench", "chart", "design", "lookup"];
+
+/// A shown command and the output shown under it.
+struct Block {
+    file: &'static str,
+    line: usize,
+    args: Vec<String>,
+    expected: Vec<String>,
+}
+
+fn blocks(file: &'static str) -> Vec<Block> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+    let text = std::fs::read_to_string(&path).expect("readable");
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < lines.len() {
+        if !lines[i].starts_with("```") {
+            i += 1;
+            continue;
+        }
+        let start = i + 1;
+        let end = (start..lines.len())
+            .find(|&k| lines[k].starts_with("```"))
+            .expect("closed block");
+        let first = lines.get(start).copied().unwrap_or_default();
+        let command = first
+            .strip_prefix("$ retrorig ")
+            .or_else(|| first.strip_prefix("$ cargo run --release -- "));
+        if let Some(command) = command {
+            out.push(Block {
+                file,
+                line: start + 1,
+                args: command.split_whitespace().map(String::from).collect(),
+                expected: lines[start + 1..end]
+                    .iter()
+                    .map(|l| l.trim_end().to_string())
+                    .collect(),
+            });
+        }
+        i = end + 1;
+    }
+    out
+}
+
+/// `actual` equals `expected`, where a `...` line of `expected` matches any run of
+/// lines; the first difference otherwise.
+fn first_difference(expected: &[String], actual: &[String]) -> Option<String> {
+    let mut a = 0;
+    let mut skipping = false;
+    for e in expected {
+        if e.trim() == "..." {
+            skipping = true;
+            continue;
+        }
+        if skipping {
+            match actual[a..].iter().position(|l| l == e) {
+                Some(k) => a += k,
+                None => return Some(format!("shown line not printed: {e:?}")),
+            }
+            skipping = false;
+        }
+        match actual.get(a) {
+            Some(l) if l == e => a += 1,
+            Some(l) => return Some(format!("shown  {e:?}\nprinted {l:?}")),
+            None => return Some(format!("shown line not printed: {e:?}")),
+        }
+    }
+    if !skipping && a < actual.len() {
+        return Some(format!("printed but not shown: {:?}", actual[a]));
+    }
+    None
+}
+
+fn check(file: &'static str) {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let mut checked = 0;
+    let mut failures = Vec::new();
+    for b in blocks(file) {
+        if b.args.first().is_some_and(|c| NOT_RUN.contains(&c.as_str())) {
+            continue;
+        }
+        // A figure the block writes goes to a scratch file, not over docs/img/.
+        let mut args = b.args.clone();
+        if let Some(k) = args.iter().position(|a| a == "--plot") {
+            let name = Path::new(&args[k + 1]).file_name().expect("a file name");
+            args[k + 1] = dir.path().join(name).display().to_string();
+        }
+        let out = Command::cargo_bin("retrorig")
+            .expect("binary built")
+            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/tests"))
+            .args(&args)
+            .output()
+            .expect("runs");
+        let printed: Vec<String> = String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .map(|l| l.trim_end().to_string())
+            .collect();
+        checked += 1;
+        if !out.status.success() {
+            failures.push(format!(
+                "{}:{} `{}` failed: {}",
+                b.file,
+                b.line,
+                b.args.join(" "),
+                String::from_utf8_lossy(&out.stderr)
+            ));
+        } else if let Some(d) = first_difference(&b.expected, &printed) {
+            failures.push(format!(
+                "{}:{} `{}`:\n{d}",
+                b.file,
+                b.line,
+                b.args.join(" ")
+            ));
+        }
+    }
+    assert!(checked > 0, "{file}: no block to check");
+    assert!(failures.is_empty(), "\n{}", failures.join("\n\n"));
+}
+
+#[test]
+fn the_readme_shows_what_the_commands_print() {
+    check("README.md");
+}
+
+#[test]
+fn docs_studies_shows_what_the_studies_print() {
+    check("docs/studies.md");
+}
+
+#[test]
+fn the_readme_shows_case_with_its_heading_and_inputs() {
+    let b = blocks("README.md");
+    let case = b
+        .iter()
+        .find(|b| b.args == ["case"])
+        .expect("the README shows `case`");
+    assert_eq!(case.expected[0], "One landing at 288 K");
+    assert!(case.expected.iter().any(|l| l == "inputs:"));
+}
+
+#[test]
+fn the_wildcard_line_matches_any_run_of_lines() {
+    let v = |s: &[&str]| s.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+    let printed = v(&["a", "b", "c", "d"]);
+    assert_eq!(first_difference(&v(&["a", "...", "d"]), &printed), None);
+    assert_eq!(first_difference(&v(&["a", "b", "..."]), &printed), None);
+    assert!(first_difference(&v(&["a", "b"]), &printed).is_some());
+    assert!(first_difference(&v(&["a", "...", "x"]), &printed).is_some());
+    assert!(first_difference(&v(&["b", "c", "d"]), &printed).is_some());
+}
+
+fn read(file: &str) -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(file)).expect(file)
+}
+
+#[test]
+fn data_readme_documents_every_field_of_variables_json() {
+    let doc = read("data/README.md");
+    let section = &doc[doc.find("## variables.json").expect("a variables.json section")..];
+    let v: serde_json::Value = serde_json::from_str(&read("data/variables.json")).unwrap();
+    let mut keys: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+    keys.extend(v["temperature_model"].as_object().unwrap().keys().cloned());
+    for var in v["variables"].as_object().unwrap().values() {
+        keys.extend(var.as_object().unwrap().keys().cloned());
+    }
+    keys.extend(v["variables"].as_object().unwrap().keys().cloned());
+    for field in ["mean", "sd", "sd_rel", "min", "max"] {
+        keys.push(field.into());
+    }
+    for k in keys {
+        assert!(section.contains(&format!("`{k}`")), "data/README.md: `{k}` not documented");
+    }
+}
+
+#[test]
+fn templates_readme_documents_the_layout_and_every_page_size() {
+    let doc = read("templates/README.md");
+    let layout: serde_json::Value =
+        serde_json::from_str(&read("templates/chart-layout.json")).unwrap();
+    let mut keys: Vec<String> = layout.as_object().unwrap().keys().cloned().collect();
+    for group in ["margins_mm", "font_pt"] {
+        keys.extend(layout[group].as_object().unwrap().keys().cloned());
+    }
+    for c in layout["columns"].as_array().unwrap() {
+        keys.push(c["key"].as_str().unwrap().to_string());
+    }
+    keys.extend(
+        [
+            "page_width_mm",
+            "page_height_mm",
+            "\"handbook\"",
+            "\"a4\"",
+            "\"letter\"",
+            "\"custom\"",
+            "worst_t",
+        ]
+        .map(String::from),
+    );
+    for k in keys {
+        assert!(doc.contains(&format!("`{k}`")), "templates/README.md: `{k}` not documented");
+    }
+    assert!(doc.contains("210 × 279 mm") && doc.contains("A4") && doc.contains("Letter"));
+}
+
+#[test]
+fn no_document_cites_a_spec_outside_the_repository() {
+    let mut files = vec![
+        "README.md".to_string(),
+        "data/README.md".into(),
+        "templates/README.md".into(),
+        "templates/notes.md".into(),
+    ];
+    for dir in ["docs", "src", "tests"] {
+        let mut stack = vec![Path::new(env!("CARGO_MANIFEST_DIR")).join(dir)];
+        while let Some(d) = stack.pop() {
+            for e in std::fs::read_dir(&d).unwrap() {
+                let p = e.unwrap().path();
+                if p.is_dir() {
+                    stack.push(p);
+                } else if p.extension().is_some_and(|x| x == "md" || x == "rs") {
+                    let rel = p.strip_prefix(env!("CARGO_MANIFEST_DIR")).unwrap();
+                    files.push(rel.display().to_string());
+                }
+            }
+        }
+    }
+    // Spelled in two pieces so that this file does not match itself.
+    let needle = format!("{}{}", "SPEC", " §");
+    for f in files {
+        assert!(!read(&f).contains(&needle), "{f} cites {needle}…");
+    }
+}
