@@ -340,7 +340,13 @@ fn drawn_heights(spec: &PlotSpec) -> std::borrow::Cow<'_, PlotSpec> {
     if !spec.y_log {
         return std::borrow::Cow::Borrowed(spec);
     }
-    let log = |y: f64| if y > 0.0 { y.log10() } else { f64::NEG_INFINITY };
+    let log = |y: f64| {
+        if y > 0.0 {
+            y.log10()
+        } else {
+            f64::NEG_INFINITY
+        }
+    };
     let mut out = spec.clone();
     for s in &mut out.series {
         match &mut s.shape {
@@ -1255,7 +1261,10 @@ mod tests {
         spec.y_range = Some((0.1, 100.0));
         let svg = render_svg(&spec, 400, 300).expect("svg");
         for label in ["0.1", "1", "10", "100"] {
-            assert!(svg.contains(&format!(">\n{label}\n</text>")), "{label}: {svg}");
+            assert!(
+                svg.contains(&format!(">\n{label}\n</text>")),
+                "{label}: {svg}"
+            );
         }
         assert_eq!(TickFormat::default().format_log(0.5), "");
         assert_eq!(TickFormat::default().format_log(-2.0), "0.01");

@@ -274,11 +274,7 @@ fn a_reader_that_stops_early_ends_the_output_quietly() {
 
 /// The `--help` text of `args` (a subcommand path).
 fn help_of(args: &[&str]) -> String {
-    let out = retrorig()
-        .args(args)
-        .arg("--help")
-        .output()
-        .expect("runs");
+    let out = retrorig().args(args).arg("--help").output().expect("runs");
     assert!(out.status.success(), "{args:?}");
     String::from_utf8(out.stdout).expect("utf-8")
 }
@@ -313,7 +309,10 @@ fn help_shows_defaults_as_the_flags_take_them() {
         }
     }
     let simulate = help_of(&["simulate"]);
-    assert!(simulate.contains("[default: 233,260,288,311]"), "{simulate}");
+    assert!(
+        simulate.contains("[default: 233,260,288,311]"),
+        "{simulate}"
+    );
     assert!(simulate.contains("[default: 3.0,3.5]"), "{simulate}");
     assert!(help_of(&["tune"]).contains("[default: 233,311]"));
     assert!(help_of(&["study", "temperature"]).contains("[default: 233,246,259,272,285,298,311]"));
@@ -387,7 +386,10 @@ fn precision_is_listed_only_by_the_studies_that_take_it() {
 fn tune_takes_the_envelope_as_temperature_like_every_command() {
     let help = help_of(&["tune"]);
     assert!(help.contains("--temperature <K>"), "{help}");
-    assert!(!help.contains("--cold") && !help.contains("--hot"), "{help}");
+    assert!(
+        !help.contains("--cold") && !help.contains("--hot"),
+        "{help}"
+    );
     refused(&["tune", "--temperature", "311,233"], "--temperature");
     refused(&["tune", "--temperature", "233"], "--temperature");
     refused(&["tune", "--temperature", "233,260,311"], "--temperature");
@@ -408,7 +410,8 @@ fn tune_takes_the_envelope_as_temperature_like_every_command() {
         .map(|c| c["criterion"].as_str().unwrap())
         .collect();
     assert!(
-        criteria.iter().any(|c| c.contains("300 K")) && criteria.iter().any(|c| c.contains("240 K")),
+        criteria.iter().any(|c| c.contains("300 K"))
+            && criteria.iter().any(|c| c.contains("240 K")),
         "{criteria:?}"
     );
 }
@@ -431,7 +434,11 @@ fn quiet_prints_only_warnings_and_errors() {
             args.push("--quiet".into());
         }
         let out = retrorig().args(&args).output().unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         assert!(out_dir.join("rigging-chart.pdf").is_file());
         (
             String::from_utf8(out.stdout).unwrap(),
@@ -439,7 +446,10 @@ fn quiet_prints_only_warnings_and_errors() {
         )
     };
     let (stdout, stderr) = run(false);
-    assert!(stdout.contains("wrote ") && stderr.contains("rows 68"), "{stdout}{stderr}");
+    assert!(
+        stdout.contains("wrote ") && stderr.contains("rows 68"),
+        "{stdout}{stderr}"
+    );
     let (stdout, stderr) = run(true);
     assert_eq!(stdout, "", "--quiet printed to stdout");
     assert!(
@@ -448,7 +458,16 @@ fn quiet_prints_only_warnings_and_errors() {
     );
     // --strict still says why it exits 1.
     let out = retrorig()
-        .args(["chart", "--cases", "300", "--max-cases", "300", "--quiet", "--strict", "--out"])
+        .args([
+            "chart",
+            "--cases",
+            "300",
+            "--max-cases",
+            "300",
+            "--quiet",
+            "--strict",
+            "--out",
+        ])
         .arg(tmp.path().join("strict"))
         .output()
         .unwrap();
@@ -456,7 +475,11 @@ fn quiet_prints_only_warnings_and_errors() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.stdout.is_empty());
     assert!(
-        stderr.lines().filter(|l| !l.starts_with("warning: ")).count() == 1
+        stderr
+            .lines()
+            .filter(|l| !l.starts_with("warning: "))
+            .count()
+            == 1
             && stderr.contains("--strict"),
         "{stderr}"
     );

@@ -91,7 +91,10 @@ fn check(file: &'static str) {
     let mut checked = 0;
     let mut failures = Vec::new();
     for b in blocks(file) {
-        if b.args.first().is_some_and(|c| NOT_RUN.contains(&c.as_str())) {
+        if b.args
+            .first()
+            .is_some_and(|c| NOT_RUN.contains(&c.as_str()))
+        {
             continue;
         }
         // A figure the block writes goes to a scratch file, not over docs/img/.
@@ -171,7 +174,9 @@ fn read(file: &str) -> String {
 #[test]
 fn data_readme_documents_every_field_of_variables_json() {
     let doc = read("data/README.md");
-    let section = &doc[doc.find("## variables.json").expect("a variables.json section")..];
+    let section = &doc[doc
+        .find("## variables.json")
+        .expect("a variables.json section")..];
     let v: serde_json::Value = serde_json::from_str(&read("data/variables.json")).unwrap();
     let mut keys: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
     keys.extend(v["temperature_model"].as_object().unwrap().keys().cloned());
@@ -183,7 +188,10 @@ fn data_readme_documents_every_field_of_variables_json() {
         keys.push(field.into());
     }
     for k in keys {
-        assert!(section.contains(&format!("`{k}`")), "data/README.md: `{k}` not documented");
+        assert!(
+            section.contains(&format!("`{k}`")),
+            "data/README.md: `{k}` not documented"
+        );
     }
 }
 
@@ -212,7 +220,10 @@ fn templates_readme_documents_the_layout_and_every_page_size() {
         .map(String::from),
     );
     for k in keys {
-        assert!(doc.contains(&format!("`{k}`")), "templates/README.md: `{k}` not documented");
+        assert!(
+            doc.contains(&format!("`{k}`")),
+            "templates/README.md: `{k}` not documented"
+        );
     }
     assert!(doc.contains("210 × 279 mm") && doc.contains("A4") && doc.contains("Letter"));
 }

@@ -227,18 +227,57 @@ fn study_csvs_hold_one_number_a_column_under_unit_headers() {
     // an undefined value), so a spreadsheet can plot any column.
     let labels = ["curve", "variable", "symbol", "quantity", "unit"];
     for args in [
-        &["study", "temperature", "--cases", "2000", "--temperature", "233,311"][..],
-        &["study", "min-mass", "--cases", "2000", "--temperature", "311"],
-        &["study", "min-mass", "--honest", "--cases", "500", "--temperature", "311", "--system", "VI"],
-        &["study", "vary", "--set-range", "L.sd_scale=1:2:3", "--cases", "2000"],
-        &["study", "sensitivity", "--cases", "1000", "--bootstrap", "10"],
+        &[
+            "study",
+            "temperature",
+            "--cases",
+            "2000",
+            "--temperature",
+            "233,311",
+        ][..],
+        &[
+            "study",
+            "min-mass",
+            "--cases",
+            "2000",
+            "--temperature",
+            "311",
+        ],
+        &[
+            "study",
+            "min-mass",
+            "--honest",
+            "--cases",
+            "500",
+            "--temperature",
+            "311",
+            "--system",
+            "VI",
+        ],
+        &[
+            "study",
+            "vary",
+            "--set-range",
+            "L.sd_scale=1:2:3",
+            "--cases",
+            "2000",
+        ],
+        &[
+            "study",
+            "sensitivity",
+            "--cases",
+            "1000",
+            "--bootstrap",
+            "10",
+        ],
         &["study", "histogram", "--cases", "2000"],
     ] {
         let (header, rows) = csv_of(args);
         assert!(!rows.is_empty(), "{args:?}");
         for h in &header {
             assert!(
-                h.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || "_.".contains(c))
+                h.chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || "_.".contains(c))
                     || h.contains(".sd_scale"),
                 "{args:?}: header {h:?}"
             );
@@ -256,7 +295,14 @@ fn study_csvs_hold_one_number_a_column_under_unit_headers() {
             }
         }
     }
-    let (header, _) = csv_of(&["study", "temperature", "--cases", "2000", "--temperature", "233"]);
+    let (header, _) = csv_of(&[
+        "study",
+        "temperature",
+        "--cases",
+        "2000",
+        "--temperature",
+        "233",
+    ]);
     for h in [
         "temperature_k",
         "mean_mps",
@@ -268,8 +314,22 @@ fn study_csvs_hold_one_number_a_column_under_unit_headers() {
     ] {
         assert!(header.iter().any(|x| x == h), "{h} in {header:?}");
     }
-    let (header, _) = csv_of(&["study", "sensitivity", "--cases", "1000", "--bootstrap", "10"]);
-    for h in ["rho", "rho_lo", "rho_hi", "st", "tail_st_hi", "p_vi_gt_3.5_q5_pct"] {
+    let (header, _) = csv_of(&[
+        "study",
+        "sensitivity",
+        "--cases",
+        "1000",
+        "--bootstrap",
+        "10",
+    ]);
+    for h in [
+        "rho",
+        "rho_lo",
+        "rho_hi",
+        "st",
+        "tail_st_hi",
+        "p_vi_gt_3.5_q5_pct",
+    ] {
         assert!(header.iter().any(|x| x == h), "{h} in {header:?}");
     }
 }
@@ -284,16 +344,30 @@ fn the_sensitivity_figure_names_its_scenario_and_temperature() {
         let svg = dir.path().join("s.svg");
         let text = String::from_utf8(stdout_of(
             &[
-                &["study", "sensitivity", "--cases", "1000", "--bootstrap", "10"][..],
+                &[
+                    "study",
+                    "sensitivity",
+                    "--cases",
+                    "1000",
+                    "--bootstrap",
+                    "10",
+                ][..],
                 args,
                 &["--temperature", "260", "--plot", svg.to_str().unwrap()],
             ]
             .concat(),
         ))
         .unwrap();
-        assert!(text.starts_with(&format!("study sensitivity of {who}")), "{text}");
+        assert!(
+            text.starts_with(&format!("study sensitivity of {who}")),
+            "{text}"
+        );
         let svg = std::fs::read_to_string(&svg).unwrap();
-        for title in ["Sobol indices of Vi — ", "Tail: indices of", "Spearman rank correlation"] {
+        for title in [
+            "Sobol indices of Vi — ",
+            "Tail: indices of",
+            "Spearman rank correlation",
+        ] {
             let line = svg
                 .lines()
                 .find(|l| l.starts_with(title))

@@ -497,7 +497,10 @@ fn csv_text(report: &impl Report) -> Result<String, Failure> {
         message: format!("could not write CSV: {e}"),
     };
     let mut bytes = Vec::new();
-    report.csv_table().write_csv(&mut bytes).map_err(|e| fail(&e))?;
+    report
+        .csv_table()
+        .write_csv(&mut bytes)
+        .map_err(|e| fail(&e))?;
     String::from_utf8(bytes).map_err(|e| fail(&e))
 }
 

@@ -52,12 +52,7 @@ pub(crate) fn run(a: TuneArgs) -> Result<(), Failure> {
     let p = find_preset(&data, &a.system)?;
     let scenario = preset_scenario(&data, p, &a.scenario)?;
     let plan = a.mc.plan(100_000);
-    let (t, _) = calibrate::tune(
-        &scenario,
-        envelope,
-        &plan,
-        a.scenario.eq14.into(),
-    );
+    let (t, _) = calibrate::tune(&scenario, envelope, &plan, a.scenario.eq14.into());
     if a.json {
         println!("{}", to_json(&t)?);
         return Ok(());

@@ -5,7 +5,9 @@
 
 use serde::Serialize;
 
-use super::{csv_exact, csv_number, csv_percent_ci, pct_ci, Budget, Limits, Report, Table, ViPoint};
+use super::{
+    csv_exact, csv_number, csv_percent_ci, pct_ci, Budget, Limits, Report, Table, ViPoint,
+};
 use crate::data::Criterion;
 use crate::plot::{
     percentile_band_plot, ErrorPoint, PercentilePoint, PlotSpec, ReferenceLine, Series, Shape,
@@ -420,7 +422,10 @@ mod tests {
     fn exceedance_panels_show_the_criterion_well_above_the_bottom_edge() {
         let s = study();
         let panel = s.exceedance_panel(&s.curves[0]);
-        assert!(panel.y_log, "a linear axis to the 3.0 m/s curve hides the 1 % line");
+        assert!(
+            panel.y_log,
+            "a linear axis to the 3.0 m/s curve hides the 1 % line"
+        );
         let (lo, hi) = panel.y_range.expect("a set range");
         let criterion = panel
             .reference_lines
@@ -447,7 +452,14 @@ mod tests {
         let header: Vec<&str> = t.header().collect();
         assert_eq!(
             &header[..6],
-            ["curve", "temperature_k", "cases", "mean_mps", "mean_se_mps", "std_mps"]
+            [
+                "curve",
+                "temperature_k",
+                "cases",
+                "mean_mps",
+                "mean_se_mps",
+                "std_mps"
+            ]
         );
         for want in [
             "p2_5_mps",
@@ -461,7 +473,10 @@ mod tests {
         for row in &t.rows {
             assert_eq!(row.len(), header.len());
             for (h, cell) in header.iter().zip(row).skip(1) {
-                assert!(cell.parse::<f64>().is_ok(), "{h}: {cell:?} is not one number");
+                assert!(
+                    cell.parse::<f64>().is_ok(),
+                    "{h}: {cell:?} is not one number"
+                );
             }
         }
     }

@@ -283,8 +283,16 @@ impl Report for HistogramStudy {
         for q in &self.quantities {
             let mut row = vec![q.name.to_string(), q.unit.to_string()];
             row.extend(
-                [q.mean, q.mean_se, q.std, q.skewness, q.excess_kurtosis, q.min, q.max]
-                    .map(|x| csv_number(x, 6)),
+                [
+                    q.mean,
+                    q.mean_se,
+                    q.std,
+                    q.skewness,
+                    q.excess_kurtosis,
+                    q.min,
+                    q.max,
+                ]
+                .map(|x| csv_number(x, 6)),
             );
             row.push(q.outside.to_string());
             t.rows.push(row);

@@ -213,10 +213,7 @@ fn study(description: String, curves: Vec<Curve>, budget: &Budget) -> CurveStudy
     CurveStudy::new(
         "min-mass",
         description,
-        (
-            "System minimum mass Msm, kg".into(),
-            "min_mass_kg".into(),
-        ),
+        ("System minimum mass Msm, kg".into(), "min_mass_kg".into()),
         0,
         curves,
         budget,

@@ -479,11 +479,19 @@ impl Report for SensitivityStudy {
         let limit = self.tail_limit_mps;
         let mut header: Vec<String> = vec!["variable".into(), "symbol".into()];
         for index in ["rho", "s1", "st", "tail_s1", "tail_st"] {
-            header.extend([index.to_string(), format!("{index}_lo"), format!("{index}_hi")]);
+            header.extend([
+                index.to_string(),
+                format!("{index}_lo"),
+                format!("{index}_hi"),
+            ]);
         }
         for q in 1..=BINS {
             let p = format!("p_vi_gt_{limit}_q{q}");
-            header.extend([format!("{p}_pct"), format!("{p}_lo_pct"), format!("{p}_hi_pct")]);
+            header.extend([
+                format!("{p}_pct"),
+                format!("{p}_lo_pct"),
+                format!("{p}_hi_pct"),
+            ]);
         }
         let mut t = Table::with_columns(
             header
