@@ -417,7 +417,7 @@ fn tune_takes_the_envelope_as_temperature_like_every_command() {
 }
 
 #[test]
-fn quiet_prints_only_warnings_and_errors() {
+fn quiet_hides_progress_and_the_files_written_but_not_the_result() {
     let tmp = tempfile::tempdir().unwrap();
     let run = |quiet: bool| {
         let out_dir = tmp.path().join(if quiet { "quiet" } else { "loud" });
@@ -451,7 +451,14 @@ fn quiet_prints_only_warnings_and_errors() {
         "{stdout}{stderr}"
     );
     let (stdout, stderr) = run(true);
-    assert_eq!(stdout, "", "--quiet printed to stdout");
+    assert!(
+        !stdout.contains("wrote "),
+        "--quiet listed the files: {stdout}"
+    );
+    assert!(
+        stdout.starts_with("\nRows that do not pass ("),
+        "--quiet hides the result: {stdout}"
+    );
     assert!(
         stderr.lines().all(|l| l.starts_with("warning: ")),
         "--quiet printed more than warnings: {stderr}"
@@ -473,7 +480,7 @@ fn quiet_prints_only_warnings_and_errors() {
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.stdout.is_empty());
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("wrote "));
     assert!(
         stderr
             .lines()
@@ -485,5 +492,8 @@ fn quiet_prints_only_warnings_and_errors() {
     );
     // The help says what it hides.
     let help = help_of(&["design"]);
-    assert!(help.contains("no list of the files written"), "{help}");
+    assert!(
+        help.contains("no list of the files written") && help.contains("Still printed"),
+        "{help}"
+    );
 }

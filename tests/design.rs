@@ -293,8 +293,8 @@ fn same_seed_same_bytes_whatever_the_thread_count() {
         );
         assert_eq!(
             String::from_utf8_lossy(&o.stdout).matches("wrote ").count(),
-            4,
-            "four files written"
+            0,
+            "--quiet lists no files"
         );
     }
     for name in [

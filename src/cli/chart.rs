@@ -43,9 +43,9 @@ pub(crate) struct ChartJobArgs {
     /// Exit with code 1 (after writing everything) if any row fails or is undecided.
     #[arg(long)]
     pub(crate) strict: bool,
-    /// Print only warnings and errors: no progress bar, no list of the files written,
-    /// no summary of the rows or of the run (all of it is in the files written; with
-    /// --strict the exit code and its error line still tell a failed gate).
+    /// No progress bar, no list of the files written, no closing count and time (nor
+    /// design's "suggest:" progress). Still printed: warnings, errors, the rows that do
+    /// not pass, and what --compare and --suggest ask for.
     #[arg(long)]
     pub(crate) quiet: bool,
 }
@@ -159,8 +159,8 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
         chart.changes = Some(changes);
     }
     let (written, s) = write_chart(&a.job.out, &chart, &layout, &[])?;
+    print_summary(&chart, &written, a.job.quiet);
     if !a.job.quiet {
-        print_summary(&chart, &written);
         eprintln!(
             "rows {}, passed {}, failed {}, undecided {} — {:.1} s",
             s.rows,
@@ -230,8 +230,9 @@ fn fault_at(fault: Option<&str>, stage: Stage<'_>) -> std::io::Result<()> {
     }
 }
 
-fn print_summary(chart: &Chart, written: &[PathBuf]) {
-    for p in written {
+/// The files written (not with `quiet`), the rows that do not pass and the changes.
+fn print_summary(chart: &Chart, written: &[PathBuf], quiet: bool) {
+    for p in written.iter().filter(|_| !quiet) {
         println!("wrote {}", p.display());
     }
     let not_passing: Vec<_> = chart

@@ -91,9 +91,12 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         }
         None => write_chart(&a.job.out, &chart, &layout, &[&json])?,
     };
-    if !a.job.quiet {
-        print_summary(&record, &written, started.elapsed().as_secs_f64());
-    }
+    print_summary(
+        &record,
+        &written,
+        started.elapsed().as_secs_f64(),
+        a.job.quiet,
+    );
     // A suggested chart of an earlier run describes another chart: it goes.
     remove_suggested(&a.job.out.join("suggested"))?;
     if let Some(s) = &suggestions {
@@ -163,8 +166,9 @@ fn write_suggestion(
     budget: Budget,
     layout: &Layout,
 ) -> Result<(), Failure> {
-    // --quiet: what is found is in suggestions.json and OUT/suggested/; nothing is said.
-    let say = |line: String| {
+    // What --suggest finds is printed; with --quiet, not the files it wrote.
+    let say = |line: String| println!("{line}");
+    let wrote = |line: String| {
         if !a.job.quiet {
             println!("{line}");
         }
@@ -235,12 +239,12 @@ fn write_suggestion(
         summary.failed,
         summary.undecided
     ));
-    say(format!(
+    wrote(format!(
         "wrote {}/ (the changed data files)",
         data_dir.display()
     ));
     for p in written {
-        say(format!("wrote {}", p.display()));
+        wrote(format!("wrote {}", p.display()));
     }
     let cases = a
         .job
@@ -264,8 +268,10 @@ fn write_suggestion(
     Ok(())
 }
 
-fn print_summary(d: &DesignReport, written: &[PathBuf], seconds: f64) {
-    for p in written {
+/// The files written and the closing totals (neither with `quiet`), and the rows that
+/// do not pass.
+fn print_summary(d: &DesignReport, written: &[PathBuf], seconds: f64, quiet: bool) {
+    for p in written.iter().filter(|_| !quiet) {
         println!("wrote {}", p.display());
     }
     let not_passing: Vec<_> = d
@@ -297,6 +303,9 @@ fn print_summary(d: &DesignReport, written: &[PathBuf], seconds: f64) {
                 r.verdict.label()
             );
         }
+    }
+    if quiet {
+        return;
     }
     let t = &d.totals;
     eprintln!(
