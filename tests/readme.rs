@@ -189,7 +189,7 @@ fn data_readme_documents_every_field_of_variables_json() {
     }
     for k in keys {
         assert!(
-            section.contains(&format!("`{k}`")),
+            (section.contains(&format!("`{k}`")) || section.contains(&format!(".{k}`"))),
             "data/README.md: `{k}` not documented"
         );
     }
