@@ -162,7 +162,7 @@ fn sample_doc(layout: &Layout) -> Chart {
         title: "Rigging chart — retrorocket soft landing".into(),
         system_description: "Synthetic test system: G-11 class parachutes, 100 kN and 10 kN primary motors".into(),
         envelope: vec![
-            ("Ground temperature".into(), "233 K to 311 K (−40 °C to +38 °C)".into()),
+            ("Ambient temperature".into(), "233 K to 311 K (−40 °C to +38 °C)".into()),
             ("Ground wind".into(), "≤ 10 m/s".into()),
             ("Drop-zone altitude".into(), "0 m to 1,500 m".into()),
             ("Motor thrust tolerance".into(), "± 1.8 % (1 σ) per pack".into()),
@@ -739,7 +739,7 @@ fn a_reasons_entry_is_kept_whole_or_continued_under_its_label() {
     let reasons: Vec<&String> = pages
         .iter()
         .skip_while(|p| !p.contains("Rows that do not pass"))
-        .take_while(|p| !p.contains("Impact velocity against ground temperature"))
+        .take_while(|p| !p.contains("Impact velocity against ambient temperature"))
         .collect();
     assert!(reasons.len() >= 3, "{} reasons pages", reasons.len());
     for (k, page) in reasons.iter().enumerate() {

@@ -52,7 +52,7 @@ fn band_plot(band: &TemperatureBand, limit: f64, font_size: f64) -> PlotSpec {
         .collect();
     let mut spec = percentile_band_plot(
         &band.label,
-        "Ground temperature, K",
+        crate::plot::TEMPERATURE_AXIS,
         "Impact velocity, m/s",
         &points,
         font_size,

@@ -23,7 +23,7 @@ pub struct Chart {
     /// One line naming the system (aircraft, platform, parachute and motor family).
     pub system_description: String,
     /// The environment envelope the chart holds over, as (label, value) pairs in print
-    /// order, e.g. ("Ground temperature", "233 K to 311 K (−40 °C to +38 °C)").
+    /// order, e.g. ("Ambient temperature", "233 K to 311 K (−40 °C to +38 °C)").
     pub envelope: Vec<(String, String)>,
     /// The acceptance criteria in the wording printed on the title page.
     pub criteria: Vec<String>,
@@ -220,7 +220,7 @@ pub struct TemperatureBand {
 /// Impact-velocity percentiles (m/s) at one temperature.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BandPoint {
-    /// Ground temperature, K.
+    /// Ambient temperature, K.
     pub temperature_k: f64,
     /// Impact-velocity percentiles, m/s.
     #[serde(flatten)]
@@ -232,7 +232,7 @@ pub struct BandPoint {
 pub struct ExceedancePoint {
     /// Mid-mass of the row, kg.
     pub mid_mass_kg: f64,
-    /// Ground temperature, K.
+    /// Ambient temperature, K.
     pub temperature_k: f64,
     /// Point estimate, 0–1.
     pub fraction: f64,

@@ -49,7 +49,10 @@ pub(crate) struct ChartJobArgs {
     /// Exit with code 1 (after writing everything) if any row fails or is undecided.
     #[arg(long)]
     pub(crate) strict: bool,
-    /// No progress bar.
+    /// No progress bar, no list of the files written, no statement of the chart's claim
+    /// (it stays on the title page and in validation.json), no closing count and time
+    /// (nor design's "suggest:" progress). Still printed: warnings, errors, the rows that do
+    /// not pass, and what --compare and --suggest ask for.
     #[arg(long)]
     pub(crate) quiet: bool,
 }
@@ -58,8 +61,8 @@ pub(crate) struct ChartJobArgs {
 pub(crate) struct ChartArgs {
     #[command(flatten)]
     pub(crate) job: ChartJobArgs,
-    /// Compare with the chart previously written in OLD_DIR (its validation.json).
-    #[arg(long, value_name = "OLD_DIR")]
+    /// Compare with the chart previously written in DIR (its validation.json).
+    #[arg(long, value_name = "DIR")]
     compare: Option<PathBuf>,
 }
 
@@ -194,15 +197,17 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
         chart.changes = Some(changes);
     }
     let (written, s) = write_chart(&a.job.out, &chart, &layout, &[])?;
-    print_summary(&chart, &written);
-    eprintln!(
-        "rows {}, passed {}, failed {}, undecided {} — {:.1} s",
-        s.rows,
-        s.passed,
-        s.failed,
-        s.undecided,
-        started.elapsed().as_secs_f64()
-    );
+    print_summary(&chart, &written, a.job.quiet);
+    if !a.job.quiet {
+        eprintln!(
+            "rows {}, passed {}, failed {}, undecided {} — {:.1} s",
+            s.rows,
+            s.passed,
+            s.failed,
+            s.undecided,
+            started.elapsed().as_secs_f64()
+        );
+    }
     strict_gate(a.job.strict, s.failed, s.undecided)
 }
 
@@ -263,11 +268,14 @@ fn fault_at(fault: Option<&str>, stage: Stage<'_>) -> std::io::Result<()> {
     }
 }
 
-fn print_summary(chart: &Chart, written: &[PathBuf]) {
-    for p in written {
+/// The files written (not with `quiet`), the rows that do not pass and the changes.
+fn print_summary(chart: &Chart, written: &[PathBuf], quiet: bool) {
+    for p in written.iter().filter(|_| !quiet) {
         println!("wrote {}", p.display());
     }
-    println!("\n{}", chart.validation.claim.statement());
+    if !quiet {
+        println!("\n{}", chart.validation.claim.statement());
+    }
     // The change report first: its verdict changes are what a re-run is for.
     if let Some(c) = &chart.changes {
         print!("\n{}", report_text(c));

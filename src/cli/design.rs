@@ -97,6 +97,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         &chart.validation.claim,
         &written,
         started.elapsed().as_secs_f64(),
+        a.job.quiet,
     );
     // A suggested chart of an earlier run describes another chart: it goes.
     remove_suggested(&a.job.out.join("suggested"))?;
@@ -167,16 +168,23 @@ fn write_suggestion(
     budget: Budget,
     layout: &Layout,
 ) -> Result<(), Failure> {
+    // What --suggest finds is printed; with --quiet, not the files it wrote.
+    let say = |line: String| println!("{line}");
+    let wrote = |line: String| {
+        if !a.job.quiet {
+            println!("{line}");
+        }
+    };
     if s.not_passing.is_empty() {
-        println!("\nEvery row passes: no catalogue change to suggest.");
+        say("\nEvery row passes: no catalogue change to suggest.".into());
         return Ok(());
     }
-    println!(
+    say(format!(
         "\nCatalogue changes tried for the {} row(s) that do not pass:",
         s.not_passing.len()
-    );
+    ));
     for t in &s.trials {
-        println!("  {}", trial_words(t));
+        say(format!("  {}", trial_words(t)));
     }
     let Some(changes) = &s.suggestion else {
         let best = s
@@ -184,14 +192,14 @@ fn write_suggestion(
             .iter()
             .filter(|t| t.refused.is_none())
             .min_by(|x, y| x.kg_not_passing.total_cmp(&y.kg_not_passing));
-        match best {
-            Some(b) => println!(
+        say(match best {
+            Some(b) => format!(
                 "No change of the list, alone or paired, certifies those rows; the closest, {}, leaves {} kg not passing.",
                 b.words,
                 wording::mass(b.kg_not_passing)
             ),
-            None => println!("No change of the list could be made to this catalogue."),
-        }
+            None => "No change of the list could be made to this catalogue.".into(),
+        });
         return Ok(());
     };
     let bar = progress_bar(
@@ -224,7 +232,7 @@ fn write_suggestion(
         value: &record,
     };
     let (written, summary) = write_chart(&dir, &chart, layout, &[&json])?;
-    println!(
+    say(format!(
         "Suggestion: {}. Its chart, designed anew and confirmed on random numbers of its own (seed {}): {} rows, {} pass, {} fail, {} undecided.",
         words(changes),
         sugg.plan.seed,
@@ -232,10 +240,13 @@ fn write_suggestion(
         summary.passed,
         summary.failed,
         summary.undecided
-    );
-    println!("wrote {}/ (the changed data files)", data_dir.display());
+    ));
+    wrote(format!(
+        "wrote {}/ (the changed data files)",
+        data_dir.display()
+    ));
     for p in written {
-        println!("wrote {}", p.display());
+        wrote(format!("wrote {}", p.display()));
     }
     let cases = a
         .job
@@ -251,19 +262,23 @@ fn write_suggestion(
         .source
         .min_mass
         .map_or_else(String::new, |m| format!(" --min-mass {m}"));
-    println!(
+    say(format!(
         "Regenerate it with: retrorig design --data {} --seed {}{cases}{max}{min}",
         data_dir.display(),
         sugg.plan.seed
-    );
+    ));
     Ok(())
 }
 
-fn print_summary(d: &DesignReport, claim: &Claim, written: &[PathBuf], seconds: f64) {
-    for p in written {
+/// The files written and the closing totals (neither with `quiet`), the chart's claim,
+/// and the rows that do not pass.
+fn print_summary(d: &DesignReport, claim: &Claim, written: &[PathBuf], seconds: f64, quiet: bool) {
+    for p in written.iter().filter(|_| !quiet) {
         println!("wrote {}", p.display());
     }
-    println!("\n{}", claim.statement());
+    if !quiet {
+        println!("\n{}", claim.statement());
+    }
     let not_passing: Vec<_> = d
         .rows
         .iter()
@@ -293,6 +308,9 @@ fn print_summary(d: &DesignReport, claim: &Claim, written: &[PathBuf], seconds: 
                 r.verdict.label()
             );
         }
+    }
+    if quiet {
+        return;
     }
     let t = &d.totals;
     eprintln!(

@@ -441,9 +441,9 @@ pub(super) fn band_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), R
     for (page_i, chunk) in specs.chunks(cols * rows_per_page).enumerate() {
         let mut flow = Flow::new(ctx);
         let heading = if page_i == 0 {
-            "Impact velocity against ground temperature".to_string()
+            "Impact velocity against ambient temperature".to_string()
         } else {
-            "Impact velocity against ground temperature (continued)".to_string()
+            "Impact velocity against ambient temperature (continued)".to_string()
         };
         flow.heading(&heading, f.heading);
         flow.paragraph(&caption, Face::Regular, f.body, 0.0, None);
