@@ -47,7 +47,7 @@ pub(crate) struct BenchArgs {
     verdicts: bool,
     /// Plain cases of the first look before the tail estimator takes over (with
     /// `--verdicts`).
-    #[arg(long, default_value_t = CHUNK as u64, value_parser = case_count(), allow_negative_numbers = true)]
+    #[arg(long, value_name = "N", default_value_t = CHUNK as u64, value_parser = case_count(), allow_negative_numbers = true)]
     first_cases: u64,
     #[command(flatten)]
     data: DataArgs,

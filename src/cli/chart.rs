@@ -44,7 +44,7 @@ pub(crate) struct ChartJobArgs {
     /// How a judgement still open after the first look goes on: `plain` (more plain
     /// cases) or `tail` (defensive importance sampling of the tail, the same sequential
     /// test on weighted cases).
-    #[arg(long, value_enum, value_name = "ESTIMATOR", default_value = "plain")]
+    #[arg(long, value_enum, value_name = "CHOICE", default_value = "plain")]
     pub(crate) estimator: EstimatorArg,
     /// Exit with code 1 (after writing everything) if any row fails or is undecided.
     #[arg(long)]
