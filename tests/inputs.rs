@@ -304,7 +304,12 @@ fn non_utf8_bytes_in_variables_json_name_their_line() {
 fn a_minimum_mass_leaving_no_whole_kilogram_is_refused() {
     refused(
         &["lookup", "6600 lb", "--min-mass", "24999.9999"],
-        &["--min-mass 24999.9999", "at most 24,999 kg"],
+        &[
+            "--min-mass 24999.9999",
+            // The value as given, not rounded to the 25,000 kg it is refused against.
+            "minimum mass 24,999.9999 kg is outside",
+            "at most 24,999 kg",
+        ],
     );
     // One kilogram of chart is still a chart, its range the right way round.
     let out = retrorig()

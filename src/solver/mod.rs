@@ -52,7 +52,7 @@ pub const MIN_CHART_KG: f64 = 1.0;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolveError {
     /// The requested minimum mass is outside the catalogue's mass range.
-    #[error("minimum mass {} is outside the catalogue's range: it must be at least {} and at most {}, a whole kilogram below the maximum {}", wording::kg(*min_mass_kg), wording::kg(*catalogue_min_kg), wording::kg(*max_mass_kg - MIN_CHART_KG), wording::kg(*max_mass_kg))]
+    #[error("minimum mass {} kg is outside the catalogue's range: it must be at least {} and at most {}, a whole kilogram below the maximum {}", wording::as_given(*min_mass_kg), wording::kg(*catalogue_min_kg), wording::kg(*max_mass_kg - MIN_CHART_KG), wording::kg(*max_mass_kg))]
     MinMass {
         /// The requested minimum mass, kg.
         min_mass_kg: f64,
