@@ -556,8 +556,10 @@ pub struct LhsBuffer {
 /// Up to [`BATCH`] samples, one column per variable.
 #[derive(Debug, Clone)]
 pub struct SampleBatch {
-    len: usize,
-    columns: [[f64; BATCH]; N_VARS],
+    /// Samples held (the first `len` of each column).
+    pub(crate) len: usize,
+    /// One column per variable, [`Var::index`] order.
+    pub(crate) columns: [[f64; BATCH]; N_VARS],
 }
 
 impl Default for SampleBatch {

@@ -51,10 +51,10 @@
 use statrs::function::erf::erfc;
 
 use crate::decide::{Bounded, BoundedError, BoundedSequential, Decision, Segment};
-use crate::descent::{land_batch, Case, CaseSource, Conditions, LandingBatch, BATCH};
+use crate::descent::{land_batch, Conditions, LandingBatch, BATCH};
 use crate::engine::{run_chunks, RunPlan, CHUNK};
 use crate::rng::{mix64, Streams};
-use crate::sampling::{chunk_rng, Design, Dist, Sample, Scenario, Var, N_VARS};
+use crate::sampling::{chunk_rng, Design, Dist, SampleBatch, Scenario, Var, N_VARS};
 
 /// Cells of the tail direction's score.
 pub const CELLS: usize = 64;
@@ -220,43 +220,10 @@ pub(crate) fn decide_with<E: Exceeds>(
     Ok(run.decision())
 }
 
-/// Up to [`BATCH`] samples, one column per variable.
-pub struct Columns {
-    len: usize,
-    x: [[f64; BATCH]; N_VARS],
-}
-
-impl Default for Columns {
-    fn default() -> Self {
-        Columns {
-            len: 0,
-            x: [[0.0; BATCH]; N_VARS],
-        }
-    }
-}
-
-impl Columns {
-    /// Samples held.
-    pub fn len(&self) -> usize {
-        self.len
-    }
-
-    /// No sample held.
-    pub fn is_empty(&self) -> bool {
-        self.len == 0
-    }
-
-    /// Sample `i` (< [`BATCH`]).
-    #[inline(always)]
-    pub fn get(&self, i: usize) -> Sample {
-        Sample(std::array::from_fn(|j| self.x[j][i]))
-    }
-}
-
 /// Which samples of a batch exceed: the model's landings, or a toy rule.
 pub(crate) trait Exceeds: Sync {
     /// Set `out[i]` for every sample `i` of `batch`.
-    fn exceeds(&self, scenario: &Scenario, batch: &Columns, out: &mut [bool; BATCH]);
+    fn exceeds(&self, scenario: &Scenario, batch: &SampleBatch, out: &mut [bool; BATCH]);
 }
 
 /// The model: Vi above the limit (a landing with no finite Vi counts as exceeding, so
@@ -266,26 +233,10 @@ struct Model<'a> {
     limit_mps: f64,
 }
 
-struct ColumnCases<'a> {
-    scenario: &'a Scenario,
-    batch: &'a Columns,
-}
-
-impl CaseSource for ColumnCases<'_> {
-    fn len(&self) -> usize {
-        self.batch.len
-    }
-
-    #[inline(always)]
-    fn case(&self, i: usize) -> Case {
-        self.scenario.case(&self.batch.get(i))
-    }
-}
-
 impl Exceeds for Model<'_> {
-    fn exceeds(&self, scenario: &Scenario, batch: &Columns, out: &mut [bool; BATCH]) {
+    fn exceeds(&self, scenario: &Scenario, batch: &SampleBatch, out: &mut [bool; BATCH]) {
         let mut landed = LandingBatch::default();
-        land_batch(&ColumnCases { scenario, batch }, self.cond, &mut landed);
+        land_batch(&batch.cases(scenario), self.cond, &mut landed);
         for (i, o) in out.iter_mut().enumerate().take(batch.len) {
             // A landing without a finite velocity counts as exceeding (conservative).
             let vi = landed.get(i).vi;
@@ -536,7 +487,7 @@ struct ChunkOut {
 
 /// A worker's buffers.
 struct Work {
-    batch: Box<Columns>,
+    batch: Box<SampleBatch>,
     cells: [usize; BATCH],
 }
 
@@ -783,7 +734,7 @@ fn plain_chunk<E: Exceeds>(
     while start < len {
         let n = (len - start).min(BATCH);
         let b = &mut *w.batch;
-        for (col, d) in b.x.iter_mut().zip(dists) {
+        for (col, d) in b.columns.iter_mut().zip(dists) {
             d.fill(&mut rng, &mut col[..n]);
         }
         b.len = n;
@@ -792,7 +743,7 @@ fn plain_chunk<E: Exceeds>(
             if f {
                 out.above[0] += 1;
                 out.points
-                    .push(std::array::from_fn(|j| z_score(&dists[j], b.x[j][i])));
+                    .push(std::array::from_fn(|j| z_score(&dists[j], b.columns[j][i])));
             }
         }
         start += n;
@@ -829,7 +780,7 @@ fn weighted_chunk<E: Exceeds>(
                 let a = &d.a;
                 // Normal scores ζ from f, then the component along â replaced by the
                 // cell's.
-                for (j, col) in b.x.iter_mut().enumerate() {
+                for (j, col) in b.columns.iter_mut().enumerate() {
                     if live[j] {
                         rng.fill_normal(&mut col[..n], 0.0, 1.0);
                     } else {
@@ -841,11 +792,11 @@ fn weighted_chunk<E: Exceeds>(
                     let cell = prop.cum.partition_point(|&c| c <= u).min(CELLS - 1);
                     w.cells[i] = cell;
                     let s = phi_inv((cell as f64 + rng.uniform()) / CELLS as f64);
-                    let proj: f64 = (0..N_VARS).map(|j| a[j] * b.x[j][i]).sum();
+                    let proj: f64 = (0..N_VARS).map(|j| a[j] * b.columns[j][i]).sum();
                     let shift = s - proj;
                     for j in 0..N_VARS {
                         if live[j] {
-                            b.x[j][i] = from_z(&dists[j], b.x[j][i] + shift * a[j]);
+                            b.columns[j][i] = from_z(&dists[j], b.columns[j][i] + shift * a[j]);
                         }
                     }
                 }
@@ -856,7 +807,7 @@ fn weighted_chunk<E: Exceeds>(
                     driver[v] = true;
                 }
                 // The other variables from f, the grid's inside the drawn cell.
-                for (j, (col, d)) in b.x.iter_mut().zip(dists).enumerate() {
+                for (j, (col, d)) in b.columns.iter_mut().zip(dists).enumerate() {
                     if !driver[j] {
                         d.fill(&mut rng, &mut col[..n]);
                     }
@@ -871,7 +822,7 @@ fn weighted_chunk<E: Exceeds>(
                         rest /= bins;
                         let x = ((digit + rng.uniform()) / *bins as f64)
                             .clamp(f64::MIN_POSITIVE, BELOW_ONE);
-                        b.x[v][i] = dists[v].quantile(x);
+                        b.columns[v][i] = dists[v].quantile(x);
                     }
                 }
             }
@@ -924,11 +875,11 @@ mod tests {
     }
 
     impl Exceeds for Toy {
-        fn exceeds(&self, _: &Scenario, batch: &Columns, out: &mut [bool; BATCH]) {
+        fn exceeds(&self, _: &Scenario, batch: &SampleBatch, out: &mut [bool; BATCH]) {
             for (i, o) in out.iter_mut().enumerate().take(batch.len()) {
-                let za = (batch.x[self.a.0][i] - self.a.1) / self.a.2;
-                let zb = (batch.x[self.b.0][i] - self.b.1) / self.b.2;
-                let u = cdf(&self.mass.1, batch.x[self.mass.0][i]);
+                let za = (batch.columns[self.a.0][i] - self.a.1) / self.a.2;
+                let zb = (batch.columns[self.b.0][i] - self.b.1) / self.b.2;
+                let u = cdf(&self.mass.1, batch.columns[self.mass.0][i]);
                 *o = za + zb > self.t || u < self.u0;
             }
         }
