@@ -103,6 +103,36 @@ fn log_capital(m: f64, cases: u64, exceeded: u64) -> (f64, f64) {
     )
 }
 
+/// ln(1/α): the ln capital at which a bet has won.
+fn threshold(alpha: f64) -> f64 {
+    (1.0 / alpha).ln()
+}
+
+/// The decision of a look whose PASS and FAIL bets have ln capitals `pass` and `fail`.
+fn decision_of((pass, fail): (f64, f64), alpha: f64) -> Decision {
+    if pass >= threshold(alpha) {
+        Decision::Pass
+    } else if fail >= threshold(alpha) {
+        Decision::Fail
+    } else {
+        Decision::Continue
+    }
+}
+
+/// The edge of the limits against which a bet has won, by `steps` halvings between
+/// `inside` (won) and `outside` (not won): the last `inside`, a limit still won.
+fn won_edge(mut inside: f64, mut outside: f64, steps: usize, won: impl Fn(f64) -> bool) -> f64 {
+    for _ in 0..steps {
+        let mid = 0.5 * (outside + inside);
+        if won(mid) {
+            inside = mid;
+        } else {
+            outside = mid;
+        }
+    }
+    inside
+}
+
 /// The sequential test of one criterion at one temperature: segments pushed in order,
 /// a decision after each.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -143,20 +173,12 @@ impl Sequential {
         self.decision()
     }
 
-    fn threshold(&self) -> f64 {
-        (1.0 / self.alpha).ln()
-    }
-
     /// The decision at the last look.
     pub fn decision(&self) -> Decision {
-        let (pass, fail) = log_capital(self.limit, self.cases, self.exceeded);
-        if pass >= self.threshold() {
-            Decision::Pass
-        } else if fail >= self.threshold() {
-            Decision::Fail
-        } else {
-            Decision::Continue
-        }
+        decision_of(
+            log_capital(self.limit, self.cases, self.exceeded),
+            self.alpha,
+        )
     }
 
     /// Cases seen.
@@ -181,39 +203,23 @@ impl Sequential {
     /// Anytime-valid upper confidence bound at level 1 − α: the smallest m against which
     /// the PASS bet has reached 1/α (1 when none has).
     pub fn upper_bound(&self) -> f64 {
-        let won = |m: f64| log_capital(m, self.cases, self.exceeded).0 >= self.threshold();
-        let (mut lo, mut hi) = (self.estimate(), 1.0 - 1e-9);
+        let won = |m: f64| log_capital(m, self.cases, self.exceeded).0 >= threshold(self.alpha);
+        let (lo, hi) = (self.estimate(), 1.0 - 1e-9);
         if !won(hi) {
             return 1.0;
         }
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if won(mid) {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        hi
+        won_edge(hi, lo, 60, won)
     }
 
     /// Anytime-valid lower confidence bound at level 1 − α: the largest m against which
     /// the FAIL bet has reached 1/α (0 when none has).
     pub fn lower_bound(&self) -> f64 {
-        let won = |m: f64| log_capital(m, self.cases, self.exceeded).1 >= self.threshold();
-        let (mut lo, mut hi) = (1e-9, self.estimate());
+        let won = |m: f64| log_capital(m, self.cases, self.exceeded).1 >= threshold(self.alpha);
+        let (lo, hi) = (1e-9, self.estimate());
         if hi <= lo || !won(lo) {
             return 0.0;
         }
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if won(mid) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        lo
+        won_edge(lo, hi, 60, won)
     }
 }
 
@@ -459,20 +465,9 @@ impl BoundedSequential {
         )
     }
 
-    fn threshold(&self) -> f64 {
-        (1.0 / self.alpha).ln()
-    }
-
     /// The decision at the last look.
     pub fn decision(&self) -> Decision {
-        let (pass, fail) = self.log_capital(self.limit);
-        if pass >= self.threshold() {
-            Decision::Pass
-        } else if fail >= self.threshold() {
-            Decision::Fail
-        } else {
-            Decision::Continue
-        }
+        decision_of(self.log_capital(self.limit), self.alpha)
     }
 
     /// Observations seen (plain and bounded).
@@ -514,45 +509,29 @@ impl BoundedSequential {
     /// Anytime-valid upper confidence bound at level 1 − α: the smallest m against
     /// which the PASS bet has reached 1/α (1 when none has).
     pub fn upper_bound(&self) -> f64 {
-        let won = |m: f64| self.log_capital(m).0 >= self.threshold();
-        let (mut lo, mut hi) = (self.estimate().clamp(1e-12, 1.0 - 1e-9), 1.0 - 1e-9);
+        let won = |m: f64| self.log_capital(m).0 >= threshold(self.alpha);
+        let (lo, hi) = (self.estimate().clamp(1e-12, 1.0 - 1e-9), 1.0 - 1e-9);
         if !won(hi) {
             return 1.0;
         }
         if won(lo) {
             return lo;
         }
-        for _ in 0..50 {
-            let mid = 0.5 * (lo + hi);
-            if won(mid) {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        hi
+        won_edge(hi, lo, 50, won)
     }
 
     /// Anytime-valid lower confidence bound at level 1 − α: the largest m against
     /// which the FAIL bet has reached 1/α (0 when none has).
     pub fn lower_bound(&self) -> f64 {
-        let won = |m: f64| self.log_capital(m).1 >= self.threshold();
-        let (mut lo, mut hi) = (1e-9, self.estimate().min(1.0 - 1e-9));
+        let won = |m: f64| self.log_capital(m).1 >= threshold(self.alpha);
+        let (lo, hi) = (1e-9, self.estimate().min(1.0 - 1e-9));
         if hi <= lo || !won(lo) {
             return 0.0;
         }
         if won(hi) {
             return hi;
         }
-        for _ in 0..50 {
-            let mid = 0.5 * (lo + hi);
-            if won(mid) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        lo
+        won_edge(lo, hi, 50, won)
     }
 }
 
