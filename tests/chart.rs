@@ -94,6 +94,29 @@ fn pdftotext(pdf: &Path) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
+/// A chart or change CSV without its `#` provenance lines, ready for `csv::Reader`.
+fn csv_body(path: &Path) -> String {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
+/// Digits with their thousands grouped as the chart prints them: `55115` → `55,115`
+/// (written here, not taken from the library, so the test checks its formatting).
+fn grouped(digits: &str) -> String {
+    let mut o = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            o.push(',');
+        }
+        o.push(c);
+    }
+    o
+}
+
 #[test]
 fn the_default_chart_pdf_reads_back_with_every_row_in_both_units() {
     let tmp = tempfile::tempdir().unwrap();
@@ -115,17 +138,7 @@ fn the_default_chart_pdf_reads_back_with_every_row_in_both_units() {
     let text = pdftotext(&out.join("rigging-chart.pdf"));
     let data = Dataset::embedded().unwrap();
     let tables = solve(&data.catalogue, 900.0).unwrap();
-    let thousands = |x: f64| {
-        let s = format!("{}", x.round() as i64);
-        let mut o = String::new();
-        for (i, c) in s.chars().enumerate() {
-            if i > 0 && (s.len() - i) % 3 == 0 {
-                o.push(',');
-            }
-            o.push(c);
-        }
-        o
-    };
+    let thousands = |x: f64| grouped(&format!("{}", x.round() as i64));
     for (i, r) in tables.rigging_rows.iter().enumerate() {
         // The pounds as the chart states them: the last row ends at the heaviest
         // whole-pound weight the chart holds.
@@ -489,12 +502,7 @@ fn assert_beyond_both(detail: &str) {
 
 /// The change lines of a changes.csv: (kind, row, detail).
 fn change_records(path: &Path) -> Vec<(String, usize, String)> {
-    let text = std::fs::read_to_string(path).unwrap();
-    let body: String = text
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| format!("{l}\n"))
-        .collect();
+    let body = csv_body(path);
     let mut r = csv::Reader::from_reader(body.as_bytes());
     assert_eq!(
         r.headers().unwrap().iter().collect::<Vec<_>>(),
@@ -630,12 +638,7 @@ fn rows_have_one_number_in_every_output() {
     let d = data.to_str().unwrap();
     let csv_path = out.join("rigging-chart.csv");
     let json_path = out.join("validation.json");
-    let csv_text = std::fs::read_to_string(&csv_path).unwrap();
-    let body: String = csv_text
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| format!("{l}\n"))
-        .collect();
+    let body = csv_body(&csv_path);
     let mut reader = csv::Reader::from_reader(body.as_bytes());
     assert_eq!(&reader.headers().unwrap()[0], "row");
     let csv_rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
@@ -717,28 +720,12 @@ fn lookup_takes_every_weight_the_chart_prints_and_says_it_as_given() {
     assert!(chart(&data, &out, &[]).status.success());
     let d = data.to_str().unwrap();
     let csv_path = out.join("rigging-chart.csv");
-    let csv_text = std::fs::read_to_string(&csv_path).unwrap();
-    let body: String = csv_text
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| format!("{l}\n"))
-        .collect();
+    let body = csv_body(&csv_path);
     let rows: Vec<csv::StringRecord> = csv::Reader::from_reader(body.as_bytes())
         .records()
         .map(|r| r.unwrap())
         .collect();
     let pdf = pdftotext(&out.join("rigging-chart.pdf"));
-    let grouped = |x: &str| {
-        let s = x.to_string();
-        let mut o = String::new();
-        for (i, c) in s.chars().enumerate() {
-            if i > 0 && (s.len() - i) % 3 == 0 {
-                o.push(',');
-            }
-            o.push(c);
-        }
-        o
-    };
     let lookup = |args: &[&str]| {
         retrorig()
             .current_dir(tmp.path())
