@@ -379,58 +379,50 @@ fn validate_at(
             .position(|&l| l == c.limit_mps)
             .map_or(0, |i| stats.above[i])
     };
+    let is_open = |stats: &crate::engine::RunStats, c: &Criterion| {
+        decide(c, plan.error_rate, stats.cases, above(stats, c)) == Verdict::Undecided
+    };
+    // Plain looks until every criterion is decided or the cap is reached; with the
+    // tail estimator only the first, the open judgements going on weighted.
+    let tail = plan.estimator == Estimator::Tail;
     let mut cases = plan.cases;
-    loop {
+    let stats = loop {
         let stats = run.run_to(cases);
-        let is_open = |c: &Criterion| {
-            decide(c, plan.error_rate, stats.cases, above(&stats, c)) == Verdict::Undecided
-        };
-        let open = acc.criteria.iter().any(is_open);
-        if open && plan.estimator == Estimator::Tail {
-            // The figures are the plain look's; each open judgement goes on weighted.
-            let judgements = acc
-                .criteria
-                .iter()
-                .map(|c| {
-                    let k = above(&stats, c);
-                    if is_open(c) && c.judged_on == JudgedOn::UpperBound {
-                        let plain = Segment {
-                            cases: stats.cases,
-                            exceeded: k,
-                        };
-                        judgement_by_tail(
-                            c,
-                            plan.error_rate,
-                            scenario,
-                            &cond,
-                            seed,
-                            plain,
-                            plan.max_cases,
-                        )
-                    } else {
-                        judgement(c, plan.error_rate, stats.cases, k)
-                    }
-                })
-                .collect();
-            return TemperatureResult {
-                summary: stats.summary(temperature_k),
-                sustainer_burn_time_s: row.sustainer.burn_time_s * cond.burn_factor,
-                judgements,
-            };
-        }
-        if !open || cases >= plan.max_cases {
-            let judgements = acc
-                .criteria
-                .iter()
-                .map(|c| judgement(c, plan.error_rate, stats.cases, above(&stats, c)))
-                .collect();
-            return TemperatureResult {
-                summary: stats.summary(temperature_k),
-                sustainer_burn_time_s: row.sustainer.burn_time_s * cond.burn_factor,
-                judgements,
-            };
+        let open = acc.criteria.iter().any(|c| is_open(&stats, c));
+        if !open || tail || cases >= plan.max_cases {
+            break stats;
         }
         cases = next_look(cases, plan.max_cases);
+    };
+    // The figures are always the plain looks'.
+    let judgements = acc
+        .criteria
+        .iter()
+        .map(|c| {
+            let k = above(&stats, c);
+            if tail && c.judged_on == JudgedOn::UpperBound && is_open(&stats, c) {
+                let plain = Segment {
+                    cases: stats.cases,
+                    exceeded: k,
+                };
+                judgement_by_tail(
+                    c,
+                    plan.error_rate,
+                    scenario,
+                    &cond,
+                    seed,
+                    plain,
+                    plan.max_cases,
+                )
+            } else {
+                judgement(c, plan.error_rate, stats.cases, k)
+            }
+        })
+        .collect();
+    TemperatureResult {
+        summary: stats.summary(temperature_k),
+        sustainer_burn_time_s: row.sustainer.burn_time_s * cond.burn_factor,
+        judgements,
     }
 }
 

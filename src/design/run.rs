@@ -135,14 +135,19 @@ impl Designed {
     /// random numbers.
     pub fn claim(&self, data: &Dataset, plan: &Plan) -> Claim {
         let acc = &data.catalogue.system().acceptance;
-        let t = plan.temperatures_k.len();
         Claim::new(
             acc,
-            judgements(acc, self.rows.len(), t),
-            judgements(acc, 1, t) * self.confirmations_made,
+            judgements(acc, self.rows.len(), plan.temperatures_k.len()),
+            self.judgements_made(acc, plan),
             self.per_judgement_error_rate,
             plan.design,
         )
+    }
+
+    /// Judgements made on the chart's random numbers: every confirmation's, at every
+    /// temperature of `plan` and criterion of `acc` the test decides.
+    fn judgements_made(&self, acc: &crate::data::Acceptance, plan: &Plan) -> u64 {
+        judgements(acc, 1, plan.temperatures_k.len()) * self.confirmations_made
     }
 }
 
@@ -243,8 +248,7 @@ pub fn design(
 fn for_the_chart(data: &Dataset, plan: &Plan, mut designed: Designed) -> Designed {
     let sys = data.catalogue.system();
     let acc = &sys.acceptance;
-    let made = judgements(acc, 1, plan.temperatures_k.len()) * designed.confirmations_made;
-    let rate = per_judgement_rate(acc, made);
+    let rate = per_judgement_rate(acc, designed.judgements_made(acc, plan));
     if rate == plan.error_rate {
         return designed;
     }
