@@ -8,21 +8,14 @@ use std::time::Instant;
 
 use clap::Args;
 
-use rayon::prelude::*;
-
 use super::chart::{row_plan, DEFAULT_ROW_CASES};
 use super::{case_count, solve_tables, DataArgs, Failure, Sampling};
 use retrorig::data::Dataset;
-use retrorig::decide::{Decision, Segment, Sequential};
 use retrorig::descent::{Conditions, SlopeForm};
 use retrorig::design::run::{design, Budget};
-use retrorig::engine::{default_threads, for_each_case, simulate, thread_pool, RunPlan, CHUNK};
-use retrorig::sampling::{Design, LhsBuffer, Scenario};
-use retrorig::tail::{decide_tail, TailDecision};
-use retrorig::validate::{row_scenario, row_seed, Verdict};
-
-/// Error rate of each decision in `--verdicts` (the default of `acceptance.error_rate`).
-const VERDICT_ALPHA: f64 = 0.025;
+use retrorig::engine::{default_threads, simulate, thread_pool, RunPlan};
+use retrorig::sampling::Design;
+use retrorig::validate::{validate_rows, Estimator, Judgement, Verdict};
 
 #[derive(Args, Debug)]
 pub(crate) struct BenchArgs {
@@ -39,15 +32,15 @@ pub(crate) struct BenchArgs {
     /// runs it, on every core) and report its candidates and cases.
     #[arg(long)]
     design: bool,
-    /// Also decide every row × temperature of the default (solver) chart twice, with
-    /// the plain sequential test and with the tail estimator after a plain first look,
-    /// and report the cases each needed (rows within a factor 2 of the limit apart) and
-    /// the wall times.
+    /// Also validate every row × temperature of the default (solver) chart twice, as
+    /// `chart` does with `--estimator plain` and with `--estimator tail`, and report the
+    /// cases each judgement needed (rows within a factor 2 of the limit apart) and the
+    /// wall times.
     #[arg(long)]
     verdicts: bool,
-    /// Plain cases of the first look before the tail estimator takes over (with
-    /// `--verdicts`).
-    #[arg(long, value_name = "N", default_value_t = CHUNK as u64, value_parser = case_count(), allow_negative_numbers = true)]
+    /// Plain cases of the first look, for both estimators (with `--verdicts`; the
+    /// chart's `--cases`).
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_ROW_CASES, value_parser = case_count(), allow_negative_numbers = true)]
     first_cases: u64,
     #[command(flatten)]
     data: DataArgs,
@@ -87,47 +80,17 @@ pub(crate) fn run(a: BenchArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// One judgement decided both ways.
-struct Both {
+/// One judgement as the chart makes it with each estimator.
+struct Both<'a> {
     row: usize,
     temperature_k: f64,
-    plain_cases: u64,
-    plain: Decision,
-    plain_estimate: f64,
-    tail: TailDecision,
+    plain: &'a Judgement,
+    tail: &'a Judgement,
 }
 
-/// Plain cases of chunks `from..` of the row stream `seed` into `t` until it decides,
-/// `to` chunks are spent, or `cap` cases.
-fn plain_looks(
-    scenario: &Scenario,
-    cond: &Conditions,
-    seed: u64,
-    limit_mps: f64,
-    t: &mut Sequential,
-    cap: u64,
-) -> Decision {
-    let plan = RunPlan::new(cap, seed, Design::Random);
-    let mut buf = LhsBuffer::default();
-    let mut k = t.cases() / CHUNK as u64;
-    let mut d = t.decision();
-    while d == Decision::Continue && t.cases() < cap {
-        let len = (cap - t.cases()).min(CHUNK as u64) as usize;
-        let mut above = 0;
-        for_each_case(scenario, cond, &plan, k, len, &mut buf, |_, l| {
-            above += u64::from(l.vi > limit_mps);
-        });
-        d = t.push(Segment {
-            cases: len as u64,
-            exceeded: above,
-        });
-        k += 1;
-    }
-    d
-}
-
-/// Every row × temperature of the default chart decided with plain sequential looks and
-/// with the tail estimator; cases and wall times.
+/// Every row × temperature of the default chart validated as `chart` validates it, with
+/// `--estimator plain` and with `--estimator tail` (the first look `first_cases`): the
+/// cases each judgement took, and the wall times.
 fn bench_verdicts(data: &Dataset, first_cases: u64) -> Result<(), Failure> {
     let tables = solve_tables(data, None)?;
     let sys = data.catalogue.system();
@@ -136,86 +99,49 @@ fn bench_verdicts(data: &Dataset, first_cases: u64) -> Result<(), Failure> {
             "the data has no acceptance criterion".to_string(),
         ));
     };
-    let (limit, m, alpha) = (crit.limit_mps, crit.max_fraction, VERDICT_ALPHA);
-    let cap = DEFAULT_ROW_CASES * 16;
-    let first = first_cases.clamp(1, cap);
-    let env = &sys.environment;
-    let rows = &tables.rigging_rows;
-    let scenarios: Vec<Scenario> = rows
-        .iter()
-        .map(|r| row_scenario(&data.scenario, r, env))
-        .collect();
-    let jobs: Vec<(usize, f64)> = (0..rows.len())
-        .flat_map(|i| env.temperatures_k.iter().map(move |&t| (i, t)))
-        .collect();
+    let (limit, m) = (crit.limit_mps, crit.max_fraction);
+    let mut plan = row_plan(&RunPlan::new(first_cases, 1, Design::Random), None, sys);
     let threads = default_threads();
     let pool = thread_pool(Some(threads))
         .map_err(|e| Failure::usage(format!("could not start {threads} workers: {e}")))?;
-    let setup = |i: usize, t: f64| {
-        let s = &scenarios[i];
-        let cond = Conditions::new(t, &s.temperature_model, SlopeForm::Corrected);
-        (s, cond, row_seed(1, &rows[i], t))
-    };
-    let fresh = || Sequential::new(m, alpha).map_err(|e| Failure::usage(e.to_string()));
-    fresh()?;
-    let t0 = Instant::now();
-    let plain: Vec<(u64, Decision, f64)> = pool.install(|| {
-        jobs.par_iter()
-            .map(|&(i, t)| {
-                let (s, cond, seed) = setup(i, t);
-                let mut test = Sequential::new(m, alpha).ok()?;
-                let d = plain_looks(s, &cond, seed, limit, &mut test, cap);
-                Some((test.cases(), d, test.estimate()))
-            })
-            .collect::<Option<Vec<_>>>()
-            .unwrap_or_default()
-    });
-    let plain_s = t0.elapsed().as_secs_f64();
-    let t1 = Instant::now();
-    let tail: Vec<Result<TailDecision, String>> = pool.install(|| {
-        jobs.par_iter()
-            .map(|&(i, t)| {
-                let (s, cond, seed) = setup(i, t);
-                let mut test = Sequential::new(m, alpha).map_err(|e| e.to_string())?;
-                let d = plain_looks(s, &cond, seed, limit, &mut test, first);
-                let seg = Segment {
-                    cases: test.cases(),
-                    exceeded: test.exceeded(),
-                };
-                if d != Decision::Continue || test.cases() >= cap {
-                    return Ok(TailDecision {
-                        decision: d,
-                        cases: test.cases(),
-                        estimate: test.estimate(),
-                        bounds: [test.lower_bound(), test.upper_bound()],
-                        method: "plain",
-                        drivers: Vec::new(),
-                        weighted_cases: 0,
-                    });
-                }
-                decide_tail(s, &cond, seed, limit, m, alpha, seg, cap).map_err(|e| e.to_string())
-            })
-            .collect()
-    });
-    let tail_s = t1.elapsed().as_secs_f64();
-    let mut both = Vec::with_capacity(jobs.len());
-    for ((&(row, temperature_k), p), t) in jobs.iter().zip(plain).zip(tail) {
-        both.push(Both {
-            row,
-            temperature_k,
-            plain_cases: p.0,
-            plain: p.1,
-            plain_estimate: p.2,
-            tail: t.map_err(Failure::usage)?,
+    let rows = &tables.rigging_rows;
+    let mut validate = |estimator: Estimator| {
+        plan.estimator = estimator;
+        let t0 = Instant::now();
+        let r = pool.install(|| {
+            validate_rows(
+                &data.scenario,
+                rows,
+                &sys.environment,
+                &sys.acceptance,
+                &plan,
+                &|| {},
+            )
         });
+        (r, t0.elapsed().as_secs_f64())
+    };
+    let (plain, plain_s) = validate(Estimator::Plain);
+    let (tail, tail_s) = validate(Estimator::Tail);
+    let mut both = Vec::new();
+    for (i, (p, t)) in plain.iter().zip(&tail).enumerate() {
+        for (pt, tt) in p.temperatures.iter().zip(&t.temperatures) {
+            if let (Some(pj), Some(tj)) = (pt.judgements.first(), tt.judgements.first()) {
+                both.push(Both {
+                    row: i + 1,
+                    temperature_k: pt.summary.temperature_k,
+                    plain: pj,
+                    tail: tj,
+                });
+            }
+        }
     }
     // How near the limit: the tail's estimate where it weighted cases (far more
     // precise), else the plain run's (which ran at least as many plain cases).
     let reference = |b: &Both| {
-        if b.tail.weighted_cases > 0 {
-            b.tail.estimate
+        if b.tail.method != "plain" {
+            b.tail.fraction
         } else {
-            b.plain_estimate
+            b.plain.fraction
         }
     };
     let near = |b: &Both| {
@@ -223,60 +149,49 @@ fn bench_verdicts(data: &Dataset, first_cases: u64) -> Result<(), Failure> {
         p >= 0.5 * m && p <= 2.0 * m
     };
     println!(
-        "Verdicts of the default chart ({} rows × {} temperatures = {} judgements of P(Vi > {limit} m/s) ≤ {}, α = {alpha} each way, cap {cap} cases, {threads} thread(s)):",
+        "Verdicts of the default chart ({} rows × {} temperatures = {} judgements of P(Vi > {limit} m/s) ≤ {m}, α = {} each, first look {} cases, cap {} cases, {threads} thread(s)), validated as `retrorig chart` validates:",
         rows.len(),
-        env.temperatures_k.len(),
-        jobs.len(),
-        m
+        sys.environment.temperatures_k.len(),
+        both.len(),
+        plan.error_rate,
+        plan.cases,
+        plan.max_cases
     );
-    println!("  plain: sequential betting test, a look every {CHUNK} cases");
+    println!("  plain: --estimator plain, a quarter more plain cases each look");
+    println!("  tail:  --estimator tail, the first look plain, then defensive importance sampling");
     println!(
-        "  tail:  the same test for {first} plain cases, then decide_tail (defensive importance sampling)"
-    );
-    let word = |d: Decision| match d {
-        Decision::Pass => "PASS",
-        Decision::Fail => "FAIL",
-        Decision::Continue => "UNDECIDED",
-    };
-    println!(
-        "  {:>5} {:>13} {:>5} {:>10} {:>9} {:>10} {:>9} {:>10}  drivers",
+        "  {:>5} {:>13} {:>5} {:>10} {:>9} {:>10} {:>9} {:>10}",
         "row", "kg", "K", "p (ref)", "plain", "cases", "tail", "cases"
     );
     for b in both.iter().filter(|b| near(b)) {
-        let r = &rows[b.row];
+        let r = &rows[b.row - 1];
         println!(
-            "  {:>5} {:>6.0}–{:<6.0} {:>5} {:>9.4}% {:>9} {:>10} {:>9} {:>10}  {}",
+            "  {:>5} {:>6.0}–{:<6.0} {:>5} {:>9.4}% {:>9} {:>10} {:>9} {:>10}",
             b.row,
             r.from_kg,
             r.to_kg,
             b.temperature_k,
             100.0 * reference(b),
-            word(b.plain),
-            b.plain_cases,
-            word(b.tail.decision),
+            b.plain.verdict.label(),
+            b.plain.cases,
+            b.tail.verdict.label(),
             b.tail.cases,
-            b.tail
-                .drivers
-                .iter()
-                .map(|v| v.symbol())
-                .collect::<Vec<_>>()
-                .join(" ")
         );
     }
     let summary = |what: &str, sel: &dyn Fn(&Both) -> bool| {
         let g: Vec<&Both> = both.iter().filter(|b| sel(b)).collect();
-        let pc: u64 = g.iter().map(|b| b.plain_cases).sum();
+        let pc: u64 = g.iter().map(|b| b.plain.cases).sum();
         let tc: u64 = g.iter().map(|b| b.tail.cases).sum();
         let count = |f: &dyn Fn(&Both) -> bool| g.iter().filter(|b| f(b)).count();
         println!(
-            "  {what}: {} judgements; plain {:.2} M cases ({} undecided), tail {:.2} M cases ({} undecided): {:.1}× fewer; {} decided differently",
+            "  {what}: {} judgements; plain {:.2} M cases ({} undecided), tail {:.2} M cases ({} undecided): {:.2}× fewer; {} decided differently",
             g.len(),
             pc as f64 / 1e6,
-            count(&|b| b.plain == Decision::Continue),
+            count(&|b| b.plain.verdict == Verdict::Undecided),
             tc as f64 / 1e6,
-            count(&|b| b.tail.decision == Decision::Continue),
+            count(&|b| b.tail.verdict == Verdict::Undecided),
             pc as f64 / (tc as f64).max(1.0),
-            count(&|b| b.plain != b.tail.decision),
+            count(&|b| b.plain.verdict != b.tail.verdict),
         );
     };
     summary("within a factor 2 of the limit", &near);
