@@ -68,18 +68,23 @@ pub const STAKES: usize = 16;
 
 /// `STAKES` values log-spaced from `lo` to `hi`.
 fn log_spaced(lo: f64, hi: f64) -> [f64; STAKES] {
+    log_spaced_n(lo, hi)
+}
+
+/// `N` values log-spaced from `lo` to `hi`.
+fn log_spaced_n<const N: usize>(lo: f64, hi: f64) -> [f64; N] {
     let (a, b) = (lo.ln(), hi.ln());
-    std::array::from_fn(|j| (a + (b - a) * j as f64 / (STAKES - 1) as f64).exp())
+    std::array::from_fn(|j| (a + (b - a) * j as f64 / (N - 1) as f64).exp())
 }
 
 /// ln of the mean of `terms`' exponentials (log-sum-exp, stable).
-fn log_mean_exp(terms: impl Iterator<Item = f64> + Clone) -> f64 {
-    let top = terms.clone().fold(f64::NEG_INFINITY, f64::max);
+fn log_mean_exp<const N: usize>(terms: [f64; N]) -> f64 {
+    let top = terms.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if top == f64::NEG_INFINITY {
         return top;
     }
-    let sum: f64 = terms.map(|t| (t - top).exp()).sum();
-    top + (sum / STAKES as f64).ln()
+    let sum: f64 = terms.iter().map(|t| (t - top).exp()).sum();
+    top + (sum / N as f64).ln()
 }
 
 /// ln capital of the PASS and FAIL bets at m after `exceeded` of `cases` exceeded.
@@ -97,10 +102,7 @@ fn log_capital(m: f64, cases: u64, exceeded: u64) -> (f64, f64) {
         let l = c / m;
         zeros * (-l * m).ln_1p() + ones * (l * (1.0 - m)).ln_1p()
     });
-    (
-        log_mean_exp(pass.into_iter()),
-        log_mean_exp(fail.into_iter()),
-    )
+    (log_mean_exp(pass), log_mean_exp(fail))
 }
 
 /// ln(1/α): the ln capital at which a bet has won.
@@ -128,6 +130,48 @@ fn won_edge(mut inside: f64, mut outside: f64, steps: usize, won: impl Fn(f64) -
             inside = mid;
         } else {
             outside = mid;
+        }
+    }
+    inside
+}
+
+/// [`won_edge`] by false position (the Illinois variant) on the bet's margin
+/// `gap(m)` = ln capital − ln(1/α), continuous and monotone in m: the same edge, the
+/// last `inside` still won, to a relative width of 1e-7 in a few evaluations instead
+/// of fifty (a capital of many distinct weighted values is costly to evaluate).
+fn won_edge_by_gap(mut inside: f64, mut outside: f64, gap: impl Fn(f64) -> f64) -> f64 {
+    let (mut g_in, mut g_out) = (gap(inside), gap(outside));
+    let mut last_side = 0i8;
+    for _ in 0..60 {
+        if (inside - outside).abs() <= 1e-7 * inside.abs().max(1e-9) {
+            break;
+        }
+        // The root of the chord, kept strictly inside the bracket.
+        let mut m = if g_in.is_finite() && g_out.is_finite() && g_in != g_out {
+            inside - g_in * (outside - inside) / (g_out - g_in)
+        } else {
+            0.5 * (inside + outside)
+        };
+        let (a, b) = (inside.min(outside), inside.max(outside));
+        let margin = 1e-3 * (b - a);
+        if !(m > a + margin && m < b - margin) {
+            m = 0.5 * (inside + outside);
+        }
+        let g = gap(m);
+        if g >= 0.0 {
+            inside = m;
+            g_in = g;
+            if last_side == 1 {
+                g_out *= 0.5;
+            }
+            last_side = 1;
+        } else {
+            outside = m;
+            g_out = g;
+            if last_side == -1 {
+                g_in *= 0.5;
+            }
+            last_side = -1;
         }
     }
     inside
@@ -275,6 +319,11 @@ impl Bounded {
 /// a variance far below the Bernoulli's, so it is larger than a plain case's.
 const BOUNDED_PASS_C: (f64, f64) = (0.01, 0.9);
 
+/// Gamblers of the weighted stage: fewer than [`STAKES`] (each costs a log per level
+/// held; adjacent stakes 1.9× apart still grow at 95 % of the best one's rate, and
+/// the mixture costs ln 8 instead of ln 16).
+pub const BOUNDED_STAKES: usize = 8;
+
 /// Stake fractions c of the weighted FAIL gamblers, stake c/m: from 5 % of the limit
 /// to 50 % (the Kelly fraction is about m(p − m)/Var Y).
 fn bounded_fail_c(m: f64) -> (f64, f64) {
@@ -301,15 +350,23 @@ fn bounded_fail_c(m: f64) -> (f64, f64) {
 /// first it is exactly [`Sequential`]'s: the average of [`STAKES`] fixed-stake
 /// gamblers on the totals, so a plain first look made with [`Sequential`] is a look at
 /// this same process and costs no error rate. At the first group of bounded
-/// observations the gambler splits whatever it holds equally over [`STAKES`] new
+/// observations the gambler splits whatever it holds equally over [`BOUNDED_STAKES`] new
 /// gamblers with stake fractions c ([`BOUNDED_PASS_C`], and 5 % of m to 50 % for FAIL),
 /// stake c/(B − m) (PASS) or c/m (FAIL) for a group of bound B. Each stage is an average of supermartingales, so the
 /// product is one. Plain cases pushed after bounded ones are a group with B = 1.
 ///
-/// Cost: a group is kept as its zero count and its distinct positive values with
-/// counts (an importance sampler on a grid of cells has one weight per cell), so a
-/// look costs one log per gambler and distinct value, not per case. Groups of the same
-/// bound (bit for bit) are merged: the capital depends only on their totals.
+/// Cost: a group is kept as its zero count and its positive values on a grid of
+/// [`LEVELS_PER_HALVING`] levels per halving below its bound (B·2^(−k/128), down to
+/// B·2^−40), with counts, so a look costs one log per gambler and level held, not per
+/// case, however many distinct weights an importance sampler makes. Each bet reads the
+/// values rounded its safe way: the PASS bet each value rounded *up* to its level (a
+/// factor 1 + λ(m − Y) only falls as Y rises), the FAIL bet rounded *down* (values
+/// below the last level as 0). Each rounded capital is at most the exact one, so it is
+/// bounded by the same supermartingale and keeps its error rate; the price is a
+/// relative change of at most 0.54 % in a value. Values on the grid, such as the plain
+/// cases' 1 at B = 1, are read exactly. The estimate and the variance use the exact
+/// values. Groups of the same bound (bit for bit) are merged: the capital depends only
+/// on their totals.
 ///
 /// The anytime-valid bounds invert the test in m: the PASS capital grows with m
 /// and the FAIL capital falls with it (each factor does), so bisection finds the
@@ -321,7 +378,155 @@ pub struct BoundedSequential {
     /// The error rate α of each decision.
     pub alpha: f64,
     plain: Segment,
-    groups: Vec<Bounded>,
+    groups: Vec<Levels>,
+}
+
+/// Levels of the bets' grid per halving below a group's bound.
+pub const LEVELS_PER_HALVING: u32 = 128;
+
+/// The last level of the grid: B·2^−40.
+const LAST_LEVEL: u32 = 40 * LEVELS_PER_HALVING;
+
+/// 2^(−k/[`LEVELS_PER_HALVING`]) for every level k of the grid.
+fn level_factors() -> &'static [f64] {
+    static TABLE: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        (0..=LAST_LEVEL)
+            .map(|k| (-f64::from(k) / f64::from(LEVELS_PER_HALVING)).exp2())
+            .collect()
+    })
+}
+
+/// The value of level `k` (at most [`LAST_LEVEL`]) below the bound `b`.
+#[inline]
+fn level(b: f64, k: u32) -> f64 {
+    b * level_factors()[k as usize]
+}
+
+/// The levels at or above and at or below `v` in (0, `b`]: (up, down), down `None`
+/// when `v` is below the last level (it is read as 0).
+fn levels_of(b: f64, v: f64) -> (u32, Option<u32>) {
+    let x = (b / v).log2() * f64::from(LEVELS_PER_HALVING);
+    // The estimate x can be off by rounding: correct it against the levels' values.
+    // up: the last level at or above v; down: the first at or below it.
+    let mut up = (x.floor().max(0.0) as u32).min(LAST_LEVEL);
+    while up > 0 && level(b, up) < v {
+        up -= 1;
+    }
+    while up < LAST_LEVEL && level(b, up + 1) >= v {
+        up += 1;
+    }
+    let mut down = (x.ceil().max(0.0) as u32).min(LAST_LEVEL + 1);
+    while down <= LAST_LEVEL && level(b, down) > v {
+        down += 1;
+    }
+    while down > 0 && down <= LAST_LEVEL + 1 && level(b, down - 1) <= v {
+        down -= 1;
+    }
+    (up, (down <= LAST_LEVEL).then_some(down))
+}
+
+/// One bound's observations as the bets read them (see [`BoundedSequential`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+struct Levels {
+    bound: f64,
+    /// Observations equal to 0.
+    zeros: u64,
+    /// Positive observations rounded up to their level: count at each level (PASS bet).
+    up: Vec<u64>,
+    /// Positive observations rounded down (FAIL bet); those below the grid are 0 to
+    /// it and not held.
+    down: Vec<u64>,
+    cases: u64,
+    /// Exact sum and sum of squares of the observations.
+    sum: f64,
+    sum_sq: f64,
+}
+
+impl Levels {
+    fn new(bound: f64) -> Levels {
+        Levels {
+            bound,
+            zeros: 0,
+            up: vec![0; LAST_LEVEL as usize + 1],
+            down: vec![0; LAST_LEVEL as usize + 1],
+            cases: 0,
+            sum: 0.0,
+            sum_sq: 0.0,
+        }
+    }
+
+    /// Add a checked group of this bound.
+    fn add(&mut self, g: &Bounded) {
+        self.zeros += g.zeros;
+        self.cases += g.zeros;
+        for &(v, n) in g.values.iter().filter(|&&(_, n)| n > 0) {
+            if v == 0.0 {
+                self.zeros += n;
+            } else {
+                let (up, down) = levels_of(self.bound, v);
+                self.up[up as usize] += n;
+                if let Some(d) = down {
+                    self.down[d as usize] += n;
+                }
+                self.sum += v * n as f64;
+                self.sum_sq += v * v * n as f64;
+            }
+            self.cases += n;
+        }
+    }
+
+    /// The PASS bet's values (rounded up) and the FAIL bet's (rounded down) with
+    /// their counts, and the FAIL bet's zeros: the held levels only.
+    fn compact(&self) -> Compact {
+        let f = level_factors();
+        let held = |counts: &[u64]| -> Vec<(f64, f64)> {
+            counts
+                .iter()
+                .zip(f)
+                .filter(|(&n, _)| n > 0)
+                .map(|(&n, &fk)| (self.bound * fk, n as f64))
+                .collect()
+        };
+        let down = held(&self.down);
+        let held_down: f64 = down.iter().map(|&(_, n)| n).sum();
+        Compact {
+            bound: self.bound,
+            zeros: self.zeros as f64,
+            up: held(&self.up),
+            fail_zeros: self.cases as f64 - held_down,
+            down,
+        }
+    }
+}
+
+/// A [`Levels`] read out for the bets: (value, count) of the held levels.
+struct Compact {
+    bound: f64,
+    zeros: f64,
+    up: Vec<(f64, f64)>,
+    fail_zeros: f64,
+    down: Vec<(f64, f64)>,
+}
+
+impl Compact {
+    /// ln capital of the PASS bet with stake `l`, the values rounded up.
+    fn log_pass(&self, l: f64, m: f64) -> f64 {
+        let mut s = self.zeros * (l * m).ln_1p();
+        for &(v, n) in &self.up {
+            s += n * (l * (m - v)).ln_1p();
+        }
+        s
+    }
+
+    /// ln capital of the FAIL bet with stake `l`, the values rounded down.
+    fn log_fail(&self, l: f64, m: f64) -> f64 {
+        let mut s = self.fail_zeros * (-l * m).ln_1p();
+        for &(v, n) in &self.down {
+            s += n * (l * (v - m)).ln_1p();
+        }
+        s
+    }
 }
 
 impl BoundedSequential {
@@ -355,7 +560,7 @@ impl BoundedSequential {
             } else {
                 Vec::new()
             };
-            self.merge(Bounded {
+            self.merge(&Bounded {
                 bound: 1.0,
                 zeros: seg.cases - exceeded,
                 values,
@@ -377,53 +582,30 @@ impl BoundedSequential {
                 limit: self.limit,
             });
         }
-        let mut clean = Bounded {
-            bound: b,
-            zeros: group.zeros,
-            values: Vec::with_capacity(group.values.len()),
-        };
-        for &(v, n) in &group.values {
-            if !(v.is_finite() && (0.0..=b).contains(&v)) {
-                return Err(BoundedError::Value { value: v, bound: b });
-            }
-            if n == 0 {
-                continue;
-            }
-            if v == 0.0 {
-                clean.zeros += n;
-            } else {
-                clean.values.push((v, n));
-            }
+        if let Some(&(v, _)) = group
+            .values
+            .iter()
+            .find(|&&(v, _)| !(v.is_finite() && (0.0..=b).contains(&v)))
+        {
+            return Err(BoundedError::Value { value: v, bound: b });
         }
-        self.merge(clean);
+        self.merge(&group);
         Ok(self.decision())
     }
 
-    fn merge(&mut self, mut g: Bounded) {
-        if let Some(old) = self
+    fn merge(&mut self, g: &Bounded) {
+        let at = match self
             .groups
-            .iter_mut()
-            .find(|o| o.bound.to_bits() == g.bound.to_bits())
+            .iter()
+            .position(|o| o.bound.to_bits() == g.bound.to_bits())
         {
-            old.zeros += g.zeros;
-            old.values.append(&mut g.values);
-            old.values.sort_by(|a, b| a.0.total_cmp(&b.0));
-            old.values.dedup_by(|a, b| {
-                let same = a.0.to_bits() == b.0.to_bits();
-                if same {
-                    b.1 += a.1;
-                }
-                same
-            });
-        } else {
-            self.groups.push(Bounded {
-                bound: g.bound,
-                zeros: 0,
-                values: Vec::new(),
-            });
-            // Through the same path, so equal values are merged.
-            self.merge(g);
-        }
+            Some(i) => i,
+            None => {
+                self.groups.push(Levels::new(g.bound));
+                self.groups.len() - 1
+            }
+        };
+        self.groups[at].add(g);
     }
 
     /// ln capital of the PASS and FAIL bets at `m` (in (0, 1)).
@@ -432,36 +614,19 @@ impl BoundedSequential {
         if self.groups.is_empty() {
             return (plain_pass, plain_fail);
         }
-        let pass = log_spaced(BOUNDED_PASS_C.0, BOUNDED_PASS_C.1).map(|c| {
-            self.groups
+        let groups: Vec<Compact> = self.groups.iter().map(Levels::compact).collect();
+        let pass = log_spaced_n::<BOUNDED_STAKES>(BOUNDED_PASS_C.0, BOUNDED_PASS_C.1).map(|c| {
+            groups
                 .iter()
-                .map(|g| {
-                    let l = c / (g.bound - m);
-                    let mut s = g.zeros as f64 * (l * m).ln_1p();
-                    for &(v, n) in &g.values {
-                        s += n as f64 * (l * (m - v)).ln_1p();
-                    }
-                    s
-                })
+                .map(|g| g.log_pass(c / (g.bound - m), m))
                 .sum::<f64>()
         });
         let (lo, hi) = bounded_fail_c(m);
-        let fail = log_spaced(lo, hi).map(|c| {
-            let l = c / m;
-            self.groups
-                .iter()
-                .map(|g| {
-                    let mut s = g.zeros as f64 * (-c).ln_1p();
-                    for &(v, n) in &g.values {
-                        s += n as f64 * (l * (v - m)).ln_1p();
-                    }
-                    s
-                })
-                .sum::<f64>()
-        });
+        let fail = log_spaced_n::<BOUNDED_STAKES>(lo, hi)
+            .map(|c| groups.iter().map(|g| g.log_fail(c / m, m)).sum::<f64>());
         (
-            plain_pass + log_mean_exp(pass.into_iter()),
-            plain_fail + log_mean_exp(fail.into_iter()),
+            plain_pass + log_mean_exp(pass),
+            plain_fail + log_mean_exp(fail),
         )
     }
 
@@ -472,7 +637,7 @@ impl BoundedSequential {
 
     /// Observations seen (plain and bounded).
     pub fn cases(&self) -> u64 {
-        self.plain.cases + self.groups.iter().map(Bounded::cases).sum::<u64>()
+        self.plain.cases + self.bounded_cases()
     }
 
     /// Plain cases seen before the first bounded group.
@@ -482,7 +647,7 @@ impl BoundedSequential {
 
     /// Bounded observations seen.
     pub fn bounded_cases(&self) -> u64 {
-        self.groups.iter().map(Bounded::cases).sum()
+        self.groups.iter().map(|g| g.cases).sum()
     }
 
     /// The mean of all observations (0 before any): unbiased for p at a fixed number
@@ -492,7 +657,7 @@ impl BoundedSequential {
         if n == 0 {
             return 0.0;
         }
-        let sum = self.plain.exceeded as f64 + self.groups.iter().map(Bounded::sum).sum::<f64>();
+        let sum = self.plain.exceeded as f64 + self.groups.iter().map(|g| g.sum).sum::<f64>();
         sum / n as f64
     }
 
@@ -502,7 +667,7 @@ impl BoundedSequential {
         if n == 0 {
             0.0
         } else {
-            self.groups.iter().map(Bounded::sum).sum::<f64>() / n as f64
+            self.groups.iter().map(|g| g.sum).sum::<f64>() / n as f64
         }
     }
 
@@ -517,7 +682,10 @@ impl BoundedSequential {
         if won(lo) {
             return lo;
         }
-        won_edge(hi, lo, 50, won)
+        if self.groups.is_empty() {
+            return won_edge(hi, lo, 50, won);
+        }
+        won_edge_by_gap(hi, lo, |m| self.log_capital(m).0 - threshold(self.alpha))
     }
 
     /// Anytime-valid lower confidence bound at level 1 − α: the largest m against
@@ -531,7 +699,10 @@ impl BoundedSequential {
         if won(hi) {
             return hi;
         }
-        won_edge(lo, hi, 50, won)
+        if self.groups.is_empty() {
+            return won_edge(lo, hi, 50, won);
+        }
+        won_edge_by_gap(lo, hi, |m| self.log_capital(m).1 - threshold(self.alpha))
     }
 }
 
@@ -1003,5 +1174,68 @@ mod bounded_tests {
         b.push_bounded(one(150, vec![(0.25, 1), (0.5, 3)])).unwrap();
         assert_eq!(a.log_capital(0.01), b.log_capital(0.01));
         assert_eq!(a.cases(), 154);
+    }
+
+    #[test]
+    fn the_grid_rounds_each_bet_its_safe_way() {
+        // Many distinct weights (a continuous proposal): the PASS capital read on the
+        // grid is at most the exact one and the FAIL capital too, each short of it by
+        // no more than one grid step (0.54 %) of every value can cost; values on the
+        // grid are read exactly.
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(91);
+        let b = 2.0;
+        let values: Vec<(f64, u64)> = (0..3000)
+            .map(|_| (b * rand::RngExt::random::<f64>(&mut rng).powi(3), 1))
+            .collect();
+        let mut t = BoundedSequential::new(0.01, 0.025).unwrap();
+        t.push_bounded(Bounded {
+            bound: b,
+            zeros: 50_000,
+            values: values.clone(),
+        })
+        .unwrap();
+        assert!(t.groups[0].up.iter().filter(|&&n| n > 0).count() < values.len());
+        let halving = f64::from(LEVELS_PER_HALVING);
+        let (step_up, step_down) = ((1.0 / halving).exp2() - 1.0, 1.0 - (-1.0 / halving).exp2());
+        for m in [0.005, 0.01, 0.02] {
+            for c in [0.05, 0.5, 0.9] {
+                let l = c / (b - m);
+                let exact: f64 = 50_000.0 * (l * m).ln_1p()
+                    + values
+                        .iter()
+                        .map(|&(v, _)| (l * (m - v)).ln_1p())
+                        .sum::<f64>();
+                let grid = t.groups[0].compact().log_pass(l, m);
+                // Each factor moves by at most l·(v⁺ − v)/(1 + l(m − v⁺)), v⁺ − v ≤ v·step.
+                let loss: f64 = values
+                    .iter()
+                    .map(|&(v, _)| l * v * step_up / (1.0 + l * (m - b)))
+                    .sum();
+                assert!(
+                    grid <= exact && grid >= exact - loss - 1e-9,
+                    "{grid} {exact} {loss}"
+                );
+                let l = c / m;
+                let exact: f64 = 50_000.0 * (-l * m).ln_1p()
+                    + values
+                        .iter()
+                        .map(|&(v, _)| (l * (v - m)).ln_1p())
+                        .sum::<f64>();
+                let grid = t.groups[0].compact().log_fail(l, m);
+                let loss: f64 = values
+                    .iter()
+                    .map(|&(v, _)| l * v * step_down / (1.0 - l * m))
+                    .sum();
+                assert!(
+                    grid <= exact && grid >= exact - loss - 1e-9,
+                    "{grid} {exact} {loss}"
+                );
+            }
+        }
+        for k in [0, 1, 127, 128, 1000, LAST_LEVEL] {
+            let v = level(b, k);
+            assert_eq!(levels_of(b, v), (k, Some(k)), "level {k}");
+        }
+        assert_eq!(levels_of(b, 1e-300), (LAST_LEVEL, None));
     }
 }

@@ -4,60 +4,69 @@
 //!
 //! **Method.** Every variable is read through its normal score z (its draw for a
 //! normal variable, Φ⁻¹ of its distribution function for a uniform one), so a case is
-//! a standard normal vector z under the row's scenario f. A plain pilot (cases of the
-//! same test) finds the exceedances. The cases are cut into [`CELLS`] cells of equal
-//! probability P_c = 1/64 in one of two ways, whichever holds the pilot's exceedances
-//! most tightly (smallest leave-one-out second moment of the weights): a grid of the
-//! one, two or three variables that drive the tail (64 bins, 8 × 8 or 4 × 4 × 4, a
-//! two-sided variable gets cells at both ends), or the score s = â·z along the tail
-//! direction â (the exceedances' mean normal score, made a unit vector; s is standard
-//! normal under f and given s the rest of z is N(0, I − ââᵀ)). The cell is drawn from
-//! the defensive mixture
+//! a standard normal vector z under the row's scenario f. The exceedances of the
+//! caller's plain first look (drawn and landed again from the row's stream, see
+//! [`Run::replay`]) and, while they are fewer than [`PILOT_POINTS`], of a plain pilot
+//! show where the tail lies. They are clustered (weighted k-means, one to
+//! [`MAX_COMPONENTS`] clusters, the number that holds the tail best on held-out points)
+//! and each cluster's mean normal score becomes a shift μ_k: the cross-entropy choice
+//! of a shifted normal for the tail (R. Y. Rubinstein and D. P. Kroese, *The
+//! Cross-Entropy Method*, 2004). Cases are drawn from the defensive mixture
 //!
-//! q_c = (1 − β)·P_c + β·g_c,
+//! q(z) = (1 − β)·f(z) + β·Σ_k π_k·f(z − μ_k)
 //!
-//! then the grid's variables uniformly inside it through [`Dist::quantile`] and the
-//! rest from f — or s inside it through the normal quantile and the rest of z from f (a
-//! normal vector with its component along â replaced). g_c is proportional to the estimated exceedance mass of the cell (pilot
-//! counts plus weighted exceedances of the earlier waves, plus a small pseudo-count in
-//! every cell). Each case gives Y = w_c·1{Vi > limit} with the likelihood ratio
-//! w_c = P_c/q_c ≤ 1/(1 − β), the same for every case of a cell.
-//! A second region of the tail (the other end of the row's mass range, the other
-//! motor extreme) keeps its cases through the defensive share; where the plain pilot
-//! finds it in cells of its own, g aims there too.
+//! (T. Hesterberg, "Weighted average importance sampling and defensive mixture
+//! distributions", *Technometrics* 37 (1995) 185–194), π_k the clusters' shares, and
+//! mapped back to the variables. Each case gives Y = w(z)·1{Vi > limit} with the
+//! likelihood ratio
 //!
-//! **Why the test stays valid.** E_q[Y] = Σ_c q_c·(P_c/q_c)·P(exceed | c) = p exactly,
-//! whatever g is; the proposal of a wave is computed from earlier waves only, so each
-//! case's conditional mean given the past is p, and Y lies in [0, B] with B = max w_c,
-//! known before the wave is drawn. That is all [`BoundedSequential`] needs: its
-//! capital is a non-negative supermartingale under H0 and Ville's inequality bounds
-//! the error rate of PASS (and of FAIL) by α at any number of looks. The pilot's plain
-//! cases and the caller's plain first look are observations of the same test.
+//! w(z) = f(z)/q(z) = 1 / ((1 − β) + β·Σ_k π_k·exp(μ_k·z − |μ_k|²/2)) ≤ 1/(1 − β).
+//!
+//! A tail in two regions (both ends of the row's mass range, a motor too strong and
+//! too weak) gets a shift each. After the first, second, fourth, … weighted wave the
+//! shifts are fitted again to every exceedance seen so far, each weighted by its w (so
+//! that the points stand for f's tail, not q's).
+//!
+//! **Why the test stays valid.** E_q[Y] = ∫ q·(f/q)·1{exceeds} = p exactly, whatever
+//! the shifts are; the proposal of a wave is computed from earlier cases only, so each
+//! case's conditional mean given the past is p, and Y lies in [0, B] with
+//! B = 1/(1 − β), known before the wave is drawn. That is all [`BoundedSequential`]
+//! needs: its capital is a non-negative supermartingale under H0 and Ville's
+//! inequality bounds the error rate of PASS (and of FAIL) by α at any number of looks.
+//! The pilot's plain cases and the caller's plain first look are observations of the
+//! same test; the replayed first look is not counted again.
 //!
 //! **Why it needs fewer cases.** Near the limit a plain case carries little
 //! information: the Bernoulli variance p(1 − p) against a margin |p − m|. A weighted
-//! case has second moment Σ_c P_c·P(A∩c)/q_c, about p times the weight in the cells
-//! that exceed — a small fraction of p when the exceedances sit in few cells. β
-//! trades that against the bound B, which caps the PASS stake at 1/(B − m): β = 0.5
-//! (B ≤ 2) while the estimate is below the limit, 0.7 (B ≤ 3.3) above it, where only the
-//! FAIL bet matters and its stake does not depend on B.
+//! case has second moment E_f[w·1{exceeds}], small when the shifts put the tail's
+//! cases where q is large: on rows of the default chart near the limit a weighted
+//! case's variance is 3–10 times below a plain one's. β trades that against the bound
+//! B, which caps the PASS stake at 1/(B − m): β = 0.5 (B = 2) while the estimate is
+//! below the limit, 0.7 (B = 3.3) above it, where only the FAIL bet matters and its
+//! stake does not depend on B.
 //!
 //! **Reproducibility.** The pilot and the weighted cases draw from streams of their
 //! own (domains mixed into the row's seed, so never the numbers of the caller's plain
-//! cases), chunk by chunk as the engine does ([`run_chunks`]); a chunk returns integer
-//! counts and the pilot's exceedance points, folded in chunk order. The result depends
-//! on the inputs only, never on the thread count. Nothing is allocated per case.
+//! cases), unit by unit ([`UNIT`] cases, in parallel, each unit from its own stream);
+//! a unit returns its counts, its exceedances' weights and up to
+//! [`POINTS_PER_CHUNK`] exceedance points, folded in unit order, and the clustering
+//! uses no random numbers. The result depends on the inputs only, never on the thread
+//! count. Nothing is allocated per case.
 
 use statrs::function::erf::erfc;
 
 use crate::decide::{Bounded, BoundedError, BoundedSequential, Decision, Segment};
 use crate::descent::{land_batch, Conditions, LandingBatch, BATCH};
-use crate::engine::{run_chunks, RunPlan, CHUNK};
-use crate::rng::{mix64, Streams};
-use crate::sampling::{chunk_rng, Design, Dist, SampleBatch, Scenario, Var, N_VARS};
+use rayon::prelude::*;
 
-/// Cells of the tail direction's score.
-pub const CELLS: usize = 64;
+use crate::engine::CHUNK;
+use crate::rng::{mix64, Streams};
+use crate::sampling::{
+    chunk_rng, for_each_batch, Design, Dist, LhsBuffer, SampleBatch, Scenario, Var, N_VARS,
+};
+
+/// Most shifted components of the proposal.
+pub const MAX_COMPONENTS: usize = 4;
 
 /// Defensive share β of the proposal while the estimate is at or below the limit.
 pub const BETA_PASS: f64 = 0.5;
@@ -65,17 +74,32 @@ pub const BETA_PASS: f64 = 0.5;
 /// stake does not depend on the bound, can then win).
 pub const BETA_FAIL: f64 = 0.7;
 
-/// Pseudo-count of exceedance mass added to every cell of g (in cases).
-const KAPPA: f64 = 0.25;
-
 /// Pilot exceedances wanted before the proposal is built.
-const PILOT_POINTS: usize = 100;
+const PILOT_POINTS: usize = 24;
 
 /// Fewest pilot exceedances the proposal is built on (fewer: the row stays plain).
 const MIN_POINTS: usize = 8;
 
-/// Most pilot cases (in chunks) spent looking for exceedances.
-const MAX_PILOT_CHUNKS: u64 = 16;
+/// Fewest points (of the fitting half) per component of the mixture.
+const POINTS_PER_COMPONENT: usize = 8;
+
+/// Most exceedance points a chunk returns, and most kept for the fit.
+const POINTS_PER_CHUNK: usize = 128;
+const MAX_FIT_POINTS: usize = 512;
+
+/// Lloyd iterations of the clustering, at most.
+const KMEANS_ITERATIONS: usize = 20;
+
+/// Most pilot cases (in units) spent looking for exceedances.
+const MAX_PILOT_UNITS: u64 = 16;
+
+/// Cases of one unit of work: each from a stream of its own (`chunk_rng` of the unit's
+/// index), smaller than the engine's chunks so that a decision stops soon after it is
+/// reached.
+pub const UNIT: usize = 2048;
+
+/// Cases of the pilot's waves and of the first weighted waves.
+const FIRST_WAVE: u64 = 2 * UNIT as u64;
 
 /// Domains of the pilot's and the weighted cases' streams ("tailpilo", "tail-is!").
 const PILOT_DOMAIN: u64 = 0x7461_696C_7069_6C6F;
@@ -147,6 +171,7 @@ pub fn decide_tail(
     max_fraction: f64,
     alpha: f64,
     plain: Segment,
+    plain_design: Design,
     max_cases: u64,
 ) -> Result<TailDecision, TailError> {
     if !limit_mps.is_finite() {
@@ -156,7 +181,10 @@ pub fn decide_tail(
     let model = Model { cond, limit_mps };
     let test = BoundedSequential::new(max_fraction, alpha)?;
     let mut run = Run::new(scenario, &model, seed, test);
-    run.test.push_plain(plain);
+    run.last = run.test.push_plain(plain);
+    if plain_design == Design::Random {
+        run.replay(seed, plain.cases);
+    }
     run.go(max_cases, true);
     Ok(run.decision())
 }
@@ -215,7 +243,7 @@ pub(crate) fn decide_with<E: Exceeds>(
 ) -> Result<TailDecision, TailError> {
     let test = BoundedSequential::new(max_fraction, alpha)?;
     let mut run = Run::new(scenario, exceeds, seed, test);
-    run.test.push_plain(plain);
+    run.last = run.test.push_plain(plain);
     run.go(max_cases, true);
     Ok(run.decision())
 }
@@ -298,204 +326,274 @@ fn from_z(d: &Dist, z: f64) -> f64 {
     }
 }
 
-/// The direction of the tail in normal scores: a unit vector â, and the cells of the
-/// score s = â·z (standard normal under f), [`CELLS`] of equal probability.
-#[derive(Debug, Clone, PartialEq)]
-struct Direction {
-    a: [f64; N_VARS],
+/// An exceedance seen, in normal scores, with its sampling weight ω: 1 for a plain
+/// case, the likelihood ratio w for a weighted one (times the share of its chunk's
+/// exceedances it stands for), so sums of ω over the points estimate integrals over
+/// the tail under f.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Point {
+    z: [f64; N_VARS],
+    w: f64,
 }
 
-impl Direction {
-    /// The mean normal score of the exceedances, made a unit vector (None when they
-    /// have no common direction at all).
-    fn of(points: &[[f64; N_VARS]]) -> Option<Direction> {
-        let mut a = [0.0; N_VARS];
-        for z in points {
-            for (s, x) in a.iter_mut().zip(z) {
-                *s += x;
-            }
+/// The defensive mixture q = (1 − β)·f + β·Σ_k π_k·f(· − μ_k) of the standard normal
+/// f of the normal scores and its shifts μ_k toward the clusters of the tail.
+#[derive(Debug, Clone, PartialEq)]
+struct Mixture {
+    beta: f64,
+    /// The shifts μ_k.
+    shift: Vec<[f64; N_VARS]>,
+    /// ln π_k − |μ_k|²/2: ln f(z − μ_k)/f(z) = μ_k·z − |μ_k|²/2.
+    offset: Vec<f64>,
+    /// Cumulative π_k, the last exactly 1.
+    cum: Vec<f64>,
+}
+
+impl Mixture {
+    /// From the clusters' centres and masses (positive, any scale).
+    fn new(beta: f64, centres: &[([f64; N_VARS], f64)]) -> Mixture {
+        let total: f64 = centres.iter().map(|c| c.1).sum();
+        let mut acc = 0.0;
+        let mut cum: Vec<f64> = centres
+            .iter()
+            .map(|c| {
+                acc += c.1 / total;
+                acc
+            })
+            .collect();
+        if let Some(last) = cum.last_mut() {
+            *last = 1.0;
         }
-        let norm = a.iter().map(|x| x * x).sum::<f64>().sqrt();
-        if !(norm.is_finite() && norm > 0.0) {
+        Mixture {
+            beta,
+            shift: centres.iter().map(|c| c.0).collect(),
+            offset: centres
+                .iter()
+                .map(|(mu, m)| (m / total).ln() - 0.5 * dot(mu, mu))
+                .collect(),
+            cum,
+        }
+    }
+
+    /// The same shifts with defensive share `beta`.
+    fn with_beta(&self, beta: f64) -> Mixture {
+        Mixture {
+            beta,
+            ..self.clone()
+        }
+    }
+
+    /// The likelihood ratio w(z) = f(z)/q(z), in (0, [`Mixture::bound`]].
+    #[inline]
+    fn ratio(&self, z: &[f64; N_VARS]) -> f64 {
+        let mut s = 0.0;
+        for (mu, c) in self.shift.iter().zip(&self.offset) {
+            s += (c + dot(mu, z)).exp();
+        }
+        // (1 − β) + β·s ≥ 1 − β in floating point too, so w ≤ the bound.
+        1.0 / ((1.0 - self.beta) + self.beta * s)
+    }
+
+    /// The bound 1/(1 − β) of every weight.
+    fn bound(&self) -> f64 {
+        1.0 / (1.0 - self.beta)
+    }
+
+    /// The component a uniform `u` picks: None for f itself, else the shift's index.
+    #[inline]
+    fn component(&self, u: f64) -> Option<usize> {
+        if u < 1.0 - self.beta {
             return None;
         }
-        Some(Direction {
-            a: a.map(|x| x / norm),
-        })
+        let v = (u - (1.0 - self.beta)) / self.beta;
+        Some(
+            self.cum
+                .partition_point(|&c| c <= v)
+                .min(self.cum.len() - 1),
+        )
     }
 
-    /// The cell of a point given by its normal scores.
-    fn cell(&self, z: &[f64; N_VARS]) -> usize {
-        let s: f64 = self.a.iter().zip(z).map(|(a, z)| a * z).sum();
-        ((phi(s) * CELLS as f64) as usize).min(CELLS - 1)
-    }
-
-    /// The variables with the largest components, largest first (up to three with at
-    /// least a third of the length).
+    /// The variables that move most in the shifts, largest first (up to three, each
+    /// at least a third of its shift's length).
     fn drivers(&self) -> Vec<Var> {
-        let mut idx: Vec<usize> = (0..N_VARS).collect();
-        idx.sort_by(|&i, &j| self.a[j].abs().total_cmp(&self.a[i].abs()));
-        idx.into_iter()
-            .take(3)
-            .filter(|&i| self.a[i].abs() >= 1.0 / 3.0)
-            .map(|i| Var::ALL[i])
-            .collect()
-    }
-}
-
-/// How the cases are cut into [`CELLS`] cells of equal probability: a grid of one to
-/// three variables (64 bins, 8 × 8 or 4 × 4 × 4, each variable by its distribution
-/// function), or the score along the tail direction.
-#[derive(Debug, Clone, PartialEq)]
-enum Shape {
-    Grid { vars: Vec<usize>, bins: usize },
-    Direction(Direction),
-}
-
-impl Shape {
-    fn grid(vars: Vec<usize>) -> Shape {
-        let bins = match vars.len() {
-            1 => 64,
-            2 => 8,
-            _ => 4,
-        };
-        Shape::Grid { vars, bins }
-    }
-
-    /// The cell of a point given by its normal scores.
-    fn cell(&self, z: &[f64; N_VARS]) -> usize {
-        match self {
-            Shape::Grid { vars, bins } => {
-                let mut c = 0;
-                for &v in vars.iter().rev() {
-                    let digit = ((phi(z[v]) * *bins as f64) as usize).min(bins - 1);
-                    c = c * bins + digit;
+        let mut part = [0.0f64; N_VARS];
+        for mu in &self.shift {
+            let norm = dot(mu, mu).sqrt();
+            if norm > 0.0 {
+                for (p, x) in part.iter_mut().zip(mu) {
+                    *p = p.max(x.abs() / norm);
                 }
-                c
             }
-            Shape::Direction(d) => d.cell(z),
         }
-    }
-
-    fn drivers(&self) -> Vec<Var> {
-        match self {
-            Shape::Grid { vars, .. } => vars.iter().map(|&j| Var::ALL[j]).collect(),
-            Shape::Direction(d) => d.drivers(),
-        }
+        let mut idx: Vec<usize> = (0..N_VARS).filter(|&j| part[j] >= 1.0 / 3.0).collect();
+        idx.sort_by(|&i, &j| part[j].total_cmp(&part[i]));
+        idx.into_iter().take(3).map(|j| Var::ALL[j]).collect()
     }
 }
 
-/// The leave-one-out score of `shape` on the exceedance points: the predicted second
-/// moment of the weights over the exceedances, E_f[w | exceeds] (lower is better).
-fn score(shape: &Shape, points: &[[f64; N_VARS]], beta: f64, cells: &mut Vec<usize>) -> f64 {
-    let mut mass = [0.0; CELLS];
-    cells.clear();
-    cells.extend(points.iter().map(|z| shape.cell(z)));
-    for &c in cells.iter() {
-        mass[c] += 1.0;
-    }
-    let n = points.len() as f64;
-    let total = n - 1.0 + KAPPA * CELLS as f64;
-    let p_cell = 1.0 / CELLS as f64;
-    cells
-        .iter()
-        .map(|&c| {
-            let g = (mass[c] - 1.0 + KAPPA) / total;
-            p_cell / ((1.0 - beta) * p_cell + beta * g)
-        })
-        .sum::<f64>()
-        / n
+#[inline]
+fn dot(a: &[f64; N_VARS], b: &[f64; N_VARS]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// The shape with the lowest score: every grid of one, two or three live variables,
-/// and the tail direction.
-fn choose_shape(dists: &[Dist; N_VARS], points: &[[f64; N_VARS]], beta: f64) -> Option<Shape> {
-    let live: Vec<usize> = (0..N_VARS).filter(|&j| dists[j].sd() > 0.0).collect();
-    let mut cells = Vec::with_capacity(points.len());
-    let mut best: Option<(f64, Shape)> = None;
-    let mut consider = |shape: Shape| {
-        let s = score(&shape, points, beta, &mut cells);
-        if best.as_ref().is_none_or(|(b, _)| s < *b) {
-            best = Some((s, shape));
+fn distance2(a: &[f64; N_VARS], b: &[f64; N_VARS]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+/// Weighted k-means (Lloyd's iterations) of `points` into `k` clusters: the centres
+/// and ω-masses of the non-empty ones. Started from the weighted mean, each further
+/// centre at the point farthest (in ω·distance²) from those chosen: no random numbers,
+/// so the fit depends on the points only.
+fn cluster(points: &[&Point], k: usize) -> Vec<([f64; N_VARS], f64)> {
+    let mean = |members: &mut dyn Iterator<Item = &&Point>| {
+        let mut c = [0.0; N_VARS];
+        let mut m = 0.0;
+        for p in members {
+            for (s, x) in c.iter_mut().zip(&p.z) {
+                *s += p.w * x;
+            }
+            m += p.w;
         }
+        (c.map(|x| if m > 0.0 { x / m } else { 0.0 }), m)
     };
-    if let Some(d) = Direction::of(points) {
-        consider(Shape::Direction(d));
+    let mut centres = vec![mean(&mut points.iter()).0];
+    while centres.len() < k {
+        let far = points.iter().max_by(|a, b| {
+            let d = |p: &Point| {
+                p.w * centres
+                    .iter()
+                    .map(|c| distance2(c, &p.z))
+                    .fold(f64::INFINITY, f64::min)
+            };
+            d(a).total_cmp(&d(b))
+        });
+        match far {
+            Some(p) => centres.push(p.z),
+            None => break,
+        }
     }
-    for (i, &a) in live.iter().enumerate() {
-        consider(Shape::grid(vec![a]));
-        for (j, &b) in live.iter().enumerate().skip(i + 1) {
-            consider(Shape::grid(vec![a, b]));
-            for &c in live.iter().skip(j + 1) {
-                consider(Shape::grid(vec![a, b, c]));
+    let nearest = |z: &[f64; N_VARS], centres: &[[f64; N_VARS]]| {
+        (0..centres.len())
+            .min_by(|&i, &j| distance2(&centres[i], z).total_cmp(&distance2(&centres[j], z)))
+            .unwrap_or(0)
+    };
+    let mut owner = vec![0usize; points.len()];
+    for _ in 0..KMEANS_ITERATIONS {
+        let mut moved = false;
+        for (o, p) in owner.iter_mut().zip(points) {
+            let n = nearest(&p.z, &centres);
+            moved |= n != *o;
+            *o = n;
+        }
+        for (j, c) in centres.iter_mut().enumerate() {
+            let (m, w) = mean(
+                &mut points
+                    .iter()
+                    .zip(&owner)
+                    .filter(|(_, &o)| o == j)
+                    .map(|(p, _)| p),
+            );
+            if w > 0.0 {
+                *c = m;
             }
         }
-    }
-    best.map(|(_, s)| s)
-}
-
-/// The defensive mixture over the cells of a shape.
-struct Proposal {
-    shape: Shape,
-    /// Cumulative cell probabilities, the last exactly 1.
-    cum: [f64; CELLS],
-    /// Likelihood ratio P_c/q_c of each cell.
-    weight: [f64; CELLS],
-    /// The largest weight: the bound of the wave's observations.
-    bound: f64,
-}
-
-impl Proposal {
-    /// From the exceedance mass of each cell (in cases) and the defensive share `beta`.
-    fn new(shape: Shape, mass: &[f64; CELLS], beta: f64) -> Proposal {
-        let total: f64 = mass.iter().sum::<f64>() + KAPPA * CELLS as f64;
-        let p_cell = 1.0 / CELLS as f64;
-        let q: [f64; CELLS] =
-            std::array::from_fn(|c| (1.0 - beta) * p_cell + beta * (mass[c] + KAPPA) / total);
-        let sum: f64 = q.iter().sum();
-        let mut cum = [0.0; CELLS];
-        let mut acc = 0.0;
-        for (slot, &qc) in cum.iter_mut().zip(&q) {
-            acc += qc / sum;
-            *slot = acc;
-        }
-        cum[CELLS - 1] = 1.0;
-        // The weights of the probabilities actually sampled (the cumulative steps).
-        let mut weight = [0.0; CELLS];
-        let mut prev = 0.0;
-        for (w, &c) in weight.iter_mut().zip(&cum) {
-            *w = p_cell / (c - prev);
-            prev = c;
-        }
-        let bound = weight.iter().copied().fold(0.0, f64::max);
-        Proposal {
-            shape,
-            cum,
-            weight,
-            bound,
+        if !moved {
+            break;
         }
     }
+    (0..centres.len())
+        .filter_map(|j| {
+            let w: f64 = points
+                .iter()
+                .zip(&owner)
+                .filter(|(_, &o)| o == j)
+                .map(|(p, _)| p.w)
+                .sum();
+            (w > 0.0).then_some((centres[j], w))
+        })
+        .collect()
 }
 
-/// What one chunk returns: cases, exceedances per cell, and (pilot) the exceedance
-/// points.
+/// The mixture of one to [`MAX_COMPONENTS`] shifts that best holds the tail's points:
+/// each number of clusters is fitted on the even points and scored on the odd ones by
+/// Σ ω·w(z), the estimated second moment E_f[w·1{exceeds}] of the weighted cases
+/// (lower is better); the best number is then fitted on all the points. None when
+/// there are too few points to aim with.
+fn fit(points: &[Point], beta: f64) -> Option<Mixture> {
+    if points.len() < MIN_POINTS {
+        return None;
+    }
+    let train: Vec<&Point> = points.iter().step_by(2).collect();
+    let test: Vec<&Point> = points.iter().skip(1).step_by(2).collect();
+    let most = MAX_COMPONENTS
+        .min(train.len() / POINTS_PER_COMPONENT)
+        .max(1);
+    let mut best: Option<(f64, usize)> = None;
+    for k in 1..=most {
+        let m = Mixture::new(beta, &cluster(&train, k));
+        let score: f64 = test.iter().map(|p| p.w * m.ratio(&p.z)).sum();
+        if best.is_none_or(|(b, _)| score < b) {
+            best = Some((score, k));
+        }
+    }
+    let (_, k) = best?;
+    let all: Vec<&Point> = points.iter().collect();
+    let centres = cluster(&all, k);
+    (!centres.is_empty()).then(|| Mixture::new(beta, &centres))
+}
+
+/// What one chunk returns: cases, exceedances, the weights of the weighted ones, and
+/// (up to [`POINTS_PER_CHUNK`]) the exceedance points.
 struct ChunkOut {
     cases: u64,
-    above: [u64; CELLS],
-    points: Vec<[f64; N_VARS]>,
+    exceeded: u64,
+    weights: Vec<f64>,
+    points: Vec<Point>,
+}
+
+impl ChunkOut {
+    fn new(cases: usize) -> ChunkOut {
+        ChunkOut {
+            cases: cases as u64,
+            exceeded: 0,
+            weights: Vec::new(),
+            points: Vec::new(),
+        }
+    }
+
+    /// Scale the kept points' ω so that they stand for all the chunk's exceedances.
+    fn finish(mut self) -> ChunkOut {
+        let kept = self.points.len() as f64;
+        let total: f64 = if self.weights.is_empty() {
+            self.exceeded as f64
+        } else {
+            self.weights.iter().sum()
+        };
+        let held: f64 = self.points.iter().map(|p| p.w).sum();
+        if kept > 0.0 && held > 0.0 {
+            let k = total / held;
+            for p in &mut self.points {
+                p.w *= k;
+            }
+        }
+        self
+    }
 }
 
 /// A worker's buffers.
 struct Work {
     batch: Box<SampleBatch>,
-    cells: [usize; BATCH],
+    /// The normal scores of the batch's cases (weighted waves).
+    z: Box<[[f64; BATCH]; N_VARS]>,
+    weight: [f64; BATCH],
 }
 
 impl Work {
     fn new() -> Work {
         Work {
             batch: Box::default(),
-            cells: [0; BATCH],
+            z: Box::new([[0.0; BATCH]; N_VARS]),
+            weight: [0.0; BATCH],
         }
     }
 }
@@ -507,14 +605,19 @@ struct Run<'a, E> {
     dists: [Dist; N_VARS],
     pilot_seed: u64,
     is_seed: u64,
-    pilot_chunks: u64,
-    is_chunks: u64,
+    pilot_units: u64,
+    is_units: u64,
     test: BoundedSequential,
-    points: Vec<[f64; N_VARS]>,
+    /// Exceedance points of the pilot and the weighted waves (thinned to at most
+    /// [`MAX_FIT_POINTS`]).
+    points: Vec<Point>,
     /// Pilot cases of this run (plain, the caller's excluded) and their exceedances.
     pilot: Segment,
-    shape: Option<Shape>,
-    mass: [f64; CELLS],
+    mixture: Option<Mixture>,
+    /// Weighted waves run.
+    waves: u64,
+    /// The decision at the last look.
+    last: Decision,
     /// Σ over waves of n·(sample variance): for the standard error.
     var_sum: f64,
 }
@@ -528,57 +631,65 @@ impl<'a, E: Exceeds> Run<'a, E> {
             dists,
             pilot_seed: mix64(seed ^ PILOT_DOMAIN),
             is_seed: mix64(seed ^ IS_DOMAIN),
-            pilot_chunks: 0,
-            is_chunks: 0,
+            pilot_units: 0,
+            is_units: 0,
             test,
             points: Vec::new(),
             pilot: Segment {
                 cases: 0,
                 exceeded: 0,
             },
-            shape: None,
-            mass: [0.0; CELLS],
+            mixture: None,
+            waves: 0,
+            last: Decision::Continue,
             var_sum: 0.0,
         }
     }
 
     /// Run until `max_cases` (all cases of the test) or, if `stop`, a decision.
     fn go(&mut self, max_cases: u64, stop: bool) {
-        let done = |t: &BoundedSequential| stop && t.decision() != Decision::Continue;
+        // The decision of the last look (each push returns it).
+        let done = |d: Decision| stop && d != Decision::Continue;
         // The pilot: plain cases until enough exceedances are seen.
-        while !done(&self.test)
+        while !done(self.last)
             && self.test.cases() < max_cases
             && self.points.len() < PILOT_POINTS
-            && self.pilot_chunks < MAX_PILOT_CHUNKS
+            && self.pilot_units < MAX_PILOT_UNITS
         {
-            let n = (max_cases - self.test.cases()).min(CHUNK as u64);
+            let n = (max_cases - self.test.cases()).min(FIRST_WAVE);
             self.plain_wave(n);
         }
-        if self.points.len() >= MIN_POINTS {
-            self.shape = choose_shape(&self.dists, &self.points, BETA_PASS);
-        }
-        let Some(shape) = self.shape.clone() else {
+        self.mixture = fit(&self.points, BETA_PASS);
+        if self.mixture.is_none() {
             // No tail seen to aim at: plain cases to the end.
-            while !done(&self.test) && self.test.cases() < max_cases {
-                let n = (max_cases - self.test.cases()).min(4 * CHUNK as u64);
+            while !done(self.last) && self.test.cases() < max_cases {
+                let n = (max_cases - self.test.cases()).min(16 * UNIT as u64);
                 self.plain_wave(n);
             }
             return;
-        };
-        for z in &self.points {
-            self.mass[shape.cell(z)] += 1.0;
         }
-        while !done(&self.test) && self.test.cases() < max_cases {
-            let chunks = (self.is_chunks / 4).max(1);
-            let n = (max_cases - self.test.cases()).min(chunks * CHUNK as u64);
-            let m = self.test.limit;
-            let beta = if self.current_estimate() > m {
+        while !done(self.last) && self.test.cases() < max_cases {
+            // Waves of two units (both cores busy), then a quarter of the weighted
+            // cases so far.
+            let units = (self.is_units / 4).max(2);
+            let n = (max_cases - self.test.cases()).min(units * UNIT as u64);
+            let beta = if self.current_estimate() > self.test.limit {
                 BETA_FAIL
             } else {
                 BETA_PASS
             };
-            let prop = Proposal::new(shape.clone(), &self.mass, beta);
+            let Some(prop) = self.mixture.as_ref().map(|m| m.with_beta(beta)) else {
+                break;
+            };
             self.weighted_wave(&prop, n);
+            // The proposal refitted to everything seen so far after the first, second,
+            // fourth, … wave (the fit costs like a few thousand cases).
+            self.waves += 1;
+            if self.waves.is_power_of_two() {
+                if let Some(m) = fit(&self.points, BETA_PASS) {
+                    self.mixture = Some(m);
+                }
+            }
         }
     }
 
@@ -590,86 +701,108 @@ impl<'a, E: Exceeds> Run<'a, E> {
         }
     }
 
+    /// The exceedance points of the caller's plain cases: the first `cases` of the
+    /// random-sampling run seeded with `seed` (the engine's chunks), drawn again and
+    /// landed again. They are observations the test has already counted, so they are
+    /// not pushed; they only aim the proposal (which stays a function of the past).
+    fn replay(&mut self, seed: u64, cases: u64) {
+        let mut buf = LhsBuffer::default();
+        let mut flags = [false; BATCH];
+        let chunk = CHUNK as u64;
+        for k in 0..cases.div_ceil(chunk) {
+            let len = (cases - k * chunk).min(chunk) as usize;
+            let (scenario, exceeds, dists) = (self.scenario, self.exceeds, &self.dists);
+            let points = &mut self.points;
+            for_each_batch(scenario, Design::Random, seed, k, len, &mut buf, |b| {
+                exceeds.exceeds(scenario, b, &mut flags);
+                for (i, _) in flags.iter().enumerate().take(b.len()).filter(|(_, &f)| f) {
+                    if points.len() < MAX_FIT_POINTS {
+                        points.push(Point {
+                            z: std::array::from_fn(|j| z_score(&dists[j], b.columns[j][i])),
+                            w: 1.0,
+                        });
+                    }
+                }
+            });
+        }
+    }
+
+    /// Keep at most [`MAX_FIT_POINTS`] points: every other one, each standing for two.
+    fn thin_points(&mut self) {
+        while self.points.len() > MAX_FIT_POINTS {
+            let mut k = 0;
+            self.points.retain(|_| {
+                k += 1;
+                k % 2 == 1
+            });
+            for p in &mut self.points {
+                p.w *= 2.0;
+            }
+        }
+    }
+
     /// `n` plain cases on the pilot stream, pushed as one segment.
     fn plain_wave(&mut self, n: u64) {
-        let plan = RunPlan::new(n, self.pilot_seed, Design::Random);
-        let first = self.pilot_chunks;
+        let first = self.pilot_units;
         let (scenario, exceeds, dists) = (self.scenario, self.exceeds, &self.dists);
         let seed = self.pilot_seed;
         let mut seg = Segment {
             cases: 0,
             exceeded: 0,
         };
-        let points = &mut self.points;
-        let mut chunks = 0;
-        run_chunks(
-            &plan,
-            Work::new,
-            |w, k, len| plain_chunk(scenario, exceeds, dists, seed, first + k, len, w),
-            |out| {
-                seg.cases += out.cases;
-                seg.exceeded += out.above.iter().sum::<u64>();
-                points.extend(out.points);
-                chunks += 1;
-            },
-        );
-        self.pilot_chunks += chunks;
+        let (units, outs) = run_units(n, |w, k, len| {
+            plain_chunk(scenario, exceeds, dists, seed, first + k, len, w)
+        });
+        for out in outs {
+            seg.cases += out.cases;
+            seg.exceeded += out.exceeded;
+            self.points.extend(out.points);
+        }
+        self.pilot_units += units;
         self.pilot.cases += seg.cases;
         self.pilot.exceeded += seg.exceeded;
-        self.test.push_plain(seg);
+        self.last = self.test.push_plain(seg);
+        self.thin_points();
     }
 
     /// `n` cases drawn from `prop`, pushed as one bounded group.
-    fn weighted_wave(&mut self, prop: &Proposal, n: u64) {
-        let plan = RunPlan::new(n, self.is_seed, Design::Random);
-        let first = self.is_chunks;
+    fn weighted_wave(&mut self, prop: &Mixture, n: u64) {
+        let first = self.is_units;
         let (scenario, exceeds, dists) = (self.scenario, self.exceeds, &self.dists);
         let seed = self.is_seed;
-        let mut cases = 0;
-        let mut above = [0u64; CELLS];
-        let mut chunks = 0;
-        run_chunks(
-            &plan,
-            Work::new,
-            |w, k, len| weighted_chunk(scenario, exceeds, dists, prop, seed, first + k, len, w),
-            |out| {
-                cases += out.cases;
-                for (a, b) in above.iter_mut().zip(&out.above) {
-                    *a += b;
-                }
-                chunks += 1;
-            },
-        );
-        self.is_chunks += chunks;
-        let exceeded: u64 = above.iter().sum();
-        let group = Bounded {
-            bound: prop.bound,
-            zeros: cases - exceeded,
-            values: (0..CELLS)
-                .filter(|&c| above[c] > 0)
-                .map(|c| (prop.weight[c], above[c]))
-                .collect(),
+        let mut group = Bounded {
+            bound: prop.bound(),
+            zeros: 0,
+            values: Vec::new(),
         };
+        let (units, outs) = run_units(n, |w, k, len| {
+            weighted_chunk(scenario, exceeds, dists, prop, seed, first + k, len, w)
+        });
+        for out in outs {
+            group.zeros += out.cases - out.exceeded;
+            group.values.extend(out.weights.iter().map(|&w| (w, 1)));
+            self.points.extend(out.points);
+        }
+        self.is_units += units;
+        let cases = group.cases();
         if cases > 1 {
             let mean = group.sum() / cases as f64;
             let var = (group.sum_sq() - cases as f64 * mean * mean).max(0.0) / (cases - 1) as f64;
             self.var_sum += cases as f64 * var;
         }
-        for ((m, &a), &w) in self
-            .mass
-            .iter_mut()
-            .zip(above.iter())
-            .zip(prop.weight.iter())
-        {
-            *m += a as f64 * w;
-        }
         // The proposal's weights are finite, positive and at most its bound, and the
         // bound is above 1 > m: the push cannot be refused.
-        let _ = self.test.push_bounded(group);
+        if let Ok(d) = self.test.push_bounded(group) {
+            self.last = d;
+        }
+        self.thin_points();
     }
 
     fn drivers(&self) -> Vec<Var> {
-        self.shape.as_ref().map(Shape::drivers).unwrap_or_default()
+        self.mixture
+            .as_ref()
+            .map(Mixture::drivers)
+            .unwrap_or_default()
     }
 
     fn decision(&self) -> TailDecision {
@@ -712,7 +845,23 @@ impl<'a, E: Exceeds> Run<'a, E> {
     }
 }
 
-/// One chunk of plain cases: counts, and each exceedance as a point of the unit cube.
+/// `n` cases in units of [`UNIT`], unit `k` (from 0) run by `f(work, k, len)` on
+/// any thread of the pool; the outputs in unit order, whatever the thread count.
+fn run_units(n: u64, f: impl Fn(&mut Work, u64, usize) -> ChunkOut + Sync) -> (u64, Vec<ChunkOut>) {
+    let units = n.div_ceil(UNIT as u64);
+    let outs = (0..units as usize)
+        .into_par_iter()
+        .with_max_len(1)
+        .map_init(Work::new, |w, k| {
+            let k = k as u64;
+            let len = (n - k * UNIT as u64).min(UNIT as u64) as usize;
+            f(w, k, len)
+        })
+        .collect();
+    (units, outs)
+}
+
+/// One chunk of plain cases: counts, and the exceedances as points (ω = 1).
 #[allow(clippy::too_many_arguments)]
 fn plain_chunk<E: Exceeds>(
     scenario: &Scenario,
@@ -724,11 +873,7 @@ fn plain_chunk<E: Exceeds>(
     w: &mut Work,
 ) -> ChunkOut {
     let mut rng = chunk_rng(seed, chunk);
-    let mut out = ChunkOut {
-        cases: len as u64,
-        above: [0; CELLS],
-        points: Vec::new(),
-    };
+    let mut out = ChunkOut::new(len);
     let mut flags = [false; BATCH];
     let mut start = 0;
     while start < len {
@@ -741,100 +886,87 @@ fn plain_chunk<E: Exceeds>(
         exceeds.exceeds(scenario, b, &mut flags);
         for (i, &f) in flags.iter().enumerate().take(n) {
             if f {
-                out.above[0] += 1;
-                out.points
-                    .push(std::array::from_fn(|j| z_score(&dists[j], b.columns[j][i])));
+                out.exceeded += 1;
+                if out.points.len() < POINTS_PER_CHUNK {
+                    out.points.push(Point {
+                        z: std::array::from_fn(|j| z_score(&dists[j], b.columns[j][i])),
+                        w: 1.0,
+                    });
+                }
             }
         }
         start += n;
     }
-    out
+    out.finish()
 }
 
-/// One chunk of cases from `prop`: cases and exceedances per cell.
+/// One chunk of cases from `prop`: cases, the weights of the exceedances, and points.
 #[allow(clippy::too_many_arguments)]
 fn weighted_chunk<E: Exceeds>(
     scenario: &Scenario,
     exceeds: &E,
     dists: &[Dist; N_VARS],
-    prop: &Proposal,
+    prop: &Mixture,
     seed: u64,
     chunk: u64,
     len: usize,
     w: &mut Work,
 ) -> ChunkOut {
     let mut rng: Streams = chunk_rng(seed, chunk);
-    let mut out = ChunkOut {
-        cases: len as u64,
-        above: [0; CELLS],
-        points: Vec::new(),
-    };
+    let mut out = ChunkOut::new(len);
     let live: [bool; N_VARS] = std::array::from_fn(|j| dists[j].sd() > 0.0);
     let mut flags = [false; BATCH];
     let mut start = 0;
     while start < len {
         let n = (len - start).min(BATCH);
-        let b = &mut *w.batch;
-        match &prop.shape {
-            Shape::Direction(d) => {
-                let a = &d.a;
-                // Normal scores ζ from f, then the component along â replaced by the
-                // cell's.
-                for (j, col) in b.columns.iter_mut().enumerate() {
-                    if live[j] {
-                        rng.fill_normal(&mut col[..n], 0.0, 1.0);
-                    } else {
-                        dists[j].fill(&mut rng, &mut col[..n]);
-                    }
+        // Normal scores from f, column by column (constants at 0).
+        for (j, col) in w.z.iter_mut().enumerate() {
+            if live[j] {
+                rng.fill_normal(&mut col[..n], 0.0, 1.0);
+            } else {
+                col[..n].fill(0.0);
+            }
+        }
+        // Each case's component, its shift, and its likelihood ratio.
+        for i in 0..n {
+            let mut z: [f64; N_VARS] = std::array::from_fn(|j| w.z[j][i]);
+            if let Some(k) = prop.component(rng.uniform()) {
+                for (x, m) in z.iter_mut().zip(&prop.shift[k]) {
+                    *x += m;
                 }
-                for i in 0..n {
-                    let u = rng.uniform();
-                    let cell = prop.cum.partition_point(|&c| c <= u).min(CELLS - 1);
-                    w.cells[i] = cell;
-                    let s = phi_inv((cell as f64 + rng.uniform()) / CELLS as f64);
-                    let proj: f64 = (0..N_VARS).map(|j| a[j] * b.columns[j][i]).sum();
-                    let shift = s - proj;
-                    for j in 0..N_VARS {
-                        if live[j] {
-                            b.columns[j][i] = from_z(&dists[j], b.columns[j][i] + shift * a[j]);
-                        }
-                    }
+                for (col, x) in w.z.iter_mut().zip(&z) {
+                    col[i] = *x;
                 }
             }
-            Shape::Grid { vars, bins } => {
-                let mut driver = [false; N_VARS];
-                for &v in vars {
-                    driver[v] = true;
+            w.weight[i] = prop.ratio(&z);
+        }
+        let b = &mut *w.batch;
+        for (j, col) in b.columns.iter_mut().enumerate() {
+            if live[j] {
+                for (x, &z) in col[..n].iter_mut().zip(&w.z[j][..n]) {
+                    *x = from_z(&dists[j], z);
                 }
-                // The other variables from f, the grid's inside the drawn cell.
-                for (j, (col, d)) in b.columns.iter_mut().zip(dists).enumerate() {
-                    if !driver[j] {
-                        d.fill(&mut rng, &mut col[..n]);
-                    }
-                }
-                for i in 0..n {
-                    let u = rng.uniform();
-                    let cell = prop.cum.partition_point(|&c| c <= u).min(CELLS - 1);
-                    w.cells[i] = cell;
-                    let mut rest = cell;
-                    for &v in vars {
-                        let digit = (rest % bins) as f64;
-                        rest /= bins;
-                        let x = ((digit + rng.uniform()) / *bins as f64)
-                            .clamp(f64::MIN_POSITIVE, BELOW_ONE);
-                        b.columns[v][i] = dists[v].quantile(x);
-                    }
-                }
+            } else {
+                dists[j].fill(&mut rng, &mut col[..n]);
             }
         }
         b.len = n;
         exceeds.exceeds(scenario, b, &mut flags);
         for (i, &f) in flags.iter().enumerate().take(n) {
-            out.above[w.cells[i]] += u64::from(f);
+            if f {
+                out.exceeded += 1;
+                out.weights.push(w.weight[i]);
+                if out.points.len() < POINTS_PER_CHUNK {
+                    out.points.push(Point {
+                        z: std::array::from_fn(|j| w.z[j][i]),
+                        w: w.weight[i],
+                    });
+                }
+            }
         }
         start += n;
     }
-    out
+    out.finish()
 }
 
 #[cfg(test)]
@@ -842,7 +974,7 @@ mod tests {
     use super::*;
     use crate::data::Dataset;
     use crate::descent::SlopeForm;
-    use crate::engine::{simulate, thread_pool};
+    use crate::engine::{simulate, thread_pool, RunPlan};
     use crate::validate::{row_scenario, row_seed};
 
     /// A toy tail with a closed form and two separate regions: the sum of two
@@ -1010,7 +1142,20 @@ mod tests {
             cases: 8192,
             exceeded: 80,
         };
-        let run = || decide_tail(&s, &cond, seed, 3.5, 0.01, 0.025, plain, 200_000).unwrap();
+        let run = || {
+            decide_tail(
+                &s,
+                &cond,
+                seed,
+                3.5,
+                0.01,
+                0.025,
+                plain,
+                Design::Random,
+                200_000,
+            )
+            .unwrap()
+        };
         let one = thread_pool(Some(1)).unwrap().install(run);
         let three = thread_pool(Some(3)).unwrap().install(run);
         eprintln!("{one:?}");
@@ -1029,7 +1174,9 @@ mod tests {
             cases: 0,
             exceeded: 0,
         };
-        let d = |lim: f64, m: f64, a: f64| decide_tail(&s, &cond, seed, lim, m, a, plain, 1000);
+        let d = |lim: f64, m: f64, a: f64| {
+            decide_tail(&s, &cond, seed, lim, m, a, plain, Design::Random, 1000)
+        };
         assert!(d(f64::NAN, 0.01, 0.025).is_err());
         assert!(d(3.5, 0.0, 0.025).is_err());
         assert!(d(3.5, 1.5, 0.025).is_err());
@@ -1040,22 +1187,93 @@ mod tests {
 
     #[test]
     fn the_proposal_is_a_distribution_with_bounded_weights() {
-        let mut mass = [0.0; CELLS];
-        mass[3] = 40.0;
-        mass[60] = 10.0;
+        // Two shifts; cases drawn from q as the weighted waves draw them: the weights
+        // average 1 (E_q[w] = 1), never exceed 1/(1 − β), and reweight an event of f
+        // to its probability (here z_0 > 2, P = Φ̄(2)).
+        let mut a = [0.0; N_VARS];
+        a[0] = 2.5;
+        let mut b = [0.0; N_VARS];
+        b[1] = -2.0;
+        b[2] = 1.0;
         for beta in [BETA_PASS, BETA_FAIL] {
-            let p = Proposal::new(Shape::grid(vec![0, 1]), &mass, beta);
-            // Σ q_c w_c = Σ P_c = 1, every weight at most 1/(1 − β), the bound the largest.
-            let mut prev = 0.0;
-            let mut total = 0.0;
-            for c in 0..CELLS {
-                total += (p.cum[c] - prev) * p.weight[c];
-                prev = p.cum[c];
-                assert!(p.weight[c] > 0.0 && p.weight[c] <= 1.0 / (1.0 - beta) + 1e-12);
+            let m = Mixture::new(beta, &[(a, 3.0), (b, 1.0)]);
+            let mut rng = chunk_rng(5, 0);
+            let n = 400_000;
+            let (mut sum, mut sum_sq, mut event) = (0.0, 0.0, 0.0);
+            for _ in 0..n {
+                let mut z: [f64; N_VARS] = std::array::from_fn(|_| rng.normal());
+                if let Some(k) = m.component(rng.uniform()) {
+                    for (x, s) in z.iter_mut().zip(&m.shift[k]) {
+                        *x += s;
+                    }
+                }
+                let w = m.ratio(&z);
+                assert!(w > 0.0 && w <= m.bound(), "{w}");
+                sum += w;
+                sum_sq += w * w;
+                if z[0] > 2.0 {
+                    event += w;
+                }
             }
-            assert!((total - 1.0).abs() < 1e-12, "{total}");
-            assert_eq!(p.bound, p.weight.iter().copied().fold(0.0, f64::max));
-            assert!(p.weight[3] < 0.2 && p.weight[60] < p.weight[0]);
+            let nf = n as f64;
+            let se = ((sum_sq / nf - (sum / nf).powi(2)) / nf).sqrt();
+            assert!((sum / nf - 1.0).abs() < 4.0 * se, "{} ± {se}", sum / nf);
+            let p = 0.5 * erfc(2.0 / std::f64::consts::SQRT_2);
+            assert!(
+                (event / nf - p).abs() < 4.0 * se.max(1e-4),
+                "{} vs {p}",
+                event / nf
+            );
+            assert_eq!(m.bound(), 1.0 / (1.0 - beta));
         }
+    }
+
+    #[test]
+    fn the_replayed_first_look_finds_the_callers_exceedances() {
+        // The replay draws exactly the engine's cases of the row's stream: as many
+        // exceedances as the engine counted (all kept, below the fit's cap).
+        let (s, cond, seed) = near_row();
+        let n = 4096;
+        let plain = simulate(&s, &cond, &RunPlan::new(n, seed, Design::Random), &[3.5]);
+        let model = Model {
+            cond: &cond,
+            limit_mps: 3.5,
+        };
+        let test = BoundedSequential::new(0.01, 0.025).unwrap();
+        let mut run = Run::new(&s, &model, seed, test);
+        run.replay(seed, n);
+        assert!(plain.above[0] > 0);
+        assert_eq!(run.points.len() as u64, plain.above[0]);
+    }
+
+    #[test]
+    fn clustering_finds_two_separate_tails() {
+        // Points in two clumps, at +3 and −3 along variable 4: two components, one at
+        // each, their masses as the clumps'.
+        let pt = |x: f64, y: f64| {
+            let mut z = [0.0; N_VARS];
+            z[4] = x;
+            z[5] = y;
+            Point { z, w: 1.0 }
+        };
+        let mut points = Vec::new();
+        for i in 0..60 {
+            let d = (i % 5) as f64 * 0.1;
+            points.push(pt(3.0 + d, d));
+            if i % 2 == 0 {
+                points.push(pt(-3.0 - d, -d));
+            }
+        }
+        let all: Vec<&Point> = points.iter().collect();
+        let mut c = cluster(&all, 2);
+        c.sort_by(|a, b| a.0[4].total_cmp(&b.0[4]));
+        assert_eq!(c.len(), 2);
+        assert!(
+            (c[0].0[4] + 3.2).abs() < 0.05 && (c[1].0[4] - 3.2).abs() < 0.05,
+            "{c:?}"
+        );
+        assert_eq!((c[0].1, c[1].1), (30.0, 60.0));
+        let m = fit(&points, BETA_PASS).expect("enough points");
+        assert_eq!(m.shift.len(), 2, "two tails want two shifts");
     }
 }

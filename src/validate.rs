@@ -307,6 +307,7 @@ fn judgement_by_tail(
     cond: &Conditions,
     seed: u64,
     plain: Segment,
+    plain_design: Design,
     max_cases: u64,
 ) -> Judgement {
     match crate::tail::decide_tail(
@@ -317,6 +318,7 @@ fn judgement_by_tail(
         c.max_fraction,
         alpha,
         plain,
+        plain_design,
         max_cases,
     ) {
         Ok(t) => Judgement {
@@ -412,6 +414,7 @@ fn validate_at(
                     &cond,
                     seed,
                     plain,
+                    plan.design,
                     plan.max_cases,
                 )
             } else {

@@ -8,14 +8,14 @@ use std::time::Instant;
 
 use clap::Args;
 
-use super::chart::{row_plan, DEFAULT_ROW_CASES};
+use super::chart::{row_plan, DEFAULT_ROW_CASES, DEFAULT_TAIL_FIRST_CASES};
 use super::{case_count, solve_tables, DataArgs, Failure, Sampling};
 use retrorig::data::Dataset;
 use retrorig::descent::{Conditions, SlopeForm};
 use retrorig::design::run::{design, Budget};
 use retrorig::engine::{default_threads, simulate, thread_pool, RunPlan};
 use retrorig::sampling::Design;
-use retrorig::validate::{validate_rows, Estimator, Judgement, Verdict};
+use retrorig::validate::{validate_rows, whole_batches, Estimator, Judgement, Verdict};
 
 #[derive(Args, Debug)]
 pub(crate) struct BenchArgs {
@@ -38,10 +38,13 @@ pub(crate) struct BenchArgs {
     /// wall times.
     #[arg(long)]
     verdicts: bool,
-    /// Plain cases of the first look, for both estimators (with `--verdicts`; the
-    /// chart's `--cases`).
+    /// Plain cases of the first look with `--estimator plain` (with `--verdicts`; the
+    /// chart's `--cases`); the cap of both estimators is 16 times this.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_ROW_CASES, value_parser = case_count(), allow_negative_numbers = true)]
     first_cases: u64,
+    /// Plain cases of the first look with `--estimator tail` (with `--verdicts`).
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_TAIL_FIRST_CASES, value_parser = case_count(), allow_negative_numbers = true)]
+    tail_first_cases: u64,
     #[command(flatten)]
     data: DataArgs,
 }
@@ -75,7 +78,7 @@ pub(crate) fn run(a: BenchArgs) -> Result<(), Failure> {
         bench_design(&data)?;
     }
     if a.verdicts {
-        bench_verdicts(&data, a.first_cases)?;
+        bench_verdicts(&data, a.first_cases, a.tail_first_cases)?;
     }
     Ok(())
 }
@@ -89,9 +92,10 @@ struct Both<'a> {
 }
 
 /// Every row × temperature of the default chart validated as `chart` validates it, with
-/// `--estimator plain` and with `--estimator tail` (the first look `first_cases`): the
-/// cases each judgement took, and the wall times.
-fn bench_verdicts(data: &Dataset, first_cases: u64) -> Result<(), Failure> {
+/// `--estimator plain` (first look `first_cases`) and with `--estimator tail` (first
+/// look `tail_first`), both capped at 16 × `first_cases`: the cases each judgement
+/// took, and the wall times.
+fn bench_verdicts(data: &Dataset, first_cases: u64, tail_first: u64) -> Result<(), Failure> {
     let tables = solve_tables(data, None)?;
     let sys = data.catalogue.system();
     let Some(crit) = sys.acceptance.criteria.first() else {
@@ -105,8 +109,15 @@ fn bench_verdicts(data: &Dataset, first_cases: u64) -> Result<(), Failure> {
     let pool = thread_pool(Some(threads))
         .map_err(|e| Failure::usage(format!("could not start {threads} workers: {e}")))?;
     let rows = &tables.rigging_rows;
+    let plain_first = plan.cases;
+    let tail_first = whole_batches(tail_first).min(plan.max_cases);
     let mut validate = |estimator: Estimator| {
         plan.estimator = estimator;
+        plan.cases = if estimator == Estimator::Tail {
+            tail_first
+        } else {
+            plain_first
+        };
         let t0 = Instant::now();
         let r = pool.install(|| {
             validate_rows(
@@ -149,16 +160,15 @@ fn bench_verdicts(data: &Dataset, first_cases: u64) -> Result<(), Failure> {
         p >= 0.5 * m && p <= 2.0 * m
     };
     println!(
-        "Verdicts of the default chart ({} rows × {} temperatures = {} judgements of P(Vi > {limit} m/s) ≤ {m}, α = {} each, first look {} cases, cap {} cases, {threads} thread(s)), validated as `retrorig chart` validates:",
+        "Verdicts of the default chart ({} rows × {} temperatures = {} judgements of P(Vi > {limit} m/s) ≤ {m}, α = {} each, cap {} cases, {threads} thread(s)), validated as `retrorig chart` validates:",
         rows.len(),
         sys.environment.temperatures_k.len(),
         both.len(),
         plan.error_rate,
-        plan.cases,
         plan.max_cases
     );
-    println!("  plain: --estimator plain, a quarter more plain cases each look");
-    println!("  tail:  --estimator tail, the first look plain, then defensive importance sampling");
+    println!("  plain: --estimator plain, first look {plain_first} cases, a quarter more plain cases each look");
+    println!("  tail:  --estimator tail, first look {tail_first} plain cases, then defensive importance sampling");
     println!(
         "  {:>5} {:>13} {:>5} {:>10} {:>9} {:>10} {:>9} {:>10}",
         "row", "kg", "K", "p (ref)", "plain", "cases", "tail", "cases"
@@ -183,8 +193,18 @@ fn bench_verdicts(data: &Dataset, first_cases: u64) -> Result<(), Failure> {
         let pc: u64 = g.iter().map(|b| b.plain.cases).sum();
         let tc: u64 = g.iter().map(|b| b.tail.cases).sum();
         let count = |f: &dyn Fn(&Both) -> bool| g.iter().filter(|b| f(b)).count();
+        // The judgements both decide: what each needed to decide (a judgement left
+        // undecided only shows that the cap was reached).
+        let decided: Vec<&&Both> = g
+            .iter()
+            .filter(|b| {
+                b.plain.verdict != Verdict::Undecided && b.tail.verdict != Verdict::Undecided
+            })
+            .collect();
+        let dp: u64 = decided.iter().map(|b| b.plain.cases).sum();
+        let dt: u64 = decided.iter().map(|b| b.tail.cases).sum();
         println!(
-            "  {what}: {} judgements; plain {:.2} M cases ({} undecided), tail {:.2} M cases ({} undecided): {:.2}× fewer; {} decided differently",
+            "  {what}: {} judgements; plain {:.2} M cases ({} undecided), tail {:.2} M cases ({} undecided): {:.2}× fewer; {} decided differently; the {} both decide: {:.2}× fewer ({:.2} M against {:.2} M)",
             g.len(),
             pc as f64 / 1e6,
             count(&|b| b.plain.verdict == Verdict::Undecided),
@@ -192,6 +212,10 @@ fn bench_verdicts(data: &Dataset, first_cases: u64) -> Result<(), Failure> {
             count(&|b| b.tail.verdict == Verdict::Undecided),
             pc as f64 / (tc as f64).max(1.0),
             count(&|b| b.plain.verdict != b.tail.verdict),
+            decided.len(),
+            dp as f64 / (dt as f64).max(1.0),
+            dp as f64 / 1e6,
+            dt as f64 / 1e6,
         );
     };
     summary("within a factor 2 of the limit", &near);

@@ -38,12 +38,13 @@ pub(crate) struct ChartJobArgs {
     #[command(flatten)]
     pub(crate) mc: McArgs,
     /// Cap on the cases per row and temperature while the sequential test of a criterion
-    /// is still open (default 16 × --cases; rounded up to whole batches of 64).
+    /// is still open (default 16 × --cases, or 262144 without --cases; rounded up to
+    /// whole batches of 64).
     #[arg(long, value_name = "N", value_parser = case_count(), allow_negative_numbers = true)]
     pub(crate) max_cases: Option<u64>,
     /// How a judgement still open after the first look goes on: `plain` (more plain
     /// cases) or `tail` (defensive importance sampling of the tail, the same sequential
-    /// test on weighted cases).
+    /// test on weighted cases; its first look without --cases is 4096 cases).
     #[arg(long, value_enum, value_name = "CHOICE", default_value = "plain")]
     pub(crate) estimator: EstimatorArg,
     /// Exit with code 1 (after writing everything) if any row fails or is undecided.
@@ -88,6 +89,11 @@ impl From<EstimatorArg> for Estimator {
 /// whole chunks.
 pub(crate) const DEFAULT_ROW_CASES: u64 = 16_384;
 
+/// The first look with `--estimator tail` when `--cases` is not given: a quarter of
+/// the plain one (its cases give the row's figures and aim the proposal; the weighted
+/// cases decide what they leave open).
+pub(crate) const DEFAULT_TAIL_FIRST_CASES: u64 = 4_096;
+
 /// The templates of `--templates`, or the embedded ones.
 pub(crate) fn load_layout(dir: Option<&std::path::Path>) -> Result<Layout, Failure> {
     match dir {
@@ -97,11 +103,25 @@ pub(crate) fn load_layout(dir: Option<&std::path::Path>) -> Result<Layout, Failu
     .map_err(|e| Failure::usage(e.to_string()))
 }
 
-/// The validation plan of `mc` and `--max-cases` over the data's envelope temperatures,
-/// each judgement at the data's error rate (a chart whose claim is for the whole chart
-/// sets [`Plan::error_rate`] when it knows its judgements).
-pub(crate) fn validation_plan(mc: &McArgs, max_cases: Option<u64>, system: &System) -> Plan {
-    row_plan(&mc.plan(DEFAULT_ROW_CASES), max_cases, system)
+/// The validation plan of `mc`, `--max-cases` and `--estimator` over the data's
+/// envelope temperatures, each judgement at the data's error rate (a chart whose claim
+/// is for the whole chart sets [`Plan::error_rate`] when it knows its judgements).
+/// Without `--cases` the tail estimator's first look is [`DEFAULT_TAIL_FIRST_CASES`]
+/// and both estimators share the cap 16 × [`DEFAULT_ROW_CASES`].
+pub(crate) fn validation_plan(
+    mc: &McArgs,
+    max_cases: Option<u64>,
+    estimator: Estimator,
+    system: &System,
+) -> Plan {
+    let first = match estimator {
+        Estimator::Plain => DEFAULT_ROW_CASES,
+        Estimator::Tail => DEFAULT_TAIL_FIRST_CASES,
+    };
+    let cap = max_cases.or(mc.cases.is_none().then_some(16 * DEFAULT_ROW_CASES));
+    let mut plan = row_plan(&mc.plan(first), cap, system);
+    plan.estimator = estimator;
+    plan
 }
 
 /// The validation plan of `run` (cases, seed, sampling) with the case cap `max_cases`
@@ -148,8 +168,7 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
             c.v0_to_mps
         );
     }
-    let mut plan = validation_plan(&a.job.mc, a.job.max_cases, system);
-    plan.estimator = a.job.estimator.into();
+    let mut plan = validation_plan(&a.job.mc, a.job.max_cases, a.job.estimator.into(), system);
     let rows = &tables.rigging_rows;
     let judgements =
         validate::judgements(&system.acceptance, rows.len(), plan.temperatures_k.len());

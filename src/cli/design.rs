@@ -10,6 +10,7 @@ use clap::Args;
 
 use super::chart::{
     load_layout, progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs,
+    DEFAULT_ROW_CASES,
 };
 use super::Failure;
 use retrorig::atomic::write_atomic;
@@ -21,7 +22,7 @@ use retrorig::design::result::DesignReport;
 use retrorig::design::run::{design, Budget};
 use retrorig::design::suggest::{suggest, suggested_chart, words, Suggestions, Trial};
 use retrorig::solver::Tables;
-use retrorig::validate::{Claim, Plan, Verdict};
+use retrorig::validate::{whole_batches, Claim, Plan, Verdict};
 use retrorig::wording::{self, MassRange};
 
 #[derive(Args, Debug)]
@@ -43,9 +44,9 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let (files, data, tables) = a.job.source.load_with_files()?;
     let layout = load_layout(a.job.templates.as_deref())?;
     let sys = data.catalogue.system();
-    let mut plan = validation_plan(&a.job.mc, a.job.max_cases, sys);
-    plan.estimator = a.job.estimator.into();
-    let budget = Budget::for_cases(plan.cases);
+    let plan = validation_plan(&a.job.mc, a.job.max_cases, a.job.estimator.into(), sys);
+    // The search's budget follows the plain first look whichever estimator decides.
+    let budget = Budget::for_cases(whole_batches(a.job.mc.cases.unwrap_or(DEFAULT_ROW_CASES)));
     // A setting held for the chart designs every row twice (free, then held).
     let space = &sys.design;
     let passes = if space.probe_length_m.per_row && space.delay_s.per_row {
