@@ -137,13 +137,13 @@ fn won_edge(mut inside: f64, mut outside: f64, steps: usize, won: impl Fn(f64) -
 
 /// [`won_edge`] by false position (the Illinois variant) on the bet's margin
 /// `gap(m)` = ln capital − ln(1/α), continuous and monotone in m: the same edge, the
-/// last `inside` still won, to a relative width of 1e-7 in a few evaluations instead
+/// last `inside` still won, to a width of 10⁻⁵ of the bound (plus 10⁻⁹) in a few evaluations instead
 /// of fifty (a capital of many distinct weighted values is costly to evaluate).
 fn won_edge_by_gap(mut inside: f64, mut outside: f64, gap: impl Fn(f64) -> f64) -> f64 {
     let (mut g_in, mut g_out) = (gap(inside), gap(outside));
     let mut last_side = 0i8;
     for _ in 0..60 {
-        if (inside - outside).abs() <= 1e-7 * inside.abs().max(1e-9) {
+        if (inside - outside).abs() <= 1e-9 + 1e-5 * inside.abs() {
             break;
         }
         // The root of the chord, kept strictly inside the bracket.
@@ -175,6 +175,26 @@ fn won_edge_by_gap(mut inside: f64, mut outside: f64, gap: impl Fn(f64) -> f64) 
         }
     }
     inside
+}
+
+/// A narrower bracket of the edge between `inside` (won) and `outside` (not won):
+/// steps from `outside` toward `inside`, 4 % of `outside` (at least 10⁻⁶) and doubling,
+/// until one is won. A bound lies near the estimate, so a few steps find it and the
+/// false position then starts on a short chord.
+fn bracket(inside: f64, mut outside: f64, gap: &impl Fn(f64) -> f64) -> (f64, f64) {
+    let dir = (inside - outside).signum();
+    let mut step = (0.04 * outside.abs()).max(1e-6);
+    loop {
+        let m = outside + dir * step;
+        if (m - inside) * dir >= 0.0 {
+            return (inside, outside);
+        }
+        if gap(m) >= 0.0 {
+            return (m, outside);
+        }
+        outside = m;
+        step *= 2.0;
+    }
 }
 
 /// The sequential test of one criterion at one temperature: segments pushed in order,
@@ -356,15 +376,14 @@ fn bounded_fail_c(m: f64) -> (f64, f64) {
 /// product is one. Plain cases pushed after bounded ones are a group with B = 1.
 ///
 /// Cost: a group is kept as its zero count and its positive values on a grid of
-/// [`LEVELS_PER_HALVING`] levels per halving below its bound (B·2^(−k/128), down to
+/// [`LEVELS_PER_HALVING`] levels per halving below its bound (B·2^(−k/16), down to
 /// B·2^−40), with counts, so a look costs one log per gambler and level held, not per
-/// case, however many distinct weights an importance sampler makes. Each bet reads the
-/// values rounded its safe way: the PASS bet each value rounded *up* to its level (a
-/// factor 1 + λ(m − Y) only falls as Y rises), the FAIL bet rounded *down* (values
-/// below the last level as 0). Each rounded capital is at most the exact one, so it is
-/// bounded by the same supermartingale and keeps its error rate; the price is a
-/// relative change of at most 0.54 % in a value. Values on the grid, such as the plain
-/// cases' 1 at B = 1, are read exactly. The estimate and the variance use the exact
+/// case. Values on the grid — the plain cases' 1 at B = 1, an importance sampler's
+/// weights after [`round_to_grid`] — are read exactly. Any other value is read by each
+/// bet rounded its safe way: the PASS bet rounded *up* to its level (a factor
+/// 1 + λ(m − Y) only falls as Y rises), the FAIL bet rounded *down* (below the last
+/// level: 0). Each rounded capital is at most the exact one, so it is bounded by the
+/// same supermartingale and keeps its error rate. The estimate and the variance use the exact
 /// values. Groups of the same bound (bit for bit) are merged: the capital depends only
 /// on their totals.
 ///
@@ -381,8 +400,9 @@ pub struct BoundedSequential {
     groups: Vec<Levels>,
 }
 
-/// Levels of the bets' grid per halving below a group's bound.
-pub const LEVELS_PER_HALVING: u32 = 128;
+/// Levels of the bets' grid per halving below a group's bound (adjacent levels
+/// 4.4 % apart).
+pub const LEVELS_PER_HALVING: u32 = 16;
 
 /// The last level of the grid: B·2^−40.
 const LAST_LEVEL: u32 = 40 * LEVELS_PER_HALVING;
@@ -426,6 +446,32 @@ fn levels_of(b: f64, v: f64) -> (u32, Option<u32>) {
     (up, (down <= LAST_LEVEL).then_some(down))
 }
 
+/// `v` in [0, `bound`] rounded at random to one of the two grid levels around it (or 0
+/// below the last level), up with probability (v − below)/(above − below), so that the
+/// result has mean `v` exactly; `u` is a uniform number in [0, 1) drawn independently
+/// of `v`. An importance sampler rounds its weighted observations so before it pushes
+/// them: each keeps its conditional mean p and its bound, so the test stays exact, and
+/// a group then holds at most one value per level (a look costs one log per level and
+/// gambler however many distinct weights there were). The variance it adds is at most
+/// (4.4 % of v)²/4 per observation, negligible beside the sampling's own.
+pub fn round_to_grid(bound: f64, v: f64, u: f64) -> f64 {
+    if !(v > 0.0) {
+        return 0.0;
+    }
+    let v = v.min(bound);
+    let (up, down) = levels_of(bound, v);
+    let above = level(bound, up);
+    let below = down.map_or(0.0, |k| level(bound, k));
+    if above <= below {
+        return above;
+    }
+    if u < (v - below) / (above - below) {
+        above
+    } else {
+        below
+    }
+}
+
 /// One bound's observations as the bets read them (see [`BoundedSequential`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 struct Levels {
@@ -441,6 +487,9 @@ struct Levels {
     /// Exact sum and sum of squares of the observations.
     sum: f64,
     sum_sq: f64,
+    /// The held levels read out for the bets, made again after each group added.
+    #[serde(skip)]
+    read: Compact,
 }
 
 impl Levels {
@@ -453,6 +502,7 @@ impl Levels {
             cases: 0,
             sum: 0.0,
             sum_sq: 0.0,
+            read: Compact::default(),
         }
     }
 
@@ -474,6 +524,7 @@ impl Levels {
             }
             self.cases += n;
         }
+        self.read = self.compact();
     }
 
     /// The PASS bet's values (rounded up) and the FAIL bet's (rounded down) with
@@ -501,6 +552,7 @@ impl Levels {
 }
 
 /// A [`Levels`] read out for the bets: (value, count) of the held levels.
+#[derive(Debug, Clone, PartialEq, Default)]
 struct Compact {
     bound: f64,
     zeros: f64,
@@ -614,7 +666,7 @@ impl BoundedSequential {
         if self.groups.is_empty() {
             return (plain_pass, plain_fail);
         }
-        let groups: Vec<Compact> = self.groups.iter().map(Levels::compact).collect();
+        let groups: Vec<&Compact> = self.groups.iter().map(|g| &g.read).collect();
         let pass = log_spaced_n::<BOUNDED_STAKES>(BOUNDED_PASS_C.0, BOUNDED_PASS_C.1).map(|c| {
             groups
                 .iter()
@@ -632,7 +684,37 @@ impl BoundedSequential {
 
     /// The decision at the last look.
     pub fn decision(&self) -> Decision {
+        // Neither bet can have won when even its ceiling is short: no logs needed.
+        let t = threshold(self.alpha);
+        let (pass, fail) = self.log_capital_ceiling(self.limit);
+        if pass < t && fail < t {
+            return Decision::Continue;
+        }
         decision_of(self.log_capital(self.limit), self.alpha)
+    }
+
+    /// Upper bounds of the PASS and FAIL ln capitals at `m` from the groups' sums
+    /// alone: ln(1 + x) ≤ x for each observation, and an average of gamblers is at most
+    /// the best one.
+    fn log_capital_ceiling(&self, m: f64) -> (f64, f64) {
+        let (plain_pass, plain_fail) = log_capital(m, self.plain.cases, self.plain.exceeded);
+        if self.groups.is_empty() {
+            return (plain_pass, plain_fail);
+        }
+        let best = |stakes: [f64; BOUNDED_STAKES], gain: &dyn Fn(f64, &Levels) -> f64| {
+            stakes
+                .iter()
+                .map(|&c| self.groups.iter().map(|g| gain(c, g)).sum::<f64>())
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        let pass = best(log_spaced_n(BOUNDED_PASS_C.0, BOUNDED_PASS_C.1), &|c, g| {
+            c / (g.bound - m) * (g.cases as f64 * m - g.sum)
+        });
+        let (lo, hi) = bounded_fail_c(m);
+        let fail = best(log_spaced_n(lo, hi), &|c, g| {
+            c / m * (g.sum - g.cases as f64 * m)
+        });
+        (plain_pass + pass, plain_fail + fail)
     }
 
     /// Observations seen (plain and bounded).
@@ -685,7 +767,9 @@ impl BoundedSequential {
         if self.groups.is_empty() {
             return won_edge(hi, lo, 50, won);
         }
-        won_edge_by_gap(hi, lo, |m| self.log_capital(m).0 - threshold(self.alpha))
+        let gap = |m: f64| self.log_capital(m).0 - threshold(self.alpha);
+        let (inside, outside) = bracket(hi, lo, &gap);
+        won_edge_by_gap(inside, outside, gap)
     }
 
     /// Anytime-valid lower confidence bound at level 1 − α: the largest m against
@@ -702,7 +786,9 @@ impl BoundedSequential {
         if self.groups.is_empty() {
             return won_edge(lo, hi, 50, won);
         }
-        won_edge_by_gap(lo, hi, |m| self.log_capital(m).1 - threshold(self.alpha))
+        let gap = |m: f64| self.log_capital(m).1 - threshold(self.alpha);
+        let (inside, outside) = bracket(lo, hi, &gap);
+        won_edge_by_gap(inside, outside, gap)
     }
 }
 
@@ -1178,10 +1264,10 @@ mod bounded_tests {
 
     #[test]
     fn the_grid_rounds_each_bet_its_safe_way() {
-        // Many distinct weights (a continuous proposal): the PASS capital read on the
-        // grid is at most the exact one and the FAIL capital too, each short of it by
-        // no more than one grid step (0.54 %) of every value can cost; values on the
-        // grid are read exactly.
+        // Many distinct values off the grid: the PASS capital read on the grid is at
+        // most the exact one and the FAIL capital too, each short of it by no more than
+        // one grid step (4.4 %) of every value can cost; values on the grid are read
+        // exactly.
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(91);
         let b = 2.0;
         let values: Vec<(f64, u64)> = (0..3000)
@@ -1205,7 +1291,7 @@ mod bounded_tests {
                         .iter()
                         .map(|&(v, _)| (l * (m - v)).ln_1p())
                         .sum::<f64>();
-                let grid = t.groups[0].compact().log_pass(l, m);
+                let grid = t.groups[0].read.log_pass(l, m);
                 // Each factor moves by at most l·(v⁺ − v)/(1 + l(m − v⁺)), v⁺ − v ≤ v·step.
                 let loss: f64 = values
                     .iter()
@@ -1221,7 +1307,7 @@ mod bounded_tests {
                         .iter()
                         .map(|&(v, _)| (l * (v - m)).ln_1p())
                         .sum::<f64>();
-                let grid = t.groups[0].compact().log_fail(l, m);
+                let grid = t.groups[0].read.log_fail(l, m);
                 let loss: f64 = values
                     .iter()
                     .map(|&(v, _)| l * v * step_down / (1.0 - l * m))
@@ -1232,10 +1318,41 @@ mod bounded_tests {
                 );
             }
         }
-        for k in [0, 1, 127, 128, 1000, LAST_LEVEL] {
+        for k in [0, 1, 15, 16, 100, LAST_LEVEL] {
             let v = level(b, k);
             assert_eq!(levels_of(b, v), (k, Some(k)), "level {k}");
         }
         assert_eq!(levels_of(b, 1e-300), (LAST_LEVEL, None));
+    }
+
+    #[test]
+    fn rounding_to_the_grid_keeps_the_mean_and_the_bound() {
+        let b = 2.0;
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(93);
+        for v in [1e-15, 0.003, 0.0123, 0.5, 1.37, 2.0] {
+            let n = 200_000;
+            let (mut sum, mut seen) = (0.0, std::collections::BTreeSet::new());
+            for _ in 0..n {
+                let r = round_to_grid(b, v, rand::RngExt::random::<f64>(&mut rng));
+                assert!((0.0..=b).contains(&r));
+                seen.insert(r.to_bits());
+                sum += r;
+            }
+            assert!(seen.len() <= 2, "{v}: {} values", seen.len());
+            let (lo, hi) = levels_of(b, v);
+            let step = level(b, lo) - lo_value(b, hi);
+            let se = 0.5 * step / (n as f64).sqrt();
+            assert!(
+                (sum / n as f64 - v).abs() <= 5.0 * se + 1e-15,
+                "{v}: {}",
+                sum / n as f64
+            );
+        }
+        assert_eq!(round_to_grid(b, 0.0, 0.3), 0.0);
+        assert_eq!(round_to_grid(b, level(b, 7), 0.99), level(b, 7));
+    }
+
+    fn lo_value(b: f64, k: Option<u32>) -> f64 {
+        k.map_or(0.0, |k| level(b, k))
     }
 }

@@ -53,9 +53,9 @@
 //! uses no random numbers. The result depends on the inputs only, never on the thread
 //! count. Nothing is allocated per case.
 
-use statrs::function::erf::erfc;
+use libm::erfc;
 
-use crate::decide::{Bounded, BoundedError, BoundedSequential, Decision, Segment};
+use crate::decide::{round_to_grid, Bounded, BoundedError, BoundedSequential, Decision, Segment};
 use crate::descent::{land_batch, Conditions, LandingBatch, BATCH};
 use rayon::prelude::*;
 
@@ -89,6 +89,11 @@ const MAX_FIT_POINTS: usize = 512;
 
 /// Lloyd iterations of the clustering, at most.
 const KMEANS_ITERATIONS: usize = 20;
+
+/// The weighted cases' variance, as a share of a plain case's, above which the
+/// estimator goes on with plain cases (a weighted case costs about as much as one and
+/// a half plain ones on two cores).
+const GIVE_UP_VARIANCE: f64 = 0.7;
 
 /// Most pilot cases (in units) spent looking for exceedances.
 const MAX_PILOT_UNITS: u64 = 16;
@@ -177,7 +182,7 @@ pub fn decide_tail(
     if !limit_mps.is_finite() {
         return Err(TailError::Limit(limit_mps));
     }
-    scenario.check().map_err(TailError::Scenario)?;
+    check_dists(scenario)?;
     let model = Model { cond, limit_mps };
     let test = BoundedSequential::new(max_fraction, alpha)?;
     let mut run = Run::new(scenario, &model, seed, test);
@@ -206,7 +211,7 @@ pub fn estimate_tail(
     if !limit_mps.is_finite() {
         return Err(TailError::Limit(limit_mps));
     }
-    scenario.check().map_err(TailError::Scenario)?;
+    check_dists(scenario)?;
     estimate_with(
         scenario,
         &Model { cond, limit_mps },
@@ -246,6 +251,19 @@ pub(crate) fn decide_with<E: Exceeds>(
     run.last = run.test.push_plain(plain);
     run.go(max_cases, true);
     Ok(run.decision())
+}
+
+/// The scenario's distributions as the sampler needs them (finite, sd ≥ 0, min ≤ max):
+/// whatever the engine simulates the estimator takes too (a design's rig may sit
+/// outside the ranges the data files admit, a delay of 0 s for one).
+fn check_dists(scenario: &Scenario) -> Result<(), TailError> {
+    for v in Var::ALL {
+        scenario
+            .dist(v)
+            .check(v.key())
+            .map_err(TailError::Scenario)?;
+    }
+    Ok(())
 }
 
 /// Which samples of a batch exceed: the model's landings, or a toy rule.
@@ -297,6 +315,7 @@ fn cdf(d: &Dist, x: f64) -> f64 {
 const BELOW_ONE: f64 = 1.0 - f64::EPSILON / 2.0;
 
 /// The standard normal distribution function.
+#[inline]
 fn phi(z: f64) -> f64 {
     0.5 * erfc(-z / std::f64::consts::SQRT_2)
 }
@@ -660,15 +679,7 @@ impl<'a, E: Exceeds> Run<'a, E> {
             self.plain_wave(n);
         }
         self.mixture = fit(&self.points, BETA_PASS);
-        if self.mixture.is_none() {
-            // No tail seen to aim at: plain cases to the end.
-            while !done(self.last) && self.test.cases() < max_cases {
-                let n = (max_cases - self.test.cases()).min(16 * UNIT as u64);
-                self.plain_wave(n);
-            }
-            return;
-        }
-        while !done(self.last) && self.test.cases() < max_cases {
+        while self.mixture.is_some() && !done(self.last) && self.test.cases() < max_cases {
             // Waves of two units (both cores busy), then a quarter of the weighted
             // cases so far.
             let units = (self.is_units / 4).max(2);
@@ -690,7 +701,29 @@ impl<'a, E: Exceeds> Run<'a, E> {
                     self.mixture = Some(m);
                 }
             }
+            if self.weighting_does_not_pay() {
+                self.mixture = None;
+            }
         }
+        // No tail seen to aim at, or aiming did not pay: plain cases to the end.
+        while !done(self.last) && self.test.cases() < max_cases {
+            let n = (max_cases - self.test.cases()).min(16 * UNIT as u64);
+            self.plain_wave(n);
+        }
+    }
+
+    /// After two weighted waves: whether the weighted cases' variance is above
+    /// [`GIVE_UP_VARIANCE`] of a plain case's at the estimate (the shifts missed the
+    /// tail, and the defensive share alone samples it, at a weight up to 1/(1 − β)).
+    /// It reads only cases already run, so the choice it makes stays predictable.
+    fn weighting_does_not_pay(&self) -> bool {
+        let n = self.test.bounded_cases();
+        if self.waves < 2 || n == 0 {
+            return false;
+        }
+        let p = self.test.bounded_estimate().clamp(0.0, 1.0);
+        let var = self.var_sum / n as f64;
+        var > GIVE_UP_VARIANCE * p * (1.0 - p)
     }
 
     fn current_estimate(&self) -> f64 {
@@ -955,7 +988,9 @@ fn weighted_chunk<E: Exceeds>(
         for (i, &f) in flags.iter().enumerate().take(n) {
             if f {
                 out.exceeded += 1;
-                out.weights.push(w.weight[i]);
+                // Rounded at random onto the test's grid (mean kept exactly).
+                out.weights
+                    .push(round_to_grid(prop.bound(), w.weight[i], rng.uniform()));
                 if out.points.len() < POINTS_PER_CHUNK {
                     out.points.push(Point {
                         z: std::array::from_fn(|j| w.z[j][i]),

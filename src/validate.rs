@@ -338,6 +338,14 @@ fn judgement_by_tail(
     }
 }
 
+/// Whether the tail estimator takes `scenario` (it refuses only distributions the
+/// sampler cannot draw): if not, the judgement goes on with plain looks.
+fn tail_takes(scenario: &Scenario) -> bool {
+    Var::ALL
+        .iter()
+        .all(|&v| scenario.dist(v).check(v.key()).is_ok())
+}
+
 /// The next look after `cases`: a quarter more, in whole chunks, at most `max`.
 fn next_look(cases: u64, max: u64) -> u64 {
     let chunk = CHUNK as u64;
@@ -386,7 +394,7 @@ fn validate_at(
     };
     // Plain looks until every criterion is decided or the cap is reached; with the
     // tail estimator only the first, the open judgements going on weighted.
-    let tail = plan.estimator == Estimator::Tail;
+    let tail = plan.estimator == Estimator::Tail && tail_takes(scenario);
     let mut cases = plan.cases;
     let stats = loop {
         let stats = run.run_to(cases);
@@ -569,11 +577,15 @@ pub struct Claim {
     pub family_wise_bound: f64,
     /// The sampling the error rate holds for.
     pub holds_for_sampling: String,
+    /// How judgements left open by the first look went on.
+    pub estimator: Estimator,
 }
 
 /// The method's name and reference, as the chart states them.
 pub const METHOD: &str =
     "sequential test by betting (anytime-valid; a mixture of 16 fixed-stake bets)";
+/// How `--estimator tail` goes on, in the claim's method.
+pub const TAIL_METHOD: &str = "judgements open after the first look continued on defensive importance-sampled cases (a mixture of normal shifts fitted to the tail; Hesterberg, Technometrics 37 (1995) 185-194; Rubinstein & Kroese, The Cross-Entropy Method (2004)), the same test on bounded weighted observations";
 /// The method's name in the chart's sentences.
 pub const METHOD_SHORT: &str = "sequential test by betting (anytime-valid)";
 /// Where the method is described.
@@ -608,10 +620,15 @@ impl Claim {
         made: u64,
         per_judgement: f64,
         design: Design,
+        estimator: Estimator,
     ) -> Claim {
         let made = made.max(judgements);
         Claim {
-            method: METHOD.to_string(),
+            method: match estimator {
+                Estimator::Plain => METHOD.to_string(),
+                Estimator::Tail => format!("{METHOD}; {TAIL_METHOD}"),
+            },
+            estimator,
             reference: REFERENCE.to_string(),
             error_rate: acc.error_rate,
             family: acc.family,
@@ -644,9 +661,15 @@ impl Claim {
                 rate_words(self.family_wise_bound)
             )
         };
+        let method = match self.estimator {
+            Estimator::Plain => METHOD_SHORT.to_string(),
+            Estimator::Tail => {
+                format!("{METHOD_SHORT}, open judgements continued on importance-sampled cases")
+            }
+        };
         format!(
             "Each PASS is decided by a {}: were the true share above the limit, it would say PASS with probability at most {}, however many looks it took. {} judgements{made}; {family}.",
-            METHOD_SHORT,
+            method,
             rate_words(self.per_judgement_error_rate),
             crate::wording::count(self.judgements),
         )
@@ -767,13 +790,13 @@ mod tests {
         assert_eq!(j, 340);
         let per = per_judgement_rate(&acc, j);
         assert_eq!(per, 0.025);
-        let c = Claim::new(&acc, j, j, per, Design::Random);
+        let c = Claim::new(&acc, j, j, per, Design::Random, Estimator::Plain);
         assert_eq!(c.family_wise_bound, 1.0);
         assert!(c.statement().contains("bound nothing"), "{}", c.statement());
         acc.family = Family::Chart;
         let per = per_judgement_rate(&acc, 400);
         assert!((per - 0.025 / 400.0).abs() < 1e-15);
-        let c = Claim::new(&acc, j, 400, per, Design::Random);
+        let c = Claim::new(&acc, j, 400, per, Design::Random, Estimator::Plain);
         assert!((c.family_wise_bound - 0.025).abs() < 1e-12);
         assert!(c.statement().contains("400 made"), "{}", c.statement());
         assert!(

@@ -372,6 +372,7 @@ fn a_failed_render_writes_nothing() {
             rows_judged,
             0.025,
             Design::Random,
+            retrorig::validate::Estimator::Plain,
         ),
     );
     let tmp = tempfile::tempdir().unwrap();

@@ -156,6 +156,7 @@ fn sample_doc(layout: &Layout) -> Chart {
                 5 * ROWS as u64,
                 0.025,
                 retrorig::sampling::Design::Random,
+                retrorig::validate::Estimator::Plain,
             ),
             rows: Vec::new(),
         },

@@ -15,6 +15,7 @@ use retrorig::descent::{Conditions, SlopeForm};
 use retrorig::design::run::{design, Budget};
 use retrorig::engine::{default_threads, simulate, thread_pool, RunPlan};
 use retrorig::sampling::Design;
+use retrorig::solver::RiggingRow;
 use retrorig::validate::{validate_rows, whole_batches, Estimator, Judgement, Verdict};
 
 #[derive(Args, Debug)]
@@ -35,7 +36,7 @@ pub(crate) struct BenchArgs {
     /// Also validate every row × temperature of the default (solver) chart twice, as
     /// `chart` does with `--estimator plain` and with `--estimator tail`, and report the
     /// cases each judgement needed (rows within a factor 2 of the limit apart) and the
-    /// wall times.
+    /// wall times; with `--design`, the designed chart's rows too.
     #[arg(long)]
     verdicts: bool,
     /// Plain cases of the first look with `--estimator plain` (with `--verdicts`; the
@@ -74,11 +75,18 @@ pub(crate) fn run(a: BenchArgs) -> Result<(), Failure> {
             a.cases as f64 / best / 1e6
         );
     }
-    if a.design {
-        bench_design(&data)?;
-    }
+    let designed = if a.design {
+        Some(bench_design(&data)?)
+    } else {
+        None
+    };
     if a.verdicts {
-        bench_verdicts(&data, a.first_cases, a.tail_first_cases)?;
+        let tables = solve_tables(&data, None)?;
+        let first = (a.first_cases, a.tail_first_cases);
+        bench_verdicts(&data, "default (solver) chart", &tables.rigging_rows, first)?;
+        if let Some(rigs) = &designed {
+            bench_verdicts(&data, "designed chart", rigs, first)?;
+        }
     }
     Ok(())
 }
@@ -91,12 +99,17 @@ struct Both<'a> {
     tail: &'a Judgement,
 }
 
-/// Every row × temperature of the default chart validated as `chart` validates it, with
+/// Every row × temperature of `rows` (`what`: the default chart, or the designed one)
+/// validated as `chart` validates it, with
 /// `--estimator plain` (first look `first_cases`) and with `--estimator tail` (first
 /// look `tail_first`), both capped at 16 × `first_cases`: the cases each judgement
 /// took, and the wall times.
-fn bench_verdicts(data: &Dataset, first_cases: u64, tail_first: u64) -> Result<(), Failure> {
-    let tables = solve_tables(data, None)?;
+fn bench_verdicts(
+    data: &Dataset,
+    what: &str,
+    rows: &[RiggingRow],
+    (first_cases, tail_first): (u64, u64),
+) -> Result<(), Failure> {
     let sys = data.catalogue.system();
     let Some(crit) = sys.acceptance.criteria.first() else {
         return Err(Failure::usage(
@@ -108,7 +121,6 @@ fn bench_verdicts(data: &Dataset, first_cases: u64, tail_first: u64) -> Result<(
     let threads = default_threads();
     let pool = thread_pool(Some(threads))
         .map_err(|e| Failure::usage(format!("could not start {threads} workers: {e}")))?;
-    let rows = &tables.rigging_rows;
     let plain_first = plan.cases;
     let tail_first = whole_batches(tail_first).min(plan.max_cases);
     let mut validate = |estimator: Estimator| {
@@ -160,7 +172,7 @@ fn bench_verdicts(data: &Dataset, first_cases: u64, tail_first: u64) -> Result<(
         p >= 0.5 * m && p <= 2.0 * m
     };
     println!(
-        "Verdicts of the default chart ({} rows × {} temperatures = {} judgements of P(Vi > {limit} m/s) ≤ {m}, α = {} each, cap {} cases, {threads} thread(s)), validated as `retrorig chart` validates:",
+        "Verdicts of the {what} ({} rows × {} temperatures = {} judgements of P(Vi > {limit} m/s) ≤ {m}, α = {} each, cap {} cases, {threads} thread(s)), validated as `retrorig chart` validates:",
         rows.len(),
         sys.environment.temperatures_k.len(),
         both.len(),
@@ -226,7 +238,7 @@ fn bench_verdicts(data: &Dataset, first_cases: u64, tail_first: u64) -> Result<(
 }
 
 /// The default design of `data` on every core: seconds, rows, candidates and cases.
-fn bench_design(data: &Dataset) -> Result<(), Failure> {
+fn bench_design(data: &Dataset) -> Result<Vec<RiggingRow>, Failure> {
     let tables = solve_tables(data, None)?;
     let sys = data.catalogue.system();
     // `design`'s defaults: its cases per row and temperature, seed 1, random sampling.
@@ -260,5 +272,5 @@ fn bench_design(data: &Dataset) -> Result<(), Failure> {
         confirmation as f64 / 1e6,
         (search + confirmation) as f64 / dt / 1e6
     );
-    Ok(())
+    Ok(rows.iter().map(|r| r.design.rig.clone()).collect())
 }

@@ -45,7 +45,7 @@ pub(crate) struct ChartJobArgs {
     /// How a judgement still open after the first look goes on: `plain` (more plain
     /// cases) or `tail` (defensive importance sampling of the tail, the same sequential
     /// test on weighted cases; its first look without --cases is 4096 cases).
-    #[arg(long, value_enum, value_name = "CHOICE", default_value = "plain")]
+    #[arg(long, value_enum, value_name = "CHOICE", default_value = "tail")]
     pub(crate) estimator: EstimatorArg,
     /// Exit with code 1 (after writing everything) if any row fails or is undecided.
     #[arg(long)]
@@ -197,6 +197,7 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
         judgements,
         plan.error_rate,
         plan.design,
+        plan.estimator,
     );
     let mut chart = Chart::new(
         &tables,

@@ -141,6 +141,7 @@ impl Designed {
             self.judgements_made(acc, plan),
             self.per_judgement_error_rate,
             plan.design,
+            plan.estimator,
         )
     }
 
