@@ -455,7 +455,7 @@ fn levels_of(b: f64, v: f64) -> (u32, Option<u32>) {
 /// gambler however many distinct weights there were). The variance it adds is at most
 /// (4.4 % of v)²/4 per observation, negligible beside the sampling's own.
 pub fn round_to_grid(bound: f64, v: f64, u: f64) -> f64 {
-    if !(v > 0.0) {
+    if v.is_nan() || v <= 0.0 {
         return 0.0;
     }
     let v = v.min(bound);

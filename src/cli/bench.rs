@@ -8,11 +8,12 @@ use std::time::Instant;
 
 use clap::Args;
 
-use super::chart::{row_plan, DEFAULT_ROW_CASES, DEFAULT_TAIL_FIRST_CASES};
-use super::{case_count, solve_tables, DataArgs, Failure, Sampling};
+use super::chart::{row_plan, validation_plan, DEFAULT_ROW_CASES, DEFAULT_TAIL_FIRST_CASES};
+use super::design::search_budget;
+use super::{case_count, solve_tables, DataArgs, Failure, McArgs, Sampling};
 use retrorig::data::Dataset;
 use retrorig::descent::{Conditions, SlopeForm};
-use retrorig::design::run::{design, Budget};
+use retrorig::design::run::design;
 use retrorig::engine::{default_threads, simulate, thread_pool, RunPlan};
 use retrorig::sampling::Design;
 use retrorig::solver::RiggingRow;
@@ -241,18 +242,19 @@ fn bench_verdicts(
 fn bench_design(data: &Dataset) -> Result<Vec<RiggingRow>, Failure> {
     let tables = solve_tables(data, None)?;
     let sys = data.catalogue.system();
-    // `design`'s defaults: its cases per row and temperature, seed 1, random sampling.
-    let plan = row_plan(
-        &RunPlan::new(DEFAULT_ROW_CASES, 1, Design::Random),
-        None,
-        sys,
-    );
+    // `design`'s defaults: no --cases, seed 1, random sampling, the tail estimator.
+    let mc = McArgs {
+        cases: None,
+        seed: 1,
+        sampling: Sampling::Random,
+        threads: None,
+    };
+    let plan = validation_plan(&mc, None, Estimator::Tail, sys);
     let threads = default_threads();
     let pool = thread_pool(Some(threads))
         .map_err(|e| Failure::usage(format!("could not start {threads} workers: {e}")))?;
     let t0 = Instant::now();
-    let designed =
-        pool.install(|| design(data, &tables, &plan, Budget::for_cases(plan.cases), &|| {}));
+    let designed = pool.install(|| design(data, &tables, &plan, search_budget(&mc), &|| {}));
     let dt = t0.elapsed().as_secs_f64();
     let rows = &designed.rows;
     let passed = rows

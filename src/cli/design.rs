@@ -12,7 +12,7 @@ use super::chart::{
     load_layout, progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs,
     DEFAULT_ROW_CASES,
 };
-use super::Failure;
+use super::{Failure, McArgs};
 use retrorig::atomic::write_atomic;
 use retrorig::chart::export::KNOWN_FILES;
 use retrorig::chart::layout::Layout;
@@ -38,6 +38,12 @@ pub(crate) struct DesignArgs {
     pub(crate) suggest: bool,
 }
 
+/// The search's budget: it follows `--cases`, or the plain first look when it is not
+/// given, whichever estimator confirms.
+pub(crate) fn search_budget(mc: &McArgs) -> Budget {
+    Budget::for_cases(whole_batches(mc.cases.unwrap_or(DEFAULT_ROW_CASES)))
+}
+
 pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let started = Instant::now();
     // The files too: a suggestion edits the very bytes `data` was read from.
@@ -45,8 +51,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let layout = load_layout(a.job.templates.as_deref())?;
     let sys = data.catalogue.system();
     let plan = validation_plan(&a.job.mc, a.job.max_cases, a.job.estimator.into(), sys);
-    // The search's budget follows the plain first look whichever estimator decides.
-    let budget = Budget::for_cases(whole_batches(a.job.mc.cases.unwrap_or(DEFAULT_ROW_CASES)));
+    let budget = search_budget(&a.job.mc);
     // A setting held for the chart designs every row twice (free, then held).
     let space = &sys.design;
     let passes = if space.probe_length_m.per_row && space.delay_s.per_row {

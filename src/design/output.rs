@@ -95,7 +95,7 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
         t.solver_rows, t.solver_rows_split, t.rows, t.rows_changed
     ),
     format!(
-        "The search ran on random numbers of its own (seed {}). Every verdict and figure in this chart comes from a confirmation of the chosen rig with {} cases per row and temperature on the chart's random numbers (seed {}), which the search never used, so picking the best of many noisy estimates does not flatter the chart.",
+        "The search ran on random numbers of its own (seed {}). Every verdict and figure in this chart comes from a confirmation of the chosen rig ({} cases per row and temperature at the first look, more where a judgement was still open) on the chart's random numbers (seed {}), which the search never used, so picking the best of many noisy estimates does not flatter the chart.",
         d.search_seed,
         wording::count(p.cases_per_row_temperature),
         p.seed

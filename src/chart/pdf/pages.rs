@@ -81,7 +81,7 @@ fn provenance_pairs(doc: &Chart) -> Vec<(String, String)> {
         (
             "Cases".to_string(),
             format!(
-                "{} per row and temperature",
+                "{} per row and temperature at the first look",
                 wording::count(p.cases_per_row_temperature)
             ),
         ),
