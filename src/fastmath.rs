@@ -100,25 +100,6 @@ pub fn ln(d: f64) -> f64 {
     t + t * z * horner(&ATANH, z)
 }
 
-/// ln(1 + x) for x > −1 with 1 + x a normal number: 1 + x = 2^e·d with d in
-/// [[`LN_MIN`], [`LN_MAX`]], so ln(1 + x) = e·ln 2 + [`ln`](d) + δ/(1 + x), δ the
-/// rounding of 1 + x (exact: x − ((1 + x) − 1)). No branch but a select, so a loop of
-/// it vectorises; a few ulps of the standard library's `ln_1p` (tested), at a fraction
-/// of its cost. The sequential test's bets take one per level and gambler.
-#[inline(always)]
-pub fn ln_1p(x: f64) -> f64 {
-    let u = 1.0 + x;
-    let delta = x - (u - 1.0);
-    let bits = u.to_bits();
-    let mut e = ((bits >> 52) & 0x7ff) as i64 - 1023;
-    let mut d = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
-    if d > LN_MAX {
-        d *= 0.5;
-        e += 1;
-    }
-    (e as f64) * std::f64::consts::LN_2 + ln(d) + delta / u
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -178,27 +159,5 @@ mod tests {
         // Next to 1, where ln d ≈ d − 1, the relative error stays small.
         let d = 1.0 + 1e-12;
         assert!(ulps(ln(d), d.ln()) <= 2.0);
-    }
-
-    #[test]
-    fn ln_1p_agrees_with_the_standard_library() {
-        // Over the bets' range (a factor 1 + λ(m − Y) in (0, ∞)): near −1, around 0
-        // (where 1 + x loses x's low bits), and up to large x.
-        let mut worst = 0.0f64;
-        let mut check = |x: f64| {
-            let (a, b) = (ln_1p(x), x.ln_1p());
-            let err = if b == 0.0 { a.abs() } else { ulps(a, b) };
-            worst = worst.max(err);
-        };
-        let n = 400_000;
-        for i in 0..n {
-            let t = f64::from(i) / f64::from(n);
-            check(-1.0 + 1e-12 + t * 1.0);
-            check(1e-9 * (t - 0.5));
-            check(1e-3 * (t - 0.5));
-            check(t * 1e3);
-        }
-        check(0.0);
-        assert!(worst <= 4.0, "{worst} ulps");
     }
 }
