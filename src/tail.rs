@@ -1203,6 +1203,57 @@ mod tests {
     }
 
     #[test]
+    fn a_rig_outside_the_data_ranges_is_taken() {
+        // A design may hold a rig the data files would not admit (a delay of 0 s):
+        // the estimator takes whatever the sampler can draw, as the engine does, and
+        // refuses only distributions it cannot (a negative sd).
+        let (mut s, cond, seed) = near_row();
+        s.set_dist(
+            Var::Delay,
+            Dist::Normal {
+                mean: 0.0,
+                sd: 0.008,
+            },
+        );
+        assert!(s.check().is_err(), "outside the data's range");
+        let plain = Segment {
+            cases: 0,
+            exceeded: 0,
+        };
+        let d = decide_tail(
+            &s,
+            &cond,
+            seed,
+            3.5,
+            0.01,
+            0.025,
+            plain,
+            Design::Random,
+            8192,
+        );
+        assert!(d.is_ok(), "{d:?}");
+        s.set_dist(
+            Var::Delay,
+            Dist::Normal {
+                mean: 0.1,
+                sd: -1.0,
+            },
+        );
+        let d = decide_tail(
+            &s,
+            &cond,
+            seed,
+            3.5,
+            0.01,
+            0.025,
+            plain,
+            Design::Random,
+            8192,
+        );
+        assert!(matches!(d, Err(TailError::Scenario(_))), "{d:?}");
+    }
+
+    #[test]
     fn bad_parameters_are_refused() {
         let (s, cond, seed) = near_row();
         let plain = Segment {
