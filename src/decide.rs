@@ -287,6 +287,20 @@ impl Sequential {
     }
 }
 
+/// Test helper for both tests modules: the bounds bracket the estimate, and the
+/// decision at the limit 0.01 agrees with them — PASS exactly when the upper bound is
+/// at or below the limit (to the bisection's resolution), FAIL when the lower bound is
+/// above it.
+#[cfg(test)]
+fn bounds_agree(d: Decision, [lo, hi]: [f64; 2], estimate: f64, what: &str) {
+    assert!(lo <= estimate && estimate <= hi, "{what}: {lo} {hi}");
+    match d {
+        Decision::Pass => assert!(hi <= 0.01 + 1e-9, "{what}: PASS, hi {hi}"),
+        Decision::Fail => assert!(lo >= 0.01 - 1e-9, "{what}: FAIL, lo {lo}"),
+        Decision::Continue => assert!(lo <= 0.01 + 1e-9 && hi >= 0.01 - 1e-9, "{what}"),
+    }
+}
+
 // ---------------------------------------------------------------------------------
 // Bounded observations: the same betting test for importance-sampled cases.
 // ---------------------------------------------------------------------------------
@@ -344,10 +358,14 @@ const BOUNDED_PASS_C: (f64, f64) = (0.01, 0.9);
 /// the mixture costs ln 8 instead of ln 16).
 pub const BOUNDED_STAKES: usize = 8;
 
-/// Stake fractions c of the weighted FAIL gamblers, stake c/m: from 5 % of the limit
-/// to 50 % (the Kelly fraction is about m(p − m)/Var Y).
-fn bounded_fail_c(m: f64) -> (f64, f64) {
-    ((0.05 * m).min(0.5), 0.5)
+/// The stake fractions of the weighted PASS gamblers ([`BOUNDED_PASS_C`]) and of the
+/// FAIL gamblers at `m`, stake c/m: from 5 % of the limit to 50 % (the FAIL Kelly
+/// fraction is about m(p − m)/Var Y).
+fn bounded_stakes(m: f64) -> ([f64; BOUNDED_STAKES], [f64; BOUNDED_STAKES]) {
+    (
+        log_spaced_n(BOUNDED_PASS_C.0, BOUNDED_PASS_C.1),
+        log_spaced_n((0.05 * m).min(0.5), 0.5),
+    )
 }
 
 /// The sequential test of one criterion on observations bounded in [0, B] whose
@@ -542,7 +560,6 @@ impl Levels {
         let down = held(&self.down);
         let held_down: f64 = down.iter().map(|&(_, n)| n).sum();
         Compact {
-            bound: self.bound,
             zeros: self.zeros as f64,
             up: held(&self.up),
             fail_zeros: self.cases as f64 - held_down,
@@ -554,7 +571,6 @@ impl Levels {
 /// A [`Levels`] read out for the bets: (value, count) of the held levels.
 #[derive(Debug, Clone, PartialEq, Default)]
 struct Compact {
-    bound: f64,
     zeros: f64,
     up: Vec<(f64, f64)>,
     fail_zeros: f64,
@@ -666,16 +682,19 @@ impl BoundedSequential {
         if self.groups.is_empty() {
             return (plain_pass, plain_fail);
         }
-        let groups: Vec<&Compact> = self.groups.iter().map(|g| &g.read).collect();
-        let pass = log_spaced_n::<BOUNDED_STAKES>(BOUNDED_PASS_C.0, BOUNDED_PASS_C.1).map(|c| {
-            groups
+        let (pass_c, fail_c) = bounded_stakes(m);
+        let pass = pass_c.map(|c| {
+            self.groups
                 .iter()
-                .map(|g| g.log_pass(c / (g.bound - m), m))
+                .map(|g| g.read.log_pass(c / (g.bound - m), m))
                 .sum::<f64>()
         });
-        let (lo, hi) = bounded_fail_c(m);
-        let fail = log_spaced_n::<BOUNDED_STAKES>(lo, hi)
-            .map(|c| groups.iter().map(|g| g.log_fail(c / m, m)).sum::<f64>());
+        let fail = fail_c.map(|c| {
+            self.groups
+                .iter()
+                .map(|g| g.read.log_fail(c / m, m))
+                .sum::<f64>()
+        });
         (
             plain_pass + log_mean_exp(pass),
             plain_fail + log_mean_exp(fail),
@@ -707,13 +726,11 @@ impl BoundedSequential {
                 .map(|&c| self.groups.iter().map(|g| gain(c, g)).sum::<f64>())
                 .fold(f64::NEG_INFINITY, f64::max)
         };
-        let pass = best(log_spaced_n(BOUNDED_PASS_C.0, BOUNDED_PASS_C.1), &|c, g| {
+        let (pass_c, fail_c) = bounded_stakes(m);
+        let pass = best(pass_c, &|c, g| {
             c / (g.bound - m) * (g.cases as f64 * m - g.sum)
         });
-        let (lo, hi) = bounded_fail_c(m);
-        let fail = best(log_spaced_n(lo, hi), &|c, g| {
-            c / m * (g.sum - g.cases as f64 * m)
-        });
+        let fail = best(fail_c, &|c, g| c / m * (g.sum - g.cases as f64 * m));
         (plain_pass + pass, plain_fail + fail)
     }
 
@@ -905,15 +922,8 @@ mod tests {
                     cases: SEGMENT,
                     exceeded: b.sample(&mut rng),
                 });
-                let (lo, hi) = (t.lower_bound(), t.upper_bound());
-                assert!(lo <= t.estimate() && t.estimate() <= hi, "p {p}: {lo} {hi}");
-                // PASS exactly when the upper bound is at or below the limit (to the
-                // bisection's resolution), FAIL when the lower bound is above it.
-                match d {
-                    Decision::Pass => assert!(hi <= 0.01 + 1e-9, "p {p}: PASS, hi {hi}"),
-                    Decision::Fail => assert!(lo >= 0.01 - 1e-9, "p {p}: FAIL, lo {lo}"),
-                    Decision::Continue => assert!(lo <= 0.01 + 1e-9 && hi >= 0.01 - 1e-9),
-                }
+                let what = format!("p {p}");
+                bounds_agree(d, [t.lower_bound(), t.upper_bound()], t.estimate(), &what);
             }
         }
     }
@@ -1214,13 +1224,12 @@ mod bounded_tests {
             let mut t = BoundedSequential::new(0.01, 0.025).unwrap();
             for _ in 0..5 {
                 let d = t.push_bounded(toy.group(GROUP, &mut rng)).unwrap();
-                let (lo, hi) = (t.lower_bound(), t.upper_bound());
-                assert!(lo <= t.estimate() && t.estimate() <= hi, "{k}: {lo} {hi}");
-                match d {
-                    Decision::Pass => assert!(hi <= 0.01 + 1e-9, "{k}: PASS, hi {hi}"),
-                    Decision::Fail => assert!(lo >= 0.01 - 1e-9, "{k}: FAIL, lo {lo}"),
-                    Decision::Continue => assert!(lo <= 0.01 + 1e-9 && hi >= 0.01 - 1e-9),
-                }
+                bounds_agree(
+                    d,
+                    [t.lower_bound(), t.upper_bound()],
+                    t.estimate(),
+                    &k.to_string(),
+                );
             }
         }
     }

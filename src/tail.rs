@@ -256,7 +256,7 @@ pub(crate) fn decide_with<E: Exceeds>(
 /// The scenario's distributions as the sampler needs them (finite, sd ≥ 0, min ≤ max):
 /// whatever the engine simulates the estimator takes too (a design's rig may sit
 /// outside the ranges the data files admit, a delay of 0 s for one).
-fn check_dists(scenario: &Scenario) -> Result<(), TailError> {
+pub(crate) fn check_dists(scenario: &Scenario) -> Result<(), TailError> {
     for v in Var::ALL {
         scenario
             .dist(v)
@@ -353,6 +353,16 @@ fn from_z(d: &Dist, z: f64) -> f64 {
 struct Point {
     z: [f64; N_VARS],
     w: f64,
+}
+
+impl Point {
+    /// Case `i` of a plain batch (ω = 1).
+    fn plain(dists: &[Dist; N_VARS], b: &SampleBatch, i: usize) -> Point {
+        Point {
+            z: std::array::from_fn(|j| z_score(&dists[j], b.columns[j][i])),
+            w: 1.0,
+        }
+    }
 }
 
 /// The defensive mixture q = (1 − β)·f + β·Σ_k π_k·f(· − μ_k) of the standard normal
@@ -602,6 +612,8 @@ impl ChunkOut {
 /// A worker's buffers.
 struct Work {
     batch: Box<SampleBatch>,
+    /// The engine's sampling buffer (empty: plain waves sample at random).
+    lhs: LhsBuffer,
     /// The normal scores of the batch's cases (weighted waves).
     z: Box<[[f64; BATCH]; N_VARS]>,
     weight: [f64; BATCH],
@@ -611,6 +623,7 @@ impl Work {
     fn new() -> Work {
         Work {
             batch: Box::default(),
+            lhs: LhsBuffer::default(),
             z: Box::new([[0.0; BATCH]; N_VARS]),
             weight: [0.0; BATCH],
         }
@@ -740,21 +753,14 @@ impl<'a, E: Exceeds> Run<'a, E> {
     /// not pushed; they only aim the proposal (which stays a function of the past).
     fn replay(&mut self, seed: u64, cases: u64) {
         let mut buf = LhsBuffer::default();
-        let mut flags = [false; BATCH];
         let chunk = CHUNK as u64;
+        let (scenario, exceeds, dists) = (self.scenario, self.exceeds, &self.dists);
+        let points = &mut self.points;
         for k in 0..cases.div_ceil(chunk) {
             let len = (cases - k * chunk).min(chunk) as usize;
-            let (scenario, exceeds, dists) = (self.scenario, self.exceeds, &self.dists);
-            let points = &mut self.points;
-            for_each_batch(scenario, Design::Random, seed, k, len, &mut buf, |b| {
-                exceeds.exceeds(scenario, b, &mut flags);
-                for (i, _) in flags.iter().enumerate().take(b.len()).filter(|(_, &f)| f) {
-                    if points.len() < MAX_FIT_POINTS {
-                        points.push(Point {
-                            z: std::array::from_fn(|j| z_score(&dists[j], b.columns[j][i])),
-                            w: 1.0,
-                        });
-                    }
+            plain_exceedances(scenario, exceeds, seed, k, len, &mut buf, |b, i| {
+                if points.len() < MAX_FIT_POINTS {
+                    points.push(Point::plain(dists, b, i));
                 }
             });
         }
@@ -894,6 +900,27 @@ fn run_units(n: u64, f: impl Fn(&mut Work, u64, usize) -> ChunkOut + Sync) -> (u
     (units, outs)
 }
 
+/// The exceedances among the `len` cases of chunk `chunk` of the plain run seeded
+/// `seed`, drawn as the engine draws them ([`for_each_batch`], random sampling):
+/// `on(batch, i)` for each.
+fn plain_exceedances<E: Exceeds>(
+    scenario: &Scenario,
+    exceeds: &E,
+    seed: u64,
+    chunk: u64,
+    len: usize,
+    buf: &mut LhsBuffer,
+    mut on: impl FnMut(&SampleBatch, usize),
+) {
+    let mut flags = [false; BATCH];
+    for_each_batch(scenario, Design::Random, seed, chunk, len, buf, |b| {
+        exceeds.exceeds(scenario, b, &mut flags);
+        for (i, _) in flags.iter().enumerate().take(b.len()).filter(|(_, &f)| f) {
+            on(b, i);
+        }
+    });
+}
+
 /// One chunk of plain cases: counts, and the exceedances as points (ω = 1).
 #[allow(clippy::too_many_arguments)]
 fn plain_chunk<E: Exceeds>(
@@ -905,31 +932,13 @@ fn plain_chunk<E: Exceeds>(
     len: usize,
     w: &mut Work,
 ) -> ChunkOut {
-    let mut rng = chunk_rng(seed, chunk);
     let mut out = ChunkOut::new(len);
-    let mut flags = [false; BATCH];
-    let mut start = 0;
-    while start < len {
-        let n = (len - start).min(BATCH);
-        let b = &mut *w.batch;
-        for (col, d) in b.columns.iter_mut().zip(dists) {
-            d.fill(&mut rng, &mut col[..n]);
+    plain_exceedances(scenario, exceeds, seed, chunk, len, &mut w.lhs, |b, i| {
+        out.exceeded += 1;
+        if out.points.len() < POINTS_PER_CHUNK {
+            out.points.push(Point::plain(dists, b, i));
         }
-        b.len = n;
-        exceeds.exceeds(scenario, b, &mut flags);
-        for (i, &f) in flags.iter().enumerate().take(n) {
-            if f {
-                out.exceeded += 1;
-                if out.points.len() < POINTS_PER_CHUNK {
-                    out.points.push(Point {
-                        z: std::array::from_fn(|j| z_score(&dists[j], b.columns[j][i])),
-                        w: 1.0,
-                    });
-                }
-            }
-        }
-        start += n;
-    }
+    });
     out.finish()
 }
 
@@ -1220,17 +1229,20 @@ mod tests {
             cases: 0,
             exceeded: 0,
         };
-        let d = decide_tail(
-            &s,
-            &cond,
-            seed,
-            3.5,
-            0.01,
-            0.025,
-            plain,
-            Design::Random,
-            8192,
-        );
+        let decide = |s: &Scenario| {
+            decide_tail(
+                s,
+                &cond,
+                seed,
+                3.5,
+                0.01,
+                0.025,
+                plain,
+                Design::Random,
+                8192,
+            )
+        };
+        let d = decide(&s);
         assert!(d.is_ok(), "{d:?}");
         s.set_dist(
             Var::Delay,
@@ -1239,17 +1251,7 @@ mod tests {
                 sd: -1.0,
             },
         );
-        let d = decide_tail(
-            &s,
-            &cond,
-            seed,
-            3.5,
-            0.01,
-            0.025,
-            plain,
-            Design::Random,
-            8192,
-        );
+        let d = decide(&s);
         assert!(matches!(d, Err(TailError::Scenario(_))), "{d:?}");
     }
 

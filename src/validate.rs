@@ -338,14 +338,6 @@ fn judgement_by_tail(
     }
 }
 
-/// Whether the tail estimator takes `scenario` (it refuses only distributions the
-/// sampler cannot draw): if not, the judgement goes on with plain looks.
-fn tail_takes(scenario: &Scenario) -> bool {
-    Var::ALL
-        .iter()
-        .all(|&v| scenario.dist(v).check(v.key()).is_ok())
-}
-
 /// The next look after `cases`: a quarter more, in whole chunks, at most `max`.
 fn next_look(cases: u64, max: u64) -> u64 {
     let chunk = CHUNK as u64;
@@ -394,7 +386,9 @@ fn validate_at(
     };
     // Plain looks until every criterion is decided or the cap is reached; with the
     // tail estimator only the first, the open judgements going on weighted.
-    let tail = plan.estimator == Estimator::Tail && tail_takes(scenario);
+    // The tail estimator refuses only distributions its sampler cannot draw; such a
+    // judgement goes on with plain looks.
+    let tail = plan.estimator == Estimator::Tail && crate::tail::check_dists(scenario).is_ok();
     let mut cases = plan.cases;
     let stats = loop {
         let stats = run.run_to(cases);
