@@ -348,23 +348,28 @@ impl Bounded {
 }
 
 /// Stake fractions c of the weighted (bounded) PASS gamblers, stake c/(B − m): from
-/// 1 % to 90 % of the largest stake one observation at the bound cannot ruin. The
+/// 10 % to 90 % of the largest stake one observation at the bound cannot ruin. The
 /// Kelly fraction is about (B − m)(m − p)/Var Y: importance-sampled observations have
-/// a variance far below the Bernoulli's, so it is larger than a plain case's.
-const BOUNDED_PASS_C: (f64, f64) = (0.01, 0.9);
+/// a variance far below the Bernoulli's, so it is larger than a plain case's — on the
+/// default chart's rows near the limit 0.2 to well above 1 (then the cap binds); a
+/// fraction below 10 % would pay only where p is so near m that no cap of cases
+/// decides. Fewer decades, closer stakes: the mixture loses less to the gamblers that
+/// bet wrong.
+const BOUNDED_PASS_C: (f64, f64) = (0.1, 0.9);
 
 /// Gamblers of the weighted stage: fewer than [`STAKES`] (each costs a log per level
-/// held; adjacent stakes 1.9× apart still grow at 95 % of the best one's rate, and
-/// the mixture costs ln 8 instead of ln 16).
+/// held, and the mixture costs at most ln 8 instead of ln 16; adjacent stakes are
+/// 1.4× apart for PASS and 1.9× for FAIL).
 pub const BOUNDED_STAKES: usize = 8;
 
 /// The stake fractions of the weighted PASS gamblers ([`BOUNDED_PASS_C`]) and of the
-/// FAIL gamblers at `m`, stake c/m: from 5 % of the limit to 50 % (the FAIL Kelly
-/// fraction is about m(p − m)/Var Y).
+/// FAIL gamblers at `m`, stake c/m: from a tenth of the limit to ten times it, at most
+/// 50 % (the FAIL Kelly fraction is about m(p − m)/Var Y; near the limit, where the
+/// cases are spent, a weighted case's variance puts it between a tenth of m and m).
 fn bounded_stakes(m: f64) -> ([f64; BOUNDED_STAKES], [f64; BOUNDED_STAKES]) {
     (
         log_spaced_n(BOUNDED_PASS_C.0, BOUNDED_PASS_C.1),
-        log_spaced_n((0.05 * m).min(0.5), 0.5),
+        log_spaced_n((0.1 * m).min(0.5), (10.0 * m).min(0.5)),
     )
 }
 
@@ -389,7 +394,7 @@ fn bounded_stakes(m: f64) -> ([f64; BOUNDED_STAKES], [f64; BOUNDED_STAKES]) {
 /// gamblers on the totals, so a plain first look made with [`Sequential`] is a look at
 /// this same process and costs no error rate. At the first group of bounded
 /// observations the gambler splits whatever it holds equally over [`BOUNDED_STAKES`] new
-/// gamblers with stake fractions c ([`BOUNDED_PASS_C`], and 5 % of m to 50 % for FAIL),
+/// gamblers with stake fractions c ([`BOUNDED_PASS_C`], and m/10 to 10·m for FAIL),
 /// stake c/(B − m) (PASS) or c/m (FAIL) for a group of bound B. Each stage is an average of supermartingales, so the
 /// product is one. Plain cases pushed after bounded ones are a group with B = 1.
 ///

@@ -4,54 +4,64 @@
 //!
 //! **Method.** Every variable is read through its normal score z (its draw for a
 //! normal variable, Φ⁻¹ of its distribution function for a uniform one), so a case is
-//! a standard normal vector z under the row's scenario f. The exceedances of the
-//! caller's plain first look (drawn and landed again from the row's stream, see
-//! [`Run::replay`]) and, while they are fewer than [`PILOT_POINTS`], of a plain pilot
-//! show where the tail lies. They are clustered (weighted k-means, one to
-//! [`MAX_COMPONENTS`] clusters, the number that holds the tail best on held-out points)
-//! and each cluster's mean normal score becomes a shift μ_k: the cross-entropy choice
-//! of a shifted normal for the tail (R. Y. Rubinstein and D. P. Kroese, *The
-//! Cross-Entropy Method*, 2004). Cases are drawn from the defensive mixture
+//! a standard normal vector z under the row's scenario f. The caller's plain first
+//! look is drawn and landed again from the row's stream ([`Run::replay`]): its
+//! exceedances, made up to [`ELITE_POINTS`] by the cases that came nearest to the
+//! limit (the cross-entropy method's elite), show where the tail lies; a plain pilot
+//! runs only when there is no first look to replay. The points are clustered
+//! (weighted k-means, one to [`MAX_COMPONENTS`] clusters), each centre shrunk
+//! coordinate by coordinate toward 0 by its own noise, and each cluster gives a
+//! component g_k: the normal with the cluster's mean μ_k and, along the direction of
+//! μ_k, the cluster's spread σ_k ≤ 1 (1 across it) — the cross-entropy fit of that
+//! family to the tail (R. Y. Rubinstein and D. P. Kroese, *The Cross-Entropy Method*,
+//! 2004). The number of clusters, and whether the components are narrowed, is the
+//! choice that holds the tail best on held-out points. Cases are drawn from the
+//! defensive mixture
 //!
-//! q(z) = (1 − β)·f(z) + β·Σ_k π_k·f(z − μ_k)
+//! q(z) = (1 − β)·f(z) + β·Σ_k π_k·g_k(z)
 //!
 //! (T. Hesterberg, "Weighted average importance sampling and defensive mixture
 //! distributions", *Technometrics* 37 (1995) 185–194), π_k the clusters' shares, and
 //! mapped back to the variables. Each case gives Y = w(z)·1{Vi > limit} with the
 //! likelihood ratio
 //!
-//! w(z) = f(z)/q(z) = 1 / ((1 − β) + β·Σ_k π_k·exp(μ_k·z − |μ_k|²/2)) ≤ 1/(1 − β).
+//! w(z) = f(z)/q(z) = 1 / ((1 − β) + β·Σ_k π_k·g_k(z)/f(z)) ≤ 1/(1 − β),
 //!
-//! A tail in two regions (both ends of the row's mass range, a motor too strong and
-//! too weak) gets a shift each. After the first, second, fourth, … weighted wave the
-//! shifts are fitted again to every exceedance seen so far, each weighted by its w (so
-//! that the points stand for f's tail, not q's).
+//! g_k/f in closed form ([`Component`]). A tail in two regions (both ends of the row's
+//! mass range, a motor too strong and too weak) gets a component each. After each of
+//! the first four weighted waves, then after the eighth, sixteenth, …, the proposal is
+//! fitted again to the exceedances seen so far (hundreds per wave), each weighted by
+//! its w so that the points stand for f's tail, not q's; past [`MAX_FIT_POINTS`] they
+//! are resampled in proportion to their weights ([`resample`]).
 //!
 //! **Why the test stays valid.** E_q[Y] = ∫ q·(f/q)·1{exceeds} = p exactly, whatever
-//! the shifts are; the proposal of a wave is computed from earlier cases only, so each
-//! case's conditional mean given the past is p, and Y lies in [0, B] with
+//! the components are; the proposal of a wave is computed from earlier cases only, so
+//! each case's conditional mean given the past is p, and Y lies in [0, B] with
 //! B = 1/(1 − β), known before the wave is drawn. That is all [`BoundedSequential`]
 //! needs: its capital is a non-negative supermartingale under H0 and Ville's
 //! inequality bounds the error rate of PASS (and of FAIL) by α at any number of looks.
-//! The pilot's plain cases and the caller's plain first look are observations of the
-//! same test; the replayed first look is not counted again.
+//! The test looks after every unit of [`UNIT`] cases, in unit order; the units a wave
+//! ran on other cores after the one that decided are not counted. The pilot's plain
+//! cases and the caller's plain first look are observations of the same test; the
+//! replayed first look is not counted again.
 //!
 //! **Why it needs fewer cases.** Near the limit a plain case carries little
 //! information: the Bernoulli variance p(1 − p) against a margin |p − m|. A weighted
-//! case has second moment E_f[w·1{exceeds}], small when the shifts put the tail's
+//! case has second moment E_f[w·1{exceeds}], small when the components put the tail's
 //! cases where q is large: on rows of the default chart near the limit a weighted
-//! case's variance is 3–10 times below a plain one's. β trades that against the bound
-//! B, which caps the PASS stake at 1/(B − m): β = 0.5 (B = 2) while the estimate is
-//! below the limit, 0.7 (B = 3.3) above it, where only the FAIL bet matters and its
-//! stake does not depend on B.
+//! case's variance is 5–15 times below a plain one's once the proposal is fitted to a
+//! few hundred exceedances. β trades that against the bound B, which caps the PASS
+//! stake at 1/(B − m): β = 0.5 (B = 2) while the estimate is below the limit, 0.7
+//! (B = 3.3) above it, where only the FAIL bet matters and its stake does not depend
+//! on B.
 //!
 //! **Reproducibility.** The pilot and the weighted cases draw from streams of their
 //! own (domains mixed into the row's seed, so never the numbers of the caller's plain
-//! cases), unit by unit ([`UNIT`] cases, in parallel, each unit from its own stream);
-//! a unit returns its counts, its exceedances' weights and up to
-//! [`POINTS_PER_CHUNK`] exceedance points, folded in unit order, and the clustering
-//! uses no random numbers. The result depends on the inputs only, never on the thread
-//! count. Nothing is allocated per case.
+//! cases), unit by unit (in parallel, each unit from its own stream); a unit returns
+//! its counts, its exceedances' weights and up to [`POINTS_PER_CHUNK`] exceedance
+//! points, folded in unit order, and the clustering and resampling use no random
+//! numbers. The result depends on the inputs only, never on the thread count. Nothing
+//! is allocated per case.
 
 use libm::erfc;
 
@@ -65,8 +75,8 @@ use crate::sampling::{
     chunk_rng, for_each_batch, Design, Dist, LhsBuffer, SampleBatch, Scenario, Var, N_VARS,
 };
 
-/// Most shifted components of the proposal.
-pub const MAX_COMPONENTS: usize = 4;
+/// Most components of the proposal.
+pub const MAX_COMPONENTS: usize = 6;
 
 /// Defensive share β of the proposal while the estimate is at or below the limit.
 pub const BETA_PASS: f64 = 0.5;
@@ -74,8 +84,13 @@ pub const BETA_PASS: f64 = 0.5;
 /// stake does not depend on the bound, can then win).
 pub const BETA_FAIL: f64 = 0.7;
 
-/// Pilot exceedances wanted before the proposal is built.
+/// Aim points (exceedances, and the first look's nearest cases) wanted before the
+/// proposal is built; fewer, and a plain pilot looks for more exceedances.
 const PILOT_POINTS: usize = 24;
+
+/// Aim points wanted from the first look: its exceedances, made up to this number by
+/// its nearest cases.
+const ELITE_POINTS: usize = 64;
 
 /// Fewest pilot exceedances the proposal is built on (fewer: the row stays plain).
 const MIN_POINTS: usize = 8;
@@ -83,9 +98,10 @@ const MIN_POINTS: usize = 8;
 /// Fewest points (of the fitting half) per component of the mixture.
 const POINTS_PER_COMPONENT: usize = 8;
 
-/// Most exceedance points a chunk returns, and most kept for the fit.
-const POINTS_PER_CHUNK: usize = 128;
-const MAX_FIT_POINTS: usize = 512;
+/// Most exceedance points a chunk returns, and most kept for the fit (past it they are
+/// resampled to half as many).
+const POINTS_PER_CHUNK: usize = 256;
+const MAX_FIT_POINTS: usize = 1024;
 
 /// Lloyd iterations of the clustering, at most.
 const KMEANS_ITERATIONS: usize = 20;
@@ -101,7 +117,7 @@ const MAX_PILOT_UNITS: u64 = 16;
 /// Cases of one unit of work: each from a stream of its own (`chunk_rng` of the unit's
 /// index), smaller than the engine's chunks so that a decision stops soon after it is
 /// reached.
-pub const UNIT: usize = 2048;
+pub const UNIT: usize = 1024;
 
 /// Cases of the pilot's waves and of the first weighted waves.
 const FIRST_WAVE: u64 = 2 * UNIT as u64;
@@ -266,27 +282,33 @@ pub(crate) fn check_dists(scenario: &Scenario) -> Result<(), TailError> {
     Ok(())
 }
 
-/// Which samples of a batch exceed: the model's landings, or a toy rule.
+/// How far each sample of a batch lands above the limit: the model's landings, or a
+/// toy rule. A sample exceeds when its margin is above 0; the margins below 0 say
+/// which cases came nearest (they aim the proposal when exceedances are few).
 pub(crate) trait Exceeds: Sync {
     /// Set `out[i]` for every sample `i` of `batch`.
-    fn exceeds(&self, scenario: &Scenario, batch: &SampleBatch, out: &mut [bool; BATCH]);
+    fn margins(&self, scenario: &Scenario, batch: &SampleBatch, out: &mut [f64; BATCH]);
 }
 
-/// The model: Vi above the limit (a landing with no finite Vi counts as exceeding, so
-/// it can never help a PASS).
+/// The model: Vi − limit (a landing with no finite Vi counts as exceeding, so it can
+/// never help a PASS).
 struct Model<'a> {
     cond: &'a Conditions,
     limit_mps: f64,
 }
 
 impl Exceeds for Model<'_> {
-    fn exceeds(&self, scenario: &Scenario, batch: &SampleBatch, out: &mut [bool; BATCH]) {
+    fn margins(&self, scenario: &Scenario, batch: &SampleBatch, out: &mut [f64; BATCH]) {
         let mut landed = LandingBatch::default();
         land_batch(&batch.cases(scenario), self.cond, &mut landed);
         for (i, o) in out.iter_mut().enumerate().take(batch.len) {
             // A landing without a finite velocity counts as exceeding (conservative).
             let vi = landed.get(i).vi;
-            *o = vi > self.limit_mps || vi.is_nan();
+            *o = if vi.is_nan() {
+                f64::INFINITY
+            } else {
+                vi - self.limit_mps
+            };
         }
     }
 }
@@ -365,28 +387,101 @@ impl Point {
     }
 }
 
-/// The defensive mixture q = (1 − β)·f + β·Σ_k π_k·f(· − μ_k) of the standard normal
-/// f of the normal scores and its shifts μ_k toward the clusters of the tail.
+/// A cluster of the tail's points: its ω-weighted centre, its ω-mass, and the spread
+/// (ω-weighted standard deviation) of its points along the direction of its centre.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Cluster {
+    centre: [f64; N_VARS],
+    mass: f64,
+    spread: f64,
+}
+
+/// Narrowest spread a component is given along its shift (a fit on few points
+/// must not squeeze the component onto them).
+const MIN_SPREAD: f64 = 0.35;
+
+/// One shifted component of the proposal: the normal with mean μ and, along the unit
+/// direction u = μ/|μ|, standard deviation σ ≤ 1 (1 across it):
+/// N(μ, I − (1 − σ²)·u·uᵀ). With t = u·z its density against f's is
+///
+/// ln g(z)/f(z) = |μ|·t − |μ|²/2 − (1/σ² − 1)·(t − |μ|)²/2 − ln σ,
+///
+/// a function of t alone (σ = 1: the plain shift, μ·z − |μ|²/2). The cross-entropy
+/// fit of this family to a tail that lies beyond a plane is its points' mean and
+/// their spread across the plane, below 1: it puts fewer cases deep in the tail,
+/// where f is smallest.
+#[derive(Debug, Clone, PartialEq)]
+struct Component {
+    /// The shift μ.
+    mu: [f64; N_VARS],
+    /// u = μ/|μ| (0 when μ = 0).
+    u: [f64; N_VARS],
+    norm: f64,
+    sigma: f64,
+    /// ln π − ln σ − |μ|²/2.
+    offset: f64,
+    /// (1/σ² − 1)/2.
+    squeeze: f64,
+}
+
+impl Component {
+    fn new(mu: [f64; N_VARS], share: f64, sigma: f64) -> Component {
+        let norm = dot(&mu, &mu).sqrt();
+        let (u, sigma) = if norm > 0.0 {
+            (mu.map(|x| x / norm), sigma)
+        } else {
+            ([0.0; N_VARS], 1.0)
+        };
+        Component {
+            mu,
+            u,
+            norm,
+            sigma,
+            offset: share.ln() - sigma.ln() - 0.5 * norm * norm,
+            squeeze: 0.5 * (1.0 / (sigma * sigma) - 1.0),
+        }
+    }
+
+    /// ln π·g(z)/f(z).
+    #[inline]
+    fn log_ratio(&self, z: &[f64; N_VARS]) -> f64 {
+        let t = dot(&self.u, z);
+        let d = t - self.norm;
+        self.offset + self.norm * t - self.squeeze * d * d
+    }
+
+    /// A draw of the component from a draw `z` of f: narrowed along u, then shifted.
+    #[inline]
+    fn draw(&self, z: &mut [f64; N_VARS]) {
+        let t = (self.sigma - 1.0) * dot(&self.u, z);
+        for ((x, m), u) in z.iter_mut().zip(&self.mu).zip(&self.u) {
+            *x += m + t * u;
+        }
+    }
+}
+
+/// The defensive mixture q = (1 − β)·f + β·Σ_k π_k·g_k of the standard normal f of
+/// the normal scores and its components g_k ([`Component`]) toward the clusters of the
+/// tail.
 #[derive(Debug, Clone, PartialEq)]
 struct Mixture {
     beta: f64,
-    /// The shifts μ_k.
-    shift: Vec<[f64; N_VARS]>,
-    /// ln π_k − |μ_k|²/2: ln f(z − μ_k)/f(z) = μ_k·z − |μ_k|²/2.
-    offset: Vec<f64>,
+    components: Vec<Component>,
     /// Cumulative π_k, the last exactly 1.
     cum: Vec<f64>,
 }
 
 impl Mixture {
-    /// From the clusters' centres and masses (positive, any scale).
-    fn new(beta: f64, centres: &[([f64; N_VARS], f64)]) -> Mixture {
-        let total: f64 = centres.iter().map(|c| c.1).sum();
+    /// From the clusters (positive masses, any scale); `narrow`: each component as
+    /// narrow along its shift as its cluster's spread (at least [`MIN_SPREAD`]), else
+    /// of unit spread.
+    fn new(beta: f64, clusters: &[Cluster], narrow: bool) -> Mixture {
+        let total: f64 = clusters.iter().map(|c| c.mass).sum();
         let mut acc = 0.0;
-        let mut cum: Vec<f64> = centres
+        let mut cum: Vec<f64> = clusters
             .iter()
             .map(|c| {
-                acc += c.1 / total;
+                acc += c.mass / total;
                 acc
             })
             .collect();
@@ -395,10 +490,16 @@ impl Mixture {
         }
         Mixture {
             beta,
-            shift: centres.iter().map(|c| c.0).collect(),
-            offset: centres
+            components: clusters
                 .iter()
-                .map(|(mu, m)| (m / total).ln() - 0.5 * dot(mu, mu))
+                .map(|c| {
+                    let sigma = if narrow {
+                        c.spread.clamp(MIN_SPREAD, 1.0)
+                    } else {
+                        1.0
+                    };
+                    Component::new(c.centre, c.mass / total, sigma)
+                })
                 .collect(),
             cum,
         }
@@ -416,8 +517,8 @@ impl Mixture {
     #[inline]
     fn ratio(&self, z: &[f64; N_VARS]) -> f64 {
         let mut s = 0.0;
-        for (mu, c) in self.shift.iter().zip(&self.offset) {
-            s += (c + dot(mu, z)).exp();
+        for c in &self.components {
+            s += c.log_ratio(z).exp();
         }
         // (1 − β) + β·s ≥ 1 − β in floating point too, so w ≤ the bound.
         1.0 / ((1.0 - self.beta) + self.beta * s)
@@ -446,12 +547,9 @@ impl Mixture {
     /// at least a third of its shift's length).
     fn drivers(&self) -> Vec<Var> {
         let mut part = [0.0f64; N_VARS];
-        for mu in &self.shift {
-            let norm = dot(mu, mu).sqrt();
-            if norm > 0.0 {
-                for (p, x) in part.iter_mut().zip(mu) {
-                    *p = p.max(x.abs() / norm);
-                }
+        for c in &self.components {
+            for (p, x) in part.iter_mut().zip(&c.u) {
+                *p = p.max(x.abs());
             }
         }
         let mut idx: Vec<usize> = (0..N_VARS).filter(|&j| part[j] >= 1.0 / 3.0).collect();
@@ -473,7 +571,7 @@ fn distance2(a: &[f64; N_VARS], b: &[f64; N_VARS]) -> f64 {
 /// and ω-masses of the non-empty ones. Started from the weighted mean, each further
 /// centre at the point farthest (in ω·distance²) from those chosen: no random numbers,
 /// so the fit depends on the points only.
-fn cluster(points: &[&Point], k: usize) -> Vec<([f64; N_VARS], f64)> {
+fn cluster(points: &[&Point], k: usize) -> Vec<Cluster> {
     let mean = |members: &mut dyn Iterator<Item = &&Point>| {
         let mut c = [0.0; N_VARS];
         let mut m = 0.0;
@@ -532,22 +630,76 @@ fn cluster(points: &[&Point], k: usize) -> Vec<([f64; N_VARS], f64)> {
     }
     (0..centres.len())
         .filter_map(|j| {
-            let w: f64 = points
-                .iter()
-                .zip(&owner)
-                .filter(|(_, &o)| o == j)
-                .map(|(p, _)| p.w)
-                .sum();
-            (w > 0.0).then_some((centres[j], w))
+            let centre = shrunk(
+                &centres[j],
+                points
+                    .iter()
+                    .zip(&owner)
+                    .filter(|(_, &o)| o == j)
+                    .map(|(p, _)| *p),
+            );
+            let norm = dot(&centre, &centre).sqrt();
+            let (mut mass, mut moment) = (0.0, 0.0);
+            for (p, _) in points.iter().zip(&owner).filter(|(_, &o)| o == j) {
+                mass += p.w;
+                if norm > 0.0 {
+                    let d = dot(&centre, &p.z) / norm - norm;
+                    moment += p.w * d * d;
+                }
+            }
+            (mass > 0.0).then(|| Cluster {
+                centre,
+                mass,
+                spread: if norm > 0.0 {
+                    (moment / mass).sqrt()
+                } else {
+                    1.0
+                },
+            })
         })
         .collect()
 }
 
-/// The mixture of one to [`MAX_COMPONENTS`] shifts that best holds the tail's points:
-/// each number of clusters is fitted on the even points and scored on the odd ones by
+/// A cluster's centre with each coordinate shrunk toward 0 by its own noise (the
+/// positive-part James–Stein rule, coordinate by coordinate): c_j·max(0, 1 − s_j²/c_j²),
+/// s_j² the squared standard error of the ω-weighted mean of the members' z_j (ω-spread
+/// over the effective number (Σω)²/Σω² of members). A variable that does not drive
+/// the tail gets a shift of about its noise from a few points, and each such shift
+/// multiplies the weighted cases' second moment by about exp(s_j²); shrunk, most are 0.
+fn shrunk<'a>(
+    centre: &[f64; N_VARS],
+    members: impl Iterator<Item = &'a Point> + Clone,
+) -> [f64; N_VARS] {
+    let (mut sw, mut sw2) = (0.0, 0.0);
+    let mut var = [0.0; N_VARS];
+    for p in members {
+        sw += p.w;
+        sw2 += p.w * p.w;
+        for ((v, x), c) in var.iter_mut().zip(&p.z).zip(centre) {
+            *v += p.w * (x - c) * (x - c);
+        }
+    }
+    if !(sw > 0.0 && sw2 > 0.0) {
+        return *centre;
+    }
+    let n_eff = sw * sw / sw2;
+    std::array::from_fn(|j| {
+        let c = centre[j];
+        let se2 = var[j] / sw / n_eff;
+        if c * c > se2 {
+            c * (1.0 - se2 / (c * c))
+        } else {
+            0.0
+        }
+    })
+}
+
+/// The mixture of one to [`MAX_COMPONENTS`] components that best holds the tail's
+/// points: each number of clusters, with components of unit spread and narrowed to
+/// the clusters' spreads, is fitted on the even points and scored on the odd ones by
 /// Σ ω·w(z), the estimated second moment E_f[w·1{exceeds}] of the weighted cases
-/// (lower is better); the best number is then fitted on all the points. None when
-/// there are too few points to aim with.
+/// (lower is better); the best is then fitted on all the points. None when there are
+/// too few points to aim with.
 fn fit(points: &[Point], beta: f64) -> Option<Mixture> {
     if points.len() < MIN_POINTS {
         return None;
@@ -557,18 +709,66 @@ fn fit(points: &[Point], beta: f64) -> Option<Mixture> {
     let most = MAX_COMPONENTS
         .min(train.len() / POINTS_PER_COMPONENT)
         .max(1);
-    let mut best: Option<(f64, usize)> = None;
-    for k in 1..=most {
-        let m = Mixture::new(beta, &cluster(&train, k));
-        let score: f64 = test.iter().map(|p| p.w * m.ratio(&p.z)).sum();
-        if best.is_none_or(|(b, _)| score < b) {
-            best = Some((score, k));
+    // Each number of clusters on a core of its own; the choice made in order of k.
+    let scores: Vec<[(f64, bool); 2]> = (1..=most)
+        .into_par_iter()
+        .map(|k| {
+            let clusters = cluster(&train, k);
+            [false, true].map(|narrow| {
+                let m = Mixture::new(beta, &clusters, narrow);
+                (
+                    test.iter().map(|p| p.w * m.ratio(&p.z)).sum::<f64>(),
+                    narrow,
+                )
+            })
+        })
+        .collect();
+    let mut best: Option<(f64, usize, bool)> = None;
+    for (k, pair) in (1..).zip(&scores) {
+        for &(score, narrow) in pair {
+            if best.is_none_or(|(b, _, _)| score < b) {
+                best = Some((score, k, narrow));
+            }
         }
     }
-    let (_, k) = best?;
+    let (_, k, narrow) = best?;
     let all: Vec<&Point> = points.iter().collect();
-    let centres = cluster(&all, k);
-    (!centres.is_empty()).then(|| Mixture::new(beta, &centres))
+    let clusters = cluster(&all, k);
+    (!clusters.is_empty()).then(|| Mixture::new(beta, &clusters, narrow))
+}
+
+/// `m` points drawn from `points` in proportion to their ω by systematic resampling
+/// (at the fixed offsets (i + ½)·Σω/m of the running sum of ω: no random numbers),
+/// each with ω = Σω/m. Σω is kept exactly, and each point is drawn about ω/(Σω/m)
+/// times, so ω-weighted sums over the points keep their means; a heavy point may be
+/// drawn more than once. (Keeping every other point and doubling its ω instead would
+/// keep the first point at every thinning and double it each time.)
+fn resample(points: &[Point], m: usize) -> Vec<Point> {
+    let total: f64 = points.iter().map(|p| p.w).sum();
+    if m == 0 || total.is_nan() || total <= 0.0 {
+        return Vec::new();
+    }
+    let step = total / m as f64;
+    let mut out = Vec::with_capacity(m);
+    let mut acc = 0.0;
+    let mut it = points.iter();
+    let mut current = it.next();
+    for i in 0..m {
+        let at = (i as f64 + 0.5) * step;
+        while let Some(p) = current {
+            if acc + p.w > at {
+                break;
+            }
+            acc += p.w;
+            current = it.next();
+        }
+        // Rounding can run past the last point: it takes the remaining draws.
+        let p = current.or(points.last()).copied();
+        if let Some(p) = p {
+            out.push(Point { z: p.z, w: step });
+        }
+    }
+    out
 }
 
 /// What one chunk returns: cases, exceedances, the weights of the weighted ones, and
@@ -643,6 +843,9 @@ struct Run<'a, E> {
     /// Exceedance points of the pilot and the weighted waves (thinned to at most
     /// [`MAX_FIT_POINTS`]).
     points: Vec<Point>,
+    /// The first look's nearest non-exceeding cases ([`Run::replay`]): aim points
+    /// while the exceedances are fewer than [`ELITE_POINTS`].
+    near: Vec<Point>,
     /// Pilot cases of this run (plain, the caller's excluded) and their exceedances.
     pilot: Segment,
     mixture: Option<Mixture>,
@@ -667,6 +870,7 @@ impl<'a, E: Exceeds> Run<'a, E> {
             is_units: 0,
             test,
             points: Vec::new(),
+            near: Vec::new(),
             pilot: Segment {
                 cases: 0,
                 exceeded: 0,
@@ -685,13 +889,13 @@ impl<'a, E: Exceeds> Run<'a, E> {
         // The pilot: plain cases until enough exceedances are seen.
         while !done(self.last)
             && self.test.cases() < max_cases
-            && self.points.len() < PILOT_POINTS
+            && self.points.len() + self.near.len() < PILOT_POINTS
             && self.pilot_units < MAX_PILOT_UNITS
         {
             let n = (max_cases - self.test.cases()).min(FIRST_WAVE);
-            self.plain_wave(n);
+            self.plain_wave(n, stop);
         }
-        self.mixture = fit(&self.points, BETA_PASS);
+        self.mixture = self.fit();
         while self.mixture.is_some() && !done(self.last) && self.test.cases() < max_cases {
             // Waves of two units (both cores busy), then a quarter of the weighted
             // cases so far.
@@ -705,12 +909,14 @@ impl<'a, E: Exceeds> Run<'a, E> {
             let Some(prop) = self.mixture.as_ref().map(|m| m.with_beta(beta)) else {
                 break;
             };
-            self.weighted_wave(&prop, n);
-            // The proposal refitted to everything seen so far after the first, second,
-            // fourth, … wave (the fit costs like a few thousand cases).
+            self.weighted_wave(&prop, n, stop);
+            // The proposal refitted to everything seen so far after each of the first
+            // four waves (each brings hundreds of exceedances, and the fit gains most
+            // from its first few hundred points), then after the eighth, sixteenth, …
+            // (a fit costs like a few thousand cases).
             self.waves += 1;
-            if self.waves.is_power_of_two() {
-                if let Some(m) = fit(&self.points, BETA_PASS) {
+            if self.waves <= 4 || self.waves.is_power_of_two() {
+                if let Some(m) = self.fit() {
                     self.mixture = Some(m);
                 }
             }
@@ -721,17 +927,28 @@ impl<'a, E: Exceeds> Run<'a, E> {
         // No tail seen to aim at, or aiming did not pay: plain cases to the end.
         while !done(self.last) && self.test.cases() < max_cases {
             let n = (max_cases - self.test.cases()).min(16 * UNIT as u64);
-            self.plain_wave(n);
+            self.plain_wave(n, stop);
         }
     }
 
-    /// After two weighted waves: whether the weighted cases' variance is above
+    /// The proposal fitted to the exceedances seen, and while they are fewer than
+    /// [`ELITE_POINTS`] to the first look's nearest cases too.
+    fn fit(&self) -> Option<Mixture> {
+        if self.points.len() >= ELITE_POINTS || self.near.is_empty() {
+            return fit(&self.points, BETA_PASS);
+        }
+        let mut aim = self.points.clone();
+        aim.extend_from_slice(&self.near);
+        fit(&aim, BETA_PASS)
+    }
+
+    /// After four weighted waves (the first proposals refitted after each): whether the weighted cases' variance is above
     /// [`GIVE_UP_VARIANCE`] of a plain case's at the estimate (the shifts missed the
     /// tail, and the defensive share alone samples it, at a weight up to 1/(1 − β)).
     /// It reads only cases already run, so the choice it makes stays predictable.
     fn weighting_does_not_pay(&self) -> bool {
         let n = self.test.bounded_cases();
-        if self.waves < 2 || n == 0 {
+        if self.waves < 4 || n == 0 {
             return false;
         }
         let p = self.test.bounded_estimate().clamp(0.0, 1.0);
@@ -749,90 +966,117 @@ impl<'a, E: Exceeds> Run<'a, E> {
 
     /// The exceedance points of the caller's plain cases: the first `cases` of the
     /// random-sampling run seeded with `seed` (the engine's chunks), drawn again and
-    /// landed again. They are observations the test has already counted, so they are
-    /// not pushed; they only aim the proposal (which stays a function of the past).
+    /// landed again; and, while they are fewer than [`ELITE_POINTS`], the cases that
+    /// came nearest to exceeding, as many as make up the number (the cross-entropy
+    /// method's elite: aimed at, they put the first weighted wave's cases at the edge of
+    /// the tail, whose exceedances then aim the next). They are observations the test
+    /// has already counted, so they are not pushed; they only aim the proposal (which
+    /// stays a function of the past).
     fn replay(&mut self, seed: u64, cases: u64) {
         let mut buf = LhsBuffer::default();
         let chunk = CHUNK as u64;
         let (scenario, exceeds, dists) = (self.scenario, self.exceeds, &self.dists);
-        let points = &mut self.points;
+        let (points, near) = (&mut self.points, &mut self.near);
+        // The nearest non-exceeding cases: at most 2·ELITE_POINTS held, cut back to the
+        // ELITE_POINTS nearest whenever full.
+        let mut candidates: Vec<(f64, Point)> = Vec::with_capacity(2 * ELITE_POINTS);
+        // The margin a candidate must beat: the last kept one's after a cut.
+        let mut floor = f64::NEG_INFINITY;
+        let by_margin = |c: &mut Vec<(f64, Point)>, floor: &mut f64| {
+            c.sort_by(|a, b| b.0.total_cmp(&a.0));
+            c.truncate(ELITE_POINTS);
+            if c.len() == ELITE_POINTS {
+                *floor = c[ELITE_POINTS - 1].0;
+            }
+        };
         for k in 0..cases.div_ceil(chunk) {
             let len = (cases - k * chunk).min(chunk) as usize;
-            plain_exceedances(scenario, exceeds, seed, k, len, &mut buf, |b, i| {
-                if points.len() < MAX_FIT_POINTS {
-                    points.push(Point::plain(dists, b, i));
+            plain_margins(scenario, exceeds, seed, k, len, &mut buf, |b, i, m| {
+                if m > 0.0 {
+                    if points.len() < MAX_FIT_POINTS {
+                        points.push(Point::plain(dists, b, i));
+                    }
+                } else if m > floor {
+                    candidates.push((m, Point::plain(dists, b, i)));
+                    if candidates.len() == 2 * ELITE_POINTS {
+                        by_margin(&mut candidates, &mut floor);
+                    }
                 }
             });
         }
+        by_margin(&mut candidates, &mut floor);
+        let wanted = ELITE_POINTS.saturating_sub(points.len());
+        near.extend(candidates.into_iter().take(wanted).map(|(_, p)| p));
     }
 
-    /// Keep at most [`MAX_FIT_POINTS`] points: every other one, each standing for two.
+    /// Keep at most [`MAX_FIT_POINTS`] points: when over, [`resample`] them to half
+    /// that many.
     fn thin_points(&mut self) {
-        while self.points.len() > MAX_FIT_POINTS {
-            let mut k = 0;
-            self.points.retain(|_| {
-                k += 1;
-                k % 2 == 1
-            });
-            for p in &mut self.points {
-                p.w *= 2.0;
-            }
+        if self.points.len() > MAX_FIT_POINTS {
+            self.points = resample(&self.points, MAX_FIT_POINTS / 2);
         }
     }
 
-    /// `n` plain cases on the pilot stream, pushed as one segment.
-    fn plain_wave(&mut self, n: u64) {
+    /// `n` plain cases on the pilot stream, each unit pushed as a segment of its own
+    /// in unit order (a look after each); with `stop`, the units after the one that
+    /// decided are not counted (their cases were drawn on the other cores only).
+    fn plain_wave(&mut self, n: u64, stop: bool) {
         let first = self.pilot_units;
         let (scenario, exceeds, dists) = (self.scenario, self.exceeds, &self.dists);
         let seed = self.pilot_seed;
-        let mut seg = Segment {
-            cases: 0,
-            exceeded: 0,
-        };
         let (units, outs) = run_units(n, |w, k, len| {
             plain_chunk(scenario, exceeds, dists, seed, first + k, len, w)
         });
-        for out in outs {
-            seg.cases += out.cases;
-            seg.exceeded += out.exceeded;
-            self.points.extend(out.points);
-        }
         self.pilot_units += units;
-        self.pilot.cases += seg.cases;
-        self.pilot.exceeded += seg.exceeded;
-        self.last = self.test.push_plain(seg);
+        for out in outs {
+            let seg = Segment {
+                cases: out.cases,
+                exceeded: out.exceeded,
+            };
+            self.points.extend(out.points);
+            self.pilot.cases += seg.cases;
+            self.pilot.exceeded += seg.exceeded;
+            self.last = self.test.push_plain(seg);
+            if stop && self.last != Decision::Continue {
+                break;
+            }
+        }
         self.thin_points();
     }
 
-    /// `n` cases drawn from `prop`, pushed as one bounded group.
-    fn weighted_wave(&mut self, prop: &Mixture, n: u64) {
+    /// `n` cases drawn from `prop`, each unit pushed as a bounded group of its own in
+    /// unit order (a look after each); with `stop`, the units after the one that
+    /// decided are not counted.
+    fn weighted_wave(&mut self, prop: &Mixture, n: u64, stop: bool) {
         let first = self.is_units;
         let (scenario, exceeds, dists) = (self.scenario, self.exceeds, &self.dists);
         let seed = self.is_seed;
-        let mut group = Bounded {
-            bound: prop.bound(),
-            zeros: 0,
-            values: Vec::new(),
-        };
         let (units, outs) = run_units(n, |w, k, len| {
             weighted_chunk(scenario, exceeds, dists, prop, seed, first + k, len, w)
         });
-        for out in outs {
-            group.zeros += out.cases - out.exceeded;
-            group.values.extend(out.weights.iter().map(|&w| (w, 1)));
-            self.points.extend(out.points);
-        }
         self.is_units += units;
-        let cases = group.cases();
-        if cases > 1 {
-            let mean = group.sum() / cases as f64;
-            let var = (group.sum_sq() - cases as f64 * mean * mean).max(0.0) / (cases - 1) as f64;
-            self.var_sum += cases as f64 * var;
-        }
-        // The proposal's weights are finite, positive and at most its bound, and the
-        // bound is above 1 > m: the push cannot be refused.
-        if let Ok(d) = self.test.push_bounded(group) {
-            self.last = d;
+        for out in outs {
+            let group = Bounded {
+                bound: prop.bound(),
+                zeros: out.cases - out.exceeded,
+                values: out.weights.iter().map(|&w| (w, 1)).collect(),
+            };
+            self.points.extend(out.points);
+            let cases = group.cases();
+            if cases > 1 {
+                let mean = group.sum() / cases as f64;
+                let var =
+                    (group.sum_sq() - cases as f64 * mean * mean).max(0.0) / (cases - 1) as f64;
+                self.var_sum += cases as f64 * var;
+            }
+            // The proposal's weights are finite, positive and at most its bound, and the
+            // bound is above 1 > m: the push cannot be refused.
+            if let Ok(d) = self.test.push_bounded(group) {
+                self.last = d;
+            }
+            if stop && self.last != Decision::Continue {
+                break;
+            }
         }
         self.thin_points();
     }
@@ -900,23 +1144,23 @@ fn run_units(n: u64, f: impl Fn(&mut Work, u64, usize) -> ChunkOut + Sync) -> (u
     (units, outs)
 }
 
-/// The exceedances among the `len` cases of chunk `chunk` of the plain run seeded
-/// `seed`, drawn as the engine draws them ([`for_each_batch`], random sampling):
-/// `on(batch, i)` for each.
-fn plain_exceedances<E: Exceeds>(
+/// The `len` cases of chunk `chunk` of the plain run seeded `seed`, drawn as the
+/// engine draws them ([`for_each_batch`], random sampling): `on(batch, i, margin)` for
+/// each.
+fn plain_margins<E: Exceeds>(
     scenario: &Scenario,
     exceeds: &E,
     seed: u64,
     chunk: u64,
     len: usize,
     buf: &mut LhsBuffer,
-    mut on: impl FnMut(&SampleBatch, usize),
+    mut on: impl FnMut(&SampleBatch, usize, f64),
 ) {
-    let mut flags = [false; BATCH];
+    let mut margins = [0.0; BATCH];
     for_each_batch(scenario, Design::Random, seed, chunk, len, buf, |b| {
-        exceeds.exceeds(scenario, b, &mut flags);
-        for (i, _) in flags.iter().enumerate().take(b.len()).filter(|(_, &f)| f) {
-            on(b, i);
+        exceeds.margins(scenario, b, &mut margins);
+        for (i, &m) in margins.iter().enumerate().take(b.len()) {
+            on(b, i, m);
         }
     });
 }
@@ -933,12 +1177,22 @@ fn plain_chunk<E: Exceeds>(
     w: &mut Work,
 ) -> ChunkOut {
     let mut out = ChunkOut::new(len);
-    plain_exceedances(scenario, exceeds, seed, chunk, len, &mut w.lhs, |b, i| {
-        out.exceeded += 1;
-        if out.points.len() < POINTS_PER_CHUNK {
-            out.points.push(Point::plain(dists, b, i));
-        }
-    });
+    plain_margins(
+        scenario,
+        exceeds,
+        seed,
+        chunk,
+        len,
+        &mut w.lhs,
+        |b, i, m| {
+            if m > 0.0 {
+                out.exceeded += 1;
+                if out.points.len() < POINTS_PER_CHUNK {
+                    out.points.push(Point::plain(dists, b, i));
+                }
+            }
+        },
+    );
     out.finish()
 }
 
@@ -957,7 +1211,7 @@ fn weighted_chunk<E: Exceeds>(
     let mut rng: Streams = chunk_rng(seed, chunk);
     let mut out = ChunkOut::new(len);
     let live: [bool; N_VARS] = std::array::from_fn(|j| dists[j].sd() > 0.0);
-    let mut flags = [false; BATCH];
+    let mut margins = [0.0; BATCH];
     let mut start = 0;
     while start < len {
         let n = (len - start).min(BATCH);
@@ -973,9 +1227,7 @@ fn weighted_chunk<E: Exceeds>(
         for i in 0..n {
             let mut z: [f64; N_VARS] = std::array::from_fn(|j| w.z[j][i]);
             if let Some(k) = prop.component(rng.uniform()) {
-                for (x, m) in z.iter_mut().zip(&prop.shift[k]) {
-                    *x += m;
-                }
+                prop.components[k].draw(&mut z);
                 for (col, x) in w.z.iter_mut().zip(&z) {
                     col[i] = *x;
                 }
@@ -993,9 +1245,9 @@ fn weighted_chunk<E: Exceeds>(
             }
         }
         b.len = n;
-        exceeds.exceeds(scenario, b, &mut flags);
-        for (i, &f) in flags.iter().enumerate().take(n) {
-            if f {
+        exceeds.margins(scenario, b, &mut margins);
+        for (i, &m) in margins.iter().enumerate().take(n) {
+            if m > 0.0 {
                 out.exceeded += 1;
                 // Rounded at random onto the test's grid (mean kept exactly).
                 out.weights
@@ -1051,12 +1303,13 @@ mod tests {
     }
 
     impl Exceeds for Toy {
-        fn exceeds(&self, _: &Scenario, batch: &SampleBatch, out: &mut [bool; BATCH]) {
+        fn margins(&self, _: &Scenario, batch: &SampleBatch, out: &mut [f64; BATCH]) {
             for (i, o) in out.iter_mut().enumerate().take(batch.len()) {
                 let za = (batch.columns[self.a.0][i] - self.a.1) / self.a.2;
                 let zb = (batch.columns[self.b.0][i] - self.b.1) / self.b.2;
                 let u = cdf(&self.mass.1, batch.columns[self.mass.0][i]);
-                *o = za + zb > self.t || u < self.u0;
+                // Above 0 exactly when za + zb > t or u < u0.
+                *o = (za + zb - self.t).max(self.u0 - u);
             }
         }
     }
@@ -1284,16 +1537,26 @@ mod tests {
         b[1] = -2.0;
         b[2] = 1.0;
         for beta in [BETA_PASS, BETA_FAIL] {
-            let m = Mixture::new(beta, &[(a, 3.0), (b, 1.0)]);
+            let clusters = [
+                Cluster {
+                    centre: a,
+                    mass: 3.0,
+                    spread: 0.5,
+                },
+                Cluster {
+                    centre: b,
+                    mass: 1.0,
+                    spread: 0.8,
+                },
+            ];
+            let m = Mixture::new(beta, &clusters, true);
             let mut rng = chunk_rng(5, 0);
             let n = 400_000;
             let (mut sum, mut sum_sq, mut event) = (0.0, 0.0, 0.0);
             for _ in 0..n {
                 let mut z: [f64; N_VARS] = std::array::from_fn(|_| rng.normal());
                 if let Some(k) = m.component(rng.uniform()) {
-                    for (x, s) in z.iter_mut().zip(&m.shift[k]) {
-                        *x += s;
-                    }
+                    m.components[k].draw(&mut z);
                 }
                 let w = m.ratio(&z);
                 assert!(w > 0.0 && w <= m.bound(), "{w}");
@@ -1332,6 +1595,67 @@ mod tests {
         run.replay(seed, n);
         assert!(plain.above[0] > 0);
         assert_eq!(run.points.len() as u64, plain.above[0]);
+        // Fewer than ELITE_POINTS exceedances: the nearest cases make up the number.
+        assert!(run.points.len() < ELITE_POINTS);
+        assert_eq!(run.points.len() + run.near.len(), ELITE_POINTS);
+    }
+
+    #[test]
+    fn resampling_keeps_the_weights_total_and_each_points_share() {
+        // 300 points, weights spanning three decades: 100 drawn keep Σω exactly, and
+        // a point of weight ω is drawn ω/(Σω/100) times, rounded one way or the other.
+        let points: Vec<Point> = (0..300)
+            .map(|i| {
+                let mut z = [0.0; N_VARS];
+                z[0] = i as f64;
+                Point {
+                    z,
+                    w: 10f64.powf((i % 7) as f64 / 2.0),
+                }
+            })
+            .collect();
+        let total: f64 = points.iter().map(|p| p.w).sum();
+        let out = resample(&points, 100);
+        assert_eq!(out.len(), 100);
+        let kept: f64 = out.iter().map(|p| p.w).sum();
+        assert!((kept - total).abs() <= 1e-9 * total, "{kept} vs {total}");
+        let step = total / 100.0;
+        for p in &points {
+            let drawn = out.iter().filter(|o| o.z[0] == p.z[0]).count() as f64;
+            assert!(
+                (drawn - p.w / step).abs() < 1.0 + 1e-9,
+                "{drawn} vs {}",
+                p.w / step
+            );
+        }
+        // Repeated thinning keeps the total: no point's weight grows without bound.
+        let mut again = out.clone();
+        for _ in 0..20 {
+            again.extend_from_slice(&out);
+            again = resample(&again, 100);
+        }
+        let max = again.iter().map(|p| p.w).fold(0.0, f64::max);
+        assert!(max <= 21.0 * step * 1.000_001, "{max} vs {}", 21.0 * step);
+    }
+
+    #[test]
+    fn shrinking_zeroes_the_coordinates_within_their_noise() {
+        // 40 points at 3 along variable 0 with noise ±1 in variable 1 (mean about
+        // 0.1, its standard error 0.16): variable 1's shift goes to 0, variable 0's
+        // stays (its noise is 0).
+        let points: Vec<Point> = (0..40)
+            .map(|i| {
+                let mut z = [0.0; N_VARS];
+                z[0] = 3.0;
+                z[1] = if i % 2 == 0 { 1.0 } else { -0.8 };
+                Point { z, w: 1.0 }
+            })
+            .collect();
+        let all: Vec<&Point> = points.iter().collect();
+        let c = cluster(&all, 1);
+        assert_eq!(c.len(), 1);
+        assert_eq!(c[0].centre[1], 0.0, "{c:?}");
+        assert!((c[0].centre[0] - 3.0).abs() < 1e-12, "{c:?}");
     }
 
     #[test]
@@ -1354,14 +1678,19 @@ mod tests {
         }
         let all: Vec<&Point> = points.iter().collect();
         let mut c = cluster(&all, 2);
-        c.sort_by(|a, b| a.0[4].total_cmp(&b.0[4]));
+        c.sort_by(|a, b| a.centre[4].total_cmp(&b.centre[4]));
         assert_eq!(c.len(), 2);
         assert!(
-            (c[0].0[4] + 3.2).abs() < 0.05 && (c[1].0[4] - 3.2).abs() < 0.05,
+            (c[0].centre[4] + 3.2).abs() < 0.05 && (c[1].centre[4] - 3.2).abs() < 0.05,
             "{c:?}"
         );
-        assert_eq!((c[0].1, c[1].1), (30.0, 60.0));
+        assert_eq!((c[0].mass, c[1].mass), (30.0, 60.0));
+        // Along its centre's direction u ≈ (0.998, 0.062) in variables 4 and 5 a clump
+        // spreads by d·(u_4 + u_5): sd √0.02·1.06 = 0.15. The other variables'
+        // coordinates are all 0, so shrinking leaves them 0.
+        assert!((c[1].spread - 0.15).abs() < 0.01, "{c:?}");
+        assert!(c.iter().all(|k| k.centre[0] == 0.0));
         let m = fit(&points, BETA_PASS).expect("enough points");
-        assert_eq!(m.shift.len(), 2, "two tails want two shifts");
+        assert_eq!(m.components.len(), 2, "two tails want two components");
     }
 }

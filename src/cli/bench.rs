@@ -47,6 +47,10 @@ pub(crate) struct BenchArgs {
     /// Plain cases of the first look with `--estimator tail` (with `--verdicts`).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_TAIL_FIRST_CASES, value_parser = case_count(), allow_negative_numbers = true)]
     tail_first_cases: u64,
+    /// Seed of the validations (with `--verdicts`; the chart's `--seed`): other seeds,
+    /// other random numbers, to see how much the counts move.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    seed: u64,
     #[command(flatten)]
     data: DataArgs,
 }
@@ -83,7 +87,7 @@ pub(crate) fn run(a: BenchArgs) -> Result<(), Failure> {
     };
     if a.verdicts {
         let tables = solve_tables(&data, None)?;
-        let first = (a.first_cases, a.tail_first_cases);
+        let first = (a.first_cases, a.tail_first_cases, a.seed);
         bench_verdicts(&data, "default (solver) chart", &tables.rigging_rows, first)?;
         if let Some(rigs) = &designed {
             bench_verdicts(&data, "designed chart", rigs, first)?;
@@ -109,7 +113,7 @@ fn bench_verdicts(
     data: &Dataset,
     what: &str,
     rows: &[RiggingRow],
-    (first_cases, tail_first): (u64, u64),
+    (first_cases, tail_first, seed): (u64, u64, u64),
 ) -> Result<(), Failure> {
     let sys = data.catalogue.system();
     let Some(crit) = sys.acceptance.criteria.first() else {
@@ -118,7 +122,7 @@ fn bench_verdicts(
         ));
     };
     let (limit, m) = (crit.limit_mps, crit.max_fraction);
-    let mut plan = row_plan(&RunPlan::new(first_cases, 1, Design::Random), None, sys);
+    let mut plan = row_plan(&RunPlan::new(first_cases, seed, Design::Random), None, sys);
     let threads = default_threads();
     let pool = thread_pool(Some(threads))
         .map_err(|e| Failure::usage(format!("could not start {threads} workers: {e}")))?;

@@ -44,7 +44,7 @@ pub(crate) struct ChartJobArgs {
     pub(crate) max_cases: Option<u64>,
     /// How a judgement still open after the first look goes on: `plain` (more plain
     /// cases) or `tail` (defensive importance sampling of the tail, the same sequential
-    /// test on weighted cases; its first look without --cases is 4096 cases).
+    /// test on weighted cases; its first look without --cases is 2048 cases).
     #[arg(long, value_enum, value_name = "CHOICE", default_value = "tail")]
     pub(crate) estimator: EstimatorArg,
     /// Exit with code 1 (after writing everything) if any row fails or is undecided.
@@ -89,10 +89,10 @@ impl From<EstimatorArg> for Estimator {
 /// whole chunks.
 pub(crate) const DEFAULT_ROW_CASES: u64 = 16_384;
 
-/// The first look with `--estimator tail` when `--cases` is not given: a quarter of
+/// The first look with `--estimator tail` when `--cases` is not given: an eighth of
 /// the plain one (its cases give the row's figures and aim the proposal; the weighted
 /// cases decide what they leave open).
-pub(crate) const DEFAULT_TAIL_FIRST_CASES: u64 = 4_096;
+pub(crate) const DEFAULT_TAIL_FIRST_CASES: u64 = 2_048;
 
 /// The templates of `--templates`, or the embedded ones.
 pub(crate) fn load_layout(dir: Option<&std::path::Path>) -> Result<Layout, Failure> {

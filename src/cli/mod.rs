@@ -89,7 +89,7 @@ enum Command {
 
 /// `--cases` of the commands that validate chart rows.
 const ROW_CASES_HELP: &str =
-    "Landing cases per row and temperature at the first look (default 4096 with --estimator tail, 16384 with --estimator plain; rounded up to whole batches of 64; more while a criterion is open, to --max-cases)";
+    "Landing cases per row and temperature at the first look (default 2048 with --estimator tail, 16384 with --estimator plain; rounded up to whole batches of 64; more while a criterion is open, to --max-cases)";
 
 /// Parse the arguments and run; `Err` carries the message and exit code.
 pub fn run(args: impl IntoIterator<Item = std::ffi::OsString>) -> Result<(), Failure> {
