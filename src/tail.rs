@@ -76,7 +76,7 @@ use crate::sampling::{
 };
 
 /// Most components of the proposal.
-pub const MAX_COMPONENTS: usize = 6;
+pub const MAX_COMPONENTS: usize = 4;
 
 /// Defensive share β of the proposal while the estimate is at or below the limit.
 pub const BETA_PASS: f64 = 0.5;
@@ -90,7 +90,7 @@ const PILOT_POINTS: usize = 24;
 
 /// Aim points wanted from the first look: its exceedances, made up to this number by
 /// its nearest cases.
-const ELITE_POINTS: usize = 64;
+const ELITE_POINTS: usize = 128;
 
 /// Fewest pilot exceedances the proposal is built on (fewer: the row stays plain).
 const MIN_POINTS: usize = 8;
