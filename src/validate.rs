@@ -32,7 +32,7 @@ use crate::descent::{Conditions, SlopeForm, BATCH};
 use crate::engine::{GrowingRun, RunSummary, CHUNK};
 use crate::sampling::{Design, Dist, Scenario, Thrust, Var};
 use crate::solver::RiggingRow;
-use crate::wording::{percent, percent_interval, percent_number};
+use crate::wording::{percent, percent_interval, points};
 
 /// The outcome of validating one rigging row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -455,13 +455,13 @@ fn conclude(row: &RiggingRow, temps: Vec<TemperatureResult>) -> RowResult {
                             format!(
                                 "{what}: above the {} limit (lower bound over it by {} points)",
                                 percent(j.max_fraction),
-                                percent_number(j.bounds[0] - j.max_fraction, 2)
+                                points(j.bounds[0] - j.max_fraction)
                             )
                         } else {
                             format!(
                                 "{what}: above the {} limit (estimate over it by {} points)",
                                 percent(j.max_fraction),
-                                percent_number(j.fraction - j.max_fraction, 2)
+                                points(j.fraction - j.max_fraction)
                             )
                         },
                     );
@@ -579,7 +579,7 @@ pub struct Claim {
 pub const METHOD: &str =
     "sequential test by betting (anytime-valid; a mixture of 16 fixed-stake bets)";
 /// How `--estimator tail` goes on, in the claim's method.
-pub const TAIL_METHOD: &str = "judgements open after the first look continued on defensive importance-sampled cases (a mixture of normal shifts fitted to the tail; Hesterberg, Technometrics 37 (1995) 185-194; Rubinstein & Kroese, The Cross-Entropy Method (2004)), the same test on bounded weighted observations";
+pub const TAIL_METHOD: &str = "judgements open after the first look continued on defensive importance-sampled cases (a mixture of normals fitted to the tail by the cross-entropy method; Hesterberg, Technometrics 37 (1995) 185-194; Rubinstein & Kroese, The Cross-Entropy Method (2004)), the same test on bounded weighted observations";
 /// The method's name in the chart's sentences.
 pub const METHOD_SHORT: &str = "sequential test by betting (anytime-valid)";
 /// Where the method is described.

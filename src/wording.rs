@@ -263,6 +263,38 @@ pub fn percent_setting(fraction: f64) -> String {
     format!("{} %", quantity(100.0 * fraction, 3))
 }
 
+/// A confidence level as a percentage with as many decimals as show its first digit
+/// short of 100 %: `95 %`, `99.985 %`.
+pub fn confidence(level: f64) -> String {
+    let miss = (1.0 - level) * 100.0;
+    let decimals = if miss > 0.0 && miss.is_finite() {
+        (-miss.log10()).ceil().max(0.0) as usize + 1
+    } else {
+        0
+    };
+    let s = format!("{:.*}", decimals, 100.0 * level);
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &s
+    };
+    format!("{s} %")
+}
+
+/// A difference of two fractions in percentage points, with two decimals, or three
+/// when two would show 0.00 (a bound just over its limit): `0.47`, `0.004`, or
+/// `less than 0.001`.
+pub fn points(difference: f64) -> String {
+    let v = 100.0 * difference;
+    if v >= 0.005 {
+        format!("{v:.2}")
+    } else if v >= 0.0005 {
+        format!("{v:.3}")
+    } else {
+        "less than 0.001".to_string()
+    }
+}
+
 /// A percentage for a narrow cell, without the sign: two decimals below 10 %, one
 /// above (`0.42`, `12.3`).
 pub fn percent_brief(fraction: f64) -> String {
@@ -402,6 +434,23 @@ mod tests {
             criterion(3.5, 0.01),
             "at most 1 % of landings above 3.5 m/s"
         );
+    }
+
+    #[test]
+    fn confidence_levels_show_their_first_digit_short_of_all() {
+        assert_eq!(confidence(0.95), "95 %");
+        assert_eq!(confidence(0.975), "97.5 %");
+        assert_eq!(confidence(0.99), "99 %");
+        // α = 2.5 % spread over 340 judgements: 1 − 2α/340 = 99.9853 %.
+        assert_eq!(confidence(1.0 - 0.05 / 340.0), "99.985 %");
+        assert_eq!(confidence(1.0), "100 %");
+    }
+
+    #[test]
+    fn points_never_read_zero_for_a_difference_above_zero() {
+        assert_eq!(points(0.0047), "0.47");
+        assert_eq!(points(0.000_04), "0.004");
+        assert_eq!(points(0.000_001), "less than 0.001");
     }
 
     #[test]

@@ -70,7 +70,7 @@ fn band_plot(band: &TemperatureBand, limit: f64, font_size: f64) -> PlotSpec {
 }
 
 /// Exceedance against mid-row mass, one series per temperature (colour and marker),
-/// with 95 % whiskers and the criterion as a reference line. `y_max_percent` caps the
+/// with the judgements' bounds as whiskers and the criterion as a reference line. `y_max_percent` caps the
 /// y axis (points above are clipped, whiskers run to the top edge); `None` fits all.
 pub fn exceedance_plot(
     doc: &Chart,

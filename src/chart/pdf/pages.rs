@@ -473,9 +473,12 @@ pub(super) fn exceedance_page<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<
     let f = &ctx.layout.fonts;
     let crit = ctx.doc.exceedance_criterion;
     let max_pct = crit.max_fraction * 100.0;
+    let alpha = ctx.doc.validation.claim.per_judgement_error_rate;
     let caption = format!(
-        "Share of landings faster than {} m/s for every row (at its mid-row mass), one colour and marker per temperature, with 95 % confidence whiskers. A row passes when every upper whisker is at or below the dashed criterion line ({} %). The lower plot enlarges the region around the criterion; points above it are cut off at the top edge.",
+        "Share of landings faster than {} m/s for every row (at its mid-row mass), one colour and marker per temperature, with whiskers from the sequential test's bounds ({} confidence together, each end at {}). A row passes when every upper whisker is at or below the dashed criterion line ({} %). The lower plot enlarges the region around the criterion; points above it are cut off at the top edge.",
         ctx.values.get("limit").cloned().unwrap_or_default(),
+        wording::confidence(1.0 - 2.0 * alpha),
+        wording::confidence(1.0 - alpha),
         ctx.values.get("max_percent").cloned().unwrap_or_default(),
     );
     let mut flow = Flow::new(ctx);
