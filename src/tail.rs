@@ -630,17 +630,16 @@ fn cluster(points: &[&Point], k: usize) -> Vec<Cluster> {
     }
     (0..centres.len())
         .filter_map(|j| {
-            let centre = shrunk(
-                &centres[j],
-                points
-                    .iter()
-                    .zip(&owner)
-                    .filter(|(_, &o)| o == j)
-                    .map(|(p, _)| *p),
-            );
+            let members: Vec<&Point> = points
+                .iter()
+                .zip(&owner)
+                .filter(|(_, &o)| o == j)
+                .map(|(p, _)| *p)
+                .collect();
+            let centre = shrunk(&centres[j], &members);
             let norm = dot(&centre, &centre).sqrt();
             let (mut mass, mut moment) = (0.0, 0.0);
-            for (p, _) in points.iter().zip(&owner).filter(|(_, &o)| o == j) {
+            for p in &members {
                 mass += p.w;
                 if norm > 0.0 {
                     let d = dot(&centre, &p.z) / norm - norm;
@@ -666,10 +665,7 @@ fn cluster(points: &[&Point], k: usize) -> Vec<Cluster> {
 /// over the effective number (Σω)²/Σω² of members). A variable that does not drive
 /// the tail gets a shift of about its noise from a few points, and each such shift
 /// multiplies the weighted cases' second moment by about exp(s_j²); shrunk, most are 0.
-fn shrunk<'a>(
-    centre: &[f64; N_VARS],
-    members: impl Iterator<Item = &'a Point> + Clone,
-) -> [f64; N_VARS] {
+fn shrunk(centre: &[f64; N_VARS], members: &[&Point]) -> [f64; N_VARS] {
     let (mut sw, mut sw2) = (0.0, 0.0);
     let mut var = [0.0; N_VARS];
     for p in members {
@@ -942,9 +938,10 @@ impl<'a, E: Exceeds> Run<'a, E> {
         fit(&aim, BETA_PASS)
     }
 
-    /// After four weighted waves (the first proposals refitted after each): whether the weighted cases' variance is above
-    /// [`GIVE_UP_VARIANCE`] of a plain case's at the estimate (the shifts missed the
-    /// tail, and the defensive share alone samples it, at a weight up to 1/(1 − β)).
+    /// After four weighted waves (the first proposals refitted after each): whether
+    /// the weighted cases' variance is above [`GIVE_UP_VARIANCE`] of a plain case's at
+    /// the estimate (the components missed the tail, and the defensive share alone
+    /// samples it, at a weight up to 1/(1 − β)).
     /// It reads only cases already run, so the choice it makes stays predictable.
     fn weighting_does_not_pay(&self) -> bool {
         let n = self.test.bounded_cases();
@@ -1395,6 +1392,28 @@ mod tests {
         (s, cond, row_seed(1, row, NEAR_K))
     }
 
+    /// [`decide_tail`] of the default criterion (P(Vi > 3.5 m/s) ≤ 1 %, α = 2.5 %) after
+    /// the plain first look `plain` of random sampling.
+    fn decide_near(
+        s: &Scenario,
+        cond: &Conditions,
+        seed: u64,
+        plain: Segment,
+        max_cases: u64,
+    ) -> Result<TailDecision, TailError> {
+        decide_tail(
+            s,
+            cond,
+            seed,
+            3.5,
+            0.01,
+            0.025,
+            plain,
+            Design::Random,
+            max_cases,
+        )
+    }
+
     const NEAR_ROW: usize = 53;
     const NEAR_K: f64 = 233.0;
 
@@ -1439,20 +1458,7 @@ mod tests {
             cases: 8192,
             exceeded: 80,
         };
-        let run = || {
-            decide_tail(
-                &s,
-                &cond,
-                seed,
-                3.5,
-                0.01,
-                0.025,
-                plain,
-                Design::Random,
-                200_000,
-            )
-            .unwrap()
-        };
+        let run = || decide_near(&s, &cond, seed, plain, 200_000).unwrap();
         let one = thread_pool(Some(1)).unwrap().install(run);
         let three = thread_pool(Some(3)).unwrap().install(run);
         eprintln!("{one:?}");
@@ -1482,19 +1488,7 @@ mod tests {
             cases: 0,
             exceeded: 0,
         };
-        let decide = |s: &Scenario| {
-            decide_tail(
-                s,
-                &cond,
-                seed,
-                3.5,
-                0.01,
-                0.025,
-                plain,
-                Design::Random,
-                8192,
-            )
-        };
+        let decide = |s: &Scenario| decide_near(s, &cond, seed, plain, 8192);
         let d = decide(&s);
         assert!(d.is_ok(), "{d:?}");
         s.set_dist(
