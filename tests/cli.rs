@@ -52,6 +52,8 @@ fn bad_input_is_one_line_and_exit_code_2() {
     refused(&["lookup", "-6600", "lb"], "lookup");
     refused(&["lookup", "99999", "kg"], "lb");
     refused(&["tables", "--min-mass", "30000"], "--min-mass");
+    refused(&["bench", "--verdicts", "--seeds", "0"], "--seeds");
+    refused(&["bench", "--verdicts", "--max-cases", "0"], "--max-cases");
     // Bad data is refused before anything is written.
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("never");
@@ -496,4 +498,64 @@ fn quiet_hides_progress_and_the_files_written_but_not_the_result() {
         help.contains("no list of the files written") && help.contains("Still printed"),
         "{help}"
     );
+}
+
+/// The judgement counts of the summary lines of `bench --verdicts` output: for each
+/// line "  <group>: N judgements; …", (group, N), in order.
+fn judgement_counts(out: &str) -> Vec<(String, u64)> {
+    out.lines()
+        .filter_map(|l| {
+            let (group, rest) = l.strip_prefix("  ")?.split_once(": ")?;
+            let n = rest.split(" judgements;").next()?;
+            Some((group.to_string(), n.parse().ok()?))
+        })
+        .collect()
+}
+
+#[test]
+fn bench_verdicts_judges_every_row_and_temperature_on_each_seed_and_sums_them() {
+    let out = retrorig()
+        .args([
+            "bench",
+            "--cases",
+            "64",
+            "--repeat",
+            "1",
+            "--verdicts",
+            "--first-cases",
+            "64",
+            "--tail-first-cases",
+            "64",
+            "--max-cases",
+            "256",
+            "--seed",
+            "3",
+            "--seeds",
+            "2",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("cap 256 cases, seed 3,"), "{text}");
+    assert!(text.contains("cap 256 cases, seed 4,"), "{text}");
+    assert!(text.contains("summed over seeds 3–4"), "{text}");
+    let counts = judgement_counts(&text);
+    // Two seeds of three groups, then the three sums.
+    assert_eq!(counts.len(), 9, "{text}");
+    // The default chart: 68 rows × 5 temperatures, each judged once per seed; the
+    // groups near the limit and the rest split them.
+    for seed in counts.chunks(3).take(2) {
+        assert_eq!(seed[2], ("all".to_string(), 340), "{text}");
+        assert_eq!(seed[0].1 + seed[1].1, 340, "{text}");
+    }
+    for g in 0..3 {
+        assert_eq!(counts[6 + g].1, counts[g].1 + counts[3 + g].1, "{text}");
+    }
+    // A single seed lists the judgements near the limit; several do not.
+    assert!(!text.contains("p (ref)"), "{text}");
 }

@@ -41,9 +41,15 @@ pub(crate) struct BenchArgs {
     #[arg(long)]
     verdicts: bool,
     /// Plain cases of the first look with `--estimator plain` (with `--verdicts`; the
-    /// chart's `--cases`); the cap of both estimators is 16 times this.
+    /// chart's `--cases`).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_ROW_CASES, value_parser = case_count(), allow_negative_numbers = true)]
     first_cases: u64,
+    /// Cap on the cases of each judgement, both estimators (with `--verdicts`; the
+    /// chart's `--max-cases`; default 16 × `--first-cases`). A cap far above the
+    /// chart's lets the plain estimator decide the judgements it leaves undecided at the
+    /// chart's cap, so that what each estimator needed can be compared.
+    #[arg(long, value_name = "N", value_parser = case_count(), allow_negative_numbers = true)]
+    max_cases: Option<u64>,
     /// Plain cases of the first look with `--estimator tail` (with `--verdicts`).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_TAIL_FIRST_CASES, value_parser = case_count(), allow_negative_numbers = true)]
     tail_first_cases: u64,
@@ -51,6 +57,11 @@ pub(crate) struct BenchArgs {
     /// other random numbers, to see how much the counts move.
     #[arg(long, value_name = "N", default_value_t = 1)]
     seed: u64,
+    /// Validate on this many seeds, `--seed` and the ones after it (with
+    /// `--verdicts`): each seed's summary, then their sums (the judgements are listed
+    /// for a single seed only).
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    seeds: u64,
     #[command(flatten)]
     data: DataArgs,
 }
@@ -87,33 +98,169 @@ pub(crate) fn run(a: BenchArgs) -> Result<(), Failure> {
     };
     if a.verdicts {
         let tables = solve_tables(&data, None)?;
-        let first = (a.first_cases, a.tail_first_cases, a.seed);
-        bench_verdicts(&data, "default (solver) chart", &tables.rigging_rows, first)?;
+        let cmp = Compare {
+            first_cases: a.first_cases,
+            tail_first: a.tail_first_cases,
+            max_cases: a.max_cases,
+            seed: a.seed,
+            seeds: a.seeds,
+        };
+        bench_verdicts(&data, "default (solver) chart", &tables.rigging_rows, cmp)?;
         if let Some(rigs) = &designed {
-            bench_verdicts(&data, "designed chart", rigs, first)?;
+            bench_verdicts(&data, "designed chart", rigs, cmp)?;
         }
     }
     Ok(())
 }
 
 /// One judgement as the chart makes it with each estimator.
-struct Both<'a> {
+struct Both {
     row: usize,
     temperature_k: f64,
-    plain: &'a Judgement,
-    tail: &'a Judgement,
+    plain: Judgement,
+    tail: Judgement,
+}
+
+impl Both {
+    /// How near the limit: the tail's estimate where it weighted cases (far more
+    /// precise), else the plain run's (which ran at least as many plain cases).
+    fn reference(&self) -> f64 {
+        if self.tail.method != "plain" {
+            self.tail.fraction
+        } else {
+            self.plain.fraction
+        }
+    }
+
+    fn decided_by_both(&self) -> bool {
+        self.plain.verdict != Verdict::Undecided && self.tail.verdict != Verdict::Undecided
+    }
+}
+
+/// The cases a group of judgements took with each estimator.
+#[derive(Debug, Clone, Copy, Default)]
+struct Cost {
+    judgements: usize,
+    plain_cases: u64,
+    tail_cases: u64,
+    plain_undecided: usize,
+    tail_undecided: usize,
+    differently: usize,
+    /// The judgements both decide, and what each needed for them (a judgement left
+    /// undecided only shows that the cap was reached).
+    decided: usize,
+    decided_plain: u64,
+    decided_tail: u64,
+    /// The judgements the tail decides, what each estimator ran for them, and how
+    /// many of them plain left undecided at the cap (so that it needed more than it
+    /// ran: the ratio is then a lower bound).
+    by_tail: usize,
+    by_tail_plain: u64,
+    by_tail_tail: u64,
+    by_tail_censored: usize,
+}
+
+impl Cost {
+    fn of<'a>(group: impl Iterator<Item = &'a Both>) -> Cost {
+        let mut c = Cost::default();
+        for b in group {
+            c.judgements += 1;
+            c.plain_cases += b.plain.cases;
+            c.tail_cases += b.tail.cases;
+            c.plain_undecided += usize::from(b.plain.verdict == Verdict::Undecided);
+            c.tail_undecided += usize::from(b.tail.verdict == Verdict::Undecided);
+            c.differently += usize::from(b.plain.verdict != b.tail.verdict);
+            if b.decided_by_both() {
+                c.decided += 1;
+                c.decided_plain += b.plain.cases;
+                c.decided_tail += b.tail.cases;
+            }
+            if b.tail.verdict != Verdict::Undecided {
+                c.by_tail += 1;
+                c.by_tail_plain += b.plain.cases;
+                c.by_tail_tail += b.tail.cases;
+                c.by_tail_censored += usize::from(b.plain.verdict == Verdict::Undecided);
+            }
+        }
+        c
+    }
+
+    fn add(&mut self, o: &Cost) {
+        self.judgements += o.judgements;
+        self.plain_cases += o.plain_cases;
+        self.tail_cases += o.tail_cases;
+        self.plain_undecided += o.plain_undecided;
+        self.tail_undecided += o.tail_undecided;
+        self.differently += o.differently;
+        self.decided += o.decided;
+        self.decided_plain += o.decided_plain;
+        self.decided_tail += o.decided_tail;
+        self.by_tail += o.by_tail;
+        self.by_tail_plain += o.by_tail_plain;
+        self.by_tail_tail += o.by_tail_tail;
+        self.by_tail_censored += o.by_tail_censored;
+    }
+
+    fn print(&self, what: &str) {
+        let ratio = |a: u64, b: u64| a as f64 / (b as f64).max(1.0);
+        let mega = |n: u64| n as f64 / 1e6;
+        println!(
+            "  {what}: {} judgements; plain {:.2} M cases ({} undecided), tail {:.2} M cases ({} undecided): {:.2}× fewer; {} decided differently",
+            self.judgements,
+            mega(self.plain_cases),
+            self.plain_undecided,
+            mega(self.tail_cases),
+            self.tail_undecided,
+            ratio(self.plain_cases, self.tail_cases),
+            self.differently,
+        );
+        // Where plain stopped at the cap it needed more than it ran: at least.
+        let at_least = if self.by_tail_censored > 0 {
+            format!(
+                "at least {:.2}× fewer (plain at least {:.2} M: {} of them undecided at the cap",
+                ratio(self.by_tail_plain, self.by_tail_tail),
+                mega(self.by_tail_plain),
+                self.by_tail_censored
+            )
+        } else {
+            format!(
+                "{:.2}× fewer (plain {:.2} M",
+                ratio(self.by_tail_plain, self.by_tail_tail),
+                mega(self.by_tail_plain)
+            )
+        };
+        println!(
+            "    the {} both decide: {:.2}× fewer ({:.2} M against {:.2} M); the {} the tail decides: {at_least}; tail {:.2} M)",
+            self.decided,
+            ratio(self.decided_plain, self.decided_tail),
+            mega(self.decided_plain),
+            mega(self.decided_tail),
+            self.by_tail,
+            mega(self.by_tail_tail),
+        );
+    }
+}
+
+/// What `--verdicts` compares: the first looks, the cap, the seeds.
+#[derive(Debug, Clone, Copy)]
+struct Compare {
+    first_cases: u64,
+    tail_first: u64,
+    max_cases: Option<u64>,
+    seed: u64,
+    seeds: u64,
 }
 
 /// Every row × temperature of `rows` (`what`: the default chart, or the designed one)
-/// validated as `chart` validates it, with
-/// `--estimator plain` (first look `first_cases`) and with `--estimator tail` (first
-/// look `tail_first`), both capped at 16 × `first_cases`: the cases each judgement
-/// took, and the wall times.
+/// validated as `chart` validates it, with `--estimator plain` (first look
+/// `first_cases`) and with `--estimator tail` (first look `tail_first`), both capped
+/// at `max_cases` (default 16 × `first_cases`), on each seed: the cases each judgement
+/// took (listed for a single seed), and the wall times; over several seeds, the sums.
 fn bench_verdicts(
     data: &Dataset,
     what: &str,
     rows: &[RiggingRow],
-    (first_cases, tail_first, seed): (u64, u64, u64),
+    cmp: Compare,
 ) -> Result<(), Failure> {
     let sys = data.catalogue.system();
     let Some(crit) = sys.acceptance.criteria.first() else {
@@ -122,125 +269,118 @@ fn bench_verdicts(
         ));
     };
     let (limit, m) = (crit.limit_mps, crit.max_fraction);
-    let mut plan = row_plan(&RunPlan::new(first_cases, seed, Design::Random), None, sys);
+    let near = |b: &Both| {
+        let p = b.reference();
+        p >= 0.5 * m && p <= 2.0 * m
+    };
     let threads = default_threads();
     let pool = thread_pool(Some(threads))
         .map_err(|e| Failure::usage(format!("could not start {threads} workers: {e}")))?;
-    let plain_first = plan.cases;
-    let tail_first = whole_batches(tail_first).min(plan.max_cases);
-    let mut validate = |estimator: Estimator| {
-        plan.estimator = estimator;
-        plan.cases = if estimator == Estimator::Tail {
-            tail_first
-        } else {
-            plain_first
+    let mut pooled = [Cost::default(); 3];
+    let last = cmp.seed.saturating_add(cmp.seeds.max(1) - 1);
+    for seed in cmp.seed..=last {
+        let mut plan = row_plan(
+            &RunPlan::new(cmp.first_cases, seed, Design::Random),
+            cmp.max_cases,
+            sys,
+        );
+        let plain_first = plan.cases;
+        let tail_first = whole_batches(cmp.tail_first).min(plan.max_cases);
+        let mut validate = |estimator: Estimator| {
+            plan.estimator = estimator;
+            plan.cases = if estimator == Estimator::Tail {
+                tail_first
+            } else {
+                plain_first
+            };
+            let t0 = Instant::now();
+            let r = pool.install(|| {
+                validate_rows(
+                    &data.scenario,
+                    rows,
+                    &sys.environment,
+                    &sys.acceptance,
+                    &plan,
+                    &|| {},
+                )
+            });
+            (r, t0.elapsed().as_secs_f64())
         };
-        let t0 = Instant::now();
-        let r = pool.install(|| {
-            validate_rows(
-                &data.scenario,
-                rows,
-                &sys.environment,
-                &sys.acceptance,
-                &plan,
-                &|| {},
-            )
-        });
-        (r, t0.elapsed().as_secs_f64())
-    };
-    let (plain, plain_s) = validate(Estimator::Plain);
-    let (tail, tail_s) = validate(Estimator::Tail);
-    let mut both = Vec::new();
-    for (i, (p, t)) in plain.iter().zip(&tail).enumerate() {
-        for (pt, tt) in p.temperatures.iter().zip(&t.temperatures) {
-            if let (Some(pj), Some(tj)) = (pt.judgements.first(), tt.judgements.first()) {
-                both.push(Both {
-                    row: i + 1,
-                    temperature_k: pt.summary.temperature_k,
-                    plain: pj,
-                    tail: tj,
-                });
+        let (plain, plain_s) = validate(Estimator::Plain);
+        let (tail, tail_s) = validate(Estimator::Tail);
+        let mut both = Vec::new();
+        for (i, (p, t)) in plain.iter().zip(&tail).enumerate() {
+            for (pt, tt) in p.temperatures.iter().zip(&t.temperatures) {
+                if let (Some(pj), Some(tj)) = (pt.judgements.first(), tt.judgements.first()) {
+                    both.push(Both {
+                        row: i + 1,
+                        temperature_k: pt.summary.temperature_k,
+                        plain: pj.clone(),
+                        tail: tj.clone(),
+                    });
+                }
             }
         }
-    }
-    // How near the limit: the tail's estimate where it weighted cases (far more
-    // precise), else the plain run's (which ran at least as many plain cases).
-    let reference = |b: &Both| {
-        if b.tail.method != "plain" {
-            b.tail.fraction
-        } else {
-            b.plain.fraction
+        println!(
+            "Verdicts of the {what} ({} rows × {} temperatures = {} judgements of P(Vi > {limit} m/s) ≤ {m}, α = {} each, cap {} cases, seed {seed}, {threads} thread(s)), validated as `retrorig chart` validates:",
+            rows.len(),
+            sys.environment.temperatures_k.len(),
+            both.len(),
+            plan.error_rate,
+            plan.max_cases
+        );
+        println!("  plain: --estimator plain, first look {plain_first} cases, a quarter more plain cases each look");
+        println!("  tail:  --estimator tail, first look {tail_first} plain cases, then defensive importance sampling");
+        if cmp.seeds <= 1 {
+            println!(
+                "  {:>5} {:>13} {:>5} {:>10} {:>9} {:>10} {:>10} {:>9} {:>10} {:>10}",
+                "row", "kg", "K", "p (ref)", "plain", "p", "cases", "tail", "p", "cases"
+            );
+            for b in both.iter().filter(|b| near(b)) {
+                let r = &rows[b.row - 1];
+                println!(
+                    "  {:>5} {:>6.0}–{:<6.0} {:>5} {:>9.4}% {:>9} {:>9.4}% {:>10} {:>9} {:>9.4}% {:>10}",
+                    b.row,
+                    r.from_kg,
+                    r.to_kg,
+                    b.temperature_k,
+                    100.0 * b.reference(),
+                    b.plain.verdict.label(),
+                    100.0 * b.plain.fraction,
+                    b.plain.cases,
+                    b.tail.verdict.label(),
+                    100.0 * b.tail.fraction,
+                    b.tail.cases,
+                );
+            }
         }
-    };
-    let near = |b: &Both| {
-        let p = reference(b);
-        p >= 0.5 * m && p <= 2.0 * m
-    };
-    println!(
-        "Verdicts of the {what} ({} rows × {} temperatures = {} judgements of P(Vi > {limit} m/s) ≤ {m}, α = {} each, cap {} cases, {threads} thread(s)), validated as `retrorig chart` validates:",
-        rows.len(),
-        sys.environment.temperatures_k.len(),
-        both.len(),
-        plan.error_rate,
-        plan.max_cases
-    );
-    println!("  plain: --estimator plain, first look {plain_first} cases, a quarter more plain cases each look");
-    println!("  tail:  --estimator tail, first look {tail_first} plain cases, then defensive importance sampling");
-    println!(
-        "  {:>5} {:>13} {:>5} {:>10} {:>9} {:>10} {:>9} {:>10}",
-        "row", "kg", "K", "p (ref)", "plain", "cases", "tail", "cases"
-    );
-    for b in both.iter().filter(|b| near(b)) {
-        let r = &rows[b.row - 1];
-        println!(
-            "  {:>5} {:>6.0}–{:<6.0} {:>5} {:>9.4}% {:>9} {:>10} {:>9} {:>10}",
-            b.row,
-            r.from_kg,
-            r.to_kg,
-            b.temperature_k,
-            100.0 * reference(b),
-            b.plain.verdict.label(),
-            b.plain.cases,
-            b.tail.verdict.label(),
-            b.tail.cases,
-        );
+        let costs = [
+            Cost::of(both.iter().filter(|b| near(b))),
+            Cost::of(both.iter().filter(|b| !near(b))),
+            Cost::of(both.iter()),
+        ];
+        for (what, c) in GROUPS.iter().zip(&costs) {
+            c.print(what);
+        }
+        println!("  wall time on {threads} thread(s): plain {plain_s:.2} s, tail {tail_s:.2} s");
+        for (p, c) in pooled.iter_mut().zip(&costs) {
+            p.add(c);
+        }
     }
-    let summary = |what: &str, sel: &dyn Fn(&Both) -> bool| {
-        let g: Vec<&Both> = both.iter().filter(|b| sel(b)).collect();
-        let pc: u64 = g.iter().map(|b| b.plain.cases).sum();
-        let tc: u64 = g.iter().map(|b| b.tail.cases).sum();
-        let count = |f: &dyn Fn(&Both) -> bool| g.iter().filter(|b| f(b)).count();
-        // The judgements both decide: what each needed to decide (a judgement left
-        // undecided only shows that the cap was reached).
-        let decided: Vec<&&Both> = g
-            .iter()
-            .filter(|b| {
-                b.plain.verdict != Verdict::Undecided && b.tail.verdict != Verdict::Undecided
-            })
-            .collect();
-        let dp: u64 = decided.iter().map(|b| b.plain.cases).sum();
-        let dt: u64 = decided.iter().map(|b| b.tail.cases).sum();
+    if cmp.seeds > 1 {
         println!(
-            "  {what}: {} judgements; plain {:.2} M cases ({} undecided), tail {:.2} M cases ({} undecided): {:.2}× fewer; {} decided differently; the {} both decide: {:.2}× fewer ({:.2} M against {:.2} M)",
-            g.len(),
-            pc as f64 / 1e6,
-            count(&|b| b.plain.verdict == Verdict::Undecided),
-            tc as f64 / 1e6,
-            count(&|b| b.tail.verdict == Verdict::Undecided),
-            pc as f64 / (tc as f64).max(1.0),
-            count(&|b| b.plain.verdict != b.tail.verdict),
-            decided.len(),
-            dp as f64 / (dt as f64).max(1.0),
-            dp as f64 / 1e6,
-            dt as f64 / 1e6,
+            "Verdicts of the {what}, summed over seeds {}–{last}:",
+            cmp.seed
         );
-    };
-    summary("within a factor 2 of the limit", &near);
-    summary("the rest", &|b| !near(b));
-    summary("all", &|_| true);
-    println!("  wall time on {threads} thread(s): plain {plain_s:.2} s, tail {tail_s:.2} s");
+        for (what, c) in GROUPS.iter().zip(&pooled) {
+            c.print(what);
+        }
+    }
     Ok(())
 }
+
+/// The groups of judgements each summary line counts.
+const GROUPS: [&str; 3] = ["within a factor 2 of the limit", "the rest", "all"];
 
 /// The default design of `data` on every core: seconds, rows, candidates and cases.
 fn bench_design(data: &Dataset) -> Result<Vec<RiggingRow>, Failure> {
