@@ -138,7 +138,7 @@ impl Both {
 }
 
 /// The cases a group of judgements took with each estimator.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Default)]
 struct Cost {
     judgements: usize,
     plain_cases: u64,
@@ -183,22 +183,6 @@ impl Cost {
             }
         }
         c
-    }
-
-    fn add(&mut self, o: &Cost) {
-        self.judgements += o.judgements;
-        self.plain_cases += o.plain_cases;
-        self.tail_cases += o.tail_cases;
-        self.plain_undecided += o.plain_undecided;
-        self.tail_undecided += o.tail_undecided;
-        self.differently += o.differently;
-        self.decided += o.decided;
-        self.decided_plain += o.decided_plain;
-        self.decided_tail += o.decided_tail;
-        self.by_tail += o.by_tail;
-        self.by_tail_plain += o.by_tail_plain;
-        self.by_tail_tail += o.by_tail_tail;
-        self.by_tail_censored += o.by_tail_censored;
     }
 
     fn print(&self, what: &str) {
@@ -276,7 +260,15 @@ fn bench_verdicts(
     let threads = default_threads();
     let pool = thread_pool(Some(threads))
         .map_err(|e| Failure::usage(format!("could not start {threads} workers: {e}")))?;
-    let mut pooled = [Cost::default(); 3];
+    // Each group of [`GROUPS`]: near the limit, the rest, all.
+    let costs = |all: &[Both]| {
+        [
+            Cost::of(all.iter().filter(|b| near(b))),
+            Cost::of(all.iter().filter(|b| !near(b))),
+            Cost::of(all.iter()),
+        ]
+    };
+    let mut pooled: Vec<Both> = Vec::new();
     let last = cmp.seed.saturating_add(cmp.seeds.max(1) - 1);
     for seed in cmp.seed..=last {
         let mut plan = row_plan(
@@ -354,25 +346,18 @@ fn bench_verdicts(
                 );
             }
         }
-        let costs = [
-            Cost::of(both.iter().filter(|b| near(b))),
-            Cost::of(both.iter().filter(|b| !near(b))),
-            Cost::of(both.iter()),
-        ];
-        for (what, c) in GROUPS.iter().zip(&costs) {
+        for (what, c) in GROUPS.iter().zip(&costs(&both)) {
             c.print(what);
         }
         println!("  wall time on {threads} thread(s): plain {plain_s:.2} s, tail {tail_s:.2} s");
-        for (p, c) in pooled.iter_mut().zip(&costs) {
-            p.add(c);
-        }
+        pooled.extend(both);
     }
     if cmp.seeds > 1 {
         println!(
             "Verdicts of the {what}, summed over seeds {}–{last}:",
             cmp.seed
         );
-        for (what, c) in GROUPS.iter().zip(&pooled) {
+        for (what, c) in GROUPS.iter().zip(&costs(&pooled)) {
             c.print(what);
         }
     }
