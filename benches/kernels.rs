@@ -15,9 +15,9 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use rand::{RngExt, SeedableRng};
 use rand_distr::StandardNormal;
 use rand_xoshiro::Xoshiro256PlusPlus;
-use retrorig::descent::BATCH;
-use retrorig::fastmath::{self, LN_MAX, LN_MIN, TRIG_MAX};
-use retrorig::rng::Streams;
+use retrorig::model::descent::fastmath::{self, LN_MAX, LN_MIN, TRIG_MAX};
+use retrorig::model::descent::BATCH;
+use retrorig::montecarlo::rng::Streams;
 
 /// Standard normals into a column of `len` values: the sampler's batch (`BATCH`) and a
 /// long column, where the per-call cost no longer counts.

@@ -1,35 +1,31 @@
 //! retrorig: parachute and retrorocket catalogues in, validated rigging charts out.
 //!
-//! Data flows one way: data files → [`data`] → [`solver`] → validate → chart.
-//! The physics is [`atmosphere`] and [`descent`] (with [`fastmath`], the polynomials
-//! of its common path); the Monte Carlo engine is [`rng`], [`sampling`], [`stats`] and
-//! [`engine`]; [`calibrate`] tunes the design constants.
-//! [`lookup`] answers the rigger's question from the solved chart; [`overrides`]
-//! are the typed changes to a variable's distribution that studies and `--set` make.
+//! Data flows one way: data files → [`data`] → [`solver`] → [`verdict`] → [`chart`].
+//! Each top-level module is one part of the architecture:
+//!
+//! - [`model`]: the physics of one landing (units, atmosphere, the descent model);
+//! - [`montecarlo`]: random streams, the variables' samples, the chunked engine and its
+//!   statistics;
+//! - [`data`]: the data files read and checked into the catalogue, variables and design
+//!   space;
+//! - [`solver`]: the report's mass-class tables and rigging rows;
+//! - [`verdict`]: every row validated with its own rig and judged by sequential tests;
+//! - [`chart`]: the one chart model every exporter reads (PDF, CSV, JSON, compare, a held
+//!   chart read back);
+//! - [`design`]: the per-row search, splits and confirmation of `retrorig design`;
+//! - [`study`]: the engineer's analyses and the report's calibrations;
+//! - [`lookup`]: the rigger's question answered from a chart;
+//! - [`output`]: wording, text tables, plots and atomic writes, shared by every output.
+//!
 //! The command line lives in the binary (`src/cli/`): no library module sees clap.
-//! [`wording`] says every number and rig a person reads, one way everywhere; [`table`]
-//! lays text tables out; [`plot`] draws the figures the chart and the studies share.
 
-pub mod atmosphere;
-pub mod atomic;
-pub mod calibrate;
 pub mod chart;
 pub mod data;
-pub mod decide;
-pub mod descent;
 pub mod design;
-pub mod engine;
-pub mod fastmath;
 pub mod lookup;
-pub mod overrides;
-pub mod plot;
-pub mod rng;
-pub mod sampling;
+pub mod model;
+pub mod montecarlo;
+pub mod output;
 pub mod solver;
-pub mod stats;
 pub mod study;
-pub mod table;
-pub mod tail;
-pub mod units;
-pub mod validate;
-pub mod wording;
+pub mod verdict;

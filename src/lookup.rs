@@ -6,7 +6,7 @@
 //! the heavier row — the field manuals' rule: take the larger equipment) and
 //! [`describe`] says the rig in words. [`lookup`] does all three and attaches the
 //! chart's range, in kg and lb, to every error. Masses and ranges are stated as the
-//! chart states them ([`crate::wording`]): the row's pounds are the whole-pound
+//! chart states them ([`crate::output::wording`]): the row's pounds are the whole-pound
 //! weights it holds.
 
 use std::fmt;
@@ -14,10 +14,10 @@ use std::fmt;
 use serde::Serialize;
 
 use crate::chart::held::{HeldChart, HeldRig};
+use crate::model::units::{kg_to_lb, lb_to_kg};
+use crate::output::table::{Column, Table};
+use crate::output::wording::{self, MassRange};
 use crate::solver::{row_number, Numbered, RiggingRow, Tables};
-use crate::table::{Column, Table};
-use crate::units::{kg_to_lb, lb_to_kg};
-use crate::wording::{self, MassRange};
 
 /// The unit a weight was given in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

@@ -420,7 +420,7 @@ fn unrealisable_levels_are_skipped_and_reported() {
     assert_eq!(second.pack.thrust_kn, 200.0);
     assert_eq!(
         first.to_kg,
-        ((100.0e3 + 200.0e3) / (2.0 * 7.0 * retrorig::units::G)).round()
+        ((100.0e3 + 200.0e3) / (2.0 * 7.0 * retrorig::model::units::G)).round()
     );
     assert_eq!(first.to_kg, second.from_kg);
     let text = retrorig::solver::tables_text(&t);

@@ -9,10 +9,10 @@ use std::path::Path;
 use assert_cmd::Command;
 use retrorig::data::Dataset;
 use retrorig::data::{Criterion, JudgedOn};
-use retrorig::descent::SlopeForm;
-use retrorig::sampling::Design;
+use retrorig::model::descent::SlopeForm;
+use retrorig::montecarlo::sampling::Design;
 use retrorig::solver::solve;
-use retrorig::validate::{validate_rows, Plan, Verdict};
+use retrorig::verdict::validate::{validate_rows, Plan, Verdict};
 
 mod common;
 use common::small_data;
@@ -164,7 +164,7 @@ fn the_default_chart_pdf_reads_back_with_every_row_in_both_units() {
 
 fn small_plan(cases: u64, max_cases: u64) -> Plan {
     Plan {
-        estimator: retrorig::validate::Estimator::Plain,
+        estimator: retrorig::verdict::validate::Estimator::Plain,
         cases,
         max_cases,
         error_rate: 0.025,
@@ -359,20 +359,20 @@ fn a_failed_render_writes_nothing() {
         &|| {},
     );
     let prov = retrorig::chart::build::provenance(1, 500, &data.sources, &[]);
-    let rows_judged = retrorig::validate::judgements(&sys.acceptance, results.len(), 2);
+    let rows_judged = retrorig::verdict::validate::judgements(&sys.acceptance, results.len(), 2);
     let chart = Chart::new(
         &tables,
         results,
         sys.acceptance.clone(),
         sys.environment.clone(),
         prov,
-        retrorig::validate::Claim::new(
+        retrorig::verdict::validate::Claim::new(
             &sys.acceptance,
             rows_judged,
             rows_judged,
             0.025,
             Design::Random,
-            retrorig::validate::Estimator::Plain,
+            retrorig::verdict::validate::Estimator::Plain,
         ),
     );
     let tmp = tempfile::tempdir().unwrap();

@@ -13,7 +13,7 @@ use retrorig::chart::model::{
     ExceedancePoint, FileHash, Proportion, Provenance, TemperatureBand, Validation, Verdict,
 };
 use retrorig::chart::pdf;
-use retrorig::units::kg_to_lb;
+use retrorig::model::units::kg_to_lb;
 
 /// A row's bounds in whole pounds, as the chart states them: the whole-pound weights
 /// the row holds (both ends rounded up).
@@ -105,7 +105,7 @@ fn bands() -> Vec<TemperatureBand> {
                     let m = 2.0 + (288.0 - t).abs() * 0.01;
                     BandPoint {
                         temperature_k: t,
-                        spread: retrorig::stats::Spread {
+                        spread: retrorig::montecarlo::stats::Spread {
                             p0: m - 1.6,
                             p2_5: m - 0.9,
                             p25: m - 0.35,
@@ -150,13 +150,13 @@ fn sample_doc(layout: &Layout) -> Chart {
             min_mass_kg: 1000.0,
             max_mass_kg: 1000.0 + 115.0 * ROWS as f64,
             skipped_levels: Default::default(),
-            claim: retrorig::validate::Claim::new(
+            claim: retrorig::verdict::validate::Claim::new(
                 &system.system().acceptance,
                 5 * ROWS as u64,
                 5 * ROWS as u64,
                 0.025,
-                retrorig::sampling::Design::Random,
-                retrorig::validate::Estimator::Plain,
+                retrorig::montecarlo::sampling::Design::Random,
+                retrorig::verdict::validate::Estimator::Plain,
             ),
             rows: Vec::new(),
         },

@@ -1,4 +1,4 @@
-//! The chart is replaced as a whole or not at all (src/atomic.rs `publish_set`): a
+//! The chart is replaced as a whole or not at all (src/output/atomic.rs `publish_set`): a
 //! write interrupted or failing at any step leaves a reader the complete old set or
 //! the complete new one, never a mix; the next run leaves no temporary behind; files
 //! of an earlier set that a run does not write go with it, and no other file does.
@@ -8,8 +8,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 
 use assert_cmd::Command;
-use retrorig::atomic::{publish_set, publish_set_with, read_set, vouch, MANIFEST};
 use retrorig::chart::export::KNOWN_FILES;
+use retrorig::output::atomic::{publish_set, publish_set_with, read_set, vouch, MANIFEST};
 
 mod common;
 use common::small_data;
@@ -285,7 +285,7 @@ fn a_temporary_a_killed_figure_write_left_is_removed_and_a_users_part_file_kept(
     let dir = tmp.path();
     std::fs::write(dir.join(".fig.png.retrorig-Ab12Cd.tmp"), "half a png").expect("stray");
     std::fs::write(dir.join("fig.part"), "user data").expect("user file");
-    retrorig::atomic::write_atomic(&dir.join("fig.png"), b"png").expect("write");
+    retrorig::output::atomic::write_atomic(&dir.join("fig.png"), b"png").expect("write");
     assert_eq!(names(dir), ["fig.part", "fig.png"]);
 }
 

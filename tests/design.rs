@@ -8,11 +8,11 @@ use std::path::{Path, PathBuf};
 
 use retrorig::data::design_space::Objective;
 use retrorig::data::{Catalogue, Dataset};
-use retrorig::descent::SlopeForm;
 use retrorig::design::run::{design, Budget, Designed};
-use retrorig::sampling::Design;
+use retrorig::model::descent::SlopeForm;
+use retrorig::montecarlo::sampling::Design;
 use retrorig::solver::{pack_rig, parachute_clusters, solve, standard_v0, v0_in_band, Tables};
-use retrorig::validate::{validate_rows, Plan, Verdict};
+use retrorig::verdict::validate::{validate_rows, Plan, Verdict};
 use serde_json::Value;
 
 mod common;
@@ -42,7 +42,7 @@ fn data_with(edit: impl FnOnce(&mut Value)) -> tempfile::TempDir {
 
 fn plan(cases: u64, seed: u64, data: &Dataset) -> Plan {
     Plan {
-        estimator: retrorig::validate::Estimator::Plain,
+        estimator: retrorig::verdict::validate::Estimator::Plain,
         cases,
         max_cases: 16 * cases,
         error_rate: data.catalogue.system().acceptance.error_rate,
@@ -236,7 +236,7 @@ fn the_chart_covers_the_range_inside_the_design_space() {
                 .combination(n)
                 .expect("realisable under the pack rules");
             assert_eq!(&pack_rig(pack, &combo), rig);
-            let g = retrorig::units::G;
+            let g = retrorig::model::units::G;
             let within = (n as f64 / (row.to_kg * g) - pack.target_ratio_g) >= -window - 1e-9
                 && (n as f64 / (row.from_kg * g) - pack.target_ratio_g) <= window + 1e-9;
             assert!(
@@ -368,7 +368,7 @@ fn design_page_tells_what_changed_and_spent(pdf: &Path, record: &Value) {
         .join("\n");
     assert!(!page.is_empty(), "the PDF has a design page");
     let t = &record["totals"];
-    let count = |key: &str| retrorig::wording::count(t[key].as_u64().expect("count"));
+    let count = |key: &str| retrorig::output::wording::count(t[key].as_u64().expect("count"));
     for (label, key) in [
         ("Candidates tried", "candidates_tried"),
         ("Search cases", "search_cases"),
@@ -752,7 +752,7 @@ fn the_design_counts_every_confirmation_in_its_claim() {
                 for r in &d.rows {
                     for t in &r.result.temperatures {
                         let j = &t.judgements[0];
-                        let again = retrorig::validate::judgement(
+                        let again = retrorig::verdict::validate::judgement(
                             &data.catalogue.system().acceptance.criteria[0],
                             per,
                             j.cases,

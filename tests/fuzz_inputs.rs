@@ -6,10 +6,10 @@
 use proptest::prelude::*;
 use retrorig::data::variables::{DesignSettings, EMBEDDED_VARIABLES};
 use retrorig::data::{Dataset, Variables};
-use retrorig::descent::{land, Conditions, SlopeForm};
-use retrorig::engine::{simulate, RunPlan};
-use retrorig::overrides::{Field, Override};
-use retrorig::sampling::{Design, Scenario, Var};
+use retrorig::model::descent::{land, Conditions, SlopeForm};
+use retrorig::montecarlo::engine::{simulate, RunPlan};
+use retrorig::montecarlo::overrides::{Field, Override};
+use retrorig::montecarlo::sampling::{Design, Scenario, Var};
 use serde_json::Value;
 
 const REPORT: DesignSettings = DesignSettings {

@@ -1,12 +1,12 @@
 //! The descent model against the report: Table C1, the design conditions, invariants,
 //! and a sweep of the documented ranges that must never give NaN or infinity.
 
-use retrorig::calibrate::{design_condition, DesignCondition};
-use retrorig::descent::{
+use retrorig::model::descent::{
     land, primary_burn_profile, Conditions, Regime, SlopeForm, TemperatureModel,
 };
-use retrorig::sampling::{chunk_rng, Dist, Sample, Scenario, Var, N_VARS};
-use retrorig::units::G;
+use retrorig::model::units::G;
+use retrorig::montecarlo::sampling::{chunk_rng, Dist, Sample, Scenario, Var, N_VARS};
+use retrorig::study::calibrate::{design_condition, DesignCondition};
 
 fn cond(t: f64) -> Conditions {
     Conditions::new(t, &TemperatureModel::default(), SlopeForm::Corrected)

@@ -13,8 +13,8 @@ mod common;
 use std::path::Path;
 
 use retrorig::data::{Catalogue, Pack};
+use retrorig::model::units::G;
 use retrorig::solver::{solve, Tables, ThrustClass};
-use retrorig::units::G;
 
 fn tables() -> Tables {
     let cat = Catalogue::embedded().expect("embedded catalogue is valid");

@@ -7,9 +7,9 @@ use crate::chart::model::{
     Provenance, TemperatureBand, Validation,
 };
 use crate::data::{Acceptance, Environment, Source};
+use crate::output::wording::{self, MassRange};
 use crate::solver::{row_number, Tables};
-use crate::validate::{Claim, RowResult, TemperatureResult};
-use crate::wording::{self, MassRange};
+use crate::verdict::validate::{Claim, RowResult, TemperatureResult};
 
 /// Provenance from the data sources and the layout's templates.
 pub fn provenance(seed: u64, cases: u64, data: &[Source], templates: &[FileHash]) -> Provenance {

@@ -17,9 +17,9 @@
 use serde::Deserialize;
 
 use crate::chart::model::{ChangeKind, ChangeLine, Changes, Chart, FileHash};
+use crate::output::wording::{self, percent_interval, MassRange};
 use crate::solver::{row_number, PackRig, RiggingRow};
-use crate::validate::Verdict;
-use crate::wording::{self, percent_interval, MassRange};
+use crate::verdict::validate::Verdict;
 
 #[derive(Debug, Deserialize)]
 struct OldReport {
@@ -277,7 +277,11 @@ struct Move(f64, f64, [f64; 2], f64, [f64; 2]);
 /// outside the new one (within either interval, two runs may differ by noise alone).
 /// One phrase a criterion: where it went up or down, and the largest move in full:
 /// "P(Vi > 3.5 m/s) up at 233, 288 K; most at 288 K: 1.77 % [1.41 %, 2.23 %] → …".
-fn estimate_moves(o: &OldRow, r: &crate::validate::RowResult, limits: &[f64]) -> Vec<String> {
+fn estimate_moves(
+    o: &OldRow,
+    r: &crate::verdict::validate::RowResult,
+    limits: &[f64],
+) -> Vec<String> {
     let mut out = Vec::new();
     for &limit in limits {
         let mut moves: Vec<Move> = Vec::new();

@@ -1,14 +1,14 @@
 //! The chart's figures: the render model's percentile bands and exceedance points as
-//! plot specs for the PDF, drawn by the shared [`crate::plot`] module.
+//! plot specs for the PDF, drawn by the shared [`crate::output::plot`] module.
 
 use std::collections::BTreeMap;
 
 use crate::chart::model::{Chart, ExceedancePoint, TemperatureBand};
-use crate::plot::{
+use crate::output::plot::{
     percentile_band_plot, ErrorPoint, PercentilePoint, PlotSpec, ReferenceLine, Series, Shape,
     TickFormat, MARKERS, PALETTE,
 };
-use crate::wording;
+use crate::output::wording;
 
 /// One plot per [`TemperatureBand`] series: the 2.5–97.5 % band, the interquartile
 /// band, the median, the extremes (dashed), and the exceedance limit as a reference
@@ -52,7 +52,7 @@ fn band_plot(band: &TemperatureBand, limit: f64, font_size: f64) -> PlotSpec {
         .collect();
     let mut spec = percentile_band_plot(
         &band.label,
-        crate::plot::TEMPERATURE_AXIS,
+        crate::output::plot::TEMPERATURE_AXIS,
         "Impact velocity, m/s",
         &points,
         font_size,

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::chart::model::FileHash;
 use crate::solver::{row_number, RiggingRow};
-use crate::validate::Verdict;
+use crate::verdict::validate::Verdict;
 
 /// The rig of a held row as the chart prints it.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -5,7 +5,7 @@
 //! their validation. Every number is already decided here: exporters format, they
 //! never compute or judge. Masses are given in both units so no exporter converts, and
 //! text such as a parachute cluster ("4 × 9.8 m") arrives ready to print, in the words
-//! of [`crate::wording`]. [`Chart::validation`] keeps the statistics of every row as
+//! of [`crate::output::wording`]. [`Chart::validation`] keeps the statistics of every row as
 //! `validation.json` records them; the rest is the chart as printed.
 
 use serde::{Deserialize, Serialize};
@@ -13,7 +13,7 @@ use sha2::{Digest, Sha256};
 
 use crate::data::{Acceptance, Environment};
 use crate::solver::SkippedLevels;
-use crate::validate::{Claim, RowResult};
+use crate::verdict::validate::{Claim, RowResult};
 
 /// Everything the chart's files say.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -146,14 +146,14 @@ impl FileHash {
 }
 
 /// The verdict of a row, decided by validation.
-pub use crate::validate::Verdict;
+pub use crate::verdict::validate::Verdict;
 
 /// One line of the rigging chart: a mass range and the rig for it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChartRow {
     /// The row's number, 1 for the lightest ([`crate::solver::row_number`]).
     pub row: usize,
-    /// Lightest rigged weight of the row, whole lb ([`crate::wording::MassRange::of_row`]).
+    /// Lightest rigged weight of the row, whole lb ([`crate::output::wording::MassRange::of_row`]).
     pub from_lb: f64,
     /// First whole-pound weight of the next row, lb; for the last row, the heaviest
     /// whole-pound weight it holds.
@@ -224,7 +224,7 @@ pub struct BandPoint {
     pub temperature_k: f64,
     /// Impact-velocity percentiles, m/s.
     #[serde(flatten)]
-    pub spread: crate::stats::Spread,
+    pub spread: crate::montecarlo::stats::Spread,
 }
 
 /// Fraction of landings above the exceedance limit for one row at one temperature.

@@ -38,8 +38,8 @@ use sha2::{Digest, Sha256};
 
 use super::layout::{fill, Align, Layout, MM_PER_PT};
 use super::model::{hex, Chart};
-use crate::plot::{self, PlotError};
-use crate::wording;
+use crate::output::plot::{self, PlotError};
+use crate::output::wording;
 use canvas::{Canvas, Face, Metrics, Rgb, TextRun};
 
 /// Version of this renderer, part of the document-ID hash.

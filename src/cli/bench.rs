@@ -12,12 +12,12 @@ use super::chart::{row_plan, validation_plan, DEFAULT_ROW_CASES, DEFAULT_TAIL_FI
 use super::design::search_budget;
 use super::{case_count, solve_tables, DataArgs, Failure, McArgs, Sampling};
 use retrorig::data::Dataset;
-use retrorig::descent::{Conditions, SlopeForm};
 use retrorig::design::run::design;
-use retrorig::engine::{default_threads, simulate, thread_pool, RunPlan};
-use retrorig::sampling::Design;
+use retrorig::model::descent::{Conditions, SlopeForm};
+use retrorig::montecarlo::engine::{default_threads, simulate, thread_pool, RunPlan};
+use retrorig::montecarlo::sampling::Design;
 use retrorig::solver::RiggingRow;
-use retrorig::validate::{validate_rows, whole_batches, Estimator, Judgement, Verdict};
+use retrorig::verdict::validate::{validate_rows, whole_batches, Estimator, Judgement, Verdict};
 
 #[derive(Args, Debug)]
 pub(crate) struct BenchArgs {

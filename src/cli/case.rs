@@ -7,9 +7,9 @@ use clap::Args;
 use serde::Serialize;
 
 use super::{parse_temperature, to_json, Condition, DataArgs, Failure, ScenarioArgs};
-use retrorig::calibrate;
-use retrorig::descent::{land, Conditions, Landing};
-use retrorig::sampling::Var;
+use retrorig::model::descent::{land, Conditions, Landing};
+use retrorig::montecarlo::sampling::Var;
+use retrorig::study::calibrate;
 
 #[derive(Args, Debug)]
 pub(crate) struct CaseArgs {
@@ -168,7 +168,7 @@ fn check_case_value(v: Var, x: f64) -> Result<(), Failure> {
     } else {
         Err(Failure::usage(format!(
             "{flag}: {} is outside {}",
-            retrorig::wording::number(x),
+            retrorig::output::wording::number(x),
             range.accepted()
         )))
     }

@@ -9,7 +9,6 @@ use std::time::Instant;
 use clap::Args;
 
 use super::{case_count, ChartSource, Failure, McArgs};
-use retrorig::atomic::Stage;
 use retrorig::chart::build::provenance;
 use retrorig::chart::compare::{compare, report_text};
 use retrorig::chart::export::{
@@ -18,10 +17,13 @@ use retrorig::chart::export::{
 use retrorig::chart::layout::Layout;
 use retrorig::chart::model::{Chart, Summary};
 use retrorig::data::System;
-use retrorig::descent::SlopeForm;
-use retrorig::engine::RunPlan;
-use retrorig::validate::{self, validate_rows, whole_batches, Claim, Estimator, Plan, Verdict};
-use retrorig::wording::MassRange;
+use retrorig::model::descent::SlopeForm;
+use retrorig::montecarlo::engine::RunPlan;
+use retrorig::output::atomic::Stage;
+use retrorig::output::wording::MassRange;
+use retrorig::verdict::validate::{
+    self, validate_rows, whole_batches, Claim, Estimator, Plan, Verdict,
+};
 
 /// The flags of every command that validates rows and writes a chart (`chart`,
 /// `design`), declared once.

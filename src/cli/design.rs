@@ -13,7 +13,6 @@ use super::chart::{
     DEFAULT_ROW_CASES,
 };
 use super::{Failure, McArgs};
-use retrorig::atomic::write_atomic;
 use retrorig::chart::export::KNOWN_FILES;
 use retrorig::chart::layout::Layout;
 use retrorig::data::{DataFiles, Dataset, DATA_FILE_NAMES};
@@ -21,9 +20,10 @@ use retrorig::design::output::{assemble, JsonFile};
 use retrorig::design::result::DesignReport;
 use retrorig::design::run::{design, Budget};
 use retrorig::design::suggest::{suggest, suggested_chart, words, Suggestions, Trial};
+use retrorig::output::atomic::write_atomic;
+use retrorig::output::wording::{self, MassRange};
 use retrorig::solver::Tables;
-use retrorig::validate::{whole_batches, Claim, Plan, Verdict};
-use retrorig::wording::{self, MassRange};
+use retrorig::verdict::validate::{whole_batches, Claim, Plan, Verdict};
 
 #[derive(Args, Debug)]
 pub(crate) struct DesignArgs {

@@ -13,8 +13,8 @@ use super::{to_json, ChartSource, Failure};
 use retrorig::chart::held::{HeldBound, HeldChart, HeldRig};
 use retrorig::chart::model::FileHash;
 use retrorig::lookup::{describe, describe_held, lookup, lookup_held, Answer};
-use retrorig::validate::Verdict;
-use retrorig::wording::{self, MassRange};
+use retrorig::output::wording::{self, MassRange};
+use retrorig::verdict::validate::Verdict;
 
 /// The chart `lookup` reads when `--chart` is not given, where it exists.
 const DEFAULT_CHART: &str = "out/validation.json";
@@ -85,7 +85,7 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
     let shown = path.display().to_string();
     let body = std::fs::read_to_string(path)
         .map_err(|e| Failure::usage(format!("--chart {shown}: could not read: {e}")))?;
-    retrorig::atomic::vouch(path, body.as_bytes())
+    retrorig::output::atomic::vouch(path, body.as_bytes())
         .map_err(|e| Failure::usage(format!("--chart {e}")))?;
     let held =
         HeldChart::parse(&body, &shown).map_err(|e| Failure::usage(format!("--chart {e}")))?;

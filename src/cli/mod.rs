@@ -24,14 +24,14 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
-use retrorig::calibrate::DesignCondition;
 use retrorig::data::Preset;
 use retrorig::data::{DataFiles, Dataset};
-use retrorig::descent::SlopeForm;
-use retrorig::engine::{thread_pool, RunPlan};
-use retrorig::overrides::{Override, OverrideError};
-use retrorig::sampling::{Design, Scenario};
+use retrorig::model::descent::SlopeForm;
+use retrorig::montecarlo::engine::{thread_pool, RunPlan};
+use retrorig::montecarlo::overrides::{Override, OverrideError};
+use retrorig::montecarlo::sampling::{Design, Scenario};
 use retrorig::solver::{solve, SolveError, Tables};
+use retrorig::study::calibrate::DesignCondition;
 
 /// A failure to report: one line on stderr and an exit code.
 #[derive(Debug)]

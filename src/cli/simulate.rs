@@ -11,9 +11,9 @@ use super::{
     find_preset, parse_temperature, preset_scenario, solve_tables, to_json, ChartSource, Failure,
     McArgs, ScenarioArgs,
 };
-use retrorig::descent::{Conditions, SlopeForm};
-use retrorig::engine::{simulate, RunPlan, RunSummary};
-use retrorig::sampling::{Design, Scenario, Var};
+use retrorig::model::descent::{Conditions, SlopeForm};
+use retrorig::montecarlo::engine::{simulate, RunPlan, RunSummary};
+use retrorig::montecarlo::sampling::{Design, Scenario, Var};
 
 #[derive(Args, Debug)]
 pub(crate) struct SimulateArgs {
@@ -114,7 +114,7 @@ pub(crate) fn run(a: SimulateArgs) -> Result<(), Failure> {
         r.check_finite()
             .map_err(|m| Failure::usage(format!("simulate at {t} K: {m}")))?;
         if a.frequency_table {
-            tables.push(retrorig::stats::frequency_table(&r.vi));
+            tables.push(retrorig::montecarlo::stats::frequency_table(&r.vi));
         }
         runs.push(r.summary(t));
     }

@@ -12,9 +12,9 @@ use super::{
 };
 use retrorig::data::Criterion;
 use retrorig::data::Dataset;
-use retrorig::overrides::{OverrideError, SweepSpec};
-use retrorig::plot::{render_panels_png, render_panels_svg};
-use retrorig::sampling::Scenario;
+use retrorig::montecarlo::overrides::{OverrideError, SweepSpec};
+use retrorig::montecarlo::sampling::Scenario;
+use retrorig::output::plot::{render_panels_png, render_panels_svg};
 use retrorig::solver::Tables;
 use retrorig::study::histogram::histogram_study;
 use retrorig::study::min_mass::{
@@ -518,5 +518,5 @@ fn write_plot(report: &impl Report, path: &Path, format: PlotFormat) -> Result<(
         PlotFormat::Svg => render_panels_svg(&specs, cols, w, h).map(String::into_bytes),
     }
     .map_err(|e| fail(e.to_string()))?;
-    retrorig::atomic::write_atomic(path, &bytes).map_err(|e| fail(e.to_string()))
+    retrorig::output::atomic::write_atomic(path, &bytes).map_err(|e| fail(e.to_string()))
 }

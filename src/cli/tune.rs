@@ -7,7 +7,7 @@ use super::{
     find_preset, parse_temperature, preset_scenario, to_json, DataArgs, Failure, McArgs,
     ScenarioArgs,
 };
-use retrorig::calibrate::{self, Envelope};
+use retrorig::study::calibrate::{self, Envelope};
 
 #[derive(Args, Debug)]
 pub(crate) struct TuneArgs {

@@ -148,7 +148,7 @@ pub struct Environment {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum JudgedOn {
-    /// The sequential test (testing by betting, [`crate::decide`]): PASS when its
+    /// The sequential test (testing by betting, [`crate::verdict::decide`]): PASS when its
     /// anytime-valid upper bound is at most the limit, FAIL when its lower bound is
     /// above it.
     UpperBound,
@@ -163,7 +163,7 @@ impl JudgedOn {
         match self {
             JudgedOn::UpperBound => format!(
                 "a sequential test with error rate {} %",
-                crate::wording::quantity(100.0 * error_rate, 3)
+                crate::output::wording::quantity(100.0 * error_rate, 3)
             ),
             JudgedOn::Estimate => "its estimate (no error rate is claimed)".to_string(),
         }

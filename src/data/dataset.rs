@@ -14,7 +14,7 @@ use super::{
     sha256_hex, Catalogue, DataError, Source, Variables, PRIMARY_MOTORS_FILE,
     SUSTAINER_MOTORS_FILE, VARIABLES_FILE,
 };
-use crate::sampling::Scenario;
+use crate::montecarlo::sampling::Scenario;
 
 /// Everything the tool reads from `data/`.
 #[derive(Debug, Clone)]
@@ -207,7 +207,7 @@ fn design_settings(cat: &Catalogue) -> Result<DesignSettings, DataError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sampling::Var;
+    use crate::montecarlo::sampling::Var;
 
     #[test]
     fn the_embedded_files_read_as_the_embedded_data_set() {
@@ -246,7 +246,7 @@ mod tests {
         // tpn 0.26 s and tsn 1.1 s with σ 0.018 of the value.
         assert_eq!(
             s.dist(Var::ProbeLength),
-            crate::sampling::Dist::Normal {
+            crate::montecarlo::sampling::Dist::Normal {
                 mean: 3.42,
                 sd: 0.029
             }
@@ -262,7 +262,7 @@ mod tests {
         // the same drop-zone envelope: guard against the two drifting apart.
         let d = Dataset::embedded().unwrap();
         let mut s = d.scenario.clone();
-        crate::validate::apply_environment(&mut s, &d.catalogue.system().environment);
+        crate::verdict::validate::apply_environment(&mut s, &d.catalogue.system().environment);
         for v in [
             Var::AltitudeFactor,
             Var::HorizontalVelocity,

@@ -5,7 +5,7 @@
 //! | `parachutes.csv` | [`csv_files`] | [`Canopy`] |
 //! | `primary-motors.csv`, `sustainer-motors.csv` | [`csv_files`] | [`Motor`] |
 //! | `system.json` | [`system`] | [`System`] and the two [`Pack`]s |
-//! | `variables.json` | [`variables`] | [`Variables`], then the data set's [`crate::sampling::Scenario`] |
+//! | `variables.json` | [`variables`] | [`Variables`], then the data set's [`crate::montecarlo::sampling::Scenario`] |
 //!
 //! [`Catalogue`] holds the first four, [`Dataset`] all five with the hash of every file.
 //! Formats and the meaning of every field are in `data/README.md`.

@@ -15,8 +15,8 @@ use serde::Deserialize;
 use super::checked::NonNegative;
 use super::json;
 use super::DataError;
-use crate::descent::TemperatureModel;
-use crate::sampling::{Dist, Scenario, Var, N_VARS};
+use crate::model::descent::TemperatureModel;
+use crate::montecarlo::sampling::{Dist, Scenario, Var, N_VARS};
 
 /// The report's variables, compiled in.
 pub const EMBEDDED_VARIABLES: &str = include_str!("../../data/variables.json");
@@ -291,7 +291,7 @@ pub(crate) fn unkeyed(message: &str, v: Var) -> String {
 impl RawDist {
     /// The key to blame when `d`, read from this entry, leaves `range`: the mean of a
     /// normal outside it, else its spread; the end of a uniform outside it.
-    fn blamed(&self, d: &Dist, range: &crate::sampling::Range) -> &'static str {
+    fn blamed(&self, d: &Dist, range: &crate::montecarlo::sampling::Range) -> &'static str {
         match *d {
             Dist::Normal { mean, .. } if !range.contains(mean) => "mean",
             Dist::Normal { .. } if self.sd_rel.is_some() => "sd_rel",

@@ -3,7 +3,7 @@
 //!
 //! A candidate is judged on the row's scenario ([`row_scenario`]) with the engine's
 //! sampling and landing ([`for_each_case`]) chunk by chunk, so that `n` cases here are
-//! exactly the `n` cases [`crate::engine::simulate`] would run with the same seed;
+//! exactly the `n` cases [`crate::montecarlo::engine::simulate`] would run with the same seed;
 //! only the exceedance of the criteria's limits is counted (the search needs nothing
 //! else, and the histograms of a full run would cost more than a small run's landings).
 //! Full chunks are kept, so adding cases to an estimate runs only the new ones.
@@ -15,12 +15,12 @@
 //! never reuses a number the search chose on.
 
 use crate::data::{Acceptance, Environment};
-use crate::descent::{Conditions, SlopeForm};
-use crate::engine::{for_each_case, RunPlan, CHUNK};
-use crate::rng::mix64;
-use crate::sampling::{Design, LhsBuffer, Scenario, Var};
+use crate::model::descent::{Conditions, SlopeForm};
+use crate::montecarlo::engine::{for_each_case, RunPlan, CHUNK};
+use crate::montecarlo::rng::mix64;
+use crate::montecarlo::sampling::{Design, LhsBuffer, Scenario, Var};
 use crate::solver::RiggingRow;
-use crate::validate::{decide, row_scenario, row_seed, Verdict};
+use crate::verdict::validate::{decide, row_scenario, row_seed, Verdict};
 
 /// Domain of the search's random numbers ("design-s" in ASCII), mixed into the chart's
 /// seed so that the search and the confirmation draw from unrelated streams.
@@ -166,7 +166,7 @@ impl Judge<'_> {
 
     /// Bring `tally` (of temperature index `ti` of `trial`) to `cases` cases; fewer
     /// cases than it holds leave it as it is. The counts equal those of
-    /// [`crate::engine::simulate`] with the same seed and cases.
+    /// [`crate::montecarlo::engine::simulate`] with the same seed and cases.
     pub fn extend(&self, trial: &Trial, ti: usize, tally: &mut Tally, cases: u64) {
         if cases <= tally.cases {
             return;
@@ -260,7 +260,7 @@ impl Judge<'_> {
 mod tests {
     use super::*;
     use crate::data::Dataset;
-    use crate::engine::simulate;
+    use crate::montecarlo::engine::simulate;
 
     /// The search's judge of `data` on the search stream of master seed `seed`.
     fn judge_of(data: &Dataset, seed: u64) -> Judge<'_> {
@@ -349,8 +349,8 @@ mod tests {
             row_seed(1, row, 233.0),
             row_seed(search_seed(1), row, 233.0),
         );
-        let mut sa = crate::sampling::chunk_rng(a, 0);
-        let mut sb = crate::sampling::chunk_rng(b, 0);
+        let mut sa = crate::montecarlo::sampling::chunk_rng(a, 0);
+        let mut sb = crate::montecarlo::sampling::chunk_rng(b, 0);
         let da: Vec<u64> = (0..8).map(|_| sa.next_u64()).collect();
         let db: Vec<u64> = (0..8).map(|_| sb.next_u64()).collect();
         assert!(da.iter().zip(&db).all(|(x, y)| x != y));

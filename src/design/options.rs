@@ -10,10 +10,10 @@ use serde::Serialize;
 
 use crate::data::design_space::{DesignSpace, LevelSpace};
 use crate::data::{Catalogue, Pack};
+use crate::model::units::G;
 use crate::solver::{
     pack_rig, parachute_clusters, standard_v0, v0_in_band, PackRig, ParachuteRig, RiggingRow,
 };
-use crate::units::G;
 
 /// Every realisable level of one pack, ascending, with its pack.
 #[derive(Debug, Clone)]

@@ -12,8 +12,8 @@ use crate::data::Dataset;
 use crate::design::eval::search_seed;
 use crate::design::result::{BudgetRecord, DesignReport, Held, Totals};
 use crate::design::run::{Budget, Designed};
-use crate::validate::Plan;
-use crate::wording;
+use crate::output::wording;
+use crate::verdict::validate::Plan;
 
 /// A record a design writes beside the chart as pretty JSON: `design.json` (the
 /// [`DesignReport`]), `suggestions.json` (the [`crate::design::suggest::Suggestions`]).

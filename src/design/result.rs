@@ -11,9 +11,9 @@ use crate::chart::model::Provenance;
 use crate::data::design_space::DesignSpace;
 use crate::data::{Criterion, JudgedOn};
 use crate::design::search::Found;
+use crate::output::wording;
 use crate::solver::{PackRig, RiggingRow};
-use crate::validate::{RowResult, Verdict};
-use crate::wording;
+use crate::verdict::validate::{RowResult, Verdict};
 
 /// What the search last found for the chosen rig, on its own stream (for the record:
 /// the chart's figures are the confirmation's).
@@ -189,7 +189,7 @@ pub fn margins(result: &RowResult, criteria: &[Criterion]) -> Vec<Margin> {
         .iter()
         .enumerate()
         .filter_map(|(i, c)| {
-            let judged = |j: &crate::validate::Judgement| match c.judged_on {
+            let judged = |j: &crate::verdict::validate::Judgement| match c.judged_on {
                 JudgedOn::UpperBound => j.bounds[1],
                 JudgedOn::Estimate => j.fraction,
             };

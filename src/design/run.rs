@@ -29,7 +29,7 @@ use crate::design::options::{Catalog, Choice, Options};
 use crate::design::result::{DesignedRow, SearchFigures};
 use crate::design::search::{Found, Outcome, Part, RowSearch};
 use crate::solver::{RiggingRow, Tables};
-use crate::validate::{
+use crate::verdict::validate::{
     judgements, per_judgement_rate, validate_rows, Claim, Plan, RowResult, Verdict,
 };
 use std::sync::atomic::{AtomicU64, Ordering};

@@ -30,7 +30,7 @@ use rayon::prelude::*;
 use crate::data::design_space::Objective;
 use crate::design::eval::{Judge, Tally, Trial, MASS_SLICES};
 use crate::design::options::{Choice, Options};
-use crate::validate::Verdict;
+use crate::verdict::validate::Verdict;
 
 /// How many cases the search spends at each stage (per row and temperature).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,7 +58,7 @@ impl Budget {
     /// The budget of a chart validated with `cases` per row and temperature: screening
     /// at 1/32, refining at 1/4, testing from `cases` to 4 × `cases`.
     pub fn for_cases(cases: u64) -> Budget {
-        let batch = crate::descent::BATCH as u64;
+        let batch = crate::model::descent::BATCH as u64;
         let round = |n: u64| (n / batch).max(1) * batch;
         Budget {
             screen_cases: round(cases / 32).max(256),

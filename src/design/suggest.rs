@@ -26,10 +26,10 @@ use crate::data::design_space::{ChangeKind, SuggestStep};
 use crate::data::{DataFiles, Dataset, Pack, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE};
 use crate::design::result::Held;
 use crate::design::run::{design_ranges, Budget, Designed};
-use crate::rng::mix64;
+use crate::montecarlo::rng::mix64;
+use crate::output::wording;
 use crate::solver::{solve, Tables};
-use crate::validate::{Plan, Verdict};
-use crate::wording;
+use crate::verdict::validate::{Plan, Verdict};
 
 /// Domain of the suggested chart's confirmation stream.
 const SUGGEST_DOMAIN: u64 = 0x7375_6767_6573_742D;
@@ -516,7 +516,7 @@ mod tests {
         // The scenario's burn time follows its one source, the motor file.
         let tsn = again
             .scenario
-            .dist(crate::sampling::Var::SustainerBurnTime)
+            .dist(crate::montecarlo::sampling::Var::SustainerBurnTime)
             .mean();
         assert!((tsn - 1.43).abs() < 1e-12, "{tsn}");
     }

@@ -32,10 +32,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::atmosphere::{altitude_factor, descent_velocity, nominal_area};
 use crate::data::{n_to_kn, Catalogue, DescentVelocity, Pack, Place, MAX_LEVELS};
-use crate::units::{G, P0_STANDARD_KPA, T_STANDARD_K};
-use crate::wording::{self, MassRange};
+use crate::model::atmosphere::{altitude_factor, descent_velocity, nominal_area};
+use crate::model::units::{G, P0_STANDARD_KPA, T_STANDARD_K};
+use crate::output::wording::{self, MassRange};
 
 pub mod text;
 

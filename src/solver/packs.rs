@@ -5,7 +5,7 @@
 use std::collections::{HashMap, HashSet};
 
 use crate::data::{Increment, Levels, Pack, PackRules, MAX_LEVELS};
-use crate::units::G;
+use crate::model::units::G;
 
 /// Use of one motor size in a combination.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,15 +1,15 @@
 //! The solver's tables for people and for programs: [`tables_text`] writes them as
-//! aligned text tables ([`crate::table::Table`]), [`write_tables_csv`] as one CSV in
+//! aligned text tables ([`crate::output::table::Table`]), [`write_tables_csv`] as one CSV in
 //! long form through `csv::Writer`. Masses, thrusts, packs and clusters are in the
-//! words of [`crate::wording`], the same as the chart's and `lookup`'s.
+//! words of [`crate::output::wording`], the same as the chart's and `lookup`'s.
 
 use std::io::Write;
 
 use serde::Serialize;
 
 use super::{row_number, PackRig, Tables, ThrustClass};
-use crate::table::{Column, Table};
-use crate::wording;
+use crate::output::table::{Column, Table};
+use crate::output::wording;
 
 /// A ratio or velocity of the tables: two decimals.
 fn two(x: f64) -> String {

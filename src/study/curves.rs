@@ -9,12 +9,12 @@ use super::{
     csv_exact, csv_number, csv_percent_ci, pct_ci, Budget, Limits, Report, Table, ViPoint,
 };
 use crate::data::Criterion;
-use crate::plot::{
+use crate::output::plot::{
     percentile_band_plot, ErrorPoint, PercentilePoint, PlotSpec, ReferenceLine, Series, Shape,
     TickFormat, MARKERS, PALETTE,
 };
-use crate::table::Column;
-use crate::wording::{self, decimal};
+use crate::output::table::Column;
+use crate::output::wording::{self, decimal};
 
 /// One point of a curve.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -403,8 +403,8 @@ impl Report for CurveStudy {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::engine::RunPlan;
-    use crate::sampling::Design;
+    use crate::montecarlo::engine::RunPlan;
+    use crate::montecarlo::sampling::Design;
     use crate::study::temperature::temperature_study;
 
     fn study() -> CurveStudy {
@@ -443,7 +443,7 @@ mod tests {
             let v = 100.0 * p.fraction;
             assert!(v == 0.0 || (lo..=hi).contains(&v), "{v} outside {lo}–{hi}");
         }
-        crate::plot::render_svg(&panel, 640, 420).expect("draws");
+        crate::output::plot::render_svg(&panel, 640, 420).expect("draws");
     }
 
     #[test]

@@ -8,13 +8,13 @@
 use serde::Serialize;
 
 use super::{csv_number, Budget, Report, Table};
-use crate::descent::Landing;
-use crate::engine::{for_each_case, run_chunks};
-use crate::plot::{PlotSpec, Series, Shape, TickFormat, PALETTE};
-use crate::sampling::{LhsBuffer, Sample, Scenario};
-use crate::stats::{Histogram, Moments, PowerSums};
-use crate::units::G;
-use crate::wording::decimal;
+use crate::model::descent::Landing;
+use crate::model::units::G;
+use crate::montecarlo::engine::{for_each_case, run_chunks};
+use crate::montecarlo::sampling::{LhsBuffer, Sample, Scenario};
+use crate::montecarlo::stats::{Histogram, Moments, PowerSums};
+use crate::output::plot::{PlotSpec, Series, Shape, TickFormat, PALETTE};
+use crate::output::wording::decimal;
 
 /// One quantity of the study: name, unit, how to read it, and its fine histogram.
 struct Quantity {
@@ -377,8 +377,8 @@ fn histogram_panel(q: &QuantityHistogram, cases: u64, i: usize) -> PlotSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::engine::RunPlan;
-    use crate::sampling::{Design, Var};
+    use crate::montecarlo::engine::RunPlan;
+    use crate::montecarlo::sampling::{Design, Var};
 
     #[test]
     fn histograms_count_every_case_and_mass_moments_match_the_uniform() {

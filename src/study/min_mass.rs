@@ -12,12 +12,12 @@
 use super::curves::{Curve, CurvePoint, CurveStudy};
 use super::{vi_point, Budget, ViPoint};
 use crate::data::Catalogue;
-use crate::overrides::Override;
-use crate::sampling::Scenario;
+use crate::montecarlo::overrides::Override;
+use crate::montecarlo::sampling::Scenario;
+use crate::output::wording;
 use crate::solver::{solve, RiggingRow};
-use crate::validate::row_scenario;
-use crate::validate::{decide, Verdict};
-use crate::wording;
+use crate::verdict::validate::row_scenario;
+use crate::verdict::validate::{decide, Verdict};
 
 /// One system of the report's way: its name, Msm (kg) and aggregate scenario.
 #[derive(Debug, Clone, PartialEq)]
@@ -222,9 +222,9 @@ fn study(description: String, curves: Vec<Curve>, budget: &Budget) -> CurveStudy
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::engine::RunPlan;
-    use crate::overrides::OverrideError;
-    use crate::sampling::Design;
+    use crate::montecarlo::engine::RunPlan;
+    use crate::montecarlo::overrides::OverrideError;
+    use crate::montecarlo::sampling::Design;
 
     /// Two fixed rows above every Msm: the report's case and one with a weak primary.
     struct TwoRows;

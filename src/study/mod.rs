@@ -1,22 +1,25 @@
 //! Engineering studies: what drives impact velocity, and what to change in the catalogue.
 //! Each study is a pure function of a [`Scenario`] (the report's aggregate
 //! mode or a chart row's own rig) and a [`Budget`], built on the engine's chunked,
-//! seeded Monte Carlo ([`crate::engine`]); none has its own sampling loop or its own
+//! seeded Monte Carlo ([`crate::montecarlo::engine`]); none has its own sampling loop or its own
 //! statistics.
 //!
 //! - [`temperature`]: Vi percentiles against ambient temperature (report Figures 9–12);
 //! - [`min_mass`]: Vi percentiles and exceedance against system minimum mass (Figure 7);
 //! - [`sensitivity`]: rank correlations, Sobol indices, and what drives the tail;
 //! - [`vary`]: one distribution parameter swept over a range;
-//! - [`histogram`]: histograms and moments of M, Rp/M, V2, H2, Vi, ti (Figure 8).
+//! - [`histogram`]: histograms and moments of M, Rp/M, V2, H2, Vi, ti (Figure 8);
+//! - [`calibrate`]: the report's four calibrations of the design constants (`tune`) and
+//!   its design conditions (`case --design-condition`).
 //!
 //! Every result states the cases it used and the Monte Carlo error of what it prints;
 //! the curve studies can run until the 95 % interval of P(Vi > 3.5) (the data's tail
 //! limit, [`Limits`]) is narrow enough
 //! ([`Budget::precision_pp`]). Results implement [`Report`]: a heading, one table
-//! ([`crate::table::Table`], printed as text or CSV), notes, and plot panels; the
+//! ([`crate::output::table::Table`], printed as text or CSV), notes, and plot panels; the
 //! command line only formats and writes.
 
+pub mod calibrate;
 pub mod curves;
 pub mod histogram;
 pub mod min_mass;
@@ -27,11 +30,11 @@ pub mod vary;
 use serde::Serialize;
 
 use crate::data::{Acceptance, Criterion, JudgedOn};
-use crate::descent::{Conditions, SlopeForm};
-use crate::engine::{simulate, Exceedance, RunPlan, RunSummary};
-use crate::plot::PlotSpec;
-use crate::sampling::Scenario;
-pub use crate::table::Table;
+use crate::model::descent::{Conditions, SlopeForm};
+use crate::montecarlo::engine::{simulate, Exceedance, RunPlan, RunSummary};
+use crate::montecarlo::sampling::Scenario;
+use crate::output::plot::PlotSpec;
+pub use crate::output::table::Table;
 
 /// The impact-velocity limits a study counts exceedance of, and the criterion its tail
 /// analyses and precision target are about: the data's acceptance, so a study follows
@@ -147,7 +150,7 @@ pub struct ViPoint {
     pub std: f64,
     /// Impact-velocity percentiles (0 … 100 %), m/s.
     #[serde(flatten)]
-    pub spread: crate::stats::Spread,
+    pub spread: crate::montecarlo::stats::Spread,
     /// Fraction above each of the budget's [`Limits`] with its 95 % Wilson interval.
     pub exceedance: Vec<Exceedance>,
 }
@@ -262,5 +265,5 @@ pub(crate) fn csv_percent_ci(e: &Exceedance) -> [String; 3] {
 
 /// A percentage with its interval, for a cell whose header says %: "1.23 [1.10, 1.37]".
 pub(crate) fn pct_ci(e: &Exceedance) -> String {
-    crate::wording::percent_interval_number(e.fraction, e.ci95)
+    crate::output::wording::percent_interval_number(e.fraction, e.ci95)
 }

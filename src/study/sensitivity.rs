@@ -24,13 +24,13 @@ use rand::RngExt;
 use serde::Serialize;
 
 use super::{csv_number, Budget, Report, Table};
-use crate::descent::land;
-use crate::engine::{run_chunks, RunPlan};
-use crate::plot::{ErrorPoint, Marker, PlotSpec, Series, Shape, TickFormat, PALETTE};
-use crate::rng::Streams;
-use crate::sampling::{chunk_rng, Sample, Scenario, Var, N_VARS};
-use crate::stats::wilson95;
-use crate::wording::{decimal, percent_number};
+use crate::model::descent::land;
+use crate::montecarlo::engine::{run_chunks, RunPlan};
+use crate::montecarlo::rng::Streams;
+use crate::montecarlo::sampling::{chunk_rng, Sample, Scenario, Var, N_VARS};
+use crate::montecarlo::stats::wilson95;
+use crate::output::plot::{ErrorPoint, Marker, PlotSpec, Series, Shape, TickFormat, PALETTE};
+use crate::output::wording::{decimal, percent_number};
 
 /// Model runs on Saltelli's design.
 #[derive(Debug, Clone, PartialEq)]
@@ -496,7 +496,7 @@ impl Report for SensitivityStudy {
         let mut t = Table::with_columns(
             header
                 .into_iter()
-                .map(crate::table::Column::right)
+                .map(crate::output::table::Column::right)
                 .collect(),
         );
         for v in &self.variables {
@@ -644,7 +644,7 @@ fn index_panel(title: &str, names: &[String], groups: &[BarGroup<'_>], y_label: 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sampling::Design;
+    use crate::montecarlo::sampling::Design;
 
     /// Y = Σ a_i X_i with X_i ~ N(0, σ_i): S_i = ST_i = a_i² σ_i² / Σ a_j² σ_j².
     fn toy(a: &[f64], sd: &[f64], n: u64, seed: u64) -> (SaltelliDesign, Vec<f64>) {
@@ -738,7 +738,7 @@ mod tests {
             .scenario;
         let budget = Budget::fixed(RunPlan::new(10_000, 2, Design::Random));
         let run = |threads| {
-            crate::engine::thread_pool(Some(threads))
+            crate::montecarlo::engine::thread_pool(Some(threads))
                 .expect("pool")
                 .install(|| sensitivity_study("system I", &s, 233.0, &budget, 20))
         };

@@ -5,8 +5,8 @@
 
 use super::curves::{Curve, CurvePoint, CurveStudy};
 use super::{vi_point, Budget};
-use crate::plot::TEMPERATURE_AXIS;
-use crate::sampling::Scenario;
+use crate::montecarlo::sampling::Scenario;
+use crate::output::plot::TEMPERATURE_AXIS;
 
 /// The default grid: 233–311 K every 13 K (seven points, both envelope ends).
 pub fn default_grid() -> Vec<f64> {
@@ -46,8 +46,8 @@ pub fn temperature_study(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::engine::{simulate, RunPlan};
-    use crate::sampling::Design;
+    use crate::montecarlo::engine::{simulate, RunPlan};
+    use crate::montecarlo::sampling::Design;
 
     #[test]
     fn percentiles_equal_those_of_simulate_for_the_same_seed() {

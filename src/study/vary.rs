@@ -6,8 +6,8 @@
 
 use super::curves::{Curve, CurvePoint, CurveStudy};
 use super::{vi_point, Budget};
-use crate::overrides::{OverrideError, SweepSpec};
-use crate::sampling::{Dist, Scenario};
+use crate::montecarlo::overrides::{OverrideError, SweepSpec};
+use crate::montecarlo::sampling::{Dist, Scenario};
 
 /// "uniform 2650–3300 (mean 2975, σ 187.6)" or "normal, mean 3.42, σ 0.029".
 fn describe(d: Dist) -> String {
@@ -73,8 +73,8 @@ pub fn vary_study(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::engine::RunPlan;
-    use crate::sampling::{Design, Var};
+    use crate::montecarlo::engine::RunPlan;
+    use crate::montecarlo::sampling::{Design, Var};
 
     #[test]
     fn each_value_of_the_sweep_is_run_on_its_own_scenario() {

@@ -6,8 +6,8 @@ use crate::chart::compare;
 use crate::chart::figures;
 use crate::chart::layout::{Align, ColumnKey, MM_PER_PT};
 use crate::chart::model::{Chart, Verdict};
-use crate::plot::{self, PlotSpec};
-use crate::wording::{self, MassRange};
+use crate::output::plot::{self, PlotSpec};
+use crate::output::wording::{self, MassRange};
 
 use super::canvas::{Canvas, Face, Rgb, TextRun};
 use super::flow::Flow;

@@ -4,7 +4,7 @@
 
 use crate::chart::layout::{Align, Column, ColumnKey, Layout, MM_PER_PT};
 use crate::chart::model::{Chart, ChartRow, Verdict};
-use crate::wording;
+use crate::output::wording;
 
 use super::canvas::{Canvas, Face, Metrics, Rgb, TextRun};
 use super::RenderError;

@@ -27,7 +27,7 @@ use plotters::style::{Color as _, FontFamily, FontStyle, IntoFont, RGBColor, Tex
 use resvg::tiny_skia;
 use resvg::usvg;
 
-use crate::wording::thousands;
+use crate::output::wording::thousands;
 
 /// Font family name used in every plot (registered with plotters and resvg).
 pub const FONT_FAMILY: &str = "DejaVu Sans";
@@ -1067,7 +1067,7 @@ pub struct PercentilePoint {
     /// Abscissa.
     pub x: f64,
     /// Percentiles of the quantity.
-    pub spread: crate::stats::Spread,
+    pub spread: crate::montecarlo::stats::Spread,
 }
 
 /// The band chart of percentiles against x: the 2.5–97.5 % band, the interquartile

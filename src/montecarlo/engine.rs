@@ -18,9 +18,9 @@ use std::sync::{Mutex, PoisonError};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::descent::{land_batch, Conditions, Landing, LandingBatch, Regime};
-use crate::sampling::{for_each_batch, Design, LhsBuffer, Sample, Scenario};
-use crate::stats::{wilson95, Distribution, Histogram, Moments, PowerSums};
+use crate::model::descent::{land_batch, Conditions, Landing, LandingBatch, Regime};
+use crate::montecarlo::sampling::{for_each_batch, Design, LhsBuffer, Sample, Scenario};
+use crate::montecarlo::stats::{wilson95, Distribution, Histogram, Moments, PowerSums};
 
 /// Cases per chunk: the unit of seeding, of Latin hypercube stratification and of
 /// work distribution.
@@ -174,7 +174,7 @@ fn lock<V>(m: &Mutex<V>) -> std::sync::MutexGuard<'_, V> {
 }
 
 /// Visit every case of one chunk: sample, land, and hand both to `f`, in case order.
-/// Cases are sampled and landed [`BATCH`](crate::descent::BATCH) at a time ([`land_batch`]); nothing is
+/// Cases are sampled and landed [`BATCH`](crate::model::descent::BATCH) at a time ([`land_batch`]); nothing is
 /// allocated per case.
 #[inline]
 pub fn for_each_case(
@@ -531,7 +531,7 @@ impl RunStats {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::descent::{SlopeForm, TemperatureModel};
+    use crate::model::descent::{SlopeForm, TemperatureModel};
 
     fn cond(t: f64) -> Conditions {
         Conditions::new(t, &TemperatureModel::default(), SlopeForm::Corrected)

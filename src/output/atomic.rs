@@ -149,7 +149,7 @@ fn sync_dir(dir: &Path) -> std::io::Result<()> {
 /// ```
 /// let dir = tempfile::tempdir()?;
 /// let path = dir.path().join("fig.svg");
-/// retrorig::atomic::write_atomic(&path, b"<svg/>")?;
+/// retrorig::output::atomic::write_atomic(&path, b"<svg/>")?;
 /// assert_eq!(std::fs::read(&path)?, b"<svg/>");
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```

@@ -1,5 +1,5 @@
 //! Tables of text for the terminal, and the same cells as CSV: columns with a header
-//! and an alignment, rows of cells already in words (see [`crate::wording`]).
+//! and an alignment, rows of cells already in words (see [`crate::output::wording`]).
 //!
 //! The text form pads every column to its widest cell (header included), puts two
 //! spaces between columns and trims the end of each line; numbers are right-aligned,

@@ -878,7 +878,7 @@ mod tests {
         loop {
             s += Binomial::new(target - n, p).unwrap().sample(rng);
             n = target;
-            let (lo, hi) = crate::stats::wilson95(s, n);
+            let (lo, hi) = crate::montecarlo::stats::wilson95(s, n);
             if hi <= 0.01 {
                 return Decision::Pass;
             }

@@ -9,7 +9,7 @@
 //! data defines them (altitude and wind uniform over their ranges, slope and swing normal
 //! with the range ends at 3.5 σ).
 //!
-//! A criterion is judged by the sequential test of [`crate::decide`] (testing by
+//! A criterion is judged by the sequential test of [`crate::verdict::decide`] (testing by
 //! betting, anytime-valid) at the per-judgement error rate of the [`Plan`], or on the
 //! estimate where the data say so. The cases grow look by look — each case simulated
 //! once, the first cases of a longer run the same ([`GrowingRun`]) — until every
@@ -25,14 +25,14 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::atmosphere::altitude_factor;
 use crate::data::{Acceptance, Criterion, Environment, Family, JudgedOn};
-use crate::decide::{Decision, Segment, Sequential};
-use crate::descent::{Conditions, SlopeForm, BATCH};
-use crate::engine::{GrowingRun, RunSummary, CHUNK};
-use crate::sampling::{Design, Dist, Scenario, Thrust, Var};
+use crate::model::atmosphere::altitude_factor;
+use crate::model::descent::{Conditions, SlopeForm, BATCH};
+use crate::montecarlo::engine::{GrowingRun, RunSummary, CHUNK};
+use crate::montecarlo::sampling::{Design, Dist, Scenario, Thrust, Var};
+use crate::output::wording::{percent, percent_interval, points};
 use crate::solver::RiggingRow;
-use crate::wording::{percent, percent_interval, points};
+use crate::verdict::decide::{Decision, Segment, Sequential};
 
 /// The outcome of validating one rigging row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -64,7 +64,7 @@ pub enum Estimator {
     /// More plain cases, a quarter more each look ([`next_look`]).
     #[default]
     Plain,
-    /// Defensive importance sampling of the tail ([`crate::tail::decide_tail`]): the
+    /// Defensive importance sampling of the tail ([`crate::verdict::tail::decide_tail`]): the
     /// same betting test, continued on weighted cases from streams of their own.
     Tail,
 }
@@ -310,7 +310,7 @@ fn judgement_by_tail(
     plain_design: Design,
     max_cases: u64,
 ) -> Judgement {
-    match crate::tail::decide_tail(
+    match crate::verdict::tail::decide_tail(
         scenario,
         cond,
         seed,
@@ -374,21 +374,22 @@ fn validate_at(
         plan.design,
         &acc.exceedance_limits_mps,
     );
-    let above = |stats: &crate::engine::RunStats, c: &Criterion| {
+    let above = |stats: &crate::montecarlo::engine::RunStats, c: &Criterion| {
         stats
             .limits
             .iter()
             .position(|&l| l == c.limit_mps)
             .map_or(0, |i| stats.above[i])
     };
-    let is_open = |stats: &crate::engine::RunStats, c: &Criterion| {
+    let is_open = |stats: &crate::montecarlo::engine::RunStats, c: &Criterion| {
         decide(c, plan.error_rate, stats.cases, above(stats, c)) == Verdict::Undecided
     };
     // Plain looks until every criterion is decided or the cap is reached; with the
     // tail estimator only the first, the open judgements going on weighted.
     // The tail estimator refuses only distributions its sampler cannot draw; such a
     // judgement goes on with plain looks.
-    let tail = plan.estimator == Estimator::Tail && crate::tail::check_dists(scenario).is_ok();
+    let tail =
+        plan.estimator == Estimator::Tail && crate::verdict::tail::check_dists(scenario).is_ok();
     let mut cases = plan.cases;
     let stats = loop {
         let stats = run.run_to(cases);
@@ -642,7 +643,7 @@ impl Claim {
         let made = if self.judgements_made > self.judgements {
             format!(
                 " ({} made on the chart's random numbers, with those of rigs tried and set aside)",
-                crate::wording::count(self.judgements_made)
+                crate::output::wording::count(self.judgements_made)
             )
         } else {
             String::new()
@@ -665,7 +666,7 @@ impl Claim {
             "Each PASS is decided by a {}: were the true share above the limit, it would say PASS with probability at most {}, however many looks it took. {} judgements{made}; {family}.",
             method,
             rate_words(self.per_judgement_error_rate),
-            crate::wording::count(self.judgements),
+            crate::output::wording::count(self.judgements),
         )
     }
 }
@@ -678,7 +679,7 @@ fn rate_words(x: f64) -> String {
     } else {
         (2.0 - pct.log10().floor()).clamp(2.0, 12.0) as usize
     };
-    format!("{} %", crate::wording::quantity(pct, decimals))
+    format!("{} %", crate::output::wording::quantity(pct, decimals))
 }
 
 #[cfg(test)]

@@ -163,7 +163,7 @@ fn kernel_body<S: CaseSource>(
 mod tests {
     use super::super::{land, SlopeForm, TemperatureModel};
     use super::*;
-    use crate::sampling::{for_each_batch, Design, LhsBuffer};
+    use crate::montecarlo::sampling::{for_each_batch, Design, LhsBuffer};
 
     /// The embedded scenario with every σ tripled, so that every regime turns up (and
     /// once more with a sensor delay long enough to meet the ground before ignition),
@@ -172,10 +172,10 @@ mod tests {
         let mut wide = crate::data::Dataset::embedded()
             .expect("embedded data")
             .scenario;
-        for v in crate::sampling::Var::ALL {
-            wide.apply(&crate::overrides::Override {
+        for v in crate::montecarlo::sampling::Var::ALL {
+            wide.apply(&crate::montecarlo::overrides::Override {
                 var: v,
-                field: crate::overrides::Field::SdScale,
+                field: crate::montecarlo::overrides::Field::SdScale,
                 value: 3.0,
             })
             .unwrap();

@@ -17,10 +17,10 @@ use rand::RngExt;
 use serde::Serialize;
 use statrs::distribution::{ContinuousCDF, Normal as StatrsNormal};
 
-use crate::descent::{Case, CaseSource, TemperatureModel, BATCH};
-use crate::rng::Streams;
-use crate::units::{deg_to_rad, G};
-use crate::wording::number;
+use crate::model::descent::{Case, CaseSource, TemperatureModel, BATCH};
+use crate::model::units::{deg_to_rad, G};
+use crate::montecarlo::rng::Streams;
+use crate::output::wording::number;
 
 /// Number of independent variables.
 pub const N_VARS: usize = 14;
@@ -542,8 +542,11 @@ pub enum Design {
 /// The random streams of chunk `chunk` of a run with master seed `seed`.
 pub fn chunk_rng(seed: u64, chunk: u64) -> Streams {
     // SplitMix64 finaliser of (seed, chunk): distinct chunks get unrelated states.
-    let z = seed ^ chunk.wrapping_add(1).wrapping_mul(crate::rng::GOLDEN_GAMMA);
-    Streams::new(crate::rng::mix64(z))
+    let z = seed
+        ^ chunk
+            .wrapping_add(1)
+            .wrapping_mul(crate::montecarlo::rng::GOLDEN_GAMMA);
+    Streams::new(crate::montecarlo::rng::mix64(z))
 }
 
 /// Reusable buffers for Latin hypercube chunks (one per worker, not per case).
@@ -588,7 +591,7 @@ impl SampleBatch {
         Sample(std::array::from_fn(|j| self.columns[j][i]))
     }
 
-    /// The cases these samples make under `scenario`, for [`crate::descent::land_batch`].
+    /// The cases these samples make under `scenario`, for [`crate::model::descent::land_batch`].
     pub fn cases<'a>(&'a self, scenario: &'a Scenario) -> BatchCases<'a> {
         BatchCases {
             scenario,

@@ -1,6 +1,6 @@
 //! Fewer cases for the tail: defensive importance sampling of the exceedance
 //! P(Vi > limit) of one row at one temperature, decided by the bounded betting test of
-//! [`crate::decide::BoundedSequential`].
+//! [`crate::verdict::decide::BoundedSequential`].
 //!
 //! **Method.** Every variable is read through its normal score z (its draw for a
 //! normal variable, Φ⁻¹ of its distribution function for a uniform one), so a case is
@@ -65,13 +65,15 @@
 
 use libm::erfc;
 
-use crate::decide::{round_to_grid, Bounded, BoundedError, BoundedSequential, Decision, Segment};
-use crate::descent::{land_batch, Conditions, LandingBatch, BATCH};
+use crate::model::descent::{land_batch, Conditions, LandingBatch, BATCH};
+use crate::verdict::decide::{
+    round_to_grid, Bounded, BoundedError, BoundedSequential, Decision, Segment,
+};
 use rayon::prelude::*;
 
-use crate::engine::CHUNK;
-use crate::rng::{mix64, Streams};
-use crate::sampling::{
+use crate::montecarlo::engine::CHUNK;
+use crate::montecarlo::rng::{mix64, Streams};
+use crate::montecarlo::sampling::{
     chunk_rng, for_each_batch, Design, Dist, LhsBuffer, SampleBatch, Scenario, Var, N_VARS,
 };
 
@@ -1266,9 +1268,9 @@ fn weighted_chunk<E: Exceeds>(
 mod tests {
     use super::*;
     use crate::data::Dataset;
-    use crate::descent::SlopeForm;
-    use crate::engine::{simulate, thread_pool, RunPlan};
-    use crate::validate::{row_scenario, row_seed};
+    use crate::model::descent::SlopeForm;
+    use crate::montecarlo::engine::{simulate, thread_pool, RunPlan};
+    use crate::verdict::validate::{row_scenario, row_seed};
 
     /// A toy tail with a closed form and two separate regions: the sum of two
     /// standardised normals (slope and swing) above `t`, or the load in the lightest

@@ -19,9 +19,10 @@
 //! `a = 0` is the common limit `C = 1`, `S = t`. This is algebraically identical to the
 //! printed form (checked against Table C1) and costs one `sin_cos` (or `exp`) and one `ln`.
 
-use crate::units::G;
+use crate::model::units::G;
 
 mod batch;
+pub mod fastmath;
 pub use batch::{land_batch, CaseSource, LandingBatch, BATCH};
 
 /// Independent variables of one landing, in SI units (angles in radians,
@@ -97,7 +98,7 @@ impl TemperatureModel {
             if !(k.is_finite() && k.abs() <= MAX_SENSITIVITY_PER_K) {
                 return Err(format!(
                     "temperature_model.{key}: {} is outside [-{m}, {m}] per K (a thrust or burn time that changes by 1 + k·(T − 288) must stay positive over 150–400 K)",
-                    crate::wording::number(k),
+                    crate::output::wording::number(k),
                     m = MAX_SENSITIVITY_PER_K
                 ));
             }
@@ -132,7 +133,7 @@ pub struct Conditions {
 impl Conditions {
     /// Conditions at `temperature_k` with the given propellant sensitivities.
     pub fn new(temperature_k: f64, tm: &TemperatureModel, slope_form: SlopeForm) -> Self {
-        let dt = temperature_k - crate::units::T_STANDARD_K;
+        let dt = temperature_k - crate::model::units::T_STANDARD_K;
         Conditions {
             temperature_k,
             thrust_factor: 1.0 + tm.thrust_per_k * dt,
@@ -369,7 +370,7 @@ impl Approach {
     #[inline(always)]
     fn new(case: &Case, cond: &Conditions, tan_a: f64, (sin_t, cos_t): (f64, f64)) -> Approach {
         let w = case.horizontal_velocity_mps * tan_a;
-        let v0 = crate::atmosphere::descent_velocity(
+        let v0 = crate::model::atmosphere::descent_velocity(
             case.mass_kg,
             cond.temperature_k,
             case.p0_kpa,
@@ -434,7 +435,7 @@ impl Sustain {
 ///
 /// Almost every case takes a common path — the sustainer lands it, or the ground is
 /// reached in the delay before it, every argument within the domains of
-/// [`crate::fastmath`] — and is landed by one straight line of
+/// [`crate::model::descent::fastmath`] — and is landed by one straight line of
 /// arithmetic that [`land_batch`] runs on many cases at once. Any other case goes
 /// through the general path. A case gives the same bits landed here or in a batch.
 #[inline]
@@ -453,7 +454,7 @@ pub fn land(case: &Case, cond: &Conditions) -> Landing {
 /// Where it is not valid the values are meaningless and [`land_general`] decides.
 #[inline(always)]
 fn land_common(case: &Case, cond: &Conditions) -> (Landing, bool) {
-    use crate::fastmath::{self, LN_MAX, LN_MIN, TRIG_MAX};
+    use crate::model::descent::fastmath::{self, LN_MAX, LN_MIN, TRIG_MAX};
     let r1 = Approach::new(
         case,
         cond,
@@ -625,7 +626,7 @@ pub fn primary_burn_profile(v0: f64, primary_accel_mps2: f64, h1: f64, t: f64) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::units::deg_to_rad;
+    use crate::model::units::deg_to_rad;
 
     /// The report's standard case at its means (system I, 288 K).
     pub(crate) fn mean_case() -> Case {

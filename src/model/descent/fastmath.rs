@@ -1,6 +1,6 @@
 //! The elementary functions of the descent model's common path as plain polynomials:
 //! no table, no branch and no call, so that the batch kernel
-//! ([`crate::descent::land_batch`]) vectorises, and a case landed alone gives the same
+//! ([`crate::model::descent::land_batch`]) vectorises, and a case landed alone gives the same
 //! bits as the same case landed in a batch.
 //!
 //! Each function is valid on a stated domain only; the model checks the domain and sends

@@ -1,6 +1,6 @@
 //! Air density and parachute descent velocity (report eqs. 3–4, Appendix A).
 
-use crate::units::G;
+use crate::model::units::G;
 
 /// Altitude factor Af = (1 − A/44334)^5.2561 for a drop zone at `altitude_m` above sea level.
 pub fn altitude_factor(altitude_m: f64) -> f64 {

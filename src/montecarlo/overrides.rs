@@ -8,7 +8,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use crate::sampling::{Dist, Range, Scenario, Var};
+use crate::montecarlo::sampling::{Dist, Range, Scenario, Var};
 
 /// The parameter of a distribution an override changes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -150,7 +150,7 @@ impl fmt::Display for Override {
             "{}.{}={}",
             self.var.symbol(),
             self.field,
-            crate::wording::number(self.value)
+            crate::output::wording::number(self.value)
         )
     }
 }

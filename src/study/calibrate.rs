@@ -7,11 +7,11 @@
 
 use serde::Serialize;
 
-use crate::descent::{Conditions, Landing, SlopeForm};
-use crate::engine::{for_each_case, run_chunks, RunPlan};
-use crate::sampling::{Dist, LhsBuffer, Sample, Scenario, Var};
-use crate::stats::{Histogram, Moments};
-use crate::units::G;
+use crate::model::descent::{Conditions, Landing, SlopeForm};
+use crate::model::units::G;
+use crate::montecarlo::engine::{for_each_case, run_chunks, RunPlan};
+use crate::montecarlo::sampling::{Dist, LhsBuffer, Sample, Scenario, Var};
+use crate::montecarlo::stats::{Histogram, Moments};
 
 /// Quantiles (`fractions`, ascending) and mean of one dependent variable over a run,
 /// through a histogram of `width` over `[lo, lo + width·bins)`.

@@ -31,7 +31,7 @@
 
 use std::fmt;
 
-use crate::units::kg_to_lb;
+use crate::model::units::kg_to_lb;
 
 /// Commas between groups of three digits of a run of ASCII digits: `1234567` → `1,234,567`.
 fn group(digits: &str) -> String {
@@ -328,7 +328,7 @@ pub fn decimal(x: f64, decimals: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::units::lb_to_kg;
+    use crate::model::units::lb_to_kg;
 
     #[test]
     fn thousands_are_grouped_and_signed() {
