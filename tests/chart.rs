@@ -6,7 +6,6 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
 use retrorig::data::Dataset;
 use retrorig::data::{Criterion, JudgedOn};
 use retrorig::model::descent::SlopeForm;
@@ -15,11 +14,7 @@ use retrorig::solver::solve;
 use retrorig::verdict::validate::{validate_rows, Plan, Verdict};
 
 mod common;
-use common::small_data;
-
-fn retrorig() -> Command {
-    Command::cargo_bin("retrorig").expect("binary built")
-}
+use common::{retrorig, small_data};
 
 fn chart(data: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     let mut args = vec![

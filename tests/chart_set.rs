@@ -7,12 +7,11 @@ use std::collections::BTreeMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 
-use assert_cmd::Command;
 use retrorig::chart::export::KNOWN_FILES;
 use retrorig::output::atomic::{publish_set, publish_set_with, read_set, vouch, MANIFEST};
 
 mod common;
-use common::small_data;
+use common::{retrorig, small_data};
 
 type Set = BTreeMap<String, Vec<u8>>;
 
@@ -290,10 +289,6 @@ fn a_temporary_a_killed_figure_write_left_is_removed_and_a_users_part_file_kept(
 }
 
 // The command line.
-
-fn retrorig() -> Command {
-    Command::cargo_bin("retrorig").expect("binary built")
-}
 
 fn chart(data: &Path, out: &Path, seed: &str, fault: Option<&str>) -> std::process::Output {
     let mut cmd = retrorig();

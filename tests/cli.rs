@@ -1,59 +1,35 @@
 //! The binary as a user drives it: outputs, reproducibility, and one-line errors with
 //! exit code 2 for bad input.
 
-use assert_cmd::Command;
 use serde_json::Value;
 
-/// The binary, run in `tests/` so that no `out/validation.json` of an earlier run
-/// answers `lookup` in place of the solved tables.
-fn retrorig() -> Command {
-    let mut c = Command::cargo_bin("retrorig").expect("binary built");
-    c.current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/tests"));
-    c
-}
-
-fn json_of(args: &[&str]) -> Value {
-    let out = retrorig().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-/// The command fails with exit code 2 and a single stderr line containing `needle`.
-fn refused(args: &[&str], needle: &str) {
-    let out = retrorig().args(args).output().unwrap();
-    assert_eq!(out.status.code(), Some(2), "{args:?}");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(
-        err.trim_end().lines().count(),
-        1,
-        "{args:?}: not one line: {err}"
-    );
-    assert!(err.contains(needle), "{args:?}: {err}");
-    assert!(out.stdout.is_empty(), "{args:?}: wrote to stdout");
-}
+mod common;
+use common::{json_of, refused, retrorig};
 
 #[test]
 fn bad_input_is_one_line_and_exit_code_2() {
-    refused(&["simulate", "--system", "VII"], "--system");
-    refused(&["simulate", "--cases", "0"], "--cases");
-    refused(&["simulate", "--cases", "-5"], "--cases");
-    refused(&["simulate", "--cases", "many"], "--cases");
-    refused(&["simulate", "--temperature", "500"], "--temperature");
-    refused(&["simulate", "--temperature", "100"], "150–400 K");
-    refused(&["simulate", "--set", "L.sd=-1"], "sd must not be negative");
-    refused(&["simulate", "--set", "Q.sd=1"], "unknown variable");
-    refused(&["simulate", "--bogus"], "--bogus");
-    refused(&["case", "--mass-kg", "-3"], "--mass-kg");
-    refused(&["lookup", "6600", "stone"], "900–25,000 kg");
-    refused(&["lookup", "-6600", "lb"], "lookup");
-    refused(&["lookup", "99999", "kg"], "lb");
-    refused(&["tables", "--min-mass", "30000"], "--min-mass");
-    refused(&["bench", "--verdicts", "--seeds", "0"], "--seeds");
-    refused(&["bench", "--verdicts", "--max-cases", "0"], "--max-cases");
+    refused(&["simulate", "--system", "VII"], &["--system"]);
+    refused(&["simulate", "--cases", "0"], &["--cases"]);
+    refused(&["simulate", "--cases", "-5"], &["--cases"]);
+    refused(&["simulate", "--cases", "many"], &["--cases"]);
+    refused(&["simulate", "--temperature", "500"], &["--temperature"]);
+    refused(&["simulate", "--temperature", "100"], &["150–400 K"]);
+    refused(
+        &["simulate", "--set", "L.sd=-1"],
+        &["sd must not be negative"],
+    );
+    refused(&["simulate", "--set", "Q.sd=1"], &["unknown variable"]);
+    refused(&["simulate", "--bogus"], &["--bogus"]);
+    refused(&["case", "--mass-kg", "-3"], &["--mass-kg"]);
+    refused(&["lookup", "6600", "stone"], &["900–25,000 kg"]);
+    refused(&["lookup", "-6600", "lb"], &["lookup"]);
+    refused(&["lookup", "99999", "kg"], &["lb"]);
+    refused(&["tables", "--min-mass", "30000"], &["--min-mass"]);
+    refused(&["bench", "--verdicts", "--seeds", "0"], &["--seeds"]);
+    refused(
+        &["bench", "--verdicts", "--max-cases", "0"],
+        &["--max-cases"],
+    );
     // Bad data is refused before anything is written.
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("never");
@@ -65,7 +41,7 @@ fn bad_input_is_one_line_and_exit_code_2() {
             "--out",
             out.to_str().unwrap(),
         ],
-        "/nonexistent-dir",
+        &["/nonexistent-dir"],
     );
     assert!(!out.exists(), "chart wrote {}", out.display());
 }
@@ -381,7 +357,10 @@ fn precision_is_listed_only_by_the_studies_that_take_it() {
     // min-mass runs systems (or every row of each chart with --honest), never --row.
     let mm = help_of(&["study", "min-mass"]);
     assert!(!mm.contains("--row") && !mm.contains("--min-mass"), "{mm}");
-    refused(&["study", "histogram", "--precision", "1"], "--precision");
+    refused(
+        &["study", "histogram", "--precision", "1"],
+        &["--precision"],
+    );
 }
 
 #[test]
@@ -392,11 +371,14 @@ fn tune_takes_the_envelope_as_temperature_like_every_command() {
         !help.contains("--cold") && !help.contains("--hot"),
         "{help}"
     );
-    refused(&["tune", "--temperature", "311,233"], "--temperature");
-    refused(&["tune", "--temperature", "233"], "--temperature");
-    refused(&["tune", "--temperature", "233,260,311"], "--temperature");
-    refused(&["tune", "--temperature", "100,311"], "--temperature");
-    refused(&["tune", "--cold", "233"], "--cold");
+    refused(&["tune", "--temperature", "311,233"], &["--temperature"]);
+    refused(&["tune", "--temperature", "233"], &["--temperature"]);
+    refused(
+        &["tune", "--temperature", "233,260,311"],
+        &["--temperature"],
+    );
+    refused(&["tune", "--temperature", "100,311"], &["--temperature"]);
+    refused(&["tune", "--cold", "233"], &["--cold"]);
     let v = json_of(&[
         "tune",
         "--temperature",

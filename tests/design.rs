@@ -272,11 +272,7 @@ fn run_design(data: &Path, out: &Path, threads: usize) -> std::process::Output {
         &threads,
         "--quiet",
     ];
-    assert_cmd::Command::cargo_bin("retrorig")
-        .expect("binary built")
-        .args(args)
-        .output()
-        .expect("runs")
+    common::retrorig().args(args).output().expect("runs")
 }
 
 #[test]
@@ -482,8 +478,7 @@ fn bad_design_values_are_refused_with_line_and_key() {
 fn the_design_command_writes_the_chart_and_fails_strictly() {
     let dir = data_with(|s| s["acceptance"]["criteria"][0]["max_fraction"] = 0.0001.into());
     let out = tempfile::tempdir().expect("out");
-    let o = assert_cmd::Command::cargo_bin("retrorig")
-        .expect("binary")
+    let o = common::retrorig()
         .args(["design", "--data"])
         .arg(dir.path())
         .arg("--out")
@@ -511,9 +506,7 @@ fn the_design_command_writes_the_chart_and_fails_strictly() {
 
 /// `retrorig lookup WEIGHT` with `args`, run where no `out/validation.json` lies about.
 fn lookup(args: &[&str]) -> std::process::Output {
-    assert_cmd::Command::cargo_bin("retrorig")
-        .expect("binary built")
-        .current_dir(env!("CARGO_MANIFEST_DIR").to_string() + "/tests")
+    common::retrorig()
         .args(["lookup"].iter().chain(args))
         .output()
         .expect("runs")
@@ -606,8 +599,7 @@ fn suggest_has_nothing_to_do_where_every_row_passes() {
 
 /// `retrorig design --suggest` on `data` into `out` with `cases`.
 fn run_suggest(data: &Path, out: &Path, cases: &str) -> std::process::Output {
-    assert_cmd::Command::cargo_bin("retrorig")
-        .expect("binary built")
+    common::retrorig()
         .args(["design", "--data"])
         .arg(data)
         .arg("--out")
@@ -696,8 +688,7 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
             .expect("json");
     assert_ne!(seed_of(&published), Some(11), "a chart stream of its own");
     let again = tempfile::tempdir().expect("out");
-    let o = assert_cmd::Command::cargo_bin("retrorig")
-        .expect("binary")
+    let o = common::retrorig()
         .args(regen.split_whitespace())
         .arg("--out")
         .arg(again.path())

@@ -4,41 +4,12 @@
 
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
-
-/// The binary, run in `tests/` (no `out/validation.json` there answers `lookup`).
-fn retrorig() -> Command {
-    let mut c = Command::cargo_bin("retrorig").expect("binary built");
-    c.current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/tests"));
-    c
-}
-
-/// The command fails with exit code 2 and one stderr line holding every needle.
-fn refused(args: &[&str], needles: &[&str]) -> String {
-    let out = retrorig().args(args).output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr).to_string();
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert_eq!(
-        err.trim_end().lines().count(),
-        1,
-        "{args:?}: not one line: {err}"
-    );
-    for n in needles {
-        assert!(err.contains(n), "{args:?}: no {n:?} in {err}");
-    }
-    assert!(out.stdout.is_empty(), "{args:?}: wrote to stdout");
-    err
-}
+mod common;
+use common::{refused, retrorig, stdout_of};
 
 /// The command succeeds; its stdout.
 fn succeeds(args: &[&str]) -> String {
-    let out = retrorig().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).to_string()
+    String::from_utf8_lossy(&stdout_of(args)).to_string()
 }
 
 fn data_dir() -> PathBuf {

@@ -4,15 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
-use serde_json::Value;
-
-fn retrorig() -> Command {
-    Command::cargo_bin("retrorig").expect("binary built")
-}
-
 mod common;
-use common::DATA_FILES as FILES;
+use common::{json_of, retrorig, stdout_of, DATA_FILES as FILES};
 
 /// A copy of `data/` in `dir` with `file`'s text replaced from `from` to `to` (once).
 fn data_with(dir: &Path, file: &str, from: &str, to: &str) -> PathBuf {
@@ -26,20 +19,6 @@ fn data_with(dir: &Path, file: &str, from: &str, to: &str) -> PathBuf {
     assert!(text.contains(from), "{file} holds {from}");
     std::fs::write(data.join(file), text.replacen(from, to, 1)).expect("write");
     data
-}
-
-fn stdout_of(args: &[&str]) -> Vec<u8> {
-    let out = retrorig().args(args).output().expect("run");
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out.stdout
-}
-
-fn json_of(args: &[&str]) -> Value {
-    serde_json::from_slice(&stdout_of(args)).expect("JSON")
 }
 
 #[test]

@@ -9,7 +9,7 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
+mod common;
 
 /// Commands whose output is not reproduced here (see the module comment).
 const NOT_RUN: [&str; 4] = ["bench", "chart", "design", "lookup"];
@@ -103,12 +103,7 @@ fn check(file: &'static str) {
             let name = Path::new(&args[k + 1]).file_name().expect("a file name");
             args[k + 1] = dir.path().join(name).display().to_string();
         }
-        let out = Command::cargo_bin("retrorig")
-            .expect("binary built")
-            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/tests"))
-            .args(&args)
-            .output()
-            .expect("runs");
+        let out = common::retrorig().args(&args).output().expect("runs");
         let printed: Vec<String> = String::from_utf8_lossy(&out.stdout)
             .lines()
             .map(|l| l.trim_end().to_string())

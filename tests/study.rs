@@ -2,36 +2,10 @@
 //! reproducible by seed, precision is reached, figures are written, and bad input is
 //! one line with exit code 2.
 
-use assert_cmd::Command;
 use serde_json::Value;
 
-fn retrorig() -> Command {
-    Command::cargo_bin("retrorig").expect("binary built")
-}
-
-fn stdout_of(args: &[&str]) -> Vec<u8> {
-    let out = retrorig().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out.stdout
-}
-
-fn json_of(args: &[&str]) -> Value {
-    serde_json::from_slice(&stdout_of(args)).unwrap()
-}
-
-/// The command fails with exit code 2 and a single stderr line containing `needle`.
-fn refused(args: &[&str], needle: &str) {
-    let out = retrorig().args(args).output().unwrap();
-    assert_eq!(out.status.code(), Some(2), "{args:?}");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-    assert!(err.contains(needle), "{args:?}: {err}");
-    assert!(out.stdout.is_empty(), "{args:?}: wrote to stdout");
-}
+mod common;
+use common::{json_of, refused, stdout_of};
 
 #[test]
 fn temperature_percentiles_equal_those_of_simulate_for_the_same_seed() {
@@ -425,40 +399,46 @@ fn a_chart_row_can_be_studied() {
 fn bad_study_input_is_one_line_and_exit_code_2() {
     refused(
         &["study", "vary", "--set-range", "M.sd_scale=1:2"],
-        "--set-range",
+        &["--set-range"],
     );
     refused(
         &["study", "vary", "--set-range", "Q.sd=1:2:3"],
-        "--set-range",
+        &["--set-range"],
     );
     refused(
         &["study", "vary", "--set-range", "L.sd=-1:1:3"],
-        "--set-range",
+        &["--set-range"],
     );
     refused(
         &["study", "sensitivity", "--precision", "0.1"],
-        "--precision",
+        &["--precision"],
     );
-    refused(&["study", "temperature", "--precision", "0"], "--precision");
-    refused(&["study", "temperature", "--plot", "out.txt"], "--plot");
-    refused(&["study", "temperature", "--system", "VII"], "--system");
-    refused(&["study", "sensitivity", "--system", "I,II"], "--system");
+    refused(
+        &["study", "temperature", "--precision", "0"],
+        &["--precision"],
+    );
+    refused(&["study", "temperature", "--plot", "out.txt"], &["--plot"]);
+    refused(&["study", "temperature", "--system", "VII"], &["--system"]);
+    refused(&["study", "sensitivity", "--system", "I,II"], &["--system"]);
     refused(
         &["study", "histogram", "--temperature", "233,311"],
-        "--temperature",
+        &["--temperature"],
     );
     refused(
         &["study", "temperature", "--temperature", "500"],
-        "--temperature",
+        &["--temperature"],
     );
-    refused(&["study", "temperature", "--row", "999"], "--row");
-    refused(&["study", "temperature", "--row", "0"], "--row");
-    refused(&["study", "sensitivity", "--row", "3,4"], "--row");
-    refused(&["study", "min-mass", "--row", "3"], "--row");
+    refused(&["study", "temperature", "--row", "999"], &["--row"]);
+    refused(&["study", "temperature", "--row", "0"], &["--row"]);
+    refused(&["study", "sensitivity", "--row", "3,4"], &["--row"]);
+    refused(&["study", "min-mass", "--row", "3"], &["--row"]);
     refused(
         &["study", "min-mass", "--honest", "--min-mass", "1000"],
-        "--min-mass",
+        &["--min-mass"],
     );
-    refused(&["study", "temperature", "--set", "L.sd=-1"], "--set");
-    refused(&["study", "sensitivity", "--bootstrap", "1"], "--bootstrap");
+    refused(&["study", "temperature", "--set", "L.sd=-1"], &["--set"]);
+    refused(
+        &["study", "sensitivity", "--bootstrap", "1"],
+        &["--bootstrap"],
+    );
 }

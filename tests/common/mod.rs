@@ -5,12 +5,64 @@ use std::collections::HashMap;
 
 use std::path::{Path, PathBuf};
 
+use assert_cmd::Command;
+use serde_json::Value;
+
 use retrorig::data::Pack;
 use retrorig::solver::PackRig;
 
 /// The five files of a data directory, as the loader names them.
 #[allow(unused_imports)]
 pub use retrorig::data::DATA_FILE_NAMES as DATA_FILES;
+
+/// The binary, run in `tests/`: no `out/validation.json` of an earlier run there
+/// answers `lookup` in place of the solved tables, and nothing a command writes to a
+/// default path lands in the crate root.
+pub fn retrorig() -> Command {
+    let mut c = Command::cargo_bin("retrorig").expect("binary built");
+    c.current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/tests"));
+    c
+}
+
+/// The command succeeds; its stdout.
+pub fn stdout_of(args: &[&str]) -> Vec<u8> {
+    let out = retrorig().args(args).output().expect("runs");
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out.stdout
+}
+
+/// The command succeeds; its stdout read as JSON.
+pub fn json_of(args: &[&str]) -> Value {
+    let out = stdout_of(args);
+    serde_json::from_slice(&out).unwrap_or_else(|e| {
+        panic!(
+            "{args:?}: not JSON ({e}): {}",
+            String::from_utf8_lossy(&out)
+        )
+    })
+}
+
+/// The command fails with exit code 2, one stderr line holding every needle, and
+/// nothing on stdout; that line.
+pub fn refused(args: &[&str], needles: &[&str]) -> String {
+    let out = retrorig().args(args).output().expect("runs");
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{args:?}: not one line: {err}"
+    );
+    for n in needles {
+        assert!(err.contains(n), "{args:?}: no {n:?} in {err}");
+    }
+    assert!(out.stdout.is_empty(), "{args:?}: wrote to stdout");
+    err
+}
 
 /// A copy of the embedded data restricted to 2650–3300 kg (the report's standard
 /// class), with `edit` applied to system.json.
