@@ -106,7 +106,23 @@ proptest! {
                 // Refused in words, the scenario as valid as before.
                 prop_assert!(!e.to_string().is_empty(), "{o}");
                 prop_assert!(s.check().is_ok());
-                let _ = before;
+                // And left as it was before the refused override: the overrides ahead
+                // of it applied (each on a copy, kept only if taken), nothing of it.
+                let mut expected = before.clone();
+                let mut refused_one = None;
+                for x in &overrides {
+                    let mut next = expected.clone();
+                    if next.apply(x).is_err() {
+                        refused_one = Some(*x);
+                        break;
+                    }
+                    expected = next;
+                }
+                prop_assert_eq!(refused_one, Some(o), "the first override refused");
+                prop_assert_eq!(&s, &expected, "refused {} changed the scenario", o);
+                if overrides.len() == 1 {
+                    prop_assert_eq!(&s, &before, "refused {} changed the scenario", o);
+                }
             }
             Ok(()) => {
                 prop_assert!(s.check().is_ok(), "accepted {overrides:?} but {:?}", s.check());
