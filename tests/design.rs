@@ -662,14 +662,15 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
             "{t}"
         );
     }
-    let Some(i) = first else {
-        assert!(s["suggestion"].is_null());
-        assert!(
-            stdout.contains("No change of the list certifies"),
-            "{stdout}"
-        );
-        return;
-    };
+    // On these data and seed a change of the list does certify, so the run has a
+    // suggestion to name and publish; a run that found none would leave the rest of
+    // this test's claim unchecked, and fails here instead.
+    let i = first.unwrap_or_else(|| {
+        panic!(
+            "no trial certifies the rows, so nothing is suggested or published: {}\n{stdout}",
+            serde_json::to_string_pretty(trials).unwrap_or_default()
+        )
+    });
     assert_eq!(s["suggestion"], trials[i]["changes"]);
     // The suggested chart is published with the changed data, and regenerates from
     // them with the seed it names: the same bytes.
