@@ -1,10 +1,14 @@
-//! The chart job end to end: golden CSV and JSON for a small catalogue, the PDF read
-//! back, one test per validation outcome, atomic writes, reproducibility, --strict and
+//! The chart job end to end: snapshots of the small catalogue's validation.json and CSV
+//! (normalised views, tests/snapshots/), the PDF read back, one test per validation outcome, atomic writes, reproducibility, --strict and
 //! --compare.
 //!
-//! Regenerate the golden files with `RETRORIG_BLESS=1 cargo test --release --test chart`.
+//! A snapshot that differs fails with a diff of the view. After a change that is meant
+//! to change the chart, read that diff and accept it with
+//! `INSTA_UPDATE=always cargo test --release --test chart` (or `cargo insta review` with
+//! cargo-insta installed); under CI (`CI` set) nothing is written and the test fails.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 use retrorig::data::Dataset;
 use retrorig::data::{Criterion, JudgedOn};
@@ -12,6 +16,7 @@ use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::sampling::Design;
 use retrorig::solver::solve;
 use retrorig::verdict::validate::{validate_rows, Plan, Verdict};
+use serde_json::Value;
 
 mod common;
 use common::{retrorig, small_data};
@@ -31,37 +36,220 @@ fn chart(data: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     retrorig().args(&args).output().unwrap()
 }
 
-fn golden(name: &str, actual: &[u8]) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/golden")
-        .join(name);
-    if std::env::var_os("RETRORIG_BLESS").is_some() {
-        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-        std::fs::write(&path, actual).unwrap();
+/// The small catalogue's chart (embedded data restricted to 2650–3300 kg, seed 1, 4000
+/// cases asked for), run once per test binary and shared by the tests that only read it.
+fn small_chart() -> &'static Path {
+    static CHART: OnceLock<(tempfile::TempDir, PathBuf)> = OnceLock::new();
+    let (_, out) = CHART.get_or_init(|| {
+        let tmp = tempfile::tempdir().unwrap();
+        let data = small_data(tmp.path(), |_| {});
+        let out = tmp.path().join("out");
+        let o = chart(&data, &out, &[]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        (tmp, out)
+    });
+    out
+}
+
+/// A fraction in percent, rounded to 0.01 points: what the chart prints (1.76 % [1.15 %,
+/// 2.53 %]), so the view changes where a reader of the chart would see a change. One
+/// exceedance in 4,032 cases moves an estimate by 0.025 points, a bound by about as
+/// much: finer than that shows nothing more, and it is far coarser than the last bits
+/// of a float.
+fn pct(x: &Value) -> String {
+    format!("{:.2}", x.as_f64().expect("a number") * 100.0)
+}
+
+/// A number as the data state it (`180`, `0.26`).
+fn num(x: &Value) -> String {
+    format!("{}", x.as_f64().expect("a number"))
+}
+
+/// validation.json as a reviewer reads it: the criteria and claim, then per row its
+/// mass range, rig (parachutes, packs, probe, delay) and verdict, and per temperature
+/// each judgement's verdict, estimate and bounds (percent, 0.01 points), the cases it
+/// spent and how. The tool version and every hash are redacted (a new version or an
+/// edit of an unrelated data file is not a change of the chart; the test below checks
+/// them against the files); summary statistics the verdicts do not rest on are left out.
+fn validation_view(v: &Value) -> String {
+    use std::fmt::Write;
+    let mut o = String::new();
+    let p = &v["provenance"];
+    let redacted = |key: &str| {
+        p[key]
+            .as_array()
+            .expect("files")
+            .iter()
+            .map(|f| format!("{} [sha256]", f["name"].as_str().expect("name")))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    writeln!(o, "tool: [version]; seed {}", p["seed"]).unwrap();
+    writeln!(o, "data: {}", redacted("data_files")).unwrap();
+    writeln!(o, "templates: {}", redacted("template_files")).unwrap();
+    writeln!(
+        o,
+        "{} cases per row and temperature; {}–{} kg",
+        p["cases_per_row_temperature"],
+        num(&v["min_mass_kg"]),
+        num(&v["max_mass_kg"])
+    )
+    .unwrap();
+    let c = &v["criteria"];
+    for k in c["criteria"].as_array().expect("criteria") {
+        writeln!(
+            o,
+            "criterion: P(Vi > {} m/s) at most {} %, judged on the {}",
+            num(&k["limit_mps"]),
+            pct(&k["max_fraction"]),
+            k["judged_on"].as_str().expect("judged_on")
+        )
+        .unwrap();
     }
-    let want = std::fs::read(&path)
-        .unwrap_or_else(|_| panic!("{} missing: run with RETRORIG_BLESS=1", path.display()));
-    assert!(
-        want == actual,
-        "{name} differs from tests/golden (regenerate with RETRORIG_BLESS=1 if intended)"
-    );
+    let claim = &v["claim"];
+    writeln!(
+        o,
+        "claim: estimator {}; error rate {} ({}: {} per judgement); {} judgements ({} made); family-wise bound {}",
+        claim["estimator"].as_str().expect("estimator"),
+        num(&c["error_rate"]),
+        c["family"].as_str().expect("family"),
+        num(&claim["per_judgement_error_rate"]),
+        claim["judgements"],
+        claim["judgements_made"],
+        num(&claim["family_wise_bound"]),
+    )
+    .unwrap();
+    for r in v["rows"].as_array().expect("rows") {
+        writeln!(
+            o,
+            "\nrow {}: {}–{} kg: {}",
+            r["row"],
+            num(&r["from_kg"]),
+            num(&r["to_kg"]),
+            r["verdict"].as_str().expect("verdict")
+        )
+        .unwrap();
+        let chutes = &r["parachutes"];
+        writeln!(
+            o,
+            "  parachutes: {} × {} ({} m)",
+            chutes["count"],
+            chutes["canopy"].as_str().expect("canopy"),
+            num(&chutes["diameter_m"])
+        )
+        .unwrap();
+        for stage in ["primary", "sustainer"] {
+            let pack = &r[stage];
+            let motors: Vec<String> = pack["motors"]
+                .as_array()
+                .expect("motors")
+                .iter()
+                .map(|m| format!("{} × {}", m["count"], m["name"].as_str().expect("name")))
+                .collect();
+            writeln!(
+                o,
+                "  {stage}: {} kN = {}; burn {} s",
+                num(&pack["thrust_kn"]),
+                motors.join(" + "),
+                num(&pack["burn_time_s"])
+            )
+            .unwrap();
+        }
+        writeln!(
+            o,
+            "  probe {} m; delay {} s",
+            num(&r["probe_length_m"]),
+            num(&r["delay_s"])
+        )
+        .unwrap();
+        for t in r["temperatures"].as_array().expect("temperatures") {
+            for j in t["judgements"].as_array().expect("judgements") {
+                writeln!(
+                    o,
+                    "  {} K: {:<9} P(Vi > {} m/s) {} % [{}, {}]; {} cases, {}",
+                    num(&t["temperature_k"]),
+                    j["verdict"].as_str().expect("verdict"),
+                    num(&j["limit_mps"]),
+                    pct(&j["fraction"]),
+                    pct(&j["bounds"][0]),
+                    pct(&j["bounds"][1]),
+                    j["cases"],
+                    j["method"].as_str().expect("method")
+                )
+                .unwrap();
+            }
+        }
+    }
+    o
+}
+
+/// rigging-chart.csv with its `#` provenance lines normalised: the tool version and
+/// each hash redacted, the rest (seed, cases, file names) kept.
+fn csv_view(text: &str) -> String {
+    let version = format!("retrorig {}", env!("CARGO_PKG_VERSION"));
+    text.lines()
+        .map(|l| {
+            if let Some(rest) = l.strip_prefix("# sha256 ") {
+                let name = rest.split_once(' ').expect("# sha256 HASH NAME").1;
+                format!("# sha256 [sha256] {name}\n")
+            } else if l.starts_with('#') {
+                format!("{}\n", l.replace(&version, "retrorig [version]"))
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect()
 }
 
 #[test]
-fn small_catalogue_matches_the_golden_csv_and_json() {
-    let tmp = tempfile::tempdir().unwrap();
-    let data = small_data(tmp.path(), |_| {});
-    let out = tmp.path().join("out");
-    let o = chart(&data, &out, &[]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    golden(
-        "small-rigging-chart.csv",
-        &std::fs::read(out.join("rigging-chart.csv")).unwrap(),
-    );
-    golden(
-        "small-validation.json",
-        &std::fs::read(out.join("validation.json")).unwrap(),
-    );
+fn small_catalogue_validation_json_matches_its_snapshot() {
+    let text = std::fs::read_to_string(small_chart().join("validation.json")).unwrap();
+    let v: Value = serde_json::from_str(&text).unwrap();
+    insta::assert_snapshot!("small-validation", validation_view(&v));
+}
+
+#[test]
+fn small_catalogue_csv_matches_its_snapshot() {
+    let text = std::fs::read_to_string(small_chart().join("rigging-chart.csv")).unwrap();
+    insta::assert_snapshot!("small-rigging-chart", csv_view(&text));
+}
+
+/// What the snapshots redact is checked here instead: the version is this build's, and
+/// every file's hash is that of the file the chart was made from (the small data's
+/// system.json is the test's own, the others are the repository's; the templates are
+/// embedded copies of `templates/`), in validation.json and in the CSV alike.
+#[test]
+fn small_catalogue_provenance_names_this_build_and_its_files() {
+    use sha2::{Digest, Sha256};
+    let out = small_chart();
+    let data = out.parent().unwrap().join("data");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let v: Value =
+        serde_json::from_slice(&std::fs::read(out.join("validation.json")).unwrap()).unwrap();
+    let csv = std::fs::read_to_string(out.join("rigging-chart.csv")).unwrap();
+    let p = &v["provenance"];
+    let version = format!("retrorig {}", env!("CARGO_PKG_VERSION"));
+    assert_eq!(p["tool_version"], version.as_str());
+    assert!(csv.starts_with(&format!("# {version};")), "{csv}");
+    for (key, dir) in [
+        ("data_files", data),
+        ("template_files", root.join("templates")),
+    ] {
+        let files = p[key].as_array().unwrap();
+        assert!(!files.is_empty(), "{key}");
+        for f in files {
+            let name = f["name"].as_str().unwrap();
+            let hash = format!(
+                "{:x}",
+                Sha256::digest(std::fs::read(dir.join(name)).unwrap())
+            );
+            assert_eq!(f["sha256"], hash.as_str(), "{key}: {name}");
+            assert!(
+                csv.contains(&format!("# sha256 {hash} {name}\n")),
+                "{name} in the CSV: {csv}"
+            );
+        }
+    }
 }
 
 #[test]
@@ -223,7 +411,7 @@ fn each_validation_outcome_pass_fail_and_undecided() {
 
 /// The report's own rig misses the report's own criterion (at most 1 % of landings
 /// above 3.5 m/s) in this class: every row of 2650–3300 kg fails, several times over
-/// the limit (the README's chart: 67 of 68 rows fail; the golden CSV above pins these
+/// the limit (the README's chart: 67 of 68 rows fail; the CSV snapshot pins these
 /// five). So `--strict` must exit 1 — and only after writing every file.
 #[test]
 fn strict_exits_1_after_writing_everything() {
@@ -818,7 +1006,7 @@ fn the_tail_estimator_goes_on_where_the_first_look_is_open() {
             }
         }
     }
-    // The small chart's last row is open at its first look at 311 K (the golden CSV:
-    // undecided at the plain cap), so at least one judgement went on weighted.
+    // The small chart's last row is open at its first look at 311 K (the snapshot of
+    // validation.json: 14272 cases, weighted), so at least one judgement went on weighted.
     assert!(weighted >= 1);
 }
