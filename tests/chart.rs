@@ -1,5 +1,6 @@
 //! The chart job end to end: snapshots of the small catalogue's validation.json and CSV
-//! (normalised views, tests/snapshots/), the PDF read back, one test per validation outcome, atomic writes, reproducibility, --strict and
+//! (normalised views, tests/snapshots/), its verdicts held in tests/golden/, the PDF read
+//! back, one test per validation outcome, atomic writes, reproducibility, --strict and
 //! --compare.
 //!
 //! A snapshot that differs fails with a diff of the view. After a change that is meant
@@ -252,6 +253,116 @@ fn small_catalogue_provenance_names_this_build_and_its_files() {
     }
 }
 
+/// The small chart's verdicts, held in tests/golden/small-verdicts.csv: per row its mass
+/// range, verdict and worst temperature (the CSV's), and the verdict at each temperature.
+///
+/// What it claims: a change meant to leave the chart's results alone (a refactor, a
+/// faster kernel, a new output) keeps every verdict of this chart — without a reviewer
+/// reading a diff of numbers and without commit messages saying "verdicts unchanged".
+/// Estimates, bounds, cases and wording may move (the snapshots above show those); this
+/// test does not look at them. What it does not claim: that the verdicts are right, or
+/// that a change which alters them is wrong. A change to the model, the data, the
+/// criteria, the estimator or the way random numbers are drawn *should* be free to
+/// change them (a judgement near its limit can flip on another stream of cases); such a
+/// change updates the table in the same commit and says why there. Rewrite the table
+/// from the chart with
+/// `RETRORIG_BLESS=1 cargo test --release --test chart small_catalogue_verdicts`.
+#[test]
+fn small_catalogue_verdicts_are_those_of_the_table() {
+    let out = small_chart();
+    let v: Value =
+        serde_json::from_slice(&std::fs::read(out.join("validation.json")).unwrap()).unwrap();
+    let body = csv_body(&out.join("rigging-chart.csv"));
+    let mut reader = csv::Reader::from_reader(body.as_bytes());
+    let worst_at = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|h| h == "worst_temperature_k")
+        .expect("a worst_temperature_k column");
+    let worst: Vec<String> = reader
+        .records()
+        .map(|r| r.unwrap()[worst_at].to_string())
+        .collect();
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), worst.len(), "the CSV and validation.json rows");
+    let temps: Vec<String> = rows[0]["temperatures"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| num(&t["temperature_k"]))
+        .collect();
+    let mut now = String::from("row,from_kg,to_kg,verdict,worst_temperature_k");
+    for t in &temps {
+        now += &format!(",at_{t}_k");
+    }
+    now.push('\n');
+    for (r, worst) in rows.iter().zip(&worst) {
+        now += &format!(
+            "{},{},{},{},{worst}",
+            r["row"],
+            num(&r["from_kg"]),
+            num(&r["to_kg"]),
+            r["verdict"].as_str().unwrap()
+        );
+        for t in r["temperatures"].as_array().unwrap() {
+            let verdicts: Vec<&str> = t["judgements"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|j| j["verdict"].as_str().unwrap())
+                .collect();
+            now += &format!(",{}", verdicts.join("+"));
+        }
+        now.push('\n');
+    }
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/small-verdicts.csv");
+    const HEAD: &str = "# The small chart's verdicts (tests/chart.rs, small_catalogue_verdicts_are_those_of_the_table).\n\
+        # A change to the model, data, criteria, estimator or random stream may change them:\n\
+        # update this table in that commit and say why. A refactor must keep it.\n";
+    if std::env::var_os("RETRORIG_BLESS").is_some() {
+        std::fs::write(&path, format!("{HEAD}{now}")).unwrap();
+    }
+    let table =
+        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let want: Vec<&str> = table.lines().filter(|l| !l.starts_with('#')).collect();
+    let got: Vec<&str> = now.lines().collect();
+    let mut changed = Vec::new();
+    if want.first() != got.first() {
+        changed.push(format!(
+            "columns: {} → {}",
+            want.first().unwrap_or(&""),
+            got[0]
+        ));
+    }
+    let header: Vec<&str> = got[0].split(',').collect();
+    for i in 1..want.len().max(got.len()) {
+        match (want.get(i), got.get(i)) {
+            (Some(w), Some(g)) if w != g => {
+                let diffs: Vec<String> = w
+                    .split(',')
+                    .zip(g.split(','))
+                    .zip(&header)
+                    .filter(|((a, b), _)| a != b)
+                    .map(|((a, b), h)| format!("{h} {a} → {b}"))
+                    .collect();
+                changed.push(format!("row {i}: {}", diffs.join(", ")));
+            }
+            (Some(w), None) => changed.push(format!("row {i} gone (was {w})")),
+            (None, Some(g)) => changed.push(format!("row {i} new: {g}")),
+            _ => {}
+        }
+    }
+    assert!(
+        changed.is_empty(),
+        "the small chart's verdicts changed against tests/golden/small-verdicts.csv:\n  {}\n\
+         A refactor must not change them. If this change is meant to (the model, data, \
+         criteria, estimator or random stream), rewrite the table with RETRORIG_BLESS=1 \
+         cargo test --release --test chart small_catalogue_verdicts and say why in the commit.",
+        changed.join("\n  ")
+    );
+}
+
 #[test]
 fn same_seed_same_bytes_whatever_the_thread_count() {
     let tmp = tempfile::tempdir().unwrap();
@@ -411,8 +522,8 @@ fn each_validation_outcome_pass_fail_and_undecided() {
 
 /// The report's own rig misses the report's own criterion (at most 1 % of landings
 /// above 3.5 m/s) in this class: every row of 2650–3300 kg fails, several times over
-/// the limit (the README's chart: 67 of 68 rows fail; the CSV snapshot pins these
-/// five). So `--strict` must exit 1 — and only after writing every file.
+/// the limit (the README's chart: 67 of 68 rows fail; tests/golden/small-verdicts.csv
+/// pins these five). So `--strict` must exit 1 — and only after writing every file.
 #[test]
 fn strict_exits_1_after_writing_everything() {
     let tmp = tempfile::tempdir().unwrap();
