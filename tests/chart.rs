@@ -379,15 +379,6 @@ fn same_seed_same_bytes_whatever_the_thread_count() {
     }
 }
 
-fn pdftotext(pdf: &Path) -> String {
-    let out = std::process::Command::new("pdftotext")
-        .args(["-layout", pdf.to_str().unwrap(), "-"])
-        .output()
-        .expect("pdftotext (poppler-utils) is needed by this test: apt-get install poppler-utils");
-    assert!(out.status.success());
-    String::from_utf8(out.stdout).unwrap()
-}
-
 /// A chart or change CSV without its `#` provenance lines, ready for `csv::Reader`.
 fn csv_body(path: &Path) -> String {
     std::fs::read_to_string(path)
@@ -429,7 +420,7 @@ fn the_default_chart_pdf_reads_back_with_every_row_in_both_units() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let text = pdftotext(&out.join("rigging-chart.pdf"));
+    let text = common::pdftotext(&out.join("rigging-chart.pdf"));
     let data = Dataset::embedded().unwrap();
     let tables = solve(&data.catalogue, 900.0).unwrap();
     let thousands = |x: f64| grouped(&format!("{}", x.round() as i64));
@@ -716,7 +707,7 @@ fn compare_lists_the_rows_a_catalogue_change_touched() {
         stdout.contains("system.json: probe length 3.42 → 3.60 m"),
         "{stdout}"
     );
-    let text = pdftotext(&new.join("rigging-chart.pdf"));
+    let text = common::pdftotext(&new.join("rigging-chart.pdf"));
     assert!(
         text.contains("probe 3.42 → 3.60 m") && text.contains("probe length 3.42 → 3.60 m"),
         "change page in the PDF"
@@ -769,7 +760,7 @@ fn the_chart_states_its_claim_per_judgement_and_for_the_whole_chart() {
                 }
             }
         }
-        let text = pdftotext(&out.join("rigging-chart.pdf")).replace('\n', " ");
+        let text = common::pdftotext(&out.join("rigging-chart.pdf")).replace('\n', " ");
         let text = text.split_whitespace().collect::<Vec<_>>().join(" ");
         assert!(text.contains("sequential test by betting"), "{family}");
         assert!(text.contains(&format!("{j} judgements")), "{family}");
@@ -917,7 +908,7 @@ fn charts_run_with_different_case_counts_say_so() {
             assert_beyond_both(detail);
         }
     }
-    let pdf = pdftotext(&new.join("rigging-chart.pdf"));
+    let pdf = common::pdftotext(&new.join("rigging-chart.pdf"));
     assert!(pdf.contains("different case counts"), "the PDF says so too");
 }
 
@@ -1020,7 +1011,7 @@ fn lookup_takes_every_weight_the_chart_prints_and_says_it_as_given() {
         .records()
         .map(|r| r.unwrap())
         .collect();
-    let pdf = pdftotext(&out.join("rigging-chart.pdf"));
+    let pdf = common::pdftotext(&out.join("rigging-chart.pdf"));
     let lookup = |args: &[&str]| {
         retrorig()
             .current_dir(tmp.path())

@@ -341,22 +341,10 @@ fn same_seed_same_bytes_whatever_the_thread_count() {
     );
 }
 
-/// The PDF text of `pdf`, as a reader's tool extracts it.
-fn pdf_text(pdf: &Path) -> String {
-    let o = std::process::Command::new("pdftotext")
-        .args(["-layout"])
-        .arg(pdf)
-        .arg("-")
-        .output()
-        .expect("pdftotext (poppler-utils) is installed");
-    assert!(o.status.success(), "pdftotext failed");
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
 /// The design page says what the design spent and lists every changed row with what
 /// changed, in the figures of `design.json` (`record`).
 fn design_page_tells_what_changed_and_spent(pdf: &Path, record: &Value) {
-    let text = pdf_text(pdf);
+    let text = common::pdftotext(pdf);
     let page = text
         .split('\u{c}')
         .skip_while(|p| !p.contains("Design space and search budget"))

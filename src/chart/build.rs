@@ -2,6 +2,7 @@
 //! puts the rows in the chart's words, the criteria and envelope as printed, the data
 //! of the figures and the provenance into one [`Chart`].
 
+use crate::chart::ballast::{Ballast, BallastRow, NO_BALLAST};
 use crate::chart::model::{
     BandPoint, Chart, ChartRow, ExceedanceCriterion, ExceedancePoint, FileHash, Proportion,
     Provenance, TemperatureBand, Validation,
@@ -9,7 +10,7 @@ use crate::chart::model::{
 use crate::data::{Acceptance, Environment, Source};
 use crate::output::wording::{self, MassRange};
 use crate::solver::{row_number, Tables};
-use crate::verdict::validate::{Claim, RowResult, TemperatureResult};
+use crate::verdict::validate::{Claim, RowResult, TemperatureResult, Verdict};
 
 /// Provenance from the data sources and the layout's templates.
 pub fn provenance(seed: u64, cases: u64, data: &[Source], templates: &[FileHash]) -> Provenance {
@@ -44,6 +45,7 @@ impl Chart {
             .first()
             .map_or((3.5, 0.01), |c| (c.limit_mps, c.max_fraction));
         let env = &environment;
+        let rows = with_ballast(rows, 0.0 * env.altitude_m[0]); // WEIGH: env.weighing_sd_rel
         let temps: Vec<String> = env.temperatures_k.iter().map(|t| format!("{t}")).collect();
         let (t_lo, t_hi) = (
             env.temperatures_k.first().copied().unwrap_or(f64::NAN),
@@ -206,6 +208,31 @@ pub fn exceed(t: &TemperatureResult, limit: f64) -> (f64, [f64; 2]) {
         .iter()
         .find(|e| e.limit_mps == limit)
         .map_or((0.0, [0.0, 0.0]), |e| (e.fraction, e.ci95))
+}
+
+/// `rows` with the ballast for the loads of each row that does not pass among its
+/// reasons (a scale of relative error `sd_rel`).
+fn with_ballast(mut rows: Vec<RowResult>, sd_rel: f64) -> Vec<RowResult> {
+    let plain: Vec<BallastRow> = rows
+        .iter()
+        .enumerate()
+        .map(|(i, r)| BallastRow {
+            number: row_number(i),
+            from_kg: r.row.from_kg,
+            to_kg: r.row.to_kg,
+            pass: r.verdict == Verdict::Pass,
+        })
+        .collect();
+    for (i, r) in rows.iter_mut().enumerate() {
+        if r.verdict == Verdict::Pass {
+            continue;
+        }
+        r.reasons.push(
+            Ballast::above(&plain, i, sd_rel)
+                .map_or_else(|| NO_BALLAST.to_string(), |b| b.for_row(r.row.from_kg)),
+        );
+    }
+    rows
 }
 
 /// Row `index` of the chart (`last` when no row follows it) in the chart's words.

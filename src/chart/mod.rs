@@ -1,10 +1,12 @@
 //! The rigging chart as documents: the chart [`model`] that every exporter reads, made
 //! by [`build`] from the validation; the editable [`layout`] and notes from `templates/`, the handbook [`pdf`] and its
-//! [`figures`] (drawn by the shared [`crate::output::plot`] module).
+//! [`figures`] (drawn by the shared [`crate::output::plot`] module); [`ballast`] for the
+//! loads of a row that does not pass.
 //!
 //! Renderers are pure functions of the model and layout: no I/O, no clock, so the
 //! same inputs give byte-identical files.
 
+pub mod ballast;
 pub mod build;
 pub mod compare;
 pub mod export;

@@ -52,9 +52,10 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let sys = data.catalogue.system();
     let plan = validation_plan(&a.job.mc, a.job.max_cases, a.job.estimator.into(), sys);
     let budget = search_budget(&a.job.mc);
-    // A setting held for the chart designs every row twice (free, then held).
+    // A budget of settings designs every row twice (free, then within the first
+    // budget's values); the larger budgets redesign only the rows not passing.
     let space = &sys.design;
-    let passes = if space.probe_length_m.per_row && space.delay_s.per_row {
+    let passes = if space.probe_length_m.distinct.is_none() && space.delay_s.distinct.is_none() {
         1
     } else {
         2
@@ -318,9 +319,22 @@ fn print_summary(d: &DesignReport, claim: &Claim, written: &[PathBuf], seconds: 
     if quiet {
         return;
     }
+    println!("\nField settings by budget (rows passing on the search's stream; * the chart's):");
+    for b in &d.tradeoff {
+        println!(
+            "{} {:<34} {:>3} of {:>3} rows pass, {:>6} kg not passing; probes {}, delays {}",
+            if b.chosen { "*" } else { " " },
+            b.words(),
+            b.rows_passing,
+            b.rows,
+            wording::mass(b.kg_not_passing),
+            b.probe_lengths_used,
+            b.delays_used
+        );
+    }
     let t = &d.totals;
     eprintln!(
-        "rows {} (solver {}, {} split), passed {}, failed {}, undecided {}; {} changed; {} candidates, {:.1} M search, {:.1} M confirmation and {:.1} M held-setting cases — {seconds:.1} s",
+        "rows {} (solver {}, {} split), passed {}, failed {}, undecided {}; {} changed; {} candidates, {:.1} M search, {:.1} M confirmation and {:.1} M other budgets' cases — {seconds:.1} s",
         t.rows,
         t.solver_rows,
         t.solver_rows_split,
@@ -331,6 +345,6 @@ fn print_summary(d: &DesignReport, claim: &Claim, written: &[PathBuf], seconds: 
         t.candidates_tried,
         t.search_cases as f64 / 1e6,
         t.confirmation_cases as f64 / 1e6,
-        t.held_setting_cases as f64 / 1e6,
+        t.exploration_cases as f64 / 1e6,
     );
 }

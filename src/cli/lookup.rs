@@ -10,6 +10,7 @@ use clap::Args;
 use serde::Serialize;
 
 use super::{to_json, ChartSource, Failure};
+use retrorig::chart::ballast::{Ballast, BallastRow};
 use retrorig::chart::held::{HeldBound, HeldChart, HeldRig};
 use retrorig::chart::model::FileHash;
 use retrorig::lookup::{describe, describe_held, lookup, lookup_held, Answer};
@@ -51,6 +52,9 @@ struct HeldAnswer<'a> {
     rig: &'a HeldRig,
     verdict: Verdict,
     worst: Option<HeldBound>,
+    /// Where the row does not pass: the passing row ballast reaches and the weights to
+    /// aim at (`null` when the row passes or no row above it does).
+    ballast: Option<Ballast>,
 }
 
 pub(crate) fn run(a: LookupArgs) -> Result<(), Failure> {
@@ -116,6 +120,26 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
             "lookup {text}: no row {i} in {shown}"
         )));
     };
+    let ballast = (row.verdict != Verdict::Pass)
+        .then(|| {
+            let rows: Vec<BallastRow> = held
+                .rows
+                .iter()
+                .map(|r| BallastRow {
+                    number: r.row,
+                    from_kg: r.from_kg,
+                    to_kg: r.to_kg,
+                    pass: r.verdict == Verdict::Pass,
+                })
+                .collect();
+            // WEIGH: data.catalogue.system().environment.weighing_sd_rel
+            Ballast::above(
+                &rows,
+                i,
+                0.0 * data.catalogue.system().environment.altitude_m[0],
+            )
+        })
+        .flatten();
     if a.json {
         let answer = HeldAnswer {
             mass_kg: w.kg,
@@ -126,6 +150,7 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
             rig: &row.rig,
             verdict: row.verdict,
             worst: row.worst,
+            ballast,
         };
         println!("{}", to_json(&answer)?);
     } else {
@@ -142,12 +167,23 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
             "  Verdict:     {}{bound}, from {shown}",
             row.verdict.label()
         );
+        if row.verdict != Verdict::Pass {
+            println!(
+                "  Ballast:     {}",
+                ballast.map_or_else(
+                    || "no row above this one passes: no ballast within the chart helps"
+                        .to_string(),
+                    |b| b.for_load(w.kg)
+                )
+            );
+        }
     }
     if row.verdict != Verdict::Pass {
+        let instead = ballast.map_or_else(String::new, |b| format!("{}; or ", b.for_load(w.kg)));
         return Err(Failure {
             code: 1,
             message: format!(
-                "{} is {} in {shown}: do not rig — refer to the engineering authority",
+                "{} is {} in {shown}: do not rig this row — {instead}refer to the engineering authority",
                 MassRange::row(row.from_kg, row.to_kg).kg(),
                 row.verdict.label()
             ),

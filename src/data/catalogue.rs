@@ -191,10 +191,10 @@ pub const DEFAULT_ERROR_RATE: f64 = 0.025;
 pub enum Family {
     /// Each judgement (row, temperature, criterion) errs with probability at most α;
     /// the chart states the family-wise bound that follows (Bonferroni).
-    #[default]
     PerJudgement,
-    /// The whole chart: every judgement at α divided by the number of judgements made,
-    /// so the chance that any PASS of the chart is wrong is at most α.
+    /// The whole chart (the default): every judgement at α divided by the number of
+    /// judgements made, so the chance that any PASS of the chart is wrong is at most α.
+    #[default]
     Chart,
 }
 

@@ -4,8 +4,8 @@
 //!
 //! ```json
 //! "design": {
-//!   "probe_length_m": { "from": 2.6, "to": 4.4, "step": 0.02, "per_row": true },
-//!   "delay_s": { "values": [0.05, 0.1, 0.15, 0.2], "per_row": false },
+//!   "probe_length_m": { "from": 2.6, "to": 4.4, "step": 0.1, "distinct": 2 },
+//!   "delay_s": { "values": [0.05, 0.1, 0.15, 0.2], "distinct": 1 },
 //!   "primary": { "ratio_within_g": 1.5 },
 //!   "sustainer": { "ratio_within_g": 0.15 },
 //!   "parachutes": { "any_in_band": true },
@@ -39,26 +39,15 @@ pub struct SpaceError {
     pub message: String,
 }
 
-/// The values the design may give one continuous setting (probe length or delay).
+/// The values the design may give one continuous setting (probe length or delay):
+/// the field set a rigger can set (the probe's marks, the fuze's delays), and how many
+/// distinct values of it the whole chart may use.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SettingSpace {
-    /// The values allowed, ascending; the system's own value is added by
-    /// [`SettingSpace::with`].
+    /// The values a rigger can set, ascending.
     pub values: Vec<f64>,
-    /// Each row its own value (`true`), or one value for every row of the chart.
-    pub per_row: bool,
-}
-
-impl SettingSpace {
-    /// The values with `system` (the system's own setting) added, ascending, no two
-    /// within 1e-9 of each other.
-    pub fn with(&self, system: f64) -> Vec<f64> {
-        let mut v = self.values.clone();
-        v.push(system);
-        v.sort_by(f64::total_cmp);
-        v.dedup_by(|a, b| (*a - *b).abs() <= 1e-9);
-        v
-    }
+    /// At most this many distinct values in the chart (`None`: each row its own).
+    pub distinct: Option<usize>,
 }
 
 /// Which levels of a pack the design may choose for a row.
@@ -345,21 +334,52 @@ fn boolean(v: &Value, path: &str) -> Result<bool, SpaceError> {
     })
 }
 
-/// A setting: `{from, to, step}` or `{values}`, and an optional `per_row` (default true),
-/// every value within `[lo, hi]` (`unit` for messages); a probe length must be positive.
+/// A setting: `{from, to, step}` or `{values}`, and an optional budget — `distinct`
+/// (at most that many values in the chart) or the older `per_row` (`false` is
+/// `distinct: 1`) — every value within `[lo, hi]` (`unit` for messages); a probe
+/// length must be positive.
 fn setting(
     v: &Value,
     path: &str,
     (lo, hi): (f64, f64),
     unit: &str,
 ) -> Result<SettingSpace, SpaceError> {
-    let m = object(v, path, &["from", "to", "step", "values", "per_row"])?;
-    let per_row = match m.get("per_row") {
-        Some(p) => boolean(p, &format!("{path}.per_row"))?,
-        None => true,
-    };
+    let m = object(
+        v,
+        path,
+        &["from", "to", "step", "values", "distinct", "per_row"],
+    )?;
     let values = grid(m, path, (lo, hi), lo == 0.0 && unit == "m", unit)?;
-    Ok(SettingSpace { values, per_row })
+    let per_row = match m.get("per_row") {
+        Some(p) => Some(boolean(p, &format!("{path}.per_row"))?),
+        None => None,
+    };
+    let distinct = match m.get("distinct") {
+        Some(d) => {
+            let here = format!("{path}.distinct");
+            let n = d
+                .as_u64()
+                .filter(|&n| n >= 1 && n as usize <= values.len())
+                .ok_or_else(|| {
+                    err(
+                        &here,
+                        format!(
+                            "{d} given; a whole number from 1 to the {} values of the set is accepted",
+                            values.len()
+                        ),
+                    )
+                })?;
+            if per_row == Some(false) && n != 1 {
+                return Err(err(
+                    &here,
+                    format!("{n} distinct values contradict per_row false (one value for the chart); give one of the two"),
+                ));
+            }
+            Some(n as usize)
+        }
+        None => (per_row == Some(false)).then_some(1),
+    };
+    Ok(SettingSpace { values, distinct })
 }
 
 /// The values of `{from, to, step}` or `{values}` in `m`, each within `[lo, hi]` (or
@@ -584,20 +604,24 @@ mod tests {
     }
 
     #[test]
-    fn embedded_section_is_valid_and_holds_the_system_settings() {
+    fn embedded_section_is_valid_and_sets_field_values_under_a_budget() {
         let s = DesignSpace::embedded(24_100.0).expect("embedded design space");
         assert_eq!(s.objective.first(), Some(&Objective::Rows));
-        // The report's probe and delay are on the grids (or added to them).
-        assert!(s
-            .probe_length_m
-            .with(3.42)
-            .iter()
-            .any(|&v| (v - 3.42).abs() < 1e-12));
-        assert!(s
-            .delay_s
-            .with(0.15)
-            .iter()
-            .any(|&v| (v - 0.15).abs() < 1e-12));
+        // Field sets: probe marks every 0.1 m, fuze delays every 0.05 s, each value a
+        // whole number of steps (a rigger reads 3.4, not 3.4000000000000004).
+        for (set, step) in [(&s.probe_length_m, 0.1), (&s.delay_s, 0.05)] {
+            assert!(set.values.len() > 1);
+            for w in set.values.windows(2) {
+                assert!((w[1] - w[0] - step).abs() < 1e-9, "{w:?}");
+            }
+            for v in &set.values {
+                assert!(((v / step).round() * step - v).abs() < 1e-9, "{v}");
+                assert_eq!(*v, (v * 1e9).round() / 1e9);
+            }
+            assert!(set
+                .distinct
+                .is_some_and(|n| n >= 1 && n <= set.values.len()));
+        }
         assert!(s.min_row_kg > 0.0);
     }
 
@@ -606,17 +630,52 @@ mod tests {
         let v = serde_json::json!({"from": 2.6, "to": 2.7, "step": 0.02});
         let s = setting(&v, "p", (0.0, 20.0), "m").expect("grid");
         assert_eq!(s.values, vec![2.6, 2.62, 2.64, 2.66, 2.68, 2.7]);
-        assert!(s.per_row);
+        assert_eq!(s.distinct, None);
     }
 
     #[test]
-    fn the_system_value_joins_the_grid_once() {
-        let s = SettingSpace {
-            values: vec![0.1, 0.15, 0.2],
-            per_row: true,
+    fn a_budget_is_distinct_or_per_row_false_and_never_both_at_odds() {
+        let of = |v: Value| setting(&v, "p", (0.0, 20.0), "m");
+        let grid = |extra: Value| {
+            let mut v = serde_json::json!({"from": 3.0, "to": 3.4, "step": 0.1});
+            for (k, x) in extra.as_object().expect("object") {
+                v[k] = x.clone();
+            }
+            v
         };
-        assert_eq!(s.with(0.15), vec![0.1, 0.15, 0.2]);
-        assert_eq!(s.with(0.12), vec![0.1, 0.12, 0.15, 0.2]);
+        assert_eq!(
+            of(grid(serde_json::json!({"distinct": 3})))
+                .unwrap()
+                .distinct,
+            Some(3)
+        );
+        assert_eq!(
+            of(grid(serde_json::json!({"per_row": false})))
+                .unwrap()
+                .distinct,
+            Some(1)
+        );
+        assert_eq!(
+            of(grid(serde_json::json!({"per_row": true})))
+                .unwrap()
+                .distinct,
+            None
+        );
+        assert_eq!(
+            of(grid(serde_json::json!({"per_row": false, "distinct": 1})))
+                .unwrap()
+                .distinct,
+            Some(1)
+        );
+        for bad in [
+            serde_json::json!({"distinct": 0}),
+            serde_json::json!({"distinct": 6}),
+            serde_json::json!({"distinct": 1.5}),
+            serde_json::json!({"per_row": false, "distinct": 2}),
+        ] {
+            let e = of(grid(bad.clone())).expect_err("refused");
+            assert_eq!(e.path, "p.distinct", "{bad}: {e}");
+        }
     }
 
     #[test]

@@ -12,12 +12,14 @@
 //! - [`options`]: what one row may choose;
 //! - [`eval`]: the search's own Monte Carlo on an independent stream;
 //! - [`search`]: screening, refinement and the sequential test of one row;
-//! - [`run`]: the whole chart — confirmation, splits, settings gathered;
+//! - [`run`]: the whole chart — confirmation, splits, field settings under a budget, merges;
+//! - [`floor`]: the narrowest row the scale tells apart;
 //! - [`result`]: the record written as `design.json`;
 //! - [`output`]: the chart and `design.json` a design produces (the command line writes them);
 //! - [`suggest`]: catalogue changes tried where no rig of the space passes a row.
 
 pub mod eval;
+pub mod floor;
 pub mod options;
 pub mod output;
 pub mod result;

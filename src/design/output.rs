@@ -10,7 +10,7 @@ use crate::chart::model::{Chart, DesignChange, DesignPage};
 use crate::data::design_space::SettingSpace;
 use crate::data::Dataset;
 use crate::design::eval::search_seed;
-use crate::design::result::{BudgetRecord, DesignReport, Held, Totals};
+use crate::design::result::{BudgetRecord, DesignReport, Totals};
 use crate::design::run::{Budget, Designed};
 use crate::output::wording;
 use crate::verdict::validate::Plan;
@@ -67,10 +67,8 @@ pub fn assemble(
         provenance: prov,
         search_seed: search_seed(plan.seed),
         space: sys.design.clone(),
-        held: Held {
-            probe_length_m: designed.held_probe_m,
-            delay_s: designed.held_delay_s,
-        },
+        settings: designed.settings.clone(),
+        tradeoff: designed.tradeoff.clone(),
         budget: BudgetRecord {
             screen_cases: s.screen_cases,
             refine_cases: s.refine_cases,
@@ -79,11 +77,22 @@ pub fn assemble(
             confirmations: budget.confirmations,
             max_depth: budget.max_depth,
         },
-        totals: Totals::of(&rows, &tables.rigging_rows, designed.held_cases),
+        totals: Totals::of(&rows, &tables.rigging_rows, designed.exploration_cases),
         rows,
     };
     chart.design = Some(design_page(&chart, &design));
     (chart, design)
+}
+
+/// Values in words: "3.3 and 3.5 m", "0.1, 0.15 and 0.2 s".
+fn list(values: &[f64], unit: &str) -> String {
+    let words: Vec<String> = values.iter().map(|v| wording::number(*v)).collect();
+    let text = match words.as_slice() {
+        [] => String::new(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    };
+    format!("{text} {unit}")
 }
 
 /// The design page of `chart`, designed as `d` records.
@@ -106,23 +115,23 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
             "{not_passing} row(s) pass with no rig the design space allows: each keeps the best rig found, is shaded in the chart and must not be rigged; its reasons follow the chart. retrorig design --suggest tries catalogue changes for them."
         ));
     }
-    for (name, held, unit) in [
-        ("Probe length", d.held.probe_length_m, "m"),
-        ("Delay", d.held.delay_s, "s"),
-    ] {
-        if let Some(v) = held {
-            summary.push(format!("{name} held at {v} {unit} for every row."));
-        }
-    }
+    summary.push(format!(
+        "Field settings: the rows use probe marks {} and delays {}; {}. The table of budgets below gives, for each number of distinct settings, the rows that pass and the kilograms that do not, as the search's own random numbers judged them (the chart's verdicts are the confirmation's).",
+        list(&d.settings.probe_lengths_m, "m"),
+        list(&d.settings.delays_s, "s"),
+        d.tradeoff
+            .iter()
+            .find(|t| t.chosen)
+            .map_or_else(|| "every row its own".to_string(), |t| format!("the chart's budget is {}", t.words()))
+    ));
     let space = &d.space;
     let setting = |s: &SettingSpace, unit: &str| match (s.values.first(), s.values.last()) {
         (Some(a), Some(b)) => format!(
             "{a} to {b} {unit}, {} values{}",
             s.values.len(),
-            if s.per_row {
-                ", per row"
-            } else {
-                ", one for the chart"
+            match s.distinct {
+                None => ", per row".to_string(),
+                Some(n) => format!(", at most {n} in the chart"),
             }
         ),
         _ => "the system's value".to_string(),
@@ -146,10 +155,10 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
             wording::count(t.confirmation_cases),
         ),
     ];
-    if t.held_setting_cases > 0 {
+    if t.exploration_cases > 0 {
         budget.push((
-            "Held-setting cases".to_string(),
-            wording::count(t.held_setting_cases),
+            "Other budgets' cases".to_string(),
+            wording::count(t.exploration_cases),
         ));
     }
     budget.extend([

@@ -142,10 +142,12 @@ fn pack_words(p: &PackRig) -> String {
 pub fn changes(solver: &RiggingRow, rig: &RiggingRow) -> Vec<String> {
     let mut out = Vec::new();
     if (solver.from_kg, solver.to_kg) != (rig.from_kg, rig.to_kg) {
+        let within = rig.from_kg >= solver.from_kg && rig.to_kg <= solver.to_kg;
         out.push(format!(
-            "loads {}–{} kg cut from the solver's row {}–{} kg",
+            "loads {}–{} kg {} the solver's row {}–{} kg",
             wording::mass(rig.from_kg),
             wording::mass(rig.to_kg),
+            if within { "cut from" } else { "reaching past" },
             wording::mass(solver.from_kg),
             wording::mass(solver.to_kg)
         ));
@@ -249,8 +251,8 @@ pub struct Totals {
     pub search_cases: u64,
     /// Cases the confirmations simulated.
     pub confirmation_cases: u64,
-    /// Cases spent choosing a setting held for the chart (0 when none is held).
-    pub held_setting_cases: u64,
+    /// Cases spent on the designs of the trade-off's other budgets.
+    pub exploration_cases: u64,
     /// Motors in the packs, summed over the rows.
     pub motors: u32,
     /// Distinct probe lengths in the chart.
@@ -263,13 +265,87 @@ pub struct Totals {
     pub worst_margin_at: String,
 }
 
-/// Held settings: one value for every row.
+/// The chart's field settings: the probe lengths and delays its rows may use.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Held {
-    /// Probe length held, m.
-    pub probe_length_m: Option<f64>,
-    /// Delay held, s.
-    pub delay_s: Option<f64>,
+    /// Probe lengths, m, ascending.
+    pub probe_lengths_m: Vec<f64>,
+    /// Delays, s, ascending.
+    pub delays_s: Vec<f64>,
+}
+
+/// One budget of the trade-off: the chart designed with at most so many distinct probe
+/// lengths and delays, as the search's stream judges it (the chart's own figures are
+/// its confirmation's).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BudgetStep {
+    /// Most distinct probe lengths (`None`: each row its own).
+    pub probe_lengths: Option<usize>,
+    /// Most distinct delays (`None`: each row its own).
+    pub delays: Option<usize>,
+    /// The values the budget's sets held.
+    pub settings: Held,
+    /// Distinct probe lengths and delays the rows use.
+    pub probe_lengths_used: usize,
+    /// Distinct delays the rows use.
+    pub delays_used: usize,
+    /// Rows of that design.
+    pub rows: usize,
+    /// Rows whose rig passed the search's test.
+    pub rows_passing: usize,
+    /// Kilograms of the chart's range in rows that did not.
+    pub kg_not_passing: f64,
+    /// The chart is this budget's design.
+    pub chosen: bool,
+}
+
+impl BudgetStep {
+    /// The step of a design of segments `rows` under the budget given, its sets `held`.
+    pub fn of(
+        probe_lengths: Option<usize>,
+        delays: Option<usize>,
+        held: &Held,
+        rows: &[Vec<crate::design::run::Row>],
+    ) -> BudgetStep {
+        let all: Vec<&crate::design::run::Row> = rows.iter().flatten().collect();
+        let passing = |r: &crate::design::run::Row| r.design.search.verdict == Verdict::Pass;
+        let distinct = |f: &dyn Fn(&RiggingRow) -> f64| {
+            let mut v: Vec<f64> = all.iter().map(|r| f(&r.result.row)).collect();
+            v.sort_by(f64::total_cmp);
+            v.dedup();
+            v.len()
+        };
+        BudgetStep {
+            probe_lengths,
+            delays,
+            settings: held.clone(),
+            probe_lengths_used: distinct(&|r| r.probe_length_m),
+            delays_used: distinct(&|r| r.delay_s),
+            rows: all.len(),
+            rows_passing: all.iter().filter(|r| passing(r)).count(),
+            kg_not_passing: all
+                .iter()
+                .filter(|r| !passing(r))
+                .map(|r| r.result.row.to_kg - r.result.row.from_kg)
+                .sum(),
+            chosen: false,
+        }
+    }
+
+    /// The budget in words: "2 probe lengths, 2 delays", "per row".
+    pub fn words(&self) -> String {
+        match (self.probe_lengths, self.delays) {
+            (None, None) => "per row".to_string(),
+            (p, d) => {
+                let one = |n: Option<usize>, what: &str| match n {
+                    None => format!("{what}s per row"),
+                    Some(1) => format!("1 {what}"),
+                    Some(n) => format!("{n} {what}s"),
+                };
+                format!("{}, {}", one(p, "probe length"), one(d, "delay"))
+            }
+        }
+    }
 }
 
 /// `design.json`.
@@ -281,8 +357,10 @@ pub struct DesignReport {
     pub search_seed: u64,
     /// The design space the search ran over.
     pub space: DesignSpace,
-    /// Settings held for the chart.
-    pub held: Held,
+    /// The chart's field settings: the values its rows may use.
+    pub settings: Held,
+    /// Each budget of distinct settings and what it passes, on the search's stream.
+    pub tradeoff: Vec<BudgetStep>,
     /// The search's spending.
     pub budget: BudgetRecord,
     /// Sums over the chart.
@@ -293,7 +371,7 @@ pub struct DesignReport {
 
 impl Totals {
     /// The totals of `rows` (of a chart solved into `solver_rows` rows).
-    pub fn of(rows: &[DesignedRow], solver_rows: &[RiggingRow], held_setting_cases: u64) -> Totals {
+    pub fn of(rows: &[DesignedRow], solver_rows: &[RiggingRow], exploration_cases: u64) -> Totals {
         let count = |v: Verdict| rows.iter().filter(|r| r.verdict == v).count();
         let distinct = |f: &dyn Fn(&RiggingRow) -> f64| {
             let mut v: Vec<f64> = rows.iter().map(|r| f(&r.rig)).collect();
@@ -325,7 +403,7 @@ impl Totals {
             candidates_tried: rows.iter().map(|r| r.candidates_tried).sum(),
             search_cases: rows.iter().map(|r| r.search_cases).sum(),
             confirmation_cases: rows.iter().map(|r| r.confirmation_cases).sum(),
-            held_setting_cases,
+            exploration_cases,
             motors: rows
                 .iter()
                 .map(|r| r.rig.primary.motor_count + r.rig.sustainer.motor_count)

@@ -25,9 +25,11 @@ use rayon::prelude::*;
 use crate::data::design_space::{DesignSpace, Objective};
 use crate::data::Dataset;
 use crate::design::eval::{search_seed, Judge};
+use crate::design::floor::{join_narrow, RowFloor};
 use crate::design::options::{Catalog, Choice, Options};
-use crate::design::result::{DesignedRow, SearchFigures};
+use crate::design::result::{BudgetStep, DesignedRow, Held, SearchFigures};
 use crate::design::search::{Found, Outcome, Part, RowSearch};
+use crate::output::wording;
 use crate::solver::{RiggingRow, Tables};
 use crate::verdict::validate::{
     judgements, per_judgement_rate, validate_rows, Claim, Plan, RowResult, Verdict,
@@ -111,17 +113,20 @@ pub struct Row {
     pub result: RowResult,
 }
 
-/// The designed chart, rows in mass order, and the cases spent on held settings.
+/// The designed chart, rows in mass order; the field settings it may use and what each
+/// budget of them would have cost.
 #[derive(Debug, Clone)]
 pub struct Designed {
     /// The rows.
     pub rows: Vec<Row>,
-    /// Probe length held for every row, m, when the space holds it.
-    pub held_probe_m: Option<f64>,
-    /// Delay held for every row, s, when the space holds it.
-    pub held_delay_s: Option<f64>,
-    /// Cases spent choosing the held values (a first design with them free).
-    pub held_cases: u64,
+    /// The chart's field settings: the probe lengths and delays its rows may use (the
+    /// whole field set where the budget is per row).
+    pub settings: Held,
+    /// The trade-off: the chart designed under each budget of distinct settings, as
+    /// the search's stream judges it, and per row.
+    pub tradeoff: Vec<BudgetStep>,
+    /// Cases spent on the designs of the other budgets (search and confirmation).
+    pub exploration_cases: u64,
     /// Rigs validated on the chart's random numbers: every confirmation, of the rigs
     /// kept and of those set aside (each a judgement at every temperature and
     /// criterion, counted in the chart's claim).
@@ -162,11 +167,23 @@ pub struct Designer<'a> {
     space: &'a DesignSpace,
     judge: Judge<'a>,
     catalog: Catalog,
+    floor: RowFloor,
     progress: &'a (dyn Fn() + Sync),
 }
 
 /// Design the chart of `tables` (solved from `data`), confirming with `plan`.
-/// `progress` is called once per solver row designed.
+/// `progress` is called once per solver row designed, twice over (the free design,
+/// then the first budget).
+///
+/// **Field settings under a budget.** Probe lengths and delays come from the field
+/// sets of the design space, and the chart uses at most `distinct` values of each. The
+/// chart is first designed with every value of the sets free per row; the budget's
+/// values are then grown one probe length and one delay at a time — each time the pair
+/// that the rows not yet passing chose when free, weighted by their kilograms — and
+/// the rows not passing are designed again within the grown sets (rig and settings
+/// together), the rows that pass kept. Every budget's result is recorded as the
+/// search's stream judges it (the trade-off); the chart is the design at the data's
+/// budget. Adjacent rows that end with the same rig are merged and validated as one.
 pub fn design(
     data: &Dataset,
     tables: &Tables,
@@ -176,69 +193,255 @@ pub fn design(
 ) -> Designed {
     let sys = data.catalogue.system();
     let space = &sys.design;
-    let probes = space.probe_length_m.with(sys.probe_length_m);
-    let delays = space.delay_s.with(sys.delay_s);
-    let free = Designer::new(data, plan, budget, probes.clone(), delays.clone(), progress);
-    if space.probe_length_m.per_row && space.delay_s.per_row {
-        let rows = free.chart(&tables.rigging_rows);
-        return for_the_chart(
-            data,
-            plan,
-            Designed {
-                rows,
-                held_probe_m: None,
-                held_delay_s: None,
-                held_cases: 0,
-                confirmations_made: free.confirmations.into_inner(),
-                per_judgement_error_rate: plan.error_rate,
-            },
-        );
-    }
-    // A setting held for the chart takes the value most rows chose when it was free
-    // (ties: nearest the system's value, then the smaller).
-    let first = free.chart(&tables.rigging_rows);
-    let held_cases = first
-        .iter()
-        .map(|r| r.design.search_cases + r.design.confirmation_cases)
-        .sum();
-    let most = |values: &[f64], pick: &dyn Fn(&RiggingRow) -> f64, system: f64| {
-        let count = |v: f64| first.iter().filter(|r| pick(&r.result.row) == v).count();
-        values
-            .iter()
-            .copied()
-            .max_by(|&a, &b| {
-                count(a)
-                    .cmp(&count(b))
-                    .then((b - system).abs().total_cmp(&(a - system).abs()))
-                    .then(b.total_cmp(&a))
-            })
-            .unwrap_or(system)
-    };
-    let held_probe_m = (!space.probe_length_m.per_row)
-        .then(|| most(&probes, &|r| r.probe_length_m, sys.probe_length_m));
-    let held_delay_s = (!space.delay_s.per_row).then(|| most(&delays, &|r| r.delay_s, sys.delay_s));
-    let held = Designer::new(
+    let (segments, joins) = join_narrow(&tables.rigging_rows, &RowFloor::of(sys));
+    let (marks_p, marks_d) = (
+        space.probe_length_m.values.clone(),
+        space.delay_s.values.clone(),
+    );
+    let free = Designer::new(
         data,
         plan,
         budget,
-        held_probe_m.map_or(probes, |v| vec![v]),
-        held_delay_s.map_or(delays, |v| vec![v]),
+        marks_p.clone(),
+        marks_d.clone(),
         progress,
     );
-    let rows = held.chart(&tables.rigging_rows);
-    let confirmations_made = free.confirmations.into_inner() + held.confirmations.into_inner();
+    let free_rows = free.chart(&segments);
+    let mut confirmations = free.confirmations.load(Ordering::Relaxed);
+    let mut spent = cases_of(free_rows.iter().flatten());
+    let (np, nd) = (space.probe_length_m.distinct, space.delay_s.distinct);
+    let whole = Held {
+        probe_lengths_m: marks_p.clone(),
+        delays_s: marks_d.clone(),
+    };
+    let per_row = BudgetStep::of(None, None, &whole, &free_rows);
+    let (chosen, settings, tradeoff, last) = if np.is_none() && nd.is_none() {
+        let settings = whole;
+        let mut step = per_row;
+        step.chosen = true;
+        (free_rows, settings, vec![step], free)
+    } else {
+        // Grow the sets a pair at a time; a budget of `None` keeps the whole set.
+        let want = np.unwrap_or(1).max(nd.unwrap_or(1));
+        let limit = (want + EXTRA_BUDGETS).min(marks_p.len().max(marks_d.len()));
+        let (mut ps, mut ds): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+        // The sets with the first `kp` and `kd` values grown (`None`: the whole set).
+        let sets = |ps: &[f64], ds: &[f64], kp: Option<usize>, kd: Option<usize>| {
+            let take = |all: &[f64], grown: &[f64], k: Option<usize>| match k {
+                None => all.to_vec(),
+                Some(k) => {
+                    let mut v: Vec<f64> = grown.iter().copied().take(k).collect();
+                    v.sort_by(f64::total_cmp);
+                    v
+                }
+            };
+            Held {
+                probe_lengths_m: take(&marks_p, ps, kp),
+                delays_s: take(&marks_d, ds, kd),
+            }
+        };
+        let mut steps: Vec<(Vec<Vec<Row>>, Held)> = Vec::new();
+        let mut tradeoff = Vec::new();
+        let mut designers: Vec<Designer<'_>> = Vec::new();
+        for k in 1..=limit {
+            let base = steps.last().map(|(rows, _)| rows);
+            let failing: Vec<usize> = (0..segments.len())
+                .filter(|&i| base.is_none_or(|b| !all_pass(&b[i])))
+                .collect();
+            if failing.is_empty() && k > want {
+                break;
+            }
+            let (add_p, add_d) = next_pair(&free_rows, &failing, &ps, &ds, np, nd);
+            if k > 1 && add_p.is_none() && add_d.is_none() {
+                // No row not passing chose a value outside the sets when free: a larger
+                // budget would design the same chart.
+                break;
+            }
+            ps.extend(add_p);
+            ds.extend(add_d);
+            let held = sets(&ps, &ds, np.map(|_| k), nd.map(|_| k));
+            let tick: &(dyn Fn() + Sync) = if k == 1 { progress } else { &|| {} };
+            let designer = Designer::new(
+                data,
+                plan,
+                budget,
+                held.probe_lengths_m.clone(),
+                held.delays_s.clone(),
+                tick,
+            );
+            let (rows, new_cases) = designer.within(&segments, base, &free_rows);
+            spent += new_cases;
+            eprintln!(
+                "DEBUG step {k}: {} M new cases, free {} M",
+                new_cases as f64 / 1e6,
+                cases_of(free_rows.iter().flatten()) as f64 / 1e6
+            );
+            tradeoff.push(BudgetStep::of(np.map(|_| k), nd.map(|_| k), &held, &rows));
+            steps.push((rows, held));
+            designers.push(designer);
+        }
+        // The chart's budget: the step that reached it (or the last, where a larger
+        // budget gained nothing); where the two budgets differ, the sets at their
+        // budgets designed from the step of the smaller.
+        let equal = match (np, nd) {
+            (Some(a), Some(b)) => a == b,
+            _ => true,
+        };
+        let (chosen, settings) = if equal {
+            let i = (want - 1).min(steps.len() - 1);
+            tradeoff[i].chosen = true;
+            steps.swap_remove(i)
+        } else {
+            let low = np.unwrap_or(want).min(nd.unwrap_or(want));
+            let held = sets(&ps, &ds, np, nd);
+            let designer = Designer::new(
+                data,
+                plan,
+                budget,
+                held.probe_lengths_m.clone(),
+                held.delays_s.clone(),
+                &|| {},
+            );
+            let base = steps.get(low - 1).or(steps.last()).map(|s| &s.0);
+            let (rows, new_cases) = designer.within(&segments, base, &free_rows);
+            spent += new_cases;
+            let mut step = BudgetStep::of(np, nd, &held, &rows);
+            step.chosen = true;
+            tradeoff.push(step);
+            designers.push(designer);
+            (rows, held)
+        };
+        confirmations += designers
+            .iter()
+            .map(|d| d.confirmations.load(Ordering::Relaxed))
+            .sum::<u64>();
+        tradeoff.push(per_row);
+        (chosen, settings, tradeoff, free)
+    };
+    // `last` confirms the merges; its confirmations so far are counted above.
+    let before = last.confirmations.load(Ordering::Relaxed);
+    let rows = last.merged(chosen.into_iter().flatten().collect());
+    confirmations += last.confirmations.load(Ordering::Relaxed) - before;
+    let mut rows = rows;
+    for r in &mut rows {
+        let s = &r.design.solver_rig;
+        if let Some(j) = joins
+            .iter()
+            .find(|j| j.from_kg == s.from_kg && j.to_kg == s.to_kg)
+        {
+            r.design.changes.insert(0, j.words.clone());
+        }
+    }
+    let exploration_cases = spent.saturating_sub(cases_of(rows.iter()));
     for_the_chart(
         data,
         plan,
         Designed {
             rows,
-            held_probe_m,
-            held_delay_s,
-            held_cases,
-            confirmations_made,
+            settings,
+            tradeoff,
+            exploration_cases,
+            confirmations_made: confirmations,
             per_judgement_error_rate: plan.error_rate,
         },
     )
+}
+
+/// Budgets designed past the data's, for the trade-off (when they still gain).
+const EXTRA_BUDGETS: usize = 2;
+
+/// Cases `rows` spent, search and confirmation.
+fn cases_of<'r>(rows: impl Iterator<Item = &'r Row>) -> u64 {
+    rows.map(|r| r.design.search_cases + r.design.confirmation_cases)
+        .sum()
+}
+
+/// Every row of a segment passes.
+fn all_pass(rows: &[Row]) -> bool {
+    rows.iter().all(|r| r.result.verdict == Verdict::Pass)
+}
+
+/// The next probe length and delay to add to the sets `ps`, `ds` (a budget of `None`
+/// adds nothing: its whole set is in use): the pair that most kilograms of the rows of
+/// the `failing` segments chose when free (and passed with) would bring within the
+/// sets; ties to the smaller values. `None` where no such row gains from a new value.
+fn next_pair(
+    free: &[Vec<Row>],
+    failing: &[usize],
+    ps: &[f64],
+    ds: &[f64],
+    np: Option<usize>,
+    nd: Option<usize>,
+) -> (Option<f64>, Option<f64>) {
+    let wanted: Vec<(f64, f64, f64)> = failing
+        .iter()
+        .flat_map(|&i| free[i].iter())
+        .filter(|r| r.result.verdict == Verdict::Pass)
+        .map(|r| {
+            let x = &r.result.row;
+            (x.probe_length_m, x.delay_s, x.to_kg - x.from_kg)
+        })
+        .collect();
+    let distinct = |pick: fn(&(f64, f64, f64)) -> f64, have: &[f64], grows: bool| {
+        let mut v: Vec<Option<f64>> = vec![None];
+        if grows {
+            let mut xs: Vec<f64> = wanted
+                .iter()
+                .map(pick)
+                .filter(|x| !have.contains(x))
+                .collect();
+            xs.sort_by(f64::total_cmp);
+            xs.dedup();
+            v.extend(xs.into_iter().map(Some));
+        }
+        v
+    };
+    let cand_p = distinct(|w| w.0, ps, np.is_some());
+    let cand_d = distinct(|w| w.1, ds, nd.is_some());
+    let covered = |p: Option<f64>, d: Option<f64>| -> f64 {
+        wanted
+            .iter()
+            .filter(|w| {
+                (np.is_none() || ps.contains(&w.0) || p == Some(w.0))
+                    && (nd.is_none() || ds.contains(&w.1) || d == Some(w.1))
+            })
+            .map(|w| w.2)
+            .sum()
+    };
+    let mut best = (None, None);
+    let mut best_kg = covered(None, None);
+    for &p in &cand_p {
+        for &d in &cand_d {
+            let kg = covered(p, d);
+            if kg > best_kg + 1e-9 {
+                best = (p, d);
+                best_kg = kg;
+            }
+        }
+    }
+    // The first values of a set: the chart needs one even where no row passes.
+    let most = |pick: fn(&Row) -> f64| {
+        let mut counts: Vec<(f64, f64)> = Vec::new();
+        for r in free.iter().flatten() {
+            let v = pick(r);
+            let w = r.result.row.to_kg - r.result.row.from_kg;
+            match counts.iter_mut().find(|c| c.0 == v) {
+                Some(c) => c.1 += w,
+                None => counts.push((v, w)),
+            }
+        }
+        counts
+            .into_iter()
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.total_cmp(&a.0)))
+            .map(|c| c.0)
+    };
+    if ps.is_empty() && np.is_some() && best.0.is_none() {
+        best.0 = most(|r| r.result.row.probe_length_m);
+    }
+    if ds.is_empty() && nd.is_some() && best.1.is_none() {
+        best.1 = most(|r| r.result.row.delay_s);
+    }
+    best
 }
 
 /// `designed` with its verdicts at the error rate its claim needs: as confirmed when
@@ -280,28 +483,26 @@ fn for_the_chart(data: &Dataset, plan: &Plan, mut designed: Designed) -> Designe
 }
 
 /// Design the loads of `ranges` only, each cut at the boundaries of the rows of
-/// `tables` it overlaps and searched from that solver row, with the settings `held`
-/// holds for the chart (the others free): the loads `design --suggest` tries a
-/// catalogue change on. No settings are gathered (that is a whole chart's business).
+/// `tables` it overlaps and searched from that solver row, within the chart's field
+/// settings `held`: the loads `design --suggest` tries a catalogue change on. No
+/// settings are gathered (that is a whole chart's business).
 pub fn design_ranges(
     data: &Dataset,
     tables: &Tables,
     ranges: &[(f64, f64)],
     plan: &Plan,
     budget: Budget,
-    held: &crate::design::result::Held,
+    held: &Held,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Row> {
-    let sys = data.catalogue.system();
-    let space = &sys.design;
-    let probes = held.probe_length_m.map_or_else(
-        || space.probe_length_m.with(sys.probe_length_m),
-        |v| vec![v],
+    let designer = Designer::new(
+        data,
+        plan,
+        budget,
+        held.probe_lengths_m.clone(),
+        held.delays_s.clone(),
+        progress,
     );
-    let delays = held
-        .delay_s
-        .map_or_else(|| space.delay_s.with(sys.delay_s), |v| vec![v]);
-    let designer = Designer::new(data, plan, budget, probes, delays, progress);
     let pieces: Vec<(f64, f64, &RiggingRow)> = ranges
         .iter()
         .flat_map(|&(from, to)| {
@@ -348,28 +549,153 @@ impl<'a> Designer<'a> {
                 error_rate: plan.error_rate,
             },
             catalog: Catalog::new(&data.catalogue, &sys.design, probes, delays),
+            floor: RowFloor::of(sys),
             progress,
         }
     }
 
-    /// Every solver row designed (in parallel), then the settings gathered.
-    fn chart(&self, solver_rows: &[RiggingRow]) -> Vec<Row> {
-        let rows: Vec<Row> = solver_rows
+    /// Every segment designed (in parallel), then the settings gathered; the rows of
+    /// each segment apart.
+    fn chart(&self, segments: &[RiggingRow]) -> Vec<Vec<Row>> {
+        let rows: Vec<Vec<Row>> = segments
             .par_iter()
             .map(|r| {
                 let rows = self.segment(r.from_kg, r.to_kg, r, None, 0);
                 (self.progress)();
                 rows
             })
-            .collect::<Vec<_>>()
-            .into_iter()
-            .flatten()
             .collect();
         if self.space.objective.contains(&Objective::Settings) {
             self.gather_settings(rows)
         } else {
             rows
         }
+    }
+
+    /// Every segment designed within this designer's settings, keeping the rows of
+    /// `base` (a design within smaller sets) where they all pass, else those of `free`
+    /// where they all pass with settings of these sets; the rows, and the cases the
+    /// segments designed anew spent.
+    fn within(
+        &self,
+        segments: &[RiggingRow],
+        base: Option<&Vec<Vec<Row>>>,
+        free: &[Vec<Row>],
+    ) -> (Vec<Vec<Row>>, u64) {
+        let c = &self.catalog;
+        let settable = |r: &Row| {
+            c.probes_m.contains(&r.result.row.probe_length_m)
+                && c.delays_s.contains(&r.result.row.delay_s)
+        };
+        let out: Vec<(Vec<Row>, u64)> = segments
+            .par_iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let kept = base
+                    .map(|b| &b[i])
+                    .filter(|rows| all_pass(rows) && rows.iter().all(settable))
+                    .or_else(|| {
+                        Some(&free[i]).filter(|rows| all_pass(rows) && rows.iter().all(settable))
+                    });
+                let out = match kept {
+                    Some(rows) => (rows.clone(), 0),
+                    None => {
+                        let rows = self.segment(s.from_kg, s.to_kg, s, None, 0);
+                        let cases = cases_of(rows.iter());
+                        (rows, cases)
+                    }
+                };
+                (self.progress)();
+                out
+            })
+            .collect();
+        let cases = out.iter().map(|(_, c)| c).sum();
+        (out.into_iter().map(|(r, _)| r).collect(), cases)
+    }
+
+    /// `rows` with every run of adjacent passing rows that ended with the same rig and
+    /// settings merged into one row, validated as one (the chart's validation of the
+    /// merged range); a merge whose validation does not pass leaves the rows apart.
+    fn merged(&self, rows: Vec<Row>) -> Vec<Row> {
+        let same = |a: &Row, b: &Row| {
+            let (x, y) = (&a.result.row, &b.result.row);
+            a.result.verdict == Verdict::Pass
+                && b.result.verdict == Verdict::Pass
+                && x.to_kg == y.from_kg
+                && x.parachutes == y.parachutes
+                && x.primary == y.primary
+                && x.sustainer == y.sustainer
+                && x.probe_length_m == y.probe_length_m
+                && x.delay_s == y.delay_s
+        };
+        // Runs of rows to merge, found first so that the validations run in parallel.
+        let mut runs: Vec<Vec<Row>> = Vec::new();
+        for r in rows {
+            match runs.last_mut() {
+                Some(run) if run.last().is_some_and(|l| same(l, &r)) => run.push(r),
+                _ => runs.push(vec![r]),
+            }
+        }
+        runs.into_par_iter()
+            .map(|run| {
+                if run.len() < 2 {
+                    return run;
+                }
+                let first = &run[0];
+                let to = run.last().map_or(first.result.row.to_kg, |l| l.result.row.to_kg);
+                let rig = RiggingRow {
+                    to_kg: to,
+                    ..first.result.row.clone()
+                };
+                let result = self.confirm(&rig);
+                let cases: u64 = result.temperatures.iter().map(|t| t.summary.cases).sum();
+                if result.verdict != Verdict::Pass {
+                    let mut run = run;
+                    // Spent all the same: the first row carries it.
+                    run[0].design.confirmation_cases += cases;
+                    run[0].design.confirmations += 1;
+                    let others = run.len() - 1;
+                    run[0].design.changes.push(format!(
+                        "not merged with the next {others} row(s) of the same rig: as one row, {}–{} kg, it was {} in its validation",
+                        wording::mass(rig.from_kg),
+                        wording::mass(rig.to_kg),
+                        result.verdict.label()
+                    ));
+                    return run;
+                }
+                let mut spent = Spent::default();
+                for r in &run {
+                    spent.add_row(r);
+                }
+                let mut design = DesignedRow::new(
+                    &first.design.solver_rig,
+                    &result,
+                    &self.judge.acceptance.criteria,
+                    first.design.search.clone(),
+                    0,
+                    0,
+                    cases,
+                    1,
+                );
+                design.changes.push(format!(
+                    "rows {} merged: the same rig, validated as one row",
+                    run.iter()
+                        .map(|r| format!(
+                            "{}–{} kg",
+                            wording::mass(r.result.row.from_kg),
+                            wording::mass(r.result.row.to_kg)
+                        ))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
+                design.split_tried = run.iter().any(|r| r.design.split_tried);
+                design.gathered = run.iter().any(|r| r.design.gathered);
+                let mut row = Row { design, result };
+                spent.add_to(&mut row);
+                vec![row]
+            })
+            .flatten()
+            .collect()
     }
 
     /// The chart's validation of one rig.
@@ -460,7 +786,6 @@ impl<'a> Designer<'a> {
         tried: Vec<(Found, RowResult)>,
         mut spent: Spent,
     ) -> Vec<Row> {
-        let min = self.space.min_row_kg;
         let allowance = self
             .judge
             .acceptance
@@ -472,9 +797,9 @@ impl<'a> Designer<'a> {
         let best_rig = options.row(outcome.best.choice);
         let cut = (depth < self.budget.max_depth)
             .then(|| {
-                search.best_part(min).or_else(|| {
+                search.best_part(&self.floor).or_else(|| {
                     close
-                        .then(|| middle(from, to, min))
+                        .then(|| self.floor.middle(from, to))
                         .flatten()
                         .map(|m| Part {
                             from_kg: from,
@@ -577,15 +902,23 @@ impl<'a> Designer<'a> {
     /// passes the search's test and then its confirmation; the objectives ranked before
     /// `settings` are never worsened (only the settings change, so motors stay; when
     /// `exceedance` ranks first, settings are left alone).
-    fn gather_settings(&self, rows: Vec<Row>) -> Vec<Row> {
+    fn gather_settings(&self, rows: Vec<Vec<Row>>) -> Vec<Vec<Row>> {
         let objective = &self.space.objective;
         let settings_at = objective.iter().position(|o| *o == Objective::Settings);
         let exceedance_at = objective.iter().position(|o| *o == Objective::Exceedance);
         if exceedance_at < settings_at {
             return rows;
         }
-        let probes: Vec<f64> = rows.iter().map(|r| r.result.row.probe_length_m).collect();
-        let delays: Vec<f64> = rows.iter().map(|r| r.result.row.delay_s).collect();
+        let probes: Vec<f64> = rows
+            .iter()
+            .flatten()
+            .map(|r| r.result.row.probe_length_m)
+            .collect();
+        let delays: Vec<f64> = rows
+            .iter()
+            .flatten()
+            .map(|r| r.result.row.delay_s)
+            .collect();
         let count = |values: &[f64], v: f64| values.iter().filter(|&&x| x == v).count();
         // Values by how many rows use them, most first (ties: the smaller value).
         let ranked = |values: &[f64]| {
@@ -600,35 +933,36 @@ impl<'a> Designer<'a> {
             distinct
         };
         let (top_p, top_d) = (ranked(&probes), ranked(&delays));
+        let gather = |row: Row| {
+            if row.result.verdict != Verdict::Pass {
+                return row;
+            }
+            let (p, d) = (row.result.row.probe_length_m, row.result.row.delay_s);
+            let better_p: Vec<f64> = top_p
+                .iter()
+                .copied()
+                .filter(|&v| count(&probes, v) > count(&probes, p))
+                .take(2)
+                .collect();
+            let better_d: Vec<f64> = top_d
+                .iter()
+                .copied()
+                .filter(|&v| count(&delays, v) > count(&delays, d))
+                .take(2)
+                .collect();
+            let mut pairs: Vec<(f64, f64)> = Vec::new();
+            for &bp in &better_p {
+                for &bd in &better_d {
+                    pairs.push((bp, bd));
+                }
+            }
+            pairs.extend(better_p.iter().map(|&bp| (bp, d)));
+            pairs.extend(better_d.iter().map(|&bd| (p, bd)));
+            pairs.truncate(3);
+            self.regather(row, &pairs)
+        };
         rows.into_par_iter()
-            .map(|row| {
-                if row.result.verdict != Verdict::Pass {
-                    return row;
-                }
-                let (p, d) = (row.result.row.probe_length_m, row.result.row.delay_s);
-                let better_p: Vec<f64> = top_p
-                    .iter()
-                    .copied()
-                    .filter(|&v| count(&probes, v) > count(&probes, p))
-                    .take(2)
-                    .collect();
-                let better_d: Vec<f64> = top_d
-                    .iter()
-                    .copied()
-                    .filter(|&v| count(&delays, v) > count(&delays, d))
-                    .take(2)
-                    .collect();
-                let mut pairs: Vec<(f64, f64)> = Vec::new();
-                for &bp in &better_p {
-                    for &bd in &better_d {
-                        pairs.push((bp, bd));
-                    }
-                }
-                pairs.extend(better_p.iter().map(|&bp| (bp, d)));
-                pairs.extend(better_d.iter().map(|&bd| (p, bd)));
-                pairs.truncate(3);
-                self.regather(row, &pairs)
-            })
+            .map(|group| group.into_iter().map(gather).collect())
             .collect()
     }
 
@@ -698,41 +1032,5 @@ impl<'a> Designer<'a> {
         row.design.search_cases += search.spent();
         row.design.candidates_tried += search.candidates();
         row
-    }
-}
-
-/// The whole kilogram nearest the geometric middle of `from`–`to` (which halves the
-/// spread of the thrust/mass ratio) such that both parts are at least `min` wide;
-/// `None` if the row is narrower than `2 × min`.
-pub fn middle(from: f64, to: f64, min: f64) -> Option<f64> {
-    if to - from < 2.0 * min {
-        return None;
-    }
-    let lo = (from + min).ceil();
-    let hi = (to - min).floor();
-    (lo <= hi).then(|| (from * to).sqrt().round().clamp(lo, hi))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn middles_are_whole_kilograms_and_never_narrower_than_allowed() {
-        assert_eq!(middle(900.0, 1020.0, 10.0), Some(958.0));
-        assert_eq!(middle(900.0, 919.0, 10.0), None);
-        assert_eq!(middle(900.0, 920.0, 10.0), Some(910.0));
-        for (a, b, m) in [
-            (900.0, 1020.0, 50.0),
-            (4738.0, 4752.0, 3.0),
-            (1000.0, 1000.5, 0.1),
-        ] {
-            if let Some(c) = middle(a, b, m) {
-                assert!(
-                    c - a >= m && b - c >= m && c.fract() == 0.0,
-                    "{a} {b} {m}: {c}"
-                );
-            }
-        }
     }
 }

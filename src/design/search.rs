@@ -29,6 +29,7 @@ use rayon::prelude::*;
 
 use crate::data::design_space::Objective;
 use crate::design::eval::{Judge, Tally, Trial, MASS_SLICES};
+use crate::design::floor::RowFloor;
 use crate::design::options::{Choice, Options};
 use crate::verdict::validate::Verdict;
 
@@ -480,15 +481,15 @@ impl<'a> RowSearch<'a> {
     /// The widest part of the row that a rig refined or tested on it passes with room
     /// (estimate at most [`Budget::part_safety`] × each allowance at every
     /// temperature), such that the part and what is left on either side are each empty
-    /// or at least `min_row_kg` wide, and the part is not the whole row. A part at
+    /// or allowed by `floor`, and the part is not the whole row. A part at
     /// either end of the row is preferred (one cut, not two): a part in the middle is
     /// taken only when no end part passes.
-    pub fn best_part(&self, min_row_kg: f64) -> Option<Part> {
-        self.widest_part(min_row_kg, true)
-            .or_else(|| self.widest_part(min_row_kg, false))
+    pub fn best_part(&self, floor: &RowFloor) -> Option<Part> {
+        self.widest_part(floor, true)
+            .or_else(|| self.widest_part(floor, false))
     }
 
-    fn widest_part(&self, min_row_kg: f64, at_an_end: bool) -> Option<Part> {
+    fn widest_part(&self, floor: &RowFloor, at_an_end: bool) -> Option<Part> {
         let o = self.options;
         let width = o.to_kg - o.from_kg;
         let edge = |i: usize| -> f64 {
@@ -499,8 +500,8 @@ impl<'a> RowSearch<'a> {
             }
         };
         let fits = |a: f64, b: f64| {
-            let piece = |x: f64, y: f64| y - x == 0.0 || y - x >= min_row_kg;
-            b - a >= min_row_kg && piece(o.from_kg, a) && piece(b, o.to_kg) && b - a < width
+            let piece = |x: f64, y: f64| y - x == 0.0 || floor.allows(x, y);
+            floor.allows(a, b) && piece(o.from_kg, a) && piece(b, o.to_kg) && b - a < width
         };
         let criteria = &self.judge.acceptance.criteria;
         let min_cases = (self.budget.refine_cases / 4).max(1);

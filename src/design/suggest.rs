@@ -265,10 +265,7 @@ pub fn suggest(
         .iter()
         .map(|u| (u.from_kg, u.to_kg))
         .collect();
-    let held = Held {
-        probe_length_m: designed.held_probe_m,
-        delay_s: designed.held_delay_s,
-    };
+    let held = designed.settings.clone();
     let space = &data.catalogue.system().design;
     let singles: Vec<Vec<Change>> = space
         .suggest

@@ -648,6 +648,22 @@ impl Claim {
         } else {
             String::new()
         };
+        let method = match self.estimator {
+            Estimator::Plain => METHOD_SHORT.to_string(),
+            Estimator::Tail => {
+                format!("{METHOD_SHORT}, open judgements continued on importance-sampled cases")
+            }
+        };
+        if self.family == Family::Chart && self.family_wise_bound < 1.0 {
+            // The conclusion first: the one sentence a reader may rely on.
+            return format!(
+                "The probability that any PASS on this chart is wrong is at most {}: each of its {} judgements{made} was decided at {} by a {}, which would say PASS of a share above the limit with probability at most that, however many looks it took (Bonferroni over every judgement made).",
+                rate_words(self.family_wise_bound),
+                crate::output::wording::count(self.judgements),
+                rate_words(self.per_judgement_error_rate),
+                method,
+            );
+        }
         let family = if self.family_wise_bound >= 1.0 {
             "together they bound nothing (judgements × error rate ≥ 100 %): acceptance.family chart makes the claim one for the whole chart".to_string()
         } else {
@@ -655,12 +671,6 @@ impl Claim {
                 "the chance that any PASS of the chart is wrong is at most {} (Bonferroni)",
                 rate_words(self.family_wise_bound)
             )
-        };
-        let method = match self.estimator {
-            Estimator::Plain => METHOD_SHORT.to_string(),
-            Estimator::Tail => {
-                format!("{METHOD_SHORT}, open judgements continued on importance-sampled cases")
-            }
         };
         format!(
             "Each PASS is decided by a {}: were the true share above the limit, it would say PASS with probability at most {}, however many looks it took. {} judgements{made}; {family}.",

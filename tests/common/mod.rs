@@ -24,6 +24,22 @@ pub fn retrorig() -> Command {
     c
 }
 
+/// The PDF's text as a reader's tool extracts it (poppler's `pdftotext -layout`).
+pub fn pdftotext(pdf: &Path) -> String {
+    let out = std::process::Command::new("pdftotext")
+        .arg("-layout")
+        .arg(pdf)
+        .arg("-")
+        .output()
+        .expect("pdftotext (poppler-utils) is needed by this test: apt-get install poppler-utils");
+    assert!(
+        out.status.success(),
+        "pdftotext failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
 /// The command succeeds; its stdout.
 pub fn stdout_of(args: &[&str]) -> Vec<u8> {
     let out = retrorig().args(args).output().expect("runs");
