@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use super::{parse_temperature, to_json, Condition, DataArgs, Failure, ScenarioArgs};
 use retrorig::model::descent::{land, Conditions, Landing};
-use retrorig::montecarlo::sampling::Var;
+use retrorig::montecarlo::sampling::{Var, N_VARS};
 use retrorig::study::calibrate;
 
 #[derive(Args, Debug)]
@@ -61,6 +61,10 @@ pub(crate) struct CaseArgs {
     /// Delay between primary burnout and sustainer ignition, s.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     delay_s: Option<f64>,
+    /// Weighing error ε (default 0): the mass given is then the measured weight, and
+    /// the case lands the true mass, mass ÷ (1 + ε).
+    #[arg(long, value_name = "EPS", allow_hyphen_values = true)]
+    weighing_error: Option<f64>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -72,7 +76,7 @@ pub(crate) struct CaseArgs {
 
 impl CaseArgs {
     /// The variables given by their own flags.
-    fn given(&self) -> [(Var, Option<f64>); 14] {
+    fn given(&self) -> [(Var, Option<f64>); N_VARS] {
         [
             (Var::Mass, self.mass_kg),
             (Var::SeaLevelPressure, self.sea_level_pressure_kpa),
@@ -88,6 +92,7 @@ impl CaseArgs {
             (Var::SustainerThrust, self.sustainer_tmr_g),
             (Var::SustainerBurnTime, self.sustainer_burn_time_s),
             (Var::Delay, self.delay_s),
+            (Var::WeighingError, self.weighing_error),
         ]
     }
 }

@@ -1,5 +1,8 @@
 //! `variables.json`: the distributions of the 14 independent variables of the report's
-//! standard case and the propellant temperature model.
+//! standard case and the propellant temperature model. The 15th variable, the weighing
+//! error ε, is no key of the file: the aggregate mode weighs exactly (ε normal(0, 0);
+//! `--set eps.sd=…` still changes it for one run), and a chart row takes its σ from
+//! `environment.weighing_sd_rel` of `system.json`.
 //!
 //! Ten variables are given whole (normal by `mean` and `sd`/`sd_rel`, or uniform by
 //! `min` and `max`). The four design settings — probe length L, delay td and the burn
@@ -134,6 +137,11 @@ impl Variables {
         let mut given = [Given::Whole(Dist::Normal { mean: 0.0, sd: 0.0 }); N_VARS];
         let mut spread_at: [Option<(String, usize, String)>; N_VARS] = Default::default();
         for v in Var::ALL {
+            let Some(raw_dist) = raw.variables.get(v) else {
+                // Not a key of the file: the aggregate mode's exact scale.
+                given[v.index()] = Given::Whole(EXACT_SCALE);
+                continue;
+            };
             let path = format!("variables.{}", v.key());
             let err = |field: &str, message: String| {
                 let field = if field.is_empty() {
@@ -143,7 +151,6 @@ impl Variables {
                 };
                 DataError::invalid(file, json::line_of(text, &field), &field, message)
             };
-            let raw_dist = raw.variables.get(v);
             let g = raw_dist.resolve(v, &err)?;
             if let Given::Whole(d) = g {
                 d.check_in(v.key(), &v.range())
@@ -219,6 +226,9 @@ struct RawVariables {
     variables: RawSet,
 }
 
+/// The weighing error of the aggregate mode: none.
+const EXACT_SCALE: Dist = Dist::Normal { mean: 0.0, sd: 0.0 };
+
 /// The 14 variables by their keys ([`Var::key`]): serde refuses an unknown or missing one.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -240,8 +250,9 @@ struct RawSet {
 }
 
 impl RawSet {
-    fn get(&self, v: Var) -> &RawDist {
-        match v {
+    /// The entry of `v`; `None` for the weighing error, which has none.
+    fn get(&self, v: Var) -> Option<&RawDist> {
+        Some(match v {
             Var::Mass => &self.mass_kg,
             Var::SeaLevelPressure => &self.sea_level_pressure_kpa,
             Var::DragArea => &self.drag_area_m2,
@@ -256,7 +267,8 @@ impl RawSet {
             Var::SustainerThrust => &self.sustainer_tmr_g,
             Var::SustainerBurnTime => &self.sustainer_burn_time_s,
             Var::Delay => &self.delay_s,
-        }
+            Var::WeighingError => return None,
+        })
     }
 }
 
@@ -571,8 +583,19 @@ mod tests {
             error(&bad).contains("variables.drag_area_m2.sd_rel: give `sd` or `sd_rel`, not both")
         );
         assert!(error("{").starts_with("variables.json:1: json: "));
-        // Every variable's key is the one `Var::key` documents.
-        for v in Var::ALL {
+        // Every variable's key is the one `Var::key` documents; the weighing error has
+        // none (the aggregate mode weighs exactly), and naming it is refused.
+        let extra = good.replacen(
+            "\"delay_s\":",
+            "\"weighing_error\": { \"dist\": \"normal\", \"mean\": 0, \"sd\": 0.01 },\n    \"delay_s\":",
+            1,
+        );
+        assert!(
+            error(&extra).contains("unknown field `weighing_error`"),
+            "{}",
+            error(&extra)
+        );
+        for v in Var::ALL.into_iter().filter(|&v| v != Var::WeighingError) {
             let key = format!("\"{}\":", v.key());
             let renamed = good.replacen(&key, "\"renamed\":", 1);
             assert!(

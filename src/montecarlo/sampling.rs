@@ -1,9 +1,11 @@
-//! The 14 independent variables of the report's standard case, their distributions, and seeded streams of
-//! samples: plain random sampling or Latin hypercube, stratified within each chunk.
+//! The 14 independent variables of the report's standard case and a 15th, the rigger's
+//! weighing error; their distributions, and seeded streams of samples: plain random
+//! sampling or Latin hypercube, stratified within each chunk.
 //!
 //! Distributions are data (`data/variables.json`, read by [`crate::data::variables`]),
-//! never constants in code. A sample is the 14 independent draws in the units of that
-//! file; [`Scenario::case`] turns one into
+//! never constants in code. A sample is the 15 independent draws in the units of that
+//! file (the weighing error, not a key of it, is 0 in the aggregate mode and
+//! normal(0, `environment.weighing_sd_rel`) in a chart row); [`Scenario::case`] turns one into
 //! a model [`Case`]. In the report's aggregate mode the thrust/mass
 //! ratios are themselves drawn; for a chart row they are derived from the pack's thrust,
 //! a drawn thrust factor and the drawn mass, so mass, descent velocity and thrust ratio
@@ -22,8 +24,8 @@ use crate::model::units::{deg_to_rad, G};
 use crate::montecarlo::rng::Streams;
 use crate::output::wording::number;
 
-/// Number of independent variables.
-pub const N_VARS: usize = 14;
+/// Number of independent variables: the report's 14 and the weighing error.
+pub const N_VARS: usize = 15;
 
 /// The independent variables, in the report's order of description.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -57,6 +59,13 @@ pub enum Var {
     SustainerBurnTime,
     /// td, delay after primary burnout, s.
     Delay,
+    /// ε, the relative error of the rigged weight: the scale reads (1 + ε) × the true
+    /// mass. Not one of the report's variables, so appended last: the first 14 columns
+    /// of a sample draw the numbers they drew before it existed, and while its σ is 0 it
+    /// draws none at all ([`fill_column`]). 0 in the aggregate mode (it is no key of
+    /// `variables.json`); normal(0, `environment.weighing_sd_rel`) in a chart row, whose
+    /// mass column is then the measured weight.
+    WeighingError,
 }
 
 impl Var {
@@ -76,6 +85,7 @@ impl Var {
         Var::SustainerThrust,
         Var::SustainerBurnTime,
         Var::Delay,
+        Var::WeighingError,
     ];
 
     /// Position in a sample.
@@ -100,6 +110,7 @@ impl Var {
             Var::SustainerThrust => "sustainer_tmr_g",
             Var::SustainerBurnTime => "sustainer_burn_time_s",
             Var::Delay => "delay_s",
+            Var::WeighingError => "weighing_error",
         }
     }
 
@@ -120,6 +131,7 @@ impl Var {
             Var::SustainerThrust => "Rs/M",
             Var::SustainerBurnTime => "tsn",
             Var::Delay => "td",
+            Var::WeighingError => "eps",
         }
     }
 
@@ -199,6 +211,7 @@ impl Var {
                 ("G", "the thrust/mass ratios of system.json")
             }
             Var::Delay => ("s", "the delays of system.json"),
+            Var::WeighingError => ("", "a scale's relative error of reading"),
         };
         let (lo, hi) = BOUNDS[self.index()];
         Range {
@@ -226,6 +239,7 @@ const BOUNDS: [(f64, f64); N_VARS] = [
     (0.0, 100.0),
     (0.001, 100.0),
     (0.0, 10.0),
+    (-0.5, 0.5),
 ];
 
 /// The range of a chart-row pack's thrust factor (its thrust over the nominal).
@@ -380,7 +394,7 @@ impl Thrust {
     }
 }
 
-/// The distributions of all 14 variables plus the propellant temperature model: what
+/// The distributions of all 15 variables plus the propellant temperature model: what
 /// one Monte Carlo run samples.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
@@ -394,8 +408,9 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// A scenario of the report's aggregate mode: the 14 distributions, indexed by
-    /// [`Var::index`] (the thrusts as thrust/mass ratios in G), and the temperature
+    /// A scenario of the report's aggregate mode: the 15 distributions, indexed by
+    /// [`Var::index`] (the thrusts as thrust/mass ratios in G; the weighing error
+    /// normal(0, 0) from `variables.json`, which has no key for it), and the temperature
     /// model. [`crate::data::Dataset`] builds the one of the data files.
     pub fn new(dists: [Dist; N_VARS], temperature_model: TemperatureModel) -> Scenario {
         Scenario {
@@ -462,7 +477,11 @@ impl Scenario {
         }
     }
 
-    /// Turn one sample of independent draws into a model case.
+    /// Turn one sample of independent draws into a model case. The sample's mass is the
+    /// measured weight W; the case's mass is the true mass W / (1 + ε), ε the sample's
+    /// weighing error, and the thrust/mass ratios of a chart row's packs and the drag
+    /// loading follow it. With ε = 0 the case is the one of the exact-scale model, bit
+    /// for bit (W / 1 is W).
     #[inline]
     pub fn case(&self, s: &Sample) -> Case {
         // Every draw held within its variable's physical range: the parameters are
@@ -481,7 +500,9 @@ impl Scenario {
                 *slot = s.0[v.index()].clamp(PACK_FACTOR_RANGE.lo, PACK_FACTOR_RANGE.hi);
             }
         }
-        let mass = x[Var::Mass.index()];
+        // The mass column is the rigger's measured weight W = (1 + ε)·M; the model
+        // flies the true mass M = W/(1 + ε) (exactly W when ε = 0).
+        let mass = x[Var::Mass.index()] / (1.0 + x[Var::WeighingError.index()]);
         let accel = |t: &Thrust, draw: f64| match *t {
             Thrust::RatioG(_) => draw * G,
             Thrust::Pack { thrust_n, .. } => thrust_n * draw / mass,
@@ -517,14 +538,15 @@ impl Scenario {
     #[inline]
     pub fn draw(&self, rng: &mut Streams, out: &mut Sample) {
         // `dists` mirrors the thrust models' distributions (kept so by `set_dist`).
-        for (slot, d) in out.0.iter_mut().zip(&self.dists) {
-            *slot = d.draw(rng);
+        for ((slot, d), v) in out.0.iter_mut().zip(&self.dists).zip(Var::ALL) {
+            *slot = if silent(v, d) { d.mean() } else { d.draw(rng) };
         }
     }
 }
 
-/// The 14 independent draws of one case, indexed by [`Var::index`], in the units of
-/// `variables.json` (degrees, G or pack factor).
+/// The 15 independent draws of one case, indexed by [`Var::index`], in the units of
+/// `variables.json` (degrees, G or pack factor; the weighing error unitless). The mass
+/// is the measured weight: [`Scenario::case`] lands the true mass.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample(pub [f64; N_VARS]);
 
@@ -642,7 +664,9 @@ pub fn for_each_batch(
         let n = (len - start).min(BATCH);
         for (j, col) in batch.columns.iter_mut().enumerate() {
             match design {
-                Design::Random => scenario.dists[j].fill(&mut rng, &mut col[..n]),
+                Design::Random => {
+                    fill_column(Var::ALL[j], &scenario.dists[j], &mut rng, &mut col[..n])
+                }
                 Design::Lhs => {
                     col[..n].copy_from_slice(&buf.columns[j * len + start..j * len + start + n])
                 }
@@ -651,6 +675,28 @@ pub fn for_each_batch(
         batch.len = n;
         f(&batch);
         start += n;
+    }
+}
+
+/// Whether `v` draws no random number under `d`: the weighing error while its σ is 0
+/// (it is then its mean, 0, exactly). The report's 14 variables always draw, constant or
+/// not, so that their streams are what they were.
+#[inline(always)]
+fn silent(v: Var, d: &Dist) -> bool {
+    v == Var::WeighingError && d.sd() == 0.0
+}
+
+/// Fill `out` with independent draws of `d`, the distribution of `v`: every batch
+/// column of the random design and of the tail estimator's constants is filled here.
+/// The weighing error draws nothing while its σ is 0 ([`silent`]), so that an
+/// exact-scale run draws from each chunk's streams exactly the numbers it drew before
+/// the variable was added, and lands the same cases bit for bit.
+#[inline]
+pub fn fill_column(v: Var, d: &Dist, rng: &mut Streams, out: &mut [f64]) {
+    if silent(v, d) {
+        out.fill(d.mean());
+    } else {
+        d.fill(rng, out);
     }
 }
 
@@ -664,11 +710,16 @@ fn fill_lhs(scenario: &Scenario, streams: &mut Streams, len: usize, buf: &mut Lh
     let n = len as f64;
     for v in Var::ALL {
         let d = scenario.dist(v);
+        let col = &mut buf.columns[v.index() * len..(v.index() + 1) * len];
+        if silent(v, &d) {
+            // Last in the order, so skipping it changes no other column's draws.
+            col.fill(d.mean());
+            continue;
+        }
         for i in (1..len).rev() {
             let j = rng.random_range(0..=i);
             buf.perm.swap(i, j);
         }
-        let col = &mut buf.columns[v.index() * len..(v.index() + 1) * len];
         for (slot, &stratum) in col.iter_mut().zip(buf.perm.iter()) {
             // (stratum + U)/n with U in (0, 1): never exactly 0 or 1.
             let u: f64 = rng.random::<f64>().max(f64::EPSILON);
@@ -703,6 +754,131 @@ mod tests {
             }
         });
         assert!(seen.iter().all(|&b| b));
+    }
+
+    /// The embedded scenario with the mass uniform on [a, b] (the measured weight) and
+    /// the weighing error normal(0, σ), as a chart row has them.
+    fn weighed(a: f64, b: f64, sigma: f64) -> Scenario {
+        let mut s = embedded();
+        s.set_dist(Var::Mass, Dist::Uniform { min: a, max: b });
+        s.set_dist(
+            Var::WeighingError,
+            Dist::Normal {
+                mean: 0.0,
+                sd: sigma,
+            },
+        );
+        s
+    }
+
+    /// Measured weight W ~ U[a, b], ε ~ normal(0, σ) independent of it, true mass
+    /// M = W/(1 + ε). Then E[M] = E[W]·E[(1+ε)⁻¹] and E[M²] = E[W²]·E[(1+ε)⁻²], with
+    /// E[W] = (a + b)/2, E[W²] = (a² + ab + b²)/3, and, expanding (1+ε)⁻¹ = Σ(−ε)^k,
+    /// (1+ε)⁻² = Σ(k+1)(−ε)^k and taking E[ε^2j] = (2j − 1)!!·σ^2j (odd moments 0):
+    ///
+    /// E[(1+ε)⁻¹] = 1 + σ² + 3σ⁴ + 15σ⁶ + 105σ⁸ + …,
+    /// E[(1+ε)⁻²] = 1 + 3σ² + 15σ⁴ + 105σ⁶ + 945σ⁸ + …
+    ///
+    /// (an asymptotic series: ε is held within [−0.5, 0.5], which at σ = 0.03 cuts
+    /// 16.7 σ tails, a probability of order 1e-62, and the terms after σ⁸ are below
+    /// 1e-12 relative). At σ = 0.03 the weighing moves E[M] by 0.090 % (2.7 kg on
+    /// 2,975) and E[M²] by 0.27 %; with 2²⁰ cases the sample means' standard errors
+    /// are 0.20 kg and 0.014 % of E[M²]: the effect is over 13 standard errors. Each
+    /// moment must lie within 4 standard errors (of the sample itself) of its closed
+    /// form, and the exact scale's moments E[W], E[W²] must be rejected at 8.
+    #[test]
+    fn true_mass_of_a_row_has_the_closed_form_moments() {
+        let (a, b, sigma) = (2650.0, 3300.0, 0.03);
+        let s = weighed(a, b, sigma);
+        let (s2, s4, s6, s8) = (sigma.powi(2), sigma.powi(4), sigma.powi(6), sigma.powi(8));
+        let inv1 = 1.0 + s2 + 3.0 * s4 + 15.0 * s6 + 105.0 * s8;
+        let inv2 = 1.0 + 3.0 * s2 + 15.0 * s4 + 105.0 * s6 + 945.0 * s8;
+        let ew = 0.5 * (a + b);
+        let ew2 = (a * a + a * b + b * b) / 3.0;
+        let (mut n, mut m1, mut m2, mut m4) = (0.0f64, 0.0, 0.0, 0.0);
+        let mut buf = LhsBuffer::default();
+        for chunk in 0..16 {
+            for_each_batch(&s, Design::Random, 11, chunk, 1 << 16, &mut buf, |batch| {
+                for i in 0..batch.len() {
+                    let m = s.case(&batch.get(i)).mass_kg;
+                    n += 1.0;
+                    m1 += m;
+                    m2 += m * m;
+                    m4 += m * m * m * m;
+                }
+            });
+        }
+        let (m1, m2, m4) = (m1 / n, m2 / n, m4 / n);
+        let se1 = ((m2 - m1 * m1) / n).sqrt();
+        let se2 = ((m4 - m2 * m2) / n).sqrt();
+        let z1 = (m1 - ew * inv1) / se1;
+        let z2 = (m2 - ew2 * inv2) / se2;
+        assert!(z1.abs() < 4.0, "E[M] {m1} vs {} ({z1:.2} se)", ew * inv1);
+        assert!(z2.abs() < 4.0, "E[M²] {m2} vs {} ({z2:.2} se)", ew2 * inv2);
+        // The test has the power to see the weighing: the exact scale's moments are
+        // far outside.
+        assert!((m1 - ew) / se1 > 8.0, "E[M] {m1} vs E[W] {ew}");
+        assert!((m2 - ew2) / se2 > 8.0, "E[M²] {m2} vs E[W²] {ew2}");
+    }
+
+    /// With σ = 0 the weighing error draws no number: every batch's first 14 columns
+    /// are the ones the 14-variable sampler drew (each chunk's streams filled column
+    /// by column, batch by batch, as before the 15th variable), ε is 0, and each
+    /// case's mass is the drawn weight bit for bit. With σ > 0 the 14 columns of the
+    /// first batch are still those (ε is drawn after them).
+    #[test]
+    fn an_exact_scale_draws_and_lands_what_the_fourteen_variables_did() {
+        let exact = weighed(2650.0, 3300.0, 0.0);
+        let len = 3 * BATCH + 17;
+        let mut before = chunk_rng(5, 3);
+        let mut visited = false;
+        let mut buf = LhsBuffer::default();
+        for_each_batch(&exact, Design::Random, 5, 3, len, &mut buf, |batch| {
+            let n = batch.len();
+            for (j, col) in batch.columns.iter().enumerate().take(14) {
+                let mut old = [0.0; BATCH];
+                exact.dists[j].fill(&mut before, &mut old[..n]);
+                let same = col[..n]
+                    .iter()
+                    .zip(&old[..n])
+                    .all(|(x, y)| x.to_bits() == y.to_bits());
+                assert!(same, "column {j} differs from the 14-variable draws");
+            }
+            for i in 0..n {
+                let smp = batch.get(i);
+                assert_eq!(
+                    smp.0[Var::WeighingError.index()].to_bits(),
+                    0.0f64.to_bits()
+                );
+                let c = exact.case(&smp);
+                assert_eq!(c.mass_kg.to_bits(), smp.0[Var::Mass.index()].to_bits());
+            }
+            visited = true;
+        });
+        assert!(visited);
+        // σ > 0: the first batch's 14 columns unchanged, ε drawn, the mass divided.
+        let noisy = weighed(2650.0, 3300.0, 0.005);
+        let mut seen = false;
+        for_each_batch(&exact, Design::Random, 5, 3, BATCH, &mut buf, |e| {
+            for_each_batch(
+                &noisy,
+                Design::Random,
+                5,
+                3,
+                BATCH,
+                &mut LhsBuffer::default(),
+                |w| {
+                    assert_eq!(e.columns[..14], w.columns[..14]);
+                    let smp = w.get(0);
+                    let eps = smp.0[Var::WeighingError.index()];
+                    assert!(eps != 0.0 && eps.abs() < 0.05);
+                    let m = noisy.case(&smp).mass_kg;
+                    assert_eq!(m, smp.0[Var::Mass.index()] / (1.0 + eps));
+                    seen = true;
+                },
+            );
+        });
+        assert!(seen);
     }
 
     #[test]

@@ -743,6 +743,9 @@ mod tests {
                 .install(|| sensitivity_study("system I", &s, 233.0, &budget, 20))
         };
         let (one, three) = (run(1), run(3));
-        assert_eq!(one, three);
+        // Compared as printed, so that the constant weighing error's rank correlation
+        // (NaN, shown as —) compares equal; the shortest round-trip digits of every
+        // other number are equal only when the numbers are.
+        assert_eq!(format!("{one:?}"), format!("{three:?}"));
     }
 }

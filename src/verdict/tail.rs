@@ -74,7 +74,8 @@ use rayon::prelude::*;
 use crate::montecarlo::engine::CHUNK;
 use crate::montecarlo::rng::{mix64, Streams};
 use crate::montecarlo::sampling::{
-    chunk_rng, for_each_batch, Design, Dist, LhsBuffer, SampleBatch, Scenario, Var, N_VARS,
+    chunk_rng, fill_column, for_each_batch, Design, Dist, LhsBuffer, SampleBatch, Scenario, Var,
+    N_VARS,
 };
 
 /// Most components of the proposal.
@@ -1240,7 +1241,7 @@ fn weighted_chunk<E: Exceeds>(
                     *x = from_z(&dists[j], z);
                 }
             } else {
-                dists[j].fill(&mut rng, &mut col[..n]);
+                fill_column(Var::ALL[j], &dists[j], &mut rng, &mut col[..n]);
             }
         }
         b.len = n;
