@@ -217,6 +217,16 @@ fn bad_catalogues_are_refused_with_file_line_and_field() {
             "environment.swing_deg",
         ),
         (
+            "\"weighing_sd_rel\": 0.005",
+            "\"weighing_sd_rel\": 0.08",
+            "environment.weighing_sd_rel",
+        ),
+        (
+            "\"weighing_sd_rel\": 0.005",
+            "\"weighing_sd_rel\": -0.001",
+            "environment.weighing_sd_rel",
+        ),
+        (
             "\"band_resolution_mps\": 0.1",
             "\"band_resolution_mps\": 2",
             "descent_velocity.band_resolution_mps",

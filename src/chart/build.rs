@@ -88,6 +88,7 @@ impl Chart {
                     env.swing_deg[0], env.swing_deg[1]
                 ),
             ),
+            ("Weighing error".to_string(), weighing(env.weighing_sd_rel)),
         ];
         let mut criteria_text: Vec<String> = criteria
             .criteria
@@ -140,6 +141,16 @@ impl Chart {
 }
 
 /// Percentile bands against temperature for the lightest, middle, heaviest and worst row.
+/// The rigger's scale as the envelope states it: "σ 0.5 % of reading" (the rows are by
+/// measured weight), or "none (exact scale)" for σ = 0.
+pub fn weighing(sd_rel: f64) -> String {
+    if sd_rel > 0.0 {
+        format!("σ {} of reading", wording::percent_setting(sd_rel))
+    } else {
+        "none (exact scale)".to_string()
+    }
+}
+
 fn bands(rows: &[RowResult], limit: f64) -> Vec<TemperatureBand> {
     let n = rows.len();
     if n == 0 {

@@ -55,6 +55,10 @@ struct OldEnvironment {
     wind_mps: [f64; 2],
     slope_deg: [f64; 2],
     swing_deg: [f64; 2],
+    /// Absent from a chart written before the weighing error was modelled: an exact
+    /// scale.
+    #[serde(default)]
+    weighing_sd_rel: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -559,6 +563,13 @@ fn environment_change(new: &Chart, old: &OldReport) -> Vec<Option<String>> {
         if a != b {
             out.push(Some(format!("{what} {} → {}{unit}", span(a), span(b))));
         }
+    }
+    if oe.weighing_sd_rel != e.weighing_sd_rel {
+        out.push(Some(format!(
+            "weighing error {} → {}",
+            crate::chart::build::weighing(oe.weighing_sd_rel),
+            crate::chart::build::weighing(e.weighing_sd_rel)
+        )));
     }
     out
 }

@@ -142,6 +142,31 @@ pub struct Environment {
     pub slope_deg: [f64; 2],
     /// Oscillation (swing) angle range, degrees.
     pub swing_deg: [f64; 2],
+    /// σ of the rigged-weight measurement, relative: the scale reads (1 + ε) × the
+    /// true mass, ε ~ normal(0, σ). A chart row's mass is the measured weight; the
+    /// load it stands for weighs measured ÷ (1 + ε). 0: an exact scale.
+    pub weighing_sd_rel: f64,
+}
+
+/// `environment.weighing_sd_rel` when a `system.json` leaves it out: the embedded
+/// data's 0.5 % of reading (a test keeps the two equal; `data/README.md` gives the
+/// reasoning).
+pub const DEFAULT_WEIGHING_SD_REL: f64 = 0.005;
+
+/// The two-sided 95 % point of the standard normal, Φ⁻¹(0.975).
+const Z_975: f64 = 1.959_964;
+
+impl Environment {
+    /// The narrowest chart row the scale resolves at a mass of `at_kg`:
+    /// 2 × 1.959964 × σ × `at_kg`, σ = [`Environment::weighing_sd_rel`]. A load whose
+    /// true mass is at the middle of a row this wide is weighed into the row with
+    /// probability at least 95 % (the reading (1 + ε)·M stays within M ± 1.96·σ·M with
+    /// probability 95 %, and the row reaches half its width either side of M); a
+    /// narrower row puts more than 5 % of its own loads into a neighbour's rig.
+    /// 0 when σ = 0 (an exact scale resolves any row).
+    pub fn narrowest_row_kg(&self, at_kg: f64) -> f64 {
+        2.0 * Z_975 * self.weighing_sd_rel * at_kg
+    }
 }
 
 /// What an acceptance criterion is judged on.
@@ -394,6 +419,82 @@ impl Pack {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The embedded `system.json` with its `weighing_sd_rel` line replaced by `line`
+    /// (`""` drops the key), read with the embedded motors.
+    fn system_with_weighing(line: &str) -> Result<System, DataError> {
+        let text = embedded_text(SYSTEM_FILE);
+        let old = "    \"swing_deg\": [-10, 10],\n    \"weighing_sd_rel\": 0.005\n";
+        assert!(
+            text.contains(old),
+            "the embedded system.json states the scale"
+        );
+        let new = if line.is_empty() {
+            "    \"swing_deg\": [-10, 10]\n".to_string()
+        } else {
+            format!("    \"swing_deg\": [-10, 10],\n    {line}\n")
+        };
+        let cat = Catalogue::embedded()?;
+        let (sys, _, _) = crate::data::system::read(
+            text.replace(old, &new).as_bytes(),
+            cat.primary().motors.clone(),
+            cat.sustainer().motors.clone(),
+        )?;
+        Ok(sys)
+    }
+
+    #[test]
+    fn weighing_sd_rel_is_read_defaulted_and_range_checked() {
+        let embedded = Catalogue::embedded().expect("embedded");
+        assert_eq!(
+            embedded.system().environment.weighing_sd_rel,
+            DEFAULT_WEIGHING_SD_REL
+        );
+        // Absent: the embedded default.
+        let absent = system_with_weighing("").expect("absent is fine");
+        assert_eq!(absent.environment.weighing_sd_rel, DEFAULT_WEIGHING_SD_REL);
+        for ok in [0.0, 0.012, 0.05] {
+            let sys =
+                system_with_weighing(&format!("\"weighing_sd_rel\": {ok}")).expect("in range");
+            assert_eq!(sys.environment.weighing_sd_rel, ok);
+        }
+        // Out of range: one line naming the file, the key's line and what is accepted.
+        let line = embedded_text(SYSTEM_FILE)
+            .lines()
+            .position(|l| l.contains("\"weighing_sd_rel\""))
+            .expect("key")
+            + 1;
+        for bad in ["0.051", "-0.01", "1"] {
+            let e = system_with_weighing(&format!("\"weighing_sd_rel\": {bad}"))
+                .expect_err("out of range")
+                .to_string();
+            assert_eq!(
+                e,
+                format!(
+                    "system.json:{line}: environment.weighing_sd_rel: {bad} must be within [0, 0.05] \
+                     (the relative σ of the rigged weight: 0.005 is 0.5 % of reading, 0 an exact scale)"
+                )
+            );
+        }
+    }
+
+    #[test]
+    fn narrowest_row_the_scale_resolves() {
+        let mut env = Catalogue::embedded()
+            .expect("embedded")
+            .system()
+            .environment
+            .clone();
+        // 2 × 1.959964 × 0.005 × 2600 kg = 50.96 kg.
+        assert!((env.narrowest_row_kg(2600.0) - 50.959_064).abs() < 1e-9);
+        assert!((env.narrowest_row_kg(900.0) - 17.639_676).abs() < 1e-9);
+        // A load at the middle of a row that wide is weighed into it with 95 %:
+        // |ε|·M ≤ half the width ⇔ |ε| ≤ 1.959964·σ.
+        let (m, w) = (10_000.0, env.narrowest_row_kg(10_000.0));
+        assert!((0.5 * w / m - 1.959_964 * env.weighing_sd_rel).abs() < 1e-15);
+        env.weighing_sd_rel = 0.0;
+        assert_eq!(env.narrowest_row_kg(25_000.0), 0.0);
+    }
 
     #[test]
     fn embedded_catalogue_loads() {

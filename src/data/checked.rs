@@ -58,6 +58,13 @@ interval!(
     "within [0, 10] s"
 );
 interval!(
+    /// The relative standard deviation of the rigged-weight measurement: [0, 0.05]
+    /// (0: an exact scale; 5 % is far worse than any scale a load is weighed on).
+    WeighingSdRel,
+    |v| (0.0..=0.05).contains(&v),
+    "within [0, 0.05] (the relative σ of the rigged weight: 0.005 is 0.5 % of reading, 0 an exact scale)"
+);
+interval!(
     /// The step V0 is rounded to before the band check, m/s: [0, 1].
     ResolutionMps,
     |v| (0.0..=1.0).contains(&v),

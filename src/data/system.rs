@@ -13,13 +13,13 @@ use serde::Deserialize;
 use super::checked::{
     AltitudeRange, Confidence, Counts, DelayS, ErrorRate, Fraction, Limits, MassKg, MaxMotors,
     Name, Newtons, Positive, RatioG, ResolutionMps, SigmaG, SlopeRange, SwingRange, Temperatures,
-    WindRange,
+    WeighingSdRel, WindRange,
 };
 use super::json;
 use super::{
     n_to_kn, Acceptance, Criterion, DataError, DescentVelocity, Environment, Family, Increment,
     JudgedOn, Levels, Motor, Pack, PackRules, Place, Preset, System, DEFAULT_ERROR_RATE,
-    MAX_LEVELS, SYSTEM_FILE,
+    DEFAULT_WEIGHING_SD_REL, MAX_LEVELS, SYSTEM_FILE,
 };
 
 #[derive(Deserialize)]
@@ -93,6 +93,9 @@ struct RawEnvironment {
     wind_mps: WindRange,
     slope_deg: SlopeRange,
     swing_deg: SwingRange,
+    /// Absent: [`DEFAULT_WEIGHING_SD_REL`], the embedded data's value.
+    #[serde(default)]
+    weighing_sd_rel: Option<WeighingSdRel>,
 }
 
 #[derive(Deserialize)]
@@ -213,6 +216,7 @@ fn system(c: &Check, raw: &RawSystem) -> Result<System, DataError> {
             wind_mps: env.wind_mps.0,
             slope_deg: env.slope_deg.0,
             swing_deg: env.swing_deg.0,
+            weighing_sd_rel: env.weighing_sd_rel.map_or(DEFAULT_WEIGHING_SD_REL, |w| w.0),
         },
         acceptance,
         aggregate_presets,

@@ -33,7 +33,12 @@ pub fn search_seed(seed: u64) -> u64 {
 
 /// Slices of a row's mass range the counts are also kept in (equal widths, lightest
 /// first): the mass is uniform over the row, so the cases of a run of slices are a
-/// sample of the same rig on that narrower row.
+/// sample of the same rig on that narrower row. A case is sliced by its *measured*
+/// weight (the sample's mass column), not by the true mass it lands
+/// ([`Scenario::case`](crate::montecarlo::sampling::Scenario::case) divides by
+/// 1 + ε): rows are rigged by what the scale reads, so the cases of a run of slices
+/// are the loads the rigger would put on that narrower row, each with its own
+/// weighing error.
 pub const MASS_SLICES: usize = 16;
 
 /// Cases and cases above each criterion's limit, in all and per mass slice.
@@ -191,6 +196,7 @@ impl Judge<'_> {
         let count = |k: u64, len: usize, buf: &mut LhsBuffer| {
             let mut c = Counts::zero(limits.len());
             for_each_case(&trial.scenario, &cond, &plan, k, len, buf, |s, l| {
+                // The measured weight, as rows are chosen (see MASS_SLICES).
                 let m = s.0[Var::Mass.index()];
                 let slice =
                     (((m - from) / width * MASS_SLICES as f64) as usize).min(MASS_SLICES - 1);

@@ -1,10 +1,12 @@
 //! Per-row validation (docs/model.md §5): every rigging row simulated with its own rig at every
 //! temperature of the envelope, judged against the acceptance criteria of the data.
 //!
-//! A row's scenario: mass uniform over the row; drag area normal about the cluster's
-//! N·F·CD·S with the relative σ of the data's drag area; each pack's thrust = catalogue
-//! thrust × temperature factor × a factor drawn from normal(1, σ_pack), one draw per pack
-//! and case, so thrust/mass = thrust / drawn mass; burn times about the pack's own; the
+//! A row's scenario: the measured weight uniform over the row, the true mass measured ÷
+//! (1 + ε) with ε ~ normal(0, `environment.weighing_sd_rel`) (the loads riggers put on
+//! the row by their scale); drag area normal about the cluster's N·F·CD·S with the
+//! relative σ of the data's drag area; each pack's thrust = catalogue thrust ×
+//! temperature factor × a factor drawn from normal(1, σ_pack), one draw per pack and
+//! case, so thrust/mass = thrust / true mass; burn times about the pack's own; the
 //! probe length and delay of the row; the environment variables as the envelope of the
 //! data defines them (altitude and wind uniform over their ranges, slope and swing normal
 //! with the range ends at 3.5 σ).
@@ -207,6 +209,8 @@ pub fn row_scenario(base: &Scenario, row: &RiggingRow, env: &Environment) -> Sce
         normal(1.0, row.sustainer.thrust_sigma_frac),
     );
     apply_environment(&mut s, env);
+    // The row's mass column is the measured weight; the true mass is measured ÷ (1 + ε).
+    s.set_dist(Var::WeighingError, normal(0.0, env.weighing_sd_rel));
     s
 }
 
