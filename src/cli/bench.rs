@@ -1,4 +1,4 @@
-//! `retrorig bench`: throughput of the whole Monte Carlo path (sampling the 14
+//! `retrorig bench`: throughput of the whole Monte Carlo path (sampling the 15
 //! variables, the model, histograms, moments and exceedance counts) on one thread and
 //! on every core, the best of a few repetitions; with `--design`, the main job too —
 //! the whole default design, timed once on every core, so that its time can be read
@@ -70,7 +70,7 @@ pub(crate) fn run(a: BenchArgs) -> Result<(), Failure> {
     let data = a.data.load()?;
     let scenario = data.scenario.clone();
     let cond = Conditions::new(288.0, &scenario.temperature_model, SlopeForm::Corrected);
-    println!("Whole path: sample 14 variables, land, histogram + moments + exceedance counts.");
+    println!("Whole path: sample 15 variables, land, histogram + moments + exceedance counts.");
     let plan = RunPlan::new(a.cases, 1, a.sampling.into());
     for threads in [1, default_threads()] {
         let pool = thread_pool(Some(threads))

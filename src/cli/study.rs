@@ -52,9 +52,9 @@ enum Kind {
         "Aggregate systems by name, I–VI in the report's data: the points of each curve (comma-separated or repeated; default every preset)"
     )))]
     MinMass(MinMassArgs),
-    /// Rank correlations and Sobol indices of the 14 variables; what drives the tail
+    /// Rank correlations and Sobol indices of the 15 variables; what drives the tail
     /// (exceedance of the data's criterion limit, 3.5 m/s in the report).
-    /// `--cases` is the number of rows of each of the samples A and B (16 model runs a row).
+    /// `--cases` is the number of rows of each of the samples A and B (17 model runs a row).
     #[command(mut_arg("temperature", |a| a.help(ONE_TEMPERATURE).default_value("233")))]
     #[command(mut_arg("system", |a| a.help(ONE_SYSTEM)))]
     #[command(mut_arg("row", |a| a.help(ONE_ROW)))]

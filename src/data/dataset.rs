@@ -21,7 +21,7 @@ use crate::montecarlo::sampling::Scenario;
 pub struct Dataset {
     /// Catalogues and system settings.
     pub catalogue: Catalogue,
-    /// The report's standard case: the 14 variables' distributions, the design
+    /// The report's standard case: the 15 variables' distributions (the weighing error exact), the design
     /// settings about their values in the catalogue.
     pub scenario: Scenario,
     /// Every file read, with its SHA-256.

@@ -1,4 +1,4 @@
-//! `study sensitivity`: which of the 14 independent variables drive impact velocity,
+//! `study sensitivity`: which of the 15 independent variables drive impact velocity,
 //! and which drive the tail P(Vi > 3.5).
 //!
 //! Methods:
