@@ -414,9 +414,14 @@ fn a_chart_row_can_be_studied() {
         "2000",
         "--json",
     ]);
+    // M is the true mass the cases land: the row (1,444–1,603 kg) is by measured weight,
+    // so the true masses reach past its ends by the scale's error (σ 0.5 % of reading;
+    // beyond 5 σ has a chance of 6e-7 a case).
     let m = &v["quantities"][0];
+    let sigma = 0.005;
     assert!(
-        m["min"].as_f64().unwrap() >= 1444.0 && m["max"].as_f64().unwrap() <= 1603.0,
+        m["min"].as_f64().unwrap() >= 1444.0 / (1.0 + 5.0 * sigma)
+            && m["max"].as_f64().unwrap() <= 1603.0 / (1.0 - 5.0 * sigma),
         "{m}"
     );
 }

@@ -63,7 +63,7 @@ pub(crate) struct CaseArgs {
     delay_s: Option<f64>,
     /// Weighing error ε (default 0): the mass given is then the measured weight, and
     /// the case lands the true mass, mass ÷ (1 + ε).
-    #[arg(long, value_name = "EPS", allow_hyphen_values = true)]
+    #[arg(long, value_name = "FACTOR", allow_hyphen_values = true)]
     weighing_error: Option<f64>,
     /// Print JSON.
     #[arg(long)]
