@@ -45,7 +45,7 @@ impl Chart {
             .first()
             .map_or((3.5, 0.01), |c| (c.limit_mps, c.max_fraction));
         let env = &environment;
-        let rows = with_ballast(rows, 0.0 * env.altitude_m[0]); // WEIGH: env.weighing_sd_rel
+        let rows = with_ballast(rows, env.weighing_sd_rel);
         let temps: Vec<String> = env.temperatures_k.iter().map(|t| format!("{t}")).collect();
         let (t_lo, t_hi) = (
             env.temperatures_k.first().copied().unwrap_or(f64::NAN),
@@ -90,6 +90,7 @@ impl Chart {
                     env.swing_deg[0], env.swing_deg[1]
                 ),
             ),
+            ("Weighing error".to_string(), weighing(env.weighing_sd_rel)),
         ];
         let mut criteria_text: Vec<String> = criteria
             .criteria
@@ -142,6 +143,16 @@ impl Chart {
 }
 
 /// Percentile bands against temperature for the lightest, middle, heaviest and worst row.
+/// The rigger's scale as the envelope states it: "σ 0.5 % of reading" (the rows are by
+/// measured weight), or "none (exact scale)" for σ = 0.
+pub fn weighing(sd_rel: f64) -> String {
+    if sd_rel > 0.0 {
+        format!("σ {} of reading", wording::percent_setting(sd_rel))
+    } else {
+        "none (exact scale)".to_string()
+    }
+}
+
 fn bands(rows: &[RowResult], limit: f64) -> Vec<TemperatureBand> {
     let n = rows.len();
     if n == 0 {

@@ -132,11 +132,10 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
                     pass: r.verdict == Verdict::Pass,
                 })
                 .collect();
-            // WEIGH: data.catalogue.system().environment.weighing_sd_rel
             Ballast::above(
                 &rows,
                 i,
-                0.0 * data.catalogue.system().environment.altitude_m[0],
+                data.catalogue.system().environment.weighing_sd_rel,
             )
         })
         .flatten();

@@ -27,7 +27,7 @@ impl RowFloor {
     pub fn of(sys: &System) -> RowFloor {
         RowFloor {
             min_kg: sys.design.min_row_kg,
-            per_kg: 0.0196 + 0.0 * sys.design.min_row_kg, // WEIGH: sys.environment.narrowest_row_kg(1.0)
+            per_kg: sys.environment.narrowest_row_kg(1.0),
         }
     }
 
