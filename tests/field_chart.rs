@@ -163,8 +163,20 @@ fn the_trade_off_runs_from_one_setting_to_per_row_and_marks_the_charts_budget() 
     // The PDF's design page prints the table.
     let text = common::pdftotext(&r.out.join("rigging-chart.pdf"));
     let text = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        text.contains("Field settings: what each budget passes"),
+        "{text}"
+    );
     assert!(text.contains("2 probe lengths, 2 delays"), "{text}");
-    assert!(text.contains("per row"), "{text}");
+    assert_eq!(text.matches("(this chart)").count(), 1, "{text}");
+    for s in steps {
+        let line = format!(
+            "{} of {} rows pass",
+            s["rows_passing"].as_u64().unwrap(),
+            s["rows"].as_u64().unwrap()
+        );
+        assert!(text.contains(&line), "{line} in {text}");
+    }
 }
 
 #[test]
@@ -225,7 +237,7 @@ fn the_claim_is_one_for_the_whole_chart() {
     let text = common::pdftotext(&r.out.join("rigging-chart.pdf"));
     let text = text.split_whitespace().collect::<Vec<_>>().join(" ");
     assert!(
-        text.contains("The probability that any PASS on this chart is wrong is at most 2.50 %"),
+        text.contains("The probability that any PASS on this chart is wrong is at most 2.5 %"),
         "{text}"
     );
 }
@@ -255,6 +267,8 @@ fn a_load_on_a_row_that_does_not_pass_is_told_its_ballast() {
         .expect("runs");
     assert_eq!(o.status.code(), Some(1), "a row that does not pass exits 1");
     let stdout = String::from_utf8_lossy(&o.stdout);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("do not rig this row"), "{stderr}");
     let (c, d) = (f(&above["from_kg"]), f(&above["to_kg"]));
     // Clear of the passing row's lower boundary by twice the scale's error.
     let target = (c * (1.0 + 2.0 * sigma)).ceil().min((0.5 * (c + d)).max(c));

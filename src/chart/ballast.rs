@@ -101,11 +101,22 @@ impl Ballast {
     /// For every load of a row `from_kg`–`to_kg`: "ballast to at least 1,339 kg
     /// (2,952 lb) and rig from row 18, 1,312–1,400 kg (up to 319 kg of ballast)".
     pub fn for_row(&self, from_kg: f64) -> String {
+        let to = if self.ceiling_kg > self.target_kg {
+            format!(
+                "at least {} kg ({} lb), at most {} kg,",
+                wording::count(self.target_kg as u64),
+                wording::count(kg_to_lb(self.target_kg).ceil() as u64),
+                wording::count(self.ceiling_kg as u64)
+            )
+        } else {
+            format!(
+                "{} kg ({} lb)",
+                wording::count(self.target_kg as u64),
+                wording::count(kg_to_lb(self.target_kg).ceil() as u64)
+            )
+        };
         format!(
-            "Ballast: bring the load to at least {} kg ({} lb), at most {} kg, and rig from {} (up to {} kg of ballast for the lightest load of this row).",
-            wording::count(self.target_kg as u64),
-            wording::count(kg_to_lb(self.target_kg).ceil() as u64),
-            wording::count(self.ceiling_kg as u64),
+            "Ballast: bring the load to {to} and rig from {} (up to {} kg of ballast for the lightest load of this row).",
             self.row_words(),
             wording::count(self.least_kg(from_kg) as u64)
         )

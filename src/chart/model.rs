@@ -316,6 +316,9 @@ pub struct DesignPage {
     pub summary: Vec<String>,
     /// The search's budget and spending, as (label, value) pairs in print order.
     pub budget: Vec<(String, String)>,
+    /// What each budget of distinct field settings passes, as (budget, result) pairs
+    /// from one setting each to per row; the chart's budget marked.
+    pub tradeoff: Vec<(String, String)>,
     /// The rows whose rig or range differs from the solver's, in chart order.
     pub changed: Vec<DesignChange>,
 }

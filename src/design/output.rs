@@ -112,11 +112,11 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
     let not_passing = t.failed + t.undecided;
     if not_passing > 0 {
         summary.push(format!(
-            "{not_passing} row(s) pass with no rig the design space allows: each keeps the best rig found, is shaded in the chart and must not be rigged; its reasons follow the chart. retrorig design --suggest tries catalogue changes for them."
+            "{not_passing} row(s) do not pass with any rig the design space allows: each keeps the best rig found, is shaded in the chart and must not be rigged as printed; its reasons, with the ballast that takes its loads to a passing row, follow the chart. retrorig design --suggest tries catalogue changes for them."
         ));
     }
     summary.push(format!(
-        "Field settings: the rows use probe marks {} and delays {}; {}. The table of budgets below gives, for each number of distinct settings, the rows that pass and the kilograms that do not, as the search's own random numbers judged them (the chart's verdicts are the confirmation's).",
+        "Field settings: the rows use probe marks {} and delays {}; {}. The table of budgets below gives, for each number of distinct settings, the rows that pass and the kilograms that do not, as the search's own random numbers judged them (the chart's verdicts are the confirmation's): what the chart's budget cost against more settings, and what fewer would cost.",
         list(&d.settings.probe_lengths_m, "m"),
         list(&d.settings.delays_s, "s"),
         d.tradeoff
@@ -248,9 +248,31 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
             changes: r.changes.clone(),
         })
         .collect();
+    let tradeoff = d
+        .tradeoff
+        .iter()
+        .map(|t| {
+            (
+                format!(
+                    "{}{}",
+                    t.words(),
+                    if t.chosen { " (this chart)" } else { "" }
+                ),
+                format!(
+                    "{} of {} rows pass, {} kg not passing; uses {} probe length(s), {} delay(s)",
+                    t.rows_passing,
+                    t.rows,
+                    wording::mass(t.kg_not_passing),
+                    t.probe_lengths_used,
+                    t.delays_used
+                ),
+            )
+        })
+        .collect();
     DesignPage {
         summary,
         budget,
+        tradeoff,
         changed,
     }
 }

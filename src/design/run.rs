@@ -27,7 +27,7 @@ use crate::data::Dataset;
 use crate::design::eval::{search_seed, Judge};
 use crate::design::floor::{join_narrow, RowFloor};
 use crate::design::options::{Catalog, Choice, Options};
-use crate::design::result::{BudgetStep, DesignedRow, Held, SearchFigures};
+use crate::design::result::{margins, BudgetStep, DesignedRow, Held, SearchFigures};
 use crate::design::search::{Found, Outcome, Part, RowSearch};
 use crate::output::wording;
 use crate::solver::{RiggingRow, Tables};
@@ -271,11 +271,6 @@ pub fn design(
             );
             let (rows, new_cases) = designer.within(&segments, base, &free_rows);
             spent += new_cases;
-            eprintln!(
-                "DEBUG step {k}: {} M new cases, free {} M",
-                new_cases as f64 / 1e6,
-                cases_of(free_rows.iter().flatten()) as f64 / 1e6
-            );
             tradeoff.push(BudgetStep::of(np.map(|_| k), nd.map(|_| k), &held, &rows));
             steps.push((rows, held));
             designers.push(designer);
@@ -348,7 +343,7 @@ pub fn design(
 }
 
 /// Budgets designed past the data's, for the trade-off (when they still gain).
-const EXTRA_BUDGETS: usize = 2;
+const EXTRA_BUDGETS: usize = 1;
 
 /// Cases `rows` spent, search and confirmation.
 fn cases_of<'r>(rows: impl Iterator<Item = &'r Row>) -> u64 {
@@ -476,6 +471,9 @@ fn for_the_chart(data: &Dataset, plan: &Plan, mut designed: Designed) -> Designe
             .iter()
             .map(|t| t.summary.cases)
             .sum::<u64>();
+        // The record says the verdict and margins the chart prints.
+        row.design.verdict = result.verdict;
+        row.design.margins = margins(&result, &acc.criteria);
         row.result = result;
     }
     designed.per_judgement_error_rate = rate;

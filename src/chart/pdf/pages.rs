@@ -546,6 +546,11 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
         flow.gap(1.5);
     }
     flow.gap(2.5);
+    if !design.tradeoff.is_empty() {
+        flow.heading("Field settings: what each budget passes", f.heading);
+        flow.key_values(&design.tradeoff, f.body, 55.0);
+        flow.gap(4.0);
+    }
     flow.heading("Design space and search budget", f.heading);
     flow.key_values(&design.budget, f.body, 40.0);
     flow.gap(4.0);
