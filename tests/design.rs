@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use retrorig::data::design_space::Objective;
 use retrorig::data::{Catalogue, Dataset};
+use retrorig::design::floor::RowFloor;
 use retrorig::design::run::{design, Budget, Designed};
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::sampling::Design;
@@ -184,21 +185,22 @@ fn the_chart_covers_the_range_inside_the_design_space() {
         assert_eq!(row.from_kg, reached, "contiguous");
         assert!(row.to_kg > row.from_kg);
         reached = row.to_kg;
-        // A cut row is never narrower than allowed (the solver's own rows stand as
-        // the solver made them).
+        // No row is narrower than the floor: min_row_kg and the scale's resolution
+        // (a solver row narrower than it is joined to a neighbour).
+        assert!(
+            RowFloor::of(sys).allows(row.from_kg, row.to_kg),
+            "{}–{}",
+            row.from_kg,
+            row.to_kg
+        );
         if row.from_kg != r.design.solver_rig.from_kg || row.to_kg != r.design.solver_rig.to_kg {
-            assert!(
-                row.to_kg - row.from_kg >= space.min_row_kg,
-                "{}–{}",
-                row.from_kg,
-                row.to_kg
-            );
             assert!(
                 row.from_kg.fract() == 0.0 && row.to_kg.fract() == 0.0,
                 "whole kg"
             );
         }
-        // Settings inside the space: on the grid or the system's own.
+        // Settings from the field sets (the probe's marks, the fuze's delays) or the
+        // system's own.
         let probes = space.probe_length_m.with(sys.probe_length_m);
         let delays = space.delay_s.with(sys.delay_s);
         assert!(
@@ -395,13 +397,23 @@ fn design_page_tells_what_changed_and_spent(pdf: &Path, record: &Value) {
 
 #[test]
 fn a_setting_held_for_the_chart_is_one_value_in_every_row() {
+    // The older `per_row: false` is a budget of one value.
     let dir = data_with(|s| {
-        s["design"]["probe_length_m"]["per_row"] = false.into();
+        s["design"]["probe_length_m"] =
+            serde_json::json!({"from": 2.6, "to": 4.4, "step": 0.1, "per_row": false});
     });
     let (_, _, d) = designed(dir.path(), 1000, 2);
-    let held = d.held_probe_m.expect("the probe length is held");
-    assert!(d.rows.iter().all(|r| r.result.row.probe_length_m == held));
-    assert!(d.held_cases > 0);
+    let held = d.settings.probe_lengths_m.clone();
+    assert_eq!(held.len(), 1, "{held:?}");
+    assert!(d
+        .rows
+        .iter()
+        .all(|r| r.result.row.probe_length_m == held[0]));
+    // The free design it was chosen from is spent all the same.
+    assert!(d.exploration_cases > 0);
+    // The trade-off runs from the chart's budget to per row.
+    assert_eq!(d.tradeoff.first().and_then(|t| t.probe_lengths), Some(1));
+    assert!(d.tradeoff.last().is_some_and(|t| t.probe_lengths.is_none()));
 }
 
 #[test]
@@ -409,9 +421,14 @@ fn bad_design_values_are_refused_with_line_and_key() {
     let text = fs::read_to_string(data_dir().join("system.json")).expect("read");
     for (from, to, key) in [
         (
-            "\"step\": 0.02",
-            "\"step\": -0.02",
+            "\"step\": 0.1",
+            "\"step\": -0.1",
             "design.probe_length_m.step",
+        ),
+        (
+            "\"distinct\": 3 }",
+            "\"distinct\": 0 }",
+            "design.probe_length_m.distinct",
         ),
         (
             "\"min_row_kg\": 10",
@@ -536,7 +553,8 @@ fn lookup_answers_from_the_chart_the_rigger_holds_and_warns_on_a_row_that_does_n
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
-        err.contains("do not rig — refer to the engineering authority"),
+        err.contains("do not rig this row — ")
+            && err.contains("refer to the engineering authority"),
         "{err}"
     );
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
@@ -600,10 +618,11 @@ fn run_suggest(data: &Path, out: &Path, cases: &str) -> std::process::Output {
 #[test]
 fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_chart() {
     // Two added primary sizes: 10 kN is in the catalogue already (refused, and said
-    // so), 5 kN gives packs between the 10 kN steps.
+    // so), 5 kN gives packs between the 10 kN steps but leaves a row not passing; a
+    // shorter primary burn (the light loads are over-braked) certifies them.
     let suggest = serde_json::json!([
         { "change": "add_primary_motor", "thrust_kn": { "values": [5, 10] } },
-        { "change": "primary_burn_time", "factor": { "values": [1.1] } }
+        { "change": "primary_burn_time", "factor": { "values": [0.95] } }
     ]);
     let dir = light_data(suggest);
     let out = tempfile::tempdir().expect("out");
@@ -634,7 +653,7 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
     let order = [
         "add a 5 kN primary motor",
         "add a 10 kN primary motor",
-        "primary burn time × 1.1",
+        "primary burn time × 0.95",
     ];
     assert_eq!(words, order[..words.len()]);
     let certifies = |t: &Value| t["refused"].is_null() && t["rows"] == t["passed"];

@@ -90,13 +90,16 @@ fn sd_rel(r: &Run) -> f64 {
 fn settings_come_from_the_marks_within_the_budget() {
     let r = run();
     let space = &r.design["space"];
+    // The marks and the system's own setting (the one it is issued with).
     let marks = |k: &str| -> Vec<f64> {
-        space[k]["values"]
+        let mut v: Vec<f64> = space[k]["values"]
             .as_array()
             .unwrap()
             .iter()
             .map(f)
-            .collect()
+            .collect();
+        v.push(f(&r.system[k]));
+        v
     };
     let budget = |k: &str| space[k]["distinct"].as_u64().unwrap() as usize;
     let settings = &r.design["settings"];

@@ -397,11 +397,12 @@ fn bench_design(data: &Dataset) -> Result<Vec<RiggingRow>, Failure> {
     let search = sum(&|d| d.search_cases);
     let confirmation = sum(&|d| d.confirmation_cases);
     println!(
-        "Design (retrorig design's defaults, {threads} thread(s)): {} rows, {passed} pass; {candidates} candidates, {:.1} M search + {:.1} M confirmation cases in {dt:.1} s = {:.2} million cases/s",
+        "Design (retrorig design's defaults, {threads} thread(s)): {} rows, {passed} pass; {candidates} candidates, {:.1} M search + {:.1} M confirmation + {:.1} M other budgets' cases in {dt:.1} s = {:.2} million cases/s",
         rows.len(),
         search as f64 / 1e6,
         confirmation as f64 / 1e6,
-        (search + confirmation) as f64 / dt / 1e6
+        designed.exploration_cases as f64 / 1e6,
+        (search + confirmation + designed.exploration_cases) as f64 / dt / 1e6
     );
     Ok(rows.iter().map(|r| r.design.rig.clone()).collect())
 }

@@ -50,6 +50,18 @@ pub struct SettingSpace {
     pub distinct: Option<usize>,
 }
 
+impl SettingSpace {
+    /// The values with `system` (the system's own setting: the one it is issued with,
+    /// so a rigger can set it) added, ascending, no two within 1e-9 of each other.
+    pub fn with(&self, system: f64) -> Vec<f64> {
+        let mut v = self.values.clone();
+        v.push(system);
+        v.sort_by(f64::total_cmp);
+        v.dedup_by(|a, b| (*a - *b).abs() <= 1e-9);
+        v
+    }
+}
+
 /// Which levels of a pack the design may choose for a row.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LevelSpace {

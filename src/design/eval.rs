@@ -105,6 +105,63 @@ pub struct Tally {
     full: Counts,
 }
 
+/// The counts of one rig on one row, by what makes its trial: the row's range (which
+/// seeds it), the drag area, each pack's thrust, burn time and tolerance, the probe
+/// length and the delay (two rigs equal in these draw and land the same cases).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct RigKey([u64; 11]);
+
+impl RigKey {
+    /// The key of `row`.
+    pub fn of(row: &RiggingRow) -> RigKey {
+        let (p, s) = (&row.primary, &row.sustainer);
+        RigKey(
+            [
+                row.from_kg,
+                row.to_kg,
+                row.parachutes.drag_area_m2,
+                p.thrust_kn,
+                p.burn_time_s,
+                p.thrust_sigma_frac,
+                s.thrust_kn,
+                s.burn_time_s,
+                s.thrust_sigma_frac,
+                row.probe_length_m,
+                row.delay_s,
+            ]
+            .map(f64::to_bits),
+        )
+    }
+}
+
+/// Every rig's counts so far, across the searches of one design: a rig's counts
+/// depend only on its [`RigKey`] (the search's stream is seeded by the row's range),
+/// so a later search of the same rig on the same row — a budget's design after the
+/// free one, a part after its row — continues them instead of counting its cases
+/// again. No two searches running at once share a key (they design disjoint mass
+/// ranges), so what a search finds here does not depend on the thread count.
+#[derive(Debug, Default)]
+pub struct TallyCache(std::sync::Mutex<std::collections::HashMap<RigKey, Vec<Tally>>>);
+
+impl TallyCache {
+    /// The counts of `key`, if any search has made them.
+    pub fn get(&self, key: &RigKey) -> Option<Vec<Tally>> {
+        self.0.lock().ok()?.get(key).cloned()
+    }
+
+    /// Keep `tallies` as the counts of `key` (they only ever grow).
+    pub fn put(&self, key: RigKey, tallies: &[Tally]) {
+        if let Ok(mut m) = self.0.lock() {
+            let keep = m
+                .get(&key)
+                .is_none_or(|old| old.iter().zip(tallies).all(|(a, b)| b.cases >= a.cases));
+            if keep {
+                m.insert(key, tallies.to_vec());
+            }
+        }
+    }
+}
+
 /// What the search judges a rig on: the base scenario, the envelope, the criteria.
 #[derive(Debug, Clone)]
 pub struct Judge<'a> {

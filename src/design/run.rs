@@ -24,7 +24,7 @@ use rayon::prelude::*;
 
 use crate::data::design_space::{DesignSpace, Objective};
 use crate::data::Dataset;
-use crate::design::eval::{search_seed, Judge};
+use crate::design::eval::{search_seed, Judge, TallyCache};
 use crate::design::floor::{join_narrow, RowFloor};
 use crate::design::options::{Catalog, Choice, Options};
 use crate::design::result::{margins, BudgetStep, DesignedRow, Held, SearchFigures};
@@ -168,6 +168,7 @@ pub struct Designer<'a> {
     judge: Judge<'a>,
     catalog: Catalog,
     floor: RowFloor,
+    cache: &'a TallyCache,
     progress: &'a (dyn Fn() + Sync),
 }
 
@@ -194,9 +195,12 @@ pub fn design(
     let sys = data.catalogue.system();
     let space = &sys.design;
     let (segments, joins) = join_narrow(&tables.rigging_rows, &RowFloor::of(sys));
+    let cache = TallyCache::default();
+    // The field sets, with the system's own settings (the solver's rig stays a
+    // candidate: no change for nothing).
     let (marks_p, marks_d) = (
-        space.probe_length_m.values.clone(),
-        space.delay_s.values.clone(),
+        space.probe_length_m.with(sys.probe_length_m),
+        space.delay_s.with(sys.delay_s),
     );
     let free = Designer::new(
         data,
@@ -204,6 +208,7 @@ pub fn design(
         budget,
         marks_p.clone(),
         marks_d.clone(),
+        &cache,
         progress,
     );
     let free_rows = free.chart(&segments);
@@ -267,6 +272,7 @@ pub fn design(
                 budget,
                 held.probe_lengths_m.clone(),
                 held.delays_s.clone(),
+                &cache,
                 tick,
             );
             let (rows, new_cases) = designer.within(&segments, base, &free_rows);
@@ -295,6 +301,7 @@ pub fn design(
                 budget,
                 held.probe_lengths_m.clone(),
                 held.delays_s.clone(),
+                &cache,
                 &|| {},
             );
             let base = steps.get(low - 1).or(steps.last()).map(|s| &s.0);
@@ -493,12 +500,14 @@ pub fn design_ranges(
     held: &Held,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Row> {
+    let cache = TallyCache::default();
     let designer = Designer::new(
         data,
         plan,
         budget,
         held.probe_lengths_m.clone(),
         held.delays_s.clone(),
+        &cache,
         progress,
     );
     let pieces: Vec<(f64, f64, &RiggingRow)> = ranges
@@ -528,6 +537,7 @@ impl<'a> Designer<'a> {
         budget: Budget,
         probes: Vec<f64>,
         delays: Vec<f64>,
+        cache: &'a TallyCache,
         progress: &'a (dyn Fn() + Sync),
     ) -> Designer<'a> {
         let sys = data.catalogue.system();
@@ -548,6 +558,7 @@ impl<'a> Designer<'a> {
             },
             catalog: Catalog::new(&data.catalogue, &sys.design, probes, delays),
             floor: RowFloor::of(sys),
+            cache,
             progress,
         }
     }
@@ -740,7 +751,8 @@ impl<'a> Designer<'a> {
                 options,
                 self.budget.search,
                 &self.space.objective,
-            );
+            )
+            .with_cache(self.cache);
             if let Some((p, d)) = start {
                 search = search.start_near(p, d);
             }
@@ -990,7 +1002,8 @@ impl<'a> Designer<'a> {
             &options,
             self.budget.search,
             &self.space.objective,
-        );
+        )
+        .with_cache(self.cache);
         for &(p, d) in pairs {
             let (Some(probe), Some(delay)) =
                 (index(&options.probes_m, p), index(&options.delays_s, d))

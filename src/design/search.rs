@@ -28,7 +28,7 @@ use std::collections::HashMap;
 use rayon::prelude::*;
 
 use crate::data::design_space::Objective;
-use crate::design::eval::{Judge, Tally, Trial, MASS_SLICES};
+use crate::design::eval::{Judge, RigKey, Tally, TallyCache, Trial, MASS_SLICES};
 use crate::design::floor::RowFloor;
 use crate::design::options::{Choice, Options};
 use crate::verdict::validate::Verdict;
@@ -57,14 +57,16 @@ pub struct Budget {
 
 impl Budget {
     /// The budget of a chart validated with `cases` per row and temperature: screening
-    /// at 1/32, refining at 1/4, testing from `cases` to 4 × `cases`.
+    /// at 1/32, refining at 1/4, testing from the refined cases (the test looks first at
+    /// what refining counted, so a clear verdict costs nothing more) to 4 × `cases`.
     pub fn for_cases(cases: u64) -> Budget {
         let batch = crate::model::descent::BATCH as u64;
         let round = |n: u64| (n / batch).max(1) * batch;
+        let refine_cases = round(cases / 4).max(512);
         Budget {
             screen_cases: round(cases / 32).max(256),
-            refine_cases: round(cases / 4).max(512),
-            test_cases: cases.max(1),
+            refine_cases,
+            test_cases: refine_cases.min(cases.max(1)),
             test_max_cases: cases.saturating_mul(4).max(1),
             refine_combos: 3,
             refine_within: 0.02,
@@ -112,6 +114,7 @@ pub struct RowSearch<'a> {
     tallies: HashMap<Choice, Vec<Tally>>,
     spent: u64,
     start: Option<(usize, usize)>,
+    cache: Option<&'a TallyCache>,
 }
 
 /// A part of a row that a tested rig passes with room: where to cut.
@@ -143,7 +146,15 @@ impl<'a> RowSearch<'a> {
             tallies: HashMap::new(),
             spent: 0,
             start: None,
+            cache: None,
         }
+    }
+
+    /// Continue the counts other searches of the design made (and leave this one's
+    /// there for the next).
+    pub fn with_cache(mut self, cache: &'a TallyCache) -> RowSearch<'a> {
+        self.cache = Some(cache);
+        self
     }
 
     /// Cases simulated so far, over all temperatures.
@@ -160,17 +171,20 @@ impl<'a> RowSearch<'a> {
     /// in parallel; the result does not depend on the thread count.
     fn extend(&mut self, choices: &[Choice], temps: &[usize], cases: u64) {
         let n_t = self.judge.environment.temperatures_k.len();
+        let (options, cache) = (self.options, self.cache);
         let mut work: Vec<(Choice, Vec<Tally>)> = choices
             .iter()
             .map(|c| {
-                let t = self
-                    .tallies
-                    .remove(c)
-                    .unwrap_or_else(|| vec![Tally::default(); n_t]);
+                let t = self.tallies.remove(c).unwrap_or_else(|| {
+                    cache
+                        .and_then(|k| k.get(&RigKey::of(&options.row(*c))))
+                        .filter(|t| t.len() == n_t)
+                        .unwrap_or_else(|| vec![Tally::default(); n_t])
+                });
                 (*c, t)
             })
             .collect();
-        let (judge, options) = (self.judge, self.options);
+        let judge = self.judge;
         let spent: u64 = work
             .par_iter_mut()
             .map(|(c, tallies)| {
@@ -188,6 +202,11 @@ impl<'a> RowSearch<'a> {
             })
             .sum();
         self.spent += spent;
+        if let Some(k) = cache {
+            for (c, t) in &work {
+                k.put(RigKey::of(&options.row(*c)), t);
+            }
+        }
         self.tallies.extend(work);
     }
 
