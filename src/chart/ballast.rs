@@ -14,6 +14,11 @@ use crate::output::wording::{self, MassRange};
 /// boundary of the row it is rigged from.
 pub const CLEAR_SIGMAS: f64 = 2.0;
 
+/// The most ballast proposed, as a share of the load's weight: beyond a quarter of it
+/// the rigged platform is another load (its centre of gravity, its tie-down, the
+/// aircraft's allowable), and the answer is the engineering authority's.
+pub const MAX_BALLAST_SHARE: f64 = 0.25;
+
 /// One row as ballast reads it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BallastRow {
@@ -44,7 +49,11 @@ pub struct Ballast {
 impl Ballast {
     /// The lightest passing row above row `index` of `rows`, and the weights to aim
     /// at with a scale of relative error `sd_rel`; `None` when no row above passes.
+    ///
+    /// Only a row that the heaviest load of row `index` reaches with at most
+    /// [`MAX_BALLAST_SHARE`] of its weight is proposed.
     pub fn above(rows: &[BallastRow], index: usize, sd_rel: f64) -> Option<Ballast> {
+        let heaviest = rows.get(index)?.to_kg;
         let r = rows.iter().skip(index + 1).find(|r| r.pass)?;
         let k = CLEAR_SIGMAS * sd_rel;
         let (mut lo, mut hi) = (r.from_kg * (1.0 + k), r.to_kg * (1.0 - k));
@@ -52,13 +61,20 @@ impl Ballast {
             let mid = 0.5 * (r.from_kg + r.to_kg);
             (lo, hi) = (mid, mid);
         }
-        Some(Ballast {
+        let b = Ballast {
             row: r.number,
             from_kg: r.from_kg,
             to_kg: r.to_kg,
             target_kg: lo.ceil(),
             ceiling_kg: hi.floor().max(lo.ceil()),
-        })
+        };
+        b.practical(heaviest).then_some(b)
+    }
+
+    /// Whether a load of `load_kg` reaches the row with at most [`MAX_BALLAST_SHARE`]
+    /// of its weight in ballast.
+    pub fn practical(&self, load_kg: f64) -> bool {
+        self.least_kg(load_kg) <= MAX_BALLAST_SHARE * load_kg
     }
 
     /// The ballast for a load of `load_kg`: at least this many kilograms (whole).
@@ -123,9 +139,10 @@ impl Ballast {
     }
 }
 
-/// The reason a row not passing gets when no row above it passes.
+/// The reason a row not passing gets when no row above it passes within a quarter of
+/// its loads' weight.
 pub const NO_BALLAST: &str =
-    "Ballast: no row above this one passes, so no ballast within the chart helps.";
+    "Ballast: no row above this one passes within a quarter of the load's weight, so no ballast within the chart helps.";
 
 #[cfg(test)]
 mod tests {
@@ -166,17 +183,30 @@ mod tests {
         assert_eq!((exact.target_kg, exact.ceiling_kg), (1312.0, 1400.0));
         // Nothing above the last failing row passes.
         assert_eq!(Ballast::above(&rows, 5, 0.005), None);
+        // More than a quarter of the load's weight is not proposed: a 900 kg load
+        // does not take 426 kg to reach 1,326 kg.
+        let heavy = [
+            BallastRow {
+                number: 1,
+                from_kg: 800.0,
+                to_kg: 900.0,
+                pass: false,
+            },
+            rows[3],
+        ];
+        assert_eq!(Ballast::above(&heavy, 0, 0.005), None);
+        assert!(!b.practical(1000.0) && b.practical(1100.0));
         // A passing row narrower than both margins: aim at its middle.
         let narrow = [
             rows[1],
             BallastRow {
                 number: 9,
-                from_kg: 1400.0,
-                to_kg: 1410.0,
+                from_kg: 1200.0,
+                to_kg: 1210.0,
                 pass: true,
             },
         ];
         let n = Ballast::above(&narrow, 0, 0.005).expect("passes");
-        assert_eq!((n.target_kg, n.ceiling_kg), (1405.0, 1405.0));
+        assert_eq!((n.target_kg, n.ceiling_kg), (1205.0, 1205.0));
     }
 }

@@ -319,15 +319,19 @@ fn print_summary(d: &DesignReport, claim: &Claim, written: &[PathBuf], seconds: 
     if quiet {
         return;
     }
-    println!("\nField settings by budget (rows passing on the search's stream; * the chart's):");
+    println!(
+        "\nField settings by budget (* the chart's): rows passing the search's test, then their confirmation; kg not passing"
+    );
     for b in &d.tradeoff {
         println!(
-            "{} {:<34} {:>3} of {:>3} rows pass, {:>6} kg not passing; probes {}, delays {}",
+            "{} {:<34} search {:>3} of {:>3}, {:>6} kg; confirmed {:>3}, {:>6} kg; probes {}, delays {}",
             if b.chosen { "*" } else { " " },
             b.words(),
             b.rows_passing,
             b.rows,
             wording::mass(b.kg_not_passing),
+            b.rows_confirmed,
+            wording::mass(b.kg_not_confirmed),
             b.probe_lengths_used,
             b.delays_used
         );

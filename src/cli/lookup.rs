@@ -138,7 +138,8 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
                 data.catalogue.system().environment.weighing_sd_rel,
             )
         })
-        .flatten();
+        .flatten()
+        .filter(|b| b.practical(w.kg));
     if a.json {
         let answer = HeldAnswer {
             mass_kg: w.kg,
@@ -170,7 +171,7 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
             println!(
                 "  Ballast:     {}",
                 ballast.map_or_else(
-                    || "no row above this one passes: no ballast within the chart helps"
+                    || "no row above this one passes within a quarter of the load's weight: no ballast within the chart helps"
                         .to_string(),
                     |b| b.for_load(w.kg)
                 )

@@ -116,7 +116,7 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
         ));
     }
     summary.push(format!(
-        "Field settings: the rows use probe marks {} and delays {}; {}. The table of budgets below gives, for each number of distinct settings, the rows that pass and the kilograms that do not, as the search's own random numbers judged them (the chart's verdicts are the confirmation's): what the chart's budget cost against more settings, and what fewer would cost.",
+        "Field settings: the rows use probe marks {} and delays {}; {}. The table of budgets below gives, for each number of distinct settings, the rows that pass and the kilograms that do not, as the search's own test judged them on its random numbers and as their confirmations on the chart's judged them (the search's test stops at its own cap where a confirmation goes on; the chart's own verdicts are judged again for the chart-wide claim): what the chart's budget cost against more settings, and what fewer would cost.",
         list(&d.settings.probe_lengths_m, "m"),
         list(&d.settings.delays_s, "s"),
         d.tradeoff
@@ -259,10 +259,12 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
                     if t.chosen { " (this chart)" } else { "" }
                 ),
                 format!(
-                    "{} of {} rows pass, {} kg not passing; uses {} probe length(s), {} delay(s)",
+                    "{} of {} rows pass the search's test, {} kg not; {} confirmed, {} kg not; uses {} probe length(s), {} delay(s)",
                     t.rows_passing,
                     t.rows,
                     wording::mass(t.kg_not_passing),
+                    t.rows_confirmed,
+                    wording::mass(t.kg_not_confirmed),
                     t.probe_lengths_used,
                     t.delays_used
                 ),

@@ -295,6 +295,13 @@ pub struct BudgetStep {
     pub rows_passing: usize,
     /// Kilograms of the chart's range in rows that did not.
     pub kg_not_passing: f64,
+    /// Rows whose confirmation on the chart's stream passed (each at the data's error
+    /// rate, before a chart-wide claim judges the chart's rows again): the search's
+    /// test stops at its own cap, where the confirmation goes on, so this is the
+    /// better guide to what the budget's chart passes.
+    pub rows_confirmed: usize,
+    /// Kilograms in rows whose confirmation did not pass.
+    pub kg_not_confirmed: f64,
     /// The chart is this budget's design.
     pub chosen: bool,
 }
@@ -309,6 +316,7 @@ impl BudgetStep {
     ) -> BudgetStep {
         let all: Vec<&crate::design::run::Row> = rows.iter().flatten().collect();
         let passing = |r: &crate::design::run::Row| r.design.search.verdict == Verdict::Pass;
+        let confirmed = |r: &crate::design::run::Row| r.result.verdict == Verdict::Pass;
         let distinct = |f: &dyn Fn(&RiggingRow) -> f64| {
             let mut v: Vec<f64> = all.iter().map(|r| f(&r.result.row)).collect();
             v.sort_by(f64::total_cmp);
@@ -326,6 +334,12 @@ impl BudgetStep {
             kg_not_passing: all
                 .iter()
                 .filter(|r| !passing(r))
+                .map(|r| r.result.row.to_kg - r.result.row.from_kg)
+                .sum(),
+            rows_confirmed: all.iter().filter(|r| confirmed(r)).count(),
+            kg_not_confirmed: all
+                .iter()
+                .filter(|r| !confirmed(r))
                 .map(|r| r.result.row.to_kg - r.result.row.from_kg)
                 .sum(),
             chosen: false,
