@@ -13,6 +13,7 @@ use super::chart::{
     DEFAULT_ROW_CASES,
 };
 use super::{Failure, McArgs};
+use retrorig::chart::ballast::{Ballast, BallastRow, NO_BALLAST};
 use retrorig::chart::export::KNOWN_FILES;
 use retrorig::chart::layout::Layout;
 use retrorig::data::{DataFiles, Dataset, DATA_FILE_NAMES};
@@ -102,6 +103,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     print_summary(
         &record,
         &chart.validation.claim,
+        chart.validation.environment.weighing_sd_rel,
         &written,
         started.elapsed().as_secs_f64(),
         a.job.quiet,
@@ -279,7 +281,14 @@ fn write_suggestion(
 
 /// The files written and the closing totals (neither with `quiet`), the chart's claim,
 /// and the rows that do not pass.
-fn print_summary(d: &DesignReport, claim: &Claim, written: &[PathBuf], seconds: f64, quiet: bool) {
+fn print_summary(
+    d: &DesignReport,
+    claim: &Claim,
+    sd_rel: f64,
+    written: &[PathBuf],
+    seconds: f64,
+    quiet: bool,
+) {
     for p in written.iter().filter(|_| !quiet) {
         println!("wrote {}", p.display());
     }
@@ -296,7 +305,23 @@ fn print_summary(d: &DesignReport, claim: &Claim, written: &[PathBuf], seconds: 
             "\nRows that do not pass with any rig of the design space ({}):",
             not_passing.len()
         );
-        for r in not_passing {
+        let plain: Vec<BallastRow> = d
+            .rows
+            .iter()
+            .enumerate()
+            .map(|(i, r)| BallastRow {
+                number: i + 1,
+                from_kg: r.from_kg,
+                to_kg: r.to_kg,
+                pass: r.verdict == Verdict::Pass,
+            })
+            .collect();
+        for (i, r) in d
+            .rows
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.verdict != Verdict::Pass)
+        {
             let worst = r
                 .margins
                 .iter()
@@ -313,6 +338,11 @@ fn print_summary(d: &DesignReport, claim: &Claim, written: &[PathBuf], seconds: 
                 "  {}  {}{at}",
                 MassRange::row(r.from_kg, r.to_kg).kg(),
                 r.verdict.label()
+            );
+            println!(
+                "      {}",
+                Ballast::above(&plain, i, sd_rel)
+                    .map_or_else(|| NO_BALLAST.to_string(), |b| b.for_row(r.from_kg))
             );
         }
     }
