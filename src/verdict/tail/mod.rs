@@ -1,0 +1,314 @@
+//! Fewer cases for the tail: defensive importance sampling of the exceedance
+//! P(Vi > limit) of one row at one temperature, decided by the bounded betting test of
+//! [`crate::verdict::decide::BoundedSequential`].
+//!
+//! **Method.** Every variable is read through its normal score z (its draw for a
+//! normal variable, Φ⁻¹ of its distribution function for a uniform one), so a case is
+//! a standard normal vector z under the row's scenario f. The caller's plain first
+//! look is drawn and landed again from the row's stream ([`Run::replay`]): its
+//! exceedances, made up to [`ELITE_POINTS`] by the cases that came nearest to the
+//! limit (the cross-entropy method's elite), show where the tail lies; a plain pilot
+//! runs only when there is no first look to replay. The points are clustered
+//! (weighted k-means, one to [`MAX_COMPONENTS`] clusters), each centre shrunk
+//! coordinate by coordinate toward 0 by its own noise, and each cluster gives a
+//! component g_k: the normal with the cluster's mean μ_k and, along the direction of
+//! μ_k, the cluster's spread σ_k ≤ 1 (1 across it) — the cross-entropy fit of that
+//! family to the tail (R. Y. Rubinstein and D. P. Kroese, *The Cross-Entropy Method*,
+//! 2004). The number of clusters, and whether the components are narrowed, is the
+//! choice that holds the tail best on held-out points. Cases are drawn from the
+//! defensive mixture
+//!
+//! q(z) = (1 − β)·f(z) + β·Σ_k π_k·g_k(z)
+//!
+//! (T. Hesterberg, "Weighted average importance sampling and defensive mixture
+//! distributions", *Technometrics* 37 (1995) 185–194), π_k the clusters' shares, and
+//! mapped back to the variables. Each case gives Y = w(z)·1{Vi > limit} with the
+//! likelihood ratio
+//!
+//! w(z) = f(z)/q(z) = 1 / ((1 − β) + β·Σ_k π_k·g_k(z)/f(z)) ≤ 1/(1 − β),
+//!
+//! g_k/f in closed form ([`Component`]). A tail in two regions (both ends of the row's
+//! mass range, a motor too strong and too weak) gets a component each. After each of
+//! the first four weighted waves, then after the eighth, sixteenth, …, the proposal is
+//! fitted again to the exceedances seen so far (hundreds per wave), each weighted by
+//! its w so that the points stand for f's tail, not q's; past [`MAX_FIT_POINTS`] they
+//! are resampled in proportion to their weights ([`resample`]).
+//!
+//! **Why the test stays valid.** E_q[Y] = ∫ q·(f/q)·1{exceeds} = p exactly, whatever
+//! the components are; the proposal of a wave is computed from earlier cases only, so
+//! each case's conditional mean given the past is p, and Y lies in [0, B] with
+//! B = 1/(1 − β), known before the wave is drawn. That is all [`BoundedSequential`]
+//! needs: its capital is a non-negative supermartingale under H0 and Ville's
+//! inequality bounds the error rate of PASS (and of FAIL) by α at any number of looks.
+//! The test looks after every unit of [`UNIT`] cases, in unit order; the units a wave
+//! ran on other cores after the one that decided are not counted. The pilot's plain
+//! cases and the caller's plain first look are observations of the same test; the
+//! replayed first look is not counted again.
+//!
+//! **Why it needs fewer cases.** Near the limit a plain case carries little
+//! information: the Bernoulli variance p(1 − p) against a margin |p − m|. A weighted
+//! case has second moment E_f[w·1{exceeds}], small when the components put the tail's
+//! cases where q is large: on rows of the default chart near the limit a weighted
+//! case's variance is 5–15 times below a plain one's once the proposal is fitted to a
+//! few hundred exceedances. β trades that against the bound B, which caps the PASS
+//! stake at 1/(B − m): β = 0.5 (B = 2) while the estimate is below the limit, 0.7
+//! (B = 3.3) above it, where only the FAIL bet matters and its stake does not depend
+//! on B.
+//!
+//! **Reproducibility.** The pilot and the weighted cases draw from streams of their
+//! own (domains mixed into the row's seed, so never the numbers of the caller's plain
+//! cases), unit by unit (in parallel, each unit from its own stream); a unit returns
+//! its counts, its exceedances' weights and up to [`POINTS_PER_CHUNK`] exceedance
+//! points, folded in unit order, and the clustering and resampling use no random
+//! numbers. The result depends on the inputs only, never on the thread count. Nothing
+//! is allocated per case.
+
+use crate::model::descent::{land_batch, Conditions, LandingBatch, BATCH};
+use crate::montecarlo::sampling::{Design, SampleBatch, Scenario, Var};
+use crate::verdict::decide::{BoundedError, BoundedSequential, Decision, Segment};
+
+mod proposal;
+mod run;
+mod scores;
+#[cfg(test)]
+mod tests;
+
+use run::Run;
+
+/// Most components of the proposal.
+pub const MAX_COMPONENTS: usize = 4;
+
+/// Defensive share β of the proposal while the estimate is at or below the limit.
+pub const BETA_PASS: f64 = 0.5;
+/// Defensive share β while the estimate is above the limit (only the FAIL bet, whose
+/// stake does not depend on the bound, can then win).
+pub const BETA_FAIL: f64 = 0.7;
+
+/// Aim points (exceedances, and the first look's nearest cases) wanted before the
+/// proposal is built; fewer, and a plain pilot looks for more exceedances.
+const PILOT_POINTS: usize = 24;
+
+/// Aim points wanted from the first look: its exceedances, made up to this number by
+/// its nearest cases.
+const ELITE_POINTS: usize = 128;
+
+/// Fewest pilot exceedances the proposal is built on (fewer: the row stays plain).
+const MIN_POINTS: usize = 8;
+
+/// Fewest points (of the fitting half) per component of the mixture.
+const POINTS_PER_COMPONENT: usize = 8;
+
+/// Most exceedance points a chunk returns, and most kept for the fit (past it they are
+/// resampled to half as many).
+const POINTS_PER_CHUNK: usize = 256;
+const MAX_FIT_POINTS: usize = 1024;
+
+/// Lloyd iterations of the clustering, at most.
+const KMEANS_ITERATIONS: usize = 20;
+
+/// The weighted cases' variance, as a share of a plain case's, above which the
+/// estimator goes on with plain cases (a weighted case costs about as much as one and
+/// a half plain ones on two cores).
+const GIVE_UP_VARIANCE: f64 = 0.7;
+
+/// Most pilot cases (in units) spent looking for exceedances.
+const MAX_PILOT_UNITS: u64 = 16;
+
+/// Cases of one unit of work: each from a stream of its own (`chunk_rng` of the unit's
+/// index), smaller than the engine's chunks so that a decision stops soon after it is
+/// reached.
+pub const UNIT: usize = 1024;
+
+/// Cases of the pilot's waves and of the first weighted waves.
+const FIRST_WAVE: u64 = 2 * UNIT as u64;
+
+/// Domains of the pilot's and the weighted cases' streams ("tailpilo", "tail-is!").
+const PILOT_DOMAIN: u64 = 0x7461_696C_7069_6C6F;
+const IS_DOMAIN: u64 = 0x7461_696C_2D69_7321;
+
+/// A bad parameter of the tail estimator.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TailError {
+    #[error(transparent)]
+    Test(#[from] BoundedError),
+    #[error("the velocity limit must be a finite number (got {0})")]
+    Limit(f64),
+    #[error("the scenario: {0}")]
+    Scenario(String),
+}
+
+/// What [`decide_tail`] concludes for one criterion at one temperature.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TailDecision {
+    /// PASS, FAIL, or Continue (undecided at the case cap).
+    pub decision: Decision,
+    /// Cases run, the caller's plain ones included.
+    pub cases: u64,
+    /// The estimate of p: the mean of the weighted cases when any ran, else of the
+    /// plain ones (at a stopping time, like any sequential estimate, not exactly
+    /// unbiased: the bounds are the valid statement).
+    pub estimate: f64,
+    /// Anytime-valid [lower, upper] bounds, each at level 1 − α.
+    pub bounds: [f64; 2],
+    /// "plain" or "defensive importance sampling".
+    pub method: &'static str,
+    /// The driving variables of the proposal (empty when plain).
+    pub drivers: Vec<Var>,
+    /// Weighted (importance-sampled) cases among `cases`.
+    pub weighted_cases: u64,
+}
+
+/// A fixed-budget estimate ([`estimate_tail`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TailEstimate {
+    /// The mean of the weighted cases (of the plain ones when no proposal could be
+    /// built): unbiased for p.
+    pub estimate: f64,
+    /// Its standard error, from the sample variance of each wave.
+    pub std_error: f64,
+    /// Cases run (pilot and weighted).
+    pub cases: u64,
+    /// Weighted cases among them.
+    pub weighted_cases: u64,
+    /// The driving variables of the proposal.
+    pub drivers: Vec<Var>,
+}
+
+/// Continue the decision of one criterion (P(Vi > `limit_mps`) ≤ `max_fraction`, error
+/// rate `alpha` each way) after the plain first look `plain`, on the row's scenario at
+/// one temperature. `seed` is the seed of the plain cases (`validate::row_seed`); the
+/// cases here draw from streams derived from it. Stops at the first look that decides
+/// or when `max_cases` (the plain ones included) are spent.
+///
+/// # Errors
+/// A limit or error rate out of range, a velocity limit that is not finite, or a
+/// scenario whose distributions do not check.
+#[allow(clippy::too_many_arguments)]
+pub fn decide_tail(
+    scenario: &Scenario,
+    cond: &Conditions,
+    seed: u64,
+    limit_mps: f64,
+    max_fraction: f64,
+    alpha: f64,
+    plain: Segment,
+    plain_design: Design,
+    max_cases: u64,
+) -> Result<TailDecision, TailError> {
+    if !limit_mps.is_finite() {
+        return Err(TailError::Limit(limit_mps));
+    }
+    check_dists(scenario)?;
+    let model = Model { cond, limit_mps };
+    let test = BoundedSequential::new(max_fraction, alpha)?;
+    let mut run = Run::new(scenario, &model, seed, test);
+    run.last = run.test.push_plain(plain);
+    if plain_design == Design::Random {
+        run.replay(seed, plain.cases);
+    }
+    run.go(max_cases, true);
+    Ok(run.decision())
+}
+
+/// A fixed-budget estimate of P(Vi > `limit_mps`) with `cases` cases (pilot and
+/// weighted, no stopping): what the tests compare with plain Monte Carlo. The
+/// criterion's `max_fraction` only chooses β (see the module docs).
+///
+/// # Errors
+/// As [`decide_tail`].
+pub fn estimate_tail(
+    scenario: &Scenario,
+    cond: &Conditions,
+    seed: u64,
+    limit_mps: f64,
+    max_fraction: f64,
+    cases: u64,
+) -> Result<TailEstimate, TailError> {
+    if !limit_mps.is_finite() {
+        return Err(TailError::Limit(limit_mps));
+    }
+    check_dists(scenario)?;
+    estimate_with(
+        scenario,
+        &Model { cond, limit_mps },
+        seed,
+        max_fraction,
+        cases,
+    )
+}
+
+/// [`estimate_tail`] for any exceedance rule (the tests' toy models).
+pub(crate) fn estimate_with<E: Exceeds>(
+    scenario: &Scenario,
+    exceeds: &E,
+    seed: u64,
+    max_fraction: f64,
+    cases: u64,
+) -> Result<TailEstimate, TailError> {
+    let test = BoundedSequential::new(max_fraction, 0.025)?;
+    let mut run = Run::new(scenario, exceeds, seed, test);
+    run.go(cases, false);
+    Ok(run.estimate())
+}
+
+/// [`decide_tail`] for any exceedance rule (the tests' toy models).
+#[cfg(test)]
+pub(crate) fn decide_with<E: Exceeds>(
+    scenario: &Scenario,
+    exceeds: &E,
+    seed: u64,
+    max_fraction: f64,
+    alpha: f64,
+    plain: Segment,
+    max_cases: u64,
+) -> Result<TailDecision, TailError> {
+    let test = BoundedSequential::new(max_fraction, alpha)?;
+    let mut run = Run::new(scenario, exceeds, seed, test);
+    run.last = run.test.push_plain(plain);
+    run.go(max_cases, true);
+    Ok(run.decision())
+}
+
+/// The scenario's distributions as the sampler needs them (finite, sd ≥ 0, min ≤ max):
+/// whatever the engine simulates the estimator takes too (a design's rig may sit
+/// outside the ranges the data files admit, a delay of 0 s for one).
+pub(crate) fn check_dists(scenario: &Scenario) -> Result<(), TailError> {
+    for v in Var::ALL {
+        scenario
+            .dist(v)
+            .check(v.key())
+            .map_err(TailError::Scenario)?;
+    }
+    Ok(())
+}
+
+/// How far each sample of a batch lands above the limit: the model's landings, or a
+/// toy rule. A sample exceeds when its margin is above 0; the margins below 0 say
+/// which cases came nearest (they aim the proposal when exceedances are few).
+pub(crate) trait Exceeds: Sync {
+    /// Set `out[i]` for every sample `i` of `batch`.
+    fn margins(&self, scenario: &Scenario, batch: &SampleBatch, out: &mut [f64; BATCH]);
+}
+
+/// The model: Vi − limit (a landing with no finite Vi counts as exceeding, so it can
+/// never help a PASS).
+struct Model<'a> {
+    cond: &'a Conditions,
+    limit_mps: f64,
+}
+
+impl Exceeds for Model<'_> {
+    fn margins(&self, scenario: &Scenario, batch: &SampleBatch, out: &mut [f64; BATCH]) {
+        let mut landed = LandingBatch::default();
+        land_batch(&batch.cases(scenario), self.cond, &mut landed);
+        for (i, o) in out.iter_mut().enumerate().take(batch.len) {
+            // A landing without a finite velocity counts as exceeding (conservative).
+            let vi = landed.get(i).vi;
+            *o = if vi.is_nan() {
+                f64::INFINITY
+            } else {
+                vi - self.limit_mps
+            };
+        }
+    }
+}
