@@ -1,7 +1,8 @@
 //! Physical constants and unit conversions shared by every module.
 //!
 //! The report works in SI with G = 9.8 m/s² (not 9.80665); riggers weigh loads in
-//! pounds. Conversions live here and nowhere else.
+//! pounds. Conversions live here and nowhere else, with the one way every module writes
+//! a number back to the user ([`number`], re-exported by `output::wording`).
 
 /// Gravitational acceleration used throughout the report, m/s².
 pub const G: f64 = 9.8;
@@ -28,6 +29,16 @@ pub fn kg_to_lb(kg: f64) -> f64 {
 /// Degrees to radians.
 pub fn deg_to_rad(deg: f64) -> f64 {
     deg * (std::f64::consts::PI / 180.0)
+}
+
+/// A number as a user wrote it, short: `3.42`, `-3000`, `1e300`, `1e-9` (the exponent
+/// form only where the plain one would run to hundreds of digits).
+pub fn number(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-6..1e15).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
 }
 
 #[cfg(test)]

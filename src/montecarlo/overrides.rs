@@ -150,7 +150,7 @@ impl fmt::Display for Override {
             "{}.{}={}",
             self.var.symbol(),
             self.field,
-            crate::output::wording::number(self.value)
+            crate::model::units::number(self.value)
         )
     }
 }

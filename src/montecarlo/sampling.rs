@@ -20,9 +20,9 @@ use serde::Serialize;
 use statrs::distribution::{ContinuousCDF, Normal as StatrsNormal};
 
 use crate::model::descent::{Case, CaseSource, TemperatureModel, BATCH};
+use crate::model::units::number;
 use crate::model::units::{deg_to_rad, G};
 use crate::montecarlo::rng::Streams;
-use crate::output::wording::number;
 
 /// Number of independent variables: the report's 14 and the weighing error.
 pub const N_VARS: usize = 15;

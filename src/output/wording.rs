@@ -32,6 +32,9 @@
 use std::fmt;
 
 use crate::model::units::kg_to_lb;
+/// A number as a user wrote it (kept in [`crate::model::units`], the lowest module, so
+/// that the model's and the Monte Carlo engine's error messages can say it too).
+pub use crate::model::units::number;
 
 /// Commas between groups of three digits of a run of ASCII digits: `1234567` → `1,234,567`.
 fn group(digits: &str) -> String {
@@ -43,16 +46,6 @@ fn group(digits: &str) -> String {
         grouped.push(c);
     }
     grouped
-}
-
-/// A number as a user wrote it, short: `3.42`, `-3000`, `1e300`, `1e-9` (the exponent
-/// form only where the plain one would run to hundreds of digits).
-pub fn number(x: f64) -> String {
-    if x != 0.0 && x.is_finite() && !(1e-6..1e15).contains(&x.abs()) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
 }
 
 /// `v` with `decimals` digits and commas between thousands: `-1,234.5`. A value that

@@ -98,7 +98,7 @@ impl TemperatureModel {
             if !(k.is_finite() && k.abs() <= MAX_SENSITIVITY_PER_K) {
                 return Err(format!(
                     "temperature_model.{key}: {} is outside [-{m}, {m}] per K (a thrust or burn time that changes by 1 + k·(T − 288) must stay positive over 150–400 K)",
-                    crate::output::wording::number(k),
+                    crate::model::units::number(k),
                     m = MAX_SENSITIVITY_PER_K
                 ));
             }
