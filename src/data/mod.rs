@@ -27,7 +27,6 @@
 use std::path::PathBuf;
 
 use serde::Serialize;
-use sha2::{Digest, Sha256};
 
 mod catalogue;
 pub mod checked;
@@ -150,12 +149,7 @@ pub struct Source {
 }
 
 /// SHA-256 of `bytes` as lower-case hex: the provenance hash of a data file.
-pub fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
-}
+pub use crate::output::atomic::sha256_hex;
 
 /// Newtons to kilonewtons.
 pub fn n_to_kn(n: i64) -> f64 {

@@ -218,7 +218,9 @@ pub struct ManifestEntry {
 
 const MANIFEST_FORMAT: &str = "retrorig file set";
 
-fn sha256_hex(bytes: &[u8]) -> String {
+/// SHA-256 of `bytes` as lower-case hex: the hash of every file a manifest lists and
+/// the provenance hash of a data file (`crate::data` re-exports it).
+pub fn sha256_hex(bytes: &[u8]) -> String {
     Sha256::digest(bytes)
         .iter()
         .map(|b| format!("{b:02x}"))
