@@ -17,6 +17,7 @@
 use serde::Deserialize;
 
 use crate::chart::model::{ChangeKind, ChangeLine, Changes, Chart, FileHash};
+use crate::data::{PARACHUTES_FILE, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE, SYSTEM_FILE};
 use crate::output::wording::{self, percent_interval, MassRange};
 use crate::solver::{row_number, PackRig, RiggingRow};
 use crate::verdict::validate::Verdict;
@@ -442,17 +443,17 @@ fn data_differences(new: &Chart, old: &OldReport) -> Vec<String> {
     let [pb, sb] = burn;
     let [ps, ss] = sigma;
     let known: Vec<(&str, Vec<Option<String>>)> = vec![
-        ("system.json", system),
-        ("parachutes.csv", vec![drag.words("drag coefficient", "")]),
+        (SYSTEM_FILE, system),
+        (PARACHUTES_FILE, vec![drag.words("drag coefficient", "")]),
         (
-            "primary-motors.csv",
+            PRIMARY_MOTORS_FILE,
             vec![
                 pb.words("primary burn time", " s"),
                 ps.words("primary thrust tolerance (1 σ)", " %"),
             ],
         ),
         (
-            "sustainer-motors.csv",
+            SUSTAINER_MOTORS_FILE,
             vec![
                 sb.words("sustainer burn time", " s"),
                 ss.words("sustainer thrust tolerance (1 σ)", " %"),
