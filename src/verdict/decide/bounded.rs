@@ -75,41 +75,8 @@ fn bounded_stakes(m: f64) -> ([f64; BOUNDED_STAKES], [f64; BOUNDED_STAKES]) {
 /// (Bernoulli, B = 1) and importance-sampled cases Y = w·1{exceeds} with the
 /// likelihood ratio w ≤ B of a defensive proposal.
 ///
-/// **Method: testing by betting for bounded means** (I. Waudby-Smith and A. Ramdas,
-/// "Estimating means of bounded random variables by betting", *J. R. Statist. Soc. B*
-/// 86 (2024) 1–27, §4–5; G. Shafer and V. Vovk, 2019). For H0: p ≥ m, each observation
-/// multiplies a gambler's capital by 1 + λ(m − Y) with 0 ≤ λ < 1/(B − m), which is
-/// positive for every Y in [0, B] and has conditional mean 1 + λ(m − p) ≤ 1 under H0:
-/// the capital is a non-negative supermartingale and by Ville's inequality reaches
-/// 1/α with probability at most α, however often it is looked at — PASS. The mirror
-/// bet 1 + λ(Y − m), 0 ≤ λ < 1/m (positive since Y ≥ 0, whatever B), tests
-/// H0: p ≤ m — FAIL. A stake may depend on anything seen before the observation
-/// (here: on the group's bound B and the candidate m only).
-///
-/// The capital is that of one gambler in two stages. Over the plain cases pushed
-/// first it is exactly [`Sequential`]'s: the average of [`STAKES`] fixed-stake
-/// gamblers on the totals, so a plain first look made with [`Sequential`] is a look at
-/// this same process and costs no error rate. At the first group of bounded
-/// observations the gambler splits whatever it holds equally over [`BOUNDED_STAKES`] new
-/// gamblers with stake fractions c ([`BOUNDED_PASS_C`], and m/10 to 10·m for FAIL),
-/// stake c/(B − m) (PASS) or c/m (FAIL) for a group of bound B. Each stage is an average of supermartingales, so the
-/// product is one. Plain cases pushed after bounded ones are a group with B = 1.
-///
-/// Cost: a group is kept as its zero count and its positive values on a grid of
-/// [`LEVELS_PER_HALVING`] levels per halving below its bound (B·2^(−k/16), down to
-/// B·2^−40), with counts, so a look costs one log per gambler and level held, not per
-/// case. Values on the grid — the plain cases' 1 at B = 1, an importance sampler's
-/// weights after [`round_to_grid`] — are read exactly. Any other value is read by each
-/// bet rounded its safe way: the PASS bet rounded *up* to its level (a factor
-/// 1 + λ(m − Y) only falls as Y rises), the FAIL bet rounded *down* (below the last
-/// level: 0). Each rounded capital is at most the exact one, so it is bounded by the
-/// same supermartingale and keeps its error rate. The estimate and the variance use the exact
-/// values. Groups of the same bound (bit for bit) are merged: the capital depends only
-/// on their totals.
-///
-/// The anytime-valid bounds invert the test in m: the PASS capital grows with m
-/// and the FAIL capital falls with it (each factor does), so bisection finds the
-/// smallest m the PASS bet rejects and the largest the FAIL bet rejects.
+/// Why its error rate holds (the bets, the two stages, the grid and its safe rounding,
+/// the bounds): docs/model.md §8 ("The bounded test in full").
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BoundedSequential {
     /// The criterion's limit on the exceedance fraction (e.g. 0.01).

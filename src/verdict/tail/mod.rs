@@ -1,67 +1,8 @@
 //! Fewer cases for the tail: defensive importance sampling of the exceedance
 //! P(Vi > limit) of one row at one temperature, decided by the bounded betting test of
-//! [`crate::verdict::decide::BoundedSequential`].
-//!
-//! **Method.** Every variable is read through its normal score z (its draw for a
-//! normal variable, Φ⁻¹ of its distribution function for a uniform one), so a case is
-//! a standard normal vector z under the row's scenario f. The caller's plain first
-//! look is drawn and landed again from the row's stream ([`Run::replay`]): its
-//! exceedances, made up to [`ELITE_POINTS`] by the cases that came nearest to the
-//! limit (the cross-entropy method's elite), show where the tail lies; a plain pilot
-//! runs only when there is no first look to replay. The points are clustered
-//! (weighted k-means, one to [`MAX_COMPONENTS`] clusters), each centre shrunk
-//! coordinate by coordinate toward 0 by its own noise, and each cluster gives a
-//! component g_k: the normal with the cluster's mean μ_k and, along the direction of
-//! μ_k, the cluster's spread σ_k ≤ 1 (1 across it) — the cross-entropy fit of that
-//! family to the tail (R. Y. Rubinstein and D. P. Kroese, *The Cross-Entropy Method*,
-//! 2004). The number of clusters, and whether the components are narrowed, is the
-//! choice that holds the tail best on held-out points. Cases are drawn from the
-//! defensive mixture
-//!
-//! q(z) = (1 − β)·f(z) + β·Σ_k π_k·g_k(z)
-//!
-//! (T. Hesterberg, "Weighted average importance sampling and defensive mixture
-//! distributions", *Technometrics* 37 (1995) 185–194), π_k the clusters' shares, and
-//! mapped back to the variables. Each case gives Y = w(z)·1{Vi > limit} with the
-//! likelihood ratio
-//!
-//! w(z) = f(z)/q(z) = 1 / ((1 − β) + β·Σ_k π_k·g_k(z)/f(z)) ≤ 1/(1 − β),
-//!
-//! g_k/f in closed form ([`Component`]). A tail in two regions (both ends of the row's
-//! mass range, a motor too strong and too weak) gets a component each. After each of
-//! the first four weighted waves, then after the eighth, sixteenth, …, the proposal is
-//! fitted again to the exceedances seen so far (hundreds per wave), each weighted by
-//! its w so that the points stand for f's tail, not q's; past [`MAX_FIT_POINTS`] they
-//! are resampled in proportion to their weights ([`resample`]).
-//!
-//! **Why the test stays valid.** E_q[Y] = ∫ q·(f/q)·1{exceeds} = p exactly, whatever
-//! the components are; the proposal of a wave is computed from earlier cases only, so
-//! each case's conditional mean given the past is p, and Y lies in [0, B] with
-//! B = 1/(1 − β), known before the wave is drawn. That is all [`BoundedSequential`]
-//! needs: its capital is a non-negative supermartingale under H0 and Ville's
-//! inequality bounds the error rate of PASS (and of FAIL) by α at any number of looks.
-//! The test looks after every unit of [`UNIT`] cases, in unit order; the units a wave
-//! ran on other cores after the one that decided are not counted. The pilot's plain
-//! cases and the caller's plain first look are observations of the same test; the
-//! replayed first look is not counted again.
-//!
-//! **Why it needs fewer cases.** Near the limit a plain case carries little
-//! information: the Bernoulli variance p(1 − p) against a margin |p − m|. A weighted
-//! case has second moment E_f[w·1{exceeds}], small when the components put the tail's
-//! cases where q is large: on rows of the default chart near the limit a weighted
-//! case's variance is 5–15 times below a plain one's once the proposal is fitted to a
-//! few hundred exceedances. β trades that against the bound B, which caps the PASS
-//! stake at 1/(B − m): β = 0.5 (B = 2) while the estimate is below the limit, 0.7
-//! (B = 3.3) above it, where only the FAIL bet matters and its stake does not depend
-//! on B.
-//!
-//! **Reproducibility.** The pilot and the weighted cases draw from streams of their
-//! own (domains mixed into the row's seed, so never the numbers of the caller's plain
-//! cases), unit by unit (in parallel, each unit from its own stream); a unit returns
-//! its counts, its exceedances' weights and up to [`POINTS_PER_CHUNK`] exceedance
-//! points, folded in unit order, and the clustering and resampling use no random
-//! numbers. The result depends on the inputs only, never on the thread count. Nothing
-//! is allocated per case.
+//! [`crate::verdict::decide::BoundedSequential`]. The method, why the test stays valid,
+//! why it needs fewer cases and how it is reproducible: docs/model.md §8 ("The tail
+//! estimator in full").
 
 use crate::model::descent::{land_batch, Conditions, LandingBatch, BATCH};
 use crate::montecarlo::sampling::{Design, SampleBatch, Scenario, Var};
