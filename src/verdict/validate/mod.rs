@@ -475,8 +475,11 @@ mod tests {
             .system()
             .acceptance
             .clone();
+        // The embedded data claim for the whole chart.
+        assert_eq!(acc.family, Family::Chart);
         let j = judgements(&acc, 68, 5);
         assert_eq!(j, 340);
+        acc.family = Family::PerJudgement;
         let per = per_judgement_rate(&acc, j);
         assert_eq!(per, 0.025);
         let c = Claim::new(&acc, j, j, per, Design::Random, Estimator::Plain);
@@ -487,16 +490,13 @@ mod tests {
         assert!((per - 0.025 / 400.0).abs() < 1e-15);
         let c = Claim::new(&acc, j, 400, per, Design::Random, Estimator::Plain);
         assert!((c.family_wise_bound - 0.025).abs() < 1e-12);
-        assert!(c.statement().contains("400 made"), "{}", c.statement());
+        let s = c.statement();
+        // The conclusion first, in one sentence; then how it was reached.
         assert!(
-            c.statement().contains("at most 2.5 % (Bonferroni)"),
-            "{}",
-            c.statement()
+            s.starts_with("The probability that any PASS on this chart is wrong is at most 2.5 %:"),
+            "{s}"
         );
-        assert!(
-            c.statement().contains("at most 0.00625 %,"),
-            "{}",
-            c.statement()
-        );
+        assert!(s.contains("400 made"), "{s}");
+        assert!(s.contains("decided at 0.00625 % by"), "{s}");
     }
 }
