@@ -392,7 +392,8 @@ fn independent_exceedance(r: &Run, row: &Value, temperature_k: f64, limit: f64, 
             delay_s: (delay + s.delay_sd * z.sample(&mut rng)).max(0.0),
         };
         let vi = land(&case, &cond).vi;
-        above += u64::from(!(vi <= limit));
+        // A NaN counts as above the limit.
+        above += u64::from(vi > limit || vi.is_nan());
     }
     above as f64 / n as f64
 }

@@ -688,7 +688,7 @@ fn silent(v: Var, d: &Dist) -> bool {
 
 /// Fill `out` with independent draws of `d`, the distribution of `v`: every batch
 /// column of the random design and of the tail estimator's constants is filled here.
-/// The weighing error draws nothing while its σ is 0 ([`silent`]), so that an
+/// The weighing error draws nothing while its σ is 0 (`silent`), so that an
 /// exact-scale run draws from each chunk's streams exactly the numbers it drew before
 /// the variable was added, and lands the same cases bit for bit.
 #[inline]
