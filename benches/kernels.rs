@@ -70,7 +70,10 @@ fn map_poly(xs: &[f64; BATCH], out: &mut [f64; BATCH], f: impl Fn(f64) -> f64) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor has just been found to support AVX2.
-        unsafe { map_batch_avx2(xs, out, f) };
+        #[allow(unsafe_code)]
+        unsafe {
+            map_batch_avx2(xs, out, f)
+        };
         return;
     }
     map_batch(xs, out, f);

@@ -17,7 +17,10 @@
 //! - [`lookup`]: the rigger's question answered from a chart;
 //! - [`output`]: wording, text tables, plots and atomic writes, shared by every output.
 //!
-//! The command line lives in the binary (`src/cli/`): no library module sees clap.
+//! The command line lives in the binary (`src/cli/`): no library module sees clap, and
+//! no library code writes to stdout or stderr (the lints below; unit tests may print).
+
+#![cfg_attr(not(test), warn(clippy::print_stdout, clippy::print_stderr))]
 
 pub mod chart;
 pub mod data;

@@ -16,6 +16,7 @@ fn main() {
 /// into an error that `println!` panics on.
 fn restore_sigpipe() {
     #[cfg(unix)]
+    #[allow(unsafe_code)]
     // SAFETY: called first thing in main, before any thread exists; SIG_DFL is a
     // valid disposition for SIGPIPE.
     unsafe {

@@ -126,7 +126,10 @@ fn kernel<S: CaseSource>(
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor has just been found to support AVX2.
-        unsafe { kernel_avx2(cases, cond, out, valid) };
+        #[allow(unsafe_code)]
+        unsafe {
+            kernel_avx2(cases, cond, out, valid)
+        };
         return;
     }
     kernel_body(cases, cond, out, valid);
