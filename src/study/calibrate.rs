@@ -13,23 +13,38 @@ use crate::montecarlo::engine::{for_each_case, run_chunks, RunPlan};
 use crate::montecarlo::sampling::{Dist, LhsBuffer, Sample, Scenario, Var};
 use crate::montecarlo::stats::{Histogram, Moments};
 
+/// The bins of the histogram a quantile is read from: `count` bins of `width` from `lo`
+/// (its resolution is `width`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bins {
+    /// Lower edge of the first bin, in the variable's unit.
+    pub lo: f64,
+    /// Width of each bin.
+    pub width: f64,
+    /// Number of bins.
+    pub count: usize,
+}
+
+impl Bins {
+    fn histogram(self) -> Histogram {
+        Histogram::new(self.lo, self.width, self.count)
+    }
+}
+
 /// Quantiles (`fractions`, ascending) and mean of one dependent variable over a run,
-/// through a histogram of `width` over `[lo, lo + width·bins)`.
-#[allow(clippy::too_many_arguments)]
+/// through a histogram over `bins`.
 pub fn quantiles_of(
     scenario: &Scenario,
     cond: &Conditions,
     plan: &RunPlan,
     field: fn(&Landing) -> f64,
-    lo: f64,
-    width: f64,
-    bins: usize,
+    bins: Bins,
     fractions: &[f64],
 ) -> (Vec<f64>, f64) {
     let mut m = Moments::default();
     let workers = run_chunks(
         plan,
-        || (Histogram::new(lo, width, bins), LhsBuffer::default()),
+        || (bins.histogram(), LhsBuffer::default()),
         |(h, buf), k, len| {
             let mut mk = Moments::default();
             for_each_case(scenario, cond, plan, k, len, buf, |_, l| {
@@ -42,7 +57,7 @@ pub fn quantiles_of(
         |mk| m.merge(&mk),
     );
     let mut it = workers.into_iter().map(|w| w.0);
-    let mut h = it.next().unwrap_or_else(|| Histogram::new(lo, width, bins));
+    let mut h = it.next().unwrap_or_else(|| bins.histogram());
     it.for_each(|o| h.merge(&o));
     (h.quantiles(fractions), m.mean())
 }
@@ -169,7 +184,18 @@ pub fn tune(
         let before = s.dist(Var::ProbeLength).mean();
         let mut p = f64::NAN;
         for _ in 0..6 {
-            let (q, _) = quantiles_of(s, &hot, plan, |l| l.h2, -20.0, 1e-4, 400_000, &[0.025]);
+            let (q, _) = quantiles_of(
+                s,
+                &hot,
+                plan,
+                |l| l.h2,
+                Bins {
+                    lo: -20.0,
+                    width: 1e-4,
+                    count: 400_000,
+                },
+                &[0.025],
+            );
             p = q[0];
             // H2 moves one-for-one with L (H0 = L·(cos θ + sin θ tan α) ≈ L).
             let l = s.dist(Var::ProbeLength).mean() - p;
@@ -193,7 +219,19 @@ pub fn tune(
     // equal — the report's criterion.
     let before = s.dist(Var::PrimaryBurnTime).mean();
     let p97_5 = |s: &Scenario, c: &Conditions| {
-        quantiles_of(s, c, plan, |l| l.vi, -10.0, 1e-3, 40_000, &[0.975]).0[0]
+        quantiles_of(
+            s,
+            c,
+            plan,
+            |l| l.vi,
+            Bins {
+                lo: -10.0,
+                width: 1e-3,
+                count: 40_000,
+            },
+            &[0.975],
+        )
+        .0[0]
     };
     let objective = |tp: f64| {
         let mut t = s.clone();
@@ -222,7 +260,18 @@ pub fn tune(
     // td: 70 % of the time gravity takes to stop the 2.5th-percentile (most upward) V2
     // at the cold end.
     let before = s.dist(Var::Delay).mean();
-    let (q, _) = quantiles_of(&s, &cold, plan, |l| l.v2, -20.0, 1e-4, 400_000, &[0.025]);
+    let (q, _) = quantiles_of(
+        &s,
+        &cold,
+        plan,
+        |l| l.v2,
+        Bins {
+            lo: -20.0,
+            width: 1e-4,
+            count: 400_000,
+        },
+        &[0.025],
+    );
     let v2 = q[0];
     let td = if v2 < 0.0 { 0.7 * (-v2) / G } else { 0.0 };
     set_mean(&mut s, Var::Delay, td);
@@ -245,7 +294,18 @@ pub fn tune(
     let before = s.dist(Var::SustainerBurnTime).mean();
     let mut long = s.clone();
     set_mean(&mut long, Var::SustainerBurnTime, 1e3);
-    let (q, _) = quantiles_of(&long, &cold, plan, |l| l.ti, 0.0, 1e-4, 400_000, &[0.99]);
+    let (q, _) = quantiles_of(
+        &long,
+        &cold,
+        plan,
+        |l| l.ti,
+        Bins {
+            lo: 0.0,
+            width: 1e-4,
+            count: 400_000,
+        },
+        &[0.99],
+    );
     let tsn = q[0] / cold.burn_factor;
     set_mean(&mut s, Var::SustainerBurnTime, tsn);
     out.push(Calibration {
