@@ -260,9 +260,7 @@ pub(crate) fn write_chart(
         exporters.push(&ChangesCsv);
     }
     exporters.extend_from_slice(extra);
-    let fault = std::env::var(FAULT_VAR).ok();
-    let mut hook = |stage: Stage<'_>| fault_at(fault.as_deref(), stage);
-    let written = export_all_with(out, chart, &exporters, &mut hook)
+    let written = export_all_with(out, chart, &exporters, &mut fault_hook())
         .map_err(|e| Failure::usage(e.to_string()))?;
     Ok((written, chart.summary()))
 }
@@ -271,8 +269,25 @@ pub(crate) fn write_chart(
 /// process just before that step (as SIGKILL would: no clean-up), `enospc@STAGE` fails
 /// the step with "no space left on device". STAGE as [`Stage`] prints it
 /// (`stage:validation.json`, `sync`, `replace:rigging-chart.csv`, `publish`, …).
+/// Only in a build with the `fault-injection` feature (the tests' build: Cargo.toml's
+/// dev-dependency on the crate itself); a released binary ignores the variable.
+#[cfg(feature = "fault-injection")]
 const FAULT_VAR: &str = "RETRORIG_FAULT";
 
+/// The hook of the chart set's write: the fault `RETRORIG_FAULT` names, if any.
+#[cfg(feature = "fault-injection")]
+fn fault_hook() -> impl FnMut(Stage<'_>) -> std::io::Result<()> {
+    let fault = std::env::var(FAULT_VAR).ok();
+    move |stage| fault_at(fault.as_deref(), stage)
+}
+
+/// Without the `fault-injection` feature every step of the write goes ahead.
+#[cfg(not(feature = "fault-injection"))]
+fn fault_hook() -> impl FnMut(Stage<'_>) -> std::io::Result<()> {
+    |_| Ok(())
+}
+
+#[cfg(feature = "fault-injection")]
 fn fault_at(fault: Option<&str>, stage: Stage<'_>) -> std::io::Result<()> {
     let Some((action, at)) = fault.and_then(|f| f.split_once('@')) else {
         return Ok(());
