@@ -314,8 +314,9 @@ fn files(dir: &Path) -> Set {
         .collect()
 }
 
-fn one_line_naming(o: &std::process::Output, path: &Path) -> String {
-    assert_eq!(o.status.code(), Some(2), "{o:?}");
+/// The run failed with exit code `code` and one stderr line naming `path`; that line.
+fn one_line_naming(o: &std::process::Output, code: i32, path: &Path) -> String {
+    assert_eq!(o.status.code(), Some(code), "{o:?}");
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.contains(&path.display().to_string()), "{err}");
@@ -323,7 +324,7 @@ fn one_line_naming(o: &std::process::Output, path: &Path) -> String {
 }
 
 #[test]
-fn cli_a_directory_in_the_way_exits_2_naming_it_and_keeps_the_old_chart() {
+fn cli_a_directory_in_the_way_exits_3_naming_it_and_keeps_the_old_chart() {
     let tmp = tempfile::tempdir().expect("temp dir");
     let data = small_data(tmp.path(), |_| {});
     let out = tmp.path().join("D");
@@ -332,13 +333,14 @@ fn cli_a_directory_in_the_way_exits_2_naming_it_and_keeps_the_old_chart() {
     std::fs::create_dir(out.join("validation.json")).expect("mkdir");
     let before = files(&out);
     let o = chart(&data, &out, "2", None);
-    one_line_naming(&o, &out.join("validation.json"));
+    // The file system's refusal (I/O, 3), not the input's (2).
+    one_line_naming(&o, 3, &out.join("validation.json"));
     assert_eq!(files(&out), before);
     assert!(strays(&out).is_empty(), "{:?}", strays(&out));
 }
 
 #[test]
-fn cli_a_full_disk_exits_2_naming_the_file_and_keeps_the_old_chart() {
+fn cli_a_full_disk_exits_3_naming_the_file_and_keeps_the_old_chart() {
     let tmp = tempfile::tempdir().expect("temp dir");
     let data = small_data(tmp.path(), |_| {});
     let out = tmp.path().join("D");
@@ -348,7 +350,7 @@ fn cli_a_full_disk_exits_2_naming_the_file_and_keeps_the_old_chart() {
     // While staging, and half-way through the renames (after the PDF and the CSV).
     for at in ["stage:validation.json", "replace:validation.json"] {
         let o = chart(&data, &out, "2", Some(&format!("enospc@{at}")));
-        let err = one_line_naming(&o, &out.join("validation.json"));
+        let err = one_line_naming(&o, 3, &out.join("validation.json"));
         assert!(err.contains("No space left"), "{err}");
         assert_eq!(files(&out), before, "{at}");
         assert!(strays(&out).is_empty(), "{at}: {:?}", strays(&out));
@@ -387,7 +389,8 @@ fn cli_a_run_killed_mid_swap_leaves_lookup_the_old_chart_and_the_next_run_cleans
     };
     // The new CSV is refused; the old validation.json is still the chart's.
     let o = lookup("rigging-chart.csv");
-    let err = one_line_naming(&o, &out.join("rigging-chart.csv"));
+    // A file the manifest does not name is refused as input (2).
+    let err = one_line_naming(&o, 2, &out.join("rigging-chart.csv"));
     assert!(err.contains(MANIFEST), "{err}");
     let o = lookup("validation.json");
     assert!(o.status.code() != Some(2), "{o:?}");

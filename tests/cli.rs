@@ -1,5 +1,5 @@
 //! The binary as a user drives it: outputs, reproducibility, and one-line errors with
-//! exit code 2 for bad input.
+//! exit code 2 for bad input and 3 for a file the system would not write.
 
 use serde_json::Value;
 
@@ -44,6 +44,43 @@ fn bad_input_is_one_line_and_exit_code_2() {
         &["/nonexistent-dir"],
     );
     assert!(!out.exists(), "chart wrote {}", out.display());
+}
+
+/// The command fails with exit code 3 (I/O) and one stderr line holding `needle`.
+fn io_failure(o: &std::process::Output, needle: &str) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains(needle), "{err}");
+}
+
+#[test]
+fn a_file_the_system_will_not_write_is_one_line_and_exit_code_3() {
+    // A directory where the figure goes.
+    let tmp = tempfile::tempdir().unwrap();
+    let fig = tmp.path().join("fig.png");
+    std::fs::create_dir(&fig).unwrap();
+    let o = retrorig()
+        .args(["study", "histogram", "--cases", "2000", "--plot"])
+        .arg(&fig)
+        .output()
+        .unwrap();
+    io_failure(&o, &fig.display().to_string());
+    // stdout on a full device.
+    #[cfg(target_os = "linux")]
+    {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_retrorig"))
+            .args(["tables", "--csv"])
+            .stdout(full)
+            .stderr(std::process::Stdio::piped())
+            .output()
+            .unwrap();
+        io_failure(&o, "could not write CSV");
+    }
 }
 
 #[test]

@@ -12,7 +12,7 @@ use super::{case_count, ChartSource, Failure, McArgs};
 use retrorig::chart::build::provenance;
 use retrorig::chart::compare::{compare, report_text};
 use retrorig::chart::export::{
-    export_all_with, ChangesCsv, CsvChart, Exporter, JsonValidation, PdfChart,
+    export_all_with, ChangesCsv, CsvChart, ExportError, Exporter, JsonValidation, PdfChart,
 };
 use retrorig::chart::layout::Layout;
 use retrorig::chart::model::{Chart, Summary};
@@ -212,7 +212,10 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
     if let Some(dir) = &a.compare {
         let path = dir.join("validation.json");
         let text = std::fs::read_to_string(&path).map_err(|e| {
-            Failure::usage(format!("--compare: could not read {}: {e}", path.display()))
+            Failure::unreadable(
+                &e,
+                format!("--compare: could not read {}: {e}", path.display()),
+            )
         })?;
         let changes = compare(&chart, &text, &path.display().to_string())
             .map_err(|e| Failure::usage(format!("--compare: {e}")))?;
@@ -260,8 +263,11 @@ pub(crate) fn write_chart(
         exporters.push(&ChangesCsv);
     }
     exporters.extend_from_slice(extra);
-    let written = export_all_with(out, chart, &exporters, &mut fault_hook())
-        .map_err(|e| Failure::usage(e.to_string()))?;
+    let written =
+        export_all_with(out, chart, &exporters, &mut fault_hook()).map_err(|e| match e {
+            ExportError::Io { .. } => Failure::io(e.to_string()),
+            ExportError::Render { .. } => Failure::usage(e.to_string()),
+        })?;
     Ok((written, chart.summary()))
 }
 

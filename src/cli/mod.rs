@@ -7,7 +7,7 @@
 //! once, the run plan, the outputs) and then running it. The flag groups every command
 //! shares ([`DataArgs`], [`McArgs`], [`ScenarioArgs`]) are declared here once and
 //! flattened. Exit codes: 0 ok, 1 a validation gate failed (`--strict`), 2 bad input or
-//! usage.
+//! usage, 3 a file the system would not read or write ([`Failure::io`]).
 
 mod bench;
 mod case;
@@ -25,7 +25,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde::Serialize;
 
 use retrorig::data::Preset;
-use retrorig::data::{DataFiles, Dataset};
+use retrorig::data::{DataError, DataFiles, Dataset};
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::engine::{thread_pool, RunPlan};
 use retrorig::montecarlo::overrides::{Override, OverrideError};
@@ -48,6 +48,34 @@ impl Failure {
             message: message.into(),
         }
     }
+
+    /// The file system refused a read or a write: the disk full, permissions, a
+    /// directory in the way (exit code 3).
+    pub fn io(message: impl Into<String>) -> Failure {
+        Failure {
+            code: 3,
+            message: message.into(),
+        }
+    }
+
+    /// A file the command line names could not be read because of `e`: usage (2) when
+    /// it does not exist, since then the flag names nothing; otherwise I/O (3).
+    pub fn unreadable(e: &std::io::Error, message: impl Into<String>) -> Failure {
+        if e.kind() == std::io::ErrorKind::NotFound {
+            Failure::usage(message)
+        } else {
+            Failure::io(message)
+        }
+    }
+
+    /// A data set refused: its content is usage (2), a file that cannot be read as
+    /// [`Failure::unreadable`].
+    pub fn data(e: &DataError) -> Failure {
+        match e {
+            DataError::Io { source, .. } => Failure::unreadable(source, e.to_string()),
+            DataError::Invalid { .. } => Failure::usage(e.to_string()),
+        }
+    }
 }
 
 #[derive(Parser, Debug)]
@@ -55,7 +83,7 @@ impl Failure {
     name = "retrorig",
     version,
     about = "Validated rigging charts for the retrorocket soft landing of airdropped cargo",
-    after_help = "Exit codes: 0 ok, 1 a validation gate failed (--strict), 2 bad input or usage."
+    after_help = "Exit codes: 0 ok, 1 a validation gate failed (--strict), 2 bad input or usage, 3 a file could not be read or written (disk, permissions, a directory in the way)."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -214,7 +242,7 @@ pub(crate) struct DataArgs {
 impl DataArgs {
     /// The data set, loaded once per command.
     pub(crate) fn load(&self) -> Result<Dataset, Failure> {
-        Dataset::load(self.data.as_deref()).map_err(|e| Failure::usage(e.to_string()))
+        Dataset::load(self.data.as_deref()).map_err(|e| Failure::data(&e))
     }
 }
 
@@ -238,9 +266,9 @@ impl ChartSource {
     /// As [`ChartSource::load`], with the bytes the data set was read from (what a
     /// catalogue suggestion edits).
     pub(crate) fn load_with_files(&self) -> Result<(DataFiles, Dataset, Tables), Failure> {
-        let usage = |e: retrorig::data::DataError| Failure::usage(e.to_string());
-        let files = DataFiles::load(self.data.data.as_deref()).map_err(usage)?;
-        let data = Dataset::from_files(&files).map_err(usage)?;
+        let data_failure = |e: DataError| Failure::data(&e);
+        let files = DataFiles::load(self.data.data.as_deref()).map_err(data_failure)?;
+        let data = Dataset::from_files(&files).map_err(data_failure)?;
         let tables = solve_tables(&data, self.min_mass)?;
         Ok((files, data, tables))
     }

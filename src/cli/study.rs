@@ -509,14 +509,12 @@ fn write_plot(report: &impl Report, path: &Path, format: PlotFormat) -> Result<(
     let specs = report.plots();
     let (w, h) = report.panel_size();
     let cols = report.plot_columns();
-    let fail = |m: String| Failure {
-        code: 2,
-        message: format!("--plot {}: {m}", path.display()),
-    };
+    let message = |m: String| format!("--plot {}: {m}", path.display());
     let bytes = match format {
         PlotFormat::Png => render_panels_png(&specs, cols, w, h),
         PlotFormat::Svg => render_panels_svg(&specs, cols, w, h).map(String::into_bytes),
     }
-    .map_err(|e| fail(e.to_string()))?;
-    retrorig::output::atomic::write_atomic(path, &bytes).map_err(|e| fail(e.to_string()))
+    .map_err(|e| Failure::usage(message(e.to_string())))?;
+    retrorig::output::atomic::write_atomic(path, &bytes)
+        .map_err(|e| Failure::io(message(e.to_string())))
 }

@@ -24,10 +24,8 @@ pub(crate) fn run(a: TablesArgs) -> Result<(), Failure> {
         println!("{}", to_json(&t)?);
     } else if a.csv {
         let stdout = std::io::stdout();
-        write_tables_csv(&t, stdout.lock()).map_err(|e| Failure {
-            code: 2,
-            message: format!("could not write CSV: {e}"),
-        })?;
+        write_tables_csv(&t, stdout.lock())
+            .map_err(|e| Failure::io(format!("could not write CSV: {e}")))?;
     } else {
         print!("{}", tables_text(&t));
     }
