@@ -102,7 +102,16 @@ fn simulate_json_has_the_documented_shape() {
     assert_eq!(runs.len(), 2);
     for r in runs {
         for k in [
-            "mean", "std", "min", "max", "p2_5", "p50", "p97_5", "p99", "skewness", "kurtosis",
+            "mean",
+            "std",
+            "min",
+            "max",
+            "p2_5",
+            "p50",
+            "p97_5",
+            "p99",
+            "skewness",
+            "excess_kurtosis",
         ] {
             assert!(r["impact_velocity_mps"][k].is_number(), "{k}");
         }

@@ -166,7 +166,7 @@ fn simulate_text(o: &SimulateOutput) -> String {
     let _ = write!(
         s,
         "{:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}",
-        "T K", "mean", "std", "min", "p2.5", "p50", "p97.5", "p99", "max", "skew", "kurt"
+        "T K", "mean", "std", "min", "p2.5", "p50", "p97.5", "p99", "max", "skew", "exkurt"
     );
     for e in o
         .runs
@@ -182,7 +182,7 @@ fn simulate_text(o: &SimulateOutput) -> String {
         let _ = write!(
             s,
             "{:>6.0} {:>6.3} {:>6.3} {:>6.3} {:>6.3} {:>6.3} {:>6.3} {:>6.3} {:>6.3} {:>6.2} {:>6.2}",
-            r.temperature_k, d.mean, d.std, d.min, d.p2_5, d.p50, d.p97_5, d.p99, d.max, d.skewness, d.kurtosis
+            r.temperature_k, d.mean, d.std, d.min, d.p2_5, d.p50, d.p97_5, d.p99, d.max, d.skewness, d.excess_kurtosis
         );
         for e in &r.exceedance {
             let _ = write!(

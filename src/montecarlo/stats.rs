@@ -399,7 +399,8 @@ pub struct Distribution {
     pub p97_5: f64,
     pub p99: f64,
     pub skewness: f64,
-    pub kurtosis: f64,
+    /// Excess kurtosis g2 (0 for a normal).
+    pub excess_kurtosis: f64,
     /// Percentile resolution of the histogram behind it.
     pub resolution: f64,
 }
@@ -433,7 +434,7 @@ impl Distribution {
             p97_5: q[4],
             p99: q[5],
             skewness: m.skewness(),
-            kurtosis: m.excess_kurtosis(),
+            excess_kurtosis: m.excess_kurtosis(),
             resolution: h.width(),
         }
     }

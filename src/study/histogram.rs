@@ -246,7 +246,7 @@ impl Report for HistogramStudy {
             "mean ± se",
             "std",
             "skewness",
-            "kurtosis",
+            "excess kurtosis",
             "min",
             "max",
         ]);
