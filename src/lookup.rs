@@ -56,7 +56,7 @@ impl fmt::Display for ChartRange {
 }
 
 /// The chart's range.
-pub fn chart_range(t: &Tables) -> ChartRange {
+pub(crate) fn chart_range(t: &Tables) -> ChartRange {
     ChartRange {
         min_kg: t.min_mass_kg,
         max_kg: t.max_mass_kg,
@@ -245,7 +245,7 @@ pub fn find_row(t: &Tables, kg: f64) -> Result<&RiggingRow, LookupError> {
 ///
 /// # Errors
 /// As [`find_index`], with the range of `t`.
-pub fn find_row_index(t: &Tables, kg: f64) -> Result<usize, LookupError> {
+pub(crate) fn find_row_index(t: &Tables, kg: f64) -> Result<usize, LookupError> {
     let ranges: Vec<(f64, f64)> = t
         .rigging_rows
         .iter()
@@ -313,7 +313,7 @@ pub fn describe_held(c: &HeldChart, index: usize, w: &Weight) -> String {
 
 /// The load as given, then in the other unit: `1,019.99 kg (2,248.7 lb)`,
 /// `2,993.7 kg (6,600 lb)` — the number the user typed is echoed with every digit.
-pub fn load_words(w: &Weight) -> String {
+pub(crate) fn load_words(w: &Weight) -> String {
     match w.unit {
         WeightUnit::Kg => format!(
             "{} kg ({})",

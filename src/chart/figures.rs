@@ -13,7 +13,7 @@ use crate::output::wording;
 /// One plot per [`TemperatureBand`] series: the 2.5–97.5 % band, the interquartile
 /// band, the median, the extremes (dashed), and the exceedance limit as a reference
 /// line. `font_size` is in canvas units. All plots share one y range so panels compare.
-pub fn temperature_band_plots(doc: &Chart, font_size: f64) -> Vec<PlotSpec> {
+pub(crate) fn temperature_band_plots(doc: &Chart, font_size: f64) -> Vec<PlotSpec> {
     let limit = doc.exceedance_criterion.limit_mps;
     let y_max = doc
         .temperature_bands
@@ -72,7 +72,7 @@ fn band_plot(band: &TemperatureBand, limit: f64, font_size: f64) -> PlotSpec {
 /// Exceedance against mid-row mass, one series per temperature (colour and marker),
 /// with the judgements' bounds as whiskers and the criterion as a reference line. `y_max_percent` caps the
 /// y axis (points above are clipped, whiskers run to the top edge); `None` fits all.
-pub fn exceedance_plot(
+pub(crate) fn exceedance_plot(
     doc: &Chart,
     title: &str,
     y_max_percent: Option<f64>,

@@ -27,15 +27,15 @@ use super::model::FileHash;
 use crate::data::json;
 
 /// File name of the layout template.
-pub const LAYOUT_FILE: &str = "chart-layout.json";
+pub(crate) const LAYOUT_FILE: &str = "chart-layout.json";
 /// File name of the notes template.
-pub const NOTES_FILE: &str = "notes.md";
+pub(crate) const NOTES_FILE: &str = "notes.md";
 
 const EMBEDDED_LAYOUT: &str = include_str!("../../templates/chart-layout.json");
 const EMBEDDED_NOTES: &str = include_str!("../../templates/notes.md");
 
 /// Placeholders allowed in every template text.
-pub const DOCUMENT_PLACEHOLDERS: &[&str] = &[
+pub(crate) const DOCUMENT_PLACEHOLDERS: &[&str] = &[
     "title",
     "system",
     "tool_version",
@@ -46,12 +46,12 @@ pub const DOCUMENT_PLACEHOLDERS: &[&str] = &[
     "max_percent",
 ];
 /// Placeholders allowed only in the page header and footer.
-pub const PAGE_PLACEHOLDERS: &[&str] = &["page", "pages"];
+pub(crate) const PAGE_PLACEHOLDERS: &[&str] = &["page", "pages"];
 
 /// Smallest font size accepted anywhere, pt: the chart must stay legible in print.
-pub const MIN_FONT_PT: f64 = 8.0;
+pub(crate) const MIN_FONT_PT: f64 = 8.0;
 /// Smallest plot resolution accepted, dots per inch.
-pub const MIN_PLOT_DPI: u32 = 200;
+pub(crate) const MIN_PLOT_DPI: u32 = 200;
 
 /// A template could not be read or is invalid. The message is one line naming the
 /// file, line (when known) and field.
@@ -330,7 +330,7 @@ impl Layout {
     }
 
     /// Width between the left and right margins, mm.
-    pub fn text_width_mm(&self) -> f64 {
+    pub(crate) fn text_width_mm(&self) -> f64 {
         self.page.width_mm - self.margins.left - self.margins.right
     }
 }

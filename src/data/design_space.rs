@@ -27,7 +27,7 @@ use serde_json::{Map, Value};
 const EMBEDDED_SYSTEM: &str = include_str!("../../data/system.json");
 
 /// Most values one setting may take (a grid finer than this is refused as too fine).
-pub const MAX_SETTING_VALUES: usize = 1_000;
+pub(crate) const MAX_SETTING_VALUES: usize = 1_000;
 
 /// A refused value of the `design` section: its key path and what is accepted.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -137,7 +137,7 @@ impl ChangeKind {
     }
 
     /// The key of its values: `thrust_kn` or `factor`.
-    pub fn value_key(self) -> &'static str {
+    pub(crate) fn value_key(self) -> &'static str {
         ChangeKind::ALL
             .iter()
             .find(|(_, k, _)| *k == self)
@@ -200,7 +200,7 @@ impl DesignSpace {
     ///
     /// # Errors
     /// [`SpaceError`] naming the first refused key and what it accepts.
-    pub fn from_section(
+    pub(crate) fn from_section(
         section: Option<&Value>,
         mass_range_kg: f64,
     ) -> Result<DesignSpace, SpaceError> {

@@ -21,7 +21,7 @@ pub fn descent_velocity(
 }
 
 /// Nominal canopy area S = π d²/4 for a nominal diameter `d` in metres.
-pub fn nominal_area(diameter_m: f64) -> f64 {
+pub(crate) fn nominal_area(diameter_m: f64) -> f64 {
     std::f64::consts::PI * diameter_m * diameter_m / 4.0
 }
 

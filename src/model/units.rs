@@ -7,16 +7,16 @@
 pub const G: f64 = 9.8;
 
 /// Standard temperature at which catalogue thrusts and burn times are quoted, K.
-pub const T_STANDARD_K: f64 = 288.0;
+pub(crate) const T_STANDARD_K: f64 = 288.0;
 
 /// Standard sea-level pressure, kPa (report Appendix A).
-pub const P0_STANDARD_KPA: f64 = 101.325;
+pub(crate) const P0_STANDARD_KPA: f64 = 101.325;
 
 /// Kilograms per international avoirdupois pound.
-pub const KG_PER_LB: f64 = 0.453_592_37;
+pub(crate) const KG_PER_LB: f64 = 0.453_592_37;
 
 /// Pounds to kilograms.
-pub fn lb_to_kg(lb: f64) -> f64 {
+pub(crate) fn lb_to_kg(lb: f64) -> f64 {
     lb * KG_PER_LB
 }
 
@@ -26,7 +26,7 @@ pub fn kg_to_lb(kg: f64) -> f64 {
 }
 
 /// Degrees to radians.
-pub fn deg_to_rad(deg: f64) -> f64 {
+pub(crate) fn deg_to_rad(deg: f64) -> f64 {
     deg * (std::f64::consts::PI / 180.0)
 }
 

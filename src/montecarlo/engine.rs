@@ -24,7 +24,7 @@ use crate::montecarlo::stats::{wilson95, Distribution, Histogram, Moments, Power
 
 /// Cases per chunk: the unit of seeding, of Latin hypercube stratification and of
 /// work distribution.
-pub const CHUNK: usize = 8192;
+pub(crate) const CHUNK: usize = 8192;
 
 /// How many cases, from which seed, sampled how. The threads are those of the pool
 /// the run is called in; the result does not depend on them.
@@ -367,7 +367,7 @@ impl<'a> GrowingRun<'a> {
 
     /// The statistics of the first `cases` cases. Looks only grow: `cases` below the
     /// whole chunks already run gives those chunks' statistics.
-    pub fn run_to(&mut self, cases: u64) -> RunStats {
+    pub(crate) fn run_to(&mut self, cases: u64) -> RunStats {
         let plan = RunPlan::new(cases, self.seed, self.design);
         let whole = cases / CHUNK as u64;
         if whole > self.whole_chunks {
@@ -478,7 +478,7 @@ impl RunStats {
     }
 
     /// Cases whose primary burned out below ground.
-    pub fn burnout_below_ground(&self) -> u64 {
+    pub(crate) fn burnout_below_ground(&self) -> u64 {
         self.regime(Regime::PrimaryBurn) + self.regime(Regime::BeforeIgnition)
     }
 

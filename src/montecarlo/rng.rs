@@ -14,7 +14,7 @@ use rand_distr::Exp1;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// Lanes advanced together.
-pub const LANES: usize = 4;
+pub(crate) const LANES: usize = 4;
 
 /// SplitMix64 (Steele, Lea and Flood): the recommended way to expand one 64-bit seed
 /// into xoshiro state words.
@@ -22,7 +22,7 @@ pub const LANES: usize = 4;
 struct SplitMix64(u64);
 
 /// SplitMix64's increment, the golden ratio in 64 bits.
-pub const GOLDEN_GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
+pub(crate) const GOLDEN_GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
 
 impl SplitMix64 {
     fn next(&mut self) -> u64 {
@@ -33,7 +33,7 @@ impl SplitMix64 {
 
 /// SplitMix64's output function: a bijection of 64-bit words that scatters nearby
 /// inputs (seeds, chunk numbers) to unrelated outputs.
-pub fn mix64(mut z: u64) -> u64 {
+pub(crate) fn mix64(mut z: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
@@ -77,7 +77,7 @@ impl Streams {
 
     /// One output of every lane (xoshiro256++, Blackman and Vigna 2019).
     #[inline(always)]
-    pub fn next4(&mut self) -> [u64; LANES] {
+    pub(crate) fn next4(&mut self) -> [u64; LANES] {
         let [s0, s1, s2, s3] = &mut self.s;
         let mut out = [0u64; LANES];
         for l in 0..LANES {
@@ -98,7 +98,7 @@ impl Streams {
 
     /// The next 64 random bits of the lanes, in lane order.
     #[inline(always)]
-    pub fn next_u64(&mut self) -> u64 {
+    pub(crate) fn next_u64(&mut self) -> u64 {
         if self.used == LANES {
             self.pending = self.next4();
             self.used = 0;
@@ -109,13 +109,13 @@ impl Streams {
     }
 
     /// The generator for rare and sequential draws.
-    pub fn spare(&mut self) -> &mut Xoshiro256PlusPlus {
+    pub(crate) fn spare(&mut self) -> &mut Xoshiro256PlusPlus {
         &mut self.spare
     }
 
     /// Fill `out` with `min + (max − min)·U`, U uniform on [0, 1).
     #[inline]
-    pub fn fill_uniform(&mut self, out: &mut [f64], min: f64, max: f64) {
+    pub(crate) fn fill_uniform(&mut self, out: &mut [f64], min: f64, max: f64) {
         let width = max - min;
         let mut it = out.chunks_exact_mut(LANES);
         for block in &mut it {

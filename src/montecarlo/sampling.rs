@@ -182,7 +182,7 @@ impl Range {
 /// A normal distribution is accepted when its mean ± this many σ lies in the variable's
 /// range: a draw beyond the range (a chance below 0.14 %, and none for any spread of
 /// the report's) is held at the range's end.
-pub const NORMAL_SIGMAS_IN_RANGE: f64 = 3.0;
+pub(crate) const NORMAL_SIGMAS_IN_RANGE: f64 = 3.0;
 
 impl Var {
     /// The physical range of the variable in aggregate mode (the thrusts as
@@ -243,7 +243,7 @@ const BOUNDS: [(f64, f64); N_VARS] = [
 ];
 
 /// The range of a chart-row pack's thrust factor (its thrust over the nominal).
-pub const PACK_FACTOR_RANGE: Range = Range {
+pub(crate) const PACK_FACTOR_RANGE: Range = Range {
     lo: 0.0,
     hi: 10.0,
     unit: "",
@@ -287,7 +287,7 @@ impl Dist {
 
     /// Fill `out` with independent draws.
     #[inline]
-    pub fn fill(&self, rng: &mut Streams, out: &mut [f64]) {
+    pub(crate) fn fill(&self, rng: &mut Streams, out: &mut [f64]) {
         match *self {
             Dist::Normal { mean, sd } => rng.fill_normal(out, mean, sd),
             Dist::Uniform { min, max } => rng.fill_uniform(out, min, max),
@@ -295,7 +295,7 @@ impl Dist {
     }
 
     /// The value at cumulative probability `u` in (0, 1): used by Latin hypercube sampling.
-    pub fn quantile(&self, u: f64) -> f64 {
+    pub(crate) fn quantile(&self, u: f64) -> f64 {
         match *self {
             Dist::Normal { mean, sd } => {
                 if sd == 0.0 {
@@ -454,7 +454,7 @@ impl Scenario {
 
     /// Replace the distribution of `v` (for the thrusts this keeps the mode: in pack
     /// mode `d` is the thrust factor's distribution).
-    pub fn set_dist(&mut self, v: Var, d: Dist) {
+    pub(crate) fn set_dist(&mut self, v: Var, d: Dist) {
         match (v, &mut self.primary, &mut self.sustainer) {
             (Var::PrimaryThrust, Thrust::RatioG(x), _) => *x = d,
             (Var::PrimaryThrust, Thrust::Pack { factor, .. }, _) => *factor = d,
@@ -645,7 +645,7 @@ impl CaseSource for BatchCases<'_> {
 /// from the chunk's streams; Latin hypercube fills the chunk's columns into `buf`
 /// first. Nothing is allocated per sample.
 #[inline]
-pub fn for_each_batch(
+pub(crate) fn for_each_batch(
     scenario: &Scenario,
     design: Design,
     seed: u64,

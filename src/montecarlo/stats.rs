@@ -40,12 +40,12 @@ impl Histogram {
     }
 
     /// Impact velocity: −10…30 m/s at 0.1 mm/s.
-    pub fn impact_velocity() -> Histogram {
+    pub(crate) fn impact_velocity() -> Histogram {
         Histogram::new(-10.0, 1e-4, 400_000)
     }
 
     /// Time to impact: 0…20 s at 0.1 ms.
-    pub fn time_to_impact() -> Histogram {
+    pub(crate) fn time_to_impact() -> Histogram {
         Histogram::new(0.0, 1e-4, 200_000)
     }
 
@@ -71,7 +71,7 @@ impl Histogram {
     }
 
     /// Add another histogram of the same shape.
-    pub fn merge(&mut self, other: &Histogram) {
+    pub(crate) fn merge(&mut self, other: &Histogram) {
         debug_assert!(self.counts.len() == other.counts.len() && self.lo == other.lo);
         for (a, b) in self.counts.iter_mut().zip(&other.counts) {
             *a += *b;
@@ -119,7 +119,7 @@ impl Histogram {
     /// Counts in `bins` equal bins over `[lo, hi]` (for display): each fine bin goes
     /// to the coarse bin holding its centre; fine bins outside `[lo, hi]` and the
     /// under/overflow counters are left out.
-    pub fn rebin(&self, lo: f64, hi: f64, bins: usize) -> Vec<u64> {
+    pub(crate) fn rebin(&self, lo: f64, hi: f64, bins: usize) -> Vec<u64> {
         let mut out = vec![0u64; bins];
         if bins == 0 || hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
             return out;
@@ -137,7 +137,7 @@ impl Histogram {
 
     /// Values at the given cumulative fractions (each in [0, 1], ascending), in one
     /// pass over the bins. The 0 and 1 fractions give the exact min and max.
-    pub fn quantiles(&self, fractions: &[f64]) -> Vec<f64> {
+    pub(crate) fn quantiles(&self, fractions: &[f64]) -> Vec<f64> {
         let mut out = Vec::with_capacity(fractions.len());
         if self.n == 0 {
             out.resize(fractions.len(), f64::NAN);
@@ -206,7 +206,7 @@ impl Moments {
 
     /// Combine with another set (order matters only in the last bits; callers merge in a
     /// fixed order for reproducibility).
-    pub fn merge(&mut self, o: &Moments) {
+    pub(crate) fn merge(&mut self, o: &Moments) {
         if o.n == 0.0 {
             return;
         }
@@ -333,7 +333,7 @@ impl PowerSums {
 }
 
 /// Wilson score interval for a binomial proportion at 95 % (z = 1.959964).
-pub fn wilson95(successes: u64, trials: u64) -> (f64, f64) {
+pub(crate) fn wilson95(successes: u64, trials: u64) -> (f64, f64) {
     if trials == 0 {
         return (0.0, 1.0);
     }
@@ -420,7 +420,7 @@ impl Distribution {
     }
 
     /// From a histogram (percentiles) and the matching moments.
-    pub fn from_parts(h: &Histogram, m: &Moments) -> Distribution {
+    pub(crate) fn from_parts(h: &Histogram, m: &Moments) -> Distribution {
         let q = h.quantiles(&[0.025, 0.25, 0.5, 0.75, 0.975, 0.99]);
         Distribution {
             mean: m.mean(),

@@ -63,7 +63,7 @@ impl Table {
     }
 
     /// A table with these columns and no rows.
-    pub fn with_columns(columns: Vec<Column>) -> Table {
+    pub(crate) fn with_columns(columns: Vec<Column>) -> Table {
         Table {
             columns,
             rows: Vec::new(),
@@ -72,7 +72,7 @@ impl Table {
     }
 
     /// The same table with every text line indented by `spaces`.
-    pub fn indented(mut self, spaces: usize) -> Table {
+    pub(crate) fn indented(mut self, spaces: usize) -> Table {
         self.indent = spaces;
         self
     }

@@ -97,7 +97,7 @@ pub fn lb(v: f64) -> String {
 
 /// A number as a person gave it, every digit kept and thousands grouped: `1,019.99`,
 /// `6,600` (a weight the user typed, echoed without rounding).
-pub fn as_given(v: f64) -> String {
+pub(crate) fn as_given(v: f64) -> String {
     let plain = number(v.abs());
     if plain.contains('e') {
         return number(v);
@@ -108,7 +108,7 @@ pub fn as_given(v: f64) -> String {
 }
 
 /// Whole numbers in ascending order as a short list, runs joined: `1–12, 15, 17–18`.
-pub fn number_list(numbers: &[usize]) -> String {
+pub(crate) fn number_list(numbers: &[usize]) -> String {
     let mut parts: Vec<String> = Vec::new();
     let mut i = 0;
     while i < numbers.len() {
@@ -127,7 +127,7 @@ pub fn number_list(numbers: &[usize]) -> String {
 }
 
 /// A thrust in kilonewtons: `3.6 kN`, `1,700 kN`.
-pub fn kn(v: f64) -> String {
+pub(crate) fn kn(v: f64) -> String {
     format!("{} kN", quantity(v, 3))
 }
 
@@ -227,7 +227,7 @@ pub fn cluster(count: u32, diameter_m: f64) -> String {
 
 /// A fraction as a percentage number with `decimals` digits, without the sign:
 /// `0.0177` → `1.77`.
-pub fn percent_number(fraction: f64, decimals: usize) -> String {
+pub(crate) fn percent_number(fraction: f64, decimals: usize) -> String {
     format!("{:.*}", decimals, 100.0 * fraction)
 }
 
@@ -265,7 +265,7 @@ pub fn percent_setting(fraction: f64) -> String {
 
 /// A confidence level as a percentage with as many decimals as show its first digit
 /// short of 100 %: `95 %`, `99.985 %`.
-pub fn confidence(level: f64) -> String {
+pub(crate) fn confidence(level: f64) -> String {
     let miss = (1.0 - level) * 100.0;
     let decimals = if miss > 0.0 && miss.is_finite() {
         (-miss.log10()).ceil().max(0.0) as usize + 1
@@ -317,7 +317,7 @@ pub fn criterion(limit_mps: f64, max_fraction: f64) -> String {
 
 /// `x` with `decimals` digits, or `—` when it is not a finite number (a table cell of
 /// a statistic that a run could not estimate).
-pub fn decimal(x: f64, decimals: usize) -> String {
+pub(crate) fn decimal(x: f64, decimals: usize) -> String {
     if x.is_finite() {
         format!("{x:.decimals$}")
     } else {

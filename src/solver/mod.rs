@@ -46,7 +46,7 @@ pub mod packs;
 use packs::{LevelOption, MotorUse};
 
 /// The narrowest chart the solver makes, kg: its rows are whole kilograms.
-pub const MIN_CHART_KG: f64 = 1.0;
+pub(crate) const MIN_CHART_KG: f64 = 1.0;
 
 /// Why the solver could not build the tables.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -235,7 +235,7 @@ pub struct RiggingRow {
 impl RiggingRow {
     /// The row's range in kilograms and whole pounds as a row with a heavier one after
     /// it ([`MassRange::row`]); the chart's last row is [`Tables::row_range`].
-    pub fn mass_range(&self) -> MassRange {
+    pub(crate) fn mass_range(&self) -> MassRange {
         MassRange::row(self.from_kg, self.to_kg)
     }
 }

@@ -28,7 +28,7 @@ pub struct LevelOption {
 impl Pack {
     /// An upper bound of the total thrust any combination can make, N
     /// (the largest motor times the most motors).
-    pub fn max_thrust_n(&self) -> i64 {
+    pub(crate) fn max_thrust_n(&self) -> i64 {
         let largest = self.motors.iter().map(|m| m.thrust_n).max().unwrap_or(0);
         largest.saturating_mul(i64::from(self.rules.max_motors))
     }
@@ -85,7 +85,7 @@ impl Pack {
     /// best combination: the sums of the motors' thrusts (multiples of their greatest
     /// common divisor), whatever the level table says — the packs a design may use
     /// between the table's levels.
-    pub fn every_pack(&self, ceiling_n: i64) -> Vec<LevelOption> {
+    pub(crate) fn every_pack(&self, ceiling_n: i64) -> Vec<LevelOption> {
         let step = self
             .motors
             .iter()
@@ -207,7 +207,10 @@ impl Enumeration<'_> {
 }
 
 /// The levels of a schedule up to `cap_n` (inclusive), ascending.
-pub fn schedule_levels(increments: &[Increment], cap_n: i64) -> impl Iterator<Item = i64> + '_ {
+pub(crate) fn schedule_levels(
+    increments: &[Increment],
+    cap_n: i64,
+) -> impl Iterator<Item = i64> + '_ {
     let mut level = 0_i64;
     let mut index = 0;
     std::iter::from_fn(move || loop {

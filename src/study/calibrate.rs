@@ -16,7 +16,7 @@ use crate::montecarlo::stats::{Histogram, Moments};
 /// The bins of the histogram a quantile is read from: `count` bins of `width` from `lo`
 /// (its resolution is `width`).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Bins {
+pub(crate) struct Bins {
     /// Lower edge of the first bin, in the variable's unit.
     pub lo: f64,
     /// Width of each bin.
@@ -33,7 +33,7 @@ impl Bins {
 
 /// Quantiles (`fractions`, ascending) and mean of one dependent variable over a run,
 /// through a histogram over `bins`.
-pub fn quantiles_of(
+pub(crate) fn quantiles_of(
     scenario: &Scenario,
     cond: &Conditions,
     plan: &RunPlan,

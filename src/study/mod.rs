@@ -100,8 +100,9 @@ pub struct Budget {
 
 impl Budget {
     /// A fixed budget: `plan` as given, no precision target, corrected eq. 14, the
-    /// embedded data's limits.
-    pub fn fixed(plan: RunPlan) -> Budget {
+    /// embedded data's limits (the unit tests' budget).
+    #[cfg(test)]
+    pub(crate) fn fixed(plan: RunPlan) -> Budget {
         Budget {
             plan,
             precision_pp: None,
@@ -119,7 +120,7 @@ impl Budget {
     /// Run `run` with the budget's cases, doubling them (same seed, so the first
     /// cases are reused) while `width_pp` of the result exceeds the precision target
     /// and the cap allows.
-    pub fn until_precise<T>(
+    pub(crate) fn until_precise<T>(
         &self,
         mut run: impl FnMut(&RunPlan) -> T,
         width_pp: impl Fn(&T) -> f64,
@@ -158,7 +159,7 @@ pub struct ViPoint {
 impl ViPoint {
     /// From the summary `engine::simulate` gives (the same numbers `simulate --json`
     /// prints).
-    pub fn from_summary(s: &RunSummary) -> ViPoint {
+    pub(crate) fn from_summary(s: &RunSummary) -> ViPoint {
         let d = &s.impact_velocity_mps;
         ViPoint {
             cases: s.cases,
@@ -176,7 +177,7 @@ impl ViPoint {
     }
 
     /// Width of the 95 % interval of P(Vi > `tail`), percentage points.
-    pub fn tail_width_pp(&self, tail: f64) -> f64 {
+    pub(crate) fn tail_width_pp(&self, tail: f64) -> f64 {
         self.above(tail)
             .map_or(f64::INFINITY, |e| 100.0 * (e.ci95[1] - e.ci95[0]))
     }
@@ -184,7 +185,7 @@ impl ViPoint {
 
 /// One run of `scenario` at `temperature_k` within `budget` (doubling cases to the
 /// precision target if one is set).
-pub fn vi_point(scenario: &Scenario, temperature_k: f64, budget: &Budget) -> ViPoint {
+pub(crate) fn vi_point(scenario: &Scenario, temperature_k: f64, budget: &Budget) -> ViPoint {
     let cond = budget.conditions(scenario, temperature_k);
     budget.until_precise(
         |plan| {

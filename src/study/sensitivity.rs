@@ -233,7 +233,7 @@ fn ranks(xs: &[f64]) -> Vec<f64> {
 
 /// Spearman's rank correlation of `x` and `y` with a 95 % Fisher-z interval; NaN
 /// for a constant input.
-pub fn spearman(x: &[f64], y: &[f64]) -> (f64, [f64; 2]) {
+pub(crate) fn spearman(x: &[f64], y: &[f64]) -> (f64, [f64; 2]) {
     let (rx, ry) = (ranks(x), ranks(y));
     let n = rx.len() as f64;
     let m = (n + 1.0) / 2.0;
@@ -253,11 +253,11 @@ pub fn spearman(x: &[f64], y: &[f64]) -> (f64, [f64; 2]) {
 }
 
 /// Number of quantile bins of the conditional exceedance.
-pub const BINS: usize = 5;
+pub(crate) const BINS: usize = 5;
 
 /// P(y > limit | x in quantile bin q), q = 1…[`BINS`], with Wilson intervals; bins are
 /// equal counts of the rows sorted by x (ties split by row order).
-pub fn conditional_exceedance(x: &[f64], y: &[f64], limit: f64) -> Vec<(f64, [f64; 2])> {
+pub(crate) fn conditional_exceedance(x: &[f64], y: &[f64], limit: f64) -> Vec<(f64, [f64; 2])> {
     let mut order: Vec<usize> = (0..x.len()).collect();
     order.sort_by(|&i, &j| x[i].total_cmp(&x[j]));
     let n = order.len();
