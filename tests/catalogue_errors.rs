@@ -202,7 +202,7 @@ fn bad_catalogues_are_refused_with_file_line_and_field() {
             "acceptance.error_rate",
         ),
         (
-            "\"family\": \"per_judgement\",",
+            "\"family\": \"chart\",",
             "\"family\": \"everything\",",
             "acceptance.family",
         ),
