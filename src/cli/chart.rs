@@ -12,7 +12,7 @@ use super::{case_count, ChartSource, Failure, McArgs};
 use retrorig::chart::build::provenance;
 use retrorig::chart::compare::{compare, report_text};
 use retrorig::chart::export::{
-    export_all_with, ChangesCsv, CsvChart, Exporter, JsonValidation, PdfChart,
+    export_all_with, ChangesCsv, CsvChart, ExportError, Exporter, JsonValidation, PdfChart,
 };
 use retrorig::chart::layout::Layout;
 use retrorig::chart::model::{Chart, Summary};
@@ -212,7 +212,10 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
     if let Some(dir) = &a.compare {
         let path = dir.join("validation.json");
         let text = std::fs::read_to_string(&path).map_err(|e| {
-            Failure::usage(format!("--compare: could not read {}: {e}", path.display()))
+            Failure::unreadable(
+                &e,
+                format!("--compare: could not read {}: {e}", path.display()),
+            )
         })?;
         let changes = compare(&chart, &text, &path.display().to_string())
             .map_err(|e| Failure::usage(format!("--compare: {e}")))?;
@@ -260,10 +263,11 @@ pub(crate) fn write_chart(
         exporters.push(&ChangesCsv);
     }
     exporters.extend_from_slice(extra);
-    let fault = std::env::var(FAULT_VAR).ok();
-    let mut hook = |stage: Stage<'_>| fault_at(fault.as_deref(), stage);
-    let written = export_all_with(out, chart, &exporters, &mut hook)
-        .map_err(|e| Failure::usage(e.to_string()))?;
+    let written =
+        export_all_with(out, chart, &exporters, &mut fault_hook()).map_err(|e| match e {
+            ExportError::Io { .. } => Failure::io(e.to_string()),
+            ExportError::Render { .. } => Failure::usage(e.to_string()),
+        })?;
     Ok((written, chart.summary()))
 }
 
@@ -271,8 +275,25 @@ pub(crate) fn write_chart(
 /// process just before that step (as SIGKILL would: no clean-up), `enospc@STAGE` fails
 /// the step with "no space left on device". STAGE as [`Stage`] prints it
 /// (`stage:validation.json`, `sync`, `replace:rigging-chart.csv`, `publish`, …).
+/// Only in a build with the `fault-injection` feature (the tests' build: Cargo.toml's
+/// dev-dependency on the crate itself); a released binary ignores the variable.
+#[cfg(feature = "fault-injection")]
 const FAULT_VAR: &str = "RETRORIG_FAULT";
 
+/// The hook of the chart set's write: the fault `RETRORIG_FAULT` names, if any.
+#[cfg(feature = "fault-injection")]
+fn fault_hook() -> impl FnMut(Stage<'_>) -> std::io::Result<()> {
+    let fault = std::env::var(FAULT_VAR).ok();
+    move |stage| fault_at(fault.as_deref(), stage)
+}
+
+/// Without the `fault-injection` feature every step of the write goes ahead.
+#[cfg(not(feature = "fault-injection"))]
+fn fault_hook() -> impl FnMut(Stage<'_>) -> std::io::Result<()> {
+    |_| Ok(())
+}
+
+#[cfg(feature = "fault-injection")]
 fn fault_at(fault: Option<&str>, stage: Stage<'_>) -> std::io::Result<()> {
     let Some((action, at)) = fault.and_then(|f| f.split_once('@')) else {
         return Ok(());
