@@ -57,7 +57,7 @@ fn live_lines(text: &str) -> (Vec<&str>, Vec<String>) {
             // Skip the item the attribute is on: up to its `;` or its closing brace.
             let mut depth = 0i64;
             let mut opened = false;
-            while let Some(item) = lines.next() {
+            for item in lines.by_ref() {
                 let it = item.trim_start();
                 if it.starts_with("//") || it.starts_with("#[") {
                     continue;

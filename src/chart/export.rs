@@ -253,7 +253,7 @@ impl Exporter for ChangesCsv {
     }
 }
 
-/// Column names of `changes.csv` (the fields of [`ChangeRecord`]).
+/// Column names of `changes.csv` (the fields of `ChangeRecord`).
 pub const CHANGES_HEADER: [&str; 7] = [
     "kind", "row", "from_kg", "to_kg", "from_lb", "to_lb", "detail",
 ];

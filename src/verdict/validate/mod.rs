@@ -74,7 +74,7 @@ impl Verdict {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Estimator {
-    /// More plain cases, a quarter more each look ([`next_look`]).
+    /// More plain cases, a quarter more each look (`next_look`).
     #[default]
     Plain,
     /// Defensive importance sampling of the tail ([`crate::verdict::tail::decide_tail`]): the
