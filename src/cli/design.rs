@@ -231,10 +231,10 @@ fn write_suggestion(
     let dir = a.job.out.join("suggested");
     let data_dir = dir.join("data");
     std::fs::create_dir_all(&data_dir)
-        .map_err(|e| Failure::usage(format!("{}: {e}", data_dir.display())))?;
+        .map_err(|e| Failure::io(format!("{}: {e}", data_dir.display())))?;
     for (name, bytes) in sugg.files.iter() {
         let path = data_dir.join(name);
-        write_atomic(&path, bytes).map_err(|e| Failure::usage(e.to_string()))?;
+        write_atomic(&path, bytes).map_err(|e| Failure::io(e.to_string()))?;
     }
     let json = JsonFile {
         name: "design.json",

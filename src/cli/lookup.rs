@@ -88,7 +88,7 @@ pub(crate) fn run(a: LookupArgs) -> Result<(), Failure> {
 fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
     let shown = path.display().to_string();
     let body = std::fs::read_to_string(path)
-        .map_err(|e| Failure::usage(format!("--chart {shown}: could not read: {e}")))?;
+        .map_err(|e| Failure::unreadable(&e, format!("--chart {shown}: could not read: {e}")))?;
     retrorig::output::atomic::vouch(path, body.as_bytes())
         .map_err(|e| Failure::usage(format!("--chart {e}")))?;
     let held =

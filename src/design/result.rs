@@ -96,19 +96,35 @@ pub struct DesignedRow {
     pub gathered: bool,
 }
 
+/// What the design of a row spent: its record's counts.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Spending {
+    /// Distinct rigs the search evaluated.
+    pub candidates_tried: usize,
+    /// Cases the search simulated, over all temperatures.
+    pub search_cases: u64,
+    /// Cases the confirmations simulated, over all temperatures.
+    pub confirmation_cases: u64,
+    /// Rigs confirmed on the chart's stream.
+    pub confirmations: usize,
+}
+
 impl DesignedRow {
-    /// The record of a row whose chosen rig was confirmed as `result`.
-    #[allow(clippy::too_many_arguments)]
+    /// The record of a row whose chosen rig was confirmed as `result`, after
+    /// `spending`.
     pub fn new(
         solver_rig: &RiggingRow,
         result: &RowResult,
         criteria: &[Criterion],
         search: SearchFigures,
-        candidates_tried: usize,
-        search_cases: u64,
-        confirmation_cases: u64,
-        confirmations: usize,
+        spending: Spending,
     ) -> DesignedRow {
+        let Spending {
+            candidates_tried,
+            search_cases,
+            confirmation_cases,
+            confirmations,
+        } = spending;
         let rig = result.row.clone();
         DesignedRow {
             from_kg: rig.from_kg,

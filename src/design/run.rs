@@ -27,7 +27,7 @@ use crate::data::Dataset;
 use crate::design::eval::{search_seed, Judge, TallyCache};
 use crate::design::floor::{join_narrow, RowFloor};
 use crate::design::options::{Catalog, Choice, Options};
-use crate::design::result::{margins, BudgetStep, DesignedRow, Held, SearchFigures};
+use crate::design::result::{margins, BudgetStep, DesignedRow, Held, SearchFigures, Spending};
 use crate::design::search::{Found, Outcome, Part, RowSearch};
 use crate::output::wording;
 use crate::solver::{RiggingRow, Tables};
@@ -69,18 +69,10 @@ fn confirmation_cases(tried: &[(Found, RowResult)]) -> u64 {
 }
 
 /// What earlier searches of a row spent, carried into the row they end in.
-#[derive(Debug, Clone, Copy, Default)]
-struct Spent {
-    candidates: usize,
-    search_cases: u64,
-    confirmation_cases: u64,
-    confirmations: usize,
-}
-
-impl Spent {
+impl Spending {
     /// Add what a search (`outcome`) and its confirmations (`tried`) spent.
     fn add_search(&mut self, outcome: &Outcome, tried: &[(Found, RowResult)]) {
-        self.candidates += outcome.candidates;
+        self.candidates_tried += outcome.candidates;
         self.search_cases += outcome.cases;
         self.confirmation_cases += confirmation_cases(tried);
         self.confirmations += tried.len();
@@ -89,7 +81,7 @@ impl Spent {
     /// Add what the design of `row` spent.
     fn add_row(&mut self, row: &Row) {
         let d = &row.design;
-        self.candidates += d.candidates_tried;
+        self.candidates_tried += d.candidates_tried;
         self.search_cases += d.search_cases;
         self.confirmation_cases += d.confirmation_cases;
         self.confirmations += d.confirmations;
@@ -97,7 +89,7 @@ impl Spent {
 
     fn add_to(self, row: &mut Row) {
         let d = &mut row.design;
-        d.candidates_tried += self.candidates;
+        d.candidates_tried += self.candidates_tried;
         d.search_cases += self.search_cases;
         d.confirmation_cases += self.confirmation_cases;
         d.confirmations += self.confirmations;
@@ -672,7 +664,7 @@ impl<'a> Designer<'a> {
                     ));
                     return run;
                 }
-                let mut spent = Spent::default();
+                let mut spent = Spending::default();
                 for r in &run {
                     spent.add_row(r);
                 }
@@ -681,10 +673,11 @@ impl<'a> Designer<'a> {
                     &result,
                     &self.judge.acceptance.criteria,
                     first.design.search.clone(),
-                    0,
-                    0,
-                    cases,
-                    1,
+                    Spending {
+                        confirmation_cases: cases,
+                        confirmations: 1,
+                        ..Spending::default()
+                    },
                 );
                 design.changes.push(format!(
                     "rows {} merged: the same rig, validated as one row",
@@ -744,7 +737,7 @@ impl<'a> Designer<'a> {
             .then(|| self.catalog.options_every_pack(from, to, solver))
             .filter(|e| e.size() > table.size());
         let attempts: Vec<&Options> = std::iter::once(&table).chain(every.as_ref()).collect();
-        let mut spent = Spent::default();
+        let mut spent = Spending::default();
         for (k, &options) in attempts.iter().enumerate() {
             let mut search = RowSearch::new(
                 &self.judge,
@@ -794,7 +787,7 @@ impl<'a> Designer<'a> {
         search: &RowSearch<'_>,
         outcome: &Outcome,
         tried: Vec<(Found, RowResult)>,
-        mut spent: Spent,
+        mut spent: Spending,
     ) -> Vec<Row> {
         let allowance = self
             .judge
@@ -900,10 +893,12 @@ impl<'a> Designer<'a> {
             &result,
             &self.judge.acceptance.criteria,
             SearchFigures::of(&found),
-            outcome.candidates,
-            outcome.cases,
-            confirmation_cases,
-            confirmations,
+            Spending {
+                candidates_tried: outcome.candidates,
+                search_cases: outcome.cases,
+                confirmation_cases,
+                confirmations,
+            },
         );
         Row { design, result }
     }
@@ -1029,10 +1024,12 @@ impl<'a> Designer<'a> {
                     &result,
                     &self.judge.acceptance.criteria,
                     SearchFigures::of(&found),
-                    row.design.candidates_tried,
-                    row.design.search_cases,
-                    row.design.confirmation_cases,
-                    row.design.confirmations,
+                    Spending {
+                        candidates_tried: row.design.candidates_tried,
+                        search_cases: row.design.search_cases,
+                        confirmation_cases: row.design.confirmation_cases,
+                        confirmations: row.design.confirmations,
+                    },
                 );
                 design.split_tried = row.design.split_tried;
                 design.gathered = true;
