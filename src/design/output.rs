@@ -212,7 +212,7 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
         (
             "Narrowest row".to_string(),
             format!(
-                "{} kg, or what the scale tells apart where that is wider: 2 × 1.96 σ × the row's mass (σ {})",
+                "{} kg, or what the scale tells apart where that is wider: 2 × 1.96 σ × the row's mass ({})",
                 wording::mass(space.min_row_kg),
                 crate::chart::build::weighing(chart.validation.environment.weighing_sd_rel)
             ),
