@@ -17,6 +17,7 @@ use retrorig::chart::ballast::{Ballast, BallastRow, NO_BALLAST};
 use retrorig::chart::export::KNOWN_FILES;
 use retrorig::chart::layout::Layout;
 use retrorig::data::{DataFiles, Dataset, DATA_FILE_NAMES};
+use retrorig::design::floor::{join_narrow, RowFloor};
 use retrorig::design::output::{assemble, JsonFile};
 use retrorig::design::result::DesignReport;
 use retrorig::design::run::{design, Budget};
@@ -61,11 +62,11 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     } else {
         2
     };
-    let bar = progress_bar(
-        passes * tables.rigging_rows.len() as u64,
-        a.job.quiet,
-        "designing solver rows",
-    );
+    // One tick per segment designed: the solver's rows, narrow ones joined.
+    let segments = join_narrow(&tables.rigging_rows, &RowFloor::of(sys))
+        .0
+        .len() as u64;
+    let bar = progress_bar(passes * segments, a.job.quiet, "designing solver rows");
     let tick = || bar.inc(1);
     let designed = design(&data, &tables, &plan, budget, &tick);
     bar.finish_and_clear();
@@ -211,11 +212,12 @@ fn write_suggestion(
         });
         return Ok(());
     };
-    let bar = progress_bar(
-        tables.rigging_rows.len() as u64,
-        a.job.quiet,
-        "designing the suggested chart",
-    );
+    // About one tick per segment, twice over (the changed catalogue's rows are not
+    // solved yet: the current ones stand in).
+    let segments = join_narrow(&tables.rigging_rows, &RowFloor::of(data.catalogue.system()))
+        .0
+        .len() as u64;
+    let bar = progress_bar(2 * segments, a.job.quiet, "designing the suggested chart");
     let tick = || bar.inc(1);
     let sugg = suggested_chart(changes, files, data, tables, plan, budget, &tick)
         .map_err(|e| Failure::usage(format!("--suggest: {}: {e}", words(changes))))?;
