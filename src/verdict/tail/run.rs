@@ -320,11 +320,16 @@ impl<'a, E: Exceeds> Run<'a, E> {
                     (group.sum_sq() - cases as f64 * mean * mean).max(0.0) / (cases - 1) as f64;
                 self.var_sum += cases as f64 * var;
             }
-            // The proposal's weights are finite, positive and at most its bound, and the
-            // bound is above 1 > m: the push cannot be refused.
-            if let Ok(d) = self.test.push_bounded(group) {
-                self.last = d;
-            }
+            // `push_bounded` refuses a bound that is not finite and above the limit, or
+            // a value outside [0, bound]. Neither can happen here: the bound is
+            // 1/(1 − β) with β one of BETA_PASS, BETA_FAIL in (0, 1), so finite and at
+            // least 1, and the test's limit is below 1 (`BoundedSequential::new` refuses
+            // any other); every value went through `round_to_grid(bound, ..)`, which
+            // returns 0 or a grid level bound·2^(−k/L) in (0, bound].
+            self.last = self.test.push_bounded(group).expect(
+                "invariant: a weighted wave's group has the bound 1/(1 − β) > 1 > limit \
+                 and values rounded to that bound's grid, so push_bounded accepts it",
+            );
             if stop && self.last != Decision::Continue {
                 break;
             }
