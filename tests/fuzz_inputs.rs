@@ -50,7 +50,7 @@ fn run_is_finite(s: &Scenario, temperature_k: f64, design: Design) -> Result<(),
         }
     }
     let run = simulate(s, &cond, &RunPlan::new(300, 7, design), &[3.0, 3.5]);
-    run.check_finite()?;
+    run.check_finite().map_err(|e| e.to_string())?;
     let summary = serde_json::to_value(run.summary(temperature_k)).expect("serialises");
     let mut bad = Vec::new();
     non_finite_paths(&summary, "summary", &mut bad);

@@ -9,6 +9,47 @@ use serde::Deserialize;
 
 use super::kn_to_n;
 
+/// What a checked value of a data file must be and is not; the text is the refusal
+/// [`super::json`] places after the file, line and field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CheckError {
+    /// A number outside its interval; `must` is the words for the interval.
+    #[error("{value} must be {must}")]
+    Interval { value: f64, must: &'static str },
+    /// A `[low, high]` pair that is reversed or outside `[min, max]`.
+    #[error("[{low}, {high}] must be [low, high] within [{min}, {max}]")]
+    Span {
+        low: f64,
+        high: f64,
+        min: f64,
+        max: f64,
+    },
+    /// A thrust (kN) that is not a positive whole number of newtons.
+    #[error("{0} must be a positive whole number of newtons")]
+    Newtons(f64),
+    /// A most-motors count outside 1..=`most`.
+    #[error("{n} must be within 1..={most}")]
+    MaxMotors { n: u32, most: u32 },
+    /// No allowed count of a motor size.
+    #[error("empty: no count of a motor size is allowed")]
+    NoCounts,
+    /// 0 among the allowed counts.
+    #[error("0 is not a count: list the counts of one size a pack may hold (0 is always allowed)")]
+    ZeroCount,
+    /// A count listed twice.
+    #[error("{0} is listed twice")]
+    CountTwice(u32),
+    /// Temperatures empty, not ascending or outside [150, 400] K.
+    #[error("must be a non-empty ascending list within [150, 400] K")]
+    Temperatures,
+    /// Limits empty, not ascending or not positive.
+    #[error("must be a non-empty ascending list of positive speeds")]
+    Limits,
+    /// A blank name.
+    #[error("empty")]
+    BlankName,
+}
+
 /// A number in an interval: the newtype, its test and the words for what it must be.
 macro_rules! interval {
     ($(#[$doc:meta])* $name:ident, |$v:ident| $ok:expr, $must:literal) => {
@@ -18,13 +59,16 @@ macro_rules! interval {
         pub struct $name(pub f64);
 
         impl TryFrom<f64> for $name {
-            type Error = String;
+            type Error = CheckError;
 
-            fn try_from($v: f64) -> Result<Self, String> {
+            fn try_from($v: f64) -> Result<Self, CheckError> {
                 if $ok {
                     Ok($name($v))
                 } else {
-                    Err(format!("{} must be {}", $v, $must))
+                    Err(CheckError::Interval {
+                        value: $v,
+                        must: $must,
+                    })
                 }
             }
         }
@@ -110,14 +154,19 @@ macro_rules! span {
         pub struct $name(pub [f64; 2]);
 
         impl TryFrom<[f64; 2]> for $name {
-            type Error = String;
+            type Error = CheckError;
 
-            fn try_from([a, b]: [f64; 2]) -> Result<Self, String> {
+            fn try_from([a, b]: [f64; 2]) -> Result<Self, CheckError> {
                 let (lo, hi): (f64, f64) = ($lo, $hi);
                 if lo <= a && a <= b && b <= hi {
                     Ok($name([a, b]))
                 } else {
-                    Err(format!("[{a}, {b}] must be [low, high] within [{lo}, {hi}]"))
+                    Err(CheckError::Span {
+                        low: a,
+                        high: b,
+                        min: lo,
+                        max: hi,
+                    })
                 }
             }
         }
@@ -155,12 +204,10 @@ span!(
 pub struct Newtons(pub i64);
 
 impl TryFrom<f64> for Newtons {
-    type Error = String;
+    type Error = CheckError;
 
-    fn try_from(kn: f64) -> Result<Self, String> {
-        kn_to_n(kn)
-            .map(Newtons)
-            .ok_or_else(|| format!("{kn} must be a positive whole number of newtons"))
+    fn try_from(kn: f64) -> Result<Self, CheckError> {
+        kn_to_n(kn).map(Newtons).ok_or(CheckError::Newtons(kn))
     }
 }
 
@@ -170,14 +217,14 @@ impl TryFrom<f64> for Newtons {
 pub struct MaxMotors(pub u32);
 
 impl TryFrom<u32> for MaxMotors {
-    type Error = String;
+    type Error = CheckError;
 
-    fn try_from(n: u32) -> Result<Self, String> {
+    fn try_from(n: u32) -> Result<Self, CheckError> {
         let most = super::MAX_MOTORS_PER_PACK;
         if (1..=most).contains(&n) {
             Ok(MaxMotors(n))
         } else {
-            Err(format!("{n} must be within 1..={most}"))
+            Err(CheckError::MaxMotors { n, most })
         }
     }
 }
@@ -188,18 +235,18 @@ impl TryFrom<u32> for MaxMotors {
 pub struct Counts(pub Vec<u32>);
 
 impl TryFrom<Vec<u32>> for Counts {
-    type Error = String;
+    type Error = CheckError;
 
-    fn try_from(mut counts: Vec<u32>) -> Result<Self, String> {
+    fn try_from(mut counts: Vec<u32>) -> Result<Self, CheckError> {
         if counts.is_empty() {
-            return Err("empty: no count of a motor size is allowed".into());
+            return Err(CheckError::NoCounts);
         }
         if counts.contains(&0) {
-            return Err("0 is not a count: list the counts of one size a pack may hold (0 is always allowed)".into());
+            return Err(CheckError::ZeroCount);
         }
         counts.sort_unstable();
         if let Some(w) = counts.windows(2).find(|w| w[0] == w[1]) {
-            return Err(format!("{} is listed twice", w[0]));
+            return Err(CheckError::CountTwice(w[0]));
         }
         Ok(Counts(counts))
     }
@@ -215,13 +262,13 @@ fn ascending(values: &[f64]) -> bool {
 pub struct Temperatures(pub Vec<f64>);
 
 impl TryFrom<Vec<f64>> for Temperatures {
-    type Error = String;
+    type Error = CheckError;
 
-    fn try_from(t: Vec<f64>) -> Result<Self, String> {
+    fn try_from(t: Vec<f64>) -> Result<Self, CheckError> {
         if !t.is_empty() && ascending(&t) && t.iter().all(|v| (150.0..=400.0).contains(v)) {
             Ok(Temperatures(t))
         } else {
-            Err("must be a non-empty ascending list within [150, 400] K".into())
+            Err(CheckError::Temperatures)
         }
     }
 }
@@ -232,13 +279,13 @@ impl TryFrom<Vec<f64>> for Temperatures {
 pub struct Limits(pub Vec<f64>);
 
 impl TryFrom<Vec<f64>> for Limits {
-    type Error = String;
+    type Error = CheckError;
 
-    fn try_from(l: Vec<f64>) -> Result<Self, String> {
+    fn try_from(l: Vec<f64>) -> Result<Self, CheckError> {
         if !l.is_empty() && ascending(&l) && l.iter().all(|&v| v > 0.0) {
             Ok(Limits(l))
         } else {
-            Err("must be a non-empty ascending list of positive speeds".into())
+            Err(CheckError::Limits)
         }
     }
 }
@@ -249,11 +296,11 @@ impl TryFrom<Vec<f64>> for Limits {
 pub struct Name(pub String);
 
 impl TryFrom<String> for Name {
-    type Error = String;
+    type Error = CheckError;
 
-    fn try_from(s: String) -> Result<Self, String> {
+    fn try_from(s: String) -> Result<Self, CheckError> {
         if s.trim().is_empty() {
-            Err("empty".into())
+            Err(CheckError::BlankName)
         } else {
             Ok(Name(s))
         }
@@ -268,11 +315,11 @@ mod tests {
     fn each_newtype_keeps_good_values_and_says_what_a_bad_one_must_be() {
         assert_eq!(Positive::try_from(3.42), Ok(Positive(3.42)));
         assert_eq!(
-            Positive::try_from(0.0),
+            Positive::try_from(0.0).map_err(|e| e.to_string()),
             Err("0 must be positive".to_string())
         );
         assert_eq!(
-            DelayS::try_from(11.0),
+            DelayS::try_from(11.0).map_err(|e| e.to_string()),
             Err("11 must be within [0, 10] s".to_string())
         );
         assert!(MassKg::try_from(2e6).is_err());
@@ -280,12 +327,12 @@ mod tests {
         assert_eq!(Newtons::try_from(3.6), Ok(Newtons(3600)));
         assert!(Newtons::try_from(50.00001).is_err());
         assert_eq!(
-            SlopeRange::try_from([5.0, -5.0]),
+            SlopeRange::try_from([5.0, -5.0]).map_err(|e| e.to_string()),
             Err("[5, -5] must be [low, high] within [-45, 45]".to_string())
         );
         assert_eq!(Counts::try_from(vec![4, 2, 3]), Ok(Counts(vec![2, 3, 4])));
         assert_eq!(
-            Counts::try_from(vec![2, 3, 2]),
+            Counts::try_from(vec![2, 3, 2]).map_err(|e| e.to_string()),
             Err("2 is listed twice".to_string())
         );
         assert!(Counts::try_from(vec![0, 2]).is_err());

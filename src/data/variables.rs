@@ -153,8 +153,9 @@ impl Variables {
             };
             let g = raw_dist.resolve(v, &err)?;
             if let Given::Whole(d) = g {
-                d.check_in(v.key(), &v.range())
-                    .map_err(|m| err(raw_dist.blamed(&d, &v.range()), unkeyed(&m, v)))?;
+                d.check_in(v.key(), &v.range()).map_err(|m| {
+                    err(raw_dist.blamed(&d, &v.range()), unkeyed(&m.to_string(), v))
+                })?;
             }
             if let Given::Spread(..) = g {
                 let field = format!("{path}.{}", raw_dist.spread_key());
@@ -163,6 +164,7 @@ impl Variables {
             given[v.index()] = g;
         }
         raw.temperature_model.check().map_err(|m| {
+            let m = m.to_string();
             let (field, message) = m.split_once(": ").unwrap_or(("temperature_model", &m));
             DataError::invalid(file, json::line_of(text, field), field, message)
         })?;
@@ -208,9 +210,9 @@ impl Variables {
         let s = self.scenario(settings);
         for v in Var::ALL {
             if let Some((file, line, field)) = &self.spread_at[v.index()] {
-                s.dist(v)
-                    .check_in(v.key(), &v.range())
-                    .map_err(|m| DataError::invalid(file, *line, field, unkeyed(&m, v)))?;
+                s.dist(v).check_in(v.key(), &v.range()).map_err(|m| {
+                    DataError::invalid(file, *line, field, unkeyed(&m.to_string(), v))
+                })?;
             }
         }
         Ok(s)

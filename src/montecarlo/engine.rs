@@ -439,6 +439,16 @@ pub struct RunSummary {
     pub climbing_fraction: f64,
 }
 
+/// A run refused by [`RunStats::check_finite`]: some cases had no finite answer.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{non_finite} of {cases} cases gave an impact velocity or time that is not a finite number (the model has no answer for their inputs)")]
+pub struct NonFiniteError {
+    /// Cases whose impact velocity or time was not finite.
+    pub non_finite: u64,
+    /// Cases run.
+    pub cases: u64,
+}
+
 impl RunStats {
     /// No cases yet, counting exceedance of `limits`.
     pub fn empty(limits: &[f64]) -> RunStats {
@@ -466,14 +476,14 @@ impl RunStats {
     ///
     /// # Errors
     /// How many cases did not, in words.
-    pub fn check_finite(&self) -> Result<&RunStats, String> {
+    pub fn check_finite(&self) -> Result<&RunStats, NonFiniteError> {
         if self.non_finite == 0 {
             Ok(self)
         } else {
-            Err(format!(
-                "{} of {} cases gave an impact velocity or time that is not a finite number (the model has no answer for their inputs)",
-                self.non_finite, self.cases
-            ))
+            Err(NonFiniteError {
+                non_finite: self.non_finite,
+                cases: self.cases,
+            })
         }
     }
 

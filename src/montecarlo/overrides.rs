@@ -88,7 +88,7 @@ pub enum OverrideError {
     },
     /// The distribution the override would give is invalid.
     #[error("{0}")]
-    Invalid(String),
+    Invalid(#[from] crate::montecarlo::sampling::DistError),
 }
 
 fn symbols() -> String {

@@ -19,7 +19,7 @@ use rand::RngExt;
 use serde::Serialize;
 use statrs::distribution::{ContinuousCDF, Normal as StatrsNormal};
 
-use crate::model::descent::{Case, CaseSource, TemperatureModel, BATCH};
+use crate::model::descent::{Case, CaseSource, SensitivityError, TemperatureModel, BATCH};
 use crate::model::units::number;
 use crate::model::units::{deg_to_rad, G};
 use crate::montecarlo::rng::Streams;
@@ -314,16 +314,16 @@ impl Dist {
     /// Check the parameters against the variable's physical range: a uniform's ends
     /// within it, a normal's mean ± [`NORMAL_SIGMAS_IN_RANGE`] σ within it. The
     /// message names `key` and says what is accepted.
-    pub(crate) fn check_in(&self, key: &str, range: &Range) -> Result<(), String> {
+    pub(crate) fn check_in(&self, key: &'static str, range: &Range) -> Result<(), DistError> {
         self.check(key)?;
         let (lo, hi, what) = match *self {
             Dist::Normal { mean, sd } => {
                 if !range.contains(mean) {
-                    return Err(format!(
-                        "{key}: mean {} is outside {}",
-                        number(mean),
-                        range.accepted()
-                    ));
+                    return Err(DistError::MeanOutside {
+                        key,
+                        mean,
+                        accepted: range.accepted(),
+                    });
                 }
                 let k = NORMAL_SIGMAS_IN_RANGE;
                 (mean - k * sd, mean + k * sd, format!("mean ± {k} sd"))
@@ -333,38 +333,89 @@ impl Dist {
         if range.contains(lo) && range.contains(hi) {
             Ok(())
         } else {
-            Err(format!(
-                "{key}: {what} = [{}, {}] leaves {}",
-                number(lo),
-                number(hi),
-                range.accepted()
-            ))
+            Err(DistError::Leaves {
+                key,
+                what,
+                lo,
+                hi,
+                accepted: range.accepted(),
+            })
         }
     }
 
     /// Check the parameters: finite, σ ≥ 0, min ≤ max; the message names `key`.
-    pub(crate) fn check(&self, key: &str) -> Result<(), String> {
+    pub(crate) fn check(&self, key: &'static str) -> Result<(), DistError> {
         let finite = |x: f64| x.is_finite();
         match *self {
             Dist::Normal { mean, sd } => {
                 if !finite(mean) || !finite(sd) {
-                    return Err(format!("{key}: mean and sd must be finite numbers"));
+                    return Err(DistError::NormalNotFinite { key });
                 }
                 if sd < 0.0 {
-                    return Err(format!("{key}: sd must not be negative (got {sd})"));
+                    return Err(DistError::NegativeSd { key, sd });
                 }
             }
             Dist::Uniform { min, max } => {
                 if !finite(min) || !finite(max) {
-                    return Err(format!("{key}: min and max must be finite numbers"));
+                    return Err(DistError::UniformNotFinite { key });
                 }
                 if min > max {
-                    return Err(format!("{key}: min {min} is above max {max}"));
+                    return Err(DistError::Reversed { key, min, max });
                 }
             }
         }
         Ok(())
     }
+}
+
+/// A distribution refused by [`Dist::check`] or [`Dist::check_in`]; the message starts
+/// with the variable's key.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DistError {
+    /// A normal's mean or sd not finite.
+    #[error("{key}: mean and sd must be finite numbers")]
+    NormalNotFinite { key: &'static str },
+    /// A normal's negative sd.
+    #[error("{key}: sd must not be negative (got {sd})")]
+    NegativeSd { key: &'static str, sd: f64 },
+    /// A uniform's min or max not finite.
+    #[error("{key}: min and max must be finite numbers")]
+    UniformNotFinite { key: &'static str },
+    /// A uniform's min above its max.
+    #[error("{key}: min {min} is above max {max}")]
+    Reversed {
+        key: &'static str,
+        min: f64,
+        max: f64,
+    },
+    /// A normal's mean outside the variable's range (`accepted` says the range).
+    #[error("{key}: mean {} is outside {accepted}", number(*.mean))]
+    MeanOutside {
+        key: &'static str,
+        mean: f64,
+        accepted: String,
+    },
+    /// The span `what` = [lo, hi] (a uniform's ends, a normal's mean ± k sd) leaves
+    /// the variable's range.
+    #[error("{key}: {what} = [{}, {}] leaves {accepted}", number(*.lo), number(*.hi))]
+    Leaves {
+        key: &'static str,
+        what: String,
+        lo: f64,
+        hi: f64,
+        accepted: String,
+    },
+}
+
+/// A scenario refused by [`Scenario::check`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// A variable's distribution.
+    #[error(transparent)]
+    Dist(#[from] DistError),
+    /// The temperature model.
+    #[error(transparent)]
+    Temperature(#[from] SensitivityError),
 }
 
 /// How a pack's thrust enters the model.
@@ -445,11 +496,11 @@ impl Scenario {
     ///
     /// # Errors
     /// The first variable out of range, named by key, with what is accepted.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), ScenarioError> {
         for v in Var::ALL {
             self.dist(v).check_in(v.key(), &self.range(v))?;
         }
-        self.temperature_model.check()
+        Ok(self.temperature_model.check()?)
     }
 
     /// Replace the distribution of `v` (for the thrusts this keeps the mode: in pack

@@ -90,21 +90,32 @@ impl TemperatureModel {
     ///
     /// # Errors
     /// The key of the first one out of range, with what is accepted.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), SensitivityError> {
         for (key, k) in [
             ("thrust_per_k", self.thrust_per_k),
             ("burn_time_per_k", self.burn_time_per_k),
         ] {
             if !(k.is_finite() && k.abs() <= MAX_SENSITIVITY_PER_K) {
-                return Err(format!(
-                    "temperature_model.{key}: {} is outside [-{m}, {m}] per K (a thrust or burn time that changes by 1 + k·(T − 288) must stay positive over 150–400 K)",
-                    crate::model::units::number(k),
-                    m = MAX_SENSITIVITY_PER_K
-                ));
+                return Err(SensitivityError { key, value: k });
             }
         }
         Ok(())
     }
+}
+
+/// A temperature sensitivity refused by [`TemperatureModel::check`]: the message starts
+/// with `temperature_model.KEY: `.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "temperature_model.{key}: {} is outside [-{m}, {m}] per K (a thrust or burn time that changes by 1 + k·(T − 288) must stay positive over 150–400 K)",
+    crate::model::units::number(*.value),
+    m = MAX_SENSITIVITY_PER_K
+)]
+pub struct SensitivityError {
+    /// `thrust_per_k` or `burn_time_per_k`.
+    pub key: &'static str,
+    /// The refused sensitivity, per K.
+    pub value: f64,
 }
 
 impl Default for TemperatureModel {

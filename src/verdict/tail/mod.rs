@@ -75,7 +75,7 @@ pub enum TailError {
     #[error("the velocity limit must be a finite number (got {0})")]
     Limit(f64),
     #[error("the scenario: {0}")]
-    Scenario(String),
+    Scenario(crate::montecarlo::sampling::DistError),
 }
 
 /// What [`decide_tail`] concludes for one criterion at one temperature.
