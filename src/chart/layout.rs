@@ -466,7 +466,8 @@ fn check_running(name: &str, r: &Running, fail: Fail) -> Result<(), LayoutError>
     let mut allowed: Vec<&str> = DOCUMENT_PLACEHOLDERS.to_vec();
     allowed.extend_from_slice(PAGE_PLACEHOLDERS);
     for (side, text) in [("left", &r.left), ("right", &r.right)] {
-        check_placeholders(text, &allowed).map_err(|m| fail(&format!("{name}.{side}"), m))?;
+        check_placeholders(text, &allowed)
+            .map_err(|m| fail(&format!("{name}.{side}"), m.to_string()))?;
     }
     Ok(())
 }
@@ -496,7 +497,7 @@ fn check_columns(cols: &[Column], text_width: f64, fail: Fail) -> Result<(), Lay
             ));
         }
         check_placeholders(&c.title, DOCUMENT_PLACEHOLDERS)
-            .map_err(|m| fail(&format!("columns[{i}].title"), m))?;
+            .map_err(|m| fail(&format!("columns[{i}].title"), m.to_string()))?;
     }
     for (key, name) in [
         (ColumnKey::MassLb, "mass_lb"),
@@ -522,25 +523,36 @@ fn check_columns(cols: &[Column], text_width: f64, fail: Fail) -> Result<(), Lay
     Ok(())
 }
 
+/// A text whose placeholders cannot be filled.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub(crate) enum PlaceholderError {
+    /// A `{name}` not among the known ones (`known`: each as `{name}`, space-separated).
+    #[error("unknown placeholder {{{name}}}; known: {known}")]
+    Unknown { name: String, known: String },
+    /// A `{` with no `}` after it.
+    #[error("a '{{' is not closed; write {{{{ for a literal brace")]
+    Unclosed,
+}
+
 /// Checks that every `{name}` in `text` is in `allowed`; `{{` and `}}` are literal braces.
-pub(crate) fn check_placeholders(text: &str, allowed: &[&str]) -> Result<(), String> {
+pub(crate) fn check_placeholders(text: &str, allowed: &[&str]) -> Result<(), PlaceholderError> {
     for name in placeholders(text)? {
         if !allowed.contains(&name.as_str()) {
-            return Err(format!(
-                "unknown placeholder {{{name}}}; known: {}",
-                allowed
+            return Err(PlaceholderError::Unknown {
+                name,
+                known: allowed
                     .iter()
                     .map(|a| format!("{{{a}}}"))
                     .collect::<Vec<_>>()
-                    .join(" ")
-            ));
+                    .join(" "),
+            });
         }
     }
     Ok(())
 }
 
 /// The placeholder names in `text`, in order.
-fn placeholders(text: &str) -> Result<Vec<String>, String> {
+fn placeholders(text: &str) -> Result<Vec<String>, PlaceholderError> {
     let mut names = Vec::new();
     let mut rest = text;
     while let Some(open) = rest.find('{') {
@@ -549,9 +561,7 @@ fn placeholders(text: &str) -> Result<Vec<String>, String> {
             rest = stripped;
             continue;
         }
-        let close = after
-            .find('}')
-            .ok_or_else(|| "a '{' is not closed; write {{ for a literal brace".to_string())?;
+        let close = after.find('}').ok_or(PlaceholderError::Unclosed)?;
         names.push(after[..close].to_string());
         rest = &after[close + 1..];
     }
@@ -660,7 +670,7 @@ fn parse_notes(file: &str, text: &str) -> Result<Notes, LayoutError> {
             ));
         }
         if let Some(last) = list.last() {
-            check_placeholders(last, DOCUMENT_PLACEHOLDERS).map_err(|m| err(n, m))?;
+            check_placeholders(last, DOCUMENT_PLACEHOLDERS).map_err(|m| err(n, m.to_string()))?;
         }
     }
     Ok(notes)

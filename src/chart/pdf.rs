@@ -88,7 +88,7 @@ pub enum RenderError {
 /// See [`RenderError`]; printpdf warnings are errors too, so a chart with a dropped
 /// glyph or broken resource is never written.
 pub fn render(doc: &Chart, layout: &Layout) -> Result<Vec<u8>, RenderError> {
-    let metrics = Metrics::load().map_err(RenderError::Font)?;
+    let metrics = Metrics::load().map_err(|e| RenderError::Font(e.to_string()))?;
     let ctx = Ctx::new(doc, layout, &metrics);
     let mut book = Book::default();
     pages::title_pages(&ctx, &mut book);

@@ -12,10 +12,10 @@
 use super::curves::{Curve, CurvePoint, CurveStudy};
 use super::{vi_point, Budget, ViPoint};
 use crate::data::Catalogue;
-use crate::montecarlo::overrides::Override;
+use crate::montecarlo::overrides::{Override, OverrideError};
 use crate::montecarlo::sampling::Scenario;
 use crate::output::wording;
-use crate::solver::{solve, RiggingRow};
+use crate::solver::{solve, RiggingRow, SolveError};
 use crate::verdict::validate::row_scenario;
 use crate::verdict::validate::{decide, Verdict};
 
@@ -53,14 +53,31 @@ pub fn min_mass_study(
     )
 }
 
+/// Why the honest way's rows, or its study, could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StudyError {
+    /// An override that does not apply to a row's scenario.
+    #[error("{over}: {error}")]
+    Override {
+        over: Override,
+        error: OverrideError,
+    },
+    /// The solver could not build the chart for a minimum mass.
+    #[error("Msm {}: {error}", wording::kg(*.min_mass_kg))]
+    Solve { min_mass_kg: f64, error: SolveError },
+    /// No chart row at or above a minimum mass.
+    #[error("no chart row lies at or above {}", wording::kg(*.min_mass_kg))]
+    NoRows { min_mass_kg: f64 },
+}
+
 /// Chart rows, each with its own rig, by minimum mass: the boundary the honest way
 /// needs from the catalogue, solver and per-row validation.
 pub trait RowScenarios {
     /// Every chart row whose masses lie at or above `min_mass_kg`, as (label, scenario).
     ///
     /// # Errors
-    /// A one-line message if the rows cannot be built.
-    fn rows_at_or_above(&self, min_mass_kg: f64) -> Result<Vec<(String, Scenario)>, String>;
+    /// Why the rows cannot be built.
+    fn rows_at_or_above(&self, min_mass_kg: f64) -> Result<Vec<(String, Scenario)>, StudyError>;
 }
 
 /// The chart rows of a catalogue: solved from each Msm, each row's scenario as
@@ -79,10 +96,10 @@ impl ChartRows<'_> {
     ///
     /// # Errors
     /// The message of an override that does not apply.
-    pub fn scenario(&self, row: &RiggingRow) -> Result<Scenario, String> {
+    pub fn scenario(&self, row: &RiggingRow) -> Result<Scenario, StudyError> {
         let mut s = row_scenario(self.base, row, &self.catalogue.system().environment);
         s.apply_all(self.overrides)
-            .map_err(|(o, e)| format!("{o}: {e}"))?;
+            .map_err(|(over, error)| StudyError::Override { over, error })?;
         Ok(s)
     }
 }
@@ -93,9 +110,9 @@ pub fn row_label(index: usize, row: &RiggingRow) -> String {
 }
 
 impl RowScenarios for ChartRows<'_> {
-    fn rows_at_or_above(&self, min_mass_kg: f64) -> Result<Vec<(String, Scenario)>, String> {
+    fn rows_at_or_above(&self, min_mass_kg: f64) -> Result<Vec<(String, Scenario)>, StudyError> {
         let tables = solve(self.catalogue, min_mass_kg)
-            .map_err(|e| format!("Msm {}: {e}", wording::kg(min_mass_kg)))?;
+            .map_err(|error| StudyError::Solve { min_mass_kg, error })?;
         tables
             .rigging_rows
             .iter()
@@ -115,12 +132,12 @@ pub fn honest_min_mass_study(
     min_masses_kg: &[f64],
     temperatures_k: &[f64],
     budget: &Budget,
-) -> Result<CurveStudy, String> {
+) -> Result<CurveStudy, StudyError> {
     let mut row_sets = Vec::new();
     for &m in min_masses_kg {
         let set = rows.rows_at_or_above(m)?;
         if set.is_empty() {
-            return Err(format!("no chart row lies at or above {}", wording::kg(m)));
+            return Err(StudyError::NoRows { min_mass_kg: m });
         }
         row_sets.push((m, set));
     }
@@ -223,14 +240,13 @@ fn study(description: String, curves: Vec<Curve>, budget: &Budget) -> CurveStudy
 mod tests {
     use super::*;
     use crate::montecarlo::engine::RunPlan;
-    use crate::montecarlo::overrides::OverrideError;
     use crate::montecarlo::sampling::Design;
 
     /// Two fixed rows above every Msm: the report's case and one with a weak primary.
     struct TwoRows;
 
     impl RowScenarios for TwoRows {
-        fn rows_at_or_above(&self, m: f64) -> Result<Vec<(String, Scenario)>, String> {
+        fn rows_at_or_above(&self, m: f64) -> Result<Vec<(String, Scenario)>, StudyError> {
             if m > 5000.0 {
                 return Ok(Vec::new());
             }
@@ -238,12 +254,9 @@ mod tests {
                 .expect("embedded data")
                 .scenario;
             let mut weak = good.clone();
-            weak.apply(
-                &"Rp/M.mean=6.0"
-                    .parse()
-                    .map_err(|e: OverrideError| e.to_string())?,
-            )
-            .map_err(|e| e.to_string())?;
+            let over: Override = "Rp/M.mean=6.0".parse().expect("a valid override");
+            weak.apply(&over)
+                .map_err(|error| StudyError::Override { over, error })?;
             Ok(vec![("good".into(), good), ("weak".into(), weak)])
         }
     }
@@ -275,7 +288,7 @@ mod tests {
             "{rule:?}"
         );
         let e = honest_min_mass_study(&TwoRows, &[6000.0], &[288.0], &budget).unwrap_err();
-        assert!(e.contains("6,000 kg"), "{e}");
+        assert!(e.to_string().contains("6,000 kg"), "{e}");
     }
 
     #[test]

@@ -57,6 +57,14 @@ impl Face {
     }
 }
 
+/// An embedded face that does not parse (see [`Metrics::load`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("embedded font {face:?} does not parse: {error}")]
+pub(crate) struct FontError {
+    face: Face,
+    error: ttf_parser::FaceParsingError,
+}
+
 /// Glyph metrics of the four faces.
 pub(crate) struct Metrics {
     faces: Vec<(Face, ttf_parser::Face<'static>)>,
@@ -64,11 +72,11 @@ pub(crate) struct Metrics {
 
 impl Metrics {
     /// Parses the embedded faces.
-    pub(crate) fn load() -> Result<Self, String> {
+    pub(crate) fn load() -> Result<Self, FontError> {
         let mut faces = Vec::new();
         for face in Face::ALL {
             let parsed = ttf_parser::Face::parse(face.bytes(), 0)
-                .map_err(|e| format!("embedded font {face:?} does not parse: {e}"))?;
+                .map_err(|error| FontError { face, error })?;
             faces.push((face, parsed));
         }
         Ok(Self { faces })

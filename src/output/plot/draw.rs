@@ -42,17 +42,22 @@ pub(super) fn drawn_heights(spec: &PlotSpec) -> std::borrow::Cow<'_, PlotSpec> {
 
 /// Registers DejaVu Sans (regular and bold) with plotters once per process.
 pub(super) fn register_fonts() -> Result<(), PlotError> {
-    static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
-    REGISTERED
-        .get_or_init(|| {
-            let regular = dejavu::sans::regular();
-            let bold = dejavu::sans::bold();
-            plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, regular)
-                .and_then(|()| plotters::style::register_font(FONT_FAMILY, FontStyle::Bold, bold))
-                .map_err(|_| "DejaVu Sans could not be registered with plotters".to_string())
-        })
-        .clone()
-        .map_err(PlotError::Raster)
+    // Whether both faces registered, decided by the first call.
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let registered = *REGISTERED.get_or_init(|| {
+        let regular = dejavu::sans::regular();
+        let bold = dejavu::sans::bold();
+        plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, regular)
+            .and_then(|()| plotters::style::register_font(FONT_FAMILY, FontStyle::Bold, bold))
+            .is_ok()
+    });
+    if registered {
+        Ok(())
+    } else {
+        Err(PlotError::Raster(
+            "DejaVu Sans could not be registered with plotters".into(),
+        ))
+    }
 }
 
 pub(super) fn text_style(size: f64, bold: bool) -> TextStyle<'static> {
