@@ -368,7 +368,7 @@ impl Dist {
     }
 }
 
-/// A distribution refused by [`Dist::check`] or [`Dist::check_in`]; the message starts
+/// A distribution refused by `Dist::check` or `Dist::check_in`; the message starts
 /// with the variable's key.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DistError {
