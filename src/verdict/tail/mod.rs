@@ -78,6 +78,31 @@ pub enum TailError {
     Scenario(crate::montecarlo::sampling::DistError),
 }
 
+/// The criterion [`decide_tail`] decides: P(Vi > `limit_mps`) ≤ `max_fraction`, at
+/// error rate `alpha` each way.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TailCriterion {
+    /// Impact-velocity limit, m/s.
+    pub limit_mps: f64,
+    /// Largest fraction of landings allowed above it.
+    pub max_fraction: f64,
+    /// Error rate of the decision, each way.
+    pub alpha: f64,
+}
+
+/// The plain first look a tail decision carries on from: its cases and exceedances
+/// (`plain`), drawn from the row's stream `seed` (`validate::row_seed`) by `design`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FirstLook {
+    /// The seed of the plain cases; the tail's own cases draw from streams derived
+    /// from it.
+    pub seed: u64,
+    /// The plain cases and how many exceeded the limit.
+    pub plain: Segment,
+    /// How the plain cases were sampled.
+    pub design: Design,
+}
+
 /// What [`decide_tail`] concludes for one criterion at one temperature.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct TailDecision {
@@ -115,27 +140,31 @@ pub struct TailEstimate {
     pub drivers: Vec<Var>,
 }
 
-/// Continue the decision of one criterion (P(Vi > `limit_mps`) ≤ `max_fraction`, error
-/// rate `alpha` each way) after the plain first look `plain`, on the row's scenario at
-/// one temperature. `seed` is the seed of the plain cases (`validate::row_seed`); the
-/// cases here draw from streams derived from it. Stops at the first look that decides
-/// or when `max_cases` (the plain ones included) are spent.
+/// Continue the decision of one `criterion` after the plain first look `first`, on the
+/// row's scenario at one temperature. The cases here draw from streams derived from
+/// the first look's seed. Stops at the first look that decides or when `max_cases`
+/// (the plain ones included) are spent.
 ///
 /// # Errors
 /// A limit or error rate out of range, a velocity limit that is not finite, or a
 /// scenario whose distributions do not check.
-#[allow(clippy::too_many_arguments)]
 pub fn decide_tail(
     scenario: &Scenario,
     cond: &Conditions,
-    seed: u64,
-    limit_mps: f64,
-    max_fraction: f64,
-    alpha: f64,
-    plain: Segment,
-    plain_design: Design,
+    criterion: TailCriterion,
+    first: FirstLook,
     max_cases: u64,
 ) -> Result<TailDecision, TailError> {
+    let TailCriterion {
+        limit_mps,
+        max_fraction,
+        alpha,
+    } = criterion;
+    let FirstLook {
+        seed,
+        plain,
+        design: plain_design,
+    } = first;
     if !limit_mps.is_finite() {
         return Err(TailError::Limit(limit_mps));
     }

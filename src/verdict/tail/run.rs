@@ -276,7 +276,12 @@ impl<'a, E: Exceeds> Run<'a, E> {
         let (scenario, exceeds, dists) = (self.scenario, self.exceeds, &self.dists);
         let seed = self.pilot_seed;
         let (units, outs) = run_units(n, |w, k, len| {
-            plain_chunk(scenario, exceeds, dists, seed, first + k, len, w)
+            let chunk = StreamChunk {
+                seed,
+                index: first + k,
+                len,
+            };
+            plain_chunk(scenario, exceeds, dists, chunk, w)
         });
         self.pilot_units += units;
         for out in outs {
@@ -303,7 +308,12 @@ impl<'a, E: Exceeds> Run<'a, E> {
         let (scenario, exceeds, dists) = (self.scenario, self.exceeds, &self.dists);
         let seed = self.is_seed;
         let (units, outs) = run_units(n, |w, k, len| {
-            weighted_chunk(scenario, exceeds, dists, prop, seed, first + k, len, w)
+            let chunk = StreamChunk {
+                seed,
+                index: first + k,
+                len,
+            };
+            weighted_chunk(scenario, exceeds, dists, prop, chunk, w)
         });
         self.is_units += units;
         for out in outs {
@@ -424,17 +434,30 @@ pub(super) fn plain_margins<E: Exceeds>(
     });
 }
 
+/// Which cases a chunk draws: chunk `index` of the stream of `seed`, `len` cases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct StreamChunk {
+    /// The stream's seed (the pilot's or the weighted cases').
+    pub(super) seed: u64,
+    /// The chunk's index on that stream.
+    pub(super) index: u64,
+    /// Cases in the chunk.
+    pub(super) len: usize,
+}
+
 /// One chunk of plain cases: counts, and the exceedances as points (ω = 1).
-#[allow(clippy::too_many_arguments)]
 pub(super) fn plain_chunk<E: Exceeds>(
     scenario: &Scenario,
     exceeds: &E,
     dists: &[Dist; N_VARS],
-    seed: u64,
-    chunk: u64,
-    len: usize,
+    chunk: StreamChunk,
     w: &mut Work,
 ) -> ChunkOut {
+    let StreamChunk {
+        seed,
+        index: chunk,
+        len,
+    } = chunk;
     let mut out = ChunkOut::new(len);
     plain_margins(
         scenario,
@@ -456,17 +479,19 @@ pub(super) fn plain_chunk<E: Exceeds>(
 }
 
 /// One chunk of cases from `prop`: cases, the weights of the exceedances, and points.
-#[allow(clippy::too_many_arguments)]
 pub(super) fn weighted_chunk<E: Exceeds>(
     scenario: &Scenario,
     exceeds: &E,
     dists: &[Dist; N_VARS],
     prop: &Mixture,
-    seed: u64,
-    chunk: u64,
-    len: usize,
+    chunk: StreamChunk,
     w: &mut Work,
 ) -> ChunkOut {
+    let StreamChunk {
+        seed,
+        index: chunk,
+        len,
+    } = chunk;
     let mut rng: Streams = chunk_rng(seed, chunk);
     let mut out = ChunkOut::new(len);
     let live: [bool; N_VARS] = std::array::from_fn(|j| dists[j].sd() > 0.0);

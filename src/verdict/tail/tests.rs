@@ -140,17 +140,17 @@ fn decide_near(
     plain: Segment,
     max_cases: u64,
 ) -> Result<TailDecision, TailError> {
-    decide_tail(
-        s,
-        cond,
+    let criterion = TailCriterion {
+        limit_mps: 3.5,
+        max_fraction: 0.01,
+        alpha: 0.025,
+    };
+    let first = FirstLook {
         seed,
-        3.5,
-        0.01,
-        0.025,
         plain,
-        Design::Random,
-        max_cases,
-    )
+        design: Design::Random,
+    };
+    decide_tail(s, cond, criterion, first, max_cases)
 }
 
 const NEAR_ROW: usize = 53;
@@ -249,7 +249,17 @@ fn bad_parameters_are_refused() {
         exceeded: 0,
     };
     let d = |lim: f64, m: f64, a: f64| {
-        decide_tail(&s, &cond, seed, lim, m, a, plain, Design::Random, 1000)
+        let criterion = TailCriterion {
+            limit_mps: lim,
+            max_fraction: m,
+            alpha: a,
+        };
+        let first = FirstLook {
+            seed,
+            plain,
+            design: Design::Random,
+        };
+        decide_tail(&s, &cond, criterion, first, 1000)
     };
     assert!(d(f64::NAN, 0.01, 0.025).is_err());
     assert!(d(3.5, 0.0, 0.025).is_err());

@@ -55,32 +55,24 @@ pub fn judgement(c: &Criterion, alpha: f64, cases: u64, exceeded: u64) -> Judgem
     }
 }
 
-/// The judgement of `c`, open after the plain first look (`plain`), carried on by the
-/// tail estimator on `scenario` under `cond` from the row's stream `seed`; the plain
-/// judgement when the estimator refuses its inputs (it takes what the data layer
-/// admits, so it does not).
-#[allow(clippy::too_many_arguments)]
+/// The judgement of `c`, open after the plain first look `first`, carried on by the
+/// tail estimator on `scenario` under `cond`; the plain judgement when the estimator
+/// refuses its inputs (it takes what the data layer admits, so it does not).
 pub(super) fn judgement_by_tail(
     c: &Criterion,
     alpha: f64,
     scenario: &Scenario,
     cond: &Conditions,
-    seed: u64,
-    plain: Segment,
-    plain_design: Design,
+    first: FirstLook,
     max_cases: u64,
 ) -> Judgement {
-    match crate::verdict::tail::decide_tail(
-        scenario,
-        cond,
-        seed,
-        c.limit_mps,
-        c.max_fraction,
+    let criterion = TailCriterion {
+        limit_mps: c.limit_mps,
+        max_fraction: c.max_fraction,
         alpha,
-        plain,
-        plain_design,
-        max_cases,
-    ) {
+    };
+    let plain = first.plain;
+    match crate::verdict::tail::decide_tail(scenario, cond, criterion, first, max_cases) {
         Ok(t) => Judgement {
             limit_mps: c.limit_mps,
             max_fraction: c.max_fraction,

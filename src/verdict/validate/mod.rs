@@ -35,6 +35,7 @@ use crate::montecarlo::sampling::{Design, Dist, Scenario, Thrust, Var};
 use crate::output::wording::{percent, percent_interval, points};
 use crate::solver::RiggingRow;
 use crate::verdict::decide::{Decision, Segment, Sequential};
+use crate::verdict::tail::{FirstLook, TailCriterion};
 
 mod claim;
 mod judgement;
@@ -239,16 +240,12 @@ fn validate_at(
                     cases: stats.cases,
                     exceeded: k,
                 };
-                judgement_by_tail(
-                    c,
-                    plan.error_rate,
-                    scenario,
-                    &cond,
+                let first = FirstLook {
                     seed,
                     plain,
-                    plan.design,
-                    plan.max_cases,
-                )
+                    design: plan.design,
+                };
+                judgement_by_tail(c, plan.error_rate, scenario, &cond, first, plan.max_cases)
             } else {
                 judgement(c, plan.error_rate, stats.cases, k)
             }
