@@ -112,7 +112,12 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     // A suggested chart of an earlier run describes another chart: it goes.
     remove_suggested(&a.job.out.join("suggested"))?;
     if let Some(s) = &suggestions {
-        write_suggestion(&a, s, &files, &data, &tables, &plan, budget, &layout)?;
+        let inputs = Inputs {
+            files: &files,
+            data: &data,
+            tables: &tables,
+        };
+        write_suggestion(&a, s, inputs, &plan, budget, &layout)?;
     }
     strict_gate(a.job.strict, record.totals.failed, record.totals.undecided)
 }
@@ -167,17 +172,26 @@ fn trial_words(t: &Trial) -> String {
 
 /// Print what `--suggest` found and write the suggested chart, with its data, to
 /// OUT/suggested/.
-#[allow(clippy::too_many_arguments)]
+/// What the chart was designed from: the data files as read, the data set, its tables.
+struct Inputs<'a> {
+    files: &'a DataFiles,
+    data: &'a Dataset,
+    tables: &'a Tables,
+}
+
 fn write_suggestion(
     a: &DesignArgs,
     s: &Suggestions,
-    files: &DataFiles,
-    data: &Dataset,
-    tables: &Tables,
+    inputs: Inputs<'_>,
     plan: &Plan,
     budget: Budget,
     layout: &Layout,
 ) -> Result<(), Failure> {
+    let Inputs {
+        files,
+        data,
+        tables,
+    } = inputs;
     // What --suggest finds is printed; with --quiet, not the files it wrote.
     let say = |line: String| println!("{line}");
     let wrote = |line: String| {

@@ -96,6 +96,15 @@ impl Spending {
     }
 }
 
+/// A row's search whose rigs did not confirm: the options it searched, the search (its
+/// counts tell where a part of the row passes), what it found, and the rigs confirmed.
+struct Searched<'s, 'a> {
+    options: &'s Options,
+    search: &'s RowSearch<'a>,
+    outcome: &'s Outcome,
+    tried: Vec<(Found, RowResult)>,
+}
+
 /// One row of the designed chart: its design record and its confirmation.
 #[derive(Debug, Clone)]
 pub struct Row {
@@ -765,9 +774,13 @@ impl<'a> Designer<'a> {
                 spent.add_search(&outcome, &tried);
                 continue;
             }
-            return self.cut(
-                from, to, solver, depth, options, &search, &outcome, tried, spent,
-            );
+            let searched = Searched {
+                options,
+                search: &search,
+                outcome: &outcome,
+                tried,
+            };
+            return self.cut(from, to, solver, depth, searched, spent);
         }
         unreachable!("the level table's options are always searched")
     }
@@ -776,19 +789,21 @@ impl<'a> Designer<'a> {
     /// search passes; failing that, at the geometric middle, once for a row cut from a
     /// solver row's pass and again only while the row comes close (its best excess
     /// within the allowance). A row none of whose parts passes stays whole and fails.
-    #[allow(clippy::too_many_arguments)]
     fn cut(
         &self,
         from: f64,
         to: f64,
         solver: &RiggingRow,
         depth: usize,
-        options: &Options,
-        search: &RowSearch<'_>,
-        outcome: &Outcome,
-        tried: Vec<(Found, RowResult)>,
+        searched: Searched<'_, '_>,
         mut spent: Spending,
     ) -> Vec<Row> {
+        let Searched {
+            options,
+            search,
+            outcome,
+            tried,
+        } = searched;
         let allowance = self
             .judge
             .acceptance

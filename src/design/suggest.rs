@@ -77,24 +77,25 @@ impl Change {
     /// # Errors
     /// Why the change cannot be made to these files (a motor of that thrust exists, the
     /// file does not read as CSV).
-    pub fn apply(&self, files: &DataFiles, data: &Dataset) -> Result<DataFiles, String> {
+    pub fn apply(&self, files: &DataFiles, data: &Dataset) -> Result<DataFiles, ChangeError> {
         let file = self.file();
-        let bytes = files.get(file).ok_or_else(|| format!("{file} missing"))?;
+        let bytes = files.get(file).ok_or(ChangeError::Missing { file })?;
         let mut reader = csv::Reader::from_reader(bytes);
-        let headers = reader
-            .headers()
-            .map_err(|e| format!("{file}: {e}"))?
-            .clone();
-        let column = |name: &str| {
+        let csv = |e: csv::Error| ChangeError::Csv {
+            file,
+            message: e.to_string(),
+        };
+        let headers = reader.headers().map_err(csv)?.clone();
+        let column = |name: &'static str| {
             headers
                 .iter()
                 .position(|h| h.trim() == name)
-                .ok_or_else(|| format!("{file}: no {name} column"))
+                .ok_or(ChangeError::NoColumn { file, column: name })
         };
         let burn = column("burn_time_s")?;
         let mut records: Vec<csv::StringRecord> = Vec::new();
         for r in reader.records() {
-            records.push(r.map_err(|e| format!("{file}: {e}"))?);
+            records.push(r.map_err(csv)?);
         }
         match self.kind {
             ChangeKind::AddPrimaryMotor | ChangeKind::AddSustainerMotor => {
@@ -110,7 +111,7 @@ impl Change {
                     let t: f64 = r
                         .get(burn)
                         .and_then(|c| c.trim().parse().ok())
-                        .ok_or_else(|| format!("{file}: a burn_time_s that is not a number"))?;
+                        .ok_or(ChangeError::NotANumber { file })?;
                     let scaled = round9(t * self.value).to_string();
                     *r = r
                         .iter()
@@ -121,15 +122,79 @@ impl Change {
             }
         }
         let mut w = csv::Writer::from_writer(Vec::new());
-        w.write_record(&headers).map_err(|e| e.to_string())?;
+        w.write_record(&headers).map_err(csv)?;
         for r in &records {
-            w.write_record(r).map_err(|e| e.to_string())?;
+            w.write_record(r).map_err(csv)?;
         }
-        let out = w.into_inner().map_err(|e| e.to_string())?;
+        let out = w.into_inner().map_err(|e| ChangeError::Csv {
+            file,
+            message: e.to_string(),
+        })?;
         let mut changed = files.clone();
         changed.set(file, out);
         Ok(changed)
     }
+}
+
+/// Why a catalogue change could not be made or read back.
+#[derive(Debug, thiserror::Error)]
+pub enum ChangeError {
+    /// The data set has no such file.
+    #[error("{file} missing")]
+    Missing {
+        /// The file's name.
+        file: &'static str,
+    },
+    /// The file does not read (or write) as CSV.
+    #[error("{file}: {message}")]
+    Csv {
+        /// The file's name.
+        file: &'static str,
+        /// What the CSV reader said.
+        message: String,
+    },
+    /// A column the change edits is missing.
+    #[error("{file}: no {column} column")]
+    NoColumn {
+        /// The file's name.
+        file: &'static str,
+        /// The column.
+        column: &'static str,
+    },
+    /// A burn time does not read as a number.
+    #[error("{file}: a burn_time_s that is not a number")]
+    NotANumber {
+        /// The file's name.
+        file: &'static str,
+    },
+    /// The file has a motor of that thrust already.
+    #[error("{file} has a {thrust} motor already")]
+    Exists {
+        /// The file's name.
+        file: &'static str,
+        /// The thrust in words.
+        thrust: String,
+    },
+    /// The file has no motor to copy a burn time and tolerance from.
+    #[error("{file} has no motor to take a burn time from")]
+    NoMotor {
+        /// The file's name.
+        file: &'static str,
+    },
+    /// A column the added line cannot fill.
+    #[error("{file}: unknown column {column}")]
+    UnknownColumn {
+        /// The file's name.
+        file: &'static str,
+        /// The column.
+        column: String,
+    },
+    /// The changed files are refused by the data layer's checks.
+    #[error(transparent)]
+    Data(#[from] crate::data::DataError),
+    /// The changed catalogue does not solve.
+    #[error(transparent)]
+    Solve(#[from] crate::solver::SolveError),
 }
 
 /// `x` rounded to 1e-9, so that 0.26 × 1.05 is written 0.273.
@@ -142,17 +207,20 @@ fn added_motor(
     headers: &csv::StringRecord,
     pack: &Pack,
     kn: f64,
-    file: &str,
-) -> Result<csv::StringRecord, String> {
+    file: &'static str,
+) -> Result<csv::StringRecord, ChangeError> {
     let n = (kn * 1e3).round() as i64;
     if pack.motors.iter().any(|m| m.thrust_n == n) {
-        return Err(format!("{file} has a {} motor already", wording::kn(kn)));
+        return Err(ChangeError::Exists {
+            file,
+            thrust: wording::kn(kn),
+        });
     }
     let nearest = pack
         .motors
         .iter()
         .min_by_key(|m| (m.thrust_n - n).abs())
-        .ok_or_else(|| format!("{file} has no motor to take a burn time from"))?;
+        .ok_or(ChangeError::NoMotor { file })?;
     let prefix = nearest.name.split('-').next().unwrap_or("M");
     let name = format!("{prefix}-{}-added", wording::quantity(kn, 3));
     let cell = |h: &str| match h.trim() {
@@ -160,7 +228,10 @@ fn added_motor(
         "thrust_kn" => Ok(kn.to_string()),
         "burn_time_s" => Ok(nearest.burn_time_s.to_string()),
         "thrust_sigma_frac" => Ok(nearest.thrust_sigma_frac.to_string()),
-        other => Err(format!("{file}: unknown column {other}")),
+        other => Err(ChangeError::UnknownColumn {
+            file,
+            column: other.to_string(),
+        }),
     };
     headers.iter().map(cell).collect()
 }
@@ -280,16 +351,13 @@ pub fn suggest(
         })
         .collect();
     let run = |changes: Vec<Change>, out: &mut Suggestions| {
-        let trial = try_changes(
-            &changes,
-            files,
-            data,
-            tables.min_mass_kg,
-            &ranges,
+        let loads = Loads {
+            ranges: &ranges,
             plan,
             budget,
-            &held,
-        );
+            held: &held,
+        };
+        let trial = try_changes(&changes, files, data, tables.min_mass_kg, &loads);
         progress(&trial);
         let certifies = trial.certifies();
         out.trials.push(trial);
@@ -357,27 +425,38 @@ fn changed(
     files: &DataFiles,
     data: &Dataset,
     min_mass_kg: f64,
-) -> Result<(DataFiles, Dataset, Tables), String> {
+) -> Result<(DataFiles, Dataset, Tables), ChangeError> {
     let mut files = files.clone();
     for change in changes {
         files = change.apply(&files, data)?;
     }
-    let data = Dataset::from_files(&files).map_err(|e| e.to_string())?;
-    let tables = solve(&data.catalogue, min_mass_kg).map_err(|e| e.to_string())?;
+    let data = Dataset::from_files(&files)?;
+    let tables = solve(&data.catalogue, min_mass_kg)?;
     Ok((files, data, tables))
 }
 
-#[allow(clippy::too_many_arguments)]
+/// What every trial designs: the loads not passing, under the chart's plan, budget and
+/// field settings.
+struct Loads<'a> {
+    ranges: &'a [(f64, f64)],
+    plan: &'a Plan,
+    budget: Budget,
+    held: &'a Held,
+}
+
 fn try_changes(
     changes: &[Change],
     files: &DataFiles,
     data: &Dataset,
     min_mass_kg: f64,
-    ranges: &[(f64, f64)],
-    plan: &Plan,
-    budget: Budget,
-    held: &Held,
+    loads: &Loads<'_>,
 ) -> Trial {
+    let Loads {
+        ranges,
+        plan,
+        budget,
+        held,
+    } = *loads;
     let mut trial = Trial {
         changes: changes.to_vec(),
         words: words(changes),
@@ -390,7 +469,7 @@ fn try_changes(
     let (_, data, tables) = match changed(changes, files, data, min_mass_kg) {
         Ok(c) => c,
         Err(why) => {
-            trial.refused = Some(why);
+            trial.refused = Some(why.to_string());
             return trial;
         }
     };
@@ -425,7 +504,7 @@ pub fn suggested_chart(
     plan: &Plan,
     budget: Budget,
     progress: &(dyn Fn() + Sync),
-) -> Result<Suggested, String> {
+) -> Result<Suggested, ChangeError> {
     let (files, data, tables) = changed(changes, files, data, tables.min_mass_kg)?;
     let plan = Plan {
         seed: suggestion_seed(plan.seed),
@@ -487,7 +566,11 @@ mod tests {
             value: 50.0,
         };
         let e = change.apply(&files, &data).expect_err("50 kN exists");
-        assert!(e.contains("50 kN"), "{e}");
+        assert!(matches!(e, ChangeError::Exists { .. }), "{e}");
+        assert_eq!(
+            e.to_string(),
+            "primary-motors.csv has a 50 kN motor already"
+        );
     }
 
     #[test]
