@@ -97,7 +97,7 @@ pub struct Catalog {
 
 impl Catalog {
     /// The lists of `cat` under `space`, with the probe lengths and delays given (the
-    /// space's grids with the system's values, or one value held for the chart).
+    /// field sets with the system's values, or the sets of a budget of them).
     pub fn new(
         cat: &Catalogue,
         space: &DesignSpace,

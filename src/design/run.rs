@@ -1,7 +1,7 @@
 //! The design of a whole chart: every solver row searched ([`RowSearch`]), its chosen
 //! rig confirmed by the chart's own validation on the chart's random numbers, split
-//! where nothing passes it whole, and the settings gathered onto the values most rows
-//! use.
+//! where nothing passes it whole; the probe lengths and delays held to the field sets
+//! under the data's budget (see [`design`]), and adjacent rows of one rig merged.
 //!
 //! **Honest selection.** The search picks among many rigs on its own stream, and the
 //! best of many noisy estimates is biased low; so no figure of the search reaches the
