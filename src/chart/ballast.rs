@@ -9,6 +9,8 @@ use serde::Serialize;
 
 use crate::model::units::kg_to_lb;
 use crate::output::wording::{self, MassRange};
+use crate::solver::row_number;
+use crate::verdict::validate::{RowResult, Verdict};
 
 /// How many of the scale's standard deviations the ballasted weight keeps from a
 /// boundary of the row it is rigged from.
@@ -30,6 +32,30 @@ pub struct BallastRow {
     pub to_kg: f64,
     /// The row passes.
     pub pass: bool,
+}
+
+impl BallastRow {
+    /// The validated rows of a chart, numbered as the chart numbers them.
+    pub fn of_results(rows: &[RowResult]) -> Vec<BallastRow> {
+        rows.iter()
+            .enumerate()
+            .map(|(i, r)| BallastRow {
+                number: row_number(i),
+                from_kg: r.row.from_kg,
+                to_kg: r.row.to_kg,
+                pass: r.verdict == Verdict::Pass,
+            })
+            .collect()
+    }
+}
+
+/// The reason row `index` of `rows` gets when it does not pass: its ballast for every
+/// load of it ([`Ballast::for_row`]), or [`NO_BALLAST`].
+pub fn reason(rows: &[BallastRow], index: usize, sd_rel: f64) -> String {
+    Ballast::above(rows, index, sd_rel).map_or_else(
+        || NO_BALLAST.to_string(),
+        |b| b.for_row(rows[index].from_kg),
+    )
 }
 
 /// Where ballast takes a load: the row to rig from and the weights to aim at.
@@ -100,7 +126,6 @@ impl Ballast {
     /// 96 kg: rig from row 18, 1,312–1,400 kg".
     pub fn for_load(&self, load_kg: f64) -> String {
         let (least, most) = (self.least_kg(load_kg), self.most_kg(load_kg));
-        let lb = |kg: f64| wording::count(kg_to_lb(kg).ceil() as u64);
         let upto = if most > least {
             format!(", at most {} kg", wording::count(most as u64))
         } else {
@@ -109,7 +134,7 @@ impl Ballast {
         format!(
             "add at least {} kg ({} lb) of ballast{upto}: rig from {}",
             wording::count(least as u64),
-            lb(least),
+            lb_up(least),
             self.row_words()
         )
     }
@@ -121,14 +146,14 @@ impl Ballast {
             format!(
                 "at least {} kg ({} lb), at most {} kg,",
                 wording::count(self.target_kg as u64),
-                wording::count(kg_to_lb(self.target_kg).ceil() as u64),
+                lb_up(self.target_kg),
                 wording::count(self.ceiling_kg as u64)
             )
         } else {
             format!(
                 "{} kg ({} lb)",
                 wording::count(self.target_kg as u64),
-                wording::count(kg_to_lb(self.target_kg).ceil() as u64)
+                lb_up(self.target_kg)
             )
         };
         format!(
@@ -137,6 +162,11 @@ impl Ballast {
             wording::count(self.least_kg(from_kg) as u64)
         )
     }
+}
+
+/// `kg` in whole pounds, rounded up (a ballast or a target is never short of it).
+fn lb_up(kg: f64) -> String {
+    wording::count(kg_to_lb(kg).ceil() as u64)
 }
 
 /// The reason a row not passing gets when no row above it passes within a quarter of

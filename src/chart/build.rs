@@ -2,7 +2,7 @@
 //! puts the rows in the chart's words, the criteria and envelope as printed, the data
 //! of the figures and the provenance into one [`Chart`].
 
-use crate::chart::ballast::{Ballast, BallastRow, NO_BALLAST};
+use crate::chart::ballast::{self, BallastRow};
 use crate::chart::model::{
     BandPoint, Chart, ChartRow, ExceedanceCriterion, ExceedancePoint, FileHash, Proportion,
     Provenance, TemperatureBand, Validation,
@@ -224,24 +224,11 @@ pub fn exceed(t: &TemperatureResult, limit: f64) -> (f64, [f64; 2]) {
 /// `rows` with the ballast for the loads of each row that does not pass among its
 /// reasons (a scale of relative error `sd_rel`).
 fn with_ballast(mut rows: Vec<RowResult>, sd_rel: f64) -> Vec<RowResult> {
-    let plain: Vec<BallastRow> = rows
-        .iter()
-        .enumerate()
-        .map(|(i, r)| BallastRow {
-            number: row_number(i),
-            from_kg: r.row.from_kg,
-            to_kg: r.row.to_kg,
-            pass: r.verdict == Verdict::Pass,
-        })
-        .collect();
+    let plain = BallastRow::of_results(&rows);
     for (i, r) in rows.iter_mut().enumerate() {
-        if r.verdict == Verdict::Pass {
-            continue;
+        if r.verdict != Verdict::Pass {
+            r.reasons.push(ballast::reason(&plain, i, sd_rel));
         }
-        r.reasons.push(
-            Ballast::above(&plain, i, sd_rel)
-                .map_or_else(|| NO_BALLAST.to_string(), |b| b.for_row(r.row.from_kg)),
-        );
     }
     rows
 }

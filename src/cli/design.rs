@@ -13,7 +13,7 @@ use super::chart::{
     DEFAULT_ROW_CASES,
 };
 use super::{Failure, McArgs};
-use retrorig::chart::ballast::{Ballast, BallastRow, NO_BALLAST};
+use retrorig::chart::ballast::{self, BallastRow};
 use retrorig::chart::export::KNOWN_FILES;
 use retrorig::chart::layout::Layout;
 use retrorig::data::{DataFiles, Dataset, DATA_FILE_NAMES};
@@ -25,7 +25,7 @@ use retrorig::design::suggest::{suggest, suggested_chart, words, Suggestions, Tr
 use retrorig::output::atomic::write_atomic;
 use retrorig::output::wording::{self, MassRange};
 use retrorig::solver::Tables;
-use retrorig::verdict::validate::{whole_batches, Claim, Plan, Verdict};
+use retrorig::verdict::validate::{whole_batches, Claim, Plan, RowResult, Verdict};
 
 #[derive(Args, Debug)]
 pub(crate) struct DesignArgs {
@@ -103,6 +103,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     };
     print_summary(
         &record,
+        &chart.validation.rows,
         &chart.validation.claim,
         chart.validation.environment.weighing_sd_rel,
         &written,
@@ -299,6 +300,7 @@ fn write_suggestion(
 /// and the rows that do not pass.
 fn print_summary(
     d: &DesignReport,
+    results: &[RowResult],
     claim: &Claim,
     sd_rel: f64,
     written: &[PathBuf],
@@ -321,17 +323,7 @@ fn print_summary(
             "\nRows that do not pass with any rig of the design space ({}):",
             not_passing.len()
         );
-        let plain: Vec<BallastRow> = d
-            .rows
-            .iter()
-            .enumerate()
-            .map(|(i, r)| BallastRow {
-                number: i + 1,
-                from_kg: r.from_kg,
-                to_kg: r.to_kg,
-                pass: r.verdict == Verdict::Pass,
-            })
-            .collect();
+        let plain = BallastRow::of_results(results);
         for (i, r) in d
             .rows
             .iter()
@@ -355,11 +347,7 @@ fn print_summary(
                 MassRange::row(r.from_kg, r.to_kg).kg(),
                 r.verdict.label()
             );
-            println!(
-                "      {}",
-                Ballast::above(&plain, i, sd_rel)
-                    .map_or_else(|| NO_BALLAST.to_string(), |b| b.for_row(r.from_kg))
-            );
+            println!("      {}", ballast::reason(&plain, i, sd_rel));
         }
     }
     if quiet {

@@ -322,6 +322,14 @@ pub struct BudgetStep {
     pub chosen: bool,
 }
 
+/// How many distinct values `values` holds.
+fn distinct(values: impl Iterator<Item = f64>) -> usize {
+    let mut v: Vec<f64> = values.collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v.len()
+}
+
 impl BudgetStep {
     /// The step of a design of segments `rows` under the budget given, its sets `held`.
     pub fn of(
@@ -330,34 +338,29 @@ impl BudgetStep {
         held: &Held,
         rows: &[Vec<crate::design::run::Row>],
     ) -> BudgetStep {
-        let all: Vec<&crate::design::run::Row> = rows.iter().flatten().collect();
-        let passing = |r: &crate::design::run::Row| r.design.search.verdict == Verdict::Pass;
-        let confirmed = |r: &crate::design::run::Row| r.result.verdict == Verdict::Pass;
-        let distinct = |f: &dyn Fn(&RiggingRow) -> f64| {
-            let mut v: Vec<f64> = all.iter().map(|r| f(&r.result.row)).collect();
-            v.sort_by(f64::total_cmp);
-            v.dedup();
-            v.len()
+        let all: Vec<&RiggingRow> = rows.iter().flatten().map(|r| &r.result.row).collect();
+        // Rows whose verdict `v` passes, and the kilograms of those it does not.
+        let split = |v: &dyn Fn(&crate::design::run::Row) -> Verdict| {
+            rows.iter()
+                .flatten()
+                .fold((0, 0.0), |(n, kg), r| match v(r) {
+                    Verdict::Pass => (n + 1, kg),
+                    _ => (n, kg + r.result.row.to_kg - r.result.row.from_kg),
+                })
         };
+        let (rows_passing, kg_not_passing) = split(&|r| r.design.search.verdict);
+        let (rows_confirmed, kg_not_confirmed) = split(&|r| r.result.verdict);
         BudgetStep {
             probe_lengths,
             delays,
             settings: held.clone(),
-            probe_lengths_used: distinct(&|r| r.probe_length_m),
-            delays_used: distinct(&|r| r.delay_s),
+            probe_lengths_used: distinct(all.iter().map(|r| r.probe_length_m)),
+            delays_used: distinct(all.iter().map(|r| r.delay_s)),
             rows: all.len(),
-            rows_passing: all.iter().filter(|r| passing(r)).count(),
-            kg_not_passing: all
-                .iter()
-                .filter(|r| !passing(r))
-                .map(|r| r.result.row.to_kg - r.result.row.from_kg)
-                .sum(),
-            rows_confirmed: all.iter().filter(|r| confirmed(r)).count(),
-            kg_not_confirmed: all
-                .iter()
-                .filter(|r| !confirmed(r))
-                .map(|r| r.result.row.to_kg - r.result.row.from_kg)
-                .sum(),
+            rows_passing,
+            kg_not_passing,
+            rows_confirmed,
+            kg_not_confirmed,
             chosen: false,
         }
     }
@@ -403,12 +406,6 @@ impl Totals {
     /// The totals of `rows` (of a chart solved into `solver_rows` rows).
     pub fn of(rows: &[DesignedRow], solver_rows: &[RiggingRow], exploration_cases: u64) -> Totals {
         let count = |v: Verdict| rows.iter().filter(|r| r.verdict == v).count();
-        let distinct = |f: &dyn Fn(&RiggingRow) -> f64| {
-            let mut v: Vec<f64> = rows.iter().map(|r| f(&r.rig)).collect();
-            v.sort_by(f64::total_cmp);
-            v.dedup();
-            v.len()
-        };
         let worst = rows
             .iter()
             .flat_map(|r| r.margins.iter().map(move |m| (r, m)))
@@ -438,8 +435,8 @@ impl Totals {
                 .iter()
                 .map(|r| r.rig.primary.motor_count + r.rig.sustainer.motor_count)
                 .sum(),
-            distinct_probe_lengths: distinct(&|r| r.probe_length_m),
-            distinct_delays: distinct(&|r| r.delay_s),
+            distinct_probe_lengths: distinct(rows.iter().map(|r| r.rig.probe_length_m)),
+            distinct_delays: distinct(rows.iter().map(|r| r.rig.delay_s)),
             worst_margin: worst.map_or(0.0, |(_, m)| m.margin),
             worst_margin_at: worst.map_or_else(String::new, |(r, m)| {
                 format!(

@@ -199,30 +199,19 @@ pub fn design(
     let cache = TallyCache::default();
     // The field sets, with the system's own settings (the solver's rig stays a
     // candidate: no change for nothing).
-    let (marks_p, marks_d) = (
-        space.probe_length_m.with(sys.probe_length_m),
-        space.delay_s.with(sys.delay_s),
-    );
-    let free = Designer::new(
-        data,
-        plan,
-        budget,
-        marks_p.clone(),
-        marks_d.clone(),
-        &cache,
-        progress,
-    );
+    let whole = Held {
+        probe_lengths_m: space.probe_length_m.with(sys.probe_length_m),
+        delays_s: space.delay_s.with(sys.delay_s),
+    };
+    let (marks_p, marks_d) = (&whole.probe_lengths_m, &whole.delays_s);
+    let free = Designer::new(data, plan, budget, &whole, &cache, progress);
     let free_rows = free.chart(&segments);
     let mut confirmations = free.confirmations.load(Ordering::Relaxed);
     let mut spent = cases_of(free_rows.iter().flatten());
     let (np, nd) = (space.probe_length_m.distinct, space.delay_s.distinct);
-    let whole = Held {
-        probe_lengths_m: marks_p.clone(),
-        delays_s: marks_d.clone(),
-    };
     let per_row = BudgetStep::of(None, None, &whole, &free_rows);
     let (chosen, settings, tradeoff, last) = if np.is_none() && nd.is_none() {
-        let settings = whole;
+        let settings = whole.clone();
         let mut step = per_row;
         step.chosen = true;
         (free_rows, settings, vec![step], free)
@@ -242,13 +231,20 @@ pub fn design(
                 }
             };
             Held {
-                probe_lengths_m: take(&marks_p, ps, kp),
-                delays_s: take(&marks_d, ds, kd),
+                probe_lengths_m: take(marks_p, ps, kp),
+                delays_s: take(marks_d, ds, kd),
             }
+        };
+        // The segments designed within `held`, keeping `base`'s passing rows (or the
+        // free design's where they are settable): the rows, the cases the segments
+        // designed anew spent, and the confirmations made.
+        let within = |held: &Held, base: Option<&Vec<Vec<Row>>>, tick: &(dyn Fn() + Sync)| {
+            let designer = Designer::new(data, plan, budget, held, &cache, tick);
+            let (rows, new_cases) = designer.within(&segments, base, &free_rows);
+            (rows, new_cases, designer.confirmations.into_inner())
         };
         let mut steps: Vec<(Vec<Vec<Row>>, Held)> = Vec::new();
         let mut tradeoff = Vec::new();
-        let mut designers: Vec<Designer<'_>> = Vec::new();
         for k in 1..=limit {
             let base = steps.last().map(|(rows, _)| rows);
             let failing: Vec<usize> = (0..segments.len())
@@ -267,20 +263,11 @@ pub fn design(
             ds.extend(add_d);
             let held = sets(&ps, &ds, np.map(|_| k), nd.map(|_| k));
             let tick: &(dyn Fn() + Sync) = if k == 1 { progress } else { &|| {} };
-            let designer = Designer::new(
-                data,
-                plan,
-                budget,
-                held.probe_lengths_m.clone(),
-                held.delays_s.clone(),
-                &cache,
-                tick,
-            );
-            let (rows, new_cases) = designer.within(&segments, base, &free_rows);
+            let (rows, new_cases, made) = within(&held, base, tick);
             spent += new_cases;
+            confirmations += made;
             tradeoff.push(BudgetStep::of(np.map(|_| k), nd.map(|_| k), &held, &rows));
             steps.push((rows, held));
-            designers.push(designer);
         }
         // The chart's budget: the step that reached it (or the last, where a larger
         // budget gained nothing); where the two budgets differ, the sets at their
@@ -296,28 +283,15 @@ pub fn design(
         } else {
             let low = np.unwrap_or(want).min(nd.unwrap_or(want));
             let held = sets(&ps, &ds, np, nd);
-            let designer = Designer::new(
-                data,
-                plan,
-                budget,
-                held.probe_lengths_m.clone(),
-                held.delays_s.clone(),
-                &cache,
-                &|| {},
-            );
             let base = steps.get(low - 1).or(steps.last()).map(|s| &s.0);
-            let (rows, new_cases) = designer.within(&segments, base, &free_rows);
+            let (rows, new_cases, made) = within(&held, base, &|| {});
             spent += new_cases;
+            confirmations += made;
             let mut step = BudgetStep::of(np, nd, &held, &rows);
             step.chosen = true;
             tradeoff.push(step);
-            designers.push(designer);
             (rows, held)
         };
-        confirmations += designers
-            .iter()
-            .map(|d| d.confirmations.load(Ordering::Relaxed))
-            .sum::<u64>();
         tradeoff.push(per_row);
         (chosen, settings, tradeoff, free)
     };
@@ -502,15 +476,7 @@ pub fn design_ranges(
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Row> {
     let cache = TallyCache::default();
-    let designer = Designer::new(
-        data,
-        plan,
-        budget,
-        held.probe_lengths_m.clone(),
-        held.delays_s.clone(),
-        &cache,
-        progress,
-    );
+    let designer = Designer::new(data, plan, budget, held, &cache, progress);
     let pieces: Vec<(f64, f64, &RiggingRow)> = ranges
         .iter()
         .flat_map(|&(from, to)| {
@@ -536,8 +502,7 @@ impl<'a> Designer<'a> {
         data: &'a Dataset,
         plan: &'a Plan,
         budget: Budget,
-        probes: Vec<f64>,
-        delays: Vec<f64>,
+        settings: &Held,
         cache: &'a TallyCache,
         progress: &'a (dyn Fn() + Sync),
     ) -> Designer<'a> {
@@ -557,7 +522,12 @@ impl<'a> Designer<'a> {
                 seed: search_seed(plan.seed),
                 error_rate: plan.error_rate,
             },
-            catalog: Catalog::new(&data.catalogue, &sys.design, probes, delays),
+            catalog: Catalog::new(
+                &data.catalogue,
+                &sys.design,
+                settings.probe_lengths_m.clone(),
+                settings.delays_s.clone(),
+            ),
             floor: RowFloor::of(sys),
             cache,
             progress,
