@@ -306,6 +306,10 @@ pub fn design(
             .iter()
             .find(|j| j.from_kg == s.from_kg && j.to_kg == s.to_kg)
         {
+            // The row's "solver rig" is the joined rows': say so where a phrase names it.
+            for c in &mut r.design.changes {
+                *c = c.replace("the solver's row ", "the joined solver rows ");
+            }
             r.design.changes.insert(0, j.words.clone());
         }
     }
