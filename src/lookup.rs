@@ -17,7 +17,7 @@ use crate::chart::held::{HeldChart, HeldRig};
 use crate::model::units::{kg_to_lb, lb_to_kg};
 use crate::output::table::{Column, Table};
 use crate::output::wording::{self, MassRange};
-use crate::solver::{row_number, Numbered, RiggingRow, Tables};
+use crate::solver::{row_number, RiggingRow, Tables};
 
 /// The unit a weight was given in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -109,29 +109,6 @@ impl fmt::Display for LookupFailure {
             LookupError::OutOfChart { .. } => write!(f, "{}", self.error),
             _ => write!(f, "{}; the chart covers {}", self.error, self.range),
         }
-    }
-}
-
-/// The answer to a lookup, serialisable as `{"mass_kg", "row"}`, the row with its
-/// chart number first (`"row": {"row": 17, "from_kg": …}`).
-#[derive(Debug, Clone, Serialize)]
-pub struct Answer<'a> {
-    /// The load, kg.
-    pub mass_kg: f64,
-    /// Its rigging row.
-    pub row: Numbered<'a, RiggingRow>,
-}
-
-impl<'a> Answer<'a> {
-    /// The answer for a load of `w` in row `index` of `t` (`None` past the rows).
-    pub fn new(t: &'a Tables, index: usize, w: &Weight) -> Option<Answer<'a>> {
-        Some(Answer {
-            mass_kg: w.kg,
-            row: Numbered {
-                row: row_number(index),
-                value: t.rigging_rows.get(index)?,
-            },
-        })
     }
 }
 
@@ -313,7 +290,7 @@ pub fn describe_held(c: &HeldChart, index: usize, w: &Weight) -> String {
 
 /// The load as given, then in the other unit: `1,019.99 kg (2,248.7 lb)`,
 /// `2,993.7 kg (6,600 lb)` — the number the user typed is echoed with every digit.
-pub(crate) fn load_words(w: &Weight) -> String {
+pub fn load_words(w: &Weight) -> String {
     match w.unit {
         WeightUnit::Kg => format!(
             "{} kg ({})",
@@ -348,12 +325,12 @@ fn describe_rig(number: usize, range: &MassRange, r: &HeldRig, w: &Weight) -> St
     ]);
     rig.push(vec![
         "Probe:".into(),
-        format!("{} m", wording::quantity(r.probe_length_m, 3)),
+        format!("{} m", wording::setting(r.probe_length_m)),
         String::new(),
     ]);
     rig.push(vec![
         "Delay:".into(),
-        format!("{} s", wording::quantity(r.delay_s, 3)),
+        format!("{} s", wording::setting(r.delay_s)),
         String::new(),
     ]);
     format!(

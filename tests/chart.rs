@@ -194,7 +194,17 @@ fn csv_view(text: &str) -> String {
                 let name = rest.split_once(' ').expect("# sha256 HASH NAME").1;
                 format!("# sha256 [sha256] {name}\n")
             } else if l.starts_with('#') {
-                format!("{}\n", l.replace(&version, "retrorig [version]"))
+                // The chart id hashes the version and the files' hashes, so it is
+                // redacted with them (tests/chart_set.rs checks what it tells apart).
+                let l = l.replace(&version, "retrorig [version]");
+                let l = match l.split_once(" chart ") {
+                    Some((head, tail)) => {
+                        let rest = tail.split_once(';').map_or("", |t| t.1);
+                        format!("{head} chart [id];{rest}")
+                    }
+                    None => l,
+                };
+                format!("{l}\n")
             } else {
                 format!("{l}\n")
             }
@@ -278,8 +288,8 @@ fn small_catalogue_verdicts_are_those_of_the_table() {
         .headers()
         .unwrap()
         .iter()
-        .position(|h| h == "worst_temperature_k")
-        .expect("a worst_temperature_k column");
+        .position(|h| h == "deciding_temperature_k")
+        .expect("a deciding_temperature_k column");
     let worst: Vec<String> = reader
         .records()
         .map(|r| r.unwrap()[worst_at].to_string())
@@ -292,7 +302,7 @@ fn small_catalogue_verdicts_are_those_of_the_table() {
         .iter()
         .map(|t| num(&t["temperature_k"]))
         .collect();
-    let mut now = String::from("row,from_kg,to_kg,verdict,worst_temperature_k");
+    let mut now = String::from("row,from_kg,to_kg,verdict,deciding_temperature_k");
     for t in &temps {
         now += &format!(",at_{t}_k");
     }
@@ -913,7 +923,7 @@ fn charts_run_with_different_case_counts_say_so() {
 }
 
 /// One row number for a row everywhere: the chart CSV, validation.json, `tables` (text
-/// and JSON), `lookup` (solved and from the chart, text and JSON).
+/// and JSON), `lookup` (from the chart's CSV and JSON, text and JSON).
 #[test]
 fn rows_have_one_number_in_every_output() {
     let tmp = tempfile::tempdir().unwrap();
@@ -964,16 +974,10 @@ fn rows_have_one_number_in_every_output() {
             Some(n.to_string().as_str()),
             "tables"
         );
-        // The row's lightest load.
+        // The row's lightest load; the card says "rig for row n, …" for a row that
+        // passes and "row n, … DO NOT RIG" for one that does not.
         let weight = format!("{} kg", &r[3]);
-        let said = format!("rig for row {n}, ");
-        assert!(
-            run(&["lookup", &weight, "--data", d]).contains(&said),
-            "lookup {weight}"
-        );
-        let l: serde_json::Value =
-            serde_json::from_str(&run(&["lookup", &weight, "--json", "--data", d])).unwrap();
-        assert_eq!(l["row"]["row"], n, "lookup --json");
+        let said = format!("row {n}, ");
         for chart in [&csv_path, &json_path] {
             let c = chart.to_str().unwrap();
             // A row that does not pass exits 1 after its answer: the answer is read.
@@ -990,7 +994,7 @@ fn rows_have_one_number_in_every_output() {
                 .output()
                 .unwrap();
             let l: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-            assert_eq!(l["row"], n, "lookup --chart {c} --json");
+            assert_eq!(l["row"]["number"], n, "lookup --chart {c} --json");
         }
     }
 }
@@ -1032,17 +1036,6 @@ fn lookup_takes_every_weight_the_chart_prints_and_says_it_as_given() {
             weights.push(format!("{to_lb} lb"));
         }
         for w in weights {
-            let o = lookup(&["lookup", &w, "--data", d]);
-            let s = String::from_utf8_lossy(&o.stdout);
-            assert!(
-                o.status.success(),
-                "lookup {w}: {}",
-                String::from_utf8_lossy(&o.stderr)
-            );
-            assert!(
-                s.lines().next().unwrap().ends_with(&format!("({lb})")),
-                "{w}: {s}"
-            );
             let o = lookup(&[
                 "lookup",
                 &w,
@@ -1058,7 +1051,14 @@ fn lookup_takes_every_weight_the_chart_prints_and_says_it_as_given() {
             );
         }
     }
-    let o = lookup(&["lookup", "2769.99 kg", "--data", d]);
+    let o = lookup(&[
+        "lookup",
+        "2769.99 kg",
+        "--chart",
+        csv_path.to_str().unwrap(),
+        "--data",
+        d,
+    ]);
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(s.starts_with("Load 2,769.99 kg ("), "{s}");
 }

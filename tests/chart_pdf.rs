@@ -9,8 +9,8 @@ use std::process::Command;
 
 use retrorig::chart::layout::Layout;
 use retrorig::chart::model::{
-    BandPoint, ChangeKind, ChangeLine, Changes, Chart, ChartRow, ExceedanceCriterion,
-    ExceedancePoint, FileHash, Proportion, Provenance, TemperatureBand, Validation, Verdict,
+    BandPoint, ChangeKind, ChangeLine, Changes, Chart, ChartRow, Deciding, ExceedanceCriterion,
+    ExceedancePoint, FileHash, Provenance, TemperatureBand, Validation, Verdict, DO_NOT_RIG, RIG,
 };
 use retrorig::chart::pdf;
 use retrorig::model::units::kg_to_lb;
@@ -56,6 +56,16 @@ fn row(i: usize) -> ChartRow {
         ],
     };
     let (chutes, big, small) = (3 + i / 20, 1 + i / 12, 2 + i / 25);
+    let deciding = Deciding {
+        temperature_k: 233.0,
+        limit_mps: 3.5,
+        max_fraction: 0.01,
+        fraction,
+        lower: fraction * 0.9,
+        upper: fraction * 1.1,
+        cases: 2048,
+        mean_vi_mps: 2.1 + 0.01 * (i % 13) as f64,
+    };
     ChartRow {
         row: i + 1,
         from_lb: whole_lb(from_kg),
@@ -76,13 +86,16 @@ fn row(i: usize) -> ChartRow {
         sustainer: format!("{small} × 4 kN"),
         probe_length_m: 1.5 + 0.05 * (i / 10) as f64,
         delay_s: 0.05,
-        worst_temperature_k: 233.0,
-        worst_mean_vi_mps: 2.1 + 0.01 * (i % 13) as f64,
-        worst_p_exceed: Proportion {
-            fraction,
-            lower: fraction * 0.9,
-            upper: fraction * 1.1,
-        },
+        instruction: if verdict == Verdict::Pass {
+            RIG
+        } else {
+            DO_NOT_RIG
+        }
+        .to_string(),
+        instead: (verdict != Verdict::Pass)
+            .then(|| "refer to the engineering authority".to_string()),
+        deciding: Some(deciding),
+        deciding_words: deciding.words(verdict),
         verdict,
         reasons,
         notes: Vec::new(),
@@ -125,7 +138,7 @@ fn exceedance(rows: &[ChartRow]) -> Vec<ExceedancePoint> {
     rows.iter()
         .flat_map(|r| {
             TEMPERATURES.iter().map(move |&t| {
-                let f = r.worst_p_exceed.fraction * (1.0 - (t - 233.0) / 200.0);
+                let f = r.deciding.map_or(0.0, |d| d.fraction) * (1.0 - (t - 233.0) / 200.0);
                 ExceedancePoint {
                     mid_mass_kg: (r.from_kg + r.to_kg) / 2.0,
                     temperature_k: t,
@@ -373,33 +386,30 @@ fn check_rows(doc: &Chart, pages: &[String], layout: &Layout) {
             .iter()
             .find(|l| l.contains(&lb) && l.contains(&kg))
             .unwrap_or_else(|| panic!("row {} ({lb} lb, {kg} kg) not on one chart line", i + 1));
-        assert!(
-            line.contains(r.verdict.label()),
-            "row {} verdict {} missing: {line}",
-            i + 1,
-            r.verdict.label()
-        );
+        // A row that passes reads PASS; one that does not reads DO NOT RIG.
+        let said = if r.verdict == Verdict::Pass {
+            "PASS"
+        } else {
+            DO_NOT_RIG
+        };
+        assert!(line.contains(said), "row {} says not {said}: {line}", i + 1);
         assert!(
             line.contains(&r.parachutes),
             "row {} parachutes: {line}",
             i + 1
         );
     }
-    let fails = lines
+    // Every row that does not pass ends its line with DO NOT RIG, and no other line.
+    let marked = lines
         .iter()
-        .filter(|l| l.trim_end().ends_with("FAIL"))
+        .filter(|l| l.trim_end().ends_with(DO_NOT_RIG))
         .count();
     let expected = doc
         .rows
         .iter()
-        .filter(|r| r.verdict == Verdict::Fail)
+        .filter(|r| r.verdict != Verdict::Pass)
         .count();
-    assert_eq!(fails, expected, "FAIL markers in the chart");
-    let undecided = lines
-        .iter()
-        .filter(|l| l.trim_end().ends_with("UNDECIDED"))
-        .count();
-    assert_eq!(undecided, 1, "UNDECIDED markers in the chart");
+    assert_eq!(marked, expected, "DO NOT RIG markers in the chart");
 }
 
 /// Only embedded, subset DejaVu fonts.

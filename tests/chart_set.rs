@@ -389,11 +389,14 @@ fn cli_a_run_killed_mid_swap_leaves_lookup_the_old_chart_and_the_next_run_cleans
     };
     // The new CSV is refused; the old validation.json is still the chart's.
     let o = lookup("rigging-chart.csv");
-    // A file the manifest does not name is refused as input (2).
-    let err = one_line_naming(&o, 2, &out.join("rigging-chart.csv"));
+    // A file the manifest does not name is not vouched for: no answer (1).
+    let err = one_line_naming(&o, 1, &out.join("rigging-chart.csv"));
     assert!(err.contains(MANIFEST), "{err}");
     let o = lookup("validation.json");
-    assert!(o.status.code() != Some(2), "{o:?}");
+    assert!(
+        String::from_utf8_lossy(&o.stdout).starts_with("Load 3,000 kg"),
+        "the old validation.json answers: {o:?}"
+    );
     // The next run publishes the whole new set and leaves no temporary.
     assert!(chart(&data, &out, "2", None).status.success());
     assert!(strays(&out).is_empty(), "{:?}", strays(&out));

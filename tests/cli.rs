@@ -232,17 +232,50 @@ fn tables_and_lookup_answer_from_the_embedded_data() {
     let t = json_of(&["tables", "--json"]);
     assert_eq!(t["primary_classes"][0]["thrust_kn"], 60.0);
     assert!(t["rigging_rows"].as_array().unwrap().len() > 60);
-    let l = json_of(&["lookup", "6600", "lb", "--json"]);
-    let kg = l["mass_kg"].as_f64().unwrap();
-    assert!((kg - 2993.709).abs() < 1e-3);
+    // lookup answers from a chart of the same data: the solver's, made here.
+    let tmp = tempfile::tempdir().unwrap();
+    let made = retrorig()
+        .args(["chart", "--quiet", "--out"])
+        .arg(tmp.path())
+        .output()
+        .unwrap();
+    assert!(
+        made.status.success(),
+        "{}",
+        String::from_utf8_lossy(&made.stderr)
+    );
+    let chart = tmp.path().join("validation.json");
+    let o = retrorig()
+        .args(["lookup", "6600", "lb", "--json", "--chart"])
+        .arg(&chart)
+        .output()
+        .unwrap();
+    let l: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let kg = l["load"]["kg"].as_f64().unwrap();
+    // 6,600 lb is 2,993.7 kg to the 0.1 kg the answer is given to.
+    assert_eq!(kg, 2993.7);
     let row = &l["row"];
     assert!(row["from_kg"].as_f64().unwrap() <= kg && kg < row["to_kg"].as_f64().unwrap());
-    assert_eq!(row["parachutes"]["count"], 4);
-    assert_eq!(row["parachutes"]["diameter_m"], 9.8);
-    let text = retrorig().args(["lookup", "6600lb"]).output().unwrap();
+    assert_eq!(l["chart"]["kind"], "solver");
+    // The solver's row for 6,600 lb rigs four 9.8 m canopies (the report's example),
+    // shown beside DO NOT RIG where the chart does not pass it.
+    assert_eq!(l["rig"]["parachutes"], "4 × 9.8 m");
+    let pass = l["verdict"] == "pass";
+    assert_eq!(l["instruction"], if pass { "RIG" } else { "DO NOT RIG" });
+    assert_eq!(o.status.code(), Some(if pass { 0 } else { 1 }));
+    let text = retrorig()
+        .args(["lookup", "6600lb", "--chart"])
+        .arg(&chart)
+        .output()
+        .unwrap();
     let s = String::from_utf8_lossy(&text.stdout);
+    assert!(s.starts_with("Load 2,993.7 kg (6,600 lb): "), "{s}");
     assert!(
-        s.contains("4 × 9.8 m") && s.contains("lb") && s.contains("kg"),
+        s.contains(if pass {
+            "Verdict:     PASS"
+        } else {
+            "DO NOT RIG:"
+        }),
         "{s}"
     );
 }

@@ -541,8 +541,9 @@ fn lookup_answers_from_the_chart_the_rigger_holds_and_warns_on_a_row_that_does_n
             "{file}: {s}"
         );
     }
-    // An impossible criterion: the row is FAIL or UNDECIDED, and lookup says so plainly
-    // (exit 1, one line) after showing the row.
+    // An impossible criterion: the row is FAIL or UNDECIDED, and lookup says DO NOT
+    // RIG on stdout with the figure that decided it and what to do instead, shows no
+    // rig to rig, and exits 1 with one line on stderr.
     let hard = data_with(|s| s["acceptance"]["criteria"][0]["max_fraction"] = 0.0001.into());
     let out = tempfile::tempdir().expect("out");
     run_design(hard.path(), out.path(), 2);
@@ -551,13 +552,20 @@ fn lookup_answers_from_the_chart_the_rigger_holds_and_warns_on_a_row_that_does_n
     let hard_data = hard.path().to_str().expect("utf-8");
     let o = lookup(&["3000", "kg", "--chart", chart, "--data", hard_data]);
     let err = String::from_utf8_lossy(&o.stderr);
+    let s = String::from_utf8_lossy(&o.stdout);
     assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(
-        err.contains("do not rig this row — ")
-            && err.contains("refer to the engineering authority"),
-        "{err}"
-    );
+    assert!(err.contains("DO NOT RIG"), "{err}");
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        s.contains("DO NOT RIG:") && s.contains("Instead:") && s.contains("engineering authority"),
+        "{s}"
+    );
+    // The deciding figure: the lower bound of a FAIL, both bounds of an UNDECIDED.
+    assert!(
+        s.contains("(lower bound, over the") || s.contains("(bounds either side of"),
+        "{s}"
+    );
+    assert!(!s.contains("Parachutes:") && !s.contains("Primary:"), "{s}");
     // A chart made from other data is refused, naming the file that differs.
     let o = lookup(&["3000", "kg", "--chart", chart, "--data", data]);
     let err = String::from_utf8_lossy(&o.stderr);
@@ -566,10 +574,16 @@ fn lookup_answers_from_the_chart_the_rigger_holds_and_warns_on_a_row_that_does_n
         err.contains("--chart") && err.contains("system.json"),
         "{err}"
     );
-    // Without a chart the rig is solved and said to be unvalidated.
+    // Without a chart there is no answer: nothing on stdout, exit 1, and how to make
+    // or pass one.
     let o = lookup(&["3000", "kg", "--data", data]);
-    let s = String::from_utf8_lossy(&o.stdout);
-    assert!(o.status.success() && s.contains("UNVALIDATED"), "{s}");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(o.stdout.is_empty());
+    assert!(
+        err.contains("retrorig design") && err.contains("--chart"),
+        "{err}"
+    );
 }
 
 /// A copy of the default data for the lightest loads, 900–1100 kg, where the report's

@@ -271,14 +271,17 @@ fn a_load_on_a_row_that_does_not_pass_is_told_its_ballast() {
     assert_eq!(o.status.code(), Some(1), "a row that does not pass exits 1");
     let stdout = String::from_utf8_lossy(&o.stdout);
     let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(stderr.contains("do not rig this row"), "{stderr}");
+    assert!(stderr.contains("DO NOT RIG"), "{stderr}");
     let (c, d) = (f(&above["from_kg"]), f(&above["to_kg"]));
     // Clear of the passing row's lower boundary by twice the scale's error.
     let target = (c * (1.0 + 2.0 * sigma)).ceil().min((0.5 * (c + d)).max(c));
     let least = (target - load).ceil() as u64;
     let number = above["row"].as_u64().unwrap();
     let expect = format!("add at least {least} kg");
-    assert!(stdout.contains("Ballast:"), "{stdout}");
+    assert!(
+        stdout.contains("DO NOT RIG:") && stdout.contains("Instead:"),
+        "{stdout}"
+    );
     assert!(stdout.contains(&expect), "{expect} in {stdout}");
     assert!(
         stdout.contains(&format!("rig from row {number},")),

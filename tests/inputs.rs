@@ -274,7 +274,7 @@ fn non_utf8_bytes_in_variables_json_name_their_line() {
 #[test]
 fn a_minimum_mass_leaving_no_whole_kilogram_is_refused() {
     refused(
-        &["lookup", "6600 lb", "--min-mass", "24999.9999"],
+        &["tables", "--min-mass", "24999.9999"],
         &[
             "--min-mass 24999.9999",
             // The value as given, not rounded to the 25,000 kg it is refused against.
@@ -284,12 +284,16 @@ fn a_minimum_mass_leaving_no_whole_kilogram_is_refused() {
     );
     // One kilogram of chart is still a chart, its range the right way round.
     let out = retrorig()
-        .args(["lookup", "6600 lb", "--min-mass", "24999"])
+        .args(["tables", "--min-mass", "24999"])
         .output()
         .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("24,999–25,000 kg"), "{err}");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(text.contains("  1   24,999  25,000"), "{text}");
 }
 
 #[test]

@@ -139,9 +139,9 @@ impl Ballast {
         )
     }
 
-    /// For every load of a row `from_kg`–`to_kg`: "ballast to at least 1,339 kg
-    /// (2,952 lb) and rig from row 18, 1,312–1,400 kg (up to 319 kg of ballast)".
-    pub fn for_row(&self, from_kg: f64) -> String {
+    /// What every load of the row does instead of rigging it: "bring the load to at
+    /// least 1,339 kg (2,952 lb), at most 1,352 kg, and rig from row 18, 1,312–1,400 kg".
+    pub fn instead(&self) -> String {
         let to = if self.ceiling_kg > self.target_kg {
             format!(
                 "at least {} kg ({} lb), at most {} kg,",
@@ -156,13 +156,32 @@ impl Ballast {
                 lb_up(self.target_kg)
             )
         };
+        format!("bring the load to {to} and rig from {}", self.row_words())
+    }
+
+    /// For every load of a row from `from_kg`: "Ballast: bring the load to at least
+    /// 1,339 kg (2,952 lb) … and rig from row 18, 1,312–1,400 kg (up to 319 kg of
+    /// ballast for the lightest load of this row)."
+    pub fn for_row(&self, from_kg: f64) -> String {
         format!(
-            "Ballast: bring the load to {to} and rig from {} (up to {} kg of ballast for the lightest load of this row).",
-            self.row_words(),
+            "Ballast: {} (up to {} kg of ballast for the lightest load of this row).",
+            self.instead(),
             wording::count(self.least_kg(from_kg) as u64)
         )
     }
 }
+
+/// What a row that does not pass tells its riggers to do instead, after DO NOT RIG:
+/// the ballast to the lightest passing row above it, or the engineering authority.
+pub fn instead(rows: &[BallastRow], index: usize, sd_rel: f64) -> String {
+    Ballast::above(rows, index, sd_rel).map_or_else(
+        || format!("refer to the engineering authority ({NO_ROW_ABOVE})"),
+        |b| format!("{}; or refer to the engineering authority", b.instead()),
+    )
+}
+
+/// Why no ballast is proposed.
+const NO_ROW_ABOVE: &str = "no row above this one passes within a quarter of the load's weight";
 
 /// `kg` in whole pounds, rounded up (a ballast or a target is never short of it).
 fn lb_up(kg: f64) -> String {

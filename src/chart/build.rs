@@ -4,8 +4,8 @@
 
 use crate::chart::ballast::{self, BallastRow};
 use crate::chart::model::{
-    BandPoint, Chart, ChartRow, ExceedanceCriterion, ExceedancePoint, FileHash, Proportion,
-    Provenance, TemperatureBand, Validation,
+    BandPoint, Chart, ChartRow, ExceedanceCriterion, ExceedancePoint, FileHash, Provenance,
+    TemperatureBand, Validation, DO_NOT_RIG, RIG,
 };
 use crate::data::{Acceptance, Environment, Source};
 use crate::output::wording::{self, MassRange};
@@ -45,7 +45,7 @@ impl Chart {
             .first()
             .map_or((3.5, 0.01), |c| (c.limit_mps, c.max_fraction));
         let env = &environment;
-        let rows = with_ballast(rows, env.weighing_sd_rel);
+        let (rows, instead) = with_ballast(rows, env.weighing_sd_rel);
         let temps: Vec<String> = env.temperatures_k.iter().map(|t| format!("{t}")).collect();
         let (t_lo, t_hi) = (
             env.temperatures_k.first().copied().unwrap_or(f64::NAN),
@@ -122,8 +122,9 @@ impl Chart {
             provenance,
             rows: rows
                 .iter()
+                .zip(instead)
                 .enumerate()
-                .map(|(i, r)| chart_row(i, i + 1 == rows.len(), r, limit))
+                .map(|(i, (r, instead))| chart_row(i, i + 1 == rows.len(), r, instead))
                 .collect(),
             temperature_bands: bands(&rows, limit),
             exceedance: exceedance_points(&rows, limit),
@@ -222,22 +223,27 @@ pub fn exceed(t: &TemperatureResult, limit: f64) -> (f64, [f64; 2]) {
 }
 
 /// `rows` with the ballast for the loads of each row that does not pass among its
-/// reasons (a scale of relative error `sd_rel`).
-fn with_ballast(mut rows: Vec<RowResult>, sd_rel: f64) -> Vec<RowResult> {
+/// reasons (a scale of relative error `sd_rel`), and what each such row's riggers do
+/// instead (`None` for a row that passes).
+fn with_ballast(mut rows: Vec<RowResult>, sd_rel: f64) -> (Vec<RowResult>, Vec<Option<String>>) {
     let plain = BallastRow::of_results(&rows);
+    let mut instead = Vec::with_capacity(rows.len());
     for (i, r) in rows.iter_mut().enumerate() {
-        if r.verdict != Verdict::Pass {
+        if r.verdict == Verdict::Pass {
+            instead.push(None);
+        } else {
             r.reasons.push(ballast::reason(&plain, i, sd_rel));
+            instead.push(Some(ballast::instead(&plain, i, sd_rel)));
         }
     }
-    rows
+    (rows, instead)
 }
 
-/// Row `index` of the chart (`last` when no row follows it) in the chart's words.
-fn chart_row(index: usize, last: bool, r: &RowResult, limit: f64) -> ChartRow {
+/// Row `index` of the chart (`last` when no row follows it) in the chart's words, with
+/// what its riggers do instead where it does not pass.
+fn chart_row(index: usize, last: bool, r: &RowResult, instead: Option<String>) -> ChartRow {
     let range = MassRange::of_row(r.row.from_kg, r.row.to_kg, last);
-    let worst = r.worst(limit);
-    let (fraction, ci) = worst.map_or((0.0, [0.0, 0.0]), |t| exceed(t, limit));
+    let deciding = r.deciding();
     ChartRow {
         row: row_number(index),
         from_lb: range.from_lb,
@@ -253,14 +259,17 @@ fn chart_row(index: usize, last: bool, r: &RowResult, limit: f64) -> ChartRow {
         sustainer: r.row.sustainer.words(),
         probe_length_m: r.row.probe_length_m,
         delay_s: r.row.delay_s,
-        worst_temperature_k: worst.map_or(f64::NAN, |t| t.summary.temperature_k),
-        worst_mean_vi_mps: worst.map_or(f64::NAN, |t| t.summary.impact_velocity_mps.mean),
-        worst_p_exceed: Proportion {
-            fraction,
-            lower: ci[0],
-            upper: ci[1],
-        },
         verdict: r.verdict,
+        instruction: if r.verdict == Verdict::Pass {
+            RIG
+        } else {
+            DO_NOT_RIG
+        }
+        .to_string(),
+        instead,
+        deciding_words: deciding
+            .map_or_else(|| "no criterion judged".to_string(), |d| d.words(r.verdict)),
+        deciding,
         reasons: r.reasons.clone(),
         notes: r.notes.clone(),
     }

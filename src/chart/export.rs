@@ -10,9 +10,9 @@ use serde::Serialize;
 use crate::output::atomic::{publish_set_with, Stage, WriteError};
 
 use crate::chart::layout::Layout;
-use crate::chart::model::{Chart, Provenance};
+use crate::chart::model::{Chart, ChartKind, Deciding, Provenance};
 use crate::data::{Acceptance, Environment};
-use crate::solver::{Numbered, SkippedLevels};
+use crate::solver::SkippedLevels;
 use crate::verdict::validate::{Claim, RowResult};
 
 /// Error producing or writing a chart file.
@@ -55,13 +55,16 @@ fn render_err(file: &str, e: impl std::fmt::Display) -> ExportError {
 /// `#` comment lines.
 pub struct CsvChart;
 
-/// Column names of `rigging-chart.csv`.
-pub const CSV_HEADER: [&str; 22] = [
+/// Column names of `rigging-chart.csv`. `deciding_p_exceed` is written with the
+/// criterion's limit in its name (`deciding_p_vi_gt_3.5_mps`, `…_lower`, `…_upper`).
+pub const CSV_HEADER: [&str; 27] = [
     "row",
     "from_lb",
     "to_lb",
     "from_kg",
     "to_kg",
+    "instruction",
+    "verdict",
     "parachute_count",
     "parachute_diameter_m",
     "parachutes",
@@ -71,20 +74,30 @@ pub const CSV_HEADER: [&str; 22] = [
     "sustainer_pack",
     "probe_length_m",
     "delay_s",
-    "worst_temperature_k",
-    "worst_mean_vi_mps",
-    "worst_p_exceed",
-    "worst_p_exceed_lower",
-    "worst_p_exceed_upper",
-    "verdict",
+    "deciding_figure",
+    "deciding_temperature_k",
+    "deciding_mean_vi_mps",
+    "deciding_p_exceed",
+    "deciding_p_exceed_lower",
+    "deciding_p_exceed_upper",
+    "deciding_max_fraction",
+    "deciding_cases",
+    "instead",
     "reasons",
     "notes",
 ];
 
-fn provenance_lines(p: &Provenance) -> String {
+/// The `#` lines every CSV of a chart starts with: the tool, the chart's kind and id,
+/// the seed and cases, then the SHA-256 of every data and template file.
+fn provenance_lines(chart: &Chart) -> String {
+    let p = &chart.provenance;
     let mut s = format!(
-        "# {}; seed {}; {} cases per row and temperature\n",
-        p.tool_version, p.seed, p.cases_per_row_temperature
+        "# {}; {} chart {}; seed {}; {} cases per row and temperature\n",
+        p.tool_version,
+        chart.kind().label(),
+        chart.id(),
+        p.seed,
+        p.cases_per_row_temperature
     );
     for f in p.data_files.iter().chain(&p.template_files) {
         s += &format!("# sha256 {} {}\n", f.sha256, f.name);
@@ -98,7 +111,7 @@ impl Exporter for CsvChart {
     }
 
     fn render(&self, chart: &Chart) -> Result<Vec<u8>, ExportError> {
-        let mut out = provenance_lines(&chart.provenance).into_bytes();
+        let mut out = provenance_lines(chart).into_bytes();
         let limit = chart.exceedance_criterion.limit_mps;
         let e = |x| render_err(self.file_name(), x);
         {
@@ -106,19 +119,27 @@ impl Exporter for CsvChart {
             let mut header: Vec<String> = CSV_HEADER.iter().map(|s| s.to_string()).collect();
             for h in header
                 .iter_mut()
-                .filter(|h| h.starts_with("worst_p_exceed"))
+                .filter(|h| h.starts_with("deciding_p_exceed"))
             {
-                *h = h.replacen("worst_p_exceed", &format!("worst_p_vi_gt_{limit}_mps"), 1);
+                *h = h.replacen(
+                    "deciding_p_exceed",
+                    &format!("deciding_p_vi_gt_{limit}_mps"),
+                    1,
+                );
             }
             w.write_record(&header).map_err(e)?;
             for c in &chart.rows {
                 let num = |x: f64| format!("{x}");
+                let d = c.deciding;
+                let figure = |f: fn(&Deciding) -> String| d.as_ref().map_or_else(String::new, f);
                 w.write_record([
                     c.row.to_string(),
                     num(c.from_lb),
                     num(c.to_lb),
                     num(c.from_kg),
                     num(c.to_kg),
+                    c.instruction.clone(),
+                    c.verdict.label().to_lowercase(),
                     c.parachute_count.to_string(),
                     num(c.parachute_diameter_m),
                     c.parachutes.clone(),
@@ -128,12 +149,15 @@ impl Exporter for CsvChart {
                     c.sustainer.clone(),
                     num(c.probe_length_m),
                     num(c.delay_s),
-                    num(c.worst_temperature_k),
-                    format!("{:.4}", c.worst_mean_vi_mps),
-                    format!("{:.6}", c.worst_p_exceed.fraction),
-                    format!("{:.6}", c.worst_p_exceed.lower),
-                    format!("{:.6}", c.worst_p_exceed.upper),
-                    c.verdict.label().to_lowercase(),
+                    c.deciding_words.clone(),
+                    figure(|d| format!("{}", d.temperature_k)),
+                    figure(|d| format!("{:.4}", d.mean_vi_mps)),
+                    figure(|d| format!("{:.6}", d.fraction)),
+                    figure(|d| format!("{:.6}", d.lower)),
+                    figure(|d| format!("{:.6}", d.upper)),
+                    figure(|d| format!("{}", d.max_fraction)),
+                    figure(|d| d.cases.to_string()),
+                    c.instead.clone().unwrap_or_default(),
                     c.reasons.join("; "),
                     c.notes.join("; "),
                 ])
@@ -157,6 +181,8 @@ impl Exporter for JsonValidation {
     fn render(&self, chart: &Chart) -> Result<Vec<u8>, ExportError> {
         let v = &chart.validation;
         let file = ValidationFile {
+            chart_id: chart.id(),
+            kind: chart.kind(),
             criteria: &v.criteria,
             claim: &v.claim,
             environment: &v.environment,
@@ -164,7 +190,19 @@ impl Exporter for JsonValidation {
             min_mass_kg: v.min_mass_kg,
             max_mass_kg: v.max_mass_kg,
             skipped_levels: &v.skipped_levels,
-            rows: Numbered::all(&v.rows),
+            rows: chart
+                .rows
+                .iter()
+                .zip(&v.rows)
+                .map(|(c, result)| ValidationRow {
+                    row: c.row,
+                    instruction: &c.instruction,
+                    instead: c.instead.as_deref(),
+                    deciding_figure: &c.deciding_words,
+                    deciding: c.deciding,
+                    result,
+                })
+                .collect(),
         };
         let mut bytes =
             serde_json::to_vec_pretty(&file).map_err(|e| render_err(self.file_name(), e))?;
@@ -177,6 +215,10 @@ impl Exporter for JsonValidation {
 /// after the envelope.
 #[derive(Serialize)]
 struct ValidationFile<'a> {
+    /// [`Chart::id`].
+    chart_id: String,
+    /// Designed or the solver's.
+    kind: ChartKind,
     criteria: &'a Acceptance,
     claim: &'a Claim,
     environment: &'a Environment,
@@ -185,7 +227,21 @@ struct ValidationFile<'a> {
     max_mass_kg: f64,
     skipped_levels: &'a SkippedLevels,
     /// Each row with its chart number first (`"row": 1`, …).
-    rows: Vec<Numbered<'a, RowResult>>,
+    rows: Vec<ValidationRow<'a>>,
+}
+
+/// One row of `validation.json`: its chart number, what the chart tells riggers to do
+/// with it and the figure that decided its verdict, then its validation.
+#[derive(Serialize)]
+struct ValidationRow<'a> {
+    row: usize,
+    instruction: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    instead: Option<&'a str>,
+    deciding_figure: &'a str,
+    deciding: Option<Deciding>,
+    #[serde(flatten)]
+    result: &'a RowResult,
 }
 
 /// `rigging-chart.pdf`: the field-handbook pages.
@@ -215,7 +271,7 @@ impl Exporter for ChangesCsv {
     }
 
     fn render(&self, chart: &Chart) -> Result<Vec<u8>, ExportError> {
-        let mut out = provenance_lines(&chart.provenance).into_bytes();
+        let mut out = provenance_lines(chart).into_bytes();
         if let Some(c) = &chart.changes {
             out.extend(format!("# compared with {}\n", c.against).into_bytes());
             for d in &c.data {

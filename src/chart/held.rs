@@ -6,8 +6,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::chart::model::FileHash;
-use crate::solver::{row_number, RiggingRow};
+use crate::chart::model::{ChartKind, Deciding, FileHash, DO_NOT_RIG, RIG};
+use crate::solver::RiggingRow;
 use crate::verdict::validate::Verdict;
 
 /// The rig of a held row as the chart prints it.
@@ -25,17 +25,6 @@ pub struct HeldRig {
     pub delay_s: f64,
 }
 
-/// The worst exceedance of a held row: the temperature with the highest upper bound.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct HeldBound {
-    /// The criterion's velocity limit, m/s.
-    pub limit_mps: f64,
-    pub temperature_k: f64,
-    /// The estimate and the upper bound of P(Vi > limit).
-    pub fraction: f64,
-    pub upper: f64,
-}
-
 /// One row of a held chart.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HeldRow {
@@ -45,7 +34,13 @@ pub struct HeldRow {
     pub to_kg: f64,
     pub rig: HeldRig,
     pub verdict: Verdict,
-    pub worst: Option<HeldBound>,
+    /// [`RIG`] or [`DO_NOT_RIG`], as the chart prints it.
+    pub instruction: String,
+    /// What the chart tells the row's riggers to do instead (rows not to be rigged).
+    pub instead: Option<String>,
+    /// The figure that decided the verdict, and the same in the chart's words.
+    pub deciding: Option<Deciding>,
+    pub deciding_words: String,
 }
 
 /// A chart read back from its file.
@@ -53,6 +48,10 @@ pub struct HeldRow {
 pub struct HeldChart {
     /// The file as the caller names it.
     pub file: String,
+    /// The chart's id ([`crate::chart::model::Chart::id`]).
+    pub id: String,
+    /// Designed or the solver's.
+    pub kind: ChartKind,
     /// Rows, lightest first, contiguous.
     pub rows: Vec<HeldRow>,
     /// The data files the chart was made from.
@@ -70,6 +69,8 @@ pub struct HeldError {
 
 #[derive(Deserialize)]
 struct JsonChart {
+    chart_id: String,
+    kind: ChartKind,
     provenance: JsonProvenance,
     rows: Vec<JsonRow>,
 }
@@ -81,27 +82,125 @@ struct JsonProvenance {
 
 #[derive(Deserialize)]
 struct JsonRow {
-    /// The chart's number (absent in charts written before rows were numbered).
-    #[serde(rename = "row", default)]
-    number: Option<usize>,
+    #[serde(rename = "row")]
+    number: usize,
     #[serde(flatten)]
     row: RiggingRow,
     verdict: Verdict,
-    temperatures: Vec<JsonTemperature>,
+    instruction: String,
+    #[serde(default)]
+    instead: Option<String>,
+    deciding: Option<Deciding>,
+    deciding_figure: String,
 }
 
-#[derive(Deserialize)]
-struct JsonTemperature {
-    temperature_k: f64,
-    judgements: Vec<JsonJudgement>,
+/// Says that a file lacks what this version writes: it was made by an older retrorig.
+fn older(what: &str) -> String {
+    format!("not a chart of this retrorig: no {what} (a chart written by an older version; make it again)")
 }
 
-#[derive(Deserialize)]
-struct JsonJudgement {
-    limit_mps: f64,
-    fraction: f64,
-    #[serde(alias = "bounds")]
-    ci95: [f64; 2],
+/// The kind and id from a chart CSV's first line ("retrorig 0.1.0; designed chart
+/// 1a2b3c4d5e6f; seed 1; …").
+fn chart_identity(line: &str) -> Option<(ChartKind, String)> {
+    let part = line.split(';').nth(1)?.trim();
+    let (kind, id) = part.rsplit_once(" chart ")?;
+    let kind = match kind {
+        k if k == ChartKind::Designed.label() => ChartKind::Designed,
+        k if k == ChartKind::Solver.label() => ChartKind::Solver,
+        _ => return None,
+    };
+    let id_ok = id.len() == 12 && id.bytes().all(|b| b.is_ascii_hexdigit());
+    id_ok.then(|| (kind, id.to_string()))
+}
+
+/// Where each field of a chart CSV row is.
+struct Columns {
+    number: usize,
+    from_kg: usize,
+    to_kg: usize,
+    instruction: usize,
+    verdict: usize,
+    parachutes: usize,
+    primary: usize,
+    primary_kn: usize,
+    sustainer: usize,
+    sustainer_kn: usize,
+    probe: usize,
+    delay: usize,
+    figure: usize,
+    temperature: usize,
+    mean_vi: usize,
+    fraction: usize,
+    lower: usize,
+    upper: usize,
+    max_fraction: usize,
+    cases: usize,
+    instead: usize,
+}
+
+impl Columns {
+    /// One record as a held row (`limit`: the criterion's, from the header); the
+    /// error names the column.
+    fn row(
+        &self,
+        rec: &csv::StringRecord,
+        header: &csv::StringRecord,
+        limit: f64,
+    ) -> Result<HeldRow, String> {
+        let get = |k: usize| rec.get(k).unwrap_or("");
+        let num = |k: usize| {
+            get(k)
+                .trim()
+                .parse::<f64>()
+                .map_err(|_| format!("`{}`: `{}` is not a number", &header[k], get(k)))
+        };
+        let verdict = match get(self.verdict) {
+            "pass" => Verdict::Pass,
+            "fail" => Verdict::Fail,
+            "undecided" => Verdict::Undecided,
+            v => return Err(format!("verdict: `{v}` is not pass, fail or undecided")),
+        };
+        let number = get(self.number)
+            .trim()
+            .parse::<usize>()
+            .map_err(|_| format!("`row`: `{}` is not a row number", get(self.number)))?;
+        // A row with no criterion judged has its figure's cells empty.
+        let deciding = if get(self.temperature).is_empty() {
+            None
+        } else {
+            Some(Deciding {
+                temperature_k: num(self.temperature)?,
+                limit_mps: limit,
+                max_fraction: num(self.max_fraction)?,
+                fraction: num(self.fraction)?,
+                lower: num(self.lower)?,
+                upper: num(self.upper)?,
+                cases: get(self.cases).trim().parse::<u64>().map_err(|_| {
+                    format!("`deciding_cases`: `{}` is not a count", get(self.cases))
+                })?,
+                mean_vi_mps: num(self.mean_vi)?,
+            })
+        };
+        let instead = Some(get(self.instead).to_string()).filter(|s| !s.is_empty());
+        Ok(HeldRow {
+            row: number,
+            from_kg: num(self.from_kg)?,
+            to_kg: num(self.to_kg)?,
+            rig: HeldRig {
+                parachutes: get(self.parachutes).to_string(),
+                parachute_detail: None,
+                primary: (get(self.primary).to_string(), num(self.primary_kn)?),
+                sustainer: (get(self.sustainer).to_string(), num(self.sustainer_kn)?),
+                probe_length_m: num(self.probe)?,
+                delay_s: num(self.delay)?,
+            },
+            verdict,
+            instruction: get(self.instruction).to_string(),
+            instead,
+            deciding,
+            deciding_words: get(self.figure).to_string(),
+        })
+    }
 }
 
 impl HeldRig {
@@ -137,40 +236,39 @@ impl HeldChart {
     }
 
     fn from_json(text: &str, file: &str) -> Result<HeldChart, HeldError> {
-        let j: JsonChart = serde_json::from_str(text).map_err(|e| HeldError {
+        let err = |line: usize, message: String| HeldError {
             file: file.to_string(),
-            line: e.line(),
-            message: format!("not a retrorig validation.json: {e}"),
-        })?;
+            line,
+            message,
+        };
+        let value: serde_json::Value = serde_json::from_str(text)
+            .map_err(|e| err(e.line(), format!("not a retrorig validation.json: {e}")))?;
+        for key in ["chart_id", "kind"] {
+            if value.get(key).is_none() {
+                return Err(err(1, older(&format!("`{key}`"))));
+            }
+        }
+        let j: JsonChart = serde_json::from_value(value)
+            .map_err(|e| err(1, format!("not a retrorig validation.json: {e}")))?;
         let rows = j
             .rows
             .into_iter()
-            .enumerate()
-            .map(|(i, r)| {
-                let worst = r
-                    .temperatures
-                    .iter()
-                    .flat_map(|t| {
-                        t.judgements.first().map(|j| HeldBound {
-                            limit_mps: j.limit_mps,
-                            temperature_k: t.temperature_k,
-                            fraction: j.fraction,
-                            upper: j.ci95[1],
-                        })
-                    })
-                    .max_by(|a, b| a.upper.total_cmp(&b.upper));
-                HeldRow {
-                    row: r.number.unwrap_or_else(|| row_number(i)),
-                    from_kg: r.row.from_kg,
-                    to_kg: r.row.to_kg,
-                    rig: HeldRig::of(&r.row),
-                    verdict: r.verdict,
-                    worst,
-                }
+            .map(|r| HeldRow {
+                row: r.number,
+                from_kg: r.row.from_kg,
+                to_kg: r.row.to_kg,
+                rig: HeldRig::of(&r.row),
+                verdict: r.verdict,
+                instruction: r.instruction,
+                instead: r.instead,
+                deciding: r.deciding,
+                deciding_words: r.deciding_figure,
             })
             .collect();
         Ok(HeldChart {
             file: file.to_string(),
+            id: j.chart_id,
+            kind: j.kind,
             rows,
             data_files: j.provenance.data_files,
         })
@@ -184,6 +282,7 @@ impl HeldChart {
         };
         let mut data_files = Vec::new();
         let mut header_line = 0;
+        let mut identity = None;
         for (i, line) in text.lines().enumerate() {
             let Some(comment) = line.strip_prefix('#') else {
                 header_line = i + 1;
@@ -195,8 +294,11 @@ impl HeldChart {
                     name: (*name).to_string(),
                     sha256: (*hash).to_string(),
                 });
+            } else if i == 0 {
+                identity = chart_identity(comment);
             }
         }
+        let (kind, id) = identity.ok_or_else(|| err(1, older("chart id in its first line")))?;
         let body: String = text
             .lines()
             .skip(header_line.saturating_sub(1))
@@ -208,109 +310,61 @@ impl HeldChart {
             .map_err(|e| err(header_line, format!("not a retrorig chart CSV: {e}")))?
             .clone();
         let col = |name: &str| {
-            header.iter().position(|h| h == name).ok_or_else(|| {
-                err(
-                    header_line,
-                    format!("not a retrorig chart CSV: no column `{name}`"),
-                )
-            })
-        };
-        let suffix_col = |prefix: &str, suffix: &str| {
             header
                 .iter()
-                .position(|h| h.starts_with(prefix) && h.ends_with(suffix))
+                .position(|h| h == name)
+                .ok_or_else(|| err(header_line, older(&format!("column `{name}`"))))
+        };
+        let p_col = |suffix: &str| {
+            header
+                .iter()
+                .position(|h| h.starts_with("deciding_p_vi_gt_") && h.ends_with(suffix))
                 .ok_or_else(|| {
                     err(
                         header_line,
-                        format!("not a retrorig chart CSV: no column `{prefix}…{suffix}`"),
+                        older(&format!("column `deciding_p_vi_gt_…{suffix}`")),
                     )
                 })
         };
-        let c = [
-            col("from_kg")?,
-            col("to_kg")?,
-            col("parachutes")?,
-            col("primary_pack")?,
-            col("primary_thrust_kn")?,
-            col("sustainer_pack")?,
-            col("sustainer_thrust_kn")?,
-            col("probe_length_m")?,
-            col("delay_s")?,
-            col("verdict")?,
-            col("worst_temperature_k")?,
-            suffix_col("worst_p_", "_upper").or_else(|_| suffix_col("worst_p_", "_ci95_high"))?,
-        ];
-        let number_col = header.iter().position(|h| h == "row");
-        let fraction_col = header.iter().position(|h| {
-            h.starts_with("worst_p_")
-                && !h.contains("_ci95_")
-                && !h.ends_with("_lower")
-                && !h.ends_with("_upper")
-        });
+        let c = Columns {
+            number: col("row")?,
+            from_kg: col("from_kg")?,
+            to_kg: col("to_kg")?,
+            instruction: col("instruction")?,
+            verdict: col("verdict")?,
+            parachutes: col("parachutes")?,
+            primary: col("primary_pack")?,
+            primary_kn: col("primary_thrust_kn")?,
+            sustainer: col("sustainer_pack")?,
+            sustainer_kn: col("sustainer_thrust_kn")?,
+            probe: col("probe_length_m")?,
+            delay: col("delay_s")?,
+            figure: col("deciding_figure")?,
+            temperature: col("deciding_temperature_k")?,
+            mean_vi: col("deciding_mean_vi_mps")?,
+            fraction: p_col("_mps")?,
+            lower: p_col("_mps_lower")?,
+            upper: p_col("_mps_upper")?,
+            max_fraction: col("deciding_max_fraction")?,
+            cases: col("deciding_cases")?,
+            instead: col("instead")?,
+        };
         let limit = header
-            .get(c[11])
-            .and_then(|h| h.strip_prefix("worst_p_vi_gt_"))
-            .and_then(|h| {
-                h.strip_suffix("_mps_upper")
-                    .or_else(|| h.strip_suffix("_mps_ci95_high"))
-            })
+            .get(c.fraction)
+            .and_then(|h| h.strip_prefix("deciding_p_vi_gt_"))
+            .and_then(|h| h.strip_suffix("_mps"))
             .and_then(|v| v.parse::<f64>().ok())
-            .unwrap_or(f64::NAN);
+            .ok_or_else(|| err(header_line, older("criterion limit in the column names")))?;
         let mut rows = Vec::new();
         for (i, rec) in reader.records().enumerate() {
             let line = header_line + 1 + i;
             let rec = rec.map_err(|e| err(line, e.to_string()))?;
-            let get = |k: usize| rec.get(k).unwrap_or("");
-            let num = |k: usize| {
-                get(k).trim().parse::<f64>().map_err(|_| {
-                    err(
-                        line,
-                        format!("`{}`: `{}` is not a number", &header[k], get(k)),
-                    )
-                })
-            };
-            let verdict = match get(c[9]) {
-                "pass" => Verdict::Pass,
-                "fail" => Verdict::Fail,
-                "undecided" => Verdict::Undecided,
-                v => {
-                    return Err(err(
-                        line,
-                        format!("verdict: `{v}` is not pass, fail or undecided"),
-                    ))
-                }
-            };
-            let fraction = fraction_col.map(&num).transpose()?.unwrap_or(f64::NAN);
-            let number = match number_col {
-                Some(k) => get(k)
-                    .trim()
-                    .parse::<usize>()
-                    .map_err(|_| err(line, format!("`row`: `{}` is not a row number", get(k))))?,
-                None => row_number(i),
-            };
-            rows.push(HeldRow {
-                row: number,
-                from_kg: num(c[0])?,
-                to_kg: num(c[1])?,
-                rig: HeldRig {
-                    parachutes: get(c[2]).to_string(),
-                    parachute_detail: None,
-                    primary: (get(c[3]).to_string(), num(c[4])?),
-                    sustainer: (get(c[5]).to_string(), num(c[6])?),
-                    probe_length_m: num(c[7])?,
-                    delay_s: num(c[8])?,
-                },
-                verdict,
-                worst: Some(HeldBound {
-                    limit_mps: limit,
-                    temperature_k: num(c[10])?,
-                    fraction,
-                    upper: num(c[11])?,
-                }),
-            });
+            rows.push(c.row(&rec, &header, limit).map_err(|m| err(line, m))?);
         }
         Ok(HeldChart {
             file: file.to_string(),
+            id,
+            kind,
             rows,
             data_files,
         })
@@ -328,6 +382,21 @@ impl HeldChart {
         }
         if self.data_files.is_empty() {
             return Err(err("the chart names no data files (sha256 lines)".into()));
+        }
+        for r in &self.rows {
+            let expected = if r.verdict == Verdict::Pass {
+                RIG
+            } else {
+                DO_NOT_RIG
+            };
+            if r.instruction != expected {
+                return Err(err(format!(
+                    "row {}: says `{}` for a {} (the chart says {expected} for it): the file was edited",
+                    r.row,
+                    r.instruction,
+                    r.verdict.label()
+                )));
+            }
         }
         for w in self.rows.windows(2) {
             if (w[0].to_kg - w[1].from_kg).abs() > 1e-6 || w[1].from_kg >= w[1].to_kg {

@@ -69,6 +69,39 @@ pub struct Validation {
 }
 
 impl Chart {
+    /// Whether the chart was designed ([`Chart::design`] is set) or is the solver's.
+    pub fn kind(&self) -> ChartKind {
+        if self.design.is_some() {
+            ChartKind::Designed
+        } else {
+            ChartKind::Solver
+        }
+    }
+
+    /// The chart's id: the first 12 hex digits of the SHA-256 of what the chart says —
+    /// its kind, provenance (tool, seed, cases, every data and template file's hash),
+    /// claim and rows as printed — so two charts that differ in data, templates, seed,
+    /// command or any row's rig or verdict have different ids, and the same inputs
+    /// always the same id. The comparison page is not part of it.
+    pub fn id(&self) -> String {
+        #[derive(Serialize)]
+        struct Identity<'a> {
+            kind: ChartKind,
+            provenance: &'a Provenance,
+            claim: &'a Claim,
+            rows: &'a [ChartRow],
+        }
+        let identity = Identity {
+            kind: self.kind(),
+            provenance: &self.provenance,
+            claim: &self.validation.claim,
+            rows: &self.rows,
+        };
+        // Serialising plain data cannot fail; an empty text would still give an id.
+        let bytes = serde_json::to_vec(&identity).unwrap_or_default();
+        hex(&Sha256::digest(&bytes))[..12].to_string()
+    }
+
     /// Counts of rows by verdict, derived from [`Chart::rows`] so it cannot disagree.
     pub fn summary(&self) -> Summary {
         let count = |v: Verdict| self.rows.iter().filter(|r| r.verdict == v).count();
@@ -110,15 +143,26 @@ impl Provenance {
     /// A short hash naming the whole set of data files: the first 12 hex digits of the
     /// SHA-256 of their `name:sha256` lines in the given order.
     pub fn short_data_hash(&self) -> String {
-        let mut hasher = Sha256::new();
-        for file in &self.data_files {
-            hasher.update(file.name.as_bytes());
-            hasher.update(b":");
-            hasher.update(file.sha256.as_bytes());
-            hasher.update(b"\n");
-        }
-        hex(&hasher.finalize())[..12].to_string()
+        short_hash(&self.data_files)
     }
+
+    /// A short hash naming the whole set of template files (layout, notes), made as
+    /// [`Provenance::short_data_hash`] is.
+    pub fn short_template_hash(&self) -> String {
+        short_hash(&self.template_files)
+    }
+}
+
+/// The first 12 hex digits of the SHA-256 of `files`' `name:sha256` lines in order.
+fn short_hash(files: &[FileHash]) -> String {
+    let mut hasher = Sha256::new();
+    for file in files {
+        hasher.update(file.name.as_bytes());
+        hasher.update(b":");
+        hasher.update(file.sha256.as_bytes());
+        hasher.update(b"\n");
+    }
+    hex(&hasher.finalize())[..12].to_string()
 }
 
 /// Lower-case hexadecimal of a byte string.
@@ -145,8 +189,36 @@ impl FileHash {
     }
 }
 
-/// The verdict of a row, decided by validation.
-pub use crate::verdict::validate::Verdict;
+/// The verdict of a row, decided by validation, and the figure that decided it.
+pub use crate::verdict::validate::{Deciding, Verdict};
+
+/// The instruction of a row that passes.
+pub const RIG: &str = "RIG";
+
+/// The instruction of a row that does not pass (FAIL or UNDECIDED), printed beside it
+/// wherever its rig is shown.
+pub const DO_NOT_RIG: &str = "DO NOT RIG";
+
+/// Who made a chart: `retrorig design` (rigs designed to pass) or `retrorig chart`
+/// (the solver's rigs judged as they are).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ChartKind {
+    /// Made by `retrorig design`.
+    Designed,
+    /// Made by `retrorig chart` from the solver's rigs.
+    Solver,
+}
+
+impl ChartKind {
+    /// The kind in words, before "chart": "designed", "solver's".
+    pub fn label(self) -> &'static str {
+        match self {
+            ChartKind::Designed => "designed",
+            ChartKind::Solver => "solver's",
+        }
+    }
+}
 
 /// One line of the rigging chart: a mass range and the rig for it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -180,31 +252,22 @@ pub struct ChartRow {
     pub probe_length_m: f64,
     /// Ignition delay after probe contact, s.
     pub delay_s: f64,
-    /// Temperature at which the row does worst, K.
-    pub worst_temperature_k: f64,
-    /// Mean impact velocity at the worst temperature, m/s.
-    pub worst_mean_vi_mps: f64,
-    /// Fraction of landings above the exceedance limit at the worst temperature.
-    pub worst_p_exceed: Proportion,
     /// Pass, fail or undecided.
     pub verdict: Verdict,
+    /// What a rigger does with the row: [`RIG`] for a PASS, [`DO_NOT_RIG`] otherwise.
+    pub instruction: String,
+    /// For a row not to be rigged, what to do instead: the ballast that takes its loads
+    /// to a passing row, or the engineering authority. `None` on a PASS.
+    pub instead: Option<String>,
+    /// The figure that decided the verdict (the lower bound of a FAIL, both bounds of
+    /// an UNDECIDED, the upper bound of a PASS), with its temperature.
+    pub deciding: Option<Deciding>,
+    /// The deciding figure in words ([`Deciding::words`]), the same in every output.
+    pub deciding_words: String,
     /// Why the row failed or is undecided: what, where and by how much. Empty on pass.
     pub reasons: Vec<String>,
     /// Observations that are not criteria (e.g. ti p99 beyond the sustainer burn).
     pub notes: Vec<String>,
-}
-
-/// An estimated fraction with its bounds, all as fractions 0–1: for a criterion's
-/// limit the sequential test's anytime-valid bounds (each at 1 − α), else a 95 %
-/// Wilson interval.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Proportion {
-    /// Point estimate.
-    pub fraction: f64,
-    /// Lower bound (a FAIL is shown when it is above the limit).
-    pub lower: f64,
-    /// Upper bound (a PASS is shown when it is at most the limit).
-    pub upper: f64,
 }
 
 /// One series of impact-velocity percentiles against temperature (for one

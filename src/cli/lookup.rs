@@ -1,20 +1,29 @@
 //! `retrorig lookup 6600 lb`: the rigger's question — the row a load's weight falls in,
-//! its rig, and the verdict the chart gives it. With `--chart FILE` (a validation.json
-//! or rigging-chart.csv), or `out/validation.json` where one exists, the answer comes
-//! from that chart, which must have been made from the data given; otherwise the rig is
-//! solved from the data and said to be unvalidated.
+//! its rig, and the verdict the chart gives it. The answer comes from a chart: `--chart
+//! FILE` (a validation.json or rigging-chart.csv), or `out/validation.json` where one
+//! exists; its set's manifest `chart-set.json` must vouch for it and it must have been
+//! made from the data given. Without such a chart there is no answer (exit 1): a rig
+//! solved from the catalogue is not a rig to drop with.
+//!
+//! Exit codes: 0 the row passes; 1 the row does not pass (DO NOT RIG, with what to do
+//! instead), or no chart vouched for; 2 bad input (a weight, a flag, a chart file that
+//! is not one, a chart made from other data); 3 the file system failed.
 
 use std::path::{Path, PathBuf};
 
 use clap::Args;
 use serde::Serialize;
 
-use super::{to_json, ChartSource, Failure};
+use super::{to_json, DataArgs, Failure};
 use retrorig::chart::ballast::{Ballast, BallastRow};
-use retrorig::chart::held::{HeldBound, HeldChart, HeldRig};
-use retrorig::chart::model::FileHash;
-use retrorig::lookup::{describe, describe_held, lookup, lookup_held, Answer};
-use retrorig::output::wording::{self, MassRange};
+use retrorig::chart::held::{HeldChart, HeldRig, HeldRow};
+use retrorig::chart::model::{ChartKind, Deciding, FileHash, DO_NOT_RIG};
+use retrorig::lookup::{
+    describe_held, lookup_held, parse_weight, ChartRange, LookupError, LookupFailure, Weight,
+};
+use retrorig::model::units::kg_to_lb;
+use retrorig::output::atomic::SetError;
+use retrorig::output::wording::MassRange;
 use retrorig::verdict::validate::Verdict;
 
 /// The chart `lookup` reads when `--chart` is not given, where it exists.
@@ -29,32 +38,155 @@ pub(crate) struct LookupArgs {
     /// The unit, when not written with the weight: `lb` or `kg`.
     #[arg(value_name = "UNIT")]
     unit: Option<String>,
-    /// The chart the rigger holds: its validation.json or rigging-chart.csv (default:
-    /// out/validation.json where it exists; else the rig is solved and unvalidated).
-    #[arg(long, value_name = "FILE", conflicts_with = "min_mass")]
+    /// The chart the rigger holds: its validation.json or rigging-chart.csv, with the
+    /// set's chart-set.json beside it (default: out/validation.json).
+    #[arg(long, value_name = "FILE")]
     chart: Option<PathBuf>,
     #[command(flatten)]
-    source: ChartSource,
+    data: DataArgs,
     /// Print JSON.
     #[arg(long)]
     json: bool,
 }
 
-/// The answer from a held chart, as `--json` prints it.
+/// A number as `--json` prints it: to `decimals` places (a weight to 0.1 kg, a share
+/// to a millionth), so the answer carries no digits the chart does not.
+fn rounded(x: f64, decimals: i32) -> f64 {
+    let scale = 10f64.powi(decimals);
+    (x * scale).round() / scale
+}
+
+/// The answer as `--json` prints it, every field named.
 #[derive(Serialize)]
-struct HeldAnswer<'a> {
-    mass_kg: f64,
-    /// The row's number in the chart.
-    row: usize,
-    chart: &'a str,
+struct JsonAnswer<'a> {
+    load: JsonLoad,
+    chart: JsonChart<'a>,
+    row: JsonRow,
+    /// "RIG" or "DO NOT RIG".
+    instruction: &'a str,
+    verdict: Verdict,
+    /// The figure that decided the verdict, in the chart's words.
+    deciding_figure: &'a str,
+    deciding: Option<JsonDeciding>,
+    /// The row's rig (for a row not to be rigged, what it would have been).
+    rig: JsonRig<'a>,
+    /// What to do instead, for a row not to be rigged.
+    instead: Option<String>,
+    /// The ballast that takes this load to a passing row (`null` on a PASS, or where
+    /// no row above passes within a quarter of the load's weight).
+    ballast: Option<JsonBallast>,
+}
+
+#[derive(Serialize)]
+struct JsonLoad {
+    kg: f64,
+    lb: f64,
+}
+
+#[derive(Serialize)]
+struct JsonChart<'a> {
+    file: &'a str,
+    id: &'a str,
+    kind: ChartKind,
+}
+
+#[derive(Serialize)]
+struct JsonRow {
+    number: usize,
     from_kg: f64,
     to_kg: f64,
-    rig: &'a HeldRig,
-    verdict: Verdict,
-    worst: Option<HeldBound>,
-    /// Where the row does not pass: the passing row ballast reaches and the weights to
-    /// aim at (`null` when the row passes or no row above it does).
-    ballast: Option<Ballast>,
+    from_lb: f64,
+    to_lb: f64,
+}
+
+#[derive(Serialize)]
+struct JsonDeciding {
+    temperature_k: f64,
+    limit_mps: f64,
+    max_fraction: f64,
+    fraction: f64,
+    lower: f64,
+    upper: f64,
+    cases: u64,
+    mean_vi_mps: f64,
+}
+
+impl JsonDeciding {
+    fn of(d: &Deciding) -> JsonDeciding {
+        JsonDeciding {
+            temperature_k: rounded(d.temperature_k, 2),
+            limit_mps: d.limit_mps,
+            max_fraction: d.max_fraction,
+            fraction: rounded(d.fraction, 6),
+            lower: rounded(d.lower, 6),
+            upper: rounded(d.upper, 6),
+            cases: d.cases,
+            mean_vi_mps: rounded(d.mean_vi_mps, 4),
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct JsonPack<'a> {
+    pack: &'a str,
+    thrust_kn: f64,
+}
+
+#[derive(Serialize)]
+struct JsonRig<'a> {
+    parachutes: &'a str,
+    parachute_detail: Option<&'a str>,
+    primary: JsonPack<'a>,
+    sustainer: JsonPack<'a>,
+    probe_length_m: f64,
+    delay_s: f64,
+}
+
+impl<'a> JsonRig<'a> {
+    fn of(r: &'a HeldRig) -> JsonRig<'a> {
+        JsonRig {
+            parachutes: &r.parachutes,
+            parachute_detail: r.parachute_detail.as_deref(),
+            primary: JsonPack {
+                pack: &r.primary.0,
+                thrust_kn: rounded(r.primary.1, 3),
+            },
+            sustainer: JsonPack {
+                pack: &r.sustainer.0,
+                thrust_kn: rounded(r.sustainer.1, 3),
+            },
+            probe_length_m: rounded(r.probe_length_m, 3),
+            delay_s: rounded(r.delay_s, 3),
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct JsonBallast {
+    /// The passing row to rig from, and its range.
+    row: usize,
+    from_kg: f64,
+    to_kg: f64,
+    /// Ballast this load to a weight between these, kg.
+    target_kg: f64,
+    ceiling_kg: f64,
+    /// Ballast to add to this load: at least, at most, kg.
+    least_kg: f64,
+    most_kg: f64,
+}
+
+impl JsonBallast {
+    fn of(b: &Ballast, load_kg: f64) -> JsonBallast {
+        JsonBallast {
+            row: b.row,
+            from_kg: b.from_kg,
+            to_kg: b.to_kg,
+            target_kg: b.target_kg,
+            ceiling_kg: b.ceiling_kg,
+            least_kg: b.least_kg(load_kg),
+            most_kg: b.most_kg(load_kg),
+        }
+    }
 }
 
 pub(crate) fn run(a: LookupArgs) -> Result<(), Failure> {
@@ -62,38 +194,66 @@ pub(crate) fn run(a: LookupArgs) -> Result<(), Failure> {
         Some(unit) => format!("{} {unit}", a.weight),
         None => a.weight.clone(),
     };
-    let chart = a.chart.clone().or_else(|| {
-        let p = PathBuf::from(DEFAULT_CHART);
-        p.is_file().then_some(p)
-    });
-    match chart {
-        Some(path) => from_chart(&a, &path, &text),
-        None => {
-            let (_, t) = a.source.load()?;
-            let (w, i) =
-                lookup(&t, &text).map_err(|e| Failure::usage(format!("lookup {text}: {e}")))?;
-            if a.json {
-                println!("{}", to_json(&Answer::new(&t, i, &w))?);
-            } else {
-                print!("{}", describe(&t, i, &w));
-                println!(
-                    "\n  UNVALIDATED: solved from the catalogue, not read from a validated chart.\n  Do not rig from this answer; use the chart (`retrorig design`, then `lookup --chart`)."
-                );
-            }
-            Ok(())
+    // A weight that is not one, or lies outside every chart of the data, is bad input
+    // (2) whether or not there is a chart.
+    let data = a.data.load()?;
+    let sys = data.catalogue.system();
+    let range = ChartRange {
+        min_kg: sys.min_mass_kg,
+        max_kg: sys.max_mass_kg,
+    };
+    let checked = parse_weight(&text).and_then(|w| {
+        if (range.min_kg..=range.max_kg).contains(&w.kg) {
+            Ok(w)
+        } else {
+            Err(LookupError::OutOfChart {
+                mass_kg: w.kg,
+                range,
+            })
         }
+    });
+    if let Err(error) = checked {
+        return Err(Failure::usage(format!(
+            "lookup {text}: {}",
+            LookupFailure { error, range }
+        )));
     }
+    let path = match a.chart.clone() {
+        Some(p) => p,
+        None => {
+            let p = PathBuf::from(DEFAULT_CHART);
+            if !p.is_file() {
+                return Err(Failure {
+                    code: 1,
+                    message: format!(
+                        "lookup {text}: no chart to answer from ({DEFAULT_CHART} does not exist): make the certified chart with `retrorig design`, or pass the chart you hold with --chart FILE (its validation.json or rigging-chart.csv)"
+                    ),
+                });
+            }
+            p
+        }
+    };
+    from_chart(&a, &path, &text)
 }
 
-fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
+/// The chart at `path`, read and checked: its manifest vouches for it (else exit 1),
+/// it is a chart (else 2) and it was made from `--data` (else 2).
+fn held_chart(a: &LookupArgs, path: &Path) -> Result<HeldChart, Failure> {
     let shown = path.display().to_string();
     let body = std::fs::read_to_string(path)
         .map_err(|e| Failure::unreadable(&e, format!("--chart {shown}: could not read: {e}")))?;
-    retrorig::output::atomic::vouch(path, body.as_bytes())
-        .map_err(|e| Failure::usage(format!("--chart {e}")))?;
+    retrorig::output::atomic::vouch(path, body.as_bytes()).map_err(|e| match e {
+        SetError::Read { .. } | SetError::BadManifest { .. } => {
+            Failure::usage(format!("--chart {e}"))
+        }
+        SetError::NotVouched { .. } | SetError::NoManifest { .. } => Failure {
+            code: 1,
+            message: format!("--chart {e}"),
+        },
+    })?;
     let held =
         HeldChart::parse(&body, &shown).map_err(|e| Failure::usage(format!("--chart {e}")))?;
-    let data = a.source.data.load()?;
+    let data = a.data.load()?;
     let sources: Vec<FileHash> = data
         .sources
         .iter()
@@ -104,7 +264,7 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
         .collect();
     let differ = held.data_mismatch(&sources);
     if !differ.is_empty() {
-        let which = a.source.data.data.as_ref().map_or_else(
+        let which = a.data.data.as_ref().map_or_else(
             || "the embedded data".to_string(),
             |d| d.display().to_string(),
         );
@@ -113,6 +273,19 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
             differ.join(", ")
         )));
     }
+    Ok(held)
+}
+
+fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
+    let shown = path.display().to_string();
+    let held = held_chart(a, path)?;
+    let sd_rel = a
+        .data
+        .load()?
+        .catalogue
+        .system()
+        .environment
+        .weighing_sd_rel;
     let (w, i) =
         lookup_held(&held, text).map_err(|e| Failure::usage(format!("lookup {text}: {e}")))?;
     let Some(row) = held.rows.get(i) else {
@@ -120,7 +293,8 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
             "lookup {text}: no row {i} in {shown}"
         )));
     };
-    let ballast = (row.verdict != Verdict::Pass)
+    let pass = row.verdict == Verdict::Pass;
+    let ballast = (!pass)
         .then(|| {
             let rows: Vec<BallastRow> = held
                 .rows
@@ -132,62 +306,101 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
                     pass: r.verdict == Verdict::Pass,
                 })
                 .collect();
-            Ballast::above(
-                &rows,
-                i,
-                data.catalogue.system().environment.weighing_sd_rel,
-            )
+            Ballast::above(&rows, i, sd_rel)
         })
         .flatten()
         .filter(|b| b.practical(w.kg));
+    let instead = (!pass).then(|| instead_words(ballast.as_ref(), &w));
+    let chart_words = format!("{} chart {} ({shown})", held.kind.label(), held.id);
     if a.json {
-        let answer = HeldAnswer {
-            mass_kg: w.kg,
-            row: row.row,
-            chart: &shown,
-            from_kg: row.from_kg,
-            to_kg: row.to_kg,
-            rig: &row.rig,
+        let range = MassRange::of_row(row.from_kg, row.to_kg, i + 1 == held.rows.len());
+        let answer = JsonAnswer {
+            load: JsonLoad {
+                kg: rounded(w.kg, 1),
+                lb: rounded(kg_to_lb(w.kg), 1),
+            },
+            chart: JsonChart {
+                file: &shown,
+                id: &held.id,
+                kind: held.kind,
+            },
+            row: JsonRow {
+                number: row.row,
+                from_kg: row.from_kg,
+                to_kg: row.to_kg,
+                from_lb: range.from_lb,
+                to_lb: range.to_lb,
+            },
+            instruction: &row.instruction,
             verdict: row.verdict,
-            worst: row.worst,
-            ballast,
+            deciding_figure: &row.deciding_words,
+            deciding: row.deciding.as_ref().map(JsonDeciding::of),
+            rig: JsonRig::of(&row.rig),
+            instead: instead.clone(),
+            ballast: ballast.as_ref().map(|b| JsonBallast::of(b, w.kg)),
         };
         println!("{}", to_json(&answer)?);
     } else {
-        print!("{}", describe_held(&held, i, &w));
-        let bound = row.worst.map_or_else(String::new, |b| {
-            format!(
-                ": P(Vi > {} m/s) at most {} (upper bound, worst at {} K)",
-                b.limit_mps,
-                wording::percent(b.upper),
-                b.temperature_k
-            )
-        });
-        println!(
-            "  Verdict:     {}{bound}, from {shown}",
-            row.verdict.label()
+        print!(
+            "{}",
+            card(&held, i, row, &w, instead.as_deref(), &chart_words)
         );
-        if row.verdict != Verdict::Pass {
-            println!(
-                "  Ballast:     {}",
-                ballast.map_or_else(
-                    || "no row above this one passes within a quarter of the load's weight: no ballast within the chart helps"
-                        .to_string(),
-                    |b| b.for_load(w.kg)
-                )
-            );
-        }
     }
-    if row.verdict != Verdict::Pass {
-        let instead = ballast.map_or_else(String::new, |b| format!("{}; or ", b.for_load(w.kg)));
-        return Err(Failure {
-            code: 1,
-            message: format!(
-                "{} is {} in {shown}: do not rig this row — {instead}refer to the engineering authority",
-                MassRange::row(row.from_kg, row.to_kg).kg(),
-                row.verdict.label()
-            ),
-        });
+    if pass {
+        return Ok(());
     }
-    Ok(())
+    Err(Failure {
+        code: 1,
+        message: format!(
+            "row {}, {} is {} in {shown}: {DO_NOT_RIG}",
+            row.row,
+            MassRange::row(row.from_kg, row.to_kg).kg(),
+            row.verdict.label()
+        ),
+    })
+}
+
+/// What a load in a row not to be rigged does instead: this load's ballast where a
+/// passing row above takes it, then weigh again; or the engineering authority.
+fn instead_words(ballast: Option<&Ballast>, w: &Weight) -> String {
+    ballast.map_or_else(
+        || "no row above this one passes within a quarter of the load's weight: refer to the engineering authority".to_string(),
+        |b| {
+            format!(
+                "{}; weigh the rigged load again and look it up again; or refer to the engineering authority",
+                b.for_load(w.kg)
+            )
+        },
+    )
+}
+
+/// The rigger's card: for a row that passes, its rig and the figure that passed it;
+/// for one that does not, DO NOT RIG with the figure that decided it and what to do
+/// instead — and no rig.
+fn card(
+    held: &HeldChart,
+    index: usize,
+    row: &HeldRow,
+    w: &Weight,
+    instead: Option<&str>,
+    chart: &str,
+) -> String {
+    if row.verdict == Verdict::Pass {
+        format!(
+            "{}  Verdict:     {}: {}\n  Chart:       {chart}\n",
+            describe_held(held, index, w),
+            row.verdict.label(),
+            row.deciding_words
+        )
+    } else {
+        let range = MassRange::of_row(row.from_kg, row.to_kg, index + 1 == held.rows.len());
+        format!(
+            "Load {}: row {}, {range}\n  {DO_NOT_RIG}:  this row is {}: {}\n  Instead:     {}\n  Chart:       {chart}\n",
+            retrorig::lookup::load_words(w),
+            row.row,
+            row.verdict.label(),
+            row.deciding_words,
+            instead.unwrap_or("refer to the engineering authority"),
+        )
+    }
 }

@@ -192,11 +192,16 @@ pub fn changes(solver: &RiggingRow, rig: &RiggingRow) -> Vec<String> {
     if solver.probe_length_m != rig.probe_length_m {
         out.push(format!(
             "probe {} → {} m",
-            solver.probe_length_m, rig.probe_length_m
+            wording::setting(solver.probe_length_m),
+            wording::setting(rig.probe_length_m)
         ));
     }
     if solver.delay_s != rig.delay_s {
-        out.push(format!("delay {} → {} s", solver.delay_s, rig.delay_s));
+        out.push(format!(
+            "delay {} → {} s",
+            wording::setting(solver.delay_s),
+            wording::setting(rig.delay_s)
+        ));
     }
     out
 }

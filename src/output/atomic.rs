@@ -266,8 +266,11 @@ pub enum SetError {
     #[error("{} is not a file-set manifest: {message}", path.display())]
     BadManifest { path: PathBuf, message: String },
     /// The file is not the one the manifest names.
-    #[error("{} is not the file {} names (a run replacing the chart was interrupted or is under way): make the chart again", path.display(), manifest.display())]
+    #[error("{} is not the file {} names (edited since, or a run replacing the chart was interrupted or is under way): make the chart again, or use the chart the manifest names", path.display(), manifest.display())]
     NotVouched { path: PathBuf, manifest: PathBuf },
+    /// No manifest beside the file vouches for it.
+    #[error("{}: no {MANIFEST} beside it vouches for it (copy the chart's whole set, its {MANIFEST} with it, or make the chart again with `retrorig design`)", path.display())]
+    NoManifest { path: PathBuf },
 }
 
 /// The manifest in `dir`, or `None` when there is none.
@@ -295,15 +298,17 @@ pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, SetError> {
 }
 
 /// Check that `bytes`, read from `path`, are the file the manifest beside it names.
-/// A directory with no manifest (a chart written before manifests) vouches for any file.
 ///
 /// # Errors
-/// [`SetError::NotVouched`] when a manifest exists and does not name these bytes;
+/// [`SetError::NoManifest`] when no manifest is beside the file (nothing vouches for
+/// it), [`SetError::NotVouched`] when the manifest does not name these bytes,
 /// [`SetError`] when the manifest cannot be read.
 pub fn vouch(path: &Path, bytes: &[u8]) -> Result<(), SetError> {
     let dir = dir_of(path);
     let Some(m) = read_manifest(dir)? else {
-        return Ok(());
+        return Err(SetError::NoManifest {
+            path: path.to_path_buf(),
+        });
     };
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
     let sha = sha256_hex(bytes);

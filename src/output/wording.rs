@@ -119,6 +119,12 @@ pub(crate) fn number_list(numbers: &[usize]) -> String {
     parts.join(", ")
 }
 
+/// A field setting as every output prints it — a probe length in metres or a delay in
+/// seconds — to the hundredth, the finest step a rigger sets: `3.30`, `0.15`, `0.00`.
+pub fn setting(v: f64) -> String {
+    format!("{v:.2}")
+}
+
 /// A thrust in kilonewtons: `3.6 kN`, `1,700 kN`.
 pub(crate) fn kn(v: f64) -> String {
     format!("{} kN", quantity(v, 3))
@@ -297,6 +303,20 @@ pub fn percent_brief(fraction: f64) -> String {
     } else {
         format!("{v:.1}")
     }
+}
+
+/// A bound as a percentage beside its limit: two decimals, more where two would print
+/// the limit itself (a bound of 1.004 % against 1 % reads "1.004 %", never "1.00 %").
+pub fn percent_against(bound: f64, limit: f64) -> String {
+    let mut decimals = 2;
+    while decimals < 5
+        && (100.0 * bound * 10f64.powi(decimals)).round()
+            == (100.0 * limit * 10f64.powi(decimals)).round()
+        && bound != limit
+    {
+        decimals += 1;
+    }
+    format!("{:.*} %", decimals as usize, 100.0 * bound)
 }
 
 /// An exceedance criterion in words: `at most 1 % of landings above 3.5 m/s`.

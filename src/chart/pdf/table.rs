@@ -3,7 +3,7 @@
 //! and drawing one page of rows with a repeated column header.
 
 use crate::chart::layout::{Align, Column, ColumnKey, Layout, MM_PER_PT};
-use crate::chart::model::{Chart, ChartRow, Verdict};
+use crate::chart::model::{Chart, ChartRow, Verdict, DO_NOT_RIG};
 use crate::output::wording;
 
 use super::canvas::{Canvas, Face, Metrics, Rgb, TextRun};
@@ -80,19 +80,35 @@ pub(crate) fn cell_text(key: ColumnKey, row: &ChartRow) -> String {
         ColumnKey::Parachutes => row.parachutes.clone(),
         ColumnKey::Primary => row.primary.clone(),
         ColumnKey::Sustainer => row.sustainer.clone(),
-        ColumnKey::ProbeM => format!("{:.2}", row.probe_length_m),
-        ColumnKey::DelayS => format!("{:.2}", row.delay_s),
-        ColumnKey::WorstT => format!("{:.0}", row.worst_temperature_k),
-        ColumnKey::MeanVi => format!(
-            "{:.2} ({:.0} K)",
-            row.worst_mean_vi_mps, row.worst_temperature_k
+        ColumnKey::ProbeM => wording::setting(row.probe_length_m),
+        ColumnKey::DelayS => wording::setting(row.delay_s),
+        ColumnKey::WorstT => row
+            .deciding
+            .map_or_else(|| "—".to_string(), |d| format!("{:.0}", d.temperature_k)),
+        ColumnKey::MeanVi => row.deciding.map_or_else(
+            || "—".to_string(),
+            |d| format!("{:.2} ({:.0} K)", d.mean_vi_mps, d.temperature_k),
         ),
-        ColumnKey::PExceed => format!(
-            "{} (≤{})",
-            wording::percent_brief(row.worst_p_exceed.fraction),
-            wording::percent_brief(row.worst_p_exceed.upper)
+        // The bound that decided the verdict: the upper of a PASS, the lower of a
+        // FAIL, both of an UNDECIDED.
+        ColumnKey::PExceed => row.deciding.map_or_else(
+            || "—".to_string(),
+            |d| match row.verdict {
+                Verdict::Pass => format!("≤{}", wording::percent_brief(d.upper)),
+                Verdict::Fail => format!("≥{}", wording::percent_brief(d.lower)),
+                Verdict::Undecided => format!(
+                    "{}–{}",
+                    wording::percent_brief(d.lower),
+                    wording::percent_brief(d.upper)
+                ),
+            },
         ),
-        ColumnKey::Verdict => row.verdict.label().to_string(),
+        // A row not to be rigged says so in its own cell; the figure beside it (≥ for
+        // a FAIL, a range for an UNDECIDED) and its reasons say which.
+        ColumnKey::Verdict => match row.verdict {
+            Verdict::Pass => row.verdict.label().to_string(),
+            _ => DO_NOT_RIG.to_string(),
+        },
     }
 }
 

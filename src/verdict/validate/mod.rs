@@ -32,7 +32,7 @@ use crate::model::atmosphere::altitude_factor;
 use crate::model::descent::{Conditions, SlopeForm, BATCH};
 use crate::montecarlo::engine::{GrowingRun, RunSummary, CHUNK};
 use crate::montecarlo::sampling::{Design, Dist, Scenario, Thrust, Var};
-use crate::output::wording::{percent, percent_interval, points};
+use crate::output::wording::{self, percent, percent_interval, points};
 use crate::solver::RiggingRow;
 use crate::verdict::decide::{Decision, Segment, Sequential};
 use crate::verdict::tail::{FirstLook, TailCriterion};
@@ -164,6 +164,104 @@ impl RowResult {
             key(a)
                 .partial_cmp(&key(b))
                 .unwrap_or(std::cmp::Ordering::Equal)
+        })
+    }
+}
+
+/// The figure that decided a row's verdict: one judgement at one temperature — for a
+/// FAIL the failing judgement whose lower bound is furthest over its limit, for an
+/// UNDECIDED the open one whose upper bound is highest, for a PASS the one whose upper
+/// bound comes closest to its limit (each measured as a share of the limit, so that
+/// criteria of different limits compare). Estimate and bounds are the same
+/// judgement's, so they never come from two looks.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Deciding {
+    /// The temperature of the judgement, K.
+    pub temperature_k: f64,
+    /// The criterion's impact-velocity limit, m/s.
+    pub limit_mps: f64,
+    /// The criterion's largest allowed share above the limit, 0–1.
+    pub max_fraction: f64,
+    /// The estimated share above the limit, 0–1.
+    pub fraction: f64,
+    /// The test's lower bound (a FAIL is decided on it), 0–1.
+    pub lower: f64,
+    /// The test's upper bound (a PASS is decided on it), 0–1.
+    pub upper: f64,
+    /// Cases the judgement rests on.
+    pub cases: u64,
+    /// Mean impact velocity at that temperature, m/s.
+    pub mean_vi_mps: f64,
+}
+
+impl Deciding {
+    /// The figure in words, for `verdict` (the row's): "P(Vi > 3.5 m/s) at least
+    /// 5.37 % at 311 K (lower bound, over the 1 % limit)" for a FAIL, "at most …
+    /// (upper bound, within …)" for a PASS, "between … and … (bounds either side of …)"
+    /// for an UNDECIDED.
+    pub fn words(&self, verdict: Verdict) -> String {
+        let share = |x: f64| wording::percent_against(x, self.max_fraction);
+        let p = format!("P(Vi > {} m/s)", wording::quantity(self.limit_mps, 3));
+        let limit = wording::percent_setting(self.max_fraction);
+        let t = wording::quantity(self.temperature_k, 1);
+        match verdict {
+            Verdict::Pass => format!(
+                "{p} at most {} at {t} K (upper bound, within the {limit} limit)",
+                share(self.upper)
+            ),
+            Verdict::Fail => format!(
+                "{p} at least {} at {t} K (lower bound, over the {limit} limit)",
+                share(self.lower)
+            ),
+            Verdict::Undecided => format!(
+                "{p} between {} and {} at {t} K (bounds either side of the {limit} limit)",
+                share(self.lower),
+                share(self.upper)
+            ),
+        }
+    }
+}
+
+impl RowResult {
+    /// The judgement that decided the row's verdict ([`Deciding`]); `None` for a row
+    /// with no judgement (no criterion, or no temperature).
+    pub fn deciding(&self) -> Option<Deciding> {
+        let candidates = self
+            .temperatures
+            .iter()
+            .flat_map(|t| t.judgements.iter().map(move |j| (t, j)));
+        let key = |j: &Judgement| {
+            let on = if self.verdict == Verdict::Fail {
+                j.bounds[0]
+            } else {
+                j.bounds[1]
+            };
+            if j.max_fraction > 0.0 {
+                on / j.max_fraction
+            } else {
+                on
+            }
+        };
+        let wanted = |j: &Judgement| match self.verdict {
+            Verdict::Pass => true,
+            v => j.verdict == v,
+        };
+        let mut best: Option<(&TemperatureResult, &Judgement)> = None;
+        for (t, j) in candidates.filter(|(_, j)| wanted(j)) {
+            // Strictly greater: the first (coldest) of equal figures decides.
+            if best.is_none_or(|(_, b)| key(j) > key(b)) {
+                best = Some((t, j));
+            }
+        }
+        best.map(|(t, j)| Deciding {
+            temperature_k: t.summary.temperature_k,
+            limit_mps: j.limit_mps,
+            max_fraction: j.max_fraction,
+            fraction: j.fraction,
+            lower: j.bounds[0],
+            upper: j.bounds[1],
+            cases: j.cases,
+            mean_vi_mps: t.summary.impact_velocity_mps.mean,
         })
     }
 }
