@@ -8,7 +8,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 
 use retrorig::chart::export::KNOWN_FILES;
-use retrorig::output::atomic::{publish_set, publish_set_with, read_set, vouch, MANIFEST};
+use retrorig::output::atomic::{publish_set, publish_set_with, read_set, vouch, LOCK, MANIFEST};
 
 mod common;
 use common::{retrorig, small_data};
@@ -427,9 +427,11 @@ fn cli_a_later_run_without_compare_removes_the_stale_change_list() {
     assert!(b.join("changes.csv").is_file());
     assert!(chart(&data, &b, "1", None).status.success());
     assert!(!b.join("changes.csv").exists(), "{:?}", names(&b));
+    // The set, and the lock file runs into the directory take turns on.
     assert_eq!(
         names(&b),
         [
+            LOCK,
             MANIFEST,
             "rigging-chart.csv",
             "rigging-chart.pdf",
@@ -442,16 +444,59 @@ fn cli_a_later_run_without_compare_removes_the_stale_change_list() {
 }
 
 #[test]
-fn cli_a_chart_run_removes_the_design_json_of_an_earlier_design_run() {
+fn cli_chart_does_not_replace_a_designed_set_unless_asked() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let data = small_data(tmp.path(), |_| {});
+    let out = tmp.path().join("D");
+    let design = retrorig()
+        .args(["design", "--quiet", "--cases", "1000", "--data"])
+        .arg(&data)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .expect("design");
+    assert!(design.status.success(), "{design:?}");
+    let designed = files(&out);
+    assert!(designed.contains_key("design.json"));
+    // `chart` would put the solver's chart where the certified one is: refused, in
+    // one line naming the way to do it anyway, and nothing touched.
+    let o = chart(&data, &out, "1", None);
+    let err = one_line_naming(&o, 2, &out);
+    assert!(err.contains("--replace-designed"), "{err}");
+    assert_eq!(files(&out), designed);
+    // Asked for, it replaces the set (design.json with it: it would describe a chart
+    // that is no longer there).
+    let o = retrorig()
+        .args([
+            "chart",
+            "--quiet",
+            "--cases",
+            "2000",
+            "--replace-designed",
+            "--data",
+        ])
+        .arg(&data)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .expect("chart");
+    assert!(o.status.success(), "{o:?}");
+    assert!(!out.join("design.json").exists());
+}
+
+#[test]
+fn cli_a_second_run_into_a_directory_in_use_is_refused_at_once() {
     let tmp = tempfile::tempdir().expect("temp dir");
     let data = small_data(tmp.path(), |_| {});
     let out = tmp.path().join("D");
     assert!(chart(&data, &out, "1", None).status.success());
-    // What a `design` run leaves: the chart's files and design.json, in its manifest.
-    let mut earlier = files(&out);
-    earlier.remove(MANIFEST);
-    earlier.insert("design.json".into(), b"{}\n".to_vec());
-    publish_set(&out, &as_files(&earlier), &KNOWN_FILES).expect("design's set");
-    assert!(chart(&data, &out, "1", None).status.success());
-    assert!(!out.join("design.json").exists(), "{:?}", names(&out));
+    let before = files(&out);
+    // Another run holds the directory: this process takes the run lock itself.
+    let held = retrorig::output::atomic::lock_run(&out).expect("the lock is free");
+    let o = chart(&data, &out, "2", None);
+    let err = one_line_naming(&o, 2, &out);
+    assert!(err.contains("another retrorig run"), "{err}");
+    assert_eq!(files(&out), before, "nothing written");
+    drop(held);
+    assert!(chart(&data, &out, "2", None).status.success(), "free again");
 }

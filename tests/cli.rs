@@ -20,6 +20,15 @@ fn bad_input_is_one_line_and_exit_code_2() {
     );
     refused(&["simulate", "--set", "Q.sd=1"], &["unknown variable"]);
     refused(&["simulate", "--bogus"], &["--bogus"]);
+    // A mistyped subcommand or flag is told the one it is near.
+    refused(
+        &["desing"],
+        &["'desing'", "similar subcommand exists: 'design'"],
+    );
+    refused(
+        &["design", "--date"],
+        &["'--date'", "similar argument exists: '--data'"],
+    );
     refused(&["case", "--mass-kg", "-3"], &["--mass-kg"]);
     refused(&["lookup", "6600", "stone"], &["900–25,000 kg"]);
     refused(&["lookup", "-6600", "lb"], &["lookup"]);

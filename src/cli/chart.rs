@@ -19,7 +19,7 @@ use retrorig::chart::model::{Chart, Summary};
 use retrorig::data::System;
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::engine::RunPlan;
-use retrorig::output::atomic::Stage;
+use retrorig::output::atomic::{holds_designed_set, lock_run, LockError, RunLock, Stage};
 use retrorig::output::wording::MassRange;
 use retrorig::verdict::validate::{
     self, validate_rows, whole_batches, Claim, Estimator, Plan, Verdict,
@@ -67,6 +67,10 @@ pub(crate) struct ChartArgs {
     /// Compare with the chart previously written in DIR (its validation.json).
     #[arg(long, value_name = "DIR")]
     compare: Option<PathBuf>,
+    /// Replace a designed chart (one `retrorig design` wrote) in --out with the solver's
+    /// chart; without it such a directory is refused.
+    #[arg(long)]
+    replace_designed: bool,
 }
 
 /// The estimators of `--estimator` (mirrors [`Estimator`]).
@@ -160,6 +164,13 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
     let started = Instant::now();
     let (data, tables) = a.job.source.load()?;
     let layout = load_layout(a.job.templates.as_deref())?;
+    let _held = hold_out(&a.job.out)?;
+    if !a.replace_designed && holds_designed_set(&a.job.out) {
+        return Err(Failure::usage(format!(
+            "--out {}: holds a designed chart (written by `retrorig design`), which `chart` would replace with the solver's: write the solver's chart elsewhere with --out DIR, or pass --replace-designed",
+            a.job.out.display()
+        )));
+    }
     let system = data.catalogue.system();
     for c in tables.out_of_band() {
         eprintln!(
@@ -251,6 +262,15 @@ pub(crate) fn strict_gate(strict: bool, failed: usize, undecided: usize) -> Resu
 /// one, and `extra`) and replace the set in `out` with them as a whole (manifest
 /// `chart-set.json` last; files of an earlier set this one lacks removed); the files
 /// written and the rows by verdict.
+/// Hold `out` for this run, until the returned lock is dropped: refused at once (exit
+/// 2, one line) while another run writes a chart there.
+pub(crate) fn hold_out(out: &std::path::Path) -> Result<RunLock, Failure> {
+    lock_run(out).map_err(|e| match e {
+        LockError::Busy { .. } => Failure::usage(format!("--out {e}")),
+        LockError::Io { .. } => Failure::io(e.to_string()),
+    })
+}
+
 pub(crate) fn write_chart(
     out: &std::path::Path,
     chart: &Chart,
@@ -323,25 +343,34 @@ fn print_summary(chart: &Chart, written: &[PathBuf], quiet: bool) {
     if let Some(c) = &chart.changes {
         print!("\n{}", report_text(c));
     }
+    print_not_passing(chart, "Rows that do not pass");
+}
+
+/// The rows of `chart` that do not pass under `heading`, one line each as every output
+/// words them — the row, DO NOT RIG, the verdict and its deciding figure — then what
+/// to do instead.
+pub(crate) fn print_not_passing(chart: &Chart, heading: &str) {
     let not_passing: Vec<_> = chart
         .rows
         .iter()
-        .zip(&chart.validation.rows)
-        .filter(|(_, r)| r.verdict != Verdict::Pass)
+        .filter(|r| r.verdict != Verdict::Pass)
         .collect();
-    if !not_passing.is_empty() {
-        println!("\nRows that do not pass ({}):", not_passing.len());
-        for (c, r) in not_passing {
-            println!(
-                "  row {:<3} {:>6}–{:<6} kg  {}",
-                c.row,
-                r.row.from_kg,
-                r.row.to_kg,
-                r.verdict.label()
-            );
-            for why in &r.reasons {
-                println!("      {why}");
-            }
+    if not_passing.is_empty() {
+        return;
+    }
+    println!("\n{heading} ({}):", not_passing.len());
+    let last = chart.rows.len();
+    for r in not_passing {
+        let range = MassRange::of_row(r.from_kg, r.to_kg, r.row == last);
+        println!(
+            "  row {}, {range}: {} — {}: {}",
+            r.row,
+            r.instruction,
+            r.verdict.label(),
+            r.deciding_words
+        );
+        if let Some(instead) = &r.instead {
+            println!("      Instead: {instead}");
         }
     }
 }

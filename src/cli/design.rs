@@ -3,19 +3,20 @@
 //! chosen rig on random numbers the search never saw, and write the chart exactly as
 //! `chart` does (PDF, CSV, validation.json, from the confirmations) plus `design.json`.
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
 
 use super::chart::{
-    load_layout, progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs,
-    DEFAULT_ROW_CASES,
+    hold_out, load_layout, print_not_passing, progress_bar, strict_gate, validation_plan,
+    write_chart, ChartJobArgs, DEFAULT_ROW_CASES,
 };
 use super::{Failure, McArgs};
-use retrorig::chart::ballast::{self, BallastRow};
 use retrorig::chart::export::KNOWN_FILES;
 use retrorig::chart::layout::Layout;
+use retrorig::chart::model::Chart;
 use retrorig::data::{DataFiles, Dataset, DATA_FILE_NAMES};
 use retrorig::design::floor::{join_narrow, RowFloor};
 use retrorig::design::output::{assemble, JsonFile};
@@ -23,9 +24,9 @@ use retrorig::design::result::DesignReport;
 use retrorig::design::run::{design, Budget};
 use retrorig::design::suggest::{suggest, suggested_chart, words, Suggestions, Trial};
 use retrorig::output::atomic::write_atomic;
-use retrorig::output::wording::{self, MassRange};
+use retrorig::output::wording;
 use retrorig::solver::Tables;
-use retrorig::verdict::validate::{whole_batches, Claim, Plan, RowResult, Verdict};
+use retrorig::verdict::validate::{whole_batches, Plan};
 
 #[derive(Args, Debug)]
 pub(crate) struct DesignArgs {
@@ -51,6 +52,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     // The files too: a suggestion edits the very bytes `data` was read from.
     let (files, data, tables) = a.job.source.load_with_files()?;
     let layout = load_layout(a.job.templates.as_deref())?;
+    let _held = hold_out(&a.job.out)?;
     let sys = data.catalogue.system();
     let plan = validation_plan(&a.job.mc, a.job.max_cases, a.job.estimator.into(), sys);
     let budget = search_budget(&a.job.mc);
@@ -71,13 +73,13 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let designed = design(&data, &tables, &plan, budget, &tick);
     bar.finish_and_clear();
     let suggestions = a.suggest.then(|| {
-        let quiet = a.job.quiet;
-        let report = |t: &Trial| {
-            if !quiet {
-                eprintln!("suggest: {}", trial_words(t));
-            }
-        };
-        suggest(&files, &data, &tables, &designed, &plan, budget, &report)
+        // Each trial shows on a transient progress line (a terminal only); the list of
+        // every trial is printed once, after, with the suggestion.
+        let spinner = progress_spinner(a.job.quiet);
+        let report = |t: &Trial| spinner.set_message(format!("suggest: {}", trial_words(t)));
+        let found = suggest(&files, &data, &tables, &designed, &plan, budget, &report);
+        spinner.finish_and_clear();
+        found
     });
     let (chart, record) = assemble(
         &data,
@@ -103,9 +105,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     };
     print_summary(
         &record,
-        &chart.validation.rows,
-        &chart.validation.claim,
-        chart.validation.environment.weighing_sd_rel,
+        &chart,
         &written,
         started.elapsed().as_secs_f64(),
         a.job.quiet,
@@ -169,6 +169,17 @@ fn trial_words(t: &Trial) -> String {
             wording::mass(t.kg_not_passing)
         ),
     }
+}
+
+/// A transient line saying what `--suggest` is trying: hidden with `quiet` or when
+/// stderr is not a terminal, cleared when done.
+fn progress_spinner(quiet: bool) -> indicatif::ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let spinner = indicatif::ProgressBar::new_spinner();
+    spinner.enable_steady_tick(std::time::Duration::from_millis(200));
+    spinner
 }
 
 /// Print what `--suggest` found and write the suggested chart, with its data, to
@@ -298,58 +309,17 @@ fn write_suggestion(
 
 /// The files written and the closing totals (neither with `quiet`), the chart's claim,
 /// and the rows that do not pass.
-fn print_summary(
-    d: &DesignReport,
-    results: &[RowResult],
-    claim: &Claim,
-    sd_rel: f64,
-    written: &[PathBuf],
-    seconds: f64,
-    quiet: bool,
-) {
+fn print_summary(d: &DesignReport, chart: &Chart, written: &[PathBuf], seconds: f64, quiet: bool) {
     for p in written.iter().filter(|_| !quiet) {
         println!("wrote {}", p.display());
     }
     if !quiet {
-        println!("\n{}", claim.statement());
+        println!("\n{}", chart.validation.claim.statement());
     }
-    let not_passing: Vec<_> = d
-        .rows
-        .iter()
-        .filter(|r| r.verdict != Verdict::Pass)
-        .collect();
-    if !not_passing.is_empty() {
-        println!(
-            "\nRows that do not pass with any rig of the design space ({}):",
-            not_passing.len()
-        );
-        let plain = BallastRow::of_results(results);
-        for (i, r) in d
-            .rows
-            .iter()
-            .enumerate()
-            .filter(|(_, r)| r.verdict != Verdict::Pass)
-        {
-            let worst = r
-                .margins
-                .iter()
-                .min_by(|a, b| a.margin.total_cmp(&b.margin));
-            let at = worst.map_or_else(String::new, |m| {
-                format!(
-                    ": best P(Vi > {} m/s) = {} at {} K",
-                    m.limit_mps,
-                    wording::percent_interval(m.fraction, m.bounds),
-                    m.worst_temperature_k
-                )
-            });
-            println!(
-                "  {}  {}{at}",
-                MassRange::row(r.from_kg, r.to_kg).kg(),
-                r.verdict.label()
-            );
-            println!("      {}", ballast::reason(&plain, i, sd_rel));
-        }
-    }
+    print_not_passing(
+        chart,
+        "Rows that do not pass with any rig of the design space",
+    );
     if quiet {
         return;
     }

@@ -221,13 +221,19 @@ fn clap_error_line(text: &str) -> String {
     let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
     let first = lines.next().unwrap_or("error: bad arguments");
     let first = first.trim_start_matches("error: ");
-    if let Some(head) = first.strip_suffix(':') {
-        let items: Vec<&str> = lines.take_while(|l| !l.starts_with("Usage:")).collect();
-        if !items.is_empty() {
-            return format!("{head}: {}", items.join(", "));
-        }
+    let rest: Vec<&str> = lines.take_while(|l| !l.starts_with("Usage:")).collect();
+    // clap's "did you mean" ("tip: a similar subcommand exists: 'design'") goes on
+    // the line; its other tips (how to pass a value starting with `-`) too.
+    let (tips, items): (Vec<&str>, Vec<&str>) =
+        rest.into_iter().partition(|l| l.starts_with("tip:"));
+    let mut line = match first.strip_suffix(':') {
+        Some(head) if !items.is_empty() => format!("{head}: {}", items.join(", ")),
+        _ => first.to_string(),
+    };
+    for tip in tips {
+        line += &format!(" ({tip})");
     }
-    first.to_string()
+    line
 }
 
 /// Where the data come from: one flag, every command.

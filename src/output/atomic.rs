@@ -273,6 +273,94 @@ pub enum SetError {
     NoManifest { path: PathBuf },
 }
 
+/// The lock file a run writing a chart holds in its output directory for the whole run
+/// (from before its Monte Carlo to after its set is published), so that two runs into
+/// one directory do not race and the last silently win. It is never removed: removing
+/// a lock file while another process waits on it would let two runs hold "the" lock.
+pub const LOCK: &str = ".chart-set.lock";
+
+/// An output directory held by this run; released when dropped (or when the process
+/// ends, however it ends). Distinct from the directory lock a publish takes for its
+/// renames, which it holds only while it renames.
+#[derive(Debug)]
+pub struct RunLock {
+    _file: File,
+}
+
+/// Why an output directory could not be held.
+#[derive(Debug, thiserror::Error)]
+pub enum LockError {
+    /// Another run holds it.
+    #[error("{}: another retrorig run is writing a chart there; wait for it to finish, or write elsewhere with --out DIR", dir.display())]
+    Busy { dir: PathBuf },
+    /// The directory or its lock file could not be made or locked.
+    #[error("could not lock {}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+}
+
+/// Hold `dir` (made if missing) for this run, without waiting: [`LockError::Busy`] at
+/// once when another run holds it.
+///
+/// # Errors
+/// [`LockError`].
+pub fn lock_run(dir: &Path) -> Result<RunLock, LockError> {
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| LockError::Io { path, source }
+    };
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    let path = dir.join(LOCK);
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(io(&path))?;
+    try_lock_file(&file).map_err(|source| {
+        if source.kind() == std::io::ErrorKind::WouldBlock {
+            LockError::Busy {
+                dir: dir.to_path_buf(),
+            }
+        } else {
+            LockError::Io {
+                path: path.clone(),
+                source,
+            }
+        }
+    })?;
+    Ok(RunLock { _file: file })
+}
+
+/// An exclusive lock on `file`, without waiting: `WouldBlock` when another open file
+/// holds it. Where the platform has no such locks, every run holds it.
+fn try_lock_file(file: &File) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::fd::AsRawFd;
+        // SAFETY: flock on a descriptor `file` owns for the call; no memory is involved.
+        let rc = unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
+        if rc == 0 {
+            Ok(())
+        } else {
+            Err(std::io::Error::last_os_error())
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = file;
+        Ok(())
+    }
+}
+
+/// Whether the set published in `dir` is a designed chart's (its manifest names
+/// `design.json`); `false` where there is no set or its manifest cannot be read.
+pub fn holds_designed_set(dir: &Path) -> bool {
+    matches!(read_manifest(dir), Ok(Some(m)) if m.entry("design.json").is_some())
+}
+
 /// The manifest in `dir`, or `None` when there is none.
 ///
 /// # Errors
