@@ -5,8 +5,15 @@ mod cli;
 
 fn main() {
     restore_sigpipe();
-    if let Err(f) = cli::run(std::env::args_os()) {
-        eprintln!("error: {}", cli::one_line(&f.message));
+    let result = cli::run(std::env::args_os());
+    // A run's own failure stands (after a chart is written, `--strict`'s 1); else a
+    // stdout that could not take the output (full, closed) is the file system's (3).
+    let failure = result.err().or_else(|| {
+        cli::stream::stdout_failure()
+            .map(|e| cli::Failure::io(format!("could not write to stdout: {e}")))
+    });
+    if let Some(f) = failure {
+        cli::stream::stderr(format_args!("error: {}\n", cli::one_line(&f.message)));
         std::process::exit(f.code);
     }
 }

@@ -629,3 +629,44 @@ fn bench_verdicts_judges_every_row_and_temperature_on_each_seed_and_sums_them() 
     // A single seed lists the judgements near the limit; several do not.
     assert!(!text.contains("p (ref)"), "{text}");
 }
+
+/// stdout on a full device: a one-line error and exit 3, never a panic (101); a run
+/// that fails on its own (`--strict` after writing its chart) keeps its own code.
+#[test]
+fn a_full_stdout_is_an_error_not_a_panic() {
+    // std's Command: stdout redirected to a file the test opens.
+    let bin = || std::process::Command::new(env!("CARGO_BIN_EXE_retrorig"));
+    let full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full")
+    };
+    for args in [
+        &["tables"][..],
+        &["tables", "--json"],
+        &["--help"],
+        &["case", "--mass-kg", "3000"],
+    ] {
+        let o = bin().args(args).stdout(full()).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(3), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains("could not write to stdout"), "{args:?}: {err}");
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let o = bin()
+        .args(["chart", "--strict", "--cases", "1000", "--out"])
+        .arg(tmp.path())
+        .stdout(full())
+        .output()
+        .unwrap();
+    // The report's chart fails rows: --strict's 1 stands, and the set is written.
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(tmp.path().join("chart-set.json").is_file());
+}

@@ -70,7 +70,7 @@ pub(crate) fn run(a: BenchArgs) -> Result<(), Failure> {
     let data = a.data.load()?;
     let scenario = data.scenario.clone();
     let cond = Conditions::new(288.0, &scenario.temperature_model, SlopeForm::Corrected);
-    println!("Whole path: sample 15 variables, land, histogram + moments + exceedance counts.");
+    outln!("Whole path: sample 15 variables, land, histogram + moments + exceedance counts.");
     let plan = RunPlan::new(a.cases, 1, a.sampling.into());
     for threads in [1, default_threads()] {
         let pool = thread_pool(Some(threads))
@@ -83,7 +83,7 @@ pub(crate) fn run(a: BenchArgs) -> Result<(), Failure> {
             std::hint::black_box(r.vi_moments.mean());
             best = best.min(dt);
         }
-        println!(
+        outln!(
             "  {:>2} thread(s): {:>12} cases in {:>7.3} s = {:>6.2} million cases/s",
             threads,
             a.cases,
@@ -188,7 +188,7 @@ impl Cost {
     fn print(&self, what: &str) {
         let ratio = |a: u64, b: u64| a as f64 / (b as f64).max(1.0);
         let mega = |n: u64| n as f64 / 1e6;
-        println!(
+        outln!(
             "  {what}: {} judgements; plain {:.2} M cases ({} undecided), tail {:.2} M cases ({} undecided): {:.2}× fewer; {} decided differently",
             self.judgements,
             mega(self.plain_cases),
@@ -213,7 +213,7 @@ impl Cost {
                 mega(self.by_tail_plain)
             )
         };
-        println!(
+        outln!(
             "    the {} both decide: {:.2}× fewer ({:.2} M against {:.2} M); the {} the tail decides: {at_least}; tail {:.2} M)",
             self.decided,
             ratio(self.decided_plain, self.decided_tail),
@@ -313,7 +313,7 @@ fn bench_verdicts(
                 }
             }
         }
-        println!(
+        outln!(
             "Verdicts of the {what} ({} rows × {} temperatures = {} judgements of P(Vi > {limit} m/s) ≤ {m}, α = {} each, cap {} cases, seed {seed}, {threads} thread(s)), validated as `retrorig chart` validates:",
             rows.len(),
             sys.environment.temperatures_k.len(),
@@ -321,16 +321,25 @@ fn bench_verdicts(
             plan.error_rate,
             plan.max_cases
         );
-        println!("  plain: --estimator plain, first look {plain_first} cases, a quarter more plain cases each look");
-        println!("  tail:  --estimator tail, first look {tail_first} plain cases, then defensive importance sampling");
+        outln!("  plain: --estimator plain, first look {plain_first} cases, a quarter more plain cases each look");
+        outln!("  tail:  --estimator tail, first look {tail_first} plain cases, then defensive importance sampling");
         if cmp.seeds <= 1 {
-            println!(
+            outln!(
                 "  {:>5} {:>13} {:>5} {:>10} {:>9} {:>10} {:>10} {:>9} {:>10} {:>10}",
-                "row", "kg", "K", "p (ref)", "plain", "p", "cases", "tail", "p", "cases"
+                "row",
+                "kg",
+                "K",
+                "p (ref)",
+                "plain",
+                "p",
+                "cases",
+                "tail",
+                "p",
+                "cases"
             );
             for b in both.iter().filter(|b| near(b)) {
                 let r = &rows[b.row - 1];
-                println!(
+                outln!(
                     "  {:>5} {:>6.0}–{:<6.0} {:>5} {:>9.4}% {:>9} {:>9.4}% {:>10} {:>9} {:>9.4}% {:>10}",
                     b.row,
                     r.from_kg,
@@ -349,11 +358,11 @@ fn bench_verdicts(
         for (what, c) in GROUPS.iter().zip(&costs(&both)) {
             c.print(what);
         }
-        println!("  wall time on {threads} thread(s): plain {plain_s:.2} s, tail {tail_s:.2} s");
+        outln!("  wall time on {threads} thread(s): plain {plain_s:.2} s, tail {tail_s:.2} s");
         pooled.extend(both);
     }
     if cmp.seeds > 1 {
-        println!(
+        outln!(
             "Verdicts of the {what}, summed over seeds {}–{last}:",
             cmp.seed
         );
@@ -396,7 +405,7 @@ fn bench_design(data: &Dataset) -> Result<Vec<RiggingRow>, Failure> {
     let candidates = sum(&|d| d.candidates_tried as u64);
     let search = sum(&|d| d.search_cases);
     let confirmation = sum(&|d| d.confirmation_cases);
-    println!(
+    outln!(
         "Design (retrorig design's defaults, {threads} thread(s)): {} rows, {passed} pass; {candidates} candidates, {:.1} M search + {:.1} M confirmation + {:.1} M other budgets' cases in {dt:.1} s = {:.2} million cases/s",
         rows.len(),
         search as f64 / 1e6,

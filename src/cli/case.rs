@@ -158,9 +158,9 @@ pub(crate) fn run(a: CaseArgs) -> Result<(), Failure> {
     }
     let out = case_output(a.temperature, inputs, &l);
     if a.json {
-        println!("{}", to_json(&out)?);
+        outln!("{}", to_json(&out)?);
     } else {
-        print!("{}", case_text(&out));
+        out!("{}", case_text(&out));
     }
     Ok(())
 }

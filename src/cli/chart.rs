@@ -173,7 +173,7 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
     }
     let system = data.catalogue.system();
     for c in tables.out_of_band() {
-        eprintln!(
+        errln!(
             "warning: parachute class {} ({}) leaves the descent-velocity band: {:.2}–{:.2} m/s",
             MassRange::row(c.from_kg, c.to_kg).kg(),
             c.rig.words(),
@@ -235,7 +235,7 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
     let (written, s) = write_chart(&a.job.out, &chart, &layout, &[])?;
     print_summary(&chart, &written, a.job.quiet);
     if !a.job.quiet {
-        eprintln!(
+        errln!(
             "rows {}, passed {}, failed {}, undecided {} — {:.1} s",
             s.rows,
             s.passed,
@@ -334,14 +334,14 @@ fn fault_at(fault: Option<&str>, stage: Stage<'_>) -> std::io::Result<()> {
 /// The files written (not with `quiet`), the rows that do not pass and the changes.
 fn print_summary(chart: &Chart, written: &[PathBuf], quiet: bool) {
     for p in written.iter().filter(|_| !quiet) {
-        println!("wrote {}", p.display());
+        outln!("wrote {}", p.display());
     }
     if !quiet {
-        println!("\n{}", chart.validation.claim.statement());
+        outln!("\n{}", chart.validation.claim.statement());
     }
     // The change report first: its verdict changes are what a re-run is for.
     if let Some(c) = &chart.changes {
-        print!("\n{}", report_text(c));
+        out!("\n{}", report_text(c));
     }
     print_not_passing(chart, "Rows that do not pass");
 }
@@ -358,11 +358,11 @@ pub(crate) fn print_not_passing(chart: &Chart, heading: &str) {
     if not_passing.is_empty() {
         return;
     }
-    println!("\n{heading} ({}):", not_passing.len());
+    outln!("\n{heading} ({}):", not_passing.len());
     let last = chart.rows.len();
     for r in not_passing {
         let range = MassRange::of_row(r.from_kg, r.to_kg, r.row == last);
-        println!(
+        outln!(
             "  row {}, {range}: {} — {}: {}",
             r.row,
             r.instruction,
@@ -370,7 +370,7 @@ pub(crate) fn print_not_passing(chart: &Chart, heading: &str) {
             r.deciding_words
         );
         if let Some(instead) = &r.instead {
-            println!("      Instead: {instead}");
+            outln!("      Instead: {instead}");
         }
     }
 }

@@ -205,10 +205,10 @@ fn write_suggestion(
         tables,
     } = inputs;
     // What --suggest finds is printed; with --quiet, not the files it wrote.
-    let say = |line: String| println!("{line}");
+    let say = |line: String| outln!("{line}");
     let wrote = |line: String| {
         if !a.job.quiet {
-            println!("{line}");
+            outln!("{line}");
         }
     };
     if s.not_passing.is_empty() {
@@ -311,10 +311,10 @@ fn write_suggestion(
 /// and the rows that do not pass.
 fn print_summary(d: &DesignReport, chart: &Chart, written: &[PathBuf], seconds: f64, quiet: bool) {
     for p in written.iter().filter(|_| !quiet) {
-        println!("wrote {}", p.display());
+        outln!("wrote {}", p.display());
     }
     if !quiet {
-        println!("\n{}", chart.validation.claim.statement());
+        outln!("\n{}", chart.validation.claim.statement());
     }
     print_not_passing(
         chart,
@@ -323,11 +323,11 @@ fn print_summary(d: &DesignReport, chart: &Chart, written: &[PathBuf], seconds: 
     if quiet {
         return;
     }
-    println!(
+    outln!(
         "\nField settings by budget (* the chart's): rows passing the search's test, then their confirmation; kg not passing"
     );
     for b in &d.tradeoff {
-        println!(
+        outln!(
             "{} {:<34} search {:>3} of {:>3}, {:>6} kg; confirmed {:>3}, {:>6} kg; probes {}, delays {}",
             if b.chosen { "*" } else { " " },
             b.words(),
@@ -341,7 +341,7 @@ fn print_summary(d: &DesignReport, chart: &Chart, written: &[PathBuf], seconds: 
         );
     }
     let t = &d.totals;
-    eprintln!(
+    errln!(
         "rows {} (solver {}, {} split), passed {}, failed {}, undecided {}; {} changed; {} candidates, {:.1} M search, {:.1} M confirmation and {:.1} M other budgets' cases — {seconds:.1} s",
         t.rows,
         t.solver_rows,

@@ -339,9 +339,9 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
             instead: instead.clone(),
             ballast: ballast.as_ref().map(|b| JsonBallast::of(b, w.kg)),
         };
-        println!("{}", to_json(&answer)?);
+        outln!("{}", to_json(&answer)?);
     } else {
-        print!(
+        out!(
             "{}",
             card(&held, i, row, &w, instead.as_deref(), &chart_words)
         );

@@ -9,6 +9,9 @@
 //! flattened. Exit codes: 0 ok, 1 a validation gate failed (`--strict`), 2 bad input or
 //! usage, 3 a file the system would not read or write ([`Failure::io`]).
 
+#[macro_use]
+pub(crate) mod stream;
+
 mod bench;
 mod case;
 mod chart;
@@ -131,7 +134,7 @@ pub fn run(args: impl IntoIterator<Item = std::ffi::OsString>) -> Result<(), Fai
                     | ErrorKind::DisplayVersion
                     | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
             ) {
-                print!("{e}");
+                out!("{e}");
                 return Ok(());
             }
             return Err(Failure::usage(clap_error_line(&escaped_inputs(&e))));

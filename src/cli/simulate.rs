@@ -136,9 +136,9 @@ pub(crate) fn run(a: SimulateArgs) -> Result<(), Failure> {
         frequency_tables: a.frequency_table.then_some(tables),
     };
     if a.json {
-        println!("{}", to_json(&out)?);
+        outln!("{}", to_json(&out)?);
     } else {
-        print!("{}", simulate_text(&out));
+        out!("{}", simulate_text(&out));
     }
     Ok(())
 }

@@ -482,11 +482,11 @@ fn emit(report: &impl Report, c: &Common) -> Result<(), Failure> {
         write_plot(report, path, format)?;
     }
     if c.json {
-        println!("{}", to_json(report)?);
+        outln!("{}", to_json(report)?);
     } else if c.csv {
-        print!("{}", csv_text(report)?);
+        out!("{}", csv_text(report)?);
     } else {
-        print!("{}", report.text());
+        out!("{}", report.text());
     }
     Ok(())
 }

@@ -21,13 +21,13 @@ pub(crate) struct TablesArgs {
 pub(crate) fn run(a: TablesArgs) -> Result<(), Failure> {
     let (_, t) = a.source.load()?;
     if a.json {
-        println!("{}", to_json(&t)?);
+        outln!("{}", to_json(&t)?);
     } else if a.csv {
         let stdout = std::io::stdout();
         write_tables_csv(&t, stdout.lock())
             .map_err(|e| Failure::io(format!("could not write CSV: {e}")))?;
     } else {
-        print!("{}", tables_text(&t));
+        out!("{}", tables_text(&t));
     }
     Ok(())
 }

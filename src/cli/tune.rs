@@ -54,19 +54,24 @@ pub(crate) fn run(a: TuneArgs) -> Result<(), Failure> {
     let plan = a.mc.plan(100_000);
     let (t, _) = calibrate::tune(&scenario, envelope, &plan, a.scenario.eq14.into());
     if a.json {
-        println!("{}", to_json(&t)?);
+        outln!("{}", to_json(&t)?);
         return Ok(());
     }
-    println!(
+    outln!(
         "Calibration of system {} ({} cases per evaluation, seed {}), in the report's order:\n",
-        p.name, t.cases, t.seed
+        p.name,
+        t.cases,
+        t.seed
     );
     for c in &t.calibrations {
-        println!(
+        outln!(
             "  {:<22} {:>8.4} (data {:>7.4})  {}",
-            c.variable, c.value, c.before, c.criterion
+            c.variable,
+            c.value,
+            c.before,
+            c.criterion
         );
-        println!("  {:<22} {:>8}  reached: {}", "", "", c.reached);
+        outln!("  {:<22} {:>8}  reached: {}", "", "", c.reached);
     }
     Ok(())
 }
