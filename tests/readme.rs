@@ -1,18 +1,35 @@
 //! Every output the README and docs/studies.md show is what the program prints: each
 //! fenced block that starts with `$ retrorig …` (or `$ cargo run --release -- …`) is
-//! run and compared line by line. A line `...` in a block stands for any number of
-//! lines the block leaves out; everything else must be equal (trailing spaces aside).
+//! run, in order, in one scratch directory — so `lookup` answers from the chart the
+//! README's `design` block wrote to `out/` there, as it does for a newcomer following
+//! the README — and compared line by line. A line `...` in a block stands for any
+//! number of lines the block leaves out; everything else must be equal (trailing spaces
+//! aside). The closing line of `chart` and `design` goes to stderr and ends in the
+//! machine's time: it is compared with stderr's last line up to that time.
 //!
-//! Not run: the blocks whose numbers are the machine's (`bench`, and the closing time
-//! of `chart` and `design`), and `lookup`, which answers from the chart a `design` run
-//! wrote to `out/`; `tests/chart.rs` and `tests/cli.rs` check those outputs' content.
+//! Not run: `bench`, whose numbers are the machine's, and `design --suggest`, which
+//! designs the chart again for each of 36 catalogue changes (two minutes on a 2-core
+//! machine; tests/design.rs runs suggestions on a small catalogue).
 
 use std::path::Path;
 
 mod common;
 
-/// Commands whose output is not reproduced here (see the module comment).
-const NOT_RUN: [&str; 4] = ["bench", "chart", "design", "lookup"];
+/// Whether the block's command is not run here (see the module comment).
+fn not_run(args: &[String]) -> bool {
+    match args.first().map(String::as_str) {
+        Some("bench") => true,
+        Some("design") => args.iter().any(|a| a == "--suggest"),
+        _ => false,
+    }
+}
+
+/// The closing line of `chart` and `design` without its time: "rows 68, passed 1, …"
+/// up to " — 3.4 s"; `None` for any other line.
+fn closing_line(line: &str) -> Option<&str> {
+    let (head, time) = line.rsplit_once(" — ")?;
+    (line.starts_with("rows ") && time.ends_with(" s")).then_some(head)
+}
 
 /// A shown command and the output shown under it.
 struct Block {
@@ -91,10 +108,7 @@ fn check(file: &'static str) {
     let mut checked = 0;
     let mut failures = Vec::new();
     for b in blocks(file) {
-        if b.args
-            .first()
-            .is_some_and(|c| NOT_RUN.contains(&c.as_str()))
-        {
+        if not_run(&b.args) {
             continue;
         }
         // A figure the block writes goes to a scratch file, not over docs/img/.
@@ -103,27 +117,51 @@ fn check(file: &'static str) {
             let name = Path::new(&args[k + 1]).file_name().expect("a file name");
             args[k + 1] = dir.path().join(name).display().to_string();
         }
-        let out = common::retrorig().args(&args).output().expect("runs");
+        let out = common::retrorig()
+            .current_dir(dir.path())
+            .args(&args)
+            .output()
+            .expect("runs");
         let printed: Vec<String> = String::from_utf8_lossy(&out.stdout)
             .lines()
             .map(|l| l.trim_end().to_string())
             .collect();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let mut expected = b.expected.clone();
+        let closing = expected
+            .last()
+            .and_then(|l| closing_line(l))
+            .map(str::to_string);
+        if closing.is_some() {
+            expected.pop();
+        }
         checked += 1;
-        if !out.status.success() {
+        // lookup exits 1 on a row it says not to rig, after its answer.
+        let ok = out.status.success() || (b.args[0] == "lookup" && out.status.code() == Some(1));
+        if !ok {
             failures.push(format!(
-                "{}:{} `{}` failed: {}",
+                "{}:{} `{}` failed: {stderr}",
                 b.file,
                 b.line,
                 b.args.join(" "),
-                String::from_utf8_lossy(&out.stderr)
             ));
-        } else if let Some(d) = first_difference(&b.expected, &printed) {
+        } else if let Some(d) = first_difference(&expected, &printed) {
             failures.push(format!(
                 "{}:{} `{}`:\n{d}",
                 b.file,
                 b.line,
                 b.args.join(" ")
             ));
+        } else if let Some(shown) = closing {
+            let last = stderr.trim_end().lines().last().unwrap_or("");
+            if closing_line(last) != Some(shown.as_str()) {
+                failures.push(format!(
+                    "{}:{} `{}`: closing line shown {shown:?}, printed {last:?}",
+                    b.file,
+                    b.line,
+                    b.args.join(" ")
+                ));
+            }
         }
     }
     assert!(checked > 0, "{file}: no block to check");
