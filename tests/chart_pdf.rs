@@ -65,6 +65,7 @@ fn row(i: usize) -> ChartRow {
         upper: fraction * 1.1,
         cases: 2048,
         mean_vi_mps: 2.1 + 0.01 * (i % 13) as f64,
+        judged_on: retrorig::data::JudgedOn::UpperBound,
     };
     ChartRow {
         row: i + 1,

@@ -57,7 +57,7 @@ pub struct CsvChart;
 
 /// Column names of `rigging-chart.csv`. `deciding_p_exceed` is written with the
 /// criterion's limit in its name (`deciding_p_vi_gt_3.5_mps`, `…_lower`, `…_upper`).
-pub const CSV_HEADER: [&str; 27] = [
+pub const CSV_HEADER: [&str; 28] = [
     "row",
     "from_lb",
     "to_lb",
@@ -81,6 +81,7 @@ pub const CSV_HEADER: [&str; 27] = [
     "deciding_p_exceed_lower",
     "deciding_p_exceed_upper",
     "deciding_max_fraction",
+    "deciding_judged_on",
     "deciding_cases",
     "instead",
     "reasons",
@@ -156,6 +157,7 @@ impl Exporter for CsvChart {
                     figure(|d| format!("{:.6}", d.lower)),
                     figure(|d| format!("{:.6}", d.upper)),
                     figure(|d| format!("{}", d.max_fraction)),
+                    figure(|d| d.judged_on.key().to_string()),
                     figure(|d| d.cases.to_string()),
                     c.instead.clone().unwrap_or_default(),
                     c.reasons.join("; "),

@@ -7,6 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::chart::model::{ChartKind, Deciding, FileHash, DO_NOT_RIG, RIG};
+use crate::data::JudgedOn;
 use crate::solver::RiggingRow;
 use crate::verdict::validate::Verdict;
 
@@ -99,6 +100,61 @@ fn older(what: &str) -> String {
     format!("not a chart of this retrorig: no {what} (a chart written by an older version; make it again)")
 }
 
+/// What one row read back must hold, as the data files' rows must: masses, thrusts,
+/// probe length and delay finite and in range, the instruction the chart gives its
+/// verdict, and a deciding figure that says what the verdict says (finite shares in
+/// [0, 1], bounds in order, on the right side of the limit). The message names the
+/// field.
+fn check_row(r: &HeldRow) -> Result<(), String> {
+    let positive = [
+        ("from_kg", r.from_kg),
+        ("to_kg", r.to_kg),
+        ("primary_thrust_kn", r.rig.primary.1),
+        ("sustainer_thrust_kn", r.rig.sustainer.1),
+        ("probe_length_m", r.rig.probe_length_m),
+    ];
+    for (field, v) in positive {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(format!("`{field}`: {v} is not a positive number"));
+        }
+    }
+    if !(r.rig.delay_s.is_finite() && r.rig.delay_s >= 0.0) {
+        return Err(format!("`delay_s`: {} is not a delay", r.rig.delay_s));
+    }
+    if r.from_kg >= r.to_kg {
+        return Err(format!(
+            "`to_kg`: {} is not above from_kg {}",
+            r.to_kg, r.from_kg
+        ));
+    }
+    let expected = if r.verdict == Verdict::Pass {
+        RIG
+    } else {
+        DO_NOT_RIG
+    };
+    if r.instruction != expected {
+        return Err(format!(
+            "`instruction`: `{}` for a {} (the chart says {expected} for it): the file was edited",
+            r.instruction,
+            r.verdict.label()
+        ));
+    }
+    match r.deciding {
+        Some(d) if !d.agrees_with(r.verdict) => Err(format!(
+            "`deciding`: the figure (estimate {}, bounds {}–{} against {}) does not say {}: the file was edited",
+            d.fraction,
+            d.lower,
+            d.upper,
+            d.max_fraction,
+            r.verdict.label()
+        )),
+        None if r.verdict == Verdict::Pass => Err(
+            "`deciding`: a PASS without the figure that decided it: the file was edited".into(),
+        ),
+        _ => Ok(()),
+    }
+}
+
 /// The kind and id from a chart CSV's first line ("retrorig 0.1.0; designed chart
 /// 1a2b3c4d5e6f; seed 1; …").
 fn chart_identity(line: &str) -> Option<(ChartKind, String)> {
@@ -134,6 +190,7 @@ struct Columns {
     lower: usize,
     upper: usize,
     max_fraction: usize,
+    judged_on: usize,
     cases: usize,
     instead: usize,
 }
@@ -179,6 +236,15 @@ impl Columns {
                     format!("`deciding_cases`: `{}` is not a count", get(self.cases))
                 })?,
                 mean_vi_mps: num(self.mean_vi)?,
+                judged_on: match get(self.judged_on) {
+                    k if k == JudgedOn::UpperBound.key() => JudgedOn::UpperBound,
+                    k if k == JudgedOn::Estimate.key() => JudgedOn::Estimate,
+                    k => {
+                        return Err(format!(
+                            "`deciding_judged_on`: `{k}` is not upper_bound or estimate"
+                        ))
+                    }
+                },
             })
         };
         let instead = Some(get(self.instead).to_string()).filter(|s| !s.is_empty());
@@ -264,7 +330,10 @@ impl HeldChart {
                 deciding: r.deciding,
                 deciding_words: r.deciding_figure,
             })
-            .collect();
+            .collect::<Vec<HeldRow>>();
+        for (i, r) in rows.iter().enumerate() {
+            check_row(r).map_err(|m| err(1, format!("rows[{i}] (row {}): {m}", r.row)))?;
+        }
         Ok(HeldChart {
             file: file.to_string(),
             id: j.chart_id,
@@ -346,6 +415,7 @@ impl HeldChart {
             lower: p_col("_mps_lower")?,
             upper: p_col("_mps_upper")?,
             max_fraction: col("deciding_max_fraction")?,
+            judged_on: col("deciding_judged_on")?,
             cases: col("deciding_cases")?,
             instead: col("instead")?,
         };
@@ -359,7 +429,11 @@ impl HeldChart {
         for (i, rec) in reader.records().enumerate() {
             let line = header_line + 1 + i;
             let rec = rec.map_err(|e| err(line, e.to_string()))?;
-            rows.push(c.row(&rec, &header, limit).map_err(|m| err(line, m))?);
+            let row = c
+                .row(&rec, &header, limit)
+                .map_err(|m| err(line, m.clone()))?;
+            check_row(&row).map_err(|m| err(line, format!("row {}: {m}", row.row)))?;
+            rows.push(row);
         }
         Ok(HeldChart {
             file: file.to_string(),
@@ -383,23 +457,17 @@ impl HeldChart {
         if self.data_files.is_empty() {
             return Err(err("the chart names no data files (sha256 lines)".into()));
         }
-        for r in &self.rows {
-            let expected = if r.verdict == Verdict::Pass {
-                RIG
-            } else {
-                DO_NOT_RIG
-            };
-            if r.instruction != expected {
+        for (i, r) in self.rows.iter().enumerate() {
+            if r.row != i + 1 {
                 return Err(err(format!(
-                    "row {}: says `{}` for a {} (the chart says {expected} for it): the file was edited",
+                    "row {} is the chart's row {}: rows are numbered 1, 2, … lightest first",
                     r.row,
-                    r.instruction,
-                    r.verdict.label()
+                    i + 1
                 )));
             }
         }
         for w in self.rows.windows(2) {
-            if (w[0].to_kg - w[1].from_kg).abs() > 1e-6 || w[1].from_kg >= w[1].to_kg {
+            if (w[0].to_kg - w[1].from_kg).abs() > 1e-6 {
                 return Err(err(format!(
                     "rows {}–{} kg and {}–{} kg are not contiguous",
                     w[0].from_kg, w[0].to_kg, w[1].from_kg, w[1].to_kg

@@ -182,6 +182,15 @@ pub enum JudgedOn {
 }
 
 impl JudgedOn {
+    /// The value as the data files and the chart's CSV spell it: "upper_bound",
+    /// "estimate".
+    pub fn key(self) -> &'static str {
+        match self {
+            JudgedOn::UpperBound => "upper_bound",
+            JudgedOn::Estimate => "estimate",
+        }
+    }
+
     /// What a fraction is judged on, in words, for decisions at error rate
     /// `error_rate` (e.g. "a sequential test with error rate 2.5 %").
     pub fn describe(self, error_rate: f64) -> String {

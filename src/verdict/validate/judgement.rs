@@ -51,6 +51,7 @@ pub fn judgement(c: &Criterion, alpha: f64, cases: u64, exceeded: u64) -> Judgem
         bounds,
         cases,
         method: "plain",
+        judged_on: c.judged_on,
         verdict: decide(c, alpha, cases, exceeded),
     }
 }
@@ -80,6 +81,7 @@ pub(super) fn judgement_by_tail(
             bounds: t.bounds,
             cases: t.cases,
             method: t.method,
+            judged_on: c.judged_on,
             verdict: match t.decision {
                 Decision::Pass => Verdict::Pass,
                 Decision::Fail => Verdict::Fail,

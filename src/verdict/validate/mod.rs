@@ -120,6 +120,8 @@ pub struct Judgement {
     /// How they were drawn: "plain", or "defensive importance sampling" after the
     /// plain first look (`--estimator tail`).
     pub method: &'static str,
+    /// What the verdict was decided on: the test's bounds, or the estimate.
+    pub judged_on: JudgedOn,
     pub verdict: Verdict,
 }
 
@@ -192,6 +194,8 @@ pub struct Deciding {
     pub cases: u64,
     /// Mean impact velocity at that temperature, m/s.
     pub mean_vi_mps: f64,
+    /// What the verdict was decided on: the bounds (the default) or the estimate.
+    pub judged_on: JudgedOn,
 }
 
 impl Deciding {
@@ -204,21 +208,55 @@ impl Deciding {
         let p = format!("P(Vi > {} m/s)", wording::quantity(self.limit_mps, 3));
         let limit = wording::percent_setting(self.max_fraction);
         let t = wording::quantity(self.temperature_k, 1);
-        match verdict {
-            Verdict::Pass => format!(
+        match (self.judged_on, verdict) {
+            (JudgedOn::Estimate, Verdict::Pass) => format!(
+                "{p} estimated at {} at {t} K (the estimate, within the {limit} limit)",
+                share(self.fraction)
+            ),
+            (JudgedOn::Estimate, _) => format!(
+                "{p} estimated at {} at {t} K (the estimate, over the {limit} limit)",
+                share(self.fraction)
+            ),
+            (JudgedOn::UpperBound, Verdict::Pass) => format!(
                 "{p} at most {} at {t} K (upper bound, within the {limit} limit)",
                 share(self.upper)
             ),
-            Verdict::Fail => format!(
+            (JudgedOn::UpperBound, Verdict::Fail) => format!(
                 "{p} at least {} at {t} K (lower bound, over the {limit} limit)",
                 share(self.lower)
             ),
-            Verdict::Undecided => format!(
+            (JudgedOn::UpperBound, Verdict::Undecided) => format!(
                 "{p} between {} and {} at {t} K (bounds either side of the {limit} limit)",
                 share(self.lower),
                 share(self.upper)
             ),
         }
+    }
+
+    /// Whether the figure says what `verdict` says: a PASS's upper bound (or estimate)
+    /// within the limit, a FAIL's lower bound (or estimate) over it, an UNDECIDED's
+    /// bounds either side; every share a finite fraction, the bounds in order. What a
+    /// chart read back must hold, or it was not written so.
+    pub fn agrees_with(&self, verdict: Verdict) -> bool {
+        let shares = [self.fraction, self.lower, self.upper, self.max_fraction];
+        let sane = shares
+            .iter()
+            .all(|x| x.is_finite() && (0.0..=1.0).contains(x))
+            && self.lower <= self.upper
+            && self.limit_mps.is_finite()
+            && self.limit_mps > 0.0
+            && self.temperature_k.is_finite()
+            && self.mean_vi_mps.is_finite();
+        let m = self.max_fraction;
+        let decided = match (self.judged_on, verdict) {
+            (JudgedOn::Estimate, Verdict::Pass) => self.fraction <= m,
+            (JudgedOn::Estimate, Verdict::Fail) => self.fraction > m,
+            (JudgedOn::Estimate, Verdict::Undecided) => false,
+            (JudgedOn::UpperBound, Verdict::Pass) => self.upper <= m,
+            (JudgedOn::UpperBound, Verdict::Fail) => self.lower > m,
+            (JudgedOn::UpperBound, Verdict::Undecided) => self.lower <= m && m < self.upper,
+        };
+        sane && decided
     }
 }
 
@@ -231,10 +269,10 @@ impl RowResult {
             .iter()
             .flat_map(|t| t.judgements.iter().map(move |j| (t, j)));
         let key = |j: &Judgement| {
-            let on = if self.verdict == Verdict::Fail {
-                j.bounds[0]
-            } else {
-                j.bounds[1]
+            let on = match (j.judged_on, self.verdict) {
+                (JudgedOn::Estimate, _) => j.fraction,
+                (JudgedOn::UpperBound, Verdict::Fail) => j.bounds[0],
+                (JudgedOn::UpperBound, _) => j.bounds[1],
             };
             if j.max_fraction > 0.0 {
                 on / j.max_fraction
@@ -262,6 +300,7 @@ impl RowResult {
             upper: j.bounds[1],
             cases: j.cases,
             mean_vi_mps: t.summary.impact_velocity_mps.mean,
+            judged_on: j.judged_on,
         })
     }
 }

@@ -1,0 +1,207 @@
+//! A chart read back is checked like input: a bounded campaign of edits to a real
+//! chart's CSV and validation.json — every numeric field of every row set to NaN, an
+//! infinity, a negative, a huge or an empty value; verdicts and instructions swapped —
+//! each either refused in one `file:line: …` message or read back with every figure
+//! finite and saying what its verdict says. Then, through the binary, a tampered chart
+//! whose manifest was rewritten to match is refused (exit 2) naming the field, and never
+//! answered as PASS.
+
+use std::path::Path;
+
+use retrorig::chart::held::HeldChart;
+use retrorig::output::atomic::sha256_hex;
+use retrorig::verdict::validate::Verdict;
+
+mod common;
+use common::{retrorig, small_data};
+
+/// The small chart's CSV and validation.json, made once per test.
+fn small_chart(dir: &Path) -> (std::path::PathBuf, std::path::PathBuf) {
+    let data = small_data(dir, |_| {});
+    let out = dir.join("out");
+    let o = retrorig()
+        .args(["chart", "--quiet", "--cases", "2000", "--data"])
+        .arg(&data)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .expect("chart");
+    assert!(o.status.code().is_some_and(|c| c <= 1), "{o:?}");
+    (data, out)
+}
+
+/// What every chart that reads back must hold.
+fn holds(chart: &HeldChart) {
+    for r in &chart.rows {
+        assert!(r.from_kg.is_finite() && r.to_kg.is_finite() && r.from_kg < r.to_kg);
+        assert!(r.rig.probe_length_m.is_finite() && r.rig.probe_length_m > 0.0);
+        assert!(r.rig.delay_s.is_finite() && r.rig.delay_s >= 0.0);
+        assert_eq!(r.instruction == "RIG", r.verdict == Verdict::Pass);
+        match r.deciding {
+            Some(d) => assert!(d.agrees_with(r.verdict), "{r:?}"),
+            None => assert_ne!(r.verdict, Verdict::Pass),
+        }
+    }
+}
+
+const BAD: [&str; 6] = ["NaN", "inf", "-1", "1e308", "", "2"];
+
+#[test]
+fn every_edited_field_of_the_csv_is_refused_or_still_true() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let (_, out) = small_chart(tmp.path());
+    let text = std::fs::read_to_string(out.join("rigging-chart.csv")).expect("csv");
+    holds(&HeldChart::parse(&text, "rigging-chart.csv").expect("the chart as written"));
+    let lines: Vec<&str> = text.lines().collect();
+    let header = lines
+        .iter()
+        .position(|l| !l.starts_with('#'))
+        .expect("a header");
+    let columns = csv::Reader::from_reader(lines[header].as_bytes())
+        .headers()
+        .expect("header")
+        .len();
+    let (mut refused, mut tried) = (0, 0);
+    for row in header + 1..lines.len() {
+        let record: Vec<String> = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(lines[row].as_bytes())
+            .records()
+            .next()
+            .expect("a record")
+            .expect("parses")
+            .iter()
+            .map(String::from)
+            .collect();
+        for field in 0..columns {
+            for bad in BAD
+                .iter()
+                .chain(["pass", "fail", "RIG", "DO NOT RIG"].iter())
+            {
+                let mut edited = record.clone();
+                edited[field] = bad.to_string();
+                let mut w = csv::Writer::from_writer(Vec::new());
+                w.write_record(&edited).expect("write");
+                let line = String::from_utf8(w.into_inner().expect("bytes")).expect("utf-8");
+                let mut all = lines.clone();
+                all[row] = line.trim_end();
+                let tampered = all.join("\n");
+                tried += 1;
+                match HeldChart::parse(&tampered, "rigging-chart.csv") {
+                    Ok(chart) => holds(&chart),
+                    Err(e) => {
+                        refused += 1;
+                        let msg = e.to_string();
+                        assert!(msg.starts_with("rigging-chart.csv:"), "{msg}");
+                        assert_eq!(msg.lines().count(), 1, "{msg}");
+                    }
+                }
+            }
+        }
+    }
+    // Most edits break a number or the verdict's agreement with its figure; a text
+    // field (a reason, a note) edited is still a chart.
+    assert!(refused > tried / 2, "{refused} of {tried} refused");
+}
+
+#[test]
+fn every_edited_figure_of_validation_json_is_refused_or_still_true() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let (_, out) = small_chart(tmp.path());
+    let text = std::fs::read_to_string(out.join("validation.json")).expect("json");
+    let v: serde_json::Value = serde_json::from_str(&text).expect("json");
+    let rows = v["rows"].as_array().expect("rows").len();
+    let fields = [
+        "fraction",
+        "lower",
+        "upper",
+        "max_fraction",
+        "temperature_k",
+    ];
+    let values = [
+        serde_json::json!(null),
+        serde_json::json!(-1.0),
+        serde_json::json!(1e308),
+        serde_json::json!(5.0),
+        serde_json::json!(0.0),
+    ];
+    for i in 0..rows {
+        for f in fields {
+            for x in &values {
+                let mut t = v.clone();
+                t["rows"][i]["deciding"][f] = x.clone();
+                let s = serde_json::to_string(&t).expect("json");
+                if let Ok(chart) = HeldChart::parse(&s, "validation.json") {
+                    holds(&chart);
+                }
+            }
+        }
+        for verdict in ["pass", "fail", "undecided"] {
+            let mut t = v.clone();
+            t["rows"][i]["verdict"] = verdict.into();
+            let s = serde_json::to_string(&t).expect("json");
+            if let Ok(chart) = HeldChart::parse(&s, "validation.json") {
+                holds(&chart);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_tampered_chart_with_a_matching_manifest_is_refused_naming_the_field() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let (data, out) = small_chart(tmp.path());
+    let csv_path = out.join("rigging-chart.csv");
+    let text = std::fs::read_to_string(&csv_path).expect("csv");
+    // The first row made PASS (and RIG), its probe NaN: what a hand edit does.
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let header = lines
+        .iter()
+        .position(|l| !l.starts_with('#'))
+        .expect("header");
+    let names: Vec<String> = lines[header].split(',').map(String::from).collect();
+    let col = |n: &str| names.iter().position(|h| h == n).expect(n);
+    let mut rec: Vec<String> = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(lines[header + 1].as_bytes())
+        .records()
+        .next()
+        .expect("a row")
+        .expect("parses")
+        .iter()
+        .map(String::from)
+        .collect();
+    rec[col("verdict")] = "pass".into();
+    rec[col("instruction")] = "RIG".into();
+    rec[col("probe_length_m")] = "NaN".into();
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(&rec).expect("write");
+    lines[header + 1] = String::from_utf8(w.into_inner().expect("bytes"))
+        .expect("utf-8")
+        .trim_end()
+        .to_string();
+    let tampered = lines.join("\n") + "\n";
+    std::fs::write(&csv_path, &tampered).expect("write");
+    // The manifest rewritten to vouch for the edit.
+    let manifest = out.join("chart-set.json");
+    let m = std::fs::read_to_string(&manifest).expect("manifest");
+    let old = sha256_hex(text.as_bytes());
+    let m = m.replace(&old, &sha256_hex(tampered.as_bytes()));
+    std::fs::write(&manifest, m).expect("write");
+    let weight = format!("{} kg", rec[col("from_kg")]);
+    let o = retrorig()
+        .args(["lookup", &weight, "--data"])
+        .arg(&data)
+        .arg("--chart")
+        .arg(&csv_path)
+        .output()
+        .expect("lookup");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(o.stdout.is_empty(), "no answer from a tampered chart");
+    assert!(
+        err.contains(&format!("rigging-chart.csv:{}:", header + 2))
+            && err.contains("probe_length_m"),
+        "{err}"
+    );
+}
