@@ -500,3 +500,31 @@ fn cli_a_second_run_into_a_directory_in_use_is_refused_at_once() {
     drop(held);
     assert!(chart(&data, &out, "2", None).status.success(), "free again");
 }
+
+#[test]
+fn cli_a_plot_written_after_a_killed_publish_keeps_the_old_set() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let data = small_data(tmp.path(), |_| {});
+    let out = tmp.path().join("D");
+    assert!(chart(&data, &out, "1", None).status.success());
+    let old: Set = files(&out)
+        .into_iter()
+        .filter(|(n, _)| n != MANIFEST)
+        .collect();
+    // Killed mid-swap: the old set's replaced files are only in the staging directory.
+    let o = chart(&data, &out, "2", Some("kill@replace:validation.json"));
+    assert!(o.status.code().is_none(), "{o:?}");
+    // Another writer into the same directory: a study's figure.
+    let plot = retrorig()
+        .args(["study", "histogram", "--cases", "2000", "--plot"])
+        .arg(out.join("hist.svg"))
+        .output()
+        .expect("study");
+    assert!(plot.status.success(), "{plot:?}");
+    // The set the manifest names is whole, in place, and nothing of ours is left.
+    assert_eq!(read(&out).expect("a set"), old);
+    for (name, bytes) in &old {
+        assert_eq!(&std::fs::read(out.join(name)).expect(name), bytes, "{name}");
+    }
+    assert!(strays(&out).is_empty(), "{:?}", strays(&out));
+}

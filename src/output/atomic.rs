@@ -104,6 +104,15 @@ fn is_our_staging(name: &str) -> bool {
     name.strip_prefix(STAGING_PREFIX).is_some_and(is_random)
 }
 
+/// What every writer into `dir` does first, with the directory's lock held: put back
+/// the files of the published set that a killed publish had moved aside
+/// ([`recover`]), and only then remove what killed runs left ([`clean_stale`]) — the
+/// other order would delete the saved copies the manifest's set lives in.
+fn settle(dir: &Path) {
+    recover(dir);
+    clean_stale(dir);
+}
+
 /// Remove the temporaries and staging directories killed runs left in `dir`. Call
 /// with the directory's lock held: no live writer then owns any of them. Best effort:
 /// what cannot be removed now is tried again by the next run.
@@ -157,7 +166,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     let dir = dir_of(path);
     let lock = lock_dir(dir);
     if lock.is_some() {
-        clean_stale(dir);
+        settle(dir);
     }
     write_atomic_locked(path, bytes)
 }
@@ -555,8 +564,7 @@ pub fn publish_set_with(
     std::fs::create_dir_all(dir).map_err(fail(dir))?;
     let lock = lock_dir(dir);
     if lock.is_some() {
-        recover(dir);
-        clean_stale(dir);
+        settle(dir);
     }
     // A manifest that cannot be read is replaced; its names are then unknown.
     let old = read_manifest(dir).ok().flatten();
