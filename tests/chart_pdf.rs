@@ -158,6 +158,7 @@ fn sample_doc(layout: &Layout) -> Chart {
                 retrorig::montecarlo::sampling::Design::Random,
                 retrorig::verdict::validate::Estimator::Plain,
             ),
+            catalogue: None,
             rows: Vec::new(),
         },
         title: "Rigging chart — retrorocket soft landing".into(),

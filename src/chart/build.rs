@@ -136,6 +136,7 @@ impl Chart {
                 max_mass_kg: tables.max_mass_kg,
                 skipped_levels: tables.skipped_levels.clone(),
                 claim,
+                catalogue: None,
                 rows,
             },
         }

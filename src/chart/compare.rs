@@ -1,14 +1,21 @@
-//! `chart --compare OLD_DIR`: what changed against a previous chart's
-//! `validation.json`, most important first — rows whose verdict changed, rows whose
-//! rig changed, rows added or removed, then rows whose estimate against an acceptance
-//! criterion moved beyond both 95 % intervals (the old estimate outside the new
-//! interval and the new outside the old). Statistics that are not criteria (P(Vi > 3)
-//! where only 3.5 m/s is judged) are never reported as changes.
+//! `chart --compare OLD` and `design --compare OLD`: what changed against a previous
+//! chart's `validation.json`, most important first — rows whose verdict changed, rows
+//! whose rig changed, rows added or removed, then rows whose estimate against an
+//! acceptance criterion moved beyond both 95 % intervals (the old estimate outside the
+//! new interval and the new outside the old). Statistics that are not criteria
+//! (P(Vi > 3) where only 3.5 m/s is judged) are never reported as changes.
+//!
+//! Like is compared with like: a chart of the solver's rigs with another such chart, a
+//! designed chart with a designed one ([`ChartKind`], read from the old chart by
+//! [`crate::chart::identity`], which also names it without the machine's paths); the rows of one kind set against
+//! the other's would report the design itself as changes.
 //!
 //! With the changes come their causes: what differs in the data the two charts were
-//! made from (the files whose SHA-256 differ, and the quantities the rows show, e.g.
-//! "sustainer burn time 1.1 → 1.3 s"), and how the runs differ (case counts, seeds),
-//! since estimates from different case counts or seeds differ by sampling noise alone.
+//! made from (the files whose SHA-256 differ; the canopies and motors added, removed or
+//! changed, from the catalogues the charts record, e.g. "primary thrust 10 → 12 kN
+//! (P-10)"; the quantities the rows show where a chart records none), and how the runs
+//! differ (case counts, seeds), since estimates from different case counts or seeds
+//! differ by sampling noise alone.
 //!
 //! Rows are matched by mass range. Because each row's random numbers are seeded from
 //! its mass range, an unchanged rig run with the same seed and cases reproduces its
@@ -16,6 +23,8 @@
 
 use serde::Deserialize;
 
+use crate::chart::catalogue::CatalogueRecord;
+pub use crate::chart::identity::{ChartKind, ChartName, NotAChart};
 use crate::chart::model::{ChangeKind, ChangeLine, Changes, Chart, FileHash};
 use crate::data::{PARACHUTES_FILE, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE, SYSTEM_FILE};
 use crate::output::wording::{self, percent_interval, MassRange};
@@ -30,6 +39,9 @@ struct OldReport {
     environment: Option<OldEnvironment>,
     #[serde(default)]
     provenance: Option<OldProvenance>,
+    /// Absent from charts written before the catalogue was recorded.
+    #[serde(default)]
+    catalogue: Option<CatalogueRecord>,
     #[serde(default)]
     min_mass_kg: Option<f64>,
     #[serde(default)]
@@ -93,24 +105,53 @@ struct OldExceedance {
     ci95: [f64; 2],
 }
 
-/// A previous chart's `validation.json` that cannot be read as one.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}:{line}: not a retrorig validation.json: {message}")]
-pub struct NotAChart {
-    /// The file as the caller names it.
-    pub file: String,
-    /// 1-based line of the problem.
-    pub line: usize,
-    /// serde's description of it.
-    pub message: String,
+/// Two charts of different kinds ([`ChartKind`]), which are not compared row by row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("the previous chart is a {} and this one a {}: their rows are not compared", .previous.words(), .new.words())]
+pub struct UnlikeCharts {
+    /// The previous chart's kind.
+    pub previous: ChartKind,
+    /// This chart's kind.
+    pub new: ChartKind,
 }
 
-fn read_old(text: &str, file: &str) -> Result<OldReport, NotAChart> {
-    serde_json::from_str(text).map_err(|e| NotAChart {
-        file: file.to_string(),
-        line: e.line(),
-        message: e.to_string(),
-    })
+/// A previous chart read for comparison: its `validation.json` and its name.
+#[derive(Debug)]
+pub struct Previous {
+    report: OldReport,
+    name: ChartName,
+}
+
+impl Previous {
+    /// The previous chart whose `validation.json` has the text `text` (`file` names it
+    /// in messages), its kind and name as [`ChartName::read`] finds them
+    /// (`design_record_beside`: its set holds `design.json`).
+    ///
+    /// # Errors
+    /// `text` is not a retrorig validation.json.
+    pub fn parse(
+        text: &str,
+        file: &str,
+        design_record_beside: bool,
+    ) -> Result<Previous, NotAChart> {
+        let name = ChartName::read(text, file, design_record_beside)?;
+        let report: OldReport = serde_json::from_str(text).map_err(|e| NotAChart {
+            file: file.to_string(),
+            line: e.line(),
+            message: e.to_string(),
+        })?;
+        Ok(Previous { report, name })
+    }
+
+    /// The kind of chart it is.
+    pub fn kind(&self) -> ChartKind {
+        self.name.kind
+    }
+
+    /// Its name, without the machine's directories.
+    pub fn name(&self) -> &ChartName {
+        &self.name
+    }
 }
 
 fn same_range(a: &RiggingRow, b: &RiggingRow) -> bool {
@@ -151,14 +192,21 @@ fn rank(kind: ChangeKind) -> u8 {
     }
 }
 
-/// Changes of `new` against the previous chart whose `validation.json` is
-/// `old_json` (named `old_file` in messages): most important first, lightest row
-/// first within each kind, with the data and run differences that explain them.
+/// Changes of `new` against the previous chart `previous`: most important first,
+/// lightest row first within each kind, with the data and run differences that
+/// explain them.
 ///
 /// # Errors
-/// `old_json` is not a retrorig validation.json.
-pub fn compare(new: &Chart, old_json: &str, old_file: &str) -> Result<Changes, NotAChart> {
-    let old = read_old(old_json, old_file)?;
+/// [`UnlikeCharts`] when the two are not of the same [`ChartKind`].
+pub fn compare(new: &Chart, previous: &Previous) -> Result<Changes, UnlikeCharts> {
+    let kind = ChartKind::of(new);
+    if previous.kind() != kind {
+        return Err(UnlikeCharts {
+            previous: previous.kind(),
+            new: kind,
+        });
+    }
+    let old = &previous.report;
     let new_rows = &new.validation.rows;
     let limits: Vec<f64> = new
         .validation
@@ -251,9 +299,9 @@ pub fn compare(new: &Chart, old_json: &str, old_file: &str) -> Result<Changes, N
             .then(a.from_kg.total_cmp(&b.from_kg))
     });
     Ok(Changes {
-        against: old_file.to_string(),
-        data: data_differences(new, &old),
-        runs: run_differences(new, &old),
+        against: previous.name().to_string(),
+        data: data_differences(new, old, kind),
+        runs: run_differences(new, old),
         lines: out,
     })
 }
@@ -372,10 +420,13 @@ impl Pairs {
     }
 }
 
-/// What differs in the data of the two charts: one line per data file whose hash
-/// differs, with the quantities of that file the rows show ("system.json: probe length
-/// 3.42 → 3.60 m"); empty when the data are the same.
-fn data_differences(new: &Chart, old: &OldReport) -> Vec<String> {
+/// What differs in the data of the two charts (both of `kind`), one entry per data
+/// file whose hash differs, or, where both charts record their catalogues, one per
+/// canopy or motor change in it ([`CatalogueRecord::changes_since`]): the quantities of
+/// that file the rows show otherwise ("system.json: probe length 3.42 → 3.60 m"; the
+/// probe lengths and delays of a designed chart are the design's, not the data's, and
+/// are not read as the data's); empty when the data are the same.
+fn data_differences(new: &Chart, old: &OldReport, kind: ChartKind) -> Vec<String> {
     let Some(op) = &old.provenance else {
         return vec!["the previous chart records no data files: causes cannot be named".into()];
     };
@@ -424,10 +475,13 @@ fn data_differences(new: &Chart, old: &OldReport) -> Vec<String> {
             );
         }
     }
-    let mut system = vec![
-        probe.words("probe length", " m"),
-        delay.words("delay", " s"),
-    ];
+    let mut system = match kind {
+        ChartKind::Solver => vec![
+            probe.words("probe length", " m"),
+            delay.words("delay", " s"),
+        ],
+        ChartKind::Designed => Vec::new(),
+    };
     system.extend(criteria_change(new, old));
     system.extend(environment_change(new, old));
     if let (Some(lo), Some(hi)) = (old.min_mass_kg, old.max_mass_kg) {
@@ -468,6 +522,10 @@ fn data_differences(new: &Chart, old: &OldReport) -> Vec<String> {
             names.push(f.name.as_str());
         }
     }
+    let catalogues = old
+        .catalogue
+        .as_ref()
+        .zip(new.validation.catalogue.as_ref());
     for name in names {
         let was = op.data_files.iter().find(|f| f.name == name);
         let is = now.iter().find(|f| f.name == name);
@@ -475,23 +533,37 @@ fn data_differences(new: &Chart, old: &OldReport) -> Vec<String> {
             (Some(a), Some(b)) if a.sha256 == b.sha256 => continue,
             (None, _) => format!("{name}: new in this chart's data"),
             (_, None) => format!("{name}: not in this chart's data"),
-            _ => {
-                let seen: Vec<String> = known
-                    .iter()
-                    .filter(|(n, _)| *n == name)
-                    .flat_map(|(_, q)| q.iter().flatten().cloned())
-                    .collect();
-                if seen.is_empty() {
-                    format!("{name} changed (no quantity of it is recorded in validation.json)")
-                } else {
-                    format!("{name}: {}", seen.join("; "))
+            _ => match catalogues.filter(|_| CATALOGUE_FILES.contains(&name)) {
+                Some((was, is)) => {
+                    let lines = is.changes_since(was, name);
+                    if lines.is_empty() {
+                        format!("{name} changed, with the same names and quantities (its order or layout)")
+                    } else {
+                        out.extend(lines);
+                        continue;
+                    }
                 }
-            }
+                None => {
+                    let seen: Vec<String> = known
+                        .iter()
+                        .filter(|(n, _)| *n == name)
+                        .flat_map(|(_, q)| q.iter().flatten().cloned())
+                        .collect();
+                    if seen.is_empty() {
+                        format!("{name} changed (no quantity of it is recorded in validation.json)")
+                    } else {
+                        format!("{name}: {}", seen.join("; "))
+                    }
+                }
+            },
         };
         out.push(what);
     }
     out
 }
+
+/// The data files whose canopies and motors a chart's catalogue records.
+const CATALOGUE_FILES: [&str; 3] = [PARACHUTES_FILE, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE];
 
 fn same_motors(a: &PackRig, b: &PackRig) -> bool {
     a.motors.len() == b.motors.len()
@@ -796,7 +868,7 @@ pub fn summary(changes: &Changes) -> String {
 /// The change report as text for the terminal: the summary, then every section.
 pub fn report_text(changes: &Changes) -> String {
     let mut s = format!(
-        "Changes against the previous chart ({}):\n  {}\n",
+        "Changes against the previous chart, {}:\n  {}\n",
         changes.against,
         summary(changes)
     );
@@ -834,7 +906,7 @@ mod tests {
 
     fn changes(lines: Vec<ChangeLine>) -> Changes {
         Changes {
-            against: "old/validation.json".into(),
+            against: "the solver's chart of data 0123456789ab (validation.json)".into(),
             data: vec!["system.json: probe length 3.42 → 3.60 m".into()],
             runs: Vec::new(),
             lines,

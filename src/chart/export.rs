@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use crate::output::atomic::{publish_set_with, Stage, WriteError};
 
+use crate::chart::catalogue::CatalogueRecord;
 use crate::chart::layout::Layout;
 use crate::chart::model::{Chart, Provenance};
 use crate::data::{Acceptance, Environment};
@@ -161,6 +162,7 @@ impl Exporter for JsonValidation {
             claim: &v.claim,
             environment: &v.environment,
             provenance: &chart.provenance,
+            catalogue: v.catalogue.as_ref(),
             min_mass_kg: v.min_mass_kg,
             max_mass_kg: v.max_mass_kg,
             skipped_levels: &v.skipped_levels,
@@ -181,6 +183,10 @@ struct ValidationFile<'a> {
     claim: &'a Claim,
     environment: &'a Environment,
     provenance: &'a Provenance,
+    /// The canopies and motors the rows were made from (a chart's `--compare` names
+    /// what changed in them); absent where the chart did not record them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    catalogue: Option<&'a CatalogueRecord>,
     min_mass_kg: f64,
     max_mass_kg: f64,
     skipped_levels: &'a SkippedLevels,

@@ -11,6 +11,7 @@
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
+use crate::chart::catalogue::CatalogueRecord;
 use crate::data::{Acceptance, Environment};
 use crate::solver::SkippedLevels;
 use crate::verdict::validate::{Claim, RowResult};
@@ -64,6 +65,9 @@ pub struct Validation {
     /// What the verdicts claim as a whole: method, error rates, judgements and the
     /// family-wise bound.
     pub claim: Claim,
+    /// The canopies and motors the rows were made from, with their quantities
+    /// ([`CatalogueRecord::of`]; `None` until the caller records them).
+    pub catalogue: Option<CatalogueRecord>,
     /// The validated rows, lightest first (the same rows as [`Chart::rows`]).
     pub rows: Vec<RowResult>,
 }
@@ -274,7 +278,9 @@ impl ChangeKind {
 /// What changed against a previous chart ([`crate::chart::compare`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Changes {
-    /// The previous chart's validation.json, as the user named it.
+    /// The previous chart in words, with no directory of the machine: its kind, its
+    /// id (or its data's hash) and its file name ("the designed chart 1a2b3c4d5e6f
+    /// (validation.json)").
     pub against: String,
     /// What differs in the data the two charts were made from, one data file a line
     /// with the quantities the rows show ("system.json: probe length 3.42 → 3.60 m").

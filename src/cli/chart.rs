@@ -3,14 +3,15 @@
 //! summarise what does not pass.
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::Args;
 
 use super::{case_count, ChartSource, Failure, McArgs};
 use retrorig::chart::build::provenance;
-use retrorig::chart::compare::{compare, report_text};
+use retrorig::chart::catalogue::CatalogueRecord;
+use retrorig::chart::compare::{compare, report_text, ChartKind, Previous};
 use retrorig::chart::export::{
     export_all_with, ChangesCsv, CsvChart, ExportError, Exporter, JsonValidation, PdfChart,
 };
@@ -19,7 +20,7 @@ use retrorig::chart::model::{Chart, Summary};
 use retrorig::data::System;
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::engine::RunPlan;
-use retrorig::output::atomic::Stage;
+use retrorig::output::atomic::{SetError, Stage};
 use retrorig::output::wording::MassRange;
 use retrorig::verdict::validate::{
     self, validate_rows, whole_batches, Claim, Estimator, Plan, Verdict,
@@ -58,15 +59,18 @@ pub(crate) struct ChartJobArgs {
     /// not pass, and what --compare and --suggest ask for.
     #[arg(long)]
     pub(crate) quiet: bool,
+    /// Compare with a previous chart of the same kind (`chart` with a chart of the
+    /// solver's rigs, `design` with a designed one): its directory, or its
+    /// validation.json. The changes are printed, written to changes.csv and put on the
+    /// PDF's change page.
+    #[arg(long, value_name = "DIR")]
+    pub(crate) compare: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
 pub(crate) struct ChartArgs {
     #[command(flatten)]
     pub(crate) job: ChartJobArgs,
-    /// Compare with the chart previously written in DIR (its validation.json).
-    #[arg(long, value_name = "DIR")]
-    compare: Option<PathBuf>,
 }
 
 /// The estimators of `--estimator` (mirrors [`Estimator`]).
@@ -160,6 +164,13 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
     let started = Instant::now();
     let (data, tables) = a.job.source.load()?;
     let layout = load_layout(a.job.templates.as_deref())?;
+    // Read before the validation, so that a wrong OLD is refused at once.
+    let previous = a
+        .job
+        .compare
+        .as_deref()
+        .map(|old| previous_chart(old, ChartKind::Solver))
+        .transpose()?;
     let system = data.catalogue.system();
     for c in tables.out_of_band() {
         eprintln!(
@@ -209,17 +220,9 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
         prov,
         claim,
     );
-    if let Some(dir) = &a.compare {
-        let path = dir.join("validation.json");
-        let text = std::fs::read_to_string(&path).map_err(|e| {
-            Failure::unreadable(
-                &e,
-                format!("--compare: could not read {}: {e}", path.display()),
-            )
-        })?;
-        let changes = compare(&chart, &text, &path.display().to_string())
-            .map_err(|e| Failure::usage(format!("--compare: {e}")))?;
-        chart.changes = Some(changes);
+    chart.validation.catalogue = Some(CatalogueRecord::of(&data.catalogue));
+    if let Some(previous) = &previous {
+        attach_changes(&mut chart, previous)?;
     }
     let (written, s) = write_chart(&a.job.out, &chart, &layout, &[])?;
     print_summary(&chart, &written, a.job.quiet);
@@ -234,6 +237,75 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
         );
     }
     strict_gate(a.job.strict, s.failed, s.undecided)
+}
+
+/// The previous chart `--compare OLD` names (OLD a chart's directory or its
+/// validation.json), read as `lookup --chart` reads a chart: the manifest beside it must
+/// vouch for it. It must be of the kind `expected` (the kind this command makes): a
+/// designed chart is compared with a designed one, the solver's with the solver's.
+///
+/// # Errors
+/// Exit 2 naming `--compare OLD` when OLD has no validation.json, its manifest does not
+/// vouch for it, it is not a chart, or it is a chart of the other kind; 3 when it cannot
+/// be read.
+pub(crate) fn previous_chart(old: &Path, expected: ChartKind) -> Result<Previous, Failure> {
+    let shown = old.display().to_string();
+    let path = if old.is_dir() {
+        old.join("validation.json")
+    } else {
+        old.to_path_buf()
+    };
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        Failure::unreadable(
+            &e,
+            format!("--compare {shown}: could not read {}: {e}", path.display()),
+        )
+    })?;
+    retrorig::output::atomic::vouch(&path, text.as_bytes()).map_err(|e| {
+        let message = format!("--compare {shown}: {e}");
+        match e {
+            SetError::Read { .. } => Failure::io(message),
+            _ => Failure::usage(message),
+        }
+    })?;
+    let beside = path.with_file_name("design.json").is_file();
+    let previous = Previous::parse(&text, &path.display().to_string(), beside)
+        .map_err(|e| Failure::usage(format!("--compare {shown}: {e}")))?;
+    if previous.kind() != expected {
+        return Err(unlike(&shown, previous.kind()));
+    }
+    Ok(previous)
+}
+
+/// The refusal of an OLD of the other kind, pointing to the command that compares it.
+fn unlike(shown: &str, previous: ChartKind) -> Failure {
+    Failure::usage(match previous {
+        ChartKind::Designed => format!(
+            "--compare {shown}: it holds a designed chart; compare it with `retrorig design --compare {shown}` (`retrorig chart` judges the solver's rigs, and what a design changed from them is on its design page and in its design.json)"
+        ),
+        ChartKind::Solver => format!(
+            "--compare {shown}: it holds a chart of the solver's rigs; compare it with `retrorig chart --compare {shown}` (what this design changes from the solver's rigs is on its design page and in design.json)"
+        ),
+    })
+}
+
+/// Put the changes of `chart` against `previous` on it (the PDF's change page and
+/// changes.csv come from them).
+///
+/// # Errors
+/// Exit 2 when the two are of different kinds ([`previous_chart`] refuses that first).
+pub(crate) fn attach_changes(chart: &mut Chart, previous: &Previous) -> Result<(), Failure> {
+    let changes =
+        compare(chart, previous).map_err(|e| Failure::usage(format!("--compare: {e}")))?;
+    chart.changes = Some(changes);
+    Ok(())
+}
+
+/// The change report of `chart`, when it has one, as stdout prints it.
+pub(crate) fn print_changes(chart: &Chart) {
+    if let Some(c) = &chart.changes {
+        print!("\n{}", report_text(c));
+    }
 }
 
 /// `--strict`: exit 1 (after everything is written) when a row fails or is undecided.
@@ -320,9 +392,7 @@ fn print_summary(chart: &Chart, written: &[PathBuf], quiet: bool) {
         println!("\n{}", chart.validation.claim.statement());
     }
     // The change report first: its verdict changes are what a re-run is for.
-    if let Some(c) = &chart.changes {
-        print!("\n{}", report_text(c));
-    }
+    print_changes(chart);
     let not_passing: Vec<_> = chart
         .rows
         .iter()

@@ -9,13 +9,15 @@ use std::time::Instant;
 use clap::Args;
 
 use super::chart::{
-    load_layout, progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs,
-    DEFAULT_ROW_CASES,
+    attach_changes, load_layout, previous_chart, print_changes, progress_bar, strict_gate,
+    validation_plan, write_chart, ChartJobArgs, DEFAULT_ROW_CASES,
 };
 use super::{Failure, McArgs};
 use retrorig::chart::ballast::{self, BallastRow};
+use retrorig::chart::compare::ChartKind;
 use retrorig::chart::export::KNOWN_FILES;
 use retrorig::chart::layout::Layout;
+use retrorig::chart::model::Chart;
 use retrorig::data::{DataFiles, Dataset, DATA_FILE_NAMES};
 use retrorig::design::floor::{join_narrow, RowFloor};
 use retrorig::design::output::{assemble, JsonFile};
@@ -25,7 +27,7 @@ use retrorig::design::suggest::{suggest, suggested_chart, words, Suggestions, Tr
 use retrorig::output::atomic::write_atomic;
 use retrorig::output::wording::{self, MassRange};
 use retrorig::solver::Tables;
-use retrorig::verdict::validate::{whole_batches, Claim, Plan, RowResult, Verdict};
+use retrorig::verdict::validate::{whole_batches, Plan, RowResult, Verdict};
 
 #[derive(Args, Debug)]
 pub(crate) struct DesignArgs {
@@ -51,6 +53,13 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     // The files too: a suggestion edits the very bytes `data` was read from.
     let (files, data, tables) = a.job.source.load_with_files()?;
     let layout = load_layout(a.job.templates.as_deref())?;
+    // Read before the design, so that a wrong OLD is refused at once.
+    let previous = a
+        .job
+        .compare
+        .as_deref()
+        .map(|old| previous_chart(old, ChartKind::Designed))
+        .transpose()?;
     let sys = data.catalogue.system();
     let plan = validation_plan(&a.job.mc, a.job.max_cases, a.job.estimator.into(), sys);
     let budget = search_budget(&a.job.mc);
@@ -79,7 +88,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         };
         suggest(&files, &data, &tables, &designed, &plan, budget, &report)
     });
-    let (chart, record) = assemble(
+    let (mut chart, record) = assemble(
         &data,
         &tables,
         &plan,
@@ -87,6 +96,9 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         designed,
         &layout.template_files,
     );
+    if let Some(previous) = &previous {
+        attach_changes(&mut chart, previous)?;
+    }
     let json = JsonFile {
         name: "design.json",
         value: &record,
@@ -103,9 +115,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     };
     print_summary(
         &record,
-        &chart.validation.rows,
-        &chart.validation.claim,
-        chart.validation.environment.weighing_sd_rel,
+        &chart,
         &written,
         started.elapsed().as_secs_f64(),
         a.job.quiet,
@@ -297,22 +307,18 @@ fn write_suggestion(
 }
 
 /// The files written and the closing totals (neither with `quiet`), the chart's claim,
-/// and the rows that do not pass.
-fn print_summary(
-    d: &DesignReport,
-    results: &[RowResult],
-    claim: &Claim,
-    sd_rel: f64,
-    written: &[PathBuf],
-    seconds: f64,
-    quiet: bool,
-) {
+/// the changes against `--compare`'s chart (as `chart` prints them), and the rows that
+/// do not pass.
+fn print_summary(d: &DesignReport, chart: &Chart, written: &[PathBuf], seconds: f64, quiet: bool) {
+    let results: &[RowResult] = &chart.validation.rows;
+    let sd_rel = chart.validation.environment.weighing_sd_rel;
     for p in written.iter().filter(|_| !quiet) {
         println!("wrote {}", p.display());
     }
     if !quiet {
-        println!("\n{}", claim.statement());
+        println!("\n{}", chart.validation.claim.statement());
     }
+    print_changes(chart);
     let not_passing: Vec<_> = d
         .rows
         .iter()

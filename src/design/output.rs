@@ -5,6 +5,7 @@
 use serde::Serialize;
 
 use crate::chart::build::provenance;
+use crate::chart::catalogue::CatalogueRecord;
 use crate::chart::export::{ExportError, Exporter};
 use crate::chart::model::{Chart, DesignChange, DesignPage};
 use crate::data::design_space::SettingSpace;
@@ -63,6 +64,7 @@ pub fn assemble(
     );
     let s = budget.search;
     let mut chart = chart;
+    chart.validation.catalogue = Some(CatalogueRecord::of(&data.catalogue));
     let design = DesignReport {
         provenance: prov,
         search_seed: search_seed(plan.seed),

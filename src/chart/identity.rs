@@ -1,0 +1,193 @@
+//! Which chart a written `validation.json` holds, and its name in words without the
+//! machine's directories: its kind — the solver's rigs judged as they are (`retrorig
+//! chart`) or rigs designed to pass (`retrorig design`) — its id, and its file name
+//! ("the designed chart 1a2b3c4d5e6f (validation.json)"). A chart from before kinds and
+//! ids were recorded is told apart by the design record its set holds beside it, and
+//! named by the short hash of its data files, as its pages print it. Pure: the caller
+//! reads the file and looks beside it.
+
+use serde::Deserialize;
+
+use crate::chart::model::{Chart, FileHash, Provenance};
+
+/// What kind of chart a set holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ChartKind {
+    /// Rigs `retrorig design` designed and confirmed.
+    Designed,
+    /// The solver's rigs, judged as they are (`retrorig chart`).
+    Solver,
+}
+
+impl ChartKind {
+    /// The kind of `chart`: designed where it has a design page.
+    pub fn of(chart: &Chart) -> ChartKind {
+        if chart.design.is_some() {
+            ChartKind::Designed
+        } else {
+            ChartKind::Solver
+        }
+    }
+
+    /// "designed chart", "solver's chart".
+    pub fn words(self) -> &'static str {
+        match self {
+            ChartKind::Designed => "designed chart",
+            ChartKind::Solver => "solver's chart",
+        }
+    }
+}
+
+/// A written chart's `validation.json` that cannot be read as one.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}:{line}: not a retrorig validation.json: {message}")]
+pub struct NotAChart {
+    /// The file as the caller names it.
+    pub file: String,
+    /// 1-based line of the problem.
+    pub line: usize,
+    /// serde's description of it.
+    pub message: String,
+}
+
+/// A chart named without the machine's directories.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ChartName {
+    /// Its kind.
+    pub kind: ChartKind,
+    /// Its id, where the file records one.
+    pub id: Option<String>,
+    /// The short hash of its data files ([`Provenance::short_data_hash`]), where it
+    /// names them.
+    pub data_hash: Option<String>,
+    /// The file's name, without its directory.
+    pub file_name: String,
+}
+
+/// The fields of a validation.json that name it.
+#[derive(Deserialize)]
+struct Named {
+    /// Absent from charts written before the kind was recorded.
+    #[serde(default)]
+    kind: Option<ChartKind>,
+    /// Absent from charts written before charts had an id.
+    #[serde(default)]
+    chart_id: Option<String>,
+    #[serde(default)]
+    provenance: Option<NamedProvenance>,
+}
+
+#[derive(Deserialize)]
+struct NamedProvenance {
+    #[serde(default)]
+    data_files: Vec<FileHash>,
+}
+
+impl ChartName {
+    /// The name of the chart whose validation.json has the text `text` (`file` names
+    /// it in messages; only its file name is kept). Its kind is the one the file
+    /// records; for a file from before kinds were recorded, designed when its set holds
+    /// a design record (`design_record_beside`: `design.json` beside it), else the
+    /// solver's.
+    ///
+    /// # Errors
+    /// `text` is not JSON of a validation.json.
+    pub fn read(
+        text: &str,
+        file: &str,
+        design_record_beside: bool,
+    ) -> Result<ChartName, NotAChart> {
+        let n: Named = serde_json::from_str(text).map_err(|e| NotAChart {
+            file: file.to_string(),
+            line: e.line(),
+            message: e.to_string(),
+        })?;
+        let kind = n.kind.unwrap_or(if design_record_beside {
+            ChartKind::Designed
+        } else {
+            ChartKind::Solver
+        });
+        let data_hash = n.provenance.filter(|p| !p.data_files.is_empty()).map(|p| {
+            Provenance {
+                tool_version: String::new(),
+                seed: 0,
+                cases_per_row_temperature: 0,
+                data_files: p.data_files,
+                template_files: Vec::new(),
+            }
+            .short_data_hash()
+        });
+        let file_name = std::path::Path::new(file)
+            .file_name()
+            .map_or_else(|| file.to_string(), |n| n.to_string_lossy().into_owned());
+        Ok(ChartName {
+            kind,
+            id: n.chart_id,
+            data_hash,
+            file_name,
+        })
+    }
+}
+
+/// "the designed chart 1a2b3c4d5e6f (validation.json)" by its id, or "the solver's
+/// chart of data 1a2b3c4d5e6f (validation.json)" by its data's hash.
+impl std::fmt::Display for ChartName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let kind = self.kind.words();
+        let file = &self.file_name;
+        match (&self.id, &self.data_hash) {
+            (Some(id), _) => write!(f, "the {kind} {id} ({file})"),
+            (None, Some(hash)) => write!(f, "the {kind} of data {hash} ({file})"),
+            (None, None) => write!(f, "the {kind} ({file})"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_name_keeps_the_file_name_and_drops_the_directories() {
+        let text = r#"{"kind": "designed", "chart_id": "0123456789ab", "rows": []}"#;
+        let n = ChartName::read(text, "/home/someone/old/validation.json", false);
+        assert_eq!(
+            n.map(|n| n.to_string()).ok().as_deref(),
+            Some("the designed chart 0123456789ab (validation.json)")
+        );
+    }
+
+    #[test]
+    fn a_chart_without_a_recorded_kind_is_designed_when_a_design_record_is_beside_it() {
+        let text = r#"{"provenance": {"data_files": [{"name": "a.csv", "sha256": "00"}]}}"#;
+        for (beside, kind) in [(true, ChartKind::Designed), (false, ChartKind::Solver)] {
+            let n = ChartName::read(text, "old/validation.json", beside);
+            assert_eq!(n.as_ref().map(|n| n.kind).ok(), Some(kind));
+            // Named by its data's hash, as its pages print it.
+            let p = Provenance {
+                tool_version: String::new(),
+                seed: 0,
+                cases_per_row_temperature: 0,
+                data_files: vec![FileHash {
+                    name: "a.csv".into(),
+                    sha256: "00".into(),
+                }],
+                template_files: Vec::new(),
+            };
+            let expected = format!(
+                "the {} of data {} (validation.json)",
+                kind.words(),
+                p.short_data_hash()
+            );
+            assert_eq!(n.map(|n| n.to_string()).ok(), Some(expected));
+        }
+    }
+
+    #[test]
+    fn a_recorded_kind_wins_over_what_is_beside_the_file() {
+        let text = r#"{"kind": "solver"}"#;
+        let n = ChartName::read(text, "validation.json", true);
+        assert_eq!(n.map(|n| n.kind).ok(), Some(ChartKind::Solver));
+    }
+}

@@ -1,0 +1,369 @@
+//! `chart --compare` and `design --compare`: like compared with like (a designed chart
+//! with a designed one, the solver's with the solver's; the other kind refused in one
+//! line before anything runs), the causes in words from the catalogues the charts
+//! record, the old wording for a chart that records none, and no directory of the
+//! machine in anything the runs write.
+
+use std::path::{Path, PathBuf};
+
+use retrorig::chart::model::{FileHash, Provenance};
+use serde_json::Value;
+
+mod common;
+use common::{pdftotext, refused, retrorig, small_data};
+
+/// `chart` or `design` of `data` into `out` with few cases (2,048 per row and
+/// temperature at the first look) and `extra`; the run's output.
+fn run(command: &str, data: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        command,
+        "--quiet",
+        "--cases",
+        "2000",
+        "--data",
+        data.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    retrorig().args(&args).output().unwrap()
+}
+
+/// As [`run`], and it succeeds; its stdout.
+fn ok(command: &str, data: &Path, out: &Path, extra: &[&str]) -> String {
+    let o = run(command, data, out, extra);
+    assert!(
+        o.status.success(),
+        "{command} {extra:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn json(path: &Path) -> Value {
+    serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
+}
+
+/// The short data hash a chart's pages print, from its validation.json's provenance.
+fn data_hash(validation: &Path) -> String {
+    let v = json(validation);
+    let files: Vec<FileHash> =
+        serde_json::from_value(v["provenance"]["data_files"].clone()).unwrap();
+    Provenance {
+        tool_version: String::new(),
+        seed: 0,
+        cases_per_row_temperature: 0,
+        data_files: files,
+        template_files: Vec::new(),
+    }
+    .short_data_hash()
+}
+
+/// The leading `#` lines of a changes.csv and its other lines.
+fn changes(out: &Path) -> (Vec<String>, Vec<String>) {
+    let text = std::fs::read_to_string(out.join("changes.csv")).unwrap();
+    text.lines()
+        .map(String::from)
+        .partition(|l| l.starts_with('#'))
+}
+
+/// A copy of the small data with a 5 kN primary motor added, the 10 kN motor made
+/// 12 kN and every sustainer burning 1.5 s instead of 1.1 s.
+fn changed_data(dir: &Path) -> PathBuf {
+    let data = small_data(dir, |_| {});
+    let primary = std::fs::read_to_string(data.join("primary-motors.csv")).unwrap();
+    assert!(primary.contains("\nP-10,10,"), "{primary}");
+    let primary = primary.replace("\nP-10,10,", "\nP-5,5,0.26,0.018\nP-10,12,");
+    std::fs::write(data.join("primary-motors.csv"), primary).unwrap();
+    let sustainer = std::fs::read_to_string(data.join("sustainer-motors.csv")).unwrap();
+    let burning = sustainer.replace(",1.1,", ",1.5,");
+    assert_ne!(burning, sustainer, "the sustainers burn 1.1 s: {sustainer}");
+    std::fs::write(data.join("sustainer-motors.csv"), burning).unwrap();
+    data
+}
+
+/// The design is a function of its data and seed, so a designed chart compared with
+/// the design of the same data has no change — where comparing it with the solver's
+/// chart listed every designed rig as a change. A catalogue change is then named motor
+/// by motor, in the summary, changes.csv and the PDF's change page alike.
+#[test]
+fn design_compare_compares_designed_charts_and_names_the_catalogue_changes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    let old = tmp.path().join("old");
+    ok("design", &data, &old, &[]);
+    let same = tmp.path().join("same");
+    let stdout = ok(
+        "design",
+        &data,
+        &same,
+        &["--compare", old.to_str().unwrap()],
+    );
+    assert!(stdout.contains("No row changed"), "{stdout}");
+    let (notes, lines) = changes(&same);
+    assert_eq!(lines, ["kind,row,from_kg,to_kg,from_lb,to_lb,detail"]);
+    assert!(!notes.iter().any(|l| l.starts_with("# data:")), "{notes:?}");
+
+    let data2 = changed_data(&tmp.path().join("v2"));
+    let new = tmp.path().join("new");
+    let stdout = ok(
+        "design",
+        &data2,
+        &new,
+        &["--compare", old.to_str().unwrap()],
+    );
+    let causes = [
+        "P-5 (5 kN) added to primary-motors.csv",
+        "primary-motors.csv: primary thrust 10 → 12 kN (P-10)",
+        "sustainer-motors.csv: sustainer burn time 1.1 → 1.5 s (S-3.6, S-20)",
+    ];
+    let (notes, _) = changes(&new);
+    let data_notes: Vec<&str> = notes
+        .iter()
+        .filter_map(|l| l.strip_prefix("# data: "))
+        .collect();
+    assert_eq!(data_notes, causes, "one cause a line, in the files' order");
+    let pdf = pdftotext(&new.join("rigging-chart.pdf"));
+    for c in causes {
+        assert!(stdout.contains(&format!("    {c}\n")), "{c}: {stdout}");
+        assert!(pdf.contains(c), "{c} on the change page");
+    }
+    // The previous chart is named by its kind, its data's hash and its file name only.
+    let name = format!(
+        "the designed chart of data {} (validation.json)",
+        data_hash(&old.join("validation.json"))
+    );
+    assert!(
+        notes.contains(&format!("# compared with {name}")),
+        "{notes:?}"
+    );
+    assert!(
+        stdout.contains(&format!("Changes against the previous chart, {name}:")),
+        "{stdout}"
+    );
+    assert!(pdf.contains(&format!("Compared with {name}.")), "{pdf}");
+}
+
+/// A solver's chart and a designed one are different kinds: `chart --compare` of a
+/// designed set and `design --compare` of a solver's set are refused in one line that
+/// names the command that compares it, before anything is run or written.
+#[test]
+fn a_chart_of_the_other_kind_is_refused_before_the_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    let (solver, designed) = (tmp.path().join("solver"), tmp.path().join("designed"));
+    ok("chart", &data, &solver, &[]);
+    ok("design", &data, &designed, &[]);
+    let d = data.to_str().unwrap();
+    let out = tmp.path().join("out");
+    let o = out.to_str().unwrap();
+    let (s, ds) = (solver.to_str().unwrap(), designed.to_str().unwrap());
+    refused(
+        &["chart", "--data", d, "--out", o, "--compare", ds],
+        &[
+            &format!("--compare {ds}"),
+            "holds a designed chart",
+            &format!("`retrorig design --compare {ds}`"),
+        ],
+    );
+    let file = designed.join("validation.json");
+    let f = file.to_str().unwrap();
+    refused(
+        &["chart", "--data", d, "--out", o, "--compare", f],
+        &["holds a designed chart", "retrorig design --compare"],
+    );
+    refused(
+        &["design", "--data", d, "--out", o, "--compare", s],
+        &[
+            &format!("--compare {s}"),
+            "holds a chart of the solver's rigs",
+            &format!("`retrorig chart --compare {s}`"),
+        ],
+    );
+    assert!(!out.exists(), "nothing was written");
+}
+
+/// A chart from before validation.json recorded its kind is told apart by the design
+/// record beside it; a recorded kind is believed over what lies beside the file.
+#[test]
+fn the_kind_of_an_old_chart_is_the_recorded_one_else_the_design_record_beside_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    let solver = tmp.path().join("solver");
+    ok("chart", &data, &solver, &[]);
+    let mut v = json(&solver.join("validation.json"));
+    // An unrecorded kind, with a design record beside: a designed chart. (No manifest
+    // here: a set from before manifests, read as it is.)
+    v.as_object_mut().unwrap().remove("kind");
+    let unrecorded = tmp.path().join("unrecorded");
+    std::fs::create_dir_all(&unrecorded).unwrap();
+    std::fs::write(unrecorded.join("validation.json"), v.to_string()).unwrap();
+    let out = tmp.path().join("out");
+    let o = run(
+        "chart",
+        &data,
+        &out,
+        &["--compare", unrecorded.to_str().unwrap()],
+    );
+    assert!(o.status.success(), "no design.json: the solver's chart");
+    std::fs::write(unrecorded.join("design.json"), "{}\n").unwrap();
+    let o = run(
+        "chart",
+        &data,
+        &out,
+        &["--compare", unrecorded.to_str().unwrap()],
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("holds a designed chart"));
+    v["kind"] = "solver".into();
+    std::fs::write(unrecorded.join("validation.json"), v.to_string()).unwrap();
+    ok(
+        "chart",
+        &data,
+        &out,
+        &["--compare", unrecorded.to_str().unwrap()],
+    );
+}
+
+/// A chart written before validation.json recorded its catalogue keeps the causes the
+/// rows show (the sustainers' burn time, without names).
+#[test]
+fn an_old_chart_without_a_catalogue_keeps_the_causes_its_rows_show() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    let solver = tmp.path().join("solver");
+    ok("chart", &data, &solver, &[]);
+    let mut v = json(&solver.join("validation.json"));
+    assert!(v["catalogue"].is_object(), "a chart records its catalogue");
+    v.as_object_mut().unwrap().remove("catalogue");
+    let old = tmp.path().join("old");
+    std::fs::create_dir_all(&old).unwrap();
+    std::fs::write(old.join("validation.json"), v.to_string()).unwrap();
+    let data2 = small_data(&tmp.path().join("v2"), |_| {});
+    let sustainer = std::fs::read_to_string(data2.join("sustainer-motors.csv")).unwrap();
+    std::fs::write(
+        data2.join("sustainer-motors.csv"),
+        sustainer.replace(",1.1,", ",0.8,"),
+    )
+    .unwrap();
+    let new = tmp.path().join("new");
+    ok("chart", &data2, &new, &["--compare", old.to_str().unwrap()]);
+    let (notes, _) = changes(&new);
+    assert!(
+        notes.contains(&"# data: sustainer-motors.csv: sustainer burn time 1.1 → 0.8 s".into()),
+        "{notes:?}"
+    );
+}
+
+/// OLD may name the validation.json itself; one the manifest beside it does not vouch
+/// for (changed after the set was written) is refused, as `lookup --chart` refuses it.
+#[test]
+fn compare_takes_the_validation_json_and_refuses_one_its_manifest_does_not_vouch_for() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    let old = tmp.path().join("old");
+    ok("chart", &data, &old, &[]);
+    let file = old.join("validation.json");
+    let new = tmp.path().join("new");
+    let stdout = ok("chart", &data, &new, &["--compare", file.to_str().unwrap()]);
+    assert!(stdout.contains("No row changed"), "{stdout}");
+    let mut text = std::fs::read_to_string(&file).unwrap();
+    text.push(' ');
+    std::fs::write(&file, text).unwrap();
+    let f = file.to_str().unwrap();
+    refused(
+        &[
+            "chart",
+            "--data",
+            data.to_str().unwrap(),
+            "--out",
+            new.to_str().unwrap(),
+            "--compare",
+            f,
+        ],
+        &[&format!("--compare {f}"), "chart-set.json"],
+    );
+}
+
+/// Every file a file name of this machine's directories could land in: the chart's
+/// set, changes.csv, design.json, suggestions.json and the suggested chart.
+fn files_under(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            out.extend(files_under(&p));
+        } else {
+            out.push(p);
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Given absolute paths for every flag, no output a run writes names a directory of
+/// the machine: the old chart is named by kind, data hash and file name.
+#[test]
+fn no_written_output_names_a_directory_of_the_machine() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path().canonicalize().unwrap();
+    let data = small_data(&root, |_| {});
+    let templates = Path::new(env!("CARGO_MANIFEST_DIR")).join("templates");
+    let t = templates.to_str().unwrap();
+    let (c1, c2, d1, d2) = (
+        root.join("c1"),
+        root.join("c2"),
+        root.join("d1"),
+        root.join("d2"),
+    );
+    ok("chart", &data, &c1, &["--templates", t]);
+    ok(
+        "chart",
+        &data,
+        &c2,
+        &["--templates", t, "--compare", c1.to_str().unwrap()],
+    );
+    ok("design", &data, &d1, &["--templates", t]);
+    let data2 = changed_data(&root.join("v2"));
+    ok(
+        "design",
+        &data2,
+        &d2,
+        &[
+            "--templates",
+            t,
+            "--suggest",
+            "--compare",
+            d1.to_str().unwrap(),
+        ],
+    );
+    let dirs = [
+        root.to_string_lossy().into_owned(),
+        env!("CARGO_MANIFEST_DIR").to_string(),
+    ];
+    let mut read = 0;
+    for out in [&c1, &c2, &d1, &d2] {
+        for f in files_under(out) {
+            // A PDF's text as a reader sees it, and its bytes (its metadata).
+            let bytes = String::from_utf8_lossy(&std::fs::read(&f).unwrap()).into_owned();
+            let text = if f.extension().is_some_and(|e| e == "pdf") {
+                pdftotext(&f)
+            } else {
+                String::new()
+            };
+            for d in &dirs {
+                assert!(
+                    !text.contains(d.as_str()) && !bytes.contains(d.as_str()),
+                    "{} names {d}",
+                    f.display()
+                );
+            }
+            read += 1;
+        }
+    }
+    // Each set's PDF, CSV, validation.json and manifest, changes.csv twice, design.json
+    // twice and suggestions.json (and what a suggestion wrote, if one certified).
+    let written = 4 * 4 + 2 + 2 + 1;
+    assert!(read >= written, "{read} files read");
+    assert!(d2.join("changes.csv").is_file() && c2.join("changes.csv").is_file());
+}
