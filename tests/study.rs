@@ -2,10 +2,66 @@
 //! reproducible by seed, precision is reached, figures are written, and bad input is
 //! one line with exit code 2.
 
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use retrorig::output::wording::MassRange;
 use serde_json::Value;
 
 mod common;
-use common::{json_of, refused, stdout_of};
+use common::{json_of, refused, retrorig, small_data, stdout_of};
+
+/// The small catalogue (2650–3300 kg) and its designed chart (`design --cases 2000`):
+/// the data directory and the chart's validation.json, made once per test binary.
+fn designed_chart() -> &'static (PathBuf, PathBuf) {
+    static CHART: OnceLock<(tempfile::TempDir, (PathBuf, PathBuf))> = OnceLock::new();
+    let (_, paths) = CHART.get_or_init(|| {
+        let tmp = tempfile::tempdir().unwrap();
+        let data = small_data(tmp.path(), |_| {});
+        let out = tmp.path().join("designed");
+        made(&["design"], &data, &out);
+        (tmp, (data, out.join("validation.json")))
+    });
+    paths
+}
+
+/// `command` of `data` into `out` with few cases, which succeeds.
+fn made(command: &[&str], data: &Path, out: &Path) {
+    let o = retrorig()
+        .args(command)
+        .args(["--quiet", "--cases", "2000", "--data"])
+        .arg(data)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// Equal JSON, numbers to 1e-12 of their size: a number read back from a file and
+/// written again may move by a unit in its last place.
+fn alike(a: &Value, b: &Value) -> bool {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (
+                x.as_f64().unwrap_or(f64::NAN),
+                y.as_f64().unwrap_or(f64::NAN),
+            );
+            (x - y).abs() <= 1e-12 * x.abs().max(y.abs())
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            x.len() == y.len() && x.iter().zip(y).all(|(x, y)| alike(x, y))
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            x.len() == y.len() && x.iter().all(|(k, v)| y.get(k).is_some_and(|w| alike(v, w)))
+        }
+        _ => a == b,
+    }
+}
+
+fn read_json(path: &Path) -> Value {
+    serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
+}
 
 #[test]
 fn temperature_percentiles_equal_those_of_simulate_for_the_same_seed() {
@@ -445,5 +501,247 @@ fn bad_study_input_is_one_line_and_exit_code_2() {
     refused(
         &["study", "sensitivity", "--bootstrap", "1"],
         &["--bootstrap"],
+    );
+}
+
+/// `study --chart FILE --row N` runs the chart's row N with the rig the chart records
+/// (here a designed row that is not the solver's row N): the rig it reports is the
+/// file's, and its mean impact velocity agrees with the chart's own validation of that
+/// row within 5 standard errors of the two independent samples (a chance of 6e-7 of a
+/// false alarm), which a different rig need not.
+#[test]
+fn a_designed_row_is_studied_with_the_rig_its_chart_records() {
+    let (data, chart) = designed_chart();
+    let d = data.to_str().unwrap();
+    let v = read_json(chart);
+    let solver = json_of(&["tables", "--json", "--data", d]);
+    let rig_keys = [
+        "from_kg",
+        "to_kg",
+        "parachutes",
+        "primary",
+        "sustainer",
+        "probe_length_m",
+        "delay_s",
+    ];
+    let rows = v["rows"].as_array().unwrap();
+    // Every solver row of this catalogue fails with the solver's rig, so the design
+    // changed some row's rig or range.
+    let (i, row) = rows
+        .iter()
+        .enumerate()
+        .find(|(i, r)| {
+            let s = &solver["rigging_rows"][*i];
+            rig_keys.iter().any(|k| s[*k] != r[*k])
+        })
+        .expect("a designed row differs from the solver's row of its number");
+    let n = (i + 1).to_string();
+    let args = [
+        "study",
+        "temperature",
+        "--data",
+        d,
+        "--chart",
+        chart.to_str().unwrap(),
+        "--row",
+        &n,
+        "--temperature",
+        "233",
+        "--cases",
+        "20000",
+    ];
+    let s = json_of(&[&args[..], &["--json"]].concat());
+    let studied = &s["rows_studied"][0];
+    assert_eq!(studied["row"], i + 1);
+    for k in rig_keys {
+        assert!(
+            alike(&studied["rig"][k], &row[k]),
+            "{k}: {studied} vs {row}"
+        );
+    }
+    let t = row["temperatures"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|t| t["temperature_k"] == 233.0)
+        .expect("the chart validates at 233 K");
+    let vi = &t["impact_velocity_mps"];
+    let (m_chart, sd, cases) = (
+        vi["mean"].as_f64().unwrap(),
+        vi["std"].as_f64().unwrap(),
+        t["cases"].as_f64().unwrap(),
+    );
+    let p = &s["curves"][0]["points"][0];
+    let (m_study, se_study) = (p["mean"].as_f64().unwrap(), p["mean_se"].as_f64().unwrap());
+    let se = (sd * sd / cases + se_study * se_study).sqrt();
+    assert!(
+        (m_chart - m_study).abs() < 5.0 * se,
+        "chart {m_chart} vs study {m_study} (se {se})"
+    );
+    // The text says which chart and row, number and range.
+    let text = String::from_utf8(stdout_of(&args)).unwrap();
+    let range = MassRange::row(
+        row["from_kg"].as_f64().unwrap(),
+        row["to_kg"].as_f64().unwrap(),
+    )
+    .kg();
+    let second = text.lines().nth(1).unwrap_or_default();
+    assert!(
+        second.starts_with(&format!("Row {n} of the designed chart of data "))
+            && second.contains("(validation.json)")
+            && second.contains(&range),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("designed row {n} ({range})")),
+        "{text}"
+    );
+}
+
+/// A chart of the solver's rigs read from its file gives each row the rig the solver
+/// gives it, so with the same seed a study of its row N is the study of `--row N`: the
+/// rig read back from JSON is the solved one to the last digit, or to one unit in the
+/// last place, which moves a mean by far less than 1e-9 m/s and an exceedance by at most
+/// a case on the limit.
+#[test]
+fn a_solver_chart_row_studied_from_its_file_is_the_solvers_row() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = small_data(tmp.path(), |_| {});
+    let out = tmp.path().join("chart");
+    made(&["chart"], &data, &out);
+    let d = data.to_str().unwrap();
+    let chart = out.join("validation.json");
+    let run = |extra: &[&str]| {
+        json_of(
+            &[
+                &[
+                    "study",
+                    "temperature",
+                    "--data",
+                    d,
+                    "--row",
+                    "2",
+                    "--temperature",
+                    "233,311",
+                    "--cases",
+                    "5000",
+                    "--json",
+                ][..],
+                extra,
+            ]
+            .concat(),
+        )
+    };
+    let (solved, held) = (run(&[]), run(&["--chart", chart.to_str().unwrap()]));
+    let points = |v: &Value| v["curves"][0]["points"].as_array().unwrap().clone();
+    for (a, b) in points(&solved).iter().zip(points(&held)) {
+        let mean = |p: &Value| p["mean"].as_f64().unwrap();
+        assert!((mean(a) - mean(&b)).abs() < 1e-9, "{a} vs {b}");
+        for (x, y) in a["exceedance"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(b["exceedance"].as_array().unwrap())
+        {
+            let count = |e: &Value| e["count"].as_i64().unwrap();
+            assert!((count(x) - count(y)).abs() <= 1, "{x} vs {y}");
+        }
+    }
+    let chart_of = |v: &Value| v["rows_studied"][0]["chart"].as_str().unwrap().to_string();
+    assert!(chart_of(&solved).starts_with("the solver's chart from 2,650 kg"));
+    assert!(chart_of(&held).starts_with("the solver's chart of data "));
+}
+
+/// Every study that takes `--row` takes it from `--chart`, and says so after its first
+/// heading line.
+#[test]
+fn every_study_that_takes_a_row_takes_it_from_a_chart() {
+    let (data, chart) = designed_chart();
+    for kind in [
+        &["temperature", "--temperature", "233"][..],
+        &["sensitivity", "--bootstrap", "10"],
+        &[
+            "vary",
+            "--set-range",
+            "M.sd_scale=1:1.5:2",
+            "--temperature",
+            "233",
+        ],
+        &["histogram"],
+    ] {
+        let args = [
+            &["study"][..],
+            kind,
+            &[
+                "--data",
+                data.to_str().unwrap(),
+                "--chart",
+                chart.to_str().unwrap(),
+                "--row",
+                "1",
+                "--cases",
+                "500",
+            ],
+        ]
+        .concat();
+        let text = String::from_utf8(stdout_of(&args)).unwrap();
+        assert!(
+            text.lines()
+                .nth(1)
+                .is_some_and(|l| l.starts_with("Row 1 of the designed chart ")),
+            "{kind:?}: {text}"
+        );
+        let v = json_of(&[&args[..], &["--json"]].concat());
+        assert_eq!(v["rows_studied"][0]["row"], 1, "{kind:?}");
+    }
+}
+
+#[test]
+fn a_chart_study_refuses_what_lookup_refuses_in_one_line() {
+    let (data, chart) = designed_chart();
+    let (d, c) = (data.to_str().unwrap(), chart.to_str().unwrap());
+    fn with<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+        [&["study", "temperature", "--cases", "500"][..], extra].concat()
+    }
+    refused(&with(&["--data", d, "--chart", c]), &["--row"]);
+    refused(
+        &with(&[
+            "--data",
+            d,
+            "--chart",
+            c,
+            "--row",
+            "1",
+            "--min-mass",
+            "2700",
+        ]),
+        &["--chart", "--min-mass"],
+    );
+    // Made from the small catalogue, not the embedded data.
+    refused(
+        &with(&["--chart", c, "--row", "1"]),
+        &[&format!("--chart {c}"), "made from other data"],
+    );
+    refused(
+        &with(&["--data", d, "--chart", c, "--row", "99"]),
+        &["--row 99", "rows 1 to"],
+    );
+    // A chart CSV holds each rig in words only.
+    let csv = chart.with_file_name("rigging-chart.csv");
+    refused(
+        &with(&["--data", d, "--chart", csv.to_str().unwrap(), "--row", "1"]),
+        &["--chart", "validation.json"],
+    );
+    let missing = chart.with_file_name("no-such.json");
+    refused(
+        &with(&[
+            "--data",
+            d,
+            "--chart",
+            missing.to_str().unwrap(),
+            "--row",
+            "1",
+        ]),
+        &["--chart"],
     );
 }

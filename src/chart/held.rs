@@ -46,6 +46,11 @@ pub struct HeldRow {
     pub rig: HeldRig,
     pub verdict: Verdict,
     pub worst: Option<HeldBound>,
+    /// The whole rig the row was validated with (canopy, drag coefficient, packs with
+    /// burn times and tolerances, probe, delay), where the file records it
+    /// (validation.json; a chart CSV holds the rig in words only).
+    #[serde(skip)]
+    pub rigging: Option<RiggingRow>,
 }
 
 /// A chart read back from its file.
@@ -166,6 +171,7 @@ impl HeldChart {
                     rig: HeldRig::of(&r.row),
                     verdict: r.verdict,
                     worst,
+                    rigging: Some(r.row),
                 }
             })
             .collect();
@@ -307,6 +313,7 @@ impl HeldChart {
                     fraction,
                     upper: num(c[11])?,
                 }),
+                rigging: None,
             });
         }
         Ok(HeldChart {

@@ -9,10 +9,11 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde::Serialize;
 
-use super::{to_json, ChartSource, Failure};
+use super::{to_json, ChartSource, DataArgs, Failure};
 use retrorig::chart::ballast::{Ballast, BallastRow};
 use retrorig::chart::held::{HeldBound, HeldChart, HeldRig};
 use retrorig::chart::model::FileHash;
+use retrorig::data::Dataset;
 use retrorig::lookup::{describe, describe_held, lookup, lookup_held, Answer};
 use retrorig::output::wording::{self, MassRange};
 use retrorig::verdict::validate::Verdict;
@@ -85,7 +86,18 @@ pub(crate) fn run(a: LookupArgs) -> Result<(), Failure> {
     }
 }
 
-fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
+/// The chart `--chart FILE` names, read as a rigger's chart is read: the manifest
+/// beside it (`chart-set.json`, where there is one) must vouch for it, and it must have
+/// been made from `data` (the data of `data_args`, named in the refusal); with its text.
+///
+/// # Errors
+/// Exit 2 naming `--chart FILE` for a file that is missing, not vouched for, not a
+/// chart, or made from other data; 3 for one that cannot be read.
+pub(crate) fn held_chart(
+    path: &Path,
+    data: &Dataset,
+    data_args: &DataArgs,
+) -> Result<(HeldChart, String), Failure> {
     let shown = path.display().to_string();
     let body = std::fs::read_to_string(path)
         .map_err(|e| Failure::unreadable(&e, format!("--chart {shown}: could not read: {e}")))?;
@@ -93,7 +105,6 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
         .map_err(|e| Failure::usage(format!("--chart {e}")))?;
     let held =
         HeldChart::parse(&body, &shown).map_err(|e| Failure::usage(format!("--chart {e}")))?;
-    let data = a.source.data.load()?;
     let sources: Vec<FileHash> = data
         .sources
         .iter()
@@ -104,7 +115,7 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
         .collect();
     let differ = held.data_mismatch(&sources);
     if !differ.is_empty() {
-        let which = a.source.data.data.as_ref().map_or_else(
+        let which = data_args.data.as_ref().map_or_else(
             || "the embedded data".to_string(),
             |d| d.display().to_string(),
         );
@@ -113,6 +124,13 @@ fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
             differ.join(", ")
         )));
     }
+    Ok((held, body))
+}
+
+fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
+    let shown = path.display().to_string();
+    let data = a.source.data.load()?;
+    let (held, _) = held_chart(path, &data, &a.source.data)?;
     let (w, i) =
         lookup_held(&held, text).map_err(|e| Failure::usage(format!("lookup {text}: {e}")))?;
     let Some(row) = held.rows.get(i) else {

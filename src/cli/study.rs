@@ -6,15 +6,19 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand};
 
+use super::lookup::held_chart;
 use super::{
     case_count, find_preset, parse_mass, parse_row, parse_temperature, preset_scenario,
     solve_tables, to_json, DataArgs, Failure, McArgs, ScenarioArgs,
 };
+use retrorig::chart::held::HeldChart;
+use retrorig::chart::identity::{ChartKind, ChartName};
 use retrorig::data::Criterion;
 use retrorig::data::Dataset;
 use retrorig::montecarlo::overrides::{OverrideError, SweepSpec};
 use retrorig::montecarlo::sampling::Scenario;
 use retrorig::output::plot::{render_panels_png, render_panels_svg};
+use retrorig::output::wording::{self, MassRange};
 use retrorig::solver::Tables;
 use retrorig::study::histogram::histogram_study;
 use retrorig::study::min_mass::{
@@ -23,7 +27,7 @@ use retrorig::study::min_mass::{
 use retrorig::study::sensitivity::sensitivity_study;
 use retrorig::study::temperature::{default_grid, temperature_study};
 use retrorig::study::vary::vary_study;
-use retrorig::study::{Budget, Limits, Report};
+use retrorig::study::{Budget, Limits, OfRows, Report, StudiedRow};
 
 /// Engineering studies: what drives impact velocity, and what to change.
 #[derive(Args, Debug)]
@@ -75,7 +79,7 @@ enum Kind {
 
 /// `--row` of a study that runs one scenario.
 const ONE_ROW: &str =
-    "Chart row (1-based, as `tables` numbers them), run with its own rig, instead of an aggregate system (one)";
+    "Chart row (1-based: the solver's, as `tables` numbers them, or that of --chart), run with its own rig, instead of an aggregate system (one)";
 
 impl StudyArgs {
     /// `--threads`: the size of the command's pool.
@@ -122,8 +126,9 @@ struct Common {
 /// which runs the rows of many charts with `--honest`).
 #[derive(Args, Debug, Default)]
 struct RowArgs {
-    /// Chart rows (1-based, as `tables` numbers them), each run with its own rig,
-    /// instead of aggregate systems (comma-separated or repeated).
+    /// Chart rows (1-based: the solver's, as `tables` numbers them, or those of
+    /// --chart), each run with its own rig, instead of aggregate systems
+    /// (comma-separated or repeated).
     #[arg(
         long,
         value_name = "N",
@@ -133,9 +138,21 @@ struct RowArgs {
         allow_hyphen_values = true
     )]
     row: Vec<usize>,
-    /// System minimum mass Msm, kg, of the chart --row numbers (default: the data's minimum).
+    /// System minimum mass Msm, kg, of the solver's chart --row numbers (default: the
+    /// data's minimum).
     #[arg(long, value_name = "KG", value_parser = parse_mass, allow_hyphen_values = true)]
     min_mass: Option<f64>,
+    /// The chart whose rows --row numbers instead of the solver's: a chart's
+    /// validation.json (vouched for by the chart-set.json beside it, made from the data
+    /// given); each row runs with the rig, probe length and delay the chart records for
+    /// it (a designed row's own rig).
+    #[arg(
+        long,
+        value_name = "FILE",
+        requires = "row",
+        conflicts_with = "min_mass"
+    )]
+    chart: Option<PathBuf>,
 }
 
 /// A precision target: the studies whose points are single runs of the engine
@@ -226,7 +243,15 @@ fn parse_precision(s: &str) -> Result<f64, String> {
 struct Context {
     data: Dataset,
     rows: Vec<usize>,
-    tables: Option<Tables>,
+    chart: Option<RowChart>,
+}
+
+/// The chart `--row` numbers.
+enum RowChart {
+    /// The solver's chart of the data, solved from `--min-mass`.
+    Solver(Tables),
+    /// A written chart, `--chart FILE`: its rows with the rigs it records, and its name.
+    Held { held: HeldChart, name: ChartName },
 }
 
 impl Context {
@@ -237,15 +262,15 @@ impl Context {
             ));
         }
         let data = c.data.load()?;
-        let tables = if rows.row.is_empty() {
-            None
-        } else {
-            Some(solve_tables(&data, rows.min_mass)?)
+        let chart = match (&rows.chart, rows.row.is_empty()) {
+            (_, true) => None,
+            (Some(path), false) => Some(held_rows(path, &data, &c.data)?),
+            (None, false) => Some(RowChart::Solver(solve_tables(&data, rows.min_mass)?)),
         };
         Ok(Context {
             data,
             rows: rows.row.clone(),
-            tables,
+            chart,
         })
     }
 
@@ -253,6 +278,22 @@ impl Context {
     fn criteria(&self) -> &[Criterion] {
         &self.data.catalogue.system().acceptance.criteria
     }
+}
+
+/// The chart `--chart FILE` names, checked as `lookup --chart` checks it, whose rows
+/// record their whole rigs (a validation.json; a chart CSV has them in words only).
+fn held_rows(path: &Path, data: &Dataset, data_args: &DataArgs) -> Result<RowChart, Failure> {
+    let shown = path.display().to_string();
+    let (held, body) = held_chart(path, data, data_args)?;
+    if held.rows.iter().any(|r| r.rigging.is_none()) {
+        return Err(Failure::usage(format!(
+            "--chart {shown}: a chart CSV gives each rig in words only; give the chart's validation.json, which records every row's whole rig"
+        )));
+    }
+    let beside = path.with_file_name("design.json").is_file();
+    let name = ChartName::read(&body, &shown, beside)
+        .map_err(|e| Failure::usage(format!("--chart {e}")))?;
+    Ok(RowChart::Held { held, name })
 }
 
 /// Run one study.
@@ -266,13 +307,16 @@ pub(crate) fn run(args: StudyArgs) -> Result<(), Failure> {
             let c = &a.common;
             let ctx = Context::new(c, &a.rows)?;
             let budget = budget(c, &ctx, Some(&a.precise))?;
-            let study: Vec<(String, Scenario)> = scenarios(c, &ctx, false)?
+            let subjects = scenarios(c, &ctx, false)?;
+            let rows = studied(&subjects);
+            let study: Vec<(String, Scenario)> = subjects
                 .into_iter()
                 .map(|s| (s.label, s.scenario))
                 .collect();
             let temps = temperatures(c, &default_grid());
-            emit(
-                &temperature_study(&study, &temps, &budget).with_criteria(ctx.criteria()),
+            emit_of(
+                temperature_study(&study, &temps, &budget).with_criteria(ctx.criteria()),
+                rows,
                 c,
             )
         }
@@ -283,32 +327,58 @@ pub(crate) fn run(args: StudyArgs) -> Result<(), Failure> {
             let budget = budget(c, &ctx, None)?;
             let subject = one_system(c, &ctx, "sensitivity")?;
             let t = one_temperature(c, 233.0, "sensitivity")?;
-            emit(
-                &sensitivity_study(&subject.label, &subject.scenario, t, &budget, a.bootstrap),
-                c,
-            )
+            let study =
+                sensitivity_study(&subject.label, &subject.scenario, t, &budget, a.bootstrap);
+            emit_of(study, subject.row.into_iter().collect(), c)
         }
         Kind::Vary(a) => {
             let c = &a.common;
             let ctx = Context::new(c, &a.rows)?;
             let budget = budget(c, &ctx, Some(&a.precise))?;
-            let scenario = one_system(c, &ctx, "vary")?.scenario;
+            let subject = one_system(c, &ctx, "vary")?;
+            let scenario = &subject.scenario;
             let sweep = &a.set_range;
             let sweep_failure =
                 |e: OverrideError| Failure::usage(format!("--set-range {}: {e}", sweep.name()));
-            sweep.check(&scenario).map_err(sweep_failure)?;
+            sweep.check(scenario).map_err(sweep_failure)?;
             let temps = temperatures(c, &[233.0, 311.0]);
-            let study = vary_study(&scenario, sweep, &temps, &budget).map_err(sweep_failure)?;
-            emit(&study.with_criteria(ctx.criteria()), c)
+            let study = vary_study(scenario, sweep, &temps, &budget).map_err(sweep_failure)?;
+            emit_of(
+                study.with_criteria(ctx.criteria()),
+                subject.row.into_iter().collect(),
+                c,
+            )
         }
         Kind::Histogram(a) => {
             let c = &a.common;
             let ctx = Context::new(c, &a.rows)?;
             let budget = budget(c, &ctx, None)?;
-            let scenario = one_system(c, &ctx, "histogram")?.scenario;
+            let subject = one_system(c, &ctx, "histogram")?;
             let t = one_temperature(c, 288.0, "histogram")?;
-            emit(&histogram_study(&scenario, t, &budget, a.bins), c)
+            let study = histogram_study(&subject.scenario, t, &budget, a.bins);
+            emit_of(study, subject.row.into_iter().collect(), c)
         }
+    }
+}
+
+/// The chart rows among `subjects`, as the heading says them.
+fn studied(subjects: &[Subject]) -> Vec<StudiedRow> {
+    subjects.iter().filter_map(|s| s.row.clone()).collect()
+}
+
+/// [`emit`] `report`, with the chart rows it ran (`rows`) said in its heading and
+/// recorded in its JSON when there are any.
+fn emit_of(report: impl Report, rows: Vec<StudiedRow>, c: &Common) -> Result<(), Failure> {
+    if rows.is_empty() {
+        emit(&report, c)
+    } else {
+        emit(
+            &OfRows {
+                rows_studied: rows,
+                report,
+            },
+            c,
+        )
     }
 }
 
@@ -341,22 +411,24 @@ fn run_min_mass(a: MinMassArgs) -> Result<(), Failure> {
     emit(&study.with_criteria(ctx.criteria()), c)
 }
 
-/// A scenario to study: an aggregate preset or a chart row.
+/// A scenario to study: an aggregate preset or a chart row (with the row as it is
+/// said in the study's heading).
 struct Subject {
     label: String,
     min_mass_kg: f64,
     scenario: Scenario,
+    row: Option<StudiedRow>,
 }
 
-/// The scenarios asked for: the chart row of `--row`, or each `--system` (default the
+/// The scenarios asked for: the chart rows of `--row`, or each `--system` (default the
 /// first preset, or every preset when `all`), each with the preset's σ of the thrust
 /// ratios and then every `--set` (so an override wins over the preset).
 fn scenarios(c: &Common, ctx: &Context, all: bool) -> Result<Vec<Subject>, Failure> {
-    if let Some(tables) = &ctx.tables {
+    if let Some(chart) = &ctx.chart {
         return ctx
             .rows
             .iter()
-            .map(|&n| row_subject(c, &ctx.data, tables, n))
+            .map(|&n| row_subject(c, &ctx.data, chart, n))
             .collect();
     }
     let presets = &ctx.data.catalogue.system().aggregate_presets;
@@ -378,31 +450,76 @@ fn scenarios(c: &Common, ctx: &Context, all: bool) -> Result<Vec<Subject>, Failu
                 label: format!("system {}", p.name),
                 min_mass_kg: p.min_mass_kg,
                 scenario: preset_scenario(&ctx.data, p, &c.scenario)?,
+                row: None,
             })
         })
         .collect()
 }
 
-fn row_subject(c: &Common, data: &Dataset, tables: &Tables, n: usize) -> Result<Subject, Failure> {
-    let rows = &tables.rigging_rows;
-    let row = n.checked_sub(1).and_then(|i| rows.get(i)).ok_or_else(|| {
-        Failure::usage(format!(
-            "--row {n}: the chart from {} kg has rows 1 to {}",
-            tables.min_mass_kg,
-            rows.len()
-        ))
-    })?;
-    let chart = ChartRows {
+/// Row `n` of `chart`, run with its own rig (then `--set`).
+fn row_subject(c: &Common, data: &Dataset, chart: &RowChart, n: usize) -> Result<Subject, Failure> {
+    let (label, row, words, min_mass_kg) = match chart {
+        RowChart::Solver(tables) => {
+            let rows = &tables.rigging_rows;
+            let row = n.checked_sub(1).and_then(|i| rows.get(i)).ok_or_else(|| {
+                Failure::usage(format!(
+                    "--row {n}: the chart from {} kg has rows 1 to {}",
+                    tables.min_mass_kg,
+                    rows.len()
+                ))
+            })?;
+            let words = format!(
+                "the solver's chart from {} (`retrorig tables`)",
+                wording::kg(tables.min_mass_kg)
+            );
+            (
+                row_label(n - 1, row),
+                row.clone(),
+                words,
+                tables.min_mass_kg,
+            )
+        }
+        RowChart::Held { held, name } => {
+            let Some((h, row)) = held
+                .rows
+                .iter()
+                .find(|r| r.row == n)
+                .and_then(|h| h.rigging.as_ref().map(|r| (h, r)))
+            else {
+                return Err(Failure::usage(format!(
+                    "--row {n}: --chart {} has rows 1 to {}",
+                    held.file,
+                    held.rows.len()
+                )));
+            };
+            let range = MassRange::row(h.from_kg, h.to_kg).kg();
+            let label = match name.kind {
+                ChartKind::Designed => format!("designed row {n} ({range})"),
+                ChartKind::Solver => format!("row {n} ({range})"),
+            };
+            let lightest = held.rows.first().map_or(h.from_kg, |r| r.from_kg);
+            (label, row.clone(), name.to_string(), lightest)
+        }
+    };
+    let rows = ChartRows {
         catalogue: &data.catalogue,
         base: &data.scenario,
         overrides: &c.scenario.set,
     };
+    let scenario = rows
+        .scenario(&row)
+        .map_err(|m| Failure::usage(format!("--set {m}")))?;
     Ok(Subject {
-        label: row_label(n - 1, row),
-        min_mass_kg: tables.min_mass_kg,
-        scenario: chart
-            .scenario(row)
-            .map_err(|m| Failure::usage(format!("--set {m}")))?,
+        label,
+        min_mass_kg,
+        scenario,
+        row: Some(StudiedRow {
+            chart: words,
+            row: n,
+            from_kg: row.from_kg,
+            to_kg: row.to_kg,
+            rig: row,
+        }),
     })
 }
 

@@ -17,7 +17,8 @@
 //! limit, [`Limits`]) is narrow enough
 //! ([`Budget::precision_pp`]). Results implement [`Report`]: a heading, one table
 //! ([`crate::output::table::Table`], printed as text or CSV), notes, and plot panels; the
-//! command line only formats and writes.
+//! command line only formats and writes. A study of chart rows says which chart and rows
+//! it ran, with their rigs ([`OfRows`]).
 
 pub mod calibrate;
 pub mod curves;
@@ -35,6 +36,8 @@ use crate::montecarlo::engine::{simulate, Exceedance, RunPlan, RunSummary};
 use crate::montecarlo::sampling::Scenario;
 use crate::output::plot::PlotSpec;
 pub use crate::output::table::Table;
+use crate::output::wording;
+use crate::solver::RiggingRow;
 
 /// The impact-velocity limits a study counts exceedance of, and the criterion its tail
 /// analyses and precision target are about: the data's acceptance, so a study follows
@@ -267,4 +270,81 @@ pub(crate) fn csv_percent_ci(e: &Exceedance) -> [String; 3] {
 /// A percentage with its interval, for a cell whose header says %: "1.23 [1.10, 1.37]".
 pub(crate) fn pct_ci(e: &Exceedance) -> String {
     crate::output::wording::percent_interval_number(e.fraction, e.ci95)
+}
+
+/// A chart row a study ran with its own rig: which chart it is of, its number and mass
+/// range, and the rig.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StudiedRow {
+    /// The chart in words, without the machine's directories: "the designed chart
+    /// 1a2b3c4d5e6f (validation.json)", "the solver's chart from 900 kg".
+    pub chart: String,
+    /// The row's number in that chart.
+    pub row: usize,
+    /// Lightest load of the row, kg.
+    pub from_kg: f64,
+    /// Heaviest load of the row, kg.
+    pub to_kg: f64,
+    /// The rig it ran with.
+    pub rig: RiggingRow,
+}
+
+impl StudiedRow {
+    /// "Row 5 of the designed chart 1a2b3c4d5e6f (validation.json), 2,886–2,995 kg, run
+    /// with its own rig: 4 × 9.8 m (C-9.8), primary 3 × 50 kN + 6 × 10 kN, sustainer
+    /// 6 × 3.6 kN, probe 3.3 m, delay 0.2 s."
+    pub fn words(&self) -> String {
+        let r = &self.rig;
+        format!(
+            "Row {} of {}, {}, run with its own rig: {} ({}), primary {}, sustainer {}, probe {} m, delay {} s.",
+            self.row,
+            self.chart,
+            wording::MassRange::row(self.from_kg, self.to_kg).kg(),
+            r.parachutes.words(),
+            r.parachutes.canopy,
+            r.primary.words(),
+            r.sustainer.words(),
+            wording::quantity(r.probe_length_m, 3),
+            wording::quantity(r.delay_s, 3)
+        )
+    }
+}
+
+/// A study of chart rows: the study's report, with the rows it ran said after the
+/// first line of its heading and recorded in its JSON (`rows_studied`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OfRows<R: Report> {
+    /// The rows run, in the order asked for.
+    pub rows_studied: Vec<StudiedRow>,
+    /// The study's own report.
+    #[serde(flatten)]
+    pub report: R,
+}
+
+impl<R: Report> Report for OfRows<R> {
+    fn heading(&self) -> Vec<String> {
+        let mut lines = self.report.heading();
+        let at = usize::from(!lines.is_empty());
+        let rows = self.rows_studied.iter().map(StudiedRow::words);
+        lines.splice(at..at, rows);
+        lines
+    }
+    fn table(&self) -> Table {
+        self.report.table()
+    }
+    fn csv_table(&self) -> Table {
+        self.report.csv_table()
+    }
+    fn notes(&self) -> Vec<String> {
+        self.report.notes()
+    }
+    fn plots(&self) -> Vec<PlotSpec> {
+        self.report.plots()
+    }
+    fn plot_columns(&self) -> u32 {
+        self.report.plot_columns()
+    }
+    fn panel_size(&self) -> (u32, u32) {
+        self.report.panel_size()
+    }
 }
