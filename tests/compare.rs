@@ -128,10 +128,11 @@ fn design_compare_compares_designed_charts_and_names_the_catalogue_changes() {
         assert!(stdout.contains(&format!("    {c}\n")), "{c}: {stdout}");
         assert!(pdf.contains(c), "{c} on the change page");
     }
-    // The previous chart is named by its kind, its data's hash and its file name only.
+    // The previous chart is named by its kind, its id and its file name only.
+    let id = json(&old.join("validation.json"))["chart_id"].clone();
     let name = format!(
-        "the designed chart of data {} (validation.json)",
-        data_hash(&old.join("validation.json"))
+        "the designed chart {} (validation.json)",
+        id.as_str().expect("validation.json records the chart's id")
     );
     assert!(
         notes.contains(&format!("# compared with {name}")),
@@ -226,7 +227,8 @@ fn the_kind_of_an_old_chart_is_the_recorded_one_else_the_design_record_beside_it
 }
 
 /// A chart written before validation.json recorded its catalogue keeps the causes the
-/// rows show (the sustainers' burn time, without names).
+/// rows show (the sustainers' burn time, without names), and one written before it
+/// recorded an id is named by its data's hash.
 #[test]
 fn an_old_chart_without_a_catalogue_keeps_the_causes_its_rows_show() {
     let tmp = tempfile::tempdir().unwrap();
@@ -235,7 +237,10 @@ fn an_old_chart_without_a_catalogue_keeps_the_causes_its_rows_show() {
     ok("chart", &data, &solver, &[]);
     let mut v = json(&solver.join("validation.json"));
     assert!(v["catalogue"].is_object(), "a chart records its catalogue");
-    v.as_object_mut().unwrap().remove("catalogue");
+    // As a chart written before the catalogue, the kind and the id were recorded.
+    for key in ["catalogue", "kind", "chart_id"] {
+        v.as_object_mut().unwrap().remove(key);
+    }
     let old = tmp.path().join("old");
     std::fs::create_dir_all(&old).unwrap();
     std::fs::write(old.join("validation.json"), v.to_string()).unwrap();
@@ -253,6 +258,12 @@ fn an_old_chart_without_a_catalogue_keeps_the_causes_its_rows_show() {
         notes.contains(&"# data: sustainer-motors.csv: sustainer burn time 1.1 → 0.8 s".into()),
         "{notes:?}"
     );
+    // A chart from before ids is named by its data's hash, as its pages print it.
+    let name = format!(
+        "# compared with the solver's chart of data {} (validation.json)",
+        data_hash(&old.join("validation.json"))
+    );
+    assert!(notes.contains(&name), "{notes:?}");
 }
 
 /// OLD may name the validation.json itself; one the manifest beside it does not vouch

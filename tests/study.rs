@@ -586,10 +586,13 @@ fn a_designed_row_is_studied_with_the_rig_its_chart_records() {
     )
     .kg();
     let second = text.lines().nth(1).unwrap_or_default();
+    let id = v["chart_id"]
+        .as_str()
+        .expect("validation.json records the chart's id");
     assert!(
-        second.starts_with(&format!("Row {n} of the designed chart of data "))
-            && second.contains("(validation.json)")
-            && second.contains(&range),
+        second.starts_with(&format!(
+            "Row {n} of the designed chart {id} (validation.json), {range}, run with its own rig: "
+        )),
         "{text}"
     );
     assert!(
@@ -649,7 +652,14 @@ fn a_solver_chart_row_studied_from_its_file_is_the_solvers_row() {
     }
     let chart_of = |v: &Value| v["rows_studied"][0]["chart"].as_str().unwrap().to_string();
     assert!(chart_of(&solved).starts_with("the solver's chart from 2,650 kg"));
-    assert!(chart_of(&held).starts_with("the solver's chart of data "));
+    let id = read_json(&chart)["chart_id"].clone();
+    assert_eq!(
+        chart_of(&held),
+        format!(
+            "the solver's chart {} (validation.json)",
+            id.as_str().unwrap()
+        )
+    );
 }
 
 /// Every study that takes `--row` takes it from `--chart`, and says so after its first

@@ -107,7 +107,7 @@ struct OldExceedance {
 
 /// Two charts of different kinds ([`ChartKind`]), which are not compared row by row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
-#[error("the previous chart is a {} and this one a {}: their rows are not compared", .previous.words(), .new.words())]
+#[error("the previous chart is a {} chart and this one a {} chart: their rows are not compared", .previous.label(), .new.label())]
 pub struct UnlikeCharts {
     /// The previous chart's kind.
     pub previous: ChartKind,
@@ -199,7 +199,7 @@ fn rank(kind: ChangeKind) -> u8 {
 /// # Errors
 /// [`UnlikeCharts`] when the two are not of the same [`ChartKind`].
 pub fn compare(new: &Chart, previous: &Previous) -> Result<Changes, UnlikeCharts> {
-    let kind = ChartKind::of(new);
+    let kind = new.kind();
     if previous.kind() != kind {
         return Err(UnlikeCharts {
             previous: previous.kind(),

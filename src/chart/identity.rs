@@ -8,36 +8,9 @@
 
 use serde::Deserialize;
 
-use crate::chart::model::{Chart, FileHash, Provenance};
-
-/// What kind of chart a set holds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ChartKind {
-    /// Rigs `retrorig design` designed and confirmed.
-    Designed,
-    /// The solver's rigs, judged as they are (`retrorig chart`).
-    Solver,
-}
-
-impl ChartKind {
-    /// The kind of `chart`: designed where it has a design page.
-    pub fn of(chart: &Chart) -> ChartKind {
-        if chart.design.is_some() {
-            ChartKind::Designed
-        } else {
-            ChartKind::Solver
-        }
-    }
-
-    /// "designed chart", "solver's chart".
-    pub fn words(self) -> &'static str {
-        match self {
-            ChartKind::Designed => "designed chart",
-            ChartKind::Solver => "solver's chart",
-        }
-    }
-}
+use crate::chart::held::HeldChart;
+pub use crate::chart::model::ChartKind;
+use crate::chart::model::{FileHash, Provenance};
 
 /// A written chart's `validation.json` that cannot be read as one.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -118,23 +91,38 @@ impl ChartName {
             }
             .short_data_hash()
         });
-        let file_name = std::path::Path::new(file)
-            .file_name()
-            .map_or_else(|| file.to_string(), |n| n.to_string_lossy().into_owned());
         Ok(ChartName {
             kind,
             id: n.chart_id,
             data_hash,
-            file_name,
+            file_name: file_name(file),
         })
     }
+
+    /// The name of a chart read back for a rigger ([`HeldChart`]: its kind and id are
+    /// recorded).
+    pub fn of_held(held: &HeldChart) -> ChartName {
+        ChartName {
+            kind: held.kind,
+            id: Some(held.id.clone()),
+            data_hash: None,
+            file_name: file_name(&held.file),
+        }
+    }
+}
+
+/// The last part of `file`, without its directories.
+fn file_name(file: &str) -> String {
+    std::path::Path::new(file)
+        .file_name()
+        .map_or_else(|| file.to_string(), |n| n.to_string_lossy().into_owned())
 }
 
 /// "the designed chart 1a2b3c4d5e6f (validation.json)" by its id, or "the solver's
 /// chart of data 1a2b3c4d5e6f (validation.json)" by its data's hash.
 impl std::fmt::Display for ChartName {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let kind = self.kind.words();
+        let kind = format!("{} chart", self.kind.label());
         let file = &self.file_name;
         match (&self.id, &self.data_hash) {
             (Some(id), _) => write!(f, "the {kind} {id} ({file})"),
@@ -176,8 +164,8 @@ mod tests {
                 template_files: Vec::new(),
             };
             let expected = format!(
-                "the {} of data {} (validation.json)",
-                kind.words(),
+                "the {} chart of data {} (validation.json)",
+                kind.label(),
                 p.short_data_hash()
             );
             assert_eq!(n.map(|n| n.to_string()).ok(), Some(expected));

@@ -240,8 +240,8 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
 }
 
 /// The previous chart `--compare OLD` names (OLD a chart's directory or its
-/// validation.json), read as `lookup --chart` reads a chart: the manifest beside it must
-/// vouch for it. It must be of the kind `expected` (the kind this command makes): a
+/// validation.json): the manifest beside it, where there is one, must vouch for it, as
+/// `lookup --chart` checks a chart. It must be of the kind `expected` (the kind this command makes): a
 /// designed chart is compared with a designed one, the solver's with the solver's.
 ///
 /// # Errors
@@ -261,13 +261,15 @@ pub(crate) fn previous_chart(old: &Path, expected: ChartKind) -> Result<Previous
             format!("--compare {shown}: could not read {}: {e}", path.display()),
         )
     })?;
-    retrorig::output::atomic::vouch(&path, text.as_bytes()).map_err(|e| {
-        let message = format!("--compare {shown}: {e}");
-        match e {
-            SetError::Read { .. } => Failure::io(message),
-            _ => Failure::usage(message),
+    // A set from before manifests is compared as it is (no rigger rigs from it here);
+    // a file its manifest does not name is half of a replacement, or edited.
+    match retrorig::output::atomic::vouch(&path, text.as_bytes()) {
+        Ok(()) | Err(SetError::NoManifest { .. }) => {}
+        Err(e @ SetError::Read { .. }) => {
+            return Err(Failure::io(format!("--compare {shown}: {e}")))
         }
-    })?;
+        Err(e) => return Err(Failure::usage(format!("--compare {shown}: {e}"))),
+    }
     let beside = path.with_file_name("design.json").is_file();
     let previous = Previous::parse(&text, &path.display().to_string(), beside)
         .map_err(|e| Failure::usage(format!("--compare {shown}: {e}")))?;

@@ -264,7 +264,7 @@ impl Context {
         let data = c.data.load()?;
         let chart = match (&rows.chart, rows.row.is_empty()) {
             (_, true) => None,
-            (Some(path), false) => Some(held_rows(path, &data, &c.data)?),
+            (Some(path), false) => Some(held_rows(path, &c.data)?),
             (None, false) => Some(RowChart::Solver(solve_tables(&data, rows.min_mass)?)),
         };
         Ok(Context {
@@ -282,17 +282,20 @@ impl Context {
 
 /// The chart `--chart FILE` names, checked as `lookup --chart` checks it, whose rows
 /// record their whole rigs (a validation.json; a chart CSV has them in words only).
-fn held_rows(path: &Path, data: &Dataset, data_args: &DataArgs) -> Result<RowChart, Failure> {
+/// Every refusal is bad input here, exit 2 (lookup's 1 for a chart its manifest does
+/// not vouch for is its gate: it will not answer a rigger from it).
+fn held_rows(path: &Path, data_args: &DataArgs) -> Result<RowChart, Failure> {
     let shown = path.display().to_string();
-    let (held, body) = held_chart(path, data, data_args)?;
+    let held = held_chart(data_args, path).map_err(|f| match f.code {
+        1 => Failure::usage(f.message),
+        _ => f,
+    })?;
     if held.rows.iter().any(|r| r.rigging.is_none()) {
         return Err(Failure::usage(format!(
             "--chart {shown}: a chart CSV gives each rig in words only; give the chart's validation.json, which records every row's whole rig"
         )));
     }
-    let beside = path.with_file_name("design.json").is_file();
-    let name = ChartName::read(&body, &shown, beside)
-        .map_err(|e| Failure::usage(format!("--chart {e}")))?;
+    let name = ChartName::of_held(&held);
     Ok(RowChart::Held { held, name })
 }
 
