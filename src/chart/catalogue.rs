@@ -1,10 +1,9 @@
 //! The catalogue a chart was made from, as `validation.json` records it (`catalogue`):
 //! every canopy and motor by name with the quantities a row takes from it — a canopy's
 //! diameter, drag coefficient and cluster factors, a motor's thrust, burn time and thrust
-//! tolerance — in the catalogue's order (canopies as `parachutes.csv` lists them, motors
-//! by thrust, as the loader orders them). Two of them diffed say in words what changed in
-//! the data between two charts ("P-5 (5 kN) added to primary-motors.csv", "primary
-//! thrust 10 → 12 kN (P-10)"), which the hashes of the files alone cannot.
+//! tolerance — in the order of the data files. Two of them diffed say in words what
+//! changed in the data between two charts ("P-5 (5 kN) added to primary-motors.csv",
+//! "primary thrust 10 → 12 kN (P-10)"), which the hashes of the files alone cannot.
 
 use std::collections::BTreeMap;
 
@@ -18,9 +17,9 @@ use crate::output::wording;
 pub struct CatalogueRecord {
     /// The canopies of `parachutes.csv`, in its order.
     pub parachutes: Vec<CanopyRecord>,
-    /// The motors of `primary-motors.csv`, by thrust.
+    /// The motors of `primary-motors.csv`, in its order.
     pub primary_motors: Vec<MotorRecord>,
-    /// The motors of `sustainer-motors.csv`, by thrust.
+    /// The motors of `sustainer-motors.csv`, in its order.
     pub sustainer_motors: Vec<MotorRecord>,
 }
 
@@ -64,7 +63,13 @@ impl MotorRecord {
 impl CatalogueRecord {
     /// The record of `catalogue`.
     pub fn of(catalogue: &Catalogue) -> CatalogueRecord {
-        let motors = |ms: &[Motor]| ms.iter().map(MotorRecord::of).collect();
+        // In the file's order (the loader keeps its motors by thrust; a motor not read
+        // from a file, line 0, keeps that place).
+        let motors = |ms: &[Motor]| {
+            let mut in_file: Vec<&Motor> = ms.iter().collect();
+            in_file.sort_by_key(|m| m.line);
+            in_file.into_iter().map(MotorRecord::of).collect()
+        };
         CatalogueRecord {
             parachutes: catalogue
                 .parachutes()
@@ -334,6 +339,42 @@ mod tests {
                 "parachutes.csv: clusters of 5 canopies allowed, factor 0.8 (C-6.5)",
             ]
         );
+    }
+
+    #[test]
+    fn the_record_keeps_the_order_of_the_files() {
+        use crate::data::SYSTEM_FILE;
+        // The primary motors listed heaviest first: the loader keeps them by thrust,
+        // the record as the file lists them.
+        let primary = include_str!("../../data/primary-motors.csv");
+        let (header, rows) = primary.split_once('\n').unwrap_or_default();
+        let reversed: Vec<&str> = rows.lines().rev().collect();
+        let primary = format!("{header}\n{}\n", reversed.join("\n"));
+        let all: [(&str, &[u8]); 4] = [
+            (PARACHUTES_FILE, include_bytes!("../../data/parachutes.csv")),
+            (
+                SUSTAINER_MOTORS_FILE,
+                include_bytes!("../../data/sustainer-motors.csv"),
+            ),
+            (SYSTEM_FILE, include_bytes!("../../data/system.json")),
+            (PRIMARY_MOTORS_FILE, primary.as_bytes()),
+        ];
+        let catalogue = Catalogue::from_bytes(&all);
+        let record = catalogue.as_ref().map(CatalogueRecord::of);
+        let names = |r: &CatalogueRecord| -> Vec<String> {
+            r.primary_motors.iter().map(|m| m.name.clone()).collect()
+        };
+        let in_file: Vec<String> = reversed
+            .iter()
+            .filter_map(|l| l.split(',').next())
+            .map(String::from)
+            .collect();
+        assert_eq!(record.as_ref().map(names).ok(), Some(in_file));
+        // The catalogue itself orders them by thrust: the record does not follow it.
+        let loaded: Option<Vec<i64>> = catalogue
+            .ok()
+            .map(|c| c.primary().motors.iter().map(|m| m.thrust_n).collect());
+        assert!(loaded.is_some_and(|t| t.windows(2).all(|w| w[0] < w[1])));
     }
 
     #[test]
