@@ -7,8 +7,8 @@
 //!
 //! Like is compared with like: a chart of the solver's rigs with another such chart, a
 //! designed chart with a designed one ([`ChartKind`], read from the old chart by
-//! [`crate::chart::identity`], which also names it without the machine's paths); the rows of one kind set against
-//! the other's would report the design itself as changes.
+//! [`crate::chart::identity`], which also names it without the machine's paths); the
+//! rows of one kind set against the other's would report the design itself as changes.
 //!
 //! With the changes come their causes: what differs in the data the two charts were
 //! made from (the files whose SHA-256 differ; the canopies and motors added, removed or
