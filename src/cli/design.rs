@@ -3,17 +3,17 @@
 //! chosen rig on random numbers the search never saw, and write the chart exactly as
 //! `chart` does (PDF, CSV, validation.json, from the confirmations) plus `design.json`.
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
 
 use super::chart::{
-    attach_changes, load_layout, previous_chart, print_changes, progress_bar, strict_gate,
-    validation_plan, write_chart, ChartJobArgs, DEFAULT_ROW_CASES,
+    attach_changes, hold_out, load_layout, previous_chart, print_changes, print_not_passing,
+    progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs, DEFAULT_ROW_CASES,
 };
 use super::{Failure, McArgs};
-use retrorig::chart::ballast::{self, BallastRow};
 use retrorig::chart::compare::ChartKind;
 use retrorig::chart::export::KNOWN_FILES;
 use retrorig::chart::layout::Layout;
@@ -25,9 +25,9 @@ use retrorig::design::result::DesignReport;
 use retrorig::design::run::{design, Budget};
 use retrorig::design::suggest::{suggest, suggested_chart, words, Suggestions, Trial};
 use retrorig::output::atomic::write_atomic;
-use retrorig::output::wording::{self, MassRange};
+use retrorig::output::wording;
 use retrorig::solver::Tables;
-use retrorig::verdict::validate::{whole_batches, Plan, RowResult, Verdict};
+use retrorig::verdict::validate::{whole_batches, Plan};
 
 #[derive(Args, Debug)]
 pub(crate) struct DesignArgs {
@@ -53,13 +53,15 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     // The files too: a suggestion edits the very bytes `data` was read from.
     let (files, data, tables) = a.job.source.load_with_files()?;
     let layout = load_layout(a.job.templates.as_deref())?;
-    // Read before the design, so that a wrong OLD is refused at once.
+    // Read before anything runs or --out is taken, so that a wrong OLD is refused at
+    // once and leaves nothing behind.
     let previous = a
         .job
         .compare
         .as_deref()
         .map(|old| previous_chart(old, ChartKind::Designed))
         .transpose()?;
+    let _held = hold_out(&a.job.out)?;
     let sys = data.catalogue.system();
     let plan = validation_plan(&a.job.mc, a.job.max_cases, a.job.estimator.into(), sys);
     let budget = search_budget(&a.job.mc);
@@ -80,13 +82,13 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let designed = design(&data, &tables, &plan, budget, &tick);
     bar.finish_and_clear();
     let suggestions = a.suggest.then(|| {
-        let quiet = a.job.quiet;
-        let report = |t: &Trial| {
-            if !quiet {
-                eprintln!("suggest: {}", trial_words(t));
-            }
-        };
-        suggest(&files, &data, &tables, &designed, &plan, budget, &report)
+        // Each trial shows on a transient progress line (a terminal only); the list of
+        // every trial is printed once, after, with the suggestion.
+        let spinner = progress_spinner(a.job.quiet);
+        let report = |t: &Trial| spinner.set_message(format!("suggest: {}", trial_words(t)));
+        let found = suggest(&files, &data, &tables, &designed, &plan, budget, &report);
+        spinner.finish_and_clear();
+        found
     });
     let (mut chart, record) = assemble(
         &data,
@@ -181,6 +183,17 @@ fn trial_words(t: &Trial) -> String {
     }
 }
 
+/// A transient line saying what `--suggest` is trying: hidden with `quiet` or when
+/// stderr is not a terminal, cleared when done.
+fn progress_spinner(quiet: bool) -> indicatif::ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let spinner = indicatif::ProgressBar::new_spinner();
+    spinner.enable_steady_tick(std::time::Duration::from_millis(200));
+    spinner
+}
+
 /// Print what `--suggest` found and write the suggested chart, with its data, to
 /// OUT/suggested/.
 /// What the chart was designed from: the data files as read, the data set, its tables.
@@ -204,10 +217,10 @@ fn write_suggestion(
         tables,
     } = inputs;
     // What --suggest finds is printed; with --quiet, not the files it wrote.
-    let say = |line: String| println!("{line}");
+    let say = |line: String| outln!("{line}");
     let wrote = |line: String| {
         if !a.job.quiet {
-            println!("{line}");
+            outln!("{line}");
         }
     };
     if s.not_passing.is_empty() {
@@ -310,60 +323,25 @@ fn write_suggestion(
 /// the changes against `--compare`'s chart (as `chart` prints them), and the rows that
 /// do not pass.
 fn print_summary(d: &DesignReport, chart: &Chart, written: &[PathBuf], seconds: f64, quiet: bool) {
-    let results: &[RowResult] = &chart.validation.rows;
-    let sd_rel = chart.validation.environment.weighing_sd_rel;
     for p in written.iter().filter(|_| !quiet) {
-        println!("wrote {}", p.display());
+        outln!("wrote {}", p.display());
     }
     if !quiet {
-        println!("\n{}", chart.validation.claim.statement());
+        outln!("\n{}", chart.validation.claim.statement());
     }
     print_changes(chart);
-    let not_passing: Vec<_> = d
-        .rows
-        .iter()
-        .filter(|r| r.verdict != Verdict::Pass)
-        .collect();
-    if !not_passing.is_empty() {
-        println!(
-            "\nRows that do not pass with any rig of the design space ({}):",
-            not_passing.len()
-        );
-        let plain = BallastRow::of_results(results);
-        for (i, r) in d
-            .rows
-            .iter()
-            .enumerate()
-            .filter(|(_, r)| r.verdict != Verdict::Pass)
-        {
-            let worst = r
-                .margins
-                .iter()
-                .min_by(|a, b| a.margin.total_cmp(&b.margin));
-            let at = worst.map_or_else(String::new, |m| {
-                format!(
-                    ": best P(Vi > {} m/s) = {} at {} K",
-                    m.limit_mps,
-                    wording::percent_interval(m.fraction, m.bounds),
-                    m.worst_temperature_k
-                )
-            });
-            println!(
-                "  {}  {}{at}",
-                MassRange::row(r.from_kg, r.to_kg).kg(),
-                r.verdict.label()
-            );
-            println!("      {}", ballast::reason(&plain, i, sd_rel));
-        }
-    }
+    print_not_passing(
+        chart,
+        "Rows that do not pass with any rig of the design space",
+    );
     if quiet {
         return;
     }
-    println!(
+    outln!(
         "\nField settings by budget (* the chart's): rows passing the search's test, then their confirmation; kg not passing"
     );
     for b in &d.tradeoff {
-        println!(
+        outln!(
             "{} {:<34} search {:>3} of {:>3}, {:>6} kg; confirmed {:>3}, {:>6} kg; probes {}, delays {}",
             if b.chosen { "*" } else { " " },
             b.words(),
@@ -377,7 +355,7 @@ fn print_summary(d: &DesignReport, chart: &Chart, written: &[PathBuf], seconds: 
         );
     }
     let t = &d.totals;
-    eprintln!(
+    errln!(
         "rows {} (solver {}, {} split), passed {}, failed {}, undecided {}; {} changed; {} candidates, {:.1} M search, {:.1} M confirmation and {:.1} M other budgets' cases — {seconds:.1} s",
         t.rows,
         t.solver_rows,
