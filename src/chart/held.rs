@@ -42,6 +42,11 @@ pub struct HeldRow {
     /// The figure that decided the verdict, and the same in the chart's words.
     pub deciding: Option<Deciding>,
     pub deciding_words: String,
+    /// The whole rig the row was validated with (canopy, drag coefficient, packs with
+    /// burn times and tolerances, probe, delay), where the file records it
+    /// (validation.json; a chart CSV holds the rig in words only).
+    #[serde(skip)]
+    pub rigging: Option<RiggingRow>,
 }
 
 /// A chart read back from its file.
@@ -265,6 +270,7 @@ impl Columns {
             instead,
             deciding,
             deciding_words: get(self.figure).to_string(),
+            rigging: None,
         })
     }
 }
@@ -329,6 +335,7 @@ impl HeldChart {
                 instead: r.instead,
                 deciding: r.deciding,
                 deciding_words: r.deciding_figure,
+                rigging: Some(r.row),
             })
             .collect::<Vec<HeldRow>>();
         for (i, r) in rows.iter().enumerate() {
