@@ -496,6 +496,11 @@ fn cli_a_second_run_into_a_directory_in_use_is_refused_at_once() {
     let o = chart(&data, &out, "2", None);
     let err = one_line_naming(&o, 2, &out);
     assert!(err.contains("another retrorig run"), "{err}");
+    // It names the holder: this test's process.
+    assert!(
+        err.contains(&format!("(process {})", std::process::id())),
+        "{err}"
+    );
     assert_eq!(files(&out), before, "nothing written");
     drop(held);
     assert!(chart(&data, &out, "2", None).status.success(), "free again");

@@ -300,8 +300,12 @@ pub struct RunLock {
 #[derive(Debug, thiserror::Error)]
 pub enum LockError {
     /// Another run holds it.
-    #[error("{}: another retrorig run is writing a chart there; wait for it to finish, or write elsewhere with --out DIR", dir.display())]
-    Busy { dir: PathBuf },
+    #[error("{}: another retrorig run{holder} is writing a chart there; wait for it to finish, or write elsewhere with --out DIR", dir.display())]
+    Busy {
+        dir: PathBuf,
+        /// " (process 1234)" where the holder noted itself, else empty.
+        holder: String,
+    },
     /// The directory or its lock file could not be made or locked.
     #[error("could not lock {}: {source}", path.display())]
     Io {
@@ -322,24 +326,41 @@ pub fn lock_run(dir: &Path) -> Result<RunLock, LockError> {
     };
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let path = dir.join(LOCK);
-    let file = std::fs::OpenOptions::new()
+    // A special file (a FIFO would block the open for ever) is refused, not opened.
+    if let Ok(m) = path.symlink_metadata() {
+        if !m.is_file() {
+            return Err(LockError::Io {
+                path,
+                source: std::io::Error::other("not a regular file"),
+            });
+        }
+    }
+    let mut file = std::fs::OpenOptions::new()
         .create(true)
         .truncate(false)
+        .read(true)
         .write(true)
         .open(&path)
         .map_err(io(&path))?;
-    try_lock_file(&file).map_err(|source| {
-        if source.kind() == std::io::ErrorKind::WouldBlock {
-            LockError::Busy {
-                dir: dir.to_path_buf(),
-            }
-        } else {
-            LockError::Io {
-                path: path.clone(),
-                source,
-            }
+    if let Err(source) = try_lock_file(&file) {
+        if source.kind() != std::io::ErrorKind::WouldBlock {
+            return Err(LockError::Io { path, source });
         }
-    })?;
+        let holder = std::fs::read_to_string(&path)
+            .ok()
+            .and_then(|t| t.trim().parse::<u32>().ok());
+        return Err(LockError::Busy {
+            dir: dir.to_path_buf(),
+            holder: holder.map_or_else(String::new, |pid| format!(" (process {pid})")),
+        });
+    }
+    // Who holds it, for the run refused behind it.
+    let pid = std::process::id().to_string();
+    let noted = file
+        .set_len(0)
+        .and_then(|()| file.write_all(pid.as_bytes()))
+        .and_then(|()| file.flush());
+    noted.map_err(io(&path))?;
     Ok(RunLock { _file: file })
 }
 
