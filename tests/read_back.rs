@@ -205,3 +205,38 @@ fn a_tampered_chart_with_a_matching_manifest_is_refused_naming_the_field() {
         "{err}"
     );
 }
+
+#[test]
+fn an_old_chart_with_figures_no_run_makes_is_refused_by_compare() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let (data, out) = small_chart(tmp.path());
+    let path = out.join("validation.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("json")).expect("json");
+    v["rows"][0]["temperatures"][0]["exceedance"][0]["fraction"] = 1e308.into();
+    let text = serde_json::to_string(&v).expect("json");
+    let old = sha256_hex(&std::fs::read(&path).expect("bytes"));
+    std::fs::write(&path, &text).expect("write");
+    let manifest = out.join("chart-set.json");
+    let m = std::fs::read_to_string(&manifest).expect("manifest");
+    std::fs::write(&manifest, m.replace(&old, &sha256_hex(text.as_bytes()))).expect("write");
+    let o = retrorig()
+        .args(["chart", "--quiet", "--cases", "2000", "--data"])
+        .arg(&data)
+        .arg("--out")
+        .arg(tmp.path().join("new"))
+        .arg("--compare")
+        .arg(&out)
+        .output()
+        .expect("chart");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    // Named, and echoed short: 1e308 is not written out in 309 digits.
+    assert!(
+        err.contains("validation.json:1:") && err.contains("1.000e308"),
+        "{err}"
+    );
+    assert!(err.len() < 400, "{err}");
+    assert!(!tmp.path().join("new").join("changes.csv").exists());
+}

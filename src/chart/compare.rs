@@ -105,6 +105,60 @@ struct OldExceedance {
     ci95: [f64; 2],
 }
 
+impl OldReport {
+    /// What a chart read back must hold, as a data file must: rows lightest first and
+    /// contiguous, finite masses, and every exceedance a share in [0, 1] with its
+    /// interval in order — else the comparison would report figures no run made
+    /// ("inf %"). The message names the row and field.
+    fn check(&self) -> Result<(), String> {
+        if self.rows.is_empty() {
+            return Err("the chart has no rows".into());
+        }
+        let share = |x: f64| x.is_finite() && (0.0..=1.0).contains(&x);
+        for (i, r) in self.rows.iter().enumerate() {
+            let (from, to) = (r.row.from_kg, r.row.to_kg);
+            if !(from.is_finite() && to.is_finite() && 0.0 < from && from < to) {
+                return Err(format!(
+                    "rows[{i}]: `from_kg`–`to_kg` {}–{} is not a mass range",
+                    wording::echo(from),
+                    wording::echo(to)
+                ));
+            }
+            if let Some(next) = self.rows.get(i + 1) {
+                if (next.row.from_kg - to).abs() > 1e-6 {
+                    return Err(format!(
+                        "rows[{}]: `from_kg` {} does not follow the row before it ({})",
+                        i + 1,
+                        wording::echo(next.row.from_kg),
+                        wording::echo(to)
+                    ));
+                }
+            }
+            for t in &r.temperatures {
+                if !t.temperature_k.is_finite() {
+                    return Err(format!(
+                        "rows[{i}]: `temperature_k` {} is not a temperature",
+                        wording::echo(t.temperature_k)
+                    ));
+                }
+                for e in &t.exceedance {
+                    let [lo, hi] = e.ci95;
+                    if !(share(e.fraction) && share(lo) && share(hi) && lo <= hi) {
+                        return Err(format!(
+                            "rows[{i}] at {} K: exceedance {} [{}, {}] is not a share in [0, 1] with its interval in order",
+                            wording::echo(t.temperature_k),
+                            wording::echo(e.fraction),
+                            wording::echo(lo),
+                            wording::echo(hi)
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Two charts of different kinds ([`ChartKind`]), which are not compared row by row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[error("the previous chart is a {} chart and this one a {} chart: their rows are not compared", .previous.label(), .new.label())]
@@ -139,6 +193,11 @@ impl Previous {
             file: file.to_string(),
             line: e.line(),
             message: e.to_string(),
+        })?;
+        report.check().map_err(|message| NotAChart {
+            file: file.to_string(),
+            line: 1,
+            message,
         })?;
         Ok(Previous { report, name })
     }

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::chart::model::{ChartKind, Deciding, FileHash, DO_NOT_RIG, RIG};
 use crate::data::JudgedOn;
+use crate::output::wording;
 use crate::solver::RiggingRow;
 use crate::verdict::validate::Verdict;
 
@@ -120,16 +121,23 @@ fn check_row(r: &HeldRow) -> Result<(), String> {
     ];
     for (field, v) in positive {
         if !(v.is_finite() && v > 0.0) {
-            return Err(format!("`{field}`: {v} is not a positive number"));
+            return Err(format!(
+                "`{field}`: {} is not a positive number",
+                wording::echo(v)
+            ));
         }
     }
     if !(r.rig.delay_s.is_finite() && r.rig.delay_s >= 0.0) {
-        return Err(format!("`delay_s`: {} is not a delay", r.rig.delay_s));
+        return Err(format!(
+            "`delay_s`: {} is not a delay",
+            wording::echo(r.rig.delay_s)
+        ));
     }
     if r.from_kg >= r.to_kg {
         return Err(format!(
             "`to_kg`: {} is not above from_kg {}",
-            r.to_kg, r.from_kg
+            wording::echo(r.to_kg),
+            wording::echo(r.from_kg)
         ));
     }
     let expected = if r.verdict == Verdict::Pass {
@@ -147,10 +155,10 @@ fn check_row(r: &HeldRow) -> Result<(), String> {
     match r.deciding {
         Some(d) if !d.agrees_with(r.verdict) => Err(format!(
             "`deciding`: the figure (estimate {}, bounds {}–{} against {}) does not say {}: the file was edited",
-            d.fraction,
-            d.lower,
-            d.upper,
-            d.max_fraction,
+            wording::echo(d.fraction),
+            wording::echo(d.lower),
+            wording::echo(d.upper),
+            wording::echo(d.max_fraction),
             r.verdict.label()
         )),
         None if r.verdict == Verdict::Pass => Err(

@@ -125,6 +125,17 @@ pub fn setting(v: f64) -> String {
     format!("{v:.2}")
 }
 
+/// A number echoed in a message, in at most about 20 characters whatever it is:
+/// `3.42`, `0.012832`, `1.000e308`, `NaN`, `inf`.
+pub fn echo(x: f64) -> String {
+    if x.is_finite() && (x == 0.0 || (1e-4..1e9).contains(&x.abs())) {
+        let s = format!("{x:.6}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
 /// A thrust in kilonewtons: `3.6 kN`, `1,700 kN`.
 pub(crate) fn kn(v: f64) -> String {
     format!("{} kN", quantity(v, 3))
