@@ -172,6 +172,14 @@ fn variables_json_values_outside_their_range_are_refused_at_their_line() {
 #[test]
 fn negative_looking_values_reach_the_value_checks() {
     refused(&["lookup", "-5 kg"], &["lookup -5 kg"]);
+    // Every flag's value may start with `-`: each reaches its own check.
+    refused(&["case", "--mass-kg", "-inf"], &["--mass-kg", "-inf"]);
+    refused(&["chart", "--cases", "-5"], &["--cases", "-5"]);
+    refused(&["tune", "--cases", "-inf"], &["--cases", "-inf"]);
+    refused(
+        &["simulate", "--set", "M.sd_scale=-1"],
+        &["--set M.sd_scale=-1", "sd_scale -1 is negative"],
+    );
     refused(
         &["simulate", "--temperature", "-inf"],
         &["--temperature", "150–400"],

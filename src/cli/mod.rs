@@ -124,7 +124,11 @@ const ROW_CASES_HELP: &str =
 
 /// Parse the arguments and run; `Err` carries the message and exit code.
 pub fn run(args: impl IntoIterator<Item = std::ffi::OsString>) -> Result<(), Failure> {
-    let cli = match Cli::try_parse_from(args) {
+    use clap::{CommandFactory, FromArgMatches};
+    let parsed = values_may_start_with_a_hyphen(Cli::command())
+        .try_get_matches_from(args)
+        .and_then(|m| Cli::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(c) => c,
         Err(e) => {
             use clap::error::ErrorKind;
@@ -173,6 +177,21 @@ impl Command {
             Command::Design(a) => design::run(a),
         }
     }
+}
+
+/// `cmd` with every flag's value allowed to start with `-`, so `--mass-kg -inf` and
+/// `--set M.sd_scale=-1` reach the value's own check, which says what is accepted,
+/// instead of clap's "unexpected argument '-i'". A flag given where a value belongs
+/// (`--cases --seed 3`) is then that value, refused by the same check.
+fn values_may_start_with_a_hyphen(cmd: clap::Command) -> clap::Command {
+    cmd.mut_args(|a| {
+        if a.get_action().takes_values() && !a.is_positional() {
+            a.allow_hyphen_values(true)
+        } else {
+            a
+        }
+    })
+    .mut_subcommands(values_may_start_with_a_hyphen)
 }
 
 /// `message` with every control character (a newline or tab from an echoed input)

@@ -86,6 +86,9 @@ pub enum OverrideError {
         shape: &'static str,
         accepted: &'static str,
     },
+    /// A negative `sd_scale`.
+    #[error("sd_scale {0} is negative: a spread is scaled by a factor of 0 or more")]
+    NegativeScale(f64),
     /// The distribution the override would give is invalid.
     #[error("{0}")]
     Invalid(#[from] crate::montecarlo::sampling::DistError),
@@ -165,6 +168,11 @@ impl Override {
     /// a valid distribution (negative σ, min above max, …) or leaves the range.
     pub fn applied_to(&self, dist: Dist, range: &Range) -> Result<Dist, OverrideError> {
         let x = self.value;
+        // A negative scale would turn a uniform inside out and be reported as its
+        // bounds ("min above max"): say what was given.
+        if self.field == Field::SdScale && x < 0.0 {
+            return Err(OverrideError::NegativeScale(x));
+        }
         let d = match (dist, self.field) {
             (Dist::Normal { sd, .. }, Field::Mean) => Dist::Normal { mean: x, sd },
             (Dist::Normal { mean, .. }, Field::Sd) => Dist::Normal { mean, sd: x },
