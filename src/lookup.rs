@@ -138,6 +138,12 @@ pub fn parse_weight(input: &str) -> Result<Weight, LookupError> {
         .unwrap_or(text.len());
     let (number, unit) = text.split_at(split);
     let value = parse_number(number).ok_or_else(|| LookupError::NotANumber(text.to_string()))?;
+    // "1e3 kg" is a number in a notation riggers do not write, not a unit "e3 kg".
+    if unit.trim_start().starts_with(['e', 'E'])
+        && unit.trim_start()[1..].starts_with(|c: char| c.is_ascii_digit() || c == '-' || c == '+')
+    {
+        return Err(LookupError::NotANumber(text.to_string()));
+    }
     let unit = match unit.trim().to_lowercase().as_str() {
         "kg" | "kgs" | "kilogram" | "kilograms" => WeightUnit::Kg,
         "lb" | "lbs" | "pound" | "pounds" => WeightUnit::Lb,

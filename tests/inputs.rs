@@ -172,6 +172,13 @@ fn variables_json_values_outside_their_range_are_refused_at_their_line() {
 #[test]
 fn negative_looking_values_reach_the_value_checks() {
     refused(&["lookup", "-5 kg"], &["lookup -5 kg"]);
+    // A huge value is echoed short, and an exponent is not read as a unit.
+    let err = refused(
+        &["tables", "--min-mass", "1e308"],
+        &["--min-mass 1.000e308"],
+    );
+    assert!(err.len() < 300, "{err}");
+    refused(&["lookup", "1e3 kg"], &["\"1e3 kg\" is not a weight"]);
     // Every flag's value may start with `-`: each reaches its own check.
     refused(&["case", "--mass-kg", "-inf"], &["--mass-kg", "-inf"]);
     refused(&["chart", "--cases", "-5"], &["--cases", "-5"]);

@@ -307,7 +307,10 @@ pub(crate) fn solve_tables(data: &Dataset, min_mass: Option<f64>) -> Result<Tabl
     let m = min_mass.unwrap_or(data.catalogue.system().min_mass_kg);
     solve(&data.catalogue, m).map_err(|e| match e {
         // Only the minimum mass is the flag's; the rest is the data's, named by place.
-        SolveError::MinMass { .. } => Failure::usage(format!("--min-mass {m}: {e}")),
+        SolveError::MinMass { .. } => Failure::usage(format!(
+            "--min-mass {}: {e}",
+            retrorig::output::wording::echo(m)
+        )),
         _ => Failure::usage(e.to_string()),
     })
 }

@@ -91,6 +91,10 @@ pub fn lb(v: f64) -> String {
 /// A number as a person gave it, every digit kept and thousands grouped: `1,019.99`,
 /// `6,600` (a weight the user typed, echoed without rounding).
 pub(crate) fn as_given(v: f64) -> String {
+    // Beyond any weight a person types, a number is echoed short.
+    if v.is_nan() || v.abs() >= 1e12 {
+        return echo(v);
+    }
     let plain = number(v.abs());
     if plain.contains('e') {
         return number(v);
