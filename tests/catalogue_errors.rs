@@ -84,10 +84,18 @@ fn bad_catalogues_are_refused_with_file_line_and_field() {
         ("parachutes.csv", format!("{chutes}B,6.5,0.75,0.86,0.825\n").into(), "parachutes.csv:3: diameter_m: duplicate".into()),
         ("parachutes.csv", format!("{chutes}B,0,0.75,0.86,0.825\n").into(), "parachutes.csv:3: diameter_m:".into()),
         ("parachutes.csv", b"name,diameter_m,drag_coefficient,factor_13\nA,6.5,0.75,0.8\n".to_vec(), "parachutes.csv:1: factor_13: unknown column".into()),
+        // One cluster count by two spellings: refused, not the last one winning.
+        ("parachutes.csv", b"name,diameter_m,drag_coefficient,factor_3,factor_03\nA,6.5,0.75,0.86,0.9\n".to_vec(), "parachutes.csv:1: factor_03: the factor of 3 canopies is given twice".into()),
         ("primary-motors.csv", nine_motors().into(), "primary-motors.csv:10: name: more than 8 motor sizes".into()),
     ];
     let json_cases = [
         // (replace, with, expected field, needle whose line the error names)
+        (
+            "{ \"limit_mps\": 3.5, \"max_fraction\": 0.01, \"judged_on\": \"upper_bound\" }",
+            "{ \"limit_mps\": 3.5, \"max_fraction\": 0.01, \"judged_on\": \"upper_bound\" },\n      { \"limit_mps\": 3.5, \"max_fraction\": 0.02, \"judged_on\": \"upper_bound\" }",
+            "acceptance.criteria[1].limit_mps",
+            "\"max_fraction\": 0.02",
+        ),
         (
             "\"max_mass_kg\": 25000",
             "\"max_mass_kg\": 800",

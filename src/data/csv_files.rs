@@ -180,7 +180,18 @@ pub fn parachutes(bytes: &[u8]) -> Result<Vec<Canopy>, DataError> {
             .and_then(|n| n.parse::<u32>().ok())
             .filter(|n| (1..=MAX_CLUSTER_COUNT).contains(n));
         match count {
-            Some(n) => factor_cols.push((col, n, header.as_str())),
+            Some(n) => {
+                // `factor_3` and `factor_03` are one column twice: the last would win.
+                if let Some(&(_, _, first)) = factor_cols.iter().find(|&&(_, k, _)| k == n) {
+                    return Err(DataError::invalid(
+                        PARACHUTES_FILE,
+                        1,
+                        header,
+                        format!("the factor of {n} canopies is given twice (`{first}` and `{header}`)"),
+                    ));
+                }
+                factor_cols.push((col, n, header.as_str()));
+            }
             None => {
                 return Err(DataError::invalid(
                     PARACHUTES_FILE,

@@ -230,6 +230,21 @@ fn acceptance(c: &Check, raw: &RawAcceptance) -> Result<Acceptance, DataError> {
         "no criterion".into()
     })?;
     for (i, crit) in raw.criteria.iter().enumerate() {
+        // Two criteria on one limit: the chart would judge one and print the other.
+        let first = raw.criteria[..i]
+            .iter()
+            .position(|o| o.limit_mps == crit.limit_mps);
+        c.ensure(
+            first.is_none(),
+            &format!("acceptance.criteria[{i}].limit_mps"),
+            || {
+                format!(
+                    "{} m/s has a criterion already (acceptance.criteria[{}])",
+                    crit.limit_mps,
+                    first.unwrap_or(0)
+                )
+            },
+        )?;
         c.ensure(
             limits.contains(&crit.limit_mps),
             &format!("acceptance.criteria[{i}].limit_mps"),
