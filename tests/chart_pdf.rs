@@ -1,5 +1,7 @@
-//! The PDF chart parsed back: determinism, pagination, the text of every row in both
-//! units, verdict markers, running headers and footers, symbols, embedded fonts.
+//! The PDF chart parsed back: determinism, pagination (pages filled, headings with
+//! their weights), the text of every row in both units, verdict markers that survive
+//! grey scale, running headers and footers, the gutter, the rigger's section alone,
+//! symbols, embedded fonts.
 //!
 //! Needs poppler-utils (`pdftotext`, `pdffonts`); the test fails with a clear message
 //! when they are missing rather than passing silently.
@@ -7,13 +9,15 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use retrorig::chart::layout::Layout;
+use retrorig::chart::layout::{Layout, RowsPerPage};
 use retrorig::chart::model::{
     BandPoint, ChangeKind, ChangeLine, Changes, Chart, ChartRow, ExceedanceCriterion,
     ExceedancePoint, FileHash, Proportion, Provenance, TemperatureBand, Validation, Verdict,
 };
 use retrorig::chart::pdf;
 use retrorig::model::units::kg_to_lb;
+
+mod common;
 
 /// A row's bounds in whole pounds, as the chart states them: the whole-pound weights
 /// the row holds (both ends rounded up).
@@ -65,7 +69,7 @@ fn row(i: usize) -> ChartRow {
         parachute_count: chutes as u32,
         parachute_diameter_m: 9.8,
         parachutes: format!("{chutes} × 9.8 m"),
-        // One row has a two-size pack, which wraps onto a second line.
+        // One row has a two-size pack (one line in the default layout).
         primary_thrust_kn: if i == 10 { 250.0 } else { 100.0 * big as f64 },
         primary: if i == 10 {
             "2 × 100 kN + 1 × 50 kN".to_string()
@@ -284,9 +288,34 @@ fn grouped(v: f64) -> String {
     out
 }
 
-/// Title 1 + chart pages + reasons 1 + band plots 1 + exceedance 1 + changes 1.
-fn expected_pages(layout: &Layout) -> usize {
-    1 + ROWS.div_ceil(layout.rows_per_page) + 1 + 1 + 1 + 1
+/// Whether `page` is a chart page: its heading reads "Rigging chart — " and the
+/// weights it holds (the running header's title may start "Rigging chart — " too).
+fn is_chart_page(page: &str) -> bool {
+    page.match_indices("Rigging chart — ").any(|(at, m)| {
+        page[at + m.len()..]
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_ascii_digit())
+    })
+}
+
+/// The 0-based indices of the chart pages.
+fn chart_page_numbers(pages: &[String]) -> Vec<usize> {
+    (0..pages.len())
+        .filter(|&p| is_chart_page(&pages[p]))
+        .collect()
+}
+
+/// Title 1 + the chart pages + reasons 1 + band plots 1 + exceedance 1 + changes 1.
+fn expected_pages(pages: &[String]) -> usize {
+    let chart = chart_page_numbers(pages);
+    assert!(!chart.is_empty(), "no chart page");
+    assert_eq!(
+        chart,
+        (1..1 + chart.len()).collect::<Vec<_>>(),
+        "chart pages follow the title page"
+    );
+    1 + chart.len() + 1 + 1 + 1 + 1
 }
 
 #[test]
@@ -299,7 +328,7 @@ fn chart_pdf_is_deterministic_and_complete() {
     let path = write_temp("chart.pdf", &first);
 
     let pages = pdftotext(&path);
-    let total = expected_pages(&layout);
+    let total = expected_pages(&pages);
     assert_eq!(pages.len(), total, "page count");
     for (i, page) in pages.iter().enumerate() {
         assert!(
@@ -323,7 +352,7 @@ fn chart_pdf_is_deterministic_and_complete() {
             i + 1
         );
     }
-    check_rows(&doc, &pages, &layout);
+    check_rows(&doc, &pages);
     let all = pages.join("\n");
     for symbol in ["×", "°", "±", "≤", "≥", "σ", "−40 °C"] {
         assert!(
@@ -355,9 +384,13 @@ fn chart_pdf_is_deterministic_and_complete() {
     check_fonts(&path);
 }
 
-/// Every row appears on one chart line with both units and its verdict.
-fn check_rows(doc: &Chart, pages: &[String], layout: &Layout) {
-    let chart_pages = &pages[1..1 + ROWS.div_ceil(layout.rows_per_page)];
+/// Every row appears on one chart line with both units and its verdict; a row that
+/// does not pass reads DO NOT RIG on that line and its verdict on the next.
+fn check_rows(doc: &Chart, pages: &[String]) {
+    let chart_pages: Vec<&String> = chart_page_numbers(pages)
+        .iter()
+        .map(|&p| &pages[p])
+        .collect();
     for (p, page) in chart_pages.iter().enumerate() {
         assert!(
             page.contains("Parachutes") && page.contains("Primary"),
@@ -369,37 +402,56 @@ fn check_rows(doc: &Chart, pages: &[String], layout: &Layout) {
     for (i, r) in doc.rows.iter().enumerate() {
         let lb = format!("{}–{}", grouped(r.from_lb), grouped(r.to_lb));
         let kg = format!("{}–{}", grouped(r.from_kg), grouped(r.to_kg));
-        let line = lines
+        let at = lines
             .iter()
-            .find(|l| l.contains(&lb) && l.contains(&kg))
+            .position(|l| l.contains(&lb) && l.contains(&kg))
             .unwrap_or_else(|| panic!("row {} ({lb} lb, {kg} kg) not on one chart line", i + 1));
-        assert!(
-            line.contains(r.verdict.label()),
-            "row {} verdict {} missing: {line}",
-            i + 1,
-            r.verdict.label()
-        );
+        let line = lines[at];
+        if r.verdict == Verdict::Pass {
+            assert!(
+                line.trim_end().ends_with("PASS"),
+                "row {} reads PASS: {line}",
+                i + 1
+            );
+        } else {
+            let next = lines.get(at + 1).copied().unwrap_or("");
+            assert!(
+                line.trim_end().ends_with("DO NOT RIG")
+                    && next.trim_end().ends_with(r.verdict.label()),
+                "row {} reads DO NOT RIG above {}: {line} / {next}",
+                i + 1,
+                r.verdict.label()
+            );
+        }
         assert!(
             line.contains(&r.parachutes),
             "row {} parachutes: {line}",
             i + 1
         );
     }
-    let fails = lines
+    let count = |word: &str| {
+        lines
+            .iter()
+            .filter(|l| l.trim_end().ends_with(word))
+            .count()
+    };
+    let not_passing = doc
+        .rows
         .iter()
-        .filter(|l| l.trim_end().ends_with("FAIL"))
+        .filter(|r| r.verdict != Verdict::Pass)
         .count();
-    let expected = doc
+    let fails = doc
         .rows
         .iter()
         .filter(|r| r.verdict == Verdict::Fail)
         .count();
-    assert_eq!(fails, expected, "FAIL markers in the chart");
-    let undecided = lines
-        .iter()
-        .filter(|l| l.trim_end().ends_with("UNDECIDED"))
-        .count();
-    assert_eq!(undecided, 1, "UNDECIDED markers in the chart");
+    assert_eq!(
+        count("DO NOT RIG"),
+        not_passing,
+        "DO NOT RIG markers in the chart"
+    );
+    assert_eq!(count("FAIL"), fails, "FAIL markers in the chart");
+    assert_eq!(count("UNDECIDED"), 1, "UNDECIDED markers in the chart");
 }
 
 /// Only embedded, subset DejaVu fonts.
@@ -435,15 +487,17 @@ fn check_fonts(path: &Path) {
 #[test]
 fn rows_per_page_from_the_template_drives_pagination() {
     let text = include_str!("../templates/chart-layout.json")
-        .replace("\"rows_per_page\": 36", "\"rows_per_page\": 20");
+        .replace("\"rows_per_page\": \"fill\"", "\"rows_per_page\": 20");
     let notes = include_str!("../templates/notes.md");
     let layout =
         Layout::from_sources("chart-layout.json", &text, "notes.md", notes).expect("layout");
+    assert_eq!(layout.rows_per_page, RowsPerPage::AtMost(20));
     let doc = sample_doc(&layout);
     let bytes = pdf::render(&doc, &layout).expect("render");
     let path = write_temp("chart-20-rows.pdf", &bytes);
     let pages = pdftotext(&path);
-    assert_eq!(pages.len(), expected_pages(&layout));
+    assert_eq!(chart_page_numbers(&pages), [1, 2, 3, 4]);
+    assert_eq!(pages.len(), expected_pages(&pages));
     assert!(pages[1].contains("rows 1–20 of 70"), "{}", pages[1]);
     assert!(pages[4].contains("rows 61–70 of 70"), "{}", pages[4]);
 }
@@ -459,7 +513,7 @@ fn chart_without_failures_or_changes_has_no_reason_or_change_page() {
     doc.changes = None;
     let bytes = pdf::render(&doc, &layout).expect("render");
     let pages = pdftotext(&write_temp("chart-all-pass.pdf", &bytes));
-    assert_eq!(pages.len(), expected_pages(&layout) - 2);
+    assert_eq!(pages.len(), expected_pages(&pages) - 2);
     assert!(!pages.join("").contains("Rows that do not pass"));
 }
 
@@ -645,14 +699,17 @@ fn first_content_line(page: &str) -> &str {
         .trim()
 }
 
-/// (rows, pages) pairs of a chart page's reasons line: "Reasons for the shaded rows:
-/// rows 1–3, 5 on page 9, 7 on page 10." or "… rows 1–40 on pages 9–14."
+/// What a chart page's reasons line starts with.
+const REASONS_LINE: &str = "Reasons for the rows marked DO NOT RIG:";
+
+/// (rows, pages) pairs of a chart page's reasons line: "Reasons for the rows marked
+/// DO NOT RIG: rows 1–3, 5 on page 9, 7 on page 10." or "… rows 1–40 on pages 9–14."
 fn reasons_pointers(page: &str) -> Vec<(Vec<usize>, Vec<usize>)> {
     let flat = page.split_whitespace().collect::<Vec<_>>().join(" ");
-    let Some(at) = flat.find("Reasons for the shaded rows:") else {
+    let Some(at) = flat.find(REASONS_LINE) else {
         return Vec::new();
     };
-    let rest = &flat[at + "Reasons for the shaded rows:".len()..];
+    let rest = &flat[at + REASONS_LINE.len()..];
     let rest = &rest[..rest.find('.').unwrap_or(rest.len())];
     let mut out = Vec::new();
     let mut rows = Vec::new();
@@ -688,9 +745,7 @@ fn each_chart_page_names_the_page_of_its_rows_reasons() {
     let doc = many_reasons(&layout, 60);
     let bytes = pdf::render(&doc, &layout).expect("render");
     let pages = pdftotext(&write_temp("chart-reasons.pdf", &bytes));
-    let chart_pages: Vec<usize> = (0..pages.len())
-        .filter(|&p| pages[p].contains("Rigging chart — rows"))
-        .collect();
+    let chart_pages = chart_page_numbers(&pages);
     assert!(chart_pages.len() >= 2);
     let mut named = Vec::new();
     for &p in &chart_pages {
@@ -725,7 +780,7 @@ fn each_chart_page_names_the_page_of_its_rows_reasons() {
         .map(|r| r.row)
         .collect();
     named.sort_unstable();
-    assert_eq!(named, failing, "every shaded row is sent to its reasons");
+    assert_eq!(named, failing, "every marked row is sent to its reasons");
     // The reasons take several pages, so not every row can be on the first of them.
     let first_reasons = chart_pages.last().map_or(0, |p| p + 2);
     assert!(!pages[first_reasons - 1].contains("Row 58 ·"));
@@ -761,8 +816,16 @@ fn a_reasons_entry_is_kept_whole_or_continued_under_its_label() {
     );
 }
 
-/// The words of each page with their boxes (points, from the top), from `pdftotext -bbox`.
-fn word_boxes(path: &Path) -> Vec<Vec<(String, f64, f64)>> {
+/// A word as `pdftotext -bbox` places it: points from the page's top-left corner.
+struct Word {
+    text: String,
+    x_min: f64,
+    top: f64,
+    bottom: f64,
+}
+
+/// The words of each page with their boxes, from `pdftotext -bbox`.
+fn word_boxes(path: &Path) -> Vec<Vec<Word>> {
     let out = Command::new(tool("pdftotext"))
         .arg("-bbox")
         .arg(path)
@@ -786,37 +849,308 @@ fn word_boxes(path: &Path) -> Vec<Vec<(String, f64, f64)>> {
                 .skip(1)
                 .map(|w| {
                     let (tag, rest) = w.split_once('>').unwrap_or((w, ""));
-                    let text = rest.split('<').next().unwrap_or("").to_string();
-                    (text, attr(tag, "yMin"), attr(tag, "yMax"))
+                    Word {
+                        text: rest.split('<').next().unwrap_or("").to_string(),
+                        x_min: attr(tag, "xMin"),
+                        top: attr(tag, "yMin"),
+                        bottom: attr(tag, "yMax"),
+                    }
                 })
                 .collect()
         })
         .collect()
 }
 
+/// Where the footer rule lies, points from the top of the page.
+fn footer_rule_pt(layout: &Layout) -> f64 {
+    let mm = retrorig::chart::layout::MM_PER_PT;
+    let hf = layout.fonts.header_footer * mm;
+    (layout.page.height_mm - layout.margins.bottom - hf * 1.3 - 0.6) / mm
+}
+
 #[test]
 fn the_notes_under_a_chart_table_stay_above_the_footer_rule() {
     let layout = Layout::embedded().expect("layout");
-    // Every row fails: the line about the shaded rows is as long as it gets.
+    // Every row fails: the line about the marked rows is as long as it gets.
     let doc = many_reasons(&layout, ROWS);
     let bytes = pdf::render(&doc, &layout).expect("render");
     let path = write_temp("chart-notes.pdf", &bytes);
+    let chart_pages = chart_page_numbers(&pdftotext(&path));
     let pages = word_boxes(&path);
-    let mm = retrorig::chart::layout::MM_PER_PT;
-    let hf = layout.fonts.header_footer * mm;
-    let rule_mm = layout.page.height_mm - layout.margins.bottom - hf * 1.3 - 0.6;
-    let rule = rule_mm / mm;
-    let chart_pages = ROWS.div_ceil(layout.rows_per_page);
-    for (p, words) in pages.iter().enumerate().skip(1).take(chart_pages) {
-        for (text, top, bottom) in words {
+    let rule = footer_rule_pt(&layout);
+    for &p in &chart_pages {
+        for w in &pages[p] {
             // The footer's words lie wholly below the rule; all others wholly above.
-            if *top < rule {
+            if w.top < rule {
                 assert!(
-                    *bottom <= rule,
-                    "page {}: {text:?} reaches {bottom:.1} pt, the footer rule is at {rule:.1} pt",
+                    w.bottom <= rule,
+                    "page {}: {:?} reaches {:.1} pt, the footer rule is at {rule:.1} pt",
+                    p + 1,
+                    w.text,
+                    w.bottom
+                );
+            }
+        }
+    }
+}
+
+/// The default layout fills every chart page but the last, on every page size: the
+/// notes under its table end at most two rows above where a full page's end, while
+/// more rows follow. Half-empty pages were the complaint; a fixed number of rows a
+/// page leaves room on a taller page (36 rows leave 18 mm on A4).
+#[test]
+fn chart_pages_are_filled_while_rows_follow() {
+    let notes = include_str!("../templates/notes.md");
+    for size in ["handbook", "a4", "letter"] {
+        let text = include_str!("../templates/chart-layout.json").replace(
+            "\"page_size\": \"handbook\"",
+            &format!("\"page_size\": \"{size}\""),
+        );
+        let layout =
+            Layout::from_sources("chart-layout.json", &text, "notes.md", notes).expect("layout");
+        assert_eq!(layout.rows_per_page, RowsPerPage::Fill);
+        let mm = retrorig::chart::layout::MM_PER_PT;
+        let one_line_row = layout.row_height_mm;
+        let two_line_row = one_line_row + layout.fonts.table * 1.2 * mm;
+        let body_line = layout.fonts.body * 1.3 * mm;
+        // What a full page may still leave: the second of the reasons line's two
+        // reserved lines, the notes' gaps (under 2 mm) and the 3.4 mm between the
+        // content area and the footer rule.
+        let full_page_slack = body_line + 2.0 + 3.4;
+        let mut all_pass = sample_doc(&layout);
+        for r in &mut all_pass.rows {
+            r.verdict = Verdict::Pass;
+        }
+        // Rows that do not pass take two lines (DO NOT RIG above the verdict).
+        for (name, doc, row) in [
+            ("every row passes", all_pass, one_line_row),
+            ("sample", sample_doc(&layout), two_line_row),
+            ("every row fails", many_reasons(&layout, ROWS), two_line_row),
+        ] {
+            let bytes = pdf::render(&doc, &layout).expect("render");
+            let path = write_temp("chart-filled.pdf", &bytes);
+            let chart_pages = chart_page_numbers(&pdftotext(&path));
+            assert!(chart_pages.len() >= 2, "{size}, {name}: one chart page");
+            let words = word_boxes(&path);
+            let rule = footer_rule_pt(&layout);
+            for &p in &chart_pages[..chart_pages.len() - 1] {
+                let lowest = words[p]
+                    .iter()
+                    .filter(|w| w.bottom <= rule)
+                    .map(|w| w.bottom)
+                    .fold(0.0, f64::max);
+                let slack_mm = (rule - lowest) * mm;
+                assert!(
+                    slack_mm <= 2.0 * row + full_page_slack,
+                    "{size}, {name}: chart page {} ends {slack_mm:.1} mm above the footer rule while rows follow",
                     p + 1
                 );
             }
         }
+    }
+}
+
+/// Each chart page's heading, and its running header, give the weights it holds from
+/// its first row's lightest weight to its last row's bound, in lb then kg, and the rows.
+#[test]
+fn chart_headings_give_the_pages_weights_in_lb_and_kg() {
+    let layout = Layout::embedded().expect("layout");
+    let doc = sample_doc(&layout);
+    let bytes = pdf::render(&doc, &layout).expect("render");
+    let pages = pdftotext(&write_temp("chart-headings.pdf", &bytes));
+    let mut next_row = 1;
+    for &p in &chart_page_numbers(&pages) {
+        let page = &pages[p];
+        let flat = page.split_whitespace().collect::<Vec<_>>().join(" ");
+        // The rows printed on the page: those whose pounds start a line.
+        let on_page: Vec<&ChartRow> = doc
+            .rows
+            .iter()
+            .filter(|r| {
+                let lb = format!("{}–{}", grouped(r.from_lb), grouped(r.to_lb));
+                page.lines()
+                    .any(|l| l.split_whitespace().nth(1) == Some(lb.as_str()))
+            })
+            .collect();
+        let (first, last) = (on_page[0], on_page[on_page.len() - 1]);
+        assert_eq!(first.row, next_row, "page {}: rows run on", p + 1);
+        next_row = last.row + 1;
+        let words = format!(
+            "{}–{} lb ({}–{} kg) · rows {}–{} of {ROWS}",
+            grouped(first.from_lb),
+            grouped(last.to_lb),
+            grouped(first.from_kg),
+            grouped(last.to_kg),
+            first.row,
+            last.row
+        );
+        assert!(
+            flat.contains(&format!("Rigging chart — {words}")),
+            "page {}: heading {words}: {page}",
+            p + 1
+        );
+        let header = page.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
+        assert!(
+            header.trim_end().ends_with(&words),
+            "page {}: running header {header:?} says {words}",
+            p + 1
+        );
+    }
+    assert_eq!(next_row, ROWS + 1, "every row on a chart page");
+    // Other pages keep the chart's loads in their header.
+    let title_header = pages[0]
+        .lines()
+        .find(|l| !l.trim().is_empty())
+        .unwrap_or("");
+    assert!(title_header.contains(&doc.title), "{title_header}");
+}
+
+/// The gutter is added on the binding side: odd pages' text starts `left + gutter`
+/// from the left edge, even pages' `left`; the text block is as wide on both.
+#[test]
+fn the_gutter_is_on_the_binding_side_of_every_page() {
+    let layout = Layout::embedded().expect("layout");
+    assert!(layout.margins.gutter > 0.0, "the default layout binds");
+    let doc = sample_doc(&layout);
+    let bytes = pdf::render(&doc, &layout).expect("render");
+    let path = write_temp("chart-gutter.pdf", &bytes);
+    let mm = retrorig::chart::layout::MM_PER_PT;
+    let pages = word_boxes(&path);
+    assert!(pages.len() > 4);
+    for (i, words) in pages.iter().enumerate() {
+        let number = i + 1;
+        // The running header's title starts at the text block's left edge; nothing
+        // is set left of it.
+        let leftmost = words.iter().map(|w| w.x_min).fold(f64::INFINITY, f64::min) * mm;
+        let expected = layout.margins.left_of_page(number);
+        assert!(
+            (leftmost - expected).abs() < 0.2,
+            "page {number}: text starts {leftmost:.2} mm from the left edge, not {expected} mm"
+        );
+        let page_number = words
+            .iter()
+            .find(|w| w.text == "Page")
+            .map(|w| w.x_min * mm)
+            .unwrap_or(0.0);
+        assert!(
+            page_number < expected + layout.text_width_mm(),
+            "page {number}: its number lies outside the text block"
+        );
+    }
+}
+
+/// `"sections": "rigger"` prints the title page, the chart pages and the reasons
+/// alone, numbered as printed; those pages are the full chart's first pages.
+#[test]
+fn the_riggers_section_prints_alone_with_its_own_page_numbers() {
+    let notes = include_str!("../templates/notes.md");
+    let full_layout = Layout::embedded().expect("layout");
+    let text = include_str!("../templates/chart-layout.json")
+        .replace("\"sections\": \"all\"", "\"sections\": \"rigger\"");
+    let layout =
+        Layout::from_sources("chart-layout.json", &text, "notes.md", notes).expect("layout");
+    let doc = many_reasons(&layout, 12);
+    let full = pdftotext(&write_temp(
+        "chart-full.pdf",
+        &pdf::render(&doc, &full_layout).expect("render"),
+    ));
+    let rigger = pdftotext(&write_temp(
+        "chart-rigger.pdf",
+        &pdf::render(&doc, &layout).expect("render"),
+    ));
+    let chart = chart_page_numbers(&rigger);
+    assert_eq!(chart, chart_page_numbers(&full), "the same chart pages");
+    let n = rigger.len();
+    assert!(n < full.len());
+    // After the chart pages, the reasons pages, each beginning with an entry.
+    let reasons = &rigger[1 + chart.len()..];
+    assert!(!reasons.is_empty(), "the reasons are printed");
+    for (k, page) in reasons.iter().enumerate() {
+        let first = first_content_line(page);
+        assert!(
+            (k == 0 && first.starts_with("Rows that do not pass")) || first.starts_with("Row "),
+            "page {} is not a reasons page: {first:?}",
+            2 + chart.len() + k
+        );
+    }
+    assert!(
+        full[n].contains("Impact velocity against ambient temperature"),
+        "the full chart goes on with its plots where the rigger's section ends"
+    );
+    let all = rigger.join("\n");
+    for engineer in [
+        "Impact velocity against ambient temperature",
+        "Exceedance against mass",
+        "Changes against the previous chart",
+    ] {
+        assert!(
+            !all.contains(engineer),
+            "{engineer} printed in the rigger's section"
+        );
+    }
+    assert!(
+        all.contains("Printed") && all.contains("the rigger's pages"),
+        "the title page says what is printed"
+    );
+    for (p, page) in rigger.iter().enumerate() {
+        assert!(
+            page.contains(&format!("Page {} of {n}", p + 1)),
+            "page {} numbered as printed",
+            p + 1
+        );
+        if p > 0 {
+            // The same page as in the full chart, but for the total of its number
+            // (pdftotext's spacing follows the footer's width, so words are compared).
+            let strip = |t: &str, total: usize| {
+                t.replace(&format!(" of {total}"), "")
+                    .split_whitespace()
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            };
+            assert_eq!(
+                strip(page, n),
+                strip(&full[p], full.len()),
+                "page {}",
+                p + 1
+            );
+        }
+    }
+}
+
+/// A bad gutter is refused like any layout key: one line naming the file, its line and
+/// the key, exit code 2, before anything is solved or written.
+#[test]
+fn a_negative_or_too_wide_gutter_is_refused_naming_the_key_and_file() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("templates");
+    let layout = std::fs::read_to_string(root.join("chart-layout.json")).expect("layout");
+    std::fs::copy(root.join("notes.md"), tmp.path().join("notes.md")).expect("notes");
+    let line = layout
+        .lines()
+        .position(|l| l.contains("\"gutter\""))
+        .map_or(0, |i| i + 1);
+    let file = tmp.path().join("chart-layout.json");
+    let out = tmp.path().join("never");
+    for (gutter, why) in [
+        ("-3", "must be 0 or more"),
+        ("80", "take more than half the page width"),
+    ] {
+        let bad = layout.replace("\"gutter\": 6", &format!("\"gutter\": {gutter}"));
+        assert_ne!(bad, layout, "the default layout names its gutter");
+        std::fs::write(&file, &bad).expect("write layout");
+        common::refused(
+            &[
+                "chart",
+                "--templates",
+                tmp.path().to_str().expect("utf-8 path"),
+                "--out",
+                out.to_str().expect("utf-8 path"),
+            ],
+            &[
+                &format!("{}:{line}: margins_mm.gutter: ", file.display()),
+                why,
+            ],
+        );
+        assert!(!out.exists(), "a refused layout wrote {}", out.display());
     }
 }

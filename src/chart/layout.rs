@@ -2,9 +2,11 @@
 //!
 //! A handbook editor changes the chart's look and wording without recompiling:
 //!
-//! - `chart-layout.json`: page size, margins, font sizes, table columns (set, order,
-//!   titles, widths, alignment), rows per page, header and footer text with
-//!   placeholders, plot resolution. Unknown fields are rejected so a typo is caught.
+//! - `chart-layout.json`: page size, margins and the binding gutter, font sizes, table
+//!   columns (set, order, titles, widths, alignment), rows per page (a number, or
+//!   `"fill"`: as many as fit), header and footer text with placeholders, plot
+//!   resolution, and the sections printed (all, or the rigger's alone). Unknown
+//!   fields are rejected so a typo is caught.
 //! - `notes.md`: the standard notes, in two sections, `## Title page` and
 //!   `## Chart pages`; each `- ` line starts a note and indented lines continue it.
 //!
@@ -16,7 +18,8 @@
 //! Placeholders (`{name}`) are checked when loading. Anywhere: `{title}`, `{system}`,
 //! `{tool_version}`, `{seed}`, `{cases}`, `{data_hash}`, `{limit}` (the exceedance
 //! limit, m/s) and `{max_percent}` (the allowed share above it, %). Header and footer
-//! only: `{page}` and `{pages}`.
+//! only: `{page}`, `{pages}` and `{page_range}` (on a chart page the weights and rows it
+//! holds, as its heading says; on any other page the chart's, `{system}`).
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -46,7 +49,7 @@ pub(crate) const DOCUMENT_PLACEHOLDERS: &[&str] = &[
     "max_percent",
 ];
 /// Placeholders allowed only in the page header and footer.
-pub(crate) const PAGE_PLACEHOLDERS: &[&str] = &["page", "pages"];
+pub(crate) const PAGE_PLACEHOLDERS: &[&str] = &["page", "pages", "page_range"];
 
 /// Smallest font size accepted anywhere, pt: the chart must stay legible in print.
 pub(crate) const MIN_FONT_PT: f64 = 8.0;
@@ -85,10 +88,74 @@ pub struct Margins {
     pub top: f64,
     /// Bottom margin (below the running footer), mm.
     pub bottom: f64,
-    /// Left margin, mm.
+    /// Left margin, mm (the outer margin of an even page; an odd page adds the gutter).
     pub left: f64,
-    /// Right margin, mm.
+    /// Right margin, mm (the outer margin of an odd page; an even page adds the gutter).
     pub right: f64,
+    /// Binding margin, mm, added on the bound side: to the left margin of odd (recto)
+    /// pages and to the right margin of even (verso) pages, so the text block of every
+    /// page is the same width and clears the binding. 0 when left out.
+    #[serde(default)]
+    pub gutter: f64,
+}
+
+impl Margins {
+    /// The left margin of page `page` (1-based) with the gutter where it binds.
+    pub fn left_of_page(&self, page: usize) -> f64 {
+        if page % 2 == 1 {
+            self.left + self.gutter
+        } else {
+            self.left
+        }
+    }
+}
+
+/// How many chart rows a chart page holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RowsPerPage {
+    /// As many as fit between the column header and the chart notes (`"fill"`).
+    Fill,
+    /// At most this many (fewer where wrapped rows would overrun the page); at least 1.
+    AtMost(usize),
+}
+
+impl<'de> Deserialize<'de> for RowsPerPage {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Rows;
+        impl serde::de::Visitor<'_> for Rows {
+            type Value = RowsPerPage;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a whole number of rows or \"fill\"")
+            }
+            fn visit_u64<E: serde::de::Error>(self, n: u64) -> Result<RowsPerPage, E> {
+                usize::try_from(n)
+                    .map(RowsPerPage::AtMost)
+                    .map_err(|_| E::custom(format!("{n} rows is too many")))
+            }
+            fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<RowsPerPage, E> {
+                if s == "fill" {
+                    Ok(RowsPerPage::Fill)
+                } else {
+                    Err(E::custom(format!(
+                        "\"{s}\" is not a number of rows; give one, or \"fill\" for as many as fit"
+                    )))
+                }
+            }
+        }
+        d.deserialize_any(Rows)
+    }
+}
+
+/// Which sections of the chart document are printed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sections {
+    /// Every section: title page, chart, reasons, plots, design, changes.
+    #[default]
+    All,
+    /// The rigger's pages alone: the title page, the chart pages and the reasons of
+    /// the rows that do not pass, numbered as printed.
+    Rigger,
 }
 
 /// Font sizes, pt.
@@ -210,7 +277,7 @@ pub struct Layout {
     /// Font sizes.
     pub fonts: FontSizes,
     /// Chart rows on one chart page.
-    pub rows_per_page: usize,
+    pub rows_per_page: RowsPerPage,
     /// Height of one chart row, mm.
     pub row_height_mm: f64,
     /// Running header.
@@ -221,6 +288,8 @@ pub struct Layout {
     pub columns: Vec<Column>,
     /// Resolution plots are rasterised at, dpi.
     pub plot_dpi: u32,
+    /// The sections printed.
+    pub sections: Sections,
     /// Standard notes.
     pub notes: Notes,
     /// The template files this layout was read from, with their hashes (for provenance).
@@ -239,12 +308,14 @@ struct RawLayout {
     page_height_mm: Option<f64>,
     margins_mm: Margins,
     font_pt: FontSizes,
-    rows_per_page: usize,
+    rows_per_page: RowsPerPage,
     row_height_mm: f64,
     header: Running,
     footer: Running,
     columns: Vec<Column>,
     plot_dpi: u32,
+    #[serde(default, deserialize_with = "named")]
+    sections: Sections,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]
@@ -329,9 +400,9 @@ impl Layout {
         })
     }
 
-    /// Width between the left and right margins, mm.
-    pub(crate) fn text_width_mm(&self) -> f64 {
-        self.page.width_mm - self.margins.left - self.margins.right
+    /// Width of the text block, mm: the page less both margins and the gutter.
+    pub fn text_width_mm(&self) -> f64 {
+        self.page.width_mm - self.margins.left - self.margins.right - self.margins.gutter
     }
 }
 
@@ -348,8 +419,11 @@ fn build(raw: RawLayout, fail: Fail) -> Result<Layout, LayoutError> {
     let page = page_size(&raw, fail)?;
     check_margins(&raw.margins_mm, page, fail)?;
     check_fonts(&raw.font_pt, fail)?;
-    if raw.rows_per_page == 0 {
-        return Err(fail("rows_per_page", "must be at least 1".into()));
+    if raw.rows_per_page == RowsPerPage::AtMost(0) {
+        return Err(fail(
+            "rows_per_page",
+            "must be at least 1 (or \"fill\" for as many as fit)".into(),
+        ));
     }
     let needed_mm = raw.font_pt.table * 1.25 * MM_PER_PT;
     if raw.row_height_mm.is_nan() || raw.row_height_mm < needed_mm {
@@ -363,7 +437,8 @@ fn build(raw: RawLayout, fail: Fail) -> Result<Layout, LayoutError> {
     }
     check_running("header", &raw.header, fail)?;
     check_running("footer", &raw.footer, fail)?;
-    let text_width = page.width_mm - raw.margins_mm.left - raw.margins_mm.right;
+    let m = &raw.margins_mm;
+    let text_width = page.width_mm - m.left - m.right - m.gutter;
     check_columns(&raw.columns, text_width, fail)?;
     if raw.plot_dpi < MIN_PLOT_DPI || raw.plot_dpi > 1200 {
         return Err(fail(
@@ -384,6 +459,7 @@ fn build(raw: RawLayout, fail: Fail) -> Result<Layout, LayoutError> {
         footer: raw.footer,
         columns: raw.columns,
         plot_dpi: raw.plot_dpi,
+        sections: raw.sections,
         notes: Notes::default(),
         template_files: Vec::new(),
     })
@@ -433,7 +509,27 @@ fn check_margins(m: &Margins, page: PageSize, fail: Fail) -> Result<(), LayoutEr
             ));
         }
     }
-    if m.left + m.right > page.width_mm * 0.5 || m.top + m.bottom > page.height_mm * 0.5 {
+    if m.gutter.is_nan() || m.gutter < 0.0 {
+        return Err(fail(
+            "margins_mm.gutter",
+            "must be 0 or more (mm added on the binding side)".into(),
+        ));
+    }
+    if m.left + m.right + m.gutter > page.width_mm * 0.5 {
+        let field = if m.gutter > 0.0 {
+            "margins_mm.gutter"
+        } else {
+            "margins_mm"
+        };
+        return Err(fail(
+            field,
+            format!(
+                "left {} + right {} + gutter {} mm take more than half the page width ({} mm); make them smaller",
+                m.left, m.right, m.gutter, page.width_mm
+            ),
+        ));
+    }
+    if m.top + m.bottom > page.height_mm * 0.5 {
         return Err(fail(
             "margins_mm",
             "margins take more than half the page; make them smaller".into(),
@@ -717,7 +813,7 @@ mod tests {
 
     #[test]
     fn column_width_error_names_the_column() {
-        let text = EMBEDDED_LAYOUT.replace("\"width_mm\": 17,", "\"width_mm\": -1,");
+        let text = EMBEDDED_LAYOUT.replace("\"width_mm\": 16,", "\"width_mm\": -1,");
         let line = text.lines().position(|l| l.contains("-1")).map(|i| i + 1);
         let msg = error_of(&text);
         assert_eq!(
@@ -731,13 +827,40 @@ mod tests {
 
     #[test]
     fn wrong_type_names_line_and_field() {
-        let text = EMBEDDED_LAYOUT.replace("\"rows_per_page\": 36", "\"rows_per_page\": \"many\"");
+        let text =
+            EMBEDDED_LAYOUT.replace("\"rows_per_page\": \"fill\"", "\"rows_per_page\": true");
         let msg = error_of(&text);
         assert!(
             msg.starts_with("chart-layout.json:11: rows_per_page: invalid type"),
             "{msg}"
         );
         assert!(!msg.contains('\n'), "one line: {msg}");
+        let text =
+            EMBEDDED_LAYOUT.replace("\"rows_per_page\": \"fill\"", "\"rows_per_page\": \"many\"");
+        let msg = error_of(&text);
+        assert!(
+            msg.starts_with(
+                "chart-layout.json:11: rows_per_page: \"many\" is not a number of rows"
+            ),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn rows_per_page_is_a_number_or_fill() {
+        let layout = Layout::embedded().expect("embedded layout");
+        assert_eq!(layout.rows_per_page, RowsPerPage::Fill);
+        let text = EMBEDDED_LAYOUT.replace("\"rows_per_page\": \"fill\"", "\"rows_per_page\": 20");
+        assert_eq!(
+            load(&text).map(|l| l.rows_per_page),
+            Ok(RowsPerPage::AtMost(20))
+        );
+        let text = EMBEDDED_LAYOUT.replace("\"rows_per_page\": \"fill\"", "\"rows_per_page\": 0");
+        assert!(
+            error_of(&text).starts_with("chart-layout.json:11: rows_per_page: must be at least 1"),
+            "{}",
+            error_of(&text)
+        );
     }
 
     #[test]
@@ -768,10 +891,64 @@ mod tests {
 
     #[test]
     fn too_wide_columns_are_rejected() {
+        // The text block is the page less both margins and the gutter: 210 − 13 − 13 − 6.
         let text = EMBEDDED_LAYOUT.replace("\"width_mm\": 24,", "\"width_mm\": 60,");
         let msg = error_of(&text);
         assert!(
-            msg.contains("columns: widths add up to 220.0 mm but the page has 184.0 mm"),
+            msg.contains("columns: widths add up to 214.0 mm but the page has 178.0 mm"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn the_gutter_is_checked_like_the_other_margins() {
+        let line = EMBEDDED_LAYOUT
+            .lines()
+            .position(|l| l.contains("\"gutter\""))
+            .map_or(0, |i| i + 1);
+        let negative = EMBEDDED_LAYOUT.replace("\"gutter\": 6", "\"gutter\": -2");
+        assert_eq!(
+            error_of(&negative),
+            format!(
+                "chart-layout.json:{line}: margins_mm.gutter: must be 0 or more (mm added on the binding side)"
+            )
+        );
+        let wide = EMBEDDED_LAYOUT.replace("\"gutter\": 6", "\"gutter\": 90");
+        let msg = error_of(&wide);
+        assert!(
+            msg.starts_with(&format!("chart-layout.json:{line}: margins_mm.gutter: left 13 + right 13 + gutter 90 mm take more than half the page width")),
+            "{msg}"
+        );
+        assert!(!msg.contains('\n'), "one line: {msg}");
+        // Left out, there is none: a layout from before the gutter reads as it did.
+        let none = EMBEDDED_LAYOUT.replace(", \"gutter\": 6", "");
+        let layout = load(&none).expect("layout without a gutter");
+        assert_eq!(layout.margins.gutter, 0.0);
+        assert_eq!(layout.text_width_mm(), 184.0);
+    }
+
+    #[test]
+    fn the_gutter_is_on_the_binding_side() {
+        // Odd pages are rectos, bound on the left; even pages are versos, bound on the right.
+        let layout = Layout::embedded().expect("embedded layout");
+        let m = layout.margins;
+        assert_eq!(m.left_of_page(1), m.left + m.gutter);
+        assert_eq!(m.left_of_page(2), m.left);
+        let right_of =
+            |page: usize| layout.page.width_mm - m.left_of_page(page) - layout.text_width_mm();
+        assert!((right_of(1) - m.right).abs() < 1e-9);
+        assert!((right_of(2) - (m.right + m.gutter)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn sections_are_all_or_the_riggers() {
+        assert_eq!(Layout::embedded().map(|l| l.sections), Ok(Sections::All));
+        let rigger = EMBEDDED_LAYOUT.replace("\"sections\": \"all\"", "\"sections\": \"rigger\"");
+        assert_eq!(load(&rigger).map(|l| l.sections), Ok(Sections::Rigger));
+        let bad = EMBEDDED_LAYOUT.replace("\"sections\": \"all\"", "\"sections\": \"engineer\"");
+        let msg = error_of(&bad);
+        assert!(
+            msg.contains(": sections: unknown variant `engineer`"),
             "{msg}"
         );
     }

@@ -6,8 +6,8 @@
 //! 1. title page: system, environment envelope, acceptance criteria, summary,
 //!    provenance (every data and template file with its SHA-256), standard notes;
 //! 2. the chart: one line per rigging row, column headers repeated on every page,
-//!    rows that fail or are undecided shaded and marked, with the standard chart notes
-//!    under the table;
+//!    rows that fail or are undecided shaded, barred in black and marked DO NOT RIG,
+//!    with the standard chart notes under the table;
 //! 3. the reasons of every row that does not pass (omitted when all pass);
 //! 4. plots: impact-velocity percentile bands against temperature, and exceedance of
 //!    every row against mass (full range and close to the criterion);
@@ -15,8 +15,14 @@
 //!    design space and what the search spent;
 //! 6. the changes against a previous chart, when the model has them.
 //!
-//! Every page has a running header (title, system) and footer (provenance short form,
-//! "Page N of M"). Text is set in embedded, subset DejaVu Sans faces.
+//! With `"sections": "rigger"` in the layout only the rigger's pages are printed: 1, 2
+//! and 3, numbered as printed.
+//!
+//! Every page has a running header (title; the weights on a chart page, the system
+//! elsewhere) and footer (provenance short form, "Page N of M"). Pages are laid out on
+//! a text block of the same width and shifted by the layout's gutter on odd pages, so
+//! the binding side is always the wider margin. Text is set in embedded, subset DejaVu
+//! Sans faces.
 //!
 //! Determinism: printpdf names fonts and images with a process-wide counter and
 //! writes a random document ID. Here fonts and images get fixed resource names, the
@@ -36,7 +42,7 @@ use printpdf::{
 };
 use sha2::{Digest, Sha256};
 
-use super::layout::{fill, Align, Layout, MM_PER_PT};
+use super::layout::{fill, Align, Layout, Sections, MM_PER_PT};
 use super::model::{hex, Chart};
 use crate::output::plot::{self, PlotError};
 use crate::output::wording;
@@ -96,11 +102,13 @@ pub fn render(doc: &Chart, layout: &Layout) -> Result<Vec<u8>, RenderError> {
     // reasons are on; they are placed after the chart pages.
     let reasons = pages::reason_pages(&ctx);
     pages::chart_pages(&ctx, &mut book, &reasons)?;
-    book.pages.extend(reasons.pages);
-    pages::band_pages(&ctx, &mut book)?;
-    pages::exceedance_page(&ctx, &mut book)?;
-    pages::design_pages(&ctx, &mut book);
-    pages::change_pages(&ctx, &mut book);
+    book.extend(reasons.pages);
+    if layout.sections == Sections::All {
+        pages::band_pages(&ctx, &mut book)?;
+        pages::exceedance_page(&ctx, &mut book)?;
+        pages::design_pages(&ctx, &mut book);
+        pages::change_pages(&ctx, &mut book);
+    }
     let pages = finish_pages(&ctx, book.pages)?;
     write_pdf(doc, layout, pages, book.images)
 }
@@ -131,6 +139,8 @@ impl<'a> Ctx<'a> {
         }
     }
 
+    /// The left edge of the text block as pages are drawn; odd pages are shifted by
+    /// the gutter when they are finished ([`finish_pages`]).
     fn left(&self) -> f64 {
         self.layout.margins.left
     }
@@ -163,14 +173,47 @@ fn placeholder_values(doc: &Chart) -> BTreeMap<&'static str, String> {
     ])
 }
 
+/// One page built: what is drawn on it, and for a chart page the weights and rows it
+/// holds (its heading's words, for the running header's `{page_range}`).
+struct Page<'m> {
+    canvas: Canvas<'m>,
+    range: Option<String>,
+}
+
 /// Pages and images built so far.
 #[derive(Default)]
 struct Book<'m> {
-    pages: Vec<Canvas<'m>>,
+    pages: Vec<Page<'m>>,
     images: Vec<(XObjectId, RawImage)>,
 }
 
 impl<'m> Book<'m> {
+    /// Appends pages that state no range of their own.
+    fn extend(&mut self, canvases: impl IntoIterator<Item = Canvas<'m>>) {
+        self.pages.extend(canvases.into_iter().map(|canvas| Page {
+            canvas,
+            range: None,
+        }));
+    }
+
+    /// Appends one page that states no range of its own.
+    fn push(&mut self, canvas: Canvas<'m>) {
+        self.extend([canvas]);
+    }
+
+    /// Appends a chart page holding the weights and rows `range` says.
+    fn push_chart(&mut self, canvas: Canvas<'m>, range: String) {
+        self.pages.push(Page {
+            canvas,
+            range: Some(range),
+        });
+    }
+
+    /// Pages so far.
+    fn len(&self) -> usize {
+        self.pages.len()
+    }
+
     fn add_image(&mut self, img: plot::RgbImage) -> XObjectId {
         let id = XObjectId(format!("RRPLOT{:03}", self.images.len() + 1));
         let raw = RawImage {
@@ -189,16 +232,18 @@ impl<'m> Book<'m> {
 // Running header and footer, and writing the file
 // ---------------------------------------------------------------------------------
 
-fn finish_pages(ctx: &Ctx<'_>, pages: Vec<Canvas<'_>>) -> Result<Vec<PdfPage>, RenderError> {
+fn finish_pages(ctx: &Ctx<'_>, pages: Vec<Page<'_>>) -> Result<Vec<PdfPage>, RenderError> {
     let total = pages.len();
     let page = ctx.layout.page;
     pages
         .into_iter()
         .enumerate()
-        .map(|(i, mut c)| {
-            running_texts(ctx, &mut c, i + 1, total);
-            let ops = c
-                .finish()
+        .map(|(i, Page { mut canvas, range })| {
+            let number = i + 1;
+            running_texts(ctx, &mut canvas, number, total, range);
+            let shift = ctx.layout.margins.left_of_page(number) - ctx.left();
+            let ops = canvas
+                .finish_shifted(shift)
                 .map_err(|(ch, text)| RenderError::MissingGlyph { ch, text })?;
             Ok(PdfPage::new(
                 Mm(page.width_mm as f32),
@@ -209,12 +254,20 @@ fn finish_pages(ctx: &Ctx<'_>, pages: Vec<Canvas<'_>>) -> Result<Vec<PdfPage>, R
         .collect()
 }
 
-fn running_texts(ctx: &Ctx<'_>, c: &mut Canvas<'_>, page: usize, pages: usize) {
+fn running_texts(
+    ctx: &Ctx<'_>,
+    c: &mut Canvas<'_>,
+    page: usize,
+    pages: usize,
+    range: Option<String>,
+) {
     let layout = ctx.layout;
     let size = layout.fonts.header_footer;
     let mut values = ctx.values.clone();
     values.insert("page", page.to_string());
     values.insert("pages", pages.to_string());
+    let range = range.unwrap_or_else(|| ctx.doc.system_description.clone());
+    values.insert("page_range", range);
     let lh = size * MM_PER_PT * 1.3;
     let left = ctx.left();
     let right = left + ctx.width();

@@ -6,8 +6,8 @@
 //! turns it into an error after the page is built.
 
 use printpdf::{
-    Color, FontId, Line, LinePoint, Op, PaintMode, PdfFontHandle, Point, Pt, Rect, TextItem,
-    WindingOrder, XObjectId, XObjectTransform,
+    Color, CurTransMat, FontId, Line, LinePoint, Op, PaintMode, PdfFontHandle, Point, Pt, Rect,
+    TextItem, WindingOrder, XObjectId, XObjectTransform,
 };
 
 use crate::chart::layout::{Align, MM_PER_PT};
@@ -368,12 +368,23 @@ impl<'m> Canvas<'m> {
         });
     }
 
-    /// The page's operations, or the first character no face could draw.
-    pub(crate) fn finish(self) -> Result<Vec<Op>, (char, String)> {
-        match self.missing {
-            Some(m) => Err(m),
-            None => Ok(self.ops),
+    /// The page's operations with everything drawn moved `dx_mm` to the right (the
+    /// gutter of an odd page), or the first character no face could draw.
+    pub(crate) fn finish_shifted(self, dx_mm: f64) -> Result<Vec<Op>, (char, String)> {
+        if let Some(m) = self.missing {
+            return Err(m);
         }
+        if dx_mm == 0.0 {
+            return Ok(self.ops);
+        }
+        let mut ops = Vec::with_capacity(self.ops.len() + 3);
+        ops.push(Op::SaveGraphicsState);
+        ops.push(Op::SetTransformationMatrix {
+            matrix: CurTransMat::Translate(pt(dx_mm), Pt(0.0)),
+        });
+        ops.extend(self.ops);
+        ops.push(Op::RestoreGraphicsState);
+        Ok(ops)
     }
 }
 

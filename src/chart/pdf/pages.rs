@@ -4,7 +4,7 @@
 
 use crate::chart::compare;
 use crate::chart::figures;
-use crate::chart::layout::{Align, ColumnKey, MM_PER_PT};
+use crate::chart::layout::{Align, ColumnKey, RowsPerPage, Sections, MM_PER_PT};
 use crate::chart::model::{Chart, Verdict};
 use crate::output::plot::{self, PlotSpec};
 use crate::output::wording::{self, MassRange};
@@ -43,14 +43,21 @@ pub(super) fn title_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     flow.key_values(&summary_pairs(doc), f.body, label_w);
     flow.gap(4.0);
     flow.heading("Provenance", f.heading);
-    flow.key_values(&provenance_pairs(doc), f.body, label_w);
+    let mut provenance = provenance_pairs(doc);
+    if ctx.layout.sections == Sections::Rigger {
+        provenance.push((
+            "Printed".to_string(),
+            "the rigger's pages: this page, the chart, and the reasons of the rows that do not pass; the plots, the design and any changes are in the full chart".to_string(),
+        ));
+    }
+    flow.key_values(&provenance, f.body, label_w);
     provenance_files(&mut flow, doc, label_w);
     flow.gap(4.0);
     flow.heading("Standard notes", f.heading);
     for note in &ctx.layout.notes.title_page {
         flow.paragraph(&ctx.fill(note), Face::Regular, f.body, 4.5, Some("•"));
     }
-    book.pages.extend(flow.finish());
+    book.extend(flow.finish());
 }
 
 fn summary_pairs(doc: &Chart) -> Vec<(String, String)> {
@@ -65,7 +72,7 @@ fn summary_pairs(doc: &Chart) -> Vec<(String, String)> {
         pairs.push((
             "Attention".to_string(),
             format!(
-                "{} row(s) must not be rigged as printed; they are shaded in the chart and their reasons follow it.",
+                "{} row(s) must not be rigged as printed; they are marked DO NOT RIG in the chart and their reasons follow it.",
                 s.failed + s.undecided
             ),
         ));
@@ -122,13 +129,20 @@ pub(super) fn chart_pages<'a>(
     let heading_h = layout.fonts.heading * MM_PER_PT * 1.6;
     let probe = TableGeometry::new(layout, 0.0);
     let room = ctx.bottom - ctx.top - heading_h - probe.header_h - chart_notes_height(ctx);
-    let wanted = layout.rows_per_page as f64 * layout.row_height_mm;
-    if room < wanted {
+    if let RowsPerPage::AtMost(n) = layout.rows_per_page {
+        let wanted = n as f64 * layout.row_height_mm;
+        if room < wanted {
+            return Err(RenderError::DoesNotFit(format!(
+                "rows_per_page {n} × row_height_mm {} mm needs {wanted:.0} mm but the page has {room:.0} mm under the column header and above the chart notes; reduce rows_per_page to {} or less, or make it \"fill\"",
+                layout.row_height_mm,
+                (room / layout.row_height_mm).floor()
+            )));
+        }
+    }
+    if room < layout.row_height_mm {
         return Err(RenderError::DoesNotFit(format!(
-            "rows_per_page {} × row_height_mm {} mm needs {wanted:.0} mm but the page has {room:.0} mm under the column header and above the chart notes; reduce rows_per_page to {} or less",
-            layout.rows_per_page,
-            layout.row_height_mm,
-            (room / layout.row_height_mm).floor()
+            "a chart page has {room:.0} mm under the column header and above the chart notes, less than one row ({} mm); use smaller fonts or margins, or fewer notes",
+            layout.row_height_mm
         )));
     }
     let g = TableGeometry::new(layout, room);
@@ -140,17 +154,14 @@ pub(super) fn chart_pages<'a>(
     }
     let titles: Vec<String> = layout.columns.iter().map(|c| ctx.fill(&c.title)).collect();
     // 1-based number of the first reasons page: the pages so far, then the chart's.
-    let first_reasons_page = book.pages.len() + pages.len() + 1;
-    let total = ctx.doc.rows.len();
+    let first_reasons_page = book.len() + pages.len() + 1;
     for page_rows in &pages {
         let mut c = ctx.canvas();
-        let number = |i: &usize| ctx.doc.rows.get(*i).map_or(0, |r| r.row);
-        let first = page_rows.first().map_or(0, number);
-        let last = page_rows.last().map_or(0, number);
-        let heading = if total == 0 {
+        let range = page_range(ctx.doc, page_rows);
+        let heading = if ctx.doc.rows.is_empty() {
             "Rigging chart — no rows: the catalogue gave no rigging rows".to_string()
         } else {
-            format!("Rigging chart — rows {first}–{last} of {total}")
+            format!("Rigging chart — {range}")
         };
         let baseline = ctx.top + layout.fonts.heading * MM_PER_PT * 0.95;
         c.text(
@@ -163,9 +174,34 @@ pub(super) fn chart_pages<'a>(
         let y = table::draw_rows(&mut c, ctx.doc, layout, &fitted, page_rows, &g, y);
         let line = reasons_line(ctx, page_rows, reasons, first_reasons_page);
         draw_chart_notes(ctx, &mut c, page_rows, &line, y + 3.0);
-        book.pages.push(c);
+        book.push_chart(c, range);
     }
     Ok(())
+}
+
+/// The weights and rows a chart page holds, as its rows print them: "1,985–5,591 lb
+/// (900–2,536 kg) · rows 1–27 of 97", from the first row's lightest weight to the last
+/// row's bound. A page without rows (a chart without any) says the chart's loads.
+pub(super) fn page_range(doc: &Chart, page_rows: &[usize]) -> String {
+    let total = doc.rows.len();
+    let (Some(first), Some(last)) = (
+        page_rows.first().and_then(|&i| doc.rows.get(i)),
+        page_rows.last().and_then(|&i| doc.rows.get(i)),
+    ) else {
+        return doc.system_description.clone();
+    };
+    let range = MassRange {
+        from_kg: first.from_kg,
+        to_kg: last.to_kg,
+        from_lb: first.from_lb,
+        to_lb: last.to_lb,
+    };
+    let rows = if first.row == last.row {
+        format!("row {} of {total}", first.row)
+    } else {
+        format!("rows {}–{} of {total}", first.row, last.row)
+    };
+    format!("{} ({}) · {rows}", range.lb(), range.kg())
 }
 
 fn chart_notes_height(ctx: &Ctx<'_>) -> f64 {
@@ -190,9 +226,10 @@ fn chart_notes_height(ctx: &Ctx<'_>) -> f64 {
 /// [`chart_notes_height`]).
 const REASONS_LINE_MAX: usize = 2;
 
-/// Under a chart table: where the reasons of the page's shaded rows are, page by page
-/// ("Reasons for the shaded rows: rows 25–27 on page 9, row 31 on page 10."), or that
-/// every row on the page passes. The verdicts themselves are in the Result column.
+/// Under a chart table: where the reasons of the page's rows marked DO NOT RIG are,
+/// page by page ("Reasons for the rows marked DO NOT RIG: rows 25–27 on page 9, row 31
+/// on page 10."), or that every row on the page passes. The verdicts themselves are in
+/// the Result column.
 fn reasons_line(
     ctx: &Ctx<'_>,
     page_rows: &[usize],
@@ -230,7 +267,10 @@ fn reasons_line(
             format!("{noun}{} on page\u{a0}{page}", wording::number_list(rows))
         })
         .collect();
-    let line = format!("Reasons for the shaded rows: {}.", parts.join(", "));
+    let line = format!(
+        "Reasons for the rows marked DO NOT RIG: {}.",
+        parts.join(", ")
+    );
     let size = ctx.layout.fonts.body;
     if ctx.metrics.wrap(&line, Face::Bold, size, ctx.width()).len() <= REASONS_LINE_MAX {
         return line;
@@ -243,7 +283,7 @@ fn reasons_line(
         .collect();
     rows.sort_unstable();
     format!(
-        "Reasons for the shaded rows: rows\u{a0}{} on pages\u{a0}{}.",
+        "Reasons for the rows marked DO NOT RIG: rows\u{a0}{} on pages\u{a0}{}.",
         wording::number_list(&rows),
         wording::number_list(&pages)
     )
@@ -453,7 +493,7 @@ pub(super) fn band_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), R
         let Some(mut page) = pages.pop() else {
             continue;
         };
-        book.pages.extend(pages);
+        book.extend(pages);
         let rows = chunk.len().div_ceil(cols).max(1);
         let h = ((ctx.bottom - top) / rows as f64 - gap).min(w * 0.95);
         for (k, spec) in chunk.iter().enumerate() {
@@ -461,7 +501,7 @@ pub(super) fn band_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), R
             let y = top + (k / cols) as f64 * (h + gap);
             place_plot(ctx, book, &mut page, spec, (x, y), (w, h))?;
         }
-        book.pages.push(page);
+        book.push(page);
     }
     Ok(())
 }
@@ -490,7 +530,7 @@ pub(super) fn exceedance_page<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<
     let Some(mut page) = pages.pop() else {
         return Ok(());
     };
-    book.pages.extend(pages);
+    book.extend(pages);
     let gap = 4.0;
     let h = (ctx.bottom - top - gap) / 2.0;
     let font = plot_font(ctx);
@@ -521,7 +561,7 @@ pub(super) fn exceedance_page<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<
         (ctx.left(), top + h + gap),
         (ctx.width(), h),
     )?;
-    book.pages.push(page);
+    book.push(page);
     Ok(())
 }
 
@@ -591,7 +631,7 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
         flow.paragraph(&detail, Face::Regular, f.body, indent, None);
         flow.gap(0.8);
     }
-    book.pages.extend(flow.finish());
+    book.extend(flow.finish());
 }
 
 /// The changes against a previous chart: the summary with directions, then each
@@ -634,5 +674,5 @@ pub(super) fn change_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
             flow.gap(1.0);
         }
     }
-    book.pages.extend(flow.finish());
+    book.extend(flow.finish());
 }

@@ -2,7 +2,7 @@
 //! (squeezing slightly, then wrapping at " + " or spaces), pagination by height,
 //! and drawing one page of rows with a repeated column header.
 
-use crate::chart::layout::{Align, Column, ColumnKey, Layout, MM_PER_PT};
+use crate::chart::layout::{Align, Column, ColumnKey, Layout, RowsPerPage, MM_PER_PT};
 use crate::chart::model::{Chart, ChartRow, Verdict};
 use crate::output::wording;
 
@@ -17,6 +17,10 @@ const MIN_SQUEEZE: f64 = 72.0;
 const MAX_CELL_LINES: usize = 3;
 /// Padding left and right inside a cell, mm.
 pub(crate) const CELL_PAD_MM: f64 = 1.0;
+/// Width of the black bar marking a row that does not pass, mm.
+const MARK_WIDTH_MM: f64 = 1.6;
+/// Space between that bar and the table's left edge, mm.
+const MARK_GAP_MM: f64 = 0.8;
 
 /// One line of a cell: text and horizontal squeeze (percent).
 #[derive(Debug, Clone, PartialEq)]
@@ -78,8 +82,8 @@ pub(crate) fn cell_text(key: ColumnKey, row: &ChartRow) -> String {
         ColumnKey::MassLb => wording::span(row.from_lb, row.to_lb),
         ColumnKey::MassKg => wording::span(row.from_kg, row.to_kg),
         ColumnKey::Parachutes => row.parachutes.clone(),
-        ColumnKey::Primary => row.primary.clone(),
-        ColumnKey::Sustainer => row.sustainer.clone(),
+        ColumnKey::Primary => pack_in_kn(&row.primary),
+        ColumnKey::Sustainer => pack_in_kn(&row.sustainer),
         ColumnKey::ProbeM => format!("{:.2}", row.probe_length_m),
         ColumnKey::DelayS => format!("{:.2}", row.delay_s),
         ColumnKey::WorstT => format!("{:.0}", row.worst_temperature_k),
@@ -96,12 +100,62 @@ pub(crate) fn cell_text(key: ColumnKey, row: &ChartRow) -> String {
     }
 }
 
-/// The face a cell is set in: the verdict of a row that does not pass is bold.
-fn cell_face(key: ColumnKey, row: &ChartRow) -> Face {
+/// A pack as the chart's narrow cell prints it, under a column title that says
+/// "motors × kN": the model's words without the unit after each motor,
+/// "2 × 50 kN + 3 × 10 kN" → "2 × 50 + 3 × 10", so that a pack of three sizes fits
+/// one line. Text that is not such a pack (every part "N × T kN") is kept as it is.
+pub(crate) fn pack_in_kn(pack: &str) -> String {
+    let parts: Option<Vec<&str>> = pack
+        .split(" + ")
+        .map(|part| {
+            let thrust = part.strip_suffix(" kN")?;
+            let (count, each) = thrust.split_once(" × ")?;
+            let number = |t: &str| {
+                !t.is_empty()
+                    && t.chars()
+                        .all(|c| c.is_ascii_digit() || c == '.' || c == ',')
+            };
+            (number(count) && number(each)).then_some(thrust)
+        })
+        .collect();
+    match parts {
+        Some(parts) => parts.join(" + "),
+        None => pack.to_string(),
+    }
+}
+
+/// What the Result cell of a row that does not pass says above its verdict, so that
+/// the row reads as one not to rig without the shading (which grey-scale printing
+/// nearly loses).
+pub(crate) const DO_NOT_RIG: &str = "DO NOT RIG";
+
+/// The lines a cell is made of before fitting: one text, except the Result cell of a
+/// row that does not pass, which reads [`DO_NOT_RIG`] above its verdict.
+fn cell_parts(key: ColumnKey, row: &ChartRow) -> Vec<String> {
     if key == ColumnKey::Verdict && row.verdict != Verdict::Pass {
+        vec![DO_NOT_RIG.to_string(), row.verdict.label().to_string()]
+    } else {
+        vec![cell_text(key, row)]
+    }
+}
+
+/// The face a cell is set in: the row number and the Result of a row that does not
+/// pass are bold.
+fn cell_face(key: ColumnKey, row: &ChartRow) -> Face {
+    if matches!(key, ColumnKey::Verdict | ColumnKey::Row) && row.verdict != Verdict::Pass {
         Face::CondensedBold
     } else {
         Face::Condensed
+    }
+}
+
+/// The colour of line `line` of a cell: a FAIL's verdict word in dark red (it stays
+/// dark in grey scale), everything else black.
+fn cell_color(key: ColumnKey, row: &ChartRow, line: usize) -> Rgb {
+    if key == ColumnKey::Verdict && row.verdict == Verdict::Fail && line > 0 {
+        Rgb::FAIL_TEXT
+    } else {
+        Rgb::BLACK
     }
 }
 
@@ -120,17 +174,20 @@ pub(crate) fn fit_rows(
                 .columns
                 .iter()
                 .map(|col| {
-                    let text = cell_text(col.key, row);
-                    fit_cell(&text, cell_face(col.key, row), font, col, m).ok_or_else(|| {
-                        RenderError::CellTooWide {
-                            column: col.title.replace('\n', " "),
-                            row: row.row,
-                            text: text.clone(),
-                            width_mm: col.width_mm,
-                        }
-                    })
+                    let mut lines = Vec::new();
+                    for text in cell_parts(col.key, row) {
+                        let fitted = fit_cell(&text, cell_face(col.key, row), font, col, m)
+                            .ok_or_else(|| RenderError::CellTooWide {
+                                column: col.title.replace('\n', " "),
+                                row: row.row,
+                                text: text.clone(),
+                                width_mm: col.width_mm,
+                            })?;
+                        lines.extend(fitted);
+                    }
+                    Ok(lines)
                 })
-                .collect::<Result<Vec<_>, _>>()?;
+                .collect::<Result<Vec<_>, RenderError>>()?;
             Ok(FittedRow { index, cells })
         })
         .collect()
@@ -211,16 +268,20 @@ fn wrap_at(text: &str, sep: &str, face: Face, font: f64, avail: f64, m: &Metrics
     lines
 }
 
-/// Splits fitted rows into pages: `rows_per_page` rows a page, fewer when wrapped
-/// rows would overrun the room on the page.
+/// Splits fitted rows into pages: as many rows as the room on the page holds, and no
+/// more than `rows_per_page` where the layout caps it.
 pub(crate) fn paginate(rows: &[FittedRow], layout: &Layout, g: &TableGeometry) -> Vec<Vec<usize>> {
+    let cap = match layout.rows_per_page {
+        RowsPerPage::Fill => usize::MAX,
+        RowsPerPage::AtMost(n) => n,
+    };
     let mut pages: Vec<Vec<usize>> = Vec::new();
     let mut used = 0.0;
     for (i, row) in rows.iter().enumerate() {
         let h = g.row_height(row.lines());
         let full = pages
             .last()
-            .is_none_or(|p| p.len() >= layout.rows_per_page || used + h > g.budget);
+            .is_none_or(|p| p.len() >= cap || used + h > g.budget);
         if full {
             pages.push(Vec::new());
             used = 0.0;
@@ -328,22 +389,28 @@ pub(crate) fn draw_rows(
             continue;
         };
         let h = g.row_height(fr.lines());
-        match row.verdict {
-            Verdict::Fail => c.fill_rect(layout.margins.left, y, width, h, Rgb::FAIL_FILL),
-            Verdict::Undecided => {
-                c.fill_rect(layout.margins.left, y, width, h, Rgb::UNDECIDED_FILL)
-            }
-            Verdict::Pass => {}
+        let fill = match row.verdict {
+            Verdict::Fail => Some(Rgb::FAIL_FILL),
+            Verdict::Undecided => Some(Rgb::UNDECIDED_FILL),
+            Verdict::Pass => None,
+        };
+        if let Some(fill) = fill {
+            c.fill_rect(layout.margins.left, y, width, h, fill);
+            // The mark that survives black-and-white printing: a solid black bar in
+            // the margin beside the row, clear of its neighbours' bars.
+            c.fill_rect(
+                layout.margins.left - MARK_GAP_MM - MARK_WIDTH_MM,
+                y + 0.35,
+                MARK_WIDTH_MM,
+                h - 0.7,
+                Rgb::BLACK,
+            );
         }
         let first_baseline = y + (g.row_h + g.font_pt * 0.72 * MM_PER_PT) / 2.0;
         for ((col, left), lines) in layout.columns.iter().zip(&lefts).zip(&fr.cells) {
             let face = cell_face(col.key, row);
-            let color = if face == Face::CondensedBold && row.verdict == Verdict::Fail {
-                Rgb::FAIL_TEXT
-            } else {
-                Rgb::BLACK
-            };
             for (k, line) in lines.iter().enumerate() {
+                let color = cell_color(col.key, row, k);
                 let mut run = TextRun::new(&line.text, face, g.font_pt).colored(color);
                 run.scale_percent = line.scale;
                 let baseline = first_baseline + k as f64 * g.line_pitch;
@@ -381,6 +448,42 @@ mod tests {
     }
 
     #[test]
+    fn packs_drop_the_unit_the_column_title_gives() {
+        assert_eq!(pack_in_kn("2 × 50 kN + 3 × 10 kN"), "2 × 50 + 3 × 10");
+        assert_eq!(pack_in_kn("6 × 20 kN + 6 × 3.6 kN"), "6 × 20 + 6 × 3.6");
+        assert_eq!(pack_in_kn("1 × 1,100 kN"), "1 × 1,100");
+        // Anything else is printed as the model gives it, not half rewritten.
+        for other in ["none", "2 × 50 kN + special", "2 × 50 N", ""] {
+            assert_eq!(pack_in_kn(other), other);
+        }
+    }
+
+    #[test]
+    fn the_longest_packs_of_the_default_design_fit_one_line() {
+        // The default design's widest packs (three motor sizes; two for the
+        // sustainer) must not wrap in the default layout's columns.
+        let m = Metrics::load().expect("fonts");
+        let layout = Layout::embedded().expect("layout");
+        let col = |key| {
+            layout
+                .columns
+                .iter()
+                .find(|c| c.key == key)
+                .cloned()
+                .expect("column in the default layout")
+        };
+        for (key, pack) in [
+            (ColumnKey::Primary, "3 × 200 kN + 3 × 50 kN + 3 × 10 kN"),
+            (ColumnKey::Primary, "3 × 100 kN + 3 × 50 kN + 6 × 10 kN"),
+            (ColumnKey::Sustainer, "6 × 20 kN + 6 × 3.6 kN"),
+        ] {
+            let lines = fit_cell(&pack_in_kn(pack), Face::Condensed, 8.5, &col(key), &m)
+                .unwrap_or_default();
+            assert_eq!(lines.len(), 1, "{pack}: {lines:?}");
+        }
+    }
+
+    #[test]
     fn short_text_fits_on_one_unsqueezed_line() {
         let m = Metrics::load().expect("fonts");
         let lines =
@@ -411,21 +514,54 @@ mod tests {
         .is_none());
     }
 
+    fn rows(lines: &[usize]) -> Vec<FittedRow> {
+        lines
+            .iter()
+            .enumerate()
+            .map(|(index, &n)| FittedRow {
+                index,
+                cells: vec![vec![
+                    CellLine {
+                        text: "x".into(),
+                        scale: 100.0,
+                    };
+                    n
+                ]],
+            })
+            .collect()
+    }
+
     #[test]
     fn pagination_respects_rows_per_page() {
-        let layout = Layout::embedded().expect("layout");
+        // A cap of 20 on a page with room for far more: 20 rows a page, the rest last.
+        let mut layout = Layout::embedded().expect("layout");
+        layout.rows_per_page = RowsPerPage::AtMost(20);
         let g = TableGeometry::new(&layout, 1000.0);
-        let rows: Vec<FittedRow> = (0..70)
-            .map(|index| FittedRow {
-                index,
-                cells: vec![vec![CellLine {
-                    text: "x".into(),
-                    scale: 100.0,
-                }]],
-            })
-            .collect();
-        let pages = paginate(&rows, &layout, &g);
-        assert_eq!(pages.len(), 70usize.div_ceil(layout.rows_per_page));
-        assert_eq!(pages.iter().map(Vec::len).sum::<usize>(), 70);
+        let pages = paginate(&rows(&[1; 70]), &layout, &g);
+        assert_eq!(
+            pages.iter().map(Vec::len).collect::<Vec<_>>(),
+            [20, 20, 20, 10]
+        );
+    }
+
+    #[test]
+    fn fill_takes_rows_until_the_next_does_not_fit() {
+        // "fill": a page ends only where its next row would overrun the room, so no
+        // page but the last is short by a whole row; rows of two lines take more room.
+        let mut layout = Layout::embedded().expect("layout");
+        layout.rows_per_page = RowsPerPage::Fill;
+        let g = TableGeometry::new(&layout, 100.0);
+        let lines: Vec<usize> = (0..90).map(|i| if i % 4 == 0 { 2 } else { 1 }).collect();
+        let fitted = rows(&lines);
+        let pages = paginate(&fitted, &layout, &g);
+        assert_eq!(pages.iter().map(Vec::len).sum::<usize>(), 90);
+        for (k, page) in pages.iter().enumerate() {
+            let used: f64 = page.iter().map(|&i| g.row_height(fitted[i].lines())).sum();
+            assert!(used <= g.budget, "page {k} overruns: {used} mm");
+            if let Some(&next) = pages.get(k + 1).and_then(|p| p.first()) {
+                let h = g.row_height(fitted[next].lines());
+                assert!(used + h > g.budget, "page {k} had room for row {next}");
+            }
+        }
     }
 }
