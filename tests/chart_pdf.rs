@@ -11,8 +11,9 @@ use std::process::Command;
 
 use retrorig::chart::layout::{Layout, RowsPerPage};
 use retrorig::chart::model::{
-    BandPoint, ChangeKind, ChangeLine, Changes, Chart, ChartRow, ExceedanceCriterion,
-    ExceedancePoint, FileHash, Proportion, Provenance, TemperatureBand, Validation, Verdict,
+    BandPoint, ChangeKind, ChangeLine, Changes, Chart, ChartRow, Deciding, DesignPage,
+    ExceedanceCriterion, ExceedancePoint, FileHash, Provenance, TemperatureBand, Validation,
+    Verdict, DO_NOT_RIG, RIG,
 };
 use retrorig::chart::pdf;
 use retrorig::model::units::kg_to_lb;
@@ -60,6 +61,16 @@ fn row(i: usize) -> ChartRow {
         ],
     };
     let (chutes, big, small) = (3 + i / 20, 1 + i / 12, 2 + i / 25);
+    let deciding = Deciding {
+        temperature_k: 233.0,
+        limit_mps: 3.5,
+        max_fraction: 0.01,
+        fraction,
+        lower: fraction * 0.9,
+        upper: fraction * 1.1,
+        cases: 2048,
+        mean_vi_mps: 2.1 + 0.01 * (i % 13) as f64,
+    };
     ChartRow {
         row: i + 1,
         from_lb: whole_lb(from_kg),
@@ -80,13 +91,16 @@ fn row(i: usize) -> ChartRow {
         sustainer: format!("{small} × 4 kN"),
         probe_length_m: 1.5 + 0.05 * (i / 10) as f64,
         delay_s: 0.05,
-        worst_temperature_k: 233.0,
-        worst_mean_vi_mps: 2.1 + 0.01 * (i % 13) as f64,
-        worst_p_exceed: Proportion {
-            fraction,
-            lower: fraction * 0.9,
-            upper: fraction * 1.1,
-        },
+        instruction: if verdict == Verdict::Pass {
+            RIG
+        } else {
+            DO_NOT_RIG
+        }
+        .to_string(),
+        instead: (verdict != Verdict::Pass)
+            .then(|| "refer to the engineering authority".to_string()),
+        deciding: Some(deciding),
+        deciding_words: deciding.words(verdict),
         verdict,
         reasons,
         notes: Vec::new(),
@@ -129,7 +143,7 @@ fn exceedance(rows: &[ChartRow]) -> Vec<ExceedancePoint> {
     rows.iter()
         .flat_map(|r| {
             TEMPERATURES.iter().map(move |&t| {
-                let f = r.worst_p_exceed.fraction * (1.0 - (t - 233.0) / 200.0);
+                let f = r.deciding.map_or(0.0, |d| d.fraction) * (1.0 - (t - 233.0) / 200.0);
                 ExceedancePoint {
                     mid_mass_kg: (r.from_kg + r.to_kg) / 2.0,
                     temperature_k: t,
@@ -288,6 +302,17 @@ fn grouped(v: f64) -> String {
     out
 }
 
+/// The last non-blank line of a page: its running footer.
+fn footer_of(page: &str) -> String {
+    page.lines()
+        .rev()
+        .find(|l| !l.trim().is_empty())
+        .unwrap_or("")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// Whether `page` is a chart page: its heading reads "Rigging chart — " and the
 /// weights it holds (the running header's title may start "Rigging chart — " too).
 fn is_chart_page(page: &str) -> bool {
@@ -349,6 +374,26 @@ fn chart_pdf_is_deterministic_and_complete() {
         assert!(
             page.contains(&doc.provenance.short_data_hash()),
             "page {} lacks the data hash",
+            i + 1
+        );
+        let footer = footer_of(page);
+        for (what, said) in [
+            ("kind and chart id", format!("solver's chart {}", doc.id())),
+            (
+                "template hash",
+                format!("templates {}", doc.provenance.short_template_hash()),
+            ),
+            ("seed", "seed 20240611".to_string()),
+        ] {
+            assert!(
+                footer.contains(&said),
+                "page {}: footer lacks the {what} ({said}): {footer}",
+                i + 1
+            );
+        }
+        assert!(
+            !footer.contains('…'),
+            "page {}: footer shortened: {footer}",
             i + 1
         );
     }
@@ -416,7 +461,7 @@ fn check_rows(doc: &Chart, pages: &[String]) {
         } else {
             let next = lines.get(at + 1).copied().unwrap_or("");
             assert!(
-                line.trim_end().ends_with("DO NOT RIG")
+                line.trim_end().ends_with(DO_NOT_RIG)
                     && next.trim_end().ends_with(r.verdict.label()),
                 "row {} reads DO NOT RIG above {}: {line} / {next}",
                 i + 1,
@@ -429,28 +474,24 @@ fn check_rows(doc: &Chart, pages: &[String]) {
             i + 1
         );
     }
+    // Lines ending in each marker: one a row, and no other line.
     let count = |word: &str| {
         lines
             .iter()
             .filter(|l| l.trim_end().ends_with(word))
             .count()
     };
-    let not_passing = doc
-        .rows
-        .iter()
-        .filter(|r| r.verdict != Verdict::Pass)
-        .count();
-    let fails = doc
-        .rows
-        .iter()
-        .filter(|r| r.verdict == Verdict::Fail)
-        .count();
+    let with = |v: fn(&Verdict) -> bool| doc.rows.iter().filter(|r| v(&r.verdict)).count();
     assert_eq!(
-        count("DO NOT RIG"),
-        not_passing,
+        count(DO_NOT_RIG),
+        with(|v| *v != Verdict::Pass),
         "DO NOT RIG markers in the chart"
     );
-    assert_eq!(count("FAIL"), fails, "FAIL markers in the chart");
+    assert_eq!(
+        count("FAIL"),
+        with(|v| *v == Verdict::Fail),
+        "FAIL markers in the chart"
+    );
     assert_eq!(count("UNDECIDED"), 1, "UNDECIDED markers in the chart");
 }
 
@@ -1153,4 +1194,59 @@ fn a_negative_or_too_wide_gutter_is_refused_naming_the_key_and_file() {
         );
         assert!(!out.exists(), "a refused layout wrote {}", out.display());
     }
+}
+
+/// Charts made from different data, with different templates, by a different command
+/// or with another seed differ on every page: each page's footer names the chart's kind
+/// and id, its seed and its data and template hashes.
+#[test]
+fn every_page_footer_tells_charts_of_other_data_templates_seeds_or_commands_apart() {
+    let layout = Layout::embedded().expect("layout");
+    let base = sample_doc(&layout);
+    let footers = |doc: &Chart| -> Vec<String> {
+        let bytes = pdf::render(doc, &layout).expect("render");
+        pdftotext(&write_temp("chart-footers.pdf", &bytes))
+            .iter()
+            .map(|p| footer_of(p))
+            .collect()
+    };
+    let mut other_data = base.clone();
+    other_data.provenance.data_files[0] = FileHash::of_bytes("parachutes.csv", b"q");
+    let mut other_templates = base.clone();
+    other_templates.provenance.template_files[1] = FileHash::of_bytes("notes.md", b"edited");
+    let mut other_seed = base.clone();
+    other_seed.provenance.seed = 7;
+    let mut designed = base.clone();
+    designed.design = Some(DesignPage {
+        summary: vec!["Every row designed.".into()],
+        budget: Vec::new(),
+        tradeoff: Vec::new(),
+        changed: Vec::new(),
+    });
+    let first = footers(&base);
+    for (what, doc) in [
+        ("data", &other_data),
+        ("templates", &other_templates),
+        ("seed", &other_seed),
+        ("command", &designed),
+    ] {
+        assert_ne!(base.id(), doc.id(), "{what}: the same chart id");
+        let theirs = footers(doc);
+        for (p, (a, b)) in first.iter().zip(&theirs).enumerate() {
+            // Compared without the page numbers: the designed chart has a design page more.
+            let strip = |f: &str| f[..f.find("Page ").unwrap_or(f.len())].to_string();
+            assert_ne!(
+                strip(a),
+                strip(b),
+                "{what}: page {} footers alike: {a}",
+                p + 1
+            );
+        }
+    }
+    assert!(
+        footers(&designed)
+            .iter()
+            .all(|f| f.contains(&format!("designed chart {}", designed.id()))),
+        "a designed chart says so on every page"
+    );
 }

@@ -20,6 +20,15 @@ fn bad_input_is_one_line_and_exit_code_2() {
     );
     refused(&["simulate", "--set", "Q.sd=1"], &["unknown variable"]);
     refused(&["simulate", "--bogus"], &["--bogus"]);
+    // A mistyped subcommand or flag is told the one it is near.
+    refused(
+        &["desing"],
+        &["'desing'", "similar subcommand exists: 'design'"],
+    );
+    refused(
+        &["design", "--date"],
+        &["'--date'", "similar argument exists: '--data'"],
+    );
     refused(&["case", "--mass-kg", "-3"], &["--mass-kg"]);
     refused(&["lookup", "6600", "stone"], &["900–25,000 kg"]);
     refused(&["lookup", "-6600", "lb"], &["lookup"]);
@@ -232,17 +241,50 @@ fn tables_and_lookup_answer_from_the_embedded_data() {
     let t = json_of(&["tables", "--json"]);
     assert_eq!(t["primary_classes"][0]["thrust_kn"], 60.0);
     assert!(t["rigging_rows"].as_array().unwrap().len() > 60);
-    let l = json_of(&["lookup", "6600", "lb", "--json"]);
-    let kg = l["mass_kg"].as_f64().unwrap();
-    assert!((kg - 2993.709).abs() < 1e-3);
+    // lookup answers from a chart of the same data: the solver's, made here.
+    let tmp = tempfile::tempdir().unwrap();
+    let made = retrorig()
+        .args(["chart", "--quiet", "--out"])
+        .arg(tmp.path())
+        .output()
+        .unwrap();
+    assert!(
+        made.status.success(),
+        "{}",
+        String::from_utf8_lossy(&made.stderr)
+    );
+    let chart = tmp.path().join("validation.json");
+    let o = retrorig()
+        .args(["lookup", "6600", "lb", "--json", "--chart"])
+        .arg(&chart)
+        .output()
+        .unwrap();
+    let l: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let kg = l["load"]["kg"].as_f64().unwrap();
+    // 6,600 lb is 2,993.7 kg to the 0.1 kg the answer is given to.
+    assert_eq!(kg, 2993.7);
     let row = &l["row"];
     assert!(row["from_kg"].as_f64().unwrap() <= kg && kg < row["to_kg"].as_f64().unwrap());
-    assert_eq!(row["parachutes"]["count"], 4);
-    assert_eq!(row["parachutes"]["diameter_m"], 9.8);
-    let text = retrorig().args(["lookup", "6600lb"]).output().unwrap();
+    assert_eq!(l["chart"]["kind"], "solver");
+    // The solver's row for 6,600 lb rigs four 9.8 m canopies (the report's example),
+    // shown beside DO NOT RIG where the chart does not pass it.
+    assert_eq!(l["rig"]["parachutes"], "4 × 9.8 m");
+    let pass = l["verdict"] == "pass";
+    assert_eq!(l["instruction"], if pass { "RIG" } else { "DO NOT RIG" });
+    assert_eq!(o.status.code(), Some(if pass { 0 } else { 1 }));
+    let text = retrorig()
+        .args(["lookup", "6600lb", "--chart"])
+        .arg(&chart)
+        .output()
+        .unwrap();
     let s = String::from_utf8_lossy(&text.stdout);
+    assert!(s.starts_with("Load 2,993.7 kg (6,600 lb): "), "{s}");
     assert!(
-        s.contains("4 × 9.8 m") && s.contains("lb") && s.contains("kg"),
+        s.contains(if pass {
+            "Verdict:     PASS"
+        } else {
+            "DO NOT RIG:"
+        }),
         "{s}"
     );
 }
@@ -586,4 +628,45 @@ fn bench_verdicts_judges_every_row_and_temperature_on_each_seed_and_sums_them() 
     }
     // A single seed lists the judgements near the limit; several do not.
     assert!(!text.contains("p (ref)"), "{text}");
+}
+
+/// stdout on a full device: a one-line error and exit 3, never a panic (101); a run
+/// that fails on its own (`--strict` after writing its chart) keeps its own code.
+#[test]
+fn a_full_stdout_is_an_error_not_a_panic() {
+    // std's Command: stdout redirected to a file the test opens.
+    let bin = || std::process::Command::new(env!("CARGO_BIN_EXE_retrorig"));
+    let full = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full")
+    };
+    for args in [
+        &["tables"][..],
+        &["tables", "--json"],
+        &["--help"],
+        &["case", "--mass-kg", "3000"],
+    ] {
+        let o = bin().args(args).stdout(full()).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(3), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains("could not write to stdout"), "{args:?}: {err}");
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let o = bin()
+        .args(["chart", "--strict", "--cases", "1000", "--out"])
+        .arg(tmp.path())
+        .stdout(full())
+        .output()
+        .unwrap();
+    // The report's chart fails rows: --strict's 1 stands, and the set is written.
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(tmp.path().join("chart-set.json").is_file());
 }

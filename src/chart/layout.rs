@@ -17,7 +17,9 @@
 //!
 //! Placeholders (`{name}`) are checked when loading. Anywhere: `{title}`, `{system}`,
 //! `{tool_version}`, `{seed}`, `{cases}`, `{data_hash}`, `{limit}` (the exceedance
-//! limit, m/s) and `{max_percent}` (the allowed share above it, %). Header and footer
+//! limit, m/s), `{max_percent}` (the allowed share above it, %), `{chart_id}` (the
+//! chart's id), `{kind}` ("designed" or "solver's") and `{template_hash}` (short hash
+//! of the template files). Header and footer
 //! only: `{page}`, `{pages}` and `{page_range}` (on a chart page the weights and rows it
 //! holds, as its heading says; on any other page the chart's, `{system}`).
 
@@ -47,6 +49,9 @@ pub(crate) const DOCUMENT_PLACEHOLDERS: &[&str] = &[
     "data_hash",
     "limit",
     "max_percent",
+    "chart_id",
+    "kind",
+    "template_hash",
 ];
 /// Placeholders allowed only in the page header and footer.
 pub(crate) const PAGE_PLACEHOLDERS: &[&str] = &["page", "pages", "page_range"];
@@ -892,10 +897,10 @@ mod tests {
     #[test]
     fn too_wide_columns_are_rejected() {
         // The text block is the page less both margins and the gutter: 210 − 13 − 13 − 6.
-        let text = EMBEDDED_LAYOUT.replace("\"width_mm\": 24,", "\"width_mm\": 60,");
+        let text = EMBEDDED_LAYOUT.replace("\"width_mm\": 35,", "\"width_mm\": 60,");
         let msg = error_of(&text);
         assert!(
-            msg.contains("columns: widths add up to 214.0 mm but the page has 178.0 mm"),
+            msg.contains("columns: widths add up to 203.0 mm but the page has 178.0 mm"),
             "{msg}"
         );
     }

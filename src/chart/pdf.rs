@@ -19,7 +19,9 @@
 //! and 3, numbered as printed.
 //!
 //! Every page has a running header (title; the weights on a chart page, the system
-//! elsewhere) and footer (provenance short form, "Page N of M"). Pages are laid out on
+//! elsewhere) and footer (provenance short form: the chart's kind and id, seed, data
+//! and template hashes; "Page N of M"), so two charts from different data, templates,
+//! seeds or commands differ on every page. Pages are laid out on
 //! a text block of the same width and shifted by the layout's gutter on odd pages, so
 //! the binding side is always the wider margin. Text is set in embedded, subset DejaVu
 //! Sans faces.
@@ -168,6 +170,9 @@ fn placeholder_values(doc: &Chart) -> BTreeMap<&'static str, String> {
         ("seed", p.seed.to_string()),
         ("cases", wording::count(p.cases_per_row_temperature)),
         ("data_hash", p.short_data_hash()),
+        ("template_hash", p.short_template_hash()),
+        ("chart_id", doc.id()),
+        ("kind", doc.kind().label().to_string()),
         ("limit", wording::quantity(c.limit_mps, 3)),
         ("max_percent", wording::quantity(c.max_fraction * 100.0, 3)),
     ])
@@ -278,7 +283,7 @@ fn running_texts(
         c,
         header_base,
         (&fill(&header.left, &values), Face::Bold),
-        &fill(&header.right, &values),
+        (&fill(&header.right, &values), Face::Regular),
     );
     c.rule(
         (left, layout.margins.top + lh + 1.0),
@@ -289,13 +294,15 @@ fn running_texts(
     let footer_base = layout.page.height_mm - layout.margins.bottom;
     let rule_y = footer_base - lh - 0.6;
     c.rule((left, rule_y), (right, rule_y), 0.5, Rgb::GREY);
+    // The footer is set condensed: the provenance (kind, chart id, seed, data and
+    // template hashes) fits whole beside the page number, even with a long seed.
     let footer = &layout.footer;
     pair(
         ctx,
         c,
         footer_base,
-        (&fill(&footer.left, &values), Face::Regular),
-        &fill(&footer.right, &values),
+        (&fill(&footer.left, &values), Face::Condensed),
+        (&fill(&footer.right, &values), Face::Condensed),
     );
 }
 
@@ -307,26 +314,26 @@ fn pair(
     c: &mut Canvas<'_>,
     baseline: f64,
     (left, left_face): (&str, Face),
-    right: &str,
+    (right, right_face): (&str, Face),
 ) {
     let size = ctx.layout.fonts.header_footer;
     let m = ctx.metrics;
     let room = ctx.width() - 6.0;
     let left_w = m.width_mm(left, left_face, size);
-    let right_w = m.width_mm(right, Face::Regular, size);
+    let right_w = m.width_mm(right, right_face, size);
     let (left_text, right_text) = if left_w + right_w <= room {
         (left.to_string(), right.to_string())
     } else if left_w >= right_w {
         let keep = right_w.min(room / 2.0);
         (
             shorten(m, left, left_face, size, room - keep),
-            shorten(m, right, Face::Regular, size, keep),
+            shorten(m, right, right_face, size, keep),
         )
     } else {
         let keep = left_w.min(room / 2.0);
         (
             shorten(m, left, left_face, size, keep),
-            shorten(m, right, Face::Regular, size, room - keep),
+            shorten(m, right, right_face, size, room - keep),
         )
     };
     c.text(
@@ -339,7 +346,7 @@ fn pair(
         ctx.left() + ctx.width(),
         baseline,
         Align::Right,
-        &TextRun::new(&right_text, Face::Regular, size),
+        &TextRun::new(&right_text, right_face, size),
     );
 }
 

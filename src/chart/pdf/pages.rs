@@ -83,7 +83,15 @@ fn summary_pairs(doc: &Chart) -> Vec<(String, String)> {
 fn provenance_pairs(doc: &Chart) -> Vec<(String, String)> {
     let p = &doc.provenance;
     vec![
-        ("Tool".to_string(), p.tool_version.clone()),
+        (
+            "Chart".to_string(),
+            format!(
+                "{} chart {}, made by {}",
+                doc.kind().label(),
+                doc.id(),
+                p.tool_version
+            ),
+        ),
         ("Seed".to_string(), p.seed.to_string()),
         (
             "Cases".to_string(),
@@ -92,7 +100,14 @@ fn provenance_pairs(doc: &Chart) -> Vec<(String, String)> {
                 wording::count(p.cases_per_row_temperature)
             ),
         ),
-        ("Data set hash".to_string(), p.short_data_hash()),
+        (
+            "Data and template hashes".to_string(),
+            format!(
+                "data {} · templates {} (as in every page's footer)",
+                p.short_data_hash(),
+                p.short_template_hash()
+            ),
+        ),
     ]
 }
 

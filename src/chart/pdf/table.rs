@@ -3,7 +3,7 @@
 //! and drawing one page of rows with a repeated column header.
 
 use crate::chart::layout::{Align, Column, ColumnKey, Layout, RowsPerPage, MM_PER_PT};
-use crate::chart::model::{Chart, ChartRow, Verdict};
+use crate::chart::model::{Chart, ChartRow, Deciding, Verdict};
 use crate::output::wording;
 
 use super::canvas::{Canvas, Face, Metrics, Rgb, TextRun};
@@ -84,18 +84,20 @@ pub(crate) fn cell_text(key: ColumnKey, row: &ChartRow) -> String {
         ColumnKey::Parachutes => row.parachutes.clone(),
         ColumnKey::Primary => pack_in_kn(&row.primary),
         ColumnKey::Sustainer => pack_in_kn(&row.sustainer),
-        ColumnKey::ProbeM => format!("{:.2}", row.probe_length_m),
-        ColumnKey::DelayS => format!("{:.2}", row.delay_s),
-        ColumnKey::WorstT => format!("{:.0}", row.worst_temperature_k),
-        ColumnKey::MeanVi => format!(
-            "{:.2} ({:.0} K)",
-            row.worst_mean_vi_mps, row.worst_temperature_k
+        ColumnKey::ProbeM => wording::setting(row.probe_length_m),
+        ColumnKey::DelayS => wording::setting(row.delay_s),
+        ColumnKey::WorstT => row
+            .deciding
+            .map_or_else(|| "—".to_string(), |d| format!("{:.0}", d.temperature_k)),
+        ColumnKey::MeanVi => row.deciding.map_or_else(
+            || "—".to_string(),
+            |d| format!("{:.2} ({:.0} K)", d.mean_vi_mps, d.temperature_k),
         ),
-        ColumnKey::PExceed => format!(
-            "{} (≤{})",
-            wording::percent_brief(row.worst_p_exceed.fraction),
-            wording::percent_brief(row.worst_p_exceed.upper)
-        ),
+        ColumnKey::PExceed => row
+            .deciding
+            .map_or_else(|| "—".to_string(), |d| deciding_cell(&d, row.verdict)),
+        // The verdict word; a row not to be rigged has its instruction above it
+        // ([`cell_parts`]).
         ColumnKey::Verdict => row.verdict.label().to_string(),
     }
 }
@@ -124,16 +126,32 @@ pub(crate) fn pack_in_kn(pack: &str) -> String {
     }
 }
 
-/// What the Result cell of a row that does not pass says above its verdict, so that
-/// the row reads as one not to rig without the shading (which grey-scale printing
-/// nearly loses).
-pub(crate) const DO_NOT_RIG: &str = "DO NOT RIG";
+/// The figure that decided a row's verdict, in % without the sign, with its
+/// temperature: the upper bound of a PASS ("≤0.99 (311 K)"), the lower bound of a FAIL
+/// ("≥5.37 (233 K)"), both bounds of an UNDECIDED ("0.70–1.30 (311 K)"). A bound
+/// has as many decimals as tell it from the limit ([`wording::percent_against`]):
+/// 0.9996 % under a 1 % limit is "≤0.9996", never "≤1.00".
+fn deciding_cell(d: &Deciding, verdict: Verdict) -> String {
+    let share = |x: f64| {
+        wording::percent_against(x, d.max_fraction)
+            .trim_end_matches(" %")
+            .to_string()
+    };
+    let figure = match verdict {
+        Verdict::Pass => format!("≤{}", share(d.upper)),
+        Verdict::Fail => format!("≥{}", share(d.lower)),
+        Verdict::Undecided => format!("{}–{}", share(d.lower), share(d.upper)),
+    };
+    format!("{figure} ({} K)", wording::quantity(d.temperature_k, 1))
+}
 
 /// The lines a cell is made of before fitting: one text, except the Result cell of a
-/// row that does not pass, which reads [`DO_NOT_RIG`] above its verdict.
+/// row that does not pass, which reads its instruction (DO NOT RIG) above its verdict,
+/// so that the row reads as one not to rig without the shading (which grey-scale
+/// printing nearly loses).
 fn cell_parts(key: ColumnKey, row: &ChartRow) -> Vec<String> {
     if key == ColumnKey::Verdict && row.verdict != Verdict::Pass {
-        vec![DO_NOT_RIG.to_string(), row.verdict.label().to_string()]
+        vec![row.instruction.clone(), row.verdict.label().to_string()]
     } else {
         vec![cell_text(key, row)]
     }
@@ -445,6 +463,31 @@ mod tests {
             width_mm,
             align: Align::Left,
         }
+    }
+
+    #[test]
+    fn the_figure_cell_shows_the_bound_that_decided_the_verdict() {
+        let d = Deciding {
+            temperature_k: 311.0,
+            limit_mps: 3.5,
+            max_fraction: 0.01,
+            fraction: 0.0085,
+            lower: 0.0070,
+            upper: 0.0130,
+            cases: 2048,
+            mean_vi_mps: 2.5,
+        };
+        // A PASS is decided on its upper bound, a FAIL on its lower, an UNDECIDED
+        // has one either side of the limit.
+        assert_eq!(deciding_cell(&d, Verdict::Pass), "≤1.30 (311 K)");
+        assert_eq!(deciding_cell(&d, Verdict::Fail), "≥0.70 (311 K)");
+        assert_eq!(deciding_cell(&d, Verdict::Undecided), "0.70–1.30 (311 K)");
+        // A bound just under the limit is not printed as the limit itself.
+        let close = Deciding {
+            upper: 0.009996,
+            ..d
+        };
+        assert_eq!(deciding_cell(&close, Verdict::Pass), "≤0.9996 (311 K)");
     }
 
     #[test]
