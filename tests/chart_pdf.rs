@@ -1250,3 +1250,63 @@ fn every_page_footer_tells_charts_of_other_data_templates_seeds_or_commands_apar
         "a designed chart says so on every page"
     );
 }
+
+/// The numbers of a list as the PDF prints it: "rows 5, 14, 23–25" → [5, 14, 23, 24, 25].
+fn listed_rows(text: &str) -> Vec<usize> {
+    let mut rows = Vec::new();
+    for part in text.split([',', ' ', '\u{a0}']).filter(|p| !p.is_empty()) {
+        match part.split_once('–') {
+            Some((a, b)) => {
+                if let (Ok(a), Ok(b)) = (a.parse::<usize>(), b.parse::<usize>()) {
+                    rows.extend(a..=b);
+                }
+            }
+            None => rows.extend(part.parse::<usize>().ok()),
+        }
+    }
+    rows
+}
+
+/// The exceedance page names every row not to be rigged, FAIL and UNDECIDED apart, so
+/// a reader can name them from the page (the plot labels them by the same numbers).
+#[test]
+fn the_exceedance_page_names_the_rows_that_do_not_pass() {
+    let layout = Layout::embedded().expect("layout");
+    let doc = sample_doc(&layout);
+    let bytes = pdf::render(&doc, &layout).expect("render");
+    let pages = pdftotext(&write_temp("chart-exceedance.pdf", &bytes));
+    let page = pages
+        .iter()
+        .find(|p| p.contains("Exceedance against mass"))
+        .expect("an exceedance page");
+    let flat = page.split_whitespace().collect::<Vec<_>>().join(" ");
+    let between = |from: &str, to: &str| -> Vec<usize> {
+        let at = flat
+            .find(from)
+            .unwrap_or_else(|| panic!("no {from:?}: {flat}"))
+            + from.len();
+        let rest = &flat[at..];
+        listed_rows(&rest[..rest.find(to).unwrap_or(rest.len())])
+    };
+    let of = |v: Verdict| -> Vec<usize> {
+        doc.rows
+            .iter()
+            .filter(|r| r.verdict == v)
+            .map(|r| r.row)
+            .collect()
+    };
+    assert_eq!(
+        between("FAIL (triangles)", ";"),
+        of(Verdict::Fail),
+        "{flat}"
+    );
+    assert_eq!(
+        between("UNDECIDED (squares)", "."),
+        of(Verdict::Undecided),
+        "{flat}"
+    );
+    assert!(
+        flat.contains("logarithmic"),
+        "the axes are said to be log: {flat}"
+    );
+}

@@ -1,12 +1,11 @@
-//! The chart's figures: the render model's percentile bands and exceedance points as
-//! plot specs for the PDF, drawn by the shared [`crate::output::plot`] module.
+//! The chart's figures: the render model's percentile bands, and every row's deciding
+//! figure against its mass, as plot specs for the PDF, drawn by the shared
+//! [`crate::output::plot`] module.
 
-use std::collections::BTreeMap;
-
-use crate::chart::model::{Chart, ExceedancePoint, TemperatureBand};
+use crate::chart::model::{Chart, ChartRow, TemperatureBand, Verdict};
 use crate::output::plot::{
-    percentile_band_plot, ErrorPoint, PercentilePoint, PlotSpec, ReferenceLine, Series, Shape,
-    TickFormat, MARKERS, PALETTE,
+    percentile_band_plot, ErrorPoint, LogLabels, Marker, PercentilePoint, PlotSpec, PointLabel,
+    ReferenceLine, Rgb, Series, Shape, TickFormat, PALETTE,
 };
 use crate::output::wording;
 
@@ -69,68 +68,167 @@ fn band_plot(band: &TemperatureBand, limit: f64, font_size: f64) -> PlotSpec {
     spec
 }
 
-/// Exceedance against mid-row mass, one series per temperature (colour and marker),
-/// with the judgements' bounds as whiskers and the criterion as a reference line. `y_max_percent` caps the
-/// y axis (points above are clipped, whiskers run to the top edge); `None` fits all.
-pub(crate) fn exceedance_plot(
-    doc: &Chart,
-    title: &str,
-    y_max_percent: Option<f64>,
-    font_size: f64,
-) -> PlotSpec {
+/// How one verdict's rows are drawn on the exceedance plot: the shape tells them
+/// apart in grey scale, the colour on screen.
+struct Look {
+    verdict: Verdict,
+    marker: Marker,
+    color: Rgb,
+    /// Marker radius, × the font size.
+    size: f64,
+}
+
+/// PASS small blue circles, UNDECIDED black squares, FAIL large vermilion triangles.
+const LOOKS: [Look; 3] = [
+    Look {
+        verdict: Verdict::Pass,
+        marker: Marker::Circle,
+        color: PALETTE[0],
+        size: 0.22,
+    },
+    Look {
+        verdict: Verdict::Undecided,
+        marker: Marker::Square,
+        color: PALETTE[6],
+        size: 0.34,
+    },
+    Look {
+        verdict: Verdict::Fail,
+        marker: Marker::Triangle,
+        color: PALETTE[1],
+        size: 0.40,
+    },
+];
+
+/// The shares drawn for one row: its deciding estimate and bounds in %, at the middle
+/// of its mass range on a log axis (the geometric mean of its ends).
+fn row_point(row: &ChartRow) -> Option<ErrorPoint> {
+    let d = row.deciding?;
+    Some(ErrorPoint {
+        x: (row.from_kg * row.to_kg).sqrt(),
+        y: d.fraction * 100.0,
+        low: d.lower * 100.0,
+        high: d.upper * 100.0,
+    })
+}
+
+/// The 1-2-5 value at or below `v` (`up` false) or at or above it (`up` true).
+fn one_two_five(v: f64, up: bool) -> f64 {
+    let decade = 10f64.powf(v.log10().floor());
+    let steps = [1.0, 2.0, 5.0, 10.0];
+    if up {
+        steps
+            .iter()
+            .map(|m| m * decade)
+            .find(|&x| x >= v * (1.0 - 1e-9))
+            .unwrap_or(10.0 * decade)
+    } else {
+        steps
+            .iter()
+            .rev()
+            .map(|m| m * decade)
+            .find(|&x| x <= v * (1.0 + 1e-9))
+            .unwrap_or(decade)
+    }
+}
+
+/// Every row against its mass, on log axes: one marker per row at the estimate of the
+/// judgement that decided its verdict (at that judgement's temperature), the whisker
+/// its sequential test's bounds, the criterion as a dashed line. Rows that do not pass
+/// are drawn in their own shape (FAIL triangles, UNDECIDED squares) and labelled with
+/// their row number. An estimate of zero sits on the bottom edge. `font_size` is in
+/// canvas units.
+pub(crate) fn exceedance_plot(doc: &Chart, font_size: f64) -> PlotSpec {
     let criterion = doc.exceedance_criterion;
+    let max_pct = criterion.max_fraction * 100.0;
     let mut spec = PlotSpec::new(
-        title,
-        "Mid-row mass, kg",
-        &format!("Landings with Vi > {} m/s, %", criterion.limit_mps),
+        "",
+        "Mass at the middle of the row, kg (log scale)",
+        &format!(
+            "Landings with Vi > {} m/s, % (log scale)",
+            wording::quantity(criterion.limit_mps, 3)
+        ),
     );
     spec.font_size = font_size;
+    spec.x_log = true;
+    spec.y_log = true;
+    spec.log_labels = LogLabels::OneTwoFive;
     spec.x_ticks = TickFormat {
         decimals: 0,
         thousands: true,
         suffix: String::new(),
     };
-    spec.y_ticks = TickFormat {
-        decimals: if y_max_percent.is_some_and(|m| m <= 10.0) {
-            1
-        } else {
-            0
-        },
-        ..TickFormat::default()
-    };
-    let by_t = group_by_temperature(&doc.exceedance);
-    let masses: Vec<f64> = doc.exceedance.iter().map(|p| p.mid_mass_kg).collect();
-    let m_lo = masses.iter().copied().fold(f64::INFINITY, f64::min);
-    let m_hi = masses.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    // Spread the temperatures a little sideways so whiskers do not hide each other.
-    let dodge = if m_hi > m_lo {
-        (m_hi - m_lo) * 0.0025
-    } else {
-        0.0
-    };
-    let n = by_t.len() as f64;
-    for (i, (t_key, points)) in by_t.iter().enumerate() {
-        let offset = (i as f64 - (n - 1.0) / 2.0) * dodge;
-        let t = *t_key as f64 / 10.0;
+    let rows: Vec<(&ChartRow, ErrorPoint)> = doc
+        .rows
+        .iter()
+        .filter_map(|r| row_point(r).map(|p| (r, p)))
+        .collect();
+    // The axis starts below the lowest estimate (lower bounds far below it run to the
+    // bottom edge) and ends above the highest upper bound.
+    let positive = rows
+        .iter()
+        .map(|(_, p)| p.y)
+        .filter(|v| *v > 0.0)
+        .fold(max_pct / 10.0, f64::min);
+    let bottom = one_two_five(positive.max(1e-4) * 0.8, false);
+    let top = one_two_five(
+        rows.iter()
+            .map(|(_, p)| p.high)
+            .fold(max_pct * 3.0, f64::max)
+            * 1.15,
+        true,
+    )
+    .min(100.0);
+    spec.y_range = Some((bottom, top));
+    let (lo, hi) = (doc.validation.min_mass_kg, doc.validation.max_mass_kg);
+    if lo > 0.0 && hi > lo {
+        spec.x_range = Some((lo / 1.05, hi * 1.05));
+    }
+    let mut markers = Vec::new();
+    for look in &LOOKS {
+        let points: Vec<ErrorPoint> = rows
+            .iter()
+            .filter(|(r, _)| r.verdict == look.verdict)
+            .map(|(_, p)| ErrorPoint {
+                y: p.y.max(bottom),
+                ..*p
+            })
+            .collect();
+        markers.extend(points.iter().map(|p| (p.x, p.y)));
+        let label = match (look.verdict, points.len()) {
+            (_, 0) => None,
+            (Verdict::Pass, n) => Some(format!("PASS ({n})")),
+            (v, n) => Some(format!("{} ({n}), labelled with the row number", v.label())),
+        };
         spec.series.push(Series {
-            label: Some(format!("{t:.0} K ({:+.0} °C)", t - 273.15).replace('-', "−")),
-            color: PALETTE[i % PALETTE.len()],
+            label,
+            color: look.color,
             shape: Shape::ErrorBars {
-                points: points
-                    .iter()
-                    .map(|p| ErrorPoint {
-                        x: p.mid_mass_kg + offset,
-                        y: p.fraction * 100.0,
-                        low: p.ci_low * 100.0,
-                        high: p.ci_high * 100.0,
-                    })
-                    .collect(),
-                marker: MARKERS[i % MARKERS.len()],
-                size: font_size * 0.28,
+                points,
+                marker: look.marker,
+                size: font_size * look.size,
             },
         });
     }
-    let max_pct = criterion.max_fraction * 100.0;
+    // The labels: FAIL rows first (they are the most), then UNDECIDED, each lightest first.
+    let labels: Vec<PointLabel> = [Verdict::Fail, Verdict::Undecided]
+        .iter()
+        .flat_map(|v| rows.iter().filter(move |(r, _)| r.verdict == *v))
+        .map(|(r, p)| PointLabel {
+            x: p.x,
+            y: p.y.max(bottom),
+            text: r.row.to_string(),
+        })
+        .collect();
+    spec.series.push(Series {
+        label: None,
+        color: Rgb(0, 0, 0),
+        shape: Shape::Labels {
+            labels,
+            keep_clear: markers,
+            clearance: font_size * 0.45,
+        },
+    });
     spec.reference_lines.push(ReferenceLine::limit(
         max_pct,
         format!(
@@ -139,29 +237,5 @@ pub(crate) fn exceedance_plot(
         ),
         true,
     ));
-    if let Some(top) = y_max_percent {
-        spec.y_range = Some((0.0, top));
-    } else {
-        let top = doc
-            .exceedance
-            .iter()
-            .map(|p| p.ci_high * 100.0)
-            .fold(max_pct * 1.5, f64::max);
-        spec.y_range = Some((0.0, top * 1.05));
-    }
-    if m_lo.is_finite() {
-        let pad = ((m_hi - m_lo) * 0.03).max(10.0);
-        spec.x_range = Some((m_lo - pad, m_hi + pad));
-    }
     spec
-}
-
-/// Exceedance points grouped by temperature (keyed in tenths of a kelvin), coldest first.
-fn group_by_temperature(points: &[ExceedancePoint]) -> BTreeMap<i64, Vec<ExceedancePoint>> {
-    let mut map: BTreeMap<i64, Vec<ExceedancePoint>> = BTreeMap::new();
-    for p in points {
-        let key = (p.temperature_k * 10.0).round() as i64;
-        map.entry(key).or_default().push(*p);
-    }
-    map
 }

@@ -521,24 +521,46 @@ pub(super) fn band_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), R
     Ok(())
 }
 
+/// Every row against its mass at the temperature that decided it (see
+/// [`figures::exceedance_plot`]), with a caption that names the rows not passing, so a
+/// reader can name them from the page even where a label found no room in the plot.
 pub(super) fn exceedance_page<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), RenderError> {
-    if ctx.doc.exceedance.is_empty() {
+    let doc = ctx.doc;
+    if doc.rows.iter().all(|r| r.deciding.is_none()) {
         return Ok(());
     }
     let f = &ctx.layout.fonts;
-    let crit = ctx.doc.exceedance_criterion;
-    let max_pct = crit.max_fraction * 100.0;
-    let alpha = ctx.doc.validation.claim.per_judgement_error_rate;
+    let alpha = doc.validation.claim.per_judgement_error_rate;
+    let rows_of = |v: Verdict| -> String {
+        let rows: Vec<usize> = doc
+            .rows
+            .iter()
+            .filter(|r| r.verdict == v && r.deciding.is_some())
+            .map(|r| r.row)
+            .collect();
+        match rows.len() {
+            0 => "none".to_string(),
+            1 => format!("row\u{a0}{}", rows[0]),
+            _ => format!("rows\u{a0}{}", wording::number_list(&rows)),
+        }
+    };
     let caption = format!(
-        "Share of landings faster than {} m/s for every row (at its mid-row mass), one colour and marker per temperature, with whiskers from the sequential test's bounds ({} confidence together, each end at {}). A row passes when every upper whisker is at or below the dashed criterion line ({} %). The lower plot enlarges the region around the criterion; points above it are cut off at the top edge.",
-        ctx.values.get("limit").cloned().unwrap_or_default(),
-        wording::confidence(1.0 - 2.0 * alpha),
-        wording::confidence(1.0 - alpha),
-        ctx.values.get("max_percent").cloned().unwrap_or_default(),
+        "One marker for every row, at the middle of its mass range and at the temperature whose judgement decided its verdict: the estimated share of landings faster than {limit} m/s, with a whisker from the sequential test's lower to its upper bound ({both} confidence together, each end at {each}). A row passes when its upper bound is at or below the dashed criterion line ({max} %). Both axes are logarithmic.",
+        limit = ctx.values.get("limit").cloned().unwrap_or_default(),
+        both = wording::confidence(1.0 - 2.0 * alpha),
+        each = wording::confidence(1.0 - alpha),
+        max = ctx.values.get("max_percent").cloned().unwrap_or_default(),
+    );
+    let named = format!(
+        "Not to be rigged, labelled with their row numbers: FAIL (triangles) {}; UNDECIDED (squares) {}.",
+        rows_of(Verdict::Fail),
+        rows_of(Verdict::Undecided)
     );
     let mut flow = Flow::new(ctx);
     flow.heading("Exceedance against mass", f.heading);
     flow.paragraph(&caption, Face::Regular, f.body, 0.0, None);
+    flow.gap(1.0);
+    flow.paragraph(&named, Face::Bold, f.body, 0.0, None);
     flow.gap(2.0);
     let top = flow.y;
     let mut pages = flow.finish();
@@ -546,34 +568,14 @@ pub(super) fn exceedance_page<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<
         return Ok(());
     };
     book.extend(pages);
-    let gap = 4.0;
-    let h = (ctx.bottom - top - gap) / 2.0;
-    let font = plot_font(ctx);
-    let full = figures::exceedance_plot(ctx.doc, "All rows, full range", None, font);
-    let zoom_top = max_pct * 4.0;
-    let zoom = figures::exceedance_plot(
-        ctx.doc,
-        &format!(
-            "Close to the criterion (0 to {} %)",
-            wording::quantity(zoom_top, 2)
-        ),
-        Some(zoom_top),
-        font,
-    );
+    let h = (ctx.bottom - top).min(ctx.width() * 1.1);
+    let spec = figures::exceedance_plot(doc, plot_font(ctx));
     place_plot(
         ctx,
         book,
         &mut page,
-        &full,
+        &spec,
         (ctx.left(), top),
-        (ctx.width(), h),
-    )?;
-    place_plot(
-        ctx,
-        book,
-        &mut page,
-        &zoom,
-        (ctx.left(), top + h + gap),
         (ctx.width(), h),
     )?;
     book.push(page);

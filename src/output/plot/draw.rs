@@ -3,41 +3,118 @@
 
 use super::*;
 
-/// The spec as drawn: on a log axis every height is replaced by its base-10 logarithm
-/// (−∞ for zero or less, which the clipping leaves out), and the axis is drawn in
-/// those units with [`TickFormat::format_log`] labels.
+/// The spec as drawn: on a log axis every value along it is replaced by its base-10
+/// logarithm (−∞ for zero or less, which the clipping leaves out), and the axis is
+/// drawn in those units with [`TickFormat::format_log`] (or, with
+/// [`LogLabels::OneTwoFive`], [`TickFormat::format_log_value`]) labels. Bars keep their
+/// width in the drawn units.
 pub(super) fn drawn_heights(spec: &PlotSpec) -> std::borrow::Cow<'_, PlotSpec> {
-    if !spec.y_log {
+    if !spec.y_log && !spec.x_log {
         return std::borrow::Cow::Borrowed(spec);
     }
-    let log = |y: f64| {
-        if y > 0.0 {
-            y.log10()
+    let log = |v: f64| {
+        if v > 0.0 {
+            v.log10()
         } else {
             f64::NEG_INFINITY
         }
     };
+    let ly = |y: f64| if spec.y_log { log(y) } else { y };
+    let lx = |x: f64| if spec.x_log { log(x) } else { x };
     let mut out = spec.clone();
     for s in &mut out.series {
         match &mut s.shape {
             Shape::Line { points, .. } | Shape::Points { points, .. } => {
-                points.iter_mut().for_each(|p| p.1 = log(p.1));
+                points.iter_mut().for_each(|p| *p = (lx(p.0), ly(p.1)));
             }
             Shape::Band { points, .. } => points.iter_mut().for_each(|p| {
-                p.1 = log(p.1);
-                p.2 = log(p.2);
+                *p = (lx(p.0), ly(p.1), ly(p.2));
             }),
-            Shape::Bars { bars } => bars.iter_mut().for_each(|b| b.2 = log(b.2)),
+            Shape::Bars { bars } => bars.iter_mut().for_each(|b| {
+                b.0 = lx(b.0);
+                b.2 = ly(b.2);
+            }),
             Shape::ErrorBars { points, .. } => points.iter_mut().for_each(|p| {
-                p.y = log(p.y);
-                p.low = log(p.low);
-                p.high = log(p.high);
+                p.x = lx(p.x);
+                p.y = ly(p.y);
+                p.low = ly(p.low);
+                p.high = ly(p.high);
             }),
+            Shape::Labels {
+                labels, keep_clear, ..
+            } => {
+                labels.iter_mut().for_each(|l| {
+                    l.x = lx(l.x);
+                    l.y = ly(l.y);
+                });
+                keep_clear.iter_mut().for_each(|p| *p = (lx(p.0), ly(p.1)));
+            }
         }
     }
-    out.reference_lines.iter_mut().for_each(|r| r.y = log(r.y));
-    out.y_range = spec.y_range.map(|(lo, hi)| (log(lo), log(hi)));
+    out.reference_lines.iter_mut().for_each(|r| r.y = ly(r.y));
+    out.y_range = spec.y_range.map(|(lo, hi)| (ly(lo), ly(hi)));
+    out.x_range = spec.x_range.map(|(lo, hi)| (lx(lo), lx(hi)));
     std::borrow::Cow::Owned(out)
+}
+
+/// A linear axis over `range` whose labelled ticks and light grid lines are given
+/// (plotters' own `WithKeyPoints` does not take a label formatter).
+pub(super) struct Ticked {
+    inner: plotters::coord::types::RangedCoordf64,
+    labelled: Vec<f64>,
+    light: Vec<f64>,
+}
+
+impl Ticked {
+    /// `range` ticked at 1, 2 and 5 of each decade of its log units ([`one_two_five`]).
+    fn one_two_five(range: Range) -> Self {
+        let (labelled, light) = one_two_five(range);
+        Self {
+            inner: (range.0..range.1).into(),
+            labelled,
+            light,
+        }
+    }
+}
+
+impl Ranged for Ticked {
+    type FormatOption = plotters::coord::ranged1d::DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.inner.map(value, limit)
+    }
+
+    fn key_points<Hint: plotters::coord::ranged1d::KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            self.light.clone()
+        } else {
+            self.labelled.clone()
+        }
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.inner.range()
+    }
+}
+
+/// Ticks of a log axis over `range` (in log units) at 1, 2 and 5 of each decade, and
+/// light grid lines at every whole multiple: (labelled, light).
+pub(super) fn one_two_five(range: Range) -> (Vec<f64>, Vec<f64>) {
+    let (mut bold, mut light) = (Vec::new(), Vec::new());
+    let inside = |v: f64| v >= range.0 - 1e-9 && v <= range.1 + 1e-9;
+    for decade in (range.0.floor() as i32)..=(range.1.ceil() as i32) {
+        for m in 1..=9 {
+            let v = f64::from(m).log10() + f64::from(decade);
+            if inside(v) {
+                light.push(v);
+                if matches!(m, 1 | 2 | 5) {
+                    bold.push(v);
+                }
+            }
+        }
+    }
+    (bold, light)
 }
 
 /// Registers DejaVu Sans (regular and bold) with plotters once per process.
@@ -131,19 +208,29 @@ pub(super) fn collect_extent(shape: &Shape, xs: &mut Vec<f64>, ys: &mut Vec<f64>
             xs.extend(points.iter().map(|p| p.x));
             ys.extend(points.iter().flat_map(|p| [p.low, p.high]));
         }
+        Shape::Labels { labels, .. } => {
+            xs.extend(labels.iter().map(|l| l.x));
+            ys.extend(labels.iter().map(|l| l.y));
+        }
     }
 }
 
-/// Height of the legend strip for `spec` on a canvas `width` wide.
+/// Where legend items start, in font sizes from the canvas's left edge.
+const LEGEND_INDENT: f64 = 5.2;
+
+/// The legend's rows for `spec` with `width` canvas units for its items: (series index,
+/// offset) of each item.
 pub(super) fn legend_rows(spec: &PlotSpec, width: f64) -> Vec<Vec<(usize, f64)>> {
     let char_w = spec.font_size * 0.6;
     let swatch = spec.font_size * 2.6;
+    // The space after an item, before the next one on its row.
+    let gap = spec.font_size * 1.5;
     let mut rows: Vec<Vec<(usize, f64)>> = Vec::new();
     let mut used = 0.0;
     for (i, s) in spec.series.iter().enumerate() {
         let Some(label) = &s.label else { continue };
-        let item_w = swatch + label.chars().count() as f64 * char_w + spec.font_size * 1.5;
-        if rows.is_empty() || used + item_w > width {
+        let item_w = swatch + label.chars().count() as f64 * char_w + gap;
+        if rows.is_empty() || used + item_w - gap > width {
             rows.push(Vec::new());
             used = 0.0;
         }
@@ -165,7 +252,9 @@ pub(super) fn draw<DB: DrawingBackend>(
     let fs = spec.font_size;
     let with_lines = spec_with_reference_series(spec, x_range);
     let spec = &with_lines;
-    let legend = legend_rows(spec, f64::from(w) - 2.0 * fs);
+    // Legend items start 5.2 font sizes in (under the plot, past the y labels) and
+    // keep one clear of the right edge.
+    let legend = legend_rows(spec, f64::from(w) - (LEGEND_INDENT + 1.0) * fs);
     let legend_h = if legend.is_empty() {
         0.0
     } else {
@@ -182,17 +271,61 @@ pub(super) fn draw<DB: DrawingBackend>(
     if !spec.title.is_empty() {
         builder.caption(&spec.title, text_style(fs * 1.2, true));
     }
-    let mut chart = builder
-        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
-        .map_err(|e| spec.draw_error(e))?;
+    // A log axis labelled at 1, 2 and 5 of each decade gets its own key points; any
+    // other axis keeps plotters' own.
+    let ticked = |log: bool| log && spec.log_labels == LogLabels::OneTwoFive;
+    let (xs, ys) = (x_range.0..x_range.1, y_range.0..y_range.1);
+    let err = |e| spec.draw_error(e);
+    match (ticked(spec.x_log), ticked(spec.y_log)) {
+        (false, false) => plot(
+            spec,
+            builder.build_cartesian_2d(xs, ys).map_err(err)?,
+            x_range,
+            y_range,
+        )?,
+        (true, false) => plot(
+            spec,
+            builder
+                .build_cartesian_2d(Ticked::one_two_five(x_range), ys)
+                .map_err(err)?,
+            x_range,
+            y_range,
+        )?,
+        (false, true) => plot(
+            spec,
+            builder
+                .build_cartesian_2d(xs, Ticked::one_two_five(y_range))
+                .map_err(err)?,
+            x_range,
+            y_range,
+        )?,
+        (true, true) => plot(
+            spec,
+            builder
+                .build_cartesian_2d(Ticked::one_two_five(x_range), Ticked::one_two_five(y_range))
+                .map_err(err)?,
+            x_range,
+            y_range,
+        )?,
+    }
+    draw_legend(spec, &legend_area, &legend)
+}
+
+/// The mesh and the series on a chart whose axes are `X` and `Y`.
+fn plot<DB, X, Y>(
+    spec: &PlotSpec,
+    mut chart: Chart<'_, DB, X, Y>,
+    x_range: Range,
+    y_range: Range,
+) -> Result<(), PlotError>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let fs = spec.font_size;
     let x_fmt = |v: &f64| spec.x_tick(*v);
-    let y_fmt = |v: &f64| {
-        if spec.y_log {
-            spec.y_ticks.format_log(*v)
-        } else {
-            spec.y_ticks.format(*v)
-        }
-    };
+    let y_fmt = |v: &f64| spec.y_tick(*v);
     chart
         .configure_mesh()
         .x_desc(spec.x_label.as_str())
@@ -223,17 +356,11 @@ pub(super) fn draw<DB: DrawingBackend>(
     for s in &spec.series {
         draw_series(spec, &mut chart, s, &clip)?;
     }
-    draw_legend(spec, &legend_area, &legend)
+    Ok(())
 }
 
-pub(super) type Chart<'a, DB> = plotters::chart::ChartContext<
-    'a,
-    DB,
-    plotters::coord::cartesian::Cartesian2d<
-        plotters::coord::types::RangedCoordf64,
-        plotters::coord::types::RangedCoordf64,
-    >,
->;
+pub(super) type Chart<'a, DB, X, Y> =
+    plotters::chart::ChartContext<'a, DB, plotters::coord::cartesian::Cartesian2d<X, Y>>;
 
 /// The visible data window; shapes are clipped to it before drawing.
 pub(super) struct Clip {
@@ -259,12 +386,17 @@ pub(super) fn style(color: Rgb, width: f64) -> ShapeStyle {
     }
 }
 
-pub(super) fn draw_series<DB: DrawingBackend>(
+pub(super) fn draw_series<DB, X, Y>(
     spec: &PlotSpec,
-    chart: &mut Chart<'_, DB>,
+    chart: &mut Chart<'_, DB, X, Y>,
     s: &Series,
     clip: &Clip,
-) -> Result<(), PlotError> {
+) -> Result<(), PlotError>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
     let err = |e: plotters::drawing::DrawingAreaErrorKind<DB::ErrorType>| spec.draw_error(e);
     let fs = spec.font_size;
     match &s.shape {
@@ -327,6 +459,104 @@ pub(super) fn draw_series<DB: DrawingBackend>(
                 }
             }
         }
+        Shape::Labels {
+            labels,
+            keep_clear,
+            clearance,
+        } => {
+            draw_labels(spec, chart, s.color, labels, keep_clear, *clearance, clip).map_err(err)?
+        }
+    }
+    Ok(())
+}
+
+/// A box in backend pixels: left, top, right, bottom.
+type PixelBox = (i32, i32, i32, i32);
+
+fn overlaps(a: PixelBox, b: PixelBox) -> bool {
+    a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+}
+
+/// Places and draws `labels` (see [`Shape::Labels`]).
+fn draw_labels<DB, X, Y>(
+    spec: &PlotSpec,
+    chart: &mut Chart<'_, DB, X, Y>,
+    color: Rgb,
+    labels: &[PointLabel],
+    keep_clear: &[(f64, f64)],
+    clearance: f64,
+    clip: &Clip,
+) -> DrawResult<DB>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let fs = spec.font_size;
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    let r = clearance.round().max(1.0) as i32;
+    let around = |(x, y): (i32, i32)| (x - r, y - r, x + r, y + r);
+    let visible = |l: &PointLabel| clip.contains(l.x, l.y);
+    let anchors: Vec<(i32, i32)> = labels
+        .iter()
+        .filter(|l| visible(l))
+        .map(|l| chart.backend_coord(&(l.x, l.y)))
+        .collect();
+    let markers: Vec<PixelBox> = keep_clear
+        .iter()
+        .filter(|p| clip.contains(p.0, p.1))
+        .map(|p| around(chart.backend_coord(p)))
+        .collect();
+    // Labelled points are kept clear always; other markers where a place allows.
+    let must: Vec<PixelBox> = anchors.iter().map(|&a| around(a)).collect();
+    let mut placed: Vec<PixelBox> = Vec::new();
+    let rgb = color.plotters();
+    let style = text_style(fs, true)
+        .color(&rgb)
+        .pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Left,
+            plotters::style::text_anchor::VPos::Top,
+        ));
+    for (label, &(ax, ay)) in labels.iter().filter(|l| visible(l)).zip(&anchors) {
+        let w = (label.text.chars().count() as f64 * fs * 0.66).ceil() as i32;
+        let h = (fs * 1.05).ceil() as i32;
+        let fits = |b: PixelBox, strict: bool| {
+            b.0 >= xr.start
+                && b.2 <= xr.end
+                && b.1 >= yr.start
+                && b.3 <= yr.end
+                && !placed.iter().any(|&p| overlaps(b, p))
+                && !must.iter().any(|&m| overlaps(b, m))
+                && (!strict || !markers.iter().any(|&m| overlaps(b, m)))
+        };
+        let mut chosen = None;
+        'search: for strict in [true, false] {
+            for reach in [1.0, 2.2] {
+                let d = ((f64::from(r) + fs * 0.3) * reach).round() as i32;
+                // Top-left corners: right, left, above, below, then the diagonals.
+                for (dx, dy) in [
+                    (d, -h / 2),
+                    (-d - w, -h / 2),
+                    (-w / 2, -d - h),
+                    (-w / 2, d),
+                    (d, -d - h),
+                    (d, d),
+                    (-d - w, -d - h),
+                    (-d - w, d),
+                ] {
+                    let b = (ax + dx, ay + dy, ax + dx + w, ay + dy + h);
+                    if fits(b, strict) {
+                        chosen = Some((dx, dy, b));
+                        break 'search;
+                    }
+                }
+            }
+        }
+        let Some((dx, dy, b)) = chosen else { continue };
+        placed.push(b);
+        let element = EmptyElement::at((label.x, label.y))
+            + Text::new(label.text.clone(), (dx, dy), style.clone());
+        chart.draw_series(std::iter::once(element))?;
     }
     Ok(())
 }
@@ -334,13 +564,18 @@ pub(super) fn draw_series<DB: DrawingBackend>(
 pub(super) type DrawResult<DB> =
     Result<(), plotters::drawing::DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-pub(super) fn draw_whisker<DB: DrawingBackend>(
-    chart: &mut Chart<'_, DB>,
+pub(super) fn draw_whisker<DB, X, Y>(
+    chart: &mut Chart<'_, DB, X, Y>,
     p: &ErrorPoint,
     color: Rgb,
     size: f64,
     clip: &Clip,
-) -> DrawResult<DB> {
+) -> DrawResult<DB>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
     if p.x < clip.x.0 || p.x > clip.x.1 || p.high < clip.y.0 || p.low > clip.y.1 {
         return Ok(());
     }
@@ -361,13 +596,18 @@ pub(super) fn draw_whisker<DB: DrawingBackend>(
     Ok(())
 }
 
-pub(super) fn draw_marker<DB: DrawingBackend>(
-    chart: &mut Chart<'_, DB>,
+pub(super) fn draw_marker<DB, X, Y>(
+    chart: &mut Chart<'_, DB, X, Y>,
     at: (f64, f64),
     marker: Marker,
     size: f64,
     color: Rgb,
-) -> DrawResult<DB> {
+) -> DrawResult<DB>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
     let r = size.round().max(1.0) as i32;
     let c = color.plotters();
     let stroke = style(color, (size * 0.4).max(1.0));
@@ -427,7 +667,7 @@ pub(super) fn draw_legend<DB: DrawingBackend>(
             let Some(s) = spec.series.get(series_i) else {
                 continue;
             };
-            let x0 = (fs * 5.2 + x) as i32;
+            let x0 = (fs * LEGEND_INDENT + x) as i32;
             draw_swatch(area, s, x0, cy, fs).map_err(err)?;
             let label = s.label.clone().unwrap_or_default();
             let text_x = x0 + (fs * 2.6) as i32;
@@ -470,6 +710,8 @@ pub(super) fn draw_swatch<DB: DrawingBackend>(
                 area.draw(&PathElement::new(vec![(x0, cy), (x0 + w, cy)], st))
             }
         }
+        // Labels name points; they have no legend entry of their own.
+        Shape::Labels { .. } => Ok(()),
         Shape::Points { marker, size, .. } | Shape::ErrorBars { marker, size, .. } => {
             let r = size.round().max(1.0) as i32;
             let mid = (x0 + w / 2, cy);

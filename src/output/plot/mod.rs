@@ -17,6 +17,7 @@
 
 use std::sync::{Arc, OnceLock};
 
+use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::{
     ChartBuilder, Circle, Cross, DashedLineSeries, DrawingArea, DrawingBackend, EmptyElement,
@@ -49,8 +50,8 @@ pub use band::{percentile_band_plot, PercentilePoint};
 use draw::{draw, drawn_heights, ranges, register_fonts};
 pub use raster::rasterize;
 pub use spec::{
-    ErrorPoint, Marker, PlotError, PlotSpec, ReferenceLine, Rgb, Series, Shape, TickFormat,
-    MARKERS, PALETTE,
+    ErrorPoint, LogLabels, Marker, PlotError, PlotSpec, PointLabel, ReferenceLine, Rgb, Series,
+    Shape, TickFormat, MARKERS, PALETTE,
 };
 
 /// Draws `spec` as an SVG document of `width` × `height` canvas units.
@@ -325,6 +326,141 @@ mod tests {
         }
         assert_eq!(TickFormat::default().format_log(0.5), "");
         assert_eq!(TickFormat::default().format_log(-2.0), "0.01");
+    }
+
+    /// The `(x, y)` of each text element of an SVG whose text is `text`.
+    fn texts_at(svg: &str, text: &str) -> Vec<(f64, f64)> {
+        let needle = format!(">\n{text}\n</text>");
+        svg.match_indices(&needle)
+            .map(|(end, _)| {
+                let start = svg[..end].rfind("<text").expect("text element");
+                let attrs = &svg[start..end];
+                let num = |key: &str| -> f64 {
+                    let v = attrs.split(key).nth(1).expect("attribute");
+                    v[..v.find('"').expect("quote")].parse().expect("number")
+                };
+                (num(" x=\""), num(" y=\""))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_log_axis_labelled_one_two_five_names_masses_readers_use() {
+        // A mass axis from 900 to 25,000 kg: a label at 1, 2 and 5 of each decade, so
+        // a reader finds 2,000 kg without counting grid lines.
+        let mut spec = PlotSpec::new("", "mass, kg", "share, %");
+        spec.x_log = true;
+        spec.y_log = true;
+        spec.log_labels = LogLabels::OneTwoFive;
+        spec.x_ticks = TickFormat {
+            decimals: 0,
+            thousands: true,
+            suffix: String::new(),
+        };
+        spec.x_range = Some((850.0, 26_000.0));
+        spec.y_range = Some((0.05, 20.0));
+        spec.series.push(Series {
+            label: None,
+            color: PALETTE[0],
+            shape: Shape::Points {
+                points: vec![(1000.0, 0.5), (20_000.0, 5.0)],
+                marker: Marker::Circle,
+                size: 3.0,
+            },
+        });
+        let svg = render_svg(&spec, 600, 400).expect("svg");
+        for label in [
+            "1,000", "2,000", "5,000", "10,000", "20,000", "0.05", "0.1", "0.2", "0.5", "1", "2",
+            "5", "10", "20",
+        ] {
+            assert_eq!(texts_at(&svg, label).len(), 1, "{label}: {svg}");
+        }
+        // Nothing between: no 3,000 or 0.3 label.
+        assert!(texts_at(&svg, "3,000").is_empty() && texts_at(&svg, "0.3").is_empty());
+    }
+
+    #[test]
+    fn labels_name_their_points_without_covering_each_other() {
+        // Three labelled points close together and one far away: every label is
+        // printed once, none on another, each near its point.
+        let mut spec = PlotSpec::new("", "x", "y");
+        spec.x_range = Some((0.0, 10.0));
+        spec.y_range = Some((0.0, 10.0));
+        let at = [(5.0, 5.0), (5.1, 5.0), (5.0, 5.15), (9.0, 1.0)];
+        let labels: Vec<PointLabel> = at
+            .iter()
+            .enumerate()
+            .map(|(i, &(x, y))| PointLabel {
+                x,
+                y,
+                text: format!("{}", 11 + i),
+            })
+            .collect();
+        spec.series.push(Series {
+            label: None,
+            color: Rgb(0, 0, 0),
+            shape: Shape::Labels {
+                labels,
+                keep_clear: at.to_vec(),
+                clearance: 4.0,
+            },
+        });
+        let svg = render_svg(&spec, 400, 300).expect("svg");
+        let placed: Vec<(f64, f64)> = (11..15)
+            .map(|n| {
+                let found = texts_at(&svg, &n.to_string());
+                assert_eq!(found.len(), 1, "label {n}: {svg}");
+                found[0]
+            })
+            .collect();
+        // Labels two characters wide at 10 units: boxes of about 13 × 10 must not meet.
+        for (i, a) in placed.iter().enumerate() {
+            for b in &placed[i + 1..] {
+                let apart = (a.0 - b.0).abs() >= 13.0 || (a.1 - b.1).abs() >= 10.0;
+                assert!(apart, "labels at {a:?} and {b:?} overlap: {svg}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_label_with_no_room_is_left_out_not_drawn_over_another() {
+        // Labels for one point, far more than fit around it: those printed never meet.
+        let mut spec = PlotSpec::new("", "x", "y");
+        spec.x_range = Some((0.0, 1.0));
+        spec.y_range = Some((0.0, 1.0));
+        let labels: Vec<PointLabel> = (0..40)
+            .map(|i| PointLabel {
+                x: 0.5,
+                y: 0.5,
+                text: format!("{}", 100 + i),
+            })
+            .collect();
+        spec.series.push(Series {
+            label: None,
+            color: Rgb(0, 0, 0),
+            shape: Shape::Labels {
+                labels,
+                keep_clear: Vec::new(),
+                clearance: 3.0,
+            },
+        });
+        let svg = render_svg(&spec, 300, 200).expect("svg");
+        let placed: Vec<(f64, f64)> = (100..140)
+            .flat_map(|n| texts_at(&svg, &n.to_string()))
+            .collect();
+        assert!(
+            !placed.is_empty() && placed.len() < 40,
+            "{} placed",
+            placed.len()
+        );
+        for (i, a) in placed.iter().enumerate() {
+            for b in &placed[i + 1..] {
+                assert!(
+                    (a.0 - b.0).abs() >= 19.0 || (a.1 - b.1).abs() >= 10.0,
+                    "{a:?} {b:?}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -85,6 +85,17 @@ pub struct ErrorPoint {
     pub high: f64,
 }
 
+/// A text label for the data point at (`x`, `y`), such as a row number.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointLabel {
+    /// Position of the point it names, data units.
+    pub x: f64,
+    /// Height of the point it names, data units.
+    pub y: f64,
+    /// The label.
+    pub text: String,
+}
+
 /// What a series draws.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
@@ -126,6 +137,20 @@ pub enum Shape {
         marker: Marker,
         /// Marker radius, canvas units.
         size: f64,
+    },
+    /// Bold labels beside the points they name, each placed where it covers no other
+    /// label, no point it is asked to keep clear of and nothing outside the plot: to
+    /// the right of its point, else left, above, below or on a diagonal, a little
+    /// farther out when all those are taken. A label that finds no such place is left
+    /// out (name the points in a caption too). Drawn in the series' colour; not in the
+    /// legend.
+    Labels {
+        /// The labels, placed in this order (the most important first).
+        labels: Vec<PointLabel>,
+        /// Points a label must not cover (the markers of the plot), data units.
+        keep_clear: Vec<(f64, f64)>,
+        /// Radius kept clear around each point and each labelled point, canvas units.
+        clearance: f64,
     },
 }
 
@@ -187,7 +212,33 @@ impl Default for TickFormat {
     }
 }
 
+/// Where a logarithmic axis is labelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LogLabels {
+    /// At whole decades (0.1, 1, 10), with plotters' grid between.
+    #[default]
+    Decades,
+    /// At 1, 2 and 5 of every decade (1,000, 2,000, 5,000, 10,000), with light grid
+    /// lines at every whole multiple between: for an axis of under three decades, such
+    /// as a mass range.
+    OneTwoFive,
+}
+
 impl TickFormat {
+    /// The label of a tick at `log10(value)` = `v` on an axis labelled at 1, 2 and 5
+    /// of each decade: the value with as many decimals as it needs, thousands grouped
+    /// when the format says (`0.2`, `0.05`, `2,000`).
+    pub(super) fn format_log_value(&self, v: f64) -> String {
+        let x = 10f64.powf(v);
+        let decimals = (-(x.log10() + 1e-9).floor()).max(0.0) as usize;
+        let text = if self.thousands {
+            thousands(x, decimals)
+        } else {
+            format!("{x:.decimals$}")
+        };
+        format!("{text}{}", self.suffix)
+    }
+
     pub(super) fn format(&self, v: f64) -> String {
         let text = if self.thousands {
             thousands(v, self.decimals)
@@ -232,6 +283,11 @@ pub struct PlotSpec {
     /// percent to most of the cases on one axis. Values at or below zero are not drawn
     /// (whiskers from them start at the bottom edge).
     pub y_log: bool,
+    /// A logarithmic x axis (a range of masses from 900 to 25,000 kg); [`PlotSpec::x_range`]
+    /// in data units, both ends above zero.
+    pub x_log: bool,
+    /// Where a logarithmic axis is labelled.
+    pub log_labels: LogLabels,
     /// X tick labels.
     pub x_ticks: TickFormat,
     /// Y tick labels.
@@ -257,6 +313,8 @@ impl PlotSpec {
             x_range: None,
             y_range: None,
             y_log: false,
+            x_log: false,
+            log_labels: LogLabels::Decades,
             x_ticks: TickFormat::default(),
             y_ticks: TickFormat::default(),
             font_size: 10.0,
@@ -268,6 +326,12 @@ impl PlotSpec {
 
     /// The label of x tick `v`: a category name at a whole index, or the number.
     pub(super) fn x_tick(&self, v: f64) -> String {
+        if self.x_log {
+            return match self.log_labels {
+                LogLabels::Decades => self.x_ticks.format_log(v),
+                LogLabels::OneTwoFive => self.x_ticks.format_log_value(v),
+            };
+        }
         if self.x_categories.is_empty() {
             return self.x_ticks.format(v);
         }
@@ -279,6 +343,15 @@ impl PlotSpec {
             .get(i as usize)
             .cloned()
             .unwrap_or_default()
+    }
+
+    /// The label of y tick `v`.
+    pub(super) fn y_tick(&self, v: f64) -> String {
+        match (self.y_log, self.log_labels) {
+            (false, _) => self.y_ticks.format(v),
+            (true, LogLabels::Decades) => self.y_ticks.format_log(v),
+            (true, LogLabels::OneTwoFive) => self.y_ticks.format_log_value(v),
+        }
     }
 
     pub(super) fn spec_error(&self, message: impl Into<String>) -> PlotError {
