@@ -70,6 +70,7 @@ fn row(i: usize) -> ChartRow {
         upper: fraction * 1.1,
         cases: 2048,
         mean_vi_mps: 2.1 + 0.01 * (i % 13) as f64,
+        judged_on: retrorig::data::JudgedOn::UpperBound,
     };
     ChartRow {
         row: i + 1,
@@ -176,6 +177,7 @@ fn sample_doc(layout: &Layout) -> Chart {
                 retrorig::montecarlo::sampling::Design::Random,
                 retrorig::verdict::validate::Estimator::Plain,
             ),
+            catalogue: None,
             rows: Vec::new(),
         },
         title: "Rigging chart — retrorocket soft landing".into(),

@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use crate::output::atomic::{publish_set_with, Stage, WriteError};
 
+use crate::chart::catalogue::CatalogueRecord;
 use crate::chart::layout::Layout;
 use crate::chart::model::{Chart, ChartKind, Deciding, Provenance};
 use crate::data::{Acceptance, Environment};
@@ -57,7 +58,7 @@ pub struct CsvChart;
 
 /// Column names of `rigging-chart.csv`. `deciding_p_exceed` is written with the
 /// criterion's limit in its name (`deciding_p_vi_gt_3.5_mps`, `…_lower`, `…_upper`).
-pub const CSV_HEADER: [&str; 27] = [
+pub const CSV_HEADER: [&str; 28] = [
     "row",
     "from_lb",
     "to_lb",
@@ -81,6 +82,7 @@ pub const CSV_HEADER: [&str; 27] = [
     "deciding_p_exceed_lower",
     "deciding_p_exceed_upper",
     "deciding_max_fraction",
+    "deciding_judged_on",
     "deciding_cases",
     "instead",
     "reasons",
@@ -156,6 +158,7 @@ impl Exporter for CsvChart {
                     figure(|d| format!("{:.6}", d.lower)),
                     figure(|d| format!("{:.6}", d.upper)),
                     figure(|d| format!("{}", d.max_fraction)),
+                    figure(|d| d.judged_on.key().to_string()),
                     figure(|d| d.cases.to_string()),
                     c.instead.clone().unwrap_or_default(),
                     c.reasons.join("; "),
@@ -187,6 +190,7 @@ impl Exporter for JsonValidation {
             claim: &v.claim,
             environment: &v.environment,
             provenance: &chart.provenance,
+            catalogue: v.catalogue.as_ref(),
             min_mass_kg: v.min_mass_kg,
             max_mass_kg: v.max_mass_kg,
             skipped_levels: &v.skipped_levels,
@@ -223,6 +227,10 @@ struct ValidationFile<'a> {
     claim: &'a Claim,
     environment: &'a Environment,
     provenance: &'a Provenance,
+    /// The canopies and motors the rows were made from (a chart's `--compare` names
+    /// what changed in them); absent where the chart did not record them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    catalogue: Option<&'a CatalogueRecord>,
     min_mass_kg: f64,
     max_mass_kg: f64,
     skipped_levels: &'a SkippedLevels,

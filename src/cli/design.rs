@@ -10,10 +10,11 @@ use std::time::Instant;
 use clap::Args;
 
 use super::chart::{
-    hold_out, load_layout, print_not_passing, progress_bar, strict_gate, validation_plan,
-    write_chart, ChartJobArgs, DEFAULT_ROW_CASES,
+    attach_changes, hold_out, load_layout, previous_chart, print_changes, print_not_passing,
+    progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs, DEFAULT_ROW_CASES,
 };
 use super::{Failure, McArgs};
+use retrorig::chart::compare::ChartKind;
 use retrorig::chart::export::KNOWN_FILES;
 use retrorig::chart::layout::Layout;
 use retrorig::chart::model::Chart;
@@ -52,6 +53,14 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     // The files too: a suggestion edits the very bytes `data` was read from.
     let (files, data, tables) = a.job.source.load_with_files()?;
     let layout = load_layout(a.job.templates.as_deref())?;
+    // Read before anything runs or --out is taken, so that a wrong OLD is refused at
+    // once and leaves nothing behind.
+    let previous = a
+        .job
+        .compare
+        .as_deref()
+        .map(|old| previous_chart(old, ChartKind::Designed))
+        .transpose()?;
     let _held = hold_out(&a.job.out)?;
     let sys = data.catalogue.system();
     let plan = validation_plan(&a.job.mc, a.job.max_cases, a.job.estimator.into(), sys);
@@ -81,7 +90,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         spinner.finish_and_clear();
         found
     });
-    let (chart, record) = assemble(
+    let (mut chart, record) = assemble(
         &data,
         &tables,
         &plan,
@@ -89,6 +98,9 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         designed,
         &layout.template_files,
     );
+    if let Some(previous) = &previous {
+        attach_changes(&mut chart, previous)?;
+    }
     let json = JsonFile {
         name: "design.json",
         value: &record,
@@ -308,7 +320,8 @@ fn write_suggestion(
 }
 
 /// The files written and the closing totals (neither with `quiet`), the chart's claim,
-/// and the rows that do not pass.
+/// the changes against `--compare`'s chart (as `chart` prints them), and the rows that
+/// do not pass.
 fn print_summary(d: &DesignReport, chart: &Chart, written: &[PathBuf], seconds: f64, quiet: bool) {
     for p in written.iter().filter(|_| !quiet) {
         outln!("wrote {}", p.display());
@@ -316,6 +329,7 @@ fn print_summary(d: &DesignReport, chart: &Chart, written: &[PathBuf], seconds: 
     if !quiet {
         outln!("\n{}", chart.validation.claim.statement());
     }
+    print_changes(chart);
     print_not_passing(
         chart,
         "Rows that do not pass with any rig of the design space",

@@ -237,8 +237,9 @@ pub(crate) fn run(a: LookupArgs) -> Result<(), Failure> {
 }
 
 /// The chart at `path`, read and checked: its manifest vouches for it (else exit 1),
-/// it is a chart (else 2) and it was made from `--data` (else 2).
-fn held_chart(a: &LookupArgs, path: &Path) -> Result<HeldChart, Failure> {
+/// it is a chart (else 2) and it was made from the data of `data_args` (else 2). Also
+/// what `study --chart` reads.
+pub(crate) fn held_chart(data_args: &DataArgs, path: &Path) -> Result<HeldChart, Failure> {
     let shown = path.display().to_string();
     let body = std::fs::read_to_string(path)
         .map_err(|e| Failure::unreadable(&e, format!("--chart {shown}: could not read: {e}")))?;
@@ -253,7 +254,7 @@ fn held_chart(a: &LookupArgs, path: &Path) -> Result<HeldChart, Failure> {
     })?;
     let held =
         HeldChart::parse(&body, &shown).map_err(|e| Failure::usage(format!("--chart {e}")))?;
-    let data = a.data.load()?;
+    let data = data_args.load()?;
     let sources: Vec<FileHash> = data
         .sources
         .iter()
@@ -264,7 +265,7 @@ fn held_chart(a: &LookupArgs, path: &Path) -> Result<HeldChart, Failure> {
         .collect();
     let differ = held.data_mismatch(&sources);
     if !differ.is_empty() {
-        let which = a.data.data.as_ref().map_or_else(
+        let which = data_args.data.as_ref().map_or_else(
             || "the embedded data".to_string(),
             |d| d.display().to_string(),
         );
@@ -278,7 +279,7 @@ fn held_chart(a: &LookupArgs, path: &Path) -> Result<HeldChart, Failure> {
 
 fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
     let shown = path.display().to_string();
-    let held = held_chart(a, path)?;
+    let held = held_chart(&a.data, path)?;
     let sd_rel = a
         .data
         .load()?
