@@ -9,8 +9,9 @@
 //!    rows that fail or are undecided shaded, barred in black and marked DO NOT RIG,
 //!    with the standard chart notes under the table;
 //! 3. the reasons of every row that does not pass (omitted when all pass);
-//! 4. plots: impact-velocity percentile bands against temperature, and exceedance of
-//!    every row against mass (full range and close to the criterion);
+//! 4. plots: impact-velocity percentile bands against temperature, and every row's
+//!    deciding figure against its mass (log axes), the rows not passing in their own
+//!    shape and labelled with their numbers;
 //! 5. for a designed chart, the design: what changed from the solver's rigs, the
 //!    design space and what the search spent;
 //! 6. the changes against a previous chart, when the model has them.

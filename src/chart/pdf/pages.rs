@@ -6,6 +6,7 @@ use crate::chart::compare;
 use crate::chart::figures;
 use crate::chart::layout::{Align, ColumnKey, RowsPerPage, Sections, MM_PER_PT};
 use crate::chart::model::{Chart, Verdict};
+use crate::data::JudgedOn;
 use crate::output::plot::{self, PlotSpec};
 use crate::output::wording::{self, MassRange};
 
@@ -545,11 +546,20 @@ pub(super) fn exceedance_page<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<
         }
     };
     let caption = format!(
-        "One marker for every row, at the middle of its mass range and at the temperature whose judgement decided its verdict: the estimated share of landings faster than {limit} m/s, with a whisker from the sequential test's lower to its upper bound ({both} confidence together, each end at {each}). A row passes when its upper bound is at or below the dashed criterion line ({max} %). Both axes are logarithmic.",
+        "One marker for every row, at the middle of its mass range and at the temperature whose judgement decided its verdict: the estimated share of landings faster than {limit} m/s, with a whisker from the sequential test's lower to its upper bound ({both} confidence together, each end at {each}). A row passes when its upper bound is at or below the dashed criterion line ({max} %){estimate}. Both axes are logarithmic.",
         limit = ctx.values.get("limit").cloned().unwrap_or_default(),
         both = wording::confidence(1.0 - 2.0 * alpha),
         each = wording::confidence(1.0 - alpha),
         max = ctx.values.get("max_percent").cloned().unwrap_or_default(),
+        estimate = if doc
+            .rows
+            .iter()
+            .any(|r| r.deciding.is_some_and(|d| d.judged_on == JudgedOn::Estimate))
+        {
+            "; a row judged on the estimate, when its marker is"
+        } else {
+            ""
+        },
     );
     let named = format!(
         "Not to be rigged, labelled with their row numbers: FAIL (triangles) {}; UNDECIDED (squares) {}.",

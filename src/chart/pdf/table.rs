@@ -4,6 +4,7 @@
 
 use crate::chart::layout::{Align, Column, ColumnKey, Layout, RowsPerPage, MM_PER_PT};
 use crate::chart::model::{Chart, ChartRow, Deciding, Verdict};
+use crate::data::JudgedOn;
 use crate::output::wording;
 
 use super::canvas::{Canvas, Face, Metrics, Rgb, TextRun};
@@ -130,17 +131,22 @@ pub(crate) fn pack_in_kn(pack: &str) -> String {
 /// temperature: the upper bound of a PASS ("≤0.99 (311 K)"), the lower bound of a FAIL
 /// ("≥5.37 (233 K)"), both bounds of an UNDECIDED ("0.70–1.30 (311 K)"). A bound
 /// has as many decimals as tell it from the limit ([`wording::percent_against`]):
-/// 0.9996 % under a 1 % limit is "≤0.9996", never "≤1.00".
+/// 0.9996 % under a 1 % limit is "≤0.9996", never "≤1.00". A criterion judged on the
+/// estimate shows the estimate, without a sign ("0.85 (311 K)").
 fn deciding_cell(d: &Deciding, verdict: Verdict) -> String {
     let share = |x: f64| {
         wording::percent_against(x, d.max_fraction)
             .trim_end_matches(" %")
             .to_string()
     };
-    let figure = match verdict {
-        Verdict::Pass => format!("≤{}", share(d.upper)),
-        Verdict::Fail => format!("≥{}", share(d.lower)),
-        Verdict::Undecided => format!("{}–{}", share(d.lower), share(d.upper)),
+    let figure = match (d.judged_on, verdict) {
+        // A criterion judged on the estimate is decided by the estimate itself.
+        (JudgedOn::Estimate, _) => share(d.fraction),
+        (JudgedOn::UpperBound, Verdict::Pass) => format!("≤{}", share(d.upper)),
+        (JudgedOn::UpperBound, Verdict::Fail) => format!("≥{}", share(d.lower)),
+        (JudgedOn::UpperBound, Verdict::Undecided) => {
+            format!("{}–{}", share(d.lower), share(d.upper))
+        }
     };
     format!("{figure} ({} K)", wording::quantity(d.temperature_k, 1))
 }
@@ -476,6 +482,7 @@ mod tests {
             upper: 0.0130,
             cases: 2048,
             mean_vi_mps: 2.5,
+            judged_on: JudgedOn::UpperBound,
         };
         // A PASS is decided on its upper bound, a FAIL on its lower, an UNDECIDED
         // has one either side of the limit.
@@ -488,6 +495,13 @@ mod tests {
             ..d
         };
         assert_eq!(deciding_cell(&close, Verdict::Pass), "≤0.9996 (311 K)");
+        // A criterion judged on the estimate is decided by it, whatever the bounds.
+        let estimate = Deciding {
+            judged_on: JudgedOn::Estimate,
+            ..d
+        };
+        assert_eq!(deciding_cell(&estimate, Verdict::Pass), "0.85 (311 K)");
+        assert_eq!(deciding_cell(&estimate, Verdict::Fail), "0.85 (311 K)");
     }
 
     #[test]
