@@ -4,8 +4,9 @@
 
 use crate::chart::compare;
 use crate::chart::figures;
-use crate::chart::layout::{Align, ColumnKey, MM_PER_PT};
+use crate::chart::layout::{Align, ColumnKey, RowsPerPage, Sections, MM_PER_PT};
 use crate::chart::model::{Chart, Verdict};
+use crate::data::JudgedOn;
 use crate::output::plot::{self, PlotSpec};
 use crate::output::wording::{self, MassRange};
 
@@ -43,14 +44,21 @@ pub(super) fn title_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     flow.key_values(&summary_pairs(doc), f.body, label_w);
     flow.gap(4.0);
     flow.heading("Provenance", f.heading);
-    flow.key_values(&provenance_pairs(doc), f.body, label_w);
+    let mut provenance = provenance_pairs(doc);
+    if ctx.layout.sections == Sections::Rigger {
+        provenance.push((
+            "Printed".to_string(),
+            "the rigger's pages: this page, the chart, and the reasons of the rows that do not pass; the plots, the design and any changes are in the full chart".to_string(),
+        ));
+    }
+    flow.key_values(&provenance, f.body, label_w);
     provenance_files(&mut flow, doc, label_w);
     flow.gap(4.0);
     flow.heading("Standard notes", f.heading);
     for note in &ctx.layout.notes.title_page {
         flow.paragraph(&ctx.fill(note), Face::Regular, f.body, 4.5, Some("•"));
     }
-    book.pages.extend(flow.finish());
+    book.extend(flow.finish());
 }
 
 fn summary_pairs(doc: &Chart) -> Vec<(String, String)> {
@@ -65,7 +73,7 @@ fn summary_pairs(doc: &Chart) -> Vec<(String, String)> {
         pairs.push((
             "Attention".to_string(),
             format!(
-                "{} row(s) must not be rigged as printed; they are shaded in the chart and their reasons follow it.",
+                "{} row(s) must not be rigged as printed; they are marked DO NOT RIG in the chart and their reasons follow it.",
                 s.failed + s.undecided
             ),
         ));
@@ -76,7 +84,15 @@ fn summary_pairs(doc: &Chart) -> Vec<(String, String)> {
 fn provenance_pairs(doc: &Chart) -> Vec<(String, String)> {
     let p = &doc.provenance;
     vec![
-        ("Tool".to_string(), p.tool_version.clone()),
+        (
+            "Chart".to_string(),
+            format!(
+                "{} chart {}, made by {}",
+                doc.kind().label(),
+                doc.id(),
+                p.tool_version
+            ),
+        ),
         ("Seed".to_string(), p.seed.to_string()),
         (
             "Cases".to_string(),
@@ -85,7 +101,14 @@ fn provenance_pairs(doc: &Chart) -> Vec<(String, String)> {
                 wording::count(p.cases_per_row_temperature)
             ),
         ),
-        ("Data set hash".to_string(), p.short_data_hash()),
+        (
+            "Data and template hashes".to_string(),
+            format!(
+                "data {} · templates {} (as in every page's footer)",
+                p.short_data_hash(),
+                p.short_template_hash()
+            ),
+        ),
     ]
 }
 
@@ -122,13 +145,20 @@ pub(super) fn chart_pages<'a>(
     let heading_h = layout.fonts.heading * MM_PER_PT * 1.6;
     let probe = TableGeometry::new(layout, 0.0);
     let room = ctx.bottom - ctx.top - heading_h - probe.header_h - chart_notes_height(ctx);
-    let wanted = layout.rows_per_page as f64 * layout.row_height_mm;
-    if room < wanted {
+    if let RowsPerPage::AtMost(n) = layout.rows_per_page {
+        let wanted = n as f64 * layout.row_height_mm;
+        if room < wanted {
+            return Err(RenderError::DoesNotFit(format!(
+                "rows_per_page {n} × row_height_mm {} mm needs {wanted:.0} mm but the page has {room:.0} mm under the column header and above the chart notes; reduce rows_per_page to {} or less, or make it \"fill\"",
+                layout.row_height_mm,
+                (room / layout.row_height_mm).floor()
+            )));
+        }
+    }
+    if room < layout.row_height_mm {
         return Err(RenderError::DoesNotFit(format!(
-            "rows_per_page {} × row_height_mm {} mm needs {wanted:.0} mm but the page has {room:.0} mm under the column header and above the chart notes; reduce rows_per_page to {} or less",
-            layout.rows_per_page,
-            layout.row_height_mm,
-            (room / layout.row_height_mm).floor()
+            "a chart page has {room:.0} mm under the column header and above the chart notes, less than one row ({} mm); use smaller fonts or margins, or fewer notes",
+            layout.row_height_mm
         )));
     }
     let g = TableGeometry::new(layout, room);
@@ -140,17 +170,14 @@ pub(super) fn chart_pages<'a>(
     }
     let titles: Vec<String> = layout.columns.iter().map(|c| ctx.fill(&c.title)).collect();
     // 1-based number of the first reasons page: the pages so far, then the chart's.
-    let first_reasons_page = book.pages.len() + pages.len() + 1;
-    let total = ctx.doc.rows.len();
+    let first_reasons_page = book.len() + pages.len() + 1;
     for page_rows in &pages {
         let mut c = ctx.canvas();
-        let number = |i: &usize| ctx.doc.rows.get(*i).map_or(0, |r| r.row);
-        let first = page_rows.first().map_or(0, number);
-        let last = page_rows.last().map_or(0, number);
-        let heading = if total == 0 {
+        let range = page_range(ctx.doc, page_rows);
+        let heading = if ctx.doc.rows.is_empty() {
             "Rigging chart — no rows: the catalogue gave no rigging rows".to_string()
         } else {
-            format!("Rigging chart — rows {first}–{last} of {total}")
+            format!("Rigging chart — {range}")
         };
         let baseline = ctx.top + layout.fonts.heading * MM_PER_PT * 0.95;
         c.text(
@@ -163,9 +190,34 @@ pub(super) fn chart_pages<'a>(
         let y = table::draw_rows(&mut c, ctx.doc, layout, &fitted, page_rows, &g, y);
         let line = reasons_line(ctx, page_rows, reasons, first_reasons_page);
         draw_chart_notes(ctx, &mut c, page_rows, &line, y + 3.0);
-        book.pages.push(c);
+        book.push_chart(c, range);
     }
     Ok(())
+}
+
+/// The weights and rows a chart page holds, as its rows print them: "1,985–5,591 lb
+/// (900–2,536 kg) · rows 1–27 of 97", from the first row's lightest weight to the last
+/// row's bound. A page without rows (a chart without any) says the chart's loads.
+pub(super) fn page_range(doc: &Chart, page_rows: &[usize]) -> String {
+    let total = doc.rows.len();
+    let (Some(first), Some(last)) = (
+        page_rows.first().and_then(|&i| doc.rows.get(i)),
+        page_rows.last().and_then(|&i| doc.rows.get(i)),
+    ) else {
+        return doc.system_description.clone();
+    };
+    let range = MassRange {
+        from_kg: first.from_kg,
+        to_kg: last.to_kg,
+        from_lb: first.from_lb,
+        to_lb: last.to_lb,
+    };
+    let rows = if first.row == last.row {
+        format!("row {} of {total}", first.row)
+    } else {
+        format!("rows {}–{} of {total}", first.row, last.row)
+    };
+    format!("{} ({}) · {rows}", range.lb(), range.kg())
 }
 
 fn chart_notes_height(ctx: &Ctx<'_>) -> f64 {
@@ -190,9 +242,10 @@ fn chart_notes_height(ctx: &Ctx<'_>) -> f64 {
 /// [`chart_notes_height`]).
 const REASONS_LINE_MAX: usize = 2;
 
-/// Under a chart table: where the reasons of the page's shaded rows are, page by page
-/// ("Reasons for the shaded rows: rows 25–27 on page 9, row 31 on page 10."), or that
-/// every row on the page passes. The verdicts themselves are in the Result column.
+/// Under a chart table: where the reasons of the page's rows marked DO NOT RIG are,
+/// page by page ("Reasons for the rows marked DO NOT RIG: rows 25–27 on page 9, row 31
+/// on page 10."), or that every row on the page passes. The verdicts themselves are in
+/// the Result column.
 fn reasons_line(
     ctx: &Ctx<'_>,
     page_rows: &[usize],
@@ -230,7 +283,10 @@ fn reasons_line(
             format!("{noun}{} on page\u{a0}{page}", wording::number_list(rows))
         })
         .collect();
-    let line = format!("Reasons for the shaded rows: {}.", parts.join(", "));
+    let line = format!(
+        "Reasons for the rows marked DO NOT RIG: {}.",
+        parts.join(", ")
+    );
     let size = ctx.layout.fonts.body;
     if ctx.metrics.wrap(&line, Face::Bold, size, ctx.width()).len() <= REASONS_LINE_MAX {
         return line;
@@ -243,7 +299,7 @@ fn reasons_line(
         .collect();
     rows.sort_unstable();
     format!(
-        "Reasons for the shaded rows: rows\u{a0}{} on pages\u{a0}{}.",
+        "Reasons for the rows marked DO NOT RIG: rows\u{a0}{} on pages\u{a0}{}.",
         wording::number_list(&rows),
         wording::number_list(&pages)
     )
@@ -453,7 +509,7 @@ pub(super) fn band_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), R
         let Some(mut page) = pages.pop() else {
             continue;
         };
-        book.pages.extend(pages);
+        book.extend(pages);
         let rows = chunk.len().div_ceil(cols).max(1);
         let h = ((ctx.bottom - top) / rows as f64 - gap).min(w * 0.95);
         for (k, spec) in chunk.iter().enumerate() {
@@ -461,67 +517,78 @@ pub(super) fn band_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), R
             let y = top + (k / cols) as f64 * (h + gap);
             place_plot(ctx, book, &mut page, spec, (x, y), (w, h))?;
         }
-        book.pages.push(page);
+        book.push(page);
     }
     Ok(())
 }
 
+/// Every row against its mass at the temperature that decided it (see
+/// [`figures::exceedance_plot`]), with a caption that names the rows not passing, so a
+/// reader can name them from the page even where a label found no room in the plot.
 pub(super) fn exceedance_page<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<(), RenderError> {
-    if ctx.doc.exceedance.is_empty() {
+    let doc = ctx.doc;
+    if doc.rows.iter().all(|r| r.deciding.is_none()) {
         return Ok(());
     }
     let f = &ctx.layout.fonts;
-    let crit = ctx.doc.exceedance_criterion;
-    let max_pct = crit.max_fraction * 100.0;
-    let alpha = ctx.doc.validation.claim.per_judgement_error_rate;
+    let alpha = doc.validation.claim.per_judgement_error_rate;
+    let rows_of = |v: Verdict| -> String {
+        let rows: Vec<usize> = doc
+            .rows
+            .iter()
+            .filter(|r| r.verdict == v && r.deciding.is_some())
+            .map(|r| r.row)
+            .collect();
+        match rows.len() {
+            0 => "none".to_string(),
+            1 => format!("row\u{a0}{}", rows[0]),
+            _ => format!("rows\u{a0}{}", wording::number_list(&rows)),
+        }
+    };
     let caption = format!(
-        "Share of landings faster than {} m/s for every row (at its mid-row mass), one colour and marker per temperature, with whiskers from the sequential test's bounds ({} confidence together, each end at {}). A row passes when every upper whisker is at or below the dashed criterion line ({} %). The lower plot enlarges the region around the criterion; points above it are cut off at the top edge.",
-        ctx.values.get("limit").cloned().unwrap_or_default(),
-        wording::confidence(1.0 - 2.0 * alpha),
-        wording::confidence(1.0 - alpha),
-        ctx.values.get("max_percent").cloned().unwrap_or_default(),
+        "One marker for every row, at the middle of its mass range and at the temperature whose judgement decided its verdict: the estimated share of landings faster than {limit} m/s, with a whisker from the sequential test's lower to its upper bound ({both} confidence together, each end at {each}). A row passes when its upper bound is at or below the dashed criterion line ({max} %){estimate}. Both axes are logarithmic.",
+        limit = ctx.values.get("limit").cloned().unwrap_or_default(),
+        both = wording::confidence(1.0 - 2.0 * alpha),
+        each = wording::confidence(1.0 - alpha),
+        max = ctx.values.get("max_percent").cloned().unwrap_or_default(),
+        estimate = if doc
+            .rows
+            .iter()
+            .any(|r| r.deciding.is_some_and(|d| d.judged_on == JudgedOn::Estimate))
+        {
+            "; a row judged on the estimate, when its marker is"
+        } else {
+            ""
+        },
+    );
+    let named = format!(
+        "Not to be rigged, labelled with their row numbers: FAIL (triangles) {}; UNDECIDED (squares) {}.",
+        rows_of(Verdict::Fail),
+        rows_of(Verdict::Undecided)
     );
     let mut flow = Flow::new(ctx);
     flow.heading("Exceedance against mass", f.heading);
     flow.paragraph(&caption, Face::Regular, f.body, 0.0, None);
+    flow.gap(1.0);
+    flow.paragraph(&named, Face::Bold, f.body, 0.0, None);
     flow.gap(2.0);
     let top = flow.y;
     let mut pages = flow.finish();
     let Some(mut page) = pages.pop() else {
         return Ok(());
     };
-    book.pages.extend(pages);
-    let gap = 4.0;
-    let h = (ctx.bottom - top - gap) / 2.0;
-    let font = plot_font(ctx);
-    let full = figures::exceedance_plot(ctx.doc, "All rows, full range", None, font);
-    let zoom_top = max_pct * 4.0;
-    let zoom = figures::exceedance_plot(
-        ctx.doc,
-        &format!(
-            "Close to the criterion (0 to {} %)",
-            wording::quantity(zoom_top, 2)
-        ),
-        Some(zoom_top),
-        font,
-    );
+    book.extend(pages);
+    let h = (ctx.bottom - top).min(ctx.width() * 1.1);
+    let spec = figures::exceedance_plot(doc, plot_font(ctx));
     place_plot(
         ctx,
         book,
         &mut page,
-        &full,
+        &spec,
         (ctx.left(), top),
         (ctx.width(), h),
     )?;
-    place_plot(
-        ctx,
-        book,
-        &mut page,
-        &zoom,
-        (ctx.left(), top + h + gap),
-        (ctx.width(), h),
-    )?;
-    book.pages.push(page);
+    book.push(page);
     Ok(())
 }
 
@@ -591,7 +658,7 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
         flow.paragraph(&detail, Face::Regular, f.body, indent, None);
         flow.gap(0.8);
     }
-    book.pages.extend(flow.finish());
+    book.extend(flow.finish());
 }
 
 /// The changes against a previous chart: the summary with directions, then each
@@ -634,5 +701,5 @@ pub(super) fn change_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
             flow.gap(1.0);
         }
     }
-    book.pages.extend(flow.finish());
+    book.extend(flow.finish());
 }
