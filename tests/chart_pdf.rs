@@ -1132,8 +1132,13 @@ fn the_riggers_section_prints_alone_with_its_own_page_numbers() {
         );
     }
     assert!(
-        all.contains("Printed") && all.contains("the rigger's pages"),
+        rigger[0].contains("rigger's pages only"),
         "the title page says what is printed"
+    );
+    assert_eq!(
+        first_content_line(&rigger[1]),
+        first_content_line(&full[1]),
+        "the title page still fits its page"
     );
     for (p, page) in rigger.iter().enumerate() {
         assert!(

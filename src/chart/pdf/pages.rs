@@ -44,14 +44,7 @@ pub(super) fn title_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     flow.key_values(&summary_pairs(doc), f.body, label_w);
     flow.gap(4.0);
     flow.heading("Provenance", f.heading);
-    let mut provenance = provenance_pairs(doc);
-    if ctx.layout.sections == Sections::Rigger {
-        provenance.push((
-            "Printed".to_string(),
-            "the rigger's pages: this page, the chart, and the reasons of the rows that do not pass; the plots, the design and any changes are in the full chart".to_string(),
-        ));
-    }
-    flow.key_values(&provenance, f.body, label_w);
+    flow.key_values(&provenance_pairs(doc, ctx.layout.sections), f.body, label_w);
     provenance_files(&mut flow, doc, label_w);
     flow.gap(4.0);
     flow.heading("Standard notes", f.heading);
@@ -81,13 +74,19 @@ fn summary_pairs(doc: &Chart) -> Vec<(String, String)> {
     pairs
 }
 
-fn provenance_pairs(doc: &Chart) -> Vec<(String, String)> {
+/// The provenance lines of the title page; the chart's line says when only the
+/// rigger's pages are printed (in its own line: the title page has no line to spare).
+fn provenance_pairs(doc: &Chart, sections: Sections) -> Vec<(String, String)> {
     let p = &doc.provenance;
+    let (by, printed) = match sections {
+        Sections::All => (", made by", ""),
+        Sections::Rigger => (" by", "; rigger's pages only"),
+    };
     vec![
         (
             "Chart".to_string(),
             format!(
-                "{} chart {}, made by {}",
+                "{} chart {}{by} {}{printed}",
                 doc.kind().label(),
                 doc.id(),
                 p.tool_version
