@@ -114,7 +114,7 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
     let not_passing = t.failed + t.undecided;
     if not_passing > 0 {
         summary.push(format!(
-            "{not_passing} row(s) do not pass with any rig the design space allows: each keeps the best rig found, is shaded in the chart and must not be rigged as printed; its reasons, with the ballast that takes its loads to a passing row, follow the chart. retrorig design --suggest tries catalogue changes for them."
+            "{not_passing} row(s) do not pass with any rig the design space allows: each keeps the best rig found and is marked DO NOT RIG in the chart; its reasons, with the ballast that takes its loads to a passing row, follow the chart. retrorig design --suggest tries catalogue changes for them."
         ));
     }
     summary.push(format!(
