@@ -1317,3 +1317,44 @@ fn the_exceedance_page_names_the_rows_that_do_not_pass() {
         "the axes are said to be log: {flat}"
     );
 }
+
+/// Wherever a page shows the rig of a row that does not pass — its entry among the
+/// reasons — DO NOT RIG stands in the entry's title beside its verdict.
+#[test]
+fn every_entry_of_a_row_not_to_be_rigged_says_do_not_rig() {
+    let layout = Layout::embedded().expect("embedded layout");
+    let doc = sample_doc(&layout);
+    let bytes = pdf::render(&doc, &layout).expect("render");
+    let path = write_temp("do-not-rig.pdf", &bytes);
+    // A long title wraps: read the text as one line.
+    let text = pdftotext(&path).join(" ").replace('\n', " ");
+    let failing: Vec<&ChartRow> = doc
+        .rows
+        .iter()
+        .filter(|r| r.verdict != Verdict::Pass)
+        .collect();
+    assert!(!failing.is_empty(), "the sample has rows that do not pass");
+    for r in failing {
+        let head = format!("Row {} · ", r.row);
+        let said = format!("{DO_NOT_RIG} — {}", r.verdict.label());
+        // The entries that show the row's rig: up to the next entry, a "Parachutes …"
+        // line follows the title (the change page's entries name transitions only).
+        let entries: Vec<&str> = text
+            .match_indices(&head)
+            .map(|(i, _)| {
+                let rest = &text[i + head.len()..];
+                &rest[..rest.find("Row ").unwrap_or(rest.len())]
+            })
+            .filter(|e| e.contains("Parachutes "))
+            .collect();
+        assert!(
+            !entries.is_empty(),
+            "row {} has an entry with its rig",
+            r.row
+        );
+        for e in entries {
+            let title = &e[..e.find("Parachutes ").unwrap_or(e.len())];
+            assert!(title.contains(&said), "{title}");
+        }
+    }
+}

@@ -5,7 +5,7 @@
 use crate::chart::compare;
 use crate::chart::figures;
 use crate::chart::layout::{Align, ColumnKey, RowsPerPage, Sections, MM_PER_PT};
-use crate::chart::model::{Chart, Verdict};
+use crate::chart::model::{Chart, Verdict, DO_NOT_RIG};
 use crate::data::JudgedOn;
 use crate::output::plot::{self, PlotSpec};
 use crate::output::wording::{self, MassRange};
@@ -411,11 +411,13 @@ pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>) -> Reasons<'a> {
     flow.gap(2.0);
     let mut starts = Vec::new();
     for (i, row) in failing {
+        // The rig follows: DO NOT RIG stands beside it.
         let title = format!(
-            "Row {} · {} lb ({} kg) · {}",
+            "Row {} · {} lb ({} kg) · {} — {}",
             row.row,
             table::cell_text(ColumnKey::MassLb, row),
             table::cell_text(ColumnKey::MassKg, row),
+            row.instruction,
             row.verdict.label()
         );
         let rig = format!(
@@ -639,12 +641,16 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
             from_lb: c.from_lb,
             to_lb: c.to_lb,
         };
+        // A changed rig that does not pass is named with DO NOT RIG beside it.
+        let verdict = match c.verdict {
+            Verdict::Pass => c.verdict.label().to_string(),
+            v => format!("{DO_NOT_RIG} — {}", v.label()),
+        };
         let title = format!(
-            "Row {} · {} ({}) · {}",
+            "Row {} · {} ({}) · {verdict}",
             c.row,
             range.lb(),
             range.kg(),
-            c.verdict.label()
         );
         let detail = c.changes.join("; ");
         // Keep an entry on one page: its title never sits alone at a page's foot.
