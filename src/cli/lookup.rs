@@ -18,6 +18,7 @@ use super::{to_json, DataArgs, Failure};
 use retrorig::chart::ballast::{Ballast, BallastRow};
 use retrorig::chart::held::{HeldChart, HeldRig, HeldRow};
 use retrorig::chart::model::{ChartKind, Deciding, FileHash, DO_NOT_RIG};
+use retrorig::data::Dataset;
 use retrorig::lookup::{
     describe_held, lookup_held, parse_weight, ChartRange, LookupError, LookupFailure, Weight,
 };
@@ -233,13 +234,17 @@ pub(crate) fn run(a: LookupArgs) -> Result<(), Failure> {
             p
         }
     };
-    from_chart(&a, &path, &text)
+    from_chart(&a, &data, &path, &text)
 }
 
 /// The chart at `path`, read and checked: its manifest vouches for it (else exit 1),
-/// it is a chart (else 2) and it was made from the data of `data_args` (else 2). Also
+/// it is a chart (else 2) and it was made from `data`, loaded from `data_args` (else 2). Also
 /// what `study --chart` reads.
-pub(crate) fn held_chart(data_args: &DataArgs, path: &Path) -> Result<HeldChart, Failure> {
+pub(crate) fn held_chart(
+    data_args: &DataArgs,
+    data: &Dataset,
+    path: &Path,
+) -> Result<HeldChart, Failure> {
     let shown = path.display().to_string();
     let body = std::fs::read_to_string(path)
         .map_err(|e| Failure::unreadable(&e, format!("--chart {shown}: could not read: {e}")))?;
@@ -254,7 +259,6 @@ pub(crate) fn held_chart(data_args: &DataArgs, path: &Path) -> Result<HeldChart,
     })?;
     let held =
         HeldChart::parse(&body, &shown).map_err(|e| Failure::usage(format!("--chart {e}")))?;
-    let data = data_args.load()?;
     let sources: Vec<FileHash> = data
         .sources
         .iter()
@@ -277,16 +281,10 @@ pub(crate) fn held_chart(data_args: &DataArgs, path: &Path) -> Result<HeldChart,
     Ok(held)
 }
 
-fn from_chart(a: &LookupArgs, path: &Path, text: &str) -> Result<(), Failure> {
+fn from_chart(a: &LookupArgs, data: &Dataset, path: &Path, text: &str) -> Result<(), Failure> {
     let shown = path.display().to_string();
-    let held = held_chart(&a.data, path)?;
-    let sd_rel = a
-        .data
-        .load()?
-        .catalogue
-        .system()
-        .environment
-        .weighing_sd_rel;
+    let held = held_chart(&a.data, data, path)?;
+    let sd_rel = data.catalogue.system().environment.weighing_sd_rel;
     let (w, i) =
         lookup_held(&held, text).map_err(|e| Failure::usage(format!("lookup {text}: {e}")))?;
     let Some(row) = held.rows.get(i) else {

@@ -264,7 +264,7 @@ impl Context {
         let data = c.data.load()?;
         let chart = match (&rows.chart, rows.row.is_empty()) {
             (_, true) => None,
-            (Some(path), false) => Some(held_rows(path, &c.data)?),
+            (Some(path), false) => Some(held_rows(path, &c.data, &data)?),
             (None, false) => Some(RowChart::Solver(solve_tables(&data, rows.min_mass)?)),
         };
         Ok(Context {
@@ -284,9 +284,9 @@ impl Context {
 /// record their whole rigs (a validation.json; a chart CSV has them in words only).
 /// Every refusal is bad input here, exit 2 (lookup's 1 for a chart its manifest does
 /// not vouch for is its gate: it will not answer a rigger from it).
-fn held_rows(path: &Path, data_args: &DataArgs) -> Result<RowChart, Failure> {
+fn held_rows(path: &Path, data_args: &DataArgs, data: &Dataset) -> Result<RowChart, Failure> {
     let shown = path.display().to_string();
-    let held = held_chart(data_args, path).map_err(|f| match f.code {
+    let held = held_chart(data_args, data, path).map_err(|f| match f.code {
         1 => Failure::usage(f.message),
         _ => f,
     })?;

@@ -74,11 +74,9 @@ struct DirLock {
 fn lock_dir(dir: &Path) -> Option<DirLock> {
     #[cfg(unix)]
     {
-        use std::os::fd::AsRawFd;
         let file = File::open(dir).ok()?;
-        // SAFETY: flock on a descriptor this function owns; no memory is involved.
-        let locked = unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX) } == 0;
-        locked.then_some(DirLock { _file: file })
+        flock(&file, libc::LOCK_EX).ok()?;
+        Some(DirLock { _file: file })
     }
     #[cfg(not(unix))]
     {
@@ -369,19 +367,25 @@ pub fn lock_run(dir: &Path) -> Result<RunLock, LockError> {
 fn try_lock_file(file: &File) -> std::io::Result<()> {
     #[cfg(unix)]
     {
-        use std::os::fd::AsRawFd;
-        // SAFETY: flock on a descriptor `file` owns for the call; no memory is involved.
-        let rc = unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
-        if rc == 0 {
-            Ok(())
-        } else {
-            Err(std::io::Error::last_os_error())
-        }
+        flock(file, libc::LOCK_EX | libc::LOCK_NB)
     }
     #[cfg(not(unix))]
     {
         let _ = file;
         Ok(())
+    }
+}
+
+/// `flock(2)` on `file` with `operation` (the directory lock's blocking `LOCK_EX`,
+/// the run lock's `LOCK_EX | LOCK_NB`).
+#[cfg(unix)]
+fn flock(file: &File, operation: libc::c_int) -> std::io::Result<()> {
+    use std::os::fd::AsRawFd;
+    // SAFETY: flock on a descriptor `file` owns for the call; no memory is involved.
+    if unsafe { libc::flock(file.as_raw_fd(), operation) } == 0 {
+        Ok(())
+    } else {
+        Err(std::io::Error::last_os_error())
     }
 }
 
