@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use proptest::prelude::*;
 use retrorig::chart::layout::{Layout, RowsPerPage};
 use retrorig::chart::model::{
     BandPoint, ChangeKind, ChangeLine, Changes, Chart, ChartRow, Deciding, DesignPage,
@@ -1355,6 +1356,112 @@ fn every_entry_of_a_row_not_to_be_rigged_says_do_not_rig() {
         for e in entries {
             let title = &e[..e.find("Parachutes ").unwrap_or(e.len())];
             assert!(title.contains(&said), "{title}");
+        }
+    }
+}
+
+/// The embedded layout with one field of `chart-layout.json` set to `value` (a JSON
+/// pointer), and notes with `extra` appended to the first chart-page note.
+fn mutated_templates(pointer: &str, value: serde_json::Value, extra: &str) -> (String, String) {
+    let mut layout: serde_json::Value =
+        serde_json::from_str(include_str!("../templates/chart-layout.json")).expect("layout");
+    if let Some(slot) = layout.pointer_mut(pointer) {
+        *slot = value;
+    }
+    let marker = "## Chart pages\n- ";
+    let notes = include_str!("../templates/notes.md");
+    assert!(
+        notes.contains(marker),
+        "notes.md has no chart-page notes to extend"
+    );
+    let notes = notes.replacen(marker, &format!("{marker}{extra}"), 1);
+    (serde_json::to_string_pretty(&layout).expect("json"), notes)
+}
+
+/// Fields of the layout the fuzz sets, each a JSON pointer.
+const LAYOUT_FIELDS: &[&str] = &[
+    "/page_size",
+    "/page_width_mm",
+    "/margins_mm/top",
+    "/margins_mm/left",
+    "/margins_mm/gutter",
+    "/font_pt/body",
+    "/font_pt/table",
+    "/font_pt/title",
+    "/rows_per_page",
+    "/row_height_mm",
+    "/header/left",
+    "/footer/right",
+    "/columns/0/title",
+    "/columns/3/width_mm",
+    "/columns/9/align",
+    "/plot_dpi",
+    "/sections",
+];
+
+fn adversarial_value() -> impl Strategy<Value = serde_json::Value> {
+    use serde_json::json;
+    prop_oneof![
+        prop::sample::select(vec![
+            json!(-1.0),
+            json!(0),
+            json!(1e-9),
+            json!(4.5),
+            json!(9.5),
+            json!(60),
+            json!(1200),
+            json!(5000),
+            json!(1e308),
+            json!(null),
+            json!(true),
+            json!(""),
+            json!("fill"),
+            json!("a4"),
+            json!("custom"),
+            json!("rigger"),
+            json!([]),
+        ]),
+        "[ -~\u{a0}-\u{17f}\u{2010}-\u{2030}\u{4e00}-\u{4e10}\u{1f4a5}]{0,40}"
+            .prop_map(serde_json::Value::from),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// Any template set is refused at once, in one line naming its file — or, once
+    /// its checks before the Monte Carlo pass (the layout's own, every glyph, the
+    /// notes' room), renders a chart: nothing that can be known from the templates
+    /// fails late. (A cell too wide for its column depends on the chart's rows, and
+    /// is the one late refusal allowed.)
+    #[test]
+    fn templates_are_refused_at_once_or_render(
+        field in prop::sample::select(LAYOUT_FIELDS),
+        value in adversarial_value(),
+        extra in "[ -~\u{e9}\u{2013}\u{2264}\u{4e00}\u{1f4a5}]{0,30}",
+    ) {
+        let (layout_text, notes_text) = mutated_templates(field, value, &extra);
+        let layout = match Layout::from_sources(
+            "chart-layout.json", &layout_text, "notes.md", &notes_text,
+        ) {
+            Err(e) => {
+                let m = e.to_string();
+                prop_assert!(m.starts_with("chart-layout.json") || m.starts_with("notes.md"), "{m}");
+                prop_assert!(!m.contains('\n'), "{m}");
+                return Ok(());
+            }
+            Ok(l) => l,
+        };
+        if let Err(e) = pdf::check_layout(&layout) {
+            let m = e.to_string();
+            prop_assert!(m.starts_with("chart-layout.json") || m.starts_with("notes.md"), "{m}");
+            prop_assert!(!m.contains('\n'), "{m}");
+            return Ok(());
+        }
+        match pdf::render(&sample_doc(&layout), &layout) {
+            Ok(bytes) => prop_assert!(bytes.starts_with(b"%PDF")),
+            Err(e @ pdf::RenderError::CellTooWide { .. }) => prop_assert!(!e.to_string().contains('\n')),
+            Err(e) => prop_assert!(false, "{field} passed the checks but failed late: {e}"),
         }
     }
 }

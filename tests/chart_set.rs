@@ -533,3 +533,76 @@ fn cli_a_plot_written_after_a_killed_publish_keeps_the_old_set() {
     }
     assert!(strays(&out).is_empty(), "{:?}", strays(&out));
 }
+
+/// A copy of the repository's templates in `dir`, with `edit` applied to (layout, notes).
+fn templates(dir: &Path, edit: impl Fn(&mut String, &mut String)) -> std::path::PathBuf {
+    let t = dir.join("templates");
+    std::fs::create_dir_all(&t).expect("templates dir");
+    let mut layout = include_str!("../templates/chart-layout.json").to_string();
+    let mut notes = include_str!("../templates/notes.md").to_string();
+    let before = (layout.clone(), notes.clone());
+    edit(&mut layout, &mut notes);
+    assert_ne!(
+        (&layout, &notes),
+        (&before.0, &before.1),
+        "the edit changed nothing"
+    );
+    std::fs::write(t.join("chart-layout.json"), layout).expect("layout");
+    std::fs::write(t.join("notes.md"), notes).expect("notes");
+    t
+}
+
+#[test]
+fn cli_a_template_the_pdf_cannot_print_is_refused_before_the_monte_carlo() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let data = small_data(tmp.path(), |_| {});
+    let cases: [(&str, Box<dyn Fn(&mut String, &mut String)>, &str); 3] = [
+        (
+            "a glyph the font lacks",
+            Box::new(|_, n| {
+                *n = n.replacen("## Chart pages\n- ", "## Chart pages\n- \u{6f22} ", 1)
+            }),
+            "notes.md:",
+        ),
+        (
+            "notes that leave no room for a row",
+            Box::new(|l, _| *l = l.replace("\"body\": 9.5", "\"body\": 40")),
+            "chart notes take",
+        ),
+        (
+            "a figure over the raster budget",
+            Box::new(|l, _| {
+                *l = l
+                    .replace("\"page_size\": \"handbook\"", "\"page_size\": \"custom\", \"page_width_mm\": 1000, \"page_height_mm\": 1000")
+                    .replace("\"plot_dpi\": 300", "\"plot_dpi\": 1200")
+            }),
+            "over the 1,024 MB budget",
+        ),
+    ];
+    for (what, edit, needle) in cases {
+        let dir = tmp.path().join(what.replace(' ', "-"));
+        let t = templates(&dir, edit);
+        let out = dir.join("out");
+        let o = retrorig()
+            .args(["chart", "--cases", "64", "--data"])
+            .arg(&data)
+            .arg("--templates")
+            .arg(&t)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .expect("run");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{what}: {err}");
+        assert_eq!(err.lines().count(), 1, "{what}: {err}");
+        assert!(err.contains(needle), "{what}: {err}");
+        // Refused at the start: no Monte Carlo ran (its summary is the first thing on
+        // stdout) and nothing was written.
+        assert!(
+            o.stdout.is_empty(),
+            "{what}: {}",
+            String::from_utf8_lossy(&o.stdout)
+        );
+        assert!(!out.exists(), "{what}: the output directory was made");
+    }
+}

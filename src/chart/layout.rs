@@ -30,6 +30,7 @@ use serde::Deserialize;
 
 use super::model::FileHash;
 use crate::data::json;
+use crate::output::{plot, wording};
 
 /// File name of the layout template.
 pub(crate) const LAYOUT_FILE: &str = "chart-layout.json";
@@ -299,6 +300,18 @@ pub struct Layout {
     pub notes: Notes,
     /// The template files this layout was read from, with their hashes (for provenance).
     pub template_files: Vec<FileHash>,
+    /// The templates' texts, each with its file as named to the user: what the glyph
+    /// check reads line by line ([`crate::chart::pdf::check_glyphs`]).
+    pub template_texts: Vec<TemplateText>,
+}
+
+/// One template file's text, kept for checks that name a line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TemplateText {
+    /// File as named to the user.
+    pub file: String,
+    /// Its whole text.
+    pub text: String,
 }
 
 /// The raw shape of `chart-layout.json`.
@@ -334,6 +347,18 @@ enum PageSizeName {
     Handbook,
     /// `page_width_mm` × `page_height_mm`.
     Custom,
+}
+
+impl PageSizeName {
+    /// The name as the layout file spells it.
+    fn name(self) -> &'static str {
+        match self {
+            PageSizeName::A4 => "a4",
+            PageSizeName::Letter => "letter",
+            PageSizeName::Handbook => "handbook",
+            PageSizeName::Custom => "custom",
+        }
+    }
 }
 
 impl Layout {
@@ -398,9 +423,20 @@ impl Layout {
             FileHash::of_bytes(&base_name(layout_name), layout_text.as_bytes()),
             FileHash::of_bytes(&base_name(notes_name), notes_text.as_bytes()),
         ];
+        let template_texts = vec![
+            TemplateText {
+                file: layout_name.to_string(),
+                text: layout_text.to_string(),
+            },
+            TemplateText {
+                file: notes_name.to_string(),
+                text: notes_text.to_string(),
+            },
+        ];
         Ok(Layout {
             notes,
             template_files,
+            template_texts,
             ..layout
         })
     }
@@ -454,6 +490,7 @@ fn build(raw: RawLayout, fail: Fail) -> Result<Layout, LayoutError> {
             ),
         ));
     }
+    check_raster(&raw, page, fail)?;
     Ok(Layout {
         page,
         margins: raw.margins_mm,
@@ -467,6 +504,7 @@ fn build(raw: RawLayout, fail: Fail) -> Result<Layout, LayoutError> {
         sections: raw.sections,
         notes: Notes::default(),
         template_files: Vec::new(),
+        template_texts: Vec::new(),
     })
 }
 
@@ -478,6 +516,21 @@ fn page_size(raw: &RawLayout, fail: Fail) -> Result<PageSize, LayoutError> {
         width_mm,
         height_mm,
     };
+    if !matches!(raw.page_size, PageSizeName::Custom) {
+        let given = [
+            ("page_width_mm", raw.page_width_mm),
+            ("page_height_mm", raw.page_height_mm),
+        ];
+        if let Some((field, _)) = given.iter().find(|(_, v)| v.is_some()) {
+            return Err(fail(
+                field,
+                format!(
+                    "given with page_size \"{}\", which has its own size; use \"custom\" for a size of your own, or remove {field}",
+                    raw.page_size.name()
+                ),
+            ));
+        }
+    }
     let page = match raw.page_size {
         PageSizeName::A4 => size(210.0, 297.0),
         PageSizeName::Letter => size(215.9, 279.4),
@@ -498,6 +551,39 @@ fn page_size(raw: &RawLayout, fail: Fail) -> Result<PageSize, LayoutError> {
         }
     };
     Ok(page)
+}
+
+/// The largest figure the chart can hold — the whole text block at `plot_dpi` — within
+/// the raster memory budget ([`plot::RASTER_BUDGET_BYTES`]), checked before any Monte
+/// Carlo runs.
+fn check_raster(raw: &RawLayout, page: PageSize, fail: Fail) -> Result<(), LayoutError> {
+    let m = &raw.margins_mm;
+    let w_mm = page.width_mm - m.left - m.right - m.gutter;
+    let h_mm = page.height_mm - m.top - m.bottom;
+    let px = |mm: f64| (mm / 25.4 * f64::from(raw.plot_dpi)).ceil();
+    let pixels = px(w_mm) * px(h_mm);
+    if pixels <= plot::MAX_RASTER_PIXELS as f64 {
+        return Ok(());
+    }
+    // The highest resolution whose text-block figure fits.
+    let fits = (plot::MAX_RASTER_PIXELS as f64 / (w_mm / 25.4 * h_mm / 25.4))
+        .sqrt()
+        .floor();
+    let (mb, budget) = (
+        pixels * plot::RASTER_BYTES_PER_PIXEL as f64 / f64::from(1u32 << 20),
+        plot::RASTER_BUDGET_BYTES >> 20,
+    );
+    Err(fail(
+        "plot_dpi",
+        format!(
+            "{} dpi on a {w_mm:.0} × {h_mm:.0} mm text block makes figures of up to {} × {} pixels ({} MB), over the {} MB budget; use at most {fits:.0} dpi, or a smaller page",
+            raw.plot_dpi,
+            wording::count(px(w_mm) as u64),
+            wording::count(px(h_mm) as u64),
+            wording::count(mb.round() as u64),
+            wording::count(budget),
+        ),
+    ))
 }
 
 fn check_margins(m: &Margins, page: PageSize, fail: Fail) -> Result<(), LayoutError> {
@@ -790,6 +876,55 @@ mod tests {
             Ok(_) => "loaded without error".to_string(),
             Err(e) => e.to_string(),
         }
+    }
+
+    /// The embedded layout with `key` set to the JSON `value`.
+    fn with(key: &str, value: &str) -> String {
+        let mut v: serde_json::Value = serde_json::from_str(EMBEDDED_LAYOUT).expect("json");
+        v[key] = serde_json::from_str(value).expect("value");
+        serde_json::to_string_pretty(&v).expect("json")
+    }
+
+    #[test]
+    fn a_named_page_size_with_a_width_of_its_own_is_refused() {
+        let e = error_of(&with("page_width_mm", "200"));
+        assert!(
+            e.contains("page_width_mm: given with page_size \"handbook\""),
+            "{e}"
+        );
+        let mut v: serde_json::Value =
+            serde_json::from_str(&with("page_size", "\"a4\"")).expect("json");
+        v["page_height_mm"] = 250.into();
+        let e = error_of(&v.to_string());
+        assert!(
+            e.contains("page_height_mm: given with page_size \"a4\""),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_figure_over_the_raster_budget_is_refused_with_the_resolution_that_fits() {
+        let mut v: serde_json::Value =
+            serde_json::from_str(&with("page_size", "\"custom\"")).expect("json");
+        v["page_width_mm"] = 1000.into();
+        v["page_height_mm"] = 1000.into();
+        v["plot_dpi"] = 1200.into();
+        let e = error_of(&v.to_string());
+        assert!(e.contains("plot_dpi: 1200 dpi"), "{e}");
+        assert!(e.contains("over the 1,024 MB budget"), "{e}");
+        // The resolution it names fits: the same page at that dpi loads.
+        let fits: u32 = e
+            .split("use at most ")
+            .nth(1)
+            .and_then(|t| t.split(' ').next())
+            .and_then(|n| n.parse().ok())
+            .expect("a resolution named");
+        v["plot_dpi"] = fits.into();
+        assert!(load(&v.to_string()).is_ok(), "{fits} dpi");
+        v["plot_dpi"] = (fits + 1).into();
+        assert!(load(&v.to_string()).is_err(), "{} dpi", fits + 1);
+        // The handbook page at the highest resolution allowed is within the budget.
+        assert!(load(&with("plot_dpi", "1200")).is_ok());
     }
 
     #[test]

@@ -45,7 +45,7 @@ use printpdf::{
 };
 use sha2::{Digest, Sha256};
 
-use super::layout::{fill, Align, Layout, Sections, MM_PER_PT};
+use super::layout::{fill, Align, Layout, LayoutError, Sections, MM_PER_PT};
 use super::model::{hex, Chart};
 use crate::output::plot::{self, PlotError};
 use crate::output::wording;
@@ -127,11 +127,68 @@ struct Ctx<'a> {
     bottom: f64,
 }
 
+/// The content area between running header and footer: mm from the top of the page
+/// to its top and to its bottom.
+fn content_band(layout: &Layout) -> (f64, f64) {
+    let hf = layout.fonts.header_footer * MM_PER_PT;
+    let top = layout.margins.top + hf * 1.3 + 5.0;
+    let bottom = layout.page.height_mm - layout.margins.bottom - hf * 1.3 - 4.0;
+    (top, bottom)
+}
+
+/// What of a layout can be checked before any chart exists, so that a run fails at
+/// its start, not after its Monte Carlo: every character of every template file
+/// against the embedded faces (regular and bold: notes, titles and headers are set in
+/// both), named by file, line and column; and the room the chart notes leave for rows
+/// on a chart page (placeholders counted at their own length). The raster budget of
+/// its figures is checked when the layout is read.
+///
+/// # Errors
+/// [`LayoutError`] naming the file and line of a missing character, or the layout's
+/// room, in millimetres.
+pub fn check_layout(layout: &Layout) -> Result<(), LayoutError> {
+    let metrics = Metrics::load().map_err(|e| LayoutError {
+        file: "the embedded font".into(),
+        line: None,
+        field: None,
+        message: e.to_string(),
+    })?;
+    for t in &layout.template_texts {
+        for (i, line) in t.text.lines().enumerate() {
+            let missing = [Face::Regular, Face::Bold]
+                .into_iter()
+                .find_map(|face| metrics.missing_glyph(line, face));
+            if let Some(ch) = missing {
+                let column = line.chars().take_while(|&c| c != ch).count() + 1;
+                return Err(LayoutError {
+                    file: t.file.clone(),
+                    line: Some(i + 1),
+                    field: None,
+                    message: format!(
+                        "column {column}: character {ch:?} (U+{:04X}) is not in the embedded font (DejaVu Sans); replace it",
+                        ch as u32
+                    ),
+                });
+            }
+        }
+    }
+    let notes = layout
+        .template_texts
+        .iter()
+        .find(|t| t.file.ends_with(super::layout::NOTES_FILE))
+        .map_or_else(|| super::layout::NOTES_FILE.to_string(), |t| t.file.clone());
+    pages::chart_room(layout, &metrics, &|t| t.to_string()).map_err(|e| LayoutError {
+        file: notes,
+        line: None,
+        field: None,
+        message: e.to_string(),
+    })?;
+    Ok(())
+}
+
 impl<'a> Ctx<'a> {
     fn new(doc: &'a Chart, layout: &'a Layout, metrics: &'a Metrics) -> Self {
-        let hf = layout.fonts.header_footer * MM_PER_PT;
-        let top = layout.margins.top + hf * 1.3 + 5.0;
-        let bottom = layout.page.height_mm - layout.margins.bottom - hf * 1.3 - 4.0;
+        let (top, bottom) = content_band(layout);
         Self {
             doc,
             layout,

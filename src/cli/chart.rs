@@ -17,6 +17,7 @@ use retrorig::chart::export::{
 };
 use retrorig::chart::layout::Layout;
 use retrorig::chart::model::{Chart, Summary};
+use retrorig::chart::pdf::check_layout;
 use retrorig::data::System;
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::engine::RunPlan;
@@ -104,13 +105,17 @@ pub(crate) const DEFAULT_ROW_CASES: u64 = 16_384;
 /// cases decide what they leave open).
 pub(crate) const DEFAULT_TAIL_FIRST_CASES: u64 = 2_048;
 
-/// The templates of `--templates`, or the embedded ones.
+/// The templates of `--templates`, or the embedded ones, checked as far as they can be
+/// before a chart exists (every glyph, the notes' room: [`check_layout`]) so that a bad
+/// template fails the run at its start, not after the Monte Carlo.
 pub(crate) fn load_layout(dir: Option<&std::path::Path>) -> Result<Layout, Failure> {
-    match dir {
+    let layout = match dir {
         None => Layout::embedded(),
         Some(dir) => Layout::load_dir(dir),
     }
-    .map_err(|e| Failure::usage(e.to_string()))
+    .map_err(|e| Failure::usage(e.to_string()))?;
+    check_layout(&layout).map_err(|e| Failure::usage(e.to_string()))?;
+    Ok(layout)
 }
 
 /// The validation plan of `mc`, `--max-cases` and `--estimator` over the data's

@@ -4,13 +4,13 @@
 
 use crate::chart::compare;
 use crate::chart::figures;
-use crate::chart::layout::{Align, ColumnKey, RowsPerPage, Sections, MM_PER_PT};
+use crate::chart::layout::{Align, ColumnKey, Layout, RowsPerPage, Sections, MM_PER_PT};
 use crate::chart::model::{Chart, Verdict, DO_NOT_RIG};
 use crate::data::JudgedOn;
 use crate::output::plot::{self, PlotSpec};
 use crate::output::wording::{self, MassRange};
 
-use super::canvas::{Canvas, Face, Rgb, TextRun};
+use super::canvas::{Canvas, Face, Metrics, Rgb, TextRun};
 use super::flow::Flow;
 use super::table::{self, TableGeometry};
 use super::{Book, Ctx, RenderError};
@@ -142,24 +142,7 @@ pub(super) fn chart_pages<'a>(
 ) -> Result<(), RenderError> {
     let layout = ctx.layout;
     let heading_h = layout.fonts.heading * MM_PER_PT * 1.6;
-    let probe = TableGeometry::new(layout, 0.0);
-    let room = ctx.bottom - ctx.top - heading_h - probe.header_h - chart_notes_height(ctx);
-    if let RowsPerPage::AtMost(n) = layout.rows_per_page {
-        let wanted = n as f64 * layout.row_height_mm;
-        if room < wanted {
-            return Err(RenderError::DoesNotFit(format!(
-                "rows_per_page {n} × row_height_mm {} mm needs {wanted:.0} mm but the page has {room:.0} mm under the column header and above the chart notes; reduce rows_per_page to {} or less, or make it \"fill\"",
-                layout.row_height_mm,
-                (room / layout.row_height_mm).floor()
-            )));
-        }
-    }
-    if room < layout.row_height_mm {
-        return Err(RenderError::DoesNotFit(format!(
-            "a chart page has {room:.0} mm under the column header and above the chart notes, less than one row ({} mm); use smaller fonts or margins, or fewer notes",
-            layout.row_height_mm
-        )));
-    }
+    let room = chart_room(layout, ctx.metrics, &|t| ctx.fill(t))?;
     let g = TableGeometry::new(layout, room);
     let fitted = table::fit_rows(ctx.doc, layout, ctx.metrics)?;
     let mut pages = table::paginate(&fitted, layout, &g);
@@ -219,22 +202,59 @@ pub(super) fn page_range(doc: &Chart, page_rows: &[usize]) -> String {
     format!("{} ({}) · {rows}", range.lb(), range.kg())
 }
 
-fn chart_notes_height(ctx: &Ctx<'_>) -> f64 {
-    let size = ctx.layout.fonts.body;
+/// The height the chart notes take under the table, mm, with `fill` for their
+/// placeholders.
+fn chart_notes_height(layout: &Layout, metrics: &Metrics, fill: &dyn Fn(&str) -> String) -> f64 {
+    let size = layout.fonts.body;
     let lh = size * MM_PER_PT * 1.3;
-    let lines: usize = ctx
-        .layout
+    let lines: usize = layout
         .notes
         .chart_pages
         .iter()
         .map(|n| {
-            ctx.metrics
-                .wrap(&ctx.fill(n), Face::Regular, size, ctx.width() - 4.5)
+            metrics
+                .wrap(&fill(n), Face::Regular, size, layout.text_width_mm() - 4.5)
                 .len()
         })
         .sum();
     // Lines of notes, the reasons line (up to two lines), gaps.
     (lines + REASONS_LINE_MAX) as f64 * lh + 6.0
+}
+
+/// The page height left for chart rows under the heading and column header and above
+/// the chart notes, mm; or why the layout leaves too little, in millimetres a reader
+/// can act on. Pure arithmetic on the layout and the notes (placeholders replaced by
+/// `fill`), so [`check_layout`](super::check_layout) runs it before any Monte Carlo.
+pub(super) fn chart_room(
+    layout: &Layout,
+    metrics: &Metrics,
+    fill: &dyn Fn(&str) -> String,
+) -> Result<f64, RenderError> {
+    let heading_h = layout.fonts.heading * MM_PER_PT * 1.6;
+    let probe = TableGeometry::new(layout, 0.0);
+    let (top, bottom) = super::content_band(layout);
+    let notes_h = chart_notes_height(layout, metrics, fill);
+    let room = bottom - top - heading_h - probe.header_h - notes_h;
+    if let RowsPerPage::AtMost(n) = layout.rows_per_page {
+        let wanted = n as f64 * layout.row_height_mm;
+        if room < wanted {
+            return Err(RenderError::DoesNotFit(format!(
+                "rows_per_page {n} × row_height_mm {} mm needs {wanted:.0} mm but the page has {room:.0} mm under the column header and above the chart notes ({notes_h:.0} mm); reduce rows_per_page to {} or less, or make it \"fill\"",
+                layout.row_height_mm,
+                (room / layout.row_height_mm).floor().max(0.0)
+            )));
+        }
+    }
+    if room < layout.row_height_mm {
+        return Err(RenderError::DoesNotFit(format!(
+            "a chart page has {:.0} mm under the column header and above the chart notes, less than one row ({} mm): the chart notes take {notes_h:.0} mm of the {:.0} mm between header and footer; shorten notes.md's chart-page notes by {:.0} mm, or use smaller fonts or margins",
+            room.max(0.0),
+            layout.row_height_mm,
+            bottom - top,
+            layout.row_height_mm - room
+        )));
+    }
+    Ok(room)
 }
 
 /// Lines the reasons line under a chart table may take (its room is reserved by

@@ -38,6 +38,19 @@ pub const FONT_FAMILY: &str = "DejaVu Sans";
 /// commands' `--temperature` does.
 pub const TEMPERATURE_AXIS: &str = "Ambient temperature, K";
 
+/// The most memory one raster figure may take: 1 GiB. A figure of `w × h` pixels
+/// takes [`RASTER_BYTES_PER_PIXEL`] bytes per pixel while it is rasterised (the RGBA
+/// pixmap and its RGB copy), so at most [`MAX_RASTER_PIXELS`] pixels (about
+/// 12,000 × 12,800). The chart's layout is checked against it before any Monte Carlo
+/// runs; [`rasterize`] refuses a larger figure rather than allocate it.
+pub const RASTER_BUDGET_BYTES: u64 = 1 << 30;
+
+/// Bytes per pixel while a figure is rasterised: 4 of RGBA, 3 of the RGB copy.
+pub const RASTER_BYTES_PER_PIXEL: u64 = 7;
+
+/// The largest figure, in pixels, within [`RASTER_BUDGET_BYTES`].
+pub const MAX_RASTER_PIXELS: u64 = RASTER_BUDGET_BYTES / RASTER_BYTES_PER_PIXEL;
+
 /// plotters writes `font-size = size / 1.24` into SVG; we multiply back.
 const PLOTTERS_TEXT_SCALE: f64 = 1.24;
 

@@ -40,6 +40,16 @@ pub fn rasterize(svg: &str, scale: f32) -> Result<tiny_skia::Pixmap, PlotError> 
         .to_int_size()
         .scale_by(scale)
         .ok_or_else(|| PlotError::Raster(format!("cannot scale the plot by {scale}")))?;
+    let pixels = u64::from(size.width()) * u64::from(size.height());
+    if pixels > MAX_RASTER_PIXELS {
+        return Err(PlotError::Raster(format!(
+            "a figure of {} × {} pixels would take {} MB, over the {} MB budget; lower the resolution or the figure's size",
+            size.width(),
+            size.height(),
+            pixels * RASTER_BYTES_PER_PIXEL >> 20,
+            RASTER_BUDGET_BYTES >> 20
+        )));
+    }
     let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height())
         .ok_or_else(|| PlotError::Raster("plot has zero size".into()))?;
     pixmap.fill(tiny_skia::Color::WHITE);
