@@ -556,7 +556,8 @@ fn templates(dir: &Path, edit: impl Fn(&mut String, &mut String)) -> std::path::
 fn cli_a_template_the_pdf_cannot_print_is_refused_before_the_monte_carlo() {
     let tmp = tempfile::tempdir().expect("temp dir");
     let data = small_data(tmp.path(), |_| {});
-    let cases: [(&str, Box<dyn Fn(&mut String, &mut String)>, &str); 3] = [
+    type Edit = Box<dyn Fn(&mut String, &mut String)>;
+    let cases: [(&str, Edit, &str); 3] = [
         (
             "a glyph the font lacks",
             Box::new(|_, n| {
@@ -605,4 +606,89 @@ fn cli_a_template_the_pdf_cannot_print_is_refused_before_the_monte_carlo() {
         );
         assert!(!out.exists(), "{what}: the output directory was made");
     }
+}
+
+/// The state letter of process `pid` (`T` when stopped), from /proc.
+fn process_state(pid: u32) -> Option<char> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // "pid (comm) S …": the state follows the command's closing parenthesis.
+    stat.rsplit_once(") ")?.1.chars().next()
+}
+
+#[test]
+fn cli_a_writer_behind_a_stopped_run_says_so_once_and_gives_up_after_the_stated_wait() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let data = small_data(tmp.path(), |_| {});
+    let out = tmp.path().join("D");
+    assert!(chart(&data, &out, "1", None).status.success());
+    // A chart stopped mid-publish (as by ^Z), holding the directory's lock.
+    let mut stopped = std::process::Command::new(assert_cmd::cargo::cargo_bin("retrorig"))
+        .args([
+            "chart", "--quiet", "--cases", "2000", "--seed", "2", "--data",
+        ])
+        .arg(&data)
+        .arg("--out")
+        .arg(&out)
+        .env("RETRORIG_FAULT", "stop@replace:validation.json")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("spawn");
+    let pid = stopped.id();
+    let started = std::time::Instant::now();
+    while process_state(pid) != Some('T') {
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(120),
+            "the chart never reached its publish"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    // A figure written into the same directory waits, says so once, and gives up.
+    let plot = retrorig()
+        .args(["study", "histogram", "--cases", "2000", "--plot"])
+        .arg(out.join("hist.svg"))
+        .env("RETRORIG_LOCK_WAIT", "0.5")
+        .output()
+        .expect("study");
+    let err = String::from_utf8_lossy(&plot.stderr);
+    assert_eq!(plot.status.code(), Some(3), "{err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 2, "{err}");
+    let holder = format!("(process {pid})");
+    assert!(
+        lines[0].contains("waiting for another retrorig run") && lines[0].contains(&holder),
+        "{err}"
+    );
+    assert!(lines[0].contains("at most 0.5 s"), "{err}");
+    assert!(
+        lines[1].starts_with("error:")
+            && lines[1].contains(&holder)
+            && lines[1].contains("gave up"),
+        "{err}"
+    );
+    assert!(!out.join("hist.svg").exists());
+    // Resumed, the stopped chart finishes its publish: the new set, whole.
+    // SAFETY: kill(2) with a valid signal, on our own child.
+    #[allow(unsafe_code)]
+    unsafe {
+        libc::kill(pid as libc::pid_t, libc::SIGCONT);
+    }
+    assert!(stopped.wait().expect("wait").success());
+    let set = read(&out).expect("a set");
+    assert_eq!(
+        set,
+        files(&out)
+            .into_iter()
+            .filter(|(n, _)| n != MANIFEST)
+            .collect::<Set>()
+    );
+    // An unreadable wait is refused before anything runs.
+    let bad = retrorig()
+        .args(["study", "histogram", "--cases", "2000", "--plot"])
+        .arg(out.join("hist.svg"))
+        .env("RETRORIG_LOCK_WAIT", "soon")
+        .output()
+        .expect("study");
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("RETRORIG_LOCK_WAIT"));
 }

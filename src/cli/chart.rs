@@ -372,7 +372,8 @@ pub(crate) fn write_chart(
 }
 
 /// Fault injection for the tests of an interrupted write: `kill@STAGE` aborts the
-/// process just before that step (as SIGKILL would: no clean-up), `enospc@STAGE` fails
+/// process just before that step (as SIGKILL would: no clean-up), `stop@STAGE` stops it
+/// there (as SIGSTOP would, holding the directory's lock) until SIGCONT, `enospc@STAGE` fails
 /// the step with "no space left on device". STAGE as [`Stage`] prints it
 /// (`stage:validation.json`, `sync`, `replace:rigging-chart.csv`, `publish`, …).
 /// Only in a build with the `fault-injection` feature (the tests' build: Cargo.toml's
@@ -403,6 +404,13 @@ fn fault_at(fault: Option<&str>, stage: Stage<'_>) -> std::io::Result<()> {
     }
     match action {
         "kill" => std::process::abort(),
+        // Stopped as by SIGSTOP or ^Z, holding the directory's lock, until SIGCONT.
+        #[allow(unsafe_code)]
+        // SAFETY: raise(3) with a valid signal number; no memory is involved.
+        "stop" => unsafe {
+            libc::raise(libc::SIGSTOP);
+            Ok(())
+        },
         "enospc" => Err(std::io::Error::new(
             std::io::ErrorKind::StorageFull,
             "No space left on device (injected)",

@@ -144,11 +144,41 @@ pub fn run(args: impl IntoIterator<Item = std::ffi::OsString>) -> Result<(), Fai
             return Err(Failure::usage(clap_error_line(&escaped_inputs(&e))));
         }
     };
+    lock_waiting()?;
     // One pool for the whole command, sized by its --threads: the engine and the
     // validation run on it and start no threads of their own.
     let pool = thread_pool(cli.command.threads())
         .map_err(|e| Failure::usage(format!("--threads: could not start the workers: {e}")))?;
     pool.install(|| cli.command.run())
+}
+
+/// The environment variable that bounds a writer's wait for another run's lock on an
+/// output directory, in seconds (default 60).
+pub(crate) const LOCK_WAIT_VAR: &str = "RETRORIG_LOCK_WAIT";
+
+/// How this process's writers wait for another run's lock on an output directory:
+/// at most [`LOCK_WAIT_VAR`] seconds, saying so once on stderr.
+fn lock_waiting() -> Result<(), Failure> {
+    use retrorig::output::atomic::{set_waiting, Waiting, DEFAULT_LOCK_WAIT};
+    let timeout = match std::env::var(LOCK_WAIT_VAR) {
+        Err(_) => DEFAULT_LOCK_WAIT,
+        Ok(text) => match text.trim().parse::<f64>() {
+            Ok(s) if s.is_finite() && (0.0..=86_400.0).contains(&s) => {
+                std::time::Duration::from_secs_f64(s)
+            }
+            _ => {
+                return Err(Failure::usage(format!(
+                    "{LOCK_WAIT_VAR}={:?}: not a wait in seconds; give 0 to 86400",
+                    text.chars().take(20).collect::<String>()
+                )))
+            }
+        },
+    };
+    set_waiting(Waiting {
+        timeout,
+        notice: |m| errln!("{m}"),
+    });
+    Ok(())
 }
 
 impl Command {

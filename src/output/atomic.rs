@@ -69,19 +69,90 @@ struct DirLock {
     _file: File,
 }
 
+/// How a writer waits for the directory lock another writer holds: at most `timeout`,
+/// told once through `notice` when it starts to wait (the binary prints it; the library
+/// does not print).
+#[derive(Clone, Copy, Debug)]
+pub struct Waiting {
+    /// The longest wait before the write is given up.
+    pub timeout: std::time::Duration,
+    /// Told once, with the whole message, when a write has to wait.
+    pub notice: fn(&str),
+}
+
+/// [`Waiting::timeout`] unless [`set_waiting`] says otherwise: a publish renames a
+/// few files, so a lock held longer than this belongs to a stopped or stuck run.
+pub const DEFAULT_LOCK_WAIT: std::time::Duration = std::time::Duration::from_secs(60);
+
+static WAITING: std::sync::OnceLock<Waiting> = std::sync::OnceLock::new();
+
+/// Set how every writer of this process waits for a directory's lock (once; later
+/// calls are ignored). Without it: [`DEFAULT_LOCK_WAIT`], and no notice.
+pub fn set_waiting(w: Waiting) {
+    let _ = WAITING.set(w);
+}
+
+fn waiting() -> Waiting {
+    WAITING.get().copied().unwrap_or(Waiting {
+        timeout: DEFAULT_LOCK_WAIT,
+        notice: |_| {},
+    })
+}
+
+/// " (process N)" when a chart run noted itself in `dir`'s run lock, else "".
+fn holder_of(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join(LOCK))
+        .ok()
+        .and_then(|t| t.trim().parse::<u32>().ok())
+        .map_or_else(String::new, |pid| format!(" (process {pid})"))
+}
+
 /// The directory's lock, or `None` where the file system or platform has no locks;
-/// without it no leftover can be told from a live writer's, and none is removed.
-fn lock_dir(dir: &Path) -> Option<DirLock> {
+/// without it no leftover can be told from a live writer's, and none is removed. A
+/// lock another writer holds is waited for as [`set_waiting`] says, then given up.
+///
+/// # Errors
+/// [`WriteError`] naming `dir` when another writer held it for the whole wait.
+fn lock_dir(dir: &Path) -> Result<Option<DirLock>, WriteError> {
     #[cfg(unix)]
     {
-        let file = File::open(dir).ok()?;
-        flock(&file, libc::LOCK_EX).ok()?;
-        Some(DirLock { _file: file })
+        let Ok(file) = File::open(dir) else {
+            return Ok(None);
+        };
+        let w = waiting();
+        let started = std::time::Instant::now();
+        let mut told = false;
+        loop {
+            match flock(&file, libc::LOCK_EX | libc::LOCK_NB) {
+                Ok(()) => return Ok(Some(DirLock { _file: file })),
+                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {}
+                Err(_) => return Ok(None),
+            }
+            let holder = holder_of(dir);
+            if started.elapsed() >= w.timeout {
+                return Err(fail(dir)(std::io::Error::new(
+                    std::io::ErrorKind::TimedOut,
+                    format!(
+                        "another retrorig run{holder} has held the directory for {} s; gave up (a stopped run keeps it: resume or end it)",
+                        w.timeout.as_secs_f64()
+                    ),
+                )));
+            }
+            if !told {
+                (w.notice)(&format!(
+                    "{}: waiting for another retrorig run{holder} writing there (at most {} s)",
+                    dir.display(),
+                    w.timeout.as_secs_f64()
+                ));
+                told = true;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
     }
     #[cfg(not(unix))]
     {
         let _ = dir;
-        None
+        Ok(None)
     }
 }
 
@@ -162,7 +233,7 @@ fn sync_dir(dir: &Path) -> std::io::Result<()> {
 /// ```
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     let dir = dir_of(path);
-    let lock = lock_dir(dir);
+    let lock = lock_dir(dir)?;
     if lock.is_some() {
         settle(dir);
     }
@@ -344,12 +415,9 @@ pub fn lock_run(dir: &Path) -> Result<RunLock, LockError> {
         if source.kind() != std::io::ErrorKind::WouldBlock {
             return Err(LockError::Io { path, source });
         }
-        let holder = std::fs::read_to_string(&path)
-            .ok()
-            .and_then(|t| t.trim().parse::<u32>().ok());
         return Err(LockError::Busy {
             dir: dir.to_path_buf(),
-            holder: holder.map_or_else(String::new, |pid| format!(" (process {pid})")),
+            holder: holder_of(dir),
         });
     }
     // Who holds it, for the run refused behind it.
@@ -376,8 +444,8 @@ fn try_lock_file(file: &File) -> std::io::Result<()> {
     }
 }
 
-/// `flock(2)` on `file` with `operation` (the directory lock's blocking `LOCK_EX`,
-/// the run lock's `LOCK_EX | LOCK_NB`).
+/// `flock(2)` on `file` with `operation` (`LOCK_EX | LOCK_NB` for both locks: neither
+/// blocks without a bound).
 #[cfg(unix)]
 fn flock(file: &File, operation: libc::c_int) -> std::io::Result<()> {
     use std::os::fd::AsRawFd;
@@ -587,7 +655,7 @@ pub fn publish_set_with(
     hook: &mut dyn FnMut(Stage<'_>) -> std::io::Result<()>,
 ) -> Result<Vec<PathBuf>, WriteError> {
     std::fs::create_dir_all(dir).map_err(fail(dir))?;
-    let lock = lock_dir(dir);
+    let lock = lock_dir(dir)?;
     if lock.is_some() {
         settle(dir);
     }

@@ -46,7 +46,7 @@ pub fn rasterize(svg: &str, scale: f32) -> Result<tiny_skia::Pixmap, PlotError> 
             "a figure of {} × {} pixels would take {} MB, over the {} MB budget; lower the resolution or the figure's size",
             size.width(),
             size.height(),
-            pixels * RASTER_BYTES_PER_PIXEL >> 20,
+            (pixels * RASTER_BYTES_PER_PIXEL) >> 20,
             RASTER_BUDGET_BYTES >> 20
         )));
     }
