@@ -8,7 +8,9 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 
 use retrorig::chart::export::KNOWN_FILES;
-use retrorig::output::atomic::{publish_set, publish_set_with, read_set, vouch, LOCK, MANIFEST};
+use retrorig::output::atomic::{
+    publish_set, publish_set_with, read_set, vouch, withdraw_set, write_atomic, LOCK, MANIFEST,
+};
 
 mod common;
 use common::{retrorig, small_data};
@@ -110,8 +112,21 @@ fn vouched_files_belong_to(dir: &Path, expected: &Set) {
     }
 }
 
+/// The writers into an output directory other than a chart's publish, each run after
+/// a killed publish and before the next: a study's figure ([`write_atomic`]), the
+/// removal of an earlier suggestion ([`withdraw_set`]) in a directory inside it, and
+/// a set published into that directory.
+fn other_writers(dir: &Path) {
+    write_atomic(&dir.join("hist.svg"), b"<svg/>").expect("a figure");
+    let inner = dir.join("suggested");
+    publish_set(&inner, &as_files(&new_set()), &KNOWN_FILES).expect("a suggestion");
+    withdraw_set(&inner, &KNOWN_FILES).expect("the suggestion withdrawn");
+    std::fs::remove_dir(&inner).expect("left empty");
+    std::fs::remove_file(dir.join("hist.svg")).expect("the figure");
+}
+
 #[test]
-fn a_run_killed_at_any_step_leaves_the_old_set_or_the_new_one_and_the_next_run_no_stray() {
+fn a_run_killed_at_any_step_leaves_the_old_set_or_the_new_one_through_every_other_writer() {
     let (old, new) = (old_set(), new_set());
     let all = stages(Some(&old), &new);
     assert!(all.len() > 8, "{all:?}");
@@ -132,11 +147,42 @@ fn a_run_killed_at_any_step_leaves_the_old_set_or_the_new_one_and_the_next_run_n
         let found = read(dir).unwrap_or_else(|| panic!("{at}: no set found"));
         assert!(found == old || found == new, "{at}: a mix: {found:?}");
         vouched_files_belong_to(dir, &found);
+        // Every other writer leaves the set the manifest names whole, in place.
+        other_writers(dir);
+        assert_eq!(
+            read(dir).as_ref(),
+            Some(&found),
+            "{at}: after the other writers"
+        );
+        for (n, b) in &found {
+            assert_eq!(
+                &std::fs::read(dir.join(n)).expect("in place"),
+                b,
+                "{at}: {n}"
+            );
+        }
+        assert!(strays(dir).is_empty(), "{at}: {:?}", strays(dir));
         // The next run replaces it and leaves nothing else.
         publish_set(dir, &as_files(&new), &KNOWN_FILES).expect("next run");
         assert_eq!(read(dir), Some(new.clone()), "{at}");
         assert_eq!(names(dir), names_of(&new), "{at}: strays");
     }
+}
+
+#[test]
+fn a_withdrawn_set_is_never_vouched_for_whenever_the_withdrawal_stops() {
+    // The manifest goes first: from then on nothing is vouched for, and the files go
+    // after it; a user's file beside them stays.
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let dir = tmp.path();
+    seed(dir, Some(&old_set()));
+    std::fs::write(dir.join("notes.txt"), "mine").expect("user's file");
+    withdraw_set(dir, &KNOWN_FILES).expect("withdrawn");
+    assert_eq!(names(dir), vec!["notes.txt".to_string()]);
+    assert!(read(dir).is_none());
+    // Nothing to withdraw is no error.
+    withdraw_set(dir, &KNOWN_FILES).expect("again");
+    withdraw_set(&dir.join("absent"), &KNOWN_FILES).expect("no directory");
 }
 
 #[test]
@@ -691,4 +737,140 @@ fn cli_a_writer_behind_a_stopped_run_says_so_once_and_gives_up_after_the_stated_
         .expect("study");
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("RETRORIG_LOCK_WAIT"));
+}
+
+/// The chart id a validation.json records.
+fn chart_id_of(json: &[u8]) -> String {
+    let v: serde_json::Value = serde_json::from_slice(json).expect("parses");
+    v["chart_id"].as_str().expect("chart_id").to_string()
+}
+
+/// The chart id of the set in `dir` as its validation.json records it.
+fn chart_id_in(dir: &Path) -> String {
+    chart_id_of(&std::fs::read(dir.join("validation.json")).expect("json"))
+}
+
+#[test]
+fn cli_a_run_sigkilled_at_each_kind_of_step_leaves_every_other_writer_and_reader_a_whole_set() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let data = small_data(tmp.path(), |_| {});
+    let bin = assert_cmd::cargo::cargo_bin("retrorig");
+    let quick = ["--quiet", "--cases", "64", "--max-cases", "64"];
+    let chart = |seed: &str, out: &Path, extra: &[&str], fault: Option<String>| {
+        let mut c = std::process::Command::new(&bin);
+        c.args(["chart", "--seed", seed])
+            .args(quick)
+            .args(extra)
+            .arg("--data")
+            .arg(&data)
+            .arg("--out")
+            .arg(out);
+        if let Some(f) = fault {
+            c.env("RETRORIG_FAULT", f);
+        }
+        c
+    };
+    let old_dir = tmp.path().join("old");
+    assert!(chart("1", &old_dir, &[], None)
+        .output()
+        .expect("run")
+        .status
+        .success());
+    let old = read(&old_dir).expect("old set");
+    let old_id = chart_id_in(&old_dir);
+    // Steps before the commit (a file staged, one renamed into place), the commit,
+    // and after it; every step of every kind is killed in the library's own test.
+    let steps = [
+        "stage:validation.json",
+        "replace:validation.json",
+        "publish",
+        "clean",
+    ];
+    std::thread::scope(|scope| {
+        for (i, step) in steps.iter().enumerate() {
+            let (tmp, chart, bin, data, old) = (tmp.path(), &chart, &bin, &data, &old);
+            let old_id = old_id.as_str();
+            scope.spawn(move || {
+                let out = tmp.join(format!("D{i}"));
+                std::fs::create_dir(&out).expect("dir");
+                for (n, b) in old.iter().chain([(
+                    &MANIFEST.to_string(),
+                    &std::fs::read(old_dir_manifest(tmp)).expect("manifest"),
+                )]) {
+                    std::fs::write(out.join(n), b).expect("old file");
+                }
+                // Stopped exactly before the step, then killed by a real SIGKILL.
+                let mut child = chart("2", &out, &[], Some(format!("stop@{step}")))
+                    .stdout(std::process::Stdio::null())
+                    .spawn()
+                    .expect("spawn");
+                while process_state(child.id()) != Some('T') {
+                    assert!(child.try_wait().expect("wait").is_none(), "{step}: ended");
+                    std::thread::sleep(std::time::Duration::from_millis(10));
+                }
+                child.kill().expect("SIGKILL");
+                assert!(child.wait().expect("wait").code().is_none(), "{step}");
+                // Killed before its commit the old chart stands; after it, the new.
+                let found = read(&out).unwrap_or_else(|| panic!("{step}: no set"));
+                let id = chart_id_of(&found["validation.json"]);
+                assert_eq!(id == old_id, *step != "clean", "{step}");
+                // Readers first, before any writer has recovered the directory: the
+                // rigger's lookup answers from the vouched chart or from none.
+                let lookup = std::process::Command::new(bin)
+                    .args(["lookup", "2700", "kg", "--chart"])
+                    .arg(out.join("validation.json"))
+                    .arg("--data")
+                    .arg(data)
+                    .output()
+                    .expect("lookup");
+                let (said, err) = (
+                    String::from_utf8_lossy(&lookup.stdout),
+                    String::from_utf8_lossy(&lookup.stderr),
+                );
+                assert!(
+                    said.contains(&id)
+                        || (lookup.status.code() == Some(1) && err.contains("is not the file")),
+                    "{step}: {said}{err}"
+                );
+                // --compare reads what the manifest vouches for, or refuses.
+                let dir = out.display().to_string();
+                let compared = chart("3", &tmp.join(format!("C{i}")), &["--compare", &dir], None)
+                    .output()
+                    .expect("compare");
+                let text = String::from_utf8_lossy(&compared.stdout);
+                assert!(compared.status.success(), "{step}: {compared:?}");
+                assert!(
+                    text.contains(&format!("the solver's chart {id} (validation.json)")),
+                    "{step}: compared with another chart than the vouched {id}: {text}"
+                );
+                // Then the other writers: a figure, and the next chart.
+                let plot = std::process::Command::new(bin)
+                    .args(["study", "histogram", "--cases", "2000", "--plot"])
+                    .arg(out.join("hist.svg"))
+                    .output()
+                    .expect("study");
+                assert!(plot.status.success(), "{step}: {plot:?}");
+                assert_eq!(read(&out).as_ref(), Some(&found), "{step}: changed");
+                for (n, b) in &found {
+                    assert_eq!(
+                        &std::fs::read(out.join(n)).expect("in place"),
+                        b,
+                        "{step}: {n}"
+                    );
+                }
+                assert!(chart("2", &out, &[], None)
+                    .output()
+                    .expect("run")
+                    .status
+                    .success());
+                assert!(read(&out).is_some(), "{step}");
+                assert!(strays(&out).is_empty(), "{step}: {:?}", strays(&out));
+            });
+        }
+    });
+}
+
+/// The manifest of the old set the test above copies.
+fn old_dir_manifest(tmp: &Path) -> std::path::PathBuf {
+    tmp.join("old").join(MANIFEST)
 }

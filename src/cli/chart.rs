@@ -272,22 +272,53 @@ pub(crate) fn previous_chart(old: &Path, expected: ChartKind) -> Result<Previous
     } else {
         old.to_path_buf()
     };
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        Failure::unreadable(
-            &e,
-            format!("--compare {shown}: could not read {}: {e}", path.display()),
-        )
+    // What the set's manifest vouches for — the file in place, or while a replacement
+    // is under way or was killed before its commit, the old set's saved copy — never
+    // half of a replacement. A set from before manifests is compared as it is (no
+    // rigger rigs from it here).
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or_default();
+    let vouched = retrorig::output::atomic::read_set(dir).map_err(|e| match e {
+        e @ SetError::Read { .. } => Failure::io(format!("--compare {shown}: {e}")),
+        e => Failure::usage(format!("--compare {shown}: {e}")),
     })?;
-    // A set from before manifests is compared as it is (no rigger rigs from it here);
-    // a file its manifest does not name is half of a replacement, or edited.
-    match retrorig::output::atomic::vouch(&path, text.as_bytes()) {
-        Ok(()) | Err(SetError::NoManifest { .. }) => {}
-        Err(e @ SetError::Read { .. }) => {
-            return Err(Failure::io(format!("--compare {shown}: {e}")))
+    let (text, beside) = match vouched {
+        Some(files) => {
+            let bytes = files.iter().find(|(n, _)| n == name).ok_or_else(|| {
+                Failure::usage(format!(
+                    "--compare {shown}: {} names no {name}: compare a chart's validation.json or its directory",
+                    dir.join(retrorig::output::atomic::MANIFEST).display()
+                ))
+            })?;
+            let text = String::from_utf8(bytes.1.clone()).map_err(|_| {
+                Failure::usage(format!("--compare {shown}: {name} is not UTF-8 text"))
+            })?;
+            (text, files.iter().any(|(n, _)| n == "design.json"))
         }
-        Err(e) => return Err(Failure::usage(format!("--compare {shown}: {e}"))),
-    }
-    let beside = path.with_file_name("design.json").is_file();
+        None => {
+            let text = std::fs::read_to_string(&path).map_err(|e| {
+                Failure::unreadable(
+                    &e,
+                    format!("--compare {shown}: could not read {}: {e}", path.display()),
+                )
+            })?;
+            // No manifest, or one that vouches for nothing (a withdrawn set).
+            match retrorig::output::atomic::vouch(&path, text.as_bytes()) {
+                Ok(()) | Err(SetError::NoManifest { .. }) => {}
+                Err(e @ SetError::Read { .. }) => {
+                    return Err(Failure::io(format!("--compare {shown}: {e}")))
+                }
+                Err(e) => return Err(Failure::usage(format!("--compare {shown}: {e}"))),
+            }
+            (text, path.with_file_name("design.json").is_file())
+        }
+    };
     let previous = Previous::parse(&text, &path.display().to_string(), beside)
         .map_err(|e| Failure::usage(format!("--compare {shown}: {e}")))?;
     if previous.kind() != expected {

@@ -24,7 +24,7 @@ use retrorig::design::output::{assemble, JsonFile};
 use retrorig::design::result::DesignReport;
 use retrorig::design::run::{design, Budget};
 use retrorig::design::suggest::{suggest, suggested_chart, words, Suggestions, Trial};
-use retrorig::output::atomic::write_atomic;
+use retrorig::output::atomic::publish_set;
 use retrorig::output::wording;
 use retrorig::solver::Tables;
 use retrorig::verdict::validate::{whole_batches, Plan};
@@ -135,31 +135,20 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     strict_gate(a.job.strict, record.totals.failed, record.totals.undecided)
 }
 
-/// Remove the suggested chart an earlier `--suggest` wrote in `dir`: only the names
-/// this tool writes there (the chart's set, its manifest, the data files), and the
-/// directories when they are left empty; a directory without the manifest is not ours.
+/// Remove the suggested chart an earlier `--suggest` wrote in `dir`, and its data: each
+/// set withdrawn as the publishing path does it (manifest first, then only the names
+/// this tool writes there), and the directories when they are left empty; a directory
+/// without a manifest is not ours and is left alone.
 fn remove_suggested(dir: &std::path::Path) -> Result<(), Failure> {
-    let manifest = dir.join("chart-set.json");
-    if !manifest.is_file() {
-        return Ok(());
-    }
-    let fail = |p: &std::path::Path, e: std::io::Error| {
-        Failure::usage(format!(
-            "{}: cannot remove the earlier suggestion: {e}",
-            p.display()
-        ))
-    };
+    use retrorig::output::atomic::{withdraw_set, MANIFEST};
     let data = dir.join("data");
-    let ours = KNOWN_FILES
-        .iter()
-        .map(|n| dir.join(n))
-        .chain(DATA_FILE_NAMES.iter().map(|n| data.join(n)))
-        .chain(std::iter::once(manifest));
-    for p in ours {
-        match std::fs::remove_file(&p) {
-            Ok(()) => {}
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(e) => return Err(fail(&p, e)),
+    for (d, known) in [
+        (dir, &KNOWN_FILES[..]),
+        (data.as_path(), &DATA_FILE_NAMES[..]),
+    ] {
+        if d.join(MANIFEST).is_file() {
+            withdraw_set(d, known)
+                .map_err(|e| Failure::io(format!("cannot remove the earlier suggestion: {e}")))?;
         }
     }
     // Left only when something of the user's is in them.
@@ -269,13 +258,13 @@ fn write_suggestion(
         &layout.template_files,
     );
     let dir = a.job.out.join("suggested");
+    // The data first, as one set with its own manifest: a run killed between the two
+    // leaves a chart whose recorded data hashes differ from the data beside it, which
+    // every reader of the chart refuses.
     let data_dir = dir.join("data");
-    std::fs::create_dir_all(&data_dir)
-        .map_err(|e| Failure::io(format!("{}: {e}", data_dir.display())))?;
-    for (name, bytes) in sugg.files.iter() {
-        let path = data_dir.join(name);
-        write_atomic(&path, bytes).map_err(|e| Failure::io(e.to_string()))?;
-    }
+    let data_files: Vec<(&str, &[u8])> = sugg.files.iter().collect();
+    publish_set(&data_dir, &data_files, &DATA_FILE_NAMES)
+        .map_err(|e| Failure::io(e.to_string()))?;
     let json = JsonFile {
         name: "design.json",
         value: &record,

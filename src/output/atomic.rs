@@ -705,6 +705,47 @@ fn is_plain_name(n: &str) -> bool {
     !n.is_empty() && n != "." && n != ".." && !n.contains(['/', '\\'])
 }
 
+/// Withdraw the set published in `dir`, if any: under the directory's lock, after
+/// recovering what a killed run left, the manifest goes first — from then on nothing
+/// there is vouched for, whenever the process dies — and then the files it named and
+/// the names in `known`, never any other file. The directory is left in place.
+///
+/// # Errors
+/// [`WriteError`] naming the first file that could not be removed (the manifest is
+/// then already gone: what is left is not vouched for).
+pub fn withdraw_set(dir: &Path, known: &[&str]) -> Result<(), WriteError> {
+    if !dir.is_dir() {
+        return Ok(());
+    }
+    let lock = lock_dir(dir)?;
+    if lock.is_some() {
+        settle(dir);
+    }
+    let old = read_manifest(dir).ok().flatten();
+    let names: BTreeSet<&str> = known
+        .iter()
+        .copied()
+        .chain(
+            old.iter()
+                .flat_map(|m| m.files.iter().map(|e| e.name.as_str())),
+        )
+        .filter(|n| is_plain_name(n) && *n != MANIFEST)
+        .collect();
+    let remove = |path: &Path| match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(fail(path)(e)),
+        _ => Ok(()),
+    };
+    remove(&dir.join(MANIFEST))?;
+    sync_dir(dir).map_err(fail(dir))?;
+    for n in names {
+        let path = dir.join(n);
+        if path.symlink_metadata().is_ok_and(|m| !m.is_dir()) {
+            remove(&path)?;
+        }
+    }
+    sync_dir(dir).map_err(fail(dir))
+}
+
 /// An error when `path` holds something a file cannot be renamed over.
 fn in_the_way(path: &Path) -> Result<(), WriteError> {
     match path.symlink_metadata() {
