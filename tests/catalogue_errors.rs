@@ -444,3 +444,61 @@ fn unrealisable_levels_are_skipped_and_reported() {
     let text = retrorig::solver::tables_text(&t);
     assert!(text.contains("skipped levels"), "{text}");
 }
+
+/// `text` with a byte-order mark and Windows line ends.
+fn as_a_windows_editor_saves(text: &str) -> String {
+    format!("\u{feff}{}", text.replace('\n', "\r\n"))
+}
+
+#[test]
+fn every_data_file_follows_the_same_encoding_rules() {
+    // A byte-order mark and CRLF line ends, as a Windows editor or spreadsheet saves
+    // them, are accepted in every data file, CSV and JSON alike, and read as the
+    // same values.
+    let plain = retrorig::data::Dataset::load_dir(&data_dir()).expect("data/");
+    for name in FILES.iter().chain(&["variables.json"]) {
+        let dir = tempfile::tempdir().expect("temp dir");
+        for f in FILES.iter().chain(&["variables.json"]) {
+            fs::copy(data_dir().join(f), dir.path().join(f)).expect("copy");
+        }
+        fs::write(
+            dir.path().join(name),
+            as_a_windows_editor_saves(&default_text(name)),
+        )
+        .expect("write");
+        let d =
+            retrorig::data::Dataset::load_dir(dir.path()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        // Everything but the files' hashes is as read from the plain files.
+        assert_eq!(d.catalogue.system(), plain.catalogue.system(), "{name}");
+        assert_eq!(
+            d.catalogue.parachutes(),
+            plain.catalogue.parachutes(),
+            "{name}"
+        );
+        assert_eq!(d.catalogue.primary(), plain.catalogue.primary(), "{name}");
+        assert_eq!(
+            d.catalogue.sustainer(),
+            plain.catalogue.sustainer(),
+            "{name}"
+        );
+        assert_eq!(
+            format!("{:?}", d.scenario),
+            format!("{:?}", plain.scenario),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn a_bad_value_after_a_byte_order_mark_is_named_at_its_own_line() {
+    let (text, _) = replace_json("\"max_mass_kg\": 25000", "\"max_mass_kg\": -5");
+    let want = line_of(&text, "\"max_mass_kg\"");
+    for content in [text.clone(), as_a_windows_editor_saves(&text)] {
+        let (_dir, result) = catalogue_with("system.json", content.as_bytes());
+        let err = result.expect_err("refused").to_string();
+        assert!(
+            err.starts_with(&format!("system.json:{want}: max_mass_kg")),
+            "{err}"
+        );
+    }
+}

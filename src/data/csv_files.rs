@@ -22,8 +22,19 @@ impl CsvTable {
         let mut reader = ::csv::ReaderBuilder::new()
             .trim(csv::Trim::All)
             .from_reader(bytes);
+        // Lines from the byte a record starts at, past the line end the reader may
+        // leave before it: after a CRLF its own line count (and its byte offset) stop
+        // at the `\n`, one line short.
+        let line_of = |p: &::csv::Position| {
+            let at = (p.byte() as usize).min(bytes.len());
+            let start = bytes[at..]
+                .iter()
+                .position(|b| !matches!(b, b'\r' | b'\n'))
+                .map_or(bytes.len(), |skip| at + skip);
+            super::line_at_byte(bytes, start)
+        };
         let csv_err = |e: ::csv::Error| {
-            let line = e.position().map_or(1, |p| p.line() as usize);
+            let line = e.position().map_or(1, line_of);
             let message = match e.kind() {
                 ::csv::ErrorKind::Utf8 { .. } => "not valid UTF-8".to_string(),
                 ::csv::ErrorKind::UnequalLengths {
@@ -52,7 +63,7 @@ impl CsvTable {
         let mut rows = Vec::new();
         for record in reader.records() {
             let record = record.map_err(csv_err)?;
-            let line = record.position().map_or(0, |p| p.line() as usize);
+            let line = record.position().map_or(0, line_of);
             rows.push((line, record.iter().map(str::to_string).collect()));
         }
         if rows.is_empty() {

@@ -60,10 +60,7 @@ impl Dataset {
             .get(VARIABLES_FILE)
             .unwrap_or(EMBEDDED_VARIABLES.as_bytes());
         let name = &files.variables_name;
-        let text = std::str::from_utf8(bytes).map_err(|e| {
-            let line = super::line_at_byte(bytes, e.valid_up_to());
-            DataError::invalid(name, line, super::json::SYNTAX_FIELD, "not valid UTF-8")
-        })?;
+        let text = super::json_text(name, bytes)?;
         let variables = Variables::from_json(text, name)?;
         Dataset::assemble(catalogue, &variables, bytes)
     }

@@ -131,6 +131,20 @@ impl std::fmt::Display for Place {
 }
 
 /// The 1-based line of byte `at` of `bytes`.
+/// The text of a JSON data file: UTF-8, with a leading byte-order mark dropped (as the
+/// CSV reader drops it, so every data file follows the same encoding rules; line ends
+/// `\n` or `\r\n` alike). Lines count from the text as given: the mark holds no line.
+///
+/// # Errors
+/// [`DataError`] naming `file` and the line of the first byte that is not UTF-8.
+pub(crate) fn json_text<'a>(file: &str, bytes: &'a [u8]) -> Result<&'a str, DataError> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        let line = line_at_byte(bytes, e.valid_up_to());
+        DataError::invalid(file, line, json::SYNTAX_FIELD, "not valid UTF-8")
+    })?;
+    Ok(text.strip_prefix('\u{feff}').unwrap_or(text))
+}
+
 pub(crate) fn line_at_byte(bytes: &[u8], at: usize) -> usize {
     bytes[..at.min(bytes.len())]
         .iter()

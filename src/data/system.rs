@@ -136,10 +136,7 @@ pub fn read(
     primary_motors: Vec<Motor>,
     sustainer_motors: Vec<Motor>,
 ) -> Result<(System, Pack, Pack), DataError> {
-    let text = std::str::from_utf8(bytes).map_err(|e| {
-        let line = super::line_at_byte(bytes, e.valid_up_to());
-        DataError::invalid(SYSTEM_FILE, line, json::SYNTAX_FIELD, "not valid UTF-8")
-    })?;
+    let text = super::json_text(SYSTEM_FILE, bytes)?;
     let raw: RawSystem = json::parse(text).map_err(|f| DataError::from_json(SYSTEM_FILE, f))?;
     let c = Check { text };
     let system = system(&c, &raw)?;
