@@ -670,3 +670,41 @@ fn a_full_stdout_is_an_error_not_a_panic() {
     );
     assert!(tmp.path().join("chart-set.json").is_file());
 }
+
+#[test]
+fn a_level_schedule_far_from_its_target_is_warned_about_at_its_line() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let coarse = common::small_data(tmp.path(), |s| {
+        s["primary"]["levels"] = serde_json::json!({ "schedule": [{ "step_kn": 500 }] });
+    });
+    let o = retrorig()
+        .arg("tables")
+        .arg("--data")
+        .arg(&coarse)
+        .output()
+        .expect("run");
+    assert!(o.status.success(), "{o:?}");
+    let err = String::from_utf8_lossy(&o.stderr);
+    let text = std::fs::read_to_string(coarse.join("system.json")).expect("system.json");
+    let line = text
+        .lines()
+        .position(|l| l.contains("\"levels\""))
+        .expect("primary's levels")
+        + 1;
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.starts_with(&format!(
+            "warning: system.json:{line}: primary.levels: the classes rig "
+        )),
+        "{err}"
+    );
+    assert!(err.contains("against the 7 G target"), "{err}");
+    // The report's own schedules are within the bound: no warning.
+    let plain = retrorig().arg("tables").output().expect("run");
+    assert!(plain.status.success());
+    assert!(
+        plain.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&plain.stderr)
+    );
+}

@@ -335,14 +335,19 @@ impl ChartSource {
 /// Solve the data's tables from `min_mass` (default: the data's minimum).
 pub(crate) fn solve_tables(data: &Dataset, min_mass: Option<f64>) -> Result<Tables, Failure> {
     let m = min_mass.unwrap_or(data.catalogue.system().min_mass_kg);
-    solve(&data.catalogue, m).map_err(|e| match e {
+    let tables = solve(&data.catalogue, m).map_err(|e| match e {
         // Only the minimum mass is the flag's; the rest is the data's, named by place.
         SolveError::MinMass { .. } => Failure::usage(format!(
             "--min-mass {}: {e}",
             retrorig::output::wording::echo(m)
         )),
         _ => Failure::usage(e.to_string()),
-    })
+    })?;
+    // Allowed (an engineer may study such a catalogue), but said once, at the start.
+    for w in tables.far_from_target(&data.catalogue) {
+        errln!("warning: {w}");
+    }
+    Ok(tables)
 }
 
 /// Options shared by every Monte Carlo command.

@@ -8,16 +8,17 @@
 use serde::Deserialize;
 
 use super::kn_to_n;
+use crate::output::wording::echo;
 
 /// What a checked value of a data file must be and is not; the text is the refusal
 /// [`super::json`] places after the file, line and field.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CheckError {
     /// A number outside its interval; `must` is the words for the interval.
-    #[error("{value} must be {must}")]
+    #[error("{} must be {must}", echo(*value))]
     Interval { value: f64, must: &'static str },
     /// A `[low, high]` pair that is reversed or outside `[min, max]`.
-    #[error("[{low}, {high}] must be [low, high] within [{min}, {max}]")]
+    #[error("[{}, {}] must be [low, high] within [{min}, {max}]", echo(*low), echo(*high))]
     Span {
         low: f64,
         high: f64,
@@ -25,7 +26,7 @@ pub enum CheckError {
         max: f64,
     },
     /// A thrust (kN) that is not a positive whole number of newtons.
-    #[error("{0} must be a positive whole number of newtons")]
+    #[error("{} must be a positive whole number of newtons", echo(*.0))]
     Newtons(f64),
     /// A most-motors count outside 1..=`most`.
     #[error("{n} must be within 1..={most}")]

@@ -299,8 +299,12 @@ pub fn motors(file: &'static str, bytes: &[u8]) -> Result<Vec<Motor>, DataError>
         let name = cell(&table, line, row, name_col, "name").text()?;
         let thrust = cell(&table, line, row, thrust_col, "thrust_kn");
         let thrust_kn = thrust.number_in(Interval::OpenClosed(0.0, 1e6))?;
-        let thrust_n = kn_to_n(thrust_kn)
-            .ok_or_else(|| thrust.err(format!("{thrust_kn} is not a whole number of newtons")))?;
+        let thrust_n = kn_to_n(thrust_kn).ok_or_else(|| {
+            thrust.err(format!(
+                "{} is not a whole number of newtons (at least 1 N)",
+                crate::output::wording::echo(thrust_kn)
+            ))
+        })?;
         let burn_time_s = cell(&table, line, row, burn_col, "burn_time_s")
             .number_in(Interval::OpenClosed(0.0, 100.0))?;
         let thrust_sigma_frac = cell(&table, line, row, sigma_col, "thrust_sigma_frac")

@@ -130,7 +130,6 @@ impl std::fmt::Display for Place {
     }
 }
 
-/// The 1-based line of byte `at` of `bytes`.
 /// The text of a JSON data file: UTF-8, with a leading byte-order mark dropped (as the
 /// CSV reader drops it, so every data file follows the same encoding rules; line ends
 /// `\n` or `\r\n` alike). Lines count from the text as given: the mark holds no line.
@@ -145,6 +144,7 @@ pub(crate) fn json_text<'a>(file: &str, bytes: &'a [u8]) -> Result<&'a str, Data
     Ok(text.strip_prefix('\u{feff}').unwrap_or(text))
 }
 
+/// The 1-based line of byte `at` of `bytes`.
 pub(crate) fn line_at_byte(bytes: &[u8], at: usize) -> usize {
     bytes[..at.min(bytes.len())]
         .iter()
@@ -177,12 +177,21 @@ pub fn kn_to_n(kn: f64) -> Option<i64> {
         return None;
     }
     let rounded = n.round();
-    ((n - rounded).abs() < 1e-6).then_some(rounded as i64)
+    // A positive thrust that rounds to 0 N (1e-320 kN) is no thrust.
+    ((n - rounded).abs() < 1e-6 && rounded >= 1.0).then_some(rounded as i64)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_thrust_that_rounds_to_no_newton_is_not_one() {
+        assert_eq!(kn_to_n(3.6), Some(3600));
+        assert_eq!(kn_to_n(0.001), Some(1));
+        assert_eq!(kn_to_n(1e-320), None);
+        assert_eq!(kn_to_n(1e-7), None);
+    }
 
     #[test]
     fn whole_newtons_only() {

@@ -203,6 +203,59 @@ pub struct RatioSummary {
     pub sigma_g: f64,
 }
 
+/// How far from its target a pack's classes may rig before the data is warned about:
+/// a thrust/mass ratio outside target ÷ 1.5 to target × 1.5 (the report's system rigs
+/// its primaries 6.0–8.0 G for 7 G and its sustainers 0.56–0.84 G for 0.7 G).
+pub const FAR_FROM_TARGET: f64 = 1.5;
+
+/// A pack whose classes rig thrust/mass ratios far from its target: its levels (or
+/// its motors) are too coarse or too few for the loads, so its rows will likely fail
+/// for that reason alone.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FarFromTarget {
+    /// The pack's levels in system.json.
+    pub levels: Place,
+    /// The pack's target ratio, G.
+    pub target_g: f64,
+    /// The classes' smallest and largest ratios, G.
+    pub ratios: RatioSummary,
+}
+
+impl std::fmt::Display for FarFromTarget {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}: the classes rig {} G to {} G against the {} G target (more than {FAR_FROM_TARGET} times off): the levels or motors are too coarse or too few for these loads, and rows rigged so far off will likely not pass",
+            self.levels,
+            wording::quantity(self.ratios.min_g, 3),
+            wording::quantity(self.ratios.max_g, 3),
+            wording::quantity(self.target_g, 3),
+        )
+    }
+}
+
+impl Tables {
+    /// The packs whose classes rig far from their target ratio ([`FAR_FROM_TARGET`]),
+    /// primary first; `cat` the catalogue the tables were solved from.
+    pub fn far_from_target(&self, cat: &Catalogue) -> Vec<FarFromTarget> {
+        [
+            (cat.primary(), self.thrust_ratio_summary.primary),
+            (cat.sustainer(), self.thrust_ratio_summary.sustainer),
+        ]
+        .into_iter()
+        .filter(|(pack, r)| {
+            let k = pack.target_ratio_g;
+            r.min_g < k / FAR_FROM_TARGET || r.max_g > k * FAR_FROM_TARGET
+        })
+        .map(|(pack, r)| FarFromTarget {
+            levels: pack.levels_place.clone(),
+            target_g: pack.target_ratio_g,
+            ratios: r,
+        })
+        .collect()
+    }
+}
+
 /// [`RatioSummary`] of both packs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ThrustRatioSummary {
