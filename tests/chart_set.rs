@@ -874,3 +874,127 @@ fn cli_a_run_sigkilled_at_each_kind_of_step_leaves_every_other_writer_and_reader
 fn old_dir_manifest(tmp: &Path) -> std::path::PathBuf {
     tmp.join("old").join(MANIFEST)
 }
+
+/// `cmd` run to its end, or killed and failed after a minute: a read that blocks on a
+/// special file must never hang the test run.
+fn within_a_minute(cmd: &mut std::process::Command) -> std::process::Output {
+    let mut child = cmd
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    let started = std::time::Instant::now();
+    while child.try_wait().expect("wait").is_none() {
+        if started.elapsed() > std::time::Duration::from_secs(60) {
+            let _ = child.kill();
+            panic!("{cmd:?} never ended");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().expect("output")
+}
+
+fn mkfifo(path: &Path) {
+    let _ = std::fs::remove_file(path);
+    let made = std::process::Command::new("mkfifo")
+        .arg(path)
+        .status()
+        .expect("mkfifo");
+    assert!(made.success());
+}
+
+#[test]
+fn cli_a_special_file_where_a_file_is_read_is_refused_not_opened() {
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let data = small_data(tmp.path(), |_| {});
+    let out = tmp.path().join("D");
+    assert!(chart(&data, &out, "1", None).status.success());
+    let bin = assert_cmd::cargo::cargo_bin("retrorig");
+    let run = |args: &[&str]| {
+        let mut c = std::process::Command::new(&bin);
+        c.args(args);
+        within_a_minute(&mut c)
+    };
+    let s = |p: &Path| p.display().to_string();
+    // A data file.
+    let fifo_data = tmp.path().join("fifo-data");
+    std::fs::create_dir(&fifo_data).expect("dir");
+    for f in common::DATA_FILES {
+        std::fs::copy(data.join(f), fifo_data.join(f)).expect("copy");
+    }
+    mkfifo(&fifo_data.join("parachutes.csv"));
+    let o = run(&["tables", "--data", &s(&fifo_data)]);
+    assert!(matches!(o.status.code(), Some(2 | 3)), "{o:?}");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("parachutes.csv: not a regular file"));
+    // A template.
+    let t = templates(tmp.path(), |_, n| n.push('\n'));
+    mkfifo(&t.join("notes.md"));
+    let o = run(&[
+        "chart",
+        "--templates",
+        &s(&t),
+        "--out",
+        &s(&tmp.path().join("T")),
+    ]);
+    assert!(matches!(o.status.code(), Some(2 | 3)), "{o:?}");
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("notes.md: could not read: not a regular file")
+    );
+    // The chart a rigger holds, and its manifest.
+    let held = tmp.path().join("held");
+    std::fs::create_dir(&held).expect("dir");
+    for (n, b) in files(&out) {
+        std::fs::write(held.join(n), b).expect("copy");
+    }
+    mkfifo(&held.join("validation.json"));
+    let chart_file = s(&held.join("validation.json"));
+    let o = run(&[
+        "lookup",
+        "2700",
+        "kg",
+        "--data",
+        &s(&data),
+        "--chart",
+        &chart_file,
+    ]);
+    assert!(matches!(o.status.code(), Some(2 | 3)), "{o:?}");
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("not a regular file"),
+        "{o:?}"
+    );
+    std::fs::remove_file(held.join("validation.json")).expect("fifo");
+    std::fs::write(
+        held.join("validation.json"),
+        &files(&out)["validation.json"],
+    )
+    .expect("copy");
+    mkfifo(&held.join(MANIFEST));
+    let o = run(&[
+        "lookup",
+        "2700",
+        "kg",
+        "--data",
+        &s(&data),
+        "--chart",
+        &chart_file,
+    ]);
+    assert!(matches!(o.status.code(), Some(2 | 3)), "{o:?}");
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("not a regular file"),
+        "{o:?}"
+    );
+    let o = run(&[
+        "chart",
+        "--data",
+        &s(&data),
+        "--compare",
+        &s(&held),
+        "--out",
+        &s(&tmp.path().join("C")),
+    ]);
+    assert!(matches!(o.status.code(), Some(2 | 3)), "{o:?}");
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("not a regular file"),
+        "{o:?}"
+    );
+}

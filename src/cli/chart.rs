@@ -302,7 +302,7 @@ pub(crate) fn previous_chart(old: &Path, expected: ChartKind) -> Result<Previous
             (text, files.iter().any(|(n, _)| n == "design.json"))
         }
         None => {
-            let text = std::fs::read_to_string(&path).map_err(|e| {
+            let text = retrorig::output::atomic::read_regular_text(&path).map_err(|e| {
                 Failure::unreadable(
                     &e,
                     format!("--compare {shown}: could not read {}: {e}", path.display()),

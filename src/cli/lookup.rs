@@ -246,7 +246,7 @@ pub(crate) fn held_chart(
     path: &Path,
 ) -> Result<HeldChart, Failure> {
     let shown = path.display().to_string();
-    let body = std::fs::read_to_string(path)
+    let body = retrorig::output::atomic::read_regular_text(path)
         .map_err(|e| Failure::unreadable(&e, format!("--chart {shown}: could not read: {e}")))?;
     retrorig::output::atomic::vouch(path, body.as_bytes()).map_err(|e| match e {
         SetError::Read { .. } | SetError::BadManifest { .. } => {

@@ -101,7 +101,7 @@ fn waiting() -> Waiting {
 
 /// " (process N)" when a chart run noted itself in `dir`'s run lock, else "".
 fn holder_of(dir: &Path) -> String {
-    std::fs::read_to_string(dir.join(LOCK))
+    read_regular_text(&dir.join(LOCK))
         .ok()
         .and_then(|t| t.trim().parse::<u32>().ok())
         .map_or_else(String::new, |pid| format!(" (process {pid})"))
@@ -457,6 +457,41 @@ fn flock(file: &File, operation: libc::c_int) -> std::io::Result<()> {
     }
 }
 
+/// The bytes of the regular file at `path` (a symbolic link followed). A FIFO, socket or
+/// device is refused, not opened: reading one would block for ever or never end.
+///
+/// # Errors
+/// The operating system's error, or `InvalidInput` "not a regular file".
+pub fn read_regular(path: &Path) -> std::io::Result<Vec<u8>> {
+    let m = std::fs::metadata(path)?;
+    if m.is_dir() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::IsADirectory,
+            "a directory, not a file",
+        ));
+    }
+    if !m.is_file() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file (a FIFO, socket or device)",
+        ));
+    }
+    std::fs::read(path)
+}
+
+/// [`read_regular`] as UTF-8 text.
+///
+/// # Errors
+/// As [`read_regular`], or `InvalidData` when the bytes are not UTF-8.
+pub fn read_regular_text(path: &Path) -> std::io::Result<String> {
+    String::from_utf8(read_regular(path)?).map_err(|_| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "stream did not contain valid UTF-8",
+        )
+    })
+}
+
 /// Whether the set published in `dir` is a designed chart's (its manifest names
 /// `design.json`); `false` where there is no set or its manifest cannot be read.
 pub fn holds_designed_set(dir: &Path) -> bool {
@@ -469,7 +504,7 @@ pub fn holds_designed_set(dir: &Path) -> bool {
 /// [`SetError`] when it exists but cannot be read or is not a manifest.
 pub fn read_manifest(dir: &Path) -> Result<Option<Manifest>, SetError> {
     let path = dir.join(MANIFEST);
-    let text = match std::fs::read(&path) {
+    let text = match read_regular(&path) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(source) => return Err(SetError::Read { path, source }),
@@ -537,7 +572,7 @@ pub fn read_set(dir: &Path) -> Result<Option<SetFiles>, SetError> {
                 .chain(saved.iter().map(|s| s.join(&e.name)))
                 .filter(|_| is_plain_name(&e.name));
             for p in candidates {
-                if let Ok(b) = std::fs::read(&p) {
+                if let Ok(b) = read_regular(&p) {
                     if sha256_hex(&b) == e.sha256 {
                         return Ok((e.name.clone(), b));
                     }
@@ -576,7 +611,7 @@ fn recover(dir: &Path) {
     let saved = saved_copies(dir);
     for e in m.files.iter().filter(|e| is_plain_name(&e.name)) {
         let target = dir.join(&e.name);
-        let holds = |p: &Path| std::fs::read(p).is_ok_and(|b| sha256_hex(&b) == e.sha256);
+        let holds = |p: &Path| read_regular(p).is_ok_and(|b| sha256_hex(&b) == e.sha256);
         if holds(&target) {
             continue;
         }
