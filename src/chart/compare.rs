@@ -21,143 +21,14 @@
 //! its mass range, an unchanged rig run with the same seed and cases reproduces its
 //! statistics exactly, so a change reported between such runs is a change of the inputs.
 
-use serde::Deserialize;
-
-use crate::chart::catalogue::CatalogueRecord;
-pub use crate::chart::identity::{ChartKind, ChartName, NotAChart};
-use crate::chart::model::{ChangeKind, ChangeLine, Changes, Chart, FileHash};
+pub use crate::chart::identity::{ChartKind, ChartName};
+use crate::chart::model::{ChangeKind, ChangeLine, Changes, Chart};
+pub use crate::chart::record::NotAChart;
+use crate::chart::record::{Record, RecordCriterion, RecordRow};
 use crate::data::{PARACHUTES_FILE, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE, SYSTEM_FILE};
 use crate::output::wording::{self, percent_interval, MassRange};
 use crate::solver::{row_number, PackRig, RiggingRow};
 use crate::verdict::validate::Verdict;
-
-#[derive(Debug, Deserialize)]
-struct OldReport {
-    #[serde(default)]
-    criteria: Option<OldAcceptance>,
-    #[serde(default)]
-    environment: Option<OldEnvironment>,
-    #[serde(default)]
-    provenance: Option<OldProvenance>,
-    /// Absent from charts written before the catalogue was recorded.
-    #[serde(default)]
-    catalogue: Option<CatalogueRecord>,
-    #[serde(default)]
-    min_mass_kg: Option<f64>,
-    #[serde(default)]
-    max_mass_kg: Option<f64>,
-    rows: Vec<OldRow>,
-}
-
-#[derive(Debug, Deserialize)]
-struct OldAcceptance {
-    #[serde(default)]
-    criteria: Vec<OldCriterion>,
-}
-
-#[derive(Debug, Deserialize, PartialEq)]
-struct OldCriterion {
-    limit_mps: f64,
-    max_fraction: f64,
-}
-
-#[derive(Debug, Deserialize)]
-struct OldEnvironment {
-    temperatures_k: Vec<f64>,
-    altitude_m: [f64; 2],
-    wind_mps: [f64; 2],
-    slope_deg: [f64; 2],
-    swing_deg: [f64; 2],
-    /// Absent from a chart written before the weighing error was modelled: an exact
-    /// scale.
-    #[serde(default)]
-    weighing_sd_rel: f64,
-}
-
-#[derive(Debug, Deserialize)]
-struct OldProvenance {
-    #[serde(default)]
-    tool_version: String,
-    seed: u64,
-    cases_per_row_temperature: u64,
-    #[serde(default)]
-    data_files: Vec<FileHash>,
-}
-
-#[derive(Debug, Deserialize)]
-struct OldRow {
-    #[serde(flatten)]
-    row: RiggingRow,
-    verdict: Verdict,
-    temperatures: Vec<OldTemperature>,
-}
-
-#[derive(Debug, Deserialize)]
-struct OldTemperature {
-    temperature_k: f64,
-    exceedance: Vec<OldExceedance>,
-}
-
-#[derive(Debug, Deserialize)]
-struct OldExceedance {
-    limit_mps: f64,
-    fraction: f64,
-    ci95: [f64; 2],
-}
-
-impl OldReport {
-    /// What a chart read back must hold, as a data file must: rows lightest first and
-    /// contiguous, finite masses, and every exceedance a share in [0, 1] with its
-    /// interval in order — else the comparison would report figures no run made
-    /// ("inf %"). The message names the row and field.
-    fn check(&self) -> Result<(), String> {
-        if self.rows.is_empty() {
-            return Err("the chart has no rows".into());
-        }
-        let share = |x: f64| x.is_finite() && (0.0..=1.0).contains(&x);
-        for (i, r) in self.rows.iter().enumerate() {
-            let (from, to) = (r.row.from_kg, r.row.to_kg);
-            if !(from.is_finite() && to.is_finite() && 0.0 < from && from < to) {
-                return Err(format!(
-                    "rows[{i}]: `from_kg`–`to_kg` {}–{} is not a mass range",
-                    wording::echo(from),
-                    wording::echo(to)
-                ));
-            }
-            if let Some(next) = self.rows.get(i + 1) {
-                if (next.row.from_kg - to).abs() > 1e-6 {
-                    return Err(format!(
-                        "rows[{}]: `from_kg` {} does not follow the row before it ({})",
-                        i + 1,
-                        wording::echo(next.row.from_kg),
-                        wording::echo(to)
-                    ));
-                }
-            }
-            for t in &r.temperatures {
-                if !t.temperature_k.is_finite() {
-                    return Err(format!(
-                        "rows[{i}]: `temperature_k` {} is not a temperature",
-                        wording::echo(t.temperature_k)
-                    ));
-                }
-                for e in &t.exceedance {
-                    let [lo, hi] = e.ci95;
-                    if !(share(e.fraction) && share(lo) && share(hi) && lo <= hi) {
-                        return Err(format!(
-                            "rows[{i}] at {} K: exceedance {} [{}, {}] is not a share in [0, 1] with its interval in order",
-                            wording::echo(t.temperature_k),
-                            wording::echo(e.fraction),
-                            wording::echo(lo),
-                            wording::echo(hi)
-                        ));
-                    }
-                }
-            }
-        }
-        Ok(())
-    }
-}
 
 /// Two charts of different kinds ([`ChartKind`]), which are not compared row by row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
@@ -172,13 +43,13 @@ pub struct UnlikeCharts {
 /// A previous chart read for comparison: its `validation.json` and its name.
 #[derive(Debug)]
 pub struct Previous {
-    report: OldReport,
+    report: Record,
     name: ChartName,
 }
 
 impl Previous {
     /// The previous chart whose `validation.json` has the text `text` (`file` names it
-    /// in messages), its kind and name as [`ChartName::read`] finds them
+    /// in messages), its kind and name as [`ChartName::of_record`] finds them
     /// (`design_record_beside`: its set holds `design.json`).
     ///
     /// # Errors
@@ -188,17 +59,8 @@ impl Previous {
         file: &str,
         design_record_beside: bool,
     ) -> Result<Previous, NotAChart> {
-        let name = ChartName::read(text, file, design_record_beside)?;
-        let report: OldReport = serde_json::from_str(text).map_err(|e| NotAChart {
-            file: file.to_string(),
-            line: e.line(),
-            message: e.to_string(),
-        })?;
-        report.check().map_err(|message| NotAChart {
-            file: file.to_string(),
-            line: 1,
-            message,
-        })?;
+        let report = Record::parse(text, file)?;
+        let name = ChartName::of_record(&report, file, design_record_beside);
         Ok(Previous { report, name })
     }
 
@@ -390,7 +252,7 @@ struct Move(f64, f64, [f64; 2], f64, [f64; 2]);
 /// One phrase a criterion: where it went up or down, and the largest move in full:
 /// "P(Vi > 3.5 m/s) up at 233, 288 K; most at 288 K: 1.77 % [1.41 %, 2.23 %] → …".
 fn estimate_moves(
-    o: &OldRow,
+    o: &RecordRow,
     r: &crate::verdict::validate::RowResult,
     limits: &[f64],
 ) -> Vec<String> {
@@ -485,7 +347,7 @@ impl Pairs {
 /// that file the rows show otherwise ("system.json: probe length 3.42 → 3.60 m"; the
 /// probe lengths and delays of a designed chart are the design's, not the data's, and
 /// are not read as the data's); empty when the data are the same.
-fn data_differences(new: &Chart, old: &OldReport, kind: ChartKind) -> Vec<String> {
+fn data_differences(new: &Chart, old: &Record, kind: ChartKind) -> Vec<String> {
     let Some(op) = &old.provenance else {
         return vec!["the previous chart records no data files: causes cannot be named".into()];
     };
@@ -632,14 +494,14 @@ fn same_motors(a: &PackRig, b: &PackRig) -> bool {
             .all(|(x, y)| x.name == y.name && x.count == y.count)
 }
 
-fn criteria_change(new: &Chart, old: &OldReport) -> Option<Option<String>> {
+fn criteria_change(new: &Chart, old: &Record) -> Option<Option<String>> {
     let oc = old.criteria.as_ref()?;
-    let now: Vec<OldCriterion> = new
+    let now: Vec<RecordCriterion> = new
         .validation
         .criteria
         .criteria
         .iter()
-        .map(|c| OldCriterion {
+        .map(|c| RecordCriterion {
             limit_mps: c.limit_mps,
             max_fraction: c.max_fraction,
         })
@@ -647,7 +509,7 @@ fn criteria_change(new: &Chart, old: &OldReport) -> Option<Option<String>> {
     if now == oc.criteria {
         return None;
     }
-    let words = |cs: &[OldCriterion]| {
+    let words = |cs: &[RecordCriterion]| {
         cs.iter()
             .map(|c| wording::criterion(c.limit_mps, c.max_fraction))
             .collect::<Vec<_>>()
@@ -660,7 +522,7 @@ fn criteria_change(new: &Chart, old: &OldReport) -> Option<Option<String>> {
     )))
 }
 
-fn environment_change(new: &Chart, old: &OldReport) -> Vec<Option<String>> {
+fn environment_change(new: &Chart, old: &Record) -> Vec<Option<String>> {
     let Some(oe) = &old.environment else {
         return Vec::new();
     };
@@ -708,7 +570,7 @@ fn environment_change(new: &Chart, old: &OldReport) -> Vec<Option<String>> {
 
 /// How the two runs differ beyond their data: case counts, seeds, tool. Empty when
 /// they ran alike.
-fn run_differences(new: &Chart, old: &OldReport) -> Vec<String> {
+fn run_differences(new: &Chart, old: &Record) -> Vec<String> {
     let Some(op) = &old.provenance else {
         return Vec::new();
     };

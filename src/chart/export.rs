@@ -9,12 +9,9 @@ use serde::Serialize;
 
 use crate::output::atomic::{publish_set_with, Stage, WriteError};
 
-use crate::chart::catalogue::CatalogueRecord;
 use crate::chart::layout::Layout;
-use crate::chart::model::{Chart, ChartKind, Deciding, Provenance};
-use crate::data::{Acceptance, Environment};
-use crate::solver::SkippedLevels;
-use crate::verdict::validate::{Claim, RowResult};
+use crate::chart::model::{Chart, Deciding};
+use crate::chart::record;
 
 /// Error producing or writing a chart file.
 #[derive(Debug, thiserror::Error)]
@@ -178,78 +175,12 @@ pub struct JsonValidation;
 
 impl Exporter for JsonValidation {
     fn file_name(&self) -> &'static str {
-        "validation.json"
+        record::FILE_NAME
     }
 
     fn render(&self, chart: &Chart) -> Result<Vec<u8>, ExportError> {
-        let v = &chart.validation;
-        let file = ValidationFile {
-            chart_id: chart.id(),
-            kind: chart.kind(),
-            criteria: &v.criteria,
-            claim: &v.claim,
-            environment: &v.environment,
-            provenance: &chart.provenance,
-            catalogue: v.catalogue.as_ref(),
-            min_mass_kg: v.min_mass_kg,
-            max_mass_kg: v.max_mass_kg,
-            skipped_levels: &v.skipped_levels,
-            rows: chart
-                .rows
-                .iter()
-                .zip(&v.rows)
-                .map(|(c, result)| ValidationRow {
-                    row: c.row,
-                    instruction: &c.instruction,
-                    instead: c.instead.as_deref(),
-                    deciding_figure: &c.deciding_words,
-                    deciding: c.deciding,
-                    result,
-                })
-                .collect(),
-        };
-        let mut bytes =
-            serde_json::to_vec_pretty(&file).map_err(|e| render_err(self.file_name(), e))?;
-        bytes.push(b'\n');
-        Ok(bytes)
+        record::render(chart).map_err(|e| render_err(self.file_name(), e))
     }
-}
-
-/// The fields of `validation.json`, in file order: the validation with the provenance
-/// after the envelope.
-#[derive(Serialize)]
-struct ValidationFile<'a> {
-    /// [`Chart::id`].
-    chart_id: String,
-    /// Designed or the solver's.
-    kind: ChartKind,
-    criteria: &'a Acceptance,
-    claim: &'a Claim,
-    environment: &'a Environment,
-    provenance: &'a Provenance,
-    /// The canopies and motors the rows were made from (a chart's `--compare` names
-    /// what changed in them); absent where the chart did not record them.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    catalogue: Option<&'a CatalogueRecord>,
-    min_mass_kg: f64,
-    max_mass_kg: f64,
-    skipped_levels: &'a SkippedLevels,
-    /// Each row with its chart number first (`"row": 1`, …).
-    rows: Vec<ValidationRow<'a>>,
-}
-
-/// One row of `validation.json`: its chart number, what the chart tells riggers to do
-/// with it and the figure that decided its verdict, then its validation.
-#[derive(Serialize)]
-struct ValidationRow<'a> {
-    row: usize,
-    instruction: &'a str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    instead: Option<&'a str>,
-    deciding_figure: &'a str,
-    deciding: Option<Deciding>,
-    #[serde(flatten)]
-    result: &'a RowResult,
 }
 
 /// `rigging-chart.pdf`: the field-handbook pages.

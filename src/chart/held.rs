@@ -4,9 +4,10 @@
 //! so `lookup --chart` answers from the chart itself and refuses one made from other
 //! data. Pure: the caller reads the file and passes its text.
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use crate::chart::model::{ChartKind, Deciding, FileHash, DO_NOT_RIG, RIG};
+use crate::chart::record::{self, Record};
 use crate::data::JudgedOn;
 use crate::output::wording;
 use crate::solver::RiggingRow;
@@ -72,33 +73,6 @@ pub struct HeldError {
     pub file: String,
     pub line: usize,
     pub message: String,
-}
-
-#[derive(Deserialize)]
-struct JsonChart {
-    chart_id: String,
-    kind: ChartKind,
-    provenance: JsonProvenance,
-    rows: Vec<JsonRow>,
-}
-
-#[derive(Deserialize)]
-struct JsonProvenance {
-    data_files: Vec<FileHash>,
-}
-
-#[derive(Deserialize)]
-struct JsonRow {
-    #[serde(rename = "row")]
-    number: usize,
-    #[serde(flatten)]
-    row: RiggingRow,
-    verdict: Verdict,
-    instruction: String,
-    #[serde(default)]
-    instead: Option<String>,
-    deciding: Option<Deciding>,
-    deciding_figure: String,
 }
 
 /// Says that a file lacks what this version writes: it was made by an older retrorig.
@@ -328,33 +302,37 @@ impl HeldChart {
                 return Err(err(1, older(&format!("`{key}`"))));
             }
         }
-        let j: JsonChart = serde_json::from_value(value)
-            .map_err(|e| err(1, format!("not a retrorig validation.json: {e}")))?;
-        let rows = j
-            .rows
-            .into_iter()
-            .map(|r| HeldRow {
-                row: r.number,
+        let record = Record::parse(text, file).map_err(|e| err(e.line, e.message))?;
+        let (Some(id), Some(kind)) = (record.chart_id.clone(), record.kind) else {
+            return Err(err(1, older("`chart_id` and `kind`")));
+        };
+        let data_files = record.data_files().to_vec();
+        let mut rows = Vec::with_capacity(record.rows.len());
+        for (i, r) in record.rows.into_iter().enumerate() {
+            let Some(head) = r.head else {
+                return Err(err(1, older(&format!("`instruction` in rows[{i}]"))));
+            };
+            let held = HeldRow {
+                row: head.row,
                 from_kg: r.row.from_kg,
                 to_kg: r.row.to_kg,
                 rig: HeldRig::of(&r.row),
                 verdict: r.verdict,
-                instruction: r.instruction,
-                instead: r.instead,
-                deciding: r.deciding,
-                deciding_words: r.deciding_figure,
+                instruction: head.instruction,
+                instead: head.instead,
+                deciding: head.deciding,
+                deciding_words: head.deciding_figure,
                 rigging: Some(r.row),
-            })
-            .collect::<Vec<HeldRow>>();
-        for (i, r) in rows.iter().enumerate() {
-            check_row(r).map_err(|m| err(1, format!("rows[{i}] (row {}): {m}", r.row)))?;
+            };
+            check_row(&held).map_err(|m| err(1, format!("rows[{i}] (row {}): {m}", held.row)))?;
+            rows.push(held);
         }
         Ok(HeldChart {
             file: file.to_string(),
-            id: j.chart_id,
-            kind: j.kind,
+            id,
+            kind,
             rows,
-            data_files: j.provenance.data_files,
+            data_files,
         })
     }
 
@@ -481,14 +459,9 @@ impl HeldChart {
                 )));
             }
         }
-        for w in self.rows.windows(2) {
-            if (w[0].to_kg - w[1].from_kg).abs() > 1e-6 {
-                return Err(err(format!(
-                    "rows {}–{} kg and {}–{} kg are not contiguous",
-                    w[0].from_kg, w[0].to_kg, w[1].from_kg, w[1].to_kg
-                )));
-            }
-        }
+        let ranges: Vec<(f64, f64)> = self.rows.iter().map(|r| (r.from_kg, r.to_kg)).collect();
+        record::contiguous(&ranges)
+            .map_err(|(i, m)| err(format!("row {}: {m}", self.rows[i].row)))?;
         Ok(self)
     }
 

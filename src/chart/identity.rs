@@ -6,23 +6,10 @@
 //! named by the short hash of its data files, as its pages print it. Pure: the caller
 //! reads the file and looks beside it.
 
-use serde::Deserialize;
-
 use crate::chart::held::HeldChart;
 pub use crate::chart::model::ChartKind;
-use crate::chart::model::{FileHash, Provenance};
-
-/// A written chart's `validation.json` that cannot be read as one.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}:{line}: not a retrorig validation.json: {message}")]
-pub struct NotAChart {
-    /// The file as the caller names it.
-    pub file: String,
-    /// 1-based line of the problem.
-    pub line: usize,
-    /// serde's description of it.
-    pub message: String,
-}
+use crate::chart::model::Provenance;
+use crate::chart::record::Record;
 
 /// A chart named without the machine's directories.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -38,65 +25,35 @@ pub struct ChartName {
     pub file_name: String,
 }
 
-/// The fields of a validation.json that name it.
-#[derive(Deserialize)]
-struct Named {
-    /// Absent from charts written before the kind was recorded.
-    #[serde(default)]
-    kind: Option<ChartKind>,
-    /// Absent from charts written before charts had an id.
-    #[serde(default)]
-    chart_id: Option<String>,
-    #[serde(default)]
-    provenance: Option<NamedProvenance>,
-}
-
-#[derive(Deserialize)]
-struct NamedProvenance {
-    #[serde(default)]
-    data_files: Vec<FileHash>,
-}
-
 impl ChartName {
-    /// The name of the chart whose validation.json has the text `text` (`file` names
+    /// The name of the chart whose validation.json was read as `record` (`file` names
     /// it in messages; only its file name is kept). Its kind is the one the file
     /// records; for a file from before kinds were recorded, designed when its set holds
     /// a design record (`design_record_beside`: `design.json` beside it), else the
     /// solver's.
-    ///
-    /// # Errors
-    /// `text` is not JSON of a validation.json.
-    pub fn read(
-        text: &str,
-        file: &str,
-        design_record_beside: bool,
-    ) -> Result<ChartName, NotAChart> {
-        let n: Named = serde_json::from_str(text).map_err(|e| NotAChart {
-            file: file.to_string(),
-            line: e.line(),
-            message: e.to_string(),
-        })?;
-        let kind = n.kind.unwrap_or(if design_record_beside {
+    pub fn of_record(record: &Record, file: &str, design_record_beside: bool) -> ChartName {
+        let kind = record.kind.unwrap_or(if design_record_beside {
             ChartKind::Designed
         } else {
             ChartKind::Solver
         });
-        let data_hash = n.provenance.filter(|p| !p.data_files.is_empty()).map(|p| {
+        let files = record.data_files();
+        let data_hash = (!files.is_empty()).then(|| {
             Provenance {
                 tool_version: String::new(),
                 seed: 0,
                 cases_per_row_temperature: 0,
-                data_files: p.data_files,
+                data_files: files.to_vec(),
                 template_files: Vec::new(),
             }
             .short_data_hash()
         });
-        Ok(ChartName {
+        ChartName {
             kind,
-            id: n.chart_id,
+            id: record.chart_id.clone(),
             data_hash,
             file_name: file_name(file),
-        })
+        }
     }
 
     /// The name of a chart read back for a rigger ([`HeldChart`]: its kind and id are
@@ -135,11 +92,16 @@ impl std::fmt::Display for ChartName {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::chart::model::FileHash;
+
+    fn name(text: &str, file: &str, beside: bool) -> Result<ChartName, serde_json::Error> {
+        serde_json::from_str::<Record>(text).map(|r| ChartName::of_record(&r, file, beside))
+    }
 
     #[test]
     fn the_name_keeps_the_file_name_and_drops_the_directories() {
         let text = r#"{"kind": "designed", "chart_id": "0123456789ab", "rows": []}"#;
-        let n = ChartName::read(text, "/home/someone/old/validation.json", false);
+        let n = name(text, "/home/someone/old/validation.json", false);
         assert_eq!(
             n.map(|n| n.to_string()).ok().as_deref(),
             Some("the designed chart 0123456789ab (validation.json)")
@@ -148,9 +110,9 @@ mod tests {
 
     #[test]
     fn a_chart_without_a_recorded_kind_is_designed_when_a_design_record_is_beside_it() {
-        let text = r#"{"provenance": {"data_files": [{"name": "a.csv", "sha256": "00"}]}}"#;
+        let text = r#"{"provenance": {"seed": 1, "cases_per_row_temperature": 64, "data_files": [{"name": "a.csv", "sha256": "00"}]}, "rows": []}"#;
         for (beside, kind) in [(true, ChartKind::Designed), (false, ChartKind::Solver)] {
-            let n = ChartName::read(text, "old/validation.json", beside);
+            let n = name(text, "old/validation.json", beside);
             assert_eq!(n.as_ref().map(|n| n.kind).ok(), Some(kind));
             // Named by its data's hash, as its pages print it.
             let p = Provenance {
@@ -174,8 +136,8 @@ mod tests {
 
     #[test]
     fn a_recorded_kind_wins_over_what_is_beside_the_file() {
-        let text = r#"{"kind": "solver"}"#;
-        let n = ChartName::read(text, "validation.json", true);
+        let text = r#"{"kind": "solver", "rows": []}"#;
+        let n = name(text, "validation.json", true);
         assert_eq!(n.map(|n| n.kind).ok(), Some(ChartKind::Solver));
     }
 }

@@ -19,3 +19,4 @@ pub mod identity;
 pub mod layout;
 pub mod model;
 pub mod pdf;
+pub mod record;
