@@ -15,6 +15,8 @@
 //! - [`design`]: the per-row search, splits and confirmation of `retrorig design`;
 //! - [`study`]: the engineer's analyses and the report's calibrations;
 //! - [`lookup`]: the rigger's question answered from a chart;
+//! - [`plan`]: one drop's risk in its own conditions, from the chart's rig, and its
+//!   load card;
 //! - [`output`]: wording, text tables, plots and atomic writes, shared by every output.
 //!
 //! The command line lives in the binary (`src/cli/`): no library module sees clap, and
@@ -29,6 +31,7 @@ pub mod lookup;
 pub mod model;
 pub mod montecarlo;
 pub mod output;
+pub mod plan;
 pub mod solver;
 pub mod study;
 pub mod verdict;

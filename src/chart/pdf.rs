@@ -35,6 +35,7 @@
 mod canvas;
 mod flow;
 mod pages;
+pub mod sheet;
 mod table;
 
 use std::collections::BTreeMap;
@@ -116,12 +117,53 @@ pub fn render(doc: &Chart, layout: &Layout) -> Result<Vec<u8>, RenderError> {
     write_pdf(doc, layout, pages, book.images)
 }
 
+/// The page a document is laid out on: the layout, the fonts' metrics and the
+/// content area between running header and footer. What flowing text needs, for the
+/// chart and for any other document set on the handbook's pages ([`sheet`]).
+struct Frame<'a> {
+    layout: &'a Layout,
+    metrics: &'a Metrics,
+    /// Content area between running header and footer, mm from the top.
+    top: f64,
+    bottom: f64,
+}
+
+impl<'a> Frame<'a> {
+    fn new(layout: &'a Layout, metrics: &'a Metrics) -> Self {
+        let hf = layout.fonts.header_footer * MM_PER_PT;
+        let top = layout.margins.top + hf * 1.3 + 5.0;
+        let bottom = layout.page.height_mm - layout.margins.bottom - hf * 1.3 - 4.0;
+        Self {
+            layout,
+            metrics,
+            top,
+            bottom,
+        }
+    }
+
+    /// The left edge of the text block as pages are drawn; odd pages are shifted by
+    /// the gutter when they are finished.
+    fn left(&self) -> f64 {
+        self.layout.margins.left
+    }
+
+    fn width(&self) -> f64 {
+        self.layout.text_width_mm()
+    }
+
+    fn canvas(&self) -> Canvas<'a> {
+        Canvas::new(self.metrics, self.layout.page.height_mm)
+    }
+}
+
 /// Everything page builders share.
 struct Ctx<'a> {
     doc: &'a Chart,
     layout: &'a Layout,
     metrics: &'a Metrics,
     values: BTreeMap<&'static str, String>,
+    /// The page (the same layout and metrics).
+    frame: Frame<'a>,
     /// Content area between running header and footer, mm from the top.
     top: f64,
     bottom: f64,
@@ -129,16 +171,15 @@ struct Ctx<'a> {
 
 impl<'a> Ctx<'a> {
     fn new(doc: &'a Chart, layout: &'a Layout, metrics: &'a Metrics) -> Self {
-        let hf = layout.fonts.header_footer * MM_PER_PT;
-        let top = layout.margins.top + hf * 1.3 + 5.0;
-        let bottom = layout.page.height_mm - layout.margins.bottom - hf * 1.3 - 4.0;
+        let frame = Frame::new(layout, metrics);
         Self {
             doc,
             layout,
             metrics,
             values: placeholder_values(doc),
-            top,
-            bottom,
+            top: frame.top,
+            bottom: frame.bottom,
+            frame,
         }
     }
 
@@ -280,7 +321,7 @@ fn running_texts(
     let header_base = layout.margins.top + size * MM_PER_PT * 0.95;
     let header = &layout.header;
     pair(
-        ctx,
+        &ctx.frame,
         c,
         header_base,
         (&fill(&header.left, &values), Face::Bold),
@@ -299,7 +340,7 @@ fn running_texts(
     // template hashes) fits whole beside the page number, even with a long seed.
     let footer = &layout.footer;
     pair(
-        ctx,
+        &ctx.frame,
         c,
         footer_base,
         (&fill(&footer.left, &values), Face::Condensed),
@@ -311,7 +352,7 @@ fn running_texts(
 /// not fit, the longer one is shortened with "…" (the full texts are on the title
 /// page; page numbers are short and so survive).
 fn pair(
-    ctx: &Ctx<'_>,
+    ctx: &Frame<'_>,
     c: &mut Canvas<'_>,
     baseline: f64,
     (left, left_face): (&str, Face),
@@ -373,9 +414,32 @@ fn write_pdf(
     pages: Vec<PdfPage>,
     images: Vec<(XObjectId, RawImage)>,
 ) -> Result<Vec<u8>, RenderError> {
-    let mut pdf = PdfDocument::new(&doc.title);
-    pdf.metadata.info.subject = doc.system_description.clone();
-    pdf.metadata.info.creator = doc.provenance.tool_version.clone();
+    let info = Info {
+        title: &doc.title,
+        subject: &doc.system_description,
+        creator: &doc.provenance.tool_version,
+    };
+    write_document(&info, &document_id(doc, layout), pages, images)
+}
+
+/// What a PDF's Info dictionary says of it.
+struct Info<'a> {
+    title: &'a str,
+    subject: &'a str,
+    creator: &'a str,
+}
+
+/// The PDF of `pages` (and `images`) with the embedded faces, its trailer ID `id`
+/// and no dates: the same pages give the same bytes.
+fn write_document(
+    info: &Info<'_>,
+    id: &[u8],
+    pages: Vec<PdfPage>,
+    images: Vec<(XObjectId, RawImage)>,
+) -> Result<Vec<u8>, RenderError> {
+    let mut pdf = PdfDocument::new(info.title);
+    pdf.metadata.info.subject = info.subject.to_string();
+    pdf.metadata.info.creator = info.creator.to_string();
     pdf.metadata.info.producer = RENDERER.to_string();
     for face in Face::ALL {
         let mut font_warnings = Vec::new();
@@ -406,7 +470,7 @@ fn write_pdf(
             w.msg
         )));
     }
-    fix_metadata(&mut lo, &document_id(doc, layout))?;
+    fix_metadata(&mut lo, id)?;
     lo.compress();
     let mut bytes = Vec::new();
     lo.save_to(&mut bytes)

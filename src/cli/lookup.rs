@@ -28,7 +28,7 @@ use retrorig::output::wording::MassRange;
 use retrorig::verdict::validate::Verdict;
 
 /// The chart `lookup` reads when `--chart` is not given, where it exists.
-const DEFAULT_CHART: &str = "out/validation.json";
+pub(crate) const DEFAULT_CHART: &str = "out/validation.json";
 
 #[derive(Args, Debug)]
 pub(crate) struct LookupArgs {

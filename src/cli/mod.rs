@@ -17,6 +17,7 @@ mod case;
 mod chart;
 mod design;
 mod lookup;
+mod plan;
 mod simulate;
 mod study;
 mod tables;
@@ -86,7 +87,7 @@ impl Failure {
     name = "retrorig",
     version,
     about = "Validated rigging charts for the retrorocket soft landing of airdropped cargo",
-    after_help = "Exit codes: 0 ok, 1 a validation gate failed (--strict), 2 bad input or usage, 3 a file could not be read or written (disk, permissions, a directory in the way)."
+    after_help = "Exit codes: 0 ok, 1 a validation gate failed (--strict; lookup or plan of a load not to be rigged or not GO), 2 bad input or usage, 3 a file could not be read or written (disk, permissions, a directory in the way)."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -110,6 +111,11 @@ enum Command {
     /// Validate every rigging row by Monte Carlo and write the chart (PDF, CSV, JSON).
     #[command(mut_arg("cases", |a| a.help(ROW_CASES_HELP)))]
     Chart(chart::ChartArgs),
+    /// One drop's risk in its own conditions, from the chart's rig: GO / NO GO /
+    /// UNDECIDED and the load card (`plan 6600 lb --elevation 300 --wind 0..6`), or a
+    /// whole mission (`plan --loads FILE.csv`).
+    #[command(mut_arg("cases", |a| a.help(PLAN_CASES_HELP)))]
+    Plan(plan::PlanArgs),
     /// Engineering studies: what drives impact velocity, and what to change.
     Study(study::StudyArgs),
     /// The main job: find a rig for every row that passes at every temperature, confirm
@@ -117,6 +123,10 @@ enum Command {
     #[command(mut_arg("cases", |a| a.help(ROW_CASES_HELP)))]
     Design(design::DesignArgs),
 }
+
+/// `--cases` of `plan`.
+const PLAN_CASES_HELP: &str =
+    "Landing cases per temperature at the first look (default 2048 with --estimator tail, 16384 with --estimator plain; more while a criterion is open, to --max-cases)";
 
 /// `--cases` of the commands that validate chart rows.
 const ROW_CASES_HELP: &str =
@@ -159,6 +169,7 @@ impl Command {
             Command::Tune(a) => a.mc.threads,
             Command::Chart(a) => a.job.mc.threads,
             Command::Design(a) => a.job.mc.threads,
+            Command::Plan(a) => a.mc.threads,
             Command::Study(a) => a.threads(),
             Command::Case(_) | Command::Bench(_) | Command::Tables(_) | Command::Lookup(_) => None,
         }
@@ -175,6 +186,7 @@ impl Command {
             Command::Chart(a) => chart::run(a),
             Command::Study(a) => study::run(a),
             Command::Design(a) => design::run(a),
+            Command::Plan(a) => plan::run(a),
         }
     }
 }

@@ -4,11 +4,11 @@
 use crate::chart::layout::{Align, MM_PER_PT};
 
 use super::canvas::{Canvas, Face, Rgb, TextRun};
-use super::Ctx;
+use super::{Ctx, Frame};
 
 /// Flowing text placed top to bottom, starting new pages as needed.
 pub(super) struct Flow<'c, 'a> {
-    pub(super) ctx: &'c Ctx<'a>,
+    pub(super) ctx: &'c Frame<'a>,
     pages: Vec<Canvas<'a>>,
     /// Where the next line goes, mm from the top.
     pub(super) y: f64,
@@ -19,6 +19,12 @@ pub(super) struct Flow<'c, 'a> {
 
 impl<'c, 'a> Flow<'c, 'a> {
     pub(super) fn new(ctx: &'c Ctx<'a>) -> Self {
+        Self::on(&ctx.frame)
+    }
+
+    /// Flowing text on `frame`'s pages.
+    pub(super) fn on(frame: &'c Frame<'a>) -> Self {
+        let ctx = frame;
         Self {
             ctx,
             pages: vec![ctx.canvas()],

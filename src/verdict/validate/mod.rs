@@ -478,6 +478,25 @@ fn conclude(row: &RiggingRow, temps: Vec<TemperatureResult>) -> RowResult {
     }
 }
 
+/// Validate one row's rig on `scenario` — the row's own scenario with some of its
+/// distributions changed, as a drop's plan changes them — at every temperature of
+/// `plan`, temperatures in parallel, each on the row's own stream ([`row_seed`]):
+/// the same looks, test and verdict as [`validate_rows`], so the row's own scenario
+/// and plan give exactly the chart's result for it.
+pub fn validate_scenario(
+    scenario: &Scenario,
+    row: &RiggingRow,
+    acc: &Acceptance,
+    plan: &Plan,
+) -> RowResult {
+    let temps: Vec<TemperatureResult> = plan
+        .temperatures_k
+        .par_iter()
+        .map(|&t| validate_at(scenario, row, acc, plan, t))
+        .collect();
+    conclude(row, temps)
+}
+
 /// Validate every row at every temperature, rows and temperatures in parallel; the
 /// result depends only on the inputs and the seed, never on the thread count.
 /// `progress` is called once per finished row and temperature.

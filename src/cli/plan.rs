@@ -1,0 +1,497 @@
+//! `retrorig plan 6600 lb --elevation 300 --temperature 260..290 --wind 0..6`: one
+//! drop's risk in its own conditions, from the rig of the chart the rigger holds
+//! (`--chart`, vouched for by its manifest and made from `--data`, as `lookup`
+//! checks it), simulated and decided as the chart decides a row; its load card as PDF
+//! and JSON (`--card FILE.pdf`). `plan --loads FILE.csv [--zones FILE.csv]`: a whole
+//! mission, every load planned, one PDF of load cards after a summary page, a CSV and
+//! a JSON of the results in `--out`.
+//!
+//! Exit codes: 0 GO (every load of a mission GO) on a row the chart passes; 1 NO GO or
+//! UNDECIDED, a GO on a row the chart marks DO NOT RIG (the chart stands until the
+//! engineering authority decides), or no chart vouched for; 2 bad input (a weight, a
+//! condition, a mission line, a chart file that is not one or was made from other
+//! data); 3 the file system failed.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use serde::Serialize;
+
+use super::chart::{load_layout, validation_plan, EstimatorArg};
+use super::lookup::{held_chart, DEFAULT_CHART};
+use super::{case_count, to_json, DataArgs, Failure, McArgs};
+use retrorig::chart::held::HeldChart;
+use retrorig::chart::pdf::sheet::render_sheets;
+use retrorig::data::Dataset;
+use retrorig::lookup::{lookup_held, ChartRange, LookupFailure, Weight};
+use retrorig::output::atomic::write_atomic;
+use retrorig::plan::card::{
+    cards_document, load_card, results_csv, CardInputs, LoadCard, MissionSummary,
+};
+use retrorig::plan::mission::{parse_mission, MissionLoad};
+use retrorig::plan::{
+    error_rate, parse_condition, plan_drop, plan_judgements, Condition, DropConditions,
+    DropVerdict, Loads, Quantity, Settings,
+};
+use retrorig::verdict::validate::{row_scenario, Verdict};
+
+#[derive(Args, Debug)]
+pub(crate) struct PlanArgs {
+    /// The load's weight and unit: `6600 lb`, `2994 kg` (or --loads for a mission).
+    #[arg(
+        value_name = "WEIGHT",
+        allow_hyphen_values = true,
+        required_unless_present = "loads"
+    )]
+    weight: Option<String>,
+    /// The unit, when not written with the weight: `lb` or `kg`.
+    #[arg(value_name = "UNIT")]
+    unit: Option<String>,
+    /// The chart the rigger holds: its validation.json, with the set's chart-set.json
+    /// beside it (default: out/validation.json).
+    #[arg(long, value_name = "FILE")]
+    chart: Option<PathBuf>,
+    /// Drop-zone elevation above sea level, m: a value or LO..HI.
+    #[arg(long, value_name = "M", value_parser = condition, conflicts_with = "pressure")]
+    elevation: Option<Condition>,
+    /// Surface pressure at the drop zone, kPa (in place of --elevation): a value or LO..HI.
+    #[arg(long, value_name = "KPA", value_parser = condition)]
+    pressure: Option<Condition>,
+    /// Ground temperature, K: a value or a forecast range LO..HI (judged at its ends and
+    /// at every temperature of the chart inside it).
+    #[arg(long, value_name = "K", value_parser = condition)]
+    temperature: Option<Condition>,
+    /// Wind (the load's horizontal velocity), m/s: a value or LO..HI.
+    #[arg(long, value_name = "M/S", value_parser = condition)]
+    wind: Option<Condition>,
+    /// Terrain slope, degrees (uphill +): a value or LO..HI.
+    #[arg(long, value_name = "DEG", value_parser = condition)]
+    slope: Option<Condition>,
+    /// Swing (oscillation) angle, degrees: a value or LO..HI.
+    #[arg(long, value_name = "DEG", value_parser = condition)]
+    swing: Option<Condition>,
+    /// Write the load card: FILE.pdf (one page) and FILE.json beside it.
+    #[arg(long, value_name = "FILE.pdf", conflicts_with = "loads")]
+    card: Option<PathBuf>,
+    /// A mission: one CSV line per load (id, weight, unit, drop_zone; the drop zone's
+    /// conditions in the columns elevation_m, pressure_kpa, temperature_k, wind_mps,
+    /// slope_deg, swing_deg, or in --zones).
+    #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["elevation", "pressure", "temperature", "wind", "slope", "swing"])]
+    loads: Option<PathBuf>,
+    /// The drop zones' conditions for --loads: drop_zone and the condition columns.
+    #[arg(long, value_name = "FILE.csv", requires = "loads")]
+    zones: Option<PathBuf>,
+    /// Where a mission's load-cards.pdf, mission.csv and mission.json go.
+    #[arg(
+        long,
+        value_name = "DIR",
+        default_value = "out/mission",
+        requires = "loads"
+    )]
+    out: PathBuf,
+    /// Templates directory (the chart's layout: page size, margins, fonts).
+    #[arg(long, value_name = "DIR")]
+    templates: Option<PathBuf>,
+    #[command(flatten)]
+    data: DataArgs,
+    #[command(flatten)]
+    pub(crate) mc: McArgs,
+    /// Cap on the cases of each judgement (default 262144).
+    #[arg(long, value_name = "N", value_parser = case_count(), allow_negative_numbers = true)]
+    max_cases: Option<u64>,
+    /// How a judgement open after the first look goes on, as `chart --estimator`.
+    #[arg(long, value_enum, value_name = "CHOICE", default_value = "tail")]
+    estimator: EstimatorArg,
+    /// Print JSON (the load cards) instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+fn condition(s: &str) -> Result<Condition, String> {
+    parse_condition(s).map_err(|e| e.to_string())
+}
+
+/// What every plan of a run shares: the data, the chart and how judgements are made.
+struct Context {
+    data: Dataset,
+    held: HeldChart,
+    settings: Settings,
+}
+
+pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
+    let data = a.data.load()?;
+    // Every condition is checked before the chart is read.
+    let conds = DropConditions {
+        elevation_m: a.elevation,
+        pressure_kpa: a.pressure,
+        temperature_k: a.temperature,
+        wind_mps: a.wind,
+        slope_deg: a.slope,
+        swing_deg: a.swing,
+    };
+    conds
+        .check()
+        .map_err(|(q, e)| Failure::usage(format!("{}: {e}", flag(q))))?;
+    if let Some(card) = &a.card {
+        if card
+            .extension()
+            .is_none_or(|e| !e.eq_ignore_ascii_case("pdf"))
+        {
+            return Err(Failure::usage(format!(
+                "--card {}: the file name must end in .pdf (the JSON is written beside it)",
+                card.display()
+            )));
+        }
+    }
+    let mission = match &a.loads {
+        Some(path) => Some(read_mission(path, a.zones.as_deref())?),
+        None => None,
+    };
+    let single = match (&a.weight, &mission) {
+        (Some(w), None) => Some(weight_text(w, a.unit.as_deref(), &data)?),
+        _ => None,
+    };
+    let layout = load_layout(a.templates.as_deref())?;
+    let path = match a.chart.clone() {
+        Some(p) => p,
+        None => {
+            let p = PathBuf::from(DEFAULT_CHART);
+            if !p.is_file() {
+                return Err(Failure {
+                    code: 1,
+                    message: format!(
+                        "plan: no chart to plan from ({DEFAULT_CHART} does not exist): make the certified chart with `retrorig design`, or pass the chart you hold with --chart FILE (its validation.json)"
+                    ),
+                });
+            }
+            p
+        }
+    };
+    let held = held_chart(&a.data, &data, &path)?;
+    if held.rows.iter().any(|r| r.rigging.is_none()) {
+        return Err(Failure::usage(format!(
+            "--chart {}: a chart CSV gives each rig in words only; give the chart's validation.json, which records every row's whole rig",
+            path.display()
+        )));
+    }
+    let system = data.catalogue.system();
+    let vplan = validation_plan(&a.mc, a.max_cases, a.estimator.into(), system);
+    let settings = Settings {
+        estimator: vplan.estimator,
+        cases: vplan.cases,
+        max_cases: vplan.max_cases,
+        seed: vplan.seed,
+        design: vplan.design,
+    };
+    let ctx = Context {
+        data,
+        held,
+        settings,
+    };
+    match (single, mission) {
+        (Some(text), _) => plan_one(&a, &ctx, &text, &conds, &layout),
+        (None, Some(loads)) => plan_mission(&a, &ctx, &loads, &layout),
+        (None, None) => Err(Failure::usage("plan: give a WEIGHT, or --loads FILE.csv")),
+    }
+}
+
+/// The flag of a condition.
+fn flag(q: Quantity) -> &'static str {
+    match q {
+        Quantity::Elevation => "--elevation",
+        Quantity::Pressure => "--pressure",
+        Quantity::Temperature => "--temperature",
+        Quantity::Wind => "--wind",
+        Quantity::Slope => "--slope",
+        Quantity::Swing => "--swing",
+    }
+}
+
+/// The weight as typed, checked against the data's range (bad input, 2, with or
+/// without a chart, as `lookup` checks it).
+fn weight_text(w: &str, unit: Option<&str>, data: &Dataset) -> Result<String, Failure> {
+    let text = match unit {
+        Some(u) => format!("{w} {u}"),
+        None => w.to_string(),
+    };
+    let sys = data.catalogue.system();
+    let range = ChartRange {
+        min_kg: sys.min_mass_kg,
+        max_kg: sys.max_mass_kg,
+    };
+    let checked = retrorig::lookup::parse_weight(&text).and_then(|w| {
+        if (range.min_kg..=range.max_kg).contains(&w.kg) {
+            Ok(w)
+        } else {
+            Err(retrorig::lookup::LookupError::OutOfChart {
+                mass_kg: w.kg,
+                range,
+            })
+        }
+    });
+    match checked {
+        Ok(_) => Ok(text),
+        Err(error) => Err(Failure::usage(format!(
+            "plan {text}: {}",
+            LookupFailure { error, range }
+        ))),
+    }
+}
+
+fn read_text(path: &Path, flag: &str) -> Result<String, Failure> {
+    std::fs::read_to_string(path).map_err(|e| {
+        Failure::unreadable(
+            &e,
+            format!("{flag} {}: could not read: {e}", path.display()),
+        )
+    })
+}
+
+fn read_mission(loads: &Path, zones: Option<&Path>) -> Result<Vec<MissionLoad>, Failure> {
+    let text = read_text(loads, "--loads")?;
+    let zones_text = match zones {
+        Some(z) => Some((read_text(z, "--zones")?, z.display().to_string())),
+        None => None,
+    };
+    parse_mission(
+        &text,
+        &loads.display().to_string(),
+        zones_text.as_ref().map(|(t, f)| (t.as_str(), f.as_str())),
+    )
+    .map_err(|e| Failure::usage(e.to_string()))
+}
+
+/// The plan of one load and its card.
+fn card_of(
+    ctx: &Context,
+    weight: &Weight,
+    index: usize,
+    conds: &DropConditions,
+    ids: (Option<&str>, Option<&str>),
+    rate: f64,
+    bound: f64,
+) -> Result<LoadCard, String> {
+    let row = &ctx.held.rows[index];
+    let sys = ctx.data.catalogue.system();
+    let env = &sys.environment;
+    let plan = plan_drop(
+        &ctx.data.scenario,
+        row,
+        env,
+        &sys.acceptance,
+        conds,
+        Loads::Weighed(weight.kg),
+        &ctx.settings,
+        rate,
+    )
+    .map_err(|e| e.to_string())?;
+    let rig = row.rigging.as_ref().ok_or("no rig")?;
+    let own = row_scenario(&ctx.data.scenario, rig, env);
+    Ok(load_card(
+        &CardInputs {
+            id: ids.0,
+            drop_zone: ids.1,
+            weight,
+            chart: &ctx.held,
+            index,
+            conditions: conds,
+            env,
+            own: &own,
+            wrong_go_bound: bound,
+        },
+        &plan,
+    ))
+}
+
+/// The bound on a wrong GO of an output of `made` judgements each at `rate`.
+fn wrong_go_bound(rate: f64, made: u64) -> f64 {
+    (rate * made as f64).min(1.0)
+}
+
+fn plan_one(
+    a: &PlanArgs,
+    ctx: &Context,
+    text: &str,
+    conds: &DropConditions,
+    layout: &retrorig::chart::layout::Layout,
+) -> Result<(), Failure> {
+    let (w, i) =
+        lookup_held(&ctx.held, text).map_err(|e| Failure::usage(format!("plan {text}: {e}")))?;
+    let sys = ctx.data.catalogue.system();
+    let made = plan_judgements(&sys.acceptance, conds.temperatures(&sys.environment).len());
+    let rate = error_rate(&sys.acceptance, made);
+    let card = card_of(
+        ctx,
+        &w,
+        i,
+        conds,
+        (None, None),
+        rate,
+        wrong_go_bound(rate, made),
+    )
+    .map_err(|m| Failure::usage(format!("plan {text}: {m}")))?;
+    if let Some(path) = &a.card {
+        let doc = cards_document(std::slice::from_ref(&card), None);
+        let pdf = render_sheets(&doc, layout)
+            .map_err(|e| Failure::usage(format!("--card {}: {e}", path.display())))?;
+        let json = to_json(&card)? + "\n";
+        let json_path = path.with_extension("json");
+        for (p, bytes) in [(path.clone(), pdf), (json_path, json.into_bytes())] {
+            write_atomic(&p, &bytes).map_err(|e| Failure::io(format!("--card {e}")))?;
+        }
+    }
+    if a.json {
+        outln!("{}", to_json(&card)?);
+    } else {
+        out!("{}", card.text());
+        if let Some(path) = &a.card {
+            outln!(
+                "wrote {} and {}",
+                path.display(),
+                path.with_extension("json").display()
+            );
+        }
+    }
+    gate(std::slice::from_ref(&card))
+}
+
+/// Exit 0 only when every load is GO on a row the chart passes.
+fn gate(cards: &[LoadCard]) -> Result<(), Failure> {
+    let not_go: Vec<String> = cards
+        .iter()
+        .filter(|c| c.plan.verdict != DropVerdict::Go)
+        .map(|c| who(c, c.plan.verdict.label()))
+        .collect();
+    let on_dnr: Vec<String> = cards
+        .iter()
+        .filter(|c| c.plan.verdict == DropVerdict::Go && c.row.verdict != Verdict::Pass)
+        .map(|c| {
+            who(
+                c,
+                &format!(
+                    "GO for this drop, but row {} is {} in the chart: DO NOT RIG unless the engineering authority decides",
+                    c.row.number,
+                    c.row.verdict.label()
+                ),
+            )
+        })
+        .collect();
+    if not_go.is_empty() && on_dnr.is_empty() {
+        return Ok(());
+    }
+    let mut parts = not_go;
+    parts.extend(on_dnr);
+    Err(Failure {
+        code: 1,
+        message: format!("plan: {}", parts.join("; ")),
+    })
+}
+
+fn who(c: &LoadCard, what: &str) -> String {
+    match &c.id {
+        Some(id) => format!("load {id} {what}"),
+        None => format!("load {} {what}", c.load.words),
+    }
+}
+
+#[derive(Serialize)]
+struct MissionJson<'a> {
+    summary: &'a MissionSummary,
+    loads: &'a [LoadCard],
+}
+
+fn plan_mission(
+    a: &PlanArgs,
+    ctx: &Context,
+    loads: &[MissionLoad],
+    layout: &retrorig::chart::layout::Layout,
+) -> Result<(), Failure> {
+    let file = a
+        .loads
+        .as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_default();
+    let sys = ctx.data.catalogue.system();
+    // Every line's row is found before anything is planned.
+    let mut found = Vec::with_capacity(loads.len());
+    for l in loads {
+        let (w, i) = lookup_held(&ctx.held, &l.weight_text)
+            .map_err(|e| Failure::usage(format!("{file}:{}: `weight`: {e}", l.line)))?;
+        found.push((w, i));
+    }
+    let made: u64 = loads
+        .iter()
+        .map(|l| {
+            plan_judgements(
+                &sys.acceptance,
+                l.conditions.temperatures(&sys.environment).len(),
+            )
+        })
+        .sum();
+    let rate = error_rate(&sys.acceptance, made);
+    let bound = wrong_go_bound(rate, made);
+    let mut cards = Vec::with_capacity(loads.len());
+    for (l, (w, i)) in loads.iter().zip(&found) {
+        let card = card_of(
+            ctx,
+            w,
+            *i,
+            &l.conditions,
+            (Some(&l.id), Some(&l.drop_zone)),
+            rate,
+            bound,
+        )
+        .map_err(|m| Failure::usage(format!("{file}:{}: {m}", l.line)))?;
+        cards.push(card);
+    }
+    let summary = MissionSummary::of(&cards, bound);
+    let doc = cards_document(&cards, Some(&summary));
+    let pdf = render_sheets(&doc, layout)
+        .map_err(|e| Failure::usage(format!("--out {}: {e}", a.out.display())))?;
+    let csv = results_csv(&cards)
+        .map_err(|e| Failure::usage(format!("could not write the results CSV: {e}")))?;
+    let json = to_json(&MissionJson {
+        summary: &summary,
+        loads: &cards,
+    })? + "\n";
+    std::fs::create_dir_all(&a.out)
+        .map_err(|e| Failure::io(format!("--out {}: could not create: {e}", a.out.display())))?;
+    let files = [
+        ("load-cards.pdf", pdf),
+        ("mission.csv", csv.into_bytes()),
+        ("mission.json", json.into_bytes()),
+    ];
+    for (name, bytes) in &files {
+        write_atomic(&a.out.join(name), bytes).map_err(|e| Failure::io(e.to_string()))?;
+    }
+    if a.json {
+        outln!(
+            "{}",
+            to_json(&MissionJson {
+                summary: &summary,
+                loads: &cards,
+            })?
+        );
+    } else {
+        for c in &cards {
+            let mut line = format!(
+                "{:<8} {:<10} {:<26} row {:>3} {:<10} {}",
+                c.id.as_deref().unwrap_or(""),
+                c.drop_zone.as_deref().unwrap_or(""),
+                c.load.words,
+                c.row.number,
+                c.row.verdict.label(),
+                c.verdict_words()
+            );
+            if !c.plan.outside.is_empty() {
+                line += " [outside the chart's envelope]";
+            }
+            outln!("{}", line.trim_end());
+        }
+        outln!("{}", summary.words());
+        for (name, _) in &files {
+            outln!("wrote {}", a.out.join(name).display());
+        }
+    }
+    gate(&cards)
+}
