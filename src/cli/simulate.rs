@@ -1,19 +1,25 @@
 //! `retrorig simulate`: the report's aggregate Monte Carlo — one scenario (a preset's σ
-//! of the thrust ratios, or the σ of the rocket tables above `--min-mass`), its
-//! impact-velocity statistics at each temperature, as a table or JSON.
+//! of the thrust ratios, or the σ of the rocket tables above `--min-mass`), or a row
+//! of a written chart with its own rig (`--chart FILE --row N`, the scenario the chart
+//! validated the row on) — its impact-velocity statistics at each temperature, as a
+//! table or JSON.
 
 use std::fmt::Write as _;
 
 use clap::Args;
 use serde::Serialize;
 
+use std::path::PathBuf;
+
+use super::lookup::held_chart;
 use super::{
-    find_preset, parse_temperature, preset_scenario, solve_tables, to_json, ChartSource, Failure,
-    McArgs, ScenarioArgs,
+    find_preset, parse_row, parse_temperature, preset_scenario, solve_tables, to_json, ChartSource,
+    Failure, McArgs, ScenarioArgs,
 };
 use retrorig::model::descent::{Conditions, SlopeForm};
 use retrorig::montecarlo::engine::{simulate, RunPlan, RunSummary};
 use retrorig::montecarlo::sampling::{Design, Scenario, Var};
+use retrorig::verdict::validate::row_scenario;
 
 #[derive(Args, Debug)]
 pub(crate) struct SimulateArgs {
@@ -21,6 +27,14 @@ pub(crate) struct SimulateArgs {
     /// Rs/M). With --min-mass instead, σ comes from the rocket tables above that mass.
     #[arg(long, value_name = "NAME", conflicts_with = "min_mass")]
     system: Option<String>,
+    /// A written chart (its validation.json, vouched for by its chart-set.json and made
+    /// from --data): with --row, simulate that row with the rig, probe length and delay
+    /// the chart records, over the chart's envelope (then --set).
+    #[arg(long, value_name = "FILE", requires = "row", conflicts_with_all = ["system", "min_mass"])]
+    chart: Option<PathBuf>,
+    /// The row of --chart, as the chart numbers it.
+    #[arg(long, value_name = "N", value_parser = parse_row, requires = "chart")]
+    row: Option<usize>,
     /// Ambient temperatures, K (comma-separated, each 150–400).
     #[arg(long, value_name = "K", value_delimiter = ',', default_value = "233,260,288,311", value_parser = parse_temperature, allow_hyphen_values = true)]
     temperature: Vec<f64>,
@@ -57,11 +71,48 @@ struct Plan {
     scenario: Scenario,
     run: RunPlan,
     slope_form: SlopeForm,
+    /// "aggregate" (a preset or the tables' σ) or "row" (a chart row's own rig).
+    mode: &'static str,
 }
 
 impl Plan {
     fn new(a: &SimulateArgs) -> Result<Plan, Failure> {
         let data = a.source.data.load()?;
+        if let (Some(path), Some(n)) = (&a.chart, a.row) {
+            // Refused as bad input whatever the reason: an engineer's run, no rigger's gate.
+            let held = held_chart(&a.source.data, &data, path).map_err(|f| match f.code {
+                1 => Failure::usage(f.message),
+                _ => f,
+            })?;
+            let Some(row) = held.rows.iter().find(|r| r.row == n) else {
+                return Err(Failure::usage(format!(
+                    "--row {n}: --chart {} has rows 1 to {}",
+                    path.display(),
+                    held.rows.len()
+                )));
+            };
+            let Some(rig) = &row.rigging else {
+                return Err(Failure::usage(format!(
+                    "--chart {}: a chart CSV gives each rig in words only; give the chart's validation.json",
+                    path.display()
+                )));
+            };
+            let env = &data.catalogue.system().environment;
+            let mut s = row_scenario(&data.scenario, rig, env);
+            a.scenario.apply(&mut s)?;
+            return Ok(Plan {
+                system: Some(format!(
+                    "row {n} of the {} chart {}",
+                    held.kind.label(),
+                    held.id
+                )),
+                min_mass_kg: row.from_kg,
+                scenario: s,
+                run: a.mc.plan(100_000),
+                slope_form: a.scenario.eq14.into(),
+                mode: "row",
+            });
+        }
         let (system, min_mass_kg, scenario) = match (&a.system, a.source.min_mass) {
             (_, Some(m)) => {
                 let t = solve_tables(&data, Some(m))?;
@@ -83,6 +134,7 @@ impl Plan {
             scenario,
             run: a.mc.plan(100_000),
             slope_form: a.scenario.eq14.into(),
+            mode: "aggregate",
         })
     }
 }
@@ -119,7 +171,7 @@ pub(crate) fn run(a: SimulateArgs) -> Result<(), Failure> {
         runs.push(r.summary(t));
     }
     let out = SimulateOutput {
-        mode: "aggregate",
+        mode: plan.mode,
         system: plan.system,
         min_mass_kg: plan.min_mass_kg,
         cases: plan.run.cases,
@@ -149,19 +201,44 @@ fn simulate_text(o: &SimulateOutput) -> String {
         .system
         .as_ref()
         .map_or_else(|| "tables-derived σ".to_string(), |n| format!("system {n}"));
+    let head = if o.mode == "row" {
+        format!(
+            "Monte Carlo of {} with its own rig (from {} kg)",
+            o.system.as_deref().unwrap_or(""),
+            o.min_mass_kg
+        )
+    } else {
+        format!(
+            "Aggregate Monte Carlo, {sys} (min mass {} kg)",
+            o.min_mass_kg
+        )
+    };
     let _ = writeln!(
         s,
-        "Aggregate Monte Carlo, {sys} (min mass {} kg): {} cases per temperature, seed {}, {} sampling, eq. 14 {}",
-        o.min_mass_kg,
+        "{head}: {} cases per temperature, seed {}, {} sampling, eq. 14 {}",
         o.cases,
         o.seed,
-        if o.sampling == Design::Lhs { "Latin hypercube" } else { "random" },
+        if o.sampling == Design::Lhs {
+            "Latin hypercube"
+        } else {
+            "random"
+        },
         o.eq14
     );
+    let sigmas = if o.mode == "row" {
+        format!(
+            "σ of the packs' thrust (relative) {:.3} primary, {:.3} sustainer",
+            o.primary_tmr_sigma_g, o.sustainer_tmr_sigma_g
+        )
+    } else {
+        format!(
+            "σ Rp/M {:.3} G, σ Rs/M {:.3} G",
+            o.primary_tmr_sigma_g, o.sustainer_tmr_sigma_g
+        )
+    };
     let _ = writeln!(
         s,
-        "σ Rp/M {:.3} G, σ Rs/M {:.3} G. Impact velocity Vi in m/s; P(Vi > limit) with 95 % Wilson interval.\n",
-        o.primary_tmr_sigma_g, o.sustainer_tmr_sigma_g
+        "{sigmas}. Impact velocity Vi in m/s; P(Vi > limit) with 95 % Wilson interval.\n"
     );
     let _ = write!(
         s,

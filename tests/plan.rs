@@ -1,0 +1,512 @@
+//! `retrorig plan`: a drop planned in its own conditions from the chart's rig.
+//!
+//! - With the chart's whole envelope (no condition given, or the envelope's own ranges
+//!   given) and the row's loads, a plan is the chart's validation of the row: the same
+//!   verdict and the same deciding figure, to the bit.
+//! - In fixed conditions a plan agrees with `simulate --chart --row --set` of the
+//!   overrides the plan prints.
+//! - Conditions outside the envelope are named; a load on a row not to be rigged gets
+//!   its plan headed by the row's verdict; the exit code is a gate.
+//! - The load card is one page holding every field, the same bytes whatever the
+//!   thread count; a mission writes its cards after a summary page, its CSV and JSON,
+//!   and nothing at all when one line is bad.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use serde_json::Value;
+
+mod common;
+use common::{json_of, pdftotext, refused, retrorig, small_data};
+
+use retrorig::chart::held::HeldChart;
+use retrorig::data::Dataset;
+use retrorig::montecarlo::sampling::Design;
+use retrorig::plan::{parse_condition, plan_drop, DropConditions, Loads, Settings};
+use retrorig::verdict::validate::{Estimator, Verdict};
+
+/// The small catalogue (2650–3300 kg) designed with the defaults: rows that pass and
+/// one that does not. Run once per test binary.
+fn designed() -> &'static (tempfile::TempDir, PathBuf, PathBuf) {
+    static CHART: OnceLock<(tempfile::TempDir, PathBuf, PathBuf)> = OnceLock::new();
+    CHART.get_or_init(|| {
+        let tmp = tempfile::tempdir().unwrap();
+        let data = small_data(tmp.path(), |_| {});
+        let out = tmp.path().join("out");
+        let o = retrorig()
+            .args(["design", "--quiet", "--data"])
+            .arg(&data)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        (tmp, data, out.join("validation.json"))
+    })
+}
+
+fn data_dir() -> &'static Path {
+    &designed().1
+}
+
+fn chart_file() -> &'static Path {
+    &designed().2
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// `plan` on the designed small chart with `extra` arguments.
+fn plan(extra: &[&str]) -> std::process::Output {
+    retrorig()
+        .args(["plan", "--data", s(data_dir()), "--chart", s(chart_file())])
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+fn validation() -> Value {
+    serde_json::from_str(&std::fs::read_to_string(chart_file()).unwrap()).unwrap()
+}
+
+#[test]
+fn a_plan_over_the_whole_envelope_reproduces_the_charts_verdict_for_every_row() {
+    let text = std::fs::read_to_string(chart_file()).unwrap();
+    let held = HeldChart::parse(&text, "validation.json").unwrap();
+    let data = Dataset::load(Some(data_dir())).unwrap();
+    let sys = data.catalogue.system();
+    let env = &sys.environment;
+    let v = validation();
+    // The chart's own settings: its estimator, first look and cap, seed, and the rate
+    // each of its judgements was made at.
+    let settings = Settings {
+        estimator: Estimator::Tail,
+        cases: 2048,
+        max_cases: 262_144,
+        seed: v["provenance"]["seed"].as_u64().unwrap(),
+        design: Design::Random,
+    };
+    let rate = v["claim"]["per_judgement_error_rate"].as_f64().unwrap();
+    let r = |[lo, hi]: [f64; 2]| parse_condition(&format!("{lo}..{hi}")).ok();
+    let t = &env.temperatures_k;
+    let envelope = DropConditions {
+        elevation_m: r(env.altitude_m),
+        temperature_k: r([t[0], t[t.len() - 1]]),
+        wind_mps: r(env.wind_mps),
+        slope_deg: r(env.slope_deg),
+        swing_deg: r(env.swing_deg),
+        pressure_kpa: None,
+    };
+    assert!(held.rows.iter().any(|r| r.verdict == Verdict::Pass));
+    assert!(held.rows.iter().any(|r| r.verdict != Verdict::Pass));
+    for row in &held.rows {
+        for conds in [DropConditions::default(), envelope] {
+            let p = plan_drop(
+                &data.scenario,
+                row,
+                env,
+                &sys.acceptance,
+                &conds,
+                Loads::Row,
+                &settings,
+                rate,
+            )
+            .unwrap();
+            assert_eq!(p.verdict.as_verdict(), row.verdict, "row {}", row.row);
+            // The same judgement: the same temperature, criterion and cases; its
+            // shares as the chart's JSON holds them (serde_json reads a float back to
+            // within its last bit, not always to it).
+            let (a, b) = (p.deciding.unwrap(), row.deciding.unwrap());
+            assert_eq!(
+                (
+                    a.temperature_k,
+                    a.limit_mps,
+                    a.max_fraction,
+                    a.cases,
+                    a.judged_on
+                ),
+                (
+                    b.temperature_k,
+                    b.limit_mps,
+                    b.max_fraction,
+                    b.cases,
+                    b.judged_on
+                ),
+                "row {}",
+                row.row
+            );
+            for (x, y) in [
+                (a.fraction, b.fraction),
+                (a.lower, b.lower),
+                (a.upper, b.upper),
+                (a.mean_vi_mps, b.mean_vi_mps),
+            ] {
+                assert!(
+                    (x - y).abs() <= 1e-12 * y.abs().max(1e-300),
+                    "row {}: {a:?} {b:?}",
+                    row.row
+                );
+            }
+            assert!(p.outside.is_empty(), "{:?}", p.outside);
+        }
+    }
+}
+
+/// The exceedance of 3.5 m/s `simulate` reports in its JSON: fraction and 95 % interval.
+fn simulated(json: &Value) -> (f64, [f64; 2]) {
+    let e = json["runs"][0]["exceedance"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["limit_mps"] == 3.5)
+        .unwrap();
+    let ci = e["ci95"].as_array().unwrap();
+    (
+        e["fraction"].as_f64().unwrap(),
+        [ci[0].as_f64().unwrap(), ci[1].as_f64().unwrap()],
+    )
+}
+
+#[test]
+fn a_plan_in_fixed_conditions_agrees_with_simulate_set_of_the_same_conditions() {
+    // Row 6 fails at 311 K over the envelope; at a high, windy drop zone in the heat
+    // its exceedance is a few percent: enough cases above the limit to compare.
+    for weight in ["3100 kg", "3300 kg"] {
+        let out = plan(&[
+            weight,
+            "--elevation",
+            "1500",
+            "--temperature",
+            "311",
+            "--wind",
+            "10",
+            "--slope",
+            "0",
+            "--swing",
+            "0",
+            "--estimator",
+            "plain",
+            "--json",
+        ]);
+        let card: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let row = card["row"]["number"].as_u64().unwrap().to_string();
+        let d = &card["plan"]["deciding"];
+        let (lo, hi) = (d["lower"].as_f64().unwrap(), d["upper"].as_f64().unwrap());
+        let mut args = vec![
+            "simulate".to_string(),
+            "--data".into(),
+            s(data_dir()).into(),
+            "--chart".into(),
+            s(chart_file()).into(),
+            "--row".into(),
+            row,
+            "--temperature".into(),
+            "311".into(),
+            "--cases".into(),
+            "400000".into(),
+            "--seed".into(),
+            "77".into(),
+            "--json".into(),
+        ];
+        for o in card["plan"]["overrides"].as_array().unwrap() {
+            args.push("--set".into());
+            args.push(o.as_str().unwrap().into());
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (fraction, ci) = simulated(&json_of(&args));
+        assert!(fraction > 0.002, "{weight}: too few exceedances to compare");
+        // The plan's bounds are a 95 % confidence sequence, simulate's a 95 % Wilson
+        // interval on independent random numbers: the same share lies in both, so they
+        // overlap unless one of them missed it.
+        assert!(
+            lo <= ci[1] && ci[0] <= hi,
+            "{weight}: plan [{lo}, {hi}], simulate {fraction} [{}, {}]",
+            ci[0],
+            ci[1]
+        );
+        // Where simulate's interval lies wholly on one side of the limit, the plan's
+        // verdict is on that side or undecided, never the other.
+        let verdict = card["plan"]["verdict"].as_str().unwrap();
+        if ci[0] > 0.01 {
+            assert_ne!(verdict, "GO", "{weight}");
+        }
+        if ci[1] < 0.01 {
+            assert_ne!(verdict, "NO GO", "{weight}");
+        }
+    }
+}
+
+#[test]
+fn conditions_outside_the_envelope_are_named_and_the_plan_still_decides() {
+    let out = plan(&[
+        "6600 lb",
+        "--elevation",
+        "2000",
+        "--temperature",
+        "300..320",
+        "--wind",
+        "0..6",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("drop-zone elevation 2,000 m is above the chart's 1,525 m: the chart's PASS does not cover this drop; the plan's figure does"),
+        "{text}"
+    );
+    assert!(
+        text.contains("ground temperature 320 K is above the chart's 311 K"),
+        "{text}"
+    );
+    assert!(text.contains("judged at 300, 311, 320 K"), "{text}");
+    assert!(!text.contains("wind 6 m/s is"), "{text}");
+    let out = plan(&["6600 lb", "--pressure", "80", "--json"]);
+    let card: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let outside = card["plan"]["outside"].as_array().unwrap();
+    assert_eq!(outside.len(), 1, "{outside:?}");
+    assert!(outside[0]
+        .as_str()
+        .unwrap()
+        .starts_with("surface pressure 80 kPa is below the chart's"));
+}
+
+#[test]
+fn a_load_on_a_row_not_to_be_rigged_gets_its_plan_headed_by_the_rows_verdict() {
+    let out = plan(&["3100 kg"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let first_two: Vec<&str> = text.lines().take(2).collect();
+    assert!(first_two[0].contains("row 6, 3,061–3,181 kg"), "{text}");
+    assert!(
+        first_two[1]
+            .starts_with("  DO NOT RIG: the chart's row 6 is FAIL: P(Vi > 3.5 m/s) at least"),
+        "{text}"
+    );
+    assert!(text.contains("\nPlan: "), "{text}");
+    // Not to be rigged on the chart's word, whatever the plan says.
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+}
+
+#[test]
+fn a_go_on_a_passing_row_exits_0_and_the_card_is_one_page_with_every_field() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut bytes = Vec::new();
+    for threads in ["1", "2"] {
+        let pdf = tmp.path().join(format!("card-{threads}.pdf"));
+        // A mild, calm day at a sea-level drop zone, on row 7 (it passes the envelope).
+        let out = plan(&[
+            "3250 kg",
+            "--elevation",
+            "0",
+            "--temperature",
+            "288",
+            "--wind",
+            "0..3",
+            "--threads",
+            threads,
+            "--card",
+            s(&pdf),
+        ]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            text.contains("\nPlan: GO: P(Vi > 3.5 m/s) at most"),
+            "{text}"
+        );
+        bytes.push((
+            std::fs::read(&pdf).unwrap(),
+            std::fs::read(pdf.with_extension("json")).unwrap(),
+        ));
+    }
+    assert!(bytes[0] == bytes[1], "the card depends on the thread count");
+    let pdf = tmp.path().join("card-1.pdf");
+    let info = std::process::Command::new("pdfinfo")
+        .arg(&pdf)
+        .output()
+        .expect("pdfinfo (poppler-utils)");
+    assert!(String::from_utf8_lossy(&info.stdout).contains("Pages:           1"));
+    let text = pdftotext(&pdf);
+    let card: Value =
+        serde_json::from_slice(&std::fs::read(pdf.with_extension("json")).unwrap()).unwrap();
+    let id = card["chart"]["id"].as_str().unwrap();
+    for needle in [
+        "3,250 kg (7,165",
+        id,
+        "row 7",
+        "Chart: row 7 is PASS",
+        "Parachutes",
+        "Primary",
+        "Sustainer",
+        "Probe mark",
+        "Delay",
+        "Drop-zone elevation",
+        "0 m",
+        "288 K",
+        "0 to 3 m/s",
+        "GO: P(Vi > 3.5 m/s) at most",
+        "Rigged by",
+        "Inspected by",
+        "Date",
+    ] {
+        assert!(text.contains(needle), "no {needle:?} on the card:\n{text}");
+    }
+    // Motors by name and count, as the chart records them.
+    let v = validation();
+    let row = &v["rows"][6];
+    for pack in ["primary", "sustainer"] {
+        for m in row[pack]["motors"].as_array().unwrap() {
+            let words = format!("{} × {}", m["count"], m["name"].as_str().unwrap());
+            assert!(text.contains(&words), "no {words:?} on the card:\n{text}");
+        }
+    }
+    assert!(text.contains(&format!("{:.2} m", row["probe_length_m"].as_f64().unwrap())));
+    assert!(text.contains(&format!("{:.2} s", row["delay_s"].as_f64().unwrap())));
+    assert_eq!(card["plan"]["verdict"], "GO");
+}
+
+#[test]
+fn bad_conditions_are_refused_in_one_line_naming_the_flag() {
+    let base = [
+        "plan",
+        "--data",
+        s(data_dir()),
+        "--chart",
+        s(chart_file()),
+        "6600 lb",
+    ];
+    let with = |extra: &[&'static str]| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend_from_slice(extra);
+        a
+    };
+    refused(
+        &with(&["--wind", "6..0"]),
+        &["--wind", "6..0", "low end is above"],
+    );
+    refused(&with(&["--slope", "steep"]), &["--slope", "steep"]);
+    refused(&with(&["--slope", "50"]), &["--slope", "50", "outside"]);
+    refused(&with(&["--temperature", "500"]), &["--temperature", "500"]);
+    refused(
+        &with(&["--elevation", "300", "--pressure", "90"]),
+        &["--elevation", "--pressure"],
+    );
+    refused(&with(&["--card", "card.txt"]), &["--card", ".pdf"]);
+    refused(
+        &[
+            "plan",
+            "--data",
+            s(data_dir()),
+            "--chart",
+            s(chart_file()),
+            "9000 kg",
+        ],
+        &["9000 kg", "outside"],
+    );
+}
+
+fn mission(dir: &Path, loads: &str, zones: Option<&str>) -> std::process::Output {
+    let l = dir.join("loads.csv");
+    std::fs::write(&l, loads).unwrap();
+    let mut c = retrorig();
+    c.args(["plan", "--data", s(data_dir()), "--chart", s(chart_file())])
+        .arg("--loads")
+        .arg(&l)
+        .arg("--out")
+        .arg(dir.join("m"));
+    if let Some(z) = zones {
+        let zp = dir.join("zones.csv");
+        std::fs::write(&zp, z).unwrap();
+        c.arg("--zones").arg(zp);
+    }
+    c.output().unwrap()
+}
+
+#[test]
+fn a_mission_writes_a_summary_then_one_card_a_page_and_its_csv() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = mission(
+        tmp.path(),
+        "id,weight,unit,drop_zone\nA1,2700,kg,North\nA2,3100,kg,North\nB1,7100,lb,High\n",
+        Some(
+            "drop_zone,elevation_m,temperature_k,wind_mps\nNorth,100,270..290,0..4\nHigh,2000,,\n",
+        ),
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("3 load(s): "),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let dir = tmp.path().join("m");
+    let pdf = dir.join("load-cards.pdf");
+    let info = std::process::Command::new("pdfinfo")
+        .arg(&pdf)
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&info.stdout).contains("Pages:           4"));
+    let text = pdftotext(&pdf);
+    let pages: Vec<&str> = text.split('\u{c}').collect();
+    assert!(pages[0].contains("Mission plan"), "{}", pages[0]);
+    for (i, id) in ["A1", "A2", "B1"].iter().enumerate() {
+        assert!(pages[0].contains(id));
+        assert!(
+            pages[i + 1].contains(&format!("Load card {id}")),
+            "{}",
+            pages[i + 1]
+        );
+    }
+    // A2 is on the row the chart does not pass: its card says so first.
+    assert!(pages[2].contains("DO NOT RIG: the chart's row 6 is FAIL"));
+    // B1's drop zone is above the envelope: named on its card.
+    assert!(pages[3].contains("2,000 m is above the chart's 1,525 m"));
+    let csv = std::fs::read_to_string(dir.join("mission.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+    assert!(csv.starts_with("id,drop_zone,weight_kg,"));
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("mission.json")).unwrap()).unwrap();
+    assert_eq!(json["loads"].as_array().unwrap().len(), 3);
+    let s = &json["summary"];
+    let n = |k: &str| s[k].as_u64().unwrap();
+    assert_eq!(n("go") + n("no_go") + n("undecided"), 3);
+    // Not every load is GO on a passing row (A2's row does not pass): a gate.
+    assert_eq!(out.status.code(), Some(1));
+}
+
+#[test]
+fn a_bad_mission_line_is_named_and_nothing_is_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (loads, zones, needle) in [
+        (
+            "id,weight,unit,drop_zone\nA1,2700,kg,North\nA2,27x0,kg,North\n",
+            None,
+            "loads.csv:3: `weight`:",
+        ),
+        (
+            "id,weight,unit,drop_zone\nA1,2700,kg,North\nA2,9000,kg,North\n",
+            None,
+            "loads.csv:3: `weight`:",
+        ),
+        (
+            "id,weight,unit,drop_zone\nA1,2700,kg,North\nA2,2800,kg,South\n",
+            Some("drop_zone,wind_mps\nNorth,3\n"),
+            "loads.csv:3: `drop_zone`: `South`",
+        ),
+        (
+            "id,weight,unit,drop_zone\nA1,2700,kg,North\n",
+            Some("drop_zone,wind_mps\nNorth,3..x\n"),
+            "zones.csv:2: `wind_mps`:",
+        ),
+    ] {
+        let out = mission(tmp.path(), loads, zones);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains(needle), "{err}\nwanted {needle}");
+        assert!(!tmp.path().join("m").exists(), "written after {needle}");
+    }
+}
