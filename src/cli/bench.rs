@@ -34,6 +34,11 @@ pub(crate) struct BenchArgs {
     /// runs it, on every core) and report its candidates and cases.
     #[arg(long)]
     design: bool,
+    /// Also time `plan` (its defaults, every core): one load at the middle of each row
+    /// of the solver's chart, planned over the whole envelope, after the kernel's
+    /// figures from the same run.
+    #[arg(long)]
+    plan: bool,
     /// Also validate every row × temperature of the default (solver) chart twice, as
     /// `chart` does with `--estimator plain` and with `--estimator tail`, and report the
     /// cases each judgement needed (rows within a factor 2 of the limit apart) and the
@@ -90,6 +95,9 @@ pub(crate) fn run(a: BenchArgs) -> Result<(), Failure> {
             best,
             a.cases as f64 / best / 1e6
         );
+    }
+    if a.plan {
+        bench_plan(&data)?;
     }
     let designed = if a.design {
         Some(bench_design(&data)?)
@@ -414,4 +422,60 @@ fn bench_design(data: &Dataset) -> Result<Vec<RiggingRow>, Failure> {
         (search + confirmation + designed.exploration_cases) as f64 / dt / 1e6
     );
     Ok(rows.iter().map(|r| r.design.rig.clone()).collect())
+}
+
+/// `plan` timed: a load at the middle of every row of the solver's chart, planned with
+/// `plan`'s defaults over the whole envelope (the most temperatures a plan judges
+/// without a forecast range wider than the chart's), one plan at a time on every core.
+fn bench_plan(data: &Dataset) -> Result<(), Failure> {
+    use retrorig::plan::{error_rate, plan_judgements, plan_rig, DropConditions, Loads, Settings};
+    let tables = solve_tables(data, None)?;
+    let sys = data.catalogue.system();
+    let settings = Settings {
+        estimator: Estimator::Tail,
+        cases: DEFAULT_TAIL_FIRST_CASES,
+        max_cases: 16 * DEFAULT_ROW_CASES,
+        seed: 1,
+        design: Design::Random,
+    };
+    let conds = DropConditions::default();
+    let made = plan_judgements(&sys.acceptance, sys.environment.temperatures_k.len());
+    let rate = error_rate(&sys.acceptance, made);
+    let t0 = Instant::now();
+    let (mut slowest, mut slowest_row, mut cases) = (0.0f64, 0, 0u64);
+    let rows = &tables.rigging_rows;
+    for (i, row) in rows.iter().enumerate() {
+        let t = Instant::now();
+        let p = plan_rig(
+            &data.scenario,
+            row,
+            Verdict::Pass,
+            &sys.environment,
+            &sys.acceptance,
+            &conds,
+            Loads::Weighed(0.5 * (row.from_kg + row.to_kg)),
+            &settings,
+            rate,
+        )
+        .map_err(|e| Failure::usage(format!("bench --plan: {e}")))?;
+        let dt = t.elapsed().as_secs_f64();
+        if dt > slowest {
+            (slowest, slowest_row) = (dt, i + 1);
+        }
+        // Each judgement's cases include its plain first look.
+        cases += p.cases;
+    }
+    let total = t0.elapsed().as_secs_f64();
+    outln!(
+        "Plan (retrorig plan's defaults, {} thread(s)): a load at the middle of each of the solver chart's {} rows over the whole envelope: {:.3} s a plan on average, the slowest {:.3} s (row {}); {:.1} M cases in {:.2} s = {:.2} million cases/s",
+        default_threads(),
+        rows.len(),
+        total / rows.len().max(1) as f64,
+        slowest,
+        slowest_row,
+        cases as f64 / 1e6,
+        total,
+        cases as f64 / total / 1e6
+    );
+    Ok(())
 }

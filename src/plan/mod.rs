@@ -212,6 +212,37 @@ pub fn plan_drop(
     error_rate: f64,
 ) -> Result<DropPlan, PlanError> {
     let rig = row.rigging.as_ref().ok_or(PlanError::NoRig(row.row))?;
+    plan_rig(
+        base,
+        rig,
+        row.verdict,
+        env,
+        acc,
+        conds,
+        loads,
+        settings,
+        error_rate,
+    )
+}
+
+/// Plans the drop of `loads` rigged with `rig`, a chart row whose verdict is
+/// `row_verdict` (what the envelope check says the chart's verdict was), in `conds`,
+/// each judgement at `error_rate`.
+///
+/// # Errors
+/// [`PlanError::Condition`] for a condition the model cannot take.
+#[allow(clippy::too_many_arguments)]
+pub fn plan_rig(
+    base: &Scenario,
+    rig: &RiggingRow,
+    row_verdict: Verdict,
+    env: &Environment,
+    acc: &Acceptance,
+    conds: &DropConditions,
+    loads: Loads,
+    settings: &Settings,
+    error_rate: f64,
+) -> Result<DropPlan, PlanError> {
     let (scenario, overrides) = drop_scenario(base, rig, env, conds, loads)?;
     let temperatures_k = conds.temperatures(env);
     let plan = Plan {
@@ -245,7 +276,7 @@ pub fn plan_drop(
         judgements: plan_judgements(acc, temperatures_k.len()),
         temperatures_k,
         overrides: overrides.iter().map(ToString::to_string).collect(),
-        outside: conds.outside(env, p0, row.verdict.label()),
+        outside: conds.outside(env, p0, row_verdict.label()),
         error_rate,
         cases,
         seed: settings.seed,
