@@ -105,6 +105,15 @@ fn first_difference(expected: &[String], actual: &[String]) -> Option<String> {
 
 fn check(file: &'static str) {
     let dir = tempfile::tempdir().expect("temporary directory");
+    // The example files a block names (`plan --loads docs/examples/…`), where a
+    // newcomer in the repository finds them.
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/examples");
+    let copy = dir.path().join("docs/examples");
+    std::fs::create_dir_all(&copy).expect("scratch docs/examples");
+    for e in std::fs::read_dir(&examples).expect("docs/examples") {
+        let p = e.expect("an entry").path();
+        std::fs::copy(&p, copy.join(p.file_name().expect("a name"))).expect("copied");
+    }
     let mut checked = 0;
     let mut failures = Vec::new();
     for b in blocks(file) {
@@ -136,8 +145,10 @@ fn check(file: &'static str) {
             expected.pop();
         }
         checked += 1;
-        // lookup exits 1 on a row it says not to rig, after its answer.
-        let ok = out.status.success() || (b.args[0] == "lookup" && out.status.code() == Some(1));
+        // lookup exits 1 on a row it says not to rig, plan on a load not GO or on such
+        // a row, after their answers.
+        let ok = out.status.success()
+            || (matches!(b.args[0].as_str(), "lookup" | "plan") && out.status.code() == Some(1));
         if !ok {
             failures.push(format!(
                 "{}:{} `{}` failed: {stderr}",

@@ -35,8 +35,9 @@ pub(crate) struct BenchArgs {
     #[arg(long)]
     design: bool,
     /// Also time `plan` (its defaults, every core): one load at the middle of each row
-    /// of the solver's chart, planned over the whole envelope, after the kernel's
-    /// figures from the same run.
+    /// of the solver's chart (with `--design`, of the designed chart too, whose rows
+    /// lie near the limit), planned over the whole envelope, after the kernel's figures
+    /// from the same run.
     #[arg(long)]
     plan: bool,
     /// Also validate every row × temperature of the default (solver) chart twice, as
@@ -96,14 +97,18 @@ pub(crate) fn run(a: BenchArgs) -> Result<(), Failure> {
             a.cases as f64 / best / 1e6
         );
     }
-    if a.plan {
-        bench_plan(&data)?;
-    }
     let designed = if a.design {
         Some(bench_design(&data)?)
     } else {
         None
     };
+    if a.plan {
+        let tables = solve_tables(&data, None)?;
+        bench_plan(&data, "solver's chart", &tables.rigging_rows)?;
+        if let Some(rigs) = &designed {
+            bench_plan(&data, "designed chart", rigs)?;
+        }
+    }
     if a.verdicts {
         let tables = solve_tables(&data, None)?;
         let cmp = Compare {
@@ -427,9 +432,8 @@ fn bench_design(data: &Dataset) -> Result<Vec<RiggingRow>, Failure> {
 /// `plan` timed: a load at the middle of every row of the solver's chart, planned with
 /// `plan`'s defaults over the whole envelope (the most temperatures a plan judges
 /// without a forecast range wider than the chart's), one plan at a time on every core.
-fn bench_plan(data: &Dataset) -> Result<(), Failure> {
+fn bench_plan(data: &Dataset, label: &str, rows: &[RiggingRow]) -> Result<(), Failure> {
     use retrorig::plan::{error_rate, plan_judgements, plan_rig, DropConditions, Loads, Settings};
-    let tables = solve_tables(data, None)?;
     let sys = data.catalogue.system();
     let settings = Settings {
         estimator: Estimator::Tail,
@@ -443,7 +447,6 @@ fn bench_plan(data: &Dataset) -> Result<(), Failure> {
     let rate = error_rate(&sys.acceptance, made);
     let t0 = Instant::now();
     let (mut slowest, mut slowest_row, mut cases) = (0.0f64, 0, 0u64);
-    let rows = &tables.rigging_rows;
     for (i, row) in rows.iter().enumerate() {
         let t = Instant::now();
         let p = plan_rig(
@@ -467,7 +470,7 @@ fn bench_plan(data: &Dataset) -> Result<(), Failure> {
     }
     let total = t0.elapsed().as_secs_f64();
     outln!(
-        "Plan (retrorig plan's defaults, {} thread(s)): a load at the middle of each of the solver chart's {} rows over the whole envelope: {:.3} s a plan on average, the slowest {:.3} s (row {}); {:.1} M cases in {:.2} s = {:.2} million cases/s",
+        "Plan (retrorig plan's defaults, {} thread(s)): a load at the middle of each of the {label}'s {} rows over the whole envelope: {:.3} s a plan on average, the slowest {:.3} s (row {}); {:.1} M cases in {:.2} s = {:.2} million cases/s",
         default_threads(),
         rows.len(),
         total / rows.len().max(1) as f64,
