@@ -450,7 +450,7 @@ pub fn dist_words(d: Dist, unit: &str) -> String {
     match d {
         Dist::Uniform { min, max } if min == max => format!("{}{sep}{unit}", q(min)),
         Dist::Uniform { min, max } => format!("uniform {} to {}{sep}{unit}", q(min), q(max)),
-        Dist::Normal { mean, sd } if sd == 0.0 => format!("{}{sep}{unit}", q(mean)),
+        Dist::Normal { mean, sd: 0.0 } => format!("{}{sep}{unit}", q(mean)),
         Dist::Normal { mean, sd } => {
             format!(
                 "normal, mean {}{sep}{unit}, σ {}{sep}{unit}",
