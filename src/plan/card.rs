@@ -310,6 +310,20 @@ impl LoadCard {
         )
     }
 
+    /// The deciding judgement's estimate and the test's two bounds: "P(Vi > 3.5 m/s)
+    /// = 0.25 % [0.08 %, 0.71 %] at 260 K, 2,048 cases" (empty without a judgement).
+    pub fn figure_words(&self) -> String {
+        self.plan.deciding.map_or_else(String::new, |d| {
+            format!(
+                "P(Vi > {} m/s) = {} at {} K, {} cases (estimate and the test's lower and upper bounds)",
+                wording::quantity(d.limit_mps, 3),
+                wording::percent_interval(d.fraction, [d.lower, d.upper]),
+                wording::quantity(d.temperature_k, 2),
+                wording::count(d.cases)
+            )
+        })
+    }
+
     /// How the verdict was decided: cases, temperatures, error rate, seed.
     pub fn decided_words(&self) -> String {
         let temps: Vec<String> = self
@@ -374,6 +388,9 @@ impl LoadCard {
             let _ = writeln!(s, "  Outside the chart:   {o}");
         }
         let _ = writeln!(s, "Plan: {}", self.verdict_words());
+        if self.plan.deciding.is_some() {
+            let _ = writeln!(s, "  Figure:      {}", self.figure_words());
+        }
         for r in &self.plan.reasons {
             let _ = writeln!(s, "  {r}");
         }
@@ -448,6 +465,9 @@ impl LoadCard {
             text: self.verdict_words(),
             alarm: self.plan.verdict != DropVerdict::Go,
         });
+        if self.plan.deciding.is_some() {
+            b.push(Block::Text(format!("Figure: {}.", self.figure_words())));
+        }
         for r in &self.plan.reasons {
             b.push(Block::Text(r.clone()));
         }

@@ -65,6 +65,9 @@ pub enum ConditionError {
     /// A range whose low end is above its high end.
     #[error("`{0}`: the low end is above the high end")]
     Reversed(String),
+    /// Both the elevation and the surface pressure (each sets the air's density).
+    #[error("give the drop zone's elevation or its surface pressure, not both")]
+    Both,
     /// Outside what the model can take.
     #[error("{value} is outside {accepted}")]
     Outside { value: String, accepted: String },
@@ -235,12 +238,7 @@ impl DropConditions {
     /// The quantity and what is wrong with it.
     pub fn check(&self) -> Result<(), (Quantity, ConditionError)> {
         if self.elevation_m.is_some() && self.pressure_kpa.is_some() {
-            return Err((
-                Quantity::Pressure,
-                ConditionError::Syntax(
-                    "give the drop zone's elevation or its surface pressure, not both".into(),
-                ),
-            ));
+            return Err((Quantity::Pressure, ConditionError::Both));
         }
         for q in Quantity::ALL {
             let Some(c) = self.get(q) else { continue };

@@ -34,39 +34,59 @@ pub struct MissionError {
 /// A CSV read into its header and lines (with their line numbers).
 struct Sheet {
     header: Vec<String>,
+    /// The header's line in the file.
+    header_line: usize,
     lines: Vec<(usize, Vec<String>)>,
 }
 
+/// Reads `text` as CSV: lines starting with `#` and blank lines are left out, every
+/// line numbered as it is in the file.
 fn read_csv(text: &str, file: &str) -> Result<Sheet, MissionError> {
     let err = |line: usize, message: String| MissionError {
         file: file.to_string(),
         line,
         message,
     };
+    // The lines kept, and each one's number in the file.
+    let (kept, numbers): (Vec<&str>, Vec<usize>) = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !(l.trim().is_empty() || l.trim_start().starts_with('#')))
+        .map(|(i, l)| (l, i + 1))
+        .unzip();
+    let line_of = |pos: Option<&csv::Position>| {
+        pos.and_then(|p| numbers.get((p.line() as usize).saturating_sub(1)))
+            .copied()
+            .unwrap_or(0)
+    };
+    let body = kept.join("\n");
+    let header_line = numbers.first().copied().unwrap_or(1);
     let mut r = csv::ReaderBuilder::new()
         .has_headers(true)
         .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
+        .from_reader(body.as_bytes());
     let header: Vec<String> = r
         .headers()
-        .map_err(|e| err(1, format!("not a CSV header: {e}")))?
+        .map_err(|e| err(header_line, format!("not a CSV header: {e}")))?
         .iter()
         .map(str::to_string)
         .collect();
     if header.iter().all(String::is_empty) {
-        return Err(err(1, "no header line".into()));
+        return Err(err(header_line, "no header line".into()));
     }
     let mut lines = Vec::new();
     for rec in r.records() {
-        let rec = rec.map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line() as usize);
-            err(line, format!("not a CSV line: {e}"))
-        })?;
-        let line = rec.position().map_or(0, |p| p.line() as usize);
-        lines.push((line, rec.iter().map(str::to_string).collect()));
+        let rec = rec.map_err(|e| err(line_of(e.position()), format!("not a CSV line: {e}")))?;
+        lines.push((
+            line_of(rec.position()),
+            rec.iter().map(str::to_string).collect(),
+        ));
     }
-    Ok(Sheet { header, lines })
+    Ok(Sheet {
+        header,
+        header_line,
+        lines,
+    })
 }
 
 /// Where each column is, the unknown ones refused.
@@ -85,7 +105,7 @@ fn columns(
         if !known.contains(&h.as_str()) {
             return Err(MissionError {
                 file: file.into(),
-                line: 1,
+                line: sheet.header_line,
                 message: format!(
                     "unknown column `{h}` (the columns are {})",
                     known.join(", ")
@@ -95,7 +115,7 @@ fn columns(
         if at.insert(h.clone(), i).is_some() {
             return Err(MissionError {
                 file: file.into(),
-                line: 1,
+                line: sheet.header_line,
                 message: format!("column `{h}` given twice"),
             });
         }
@@ -104,7 +124,7 @@ fn columns(
         if !at.contains_key(*r) {
             return Err(MissionError {
                 file: file.into(),
-                line: 1,
+                line: sheet.header_line,
                 message: format!("no column `{r}` (the header needs {})", required.join(", ")),
             });
         }
@@ -153,7 +173,7 @@ pub fn parse_mission(
         Some((text, file)) => {
             if let Some(q) = Quantity::ALL.iter().find(|q| at.contains_key(q.key())) {
                 return Err(err(
-                    1,
+                    loads.header_line,
                     format!(
                         "column `{}`: the drop zones' conditions are in {file}; give them in one file only",
                         q.key()
@@ -283,6 +303,16 @@ mod tests {
     }
 
     #[test]
+    fn lines_are_numbered_as_in_the_file_comments_and_blank_lines_counted() {
+        let text =
+            "# a mission\n\nid,weight,unit,drop_zone\nA1,6600,lb,N\n# next\n\nA2,66x0,lb,N\n";
+        let e = parse_mission(text, "l.csv", None).expect_err("a bad weight");
+        assert!(e.to_string().starts_with("l.csv:7: `weight`:"), "{e}");
+        let e = parse_mission("# c\nid,weight,unit\n", "l.csv", None).expect_err("no zone");
+        assert!(e.to_string().starts_with("l.csv:2: no column"), "{e}");
+    }
+
+    #[test]
     fn a_mission_with_a_zones_file() {
         let loads = "id,weight,unit,drop_zone\nA1,6600,lb,North\n";
         let zones = "drop_zone,elevation_m,wind_mps\nNorth,2000,3\n";
@@ -337,6 +367,7 @@ mod tests {
                 "z.csv:2: `slope_deg`: 60 ° is outside",
             ),
             ("id,weight,unit,drop_zone\n", None, "l.csv:1: no load"),
+            ("id,weight,unit,drop_zone,elevation_m,pressure_kpa\nA,6600,lb,N,300,90\n", None, "l.csv:2: `pressure_kpa`: give the drop zone's elevation or its surface pressure, not both"),
         ];
         for (loads, zones, want) in cases {
             let e = parse_mission(loads, "l.csv", zones.map(|z| (z, "z.csv")))
