@@ -410,6 +410,15 @@ fn bad_conditions_are_refused_in_one_line_naming_the_flag() {
 }
 
 fn mission(dir: &Path, loads: &str, zones: Option<&str>) -> std::process::Output {
+    mission_with(dir, loads, zones, &[])
+}
+
+fn mission_with(
+    dir: &Path,
+    loads: &str,
+    zones: Option<&str>,
+    extra: &[&str],
+) -> std::process::Output {
     let l = dir.join("loads.csv");
     std::fs::write(&l, loads).unwrap();
     let mut c = retrorig();
@@ -423,7 +432,7 @@ fn mission(dir: &Path, loads: &str, zones: Option<&str>) -> std::process::Output
         std::fs::write(&zp, z).unwrap();
         c.arg("--zones").arg(zp);
     }
-    c.output().unwrap()
+    c.args(extra).output().unwrap()
 }
 
 #[test]
@@ -475,6 +484,21 @@ fn a_mission_writes_a_summary_then_one_card_a_page_and_its_csv() {
     assert_eq!(n("go") + n("no_go") + n("undecided"), 3);
     // Not every load is GO on a passing row (A2's row does not pass): a gate.
     assert_eq!(out.status.code(), Some(1));
+    // The same bytes on one thread.
+    let one = tempfile::tempdir().unwrap();
+    mission_with(
+        one.path(),
+        "id,weight,unit,drop_zone\nA1,2700,kg,North\nA2,3100,kg,North\nB1,7100,lb,High\n",
+        Some(
+            "drop_zone,elevation_m,temperature_k,wind_mps\nNorth,100,270..290,0..4\nHigh,2000,,\n",
+        ),
+        &["--threads", "1"],
+    );
+    for f in ["load-cards.pdf", "mission.csv", "mission.json"] {
+        let a = std::fs::read(dir.join(f)).unwrap();
+        let b = std::fs::read(one.path().join("m").join(f)).unwrap();
+        assert!(a == b, "{f} depends on the thread count");
+    }
 }
 
 #[test]
