@@ -534,3 +534,39 @@ fn a_bad_mission_line_is_named_and_nothing_is_written() {
         assert!(!tmp.path().join("m").exists(), "written after {needle}");
     }
 }
+
+#[test]
+fn a_mission_is_published_as_one_set_and_never_over_a_chart() {
+    let tmp = tempfile::tempdir().unwrap();
+    let loads = "id,weight,unit,drop_zone\nA1,2700,kg,North\n";
+    let zones = "drop_zone,elevation_m\nNorth,100\n";
+    let out = mission(tmp.path(), loads, Some(zones));
+    assert!(matches!(out.status.code(), Some(0 | 1)), "{out:?}");
+    // Its three files, vouched for by the set's manifest.
+    let set = retrorig::output::atomic::read_set(&tmp.path().join("m"))
+        .unwrap()
+        .expect("a manifest");
+    let names: Vec<&str> = set.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, ["load-cards.pdf", "mission.csv", "mission.json"]);
+    // Into the chart's own directory it is refused, and the chart stands.
+    let chart_dir = chart_file().parent().unwrap();
+    let before = retrorig::output::atomic::read_set(chart_dir).unwrap();
+    let l = tmp.path().join("loads.csv");
+    let o = retrorig()
+        .args(["plan", "--data", s(data_dir()), "--chart", s(chart_file())])
+        .arg("--loads")
+        .arg(&l)
+        .arg("--zones")
+        .arg(tmp.path().join("zones.csv"))
+        .arg("--out")
+        .arg(chart_dir)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{o:?}");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("holds another set of files"));
+    assert_eq!(
+        retrorig::output::atomic::read_set(chart_dir).unwrap(),
+        before
+    );
+    assert!(!chart_dir.join("mission.csv").exists());
+}

@@ -24,7 +24,10 @@ use retrorig::chart::held::HeldChart;
 use retrorig::chart::pdf::sheet::render_sheets;
 use retrorig::data::Dataset;
 use retrorig::lookup::{lookup_held, ChartRange, LookupFailure, Weight};
-use retrorig::output::atomic::write_atomic;
+use retrorig::output::atomic::{publish_set, read_manifest, write_atomic, MANIFEST};
+
+/// The files a mission writes into its `--out`, published as one set.
+const MISSION_FILES: [&str; 3] = ["load-cards.pdf", "mission.csv", "mission.json"];
 use retrorig::plan::card::{
     cards_document, load_card, results_csv, CardInputs, LoadCard, MissionSummary,
 };
@@ -454,16 +457,28 @@ fn plan_mission(
         summary: &summary,
         loads: &cards,
     })? + "\n";
-    std::fs::create_dir_all(&a.out)
-        .map_err(|e| Failure::io(format!("--out {}: could not create: {e}", a.out.display())))?;
-    let files = [
-        ("load-cards.pdf", pdf),
-        ("mission.csv", csv.into_bytes()),
-        ("mission.json", json.into_bytes()),
-    ];
-    for (name, bytes) in &files {
-        write_atomic(&a.out.join(name), bytes).map_err(|e| Failure::io(e.to_string()))?;
+    // One set with its manifest, as a chart is published: a kill leaves the old
+    // mission's three files or the new one's, never a new PDF beside an old CSV.
+    // A directory holding another set (a chart) is not the mission's to replace.
+    if let Ok(Some(m)) = read_manifest(&a.out) {
+        if let Some(other) = m
+            .files
+            .iter()
+            .find(|e| !MISSION_FILES.contains(&e.name.as_str()))
+        {
+            return Err(Failure::usage(format!(
+                "--out {}: it holds another set of files ({} among them, named by its {MANIFEST}); write the mission to a directory of its own",
+                a.out.display(),
+                other.name
+            )));
+        }
     }
+    let files: [(&str, &[u8]); 3] = [
+        (MISSION_FILES[0], &pdf),
+        (MISSION_FILES[1], csv.as_bytes()),
+        (MISSION_FILES[2], json.as_bytes()),
+    ];
+    publish_set(&a.out, &files, &MISSION_FILES).map_err(|e| Failure::io(e.to_string()))?;
     if a.json {
         outln!(
             "{}",
