@@ -178,7 +178,9 @@ pub struct RecordProvenance {
 /// instruction was recorded), its rig and verdict, and its statistics per temperature.
 #[derive(Debug, Clone, Deserialize)]
 pub struct RecordRow {
-    #[serde(flatten)]
+    /// Read by [`Record::parse`] where the row has an `instruction`: then a head that
+    /// does not read is an error, not an older chart.
+    #[serde(skip)]
     pub head: Option<RowHead>,
     #[serde(flatten)]
     pub row: RiggingRow,
@@ -220,11 +222,28 @@ impl Record {
     /// # Errors
     /// [`NotAChart`]: not JSON of this shape, or a value no run writes.
     pub fn parse(text: &str, file: &str) -> Result<Record, NotAChart> {
-        let record: Record = serde_json::from_str(text).map_err(|e| NotAChart {
+        let fail = |line: usize, message: String| NotAChart {
             file: file.to_string(),
-            line: e.line(),
-            message: e.to_string(),
-        })?;
+            line,
+            message,
+        };
+        let mut record: Record =
+            serde_json::from_str(text).map_err(|e| fail(e.line(), e.to_string()))?;
+        let value: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| fail(e.line(), e.to_string()))?;
+        let rows = value.get("rows").and_then(|r| r.as_array());
+        for (i, (r, v)) in record
+            .rows
+            .iter_mut()
+            .zip(rows.into_iter().flatten())
+            .enumerate()
+        {
+            if v.get("instruction").is_some() {
+                let head =
+                    RowHead::deserialize(v).map_err(|e| fail(1, format!("rows[{i}]: {e}")))?;
+                r.head = Some(head);
+            }
+        }
         record.check().map_err(|message| NotAChart {
             file: file.to_string(),
             line: 1,
