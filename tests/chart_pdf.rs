@@ -1229,6 +1229,7 @@ fn every_page_footer_tells_charts_of_other_data_templates_seeds_or_commands_apar
         budget: Vec::new(),
         tradeoff: Vec::new(),
         changed: Vec::new(),
+        held_back: Vec::new(),
     });
     let first = footers(&base);
     for (what, doc) in [

@@ -121,6 +121,56 @@ fn rows_that_cannot_pass_are_failed_with_their_best_rig_and_nothing_hidden() {
 }
 
 #[test]
+fn a_row_that_does_not_pass_names_the_bound_it_sits_on_and_how_it_fails() {
+    // A sustainer window of 0 G keeps the solver's sustainer only: every row's
+    // sustainer then sits on both edges of its window while the motors make packs on
+    // either side, and a row that fails must say so. Its failure is described at the
+    // temperature of its least margin, from landings of its own above the limit.
+    use retrorig::design::why::{BoundKind, DIAGNOSIS_CASES};
+    let dir = data_with(|s| {
+        s["acceptance"]["criteria"][0]["max_fraction"] = 0.0001.into();
+        s["design"]["sustainer"]["ratio_within_g"] = 0.0.into();
+    });
+    let (_, _, d) = designed(dir.path(), 2000, 1);
+    assert!(d.rows.iter().any(|r| r.result.verdict != Verdict::Pass));
+    for r in &d.rows {
+        let Some(h) = &r.design.held_back else {
+            assert_eq!(
+                r.result.verdict,
+                Verdict::Pass,
+                "a row not passing is explained"
+            );
+            continue;
+        };
+        assert_ne!(r.result.verdict, Verdict::Pass, "only rows not passing");
+        assert!(
+            h.bounds
+                .iter()
+                .any(|b| b.kind == BoundKind::SustainerWindowOnly),
+            "{:?}",
+            h.bounds
+        );
+        let f = &h.failure;
+        let least = r
+            .design
+            .margins
+            .iter()
+            .min_by(|a, b| a.margin.total_cmp(&b.margin))
+            .expect("a margin");
+        assert_eq!(f.temperature_k, least.worst_temperature_k);
+        assert_eq!(f.cases, DIAGNOSIS_CASES);
+        // The row fails against 0.01 %: its landings above the limit are many, and
+        // every one of them is in exactly one mode.
+        assert!(f.exceeding > 0, "{f:?}");
+        assert_eq!(f.modes.iter().map(|m| m.cases).sum::<u64>(), f.exceeding);
+        assert_eq!(f.mode, f.modes.first().map(|m| m.mode));
+        for s in &f.shifts {
+            assert!(s.shift_sd.abs() >= 4.0 * s.standard_error_sd, "{s:?}");
+        }
+    }
+}
+
+#[test]
 fn every_designed_verdict_reproduces_on_another_seed() {
     // The chart's rows are re-validated by the chart's validation with a seed neither
     // the search nor the confirmation used. Each exceedance agrees with the design's
@@ -632,11 +682,12 @@ fn run_suggest(data: &Path, out: &Path, cases: &str) -> std::process::Output {
 #[test]
 fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_chart() {
     // Two added primary sizes: 10 kN is in the catalogue already (refused, and said
-    // so), 5 kN gives packs between the 10 kN steps but leaves a row not passing; a
-    // shorter primary burn (the light loads are over-braked) certifies them.
+    // so), 5 kN gives packs between the 10 kN steps; two shorter primary burns. On
+    // these data and seed no single change certifies the row that does not pass, and
+    // the closest of the two kinds together do: the suggestion is a pair.
     let suggest = serde_json::json!([
         { "change": "add_primary_motor", "thrust_kn": { "values": [5, 10] } },
-        { "change": "primary_burn_time", "factor": { "values": [0.95] } }
+        { "change": "primary_burn_time", "factor": { "values": [0.9, 0.95] } }
     ]);
     let dir = light_data(suggest);
     let out = tempfile::tempdir().expect("out");
@@ -668,16 +719,42 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
         "add a 5 kN primary motor",
         "add a 10 kN primary motor",
         "primary burn time × 0.95",
+        "primary burn time × 0.9",
     ];
-    assert_eq!(words, order[..words.len()]);
-    let certifies = |t: &Value| t["refused"].is_null() && t["rows"] == t["passed"];
-    let first = trials.iter().position(certifies);
-    assert_eq!(
-        first.map(|i| i + 1),
-        first.map(|_| trials.len()),
-        "trials stop at the first that certifies"
+    // The single changes come in the data's order, smallest first (a kind may stop
+    // early); pairs, if any, after them.
+    let single = |t: &Value| t["changes"].as_array().is_some_and(|c| c.len() == 1);
+    let singles: Vec<&str> = trials
+        .iter()
+        .filter(|t| single(t))
+        .filter_map(|t| t["words"].as_str())
+        .collect();
+    let mut at = order.iter();
+    assert!(
+        singles.iter().all(|w| at.any(|o| o == w)),
+        "{singles:?} in the data's order"
     );
-    if let Some(t) = trials.get(1) {
+    assert!(trials.iter().skip_while(|t| single(t)).all(|t| !single(t)));
+    let certifies = |t: &Value| t["refused"].is_null() && t["rows"] == t["passed"];
+    // The suggestion is the first single change that certifies, else a pair.
+    let first = trials
+        .iter()
+        .position(|t| single(t) && certifies(t))
+        .or_else(|| trials.iter().position(certifies));
+    // A kind stops at its first certifying value: no later trial is of its kind.
+    if let Some(i) = first.filter(|&i| single(&trials[i])) {
+        let kind = &trials[i]["changes"][0]["kind"];
+        assert!(
+            trials[i + 1..]
+                .iter()
+                .all(|t| &t["changes"][0]["kind"] != kind),
+            "a kind stops at its first certifying value"
+        );
+    }
+    if let Some(t) = trials
+        .iter()
+        .find(|t| t["words"] == "add a 10 kN primary motor")
+    {
         assert!(
             t["refused"].as_str().is_some_and(|r| r.contains("10 kN")),
             "{t}"
@@ -730,6 +807,86 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(!out.path().join("suggestions.json").exists());
     assert!(!sugg.exists(), "the earlier suggested chart is removed");
+}
+
+#[test]
+fn a_row_freed_by_a_design_space_relaxation_is_reported_as_such() {
+    // Every level window shut (0 G: the solver's packs only), the solver's cluster
+    // only, settings per row: rows the solver's packs cannot pass stay failing, and
+    // widening the primary window (a bound of the design space, no new hardware) is
+    // the one change listed, bisected from 1.5 G.
+    let dir = data_with(|s| {
+        s["design"]["primary"] = serde_json::json!({ "ratio_within_g": 0.0 });
+        s["design"]["sustainer"] = serde_json::json!({ "ratio_within_g": 0.0 });
+        s["design"]["parachutes"] = serde_json::json!({ "any_in_band": false });
+        for k in ["probe_length_m", "delay_s"] {
+            if let Some(m) = s["design"][k].as_object_mut() {
+                m.remove("distinct");
+            }
+        }
+        s["design"]["suggest"] =
+            serde_json::json!([{ "change": "primary_window", "up_to_g": 1.5, "probes": 3 }]);
+    });
+    let out = tempfile::tempdir().expect("out");
+    let o = run_suggest(dir.path(), out.path(), "4000");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: Value =
+        serde_json::from_slice(&fs::read(out.path().join("suggestions.json")).expect("written"))
+            .expect("json");
+    let rows = s["not_passing"].as_array().expect("rows").len();
+    assert!(rows > 0, "the shut windows leave rows failing: {stdout}");
+    // Every row that does not pass names the shut window it sits on.
+    let design: Value =
+        serde_json::from_slice(&fs::read(out.path().join("design.json")).expect("written"))
+            .expect("json");
+    for r in design["rows"].as_array().expect("rows") {
+        if r["verdict"] != "pass" {
+            let kinds: Vec<&str> = r["held_back"]["bounds"]
+                .as_array()
+                .expect("bounds")
+                .iter()
+                .filter_map(|b| b["kind"].as_str())
+                .collect();
+            assert!(
+                kinds.iter().any(|k| k.starts_with("primary_window")),
+                "{kinds:?}"
+            );
+        }
+    }
+    // The relaxation's trials: the largest first, then halvings, each on a stream of
+    // its own.
+    let trials = s["trials"].as_array().expect("trials");
+    assert_eq!(trials[0]["changes"][0]["value"], 1.5);
+    let seeds: std::collections::BTreeSet<u64> =
+        trials.iter().filter_map(|t| t["seed"].as_u64()).collect();
+    assert_eq!(seeds.len(), trials.len(), "one stream per trial");
+    assert!(!seeds.contains(&11), "never the chart's stream");
+    // On these data and seed it frees a row (the test says so rather than passing
+    // quietly when none is freed): the table names the relaxation for that row, and
+    // the printed trial says it is one of the design space.
+    let freed: Vec<&Value> = s["table"]
+        .as_array()
+        .expect("table")
+        .iter()
+        .filter(|r| !r["kinds"][0]["change"].is_null())
+        .collect();
+    assert!(!freed.is_empty(), "{stdout}");
+    for r in &freed {
+        assert_eq!(r["kinds"][0]["kind"], "primary_window");
+        let size = r["kinds"][0]["change"]["value"].as_f64().expect("size");
+        assert!(size > 0.0 && size <= 1.5, "{size}");
+        // The size named freed the row in a trial of its own.
+        assert!(trials.iter().any(|t| t["changes"][0]["value"] == size
+            && t["freed"]
+                .as_array()
+                .is_some_and(|f| f.iter().any(|x| x == true))));
+    }
+    assert!(
+        stdout.contains("[design space] widen the primary window by 1.5 G"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("What it would take"), "{stdout}");
 }
 
 /// The designed chart's claim counts every confirmation made on the chart's random

@@ -8,8 +8,9 @@
 //! machine's time: it is compared with stderr's last line up to that time.
 //!
 //! Not run: `bench`, whose numbers are the machine's, and `design --suggest`, which
-//! designs the chart again for each of 36 catalogue changes (two minutes on a 2-core
-//! machine; tests/design.rs runs suggestions on a small catalogue).
+//! designs the failing loads again for each of 74 changes and pairs and its design
+//! takes a minute first (two to three minutes on a 2-core machine; tests/design.rs
+//! runs suggestions on small catalogues).
 
 use std::path::Path;
 

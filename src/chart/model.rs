@@ -390,6 +390,31 @@ pub struct DesignPage {
     pub tradeoff: Vec<(String, String)>,
     /// The rows whose rig or range differs from the solver's, in chart order.
     pub changed: Vec<DesignChange>,
+    /// The rows that do not pass, in chart order: what held each back and how it
+    /// fails.
+    pub held_back: Vec<HeldBackEntry>,
+}
+
+/// One chart row that does not pass: the bounds of the design space its rig sits on
+/// and how its landings fail, in words.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HeldBackEntry {
+    /// 1-based row number, as the chart prints it.
+    pub row: usize,
+    /// The row's weights, lb and kg.
+    pub from_lb: f64,
+    /// First whole-pound weight of the next row, lb.
+    pub to_lb: f64,
+    /// Lightest mass, kg.
+    pub from_kg: f64,
+    /// Heaviest mass, kg.
+    pub to_kg: f64,
+    /// The row's verdict (the confirmation's).
+    pub verdict: Verdict,
+    /// The bounds its rig sits on, one phrase each, or that there is none.
+    pub bounds: Vec<String>,
+    /// How it fails at the deciding temperature.
+    pub failure: String,
 }
 
 /// One chart row the design changed.

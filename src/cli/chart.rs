@@ -416,13 +416,13 @@ fn print_summary(chart: &Chart, written: &[PathBuf], quiet: bool) {
     }
     // The change report first: its verdict changes are what a re-run is for.
     print_changes(chart);
-    print_not_passing(chart, "Rows that do not pass");
+    print_not_passing(chart, "Rows that do not pass", &|_| Vec::new());
 }
 
 /// The rows of `chart` that do not pass under `heading`, one line each as every output
 /// words them — the row, DO NOT RIG, the verdict and its deciding figure — then what
-/// to do instead.
-pub(crate) fn print_not_passing(chart: &Chart, heading: &str) {
+/// to do instead, then the lines `more` gives for the row (0-based in `chart.rows`).
+pub(crate) fn print_not_passing(chart: &Chart, heading: &str, more: &dyn Fn(usize) -> Vec<String>) {
     let not_passing: Vec<_> = chart
         .rows
         .iter()
@@ -444,6 +444,9 @@ pub(crate) fn print_not_passing(chart: &Chart, heading: &str) {
         );
         if let Some(instead) = &r.instead {
             outln!("      Instead: {instead}");
+        }
+        for line in more(r.row - 1) {
+            outln!("      {line}");
         }
     }
 }

@@ -183,6 +183,49 @@ fn trial_words(t: &Trial) -> String {
     }
 }
 
+/// The "what it would take" table: a row per failing row, a column per kind, each
+/// cell the smallest change of the kind tried that freed the row ("—": none did).
+fn print_table(s: &Suggestions) {
+    let Some(first) = s.table.first() else {
+        return;
+    };
+    let mut cells: Vec<Vec<String>> = vec![std::iter::once("row".to_string())
+        .chain(first.kinds.iter().map(|k| k.kind.heading().to_string()))
+        .collect()];
+    for r in &s.table {
+        cells.push(
+            std::iter::once(format!(
+                "{}–{} kg",
+                wording::mass(r.from_kg),
+                wording::mass(r.to_kg)
+            ))
+            .chain(
+                r.kinds
+                    .iter()
+                    .map(|k| k.change.map_or_else(|| "—".to_string(), |c| c.short())),
+            )
+            .collect(),
+        );
+    }
+    let width = |j: usize| {
+        cells
+            .iter()
+            .map(|r| r.get(j).map_or(0, |c| c.chars().count()))
+            .max()
+            .unwrap_or(0)
+    };
+    let widths: Vec<usize> = (0..cells[0].len()).map(width).collect();
+    outln!("\nWhat it would take: per row, the smallest change of each kind tried that freed it (— none did):");
+    for r in &cells {
+        let line: Vec<String> = r
+            .iter()
+            .zip(&widths)
+            .map(|(c, &w)| format!("{c}{}", " ".repeat(w - c.chars().count())))
+            .collect();
+        outln!("  {}", line.join("  ").trim_end());
+    }
+}
+
 /// A transient line saying what `--suggest` is trying: hidden with `quiet` or when
 /// stderr is not a terminal, cleared when done.
 fn progress_spinner(quiet: bool) -> indicatif::ProgressBar {
@@ -228,12 +271,19 @@ fn write_suggestion(
         return Ok(());
     }
     say(format!(
-        "\nCatalogue changes tried for the {} row(s) that do not pass:",
+        "\nChanges tried for the {} row(s) that do not pass (each designed over their loads and confirmed on random numbers of its own):",
         s.not_passing.len()
     ));
     for t in &s.trials {
-        say(format!("  {}", trial_words(t)));
+        let class = t
+            .changes
+            .iter()
+            .map(|c| c.kind.class().words())
+            .collect::<Vec<_>>()
+            .join(" + ");
+        say(format!("  [{class}] {}", trial_words(t)));
     }
+    print_table(s);
     let Some(changes) = &s.suggestion else {
         let best = s
             .trials
@@ -242,7 +292,7 @@ fn write_suggestion(
             .min_by(|x, y| x.kg_not_passing.total_cmp(&y.kg_not_passing));
         say(match best {
             Some(b) => format!(
-                "No change of the list, alone or paired, certifies those rows; the closest, {}, leaves {} kg not passing.",
+                "No change of the list, alone or paired, certifies those rows; the closest, {}, leaves {} kg not passing. Kind by kind, the largest change tried is the last of its kind above.",
                 b.words,
                 wording::mass(b.kg_not_passing)
             ),
@@ -333,6 +383,17 @@ fn print_summary(d: &DesignReport, chart: &Chart, written: &[PathBuf], seconds: 
     print_not_passing(
         chart,
         "Rows that do not pass with any rig of the design space",
+        &|i| {
+            d.rows
+                .get(i)
+                .and_then(|r| r.held_back.as_ref())
+                .map_or_else(Vec::new, |h| {
+                    let mut lines = vec!["Held back by:".to_string()];
+                    lines.extend(h.bounds_words().iter().map(|b| format!("  - {b}")));
+                    lines.push(format!("Fails: {}", h.failure.words()));
+                    lines
+                })
+        },
     );
     if quiet {
         return;

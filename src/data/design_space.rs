@@ -106,22 +106,59 @@ impl Objective {
     }
 }
 
-/// A kind of catalogue change `design --suggest` may try where rows cannot pass.
+/// A kind of change `design --suggest` may try where rows cannot pass: a relaxation
+/// of the design space, an addition to the catalogue, or a property of its motors.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ChangeKind {
+    /// The primary window widened by the size given (G).
+    PrimaryWindow,
+    /// The sustainer window widened by the size given (G).
+    SustainerWindow,
     /// One more primary motor size, of the thrust given (kN).
     AddPrimaryMotor,
     /// One more sustainer motor size, of the thrust given (kN).
     AddSustainerMotor,
+    /// Every motor's thrust tolerance (σ) cut by the share given.
+    ThrustTolerance,
+    /// The thrust-temperature coefficient cut by the share given.
+    ThrustTemperature,
+    /// The burn-time-temperature coefficient cut by the share given.
+    BurnTimeTemperature,
     /// Every primary motor's burn time times the factor given.
     PrimaryBurnTime,
     /// Every sustainer motor's burn time times the factor given.
     SustainerBurnTime,
 }
 
+/// What a change edits, for the reader: the design space (no new hardware), the
+/// catalogue's list of sizes, or a property of the motors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ChangeClass {
+    /// A bound of the design space (`system.json`'s `design`).
+    DesignSpace,
+    /// A motor size added to the catalogue.
+    CatalogueAddition,
+    /// A property of the catalogue's motors or propellant.
+    CatalogueProperty,
+}
+
+impl ChangeClass {
+    /// In words.
+    pub fn words(self) -> &'static str {
+        match self {
+            ChangeClass::DesignSpace => "design space",
+            ChangeClass::CatalogueAddition => "catalogue addition",
+            ChangeClass::CatalogueProperty => "catalogue property",
+        }
+    }
+}
+
 impl ChangeKind {
-    const ALL: [(&'static str, ChangeKind, &'static str); 4] = [
+    const ALL: [(&'static str, ChangeKind, &'static str); 9] = [
+        ("primary_window", ChangeKind::PrimaryWindow, "up_to_g"),
+        ("sustainer_window", ChangeKind::SustainerWindow, "up_to_g"),
         (
             "add_primary_motor",
             ChangeKind::AddPrimaryMotor,
@@ -131,6 +168,17 @@ impl ChangeKind {
             "add_sustainer_motor",
             ChangeKind::AddSustainerMotor,
             "thrust_kn",
+        ),
+        ("thrust_tolerance", ChangeKind::ThrustTolerance, "up_to_cut"),
+        (
+            "thrust_temperature",
+            ChangeKind::ThrustTemperature,
+            "up_to_cut",
+        ),
+        (
+            "burn_time_temperature",
+            ChangeKind::BurnTimeTemperature,
+            "up_to_cut",
         ),
         ("primary_burn_time", ChangeKind::PrimaryBurnTime, "factor"),
         (
@@ -148,24 +196,65 @@ impl ChangeKind {
             .map_or("", |(n, _, _)| n)
     }
 
-    /// The key of its values: `thrust_kn` or `factor`.
+    /// The key of its values: `thrust_kn` or `factor` (a grid), `up_to_g` or
+    /// `up_to_cut` (the largest size of a bisection).
     pub(crate) fn value_key(self) -> &'static str {
         ChangeKind::ALL
             .iter()
             .find(|(_, k, _)| *k == self)
             .map_or("", |(_, _, v)| v)
     }
+
+    /// A short heading for a table column.
+    pub fn heading(self) -> &'static str {
+        match self {
+            ChangeKind::PrimaryWindow => "primary window",
+            ChangeKind::SustainerWindow => "sustainer window",
+            ChangeKind::AddPrimaryMotor => "add primary",
+            ChangeKind::AddSustainerMotor => "add sustainer",
+            ChangeKind::ThrustTolerance => "thrust tol.",
+            ChangeKind::ThrustTemperature => "thrust/K",
+            ChangeKind::BurnTimeTemperature => "burn/K",
+            ChangeKind::PrimaryBurnTime => "primary burn",
+            ChangeKind::SustainerBurnTime => "sustainer burn",
+        }
+    }
+
+    /// Whether its size is found by bisection (`up_to_…`) rather than tried on a grid.
+    pub fn bisected(self) -> bool {
+        self.value_key().starts_with("up_to")
+    }
+
+    /// What it edits.
+    pub fn class(self) -> ChangeClass {
+        match self {
+            ChangeKind::PrimaryWindow | ChangeKind::SustainerWindow => ChangeClass::DesignSpace,
+            ChangeKind::AddPrimaryMotor | ChangeKind::AddSustainerMotor => {
+                ChangeClass::CatalogueAddition
+            }
+            _ => ChangeClass::CatalogueProperty,
+        }
+    }
 }
+
+/// Probes of a bisection after its largest size, when the data do not say.
+pub const DEFAULT_PROBES: usize = 4;
 
 /// One entry of `design.suggest`: a kind of change and the values it may take, in the
 /// order they are tried — the smallest change first (an added motor's thrust ascending;
-/// a burn-time factor nearest 1 first, the shorter of two as near).
+/// a burn-time factor nearest 1 first, the shorter of two as near) — or, for a
+/// bisected kind, the largest size it may take and how many probes halve the interval
+/// below it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SuggestStep {
     /// The kind of change.
     pub change: ChangeKind,
-    /// Thrusts (kN) or factors, in trial order.
+    /// Thrusts (kN) or factors, in trial order (empty for a bisected kind).
     pub values: Vec<f64>,
+    /// A bisected kind's largest size (G of window, or the share cut: 0.5 halves).
+    pub up_to: Option<f64>,
+    /// A bisected kind's probes after its largest size.
+    pub probes: usize,
 }
 
 /// The checked design space.
@@ -505,7 +594,8 @@ fn level(v: &Value, path: &str) -> Result<LevelSpace, SpaceError> {
     })
 }
 
-/// `design.suggest`: a list of `{"change": KIND, "thrust_kn" | "factor": grid}`.
+/// `design.suggest`: a list of `{"change": KIND, "thrust_kn" | "factor": grid}` or
+/// `{"change": KIND, "up_to_g" | "up_to_cut": size, "probes": n}`.
 fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
     let path = "design.suggest";
     let names: Vec<&str> = ChangeKind::ALL.iter().map(|(n, _, _)| *n).collect();
@@ -518,7 +608,18 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
     let mut out: Vec<SuggestStep> = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
         let here = format!("{path}[{i}]");
-        let m = object(item, &here, &["change", "thrust_kn", "factor"])?;
+        let m = object(
+            item,
+            &here,
+            &[
+                "change",
+                "thrust_kn",
+                "factor",
+                "up_to_g",
+                "up_to_cut",
+                "probes",
+            ],
+        )?;
         let name = required(m, &here, "change")?;
         let change = ChangeKind::ALL
             .iter()
@@ -537,18 +638,47 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
             ));
         }
         let key = change.value_key();
-        let other = if key == "factor" {
-            "thrust_kn"
-        } else {
-            "factor"
-        };
-        if m.contains_key(other) {
+        if let Some(other) = ["thrust_kn", "factor", "up_to_g", "up_to_cut", "probes"]
+            .into_iter()
+            .find(|k| *k != key && m.contains_key(*k) && !(*k == "probes" && change.bisected()))
+        {
             return Err(err(
                 &format!("{here}.{other}"),
                 format!("{} takes {key}, not {other}", change.name()),
             ));
         }
         let vpath = format!("{here}.{key}");
+        if change.bisected() {
+            let x = number(required(m, &here, key)?, &vpath)?;
+            let (lo, hi) = if key == "up_to_cut" {
+                (0.0, 1.0)
+            } else {
+                (0.0, 5.0)
+            };
+            if !(x > lo && x <= hi) {
+                return Err(err(&vpath, format!("{x} is outside ({lo}, {hi}]")));
+            }
+            let probes = match m.get("probes") {
+                None => DEFAULT_PROBES,
+                Some(p) => {
+                    let n = number(p, &format!("{here}.probes"))?;
+                    if !(n.fract() == 0.0 && (0.0..=12.0).contains(&n)) {
+                        return Err(err(
+                            &format!("{here}.probes"),
+                            format!("{n} is not accepted; a whole number from 0 to 12 is"),
+                        ));
+                    }
+                    n as usize
+                }
+            };
+            out.push(SuggestStep {
+                change,
+                values: Vec::new(),
+                up_to: Some(x),
+                probes,
+            });
+            continue;
+        }
         let g = object(
             required(m, &here, key)?,
             &vpath,
@@ -565,7 +695,12 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
             let off = |f: &f64| ((f - 1.0).abs() * 1e9).round();
             values.sort_by(|a, b| off(a).total_cmp(&off(b)).then(a.total_cmp(b)));
         }
-        out.push(SuggestStep { change, values });
+        out.push(SuggestStep {
+            change,
+            values,
+            up_to: None,
+            probes: 0,
+        });
     }
     Ok(out)
 }

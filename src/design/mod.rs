@@ -16,6 +16,8 @@
 //! - [`floor`]: the narrowest row the scale tells apart;
 //! - [`result`]: the record written as `design.json`;
 //! - [`output`]: the chart and `design.json` a design produces (the command line writes them);
+//! - [`why`]: for a row that does not pass, the bound of the space its rig sits on and
+//!   how its landings fail;
 //! - [`suggest`]: catalogue changes tried where no rig of the space passes a row.
 
 pub mod eval;
@@ -26,3 +28,4 @@ pub mod result;
 pub mod run;
 pub mod search;
 pub mod suggest;
+pub mod why;

@@ -81,6 +81,69 @@ impl PackLevels {
     }
 }
 
+/// Where a pack sits in a row's window ([`Catalog::primary_edge`]): the window in G
+/// around the target, and the nearest pack of the motors the window leaves out above
+/// and below the pack, where the pack is the highest (lowest) the window allows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindowEdge {
+    /// The window's bottom and top, thrust/mass in G.
+    pub window_g: [f64; 2],
+    /// The nearest weaker pack the window leaves out, when the pack is the weakest
+    /// the window allows for the row.
+    pub below: Option<PackRig>,
+    /// The nearest stronger pack the window leaves out, when the pack is the
+    /// strongest the window allows for the row.
+    pub above: Option<PackRig>,
+}
+
+impl PackLevels {
+    /// Where `rig` sits in the window of loads `from_kg`–`to_kg` (see [`WindowEdge`]).
+    fn edge(&self, from_kg: f64, to_kg: f64, solver: &PackRig, rig: &PackRig) -> WindowEdge {
+        let every = !self.every.is_empty();
+        let allowed = self.allowed(from_kg, to_kg, solver, every);
+        let list = if every { &self.every } else { &self.packs };
+        let (lo, hi) = (
+            allowed.first().map_or(f64::NEG_INFINITY, |p| p.thrust_kn),
+            allowed.last().map_or(f64::INFINITY, |p| p.thrust_kn),
+        );
+        let below = (rig.thrust_kn <= lo)
+            .then(|| {
+                list.iter()
+                    .filter(|p| p.thrust_kn < rig.thrust_kn)
+                    .max_by(|a, b| a.thrust_kn.total_cmp(&b.thrust_kn))
+                    .cloned()
+            })
+            .flatten();
+        let above = (rig.thrust_kn >= hi)
+            .then(|| {
+                list.iter()
+                    .filter(|p| p.thrust_kn > rig.thrust_kn)
+                    .min_by(|a, b| a.thrust_kn.total_cmp(&b.thrust_kn))
+                    .cloned()
+            })
+            .flatten();
+        WindowEdge {
+            window_g: [
+                self.target_ratio_g - self.window_g,
+                self.target_ratio_g + self.window_g,
+            ],
+            below,
+            above,
+        }
+    }
+}
+
+/// Where a cluster sits among those the descent-velocity band allows a row
+/// ([`Catalog::cluster_edge`]): the nearest clusters the band leaves out, smaller and
+/// larger, where the row's cluster is the smallest (largest) allowed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClusterEdge {
+    /// The nearest smaller cluster left out (it descends too fast).
+    pub smaller: Option<ParachuteRig>,
+    /// The nearest larger cluster left out (it descends too slowly).
+    pub larger: Option<ParachuteRig>,
+}
+
 /// The choice lists shared by every row of a chart.
 #[derive(Debug, Clone)]
 pub struct Catalog {
@@ -120,6 +183,55 @@ impl Catalog {
     /// ([`Catalog::options_every_pack`] differs from [`Catalog::options`]).
     pub fn has_every_pack(&self) -> bool {
         !self.primary.every.is_empty() || !self.sustainer.every.is_empty()
+    }
+
+    /// Where `rig`'s primary pack sits in the window of its row (`solver`: the
+    /// solver's rig of the row it was cut from).
+    pub fn primary_edge(&self, rig: &RiggingRow, solver: &RiggingRow) -> WindowEdge {
+        self.primary
+            .edge(rig.from_kg, rig.to_kg, &solver.primary, &rig.primary)
+    }
+
+    /// Where `rig`'s sustainer pack sits in the window of its row.
+    pub fn sustainer_edge(&self, rig: &RiggingRow, solver: &RiggingRow) -> WindowEdge {
+        self.sustainer
+            .edge(rig.from_kg, rig.to_kg, &solver.sustainer, &rig.sustainer)
+    }
+
+    /// Where `rig`'s cluster sits among those the band allows its row (none left out
+    /// where the space holds the solver's cluster only: the band is then no bound).
+    pub fn cluster_edge(&self, rig: &RiggingRow, solver: &RiggingRow) -> ClusterEdge {
+        if !self.any_cluster_in_band {
+            return ClusterEdge {
+                smaller: None,
+                larger: None,
+            };
+        }
+        let o = self.options_of(rig.from_kg, rig.to_kg, solver, false);
+        let area = rig.parachutes.drag_area_m2;
+        let (lo, hi) = (
+            o.parachutes.first().map_or(area, |c| c.drag_area_m2),
+            o.parachutes.last().map_or(area, |c| c.drag_area_m2),
+        );
+        let smaller = (area <= lo)
+            .then(|| {
+                self.clusters
+                    .iter()
+                    .filter(|c| c.drag_area_m2 < area)
+                    .max_by(|a, b| a.drag_area_m2.total_cmp(&b.drag_area_m2))
+                    .cloned()
+            })
+            .flatten();
+        let larger = (area >= hi)
+            .then(|| {
+                self.clusters
+                    .iter()
+                    .filter(|c| c.drag_area_m2 > area)
+                    .min_by(|a, b| a.drag_area_m2.total_cmp(&b.drag_area_m2))
+                    .cloned()
+            })
+            .flatten();
+        ClusterEdge { smaller, larger }
     }
 
     /// The options of a row `from_kg`–`to_kg` whose solver rig is `solver`.

@@ -7,7 +7,7 @@ use serde::Serialize;
 use crate::chart::build::provenance;
 use crate::chart::catalogue::CatalogueRecord;
 use crate::chart::export::{ExportError, Exporter};
-use crate::chart::model::{Chart, DesignChange, DesignPage};
+use crate::chart::model::{Chart, DesignChange, DesignPage, HeldBackEntry};
 use crate::data::design_space::SettingSpace;
 use crate::data::Dataset;
 use crate::design::eval::search_seed;
@@ -114,7 +114,7 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
     let not_passing = t.failed + t.undecided;
     if not_passing > 0 {
         summary.push(format!(
-            "{not_passing} row(s) do not pass with any rig the design space allows: each keeps the best rig found and is marked DO NOT RIG in the chart; its reasons, with the ballast that takes its loads to a passing row, follow the chart. retrorig design --suggest tries catalogue changes for them."
+            "{not_passing} row(s) do not pass with any rig the design space allows: each keeps the best rig found and is marked DO NOT RIG in the chart; its reasons, with the ballast that takes its loads to a passing row, follow the chart; what held each back (the bounds of the design space its rig sits on) and how its landings fail are listed at the end of this section. retrorig design --suggest tries catalogue changes for them."
         ));
     }
     summary.push(format!(
@@ -254,6 +254,24 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
             changes: r.changes.clone(),
         })
         .collect();
+    let held_back = d
+        .rows
+        .iter()
+        .zip(&chart.rows)
+        .enumerate()
+        .filter_map(|(i, (r, c))| {
+            r.held_back.as_ref().map(|h| HeldBackEntry {
+                row: i + 1,
+                from_lb: c.from_lb,
+                to_lb: c.to_lb,
+                from_kg: c.from_kg,
+                to_kg: c.to_kg,
+                verdict: r.verdict,
+                bounds: h.bounds_words(),
+                failure: h.failure.words(),
+            })
+        })
+        .collect();
     let tradeoff = d
         .tradeoff
         .iter()
@@ -282,5 +300,6 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
         budget,
         tradeoff,
         changed,
+        held_back,
     }
 }

@@ -94,6 +94,11 @@ pub struct DesignedRow {
     pub split_tried: bool,
     /// Its probe length or delay was moved onto a value more rows use.
     pub gathered: bool,
+    /// For a row that does not pass: the bounds of the design space its rig sits on
+    /// and how its landings fail at the deciding temperature (absent for a row that
+    /// passes).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub held_back: Option<crate::design::why::HeldBack>,
 }
 
 /// What the design of a row spent: its record's counts.
@@ -141,6 +146,7 @@ impl DesignedRow {
             confirmations,
             split_tried: false,
             gathered: false,
+            held_back: None,
         }
     }
 

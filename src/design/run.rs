@@ -29,6 +29,7 @@ use crate::design::floor::{join_narrow, RowFloor};
 use crate::design::options::{Catalog, Choice, Options};
 use crate::design::result::{margins, BudgetStep, DesignedRow, Held, SearchFigures, Spending};
 use crate::design::search::{Found, Outcome, Part, RowSearch};
+use crate::design::why::{self, HeldBack};
 use crate::output::wording;
 use crate::solver::{RiggingRow, Tables};
 use crate::verdict::validate::{
@@ -314,7 +315,7 @@ pub fn design(
         }
     }
     let exploration_cases = spent.saturating_sub(cases_of(rows.iter()));
-    for_the_chart(
+    let mut designed = for_the_chart(
         data,
         plan,
         Designed {
@@ -325,7 +326,56 @@ pub fn design(
             confirmations_made: confirmations,
             per_judgement_error_rate: plan.error_rate,
         },
-    )
+    );
+    explain(data, plan, &whole, &mut designed);
+    designed
+}
+
+/// Every row of `designed` that does not pass given its [`HeldBack`]: the bounds of
+/// the space (the field sets `whole`, the chart's settings) its rig sits on, and how it
+/// fails at the criterion and temperature of its least margin.
+fn explain(data: &Dataset, plan: &Plan, whole: &Held, designed: &mut Designed) {
+    let sys = data.catalogue.system();
+    let catalog = Catalog::new(
+        &data.catalogue,
+        &sys.design,
+        designed.settings.probe_lengths_m.clone(),
+        designed.settings.delays_s.clone(),
+    );
+    let space = why::Space {
+        sys,
+        space: &sys.design,
+        catalog: &catalog,
+        whole,
+        held: &designed.settings,
+    };
+    let explained: Vec<Option<HeldBack>> = designed
+        .rows
+        .par_iter()
+        .map(|r| {
+            if r.result.verdict == Verdict::Pass {
+                return None;
+            }
+            let least = r
+                .design
+                .margins
+                .iter()
+                .min_by(|a, b| a.margin.total_cmp(&b.margin))?;
+            Some(HeldBack {
+                bounds: why::bounds(&space, &r.result.row, &r.design.solver_rig),
+                failure: why::failure(
+                    data,
+                    plan,
+                    &r.result.row,
+                    least.worst_temperature_k,
+                    least.limit_mps,
+                ),
+            })
+        })
+        .collect();
+    for (r, h) in designed.rows.iter_mut().zip(explained) {
+        r.design.held_back = h;
+    }
 }
 
 /// Budgets designed past the data's, for the trade-off (when they still gain).

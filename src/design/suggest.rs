@@ -1,29 +1,37 @@
-//! Catalogue suggestions (`design --suggest`): where the design space holds no rig that
-//! passes a row, try the catalogue changes the data list (`design.suggest`: an added
-//! primary or sustainer motor size, a longer or shorter burn time) and name the
-//! smallest one that certifies those rows, with the chart it gives.
+//! Suggestions (`design --suggest`): where the design space holds no rig that passes a
+//! row, try the changes the data list (`design.suggest`): relaxations of the design
+//! space (a level window widened), catalogue additions (a primary or sustainer motor
+//! size), catalogue properties (every motor's thrust tolerance, the thrust- and
+//! burn-time-temperature coefficients, burn times) — and name, per failing row and kind,
+//! the smallest change tried that frees it, and the smallest single change (or pair)
+//! that certifies them all, with the chart it gives.
 //!
-//! **Order.** Changes are tried in the data's order, each kind's values smallest change
-//! first (see [`SuggestStep`]); the first change under which every row the design could
-//! not pass is confirmed PASS is the suggestion, and the trial stops there. Where no
-//! single change does, the closest change of each kind is paired with the closest of
-//! each other kind, closest pairs first, and tried the same way. A change is
-//! tried on the failing rows' loads only: the catalogue is edited
+//! **Order.** Kinds are tried in the data's order. A grid kind's values go smallest
+//! change first (see [`SuggestStep`](crate::data::design_space::SuggestStep)) up to the
+//! first that certifies every failing row; a bisected kind's size is found by
+//! [`bisect`]. The suggestion is the first kind that certifies, at its smallest
+//! certifying change. Where no single change does, the closest change of each kind is
+//! paired with the closest of each other kind, closest pairs first, and tried the same
+//! way. A change is tried on the failing rows' loads only: the files are edited
 //! ([`Change::apply`], the same text a user would write), read again by the data layer
-//! (so it is checked like any data set), solved, and those loads designed as
+//! (so they are checked like any data set), solved, and those loads designed as
 //! [`crate::design::run::design_ranges`] does.
 //!
-//! **Honest selection.** Picking the first of many changes whose confirmations pass
-//! would let noise pick the winner; so the suggestion's chart is a whole new design of
-//! the changed catalogue, confirmed on a chart stream of its own
-//! ([`suggestion_seed`]), which no trial saw. Its verdicts are the ones reported: a
-//! change that certifies the failing rows but fails others (a burn time moves every
-//! row) says so.
+//! **Honest selection.** Every trial confirms on a chart stream of its own
+//! ([`trial_seed`]), so no trial's verdict rests on numbers another trial, or the
+//! chart, chose on. Picking the first of many changes whose confirmations pass would
+//! still let noise pick the winner; so the suggestion's chart is a whole new design of
+//! the changed data, confirmed on a chart stream of its own ([`suggestion_seed`]),
+//! which no trial saw. Its verdicts are the ones reported: a change that certifies the
+//! failing rows but fails others (a burn time moves every row) says so.
 
 use serde::Serialize;
 
-use crate::data::design_space::{ChangeKind, SuggestStep};
-use crate::data::{DataFiles, Dataset, Pack, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE};
+use crate::data::design_space::ChangeKind;
+use crate::data::{
+    DataFiles, Dataset, Pack, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE, SYSTEM_FILE,
+    VARIABLES_FILE,
+};
 use crate::design::result::Held;
 use crate::design::run::{design_ranges, Budget, Designed};
 use crate::montecarlo::rng::mix64;
@@ -49,24 +57,110 @@ pub struct Change {
 }
 
 impl Change {
-    /// The change in words, e.g. "add a 25 kN primary motor", "primary burn time × 1.05".
+    /// The change in words, e.g. "add a 25 kN primary motor", "primary burn time × 1.05",
+    /// "widen the sustainer window by 0.2 G".
     pub fn words(&self) -> String {
+        let share = || wording::percent_setting(round9(self.value));
         match self.kind {
+            ChangeKind::PrimaryWindow => format!(
+                "widen the primary window by {} G",
+                wording::quantity(self.value, 4)
+            ),
+            ChangeKind::SustainerWindow => format!(
+                "widen the sustainer window by {} G",
+                wording::quantity(self.value, 4)
+            ),
             ChangeKind::AddPrimaryMotor => {
                 format!("add a {} primary motor", wording::kn(self.value))
             }
             ChangeKind::AddSustainerMotor => {
                 format!("add a {} sustainer motor", wording::kn(self.value))
             }
+            ChangeKind::ThrustTolerance => {
+                format!("cut every motor's thrust tolerance by {}", share())
+            }
+            ChangeKind::ThrustTemperature => {
+                format!("cut the thrust-temperature coefficient by {}", share())
+            }
+            ChangeKind::BurnTimeTemperature => {
+                format!("cut the burn-time-temperature coefficient by {}", share())
+            }
             ChangeKind::PrimaryBurnTime => format!("primary burn time × {}", self.value),
             ChangeKind::SustainerBurnTime => format!("sustainer burn time × {}", self.value),
+        }
+    }
+
+    /// The change's size alone, for a table cell: "+0.1125 G", "5 kN", "−40 %", "× 0.95".
+    pub fn short(&self) -> String {
+        match self.kind {
+            ChangeKind::PrimaryWindow | ChangeKind::SustainerWindow => {
+                format!("+{} G", wording::quantity(self.value, 4))
+            }
+            ChangeKind::AddPrimaryMotor | ChangeKind::AddSustainerMotor => wording::kn(self.value),
+            ChangeKind::ThrustTolerance
+            | ChangeKind::ThrustTemperature
+            | ChangeKind::BurnTimeTemperature => {
+                format!("−{}", wording::percent_setting(round9(self.value)))
+            }
+            ChangeKind::PrimaryBurnTime | ChangeKind::SustainerBurnTime => {
+                format!("× {}", self.value)
+            }
+        }
+    }
+
+    /// `files` with the change made, as a user would edit them: a design-space window
+    /// in `system.json`, a tolerance in both motor files, a temperature coefficient in
+    /// `variables.json`, or a motor file: a new line for an added motor (burn time and
+    /// tolerance of the nearest size, named `P-25-added`), or every burn time scaled.
+    ///
+    /// # Errors
+    /// Why the change cannot be made to these files.
+    pub fn apply(&self, files: &DataFiles, data: &Dataset) -> Result<DataFiles, ChangeError> {
+        let cut = round9(1.0 - self.value);
+        match self.kind {
+            ChangeKind::PrimaryWindow | ChangeKind::SustainerWindow => {
+                let (key, now) = if self.kind == ChangeKind::PrimaryWindow {
+                    (
+                        "primary",
+                        data.catalogue.system().design.primary.ratio_within_g,
+                    )
+                } else {
+                    (
+                        "sustainer",
+                        data.catalogue.system().design.sustainer.ratio_within_g,
+                    )
+                };
+                let wider = round9(now + self.value);
+                edit_json(files, SYSTEM_FILE, |root| {
+                    let design = entry(root, "design");
+                    let level = entry(design, key);
+                    level["ratio_within_g"] = wider.into();
+                })
+            }
+            ChangeKind::ThrustTolerance => {
+                let once = scale_column(files, PRIMARY_MOTORS_FILE, "thrust_sigma_frac", cut)?;
+                scale_column(&once, SUSTAINER_MOTORS_FILE, "thrust_sigma_frac", cut)
+            }
+            ChangeKind::ThrustTemperature | ChangeKind::BurnTimeTemperature => {
+                let tm = &data.scenario.temperature_model;
+                let (key, now) = if self.kind == ChangeKind::ThrustTemperature {
+                    ("thrust_per_k", tm.thrust_per_k)
+                } else {
+                    ("burn_time_per_k", tm.burn_time_per_k)
+                };
+                let flatter = round9(now * cut);
+                edit_json(files, VARIABLES_FILE, |root| {
+                    entry(root, "temperature_model")[key] = flatter.into();
+                })
+            }
+            _ => self.apply_motors(files, data),
         }
     }
 
     fn file(&self) -> &'static str {
         match self.kind {
             ChangeKind::AddPrimaryMotor | ChangeKind::PrimaryBurnTime => PRIMARY_MOTORS_FILE,
-            ChangeKind::AddSustainerMotor | ChangeKind::SustainerBurnTime => SUSTAINER_MOTORS_FILE,
+            _ => SUSTAINER_MOTORS_FILE,
         }
     }
 
@@ -77,7 +171,7 @@ impl Change {
     /// # Errors
     /// Why the change cannot be made to these files (a motor of that thrust exists, the
     /// file does not read as CSV).
-    pub fn apply(&self, files: &DataFiles, data: &Dataset) -> Result<DataFiles, ChangeError> {
+    fn apply_motors(&self, files: &DataFiles, data: &Dataset) -> Result<DataFiles, ChangeError> {
         let file = self.file();
         let bytes = files.get(file).ok_or(ChangeError::Missing { file })?;
         let mut reader = csv::Reader::from_reader(bytes);
@@ -106,7 +200,7 @@ impl Change {
                 };
                 records.push(added_motor(&headers, pack, self.value, file)?);
             }
-            ChangeKind::PrimaryBurnTime | ChangeKind::SustainerBurnTime => {
+            _ => {
                 for r in &mut records {
                     let t: f64 = r
                         .get(burn)
@@ -161,8 +255,8 @@ pub enum ChangeError {
         /// The column.
         column: &'static str,
     },
-    /// A burn time does not read as a number.
-    #[error("{file}: a burn_time_s that is not a number")]
+    /// A cell the change scales does not read as a number.
+    #[error("{file}: a value to scale that is not a number")]
     NotANumber {
         /// The file's name.
         file: &'static str,
@@ -200,6 +294,82 @@ pub enum ChangeError {
 /// `x` rounded to 1e-9, so that 0.26 × 1.05 is written 0.273.
 fn round9(x: f64) -> f64 {
     (x * 1e9).round() / 1e9
+}
+
+/// The object at `key` of `v`, made (an empty object) where it is missing or not an
+/// object.
+fn entry<'v>(v: &'v mut serde_json::Value, key: &str) -> &'v mut serde_json::Value {
+    if !v.is_object() {
+        *v = serde_json::Value::Object(serde_json::Map::new());
+    }
+    let slot = &mut v[key];
+    if !slot.is_object() {
+        *slot = serde_json::Value::Object(serde_json::Map::new());
+    }
+    slot
+}
+
+/// `files` with the JSON file `file` edited by `edit` (written back pretty).
+fn edit_json(
+    files: &DataFiles,
+    file: &'static str,
+    edit: impl FnOnce(&mut serde_json::Value),
+) -> Result<DataFiles, ChangeError> {
+    let bytes = files.get(file).ok_or(ChangeError::Missing { file })?;
+    let json = |e: serde_json::Error| ChangeError::Csv {
+        file,
+        message: e.to_string(),
+    };
+    let mut root: serde_json::Value = serde_json::from_slice(bytes).map_err(json)?;
+    edit(&mut root);
+    let mut out = serde_json::to_vec_pretty(&root).map_err(json)?;
+    out.push(b'\n');
+    let mut changed = files.clone();
+    changed.set(file, out);
+    Ok(changed)
+}
+
+/// `files` with every cell of `column` of the CSV file `file` times `factor`.
+fn scale_column(
+    files: &DataFiles,
+    file: &'static str,
+    column: &'static str,
+    factor: f64,
+) -> Result<DataFiles, ChangeError> {
+    let bytes = files.get(file).ok_or(ChangeError::Missing { file })?;
+    let csv = |e: csv::Error| ChangeError::Csv {
+        file,
+        message: e.to_string(),
+    };
+    let mut reader = csv::Reader::from_reader(bytes);
+    let headers = reader.headers().map_err(csv)?.clone();
+    let at = headers
+        .iter()
+        .position(|h| h.trim() == column)
+        .ok_or(ChangeError::NoColumn { file, column })?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(&headers).map_err(csv)?;
+    for r in reader.records() {
+        let r = r.map_err(csv)?;
+        let x: f64 = r
+            .get(at)
+            .and_then(|c| c.trim().parse().ok())
+            .ok_or(ChangeError::NotANumber { file })?;
+        let scaled = round9(x * factor).to_string();
+        let row: csv::StringRecord = r
+            .iter()
+            .enumerate()
+            .map(|(i, c)| if i == at { scaled.as_str() } else { c })
+            .collect();
+        w.write_record(&row).map_err(csv)?;
+    }
+    let out = w.into_inner().map_err(|e| ChangeError::Csv {
+        file,
+        message: e.to_string(),
+    })?;
+    let mut changed = files.clone();
+    changed.set(file, out);
+    Ok(changed)
 }
 
 /// The record of a motor of `kn` added to `pack`'s file (columns as `headers`).
@@ -256,12 +426,17 @@ pub struct Trial {
     pub words: String,
     /// Why it could not be tried, when it could not (the catalogue refused it).
     pub refused: Option<String>,
+    /// The chart seed its confirmations ran on (a stream of its own: [`trial_seed`]).
+    pub seed: u64,
     /// Rows designed over the failing loads (a load range may be split).
     pub rows: usize,
     /// Of them, confirmed PASS.
     pub passed: usize,
     /// Failing loads still not passing, kg.
     pub kg_not_passing: f64,
+    /// For each row of [`Suggestions::not_passing`], whether every row designed over
+    /// its loads was confirmed PASS.
+    pub freed: Vec<bool>,
     /// Cases spent (search and confirmation).
     pub cases: u64,
 }
@@ -273,6 +448,104 @@ impl Trial {
     }
 }
 
+/// Domain of the trials' confirmation streams.
+const TRIAL_DOMAIN: u64 = 0x7472_6961_6C2D_7365;
+
+/// The chart seed of the `n`-th trial of a chart seeded with `seed`: every trial
+/// confirms on numbers no other trial, the chart, nor the suggestion's chart used.
+pub fn trial_seed(seed: u64, n: usize) -> u64 {
+    mix64(mix64(seed ^ TRIAL_DOMAIN) ^ n as u64)
+}
+
+/// The probes of one bisection: its sizes in the order tried, and whether each
+/// certified.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Bisection {
+    /// (size, certified) in the order probed: the largest first.
+    pub probes: Vec<(f64, bool)>,
+    /// The smallest size probed that certified (`None`: not even the largest).
+    pub smallest: Option<f64>,
+    /// The largest size probed that did not, or 0 (the data as they are).
+    pub below: f64,
+}
+
+/// `x` on a grid of 1e-4 (sizes print with at most 4 decimals).
+fn round4(x: f64) -> f64 {
+    (x * 1e4).round() / 1e4
+}
+
+/// Bisect the size of a change in (0, `up_to`]: probe `up_to` first; when it
+/// certifies, halve the interval between the largest size known not to (0, the data
+/// as they are) and the smallest known to, `probes` times, each midpoint on a grid of
+/// 1e-4. Assumes a larger change helps at least as much as a smaller one; every probe
+/// is a fresh design and confirmation, so noise may break that, and the result is the
+/// smallest size *probed* that certified.
+pub fn bisect(up_to: f64, probes: usize, mut certifies: impl FnMut(f64) -> bool) -> Bisection {
+    let mut out = Bisection {
+        probes: Vec::new(),
+        smallest: None,
+        below: 0.0,
+    };
+    let top = round4(up_to);
+    let ok = certifies(top);
+    out.probes.push((top, ok));
+    if !ok {
+        out.below = top;
+        return out;
+    }
+    let (mut lo, mut hi) = (0.0, top);
+    for _ in 0..probes {
+        let mid = round4(0.5 * (lo + hi));
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        let ok = certifies(mid);
+        out.probes.push((mid, ok));
+        if ok {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    out.smallest = Some(hi);
+    out.below = lo;
+    out
+}
+
+/// The bisection of one kind: towards every failing row where its largest size
+/// certifies them all (`certifies`), else towards the rows the largest size freed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KindBisection {
+    /// The kind.
+    pub kind: ChangeKind,
+    /// Its largest size certifies every failing row.
+    pub certifies: bool,
+    /// Its probes.
+    pub bisection: Bisection,
+}
+
+/// What it would take to free one row, by one kind of change.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Take {
+    /// The kind.
+    pub kind: ChangeKind,
+    /// The smallest change of the kind tried that freed the row (`None`: none did).
+    pub change: Option<Change>,
+    /// In words, or the largest tried when none freed it.
+    pub words: String,
+}
+
+/// The "what it would take" table's row: one failing row, every kind.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RowTake {
+    /// Lightest load, kg.
+    pub from_kg: f64,
+    /// Heaviest load, kg.
+    pub to_kg: f64,
+    /// Per kind, in the data's order.
+    pub kinds: Vec<Take>,
+}
+
 /// The outcome of `design --suggest`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Suggestions {
@@ -280,7 +553,12 @@ pub struct Suggestions {
     pub not_passing: Vec<Unpassed>,
     /// Every change tried, in order.
     pub trials: Vec<Trial>,
-    /// The first change (or pair) that certifies every row of `not_passing`, if any.
+    /// Per bisected kind, its probes.
+    pub bisections: Vec<KindBisection>,
+    /// Per failing row, the smallest change of each kind tried that freed it.
+    pub table: Vec<RowTake>,
+    /// The first change (or pair) that certifies every row of `not_passing`, if any:
+    /// a bisected kind at its smallest certifying size, a grid kind at its first.
     pub suggestion: Option<Vec<Change>>,
 }
 
@@ -300,10 +578,17 @@ pub struct Suggested {
     pub designed: Designed,
 }
 
-/// Try the data's catalogue changes on the rows of `designed` that do not pass (the
-/// design of `data`, read from `files` and solved as `tables`, with `plan` and
-/// `budget`). `progress` is called once per change tried. A change the catalogue
-/// refuses is a [`Trial::refused`], not an error.
+/// Try the data's changes on the rows of `designed` that do not pass (the design of
+/// `data`, read from `files` and solved as `tables`, with `plan` and `budget`):
+/// every kind in the data's order — a grid kind's values smallest first up to the
+/// first that certifies, a bisected kind by [`bisect`] (towards the rows its largest
+/// size frees, where that is not all of them: see [`KindBisection`]) — each trial designed over the
+/// failing loads only and confirmed on a stream of its own ([`trial_seed`]). The
+/// suggestion is the first kind that certifies, at its smallest certifying change;
+/// where none does, the closest change of each kind is paired with the closest of each
+/// other, closest pairs first, up to the first pair that certifies. `progress` is
+/// called once per change tried. A change the catalogue refuses is a
+/// [`Trial::refused`], not an error.
 pub fn suggest(
     files: &DataFiles,
     data: &Dataset,
@@ -326,6 +611,8 @@ pub fn suggest(
     let mut out = Suggestions {
         not_passing,
         trials: Vec::new(),
+        bisections: Vec::new(),
+        table: Vec::new(),
         suggestion: None,
     };
     if out.not_passing.is_empty() {
@@ -338,46 +625,135 @@ pub fn suggest(
         .collect();
     let held = designed.settings.clone();
     let space = &data.catalogue.system().design;
-    let singles: Vec<Vec<Change>> = space
-        .suggest
-        .iter()
-        .flat_map(|s: &SuggestStep| {
-            s.values.iter().map(move |&value| {
-                vec![Change {
-                    kind: s.change,
-                    value,
-                }]
-            })
-        })
-        .collect();
-    let run = |changes: Vec<Change>, out: &mut Suggestions| {
+    let run = |changes: Vec<Change>, trials: &mut Vec<Trial>| -> bool {
+        let trial_plan = Plan {
+            seed: trial_seed(plan.seed, trials.len()),
+            ..plan.clone()
+        };
         let loads = Loads {
             ranges: &ranges,
-            plan,
+            plan: &trial_plan,
             budget,
             held: &held,
         };
         let trial = try_changes(&changes, files, data, tables.min_mass_kg, &loads);
         progress(&trial);
         let certifies = trial.certifies();
-        out.trials.push(trial);
-        if certifies {
-            out.suggestion = Some(changes);
-        }
+        trials.push(trial);
         certifies
     };
-    for changes in singles {
-        if run(changes, &mut out) {
-            return out;
+    // Per kind: its smallest certifying change, if any.
+    let mut certifying: Vec<Change> = Vec::new();
+    for step in &space.suggest {
+        let kind = step.change;
+        match step.up_to {
+            Some(up_to) => {
+                // The goal is every row; where the largest size frees only some, the
+                // bisection goes on for those (the table's smallest change per row).
+                let mut goal: Option<Vec<bool>> = None;
+                let trials = &mut out.trials;
+                let b = bisect(up_to, step.probes, |value| {
+                    let all = run(vec![Change { kind, value }], trials);
+                    let freed = trials.last().map(|t| t.freed.clone()).unwrap_or_default();
+                    match &goal {
+                        None => {
+                            let some = freed.iter().any(|&f| f);
+                            goal = Some(if all { vec![true; freed.len()] } else { freed });
+                            all || some
+                        }
+                        Some(g) => g.iter().zip(&freed).all(|(&need, &got)| !need || got),
+                    }
+                });
+                let all = goal.is_some_and(|g| g.iter().all(|&x| x));
+                if let (true, Some(value)) = (all, b.smallest) {
+                    certifying.push(Change { kind, value });
+                }
+                out.bisections.push(KindBisection {
+                    kind,
+                    certifies: all,
+                    bisection: b,
+                });
+            }
+            None => {
+                for &value in &step.values {
+                    let change = Change { kind, value };
+                    if run(vec![change], &mut out.trials) {
+                        certifying.push(change);
+                        break;
+                    }
+                }
+            }
         }
+    }
+    out.table = table(&out.not_passing, &out.trials, space);
+    if let Some(first) = certifying.first() {
+        out.suggestion = Some(vec![*first]);
+        return out;
     }
     // No single change: the closest change of each kind, two kinds at a time.
     for pair in closest_pairs(&out.trials) {
-        if run(pair, &mut out) {
+        if run(pair.clone(), &mut out.trials) {
+            out.suggestion = Some(pair);
             return out;
         }
     }
     out
+}
+
+/// The "what it would take" table: for each row of `not_passing` and each kind of
+/// `space.suggest`, the smallest change of the kind among the single-change `trials`
+/// that freed the row (a grid kind's values and a bisection's probes are the sizes
+/// tried: the smallest that would free it lies at or below the one named), or the
+/// largest tried when none did.
+fn table(
+    not_passing: &[Unpassed],
+    trials: &[Trial],
+    space: &crate::data::design_space::DesignSpace,
+) -> Vec<RowTake> {
+    let size = |c: &Change| match c.kind {
+        ChangeKind::PrimaryBurnTime | ChangeKind::SustainerBurnTime => (c.value - 1.0).abs(),
+        _ => c.value,
+    };
+    not_passing
+        .iter()
+        .enumerate()
+        .map(|(i, u)| RowTake {
+            from_kg: u.from_kg,
+            to_kg: u.to_kg,
+            kinds: space
+                .suggest
+                .iter()
+                .map(|step| {
+                    let of_kind: Vec<&Trial> = trials
+                        .iter()
+                        .filter(|t| {
+                            t.refused.is_none()
+                                && t.changes.len() == 1
+                                && t.changes[0].kind == step.change
+                        })
+                        .collect();
+                    let freed = of_kind
+                        .iter()
+                        .filter(|t| t.freed.get(i).copied().unwrap_or(false))
+                        .map(|t| t.changes[0])
+                        .min_by(|a, b| size(a).total_cmp(&size(b)));
+                    let largest = of_kind
+                        .iter()
+                        .map(|t| t.changes[0])
+                        .max_by(|a, b| size(a).total_cmp(&size(b)));
+                    Take {
+                        kind: step.change,
+                        change: freed,
+                        words: match (freed, largest) {
+                            (Some(c), _) => c.words(),
+                            (None, Some(c)) => format!("not by {}", c.words()),
+                            (None, None) => "not tried".to_string(),
+                        },
+                    }
+                })
+                .collect(),
+        })
+        .collect()
 }
 
 /// For the trials of single changes: the closest change of each kind (fewest kg left
@@ -435,8 +811,8 @@ fn changed(
     Ok((files, data, tables))
 }
 
-/// What every trial designs: the loads not passing, under the chart's plan, budget and
-/// field settings.
+/// What every trial designs: the loads not passing, under a trial's plan, the chart's
+/// budget and field settings.
 struct Loads<'a> {
     ranges: &'a [(f64, f64)],
     plan: &'a Plan,
@@ -461,9 +837,11 @@ fn try_changes(
         changes: changes.to_vec(),
         words: words(changes),
         refused: None,
+        seed: plan.seed,
         rows: 0,
         passed: 0,
         kg_not_passing: ranges.iter().map(|(a, b)| b - a).sum(),
+        freed: vec![false; ranges.len()],
         cases: 0,
     };
     let (_, data, tables) = match changed(changes, files, data, min_mass_kg) {
@@ -484,6 +862,16 @@ fn try_changes(
         .filter(|r| r.result.verdict != Verdict::Pass)
         .map(|r| r.result.row.to_kg - r.result.row.from_kg)
         .sum();
+    trial.freed = ranges
+        .iter()
+        .map(|&(a, b)| {
+            let within: Vec<_> = rows
+                .iter()
+                .filter(|r| r.result.row.from_kg >= a && r.result.row.to_kg <= b)
+                .collect();
+            !within.is_empty() && within.iter().all(|r| r.result.verdict == Verdict::Pass)
+        })
+        .collect();
     trial.cases = rows
         .iter()
         .map(|r| r.design.search_cases + r.design.confirmation_cases)
@@ -607,9 +995,11 @@ mod tests {
             words: words(&changes),
             changes,
             refused: refused.then(|| "no".to_string()),
+            seed: 0,
             rows: 2,
             passed: 1,
             kg_not_passing: kg,
+            freed: vec![true, false],
             cases: 0,
         }
     }
@@ -644,17 +1034,27 @@ mod tests {
         let (_, data) = embedded();
         let s = &data.catalogue.system().design.suggest;
         let kinds: Vec<ChangeKind> = s.iter().map(|s| s.change).collect();
+        use ChangeKind::*;
         assert_eq!(
             kinds,
             [
-                ChangeKind::AddPrimaryMotor,
-                ChangeKind::AddSustainerMotor,
-                ChangeKind::PrimaryBurnTime,
-                ChangeKind::SustainerBurnTime
+                SustainerWindow,
+                PrimaryWindow,
+                AddPrimaryMotor,
+                AddSustainerMotor,
+                ThrustTolerance,
+                ThrustTemperature,
+                BurnTimeTemperature,
+                PrimaryBurnTime,
+                SustainerBurnTime
             ]
         );
-        assert_eq!(s[0].values, [5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0]);
-        let f = &s[2].values;
+        // The design-space relaxations come first: they need no new hardware.
+        assert!(s[..2]
+            .iter()
+            .all(|k| k.change.class() == crate::data::design_space::ChangeClass::DesignSpace));
+        assert_eq!(s[2].values, [5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0]);
+        let f = &s[7].values;
         assert_eq!(f.len(), 8, "{f:?}");
         assert!(f
             .windows(2)
@@ -662,5 +1062,91 @@ mod tests {
         assert!(f
             .iter()
             .all(|&x| (0.8 - 1e-9..=1.2 + 1e-9).contains(&x) && x != 1.0));
+        for k in s.iter().filter(|k| k.change.bisected()) {
+            assert!(
+                k.values.is_empty() && k.up_to.is_some() && k.probes > 0,
+                "{k:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn bisection_finds_the_certifying_size_of_a_toy_row_to_its_resolution() {
+        // A toy row certified by any change of at least 0.3: from 1 the bisection
+        // probes 0.5, 0.25, 0.375, 0.3125, 0.2813, 0.2969 — six halvings leave the
+        // size within 1/64 above 0.3, never below it.
+        let mut seen = Vec::new();
+        let b = bisect(1.0, 6, |x| {
+            seen.push(x);
+            x >= 0.3
+        });
+        let smallest = b.smallest.expect("certifies at 1");
+        assert!((0.3..=0.3 + 1.0 / 64.0 + 1e-4).contains(&smallest), "{b:?}");
+        assert!(
+            b.below < 0.3 && smallest - b.below <= 1.0 / 64.0 + 1e-4,
+            "{b:?}"
+        );
+        assert_eq!(seen.first(), Some(&1.0), "the largest size first");
+        assert_eq!(seen.len(), 7);
+        assert_eq!(b.probes.len(), 7);
+        for &(x, ok) in &b.probes {
+            assert_eq!(ok, x >= 0.3, "{x}");
+        }
+        // Where the largest size does not certify, nothing smaller is tried.
+        let none = bisect(0.2, 6, |x| x >= 0.3);
+        assert_eq!(none.smallest, None);
+        assert_eq!(none.probes, [(0.2, false)]);
+    }
+
+    #[test]
+    fn a_relaxation_edits_the_design_space_and_a_property_the_file_that_holds_it() {
+        let (files, data) = embedded();
+        let w = Change {
+            kind: ChangeKind::SustainerWindow,
+            value: 0.2,
+        };
+        let again = Dataset::from_files(&w.apply(&files, &data).expect("applies")).expect("reads");
+        let before = data.catalogue.system().design.sustainer.ratio_within_g;
+        let after = again.catalogue.system().design.sustainer.ratio_within_g;
+        assert!((after - before - 0.2).abs() < 1e-9, "{before} → {after}");
+        // The motors are untouched (system.json is written back pretty, so only the
+        // lines its places name move).
+        assert_eq!(
+            again.catalogue.primary().motors,
+            data.catalogue.primary().motors
+        );
+        let t = Change {
+            kind: ChangeKind::ThrustTolerance,
+            value: 0.5,
+        };
+        let again = Dataset::from_files(&t.apply(&files, &data).expect("applies")).expect("reads");
+        for (a, b) in again
+            .catalogue
+            .sustainer()
+            .motors
+            .iter()
+            .chain(&again.catalogue.primary().motors)
+            .zip(
+                data.catalogue
+                    .sustainer()
+                    .motors
+                    .iter()
+                    .chain(&data.catalogue.primary().motors),
+            )
+        {
+            assert!((a.thrust_sigma_frac - 0.5 * b.thrust_sigma_frac).abs() < 1e-12);
+        }
+        let k = Change {
+            kind: ChangeKind::ThrustTemperature,
+            value: 1.0,
+        };
+        let again = Dataset::from_files(&k.apply(&files, &data).expect("applies")).expect("reads");
+        assert_eq!(again.scenario.temperature_model.thrust_per_k, 0.0);
+        assert_eq!(
+            again.scenario.temperature_model.burn_time_per_k,
+            data.scenario.temperature_model.burn_time_per_k
+        );
+        assert_eq!(w.kind.class().words(), "design space");
+        assert_eq!(w.words(), "widen the sustainer window by 0.2 G");
     }
 }

@@ -663,6 +663,52 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
         flow.paragraph(&detail, Face::Regular, f.body, indent, None);
         flow.gap(0.8);
     }
+    if !design.held_back.is_empty() {
+        flow.gap(3.2);
+        flow.heading(
+            "Rows that do not pass: what held them back, how they fail",
+            f.heading,
+        );
+        flow.paragraph(
+            "Held back by: the bounds of the design space the row's best rig sits on (a window's edge, a range's end, the chart's few field settings, the narrowest row); a wider space may help there, and design --suggest tries it. Fails: the landings above the limit at the deciding temperature, from cases of their own (a description, not a verdict), by how they came about, and the variables whose mean over them is furthest from their mean over all, in standard deviations.",
+            Face::Regular,
+            f.body,
+            0.0,
+            None,
+        );
+        flow.gap(1.5);
+    }
+    for h in &design.held_back {
+        let range = MassRange {
+            from_kg: h.from_kg,
+            to_kg: h.to_kg,
+            from_lb: h.from_lb,
+            to_lb: h.to_lb,
+        };
+        let title = format!(
+            "Row {} · {} ({}) · {DO_NOT_RIG} — {}",
+            h.row,
+            range.lb(),
+            range.kg(),
+            h.verdict.label()
+        );
+        let bounds = format!("Held back by: {}.", h.bounds.join("; "));
+        let failure = format!("Fails: {}.", h.failure);
+        let width = ctx.width() - indent;
+        let lines = ctx
+            .metrics
+            .wrap(&bounds, Face::Regular, f.body, width)
+            .len()
+            + ctx
+                .metrics
+                .wrap(&failure, Face::Regular, f.body, width)
+                .len();
+        flow.room(lh * (1 + lines) as f64 + 0.8);
+        flow.paragraph(&title, Face::Bold, f.body, 0.0, None);
+        flow.paragraph(&bounds, Face::Regular, f.body, indent, None);
+        flow.paragraph(&failure, Face::Regular, f.body, indent, None);
+        flow.gap(0.8);
+    }
     book.extend(flow.finish());
 }
 

@@ -1,0 +1,711 @@
+//! Why a row does not pass: which bound of the design space its rig sits on, and how
+//! its landings fail at the temperature that decides it.
+//!
+//! **Bounds.** A row that nothing passes keeps the best rig the search found. Where
+//! that rig is the strongest (or weakest) pack a level window allows the row while the
+//! motors make a stronger (weaker) one, the window's edge held the search back; so
+//! does a probe length or delay at the end of its range, or at the end of the chart's
+//! few field values where the range goes on; a cluster the descent-velocity band
+//! allows at its edge; a row too narrow to be cut into two the scale tells apart.
+//! These are facts about the rig and the space, not a promise that the next value
+//! passes: `design --suggest` tries that.
+//!
+//! **Failure.** The rig is landed again at its deciding temperature (the criterion and
+//! temperature with the least margin in its confirmation), on a stream of its own
+//! ([`why_seed`]) — a description, never a verdict. Every landing above the limit is
+//! put in one of three modes:
+//! - *stopped too high and fell*: the primary burnt out with the load slower than the
+//!   limit (or climbing), and the fall after it reached the ground above the limit;
+//! - *not stopped in time*: the ground came before primary burnout, or the load was
+//!   still faster than the limit at burnout;
+//! - *sustainer burnt out above ground*: the load fell freely after the sustainer.
+//!
+//! The variables carrying the exceedance are those whose mean over the exceeding
+//! landings is shifted from their mean over all, in standard deviations of the
+//! variable: at a share of about 1 % the indicator's variance is too small for
+//! first-order indices to be told from noise at these sample sizes, while the shift of
+//! some hundreds of exceeding cases is known to a few hundredths of a deviation. A
+//! shift is listed when it is at least [`MIN_SHIFT_SD`] and [`SHIFT_SE`] standard errors
+//! from zero.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::data::design_space::DesignSpace;
+use crate::data::{Dataset, System};
+use crate::design::floor::RowFloor;
+use crate::design::options::Catalog;
+use crate::design::result::Held;
+use crate::model::descent::{Conditions, Landing, Regime};
+use crate::model::units::G;
+use crate::montecarlo::engine::{for_each_case, RunPlan, CHUNK};
+use crate::montecarlo::rng::mix64;
+use crate::montecarlo::sampling::{LhsBuffer, Sample, Var, N_VARS};
+use crate::output::wording;
+use crate::solver::{standard_v0, RiggingRow};
+use crate::verdict::validate::{row_scenario, row_seed, Plan};
+
+/// Domain of the diagnosis's random numbers ("why-fail" in ASCII).
+const WHY_DOMAIN: u64 = 0x7768_792D_6661_696C;
+
+/// The diagnosis's master seed for a chart seeded with `seed`: neither the chart's
+/// nor the search's stream.
+pub fn why_seed(seed: u64) -> u64 {
+    mix64(seed ^ WHY_DOMAIN)
+}
+
+/// Cases landed for a diagnosis: at a share of 1 % above the limit, some 650
+/// exceeding landings, whose mean shift is known to about 0.04 standard deviations.
+pub const DIAGNOSIS_CASES: u64 = 8 * CHUNK as u64;
+
+/// Smallest shift listed, standard deviations of the variable.
+pub const MIN_SHIFT_SD: f64 = 0.1;
+
+/// Standard errors a listed shift lies from zero (15 variables a row: at 4 a variable
+/// that carries nothing is listed about once in 2,000 rows).
+pub const SHIFT_SE: f64 = 4.0;
+
+/// Most variables listed.
+const MAX_SHIFTS: usize = 5;
+
+/// A kind of bound of the design space.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundKind {
+    /// The primary is the strongest pack the primary window allows the row.
+    PrimaryWindowTop,
+    /// The primary is the weakest pack the window allows.
+    PrimaryWindowBottom,
+    /// The primary is the only pack the window allows (both edges).
+    PrimaryWindowOnly,
+    /// The sustainer is the strongest pack the sustainer window allows the row.
+    SustainerWindowTop,
+    /// The sustainer is the weakest pack the window allows.
+    SustainerWindowBottom,
+    /// The sustainer is the only pack the window allows (both edges).
+    SustainerWindowOnly,
+    /// The cluster is the largest the descent-velocity band allows.
+    LargestCluster,
+    /// The cluster is the smallest the band allows.
+    SmallestCluster,
+    /// The probe length is an end of the probe range.
+    ProbeRangeEnd,
+    /// The probe length is an end of the chart's few probe lengths, inside the range.
+    ProbeBudget,
+    /// The delay is an end of the delay range.
+    DelayRangeEnd,
+    /// The delay is an end of the chart's few delays, inside the range.
+    DelayBudget,
+    /// The row cannot be cut into two rows the floor allows.
+    NarrowestRow,
+}
+
+/// A bound the row's rig sits on.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Bound {
+    /// Its kind.
+    pub kind: BoundKind,
+    /// In words, with the values.
+    pub words: String,
+}
+
+/// How a landing above the limit came about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureMode {
+    /// Slower than the limit (or climbing) at primary burnout, then fell.
+    StoppedHighAndFell,
+    /// Ground before primary burnout, or still faster than the limit at burnout.
+    NotStoppedInTime,
+    /// The sustainer burnt out above ground and the load fell from there.
+    BurnoutAboveGround,
+}
+
+impl FailureMode {
+    const ALL: [FailureMode; 3] = [
+        FailureMode::StoppedHighAndFell,
+        FailureMode::NotStoppedInTime,
+        FailureMode::BurnoutAboveGround,
+    ];
+
+    /// In words.
+    pub fn words(self) -> &'static str {
+        match self {
+            FailureMode::StoppedHighAndFell => {
+                "were stopped too high and fell (slower than the limit at primary burnout)"
+            }
+            FailureMode::NotStoppedInTime => {
+                "were not stopped in time (faster than the limit at primary burnout)"
+            }
+            FailureMode::BurnoutAboveGround => "fell after the sustainer burnt out above ground",
+        }
+    }
+
+    /// The mode of a landing above a limit of `limit_mps`.
+    pub fn of(l: &Landing, limit_mps: f64) -> FailureMode {
+        match l.regime {
+            Regime::AfterSustainerBurnout => FailureMode::BurnoutAboveGround,
+            Regime::BeforeIgnition | Regime::PrimaryBurn => FailureMode::NotStoppedInTime,
+            Regime::Delay | Regime::Sustainer => {
+                if l.v2 <= limit_mps {
+                    FailureMode::StoppedHighAndFell
+                } else {
+                    FailureMode::NotStoppedInTime
+                }
+            }
+        }
+    }
+}
+
+/// The landings of one mode among those above the limit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ModeShare {
+    /// The mode.
+    pub mode: FailureMode,
+    /// Landings above the limit in this mode.
+    pub cases: u64,
+    /// Their share of the landings above the limit.
+    pub share: f64,
+}
+
+/// How far a variable's mean over the exceeding landings is from its mean over all.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Shift {
+    /// The variable's key (`variables.json`).
+    pub variable: &'static str,
+    /// Its symbol.
+    pub symbol: &'static str,
+    /// The shift, standard deviations of the variable over all the landings.
+    pub shift_sd: f64,
+    /// Its standard error, the same units.
+    pub standard_error_sd: f64,
+}
+
+impl Shift {
+    /// In words: "lighter loads (M −0.82 sd)".
+    pub fn words(&self) -> String {
+        let var = Var::ALL
+            .iter()
+            .find(|v| v.key() == self.variable)
+            .copied()
+            .unwrap_or(Var::Mass);
+        let (up, down) = direction_words(var);
+        format!(
+            "{} ({} {} sd)",
+            if self.shift_sd > 0.0 { up } else { down },
+            self.symbol,
+            signed(self.shift_sd)
+        )
+    }
+}
+
+fn signed(x: f64) -> String {
+    if x < 0.0 {
+        format!("−{:.2}", -x)
+    } else {
+        format!("+{x:.2}")
+    }
+}
+
+/// What a variable higher and lower than usual is, in words.
+fn direction_words(v: Var) -> (&'static str, &'static str) {
+    match v {
+        Var::Mass => ("heavier loads", "lighter loads"),
+        Var::SeaLevelPressure => ("higher sea-level pressure", "lower sea-level pressure"),
+        Var::DragArea => ("larger drag areas", "smaller drag areas"),
+        Var::AltitudeFactor => ("low, dense-air drop zones", "high, thin-air drop zones"),
+        Var::HorizontalVelocity => ("stronger winds", "lighter winds"),
+        Var::Slope => ("slopes further positive", "slopes further negative"),
+        Var::Swing => ("swing further positive", "swing further negative"),
+        Var::ProbeLength => ("longer probes", "shorter probes"),
+        Var::SensorDelay => ("longer sensor delays", "shorter sensor delays"),
+        Var::PrimaryBurnTime => ("longer primary burns", "shorter primary burns"),
+        Var::PrimaryThrust => ("stronger primaries", "weaker primaries"),
+        Var::SustainerThrust => ("stronger sustainers", "weaker sustainers"),
+        Var::SustainerBurnTime => ("longer sustainer burns", "shorter sustainer burns"),
+        Var::Delay => ("longer delays", "shorter delays"),
+        Var::WeighingError => ("scales reading high", "scales reading low"),
+    }
+}
+
+/// How the row's rig fails at its deciding temperature.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Failure {
+    /// The deciding temperature, K.
+    pub temperature_k: f64,
+    /// The deciding criterion's limit, m/s.
+    pub limit_mps: f64,
+    /// Landings of the diagnosis.
+    pub cases: u64,
+    /// Of them, above the limit.
+    pub exceeding: u64,
+    /// The most common mode among those above the limit (`None` when none was).
+    pub mode: Option<FailureMode>,
+    /// Every mode seen, most common first.
+    pub modes: Vec<ModeShare>,
+    /// The variables carrying the exceedance, largest shift first.
+    pub shifts: Vec<Shift>,
+}
+
+impl Failure {
+    /// In words: the mode with its share, then the variables.
+    pub fn words(&self) -> String {
+        let Some(mode) = self.mode else {
+            return format!(
+                "at {} K none of {} further landings was above {} m/s",
+                self.temperature_k,
+                wording::count(self.cases),
+                self.limit_mps
+            );
+        };
+        let share = self.modes.first().map_or(0.0, |m| m.share);
+        let mut s = format!(
+            "at {} K, {} of {} landings above {} m/s {}",
+            self.temperature_k,
+            wording::percent_setting((share * 100.0).round() / 100.0),
+            wording::count(self.exceeding),
+            self.limit_mps,
+            mode.words()
+        );
+        if !self.shifts.is_empty() {
+            let v: Vec<String> = self.shifts.iter().map(Shift::words).collect();
+            s.push_str(&format!("; carried by {}", v.join(", ")));
+        }
+        s
+    }
+}
+
+/// What held a row back and how it fails: the row record's `held_back`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HeldBack {
+    /// The bounds of the design space its rig sits on (empty: none).
+    pub bounds: Vec<Bound>,
+    /// How its rig fails at the deciding temperature.
+    pub failure: Failure,
+}
+
+impl HeldBack {
+    /// The bounds in words, one phrase each, or that there was none.
+    pub fn bounds_words(&self) -> Vec<String> {
+        if self.bounds.is_empty() {
+            vec!["no bound of the design space: its rig lies inside every window and range".into()]
+        } else {
+            self.bounds.iter().map(|b| b.words.clone()).collect()
+        }
+    }
+}
+
+/// What a diagnosis reads of the design: the space, the field sets and the chart's.
+pub struct Space<'a> {
+    /// The system (its windows' targets, band, scale).
+    pub sys: &'a System,
+    /// Its design space.
+    pub space: &'a DesignSpace,
+    /// The choice lists with the chart's field settings.
+    pub catalog: &'a Catalog,
+    /// The whole field sets (the ranges, with the system's own values).
+    pub whole: &'a Held,
+    /// The chart's field settings.
+    pub held: &'a Held,
+}
+
+/// The bounds of the design space `rig` sits on, for a row cut from the solver rig
+/// `solver`.
+pub fn bounds(s: &Space<'_>, rig: &RiggingRow, solver: &RiggingRow) -> Vec<Bound> {
+    let mut out = Vec::new();
+    let (from, to) = (rig.from_kg, rig.to_kg);
+    let ratio = |kn: f64, kg: f64| kn * 1e3 / (kg * G);
+    let g = |x: f64| format!("{} G", wording::quantity(x, 2));
+    for (name, edge, pack, w, kinds) in [
+        (
+            "primary",
+            s.catalog.primary_edge(rig, solver),
+            &rig.primary,
+            s.space.primary.ratio_within_g,
+            [
+                BoundKind::PrimaryWindowTop,
+                BoundKind::PrimaryWindowBottom,
+                BoundKind::PrimaryWindowOnly,
+            ],
+        ),
+        (
+            "sustainer",
+            s.catalog.sustainer_edge(rig, solver),
+            &rig.sustainer,
+            s.space.sustainer.ratio_within_g,
+            [
+                BoundKind::SustainerWindowTop,
+                BoundKind::SustainerWindowBottom,
+                BoundKind::SustainerWindowOnly,
+            ],
+        ),
+    ] {
+        let [lo, hi] = edge.window_g;
+        let up = edge.above.as_ref().map(|next| {
+            format!(
+                "{} is {} at {} kg, over {}",
+                wording::kn(next.thrust_kn),
+                g(ratio(next.thrust_kn, from)),
+                wording::mass(from),
+                g(hi)
+            )
+        });
+        let down = edge.below.as_ref().map(|next| {
+            format!(
+                "{} is {} at {} kg, under {}",
+                wording::kn(next.thrust_kn),
+                g(ratio(next.thrust_kn, to)),
+                wording::mass(to),
+                g(lo)
+            )
+        });
+        let (kind, edge_words, next) = match (up, down) {
+            (Some(u), Some(d)) => (kinds[2], "the only pack", format!("{u}; {d}")),
+            (Some(u), None) => (kinds[0], "the strongest", u),
+            (None, Some(d)) => (kinds[1], "the weakest", d),
+            (None, None) => continue,
+        };
+        out.push(Bound {
+            kind,
+            words: format!(
+                "{name} window {} ± {} G: {} ({}) is {edge_words} it allows; {next}",
+                wording::quantity(0.5 * (lo + hi), 2),
+                wording::quantity(w, 2),
+                wording::kn(pack.thrust_kn),
+                pack.words(),
+            ),
+        });
+    }
+    let cluster = s.catalog.cluster_edge(rig, solver);
+    let band = &s.sys.descent_velocity.band_mps;
+    if let Some(c) = &cluster.larger {
+        out.push(Bound {
+            kind: BoundKind::LargestCluster,
+            words: format!(
+                "descent-velocity band {}–{} m/s: its cluster is the largest it allows; {} descends at {} m/s at {} kg",
+                band[0],
+                band[1],
+                c.words(),
+                wording::quantity(standard_v0(to, c.drag_area_m2), 1),
+                wording::mass(to)
+            ),
+        });
+    }
+    if let Some(c) = &cluster.smaller {
+        out.push(Bound {
+            kind: BoundKind::SmallestCluster,
+            words: format!(
+                "descent-velocity band {}–{} m/s: its cluster is the smallest it allows; {} descends at {} m/s at {} kg",
+                band[0],
+                band[1],
+                c.words(),
+                wording::quantity(standard_v0(from, c.drag_area_m2), 1),
+                wording::mass(from)
+            ),
+        });
+    }
+    let setting = |v: f64,
+                   held: &[f64],
+                   whole: &[f64],
+                   what: &str,
+                   unit: &str,
+                   kinds: [BoundKind; 2],
+                   out: &mut Vec<Bound>| {
+        let (Some(&h0), Some(&h1), Some(&w0), Some(&w1)) =
+            (held.first(), held.last(), whole.first(), whole.last())
+        else {
+            return;
+        };
+        let value = format!("{} {unit}", wording::setting(v));
+        if v == w1 && v == h1 && w1 > w0 {
+            out.push(Bound {
+                kind: kinds[0],
+                words: format!("{what} range: {value} is its top"),
+            });
+        } else if v == w0 && v == h0 && w1 > w0 {
+            out.push(Bound {
+                kind: kinds[0],
+                words: format!("{what} range: {value} is its bottom"),
+            });
+        } else if (v == h1 && v < w1) || (v == h0 && v > w0) {
+            let values: Vec<String> = held.iter().map(|x| wording::setting(*x)).collect();
+            out.push(Bound {
+                kind: kinds[1],
+                words: format!(
+                    "the chart's {what}s {} {unit} (range {}–{}): {value} is the {} of them",
+                    values.join(", "),
+                    wording::setting(w0),
+                    wording::setting(w1),
+                    if held.len() == 1 {
+                        "only one"
+                    } else if v == h1 {
+                        "largest"
+                    } else {
+                        "smallest"
+                    }
+                ),
+            });
+        }
+    };
+    setting(
+        rig.probe_length_m,
+        &s.held.probe_lengths_m,
+        &s.whole.probe_lengths_m,
+        "probe length",
+        "m",
+        [BoundKind::ProbeRangeEnd, BoundKind::ProbeBudget],
+        &mut out,
+    );
+    setting(
+        rig.delay_s,
+        &s.held.delays_s,
+        &s.whole.delays_s,
+        "delay",
+        "s",
+        [BoundKind::DelayRangeEnd, BoundKind::DelayBudget],
+        &mut out,
+    );
+    let floor = RowFloor::of(s.sys);
+    if floor.middle(from, to).is_none() {
+        out.push(Bound {
+            kind: BoundKind::NarrowestRow,
+            words: format!(
+                "narrowest row: the row's {} kg cannot be cut into two of at least {} kg",
+                wording::mass(to - from),
+                wording::mass(floor.narrowest_kg(from, to).ceil())
+            ),
+        });
+    }
+    out
+}
+
+/// Sums over some cases: all, and those above the limit.
+#[derive(Debug, Clone)]
+struct Sums {
+    n: u64,
+    sum: [f64; N_VARS],
+    sq: [f64; N_VARS],
+    k: u64,
+    ksum: [f64; N_VARS],
+    ksq: [f64; N_VARS],
+    modes: [u64; 3],
+}
+
+impl Sums {
+    fn zero() -> Sums {
+        Sums {
+            n: 0,
+            sum: [0.0; N_VARS],
+            sq: [0.0; N_VARS],
+            k: 0,
+            ksum: [0.0; N_VARS],
+            ksq: [0.0; N_VARS],
+            modes: [0; 3],
+        }
+    }
+
+    fn add_case(&mut self, s: &Sample, l: &Landing, limit: f64) {
+        self.n += 1;
+        for (i, &x) in s.0.iter().enumerate() {
+            self.sum[i] += x;
+            self.sq[i] += x * x;
+        }
+        if l.vi > limit {
+            self.k += 1;
+            for (i, &x) in s.0.iter().enumerate() {
+                self.ksum[i] += x;
+                self.ksq[i] += x * x;
+            }
+            let m = FailureMode::of(l, limit);
+            if let Some(j) = FailureMode::ALL.iter().position(|&x| x == m) {
+                self.modes[j] += 1;
+            }
+        }
+    }
+
+    fn add(mut self, o: &Sums) -> Sums {
+        self.n += o.n;
+        self.k += o.k;
+        for i in 0..N_VARS {
+            self.sum[i] += o.sum[i];
+            self.sq[i] += o.sq[i];
+            self.ksum[i] += o.ksum[i];
+            self.ksq[i] += o.ksq[i];
+        }
+        for j in 0..3 {
+            self.modes[j] += o.modes[j];
+        }
+        self
+    }
+}
+
+/// The shifts of `sums` that are listed (see the module documentation), largest
+/// first.
+fn shifts(sums: &Sums) -> Vec<Shift> {
+    let (n, k) = (sums.n as f64, sums.k as f64);
+    if sums.k < 2 || sums.n <= sums.k {
+        return Vec::new();
+    }
+    let var = |sum: f64, sq: f64, m: f64| ((sq - sum * sum / m) / (m - 1.0)).max(0.0);
+    let mut out: Vec<Shift> = Var::ALL
+        .iter()
+        .filter_map(|&v| {
+            let i = v.index();
+            let sd = var(sums.sum[i], sums.sq[i], n).sqrt();
+            // A variable held fixed in this row (or all but fixed) carries nothing.
+            if sd.is_nan() || sd <= 1e-12 * (sums.sum[i] / n).abs().max(1e-300) {
+                return None;
+            }
+            let sd_k = var(sums.ksum[i], sums.ksq[i], k).sqrt();
+            let shift = (sums.ksum[i] / k - sums.sum[i] / n) / sd;
+            let se = sd_k / sd * (1.0 / k - 1.0 / n).max(0.0).sqrt();
+            (shift.abs() >= MIN_SHIFT_SD && shift.abs() >= SHIFT_SE * se).then_some(Shift {
+                variable: v.key(),
+                symbol: v.symbol(),
+                shift_sd: shift,
+                standard_error_sd: se,
+            })
+        })
+        .collect();
+    out.sort_by(|a, b| {
+        b.shift_sd
+            .abs()
+            .total_cmp(&a.shift_sd.abs())
+            .then(a.variable.cmp(b.variable))
+    });
+    out.truncate(MAX_SHIFTS);
+    out
+}
+
+/// How `rig` fails at `temperature_k` against the limit `limit_mps`: [`DIAGNOSIS_CASES`]
+/// landings on the diagnosis's stream of `plan`'s seed, with `plan`'s sampling and
+/// slope form. The same inputs give the same figures whatever the thread count.
+pub fn failure(
+    data: &Dataset,
+    plan: &Plan,
+    rig: &RiggingRow,
+    temperature_k: f64,
+    limit_mps: f64,
+) -> Failure {
+    let env = &data.catalogue.system().environment;
+    let scenario = row_scenario(&data.scenario, rig, env);
+    let cond = Conditions::new(temperature_k, &scenario.temperature_model, plan.slope_form);
+    let seed = row_seed(why_seed(plan.seed), rig, temperature_k);
+    let run = RunPlan::new(DIAGNOSIS_CASES, seed, plan.design);
+    let chunks = DIAGNOSIS_CASES.div_ceil(CHUNK as u64);
+    let parts: Vec<Sums> = (0..chunks)
+        .into_par_iter()
+        .map(|k| {
+            let len = (DIAGNOSIS_CASES - k * CHUNK as u64).min(CHUNK as u64) as usize;
+            let mut buf = LhsBuffer::default();
+            let mut s = Sums::zero();
+            for_each_case(&scenario, &cond, &run, k, len, &mut buf, |x, l| {
+                s.add_case(x, l, limit_mps);
+            });
+            s
+        })
+        .collect();
+    // Summed in chunk order: the same bytes whatever the thread count.
+    let sums = parts.iter().fold(Sums::zero(), Sums::add);
+    let mut modes: Vec<ModeShare> = FailureMode::ALL
+        .iter()
+        .zip(sums.modes)
+        .filter(|(_, c)| *c > 0)
+        .map(|(&mode, cases)| ModeShare {
+            mode,
+            cases,
+            share: cases as f64 / sums.k as f64,
+        })
+        .collect();
+    modes.sort_by_key(|m| std::cmp::Reverse(m.cases));
+    Failure {
+        temperature_k,
+        limit_mps,
+        cases: sums.n,
+        exceeding: sums.k,
+        mode: modes.first().map(|m| m.mode),
+        shifts: shifts(&sums),
+        modes,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sums_of(rows: &[([f64; N_VARS], bool)]) -> Sums {
+        let mut s = Sums::zero();
+        for (x, above) in rows {
+            s.n += 1;
+            for (i, &v) in x.iter().enumerate() {
+                s.sum[i] += v;
+                s.sq[i] += v * v;
+                if *above {
+                    s.ksum[i] += v;
+                    s.ksq[i] += v * v;
+                }
+            }
+            s.k += u64::from(*above);
+        }
+        s
+    }
+
+    #[test]
+    fn the_shift_names_the_variable_that_decides_the_exceedance() {
+        // Mass uniform over 0..1 exceeds when below 0.1: the exceeding mean is 0.05,
+        // the mean 0.5, the sd 1/√12, so the shift is −0.45·√12 = −1.559 sd; the other
+        // variables, independent of the outcome, are not listed.
+        let n = 20_000;
+        let mut rows = Vec::with_capacity(n);
+        for i in 0..n {
+            let u = (i as f64 + 0.5) / n as f64;
+            let mut x = [1.0; N_VARS];
+            x[Var::Mass.index()] = u;
+            // An unrelated variable: a fixed permutation of the grid.
+            x[Var::DragArea.index()] = ((i * 7919) % n) as f64 / n as f64;
+            rows.push((x, u < 0.1));
+        }
+        let s = shifts(&sums_of(&rows));
+        assert_eq!(s.len(), 1, "{s:?}");
+        assert_eq!(s[0].variable, "mass_kg");
+        assert!((s[0].shift_sd + 0.45 * 12f64.sqrt()).abs() < 0.01, "{s:?}");
+        assert_eq!(s[0].words(), "lighter loads (M −1.56 sd)");
+    }
+
+    #[test]
+    fn a_landing_slower_than_the_limit_at_burnout_that_lands_fast_fell() {
+        let l = |regime, v2| Landing {
+            h0: 0.0,
+            h1: 0.0,
+            h2: 0.0,
+            h3: 0.0,
+            v0: 16.0,
+            v2,
+            v3: 0.0,
+            ti: 0.0,
+            vi: 5.0,
+            regime,
+            climbing: v2 < 0.0,
+        };
+        assert_eq!(
+            FailureMode::of(&l(Regime::Sustainer, -1.0), 3.5),
+            FailureMode::StoppedHighAndFell
+        );
+        assert_eq!(
+            FailureMode::of(&l(Regime::Delay, 2.0), 3.5),
+            FailureMode::StoppedHighAndFell
+        );
+        assert_eq!(
+            FailureMode::of(&l(Regime::Sustainer, 6.0), 3.5),
+            FailureMode::NotStoppedInTime
+        );
+        assert_eq!(
+            FailureMode::of(&l(Regime::PrimaryBurn, 0.0), 3.5),
+            FailureMode::NotStoppedInTime
+        );
+        assert_eq!(
+            FailureMode::of(&l(Regime::AfterSustainerBurnout, 0.0), 3.5),
+            FailureMode::BurnoutAboveGround
+        );
+    }
+}
