@@ -495,6 +495,21 @@ fn bad_design_values_are_refused_with_line_and_key() {
             "[\"motors\", \"rows\"",
             "design.objective",
         ),
+        (
+            "\"up_to_cut\": 0.75",
+            "\"up_to_cut\": 1.5",
+            "design.suggest[4].up_to_cut",
+        ),
+        (
+            "\"up_to_g\": 0.45, \"probes\": 4",
+            "\"up_to_g\": 0.45, \"probes\": 2.5",
+            "design.suggest[0].probes",
+        ),
+        (
+            "\"up_to_g\": 1.5, \"probes\": 4",
+            "\"factor\": 1.5, \"probes\": 4",
+            "design.suggest[1].factor",
+        ),
     ] {
         assert!(text.contains(from), "{from}");
         let changed = text.replacen(from, to, 1);
