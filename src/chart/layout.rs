@@ -301,7 +301,7 @@ pub struct Layout {
     /// The template files this layout was read from, with their hashes (for provenance).
     pub template_files: Vec<FileHash>,
     /// The templates' texts, each with its file as named to the user: what the glyph
-    /// check reads line by line ([`crate::chart::pdf::check_glyphs`]).
+    /// check reads line by line ([`crate::chart::pdf::check_layout`]).
     pub template_texts: Vec<TemplateText>,
 }
 

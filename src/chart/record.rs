@@ -216,8 +216,9 @@ pub struct NotAChart {
 }
 
 impl Record {
-    /// The record in `text` (`file` names it in messages), checked as a data file is
-    /// ([`Record::check`]).
+    /// The record in `text` (`file` names it in messages), checked as a data file is:
+    /// rows lightest first, numbered 1, 2, … and contiguous, finite masses, every
+    /// exceedance a share in [0, 1] with its interval in order.
     ///
     /// # Errors
     /// [`NotAChart`]: not JSON of this shape, or a value no run writes.
