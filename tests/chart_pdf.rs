@@ -17,15 +17,9 @@ use retrorig::chart::model::{
     Verdict, DO_NOT_RIG, RIG,
 };
 use retrorig::chart::pdf;
-use retrorig::model::units::kg_to_lb;
+use retrorig::output::wording::MassRange;
 
 mod common;
-
-/// A row's bounds in whole pounds, as the chart states them: the whole-pound weights
-/// the row holds (both ends rounded up).
-fn whole_lb(kg: f64) -> f64 {
-    kg_to_lb(kg).ceil()
-}
 
 const ROWS: usize = 70;
 const TEMPERATURES: [f64; 5] = [233.0, 250.0, 260.0, 288.0, 311.0];
@@ -75,10 +69,7 @@ fn row(i: usize) -> ChartRow {
     };
     ChartRow {
         row: i + 1,
-        from_lb: whole_lb(from_kg),
-        to_lb: whole_lb(to_kg),
-        from_kg,
-        to_kg,
+        range: MassRange::row(from_kg, to_kg),
         parachute_count: chutes as u32,
         parachute_diameter_m: 9.8,
         parachutes: format!("{chutes} × 9.8 m"),
@@ -147,7 +138,7 @@ fn exceedance(rows: &[ChartRow]) -> Vec<ExceedancePoint> {
             TEMPERATURES.iter().map(move |&t| {
                 let f = r.deciding.map_or(0.0, |d| d.fraction) * (1.0 - (t - 233.0) / 200.0);
                 ExceedancePoint {
-                    mid_mass_kg: (r.from_kg + r.to_kg) / 2.0,
+                    mid_mass_kg: (r.range.from_kg + r.range.to_kg) / 2.0,
                     temperature_k: t,
                     fraction: f,
                     ci_low: f * 0.85,
@@ -219,20 +210,14 @@ fn sample_doc(layout: &Layout) -> Chart {
                 ChangeLine {
                     kind: ChangeKind::ResultChanged,
                     row: 41,
-                    from_lb: whole_lb(5600.0),
-                    to_lb: whole_lb(5715.0),
-                    from_kg: 5600.0,
-                    to_kg: 5715.0,
+                    range: MassRange::row(5600.0, 5715.0),
                     detail: "PASS → FAIL".into(),
                     verdicts: Some((Verdict::Pass, Verdict::Fail)),
                 },
                 ChangeLine {
                     kind: ChangeKind::RigChanged,
                     row: 11,
-                    from_lb: whole_lb(2150.0),
-                    to_lb: whole_lb(2265.0),
-                    from_kg: 2150.0,
-                    to_kg: 2265.0,
+                    range: MassRange::row(2150.0, 2265.0),
                     detail: "primary 2 × 100 kN → 2 × 100 kN + 1 × 10 kN".into(),
                     verdicts: None,
                 },
@@ -448,8 +433,8 @@ fn check_rows(doc: &Chart, pages: &[String]) {
     }
     let lines: Vec<&str> = chart_pages.iter().flat_map(|p| p.lines()).collect();
     for (i, r) in doc.rows.iter().enumerate() {
-        let lb = format!("{}–{}", grouped(r.from_lb), grouped(r.to_lb));
-        let kg = format!("{}–{}", grouped(r.from_kg), grouped(r.to_kg));
+        let lb = format!("{}–{}", grouped(r.range.from_lb), grouped(r.range.to_lb));
+        let kg = format!("{}–{}", grouped(r.range.from_kg), grouped(r.range.to_kg));
         let at = lines
             .iter()
             .position(|l| l.contains(&lb) && l.contains(&kg))
@@ -671,7 +656,7 @@ fn long_content_wraps_and_paginates() {
     let pages = pdftotext(&path);
     let all = pages.join("\n");
     for (i, r) in doc.rows.iter().enumerate() {
-        let lb = format!("{}–{}", grouped(r.from_lb), grouped(r.to_lb));
+        let lb = format!("{}–{}", grouped(r.range.from_lb), grouped(r.range.to_lb));
         assert!(
             all.lines()
                 .any(|l| l.contains(&lb) && l.contains(r.verdict.label())),
@@ -1011,7 +996,7 @@ fn chart_headings_give_the_pages_weights_in_lb_and_kg() {
             .rows
             .iter()
             .filter(|r| {
-                let lb = format!("{}–{}", grouped(r.from_lb), grouped(r.to_lb));
+                let lb = format!("{}–{}", grouped(r.range.from_lb), grouped(r.range.to_lb));
                 page.lines()
                     .any(|l| l.split_whitespace().nth(1) == Some(lb.as_str()))
             })
@@ -1021,10 +1006,10 @@ fn chart_headings_give_the_pages_weights_in_lb_and_kg() {
         next_row = last.row + 1;
         let words = format!(
             "{}–{} lb ({}–{} kg) · rows {}–{} of {ROWS}",
-            grouped(first.from_lb),
-            grouped(last.to_lb),
-            grouped(first.from_kg),
-            grouped(last.to_kg),
+            grouped(first.range.from_lb),
+            grouped(last.range.to_lb),
+            grouped(first.range.from_kg),
+            grouped(last.range.to_kg),
             first.row,
             last.row
         );

@@ -247,10 +247,7 @@ fn chart_row(index: usize, last: bool, r: &RowResult, instead: Option<String>) -
     let deciding = r.deciding();
     ChartRow {
         row: row_number(index),
-        from_lb: range.from_lb,
-        to_lb: range.to_lb,
-        from_kg: r.row.from_kg,
-        to_kg: r.row.to_kg,
+        range,
         parachute_count: r.row.parachutes.count,
         parachute_diameter_m: r.row.parachutes.diameter_m,
         parachutes: r.row.parachutes.words(),

@@ -92,10 +92,7 @@ fn line(kind: ChangeKind, row: usize, range: MassRange, detail: String) -> Chang
     ChangeLine {
         kind,
         row,
-        from_lb: range.from_lb,
-        to_lb: range.to_lb,
-        from_kg: range.from_kg,
-        to_kg: range.to_kg,
+        range,
         detail,
         verdicts: None,
     }
@@ -217,7 +214,7 @@ pub fn compare(new: &Chart, previous: &Previous) -> Result<Changes, UnlikeCharts
     out.sort_by(|a, b| {
         rank(a.kind)
             .cmp(&rank(b.kind))
-            .then(a.from_kg.total_cmp(&b.from_kg))
+            .then(a.range.from_kg.total_cmp(&b.range.from_kg))
     });
     Ok(Changes {
         against: previous.name().to_string(),
@@ -229,12 +226,7 @@ pub fn compare(new: &Chart, previous: &Previous) -> Result<Changes, UnlikeCharts
 
 /// The range a chart row prints.
 fn chart_range(c: &crate::chart::model::ChartRow) -> MassRange {
-    MassRange {
-        from_kg: c.from_kg,
-        to_kg: c.to_kg,
-        from_lb: c.from_lb,
-        to_lb: c.to_lb,
-    }
+    c.range
 }
 
 fn differs(a: f64, b: f64) -> bool {
@@ -616,12 +608,7 @@ pub struct Section {
 
 /// "Row 5 · 6,363–6,749 lb (2,886–3,061 kg)": pounds first, as the chart's columns.
 fn row_title(c: &ChangeLine) -> String {
-    let range = MassRange {
-        from_kg: c.from_kg,
-        to_kg: c.to_kg,
-        from_lb: c.from_lb,
-        to_lb: c.to_lb,
-    };
+    let range = c.range;
     let which = if c.kind == ChangeKind::Removed {
         "Previous row"
     } else {

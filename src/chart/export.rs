@@ -133,10 +133,10 @@ impl Exporter for CsvChart {
                 let figure = |f: fn(&Deciding) -> String| d.as_ref().map_or_else(String::new, f);
                 w.write_record([
                     c.row.to_string(),
-                    num(c.from_lb),
-                    num(c.to_lb),
-                    num(c.from_kg),
-                    num(c.to_kg),
+                    num(c.range.from_lb),
+                    num(c.range.to_lb),
+                    num(c.range.from_kg),
+                    num(c.range.to_kg),
                     c.instruction.clone(),
                     c.verdict.label().to_lowercase(),
                     c.parachute_count.to_string(),
@@ -231,10 +231,10 @@ impl Exporter for ChangesCsv {
                 w.serialize(ChangeRecord {
                     kind: c.kind.label(),
                     row: c.row,
-                    from_kg: c.from_kg,
-                    to_kg: c.to_kg,
-                    from_lb: c.from_lb,
-                    to_lb: c.to_lb,
+                    from_kg: c.range.from_kg,
+                    to_kg: c.range.to_kg,
+                    from_lb: c.range.from_lb,
+                    to_lb: c.range.to_lb,
                     detail: &c.detail,
                 })
                 .map_err(e)?;

@@ -105,7 +105,7 @@ const LOOKS: [Look; 3] = [
 fn row_point(row: &ChartRow) -> Option<ErrorPoint> {
     let d = row.deciding?;
     Some(ErrorPoint {
-        x: (row.from_kg * row.to_kg).sqrt(),
+        x: (row.range.from_kg * row.range.to_kg).sqrt(),
         y: d.fraction * 100.0,
         low: d.lower * 100.0,
         high: d.upper * 100.0,

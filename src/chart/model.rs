@@ -13,6 +13,7 @@ use sha2::{Digest, Sha256};
 
 use crate::chart::catalogue::CatalogueRecord;
 use crate::data::{Acceptance, Environment};
+use crate::output::wording::MassRange;
 use crate::solver::SkippedLevels;
 use crate::verdict::validate::{Claim, RowResult};
 
@@ -229,15 +230,10 @@ impl ChartKind {
 pub struct ChartRow {
     /// The row's number, 1 for the lightest ([`crate::solver::row_number`]).
     pub row: usize,
-    /// Lightest rigged weight of the row, whole lb ([`crate::output::wording::MassRange::of_row`]).
-    pub from_lb: f64,
-    /// First whole-pound weight of the next row, lb; for the last row, the heaviest
-    /// whole-pound weight it holds.
-    pub to_lb: f64,
-    /// Lightest rigged mass of the row, kg.
-    pub from_kg: f64,
-    /// Heaviest rigged mass of the row, kg (exclusive, except for the last row).
-    pub to_kg: f64,
+    /// The row's masses, `from_kg ≤ M < to_kg` (the last row inclusive), and its
+    /// whole-pound weights ([`MassRange::of_row`]).
+    #[serde(flatten)]
+    pub range: MassRange,
     /// Number of canopies.
     pub parachute_count: u32,
     /// Nominal diameter of each canopy, m.
@@ -362,14 +358,9 @@ pub struct ChangeLine {
     pub kind: ChangeKind,
     /// The row's number in the new chart (for a removed row, in the previous one).
     pub row: usize,
-    /// Lightest weight of the row concerned, lb.
-    pub from_lb: f64,
-    /// Heaviest weight of the row concerned, lb.
-    pub to_lb: f64,
-    /// Lightest mass of the row concerned, kg.
-    pub from_kg: f64,
-    /// Heaviest mass of the row concerned, kg.
-    pub to_kg: f64,
+    /// The row concerned.
+    #[serde(flatten)]
+    pub range: MassRange,
     /// What changed, before → after, as printed.
     pub detail: String,
     /// For a verdict change, the verdicts before and after.
@@ -401,14 +392,9 @@ pub struct DesignPage {
 pub struct HeldBackEntry {
     /// 1-based row number, as the chart prints it.
     pub row: usize,
-    /// The row's weights, lb and kg.
-    pub from_lb: f64,
-    /// First whole-pound weight of the next row, lb.
-    pub to_lb: f64,
-    /// Lightest mass, kg.
-    pub from_kg: f64,
-    /// Heaviest mass, kg.
-    pub to_kg: f64,
+    /// The row's masses and weights.
+    #[serde(flatten)]
+    pub range: MassRange,
     /// The row's verdict (the confirmation's).
     pub verdict: Verdict,
     /// The bounds its rig sits on, one phrase each, or that there is none.
@@ -422,14 +408,9 @@ pub struct HeldBackEntry {
 pub struct DesignChange {
     /// 1-based row number, as the chart prints it.
     pub row: usize,
-    /// The row's weights, lb and kg.
-    pub from_lb: f64,
-    /// First whole-pound weight of the next row, lb.
-    pub to_lb: f64,
-    /// Lightest mass, kg.
-    pub from_kg: f64,
-    /// Heaviest mass, kg.
-    pub to_kg: f64,
+    /// The row's masses and weights.
+    #[serde(flatten)]
+    pub range: MassRange,
     /// The row's verdict (the confirmation's).
     pub verdict: Verdict,
     /// What differs from the solver's rig, one phrase a setting.

@@ -476,12 +476,11 @@ pub(crate) fn print_not_passing(chart: &Chart, heading: &str, more: &dyn Fn(usiz
         return;
     }
     outln!("\n{heading} ({}):", not_passing.len());
-    let last = chart.rows.len();
     for r in not_passing {
-        let range = MassRange::of_row(r.from_kg, r.to_kg, r.row == last);
         outln!(
-            "  row {}, {range}: {} — {}: {}",
+            "  row {}, {}: {} — {}: {}",
             r.row,
+            r.range,
             r.instruction,
             r.verdict.label(),
             r.deciding_words

@@ -246,10 +246,7 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
         .filter(|(_, (r, _))| r.changed())
         .map(|(i, (r, c))| DesignChange {
             row: i + 1,
-            from_lb: c.from_lb,
-            to_lb: c.to_lb,
-            from_kg: c.from_kg,
-            to_kg: c.to_kg,
+            range: c.range,
             verdict: r.verdict,
             changes: r.changes.clone(),
         })
@@ -262,10 +259,7 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
         .filter_map(|(i, (r, c))| {
             r.held_back.as_ref().map(|h| HeldBackEntry {
                 row: i + 1,
-                from_lb: c.from_lb,
-                to_lb: c.to_lb,
-                from_kg: c.from_kg,
-                to_kg: c.to_kg,
+                range: c.range,
                 verdict: r.verdict,
                 bounds: h.bounds_words(),
                 failure: h.failure.words(),

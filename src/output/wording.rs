@@ -156,8 +156,10 @@ pub fn span(from: f64, to: f64) -> String {
     format!("{}–{}", mass(from), mass(to))
 }
 
-/// A mass range in kilograms and whole pounds (see the module documentation).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A mass range in kilograms and whole pounds (see the module documentation): the one
+/// type every chart row, change line and design entry holds its weights in (flattened
+/// into their JSON as `from_kg`, `to_kg`, `from_lb`, `to_lb`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MassRange {
     /// Lightest mass, kg.
     pub from_kg: f64,

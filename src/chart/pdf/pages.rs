@@ -189,10 +189,10 @@ pub(super) fn page_range(doc: &Chart, page_rows: &[usize]) -> String {
         return doc.system_description.clone();
     };
     let range = MassRange {
-        from_kg: first.from_kg,
-        to_kg: last.to_kg,
-        from_lb: first.from_lb,
-        to_lb: last.to_lb,
+        from_kg: first.range.from_kg,
+        to_kg: last.range.to_kg,
+        from_lb: first.range.from_lb,
+        to_lb: last.range.to_lb,
     };
     let rows = if first.row == last.row {
         format!("row {} of {total}", first.row)
@@ -655,12 +655,7 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     let lh = f.body * MM_PER_PT * 1.3;
     let indent = 4.5;
     for c in &design.changed {
-        let range = MassRange {
-            from_kg: c.from_kg,
-            to_kg: c.to_kg,
-            from_lb: c.from_lb,
-            to_lb: c.to_lb,
-        };
+        let range = c.range;
         // A changed rig that does not pass is named with DO NOT RIG beside it.
         let verdict = match c.verdict {
             Verdict::Pass => c.verdict.label().to_string(),
@@ -699,12 +694,7 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
         flow.gap(1.5);
     }
     for h in &design.held_back {
-        let range = MassRange {
-            from_kg: h.from_kg,
-            to_kg: h.to_kg,
-            from_lb: h.from_lb,
-            to_lb: h.to_lb,
-        };
+        let range = h.range;
         let title = format!(
             "Row {} · {} ({}) · {DO_NOT_RIG} — {}",
             h.row,

@@ -80,8 +80,8 @@ impl TableGeometry {
 pub(crate) fn cell_text(key: ColumnKey, row: &ChartRow) -> String {
     match key {
         ColumnKey::Row => row.row.to_string(),
-        ColumnKey::MassLb => wording::span(row.from_lb, row.to_lb),
-        ColumnKey::MassKg => wording::span(row.from_kg, row.to_kg),
+        ColumnKey::MassLb => wording::span(row.range.from_lb, row.range.to_lb),
+        ColumnKey::MassKg => wording::span(row.range.from_kg, row.range.to_kg),
         ColumnKey::Parachutes => row.parachutes.clone(),
         ColumnKey::Primary => pack_in_kn(&row.primary),
         ColumnKey::Sustainer => pack_in_kn(&row.sustainer),
