@@ -7,6 +7,7 @@
 
 use serde::Serialize;
 
+use crate::chart::held::HeldRow;
 use crate::model::units::kg_to_lb;
 use crate::output::wording::{self, MassRange};
 use crate::solver::row_number;
@@ -43,6 +44,18 @@ impl BallastRow {
                 number: row_number(i),
                 from_kg: r.row.from_kg,
                 to_kg: r.row.to_kg,
+                pass: r.verdict == Verdict::Pass,
+            })
+            .collect()
+    }
+
+    /// The rows of a chart read back ([`HeldRow`]), numbered as that chart numbers them.
+    pub fn of_held(rows: &[HeldRow]) -> Vec<BallastRow> {
+        rows.iter()
+            .map(|r| BallastRow {
+                number: r.row,
+                from_kg: r.from_kg,
+                to_kg: r.to_kg,
                 pass: r.verdict == Verdict::Pass,
             })
             .collect()

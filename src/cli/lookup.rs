@@ -294,19 +294,7 @@ fn from_chart(a: &LookupArgs, data: &Dataset, path: &Path, text: &str) -> Result
     };
     let pass = row.verdict == Verdict::Pass;
     let ballast = (!pass)
-        .then(|| {
-            let rows: Vec<BallastRow> = held
-                .rows
-                .iter()
-                .map(|r| BallastRow {
-                    number: r.row,
-                    from_kg: r.from_kg,
-                    to_kg: r.to_kg,
-                    pass: r.verdict == Verdict::Pass,
-                })
-                .collect();
-            Ballast::above(&rows, i, sd_rel)
-        })
+        .then(|| Ballast::above(&BallastRow::of_held(&held.rows), i, sd_rel))
         .flatten()
         .filter(|b| b.practical(w.kg));
     let instead = (!pass).then(|| instead_words(ballast.as_ref(), &w));
