@@ -243,15 +243,15 @@ impl<'a> Ctx<'a> {
     /// The left edge of the text block as pages are drawn; odd pages are shifted by
     /// the gutter when they are finished ([`finish_pages`]).
     fn left(&self) -> f64 {
-        self.layout.margins.left
+        self.frame.left()
     }
 
     fn width(&self) -> f64 {
-        self.layout.text_width_mm()
+        self.frame.width()
     }
 
     fn canvas(&self) -> Canvas<'a> {
-        Canvas::new(self.metrics, self.layout.page.height_mm)
+        self.frame.canvas()
     }
 
     fn fill(&self, text: &str) -> String {

@@ -219,22 +219,35 @@ pub(crate) fn run(a: LookupArgs) -> Result<(), Failure> {
             LookupFailure { error, range }
         )));
     }
-    let path = match a.chart.clone() {
-        Some(p) => p,
-        None => {
-            let p = PathBuf::from(DEFAULT_CHART);
-            if !p.is_file() {
-                return Err(Failure {
-                    code: 1,
-                    message: format!(
-                        "lookup {text}: no chart to answer from ({DEFAULT_CHART} does not exist): make the certified chart with `retrorig design`, or pass the chart you hold with --chart FILE (its validation.json or rigging-chart.csv)"
-                    ),
-                });
-            }
-            p
-        }
-    };
+    let path = chart_path(
+        a.chart.as_deref(),
+        &format!("lookup {text}: no chart to answer from"),
+        "its validation.json or rigging-chart.csv",
+    )?;
     from_chart(&a, &data, &path, &text)
+}
+
+/// The chart `--chart` names, or the certified chart's default path when it exists;
+/// without either, exit 1 with `what` and how to get a chart (`accepts`: the files the
+/// command takes).
+pub(crate) fn chart_path(
+    given: Option<&std::path::Path>,
+    what: &str,
+    accepts: &str,
+) -> Result<PathBuf, Failure> {
+    if let Some(p) = given {
+        return Ok(p.to_path_buf());
+    }
+    let p = PathBuf::from(DEFAULT_CHART);
+    if !p.is_file() {
+        return Err(Failure {
+            code: 1,
+            message: format!(
+                "{what} ({DEFAULT_CHART} does not exist): make the certified chart with `retrorig design`, or pass the chart you hold with --chart FILE ({accepts})"
+            ),
+        });
+    }
+    Ok(p)
 }
 
 /// The chart at `path`, read and checked: its manifest vouches for it (else exit 1),

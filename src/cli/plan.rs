@@ -18,7 +18,7 @@ use clap::Args;
 use serde::Serialize;
 
 use super::chart::{load_layout, validation_plan, EstimatorArg};
-use super::lookup::{held_chart, DEFAULT_CHART};
+use super::lookup::{chart_path, held_chart};
 use super::{case_count, to_json, DataArgs, Failure, McArgs};
 use retrorig::chart::held::HeldChart;
 use retrorig::chart::pdf::sheet::render_sheets;
@@ -155,21 +155,11 @@ pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
         _ => None,
     };
     let layout = load_layout(a.templates.as_deref())?;
-    let path = match a.chart.clone() {
-        Some(p) => p,
-        None => {
-            let p = PathBuf::from(DEFAULT_CHART);
-            if !p.is_file() {
-                return Err(Failure {
-                    code: 1,
-                    message: format!(
-                        "plan: no chart to plan from ({DEFAULT_CHART} does not exist): make the certified chart with `retrorig design`, or pass the chart you hold with --chart FILE (its validation.json)"
-                    ),
-                });
-            }
-            p
-        }
-    };
+    let path = chart_path(
+        a.chart.as_deref(),
+        "plan: no chart to plan from",
+        "its validation.json",
+    )?;
     let held = held_chart(&a.data, &data, &path)?;
     if held.rows.iter().any(|r| r.rigging.is_none()) {
         return Err(Failure::usage(format!(
