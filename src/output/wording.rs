@@ -158,18 +158,19 @@ pub fn span(from: f64, to: f64) -> String {
 
 /// A mass range in kilograms and whole pounds (see the module documentation): the one
 /// type every chart row, change line and design entry holds its weights in (flattened
-/// into their JSON as `from_kg`, `to_kg`, `from_lb`, `to_lb`).
+/// into their JSON as `from_lb`, `to_lb`, `from_kg`, `to_kg`, the order the chart's id
+/// hashes them in: the field order is part of every chart id).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MassRange {
-    /// Lightest mass, kg.
-    pub from_kg: f64,
-    /// Heaviest mass, kg.
-    pub to_kg: f64,
     /// Lightest whole-pound weight in the range, lb.
     pub from_lb: f64,
     /// The whole-pound bound at the heavy end, lb: the first weight of the next row
     /// for a row, the heaviest weight held for the whole chart.
     pub to_lb: f64,
+    /// Lightest mass, kg.
+    pub from_kg: f64,
+    /// Heaviest mass, kg.
+    pub to_kg: f64,
 }
 
 impl MassRange {
