@@ -498,7 +498,7 @@ fn bad_design_values_are_refused_with_line_and_key() {
         (
             "\"up_to_cut\": 0.75",
             "\"up_to_cut\": 1.5",
-            "design.suggest[4].up_to_cut",
+            "design.suggest[7].up_to_cut",
         ),
         (
             "\"up_to_g\": 0.45, \"probes\": 4",
@@ -509,6 +509,26 @@ fn bad_design_values_are_refused_with_line_and_key() {
             "\"up_to_g\": 1.5, \"probes\": 4",
             "\"factor\": 1.5, \"probes\": 4",
             "design.suggest[1].factor",
+        ),
+        (
+            "\"up_to_marks\": 8, \"probes\": 3",
+            "\"up_to_marks\": 2.5, \"probes\": 3",
+            "design.suggest[2].up_to_marks",
+        ),
+        (
+            "\"up_to_marks\": 6, \"probes\": 3",
+            "\"up_to_marks\": 0, \"probes\": 3",
+            "design.suggest[3].up_to_marks",
+        ),
+        (
+            "\"up_to_marks\": 6, \"probes\": 3",
+            "\"up_to_g\": 6, \"probes\": 3",
+            "design.suggest[3].up_to_g",
+        ),
+        (
+            "\"up_to_cut\": 0.5, \"probes\": 3",
+            "\"up_to_cut\": 1, \"probes\": 3",
+            "design.suggest[4].up_to_cut",
         ),
     ] {
         assert!(text.contains(from), "{from}");

@@ -115,6 +115,12 @@ pub enum ChangeKind {
     PrimaryWindow,
     /// The sustainer window widened by the size given (G).
     SustainerWindow,
+    /// The probe-length range extended by the number of marks given, each way.
+    ProbeRange,
+    /// The delay range extended by the number of marks given, each way.
+    DelayRange,
+    /// `design.min_row_kg` lowered by the share given (never below the scale's floor).
+    NarrowestRow,
     /// One more primary motor size, of the thrust given (kN).
     AddPrimaryMotor,
     /// One more sustainer motor size, of the thrust given (kN).
@@ -156,9 +162,12 @@ impl ChangeClass {
 }
 
 impl ChangeKind {
-    const ALL: [(&'static str, ChangeKind, &'static str); 9] = [
+    const ALL: [(&'static str, ChangeKind, &'static str); 12] = [
         ("primary_window", ChangeKind::PrimaryWindow, "up_to_g"),
         ("sustainer_window", ChangeKind::SustainerWindow, "up_to_g"),
+        ("probe_range", ChangeKind::ProbeRange, "up_to_marks"),
+        ("delay_range", ChangeKind::DelayRange, "up_to_marks"),
+        ("narrowest_row", ChangeKind::NarrowestRow, "up_to_cut"),
         (
             "add_primary_motor",
             ChangeKind::AddPrimaryMotor,
@@ -196,8 +205,8 @@ impl ChangeKind {
             .map_or("", |(n, _, _)| n)
     }
 
-    /// The key of its values: `thrust_kn` or `factor` (a grid), `up_to_g` or
-    /// `up_to_cut` (the largest size of a bisection).
+    /// The key of its values: `thrust_kn` or `factor` (a grid), `up_to_g`,
+    /// `up_to_marks` or `up_to_cut` (the largest size of a bisection).
     pub(crate) fn value_key(self) -> &'static str {
         ChangeKind::ALL
             .iter()
@@ -210,6 +219,9 @@ impl ChangeKind {
         match self {
             ChangeKind::PrimaryWindow => "primary window",
             ChangeKind::SustainerWindow => "sustainer window",
+            ChangeKind::ProbeRange => "probe range",
+            ChangeKind::DelayRange => "delay range",
+            ChangeKind::NarrowestRow => "narrowest row",
             ChangeKind::AddPrimaryMotor => "add primary",
             ChangeKind::AddSustainerMotor => "add sustainer",
             ChangeKind::ThrustTolerance => "thrust tol.",
@@ -225,10 +237,24 @@ impl ChangeKind {
         self.value_key().starts_with("up_to")
     }
 
+    /// The grid a bisection's sizes lie on: whole marks for a range, 1e-4 otherwise
+    /// (sizes print with at most 4 decimals).
+    pub fn resolution(self) -> f64 {
+        if self.value_key() == "up_to_marks" {
+            1.0
+        } else {
+            1e-4
+        }
+    }
+
     /// What it edits.
     pub fn class(self) -> ChangeClass {
         match self {
-            ChangeKind::PrimaryWindow | ChangeKind::SustainerWindow => ChangeClass::DesignSpace,
+            ChangeKind::PrimaryWindow
+            | ChangeKind::SustainerWindow
+            | ChangeKind::ProbeRange
+            | ChangeKind::DelayRange
+            | ChangeKind::NarrowestRow => ChangeClass::DesignSpace,
             ChangeKind::AddPrimaryMotor | ChangeKind::AddSustainerMotor => {
                 ChangeClass::CatalogueAddition
             }
@@ -251,7 +277,8 @@ pub struct SuggestStep {
     pub change: ChangeKind,
     /// Thrusts (kN) or factors, in trial order (empty for a bisected kind).
     pub values: Vec<f64>,
-    /// A bisected kind's largest size (G of window, or the share cut: 0.5 halves).
+    /// A bisected kind's largest size (G of window, marks of a range, or the share
+    /// cut: 0.5 halves).
     pub up_to: Option<f64>,
     /// A bisected kind's probes after its largest size.
     pub probes: usize,
@@ -595,7 +622,7 @@ fn level(v: &Value, path: &str) -> Result<LevelSpace, SpaceError> {
 }
 
 /// `design.suggest`: a list of `{"change": KIND, "thrust_kn" | "factor": grid}` or
-/// `{"change": KIND, "up_to_g" | "up_to_cut": size, "probes": n}`.
+/// `{"change": KIND, "up_to_g" | "up_to_marks" | "up_to_cut": size, "probes": n}`.
 fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
     let path = "design.suggest";
     let names: Vec<&str> = ChangeKind::ALL.iter().map(|(n, _, _)| *n).collect();
@@ -616,6 +643,7 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
                 "thrust_kn",
                 "factor",
                 "up_to_g",
+                "up_to_marks",
                 "up_to_cut",
                 "probes",
             ],
@@ -638,9 +666,16 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
             ));
         }
         let key = change.value_key();
-        if let Some(other) = ["thrust_kn", "factor", "up_to_g", "up_to_cut", "probes"]
-            .into_iter()
-            .find(|k| *k != key && m.contains_key(*k) && !(*k == "probes" && change.bisected()))
+        if let Some(other) = [
+            "thrust_kn",
+            "factor",
+            "up_to_g",
+            "up_to_marks",
+            "up_to_cut",
+            "probes",
+        ]
+        .into_iter()
+        .find(|k| *k != key && m.contains_key(*k) && !(*k == "probes" && change.bisected()))
         {
             return Err(err(
                 &format!("{here}.{other}"),
@@ -650,13 +685,31 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
         let vpath = format!("{here}.{key}");
         if change.bisected() {
             let x = number(required(m, &here, key)?, &vpath)?;
-            let (lo, hi) = if key == "up_to_cut" {
-                (0.0, 1.0)
+            if change == ChangeKind::NarrowestRow {
+                // A cut of 1 would leave no floor of the data's own (the scale's
+                // floor holds whatever the cut).
+                if !(x > 0.0 && x < 1.0) {
+                    return Err(err(
+                        &vpath,
+                        format!("{x} is outside (0, 1): the narrowest row stays positive"),
+                    ));
+                }
+            } else if key == "up_to_marks" {
+                if !(x.fract() == 0.0 && (1.0..=100.0).contains(&x)) {
+                    return Err(err(
+                        &vpath,
+                        format!("{x} is not accepted; a whole number of marks from 1 to 100 is"),
+                    ));
+                }
             } else {
-                (0.0, 5.0)
-            };
-            if !(x > lo && x <= hi) {
-                return Err(err(&vpath, format!("{x} is outside ({lo}, {hi}]")));
+                let (lo, hi) = if key == "up_to_cut" {
+                    (0.0, 1.0)
+                } else {
+                    (0.0, 5.0)
+                };
+                if !(x > lo && x <= hi) {
+                    return Err(err(&vpath, format!("{x} is outside ({lo}, {hi}]")));
+                }
             }
             let probes = match m.get("probes") {
                 None => DEFAULT_PROBES,

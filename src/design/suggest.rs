@@ -70,6 +70,16 @@ impl Change {
                 "widen the sustainer window by {} G",
                 wording::quantity(self.value, 4)
             ),
+            ChangeKind::ProbeRange => format!(
+                "extend the probe-length range by {} each way",
+                marks(self.value)
+            ),
+            ChangeKind::DelayRange => {
+                format!("extend the delay range by {} each way", marks(self.value))
+            }
+            ChangeKind::NarrowestRow => {
+                format!("lower the narrowest row (min_row_kg) by {}", share())
+            }
             ChangeKind::AddPrimaryMotor => {
                 format!("add a {} primary motor", wording::kn(self.value))
             }
@@ -96,8 +106,10 @@ impl Change {
             ChangeKind::PrimaryWindow | ChangeKind::SustainerWindow => {
                 format!("+{} G", wording::quantity(self.value, 4))
             }
+            ChangeKind::ProbeRange | ChangeKind::DelayRange => format!("+{}", marks(self.value)),
             ChangeKind::AddPrimaryMotor | ChangeKind::AddSustainerMotor => wording::kn(self.value),
-            ChangeKind::ThrustTolerance
+            ChangeKind::NarrowestRow
+            | ChangeKind::ThrustTolerance
             | ChangeKind::ThrustTemperature
             | ChangeKind::BurnTimeTemperature => {
                 format!("−{}", wording::percent_setting(round9(self.value)))
@@ -108,8 +120,8 @@ impl Change {
         }
     }
 
-    /// `files` with the change made, as a user would edit them: a design-space window
-    /// in `system.json`, a tolerance in both motor files, a temperature coefficient in
+    /// `files` with the change made, as a user would edit them: a design-space window,
+    /// range or narrowest row in `system.json` ([`widened`], [`lowered_floor`]), a tolerance in both motor files, a temperature coefficient in
     /// `variables.json`, or a motor file: a new line for an added motor (burn time and
     /// tolerance of the nearest size, named `P-25-added`), or every burn time scaled.
     ///
@@ -135,6 +147,47 @@ impl Change {
                     let design = entry(root, "design");
                     let level = entry(design, key);
                     level["ratio_within_g"] = wider.into();
+                })
+            }
+            ChangeKind::ProbeRange | ChangeKind::DelayRange => {
+                let (key, set, allowed) = if self.kind == ChangeKind::ProbeRange {
+                    (
+                        "probe_length_m",
+                        &data.catalogue.system().design.probe_length_m,
+                        PROBE_ALLOWED,
+                    )
+                } else {
+                    (
+                        "delay_s",
+                        &data.catalogue.system().design.delay_s,
+                        DELAY_ALLOWED,
+                    )
+                };
+                let n = self.value.round().max(0.0) as usize;
+                let values =
+                    widened(&set.values, n, allowed).ok_or(ChangeError::CannotWiden { key })?;
+                edit_json(files, SYSTEM_FILE, |root| {
+                    let range = entry(entry(root, "design"), key);
+                    if range.get("step").is_some() {
+                        // The same marks: the grid from/step/to reaches the new ends.
+                        range["from"] = values[0].into();
+                        range["to"] = values[values.len() - 1].into();
+                    } else {
+                        range["values"] = values.clone().into();
+                    }
+                })
+            }
+            ChangeKind::NarrowestRow => {
+                let sys = data.catalogue.system();
+                let lower = lowered_floor(sys, self.value).ok_or_else(|| ChangeError::NoEffect {
+                    words: format!(
+                        "design.min_row_kg ({} kg) is at or below the {} kg the scale tells apart at the chart's lightest load: the scale's floor holds every row, and lowering it frees none",
+                        wording::quantity(sys.design.min_row_kg, 3),
+                        wording::quantity(sys.environment.narrowest_row_kg(sys.min_mass_kg), 1),
+                    ),
+                })?;
+                edit_json(files, SYSTEM_FILE, |root| {
+                    entry(root, "design")["min_row_kg"] = lower.into();
                 })
             }
             ChangeKind::ThrustTolerance => {
@@ -230,9 +283,80 @@ impl Change {
     }
 }
 
+/// Values a probe length may take: positive, at most 20 m (as `design.probe_length_m`).
+const PROBE_ALLOWED: (f64, f64, bool) = (0.0, 20.0, false);
+/// Values a delay may take: 0 to 10 s (as `design.delay_s`).
+const DELAY_ALLOWED: (f64, f64, bool) = (0.0, 10.0, true);
+
+/// `n` marks in words.
+fn marks(n: f64) -> String {
+    if (n - 1.0).abs() < 1e-9 {
+        "1 mark".to_string()
+    } else {
+        format!("{} marks", wording::quantity(n, 0))
+    }
+}
+
+/// `values` (ascending, at least two) extended by up to `n` marks beyond each end, each
+/// spaced as the end's own gap (a grid's step), as far as `(lo, hi, lo_included)`
+/// allows — a delay range starting at 0 s grows upward only; `None` when no mark can
+/// be added.
+pub fn widened(values: &[f64], n: usize, (lo, hi, lo_in): (f64, f64, bool)) -> Option<Vec<f64>> {
+    let (first, last) = (*values.first()?, *values.last()?);
+    let n_values = values.len();
+    if n_values < 2 {
+        return None;
+    }
+    let (g_lo, g_hi) = (
+        values[1] - values[0],
+        values[n_values - 1] - values[n_values - 2],
+    );
+    let ok_lo = |x: f64| if lo_in { x >= lo - 1e-9 } else { x > lo + 1e-9 };
+    let below: Vec<f64> = (1..=n)
+        .map(|k| round9(first - k as f64 * g_lo))
+        .take_while(|&x| ok_lo(x))
+        .collect();
+    let above: Vec<f64> = (1..=n)
+        .map(|k| round9(last + k as f64 * g_hi))
+        .take_while(|&x| x <= hi + 1e-9)
+        .collect();
+    if below.is_empty() && above.is_empty() {
+        return None;
+    }
+    let mut out: Vec<f64> = below.into_iter().rev().collect();
+    out.extend_from_slice(values);
+    out.extend(above);
+    Some(out)
+}
+
+/// `design.min_row_kg` of `sys` cut by the share `cut`, but never below the scale's
+/// floor at the chart's lightest load (2 × 1.96 σ × that mass, the narrowest row a
+/// scale tells apart there; heavier loads' floors are wider still, and
+/// [`crate::design::floor::RowFloor`] takes the wider of the two at every mass);
+/// `None` when the data's floor is at or below the scale's already, so that no cut
+/// changes any row's floor.
+pub fn lowered_floor(sys: &crate::data::System, cut: f64) -> Option<f64> {
+    let now = sys.design.min_row_kg;
+    let scale = sys.environment.narrowest_row_kg(sys.min_mass_kg);
+    (now > scale + 1e-9).then(|| round9((now * (1.0 - cut)).max(scale)))
+}
+
 /// Why a catalogue change could not be made or read back.
 #[derive(Debug, thiserror::Error)]
 pub enum ChangeError {
+    /// A range of the design space cannot take another mark (its ends are at the
+    /// values allowed).
+    #[error("design.{key} cannot be extended: its ends are at the values allowed")]
+    CannotWiden {
+        /// The range's key.
+        key: &'static str,
+    },
+    /// The change would change nothing the design uses.
+    #[error("{words}")]
+    NoEffect {
+        /// Why, in words.
+        words: String,
+    },
     /// The data set has no such file.
     #[error("{file} missing")]
     Missing {
@@ -469,24 +593,30 @@ pub struct Bisection {
     pub below: f64,
 }
 
-/// `x` on a grid of 1e-4 (sizes print with at most 4 decimals).
-fn round4(x: f64) -> f64 {
-    (x * 1e4).round() / 1e4
-}
-
 /// Bisect the size of a change in (0, `up_to`]: probe `up_to` first; when it
 /// certifies, halve the interval between the largest size known not to (0, the data
 /// as they are) and the smallest known to, `probes` times, each midpoint on a grid of
 /// 1e-4. Assumes a larger change helps at least as much as a smaller one; every probe
 /// is a fresh design and confirmation, so noise may break that, and the result is the
 /// smallest size *probed* that certified.
-pub fn bisect(up_to: f64, probes: usize, mut certifies: impl FnMut(f64) -> bool) -> Bisection {
+pub fn bisect(up_to: f64, probes: usize, certifies: impl FnMut(f64) -> bool) -> Bisection {
+    bisect_on(up_to, probes, 1e-4, certifies)
+}
+
+/// [`bisect`] with every size on a grid of `resolution` (1: whole marks).
+pub fn bisect_on(
+    up_to: f64,
+    probes: usize,
+    resolution: f64,
+    mut certifies: impl FnMut(f64) -> bool,
+) -> Bisection {
+    let on_grid = |x: f64| round9((x / resolution).round() * resolution);
     let mut out = Bisection {
         probes: Vec::new(),
         smallest: None,
         below: 0.0,
     };
-    let top = round4(up_to);
+    let top = on_grid(up_to);
     let ok = certifies(top);
     out.probes.push((top, ok));
     if !ok {
@@ -495,7 +625,7 @@ pub fn bisect(up_to: f64, probes: usize, mut certifies: impl FnMut(f64) -> bool)
     }
     let (mut lo, mut hi) = (0.0, top);
     for _ in 0..probes {
-        let mid = round4(0.5 * (lo + hi));
+        let mid = on_grid(0.5 * (lo + hi));
         if mid <= lo || mid >= hi {
             break;
         }
@@ -652,7 +782,7 @@ pub fn suggest(
                 // bisection goes on for those (the table's smallest change per row).
                 let mut goal: Option<Vec<bool>> = None;
                 let trials = &mut out.trials;
-                let b = bisect(up_to, step.probes, |value| {
+                let b = bisect_on(up_to, step.probes, kind.resolution(), |value| {
                     let all = run(vec![Change { kind, value }], trials);
                     let freed = trials.last().map(|t| t.freed.clone()).unwrap_or_default();
                     match &goal {
@@ -811,6 +941,37 @@ fn changed(
     Ok((files, data, tables))
 }
 
+/// The chart's field settings `held` with the marks a change added to the ranges of
+/// the design space (`before` → `after`): a trial holds the rows to the chart's
+/// settings, so a range extended for them must offer its new marks too, or the trial
+/// would try nothing new. The trial's rows may then use a new mark besides the chart's
+/// settings; whether the whole chart keeps its budget of distinct values with it is
+/// for the suggestion's chart, designed anew, to say.
+fn with_added_marks(held: &Held, before: &Dataset, after: &Dataset) -> Held {
+    let add = |held: &[f64], old: &[f64], new: &[f64]| {
+        let mut v: Vec<f64> = held.to_vec();
+        v.extend(
+            new.iter()
+                .filter(|x| !old.iter().any(|o| (*o - **x).abs() <= 1e-9)),
+        );
+        v.sort_by(f64::total_cmp);
+        v.dedup_by(|a, b| (*a - *b).abs() <= 1e-9);
+        v
+    };
+    let (b, a) = (
+        &before.catalogue.system().design,
+        &after.catalogue.system().design,
+    );
+    Held {
+        probe_lengths_m: add(
+            &held.probe_lengths_m,
+            &b.probe_length_m.values,
+            &a.probe_length_m.values,
+        ),
+        delays_s: add(&held.delays_s, &b.delay_s.values, &a.delay_s.values),
+    }
+}
+
 /// What every trial designs: the loads not passing, under a trial's plan, the chart's
 /// budget and field settings.
 struct Loads<'a> {
@@ -844,14 +1005,16 @@ fn try_changes(
         freed: vec![false; ranges.len()],
         cases: 0,
     };
-    let (_, data, tables) = match changed(changes, files, data, min_mass_kg) {
+    let (_, changed_data, tables) = match changed(changes, files, data, min_mass_kg) {
         Ok(c) => c,
         Err(why) => {
             trial.refused = Some(why.to_string());
             return trial;
         }
     };
-    let rows = design_ranges(&data, &tables, ranges, plan, budget, held, &|| {});
+    let held = with_added_marks(held, data, &changed_data);
+    let data = changed_data;
+    let rows = design_ranges(&data, &tables, ranges, plan, budget, &held, &|| {});
     trial.rows = rows.len();
     trial.passed = rows
         .iter()
@@ -1040,6 +1203,9 @@ mod tests {
             [
                 SustainerWindow,
                 PrimaryWindow,
+                ProbeRange,
+                DelayRange,
+                NarrowestRow,
                 AddPrimaryMotor,
                 AddSustainerMotor,
                 ThrustTolerance,
@@ -1050,11 +1216,11 @@ mod tests {
             ]
         );
         // The design-space relaxations come first: they need no new hardware.
-        assert!(s[..2]
+        assert!(s[..5]
             .iter()
             .all(|k| k.change.class() == crate::data::design_space::ChangeClass::DesignSpace));
-        assert_eq!(s[2].values, [5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0]);
-        let f = &s[7].values;
+        assert_eq!(s[5].values, [5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0]);
+        let f = &s[10].values;
         assert_eq!(f.len(), 8, "{f:?}");
         assert!(f
             .windows(2)
@@ -1148,5 +1314,139 @@ mod tests {
         );
         assert_eq!(w.kind.class().words(), "design space");
         assert_eq!(w.words(), "widen the sustainer window by 0.2 G");
+    }
+
+    #[test]
+    fn a_range_relaxation_adds_marks_beyond_each_end_as_far_as_allowed() {
+        let (files, data) = embedded();
+        let space = &data.catalogue.system().design;
+        let p = Change {
+            kind: ChangeKind::ProbeRange,
+            value: 2.0,
+        };
+        let again = Dataset::from_files(&p.apply(&files, &data).expect("applies")).expect("reads");
+        let wider = &again.catalogue.system().design;
+        // Two marks of the grid's step beyond each end, the marks between unchanged.
+        let old = &space.probe_length_m.values;
+        let new = &wider.probe_length_m.values;
+        let step = old[1] - old[0];
+        assert_eq!(new.len(), old.len() + 4);
+        assert_eq!(&new[2..new.len() - 2], &old[..]);
+        assert!((old[0] - new[0] - 2.0 * step).abs() < 1e-9, "{new:?}");
+        assert!((new[new.len() - 1] - old[old.len() - 1] - 2.0 * step).abs() < 1e-9);
+        assert_eq!(wider.probe_length_m.distinct, space.probe_length_m.distinct);
+        // Nothing else of the space moved.
+        assert_eq!(wider.delay_s, space.delay_s);
+        assert_eq!(wider.primary, space.primary);
+        assert_eq!(wider.min_row_kg, space.min_row_kg);
+        // The delay range starts at 0 s, where no delay is shorter: it grows upward.
+        let d = Change {
+            kind: ChangeKind::DelayRange,
+            value: 3.0,
+        };
+        let again = Dataset::from_files(&d.apply(&files, &data).expect("applies")).expect("reads");
+        let (old, new) = (
+            &space.delay_s.values,
+            &again.catalogue.system().design.delay_s.values,
+        );
+        assert_eq!(old[0], 0.0);
+        assert_eq!(&new[..old.len()], &old[..]);
+        assert_eq!(new.len(), old.len() + 3);
+        assert_eq!(
+            again.catalogue.system().design.probe_length_m,
+            space.probe_length_m
+        );
+        assert_eq!(d.words(), "extend the delay range by 3 marks each way");
+        assert_eq!(d.kind.class().words(), "design space");
+        // A trial holds the chart's settings plus the marks the range gained (else it
+        // would try nothing new), and nothing else.
+        let held = Held {
+            probe_lengths_m: vec![3.0, 3.42],
+            delays_s: vec![0.15],
+        };
+        let p_data = Dataset::from_files(&p.apply(&files, &data).expect("applies")).expect("reads");
+        let h = with_added_marks(&held, &data, &p_data);
+        let old = &space.probe_length_m.values;
+        let (lo, hi) = (old[0], old[old.len() - 1]);
+        assert_eq!(h.delays_s, held.delays_s);
+        assert_eq!(h.probe_lengths_m.len(), 6, "{h:?}");
+        assert!(h
+            .probe_lengths_m
+            .iter()
+            .all(|x| *x < lo || *x > hi || held.probe_lengths_m.contains(x)));
+        // A list of values grows by its end gaps; a list at both limits cannot grow.
+        assert_eq!(
+            widened(&[0.1, 0.2, 0.4], 2, DELAY_ALLOWED),
+            Some(vec![0.0, 0.1, 0.2, 0.4, 0.6, 0.8])
+        );
+        assert_eq!(widened(&[0.05, 20.0], 3, PROBE_ALLOWED), None);
+    }
+
+    #[test]
+    fn the_narrowest_row_is_lowered_never_below_the_weighing_error_floor() {
+        let (files, data) = embedded();
+        let sys = data.catalogue.system();
+        let scale = sys.environment.narrowest_row_kg(sys.min_mass_kg);
+        // Embedded: 10 kg is below what the scale tells apart at the lightest load, so
+        // no cut changes a row's floor; the change says so instead of a trial.
+        assert!(sys.design.min_row_kg < scale);
+        let c = Change {
+            kind: ChangeKind::NarrowestRow,
+            value: 0.5,
+        };
+        let e = c.apply(&files, &data).expect_err("no effect");
+        assert!(matches!(e, ChangeError::NoEffect { .. }), "{e}");
+        // With a floor of the data's own above the scale's, a cut lowers it — as far
+        // as the scale's floor at the lightest load and no further.
+        let high = edit_json(&files, SYSTEM_FILE, |root| {
+            entry(root, "design")["min_row_kg"] = 60.0.into();
+        })
+        .expect("edits");
+        let data60 = Dataset::from_files(&high).expect("reads");
+        for cut in [0.1, 0.5, 0.7, 0.9, 0.99] {
+            let c = Change {
+                kind: ChangeKind::NarrowestRow,
+                value: cut,
+            };
+            let again =
+                Dataset::from_files(&c.apply(&high, &data60).expect("applies")).expect("reads");
+            let lowered = again.catalogue.system();
+            let min = lowered.design.min_row_kg;
+            assert!(min < 60.0 && min >= scale - 1e-9, "{cut}: {min}");
+            assert!(
+                (min - (60.0 * (1.0 - cut)).max(scale)).abs() < 1e-6,
+                "{cut}"
+            );
+            // At every mass the row floor is still at least the scale's 2 × 1.96 σ ×
+            // mass, the narrowest row a scale tells apart.
+            let floor = crate::design::floor::RowFloor::of(lowered);
+            let per_kg = 2.0 * 1.959964 * lowered.environment.weighing_sd_rel;
+            let mut m = lowered.min_mass_kg;
+            while m < lowered.max_mass_kg {
+                assert!(floor.narrowest_kg(m, m + 100.0) >= per_kg * (m + 50.0) - 1e-6);
+                m += 250.0;
+            }
+        }
+        // A cut near 1 stops at the scale's floor at the lightest load.
+        assert_eq!(
+            lowered_floor(data60.catalogue.system(), 0.999).map(|x| x >= scale),
+            Some(true)
+        );
+    }
+
+    #[test]
+    fn a_range_bisection_is_on_whole_marks() {
+        // A toy row certified by 3 marks or more: from 8, probes 4, 2, 3 find it.
+        let b = bisect_on(8.0, 3, 1.0, |x| x >= 3.0);
+        assert_eq!(
+            b.probes,
+            [(8.0, true), (4.0, true), (2.0, false), (3.0, true)]
+        );
+        assert_eq!(b.smallest, Some(3.0));
+        assert_eq!(b.below, 2.0);
+        // No halving is tried once the interval is one mark wide.
+        let one = bisect_on(1.0, 5, 1.0, |x| x >= 1.0);
+        assert_eq!(one.probes, [(1.0, true)]);
+        assert_eq!(one.smallest, Some(1.0));
     }
 }
