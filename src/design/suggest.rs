@@ -219,13 +219,19 @@ impl Change {
 
     /// `files` with the change made to its motor file, as a user would edit it: an
     /// added motor is a new line (burn time and tolerance of the nearest size, named
-    /// `P-25-added`); a burn-time factor scales every motor's `burn_time_s`.
+    /// `P-25-added`); a burn-time factor scales every motor's `burn_time_s`
+    /// ([`scale_column`]).
     ///
     /// # Errors
     /// Why the change cannot be made to these files (a motor of that thrust exists, the
     /// file does not read as CSV).
     fn apply_motors(&self, files: &DataFiles, data: &Dataset) -> Result<DataFiles, ChangeError> {
         let file = self.file();
+        let pack = match self.kind {
+            ChangeKind::AddPrimaryMotor => data.catalogue.primary(),
+            ChangeKind::AddSustainerMotor => data.catalogue.sustainer(),
+            _ => return scale_column(files, file, "burn_time_s", self.value),
+        };
         let bytes = files.get(file).ok_or(ChangeError::Missing { file })?;
         let mut reader = csv::Reader::from_reader(bytes);
         let csv = |e: csv::Error| ChangeError::Csv {
@@ -233,46 +239,13 @@ impl Change {
             message: e.to_string(),
         };
         let headers = reader.headers().map_err(csv)?.clone();
-        let column = |name: &'static str| {
-            headers
-                .iter()
-                .position(|h| h.trim() == name)
-                .ok_or(ChangeError::NoColumn { file, column: name })
-        };
-        let burn = column("burn_time_s")?;
-        let mut records: Vec<csv::StringRecord> = Vec::new();
-        for r in reader.records() {
-            records.push(r.map_err(csv)?);
-        }
-        match self.kind {
-            ChangeKind::AddPrimaryMotor | ChangeKind::AddSustainerMotor => {
-                let pack = if self.kind == ChangeKind::AddPrimaryMotor {
-                    data.catalogue.primary()
-                } else {
-                    data.catalogue.sustainer()
-                };
-                records.push(added_motor(&headers, pack, self.value, file)?);
-            }
-            _ => {
-                for r in &mut records {
-                    let t: f64 = r
-                        .get(burn)
-                        .and_then(|c| c.trim().parse().ok())
-                        .ok_or(ChangeError::NotANumber { file })?;
-                    let scaled = round9(t * self.value).to_string();
-                    *r = r
-                        .iter()
-                        .enumerate()
-                        .map(|(i, c)| if i == burn { scaled.as_str() } else { c })
-                        .collect();
-                }
-            }
-        }
         let mut w = csv::Writer::from_writer(Vec::new());
         w.write_record(&headers).map_err(csv)?;
-        for r in &records {
-            w.write_record(r).map_err(csv)?;
+        for r in reader.records() {
+            w.write_record(&r.map_err(csv)?).map_err(csv)?;
         }
+        w.write_record(&added_motor(&headers, pack, self.value, file)?)
+            .map_err(csv)?;
         let out = w.into_inner().map_err(|e| ChangeError::Csv {
             file,
             message: e.to_string(),
