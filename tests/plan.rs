@@ -22,7 +22,7 @@ use common::{json_of, pdftotext, refused, retrorig, small_data};
 use retrorig::chart::held::HeldChart;
 use retrorig::data::Dataset;
 use retrorig::montecarlo::sampling::Design;
-use retrorig::plan::{parse_condition, plan_drop, DropConditions, Loads, Settings};
+use retrorig::plan::{parse_condition, plan_drop, DropConditions, DropInputs, Loads, Settings};
 use retrorig::verdict::validate::{Estimator, Verdict};
 
 /// The small catalogue (2650–3300 kg) designed with the defaults: rows that pass and
@@ -102,17 +102,15 @@ fn a_plan_over_the_whole_envelope_reproduces_the_charts_verdict_for_every_row() 
     assert!(held.rows.iter().any(|r| r.verdict != Verdict::Pass));
     for row in &held.rows {
         for conds in [DropConditions::default(), envelope] {
-            let p = plan_drop(
-                &data.scenario,
-                row,
+            let drop = DropInputs {
                 env,
-                &sys.acceptance,
-                &conds,
-                Loads::Row,
-                &settings,
-                rate,
-            )
-            .unwrap();
+                acc: &sys.acceptance,
+                conds: &conds,
+                loads: Loads::Row,
+                settings: &settings,
+                error_rate: rate,
+            };
+            let p = plan_drop(&data.scenario, row, &drop).unwrap();
             assert_eq!(p.verdict.as_verdict(), row.verdict, "row {}", row.row);
             // The same judgement: the same temperature, criterion and cases; its
             // shares as the chart's JSON holds them (serde_json reads a float back to

@@ -433,7 +433,9 @@ fn bench_design(data: &Dataset) -> Result<Vec<RiggingRow>, Failure> {
 /// `plan`'s defaults over the whole envelope (the most temperatures a plan judges
 /// without a forecast range wider than the chart's), one plan at a time on every core.
 fn bench_plan(data: &Dataset, label: &str, rows: &[RiggingRow]) -> Result<(), Failure> {
-    use retrorig::plan::{error_rate, plan_judgements, plan_rig, DropConditions, Loads, Settings};
+    use retrorig::plan::{
+        error_rate, plan_judgements, plan_rig, DropConditions, DropInputs, Loads, Settings,
+    };
     let sys = data.catalogue.system();
     let settings = Settings {
         estimator: Estimator::Tail,
@@ -449,18 +451,16 @@ fn bench_plan(data: &Dataset, label: &str, rows: &[RiggingRow]) -> Result<(), Fa
     let (mut slowest, mut slowest_row, mut cases) = (0.0f64, 0, 0u64);
     for (i, row) in rows.iter().enumerate() {
         let t = Instant::now();
-        let p = plan_rig(
-            &data.scenario,
-            row,
-            Verdict::Pass,
-            &sys.environment,
-            &sys.acceptance,
-            &conds,
-            Loads::Weighed(0.5 * (row.from_kg + row.to_kg)),
-            &settings,
-            rate,
-        )
-        .map_err(|e| Failure::usage(format!("bench --plan: {e}")))?;
+        let drop = DropInputs {
+            env: &sys.environment,
+            acc: &sys.acceptance,
+            conds: &conds,
+            loads: Loads::Weighed(0.5 * (row.from_kg + row.to_kg)),
+            settings: &settings,
+            error_rate: rate,
+        };
+        let p = plan_rig(&data.scenario, row, Verdict::Pass, &drop)
+            .map_err(|e| Failure::usage(format!("bench --plan: {e}")))?;
         let dt = t.elapsed().as_secs_f64();
         if dt > slowest {
             (slowest, slowest_row) = (dt, i + 1);

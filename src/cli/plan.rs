@@ -33,7 +33,7 @@ use retrorig::plan::card::{
 };
 use retrorig::plan::mission::{parse_mission, MissionLoad};
 use retrorig::plan::{
-    error_rate, parse_condition, plan_drop, plan_judgements, Condition, DropConditions,
+    error_rate, parse_condition, plan_drop, plan_judgements, Condition, DropConditions, DropInputs,
     DropVerdict, Loads, Quantity, Settings,
 };
 use retrorig::verdict::validate::{row_scenario, Verdict};
@@ -267,17 +267,15 @@ fn card_of(
     let row = &ctx.held.rows[index];
     let sys = ctx.data.catalogue.system();
     let env = &sys.environment;
-    let plan = plan_drop(
-        &ctx.data.scenario,
-        row,
+    let drop = DropInputs {
         env,
-        &sys.acceptance,
+        acc: &sys.acceptance,
         conds,
-        Loads::Weighed(weight.kg),
-        &ctx.settings,
-        rate,
-    )
-    .map_err(|e| e.to_string())?;
+        loads: Loads::Weighed(weight.kg),
+        settings: &ctx.settings,
+        error_rate: rate,
+    };
+    let plan = plan_drop(&ctx.data.scenario, row, &drop).map_err(|e| e.to_string())?;
     let rig = row.rigging.as_ref().ok_or("no rig")?;
     let own = row_scenario(&ctx.data.scenario, rig, env);
     Ok(load_card(

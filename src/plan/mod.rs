@@ -195,54 +195,56 @@ pub fn error_rate(acc: &Acceptance, made: u64) -> f64 {
     per_judgement_rate(acc, made)
 }
 
-/// Plans the drop of `loads` on `row` (its whole rig recorded) of a held chart in
-/// `conds`, each judgement at `error_rate`.
+/// One drop as the planner takes it: the chart's envelope and criteria, the drop's
+/// conditions and load, the Monte Carlo settings, and the error rate of each judgement.
+#[derive(Debug, Clone, Copy)]
+pub struct DropInputs<'a> {
+    /// The envelope the chart was validated for.
+    pub env: &'a Environment,
+    /// The acceptance criteria.
+    pub acc: &'a Acceptance,
+    /// The drop's conditions.
+    pub conds: &'a DropConditions,
+    /// The load.
+    pub loads: Loads,
+    /// Cases, estimator, seed and sampling design.
+    pub settings: &'a Settings,
+    /// The error rate of each judgement.
+    pub error_rate: f64,
+}
+
+/// Plans `drop` on `row` (its whole rig recorded) of a held chart.
 ///
 /// # Errors
 /// [`PlanError`] for a row without its rig or a condition the model cannot take.
-#[allow(clippy::too_many_arguments)]
 pub fn plan_drop(
     base: &Scenario,
     row: &HeldRow,
-    env: &Environment,
-    acc: &Acceptance,
-    conds: &DropConditions,
-    loads: Loads,
-    settings: &Settings,
-    error_rate: f64,
+    drop: &DropInputs<'_>,
 ) -> Result<DropPlan, PlanError> {
     let rig = row.rigging.as_ref().ok_or(PlanError::NoRig(row.row))?;
-    plan_rig(
-        base,
-        rig,
-        row.verdict,
+    plan_rig(base, rig, row.verdict, drop)
+}
+
+/// Plans `drop` rigged with `rig`, a chart row whose verdict is `row_verdict` (what
+/// the envelope check says the chart's verdict was).
+///
+/// # Errors
+/// [`PlanError::Condition`] for a condition the model cannot take.
+pub fn plan_rig(
+    base: &Scenario,
+    rig: &RiggingRow,
+    row_verdict: Verdict,
+    drop: &DropInputs<'_>,
+) -> Result<DropPlan, PlanError> {
+    let &DropInputs {
         env,
         acc,
         conds,
         loads,
         settings,
         error_rate,
-    )
-}
-
-/// Plans the drop of `loads` rigged with `rig`, a chart row whose verdict is
-/// `row_verdict` (what the envelope check says the chart's verdict was), in `conds`,
-/// each judgement at `error_rate`.
-///
-/// # Errors
-/// [`PlanError::Condition`] for a condition the model cannot take.
-#[allow(clippy::too_many_arguments)]
-pub fn plan_rig(
-    base: &Scenario,
-    rig: &RiggingRow,
-    row_verdict: Verdict,
-    env: &Environment,
-    acc: &Acceptance,
-    conds: &DropConditions,
-    loads: Loads,
-    settings: &Settings,
-    error_rate: f64,
-) -> Result<DropPlan, PlanError> {
+    } = drop;
     let (scenario, overrides) = drop_scenario(base, rig, env, conds, loads)?;
     let temperatures_k = conds.temperatures(env);
     let plan = Plan {
