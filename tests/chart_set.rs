@@ -903,6 +903,15 @@ fn mkfifo(path: &Path) {
     assert!(made.success());
 }
 
+/// A run that refused a special file in its place: exit 2 or 3, saying what it is.
+fn refused_unopened(o: &std::process::Output) {
+    assert!(matches!(o.status.code(), Some(2 | 3)), "{o:?}");
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("not a regular file"),
+        "{o:?}"
+    );
+}
+
 #[test]
 fn cli_a_special_file_where_a_file_is_read_is_refused_not_opened() {
     let tmp = tempfile::tempdir().expect("temp dir");
@@ -957,11 +966,7 @@ fn cli_a_special_file_where_a_file_is_read_is_refused_not_opened() {
         "--chart",
         &chart_file,
     ]);
-    assert!(matches!(o.status.code(), Some(2 | 3)), "{o:?}");
-    assert!(
-        String::from_utf8_lossy(&o.stderr).contains("not a regular file"),
-        "{o:?}"
-    );
+    refused_unopened(&o);
     std::fs::remove_file(held.join("validation.json")).expect("fifo");
     std::fs::write(
         held.join("validation.json"),
@@ -978,11 +983,7 @@ fn cli_a_special_file_where_a_file_is_read_is_refused_not_opened() {
         "--chart",
         &chart_file,
     ]);
-    assert!(matches!(o.status.code(), Some(2 | 3)), "{o:?}");
-    assert!(
-        String::from_utf8_lossy(&o.stderr).contains("not a regular file"),
-        "{o:?}"
-    );
+    refused_unopened(&o);
     let o = run(&[
         "chart",
         "--data",
@@ -992,9 +993,5 @@ fn cli_a_special_file_where_a_file_is_read_is_refused_not_opened() {
         "--out",
         &s(&tmp.path().join("C")),
     ]);
-    assert!(matches!(o.status.code(), Some(2 | 3)), "{o:?}");
-    assert!(
-        String::from_utf8_lossy(&o.stderr).contains("not a regular file"),
-        "{o:?}"
-    );
+    refused_unopened(&o);
 }
