@@ -498,7 +498,22 @@ fn bad_design_values_are_refused_with_line_and_key() {
         (
             "\"up_to_cut\": 0.75",
             "\"up_to_cut\": 1.5",
-            "design.suggest[7].up_to_cut",
+            "design.suggest[8].up_to_cut",
+        ),
+        (
+            "\"up_to_cut\": 0.75, \"probes\": 4",
+            "\"up_to_cut\": 0.75, \"refine\": 4",
+            "design.suggest[8].refine",
+        ),
+        (
+            "\"step\": 5 }, \"refine\": 3",
+            "\"step\": 5 }, \"refine\": 13",
+            "design.suggest[5].refine",
+        ),
+        (
+            "\"diameter_m\": { \"from\": 7,",
+            "\"diameter_m\": { \"from\": -7,",
+            "design.suggest[7].diameter_m.from",
         ),
         (
             "\"up_to_g\": 0.45, \"probes\": 4",
@@ -717,12 +732,11 @@ fn run_suggest(data: &Path, out: &Path, cases: &str) -> std::process::Output {
 #[test]
 fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_chart() {
     // Two added primary sizes: 10 kN is in the catalogue already (refused, and said
-    // so), 5 kN gives packs between the 10 kN steps; two shorter primary burns. On
-    // these data and seed no single change certifies the row that does not pass, and
-    // the closest of the two kinds together do: the suggestion is a pair.
+    // so), 5 kN gives packs between the 10 kN steps, refined by two probes between the
+    // grid points; two shorter primary burns.
     let suggest = serde_json::json!([
-        { "change": "add_primary_motor", "thrust_kn": { "values": [5, 10] } },
-        { "change": "primary_burn_time", "factor": { "values": [0.9, 0.95] } }
+        { "change": "add_primary_motor", "thrust_kn": { "values": [5, 10] }, "refine": 2 },
+        { "change": "primary_burn_time", "factor": { "values": [0.9, 0.95] }, "refine": 0 }
     ]);
     let dir = light_data(suggest);
     let out = tempfile::tempdir().expect("out");
@@ -757,13 +771,61 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
         "primary burn time × 0.9",
     ];
     // The single changes come in the data's order, smallest first (a kind may stop
-    // early); pairs, if any, after them.
+    // early), each grid's refinement after its grid values; pairs, if any, after them.
     let single = |t: &Value| t["changes"].as_array().is_some_and(|c| c.len() == 1);
+    let value = |t: &Value| t["changes"][0]["value"].as_f64().unwrap_or(f64::NAN);
+    let on_grid = |t: &Value| {
+        t["changes"][0]["kind"] == "primary_burn_time"
+            || [5.0, 10.0].iter().any(|g| (value(t) - g).abs() < 1e-9)
+    };
     let singles: Vec<&str> = trials
         .iter()
-        .filter(|t| single(t))
+        .filter(|t| single(t) && on_grid(t))
         .filter_map(|t| t["words"].as_str())
         .collect();
+    // The refinement: where 5 kN frees some load (10 kN is refused), two probes after
+    // the grid values and before the next kind, each strictly between the grid points,
+    // on 0.1 kN.
+    let refined: Vec<usize> = (0..trials.len())
+        .filter(|&i| single(&trials[i]) && !on_grid(&trials[i]))
+        .collect();
+    let five = trials
+        .iter()
+        .find(|t| value(t) == 5.0 && single(t))
+        .expect("5 kN tried");
+    let base: f64 = s["not_passing"]
+        .as_array()
+        .expect("rows")
+        .iter()
+        .map(|u| u["to_kg"].as_f64().unwrap_or(0.0) - u["from_kg"].as_f64().unwrap_or(0.0))
+        .sum();
+    let frees_some = five["kg_not_passing"]
+        .as_f64()
+        .is_some_and(|kg| kg < base - 1e-9);
+    assert!(refined.len() <= 2, "{refined:?}");
+    // (A 5 kN that certified outright would leave nothing smaller to refine towards.)
+    let five_certifies = five["rows"] == five["passed"];
+    assert_eq!(
+        !refined.is_empty(),
+        frees_some && !five_certifies,
+        "{refined:?}: {five}"
+    );
+    let (last_grid, next_kind) = (
+        trials.iter().position(|t| value(t) == 10.0 && single(t)),
+        trials
+            .iter()
+            .position(|t| t["changes"][0]["kind"] == "primary_burn_time"),
+    );
+    for &i in &refined {
+        assert_eq!(trials[i]["changes"][0]["kind"], "add_primary_motor");
+        assert!(last_grid.is_some_and(|g| i > g), "{i} after the grid");
+        assert!(next_kind.is_some_and(|k| i < k), "{i} before the next kind");
+        let kn = value(&trials[i]);
+        assert!(
+            kn > 5.0 && kn < 10.0 && ((kn * 10.0).round() - kn * 10.0).abs() < 1e-9,
+            "{kn}"
+        );
+    }
     let mut at = order.iter();
     assert!(
         singles.iter().all(|w| at.any(|o| o == w)),
@@ -776,13 +838,14 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
         .iter()
         .position(|t| single(t) && certifies(t))
         .or_else(|| trials.iter().position(certifies));
-    // A kind stops at its first certifying value: no later trial is of its kind.
-    if let Some(i) = first.filter(|&i| single(&trials[i])) {
+    // A kind stops at its first certifying grid value: no later grid value is of its
+    // kind (its refinement may follow).
+    if let Some(i) = first.filter(|&i| single(&trials[i]) && on_grid(&trials[i])) {
         let kind = &trials[i]["changes"][0]["kind"];
         assert!(
             trials[i + 1..]
                 .iter()
-                .all(|t| &t["changes"][0]["kind"] != kind),
+                .all(|t| &t["changes"][0]["kind"] != kind || !on_grid(t)),
             "a kind stops at its first certifying value"
         );
     }
@@ -804,7 +867,26 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
             serde_json::to_string_pretty(trials).unwrap_or_default()
         )
     });
-    assert_eq!(s["suggestion"], trials[i]["changes"]);
+    // The suggestion is of the first certifying trial's kind: that change, or a
+    // refinement probe nearer no change that certified too.
+    let named = trials
+        .iter()
+        .find(|t| t["changes"] == s["suggestion"])
+        .expect("the suggestion was tried");
+    assert!(certifies(named), "{named}");
+    if single(&trials[i]) {
+        assert_eq!(named["changes"][0]["kind"], trials[i]["changes"][0]["kind"]);
+        let off = |t: &Value| (value(t) - 1.0).abs();
+        if trials[i]["changes"][0]["kind"] == "primary_burn_time" {
+            assert!(off(named) <= off(&trials[i]) + 1e-12, "{named}");
+        }
+    } else {
+        assert_eq!(s["suggestion"], trials[i]["changes"]);
+    }
+    let i = trials
+        .iter()
+        .position(|t| t["changes"] == s["suggestion"])
+        .expect("tried");
     // The suggested chart is published with the changed data, and regenerates from
     // them with the seed it names: the same bytes.
     let sugg = out.path().join("suggested");

@@ -196,6 +196,12 @@ fn print_table(s: &Suggestions) {
             .collect(),
         );
     }
+    outln!("\nWhat it would take: per row, the smallest change of each kind tried that freed it (— none did):");
+    print_columns(&cells);
+}
+
+/// `cells` as left-aligned columns two spaces apart, each line indented by two.
+fn print_columns(cells: &[Vec<String>]) {
     let width = |j: usize| {
         cells
             .iter()
@@ -203,9 +209,8 @@ fn print_table(s: &Suggestions) {
             .max()
             .unwrap_or(0)
     };
-    let widths: Vec<usize> = (0..cells[0].len()).map(width).collect();
-    outln!("\nWhat it would take: per row, the smallest change of each kind tried that freed it (— none did):");
-    for r in &cells {
+    let widths: Vec<usize> = (0..cells.first().map_or(0, Vec::len)).map(width).collect();
+    for r in cells {
         let line: Vec<String> = r
             .iter()
             .zip(&widths)
@@ -213,6 +218,51 @@ fn print_table(s: &Suggestions) {
             .collect();
         outln!("  {}", line.join("  ").trim_end());
     }
+}
+
+/// Kind by kind, how far its changes got alone: sizes tried, the largest and the
+/// closest with the kg each left, the rows freed, and whether it certifies them all.
+fn print_reach(s: &Suggestions) {
+    if s.kinds.is_empty() {
+        return;
+    }
+    let base: f64 = s.not_passing.iter().map(|u| u.to_kg - u.from_kg).sum();
+    let rows = s.not_passing.len();
+    let at = |c: Option<retrorig::design::suggest::Change>, kg: f64| {
+        c.map_or_else(
+            || "—".to_string(),
+            |c| format!("{} ({} kg)", c.short(), wording::mass(kg)),
+        )
+    };
+    let mut cells: Vec<Vec<String>> = vec![[
+        "kind",
+        "tried",
+        "largest (kg left)",
+        "closest (kg left)",
+        "rows freed",
+        "certifies all",
+    ]
+    .map(String::from)
+    .to_vec()];
+    for k in &s.kinds {
+        cells.push(vec![
+            k.kind.heading().to_string(),
+            if k.refused > 0 {
+                format!("{} ({} not possible)", k.tried, k.refused)
+            } else {
+                k.tried.to_string()
+            },
+            at(k.largest, k.largest_kg_left),
+            at(k.closest, k.closest_kg_left),
+            format!("{} of {rows}", k.rows_freed),
+            k.certifies.map_or_else(|| "no".to_string(), |c| c.short()),
+        ]);
+    }
+    outln!(
+        "\nKind by kind, alone ({} kg not passing as the data are):",
+        wording::mass(base)
+    );
+    print_columns(&cells);
 }
 
 /// A transient line saying what `--suggest` is trying: hidden with `quiet` or when
@@ -273,6 +323,7 @@ fn write_suggestion(
         say(format!("  [{class}] {}", trial_words(t)));
     }
     print_table(s);
+    print_reach(s);
     let Some(changes) = &s.suggestion else {
         let best = s
             .trials
@@ -281,7 +332,7 @@ fn write_suggestion(
             .min_by(|x, y| x.kg_not_passing.total_cmp(&y.kg_not_passing));
         say(match best {
             Some(b) => format!(
-                "No change of the list, alone or paired, certifies those rows; the closest, {}, leaves {} kg not passing. Kind by kind, the largest change tried is the last of its kind above.",
+                "No change of the list, alone or paired, certifies those rows; the closest, {}, leaves {} kg not passing.",
                 b.words,
                 wording::mass(b.kg_not_passing)
             ),

@@ -125,11 +125,14 @@ pub enum ChangeKind {
     AddPrimaryMotor,
     /// One more sustainer motor size, of the thrust given (kN).
     AddSustainerMotor,
+    /// One more canopy size, of the diameter given (m).
+    AddCanopy,
     /// Every motor's thrust tolerance (σ) cut by the share given.
     ThrustTolerance,
-    /// The thrust-temperature coefficient cut by the share given.
+    /// The thrust-temperature coefficient times the factor given (above 1: a thrust
+    /// that rises faster with temperature; 0: none).
     ThrustTemperature,
-    /// The burn-time-temperature coefficient cut by the share given.
+    /// The burn-time-temperature coefficient times the factor given.
     BurnTimeTemperature,
     /// Every primary motor's burn time times the factor given.
     PrimaryBurnTime,
@@ -144,7 +147,7 @@ pub enum ChangeKind {
 pub enum ChangeClass {
     /// A bound of the design space (`system.json`'s `design`).
     DesignSpace,
-    /// A motor size added to the catalogue.
+    /// A motor or canopy size added to the catalogue.
     CatalogueAddition,
     /// A property of the catalogue's motors or propellant.
     CatalogueProperty,
@@ -162,7 +165,7 @@ impl ChangeClass {
 }
 
 impl ChangeKind {
-    const ALL: [(&'static str, ChangeKind, &'static str); 12] = [
+    const ALL: [(&'static str, ChangeKind, &'static str); 13] = [
         ("primary_window", ChangeKind::PrimaryWindow, "up_to_g"),
         ("sustainer_window", ChangeKind::SustainerWindow, "up_to_g"),
         ("probe_range", ChangeKind::ProbeRange, "up_to_marks"),
@@ -178,16 +181,17 @@ impl ChangeKind {
             ChangeKind::AddSustainerMotor,
             "thrust_kn",
         ),
+        ("add_canopy", ChangeKind::AddCanopy, "diameter_m"),
         ("thrust_tolerance", ChangeKind::ThrustTolerance, "up_to_cut"),
         (
             "thrust_temperature",
             ChangeKind::ThrustTemperature,
-            "up_to_cut",
+            "factor",
         ),
         (
             "burn_time_temperature",
             ChangeKind::BurnTimeTemperature,
-            "up_to_cut",
+            "factor",
         ),
         ("primary_burn_time", ChangeKind::PrimaryBurnTime, "factor"),
         (
@@ -205,7 +209,7 @@ impl ChangeKind {
             .map_or("", |(n, _, _)| n)
     }
 
-    /// The key of its values: `thrust_kn` or `factor` (a grid), `up_to_g`,
+    /// The key of its values: `thrust_kn`, `diameter_m` or `factor` (a grid), `up_to_g`,
     /// `up_to_marks` or `up_to_cut` (the largest size of a bisection).
     pub(crate) fn value_key(self) -> &'static str {
         ChangeKind::ALL
@@ -224,6 +228,7 @@ impl ChangeKind {
             ChangeKind::NarrowestRow => "narrowest row",
             ChangeKind::AddPrimaryMotor => "add primary",
             ChangeKind::AddSustainerMotor => "add sustainer",
+            ChangeKind::AddCanopy => "add canopy",
             ChangeKind::ThrustTolerance => "thrust tol.",
             ChangeKind::ThrustTemperature => "thrust/K",
             ChangeKind::BurnTimeTemperature => "burn/K",
@@ -232,18 +237,26 @@ impl ChangeKind {
         }
     }
 
+    /// Whether its values are factors (1 is no change).
+    pub fn is_factor(self) -> bool {
+        self.value_key() == "factor"
+    }
+
     /// Whether its size is found by bisection (`up_to_…`) rather than tried on a grid.
     pub fn bisected(self) -> bool {
         self.value_key().starts_with("up_to")
     }
 
-    /// The grid a bisection's sizes lie on: whole marks for a range, 1e-4 otherwise
-    /// (sizes print with at most 4 decimals).
+    /// The grid a bisection's sizes, or a grid kind's values refined between its
+    /// grid points, lie on: whole marks for a range, 0.1 kN for a thrust, 0.1 m for a
+    /// diameter, 0.005 for a factor, 1e-4 otherwise (sizes print with at most 4
+    /// decimals).
     pub fn resolution(self) -> f64 {
-        if self.value_key() == "up_to_marks" {
-            1.0
-        } else {
-            1e-4
+        match self.value_key() {
+            "up_to_marks" => 1.0,
+            "thrust_kn" | "diameter_m" => 0.1,
+            "factor" => 0.005,
+            _ => 1e-4,
         }
     }
 
@@ -255,7 +268,7 @@ impl ChangeKind {
             | ChangeKind::ProbeRange
             | ChangeKind::DelayRange
             | ChangeKind::NarrowestRow => ChangeClass::DesignSpace,
-            ChangeKind::AddPrimaryMotor | ChangeKind::AddSustainerMotor => {
+            ChangeKind::AddPrimaryMotor | ChangeKind::AddSustainerMotor | ChangeKind::AddCanopy => {
                 ChangeClass::CatalogueAddition
             }
             _ => ChangeClass::CatalogueProperty,
@@ -266,11 +279,14 @@ impl ChangeKind {
 /// Probes of a bisection after its largest size, when the data do not say.
 pub const DEFAULT_PROBES: usize = 4;
 
+/// Probes between a grid kind's grid points, when the data do not say.
+pub const DEFAULT_REFINE: usize = 3;
+
 /// One entry of `design.suggest`: a kind of change and the values it may take, in the
-/// order they are tried — the smallest change first (an added motor's thrust ascending;
-/// a burn-time factor nearest 1 first, the shorter of two as near) — or, for a
-/// bisected kind, the largest size it may take and how many probes halve the interval
-/// below it.
+/// order they are tried — the smallest change first (an added motor's thrust or a
+/// canopy's diameter ascending; a factor nearest 1 first, the smaller of two as near),
+/// with how many probes refine between the grid points — or, for a bisected kind, the
+/// largest size it may take and how many probes halve the interval below it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SuggestStep {
     /// The kind of change.
@@ -282,6 +298,8 @@ pub struct SuggestStep {
     pub up_to: Option<f64>,
     /// A bisected kind's probes after its largest size.
     pub probes: usize,
+    /// A grid kind's probes between its grid points (0 for a bisected kind).
+    pub refine: usize,
 }
 
 /// The checked design space.
@@ -621,7 +639,8 @@ fn level(v: &Value, path: &str) -> Result<LevelSpace, SpaceError> {
     })
 }
 
-/// `design.suggest`: a list of `{"change": KIND, "thrust_kn" | "factor": grid}` or
+/// `design.suggest`: a list of `{"change": KIND, "thrust_kn" | "diameter_m" | "factor":
+/// grid, "refine": n}` or
 /// `{"change": KIND, "up_to_g" | "up_to_marks" | "up_to_cut": size, "probes": n}`.
 fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
     let path = "design.suggest";
@@ -641,11 +660,13 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
             &[
                 "change",
                 "thrust_kn",
+                "diameter_m",
                 "factor",
                 "up_to_g",
                 "up_to_marks",
                 "up_to_cut",
                 "probes",
+                "refine",
             ],
         )?;
         let name = required(m, &here, "change")?;
@@ -668,15 +689,21 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
         let key = change.value_key();
         if let Some(other) = [
             "thrust_kn",
+            "diameter_m",
             "factor",
             "up_to_g",
             "up_to_marks",
             "up_to_cut",
             "probes",
+            "refine",
         ]
         .into_iter()
-        .find(|k| *k != key && m.contains_key(*k) && !(*k == "probes" && change.bisected()))
-        {
+        .find(|k| {
+            *k != key
+                && m.contains_key(*k)
+                && !(*k == "probes" && change.bisected())
+                && (*k != "refine" || change.bisected())
+        }) {
             return Err(err(
                 &format!("{here}.{other}"),
                 format!("{} takes {key}, not {other}", change.name()),
@@ -729,6 +756,7 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
                 values: Vec::new(),
                 up_to: Some(x),
                 probes,
+                refine: 0,
             });
             continue;
         }
@@ -737,10 +765,27 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
             &vpath,
             &["from", "to", "step", "values"],
         )?;
-        let mut values = if key == "factor" {
-            grid(g, &vpath, (0.0, 5.0), true, "")?
-        } else {
-            grid(g, &vpath, (0.0, 100_000.0), true, "kN")?
+        let mut values = match (key, change) {
+            // A temperature coefficient may be removed (× 0) or made steeper.
+            ("factor", ChangeKind::ThrustTemperature | ChangeKind::BurnTimeTemperature) => {
+                grid(g, &vpath, (0.0, 5.0), false, "")?
+            }
+            ("factor", _) => grid(g, &vpath, (0.0, 5.0), true, "")?,
+            ("diameter_m", _) => grid(g, &vpath, (0.0, 100.0), true, "m")?,
+            _ => grid(g, &vpath, (0.0, 100_000.0), true, "kN")?,
+        };
+        let refine = match m.get("refine") {
+            None => DEFAULT_REFINE,
+            Some(p) => {
+                let n = number(p, &format!("{here}.refine"))?;
+                if !(n.fract() == 0.0 && (0.0..=12.0).contains(&n)) {
+                    return Err(err(
+                        &format!("{here}.refine"),
+                        format!("{n} is not accepted; a whole number from 0 to 12 is"),
+                    ));
+                }
+                n as usize
+            }
         };
         if key == "factor" {
             // Nearest 1 first; a factor of 1 is no change.
@@ -753,6 +798,7 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
             values,
             up_to: None,
             probes: 0,
+            refine,
         });
     }
     Ok(out)

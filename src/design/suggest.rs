@@ -29,8 +29,8 @@ use serde::Serialize;
 
 use crate::data::design_space::ChangeKind;
 use crate::data::{
-    DataFiles, Dataset, Pack, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE, SYSTEM_FILE,
-    VARIABLES_FILE,
+    DataFiles, Dataset, Pack, PARACHUTES_FILE, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE,
+    SYSTEM_FILE, VARIABLES_FILE,
 };
 use crate::design::result::Held;
 use crate::design::run::{design_ranges, Budget, Designed};
@@ -86,17 +86,28 @@ impl Change {
             ChangeKind::AddSustainerMotor => {
                 format!("add a {} sustainer motor", wording::kn(self.value))
             }
+            ChangeKind::AddCanopy => format!("add a {} m canopy", wording::quantity(self.value, 3)),
             ChangeKind::ThrustTolerance => {
                 format!("cut every motor's thrust tolerance by {}", share())
             }
             ChangeKind::ThrustTemperature => {
-                format!("cut the thrust-temperature coefficient by {}", share())
+                format!("thrust-temperature coefficient × {}", self.value)
             }
             ChangeKind::BurnTimeTemperature => {
-                format!("cut the burn-time-temperature coefficient by {}", share())
+                format!("burn-time-temperature coefficient × {}", self.value)
             }
             ChangeKind::PrimaryBurnTime => format!("primary burn time × {}", self.value),
             ChangeKind::SustainerBurnTime => format!("sustainer burn time × {}", self.value),
+        }
+    }
+
+    /// How big the change is, to order changes of one kind: a factor's distance from 1,
+    /// else its value (G, marks, share, kN, m).
+    pub fn size(&self) -> f64 {
+        if self.kind.is_factor() {
+            (self.value - 1.0).abs()
+        } else {
+            self.value
         }
     }
 
@@ -108,22 +119,26 @@ impl Change {
             }
             ChangeKind::ProbeRange | ChangeKind::DelayRange => format!("+{}", marks(self.value)),
             ChangeKind::AddPrimaryMotor | ChangeKind::AddSustainerMotor => wording::kn(self.value),
-            ChangeKind::NarrowestRow
-            | ChangeKind::ThrustTolerance
-            | ChangeKind::ThrustTemperature
-            | ChangeKind::BurnTimeTemperature => {
+            ChangeKind::AddCanopy => format!("{} m", wording::quantity(self.value, 3)),
+            ChangeKind::NarrowestRow | ChangeKind::ThrustTolerance => {
                 format!("−{}", wording::percent_setting(round9(self.value)))
             }
-            ChangeKind::PrimaryBurnTime | ChangeKind::SustainerBurnTime => {
+            ChangeKind::ThrustTemperature
+            | ChangeKind::BurnTimeTemperature
+            | ChangeKind::PrimaryBurnTime
+            | ChangeKind::SustainerBurnTime => {
                 format!("× {}", self.value)
             }
         }
     }
 
     /// `files` with the change made, as a user would edit them: a design-space window,
-    /// range or narrowest row in `system.json` ([`widened`], [`lowered_floor`]), a tolerance in both motor files, a temperature coefficient in
-    /// `variables.json`, or a motor file: a new line for an added motor (burn time and
-    /// tolerance of the nearest size, named `P-25-added`), or every burn time scaled.
+    /// range or narrowest row in `system.json` ([`widened`], [`lowered_floor`]), a
+    /// tolerance in both motor files, a temperature coefficient scaled in
+    /// `variables.json`, a new line of `parachutes.csv` for an added canopy (drag
+    /// coefficient and cluster factors of the nearest diameter, named `C-8-added`), or a
+    /// motor file: a new line for an added motor (burn time and tolerance of the nearest
+    /// size, named `P-25-added`), or every burn time scaled.
     ///
     /// # Errors
     /// Why the change cannot be made to these files.
@@ -201,11 +216,12 @@ impl Change {
                 } else {
                     ("burn_time_per_k", tm.burn_time_per_k)
                 };
-                let flatter = round9(now * cut);
+                let scaled = round9(now * self.value);
                 edit_json(files, VARIABLES_FILE, |root| {
-                    entry(root, "temperature_model")[key] = flatter.into();
+                    entry(root, "temperature_model")[key] = scaled.into();
                 })
             }
+            ChangeKind::AddCanopy => added_canopy(files, data, self.value),
             _ => self.apply_motors(files, data),
         }
     }
@@ -358,17 +374,17 @@ pub enum ChangeError {
         /// The file's name.
         file: &'static str,
     },
-    /// The file has a motor of that thrust already.
-    #[error("{file} has a {thrust} motor already")]
+    /// The file has a motor of that thrust (a canopy of that diameter) already.
+    #[error("{file} has a {size} already")]
     Exists {
         /// The file's name.
         file: &'static str,
-        /// The thrust in words.
-        thrust: String,
+        /// The size in words: "10 kN motor", "9.8 m canopy".
+        size: String,
     },
-    /// The file has no motor to copy a burn time and tolerance from.
-    #[error("{file} has no motor to take a burn time from")]
-    NoMotor {
+    /// The file has no line to copy the added size's other properties from.
+    #[error("{file} has no line to copy the added size's properties from")]
+    NothingToCopy {
         /// The file's name.
         file: &'static str,
     },
@@ -469,6 +485,80 @@ fn scale_column(
     Ok(changed)
 }
 
+/// `files` with a canopy of `diameter_m` added to `parachutes.csv`: a new line copying
+/// every other column (drag coefficient, cluster factors) from the canopy of the nearest
+/// diameter, named `C-8-added`.
+///
+/// # Errors
+/// A canopy of that diameter exists, or the file does not read as CSV.
+fn added_canopy(
+    files: &DataFiles,
+    data: &Dataset,
+    diameter_m: f64,
+) -> Result<DataFiles, ChangeError> {
+    let file = PARACHUTES_FILE;
+    let canopies = data.catalogue.parachutes();
+    let d = round9(diameter_m);
+    if canopies.iter().any(|c| (c.diameter_m - d).abs() < 1e-9) {
+        return Err(ChangeError::Exists {
+            file,
+            size: format!("{} m canopy", wording::quantity(d, 3)),
+        });
+    }
+    let nearest = canopies
+        .iter()
+        .min_by(|a, b| {
+            (a.diameter_m - d)
+                .abs()
+                .total_cmp(&(b.diameter_m - d).abs())
+        })
+        .ok_or(ChangeError::NothingToCopy { file })?;
+    let bytes = files.get(file).ok_or(ChangeError::Missing { file })?;
+    let csv = |e: csv::Error| ChangeError::Csv {
+        file,
+        message: e.to_string(),
+    };
+    let mut reader = csv::Reader::from_reader(bytes);
+    let headers = reader.headers().map_err(csv)?.clone();
+    let column = |name: &'static str| {
+        headers
+            .iter()
+            .position(|h| h.trim() == name)
+            .ok_or(ChangeError::NoColumn { file, column: name })
+    };
+    let (name_at, diameter_at) = (column("name")?, column("diameter_m")?);
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(&headers).map_err(csv)?;
+    let mut model: Option<csv::StringRecord> = None;
+    for r in reader.records() {
+        let r = r.map_err(csv)?;
+        if r.get(name_at).map(str::trim) == Some(nearest.name.as_str()) {
+            model = Some(r.clone());
+        }
+        w.write_record(&r).map_err(csv)?;
+    }
+    let model = model.ok_or(ChangeError::NothingToCopy { file })?;
+    let name = format!("C-{}-added", wording::quantity(d, 3));
+    let diameter = d.to_string();
+    let added: csv::StringRecord = model
+        .iter()
+        .enumerate()
+        .map(|(i, c)| match i {
+            i if i == name_at => name.as_str(),
+            i if i == diameter_at => diameter.as_str(),
+            _ => c,
+        })
+        .collect();
+    w.write_record(&added).map_err(csv)?;
+    let out = w.into_inner().map_err(|e| ChangeError::Csv {
+        file,
+        message: e.to_string(),
+    })?;
+    let mut changed = files.clone();
+    changed.set(file, out);
+    Ok(changed)
+}
+
 /// The record of a motor of `kn` added to `pack`'s file (columns as `headers`).
 fn added_motor(
     headers: &csv::StringRecord,
@@ -480,14 +570,14 @@ fn added_motor(
     if pack.motors.iter().any(|m| m.thrust_n == n) {
         return Err(ChangeError::Exists {
             file,
-            thrust: wording::kn(kn),
+            size: format!("{} motor", wording::kn(kn)),
         });
     }
     let nearest = pack
         .motors
         .iter()
         .min_by_key(|m| (m.thrust_n - n).abs())
-        .ok_or(ChangeError::NoMotor { file })?;
+        .ok_or(ChangeError::NothingToCopy { file })?;
     let prefix = nearest.name.split('-').next().unwrap_or("M");
     let name = format!("{prefix}-{}-added", wording::quantity(kn, 3));
     let cell = |h: &str| match h.trim() {
@@ -615,6 +705,249 @@ pub fn bisect_on(
     out
 }
 
+/// What one trial did, as a search between grid points reads it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcome {
+    /// Every failing load confirmed PASS.
+    pub certifies: bool,
+    /// Failing loads still not passing, kg (a refused change counts as no change).
+    pub kg_left: f64,
+}
+
+impl Outcome {
+    /// The outcome of `trial` (`None`, or refused: nothing freed).
+    fn of(trial: Option<&Trial>) -> Outcome {
+        match trial {
+            Some(t) if t.refused.is_none() => Outcome {
+                certifies: t.certifies(),
+                kg_left: t.kg_not_passing,
+            },
+            _ => Outcome {
+                certifies: false,
+                kg_left: f64::INFINITY,
+            },
+        }
+    }
+}
+
+/// The probes of a grid kind between its grid points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refinement {
+    /// (value, outcome) in the order probed.
+    pub probes: Vec<(f64, Outcome)>,
+    /// The smallest change known to certify every failing row: a grid value or a
+    /// probe (`None`: none did).
+    pub certifying: Option<f64>,
+}
+
+/// Refine a grid kind between its grid points, `probes` trials at most, each value on
+/// a grid of `resolution`. `tried` holds the grid values tried, in order, with their
+/// outcomes; `origin` is the value that is no change (1 for a factor; `None` for an
+/// added size, whose grid has no "no change" end) and counts as leaving `base_kg`.
+///
+/// - Where the last grid value tried certifies, the interval between it and its
+///   neighbour towards no change (the next smaller size; for a factor, towards 1), which
+///   did not certify, is halved: a probe that certifies becomes the upper end. The
+///   smallest change probed that certified is returned.
+/// - Where none certifies, the closest value (fewest kg left; the first tried on a tie)
+///   is bracketed by its neighbours on the grid and the larger side halved, moving to a
+///   probe that leaves fewer kg (a local search between grid points, never beyond the
+///   grid's ends); the first probe that certifies ends it. Where no value freed anything,
+///   nothing is probed.
+///
+/// Like [`bisect`], this assumes the outcome changes smoothly between neighbouring grid
+/// points; each probe is a fresh design and confirmation, so noise may break that, and
+/// what it finds is the smallest (or closest) value *probed*.
+pub fn refine_grid(
+    tried: &[(f64, Outcome)],
+    origin: Option<f64>,
+    base_kg: f64,
+    probes: usize,
+    resolution: f64,
+    mut probe: impl FnMut(f64) -> Outcome,
+) -> Refinement {
+    let on_grid = |x: f64| round9((x / resolution).round() * resolution);
+    let mut out = Refinement {
+        probes: Vec::new(),
+        certifying: tried.iter().find(|(_, o)| o.certifies).map(|(v, _)| *v),
+    };
+    if probes == 0 || tried.is_empty() {
+        return out;
+    }
+    // Every point known: the grid values tried and the origin.
+    let mut points: Vec<(f64, Outcome)> = tried.to_vec();
+    if let Some(o) = origin {
+        points.push((
+            o,
+            Outcome {
+                certifies: false,
+                kg_left: base_kg,
+            },
+        ));
+    }
+    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some(v) = out.certifying {
+        // Towards no change: for a factor the side of the origin, else smaller values.
+        let toward_smaller = origin.is_none_or(|o| v > o);
+        let neighbour = if toward_smaller {
+            points.iter().rev().find(|(x, _)| *x < v)
+        } else {
+            points.iter().find(|(x, _)| *x > v)
+        };
+        let Some(&(n, _)) = neighbour else {
+            return out;
+        };
+        let (mut fails, mut holds) = (n, v);
+        for _ in 0..probes {
+            let mid = on_grid(0.5 * (fails + holds));
+            if mid == fails || mid == holds {
+                break;
+            }
+            let o = probe(mid);
+            out.probes.push((mid, o));
+            if o.certifies {
+                holds = mid;
+            } else {
+                fails = mid;
+            }
+        }
+        out.certifying = Some(holds);
+        return out;
+    }
+    // None certifies: a local search about the closest value.
+    let Some(at) = points
+        .iter()
+        .enumerate()
+        .filter(|(_, (x, _))| Some(*x) != origin)
+        .min_by(|(i, a), (j, b)| a.1.kg_left.total_cmp(&b.1.kg_left).then(i.cmp(j)))
+        .map(|(i, _)| i)
+    else {
+        return out;
+    };
+    let (mut x, mut best) = points[at];
+    if best.kg_left >= base_kg - 1e-9 {
+        return out;
+    }
+    let (mut lo, mut hi) = (
+        (at > 0).then(|| points[at - 1].0),
+        points.get(at + 1).map(|p| p.0),
+    );
+    for _ in 0..probes {
+        let below = lo.map_or(0.0, |l| x - l);
+        let above = hi.map_or(0.0, |h| h - x);
+        let (mid, left) = if below >= above {
+            match lo {
+                Some(l) => (on_grid(0.5 * (l + x)), true),
+                None => break,
+            }
+        } else {
+            match hi {
+                Some(h) => (on_grid(0.5 * (x + h)), false),
+                None => break,
+            }
+        };
+        if mid == x || Some(mid) == lo || Some(mid) == hi {
+            break;
+        }
+        let o = probe(mid);
+        out.probes.push((mid, o));
+        if o.certifies {
+            out.certifying = Some(mid);
+            break;
+        }
+        if o.kg_left < best.kg_left {
+            // The bracket closes on the new point from the side it left.
+            if left {
+                hi = Some(x);
+            } else {
+                lo = Some(x);
+            }
+            x = mid;
+            best = o;
+        } else if left {
+            lo = Some(mid);
+        } else {
+            hi = Some(mid);
+        }
+    }
+    out
+}
+
+/// How far one kind's changes got, alone, on the failing rows.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KindReach {
+    /// The kind.
+    pub kind: ChangeKind,
+    /// Sizes tried (grid values, bisection and refinement probes), refused ones too.
+    pub tried: usize,
+    /// Of them, refused by the catalogue.
+    pub refused: usize,
+    /// The largest size tried that could be made (`None`: none could).
+    pub largest: Option<Change>,
+    /// Failing loads left not passing by it, kg.
+    pub largest_kg_left: f64,
+    /// The size that left the fewest kg not passing (the smaller on a tie; `None`: no
+    /// size freed any).
+    pub closest: Option<Change>,
+    /// Failing loads it left not passing, kg.
+    pub closest_kg_left: f64,
+    /// Failing rows freed by some size of the kind.
+    pub rows_freed: usize,
+    /// Its smallest change that certifies every failing row, if any.
+    pub certifies: Option<Change>,
+}
+
+/// Kind by kind, over the single-change `trials`: what [`KindReach`] says, with
+/// `base_kg` not passing as the data are.
+fn reach(
+    trials: &[Trial],
+    space: &crate::data::design_space::DesignSpace,
+    base_kg: f64,
+    certifying: &[Change],
+) -> Vec<KindReach> {
+    space
+        .suggest
+        .iter()
+        .map(|step| {
+            let kind = step.change;
+            let of_kind: Vec<&Trial> = trials
+                .iter()
+                .filter(|t| t.changes.len() == 1 && t.changes[0].kind == kind)
+                .collect();
+            let made: Vec<&&Trial> = of_kind.iter().filter(|t| t.refused.is_none()).collect();
+            let largest = made
+                .iter()
+                .max_by(|a, b| a.changes[0].size().total_cmp(&b.changes[0].size()));
+            // Only a size that freed something is the closest.
+            let closest = made
+                .iter()
+                .filter(|t| t.kg_not_passing < base_kg - 1e-9)
+                .min_by(|a, b| {
+                    a.kg_not_passing
+                        .total_cmp(&b.kg_not_passing)
+                        .then(a.changes[0].size().total_cmp(&b.changes[0].size()))
+                });
+            let rows = made.first().map_or(0, |t| t.freed.len());
+            KindReach {
+                kind,
+                tried: of_kind.len(),
+                refused: of_kind.len() - made.len(),
+                largest: largest.map(|t| t.changes[0]),
+                largest_kg_left: largest.map_or(base_kg, |t| t.kg_not_passing),
+                closest: closest.map(|t| t.changes[0]),
+                closest_kg_left: closest.map_or(base_kg, |t| t.kg_not_passing),
+                rows_freed: (0..rows)
+                    .filter(|&i| {
+                        made.iter()
+                            .any(|t| t.freed.get(i).copied().unwrap_or(false))
+                    })
+                    .count(),
+                certifies: certifying.iter().find(|c| c.kind == kind).copied(),
+            }
+        })
+        .collect()
+}
+
 /// The bisection of one kind: towards every failing row where its largest size
 /// certifies them all (`certifies`), else towards the rows the largest size freed.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -660,6 +993,9 @@ pub struct Suggestions {
     pub bisections: Vec<KindBisection>,
     /// Per failing row, the smallest change of each kind tried that freed it.
     pub table: Vec<RowTake>,
+    /// Kind by kind, how far its changes got: the largest tried, the closest, the
+    /// rows freed.
+    pub kinds: Vec<KindReach>,
     /// The first change (or pair) that certifies every row of `not_passing`, if any:
     /// a bisected kind at its smallest certifying size, a grid kind at its first.
     pub suggestion: Option<Vec<Change>>,
@@ -716,6 +1052,7 @@ pub fn suggest(
         trials: Vec::new(),
         bisections: Vec::new(),
         table: Vec::new(),
+        kinds: Vec::new(),
         suggestion: None,
     };
     if out.not_passing.is_empty() {
@@ -728,6 +1065,7 @@ pub fn suggest(
         .collect();
     let held = designed.settings.clone();
     let space = &data.catalogue.system().design;
+    let base_kg: f64 = ranges.iter().map(|(a, b)| b - a).sum();
     let run = |changes: Vec<Change>, trials: &mut Vec<Trial>| -> bool {
         let trial_plan = Plan {
             seed: trial_seed(plan.seed, trials.len()),
@@ -778,17 +1116,34 @@ pub fn suggest(
                 });
             }
             None => {
+                let mut tried: Vec<(f64, Outcome)> = Vec::new();
                 for &value in &step.values {
-                    let change = Change { kind, value };
-                    if run(vec![change], &mut out.trials) {
-                        certifying.push(change);
+                    let certifies = run(vec![Change { kind, value }], &mut out.trials);
+                    tried.push((value, Outcome::of(out.trials.last())));
+                    if certifies {
                         break;
                     }
+                }
+                let trials = &mut out.trials;
+                let r = refine_grid(
+                    &tried,
+                    kind.is_factor().then_some(1.0),
+                    base_kg,
+                    step.refine,
+                    kind.resolution(),
+                    |value| {
+                        run(vec![Change { kind, value }], trials);
+                        Outcome::of(trials.last())
+                    },
+                );
+                if let Some(value) = r.certifying {
+                    certifying.push(Change { kind, value });
                 }
             }
         }
     }
     out.table = table(&out.not_passing, &out.trials, space);
+    out.kinds = reach(&out.trials, space, base_kg, &certifying);
     if let Some(first) = certifying.first() {
         out.suggestion = Some(vec![*first]);
         return out;
@@ -813,10 +1168,7 @@ fn table(
     trials: &[Trial],
     space: &crate::data::design_space::DesignSpace,
 ) -> Vec<RowTake> {
-    let size = |c: &Change| match c.kind {
-        ChangeKind::PrimaryBurnTime | ChangeKind::SustainerBurnTime => (c.value - 1.0).abs(),
-        _ => c.value,
-    };
+    let size = Change::size;
     not_passing
         .iter()
         .enumerate()
@@ -1098,6 +1450,146 @@ mod tests {
     }
 
     #[test]
+    fn an_added_canopy_copies_the_nearest_diameters_coefficients() {
+        let (files, data) = embedded();
+        let change = Change {
+            kind: ChangeKind::AddCanopy,
+            value: 8.5,
+        };
+        let changed = change.apply(&files, &data).expect("applies");
+        let again = Dataset::from_files(&changed).expect("reads");
+        let canopies = again.catalogue.parachutes();
+        assert_eq!(canopies.len(), data.catalogue.parachutes().len() + 1);
+        let added = canopies
+            .iter()
+            .find(|c| c.name == "C-8.5-added")
+            .expect("the 8.5 m canopy");
+        assert_eq!(added.diameter_m, 8.5);
+        // 9.8 m is nearer 8.5 m than 6.5 m is: its drag coefficient and cluster factors.
+        let nearest = &data.catalogue.parachutes()[1];
+        assert_eq!(nearest.diameter_m, 9.8);
+        assert_eq!(added.drag_coefficient, nearest.drag_coefficient);
+        assert_eq!(added.cluster_factors, nearest.cluster_factors);
+        assert_eq!(change.words(), "add a 8.5 m canopy");
+        assert_eq!(change.kind.class().words(), "catalogue addition");
+        for name in crate::data::DATA_FILE_NAMES {
+            if name != PARACHUTES_FILE {
+                assert_eq!(changed.get(name), files.get(name), "{name}");
+            }
+        }
+        let e = Change {
+            kind: ChangeKind::AddCanopy,
+            value: 9.8,
+        }
+        .apply(&files, &data)
+        .expect_err("9.8 m exists");
+        assert_eq!(e.to_string(), "parachutes.csv has a 9.8 m canopy already");
+    }
+
+    #[test]
+    fn a_temperature_factor_scales_its_coefficient_either_way() {
+        let (files, data) = embedded();
+        let tm = data.scenario.temperature_model;
+        for f in [0.0, 0.5, 1.5] {
+            let c = Change {
+                kind: ChangeKind::ThrustTemperature,
+                value: f,
+            };
+            let again =
+                Dataset::from_files(&c.apply(&files, &data).expect("applies")).expect("reads");
+            let now = again.scenario.temperature_model;
+            assert!(
+                (now.thrust_per_k - f * tm.thrust_per_k).abs() < 1e-12,
+                "{f}"
+            );
+            assert_eq!(now.burn_time_per_k, tm.burn_time_per_k);
+        }
+        let c = Change {
+            kind: ChangeKind::BurnTimeTemperature,
+            value: 2.0,
+        };
+        let again = Dataset::from_files(&c.apply(&files, &data).expect("applies")).expect("reads");
+        assert!(
+            (again.scenario.temperature_model.burn_time_per_k - 2.0 * tm.burn_time_per_k).abs()
+                < 1e-12
+        );
+        assert_eq!(c.words(), "burn-time-temperature coefficient × 2");
+        assert_eq!(c.short(), "× 2");
+        assert_eq!(c.size(), 1.0);
+    }
+
+    /// An outcome of a toy trial: certifies at `kg_left` 0.
+    fn toy(kg_left: f64) -> Outcome {
+        Outcome {
+            certifies: kg_left <= 0.0,
+            kg_left,
+        }
+    }
+
+    #[test]
+    fn a_grid_kind_refines_towards_no_change_below_its_first_certifying_value() {
+        // A toy added size that certifies from 9.3 kN up: the grid 4, 8, 12 stops at
+        // 12; three halvings of (8, 12) probe 10 (certifies), 9 (does not), 9.5
+        // (certifies), and name 9.5, the smallest probed that certified: within half a
+        // step (0.5 kN) above the true 9.3, never below it.
+        let f = |x: f64| toy(if x >= 9.3 { 0.0 } else { 100.0 });
+        let tried: Vec<(f64, Outcome)> = [4.0, 8.0, 12.0].iter().map(|&x| (x, f(x))).collect();
+        let mut seen = Vec::new();
+        let r = refine_grid(&tried, None, 100.0, 3, 0.1, |x| {
+            seen.push(x);
+            f(x)
+        });
+        assert_eq!(seen, [10.0, 9.0, 9.5]);
+        assert_eq!(r.certifying, Some(9.5));
+        // A factor refines towards 1 (no change): 1.3 certifies, 1.2 did not; a toy
+        // certifying from 1.26 is found at 1.275 after two halvings.
+        let g = |x: f64| toy(if x >= 1.26 { 0.0 } else { 50.0 });
+        let tried: Vec<(f64, Outcome)> = [1.1, 0.9, 1.2, 0.8, 1.3]
+            .iter()
+            .map(|&x| (x, g(x)))
+            .collect();
+        let r = refine_grid(&tried, Some(1.0), 50.0, 2, 0.005, g);
+        let probed: Vec<f64> = r.probes.iter().map(|p| p.0).collect();
+        assert_eq!(probed, [1.25, 1.275]);
+        assert_eq!(r.certifying, Some(1.275));
+        // The first grid value certifies and no smaller size was tried: nothing to refine.
+        let r = refine_grid(&[(5.0, toy(0.0))], None, 100.0, 3, 0.1, |_| unreachable!());
+        assert_eq!(r.certifying, Some(5.0));
+        assert!(r.probes.is_empty());
+    }
+
+    #[test]
+    fn where_no_grid_value_certifies_the_refinement_searches_about_the_closest() {
+        // kg left falls to 0 at 0.62 (certifies within ±0.02), grid 0.25 apart.
+        let f = |x: f64| {
+            toy(if (x - 0.62f64).abs() <= 0.02 {
+                0.0
+            } else {
+                300.0 * (x - 0.62f64).abs()
+            })
+        };
+        let grid = [0.75, 1.25, 0.5, 1.5, 0.25, 1.75, 0.0, 2.0];
+        let tried: Vec<(f64, Outcome)> = grid.iter().map(|&x| (x, f(x))).collect();
+        assert!(tried.iter().all(|(_, o)| !o.certifies));
+        let r = refine_grid(&tried, Some(1.0), 300.0, 4, 0.005, f);
+        // Closest 0.5 (36 kg) and 0.75 (39 kg): probes 0.625 (certifies) first? The
+        // closest is 0.5 with brackets 0.25 and 0.75, equal sides: the lower half first
+        // (0.375, worse), then the upper (0.625, certifies) — and it stops there.
+        let probed: Vec<f64> = r.probes.iter().map(|p| p.0).collect();
+        assert_eq!(probed, [0.375, 0.625]);
+        assert_eq!(r.certifying, Some(0.625));
+        // Where no value of the grid freed anything, nothing is probed.
+        let flat: Vec<(f64, Outcome)> = grid.iter().map(|&x| (x, toy(300.0))).collect();
+        let r = refine_grid(&flat, Some(1.0), 300.0, 4, 0.005, |_| unreachable!());
+        assert!(r.probes.is_empty() && r.certifying.is_none());
+        // Never beyond the grid's ends: the closest at the top end halves downward only.
+        let up = |x: f64| toy(400.0 - 10.0 * x);
+        let tried: Vec<(f64, Outcome)> = [5.0, 10.0, 15.0].iter().map(|&x| (x, up(x))).collect();
+        let r = refine_grid(&tried, None, 400.0, 3, 0.1, up);
+        assert!(r.probes.iter().all(|p| p.0 > 10.0 && p.0 < 15.0), "{r:?}");
+    }
+
+    #[test]
     fn a_burn_time_factor_scales_every_motor_of_its_kind() {
         let (files, data) = embedded();
         let change = Change {
@@ -1181,6 +1673,7 @@ mod tests {
                 NarrowestRow,
                 AddPrimaryMotor,
                 AddSustainerMotor,
+                AddCanopy,
                 ThrustTolerance,
                 ThrustTemperature,
                 BurnTimeTemperature,
@@ -1193,7 +1686,14 @@ mod tests {
             .iter()
             .all(|k| k.change.class() == crate::data::design_space::ChangeClass::DesignSpace));
         assert_eq!(s[5].values, [5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0]);
-        let f = &s[10].values;
+        // Every grid kind refines between its grid points.
+        assert!(s
+            .iter()
+            .filter(|k| !k.change.bisected())
+            .all(|k| k.refine > 0));
+        // A temperature coefficient is tried both flatter and steeper, nearest 1 first.
+        assert_eq!(s[9].values, [0.75, 1.25, 0.5, 1.5, 0.25, 1.75, 0.0, 2.0]);
+        let f = &s[11].values;
         assert_eq!(f.len(), 8, "{f:?}");
         assert!(f
             .windows(2)
@@ -1275,9 +1775,10 @@ mod tests {
         {
             assert!((a.thrust_sigma_frac - 0.5 * b.thrust_sigma_frac).abs() < 1e-12);
         }
+        // A factor of 0 removes the thrust's temperature response.
         let k = Change {
             kind: ChangeKind::ThrustTemperature,
-            value: 1.0,
+            value: 0.0,
         };
         let again = Dataset::from_files(&k.apply(&files, &data).expect("applies")).expect("reads");
         assert_eq!(again.scenario.temperature_model.thrust_per_k, 0.0);
