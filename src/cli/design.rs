@@ -332,7 +332,8 @@ fn write_suggestion(
             .min_by(|x, y| x.kg_not_passing.total_cmp(&y.kg_not_passing));
         say(match best {
             Some(b) => format!(
-                "No change of the list, alone or paired, certifies those rows; the closest, {}, leaves {} kg not passing.",
+                "No change of the list, alone or up to {} together, certifies those rows; the closest, {}, leaves {} kg not passing.",
+                retrorig::design::suggest::MAX_CHANGES,
                 b.words,
                 wording::mass(b.kg_not_passing)
             ),

@@ -1,18 +1,21 @@
 //! Suggestions (`design --suggest`): where the design space holds no rig that passes a
 //! row, try the changes the data list (`design.suggest`): relaxations of the design
-//! space (a level window widened), catalogue additions (a primary or sustainer motor
-//! size), catalogue properties (every motor's thrust tolerance, the thrust- and
-//! burn-time-temperature coefficients, burn times) — and name, per failing row and kind,
-//! the smallest change tried that frees it, and the smallest single change (or pair)
-//! that certifies them all, with the chart it gives.
+//! space (a level window widened, a range extended, the narrowest row lowered),
+//! catalogue additions (a primary or sustainer motor size, a canopy size), catalogue
+//! properties (every motor's thrust tolerance, the thrust- and burn-time-temperature
+//! coefficients, burn times) — and name, per failing row and kind, the smallest change
+//! tried that frees it, kind by kind how far it got, and the smallest single change (or
+//! the fewest changes together) that certifies them all, with the chart it gives.
 //!
 //! **Order.** Kinds are tried in the data's order. A grid kind's values go smallest
 //! change first (see [`SuggestStep`](crate::data::design_space::SuggestStep)) up to the
-//! first that certifies every failing row; a bisected kind's size is found by
-//! [`bisect`]. The suggestion is the first kind that certifies, at its smallest
-//! certifying change. Where no single change does, the closest change of each kind is
-//! paired with the closest of each other kind, closest pairs first, and tried the same
-//! way. A change is tried on the failing rows' loads only: the files are edited
+//! first that certifies every failing row, then refined between its grid points
+//! ([`refine_grid`]); a bisected kind's size is found by [`bisect`]. The suggestion is the first kind that certifies, at its smallest
+//! certifying change. Where no single change does, the closest change of each kind
+//! (among the kinds that freed some load alone) is paired with the closest of each
+//! other kind, closest pairs first, and tried the same way; where no pair does, the
+//! pair that came nearest takes the closest change of each other kind as a third, and
+//! so on up to [`MAX_CHANGES`]. A change is tried on the failing rows' loads only: the files are edited
 //! ([`Change::apply`], the same text a user would write), read again by the data layer
 //! (so they are checked like any data set), solved, and those loads designed as
 //! [`crate::design::run::design_ranges`] does.
@@ -1024,8 +1027,10 @@ pub struct Suggested {
 /// size frees, where that is not all of them: see [`KindBisection`]) — each trial designed over the
 /// failing loads only and confirmed on a stream of its own ([`trial_seed`]). The
 /// suggestion is the first kind that certifies, at its smallest certifying change;
-/// where none does, the closest change of each kind is paired with the closest of each
-/// other, closest pairs first, up to the first pair that certifies. `progress` is
+/// where none does, the closest change of each kind that freed some load is paired with
+/// the closest of each other, closest pairs first, up to the first pair that certifies;
+/// where no pair does, the nearest pair takes a third change the same way, and so on up
+/// to [`MAX_CHANGES`]. `progress` is
 /// called once per change tried. A change the catalogue refuses is a
 /// [`Trial::refused`], not an error.
 pub fn suggest(
@@ -1149,13 +1154,52 @@ pub fn suggest(
         return out;
     }
     // No single change: the closest change of each kind, two kinds at a time.
-    for pair in closest_pairs(&out.trials) {
+    for pair in closest_pairs(&out.trials, base_kg) {
         if run(pair.clone(), &mut out.trials) {
             out.suggestion = Some(pair);
             return out;
         }
     }
+    // No pair: the nearest combination takes the closest change of each other kind,
+    // closest first, one more change at a time.
+    for n in 3..=MAX_CHANGES {
+        for more in extended(&out.trials, base_kg, n - 1) {
+            if run(more.clone(), &mut out.trials) {
+                out.suggestion = Some(more);
+                return out;
+            }
+        }
+    }
     out
+}
+
+/// The most changes made together in one trial.
+pub const MAX_CHANGES: usize = 4;
+
+/// The combination of `n` changes among `trials` that left the fewest kg not passing
+/// (the earlier on a tie), with the closest change of each kind not in it
+/// ([`closest_of_each_kind`]), closest first: where no combination of `n` certifies,
+/// one more change on the one that came nearest.
+fn extended(trials: &[Trial], base_kg: f64, n: usize) -> Vec<Vec<Change>> {
+    let Some(pair) = trials
+        .iter()
+        .filter(|t| t.refused.is_none() && t.changes.len() == n)
+        .min_by(|a, b| a.kg_not_passing.total_cmp(&b.kg_not_passing))
+    else {
+        return Vec::new();
+    };
+    let mut third = closest_of_each_kind(trials, base_kg);
+    third.retain(|t| pair.changes.iter().all(|c| c.kind != t.changes[0].kind));
+    // Stable: equal kg keep the data's order.
+    third.sort_by(|a, b| a.kg_not_passing.total_cmp(&b.kg_not_passing));
+    third
+        .into_iter()
+        .map(|t| {
+            let mut v = pair.changes.clone();
+            v.push(t.changes[0]);
+            v
+        })
+        .collect()
 }
 
 /// The "what it would take" table: for each row of `not_passing` and each kind of
@@ -1211,10 +1255,10 @@ fn table(
         .collect()
 }
 
-/// For the trials of single changes: the closest change of each kind (fewest kg left
-/// not passing; the earlier tried on a tie), paired two kinds at a time, the closest
-/// pairs first (fewest kg left by the two alone, summed).
-fn closest_pairs(trials: &[Trial]) -> Vec<Vec<Change>> {
+/// For the trials of single changes: the closest trial of each kind (fewest kg left
+/// not passing; the earlier tried on a tie) among the kinds that freed some load alone
+/// (`base_kg` is what the data as they are leave), in the data's order.
+fn closest_of_each_kind(trials: &[Trial], base_kg: f64) -> Vec<&Trial> {
     let mut best: Vec<&Trial> = Vec::new();
     for t in trials
         .iter()
@@ -1227,6 +1271,16 @@ fn closest_pairs(trials: &[Trial]) -> Vec<Vec<Change>> {
             None => best.push(t),
         }
     }
+    best.retain(|t| t.kg_not_passing < base_kg - 1e-9);
+    best
+}
+
+/// For the trials of single changes: the closest change of each kind that freed some
+/// load alone ([`closest_of_each_kind`]), paired two kinds at a time, the closest pairs
+/// first (fewest kg left by the two alone, summed). A kind that freed nothing alone is
+/// not paired: on the embedded data every such pair left what its other change left.
+fn closest_pairs(trials: &[Trial], base_kg: f64) -> Vec<Vec<Change>> {
+    let best = closest_of_each_kind(trials, base_kg);
     let mut pairs: Vec<(f64, Vec<Change>)> = Vec::new();
     for (i, a) in best.iter().enumerate() {
         for b in &best[i + 1..] {
@@ -1633,7 +1687,7 @@ mod tests {
     }
 
     #[test]
-    fn pairs_join_the_closest_change_of_each_kind_closest_first() {
+    fn pairs_and_triples_join_the_closest_change_of_each_kind_closest_first() {
         use ChangeKind::*;
         let trials = [
             trial(AddPrimaryMotor, 5.0, 40.0, false),
@@ -1642,8 +1696,10 @@ mod tests {
             trial(PrimaryBurnTime, 0.95, 50.0, false),
             trial(PrimaryBurnTime, 1.05, 50.0, false),
             trial(SustainerBurnTime, 1.1, 10.0, false),
+            // Frees nothing alone (60 kg not passing as the data are): never paired.
+            trial(ThrustTolerance, 0.5, 60.0, false),
         ];
-        let pairs = closest_pairs(&trials);
+        let pairs = closest_pairs(&trials, 60.0);
         let values: Vec<Vec<f64>> = pairs
             .iter()
             .map(|p| p.iter().map(|c| c.value).collect())
@@ -1655,6 +1711,25 @@ mod tests {
             words(&pairs[0]),
             "add a 15 kN primary motor and sustainer burn time × 1.1"
         );
+        // No pair tried yet: no triple.
+        assert!(extended(&trials, 60.0, 2).is_empty());
+        // The pair that came nearest (0.95 with 1.1: 5 kg) takes the closest of each
+        // other kind that freed something: 15 kN.
+        let mut with_pairs = trials.to_vec();
+        for (p, kg) in pairs.iter().zip([8.0, 5.0, 20.0]) {
+            with_pairs.push(Trial {
+                changes: p.clone(),
+                words: words(p),
+                kg_not_passing: kg,
+                ..trial(AddPrimaryMotor, 0.0, kg, false)
+            });
+        }
+        let triples = extended(&with_pairs, 60.0, 2);
+        let values: Vec<Vec<f64>> = triples
+            .iter()
+            .map(|p| p.iter().map(|c| c.value).collect())
+            .collect();
+        assert_eq!(values, [vec![0.95, 1.1, 15.0]]);
     }
 
     #[test]
