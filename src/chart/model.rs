@@ -401,6 +401,11 @@ pub struct HeldBackEntry {
     pub bounds: Vec<String>,
     /// How it fails at the deciding temperature.
     pub failure: String,
+    /// Its braking at the coldest and hottest temperature (empty: not known).
+    pub braking: String,
+    /// Where no bound held it: a lead phrase, then its primary families, one phrase
+    /// each (empty otherwise).
+    pub families: Vec<String>,
 }
 
 /// One chart row the design changed.

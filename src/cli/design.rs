@@ -380,6 +380,15 @@ fn print_summary(d: &DesignReport, chart: &Chart, written: &[PathBuf], seconds: 
                     let mut lines = vec!["Held back by:".to_string()];
                     lines.extend(h.bounds_words().iter().map(|b| format!("  - {b}")));
                     lines.push(format!("Fails: {}", h.failure.words()));
+                    let balance = h.balance_words();
+                    if !balance.is_empty() {
+                        lines.push(format!("Braking: {balance}"));
+                    }
+                    let mut families = h.families_words().into_iter();
+                    if let Some(lead) = families.next() {
+                        lines.push(format!("Families: {lead}"));
+                        lines.extend(families.map(|f| format!("  - {f}")));
+                    }
                     lines
                 })
         },

@@ -263,6 +263,8 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
                 verdict: r.verdict,
                 bounds: h.bounds_words(),
                 failure: h.failure.words(),
+                braking: h.balance_words(),
+                families: h.families_words(),
             })
         })
         .collect();

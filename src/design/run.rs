@@ -332,8 +332,9 @@ pub fn design(
 }
 
 /// Every row of `designed` that does not pass given its [`HeldBack`]: the bounds of
-/// the space (the field sets `whole`, the chart's settings) its rig sits on, and how it
-/// fails at the criterion and temperature of its least margin.
+/// the space (the field sets `whole`, the chart's settings) its rig sits on, how it
+/// fails at the criterion and temperature of its least margin, its braking at the two
+/// ends of the temperature range, and, where no bound held it, its primary families.
 fn explain(data: &Dataset, plan: &Plan, whole: &Held, designed: &mut Designed) {
     let sys = data.catalogue.system();
     let catalog = Catalog::new(
@@ -361,15 +362,35 @@ fn explain(data: &Dataset, plan: &Plan, whole: &Held, designed: &mut Designed) {
                 .margins
                 .iter()
                 .min_by(|a, b| a.margin.total_cmp(&b.margin))?;
-            Some(HeldBack {
-                bounds: why::bounds(&space, &r.result.row, &r.design.solver_rig),
-                failure: why::failure(
+            let rig = &r.result.row;
+            let bounds = why::bounds(&space, rig, &r.design.solver_rig);
+            let failure = why::failure(data, plan, rig, least.worst_temperature_k, least.limit_mps);
+            let balance = why::balance(data, plan, rig, &failure);
+            // No bound held the row: the primaries its search could choose, as the
+            // catalog lists them (every pack the motors make where the space allows).
+            let families = if bounds.is_empty() {
+                let (from, to, solver) = (rig.from_kg, rig.to_kg, &r.design.solver_rig);
+                let options = if catalog.has_every_pack() {
+                    catalog.options_every_pack(from, to, solver)
+                } else {
+                    catalog.options(from, to, solver)
+                };
+                why::families(
                     data,
                     plan,
-                    &r.result.row,
-                    least.worst_temperature_k,
+                    rig,
+                    &options.primary,
+                    data.catalogue.primary().target_ratio_g,
                     least.limit_mps,
-                ),
+                )
+            } else {
+                Vec::new()
+            };
+            Some(HeldBack {
+                bounds,
+                failure,
+                balance,
+                families,
             })
         })
         .collect();

@@ -27,6 +27,21 @@
 //! some hundreds of exceeding cases is known to a few hundredths of a deviation. A
 //! shift is listed when it is at least [`MIN_SHIFT_SD`] and [`SHIFT_SE`] standard errors
 //! from zero.
+//!
+//! **Balance.** Cold dense air slows the descent and rigs over-brake; hot thin air the
+//! reverse, the propellant's temperature response partly making up for it. The rig is
+//! landed [`BALANCE_CASES`] times at the coldest and the hottest temperature of the plan
+//! (the deciding temperature's diagnosis is used where it is an end), on a stream of
+//! their own, and each end gives its share of landings above the limit and its most
+//! common mode as braking: over (stopped too high and fell), under (not stopped in
+//! time), or the sustainer burning out above ground. A row braked mostly over at one
+//! end and mostly under at the other is squeezed between the two: what it needs is a
+//! thrust that changes differently with temperature, not more or less of it.
+//!
+//! **Families.** Where no bound held the row, the search screened every primary pack
+//! the window allows it; the search keeps no estimate of them, so each of the
+//! [`MAX_FAMILIES`] nearest the target ratio is landed again as the row's rig with that
+//! primary, [`BALANCE_CASES`] times at every temperature, and described at its worst.
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -42,7 +57,7 @@ use crate::montecarlo::engine::{for_each_case, RunPlan, CHUNK};
 use crate::montecarlo::rng::mix64;
 use crate::montecarlo::sampling::{LhsBuffer, Sample, Var, N_VARS};
 use crate::output::wording;
-use crate::solver::{standard_v0, RiggingRow};
+use crate::solver::{standard_v0, PackRig, RiggingRow};
 use crate::verdict::validate::{row_scenario, row_seed, Plan};
 
 /// Domain of the diagnosis's random numbers ("why-fail" in ASCII).
@@ -57,6 +72,26 @@ pub fn why_seed(seed: u64) -> u64 {
 /// Cases landed for a diagnosis: at a share of 1 % above the limit, some 650
 /// exceeding landings, whose mean shift is known to about 0.04 standard deviations.
 pub const DIAGNOSIS_CASES: u64 = 8 * CHUNK as u64;
+
+/// Domain of the balance's landings at the ends of the temperature range
+/// ("why-ends" in ASCII): not the numbers of the deciding temperature's diagnosis.
+const BALANCE_DOMAIN: u64 = 0x7768_792D_656E_6473;
+
+/// Domain of the primary families' landings ("why-fams" in ASCII).
+const FAMILY_DOMAIN: u64 = 0x7768_792D_6661_6D73;
+
+/// Cases landed at an end of the temperature range, and for each primary family at
+/// each temperature: a share of 1 % is known to about 0.08 points (one standard
+/// error) and its some 160 exceeding landings split into modes; no shifts are drawn
+/// from them.
+pub const BALANCE_CASES: u64 = 2 * CHUNK as u64;
+
+/// Landings above the limit below which the mode of an exceedance is not named:
+/// fewer say too little about how the landings fail.
+pub const MIN_MODE_CASES: u64 = 10;
+
+/// Most primary families described for a row that no bound held.
+pub const MAX_FAMILIES: usize = 6;
 
 /// Smallest shift listed, standard deviations of the variable.
 pub const MIN_SHIFT_SD: f64 = 0.1;
@@ -275,6 +310,237 @@ impl Failure {
     }
 }
 
+/// Which way a landing above the limit was braked wrong.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Braking {
+    /// Braked too hard: stopped too high, and fell ([`FailureMode::StoppedHighAndFell`]).
+    Over,
+    /// Braked too softly: not stopped in time ([`FailureMode::NotStoppedInTime`]).
+    Under,
+    /// The sustainer burnt out above ground ([`FailureMode::BurnoutAboveGround`]).
+    SustainerBurnout,
+}
+
+impl Braking {
+    /// The braking of a failure mode.
+    pub fn of(mode: FailureMode) -> Braking {
+        match mode {
+            FailureMode::StoppedHighAndFell => Braking::Over,
+            FailureMode::NotStoppedInTime => Braking::Under,
+            FailureMode::BurnoutAboveGround => Braking::SustainerBurnout,
+        }
+    }
+
+    /// In words: "over-braking (stopped too high and fell)".
+    pub fn words(self) -> &'static str {
+        match self {
+            Braking::Over => "over-braking (stopped too high and fell)",
+            Braking::Under => "under-braking (not stopped in time)",
+            Braking::SustainerBurnout => "falling after the sustainer burnt out above ground",
+        }
+    }
+}
+
+/// The share of some landings of a rig above a limit at one temperature, and how they
+/// came about.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Exceedance {
+    /// The temperature, K.
+    pub temperature_k: f64,
+    /// The limit, m/s.
+    pub limit_mps: f64,
+    /// Landings.
+    pub cases: u64,
+    /// Of them, above the limit.
+    pub exceeding: u64,
+    /// `exceeding` / `cases` (0 without cases).
+    pub share: f64,
+    /// The braking of the most common mode among those above the limit, when at
+    /// least [`MIN_MODE_CASES`] were.
+    pub braking: Option<Braking>,
+    /// That mode's share of the landings above the limit (0 when `braking` is none).
+    pub braking_share: f64,
+    /// Every mode seen, most common first.
+    pub modes: Vec<ModeShare>,
+}
+
+impl Exceedance {
+    /// Of `exceeding` landings of `cases` above `limit_mps` at `temperature_k`, in
+    /// the modes `modes` (most common first).
+    pub fn of(
+        temperature_k: f64,
+        limit_mps: f64,
+        cases: u64,
+        exceeding: u64,
+        modes: Vec<ModeShare>,
+    ) -> Exceedance {
+        let top = modes.first().filter(|_| exceeding >= MIN_MODE_CASES);
+        Exceedance {
+            temperature_k,
+            limit_mps,
+            cases,
+            exceeding,
+            share: if cases > 0 {
+                exceeding as f64 / cases as f64
+            } else {
+                0.0
+            },
+            braking: top.map(|m| Braking::of(m.mode)),
+            braking_share: top.map_or(0.0, |m| m.share),
+            modes,
+        }
+    }
+
+    /// The share and modes of a deciding temperature's diagnosis.
+    pub fn from_failure(f: &Failure) -> Exceedance {
+        Exceedance::of(
+            f.temperature_k,
+            f.limit_mps,
+            f.cases,
+            f.exceeding,
+            f.modes.clone(),
+        )
+    }
+
+    /// The braking when it is that of more than half the landings above the limit.
+    pub fn mostly(&self) -> Option<Braking> {
+        self.braking.filter(|_| self.braking_share > 0.5)
+    }
+
+    /// In words, after "at 233 K": "0.80 % of landings above 3.5 m/s, mostly
+    /// over-braking (stopped too high and fell)"; `with_limit`: name the limit.
+    fn words(&self, with_limit: bool) -> String {
+        let limit = if with_limit {
+            format!(" of landings above {} m/s", self.limit_mps)
+        } else {
+            String::new()
+        };
+        if self.exceeding == 0 {
+            return format!(
+                "none of {} landings above {} m/s",
+                wording::count(self.cases),
+                self.limit_mps
+            );
+        }
+        let share = wording::percent(self.share);
+        match self.braking {
+            None => format!(
+                "{share}{limit} ({} of {}: too few to say how)",
+                wording::count(self.exceeding),
+                wording::count(self.cases)
+            ),
+            Some(b) => format!(
+                "{share}{limit}, {} {}",
+                if self.braking_share > 0.5 {
+                    "mostly"
+                } else {
+                    "most often"
+                },
+                b.words()
+            ),
+        }
+    }
+}
+
+/// A row squeezed between the two ends of the temperature range: braked wrong one way
+/// cold and the other way hot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Squeeze {
+    /// Over-braking cold, under-braking hot.
+    OverColdUnderHot,
+    /// Under-braking cold, over-braking hot.
+    UnderColdOverHot,
+}
+
+impl Squeeze {
+    /// In words, with what would help.
+    pub fn words(self) -> &'static str {
+        match self {
+            Squeeze::OverColdUnderHot => {
+                "squeezed between the two ends: a change that brakes harder hot and softer cold (a thrust that rises faster with temperature) is what this row needs"
+            }
+            Squeeze::UnderColdOverHot => {
+                "squeezed between the two ends: a change that brakes harder cold and softer hot (a thrust that rises more slowly with temperature) is what this row needs"
+            }
+        }
+    }
+}
+
+/// The braking of a row's rig at the coldest and the hottest temperature of the plan.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Balance {
+    /// At the coldest temperature.
+    pub cold: Exceedance,
+    /// At the hottest.
+    pub hot: Exceedance,
+    /// Braked wrong one way at one end and the other way at the other (each end's
+    /// braking that of more than half its landings above the limit).
+    pub squeeze: Option<Squeeze>,
+}
+
+impl Balance {
+    /// The balance of the two ends.
+    pub fn new(cold: Exceedance, hot: Exceedance) -> Balance {
+        let squeeze = match (cold.mostly(), hot.mostly()) {
+            (Some(Braking::Over), Some(Braking::Under)) => Some(Squeeze::OverColdUnderHot),
+            (Some(Braking::Under), Some(Braking::Over)) => Some(Squeeze::UnderColdOverHot),
+            _ => None,
+        };
+        Balance { cold, hot, squeeze }
+    }
+
+    /// In words: "at 233 K 0.80 % of landings above 3.5 m/s, mostly over-braking
+    /// (…); at 311 K 4.50 %, mostly under-braking (…) — squeezed between …".
+    pub fn words(&self) -> String {
+        let mut s = format!("at {} K {}", self.cold.temperature_k, self.cold.words(true));
+        if self.hot.temperature_k != self.cold.temperature_k {
+            s.push_str(&format!(
+                "; at {} K {}",
+                self.hot.temperature_k,
+                self.hot.words(false)
+            ));
+        }
+        if let Some(q) = self.squeeze {
+            s.push_str(&format!(" — {}", q.words()));
+        }
+        s
+    }
+}
+
+/// The rigs of one primary pack, for a row that no bound held: the row's rig with
+/// that primary, at its worst temperature.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Family {
+    /// The primary's thrust, kN.
+    pub thrust_kn: f64,
+    /// Its motors in words.
+    pub motors: String,
+    /// Its thrust/mass at the row's middle, G.
+    pub ratio_g: f64,
+    /// It is the row's rig's own primary.
+    pub own: bool,
+    /// Its landings at the temperature with the largest share above the limit.
+    pub worst: Exceedance,
+}
+
+impl Family {
+    /// In words: "60 kN (6 × 10 kN, 6.3 G; the row's): worst at 311 K, 4.50 % of
+    /// landings above 3.5 m/s, mostly under-braking (not stopped in time)".
+    pub fn words(&self) -> String {
+        format!(
+            "{} ({}, {} G{}): worst at {} K, {}",
+            wording::kn(self.thrust_kn),
+            self.motors,
+            wording::quantity(self.ratio_g, 1),
+            if self.own { "; the row's" } else { "" },
+            self.worst.temperature_k,
+            self.worst.words(true)
+        )
+    }
+}
+
 /// What held a row back and how it fails: the row record's `held_back`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HeldBack {
@@ -282,6 +548,12 @@ pub struct HeldBack {
     pub bounds: Vec<Bound>,
     /// How its rig fails at the deciding temperature.
     pub failure: Failure,
+    /// Its rig's braking at the coldest and hottest temperature of the plan.
+    pub balance: Option<Balance>,
+    /// Where no bound held it (`bounds` empty): the primary families its search
+    /// screened, nearest the target ratio first kept, ascending by thrust (empty
+    /// otherwise).
+    pub families: Vec<Family>,
 }
 
 impl HeldBack {
@@ -292,6 +564,26 @@ impl HeldBack {
         } else {
             self.bounds.iter().map(|b| b.words.clone()).collect()
         }
+    }
+
+    /// The braking at the two ends in words, after "Braking: " (empty without it).
+    pub fn balance_words(&self) -> String {
+        self.balance
+            .as_ref()
+            .map_or_else(String::new, Balance::words)
+    }
+
+    /// The primary families in words: a lead phrase, then one phrase a family (empty
+    /// where a bound held the row).
+    pub fn families_words(&self) -> Vec<String> {
+        if self.families.is_empty() {
+            return Vec::new();
+        }
+        let mut out = vec![
+            "the search screened every primary pack the window allows; the row's rig with each of those nearest the target, at its worst temperature:".to_string(),
+        ];
+        out.extend(self.families.iter().map(Family::words));
+        out
     }
 }
 
@@ -577,26 +869,29 @@ fn shifts(sums: &Sums) -> Vec<Shift> {
     out
 }
 
-/// How `rig` fails at `temperature_k` against the limit `limit_mps`: [`DIAGNOSIS_CASES`]
-/// landings on the diagnosis's stream of `plan`'s seed, with `plan`'s sampling and
-/// slope form. The same inputs give the same figures whatever the thread count.
-pub fn failure(
+/// The sums of `cases` landings of `rig` at `temperature_k` against `limit_mps` on the
+/// stream `master` (mixed with the rig and temperature), with `plan`'s sampling and
+/// slope form: chunks in parallel, summed in chunk order, so the same inputs give the
+/// same sums whatever the thread count.
+fn land(
     data: &Dataset,
     plan: &Plan,
     rig: &RiggingRow,
     temperature_k: f64,
     limit_mps: f64,
-) -> Failure {
+    cases: u64,
+    master: u64,
+) -> Sums {
     let env = &data.catalogue.system().environment;
     let scenario = row_scenario(&data.scenario, rig, env);
     let cond = Conditions::new(temperature_k, &scenario.temperature_model, plan.slope_form);
-    let seed = row_seed(why_seed(plan.seed), rig, temperature_k);
-    let run = RunPlan::new(DIAGNOSIS_CASES, seed, plan.design);
-    let chunks = DIAGNOSIS_CASES.div_ceil(CHUNK as u64);
+    let seed = row_seed(master, rig, temperature_k);
+    let run = RunPlan::new(cases, seed, plan.design);
+    let chunks = cases.div_ceil(CHUNK as u64);
     let parts: Vec<Sums> = (0..chunks)
         .into_par_iter()
         .map(|k| {
-            let len = (DIAGNOSIS_CASES - k * CHUNK as u64).min(CHUNK as u64) as usize;
+            let len = (cases - k * CHUNK as u64).min(CHUNK as u64) as usize;
             let mut buf = LhsBuffer::default();
             let mut s = Sums::zero();
             for_each_case(&scenario, &cond, &run, k, len, &mut buf, |x, l| {
@@ -606,7 +901,11 @@ pub fn failure(
         })
         .collect();
     // Summed in chunk order: the same bytes whatever the thread count.
-    let sums = parts.iter().fold(Sums::zero(), Sums::add);
+    parts.iter().fold(Sums::zero(), Sums::add)
+}
+
+/// The modes seen among the landings above the limit of `sums`, most common first.
+fn modes_of(sums: &Sums) -> Vec<ModeShare> {
     let mut modes: Vec<ModeShare> = FailureMode::ALL
         .iter()
         .zip(sums.modes)
@@ -618,6 +917,29 @@ pub fn failure(
         })
         .collect();
     modes.sort_by_key(|m| std::cmp::Reverse(m.cases));
+    modes
+}
+
+/// How `rig` fails at `temperature_k` against the limit `limit_mps`: [`DIAGNOSIS_CASES`]
+/// landings on the diagnosis's stream of `plan`'s seed, with `plan`'s sampling and
+/// slope form. The same inputs give the same figures whatever the thread count.
+pub fn failure(
+    data: &Dataset,
+    plan: &Plan,
+    rig: &RiggingRow,
+    temperature_k: f64,
+    limit_mps: f64,
+) -> Failure {
+    let sums = land(
+        data,
+        plan,
+        rig,
+        temperature_k,
+        limit_mps,
+        DIAGNOSIS_CASES,
+        why_seed(plan.seed),
+    );
+    let modes = modes_of(&sums);
     Failure {
         temperature_k,
         limit_mps,
@@ -627,6 +949,109 @@ pub fn failure(
         shifts: shifts(&sums),
         modes,
     }
+}
+
+/// The share of [`BALANCE_CASES`] landings of `rig` above `limit_mps` at
+/// `temperature_k`, on the stream `master`, and how they came about.
+fn exceedance(
+    data: &Dataset,
+    plan: &Plan,
+    rig: &RiggingRow,
+    temperature_k: f64,
+    limit_mps: f64,
+    master: u64,
+) -> Exceedance {
+    let sums = land(
+        data,
+        plan,
+        rig,
+        temperature_k,
+        limit_mps,
+        BALANCE_CASES,
+        master,
+    );
+    Exceedance::of(temperature_k, limit_mps, sums.n, sums.k, modes_of(&sums))
+}
+
+/// The coldest and the hottest temperature of `plan` (`None` without temperatures).
+fn ends(plan: &Plan) -> Option<(f64, f64)> {
+    let cold = plan.temperatures_k.iter().copied().reduce(f64::min)?;
+    let hot = plan.temperatures_k.iter().copied().reduce(f64::max)?;
+    Some((cold, hot))
+}
+
+/// The braking balance of `rig` at the coldest and hottest temperature of `plan`
+/// against `failure`'s limit: [`BALANCE_CASES`] landings at each end on a stream of
+/// their own, `failure` itself at an end that is its deciding temperature. `None`
+/// when the plan has no temperatures.
+pub fn balance(
+    data: &Dataset,
+    plan: &Plan,
+    rig: &RiggingRow,
+    failure: &Failure,
+) -> Option<Balance> {
+    let (cold, hot) = ends(plan)?;
+    let master = mix64(why_seed(plan.seed) ^ BALANCE_DOMAIN);
+    let at = |t: f64| {
+        if t == failure.temperature_k {
+            Exceedance::from_failure(failure)
+        } else {
+            exceedance(data, plan, rig, t, failure.limit_mps, master)
+        }
+    };
+    let (cold, hot) = rayon::join(|| at(cold), || at(hot));
+    Some(Balance::new(cold, hot))
+}
+
+/// The primary families of a row that no bound held: of the primary packs `primary`
+/// its search could choose (ascending by thrust), the [`MAX_FAMILIES`] whose
+/// thrust/mass at the row's middle is nearest `target_ratio_g`, each as `rig` with that
+/// primary, landed [`BALANCE_CASES`] times at every temperature of `plan` against
+/// `limit_mps` on a stream of their own, and described at its worst (the largest
+/// share; the first in the plan's order of equal ones). Ascending by thrust.
+pub fn families(
+    data: &Dataset,
+    plan: &Plan,
+    rig: &RiggingRow,
+    primary: &[PackRig],
+    target_ratio_g: f64,
+    limit_mps: f64,
+) -> Vec<Family> {
+    let middle = 0.5 * (rig.from_kg + rig.to_kg);
+    let ratio = |p: &PackRig| p.thrust_kn * 1e3 / (middle * G);
+    let mut near: Vec<&PackRig> = primary.iter().collect();
+    near.sort_by(|a, b| {
+        (ratio(a) - target_ratio_g)
+            .abs()
+            .total_cmp(&(ratio(b) - target_ratio_g).abs())
+            .then(a.thrust_kn.total_cmp(&b.thrust_kn))
+    });
+    near.truncate(MAX_FAMILIES);
+    near.sort_by(|a, b| a.thrust_kn.total_cmp(&b.thrust_kn));
+    let master = mix64(why_seed(plan.seed) ^ FAMILY_DOMAIN);
+    near.par_iter()
+        .filter_map(|p| {
+            let member = RiggingRow {
+                primary: (*p).clone(),
+                ..rig.clone()
+            };
+            let at: Vec<Exceedance> = plan
+                .temperatures_k
+                .par_iter()
+                .map(|&t| exceedance(data, plan, &member, t, limit_mps, master))
+                .collect();
+            let worst = at
+                .into_iter()
+                .reduce(|a, b| if b.share > a.share { b } else { a })?;
+            Some(Family {
+                thrust_kn: p.thrust_kn,
+                motors: p.words(),
+                ratio_g: ratio(p),
+                own: **p == rig.primary,
+                worst,
+            })
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -707,5 +1132,145 @@ mod tests {
             FailureMode::of(&l(Regime::AfterSustainerBurnout, 0.0), 3.5),
             FailureMode::BurnoutAboveGround
         );
+    }
+
+    fn mode(mode: FailureMode, cases: u64, of: u64) -> ModeShare {
+        ModeShare {
+            mode,
+            cases,
+            share: cases as f64 / of as f64,
+        }
+    }
+
+    /// 16,384 landings at `t` K with `over` stopped high and `under` not stopped.
+    fn end(t: f64, over: u64, under: u64) -> Exceedance {
+        let k = over + under;
+        let mut modes: Vec<ModeShare> = [
+            (FailureMode::StoppedHighAndFell, over),
+            (FailureMode::NotStoppedInTime, under),
+        ]
+        .into_iter()
+        .filter(|(_, c)| *c > 0)
+        .map(|(m, c)| mode(m, c, k))
+        .collect();
+        modes.sort_by_key(|m| std::cmp::Reverse(m.cases));
+        Exceedance::of(t, 3.5, BALANCE_CASES, k, modes)
+    }
+
+    #[test]
+    fn a_rig_over_braking_cold_and_under_braking_hot_is_squeezed() {
+        // 131 of 16,384 is 0.80 %, 100 of them stopped high; 737 is 4.50 %, 600 not
+        // stopped in time.
+        let b = Balance::new(end(233.0, 100, 31), end(311.0, 137, 600));
+        assert_eq!(b.cold.braking, Some(Braking::Over));
+        assert_eq!(b.hot.mostly(), Some(Braking::Under));
+        assert_eq!(b.squeeze, Some(Squeeze::OverColdUnderHot));
+        assert_eq!(
+            b.words(),
+            "at 233 K 0.80 % of landings above 3.5 m/s, mostly over-braking (stopped too high and fell); \
+             at 311 K 4.50 %, mostly under-braking (not stopped in time) — squeezed between the two ends: \
+             a change that brakes harder hot and softer cold (a thrust that rises faster with temperature) \
+             is what this row needs"
+        );
+        // The reverse pattern has its own advice.
+        let r = Balance::new(end(233.0, 31, 100), end(311.0, 600, 137));
+        assert_eq!(r.squeeze, Some(Squeeze::UnderColdOverHot));
+        assert!(r
+            .words()
+            .ends_with("rises more slowly with temperature) is what this row needs"));
+    }
+
+    #[test]
+    fn no_squeeze_without_a_clear_majority_at_both_ends() {
+        // The same braking at both ends: no squeeze.
+        assert_eq!(
+            Balance::new(end(233.0, 0, 50), end(311.0, 0, 700)).squeeze,
+            None
+        );
+        // Half and half is not "mostly": named "most often", and no squeeze.
+        let even = Balance::new(end(233.0, 60, 60), end(311.0, 0, 700));
+        assert_eq!(even.cold.mostly(), None);
+        assert_eq!(even.squeeze, None);
+        assert!(even
+            .words()
+            .starts_with("at 233 K 0.73 % of landings above 3.5 m/s, most often"));
+        // Fewer than MIN_MODE_CASES above the limit: the mode is not named.
+        let few = Balance::new(end(233.0, 5, 0), end(311.0, 0, 700));
+        assert_eq!(few.cold.braking, None);
+        assert_eq!(few.squeeze, None);
+        assert!(
+            few.words().starts_with(
+                "at 233 K 0.03 % of landings above 3.5 m/s (5 of 16,384: too few to say how);"
+            ),
+            "{}",
+            few.words()
+        );
+        // None above the limit.
+        let none = Balance::new(end(233.0, 0, 0), end(311.0, 0, 700));
+        assert!(none
+            .words()
+            .starts_with("at 233 K none of 16,384 landings above 3.5 m/s;"));
+        assert_eq!(none.cold.share, 0.0);
+    }
+
+    #[test]
+    fn a_deciding_temperature_at_an_end_gives_its_own_figures() {
+        let f = Failure {
+            temperature_k: 311.0,
+            limit_mps: 3.5,
+            cases: DIAGNOSIS_CASES,
+            exceeding: 3000,
+            mode: Some(FailureMode::NotStoppedInTime),
+            modes: vec![
+                mode(FailureMode::NotStoppedInTime, 2000, 3000),
+                mode(FailureMode::StoppedHighAndFell, 1000, 3000),
+            ],
+            shifts: Vec::new(),
+        };
+        let e = Exceedance::from_failure(&f);
+        assert_eq!((e.cases, e.exceeding), (DIAGNOSIS_CASES, 3000));
+        assert!((e.share - 3000.0 / DIAGNOSIS_CASES as f64).abs() < 1e-15);
+        assert_eq!(e.mostly(), Some(Braking::Under));
+        assert!((e.braking_share - 2.0 / 3.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn families_are_listed_after_a_lead_only_where_no_bound_held_the_row() {
+        let f = Failure {
+            temperature_k: 311.0,
+            limit_mps: 3.5,
+            cases: DIAGNOSIS_CASES,
+            exceeding: 0,
+            mode: None,
+            modes: Vec::new(),
+            shifts: Vec::new(),
+        };
+        let family = |kn: f64, own: bool, e: Exceedance| Family {
+            thrust_kn: kn,
+            motors: format!("{} × 10 kN", kn / 10.0),
+            ratio_g: kn * 1e3 / (1000.0 * G),
+            own,
+            worst: e,
+        };
+        let mut h = HeldBack {
+            bounds: Vec::new(),
+            failure: f,
+            balance: None,
+            families: vec![
+                family(60.0, false, end(233.0, 100, 31)),
+                family(70.0, true, end(311.0, 137, 600)),
+            ],
+        };
+        let w = h.families_words();
+        assert_eq!(w.len(), 3);
+        assert!(w[0].starts_with("the search screened every primary pack"));
+        assert_eq!(
+            w[2],
+            "70 kN (7 × 10 kN, 7.1 G; the row's): worst at 311 K, 4.50 % of landings above 3.5 m/s, mostly under-braking (not stopped in time)"
+        );
+        assert!(w[1].starts_with("60 kN (6 × 10 kN, 6.1 G): worst at 233 K, 0.80 %"));
+        assert_eq!(h.balance_words(), "");
+        h.families.clear();
+        assert!(h.families_words().is_empty());
     }
 }

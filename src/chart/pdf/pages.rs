@@ -685,7 +685,7 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
             f.heading,
         );
         flow.paragraph(
-            "Held back by: the bounds of the design space the row's best rig sits on (a window's edge, a range's end, the chart's few field settings, the narrowest row); a wider space may help there, and design --suggest tries it. Fails: the landings above the limit at the deciding temperature, from cases of their own (a description, not a verdict), by how they came about, and the variables whose mean over them is furthest from their mean over all, in standard deviations.",
+            "Held back by: the bounds of the design space the row's best rig sits on (a window's edge, a range's end, the chart's few field settings, the narrowest row); a wider space may help there, and design --suggest tries it. Fails: the landings above the limit at the deciding temperature, from cases of their own (a description, not a verdict), by how they came about, and the variables whose mean over them is furthest from their mean over all, in standard deviations. Braking: the share of landings above the limit at the coldest and the hottest temperature, from fewer cases of their own, and whether most were braked too hard (stopped too high and fell) or too softly (not stopped in time). Families, where no bound held the row: the row's rig with each primary pack nearest the target, at its worst temperature.",
             Face::Regular,
             f.body,
             0.0,
@@ -702,21 +702,26 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
             range.kg(),
             h.verdict.label()
         );
-        let bounds = format!("Held back by: {}.", h.bounds.join("; "));
-        let failure = format!("Fails: {}.", h.failure);
+        let mut paragraphs = vec![
+            format!("Held back by: {}.", h.bounds.join("; ")),
+            format!("Fails: {}.", h.failure),
+        ];
+        if !h.braking.is_empty() {
+            paragraphs.push(format!("Braking: {}.", h.braking));
+        }
+        if let Some((lead, families)) = h.families.split_first() {
+            paragraphs.push(format!("Families: {lead} {}.", families.join("; ")));
+        }
         let width = ctx.width() - indent;
-        let lines = ctx
-            .metrics
-            .wrap(&bounds, Face::Regular, f.body, width)
-            .len()
-            + ctx
-                .metrics
-                .wrap(&failure, Face::Regular, f.body, width)
-                .len();
+        let lines: usize = paragraphs
+            .iter()
+            .map(|p| ctx.metrics.wrap(p, Face::Regular, f.body, width).len())
+            .sum();
         flow.room(lh * (1 + lines) as f64 + 0.8);
         flow.paragraph(&title, Face::Bold, f.body, 0.0, None);
-        flow.paragraph(&bounds, Face::Regular, f.body, indent, None);
-        flow.paragraph(&failure, Face::Regular, f.body, indent, None);
+        for p in &paragraphs {
+            flow.paragraph(p, Face::Regular, f.body, indent, None);
+        }
         flow.gap(0.8);
     }
     book.extend(flow.finish());
