@@ -171,6 +171,54 @@ fn a_row_that_does_not_pass_names_the_bound_it_sits_on_and_how_it_fails() {
 }
 
 #[test]
+fn a_row_no_bound_held_names_its_primary_families() {
+    // The solver's cluster only, per-row settings over the whole ranges and a
+    // sustainer window of 0.3 G: on these data and seed the two rows' best rigs sit
+    // inside every window and range (the test says so rather than passing quietly
+    // when a bound holds them), and against 0.01 % neither passes. Each then names
+    // the primary families its search screened — the row's rig with each pack nearest
+    // the target, its own among them — at the temperature where most of their
+    // landings are above the limit.
+    use retrorig::design::why::{BALANCE_CASES, MAX_FAMILIES};
+    let dir = data_with(|s| {
+        s["acceptance"]["criteria"][0]["max_fraction"] = 0.0001.into();
+        s["design"]["sustainer"]["ratio_within_g"] = 0.3.into();
+        s["design"]["parachutes"] = serde_json::json!({ "any_in_band": false });
+        for k in ["probe_length_m", "delay_s"] {
+            if let Some(m) = s["design"][k].as_object_mut() {
+                m.remove("distinct");
+            }
+        }
+    });
+    let (data, _, d) = designed(dir.path(), 1000, 1);
+    let temps = &data.catalogue.system().environment.temperatures_k;
+    let unbound: Vec<_> = d
+        .rows
+        .iter()
+        .filter_map(|r| r.design.held_back.as_ref().map(|h| (r, h)))
+        .filter(|(_, h)| h.bounds.is_empty())
+        .collect();
+    assert!(!unbound.is_empty(), "a row no bound held");
+    for (r, h) in unbound {
+        let f = &h.families;
+        assert!(!f.is_empty() && f.len() <= MAX_FAMILIES, "{f:?}");
+        assert_eq!(f.iter().filter(|x| x.own).count(), 1, "its own primary");
+        assert!(f.windows(2).all(|w| w[0].thrust_kn < w[1].thrust_kn));
+        for x in f {
+            let w = &x.worst;
+            assert!(temps.contains(&w.temperature_k), "{w:?}");
+            assert_eq!(w.cases, BALANCE_CASES);
+            assert!((0.0..=1.0).contains(&w.share), "{w:?}");
+            assert_eq!(w.modes.iter().map(|m| m.cases).sum::<u64>(), w.exceeding);
+            assert_eq!(w.limit_mps, h.failure.limit_mps);
+        }
+        let own = f.iter().find(|x| x.own).map(|x| x.thrust_kn);
+        assert_eq!(own, Some(r.result.row.primary.thrust_kn));
+        assert_eq!(h.families_words().len(), f.len() + 1);
+    }
+}
+
+#[test]
 fn every_designed_verdict_reproduces_on_another_seed() {
     // The chart's rows are re-validated by the chart's validation with a seed neither
     // the search nor the confirmation used. Each exceedance agrees with the design's
@@ -887,6 +935,30 @@ fn a_row_freed_by_a_design_space_relaxation_is_reported_as_such() {
                 kinds.iter().any(|k| k.starts_with("primary_window")),
                 "{kinds:?}"
             );
+            // The braking at both ends of the plan's temperatures, each a share of
+            // landings, with the modes of those above the limit adding up.
+            let b = &r["held_back"]["balance"];
+            for (end, t) in [("cold", 233.0), ("hot", 311.0)] {
+                let e = &b[end];
+                assert_eq!(e["temperature_k"].as_f64(), Some(t), "{b}");
+                let share = e["share"].as_f64().expect("share");
+                assert!((0.0..=1.0).contains(&share), "{b}");
+                let (n, k) = (e["cases"].as_u64(), e["exceeding"].as_u64());
+                assert_eq!(
+                    Some(share),
+                    n.zip(k).map(|(n, k)| k as f64 / n as f64),
+                    "{b}"
+                );
+                let modes: u64 = e["modes"]
+                    .as_array()
+                    .expect("modes")
+                    .iter()
+                    .filter_map(|m| m["cases"].as_u64())
+                    .sum();
+                assert_eq!(Some(modes), k, "{b}");
+            }
+            // A bound held the row: no families.
+            assert_eq!(r["held_back"]["families"], serde_json::json!([]));
         }
     }
     // The relaxation's trials: the largest first, then halvings, each on a stream of
