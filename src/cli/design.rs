@@ -332,12 +332,12 @@ fn write_suggestion(
             .min_by(|x, y| x.kg_not_passing.total_cmp(&y.kg_not_passing));
         say(match best {
             Some(b) => format!(
-                "No change of the list, alone or up to {} together, certifies those rows; the closest, {}, leaves {} kg not passing.",
+                "\nNo change of the list, alone or up to {} together, certifies those rows; the closest, {}, leaves {} kg not passing.",
                 retrorig::design::suggest::MAX_CHANGES,
                 b.words,
                 wording::mass(b.kg_not_passing)
             ),
-            None => "No change of the list could be made to this catalogue.".into(),
+            None => "\nNo change of the list could be made to this catalogue.".into(),
         });
         return Ok(());
     };
@@ -373,7 +373,7 @@ fn write_suggestion(
     };
     let (written, summary) = write_chart(&dir, &chart, layout, &[&json])?;
     say(format!(
-        "Suggestion: {}. Its chart, designed anew and confirmed on random numbers of its own (seed {}): {} rows, {} pass, {} fail, {} undecided.",
+        "\nSuggestion: {}. Its chart, designed anew and confirmed on random numbers of its own (seed {}): {} rows, {} pass, {} fail, {} undecided.",
         words(changes),
         sugg.plan.seed,
         summary.rows,

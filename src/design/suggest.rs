@@ -1295,13 +1295,14 @@ fn closest_pairs(trials: &[Trial], base_kg: f64) -> Vec<Vec<Change>> {
     pairs.into_iter().map(|(_, p)| p).collect()
 }
 
-/// The words of `changes`: "add a 5 kN primary motor and primary burn time × 0.9".
+/// The words of `changes`: "add a 5 kN primary motor and primary burn time × 0.9";
+/// three or more as a list, "A, B and C".
 pub fn words(changes: &[Change]) -> String {
-    changes
-        .iter()
-        .map(Change::words)
-        .collect::<Vec<_>>()
-        .join(" and ")
+    let all: Vec<String> = changes.iter().map(Change::words).collect();
+    match all.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+        _ => all.join(""),
+    }
 }
 
 /// The data set and tables of `changes` made in turn, or why the catalogue refuses them.
@@ -1730,6 +1731,10 @@ mod tests {
             .map(|p| p.iter().map(|c| c.value).collect())
             .collect();
         assert_eq!(values, [vec![0.95, 1.1, 15.0]]);
+        assert_eq!(
+            words(&triples[0]),
+            "primary burn time × 0.95, sustainer burn time × 1.1 and add a 15 kN primary motor"
+        );
     }
 
     #[test]

@@ -332,11 +332,14 @@ impl Braking {
         }
     }
 
-    /// In words: "over-braking (stopped too high and fell)".
+    /// In words: "stopped too high and fell". The mode's own words, not "over-" or
+    /// "under-braking": a landing slower than the limit at primary burnout that then
+    /// fell may come of a burn that ended too high as well as of too much thrust (at
+    /// 311 K the weaker, shorter primaries carry some rows' such landings).
     pub fn words(self) -> &'static str {
         match self {
-            Braking::Over => "over-braking (stopped too high and fell)",
-            Braking::Under => "under-braking (not stopped in time)",
+            Braking::Over => "stopped too high and fell",
+            Braking::Under => "not stopped in time",
             Braking::SustainerBurnout => "falling after the sustainer burnt out above ground",
         }
     }
@@ -527,7 +530,7 @@ pub struct Family {
 
 impl Family {
     /// In words: "60 kN (6 × 10 kN, 6.3 G; the row's): worst at 311 K, 4.50 % of
-    /// landings above 3.5 m/s, mostly under-braking (not stopped in time)".
+    /// landings above 3.5 m/s, mostly not stopped in time".
     pub fn words(&self) -> String {
         format!(
             "{} ({}, {} G{}): worst at {} K, {}",
@@ -1167,8 +1170,8 @@ mod tests {
         assert_eq!(b.squeeze, Some(Squeeze::OverColdUnderHot));
         assert_eq!(
             b.words(),
-            "at 233 K 0.80 % of landings above 3.5 m/s, mostly over-braking (stopped too high and fell); \
-             at 311 K 4.50 %, mostly under-braking (not stopped in time) — squeezed between the two ends: \
+            "at 233 K 0.80 % of landings above 3.5 m/s, mostly stopped too high and fell; \
+             at 311 K 4.50 %, mostly not stopped in time — squeezed between the two ends: \
              a change that brakes harder hot and softer cold (a thrust that rises faster with temperature) \
              is what this row needs"
         );
@@ -1266,7 +1269,7 @@ mod tests {
         assert!(w[0].starts_with("the search screened every primary pack"));
         assert_eq!(
             w[2],
-            "70 kN (7 × 10 kN, 7.1 G; the row's): worst at 311 K, 4.50 % of landings above 3.5 m/s, mostly under-braking (not stopped in time)"
+            "70 kN (7 × 10 kN, 7.1 G; the row's): worst at 311 K, 4.50 % of landings above 3.5 m/s, mostly not stopped in time"
         );
         assert!(w[1].starts_with("60 kN (6 × 10 kN, 6.1 G): worst at 233 K, 0.80 %"));
         assert_eq!(h.balance_words(), "");
