@@ -270,6 +270,120 @@ impl<'de> Visitor<'de> for Target {
     }
 }
 
+/// The byte range of the value at `path` (as [`line_of`] takes it: `a.b[1].c`) in the
+/// valid JSON `text`, if the text has it: what an edit that changes that value alone,
+/// leaving every other byte of the file as its author wrote it, replaces.
+pub fn value_span(text: &str, path: &str) -> Option<std::ops::Range<usize>> {
+    let b = text.as_bytes();
+    let mut i = skip_ws(b, 0);
+    for step in steps(path)? {
+        match step {
+            Step::Key(want) => {
+                if b.get(i) != Some(&b'{') {
+                    return None;
+                }
+                i = skip_ws(b, i + 1);
+                loop {
+                    if b.get(i) != Some(&b'"') {
+                        return None;
+                    }
+                    let end = skip_value(b, i)?;
+                    let key: String = serde_json::from_str(&text[i..end]).ok()?;
+                    i = skip_ws(b, end);
+                    if b.get(i) != Some(&b':') {
+                        return None;
+                    }
+                    i = skip_ws(b, i + 1);
+                    if key == want {
+                        break;
+                    }
+                    i = skip_ws(b, skip_value(b, i)?);
+                    match b.get(i) {
+                        Some(b',') => i = skip_ws(b, i + 1),
+                        _ => return None,
+                    }
+                }
+            }
+            Step::Index(n) => {
+                if b.get(i) != Some(&b'[') {
+                    return None;
+                }
+                i = skip_ws(b, i + 1);
+                for _ in 0..n {
+                    if b.get(i) == Some(&b']') {
+                        return None;
+                    }
+                    i = skip_ws(b, skip_value(b, i)?);
+                    match b.get(i) {
+                        Some(b',') => i = skip_ws(b, i + 1),
+                        _ => return None,
+                    }
+                }
+                if b.get(i) == Some(&b']') {
+                    return None;
+                }
+            }
+        }
+    }
+    Some(i..skip_value(b, i)?)
+}
+
+/// The first byte at or after `i` that is not JSON whitespace.
+fn skip_ws(b: &[u8], mut i: usize) -> usize {
+    while matches!(b.get(i), Some(b' ' | b'\t' | b'\n' | b'\r')) {
+        i += 1;
+    }
+    i
+}
+
+/// The byte just past the JSON value starting at `i` (a string with its escapes, an
+/// object or array with everything inside it, a number or literal).
+fn skip_value(b: &[u8], i: usize) -> Option<usize> {
+    match b.get(i)? {
+        b'"' => {
+            let mut j = i + 1;
+            loop {
+                match b.get(j)? {
+                    b'\\' => j += 2,
+                    b'"' => return Some(j + 1),
+                    _ => j += 1,
+                }
+            }
+        }
+        b'{' | b'[' => {
+            let mut depth = 0usize;
+            let mut j = i;
+            loop {
+                match b.get(j)? {
+                    b'"' => {
+                        j = skip_value(b, j)?;
+                        continue;
+                    }
+                    b'{' | b'[' => depth += 1,
+                    b'}' | b']' => {
+                        depth -= 1;
+                        if depth == 0 {
+                            return Some(j + 1);
+                        }
+                    }
+                    _ => {}
+                }
+                j += 1;
+            }
+        }
+        _ => {
+            let mut j = i;
+            while b
+                .get(j)
+                .is_some_and(|c| !matches!(c, b',' | b'}' | b']' | b' ' | b'\t' | b'\n' | b'\r'))
+            {
+                j += 1;
+            }
+            (j > i).then_some(j)
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -335,5 +449,22 @@ mod tests {
         assert_eq!((e.line, e.field.as_str()), (7, SYNTAX_FIELD));
         let e = parse::<Doc>("  \n").unwrap_err();
         assert_eq!((e.line, e.message.as_str()), (1, "file is empty"));
+    }
+
+    #[test]
+    fn a_value_span_is_the_value_alone_wherever_it_is_written() {
+        let text = "{\n  \"a\": { \"b\": [1, {\"c\": \"x,}\\\"\"}, 2.5e3], \"d\": true },\n  \"e\": -0.25\n}\n";
+        let at = |p: &str| value_span(text, p).map(|r| &text[r]);
+        assert_eq!(at("a.b[0]"), Some("1"));
+        assert_eq!(at("a.b[1].c"), Some("\"x,}\\\"\""));
+        assert_eq!(at("a.b[2]"), Some("2.5e3"));
+        assert_eq!(at("a.d"), Some("true"));
+        assert_eq!(at("e"), Some("-0.25"));
+        assert_eq!(at("a.b"), Some("[1, {\"c\": \"x,}\\\"\"}, 2.5e3]"));
+        // Paths the text does not have.
+        assert_eq!(at("a.b[3]"), None);
+        assert_eq!(at("a.z"), None);
+        assert_eq!(at("e.f"), None);
+        assert_eq!(at("a.b.c"), None);
     }
 }

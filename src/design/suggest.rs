@@ -32,7 +32,7 @@ use serde::Serialize;
 
 use crate::data::design_space::ChangeKind;
 use crate::data::{
-    DataFiles, Dataset, Pack, PARACHUTES_FILE, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE,
+    json, DataFiles, Dataset, Pack, PARACHUTES_FILE, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE,
     SYSTEM_FILE, VARIABLES_FILE,
 };
 use crate::design::result::Held;
@@ -161,11 +161,11 @@ impl Change {
                     )
                 };
                 let wider = round9(now + self.value);
-                edit_json(files, SYSTEM_FILE, |root| {
-                    let design = entry(root, "design");
-                    let level = entry(design, key);
-                    level["ratio_within_g"] = wider.into();
-                })
+                set_json(
+                    files,
+                    SYSTEM_FILE,
+                    &[(&format!("design.{key}.ratio_within_g"), wider.into())],
+                )
             }
             ChangeKind::ProbeRange | ChangeKind::DelayRange => {
                 let (key, set, allowed) = if self.kind == ChangeKind::ProbeRange {
@@ -184,16 +184,29 @@ impl Change {
                 let n = self.value.round().max(0.0) as usize;
                 let values =
                     widened(&set.values, n, allowed).ok_or(ChangeError::CannotWiden { key })?;
-                edit_json(files, SYSTEM_FILE, |root| {
-                    let range = entry(entry(root, "design"), key);
-                    if range.get("step").is_some() {
-                        // The same marks: the grid from/step/to reaches the new ends.
-                        range["from"] = values[0].into();
-                        range["to"] = values[values.len() - 1].into();
-                    } else {
-                        range["values"] = values.clone().into();
-                    }
-                })
+                let has_step = files
+                    .get(SYSTEM_FILE)
+                    .and_then(|b| std::str::from_utf8(b).ok())
+                    .is_some_and(|t| {
+                        json::value_span(strip_bom(t), &format!("design.{key}.step")).is_some()
+                    });
+                if has_step {
+                    // The same marks: the grid from/step/to reaches the new ends.
+                    set_json(
+                        files,
+                        SYSTEM_FILE,
+                        &[
+                            (&format!("design.{key}.from"), values[0].into()),
+                            (&format!("design.{key}.to"), values[values.len() - 1].into()),
+                        ],
+                    )
+                } else {
+                    set_json(
+                        files,
+                        SYSTEM_FILE,
+                        &[(&format!("design.{key}.values"), values.into())],
+                    )
+                }
             }
             ChangeKind::NarrowestRow => {
                 let sys = data.catalogue.system();
@@ -204,9 +217,7 @@ impl Change {
                         wording::quantity(sys.environment.narrowest_row_kg(sys.min_mass_kg), 1),
                     ),
                 })?;
-                edit_json(files, SYSTEM_FILE, |root| {
-                    entry(root, "design")["min_row_kg"] = lower.into();
-                })
+                set_json(files, SYSTEM_FILE, &[("design.min_row_kg", lower.into())])
             }
             ChangeKind::ThrustTolerance => {
                 let once = scale_column(files, PRIMARY_MOTORS_FILE, "thrust_sigma_frac", cut)?;
@@ -220,9 +231,11 @@ impl Change {
                     ("burn_time_per_k", tm.burn_time_per_k)
                 };
                 let scaled = round9(now * self.value);
-                edit_json(files, VARIABLES_FILE, |root| {
-                    entry(root, "temperature_model")[key] = scaled.into();
-                })
+                set_json(
+                    files,
+                    VARIABLES_FILE,
+                    &[(&format!("temperature_model.{key}"), scaled.into())],
+                )
             }
             ChangeKind::AddCanopy => added_canopy(files, data, self.value),
             _ => self.apply_motors(files, data),
@@ -425,23 +438,53 @@ fn entry<'v>(v: &'v mut serde_json::Value, key: &str) -> &'v mut serde_json::Val
     slot
 }
 
-/// `files` with the JSON file `file` edited by `edit` (written back pretty).
-fn edit_json(
+/// `text` without a leading UTF-8 byte-order mark.
+fn strip_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
+/// `files` with the values at `edits` (key paths, `design.min_row_kg`) of the JSON file
+/// `file` set. A value the file has is written over where it stands
+/// ([`json::value_span`]), every other byte left as its author wrote it, so the changed
+/// file differs from the original in that value alone; a path the file does not have
+/// is made (objects on the way) and the file written back pretty.
+fn set_json(
     files: &DataFiles,
     file: &'static str,
-    edit: impl FnOnce(&mut serde_json::Value),
+    edits: &[(&str, serde_json::Value)],
 ) -> Result<DataFiles, ChangeError> {
     let bytes = files.get(file).ok_or(ChangeError::Missing { file })?;
     let json = |e: serde_json::Error| ChangeError::Csv {
         file,
         message: e.to_string(),
     };
-    let mut root: serde_json::Value = serde_json::from_slice(bytes).map_err(json)?;
-    edit(&mut root);
-    let mut out = serde_json::to_vec_pretty(&root).map_err(json)?;
-    out.push(b'\n');
+    let whole = std::str::from_utf8(bytes).map_err(|e| ChangeError::Csv {
+        file,
+        message: e.to_string(),
+    })?;
+    let mut text = strip_bom(whole).to_string();
+    for (path, value) in edits {
+        match json::value_span(&text, path) {
+            Some(span) => text.replace_range(span, &value.to_string()),
+            None => {
+                let mut root: serde_json::Value = serde_json::from_str(&text).map_err(json)?;
+                let mut keys: Vec<&str> = path.split('.').collect();
+                let last = keys.pop().unwrap_or_default();
+                let mut at = &mut root;
+                for k in keys {
+                    at = entry(at, k);
+                }
+                if !at.is_object() {
+                    *at = serde_json::Value::Object(serde_json::Map::new());
+                }
+                at[last] = value.clone();
+                text = serde_json::to_string_pretty(&root).map_err(json)?;
+                text.push('\n');
+            }
+        }
+    }
     let mut changed = files.clone();
-    changed.set(file, out);
+    changed.set(file, text.into_bytes());
     Ok(changed)
 }
 
@@ -1824,12 +1867,30 @@ mod tests {
             kind: ChangeKind::SustainerWindow,
             value: 0.2,
         };
-        let again = Dataset::from_files(&w.apply(&files, &data).expect("applies")).expect("reads");
+        let changed = w.apply(&files, &data).expect("applies");
+        let again = Dataset::from_files(&changed).expect("reads");
+        // The file differs from the data's in that one value: one line, the rest as
+        // its author wrote it.
+        let lines = |f: &DataFiles, name: &str| -> Vec<String> {
+            String::from_utf8_lossy(f.get(name).unwrap_or_default())
+                .lines()
+                .map(str::to_string)
+                .collect()
+        };
+        let (old, new) = (lines(&files, SYSTEM_FILE), lines(&changed, SYSTEM_FILE));
+        assert_eq!(old.len(), new.len());
+        let differ: Vec<(&String, &String)> =
+            old.iter().zip(&new).filter(|(a, b)| a != b).collect();
+        assert_eq!(differ.len(), 1, "{differ:?}");
+        assert_eq!(
+            differ[0].0.replace("0.15", "0.35"),
+            *differ[0].1,
+            "{differ:?}"
+        );
         let before = data.catalogue.system().design.sustainer.ratio_within_g;
         let after = again.catalogue.system().design.sustainer.ratio_within_g;
         assert!((after - before - 0.2).abs() < 1e-9, "{before} → {after}");
-        // The motors are untouched (system.json is written back pretty, so only the
-        // lines its places name move).
+        // The motors are untouched.
         assert_eq!(
             again.catalogue.primary().motors,
             data.catalogue.primary().motors
@@ -1862,6 +1923,15 @@ mod tests {
         };
         let again = Dataset::from_files(&k.apply(&files, &data).expect("applies")).expect("reads");
         assert_eq!(again.scenario.temperature_model.thrust_per_k, 0.0);
+        let changed = k.apply(&files, &data).expect("applies");
+        let (old, new) = (
+            lines(&files, VARIABLES_FILE),
+            lines(&changed, VARIABLES_FILE),
+        );
+        let differ: Vec<(&String, &String)> =
+            old.iter().zip(&new).filter(|(a, b)| a != b).collect();
+        assert_eq!(differ.len(), 1, "{differ:?}");
+        assert_eq!(differ[0].1.trim(), "\"thrust_per_k\": 0.0,");
         assert_eq!(
             again.scenario.temperature_model.burn_time_per_k,
             data.scenario.temperature_model.burn_time_per_k
@@ -1952,10 +2022,8 @@ mod tests {
         assert!(matches!(e, ChangeError::NoEffect { .. }), "{e}");
         // With a floor of the data's own above the scale's, a cut lowers it — as far
         // as the scale's floor at the lightest load and no further.
-        let high = edit_json(&files, SYSTEM_FILE, |root| {
-            entry(root, "design")["min_row_kg"] = 60.0.into();
-        })
-        .expect("edits");
+        let high =
+            set_json(&files, SYSTEM_FILE, &[("design.min_row_kg", 60.0.into())]).expect("edits");
         let data60 = Dataset::from_files(&high).expect("reads");
         for cut in [0.1, 0.5, 0.7, 0.9, 0.99] {
             let c = Change {
@@ -1986,6 +2054,39 @@ mod tests {
             lowered_floor(data60.catalogue.system(), 0.999).map(|x| x >= scale),
             Some(true)
         );
+    }
+
+    #[test]
+    fn a_json_edit_writes_over_the_value_alone_or_makes_a_missing_key() {
+        let mut files = DataFiles::embedded();
+        let text = "\u{feff}{\n  \"temperature_model\": { \"thrust_per_k\": 0.00198, \"burn_time_per_k\": -0.0013 },\n  \"variables\": {}\n}\n";
+        files.set(VARIABLES_FILE, text.as_bytes().to_vec());
+        let once = set_json(
+            &files,
+            VARIABLES_FILE,
+            &[("temperature_model.thrust_per_k", 0.003.into())],
+        )
+        .expect("edits");
+        // The byte-order mark dropped (as the data layer reads it), one number replaced.
+        assert_eq!(
+            once.get(VARIABLES_FILE)
+                .map(|b| String::from_utf8_lossy(b).into_owned()),
+            Some(
+                text.trim_start_matches('\u{feff}')
+                    .replace("0.00198", "0.003")
+            )
+        );
+        // A key the file does not have is made, and the file written back whole.
+        let made = set_json(
+            &files,
+            VARIABLES_FILE,
+            &[("design.min_row_kg", 20.0.into())],
+        )
+        .expect("edits");
+        let v: serde_json::Value =
+            serde_json::from_slice(made.get(VARIABLES_FILE).unwrap_or_default()).expect("json");
+        assert_eq!(v["design"]["min_row_kg"], 20.0);
+        assert_eq!(v["temperature_model"]["burn_time_per_k"], -0.0013);
     }
 
     #[test]
