@@ -264,27 +264,10 @@ impl Change {
             ChangeKind::AddSustainerMotor => data.catalogue.sustainer(),
             _ => return scale_column(files, file, "burn_time_s", self.value),
         };
-        let bytes = files.get(file).ok_or(ChangeError::Missing { file })?;
-        let mut reader = csv::Reader::from_reader(bytes);
-        let csv = |e: csv::Error| ChangeError::Csv {
-            file,
-            message: e.to_string(),
-        };
-        let headers = reader.headers().map_err(csv)?.clone();
-        let mut w = csv::Writer::from_writer(Vec::new());
-        w.write_record(&headers).map_err(csv)?;
-        for r in reader.records() {
-            w.write_record(&r.map_err(csv)?).map_err(csv)?;
-        }
-        w.write_record(&added_motor(&headers, pack, self.value, file)?)
-            .map_err(csv)?;
-        let out = w.into_inner().map_err(|e| ChangeError::Csv {
-            file,
-            message: e.to_string(),
-        })?;
-        let mut changed = files.clone();
-        changed.set(file, out);
-        Ok(changed)
+        edit_csv(files, file, |headers, records| {
+            records.push(added_motor(headers, pack, self.value, file)?);
+            Ok(())
+        })
     }
 }
 
@@ -488,6 +471,47 @@ fn set_json(
     Ok(changed)
 }
 
+/// `files` with the CSV file `file` read as its header and records, the records
+/// edited by `edit` (given the header), and the file written back.
+///
+/// # Errors
+/// The file is missing or does not read as CSV, or what `edit` returns.
+fn edit_csv(
+    files: &DataFiles,
+    file: &'static str,
+    edit: impl FnOnce(&csv::StringRecord, &mut Vec<csv::StringRecord>) -> Result<(), ChangeError>,
+) -> Result<DataFiles, ChangeError> {
+    let bytes = files.get(file).ok_or(ChangeError::Missing { file })?;
+    let csv = |message: String| ChangeError::Csv { file, message };
+    let mut reader = csv::Reader::from_reader(bytes);
+    let headers = reader.headers().map_err(|e| csv(e.to_string()))?.clone();
+    let mut records = reader
+        .records()
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| csv(e.to_string()))?;
+    edit(&headers, &mut records)?;
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in std::iter::once(&headers).chain(&records) {
+        w.write_record(r).map_err(|e| csv(e.to_string()))?;
+    }
+    let out = w.into_inner().map_err(|e| csv(e.to_string()))?;
+    let mut changed = files.clone();
+    changed.set(file, out);
+    Ok(changed)
+}
+
+/// The position of `column` in `headers`.
+fn column_of(
+    headers: &csv::StringRecord,
+    file: &'static str,
+    column: &'static str,
+) -> Result<usize, ChangeError> {
+    headers
+        .iter()
+        .position(|h| h.trim() == column)
+        .ok_or(ChangeError::NoColumn { file, column })
+}
+
 /// `files` with every cell of `column` of the CSV file `file` times `factor`.
 fn scale_column(
     files: &DataFiles,
@@ -495,40 +519,22 @@ fn scale_column(
     column: &'static str,
     factor: f64,
 ) -> Result<DataFiles, ChangeError> {
-    let bytes = files.get(file).ok_or(ChangeError::Missing { file })?;
-    let csv = |e: csv::Error| ChangeError::Csv {
-        file,
-        message: e.to_string(),
-    };
-    let mut reader = csv::Reader::from_reader(bytes);
-    let headers = reader.headers().map_err(csv)?.clone();
-    let at = headers
-        .iter()
-        .position(|h| h.trim() == column)
-        .ok_or(ChangeError::NoColumn { file, column })?;
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(&headers).map_err(csv)?;
-    for r in reader.records() {
-        let r = r.map_err(csv)?;
-        let x: f64 = r
-            .get(at)
-            .and_then(|c| c.trim().parse().ok())
-            .ok_or(ChangeError::NotANumber { file })?;
-        let scaled = round9(x * factor).to_string();
-        let row: csv::StringRecord = r
-            .iter()
-            .enumerate()
-            .map(|(i, c)| if i == at { scaled.as_str() } else { c })
-            .collect();
-        w.write_record(&row).map_err(csv)?;
-    }
-    let out = w.into_inner().map_err(|e| ChangeError::Csv {
-        file,
-        message: e.to_string(),
-    })?;
-    let mut changed = files.clone();
-    changed.set(file, out);
-    Ok(changed)
+    edit_csv(files, file, |headers, records| {
+        let at = column_of(headers, file, column)?;
+        for r in records.iter_mut() {
+            let x: f64 = r
+                .get(at)
+                .and_then(|c| c.trim().parse().ok())
+                .ok_or(ChangeError::NotANumber { file })?;
+            let scaled = round9(x * factor).to_string();
+            *r = r
+                .iter()
+                .enumerate()
+                .map(|(i, c)| if i == at { scaled.as_str() } else { c })
+                .collect();
+        }
+        Ok(())
+    })
 }
 
 /// `files` with a canopy of `diameter_m` added to `parachutes.csv`: a new line copying
@@ -559,50 +565,29 @@ fn added_canopy(
                 .total_cmp(&(b.diameter_m - d).abs())
         })
         .ok_or(ChangeError::NothingToCopy { file })?;
-    let bytes = files.get(file).ok_or(ChangeError::Missing { file })?;
-    let csv = |e: csv::Error| ChangeError::Csv {
-        file,
-        message: e.to_string(),
-    };
-    let mut reader = csv::Reader::from_reader(bytes);
-    let headers = reader.headers().map_err(csv)?.clone();
-    let column = |name: &'static str| {
-        headers
+    edit_csv(files, file, |headers, records| {
+        let (name_at, diameter_at) = (
+            column_of(headers, file, "name")?,
+            column_of(headers, file, "diameter_m")?,
+        );
+        let model = records
             .iter()
-            .position(|h| h.trim() == name)
-            .ok_or(ChangeError::NoColumn { file, column: name })
-    };
-    let (name_at, diameter_at) = (column("name")?, column("diameter_m")?);
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(&headers).map_err(csv)?;
-    let mut model: Option<csv::StringRecord> = None;
-    for r in reader.records() {
-        let r = r.map_err(csv)?;
-        if r.get(name_at).map(str::trim) == Some(nearest.name.as_str()) {
-            model = Some(r.clone());
-        }
-        w.write_record(&r).map_err(csv)?;
-    }
-    let model = model.ok_or(ChangeError::NothingToCopy { file })?;
-    let name = format!("C-{}-added", wording::quantity(d, 3));
-    let diameter = d.to_string();
-    let added: csv::StringRecord = model
-        .iter()
-        .enumerate()
-        .map(|(i, c)| match i {
-            i if i == name_at => name.as_str(),
-            i if i == diameter_at => diameter.as_str(),
-            _ => c,
-        })
-        .collect();
-    w.write_record(&added).map_err(csv)?;
-    let out = w.into_inner().map_err(|e| ChangeError::Csv {
-        file,
-        message: e.to_string(),
-    })?;
-    let mut changed = files.clone();
-    changed.set(file, out);
-    Ok(changed)
+            .find(|r| r.get(name_at).map(str::trim) == Some(nearest.name.as_str()))
+            .ok_or(ChangeError::NothingToCopy { file })?;
+        let name = format!("C-{}-added", wording::quantity(d, 3));
+        let diameter = d.to_string();
+        let added: csv::StringRecord = model
+            .iter()
+            .enumerate()
+            .map(|(i, c)| match i {
+                i if i == name_at => name.as_str(),
+                i if i == diameter_at => diameter.as_str(),
+                _ => c,
+            })
+            .collect();
+        records.push(added);
+        Ok(())
+    })
 }
 
 /// The record of a motor of `kn` added to `pack`'s file (columns as `headers`).
