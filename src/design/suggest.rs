@@ -147,6 +147,15 @@ impl Change {
     /// Why the change cannot be made to these files.
     pub fn apply(&self, files: &DataFiles, data: &Dataset) -> Result<DataFiles, ChangeError> {
         let cut = round9(1.0 - self.value);
+        // A system without a design section designs with the embedded one: a change of
+        // the space starts from that section, written into the file.
+        let with_section;
+        let files = if self.kind.class() == crate::data::design_space::ChangeClass::DesignSpace {
+            with_section = with_design_section(files)?;
+            &with_section
+        } else {
+            files
+        };
         match self.kind {
             ChangeKind::PrimaryWindow | ChangeKind::SustainerWindow => {
                 let (key, now) = if self.kind == ChangeKind::PrimaryWindow {
@@ -419,6 +428,27 @@ fn entry<'v>(v: &'v mut serde_json::Value, key: &str) -> &'v mut serde_json::Val
         *slot = serde_json::Value::Object(serde_json::Map::new());
     }
     slot
+}
+
+/// `files` whose `system.json` has a `design` section: as they are, or with the
+/// embedded data's section added (the one the data layer applies where it is missing).
+fn with_design_section(files: &DataFiles) -> Result<DataFiles, ChangeError> {
+    let file = SYSTEM_FILE;
+    let text = files
+        .get(file)
+        .and_then(|b| std::str::from_utf8(b).ok())
+        .ok_or(ChangeError::Missing { file })?;
+    if json::value_span(strip_bom(text), "design").is_some() {
+        return Ok(files.clone());
+    }
+    let embedded: serde_json::Value = serde_json::from_slice(
+        DataFiles::embedded().get(file).unwrap_or_default(),
+    )
+    .map_err(|e| ChangeError::Csv {
+        file,
+        message: e.to_string(),
+    })?;
+    set_json(files, file, &[("design", embedded["design"].clone())])
 }
 
 /// `text` without a leading UTF-8 byte-order mark.
@@ -2072,6 +2102,33 @@ mod tests {
             serde_json::from_slice(made.get(VARIABLES_FILE).unwrap_or_default()).expect("json");
         assert_eq!(v["design"]["min_row_kg"], 20.0);
         assert_eq!(v["temperature_model"]["burn_time_per_k"], -0.0013);
+    }
+
+    #[test]
+    fn a_relaxation_of_a_system_without_a_design_section_starts_from_the_embedded_one() {
+        let (mut files, _) = embedded();
+        let mut sys: serde_json::Value =
+            serde_json::from_slice(files.get(SYSTEM_FILE).unwrap_or_default()).expect("json");
+        sys.as_object_mut().map(|o| o.remove("design"));
+        files.set(
+            SYSTEM_FILE,
+            serde_json::to_vec_pretty(&sys).expect("serialises"),
+        );
+        let data = Dataset::from_files(&files).expect("the embedded design section applies");
+        for kind in [ChangeKind::SustainerWindow, ChangeKind::ProbeRange] {
+            let c = Change { kind, value: 2.0 };
+            let again = Dataset::from_files(&c.apply(&files, &data).expect("applies"))
+                .expect("the changed data read");
+            let (a, b) = (
+                &again.catalogue.system().design,
+                &data.catalogue.system().design,
+            );
+            assert!(a != b, "{kind:?} changed the space");
+            assert_eq!(
+                a.objective, b.objective,
+                "the rest of the section is the embedded one"
+            );
+        }
     }
 
     #[test]
