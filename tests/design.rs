@@ -881,6 +881,33 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
     );
     assert!(trials.iter().skip_while(|t| single(t)).all(|t| !single(t)));
     let certifies = |t: &Value| t["refused"].is_null() && t["rows"] == t["passed"];
+    // Kind by kind, in the data's order: what its own trials did.
+    let kinds = s["kinds"].as_array().expect("kinds");
+    assert_eq!(kinds.len(), 2);
+    for (k, name) in kinds.iter().zip(["add_primary_motor", "primary_burn_time"]) {
+        assert_eq!(k["kind"], name);
+        let own: Vec<&Value> = trials
+            .iter()
+            .filter(|t| single(t) && t["changes"][0]["kind"] == name)
+            .collect();
+        assert_eq!(k["tried"].as_u64(), Some(own.len() as u64), "{k}");
+        let refused = own.iter().filter(|t| !t["refused"].is_null()).count();
+        assert_eq!(k["refused"].as_u64(), Some(refused as u64), "{k}");
+        let fewest = own
+            .iter()
+            .filter(|t| t["refused"].is_null())
+            .filter_map(|t| t["kg_not_passing"].as_f64())
+            .fold(f64::INFINITY, f64::min);
+        match k["closest"].is_null() {
+            // No size freed any load: the fewest left is all of it.
+            true => assert!(fewest >= base - 1e-9, "{k}"),
+            false => assert_eq!(k["closest_kg_left"].as_f64(), Some(fewest), "{k}"),
+        }
+        let freed = (0..not_passing)
+            .filter(|&i| own.iter().any(|t| t["freed"][i] == true))
+            .count();
+        assert_eq!(k["rows_freed"].as_u64(), Some(freed as u64), "{k}");
+    }
     // The suggestion is the first single change that certifies, else a pair.
     let first = trials
         .iter()
