@@ -1057,8 +1057,9 @@ pub struct Suggestions {
     /// Kind by kind, how far its changes got: the largest tried, the closest, the
     /// rows freed.
     pub kinds: Vec<KindReach>,
-    /// The first change (or pair) that certifies every row of `not_passing`, if any:
-    /// a bisected kind at its smallest certifying size, a grid kind at its first.
+    /// The first change (or combination of up to [`MAX_CHANGES`]) that certifies every
+    /// row of `not_passing`, if any: a bisected kind at its smallest certifying size, a
+    /// grid kind at its smallest certifying value or refinement probe.
     pub suggestion: Option<Vec<Change>>,
 }
 
