@@ -172,6 +172,7 @@ fn sample_doc(layout: &Layout) -> Chart {
             catalogue: None,
             rows: Vec::new(),
         },
+        not_for_rigging: None,
         title: "Rigging chart — retrorocket soft landing".into(),
         system_description: "Synthetic test system: G-11 class parachutes, 100 kN and 10 kN primary motors".into(),
         envelope: vec![

@@ -969,6 +969,80 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
     if words[i].starts_with("add a 5 kN") {
         assert!(csv.lines().any(|l| l.starts_with("P-5-added,5,")), "{csv}");
     }
+    // The changed catalogue is not the hardware: its data say so in one added line,
+    // and so does every file of its chart; lookup and plan give no rig from it.
+    let sys_before = fs::read_to_string(dir.path().join("system.json")).expect("data");
+    let sys_after = fs::read_to_string(sugg.join("data/system.json")).expect("data written");
+    let added: Vec<&str> = sys_after
+        .lines()
+        .filter(|l| !sys_before.lines().any(|b| b == *l))
+        .collect();
+    assert!(
+        added.iter().any(|l| l.trim_start().starts_with(
+            "\"not_for_rigging\": \"a catalogue changed by retrorig design --suggest ("
+        )),
+        "{added:?}"
+    );
+    let published_csv = fs::read_to_string(sugg.join("rigging-chart.csv")).expect("csv");
+    assert!(
+        published_csv
+            .lines()
+            .nth(1)
+            .is_some_and(|l| l.starts_with("# NOT FOR RIGGING: a catalogue changed")),
+        "{published_csv}"
+    );
+    let record: Value =
+        serde_json::from_slice(&fs::read(sugg.join("validation.json")).expect("json"))
+            .expect("json");
+    assert!(record["not_for_rigging"]
+        .as_str()
+        .is_some_and(|w| w.contains("not for rigging")));
+    let pdf = common::pdftotext(&sugg.join("rigging-chart.pdf"));
+    assert!(
+        pdf.contains("NOT FOR RIGGING: a catalogue changed"),
+        "{pdf}"
+    );
+    let pages = pdf.split('\u{c}').filter(|p| !p.trim().is_empty()).count();
+    assert!(pages > 1, "{pages}");
+    // Every page's header, and the title on the title page.
+    assert_eq!(
+        pdf.matches("NOT FOR RIGGING — Retrorocket").count(),
+        pages + 1,
+        "{pdf}"
+    );
+    let (chart_file, data_dir) = (sugg.join("validation.json"), sugg.join("data"));
+    for args in [
+        vec!["lookup", "1000", "kg"],
+        vec![
+            "plan",
+            "1000",
+            "kg",
+            "--elevation",
+            "0",
+            "--temperature",
+            "288",
+            "--wind",
+            "0..3",
+        ],
+    ] {
+        let o = common::retrorig()
+            .args(&args)
+            .arg("--chart")
+            .arg(&chart_file)
+            .arg("--data")
+            .arg(&data_dir)
+            .output()
+            .expect("runs");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(
+            err.contains("not for rigging") && o.stdout.is_empty(),
+            "{args:?}: {err}"
+        );
+    }
+    // The chart of the data as they are has no such mark.
+    let main_csv = fs::read_to_string(out.path().join("rigging-chart.csv")).expect("csv");
+    assert!(!main_csv.contains("NOT FOR RIGGING"));
     let regen = stdout
         .lines()
         .find_map(|l| l.strip_prefix("Regenerate it with: retrorig "))

@@ -5,7 +5,7 @@
 use crate::chart::ballast::{self, BallastRow};
 use crate::chart::model::{
     BandPoint, Chart, ChartRow, ExceedanceCriterion, ExceedancePoint, FileHash, Provenance,
-    TemperatureBand, Validation, DO_NOT_RIG, RIG,
+    TemperatureBand, Validation, DO_NOT_RIG, NOT_FOR_RIGGING, RIG,
 };
 use crate::data::{Acceptance, Environment, Source};
 use crate::output::wording::{self, MassRange};
@@ -140,7 +140,20 @@ impl Chart {
                 catalogue: None,
                 rows,
             },
+            not_for_rigging: None,
         }
+    }
+
+    /// The chart marked not for rigging where its data are (`why`, from `system.json`'s
+    /// `not_for_rigging`): the title (every page's header) says so, and the title page,
+    /// the CSV and `validation.json` give the reason.
+    pub fn marked(mut self, why: Option<&str>) -> Chart {
+        if let Some(why) = why {
+            // First, so that a header too narrow for the whole title still shows it.
+            self.title = format!("{NOT_FOR_RIGGING} — {}", self.title);
+            self.not_for_rigging = Some(why.to_string());
+        }
+        self
     }
 }
 

@@ -98,6 +98,9 @@ fn provenance_lines(chart: &Chart) -> String {
         p.seed,
         p.cases_per_row_temperature
     );
+    if let Some(why) = &chart.not_for_rigging {
+        s += &format!("# {}: {why}\n", crate::chart::model::NOT_FOR_RIGGING);
+    }
     for f in p.data_files.iter().chain(&p.template_files) {
         s += &format!("# sha256 {} {}\n", f.sha256, f.name);
     }

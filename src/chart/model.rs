@@ -46,7 +46,13 @@ pub struct Chart {
     pub design: Option<DesignPage>,
     /// The validation the rows come from, with every row's statistics.
     pub validation: Validation,
+    /// Why the chart is not for rigging (its data say so: a suggestion's changed
+    /// catalogue); `None` for a chart of the catalogue as it is.
+    pub not_for_rigging: Option<String>,
 }
+
+/// What a chart of data marked not for rigging adds to its title.
+pub const NOT_FOR_RIGGING: &str = "NOT FOR RIGGING";
 
 /// The validation behind a chart, as `validation.json` records it (with the chart's
 /// provenance): the criteria, the envelope, the mass range and every row with its

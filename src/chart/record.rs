@@ -59,6 +59,9 @@ struct Written<'a> {
     min_mass_kg: f64,
     max_mass_kg: f64,
     skipped_levels: &'a SkippedLevels,
+    /// Why the chart is not for rigging; absent for a chart of the catalogue as it is.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    not_for_rigging: Option<&'a str>,
     /// Each row with its chart number first (`"row": 1`, …).
     rows: Vec<WrittenRow<'a>>,
 }
@@ -89,6 +92,7 @@ pub fn render(chart: &Chart) -> Result<Vec<u8>, serde_json::Error> {
         min_mass_kg: v.min_mass_kg,
         max_mass_kg: v.max_mass_kg,
         skipped_levels: &v.skipped_levels,
+        not_for_rigging: chart.not_for_rigging.as_deref(),
         rows: chart
             .rows
             .iter()

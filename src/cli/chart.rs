@@ -236,7 +236,8 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
         system.environment.clone(),
         prov,
         claim,
-    );
+    )
+    .marked(system.not_for_rigging.as_deref());
     chart.validation.catalogue = Some(CatalogueRecord::of(&data.catalogue));
     if let Some(previous) = &previous {
         attach_changes(&mut chart, previous)?;

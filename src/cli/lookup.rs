@@ -294,9 +294,25 @@ pub(crate) fn held_chart(
     Ok(held)
 }
 
+/// Refuse a chart made from data marked not for rigging (a suggestion's changed
+/// catalogue): exit 1, naming the reason; `lookup` and `plan` give no rig from it.
+pub(crate) fn riggable(data: &Dataset, path: &Path) -> Result<(), Failure> {
+    match &data.catalogue.system().not_for_rigging {
+        None => Ok(()),
+        Some(why) => Err(Failure {
+            code: 1,
+            message: format!(
+                "--chart {}: made from data marked not for rigging (system.json not_for_rigging: {why}); no rig is given from it — rig from the chart of the catalogue as it is",
+                path.display()
+            ),
+        }),
+    }
+}
+
 fn from_chart(a: &LookupArgs, data: &Dataset, path: &Path, text: &str) -> Result<(), Failure> {
     let shown = path.display().to_string();
     let held = held_chart(&a.data, data, path)?;
+    riggable(data, path)?;
     let sd_rel = data.catalogue.system().environment.weighing_sd_rel;
     let (w, i) =
         lookup_held(&held, text).map_err(|e| Failure::usage(format!("lookup {text}: {e}")))?;

@@ -18,7 +18,7 @@ use clap::Args;
 use serde::Serialize;
 
 use super::chart::{load_layout, validation_plan, EstimatorArg};
-use super::lookup::{chart_path, held_chart};
+use super::lookup::{chart_path, held_chart, riggable};
 use super::{case_count, to_json, DataArgs, Failure, McArgs};
 use retrorig::chart::held::HeldChart;
 use retrorig::chart::pdf::sheet::render_sheets;
@@ -161,6 +161,7 @@ pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
         "its validation.json",
     )?;
     let held = held_chart(&a.data, &data, &path)?;
+    riggable(&data, &path)?;
     if held.rows.iter().any(|r| r.rigging.is_none()) {
         return Err(Failure::usage(format!(
             "--chart {}: a chart CSV gives each rig in words only; give the chart's validation.json, which records every row's whole rig",

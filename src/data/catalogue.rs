@@ -293,6 +293,9 @@ pub struct System {
     pub aggregate_presets: Vec<Preset>,
     /// What the design may change, and what it minimises.
     pub design: crate::data::design_space::DesignSpace,
+    /// Why these data are not for rigging (`None`: they are the catalogue as it is):
+    /// `design --suggest` marks the changed catalogue of a suggestion so.
+    pub not_for_rigging: Option<String>,
 }
 
 /// A checked catalogue: every value in range, every name unique, every list in order.

@@ -39,6 +39,10 @@ struct RawSystem {
     /// embedded data's section applies.
     #[serde(default)]
     design: Option<serde_json::Value>,
+    /// Why these data are not for rigging (a suggestion's changed catalogue): every
+    /// chart made from them says so, and `lookup` and `plan` refuse to answer from it.
+    #[serde(default)]
+    not_for_rigging: Option<Name>,
 }
 
 #[derive(Deserialize)]
@@ -218,7 +222,35 @@ fn system(c: &Check, raw: &RawSystem) -> Result<System, DataError> {
         acceptance,
         aggregate_presets,
         design,
+        not_for_rigging: not_for_rigging(c, raw.not_for_rigging.as_ref())?,
     })
+}
+
+/// Longest `not_for_rigging` reason, characters (it is printed on the chart's title
+/// page and in one-line refusals).
+pub const MAX_NOT_FOR_RIGGING_CHARS: usize = 600;
+
+/// The `not_for_rigging` reason, one line of at most [`MAX_NOT_FOR_RIGGING_CHARS`].
+fn not_for_rigging(c: &Check, raw: Option<&Name>) -> Result<Option<String>, DataError> {
+    let Some(Name(why)) = raw else {
+        return Ok(None);
+    };
+    let n = why.chars().count();
+    c.ensure(
+        n <= MAX_NOT_FOR_RIGGING_CHARS && !why.contains(['\n', '\r']),
+        "not_for_rigging",
+        || {
+            format!(
+                "{n} characters{}; one line of at most {MAX_NOT_FOR_RIGGING_CHARS} is accepted",
+                if why.contains(['\n', '\r']) {
+                    " over several lines"
+                } else {
+                    ""
+                }
+            )
+        },
+    )?;
+    Ok(Some(why.trim().to_string()))
 }
 
 fn acceptance(c: &Check, raw: &RawAcceptance) -> Result<Acceptance, DataError> {

@@ -61,7 +61,8 @@ pub fn assemble(
         sys.environment.clone(),
         prov.clone(),
         claim,
-    );
+    )
+    .marked(sys.not_for_rigging.as_deref());
     let s = budget.search;
     let mut chart = chart;
     chart.validation.catalogue = Some(CatalogueRecord::of(&data.catalogue));

@@ -451,6 +451,38 @@ fn with_design_section(files: &DataFiles) -> Result<DataFiles, ChangeError> {
     set_json(files, file, &[("design", embedded["design"].clone())])
 }
 
+/// `text` with the member `path` (missing from it) added as the last member of its
+/// parent object, which the text has: on a line of its own, indented two spaces a
+/// level; `false` (nothing changed) where the parent is not an object of the text.
+fn added_member(text: &mut String, path: &str, value: &serde_json::Value) -> bool {
+    let (parent, key) = match path.rfind('.') {
+        Some(cut) => (Some(&path[..cut]), &path[cut + 1..]),
+        None => (None, path),
+    };
+    let span = match parent {
+        Some(p) => json::value_span(text, p),
+        None => {
+            let start = text.len() - text.trim_start().len();
+            let end = text.trim_end().len();
+            (end > start).then_some(start..end)
+        }
+    };
+    let Some(span) = span.filter(|s| text[s.clone()].starts_with('{')) else {
+        return false;
+    };
+    let body = text[span.start + 1..span.end - 1].trim_end();
+    let at = span.start + 1 + body.len();
+    let depth = path.matches('.').count() + 1;
+    let member = format!(
+        "{}\n{}{}: {value}",
+        if body.trim().is_empty() { "" } else { "," },
+        "  ".repeat(depth),
+        serde_json::Value::from(key)
+    );
+    text.insert_str(at, &member);
+    true
+}
+
 /// `text` without a leading UTF-8 byte-order mark.
 fn strip_bom(text: &str) -> &str {
     text.strip_prefix('\u{feff}').unwrap_or(text)
@@ -479,6 +511,7 @@ fn set_json(
     for (path, value) in edits {
         match json::value_span(&text, path) {
             Some(span) => text.replace_range(span, &value.to_string()),
+            None if added_member(&mut text, path, value) => {}
             None => {
                 let mut root: serde_json::Value = serde_json::from_str(&text).map_err(json)?;
                 let mut keys: Vec<&str> = path.split('.').collect();
@@ -1481,8 +1514,17 @@ fn try_changes(
     trial
 }
 
+/// The `not_for_rigging` reason of a suggestion's data: what was changed, and that it
+/// is not the hardware until it is.
+pub fn not_for_rigging(changes: &[Change]) -> String {
+    format!(
+        "a catalogue changed by retrorig design --suggest ({}); not for rigging until the changes are real hardware and data",
+        words(changes)
+    )
+}
+
 /// The whole chart of `change`: the changed catalogue designed anew, confirmed on the
-/// suggestion's own chart stream.
+/// suggestion's own chart stream, its data marked not for rigging ([`not_for_rigging`]).
 ///
 /// # Errors
 /// Why the catalogue refuses the change (not for a change [`suggest`] returned).
@@ -1495,7 +1537,16 @@ pub fn suggested_chart(
     budget: Budget,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Suggested, ChangeError> {
-    let (files, data, tables) = changed(changes, files, data, tables.min_mass_kg)?;
+    let (files, _, _) = changed(changes, files, data, tables.min_mass_kg)?;
+    // The changed catalogue is not the hardware: its data, and every chart made from
+    // them, say so.
+    let files = set_json(
+        &files,
+        SYSTEM_FILE,
+        &[("not_for_rigging", not_for_rigging(changes).into())],
+    )?;
+    let data = Dataset::from_files(&files)?;
+    let tables = solve(&data.catalogue, tables.min_mass_kg)?;
     let plan = Plan {
         seed: suggestion_seed(plan.seed),
         ..plan.clone()
@@ -2130,6 +2181,54 @@ mod tests {
                 "the rest of the section is the embedded one"
             );
         }
+    }
+
+    #[test]
+    fn a_suggestions_data_are_marked_not_for_rigging_in_one_added_line() {
+        let (files, _) = embedded();
+        let why = not_for_rigging(&[Change {
+            kind: ChangeKind::AddCanopy,
+            value: 8.5,
+        }]);
+        let marked = set_json(
+            &files,
+            SYSTEM_FILE,
+            &[("not_for_rigging", why.clone().into())],
+        )
+        .expect("edits");
+        let text = |f: &DataFiles| {
+            String::from_utf8_lossy(f.get(SYSTEM_FILE).unwrap_or_default()).into_owned()
+        };
+        let (before, after) = (text(&files), text(&marked));
+        // The last member gains a comma, and one line is added before the closing
+        // brace: nothing else moves.
+        let member = format!(
+            ",\n  \"not_for_rigging\": {}",
+            serde_json::Value::from(why.as_str())
+        );
+        assert!(after.contains(&member), "{after}");
+        assert_eq!(after.replacen(&member, "", 1), before);
+        let data = Dataset::from_files(&marked).expect("reads");
+        assert_eq!(
+            data.catalogue.system().not_for_rigging.as_deref(),
+            Some(why.as_str())
+        );
+        assert!(why.contains("add a 8.5 m canopy") && why.contains("not for rigging"));
+        // A reason over two lines, or blank, is refused naming the key.
+        for bad in ["two\nlines", "  "] {
+            let f =
+                set_json(&files, SYSTEM_FILE, &[("not_for_rigging", bad.into())]).expect("edits");
+            let e = Dataset::from_files(&f).expect_err("refused").to_string();
+            assert!(e.contains("not_for_rigging"), "{e}");
+        }
+        assert_eq!(
+            Dataset::from_files(&files)
+                .expect("reads")
+                .catalogue
+                .system()
+                .not_for_rigging,
+            None
+        );
     }
 
     #[test]

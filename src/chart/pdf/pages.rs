@@ -28,6 +28,16 @@ pub(super) fn title_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     let mut flow = Flow::new(ctx);
     flow.gap(4.0);
     flow.paragraph(&doc.title, Face::Bold, f.title, 0.0, None);
+    if let Some(why) = &doc.not_for_rigging {
+        flow.gap(1.5);
+        flow.paragraph(
+            &format!("{}: {why}", crate::chart::model::NOT_FOR_RIGGING),
+            Face::Bold,
+            f.heading,
+            0.0,
+            None,
+        );
+    }
     flow.gap(1.5);
     flow.paragraph(&doc.system_description, Face::Regular, f.heading, 0.0, None);
     flow.gap(5.0);
