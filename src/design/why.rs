@@ -13,9 +13,12 @@
 //! **Failure.** The rig is landed again at its deciding temperature (the criterion and
 //! temperature with the least margin in its confirmation), on a stream of its own
 //! ([`why_seed`]) — a description, never a verdict. Every landing above the limit is
-//! put in one of three modes:
-//! - *stopped too high and fell*: the primary burnt out with the load slower than the
-//!   limit (or climbing), and the fall after it reached the ground above the limit;
+//! put in one of four modes:
+//! - *stopped too high and fell*: the primary burnt out with the load stopped or
+//!   climbing, and the fall after it reached the ground above the limit;
+//! - *slowed too little*: the load was still descending at primary burnout, slower
+//!   than the limit, and the delay's fall with a sustainer under 1 G made it faster
+//!   than the limit by the ground (a weak or short primary, thin air);
 //! - *not stopped in time*: the ground came before primary burnout, or the load was
 //!   still faster than the limit at burnout;
 //! - *sustainer burnt out above ground*: the load fell freely after the sustainer.
@@ -33,8 +36,8 @@
 //! landed [`BALANCE_CASES`] times at the coldest and the hottest temperature of the plan
 //! (the deciding temperature's diagnosis is used where it is an end), on a stream of
 //! their own, and each end gives its share of landings above the limit and its most
-//! common mode as braking: over (stopped too high and fell), under (not stopped in
-//! time), or the sustainer burning out above ground. A row braked mostly over at one
+//! common mode as braking: over (stopped too high and fell), under (slowed too little
+//! or not stopped in time), or the sustainer burning out above ground. A row braked mostly over at one
 //! end and mostly under at the other is squeezed between the two: what it needs is a
 //! thrust that changes differently with temperature, not more or less of it.
 //!
@@ -148,8 +151,12 @@ pub struct Bound {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FailureMode {
-    /// Slower than the limit (or climbing) at primary burnout, then fell.
+    /// Stopped (or climbing) at primary burnout, then fell.
     StoppedHighAndFell,
+    /// Still descending at primary burnout, slower than the limit, and faster than it
+    /// by the ground: the delay's fall and a sustainer under 1 G added the speed the
+    /// primary left.
+    DescendingAtBurnout,
     /// Ground before primary burnout, or still faster than the limit at burnout.
     NotStoppedInTime,
     /// The sustainer burnt out above ground and the load fell from there.
@@ -157,8 +164,9 @@ pub enum FailureMode {
 }
 
 impl FailureMode {
-    const ALL: [FailureMode; 3] = [
+    const ALL: [FailureMode; 4] = [
         FailureMode::StoppedHighAndFell,
+        FailureMode::DescendingAtBurnout,
         FailureMode::NotStoppedInTime,
         FailureMode::BurnoutAboveGround,
     ];
@@ -167,7 +175,10 @@ impl FailureMode {
     pub fn words(self) -> &'static str {
         match self {
             FailureMode::StoppedHighAndFell => {
-                "were stopped too high and fell (slower than the limit at primary burnout)"
+                "were stopped too high and fell (stopped or climbing at primary burnout)"
+            }
+            FailureMode::DescendingAtBurnout => {
+                "were slowed too little (still descending at primary burnout, below the limit, and faster by the ground)"
             }
             FailureMode::NotStoppedInTime => {
                 "were not stopped in time (faster than the limit at primary burnout)"
@@ -182,8 +193,10 @@ impl FailureMode {
             Regime::AfterSustainerBurnout => FailureMode::BurnoutAboveGround,
             Regime::BeforeIgnition | Regime::PrimaryBurn => FailureMode::NotStoppedInTime,
             Regime::Delay | Regime::Sustainer => {
-                if l.v2 <= limit_mps {
+                if l.climbing || l.v2 <= 0.0 {
                     FailureMode::StoppedHighAndFell
+                } else if l.v2 < limit_mps {
+                    FailureMode::DescendingAtBurnout
                 } else {
                     FailureMode::NotStoppedInTime
                 }
@@ -316,7 +329,8 @@ impl Failure {
 pub enum Braking {
     /// Braked too hard: stopped too high, and fell ([`FailureMode::StoppedHighAndFell`]).
     Over,
-    /// Braked too softly: not stopped in time ([`FailureMode::NotStoppedInTime`]).
+    /// Braked too softly: still descending at burnout or not stopped in time
+    /// ([`FailureMode::DescendingAtBurnout`], [`FailureMode::NotStoppedInTime`]).
     Under,
     /// The sustainer burnt out above ground ([`FailureMode::BurnoutAboveGround`]).
     SustainerBurnout,
@@ -327,19 +341,16 @@ impl Braking {
     pub fn of(mode: FailureMode) -> Braking {
         match mode {
             FailureMode::StoppedHighAndFell => Braking::Over,
-            FailureMode::NotStoppedInTime => Braking::Under,
+            FailureMode::DescendingAtBurnout | FailureMode::NotStoppedInTime => Braking::Under,
             FailureMode::BurnoutAboveGround => Braking::SustainerBurnout,
         }
     }
 
-    /// In words: "stopped too high and fell". The mode's own words, not "over-" or
-    /// "under-braking": a landing slower than the limit at primary burnout that then
-    /// fell may come of a burn that ended too high as well as of too much thrust (at
-    /// 311 K the weaker, shorter primaries carry some rows' such landings).
+    /// In words: "stopped too high and fell", "slowed too little by the primary".
     pub fn words(self) -> &'static str {
         match self {
             Braking::Over => "stopped too high and fell",
-            Braking::Under => "not stopped in time",
+            Braking::Under => "slowed too little by the primary",
             Braking::SustainerBurnout => "falling after the sustainer burnt out above ground",
         }
     }
@@ -530,7 +541,7 @@ pub struct Family {
 
 impl Family {
     /// In words: "60 kN (6 × 10 kN, 6.3 G; the row's): worst at 311 K, 4.50 % of
-    /// landings above 3.5 m/s, mostly not stopped in time".
+    /// landings above 3.5 m/s, mostly slowed too little by the primary".
     pub fn words(&self) -> String {
         format!(
             "{} ({}, {} G{}): worst at {} K, {}",
@@ -783,7 +794,7 @@ struct Sums {
     k: u64,
     ksum: [f64; N_VARS],
     ksq: [f64; N_VARS],
-    modes: [u64; 3],
+    modes: [u64; 4],
 }
 
 impl Sums {
@@ -795,7 +806,7 @@ impl Sums {
             k: 0,
             ksum: [0.0; N_VARS],
             ksq: [0.0; N_VARS],
-            modes: [0; 3],
+            modes: [0; 4],
         }
     }
 
@@ -827,8 +838,8 @@ impl Sums {
             self.ksum[i] += o.ksum[i];
             self.ksq[i] += o.ksq[i];
         }
-        for j in 0..3 {
-            self.modes[j] += o.modes[j];
+        for (a, b) in self.modes.iter_mut().zip(&o.modes) {
+            *a += b;
         }
         self
     }
@@ -1101,7 +1112,7 @@ mod tests {
     }
 
     #[test]
-    fn a_landing_slower_than_the_limit_at_burnout_that_lands_fast_fell() {
+    fn a_landing_stopped_at_burnout_fell_and_one_still_descending_was_slowed_too_little() {
         let l = |regime, v2| Landing {
             h0: 0.0,
             h1: 0.0,
@@ -1120,8 +1131,23 @@ mod tests {
             FailureMode::StoppedHighAndFell
         );
         assert_eq!(
-            FailureMode::of(&l(Regime::Delay, 2.0), 3.5),
+            FailureMode::of(&l(Regime::Delay, 0.0), 3.5),
             FailureMode::StoppedHighAndFell
+        );
+        // Descending at 2 m/s at burnout, under the 3.5 m/s limit, and at 5 m/s by the
+        // ground: the primary left too much speed for the delay and the sustainer (the
+        // hot, thin-air landings of a weak, short primary), not a stop too high.
+        assert_eq!(
+            FailureMode::of(&l(Regime::Delay, 2.0), 3.5),
+            FailureMode::DescendingAtBurnout
+        );
+        assert_eq!(
+            FailureMode::of(&l(Regime::Sustainer, 3.49), 3.5),
+            FailureMode::DescendingAtBurnout
+        );
+        assert_eq!(
+            Braking::of(FailureMode::DescendingAtBurnout),
+            Braking::Under
         );
         assert_eq!(
             FailureMode::of(&l(Regime::Sustainer, 6.0), 3.5),
@@ -1171,7 +1197,7 @@ mod tests {
         assert_eq!(
             b.words(),
             "at 233 K 0.80 % of landings above 3.5 m/s, mostly stopped too high and fell; \
-             at 311 K 4.50 %, mostly not stopped in time — squeezed between the two ends: \
+             at 311 K 4.50 %, mostly slowed too little by the primary — squeezed between the two ends: \
              a change that brakes harder hot and softer cold (a thrust that rises faster with temperature) \
              is what this row needs"
         );
@@ -1269,7 +1295,7 @@ mod tests {
         assert!(w[0].starts_with("the search screened every primary pack"));
         assert_eq!(
             w[2],
-            "70 kN (7 × 10 kN, 7.1 G; the row's): worst at 311 K, 4.50 % of landings above 3.5 m/s, mostly not stopped in time"
+            "70 kN (7 × 10 kN, 7.1 G; the row's): worst at 311 K, 4.50 % of landings above 3.5 m/s, mostly slowed too little by the primary"
         );
         assert!(w[1].starts_with("60 kN (6 × 10 kN, 6.1 G): worst at 233 K, 0.80 %"));
         assert_eq!(h.balance_words(), "");
