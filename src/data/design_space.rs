@@ -639,6 +639,41 @@ fn level(v: &Value, path: &str) -> Result<LevelSpace, SpaceError> {
     })
 }
 
+/// The keys an entry of `design.suggest` may have: `change`, then the values' keys.
+const SUGGEST_KEYS: [&str; 9] = [
+    "change",
+    "thrust_kn",
+    "diameter_m",
+    "factor",
+    "up_to_g",
+    "up_to_marks",
+    "up_to_cut",
+    "probes",
+    "refine",
+];
+
+/// A count of probes at `key` of the entry `m` (at `here`): a whole number from 0 to
+/// 12, `default` where absent.
+fn probe_count(
+    m: &Map<String, Value>,
+    here: &str,
+    key: &str,
+    default: usize,
+) -> Result<usize, SpaceError> {
+    let Some(p) = m.get(key) else {
+        return Ok(default);
+    };
+    let path = format!("{here}.{key}");
+    let n = number(p, &path)?;
+    if !(n.fract() == 0.0 && (0.0..=12.0).contains(&n)) {
+        return Err(err(
+            &path,
+            format!("{n} is not accepted; a whole number from 0 to 12 is"),
+        ));
+    }
+    Ok(n as usize)
+}
+
 /// `design.suggest`: a list of `{"change": KIND, "thrust_kn" | "diameter_m" | "factor":
 /// grid, "refine": n}` or
 /// `{"change": KIND, "up_to_g" | "up_to_marks" | "up_to_cut": size, "probes": n}`.
@@ -654,21 +689,7 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
     let mut out: Vec<SuggestStep> = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
         let here = format!("{path}[{i}]");
-        let m = object(
-            item,
-            &here,
-            &[
-                "change",
-                "thrust_kn",
-                "diameter_m",
-                "factor",
-                "up_to_g",
-                "up_to_marks",
-                "up_to_cut",
-                "probes",
-                "refine",
-            ],
-        )?;
+        let m = object(item, &here, &SUGGEST_KEYS)?;
         let name = required(m, &here, "change")?;
         let change = ChangeKind::ALL
             .iter()
@@ -687,18 +708,7 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
             ));
         }
         let key = change.value_key();
-        if let Some(other) = [
-            "thrust_kn",
-            "diameter_m",
-            "factor",
-            "up_to_g",
-            "up_to_marks",
-            "up_to_cut",
-            "probes",
-            "refine",
-        ]
-        .into_iter()
-        .find(|k| {
+        if let Some(other) = SUGGEST_KEYS[1..].iter().copied().find(|k| {
             *k != key
                 && m.contains_key(*k)
                 && !(*k == "probes" && change.bisected())
@@ -738,19 +748,7 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
                     return Err(err(&vpath, format!("{x} is outside ({lo}, {hi}]")));
                 }
             }
-            let probes = match m.get("probes") {
-                None => DEFAULT_PROBES,
-                Some(p) => {
-                    let n = number(p, &format!("{here}.probes"))?;
-                    if !(n.fract() == 0.0 && (0.0..=12.0).contains(&n)) {
-                        return Err(err(
-                            &format!("{here}.probes"),
-                            format!("{n} is not accepted; a whole number from 0 to 12 is"),
-                        ));
-                    }
-                    n as usize
-                }
-            };
+            let probes = probe_count(m, &here, "probes", DEFAULT_PROBES)?;
             out.push(SuggestStep {
                 change,
                 values: Vec::new(),
@@ -774,19 +772,7 @@ fn suggest(v: &Value) -> Result<Vec<SuggestStep>, SpaceError> {
             ("diameter_m", _) => grid(g, &vpath, (0.0, 100.0), true, "m")?,
             _ => grid(g, &vpath, (0.0, 100_000.0), true, "kN")?,
         };
-        let refine = match m.get("refine") {
-            None => DEFAULT_REFINE,
-            Some(p) => {
-                let n = number(p, &format!("{here}.refine"))?;
-                if !(n.fract() == 0.0 && (0.0..=12.0).contains(&n)) {
-                    return Err(err(
-                        &format!("{here}.refine"),
-                        format!("{n} is not accepted; a whole number from 0 to 12 is"),
-                    ));
-                }
-                n as usize
-            }
-        };
+        let refine = probe_count(m, &here, "refine", DEFAULT_REFINE)?;
         if key == "factor" {
             // Nearest 1 first; a factor of 1 is no change.
             values.retain(|f| (f - 1.0).abs() > 1e-9);
