@@ -723,6 +723,19 @@ pub struct Trial {
 }
 
 impl Trial {
+    /// Its change, where it made one alone (refused or not).
+    pub fn single(&self) -> Option<Change> {
+        match self.changes[..] {
+            [c] => Some(c),
+            _ => None,
+        }
+    }
+
+    /// A change of `kind` made alone (refused or not).
+    fn alone_of(&self, kind: ChangeKind) -> bool {
+        self.single().is_some_and(|c| c.kind == kind)
+    }
+
     /// Every failing load is confirmed PASS under the change.
     pub fn certifies(&self) -> bool {
         self.refused.is_none() && self.rows > 0 && self.passed == self.rows
@@ -1004,10 +1017,7 @@ fn reach(
         .iter()
         .map(|step| {
             let kind = step.change;
-            let of_kind: Vec<&Trial> = trials
-                .iter()
-                .filter(|t| t.changes.len() == 1 && t.changes[0].kind == kind)
-                .collect();
+            let of_kind: Vec<&Trial> = trials.iter().filter(|t| t.alone_of(kind)).collect();
             let made: Vec<&&Trial> = of_kind.iter().filter(|t| t.refused.is_none()).collect();
             let largest = made
                 .iter()
@@ -1239,8 +1249,8 @@ pub fn suggest(
             }
         }
     }
-    out.table = table(&out.not_passing, &out.trials, space);
     out.kinds = reach(&out.trials, space, base_kg, &certifying);
+    out.table = table(&out.not_passing, &out.trials, &out.kinds);
     if let Some(first) = certifying.first() {
         out.suggestion = Some(vec![*first]);
         return out;
@@ -1295,47 +1305,30 @@ fn extended(trials: &[Trial], base_kg: f64, n: usize) -> Vec<Vec<Change>> {
 }
 
 /// The "what it would take" table: for each row of `not_passing` and each kind of
-/// `space.suggest`, the smallest change of the kind among the single-change `trials`
-/// that freed the row (a grid kind's values and a bisection's probes are the sizes
-/// tried: the smallest that would free it lies at or below the one named), or the
-/// largest tried when none did.
-fn table(
-    not_passing: &[Unpassed],
-    trials: &[Trial],
-    space: &crate::data::design_space::DesignSpace,
-) -> Vec<RowTake> {
-    let size = Change::size;
+/// `kinds` (the data's order), the smallest change of the kind among the single-change
+/// `trials` that freed the row (a grid kind's values and a bisection's probes are the
+/// sizes tried: the smallest that would free it lies at or below the one named), or the
+/// kind's largest tried ([`KindReach::largest`]) when none did.
+fn table(not_passing: &[Unpassed], trials: &[Trial], kinds: &[KindReach]) -> Vec<RowTake> {
     not_passing
         .iter()
         .enumerate()
         .map(|(i, u)| RowTake {
             from_kg: u.from_kg,
             to_kg: u.to_kg,
-            kinds: space
-                .suggest
+            kinds: kinds
                 .iter()
-                .map(|step| {
-                    let of_kind: Vec<&Trial> = trials
+                .map(|k| {
+                    let freed = trials
                         .iter()
-                        .filter(|t| {
-                            t.refused.is_none()
-                                && t.changes.len() == 1
-                                && t.changes[0].kind == step.change
-                        })
-                        .collect();
-                    let freed = of_kind
-                        .iter()
+                        .filter(|t| t.refused.is_none() && t.alone_of(k.kind))
                         .filter(|t| t.freed.get(i).copied().unwrap_or(false))
-                        .map(|t| t.changes[0])
-                        .min_by(|a, b| size(a).total_cmp(&size(b)));
-                    let largest = of_kind
-                        .iter()
-                        .map(|t| t.changes[0])
-                        .max_by(|a, b| size(a).total_cmp(&size(b)));
+                        .filter_map(Trial::single)
+                        .min_by(|a, b| a.size().total_cmp(&b.size()));
                     Take {
-                        kind: step.change,
+                        kind: k.kind,
                         change: freed,
-                        words: match (freed, largest) {
+                        words: match (freed, k.largest) {
                             (Some(c), _) => c.words(),
                             (None, Some(c)) => format!("not by {}", c.words()),
                             (None, None) => "not tried".to_string(),
@@ -1352,12 +1345,12 @@ fn table(
 /// (`base_kg` is what the data as they are leave), in the data's order.
 fn closest_of_each_kind(trials: &[Trial], base_kg: f64) -> Vec<&Trial> {
     let mut best: Vec<&Trial> = Vec::new();
-    for t in trials
+    for (t, kind) in trials
         .iter()
-        .filter(|t| t.refused.is_none() && t.changes.len() == 1)
+        .filter(|t| t.refused.is_none())
+        .filter_map(|t| Some((t, t.single()?.kind)))
     {
-        let kind = t.changes[0].kind;
-        match best.iter_mut().find(|b| b.changes[0].kind == kind) {
+        match best.iter_mut().find(|b| b.alone_of(kind)) {
             Some(b) if t.kg_not_passing < b.kg_not_passing => *b = t,
             Some(_) => {}
             None => best.push(t),
@@ -1397,20 +1390,23 @@ pub fn words(changes: &[Change]) -> String {
     }
 }
 
-/// The data set and tables of `changes` made in turn, or why the catalogue refuses them.
-fn changed(
+/// `files` with `changes` made in turn (each read against `data`).
+fn changed_files(
     changes: &[Change],
     files: &DataFiles,
     data: &Dataset,
-    min_mass_kg: f64,
-) -> Result<(DataFiles, Dataset, Tables), ChangeError> {
-    let mut files = files.clone();
-    for change in changes {
-        files = change.apply(&files, data)?;
-    }
-    let data = Dataset::from_files(&files)?;
+) -> Result<DataFiles, ChangeError> {
+    changes
+        .iter()
+        .try_fold(files.clone(), |f, change| change.apply(&f, data))
+}
+
+/// The data set of `files` and its tables solved from `min_mass_kg`, or why the data
+/// layer or the solver refuses them.
+fn read_solved(files: &DataFiles, min_mass_kg: f64) -> Result<(Dataset, Tables), ChangeError> {
+    let data = Dataset::from_files(files)?;
     let tables = solve(&data.catalogue, min_mass_kg)?;
-    Ok((files, data, tables))
+    Ok((data, tables))
 }
 
 /// The chart's field settings `held` with the marks a change added to the ranges of
@@ -1477,7 +1473,8 @@ fn try_changes(
         freed: vec![false; ranges.len()],
         cases: 0,
     };
-    let (_, changed_data, tables) = match changed(changes, files, data, min_mass_kg) {
+    let made = changed_files(changes, files, data).and_then(|f| read_solved(&f, min_mass_kg));
+    let (changed_data, tables) = match made {
         Ok(c) => c,
         Err(why) => {
             trial.refused = Some(why.to_string());
@@ -1537,16 +1534,14 @@ pub fn suggested_chart(
     budget: Budget,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Suggested, ChangeError> {
-    let (files, _, _) = changed(changes, files, data, tables.min_mass_kg)?;
     // The changed catalogue is not the hardware: its data, and every chart made from
     // them, say so.
     let files = set_json(
-        &files,
+        &changed_files(changes, files, data)?,
         SYSTEM_FILE,
         &[("not_for_rigging", not_for_rigging(changes).into())],
     )?;
-    let data = Dataset::from_files(&files)?;
-    let tables = solve(&data.catalogue, tables.min_mass_kg)?;
+    let (data, tables) = read_solved(&files, tables.min_mass_kg)?;
     let plan = Plan {
         seed: suggestion_seed(plan.seed),
         ..plan.clone()
