@@ -36,10 +36,11 @@
 //! landed [`BALANCE_CASES`] times at the coldest and the hottest temperature of the plan
 //! (the deciding temperature's diagnosis is used where it is an end), on a stream of
 //! their own, and each end gives its share of landings above the limit and its most
-//! common mode as braking: over (stopped too high and fell), under (slowed too little
-//! or not stopped in time), or the sustainer burning out above ground. A row braked mostly over at one
-//! end and mostly under at the other is squeezed between the two: what it needs is a
-//! thrust that changes differently with temperature, not more or less of it.
+//! common braking, its modes summed: over (stopped too high and fell), under (slowed
+//! too little or not stopped in time), or the sustainer burning out above ground. A row
+//! braked mostly over at one end and mostly under at the other is squeezed between the
+//! two: what it needs is a thrust that changes differently with temperature, not more
+//! or less of it.
 //!
 //! **Families.** Where no bound held the row, the search screened every primary pack
 //! the window allows it; the search keeps no estimate of them, so each of the
@@ -370,10 +371,10 @@ pub struct Exceedance {
     pub exceeding: u64,
     /// `exceeding` / `cases` (0 without cases).
     pub share: f64,
-    /// The braking of the most common mode among those above the limit, when at
-    /// least [`MIN_MODE_CASES`] were.
+    /// The most common braking among the landings above the limit (its modes summed),
+    /// when at least [`MIN_MODE_CASES`] were.
     pub braking: Option<Braking>,
-    /// That mode's share of the landings above the limit (0 when `braking` is none).
+    /// Its share of the landings above the limit (0 when `braking` is none).
     pub braking_share: f64,
     /// Every mode seen, most common first.
     pub modes: Vec<ModeShare>,
@@ -389,7 +390,21 @@ impl Exceedance {
         exceeding: u64,
         modes: Vec<ModeShare>,
     ) -> Exceedance {
-        let top = modes.first().filter(|_| exceeding >= MIN_MODE_CASES);
+        // The modes summed by braking: slowed too little and not stopped in time are
+        // both too little braking.
+        let mut by_braking: Vec<(Braking, f64)> = Vec::new();
+        for m in &modes {
+            let b = Braking::of(m.mode);
+            match by_braking.iter_mut().find(|(x, _)| *x == b) {
+                Some((_, share)) => *share += m.share,
+                None => by_braking.push((b, m.share)),
+            }
+        }
+        // The largest; on a tie the one of the more common mode (listed first).
+        let top = by_braking
+            .into_iter()
+            .reduce(|a, b| if b.1 > a.1 { b } else { a })
+            .filter(|_| exceeding >= MIN_MODE_CASES);
         Exceedance {
             temperature_k,
             limit_mps,
@@ -400,8 +415,8 @@ impl Exceedance {
             } else {
                 0.0
             },
-            braking: top.map(|m| Braking::of(m.mode)),
-            braking_share: top.map_or(0.0, |m| m.share),
+            braking: top.map(|(b, _)| b),
+            braking_share: top.map_or(0.0, |(_, share)| share),
             modes,
         }
     }
@@ -1207,6 +1222,25 @@ mod tests {
         assert!(r
             .words()
             .ends_with("rises more slowly with temperature) is what this row needs"));
+    }
+
+    #[test]
+    fn the_two_modes_of_too_little_braking_count_together() {
+        // 40 % slowed too little, 35 % not stopped in time, 25 % stopped too high: the
+        // most common mode is under half, but too little braking is three quarters.
+        let modes = vec![
+            mode(FailureMode::DescendingAtBurnout, 400, 1000),
+            mode(FailureMode::NotStoppedInTime, 350, 1000),
+            mode(FailureMode::StoppedHighAndFell, 250, 1000),
+        ];
+        let e = Exceedance::of(311.0, 3.5, BALANCE_CASES, 1000, modes);
+        assert_eq!(e.braking, Some(Braking::Under));
+        assert!(
+            (e.braking_share - 0.75).abs() < 1e-12,
+            "{}",
+            e.braking_share
+        );
+        assert_eq!(e.mostly(), Some(Braking::Under));
     }
 
     #[test]
