@@ -193,12 +193,9 @@ impl Change {
                 let n = self.value.round().max(0.0) as usize;
                 let values =
                     widened(&set.values, n, allowed).ok_or(ChangeError::CannotWiden { key })?;
-                let has_step = files
-                    .get(SYSTEM_FILE)
-                    .and_then(|b| std::str::from_utf8(b).ok())
-                    .is_some_and(|t| {
-                        json::value_span(strip_bom(t), &format!("design.{key}.step")).is_some()
-                    });
+                let has_step =
+                    json::value_span(json_of(files, SYSTEM_FILE)?, &format!("design.{key}.step"))
+                        .is_some();
                 if has_step {
                     // The same marks: the grid from/step/to reaches the new ends.
                     set_json(
@@ -434,11 +431,7 @@ fn entry<'v>(v: &'v mut serde_json::Value, key: &str) -> &'v mut serde_json::Val
 /// embedded data's section added (the one the data layer applies where it is missing).
 fn with_design_section(files: &DataFiles) -> Result<DataFiles, ChangeError> {
     let file = SYSTEM_FILE;
-    let text = files
-        .get(file)
-        .and_then(|b| std::str::from_utf8(b).ok())
-        .ok_or(ChangeError::Missing { file })?;
-    if json::value_span(strip_bom(text), "design").is_some() {
+    if json::value_span(json_of(files, file)?, "design").is_some() {
         return Ok(files.clone());
     }
     let embedded: serde_json::Value = serde_json::from_slice(
@@ -483,9 +476,11 @@ fn added_member(text: &mut String, path: &str, value: &serde_json::Value) -> boo
     true
 }
 
-/// `text` without a leading UTF-8 byte-order mark.
-fn strip_bom(text: &str) -> &str {
-    text.strip_prefix('\u{feff}').unwrap_or(text)
+/// The text of the JSON file `file` of `files`, as the data layer reads it (UTF-8, a
+/// byte-order mark dropped).
+fn json_of<'f>(files: &'f DataFiles, file: &'static str) -> Result<&'f str, ChangeError> {
+    let bytes = files.get(file).ok_or(ChangeError::Missing { file })?;
+    Ok(crate::data::json_text(file, bytes)?)
 }
 
 /// `files` with the values at `edits` (key paths, `design.min_row_kg`) of the JSON file
@@ -498,16 +493,11 @@ fn set_json(
     file: &'static str,
     edits: &[(&str, serde_json::Value)],
 ) -> Result<DataFiles, ChangeError> {
-    let bytes = files.get(file).ok_or(ChangeError::Missing { file })?;
     let json = |e: serde_json::Error| ChangeError::Csv {
         file,
         message: e.to_string(),
     };
-    let whole = std::str::from_utf8(bytes).map_err(|e| ChangeError::Csv {
-        file,
-        message: e.to_string(),
-    })?;
-    let mut text = strip_bom(whole).to_string();
+    let mut text = json_of(files, file)?.to_string();
     for (path, value) in edits {
         match json::value_span(&text, path) {
             Some(span) => text.replace_range(span, &value.to_string()),
