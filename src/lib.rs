@@ -17,7 +17,10 @@
 //! - [`lookup`]: the rigger's question answered from a chart;
 //! - [`plan`]: one drop's risk in its own conditions, from the chart's rig, and its
 //!   load card;
-//! - [`output`]: wording, text tables, plots and atomic writes, shared by every output.
+//! - [`output`]: wording, text tables and plots, shared by every output;
+//! - [`io`]: what lands on disk and is read back, apart from what it says: the output
+//!   directory's locks, atomic writes, a file set's manifest, publishing and recovery,
+//!   and inputs read safely.
 //!
 //! The command line lives in the binary (`src/cli/`): no library module sees clap, and
 //! no library code writes to stdout or stderr (the lints below; unit tests may print).
@@ -27,6 +30,7 @@
 pub mod chart;
 pub mod data;
 pub mod design;
+pub mod io;
 pub mod lookup;
 pub mod model;
 pub mod montecarlo;

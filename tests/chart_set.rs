@@ -1,4 +1,4 @@
-//! The chart is replaced as a whole or not at all (src/output/atomic.rs `publish_set`): a
+//! The chart is replaced as a whole or not at all (src/io/set.rs `publish_set`): a
 //! write interrupted or failing at any step leaves a reader the complete old set or
 //! the complete new one, never a mix; the next run leaves no temporary behind; files
 //! of an earlier set that a run does not write go with it, and no other file does.
@@ -8,7 +8,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 
 use retrorig::chart::export::KNOWN_FILES;
-use retrorig::output::atomic::{
+use retrorig::io::{
     publish_set, publish_set_with, read_set, vouch, withdraw_set, write_atomic, LOCK, MANIFEST,
 };
 
@@ -330,7 +330,7 @@ fn a_temporary_a_killed_figure_write_left_is_removed_and_a_users_part_file_kept(
     let dir = tmp.path();
     std::fs::write(dir.join(".fig.png.retrorig-Ab12Cd.tmp"), "half a png").expect("stray");
     std::fs::write(dir.join("fig.part"), "user data").expect("user file");
-    retrorig::output::atomic::write_atomic(&dir.join("fig.png"), b"png").expect("write");
+    retrorig::io::write_atomic(&dir.join("fig.png"), b"png").expect("write");
     assert_eq!(names(dir), ["fig.part", "fig.png"]);
 }
 
@@ -538,7 +538,7 @@ fn cli_a_second_run_into_a_directory_in_use_is_refused_at_once() {
     assert!(chart(&data, &out, "1", None).status.success());
     let before = files(&out);
     // Another run holds the directory: this process takes the run lock itself.
-    let held = retrorig::output::atomic::lock_run(&out).expect("the lock is free");
+    let held = retrorig::io::lock_run(&out).expect("the lock is free");
     let o = chart(&data, &out, "2", None);
     let err = one_line_naming(&o, 2, &out);
     assert!(err.contains("another retrorig run"), "{err}");

@@ -541,14 +541,14 @@ fn a_mission_is_published_as_one_set_and_never_over_a_chart() {
     let out = mission(tmp.path(), loads, Some(zones));
     assert!(matches!(out.status.code(), Some(0 | 1)), "{out:?}");
     // Its three files, vouched for by the set's manifest.
-    let set = retrorig::output::atomic::read_set(&tmp.path().join("m"))
+    let set = retrorig::io::read_set(&tmp.path().join("m"))
         .unwrap()
         .expect("a manifest");
     let names: Vec<&str> = set.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(names, ["load-cards.pdf", "mission.csv", "mission.json"]);
     // Into the chart's own directory it is refused, and the chart stands.
     let chart_dir = chart_file().parent().unwrap();
-    let before = retrorig::output::atomic::read_set(chart_dir).unwrap();
+    let before = retrorig::io::read_set(chart_dir).unwrap();
     let l = tmp.path().join("loads.csv");
     let o = retrorig()
         .args(["plan", "--data", s(data_dir()), "--chart", s(chart_file())])
@@ -562,9 +562,6 @@ fn a_mission_is_published_as_one_set_and_never_over_a_chart() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2), "{o:?}");
     assert!(String::from_utf8_lossy(&o.stderr).contains("holds another set of files"));
-    assert_eq!(
-        retrorig::output::atomic::read_set(chart_dir).unwrap(),
-        before
-    );
+    assert_eq!(retrorig::io::read_set(chart_dir).unwrap(), before);
     assert!(!chart_dir.join("mission.csv").exists());
 }

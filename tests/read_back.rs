@@ -9,7 +9,7 @@
 use std::path::Path;
 
 use retrorig::chart::held::HeldChart;
-use retrorig::output::atomic::sha256_hex;
+use retrorig::io::sha256_hex;
 use retrorig::verdict::validate::Verdict;
 
 mod common;

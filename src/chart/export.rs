@@ -1,5 +1,5 @@
 //! The chart's files, one exporter each behind one small trait, rendered first and
-//! then published as one set ([`publish_set`](crate::output::atomic::publish_set): the set is
+//! then published as one set ([`publish_set`](crate::io::publish_set): the set is
 //! replaced as a whole or not at all, its manifest `chart-set.json` written last). Every exporter reads the one chart model,
 //! [`Chart`], and nothing else.
 
@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::output::atomic::{publish_set_with, Stage, WriteError};
+use crate::io::{publish_set_with, Stage, WriteError};
 
 use crate::chart::layout::Layout;
 use crate::chart::model::{Chart, Deciding};
@@ -280,7 +280,7 @@ pub const KNOWN_FILES: [&str; 6] = [
 ];
 
 /// Render every exporter first, then replace the chart's set in `dir` as a whole
-/// ([`publish_set`](crate::output::atomic::publish_set)): a rendering failure writes nothing, a write failure leaves the
+/// ([`publish_set`](crate::io::publish_set)): a rendering failure writes nothing, a write failure leaves the
 /// previous set as it was.
 ///
 /// # Errors

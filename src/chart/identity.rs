@@ -3,13 +3,17 @@
 //! chart`) or rigs designed to pass (`retrorig design`) — its id, and its file name
 //! ("the designed chart 1a2b3c4d5e6f (validation.json)"). A chart from before kinds and
 //! ids were recorded is told apart by the design record its set holds beside it, and
-//! named by the short hash of its data files, as its pages print it. Pure: the caller
-//! reads the file and looks beside it.
+//! named by the short hash of its data files, as its pages print it. Pure but for
+//! [`holds_designed_set`], which reads a set's manifest: the caller reads the file and
+//! looks beside it.
+
+use std::path::Path;
 
 use crate::chart::held::HeldChart;
 pub use crate::chart::model::ChartKind;
 use crate::chart::model::Provenance;
 use crate::chart::record::Record;
+use crate::io::read_manifest;
 
 /// A chart named without the machine's directories.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -87,6 +91,12 @@ impl std::fmt::Display for ChartName {
             (None, None) => write!(f, "the {kind} ({file})"),
         }
     }
+}
+
+/// Whether the set published in `dir` is a designed chart's (its manifest names
+/// `design.json`); `false` where there is no set or its manifest cannot be read.
+pub fn holds_designed_set(dir: &Path) -> bool {
+    matches!(read_manifest(dir), Ok(Some(m)) if m.entry("design.json").is_some())
 }
 
 #[cfg(test)]

@@ -379,7 +379,7 @@ impl Layout {
         let read = |name: &str| {
             let path = dir.join(name);
             let shown = path.display().to_string();
-            crate::output::atomic::read_regular_text(&path)
+            crate::io::read_regular_text(&path)
                 .map(|text| (shown.clone(), text))
                 .map_err(|e| LayoutError {
                     file: shown,

@@ -15,13 +15,14 @@ use retrorig::chart::compare::{compare, report_text, ChartKind, Previous};
 use retrorig::chart::export::{
     export_all_with, ChangesCsv, CsvChart, ExportError, Exporter, JsonValidation, PdfChart,
 };
+use retrorig::chart::identity::holds_designed_set;
 use retrorig::chart::layout::Layout;
 use retrorig::chart::model::{Chart, Summary};
 use retrorig::chart::pdf::check_layout;
 use retrorig::data::System;
+use retrorig::io::{lock_run, LockError, RunLock, SetError, Stage};
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::engine::RunPlan;
-use retrorig::output::atomic::{holds_designed_set, lock_run, LockError, RunLock, SetError, Stage};
 use retrorig::output::wording::MassRange;
 use retrorig::verdict::validate::{
     self, validate_rows, whole_batches, Claim, Estimator, Plan, Verdict,
@@ -285,7 +286,7 @@ pub(crate) fn previous_chart(old: &Path, expected: ChartKind) -> Result<Previous
         .file_name()
         .and_then(|n| n.to_str())
         .unwrap_or_default();
-    let vouched = retrorig::output::atomic::read_set(dir).map_err(|e| match e {
+    let vouched = retrorig::io::read_set(dir).map_err(|e| match e {
         e @ SetError::Read { .. } => Failure::io(format!("--compare {shown}: {e}")),
         e => Failure::usage(format!("--compare {shown}: {e}")),
     })?;
@@ -294,7 +295,7 @@ pub(crate) fn previous_chart(old: &Path, expected: ChartKind) -> Result<Previous
             let bytes = files.iter().find(|(n, _)| n == name).ok_or_else(|| {
                 Failure::usage(format!(
                     "--compare {shown}: {} names no {name}: compare a chart's validation.json or its directory",
-                    dir.join(retrorig::output::atomic::MANIFEST).display()
+                    dir.join(retrorig::io::MANIFEST).display()
                 ))
             })?;
             let text = String::from_utf8(bytes.1.clone()).map_err(|_| {
@@ -303,14 +304,14 @@ pub(crate) fn previous_chart(old: &Path, expected: ChartKind) -> Result<Previous
             (text, files.iter().any(|(n, _)| n == "design.json"))
         }
         None => {
-            let text = retrorig::output::atomic::read_regular_text(&path).map_err(|e| {
+            let text = retrorig::io::read_regular_text(&path).map_err(|e| {
                 Failure::unreadable(
                     &e,
                     format!("--compare {shown}: could not read {}: {e}", path.display()),
                 )
             })?;
             // No manifest, or one that vouches for nothing (a withdrawn set).
-            match retrorig::output::atomic::vouch(&path, text.as_bytes()) {
+            match retrorig::io::vouch(&path, text.as_bytes()) {
                 Ok(()) | Err(SetError::NoManifest { .. }) => {}
                 Err(e @ SetError::Read { .. }) => {
                     return Err(Failure::io(format!("--compare {shown}: {e}")))

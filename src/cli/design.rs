@@ -24,7 +24,7 @@ use retrorig::design::output::{assemble, JsonFile};
 use retrorig::design::result::DesignReport;
 use retrorig::design::run::{design, Budget};
 use retrorig::design::suggest::{suggest, suggested_chart, words, Suggestions, Trial};
-use retrorig::output::atomic::publish_set;
+use retrorig::io::publish_set;
 use retrorig::output::wording;
 use retrorig::solver::Tables;
 use retrorig::verdict::validate::{whole_batches, Plan};
@@ -140,7 +140,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
 /// this tool writes there), and the directories when they are left empty; a directory
 /// without a manifest is not ours and is left alone.
 fn remove_suggested(dir: &std::path::Path) -> Result<(), Failure> {
-    use retrorig::output::atomic::{withdraw_set, MANIFEST};
+    use retrorig::io::{withdraw_set, MANIFEST};
     let data = dir.join("data");
     for (d, known) in [
         (dir, &KNOWN_FILES[..]),

@@ -19,11 +19,11 @@ use retrorig::chart::ballast::{Ballast, BallastRow};
 use retrorig::chart::held::{HeldChart, HeldRig, HeldRow};
 use retrorig::chart::model::{ChartKind, Deciding, FileHash, DO_NOT_RIG};
 use retrorig::data::Dataset;
+use retrorig::io::SetError;
 use retrorig::lookup::{
     describe_held, lookup_held, parse_weight, ChartRange, LookupError, LookupFailure, Weight,
 };
 use retrorig::model::units::kg_to_lb;
-use retrorig::output::atomic::SetError;
 use retrorig::output::wording::MassRange;
 use retrorig::verdict::validate::Verdict;
 
@@ -259,9 +259,9 @@ pub(crate) fn held_chart(
     path: &Path,
 ) -> Result<HeldChart, Failure> {
     let shown = path.display().to_string();
-    let body = retrorig::output::atomic::read_regular_text(path)
+    let body = retrorig::io::read_regular_text(path)
         .map_err(|e| Failure::unreadable(&e, format!("--chart {shown}: could not read: {e}")))?;
-    retrorig::output::atomic::vouch(path, body.as_bytes()).map_err(|e| match e {
+    retrorig::io::vouch(path, body.as_bytes()).map_err(|e| match e {
         SetError::Read { .. } | SetError::BadManifest { .. } => {
             Failure::usage(format!("--chart {e}"))
         }

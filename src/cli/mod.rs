@@ -169,7 +169,7 @@ pub(crate) const LOCK_WAIT_VAR: &str = "RETRORIG_LOCK_WAIT";
 /// How this process's writers wait for another run's lock on an output directory:
 /// at most [`LOCK_WAIT_VAR`] seconds, saying so once on stderr.
 fn lock_waiting() -> Result<(), Failure> {
-    use retrorig::output::atomic::{set_waiting, Waiting, DEFAULT_LOCK_WAIT};
+    use retrorig::io::{set_waiting, Waiting, DEFAULT_LOCK_WAIT};
     let timeout = match std::env::var(LOCK_WAIT_VAR) {
         Err(_) => DEFAULT_LOCK_WAIT,
         Ok(text) => match text.trim().parse::<f64>() {

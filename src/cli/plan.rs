@@ -23,8 +23,8 @@ use super::{case_count, to_json, DataArgs, Failure, McArgs};
 use retrorig::chart::held::HeldChart;
 use retrorig::chart::pdf::sheet::render_sheets;
 use retrorig::data::Dataset;
+use retrorig::io::{publish_set, read_manifest, write_atomic, MANIFEST};
 use retrorig::lookup::{lookup_held, ChartRange, LookupFailure, Weight};
-use retrorig::output::atomic::{publish_set, read_manifest, write_atomic, MANIFEST};
 
 /// The files a mission writes into its `--out`, published as one set.
 const MISSION_FILES: [&str; 3] = ["load-cards.pdf", "mission.csv", "mission.json"];

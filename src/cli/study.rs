@@ -635,6 +635,5 @@ fn write_plot(report: &impl Report, path: &Path, format: PlotFormat) -> Result<(
         PlotFormat::Svg => render_panels_svg(&specs, cols, w, h).map(String::into_bytes),
     }
     .map_err(|e| Failure::usage(message(e.to_string())))?;
-    retrorig::output::atomic::write_atomic(path, &bytes)
-        .map_err(|e| Failure::io(message(e.to_string())))
+    retrorig::io::write_atomic(path, &bytes).map_err(|e| Failure::io(message(e.to_string())))
 }

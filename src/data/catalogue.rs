@@ -340,11 +340,10 @@ impl Catalogue {
         let mut contents = Vec::with_capacity(EMBEDDED.len());
         for (name, _) in EMBEDDED {
             let path = dir.join(name);
-            let bytes =
-                crate::output::atomic::read_regular(&path).map_err(|source| DataError::Io {
-                    path: path.clone(),
-                    source,
-                })?;
+            let bytes = crate::io::read_regular(&path).map_err(|source| DataError::Io {
+                path: path.clone(),
+                source,
+            })?;
             contents.push((name, bytes));
         }
         let files: Vec<(&str, &[u8])> = contents.iter().map(|(n, b)| (*n, b.as_slice())).collect();

@@ -136,7 +136,7 @@ impl DataFiles {
         let mut variables_name = VARIABLES_FILE.to_string();
         for name in DATA_FILE_NAMES {
             let path = dir.join(name);
-            let bytes = match crate::output::atomic::read_regular(&path) {
+            let bytes = match crate::io::read_regular(&path) {
                 Ok(b) => {
                     if name == VARIABLES_FILE {
                         variables_name = path.display().to_string();

@@ -163,7 +163,7 @@ pub struct Source {
 }
 
 /// SHA-256 of `bytes` as lower-case hex: the provenance hash of a data file.
-pub use crate::output::atomic::sha256_hex;
+pub use crate::io::sha256_hex;
 
 /// Newtons to kilonewtons.
 pub fn n_to_kn(n: i64) -> f64 {

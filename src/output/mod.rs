@@ -1,10 +1,6 @@
-//! What a person reads and what lands on disk: numbers and rigs in words ([`wording`]),
-//! text tables ([`table`]), figures ([`plot`]) and atomic writes of every output file
-//! ([`atomic`]).
+//! What a person reads: numbers and rigs in words ([`wording`]), text tables
+//! ([`table`]) and figures ([`plot`]). How the files land on disk is [`crate::io`]'s.
 
-// The output directory's lock is one `libc::flock` call (atomic.rs, `lock_dir`).
-#[allow(unsafe_code)]
-pub mod atomic;
 pub mod plot;
 pub mod table;
 pub mod wording;

@@ -1,0 +1,25 @@
+//! What lands on disk and what is read back, apart from what it says: the output
+//! directory's locks ([`lock_run`], and the lock every writer takes), one file written
+//! atomically ([`write_atomic`]), the [`Manifest`] of a set of files, a set published as
+//! a whole and recovered after an interrupted publish ([`publish_set`], [`read_set`]),
+//! and inputs read without blocking on a special file ([`read_regular`]). It knows no
+//! chart, design or data file: the layers above it use it.
+//!
+//! Temporaries and staging directories carry this tool's name (`.NAME.retrorig-XXXXXX.tmp`,
+//! `.retrorig-staging-XXXXXX`, random suffixes created fresh, never shared with an
+//! existing file): a user's `fig.part` or `.rigging-chart.pdf.tmp` is never touched.
+//! A writer holds an exclusive lock on the directory (`flock` on Unix) while it writes,
+//! so the next writer knows that any such temporary it finds was left by a killed run
+//! and removes it.
+
+mod lock;
+mod manifest;
+mod read;
+mod set;
+mod write;
+
+pub use lock::{lock_run, set_waiting, LockError, RunLock, Waiting, DEFAULT_LOCK_WAIT, LOCK};
+pub use manifest::{read_manifest, sha256_hex, vouch, Manifest, ManifestEntry, SetError, MANIFEST};
+pub use read::{read_regular, read_regular_text};
+pub use set::{publish_set, publish_set_with, read_set, withdraw_set, SetFiles, Stage};
+pub use write::{write_atomic, WriteError};

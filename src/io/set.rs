@@ -1,0 +1,436 @@
+//! A set of files published as a whole ([`publish_set`], the chart): every file is
+//! written and synced in a fresh staging directory inside the output directory, then
+//! renamed into place, and the set's manifest ([`MANIFEST`], each file's name and
+//! SHA-256) is renamed in last. The manifest is the commit point: until it is replaced
+//! it names the old set, whose files stay either in place or (once replaced) as saved
+//! copies in the staging directory; after it, the new set is in place. A reader that
+//! follows the manifest ([`read_set`], [`vouch`](super::vouch)) finds the complete old
+//! set or the complete new one, never a mix. A failure before the commit puts every
+//! replaced or removed file back, and the next writer recovers what a killed one left.
+
+use std::collections::BTreeSet;
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use super::lock::lock_dir;
+use super::manifest::{read_manifest, sha256_hex, Manifest, SetError, MANIFEST};
+use super::read::read_regular;
+use super::write::{
+    dir_of, fail, is_our_temporary, is_random, write_atomic_locked, WriteError, RAND_LEN,
+};
+
+/// Prefix of a staging directory's name.
+const STAGING_PREFIX: &str = ".retrorig-staging-";
+/// Inside a staging directory: the saved copies of the files a publish replaces.
+const PREVIOUS: &str = "previous";
+
+/// Whether `name` is one of this tool's staging directories.
+fn is_our_staging(name: &str) -> bool {
+    name.strip_prefix(STAGING_PREFIX).is_some_and(is_random)
+}
+
+/// What every writer into `dir` does first, with the directory's lock held: put back
+/// the files of the published set that a killed publish had moved aside
+/// ([`recover`]), and only then remove what killed runs left ([`clean_stale`]) — the
+/// other order would delete the saved copies the manifest's set lives in.
+pub(super) fn settle(dir: &Path) {
+    recover(dir);
+    clean_stale(dir);
+}
+
+/// Remove the temporaries and staging directories killed runs left in `dir`. Call
+/// with the directory's lock held: no live writer then owns any of them. Best effort:
+/// what cannot be removed now is tried again by the next run.
+fn clean_stale(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let Ok(kind) = e.file_type() else { continue };
+        if kind.is_file() && is_our_temporary(name) {
+            let _ = std::fs::remove_file(e.path());
+        } else if kind.is_dir() && is_our_staging(name) {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
+}
+
+fn sync_dir(dir: &Path) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        File::open(dir)?.sync_all()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = dir;
+        Ok(())
+    }
+}
+
+/// The files of a set read back: each name with its bytes, in the manifest's order.
+pub type SetFiles = Vec<(String, Vec<u8>)>;
+
+/// Read the set the manifest in `dir` names, every file checked against it: the
+/// file in place, or, while a run replacing the set is under way or was killed
+/// before its commit, the saved copy in its staging directory. `None` when the
+/// directory has no manifest or one that vouches for no file.
+///
+/// # Errors
+/// [`SetError`] when the manifest cannot be read or a named file is found nowhere
+/// with the bytes it names.
+pub fn read_set(dir: &Path) -> Result<Option<SetFiles>, SetError> {
+    let Some(m) = read_manifest(dir)? else {
+        return Ok(None);
+    };
+    if m.files.is_empty() {
+        return Ok(None);
+    }
+    let saved = saved_copies(dir);
+    m.files
+        .iter()
+        .map(|e| {
+            let candidates = std::iter::once(dir.join(&e.name))
+                .chain(saved.iter().map(|s| s.join(&e.name)))
+                .filter(|_| is_plain_name(&e.name));
+            for p in candidates {
+                if let Ok(b) = read_regular(&p) {
+                    if sha256_hex(&b) == e.sha256 {
+                        return Ok((e.name.clone(), b));
+                    }
+                }
+            }
+            Err(SetError::NotVouched {
+                path: dir.join(&e.name),
+                manifest: dir.join(MANIFEST),
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map(Some)
+}
+
+/// The directories of saved copies in `dir`'s staging directories.
+fn saved_copies(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut v: Vec<PathBuf> = entries
+        .flatten()
+        .filter(|e| e.file_name().to_str().is_some_and(is_our_staging))
+        .map(|e| e.path().join(PREVIOUS))
+        .collect();
+    v.sort();
+    v
+}
+
+/// Undo what a run killed before its commit did: put back, from its saved copies,
+/// every file of the set the manifest names that is no longer in place. Call with the
+/// directory's lock held, before [`clean_stale`] removes the copies.
+fn recover(dir: &Path) {
+    let Ok(Some(m)) = read_manifest(dir) else {
+        return;
+    };
+    let saved = saved_copies(dir);
+    for e in m.files.iter().filter(|e| is_plain_name(&e.name)) {
+        let target = dir.join(&e.name);
+        let holds = |p: &Path| read_regular(p).is_ok_and(|b| sha256_hex(&b) == e.sha256);
+        if holds(&target) {
+            continue;
+        }
+        if let Some(copy) = saved.iter().map(|s| s.join(&e.name)).find(|p| holds(p)) {
+            let _ = std::fs::rename(copy, &target);
+        }
+    }
+    let _ = sync_dir(dir);
+}
+
+/// A step of [`publish_set_with`], passed to its hook just before the step is taken.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage<'a> {
+    /// Write and sync this file in the staging directory.
+    Stage(&'a str),
+    /// Sync the staging directory. Nothing in the target directory has changed yet.
+    Sync,
+    /// Save a copy of this file of the old set in the staging directory.
+    Save(&'a str),
+    /// No manifest vouched for the old files: write one that vouches for nothing.
+    Withdraw,
+    /// Rename this new file into place.
+    Replace(&'a str),
+    /// Remove this file of the old set that the new set does not have.
+    Remove(&'a str),
+    /// Rename the new manifest into place: the commit.
+    Publish,
+    /// Remove the staging directory (a failure here leaves it for the next run).
+    Clean,
+}
+
+impl std::fmt::Display for Stage<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Stage::Stage(n) => write!(f, "stage:{n}"),
+            Stage::Sync => f.write_str("sync"),
+            Stage::Save(n) => write!(f, "save:{n}"),
+            Stage::Withdraw => f.write_str("withdraw"),
+            Stage::Replace(n) => write!(f, "replace:{n}"),
+            Stage::Remove(n) => write!(f, "remove:{n}"),
+            Stage::Publish => f.write_str("publish"),
+            Stage::Clean => f.write_str("clean"),
+        }
+    }
+}
+
+/// [`publish_set_with`] with no hook.
+///
+/// # Errors
+/// As [`publish_set_with`].
+pub fn publish_set(
+    dir: &Path,
+    files: &[(&str, &[u8])],
+    known: &[&str],
+) -> Result<Vec<PathBuf>, WriteError> {
+    publish_set_with(dir, files, known, &mut |_| Ok(()))
+}
+
+/// Replace the set of files in `dir` (created if missing) with `files` as a whole,
+/// and write its [`MANIFEST`] last; the paths written, in order.
+///
+/// Files of the old set that the new one lacks are removed with it: the names the
+/// old manifest lists and the names in `known` (every file the tool can write
+/// there), never any other file. `hook` is called before each [`Stage`]; an error it
+/// returns fails that step as the operating system's would (tests inject faults
+/// through it).
+///
+/// # Errors
+/// [`WriteError`] naming the file or directory that could not be written, or the
+/// name that a directory or other non-file holds. Every file is then as before the
+/// call, and no temporary is left.
+pub fn publish_set_with(
+    dir: &Path,
+    files: &[(&str, &[u8])],
+    known: &[&str],
+    hook: &mut dyn FnMut(Stage<'_>) -> std::io::Result<()>,
+) -> Result<Vec<PathBuf>, WriteError> {
+    std::fs::create_dir_all(dir).map_err(fail(dir))?;
+    let lock = lock_dir(dir)?;
+    if lock.is_some() {
+        settle(dir);
+    }
+    // A manifest that cannot be read is replaced; its names are then unknown.
+    let old = read_manifest(dir).ok().flatten();
+    let new_names: BTreeSet<&str> = files.iter().map(|(n, _)| *n).collect();
+    let mut stale: Vec<&str> = known
+        .iter()
+        .copied()
+        .chain(
+            old.iter()
+                .flat_map(|m| m.files.iter().map(|e| e.name.as_str())),
+        )
+        .filter(|n| !new_names.contains(n) && *n != MANIFEST && is_plain_name(n))
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    stale.retain(|n| dir.join(n).symlink_metadata().is_ok());
+    for n in new_names.iter().chain(&stale).chain(&[MANIFEST]) {
+        in_the_way(&dir.join(n))?;
+    }
+    let staging = tempfile::Builder::new()
+        .prefix(STAGING_PREFIX)
+        .rand_bytes(RAND_LEN)
+        .tempdir_in(dir)
+        .map_err(fail(&dir.join(STAGING_PREFIX)))?
+        .keep();
+    let staged = stage(&staging, files, hook);
+    let result = staged.and_then(|()| swap(dir, &staging, files, &stale, old.is_none(), hook));
+    match result {
+        Ok(()) => {
+            if hook(Stage::Clean).is_ok() {
+                let _ = std::fs::remove_dir_all(&staging);
+            }
+            Ok(files.iter().map(|(n, _)| dir.join(n)).collect())
+        }
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&staging);
+            Err(e)
+        }
+    }
+}
+
+/// A name directly inside the directory (the old manifest's names are not trusted
+/// to be).
+fn is_plain_name(n: &str) -> bool {
+    !n.is_empty() && n != "." && n != ".." && !n.contains(['/', '\\'])
+}
+
+/// Withdraw the set published in `dir`, if any: under the directory's lock, after
+/// recovering what a killed run left, the manifest goes first — from then on nothing
+/// there is vouched for, whenever the process dies — and then the files it named and
+/// the names in `known`, never any other file. The directory is left in place.
+///
+/// # Errors
+/// [`WriteError`] naming the first file that could not be removed (the manifest is
+/// then already gone: what is left is not vouched for).
+pub fn withdraw_set(dir: &Path, known: &[&str]) -> Result<(), WriteError> {
+    if !dir.is_dir() {
+        return Ok(());
+    }
+    let lock = lock_dir(dir)?;
+    if lock.is_some() {
+        settle(dir);
+    }
+    let old = read_manifest(dir).ok().flatten();
+    let names: BTreeSet<&str> = known
+        .iter()
+        .copied()
+        .chain(
+            old.iter()
+                .flat_map(|m| m.files.iter().map(|e| e.name.as_str())),
+        )
+        .filter(|n| is_plain_name(n) && *n != MANIFEST)
+        .collect();
+    let remove = |path: &Path| match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(fail(path)(e)),
+        _ => Ok(()),
+    };
+    remove(&dir.join(MANIFEST))?;
+    sync_dir(dir).map_err(fail(dir))?;
+    for n in names {
+        let path = dir.join(n);
+        if path.symlink_metadata().is_ok_and(|m| !m.is_dir()) {
+            remove(&path)?;
+        }
+    }
+    sync_dir(dir).map_err(fail(dir))
+}
+
+/// An error when `path` holds something a file cannot be renamed over.
+fn in_the_way(path: &Path) -> Result<(), WriteError> {
+    match path.symlink_metadata() {
+        Ok(m) if m.is_dir() => Err(fail(path)(std::io::Error::new(
+            std::io::ErrorKind::IsADirectory,
+            "a directory is in the way",
+        ))),
+        Ok(m) if !m.is_file() && !m.file_type().is_symlink() => {
+            Err(fail(path)(std::io::Error::other("not a regular file")))
+        }
+        _ => Ok(()),
+    }
+}
+
+fn stage(
+    staging: &Path,
+    files: &[(&str, &[u8])],
+    hook: &mut dyn FnMut(Stage<'_>) -> std::io::Result<()>,
+) -> Result<(), WriteError> {
+    for (name, bytes) in files {
+        let path = staging.join(name);
+        hook(Stage::Stage(name))
+            .and_then(|()| {
+                let mut f = File::create_new(&path)?;
+                f.write_all(bytes)?;
+                f.sync_all()
+            })
+            .map_err(fail(&dir_of(staging).join(name)))?;
+    }
+    let manifest = Manifest::of(files).bytes();
+    hook(Stage::Sync)
+        .and_then(|()| {
+            let mut f = File::create_new(staging.join(MANIFEST))?;
+            f.write_all(&manifest)?;
+            f.sync_all()?;
+            sync_dir(staging)
+        })
+        .map_err(fail(staging))
+}
+
+/// What the swap changed so far, to be undone on failure.
+#[derive(Default)]
+struct Undo {
+    /// Names now holding a new file or removed, and whether a saved copy exists.
+    touched: Vec<(String, bool)>,
+    withdrawn: bool,
+}
+
+fn swap(
+    dir: &Path,
+    staging: &Path,
+    files: &[(&str, &[u8])],
+    stale: &[&str],
+    unvouched: bool,
+    hook: &mut dyn FnMut(Stage<'_>) -> std::io::Result<()>,
+) -> Result<(), WriteError> {
+    let saved = staging.join(PREVIOUS);
+    let mut undo = Undo::default();
+    let result = (|| {
+        std::fs::create_dir(&saved).map_err(fail(&saved))?;
+        let mut had = BTreeSet::new();
+        for n in files.iter().map(|(n, _)| *n).chain(stale.iter().copied()) {
+            let target = dir.join(n);
+            if target.symlink_metadata().is_err() {
+                continue;
+            }
+            hook(Stage::Save(n))
+                .and_then(|()| save_copy(&target, &saved.join(n)))
+                .map_err(fail(&target))?;
+            had.insert(n);
+        }
+        sync_dir(&saved).map_err(fail(&saved))?;
+        if unvouched {
+            let path = dir.join(MANIFEST);
+            hook(Stage::Withdraw).map_err(fail(&path))?;
+            let none = Manifest::of(&[]).bytes();
+            write_atomic_locked(&path, &none)?;
+            undo.withdrawn = true;
+        }
+        for (n, _) in files {
+            let target = dir.join(n);
+            hook(Stage::Replace(n))
+                .and_then(|()| std::fs::rename(staging.join(n), &target))
+                .map_err(fail(&target))?;
+            undo.touched.push(((*n).to_string(), had.contains(n)));
+        }
+        for n in stale {
+            let target = dir.join(n);
+            hook(Stage::Remove(n))
+                .and_then(|()| std::fs::remove_file(&target))
+                .map_err(fail(&target))?;
+            undo.touched.push(((*n).to_string(), true));
+        }
+        sync_dir(dir).map_err(fail(dir))?;
+        let manifest = dir.join(MANIFEST);
+        hook(Stage::Publish)
+            .and_then(|()| std::fs::rename(staging.join(MANIFEST), &manifest))
+            .map_err(fail(&manifest))?;
+        // Committed: the new set is in place whether or not this sync succeeds.
+        let _ = sync_dir(dir);
+        Ok(())
+    })();
+    if result.is_err() {
+        // Put the old set back: its saved copies over the new files, and no file
+        // where there was none.
+        for (n, had) in undo.touched.iter().rev() {
+            let target = dir.join(n);
+            let _ = if *had {
+                std::fs::rename(saved.join(n), &target)
+            } else {
+                std::fs::remove_file(&target)
+            };
+        }
+        if undo.withdrawn {
+            let _ = std::fs::remove_file(dir.join(MANIFEST));
+        }
+        let _ = sync_dir(dir);
+    }
+    result
+}
+
+/// A copy of `from` at `to`: a hard link where the file system allows, else the bytes.
+fn save_copy(from: &Path, to: &Path) -> std::io::Result<()> {
+    if std::fs::hard_link(from, to).is_ok() {
+        return Ok(());
+    }
+    std::fs::copy(from, to)?;
+    File::open(to)?.sync_all()
+}

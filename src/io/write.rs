@@ -1,0 +1,196 @@
+//! One file written atomically ([`write_atomic`], the study figures, a load card): the
+//! bytes go to a fresh temporary beside the target, are synced, and the temporary is
+//! renamed over the target. An interrupted run leaves the previous file whole, never a
+//! partial one.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use super::lock::lock_dir;
+use super::set::settle;
+
+/// What a temporary's name carries between the target's name and the random part.
+const TEMP_TAG: &str = ".retrorig-";
+const TEMP_SUFFIX: &str = ".tmp";
+/// Length of the random part of a temporary's or staging directory's name.
+pub(super) const RAND_LEN: usize = 6;
+
+/// A file that could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("could not write {}: {source}", path.display())]
+pub struct WriteError {
+    /// The file (or, when it could not be created, the temporary beside it).
+    pub path: PathBuf,
+    /// What the operating system said.
+    pub source: std::io::Error,
+}
+
+pub(super) fn fail(path: &Path) -> impl FnOnce(std::io::Error) -> WriteError {
+    let path = path.to_path_buf();
+    move |source| WriteError { path, source }
+}
+
+pub(super) fn dir_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
+pub(super) fn is_random(s: &str) -> bool {
+    s.len() == RAND_LEN && s.bytes().all(|b| b.is_ascii_alphanumeric())
+}
+
+/// Whether `name` is one of this tool's temporaries (`.NAME.retrorig-XXXXXX.tmp`).
+pub(super) fn is_our_temporary(name: &str) -> bool {
+    name.strip_prefix('.')
+        .and_then(|n| n.strip_suffix(TEMP_SUFFIX))
+        .and_then(|n| n.rsplit_once(TEMP_TAG))
+        .is_some_and(|(target, random)| !target.is_empty() && is_random(random))
+}
+
+/// Write `bytes` to `path` atomically; the directory must exist.
+///
+/// The file gets the permissions of a newly created file (read-write for everyone
+/// the umask allows), not the owner-only ones of a temporary. Temporaries that killed
+/// runs left beside it are removed.
+///
+/// # Errors
+/// [`WriteError`] naming `path` (or the temporary) when the temporary cannot be
+/// created, written or synced, or cannot be renamed over `path`.
+///
+/// # Examples
+/// ```
+/// let dir = tempfile::tempdir()?;
+/// let path = dir.path().join("fig.svg");
+/// retrorig::io::write_atomic(&path, b"<svg/>")?;
+/// assert_eq!(std::fs::read(&path)?, b"<svg/>");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+    let dir = dir_of(path);
+    let lock = lock_dir(dir)?;
+    if lock.is_some() {
+        settle(dir);
+    }
+    write_atomic_locked(path, bytes)
+}
+
+/// [`write_atomic`] with the directory's lock already held (or unavailable).
+pub(super) fn write_atomic_locked(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+    let name = path.file_name().ok_or_else(|| {
+        fail(path)(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a file name",
+        ))
+    })?;
+    let dir = dir_of(path);
+    let mut prefix = std::ffi::OsString::from(".");
+    prefix.push(name);
+    prefix.push(TEMP_TAG);
+    let mut tmp = temp_builder(&prefix)
+        .tempfile_in(dir)
+        .map_err(fail(&dir.join(&prefix)))?;
+    let written = tmp.write_all(bytes).and_then(|()| tmp.as_file().sync_all());
+    written.map_err(fail(tmp.path()))?;
+    // On failure the temporary comes back inside the error and is removed when the
+    // error is dropped.
+    tmp.persist(path).map_err(|e| fail(path)(e.error))?;
+    Ok(())
+}
+
+fn temp_builder(prefix: &std::ffi::OsStr) -> tempfile::Builder<'_, 'static> {
+    let mut b = tempfile::Builder::new();
+    b.prefix(prefix).suffix(TEMP_SUFFIX).rand_bytes(RAND_LEN);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        b.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .expect("read dir")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn replaces_the_target_and_leaves_no_temporary() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("chart.csv");
+        std::fs::write(&path, "old").expect("seed file");
+        write_atomic(&path, b"new").expect("write");
+        assert_eq!(std::fs::read(&path).expect("read"), b"new");
+        assert_eq!(names(dir.path()), ["chart.csv"]);
+    }
+
+    /// The old study plot writer used `fig.part`, the old chart writer
+    /// `.NAME.tmp-PID`: files with those names belong to the user and survive.
+    #[test]
+    fn never_clobbers_a_file_named_like_a_temporary() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("fig.png");
+        let theirs = [
+            "fig.part".to_string(),
+            format!(".fig.png.tmp-{}", std::process::id()),
+            ".fig.png.tmp".to_string(),
+        ];
+        for n in &theirs {
+            std::fs::write(dir.path().join(n), "user data").expect("seed file");
+        }
+        write_atomic(&path, b"png").expect("write");
+        for n in &theirs {
+            assert_eq!(
+                std::fs::read(dir.path().join(n)).expect("still there"),
+                b"user data",
+                "{n}"
+            );
+        }
+        assert_eq!(names(dir.path()).len(), theirs.len() + 1);
+    }
+
+    #[test]
+    fn a_failed_rename_names_the_target_and_removes_the_temporary() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        // A non-empty directory where the file should go: the rename must fail.
+        let path = dir.path().join("validation.json");
+        std::fs::create_dir(&path).expect("dir");
+        std::fs::write(path.join("keep"), "x").expect("seed file");
+        let e = write_atomic(&path, b"{}").expect_err("cannot replace a directory");
+        assert_eq!(e.path, path);
+        assert!(e.to_string().contains("validation.json"), "{e}");
+        assert_eq!(names(dir.path()), ["validation.json"]);
+    }
+
+    #[test]
+    fn a_missing_directory_is_an_error_naming_it() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("no-such-dir").join("fig.svg");
+        let e = write_atomic(&path, b"x").expect_err("no directory");
+        assert!(e.path.starts_with(dir.path().join("no-such-dir")), "{e}");
+        assert!(names(dir.path()).is_empty());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn the_file_is_not_owner_only_like_a_temporary() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("chart.pdf");
+        write_atomic(&path, b"%PDF").expect("write");
+        // What a plain create gives under this process's umask.
+        let plain = dir.path().join("plain");
+        std::fs::write(&plain, b"").expect("plain file");
+        let mode = |p: &Path| std::fs::metadata(p).expect("meta").permissions().mode() & 0o777;
+        assert_eq!(mode(&path), mode(&plain));
+    }
+}
