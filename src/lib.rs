@@ -1,6 +1,7 @@
 //! retrorig: parachute and retrorocket catalogues in, validated rigging charts out.
 //!
-//! Data flows one way: data files → [`data`] → [`solver`] → [`verdict`] → [`chart`].
+//! Data flows one way: data files → [`data`] → [`solver`] → [`verdict`] → [`chart`] →
+//! [`render`].
 //! Each top-level module is one part of the architecture:
 //!
 //! - [`model`]: the physics of one landing (units, atmosphere, the descent model);
@@ -10,8 +11,10 @@
 //!   space;
 //! - [`solver`]: the report's mass-class tables and rigging rows;
 //! - [`verdict`]: every row validated with its own rig and judged by sequential tests;
-//! - [`chart`]: the one chart model every exporter reads (PDF, CSV, JSON, compare, a held
-//!   chart read back);
+//! - [`chart`]: the one chart model every exporter reads (compare, validation.json's
+//!   schema, a held chart read back);
+//! - [`render`]: the chart model as files: its layout, PDF, figures, CSV and JSON, and
+//!   the set they are published as;
 //! - [`design`]: the per-row search, splits and confirmation of `retrorig design`;
 //! - [`study`]: the engineer's analyses and the report's calibrations;
 //! - [`lookup`]: the rigger's question answered from a chart;
@@ -36,6 +39,7 @@ pub mod model;
 pub mod montecarlo;
 pub mod output;
 pub mod plan;
+pub mod render;
 pub mod solver;
 pub mod study;
 pub mod verdict;

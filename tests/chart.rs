@@ -628,8 +628,8 @@ fn a_bad_catalogue_writes_nothing_and_keeps_the_old_chart() {
 
 #[test]
 fn a_failed_render_writes_nothing() {
-    use retrorig::chart::export::{export_all, CsvChart, ExportError, Exporter};
     use retrorig::chart::model::Chart;
+    use retrorig::render::export::{export_all, CsvChart, ExportError, Exporter};
     struct Broken;
     impl Exporter for Broken {
         fn file_name(&self) -> &'static str {

@@ -10,14 +10,14 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use proptest::prelude::*;
-use retrorig::chart::layout::{Layout, RowsPerPage};
 use retrorig::chart::model::{
     BandPoint, ChangeKind, ChangeLine, Changes, Chart, ChartRow, Deciding, DesignPage,
     ExceedanceCriterion, ExceedancePoint, FileHash, Provenance, TemperatureBand, Validation,
     Verdict, DO_NOT_RIG, RIG,
 };
-use retrorig::chart::pdf;
 use retrorig::output::wording::MassRange;
+use retrorig::render::layout::{Layout, RowsPerPage};
+use retrorig::render::pdf;
 
 mod common;
 
@@ -893,7 +893,7 @@ fn word_boxes(path: &Path) -> Vec<Vec<Word>> {
 
 /// Where the footer rule lies, points from the top of the page.
 fn footer_rule_pt(layout: &Layout) -> f64 {
-    let mm = retrorig::chart::layout::MM_PER_PT;
+    let mm = retrorig::render::layout::MM_PER_PT;
     let hf = layout.fonts.header_footer * mm;
     (layout.page.height_mm - layout.margins.bottom - hf * 1.3 - 0.6) / mm
 }
@@ -939,7 +939,7 @@ fn chart_pages_are_filled_while_rows_follow() {
         let layout =
             Layout::from_sources("chart-layout.json", &text, "notes.md", notes).expect("layout");
         assert_eq!(layout.rows_per_page, RowsPerPage::Fill);
-        let mm = retrorig::chart::layout::MM_PER_PT;
+        let mm = retrorig::render::layout::MM_PER_PT;
         let one_line_row = layout.row_height_mm;
         let two_line_row = one_line_row + layout.fonts.table * 1.2 * mm;
         let body_line = layout.fonts.body * 1.3 * mm;
@@ -1044,7 +1044,7 @@ fn the_gutter_is_on_the_binding_side_of_every_page() {
     let doc = sample_doc(&layout);
     let bytes = pdf::render(&doc, &layout).expect("render");
     let path = write_temp("chart-gutter.pdf", &bytes);
-    let mm = retrorig::chart::layout::MM_PER_PT;
+    let mm = retrorig::render::layout::MM_PER_PT;
     let pages = word_boxes(&path);
     assert!(pages.len() > 4);
     for (i, words) in pages.iter().enumerate() {

@@ -7,10 +7,10 @@ use std::collections::BTreeMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 
-use retrorig::chart::export::KNOWN_FILES;
 use retrorig::io::{
     publish_set, publish_set_with, read_set, vouch, withdraw_set, write_atomic, LOCK, MANIFEST,
 };
+use retrorig::render::export::KNOWN_FILES;
 
 mod common;
 use common::{retrorig, small_data};

@@ -1,5 +1,5 @@
 //! The chart model: one value, [`Chart`], that every exporter reads — the PDF pages,
-//! the chart CSV and `validation.json` ([`crate::chart::export`]) — and nothing else.
+//! the chart CSV and `validation.json` ([`crate::render::export`]) — and nothing else.
 //!
 //! [`Chart::new`] (in [`crate::chart::build`]) makes it from the solved tables and
 //! their validation. Every number is already decided here: exporters format, they

@@ -12,18 +12,18 @@ use super::{case_count, ChartSource, Failure, McArgs};
 use retrorig::chart::build::provenance;
 use retrorig::chart::catalogue::CatalogueRecord;
 use retrorig::chart::compare::{compare, report_text, ChartKind, Previous};
-use retrorig::chart::export::{
-    export_all_with, ChangesCsv, CsvChart, ExportError, Exporter, JsonValidation, PdfChart,
-};
 use retrorig::chart::identity::holds_designed_set;
-use retrorig::chart::layout::Layout;
 use retrorig::chart::model::{Chart, Summary};
-use retrorig::chart::pdf::check_layout;
 use retrorig::data::System;
 use retrorig::io::{lock_run, LockError, RunLock, SetError, Stage};
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::engine::RunPlan;
 use retrorig::output::wording::MassRange;
+use retrorig::render::export::{
+    export_all_with, ChangesCsv, CsvChart, ExportError, Exporter, JsonValidation, PdfChart,
+};
+use retrorig::render::layout::Layout;
+use retrorig::render::pdf::check_layout;
 use retrorig::verdict::validate::{
     self, validate_rows, whole_batches, Claim, Estimator, Plan, Verdict,
 };

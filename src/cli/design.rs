@@ -15,8 +15,6 @@ use super::chart::{
 };
 use super::{Failure, McArgs};
 use retrorig::chart::compare::ChartKind;
-use retrorig::chart::export::KNOWN_FILES;
-use retrorig::chart::layout::Layout;
 use retrorig::chart::model::Chart;
 use retrorig::data::{DataFiles, Dataset, DATA_FILE_NAMES};
 use retrorig::design::floor::{join_narrow, RowFloor};
@@ -26,6 +24,8 @@ use retrorig::design::run::{design, Budget};
 use retrorig::design::suggest::{suggest, suggested_chart, words, Suggestions, Trial};
 use retrorig::io::publish_set;
 use retrorig::output::wording;
+use retrorig::render::export::KNOWN_FILES;
+use retrorig::render::layout::Layout;
 use retrorig::solver::Tables;
 use retrorig::verdict::validate::{whole_batches, Plan};
 

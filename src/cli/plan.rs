@@ -21,10 +21,10 @@ use super::chart::{load_layout, validation_plan, EstimatorArg};
 use super::lookup::{chart_path, held_chart, riggable};
 use super::{case_count, to_json, DataArgs, Failure, McArgs};
 use retrorig::chart::held::HeldChart;
-use retrorig::chart::pdf::sheet::render_sheets;
 use retrorig::data::Dataset;
 use retrorig::io::{publish_set, read_manifest, write_atomic, MANIFEST};
 use retrorig::lookup::{lookup_held, ChartRange, LookupFailure, Weight};
+use retrorig::render::pdf::sheet::render_sheets;
 
 /// The files a mission writes into its `--out`, published as one set.
 const MISSION_FILES: [&str; 3] = ["load-cards.pdf", "mission.csv", "mission.json"];
@@ -305,7 +305,7 @@ fn plan_one(
     ctx: &Context,
     text: &str,
     conds: &DropConditions,
-    layout: &retrorig::chart::layout::Layout,
+    layout: &retrorig::render::layout::Layout,
 ) -> Result<(), Failure> {
     let (w, i) =
         lookup_held(&ctx.held, text).map_err(|e| Failure::usage(format!("plan {text}: {e}")))?;
@@ -396,7 +396,7 @@ fn plan_mission(
     a: &PlanArgs,
     ctx: &Context,
     loads: &[MissionLoad],
-    layout: &retrorig::chart::layout::Layout,
+    layout: &retrorig::render::layout::Layout,
 ) -> Result<(), Failure> {
     let file = a
         .loads

@@ -6,7 +6,6 @@ use serde::Serialize;
 
 use crate::chart::build::provenance;
 use crate::chart::catalogue::CatalogueRecord;
-use crate::chart::export::{ExportError, Exporter};
 use crate::chart::model::{Chart, DesignChange, DesignPage, HeldBackEntry};
 use crate::data::design_space::SettingSpace;
 use crate::data::Dataset;
@@ -14,6 +13,7 @@ use crate::design::eval::search_seed;
 use crate::design::result::{BudgetRecord, DesignReport, Totals};
 use crate::design::run::{Budget, Designed};
 use crate::output::wording;
+use crate::render::export::{ExportError, Exporter};
 use crate::verdict::validate::Plan;
 
 /// A record a design writes beside the chart as pretty JSON: `design.json` (the

@@ -12,7 +12,6 @@ use serde::Serialize;
 
 use crate::chart::held::{HeldChart, HeldRow};
 use crate::chart::model::ChartKind;
-use crate::chart::pdf::sheet::{Block, Sheet, Sheets};
 use crate::data::Environment;
 use crate::lookup::{load_words, Weight};
 use crate::model::units::kg_to_lb;
@@ -20,6 +19,7 @@ use crate::montecarlo::sampling::{Scenario, Var};
 use crate::output::wording::{self, MassRange};
 use crate::plan::conditions::{dist_words, Condition, DropConditions, Quantity};
 use crate::plan::{DropPlan, DropVerdict};
+use crate::render::pdf::sheet::{Block, Sheet, Sheets};
 use crate::solver::{PackRig, RiggingRow};
 use crate::verdict::validate::{Deciding, Verdict};
 

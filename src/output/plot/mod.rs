@@ -5,7 +5,7 @@
 //! Any command can build a [`PlotSpec`] (lines, points, shaded bands, bars, error
 //! bars, horizontal reference lines) and call [`render_svg`] or [`render_png`];
 //! [`percentile_band_plot`] is the percentile band that the chart's figures
-//! (`chart::figures`) and the studies both draw. This module knows no chart or study
+//! (`render::figures`) and the studies both draw. This module knows no chart or study
 //! type: they build specs, it draws them.
 //!
 //! Text is drawn in DejaVu Sans, registered with plotters under the family name

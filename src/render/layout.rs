@@ -28,7 +28,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use super::model::FileHash;
+use crate::chart::model::FileHash;
 use crate::data::json;
 use crate::output::{plot, wording};
 
@@ -301,7 +301,7 @@ pub struct Layout {
     /// The template files this layout was read from, with their hashes (for provenance).
     pub template_files: Vec<FileHash>,
     /// The templates' texts, each with its file as named to the user: what the glyph
-    /// check reads line by line ([`crate::chart::pdf::check_layout`]).
+    /// check reads line by line ([`crate::render::pdf::check_layout`]).
     pub template_texts: Vec<TemplateText>,
 }
 

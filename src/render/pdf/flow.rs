@@ -1,7 +1,7 @@
 //! Flowing text for the prose pages: headings, wrapped paragraphs with hanging
 //! bullets, and label–value lists, placed top to bottom with new pages as needed.
 
-use crate::chart::layout::{Align, MM_PER_PT};
+use crate::render::layout::{Align, MM_PER_PT};
 
 use super::canvas::{Canvas, Face, Rgb, TextRun};
 use super::{Ctx, Frame};

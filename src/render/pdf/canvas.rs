@@ -10,7 +10,7 @@ use printpdf::{
     TextItem, WindingOrder, XObjectId, XObjectTransform,
 };
 
-use crate::chart::layout::{Align, MM_PER_PT};
+use crate::render::layout::{Align, MM_PER_PT};
 
 /// The four embedded faces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

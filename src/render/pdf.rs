@@ -47,7 +47,7 @@ use printpdf::{
 use sha2::{Digest, Sha256};
 
 use super::layout::{fill, Align, Layout, LayoutError, Sections, MM_PER_PT};
-use super::model::{hex, Chart};
+use crate::chart::model::{hex, Chart};
 use crate::output::plot::{self, PlotError};
 use crate::output::wording;
 use canvas::{Canvas, Face, Metrics, Rgb, TextRun};

@@ -9,9 +9,9 @@ use serde::Serialize;
 
 use crate::io::{publish_set_with, Stage, WriteError};
 
-use crate::chart::layout::Layout;
 use crate::chart::model::{Chart, Deciding};
 use crate::chart::record;
+use crate::render::layout::Layout;
 
 /// Error producing or writing a chart file.
 #[derive(Debug, thiserror::Error)]
@@ -198,7 +198,7 @@ impl Exporter for PdfChart<'_> {
     }
 
     fn render(&self, chart: &Chart) -> Result<Vec<u8>, ExportError> {
-        crate::chart::pdf::render(chart, self.layout).map_err(|e| render_err(self.file_name(), e))
+        crate::render::pdf::render(chart, self.layout).map_err(|e| render_err(self.file_name(), e))
     }
 }
 

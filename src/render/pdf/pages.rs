@@ -3,12 +3,12 @@
 //! Each builder appends its pages to the [`Book`].
 
 use crate::chart::compare;
-use crate::chart::figures;
-use crate::chart::layout::{Align, ColumnKey, Layout, RowsPerPage, Sections, MM_PER_PT};
 use crate::chart::model::{Chart, Verdict, DO_NOT_RIG};
 use crate::data::JudgedOn;
 use crate::output::plot::{self, PlotSpec};
 use crate::output::wording::{self, MassRange};
+use crate::render::figures;
+use crate::render::layout::{Align, ColumnKey, Layout, RowsPerPage, Sections, MM_PER_PT};
 
 use super::canvas::{Canvas, Face, Metrics, Rgb, TextRun};
 use super::flow::Flow;

@@ -14,7 +14,7 @@ use sha2::{Digest, Sha256};
 use super::canvas::{Face, Rgb, TextRun};
 use super::flow::Flow;
 use super::{pair, write_document, Frame, Info, RenderError, RENDERER};
-use crate::chart::layout::{Align, Layout, MM_PER_PT};
+use crate::render::layout::{Align, Layout, MM_PER_PT};
 
 /// A document of sheets.
 #[derive(Debug, Clone, PartialEq, Serialize)]

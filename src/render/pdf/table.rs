@@ -2,10 +2,10 @@
 //! (squeezing slightly, then wrapping at " + " or spaces), pagination by height,
 //! and drawing one page of rows with a repeated column header.
 
-use crate::chart::layout::{Align, Column, ColumnKey, Layout, RowsPerPage, MM_PER_PT};
 use crate::chart::model::{Chart, ChartRow, Deciding, Verdict};
 use crate::data::JudgedOn;
 use crate::output::wording;
+use crate::render::layout::{Align, Column, ColumnKey, Layout, RowsPerPage, MM_PER_PT};
 
 use super::canvas::{Canvas, Face, Metrics, Rgb, TextRun};
 use super::RenderError;
@@ -460,7 +460,7 @@ pub(crate) fn draw_rows(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::chart::layout::Layout;
+    use crate::render::layout::Layout;
 
     fn column(width_mm: f64) -> Column {
         Column {
