@@ -22,15 +22,24 @@
 //! of the template files). Header and footer
 //! only: `{page}`, `{pages}` and `{page_range}` (on a chart page the weights and rows it
 //! holds, as its heading says; on any other page the chart's, `{system}`).
+//!
+//! This file holds the layout's keys and their reading; `layout/check.rs` the checks
+//! beyond the file's shape, `layout/notes.rs` the reading of `notes.md` and
+//! `layout/placeholders.rs` the placeholders' checks and filling.
 
-use std::collections::BTreeMap;
+mod check;
+mod notes;
+mod placeholders;
+
 use std::path::Path;
 
 use serde::Deserialize;
 
 use crate::chart::model::FileHash;
 use crate::data::json;
-use crate::output::{plot, wording};
+use check::build;
+use notes::parse_notes;
+pub(crate) use placeholders::fill;
 
 /// File name of the layout template.
 pub(crate) const LAYOUT_FILE: &str = "chart-layout.json";
@@ -39,28 +48,6 @@ pub(crate) const NOTES_FILE: &str = "notes.md";
 
 const EMBEDDED_LAYOUT: &str = include_str!("../../templates/chart-layout.json");
 const EMBEDDED_NOTES: &str = include_str!("../../templates/notes.md");
-
-/// Placeholders allowed in every template text.
-pub(crate) const DOCUMENT_PLACEHOLDERS: &[&str] = &[
-    "title",
-    "system",
-    "tool_version",
-    "seed",
-    "cases",
-    "data_hash",
-    "limit",
-    "max_percent",
-    "chart_id",
-    "kind",
-    "template_hash",
-];
-/// Placeholders allowed only in the page header and footer.
-pub(crate) const PAGE_PLACEHOLDERS: &[&str] = &["page", "pages", "page_range"];
-
-/// Smallest font size accepted anywhere, pt: the chart must stay legible in print.
-pub(crate) const MIN_FONT_PT: f64 = 8.0;
-/// Smallest plot resolution accepted, dots per inch.
-pub(crate) const MIN_PLOT_DPI: u32 = 200;
 
 /// A template could not be read or is invalid. The message is one line naming the
 /// file, line (when known) and field.
@@ -454,414 +441,8 @@ fn base_name(shown: &str) -> String {
         .unwrap_or_else(|| shown.to_string())
 }
 
-type Fail<'a> = &'a dyn Fn(&str, String) -> LayoutError;
-
-fn build(raw: RawLayout, fail: Fail) -> Result<Layout, LayoutError> {
-    let page = page_size(&raw, fail)?;
-    check_margins(&raw.margins_mm, page, fail)?;
-    check_fonts(&raw.font_pt, fail)?;
-    if raw.rows_per_page == RowsPerPage::AtMost(0) {
-        return Err(fail(
-            "rows_per_page",
-            "must be at least 1 (or \"fill\" for as many as fit)".into(),
-        ));
-    }
-    let needed_mm = raw.font_pt.table * 1.25 * MM_PER_PT;
-    if raw.row_height_mm.is_nan() || raw.row_height_mm < needed_mm {
-        return Err(fail(
-            "row_height_mm",
-            format!(
-                "{} mm is too low for {} pt table text; use at least {:.1} mm",
-                raw.row_height_mm, raw.font_pt.table, needed_mm
-            ),
-        ));
-    }
-    check_running("header", &raw.header, fail)?;
-    check_running("footer", &raw.footer, fail)?;
-    let m = &raw.margins_mm;
-    let text_width = page.width_mm - m.left - m.right - m.gutter;
-    check_columns(&raw.columns, text_width, fail)?;
-    if raw.plot_dpi < MIN_PLOT_DPI || raw.plot_dpi > 1200 {
-        return Err(fail(
-            "plot_dpi",
-            format!(
-                "{} is out of range; use {MIN_PLOT_DPI} to 1200 (300 prints well)",
-                raw.plot_dpi
-            ),
-        ));
-    }
-    check_raster(&raw, page, fail)?;
-    Ok(Layout {
-        page,
-        margins: raw.margins_mm,
-        fonts: raw.font_pt,
-        rows_per_page: raw.rows_per_page,
-        row_height_mm: raw.row_height_mm,
-        header: raw.header,
-        footer: raw.footer,
-        columns: raw.columns,
-        plot_dpi: raw.plot_dpi,
-        sections: raw.sections,
-        notes: Notes::default(),
-        template_files: Vec::new(),
-        template_texts: Vec::new(),
-    })
-}
-
 /// Millimetres per PostScript point.
 pub const MM_PER_PT: f64 = 25.4 / 72.0;
-
-fn page_size(raw: &RawLayout, fail: Fail) -> Result<PageSize, LayoutError> {
-    let size = |width_mm, height_mm| PageSize {
-        width_mm,
-        height_mm,
-    };
-    if !matches!(raw.page_size, PageSizeName::Custom) {
-        let given = [
-            ("page_width_mm", raw.page_width_mm),
-            ("page_height_mm", raw.page_height_mm),
-        ];
-        if let Some((field, _)) = given.iter().find(|(_, v)| v.is_some()) {
-            return Err(fail(
-                field,
-                format!(
-                    "given with page_size \"{}\", which has its own size; use \"custom\" for a size of your own, or remove {field}",
-                    raw.page_size.name()
-                ),
-            ));
-        }
-    }
-    let page = match raw.page_size {
-        PageSizeName::A4 => size(210.0, 297.0),
-        PageSizeName::Letter => size(215.9, 279.4),
-        PageSizeName::Handbook => size(210.0, 279.0),
-        PageSizeName::Custom => {
-            let get = |field: &str, v: Option<f64>| match v {
-                Some(v) if (100.0..=1000.0).contains(&v) => Ok(v),
-                Some(v) => Err(fail(field, format!("{v} mm is out of range (100 to 1000)"))),
-                None => Err(fail(
-                    "page_size",
-                    format!("\"custom\" needs {field}; or use \"a4\", \"letter\" or \"handbook\""),
-                )),
-            };
-            size(
-                get("page_width_mm", raw.page_width_mm)?,
-                get("page_height_mm", raw.page_height_mm)?,
-            )
-        }
-    };
-    Ok(page)
-}
-
-/// The largest figure the chart can hold — the whole text block at `plot_dpi` — within
-/// the raster memory budget ([`plot::RASTER_BUDGET_BYTES`]), checked before any Monte
-/// Carlo runs.
-fn check_raster(raw: &RawLayout, page: PageSize, fail: Fail) -> Result<(), LayoutError> {
-    let m = &raw.margins_mm;
-    let w_mm = page.width_mm - m.left - m.right - m.gutter;
-    let h_mm = page.height_mm - m.top - m.bottom;
-    let px = |mm: f64| (mm / 25.4 * f64::from(raw.plot_dpi)).ceil();
-    let pixels = px(w_mm) * px(h_mm);
-    if pixels <= plot::MAX_RASTER_PIXELS as f64 {
-        return Ok(());
-    }
-    // The highest resolution whose text-block figure fits.
-    let fits = (plot::MAX_RASTER_PIXELS as f64 / (w_mm / 25.4 * h_mm / 25.4))
-        .sqrt()
-        .floor();
-    let (mb, budget) = (
-        pixels * plot::RASTER_BYTES_PER_PIXEL as f64 / f64::from(1u32 << 20),
-        plot::RASTER_BUDGET_BYTES >> 20,
-    );
-    Err(fail(
-        "plot_dpi",
-        format!(
-            "{} dpi on a {w_mm:.0} × {h_mm:.0} mm text block makes figures of up to {} × {} pixels ({} MB), over the {} MB budget; use at most {fits:.0} dpi, or a smaller page",
-            raw.plot_dpi,
-            wording::count(px(w_mm) as u64),
-            wording::count(px(h_mm) as u64),
-            wording::count(mb.round() as u64),
-            wording::count(budget),
-        ),
-    ))
-}
-
-fn check_margins(m: &Margins, page: PageSize, fail: Fail) -> Result<(), LayoutError> {
-    for (name, v) in [
-        ("top", m.top),
-        ("bottom", m.bottom),
-        ("left", m.left),
-        ("right", m.right),
-    ] {
-        if v.is_nan() || v <= 0.0 {
-            return Err(fail(
-                &format!("margins_mm.{name}"),
-                "must be positive".into(),
-            ));
-        }
-    }
-    if m.gutter.is_nan() || m.gutter < 0.0 {
-        return Err(fail(
-            "margins_mm.gutter",
-            "must be 0 or more (mm added on the binding side)".into(),
-        ));
-    }
-    if m.left + m.right + m.gutter > page.width_mm * 0.5 {
-        let field = if m.gutter > 0.0 {
-            "margins_mm.gutter"
-        } else {
-            "margins_mm"
-        };
-        return Err(fail(
-            field,
-            format!(
-                "left {} + right {} + gutter {} mm take more than half the page width ({} mm); make them smaller",
-                m.left, m.right, m.gutter, page.width_mm
-            ),
-        ));
-    }
-    if m.top + m.bottom > page.height_mm * 0.5 {
-        return Err(fail(
-            "margins_mm",
-            "margins take more than half the page; make them smaller".into(),
-        ));
-    }
-    Ok(())
-}
-
-fn check_fonts(f: &FontSizes, fail: Fail) -> Result<(), LayoutError> {
-    for (name, v) in [
-        ("title", f.title),
-        ("heading", f.heading),
-        ("body", f.body),
-        ("table", f.table),
-        ("header_footer", f.header_footer),
-    ] {
-        if !(MIN_FONT_PT..=48.0).contains(&v) {
-            return Err(fail(
-                &format!("font_pt.{name}"),
-                format!(
-                    "{v} pt is out of range; use {MIN_FONT_PT} to 48 pt so print stays legible"
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
-fn check_running(name: &str, r: &Running, fail: Fail) -> Result<(), LayoutError> {
-    let mut allowed: Vec<&str> = DOCUMENT_PLACEHOLDERS.to_vec();
-    allowed.extend_from_slice(PAGE_PLACEHOLDERS);
-    for (side, text) in [("left", &r.left), ("right", &r.right)] {
-        check_placeholders(text, &allowed)
-            .map_err(|m| fail(&format!("{name}.{side}"), m.to_string()))?;
-    }
-    Ok(())
-}
-
-fn check_columns(cols: &[Column], text_width: f64, fail: Fail) -> Result<(), LayoutError> {
-    if cols.is_empty() {
-        return Err(fail("columns", "must list at least one column".into()));
-    }
-    let mut seen = BTreeMap::new();
-    for (i, c) in cols.iter().enumerate() {
-        if c.width_mm.is_nan() || c.width_mm <= 0.0 {
-            return Err(fail(
-                &format!("columns[{i}].width_mm"),
-                "must be positive".into(),
-            ));
-        }
-        if seen.insert(c.key, i).is_some() {
-            return Err(fail(
-                &format!("columns[{i}].key"),
-                "appears twice; list each column once".into(),
-            ));
-        }
-        if c.title.split('\n').count() > 2 {
-            return Err(fail(
-                &format!("columns[{i}].title"),
-                "has more than two lines; use at most one \\n".into(),
-            ));
-        }
-        check_placeholders(&c.title, DOCUMENT_PLACEHOLDERS)
-            .map_err(|m| fail(&format!("columns[{i}].title"), m.to_string()))?;
-    }
-    for (key, name) in [
-        (ColumnKey::MassLb, "mass_lb"),
-        (ColumnKey::MassKg, "mass_kg"),
-        (ColumnKey::Verdict, "verdict"),
-    ] {
-        if !seen.contains_key(&key) {
-            return Err(fail(
-                "columns",
-                format!("must include \"{name}\": the chart shows both units and every verdict"),
-            ));
-        }
-    }
-    let total: f64 = cols.iter().map(|c| c.width_mm).sum();
-    if total > text_width + 0.05 {
-        return Err(fail(
-            "columns",
-            format!(
-                "widths add up to {total:.1} mm but the page has {text_width:.1} mm between margins"
-            ),
-        ));
-    }
-    Ok(())
-}
-
-/// A text whose placeholders cannot be filled.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub(crate) enum PlaceholderError {
-    /// A `{name}` not among the known ones (`known`: each as `{name}`, space-separated).
-    #[error("unknown placeholder {{{name}}}; known: {known}")]
-    Unknown { name: String, known: String },
-    /// A `{` with no `}` after it.
-    #[error("a '{{' is not closed; write {{{{ for a literal brace")]
-    Unclosed,
-}
-
-/// Checks that every `{name}` in `text` is in `allowed`; `{{` and `}}` are literal braces.
-pub(crate) fn check_placeholders(text: &str, allowed: &[&str]) -> Result<(), PlaceholderError> {
-    for name in placeholders(text)? {
-        if !allowed.contains(&name.as_str()) {
-            return Err(PlaceholderError::Unknown {
-                name,
-                known: allowed
-                    .iter()
-                    .map(|a| format!("{{{a}}}"))
-                    .collect::<Vec<_>>()
-                    .join(" "),
-            });
-        }
-    }
-    Ok(())
-}
-
-/// The placeholder names in `text`, in order.
-fn placeholders(text: &str) -> Result<Vec<String>, PlaceholderError> {
-    let mut names = Vec::new();
-    let mut rest = text;
-    while let Some(open) = rest.find('{') {
-        let after = &rest[open + 1..];
-        if let Some(stripped) = after.strip_prefix('{') {
-            rest = stripped;
-            continue;
-        }
-        let close = after.find('}').ok_or(PlaceholderError::Unclosed)?;
-        names.push(after[..close].to_string());
-        rest = &after[close + 1..];
-    }
-    Ok(names)
-}
-
-/// Replaces each `{name}` in `text` by `values[name]` (unknown names are left as they
-/// are, since loading already rejected them); `{{`/`}}` become braces.
-pub(crate) fn fill(text: &str, values: &BTreeMap<&str, String>) -> String {
-    let mut out = String::with_capacity(text.len());
-    let mut rest = text;
-    while let Some(i) = rest.find(['{', '}']) {
-        out.push_str(&rest[..i]);
-        let tail = &rest[i..];
-        if tail.starts_with("{{") || tail.starts_with("}}") {
-            out.push_str(&tail[..1]);
-            rest = &tail[2..];
-        } else if let (true, Some(close)) = (tail.starts_with('{'), tail.find('}')) {
-            let name = &tail[1..close];
-            match values.get(name) {
-                Some(v) => out.push_str(v),
-                None => out.push_str(&tail[..=close]),
-            }
-            rest = &tail[close + 1..];
-        } else {
-            out.push_str(&tail[..1]);
-            rest = &tail[1..];
-        }
-    }
-    out.push_str(rest);
-    out
-}
-
-/// Which section of `notes.md` a line belongs to.
-#[derive(Clone, Copy, PartialEq)]
-enum Section {
-    None,
-    TitlePage,
-    ChartPages,
-}
-
-/// Parses `notes.md`.
-fn parse_notes(file: &str, text: &str) -> Result<Notes, LayoutError> {
-    let err = |line: usize, message: String| LayoutError {
-        file: file.to_string(),
-        line: Some(line),
-        field: None,
-        message,
-    };
-    let mut notes = Notes::default();
-    let mut section = Section::None;
-    let mut in_comment = false;
-    for (i, raw_line) in text.lines().enumerate() {
-        let n = i + 1;
-        let line = raw_line.trim_end();
-        if in_comment || line.trim_start().starts_with("<!--") {
-            in_comment = !line.contains("-->");
-            continue;
-        }
-        if line.trim().is_empty() || (line.starts_with("# ") && section == Section::None) {
-            continue;
-        }
-        if let Some(name) = line.strip_prefix("## ") {
-            section = match name.trim().to_lowercase().as_str() {
-                "title page" => Section::TitlePage,
-                "chart pages" => Section::ChartPages,
-                other => {
-                    return Err(err(
-                        n,
-                        format!(
-                        "unknown section \"{other}\"; use \"## Title page\" or \"## Chart pages\""
-                    ),
-                    ))
-                }
-            };
-            continue;
-        }
-        let list = match section {
-            Section::TitlePage => &mut notes.title_page,
-            Section::ChartPages => &mut notes.chart_pages,
-            Section::None => return Err(err(
-                n,
-                "text before the first section; start with \"## Title page\" or \"## Chart pages\""
-                    .into(),
-            )),
-        };
-        if let Some(item) = line.strip_prefix("- ").or_else(|| line.strip_prefix("* ")) {
-            list.push(item.trim().to_string());
-        } else if line.starts_with(' ') || line.starts_with('\t') {
-            match list.last_mut() {
-                Some(last) => {
-                    last.push(' ');
-                    last.push_str(line.trim());
-                }
-                None => {
-                    return Err(err(
-                        n,
-                        "indented line continues no note; start notes with \"- \"".into(),
-                    ))
-                }
-            }
-        } else {
-            return Err(err(
-                n,
-                "a note must start with \"- \" (continuation lines are indented)".into(),
-            ));
-        }
-        if let Some(last) = list.last() {
-            check_placeholders(last, DOCUMENT_PLACEHOLDERS).map_err(|m| err(n, m.to_string()))?;
-        }
-    }
-    Ok(notes)
-}
 
 #[cfg(test)]
 mod tests {
@@ -1120,38 +701,6 @@ mod tests {
     }
 
     #[test]
-    fn notes_errors_name_line() {
-        let bad = "# Notes\n\nstray text\n";
-        let e = parse_notes("notes.md", bad).err().map(|e| e.to_string());
-        assert_eq!(
-            e.as_deref(),
-            Some("notes.md:3: text before the first section; start with \"## Title page\" or \"## Chart pages\"")
-        );
-        let unknown = "## Cover\n- x\n";
-        let e = parse_notes("notes.md", unknown)
-            .err()
-            .map(|e| e.to_string());
-        assert!(e
-            .unwrap_or_default()
-            .starts_with("notes.md:1: unknown section \"cover\""));
-        let placeholder = "## Chart pages\n- limit {speed}\n";
-        let e = parse_notes("notes.md", placeholder)
-            .err()
-            .map(|e| e.to_string());
-        assert!(e
-            .unwrap_or_default()
-            .starts_with("notes.md:2: unknown placeholder {speed}"));
-    }
-
-    #[test]
-    fn notes_continuation_lines_join() {
-        let text = "## Title page\n- first\n  continued\n- second\n## Chart pages\n- third\n";
-        let notes = parse_notes("notes.md", text).unwrap_or_default();
-        assert_eq!(notes.title_page, vec!["first continued", "second"]);
-        assert_eq!(notes.chart_pages, vec!["third"]);
-    }
-
-    #[test]
     fn load_dir_reports_missing_file() {
         let dir = std::env::temp_dir().join("retrorig-layout-missing-test");
         let _ = std::fs::create_dir_all(&dir);
@@ -1160,12 +709,5 @@ mod tests {
             .map(|e| e.to_string())
             .unwrap_or_default();
         assert!(e.contains("chart-layout.json: could not read"), "{e}");
-    }
-
-    #[test]
-    fn fill_replaces_placeholders_and_braces() {
-        let mut v = BTreeMap::new();
-        v.insert("page", "2".to_string());
-        assert_eq!(fill("Page {page} {{x}}", &v), "Page 2 {x}");
     }
 }
