@@ -13,6 +13,8 @@
 //! - [`chart`]: the one chart model every exporter reads (PDF, CSV, JSON, compare, a held
 //!   chart read back);
 //! - [`design`]: the per-row search, splits and confirmation of `retrorig design`;
+//! - [`suggest`]: the catalogue changes `design --suggest` tries where no rig of the
+//!   design space passes a row, and the chart of the one that certifies;
 //! - [`study`]: the engineer's analyses and the report's calibrations;
 //! - [`lookup`]: the rigger's question answered from a chart;
 //! - [`plan`]: one drop's risk in its own conditions, from the chart's rig, and its
@@ -34,4 +36,5 @@ pub mod output;
 pub mod plan;
 pub mod solver;
 pub mod study;
+pub mod suggest;
 pub mod verdict;

@@ -23,10 +23,10 @@ use retrorig::design::floor::{join_narrow, RowFloor};
 use retrorig::design::output::{assemble, JsonFile};
 use retrorig::design::result::DesignReport;
 use retrorig::design::run::{design, Budget};
-use retrorig::design::suggest::{suggest, suggested_chart, words, Suggestions, Trial};
 use retrorig::output::atomic::publish_set;
 use retrorig::output::wording;
 use retrorig::solver::Tables;
+use retrorig::suggest::{suggest, suggested_chart, words, Suggestions, Trial};
 use retrorig::verdict::validate::{whole_batches, Plan};
 
 #[derive(Args, Debug)]
@@ -228,7 +228,7 @@ fn print_reach(s: &Suggestions) {
     }
     let base: f64 = s.not_passing.iter().map(|u| u.to_kg - u.from_kg).sum();
     let rows = s.not_passing.len();
-    let at = |c: Option<retrorig::design::suggest::Change>, kg: f64| {
+    let at = |c: Option<retrorig::suggest::Change>, kg: f64| {
         c.map_or_else(
             || "—".to_string(),
             |c| format!("{} ({} kg)", c.short(), wording::mass(kg)),
@@ -333,7 +333,7 @@ fn write_suggestion(
         say(match best {
             Some(b) => format!(
                 "\nNo change of the list, alone or up to {} together, certifies those rows; the closest, {}, leaves {} kg not passing.",
-                retrorig::design::suggest::MAX_CHANGES,
+                retrorig::suggest::MAX_CHANGES,
                 b.words,
                 wording::mass(b.kg_not_passing)
             ),

@@ -93,7 +93,7 @@ impl Dataset {
 }
 
 /// The bytes of a data set's five files, by file name: what a data set is read from,
-/// and what a catalogue change edits ([`crate::design::suggest`]) before reading it
+/// and what a catalogue change edits ([`crate::suggest`], with [`crate::data::edit`]) before reading it
 /// again with [`Dataset::from_files`].
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct DataFiles {

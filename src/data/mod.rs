@@ -33,6 +33,7 @@ pub mod checked;
 pub mod csv_files;
 mod dataset;
 pub mod design_space;
+pub mod edit;
 pub mod json;
 pub mod system;
 pub mod variables;

@@ -17,8 +17,11 @@
 //! - [`result`]: the record written as `design.json`;
 //! - [`output`]: the chart and `design.json` a design produces (the command line writes them);
 //! - [`why`]: for a row that does not pass, the bound of the space its rig sits on and
-//!   how its landings fail;
-//! - [`suggest`]: catalogue changes tried where no rig of the space passes a row.
+//!   how its landings fail.
+//!
+//! The catalogue changes tried where no rig of the space passes a row are
+//! [`crate::suggest`]'s, a module above this one: it designs with [`run`], never the
+//! reverse.
 
 pub mod eval;
 pub mod floor;
@@ -27,5 +30,4 @@ pub mod output;
 pub mod result;
 pub mod run;
 pub mod search;
-pub mod suggest;
 pub mod why;

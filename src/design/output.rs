@@ -17,7 +17,7 @@ use crate::output::wording;
 use crate::verdict::validate::Plan;
 
 /// A record a design writes beside the chart as pretty JSON: `design.json` (the
-/// [`DesignReport`]), `suggestions.json` (the [`crate::design::suggest::Suggestions`]).
+/// [`DesignReport`]), `suggestions.json` (the [`crate::suggest::Suggestions`]).
 pub struct JsonFile<'a, T: Serialize> {
     /// Its file name.
     pub name: &'static str,

@@ -1,0 +1,555 @@
+//! Suggestions (`design --suggest`): where the design space holds no rig that passes a
+//! row, try the changes the data list (`design.suggest`): relaxations of the design
+//! space (a level window widened, a range extended, the narrowest row lowered),
+//! catalogue additions (a primary or sustainer motor size, a canopy size), catalogue
+//! properties (every motor's thrust tolerance, the thrust- and burn-time-temperature
+//! coefficients, burn times) — and name, per failing row and kind, the smallest change
+//! tried that frees it, kind by kind how far it got, and the smallest single change (or
+//! the fewest changes together) that certifies them all, with the chart it gives.
+//!
+//! **Order.** Kinds are tried in the data's order. A grid kind's values go smallest
+//! change first (see [`SuggestStep`](crate::data::design_space::SuggestStep)) up to the
+//! first that certifies every failing row, then refined between its grid points
+//! ([`refine_grid`]); a bisected kind's size is found by [`bisect`]. The suggestion is the first kind that certifies, at its smallest
+//! certifying change. Where no single change does, the closest change of each kind
+//! (among the kinds that freed some load alone) is paired with the closest of each
+//! other kind, closest pairs first, and tried the same way; where no pair does, the
+//! pair that came nearest takes the closest change of each other kind as a third, and
+//! so on up to [`MAX_CHANGES`]. A change is tried on the failing rows' loads only: the files are edited
+//! ([`Change::apply`], the same text a user would write), read again by the data layer
+//! (so they are checked like any data set), solved, and those loads designed as
+//! [`crate::design::run::design_ranges`] does.
+//!
+//! **Honest selection.** Every trial confirms on a chart stream of its own
+//! ([`trial_seed`]), so no trial's verdict rests on numbers another trial, or the
+//! chart, chose on. Picking the first of many changes whose confirmations pass would
+//! still let noise pick the winner; so the suggestion's chart is a whole new design of
+//! the changed data, confirmed on a chart stream of its own ([`suggestion_seed`]),
+//! which no trial saw. Its verdicts are the ones reported: a change that certifies the
+//! failing rows but fails others (a burn time moves every row) says so.
+//!
+//! **Files.** `change.rs`: a change, its words and size, and the edit of the data files
+//! that makes it; `trial.rs`: one trial, designed and confirmed on the failing loads;
+//! `probe.rs`: bisection and refinement between grid points; `combine.rs`: changes made
+//! together; this file: the order of the trials ([`suggest`]), what they found, and the
+//! suggestion's chart ([`suggested_chart`]).
+
+use serde::Serialize;
+
+use crate::data::design_space::ChangeKind;
+use crate::data::edit::set_json;
+use crate::data::{DataFiles, Dataset, SYSTEM_FILE};
+use crate::design::run::{Budget, Designed};
+use crate::montecarlo::rng::mix64;
+use crate::solver::Tables;
+use crate::verdict::validate::{Plan, Verdict};
+
+mod change;
+mod combine;
+mod probe;
+mod trial;
+
+pub use change::{lowered_floor, widened, words, Change, ChangeError};
+pub use combine::MAX_CHANGES;
+pub use probe::{bisect, bisect_on, refine_grid, Bisection, Outcome, Refinement};
+pub use trial::{trial_seed, Trial, Unpassed};
+
+use change::changed_files;
+use combine::{closest_pairs, extended};
+use trial::{read_solved, try_changes, Loads};
+
+/// Domain of the suggested chart's confirmation stream.
+const SUGGEST_DOMAIN: u64 = 0x7375_6767_6573_742D;
+
+/// The chart seed of a suggestion for a chart seeded with `seed`.
+pub fn suggestion_seed(seed: u64) -> u64 {
+    mix64(seed ^ SUGGEST_DOMAIN)
+}
+
+/// How far one kind's changes got, alone, on the failing rows.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KindReach {
+    /// The kind.
+    pub kind: ChangeKind,
+    /// Sizes tried (grid values, bisection and refinement probes), refused ones too.
+    pub tried: usize,
+    /// Of them, refused by the catalogue.
+    pub refused: usize,
+    /// The largest size tried that could be made (`None`: none could).
+    pub largest: Option<Change>,
+    /// Failing loads left not passing by it, kg.
+    pub largest_kg_left: f64,
+    /// The size that left the fewest kg not passing (the smaller on a tie; `None`: no
+    /// size freed any).
+    pub closest: Option<Change>,
+    /// Failing loads it left not passing, kg.
+    pub closest_kg_left: f64,
+    /// Failing rows freed by some size of the kind.
+    pub rows_freed: usize,
+    /// Its smallest change that certifies every failing row, if any.
+    pub certifies: Option<Change>,
+}
+
+/// Kind by kind, over the single-change `trials`: what [`KindReach`] says, with
+/// `base_kg` not passing as the data are.
+fn reach(
+    trials: &[Trial],
+    space: &crate::data::design_space::DesignSpace,
+    base_kg: f64,
+    certifying: &[Change],
+) -> Vec<KindReach> {
+    space
+        .suggest
+        .iter()
+        .map(|step| {
+            let kind = step.change;
+            let of_kind: Vec<&Trial> = trials.iter().filter(|t| t.alone_of(kind)).collect();
+            let made: Vec<&&Trial> = of_kind.iter().filter(|t| t.refused.is_none()).collect();
+            let largest = made
+                .iter()
+                .max_by(|a, b| a.changes[0].size().total_cmp(&b.changes[0].size()));
+            // Only a size that freed something is the closest.
+            let closest = made
+                .iter()
+                .filter(|t| t.kg_not_passing < base_kg - 1e-9)
+                .min_by(|a, b| {
+                    a.kg_not_passing
+                        .total_cmp(&b.kg_not_passing)
+                        .then(a.changes[0].size().total_cmp(&b.changes[0].size()))
+                });
+            let rows = made.first().map_or(0, |t| t.freed.len());
+            KindReach {
+                kind,
+                tried: of_kind.len(),
+                refused: of_kind.len() - made.len(),
+                largest: largest.map(|t| t.changes[0]),
+                largest_kg_left: largest.map_or(base_kg, |t| t.kg_not_passing),
+                closest: closest.map(|t| t.changes[0]),
+                closest_kg_left: closest.map_or(base_kg, |t| t.kg_not_passing),
+                rows_freed: (0..rows)
+                    .filter(|&i| {
+                        made.iter()
+                            .any(|t| t.freed.get(i).copied().unwrap_or(false))
+                    })
+                    .count(),
+                certifies: certifying.iter().find(|c| c.kind == kind).copied(),
+            }
+        })
+        .collect()
+}
+
+/// The bisection of one kind: towards every failing row where its largest size
+/// certifies them all (`certifies`), else towards the rows the largest size freed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KindBisection {
+    /// The kind.
+    pub kind: ChangeKind,
+    /// Its largest size certifies every failing row.
+    pub certifies: bool,
+    /// Its probes.
+    pub bisection: Bisection,
+}
+
+/// What it would take to free one row, by one kind of change.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Take {
+    /// The kind.
+    pub kind: ChangeKind,
+    /// The smallest change of the kind tried that freed the row (`None`: none did).
+    pub change: Option<Change>,
+    /// In words, or the largest tried when none freed it.
+    pub words: String,
+}
+
+/// The "what it would take" table's row: one failing row, every kind.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RowTake {
+    /// Lightest load, kg.
+    pub from_kg: f64,
+    /// Heaviest load, kg.
+    pub to_kg: f64,
+    /// Per kind, in the data's order.
+    pub kinds: Vec<Take>,
+}
+
+/// The outcome of `design --suggest`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Suggestions {
+    /// The rows the design could not pass with the catalogue as it is.
+    pub not_passing: Vec<Unpassed>,
+    /// Every change tried, in order.
+    pub trials: Vec<Trial>,
+    /// Per bisected kind, its probes.
+    pub bisections: Vec<KindBisection>,
+    /// Per failing row, the smallest change of each kind tried that freed it.
+    pub table: Vec<RowTake>,
+    /// Kind by kind, how far its changes got: the largest tried, the closest, the
+    /// rows freed.
+    pub kinds: Vec<KindReach>,
+    /// The first change (or combination of up to [`MAX_CHANGES`]) that certifies every
+    /// row of `not_passing`, if any: a bisected kind at its smallest certifying size, a
+    /// grid kind at its smallest certifying value or refinement probe.
+    pub suggestion: Option<Vec<Change>>,
+}
+
+/// A suggestion's whole chart: the changed data and its design.
+pub struct Suggested {
+    /// The changes.
+    pub changes: Vec<Change>,
+    /// The changed data files (write them to adopt the change).
+    pub files: DataFiles,
+    /// The changed data set.
+    pub data: Dataset,
+    /// Its tables.
+    pub tables: Tables,
+    /// The plan of its chart (a chart seed of its own, [`suggestion_seed`]).
+    pub plan: Plan,
+    /// Its design.
+    pub designed: Designed,
+}
+
+/// Try the data's changes on the rows of `designed` that do not pass (the design of
+/// `data`, read from `files` and solved as `tables`, with `plan` and `budget`):
+/// every kind in the data's order — a grid kind's values smallest first up to the
+/// first that certifies, a bisected kind by [`bisect`] (towards the rows its largest
+/// size frees, where that is not all of them: see [`KindBisection`]) — each trial designed over the
+/// failing loads only and confirmed on a stream of its own ([`trial_seed`]). The
+/// suggestion is the first kind that certifies, at its smallest certifying change;
+/// where none does, the closest change of each kind that freed some load is paired with
+/// the closest of each other, closest pairs first, up to the first pair that certifies;
+/// where no pair does, the nearest pair takes a third change the same way, and so on up
+/// to [`MAX_CHANGES`]. `progress` is
+/// called once per change tried. A change the catalogue refuses is a
+/// [`Trial::refused`], not an error.
+pub fn suggest(
+    files: &DataFiles,
+    data: &Dataset,
+    tables: &Tables,
+    designed: &Designed,
+    plan: &Plan,
+    budget: Budget,
+    progress: &(dyn Fn(&Trial) + Sync),
+) -> Suggestions {
+    let not_passing: Vec<Unpassed> = designed
+        .rows
+        .iter()
+        .filter(|r| r.result.verdict != Verdict::Pass)
+        .map(|r| Unpassed {
+            from_kg: r.result.row.from_kg,
+            to_kg: r.result.row.to_kg,
+            verdict: r.result.verdict,
+        })
+        .collect();
+    let mut out = Suggestions {
+        not_passing,
+        trials: Vec::new(),
+        bisections: Vec::new(),
+        table: Vec::new(),
+        kinds: Vec::new(),
+        suggestion: None,
+    };
+    if out.not_passing.is_empty() {
+        return out;
+    }
+    let ranges: Vec<(f64, f64)> = out
+        .not_passing
+        .iter()
+        .map(|u| (u.from_kg, u.to_kg))
+        .collect();
+    let held = designed.settings.clone();
+    let space = &data.catalogue.system().design;
+    let base_kg: f64 = ranges.iter().map(|(a, b)| b - a).sum();
+    let run = |changes: Vec<Change>, trials: &mut Vec<Trial>| -> bool {
+        let trial_plan = Plan {
+            seed: trial_seed(plan.seed, trials.len()),
+            ..plan.clone()
+        };
+        let loads = Loads {
+            ranges: &ranges,
+            plan: &trial_plan,
+            budget,
+            held: &held,
+        };
+        let trial = try_changes(&changes, files, data, tables.min_mass_kg, &loads);
+        progress(&trial);
+        let certifies = trial.certifies();
+        trials.push(trial);
+        certifies
+    };
+    // Per kind: its smallest certifying change, if any.
+    let mut certifying: Vec<Change> = Vec::new();
+    for step in &space.suggest {
+        let kind = step.change;
+        match step.up_to {
+            Some(up_to) => {
+                // The goal is every row; where the largest size frees only some, the
+                // bisection goes on for those (the table's smallest change per row).
+                let mut goal: Option<Vec<bool>> = None;
+                let trials = &mut out.trials;
+                let b = bisect_on(up_to, step.probes, kind.resolution(), |value| {
+                    let all = run(vec![Change { kind, value }], trials);
+                    let freed = trials.last().map(|t| t.freed.clone()).unwrap_or_default();
+                    match &goal {
+                        None => {
+                            let some = freed.iter().any(|&f| f);
+                            goal = Some(if all { vec![true; freed.len()] } else { freed });
+                            all || some
+                        }
+                        Some(g) => g.iter().zip(&freed).all(|(&need, &got)| !need || got),
+                    }
+                });
+                let all = goal.is_some_and(|g| g.iter().all(|&x| x));
+                if let (true, Some(value)) = (all, b.smallest) {
+                    certifying.push(Change { kind, value });
+                }
+                out.bisections.push(KindBisection {
+                    kind,
+                    certifies: all,
+                    bisection: b,
+                });
+            }
+            None => {
+                let mut tried: Vec<(f64, Outcome)> = Vec::new();
+                for &value in &step.values {
+                    let certifies = run(vec![Change { kind, value }], &mut out.trials);
+                    tried.push((value, Outcome::of(out.trials.last())));
+                    if certifies {
+                        break;
+                    }
+                }
+                let trials = &mut out.trials;
+                let r = refine_grid(
+                    &tried,
+                    kind.is_factor().then_some(1.0),
+                    base_kg,
+                    step.refine,
+                    kind.resolution(),
+                    |value| {
+                        run(vec![Change { kind, value }], trials);
+                        Outcome::of(trials.last())
+                    },
+                );
+                if let Some(value) = r.certifying {
+                    certifying.push(Change { kind, value });
+                }
+            }
+        }
+    }
+    out.kinds = reach(&out.trials, space, base_kg, &certifying);
+    out.table = table(&out.not_passing, &out.trials, &out.kinds);
+    if let Some(first) = certifying.first() {
+        out.suggestion = Some(vec![*first]);
+        return out;
+    }
+    // No single change: the closest change of each kind, two kinds at a time.
+    for pair in closest_pairs(&out.trials, base_kg) {
+        if run(pair.clone(), &mut out.trials) {
+            out.suggestion = Some(pair);
+            return out;
+        }
+    }
+    // No pair: the nearest combination takes the closest change of each other kind,
+    // closest first, one more change at a time.
+    for n in 3..=MAX_CHANGES {
+        for more in extended(&out.trials, base_kg, n - 1) {
+            if run(more.clone(), &mut out.trials) {
+                out.suggestion = Some(more);
+                return out;
+            }
+        }
+    }
+    out
+}
+
+/// The "what it would take" table: for each row of `not_passing` and each kind of
+/// `kinds` (the data's order), the smallest change of the kind among the single-change
+/// `trials` that freed the row (a grid kind's values and a bisection's probes are the
+/// sizes tried: the smallest that would free it lies at or below the one named), or the
+/// kind's largest tried ([`KindReach::largest`]) when none did.
+fn table(not_passing: &[Unpassed], trials: &[Trial], kinds: &[KindReach]) -> Vec<RowTake> {
+    not_passing
+        .iter()
+        .enumerate()
+        .map(|(i, u)| RowTake {
+            from_kg: u.from_kg,
+            to_kg: u.to_kg,
+            kinds: kinds
+                .iter()
+                .map(|k| {
+                    let freed = trials
+                        .iter()
+                        .filter(|t| t.refused.is_none() && t.alone_of(k.kind))
+                        .filter(|t| t.freed.get(i).copied().unwrap_or(false))
+                        .filter_map(Trial::single)
+                        .min_by(|a, b| a.size().total_cmp(&b.size()));
+                    Take {
+                        kind: k.kind,
+                        change: freed,
+                        words: match (freed, k.largest) {
+                            (Some(c), _) => c.words(),
+                            (None, Some(c)) => format!("not by {}", c.words()),
+                            (None, None) => "not tried".to_string(),
+                        },
+                    }
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+/// The `not_for_rigging` reason of a suggestion's data: what was changed, and that it
+/// is not the hardware until it is.
+pub fn not_for_rigging(changes: &[Change]) -> String {
+    format!(
+        "a catalogue changed by retrorig design --suggest ({}); not for rigging until the changes are real hardware and data",
+        words(changes)
+    )
+}
+
+/// The whole chart of `change`: the changed catalogue designed anew, confirmed on the
+/// suggestion's own chart stream, its data marked not for rigging ([`not_for_rigging`]).
+///
+/// # Errors
+/// Why the catalogue refuses the change (not for a change [`suggest`] returned).
+pub fn suggested_chart(
+    changes: &[Change],
+    files: &DataFiles,
+    data: &Dataset,
+    tables: &Tables,
+    plan: &Plan,
+    budget: Budget,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Suggested, ChangeError> {
+    // The changed catalogue is not the hardware: its data, and every chart made from
+    // them, say so.
+    let files = set_json(
+        &changed_files(changes, files, data)?,
+        SYSTEM_FILE,
+        &[("not_for_rigging", not_for_rigging(changes).into())],
+    )?;
+    let (data, tables) = read_solved(&files, tables.min_mass_kg)?;
+    let plan = Plan {
+        seed: suggestion_seed(plan.seed),
+        ..plan.clone()
+    };
+    let designed = crate::design::run::design(&data, &tables, &plan, budget, progress);
+    Ok(Suggested {
+        changes: changes.to_vec(),
+        files,
+        data,
+        tables,
+        plan,
+        designed,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn embedded() -> (DataFiles, Dataset) {
+        let files = DataFiles::embedded();
+        let data = Dataset::from_files(&files).expect("embedded data");
+        (files, data)
+    }
+
+    #[test]
+    fn the_default_changes_are_tried_smallest_first() {
+        let (_, data) = embedded();
+        let s = &data.catalogue.system().design.suggest;
+        let kinds: Vec<ChangeKind> = s.iter().map(|s| s.change).collect();
+        use ChangeKind::*;
+        assert_eq!(
+            kinds,
+            [
+                SustainerWindow,
+                PrimaryWindow,
+                ProbeRange,
+                DelayRange,
+                NarrowestRow,
+                AddPrimaryMotor,
+                AddSustainerMotor,
+                AddCanopy,
+                ThrustTolerance,
+                ThrustTemperature,
+                BurnTimeTemperature,
+                PrimaryBurnTime,
+                SustainerBurnTime
+            ]
+        );
+        // The design-space relaxations come first: they need no new hardware.
+        assert!(s[..5]
+            .iter()
+            .all(|k| k.change.class() == crate::data::design_space::ChangeClass::DesignSpace));
+        assert_eq!(s[5].values, [5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0]);
+        // Every grid kind refines between its grid points.
+        assert!(s
+            .iter()
+            .filter(|k| !k.change.bisected())
+            .all(|k| k.refine > 0));
+        // A temperature coefficient is tried both flatter and steeper, nearest 1 first.
+        assert_eq!(s[9].values, [0.75, 1.25, 0.5, 1.5, 0.25, 1.75, 0.0, 2.0]);
+        let f = &s[11].values;
+        assert_eq!(f.len(), 8, "{f:?}");
+        assert!(f
+            .windows(2)
+            .all(|w| (w[0] - 1.0).abs() <= (w[1] - 1.0).abs() + 1e-12));
+        assert!(f
+            .iter()
+            .all(|&x| (0.8 - 1e-9..=1.2 + 1e-9).contains(&x) && x != 1.0));
+        for k in s.iter().filter(|k| k.change.bisected()) {
+            assert!(
+                k.values.is_empty() && k.up_to.is_some() && k.probes > 0,
+                "{k:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_suggestions_data_are_marked_not_for_rigging_in_one_added_line() {
+        let (files, _) = embedded();
+        let why = not_for_rigging(&[Change {
+            kind: ChangeKind::AddCanopy,
+            value: 8.5,
+        }]);
+        let marked = set_json(
+            &files,
+            SYSTEM_FILE,
+            &[("not_for_rigging", why.clone().into())],
+        )
+        .expect("edits");
+        let text = |f: &DataFiles| {
+            String::from_utf8_lossy(f.get(SYSTEM_FILE).unwrap_or_default()).into_owned()
+        };
+        let (before, after) = (text(&files), text(&marked));
+        // The last member gains a comma, and one line is added before the closing
+        // brace: nothing else moves.
+        let member = format!(
+            ",\n  \"not_for_rigging\": {}",
+            serde_json::Value::from(why.as_str())
+        );
+        assert!(after.contains(&member), "{after}");
+        assert_eq!(after.replacen(&member, "", 1), before);
+        let data = Dataset::from_files(&marked).expect("reads");
+        assert_eq!(
+            data.catalogue.system().not_for_rigging.as_deref(),
+            Some(why.as_str())
+        );
+        assert!(why.contains("add a 8.5 m canopy") && why.contains("not for rigging"));
+        // A reason over two lines, or blank, is refused naming the key.
+        for bad in ["two\nlines", "  "] {
+            let f =
+                set_json(&files, SYSTEM_FILE, &[("not_for_rigging", bad.into())]).expect("edits");
+            let e = Dataset::from_files(&f).expect_err("refused").to_string();
+            assert!(e.contains("not_for_rigging"), "{e}");
+        }
+        assert_eq!(
+            Dataset::from_files(&files)
+                .expect("reads")
+                .catalogue
+                .system()
+                .not_for_rigging,
+            None
+        );
+    }
+}

@@ -1,0 +1,357 @@
+//! How big a change must be: a bisected kind's size halved between the largest known
+//! not to certify and the smallest known to ([`bisect`]), a grid kind's values refined
+//! between its grid points ([`refine_grid`]).
+
+use serde::Serialize;
+
+use super::trial::Trial;
+use crate::data::edit::round9;
+
+/// The probes of one bisection: its sizes in the order tried, and whether each
+/// certified.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Bisection {
+    /// (size, certified) in the order probed: the largest first.
+    pub probes: Vec<(f64, bool)>,
+    /// The smallest size probed that certified (`None`: not even the largest).
+    pub smallest: Option<f64>,
+    /// The largest size probed that did not, or 0 (the data as they are).
+    pub below: f64,
+}
+
+/// Bisect the size of a change in (0, `up_to`]: probe `up_to` first; when it
+/// certifies, halve the interval between the largest size known not to (0, the data
+/// as they are) and the smallest known to, `probes` times, each midpoint on a grid of
+/// 1e-4. Assumes a larger change helps at least as much as a smaller one; every probe
+/// is a fresh design and confirmation, so noise may break that, and the result is the
+/// smallest size *probed* that certified.
+pub fn bisect(up_to: f64, probes: usize, certifies: impl FnMut(f64) -> bool) -> Bisection {
+    bisect_on(up_to, probes, 1e-4, certifies)
+}
+
+/// [`bisect`] with every size on a grid of `resolution` (1: whole marks).
+pub fn bisect_on(
+    up_to: f64,
+    probes: usize,
+    resolution: f64,
+    mut certifies: impl FnMut(f64) -> bool,
+) -> Bisection {
+    let on_grid = |x: f64| round9((x / resolution).round() * resolution);
+    let mut out = Bisection {
+        probes: Vec::new(),
+        smallest: None,
+        below: 0.0,
+    };
+    let top = on_grid(up_to);
+    let ok = certifies(top);
+    out.probes.push((top, ok));
+    if !ok {
+        out.below = top;
+        return out;
+    }
+    let (mut lo, mut hi) = (0.0, top);
+    for _ in 0..probes {
+        let mid = on_grid(0.5 * (lo + hi));
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        let ok = certifies(mid);
+        out.probes.push((mid, ok));
+        if ok {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    out.smallest = Some(hi);
+    out.below = lo;
+    out
+}
+
+/// What one trial did, as a search between grid points reads it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcome {
+    /// Every failing load confirmed PASS.
+    pub certifies: bool,
+    /// Failing loads still not passing, kg (a refused change counts as no change).
+    pub kg_left: f64,
+}
+
+impl Outcome {
+    /// The outcome of `trial` (`None`, or refused: nothing freed).
+    pub(super) fn of(trial: Option<&Trial>) -> Outcome {
+        match trial {
+            Some(t) if t.refused.is_none() => Outcome {
+                certifies: t.certifies(),
+                kg_left: t.kg_not_passing,
+            },
+            _ => Outcome {
+                certifies: false,
+                kg_left: f64::INFINITY,
+            },
+        }
+    }
+}
+
+/// The probes of a grid kind between its grid points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refinement {
+    /// (value, outcome) in the order probed.
+    pub probes: Vec<(f64, Outcome)>,
+    /// The smallest change known to certify every failing row: a grid value or a
+    /// probe (`None`: none did).
+    pub certifying: Option<f64>,
+}
+
+/// Refine a grid kind between its grid points, `probes` trials at most, each value on
+/// a grid of `resolution`. `tried` holds the grid values tried, in order, with their
+/// outcomes; `origin` is the value that is no change (1 for a factor; `None` for an
+/// added size, whose grid has no "no change" end) and counts as leaving `base_kg`.
+///
+/// - Where the last grid value tried certifies, the interval between it and its
+///   neighbour towards no change (the next smaller size; for a factor, towards 1), which
+///   did not certify, is halved: a probe that certifies becomes the upper end. The
+///   smallest change probed that certified is returned.
+/// - Where none certifies, the closest value (fewest kg left; the first tried on a tie)
+///   is bracketed by its neighbours on the grid and the larger side halved, moving to a
+///   probe that leaves fewer kg (a local search between grid points, never beyond the
+///   grid's ends); the first probe that certifies ends it. Where no value freed anything,
+///   nothing is probed.
+///
+/// Like [`bisect`], this assumes the outcome changes smoothly between neighbouring grid
+/// points; each probe is a fresh design and confirmation, so noise may break that, and
+/// what it finds is the smallest (or closest) value *probed*.
+pub fn refine_grid(
+    tried: &[(f64, Outcome)],
+    origin: Option<f64>,
+    base_kg: f64,
+    probes: usize,
+    resolution: f64,
+    mut probe: impl FnMut(f64) -> Outcome,
+) -> Refinement {
+    let on_grid = |x: f64| round9((x / resolution).round() * resolution);
+    let mut out = Refinement {
+        probes: Vec::new(),
+        certifying: tried.iter().find(|(_, o)| o.certifies).map(|(v, _)| *v),
+    };
+    if probes == 0 || tried.is_empty() {
+        return out;
+    }
+    // Every point known: the grid values tried and the origin.
+    let mut points: Vec<(f64, Outcome)> = tried.to_vec();
+    if let Some(o) = origin {
+        points.push((
+            o,
+            Outcome {
+                certifies: false,
+                kg_left: base_kg,
+            },
+        ));
+    }
+    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some(v) = out.certifying {
+        // Towards no change: for a factor the side of the origin, else smaller values.
+        let toward_smaller = origin.is_none_or(|o| v > o);
+        let neighbour = if toward_smaller {
+            points.iter().rev().find(|(x, _)| *x < v)
+        } else {
+            points.iter().find(|(x, _)| *x > v)
+        };
+        let Some(&(n, _)) = neighbour else {
+            return out;
+        };
+        let (mut fails, mut holds) = (n, v);
+        for _ in 0..probes {
+            let mid = on_grid(0.5 * (fails + holds));
+            if mid == fails || mid == holds {
+                break;
+            }
+            let o = probe(mid);
+            out.probes.push((mid, o));
+            if o.certifies {
+                holds = mid;
+            } else {
+                fails = mid;
+            }
+        }
+        out.certifying = Some(holds);
+        return out;
+    }
+    // None certifies: a local search about the closest value.
+    let Some(at) = points
+        .iter()
+        .enumerate()
+        .filter(|(_, (x, _))| Some(*x) != origin)
+        .min_by(|(i, a), (j, b)| a.1.kg_left.total_cmp(&b.1.kg_left).then(i.cmp(j)))
+        .map(|(i, _)| i)
+    else {
+        return out;
+    };
+    let (mut x, mut best) = points[at];
+    if best.kg_left >= base_kg - 1e-9 {
+        return out;
+    }
+    let (mut lo, mut hi) = (
+        (at > 0).then(|| points[at - 1].0),
+        points.get(at + 1).map(|p| p.0),
+    );
+    for _ in 0..probes {
+        let below = lo.map_or(0.0, |l| x - l);
+        let above = hi.map_or(0.0, |h| h - x);
+        let (mid, left) = if below >= above {
+            match lo {
+                Some(l) => (on_grid(0.5 * (l + x)), true),
+                None => break,
+            }
+        } else {
+            match hi {
+                Some(h) => (on_grid(0.5 * (x + h)), false),
+                None => break,
+            }
+        };
+        if mid == x || Some(mid) == lo || Some(mid) == hi {
+            break;
+        }
+        let o = probe(mid);
+        out.probes.push((mid, o));
+        if o.certifies {
+            out.certifying = Some(mid);
+            break;
+        }
+        if o.kg_left < best.kg_left {
+            // The bracket closes on the new point from the side it left.
+            if left {
+                hi = Some(x);
+            } else {
+                lo = Some(x);
+            }
+            x = mid;
+            best = o;
+        } else if left {
+            lo = Some(mid);
+        } else {
+            hi = Some(mid);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An outcome of a toy trial: certifies at `kg_left` 0.
+    fn toy(kg_left: f64) -> Outcome {
+        Outcome {
+            certifies: kg_left <= 0.0,
+            kg_left,
+        }
+    }
+
+    #[test]
+    fn a_grid_kind_refines_towards_no_change_below_its_first_certifying_value() {
+        // A toy added size that certifies from 9.3 kN up: the grid 4, 8, 12 stops at
+        // 12; three halvings of (8, 12) probe 10 (certifies), 9 (does not), 9.5
+        // (certifies), and name 9.5, the smallest probed that certified: within half a
+        // step (0.5 kN) above the true 9.3, never below it.
+        let f = |x: f64| toy(if x >= 9.3 { 0.0 } else { 100.0 });
+        let tried: Vec<(f64, Outcome)> = [4.0, 8.0, 12.0].iter().map(|&x| (x, f(x))).collect();
+        let mut seen = Vec::new();
+        let r = refine_grid(&tried, None, 100.0, 3, 0.1, |x| {
+            seen.push(x);
+            f(x)
+        });
+        assert_eq!(seen, [10.0, 9.0, 9.5]);
+        assert_eq!(r.certifying, Some(9.5));
+        // A factor refines towards 1 (no change): 1.3 certifies, 1.2 did not; a toy
+        // certifying from 1.26 is found at 1.275 after two halvings.
+        let g = |x: f64| toy(if x >= 1.26 { 0.0 } else { 50.0 });
+        let tried: Vec<(f64, Outcome)> = [1.1, 0.9, 1.2, 0.8, 1.3]
+            .iter()
+            .map(|&x| (x, g(x)))
+            .collect();
+        let r = refine_grid(&tried, Some(1.0), 50.0, 2, 0.005, g);
+        let probed: Vec<f64> = r.probes.iter().map(|p| p.0).collect();
+        assert_eq!(probed, [1.25, 1.275]);
+        assert_eq!(r.certifying, Some(1.275));
+        // The first grid value certifies and no smaller size was tried: nothing to refine.
+        let r = refine_grid(&[(5.0, toy(0.0))], None, 100.0, 3, 0.1, |_| unreachable!());
+        assert_eq!(r.certifying, Some(5.0));
+        assert!(r.probes.is_empty());
+    }
+
+    #[test]
+    fn where_no_grid_value_certifies_the_refinement_searches_about_the_closest() {
+        // kg left falls to 0 at 0.62 (certifies within ±0.02), grid 0.25 apart.
+        let f = |x: f64| {
+            toy(if (x - 0.62f64).abs() <= 0.02 {
+                0.0
+            } else {
+                300.0 * (x - 0.62f64).abs()
+            })
+        };
+        let grid = [0.75, 1.25, 0.5, 1.5, 0.25, 1.75, 0.0, 2.0];
+        let tried: Vec<(f64, Outcome)> = grid.iter().map(|&x| (x, f(x))).collect();
+        assert!(tried.iter().all(|(_, o)| !o.certifies));
+        let r = refine_grid(&tried, Some(1.0), 300.0, 4, 0.005, f);
+        // Closest 0.5 (36 kg) and 0.75 (39 kg): probes 0.625 (certifies) first? The
+        // closest is 0.5 with brackets 0.25 and 0.75, equal sides: the lower half first
+        // (0.375, worse), then the upper (0.625, certifies) — and it stops there.
+        let probed: Vec<f64> = r.probes.iter().map(|p| p.0).collect();
+        assert_eq!(probed, [0.375, 0.625]);
+        assert_eq!(r.certifying, Some(0.625));
+        // Where no value of the grid freed anything, nothing is probed.
+        let flat: Vec<(f64, Outcome)> = grid.iter().map(|&x| (x, toy(300.0))).collect();
+        let r = refine_grid(&flat, Some(1.0), 300.0, 4, 0.005, |_| unreachable!());
+        assert!(r.probes.is_empty() && r.certifying.is_none());
+        // Never beyond the grid's ends: the closest at the top end halves downward only.
+        let up = |x: f64| toy(400.0 - 10.0 * x);
+        let tried: Vec<(f64, Outcome)> = [5.0, 10.0, 15.0].iter().map(|&x| (x, up(x))).collect();
+        let r = refine_grid(&tried, None, 400.0, 3, 0.1, up);
+        assert!(r.probes.iter().all(|p| p.0 > 10.0 && p.0 < 15.0), "{r:?}");
+    }
+
+    #[test]
+    fn bisection_finds_the_certifying_size_of_a_toy_row_to_its_resolution() {
+        // A toy row certified by any change of at least 0.3: from 1 the bisection
+        // probes 0.5, 0.25, 0.375, 0.3125, 0.2813, 0.2969 — six halvings leave the
+        // size within 1/64 above 0.3, never below it.
+        let mut seen = Vec::new();
+        let b = bisect(1.0, 6, |x| {
+            seen.push(x);
+            x >= 0.3
+        });
+        let smallest = b.smallest.expect("certifies at 1");
+        assert!((0.3..=0.3 + 1.0 / 64.0 + 1e-4).contains(&smallest), "{b:?}");
+        assert!(
+            b.below < 0.3 && smallest - b.below <= 1.0 / 64.0 + 1e-4,
+            "{b:?}"
+        );
+        assert_eq!(seen.first(), Some(&1.0), "the largest size first");
+        assert_eq!(seen.len(), 7);
+        assert_eq!(b.probes.len(), 7);
+        for &(x, ok) in &b.probes {
+            assert_eq!(ok, x >= 0.3, "{x}");
+        }
+        // Where the largest size does not certify, nothing smaller is tried.
+        let none = bisect(0.2, 6, |x| x >= 0.3);
+        assert_eq!(none.smallest, None);
+        assert_eq!(none.probes, [(0.2, false)]);
+    }
+
+    #[test]
+    fn a_range_bisection_is_on_whole_marks() {
+        // A toy row certified by 3 marks or more: from 8, probes 4, 2, 3 find it.
+        let b = bisect_on(8.0, 3, 1.0, |x| x >= 3.0);
+        assert_eq!(
+            b.probes,
+            [(8.0, true), (4.0, true), (2.0, false), (3.0, true)]
+        );
+        assert_eq!(b.smallest, Some(3.0));
+        assert_eq!(b.below, 2.0);
+        // No halving is tried once the interval is one mark wide.
+        let one = bisect_on(1.0, 5, 1.0, |x| x >= 1.0);
+        assert_eq!(one.probes, [(1.0, true)]);
+        assert_eq!(one.smallest, Some(1.0));
+    }
+}
