@@ -126,7 +126,8 @@ fn a_row_that_does_not_pass_names_the_bound_it_sits_on_and_how_it_fails() {
     // sustainer then sits on both edges of its window while the motors make packs on
     // either side, and a row that fails must say so. Its failure is described at the
     // temperature of its least margin, from landings of its own above the limit.
-    use retrorig::design::why::{BoundKind, DIAGNOSIS_CASES};
+    use retrorig::design::held_back::BoundKind;
+    use retrorig::design::why::DIAGNOSIS_CASES;
     let dir = data_with(|s| {
         s["acceptance"]["criteria"][0]["max_fraction"] = 0.0001.into();
         s["design"]["sustainer"]["ratio_within_g"] = 0.0.into();

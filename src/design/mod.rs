@@ -17,7 +17,8 @@
 //! - [`result`]: the record written as `design.json`;
 //! - [`output`]: the chart and `design.json` a design produces (the command line writes them);
 //! - [`why`]: for a row that does not pass, the bound of the space its rig sits on and
-//!   how its landings fail.
+//!   how its landings fail;
+//! - [`held_back`]: what [`why`] finds, as the row record's `held_back`.
 //!
 //! The catalogue changes tried where no rig of the space passes a row are
 //! [`crate::suggest`]'s, a module above this one: it designs with [`run`], never the
@@ -25,6 +26,7 @@
 
 pub mod eval;
 pub mod floor;
+pub mod held_back;
 pub mod options;
 pub mod output;
 pub mod result;

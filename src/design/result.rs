@@ -10,7 +10,8 @@ use serde::Serialize;
 use crate::chart::model::Provenance;
 use crate::data::design_space::DesignSpace;
 use crate::data::{Criterion, JudgedOn};
-use crate::design::search::Found;
+use crate::design::held_back::HeldBack;
+use crate::design::search::{Found, Outcome};
 use crate::output::wording;
 use crate::solver::{PackRig, RiggingRow};
 use crate::verdict::validate::{RowResult, Verdict};
@@ -98,7 +99,7 @@ pub struct DesignedRow {
     /// and how its landings fail at the deciding temperature (absent for a row that
     /// passes).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub held_back: Option<crate::design::why::HeldBack>,
+    pub held_back: Option<HeldBack>,
 }
 
 /// What the design of a row spent: its record's counts.
@@ -112,6 +113,42 @@ pub struct Spending {
     pub confirmation_cases: u64,
     /// Rigs confirmed on the chart's stream.
     pub confirmations: usize,
+}
+
+/// What earlier searches of a row spent, carried into the row they end in.
+impl Spending {
+    /// Add what a search (`outcome`) and its confirmations (`tried`) spent.
+    pub(super) fn add_search(&mut self, outcome: &Outcome, tried: &[(Found, RowResult)]) {
+        self.candidates_tried += outcome.candidates;
+        self.search_cases += outcome.cases;
+        self.confirmation_cases += confirmation_cases(tried);
+        self.confirmations += tried.len();
+    }
+
+    /// Add what the design of `row` spent.
+    pub(super) fn add_row(&mut self, row: &Row) {
+        let d = &row.design;
+        self.candidates_tried += d.candidates_tried;
+        self.search_cases += d.search_cases;
+        self.confirmation_cases += d.confirmation_cases;
+        self.confirmations += d.confirmations;
+    }
+
+    pub(super) fn add_to(self, row: &mut Row) {
+        let d = &mut row.design;
+        d.candidates_tried += self.candidates_tried;
+        d.search_cases += self.search_cases;
+        d.confirmation_cases += self.confirmation_cases;
+        d.confirmations += self.confirmations;
+    }
+}
+
+/// Cases the confirmations of `tried` simulated, over all temperatures.
+pub(super) fn confirmation_cases(tried: &[(Found, RowResult)]) -> u64 {
+    tried
+        .iter()
+        .map(|(_, r)| r.temperatures.iter().map(|t| t.summary.cases).sum::<u64>())
+        .sum()
 }
 
 impl DesignedRow {
@@ -154,6 +191,15 @@ impl DesignedRow {
     pub fn changed(&self) -> bool {
         !self.changes.is_empty()
     }
+}
+
+/// One row of the designed chart: its design record and its confirmation.
+#[derive(Debug, Clone)]
+pub struct Row {
+    /// What the design did and spent.
+    pub design: DesignedRow,
+    /// The chart's validation of the chosen rig: the row's verdict and figures.
+    pub result: RowResult,
 }
 
 fn pack_words(p: &PackRig) -> String {
@@ -347,11 +393,11 @@ impl BudgetStep {
         probe_lengths: Option<usize>,
         delays: Option<usize>,
         held: &Held,
-        rows: &[Vec<crate::design::run::Row>],
+        rows: &[Vec<Row>],
     ) -> BudgetStep {
         let all: Vec<&RiggingRow> = rows.iter().flatten().map(|r| &r.result.row).collect();
         // Rows whose verdict `v` passes, and the kilograms of those it does not.
-        let split = |v: &dyn Fn(&crate::design::run::Row) -> Verdict| {
+        let split = |v: &dyn Fn(&Row) -> Verdict| {
             rows.iter()
                 .flatten()
                 .fold((0, 0.0), |(n, kg), r| match v(r) {

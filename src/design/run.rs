@@ -26,10 +26,13 @@ use crate::data::design_space::{DesignSpace, Objective};
 use crate::data::Dataset;
 use crate::design::eval::{search_seed, Judge, TallyCache};
 use crate::design::floor::{join_narrow, RowFloor};
+use crate::design::held_back::HeldBack;
 use crate::design::options::{Catalog, Choice, Options};
-use crate::design::result::{margins, BudgetStep, DesignedRow, Held, SearchFigures, Spending};
+use crate::design::result::{
+    confirmation_cases, margins, BudgetStep, DesignedRow, Held, Row, SearchFigures, Spending,
+};
 use crate::design::search::{Found, Outcome, Part, RowSearch};
-use crate::design::why::{self, HeldBack};
+use crate::design::why;
 use crate::output::wording;
 use crate::solver::{RiggingRow, Tables};
 use crate::verdict::validate::{
@@ -61,42 +64,6 @@ impl Budget {
     }
 }
 
-/// Cases the confirmations of `tried` simulated, over all temperatures.
-fn confirmation_cases(tried: &[(Found, RowResult)]) -> u64 {
-    tried
-        .iter()
-        .map(|(_, r)| r.temperatures.iter().map(|t| t.summary.cases).sum::<u64>())
-        .sum()
-}
-
-/// What earlier searches of a row spent, carried into the row they end in.
-impl Spending {
-    /// Add what a search (`outcome`) and its confirmations (`tried`) spent.
-    fn add_search(&mut self, outcome: &Outcome, tried: &[(Found, RowResult)]) {
-        self.candidates_tried += outcome.candidates;
-        self.search_cases += outcome.cases;
-        self.confirmation_cases += confirmation_cases(tried);
-        self.confirmations += tried.len();
-    }
-
-    /// Add what the design of `row` spent.
-    fn add_row(&mut self, row: &Row) {
-        let d = &row.design;
-        self.candidates_tried += d.candidates_tried;
-        self.search_cases += d.search_cases;
-        self.confirmation_cases += d.confirmation_cases;
-        self.confirmations += d.confirmations;
-    }
-
-    fn add_to(self, row: &mut Row) {
-        let d = &mut row.design;
-        d.candidates_tried += self.candidates_tried;
-        d.search_cases += self.search_cases;
-        d.confirmation_cases += self.confirmation_cases;
-        d.confirmations += self.confirmations;
-    }
-}
-
 /// A row's search whose rigs did not confirm: the options it searched, the search (its
 /// counts tell where a part of the row passes), what it found, and the rigs confirmed.
 struct Searched<'s, 'a> {
@@ -104,15 +71,6 @@ struct Searched<'s, 'a> {
     search: &'s RowSearch<'a>,
     outcome: &'s Outcome,
     tried: Vec<(Found, RowResult)>,
-}
-
-/// One row of the designed chart: its design record and its confirmation.
-#[derive(Debug, Clone)]
-pub struct Row {
-    /// What the design did and spent.
-    pub design: DesignedRow,
-    /// The chart's validation of the chosen rig: the row's verdict and figures.
-    pub result: RowResult,
 }
 
 /// The designed chart, rows in mass order; the field settings it may use and what each
