@@ -1,0 +1,198 @@
+//! The bounds of the design space a row's rig sits on: a level window's edge (with the
+//! next pack the motors make), a range's end or the end of the chart's few field
+//! values, the descent-velocity band's edge, a row too narrow to cut. Facts about the
+//! rig and the space, not a promise that the next value passes.
+
+use crate::data::design_space::DesignSpace;
+use crate::data::System;
+use crate::design::floor::RowFloor;
+use crate::design::held_back::{Bound, BoundKind};
+use crate::design::options::Catalog;
+use crate::design::result::Held;
+use crate::model::units::G;
+use crate::output::wording;
+use crate::solver::{standard_v0, RiggingRow};
+
+/// What a diagnosis reads of the design: the space, the field sets and the chart's.
+pub struct Space<'a> {
+    /// The system (its windows' targets, band, scale).
+    pub sys: &'a System,
+    /// Its design space.
+    pub space: &'a DesignSpace,
+    /// The choice lists with the chart's field settings.
+    pub catalog: &'a Catalog,
+    /// The whole field sets (the ranges, with the system's own values).
+    pub whole: &'a Held,
+    /// The chart's field settings.
+    pub held: &'a Held,
+}
+
+/// The bounds of the design space `rig` sits on, for a row cut from the solver rig
+/// `solver`.
+pub fn bounds(s: &Space<'_>, rig: &RiggingRow, solver: &RiggingRow) -> Vec<Bound> {
+    let mut out = Vec::new();
+    let (from, to) = (rig.from_kg, rig.to_kg);
+    let ratio = |kn: f64, kg: f64| kn * 1e3 / (kg * G);
+    let g = |x: f64| format!("{} G", wording::quantity(x, 2));
+    for (name, edge, pack, w, kinds) in [
+        (
+            "primary",
+            s.catalog.primary_edge(rig, solver),
+            &rig.primary,
+            s.space.primary.ratio_within_g,
+            [
+                BoundKind::PrimaryWindowTop,
+                BoundKind::PrimaryWindowBottom,
+                BoundKind::PrimaryWindowOnly,
+            ],
+        ),
+        (
+            "sustainer",
+            s.catalog.sustainer_edge(rig, solver),
+            &rig.sustainer,
+            s.space.sustainer.ratio_within_g,
+            [
+                BoundKind::SustainerWindowTop,
+                BoundKind::SustainerWindowBottom,
+                BoundKind::SustainerWindowOnly,
+            ],
+        ),
+    ] {
+        let [lo, hi] = edge.window_g;
+        let up = edge.above.as_ref().map(|next| {
+            format!(
+                "{} is {} at {} kg, over {}",
+                wording::kn(next.thrust_kn),
+                g(ratio(next.thrust_kn, from)),
+                wording::mass(from),
+                g(hi)
+            )
+        });
+        let down = edge.below.as_ref().map(|next| {
+            format!(
+                "{} is {} at {} kg, under {}",
+                wording::kn(next.thrust_kn),
+                g(ratio(next.thrust_kn, to)),
+                wording::mass(to),
+                g(lo)
+            )
+        });
+        let (kind, edge_words, next) = match (up, down) {
+            (Some(u), Some(d)) => (kinds[2], "the only pack", format!("{u}; {d}")),
+            (Some(u), None) => (kinds[0], "the strongest", u),
+            (None, Some(d)) => (kinds[1], "the weakest", d),
+            (None, None) => continue,
+        };
+        out.push(Bound {
+            kind,
+            words: format!(
+                "{name} window {} ± {} G: {} ({}) is {edge_words} it allows; {next}",
+                wording::quantity(0.5 * (lo + hi), 2),
+                wording::quantity(w, 2),
+                wording::kn(pack.thrust_kn),
+                pack.words(),
+            ),
+        });
+    }
+    let cluster = s.catalog.cluster_edge(rig, solver);
+    let band = &s.sys.descent_velocity.band_mps;
+    if let Some(c) = &cluster.larger {
+        out.push(Bound {
+            kind: BoundKind::LargestCluster,
+            words: format!(
+                "descent-velocity band {}–{} m/s: its cluster is the largest it allows; {} descends at {} m/s at {} kg",
+                band[0],
+                band[1],
+                c.words(),
+                wording::quantity(standard_v0(to, c.drag_area_m2), 1),
+                wording::mass(to)
+            ),
+        });
+    }
+    if let Some(c) = &cluster.smaller {
+        out.push(Bound {
+            kind: BoundKind::SmallestCluster,
+            words: format!(
+                "descent-velocity band {}–{} m/s: its cluster is the smallest it allows; {} descends at {} m/s at {} kg",
+                band[0],
+                band[1],
+                c.words(),
+                wording::quantity(standard_v0(from, c.drag_area_m2), 1),
+                wording::mass(from)
+            ),
+        });
+    }
+    let setting = |v: f64,
+                   held: &[f64],
+                   whole: &[f64],
+                   what: &str,
+                   unit: &str,
+                   kinds: [BoundKind; 2],
+                   out: &mut Vec<Bound>| {
+        let (Some(&h0), Some(&h1), Some(&w0), Some(&w1)) =
+            (held.first(), held.last(), whole.first(), whole.last())
+        else {
+            return;
+        };
+        let value = format!("{} {unit}", wording::setting(v));
+        if v == w1 && v == h1 && w1 > w0 {
+            out.push(Bound {
+                kind: kinds[0],
+                words: format!("{what} range: {value} is its top"),
+            });
+        } else if v == w0 && v == h0 && w1 > w0 {
+            out.push(Bound {
+                kind: kinds[0],
+                words: format!("{what} range: {value} is its bottom"),
+            });
+        } else if (v == h1 && v < w1) || (v == h0 && v > w0) {
+            let values: Vec<String> = held.iter().map(|x| wording::setting(*x)).collect();
+            out.push(Bound {
+                kind: kinds[1],
+                words: format!(
+                    "the chart's {what}s {} {unit} (range {}–{}): {value} is the {} of them",
+                    values.join(", "),
+                    wording::setting(w0),
+                    wording::setting(w1),
+                    if held.len() == 1 {
+                        "only one"
+                    } else if v == h1 {
+                        "largest"
+                    } else {
+                        "smallest"
+                    }
+                ),
+            });
+        }
+    };
+    setting(
+        rig.probe_length_m,
+        &s.held.probe_lengths_m,
+        &s.whole.probe_lengths_m,
+        "probe length",
+        "m",
+        [BoundKind::ProbeRangeEnd, BoundKind::ProbeBudget],
+        &mut out,
+    );
+    setting(
+        rig.delay_s,
+        &s.held.delays_s,
+        &s.whole.delays_s,
+        "delay",
+        "s",
+        [BoundKind::DelayRangeEnd, BoundKind::DelayBudget],
+        &mut out,
+    );
+    let floor = RowFloor::of(s.sys);
+    if floor.middle(from, to).is_none() {
+        out.push(Bound {
+            kind: BoundKind::NarrowestRow,
+            words: format!(
+                "narrowest row: the row's {} kg cannot be cut into two of at least {} kg",
+                wording::mass(to - from),
+                wording::mass(floor.narrowest_kg(from, to).ceil())
+            ),
+        });
+    }
+    out
+}
