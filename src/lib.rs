@@ -16,6 +16,8 @@
 //! - [`render`]: the chart model as files: its layout, PDF, figures, CSV and JSON, and
 //!   the set they are published as;
 //! - [`design`]: the per-row search, splits and confirmation of `retrorig design`;
+//! - [`suggest`]: the catalogue changes `design --suggest` tries where no rig of the
+//!   design space passes a row, and the chart of the one that certifies;
 //! - [`study`]: the engineer's analyses and the report's calibrations;
 //! - [`lookup`]: the rigger's question answered from a chart;
 //! - [`plan`]: one drop's risk in its own conditions, from the chart's rig, and its
@@ -42,4 +44,5 @@ pub mod plan;
 pub mod render;
 pub mod solver;
 pub mod study;
+pub mod suggest;
 pub mod verdict;
