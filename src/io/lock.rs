@@ -8,8 +8,8 @@ use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use super::names::{fail, WriteError};
 use super::read::read_regular_text;
-use super::write::{fail, WriteError};
 
 /// An exclusive lock on a directory, held by the writer until dropped (and released
 /// by the kernel when the process dies).

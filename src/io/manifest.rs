@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
+use super::names::dir_of;
 use super::read::read_regular;
-use super::write::dir_of;
 
 /// The manifest of a file set, written last into its directory.
 pub const MANIFEST: &str = "chart-set.json";

@@ -14,7 +14,9 @@
 
 mod lock;
 mod manifest;
+mod names;
 mod read;
+mod recover;
 mod set;
 mod write;
 

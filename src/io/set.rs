@@ -15,60 +15,12 @@ use std::path::{Path, PathBuf};
 
 use super::lock::lock_dir;
 use super::manifest::{read_manifest, sha256_hex, Manifest, SetError, MANIFEST};
-use super::read::read_regular;
-use super::write::{
-    dir_of, fail, is_our_temporary, is_random, write_atomic_locked, WriteError, RAND_LEN,
+use super::names::{
+    dir_of, fail, is_plain_name, sync_dir, WriteError, PREVIOUS, RAND_LEN, STAGING_PREFIX,
 };
-
-/// Prefix of a staging directory's name.
-const STAGING_PREFIX: &str = ".retrorig-staging-";
-/// Inside a staging directory: the saved copies of the files a publish replaces.
-const PREVIOUS: &str = "previous";
-
-/// Whether `name` is one of this tool's staging directories.
-fn is_our_staging(name: &str) -> bool {
-    name.strip_prefix(STAGING_PREFIX).is_some_and(is_random)
-}
-
-/// What every writer into `dir` does first, with the directory's lock held: put back
-/// the files of the published set that a killed publish had moved aside
-/// ([`recover`]), and only then remove what killed runs left ([`clean_stale`]) — the
-/// other order would delete the saved copies the manifest's set lives in.
-pub(super) fn settle(dir: &Path) {
-    recover(dir);
-    clean_stale(dir);
-}
-
-/// Remove the temporaries and staging directories killed runs left in `dir`. Call
-/// with the directory's lock held: no live writer then owns any of them. Best effort:
-/// what cannot be removed now is tried again by the next run.
-fn clean_stale(dir: &Path) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
-    for e in entries.flatten() {
-        let name = e.file_name();
-        let Some(name) = name.to_str() else { continue };
-        let Ok(kind) = e.file_type() else { continue };
-        if kind.is_file() && is_our_temporary(name) {
-            let _ = std::fs::remove_file(e.path());
-        } else if kind.is_dir() && is_our_staging(name) {
-            let _ = std::fs::remove_dir_all(e.path());
-        }
-    }
-}
-
-fn sync_dir(dir: &Path) -> std::io::Result<()> {
-    #[cfg(unix)]
-    {
-        File::open(dir)?.sync_all()
-    }
-    #[cfg(not(unix))]
-    {
-        let _ = dir;
-        Ok(())
-    }
-}
+use super::read::read_regular;
+use super::recover::{saved_copies, settle};
+use super::write::write_atomic_locked;
 
 /// The files of a set read back: each name with its bytes, in the manifest's order.
 pub type SetFiles = Vec<(String, Vec<u8>)>;
@@ -109,41 +61,6 @@ pub fn read_set(dir: &Path) -> Result<Option<SetFiles>, SetError> {
         })
         .collect::<Result<Vec<_>, _>>()
         .map(Some)
-}
-
-/// The directories of saved copies in `dir`'s staging directories.
-fn saved_copies(dir: &Path) -> Vec<PathBuf> {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return Vec::new();
-    };
-    let mut v: Vec<PathBuf> = entries
-        .flatten()
-        .filter(|e| e.file_name().to_str().is_some_and(is_our_staging))
-        .map(|e| e.path().join(PREVIOUS))
-        .collect();
-    v.sort();
-    v
-}
-
-/// Undo what a run killed before its commit did: put back, from its saved copies,
-/// every file of the set the manifest names that is no longer in place. Call with the
-/// directory's lock held, before [`clean_stale`] removes the copies.
-fn recover(dir: &Path) {
-    let Ok(Some(m)) = read_manifest(dir) else {
-        return;
-    };
-    let saved = saved_copies(dir);
-    for e in m.files.iter().filter(|e| is_plain_name(&e.name)) {
-        let target = dir.join(&e.name);
-        let holds = |p: &Path| read_regular(p).is_ok_and(|b| sha256_hex(&b) == e.sha256);
-        if holds(&target) {
-            continue;
-        }
-        if let Some(copy) = saved.iter().map(|s| s.join(&e.name)).find(|p| holds(p)) {
-            let _ = std::fs::rename(copy, &target);
-        }
-    }
-    let _ = sync_dir(dir);
 }
 
 /// A step of [`publish_set_with`], passed to its hook just before the step is taken.
@@ -256,12 +173,6 @@ pub fn publish_set_with(
             Err(e)
         }
     }
-}
-
-/// A name directly inside the directory (the old manifest's names are not trusted
-/// to be).
-fn is_plain_name(n: &str) -> bool {
-    !n.is_empty() && n != "." && n != ".." && !n.contains(['/', '\\'])
 }
 
 /// Withdraw the set published in `dir`, if any: under the directory's lock, after

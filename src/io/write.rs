@@ -4,50 +4,12 @@
 //! partial one.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use super::lock::lock_dir;
-use super::set::settle;
-
-/// What a temporary's name carries between the target's name and the random part.
-const TEMP_TAG: &str = ".retrorig-";
-const TEMP_SUFFIX: &str = ".tmp";
-/// Length of the random part of a temporary's or staging directory's name.
-pub(super) const RAND_LEN: usize = 6;
-
-/// A file that could not be written.
-#[derive(Debug, thiserror::Error)]
-#[error("could not write {}: {source}", path.display())]
-pub struct WriteError {
-    /// The file (or, when it could not be created, the temporary beside it).
-    pub path: PathBuf,
-    /// What the operating system said.
-    pub source: std::io::Error,
-}
-
-pub(super) fn fail(path: &Path) -> impl FnOnce(std::io::Error) -> WriteError {
-    let path = path.to_path_buf();
-    move |source| WriteError { path, source }
-}
-
-pub(super) fn dir_of(path: &Path) -> &Path {
-    match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    }
-}
-
-pub(super) fn is_random(s: &str) -> bool {
-    s.len() == RAND_LEN && s.bytes().all(|b| b.is_ascii_alphanumeric())
-}
-
-/// Whether `name` is one of this tool's temporaries (`.NAME.retrorig-XXXXXX.tmp`).
-pub(super) fn is_our_temporary(name: &str) -> bool {
-    name.strip_prefix('.')
-        .and_then(|n| n.strip_suffix(TEMP_SUFFIX))
-        .and_then(|n| n.rsplit_once(TEMP_TAG))
-        .is_some_and(|(target, random)| !target.is_empty() && is_random(random))
-}
+pub use super::names::WriteError;
+use super::names::{dir_of, fail, RAND_LEN, TEMP_SUFFIX, TEMP_TAG};
+use super::recover::settle;
 
 /// Write `bytes` to `path` atomically; the directory must exist.
 ///
