@@ -52,6 +52,22 @@ fn small_chart() -> &'static Path {
     out
 }
 
+/// The small chart under the report's criterion (`acceptance.loads: uniform`: loads
+/// uniform over each row, judged together), as charts were judged before rows were
+/// judged load by load. Run once per test binary.
+fn small_chart_uniform() -> &'static Path {
+    static CHART: OnceLock<(tempfile::TempDir, PathBuf)> = OnceLock::new();
+    let (_, out) = CHART.get_or_init(|| {
+        let tmp = tempfile::tempdir().unwrap();
+        let data = small_data(tmp.path(), |s| s["acceptance"]["loads"] = "uniform".into());
+        let out = tmp.path().join("out");
+        let o = chart(&data, &out, &[]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        (tmp, out)
+    });
+    out
+}
+
 /// A fraction in percent, rounded to 0.01 points: what the chart prints (1.76 % [1.15 %,
 /// 2.53 %]), so the view changes where a reader of the chart would see a change. One
 /// exceedance in 4,032 cases moves an estimate by 0.025 points, a bound by about as
@@ -263,7 +279,8 @@ fn small_catalogue_provenance_names_this_build_and_its_files() {
     }
 }
 
-/// The small chart's verdicts, held in tests/golden/small-verdicts.csv: per row its mass
+/// The small chart's verdicts under the report's criterion (loads uniform over each
+/// row), held in tests/golden/small-verdicts.csv: per row its mass
 /// range, verdict and worst temperature (the CSV's), and the verdict at each temperature.
 ///
 /// What it claims: a change meant to leave the chart's results alone (a refactor, a
@@ -279,7 +296,8 @@ fn small_catalogue_provenance_names_this_build_and_its_files() {
 /// `RETRORIG_BLESS=1 cargo test --release --test chart small_catalogue_verdicts`.
 #[test]
 fn small_catalogue_verdicts_are_those_of_the_table() {
-    let out = small_chart();
+    // The report's criterion, one data option away, keeps the verdicts it always gave.
+    let out = small_chart_uniform();
     let v: Value =
         serde_json::from_slice(&std::fs::read(out.join("validation.json")).unwrap()).unwrap();
     let body = csv_body(&out.join("rigging-chart.csv"));
@@ -725,8 +743,8 @@ fn compare_lists_the_rows_a_catalogue_change_touched() {
 }
 
 /// validation.json and the title page state what the verdicts claim: the method, the
-/// error rate of each judgement, how many judgements the chart makes (rows ×
-/// temperatures) and the family-wise bound; `acceptance.family: chart` shares the
+/// error rate of each judgement, how many judgements the chart makes (every load of
+/// every row × temperatures) and the family-wise bound; `acceptance.family: chart` shares the
 /// error rate among the judgements so that the bound is the error rate itself.
 #[test]
 fn the_chart_states_its_claim_per_judgement_and_for_the_whole_chart() {
@@ -741,10 +759,18 @@ fn the_chart_states_its_claim_per_judgement_and_for_the_whole_chart() {
         let v: serde_json::Value =
             serde_json::from_slice(&std::fs::read(out.join("validation.json")).unwrap()).unwrap();
         let claim = &v["claim"];
-        let rows = v["rows"].as_array().unwrap().len() as u64;
+        // Every load judged at every temperature: the loads of each row are those
+        // its first temperature lists.
+        let loads: u64 = v["rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["temperatures"][0]["loads"].as_array().unwrap().len() as u64)
+            .sum();
         let temps = v["environment"]["temperatures_k"].as_array().unwrap().len() as u64;
         let j = claim["judgements"].as_u64().unwrap();
-        assert_eq!(j, rows * temps, "{claim}");
+        assert!(loads >= 2 * v["rows"].as_array().unwrap().len() as u64);
+        assert_eq!(j, loads * temps, "{claim}");
         let per = claim["per_judgement_error_rate"].as_f64().unwrap();
         let bound = claim["family_wise_bound"].as_f64().unwrap();
         match family {

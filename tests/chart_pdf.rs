@@ -66,6 +66,7 @@ fn row(i: usize) -> ChartRow {
         cases: 2048,
         mean_vi_mps: 2.1 + 0.01 * (i % 13) as f64,
         judged_on: retrorig::data::JudgedOn::UpperBound,
+        load_kg: Some(from_kg),
     };
     ChartRow {
         row: i + 1,

@@ -13,7 +13,7 @@ use retrorig::design::run::{design, Budget, Designed};
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::sampling::Design;
 use retrorig::solver::{pack_rig, parachute_clusters, solve, standard_v0, v0_in_band, Tables};
-use retrorig::verdict::validate::{validate_rows, Plan, Verdict};
+use retrorig::verdict::validate::{row_loads, validate_rows, Plan, Verdict};
 use serde_json::Value;
 
 mod common;
@@ -743,6 +743,10 @@ fn light_data(suggest: Value) -> tempfile::TempDir {
         s["min_mass_kg"] = 900.into();
         s["max_mass_kg"] = 1100.into();
         s["design"]["suggest"] = suggest;
+        // The report's criterion, under which these light rows' numbers were found (the
+        // tests are of the suggestion's mechanics; every load judged, no change of the
+        // lists certifies them).
+        s["acceptance"]["loads"] = "uniform".into();
     })
 }
 
@@ -1093,6 +1097,9 @@ fn a_row_freed_by_a_design_space_relaxation_is_reported_as_such() {
         }
         s["design"]["suggest"] =
             serde_json::json!([{ "change": "primary_window", "up_to_g": 1.5, "probes": 3 }]);
+        // The report's criterion, under which this catalogue's numbers were found: the
+        // test is of how a relaxation is reported, not of which criterion frees a row.
+        s["acceptance"]["loads"] = "uniform".into();
     });
     let out = tempfile::tempdir().expect("out");
     let o = run_suggest(dir.path(), out.path(), "4000");
@@ -1196,13 +1203,16 @@ fn the_design_counts_every_confirmation_in_its_claim() {
         let claim = d.claim(&data, &p);
         let temps = p.temperatures_k.len() as u64;
         let confirmations: u64 = d.rows.iter().map(|r| r.design.confirmations as u64).sum();
-        assert!(d.confirmations_made >= confirmations, "{family}");
-        assert_eq!(claim.judgements, d.rows.len() as u64 * temps, "{family}");
-        assert_eq!(
-            claim.judgements_made,
-            d.confirmations_made * temps,
-            "{family}"
-        );
+        // Every confirmation judges each of its row's loads (at least two: its ends).
+        assert!(d.loads_confirmed >= 2 * confirmations, "{family}");
+        let sys = data.catalogue.system();
+        let loads: u64 = d
+            .rows
+            .iter()
+            .map(|r| row_loads(&r.result.row, &sys.environment, sys.acceptance.loads).len() as u64)
+            .sum();
+        assert_eq!(claim.judgements, loads * temps, "{family}");
+        assert_eq!(claim.judgements_made, d.loads_confirmed * temps, "{family}");
         match family {
             "chart" => {
                 let per = 0.025 / claim.judgements_made as f64;
@@ -1212,14 +1222,17 @@ fn the_design_counts_every_confirmation_in_its_claim() {
                 // limit at the stricter level.
                 for r in &d.rows {
                     for t in &r.result.temperatures {
-                        let j = &t.judgements[0];
-                        let again = retrorig::verdict::validate::judgement(
-                            &data.catalogue.system().acceptance.criteria[0],
-                            per,
-                            j.cases,
-                            (j.fraction * j.cases as f64).round() as u64,
-                        );
-                        assert_eq!(again.verdict, j.verdict, "{t:?}");
+                        // Every load's judgement, not only the deciding one's.
+                        assert!(!t.loads.is_empty());
+                        for j in t.loads.iter().map(|l| &l.judgements[0]) {
+                            let again = retrorig::verdict::validate::judgement(
+                                &data.catalogue.system().acceptance.criteria[0],
+                                per,
+                                j.cases,
+                                (j.fraction * j.cases as f64).round() as u64,
+                            );
+                            assert_eq!(again.verdict, j.verdict, "{t:?}");
+                        }
                     }
                 }
             }

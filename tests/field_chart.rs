@@ -3,7 +3,7 @@
 //! and a designed row held against a simulation written here, outside the validation
 //! code, with the weighing error drawn as a rigger meets it.
 //!
-//! One design of 1,300–2,200 kg (several solver rows, some that no rig passes) is run
+//! One design of 2,200–3,300 kg (several solver rows, some that no rig passes load by load) is run
 //! once through the command line and read by every test.
 
 use std::path::{Path, PathBuf};
@@ -28,7 +28,7 @@ struct Run {
     validation: Value,
 }
 
-/// The data (1,300–2,200 kg) and its design, made once.
+/// The data (2,200–3,300 kg) and its design, made once.
 fn run() -> &'static Run {
     static RUN: OnceLock<Run> = OnceLock::new();
     RUN.get_or_init(|| {
@@ -42,8 +42,8 @@ fn run() -> &'static Run {
         let mut sys: Value =
             serde_json::from_str(&std::fs::read_to_string(data.join("system.json")).unwrap())
                 .unwrap();
-        sys["min_mass_kg"] = 1300.into();
-        sys["max_mass_kg"] = 2200.into();
+        sys["min_mass_kg"] = 2200.into();
+        sys["max_mass_kg"] = 3300.into();
         sys["aggregate_presets"] = Value::Array(Vec::new());
         std::fs::write(
             data.join("system.json"),
@@ -157,7 +157,7 @@ fn the_trade_off_runs_from_one_setting_to_per_row_and_marks_the_charts_budget() 
     );
     // The chart's budget is the chart's sets.
     assert_eq!(chosen[0]["settings"], r.design["settings"]);
-    let span = 2200.0 - 1300.0;
+    let span = 3300.0 - 2200.0;
     for s in steps {
         let kg = f(&s["kg_not_passing"]);
         assert!((0.0..=span + 1e-6).contains(&kg), "{s}");
@@ -335,9 +335,16 @@ fn spread(data: &Path) -> Spread {
 }
 
 /// P(Vi > `limit`) of `row` (a validation.json row) at `temperature_k`, simulated here
-/// with `n` landings: the load weighed uniform over the row, its true mass the weight
+/// with `n` landings: the load weighed at `load_kg` (or, without one, uniform over the
+/// row), its true mass the weight
 /// divided by (1 + ε), ε normal(0, σ); the envelope as the chart states it.
-fn independent_exceedance(r: &Run, row: &Value, temperature_k: f64, limit: f64, n: u64) -> f64 {
+fn independent_exceedance(
+    r: &Run,
+    row: &Value,
+    (temperature_k, load_kg): (f64, Option<f64>),
+    limit: f64,
+    n: u64,
+) -> f64 {
     let s = spread(&r.data);
     let env = &r.system["environment"];
     let pair = |k: &str| (f(&env[k][0]), f(&env[k][1]));
@@ -348,7 +355,7 @@ fn independent_exceedance(r: &Run, row: &Value, temperature_k: f64, limit: f64, 
         pair("swing_deg"),
     );
     let sigma = sd_rel(r);
-    let (from, to) = (f(&row["from_kg"]), f(&row["to_kg"]));
+    let (from, to) = load_kg.map_or((f(&row["from_kg"]), f(&row["to_kg"])), |kg| (kg, kg));
     let area = f(&row["parachutes"]["drag_area_m2"]);
     let (tp, ts) = (
         f(&row["primary"]["burn_time_s"]),
@@ -410,7 +417,8 @@ fn a_designed_row_holds_against_a_simulation_of_its_weighed_loads_written_here()
     let rows = r.validation["rows"].as_array().unwrap();
     // The passing row whose worst upper bound comes nearest the limit: the one a
     // model that forgot the weighing error would most likely get wrong.
-    let worst = |row: &Value| -> (f64, f64, f64) {
+    // Each temperature's figures are those of the load that decides it.
+    let worst = |row: &Value| -> (f64, Option<f64>, f64, f64) {
         row["temperatures"]
             .as_array()
             .unwrap()
@@ -419,28 +427,33 @@ fn a_designed_row_holds_against_a_simulation_of_its_weighed_loads_written_here()
                 let j = &t["judgements"][0];
                 (
                     f(&t["temperature_k"]),
+                    t["load_kg"].as_f64(),
                     f(&j["bounds"][0]),
                     f(&j["bounds"][1]),
                 )
             })
-            .max_by(|a, b| a.2.total_cmp(&b.2))
+            .max_by(|a, b| a.3.total_cmp(&b.3))
             .unwrap()
     };
     let row = rows
         .iter()
         .filter(|x| x["verdict"] == "pass")
-        .max_by(|a, b| worst(a).2.total_cmp(&worst(b).2))
+        .max_by(|a, b| worst(a).3.total_cmp(&worst(b).3))
         .expect("a passing row");
-    let (t, lo, hi) = worst(row);
+    let (t, load, lo, hi) = worst(row);
+    assert!(
+        load.is_some(),
+        "every load judged: the figure names its load"
+    );
     let limit = f(&r.system["acceptance"]["criteria"][0]["limit_mps"]);
     let max_fraction = f(&r.system["acceptance"]["criteria"][0]["max_fraction"]);
     let n = 200_000;
-    let p = independent_exceedance(r, row, t, limit, n);
+    let p = independent_exceedance(r, row, (t, load), limit, n);
     // The independent estimate's own error (4 standard errors, and at least one case).
     let slack = 4.0 * (p.max(1.0 / n as f64) * (1.0 - p) / n as f64).sqrt();
     assert!(
         p >= lo - slack && p <= hi + slack,
-        "{}–{} kg at {t} K: independent {p} outside the chart's [{lo}, {hi}]",
+        "{}–{} kg, load {load:?} at {t} K: independent {p} outside the chart's [{lo}, {hi}]",
         row["from_kg"],
         row["to_kg"]
     );

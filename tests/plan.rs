@@ -70,6 +70,29 @@ fn validation() -> Value {
     serde_json::from_str(&std::fs::read_to_string(chart_file()).unwrap()).unwrap()
 }
 
+/// The first row of the designed small chart whose verdict is (or is not) PASS: its
+/// number, its mass range and a load at its middle, a whole kilogram ("3,150 kg").
+fn a_row(pass: bool) -> (u64, f64, f64, String) {
+    let v = validation();
+    let row = v["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| (r["verdict"] == "pass") == pass)
+        .unwrap_or_else(|| panic!("the small chart has a row whose PASS is {pass}"))
+        .clone();
+    let (from, to) = (
+        row["from_kg"].as_f64().unwrap(),
+        row["to_kg"].as_f64().unwrap(),
+    );
+    (
+        row["row"].as_u64().unwrap(),
+        from,
+        to,
+        format!("{} kg", (0.5 * (from + to)).round()),
+    )
+}
+
 #[test]
 fn a_plan_over_the_whole_envelope_reproduces_the_charts_verdict_for_every_row() {
     let text = std::fs::read_to_string(chart_file()).unwrap();
@@ -237,8 +260,9 @@ fn a_plan_in_fixed_conditions_agrees_with_simulate_set_of_the_same_conditions() 
 
 #[test]
 fn conditions_outside_the_envelope_are_named_and_the_plan_still_decides() {
+    let (_, _, _, load) = a_row(true);
     let out = plan(&[
-        "6600 lb",
+        &load,
         "--elevation",
         "2000",
         "--temperature",
@@ -257,7 +281,7 @@ fn conditions_outside_the_envelope_are_named_and_the_plan_still_decides() {
     );
     assert!(text.contains("judged at 300, 311, 320 K"), "{text}");
     assert!(!text.contains("wind 6 m/s is"), "{text}");
-    let out = plan(&["6600 lb", "--pressure", "80", "--json"]);
+    let out = plan(&[&load, "--pressure", "80", "--json"]);
     let card: Value = serde_json::from_slice(&out.stdout).unwrap();
     let outside = card["plan"]["outside"].as_array().unwrap();
     assert_eq!(outside.len(), 1, "{outside:?}");
@@ -269,13 +293,18 @@ fn conditions_outside_the_envelope_are_named_and_the_plan_still_decides() {
 
 #[test]
 fn a_load_on_a_row_not_to_be_rigged_gets_its_plan_headed_by_the_rows_verdict() {
-    let out = plan(&["3100 kg"]);
+    let (row, from, to, load) = a_row(false);
+    let out = plan(&[&load]);
     let text = String::from_utf8_lossy(&out.stdout);
     let first_two: Vec<&str> = text.lines().take(2).collect();
-    assert!(first_two[0].contains("row 6, 3,061–3,181 kg"), "{text}");
+    let range = format!(
+        "row {row}, {}–{} kg",
+        retrorig::output::wording::mass(from),
+        retrorig::output::wording::mass(to)
+    );
+    assert!(first_two[0].contains(&range), "{text}");
     assert!(
-        first_two[1]
-            .starts_with("  DO NOT RIG: the chart's row 6 is FAIL: P(Vi > 3.5 m/s) at least"),
+        first_two[1].starts_with(&format!("  DO NOT RIG: the chart's row {row} is ")),
         "{text}"
     );
     assert!(text.contains("\nPlan: "), "{text}");
@@ -289,11 +318,12 @@ fn a_load_on_a_row_not_to_be_rigged_gets_its_plan_headed_by_the_rows_verdict() {
 fn a_go_on_a_passing_row_exits_0_and_the_card_is_one_page_with_every_field() {
     let tmp = tempfile::tempdir().unwrap();
     let mut bytes = Vec::new();
+    let (row_no, _, _, load) = a_row(true);
     for threads in ["1", "2"] {
         let pdf = tmp.path().join(format!("card-{threads}.pdf"));
-        // A mild, calm day at a sea-level drop zone, on row 7 (it passes the envelope).
+        // A mild, calm day at a sea-level drop zone, on a row that passes the envelope.
         let out = plan(&[
-            "3250 kg",
+            &load,
             "--elevation",
             "0",
             "--temperature",
@@ -332,11 +362,17 @@ fn a_go_on_a_passing_row_exits_0_and_the_card_is_one_page_with_every_field() {
     let card: Value =
         serde_json::from_slice(&std::fs::read(pdf.with_extension("json")).unwrap()).unwrap();
     let id = card["chart"]["id"].as_str().unwrap();
+    let (at, row_at, pass_at) = (
+        load.replace(" kg", "").parse::<f64>().unwrap(),
+        format!("row {row_no}"),
+        format!("Chart: row {row_no} is PASS"),
+    );
+    let kg = format!("{} kg (", retrorig::output::wording::mass(at));
     for needle in [
-        "3,250 kg (7,165",
+        kg.as_str(),
         id,
-        "row 7",
-        "Chart: row 7 is PASS",
+        row_at.as_str(),
+        pass_at.as_str(),
         "Parachutes",
         "Primary",
         "Sustainer",
@@ -355,7 +391,7 @@ fn a_go_on_a_passing_row_exits_0_and_the_card_is_one_page_with_every_field() {
     }
     // Motors by name and count, as the chart records them.
     let v = validation();
-    let row = &v["rows"][6];
+    let row = &v["rows"][row_no as usize - 1];
     for pack in ["primary", "sustainer"] {
         for m in row[pack]["motors"].as_array().unwrap() {
             let words = format!("{} × {}", m["count"], m["name"].as_str().unwrap());
@@ -564,4 +600,67 @@ fn a_mission_is_published_as_one_set_and_never_over_a_chart() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("holds another set of files"));
     assert_eq!(retrorig::io::read_set(chart_dir).unwrap(), before);
     assert!(!chart_dir.join("mission.csv").exists());
+}
+
+/// The chart and the planner built on it agree for the load a rigger weighs: on the
+/// default design (the embedded data, as `retrorig design` makes it), every PASS row's
+/// lightest, middle and heaviest load planned over the chart's whole envelope — every
+/// chart temperature judged on its own, at the error rate `plan` uses — is GO or
+/// UNDECIDED, never NO GO. Why it must hold: the chart passed every load across the
+/// row at an error rate far below the plan's, each within a scale σ of a judged one,
+/// so a NO GO there would be a wrong PASS of the chart or a wrong NO GO of the plan.
+#[test]
+fn no_load_on_a_pass_row_of_the_default_design_is_planned_no_go() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let o = retrorig()
+        .args(["design", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("validation.json")).unwrap();
+    let held = HeldChart::parse(&text, "validation.json").unwrap();
+    let data = Dataset::embedded().unwrap();
+    let sys = data.catalogue.system();
+    let env = &sys.environment;
+    let settings = Settings {
+        estimator: Estimator::Tail,
+        cases: 2048,
+        max_cases: 262_144,
+        seed: 1,
+        design: Design::Random,
+    };
+    let made = retrorig::plan::plan_judgements(&sys.acceptance, env.temperatures_k.len());
+    let rate = retrorig::plan::error_rate(&sys.acceptance, made);
+    let conds = DropConditions::default();
+    let pass: Vec<_> = held
+        .rows
+        .iter()
+        .filter(|r| r.verdict == Verdict::Pass)
+        .collect();
+    assert!(pass.len() > 30, "{} rows pass", pass.len());
+    let mut no_go = Vec::new();
+    for row in pass {
+        let mid = 0.5 * (row.from_kg + row.to_kg);
+        for kg in [row.from_kg, mid, row.to_kg] {
+            let drop = DropInputs {
+                env,
+                acc: &sys.acceptance,
+                conds: &conds,
+                loads: Loads::Weighed(kg),
+                settings: &settings,
+                error_rate: rate,
+            };
+            let p = plan_drop(&data.scenario, row, &drop).unwrap();
+            if p.verdict.as_verdict() == Verdict::Fail {
+                no_go.push(format!("row {}, {kg} kg: {}", row.row, p.deciding_words));
+            }
+        }
+    }
+    assert!(
+        no_go.is_empty(),
+        "NO GO on PASS rows:\n{}",
+        no_go.join("\n")
+    );
 }

@@ -7,6 +7,10 @@
 //! aside). The closing line of `chart` and `design` goes to stderr and ends in the
 //! machine's time: it is compared with stderr's last line up to that time.
 //!
+//! `RETRORIG_BLESS=1 cargo test --release --test readme` rewrites every block that
+//! differs from what its command prints (a block with `...` keeps as many lines before
+//! and after it as it showed); read the diff before committing it.
+//!
 //! Not run: `bench`, whose numbers are the machine's, and `design --suggest`, which
 //! designs the failing loads again for each of 74 changes and pairs and its design
 //! takes a minute first (two to three minutes on a 2-core machine; tests/design.rs
@@ -36,6 +40,9 @@ fn closing_line(line: &str) -> Option<&str> {
 struct Block {
     file: &'static str,
     line: usize,
+    /// Index in the file's lines of the first line after the command, and of the
+    /// closing fence.
+    body: (usize, usize),
     args: Vec<String>,
     expected: Vec<String>,
 }
@@ -63,6 +70,7 @@ fn blocks(file: &'static str) -> Vec<Block> {
             out.push(Block {
                 file,
                 line: start + 1,
+                body: (start + 1, end),
                 args: command.split_whitespace().map(String::from).collect(),
                 expected: lines[start + 1..end]
                     .iter()
@@ -117,6 +125,8 @@ fn check(file: &'static str) {
     }
     let mut checked = 0;
     let mut failures = Vec::new();
+    let bless = std::env::var_os("RETRORIG_BLESS").is_some();
+    let mut blessed: Vec<((usize, usize), Vec<String>)> = Vec::new();
     for b in blocks(file) {
         if not_run(&b.args) {
             continue;
@@ -146,6 +156,9 @@ fn check(file: &'static str) {
             expected.pop();
         }
         checked += 1;
+        if bless && first_difference(&expected, &printed).is_some() {
+            blessed.push((b.body, blessed_lines(&b.expected, &printed, &stderr)));
+        }
         // lookup exits 1 on a row it says not to rig, plan on a load not GO or on such
         // a row, after their answers.
         let ok = out.status.success()
@@ -177,7 +190,47 @@ fn check(file: &'static str) {
         }
     }
     assert!(checked > 0, "{file}: no block to check");
+    if bless && !blessed.is_empty() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+        let text = std::fs::read_to_string(&path).expect("readable");
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        for ((from, to), new) in blessed.into_iter().rev() {
+            lines.splice(from..to, new);
+        }
+        std::fs::write(&path, lines.join("\n") + "\n").expect("written");
+        return;
+    }
     assert!(failures.is_empty(), "\n{}", failures.join("\n\n"));
+}
+
+/// A block's lines rewritten from what its command printed: as many lines before and
+/// after a `...` as the block showed, and its closing line from stderr's last.
+fn blessed_lines(shown: &[String], printed: &[String], stderr: &str) -> Vec<String> {
+    let closing = shown.last().and_then(|l| closing_line(l)).is_some();
+    let body = &shown[..shown.len() - usize::from(closing)];
+    let mut out: Vec<String> = match body.iter().position(|l| l.trim() == "...") {
+        None => printed.to_vec(),
+        Some(first) => {
+            let last = body
+                .iter()
+                .rposition(|l| l.trim() == "...")
+                .unwrap_or(first);
+            let tail = body.len() - last - 1;
+            let head = first.min(printed.len());
+            let mut v = printed[..head].to_vec();
+            v.push("...".to_string());
+            v.extend(
+                printed[printed.len().saturating_sub(tail).max(head)..]
+                    .iter()
+                    .cloned(),
+            );
+            v
+        }
+    };
+    if closing {
+        out.push(stderr.trim_end().lines().last().unwrap_or("").to_string());
+    }
+    out
 }
 
 #[test]

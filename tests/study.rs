@@ -536,6 +536,18 @@ fn a_designed_row_is_studied_with_the_rig_its_chart_records() {
         })
         .expect("a designed row differs from the solver's row of its number");
     let n = (i + 1).to_string();
+    // The chart's figures at 233 K are those of the load that decides that
+    // temperature: the study runs that load (the measured weight set to it).
+    let t = row["temperatures"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|t| t["temperature_k"] == 233.0)
+        .expect("the chart validates at 233 K");
+    let load = t["load_kg"]
+        .as_f64()
+        .expect("every load judged: the figures name one");
+    let (set_min, set_max) = (format!("M.min={load}"), format!("M.max={load}"));
     let args = [
         "study",
         "temperature",
@@ -549,6 +561,10 @@ fn a_designed_row_is_studied_with_the_rig_its_chart_records() {
         "233",
         "--cases",
         "20000",
+        "--set",
+        &set_min,
+        "--set",
+        &set_max,
     ];
     let s = json_of(&[&args[..], &["--json"]].concat());
     let studied = &s["rows_studied"][0];
@@ -559,12 +575,6 @@ fn a_designed_row_is_studied_with_the_rig_its_chart_records() {
             "{k}: {studied} vs {row}"
         );
     }
-    let t = row["temperatures"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|t| t["temperature_k"] == 233.0)
-        .expect("the chart validates at 233 K");
     let vi = &t["impact_velocity_mps"];
     let (m_chart, sd, cases) = (
         vi["mean"].as_f64().unwrap(),

@@ -172,6 +172,8 @@ struct Columns {
     delay: usize,
     figure: usize,
     temperature: usize,
+    /// Absent from charts written before loads were judged one by one.
+    load: Option<usize>,
     mean_vi: usize,
     fraction: usize,
     lower: usize,
@@ -223,6 +225,10 @@ impl Columns {
                     format!("`deciding_cases`: `{}` is not a count", get(self.cases))
                 })?,
                 mean_vi_mps: num(self.mean_vi)?,
+                load_kg: match self.load.map(get).map(str::trim) {
+                    None | Some("") => None,
+                    Some(_) => Some(num(self.load.unwrap_or(0))?),
+                },
                 judged_on: match get(self.judged_on) {
                     k if k == JudgedOn::UpperBound.key() => JudgedOn::UpperBound,
                     k if k == JudgedOn::Estimate.key() => JudgedOn::Estimate,
@@ -403,6 +409,7 @@ impl HeldChart {
             delay: col("delay_s")?,
             figure: col("deciding_figure")?,
             temperature: col("deciding_temperature_k")?,
+            load: header.iter().position(|h| h == "deciding_load_kg"),
             mean_vi: col("deciding_mean_vi_mps")?,
             fraction: p_col("_mps")?,
             lower: p_col("_mps_lower")?,

@@ -201,8 +201,8 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
     }
     let mut plan = validation_plan(&a.job.mc, a.job.max_cases, a.job.estimator.into(), system);
     let rows = &tables.rigging_rows;
-    let judgements =
-        validate::judgements(&system.acceptance, rows.len(), plan.temperatures_k.len());
+    let loads = validate::loads_judged(rows, &system.environment, system.acceptance.loads);
+    let judgements = validate::judgements(&system.acceptance, loads, plan.temperatures_k.len());
     plan.error_rate = validate::per_judgement_rate(&system.acceptance, judgements);
     let bar = progress_bar(
         (rows.len() * plan.temperatures_k.len()) as u64,

@@ -16,7 +16,7 @@ use super::chart::{
 use super::{Failure, McArgs};
 use retrorig::chart::compare::ChartKind;
 use retrorig::chart::model::Chart;
-use retrorig::data::{DataFiles, Dataset, DATA_FILE_NAMES};
+use retrorig::data::{DataFiles, Dataset, LoadCriterion, DATA_FILE_NAMES};
 use retrorig::design::floor::{join_narrow, RowFloor};
 use retrorig::design::output::{assemble, JsonFile};
 use retrorig::design::result::DesignReport;
@@ -27,7 +27,7 @@ use retrorig::render::export::KNOWN_FILES;
 use retrorig::render::layout::Layout;
 use retrorig::solver::Tables;
 use retrorig::suggest::{suggest, suggested_chart, words, Suggestions, Trial};
-use retrorig::verdict::validate::{whole_batches, Plan};
+use retrorig::verdict::validate::{whole_batches, Plan, Verdict};
 
 #[derive(Args, Debug)]
 pub(crate) struct DesignArgs {
@@ -410,6 +410,29 @@ fn write_suggestion(
     Ok(())
 }
 
+/// The rows and weight that pass, and under which criterion: "67 of 108 rows pass;
+/// 8,928 of 24,100 kg do not (every load of a row judged)".
+fn passing_line(chart: &Chart) -> String {
+    let rows = &chart.validation.rows;
+    let pass = rows.iter().filter(|r| r.verdict == Verdict::Pass).count();
+    let not: f64 = rows
+        .iter()
+        .filter(|r| r.verdict != Verdict::Pass)
+        .map(|r| r.row.to_kg - r.row.from_kg)
+        .sum();
+    let span = chart.validation.max_mass_kg - chart.validation.min_mass_kg;
+    let criterion = match chart.validation.criteria.loads {
+        LoadCriterion::Each => "every load of a row judged",
+        LoadCriterion::Uniform => "loads uniform over each row, the report's criterion",
+    };
+    format!(
+        "{pass} of {} rows pass; {} of {} kg do not ({criterion}).",
+        rows.len(),
+        wording::mass(not),
+        wording::mass(span)
+    )
+}
+
 /// The files written and the closing totals (neither with `quiet`), the chart's claim,
 /// the changes against `--compare`'s chart (as `chart` prints them), and the rows that
 /// do not pass.
@@ -419,6 +442,7 @@ fn print_summary(d: &DesignReport, chart: &Chart, written: &[PathBuf], seconds: 
     }
     if !quiet {
         outln!("\n{}", chart.validation.claim.statement());
+        outln!("{}", passing_line(chart));
     }
     print_changes(chart);
     print_not_passing(

@@ -242,6 +242,32 @@ impl Family {
     }
 }
 
+/// Which loads of a row its verdict is for (`acceptance.loads`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LoadCriterion {
+    /// Every load weighed into the row (the default): the row is judged at loads
+    /// across it — its two ends and points between no further apart than the
+    /// weighing error's σ — each load on its own, every criterion at every
+    /// temperature; the row passes when every load does (docs/model.md §5).
+    #[default]
+    Each,
+    /// Loads uniform over the row, as the report judged its rows: a row passes when
+    /// the share over the limit among all its loads together is within it, so the
+    /// light end's over-braking and the heavy end's under-braking average out.
+    Uniform,
+}
+
+impl LoadCriterion {
+    /// The data's word for it.
+    pub fn key(self) -> &'static str {
+        match self {
+            LoadCriterion::Each => "each",
+            LoadCriterion::Uniform => "uniform",
+        }
+    }
+}
+
 /// Acceptance criteria of the per-row validation.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Acceptance {
@@ -254,6 +280,9 @@ pub struct Acceptance {
     pub error_rate: f64,
     /// Whether α is per judgement or for the whole chart.
     pub family: Family,
+    /// Which loads of a row a verdict is for: each load (the default) or loads
+    /// uniform over the row (the report's).
+    pub loads: LoadCriterion,
     /// The criteria that are judged (each limit must be an exceedance limit).
     pub criteria: Vec<Criterion>,
 }

@@ -40,7 +40,7 @@ pub mod variables;
 
 pub use catalogue::{
     Acceptance, Canopy, Catalogue, Criterion, DescentVelocity, Environment, Family, Increment,
-    JudgedOn, Levels, Motor, Pack, PackRules, Preset, System, DEFAULT_ERROR_RATE,
+    JudgedOn, Levels, LoadCriterion, Motor, Pack, PackRules, Preset, System, DEFAULT_ERROR_RATE,
     DEFAULT_WEIGHING_SD_REL,
 };
 pub use dataset::{DataFiles, Dataset, DATA_FILE_NAMES};

@@ -18,8 +18,8 @@ use super::checked::{
 use super::json;
 use super::{
     n_to_kn, Acceptance, Criterion, DataError, DescentVelocity, Environment, Family, Increment,
-    JudgedOn, Levels, Motor, Pack, PackRules, Place, Preset, System, DEFAULT_ERROR_RATE,
-    DEFAULT_WEIGHING_SD_REL, MAX_LEVELS, SYSTEM_FILE,
+    JudgedOn, Levels, LoadCriterion, Motor, Pack, PackRules, Place, Preset, System,
+    DEFAULT_ERROR_RATE, DEFAULT_WEIGHING_SD_REL, MAX_LEVELS, SYSTEM_FILE,
 };
 
 #[derive(Deserialize)]
@@ -111,6 +111,8 @@ struct RawAcceptance {
     error_rate: Option<ErrorRate>,
     #[serde(default)]
     family: Option<Family>,
+    #[serde(default)]
+    loads: Option<LoadCriterion>,
     criteria: Vec<RawCriterion>,
 }
 
@@ -296,6 +298,7 @@ fn acceptance(c: &Check, raw: &RawAcceptance) -> Result<Acceptance, DataError> {
         confidence_level: raw.confidence_level.0,
         error_rate: raw.error_rate.map_or(DEFAULT_ERROR_RATE, |e| e.0),
         family: raw.family.unwrap_or_default(),
+        loads: raw.loads.unwrap_or_default(),
         criteria: raw
             .criteria
             .iter()

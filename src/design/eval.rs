@@ -14,13 +14,16 @@
 //! domain, so the confirmation by the chart's validation, seeded from the chart's seed,
 //! never reuses a number the search chose on.
 
+use crate::data::LoadCriterion;
 use crate::data::{Acceptance, Environment};
 use crate::model::descent::{Conditions, SlopeForm};
 use crate::montecarlo::engine::{for_each_case, RunPlan, CHUNK};
 use crate::montecarlo::rng::mix64;
 use crate::montecarlo::sampling::{Design, LhsBuffer, Scenario, Var};
 use crate::solver::RiggingRow;
-use crate::verdict::validate::{decide, row_scenario, row_seed, Verdict};
+use crate::verdict::validate::{
+    decide, load_scenario, load_seed, row_scenario, row_seed, RowLoad, Verdict,
+};
 
 /// Domain of the search's random numbers ("design-s" in ASCII), mixed into the chart's
 /// seed so that the search and the confirmation draw from unrelated streams.
@@ -103,6 +106,40 @@ pub struct Tally {
     /// Full chunks counted in `full`.
     full_chunks: u64,
     full: Counts,
+    /// Under `acceptance.loads: each`, the counts of the row's lightest and heaviest
+    /// load, each on its own stream (empty otherwise).
+    pub ends: Vec<EndTally>,
+}
+
+impl Tally {
+    /// Cases counted in all: the row's loads uniform over it and its ends.
+    pub fn total_cases(&self) -> u64 {
+        self.cases + self.ends.iter().map(|e| e.cases).sum::<u64>()
+    }
+}
+
+/// Which parts of a [`Tally`] are brought to more cases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Parts {
+    /// Every part: the loads uniform over the row and, judged load by load, its ends.
+    All,
+    /// Only the parts whose sequential test is still open (a decided test is done).
+    Open,
+    /// Judged load by load, the row's ends only (where a rig fails first: what a
+    /// screening compares); otherwise the loads uniform over the row.
+    Ends,
+}
+
+/// The counts of one load (a row's end), kept as a [`Tally`]'s are.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct EndTally {
+    /// Cases counted.
+    pub cases: u64,
+    /// Cases above each criterion's limit.
+    pub above: Vec<u64>,
+    full_chunks: u64,
+    full_cases: u64,
+    full_above: Vec<u64>,
 }
 
 /// The counts of one rig on one row, by what makes its trial: the row's range (which
@@ -190,6 +227,9 @@ pub struct Trial {
     to_kg: f64,
     /// (temperature, conditions, seed) per temperature of the envelope.
     temperatures: Vec<(f64, Conditions, u64)>,
+    /// Under `acceptance.loads: each`: the scenarios of the row's lightest and
+    /// heaviest load, and their seeds per temperature.
+    ends: Vec<(RowLoad, Scenario, Vec<u64>)>,
 }
 
 impl Judge<'_> {
@@ -202,10 +242,33 @@ impl Judge<'_> {
             .collect()
     }
 
+    /// Whether a rig is judged load by load (`acceptance.loads: each`): then its
+    /// search judges the row's two ends, each on its own, beside its loads uniform
+    /// over the row (whose mass slices tell where a part of it passes).
+    pub fn each_load(&self) -> bool {
+        self.acceptance.loads == LoadCriterion::Each
+    }
+
     /// A trial of `row`. The seeds depend on the row's mass range and the temperature
     /// only, so every rig of the same range draws the same numbers.
     pub fn trial(&self, row: &RiggingRow) -> Trial {
         let scenario = row_scenario(self.base, row, self.environment);
+        let temps = &self.environment.temperatures_k;
+        let ends = if self.each_load() {
+            [row.from_kg, row.to_kg]
+                .into_iter()
+                .map(|kg| {
+                    let load = RowLoad::At(kg);
+                    let seeds = temps
+                        .iter()
+                        .map(|&t| load_seed(self.seed, row, load, t))
+                        .collect();
+                    (load, load_scenario(&scenario, load), seeds)
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         let temperatures = self
             .environment
             .temperatures_k
@@ -223,6 +286,7 @@ impl Judge<'_> {
             from_kg: row.from_kg,
             to_kg: row.to_kg,
             temperatures,
+            ends,
         }
     }
 
@@ -230,6 +294,53 @@ impl Judge<'_> {
     /// cases than it holds leave it as it is. The counts equal those of
     /// [`crate::montecarlo::engine::simulate`] with the same seed and cases.
     pub fn extend(&self, trial: &Trial, ti: usize, tally: &mut Tally, cases: u64) {
+        self.extend_parts(trial, ti, tally, cases, Parts::All);
+    }
+
+    /// [`Judge::extend`] of the `parts` of `tally` only.
+    pub fn extend_parts(
+        &self,
+        trial: &Trial,
+        ti: usize,
+        tally: &mut Tally,
+        cases: u64,
+        parts: Parts,
+    ) {
+        let limits = self.limits();
+        let open = |n: u64, above: &[u64]| {
+            parts != Parts::Open || self.verdict_of(n, above) == Verdict::Undecided
+        };
+        let uniform = match parts {
+            Parts::Ends => trial.ends.is_empty(),
+            Parts::All | Parts::Open => true,
+        };
+        if uniform && open(tally.cases, &tally.above) {
+            self.extend_uniform(trial, ti, tally, cases);
+        }
+        let Some(&(_, cond, _)) = trial.temperatures.get(ti) else {
+            return;
+        };
+        if tally.ends.len() != trial.ends.len() {
+            tally.ends = trial
+                .ends
+                .iter()
+                .map(|_| EndTally {
+                    above: vec![0; limits.len()],
+                    full_above: vec![0; limits.len()],
+                    ..EndTally::default()
+                })
+                .collect();
+        }
+        let mut buf = LhsBuffer::default();
+        for ((_, scenario, seeds), end) in trial.ends.iter().zip(&mut tally.ends) {
+            if open(end.cases, &end.above) {
+                self.extend_end(scenario, &cond, seeds[ti], &limits, end, cases, &mut buf);
+            }
+        }
+    }
+
+    /// Bring the counts of the loads uniform over the row to `cases`.
+    fn extend_uniform(&self, trial: &Trial, ti: usize, tally: &mut Tally, cases: u64) {
         if cases <= tally.cases {
             return;
         }
@@ -283,14 +394,74 @@ impl Judge<'_> {
         tally.counts = total;
     }
 
+    /// Bring the counts `end` of one load (its `scenario` under `cond`, its `seed`)
+    /// to `cases`, counting full chunks once as [`Judge::extend`] does.
+    #[allow(clippy::too_many_arguments)]
+    fn extend_end(
+        &self,
+        scenario: &Scenario,
+        cond: &Conditions,
+        seed: u64,
+        limits: &[f64],
+        end: &mut EndTally,
+        cases: u64,
+        buf: &mut LhsBuffer,
+    ) {
+        if cases <= end.cases {
+            return;
+        }
+        let plan = RunPlan::new(cases, seed, self.design);
+        let chunk = CHUNK as u64;
+        let count = |k: u64, len: usize, buf: &mut LhsBuffer| {
+            let mut above = vec![0u64; limits.len()];
+            let mut n = 0u64;
+            for_each_case(scenario, cond, &plan, k, len, buf, |_, l| {
+                n += 1;
+                for (a, &lim) in above.iter_mut().zip(limits) {
+                    *a += u64::from(l.vi > lim);
+                }
+            });
+            (n, above)
+        };
+        let full = cases / chunk;
+        for k in end.full_chunks..full {
+            let (n, above) = count(k, CHUNK, buf);
+            end.full_cases += n;
+            for (a, b) in end.full_above.iter_mut().zip(&above) {
+                *a += b;
+            }
+        }
+        end.full_chunks = end.full_chunks.max(full);
+        end.cases = end.full_cases;
+        end.above = end.full_above.clone();
+        let rest = (cases % chunk) as usize;
+        if rest > 0 {
+            let (n, above) = count(full, rest, buf);
+            end.cases += n;
+            for (a, b) in end.above.iter_mut().zip(&above) {
+                *a += b;
+            }
+        }
+    }
+
     /// Temperatures of `trial`, K.
     pub fn temperatures(trial: &Trial) -> impl Iterator<Item = f64> + '_ {
         trial.temperatures.iter().map(|(t, _, _)| *t)
     }
 
-    /// The verdict of the criteria on `tally` (judged as the chart judges).
+    /// The verdict of the criteria on `tally` (judged as the chart judges): of the
+    /// loads uniform over the row and, judged load by load, of each of its ends (a
+    /// FAIL of any, else an UNDECIDED of any, else PASS).
     pub fn verdict(&self, tally: &Tally) -> Verdict {
-        self.verdict_of(tally.cases, &tally.above)
+        let mut v = self.verdict_of(tally.cases, &tally.above);
+        for e in &tally.ends {
+            v = match (v, self.verdict_of(e.cases, &e.above)) {
+                (Verdict::Fail, _) | (_, Verdict::Fail) => Verdict::Fail,
+                (Verdict::Undecided, _) | (_, Verdict::Undecided) => Verdict::Undecided,
+                _ => Verdict::Pass,
+            };
+        }
+        v
     }
 
     /// The verdict of the criteria on `above` of `cases`.
@@ -308,14 +479,24 @@ impl Judge<'_> {
 
     /// How far `tally` is over the criteria: the largest estimate minus allowance over
     /// the criteria, in fraction points (negative: under every limit).
+    ///
+    /// Judged load by load, the largest over the loads uniform over the row and each
+    /// of its ends.
     pub fn excess(&self, tally: &Tally) -> f64 {
-        let n = tally.cases.max(1) as f64;
-        self.acceptance
-            .criteria
+        let of = |cases: u64, above: &[u64]| {
+            let n = cases.max(1) as f64;
+            self.acceptance
+                .criteria
+                .iter()
+                .zip(above)
+                .map(|(c, &k)| k as f64 / n - c.max_fraction)
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        tally
+            .ends
             .iter()
-            .zip(&tally.above)
-            .map(|(c, &k)| k as f64 / n - c.max_fraction)
-            .fold(f64::NEG_INFINITY, f64::max)
+            .map(|e| of(e.cases, &e.above))
+            .fold(of(tally.cases, &tally.above), f64::max)
     }
 }
 

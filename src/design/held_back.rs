@@ -189,6 +189,10 @@ fn direction_words(v: Var) -> (&'static str, &'static str) {
 pub struct Failure {
     /// The deciding temperature, K.
     pub temperature_k: f64,
+    /// The load that decided it, kg (its measured weight); absent where the row is
+    /// judged for loads uniform over it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load_kg: Option<f64>,
     /// The deciding criterion's limit, m/s.
     pub limit_mps: f64,
     /// Landings of the diagnosis.
@@ -206,18 +210,24 @@ pub struct Failure {
 impl Failure {
     /// In words: the mode with its share, then the variables.
     pub fn words(&self) -> String {
+        let at = match self.load_kg {
+            Some(kg) => format!(
+                "{} K for a load of {} kg",
+                self.temperature_k,
+                wording::mass(kg)
+            ),
+            None => format!("{} K", self.temperature_k),
+        };
         let Some(mode) = self.mode else {
             return format!(
-                "at {} K none of {} further landings was above {} m/s",
-                self.temperature_k,
+                "at {at} none of {} further landings was above {} m/s",
                 wording::count(self.cases),
                 self.limit_mps
             );
         };
         let share = self.modes.first().map_or(0.0, |m| m.share);
         let mut s = format!(
-            "at {} K, {} of {} landings above {} m/s {}",
-            self.temperature_k,
+            "at {at}, {} of {} landings above {} m/s {}",
             wording::percent_setting((share * 100.0).round() / 100.0),
             wording::count(self.exceeding),
             self.limit_mps,
@@ -683,6 +693,7 @@ mod tests {
     fn a_deciding_temperature_at_an_end_gives_its_own_figures() {
         let f = Failure {
             temperature_k: 311.0,
+            load_kg: None,
             limit_mps: 3.5,
             cases: DIAGNOSIS_CASES,
             exceeding: 3000,
@@ -704,6 +715,7 @@ mod tests {
     fn families_are_listed_after_a_lead_only_where_no_bound_held_the_row() {
         let f = Failure {
             temperature_k: 311.0,
+            load_kg: None,
             limit_mps: 3.5,
             cases: DIAGNOSIS_CASES,
             exceeding: 0,

@@ -147,7 +147,7 @@ impl Spending {
 pub(super) fn confirmation_cases(tried: &[(Found, RowResult)]) -> u64 {
     tried
         .iter()
-        .map(|(_, r)| r.temperatures.iter().map(|t| t.summary.cases).sum::<u64>())
+        .map(|(_, r)| r.temperatures.iter().map(|t| t.cases_run()).sum::<u64>())
         .sum()
 }
 

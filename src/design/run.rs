@@ -36,7 +36,7 @@ use crate::design::why;
 use crate::output::wording;
 use crate::solver::{RiggingRow, Tables};
 use crate::verdict::validate::{
-    judgements, per_judgement_rate, validate_rows, Claim, Plan, RowResult, Verdict,
+    judgements, per_judgement_rate, row_loads, validate_rows, Claim, Plan, RowResult, Verdict,
 };
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -87,10 +87,10 @@ pub struct Designed {
     pub tradeoff: Vec<BudgetStep>,
     /// Cases spent on the designs of the other budgets (search and confirmation).
     pub exploration_cases: u64,
-    /// Rigs validated on the chart's random numbers: every confirmation, of the rigs
-    /// kept and of those set aside (each a judgement at every temperature and
-    /// criterion, counted in the chart's claim).
-    pub confirmations_made: u64,
+    /// Loads validated on the chart's random numbers: every load of every
+    /// confirmation, of the rigs kept and of those set aside (each a judgement at
+    /// every temperature and criterion, counted in the chart's claim).
+    pub loads_confirmed: u64,
     /// The error rate each printed judgement was made at.
     pub per_judgement_error_rate: f64,
 }
@@ -102,7 +102,7 @@ impl Designed {
         let acc = &data.catalogue.system().acceptance;
         Claim::new(
             acc,
-            judgements(acc, self.rows.len(), plan.temperatures_k.len()),
+            judgements(acc, self.loads_printed(data), plan.temperatures_k.len()),
             self.judgements_made(acc, plan),
             self.per_judgement_error_rate,
             plan.design,
@@ -110,10 +110,19 @@ impl Designed {
         )
     }
 
-    /// Judgements made on the chart's random numbers: every confirmation's, at every
-    /// temperature of `plan` and criterion of `acc` the test decides.
+    /// Judgements made on the chart's random numbers: every confirmed load's, at
+    /// every temperature of `plan` and criterion of `acc` the test decides.
     fn judgements_made(&self, acc: &crate::data::Acceptance, plan: &Plan) -> u64 {
-        judgements(acc, 1, plan.temperatures_k.len()) * self.confirmations_made
+        judgements(acc, 1, plan.temperatures_k.len()) * self.loads_confirmed
+    }
+
+    /// The loads the chart's rows are judged for, in all.
+    fn loads_printed(&self, data: &Dataset) -> usize {
+        let sys = data.catalogue.system();
+        self.rows
+            .iter()
+            .map(|r| row_loads(&r.result.row, &sys.environment, sys.acceptance.loads).len())
+            .sum()
     }
 }
 
@@ -121,8 +130,8 @@ impl Designed {
 pub struct Designer<'a> {
     data: &'a Dataset,
     plan: &'a Plan,
-    /// Confirmations made so far (any thread).
-    confirmations: AtomicU64,
+    /// Loads confirmed so far (any thread): every load of every confirmation.
+    loads_confirmed: AtomicU64,
     budget: Budget,
     space: &'a DesignSpace,
     judge: Judge<'a>,
@@ -165,7 +174,7 @@ pub fn design(
     let (marks_p, marks_d) = (&whole.probe_lengths_m, &whole.delays_s);
     let free = Designer::new(data, plan, budget, &whole, &cache, progress);
     let free_rows = free.chart(&segments);
-    let mut confirmations = free.confirmations.load(Ordering::Relaxed);
+    let mut confirmations = free.loads_confirmed.load(Ordering::Relaxed);
     let mut spent = cases_of(free_rows.iter().flatten());
     let (np, nd) = (space.probe_length_m.distinct, space.delay_s.distinct);
     let per_row = BudgetStep::of(None, None, &whole, &free_rows);
@@ -200,7 +209,7 @@ pub fn design(
         let within = |held: &Held, base: Option<&Vec<Vec<Row>>>, tick: &(dyn Fn() + Sync)| {
             let designer = Designer::new(data, plan, budget, held, &cache, tick);
             let (rows, new_cases) = designer.within(&segments, base, &free_rows);
-            (rows, new_cases, designer.confirmations.into_inner())
+            (rows, new_cases, designer.loads_confirmed.into_inner())
         };
         let mut steps: Vec<(Vec<Vec<Row>>, Held)> = Vec::new();
         let mut tradeoff = Vec::new();
@@ -255,9 +264,9 @@ pub fn design(
         (chosen, settings, tradeoff, free)
     };
     // `last` confirms the merges; its confirmations so far are counted above.
-    let before = last.confirmations.load(Ordering::Relaxed);
+    let before = last.loads_confirmed.load(Ordering::Relaxed);
     let rows = last.merged(chosen.into_iter().flatten().collect());
-    confirmations += last.confirmations.load(Ordering::Relaxed) - before;
+    confirmations += last.loads_confirmed.load(Ordering::Relaxed) - before;
     let mut rows = rows;
     for r in &mut rows {
         let s = &r.design.solver_rig;
@@ -281,7 +290,7 @@ pub fn design(
             settings,
             tradeoff,
             exploration_cases,
-            confirmations_made: confirmations,
+            loads_confirmed: confirmations,
             per_judgement_error_rate: plan.error_rate,
         },
     );
@@ -322,7 +331,15 @@ fn explain(data: &Dataset, plan: &Plan, whole: &Held, designed: &mut Designed) {
                 .min_by(|a, b| a.margin.total_cmp(&b.margin))?;
             let rig = &r.result.row;
             let bounds = why::bounds(&space, rig, &r.design.solver_rig);
-            let failure = why::failure(data, plan, rig, least.worst_temperature_k, least.limit_mps);
+            // Judged load by load, the load that decided that temperature.
+            let load_kg = r
+                .result
+                .temperatures
+                .iter()
+                .find(|t| t.summary.temperature_k == least.worst_temperature_k)
+                .and_then(|t| t.load_kg);
+            let at = (least.worst_temperature_k, load_kg);
+            let failure = why::failure(data, plan, rig, at, least.limit_mps);
             let balance = why::balance(data, plan, rig, &failure);
             // No bound held the row: the primaries its search could choose, as the
             // catalog lists them (every pack the motors make where the space allows).
@@ -484,7 +501,7 @@ fn for_the_chart(data: &Dataset, plan: &Plan, mut designed: Designed) -> Designe
         row.design.confirmation_cases += result
             .temperatures
             .iter()
-            .map(|t| t.summary.cases)
+            .map(|t| t.cases_run())
             .sum::<u64>();
         // The record says the verdict and margins the chart prints.
         row.design.verdict = result.verdict;
@@ -543,7 +560,7 @@ impl<'a> Designer<'a> {
         Designer {
             data,
             plan,
-            confirmations: AtomicU64::new(0),
+            loads_confirmed: AtomicU64::new(0),
             budget,
             space: &sys.design,
             judge: Judge {
@@ -610,10 +627,15 @@ impl<'a> Designer<'a> {
                     .or_else(|| {
                         Some(&free[i]).filter(|rows| all_pass(rows) && rows.iter().all(settable))
                     });
+                // A segment no part of which passed with every setting free does not
+                // pass within fewer: it is searched again within these sets (its rig
+                // must use them) but not cut again.
+                let hopeless = !free[i].iter().any(|r| r.result.verdict == Verdict::Pass);
+                let depth = if hopeless { self.budget.max_depth } else { 0 };
                 let out = match kept {
                     Some(rows) => (rows.clone(), 0),
                     None => {
-                        let rows = self.segment(s.from_kg, s.to_kg, s, None, 0);
+                        let rows = self.segment(s.from_kg, s.to_kg, s, None, depth);
                         let cases = cases_of(rows.iter());
                         (rows, cases)
                     }
@@ -661,7 +683,7 @@ impl<'a> Designer<'a> {
                     ..first.result.row.clone()
                 };
                 let result = self.confirm(&rig);
-                let cases: u64 = result.temperatures.iter().map(|t| t.summary.cases).sum();
+                let cases: u64 = result.temperatures.iter().map(|t| t.cases_run()).sum();
                 if result.verdict != Verdict::Pass {
                     let mut run = run;
                     // Spent all the same: the first row carries it.
@@ -714,8 +736,10 @@ impl<'a> Designer<'a> {
 
     /// The chart's validation of one rig.
     fn confirm(&self, row: &RiggingRow) -> RowResult {
-        self.confirmations.fetch_add(1, Ordering::Relaxed);
         let sys = self.data.catalogue.system();
+        let loads = row_loads(row, &sys.environment, sys.acceptance.loads).len();
+        self.loads_confirmed
+            .fetch_add(loads as u64, Ordering::Relaxed);
         let mut r = validate_rows(
             &self.data.scenario,
             std::slice::from_ref(row),
@@ -1033,7 +1057,7 @@ impl<'a> Designer<'a> {
                 continue;
             }
             let result = self.confirm(&options.row(c));
-            let cases: u64 = result.temperatures.iter().map(|t| t.summary.cases).sum();
+            let cases: u64 = result.temperatures.iter().map(|t| t.cases_run()).sum();
             row.design.confirmation_cases += cases;
             row.design.confirmations += 1;
             if result.verdict == Verdict::Pass {

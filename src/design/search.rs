@@ -28,7 +28,7 @@ use std::collections::HashMap;
 use rayon::prelude::*;
 
 use crate::data::design_space::Objective;
-use crate::design::eval::{Judge, RigKey, Tally, TallyCache, Trial, MASS_SLICES};
+use crate::design::eval::{Judge, Parts, RigKey, Tally, TallyCache, Trial, MASS_SLICES};
 use crate::design::floor::RowFloor;
 use crate::design::options::{Choice, Options};
 use crate::verdict::validate::Verdict;
@@ -167,9 +167,9 @@ impl<'a> RowSearch<'a> {
         self.tallies.len()
     }
 
-    /// Bring every rig of `choices` to `cases` at the temperatures `temps` (indices),
-    /// in parallel; the result does not depend on the thread count.
-    fn extend(&mut self, choices: &[Choice], temps: &[usize], cases: u64) {
+    /// Bring the `parts` of every rig of `choices` to `cases` at the temperatures
+    /// `temps` (indices), in parallel; the result does not depend on the thread count.
+    fn extend_with(&mut self, choices: &[Choice], temps: &[usize], cases: u64, parts: Parts) {
         let n_t = self.judge.environment.temperatures_k.len();
         let (options, cache) = (self.options, self.cache);
         let mut work: Vec<(Choice, Vec<Tally>)> = choices
@@ -194,9 +194,9 @@ impl<'a> RowSearch<'a> {
                     .enumerate()
                     .filter(|(ti, _)| temps.contains(ti))
                     .map(|(ti, t)| {
-                        let before = t.cases;
-                        judge.extend(&trial, ti, t, cases);
-                        t.cases.saturating_sub(before)
+                        let before = t.total_cases();
+                        judge.extend_parts(&trial, ti, t, cases, parts);
+                        t.total_cases().saturating_sub(before)
                     })
                     .sum::<u64>()
             })
@@ -224,10 +224,18 @@ impl<'a> RowSearch<'a> {
         })
     }
 
-    /// Scores of `choices` at `cases`, in their order.
+    /// Scores of `choices` at `cases`, in their order. A screening (fewer cases than
+    /// refining) of rigs judged load by load counts the row's ends only: a rig fails
+    /// there first, and the mass slices of its loads uniform over the row are read
+    /// only from refined rigs ([`RowSearch::best_part`]).
     fn scores(&mut self, choices: &[Choice], cases: u64) -> Vec<f64> {
         let temps = self.all_temps();
-        self.extend(choices, &temps, cases);
+        let parts = if cases < self.budget.refine_cases {
+            Parts::Ends
+        } else {
+            Parts::All
+        };
+        self.extend_with(choices, &temps, cases, parts);
         choices.iter().map(|c| self.excess(c).0).collect()
     }
 
@@ -301,8 +309,13 @@ impl<'a> RowSearch<'a> {
         let mut open = self.all_temps();
         let mut cases = self.budget.test_cases;
         let mut verdict;
+        let mut first = true;
         loop {
-            self.extend(&[c], &open, cases);
+            // The first look brings every part to the test's first cases (what
+            // refining counted); later ones only the parts still open.
+            let parts = if first { Parts::All } else { Parts::Open };
+            self.extend_with(&[c], &open, cases, parts);
+            first = false;
             let tallies = &self.tallies[&c];
             verdict = Verdict::Pass;
             let mut still = Vec::new();
@@ -543,12 +556,19 @@ impl<'a> RowSearch<'a> {
                     {
                         continue;
                     }
-                    let ok = tallies.iter().all(|t| {
-                        let (n, above) = t.counts.slices(i..j);
+                    let within = |n: u64, above: &[u64]| {
                         n >= min_cases
-                            && criteria.iter().zip(&above).all(|(c, &k)| {
+                            && criteria.iter().zip(above).all(|(c, &k)| {
                                 k as f64 / n as f64 <= self.budget.part_safety * c.max_fraction
                             })
+                    };
+                    // Judged load by load, a part that holds an end of the row holds
+                    // that end's own load too.
+                    let ok = tallies.iter().all(|t| {
+                        let (n, above) = t.counts.slices(i..j);
+                        let end =
+                            |k: usize| t.ends.get(k).is_none_or(|e| within(e.cases, &e.above));
+                        within(n, &above) && (i != 0 || end(0)) && (j != MASS_SLICES || end(1))
                     });
                     if ok {
                         best = Some(Part {

@@ -31,8 +31,8 @@ use crate::montecarlo::overrides::{Override, OverrideError};
 use crate::montecarlo::sampling::{Design, Scenario, Var};
 use crate::solver::RiggingRow;
 use crate::verdict::validate::{
-    judgements, per_judgement_rate, row_scenario, validate_scenario, Deciding, Estimator, Plan,
-    RowResult, Verdict,
+    judgements, per_judgement_rate, row_loads, row_scenario, validate_loads, validate_scenario,
+    Deciding, Estimator, Plan, RowResult, Verdict,
 };
 
 pub use conditions::{
@@ -87,8 +87,9 @@ impl DropVerdict {
 pub enum Loads {
     /// The load weighed at this measured weight, kg (what `plan` does).
     Weighed(f64),
-    /// Every load the row holds, as the chart validates it (the measured weight
-    /// uniform over the row): what reproduces the chart's own verdict.
+    /// Every load the row holds, as the chart validates it (each load judged, or with
+    /// `acceptance.loads: uniform` the measured weight uniform over the row): what
+    /// reproduces the chart's own verdict.
     Row,
 }
 
@@ -257,7 +258,14 @@ pub fn plan_rig(
         temperatures_k: temperatures_k.clone(),
         slope_form: crate::model::descent::SlopeForm::Corrected,
     };
-    let result = validate_scenario(&scenario, rig, acc, &plan);
+    let result = match loads {
+        Loads::Weighed(_) => validate_scenario(&scenario, rig, acc, &plan),
+        Loads::Row => validate_loads(&scenario, rig, env, acc, &plan),
+    };
+    let loads_judged = match loads {
+        Loads::Weighed(_) => 1,
+        Loads::Row => row_loads(rig, env, acc.loads).len(),
+    };
     let verdict = DropVerdict::of(result.verdict);
     let deciding = result.deciding();
     let deciding_words = deciding.map_or_else(
@@ -275,7 +283,7 @@ pub fn plan_rig(
         deciding,
         deciding_words,
         reasons: result.reasons.clone(),
-        judgements: plan_judgements(acc, temperatures_k.len()),
+        judgements: judgements(acc, loads_judged, temperatures_k.len()),
         temperatures_k,
         overrides: overrides.iter().map(ToString::to_string).collect(),
         outside: conds.outside(env, p0, row_verdict.label()),

@@ -55,7 +55,7 @@ pub struct CsvChart;
 
 /// Column names of `rigging-chart.csv`. `deciding_p_exceed` is written with the
 /// criterion's limit in its name (`deciding_p_vi_gt_3.5_mps`, `…_lower`, `…_upper`).
-pub const CSV_HEADER: [&str; 28] = [
+pub const CSV_HEADER: [&str; 29] = [
     "row",
     "from_lb",
     "to_lb",
@@ -74,6 +74,7 @@ pub const CSV_HEADER: [&str; 28] = [
     "delay_s",
     "deciding_figure",
     "deciding_temperature_k",
+    "deciding_load_kg",
     "deciding_mean_vi_mps",
     "deciding_p_exceed",
     "deciding_p_exceed_lower",
@@ -153,6 +154,7 @@ impl Exporter for CsvChart {
                     num(c.delay_s),
                     c.deciding_words.clone(),
                     figure(|d| format!("{}", d.temperature_k)),
+                    figure(|d| d.load_kg.map_or_else(String::new, |kg| format!("{kg}"))),
                     figure(|d| format!("{:.4}", d.mean_vi_mps)),
                     figure(|d| format!("{:.6}", d.fraction)),
                     figure(|d| format!("{:.6}", d.lower)),

@@ -32,7 +32,8 @@ pub fn balance(
     let (cold, hot) = ends(plan)?;
     let master = mix64(why_seed(plan.seed) ^ BALANCE_DOMAIN);
     let at = |t: f64| {
-        if t == failure.temperature_k {
+        // The diagnosis is of the row's loads together only where they are judged so.
+        if t == failure.temperature_k && failure.load_kg.is_none() {
             Exceedance::from_failure(failure)
         } else {
             exceedance(data, plan, rig, t, failure.limit_mps, master)

@@ -9,7 +9,7 @@ use crate::design::held_back::{Failure, Shift};
 use crate::montecarlo::engine::CHUNK;
 use crate::montecarlo::sampling::Var;
 use crate::solver::RiggingRow;
-use crate::verdict::validate::Plan;
+use crate::verdict::validate::{Plan, RowLoad};
 
 /// Cases landed for a diagnosis: at a share of 1 % above the limit, some 650
 /// exceeding landings, whose mean shift is known to about 0.04 standard deviations.
@@ -66,18 +66,24 @@ fn shifts(sums: &Sums) -> Vec<Shift> {
 /// How `rig` fails at `temperature_k` against the limit `limit_mps`: [`DIAGNOSIS_CASES`]
 /// landings on the diagnosis's stream of `plan`'s seed, with `plan`'s sampling and
 /// slope form. The same inputs give the same figures whatever the thread count.
+///
+/// `at` is the deciding temperature and, where the row is judged load by load, the
+/// load that decided it (its measured weight, kg): the landings are of that load.
 pub fn failure(
     data: &Dataset,
     plan: &Plan,
     rig: &RiggingRow,
-    temperature_k: f64,
+    at: (f64, Option<f64>),
     limit_mps: f64,
 ) -> Failure {
+    let (temperature_k, load_kg) = at;
+    let load = load_kg.map_or(RowLoad::Uniform, RowLoad::At);
     let sums = land(
         data,
         plan,
         rig,
         temperature_k,
+        load,
         limit_mps,
         DIAGNOSIS_CASES,
         why_seed(plan.seed),
@@ -85,6 +91,7 @@ pub fn failure(
     let modes = modes_of(&sums);
     Failure {
         temperature_k,
+        load_kg,
         limit_mps,
         cases: sums.n,
         exceeding: sums.k,

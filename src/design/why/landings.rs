@@ -11,7 +11,7 @@ use crate::montecarlo::engine::{for_each_case, RunPlan, CHUNK};
 use crate::montecarlo::rng::mix64;
 use crate::montecarlo::sampling::{LhsBuffer, Sample, N_VARS};
 use crate::solver::RiggingRow;
-use crate::verdict::validate::{row_scenario, row_seed, Plan};
+use crate::verdict::validate::{load_scenario, row_scenario, row_seed, Plan, RowLoad};
 
 /// Domain of the diagnosis's random numbers ("why-fail" in ASCII).
 const WHY_DOMAIN: u64 = 0x7768_792D_6661_696C;
@@ -88,21 +88,24 @@ impl Sums {
     }
 }
 
-/// The sums of `cases` landings of `rig` at `temperature_k` against `limit_mps` on the
+/// The sums of `cases` landings of `rig` at `temperature_k` for `load` (one load, or
+/// loads uniform over the row) against `limit_mps` on the
 /// stream `master` (mixed with the rig and temperature), with `plan`'s sampling and
 /// slope form: chunks in parallel, summed in chunk order, so the same inputs give the
 /// same sums whatever the thread count.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn land(
     data: &Dataset,
     plan: &Plan,
     rig: &RiggingRow,
     temperature_k: f64,
+    load: RowLoad,
     limit_mps: f64,
     cases: u64,
     master: u64,
 ) -> Sums {
     let env = &data.catalogue.system().environment;
-    let scenario = row_scenario(&data.scenario, rig, env);
+    let scenario = load_scenario(&row_scenario(&data.scenario, rig, env), load);
     let cond = Conditions::new(temperature_k, &scenario.temperature_model, plan.slope_form);
     let seed = row_seed(master, rig, temperature_k);
     let run = RunPlan::new(cases, seed, plan.design);
@@ -154,6 +157,7 @@ pub(super) fn exceedance(
         plan,
         rig,
         temperature_k,
+        RowLoad::Uniform,
         limit_mps,
         BALANCE_CASES,
         master,

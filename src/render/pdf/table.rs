@@ -148,7 +148,11 @@ fn deciding_cell(d: &Deciding, verdict: Verdict) -> String {
             format!("{}–{}", share(d.lower), share(d.upper))
         }
     };
-    format!("{figure} ({} K)", wording::quantity(d.temperature_k, 1))
+    let t = wording::quantity(d.temperature_k, 1);
+    match d.load_kg {
+        Some(kg) => format!("{figure} ({t} K, {} kg)", wording::mass(kg)),
+        None => format!("{figure} ({t} K)"),
+    }
 }
 
 /// The lines a cell is made of before fitting: one text, except the Result cell of a
@@ -483,6 +487,7 @@ mod tests {
             cases: 2048,
             mean_vi_mps: 2.5,
             judged_on: JudgedOn::UpperBound,
+            load_kg: None,
         };
         // A PASS is decided on its upper bound, a FAIL on its lower, an UNDECIDED
         // has one either side of the limit.
@@ -502,6 +507,15 @@ mod tests {
         };
         assert_eq!(deciding_cell(&estimate, Verdict::Pass), "0.85 (311 K)");
         assert_eq!(deciding_cell(&estimate, Verdict::Fail), "0.85 (311 K)");
+        // A figure of one load names it.
+        let load = Deciding {
+            load_kg: Some(15_336.0),
+            ..d
+        };
+        assert_eq!(
+            deciding_cell(&load, Verdict::Pass),
+            "≤1.30 (311 K, 15,336 kg)"
+        );
     }
 
     #[test]

@@ -41,15 +41,16 @@ pub const METHOD_SHORT: &str = "sequential test by betting (anytime-valid)";
 /// Where the method is described.
 pub const REFERENCE: &str = "Waudby-Smith & Ramdas, J. R. Statist. Soc. B 86 (2024) 1-27; Shafer & Vovk, Game-Theoretic Foundations for Probability and Finance (2019)";
 
-/// Judgements decided by the test in a chart of `rows` rows at `temperatures`
-/// temperatures.
-pub fn judgements(acc: &Acceptance, rows: usize, temperatures: usize) -> u64 {
+/// Judgements decided by the test in a chart whose rows are judged for `loads` loads
+/// in all ([`super::loads_judged`]: one per row where loads are uniform over it) at
+/// `temperatures` temperatures.
+pub fn judgements(acc: &Acceptance, loads: usize, temperatures: usize) -> u64 {
     let tested = acc
         .criteria
         .iter()
         .filter(|c| c.judged_on == JudgedOn::UpperBound)
         .count();
-    (rows * temperatures * tested) as u64
+    (loads * temperatures * tested) as u64
 }
 
 /// The error rate of each judgement when `made` judgements are made: the data's α,

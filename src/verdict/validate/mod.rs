@@ -39,6 +39,7 @@ use crate::verdict::tail::{FirstLook, TailCriterion};
 
 mod claim;
 mod judgement;
+mod loads;
 mod scenario;
 
 pub use claim::{
@@ -46,6 +47,9 @@ pub use claim::{
 };
 use judgement::judgement_by_tail;
 pub use judgement::{decide, judgement};
+pub use loads::{
+    load_scenario, load_seed, load_spacing_rel, loads_judged, row_loads, LoadResult, RowLoad,
+};
 pub use scenario::{apply_environment, row_scenario, row_seed};
 
 /// The outcome of validating one rigging row.
@@ -125,14 +129,51 @@ pub struct Judgement {
     pub verdict: Verdict,
 }
 
-/// One row at one temperature.
+/// One row at one temperature: where the row is judged load by load, the figures of
+/// the load that decides this temperature (the worst: a FAIL before an UNDECIDED
+/// before a PASS, then the figure nearest or furthest over the limit), with every
+/// load's judgements in `loads`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TemperatureResult {
     #[serde(flatten)]
     pub summary: RunSummary,
     /// Sustainer burn time at this temperature (nominal), s: compare with ti p99.
     pub sustainer_burn_time_s: f64,
+    /// The measured weight of the load these figures are for, kg; absent where the
+    /// row is judged for loads uniform over it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub load_kg: Option<f64>,
     pub judgements: Vec<Judgement>,
+    /// Every load judged at this temperature, lightest first (empty where the row is
+    /// judged for loads uniform over it).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub loads: Vec<LoadResult>,
+}
+
+impl TemperatureResult {
+    /// The plain cases run at this temperature, over every load judged.
+    pub fn cases_run(&self) -> u64 {
+        if self.loads.is_empty() {
+            self.summary.cases
+        } else {
+            self.loads.iter().map(|l| l.cases).sum()
+        }
+    }
+
+    /// The judgements made at this temperature: every load's criteria decided by
+    /// the sequential test.
+    pub fn judgements_made(&self) -> u64 {
+        let tested = |js: &[Judgement]| {
+            js.iter()
+                .filter(|j| j.judged_on == JudgedOn::UpperBound)
+                .count() as u64
+        };
+        if self.loads.is_empty() {
+            tested(&self.judgements)
+        } else {
+            self.loads.iter().map(|l| tested(&l.judgements)).sum()
+        }
+    }
 }
 
 /// One validated row.
@@ -196,6 +237,10 @@ pub struct Deciding {
     pub mean_vi_mps: f64,
     /// What the verdict was decided on: the bounds (the default) or the estimate.
     pub judged_on: JudgedOn,
+    /// The measured weight of the load it is for, kg; absent where the row is judged
+    /// for loads uniform over it (and in charts written before loads were judged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load_kg: Option<f64>,
 }
 
 impl Deciding {
@@ -207,26 +252,38 @@ impl Deciding {
         let share = |x: f64| wording::percent_against(x, self.max_fraction);
         let p = format!("P(Vi > {} m/s)", wording::quantity(self.limit_mps, 3));
         let limit = wording::percent_setting(self.max_fraction);
-        let t = wording::quantity(self.temperature_k, 1);
+        let t = match self.load_kg {
+            Some(kg) => format!(
+                "{} kg at {}",
+                wording::mass(kg),
+                wording::quantity(self.temperature_k, 1)
+            ),
+            None => wording::quantity(self.temperature_k, 1),
+        };
+        let t = if self.load_kg.is_some() {
+            format!("for a load of {t}")
+        } else {
+            format!("at {t}")
+        };
         match (self.judged_on, verdict) {
             (JudgedOn::Estimate, Verdict::Pass) => format!(
-                "{p} estimated at {} at {t} K (the estimate, within the {limit} limit)",
+                "{p} estimated at {} {t} K (the estimate, within the {limit} limit)",
                 share(self.fraction)
             ),
             (JudgedOn::Estimate, _) => format!(
-                "{p} estimated at {} at {t} K (the estimate, over the {limit} limit)",
+                "{p} estimated at {} {t} K (the estimate, over the {limit} limit)",
                 share(self.fraction)
             ),
             (JudgedOn::UpperBound, Verdict::Pass) => format!(
-                "{p} at most {} at {t} K (upper bound, within the {limit} limit)",
+                "{p} at most {} {t} K (upper bound, within the {limit} limit)",
                 share(self.upper)
             ),
             (JudgedOn::UpperBound, Verdict::Fail) => format!(
-                "{p} at least {} at {t} K (lower bound, over the {limit} limit)",
+                "{p} at least {} {t} K (lower bound, over the {limit} limit)",
                 share(self.lower)
             ),
             (JudgedOn::UpperBound, Verdict::Undecided) => format!(
-                "{p} between {} and {} at {t} K (bounds either side of the {limit} limit)",
+                "{p} between {} and {} {t} K (bounds either side of the {limit} limit)",
                 share(self.lower),
                 share(self.upper)
             ),
@@ -246,7 +303,8 @@ impl Deciding {
             && self.limit_mps.is_finite()
             && self.limit_mps > 0.0
             && self.temperature_k.is_finite()
-            && self.mean_vi_mps.is_finite();
+            && self.mean_vi_mps.is_finite()
+            && self.load_kg.is_none_or(|kg| kg.is_finite() && kg > 0.0);
         let m = self.max_fraction;
         let decided = match (self.judged_on, verdict) {
             (JudgedOn::Estimate, Verdict::Pass) => self.fraction <= m,
@@ -301,6 +359,7 @@ impl RowResult {
             cases: j.cases,
             mean_vi_mps: t.summary.impact_velocity_mps.mean,
             judged_on: j.judged_on,
+            load_kg: t.load_kg,
         })
     }
 }
@@ -331,9 +390,9 @@ fn validate_at(
     acc: &Acceptance,
     plan: &Plan,
     temperature_k: f64,
+    seed: u64,
 ) -> TemperatureResult {
     let cond = Conditions::new(temperature_k, &scenario.temperature_model, plan.slope_form);
-    let seed = row_seed(plan.seed, row, temperature_k);
     let mut run = GrowingRun::new(
         scenario,
         &cond,
@@ -391,8 +450,48 @@ fn validate_at(
     TemperatureResult {
         summary: stats.summary(temperature_k),
         sustainer_burn_time_s: row.sustainer.burn_time_s * cond.burn_factor,
+        load_kg: None,
         judgements,
+        loads: Vec::new(),
     }
+}
+
+/// One temperature of a row from its loads' results (in `loads`' order): the figures
+/// of the deciding load ([`loads::severity`]; of equals the lightest), every load's
+/// judgements kept. Loads uniform over the row give their one result as it is.
+fn by_load(loads: &[RowLoad], results: Vec<TemperatureResult>) -> TemperatureResult {
+    if loads == [RowLoad::Uniform] {
+        if let Some(r) = results.into_iter().next() {
+            return r;
+        }
+        unreachable!("one result per load");
+    }
+    let all: Vec<LoadResult> = loads
+        .iter()
+        .zip(&results)
+        .map(|(l, r)| LoadResult {
+            load_kg: l.kg().unwrap_or(f64::NAN),
+            cases: r.summary.cases,
+            judgements: r.judgements.clone(),
+        })
+        .collect();
+    let mut worst = 0;
+    for i in 1..results.len() {
+        let (a, b) = (
+            loads::severity(&results[i].judgements),
+            loads::severity(&results[worst].judgements),
+        );
+        // Strictly worse: the lightest of equals decides.
+        if a.0 > b.0 || (a.0 == b.0 && a.1 > b.1) {
+            worst = i;
+        }
+    }
+    let mut r = results.into_iter().nth(worst).unwrap_or_else(|| {
+        unreachable!("a row is judged for at least one load");
+    });
+    r.load_kg = loads[worst].kg();
+    r.loads = all;
+    r
 }
 
 /// Combine a row's temperature results into its verdict, reasons and notes. Reasons
@@ -405,8 +504,11 @@ fn conclude(row: &RiggingRow, temps: Vec<TemperatureResult>) -> RowResult {
     for t in &temps {
         let k = t.summary.temperature_k;
         for j in &t.judgements {
+            let load = t.load_kg.map_or_else(String::new, |kg| {
+                format!(" for a load of {} kg", wording::mass(kg))
+            });
             let what = format!(
-                "P(Vi > {} m/s) = {} at {k} K ({} cases)",
+                "P(Vi > {} m/s) = {}{load} at {k} K ({} cases)",
                 j.limit_mps,
                 percent_interval(j.fraction, j.bounds),
                 j.cases
@@ -492,14 +594,50 @@ pub fn validate_scenario(
     let temps: Vec<TemperatureResult> = plan
         .temperatures_k
         .par_iter()
-        .map(|&t| validate_at(scenario, row, acc, plan, t))
+        .map(|&t| validate_at(scenario, row, acc, plan, t, row_seed(plan.seed, row, t)))
         .collect();
     conclude(row, temps)
 }
 
-/// Validate every row at every temperature, rows and temperatures in parallel; the
-/// result depends only on the inputs and the seed, never on the thread count.
-/// `progress` is called once per finished row and temperature.
+/// Validate one row's rig on `scenario` (the row's own scenario with some of its
+/// distributions changed, as a drop's plan changes them) for every load of
+/// `acc.loads` ([`row_loads`]) at every temperature of `plan`, loads and temperatures
+/// in parallel, each on its own stream ([`load_seed`]): the same judgements as
+/// [`validate_rows`], so the row's own scenario and plan give exactly the chart's
+/// result for it.
+pub fn validate_loads(
+    scenario: &Scenario,
+    row: &RiggingRow,
+    env: &Environment,
+    acc: &Acceptance,
+    plan: &Plan,
+) -> RowResult {
+    let loads = row_loads(row, env, acc.loads);
+    let jobs: Vec<(f64, RowLoad)> = plan
+        .temperatures_k
+        .iter()
+        .flat_map(|&t| loads.iter().map(move |&l| (t, l)))
+        .collect();
+    let results: Vec<TemperatureResult> = jobs
+        .par_iter()
+        .map(|&(t, load)| {
+            let s = load_scenario(scenario, load);
+            validate_at(&s, row, acc, plan, t, load_seed(plan.seed, row, load, t))
+        })
+        .collect();
+    let mut it = results.into_iter();
+    let temps = plan
+        .temperatures_k
+        .iter()
+        .map(|_| by_load(&loads, it.by_ref().take(loads.len()).collect()))
+        .collect();
+    conclude(row, temps)
+}
+
+/// Validate every row at every temperature for every load of `acc.loads`
+/// ([`row_loads`]), rows, loads and temperatures in parallel; the result depends only
+/// on the inputs and the seed, never on the thread count. `progress` is called once
+/// per row and temperature whose loads are done.
 pub fn validate_rows(
     base: &Scenario,
     rows: &[RiggingRow],
@@ -509,21 +647,37 @@ pub fn validate_rows(
     progress: &(dyn Fn() + Sync),
 ) -> Vec<RowResult> {
     let scenarios: Vec<Scenario> = rows.iter().map(|r| row_scenario(base, r, env)).collect();
-    let jobs: Vec<(usize, f64)> = (0..rows.len())
-        .flat_map(|i| plan.temperatures_k.iter().map(move |&t| (i, t)))
+    let loads: Vec<Vec<RowLoad>> = rows.iter().map(|r| row_loads(r, env, acc.loads)).collect();
+    let jobs: Vec<(usize, f64, usize)> = (0..rows.len())
+        .flat_map(|i| {
+            let n = loads[i].len();
+            plan.temperatures_k
+                .iter()
+                .flat_map(move |&t| (0..n).map(move |j| (i, t, j)))
+        })
         .collect();
     let results: Vec<TemperatureResult> = jobs
         .par_iter()
-        .map(|&(i, t)| {
-            let r = validate_at(&scenarios[i], &rows[i], acc, plan, t);
-            progress();
+        .map(|&(i, t, j)| {
+            let load = loads[i][j];
+            let scenario = load_scenario(&scenarios[i], load);
+            let seed = load_seed(plan.seed, &rows[i], load, t);
+            let r = validate_at(&scenario, &rows[i], acc, plan, t, seed);
+            if j + 1 == loads[i].len() {
+                progress();
+            }
             r
         })
         .collect();
     let mut it = results.into_iter();
     rows.iter()
-        .map(|row| {
-            let temps: Vec<_> = it.by_ref().take(plan.temperatures_k.len()).collect();
+        .zip(&loads)
+        .map(|(row, loads)| {
+            let temps: Vec<_> = plan
+                .temperatures_k
+                .iter()
+                .map(|_| by_load(loads, it.by_ref().take(loads.len()).collect()))
+                .collect();
             conclude(row, temps)
         })
         .collect()
