@@ -224,6 +224,7 @@ fn sample_doc(layout: &Layout) -> Chart {
                     verdicts: None,
                 },
             ],
+            kg_not_passing: [0.0, 0.0],
         }),
         design: None,
     }
@@ -686,6 +687,7 @@ fn an_empty_model_still_renders() {
         data: Vec::new(),
         runs: Vec::new(),
         lines: Vec::new(),
+        kg_not_passing: [0.0, 0.0],
     });
     let bytes = pdf::render(&doc, &layout).expect("render");
     let pages = pdftotext(&write_temp("chart-empty.pdf", &bytes));

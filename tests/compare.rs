@@ -378,3 +378,64 @@ fn no_written_output_names_a_directory_of_the_machine() {
     assert!(read >= written, "{read} files read");
     assert!(d2.join("changes.csv").is_file() && c2.join("changes.csv").is_file());
 }
+
+/// A comparison leads with the weights whose instruction changed — those no longer
+/// passing first — and the kilograms not passing before and after, the same in
+/// changes.csv (one line per weight range); one that loses a passing weight exits 1
+/// after writing, so a handbook's build stops on it, and one that only gains exits 0.
+#[test]
+fn a_comparison_leads_with_the_weights_lost_and_exits_1_on_them() {
+    let tmp = tempfile::tempdir().unwrap();
+    let with = |dir: &str, max_fraction: f64| {
+        small_data(&tmp.path().join(dir), |s| {
+            s["acceptance"]["criteria"][0]["max_fraction"] = max_fraction.into();
+        })
+    };
+    let (loose, strict) = (with("loose", 0.25), with("strict", 0.01));
+    let (a, b, c) = (
+        tmp.path().join("a"),
+        tmp.path().join("b"),
+        tmp.path().join("c"),
+    );
+    ok("chart", &loose, &a, &[]);
+    let old = a.join("validation.json");
+    let o = run("chart", &strict, &b, &["--compare", old.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("weights that passed no longer pass: "),
+        "{err}"
+    );
+    let out = String::from_utf8_lossy(&o.stdout);
+    let lines: Vec<&str> = out.lines().filter(|l| !l.trim().is_empty()).collect();
+    let at = lines
+        .iter()
+        .position(|l| l.starts_with("Changes against the previous chart"))
+        .expect("the change report");
+    assert!(
+        lines[at + 1].trim_start().starts_with("Weights: ")
+            && lines[at + 1].contains("kg no longer pass")
+            && lines[at + 1].contains("; not passing "),
+        "{out}"
+    );
+    // The written set is whole and its changes.csv leads with the weights lost.
+    let csv = std::fs::read_to_string(b.join("changes.csv")).unwrap();
+    let body: Vec<&str> = csv.lines().filter(|l| !l.starts_with('#')).collect();
+    assert!(body[1].starts_with("weight no longer passes,"), "{csv}");
+    let v = json(&b.join("validation.json"));
+    assert!(v["rows"].as_array().is_some_and(|r| !r.is_empty()));
+    // The other way, weights only gained: exit 0.
+    let newer = b.join("validation.json");
+    let o = run("chart", &loose, &c, &["--compare", newer.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("kg now pass") && !out.contains("no longer pass"),
+        "{out}"
+    );
+}

@@ -102,12 +102,111 @@ fn line(kind: ChangeKind, row: usize, range: MassRange, detail: String) -> Chang
 /// then estimates.
 fn rank(kind: ChangeKind) -> u8 {
     match kind {
-        ChangeKind::ResultChanged => 0,
-        ChangeKind::RigChanged => 1,
-        ChangeKind::Added => 2,
-        ChangeKind::Removed => 3,
-        ChangeKind::ExceedanceMoved => 4,
+        ChangeKind::WeightLost => 0,
+        ChangeKind::WeightGained => 1,
+        ChangeKind::WeightRigChanged => 2,
+        ChangeKind::ResultChanged => 3,
+        ChangeKind::RigChanged => 4,
+        ChangeKind::Added => 5,
+        ChangeKind::Removed => 6,
+        ChangeKind::ExceedanceMoved => 7,
     }
+}
+
+/// One row of either chart as the weight comparison reads it: its range, number,
+/// verdict and rig (parachutes, packs, probe, delay in words).
+struct Span {
+    from_kg: f64,
+    to_kg: f64,
+    row: usize,
+    pass: bool,
+    verdict: Verdict,
+    rig: String,
+}
+
+fn span(row: &RiggingRow, number: usize, verdict: Verdict) -> Span {
+    let [p, pr, s] = rig_words(row);
+    Span {
+        from_kg: row.from_kg,
+        to_kg: row.to_kg,
+        row: number,
+        pass: verdict == Verdict::Pass,
+        verdict,
+        rig: format!(
+            "{p}; {pr}; {s}; probe {:.2} m, delay {:.2} s",
+            row.probe_length_m, row.delay_s
+        ),
+    }
+}
+
+/// The weights whose instruction or rig changed, compared weight by weight over what
+/// both charts cover: every stretch between two boundaries of either chart, joined
+/// where neighbours changed alike; and the kilograms not passing before and after.
+fn weight_changes(old: &[Span], new: &[Span]) -> (Vec<ChangeLine>, [f64; 2]) {
+    let mut cuts: Vec<f64> = old
+        .iter()
+        .chain(new)
+        .flat_map(|s| [s.from_kg, s.to_kg])
+        .collect();
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let at = |spans: &[Span], kg: f64| spans.iter().position(|s| s.from_kg <= kg && kg <= s.to_kg);
+    // (from, to, kind, old row, new row) per stretch, joined.
+    let mut runs: Vec<(f64, f64, ChangeKind, usize, usize)> = Vec::new();
+    let mut not = [0.0, 0.0];
+    for w in cuts.windows(2) {
+        let mid = 0.5 * (w[0] + w[1]);
+        let (Some(i), Some(j)) = (at(old, mid), at(new, mid)) else {
+            continue;
+        };
+        let (o, n) = (&old[i], &new[j]);
+        let width = w[1] - w[0];
+        if !o.pass {
+            not[0] += width;
+        }
+        if !n.pass {
+            not[1] += width;
+        }
+        let kind = match (o.pass, n.pass) {
+            (true, false) => ChangeKind::WeightLost,
+            (false, true) => ChangeKind::WeightGained,
+            (true, true) if o.rig != n.rig => ChangeKind::WeightRigChanged,
+            _ => continue,
+        };
+        match runs.last_mut() {
+            Some(r) if r.2 == kind && (r.1 - w[0]).abs() < 1e-9 && r.3 == i && r.4 == j => {
+                r.1 = w[1];
+            }
+            _ => runs.push((w[0], w[1], kind, i, j)),
+        }
+    }
+    let lines = runs
+        .into_iter()
+        .map(|(from, to, kind, i, j)| {
+            let (o, n) = (&old[i], &new[j]);
+            let detail = match kind {
+                ChangeKind::WeightRigChanged => format!(
+                    "PASS in both; rig {} (previous row {}) → {} (row {})",
+                    o.rig, o.row, n.rig, n.row
+                ),
+                _ => format!(
+                    "{} → {} (previous row {}, row {})",
+                    o.verdict.label(),
+                    n.verdict.label(),
+                    o.row,
+                    n.row
+                ),
+            };
+            ChangeLine {
+                kind,
+                row: n.row,
+                range: MassRange::row(from, to),
+                detail,
+                verdicts: (kind != ChangeKind::WeightRigChanged).then_some((o.verdict, n.verdict)),
+            }
+        })
+        .collect();
+    (lines, not)
 }
 
 /// Changes of `new` against the previous chart `previous`: most important first,
@@ -211,6 +310,19 @@ pub fn compare(new: &Chart, previous: &Previous) -> Result<Changes, UnlikeCharts
             ));
         }
     }
+    let before: Vec<Span> = old
+        .rows
+        .iter()
+        .enumerate()
+        .map(|(i, o)| span(&o.row, row_number(i), o.verdict))
+        .collect();
+    let after: Vec<Span> = new_rows
+        .iter()
+        .enumerate()
+        .map(|(i, r)| span(&r.row, row_number(i), r.verdict))
+        .collect();
+    let (weights, kg_not_passing) = weight_changes(&before, &after);
+    out.extend(weights);
     out.sort_by(|a, b| {
         rank(a.kind)
             .cmp(&rank(b.kind))
@@ -221,6 +333,7 @@ pub fn compare(new: &Chart, previous: &Previous) -> Result<Changes, UnlikeCharts
         data: data_differences(new, old, kind),
         runs: run_differences(new, old),
         lines: out,
+        kg_not_passing,
     })
 }
 
@@ -630,6 +743,37 @@ fn rows_noun(n: usize) -> &'static str {
 /// together), rows added or removed, and estimates.
 pub fn sections(changes: &Changes) -> Vec<Section> {
     let mut out = Vec::new();
+    for (kind, heading) in [
+        (
+            ChangeKind::WeightLost,
+            "Weights that passed and no longer pass",
+        ),
+        (
+            ChangeKind::WeightGained,
+            "Weights that did not pass and now pass",
+        ),
+        (
+            ChangeKind::WeightRigChanged,
+            "Weights passing in both, on another rig",
+        ),
+    ] {
+        let lines: Vec<&ChangeLine> = changes.lines.iter().filter(|l| l.kind == kind).collect();
+        if lines.is_empty() {
+            continue;
+        }
+        out.push(Section {
+            heading: format!("{heading} ({} kg)", wording::mass(kg_of(&lines))),
+            entries: lines
+                .iter()
+                .map(|l| {
+                    (
+                        format!("{} ({})", l.range.kg(), l.range.lb()),
+                        l.detail.clone(),
+                    )
+                })
+                .collect(),
+        });
+    }
     if !changes.data.is_empty() {
         out.push(Section {
             heading: "The data differ".into(),
@@ -724,8 +868,9 @@ pub fn sections(changes: &Changes) -> Vec<Section> {
 /// FAIL, 1 FAIL → PASS. Rigs: 12 rows changed. Estimates: 3 rows moved beyond both
 /// 95 % intervals."
 pub fn summary(changes: &Changes) -> String {
+    let weights = weights_summary(changes);
     if changes.lines.is_empty() {
-        return "No row changed: same rigs, same verdicts, and no estimate moved beyond both 95 % intervals.".into();
+        return format!("{weights} No row changed: same rigs, same verdicts, and no estimate moved beyond both 95 % intervals.");
     }
     let count = |kind: ChangeKind| changes.lines.iter().filter(|l| l.kind == kind).count();
     let mut parts = Vec::new();
@@ -770,7 +915,53 @@ pub fn summary(changes: &Changes) -> String {
             rows_noun(moved)
         ));
     }
-    parts.join(" ")
+    format!("{weights} {}", parts.join(" "))
+}
+
+/// The kilograms the lines cover.
+fn kg_of(lines: &[&ChangeLine]) -> f64 {
+    lines.iter().map(|l| l.range.to_kg - l.range.from_kg).sum()
+}
+
+/// The kilograms that no longer pass, that now pass, and the kilograms not passing
+/// before and after: "Weights: 58 kg no longer pass, 312 kg now pass; not passing
+/// 546 → 292 kg."
+pub fn weights_summary(changes: &Changes) -> String {
+    let of = |kind: ChangeKind| -> Vec<&ChangeLine> {
+        changes.lines.iter().filter(|l| l.kind == kind).collect()
+    };
+    let (lost, gained) = (
+        kg_of(&of(ChangeKind::WeightLost)),
+        kg_of(&of(ChangeKind::WeightGained)),
+    );
+    let [before, after] = changes.kg_not_passing;
+    let moved = match (lost > 0.0, gained > 0.0) {
+        (false, false) => "no weight changed its instruction".to_string(),
+        (true, false) => format!("{} kg no longer pass", wording::mass(lost)),
+        (false, true) => format!("{} kg now pass", wording::mass(gained)),
+        (true, true) => format!(
+            "{} kg no longer pass, {} kg now pass",
+            wording::mass(lost),
+            wording::mass(gained)
+        ),
+    };
+    format!(
+        "Weights: {moved}; not passing {} → {} kg.",
+        wording::mass(before),
+        wording::mass(after)
+    )
+}
+
+/// The weights that passed in the previous chart and do not in this one, in words
+/// for a failing gate ("2,575–2,633 kg, 23,848–24,352 kg"); `None` when none.
+pub fn weights_lost(changes: &Changes) -> Option<String> {
+    let lost: Vec<String> = changes
+        .lines
+        .iter()
+        .filter(|l| l.kind == ChangeKind::WeightLost)
+        .map(|l| l.range.kg())
+        .collect();
+    (!lost.is_empty()).then(|| lost.join(", "))
 }
 
 /// The change report as text for the terminal: the summary, then every section.
@@ -818,6 +1009,7 @@ mod tests {
             data: vec!["system.json: probe length 3.42 → 3.60 m".into()],
             runs: Vec::new(),
             lines,
+            kg_not_passing: [0.0, 0.0],
         }
     }
 
@@ -831,7 +1023,7 @@ mod tests {
         ]);
         let s = summary(&c);
         assert!(
-            s.starts_with("Verdicts: 2 rows PASS → FAIL, 1 FAIL → PASS."),
+            s.starts_with("Weights: no weight changed its instruction; not passing 0 → 0 kg. Verdicts: 2 rows PASS → FAIL, 1 FAIL → PASS."),
             "{s}"
         );
         assert!(s.contains("Rigs: 1 row changed."), "{s}");
@@ -855,5 +1047,49 @@ mod tests {
             "one entry for the twelve rows: {text}"
         );
         assert_eq!(text.matches("probe 3.42 → 3.60 m").count(), 1, "{text}");
+    }
+
+    fn span_of(from: f64, to: f64, row: usize, pass: bool, rig: &str) -> Span {
+        Span {
+            from_kg: from,
+            to_kg: to,
+            row,
+            pass,
+            verdict: if pass { Verdict::Pass } else { Verdict::Fail },
+            rig: rig.into(),
+        }
+    }
+
+    #[test]
+    fn weights_are_compared_weight_by_weight_across_unlike_rows() {
+        // Before: 1000–1100 PASS (rig a), 1100–1200 FAIL. After: 1000–1050 PASS (rig
+        // a), 1050–1150 FAIL, 1150–1200 PASS (rig b).
+        let old = [
+            span_of(1000.0, 1100.0, 1, true, "a"),
+            span_of(1100.0, 1200.0, 2, false, "a"),
+        ];
+        let new = [
+            span_of(1000.0, 1050.0, 1, true, "a"),
+            span_of(1050.0, 1150.0, 2, false, "a"),
+            span_of(1150.0, 1200.0, 3, true, "b"),
+        ];
+        let (lines, not) = weight_changes(&old, &new);
+        let got: Vec<(ChangeKind, f64, f64)> = lines
+            .iter()
+            .map(|l| (l.kind, l.range.from_kg, l.range.to_kg))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                (ChangeKind::WeightLost, 1050.0, 1100.0),
+                (ChangeKind::WeightGained, 1150.0, 1200.0),
+            ]
+        );
+        assert_eq!(not, [100.0, 100.0]);
+        // The same rows on another rig: rigged otherwise, nothing lost or gained.
+        let (lines, not) = weight_changes(&old[..1], &[span_of(1000.0, 1100.0, 1, true, "b")]);
+        assert_eq!(lines.len(), 1);
+        assert_eq!(lines[0].kind, ChangeKind::WeightRigChanged);
+        assert_eq!(not, [0.0, 0.0]);
     }
 }

@@ -315,6 +315,12 @@ pub struct ExceedancePoint {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ChangeKind {
+    /// Weights that passed before and do not now (one line per weight range).
+    WeightLost,
+    /// Weights that did not pass before and do now.
+    WeightGained,
+    /// Weights that pass in both charts on another rig.
+    WeightRigChanged,
     /// The row's rig (parachutes, packs, probe, delay) changed.
     RigChanged,
     /// The verdict changed (pass ↔ fail, or to/from undecided).
@@ -331,6 +337,9 @@ impl ChangeKind {
     /// Short label printed in the change table.
     pub fn label(self) -> &'static str {
         match self {
+            ChangeKind::WeightLost => "weight no longer passes",
+            ChangeKind::WeightGained => "weight now passes",
+            ChangeKind::WeightRigChanged => "weight rigged otherwise",
             ChangeKind::RigChanged => "rig changed",
             ChangeKind::ResultChanged => "verdict changed",
             ChangeKind::ExceedanceMoved => "estimate moved",
@@ -353,8 +362,13 @@ pub struct Changes {
     /// How the two runs differ beyond their data (case counts, seeds) and what that
     /// means for the estimates.
     pub runs: Vec<String>,
-    /// The row changes: verdicts first, then rigs, rows added or removed, estimates.
+    /// The changes: by weight first (weights no longer passing, now passing, rigged
+    /// otherwise), then by row (verdicts, rigs, rows added or removed, estimates).
     pub lines: Vec<ChangeLine>,
+    /// Kilograms not passing in the previous chart and in this one, over the weights
+    /// both cover.
+    #[serde(default)]
+    pub kg_not_passing: [f64; 2],
 }
 
 /// One difference against a previous chart.

@@ -11,7 +11,7 @@ use clap::Args;
 use super::{case_count, ChartSource, Failure, McArgs};
 use retrorig::chart::build::provenance;
 use retrorig::chart::catalogue::CatalogueRecord;
-use retrorig::chart::compare::{compare, report_text, ChartKind, Previous};
+use retrorig::chart::compare::{compare, report_text, weights_lost, ChartKind, Previous};
 use retrorig::chart::identity::holds_designed_set;
 use retrorig::chart::model::{Chart, Summary};
 use retrorig::data::System;
@@ -255,7 +255,8 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
             started.elapsed().as_secs_f64()
         );
     }
-    strict_gate(a.job.strict, s.failed, s.undecided)
+    strict_gate(a.job.strict, s.failed, s.undecided)?;
+    compare_gate(&chart)
 }
 
 /// The previous chart `--compare OLD` names (OLD a chart's directory or its
@@ -357,6 +358,18 @@ pub(crate) fn attach_changes(chart: &mut Chart, previous: &Previous) -> Result<(
 pub(crate) fn print_changes(chart: &Chart) {
     if let Some(c) = &chart.changes {
         out!("\n{}", report_text(c));
+    }
+}
+
+/// `--compare`: exit 1 (after everything is written) when a weight that passed in the
+/// previous chart does not pass in this one, so that a handbook's build stops on it.
+pub(crate) fn compare_gate(chart: &Chart) -> Result<(), Failure> {
+    match chart.changes.as_ref().and_then(weights_lost) {
+        Some(lost) => Err(Failure {
+            code: 1,
+            message: format!("--compare: weights that passed no longer pass: {lost}"),
+        }),
+        None => Ok(()),
     }
 }
 

@@ -10,8 +10,9 @@ use std::time::Instant;
 use clap::Args;
 
 use super::chart::{
-    attach_changes, hold_out, load_layout, previous_chart, print_changes, print_not_passing,
-    progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs, DEFAULT_ROW_CASES,
+    attach_changes, compare_gate, hold_out, load_layout, previous_chart, print_changes,
+    print_not_passing, progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs,
+    DEFAULT_ROW_CASES,
 };
 use super::{Failure, McArgs};
 use retrorig::chart::compare::ChartKind;
@@ -132,7 +133,8 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         };
         write_suggestion(&a, s, inputs, &plan, budget, &layout)?;
     }
-    strict_gate(a.job.strict, record.totals.failed, record.totals.undecided)
+    strict_gate(a.job.strict, record.totals.failed, record.totals.undecided)?;
+    compare_gate(&chart)
 }
 
 /// Remove the suggested chart an earlier `--suggest` wrote in `dir`, and its data: each
