@@ -482,6 +482,17 @@ fn print_summary(chart: &Chart, written: &[PathBuf], quiet: bool) {
 /// words them — the row, DO NOT RIG, the verdict and its deciding figure — then what
 /// to do instead, then the lines `more` gives for the row (0-based in `chart.rows`).
 pub(crate) fn print_not_passing(chart: &Chart, heading: &str, more: &dyn Fn(usize) -> Vec<String>) {
+    print_not_passing_as(chart, heading, more, false);
+}
+
+/// [`print_not_passing`]; `compact`: one line a row, its weights and what to do instead
+/// (the deciding figure stays in the chart's files).
+pub(crate) fn print_not_passing_as(
+    chart: &Chart,
+    heading: &str,
+    more: &dyn Fn(usize) -> Vec<String>,
+    compact: bool,
+) {
     let not_passing: Vec<_> = chart
         .rows
         .iter()
@@ -492,6 +503,19 @@ pub(crate) fn print_not_passing(chart: &Chart, heading: &str, more: &dyn Fn(usiz
     }
     outln!("\n{heading} ({}):", not_passing.len());
     for r in not_passing {
+        if compact {
+            let instead = r
+                .instead
+                .clone()
+                .unwrap_or_else(|| "refer to the engineering authority".to_string());
+            outln!(
+                "  row {}, {}: {} — {instead}",
+                r.row,
+                r.range,
+                r.instruction
+            );
+            continue;
+        }
         outln!(
             "  row {}, {}: {} — {}: {}",
             r.row,

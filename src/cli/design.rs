@@ -11,7 +11,7 @@ use clap::Args;
 
 use super::chart::{
     attach_changes, compare_gate, hold_out, load_layout, previous_chart, print_changes,
-    print_not_passing, progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs,
+    print_not_passing_as, progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs,
     DEFAULT_ROW_CASES,
 };
 use super::{Failure, McArgs};
@@ -41,6 +41,11 @@ pub(crate) struct DesignArgs {
     /// first change that certifies those rows, with its data, to OUT/suggested/.
     #[arg(long)]
     pub(crate) suggest: bool,
+    /// Print the engineering detail: the claim's method and every row not passing with
+    /// the bounds that held it back, how its landings fail and its braking (all of it
+    /// is in design.json either way).
+    #[arg(long)]
+    pub(crate) explain: bool,
 }
 
 /// The search's budget: it follows `--cases`, or the plain first look when it is not
@@ -122,6 +127,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         &written,
         started.elapsed().as_secs_f64(),
         a.job.quiet,
+        a.explain,
     );
     // A suggested chart of an earlier run describes another chart: it goes.
     remove_suggested(&a.job.out.join("suggested"))?;
@@ -438,19 +444,49 @@ fn passing_line(chart: &Chart) -> String {
 /// The files written and the closing totals (neither with `quiet`), the chart's claim,
 /// the changes against `--compare`'s chart (as `chart` prints them), and the rows that
 /// do not pass.
-fn print_summary(d: &DesignReport, chart: &Chart, written: &[PathBuf], seconds: f64, quiet: bool) {
-    for p in written.iter().filter(|_| !quiet) {
-        outln!("wrote {}", p.display());
-    }
+/// `wrote out/: rigging-chart.pdf, …, chart-set.json`: the set's files in one line.
+fn wrote_line(written: &[PathBuf]) -> String {
+    let dir = written
+        .first()
+        .and_then(|p| p.parent())
+        .map_or_else(String::new, |d| format!("{}/", d.display()));
+    let mut names: Vec<String> = written
+        .iter()
+        .filter_map(|p| p.file_name())
+        .map(|n| n.to_string_lossy().into_owned())
+        .collect();
+    names.push(retrorig::io::MANIFEST.to_string());
+    format!("wrote {dir}: {}", names.join(", "))
+}
+
+/// What `design` prints: by default a screen — the files written, the chart's promise
+/// in one sentence, the rows and kilograms passing, one line per row not to rig and
+/// the settings budget table; with `explain` the claim's method and every row's
+/// diagnosis too.
+fn print_summary(
+    d: &DesignReport,
+    chart: &Chart,
+    written: &[PathBuf],
+    seconds: f64,
+    quiet: bool,
+    explain: bool,
+) {
     if !quiet {
-        outln!("\n{}", chart.validation.claim.statement());
+        outln!("{}", wrote_line(written));
+        let claim = &chart.validation.claim;
+        outln!("\n{}", claim.promise());
+        if explain {
+            outln!("{}", claim.statement());
+        }
         outln!("{}", passing_line(chart));
     }
     print_changes(chart);
-    print_not_passing(
-        chart,
-        "Rows that do not pass with any rig of the design space",
-        &|i| {
+    let heading = "Do not rig: no rig of the design space passes every load of these rows";
+    let detail = |i: usize| -> Vec<String> {
+        if !explain {
+            return Vec::new();
+        }
+        {
             d.rows
                 .get(i)
                 .and_then(|r| r.held_back.as_ref())
@@ -469,8 +505,9 @@ fn print_summary(d: &DesignReport, chart: &Chart, written: &[PathBuf], seconds: 
                     }
                     lines
                 })
-        },
-    );
+        }
+    };
+    print_not_passing_as(chart, heading, &detail, !explain);
     if quiet {
         return;
     }

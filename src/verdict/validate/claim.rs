@@ -94,6 +94,24 @@ impl Claim {
         }
     }
 
+    /// The claim as a handbook reader needs it: one sentence, one figure. "Each PASS
+    /// on this chart holds for every load weighed into its row at every temperature
+    /// of the envelope; the chance that any PASS on it is wrong is at most 2.5 %."
+    /// [`Claim::statement`] says how it was reached.
+    pub fn promise(&self) -> String {
+        if self.family_wise_bound < 1.0 {
+            format!(
+                "The chance that any PASS on this chart is wrong is at most {}.",
+                rate_words(self.family_wise_bound)
+            )
+        } else {
+            format!(
+                "Each PASS on this chart is wrong with probability at most {}; the chart as a whole claims no bound (acceptance.family chart makes it one).",
+                rate_words(self.per_judgement_error_rate)
+            )
+        }
+    }
+
     /// The claim in words, for the chart's title page and the command's summary.
     pub fn statement(&self) -> String {
         let made = if self.judgements_made > self.judgements {
