@@ -58,7 +58,14 @@ fn designed(dir: &Path, cases: u64, seed: u64) -> (Dataset, Tables, Designed) {
     let data = Dataset::load_dir(dir).expect("test data loads");
     let tables = solve(&data.catalogue, data.catalogue.system().min_mass_kg).expect("solves");
     let plan = plan(cases, seed, &data);
-    let d = design(&data, &tables, &plan, Budget::for_cases(cases), &|| {});
+    let d = design(
+        &data,
+        &tables,
+        &plan,
+        Budget::for_cases(cases),
+        None,
+        &|| {},
+    );
     (data, tables, d)
 }
 
@@ -1238,5 +1245,84 @@ fn the_design_counts_every_confirmation_in_its_claim() {
             }
             _ => assert_eq!(claim.per_judgement_error_rate, 0.025),
         }
+    }
+}
+
+/// A design given the chart it replaces keeps what passed: the same catalogue with
+/// every level window shut (the solver's packs only) passes fewer weights on its own;
+/// designed with `--compare` the first chart, each of that chart's passing rigs whose
+/// weights it lost is confirmed again on its stream and put back where it passes, the
+/// rest named with why — and the comparison says which weights were lost.
+#[test]
+fn a_design_keeps_the_rigs_that_passed_in_the_chart_it_replaces() {
+    let free = |s: &mut Value| {
+        for k in ["probe_length_m", "delay_s"] {
+            if let Some(m) = s["design"][k].as_object_mut() {
+                m.remove("distinct");
+            }
+        }
+    };
+    let wide = data_with(free);
+    let shut = data_with(|s| {
+        free(s);
+        s["design"]["primary"] = serde_json::json!({ "ratio_within_g": 0.0 });
+        s["design"]["sustainer"] = serde_json::json!({ "ratio_within_g": 0.0 });
+        s["design"]["parachutes"] = serde_json::json!({ "any_in_band": false });
+    });
+    let run = |data: &Path, out: &Path, extra: &[&str]| {
+        common::retrorig()
+            .args(["design", "--data"])
+            .arg(data)
+            .arg("--out")
+            .arg(out)
+            .args(["--cases", "2000", "--seed", "5"])
+            .args(extra)
+            .output()
+            .expect("runs")
+    };
+    let kg_not = |out: &Path| -> f64 {
+        let v: Value =
+            serde_json::from_slice(&fs::read(out.join("validation.json")).unwrap()).unwrap();
+        v["rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|r| r["verdict"] != "pass")
+            .map(|r| r["to_kg"].as_f64().unwrap() - r["from_kg"].as_f64().unwrap())
+            .sum()
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, alone, kept) = (
+        tmp.path().join("a"),
+        tmp.path().join("alone"),
+        tmp.path().join("kept"),
+    );
+    let o = run(wide.path(), &a, &["--quiet"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = run(shut.path(), &alone, &["--quiet"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        kg_not(&alone) > kg_not(&a),
+        "the shut space loses weight on its own: {} vs {}",
+        kg_not(&alone),
+        kg_not(&a)
+    );
+    let old = a.join("validation.json");
+    let o = run(shut.path(), &kept, &["--compare", old.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("Rows of the chart it replaces whose weights this design did not pass:"),
+        "{stdout}"
+    );
+    assert!(stdout.contains(": kept: its rig passes again"), "{stdout}");
+    assert!(kg_not(&kept) < kg_not(&alone), "{stdout}");
+    // Exit 1 only where a weight is still lost, and then the comparison names it.
+    match o.status.code() {
+        Some(0) => assert!(!stdout.contains("kg no longer pass"), "{stdout}"),
+        Some(1) => assert!(
+            stdout.contains("kg no longer pass") && stdout.contains(": lost: "),
+            "{stdout}"
+        ),
+        c => panic!("exit {c:?}: {}", String::from_utf8_lossy(&o.stderr)),
     }
 }

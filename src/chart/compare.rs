@@ -73,6 +73,16 @@ impl Previous {
     pub fn name(&self) -> &ChartName {
         &self.name
     }
+
+    /// Its rows: each rig as it recorded it and its verdict (what a design that
+    /// replaces it starts from).
+    pub fn rows(&self) -> Vec<(RiggingRow, Verdict)> {
+        self.report
+            .rows
+            .iter()
+            .map(|r| (r.row.clone(), r.verdict))
+            .collect()
+    }
 }
 
 fn same_range(a: &RiggingRow, b: &RiggingRow) -> bool {

@@ -405,7 +405,7 @@ fn bench_design(data: &Dataset) -> Result<Vec<RiggingRow>, Failure> {
     let pool = thread_pool(Some(threads))
         .map_err(|e| Failure::usage(format!("could not start {threads} workers: {e}")))?;
     let t0 = Instant::now();
-    let designed = pool.install(|| design(data, &tables, &plan, search_budget(&mc), &|| {}));
+    let designed = pool.install(|| design(data, &tables, &plan, search_budget(&mc), None, &|| {}));
     let dt = t0.elapsed().as_secs_f64();
     let rows = &designed.rows;
     let passed = rows

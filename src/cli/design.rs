@@ -85,7 +85,10 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         .len() as u64;
     let bar = progress_bar(passes * segments, a.job.quiet, "designing solver rows");
     let tick = || bar.inc(1);
-    let designed = design(&data, &tables, &plan, budget, &tick);
+    // Given the chart it replaces, the design keeps what passed there where it can.
+    let old_rows = previous.as_ref().map(|p| p.rows());
+    let designed = design(&data, &tables, &plan, budget, old_rows.as_deref(), &tick);
+    let kept = designed.kept.clone();
     bar.finish_and_clear();
     let suggestions = a.suggest.then(|| {
         // Each trial shows on a transient progress line (a terminal only); the list of
@@ -129,6 +132,17 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         a.job.quiet,
         a.explain,
     );
+    if !kept.is_empty() {
+        outln!("\nRows of the chart it replaces whose weights this design did not pass:");
+        for k in &kept {
+            outln!(
+                "  {}–{} kg: {}",
+                wording::mass(k.from_kg),
+                wording::mass(k.to_kg),
+                k.outcome
+            );
+        }
+    }
     // A suggested chart of an earlier run describes another chart: it goes.
     remove_suggested(&a.job.out.join("suggested"))?;
     if let Some(s) = &suggestions {

@@ -432,7 +432,7 @@ pub fn suggested_chart(
         seed: suggestion_seed(plan.seed),
         ..plan.clone()
     };
-    let designed = crate::design::run::design(&data, &tables, &plan, budget, progress);
+    let designed = crate::design::run::design(&data, &tables, &plan, budget, None, progress);
     Ok(Suggested {
         changes: changes.to_vec(),
         files,
