@@ -1,0 +1,231 @@
+//! Keep what passed: the passing rigs of the chart a design replaces, tried again
+//! where the new design lost their weights.
+
+use super::{Designer, Row};
+use crate::design::result::Held;
+use crate::design::result::{margins, DesignedRow, SearchFigures, Spending};
+use crate::output::wording;
+use crate::solver::RiggingRow;
+use crate::verdict::validate::Verdict;
+
+/// A passing row of the chart a design replaces, whose weights the new design did
+/// not pass, tried again with its own rig.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Kept {
+    /// The previous row's lightest load, kg.
+    pub from_kg: f64,
+    /// Its heaviest load, kg.
+    pub to_kg: f64,
+    /// What became of its rig.
+    pub outcome: KeptOutcome,
+}
+
+/// What became of a previous chart's passing rig in the new design.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum KeptOutcome {
+    /// Confirmed on the new chart's stream: the row is in the chart again.
+    Kept,
+    /// Confirmed on the new chart's stream, not as PASS (with the chart-wide claim its
+    /// error rate is shared among more judgements, or it passed by its old stream's
+    /// luck).
+    NotConfirmed(Verdict),
+    /// A canopy or motor of its rig is no longer in the catalogue as it was.
+    CatalogueChanged,
+    /// Its probe length or delay is not one of this chart's field settings (the
+    /// settings budget chose others).
+    SettingsBudget,
+    /// Put back, it would leave a neighbouring row narrower than the scale tells apart.
+    TooNarrow,
+}
+
+impl std::fmt::Display for KeptOutcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            KeptOutcome::Kept => write!(f, "kept: its rig passes again on this chart's stream"),
+            KeptOutcome::NotConfirmed(v) => write!(
+                f,
+                "lost: its rig is {} on this chart's stream (the claim's error rate is shared among this chart's judgements, or it passed by its old stream's luck)",
+                v.label()
+            ),
+            KeptOutcome::CatalogueChanged => write!(
+                f,
+                "lost: a canopy or motor of its rig is no longer in the catalogue as it was"
+            ),
+            KeptOutcome::SettingsBudget => write!(
+                f,
+                "lost: its probe length or delay is not one of this chart's field settings (the settings budget chose others)"
+            ),
+            KeptOutcome::TooNarrow => write!(
+                f,
+                "lost: put back, it would leave a neighbouring row narrower than the scale tells apart"
+            ),
+        }
+    }
+}
+
+impl Designer<'_> {
+    /// Whether every canopy and motor of `rig` is in the catalogue as `rig` records it.
+    fn in_catalogue(&self, rig: &RiggingRow) -> bool {
+        let c = &self.data.catalogue;
+        let p = &rig.parachutes;
+        let canopy = c
+            .parachutes()
+            .iter()
+            .any(|k| k.name == p.canopy && k.diameter_m == p.diameter_m);
+        let pack = |pack: &crate::data::Pack, r: &crate::solver::PackRig| {
+            r.motors.iter().all(|m| {
+                pack.motors.iter().any(|x| {
+                    x.name == m.name && (x.thrust_n as f64 - m.thrust_kn * 1e3).abs() < 0.5
+                })
+            })
+        };
+        canopy && pack(c.primary(), &rig.primary) && pack(c.sustainer(), &rig.sustainer)
+    }
+
+    /// Keep what passed: every passing row of the previous chart `old` whose weights
+    /// `rows` do not all pass is tried with its own rig, over its own range, confirmed
+    /// on this chart's stream like any rig; where it passes it goes back into the
+    /// chart, the rows it overlaps trimmed around it and confirmed again. The rows and
+    /// what became of each previous row tried.
+    pub(super) fn keep_what_passed(
+        &self,
+        rows: Vec<Row>,
+        old: &[(RiggingRow, Verdict)],
+        settings: &Held,
+    ) -> (Vec<Row>, Vec<Kept>) {
+        let mut rows = rows;
+        let mut kept = Vec::new();
+        for (rig, verdict) in old {
+            if *verdict != Verdict::Pass {
+                continue;
+            }
+            let (a, b) = (rig.from_kg, rig.to_kg);
+            let overlapping = |r: &Row| r.result.row.from_kg < b && r.result.row.to_kg > a;
+            if rows
+                .iter()
+                .filter(|r| overlapping(r))
+                .all(|r| r.result.verdict == Verdict::Pass)
+            {
+                continue;
+            }
+            let record = |outcome| Kept {
+                from_kg: a,
+                to_kg: b,
+                outcome,
+            };
+            if !self.in_catalogue(rig) {
+                kept.push(record(KeptOutcome::CatalogueChanged));
+                continue;
+            }
+            if !settings.probe_lengths_m.contains(&rig.probe_length_m)
+                || !settings.delays_s.contains(&rig.delay_s)
+            {
+                kept.push(record(KeptOutcome::SettingsBudget));
+                continue;
+            }
+            // The pieces of the overlapping rows left either side of the old range.
+            let pieces: Vec<(usize, f64, f64)> = rows
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| overlapping(r))
+                .flat_map(|(i, r)| {
+                    let (f, t) = (r.result.row.from_kg, r.result.row.to_kg);
+                    [(i, f, a.min(t)), (i, b.max(f), t)]
+                })
+                .filter(|&(_, f, t)| t > f)
+                .collect();
+            if pieces.iter().any(|&(_, f, t)| !self.floor.allows(f, t)) {
+                kept.push(record(KeptOutcome::TooNarrow));
+                continue;
+            }
+            let result = self.confirm(rig);
+            if result.verdict != Verdict::Pass {
+                kept.push(record(KeptOutcome::NotConfirmed(result.verdict)));
+                continue;
+            }
+            let cases: u64 = result.temperatures.iter().map(|t| t.cases_run()).sum();
+            let mut back = DesignedRow::new(
+                rig,
+                &result,
+                &self.judge.acceptance.criteria,
+                // Not searched: its figures are the confirmation's.
+                result.deciding().map_or(
+                    SearchFigures {
+                        verdict: result.verdict,
+                        excess: 0.0,
+                        worst_temperature_k: 0.0,
+                        cases: 0,
+                    },
+                    |d| SearchFigures {
+                        verdict: result.verdict,
+                        excess: d.fraction - d.max_fraction,
+                        worst_temperature_k: d.temperature_k,
+                        cases: d.cases,
+                    },
+                ),
+                Spending {
+                    confirmation_cases: cases,
+                    confirmations: 1,
+                    ..Spending::default()
+                },
+            );
+            back.changes.push(format!(
+                "kept from the chart it replaces: its rig for {}–{} kg, confirmed on this chart's stream",
+                wording::mass(a),
+                wording::mass(b)
+            ));
+            let mut next: Vec<Row> = Vec::new();
+            let mut placed = false;
+            for (i, r) in rows.into_iter().enumerate() {
+                if !overlapping(&r) {
+                    if !placed && r.result.row.from_kg >= b {
+                        next.push(Row {
+                            design: back.clone(),
+                            result: result.clone(),
+                        });
+                        placed = true;
+                    }
+                    next.push(r);
+                    continue;
+                }
+                for &(_, f, t) in pieces.iter().filter(|p| p.0 == i) {
+                    if f >= b && !placed {
+                        next.push(Row {
+                            design: back.clone(),
+                            result: result.clone(),
+                        });
+                        placed = true;
+                    }
+                    let trimmed = RiggingRow {
+                        from_kg: f,
+                        to_kg: t,
+                        ..r.result.row.clone()
+                    };
+                    let again = self.confirm(&trimmed);
+                    let mut design = r.design.clone();
+                    design.changes.push(format!(
+                        "trimmed to {}–{} kg around the kept rig of the chart it replaces",
+                        wording::mass(f),
+                        wording::mass(t)
+                    ));
+                    design.verdict = again.verdict;
+                    design.margins = margins(&again, &self.judge.acceptance.criteria);
+                    next.push(Row {
+                        design,
+                        result: again,
+                    });
+                }
+            }
+            if !placed {
+                next.push(Row {
+                    design: back,
+                    result,
+                });
+            }
+            next.sort_by(|x, y| x.result.row.from_kg.total_cmp(&y.result.row.from_kg));
+            rows = next;
+            kept.push(record(KeptOutcome::Kept));
+        }
+        (rows, kept)
+    }
+}
