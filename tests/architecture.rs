@@ -4,7 +4,7 @@
 //! no file uses (through `crate::`, `super::` or `self::`, or a name the folder's
 //! `mod.rs` imports from a file) a sibling that uses it back ([`file_graph`]; a
 //! folder's `mod.rs` is the folder itself). And every folder and top-level file of
-//! `src/` is in README.md's Layout table.
+//! `src/` is in docs/architecture.md's Layout table.
 //!
 //! The graph is read from the source text: every `.rs` file under `src/`, comment lines
 //! and `#[cfg(test)]` items (test modules, inline or in a file of their own, and test
@@ -587,12 +587,13 @@ fn the_reader_skips_comments_and_test_items() {
 }
 
 #[test]
-fn every_top_level_module_is_in_the_readme_layout() {
-    let readme = fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    let layout = readme
+fn every_top_level_module_is_in_the_layout_table() {
+    let doc =
+        fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/architecture.md")).unwrap();
+    let layout = doc
         .split("\n## Layout")
         .nth(1)
-        .expect("README.md has a Layout section");
+        .expect("docs/architecture.md has a Layout section");
     let layout = layout.split("\n## ").next().unwrap();
     let mut entries = fs::read_dir(SRC)
         .unwrap()
@@ -615,7 +616,7 @@ fn every_top_level_module_is_in_the_readme_layout() {
     }
     assert!(
         missing.is_empty(),
-        "not in README.md's Layout table: {}",
+        "not in docs/architecture.md's Layout table: {}",
         missing.join(", ")
     );
 }

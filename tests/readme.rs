@@ -1,4 +1,4 @@
-//! Every output the README and docs/studies.md show is what the program prints: each
+//! Every output the README and the docs show is what the program prints: each
 //! fenced block that starts with `$ retrorig …` (or `$ cargo run --release -- …`) is
 //! run, in order, in one scratch directory — so `lookup` answers from the chart the
 //! README's `design` block wrote to `out/` there, as it does for a newcomer following
@@ -112,7 +112,7 @@ fn first_difference(expected: &[String], actual: &[String]) -> Option<String> {
     None
 }
 
-fn check(file: &'static str) {
+fn check(files: &[&'static str]) {
     let dir = tempfile::tempdir().expect("temporary directory");
     // The example files a block names (`plan --loads docs/examples/…`), where a
     // newcomer in the repository finds them.
@@ -126,8 +126,8 @@ fn check(file: &'static str) {
     let mut checked = 0;
     let mut failures = Vec::new();
     let bless = std::env::var_os("RETRORIG_BLESS").is_some();
-    let mut blessed: Vec<((usize, usize), Vec<String>)> = Vec::new();
-    for b in blocks(file) {
+    let mut blessed: Vec<(&'static str, (usize, usize), Vec<String>)> = Vec::new();
+    for b in files.iter().flat_map(|f| blocks(f)) {
         if not_run(&b.args) {
             continue;
         }
@@ -157,7 +157,11 @@ fn check(file: &'static str) {
         }
         checked += 1;
         if bless && first_difference(&expected, &printed).is_some() {
-            blessed.push((b.body, blessed_lines(&b.expected, &printed, &stderr)));
+            blessed.push((
+                b.file,
+                b.body,
+                blessed_lines(&b.expected, &printed, &stderr),
+            ));
         }
         // lookup exits 1 on a row it says not to rig, plan on a load not GO or on such
         // a row, after their answers.
@@ -189,15 +193,17 @@ fn check(file: &'static str) {
             }
         }
     }
-    assert!(checked > 0, "{file}: no block to check");
+    assert!(checked > 0, "{files:?}: no block to check");
     if bless && !blessed.is_empty() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
-        let text = std::fs::read_to_string(&path).expect("readable");
-        let mut lines: Vec<String> = text.lines().map(String::from).collect();
-        for ((from, to), new) in blessed.into_iter().rev() {
-            lines.splice(from..to, new);
+        for &file in files {
+            let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+            let text = std::fs::read_to_string(&path).expect("readable");
+            let mut lines: Vec<String> = text.lines().map(String::from).collect();
+            for (_, (from, to), new) in blessed.iter().rev().filter(|b| b.0 == file) {
+                lines.splice(*from..*to, new.clone());
+            }
+            std::fs::write(&path, lines.join("\n") + "\n").expect("written");
         }
-        std::fs::write(&path, lines.join("\n") + "\n").expect("written");
         return;
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n\n"));
@@ -235,21 +241,30 @@ fn blessed_lines(shown: &[String], printed: &[String], stderr: &str) -> Vec<Stri
 
 #[test]
 fn the_readme_shows_what_the_commands_print() {
-    check("README.md");
+    // The README first, then the pages it points to, in one directory: their blocks
+    // read the chart the README's `design` wrote, as a reader following them does.
+    check(&[
+        "README.md",
+        "docs/design.md",
+        "docs/lookup.md",
+        "docs/plan.md",
+        "docs/data.md",
+        "docs/commands.md",
+    ]);
 }
 
 #[test]
 fn docs_studies_shows_what_the_studies_print() {
-    check("docs/studies.md");
+    check(&["docs/studies.md"]);
 }
 
 #[test]
 fn the_readme_shows_case_with_its_heading_and_inputs() {
-    let b = blocks("README.md");
+    let b = blocks("docs/commands.md");
     let case = b
         .iter()
         .find(|b| b.args == ["case"])
-        .expect("the README shows `case`");
+        .expect("docs/commands.md shows `case`");
     assert_eq!(case.expected[0], "One landing at 288 K");
     assert!(case.expected.iter().any(|l| l == "inputs:"));
 }
