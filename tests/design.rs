@@ -1052,6 +1052,12 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
         serde_json::from_slice(&fs::read(sugg.join("validation.json")).expect("chart written"))
             .expect("json");
     assert_ne!(seed_of(&published), Some(11), "a chart stream of its own");
+    // The command reproduces into a directory of its own, never over the certified
+    // chart in out/ nor the suggested one.
+    let (regen, own_out) = regen
+        .rsplit_once(" --out ")
+        .expect("the command names its own --out");
+    assert_eq!(Path::new(own_out), sugg.join("regenerated"), "{regen}");
     let again = tempfile::tempdir().expect("out");
     let o = common::retrorig()
         .args(regen.split_whitespace())

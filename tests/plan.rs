@@ -565,3 +565,74 @@ fn a_mission_is_published_as_one_set_and_never_over_a_chart() {
     assert_eq!(retrorig::io::read_set(chart_dir).unwrap(), before);
     assert!(!chart_dir.join("mission.csv").exists());
 }
+
+/// A card never lands on the chart's own files, an input of the run or a special
+/// file: refused in one line naming `--card` and the file, exit 2, every file as
+/// before.
+#[test]
+fn a_card_onto_a_charts_own_files_an_input_or_a_fifo_is_refused() {
+    let chart_dir = chart_file().parent().unwrap();
+    let before = retrorig::io::read_set(chart_dir).unwrap();
+    let base = [
+        "plan",
+        "--data",
+        s(data_dir()),
+        "--chart",
+        s(chart_file()),
+        "3250 kg",
+        "--card",
+    ];
+    let with = |card: &Path| {
+        let mut a: Vec<String> = base.iter().map(|x| x.to_string()).collect();
+        a.push(s(card).to_string());
+        a
+    };
+    let refuse = |card: &Path, needles: &[&str]| {
+        let args = with(card);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let mut all = vec!["--card", s(card)];
+        all.extend_from_slice(needles);
+        refused(&args, &all);
+    };
+    // Its JSON would be the chart's validation.json; the PDF the chart's PDF.
+    refuse(
+        &chart_dir.join("validation.pdf"),
+        &["validation.json", "vouches for"],
+    );
+    refuse(
+        &chart_dir.join("rigging-chart.pdf"),
+        &["rigging-chart.pdf", "vouches for"],
+    );
+    // The manifest itself.
+    refuse(&chart_dir.join("chart-set.pdf"), &["chart-set.json"]);
+    // A file of --data, an input of the run.
+    refuse(&data_dir().join("system.pdf"), &["--data", "an input"]);
+    assert_eq!(retrorig::io::read_set(chart_dir).unwrap(), before);
+    let system: Value =
+        serde_json::from_slice(&std::fs::read(data_dir().join("system.json")).unwrap()).unwrap();
+    assert!(system.is_object());
+    // A FIFO where the card goes is refused as one where a file is read.
+    let tmp = tempfile::tempdir().unwrap();
+    let fifo = tmp.path().join("card.pdf");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    refuse(&fifo, &["not a regular file"]);
+    use std::os::unix::fs::FileTypeExt;
+    assert!(std::fs::symlink_metadata(&fifo)
+        .unwrap()
+        .file_type()
+        .is_fifo());
+    assert!(!tmp.path().join("card.json").exists());
+    // A card beside the chart under a name of its own is written, and again over itself.
+    let own = tmp.path().join("own.pdf");
+    for _ in 0..2 {
+        let args = with(&own);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = retrorig().args(&args).output().unwrap();
+        assert!(matches!(o.status.code(), Some(0 | 1)), "{o:?}");
+        assert!(own.exists() && own.with_extension("json").exists());
+    }
+}

@@ -403,9 +403,10 @@ fn write_suggestion(
         .min_mass
         .map_or_else(String::new, |m| format!(" --min-mass {m}"));
     say(format!(
-        "Regenerate it with: retrorig design --data {} --seed {}{cases}{max}{min}",
+        "Regenerate it with: retrorig design --data {} --seed {}{cases}{max}{min} --out {}",
         data_dir.display(),
-        sugg.plan.seed
+        sugg.plan.seed,
+        dir.join("regenerated").display()
     ));
     Ok(())
 }

@@ -22,7 +22,7 @@ use super::lookup::{chart_path, held_chart, riggable};
 use super::{case_count, to_json, DataArgs, Failure, McArgs};
 use retrorig::chart::held::HeldChart;
 use retrorig::data::Dataset;
-use retrorig::io::{publish_set, read_manifest, write_atomic, MANIFEST};
+use retrorig::io::{output_clash, publish_set, read_manifest, write_atomic, Input, MANIFEST};
 use retrorig::lookup::{lookup_held, ChartRange, LookupFailure, Weight};
 use retrorig::render::pdf::sheet::render_sheets;
 
@@ -160,6 +160,9 @@ pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
         "plan: no chart to plan from",
         "its validation.json",
     )?;
+    if let Some(card) = &a.card {
+        card_may_land(card, &a, &path)?;
+    }
     let held = held_chart(&a.data, &data, &path)?;
     riggable(&data, &path)?;
     if held.rows.iter().any(|r| r.rigging.is_none()) {
@@ -187,6 +190,49 @@ pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
         (None, Some(loads)) => plan_mission(&a, &ctx, &loads, &layout),
         (None, None) => Err(Failure::usage("plan: give a WEIGHT, or --loads FILE.csv")),
     }
+}
+
+/// The card's two files land on nothing they must not: refused (2), naming the flag
+/// and the file, when either is a file another set's manifest vouches for (the
+/// chart's own validation.json or PDF), a manifest or lock, an input of this run
+/// (the chart, a file of `--data` or `--templates`) or a special file.
+fn card_may_land(card: &Path, a: &PlanArgs, chart: &Path) -> Result<(), Failure> {
+    let mut inputs = vec![Input {
+        flag: "--chart",
+        path: chart,
+    }];
+    if let Some(d) = &a.data.data {
+        inputs.push(Input {
+            flag: "--data",
+            path: d,
+        });
+    }
+    if let Some(t) = &a.templates {
+        inputs.push(Input {
+            flag: "--templates",
+            path: t,
+        });
+    }
+    let json = card.with_extension("json");
+    let own: Vec<String> = [card, json.as_path()]
+        .iter()
+        .filter_map(|p| p.file_name().and_then(|n| n.to_str()).map(String::from))
+        .collect();
+    let own: Vec<&str> = own.iter().map(String::as_str).collect();
+    for target in [card, json.as_path()] {
+        if let Some(why) = output_clash(target, &inputs, &own) {
+            let shown = if target == card {
+                String::new()
+            } else {
+                format!(" (its JSON {})", target.display())
+            };
+            return Err(Failure::usage(format!(
+                "--card {}{shown}: {why}",
+                card.display()
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// The flag of a condition.

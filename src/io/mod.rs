@@ -12,12 +12,14 @@
 //! so the next writer knows that any such temporary it finds was left by a killed run
 //! and removes it.
 
+mod guard;
 mod lock;
 mod manifest;
 mod read;
 mod set;
 mod write;
 
+pub use guard::{output_clash, Input};
 pub use lock::{lock_run, set_waiting, LockError, RunLock, Waiting, DEFAULT_LOCK_WAIT, LOCK};
 pub use manifest::{read_manifest, sha256_hex, vouch, Manifest, ManifestEntry, SetError, MANIFEST};
 pub use read::{read_regular, read_regular_text};

@@ -84,6 +84,14 @@ pub(super) fn write_atomic_locked(path: &Path, bytes: &[u8]) -> Result<(), Write
             "not a file name",
         ))
     })?;
+    // A FIFO, socket or device where the file goes is refused, never replaced: as on
+    // the read side ([`super::read_regular`]).
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+        return Err(fail(path)(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file (a FIFO, socket or device): it is not replaced",
+        )));
+    }
     let dir = dir_of(path);
     let mut prefix = std::ffi::OsString::from(".");
     prefix.push(name);
@@ -178,6 +186,26 @@ mod tests {
         let e = write_atomic(&path, b"x").expect_err("no directory");
         assert!(e.path.starts_with(dir.path().join("no-such-dir")), "{e}");
         assert!(names(dir.path()).is_empty());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_fifo_in_the_way_is_refused_and_left_in_place() {
+        use std::os::unix::fs::FileTypeExt;
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("card.pdf");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&path)
+            .status()
+            .expect("mkfifo");
+        assert!(made.success());
+        let e = write_atomic(&path, b"%PDF").expect_err("a FIFO is not replaced");
+        assert!(e.to_string().contains("not a regular file"), "{e}");
+        let kind = std::fs::symlink_metadata(&path)
+            .expect("still there")
+            .file_type();
+        assert!(kind.is_fifo());
+        assert_eq!(names(dir.path()), ["card.pdf"]);
     }
 
     #[cfg(unix)]
