@@ -636,3 +636,29 @@ fn a_card_onto_a_charts_own_files_an_input_or_a_fifo_is_refused() {
         assert!(own.exists() && own.with_extension("json").exists());
     }
 }
+
+/// A mission id or drop zone that a spreadsheet would run as a formula goes into
+/// mission.csv as text (a leading apostrophe); a number stays a number.
+#[test]
+fn a_mission_csv_opens_as_text_not_as_a_formula() {
+    let tmp = tempfile::tempdir().unwrap();
+    let loads = "id,weight,unit,drop_zone\n\"=HYPERLINK(\"\"http://x\"\")\",2700,kg,@North\n-12,2800,kg,+South\n";
+    let zones = "drop_zone,elevation_m\n@North,100\n+South,-20\n";
+    let out = mission(tmp.path(), loads, Some(zones));
+    assert!(matches!(out.status.code(), Some(0 | 1)), "{out:?}");
+    let csv = std::fs::read_to_string(tmp.path().join("m").join("mission.csv")).unwrap();
+    let mut r = csv::Reader::from_reader(csv.as_bytes());
+    let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+    assert_eq!(&rows[0][0], "'=HYPERLINK(\"http://x\")", "{csv}");
+    assert_eq!(&rows[0][1], "'@North", "{csv}");
+    assert_eq!(&rows[1][0], "-12", "a number stays a number: {csv}");
+    assert_eq!(&rows[1][1], "'+South", "{csv}");
+    for row in &rows {
+        for cell in row {
+            let formula = cell.starts_with(['=', '+', '@', '\t', '\r'])
+                || (cell.starts_with('-') && cell.parse::<f64>().is_err());
+            assert!(!formula, "{cell:?} would run as a formula: {csv}");
+            assert!(!["inf", "-inf", "NaN"].contains(&cell), "{csv}");
+        }
+    }
+}

@@ -9,6 +9,7 @@ use serde::Serialize;
 use crate::chart::model::{ChartKind, Deciding, FileHash, DO_NOT_RIG, RIG};
 use crate::chart::record::{self, Record};
 use crate::data::JudgedOn;
+use crate::output::cells::read_cell;
 use crate::output::wording;
 use crate::solver::RiggingRow;
 use crate::verdict::validate::Verdict;
@@ -191,7 +192,7 @@ impl Columns {
         header: &csv::StringRecord,
         limit: f64,
     ) -> Result<HeldRow, String> {
-        let get = |k: usize| rec.get(k).unwrap_or("");
+        let get = |k: usize| read_cell(rec.get(k).unwrap_or(""));
         let num = |k: usize| {
             get(k)
                 .trim()

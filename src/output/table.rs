@@ -123,9 +123,9 @@ impl Table {
     /// Any error of the writer.
     pub fn write_csv(&self, out: impl io::Write) -> csv::Result<()> {
         let mut w = csv::Writer::from_writer(out);
-        w.write_record(self.header())?;
+        super::cells::write_record(&mut w, self.header())?;
         for row in &self.rows {
-            w.write_record(row)?;
+            super::cells::write_record(&mut w, row)?;
         }
         w.flush()?;
         Ok(())

@@ -16,6 +16,7 @@ use crate::data::Environment;
 use crate::lookup::{load_words, Weight};
 use crate::model::units::kg_to_lb;
 use crate::montecarlo::sampling::{Scenario, Var};
+use crate::output::cells::write_record;
 use crate::output::wording::{self, MassRange};
 use crate::plan::conditions::{dist_words, Condition, DropConditions, Quantity};
 use crate::plan::{DropPlan, DropVerdict};
@@ -540,49 +541,55 @@ impl MissionSummary {
 /// The CSV writer's (it writes to memory).
 pub fn results_csv(cards: &[LoadCard]) -> Result<String, csv::Error> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
-        "id",
-        "drop_zone",
-        "weight_kg",
-        "weight_lb",
-        "chart_id",
-        "row",
-        "row_verdict",
-        "instruction",
-        "plan_verdict",
-        "deciding_figure",
-        "temperature_k",
-        "estimate",
-        "lower",
-        "upper",
-        "outside_envelope",
-        "cases",
-        "seed",
-    ])?;
+    write_record(
+        &mut w,
+        [
+            "id",
+            "drop_zone",
+            "weight_kg",
+            "weight_lb",
+            "chart_id",
+            "row",
+            "row_verdict",
+            "instruction",
+            "plan_verdict",
+            "deciding_figure",
+            "temperature_k",
+            "estimate",
+            "lower",
+            "upper",
+            "outside_envelope",
+            "cases",
+            "seed",
+        ],
+    )?;
     for c in cards {
         let d = c.plan.deciding;
         let f = |x: Option<f64>, decimals: i32| {
             x.map_or(String::new(), |v| rounded(v, decimals).to_string())
         };
-        w.write_record([
-            c.id.clone().unwrap_or_default(),
-            c.drop_zone.clone().unwrap_or_default(),
-            c.load.kg.to_string(),
-            c.load.lb.to_string(),
-            c.chart.id.clone(),
-            c.row.number.to_string(),
-            c.row.verdict.label().to_string(),
-            c.row.instruction.clone(),
-            c.plan.verdict.label().to_string(),
-            c.plan.deciding_figure.clone(),
-            f(d.map(|d| d.temperature_k), 2),
-            f(d.map(|d| d.fraction), 6),
-            f(d.map(|d| d.lower), 6),
-            f(d.map(|d| d.upper), 6),
-            c.plan.outside.join("; "),
-            c.plan.cases.to_string(),
-            c.plan.seed.to_string(),
-        ])?;
+        write_record(
+            &mut w,
+            [
+                c.id.clone().unwrap_or_default(),
+                c.drop_zone.clone().unwrap_or_default(),
+                c.load.kg.to_string(),
+                c.load.lb.to_string(),
+                c.chart.id.clone(),
+                c.row.number.to_string(),
+                c.row.verdict.label().to_string(),
+                c.row.instruction.clone(),
+                c.plan.verdict.label().to_string(),
+                c.plan.deciding_figure.clone(),
+                f(d.map(|d| d.temperature_k), 2),
+                f(d.map(|d| d.fraction), 6),
+                f(d.map(|d| d.lower), 6),
+                f(d.map(|d| d.upper), 6),
+                c.plan.outside.join("; "),
+                c.plan.cases.to_string(),
+                c.plan.seed.to_string(),
+            ],
+        )?;
     }
     let bytes = w.into_inner().map_err(|e| e.into_error())?;
     Ok(String::from_utf8_lossy(&bytes).into_owned())

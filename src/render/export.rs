@@ -11,6 +11,7 @@ use crate::io::{publish_set_with, Stage, WriteError};
 
 use crate::chart::model::{Chart, Deciding};
 use crate::chart::record;
+use crate::output::cells::{safe_cell, write_record};
 use crate::render::layout::Layout;
 
 /// Error producing or writing a chart file.
@@ -129,41 +130,44 @@ impl Exporter for CsvChart {
                     1,
                 );
             }
-            w.write_record(&header).map_err(e)?;
+            write_record(&mut w, &header).map_err(e)?;
             for c in &chart.rows {
                 let num = |x: f64| format!("{x}");
                 let d = c.deciding;
                 let figure = |f: fn(&Deciding) -> String| d.as_ref().map_or_else(String::new, f);
-                w.write_record([
-                    c.row.to_string(),
-                    num(c.range.from_lb),
-                    num(c.range.to_lb),
-                    num(c.range.from_kg),
-                    num(c.range.to_kg),
-                    c.instruction.clone(),
-                    c.verdict.label().to_lowercase(),
-                    c.parachute_count.to_string(),
-                    num(c.parachute_diameter_m),
-                    c.parachutes.clone(),
-                    num(c.primary_thrust_kn),
-                    c.primary.clone(),
-                    num(c.sustainer_thrust_kn),
-                    c.sustainer.clone(),
-                    num(c.probe_length_m),
-                    num(c.delay_s),
-                    c.deciding_words.clone(),
-                    figure(|d| format!("{}", d.temperature_k)),
-                    figure(|d| format!("{:.4}", d.mean_vi_mps)),
-                    figure(|d| format!("{:.6}", d.fraction)),
-                    figure(|d| format!("{:.6}", d.lower)),
-                    figure(|d| format!("{:.6}", d.upper)),
-                    figure(|d| format!("{}", d.max_fraction)),
-                    figure(|d| d.judged_on.key().to_string()),
-                    figure(|d| d.cases.to_string()),
-                    c.instead.clone().unwrap_or_default(),
-                    c.reasons.join("; "),
-                    c.notes.join("; "),
-                ])
+                write_record(
+                    &mut w,
+                    [
+                        c.row.to_string(),
+                        num(c.range.from_lb),
+                        num(c.range.to_lb),
+                        num(c.range.from_kg),
+                        num(c.range.to_kg),
+                        c.instruction.clone(),
+                        c.verdict.label().to_lowercase(),
+                        c.parachute_count.to_string(),
+                        num(c.parachute_diameter_m),
+                        c.parachutes.clone(),
+                        num(c.primary_thrust_kn),
+                        c.primary.clone(),
+                        num(c.sustainer_thrust_kn),
+                        c.sustainer.clone(),
+                        num(c.probe_length_m),
+                        num(c.delay_s),
+                        c.deciding_words.clone(),
+                        figure(|d| format!("{}", d.temperature_k)),
+                        figure(|d| format!("{:.4}", d.mean_vi_mps)),
+                        figure(|d| format!("{:.6}", d.fraction)),
+                        figure(|d| format!("{:.6}", d.lower)),
+                        figure(|d| format!("{:.6}", d.upper)),
+                        figure(|d| format!("{}", d.max_fraction)),
+                        figure(|d| d.judged_on.key().to_string()),
+                        figure(|d| d.cases.to_string()),
+                        c.instead.clone().unwrap_or_default(),
+                        c.reasons.join("; "),
+                        c.notes.join("; "),
+                    ],
+                )
                 .map_err(e)?;
             }
             w.flush().map_err(|x| render_err(self.file_name(), x))?;
@@ -238,12 +242,12 @@ impl Exporter for ChangesCsv {
                     to_kg: c.range.to_kg,
                     from_lb: c.range.from_lb,
                     to_lb: c.range.to_lb,
-                    detail: &c.detail,
+                    detail: &safe_cell(&c.detail),
                 })
                 .map_err(e)?;
             }
             if !any {
-                w.write_record(CHANGES_HEADER).map_err(e)?;
+                write_record(&mut w, CHANGES_HEADER).map_err(e)?;
             }
             w.flush().map_err(|x| render_err(self.file_name(), x))?;
         }

@@ -8,6 +8,7 @@ use std::io::Write;
 use serde::Serialize;
 
 use super::{row_number, PackRig, Tables, ThrustClass};
+use crate::output::cells::safe_cell;
 use crate::output::table::{Column, Table};
 use crate::output::wording;
 
@@ -163,7 +164,7 @@ fn num(v: f64) -> String {
 
 /// The thrust class's columns of `pack`: its thrust and its motors.
 fn pack_columns(p: &PackRig) -> (String, String) {
-    (num(p.thrust_kn), p.words())
+    (num(p.thrust_kn), safe_cell(&p.words()).into_owned())
 }
 
 /// Writes all tables as one CSV in long form: the `table` column is `parachute`,
