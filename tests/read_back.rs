@@ -240,3 +240,110 @@ fn an_old_chart_with_figures_no_run_makes_is_refused_by_compare() {
     assert!(err.len() < 400, "{err}");
     assert!(!tmp.path().join("new").join("changes.csv").exists());
 }
+
+/// `validation.json` edited with `edit` and its manifest re-hashed to vouch for it:
+/// what `lookup` of the first row's lightest load says.
+fn lookup_forged(
+    data: &Path,
+    out: &Path,
+    edit: impl Fn(&mut serde_json::Value),
+) -> std::process::Output {
+    let path = out.join("validation.json");
+    let text = std::fs::read_to_string(&path).expect("json");
+    let mut v: serde_json::Value = serde_json::from_str(&text).expect("parses");
+    edit(&mut v);
+    let weight = format!("{} kg", v["rows"][0]["from_kg"]);
+    let forged = serde_json::to_string_pretty(&v).expect("json") + "\n";
+    let manifest = out.join("chart-set.json");
+    let m = std::fs::read_to_string(&manifest).expect("manifest");
+    let m = m.replace(&sha256_hex(text.as_bytes()), &sha256_hex(forged.as_bytes()));
+    std::fs::write(&path, &forged).expect("write");
+    std::fs::write(&manifest, m).expect("write");
+    let o = retrorig()
+        .args(["lookup", &weight, "--data"])
+        .arg(data)
+        .arg("--chart")
+        .arg(&path)
+        .output()
+        .expect("lookup");
+    // Put the chart as written back for the next forgery.
+    let m = std::fs::read_to_string(&manifest).expect("manifest");
+    let m = m.replace(&sha256_hex(forged.as_bytes()), &sha256_hex(text.as_bytes()));
+    std::fs::write(&path, &text).expect("write");
+    std::fs::write(&manifest, m).expect("write");
+    o
+}
+
+/// Values no run writes, in a chart whose manifest vouches for them: every one refused
+/// in one line naming the file, the row and the field (exit 2), never answered; and a
+/// chart whose own file says NOT FOR RIGGING refused (exit 1) though `--data` has no
+/// such mark.
+#[test]
+fn absurd_values_in_a_vouched_chart_are_refused_naming_the_field() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let (data, out) = small_chart(tmp.path());
+    type Edit = fn(&mut serde_json::Value);
+    let cases: [(&str, Edit); 11] = [
+        ("parachutes.count", |v| {
+            v["rows"][0]["parachutes"]["count"] = 0.into()
+        }),
+        ("parachutes.canopy", |v| {
+            v["rows"][0]["parachutes"]["canopy"] = "C-99".into()
+        }),
+        ("parachutes.diameter_m", |v| {
+            v["rows"][0]["parachutes"]["diameter_m"] = 25.0.into()
+        }),
+        ("primary.motors", |v| {
+            let p = &mut v["rows"][0]["primary"];
+            p["motors"][0]["count"] = 1000.into();
+            p["motor_count"] = 1000.into();
+        }),
+        ("primary_thrust_kn", |v| {
+            v["rows"][0]["primary"]["thrust_kn"] = 1.0e5.into()
+        }),
+        ("probe_length_m", |v| {
+            v["rows"][0]["probe_length_m"] = 25.0.into()
+        }),
+        ("probe_length_m", |v| {
+            v["rows"][0]["probe_length_m"] = 1e300.into()
+        }),
+        ("delay_s", |v| v["rows"][0]["delay_s"] = 11.0.into()),
+        ("max_mass_kg", |v| {
+            let last = v["rows"].as_array().expect("rows").len() - 1;
+            v["rows"][last]["to_kg"] = 1e308.into();
+            v["max_mass_kg"] = 1e308.into();
+        }),
+        ("to_kg", |v| {
+            let last = v["rows"].as_array().expect("rows").len() - 1;
+            v["rows"][last]["to_kg"] = 1e308.into();
+        }),
+        ("sustainer.motors", |v| {
+            v["rows"][0]["sustainer"]["motors"][0]["name"] = "S-999".into()
+        }),
+    ];
+    for (field, edit) in cases {
+        let o = lookup_forged(&data, &out, edit);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{field}: {err}");
+        assert!(o.stdout.is_empty(), "{field}: answered: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(
+            err.contains("validation.json:") && err.contains(field),
+            "{field}: {err}"
+        );
+    }
+    // The chart's own mark refuses it.
+    let o = lookup_forged(&data, &out, |v| {
+        v["not_for_rigging"] = "a catalogue that does not exist".into();
+    });
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        o.stdout.is_empty() && err.contains("not for rigging"),
+        "{err}"
+    );
+    // The chart as written still answers.
+    let o = lookup_forged(&data, &out, |_| {});
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{o:?}");
+    assert!(!o.stdout.is_empty(), "{o:?}");
+}

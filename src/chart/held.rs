@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use crate::chart::model::{ChartKind, Deciding, FileHash, DO_NOT_RIG, RIG};
 use crate::chart::record::{self, Record};
-use crate::data::JudgedOn;
+use crate::data::{Catalogue, JudgedOn};
 use crate::output::cells::read_cell;
 use crate::output::wording;
 use crate::solver::RiggingRow;
@@ -65,6 +65,13 @@ pub struct HeldChart {
     pub rows: Vec<HeldRow>,
     /// The data files the chart was made from.
     pub data_files: Vec<FileHash>,
+    /// Why the chart itself says it is not for rigging (its validation.json's
+    /// `not_for_rigging`, its CSV's `# NOT FOR RIGGING:` line).
+    pub not_for_rigging: Option<String>,
+    /// The chart's own mass range, where its file records it (validation.json).
+    pub mass_range_kg: Option<(f64, f64)>,
+    /// The line of each row in the file (validation.json: 1).
+    pub lines: Vec<usize>,
 }
 
 /// A chart file that cannot be read back.
@@ -141,6 +148,105 @@ fn check_row(r: &HeldRow) -> Result<(), String> {
         ),
         _ => Ok(()),
     }
+}
+
+/// The close agreement of a value read back with the catalogue's.
+fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+/// A row's whole rig (validation.json) against the catalogue: the canopy by name with
+/// its diameter and drag coefficient, a count the catalogue gives a cluster factor for;
+/// each pack's motors by name with their thrusts, counts the pack rules allow, at most
+/// the pack's motors in all, the total thrust their sum. The message names the field.
+fn check_rig(rig: &RiggingRow, cat: &Catalogue) -> Result<(), String> {
+    let p = &rig.parachutes;
+    let Some(canopy) = cat.parachutes().iter().find(|c| c.name == p.canopy) else {
+        return Err(format!(
+            "`parachutes.canopy`: `{}` is not a canopy of the catalogue",
+            p.canopy
+        ));
+    };
+    if !same(p.diameter_m, canopy.diameter_m) || !same(p.drag_coefficient, canopy.drag_coefficient)
+    {
+        return Err(format!(
+            "`parachutes.diameter_m`: {} m (CD {}) is not the catalogue's {} ({} m, CD {})",
+            wording::echo(p.diameter_m),
+            wording::echo(p.drag_coefficient),
+            canopy.name,
+            wording::echo(canopy.diameter_m),
+            wording::echo(canopy.drag_coefficient)
+        ));
+    }
+    match canopy.cluster_factors.get(&p.count) {
+        Some(f) if same(*f, p.cluster_factor) => {}
+        _ => {
+            return Err(format!(
+                "`parachutes.count`: {} × {} is not a cluster the catalogue allows (with its cluster factor)",
+                p.count, canopy.name
+            ))
+        }
+    }
+    if !(p.drag_area_m2.is_finite() && p.drag_area_m2 > 0.0) {
+        return Err(format!(
+            "`parachutes.drag_area_m2`: {} is not a positive number",
+            wording::echo(p.drag_area_m2)
+        ));
+    }
+    for (key, pack, rules) in [
+        ("primary", &rig.primary, cat.primary()),
+        ("sustainer", &rig.sustainer, cat.sustainer()),
+    ] {
+        let mut count = 0u64;
+        let mut thrust = 0.0;
+        for m in &pack.motors {
+            let Some(known) = rules.motors.iter().find(|k| k.name == m.name) else {
+                return Err(format!(
+                    "`{key}.motors`: `{}` is not a motor of the catalogue",
+                    m.name
+                ));
+            };
+            if !same(m.thrust_kn, known.thrust_kn()) {
+                return Err(format!(
+                    "`{key}.motors`: {} at {} kN is not the catalogue's {} kN",
+                    m.name,
+                    wording::echo(m.thrust_kn),
+                    wording::echo(known.thrust_kn())
+                ));
+            }
+            if m.count == 0 || !rules.rules.allowed_counts.contains(&m.count) {
+                return Err(format!(
+                    "`{key}.motors`: {} × {} is not a count the pack rules allow ({:?})",
+                    m.count, m.name, rules.rules.allowed_counts
+                ));
+            }
+            count += u64::from(m.count);
+            thrust += f64::from(m.count) * known.thrust_kn();
+        }
+        let most = u64::from(rules.rules.max_motors);
+        if count == 0 || count > most || count != u64::from(pack.motor_count) {
+            return Err(format!(
+                "`{key}.motor_count`: {} motors ({count} listed) is not 1 to the pack's {most}",
+                pack.motor_count
+            ));
+        }
+        if !same(pack.thrust_kn, thrust) {
+            return Err(format!(
+                "`{key}.thrust_kn`: {} kN is not its motors' {} kN",
+                wording::echo(pack.thrust_kn),
+                wording::echo(thrust)
+            ));
+        }
+        let fine = |x: f64| x.is_finite() && x >= 0.0;
+        if !(fine(pack.burn_time_s) && pack.burn_time_s > 0.0 && fine(pack.thrust_sigma_frac)) {
+            return Err(format!(
+                "`{key}.burn_time_s`: {} s (tolerance {}) is not a burn time",
+                wording::echo(pack.burn_time_s),
+                wording::echo(pack.thrust_sigma_frac)
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The kind and id from a chart CSV's first line ("retrorig 0.1.0; designed chart
@@ -308,6 +414,9 @@ impl HeldChart {
             return Err(err(1, older("`chart_id` and `kind`")));
         };
         let data_files = record.data_files().to_vec();
+        let not_for_rigging = record.not_for_rigging.clone();
+        let mass_range_kg = record.min_mass_kg.zip(record.max_mass_kg);
+        let lines = vec![1; record.rows.len()];
         let mut rows = Vec::with_capacity(record.rows.len());
         for (i, r) in record.rows.into_iter().enumerate() {
             let Some(head) = r.head else {
@@ -334,6 +443,9 @@ impl HeldChart {
             kind,
             rows,
             data_files,
+            not_for_rigging,
+            mass_range_kg,
+            lines,
         })
     }
 
@@ -346,13 +458,17 @@ impl HeldChart {
         let mut data_files = Vec::new();
         let mut header_line = 0;
         let mut identity = None;
+        let mut not_for_rigging = None;
+        let mark = format!(" {}: ", crate::chart::model::NOT_FOR_RIGGING);
         for (i, line) in text.lines().enumerate() {
             let Some(comment) = line.strip_prefix('#') else {
                 header_line = i + 1;
                 break;
             };
             let words: Vec<&str> = comment.split_whitespace().collect();
-            if let ["sha256", hash, name] = words.as_slice() {
+            if let Some(why) = comment.strip_prefix(mark.as_str()) {
+                not_for_rigging = Some(why.to_string());
+            } else if let ["sha256", hash, name] = words.as_slice() {
                 data_files.push(FileHash {
                     name: (*name).to_string(),
                     sha256: (*hash).to_string(),
@@ -420,6 +536,7 @@ impl HeldChart {
             .and_then(|v| v.parse::<f64>().ok())
             .ok_or_else(|| err(header_line, older("criterion limit in the column names")))?;
         let mut rows = Vec::new();
+        let mut lines = Vec::new();
         for (i, rec) in reader.records().enumerate() {
             let line = header_line + 1 + i;
             let rec = rec.map_err(|e| err(line, e.to_string()))?;
@@ -428,6 +545,7 @@ impl HeldChart {
                 .map_err(|m| err(line, m.clone()))?;
             check_row(&row).map_err(|m| err(line, format!("row {}: {m}", row.row)))?;
             rows.push(row);
+            lines.push(line);
         }
         Ok(HeldChart {
             file: file.to_string(),
@@ -435,6 +553,9 @@ impl HeldChart {
             kind,
             rows,
             data_files,
+            not_for_rigging,
+            mass_range_kg: None,
+            lines,
         })
     }
 
@@ -464,6 +585,105 @@ impl HeldChart {
         record::contiguous(&ranges)
             .map_err(|(i, m)| err(format!("row {}: {m}", self.rows[i].row)))?;
         Ok(self)
+    }
+
+    /// Check what a rigger or the planner acts on against the catalogue the chart was
+    /// made from (call once its data hashes are known to match): every row within the
+    /// chart's own mass range and the catalogue's, its canopies and motors ones the
+    /// catalogue has, with their sizes and thrusts, in counts the pack rules allow, the
+    /// pack thrusts their motors' sum, and the probe length and delay within the
+    /// design space's settings. A manifest proves a file is the one written, not that
+    /// it is sane: a forged chart re-hashed is refused here.
+    ///
+    /// # Errors
+    /// [`HeldError`] naming the file, the row's line, the row and the field.
+    pub fn check_against(&self, cat: &Catalogue) -> Result<(), HeldError> {
+        let sys = cat.system();
+        let (lo, hi) = match self.mass_range_kg {
+            Some((min, max)) => {
+                let inside = min.is_finite()
+                    && max.is_finite()
+                    && min >= sys.min_mass_kg - 1e-6
+                    && max <= sys.max_mass_kg + 1e-6
+                    && min < max;
+                if !inside {
+                    return Err(HeldError {
+                        file: self.file.clone(),
+                        line: 1,
+                        message: format!(
+                            "`min_mass_kg`–`max_mass_kg` {}–{} kg is not within the data's {}–{} kg",
+                            wording::echo(min),
+                            wording::echo(max),
+                            wording::echo(sys.min_mass_kg),
+                            wording::echo(sys.max_mass_kg)
+                        ),
+                    });
+                }
+                (min, max)
+            }
+            None => (sys.min_mass_kg, sys.max_mass_kg),
+        };
+        let range = |v: &[f64]| {
+            let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            (lo, hi)
+        };
+        let probes = range(&sys.design.probe_length_m.with(sys.probe_length_m));
+        let delays = range(&sys.design.delay_s.with(sys.delay_s));
+        for (i, r) in self.rows.iter().enumerate() {
+            let line = self.lines.get(i).copied().unwrap_or(1);
+            let fail = |m: String| HeldError {
+                file: self.file.clone(),
+                line,
+                message: format!("row {}: {m}", r.row),
+            };
+            if r.from_kg < lo - 1e-6 || r.to_kg > hi + 1e-6 {
+                return Err(fail(format!(
+                    "`from_kg`–`to_kg` {}–{} kg is outside the chart's {}–{} kg",
+                    wording::echo(r.from_kg),
+                    wording::echo(r.to_kg),
+                    wording::echo(lo),
+                    wording::echo(hi)
+                )));
+            }
+            let within = |field: &str, v: f64, (a, b): (f64, f64), unit: &str| {
+                if v >= a - 1e-9 && v <= b + 1e-9 {
+                    Ok(())
+                } else {
+                    Err(fail(format!(
+                        "`{field}`: {} {unit} is outside the design space's {}–{} {unit}",
+                        wording::echo(v),
+                        wording::echo(a),
+                        wording::echo(b)
+                    )))
+                }
+            };
+            within("probe_length_m", r.rig.probe_length_m, probes, "m")?;
+            within("delay_s", r.rig.delay_s, delays, "s")?;
+            for (field, pack, thrust) in [
+                ("primary_thrust_kn", cat.primary(), r.rig.primary.1),
+                ("sustainer_thrust_kn", cat.sustainer(), r.rig.sustainer.1),
+            ] {
+                let largest = pack
+                    .motors
+                    .iter()
+                    .map(|m| m.thrust_kn())
+                    .fold(0.0, f64::max);
+                let most = largest * f64::from(pack.rules.max_motors);
+                if thrust > most + 1e-6 {
+                    return Err(fail(format!(
+                        "`{field}`: {} kN is more than {} motors of the largest ({} kN) make",
+                        wording::echo(thrust),
+                        pack.rules.max_motors,
+                        wording::echo(largest)
+                    )));
+                }
+            }
+            if let Some(rig) = &r.rigging {
+                check_rig(rig, cat).map_err(fail)?;
+            }
+        }
+        Ok(())
     }
 
     /// The data files of `sources` whose hash the chart does not record (a different

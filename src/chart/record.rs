@@ -136,6 +136,10 @@ pub struct Record {
     pub min_mass_kg: Option<f64>,
     #[serde(default)]
     pub max_mass_kg: Option<f64>,
+    /// Why the chart is not for rigging (a suggestion's chart); absent for a chart of
+    /// the catalogue as it is.
+    #[serde(default)]
+    pub not_for_rigging: Option<String>,
     pub rows: Vec<RecordRow>,
 }
 

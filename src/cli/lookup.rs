@@ -291,12 +291,25 @@ pub(crate) fn held_chart(
             differ.join(", ")
         )));
     }
+    // Hashes prove the file is the one written, not that it is sane.
+    held.check_against(&data.catalogue)
+        .map_err(|e| Failure::usage(format!("--chart {e}")))?;
     Ok(held)
 }
 
 /// Refuse a chart made from data marked not for rigging (a suggestion's changed
-/// catalogue): exit 1, naming the reason; `lookup` and `plan` give no rig from it.
-pub(crate) fn riggable(data: &Dataset, path: &Path) -> Result<(), Failure> {
+/// catalogue), or one whose own file carries the mark whatever `--data` says: exit 1,
+/// naming the reason; `lookup` and `plan` give no rig from it.
+pub(crate) fn riggable(data: &Dataset, held: &HeldChart, path: &Path) -> Result<(), Failure> {
+    if let Some(why) = &held.not_for_rigging {
+        return Err(Failure {
+            code: 1,
+            message: format!(
+                "--chart {}: the chart is marked not for rigging ({why}); no rig is given from it — rig from the chart of the catalogue as it is",
+                path.display()
+            ),
+        });
+    }
     match &data.catalogue.system().not_for_rigging {
         None => Ok(()),
         Some(why) => Err(Failure {
@@ -312,7 +325,7 @@ pub(crate) fn riggable(data: &Dataset, path: &Path) -> Result<(), Failure> {
 fn from_chart(a: &LookupArgs, data: &Dataset, path: &Path, text: &str) -> Result<(), Failure> {
     let shown = path.display().to_string();
     let held = held_chart(&a.data, data, path)?;
-    riggable(data, path)?;
+    riggable(data, &held, path)?;
     let sd_rel = data.catalogue.system().environment.weighing_sd_rel;
     let (w, i) =
         lookup_held(&held, text).map_err(|e| Failure::usage(format!("lookup {text}: {e}")))?;

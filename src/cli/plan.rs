@@ -164,7 +164,7 @@ pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
         card_may_land(card, &a, &path)?;
     }
     let held = held_chart(&a.data, &data, &path)?;
-    riggable(&data, &path)?;
+    riggable(&data, &held, &path)?;
     if held.rows.iter().any(|r| r.rigging.is_none()) {
         return Err(Failure::usage(format!(
             "--chart {}: a chart CSV gives each rig in words only; give the chart's validation.json, which records every row's whole rig",
