@@ -12,7 +12,6 @@
 //! where the value lives, so a setting can never have two values that disagree.
 //! [`Variables::scenario`] puts the values and the spreads together.
 
-use serde::de::IgnoredAny;
 use serde::Deserialize;
 
 use super::checked::NonNegative;
@@ -223,7 +222,7 @@ impl Variables {
 #[serde(deny_unknown_fields)]
 struct RawVariables {
     #[serde(default, rename = "description")]
-    _description: Option<IgnoredAny>,
+    _description: Option<String>,
     temperature_model: TemperatureModel,
     variables: RawSet,
 }
@@ -293,7 +292,7 @@ struct RawDist {
     min: Option<f64>,
     max: Option<f64>,
     #[serde(default, rename = "note")]
-    _note: Option<IgnoredAny>,
+    _note: Option<String>,
 }
 
 /// A check's message without the `KEY: ` it starts with (the field names the key).
@@ -535,6 +534,19 @@ mod tests {
             e.contains("variables.probe_length_m: needs `sd` or `sd_rel`"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_description_or_note_that_is_not_text_is_refused() {
+        let good = EMBEDDED_VARIABLES;
+        let at = good.find("\"description\": \"").expect("a description");
+        let end = good[at + 16..].find('"').expect("its end") + at + 17;
+        let bad = format!("{}\"description\": 3{}", &good[..at], &good[end..]);
+        let e = error(&bad);
+        assert!(e.contains("description") && e.contains("string"), "{e}");
+        let bad = good.replacen("\"note\": \"drop zone 0-1525 m\"", "\"note\": [1]", 1);
+        let e = error(&bad);
+        assert!(e.contains("note") && e.contains("string"), "{e}");
     }
 
     #[test]

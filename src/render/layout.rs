@@ -467,6 +467,22 @@ mod tests {
     }
 
     #[test]
+    fn a_running_header_with_a_lone_brace_too_long_or_broken_is_refused() {
+        let e = error_of(&with("header", r#"{"left": "Page } of", "right": ""}"#));
+        assert!(e.contains("header.left") && e.contains("closes no"), "{e}");
+        let long = format!(r#"{{"left": "{}", "right": ""}}"#, "x".repeat(2000));
+        let e = error_of(&with("footer", &long));
+        assert!(
+            e.contains("footer.left") && e.contains("2000 characters"),
+            "{e}"
+        );
+        let e = error_of(&with("header", r#"{"left": "a\nb", "right": ""}"#));
+        assert!(e.contains("header.left") && e.contains("one line"), "{e}");
+        let fits = format!(r#"{{"left": "{}", "right": ""}}"#, "x".repeat(200));
+        assert!(load(&with("header", &fits)).is_ok());
+    }
+
+    #[test]
     fn a_named_page_size_with_a_width_of_its_own_is_refused() {
         let e = error_of(&with("page_width_mm", "200"));
         assert!(

@@ -207,10 +207,30 @@ fn check_fonts(f: &FontSizes, fail: Fail) -> Result<(), LayoutError> {
     Ok(())
 }
 
+/// Longest side of a running header or footer, characters (placeholders as written):
+/// one line of a page's width holds far fewer.
+pub(crate) const MAX_RUNNING_CHARS: usize = 200;
+
 fn check_running(name: &str, r: &Running, fail: Fail) -> Result<(), LayoutError> {
     let mut allowed: Vec<&str> = DOCUMENT_PLACEHOLDERS.to_vec();
     allowed.extend_from_slice(PAGE_PLACEHOLDERS);
     for (side, text) in [("left", &r.left), ("right", &r.right)] {
+        let field = format!("{name}.{side}");
+        let chars = text.chars().count();
+        if chars > MAX_RUNNING_CHARS {
+            return Err(fail(
+                &field,
+                format!("{chars} characters; a running {name} holds at most {MAX_RUNNING_CHARS} (one line)"),
+            ));
+        }
+        if text.chars().any(char::is_control) {
+            return Err(fail(
+                &field,
+                format!(
+                    "holds a control character (a line break or tab); a running {name} is one line"
+                ),
+            ));
+        }
         check_placeholders(text, &allowed)
             .map_err(|m| fail(&format!("{name}.{side}"), m.to_string()))?;
     }

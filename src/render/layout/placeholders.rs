@@ -29,6 +29,9 @@ pub(crate) enum PlaceholderError {
     /// A `{` with no `}` after it.
     #[error("a '{{' is not closed; write {{{{ for a literal brace")]
     Unclosed,
+    /// A `}` that closes no `{`.
+    #[error("a '}}' closes no '{{'; write }}}} for a literal brace")]
+    LoneClose,
 }
 
 /// Checks that every `{name}` in `text` is in `allowed`; `{{` and `}}` are literal braces.
@@ -52,12 +55,16 @@ pub(crate) fn check_placeholders(text: &str, allowed: &[&str]) -> Result<(), Pla
 fn placeholders(text: &str) -> Result<Vec<String>, PlaceholderError> {
     let mut names = Vec::new();
     let mut rest = text;
-    while let Some(open) = rest.find('{') {
-        let after = &rest[open + 1..];
-        if let Some(stripped) = after.strip_prefix('{') {
-            rest = stripped;
+    while let Some(at) = rest.find(['{', '}']) {
+        let tail = &rest[at..];
+        if tail.starts_with("{{") || tail.starts_with("}}") {
+            rest = &tail[2..];
             continue;
         }
+        if tail.starts_with('}') {
+            return Err(PlaceholderError::LoneClose);
+        }
+        let after = &tail[1..];
         let close = after.find('}').ok_or(PlaceholderError::Unclosed)?;
         names.push(after[..close].to_string());
         rest = &after[close + 1..];
@@ -95,6 +102,17 @@ pub(crate) fn fill(text: &str, values: &BTreeMap<&str, String>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_lone_brace_either_way_is_refused_and_doubled_ones_are_text() {
+        assert_eq!(
+            placeholders("Page {page} {{x}}"),
+            Ok(vec!["page".to_string()])
+        );
+        assert_eq!(placeholders("a } b"), Err(PlaceholderError::LoneClose));
+        assert_eq!(placeholders("a { b"), Err(PlaceholderError::Unclosed));
+        assert_eq!(placeholders("}}{{"), Ok(Vec::new()));
+    }
 
     #[test]
     fn fill_replaces_placeholders_and_braces() {
