@@ -514,6 +514,24 @@ fn check_fonts(path: &Path) {
     }
 }
 
+/// Notes that leave no room for one row are what to shorten, whatever rows_per_page
+/// says: never "reduce rows_per_page to 0 or less" nor a negative room.
+#[test]
+fn notes_that_leave_no_room_say_so_and_not_to_reduce_rows_per_page() {
+    let text = include_str!("../templates/chart-layout.json")
+        .replace("\"rows_per_page\": \"fill\"", "\"rows_per_page\": 20");
+    let mut notes = include_str!("../templates/notes.md").to_string();
+    for i in 0..400 {
+        notes += &format!("- A long note {i} that takes the page's room for itself.\n");
+    }
+    let layout =
+        Layout::from_sources("chart-layout.json", &text, "notes.md", &notes).expect("loads");
+    let e = pdf::check_layout(&layout).expect_err("no room").to_string();
+    assert!(e.contains("shorten notes.md"), "{e}");
+    assert!(!e.contains("0 or less") && !e.contains(" -"), "{e}");
+    assert!(!e.contains('\u{2212}'), "{e}");
+}
+
 #[test]
 fn rows_per_page_from_the_template_drives_pagination() {
     let text = include_str!("../templates/chart-layout.json")

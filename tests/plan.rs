@@ -662,3 +662,49 @@ fn a_mission_csv_opens_as_text_not_as_a_formula() {
         }
     }
 }
+
+/// A mission's refusal is one short line however many loads are not GO: the count and
+/// the first few by id, not every load.
+#[test]
+fn a_missions_refusal_is_summarised_not_a_line_per_load() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut loads = String::from("id,weight,unit,drop_zone\n");
+    for i in 0..12 {
+        loads += &format!("L{i:02},3100,kg,North\n");
+    }
+    let out = mission(
+        tmp.path(),
+        &loads,
+        Some("drop_zone,elevation_m\nNorth,100\n"),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("12 of 12 loads"), "{err}");
+    assert!(err.contains("L00") && err.contains("and 9 more"), "{err}");
+    assert!(!err.contains("L11"), "{err}");
+    assert!(err.len() < 400, "{} bytes: {err}", err.len());
+}
+
+/// An answer stdout does not take is said on stderr, with the file system's code.
+#[test]
+fn a_plan_whose_stdout_is_full_says_the_answer_on_stderr() {
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let o = std::process::Command::new(assert_cmd::cargo::cargo_bin("retrorig"))
+        .args(["plan", "--data", s(data_dir()), "--chart", s(chart_file())])
+        .args(["3250 kg", "--elevation", "0", "--temperature", "288"])
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("could not write the answer to stdout") && err.contains("row 7"),
+        "{err}"
+    );
+    assert!(err.contains("GO") || err.contains("UNDECIDED"), "{err}");
+}

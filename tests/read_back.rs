@@ -347,3 +347,66 @@ fn absurd_values_in_a_vouched_chart_are_refused_naming_the_field() {
     assert!(matches!(o.status.code(), Some(0 | 1)), "{o:?}");
     assert!(!o.stdout.is_empty(), "{o:?}");
 }
+
+/// A chart's validation.json that is not UTF-8 is a bad chart file (exit 2), not a
+/// file-system failure; one with a byte-order mark is read as it is; a lookup whose
+/// stdout is full says the answer on stderr and exits 3.
+#[test]
+fn encoding_and_a_lost_answer_are_reported_as_the_readme_says() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let (data, out) = small_chart(tmp.path());
+    let path = out.join("validation.json");
+    let text = std::fs::read(&path).expect("json");
+    let lookup = |bytes: &[u8], stdout: std::process::Stdio| {
+        let manifest = out.join("chart-set.json");
+        let m = std::fs::read_to_string(&manifest).expect("manifest");
+        let m2 = m.replace(&sha256_hex(&text), &sha256_hex(bytes));
+        std::fs::write(&path, bytes).expect("write");
+        std::fs::write(&manifest, &m2).expect("write");
+        let o = std::process::Command::new(assert_cmd::cargo::cargo_bin("retrorig"))
+            .args(["lookup", "2700 kg", "--data"])
+            .arg(&data)
+            .arg("--chart")
+            .arg(&path)
+            .stdout(stdout)
+            .output()
+            .expect("lookup");
+        std::fs::write(&path, &text).expect("write");
+        std::fs::write(&manifest, &m).expect("write");
+        o
+    };
+    let mut latin1 = text.clone();
+    let at = latin1
+        .windows(8)
+        .position(|w| w == b"\"kind\": ")
+        .expect("a kind");
+    latin1.insert(at, 0xe9);
+    let o = lookup(&latin1, std::process::Stdio::piped());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("validation.json") && err.contains("UTF-8"),
+        "{err}"
+    );
+    let mut bom = "\u{feff}".as_bytes().to_vec();
+    bom.extend_from_slice(&text);
+    let o = lookup(&bom, std::process::Stdio::piped());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{err}");
+    assert!(
+        !err.contains("older version") && !o.stdout.is_empty(),
+        "{err}"
+    );
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .expect("/dev/full");
+    let o = lookup(&text, full.into());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("could not write the answer to stdout") && err.contains("row "),
+        "{err}"
+    );
+}

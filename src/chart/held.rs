@@ -388,6 +388,8 @@ impl HeldChart {
     /// # Errors
     /// [`HeldError`] naming the file and line.
     pub fn parse(text: &str, file: &str) -> Result<HeldChart, HeldError> {
+        // A byte-order mark (an editor's) is accepted, as in the data files.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let chart = if text.trim_start().starts_with('{') {
             HeldChart::from_json(text, file)?
         } else {

@@ -236,6 +236,8 @@ impl Record {
             line,
             message,
         };
+        // A byte-order mark (an editor's) is accepted, as in the data files.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut record: Record =
             serde_json::from_str(text).map_err(|e| fail(e.line(), e.to_string()))?;
         let value: serde_json::Value =

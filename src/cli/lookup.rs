@@ -375,17 +375,28 @@ fn from_chart(a: &LookupArgs, data: &Dataset, path: &Path, text: &str) -> Result
             card(&held, i, row, &w, instead.as_deref(), &chart_words)
         );
     }
+    let refusal = format!(
+        "row {}, {} is {} in {shown}: {DO_NOT_RIG}",
+        row.row,
+        MassRange::row(row.from_kg, row.to_kg).kg(),
+        row.verdict.label()
+    );
+    let answer = if pass {
+        let r = &row.rig;
+        format!(
+            "lookup {text}: row {}, RIG {} parachutes, primary {}, sustainer {}, probe {:.2} m, delay {:.2} s ({chart_words})",
+            row.row, r.parachutes, r.primary.0, r.sustainer.0, r.probe_length_m, r.delay_s
+        )
+    } else {
+        format!("lookup {text}: {refusal}")
+    };
+    super::stream::answer_delivered(&answer)?;
     if pass {
         return Ok(());
     }
     Err(Failure {
         code: 1,
-        message: format!(
-            "row {}, {} is {} in {shown}: {DO_NOT_RIG}",
-            row.row,
-            MassRange::row(row.from_kg, row.to_kg).kg(),
-            row.verdict.label()
-        ),
+        message: refusal,
     })
 }
 

@@ -63,9 +63,13 @@ impl Failure {
     }
 
     /// A file the command line names could not be read because of `e`: usage (2) when
-    /// it does not exist, since then the flag names nothing; otherwise I/O (3).
+    /// it does not exist, since then the flag names nothing, or when it reads but is
+    /// not text (not UTF-8: a file that reads but is wrong); otherwise I/O (3).
     pub fn unreadable(e: &std::io::Error, message: impl Into<String>) -> Failure {
-        if e.kind() == std::io::ErrorKind::NotFound {
+        if matches!(
+            e.kind(),
+            std::io::ErrorKind::NotFound | std::io::ErrorKind::InvalidData
+        ) {
             Failure::usage(message)
         } else {
             Failure::io(message)

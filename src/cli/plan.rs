@@ -390,6 +390,11 @@ fn plan_one(
             );
         }
     }
+    super::stream::answer_delivered(&format!(
+        "plan {text}: row {}, {}",
+        card.row.number,
+        card.verdict_words()
+    ))?;
     gate(std::slice::from_ref(&card))
 }
 
@@ -419,11 +424,41 @@ fn gate(cards: &[LoadCard]) -> Result<(), Failure> {
     }
     let mut parts = not_go;
     parts.extend(on_dnr);
+    if parts.len() <= GATE_NAMED {
+        return Err(Failure {
+            code: 1,
+            message: format!("plan: {}", parts.join("; ")),
+        });
+    }
+    // A mission of hundreds of loads is summarised: the count and the first few by
+    // id; every load's verdict is in the mission's files.
+    let first: Vec<String> = cards
+        .iter()
+        .filter(|c| c.plan.verdict != DropVerdict::Go || c.row.verdict != Verdict::Pass)
+        .take(GATE_NAMED)
+        .map(|c| {
+            let id = c.id.clone().unwrap_or_else(|| c.load.words.clone());
+            if c.plan.verdict == DropVerdict::Go {
+                format!("{id} GO on a row marked DO NOT RIG")
+            } else {
+                format!("{id} {}", c.plan.verdict.label())
+            }
+        })
+        .collect();
     Err(Failure {
         code: 1,
-        message: format!("plan: {}", parts.join("; ")),
+        message: format!(
+            "plan: {} of {} loads are not GO on a row the chart passes ({}, and {} more): every load's verdict is in mission.csv and on the summary page",
+            parts.len(),
+            cards.len(),
+            first.join(", "),
+            parts.len() - first.len()
+        ),
     })
 }
+
+/// The most loads a failed gate names one by one.
+const GATE_NAMED: usize = 3;
 
 fn who(c: &LoadCard, what: &str) -> String {
     match &c.id {
@@ -543,5 +578,10 @@ fn plan_mission(
             outln!("wrote {}", a.out.join(name).display());
         }
     }
+    super::stream::answer_delivered(&format!(
+        "{} (every load in {})",
+        summary.words(),
+        a.out.join(MISSION_FILES[1]).display()
+    ))?;
     gate(&cards)
 }

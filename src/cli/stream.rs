@@ -37,6 +37,18 @@ pub(crate) fn stdout_failure() -> Option<String> {
     STDOUT_FAILED.get().cloned()
 }
 
+/// After a command printed its answer: when stdout did not take it (full, closed),
+/// the answer is lost, so say it on stderr in `answer` and fail with the file
+/// system's code (3) — a rigger must not take a silent exit for the answer.
+pub(crate) fn answer_delivered(answer: &str) -> Result<(), crate::cli::Failure> {
+    match stdout_failure() {
+        None => Ok(()),
+        Some(e) => Err(crate::cli::Failure::io(format!(
+            "could not write the answer to stdout ({e}); it was: {answer}"
+        ))),
+    }
+}
+
 /// `print!` to stdout without a panic ([`stdout`]).
 macro_rules! out {
     ($($arg:tt)*) => {

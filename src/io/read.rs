@@ -30,10 +30,6 @@ pub fn read_regular(path: &Path) -> std::io::Result<Vec<u8>> {
 /// # Errors
 /// As [`read_regular`], or `InvalidData` when the bytes are not UTF-8.
 pub fn read_regular_text(path: &Path) -> std::io::Result<String> {
-    String::from_utf8(read_regular(path)?).map_err(|_| {
-        std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            "stream did not contain valid UTF-8",
-        )
-    })
+    String::from_utf8(read_regular(path)?)
+        .map_err(|_| std::io::Error::new(std::io::ErrorKind::InvalidData, "not UTF-8 text"))
 }

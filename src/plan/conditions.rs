@@ -69,8 +69,13 @@ pub enum ConditionError {
     #[error("give the drop zone's elevation or its surface pressure, not both")]
     Both,
     /// Outside what the model can take.
-    #[error("{value} is outside {accepted}")]
-    Outside { value: String, accepted: String },
+    #[error("{value} outside {accepted}")]
+    Outside {
+        /// The end or ends outside, with their verb: "150 m/s is", "-100 and 100
+        /// m/s are both".
+        value: String,
+        accepted: String,
+    },
 }
 
 /// Reads `300`, `-2.5`, `0..6` or `-2..3` (spaces allowed around `..`).
@@ -243,17 +248,25 @@ impl DropConditions {
         for q in Quantity::ALL {
             let Some(c) = self.get(q) else { continue };
             let (lo, hi) = q.accepted();
-            for v in [c.lo(), c.hi()] {
-                if !(lo..=hi).contains(&v) {
-                    return Err((
-                        q,
-                        ConditionError::Outside {
-                            value: format!("{} {}", number(v), q.unit()),
-                            accepted: format!("{}–{} {}", number(lo), number(hi), q.unit()),
-                        },
-                    ));
-                }
-            }
+            let out = |v: f64| !(lo..=hi).contains(&v);
+            let value = match (out(c.lo()), out(c.hi())) {
+                (true, true) if c.lo() != c.hi() => format!(
+                    "{} and {} {} are both",
+                    number(c.lo()),
+                    number(c.hi()),
+                    q.unit()
+                ),
+                (true, _) => format!("{} {} is", number(c.lo()), q.unit()),
+                (false, true) => format!("{} {} is", number(c.hi()), q.unit()),
+                (false, false) => continue,
+            };
+            return Err((
+                q,
+                ConditionError::Outside {
+                    value,
+                    accepted: format!("{}–{} {}", number(lo), number(hi), q.unit()),
+                },
+            ));
         }
         Ok(())
     }
@@ -360,7 +373,19 @@ impl DropConditions {
             } else {
                 format!("the chart's {verdict} was not judged in such conditions; the plan's figure was")
             };
-            if c.hi() > hi {
+            if c.hi() > hi && c.lo() < lo {
+                out.push(Outside {
+                    quantity: q,
+                    words: format!(
+                        "{} {} is below the chart's {} and {} above its {}: {tail}",
+                        q.name(),
+                        say(c.lo()),
+                        say(lo),
+                        say(c.hi()),
+                        say(hi)
+                    ),
+                });
+            } else if c.hi() > hi {
                 out.push(Outside {
                     quantity: q,
                     words: format!(
@@ -561,6 +586,39 @@ mod tests {
             t.dist(Var::AltitudeFactor),
             Dist::Uniform { min: 1.0, max: 1.0 }
         );
+    }
+
+    #[test]
+    fn a_range_past_both_ends_names_both() {
+        let env = Dataset::embedded()
+            .expect("embedded")
+            .catalogue
+            .system()
+            .environment
+            .clone();
+        let c = DropConditions {
+            wind_mps: parse_condition("-100..100").ok(),
+            ..DropConditions::default()
+        };
+        assert_eq!(c.check(), Ok(()));
+        let out = c.outside(&env, 101.33, "PASS");
+        assert_eq!(out.len(), 1);
+        let w = &out[0].words;
+        assert!(w.contains("-100") || w.contains("\u{2212}100"), "{w}");
+        assert!(
+            w.contains("below") && w.contains("above") && w.contains("100 m/s"),
+            "{w}"
+        );
+        let c = DropConditions {
+            wind_mps: parse_condition("-150..150").ok(),
+            ..DropConditions::default()
+        };
+        let e = c
+            .check()
+            .err()
+            .map(|(_, e)| e.to_string())
+            .unwrap_or_default();
+        assert!(e.contains("150") && e.contains("both"), "{e}");
     }
 
     #[test]

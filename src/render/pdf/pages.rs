@@ -245,6 +245,17 @@ pub(super) fn chart_room(
     let (top, bottom) = super::content_band(layout);
     let notes_h = chart_notes_height(layout, metrics, fill);
     let room = bottom - top - heading_h - probe.header_h - notes_h;
+    // No row fits at all: the notes are what to shorten (a rows_per_page to reduce
+    // would be 0 or less).
+    if room < layout.row_height_mm {
+        return Err(RenderError::DoesNotFit(format!(
+            "a chart page has {:.0} mm under the column header and above the chart notes, less than one row ({} mm): the chart notes take {notes_h:.0} mm of the {:.0} mm between header and footer; shorten notes.md's chart-page notes by {:.0} mm, or use smaller fonts or margins",
+            room.max(0.0),
+            layout.row_height_mm,
+            bottom - top,
+            layout.row_height_mm - room
+        )));
+    }
     if let RowsPerPage::AtMost(n) = layout.rows_per_page {
         let wanted = n as f64 * layout.row_height_mm;
         if room < wanted {
@@ -254,15 +265,6 @@ pub(super) fn chart_room(
                 (room / layout.row_height_mm).floor().max(0.0)
             )));
         }
-    }
-    if room < layout.row_height_mm {
-        return Err(RenderError::DoesNotFit(format!(
-            "a chart page has {:.0} mm under the column header and above the chart notes, less than one row ({} mm): the chart notes take {notes_h:.0} mm of the {:.0} mm between header and footer; shorten notes.md's chart-page notes by {:.0} mm, or use smaller fonts or margins",
-            room.max(0.0),
-            layout.row_height_mm,
-            bottom - top,
-            layout.row_height_mm - room
-        )));
     }
     Ok(room)
 }
