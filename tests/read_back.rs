@@ -293,12 +293,12 @@ fn absurd_values_in_a_vouched_chart_are_refused_naming_the_field() {
         ("parachutes.diameter_m", |v| {
             v["rows"][0]["parachutes"]["diameter_m"] = 25.0.into()
         }),
-        ("primary.motors", |v| {
+        ("primary.motor", |v| {
             let p = &mut v["rows"][0]["primary"];
             p["motors"][0]["count"] = 1000.into();
             p["motor_count"] = 1000.into();
         }),
-        ("primary_thrust_kn", |v| {
+        ("primary.thrust_kn", |v| {
             v["rows"][0]["primary"]["thrust_kn"] = 1.0e5.into()
         }),
         ("probe_length_m", |v| {
@@ -409,4 +409,60 @@ fn encoding_and_a_lost_answer_are_reported_as_the_readme_says() {
         err.contains("could not write the answer to stdout") && err.contains("row "),
         "{err}"
     );
+}
+
+/// `--compare`'s old chart is checked like input too: a rig no run makes (a −1 s
+/// delay, a million motors, no canopy, a motor its own catalogue lacks) is refused
+/// naming the field, not reported as a cause.
+#[test]
+fn an_old_charts_absurd_rig_is_refused_by_compare_naming_the_field() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let (data, out) = small_chart(tmp.path());
+    let path = out.join("validation.json");
+    let original = std::fs::read_to_string(&path).expect("json");
+    let manifest = out.join("chart-set.json");
+    let m = std::fs::read_to_string(&manifest).expect("manifest");
+    type Edit = fn(&mut serde_json::Value);
+    let cases: [(&str, Edit); 4] = [
+        ("delay_s", |v| v["rows"][0]["delay_s"] = (-1.0).into()),
+        ("primary.motor_count", |v| {
+            let p = &mut v["rows"][0]["primary"];
+            p["motors"][0]["count"] = 1_000_000.into();
+            p["motor_count"] = 1_000_000.into();
+        }),
+        ("parachutes.count", |v| {
+            v["rows"][0]["parachutes"]["count"] = 0.into()
+        }),
+        ("sustainer.motors", |v| {
+            v["rows"][0]["sustainer"]["motors"][0]["name"] = "S-999".into()
+        }),
+    ];
+    for (field, edit) in cases {
+        let mut v: serde_json::Value = serde_json::from_str(&original).expect("json");
+        edit(&mut v);
+        let text = serde_json::to_string(&v).expect("json");
+        std::fs::write(&path, &text).expect("write");
+        let forged = m.replace(
+            &sha256_hex(original.as_bytes()),
+            &sha256_hex(text.as_bytes()),
+        );
+        std::fs::write(&manifest, forged).expect("write");
+        let o = retrorig()
+            .args(["chart", "--quiet", "--cases", "2000", "--data"])
+            .arg(&data)
+            .arg("--out")
+            .arg(tmp.path().join("new"))
+            .arg("--compare")
+            .arg(&out)
+            .output()
+            .expect("chart");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{field}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(
+            err.contains("validation.json:1:") && err.contains(field),
+            "{field}: {err}"
+        );
+        assert!(!tmp.path().join("new").join("changes.csv").exists());
+    }
 }

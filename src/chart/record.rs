@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::chart::catalogue::CatalogueRecord;
 use crate::chart::model::{Chart, ChartKind, Deciding, FileHash, Provenance};
-use crate::data::{Acceptance, Environment};
+use crate::data::{Acceptance, Environment, MAX_MOTORS_PER_PACK};
 use crate::output::wording;
 use crate::solver::{RiggingRow, SkippedLevels};
 use crate::verdict::validate::{Claim, RowResult, Verdict};
@@ -280,6 +280,7 @@ impl Record {
         contiguous(&ranges).map_err(|(i, m)| format!("rows[{i}]: {m}"))?;
         let share = |x: f64| x.is_finite() && (0.0..=1.0).contains(&x);
         for (i, r) in self.rows.iter().enumerate() {
+            check_rig(&r.row, self.catalogue.as_ref()).map_err(|m| format!("rows[{i}]: {m}"))?;
             if let Some(h) = &r.head {
                 if h.row != i + 1 {
                     return Err(format!(
@@ -317,6 +318,124 @@ impl Record {
     pub fn data_files(&self) -> &[FileHash] {
         self.provenance.as_ref().map_or(&[], |p| &p.data_files)
     }
+}
+
+/// The close agreement of two figures a chart records (a pack's thrust and its motors'
+/// sum).
+fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-6 * a.abs().max(b.abs()).max(1.0)
+}
+
+/// A row's rig as any chart's must hold it, whatever the data it was made from: one
+/// canopy or more, of finite positive size and drag; each pack of 1 to
+/// [`MAX_MOTORS_PER_PACK`] motors, each of finite positive thrust, the pack's thrust
+/// their sum; a positive burn time, probe length and a delay of 0 or more, all
+/// finite; and where the chart records its catalogue, canopies and motors of that
+/// catalogue with their sizes and thrusts. Else a reader (`--compare`) would report
+/// causes no run made ("a million motors", a −1 s delay). The message names the
+/// field.
+fn check_rig(row: &RiggingRow, catalogue: Option<&CatalogueRecord>) -> Result<(), String> {
+    let positive = |field: &str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(format!(
+                "`{field}`: {} is not a positive number",
+                wording::echo(v)
+            ))
+        }
+    };
+    let p = &row.parachutes;
+    if p.count == 0 {
+        return Err("`parachutes.count`: 0 canopies".into());
+    }
+    positive("parachutes.diameter_m", p.diameter_m)?;
+    positive("parachutes.drag_coefficient", p.drag_coefficient)?;
+    positive("parachutes.cluster_factor", p.cluster_factor)?;
+    positive("parachutes.drag_area_m2", p.drag_area_m2)?;
+    positive("probe_length_m", row.probe_length_m)?;
+    if !(row.delay_s.is_finite() && row.delay_s >= 0.0) {
+        return Err(format!(
+            "`delay_s`: {} is not a delay",
+            wording::echo(row.delay_s)
+        ));
+    }
+    if let Some(cat) = catalogue {
+        let Some(known) = cat.parachutes.iter().find(|c| c.name == p.canopy) else {
+            return Err(format!(
+                "`parachutes.canopy`: `{}` is not a canopy of the catalogue the chart records",
+                p.canopy
+            ));
+        };
+        if !same(known.diameter_m, p.diameter_m) {
+            return Err(format!(
+                "`parachutes.diameter_m`: {} m is not the recorded {}'s {} m",
+                wording::echo(p.diameter_m),
+                known.name,
+                wording::echo(known.diameter_m)
+            ));
+        }
+        if !known.cluster_factors.contains_key(&p.count) {
+            return Err(format!(
+                "`parachutes.count`: {} × {} is not a cluster of the catalogue the chart records",
+                p.count, known.name
+            ));
+        }
+    }
+    for (key, pack, motors) in [
+        (
+            "primary",
+            &row.primary,
+            catalogue.map(|c| &c.primary_motors),
+        ),
+        (
+            "sustainer",
+            &row.sustainer,
+            catalogue.map(|c| &c.sustainer_motors),
+        ),
+    ] {
+        positive(&format!("{key}.thrust_kn"), pack.thrust_kn)?;
+        positive(&format!("{key}.burn_time_s"), pack.burn_time_s)?;
+        let most = u64::from(MAX_MOTORS_PER_PACK);
+        let listed: u64 = pack.motors.iter().map(|m| u64::from(m.count)).sum();
+        if pack.motor_count == 0
+            || u64::from(pack.motor_count) > most
+            || listed != u64::from(pack.motor_count)
+        {
+            return Err(format!(
+                "`{key}.motor_count`: {} motors ({listed} listed) is not 1 to {most}",
+                pack.motor_count
+            ));
+        }
+        let mut sum = 0.0;
+        for m in &pack.motors {
+            positive(&format!("{key}.motors"), m.thrust_kn)?;
+            if m.count == 0 {
+                return Err(format!("`{key}.motors`: 0 × {}", m.name));
+            }
+            if let Some(list) = motors {
+                if !list
+                    .iter()
+                    .any(|k| k.name == m.name && same(k.thrust_kn, m.thrust_kn))
+                {
+                    return Err(format!(
+                        "`{key}.motors`: {} at {} kN is not a motor of the catalogue the chart records",
+                        m.name,
+                        wording::echo(m.thrust_kn)
+                    ));
+                }
+            }
+            sum += f64::from(m.count) * m.thrust_kn;
+        }
+        if !same(sum, pack.thrust_kn) {
+            return Err(format!(
+                "`{key}.thrust_kn`: {} kN is not its motors' {} kN",
+                wording::echo(pack.thrust_kn),
+                wording::echo(sum)
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Mass ranges as a chart's rows must hold them, in any file a chart is read back from
