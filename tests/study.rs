@@ -755,3 +755,43 @@ fn a_chart_study_refuses_what_lookup_refuses_in_one_line() {
         &["--chart"],
     );
 }
+
+/// A figure never lands on a chart set's vouched file, its manifest, a special file or
+/// inside `--data`: refused at once (exit 2), before any Monte Carlo, naming `--plot`.
+#[test]
+fn a_plot_onto_a_fifo_a_manifest_or_the_data_is_refused_at_once() {
+    let tmp = tempfile::tempdir().unwrap();
+    let fifo = tmp.path().join("fig.png");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let f = fifo.to_str().unwrap();
+    refused(
+        &["study", "temperature", "--plot", f],
+        &["--plot", f, "not a regular file"],
+    );
+    let data = small_data(tmp.path(), |_| {});
+    let inside = data.join("fig.svg");
+    let d = data.to_str().unwrap();
+    refused(
+        &[
+            "study",
+            "temperature",
+            "--data",
+            d,
+            "--plot",
+            inside.to_str().unwrap(),
+        ],
+        &["--plot", "--data", "an input"],
+    );
+    let set = tmp.path().join("set");
+    retrorig::io::publish_set(&set, &[("fig.svg", b"<svg/>")], &[]).unwrap();
+    let vouched = set.join("fig.svg");
+    refused(
+        &["study", "temperature", "--plot", vouched.to_str().unwrap()],
+        &["--plot", "vouches for"],
+    );
+    assert_eq!(std::fs::read(&vouched).unwrap(), b"<svg/>");
+}

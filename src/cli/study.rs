@@ -586,14 +586,31 @@ fn plot_format(c: &Common) -> Result<Option<PlotFormat>, Failure> {
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    match ext.as_deref() {
-        Some("png") => Ok(Some(PlotFormat::Png)),
-        Some("svg") => Ok(Some(PlotFormat::Svg)),
-        _ => Err(Failure::usage(format!(
-            "--plot {}: the file name must end in .png or .svg",
-            p.display()
-        ))),
+    let format = match ext.as_deref() {
+        Some("png") => PlotFormat::Png,
+        Some("svg") => PlotFormat::Svg,
+        _ => {
+            return Err(Failure::usage(format!(
+                "--plot {}: the file name must end in .png or .svg",
+                p.display()
+            )))
+        }
+    };
+    // Refused before any Monte Carlo: a figure over a set's vouched file, a manifest,
+    // a special file or inside --data.
+    let inputs: Vec<retrorig::io::Input<'_>> = c
+        .data
+        .data
+        .iter()
+        .map(|d| retrorig::io::Input {
+            flag: "--data",
+            path: d,
+        })
+        .collect();
+    if let Some(why) = retrorig::io::output_clash(p, &inputs, &[]) {
+        return Err(Failure::usage(format!("--plot {}: {why}", p.display())));
     }
+    Ok(Some(format))
 }
 
 /// Print the report and write its figure.
