@@ -708,3 +708,24 @@ fn a_plan_whose_stdout_is_full_says_the_answer_on_stderr() {
     );
     assert!(err.contains("GO") || err.contains("UNDECIDED"), "{err}");
 }
+
+/// A mission id the cards' font cannot set is refused at its line, before anything is
+/// planned or written.
+#[test]
+fn a_mission_id_the_font_lacks_is_refused_at_its_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let loads = "id,weight,unit,drop_zone\nA1,2700,kg,North\nA\u{1f4a5},2800,kg,North\n";
+    let out = mission(
+        tmp.path(),
+        loads,
+        Some("drop_zone,elevation_m\nNorth,100\n"),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("loads.csv:3: `id`") && err.contains("U+1F4A5"),
+        "{err}"
+    );
+    assert!(!tmp.path().join("m").exists());
+}

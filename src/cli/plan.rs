@@ -485,6 +485,21 @@ fn plan_mission(
         .map(|p| p.display().to_string())
         .unwrap_or_default();
     let sys = ctx.data.catalogue.system();
+    // Every id and drop zone is set on the cards: a character the font lacks is
+    // refused at its line before anything is planned, not after, naming --out.
+    let texts = loads
+        .iter()
+        .flat_map(|l| [l.id.as_str(), l.drop_zone.as_str()]);
+    if let Some((i, ch)) = retrorig::render::pdf::missing_glyph(texts)
+        .map_err(|e| Failure::usage(format!("--out {}: {e}", a.out.display())))?
+    {
+        let l = &loads[i / 2];
+        let column = if i % 2 == 0 { "id" } else { "drop_zone" };
+        return Err(Failure::usage(format!(
+            "{file}:{}: `{column}`: character {ch:?} (U+{:04X}) is not in the embedded font (DejaVu Sans) the load cards are set in; replace it",
+            l.line, ch as u32
+        )));
+    }
     // Every line's row is found before anything is planned.
     let mut found = Vec::with_capacity(loads.len());
     for l in loads {

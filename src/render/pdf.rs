@@ -176,6 +176,24 @@ fn content_band(layout: &Layout) -> (f64, f64) {
     (top, bottom)
 }
 
+/// The first of `texts` (by index) holding a character the embedded font has no glyph
+/// for, with that character: what a document set on these pages would refuse late, to
+/// be refused at its input's line first (a mission's ids and drop zones).
+///
+/// # Errors
+/// [`RenderError::Font`] when the embedded font does not parse.
+pub fn missing_glyph<'a>(
+    texts: impl IntoIterator<Item = &'a str>,
+) -> Result<Option<(usize, char)>, RenderError> {
+    let metrics = Metrics::load().map_err(|e| RenderError::Font(e.to_string()))?;
+    Ok(texts.into_iter().enumerate().find_map(|(i, t)| {
+        [Face::Regular, Face::Bold]
+            .into_iter()
+            .find_map(|face| metrics.missing_glyph(t, face))
+            .map(|ch| (i, ch))
+    }))
+}
+
 /// What of a layout can be checked before any chart exists, so that a run fails at
 /// its start, not after its Monte Carlo: every character of every template file
 /// against the embedded faces (regular and bold: notes, titles and headers are set in
