@@ -729,3 +729,33 @@ fn a_mission_id_the_font_lacks_is_refused_at_its_line() {
     );
     assert!(!tmp.path().join("m").exists());
 }
+
+/// A mission's files land on no input of the run: its own loads file named like its
+/// CSV, or a --data directory, are refused before anything is planned (exit 2).
+#[test]
+fn a_mission_onto_its_own_loads_file_or_the_data_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("m2");
+    std::fs::create_dir(&dir).unwrap();
+    let loads = dir.join("mission.csv");
+    let text = "id,weight,unit,drop_zone\nA1,2700,kg,North\n";
+    std::fs::write(&loads, text).unwrap();
+    let zones = tmp.path().join("zones.csv");
+    std::fs::write(&zones, "drop_zone,elevation_m\nNorth,100\n").unwrap();
+    let base = ["plan", "--data", s(data_dir()), "--chart", s(chart_file())];
+    let mut args: Vec<&str> = base.to_vec();
+    args.extend(["--loads", s(&loads), "--zones", s(&zones), "--out", s(&dir)]);
+    refused(&args, &["--out", "mission.csv", "--loads", "an input"]);
+    assert_eq!(std::fs::read_to_string(&loads).unwrap(), text);
+    let mut args: Vec<&str> = base.to_vec();
+    args.extend([
+        "--loads",
+        s(&loads),
+        "--zones",
+        s(&zones),
+        "--out",
+        s(data_dir()),
+    ]);
+    refused(&args, &["--out", "--data", "an input"]);
+    assert!(!data_dir().join("mission.csv").exists());
+}

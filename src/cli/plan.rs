@@ -163,6 +163,19 @@ pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
     if let Some(card) = &a.card {
         card_may_land(card, &a, &path)?;
     }
+    if a.loads.is_some() {
+        // A mission's files land on no input of the run (its own loads file among
+        // them), before anything is planned.
+        let inputs = run_inputs(&a, &path);
+        for name in MISSION_FILES {
+            if let Some(why) = output_clash(&a.out.join(name), &inputs, &MISSION_FILES) {
+                return Err(Failure::usage(format!(
+                    "--out {} ({name}): {why}",
+                    a.out.display()
+                )));
+            }
+        }
+    }
     let held = held_chart(&a.data, &data, &path)?;
     riggable(&data, &held, &path)?;
     if held.rows.iter().any(|r| r.rigging.is_none()) {
@@ -197,22 +210,7 @@ pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
 /// chart's own validation.json or PDF), a manifest or lock, an input of this run
 /// (the chart, a file of `--data` or `--templates`) or a special file.
 fn card_may_land(card: &Path, a: &PlanArgs, chart: &Path) -> Result<(), Failure> {
-    let mut inputs = vec![Input {
-        flag: "--chart",
-        path: chart,
-    }];
-    if let Some(d) = &a.data.data {
-        inputs.push(Input {
-            flag: "--data",
-            path: d,
-        });
-    }
-    if let Some(t) = &a.templates {
-        inputs.push(Input {
-            flag: "--templates",
-            path: t,
-        });
-    }
+    let inputs = run_inputs(a, chart);
     let json = card.with_extension("json");
     let own: Vec<String> = [card, json.as_path()]
         .iter()
@@ -233,6 +231,26 @@ fn card_may_land(card: &Path, a: &PlanArgs, chart: &Path) -> Result<(), Failure>
         }
     }
     Ok(())
+}
+
+/// The files and directories a plan reads, by flag: what no output of it may land on.
+fn run_inputs<'a>(a: &'a PlanArgs, chart: &'a Path) -> Vec<Input<'a>> {
+    let mut inputs = vec![Input {
+        flag: "--chart",
+        path: chart,
+    }];
+    let given = [
+        ("--data", a.data.data.as_deref()),
+        ("--templates", a.templates.as_deref()),
+        ("--loads", a.loads.as_deref()),
+        ("--zones", a.zones.as_deref()),
+    ];
+    for (flag, path) in given {
+        if let Some(path) = path {
+            inputs.push(Input { flag, path });
+        }
+    }
+    inputs
 }
 
 /// The flag of a condition.
