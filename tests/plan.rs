@@ -611,7 +611,8 @@ fn a_card_onto_a_charts_own_files_an_input_or_a_fifo_is_refused() {
     let system: Value =
         serde_json::from_slice(&std::fs::read(data_dir().join("system.json")).unwrap()).unwrap();
     assert!(system.is_object());
-    // A FIFO where the card goes is refused as one where a file is read.
+    // A FIFO where the card goes is refused as one where a file is read: at once, with
+    // the file system's code (3), as a directory in the way.
     let tmp = tempfile::tempdir().unwrap();
     let fifo = tmp.path().join("card.pdf");
     let made = std::process::Command::new("mkfifo")
@@ -619,7 +620,17 @@ fn a_card_onto_a_charts_own_files_an_input_or_a_fifo_is_refused() {
         .status()
         .unwrap();
     assert!(made.success());
-    refuse(&fifo, &["not a regular file"]);
+    let args = with(&fifo);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = retrorig().args(&args).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("--card") && err.contains("not a regular file"),
+        "{err}"
+    );
+    assert!(o.stdout.is_empty(), "{err}");
     use std::os::unix::fs::FileTypeExt;
     assert!(std::fs::symlink_metadata(&fifo)
         .unwrap()

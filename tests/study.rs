@@ -768,10 +768,19 @@ fn a_plot_onto_a_fifo_a_manifest_or_the_data_is_refused_at_once() {
         .unwrap();
     assert!(made.success());
     let f = fifo.to_str().unwrap();
-    refused(
-        &["study", "temperature", "--plot", f],
-        &["--plot", f, "not a regular file"],
+    // At once, with the file system's code (3), as a directory in the way.
+    let o = retrorig()
+        .args(["study", "temperature", "--plot", f])
+        .timeout(std::time::Duration::from_secs(60))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(
+        err.contains("--plot") && err.contains("not a regular file"),
+        "{err}"
     );
+    assert!(o.stdout.is_empty(), "{err}");
     let data = small_data(tmp.path(), |_| {});
     let inside = data.join("fig.svg");
     let d = data.to_str().unwrap();

@@ -168,11 +168,11 @@ pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
         // them), before anything is planned.
         let inputs = run_inputs(&a, &path);
         for name in MISSION_FILES {
-            if let Some(why) = output_clash(&a.out.join(name), &inputs, &MISSION_FILES) {
-                return Err(Failure::usage(format!(
-                    "--out {} ({name}): {why}",
-                    a.out.display()
-                )));
+            if let Some(c) = output_clash(&a.out.join(name), &inputs, &MISSION_FILES) {
+                return Err(clash_failure(
+                    &c,
+                    format!("--out {} ({name}): {}", a.out.display(), c.why),
+                ));
             }
         }
     }
@@ -218,19 +218,29 @@ fn card_may_land(card: &Path, a: &PlanArgs, chart: &Path) -> Result<(), Failure>
         .collect();
     let own: Vec<&str> = own.iter().map(String::as_str).collect();
     for target in [card, json.as_path()] {
-        if let Some(why) = output_clash(target, &inputs, &own) {
+        if let Some(c) = output_clash(target, &inputs, &own) {
             let shown = if target == card {
                 String::new()
             } else {
                 format!(" (its JSON {})", target.display())
             };
-            return Err(Failure::usage(format!(
-                "--card {}{shown}: {why}",
-                card.display()
-            )));
+            return Err(clash_failure(
+                &c,
+                format!("--card {}{shown}: {}", card.display(), c.why),
+            ));
         }
     }
     Ok(())
+}
+
+/// An output refused by [`output_clash`]: a directory or special file in the way is
+/// the file system's (3, as a write onto it would be), any other clash bad usage (2).
+pub(crate) fn clash_failure(c: &retrorig::io::Clash, message: String) -> Failure {
+    if c.in_the_way {
+        Failure::io(message)
+    } else {
+        Failure::usage(message)
+    }
 }
 
 /// The files and directories a plan reads, by flag: what no output of it may land on.

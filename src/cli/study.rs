@@ -607,8 +607,9 @@ fn plot_format(c: &Common) -> Result<Option<PlotFormat>, Failure> {
             path: d,
         })
         .collect();
-    if let Some(why) = retrorig::io::output_clash(p, &inputs, &[]) {
-        return Err(Failure::usage(format!("--plot {}: {why}", p.display())));
+    if let Some(c) = retrorig::io::output_clash(p, &inputs, &[]) {
+        let message = format!("--plot {}: {}", p.display(), c.why);
+        return Err(super::plan::clash_failure(&c, message));
     }
     Ok(Some(format))
 }

@@ -19,7 +19,7 @@ mod read;
 mod set;
 mod write;
 
-pub use guard::{output_clash, Input};
+pub use guard::{output_clash, Clash, Input};
 pub use lock::{lock_run, set_waiting, LockError, RunLock, Waiting, DEFAULT_LOCK_WAIT, LOCK};
 pub use manifest::{read_manifest, sha256_hex, vouch, Manifest, ManifestEntry, SetError, MANIFEST};
 pub use read::{read_regular, read_regular_text};
