@@ -664,3 +664,208 @@ fn no_load_on_a_pass_row_of_the_default_design_is_planned_no_go() {
         no_go.join("\n")
     );
 }
+
+/// A card never lands on the chart's own files, an input of the run or a special
+/// file: refused in one line naming `--card` and the file, exit 2, every file as
+/// before.
+#[test]
+fn a_card_onto_a_charts_own_files_an_input_or_a_fifo_is_refused() {
+    let chart_dir = chart_file().parent().unwrap();
+    let before = retrorig::io::read_set(chart_dir).unwrap();
+    let base = [
+        "plan",
+        "--data",
+        s(data_dir()),
+        "--chart",
+        s(chart_file()),
+        "3250 kg",
+        "--card",
+    ];
+    let with = |card: &Path| {
+        let mut a: Vec<String> = base.iter().map(|x| x.to_string()).collect();
+        a.push(s(card).to_string());
+        a
+    };
+    let refuse = |card: &Path, needles: &[&str]| {
+        let args = with(card);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let mut all = vec!["--card", s(card)];
+        all.extend_from_slice(needles);
+        refused(&args, &all);
+    };
+    // Its JSON would be the chart's validation.json; the PDF the chart's PDF.
+    refuse(
+        &chart_dir.join("validation.pdf"),
+        &["validation.json", "vouches for"],
+    );
+    refuse(
+        &chart_dir.join("rigging-chart.pdf"),
+        &["rigging-chart.pdf", "vouches for"],
+    );
+    // The manifest itself.
+    refuse(&chart_dir.join("chart-set.pdf"), &["chart-set.json"]);
+    // A file of --data, an input of the run.
+    refuse(&data_dir().join("system.pdf"), &["--data", "an input"]);
+    assert_eq!(retrorig::io::read_set(chart_dir).unwrap(), before);
+    let system: Value =
+        serde_json::from_slice(&std::fs::read(data_dir().join("system.json")).unwrap()).unwrap();
+    assert!(system.is_object());
+    // A FIFO where the card goes is refused as one where a file is read: at once, with
+    // the file system's code (3), as a directory in the way.
+    let tmp = tempfile::tempdir().unwrap();
+    let fifo = tmp.path().join("card.pdf");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let args = with(&fifo);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = retrorig().args(&args).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("--card") && err.contains("not a regular file"),
+        "{err}"
+    );
+    assert!(o.stdout.is_empty(), "{err}");
+    use std::os::unix::fs::FileTypeExt;
+    assert!(std::fs::symlink_metadata(&fifo)
+        .unwrap()
+        .file_type()
+        .is_fifo());
+    assert!(!tmp.path().join("card.json").exists());
+    // A card beside the chart under a name of its own is written, and again over itself.
+    let own = tmp.path().join("own.pdf");
+    for _ in 0..2 {
+        let args = with(&own);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = retrorig().args(&args).output().unwrap();
+        assert!(matches!(o.status.code(), Some(0 | 1)), "{o:?}");
+        assert!(own.exists() && own.with_extension("json").exists());
+    }
+}
+
+/// A mission id or drop zone that a spreadsheet would run as a formula goes into
+/// mission.csv as text (a leading apostrophe); a number stays a number.
+#[test]
+fn a_mission_csv_opens_as_text_not_as_a_formula() {
+    let tmp = tempfile::tempdir().unwrap();
+    let loads = "id,weight,unit,drop_zone\n\"=HYPERLINK(\"\"http://x\"\")\",2700,kg,@North\n-12,2800,kg,+South\n";
+    let zones = "drop_zone,elevation_m\n@North,100\n+South,-20\n";
+    let out = mission(tmp.path(), loads, Some(zones));
+    assert!(matches!(out.status.code(), Some(0 | 1)), "{out:?}");
+    let csv = std::fs::read_to_string(tmp.path().join("m").join("mission.csv")).unwrap();
+    let mut r = csv::Reader::from_reader(csv.as_bytes());
+    let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+    assert_eq!(&rows[0][0], "'=HYPERLINK(\"http://x\")", "{csv}");
+    assert_eq!(&rows[0][1], "'@North", "{csv}");
+    assert_eq!(&rows[1][0], "-12", "a number stays a number: {csv}");
+    assert_eq!(&rows[1][1], "'+South", "{csv}");
+    for row in &rows {
+        for cell in row {
+            let formula = cell.starts_with(['=', '+', '@', '\t', '\r'])
+                || (cell.starts_with('-') && cell.parse::<f64>().is_err());
+            assert!(!formula, "{cell:?} would run as a formula: {csv}");
+            assert!(!["inf", "-inf", "NaN"].contains(&cell), "{csv}");
+        }
+    }
+}
+
+/// A mission's refusal is one short line however many loads are not GO: the count and
+/// the first few by id, not every load.
+#[test]
+fn a_missions_refusal_is_summarised_not_a_line_per_load() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut loads = String::from("id,weight,unit,drop_zone\n");
+    for i in 0..12 {
+        loads += &format!("L{i:02},3100,kg,North\n");
+    }
+    let out = mission(
+        tmp.path(),
+        &loads,
+        Some("drop_zone,elevation_m\nNorth,100\n"),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("12 of 12 loads"), "{err}");
+    assert!(err.contains("L00") && err.contains("and 9 more"), "{err}");
+    assert!(!err.contains("L11"), "{err}");
+    assert!(err.len() < 400, "{} bytes: {err}", err.len());
+}
+
+/// An answer stdout does not take is said on stderr, with the file system's code.
+#[test]
+fn a_plan_whose_stdout_is_full_says_the_answer_on_stderr() {
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let o = std::process::Command::new(assert_cmd::cargo::cargo_bin("retrorig"))
+        .args(["plan", "--data", s(data_dir()), "--chart", s(chart_file())])
+        .args(["3250 kg", "--elevation", "0", "--temperature", "288"])
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("could not write the answer to stdout") && err.contains("row 7"),
+        "{err}"
+    );
+    assert!(err.contains("GO") || err.contains("UNDECIDED"), "{err}");
+}
+
+/// A mission id the cards' font cannot set is refused at its line, before anything is
+/// planned or written.
+#[test]
+fn a_mission_id_the_font_lacks_is_refused_at_its_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let loads = "id,weight,unit,drop_zone\nA1,2700,kg,North\nA\u{1f4a5},2800,kg,North\n";
+    let out = mission(
+        tmp.path(),
+        loads,
+        Some("drop_zone,elevation_m\nNorth,100\n"),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("loads.csv:3: `id`") && err.contains("U+1F4A5"),
+        "{err}"
+    );
+    assert!(!tmp.path().join("m").exists());
+}
+
+/// A mission's files land on no input of the run: its own loads file named like its
+/// CSV, or a --data directory, are refused before anything is planned (exit 2).
+#[test]
+fn a_mission_onto_its_own_loads_file_or_the_data_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("m2");
+    std::fs::create_dir(&dir).unwrap();
+    let loads = dir.join("mission.csv");
+    let text = "id,weight,unit,drop_zone\nA1,2700,kg,North\n";
+    std::fs::write(&loads, text).unwrap();
+    let zones = tmp.path().join("zones.csv");
+    std::fs::write(&zones, "drop_zone,elevation_m\nNorth,100\n").unwrap();
+    let base = ["plan", "--data", s(data_dir()), "--chart", s(chart_file())];
+    let mut args: Vec<&str> = base.to_vec();
+    args.extend(["--loads", s(&loads), "--zones", s(&zones), "--out", s(&dir)]);
+    refused(&args, &["--out", "mission.csv", "--loads", "an input"]);
+    assert_eq!(std::fs::read_to_string(&loads).unwrap(), text);
+    let mut args: Vec<&str> = base.to_vec();
+    args.extend([
+        "--loads",
+        s(&loads),
+        "--zones",
+        s(&zones),
+        "--out",
+        s(data_dir()),
+    ]);
+    refused(&args, &["--out", "--data", "an input"]);
+    assert!(!data_dir().join("mission.csv").exists());
+}

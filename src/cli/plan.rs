@@ -22,7 +22,7 @@ use super::lookup::{chart_path, held_chart, riggable};
 use super::{case_count, to_json, DataArgs, Failure, McArgs};
 use retrorig::chart::held::HeldChart;
 use retrorig::data::Dataset;
-use retrorig::io::{publish_set, read_manifest, write_atomic, MANIFEST};
+use retrorig::io::{output_clash, publish_set, read_manifest, write_atomic, Input, MANIFEST};
 use retrorig::lookup::{lookup_held, ChartRange, LookupFailure, Weight};
 use retrorig::render::pdf::sheet::render_sheets;
 
@@ -160,8 +160,24 @@ pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
         "plan: no chart to plan from",
         "its validation.json",
     )?;
+    if let Some(card) = &a.card {
+        card_may_land(card, &a, &path)?;
+    }
+    if a.loads.is_some() {
+        // A mission's files land on no input of the run (its own loads file among
+        // them), before anything is planned.
+        let inputs = run_inputs(&a, &path);
+        for name in MISSION_FILES {
+            if let Some(c) = output_clash(&a.out.join(name), &inputs, &MISSION_FILES) {
+                return Err(clash_failure(
+                    &c,
+                    format!("--out {} ({name}): {}", a.out.display(), c.why),
+                ));
+            }
+        }
+    }
     let held = held_chart(&a.data, &data, &path)?;
-    riggable(&data, &path)?;
+    riggable(&data, &held, &path)?;
     if held.rows.iter().any(|r| r.rigging.is_none()) {
         return Err(Failure::usage(format!(
             "--chart {}: a chart CSV gives each rig in words only; give the chart's validation.json, which records every row's whole rig",
@@ -187,6 +203,64 @@ pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
         (None, Some(loads)) => plan_mission(&a, &ctx, &loads, &layout),
         (None, None) => Err(Failure::usage("plan: give a WEIGHT, or --loads FILE.csv")),
     }
+}
+
+/// The card's two files land on nothing they must not: refused (2), naming the flag
+/// and the file, when either is a file another set's manifest vouches for (the
+/// chart's own validation.json or PDF), a manifest or lock, an input of this run
+/// (the chart, a file of `--data` or `--templates`) or a special file.
+fn card_may_land(card: &Path, a: &PlanArgs, chart: &Path) -> Result<(), Failure> {
+    let inputs = run_inputs(a, chart);
+    let json = card.with_extension("json");
+    let own: Vec<String> = [card, json.as_path()]
+        .iter()
+        .filter_map(|p| p.file_name().and_then(|n| n.to_str()).map(String::from))
+        .collect();
+    let own: Vec<&str> = own.iter().map(String::as_str).collect();
+    for target in [card, json.as_path()] {
+        if let Some(c) = output_clash(target, &inputs, &own) {
+            let shown = if target == card {
+                String::new()
+            } else {
+                format!(" (its JSON {})", target.display())
+            };
+            return Err(clash_failure(
+                &c,
+                format!("--card {}{shown}: {}", card.display(), c.why),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// An output refused by [`output_clash`]: a directory or special file in the way is
+/// the file system's (3, as a write onto it would be), any other clash bad usage (2).
+pub(crate) fn clash_failure(c: &retrorig::io::Clash, message: String) -> Failure {
+    if c.in_the_way {
+        Failure::io(message)
+    } else {
+        Failure::usage(message)
+    }
+}
+
+/// The files and directories a plan reads, by flag: what no output of it may land on.
+fn run_inputs<'a>(a: &'a PlanArgs, chart: &'a Path) -> Vec<Input<'a>> {
+    let mut inputs = vec![Input {
+        flag: "--chart",
+        path: chart,
+    }];
+    let given = [
+        ("--data", a.data.data.as_deref()),
+        ("--templates", a.templates.as_deref()),
+        ("--loads", a.loads.as_deref()),
+        ("--zones", a.zones.as_deref()),
+    ];
+    for (flag, path) in given {
+        if let Some(path) = path {
+            inputs.push(Input { flag, path });
+        }
+    }
+    inputs
 }
 
 /// The flag of a condition.
@@ -344,6 +418,11 @@ fn plan_one(
             );
         }
     }
+    super::stream::answer_delivered(&format!(
+        "plan {text}: row {}, {}",
+        card.row.number,
+        card.verdict_words()
+    ))?;
     gate(std::slice::from_ref(&card))
 }
 
@@ -373,11 +452,41 @@ fn gate(cards: &[LoadCard]) -> Result<(), Failure> {
     }
     let mut parts = not_go;
     parts.extend(on_dnr);
+    if parts.len() <= GATE_NAMED {
+        return Err(Failure {
+            code: 1,
+            message: format!("plan: {}", parts.join("; ")),
+        });
+    }
+    // A mission of hundreds of loads is summarised: the count and the first few by
+    // id; every load's verdict is in the mission's files.
+    let first: Vec<String> = cards
+        .iter()
+        .filter(|c| c.plan.verdict != DropVerdict::Go || c.row.verdict != Verdict::Pass)
+        .take(GATE_NAMED)
+        .map(|c| {
+            let id = c.id.clone().unwrap_or_else(|| c.load.words.clone());
+            if c.plan.verdict == DropVerdict::Go {
+                format!("{id} GO on a row marked DO NOT RIG")
+            } else {
+                format!("{id} {}", c.plan.verdict.label())
+            }
+        })
+        .collect();
     Err(Failure {
         code: 1,
-        message: format!("plan: {}", parts.join("; ")),
+        message: format!(
+            "plan: {} of {} loads are not GO on a row the chart passes ({}, and {} more): every load's verdict is in mission.csv and on the summary page",
+            parts.len(),
+            cards.len(),
+            first.join(", "),
+            parts.len() - first.len()
+        ),
     })
 }
+
+/// The most loads a failed gate names one by one.
+const GATE_NAMED: usize = 3;
 
 fn who(c: &LoadCard, what: &str) -> String {
     match &c.id {
@@ -404,6 +513,21 @@ fn plan_mission(
         .map(|p| p.display().to_string())
         .unwrap_or_default();
     let sys = ctx.data.catalogue.system();
+    // Every id and drop zone is set on the cards: a character the font lacks is
+    // refused at its line before anything is planned, not after, naming --out.
+    let texts = loads
+        .iter()
+        .flat_map(|l| [l.id.as_str(), l.drop_zone.as_str()]);
+    if let Some((i, ch)) = retrorig::render::pdf::missing_glyph(texts)
+        .map_err(|e| Failure::usage(format!("--out {}: {e}", a.out.display())))?
+    {
+        let l = &loads[i / 2];
+        let column = if i % 2 == 0 { "id" } else { "drop_zone" };
+        return Err(Failure::usage(format!(
+            "{file}:{}: `{column}`: character {ch:?} (U+{:04X}) is not in the embedded font (DejaVu Sans) the load cards are set in; replace it",
+            l.line, ch as u32
+        )));
+    }
     // Every line's row is found before anything is planned.
     let mut found = Vec::with_capacity(loads.len());
     for l in loads {
@@ -497,5 +621,10 @@ fn plan_mission(
             outln!("wrote {}", a.out.join(name).display());
         }
     }
+    super::stream::answer_delivered(&format!(
+        "{} (every load in {})",
+        summary.words(),
+        a.out.join(MISSION_FILES[1]).display()
+    ))?;
     gate(&cards)
 }
