@@ -662,7 +662,7 @@ fn the_design_command_writes_the_chart_and_fails_strictly() {
         assert!(out.path().join(name).exists(), "{name}");
     }
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(stdout.contains("FAIL"), "{stdout}");
+    assert!(stdout.contains("DO NOT RIG"), "{stdout}");
 }
 
 /// `retrorig lookup WEIGHT` with `args`, run where no `out/validation.json` lies about.

@@ -803,9 +803,10 @@ fn a_plan_whose_stdout_is_full_says_the_answer_on_stderr() {
         .write(true)
         .open("/dev/full")
         .unwrap();
+    let (row, _, _, load) = a_row(true);
     let o = std::process::Command::new(assert_cmd::cargo::cargo_bin("retrorig"))
         .args(["plan", "--data", s(data_dir()), "--chart", s(chart_file())])
-        .args(["3250 kg", "--elevation", "0", "--temperature", "288"])
+        .args([&load, "--elevation", "0", "--temperature", "288"])
         .stdout(full)
         .output()
         .unwrap();
@@ -813,7 +814,7 @@ fn a_plan_whose_stdout_is_full_says_the_answer_on_stderr() {
     assert_eq!(o.status.code(), Some(3), "{err}");
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(
-        err.contains("could not write the answer to stdout") && err.contains("row 7"),
+        err.contains("could not write the answer to stdout") && err.contains(&format!("row {row}")),
         "{err}"
     );
     assert!(err.contains("GO") || err.contains("UNDECIDED"), "{err}");

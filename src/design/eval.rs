@@ -116,17 +116,30 @@ impl Tally {
     pub fn total_cases(&self) -> u64 {
         self.cases + self.ends.iter().map(|e| e.cases).sum::<u64>()
     }
+
+    /// The most cases any of its parts was judged on.
+    pub fn judged_cases(&self) -> u64 {
+        self.ends.iter().map(|e| e.cases).fold(self.cases, u64::max)
+    }
+
+    /// Whether its loads uniform over the row count (not where the row is judged load
+    /// by load and they were not counted).
+    fn uniform_counts(&self) -> bool {
+        self.ends.is_empty() || self.cases > 0
+    }
 }
 
 /// Which parts of a [`Tally`] are brought to more cases.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Parts {
-    /// Every part: the loads uniform over the row and, judged load by load, its ends.
+    /// Every part: the loads uniform over the row and, judged load by load, its ends
+    /// (what the mass slices are counted by).
     All,
     /// Only the parts whose sequential test is still open (a decided test is done).
     Open,
-    /// Judged load by load, the row's ends only (where a rig fails first: what a
-    /// screening compares); otherwise the loads uniform over the row.
+    /// Judged load by load, the row's ends only (where a rig fails first: what the
+    /// screening, refining and the test's first look count); otherwise the loads
+    /// uniform over the row.
     Ends,
 }
 
@@ -189,9 +202,11 @@ impl TallyCache {
     /// Keep `tallies` as the counts of `key` (they only ever grow).
     pub fn put(&self, key: RigKey, tallies: &[Tally]) {
         if let Ok(mut m) = self.0.lock() {
-            let keep = m
-                .get(&key)
-                .is_none_or(|old| old.iter().zip(tallies).all(|(a, b)| b.cases >= a.cases));
+            let keep = m.get(&key).is_none_or(|old| {
+                old.iter()
+                    .zip(tallies)
+                    .all(|(a, b)| b.cases >= a.cases && b.total_cases() >= a.total_cases())
+            });
             if keep {
                 m.insert(key, tallies.to_vec());
             }
@@ -310,9 +325,13 @@ impl Judge<'_> {
         let open = |n: u64, above: &[u64]| {
             parts != Parts::Open || self.verdict_of(n, above) == Verdict::Undecided
         };
+        // Judged load by load, the loads uniform over the row are counted only when
+        // asked for in full (their mass slices tell where to cut a row); a test goes
+        // on with them only where they were counted.
         let uniform = match parts {
             Parts::Ends => trial.ends.is_empty(),
-            Parts::All | Parts::Open => true,
+            Parts::Open => trial.ends.is_empty() || tally.cases > 0,
+            Parts::All => true,
         };
         if uniform && open(tally.cases, &tally.above) {
             self.extend_uniform(trial, ti, tally, cases);
@@ -453,7 +472,11 @@ impl Judge<'_> {
     /// loads uniform over the row and, judged load by load, of each of its ends (a
     /// FAIL of any, else an UNDECIDED of any, else PASS).
     pub fn verdict(&self, tally: &Tally) -> Verdict {
-        let mut v = self.verdict_of(tally.cases, &tally.above);
+        let mut v = if tally.uniform_counts() {
+            self.verdict_of(tally.cases, &tally.above)
+        } else {
+            Verdict::Pass
+        };
         for e in &tally.ends {
             v = match (v, self.verdict_of(e.cases, &e.above)) {
                 (Verdict::Fail, _) | (_, Verdict::Fail) => Verdict::Fail,
@@ -492,11 +515,16 @@ impl Judge<'_> {
                 .map(|(c, &k)| k as f64 / n - c.max_fraction)
                 .fold(f64::NEG_INFINITY, f64::max)
         };
+        let uniform = if tally.uniform_counts() {
+            of(tally.cases, &tally.above)
+        } else {
+            f64::NEG_INFINITY
+        };
         tally
             .ends
             .iter()
             .map(|e| of(e.cases, &e.above))
-            .fold(of(tally.cases, &tally.above), f64::max)
+            .fold(uniform, f64::max)
     }
 }
 

@@ -815,6 +815,7 @@ impl<'a> Designer<'a> {
                 spent.add_search(&outcome, &tried);
                 continue;
             }
+            search.count_slices();
             let searched = Searched {
                 options,
                 search: &search,

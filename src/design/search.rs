@@ -224,18 +224,13 @@ impl<'a> RowSearch<'a> {
         })
     }
 
-    /// Scores of `choices` at `cases`, in their order. A screening (fewer cases than
-    /// refining) of rigs judged load by load counts the row's ends only: a rig fails
-    /// there first, and the mass slices of its loads uniform over the row are read
-    /// only from refined rigs ([`RowSearch::best_part`]).
+    /// Scores of `choices` at `cases`, in their order. Rigs judged load by load count
+    /// the row's ends only: a rig fails there first, and the mass slices of its loads
+    /// uniform over the row are counted only where a row is to be cut
+    /// ([`RowSearch::count_slices`]).
     fn scores(&mut self, choices: &[Choice], cases: u64) -> Vec<f64> {
         let temps = self.all_temps();
-        let parts = if cases < self.budget.refine_cases {
-            Parts::Ends
-        } else {
-            Parts::All
-        };
-        self.extend_with(choices, &temps, cases, parts);
+        self.extend_with(choices, &temps, cases, Parts::Ends);
         choices.iter().map(|c| self.excess(c).0).collect()
     }
 
@@ -311,9 +306,10 @@ impl<'a> RowSearch<'a> {
         let mut verdict;
         let mut first = true;
         loop {
-            // The first look brings every part to the test's first cases (what
-            // refining counted); later ones only the parts still open.
-            let parts = if first { Parts::All } else { Parts::Open };
+            // The first look brings the ends (or, for loads judged together, the row)
+            // to the test's first cases (what refining counted); later ones only the
+            // parts still open.
+            let parts = if first { Parts::Ends } else { Parts::Open };
             self.extend_with(&[c], &open, cases, parts);
             first = false;
             let tallies = &self.tallies[&c];
@@ -349,10 +345,9 @@ impl<'a> RowSearch<'a> {
             verdict,
             excess,
             worst_temperature_k: self.judge.environment.temperatures_k[ti],
-            cases: self
-                .tallies
-                .get(&c)
-                .map_or(0, |ts| ts.iter().map(|t| t.cases).max().unwrap_or(0)),
+            cases: self.tallies.get(&c).map_or(0, |ts| {
+                ts.iter().map(|t| t.judged_cases()).max().unwrap_or(0)
+            }),
         }
     }
 
@@ -510,6 +505,25 @@ impl<'a> RowSearch<'a> {
         self.outcome(passed, found)
     }
 
+    /// Count the loads uniform over the row, to the refining cases, for every rig
+    /// refined or tested whose ends were counted that far: where a row is to be cut,
+    /// their mass slices tell where a part of it passes ([`RowSearch::best_part`]).
+    pub fn count_slices(&mut self) {
+        let refine = self.budget.refine_cases;
+        let mut rigs: Vec<Choice> = self
+            .tallies
+            .iter()
+            .filter(|(_, ts)| {
+                ts.iter()
+                    .all(|t| t.judged_cases() >= refine && t.cases < refine)
+            })
+            .map(|(c, _)| *c)
+            .collect();
+        rigs.sort();
+        let temps = self.all_temps();
+        self.extend_with(&rigs, &temps, refine, Parts::All);
+    }
+
     /// The widest part of the row that a rig refined or tested on it passes with room
     /// (estimate at most [`Budget::part_safety`] × each allowance at every
     /// temperature), such that the part and what is left on either side are each empty
@@ -596,13 +610,13 @@ impl<'a> RowSearch<'a> {
             let most = self
                 .tallies
                 .values()
-                .map(|ts| ts.iter().map(|t| t.cases).min().unwrap_or(0))
+                .map(|ts| ts.iter().map(|t| t.judged_cases()).min().unwrap_or(0))
                 .max()
                 .unwrap_or(0);
             let c = self
                 .tallies
                 .iter()
-                .filter(|(_, ts)| ts.iter().map(|t| t.cases).min().unwrap_or(0) == most)
+                .filter(|(_, ts)| ts.iter().map(|t| t.judged_cases()).min().unwrap_or(0) == most)
                 .map(|(c, _)| (*c, self.excess(c).0))
                 .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
                 .map_or(
