@@ -93,6 +93,8 @@ fn row(i: usize) -> ChartRow {
         .to_string(),
         instead: (verdict != Verdict::Pass)
             .then(|| "refer to the engineering authority".to_string()),
+        in_place_of_rig: (verdict != Verdict::Pass)
+            .then(|| "DO NOT RIG — refer to the engineering authority".to_string()),
         deciding: Some(deciding),
         deciding_words: deciding.words(verdict),
         verdict,

@@ -277,7 +277,7 @@ fn a_load_on_a_row_that_does_not_pass_is_told_its_ballast() {
     let target = (c * (1.0 + 2.0 * sigma)).ceil().min((0.5 * (c + d)).max(c));
     let least = (target - load).ceil() as u64;
     let number = above["row"].as_u64().unwrap();
-    let expect = format!("add at least {least} kg");
+    let expect = format!("add {least}");
     assert!(
         stdout.contains("DO NOT RIG:") && stdout.contains("Instead:"),
         "{stdout}"
@@ -458,4 +458,113 @@ fn a_designed_row_holds_against_a_simulation_of_its_weighed_loads_written_here()
         row["to_kg"]
     );
     assert!(p <= max_fraction + slack, "a PASS row above its limit: {p}");
+}
+
+/// `x` with thousands grouped, as the chart prints a whole number: 1,326.
+fn grouped(x: u64) -> String {
+    let digits = x.to_string();
+    let mut out = String::new();
+    for (k, c) in digits.chars().enumerate() {
+        if k > 0 && (digits.len() - k) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+#[test]
+fn a_row_not_to_rig_shows_its_instruction_in_place_of_a_rig_in_every_output() {
+    let r = run();
+    let rows = r.validation["rows"].as_array().unwrap();
+    let pdf = common::pdftotext(&r.out.join("rigging-chart.pdf"));
+    let flat = pdf.split_whitespace().collect::<Vec<_>>().join(" ");
+    let mut not_rigged = 0;
+    for (i, row) in rows.iter().enumerate() {
+        let number = row["row"].as_u64().unwrap();
+        // The table's line of the row: its number, its pounds and kilograms, then the
+        // rig, or DO NOT RIG and the instruction.
+        let line = pdf
+            .lines()
+            .find(|l| {
+                let t: Vec<&str> = l.split_whitespace().collect();
+                t.len() > 3
+                    && t[0] == number.to_string()
+                    && t[1].contains('–')
+                    && t[2].contains('–')
+            })
+            .unwrap_or_else(|| panic!("row {number} in the table:\n{pdf}"));
+        let after: Vec<&str> = line.split_whitespace().skip(3).collect();
+        let chutes = format!(
+            "{} × {} m",
+            row["parachutes"]["count"], row["parachutes"]["diameter_m"]
+        );
+        if row["verdict"] == "pass" {
+            assert!(line.contains(&chutes), "row {number}: {line}");
+            continue;
+        }
+        not_rigged += 1;
+        assert_eq!(after[..3], ["DO", "NOT", "RIG"], "row {number}: {line}");
+        assert!(!line.contains(&chutes), "row {number} shows a rig: {line}");
+        // lookup --json: no rig, the tried rig only under the engineering fields, and
+        // the instruction the chart gives the load.
+        let (from, to) = (f(&row["from_kg"]), f(&row["to_kg"]));
+        for load in [from.ceil(), (0.5 * (from + to)).round(), to.floor() - 0.5] {
+            if load < from {
+                continue;
+            }
+            let o = common::retrorig()
+                .args(["lookup", &format!("{load} kg"), "--json", "--chart"])
+                .arg(r.out.join("validation.json"))
+                .arg("--data")
+                .arg(&r.data)
+                .output()
+                .expect("runs");
+            assert_eq!(o.status.code(), Some(1));
+            let j: Value = serde_json::from_slice(&o.stdout).expect("json");
+            assert!(j.get("rig").is_none(), "row {number}: a rig in {j}");
+            assert!(
+                j["engineering"]["rig_tried"]["parachutes"].is_string(),
+                "{j}"
+            );
+            let instead = row["instead"].as_str().unwrap();
+            match j["action"].as_str().unwrap() {
+                "ballast" => {
+                    let b = &j["ballast"];
+                    let (least, target) = (f(&b["least_kg"]), f(&b["target_kg"]));
+                    // The rule the README states: at most a quarter of the load.
+                    assert!(least <= 0.25 * load, "{least} kg for {load} kg: {j}");
+                    // The same target in the chart's instead, its reason and the PDF.
+                    let t = grouped(target as u64);
+                    assert!(instead.contains(&format!("ballast to {t}")), "{instead}");
+                    let target_row = format!("row {}", b["row"]);
+                    assert!(line.contains(&t) && line.contains(&target_row), "{line}");
+                    let said = j["instead"].as_str().unwrap();
+                    assert!(
+                        said.contains(&format!("add {}", grouped(least as u64))),
+                        "{said}"
+                    );
+                    assert!(
+                        flat.contains(&format!("ballast the load to {t}")),
+                        "the reason: {t}"
+                    );
+                }
+                "refer" => {
+                    assert!(j["ballast"].is_null(), "{j}");
+                    assert!(
+                        instead.contains("refer to the engineering authority"),
+                        "{instead}"
+                    );
+                    // A load the ballast is not proposed for: the row says so.
+                    if instead.contains("ballast to") {
+                        assert!(instead.contains("for loads of"), "{instead}");
+                        assert!(line.contains("from"), "{line}");
+                    }
+                }
+                other => panic!("row {number}: action {other}"),
+            }
+        }
+        let _ = i;
+    }
+    assert!(not_rigged > 0, "the test range has rows that do not pass");
 }

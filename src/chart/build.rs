@@ -2,7 +2,7 @@
 //! puts the rows in the chart's words, the criteria and envelope as printed, the data
 //! of the figures and the provenance into one [`Chart`].
 
-use crate::chart::ballast::{self, BallastRow};
+use crate::chart::ballast::{self, BallastRow, Rule};
 use crate::chart::model::{
     BandPoint, Chart, ChartRow, ExceedanceCriterion, ExceedancePoint, FileHash, Provenance,
     TemperatureBand, Validation, DO_NOT_RIG, NOT_FOR_RIGGING, RIG,
@@ -239,15 +239,16 @@ pub fn exceed(t: &TemperatureResult, limit: f64) -> (f64, [f64; 2]) {
 /// `rows` with the ballast for the loads of each row that does not pass among its
 /// reasons (a scale of relative error `sd_rel`), and what each such row's riggers do
 /// instead (`None` for a row that passes).
-fn with_ballast(mut rows: Vec<RowResult>, sd_rel: f64) -> (Vec<RowResult>, Vec<Option<String>>) {
+fn with_ballast(mut rows: Vec<RowResult>, sd_rel: f64) -> (Vec<RowResult>, Vec<Option<Rule>>) {
     let plain = BallastRow::of_results(&rows);
     let mut instead = Vec::with_capacity(rows.len());
     for (i, r) in rows.iter_mut().enumerate() {
         if r.verdict == Verdict::Pass {
             instead.push(None);
         } else {
-            r.reasons.push(ballast::reason(&plain, i, sd_rel));
-            instead.push(Some(ballast::instead(&plain, i, sd_rel)));
+            let rule = ballast::row_rule(&plain, i, sd_rel);
+            r.reasons.push(rule.reason(r.row.from_kg));
+            instead.push(Some(rule));
         }
     }
     (rows, instead)
@@ -255,7 +256,8 @@ fn with_ballast(mut rows: Vec<RowResult>, sd_rel: f64) -> (Vec<RowResult>, Vec<O
 
 /// Row `index` of the chart (`last` when no row follows it) in the chart's words, with
 /// what its riggers do instead where it does not pass.
-fn chart_row(index: usize, last: bool, r: &RowResult, instead: Option<String>) -> ChartRow {
+fn chart_row(index: usize, last: bool, r: &RowResult, rule: Option<Rule>) -> ChartRow {
+    let rule = rule.unwrap_or(Rule::Rig);
     let range = MassRange::of_row(r.row.from_kg, r.row.to_kg, last);
     let deciding = r.deciding();
     ChartRow {
@@ -277,7 +279,8 @@ fn chart_row(index: usize, last: bool, r: &RowResult, instead: Option<String>) -
             DO_NOT_RIG
         }
         .to_string(),
-        instead,
+        instead: rule.instead(r.row.from_kg),
+        in_place_of_rig: rule.cell(),
         deciding_words: deciding
             .map_or_else(|| "no criterion judged".to_string(), |d| d.words(r.verdict)),
         deciding,

@@ -265,6 +265,10 @@ pub struct ChartRow {
     /// For a row not to be rigged, what to do instead: the ballast that takes its loads
     /// to a passing row, or the engineering authority. `None` on a PASS.
     pub instead: Option<String>,
+    /// For a row not to be rigged, what its rig cells read in place of a rig: DO NOT
+    /// RIG and the instruction ([`crate::chart::ballast::Rule::cell`]). `None` on a PASS.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub in_place_of_rig: Option<String>,
     /// The figure that decided the verdict (the lower bound of a FAIL, both bounds of
     /// an UNDECIDED, the upper bound of a PASS), with its temperature.
     pub deciding: Option<Deciding>,

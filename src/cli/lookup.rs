@@ -15,7 +15,7 @@ use clap::Args;
 use serde::Serialize;
 
 use super::{to_json, DataArgs, Failure};
-use retrorig::chart::ballast::{Ballast, BallastRow};
+use retrorig::chart::ballast::{row_rule, Ballast, BallastRow, Instruction};
 use retrorig::chart::held::{HeldChart, HeldRig, HeldRow};
 use retrorig::chart::model::{ChartKind, Deciding, FileHash, DO_NOT_RIG};
 use retrorig::data::Dataset;
@@ -69,13 +69,28 @@ struct JsonAnswer<'a> {
     /// The figure that decided the verdict, in the chart's words.
     deciding_figure: &'a str,
     deciding: Option<JsonDeciding>,
-    /// The row's rig (for a row not to be rigged, what it would have been).
-    rig: JsonRig<'a>,
+    /// What this load does: "rig", "ballast" or "refer" (to the engineering
+    /// authority), the chart's rule for its row applied to its weight.
+    action: &'static str,
+    /// The row's rig, only for a row that passes: a row not to be rigged has no rig
+    /// to fit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rig: Option<JsonRig<'a>>,
     /// What to do instead, for a row not to be rigged.
     instead: Option<String>,
     /// The ballast that takes this load to a passing row (`null` on a PASS, or where
     /// no row above passes within a quarter of the load's weight).
     ballast: Option<JsonBallast>,
+    /// For the engineering authority only, on a row not to be rigged: the rig the
+    /// row was tried with and failed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    engineering: Option<JsonEngineering<'a>>,
+}
+
+#[derive(Serialize)]
+struct JsonEngineering<'a> {
+    /// The rig the row was judged with: not to be fitted.
+    rig_tried: JsonRig<'a>,
 }
 
 #[derive(Serialize)]
@@ -322,11 +337,12 @@ fn from_chart(a: &LookupArgs, data: &Dataset, path: &Path, text: &str) -> Result
         )));
     };
     let pass = row.verdict == Verdict::Pass;
-    let ballast = (!pass)
-        .then(|| Ballast::above(&BallastRow::of_held(&held.rows), i, sd_rel))
-        .flatten()
-        .filter(|b| b.practical(w.kg));
-    let instead = (!pass).then(|| instead_words(ballast.as_ref(), &w));
+    let todo = row_rule(&BallastRow::of_held(&held.rows), i, sd_rel).for_load(w.kg);
+    let ballast = match todo {
+        Instruction::Ballast { ballast, .. } => Some(ballast),
+        _ => None,
+    };
+    let instead = todo.instead();
     let chart_words = format!("{} chart {} ({shown})", held.kind.label(), held.id);
     if a.json {
         let range = MassRange::of_row(row.from_kg, row.to_kg, i + 1 == held.rows.len());
@@ -351,9 +367,17 @@ fn from_chart(a: &LookupArgs, data: &Dataset, path: &Path, text: &str) -> Result
             verdict: row.verdict,
             deciding_figure: &row.deciding_words,
             deciding: row.deciding.as_ref().map(JsonDeciding::of),
-            rig: JsonRig::of(&row.rig),
+            action: match todo {
+                Instruction::Rig => "rig",
+                Instruction::Ballast { .. } => "ballast",
+                Instruction::Refer => "refer",
+            },
+            rig: pass.then(|| JsonRig::of(&row.rig)),
             instead: instead.clone(),
             ballast: ballast.as_ref().map(|b| JsonBallast::of(b, w.kg)),
+            engineering: (!pass).then(|| JsonEngineering {
+                rig_tried: JsonRig::of(&row.rig),
+            }),
         };
         outln!("{}", to_json(&answer)?);
     } else {
@@ -374,20 +398,6 @@ fn from_chart(a: &LookupArgs, data: &Dataset, path: &Path, text: &str) -> Result
             row.verdict.label()
         ),
     })
-}
-
-/// What a load in a row not to be rigged does instead: this load's ballast where a
-/// passing row above takes it, then weigh again; or the engineering authority.
-fn instead_words(ballast: Option<&Ballast>, w: &Weight) -> String {
-    ballast.map_or_else(
-        || "no row above this one passes within a quarter of the load's weight: refer to the engineering authority".to_string(),
-        |b| {
-            format!(
-                "{}; weigh the rigged load again and look it up again; or refer to the engineering authority",
-                b.for_load(w.kg)
-            )
-        },
-    )
 }
 
 /// The rigger's card: for a row that passes, its rig and the figure that passed it;

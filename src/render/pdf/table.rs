@@ -37,6 +37,9 @@ pub(crate) struct FittedRow {
     pub index: usize,
     /// One entry per layout column.
     pub cells: Vec<Vec<CellLine>>,
+    /// For a row not to be rigged, the rig columns' one cell: the index of its first
+    /// column and its width, mm (the instruction in place of the rig).
+    pub span: Option<(usize, f64)>,
 }
 
 impl FittedRow {
@@ -167,6 +170,29 @@ fn cell_parts(key: ColumnKey, row: &ChartRow) -> Vec<String> {
     }
 }
 
+/// Whether column `key` holds part of a row's rig.
+fn is_rig(key: ColumnKey) -> bool {
+    matches!(
+        key,
+        ColumnKey::Parachutes
+            | ColumnKey::Primary
+            | ColumnKey::Sustainer
+            | ColumnKey::ProbeM
+            | ColumnKey::DelayS
+    )
+}
+
+/// The rig columns of `layout` where they stand side by side: the first one's index
+/// and their width together, mm.
+fn rig_span(layout: &Layout) -> Option<(usize, f64)> {
+    let idx: Vec<usize> = (0..layout.columns.len())
+        .filter(|&i| is_rig(layout.columns[i].key))
+        .collect();
+    let (&first, &last) = (idx.first()?, idx.last()?);
+    (last - first + 1 == idx.len())
+        .then(|| (first, idx.iter().map(|&i| layout.columns[i].width_mm).sum()))
+}
+
 /// The face a cell is set in: the row number and the Result of a row that does not
 /// pass are bold.
 fn cell_face(key: ColumnKey, row: &ChartRow) -> Face {
@@ -198,11 +224,41 @@ pub(crate) fn fit_rows(
         .iter()
         .enumerate()
         .map(|(index, row)| {
+            // A row not to be rigged shows its instruction in place of its rig: across
+            // the rig columns where they stand together, else a dash in each.
+            let instead = row.in_place_of_rig.as_deref();
+            let span = instead.and(rig_span(layout));
             let cells = layout
                 .columns
                 .iter()
-                .map(|col| {
+                .enumerate()
+                .map(|(k, col)| {
                     let mut lines = Vec::new();
+                    if let (Some(text), true) = (instead, is_rig(col.key)) {
+                        match span {
+                            Some((first, width_mm)) if first == k => {
+                                let wide = Column {
+                                    width_mm,
+                                    align: Align::Left,
+                                    ..col.clone()
+                                };
+                                let fitted = fit_cell(text, Face::CondensedBold, font, &wide, m)
+                                    .ok_or_else(|| RenderError::CellTooWide {
+                                        column: "rig".into(),
+                                        row: row.row,
+                                        text: text.to_string(),
+                                        width_mm,
+                                    })?;
+                                lines.extend(fitted);
+                            }
+                            Some(_) => {}
+                            None => lines.push(CellLine {
+                                text: "—".into(),
+                                scale: 100.0,
+                            }),
+                        }
+                        return Ok(lines);
+                    }
                     for text in cell_parts(col.key, row) {
                         let fitted = fit_cell(&text, cell_face(col.key, row), font, col, m)
                             .ok_or_else(|| RenderError::CellTooWide {
@@ -216,7 +272,7 @@ pub(crate) fn fit_rows(
                     Ok(lines)
                 })
                 .collect::<Result<Vec<_>, RenderError>>()?;
-            Ok(FittedRow { index, cells })
+            Ok(FittedRow { index, cells, span })
         })
         .collect()
 }
@@ -435,19 +491,19 @@ pub(crate) fn draw_rows(
             );
         }
         let first_baseline = y + (g.row_h + g.font_pt * 0.72 * MM_PER_PT) / 2.0;
-        for ((col, left), lines) in layout.columns.iter().zip(&lefts).zip(&fr.cells) {
-            let face = cell_face(col.key, row);
+        for (k, ((col, left), lines)) in
+            layout.columns.iter().zip(&lefts).zip(&fr.cells).enumerate()
+        {
+            let (face, align, width) = match fr.span {
+                Some((first, width)) if first == k => (Face::CondensedBold, Align::Left, width),
+                _ => (cell_face(col.key, row), col.align, col.width_mm),
+            };
             for (k, line) in lines.iter().enumerate() {
                 let color = cell_color(col.key, row, k);
                 let mut run = TextRun::new(&line.text, face, g.font_pt).colored(color);
                 run.scale_percent = line.scale;
                 let baseline = first_baseline + k as f64 * g.line_pitch;
-                c.text(
-                    anchor(col.align, *left, col.width_mm),
-                    baseline,
-                    col.align,
-                    &run,
-                );
+                c.text(anchor(align, *left, width), baseline, align, &run);
             }
         }
         y += h;
@@ -591,6 +647,7 @@ mod tests {
             .enumerate()
             .map(|(index, &n)| FittedRow {
                 index,
+                span: None,
                 cells: vec![vec![
                     CellLine {
                         text: "x".into(),
