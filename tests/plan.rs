@@ -294,7 +294,9 @@ fn conditions_outside_the_envelope_are_named_and_the_plan_still_decides() {
 #[test]
 fn a_load_on_a_row_not_to_be_rigged_gets_its_plan_headed_by_the_rows_verdict() {
     let (row, from, to, load) = a_row(false);
-    let out = plan(&[&load]);
+    let tmp = tempfile::tempdir().unwrap();
+    let pdf = tmp.path().join("card.pdf");
+    let out = plan(&[&load, "--card", s(&pdf)]);
     let text = String::from_utf8_lossy(&out.stdout);
     let first_two: Vec<&str> = text.lines().take(2).collect();
     let range = format!(
@@ -303,15 +305,78 @@ fn a_load_on_a_row_not_to_be_rigged_gets_its_plan_headed_by_the_rows_verdict() {
         retrorig::output::wording::mass(to)
     );
     assert!(first_two[0].contains(&range), "{text}");
+    assert!(first_two[1].starts_with("  DO NOT RIG — "), "{text}");
     assert!(
-        first_two[1].starts_with(&format!("  DO NOT RIG: the chart's row {row} is ")),
+        first_two[1].contains(&format!("The chart's row {row} is ")),
         "{text}"
     );
-    assert!(text.contains("\nPlan: "), "{text}");
+    // No rig to fit and no GO: the instruction, the drop's own figure for the
+    // engineering authority, the rig tried only as the authority's information.
+    assert!(!text.contains("\nPlan: "), "{text}");
+    assert!(!text.contains("\n  Parachutes:"), "{text}");
+    assert!(text.contains("\n  Instead:     "), "{text}");
+    assert!(text.contains("\nFor the engineering authority: this drop's own figure is P(Vi"));
+    assert!(text.contains("\n  Rig tried:   ") && text.contains("not to be fitted"));
     // Not to be rigged on the chart's word, whatever the plan says.
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("DO NOT RIG"), "{err}");
+    // The card read back: DO NOT RIG with the instruction, no GO box, no sign-off,
+    // a box for the authority's decision.
+    let page = pdftotext(&pdf);
+    let flat = page.split_whitespace().collect::<Vec<_>>().join(" ");
+    for absent in ["Rigged by", "Inspected by", "GO:", "Plan "] {
+        assert!(!flat.contains(absent), "{absent:?} on the card:\n{page}");
+    }
+    for present in [
+        "DO NOT RIG —",
+        "Instead",
+        "For the engineering authority",
+        "drop's own figure is P(Vi > 3.5 m/s)",
+        "Rig the row was tried with (not to be fitted): parachutes",
+        "Authority (name)",
+        "Decision reference",
+        "Date",
+    ] {
+        assert!(
+            flat.contains(present),
+            "no {present:?} on the card:\n{page}"
+        );
+    }
+    let card: Value =
+        serde_json::from_slice(&std::fs::read(pdf.with_extension("json")).unwrap()).unwrap();
+    assert!(card.get("rig").is_none(), "{card}");
+    assert_eq!(card["decision"], "DO NOT RIG");
+    assert!(card["engineering"]["rig_tried"]["parachutes"].is_string());
+    // The same instruction, to the kilogram, as lookup gives the same load.
+    let looked = retrorig()
+        .args([
+            "lookup",
+            &load,
+            "--json",
+            "--data",
+            s(data_dir()),
+            "--chart",
+        ])
+        .arg(chart_file())
+        .output()
+        .unwrap();
+    let looked: Value = serde_json::from_slice(&looked.stdout).unwrap();
+    assert_eq!(
+        card["instruction"]["action"], looked["action"],
+        "{card} {looked}"
+    );
+    assert_eq!(card["instead"], looked["instead"]);
+    if looked["action"] == "ballast" {
+        for k in ["least_kg", "most_kg"] {
+            assert_eq!(card["instruction"][k], looked["ballast"][k]);
+        }
+        assert_eq!(
+            card["instruction"]["ballast"]["target_kg"],
+            looked["ballast"]["target_kg"]
+        );
+    }
 }
 
 #[test]
@@ -504,7 +569,19 @@ fn a_mission_writes_a_summary_then_one_card_a_page_and_its_csv() {
         );
     }
     // A2 is on the row the chart does not pass: its card says so first.
-    assert!(pages[2].contains("DO NOT RIG: the chart's row 6 is FAIL"));
+    let flat = |p: &str| p.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(flat(pages[2]).contains("The chart's row 6 is FAIL"));
+    assert!(flat(pages[2]).starts_with("Load card A2") || flat(pages[2]).contains("DO NOT RIG —"));
+    assert!(!flat(pages[2]).contains("Rigged by"), "{}", pages[2]);
+    // The summary counts it apart and says why, on its own line.
+    let summary = flat(pages[0]);
+    assert!(summary.contains("2 DO NOT RIG"), "{summary}");
+    let a2 = pages[0]
+        .lines()
+        .find(|l| l.trim_start().starts_with("A2"))
+        .unwrap_or_else(|| panic!("A2 in {}", pages[0]));
+    assert!(a2.contains("DO NOT") && !a2.contains(" GO "), "{a2}");
+    assert!(summary.contains("row 6 is FAIL in the chart"), "{summary}");
     // B1's drop zone is above the envelope: named on its card.
     assert!(pages[3].contains("2,000 m is above the chart's 1,525 m"));
     let csv = std::fs::read_to_string(dir.join("mission.csv")).unwrap();
@@ -515,7 +592,8 @@ fn a_mission_writes_a_summary_then_one_card_a_page_and_its_csv() {
     assert_eq!(json["loads"].as_array().unwrap().len(), 3);
     let s = &json["summary"];
     let n = |k: &str| s[k].as_u64().unwrap();
-    assert_eq!(n("go") + n("no_go") + n("undecided"), 3);
+    assert_eq!(n("go") + n("no_go") + n("undecided") + n("do_not_rig"), 3);
+    assert_eq!(n("do_not_rig"), 2);
     // Not every load is GO on a passing row (A2's row does not pass): a gate.
     assert_eq!(out.status.code(), Some(1));
     // The same bytes on one thread.

@@ -36,7 +36,7 @@ use retrorig::plan::{
     error_rate, parse_condition, plan_drop, plan_judgements, Condition, DropConditions, DropInputs,
     DropVerdict, Loads, Quantity, Settings,
 };
-use retrorig::verdict::validate::{row_scenario, Verdict};
+use retrorig::verdict::validate::row_scenario;
 
 #[derive(Args, Debug)]
 pub(crate) struct PlanArgs {
@@ -351,19 +351,22 @@ fn plan_one(
 fn gate(cards: &[LoadCard]) -> Result<(), Failure> {
     let not_go: Vec<String> = cards
         .iter()
-        .filter(|c| c.plan.verdict != DropVerdict::Go)
+        .filter(|c| c.rigged() && c.plan.verdict != DropVerdict::Go)
         .map(|c| who(c, c.plan.verdict.label()))
         .collect();
     let on_dnr: Vec<String> = cards
         .iter()
-        .filter(|c| c.plan.verdict == DropVerdict::Go && c.row.verdict != Verdict::Pass)
+        .filter(|c| !c.rigged())
         .map(|c| {
             who(
                 c,
                 &format!(
-                    "GO for this drop, but row {} is {} in the chart: DO NOT RIG unless the engineering authority decides",
+                    "DO NOT RIG: row {} is {} in the chart; {}",
                     c.row.number,
-                    c.row.verdict.label()
+                    c.row.verdict.label(),
+                    c.instead
+                        .as_deref()
+                        .unwrap_or("refer to the engineering authority")
                 ),
             )
         })
@@ -485,7 +488,11 @@ fn plan_mission(
                 c.load.words,
                 c.row.number,
                 c.row.verdict.label(),
-                c.verdict_words()
+                if c.rigged() {
+                    c.verdict_words()
+                } else {
+                    c.instruction.headline()
+                }
             );
             if !c.plan.outside.is_empty() {
                 line += " [outside the chart's envelope]";

@@ -10,8 +10,9 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use crate::chart::ballast::{row_rule, BallastRow, Instruction};
 use crate::chart::held::{HeldChart, HeldRow};
-use crate::chart::model::ChartKind;
+use crate::chart::model::{ChartKind, DO_NOT_RIG};
 use crate::data::Environment;
 use crate::lookup::{load_words, Weight};
 use crate::model::units::kg_to_lb;
@@ -39,7 +40,20 @@ pub struct LoadCard {
     pub load: CardLoad,
     pub chart: CardChart,
     pub row: CardRow,
-    pub rig: CardRig,
+    /// What is done with the load: "GO", "NO GO" or "UNDECIDED" on a row the chart
+    /// passes, "DO NOT RIG" on one it does not (whatever the drop's own figure).
+    pub decision: String,
+    /// The chart's instruction for this load (its row's rule applied to its weight).
+    pub instruction: Instruction,
+    /// What to do instead, for a load not to be rigged.
+    pub instead: Option<String>,
+    /// The rig to fit: only on a row the chart passes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rig: Option<CardRig>,
+    /// For the engineering authority only, on a row not to be rigged: the rig the
+    /// row was tried with, which the plan simulated.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub engineering: Option<CardEngineering>,
     /// Each condition as the plan took it: given, or the data's.
     pub conditions: Vec<CardCondition>,
     pub plan: CardPlan,
@@ -72,6 +86,12 @@ pub struct CardRow {
     pub verdict: Verdict,
     pub instruction: String,
     pub deciding_figure: String,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CardEngineering {
+    /// The rig the row was judged with and failed: not to be fitted.
+    pub rig_tried: CardRig,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -238,8 +258,21 @@ pub struct CardInputs<'a> {
 pub fn load_card(i: &CardInputs<'_>, plan: &DropPlan) -> LoadCard {
     let row: &HeldRow = &i.chart.rows[i.index];
     let last = i.index + 1 == i.chart.rows.len();
-    // The rig the plan simulated: the row's whole rig as the chart records it.
+    // The rig the plan simulated: the row's whole rig as the chart records it; a rig
+    // to fit only where the chart passes the row.
     let rig = rig_of(&plan.result.row);
+    let rigged = row.verdict == Verdict::Pass;
+    let rule = row_rule(
+        &BallastRow::of_held(&i.chart.rows),
+        i.index,
+        i.env.weighing_sd_rel,
+    );
+    let instruction = rule.for_load(i.weight.kg);
+    let decision = if rigged {
+        plan.verdict.label()
+    } else {
+        DO_NOT_RIG
+    };
     LoadCard {
         id: i.id.map(str::to_string),
         drop_zone: i.drop_zone.map(str::to_string),
@@ -262,7 +295,11 @@ pub fn load_card(i: &CardInputs<'_>, plan: &DropPlan) -> LoadCard {
             instruction: row.instruction.clone(),
             deciding_figure: row.deciding_words.clone(),
         },
-        rig,
+        decision: decision.to_string(),
+        instead: instruction.instead(),
+        instruction,
+        rig: rigged.then(|| rig.clone()),
+        engineering: (!rigged).then_some(CardEngineering { rig_tried: rig }),
         conditions: condition_words(i.conditions, i.env, i.own),
         plan: CardPlan {
             verdict: plan.verdict,
@@ -281,7 +318,42 @@ pub fn load_card(i: &CardInputs<'_>, plan: &DropPlan) -> LoadCard {
     }
 }
 
+/// A rig as label–value lines: parachutes, packs, probe mark, delay.
+fn rig_fields(r: &CardRig) -> Vec<(String, String)> {
+    vec![
+        ("Parachutes".into(), r.parachutes.clone()),
+        ("Primary".into(), r.primary.clone()),
+        ("Sustainer".into(), r.sustainer.clone()),
+        (
+            "Probe mark".into(),
+            format!("{} m", wording::setting(r.probe_length_m)),
+        ),
+        ("Delay".into(), format!("{} s", wording::setting(r.delay_s))),
+    ]
+}
+
+/// `s` with its first letter in capitals.
+fn capital(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map_or_else(String::new, |f| f.to_uppercase().chain(c).collect())
+}
+
 impl LoadCard {
+    /// Whether the chart passes the load's row (it has a rig to fit).
+    pub fn rigged(&self) -> bool {
+        self.row.verdict == Verdict::Pass
+    }
+
+    /// A load on a row not to be rigged: its drop's own figure, as information for the
+    /// engineering authority.
+    pub fn drop_figure_words(&self) -> String {
+        format!(
+            "this drop's own figure is {} — information for the authority's decision; the load stays DO NOT RIG until it decides",
+            self.plan.deciding_figure
+        )
+    }
+
     /// The row's verdict as the card heads with it: "PASS — RIG", or
     /// "DO NOT RIG — the chart's row is FAIL: …".
     pub fn row_heading(&self) -> String {
@@ -292,8 +364,8 @@ impl LoadCard {
             )
         } else {
             format!(
-                "{}: the chart's row {} is {}: {}. This plan gives the engineering authority the drop's own figure; it does not change the chart.",
-                self.row.instruction,
+                "{}. The chart's row {} is {}: {}. This plan gives the engineering authority the drop's own figure; it does not change the chart.",
+                self.instruction.headline(),
                 self.row.number,
                 self.row.verdict.label(),
                 self.row.deciding_figure
@@ -356,18 +428,25 @@ impl LoadCard {
             self.load.words, self.row.number, self.row.range
         );
         let _ = writeln!(s, "  {}", self.row_heading());
-        let r = &self.rig;
-        for (k, v) in [
-            ("Parachutes:", r.parachutes.clone()),
-            ("Primary:", r.primary.clone()),
-            ("Sustainer:", r.sustainer.clone()),
-            (
-                "Probe:",
-                format!("{} m", wording::setting(r.probe_length_m)),
-            ),
-            ("Delay:", format!("{} s", wording::setting(r.delay_s))),
-        ] {
-            let _ = writeln!(s, "  {k:<13}{v}");
+        if let Some(r) = &self.rig {
+            for (k, v) in rig_fields(r) {
+                let _ = writeln!(s, "  {:<13}{v}", format!("{k}:"));
+            }
+        }
+        if let Some(instead) = &self.instead {
+            let _ = writeln!(s, "  {:<13}{instead}", "Instead:");
+        }
+        if let Some(e) = &self.engineering {
+            let tried: Vec<String> = rig_fields(&e.rig_tried)
+                .into_iter()
+                .map(|(k, v)| format!("{} {v}", k.to_lowercase()))
+                .collect();
+            let _ = writeln!(
+                s,
+                "  {:<13}{} (for the engineering authority: not to be fitted)",
+                "Rig tried:",
+                tried.join("; ")
+            );
         }
         let _ = writeln!(s, "Drop conditions:");
         for c in &self.conditions {
@@ -387,7 +466,15 @@ impl LoadCard {
         for o in &self.plan.outside {
             let _ = writeln!(s, "  Outside the chart:   {o}");
         }
-        let _ = writeln!(s, "Plan: {}", self.verdict_words());
+        if self.rigged() {
+            let _ = writeln!(s, "Plan: {}", self.verdict_words());
+        } else {
+            let _ = writeln!(
+                s,
+                "For the engineering authority: {}",
+                self.drop_figure_words()
+            );
+        }
         if self.plan.deciding.is_some() {
             let _ = writeln!(s, "  Figure:      {}", self.figure_words());
         }
@@ -432,18 +519,14 @@ impl LoadCard {
             text: self.row_heading(),
             alarm: self.row.verdict != Verdict::Pass,
         });
-        b.push(Block::Heading("Rig".into()));
-        let r = &self.rig;
-        b.push(Block::Fields(vec![
-            ("Parachutes".into(), r.parachutes.clone()),
-            ("Primary".into(), r.primary.clone()),
-            ("Sustainer".into(), r.sustainer.clone()),
-            (
-                "Probe mark".into(),
-                format!("{} m", wording::setting(r.probe_length_m)),
-            ),
-            ("Delay".into(), format!("{} s", wording::setting(r.delay_s))),
-        ]));
+        if let Some(r) = &self.rig {
+            b.push(Block::Heading("Rig".into()));
+            b.push(Block::Fields(rig_fields(r)));
+        }
+        if let Some(instead) = &self.instead {
+            b.push(Block::Heading("Instead".into()));
+            b.push(Block::Text(format!("{}.", capital(instead))));
+        }
         b.push(Block::Heading("Drop conditions".into()));
         let mut conds: Vec<(String, String)> = self
             .conditions
@@ -460,24 +543,56 @@ impl LoadCard {
         for o in &self.plan.outside {
             b.push(Block::Text(format!("Outside the chart's envelope: {o}.")));
         }
-        b.push(Block::Heading("Plan".into()));
-        b.push(Block::Banner {
-            text: self.verdict_words(),
-            alarm: self.plan.verdict != DropVerdict::Go,
-        });
+        if self.rigged() {
+            b.push(Block::Heading("Plan".into()));
+            b.push(Block::Banner {
+                text: self.verdict_words(),
+                alarm: self.plan.verdict != DropVerdict::Go,
+            });
+        } else {
+            b.push(Block::Heading("For the engineering authority".into()));
+            b.push(Block::Text(format!(
+                "{}.",
+                capital(&self.drop_figure_words())
+            )));
+        }
         if self.plan.deciding.is_some() {
             b.push(Block::Text(format!("Figure: {}.", self.figure_words())));
         }
-        for r in &self.plan.reasons {
-            b.push(Block::Text(r.clone()));
+        // A load not to be rigged: its figure says it all (the reasons repeat it).
+        if self.rigged() {
+            for r in &self.plan.reasons {
+                b.push(Block::Text(r.clone()));
+            }
         }
         b.push(Block::Text(format!("Decided: {}.", self.decided_words())));
+        if let Some(e) = &self.engineering {
+            let tried: Vec<String> = rig_fields(&e.rig_tried)
+                .into_iter()
+                .map(|(k, v)| format!("{} {v}", k.to_lowercase()))
+                .collect();
+            b.push(Block::Text(format!(
+                "Rig the row was tried with (not to be fitted): {}.",
+                tried.join("; ")
+            )));
+        }
         b.push(Block::Gap(4.0));
-        b.push(Block::Boxes(vec![
-            "Rigged by".into(),
-            "Inspected by".into(),
-            "Date".into(),
-        ]));
+        if self.rigged() {
+            b.push(Block::Boxes(vec![
+                "Rigged by".into(),
+                "Inspected by".into(),
+                "Date".into(),
+            ]));
+        } else {
+            b.push(Block::Text(
+                "Engineering authority's decision — the load is not rigged without it:".into(),
+            ));
+            b.push(Block::Boxes(vec![
+                "Authority (name)".into(),
+                "Decision reference".into(),
+                "Date".into(),
+            ]));
+        }
         Sheet { blocks: b }
     }
 }
@@ -485,6 +600,17 @@ impl LoadCard {
 /// What decided a load that is not GO, in a few words: "NO GO at 311 K" with the
 /// figure.
 fn what_decided(c: &LoadCard) -> String {
+    if !c.rigged() {
+        return format!(
+            "row {} is {} in the chart: {}",
+            c.row.number,
+            c.row.verdict.label(),
+            c.instruction
+                .headline()
+                .trim_start_matches(DO_NOT_RIG)
+                .trim_start_matches(" — ")
+        );
+    }
     match c.plan.verdict {
         DropVerdict::Go => String::new(),
         _ => c.plan.deciding_figure.clone(),
@@ -498,24 +624,27 @@ pub struct MissionSummary {
     pub go: usize,
     pub no_go: usize,
     pub undecided: usize,
-    /// Loads rigged from a row the chart does not pass.
-    pub do_not_rig_rows: usize,
+    /// Loads on a row the chart does not pass: DO NOT RIG, counted apart from the
+    /// others whatever their drop's own figure.
+    pub do_not_rig: usize,
     /// The chance that any GO of the mission is wrong, at most.
     pub wrong_go_bound: f64,
 }
 
 impl MissionSummary {
     pub fn of(cards: &[LoadCard], wrong_go_bound: f64) -> MissionSummary {
-        let n = |v: DropVerdict| cards.iter().filter(|c| c.plan.verdict == v).count();
+        let n = |v: DropVerdict| {
+            cards
+                .iter()
+                .filter(|c| c.rigged() && c.plan.verdict == v)
+                .count()
+        };
         MissionSummary {
             loads: cards.len(),
             go: n(DropVerdict::Go),
             no_go: n(DropVerdict::NoGo),
             undecided: n(DropVerdict::Undecided),
-            do_not_rig_rows: cards
-                .iter()
-                .filter(|c| c.row.verdict != Verdict::Pass)
-                .count(),
+            do_not_rig: cards.iter().filter(|c| !c.rigged()).count(),
             wrong_go_bound,
         }
     }
@@ -523,12 +652,12 @@ impl MissionSummary {
     /// "3 loads: 2 GO, 1 NO GO, 0 UNDECIDED; 1 on a row the chart does not pass".
     pub fn words(&self) -> String {
         format!(
-            "{} load(s): {} GO, {} NO GO, {} UNDECIDED; {} rigged from a row marked DO NOT RIG in the chart. The chance that any GO of this mission is wrong is at most {}.",
+            "{} load(s): {} GO, {} NO GO, {} UNDECIDED; {} DO NOT RIG (on a row the chart does not pass: not to be rigged unless the engineering authority decides). The chance that any GO of this mission is wrong is at most {}.",
             self.loads,
             self.go,
             self.no_go,
             self.undecided,
-            self.do_not_rig_rows,
+            self.do_not_rig,
             wording::percent(self.wrong_go_bound)
         )
     }
@@ -549,6 +678,7 @@ pub fn results_csv(cards: &[LoadCard]) -> Result<String, csv::Error> {
         "row",
         "row_verdict",
         "instruction",
+        "instead",
         "plan_verdict",
         "deciding_figure",
         "temperature_k",
@@ -573,7 +703,8 @@ pub fn results_csv(cards: &[LoadCard]) -> Result<String, csv::Error> {
             c.row.number.to_string(),
             c.row.verdict.label().to_string(),
             c.row.instruction.clone(),
-            c.plan.verdict.label().to_string(),
+            c.instead.clone().unwrap_or_default(),
+            c.decision.clone(),
             c.plan.deciding_figure.clone(),
             f(d.map(|d| d.temperature_k), 2),
             f(d.map(|d| d.fraction), 6),
@@ -607,7 +738,7 @@ pub fn cards_document(cards: &[LoadCard], summary: Option<&MissionSummary>) -> S
                     c.drop_zone.clone().unwrap_or_default(),
                     c.load.words.clone(),
                     format!("{} ({})", c.row.number, c.row.verdict.label()),
-                    c.plan.verdict.label().to_string(),
+                    c.decision.clone(),
                     what_decided(c),
                     if c.plan.outside.is_empty() {
                         String::new()
@@ -628,9 +759,10 @@ pub fn cards_document(cards: &[LoadCard], summary: Option<&MissionSummary>) -> S
                 ("Envelope".into(), 1.0),
             ],
             rows,
+            marked: cards.iter().map(|c| !c.rigged()).collect(),
         });
         b.push(Block::Text(
-            "“outside”: a condition of the drop zone lies outside the chart's envelope; its card names it. Each load's card follows, one a page.".into(),
+            "Shaded, in bold, with a bar in the margin: DO NOT RIG, a load on a row the chart does not pass — its card gives the instruction and a box for the engineering authority's decision, no sign-off. “outside”: a condition of the drop zone lies outside the chart's envelope; its card names it. Each load's card follows, one a page.".into(),
         ));
         sheets.push(Sheet { blocks: b });
     }

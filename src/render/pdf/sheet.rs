@@ -59,6 +59,9 @@ pub enum Block {
     Table {
         columns: Vec<(String, f64)>,
         rows: Vec<Vec<String>>,
+        /// The rows to mark (a load not to be rigged): shaded, in bold, with a black
+        /// bar in the margin that grey-scale printing keeps. Missing entries: unmarked.
+        marked: Vec<bool>,
     },
     /// Boxes to fill in by hand, each with its label, side by side.
     Boxes(Vec<String>),
@@ -180,7 +183,11 @@ fn block(flow: &mut Flow<'_, '_>, b: &Block) {
             }
             flow.y = top + h + 2.0;
         }
-        Block::Table { columns, rows } => table(flow, columns, rows),
+        Block::Table {
+            columns,
+            rows,
+            marked,
+        } => table(flow, columns, rows, marked),
         Block::Boxes(labels) => {
             let size = f.body;
             let n = labels.len().max(1) as f64;
@@ -215,7 +222,12 @@ fn block(flow: &mut Flow<'_, '_>, b: &Block) {
 
 /// A table: a header row shaded, rows under it wrapped within their columns, the
 /// header repeated on a page the table runs onto.
-fn table(flow: &mut Flow<'_, '_>, columns: &[(String, f64)], rows: &[Vec<String>]) {
+fn table(
+    flow: &mut Flow<'_, '_>,
+    columns: &[(String, f64)],
+    rows: &[Vec<String>],
+    marked: &[bool],
+) {
     let f = flow.ctx.layout.fonts;
     let size = f.table;
     let lh = size * MM_PER_PT * 1.3;
@@ -236,13 +248,16 @@ fn table(flow: &mut Flow<'_, '_>, columns: &[(String, f64)], rows: &[Vec<String>
     let titles: Vec<String> = columns.iter().map(|c| c.0.clone()).collect();
     let header = wrap(flow, &titles, Face::CondensedBold);
     let header_h = lh * header.iter().map(Vec::len).max().unwrap_or(1) as f64 + 1.5;
-    let draw = |flow: &mut Flow<'_, '_>, lines: &[Vec<String>], face: Face, shade: bool| {
+    let draw = |flow: &mut Flow<'_, '_>, lines: &[Vec<String>], face: Face, shade: Option<Rgb>| {
         let h = lh * lines.iter().map(Vec::len).max().unwrap_or(1) as f64 + 1.5;
         flow.room(h);
         let top = flow.y;
         let c = flow.pages_last();
-        if shade {
-            c.fill_rect(left, top, width, h, Rgb::HEADER_FILL);
+        if let Some(fill) = shade {
+            c.fill_rect(left, top, width, h, fill);
+            if fill == Rgb::FAIL_FILL {
+                c.fill_rect(left - 2.4, top + 0.35, 1.6, h - 0.7, Rgb::BLACK);
+            }
         }
         let mut x = left;
         for (cell, w) in lines.iter().zip(&widths) {
@@ -256,19 +271,25 @@ fn table(flow: &mut Flow<'_, '_>, columns: &[(String, f64)], rows: &[Vec<String>
         flow.y = top + h;
     };
     let mut first = true;
-    for r in rows {
-        let lines = wrap(flow, r, Face::Condensed);
+    for (k, r) in rows.iter().enumerate() {
+        let mark = marked.get(k).copied().unwrap_or(false);
+        let face = if mark {
+            Face::CondensedBold
+        } else {
+            Face::Condensed
+        };
+        let lines = wrap(flow, r, face);
         let h = lh * lines.iter().map(Vec::len).max().unwrap_or(1) as f64 + 1.5;
         // A header at the top of the table and of every page it runs onto.
         if first || flow.y + h > flow.ctx.bottom {
             flow.room(header_h + h);
-            draw(flow, &header, Face::CondensedBold, true);
+            draw(flow, &header, Face::CondensedBold, Some(Rgb::HEADER_FILL));
             first = false;
         }
-        draw(flow, &lines, Face::Condensed, false);
+        draw(flow, &lines, face, mark.then_some(Rgb::FAIL_FILL));
     }
     if rows.is_empty() {
-        draw(flow, &header, Face::CondensedBold, true);
+        draw(flow, &header, Face::CondensedBold, Some(Rgb::HEADER_FILL));
     }
     flow.gap(2.0);
 }
