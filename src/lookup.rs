@@ -49,6 +49,27 @@ pub struct ChartRange {
     pub max_kg: f64,
 }
 
+/// How near, in pounds, a weight typed in pounds is taken as the chart's own boundary:
+/// half the 0.1 lb the chart and `lookup` print a boundary's pounds to.
+pub const BOUNDARY_LB: f64 = 0.05;
+
+impl ChartRange {
+    /// `w`, with a weight typed in pounds that is the chart's lightest or heaviest load
+    /// as printed in pounds ("55,115.6 lb" for 25,000 kg) taken as that load, so the
+    /// chart's own boundaries survive the round trip through pounds.
+    pub fn snap(&self, w: Weight) -> Weight {
+        if w.unit != WeightUnit::Lb {
+            return w;
+        }
+        for bound in [self.min_kg, self.max_kg] {
+            if (kg_to_lb(bound) - w.value).abs() <= BOUNDARY_LB {
+                return Weight { kg: bound, ..w };
+            }
+        }
+        w
+    }
+}
+
 impl fmt::Display for ChartRange {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}", MassRange::chart(self.min_kg, self.max_kg))
@@ -255,7 +276,7 @@ pub fn lookup_held(c: &HeldChart, input: &str) -> Result<(Weight, usize), Lookup
         max_kg: ranges.last().map_or(f64::NAN, |r| r.1),
     };
     let fail = |error| LookupFailure { error, range };
-    let weight = parse_weight(input).map_err(fail)?;
+    let weight = range.snap(parse_weight(input).map_err(fail)?);
     let i = find_index(&ranges, weight.kg).map_err(fail)?;
     Ok((weight, i))
 }

@@ -292,6 +292,78 @@ fn conditions_outside_the_envelope_are_named_and_the_plan_still_decides() {
 }
 
 #[test]
+fn a_go_outside_the_envelope_does_not_exit_0() {
+    let (_, _, _, load) = a_row(true);
+    // Just over the envelope's hottest temperature, on a calm day at sea level.
+    let out = plan(&[
+        &load,
+        "--elevation",
+        "0",
+        "--temperature",
+        "313",
+        "--wind",
+        "0..3",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(text.contains("\nPlan: GO: "), "{text}");
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("GO outside the chart's envelope (ground temperature 313 K"),
+        "{err}"
+    );
+}
+
+#[test]
+fn the_charts_own_boundaries_round_trip_through_pounds_and_a_non_chart_is_bad_input() {
+    let v = validation();
+    let rows = v["rows"].as_array().unwrap();
+    let top = rows.last().unwrap()["to_kg"].as_f64().unwrap();
+    let bottom = rows[0]["from_kg"].as_f64().unwrap();
+    for (kg, row) in [(top, rows.len()), (bottom, 1)] {
+        // The boundary as lookup prints it in pounds, to 0.1 lb.
+        let lb = format!("{:.1} lb", kg / 0.453_592_37);
+        let o = retrorig()
+            .args(["lookup", &lb, "--json", "--data", s(data_dir()), "--chart"])
+            .arg(chart_file())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.code().is_some_and(|c| c <= 1), "{lb}: {err}");
+        let j: Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(j["row"]["number"], row as u64, "{lb}: {j}");
+        assert_eq!(j["load"]["kg"], kg, "{lb}: {j}");
+    }
+    // A file that is not a chart: bad input (2), not an unvouched chart (1).
+    let o = retrorig()
+        .args(["lookup", "6600 lb", "--chart", "../README.md"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // A chart its manifest does not vouch for: 1.
+    let tmp = tempfile::tempdir().unwrap();
+    let copy = tmp.path().join("validation.json");
+    std::fs::copy(chart_file(), &copy).unwrap();
+    let o = retrorig()
+        .args(["lookup", "3000 kg", "--data", s(data_dir()), "--chart"])
+        .arg(&copy)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
 fn a_load_on_a_row_not_to_be_rigged_gets_its_plan_headed_by_the_rows_verdict() {
     let (row, from, to, load) = a_row(false);
     let tmp = tempfile::tempdir().unwrap();
@@ -489,6 +561,15 @@ fn bad_conditions_are_refused_in_one_line_naming_the_flag() {
     );
     refused(&with(&["--slope", "steep"]), &["--slope", "steep"]);
     refused(&with(&["--slope", "50"]), &["--slope", "50", "outside"]);
+    // Conditions no drop can have.
+    refused(&with(&["--wind=-3"]), &["--wind", "-3", "outside"]);
+    refused(&with(&["--wind=-3..2"]), &["--wind", "-3", "outside"]);
+    refused(&with(&["--slope", "90"]), &["--slope", "90"]);
+    refused(&with(&["--swing=-90"]), &["--swing", "-90"]);
+    refused(&with(&["--temperature", "0"]), &["--temperature", "0 K"]);
+    refused(&with(&["--temperature=-5"]), &["--temperature"]);
+    refused(&with(&["--pressure", "0"]), &["--pressure", "0 kPa"]);
+    refused(&with(&["--pressure=-10"]), &["--pressure"]);
     refused(&with(&["--temperature", "500"]), &["--temperature", "500"]);
     refused(
         &with(&["--elevation", "300", "--pressure", "90"]),

@@ -218,7 +218,7 @@ pub(crate) fn run(a: LookupArgs) -> Result<(), Failure> {
         min_kg: sys.min_mass_kg,
         max_kg: sys.max_mass_kg,
     };
-    let checked = parse_weight(&text).and_then(|w| {
+    let checked = parse_weight(&text).map(|w| range.snap(w)).and_then(|w| {
         if (range.min_kg..=range.max_kg).contains(&w.kg) {
             Ok(w)
         } else {
@@ -276,17 +276,19 @@ pub(crate) fn held_chart(
     let shown = path.display().to_string();
     let body = retrorig::io::read_regular_text(path)
         .map_err(|e| Failure::unreadable(&e, format!("--chart {shown}: could not read: {e}")))?;
-    retrorig::io::vouch(path, body.as_bytes()).map_err(|e| match e {
-        SetError::Read { .. } | SetError::BadManifest { .. } => {
+    let parsed = HeldChart::parse(&body, &shown);
+    retrorig::io::vouch(path, body.as_bytes()).map_err(|e| match (e, &parsed) {
+        (e @ (SetError::Read { .. } | SetError::BadManifest { .. }), _) => {
             Failure::usage(format!("--chart {e}"))
         }
-        SetError::NotVouched { .. } | SetError::NoManifest { .. } => Failure {
+        // A file that is no chart at all is bad input whatever vouches for it.
+        (_, Err(not_chart)) => Failure::usage(format!("--chart {not_chart}")),
+        (e @ (SetError::NotVouched { .. } | SetError::NoManifest { .. }), Ok(_)) => Failure {
             code: 1,
             message: format!("--chart {e}"),
         },
     })?;
-    let held =
-        HeldChart::parse(&body, &shown).map_err(|e| Failure::usage(format!("--chart {e}")))?;
+    let held = parsed.map_err(|e| Failure::usage(format!("--chart {e}")))?;
     let sources: Vec<FileHash> = data
         .sources
         .iter()

@@ -6,9 +6,10 @@
 //! mission, every load planned, one PDF of load cards after a summary page, a CSV and
 //! a JSON of the results in `--out`.
 //!
-//! Exit codes: 0 GO (every load of a mission GO) on a row the chart passes; 1 NO GO or
-//! UNDECIDED, a GO on a row the chart marks DO NOT RIG (the chart stands until the
-//! engineering authority decides), or no chart vouched for; 2 bad input (a weight, a
+//! Exit codes: 0 GO (every load of a mission GO) on a row the chart passes, every
+//! condition inside the chart's envelope; 1 NO GO or UNDECIDED, a load on a row the
+//! chart marks DO NOT RIG (the chart stands until the engineering authority decides), a
+//! GO with a condition outside the chart's envelope, or no chart vouched for; 2 bad input (a weight, a
 //! condition, a mission line, a chart file that is not one or was made from other
 //! data); 3 the file system failed.
 
@@ -213,16 +214,18 @@ fn weight_text(w: &str, unit: Option<&str>, data: &Dataset) -> Result<String, Fa
         min_kg: sys.min_mass_kg,
         max_kg: sys.max_mass_kg,
     };
-    let checked = retrorig::lookup::parse_weight(&text).and_then(|w| {
-        if (range.min_kg..=range.max_kg).contains(&w.kg) {
-            Ok(w)
-        } else {
-            Err(retrorig::lookup::LookupError::OutOfChart {
-                mass_kg: w.kg,
-                range,
-            })
-        }
-    });
+    let checked = retrorig::lookup::parse_weight(&text)
+        .map(|w| range.snap(w))
+        .and_then(|w| {
+            if (range.min_kg..=range.max_kg).contains(&w.kg) {
+                Ok(w)
+            } else {
+                Err(retrorig::lookup::LookupError::OutOfChart {
+                    mass_kg: w.kg,
+                    range,
+                })
+            }
+        });
     match checked {
         Ok(_) => Ok(text),
         Err(error) => Err(Failure::usage(format!(
@@ -371,11 +374,27 @@ fn gate(cards: &[LoadCard]) -> Result<(), Failure> {
             )
         })
         .collect();
-    if not_go.is_empty() && on_dnr.is_empty() {
+    // A GO in conditions the chart was not validated for is the plan's figure alone:
+    // not the plain GO that exits 0.
+    let outside: Vec<String> = cards
+        .iter()
+        .filter(|c| c.rigged() && c.plan.verdict == DropVerdict::Go && !c.plan.outside.is_empty())
+        .map(|c| {
+            who(
+                c,
+                &format!(
+                    "GO outside the chart's envelope ({})",
+                    c.plan.outside.join("; ")
+                ),
+            )
+        })
+        .collect();
+    if not_go.is_empty() && on_dnr.is_empty() && outside.is_empty() {
         return Ok(());
     }
     let mut parts = not_go;
     parts.extend(on_dnr);
+    parts.extend(outside);
     Err(Failure {
         code: 1,
         message: format!("plan: {}", parts.join("; ")),

@@ -192,7 +192,8 @@ impl Quantity {
             Quantity::Elevation => (-1500.0, 12_000.0),
             Quantity::Pressure => (50.0, 150.0),
             Quantity::Temperature => (150.0, 400.0),
-            Quantity::Wind => (-100.0, 100.0),
+            // A speed: never negative.
+            Quantity::Wind => (0.0, 100.0),
             Quantity::Slope => (-45.0, 45.0),
             Quantity::Swing => (-60.0, 60.0),
         }
