@@ -729,6 +729,43 @@ fn a_bad_mission_line_is_named_and_nothing_is_written() {
 }
 
 #[test]
+fn a_mission_whose_drop_zones_have_no_conditions_is_refused_unless_asked() {
+    let tmp = tempfile::tempdir().unwrap();
+    let loads = "id,weight,unit,drop_zone\nA1,2700,kg,North\nA2,2750,kg,South\nA3,2700,kg,North\n";
+    // No --zones, no condition columns: refused in one line naming the zones.
+    let out = mission(tmp.path(), loads, None);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("North, South have no conditions"), "{err}");
+    assert!(err.contains("--over-the-envelope"), "{err}");
+    assert!(!tmp.path().join("m").exists());
+    // A zone of --zones that gives none: the same, naming that zone only.
+    let out = mission(
+        tmp.path(),
+        loads,
+        Some("drop_zone,wind_mps\nNorth,3\nSouth,\n"),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("zone(s) South have no conditions"), "{err}");
+    // Asked for in so many words: planned, and every such card says so.
+    let out = mission_with(tmp.path(), loads, None, &["--over-the-envelope"]);
+    assert!(matches!(out.status.code(), Some(0 | 1)), "{out:?}");
+    let text = pdftotext(&tmp.path().join("m").join("load-cards.pdf"));
+    let pages: Vec<String> = text
+        .split('\u{c}')
+        .map(|p| p.split_whitespace().collect::<Vec<_>>().join(" "))
+        .collect();
+    for (i, zone) in ["North", "South", "North"].iter().enumerate() {
+        let needle = format!(
+            "Drop zone {zone} has no conditions: planned over the chart's whole envelope, as asked (--over-the-envelope)"
+        );
+        assert!(pages[i + 1].contains(&needle), "{}", pages[i + 1]);
+    }
+}
+
+#[test]
 fn a_mission_is_published_as_one_set_and_never_over_a_chart() {
     let tmp = tempfile::tempdir().unwrap();
     let loads = "id,weight,unit,drop_zone\nA1,2700,kg,North\n";

@@ -85,6 +85,11 @@ pub(crate) struct PlanArgs {
     /// The drop zones' conditions for --loads: drop_zone and the condition columns.
     #[arg(long, value_name = "FILE.csv", requires = "loads")]
     zones: Option<PathBuf>,
+    /// Plan a mission's loads whose drop zones have no conditions (no --zones, no
+    /// condition columns) over the chart's whole envelope, every such card saying so;
+    /// without it such a mission is refused.
+    #[arg(long, requires = "loads")]
+    over_the_envelope: bool,
     /// Where a mission's load-cards.pdf, mission.csv and mission.json go.
     #[arg(
         long,
@@ -433,6 +438,27 @@ fn plan_mission(
             .map_err(|e| Failure::usage(format!("{file}:{}: `weight`: {e}", l.line)))?;
         found.push((w, i));
     }
+    // A drop zone with no conditions is not planned as if it had none to give, unless
+    // asked for in so many words.
+    let mut bare: Vec<&str> = Vec::new();
+    for l in loads {
+        if Quantity::ALL.iter().all(|&q| l.conditions.get(q).is_none())
+            && !bare.contains(&l.drop_zone.as_str())
+        {
+            bare.push(&l.drop_zone);
+        }
+    }
+    if !bare.is_empty() && !a.over_the_envelope {
+        return Err(Failure::usage(format!(
+            "--loads {file}: drop zone(s) {} have no conditions ({}): give them in --zones FILE.csv, or plan them over the chart's whole envelope with --over-the-envelope",
+            bare.join(", "),
+            if a.zones.is_some() {
+                "their lines and their --zones lines give none"
+            } else {
+                "no --zones, and their lines give none"
+            }
+        )));
+    }
     let made: u64 = loads
         .iter()
         .map(|l| {
@@ -456,6 +482,13 @@ fn plan_mission(
             bound,
         )
         .map_err(|m| Failure::usage(format!("{file}:{}: {m}", l.line)))?;
+        let mut card = card;
+        if bare.contains(&l.drop_zone.as_str()) {
+            card.over_the_envelope = Some(format!(
+                "drop zone {} has no conditions: planned over the chart's whole envelope, as asked (--over-the-envelope)",
+                l.drop_zone
+            ));
+        }
         cards.push(card);
     }
     let summary = MissionSummary::of(&cards, bound);

@@ -56,6 +56,10 @@ pub struct LoadCard {
     pub engineering: Option<CardEngineering>,
     /// Each condition as the plan took it: given, or the data's.
     pub conditions: Vec<CardCondition>,
+    /// Where a mission's drop zone had no conditions and was planned over the chart's
+    /// whole envelope as asked: that, in words.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub over_the_envelope: Option<String>,
     pub plan: CardPlan,
 }
 
@@ -301,6 +305,7 @@ pub fn load_card(i: &CardInputs<'_>, plan: &DropPlan) -> LoadCard {
         rig: rigged.then(|| rig.clone()),
         engineering: (!rigged).then_some(CardEngineering { rig_tried: rig }),
         conditions: condition_words(i.conditions, i.env, i.own),
+        over_the_envelope: None,
         plan: CardPlan {
             verdict: plan.verdict,
             deciding_figure: plan.deciding_words.clone(),
@@ -449,6 +454,9 @@ impl LoadCard {
             );
         }
         let _ = writeln!(s, "Drop conditions:");
+        if let Some(o) = &self.over_the_envelope {
+            let _ = writeln!(s, "  {}", capital(o));
+        }
         for c in &self.conditions {
             let name = c.quantity.name();
             let mut label = name[..1].to_uppercase() + &name[1..];
@@ -528,6 +536,12 @@ impl LoadCard {
             b.push(Block::Text(format!("{}.", capital(instead))));
         }
         b.push(Block::Heading("Drop conditions".into()));
+        if let Some(o) = &self.over_the_envelope {
+            b.push(Block::Banner {
+                text: format!("{}.", capital(o)),
+                alarm: false,
+            });
+        }
         let mut conds: Vec<(String, String)> = self
             .conditions
             .iter()
@@ -740,10 +754,10 @@ pub fn cards_document(cards: &[LoadCard], summary: Option<&MissionSummary>) -> S
                     format!("{} ({})", c.row.number, c.row.verdict.label()),
                     c.decision.clone(),
                     what_decided(c),
-                    if c.plan.outside.is_empty() {
-                        String::new()
-                    } else {
-                        "outside".to_string()
+                    match (c.plan.outside.is_empty(), &c.over_the_envelope) {
+                        (false, _) => "outside".to_string(),
+                        (true, Some(_)) => "no conditions: whole envelope".to_string(),
+                        (true, None) => String::new(),
                     },
                 ]
             })
