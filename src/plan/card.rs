@@ -18,7 +18,7 @@ use crate::lookup::{load_words, Weight};
 use crate::model::units::kg_to_lb;
 use crate::montecarlo::sampling::{Scenario, Var};
 use crate::output::wording::{self, MassRange};
-use crate::plan::conditions::{dist_words, Condition, DropConditions, Quantity};
+use crate::plan::conditions::{dist_words, override_words, Condition, DropConditions, Quantity};
 use crate::plan::{DropPlan, DropVerdict};
 use crate::render::pdf::sheet::{Block, Sheet, Sheets};
 use crate::solver::{PackRig, RiggingRow};
@@ -345,6 +345,17 @@ fn capital(s: &str) -> String {
 }
 
 impl LoadCard {
+    /// The conditions as `simulate --set` takes them, each to a millionth (the JSON
+    /// keeps them whole).
+    fn override_words(&self) -> String {
+        self.plan
+            .overrides
+            .iter()
+            .map(|o| override_words(o))
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
     /// Whether the chart passes the load's row (it has a rig to fit).
     pub fn rigged(&self) -> bool {
         self.row.verdict == Verdict::Pass
@@ -464,12 +475,7 @@ impl LoadCard {
             let _ = writeln!(s, "  {label:<21}{}", c.words);
         }
         if !self.plan.overrides.is_empty() {
-            let _ = writeln!(
-                s,
-                "  {:<21}{}",
-                "As simulate --set:",
-                self.plan.overrides.join(" ")
-            );
+            let _ = writeln!(s, "  {:<21}{}", "As simulate --set:", self.override_words());
         }
         for o in &self.plan.outside {
             let _ = writeln!(s, "  Outside the chart:   {o}");
@@ -551,7 +557,7 @@ impl LoadCard {
             })
             .collect();
         if !self.plan.overrides.is_empty() {
-            conds.push(("As simulate --set".into(), self.plan.overrides.join(" ")));
+            conds.push(("As simulate --set".into(), self.override_words()));
         }
         b.push(Block::Fields(conds));
         for o in &self.plan.outside {

@@ -447,6 +447,13 @@ pub fn dist_words(d: Dist, unit: &str) -> String {
     };
     let q = |v: f64| wording::quantity(v, 4);
     match d {
+        Dist::Normal { mean, sd } if sd > 0.0 && sd.is_finite() => {
+            format!(
+                "normal, mean {}{sep}{unit}, σ {}{sep}{unit}",
+                q(mean),
+                wording::quantity(sd, sigma_decimals(sd))
+            )
+        }
         Dist::Uniform { min, max } if min == max => format!("{}{sep}{unit}", q(min)),
         Dist::Uniform { min, max } => format!("uniform {} to {}{sep}{unit}", q(min), q(max)),
         Dist::Normal { mean, sd: 0.0 } => format!("{}{sep}{unit}", q(mean)),
@@ -460,10 +467,55 @@ pub fn dist_words(d: Dist, unit: &str) -> String {
     }
 }
 
+/// The decimals that give a spread `sd` three significant figures (σ 1.43°, σ 0.67
+/// kPa): a σ the data give from a range's ends at 3.5 σ has no more to tell.
+fn sigma_decimals(sd: f64) -> usize {
+    let magnitude = sd.abs().log10().floor();
+    (2.0 - magnitude).clamp(0.0, 6.0) as usize
+}
+
+/// An override `K=V` as a person reads it: V to a millionth, without a float's
+/// artefacts ("M.min=2993.709642", "Af.min=0.865689"); other text as it is.
+pub fn override_words(o: &str) -> String {
+    match o.split_once('=') {
+        Some((k, v)) => match v.parse::<f64>() {
+            Ok(x) if x.is_finite() => format!("{k}={}", (x * 1e6).round() / 1e6),
+            _ => o.to_string(),
+        },
+        None => o.to_string(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::data::Dataset;
+
+    #[test]
+    fn numbers_a_person_reads_carry_no_float_artefacts() {
+        assert_eq!(
+            override_words("M.min=2993.7096420000003"),
+            "M.min=2993.709642"
+        );
+        assert_eq!(
+            override_words("Af.max=0.865689389860323"),
+            "Af.max=0.865689"
+        );
+        assert_eq!(override_words("Vh.min=0"), "Vh.min=0");
+        let d = |sd| dist_words(Dist::Normal { mean: 0.0, sd }, "°");
+        assert_eq!(d(5.0 / 3.5), "normal, mean 0°, σ 1.43°");
+        assert_eq!(d(10.0 / 3.5), "normal, mean 0°, σ 2.86°");
+        assert_eq!(
+            dist_words(
+                Dist::Normal {
+                    mean: 101.325,
+                    sd: 0.67
+                },
+                "kPa"
+            ),
+            "normal, mean 101.325 kPa, σ 0.67 kPa"
+        );
+    }
 
     #[test]
     fn conditions_read_as_written() {
