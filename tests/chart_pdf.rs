@@ -460,11 +460,19 @@ fn check_rows(doc: &Chart, pages: &[String]) {
                 r.verdict.label()
             );
         }
-        assert!(
-            line.contains(&r.parachutes),
-            "row {} parachutes: {line}",
-            i + 1
-        );
+        // A row not to be rigged shows its instruction in place of its rig.
+        let rig_cells = r
+            .in_place_of_rig
+            .as_deref()
+            .map_or(r.parachutes.as_str(), |t| {
+                assert!(
+                    !line.contains(&r.parachutes),
+                    "row {}: a rig to fit: {line}",
+                    i + 1
+                );
+                t.split(" — ").next().unwrap_or(t)
+            });
+        assert!(line.contains(rig_cells), "row {} parachutes: {line}", i + 1);
     }
     // Lines ending in each marker: one a row, and no other line.
     let count = |word: &str| {
