@@ -6,9 +6,10 @@
 //! mission, every load planned, one PDF of load cards after a summary page, a CSV and
 //! a JSON of the results in `--out`.
 //!
-//! Exit codes: 0 GO (every load of a mission GO) on a row the chart passes; 1 NO GO or
-//! UNDECIDED, a GO on a row the chart marks DO NOT RIG (the chart stands until the
-//! engineering authority decides), or no chart vouched for; 2 bad input (a weight, a
+//! Exit codes: 0 GO (every load of a mission GO) on a row the chart passes, every
+//! condition inside the chart's envelope; 1 NO GO or UNDECIDED, a load on a row the
+//! chart marks DO NOT RIG (the chart stands until the engineering authority decides), a
+//! GO with a condition outside the chart's envelope, or no chart vouched for; 2 bad input (a weight, a
 //! condition, a mission line, a chart file that is not one or was made from other
 //! data); 3 the file system failed.
 
@@ -36,7 +37,7 @@ use retrorig::plan::{
     error_rate, parse_condition, plan_drop, plan_judgements, Condition, DropConditions, DropInputs,
     DropVerdict, Loads, Quantity, Settings,
 };
-use retrorig::verdict::validate::{row_scenario, Verdict};
+use retrorig::verdict::validate::row_scenario;
 
 #[derive(Args, Debug)]
 pub(crate) struct PlanArgs {
@@ -84,6 +85,11 @@ pub(crate) struct PlanArgs {
     /// The drop zones' conditions for --loads: drop_zone and the condition columns.
     #[arg(long, value_name = "FILE.csv", requires = "loads")]
     zones: Option<PathBuf>,
+    /// Plan a mission's loads whose drop zones have no conditions (no --zones, no
+    /// condition columns) over the chart's whole envelope, every such card saying so;
+    /// without it such a mission is refused.
+    #[arg(long, requires = "loads")]
+    over_the_envelope: bool,
     /// Where a mission's load-cards.pdf, mission.csv and mission.json go.
     #[arg(
         long,
@@ -287,16 +293,18 @@ fn weight_text(w: &str, unit: Option<&str>, data: &Dataset) -> Result<String, Fa
         min_kg: sys.min_mass_kg,
         max_kg: sys.max_mass_kg,
     };
-    let checked = retrorig::lookup::parse_weight(&text).and_then(|w| {
-        if (range.min_kg..=range.max_kg).contains(&w.kg) {
-            Ok(w)
-        } else {
-            Err(retrorig::lookup::LookupError::OutOfChart {
-                mass_kg: w.kg,
-                range,
-            })
-        }
-    });
+    let checked = retrorig::lookup::parse_weight(&text)
+        .map(|w| range.snap(w))
+        .and_then(|w| {
+            if (range.min_kg..=range.max_kg).contains(&w.kg) {
+                Ok(w)
+            } else {
+                Err(retrorig::lookup::LookupError::OutOfChart {
+                    mass_kg: w.kg,
+                    range,
+                })
+            }
+        });
     match checked {
         Ok(_) => Ok(text),
         Err(error) => Err(Failure::usage(format!(
@@ -430,28 +438,47 @@ fn plan_one(
 fn gate(cards: &[LoadCard]) -> Result<(), Failure> {
     let not_go: Vec<String> = cards
         .iter()
-        .filter(|c| c.plan.verdict != DropVerdict::Go)
+        .filter(|c| c.rigged() && c.plan.verdict != DropVerdict::Go)
         .map(|c| who(c, c.plan.verdict.label()))
         .collect();
     let on_dnr: Vec<String> = cards
         .iter()
-        .filter(|c| c.plan.verdict == DropVerdict::Go && c.row.verdict != Verdict::Pass)
+        .filter(|c| !c.rigged())
         .map(|c| {
             who(
                 c,
                 &format!(
-                    "GO for this drop, but row {} is {} in the chart: DO NOT RIG unless the engineering authority decides",
+                    "DO NOT RIG: row {} is {} in the chart; {}",
                     c.row.number,
-                    c.row.verdict.label()
+                    c.row.verdict.label(),
+                    c.instead
+                        .as_deref()
+                        .unwrap_or("refer to the engineering authority")
                 ),
             )
         })
         .collect();
-    if not_go.is_empty() && on_dnr.is_empty() {
+    // A GO in conditions the chart was not validated for is the plan's figure alone:
+    // not the plain GO that exits 0.
+    let outside: Vec<String> = cards
+        .iter()
+        .filter(|c| c.rigged() && c.plan.verdict == DropVerdict::Go && !c.plan.outside.is_empty())
+        .map(|c| {
+            who(
+                c,
+                &format!(
+                    "GO outside the chart's envelope ({})",
+                    c.plan.outside.join("; ")
+                ),
+            )
+        })
+        .collect();
+    if not_go.is_empty() && on_dnr.is_empty() && outside.is_empty() {
         return Ok(());
     }
     let mut parts = not_go;
     parts.extend(on_dnr);
+    parts.extend(outside);
     if parts.len() <= GATE_NAMED {
         return Err(Failure {
             code: 1,
@@ -460,23 +487,27 @@ fn gate(cards: &[LoadCard]) -> Result<(), Failure> {
     }
     // A mission of hundreds of loads is summarised: the count and the first few by
     // id; every load's verdict is in the mission's files.
+    let plain_go =
+        |c: &LoadCard| c.rigged() && c.plan.verdict == DropVerdict::Go && c.plan.outside.is_empty();
     let first: Vec<String> = cards
         .iter()
-        .filter(|c| c.plan.verdict != DropVerdict::Go || c.row.verdict != Verdict::Pass)
+        .filter(|c| !plain_go(c))
         .take(GATE_NAMED)
         .map(|c| {
             let id = c.id.clone().unwrap_or_else(|| c.load.words.clone());
-            if c.plan.verdict == DropVerdict::Go {
-                format!("{id} GO on a row marked DO NOT RIG")
-            } else {
+            if !c.rigged() {
+                format!("{id} on a row marked DO NOT RIG")
+            } else if c.plan.verdict != DropVerdict::Go {
                 format!("{id} {}", c.plan.verdict.label())
+            } else {
+                format!("{id} GO outside the chart's envelope")
             }
         })
         .collect();
     Err(Failure {
         code: 1,
         message: format!(
-            "plan: {} of {} loads are not GO on a row the chart passes ({}, and {} more): every load's verdict is in mission.csv and on the summary page",
+            "plan: {} of {} loads are not a GO within the envelope on a row the chart passes ({}, and {} more): every load's verdict is in mission.csv and on the summary page",
             parts.len(),
             cards.len(),
             first.join(", "),
@@ -535,6 +566,27 @@ fn plan_mission(
             .map_err(|e| Failure::usage(format!("{file}:{}: `weight`: {e}", l.line)))?;
         found.push((w, i));
     }
+    // A drop zone with no conditions is not planned as if it had none to give, unless
+    // asked for in so many words.
+    let mut bare: Vec<&str> = Vec::new();
+    for l in loads {
+        if Quantity::ALL.iter().all(|&q| l.conditions.get(q).is_none())
+            && !bare.contains(&l.drop_zone.as_str())
+        {
+            bare.push(&l.drop_zone);
+        }
+    }
+    if !bare.is_empty() && !a.over_the_envelope {
+        return Err(Failure::usage(format!(
+            "--loads {file}: drop zone(s) {} have no conditions ({}): give them in --zones FILE.csv, or plan them over the chart's whole envelope with --over-the-envelope",
+            bare.join(", "),
+            if a.zones.is_some() {
+                "their lines and their --zones lines give none"
+            } else {
+                "no --zones, and their lines give none"
+            }
+        )));
+    }
     let made: u64 = loads
         .iter()
         .map(|l| {
@@ -558,6 +610,13 @@ fn plan_mission(
             bound,
         )
         .map_err(|m| Failure::usage(format!("{file}:{}: {m}", l.line)))?;
+        let mut card = card;
+        if bare.contains(&l.drop_zone.as_str()) {
+            card.over_the_envelope = Some(format!(
+                "drop zone {} has no conditions: planned over the chart's whole envelope, as asked (--over-the-envelope)",
+                l.drop_zone
+            ));
+        }
         cards.push(card);
     }
     let summary = MissionSummary::of(&cards, bound);
@@ -609,7 +668,11 @@ fn plan_mission(
                 c.load.words,
                 c.row.number,
                 c.row.verdict.label(),
-                c.verdict_words()
+                if c.rigged() {
+                    c.verdict_words()
+                } else {
+                    c.instruction.headline()
+                }
             );
             if !c.plan.outside.is_empty() {
                 line += " [outside the chart's envelope]";
