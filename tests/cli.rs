@@ -266,10 +266,16 @@ fn tables_and_lookup_answer_from_the_embedded_data() {
     let row = &l["row"];
     assert!(row["from_kg"].as_f64().unwrap() <= kg && kg < row["to_kg"].as_f64().unwrap());
     assert_eq!(l["chart"]["kind"], "solver");
-    // The solver's row for 6,600 lb rigs four 9.8 m canopies (the report's example),
-    // shown beside DO NOT RIG where the chart does not pass it.
-    assert_eq!(l["rig"]["parachutes"], "4 × 9.8 m");
+    // The solver's row for 6,600 lb rigs four 9.8 m canopies (the report's example):
+    // a rig to fit where the chart passes it, else only the engineering fields'.
     let pass = l["verdict"] == "pass";
+    let rig = if pass {
+        &l["rig"]
+    } else {
+        assert!(l.get("rig").is_none(), "{l}");
+        &l["engineering"]["rig_tried"]
+    };
+    assert_eq!(rig["parachutes"], "4 × 9.8 m");
     assert_eq!(l["instruction"], if pass { "RIG" } else { "DO NOT RIG" });
     assert_eq!(o.status.code(), Some(if pass { 0 } else { 1 }));
     let text = retrorig()
