@@ -40,6 +40,20 @@ fn ok(command: &str, data: &Path, out: &Path, extra: &[&str]) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
+/// As [`run`] with `--compare`: it succeeds, or exits 1 after writing only because a
+/// weight that passed in the previous chart no longer does (the comparison's gate; a
+/// changed catalogue may well lose one); its stdout.
+fn compared(command: &str, data: &Path, out: &Path, extra: &[&str]) -> String {
+    let o = run(command, data, out, extra);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        o.status.success()
+            || (o.status.code() == Some(1) && err.contains("weights that passed no longer pass")),
+        "{command} {extra:?}: {err}"
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
 fn json(path: &Path) -> Value {
     serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
 }
@@ -106,7 +120,7 @@ fn design_compare_compares_designed_charts_and_names_the_catalogue_changes() {
 
     let data2 = changed_data(&tmp.path().join("v2"));
     let new = tmp.path().join("new");
-    let stdout = ok(
+    let stdout = compared(
         "design",
         &data2,
         &new,
@@ -336,7 +350,7 @@ fn no_written_output_names_a_directory_of_the_machine() {
     );
     ok("design", &data, &d1, &["--templates", t]);
     let data2 = changed_data(&root.join("v2"));
-    ok(
+    compared(
         "design",
         &data2,
         &d2,

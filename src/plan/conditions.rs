@@ -649,19 +649,22 @@ mod tests {
             .system()
             .environment
             .clone();
+        // A slope range wider than the envelope's either way: possible, and outside at
+        // both ends.
         let c = DropConditions {
-            wind_mps: parse_condition("-100..100").ok(),
+            slope_deg: parse_condition("-20..20").ok(),
             ..DropConditions::default()
         };
         assert_eq!(c.check(), Ok(()));
         let out = c.outside(&env, 101.33, "PASS");
         assert_eq!(out.len(), 1);
         let w = &out[0].words;
-        assert!(w.contains("-100") || w.contains("\u{2212}100"), "{w}");
+        assert!(w.contains("-20") || w.contains("\u{2212}20"), "{w}");
         assert!(
-            w.contains("below") && w.contains("above") && w.contains("100 m/s"),
+            w.contains("below") && w.contains("above") && w.contains("20"),
             "{w}"
         );
+        // A negative wind speed is no condition at all: refused, naming it.
         let c = DropConditions {
             wind_mps: parse_condition("-150..150").ok(),
             ..DropConditions::default()
@@ -671,7 +674,7 @@ mod tests {
             .err()
             .map(|(_, e)| e.to_string())
             .unwrap_or_default();
-        assert!(e.contains("150") && e.contains("both"), "{e}");
+        assert!(e.contains("150"), "{e}");
     }
 
     #[test]
