@@ -122,18 +122,7 @@ pub(super) fn severity(judgements: &[Judgement]) -> (u8, f64) {
     let figure = judgements
         .iter()
         .filter(|j| rank(j.verdict) == worst)
-        .map(|j| {
-            let on = match (j.judged_on, j.verdict) {
-                (JudgedOn::Estimate, _) => j.fraction,
-                (JudgedOn::UpperBound, Verdict::Fail) => j.bounds[0],
-                (JudgedOn::UpperBound, _) => j.bounds[1],
-            };
-            if j.max_fraction > 0.0 {
-                on / j.max_fraction
-            } else {
-                on
-            }
-        })
+        .map(|j| j.share_of_limit(j.verdict))
         .fold(f64::NEG_INFINITY, f64::max);
     (worst, figure)
 }

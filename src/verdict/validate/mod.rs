@@ -129,6 +129,24 @@ pub struct Judgement {
     pub verdict: Verdict,
 }
 
+impl Judgement {
+    /// The figure a `verdict` rests on, as a share of the limit (so that criteria of
+    /// different limits compare): a FAIL's lower bound, otherwise the upper bound, or
+    /// the estimate where the criterion is judged on it.
+    pub fn share_of_limit(&self, verdict: Verdict) -> f64 {
+        let on = match (self.judged_on, verdict) {
+            (JudgedOn::Estimate, _) => self.fraction,
+            (JudgedOn::UpperBound, Verdict::Fail) => self.bounds[0],
+            (JudgedOn::UpperBound, _) => self.bounds[1],
+        };
+        if self.max_fraction > 0.0 {
+            on / self.max_fraction
+        } else {
+            on
+        }
+    }
+}
+
 /// One row at one temperature: where the row is judged load by load, the figures of
 /// the load that decides this temperature (the worst: a FAIL before an UNDECIDED
 /// before a PASS, then the figure nearest or furthest over the limit), with every
@@ -326,18 +344,7 @@ impl RowResult {
             .temperatures
             .iter()
             .flat_map(|t| t.judgements.iter().map(move |j| (t, j)));
-        let key = |j: &Judgement| {
-            let on = match (j.judged_on, self.verdict) {
-                (JudgedOn::Estimate, _) => j.fraction,
-                (JudgedOn::UpperBound, Verdict::Fail) => j.bounds[0],
-                (JudgedOn::UpperBound, _) => j.bounds[1],
-            };
-            if j.max_fraction > 0.0 {
-                on / j.max_fraction
-            } else {
-                on
-            }
-        };
+        let key = |j: &Judgement| j.share_of_limit(self.verdict);
         let wanted = |j: &Judgement| match self.verdict {
             Verdict::Pass => true,
             v => j.verdict == v,
@@ -635,9 +642,9 @@ pub fn validate_loads(
 }
 
 /// Validate every row at every temperature for every load of `acc.loads`
-/// ([`row_loads`]), rows, loads and temperatures in parallel; the result depends only
-/// on the inputs and the seed, never on the thread count. `progress` is called once
-/// per row and temperature whose loads are done.
+/// ([`row_loads`]) as [`validate_loads`] validates one, rows in parallel; the result
+/// depends only on the inputs and the seed, never on the thread count. `progress` is
+/// called once per temperature of each row done.
 pub fn validate_rows(
     base: &Scenario,
     rows: &[RiggingRow],
@@ -646,39 +653,13 @@ pub fn validate_rows(
     plan: &Plan,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<RowResult> {
-    let scenarios: Vec<Scenario> = rows.iter().map(|r| row_scenario(base, r, env)).collect();
-    let loads: Vec<Vec<RowLoad>> = rows.iter().map(|r| row_loads(r, env, acc.loads)).collect();
-    let jobs: Vec<(usize, f64, usize)> = (0..rows.len())
-        .flat_map(|i| {
-            let n = loads[i].len();
-            plan.temperatures_k
-                .iter()
-                .flat_map(move |&t| (0..n).map(move |j| (i, t, j)))
-        })
-        .collect();
-    let results: Vec<TemperatureResult> = jobs
-        .par_iter()
-        .map(|&(i, t, j)| {
-            let load = loads[i][j];
-            let scenario = load_scenario(&scenarios[i], load);
-            let seed = load_seed(plan.seed, &rows[i], load, t);
-            let r = validate_at(&scenario, &rows[i], acc, plan, t, seed);
-            if j + 1 == loads[i].len() {
+    rows.par_iter()
+        .map(|row| {
+            let r = validate_loads(&row_scenario(base, row, env), row, env, acc, plan);
+            for _ in &plan.temperatures_k {
                 progress();
             }
             r
-        })
-        .collect();
-    let mut it = results.into_iter();
-    rows.iter()
-        .zip(&loads)
-        .map(|(row, loads)| {
-            let temps: Vec<_> = plan
-                .temperatures_k
-                .iter()
-                .map(|_| by_load(loads, it.by_ref().take(loads.len()).collect()))
-                .collect();
-            conclude(row, temps)
         })
         .collect()
 }
