@@ -796,10 +796,27 @@ fn the_chart_states_its_claim_per_judgement_and_for_the_whole_chart() {
                 }
             }
         }
-        let text = common::pdftotext(&out.join("rigging-chart.pdf")).replace('\n', " ");
-        let text = text.split_whitespace().collect::<Vec<_>>().join(" ");
+        let pdf = common::pdftotext(&out.join("rigging-chart.pdf"));
+        let words = |t: &str| t.split_whitespace().collect::<Vec<_>>().join(" ");
+        let text = words(&pdf);
         assert!(text.contains("sequential test by betting"), "{family}");
         assert!(text.contains(&format!("{j} judgements")), "{family}");
+        // The title page gives the promise alone, one figure; the method is named in
+        // the engineering part.
+        let title = words(pdf.split('\u{c}').next().unwrap_or_default());
+        let promise = format!(
+            "The chance that any PASS on this chart is wrong is at most {}",
+            if family == "chart" { "2.5 %" } else { "" }
+        );
+        match family {
+            "chart" => assert!(title.contains(&promise), "{title}"),
+            _ => assert!(
+                title.contains("Each PASS on this chart is wrong with probability at most 2.5 %"),
+                "{title}"
+            ),
+        }
+        assert!(!title.contains("sequential test"), "{title}");
+        assert!(!title.contains("judgements"), "{title}");
     }
 }
 
@@ -1137,4 +1154,114 @@ fn the_tail_estimator_goes_on_where_the_first_look_is_open() {
     // The small chart's last row is open at its first look at 311 K (the snapshot of
     // validation.json: 14272 cases, weighted), so at least one judgement went on weighted.
     assert!(weighted >= 1);
+}
+
+/// A chart made from data marked not for rigging (what `design --suggest` publishes)
+/// says so on every page in a banner, in every row's instruction in the PDF, CSV and
+/// validation.json, and its title page still fits on one page; the footer gives the
+/// provenance whole even with the longest seed.
+#[test]
+fn a_chart_not_for_rigging_says_so_on_every_page_and_row() {
+    let tmp = tempfile::tempdir().unwrap();
+    let why = "a catalogue changed by a test: a 5 kN primary motor added to primary-motors.csv, which no maker has been asked for; for study of what such a motor would change, and nothing else";
+    let data = small_data(tmp.path(), |s| s["not_for_rigging"] = why.into());
+    let out = tmp.path().join("out");
+    let seed = u64::MAX.to_string();
+    let o = chart(&data, &out, &["--seed", &seed]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let pdf = common::pdftotext(&out.join("rigging-chart.pdf"));
+    let pages: Vec<&str> = pdf
+        .split('\u{c}')
+        .filter(|p| !p.trim().is_empty())
+        .collect();
+    assert!(pages.len() > 2, "{}", pages.len());
+    let words = |t: &str| t.split_whitespace().collect::<Vec<_>>().join(" ");
+    for (i, page) in pages.iter().enumerate() {
+        let text = words(page);
+        assert!(
+            text.starts_with("NOT FOR RIGGING — study only"),
+            "page {}: {text}",
+            i + 1
+        );
+        // The footer whole: the seed and the template hash are not cut.
+        let footer = page
+            .lines()
+            .rfind(|l| !l.trim().is_empty())
+            .unwrap_or_default();
+        assert!(
+            footer.contains(&format!("seed {seed} · data ")),
+            "page {}: {footer}",
+            i + 1
+        );
+        assert!(!footer.contains('…'), "page {}: {footer}", i + 1);
+    }
+    // The title page gives the reason and fits: its standard notes are on it, and the
+    // next page is the first chart page.
+    let title = words(pages[0]);
+    assert!(
+        title.contains(&format!("NOT FOR RIGGING: {why}")),
+        "{title}"
+    );
+    assert!(title.contains("Standard notes"), "{title}");
+    assert!(words(pages[1]).contains("Rigging chart — "), "{}", pages[1]);
+    // Every row's instruction, wherever a rigger could read one row alone.
+    let v: Value =
+        serde_json::from_slice(&std::fs::read(out.join("validation.json")).unwrap()).unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    for r in rows {
+        assert_eq!(r["instruction"], "NOT FOR RIGGING", "{}", r["row"]);
+    }
+    let csv = std::fs::read_to_string(out.join("rigging-chart.csv")).unwrap();
+    let body: String = csv
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let mut reader = csv::Reader::from_reader(body.as_bytes());
+    let k = reader
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|h| h == "instruction")
+        .unwrap();
+    let instructions: Vec<String> = reader
+        .records()
+        .map(|r| r.unwrap()[k].to_string())
+        .collect();
+    assert_eq!(instructions.len(), rows.len());
+    assert!(
+        instructions.iter().all(|i| i == "NOT FOR RIGGING"),
+        "{instructions:?}"
+    );
+    // On the chart pages: the banner's, and one in each row's Result cell (set on
+    // two lines, "NOT FOR" over "RIGGING", above the verdict).
+    let chart_pages: Vec<String> = pages[1..]
+        .iter()
+        .map(|p| words(p))
+        .filter(|p| p.contains("Rigging chart — "))
+        .collect();
+    assert_eq!(
+        chart_pages
+            .iter()
+            .map(|p| p.matches("RIGGING").count())
+            .sum::<usize>(),
+        chart_pages.len() + rows.len(),
+        "{chart_pages:?}"
+    );
+    // Read back, the mark holds: lookup gives no rig from it.
+    let o = retrorig()
+        .args(["lookup", "3000", "kg", "--chart"])
+        .arg(out.join("validation.json"))
+        .arg("--data")
+        .arg(&data)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(o.stdout.is_empty());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not for rigging"));
 }

@@ -1016,10 +1016,10 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
     );
     let pages = pdf.split('\u{c}').filter(|p| !p.trim().is_empty()).count();
     assert!(pages > 1, "{pages}");
-    // Every page's header, and the title on the title page.
+    // Every page's banner, in place of its running header.
     assert_eq!(
-        pdf.matches("NOT FOR RIGGING — Retrorocket").count(),
-        pages + 1,
+        pdf.matches("NOT FOR RIGGING — study only").count(),
+        pages,
         "{pdf}"
     );
     let (chart_file, data_dir) = (sugg.join("validation.json"), sugg.join("data"));

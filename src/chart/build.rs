@@ -7,7 +7,7 @@ use crate::chart::model::{
     BandPoint, Chart, ChartRow, ExceedanceCriterion, ExceedancePoint, FileHash, Provenance,
     TemperatureBand, Validation, DO_NOT_RIG, NOT_FOR_RIGGING, RIG,
 };
-use crate::data::{Acceptance, Environment, Source};
+use crate::data::{Acceptance, Environment, JudgedOn, LoadCriterion, Source};
 use crate::output::wording::{self, MassRange};
 use crate::solver::{row_number, Tables};
 use crate::verdict::validate::{Claim, RowResult, TemperatureResult, Verdict};
@@ -73,7 +73,7 @@ impl Chart {
                 ),
             ),
             (
-                "Horizontal velocity (wind, swing)".to_string(),
+                "Horizontal velocity (wind)".to_string(),
                 format!("{}–{} m/s, uniform", env.wind_mps[0], env.wind_mps[1]),
             ),
             (
@@ -92,19 +92,29 @@ impl Chart {
             ),
             ("Weighing error".to_string(), weighing(env.weighing_sd_rel)),
         ];
+        // The criteria as a handbook reader takes them; how a judgement is made (the
+        // sequential test and its error rate) is the engineering part's, and the
+        // chart's one figure is its promise ([`Claim::promise`]).
+        let loads = match criteria.loads {
+            LoadCriterion::Each => "for every load weighed into a row",
+            LoadCriterion::Uniform => "for loads spread evenly over a row",
+        };
         let mut criteria_text: Vec<String> = criteria
             .criteria
             .iter()
             .map(|c| {
-                let on = c.judged_on.describe(claim.per_judgement_error_rate);
+                let on = match c.judged_on {
+                    JudgedOn::UpperBound => String::new(),
+                    JudgedOn::Estimate => format!(", judged by {}", c.judged_on.describe(0.0)),
+                };
                 format!(
-                    "At every temperature, {}, judged by {on}.",
+                    "At every temperature and {loads}, {}{on}.",
                     wording::criterion(c.limit_mps, c.max_fraction)
                 )
             })
             .collect();
         if claim.judgements > 0 {
-            criteria_text.push(claim.statement());
+            criteria_text.push(claim.promise());
         }
         Chart {
             title: "Retrorocket soft-landing rigging chart".to_string(),
@@ -145,13 +155,19 @@ impl Chart {
     }
 
     /// The chart marked not for rigging where its data are (`why`, from `system.json`'s
-    /// `not_for_rigging`): the title (every page's header) says so, and the title page,
-    /// the CSV and `validation.json` give the reason.
+    /// `not_for_rigging`): the title and every row's instruction say so, every PDF
+    /// page carries a banner, and the title page, the CSV and `validation.json` give
+    /// the reason.
     pub fn marked(mut self, why: Option<&str>) -> Chart {
         if let Some(why) = why {
             // First, so that a header too narrow for the whole title still shows it.
             self.title = format!("{NOT_FOR_RIGGING} — {}", self.title);
             self.not_for_rigging = Some(why.to_string());
+            // Every row's instruction says so, a PASS's too: the rig on it is for
+            // study, and no reading of one row alone can take it for one to rig.
+            for row in &mut self.rows {
+                row.instruction = NOT_FOR_RIGGING.to_string();
+            }
         }
         self
     }

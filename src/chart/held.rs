@@ -6,7 +6,7 @@
 
 use serde::Serialize;
 
-use crate::chart::model::{ChartKind, Deciding, FileHash, DO_NOT_RIG, RIG};
+use crate::chart::model::{ChartKind, Deciding, FileHash, DO_NOT_RIG, NOT_FOR_RIGGING, RIG};
 use crate::chart::record::{self, Record};
 use crate::data::{Catalogue, JudgedOn};
 use crate::output::cells::read_cell;
@@ -38,7 +38,8 @@ pub struct HeldRow {
     pub to_kg: f64,
     pub rig: HeldRig,
     pub verdict: Verdict,
-    /// [`RIG`] or [`DO_NOT_RIG`], as the chart prints it.
+    /// [`RIG`] or [`DO_NOT_RIG`], as the chart prints it ([`NOT_FOR_RIGGING`] on every
+    /// row of a chart marked so).
     pub instruction: String,
     /// What the chart tells the row's riggers to do instead (rows not to be rigged).
     pub instead: Option<String>,
@@ -90,10 +91,10 @@ fn older(what: &str) -> String {
 
 /// What one row read back must hold, as the data files' rows must: masses, thrusts,
 /// probe length and delay finite and in range, the instruction the chart gives its
-/// verdict, and a deciding figure that says what the verdict says (finite shares in
+/// verdict (or [`NOT_FOR_RIGGING`] on a row of a `marked` chart), and a deciding figure that says what the verdict says (finite shares in
 /// [0, 1], bounds in order, on the right side of the limit). The message names the
 /// field.
-fn check_row(r: &HeldRow) -> Result<(), String> {
+fn check_row(r: &HeldRow, marked: bool) -> Result<(), String> {
     let positive = [
         ("from_kg", r.from_kg),
         ("to_kg", r.to_kg),
@@ -127,7 +128,9 @@ fn check_row(r: &HeldRow) -> Result<(), String> {
     } else {
         DO_NOT_RIG
     };
-    if r.instruction != expected {
+    // A marked chart's rows read NOT FOR RIGGING; one written before they did (or
+    // marked by hand) keeps its verdict's instruction, and is refused by its mark.
+    if r.instruction != expected && !(marked && r.instruction == NOT_FOR_RIGGING) {
         return Err(format!(
             "`instruction`: `{}` for a {} (the chart says {expected} for it): the file was edited",
             r.instruction,
@@ -442,7 +445,8 @@ impl HeldChart {
                 deciding_words: head.deciding_figure,
                 rigging: Some(r.row),
             };
-            check_row(&held).map_err(|m| err(1, format!("rows[{i}] (row {}): {m}", held.row)))?;
+            check_row(&held, not_for_rigging.is_some())
+                .map_err(|m| err(1, format!("rows[{i}] (row {}): {m}", held.row)))?;
             rows.push(held);
         }
         Ok(HeldChart {
@@ -552,7 +556,8 @@ impl HeldChart {
             let row = c
                 .row(&rec, &header, limit)
                 .map_err(|m| err(line, m.clone()))?;
-            check_row(&row).map_err(|m| err(line, format!("row {}: {m}", row.row)))?;
+            check_row(&row, not_for_rigging.is_some())
+                .map_err(|m| err(line, format!("row {}: {m}", row.row)))?;
             rows.push(row);
             lines.push(line);
         }

@@ -260,7 +260,8 @@ pub struct ChartRow {
     pub delay_s: f64,
     /// Pass, fail or undecided.
     pub verdict: Verdict,
-    /// What a rigger does with the row: [`RIG`] for a PASS, [`DO_NOT_RIG`] otherwise.
+    /// What a rigger does with the row: [`RIG`] for a PASS, [`DO_NOT_RIG`] otherwise;
+    /// [`NOT_FOR_RIGGING`] on every row of a chart made from data marked so.
     pub instruction: String,
     /// For a row not to be rigged, what to do instead: the ballast that takes its loads
     /// to a passing row, or the engineering authority. `None` on a PASS.

@@ -488,6 +488,9 @@ fn print_summary(
 ) {
     if !quiet {
         outln!("{}", wrote_line(written));
+        if let Some(why) = &chart.not_for_rigging {
+            outln!("{}: {why}", retrorig::chart::model::NOT_FOR_RIGGING);
+        }
         let claim = &chart.validation.claim;
         outln!("\n{}", claim.promise());
         if explain {

@@ -395,19 +395,23 @@ fn running_texts(
     let right = left + ctx.width();
     let header_base = layout.margins.top + size * MM_PER_PT * 0.95;
     let header = &layout.header;
-    pair(
-        &ctx.frame,
-        c,
-        header_base,
-        (&fill(&header.left, &values), Face::Bold),
-        (&fill(&header.right, &values), Face::Regular),
-    );
-    c.rule(
-        (left, layout.margins.top + lh + 1.0),
-        (right, layout.margins.top + lh + 1.0),
-        0.5,
-        Rgb::GREY,
-    );
+    if ctx.doc.not_for_rigging.is_some() {
+        banner(ctx, c, &fill(&header.right, &values));
+    } else {
+        pair(
+            &ctx.frame,
+            c,
+            header_base,
+            (&fill(&header.left, &values), Face::Bold),
+            (&fill(&header.right, &values), Face::Regular),
+        );
+        c.rule(
+            (left, layout.margins.top + lh + 1.0),
+            (right, layout.margins.top + lh + 1.0),
+            0.5,
+            Rgb::GREY,
+        );
+    }
     let footer_base = layout.page.height_mm - layout.margins.bottom;
     let rule_y = footer_base - lh - 0.6;
     c.rule((left, rule_y), (right, rule_y), 0.5, Rgb::GREY);
@@ -423,8 +427,54 @@ fn running_texts(
     );
 }
 
+/// The words of the banner a chart made from data marked not for rigging carries on
+/// every page, in place of its running header.
+pub const BANNER: &str = "NOT FOR RIGGING — study only";
+
+/// The banner of a chart marked not for rigging: a dark band over the whole header,
+/// from above the header's baseline to just above the content, [`BANNER`] in white
+/// bold at the heading size (smaller if the band is too low for it), and the page's
+/// range (`right`) at the header's size. It takes no room from the content, so a
+/// marked chart is laid out exactly as the chart it studies; it stays dark in grey.
+fn banner(ctx: &Ctx<'_>, c: &mut Canvas<'_>, right: &str) {
+    let layout = ctx.layout;
+    let m = ctx.metrics;
+    let top = (layout.margins.top - 1.5).max(0.0);
+    let height = ctx.top - 1.5 - top;
+    let size = layout.fonts.heading.min(height * 0.55 / MM_PER_PT);
+    let small = layout.fonts.header_footer.min(size);
+    c.fill_rect(ctx.left(), top, ctx.width(), height, Rgb::FAIL_TEXT);
+    let baseline = top + height / 2.0 + 0.36 * size * MM_PER_PT;
+    let pad = 2.0;
+    let room = ctx.width() - 2.0 * pad;
+    // The banner's words whole; the page's range in what is left (the title page and
+    // the chart page's own heading give it in full).
+    let left = shorten(m, BANNER, Face::Bold, size, room);
+    let left_w = m.width_mm(&left, Face::Bold, size);
+    let right = shorten(
+        m,
+        right,
+        Face::Regular,
+        small,
+        (room - left_w - 4.0).max(0.0),
+    );
+    c.text(
+        ctx.left() + pad,
+        baseline,
+        Align::Left,
+        &TextRun::new(&left, Face::Bold, size).colored(Rgb::WHITE),
+    );
+    c.text(
+        ctx.left() + ctx.width() - pad,
+        baseline,
+        Align::Right,
+        &TextRun::new(&right, Face::Regular, small).colored(Rgb::WHITE),
+    );
+}
+
 /// Draws `left` flush left and `right` flush right on one baseline. When both do
-/// not fit, the longer one is shortened with "…" (the full texts are on the title
+/// not fit, both are squeezed to at most [`MIN_RUNNING_SQUEEZE`], and past that the
+/// longer one is shortened with "…" (the full texts are on the title
 /// page; page numbers are short and so survive).
 fn pair(
     ctx: &Frame<'_>,
@@ -438,34 +488,47 @@ fn pair(
     let room = ctx.width() - 6.0;
     let left_w = m.width_mm(left, left_face, size);
     let right_w = m.width_mm(right, right_face, size);
-    let (left_text, right_text) = if left_w + right_w <= room {
-        (left.to_string(), right.to_string())
+    // Squeezed a little before anything is cut: a footer's provenance is read whole
+    // (a long seed, a long title).
+    let scale = (100.0 * room / (left_w + right_w)).min(100.0);
+    let (left_text, right_text, scale) = if scale >= MIN_RUNNING_SQUEEZE {
+        (left.to_string(), right.to_string(), scale)
     } else if left_w >= right_w {
         let keep = right_w.min(room / 2.0);
         (
             shorten(m, left, left_face, size, room - keep),
             shorten(m, right, right_face, size, keep),
+            100.0,
         )
     } else {
         let keep = left_w.min(room / 2.0);
         (
             shorten(m, left, left_face, size, keep),
             shorten(m, right, right_face, size, room - keep),
+            100.0,
         )
+    };
+    let run = |text, face| TextRun {
+        scale_percent: scale,
+        ..TextRun::new(text, face, size)
     };
     c.text(
         ctx.left(),
         baseline,
         Align::Left,
-        &TextRun::new(&left_text, left_face, size),
+        &run(&left_text, left_face),
     );
     c.text(
         ctx.left() + ctx.width(),
         baseline,
         Align::Right,
-        &TextRun::new(&right_text, right_face, size),
+        &run(&right_text, right_face),
     );
 }
+
+/// The narrowest a running header or footer is squeezed to, percent, before its
+/// longer text is cut with "…".
+const MIN_RUNNING_SQUEEZE: f64 = 80.0;
 
 /// `text`, cut with "…" to fit `width_mm`.
 fn shorten(m: &Metrics, text: &str, face: Face, size: f64, width_mm: f64) -> String {

@@ -180,6 +180,7 @@ pub(crate) struct Rgb(pub f32, pub f32, pub f32);
 
 impl Rgb {
     pub(crate) const BLACK: Rgb = Rgb(0.0, 0.0, 0.0);
+    pub(crate) const WHITE: Rgb = Rgb(1.0, 1.0, 1.0);
     pub(crate) const GREY: Rgb = Rgb(0.35, 0.35, 0.35);
     pub(crate) const RULE: Rgb = Rgb(0.72, 0.72, 0.72);
     pub(crate) const FAIL_FILL: Rgb = Rgb(0.98, 0.80, 0.80);

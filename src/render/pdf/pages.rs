@@ -3,7 +3,7 @@
 //! Each builder appends its pages to the [`Book`].
 
 use crate::chart::compare;
-use crate::chart::model::{Chart, Verdict, DO_NOT_RIG};
+use crate::chart::model::{Chart, Verdict, DO_NOT_RIG, NOT_FOR_RIGGING};
 use crate::data::JudgedOn;
 use crate::output::plot::{self, PlotSpec};
 use crate::output::wording::{self, MassRange};
@@ -27,13 +27,21 @@ pub(super) fn title_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     let f = &ctx.layout.fonts;
     let mut flow = Flow::new(ctx);
     flow.gap(4.0);
-    flow.paragraph(&doc.title, Face::Bold, f.title, 0.0, None);
+    // A chart not for rigging says so in the banner over every page (its title there
+    // is the banner's); the title page adds the reason, in the room the title's
+    // prefix would take.
+    let mark = format!("{NOT_FOR_RIGGING} — ");
+    let title = match &doc.not_for_rigging {
+        Some(_) => doc.title.strip_prefix(&mark).unwrap_or(&doc.title),
+        None => &doc.title,
+    };
+    flow.paragraph(title, Face::Bold, f.title, 0.0, None);
     if let Some(why) = &doc.not_for_rigging {
-        flow.gap(1.5);
+        flow.gap(1.0);
         flow.paragraph(
-            &format!("{}: {why}", crate::chart::model::NOT_FOR_RIGGING),
+            &format!("{NOT_FOR_RIGGING}: {why}"),
             Face::Bold,
-            f.heading,
+            f.body,
             0.0,
             None,
         );
@@ -66,12 +74,13 @@ pub(super) fn title_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
 
 fn summary_pairs(doc: &Chart) -> Vec<(String, String)> {
     let s = doc.summary();
-    let mut pairs = vec![
-        ("Rigging rows".to_string(), s.rows.to_string()),
-        ("Pass".to_string(), s.passed.to_string()),
-        ("Fail".to_string(), s.failed.to_string()),
-        ("Undecided".to_string(), s.undecided.to_string()),
-    ];
+    let mut pairs = vec![(
+        "Rigging rows".to_string(),
+        format!(
+            "{}: {} PASS, {} FAIL, {} UNDECIDED",
+            s.rows, s.passed, s.failed, s.undecided
+        ),
+    )];
     if s.failed + s.undecided > 0 {
         pairs.push((
             "Attention".to_string(),
@@ -102,11 +111,11 @@ fn provenance_pairs(doc: &Chart, sections: Sections) -> Vec<(String, String)> {
                 p.tool_version
             ),
         ),
-        ("Seed".to_string(), p.seed.to_string()),
         (
-            "Cases".to_string(),
+            "Seed and cases".to_string(),
             format!(
-                "{} per row and temperature at the first look",
+                "seed {}; {} cases per row and temperature at the first look",
+                p.seed,
                 wording::count(p.cases_per_row_temperature)
             ),
         ),
@@ -579,7 +588,7 @@ pub(super) fn exceedance_page<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<
         }
     };
     let caption = format!(
-        "One marker for every row, at the middle of its mass range and at the temperature whose judgement decided its verdict: the estimated share of landings faster than {limit} m/s, with a whisker from the sequential test's lower to its upper bound ({both} confidence together, each end at {each}). A row passes when its upper bound is at or below the dashed criterion line ({max} %){estimate}. Both axes are logarithmic.",
+        "One marker for every row, placed at the middle of its mass range, for the temperature and load whose judgement decided its verdict: the estimated share of landings faster than {limit} m/s, with a whisker from the sequential test's lower to its upper bound ({both} confidence together, each end at {each}). A row passes when its upper bound is at or below the dashed criterion line ({max} %){estimate}. Both axes are logarithmic.",
         limit = ctx.values.get("limit").cloned().unwrap_or_default(),
         both = wording::confidence(1.0 - 2.0 * alpha),
         each = wording::confidence(1.0 - alpha),
@@ -603,6 +612,22 @@ pub(super) fn exceedance_page<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<
     flow.heading("Exceedance against mass", f.heading);
     flow.paragraph(&caption, Face::Regular, f.body, 0.0, None);
     flow.gap(1.0);
+    let claim = &doc.validation.claim;
+    if claim.judgements > 0 {
+        // The statistical method, named once, here in the engineering part; the title
+        // page gives only its promise.
+        flow.paragraph(
+            &format!(
+                "How the verdicts were decided: {} (The method and its assumptions: the tool's docs/reliability.md.)",
+                claim.statement()
+            ),
+            Face::Regular,
+            f.body,
+            0.0,
+            None,
+        );
+        flow.gap(1.0);
+    }
     flow.paragraph(&named, Face::Bold, f.body, 0.0, None);
     flow.gap(2.0);
     let top = flow.y;

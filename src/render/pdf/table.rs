@@ -2,7 +2,7 @@
 //! (squeezing slightly, then wrapping at " + " or spaces), pagination by height,
 //! and drawing one page of rows with a repeated column header.
 
-use crate::chart::model::{Chart, ChartRow, Deciding, Verdict};
+use crate::chart::model::{Chart, ChartRow, Deciding, Verdict, RIG};
 use crate::data::JudgedOn;
 use crate::output::wording;
 use crate::render::layout::{Align, Column, ColumnKey, Layout, RowsPerPage, MM_PER_PT};
@@ -159,11 +159,12 @@ fn deciding_cell(d: &Deciding, verdict: Verdict) -> String {
 }
 
 /// The lines a cell is made of before fitting: one text, except the Result cell of a
-/// row that does not pass, which reads its instruction (DO NOT RIG) above its verdict,
+/// row that does not pass (or of any row of a chart not for rigging), which reads its
+/// instruction (DO NOT RIG, NOT FOR RIGGING) above its verdict,
 /// so that the row reads as one not to rig without the shading (which grey-scale
 /// printing nearly loses).
 fn cell_parts(key: ColumnKey, row: &ChartRow) -> Vec<String> {
-    if key == ColumnKey::Verdict && row.verdict != Verdict::Pass {
+    if key == ColumnKey::Verdict && (row.verdict != Verdict::Pass || row.instruction != RIG) {
         vec![row.instruction.clone(), row.verdict.label().to_string()]
     } else {
         vec![cell_text(key, row)]
@@ -196,7 +197,9 @@ fn rig_span(layout: &Layout) -> Option<(usize, f64)> {
 /// The face a cell is set in: the row number and the Result of a row that does not
 /// pass are bold.
 fn cell_face(key: ColumnKey, row: &ChartRow) -> Face {
-    if matches!(key, ColumnKey::Verdict | ColumnKey::Row) && row.verdict != Verdict::Pass {
+    if matches!(key, ColumnKey::Verdict | ColumnKey::Row)
+        && (row.verdict != Verdict::Pass || row.instruction != RIG)
+    {
         Face::CondensedBold
     } else {
         Face::Condensed
