@@ -142,10 +142,26 @@ fn check(files: &[&'static str]) {
             .args(&args)
             .output()
             .expect("runs");
+        if args == ["design"] && out.status.success() {
+            pictures_show(&dir.path().join("out/validation.json"), &mut failures);
+        }
         let printed: Vec<String> = String::from_utf8_lossy(&out.stdout)
             .lines()
             .map(|l| l.trim_end().to_string())
             .collect();
+        // What a person reads first fits a terminal's page: design's and chart's
+        // default summaries (their detail is behind --explain).
+        let summary = matches!(args[0].as_str(), "design" | "chart")
+            && !args.iter().any(|a| a == "--explain");
+        if summary && printed.len() > TERMINAL_LINES {
+            failures.push(format!(
+                "{}:{} `{}` prints {} lines, more than a terminal's {TERMINAL_LINES}",
+                b.file,
+                b.line,
+                b.args.join(" "),
+                printed.len()
+            ));
+        }
         let stderr = String::from_utf8_lossy(&out.stderr);
         let mut expected = b.expected.clone();
         let closing = expected
@@ -207,6 +223,25 @@ fn check(files: &[&'static str]) {
         return;
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n\n"));
+}
+
+/// The lines of a terminal's page (the classic 80 × 24).
+const TERMINAL_LINES: usize = 24;
+
+/// The chart pictures in docs/img are of the chart the README's `design` makes:
+/// docs/img/shown.txt (written by docs/img/regenerate.sh with them) names its id.
+fn pictures_show(validation: &Path, failures: &mut Vec<String>) {
+    let record: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(validation).expect("design wrote its chart"))
+            .expect("validation.json");
+    let made = record["chart_id"].as_str().unwrap_or_default();
+    let shown = read("docs/img/shown.txt");
+    if shown.trim() != made {
+        failures.push(format!(
+            "docs/img shows chart {}, the README's design makes {made}: run docs/img/regenerate.sh",
+            shown.trim()
+        ));
+    }
 }
 
 /// A block's lines rewritten from what its command printed: as many lines before and

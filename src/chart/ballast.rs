@@ -8,7 +8,7 @@
 use serde::Serialize;
 
 use crate::chart::held::HeldRow;
-use crate::chart::model::DO_NOT_RIG;
+use crate::chart::model::{DO_NOT_RIG, REFER};
 use crate::model::units::kg_to_lb;
 use crate::output::wording::{self, MassRange};
 use crate::solver::row_number;
@@ -190,9 +190,6 @@ pub enum Instruction {
     /// Refer it to the engineering authority.
     Refer,
 }
-
-/// Why a load is referred.
-const REFER: &str = "refer to the engineering authority";
 
 /// The rule of row `index` of `rows` with a scale of relative error `sd_rel`.
 pub fn row_rule(rows: &[BallastRow], index: usize, sd_rel: f64) -> Rule {

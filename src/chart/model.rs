@@ -123,6 +123,80 @@ impl Chart {
             undecided: count(Verdict::Undecided),
         }
     }
+
+    /// The rows not to rig as runs of neighbours that share one instruction (the same
+    /// ballast target, or the engineering authority), lightest first: what a rigger
+    /// with a load on one of them does, in one line a run. The terminal's summary and
+    /// the PDF's instructions page both list these.
+    pub fn not_to_rig_runs(&self) -> Vec<InstructionRun> {
+        let mut runs: Vec<InstructionRun> = Vec::new();
+        for r in self.rows.iter().filter(|r| r.verdict != Verdict::Pass) {
+            let instead = r.instead.clone().unwrap_or_else(|| REFER.to_string());
+            match runs.last_mut() {
+                Some(run)
+                    if run.last_row + 1 == r.row
+                        && run.instead == instead
+                        && run.instruction == r.instruction =>
+                {
+                    run.last_row = r.row;
+                    run.range.to_kg = r.range.to_kg;
+                    run.range.to_lb = r.range.to_lb;
+                }
+                _ => runs.push(InstructionRun {
+                    first_row: r.row,
+                    last_row: r.row,
+                    range: r.range,
+                    instruction: r.instruction.clone(),
+                    instead,
+                }),
+            }
+        }
+        runs
+    }
+}
+
+/// What a row not to rig says to do when it gives no ballast: refer the load.
+pub const REFER: &str = "refer to the engineering authority";
+
+/// Neighbouring rows not to rig that share one instruction ([`Chart::not_to_rig_runs`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct InstructionRun {
+    /// The first row's number.
+    pub first_row: usize,
+    /// The last row's number (the first's for a run of one).
+    pub last_row: usize,
+    /// From the first row's lightest weight to the last row's heaviest.
+    pub range: MassRange,
+    /// The rows' instruction ([`DO_NOT_RIG`], or [`NOT_FOR_RIGGING`]).
+    pub instruction: String,
+    /// What to do instead: the ballast and the row it takes the load to, or
+    /// [`REFER`].
+    pub instead: String,
+}
+
+impl InstructionRun {
+    /// "row 7" or "rows 2–4".
+    pub fn rows(&self) -> String {
+        if self.first_row == self.last_row {
+            format!("row {}", self.first_row)
+        } else {
+            format!("rows {}–{}", self.first_row, self.last_row)
+        }
+    }
+}
+
+impl std::fmt::Display for InstructionRun {
+    /// "rows 2–4, 919–980 kg (2,027–2,161 lb): DO NOT RIG — ballast to …".
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}, {}: {} — {}",
+            self.rows(),
+            self.range,
+            self.instruction,
+            self.instead
+        )
+    }
 }
 
 /// The impact-velocity exceedance criterion: at most `max_fraction` of landings faster

@@ -14,11 +14,11 @@ use retrorig::chart::catalogue::CatalogueRecord;
 use retrorig::chart::compare::{compare, report_text, weights_lost, ChartKind, Previous};
 use retrorig::chart::identity::holds_designed_set;
 use retrorig::chart::model::{Chart, Summary};
-use retrorig::data::System;
+use retrorig::data::{LoadCriterion, System};
 use retrorig::io::{lock_run, LockError, RunLock, SetError, Stage};
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::engine::RunPlan;
-use retrorig::output::wording::MassRange;
+use retrorig::output::wording::{self, MassRange};
 use retrorig::render::export::{
     export_all_with, ChangesCsv, CsvChart, ExportError, Exporter, JsonValidation, PdfChart,
 };
@@ -67,6 +67,12 @@ pub(crate) struct ChartJobArgs {
     /// PDF's change page.
     #[arg(long, value_name = "DIR")]
     pub(crate) compare: Option<PathBuf>,
+    /// Print the engineering detail: the claim's method and, for every row not
+    /// passing, its deciding figure (and with `design`, the bounds that held it back,
+    /// how its landings fail and its braking); all of it is in the chart's files
+    /// either way.
+    #[arg(long)]
+    pub(crate) explain: bool,
 }
 
 #[derive(Args, Debug)]
@@ -244,7 +250,7 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
         attach_changes(&mut chart, previous)?;
     }
     let (written, s) = write_chart(&a.job.out, &chart, &layout, &[])?;
-    print_summary(&chart, &written, a.job.quiet);
+    print_summary(&chart, &written, a.job.quiet, a.job.explain);
     if !a.job.quiet {
         errln!(
             "rows {}, passed {}, failed {}, undecided {} — {:.1} s",
@@ -465,29 +471,76 @@ fn fault_at(fault: Option<&str>, stage: Stage<'_>) -> std::io::Result<()> {
     }
 }
 
-/// The files written (not with `quiet`), the rows that do not pass and the changes.
-fn print_summary(chart: &Chart, written: &[PathBuf], quiet: bool) {
-    for p in written.iter().filter(|_| !quiet) {
-        outln!("wrote {}", p.display());
-    }
+/// What `chart` prints, in the shape `design` prints it: the files written, the chart's
+/// promise, the rows and kilograms passing (none of them with `quiet`), the changes
+/// against `--compare`'s chart, then one line per run of rows not to rig; with
+/// `explain` the claim's method and each such row's deciding figure.
+fn print_summary(chart: &Chart, written: &[PathBuf], quiet: bool, explain: bool) {
     if !quiet {
-        outln!("\n{}", chart.validation.claim.statement());
+        outln!("{}", wrote_line(written));
+        if let Some(why) = &chart.not_for_rigging {
+            outln!("{}: {why}", retrorig::chart::model::NOT_FOR_RIGGING);
+        }
+        let claim = &chart.validation.claim;
+        outln!("\n{}", claim.promise());
+        if explain {
+            outln!("{}", claim.statement());
+        }
+        outln!("{}", passing_line(chart));
     }
     // The change report first: its verdict changes are what a re-run is for.
     print_changes(chart);
-    print_not_passing(chart, "Rows that do not pass", &|_| Vec::new());
+    print_not_passing(chart, "Rows that do not pass", &|_| Vec::new(), !explain);
 }
+
+/// The rows and weight that pass, and under which criterion: "67 of 108 rows pass;
+/// 8,928 of 24,100 kg do not (every load of a row judged)".
+pub(crate) fn passing_line(chart: &Chart) -> String {
+    let rows = &chart.validation.rows;
+    let pass = rows.iter().filter(|r| r.verdict == Verdict::Pass).count();
+    let not: f64 = rows
+        .iter()
+        .filter(|r| r.verdict != Verdict::Pass)
+        .map(|r| r.row.to_kg - r.row.from_kg)
+        .sum();
+    let span = chart.validation.max_mass_kg - chart.validation.min_mass_kg;
+    let criterion = match chart.validation.criteria.loads {
+        LoadCriterion::Each => "every load of a row judged",
+        LoadCriterion::Uniform => "loads uniform over each row, the report's criterion",
+    };
+    format!(
+        "{pass} of {} rows pass; {} of {} kg do not ({criterion}).",
+        rows.len(),
+        wording::mass(not),
+        wording::mass(span)
+    )
+}
+
+/// `wrote out/: rigging-chart.pdf, …, chart-set.json`: the set's files in one line.
+pub(crate) fn wrote_line(written: &[PathBuf]) -> String {
+    let dir = written
+        .first()
+        .and_then(|p| p.parent())
+        .map_or_else(String::new, |d| format!("{}/", d.display()));
+    let mut names: Vec<String> = written
+        .iter()
+        .filter_map(|p| p.file_name())
+        .map(|n| n.to_string_lossy().into_owned())
+        .collect();
+    names.push(retrorig::io::MANIFEST.to_string());
+    format!("wrote {dir}: {}", names.join(", "))
+}
+
+/// The most runs of rows not to rig a default summary prints: with its other lines,
+/// the summary stays within a terminal's page; the rest are counted.
+const COMPACT_RUNS: usize = 8;
 
 /// The rows of `chart` that do not pass under `heading`, one line each as every output
 /// words them — the row, DO NOT RIG, the verdict and its deciding figure — then what
 /// to do instead, then the lines `more` gives for the row (0-based in `chart.rows`).
-pub(crate) fn print_not_passing(chart: &Chart, heading: &str, more: &dyn Fn(usize) -> Vec<String>) {
-    print_not_passing_as(chart, heading, more, false);
-}
-
-/// [`print_not_passing`]; `compact`: one line a row, its weights and what to do instead
-/// (the deciding figure stays in the chart's files).
-pub(crate) fn print_not_passing_as(
+/// `compact`: one line for each run of rows with one instruction ([`Chart::not_to_rig_runs`]),
+/// the first [`COMPACT_RUNS`] of them; the deciding figures stay in the chart's files.
+pub(crate) fn print_not_passing(
     chart: &Chart,
     heading: &str,
     more: &dyn Fn(usize) -> Vec<String>,
@@ -502,20 +555,24 @@ pub(crate) fn print_not_passing_as(
         return;
     }
     outln!("\n{heading} ({}):", not_passing.len());
-    for r in not_passing {
-        if compact {
-            let instead = r
-                .instead
-                .clone()
-                .unwrap_or_else(|| "refer to the engineering authority".to_string());
-            outln!(
-                "  row {}, {}: {} — {instead}",
-                r.row,
-                r.range,
-                r.instruction
-            );
-            continue;
+    if compact {
+        let lines: Vec<String> = chart
+            .not_to_rig_runs()
+            .iter()
+            .map(ToString::to_string)
+            .collect();
+        for line in lines.iter().take(COMPACT_RUNS) {
+            outln!("  {line}");
         }
+        if lines.len() > COMPACT_RUNS {
+            outln!(
+                "  … and {} more (every row: rigging-chart.csv, the chart's pages, or --explain)",
+                lines.len() - COMPACT_RUNS
+            );
+        }
+        return;
+    }
+    for r in not_passing {
         outln!(
             "  row {}, {}: {} — {}: {}",
             r.row,

@@ -10,14 +10,14 @@ use std::time::Instant;
 use clap::Args;
 
 use super::chart::{
-    attach_changes, compare_gate, hold_out, load_layout, previous_chart, print_changes,
-    print_not_passing_as, progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs,
-    DEFAULT_ROW_CASES,
+    attach_changes, compare_gate, hold_out, load_layout, passing_line, previous_chart,
+    print_changes, print_not_passing, progress_bar, strict_gate, validation_plan, write_chart,
+    wrote_line, ChartJobArgs, DEFAULT_ROW_CASES,
 };
 use super::{Failure, McArgs};
 use retrorig::chart::compare::ChartKind;
 use retrorig::chart::model::Chart;
-use retrorig::data::{DataFiles, Dataset, LoadCriterion, DATA_FILE_NAMES};
+use retrorig::data::{DataFiles, Dataset, DATA_FILE_NAMES};
 use retrorig::design::floor::{join_narrow, RowFloor};
 use retrorig::design::output::{assemble, JsonFile};
 use retrorig::design::result::DesignReport;
@@ -28,7 +28,7 @@ use retrorig::render::export::KNOWN_FILES;
 use retrorig::render::layout::Layout;
 use retrorig::solver::Tables;
 use retrorig::suggest::{suggest, suggested_chart, words, Suggestions, Trial};
-use retrorig::verdict::validate::{whole_batches, Plan, Verdict};
+use retrorig::verdict::validate::{whole_batches, Plan};
 
 #[derive(Args, Debug)]
 pub(crate) struct DesignArgs {
@@ -41,11 +41,6 @@ pub(crate) struct DesignArgs {
     /// first change that certifies those rows, with its data, to OUT/suggested/.
     #[arg(long)]
     pub(crate) suggest: bool,
-    /// Print the engineering detail: the claim's method and every row not passing with
-    /// the bounds that held it back, how its landings fail and its braking (all of it
-    /// is in design.json either way).
-    #[arg(long)]
-    pub(crate) explain: bool,
 }
 
 /// The search's budget: it follows `--cases`, or the plain first look when it is not
@@ -130,7 +125,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         &written,
         started.elapsed().as_secs_f64(),
         a.job.quiet,
-        a.explain,
+        a.job.explain,
     );
     if !kept.is_empty() {
         outln!("\nRows of the chart it replaces whose weights this design did not pass:");
@@ -433,47 +428,6 @@ fn write_suggestion(
     Ok(())
 }
 
-/// The rows and weight that pass, and under which criterion: "67 of 108 rows pass;
-/// 8,928 of 24,100 kg do not (every load of a row judged)".
-fn passing_line(chart: &Chart) -> String {
-    let rows = &chart.validation.rows;
-    let pass = rows.iter().filter(|r| r.verdict == Verdict::Pass).count();
-    let not: f64 = rows
-        .iter()
-        .filter(|r| r.verdict != Verdict::Pass)
-        .map(|r| r.row.to_kg - r.row.from_kg)
-        .sum();
-    let span = chart.validation.max_mass_kg - chart.validation.min_mass_kg;
-    let criterion = match chart.validation.criteria.loads {
-        LoadCriterion::Each => "every load of a row judged",
-        LoadCriterion::Uniform => "loads uniform over each row, the report's criterion",
-    };
-    format!(
-        "{pass} of {} rows pass; {} of {} kg do not ({criterion}).",
-        rows.len(),
-        wording::mass(not),
-        wording::mass(span)
-    )
-}
-
-/// The files written and the closing totals (neither with `quiet`), the chart's claim,
-/// the changes against `--compare`'s chart (as `chart` prints them), and the rows that
-/// do not pass.
-/// `wrote out/: rigging-chart.pdf, …, chart-set.json`: the set's files in one line.
-fn wrote_line(written: &[PathBuf]) -> String {
-    let dir = written
-        .first()
-        .and_then(|p| p.parent())
-        .map_or_else(String::new, |d| format!("{}/", d.display()));
-    let mut names: Vec<String> = written
-        .iter()
-        .filter_map(|p| p.file_name())
-        .map(|n| n.to_string_lossy().into_owned())
-        .collect();
-    names.push(retrorig::io::MANIFEST.to_string());
-    format!("wrote {dir}: {}", names.join(", "))
-}
-
 /// What `design` prints: by default a screen — the files written, the chart's promise
 /// in one sentence, the rows and kilograms passing, one line per row not to rig and
 /// the settings budget table; with `explain` the claim's method and every row's
@@ -525,7 +479,7 @@ fn print_summary(
                 })
         }
     };
-    print_not_passing_as(chart, heading, &detail, !explain);
+    print_not_passing(chart, heading, &detail, !explain);
     if quiet {
         return;
     }

@@ -452,7 +452,7 @@ fn card(
             row.row,
             row.verdict.label(),
             row.deciding_words,
-            instead.unwrap_or("refer to the engineering authority"),
+            instead.unwrap_or(retrorig::chart::model::REFER),
         )
     }
 }
