@@ -333,7 +333,9 @@ fn expected_pages(pages: &[String]) -> usize {
         (1..1 + chart.len()).collect::<Vec<_>>(),
         "chart pages follow the title page"
     );
-    1 + chart.len() + 1 + 1 + 1 + 1
+    // Title, chart pages, what to do instead (one page), the annex's divider, the
+    // reasons, the bands, the exceedance page, the changes.
+    1 + chart.len() + 1 + 1 + 1 + 1 + 1 + 1
 }
 
 #[test]
@@ -573,8 +575,10 @@ fn chart_without_failures_or_changes_has_no_reason_or_change_page() {
     doc.changes = None;
     let bytes = pdf::render(&doc, &layout).expect("render");
     let pages = pdftotext(&write_temp("chart-all-pass.pdf", &bytes));
-    assert_eq!(pages.len(), expected_pages(&pages) - 2);
+    // No instructions page, no reasons, no changes.
+    assert_eq!(pages.len(), expected_pages(&pages) - 3);
     assert!(!pages.join("").contains("Rows that do not pass"));
+    assert!(!pages.join("").contains("A load on a row marked DO NOT RIG"));
 }
 
 #[test]
@@ -719,10 +723,11 @@ fn an_empty_model_still_renders() {
     });
     let bytes = pdf::render(&doc, &layout).expect("render");
     let pages = pdftotext(&write_temp("chart-empty.pdf", &bytes));
-    // Title, the empty chart page, the (empty) change page.
-    assert_eq!(pages.len(), 3);
+    // Title, the empty chart page, the annex's divider, the (empty) change page.
+    assert_eq!(pages.len(), 4);
     assert!(pages[1].contains("no rows"));
-    assert!(pages[2].contains("No row changed"));
+    assert!(first_content_line(&pages[2]).starts_with("Engineering annex"));
+    assert!(pages[3].contains("No row changed"));
 }
 
 /// A chart whose first `failing` rows fail, each with four reasons ending
@@ -760,79 +765,70 @@ fn first_content_line(page: &str) -> &str {
         .trim()
 }
 
-/// What a chart page's reasons line starts with.
-const REASONS_LINE: &str = "Reasons for the rows marked DO NOT RIG:";
-
-/// (rows, pages) pairs of a chart page's reasons line: "Reasons for the rows marked
-/// DO NOT RIG: rows 1–3, 5 on page 9, 7 on page 10." or "… rows 1–40 on pages 9–14."
-fn reasons_pointers(page: &str) -> Vec<(Vec<usize>, Vec<usize>)> {
-    let flat = page.split_whitespace().collect::<Vec<_>>().join(" ");
-    let Some(at) = flat.find(REASONS_LINE) else {
-        return Vec::new();
-    };
-    let rest = &flat[at + REASONS_LINE.len()..];
-    let rest = &rest[..rest.find('.').unwrap_or(rest.len())];
-    let mut out = Vec::new();
+/// The rows of an instructions page's entries: "Rows 2–4 · …" and "Row 7 · …".
+fn instruction_rows(page: &str) -> Vec<usize> {
     let mut rows = Vec::new();
-    let words: Vec<&str> = rest.split_whitespace().collect();
-    let mut k = 0;
-    while k < words.len() {
-        let w = words[k].trim_end_matches(',');
-        if w == "page" || w == "pages" {
-            let p = words.get(k + 1).map_or("", |p| p.trim_end_matches(','));
-            let pages: Vec<usize> = match p.split_once('–') {
-                Some((a, b)) => (a.parse().unwrap_or(0)..=b.parse().unwrap_or(0)).collect(),
-                None => vec![p.parse().unwrap_or(0)],
-            };
-            out.push((std::mem::take(&mut rows), pages));
-            k += 2;
+    for line in page.lines().map(str::trim) {
+        let Some(rest) = line
+            .strip_prefix("Rows ")
+            .or_else(|| line.strip_prefix("Row "))
+        else {
             continue;
-        }
-        if let Some((a, b)) = w.split_once('–') {
-            if let (Ok(a), Ok(b)) = (a.parse::<usize>(), b.parse::<usize>()) {
-                rows.extend(a..=b);
+        };
+        let Some((numbers, _)) = rest.split_once(" · ") else {
+            continue;
+        };
+        match numbers.split_once('–') {
+            Some((a, b)) => {
+                if let (Ok(a), Ok(b)) = (a.parse::<usize>(), b.parse::<usize>()) {
+                    rows.extend(a..=b);
+                }
             }
-        } else if let Ok(n) = w.parse::<usize>() {
-            rows.push(n);
+            None => rows.extend(numbers.parse::<usize>().ok()),
         }
-        k += 1;
     }
-    out
+    rows
 }
 
+/// Each chart page with a row marked DO NOT RIG names the page of the rigger's part
+/// that says what to do instead, and that page has an entry for every such row; the
+/// reasons follow in the annex, behind its divider.
 #[test]
-fn each_chart_page_names_the_page_of_its_rows_reasons() {
+fn each_chart_page_names_the_page_of_what_to_do_instead() {
     let layout = Layout::embedded().expect("layout");
     let doc = many_reasons(&layout, 60);
     let bytes = pdf::render(&doc, &layout).expect("render");
     let pages = pdftotext(&write_temp("chart-reasons.pdf", &bytes));
     let chart_pages = chart_page_numbers(&pages);
     assert!(chart_pages.len() >= 2);
-    let mut named = Vec::new();
+    let instead = pages
+        .iter()
+        .position(|p| first_content_line(p).starts_with("A load on a row marked DO NOT RIG"))
+        .expect("an instructions page");
+    assert_eq!(
+        instead,
+        chart_pages.last().map_or(0, |p| p + 1),
+        "after the chart"
+    );
+    let instruction_pages: Vec<&String> = pages[instead..]
+        .iter()
+        .take_while(|p| !first_content_line(p).starts_with("Engineering annex"))
+        .collect();
+    let listed: Vec<usize> = instruction_pages
+        .iter()
+        .flat_map(|p| instruction_rows(p))
+        .collect();
+    let pointer = match instruction_pages.len() {
+        1 => format!("what to do instead, page {}", instead + 1),
+        n => format!("what to do instead, pages {}–{}", instead + 1, instead + n),
+    };
     for &p in &chart_pages {
-        let pointers = reasons_pointers(&pages[p]);
+        let flat = pages[p].split_whitespace().collect::<Vec<_>>().join(" ");
+        assert!(flat.contains(&pointer), "chart page {}: {flat}", p + 1);
         assert!(
-            !pointers.is_empty(),
-            "chart page {} names no reasons page",
-            p + 1
+            !flat.contains("(FAIL),") && !flat.contains("Not passing on this page"),
+            "the line repeats the Result column: {flat}"
         );
-        assert!(
-            !pages[p].contains("(FAIL),") && !pages[p].contains("Not passing on this page"),
-            "the reasons line repeats the Result column: {}",
-            pages[p]
-        );
-        for (rows, at) in pointers {
-            for n in rows {
-                assert!(
-                    at.iter().any(|&page| pages
-                        .get(page.wrapping_sub(1))
-                        .is_some_and(|t| t.contains(&format!("Row {n} ·")))),
-                    "chart page {} sends row {n} to page(s) {at:?}, which do not hold its reasons",
-                    p + 1
-                );
-                named.push(n);
-            }
-        }
     }
     let failing: Vec<usize> = doc
         .rows
@@ -840,11 +836,14 @@ fn each_chart_page_names_the_page_of_its_rows_reasons() {
         .filter(|r| r.verdict != Verdict::Pass)
         .map(|r| r.row)
         .collect();
-    named.sort_unstable();
-    assert_eq!(named, failing, "every marked row is sent to its reasons");
-    // The reasons take several pages, so not every row can be on the first of them.
-    let first_reasons = chart_pages.last().map_or(0, |p| p + 2);
-    assert!(!pages[first_reasons - 1].contains("Row 58 ·"));
+    for n in &failing {
+        assert!(listed.contains(n), "row {n} has no entry: {listed:?}");
+    }
+    // The divider, then the reasons, which take several pages.
+    let divider = instead + instruction_pages.len();
+    assert!(first_content_line(&pages[divider]).starts_with("Engineering annex"));
+    assert!(first_content_line(&pages[divider + 1]).starts_with("Rows that do not pass"));
+    assert!(!pages[divider + 1].contains("Row 58 ·"));
 }
 
 #[test]
@@ -1100,8 +1099,10 @@ fn the_gutter_is_on_the_binding_side_of_every_page() {
     }
 }
 
-/// `"sections": "rigger"` prints the title page, the chart pages and the reasons
-/// alone, numbered as printed; those pages are the full chart's first pages.
+/// `"sections": "rigger"` prints the rigger's part alone — the title page, the chart
+/// pages and what to do instead for the rows not to rig — numbered as printed; those
+/// pages are the full chart's first pages, and the full chart goes on with the
+/// engineering annex behind its divider.
 #[test]
 fn the_riggers_section_prints_alone_with_its_own_page_numbers() {
     let notes = include_str!("../templates/notes.md");
@@ -1123,23 +1124,18 @@ fn the_riggers_section_prints_alone_with_its_own_page_numbers() {
     assert_eq!(chart, chart_page_numbers(&full), "the same chart pages");
     let n = rigger.len();
     assert!(n < full.len());
-    // After the chart pages, the reasons pages, each beginning with an entry.
-    let reasons = &rigger[1 + chart.len()..];
-    assert!(!reasons.is_empty(), "the reasons are printed");
-    for (k, page) in reasons.iter().enumerate() {
-        let first = first_content_line(page);
-        assert!(
-            (k == 0 && first.starts_with("Rows that do not pass")) || first.starts_with("Row "),
-            "page {} is not a reasons page: {first:?}",
-            2 + chart.len() + k
-        );
-    }
+    // After the chart pages, what to do instead.
+    let instead = &rigger[1 + chart.len()..];
+    assert!(!instead.is_empty(), "the instructions are printed");
+    assert!(first_content_line(&instead[0]).starts_with("A load on a row marked DO NOT RIG"));
     assert!(
-        full[n].contains("Impact velocity against ambient temperature"),
-        "the full chart goes on with its plots where the rigger's section ends"
+        first_content_line(&full[n]).starts_with("Engineering annex"),
+        "the full chart goes on with the annex's divider where the rigger's part ends"
     );
     let all = rigger.join("\n");
     for engineer in [
+        "Engineering annex",
+        "Rows that do not pass",
         "Impact velocity against ambient temperature",
         "Exceedance against mass",
         "Changes against the previous chart",
@@ -1303,7 +1299,7 @@ fn the_exceedance_page_names_the_rows_that_do_not_pass() {
     let pages = pdftotext(&write_temp("chart-exceedance.pdf", &bytes));
     let page = pages
         .iter()
-        .find(|p| p.contains("Exceedance against mass"))
+        .find(|p| first_content_line(p).starts_with("Exceedance against mass"))
         .expect("an exceedance page");
     let flat = page.split_whitespace().collect::<Vec<_>>().join(" ");
     let between = |from: &str, to: &str| -> Vec<usize> {

@@ -46,7 +46,12 @@ impl Chart {
             .map_or((3.5, 0.01), |c| (c.limit_mps, c.max_fraction));
         let env = &environment;
         let (rows, instead) = with_ballast(rows, env.weighing_sd_rel);
-        let temps: Vec<String> = env.temperatures_k.iter().map(|t| format!("{t}")).collect();
+        let temps: Vec<String> = env
+            .temperatures_k
+            .iter()
+            .map(|&t| wording::quantity(t, 2))
+            .collect();
+        let n = |v: f64| wording::signed(v, 2);
         let (t_lo, t_hi) = (
             env.temperatures_k.first().copied().unwrap_or(f64::NAN),
             env.temperatures_k.last().copied().unwrap_or(f64::NAN),
@@ -56,38 +61,42 @@ impl Chart {
             (
                 "Ambient temperature".to_string(),
                 format!(
-                    "{t_lo}–{t_hi} K ({:.0} to {:.0} °F); validated at {} K",
-                    f(t_lo),
-                    f(t_hi),
+                    "{}–{} K ({} to {} °F); validated at {} K",
+                    n(t_lo),
+                    n(t_hi),
+                    wording::signed(f(t_lo).round(), 0),
+                    wording::signed(f(t_hi).round(), 0),
                     temps.join(", ")
                 ),
             ),
             (
                 "Drop-zone altitude".to_string(),
                 format!(
-                    "{}–{} m ({:.0}–{:.0} ft)",
-                    env.altitude_m[0],
-                    env.altitude_m[1],
-                    env.altitude_m[0] / 0.3048,
-                    env.altitude_m[1] / 0.3048
+                    "{} to {} m ({} to {} ft)",
+                    n(env.altitude_m[0]),
+                    n(env.altitude_m[1]),
+                    wording::signed((env.altitude_m[0] / 0.3048).round(), 0),
+                    wording::signed((env.altitude_m[1] / 0.3048).round(), 0)
                 ),
             ),
             (
                 "Horizontal velocity (wind)".to_string(),
-                format!("{}–{} m/s, uniform", env.wind_mps[0], env.wind_mps[1]),
+                format!("{}–{} m/s, uniform", n(env.wind_mps[0]), n(env.wind_mps[1])),
             ),
             (
                 "Terrain slope".to_string(),
                 format!(
                     "{}° to {}° (ends at 3.5 σ)",
-                    env.slope_deg[0], env.slope_deg[1]
+                    n(env.slope_deg[0]),
+                    n(env.slope_deg[1])
                 ),
             ),
             (
                 "Oscillation angle".to_string(),
                 format!(
                     "{}° to {}° (ends at 3.5 σ)",
-                    env.swing_deg[0], env.swing_deg[1]
+                    n(env.swing_deg[0]),
+                    n(env.swing_deg[1])
                 ),
             ),
             ("Weighing error".to_string(), weighing(env.weighing_sd_rel)),

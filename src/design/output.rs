@@ -115,7 +115,7 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
     let not_passing = t.failed + t.undecided;
     if not_passing > 0 {
         summary.push(format!(
-            "{not_passing} row(s) do not pass with any rig the design space allows: each keeps the best rig found and is marked DO NOT RIG in the chart; its reasons, with the ballast that takes its loads to a passing row, follow the chart; what held each back (the bounds of the design space its rig sits on) and how its landings fail are listed at the end of this section. retrorig design --suggest tries catalogue changes for them."
+            "{not_passing} row(s) do not pass with any rig the design space allows: each keeps the best rig found and is marked DO NOT RIG in the chart, which says what to do instead (the ballast that takes its loads to a passing row, or the engineering authority); why it fails opens this annex; what held each back (the bounds of the design space its rig sits on) and how its landings fail are listed at the end of this section. retrorig design --suggest tries catalogue changes for them."
         ));
     }
     summary.push(format!(

@@ -72,6 +72,16 @@ pub fn quantity(v: f64, max_decimals: usize) -> String {
     }
 }
 
+/// A signed quantity for people, as [`quantity`] but with a real minus sign (U+2212):
+/// `−40`, `−5`, `1,525`. Machine-read outputs (CSV, JSON) keep the ASCII hyphen.
+pub fn signed(v: f64, max_decimals: usize) -> String {
+    let s = quantity(v, max_decimals);
+    match s.strip_prefix('-') {
+        Some(rest) => format!("\u{2212}{rest}"),
+        None => s,
+    }
+}
+
 /// A mass (or weight) as a number: to 0.1, a whole number without decimals, thousands
 /// grouped: `2,993.7`, `6,600`.
 pub fn mass(v: f64) -> String {

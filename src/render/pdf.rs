@@ -1,23 +1,29 @@
 //! The rigging chart as a PDF for the field handbook.
 //!
 //! [`render`] is pure: the same [`Chart`] and [`Layout`] give the same bytes, with
-//! no clock, no randomness and no I/O. Pages, in order:
+//! no clock, no randomness and no I/O. Two parts, in order:
 //!
-//! 1. title page: system, environment envelope, acceptance criteria, summary,
-//!    provenance (every data and template file with its SHA-256), standard notes;
+//! The rigger's part —
+//! 1. title page: system, environment envelope, acceptance criteria, the chart's
+//!    promise, summary, provenance (every data and template file with its SHA-256),
+//!    standard notes;
 //! 2. the chart: one line per rigging row, column headers repeated on every page,
-//!    rows that fail or are undecided shaded, barred in black and marked DO NOT RIG,
-//!    with the standard chart notes under the table;
-//! 3. the reasons of every row that does not pass (omitted when all pass);
-//! 4. plots: impact-velocity percentile bands against temperature, and every row's
-//!    deciding figure against its mass (log axes), the rows not passing in their own
-//!    shape and labelled with their numbers;
-//! 5. for a designed chart, the design: what changed from the solver's rigs, the
-//!    design space and what the search spent;
-//! 6. the changes against a previous chart, when the model has them.
+//!    rows that fail or are undecided shaded, barred in black and marked DO NOT RIG
+//!    with what to do instead in place of their rig, the standard chart notes under
+//!    the table;
+//! 3. what to do with a load on a row not to rig, one line for each run of such rows
+//!    (omitted when all pass).
 //!
-//! With `"sections": "rigger"` in the layout only the rigger's pages are printed: 1, 2
-//! and 3, numbered as printed.
+//! The engineering annex, behind a divider page that lists its sections —
+//! 4. why each row not to rig fails, with the rig it was tried with;
+//! 5. plots: impact-velocity percentile bands against temperature, and every row's
+//!    deciding figure against its mass (log axes), with how the verdicts were decided;
+//! 6. for a designed chart, the design: field settings, what changed from the
+//!    solver's rigs, the rows held back, the design space and what the search spent;
+//! 7. the changes against a previous chart, when the model has them.
+//!
+//! With `"sections": "rigger"` in the layout only the rigger's part is printed, 1 to 3,
+//! exactly as in the full chart.
 //!
 //! Every page has a running header (title; the weights on a chart page, the system
 //! elsewhere) and footer (provenance short form: the chart's kind and id, seed, data
@@ -101,17 +107,50 @@ pub fn render(doc: &Chart, layout: &Layout) -> Result<Vec<u8>, RenderError> {
     let metrics = Metrics::load().map_err(|e| RenderError::Font(e.to_string()))?;
     let ctx = Ctx::new(doc, layout, &metrics);
     let mut book = Book::default();
+    // The rigger's part: the title page, the chart pages and what to do with a load on
+    // a row not to rig; then, behind a divider, the engineering annex. The rigger-only
+    // print is the first part exactly.
     pages::title_pages(&ctx, &mut book);
-    // The reasons are laid out first so each chart page can name the page its rows'
-    // reasons are on; they are placed after the chart pages.
-    let reasons = pages::reason_pages(&ctx);
-    pages::chart_pages(&ctx, &mut book, &reasons)?;
-    book.extend(reasons.pages);
-    if layout.sections == Sections::All {
+    let annex = layout.sections == Sections::All;
+    // The instructions are laid out first so each chart page can name the page they
+    // are on; they are placed after the chart pages.
+    let instructions = pages::instruction_pages(&ctx);
+    pages::chart_pages(&ctx, &mut book, instructions.len())?;
+    book.extend(instructions);
+    if annex {
+        let divider_at = book.len();
+        let mut contents: Vec<(String, usize)> = Vec::new();
+        // 1-based, counting the divider that goes before them.
+        let mut section = |book: &mut Book<'_>, name: &str, start: usize| {
+            if book.len() > start {
+                contents.push((name.to_string(), start + 2));
+            }
+        };
+        let start = book.len();
+        book.extend(pages::reason_pages(&ctx));
+        section(&mut book, "Why each row not to rig fails", start);
+        let start = book.len();
         pages::band_pages(&ctx, &mut book)?;
+        section(&mut book, "Impact velocity against temperature", start);
+        let start = book.len();
         pages::exceedance_page(&ctx, &mut book)?;
+        section(
+            &mut book,
+            "Exceedance against mass; how the verdicts were decided",
+            start,
+        );
+        let start = book.len();
         pages::design_pages(&ctx, &mut book);
+        section(
+            &mut book,
+            "The design: field settings, changes, rows held back",
+            start,
+        );
+        let start = book.len();
         pages::change_pages(&ctx, &mut book);
+        section(&mut book, "Changes against the previous chart", start);
+        let divider = pages::annex_divider(&ctx, divider_at, &contents);
+        book.insert(divider_at, divider);
     }
     let pages = finish_pages(&ctx, book.pages)?;
     write_pdf(doc, layout, pages, book.images)
@@ -321,6 +360,17 @@ impl<'m> Book<'m> {
     /// Appends one page that states no range of its own.
     fn push(&mut self, canvas: Canvas<'m>) {
         self.extend([canvas]);
+    }
+
+    /// Puts one page that states no range of its own before page `index` (0-based).
+    fn insert(&mut self, index: usize, canvas: Canvas<'m>) {
+        self.pages.insert(
+            index.min(self.pages.len()),
+            Page {
+                canvas,
+                range: None,
+            },
+        );
     }
 
     /// Appends a chart page holding the weights and rows `range` says.

@@ -96,11 +96,25 @@ pub fn bounds(s: &Space<'_>, rig: &RiggingRow, solver: &RiggingRow) -> Vec<Bound
     }
     let cluster = s.catalog.cluster_edge(rig, solver);
     let band = &s.sys.descent_velocity.band_mps;
+    // Bounded on both sides, the cluster is the only one the band allows: said so in
+    // both bounds, each naming its neighbour, never "the largest" beside "the smallest".
+    let only = cluster.larger.is_some() && cluster.smaller.is_some();
+    let (larger_words, smaller_words) = if only {
+        (
+            "its cluster is the only one it allows; the next larger,",
+            "its cluster is the only one it allows; the next smaller,",
+        )
+    } else {
+        (
+            "its cluster is the largest it allows; the next larger,",
+            "its cluster is the smallest it allows; the next smaller,",
+        )
+    };
     if let Some(c) = &cluster.larger {
         out.push(Bound {
             kind: BoundKind::LargestCluster,
             words: format!(
-                "descent-velocity band {}–{} m/s: its cluster is the largest it allows; {} descends at {} m/s at {} kg",
+                "descent-velocity band {}–{} m/s: {larger_words} {}, descends at {} m/s at {} kg",
                 band[0],
                 band[1],
                 c.words(),
@@ -113,7 +127,7 @@ pub fn bounds(s: &Space<'_>, rig: &RiggingRow, solver: &RiggingRow) -> Vec<Bound
         out.push(Bound {
             kind: BoundKind::SmallestCluster,
             words: format!(
-                "descent-velocity band {}–{} m/s: its cluster is the smallest it allows; {} descends at {} m/s at {} kg",
+                "descent-velocity band {}–{} m/s: {smaller_words} {}, descends at {} m/s at {} kg",
                 band[0],
                 band[1],
                 c.words(),

@@ -85,7 +85,7 @@ fn summary_pairs(doc: &Chart) -> Vec<(String, String)> {
         pairs.push((
             "Attention".to_string(),
             format!(
-                "{} row(s) must not be rigged as printed; they are marked DO NOT RIG in the chart and their reasons follow it.",
+                "{} row(s) must not be rigged as printed; they are marked DO NOT RIG in the chart, and what to do instead follows it.",
                 s.failed + s.undecided
             ),
         ));
@@ -151,13 +151,14 @@ fn provenance_files(flow: &mut Flow<'_, '_>, doc: &Chart, label_w: f64) {
 // Chart pages
 // ---------------------------------------------------------------------------------
 
-/// The chart pages, each saying where the reasons of its rows that do not pass are:
-/// `reasons` is where [`reason_pages`] put each row's entry, and those pages follow
-/// the chart pages.
+/// The chart pages, each saying on which page what to do instead for its rows not to
+/// rig is: [`instruction_pages`] of them (`instructions`) follow the chart pages. The
+/// chart pages do not depend on whether the engineering annex is printed, so the
+/// rigger-only print is the full chart's first part exactly.
 pub(super) fn chart_pages<'a>(
     ctx: &Ctx<'a>,
     book: &mut Book<'a>,
-    reasons: &Reasons<'a>,
+    instructions: usize,
 ) -> Result<(), RenderError> {
     let layout = ctx.layout;
     let heading_h = layout.fonts.heading * MM_PER_PT * 1.6;
@@ -170,8 +171,12 @@ pub(super) fn chart_pages<'a>(
         pages.push(Vec::new());
     }
     let titles: Vec<String> = layout.columns.iter().map(|c| ctx.fill(&c.title)).collect();
-    // 1-based number of the first reasons page: the pages so far, then the chart's.
-    let first_reasons_page = book.len() + pages.len() + 1;
+    // 1-based: the pages so far, then the chart's.
+    let first = book.len() + pages.len() + 1;
+    let instead = match instructions {
+        0 | 1 => format!("page\u{a0}{first}"),
+        n => format!("pages\u{a0}{first}–{}", first + n - 1),
+    };
     for page_rows in &pages {
         let mut c = ctx.canvas();
         let range = page_range(ctx.doc, page_rows);
@@ -189,7 +194,7 @@ pub(super) fn chart_pages<'a>(
         );
         let y = table::draw_header(&mut c, layout, &titles, &g, ctx.top + heading_h);
         let y = table::draw_rows(&mut c, ctx.doc, layout, &fitted, page_rows, &g, y);
-        let line = reasons_line(ctx, page_rows, reasons, first_reasons_page);
+        let line = instead_line(ctx, page_rows, &instead);
         draw_chart_notes(ctx, &mut c, page_rows, &line, y + 3.0);
         book.push_chart(c, range);
     }
@@ -278,74 +283,33 @@ pub(super) fn chart_room(
     Ok(room)
 }
 
-/// Lines the reasons line under a chart table may take (its room is reserved by
-/// [`chart_notes_height`]).
+/// Lines the line under a chart table that says where to find what to do instead may
+/// take (its room is reserved by [`chart_notes_height`]).
 const REASONS_LINE_MAX: usize = 2;
 
-/// Under a chart table: where the reasons of the page's rows marked DO NOT RIG are,
-/// page by page ("Reasons for the rows marked DO NOT RIG: rows 25–27 on page 9, row 31
-/// on page 10."), or that every row on the page passes. The verdicts themselves are in
-/// the Result column.
-fn reasons_line(
-    ctx: &Ctx<'_>,
-    page_rows: &[usize],
-    reasons: &Reasons<'_>,
-    first_reasons_page: usize,
-) -> String {
+/// Under a chart table: on which page (`instead`, "page 6") what to do with a load on
+/// the page's rows marked DO NOT RIG is, and that their reasons are in the engineering
+/// annex; or that every row on the page passes. The verdicts themselves are in the
+/// Result column.
+fn instead_line(ctx: &Ctx<'_>, page_rows: &[usize], instead: &str) -> String {
     if page_rows.is_empty() {
         return String::new();
     }
-    // (reasons page, row numbers) in page order.
-    let mut by_page: Vec<(usize, Vec<usize>)> = Vec::new();
-    for &i in page_rows {
-        let Some(row) = ctx.doc.rows.get(i).filter(|r| r.verdict != Verdict::Pass) else {
-            continue;
-        };
-        let page = reasons.page_of(i).map_or(0, |p| first_reasons_page + p);
-        match by_page.iter_mut().find(|(p, _)| *p == page) {
-            Some((_, rows)) => rows.push(row.row),
-            None => by_page.push((page, vec![row.row])),
-        }
+    if page_rows.iter().any(|&i| {
+        ctx.doc
+            .rows
+            .get(i)
+            .is_some_and(|r| r.verdict != Verdict::Pass)
+    }) {
+        format!(
+            "Rows marked DO NOT RIG: what to do instead, {instead}; why they fail: the full chart's engineering annex."
+        )
+    } else {
+        "Every row on this page passes.".to_string()
     }
-    if by_page.is_empty() {
-        return "Every row on this page passes.".to_string();
-    }
-    // "rows 1–3 on page 5, 4–6 on page 6": the noun once.
-    let parts: Vec<String> = by_page
-        .iter()
-        .enumerate()
-        .map(|(k, (page, rows))| {
-            let noun = match (k, rows.len()) {
-                (0, 1) => "row\u{a0}",
-                (0, _) => "rows\u{a0}",
-                _ => "",
-            };
-            format!("{noun}{} on page\u{a0}{page}", wording::number_list(rows))
-        })
-        .collect();
-    let line = format!(
-        "Reasons for the rows marked DO NOT RIG: {}.",
-        parts.join(", ")
-    );
-    let size = ctx.layout.fonts.body;
-    if ctx.metrics.wrap(&line, Face::Bold, size, ctx.width()).len() <= REASONS_LINE_MAX {
-        return line;
-    }
-    // Too many pages to name each: the span of rows and of pages.
-    let pages: Vec<usize> = by_page.iter().map(|(p, _)| *p).collect();
-    let mut rows: Vec<usize> = by_page
-        .iter()
-        .flat_map(|(_, r)| r.iter().copied())
-        .collect();
-    rows.sort_unstable();
-    format!(
-        "Reasons for the rows marked DO NOT RIG: rows\u{a0}{} on pages\u{a0}{}.",
-        wording::number_list(&rows),
-        wording::number_list(&pages)
-    )
 }
 
-/// Under the table: the reasons line (see [`reasons_line`]), then the standard chart
+/// Under the table: the line of [`instead_line`], then the standard chart
 /// notes.
 fn draw_chart_notes(
     ctx: &Ctx<'_>,
@@ -404,28 +368,10 @@ fn draw_chart_notes(
 // Reasons
 // ---------------------------------------------------------------------------------
 
-/// The reasons pages and where each row's entry starts on them.
-pub(super) struct Reasons<'a> {
-    /// The pages, in order.
-    pub(super) pages: Vec<Canvas<'a>>,
-    /// (row index, index of the page in `pages` its entry starts on).
-    starts: Vec<(usize, usize)>,
-}
-
-impl Reasons<'_> {
-    /// The index in [`Reasons::pages`] of the page holding row `index`'s reasons.
-    pub(super) fn page_of(&self, index: usize) -> Option<usize> {
-        self.starts
-            .iter()
-            .find(|(i, _)| *i == index)
-            .map(|(_, p)| *p)
-    }
-}
-
 /// The reasons of every row that does not pass, one entry a row, each kept whole on a
 /// page where it fits one; an entry longer than a page continues under a label naming
 /// it ("Row 5 · … (continued)").
-pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>) -> Reasons<'a> {
+pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>) -> Vec<Canvas<'a>> {
     let doc = ctx.doc;
     let f = &ctx.layout.fonts;
     let failing: Vec<_> = doc
@@ -435,10 +381,7 @@ pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>) -> Reasons<'a> {
         .filter(|(_, r)| r.verdict != Verdict::Pass)
         .collect();
     if failing.is_empty() {
-        return Reasons {
-            pages: Vec::new(),
-            starts: Vec::new(),
-        };
+        return Vec::new();
     }
     let mut flow = Flow::new(ctx);
     flow.heading("Rows that do not pass, and why", f.heading);
@@ -450,8 +393,7 @@ pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>) -> Reasons<'a> {
         None,
     );
     flow.gap(2.0);
-    let mut starts = Vec::new();
-    for (i, row) in failing {
+    for (_, row) in failing {
         // The rig follows: DO NOT RIG stands beside it.
         let title = format!(
             "Row {} · {} lb ({} kg) · {} — {}",
@@ -479,8 +421,7 @@ pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>) -> Reasons<'a> {
                 .iter()
                 .map(|t| flow.paragraph_height(t, Face::Regular, f.body, item_indent))
                 .sum::<f64>();
-        let page = flow.entry(h, format!("{title} (continued)"), f.body);
-        starts.push((i, page));
+        flow.entry(h, format!("{title} (continued)"), f.body);
         flow.paragraph(&title, Face::Bold, f.body, 0.0, None);
         flow.paragraph(&rig, Face::Regular, f.body, 4.5, None);
         for item in &items {
@@ -489,10 +430,95 @@ pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>) -> Reasons<'a> {
         flow.end_entry();
         flow.gap(gap);
     }
-    Reasons {
-        pages: flow.finish(),
-        starts,
+    flow.finish()
+}
+
+// ---------------------------------------------------------------------------------
+// What to do instead, and the annex's divider
+// ---------------------------------------------------------------------------------
+
+/// The rigger's last pages: what to do with a load on a row not to rig, one entry for
+/// each run of such rows sharing one instruction ([`Chart::not_to_rig_runs`]), its
+/// weights in pounds first as the chart leads with them. None when every row passes.
+pub(super) fn instruction_pages<'a>(ctx: &Ctx<'a>) -> Vec<Canvas<'a>> {
+    let runs = ctx.doc.not_to_rig_runs();
+    if runs.is_empty() {
+        return Vec::new();
     }
+    let f = &ctx.layout.fonts;
+    let mut flow = Flow::new(ctx);
+    flow.heading("A load on a row marked DO NOT RIG: what to do", f.heading);
+    flow.paragraph(
+        "Weigh the load and find its row in the chart. If the row is marked DO NOT RIG, do not fit the rig of any row to it: ballast it as its line says and rig it from the row named (weigh it again first), or refer it to the engineering authority.",
+        Face::Regular,
+        f.body,
+        0.0,
+        None,
+    );
+    flow.gap(2.0);
+    for run in &runs {
+        let title = format!(
+            "{} · {} ({}) · {}",
+            capitalised(&run.rows()),
+            run.range.lb(),
+            run.range.kg(),
+            run.instruction
+        );
+        let lh = f.body * MM_PER_PT * 1.3;
+        let lines = ctx
+            .metrics
+            .wrap(&run.instead, Face::Regular, f.body, ctx.width() - 4.5)
+            .len();
+        flow.room(lh * (1 + lines) as f64 + 1.0);
+        flow.paragraph(&title, Face::Bold, f.body, 0.0, None);
+        flow.paragraph(&capitalised(&run.instead), Face::Regular, f.body, 4.5, None);
+        flow.gap(1.0);
+    }
+    flow.finish()
+}
+
+fn capitalised(text: &str) -> String {
+    let mut chars = text.chars();
+    chars
+        .next()
+        .map_or_else(String::new, |c| c.to_uppercase().chain(chars).collect())
+}
+
+/// The page between the rigger's part (its `rigger_pages` pages) and the engineering
+/// annex, listing the annex's sections with their first pages (`contents`).
+pub(super) fn annex_divider<'a>(
+    ctx: &Ctx<'a>,
+    rigger_pages: usize,
+    contents: &[(String, usize)],
+) -> Canvas<'a> {
+    let f = &ctx.layout.fonts;
+    let mut flow = Flow::new(ctx);
+    flow.gap(30.0);
+    flow.paragraph("Engineering annex", Face::Bold, f.title, 0.0, None);
+    flow.gap(3.0);
+    flow.paragraph(
+        &format!(
+            "For the engineers who review the chart, not for rigging. A rigger rigs from pages 1–{rigger_pages} alone; nothing in this annex changes what they say."
+        ),
+        Face::Bold,
+        f.body,
+        0.0,
+        None,
+    );
+    flow.gap(6.0);
+    if !contents.is_empty() {
+        flow.heading("In this annex", f.heading);
+        let pairs: Vec<(String, String)> = contents
+            .iter()
+            .map(|(name, page)| (name.clone(), format!("page {page}")))
+            .collect();
+        flow.key_values(&pairs, f.body, ctx.width() - 30.0);
+    }
+    let mut pages = flow.finish();
+    // The divider is one page; contents that ran over would be a bug of the layout's
+    // fonts, and the first page still says what it must.
+    pages.truncate(1);
+    pages.pop().unwrap_or_else(|| ctx.canvas())
 }
 
 // ---------------------------------------------------------------------------------
@@ -658,6 +684,9 @@ pub(super) fn exceedance_page<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<
 // Design page
 // ---------------------------------------------------------------------------------
 
+/// The first column of the table of rows changed from the solver's rig, mm.
+const CHANGED_LABEL_MM: f64 = 36.0;
+
 /// What the design changed and spent (a designed chart only).
 pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     let Some(design) = &ctx.doc.design else {
@@ -691,29 +720,39 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     }
     let lh = f.body * MM_PER_PT * 1.3;
     let indent = 4.5;
-    for c in &design.changed {
-        let range = c.range;
-        // A changed rig that does not pass is named with DO NOT RIG beside it.
-        let verdict = match c.verdict {
-            Verdict::Pass => c.verdict.label().to_string(),
-            v => format!("{DO_NOT_RIG} — {}", v.label()),
-        };
-        let title = format!(
-            "Row {} · {} ({}) · {verdict}",
-            c.row,
-            range.lb(),
-            range.kg(),
+    // A table of two columns, each entry kept whole on a page: the row (its weights
+    // and verdict, a changed rig that does not pass named with DO NOT RIG), and what
+    // changed.
+    if !design.changed.is_empty() {
+        flow.key_values(
+            &[(
+                "Row · result".to_string(),
+                "Weights: what changed from the solver's rig".to_string(),
+            )],
+            f.body,
+            CHANGED_LABEL_MM,
         );
-        let detail = c.changes.join("; ");
-        // Keep an entry on one page: its title never sits alone at a page's foot.
-        let lines = ctx
-            .metrics
-            .wrap(&detail, Face::Regular, f.body, ctx.width() - indent)
-            .len();
-        flow.room(lh * (1 + lines) as f64 + 0.8);
-        flow.paragraph(&title, Face::Bold, f.body, 0.0, None);
-        flow.paragraph(&detail, Face::Regular, f.body, indent, None);
         flow.gap(0.8);
+        for c in &design.changed {
+            let verdict = match c.verdict {
+                Verdict::Pass => c.verdict.label().to_string(),
+                v => format!("{DO_NOT_RIG} — {}", v.label()),
+            };
+            flow.key_values(
+                &[(
+                    format!("Row {} · {verdict}", c.row),
+                    format!(
+                        "{} ({}): {}",
+                        c.range.lb(),
+                        c.range.kg(),
+                        c.changes.join("; ")
+                    ),
+                )],
+                f.body,
+                CHANGED_LABEL_MM,
+            );
+            flow.gap(0.8);
+        }
     }
     if !design.held_back.is_empty() {
         flow.gap(3.2);
@@ -739,25 +778,45 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
             range.kg(),
             h.verdict.label()
         );
-        let mut paragraphs = vec![
-            format!("Held back by: {}.", h.bounds.join("; ")),
-            format!("Fails: {}.", h.failure),
-        ];
+        // Each part a paragraph (indent) or a list of items under its label (deeper,
+        // dashed): the bounds and the families are lists, not run-on sentences.
+        let mut parts: Vec<(String, Vec<String>)> = Vec::new();
+        match h.bounds.as_slice() {
+            [] => {}
+            [one] => parts.push((format!("Held back by: {one}."), Vec::new())),
+            many => parts.push(("Held back by:".to_string(), many.to_vec())),
+        }
+        parts.push((format!("Fails: {}.", h.failure), Vec::new()));
         if !h.braking.is_empty() {
-            paragraphs.push(format!("Braking: {}.", h.braking));
+            parts.push((format!("Braking: {}.", h.braking), Vec::new()));
         }
         if let Some((lead, families)) = h.families.split_first() {
-            paragraphs.push(format!("Families: {lead} {}.", families.join("; ")));
+            parts.push((format!("Families: {lead}"), families.to_vec()));
         }
-        let width = ctx.width() - indent;
-        let lines: usize = paragraphs
+        let item_indent = indent + 4.0;
+        let lines: usize = parts
             .iter()
-            .map(|p| ctx.metrics.wrap(p, Face::Regular, f.body, width).len())
+            .map(|(p, items)| {
+                ctx.metrics
+                    .wrap(p, Face::Regular, f.body, ctx.width() - indent)
+                    .len()
+                    + items
+                        .iter()
+                        .map(|i| {
+                            ctx.metrics
+                                .wrap(i, Face::Regular, f.body, ctx.width() - item_indent)
+                                .len()
+                        })
+                        .sum::<usize>()
+            })
             .sum();
         flow.room(lh * (1 + lines) as f64 + 0.8);
         flow.paragraph(&title, Face::Bold, f.body, 0.0, None);
-        for p in &paragraphs {
+        for (p, items) in &parts {
             flow.paragraph(p, Face::Regular, f.body, indent, None);
+            for item in items {
+                flow.paragraph(item, Face::Regular, f.body, item_indent, Some("–"));
+            }
         }
         flow.gap(0.8);
     }
