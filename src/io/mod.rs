@@ -1,8 +1,9 @@
 //! What lands on disk and what is read back, apart from what it says: the output
 //! directory's locks ([`lock_run`], and the lock every writer takes), one file written
 //! atomically ([`write_atomic`]), the [`Manifest`] of a set of files, a set published as
-//! a whole and recovered after an interrupted publish ([`publish_set`], [`read_set`]),
-//! and inputs read without blocking on a special file ([`read_regular`]). It knows no
+//! a whole and recovered after an interrupted publish ([`publish_set`], [`read_set`]) —
+//! or into a directory of its own, refusing one that holds another kind of set
+//! ([`publish_own_set_with`], [`set_clash`]) — and inputs read without blocking on a special file ([`read_regular`]). It knows no
 //! chart, design or data file: the layers above it use it.
 //!
 //! Temporaries and staging directories carry this tool's name (`.NAME.retrorig-XXXXXX.tmp`,
@@ -21,9 +22,12 @@ mod recover;
 mod set;
 mod write;
 
-pub use guard::{output_clash, Clash, Input};
+pub use guard::{output_clash, set_clash, Clash, Input};
 pub use lock::{lock_run, set_waiting, LockError, RunLock, Waiting, DEFAULT_LOCK_WAIT, LOCK};
 pub use manifest::{read_manifest, sha256_hex, vouch, Manifest, ManifestEntry, SetError, MANIFEST};
 pub use read::{read_regular, read_regular_text};
-pub use set::{publish_set, publish_set_with, read_set, withdraw_set, SetFiles, Stage};
+pub use set::{
+    publish_own_set_with, publish_set, publish_set_with, read_set, withdraw_set, PublishError,
+    SetFiles, Stage,
+};
 pub use write::{write_atomic, WriteError};

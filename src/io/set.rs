@@ -130,13 +130,97 @@ pub fn publish_set_with(
     known: &[&str],
     hook: &mut dyn FnMut(Stage<'_>) -> std::io::Result<()>,
 ) -> Result<Vec<PathBuf>, WriteError> {
+    let _lock = settled(dir)?;
+    // A manifest that cannot be read is replaced; its names are then unknown.
+    let old = read_manifest(dir).ok().flatten();
+    publish_locked(dir, files, known, old.as_ref(), hook)
+}
+
+/// Why [`publish_own_set_with`] did not publish.
+#[derive(Debug, thiserror::Error)]
+pub enum PublishError {
+    /// The directory's manifest vouches for a file that is not of this kind of set
+    /// (a chart's, where a load card was to go): its set is not replaced.
+    #[error("{}", another_set(name))]
+    Another {
+        /// The directory.
+        dir: PathBuf,
+        /// The first file its manifest names that the set to publish could not have.
+        name: String,
+    },
+    /// The directory's manifest cannot be read: whose set it is, is unknown, so it is
+    /// not replaced.
+    #[error("{0}: it is not replaced; write to a directory of its own")]
+    Manifest(#[source] SetError),
+    /// A file could not be written (every file is then as before).
+    #[error(transparent)]
+    Write(#[from] WriteError),
+}
+
+/// [`publish_set_with`] into a directory of the set's own: refused, with nothing
+/// written, when the manifest there vouches for a file that is neither one of
+/// `files` nor one of `known` (the directory holds another kind of set: a chart's, a
+/// mission's), or cannot be read. The check is made under the directory's lock, after
+/// what a killed run left is recovered, so no other writer publishes between it and
+/// the swap.
+///
+/// # Errors
+/// [`PublishError::Another`] or [`PublishError::Manifest`] as above, every file then
+/// untouched; [`PublishError::Write`] as [`publish_set_with`]'s errors.
+pub fn publish_own_set_with(
+    dir: &Path,
+    files: &[(&str, &[u8])],
+    known: &[&str],
+    hook: &mut dyn FnMut(Stage<'_>) -> std::io::Result<()>,
+) -> Result<Vec<PathBuf>, PublishError> {
+    let _lock = settled(dir)?;
+    let old = read_manifest(dir).map_err(PublishError::Manifest)?;
+    if let Some(name) = old.as_ref().and_then(|m| foreign(m, files, known)) {
+        return Err(PublishError::Another {
+            dir: dir.to_path_buf(),
+            name: name.to_string(),
+        });
+    }
+    Ok(publish_locked(dir, files, known, old.as_ref(), hook)?)
+}
+
+/// The first file `m` names that a set of `files`, or of the names in `known`, does
+/// not have: the mark of another kind of set.
+pub(super) fn foreign<'m>(
+    m: &'m Manifest,
+    files: &[(&str, &[u8])],
+    known: &[&str],
+) -> Option<&'m str> {
+    m.files
+        .iter()
+        .map(|e| e.name.as_str())
+        .find(|n| !known.contains(n) && !files.iter().any(|(f, _)| f == n))
+}
+
+/// Why a directory whose manifest names `name` is not another kind of set's to replace.
+pub(super) fn another_set(name: &str) -> String {
+    format!("it holds another set of files ({name} among them, named by its {MANIFEST}): it is not replaced; write to a directory of its own")
+}
+
+/// `dir`, created if missing, with its lock held and what killed runs left there
+/// recovered and removed: where every publish starts.
+fn settled(dir: &Path) -> Result<Option<super::lock::DirLock>, WriteError> {
     std::fs::create_dir_all(dir).map_err(fail(dir))?;
     let lock = lock_dir(dir)?;
     if lock.is_some() {
         settle(dir);
     }
-    // A manifest that cannot be read is replaced; its names are then unknown.
-    let old = read_manifest(dir).ok().flatten();
+    Ok(lock)
+}
+
+/// The publish itself, with `dir`'s lock held and `old` its manifest as read then.
+fn publish_locked(
+    dir: &Path,
+    files: &[(&str, &[u8])],
+    known: &[&str],
+    old: Option<&Manifest>,
+    hook: &mut dyn FnMut(Stage<'_>) -> std::io::Result<()>,
+) -> Result<Vec<PathBuf>, WriteError> {
     let new_names: BTreeSet<&str> = files.iter().map(|(n, _)| *n).collect();
     let mut stale: Vec<&str> = known
         .iter()
@@ -344,4 +428,63 @@ fn save_copy(from: &Path, to: &Path) -> std::io::Result<()> {
     }
     std::fs::copy(from, to)?;
     File::open(to)?.sync_all()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .expect("read dir")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn a_set_of_its_own_replaces_its_kind_and_refuses_another() {
+        let tmp = tempfile::tempdir().expect("tmp");
+        let dir = tmp.path();
+        let card = ["card.pdf", "card.json"];
+        let mut none = |_: Stage<'_>| Ok(());
+        // Into a fresh directory, then over itself, with one file fewer.
+        publish_own_set_with(
+            dir,
+            &[("card.pdf", b"1"), ("card.json", b"1")],
+            &card,
+            &mut none,
+        )
+        .expect("fresh");
+        publish_own_set_with(dir, &[("card.pdf", b"2")], &card, &mut none).expect("again");
+        assert_eq!(names(dir), ["card.pdf", MANIFEST]);
+        // Over another kind of set: refused before any step, nothing touched.
+        let chart = tmp.path().join("chart");
+        publish_set(&chart, &[("validation.json", b"{}")], &[]).expect("chart");
+        let before = read_set(&chart).expect("read");
+        let mut steps = 0;
+        let e = publish_own_set_with(&chart, &[("card.pdf", b"3")], &card, &mut |_| {
+            steps += 1;
+            Ok(())
+        })
+        .expect_err("another set");
+        assert!(
+            matches!(&e, PublishError::Another { name, .. } if name == "validation.json"),
+            "{e}"
+        );
+        assert!(e.to_string().contains("holds another set of files"), "{e}");
+        assert_eq!(steps, 0);
+        assert_eq!(read_set(&chart).expect("read"), before);
+        assert_eq!(names(&chart), [MANIFEST, "validation.json"]);
+        // A manifest that is not one: whose set it is is unknown, and it stays.
+        std::fs::write(chart.join(MANIFEST), "{").expect("bad manifest");
+        let e = publish_own_set_with(&chart, &[("card.pdf", b"3")], &card, &mut none)
+            .expect_err("unreadable");
+        assert!(
+            matches!(e, PublishError::Manifest(SetError::BadManifest { .. })),
+            "{e}"
+        );
+        assert_eq!(names(&chart), [MANIFEST, "validation.json"]);
+    }
 }
