@@ -66,6 +66,29 @@ fn plan(extra: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// The card's set in `dir` read through its manifest: its PDF's bytes and its JSON's.
+fn card_set(dir: &Path) -> (Vec<u8>, Vec<u8>) {
+    let set = retrorig::io::read_set(dir)
+        .unwrap()
+        .unwrap_or_else(|| panic!("no card set in {}", dir.display()));
+    let names: Vec<&str> = set.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, retrorig::plan::sets::CARD_FILES, "{}", dir.display());
+    (set[0].1.clone(), set[1].1.clone())
+}
+
+/// The card's JSON in its set in `dir`, the set whole in place (its PDF there for
+/// `pdftotext` to read).
+fn card_json(dir: &Path) -> Value {
+    let (pdf, json) = card_set(dir);
+    for (n, b) in retrorig::plan::sets::CARD_FILES.iter().zip([&pdf, &json]) {
+        assert!(
+            &std::fs::read(dir.join(n)).unwrap() == b,
+            "{n} not in place"
+        );
+    }
+    serde_json::from_slice(&json).unwrap()
+}
+
 fn validation() -> Value {
     serde_json::from_str(&std::fs::read_to_string(chart_file()).unwrap()).unwrap()
 }
@@ -367,8 +390,9 @@ fn the_charts_own_boundaries_round_trip_through_pounds_and_a_non_chart_is_bad_in
 fn a_load_on_a_row_not_to_be_rigged_gets_its_plan_headed_by_the_rows_verdict() {
     let (row, from, to, load) = a_row(false);
     let tmp = tempfile::tempdir().unwrap();
-    let pdf = tmp.path().join("card.pdf");
-    let out = plan(&[&load, "--card", s(&pdf)]);
+    let dir = tmp.path().join("card");
+    let out = plan(&[&load, "--card", s(&dir)]);
+    let pdf = dir.join("load-card.pdf");
     let text = String::from_utf8_lossy(&out.stdout);
     let first_two: Vec<&str> = text.lines().take(2).collect();
     let range = format!(
@@ -416,8 +440,7 @@ fn a_load_on_a_row_not_to_be_rigged_gets_its_plan_headed_by_the_rows_verdict() {
             "no {present:?} on the card:\n{page}"
         );
     }
-    let card: Value =
-        serde_json::from_slice(&std::fs::read(pdf.with_extension("json")).unwrap()).unwrap();
+    let card = card_json(&dir);
     assert!(card.get("rig").is_none(), "{card}");
     assert_eq!(card["decision"], "DO NOT RIG");
     assert!(card["engineering"]["rig_tried"]["parachutes"].is_string());
@@ -457,7 +480,7 @@ fn a_go_on_a_passing_row_exits_0_and_the_card_is_one_page_with_every_field() {
     let mut bytes = Vec::new();
     let (row_no, _, _, load) = a_row(true);
     for threads in ["1", "2"] {
-        let pdf = tmp.path().join(format!("card-{threads}.pdf"));
+        let dir = tmp.path().join(format!("card-{threads}"));
         // A mild, calm day at a sea-level drop zone, on a row that passes the envelope.
         let out = plan(&[
             &load,
@@ -470,7 +493,7 @@ fn a_go_on_a_passing_row_exits_0_and_the_card_is_one_page_with_every_field() {
             "--threads",
             threads,
             "--card",
-            s(&pdf),
+            s(&dir),
         ]);
         assert_eq!(
             out.status.code(),
@@ -483,21 +506,17 @@ fn a_go_on_a_passing_row_exits_0_and_the_card_is_one_page_with_every_field() {
             text.contains("\nPlan: GO: P(Vi > 3.5 m/s) at most"),
             "{text}"
         );
-        bytes.push((
-            std::fs::read(&pdf).unwrap(),
-            std::fs::read(pdf.with_extension("json")).unwrap(),
-        ));
+        bytes.push(card_set(&dir));
     }
     assert!(bytes[0] == bytes[1], "the card depends on the thread count");
-    let pdf = tmp.path().join("card-1.pdf");
+    let card = card_json(&tmp.path().join("card-1"));
+    let pdf = tmp.path().join("card-1").join("load-card.pdf");
     let info = std::process::Command::new("pdfinfo")
         .arg(&pdf)
         .output()
         .expect("pdfinfo (poppler-utils)");
     assert!(String::from_utf8_lossy(&info.stdout).contains("Pages:           1"));
     let text = pdftotext(&pdf);
-    let card: Value =
-        serde_json::from_slice(&std::fs::read(pdf.with_extension("json")).unwrap()).unwrap();
     let id = card["chart"]["id"].as_str().unwrap();
     let (at, row_at, pass_at) = (
         load.replace(" kg", "").parse::<f64>().unwrap(),
@@ -575,7 +594,16 @@ fn bad_conditions_are_refused_in_one_line_naming_the_flag() {
         &with(&["--elevation", "300", "--pressure", "90"]),
         &["--elevation", "--pressure"],
     );
-    refused(&with(&["--card", "card.txt"]), &["--card", ".pdf"]);
+    // The old form, a file FILE.pdf with FILE.json beside it: what the flag takes now.
+    refused(
+        &with(&["--card", "out/load-card.pdf"]),
+        &[
+            "--card out/load-card.pdf",
+            "takes a directory",
+            "--card out/load-card",
+        ],
+    );
+    refused(&with(&["--card", ""]), &["--card"]);
     refused(
         &[
             "plan",
@@ -861,13 +889,234 @@ fn no_load_on_a_pass_row_of_the_default_design_is_planned_no_go() {
     );
 }
 
-/// A card never lands on the chart's own files, an input of the run or a special
-/// file: refused in one line naming `--card` and the file, exit 2, every file as
-/// before.
+/// The names in `dir`, sorted.
+fn names_in(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// A card's set and nothing else: its two files and the manifest.
+fn card_names() -> Vec<String> {
+    let mut v: Vec<String> = retrorig::plan::sets::CARD_FILES
+        .iter()
+        .chain(&[retrorig::io::MANIFEST])
+        .map(|n| n.to_string())
+        .collect();
+    v.sort();
+    v
+}
+
+/// `plan LOAD --card DIR` (and `extra`), which plans (exit 0 or 1).
+fn card_into(dir: &Path, load: &str, extra: &[&str]) -> std::process::Output {
+    let mut args = vec![load, "--card", s(dir)];
+    args.extend_from_slice(extra);
+    let o = plan(&args);
+    assert!(
+        matches!(o.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+/// A card is one set in a directory of its own: its PDF and JSON, each named with its
+/// hash by the manifest beside them, the "wrote" lines and `--json`'s `written` naming
+/// the three files; a second card replaces it whole.
 #[test]
-fn a_card_onto_a_charts_own_files_an_input_or_a_fifo_is_refused() {
+fn a_card_is_published_as_one_set_vouched_for_by_its_manifest() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("card");
+    let (_, _, _, load) = a_row(true);
+    let o = card_into(&dir, &load, &[]);
+    let m = retrorig::io::read_manifest(&dir)
+        .unwrap()
+        .expect("a manifest");
+    let listed: Vec<&str> = m.files.iter().map(|e| e.name.as_str()).collect();
+    assert_eq!(listed, retrorig::plan::sets::CARD_FILES);
+    for e in &m.files {
+        let bytes = std::fs::read(dir.join(&e.name)).unwrap();
+        assert_eq!(retrorig::io::sha256_hex(&bytes), e.sha256, "{}", e.name);
+        retrorig::io::vouch(&dir.join(&e.name), &bytes).unwrap();
+    }
+    assert_eq!(names_in(&dir), card_names());
+    let text = String::from_utf8_lossy(&o.stdout);
+    let wrote: Vec<&str> = text.lines().filter(|l| l.starts_with("wrote ")).collect();
+    let expected: Vec<String> = ["load-card.pdf", "load-card.json", "chart-set.json"]
+        .iter()
+        .map(|n| format!("wrote {}", dir.join(n).display()))
+        .collect();
+    assert_eq!(wrote, expected, "{text}");
+    assert!(text.trim_end().ends_with(&expected[2]), "{text}");
+    // --json: the card's JSON, as the set's load-card.json holds it, and the files.
+    let o = card_into(&dir, &load, &["--json"]);
+    let mut printed: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let written = printed
+        .as_object_mut()
+        .unwrap()
+        .remove("written")
+        .expect("written");
+    let expected: Vec<String> = ["load-card.pdf", "load-card.json", "chart-set.json"]
+        .iter()
+        .map(|n| dir.join(n).display().to_string())
+        .collect();
+    assert_eq!(written, serde_json::json!(expected));
+    assert_eq!(printed, card_json(&dir));
+    // Without --card, --json prints the card alone.
+    let o = plan(&[&load, "--json"]);
+    let alone: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(alone.get("written").is_none());
+    // Another load's card replaces the set whole.
+    let (_, _, _, other) = a_row(false);
+    card_into(&dir, &other, &[]);
+    assert_eq!(card_json(&dir)["decision"], "DO NOT RIG");
+    assert_eq!(names_in(&dir), card_names());
+}
+
+/// A card's publish interrupted (a panic skips every clean-up, as SIGKILL does) or
+/// failing (a full disk) before any of its steps leaves a reader the earlier card's
+/// set whole or the new one, never the new PDF beside the old JSON; the next run
+/// publishes the new card and leaves nothing else.
+#[test]
+fn a_card_killed_or_failing_at_any_step_leaves_the_earlier_card_set_whole() {
+    use retrorig::plan::sets::publish_card_with;
+    use std::panic::{catch_unwind, AssertUnwindSafe};
+    let tmp = tempfile::tempdir().unwrap();
+    let (_, _, _, go) = a_row(true);
+    let (_, _, _, dnr) = a_row(false);
+    card_into(&tmp.path().join("old"), &go, &[]);
+    card_into(&tmp.path().join("new"), &dnr, &[]);
+    let old = card_set(&tmp.path().join("old"));
+    let new = card_set(&tmp.path().join("new"));
+    assert!(old.0 != new.0 && old.1 != new.1);
+    let seed = |dir: &Path| {
+        publish_card_with(dir, &old.0, &old.1, &mut |_| Ok(())).unwrap();
+    };
+    let mut stages = Vec::new();
+    let scratch = tmp.path().join("stages");
+    seed(&scratch);
+    publish_card_with(&scratch, &new.0, &new.1, &mut |s| {
+        stages.push(s.to_string());
+        Ok(())
+    })
+    .unwrap();
+    for want in [
+        "stage:load-card.pdf",
+        "replace:load-card.pdf",
+        "replace:load-card.json",
+        "publish",
+    ] {
+        assert!(stages.iter().any(|s| s == want), "{want} in {stages:?}");
+    }
+    for (i, at) in stages.iter().enumerate() {
+        let dir = tmp.path().join(format!("killed-{i}"));
+        seed(&dir);
+        let r = catch_unwind(AssertUnwindSafe(|| {
+            publish_card_with(&dir, &new.0, &new.1, &mut |s| {
+                if s.to_string() == *at {
+                    panic!("killed before {s}");
+                }
+                Ok(())
+            })
+        }));
+        assert!(r.is_err(), "{at}: not interrupted");
+        let found = card_set(&dir);
+        assert!(found == old || found == new, "{at}: a mix");
+        // No file in place is vouched for unless it is of the set found.
+        for (n, b) in retrorig::plan::sets::CARD_FILES
+            .iter()
+            .zip([&found.0, &found.1])
+        {
+            let path = dir.join(n);
+            if let Ok(bytes) = std::fs::read(&path) {
+                if retrorig::io::vouch(&path, &bytes).is_ok() {
+                    assert_eq!(&bytes, b, "{at}: {n}");
+                }
+            }
+        }
+        // The next run publishes the new card whole and leaves no temporary; once, the
+        // next run is the command itself.
+        if at == "replace:load-card.json" {
+            card_into(&dir, &dnr, &[]);
+        } else {
+            publish_card_with(&dir, &new.0, &new.1, &mut |_| Ok(())).unwrap();
+        }
+        assert!(card_set(&dir) == new, "{at}: after the next run");
+        card_json(&dir);
+        assert_eq!(names_in(&dir), card_names(), "{at}: strays");
+    }
+    // The command itself killed before each step (RETRORIG_FAULT, the tests' build):
+    // the kill between the card's two writes among them.
+    for (i, at) in stages.iter().enumerate() {
+        let dir = tmp.path().join(format!("cli-killed-{i}"));
+        card_into(&dir, &go, &[]);
+        let o = retrorig()
+            .args(["plan", "--data", s(data_dir()), "--chart", s(chart_file())])
+            .args([dnr.as_str(), "--card", s(&dir)])
+            .env("RETRORIG_FAULT", format!("kill@{at}"))
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), None, "{at}: not killed: {o:?}");
+        let found = card_set(&dir);
+        assert!(found == old || found == new, "{at}: a mix");
+        card_into(&dir, &dnr, &[]);
+        assert!(card_set(&dir) == new, "{at}: after the next run");
+        card_json(&dir);
+        assert_eq!(names_in(&dir), card_names(), "{at}: strays");
+    }
+    // A full disk: exit 3 in one line naming --card, the earlier card whole.
+    let dir = tmp.path().join("cli-full");
+    card_into(&dir, &go, &[]);
+    let o = retrorig()
+        .args(["plan", "--data", s(data_dir()), "--chart", s(chart_file())])
+        .args([dnr.as_str(), "--card", s(&dir)])
+        .env("RETRORIG_FAULT", "enospc@replace:load-card.json")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("--card") && err.contains("No space left"),
+        "{err}"
+    );
+    assert!(card_set(&dir) == old);
+    card_json(&dir);
+    for at in &stages {
+        let dir = tmp.path().join("full");
+        let _ = std::fs::remove_dir_all(&dir);
+        seed(&dir);
+        let r = publish_card_with(&dir, &new.0, &new.1, &mut |s| {
+            if s.to_string() == *at {
+                return Err(std::io::Error::from_raw_os_error(28)); // ENOSPC
+            }
+            Ok(())
+        });
+        if at == "clean" {
+            // After the commit: the new card stands.
+            r.expect("committed");
+            assert!(card_set(&dir) == new, "{at}");
+            continue;
+        }
+        let e = r.expect_err(at);
+        assert!(e.to_string().contains("No space left"), "{at}: {e}");
+        assert!(card_set(&dir) == old, "{at}: the earlier card");
+        assert_eq!(names_in(&dir), card_names(), "{at}: strays");
+    }
+}
+
+/// A card never lands in another set's directory (a chart's, a mission's), on an
+/// input of the run or on a special file, and a mission never lands in a card's
+/// directory: refused in one line naming the flag, before anything is planned, every
+/// file as before.
+#[test]
+fn a_card_into_a_charts_or_a_missions_set_an_input_or_a_fifo_is_refused() {
     let chart_dir = chart_file().parent().unwrap();
     let before = retrorig::io::read_set(chart_dir).unwrap();
+    let listed = names_in(chart_dir);
     let base = [
         "plan",
         "--data",
@@ -889,58 +1138,80 @@ fn a_card_onto_a_charts_own_files_an_input_or_a_fifo_is_refused() {
         all.extend_from_slice(needles);
         refused(&args, &all);
     };
-    // Its JSON would be the chart's validation.json; the PDF the chart's PDF.
-    refuse(
-        &chart_dir.join("validation.pdf"),
-        &["validation.json", "vouches for"],
-    );
-    refuse(
-        &chart_dir.join("rigging-chart.pdf"),
-        &["rigging-chart.pdf", "vouches for"],
-    );
-    // The manifest itself.
-    refuse(&chart_dir.join("chart-set.pdf"), &["chart-set.json"]);
-    // A file of --data, an input of the run.
-    refuse(&data_dir().join("system.pdf"), &["--data", "an input"]);
+    let code_3 = |card: &Path, needles: &[&str]| {
+        let args = with(card);
+        let o = retrorig().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(3), "{err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        for n in needles.iter().chain(&["--card"]) {
+            assert!(err.contains(n), "no {n:?} in {err}");
+        }
+        assert!(o.stdout.is_empty(), "{err}");
+    };
+    // The chart's own directory: its manifest vouches for a chart's set.
+    refuse(chart_dir, &["holds another set of files", "chart-set.json"]);
+    // The chart itself, and another file of its set.
+    refuse(&chart_dir.join("validation.json"), &["vouches for"]);
+    refuse(&chart_dir.join("rigging-chart.csv"), &["vouches for"]);
     assert_eq!(retrorig::io::read_set(chart_dir).unwrap(), before);
-    let system: Value =
-        serde_json::from_slice(&std::fs::read(data_dir().join("system.json")).unwrap()).unwrap();
-    assert!(system.is_object());
-    // A FIFO where the card goes is refused as one where a file is read: at once, with
-    // the file system's code (3), as a directory in the way.
+    assert_eq!(names_in(chart_dir), listed);
+    // --data, or a directory inside it: inputs of the run.
+    refuse(data_dir(), &["--data", "an input"]);
+    refuse(&data_dir().join("cards"), &["--data", "an input"]);
+    refuse(&data_dir().join("system.json"), &["--data", "an input"]);
+    assert!(!data_dir().join("cards").exists());
+    // A mission's directory, and a card's directory as a mission's --out.
     let tmp = tempfile::tempdir().unwrap();
-    let fifo = tmp.path().join("card.pdf");
-    let made = std::process::Command::new("mkfifo")
-        .arg(&fifo)
-        .status()
-        .unwrap();
-    assert!(made.success());
-    let args = with(&fifo);
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let o = retrorig().args(&args).output().unwrap();
+    let loads = "id,weight,unit,drop_zone\nA1,2700,kg,North\n";
+    let zones = "drop_zone,elevation_m\nNorth,100\n";
+    let o = mission(tmp.path(), loads, Some(zones));
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{o:?}");
+    let m = tmp.path().join("m");
+    let mission_set = retrorig::io::read_set(&m).unwrap();
+    refuse(&m, &["holds another set of files", "load-cards.pdf"]);
+    assert_eq!(retrorig::io::read_set(&m).unwrap(), mission_set);
+    assert!(!m.join("load-card.pdf").exists());
+    let other = tempfile::tempdir().unwrap();
+    card_into(&other.path().join("m"), "3250 kg", &[]);
+    let card = card_set(&other.path().join("m"));
+    let o = mission(other.path(), loads, Some(zones));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(3), "{err}");
-    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(
-        err.contains("--card") && err.contains("not a regular file"),
+        err.contains("--out") && err.contains("holds another set of files"),
         "{err}"
     );
-    assert!(o.stdout.is_empty(), "{err}");
-    use std::os::unix::fs::FileTypeExt;
-    assert!(std::fs::symlink_metadata(&fifo)
-        .unwrap()
-        .file_type()
-        .is_fifo());
-    assert!(!tmp.path().join("card.json").exists());
-    // A card beside the chart under a name of its own is written, and again over itself.
-    let own = tmp.path().join("own.pdf");
-    for _ in 0..2 {
-        let args = with(&own);
-        let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let o = retrorig().args(&args).output().unwrap();
-        assert!(matches!(o.status.code(), Some(0 | 1)), "{o:?}");
-        assert!(own.exists() && own.with_extension("json").exists());
-    }
+    assert!(card_set(&other.path().join("m")) == card);
+    assert_eq!(names_in(&other.path().join("m")), card_names());
+    // A FIFO where the directory goes, or where its PDF goes: refused at once with the
+    // file system's code (3), as a directory in the way, and left as it is.
+    let fifo = |p: &Path| {
+        let made = std::process::Command::new("mkfifo")
+            .arg(p)
+            .status()
+            .unwrap();
+        assert!(made.success());
+    };
+    let is_fifo = |p: &Path| {
+        use std::os::unix::fs::FileTypeExt;
+        std::fs::symlink_metadata(p).unwrap().file_type().is_fifo()
+    };
+    let at = tmp.path().join("fifo");
+    fifo(&at);
+    code_3(&at, &["not a regular file"]);
+    assert!(is_fifo(&at));
+    let dir = tmp.path().join("c");
+    std::fs::create_dir(&dir).unwrap();
+    fifo(&dir.join("load-card.pdf"));
+    code_3(&dir, &["load-card.pdf", "not a regular file"]);
+    assert!(is_fifo(&dir.join("load-card.pdf")));
+    assert_eq!(names_in(&dir), ["load-card.pdf"]);
+    // A plain file where the directory goes.
+    let file = tmp.path().join("notes");
+    std::fs::write(&file, "mine").unwrap();
+    code_3(&file, &["not a directory"]);
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine");
 }
 
 /// A mission id or drop zone that a spreadsheet would run as a formula goes into

@@ -427,16 +427,17 @@ pub(crate) fn write_chart(
 #[cfg(feature = "fault-injection")]
 const FAULT_VAR: &str = "RETRORIG_FAULT";
 
-/// The hook of the chart set's write: the fault `RETRORIG_FAULT` names, if any.
+/// The hook of a set's write (a chart's, a load card's, a mission's): the fault
+/// `RETRORIG_FAULT` names, if any.
 #[cfg(feature = "fault-injection")]
-fn fault_hook() -> impl FnMut(Stage<'_>) -> std::io::Result<()> {
+pub(crate) fn fault_hook() -> impl FnMut(Stage<'_>) -> std::io::Result<()> {
     let fault = std::env::var(FAULT_VAR).ok();
     move |stage| fault_at(fault.as_deref(), stage)
 }
 
 /// Without the `fault-injection` feature every step of the write goes ahead.
 #[cfg(not(feature = "fault-injection"))]
-fn fault_hook() -> impl FnMut(Stage<'_>) -> std::io::Result<()> {
+pub(crate) fn fault_hook() -> impl FnMut(Stage<'_>) -> std::io::Result<()> {
     |_| Ok(())
 }
 

@@ -2,9 +2,10 @@
 //! drop's risk in its own conditions, from the rig of the chart the rigger holds
 //! (`--chart`, vouched for by its manifest and made from `--data`, as `lookup`
 //! checks it), simulated and decided as the chart decides a row; its load card as PDF
-//! and JSON (`--card FILE.pdf`). `plan --loads FILE.csv [--zones FILE.csv]`: a whole
-//! mission, every load planned, one PDF of load cards after a summary page, a CSV and
-//! a JSON of the results in `--out`.
+//! and JSON, published as one set in a directory of its own (`--card DIR`). `plan
+//! --loads FILE.csv [--zones FILE.csv]`: a whole mission, every load planned, one PDF
+//! of load cards after a summary page, a CSV and a JSON of the results, published as
+//! one set in `--out` ([`retrorig::plan::sets`]).
 //!
 //! Exit codes: 0 GO (every load of a mission GO) on a row the chart passes, every
 //! condition inside the chart's envelope; 1 NO GO or UNDECIDED, a load on a row the
@@ -18,25 +19,23 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde::Serialize;
 
-use super::chart::{load_layout, validation_plan, EstimatorArg};
+use super::chart::{fault_hook, load_layout, validation_plan, EstimatorArg};
 use super::lookup::{chart_path, held_chart, riggable};
 use super::{case_count, to_json, DataArgs, Failure, McArgs};
 use retrorig::chart::held::HeldChart;
 use retrorig::data::Dataset;
-use retrorig::io::{output_clash, publish_set, read_manifest, write_atomic, Input, MANIFEST};
+use retrorig::io::{set_clash, Input, PublishError, SetError, MANIFEST};
 use retrorig::lookup::{lookup_held, ChartRange, LookupFailure, Weight};
-use retrorig::render::pdf::sheet::render_sheets;
-
-/// The files a mission writes into its `--out`, published as one set.
-const MISSION_FILES: [&str; 3] = ["load-cards.pdf", "mission.csv", "mission.json"];
 use retrorig::plan::card::{
     cards_document, load_card, results_csv, CardInputs, LoadCard, MissionSummary,
 };
 use retrorig::plan::mission::{parse_mission, MissionLoad};
+use retrorig::plan::sets::{publish_card_with, publish_mission_with, CARD_FILES, MISSION_FILES};
 use retrorig::plan::{
     error_rate, parse_condition, plan_drop, plan_judgements, Condition, DropConditions, DropInputs,
     DropVerdict, Loads, Quantity, Settings,
 };
+use retrorig::render::pdf::sheet::render_sheets;
 use retrorig::verdict::validate::row_scenario;
 
 #[derive(Args, Debug)]
@@ -74,8 +73,9 @@ pub(crate) struct PlanArgs {
     /// Swing (oscillation) angle, degrees: a value or LO..HI.
     #[arg(long, value_name = "DEG", value_parser = condition)]
     swing: Option<Condition>,
-    /// Write the load card: FILE.pdf (one page) and FILE.json beside it.
-    #[arg(long, value_name = "FILE.pdf", conflicts_with = "loads")]
+    /// Write the load card into DIR, a directory of its own, as one set: load-card.pdf
+    /// (one page), load-card.json and their chart-set.json.
+    #[arg(long, value_name = "DIR", conflicts_with = "loads")]
     card: Option<PathBuf>,
     /// A mission: one CSV line per load (id, weight, unit, drop_zone; the drop zone's
     /// conditions in the columns elevation_m, pressure_kpa, temperature_k, wind_mps,
@@ -142,15 +142,7 @@ pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
         .check()
         .map_err(|(q, e)| Failure::usage(format!("{}: {e}", flag(q))))?;
     if let Some(card) = &a.card {
-        if card
-            .extension()
-            .is_none_or(|e| !e.eq_ignore_ascii_case("pdf"))
-        {
-            return Err(Failure::usage(format!(
-                "--card {}: the file name must end in .pdf (the JSON is written beside it)",
-                card.display()
-            )));
-        }
+        old_card_form(card)?;
     }
     let mission = match &a.loads {
         Some(path) => Some(read_mission(path, a.zones.as_deref())?),
@@ -166,21 +158,13 @@ pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
         "plan: no chart to plan from",
         "its validation.json",
     )?;
+    // The card's set or the mission's lands on no input of the run and in no
+    // directory holding another set, before anything is planned.
     if let Some(card) = &a.card {
-        card_may_land(card, &a, &path)?;
+        set_may_land("--card", card, &CARD_FILES, &run_inputs(&a, &path))?;
     }
     if a.loads.is_some() {
-        // A mission's files land on no input of the run (its own loads file among
-        // them), before anything is planned.
-        let inputs = run_inputs(&a, &path);
-        for name in MISSION_FILES {
-            if let Some(c) = output_clash(&a.out.join(name), &inputs, &MISSION_FILES) {
-                return Err(clash_failure(
-                    &c,
-                    format!("--out {} ({name}): {}", a.out.display(), c.why),
-                ));
-            }
-        }
+        set_may_land("--out", &a.out, &MISSION_FILES, &run_inputs(&a, &path))?;
     }
     let held = held_chart(&a.data, &data, &path)?;
     riggable(&data, &held, &path)?;
@@ -211,35 +195,84 @@ pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
     }
 }
 
-/// The card's two files land on nothing they must not: refused (2), naming the flag
-/// and the file, when either is a file another set's manifest vouches for (the
-/// chart's own validation.json or PDF), a manifest or lock, an input of this run
-/// (the chart, a file of `--data` or `--templates`) or a special file.
-fn card_may_land(card: &Path, a: &PlanArgs, chart: &Path) -> Result<(), Failure> {
-    let inputs = run_inputs(a, chart);
-    let json = card.with_extension("json");
-    let own: Vec<String> = [card, json.as_path()]
-        .iter()
-        .filter_map(|p| p.file_name().and_then(|n| n.to_str()).map(String::from))
-        .collect();
-    let own: Vec<&str> = own.iter().map(String::as_str).collect();
-    for target in [card, json.as_path()] {
-        if let Some(c) = output_clash(target, &inputs, &own) {
-            let shown = if target == card {
-                String::new()
-            } else {
-                format!(" (its JSON {})", target.display())
-            };
-            return Err(clash_failure(
-                &c,
-                format!("--card {}{shown}: {}", card.display(), c.why),
-            ));
-        }
+/// `--card` as it was once given, a file `FILE.pdf` with `FILE.json` written beside it:
+/// refused (2), saying what the flag takes now.
+fn old_card_form(card: &Path) -> Result<(), Failure> {
+    if card
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("pdf"))
+    {
+        return Err(Failure::usage(format!(
+            "--card {}: --card takes a directory now, not a .pdf file: {}, {} and {MANIFEST} are published there as one set (give e.g. --card {})",
+            card.display(),
+            CARD_FILES[0],
+            CARD_FILES[1],
+            card.with_extension("").display()
+        )));
     }
     Ok(())
 }
 
-/// An output refused by [`output_clash`]: a directory or special file in the way is
+/// The set of the files named `own` may be published into `dir`: refused, naming
+/// `flag` and the directory, when `dir` is an input of this run or lies in one (the
+/// chart's, `--data`, `--templates`, `--loads`, `--zones`), when a file or special file
+/// is where it goes, when its manifest vouches for another set (a chart's, a mission's
+/// where a card goes) or when one of its files would land on something it must not
+/// ([`set_clash`]).
+fn set_may_land(flag: &str, dir: &Path, own: &[&str], inputs: &[Input<'_>]) -> Result<(), Failure> {
+    match set_clash(dir, inputs, own) {
+        Some(c) => Err(clash_failure(
+            &c,
+            format!("{flag} {}: {}", dir.display(), c.why),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// A publish into `flag`'s `dir` that failed: another set found there under the lock,
+/// or a manifest that reads but is not one, is bad usage (2); a read or write the file
+/// system refused, its failure (3).
+fn publish_failure(flag: &str, dir: &Path, e: &PublishError) -> Failure {
+    let message = format!("{flag} {}: {e}", dir.display());
+    match e {
+        PublishError::Another { .. } => Failure::usage(message),
+        PublishError::Manifest(SetError::Read { .. }) | PublishError::Write(_) => {
+            Failure::io(message)
+        }
+        PublishError::Manifest(_) => Failure::usage(message),
+    }
+}
+
+/// Every file a published set's `written` (its files) and its manifest: what the
+/// "wrote" lines and the JSON's `written` name.
+fn with_manifest(written: &[PathBuf], dir: &Path) -> Vec<PathBuf> {
+    written
+        .iter()
+        .cloned()
+        .chain([dir.join(MANIFEST)])
+        .collect()
+}
+
+/// What `--json` prints: the card's or the mission's JSON and, when files were
+/// written, their paths (`written`, the manifest last).
+#[derive(Serialize)]
+struct Printed<'a, T: Serialize> {
+    #[serde(flatten)]
+    body: &'a T,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    written: Vec<String>,
+}
+
+impl<'a, T: Serialize> Printed<'a, T> {
+    fn new(body: &'a T, written: &[PathBuf]) -> Printed<'a, T> {
+        Printed {
+            body,
+            written: written.iter().map(|p| p.display().to_string()).collect(),
+        }
+    }
+}
+
+/// An output refused by [`retrorig::io::output_clash`] or [`set_clash`]: a directory or special file in the way is
 /// the file system's (3, as a write onto it would be), any other clash bad usage (2).
 pub(crate) fn clash_failure(c: &retrorig::io::Clash, message: String) -> Failure {
     if c.in_the_way {
@@ -404,26 +437,24 @@ fn plan_one(
         wrong_go_bound(rate, made),
     )
     .map_err(|m| Failure::usage(format!("plan {text}: {m}")))?;
-    if let Some(path) = &a.card {
+    let mut written = Vec::new();
+    if let Some(dir) = &a.card {
         let doc = cards_document(std::slice::from_ref(&card), None);
         let pdf = render_sheets(&doc, layout)
-            .map_err(|e| Failure::usage(format!("--card {}: {e}", path.display())))?;
+            .map_err(|e| Failure::usage(format!("--card {}: {e}", dir.display())))?;
         let json = to_json(&card)? + "\n";
-        let json_path = path.with_extension("json");
-        for (p, bytes) in [(path.clone(), pdf), (json_path, json.into_bytes())] {
-            write_atomic(&p, &bytes).map_err(|e| Failure::io(format!("--card {e}")))?;
-        }
+        // One set with its manifest: a kill leaves the old card's two files or the
+        // new one's, never a new PDF beside an old JSON.
+        let files = publish_card_with(dir, &pdf, json.as_bytes(), &mut fault_hook())
+            .map_err(|e| publish_failure("--card", dir, &e))?;
+        written = with_manifest(&files, dir);
     }
     if a.json {
-        outln!("{}", to_json(&card)?);
+        outln!("{}", to_json(&Printed::new(&card, &written))?);
     } else {
         out!("{}", card.text());
-        if let Some(path) = &a.card {
-            outln!(
-                "wrote {} and {}",
-                path.display(),
-                path.with_extension("json").display()
-            );
+        for p in &written {
+            outln!("wrote {}", p.display());
         }
     }
     super::stream::answer_delivered(&format!(
@@ -631,34 +662,23 @@ fn plan_mission(
     })? + "\n";
     // One set with its manifest, as a chart is published: a kill leaves the old
     // mission's three files or the new one's, never a new PDF beside an old CSV.
-    // A directory holding another set (a chart) is not the mission's to replace.
-    if let Ok(Some(m)) = read_manifest(&a.out) {
-        if let Some(other) = m
-            .files
-            .iter()
-            .find(|e| !MISSION_FILES.contains(&e.name.as_str()))
-        {
-            return Err(Failure::usage(format!(
-                "--out {}: it holds another set of files ({} among them, named by its {MANIFEST}); write the mission to a directory of its own",
-                a.out.display(),
-                other.name
-            )));
-        }
-    }
-    let files: [(&str, &[u8]); 3] = [
-        (MISSION_FILES[0], &pdf),
-        (MISSION_FILES[1], csv.as_bytes()),
-        (MISSION_FILES[2], json.as_bytes()),
-    ];
-    publish_set(&a.out, &files, &MISSION_FILES).map_err(|e| Failure::io(e.to_string()))?;
+    // A directory holding another set (a chart, a card) is not the mission's to
+    // replace.
+    let files = publish_mission_with(
+        &a.out,
+        &pdf,
+        csv.as_bytes(),
+        json.as_bytes(),
+        &mut fault_hook(),
+    )
+    .map_err(|e| publish_failure("--out", &a.out, &e))?;
+    let written = with_manifest(&files, &a.out);
     if a.json {
-        outln!(
-            "{}",
-            to_json(&MissionJson {
-                summary: &summary,
-                loads: &cards,
-            })?
-        );
+        let body = MissionJson {
+            summary: &summary,
+            loads: &cards,
+        };
+        outln!("{}", to_json(&Printed::new(&body, &written))?);
     } else {
         for c in &cards {
             let mut line = format!(
@@ -680,8 +700,8 @@ fn plan_mission(
             outln!("{}", line.trim_end());
         }
         outln!("{}", summary.words());
-        for (name, _) in &files {
-            outln!("wrote {}", a.out.join(name).display());
+        for p in &written {
+            outln!("wrote {}", p.display());
         }
     }
     super::stream::answer_delivered(&format!(

@@ -16,12 +16,14 @@
 //!
 //! [`conditions`] reads and checks the conditions and compares them with the envelope;
 //! [`mission`] reads a mission's loads and drop zones; [`card`] lays out the load
-//! cards and the mission's summary for the PDF. Pure: the caller reads the files and
-//! writes the outputs.
+//! cards and the mission's summary for the PDF; [`sets`] publishes a card's files and a
+//! mission's, each group as one set in a directory of its own. Pure but for [`sets`]:
+//! the caller reads the files and renders the outputs.
 
 pub mod card;
 pub mod conditions;
 pub mod mission;
+pub mod sets;
 
 use serde::Serialize;
 
