@@ -617,6 +617,23 @@ fn bad_conditions_are_refused_in_one_line_naming_the_flag() {
     );
 }
 
+/// A file of the mission's set in `dir`, read through the set's manifest and found
+/// whole in place (for `pdftotext` to read there).
+fn mission_file(dir: &Path, name: &str) -> Vec<u8> {
+    let set = retrorig::io::read_set(dir)
+        .unwrap()
+        .unwrap_or_else(|| panic!("no mission set in {}", dir.display()));
+    let (_, bytes) = set
+        .into_iter()
+        .find(|(n, _)| n == name)
+        .unwrap_or_else(|| panic!("{name} not in the set"));
+    assert!(
+        std::fs::read(dir.join(name)).unwrap() == bytes,
+        "{name} not in place"
+    );
+    bytes
+}
+
 fn mission(dir: &Path, loads: &str, zones: Option<&str>) -> std::process::Output {
     mission_with(dir, loads, zones, &[])
 }
@@ -660,6 +677,7 @@ fn a_mission_writes_a_summary_then_one_card_a_page_and_its_csv() {
         String::from_utf8_lossy(&out.stderr)
     );
     let dir = tmp.path().join("m");
+    mission_file(&dir, "load-cards.pdf");
     let pdf = dir.join("load-cards.pdf");
     let info = std::process::Command::new("pdfinfo")
         .arg(&pdf)
@@ -693,11 +711,10 @@ fn a_mission_writes_a_summary_then_one_card_a_page_and_its_csv() {
     assert!(summary.contains("row 6 is FAIL in the chart"), "{summary}");
     // B1's drop zone is above the envelope: named on its card.
     assert!(pages[3].contains("2,000 m is above the chart's 1,525 m"));
-    let csv = std::fs::read_to_string(dir.join("mission.csv")).unwrap();
+    let csv = String::from_utf8(mission_file(&dir, "mission.csv")).unwrap();
     assert_eq!(csv.lines().count(), 4, "{csv}");
     assert!(csv.starts_with("id,drop_zone,weight_kg,"));
-    let json: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("mission.json")).unwrap()).unwrap();
+    let json: Value = serde_json::from_slice(&mission_file(&dir, "mission.json")).unwrap();
     assert_eq!(json["loads"].as_array().unwrap().len(), 3);
     let s = &json["summary"];
     let n = |k: &str| s[k].as_u64().unwrap();
@@ -716,8 +733,8 @@ fn a_mission_writes_a_summary_then_one_card_a_page_and_its_csv() {
         &["--threads", "1"],
     );
     for f in ["load-cards.pdf", "mission.csv", "mission.json"] {
-        let a = std::fs::read(dir.join(f)).unwrap();
-        let b = std::fs::read(one.path().join("m").join(f)).unwrap();
+        let a = mission_file(&dir, f);
+        let b = mission_file(&one.path().join("m"), f);
         assert!(a == b, "{f} depends on the thread count");
     }
 }
@@ -780,6 +797,7 @@ fn a_mission_whose_drop_zones_have_no_conditions_is_refused_unless_asked() {
     // Asked for in so many words: planned, and every such card says so.
     let out = mission_with(tmp.path(), loads, None, &["--over-the-envelope"]);
     assert!(matches!(out.status.code(), Some(0 | 1)), "{out:?}");
+    mission_file(&tmp.path().join("m"), "load-cards.pdf");
     let text = pdftotext(&tmp.path().join("m").join("load-cards.pdf"));
     let pages: Vec<String> = text
         .split('\u{c}')
@@ -1223,7 +1241,7 @@ fn a_mission_csv_opens_as_text_not_as_a_formula() {
     let zones = "drop_zone,elevation_m\n@North,100\n+South,-20\n";
     let out = mission(tmp.path(), loads, Some(zones));
     assert!(matches!(out.status.code(), Some(0 | 1)), "{out:?}");
-    let csv = std::fs::read_to_string(tmp.path().join("m").join("mission.csv")).unwrap();
+    let csv = String::from_utf8(mission_file(&tmp.path().join("m"), "mission.csv")).unwrap();
     let mut r = csv::Reader::from_reader(csv.as_bytes());
     let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
     assert_eq!(&rows[0][0], "'=HYPERLINK(\"http://x\")", "{csv}");

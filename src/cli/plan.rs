@@ -243,8 +243,8 @@ fn publish_failure(flag: &str, dir: &Path, e: &PublishError) -> Failure {
     }
 }
 
-/// Every file a published set's `written` (its files) and its manifest: what the
-/// "wrote" lines and the JSON's `written` name.
+/// The files of a set published into `dir`: `written` (as the publish returns them)
+/// and its manifest last — what the "wrote" lines and the JSON's `written` name.
 fn with_manifest(written: &[PathBuf], dir: &Path) -> Vec<PathBuf> {
     written
         .iter()
@@ -272,8 +272,9 @@ impl<'a, T: Serialize> Printed<'a, T> {
     }
 }
 
-/// An output refused by [`retrorig::io::output_clash`] or [`set_clash`]: a directory or special file in the way is
-/// the file system's (3, as a write onto it would be), any other clash bad usage (2).
+/// An output refused by [`retrorig::io::output_clash`] or [`set_clash`]: a directory or
+/// special file in the way is the file system's (3, as a write onto it would be), any
+/// other clash bad usage (2).
 pub(crate) fn clash_failure(c: &retrorig::io::Clash, message: String) -> Failure {
     if c.in_the_way {
         Failure::io(message)
