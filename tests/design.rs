@@ -784,7 +784,15 @@ fn run_suggest(data: &Path, out: &Path, cases: &str) -> std::process::Output {
         .arg(data)
         .arg("--out")
         .arg(out)
-        .args(["--cases", cases, "--seed", "11", "--quiet", "--suggest"])
+        .args([
+            "--cases",
+            cases,
+            "--seed",
+            "11",
+            "--quiet",
+            "--suggest",
+            "--explain",
+        ])
         .output()
         .expect("runs")
 }
@@ -803,6 +811,12 @@ fn suggest_names_the_first_change_that_certifies_the_rows_and_publishes_its_char
     let o = run_suggest(dir.path(), out.path(), "20000");
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The answer comes before the trials behind it.
+    let answer = stdout.find("\nSuggestion: ").expect("an answer");
+    let tried = stdout
+        .find("\nChanges tried for")
+        .expect("the trials, with --explain");
+    assert!(answer < tried, "{stdout}");
     let s: Value =
         serde_json::from_slice(&fs::read(out.path().join("suggestions.json")).expect("written"))
             .expect("json");

@@ -1281,6 +1281,99 @@ fn a_missions_refusal_is_summarised_not_a_line_per_load() {
     assert!(err.len() < 400, "{} bytes: {err}", err.len());
 }
 
+/// A mission larger than a screen prints its summary first, then only the loads that
+/// need a decision (at most 12 lines, the rest counted), the GO loads counted by id,
+/// and the files written in one line; every load is still in mission.csv.
+#[test]
+fn a_large_missions_summary_fits_a_screen() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut loads = String::from("id,weight,unit,drop_zone\n");
+    for i in 0..20 {
+        loads += &format!("L{i:02},3100,kg,North\n");
+    }
+    for i in 0..5 {
+        loads += &format!("G{i:02},2700,kg,North\n");
+    }
+    let out = mission(
+        tmp.path(),
+        &loads,
+        Some("drop_zone,elevation_m,temperature_k,wind_mps\nNorth,100,270..290,0..4\n"),
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert!(lines[0].starts_with("25 load(s): "), "{stdout}");
+    // The 20 DO NOT RIG loads first, 12 of them; the 5 GO loads only by id.
+    let load_lines = lines
+        .iter()
+        .filter(|l| l.starts_with('L') || l.starts_with("G0"));
+    assert_eq!(load_lines.count(), 12, "{stdout}");
+    assert!(
+        lines.contains(&"GO (5): G00, G01, G02, G03, G04"),
+        "{stdout}"
+    );
+    assert!(
+        lines.iter().any(|l| l.starts_with("… and 8 more not GO")),
+        "{stdout}"
+    );
+    assert!(
+        lines
+            .last()
+            .is_some_and(|l| l.starts_with("wrote ") && l.ends_with("chart-set.json")),
+        "{stdout}"
+    );
+    assert!(lines.len() <= 24, "{stdout}");
+    let csv = String::from_utf8(mission_file(&tmp.path().join("m"), "mission.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 26, "{csv}");
+}
+
+/// A chart (`chart`, `design`) into a directory holding a load card's or a mission's
+/// set is refused (exit 2, one line; the check is made when the run takes the
+/// directory, before its Monte Carlo) and the set stays whole: its files would
+/// otherwise go with the old manifest.
+#[test]
+fn a_chart_onto_a_cards_or_a_missions_set_is_refused_at_once() {
+    let tmp = tempfile::tempdir().unwrap();
+    let card = tmp.path().join("card");
+    let o = retrorig()
+        .args(["plan", "--data", s(data_dir()), "--chart", s(chart_file())])
+        .args(["3250 kg", "--card", s(&card)])
+        .output()
+        .unwrap();
+    assert!(
+        matches!(o.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let m = tmp.path().join("mission");
+    let o = mission_with(
+        &m,
+        "id,weight,unit,drop_zone\nA1,2700,kg,North\n",
+        Some("drop_zone,elevation_m\nNorth,100\n"),
+        &[],
+    );
+    assert!(
+        matches!(o.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for (dir, command) in [(card, "chart"), (m.join("m"), "design")] {
+        let before = retrorig::io::read_set(&dir).unwrap();
+        let o = retrorig()
+            .args([command, "--data", s(data_dir()), "--out", s(&dir)])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{command}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(
+            err.contains("--out") && err.contains("another set"),
+            "{err}"
+        );
+        assert!(o.stdout.is_empty());
+        assert_eq!(retrorig::io::read_set(&dir).unwrap(), before, "{command}");
+    }
+}
+
 /// An answer stdout does not take is said on stderr, with the file system's code.
 #[test]
 fn a_plan_whose_stdout_is_full_says_the_answer_on_stderr() {

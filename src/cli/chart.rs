@@ -397,10 +397,16 @@ pub(crate) fn strict_gate(strict: bool, failed: usize, undecided: usize) -> Resu
 /// Hold `out` for this run, until the returned lock is dropped: refused at once (exit
 /// 2, one line) while another run writes a chart there.
 pub(crate) fn hold_out(out: &std::path::Path) -> Result<RunLock, Failure> {
-    lock_run(out).map_err(|e| match e {
+    let lock = lock_run(out).map_err(|e| match e {
         LockError::Busy { .. } => Failure::usage(format!("--out {e}")),
         LockError::Io { .. } => Failure::io(e.to_string()),
-    })
+    })?;
+    // Refused at the start, not after the Monte Carlo: a directory holding a load
+    // card's or a mission's set (the publish checks again).
+    if let Some(why) = retrorig::io::foreign_set(out, &retrorig::render::export::KNOWN_FILES) {
+        return Err(Failure::usage(format!("--out {}: {why}", out.display())));
+    }
+    Ok(lock)
 }
 
 pub(crate) fn write_chart(
@@ -419,6 +425,7 @@ pub(crate) fn write_chart(
         export_all_with(out, chart, &exporters, &mut fault_hook()).map_err(|e| match e {
             ExportError::Io { .. } => Failure::io(e.to_string()),
             ExportError::Render { .. } => Failure::usage(e.to_string()),
+            ExportError::Refused(why) => Failure::usage(format!("--out {why}")),
         })?;
     Ok((written, chart.summary()))
 }
@@ -528,7 +535,9 @@ pub(crate) fn wrote_line(written: &[PathBuf]) -> String {
         .filter_map(|p| p.file_name())
         .map(|n| n.to_string_lossy().into_owned())
         .collect();
-    names.push(retrorig::io::MANIFEST.to_string());
+    if !names.iter().any(|n| n == retrorig::io::MANIFEST) {
+        names.push(retrorig::io::MANIFEST.to_string());
+    }
     format!("wrote {dir}: {}", names.join(", "))
 }
 

@@ -485,7 +485,7 @@ fn gate(cards: &[LoadCard]) -> Result<(), Failure> {
                     c.row.verdict.label(),
                     c.instead
                         .as_deref()
-                        .unwrap_or("refer to the engineering authority")
+                        .unwrap_or(retrorig::chart::model::REFER)
                 ),
             )
         })
@@ -550,6 +550,13 @@ fn gate(cards: &[LoadCard]) -> Result<(), Failure> {
 
 /// The most loads a failed gate names one by one.
 const GATE_NAMED: usize = 3;
+
+/// The most load lines a mission's summary prints: a mission of at most this many
+/// loads is printed whole, a larger one shows only the loads not GO, this many.
+const MISSION_LINES: usize = 12;
+
+/// The most GO loads a large mission's summary names by id.
+const MISSION_GO_IDS: usize = 10;
 
 fn who(c: &LoadCard, what: &str) -> String {
     match &c.id {
@@ -681,7 +688,21 @@ fn plan_mission(
         };
         outln!("{}", to_json(&Printed::new(&body, &written))?);
     } else {
-        for c in &cards {
+        // The summary first; every load's line for a mission that fits a screen, else
+        // the loads that need a decision (not a plain GO) and the GO loads counted.
+        outln!("{}", summary.words());
+        let plain_go = |c: &LoadCard| {
+            c.rigged() && c.plan.verdict == DropVerdict::Go && c.plan.outside.is_empty()
+        };
+        let whole = cards.len() <= MISSION_LINES;
+        let mut shown = 0;
+        let mut held_back = 0;
+        for c in cards.iter().filter(|c| whole || !plain_go(c)) {
+            if shown == MISSION_LINES {
+                held_back += 1;
+                continue;
+            }
+            shown += 1;
             let mut line = format!(
                 "{:<8} {:<10} {:<26} row {:>3} {:<10} {}",
                 c.id.as_deref().unwrap_or(""),
@@ -700,10 +721,26 @@ fn plan_mission(
             }
             outln!("{}", line.trim_end());
         }
-        outln!("{}", summary.words());
-        for p in &written {
-            outln!("wrote {}", p.display());
+        if held_back > 0 {
+            outln!("… and {held_back} more not GO (every load: mission.csv, load-cards.pdf)");
         }
+        if !whole {
+            let go: Vec<&LoadCard> = cards.iter().filter(|c| plain_go(c)).collect();
+            if !go.is_empty() {
+                let ids: Vec<&str> = go
+                    .iter()
+                    .take(MISSION_GO_IDS)
+                    .map(|c| c.id.as_deref().unwrap_or("(no id)"))
+                    .collect();
+                let more = if go.len() > MISSION_GO_IDS {
+                    ", …"
+                } else {
+                    ""
+                };
+                outln!("GO ({}): {}{more}", go.len(), ids.join(", "));
+            }
+        }
+        outln!("{}", super::chart::wrote_line(&written));
     }
     super::stream::answer_delivered(&format!(
         "{} (every load in {})",

@@ -87,9 +87,10 @@ pub fn assemble(
     (chart, design)
 }
 
-/// Values in words: "3.3 and 3.5 m", "0.1, 0.15 and 0.2 s".
+/// Field settings in words, to the hundredth as the chart prints them: "3.30 and
+/// 3.50 m", "0.10, 0.15 and 0.20 s".
 fn list(values: &[f64], unit: &str) -> String {
-    let words: Vec<String> = values.iter().map(|v| wording::number(*v)).collect();
+    let words: Vec<String> = values.iter().map(|v| wording::setting(*v)).collect();
     let text = match words.as_slice() {
         [] => String::new(),
         [one] => one.clone(),

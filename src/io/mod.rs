@@ -27,7 +27,7 @@ pub use lock::{lock_run, set_waiting, LockError, RunLock, Waiting, DEFAULT_LOCK_
 pub use manifest::{read_manifest, sha256_hex, vouch, Manifest, ManifestEntry, SetError, MANIFEST};
 pub use read::{read_regular, read_regular_text};
 pub use set::{
-    publish_own_set_with, publish_set, publish_set_with, read_set, withdraw_set, PublishError,
-    SetFiles, Stage,
+    foreign_set, publish_own_set_with, publish_set, publish_set_with, read_set, withdraw_set,
+    PublishError, SetFiles, Stage,
 };
 pub use write::{write_atomic, WriteError};

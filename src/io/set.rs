@@ -197,6 +197,16 @@ pub(super) fn foreign<'m>(
         .find(|n| !known.contains(n) && !files.iter().any(|(f, _)| f == n))
 }
 
+/// Why `dir` is not for a set of the files `names`: its manifest, read as it stands,
+/// vouches for another kind of set (a card's, a mission's) — the message names the
+/// first file of it. `None` when there is no manifest, when it cannot be read (a
+/// writer that replaces an unreadable manifest decides that itself), or when every
+/// file it names is one of `names`.
+pub fn foreign_set(dir: &Path, names: &[&str]) -> Option<String> {
+    let m = read_manifest(dir).ok().flatten()?;
+    foreign(&m, &[], names).map(another_set)
+}
+
 /// Why a directory whose manifest names `name` is not another kind of set's to replace.
 pub(super) fn another_set(name: &str) -> String {
     format!("it holds another set of files ({name} among them, named by its {MANIFEST}): it is not replaced; write to a directory of its own")

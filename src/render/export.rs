@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::io::{publish_set_with, Stage, WriteError};
+use crate::io::{foreign_set, publish_set_with, Stage, WriteError};
 
 use crate::chart::model::{Chart, Deciding};
 use crate::chart::record;
@@ -19,6 +19,9 @@ use crate::render::layout::Layout;
 pub enum ExportError {
     #[error("could not render {file}: {message}")]
     Render { file: String, message: String },
+    /// The output directory holds another kind of set; nothing was written.
+    #[error("{0}")]
+    Refused(String),
     #[error("could not write {}: {source}", path.display())]
     Io {
         path: PathBuf,
@@ -315,5 +318,10 @@ pub fn export_all_with(
         .map(|x| x.render(chart).map(|b| (x.file_name(), b)))
         .collect::<Result<_, _>>()?;
     let files: Vec<(&str, &[u8])> = rendered.iter().map(|(n, b)| (*n, b.as_slice())).collect();
+    // A chart never lands on another kind of set (a load card's, a mission's): its
+    // files would be removed with the old manifest.
+    if let Some(why) = foreign_set(dir, &KNOWN_FILES) {
+        return Err(ExportError::Refused(format!("{}: {why}", dir.display())));
+    }
     Ok(publish_set_with(dir, &files, &KNOWN_FILES, hook)?)
 }

@@ -685,7 +685,7 @@ pub(super) fn exceedance_page<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<
 // ---------------------------------------------------------------------------------
 
 /// The first column of the table of rows changed from the solver's rig, mm.
-const CHANGED_LABEL_MM: f64 = 36.0;
+const CHANGED_LABEL_MM: f64 = 40.0;
 
 /// What the design changed and spent (a designed chart only).
 pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
@@ -734,15 +734,17 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
         );
         flow.gap(0.8);
         for c in &design.changed {
-            let verdict = match c.verdict {
-                Verdict::Pass => c.verdict.label().to_string(),
-                v => format!("{DO_NOT_RIG} — {}", v.label()),
+            // The label on one line (a wrapped label would interleave with the value
+            // for a reader of the text); DO NOT RIG leads the value of a row not to rig.
+            let instead = match c.verdict {
+                Verdict::Pass => String::new(),
+                _ => format!("{DO_NOT_RIG} · "),
             };
             flow.key_values(
                 &[(
-                    format!("Row {} · {verdict}", c.row),
+                    format!("Row {} · {}", c.row, c.verdict.label()),
                     format!(
-                        "{} ({}): {}",
+                        "{instead}{} ({}): {}",
                         c.range.lb(),
                         c.range.kg(),
                         c.changes.join("; ")
