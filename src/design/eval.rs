@@ -18,20 +18,16 @@ use crate::data::LoadCriterion;
 use crate::data::{Acceptance, Environment};
 use crate::model::descent::{Conditions, SlopeForm};
 use crate::montecarlo::engine::{for_each_case, RunPlan, CHUNK};
-use crate::montecarlo::rng::mix64;
 use crate::montecarlo::sampling::{Design, LhsBuffer, Scenario, Var};
+use crate::montecarlo::streams::Stream;
 use crate::solver::RiggingRow;
 use crate::verdict::validate::{
     decide, load_scenario, load_seed, row_scenario, row_seed, RowLoad, Verdict,
 };
 
-/// Domain of the search's random numbers ("design-s" in ASCII), mixed into the chart's
-/// seed so that the search and the confirmation draw from unrelated streams.
-const SEARCH_DOMAIN: u64 = 0x6465_7369_676E_2D73;
-
 /// The search's master seed for a chart seeded with `seed`.
 pub fn search_seed(seed: u64) -> u64 {
-    mix64(seed ^ SEARCH_DOMAIN)
+    Stream::Search.seed(seed)
 }
 
 /// Slices of a row's mass range the counts are also kept in (equal widths, lightest

@@ -7,3 +7,4 @@ pub mod overrides;
 pub mod rng;
 pub mod sampling;
 pub mod stats;
+pub mod streams;

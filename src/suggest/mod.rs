@@ -40,7 +40,7 @@ use crate::data::design_space::ChangeKind;
 use crate::data::edit::set_json;
 use crate::data::{DataFiles, Dataset, SYSTEM_FILE};
 use crate::design::run::{Budget, Designed};
-use crate::montecarlo::rng::mix64;
+use crate::montecarlo::streams::Stream;
 use crate::solver::Tables;
 use crate::verdict::validate::{Plan, Verdict};
 
@@ -58,12 +58,9 @@ use change::changed_files;
 use combine::{closest_pairs, extended};
 use trial::{read_solved, try_changes, Loads};
 
-/// Domain of the suggested chart's confirmation stream.
-const SUGGEST_DOMAIN: u64 = 0x7375_6767_6573_742D;
-
 /// The chart seed of a suggestion for a chart seeded with `seed`.
 pub fn suggestion_seed(seed: u64) -> u64 {
-    mix64(seed ^ SUGGEST_DOMAIN)
+    Stream::Suggest.seed(seed)
 }
 
 /// How far one kind's changes got, alone, on the failing rows.

@@ -10,6 +10,7 @@ use crate::data::{DataFiles, Dataset};
 use crate::design::result::Held;
 use crate::design::run::{design_ranges, Budget};
 use crate::montecarlo::rng::mix64;
+use crate::montecarlo::streams::Stream;
 use crate::solver::{solve, Tables};
 use crate::verdict::validate::{Plan, Verdict};
 
@@ -68,13 +69,10 @@ impl Trial {
     }
 }
 
-/// Domain of the trials' confirmation streams.
-const TRIAL_DOMAIN: u64 = 0x7472_6961_6C2D_7365;
-
 /// The chart seed of the `n`-th trial of a chart seeded with `seed`: every trial
 /// confirms on numbers no other trial, the chart, nor the suggestion's chart used.
 pub fn trial_seed(seed: u64, n: usize) -> u64 {
-    mix64(mix64(seed ^ TRIAL_DOMAIN) ^ n as u64)
+    mix64(Stream::Trial.seed(seed) ^ n as u64)
 }
 
 /// The data set of `files` and its tables solved from `min_mass_kg`, or why the data

@@ -4,13 +4,9 @@
 use super::landings::{exceedance, why_seed};
 use crate::data::Dataset;
 use crate::design::held_back::{Balance, Exceedance, Failure};
-use crate::montecarlo::rng::mix64;
+use crate::montecarlo::streams::Stream;
 use crate::solver::RiggingRow;
 use crate::verdict::validate::Plan;
-
-/// Domain of the balance's landings at the ends of the temperature range
-/// ("why-ends" in ASCII): not the numbers of the deciding temperature's diagnosis.
-const BALANCE_DOMAIN: u64 = 0x7768_792D_656E_6473;
 
 /// The coldest and the hottest temperature of `plan` (`None` without temperatures).
 fn ends(plan: &Plan) -> Option<(f64, f64)> {
@@ -30,7 +26,8 @@ pub fn balance(
     failure: &Failure,
 ) -> Option<Balance> {
     let (cold, hot) = ends(plan)?;
-    let master = mix64(why_seed(plan.seed) ^ BALANCE_DOMAIN);
+    // The ends' own numbers, not those of the deciding temperature's diagnosis.
+    let master = Stream::WhyEnds.seed(why_seed(plan.seed));
     let at = |t: f64| {
         // The diagnosis is of the row's loads together only where they are judged so.
         if t == failure.temperature_k && failure.load_kg.is_none() {

@@ -7,12 +7,9 @@ use super::landings::{exceedance, why_seed};
 use crate::data::Dataset;
 use crate::design::held_back::{Exceedance, Family};
 use crate::model::units::G;
-use crate::montecarlo::rng::mix64;
+use crate::montecarlo::streams::Stream;
 use crate::solver::{PackRig, RiggingRow};
 use crate::verdict::validate::Plan;
-
-/// Domain of the primary families' landings ("why-fams" in ASCII).
-const FAMILY_DOMAIN: u64 = 0x7768_792D_6661_6D73;
 
 /// Most primary families described for a row that no bound held.
 pub const MAX_FAMILIES: usize = 6;
@@ -43,7 +40,7 @@ pub fn families(
     });
     near.truncate(MAX_FAMILIES);
     near.sort_by(|a, b| a.thrust_kn.total_cmp(&b.thrust_kn));
-    let master = mix64(why_seed(plan.seed) ^ FAMILY_DOMAIN);
+    let master = Stream::WhyFamilies.seed(why_seed(plan.seed));
     near.par_iter()
         .filter_map(|p| {
             let member = RiggingRow {

@@ -8,18 +8,15 @@ use crate::data::Dataset;
 use crate::design::held_back::{Exceedance, FailureMode, ModeShare};
 use crate::model::descent::{Conditions, Landing};
 use crate::montecarlo::engine::{for_each_case, RunPlan, CHUNK};
-use crate::montecarlo::rng::mix64;
 use crate::montecarlo::sampling::{LhsBuffer, Sample, N_VARS};
+use crate::montecarlo::streams::Stream;
 use crate::solver::RiggingRow;
 use crate::verdict::validate::{load_scenario, row_scenario, row_seed, Plan, RowLoad};
-
-/// Domain of the diagnosis's random numbers ("why-fail" in ASCII).
-const WHY_DOMAIN: u64 = 0x7768_792D_6661_696C;
 
 /// The diagnosis's master seed for a chart seeded with `seed`: neither the chart's
 /// nor the search's stream.
 pub fn why_seed(seed: u64) -> u64 {
-    mix64(seed ^ WHY_DOMAIN)
+    Stream::Why.seed(seed)
 }
 
 /// Cases landed at an end of the temperature range, and for each primary family at

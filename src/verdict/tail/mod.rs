@@ -63,10 +63,6 @@ pub const UNIT: usize = 1024;
 /// Cases of the pilot's waves and of the first weighted waves.
 const FIRST_WAVE: u64 = 2 * UNIT as u64;
 
-/// Domains of the pilot's and the weighted cases' streams ("tailpilo", "tail-is!").
-const PILOT_DOMAIN: u64 = 0x7461_696C_7069_6C6F;
-const IS_DOMAIN: u64 = 0x7461_696C_2D69_7321;
-
 /// A bad parameter of the tail estimator.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TailError {

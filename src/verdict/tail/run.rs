@@ -5,11 +5,12 @@ use rayon::prelude::*;
 
 use crate::model::descent::BATCH;
 use crate::montecarlo::engine::CHUNK;
-use crate::montecarlo::rng::{mix64, Streams};
+use crate::montecarlo::rng::Streams;
 use crate::montecarlo::sampling::{
     chunk_rng, fill_column, for_each_batch, Design, Dist, LhsBuffer, SampleBatch, Scenario, Var,
     N_VARS,
 };
+use crate::montecarlo::streams::Stream;
 use crate::verdict::decide::{round_to_grid, Bounded, BoundedSequential, Decision, Segment};
 
 use super::proposal::{fit, resample, Mixture, Point};
@@ -114,8 +115,8 @@ impl<'a, E: Exceeds> Run<'a, E> {
             scenario,
             exceeds,
             dists,
-            pilot_seed: mix64(seed ^ PILOT_DOMAIN),
-            is_seed: mix64(seed ^ IS_DOMAIN),
+            pilot_seed: Stream::TailPilot.seed(seed),
+            is_seed: Stream::TailImportance.seed(seed),
             pilot_units: 0,
             is_units: 0,
             test,
