@@ -14,7 +14,7 @@ fn main() {
     });
     if let Some(f) = failure {
         cli::stream::stderr(format_args!("error: {}\n", cli::one_line(&f.message)));
-        std::process::exit(f.code);
+        std::process::exit(f.code.into());
     }
 }
 

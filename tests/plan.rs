@@ -1345,6 +1345,7 @@ fn a_chart_onto_a_cards_or_a_missions_set_is_refused_at_once() {
         String::from_utf8_lossy(&o.stderr)
     );
     let m = tmp.path().join("mission");
+    std::fs::create_dir_all(&m).unwrap();
     let o = mission_with(
         &m,
         "id,weight,unit,drop_zone\nA1,2700,kg,North\n",

@@ -371,10 +371,9 @@ pub(crate) fn print_changes(chart: &Chart) {
 /// previous chart does not pass in this one, so that a handbook's build stops on it.
 pub(crate) fn compare_gate(chart: &Chart) -> Result<(), Failure> {
     match chart.changes.as_ref().and_then(weights_lost) {
-        Some(lost) => Err(Failure {
-            code: 1,
-            message: format!("--compare: weights that passed no longer pass: {lost}"),
-        }),
+        Some(lost) => Err(Failure::gate(format!(
+            "--compare: weights that passed no longer pass: {lost}"
+        ))),
         None => Ok(()),
     }
 }
@@ -382,10 +381,9 @@ pub(crate) fn compare_gate(chart: &Chart) -> Result<(), Failure> {
 /// `--strict`: exit 1 (after everything is written) when a row fails or is undecided.
 pub(crate) fn strict_gate(strict: bool, failed: usize, undecided: usize) -> Result<(), Failure> {
     if strict && (failed > 0 || undecided > 0) {
-        return Err(Failure {
-            code: 1,
-            message: format!("--strict: {failed} rows failed, {undecided} undecided"),
-        });
+        return Err(Failure::gate(format!(
+            "--strict: {failed} rows failed, {undecided} undecided"
+        )));
     }
     Ok(())
 }

@@ -255,12 +255,9 @@ pub(crate) fn chart_path(
     }
     let p = PathBuf::from(DEFAULT_CHART);
     if !p.is_file() {
-        return Err(Failure {
-            code: 1,
-            message: format!(
+        return Err(Failure::gate(format!(
                 "{what} ({DEFAULT_CHART} does not exist): make the certified chart with `retrorig design`, or pass the chart you hold with --chart FILE ({accepts})"
-            ),
-        });
+            )));
     }
     Ok(p)
 }
@@ -283,10 +280,9 @@ pub(crate) fn held_chart(
         }
         // A file that is no chart at all is bad input whatever vouches for it.
         (_, Err(not_chart)) => Failure::usage(format!("--chart {not_chart}")),
-        (e @ (SetError::NotVouched { .. } | SetError::NoManifest { .. }), Ok(_)) => Failure {
-            code: 1,
-            message: format!("--chart {e}"),
-        },
+        (e @ (SetError::NotVouched { .. } | SetError::NoManifest { .. }), Ok(_)) => {
+            Failure::gate(format!("--chart {e}"))
+        }
     })?;
     let held = parsed.map_err(|e| Failure::usage(format!("--chart {e}")))?;
     let sources: Vec<FileHash> = data
@@ -319,23 +315,17 @@ pub(crate) fn held_chart(
 /// naming the reason; `lookup` and `plan` give no rig from it.
 pub(crate) fn riggable(data: &Dataset, held: &HeldChart, path: &Path) -> Result<(), Failure> {
     if let Some(why) = &held.not_for_rigging {
-        return Err(Failure {
-            code: 1,
-            message: format!(
+        return Err(Failure::gate(format!(
                 "--chart {}: the chart is marked not for rigging ({why}); no rig is given from it — rig from the chart of the catalogue as it is",
                 path.display()
-            ),
-        });
+            )));
     }
     match &data.catalogue.system().not_for_rigging {
         None => Ok(()),
-        Some(why) => Err(Failure {
-            code: 1,
-            message: format!(
+        Some(why) => Err(Failure::gate(format!(
                 "--chart {}: made from data marked not for rigging (system.json not_for_rigging: {why}); no rig is given from it — rig from the chart of the catalogue as it is",
                 path.display()
-            ),
-        }),
+            ))),
     }
 }
 
@@ -420,10 +410,7 @@ fn from_chart(a: &LookupArgs, data: &Dataset, path: &Path, text: &str) -> Result
     if pass {
         return Ok(());
     }
-    Err(Failure {
-        code: 1,
-        message: refusal,
-    })
+    Err(Failure::gate(refusal))
 }
 
 /// The rigger's card: for a row that passes, its rig and the figure that passed it;

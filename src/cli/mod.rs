@@ -37,18 +37,44 @@ use retrorig::montecarlo::sampling::{Design, Scenario};
 use retrorig::solver::{solve, SolveError, Tables};
 use retrorig::study::calibrate::DesignCondition;
 
+/// The process's exit codes, as the README and `--help` state them (0 is success).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Exit {
+    /// A validation gate failed: `--strict` with a row not passing, a lookup or plan
+    /// of a load not to be rigged or not GO, a comparison that lost a passing weight.
+    Gate = 1,
+    /// Bad input or usage.
+    Usage = 2,
+    /// A file could not be read or written.
+    Io = 3,
+}
+
+impl From<Exit> for i32 {
+    fn from(e: Exit) -> i32 {
+        e as i32
+    }
+}
+
 /// A failure to report: one line on stderr and an exit code.
 #[derive(Debug)]
 pub struct Failure {
-    pub code: i32,
+    pub code: Exit,
     pub message: String,
 }
 
 impl Failure {
+    /// A gate that did not pass (exit code 1), after the answer was given.
+    pub fn gate(message: impl Into<String>) -> Failure {
+        Failure {
+            code: Exit::Gate,
+            message: message.into(),
+        }
+    }
+
     /// Bad input or usage (exit code 2).
     pub fn usage(message: impl Into<String>) -> Failure {
         Failure {
-            code: 2,
+            code: Exit::Usage,
             message: message.into(),
         }
     }
@@ -57,7 +83,7 @@ impl Failure {
     /// directory in the way (exit code 3).
     pub fn io(message: impl Into<String>) -> Failure {
         Failure {
-            code: 3,
+            code: Exit::Io,
             message: message.into(),
         }
     }
@@ -566,10 +592,8 @@ pub(crate) fn preset_scenario(
 }
 
 pub(crate) fn to_json<T: Serialize>(v: &T) -> Result<String, Failure> {
-    serde_json::to_string_pretty(v).map_err(|e| Failure {
-        code: 2,
-        message: format!("could not write JSON: {e}"),
-    })
+    serde_json::to_string_pretty(v)
+        .map_err(|e| Failure::usage(format!("could not write JSON: {e}")))
 }
 
 #[cfg(test)]

@@ -512,10 +512,7 @@ fn gate(cards: &[LoadCard]) -> Result<(), Failure> {
     parts.extend(on_dnr);
     parts.extend(outside);
     if parts.len() <= GATE_NAMED {
-        return Err(Failure {
-            code: 1,
-            message: format!("plan: {}", parts.join("; ")),
-        });
+        return Err(Failure::gate(format!("plan: {}", parts.join("; "))));
     }
     // A mission of hundreds of loads is summarised: the count and the first few by
     // id; every load's verdict is in the mission's files.
@@ -536,16 +533,13 @@ fn gate(cards: &[LoadCard]) -> Result<(), Failure> {
             }
         })
         .collect();
-    Err(Failure {
-        code: 1,
-        message: format!(
+    Err(Failure::gate(format!(
             "plan: {} of {} loads are not a GO within the envelope on a row the chart passes ({}, and {} more): every load's verdict is in mission.csv and on the summary page",
             parts.len(),
             cards.len(),
             first.join(", "),
             parts.len() - first.len()
-        ),
-    })
+        )))
 }
 
 /// The most loads a failed gate names one by one.

@@ -12,6 +12,7 @@ use serde::Serialize;
 use std::path::PathBuf;
 
 use super::lookup::held_chart;
+use super::Exit;
 use super::{
     find_preset, parse_row, parse_temperature, preset_scenario, solve_tables, to_json, ChartSource,
     Failure, McArgs, ScenarioArgs,
@@ -81,7 +82,7 @@ impl Plan {
         if let (Some(path), Some(n)) = (&a.chart, a.row) {
             // Refused as bad input whatever the reason: an engineer's run, no rigger's gate.
             let held = held_chart(&a.source.data, &data, path).map_err(|f| match f.code {
-                1 => Failure::usage(f.message),
+                Exit::Gate => Failure::usage(f.message),
                 _ => f,
             })?;
             let Some(row) = held.rows.iter().find(|r| r.row == n) else {

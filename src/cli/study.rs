@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Subcommand};
 
 use super::lookup::held_chart;
+use super::Exit;
 use super::{
     case_count, find_preset, parse_mass, parse_row, parse_temperature, preset_scenario,
     solve_tables, to_json, DataArgs, Failure, McArgs, ScenarioArgs,
@@ -287,7 +288,7 @@ impl Context {
 fn held_rows(path: &Path, data_args: &DataArgs, data: &Dataset) -> Result<RowChart, Failure> {
     let shown = path.display().to_string();
     let held = held_chart(data_args, data, path).map_err(|f| match f.code {
-        1 => Failure::usage(f.message),
+        Exit::Gate => Failure::usage(f.message),
         _ => f,
     })?;
     if held.rows.iter().any(|r| r.rigging.is_none()) {
@@ -630,10 +631,7 @@ fn emit(report: &impl Report, c: &Common) -> Result<(), Failure> {
 }
 
 fn csv_text(report: &impl Report) -> Result<String, Failure> {
-    let fail = |e: &dyn std::fmt::Display| Failure {
-        code: 2,
-        message: format!("could not write CSV: {e}"),
-    };
+    let fail = |e: &dyn std::fmt::Display| Failure::usage(format!("could not write CSV: {e}"));
     let mut bytes = Vec::new();
     report
         .csv_table()
