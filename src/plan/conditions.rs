@@ -42,15 +42,16 @@ impl Condition {
         }
     }
 
-    /// The condition as written, with `unit`: "300 m", "0–6 m/s", "−2–3°".
+    /// The condition as a person reads it, with `unit` and a real minus sign: "300 m",
+    /// "0 to 6 m/s", "−2 to 3°".
     pub fn words(self, unit: &str) -> String {
         let sep = if unit == "°" { "" } else { " " };
         match self {
-            Condition::Value { value } => format!("{}{sep}{unit}", wording::quantity(value, 3)),
+            Condition::Value { value } => format!("{}{sep}{unit}", wording::signed(value, 3)),
             Condition::Range { lo, hi } => format!(
                 "{} to {}{sep}{unit}",
-                wording::quantity(lo, 3),
-                wording::quantity(hi, 3)
+                wording::signed(lo, 3),
+                wording::signed(hi, 3)
             ),
         }
     }
@@ -515,6 +516,14 @@ pub fn override_words(o: &str) -> String {
 mod tests {
     use super::*;
     use crate::data::Dataset;
+
+    #[test]
+    fn a_condition_reads_with_a_real_minus_sign() {
+        let r = Condition::Range { lo: -3.0, hi: 2.0 };
+        assert_eq!(r.words("°"), "\u{2212}3 to 2°");
+        assert_eq!(Condition::Value { value: -0.5 }.words("°"), "\u{2212}0.5°");
+        assert_eq!(Condition::Value { value: 1525.0 }.words("m"), "1,525 m");
+    }
 
     #[test]
     fn numbers_a_person_reads_carry_no_float_artefacts() {
