@@ -72,6 +72,13 @@ pub fn quantity(v: f64, max_decimals: usize) -> String {
     }
 }
 
+/// `s` with its first letter in capitals: "Refer to …", "Ground temperature".
+pub fn capital(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map_or_else(String::new, |f| f.to_uppercase().chain(c).collect())
+}
+
 /// A signed quantity for people, as [`quantity`] but with a real minus sign (U+2212):
 /// `−40`, `−5`, `1,525`. Machine-read outputs (CSV, JSON) keep the ASCII hyphen.
 pub fn signed(v: f64, max_decimals: usize) -> String {

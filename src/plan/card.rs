@@ -338,13 +338,6 @@ fn rig_fields(r: &CardRig) -> Vec<(String, String)> {
     ]
 }
 
-/// `s` with its first letter in capitals.
-fn capital(s: &str) -> String {
-    let mut c = s.chars();
-    c.next()
-        .map_or_else(String::new, |f| f.to_uppercase().chain(c).collect())
-}
-
 impl LoadCard {
     /// The conditions as `simulate --set` takes them, each to a millionth (the JSON
     /// keeps them whole).
@@ -467,12 +460,10 @@ impl LoadCard {
         }
         let _ = writeln!(s, "Drop conditions:");
         if let Some(o) = &self.over_the_envelope {
-            let _ = writeln!(s, "  {}", capital(o));
+            let _ = writeln!(s, "  {}", wording::capital(o));
         }
         for c in &self.conditions {
-            let name = c.quantity.name();
-            let mut label = name[..1].to_uppercase() + &name[1..];
-            label.push(':');
+            let label = format!("{}:", wording::capital(c.quantity.name()));
             let _ = writeln!(s, "  {label:<21}{}", c.words);
         }
         if !self.plan.overrides.is_empty() {
@@ -540,22 +531,19 @@ impl LoadCard {
         }
         if let Some(instead) = &self.instead {
             b.push(Block::Heading("Instead".into()));
-            b.push(Block::Text(format!("{}.", capital(instead))));
+            b.push(Block::Text(format!("{}.", wording::capital(instead))));
         }
         b.push(Block::Heading("Drop conditions".into()));
         if let Some(o) = &self.over_the_envelope {
             b.push(Block::Banner {
-                text: format!("{}.", capital(o)),
+                text: format!("{}.", wording::capital(o)),
                 alarm: false,
             });
         }
         let mut conds: Vec<(String, String)> = self
             .conditions
             .iter()
-            .map(|c| {
-                let n = c.quantity.name();
-                (n[..1].to_uppercase() + &n[1..], c.words.clone())
-            })
+            .map(|c| (wording::capital(c.quantity.name()), c.words.clone()))
             .collect();
         if !self.plan.overrides.is_empty() {
             conds.push(("As simulate --set".into(), self.override_words()));
@@ -574,7 +562,7 @@ impl LoadCard {
             b.push(Block::Heading("For the engineering authority".into()));
             b.push(Block::Text(format!(
                 "{}.",
-                capital(&self.drop_figure_words())
+                wording::capital(&self.drop_figure_words())
             )));
         }
         if self.plan.deciding.is_some() {

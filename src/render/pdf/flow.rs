@@ -61,11 +61,9 @@ impl<'c, 'a> Flow<'c, 'a> {
 
     /// Starts an entry `h` mm tall, labelled `label` where it runs onto another page:
     /// on a new page when it does not fit on this one but fits on a page of its own.
-    /// Returns the index (in [`Flow::finish`]'s pages) of the page it starts on.
-    pub(super) fn entry(&mut self, h: f64, label: String, size: f64) -> usize {
+    pub(super) fn entry(&mut self, h: f64, label: String, size: f64) {
         self.room(h.min(self.page_height()));
         self.continued = Some((label, size));
-        self.pages.len() - 1
     }
 
     /// Ends the entry begun with [`Flow::entry`].

@@ -241,8 +241,8 @@ fn chart_notes_height(layout: &Layout, metrics: &Metrics, fill: &dyn Fn(&str) ->
                 .len()
         })
         .sum();
-    // Lines of notes, the reasons line (up to two lines), gaps.
-    (lines + REASONS_LINE_MAX) as f64 * lh + 6.0
+    // Lines of notes, the line of what to do instead (up to two lines), gaps.
+    (lines + INSTEAD_LINE_MAX) as f64 * lh + 6.0
 }
 
 /// The page height left for chart rows under the heading and column header and above
@@ -285,7 +285,7 @@ pub(super) fn chart_room(
 
 /// Lines the line under a chart table that says where to find what to do instead may
 /// take (its room is reserved by [`chart_notes_height`]).
-const REASONS_LINE_MAX: usize = 2;
+const INSTEAD_LINE_MAX: usize = 2;
 
 /// Under a chart table: on which page (`instead`, "page 6") what to do with a load on
 /// the page's rows marked DO NOT RIG is, and that their reasons are in the engineering
@@ -377,8 +377,7 @@ pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>) -> Vec<Canvas<'a>> {
     let failing: Vec<_> = doc
         .rows
         .iter()
-        .enumerate()
-        .filter(|(_, r)| r.verdict != Verdict::Pass)
+        .filter(|r| r.verdict != Verdict::Pass)
         .collect();
     if failing.is_empty() {
         return Vec::new();
@@ -393,7 +392,7 @@ pub(super) fn reason_pages<'a>(ctx: &Ctx<'a>) -> Vec<Canvas<'a>> {
         None,
     );
     flow.gap(2.0);
-    for (_, row) in failing {
+    for row in failing {
         // The rig follows: DO NOT RIG stands beside it.
         let title = format!(
             "Row {} · {} lb ({} kg) · {} — {}",
@@ -459,7 +458,7 @@ pub(super) fn instruction_pages<'a>(ctx: &Ctx<'a>) -> Vec<Canvas<'a>> {
     for run in &runs {
         let title = format!(
             "{} · {} ({}) · {}",
-            capitalised(&run.rows()),
+            wording::capital(&run.rows()),
             run.range.lb(),
             run.range.kg(),
             run.instruction
@@ -471,17 +470,16 @@ pub(super) fn instruction_pages<'a>(ctx: &Ctx<'a>) -> Vec<Canvas<'a>> {
             .len();
         flow.room(lh * (1 + lines) as f64 + 1.0);
         flow.paragraph(&title, Face::Bold, f.body, 0.0, None);
-        flow.paragraph(&capitalised(&run.instead), Face::Regular, f.body, 4.5, None);
+        flow.paragraph(
+            &wording::capital(&run.instead),
+            Face::Regular,
+            f.body,
+            4.5,
+            None,
+        );
         flow.gap(1.0);
     }
     flow.finish()
-}
-
-fn capitalised(text: &str) -> String {
-    let mut chars = text.chars();
-    chars
-        .next()
-        .map_or_else(String::new, |c| c.to_uppercase().chain(chars).collect())
 }
 
 /// The page between the rigger's part (its `rigger_pages` pages) and the engineering
