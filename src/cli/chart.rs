@@ -483,25 +483,32 @@ fn fault_at(fault: Option<&str>, stage: Stage<'_>) -> std::io::Result<()> {
 /// `explain` the claim's method and each such row's deciding figure.
 fn print_summary(chart: &Chart, written: &[PathBuf], quiet: bool, explain: bool) {
     if !quiet {
-        outln!("{}", wrote_line(written));
-        if let Some(why) = &chart.not_for_rigging {
-            outln!("{}: {why}", retrorig::chart::model::NOT_FOR_RIGGING);
-        }
-        let claim = &chart.validation.claim;
-        outln!("\n{}", claim.promise());
-        if explain {
-            outln!("{}", claim.statement());
-        }
-        outln!("{}", passing_line(chart));
+        print_head(chart, written, explain);
     }
     // The change report first: its verdict changes are what a re-run is for.
     print_changes(chart);
     print_not_passing(chart, "Rows that do not pass", &|_| Vec::new(), !explain);
 }
 
+/// The head of `chart`'s and `design`'s summary: the files written, the chart's mark
+/// when it is not for rigging, its promise (and with `explain` how it was reached),
+/// the rows and kilograms passing.
+pub(crate) fn print_head(chart: &Chart, written: &[PathBuf], explain: bool) {
+    outln!("{}", wrote_line(written));
+    if let Some(why) = &chart.not_for_rigging {
+        outln!("{}: {why}", retrorig::chart::model::NOT_FOR_RIGGING);
+    }
+    let claim = &chart.validation.claim;
+    outln!("\n{}", claim.promise());
+    if explain {
+        outln!("{}", claim.statement());
+    }
+    outln!("{}", passing_line(chart));
+}
+
 /// The rows and weight that pass, and under which criterion: "67 of 108 rows pass;
 /// 8,928 of 24,100 kg do not (every load of a row judged)".
-pub(crate) fn passing_line(chart: &Chart) -> String {
+fn passing_line(chart: &Chart) -> String {
     let rows = &chart.validation.rows;
     let pass = rows.iter().filter(|r| r.verdict == Verdict::Pass).count();
     let not: f64 = rows

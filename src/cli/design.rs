@@ -10,9 +10,9 @@ use std::time::Instant;
 use clap::Args;
 
 use super::chart::{
-    attach_changes, compare_gate, hold_out, load_layout, passing_line, previous_chart,
-    print_changes, print_not_passing, progress_bar, strict_gate, validation_plan, write_chart,
-    wrote_line, ChartJobArgs, DEFAULT_ROW_CASES,
+    attach_changes, compare_gate, hold_out, load_layout, previous_chart, print_changes, print_head,
+    print_not_passing, progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs,
+    DEFAULT_ROW_CASES,
 };
 use super::{Failure, McArgs};
 use retrorig::chart::compare::ChartKind;
@@ -459,16 +459,7 @@ fn print_summary(
     explain: bool,
 ) {
     if !quiet {
-        outln!("{}", wrote_line(written));
-        if let Some(why) = &chart.not_for_rigging {
-            outln!("{}: {why}", retrorig::chart::model::NOT_FOR_RIGGING);
-        }
-        let claim = &chart.validation.claim;
-        outln!("\n{}", claim.promise());
-        if explain {
-            outln!("{}", claim.statement());
-        }
-        outln!("{}", passing_line(chart));
+        print_head(chart, written, explain);
     }
     print_changes(chart);
     let heading = "Do not rig: no rig of the design space passes every load of these rows";
