@@ -31,3 +31,14 @@ pub use set::{
     PublishError, SetFiles, Stage,
 };
 pub use write::{write_atomic, WriteError};
+
+/// The names in `dir`, sorted: what the writers' unit tests expect a directory to hold.
+#[cfg(test)]
+pub(crate) fn names_in(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .expect("read dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}

@@ -84,14 +84,7 @@ fn temp_builder(prefix: &std::ffi::OsStr) -> tempfile::Builder<'_, 'static> {
 mod tests {
     use super::*;
 
-    fn names(dir: &Path) -> Vec<String> {
-        let mut v: Vec<String> = std::fs::read_dir(dir)
-            .expect("read dir")
-            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
-            .collect();
-        v.sort();
-        v
-    }
+    use crate::io::names_in as names;
 
     #[test]
     fn replaces_the_target_and_leaves_no_temporary() {
