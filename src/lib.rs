@@ -36,6 +36,7 @@ pub mod chart;
 pub mod data;
 pub mod design;
 pub mod io;
+pub mod job;
 pub mod lookup;
 pub mod model;
 pub mod montecarlo;

@@ -3,14 +3,44 @@
 //! of the figures and the provenance into one [`Chart`].
 
 use crate::chart::ballast::{self, BallastRow, Rule};
+use crate::chart::catalogue::CatalogueRecord;
 use crate::chart::model::{
     BandPoint, Chart, ChartRow, ExceedanceCriterion, ExceedancePoint, FileHash, Provenance,
     TemperatureBand, Validation, DO_NOT_RIG, NOT_FOR_RIGGING, RIG,
 };
-use crate::data::{Acceptance, Environment, JudgedOn, LoadCriterion, Source};
+use crate::data::{Acceptance, Dataset, Environment, JudgedOn, LoadCriterion, Source};
 use crate::output::wording::{self, MassRange};
 use crate::solver::{row_number, Tables};
 use crate::verdict::validate::{Claim, RowResult, TemperatureResult, Verdict};
+
+impl Chart {
+    /// The chart of `tables` validated as `results` over the envelope of `data`, with
+    /// the claim, the provenance (`templates`: the template files it is laid out with),
+    /// the data's not-for-rigging mark and the catalogue record: what `chart` and
+    /// `design` both assemble.
+    pub fn of_data(
+        data: &Dataset,
+        tables: &Tables,
+        results: Vec<RowResult>,
+        claim: Claim,
+        seed_cases: (u64, u64),
+        templates: &[FileHash],
+    ) -> Chart {
+        let sys = data.catalogue.system();
+        let prov = provenance(seed_cases.0, seed_cases.1, &data.sources, templates);
+        let mut chart = Chart::new(
+            tables,
+            results,
+            sys.acceptance.clone(),
+            sys.environment.clone(),
+            prov,
+            claim,
+        )
+        .marked(sys.not_for_rigging.as_deref());
+        chart.validation.catalogue = Some(CatalogueRecord::of(&data.catalogue));
+        chart
+    }
+}
 
 /// Provenance from the data sources and the layout's templates.
 pub fn provenance(seed: u64, cases: u64, data: &[Source], templates: &[FileHash]) -> Provenance {

@@ -8,11 +8,10 @@ use std::time::Instant;
 
 use clap::Args;
 
-use super::chart::{row_plan, validation_plan, DEFAULT_ROW_CASES, DEFAULT_TAIL_FIRST_CASES};
-use super::design::search_budget;
-use super::{case_count, solve_tables, DataArgs, Failure, McArgs, Sampling};
+use super::{case_count, solve_tables, DataArgs, Failure, Sampling};
 use retrorig::data::Dataset;
 use retrorig::design::run::design;
+use retrorig::job::cases::{row_plan, Cases, DEFAULT_ROW_CASES, DEFAULT_TAIL_FIRST_CASES};
 use retrorig::model::descent::{Conditions, SlopeForm};
 use retrorig::montecarlo::engine::{default_threads, simulate, thread_pool, RunPlan};
 use retrorig::montecarlo::sampling::Design;
@@ -394,18 +393,14 @@ fn bench_design(data: &Dataset) -> Result<Vec<RiggingRow>, Failure> {
     let tables = solve_tables(data, None)?;
     let sys = data.catalogue.system();
     // `design`'s defaults: no --cases, seed 1, random sampling, the tail estimator.
-    let mc = McArgs {
-        cases: None,
-        seed: 1,
-        sampling: Sampling::Random,
-        threads: None,
-    };
-    let plan = validation_plan(&mc, None, Estimator::Tail, sys);
+    let cases = Cases::default();
+    let plan = cases.validation_plan(sys);
     let threads = default_threads();
     let pool = thread_pool(Some(threads))
         .map_err(|e| Failure::usage(format!("could not start {threads} workers: {e}")))?;
     let t0 = Instant::now();
-    let designed = pool.install(|| design(data, &tables, &plan, search_budget(&mc), None, &|| {}));
+    let designed =
+        pool.install(|| design(data, &tables, &plan, cases.search_budget(), None, &|| {}));
     let dt = t0.elapsed().as_secs_f64();
     let rows = &designed.rows;
     let passed = rows

@@ -9,24 +9,18 @@ use std::time::Instant;
 use clap::Args;
 
 use super::{case_count, ChartSource, Failure, McArgs};
-use retrorig::chart::build::provenance;
-use retrorig::chart::catalogue::CatalogueRecord;
 use retrorig::chart::compare::{compare, report_text, weights_lost, ChartKind, Previous};
 use retrorig::chart::identity::holds_designed_set;
 use retrorig::chart::model::{Chart, Summary};
-use retrorig::data::{LoadCriterion, System};
+use retrorig::data::LoadCriterion;
 use retrorig::io::{lock_run, LockError, RunLock, SetError, Stage};
-use retrorig::model::descent::SlopeForm;
-use retrorig::montecarlo::engine::RunPlan;
+use retrorig::job;
 use retrorig::output::wording::{self, MassRange};
 use retrorig::render::export::{
     export_all_with, ChangesCsv, CsvChart, ExportError, Exporter, JsonValidation, PdfChart,
 };
 use retrorig::render::layout::Layout;
-use retrorig::render::pdf::check_layout;
-use retrorig::verdict::validate::{
-    self, validate_rows, whole_batches, Claim, Estimator, Plan, Verdict,
-};
+use retrorig::verdict::validate::{Estimator, Verdict};
 
 /// The flags of every command that validates rows and writes a chart (`chart`,
 /// `design`), declared once.
@@ -103,64 +97,10 @@ impl From<EstimatorArg> for Estimator {
     }
 }
 
-/// Cases per row and temperature at the first look when `--cases` is not given: two
-/// whole chunks.
-pub(crate) const DEFAULT_ROW_CASES: u64 = 16_384;
-
-/// The first look with `--estimator tail` when `--cases` is not given: an eighth of
-/// the plain one (its cases give the row's figures and aim the proposal; the weighted
-/// cases decide what they leave open).
-pub(crate) const DEFAULT_TAIL_FIRST_CASES: u64 = 2_048;
-
-/// The templates of `--templates`, or the embedded ones, checked as far as they can be
-/// before a chart exists (every glyph, the notes' room: [`check_layout`]) so that a bad
-/// template fails the run at its start, not after the Monte Carlo.
+/// The templates of `--templates`, or the embedded ones, checked before anything runs
+/// ([`job::chart::templates`]).
 pub(crate) fn load_layout(dir: Option<&std::path::Path>) -> Result<Layout, Failure> {
-    let layout = match dir {
-        None => Layout::embedded(),
-        Some(dir) => Layout::load_dir(dir),
-    }
-    .map_err(|e| Failure::usage(e.to_string()))?;
-    check_layout(&layout).map_err(|e| Failure::usage(e.to_string()))?;
-    Ok(layout)
-}
-
-/// The validation plan of `mc`, `--max-cases` and `--estimator` over the data's
-/// envelope temperatures, each judgement at the data's error rate (a chart whose claim
-/// is for the whole chart sets [`Plan::error_rate`] when it knows its judgements).
-/// Without `--cases` the tail estimator's first look is [`DEFAULT_TAIL_FIRST_CASES`]
-/// and both estimators share the cap 16 × [`DEFAULT_ROW_CASES`].
-pub(crate) fn validation_plan(
-    mc: &McArgs,
-    max_cases: Option<u64>,
-    estimator: Estimator,
-    system: &System,
-) -> Plan {
-    let first = match estimator {
-        Estimator::Plain => DEFAULT_ROW_CASES,
-        Estimator::Tail => DEFAULT_TAIL_FIRST_CASES,
-    };
-    let cap = max_cases.or(mc.cases.is_none().then_some(16 * DEFAULT_ROW_CASES));
-    let mut plan = row_plan(&mc.plan(first), cap, system);
-    plan.estimator = estimator;
-    plan
-}
-
-/// The validation plan of `run` (cases, seed, sampling) with the case cap `max_cases`
-/// (default 16 × the cases), both rounded up to whole batches where looks fall, over
-/// the envelope temperatures of `system`.
-pub(crate) fn row_plan(run: &RunPlan, max_cases: Option<u64>, system: &System) -> Plan {
-    let cases = whole_batches(run.cases);
-    Plan {
-        estimator: Estimator::Plain,
-        cases,
-        max_cases: whole_batches(max_cases.unwrap_or(cases.saturating_mul(16)).max(cases)),
-        error_rate: system.acceptance.error_rate,
-        seed: run.seed,
-        design: run.design,
-        temperatures_k: system.environment.temperatures_k.clone(),
-        slope_form: SlopeForm::Corrected,
-    }
+    job::chart::templates(dir).map_err(|e| Failure::usage(e.to_string()))
 }
 
 /// A progress bar on stderr, hidden with `--quiet` or when stderr is not a terminal.
@@ -195,7 +135,6 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
             a.job.out.display()
         )));
     }
-    let system = data.catalogue.system();
     for c in tables.out_of_band() {
         errln!(
             "warning: parachute class {} ({}) leaves the descent-velocity band: {:.2}–{:.2} m/s",
@@ -205,47 +144,17 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
             c.v0_to_mps
         );
     }
-    let mut plan = validation_plan(&a.job.mc, a.job.max_cases, a.job.estimator.into(), system);
-    let rows = &tables.rigging_rows;
-    let loads = validate::loads_judged(rows, &system.environment, system.acceptance.loads);
-    let judgements = validate::judgements(&system.acceptance, loads, plan.temperatures_k.len());
-    plan.error_rate = validate::per_judgement_rate(&system.acceptance, judgements);
+    let cases = a.job.mc.cases(a.job.max_cases, a.job.estimator.into());
+    let (plan, _) = job::chart::chart_plan(&data, &tables, &cases);
     let bar = progress_bar(
-        (rows.len() * plan.temperatures_k.len()) as u64,
+        (tables.rigging_rows.len() * plan.temperatures_k.len()) as u64,
         a.job.quiet,
         "validating row-temperatures",
     );
     let tick = || bar.inc(1);
     // Rows and temperatures run in parallel on the command's pool.
-    let results = validate_rows(
-        &data.scenario,
-        rows,
-        &system.environment,
-        &system.acceptance,
-        &plan,
-        &tick,
-    );
+    let mut chart = job::chart::make_chart(&data, &tables, &cases, &layout.template_files, &tick);
     bar.finish_and_clear();
-
-    let prov = provenance(plan.seed, plan.cases, &data.sources, &layout.template_files);
-    let claim = Claim::new(
-        &system.acceptance,
-        judgements,
-        judgements,
-        plan.error_rate,
-        plan.design,
-        plan.estimator,
-    );
-    let mut chart = Chart::new(
-        &tables,
-        results,
-        system.acceptance.clone(),
-        system.environment.clone(),
-        prov,
-        claim,
-    )
-    .marked(system.not_for_rigging.as_deref());
-    chart.validation.catalogue = Some(CatalogueRecord::of(&data.catalogue));
     if let Some(previous) = &previous {
         attach_changes(&mut chart, previous)?;
     }

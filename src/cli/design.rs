@@ -11,24 +11,21 @@ use clap::Args;
 
 use super::chart::{
     attach_changes, compare_gate, hold_out, load_layout, previous_chart, print_changes, print_head,
-    print_not_passing, progress_bar, strict_gate, validation_plan, write_chart, ChartJobArgs,
-    DEFAULT_ROW_CASES,
+    print_not_passing, progress_bar, strict_gate, write_chart, ChartJobArgs,
 };
-use super::{Failure, McArgs};
+use super::Failure;
 use retrorig::chart::compare::ChartKind;
 use retrorig::chart::model::Chart;
-use retrorig::data::{DataFiles, Dataset, DATA_FILE_NAMES};
+use retrorig::data::{DataFiles, DATA_FILE_NAMES};
 use retrorig::design::floor::{join_narrow, RowFloor};
-use retrorig::design::output::{assemble, JsonFile};
+use retrorig::design::output::JsonFile;
 use retrorig::design::result::DesignReport;
-use retrorig::design::run::{design, Budget};
 use retrorig::io::publish_set;
+use retrorig::job::design::{DesignJob, SuggestedChart};
 use retrorig::output::wording;
 use retrorig::render::export::KNOWN_FILES;
 use retrorig::render::layout::Layout;
-use retrorig::solver::Tables;
-use retrorig::suggest::{suggest, suggested_chart, words, Suggestions, Trial};
-use retrorig::verdict::validate::{whole_batches, Plan};
+use retrorig::suggest::{words, Suggestions, Trial};
 
 #[derive(Args, Debug)]
 pub(crate) struct DesignArgs {
@@ -41,12 +38,6 @@ pub(crate) struct DesignArgs {
     /// first change that certifies those rows, with its data, to OUT/suggested/.
     #[arg(long)]
     pub(crate) suggest: bool,
-}
-
-/// The search's budget: it follows `--cases`, or the plain first look when it is not
-/// given, whichever estimator confirms.
-pub(crate) fn search_budget(mc: &McArgs) -> Budget {
-    Budget::for_cases(whole_batches(mc.cases.unwrap_or(DEFAULT_ROW_CASES)))
 }
 
 pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
@@ -64,8 +55,8 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         .transpose()?;
     let _held = hold_out(&a.job.out)?;
     let sys = data.catalogue.system();
-    let plan = validation_plan(&a.job.mc, a.job.max_cases, a.job.estimator.into(), sys);
-    let budget = search_budget(&a.job.mc);
+    let cases = a.job.mc.cases(a.job.max_cases, a.job.estimator.into());
+    let job = DesignJob::new(&data, &tables, &cases, &layout.template_files);
     // A budget of settings designs every row twice (free, then within the first
     // budget's values); the larger budgets redesign only the rows not passing.
     let space = &sys.design;
@@ -82,7 +73,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let tick = || bar.inc(1);
     // Given the chart it replaces, the design keeps what passed there where it can.
     let old_rows = previous.as_ref().map(|p| p.rows());
-    let designed = design(&data, &tables, &plan, budget, old_rows.as_deref(), &tick);
+    let designed = job.design(old_rows.as_deref(), &tick);
     let kept = designed.kept.clone();
     bar.finish_and_clear();
     let suggestions = a.suggest.then(|| {
@@ -90,18 +81,11 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         // every trial is printed once, after, with the suggestion.
         let spinner = progress_spinner(a.job.quiet);
         let report = |t: &Trial| spinner.set_message(format!("suggest: {}", trial_words(t)));
-        let found = suggest(&files, &data, &tables, &designed, &plan, budget, &report);
+        let found = job.suggest(&files, &designed, &report);
         spinner.finish_and_clear();
         found
     });
-    let (mut chart, record) = assemble(
-        &data,
-        &tables,
-        &plan,
-        &budget,
-        designed,
-        &layout.template_files,
-    );
+    let (mut chart, record) = job.chart(designed);
     if let Some(previous) = &previous {
         attach_changes(&mut chart, previous)?;
     }
@@ -141,12 +125,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     // A suggested chart of an earlier run describes another chart: it goes.
     remove_suggested(&a.job.out.join("suggested"))?;
     if let Some(s) = &suggestions {
-        let inputs = Inputs {
-            files: &files,
-            data: &data,
-            tables: &tables,
-        };
-        write_suggestion(&a, s, inputs, &plan, budget, &layout)?;
+        write_suggestion(&a, s, &files, &job, &layout)?;
     }
     strict_gate(a.job.strict, record.totals.failed, record.totals.undecided)?;
     compare_gate(&chart)
@@ -295,26 +274,13 @@ fn progress_spinner(quiet: bool) -> indicatif::ProgressBar {
 
 /// Print what `--suggest` found and write the suggested chart, with its data, to
 /// OUT/suggested/.
-/// What the chart was designed from: the data files as read, the data set, its tables.
-struct Inputs<'a> {
-    files: &'a DataFiles,
-    data: &'a Dataset,
-    tables: &'a Tables,
-}
-
 fn write_suggestion(
     a: &DesignArgs,
     s: &Suggestions,
-    inputs: Inputs<'_>,
-    plan: &Plan,
-    budget: Budget,
+    files: &DataFiles,
+    job: &DesignJob<'_>,
     layout: &Layout,
 ) -> Result<(), Failure> {
-    let Inputs {
-        files,
-        data,
-        tables,
-    } = inputs;
     // What --suggest finds is printed; with --quiet, not the files it wrote.
     let say = |line: String| outln!("{line}");
     let wrote = |line: String| {
@@ -378,28 +344,31 @@ fn write_suggestion(
     };
     // About one tick per segment, twice over (the changed catalogue's rows are not
     // solved yet: the current ones stand in).
-    let segments = join_narrow(&tables.rigging_rows, &RowFloor::of(data.catalogue.system()))
-        .0
-        .len() as u64;
+    let segments = join_narrow(
+        &job.tables.rigging_rows,
+        &RowFloor::of(job.data.catalogue.system()),
+    )
+    .0
+    .len() as u64;
     let bar = progress_bar(2 * segments, a.job.quiet, "designing the suggested chart");
     let tick = || bar.inc(1);
-    let sugg = suggested_chart(changes, files, data, tables, plan, budget, &tick)
+    let sugg = job
+        .suggested(changes, files, &tick)
         .map_err(|e| Failure::usage(format!("--suggest: {}: {e}", words(changes))))?;
     bar.finish_and_clear();
-    let (chart, record) = assemble(
-        &sugg.data,
-        &sugg.tables,
-        &sugg.plan,
-        &budget,
-        sugg.designed,
-        &layout.template_files,
-    );
+    let SuggestedChart {
+        files: changed,
+        seed,
+        chart,
+        record,
+        ..
+    } = sugg;
     let dir = a.job.out.join("suggested");
     // The data first, as one set with its own manifest: a run killed between the two
     // leaves a chart whose recorded data hashes differ from the data beside it, which
     // every reader of the chart refuses.
     let data_dir = dir.join("data");
-    let data_files: Vec<(&str, &[u8])> = sugg.files.iter().collect();
+    let data_files: Vec<(&str, &[u8])> = changed.iter().collect();
     publish_set(&data_dir, &data_files, &DATA_FILE_NAMES)
         .map_err(|e| Failure::io(e.to_string()))?;
     let json = JsonFile {
@@ -410,7 +379,7 @@ fn write_suggestion(
     say(format!(
         "Its chart ({}), designed anew over the whole range and confirmed on random numbers of its own (seed {}): {} rows, {} pass, {} fail, {} undecided.",
         words(changes),
-        sugg.plan.seed,
+        seed,
         summary.rows,
         summary.passed,
         summary.failed,
@@ -440,7 +409,7 @@ fn write_suggestion(
     say(format!(
         "Regenerate it with: retrorig design --data {} --seed {}{cases}{max}{min} --out {}",
         data_dir.display(),
-        sugg.plan.seed,
+        seed,
         dir.join("regenerated").display()
     ));
     Ok(())

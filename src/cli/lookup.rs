@@ -14,21 +14,17 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde::Serialize;
 
-use super::{to_json, DataArgs, Failure};
+use super::{chart_path, held_chart, riggable, to_json, DataArgs, Failure};
 use retrorig::chart::ballast::{row_rule, Ballast, BallastRow, Instruction};
 use retrorig::chart::held::{HeldChart, HeldRig, HeldRow};
-use retrorig::chart::model::{ChartKind, Deciding, FileHash, DO_NOT_RIG};
+use retrorig::chart::model::{ChartKind, Deciding, DO_NOT_RIG};
 use retrorig::data::Dataset;
-use retrorig::io::SetError;
 use retrorig::lookup::{
     describe_held, lookup_held, parse_weight, ChartRange, LookupError, LookupFailure, Weight,
 };
 use retrorig::model::units::kg_to_lb;
 use retrorig::output::wording::MassRange;
 use retrorig::verdict::validate::Verdict;
-
-/// The chart `lookup` reads when `--chart` is not given, where it exists.
-pub(crate) const DEFAULT_CHART: &str = "out/validation.json";
 
 #[derive(Args, Debug)]
 pub(crate) struct LookupArgs {
@@ -240,93 +236,6 @@ pub(crate) fn run(a: LookupArgs) -> Result<(), Failure> {
         "its validation.json or rigging-chart.csv",
     )?;
     from_chart(&a, &data, &path, &text)
-}
-
-/// The chart `--chart` names, or the certified chart's default path when it exists;
-/// without either, exit 1 with `what` and how to get a chart (`accepts`: the files the
-/// command takes).
-pub(crate) fn chart_path(
-    given: Option<&std::path::Path>,
-    what: &str,
-    accepts: &str,
-) -> Result<PathBuf, Failure> {
-    if let Some(p) = given {
-        return Ok(p.to_path_buf());
-    }
-    let p = PathBuf::from(DEFAULT_CHART);
-    if !p.is_file() {
-        return Err(Failure::gate(format!(
-                "{what} ({DEFAULT_CHART} does not exist): make the certified chart with `retrorig design`, or pass the chart you hold with --chart FILE ({accepts})"
-            )));
-    }
-    Ok(p)
-}
-
-/// The chart at `path`, read and checked: its manifest vouches for it (else exit 1),
-/// it is a chart (else 2) and it was made from `data`, loaded from `data_args` (else 2). Also
-/// what `study --chart` reads.
-pub(crate) fn held_chart(
-    data_args: &DataArgs,
-    data: &Dataset,
-    path: &Path,
-) -> Result<HeldChart, Failure> {
-    let shown = path.display().to_string();
-    let body = retrorig::io::read_regular_text(path)
-        .map_err(|e| Failure::unreadable(&e, format!("--chart {shown}: could not read: {e}")))?;
-    let parsed = HeldChart::parse(&body, &shown);
-    retrorig::io::vouch(path, body.as_bytes()).map_err(|e| match (e, &parsed) {
-        (e @ (SetError::Read { .. } | SetError::BadManifest { .. }), _) => {
-            Failure::usage(format!("--chart {e}"))
-        }
-        // A file that is no chart at all is bad input whatever vouches for it.
-        (_, Err(not_chart)) => Failure::usage(format!("--chart {not_chart}")),
-        (e @ (SetError::NotVouched { .. } | SetError::NoManifest { .. }), Ok(_)) => {
-            Failure::gate(format!("--chart {e}"))
-        }
-    })?;
-    let held = parsed.map_err(|e| Failure::usage(format!("--chart {e}")))?;
-    let sources: Vec<FileHash> = data
-        .sources
-        .iter()
-        .map(|s| FileHash {
-            name: s.file.clone(),
-            sha256: s.sha256.clone(),
-        })
-        .collect();
-    let differ = held.data_mismatch(&sources);
-    if !differ.is_empty() {
-        let which = data_args.data.as_ref().map_or_else(
-            || "the embedded data".to_string(),
-            |d| d.display().to_string(),
-        );
-        return Err(Failure::usage(format!(
-            "--chart {shown}: made from other data than {which} (different: {}); give the --data it was made from, or make the chart again",
-            differ.join(", ")
-        )));
-    }
-    // Hashes prove the file is the one written, not that it is sane.
-    held.check_against(&data.catalogue)
-        .map_err(|e| Failure::usage(format!("--chart {e}")))?;
-    Ok(held)
-}
-
-/// Refuse a chart made from data marked not for rigging (a suggestion's changed
-/// catalogue), or one whose own file carries the mark whatever `--data` says: exit 1,
-/// naming the reason; `lookup` and `plan` give no rig from it.
-pub(crate) fn riggable(data: &Dataset, held: &HeldChart, path: &Path) -> Result<(), Failure> {
-    if let Some(why) = &held.not_for_rigging {
-        return Err(Failure::gate(format!(
-                "--chart {}: the chart is marked not for rigging ({why}); no rig is given from it — rig from the chart of the catalogue as it is",
-                path.display()
-            )));
-    }
-    match &data.catalogue.system().not_for_rigging {
-        None => Ok(()),
-        Some(why) => Err(Failure::gate(format!(
-                "--chart {}: made from data marked not for rigging (system.json not_for_rigging: {why}); no rig is given from it — rig from the chart of the catalogue as it is",
-                path.display()
-            ))),
-    }
 }
 
 fn from_chart(a: &LookupArgs, data: &Dataset, path: &Path, text: &str) -> Result<(), Failure> {

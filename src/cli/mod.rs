@@ -410,6 +410,21 @@ pub(crate) struct McArgs {
 }
 
 impl McArgs {
+    /// The cases a job spends: these flags with `--max-cases` and `--estimator`.
+    pub(crate) fn cases(
+        &self,
+        max: Option<u64>,
+        estimator: retrorig::verdict::validate::Estimator,
+    ) -> retrorig::job::cases::Cases {
+        retrorig::job::cases::Cases {
+            first: self.cases,
+            max,
+            seed: self.seed,
+            sampling: self.sampling.into(),
+            estimator,
+        }
+    }
+
     /// The run plan, with `default_cases` where `--cases` is not given. (`--threads`
     /// sizes the command's pool, which every run uses.)
     pub(crate) fn plan(&self, default_cases: u64) -> RunPlan {
@@ -594,6 +609,56 @@ pub(crate) fn preset_scenario(
 pub(crate) fn to_json<T: Serialize>(v: &T) -> Result<String, Failure> {
     serde_json::to_string_pretty(v)
         .map_err(|e| Failure::usage(format!("could not write JSON: {e}")))
+}
+
+/// The chart `--chart` names, or the certified chart's default path when it exists;
+/// without either, exit 1 with `what` and how to get a chart (`accepts`: the files the
+/// command takes).
+pub(crate) fn chart_path(
+    given: Option<&std::path::Path>,
+    what: &str,
+    accepts: &str,
+) -> Result<std::path::PathBuf, Failure> {
+    use retrorig::job::held::DEFAULT_CHART;
+    retrorig::job::held::chart_path(given).ok_or_else(|| {
+        Failure::gate(format!(
+            "{what} ({DEFAULT_CHART} does not exist): make the certified chart with `retrorig design`, or pass the chart you hold with --chart FILE ({accepts})"
+        ))
+    })
+}
+
+/// The chart at `path`, read and checked as [`retrorig::job::held::read_held`] does,
+/// made from the data of `data_args`: not vouched for by its manifest, exit 1; not a
+/// chart, made from other data or not sane, 2; unreadable, 2 or 3 as
+/// [`Failure::unreadable`] says. Also what `study --chart` and `simulate --chart` read.
+pub(crate) fn held_chart(
+    data_args: &DataArgs,
+    data: &retrorig::data::Dataset,
+    path: &std::path::Path,
+) -> Result<retrorig::chart::held::HeldChart, Failure> {
+    use retrorig::job::held::HeldChartError as E;
+    retrorig::job::held::read_held(path, data, data_args.data.as_deref()).map_err(|e| {
+        let message = format!("--chart {e}");
+        match e {
+            E::Unreadable { source, .. } => Failure::unreadable(&source, message),
+            E::NotVouched(_) => Failure::gate(message),
+            E::Manifest(_) | E::NotAChart(_) | E::OtherData { .. } | E::Insane(_) => {
+                Failure::usage(message)
+            }
+        }
+    })
+}
+
+/// Refuse a chart made from data marked not for rigging, or one whose own file carries
+/// the mark ([`retrorig::job::held::riggable`]): exit 1; `lookup` and `plan` give no rig
+/// from it.
+pub(crate) fn riggable(
+    data: &retrorig::data::Dataset,
+    held: &retrorig::chart::held::HeldChart,
+    path: &std::path::Path,
+) -> Result<(), Failure> {
+    retrorig::job::held::riggable(data, held, path)
+        .map_err(|e| Failure::gate(format!("--chart {e}")))
 }
 
 #[cfg(test)]

@@ -19,24 +19,17 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde::Serialize;
 
-use super::chart::{fault_hook, load_layout, validation_plan, EstimatorArg};
-use super::lookup::{chart_path, held_chart, riggable};
-use super::{case_count, to_json, DataArgs, Failure, McArgs};
-use retrorig::chart::held::HeldChart;
+use super::chart::{fault_hook, load_layout, EstimatorArg};
+use super::{case_count, chart_path, held_chart, riggable, to_json, DataArgs, Failure, McArgs};
 use retrorig::data::Dataset;
 use retrorig::io::{set_clash, Input, PublishError, SetError, MANIFEST};
-use retrorig::lookup::{lookup_held, ChartRange, LookupFailure, Weight};
-use retrorig::plan::card::{
-    cards_document, load_card, results_csv, CardInputs, LoadCard, MissionSummary,
-};
+use retrorig::job::plan::Planner;
+use retrorig::lookup::{ChartRange, LookupFailure};
+use retrorig::plan::card::{cards_document, results_csv, LoadCard, MissionSummary};
 use retrorig::plan::mission::{parse_mission, MissionLoad};
 use retrorig::plan::sets::{publish_card_with, publish_mission_with, CARD_FILES, MISSION_FILES};
-use retrorig::plan::{
-    error_rate, parse_condition, plan_drop, plan_judgements, Condition, DropConditions, DropInputs,
-    DropVerdict, Loads, Quantity, Settings,
-};
+use retrorig::plan::{parse_condition, Condition, DropConditions, DropVerdict, Quantity};
 use retrorig::render::pdf::sheet::render_sheets;
-use retrorig::verdict::validate::row_scenario;
 
 #[derive(Args, Debug)]
 pub(crate) struct PlanArgs {
@@ -120,13 +113,6 @@ fn condition(s: &str) -> Result<Condition, String> {
     parse_condition(s).map_err(|e| e.to_string())
 }
 
-/// What every plan of a run shares: the data, the chart and how judgements are made.
-struct Context {
-    data: Dataset,
-    held: HeldChart,
-    settings: Settings,
-}
-
 pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
     let data = a.data.load()?;
     // Every condition is checked before the chart is read.
@@ -168,26 +154,9 @@ pub(crate) fn run(a: PlanArgs) -> Result<(), Failure> {
     }
     let held = held_chart(&a.data, &data, &path)?;
     riggable(&data, &held, &path)?;
-    if held.rows.iter().any(|r| r.rigging.is_none()) {
-        return Err(Failure::usage(format!(
-            "--chart {}: a chart CSV gives each rig in words only; give the chart's validation.json, which records every row's whole rig",
-            path.display()
-        )));
-    }
-    let system = data.catalogue.system();
-    let vplan = validation_plan(&a.mc, a.max_cases, a.estimator.into(), system);
-    let settings = Settings {
-        estimator: vplan.estimator,
-        cases: vplan.cases,
-        max_cases: vplan.max_cases,
-        seed: vplan.seed,
-        design: vplan.design,
-    };
-    let ctx = Context {
-        data,
-        held,
-        settings,
-    };
+    let cases = a.mc.cases(a.max_cases, a.estimator.into());
+    let ctx = Planner::new(data, held, &cases)
+        .map_err(|e| Failure::usage(format!("--chart {}: {e}", path.display())))?;
     match (single, mission) {
         (Some(text), _) => plan_one(&a, &ctx, &text, &conds, &layout),
         (None, Some(loads)) => plan_mission(&a, &ctx, &loads, &layout),
@@ -371,73 +340,16 @@ fn read_mission(loads: &Path, zones: Option<&Path>) -> Result<Vec<MissionLoad>, 
     .map_err(|e| Failure::usage(e.to_string()))
 }
 
-/// The plan of one load and its card.
-fn card_of(
-    ctx: &Context,
-    weight: &Weight,
-    index: usize,
-    conds: &DropConditions,
-    ids: (Option<&str>, Option<&str>),
-    rate: f64,
-    bound: f64,
-) -> Result<LoadCard, String> {
-    let row = &ctx.held.rows[index];
-    let sys = ctx.data.catalogue.system();
-    let env = &sys.environment;
-    let drop = DropInputs {
-        env,
-        acc: &sys.acceptance,
-        conds,
-        loads: Loads::Weighed(weight.kg),
-        settings: &ctx.settings,
-        error_rate: rate,
-    };
-    let plan = plan_drop(&ctx.data.scenario, row, &drop).map_err(|e| e.to_string())?;
-    let rig = row.rigging.as_ref().ok_or("no rig")?;
-    let own = row_scenario(&ctx.data.scenario, rig, env);
-    Ok(load_card(
-        &CardInputs {
-            id: ids.0,
-            drop_zone: ids.1,
-            weight,
-            chart: &ctx.held,
-            index,
-            conditions: conds,
-            env,
-            own: &own,
-            wrong_go_bound: bound,
-        },
-        &plan,
-    ))
-}
-
-/// The bound on a wrong GO of an output of `made` judgements each at `rate`.
-fn wrong_go_bound(rate: f64, made: u64) -> f64 {
-    (rate * made as f64).min(1.0)
-}
-
 fn plan_one(
     a: &PlanArgs,
-    ctx: &Context,
+    ctx: &Planner,
     text: &str,
     conds: &DropConditions,
     layout: &retrorig::render::layout::Layout,
 ) -> Result<(), Failure> {
-    let (w, i) =
-        lookup_held(&ctx.held, text).map_err(|e| Failure::usage(format!("plan {text}: {e}")))?;
-    let sys = ctx.data.catalogue.system();
-    let made = plan_judgements(&sys.acceptance, conds.temperatures(&sys.environment).len());
-    let rate = error_rate(&sys.acceptance, made);
-    let card = card_of(
-        ctx,
-        &w,
-        i,
-        conds,
-        (None, None),
-        rate,
-        wrong_go_bound(rate, made),
-    )
-    .map_err(|m| Failure::usage(format!("plan {text}: {m}")))?;
+    let card = ctx
+        .plan_load(text, conds)
+        .map_err(|e| Failure::usage(format!("plan {text}: {e}")))?;
     let mut written = Vec::new();
     if let Some(dir) = &a.card {
         let doc = cards_document(std::slice::from_ref(&card), None);
@@ -567,7 +479,7 @@ struct MissionJson<'a> {
 
 fn plan_mission(
     a: &PlanArgs,
-    ctx: &Context,
+    ctx: &Planner,
     loads: &[MissionLoad],
     layout: &retrorig::render::layout::Layout,
 ) -> Result<(), Failure> {
@@ -576,7 +488,6 @@ fn plan_mission(
         .as_ref()
         .map(|p| p.display().to_string())
         .unwrap_or_default();
-    let sys = ctx.data.catalogue.system();
     // Every id and drop zone is set on the cards: a character the font lacks is
     // refused at its line before anything is planned, not after, naming --out.
     let texts = loads
@@ -595,7 +506,8 @@ fn plan_mission(
     // Every line's row is found before anything is planned.
     let mut found = Vec::with_capacity(loads.len());
     for l in loads {
-        let (w, i) = lookup_held(&ctx.held, &l.weight_text)
+        let (w, i) = ctx
+            .find(&l.weight_text)
             .map_err(|e| Failure::usage(format!("{file}:{}: `weight`: {e}", l.line)))?;
         found.push((w, i));
     }
@@ -620,29 +532,18 @@ fn plan_mission(
             }
         )));
     }
-    let made: u64 = loads
-        .iter()
-        .map(|l| {
-            plan_judgements(
-                &sys.acceptance,
-                l.conditions.temperatures(&sys.environment).len(),
-            )
-        })
-        .sum();
-    let rate = error_rate(&sys.acceptance, made);
-    let bound = wrong_go_bound(rate, made);
+    let shares = ctx.shares(loads.iter().map(|l| &l.conditions));
     let mut cards = Vec::with_capacity(loads.len());
     for (l, (w, i)) in loads.iter().zip(&found) {
-        let card = card_of(
-            ctx,
-            w,
-            *i,
-            &l.conditions,
-            (Some(&l.id), Some(&l.drop_zone)),
-            rate,
-            bound,
-        )
-        .map_err(|m| Failure::usage(format!("{file}:{}: {m}", l.line)))?;
+        let card = ctx
+            .card(
+                w,
+                *i,
+                &l.conditions,
+                (Some(&l.id), Some(&l.drop_zone)),
+                &shares,
+            )
+            .map_err(|m| Failure::usage(format!("{file}:{}: {m}", l.line)))?;
         let mut card = card;
         if bare.contains(&l.drop_zone.as_str()) {
             card.over_the_envelope = Some(format!(
@@ -652,7 +553,7 @@ fn plan_mission(
         }
         cards.push(card);
     }
-    let summary = MissionSummary::of(&cards, bound);
+    let summary = MissionSummary::of(&cards, shares.wrong_go_bound);
     let doc = cards_document(&cards, Some(&summary));
     let pdf = render_sheets(&doc, layout)
         .map_err(|e| Failure::usage(format!("--out {}: {e}", a.out.display())))?;

@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use std::path::PathBuf;
 
-use super::lookup::held_chart;
+use super::held_chart;
 use super::Exit;
 use super::{
     find_preset, parse_row, parse_temperature, preset_scenario, solve_tables, to_json, ChartSource,

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, Subcommand};
 
-use super::lookup::held_chart;
+use super::held_chart;
 use super::Exit;
 use super::{
     case_count, find_preset, parse_mass, parse_row, parse_temperature, preset_scenario,

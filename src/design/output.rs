@@ -4,8 +4,6 @@
 
 use serde::Serialize;
 
-use crate::chart::build::provenance;
-use crate::chart::catalogue::CatalogueRecord;
 use crate::chart::model::{Chart, DesignChange, DesignPage, HeldBackEntry};
 use crate::data::design_space::SettingSpace;
 use crate::data::Dataset;
@@ -50,22 +48,19 @@ pub fn assemble(
     templates: &[crate::chart::model::FileHash],
 ) -> (Chart, DesignReport) {
     let sys = data.catalogue.system();
-    let prov = provenance(plan.seed, plan.cases, &data.sources, templates);
     let rows: Vec<_> = designed.rows.iter().map(|r| r.design.clone()).collect();
     let claim = designed.claim(data, plan);
     let results = designed.rows.into_iter().map(|r| r.result).collect();
-    let chart = Chart::new(
+    let mut chart = Chart::of_data(
+        data,
         tables,
         results,
-        sys.acceptance.clone(),
-        sys.environment.clone(),
-        prov.clone(),
         claim,
-    )
-    .marked(sys.not_for_rigging.as_deref());
+        (plan.seed, plan.cases),
+        templates,
+    );
+    let prov = chart.provenance.clone();
     let s = budget.search;
-    let mut chart = chart;
-    chart.validation.catalogue = Some(CatalogueRecord::of(&data.catalogue));
     let design = DesignReport {
         provenance: prov,
         search_seed: search_seed(plan.seed),
