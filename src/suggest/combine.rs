@@ -1,7 +1,6 @@
 //! Changes made together, where no single change certifies the failing rows: the
-//! closest change of each kind paired with the closest of each other kind, closest
-//! pairs first ([`closest_pairs`]), and the nearest combination extended by one more
-//! change at a time ([`extended`]), up to [`MAX_CHANGES`].
+//! nearest single change, then the nearest pair, and so on, each extended by the
+//! closest change of each kind not in it ([`extended`]), up to [`MAX_CHANGES`].
 
 use super::change::Change;
 use super::trial::Trial;
@@ -12,7 +11,8 @@ pub const MAX_CHANGES: usize = 4;
 /// The combination of `n` changes among `trials` that left the fewest kg not passing
 /// (the earlier on a tie), with the closest change of each kind not in it
 /// ([`closest_of_each_kind`]), closest first: where no combination of `n` certifies,
-/// one more change on the one that came nearest.
+/// one more change on the one that came nearest. A kind that freed nothing alone is
+/// not added: on the embedded data every such pair left what its other change left.
 pub(super) fn extended(trials: &[Trial], base_kg: f64, n: usize) -> Vec<Vec<Change>> {
     let Some(pair) = trials
         .iter()
@@ -55,26 +55,6 @@ pub(super) fn closest_of_each_kind(trials: &[Trial], base_kg: f64) -> Vec<&Trial
     best
 }
 
-/// For the trials of single changes: the closest change of each kind that freed some
-/// load alone ([`closest_of_each_kind`]), paired two kinds at a time, the closest pairs
-/// first (fewest kg left by the two alone, summed). A kind that freed nothing alone is
-/// not paired: on the embedded data every such pair left what its other change left.
-pub(super) fn closest_pairs(trials: &[Trial], base_kg: f64) -> Vec<Vec<Change>> {
-    let best = closest_of_each_kind(trials, base_kg);
-    let mut pairs: Vec<(f64, Vec<Change>)> = Vec::new();
-    for (i, a) in best.iter().enumerate() {
-        for b in &best[i + 1..] {
-            pairs.push((
-                a.kg_not_passing + b.kg_not_passing,
-                vec![a.changes[0], b.changes[0]],
-            ));
-        }
-    }
-    // Stable: equal sums keep the data's order.
-    pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
-    pairs.into_iter().map(|(_, p)| p).collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -97,7 +77,7 @@ mod tests {
     }
 
     #[test]
-    fn pairs_and_triples_join_the_closest_change_of_each_kind_closest_first() {
+    fn pairs_and_triples_extend_the_nearest_by_the_closest_change_of_each_other_kind() {
         use ChangeKind::*;
         let trials = [
             trial(AddPrimaryMotor, 5.0, 40.0, false),
@@ -106,27 +86,28 @@ mod tests {
             trial(PrimaryBurnTime, 0.95, 50.0, false),
             trial(PrimaryBurnTime, 1.05, 50.0, false),
             trial(SustainerBurnTime, 1.1, 10.0, false),
-            // Frees nothing alone (60 kg not passing as the data are): never paired.
+            // Frees nothing alone (60 kg not passing as the data are): never added.
             trial(ThrustTolerance, 0.5, 60.0, false),
         ];
-        let pairs = closest_pairs(&trials, 60.0);
+        let pairs = extended(&trials, 60.0, 1);
         let values: Vec<Vec<f64>> = pairs
             .iter()
             .map(|p| p.iter().map(|c| c.value).collect())
             .collect();
-        // Closest per kind: 15 kN (30 kg; the refused 10 kN never), 0.95 (the earlier
-        // of two at 50 kg), 1.1 (10 kg). Pairs by the kg the two leave alone, summed.
-        assert_eq!(values, [vec![15.0, 1.1], vec![0.95, 1.1], vec![15.0, 0.95]]);
+        // The nearest single change, 1.1 (10 kg), takes the closest of each other
+        // kind, closest first: 15 kN (30 kg; the refused 10 kN never), then 0.95 (the
+        // earlier of two at 50 kg). One pair per other kind, not every pair of kinds.
+        assert_eq!(values, [vec![1.1, 15.0], vec![1.1, 0.95]]);
         assert_eq!(
             words(&pairs[0]),
-            "add a 15 kN primary motor and sustainer burn time × 1.1"
+            "sustainer burn time × 1.1 and add a 15 kN primary motor"
         );
         // No pair tried yet: no triple.
         assert!(extended(&trials, 60.0, 2).is_empty());
-        // The pair that came nearest (0.95 with 1.1: 5 kg) takes the closest of each
+        // The pair that came nearest (1.1 with 0.95: 5 kg) takes the closest of each
         // other kind that freed something: 15 kN.
         let mut with_pairs = trials.to_vec();
-        for (p, kg) in pairs.iter().zip([8.0, 5.0, 20.0]) {
+        for (p, kg) in pairs.iter().zip([8.0, 5.0]) {
             with_pairs.push(Trial {
                 changes: p.clone(),
                 words: words(p),
@@ -139,10 +120,10 @@ mod tests {
             .iter()
             .map(|p| p.iter().map(|c| c.value).collect())
             .collect();
-        assert_eq!(values, [vec![0.95, 1.1, 15.0]]);
+        assert_eq!(values, [vec![1.1, 0.95, 15.0]]);
         assert_eq!(
             words(&triples[0]),
-            "primary burn time × 0.95, sustainer burn time × 1.1 and add a 15 kN primary motor"
+            "sustainer burn time × 1.1, primary burn time × 0.95 and add a 15 kN primary motor"
         );
     }
 }

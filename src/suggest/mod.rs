@@ -11,11 +11,12 @@
 //! change first (see [`SuggestStep`](crate::data::design_space::SuggestStep)) up to the
 //! first that certifies every failing row, then refined between its grid points
 //! ([`refine_grid`]); a bisected kind's size is found by [`bisect`]. The suggestion is the first kind that certifies, at its smallest
-//! certifying change. Where no single change does, the closest change of each kind
-//! (among the kinds that freed some load alone) is paired with the closest of each
-//! other kind, closest pairs first, and tried the same way; where no pair does, the
-//! pair that came nearest takes the closest change of each other kind as a third, and
-//! so on up to [`MAX_CHANGES`]. A change is tried on the failing rows' loads only: the files are edited
+//! certifying change. Where no single change does, the single change that came nearest
+//! takes the closest change of each other kind (among the kinds that freed some load
+//! alone), closest first, each pair tried the same way; where no pair does, the pair
+//! that came nearest takes a third the same way, and so on up to [`MAX_CHANGES`]: a
+//! greedy search, each step at most one trial per kind left, so the combinations cost
+//! about as many trials as there are kinds, not their pairs. A change is tried on the failing rows' loads only: the files are edited
 //! ([`Change::apply`], the same text a user would write), read again by the data layer
 //! (so they are checked like any data set), solved, and those loads designed as
 //! [`crate::design::run::design_ranges`] does.
@@ -55,7 +56,7 @@ pub use probe::{bisect, bisect_on, refine_grid, Bisection, Outcome, Refinement};
 pub use trial::{trial_seed, Trial, Unpassed};
 
 use change::changed_files;
-use combine::{closest_pairs, extended};
+use combine::extended;
 use trial::{read_solved, try_changes, Loads};
 
 /// The chart seed of a suggestion for a chart seeded with `seed`.
@@ -212,10 +213,10 @@ pub struct Suggested {
 /// size frees, where that is not all of them: see [`KindBisection`]) — each trial designed over the
 /// failing loads only and confirmed on a stream of its own ([`trial_seed`]). The
 /// suggestion is the first kind that certifies, at its smallest certifying change;
-/// where none does, the closest change of each kind that freed some load is paired with
-/// the closest of each other, closest pairs first, up to the first pair that certifies;
-/// where no pair does, the nearest pair takes a third change the same way, and so on up
-/// to [`MAX_CHANGES`]. `progress` is
+/// where none does, the nearest single change takes the closest change of each other
+/// kind that freed some load, closest first, up to the first pair that certifies; where
+/// no pair does, the nearest pair takes a third change the same way, and so on up to
+/// [`MAX_CHANGES`]. `progress` is
 /// called once per change tried. A change the catalogue refuses is a
 /// [`Trial::refused`], not an error.
 pub fn suggest(
@@ -338,16 +339,10 @@ pub fn suggest(
         out.suggestion = Some(vec![*first]);
         return out;
     }
-    // No single change: the closest change of each kind, two kinds at a time.
-    for pair in closest_pairs(&out.trials, base_kg) {
-        if run(pair.clone(), &mut out.trials) {
-            out.suggestion = Some(pair);
-            return out;
-        }
-    }
-    // No pair: the nearest combination takes the closest change of each other kind,
-    // closest first, one more change at a time.
-    for n in 3..=MAX_CHANGES {
+    // No single change: the one that came nearest takes the closest change of each
+    // other kind, closest first; the nearest of those pairs takes a third, and so on:
+    // each step tries at most one change of each kind left.
+    for n in 2..=MAX_CHANGES {
         for more in extended(&out.trials, base_kg, n - 1) {
             if run(more.clone(), &mut out.trials) {
                 out.suggestion = Some(more);
