@@ -620,3 +620,64 @@ fn every_top_level_module_is_in_the_layout_table() {
         missing.join(", ")
     );
 }
+
+/// Whether `line` declares a `Result` whose error is a bare `String`
+/// (`Result<T, String>`, with any `T`).
+fn string_error(line: &str) -> bool {
+    let mut rest = line;
+    while let Some(at) = rest.find("Result<") {
+        let after = &rest[at + "Result<".len()..];
+        // The matching `>` of this `Result<`, and the last top-level comma before it.
+        let (mut depth, mut comma, mut end) = (0i32, None, None);
+        for (i, c) in after.char_indices() {
+            match c {
+                '<' | '(' | '[' => depth += 1,
+                ')' | ']' => depth -= 1,
+                '>' if depth == 0 => {
+                    end = Some(i);
+                    break;
+                }
+                '>' => depth -= 1,
+                ',' if depth == 0 => comma = Some(i),
+                _ => {}
+            }
+        }
+        if let (Some(c), Some(e)) = (comma, end) {
+            if after[c + 1..e].trim() == "String" {
+                return true;
+            }
+        }
+        rest = after;
+    }
+    false
+}
+
+#[test]
+fn the_library_returns_typed_errors_not_strings() {
+    let (texts, test_files) = sources();
+    let mut found = Vec::new();
+    for (f, text) in &texts {
+        if folder_of(f).as_deref() == Some("cli") || is_test_file(f, &test_files) {
+            continue;
+        }
+        let (live, _) = live_lines(text);
+        for line in live.iter().filter(|l| string_error(l)) {
+            found.push(format!("{}: {}", f.display(), line.trim()));
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "library signatures with a String error (give them an error type):\n{}",
+        found.join("\n")
+    );
+}
+
+#[test]
+fn the_string_error_check_sees_one() {
+    assert!(string_error("fn f(s: &str) -> Result<u64, String> {"));
+    assert!(string_error("fn f() -> Result<Vec<(u8, u8)>, String>;"));
+    assert!(string_error("let r: Result<(), String> = Ok(());"));
+    assert!(!string_error("fn f() -> Result<String, Error> {"));
+    assert!(!string_error("fn f() -> Result<(), (usize, String)> {"));
+    assert!(!string_error("fn f() -> io::Result<String> {"));
+}

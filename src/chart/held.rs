@@ -7,7 +7,7 @@
 use serde::Serialize;
 
 use crate::chart::model::{ChartKind, Deciding, FileHash, DO_NOT_RIG, NOT_FOR_RIGGING, RIG};
-use crate::chart::record::{self, Record};
+use crate::chart::record::{self, Record, RecordFault};
 use crate::data::{Catalogue, JudgedOn};
 use crate::output::cells::read_cell;
 use crate::output::wording;
@@ -94,7 +94,7 @@ fn older(what: &str) -> String {
 /// verdict (or [`NOT_FOR_RIGGING`] on a row of a `marked` chart), and a deciding figure that says what the verdict says (finite shares in
 /// [0, 1], bounds in order, on the right side of the limit). The message names the
 /// field.
-fn check_row(r: &HeldRow, marked: bool) -> Result<(), String> {
+fn check_row(r: &HeldRow, marked: bool) -> Result<(), RecordFault> {
     let positive = [
         ("from_kg", r.from_kg),
         ("to_kg", r.to_kg),
@@ -104,24 +104,24 @@ fn check_row(r: &HeldRow, marked: bool) -> Result<(), String> {
     ];
     for (field, v) in positive {
         if !(v.is_finite() && v > 0.0) {
-            return Err(format!(
+            return Err(RecordFault::new(format!(
                 "`{field}`: {} is not a positive number",
                 wording::echo(v)
-            ));
+            )));
         }
     }
     if !(r.rig.delay_s.is_finite() && r.rig.delay_s >= 0.0) {
-        return Err(format!(
+        return Err(RecordFault::new(format!(
             "`delay_s`: {} is not a delay",
             wording::echo(r.rig.delay_s)
-        ));
+        )));
     }
     if r.from_kg >= r.to_kg {
-        return Err(format!(
+        return Err(RecordFault::new(format!(
             "`to_kg`: {} is not above from_kg {}",
             wording::echo(r.to_kg),
             wording::echo(r.from_kg)
-        ));
+        )));
     }
     let expected = if r.verdict == Verdict::Pass {
         RIG
@@ -131,24 +131,24 @@ fn check_row(r: &HeldRow, marked: bool) -> Result<(), String> {
     // A marked chart's rows read NOT FOR RIGGING; one written before they did (or
     // marked by hand) keeps its verdict's instruction, and is refused by its mark.
     if r.instruction != expected && !(marked && r.instruction == NOT_FOR_RIGGING) {
-        return Err(format!(
+        return Err(RecordFault::new(format!(
             "`instruction`: `{}` for a {} (the chart says {expected} for it): the file was edited",
             r.instruction,
             r.verdict.label()
-        ));
+        )));
     }
     match r.deciding {
-        Some(d) if !d.agrees_with(r.verdict) => Err(format!(
+        Some(d) if !d.agrees_with(r.verdict) => Err(RecordFault::new(format!(
             "`deciding`: the figure (estimate {}, bounds {}–{} against {}) does not say {}: the file was edited",
             wording::echo(d.fraction),
             wording::echo(d.lower),
             wording::echo(d.upper),
             wording::echo(d.max_fraction),
             r.verdict.label()
+        ))),
+        None if r.verdict == Verdict::Pass => Err(RecordFault::new(
+            "`deciding`: a PASS without the figure that decided it: the file was edited",
         )),
-        None if r.verdict == Verdict::Pass => Err(
-            "`deciding`: a PASS without the figure that decided it: the file was edited".into(),
-        ),
         _ => Ok(()),
     }
 }
@@ -162,39 +162,39 @@ fn same(a: f64, b: f64) -> bool {
 /// its diameter and drag coefficient, a count the catalogue gives a cluster factor for;
 /// each pack's motors by name with their thrusts, counts the pack rules allow, at most
 /// the pack's motors in all, the total thrust their sum. The message names the field.
-fn check_rig(rig: &RiggingRow, cat: &Catalogue) -> Result<(), String> {
+fn check_rig(rig: &RiggingRow, cat: &Catalogue) -> Result<(), RecordFault> {
     let p = &rig.parachutes;
     let Some(canopy) = cat.parachutes().iter().find(|c| c.name == p.canopy) else {
-        return Err(format!(
+        return Err(RecordFault::new(format!(
             "`parachutes.canopy`: `{}` is not a canopy of the catalogue",
             p.canopy
-        ));
+        )));
     };
     if !same(p.diameter_m, canopy.diameter_m) || !same(p.drag_coefficient, canopy.drag_coefficient)
     {
-        return Err(format!(
+        return Err(RecordFault::new(format!(
             "`parachutes.diameter_m`: {} m (CD {}) is not the catalogue's {} ({} m, CD {})",
             wording::echo(p.diameter_m),
             wording::echo(p.drag_coefficient),
             canopy.name,
             wording::echo(canopy.diameter_m),
             wording::echo(canopy.drag_coefficient)
-        ));
+        )));
     }
     match canopy.cluster_factors.get(&p.count) {
         Some(f) if same(*f, p.cluster_factor) => {}
         _ => {
-            return Err(format!(
+            return Err(RecordFault::new(format!(
                 "`parachutes.count`: {} × {} is not a cluster the catalogue allows (with its cluster factor)",
                 p.count, canopy.name
-            ))
+            )))
         }
     }
     if !(p.drag_area_m2.is_finite() && p.drag_area_m2 > 0.0) {
-        return Err(format!(
+        return Err(RecordFault::new(format!(
             "`parachutes.drag_area_m2`: {} is not a positive number",
             wording::echo(p.drag_area_m2)
-        ));
+        )));
     }
     for (key, pack, rules) in [
         ("primary", &rig.primary, cat.primary()),
@@ -204,49 +204,49 @@ fn check_rig(rig: &RiggingRow, cat: &Catalogue) -> Result<(), String> {
         let mut thrust = 0.0;
         for m in &pack.motors {
             let Some(known) = rules.motors.iter().find(|k| k.name == m.name) else {
-                return Err(format!(
+                return Err(RecordFault::new(format!(
                     "`{key}.motors`: `{}` is not a motor of the catalogue",
                     m.name
-                ));
+                )));
             };
             if !same(m.thrust_kn, known.thrust_kn()) {
-                return Err(format!(
+                return Err(RecordFault::new(format!(
                     "`{key}.motors`: {} at {} kN is not the catalogue's {} kN",
                     m.name,
                     wording::echo(m.thrust_kn),
                     wording::echo(known.thrust_kn())
-                ));
+                )));
             }
             if m.count == 0 || !rules.rules.allowed_counts.contains(&m.count) {
-                return Err(format!(
+                return Err(RecordFault::new(format!(
                     "`{key}.motors`: {} × {} is not a count the pack rules allow ({:?})",
                     m.count, m.name, rules.rules.allowed_counts
-                ));
+                )));
             }
             count += u64::from(m.count);
             thrust += f64::from(m.count) * known.thrust_kn();
         }
         let most = u64::from(rules.rules.max_motors);
         if count == 0 || count > most || count != u64::from(pack.motor_count) {
-            return Err(format!(
+            return Err(RecordFault::new(format!(
                 "`{key}.motor_count`: {} motors ({count} listed) is not 1 to the pack's {most}",
                 pack.motor_count
-            ));
+            )));
         }
         if !same(pack.thrust_kn, thrust) {
-            return Err(format!(
+            return Err(RecordFault::new(format!(
                 "`{key}.thrust_kn`: {} kN is not its motors' {} kN",
                 wording::echo(pack.thrust_kn),
                 wording::echo(thrust)
-            ));
+            )));
         }
         let fine = |x: f64| x.is_finite() && x >= 0.0;
         if !(fine(pack.burn_time_s) && pack.burn_time_s > 0.0 && fine(pack.thrust_sigma_frac)) {
-            return Err(format!(
+            return Err(RecordFault::new(format!(
                 "`{key}.burn_time_s`: {} s (tolerance {}) is not a burn time",
                 wording::echo(pack.burn_time_s),
                 wording::echo(pack.thrust_sigma_frac)
-            ));
+            )));
         }
     }
     Ok(())
@@ -302,24 +302,26 @@ impl Columns {
         rec: &csv::StringRecord,
         header: &csv::StringRecord,
         limit: f64,
-    ) -> Result<HeldRow, String> {
+    ) -> Result<HeldRow, RecordFault> {
         let get = |k: usize| read_cell(rec.get(k).unwrap_or(""));
         let num = |k: usize| {
-            get(k)
-                .trim()
-                .parse::<f64>()
-                .map_err(|_| format!("`{}`: `{}` is not a number", &header[k], get(k)))
+            get(k).trim().parse::<f64>().map_err(|_| {
+                RecordFault::new(format!("`{}`: `{}` is not a number", &header[k], get(k)))
+            })
         };
         let verdict = match get(self.verdict) {
             "pass" => Verdict::Pass,
             "fail" => Verdict::Fail,
             "undecided" => Verdict::Undecided,
-            v => return Err(format!("verdict: `{v}` is not pass, fail or undecided")),
+            v => {
+                return Err(RecordFault::new(format!(
+                    "verdict: `{v}` is not pass, fail or undecided"
+                )))
+            }
         };
-        let number = get(self.number)
-            .trim()
-            .parse::<usize>()
-            .map_err(|_| format!("`row`: `{}` is not a row number", get(self.number)))?;
+        let number = get(self.number).trim().parse::<usize>().map_err(|_| {
+            RecordFault::new(format!("`row`: `{}` is not a row number", get(self.number)))
+        })?;
         // A row with no criterion judged has its figure's cells empty.
         let deciding = if get(self.temperature).is_empty() {
             None
@@ -332,7 +334,10 @@ impl Columns {
                 lower: num(self.lower)?,
                 upper: num(self.upper)?,
                 cases: get(self.cases).trim().parse::<u64>().map_err(|_| {
-                    format!("`deciding_cases`: `{}` is not a count", get(self.cases))
+                    RecordFault::new(format!(
+                        "`deciding_cases`: `{}` is not a count",
+                        get(self.cases)
+                    ))
                 })?,
                 mean_vi_mps: num(self.mean_vi)?,
                 load_kg: match self.load.map(get).map(str::trim) {
@@ -343,9 +348,9 @@ impl Columns {
                     k if k == JudgedOn::UpperBound.key() => JudgedOn::UpperBound,
                     k if k == JudgedOn::Estimate.key() => JudgedOn::Estimate,
                     k => {
-                        return Err(format!(
+                        return Err(RecordFault::new(format!(
                             "`deciding_judged_on`: `{k}` is not upper_bound or estimate"
-                        ))
+                        )))
                     }
                 },
             })
@@ -445,8 +450,13 @@ impl HeldChart {
                 deciding_words: head.deciding_figure,
                 rigging: Some(r.row),
             };
-            check_row(&held, not_for_rigging.is_some())
-                .map_err(|m| err(1, format!("rows[{i}] (row {}): {m}", held.row)))?;
+            check_row(&held, not_for_rigging.is_some()).map_err(|m| {
+                err(
+                    1,
+                    m.at(format_args!("rows[{i}] (row {})", held.row))
+                        .to_string(),
+                )
+            })?;
             rows.push(held);
         }
         Ok(HeldChart {
@@ -555,9 +565,9 @@ impl HeldChart {
             let rec = rec.map_err(|e| err(line, e.to_string()))?;
             let row = c
                 .row(&rec, &header, limit)
-                .map_err(|m| err(line, m.clone()))?;
+                .map_err(|m| err(line, m.to_string()))?;
             check_row(&row, not_for_rigging.is_some())
-                .map_err(|m| err(line, format!("row {}: {m}", row.row)))?;
+                .map_err(|m| err(line, m.at(format_args!("row {}", row.row)).to_string()))?;
             rows.push(row);
             lines.push(line);
         }
@@ -694,7 +704,7 @@ impl HeldChart {
                 }
             }
             if let Some(rig) = &r.rigging {
-                check_rig(rig, cat).map_err(fail)?;
+                check_rig(rig, cat).map_err(|f| fail(f.to_string()))?;
             }
         }
         Ok(())

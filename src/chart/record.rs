@@ -255,10 +255,10 @@ impl Record {
                 r.head = Some(head);
             }
         }
-        record.check().map_err(|message| NotAChart {
+        record.check().map_err(|fault| NotAChart {
             file: file.to_string(),
             line: 1,
-            message,
+            message: fault.to_string(),
         })?;
         Ok(record)
     }
@@ -268,45 +268,46 @@ impl Record {
     /// and every exceedance a share in [0, 1] with its interval in order — else a
     /// reader would report figures no run made ("inf %"). The message names the row
     /// and field.
-    fn check(&self) -> Result<(), String> {
+    fn check(&self) -> Result<(), RecordFault> {
         if self.rows.is_empty() {
-            return Err("the chart has no rows".into());
+            return Err(RecordFault::new("the chart has no rows"));
         }
         let ranges: Vec<(f64, f64)> = self
             .rows
             .iter()
             .map(|r| (r.row.from_kg, r.row.to_kg))
             .collect();
-        contiguous(&ranges).map_err(|(i, m)| format!("rows[{i}]: {m}"))?;
+        contiguous(&ranges).map_err(|(i, m)| RecordFault::new(m).at(format_args!("rows[{i}]")))?;
         let share = |x: f64| x.is_finite() && (0.0..=1.0).contains(&x);
         for (i, r) in self.rows.iter().enumerate() {
-            check_rig(&r.row, self.catalogue.as_ref()).map_err(|m| format!("rows[{i}]: {m}"))?;
+            check_rig(&r.row, self.catalogue.as_ref())
+                .map_err(|m| m.at(format_args!("rows[{i}]")))?;
             if let Some(h) = &r.head {
                 if h.row != i + 1 {
-                    return Err(format!(
+                    return Err(RecordFault::new(format!(
                         "rows[{i}]: `row` {} is the chart's row {}: rows are numbered 1, 2, … lightest first",
                         h.row,
                         i + 1
-                    ));
+                    )));
                 }
             }
             for t in &r.temperatures {
                 if !t.temperature_k.is_finite() {
-                    return Err(format!(
+                    return Err(RecordFault::new(format!(
                         "rows[{i}]: `temperature_k` {} is not a temperature",
                         wording::echo(t.temperature_k)
-                    ));
+                    )));
                 }
                 for e in &t.exceedance {
                     let [lo, hi] = e.ci95;
                     if !(share(e.fraction) && share(lo) && share(hi) && lo <= hi) {
-                        return Err(format!(
+                        return Err(RecordFault::new(format!(
                             "rows[{i}] at {} K: exceedance {} [{}, {}] is not a share in [0, 1] with its interval in order",
                             wording::echo(t.temperature_k),
                             wording::echo(e.fraction),
                             wording::echo(lo),
                             wording::echo(hi)
-                        ));
+                        )));
                     }
                 }
             }
@@ -317,6 +318,24 @@ impl Record {
     /// The data files the chart was made from, as its provenance names them.
     pub fn data_files(&self) -> &[FileHash] {
         self.provenance.as_ref().map_or(&[], |p| &p.data_files)
+    }
+}
+
+/// What a record read back gets wrong, in words that name the field ("`delay_s`: -1 is
+/// not a delay"); the reader puts the file and line before it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct RecordFault(String);
+
+impl RecordFault {
+    /// The fault `message` says.
+    pub fn new(message: impl Into<String>) -> RecordFault {
+        RecordFault(message.into())
+    }
+
+    /// The same fault found at `place` ("rows[3]"): "rows[3]: …".
+    pub fn at(self, place: impl std::fmt::Display) -> RecordFault {
+        RecordFault(format!("{place}: {}", self.0))
     }
 }
 
@@ -334,20 +353,20 @@ fn same(a: f64, b: f64) -> bool {
 /// catalogue with their sizes and thrusts. Else a reader (`--compare`) would report
 /// causes no run made ("a million motors", a −1 s delay). The message names the
 /// field.
-fn check_rig(row: &RiggingRow, catalogue: Option<&CatalogueRecord>) -> Result<(), String> {
+fn check_rig(row: &RiggingRow, catalogue: Option<&CatalogueRecord>) -> Result<(), RecordFault> {
     let positive = |field: &str, v: f64| {
         if v.is_finite() && v > 0.0 {
             Ok(())
         } else {
-            Err(format!(
+            Err(RecordFault::new(format!(
                 "`{field}`: {} is not a positive number",
                 wording::echo(v)
-            ))
+            )))
         }
     };
     let p = &row.parachutes;
     if p.count == 0 {
-        return Err("`parachutes.count`: 0 canopies".into());
+        return Err(RecordFault::new("`parachutes.count`: 0 canopies"));
     }
     positive("parachutes.diameter_m", p.diameter_m)?;
     positive("parachutes.drag_coefficient", p.drag_coefficient)?;
@@ -355,31 +374,31 @@ fn check_rig(row: &RiggingRow, catalogue: Option<&CatalogueRecord>) -> Result<()
     positive("parachutes.drag_area_m2", p.drag_area_m2)?;
     positive("probe_length_m", row.probe_length_m)?;
     if !(row.delay_s.is_finite() && row.delay_s >= 0.0) {
-        return Err(format!(
+        return Err(RecordFault::new(format!(
             "`delay_s`: {} is not a delay",
             wording::echo(row.delay_s)
-        ));
+        )));
     }
     if let Some(cat) = catalogue {
         let Some(known) = cat.parachutes.iter().find(|c| c.name == p.canopy) else {
-            return Err(format!(
+            return Err(RecordFault::new(format!(
                 "`parachutes.canopy`: `{}` is not a canopy of the catalogue the chart records",
                 p.canopy
-            ));
+            )));
         };
         if !same(known.diameter_m, p.diameter_m) {
-            return Err(format!(
+            return Err(RecordFault::new(format!(
                 "`parachutes.diameter_m`: {} m is not the recorded {}'s {} m",
                 wording::echo(p.diameter_m),
                 known.name,
                 wording::echo(known.diameter_m)
-            ));
+            )));
         }
         if !known.cluster_factors.contains_key(&p.count) {
-            return Err(format!(
+            return Err(RecordFault::new(format!(
                 "`parachutes.count`: {} × {} is not a cluster of the catalogue the chart records",
                 p.count, known.name
-            ));
+            )));
         }
     }
     for (key, pack, motors) in [
@@ -402,37 +421,37 @@ fn check_rig(row: &RiggingRow, catalogue: Option<&CatalogueRecord>) -> Result<()
             || u64::from(pack.motor_count) > most
             || listed != u64::from(pack.motor_count)
         {
-            return Err(format!(
+            return Err(RecordFault::new(format!(
                 "`{key}.motor_count`: {} motors ({listed} listed) is not 1 to {most}",
                 pack.motor_count
-            ));
+            )));
         }
         let mut sum = 0.0;
         for m in &pack.motors {
             positive(&format!("{key}.motors"), m.thrust_kn)?;
             if m.count == 0 {
-                return Err(format!("`{key}.motors`: 0 × {}", m.name));
+                return Err(RecordFault::new(format!("`{key}.motors`: 0 × {}", m.name)));
             }
             if let Some(list) = motors {
                 if !list
                     .iter()
                     .any(|k| k.name == m.name && same(k.thrust_kn, m.thrust_kn))
                 {
-                    return Err(format!(
+                    return Err(RecordFault::new(format!(
                         "`{key}.motors`: {} at {} kN is not a motor of the catalogue the chart records",
                         m.name,
                         wording::echo(m.thrust_kn)
-                    ));
+                    )));
                 }
             }
             sum += f64::from(m.count) * m.thrust_kn;
         }
         if !same(sum, pack.thrust_kn) {
-            return Err(format!(
+            return Err(RecordFault::new(format!(
                 "`{key}.thrust_kn`: {} kN is not its motors' {} kN",
                 wording::echo(pack.thrust_kn),
                 wording::echo(sum)
-            ));
+            )));
         }
     }
     Ok(())

@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 
 use crate::lookup::{parse_weight, Weight};
-use crate::plan::conditions::{parse_condition, DropConditions, Quantity};
+use crate::plan::conditions::{parse_condition, ConditionError, DropConditions, Quantity};
 
 /// One load of a mission.
 #[derive(Debug, Clone, PartialEq)]
@@ -132,8 +132,12 @@ fn columns(
     Ok(at)
 }
 
-/// The condition columns of one line.
-fn conditions_of(cells: &[String], at: &BTreeMap<String, usize>) -> Result<DropConditions, String> {
+/// The condition columns of one line, or the column that is wrong and why (as
+/// [`DropConditions::check`] says it).
+fn conditions_of(
+    cells: &[String],
+    at: &BTreeMap<String, usize>,
+) -> Result<DropConditions, (Quantity, ConditionError)> {
     let mut c = DropConditions::default();
     for q in Quantity::ALL {
         let Some(&i) = at.get(q.key()) else { continue };
@@ -141,11 +145,16 @@ fn conditions_of(cells: &[String], at: &BTreeMap<String, usize>) -> Result<DropC
         if cell.is_empty() {
             continue;
         }
-        let v = parse_condition(cell).map_err(|e| format!("`{}`: {e}", q.key()))?;
+        let v = parse_condition(cell).map_err(|e| (q, e))?;
         c.set(q, Some(v));
     }
-    c.check().map_err(|(q, e)| format!("`{}`: {e}", q.key()))?;
+    c.check()?;
     Ok(c)
+}
+
+/// A condition column's fault as a mission line's message: "`wind_mps`: …".
+fn column_fault((q, e): (Quantity, ConditionError)) -> String {
+    format!("`{}`: {e}", q.key())
 }
 
 /// Reads a mission: the loads file (`loads_text`, named `loads_file` in messages) and,
@@ -213,7 +222,7 @@ pub fn parse_mission(
                 )
             })?,
             None => {
-                let c = conditions_of(cells, &at).map_err(|m| err(line, m))?;
+                let c = conditions_of(cells, &at).map_err(|f| err(line, column_fault(f)))?;
                 if let Some((first, before)) = seen_zones.get(&drop_zone) {
                     if *before != c {
                         return Err(err(
@@ -272,7 +281,7 @@ fn parse_zones(
                 format!("`drop_zone`: `{zone}` is given on line {first} too"),
             ));
         }
-        let c = conditions_of(cells, &at).map_err(|m| err(*line, m))?;
+        let c = conditions_of(cells, &at).map_err(|f| err(*line, column_fault(f)))?;
         zones.insert(zone, c);
     }
     Ok((file.to_string(), zones))
