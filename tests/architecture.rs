@@ -467,40 +467,10 @@ fn the_folders_form_a_one_way_graph() {
     }
 }
 
-/// Edges of file circles known and left for now, `(from, to)`, each still part of its
-/// circle ([`the_known_file_circles_are_still_circles`]): the data layer's
-/// `Catalogue::from_bytes` (in `catalogue.rs`, with the catalogue's types) reads with
-/// the readers of `csv_files.rs` and `system.rs`, which build those types. Moving that
-/// entry point out of `catalogue.rs` closes both circles; its entries go with it.
-const KNOWN_CIRCLES: [(&str, &str); 2] = [
-    ("data/catalogue", "data/csv_files"),
-    ("data/catalogue", "data/system"),
-];
-
-/// Whether `graph` has a path from `from` to `to`.
-fn reaches(graph: &Graph, from: &str, to: &str) -> bool {
-    let mut seen = BTreeSet::new();
-    let mut todo = vec![from.to_string()];
-    while let Some(n) = todo.pop() {
-        if n == to {
-            return true;
-        }
-        if seen.insert(n.clone()) {
-            todo.extend(graph.get(&n).into_iter().flat_map(|m| m.keys().cloned()));
-        }
-    }
-    false
-}
-
 #[test]
 fn the_files_of_each_folder_form_a_one_way_graph() {
     let (texts, _) = sources();
-    let mut graph = file_graph(&texts);
-    for (a, b) in KNOWN_CIRCLES {
-        if let Some(m) = graph.get_mut(a) {
-            m.remove(b);
-        }
-    }
+    let graph = file_graph(&texts);
     if let Some(cycle) = find_cycle(&graph) {
         let edges: Vec<String> = cycle
             .windows(2)
@@ -510,18 +480,6 @@ fn the_files_of_each_folder_form_a_one_way_graph() {
             "files of a folder of src/ use each other: {}\n{}",
             cycle.join(" → "),
             edges.join("\n")
-        );
-    }
-}
-
-#[test]
-fn the_known_file_circles_are_still_circles() {
-    let (texts, _) = sources();
-    let graph = file_graph(&texts);
-    for (a, b) in KNOWN_CIRCLES {
-        assert!(
-            graph.get(a).is_some_and(|m| m.contains_key(b)) && reaches(&graph, b, a),
-            "{a} → {b} is no longer part of a circle of files: take it out of KNOWN_CIRCLES"
         );
     }
 }

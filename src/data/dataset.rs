@@ -116,7 +116,7 @@ impl DataFiles {
     pub fn embedded() -> DataFiles {
         let text = |name: &str| match name {
             VARIABLES_FILE => EMBEDDED_VARIABLES,
-            _ => super::catalogue::embedded_text(name),
+            _ => super::load::embedded_text(name),
         };
         DataFiles {
             files: DATA_FILE_NAMES

@@ -35,6 +35,7 @@ mod dataset;
 pub mod design_space;
 pub mod edit;
 pub mod json;
+mod load;
 pub mod system;
 pub mod variables;
 
