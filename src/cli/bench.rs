@@ -312,19 +312,7 @@ fn bench_verdicts(
         };
         let (plain, plain_s) = validate(Estimator::Plain);
         let (tail, tail_s) = validate(Estimator::Tail);
-        let mut both = Vec::new();
-        for (i, (p, t)) in plain.iter().zip(&tail).enumerate() {
-            for (pt, tt) in p.temperatures.iter().zip(&t.temperatures) {
-                if let (Some(pj), Some(tj)) = (pt.judgements.first(), tt.judgements.first()) {
-                    both.push(Both {
-                        row: i + 1,
-                        temperature_k: pt.summary.temperature_k,
-                        plain: pj.clone(),
-                        tail: tj.clone(),
-                    });
-                }
-            }
-        }
+        let both = paired(&plain, &tail);
         outln!(
             "Verdicts of the {what} ({} rows × {} temperatures = {} judgements of P(Vi > {limit} m/s) ≤ {m}, α = {} each, cap {} cases, seed {seed}, {threads} thread(s)), validated as `retrorig chart` validates:",
             rows.len(),
@@ -336,36 +324,7 @@ fn bench_verdicts(
         outln!("  plain: --estimator plain, first look {plain_first} cases, a quarter more plain cases each look");
         outln!("  tail:  --estimator tail, first look {tail_first} plain cases, then defensive importance sampling");
         if cmp.seeds <= 1 {
-            outln!(
-                "  {:>5} {:>13} {:>5} {:>10} {:>9} {:>10} {:>10} {:>9} {:>10} {:>10}",
-                "row",
-                "kg",
-                "K",
-                "p (ref)",
-                "plain",
-                "p",
-                "cases",
-                "tail",
-                "p",
-                "cases"
-            );
-            for b in both.iter().filter(|b| near(b)) {
-                let r = &rows[b.row - 1];
-                outln!(
-                    "  {:>5} {:>6.0}–{:<6.0} {:>5} {:>9.4}% {:>9} {:>9.4}% {:>10} {:>9} {:>9.4}% {:>10}",
-                    b.row,
-                    r.from_kg,
-                    r.to_kg,
-                    b.temperature_k,
-                    100.0 * b.reference(),
-                    b.plain.verdict.label(),
-                    100.0 * b.plain.fraction,
-                    b.plain.cases,
-                    b.tail.verdict.label(),
-                    100.0 * b.tail.fraction,
-                    b.tail.cases,
-                );
-            }
+            print_near(rows, both.iter().filter(|b| near(b)));
         }
         for (what, c) in GROUPS.iter().zip(&costs(&both)) {
             c.print(what);
@@ -383,6 +342,63 @@ fn bench_verdicts(
         }
     }
     Ok(())
+}
+
+/// Each row's plain and tail judgement of its first criterion, temperature by
+/// temperature, side by side.
+fn paired(
+    plain: &[retrorig::verdict::validate::RowResult],
+    tail: &[retrorig::verdict::validate::RowResult],
+) -> Vec<Both> {
+    let mut both = Vec::new();
+    for (i, (p, t)) in plain.iter().zip(tail).enumerate() {
+        for (pt, tt) in p.temperatures.iter().zip(&t.temperatures) {
+            if let (Some(pj), Some(tj)) = (pt.judgements.first(), tt.judgements.first()) {
+                both.push(Both {
+                    row: i + 1,
+                    temperature_k: pt.summary.temperature_k,
+                    plain: pj.clone(),
+                    tail: tj.clone(),
+                });
+            }
+        }
+    }
+    both
+}
+
+/// The table of the judgements `near` the limit: row, masses, temperature, the
+/// reference share and each estimator's verdict, estimate and cases.
+fn print_near<'a>(rows: &[RiggingRow], near: impl Iterator<Item = &'a Both>) {
+    outln!(
+        "  {:>5} {:>13} {:>5} {:>10} {:>9} {:>10} {:>10} {:>9} {:>10} {:>10}",
+        "row",
+        "kg",
+        "K",
+        "p (ref)",
+        "plain",
+        "p",
+        "cases",
+        "tail",
+        "p",
+        "cases"
+    );
+    for b in near {
+        let r = &rows[b.row - 1];
+        outln!(
+            "  {:>5} {:>6.0}–{:<6.0} {:>5} {:>9.4}% {:>9} {:>9.4}% {:>10} {:>9} {:>9.4}% {:>10}",
+            b.row,
+            r.from_kg,
+            r.to_kg,
+            b.temperature_k,
+            100.0 * b.reference(),
+            b.plain.verdict.label(),
+            100.0 * b.plain.fraction,
+            b.plain.cases,
+            b.tail.verdict.label(),
+            100.0 * b.tail.fraction,
+            b.tail.cases,
+        );
+    }
 }
 
 /// The groups of judgements each summary line counts.

@@ -292,53 +292,7 @@ fn write_suggestion(
         say("\nEvery row passes: no catalogue change to suggest.".into());
         return Ok(());
     }
-    // The answer first; the trials behind it with --explain (and in suggestions.json).
-    match &s.suggestion {
-        Some(changes) => say(format!(
-            "\nSuggestion: {} — it certifies the {} row(s) that do not pass; its whole chart follows.",
-            words(changes),
-            s.not_passing.len()
-        )),
-        None => {
-            let best = s
-                .trials
-                .iter()
-                .filter(|t| t.refused.is_none())
-                .min_by(|x, y| x.kg_not_passing.total_cmp(&y.kg_not_passing));
-            say(match best {
-                Some(b) => format!(
-                    "\nNo change of the list, alone or up to {} together, certifies the {} row(s) that do not pass; the closest, {}, leaves {} kg not passing.",
-                    retrorig::suggest::MAX_CHANGES,
-                    s.not_passing.len(),
-                    b.words,
-                    wording::mass(b.kg_not_passing)
-                ),
-                None => "\nNo change of the list could be made to this catalogue.".into(),
-            });
-        }
-    }
-    if a.job.explain {
-        say(format!(
-            "\nChanges tried for the {} row(s) that do not pass (each designed over their loads and confirmed on random numbers of its own):",
-            s.not_passing.len()
-        ));
-        for t in &s.trials {
-            let class = t
-                .changes
-                .iter()
-                .map(|c| c.kind.class().words())
-                .collect::<Vec<_>>()
-                .join(" + ");
-            say(format!("  [{class}] {}", trial_words(t)));
-        }
-        print_table(s);
-        print_reach(s);
-    } else {
-        say(format!(
-            "({} trial(s) behind it, and what each bound of the design space would take: suggestions.json, or --explain.)",
-            s.trials.len()
-        ));
-    }
+    print_found(s, a.job.explain);
     let Some(changes) = &s.suggestion else {
         return Ok(());
     };
@@ -413,6 +367,59 @@ fn write_suggestion(
         dir.join("regenerated").display()
     ));
     Ok(())
+}
+
+/// What `--suggest` found, the answer first: the suggestion, or the closest change
+/// when none certifies; with `explain` every trial and both tables, else where they are.
+fn print_found(s: &Suggestions, explain: bool) {
+    let say = |line: String| outln!("{line}");
+    // The trials behind it with --explain (and in suggestions.json).
+    match &s.suggestion {
+        Some(changes) => say(format!(
+            "\nSuggestion: {} — it certifies the {} row(s) that do not pass; its whole chart follows.",
+            words(changes),
+            s.not_passing.len()
+        )),
+        None => {
+            let best = s
+                .trials
+                .iter()
+                .filter(|t| t.refused.is_none())
+                .min_by(|x, y| x.kg_not_passing.total_cmp(&y.kg_not_passing));
+            say(match best {
+                Some(b) => format!(
+                    "\nNo change of the list, alone or up to {} together, certifies the {} row(s) that do not pass; the closest, {}, leaves {} kg not passing.",
+                    retrorig::suggest::MAX_CHANGES,
+                    s.not_passing.len(),
+                    b.words,
+                    wording::mass(b.kg_not_passing)
+                ),
+                None => "\nNo change of the list could be made to this catalogue.".into(),
+            });
+        }
+    }
+    if explain {
+        say(format!(
+            "\nChanges tried for the {} row(s) that do not pass (each designed over their loads and confirmed on random numbers of its own):",
+            s.not_passing.len()
+        ));
+        for t in &s.trials {
+            let class = t
+                .changes
+                .iter()
+                .map(|c| c.kind.class().words())
+                .collect::<Vec<_>>()
+                .join(" + ");
+            say(format!("  [{class}] {}", trial_words(t)));
+        }
+        print_table(s);
+        print_reach(s);
+    } else {
+        say(format!(
+            "({} trial(s) behind it, and what each bound of the design space would take: suggestions.json, or --explain.)",
+            s.trials.len()
+        ));
+    }
 }
 
 /// What `design` prints: by default a screen — the files written, the chart's promise

@@ -488,21 +488,7 @@ fn plan_mission(
         .as_ref()
         .map(|p| p.display().to_string())
         .unwrap_or_default();
-    // Every id and drop zone is set on the cards: a character the font lacks is
-    // refused at its line before anything is planned, not after, naming --out.
-    let texts = loads
-        .iter()
-        .flat_map(|l| [l.id.as_str(), l.drop_zone.as_str()]);
-    if let Some((i, ch)) = retrorig::render::pdf::missing_glyph(texts)
-        .map_err(|e| Failure::usage(format!("--out {}: {e}", a.out.display())))?
-    {
-        let l = &loads[i / 2];
-        let column = if i % 2 == 0 { "id" } else { "drop_zone" };
-        return Err(Failure::usage(format!(
-            "{file}:{}: `{column}`: character {ch:?} (U+{:04X}) is not in the embedded font (DejaVu Sans) the load cards are set in; replace it",
-            l.line, ch as u32
-        )));
-    }
+    refuse_missing_glyphs(a, loads, &file)?;
     // Every line's row is found before anything is planned.
     let mut found = Vec::with_capacity(loads.len());
     for l in loads {
@@ -511,27 +497,7 @@ fn plan_mission(
             .map_err(|e| Failure::usage(format!("{file}:{}: `weight`: {e}", l.line)))?;
         found.push((w, i));
     }
-    // A drop zone with no conditions is not planned as if it had none to give, unless
-    // asked for in so many words.
-    let mut bare: Vec<&str> = Vec::new();
-    for l in loads {
-        if Quantity::ALL.iter().all(|&q| l.conditions.get(q).is_none())
-            && !bare.contains(&l.drop_zone.as_str())
-        {
-            bare.push(&l.drop_zone);
-        }
-    }
-    if !bare.is_empty() && !a.over_the_envelope {
-        return Err(Failure::usage(format!(
-            "--loads {file}: drop zone(s) {} have no conditions ({}): give them in --zones FILE.csv, or plan them over the chart's whole envelope with --over-the-envelope",
-            bare.join(", "),
-            if a.zones.is_some() {
-                "their lines and their --zones lines give none"
-            } else {
-                "no --zones, and their lines give none"
-            }
-        )));
-    }
+    let bare = bare_zones(a, loads, &file)?;
     let shares = ctx.shares(loads.iter().map(|l| &l.conditions));
     let mut cards = Vec::with_capacity(loads.len());
     for (l, (w, i)) in loads.iter().zip(&found) {
@@ -576,12 +542,79 @@ fn plan_mission(
     )
     .map_err(|e| publish_failure("--out", &a.out, &e))?;
     let written = with_manifest(&files, &a.out);
+    print_mission(a, &summary, &cards, &written)?;
+    super::stream::answer_delivered(&format!(
+        "{} (every load in {})",
+        summary.words(),
+        a.out.join(MISSION_FILES[1]).display()
+    ))?;
+    gate(&cards)
+}
+
+/// Every id and drop zone is set on the cards: a character the font lacks is refused
+/// at its line (of `file`) before anything is planned, not after, naming --out.
+fn refuse_missing_glyphs(a: &PlanArgs, loads: &[MissionLoad], file: &str) -> Result<(), Failure> {
+    let texts = loads
+        .iter()
+        .flat_map(|l| [l.id.as_str(), l.drop_zone.as_str()]);
+    if let Some((i, ch)) = retrorig::render::pdf::missing_glyph(texts)
+        .map_err(|e| Failure::usage(format!("--out {}: {e}", a.out.display())))?
+    {
+        let l = &loads[i / 2];
+        let column = if i % 2 == 0 { "id" } else { "drop_zone" };
+        return Err(Failure::usage(format!(
+            "{file}:{}: `{column}`: character {ch:?} (U+{:04X}) is not in the embedded font (DejaVu Sans) the load cards are set in; replace it",
+            l.line, ch as u32
+        )));
+    }
+    Ok(())
+}
+
+/// The drop zones of `loads` with no conditions at all: refused (2) unless asked for
+/// in so many words (`--over-the-envelope`), so that none is planned as if it had none
+/// to give.
+fn bare_zones<'a>(
+    a: &PlanArgs,
+    loads: &'a [MissionLoad],
+    file: &str,
+) -> Result<Vec<&'a str>, Failure> {
+    let mut bare: Vec<&str> = Vec::new();
+    for l in loads {
+        if Quantity::ALL.iter().all(|&q| l.conditions.get(q).is_none())
+            && !bare.contains(&l.drop_zone.as_str())
+        {
+            bare.push(&l.drop_zone);
+        }
+    }
+    if !bare.is_empty() && !a.over_the_envelope {
+        return Err(Failure::usage(format!(
+            "--loads {file}: drop zone(s) {} have no conditions ({}): give them in --zones FILE.csv, or plan them over the chart's whole envelope with --over-the-envelope",
+            bare.join(", "),
+            if a.zones.is_some() {
+                "their lines and their --zones lines give none"
+            } else {
+                "no --zones, and their lines give none"
+            }
+        )));
+    }
+    Ok(bare)
+}
+
+/// What `plan --loads` prints: the mission as JSON, or its summary first and then
+/// every load's line for a mission that fits a screen, else the loads that need a
+/// decision (not a plain GO) and the GO loads counted; the files written last.
+fn print_mission(
+    a: &PlanArgs,
+    summary: &MissionSummary,
+    cards: &[LoadCard],
+    written: &[PathBuf],
+) -> Result<(), Failure> {
     if a.json {
         let body = MissionJson {
-            summary: &summary,
-            loads: &cards,
+            summary,
+            loads: cards,
         };
-        outln!("{}", to_json(&Printed::new(&body, &written))?);
+        outln!("{}", to_json(&Printed::new(&body, written))?);
     } else {
         // The summary first; every load's line for a mission that fits a screen, else
         // the loads that need a decision (not a plain GO) and the GO loads counted.
@@ -635,12 +668,7 @@ fn plan_mission(
                 outln!("GO ({}): {}{more}", go.len(), ids.join(", "));
             }
         }
-        outln!("{}", super::chart::wrote_line(&written));
+        outln!("{}", super::chart::wrote_line(written));
     }
-    super::stream::answer_delivered(&format!(
-        "{} (every load in {})",
-        summary.words(),
-        a.out.join(MISSION_FILES[1]).display()
-    ))?;
-    gate(&cards)
+    Ok(())
 }
