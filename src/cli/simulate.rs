@@ -20,6 +20,7 @@ use super::{
 use retrorig::model::descent::{Conditions, SlopeForm};
 use retrorig::montecarlo::engine::{simulate, RunPlan, RunSummary};
 use retrorig::montecarlo::sampling::{Design, Scenario, Var};
+use retrorig::output::wording;
 use retrorig::verdict::validate::row_scenario;
 
 #[derive(Args, Debug)]
@@ -206,18 +207,18 @@ fn simulate_text(o: &SimulateOutput) -> String {
         format!(
             "Monte Carlo of {} with its own rig (from {} kg)",
             o.system.as_deref().unwrap_or(""),
-            o.min_mass_kg
+            wording::mass(o.min_mass_kg)
         )
     } else {
         format!(
             "Aggregate Monte Carlo, {sys} (min mass {} kg)",
-            o.min_mass_kg
+            wording::mass(o.min_mass_kg)
         )
     };
     let _ = writeln!(
         s,
         "{head}: {} cases per temperature, seed {}, {} sampling, eq. 14 {}",
-        o.cases,
+        wording::count(o.cases),
         o.seed,
         if o.sampling == Design::Lhs {
             "Latin hypercube"

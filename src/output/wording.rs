@@ -363,13 +363,17 @@ pub fn criterion(limit_mps: f64, max_fraction: f64) -> String {
     )
 }
 
-/// `x` with `decimals` digits, or `—` when it is not a finite number (a table cell of
-/// a statistic that a run could not estimate).
+/// `x` with `decimals` digits and a real minus sign (U+2212), for a person's table
+/// (a CSV keeps the ASCII hyphen), or `—` when it is not a finite number (a cell of a
+/// statistic that a run could not estimate).
 pub(crate) fn decimal(x: f64, decimals: usize) -> String {
-    if x.is_finite() {
-        format!("{x:.decimals$}")
-    } else {
-        "—".to_string()
+    if !x.is_finite() {
+        return "—".to_string();
+    }
+    let s = format!("{x:.decimals$}");
+    match s.strip_prefix('-') {
+        Some(rest) => format!("\u{2212}{rest}"),
+        None => s,
     }
 }
 
@@ -505,5 +509,6 @@ mod tests {
     fn a_statistic_that_is_not_a_number_is_a_dash() {
         assert_eq!(decimal(f64::NAN, 3), "—");
         assert_eq!(decimal(2.5, 2), "2.50");
+        assert_eq!(decimal(-0.2316, 3), "\u{2212}0.232");
     }
 }

@@ -374,7 +374,7 @@ impl Report for CurveStudy {
                             "{} at {}: precision {p} pp not reached at the case cap ({} cases, interval {:.3} pp wide)",
                             c.label,
                             decimal(pt.x, self.x_decimals),
-                            pt.vi.cases,
+                            crate::output::wording::count(pt.vi.cases),
                             pt.vi.tail_width_pp(self.limits.tail())
                         )
                     }),

@@ -234,7 +234,8 @@ impl Report for HistogramStudy {
             ),
             format!(
                 "{} cases (seed {}); ± is the standard error of the mean; skewness g1, excess kurtosis g2 (0 for a normal).",
-                self.cases, self.seed
+                crate::output::wording::count(self.cases),
+                self.seed
             ),
         ]
     }

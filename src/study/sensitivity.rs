@@ -432,7 +432,12 @@ impl Report for SensitivityStudy {
         vec![
             format!(
                 "study sensitivity of {} at {:.0} K: {} rows of A and B, {} model runs (seed {}), {} bootstrap resamples",
-                self.scenario, self.temperature_k, self.rows, self.model_runs, self.seed, self.bootstrap
+                self.scenario,
+                self.temperature_k,
+                crate::output::wording::count(self.rows),
+                crate::output::wording::count(self.model_runs),
+                self.seed,
+                crate::output::wording::count(self.bootstrap as u64)
             ),
             format!(
                 "Var(Vi) = {:.5} m²/s²; P(Vi > {}) = {} % [{}, {}] over sample A (95 % Wilson).",
