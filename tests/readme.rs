@@ -404,3 +404,126 @@ fn no_document_cites_a_spec_outside_the_repository() {
         assert!(!read(&f).contains(&needle), "{f} cites {needle}…");
     }
 }
+
+/// What breaks the number style a person reads in `line` of a shown output: a hyphen
+/// for a minus sign ("-0.232", where the chart prints "−0.232"), a count or quantity of
+/// five digits or more without its thousands grouped ("100000 cases", "23755
+/// candidates"; four digits in front of a mass or a count too: "1364 kg"), or a
+/// float's artefact ("0.30000000000000004").
+fn number_style_faults(line: &str) -> Vec<&'static str> {
+    let chars: Vec<char> = line.chars().collect();
+    let mut faults = Vec::new();
+    let word_before =
+        |i: usize| i > 0 && (chars[i - 1].is_alphanumeric() || "_.-=".contains(chars[i - 1]));
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        if c == '-' && !word_before(i) && chars.get(i + 1).is_some_and(char::is_ascii_digit) {
+            faults.push("a hyphen for a minus sign");
+        }
+        if c.is_ascii_digit()
+            && !(i > 0
+                && (chars[i - 1].is_ascii_digit()
+                    || ",._".contains(chars[i - 1])
+                    || chars[i - 1].is_alphabetic()))
+        {
+            let start = i;
+            while i < chars.len() && chars[i].is_ascii_digit() {
+                i += 1;
+            }
+            let whole = i - start;
+            if chars.get(i) == Some(&'.') {
+                let frac = (i + 1..chars.len())
+                    .take_while(|&k| chars[k].is_ascii_digit())
+                    .count();
+                if frac >= 7 {
+                    faults.push("a float's artefact");
+                }
+                i += 1 + frac;
+            }
+            let rest: String = chars[i..].iter().collect();
+            let unit = rest
+                .trim_start()
+                .split(|c: char| !c.is_alphabetic())
+                .next()
+                .unwrap_or("");
+            let counted = [
+                "kg",
+                "lb",
+                "ft",
+                "cases",
+                "rows",
+                "runs",
+                "judgements",
+                "candidates",
+                "resamples",
+            ];
+            let quantity = counted.contains(&unit) || ["m", "kN", "N"].contains(&unit);
+            if (whole >= 5 && quantity) || (whole == 4 && counted.contains(&unit)) {
+                faults.push("thousands not grouped");
+            }
+            continue;
+        }
+        i += 1;
+    }
+    faults
+}
+
+#[test]
+fn every_shown_output_keeps_one_number_style() {
+    let files = [
+        "README.md",
+        "docs/design.md",
+        "docs/lookup.md",
+        "docs/plan.md",
+        "docs/data.md",
+        "docs/commands.md",
+        "docs/studies.md",
+        "docs/reliability.md",
+    ];
+    let mut faults = Vec::new();
+    for file in files {
+        for b in blocks(file) {
+            for (k, line) in b.expected.iter().enumerate() {
+                // The `--set` line is the syntax a user types back, not prose.
+                if line.contains("As simulate --set:") {
+                    continue;
+                }
+                for f in number_style_faults(line) {
+                    faults.push(format!("{file}:{}: {f}: {line}", b.line + 1 + k));
+                }
+            }
+        }
+    }
+    assert!(faults.is_empty(), "{}", faults.join("\n"));
+}
+
+#[test]
+fn the_number_style_check_sees_each_fault() {
+    assert_eq!(number_style_faults("M  -0.232 [-0.238, −0.226]").len(), 2);
+    assert_eq!(
+        number_style_faults("100000 cases per temperature"),
+        ["thousands not grouped"]
+    );
+    assert_eq!(
+        number_style_faults("(min mass 1364 kg)"),
+        ["thousands not grouped"]
+    );
+    assert_eq!(
+        number_style_faults("x = 0.30000000000000004"),
+        ["a float's artefact"]
+    );
+    for fine in [
+        "100,000 cases, 1,364 kg, −40 °C, rows 2–4, 919–980 kg, 0.000 [0.000, 0.001]",
+        "--set M.min=2857.631931",
+        "seed 1, 2,048 cases",
+        "row 32, 2,828–2,886 kg (6,235–6,363 lb), 3.30 m, 0.25 s",
+        "C-9.8 and S-3.6, P-100",
+    ] {
+        assert!(
+            number_style_faults(fine).is_empty(),
+            "{fine}: {:?}",
+            number_style_faults(fine)
+        );
+    }
+}

@@ -91,7 +91,7 @@ pub(crate) fn run(a: BenchArgs) -> Result<(), Failure> {
         outln!(
             "  {:>2} thread(s): {:>12} cases in {:>7.3} s = {:>6.2} million cases/s",
             threads,
-            a.cases,
+            retrorig::output::wording::count(a.cases),
             best,
             a.cases as f64 / best / 1e6
         );
@@ -430,8 +430,9 @@ fn bench_design(data: &Dataset) -> Result<Vec<RiggingRow>, Failure> {
     let search = sum(&|d| d.search_cases);
     let confirmation = sum(&|d| d.confirmation_cases);
     outln!(
-        "Design (retrorig design's defaults, {threads} thread(s)): {} rows, {passed} pass; {candidates} candidates, {:.1} M search + {:.1} M confirmation + {:.1} M other budgets' cases in {dt:.1} s = {:.2} million cases/s",
+        "Design (retrorig design's defaults, {threads} thread(s)): {} rows, {passed} pass; {} candidates, {:.1} M search + {:.1} M confirmation + {:.1} M other budgets' cases in {dt:.1} s = {:.2} million cases/s",
         rows.len(),
+        retrorig::output::wording::count(candidates),
         search as f64 / 1e6,
         confirmation as f64 / 1e6,
         designed.exploration_cases as f64 / 1e6,

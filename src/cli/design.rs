@@ -495,7 +495,7 @@ fn print_summary(
         t.failed,
         t.undecided,
         t.rows_changed,
-        t.candidates_tried,
+        wording::count(t.candidates_tried as u64),
         t.search_cases as f64 / 1e6,
         t.confirmation_cases as f64 / 1e6,
         t.exploration_cases as f64 / 1e6,

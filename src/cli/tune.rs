@@ -60,7 +60,7 @@ pub(crate) fn run(a: TuneArgs) -> Result<(), Failure> {
     outln!(
         "Calibration of system {} ({} cases per evaluation, seed {}), in the report's order:\n",
         p.name,
-        t.cases,
+        retrorig::output::wording::count(t.cases),
         t.seed
     );
     for c in &t.calibrations {

@@ -372,6 +372,8 @@ pub(crate) fn decimal(x: f64, decimals: usize) -> String {
     }
     let s = format!("{x:.decimals$}");
     match s.strip_prefix('-') {
+        // A value that rounds to zero has no sign: "0.000", not "−0.000".
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
         Some(rest) => format!("\u{2212}{rest}"),
         None => s,
     }
@@ -510,5 +512,6 @@ mod tests {
         assert_eq!(decimal(f64::NAN, 3), "—");
         assert_eq!(decimal(2.5, 2), "2.50");
         assert_eq!(decimal(-0.2316, 3), "\u{2212}0.232");
+        assert_eq!(decimal(-0.0001, 3), "0.000");
     }
 }

@@ -244,10 +244,11 @@ impl Report for CurveStudy {
             cases.iter().min().copied().unwrap_or(0),
             cases.iter().max().copied().unwrap_or(0),
         );
+        let count = crate::output::wording::count;
         let per_run = if lo == hi {
-            format!("{lo} cases per run")
+            format!("{} cases per run", count(lo))
         } else {
-            format!("{lo}–{hi} cases per run")
+            format!("{}–{} cases per run", count(lo), count(hi))
         };
         let precision = self.precision_pp.map_or(String::new(), |p| {
             format!(
