@@ -33,10 +33,65 @@ fn rows_noun(n: usize) -> &'static str {
     }
 }
 
+/// The lines of `changes` of one kind, in their order.
+fn of_kind(changes: &Changes, kind: ChangeKind) -> Vec<&ChangeLine> {
+    changes.lines.iter().filter(|l| l.kind == kind).collect()
+}
+
+/// One entry a line: its row's title and its detail.
+fn row_entries(lines: &[&ChangeLine]) -> Vec<(String, String)> {
+    lines
+        .iter()
+        .map(|l| (row_title(l), l.detail.clone()))
+        .collect()
+}
+
 /// The report of `changes` for people, most important first, as stdout and the PDF
-/// print it: the causes (data, runs), then verdicts, rigs (rows with the same change
-/// together), rows added or removed, and estimates.
+/// print it: the weights whose instruction or rig changed, the causes (data, runs),
+/// then verdicts, rigs (rows with the same change together), rows added or removed,
+/// and estimates.
 pub fn sections(changes: &Changes) -> Vec<Section> {
+    let mut out = weight_sections(changes);
+    out.extend(cause_section("The data differ", &changes.data));
+    out.extend(cause_section("The runs differ", &changes.runs));
+    let verdicts = of_kind(changes, ChangeKind::ResultChanged);
+    if !verdicts.is_empty() {
+        out.push(Section {
+            heading: format!(
+                "Verdicts changed ({} {})",
+                verdicts.len(),
+                rows_noun(verdicts.len())
+            ),
+            entries: row_entries(&verdicts),
+        });
+    }
+    out.extend(rig_section(&of_kind(changes, ChangeKind::RigChanged)));
+    let mut added = of_kind(changes, ChangeKind::Added);
+    added.extend(of_kind(changes, ChangeKind::Removed));
+    if !added.is_empty() {
+        out.push(Section {
+            heading: "Rows added or removed".into(),
+            entries: row_entries(&added),
+        });
+    }
+    let moved = of_kind(changes, ChangeKind::ExceedanceMoved);
+    if !moved.is_empty() {
+        out.push(Section {
+            heading: format!(
+                "Estimates beyond both 95 % intervals ({} {})",
+                moved.len(),
+                rows_noun(moved.len())
+            ),
+            entries: row_entries(&moved),
+        });
+    }
+    out
+}
+
+/// The weights that no longer pass, that now pass and that pass on another rig, a
+/// section each (with the kilograms it covers) where there are any: each entry a
+/// weight range in kg and lb.
+fn weight_sections(changes: &Changes) -> Vec<Section> {
     let mut out = Vec::new();
     for (kind, heading) in [
         (
@@ -52,7 +107,7 @@ pub fn sections(changes: &Changes) -> Vec<Section> {
             "Weights passing in both, on another rig",
         ),
     ] {
-        let lines: Vec<&ChangeLine> = changes.lines.iter().filter(|l| l.kind == kind).collect();
+        let lines = of_kind(changes, kind);
         if lines.is_empty() {
             continue;
         }
@@ -69,94 +124,48 @@ pub fn sections(changes: &Changes) -> Vec<Section> {
                 .collect(),
         });
     }
-    if !changes.data.is_empty() {
-        out.push(Section {
-            heading: "The data differ".into(),
-            entries: changes
-                .data
-                .iter()
-                .map(|d| (String::new(), d.clone()))
-                .collect(),
-        });
-    }
-    if !changes.runs.is_empty() {
-        out.push(Section {
-            heading: "The runs differ".into(),
-            entries: changes
-                .runs
-                .iter()
-                .map(|d| (String::new(), d.clone()))
-                .collect(),
-        });
-    }
-    let of = |kind: ChangeKind| -> Vec<&ChangeLine> {
-        changes.lines.iter().filter(|l| l.kind == kind).collect()
-    };
-    let each = |lines: &[&ChangeLine]| -> Vec<(String, String)> {
-        lines
-            .iter()
-            .map(|l| (row_title(l), l.detail.clone()))
-            .collect()
-    };
-    let verdicts = of(ChangeKind::ResultChanged);
-    if !verdicts.is_empty() {
-        out.push(Section {
-            heading: format!(
-                "Verdicts changed ({} {})",
-                verdicts.len(),
-                rows_noun(verdicts.len())
-            ),
-            entries: each(&verdicts),
-        });
-    }
-    let rigs = of(ChangeKind::RigChanged);
-    if !rigs.is_empty() {
-        // Rows with the same change are one entry: "Rows 1–12, 15", "probe 3.42 → 3.60 m".
-        let mut groups: Vec<(String, Vec<&ChangeLine>)> = Vec::new();
-        for &l in &rigs {
-            match groups.iter_mut().find(|(d, _)| *d == l.detail) {
-                Some((_, ls)) => ls.push(l),
-                None => groups.push((l.detail.clone(), vec![l])),
-            }
-        }
-        let entries = groups
-            .into_iter()
-            .map(|(detail, ls)| {
-                let title = match ls.as_slice() {
-                    [one] => row_title(one),
-                    many => {
-                        let numbers: Vec<usize> = many.iter().map(|l| l.row).collect();
-                        format!("Rows {}", wording::number_list(&numbers))
-                    }
-                };
-                (title, detail)
-            })
-            .collect();
-        out.push(Section {
-            heading: format!("Rigs changed ({} {})", rigs.len(), rows_noun(rigs.len())),
-            entries,
-        });
-    }
-    let mut added = of(ChangeKind::Added);
-    added.extend(of(ChangeKind::Removed));
-    if !added.is_empty() {
-        out.push(Section {
-            heading: "Rows added or removed".into(),
-            entries: each(&added),
-        });
-    }
-    let moved = of(ChangeKind::ExceedanceMoved);
-    if !moved.is_empty() {
-        out.push(Section {
-            heading: format!(
-                "Estimates beyond both 95 % intervals ({} {})",
-                moved.len(),
-                rows_noun(moved.len())
-            ),
-            entries: each(&moved),
-        });
-    }
     out
+}
+
+/// The causes `causes` under `heading`, entries without a title; `None` when there
+/// are none.
+fn cause_section(heading: &str, causes: &[String]) -> Option<Section> {
+    (!causes.is_empty()).then(|| Section {
+        heading: heading.into(),
+        entries: causes.iter().map(|d| (String::new(), d.clone())).collect(),
+    })
+}
+
+/// The rows whose rig changed, rows with the same change one entry ("Rows 1–12, 15",
+/// "probe 3.42 → 3.60 m"); `None` when no rig changed.
+fn rig_section(rigs: &[&ChangeLine]) -> Option<Section> {
+    if rigs.is_empty() {
+        return None;
+    }
+    let mut groups: Vec<(String, Vec<&ChangeLine>)> = Vec::new();
+    for &l in rigs {
+        match groups.iter_mut().find(|(d, _)| *d == l.detail) {
+            Some((_, ls)) => ls.push(l),
+            None => groups.push((l.detail.clone(), vec![l])),
+        }
+    }
+    let entries = groups
+        .into_iter()
+        .map(|(detail, ls)| {
+            let title = match ls.as_slice() {
+                [one] => row_title(one),
+                many => {
+                    let numbers: Vec<usize> = many.iter().map(|l| l.row).collect();
+                    format!("Rows {}", wording::number_list(&numbers))
+                }
+            };
+            (title, detail)
+        })
+        .collect();
+    Some(Section {
+        heading: format!("Rigs changed ({} {})", rigs.len(), rows_noun(rigs.len())),
+        entries,
+    })
 }
 
 /// The change report in one sentence, directions stated: "Verdicts: 2 rows PASS →
@@ -222,12 +231,9 @@ fn kg_of(lines: &[&ChangeLine]) -> f64 {
 /// before and after: "Weights: 58 kg no longer pass, 312 kg now pass; not passing
 /// 546 → 292 kg."
 pub fn weights_summary(changes: &Changes) -> String {
-    let of = |kind: ChangeKind| -> Vec<&ChangeLine> {
-        changes.lines.iter().filter(|l| l.kind == kind).collect()
-    };
     let (lost, gained) = (
-        kg_of(&of(ChangeKind::WeightLost)),
-        kg_of(&of(ChangeKind::WeightGained)),
+        kg_of(&of_kind(changes, ChangeKind::WeightLost)),
+        kg_of(&of_kind(changes, ChangeKind::WeightGained)),
     );
     let [before, after] = changes.kg_not_passing;
     let moved = match (lost > 0.0, gained > 0.0) {
