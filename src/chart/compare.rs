@@ -34,7 +34,7 @@ use crate::chart::record::{Record, RecordCriterion, RecordRow};
 use crate::data::{PARACHUTES_FILE, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE, SYSTEM_FILE};
 use crate::output::wording::{self, percent_interval, MassRange};
 use crate::solver::{row_number, PackRig, RiggingRow};
-use crate::verdict::validate::Verdict;
+use crate::verdict::validate::{RowResult, Verdict};
 pub use report::{report_text, sections, summary, weights_lost, weights_summary, Section};
 use weights::{span, weight_changes, Span};
 
@@ -147,91 +147,8 @@ pub fn compare(new: &Chart, previous: &Previous) -> Result<Changes, UnlikeCharts
     }
     let old = &previous.report;
     let new_rows = &new.validation.rows;
-    let limits: Vec<f64> = new
-        .validation
-        .criteria
-        .criteria
-        .iter()
-        .map(|c| c.limit_mps)
-        .collect();
-    let mut out = Vec::new();
-    for (i, r) in new_rows.iter().enumerate() {
-        let range = new
-            .rows
-            .get(i)
-            .map_or_else(|| r.row.mass_range(), chart_range);
-        let number = row_number(i);
-        let Some(o) = old.rows.iter().find(|o| same_range(&o.row, &r.row)) else {
-            let [p, pr, s] = rig_words(&r.row);
-            out.push(line(
-                ChangeKind::Added,
-                number,
-                range,
-                format!("new row: {p}; {pr}; {s}; {}", r.verdict.label()),
-            ));
-            continue;
-        };
-        let (a, b) = (rig_words(&o.row), rig_words(&r.row));
-        let mut rig = Vec::new();
-        for ((what, x), y) in ["parachutes", "primary", "sustainer"]
-            .iter()
-            .zip(&a)
-            .zip(&b)
-        {
-            if x != y {
-                rig.push(format!("{what} {x} → {y}"));
-            }
-        }
-        if differs(o.row.probe_length_m, r.row.probe_length_m) {
-            rig.push(format!(
-                "probe {:.2} → {:.2} m",
-                o.row.probe_length_m, r.row.probe_length_m
-            ));
-        }
-        if differs(o.row.delay_s, r.row.delay_s) {
-            rig.push(format!(
-                "delay {:.2} → {:.2} s",
-                o.row.delay_s, r.row.delay_s
-            ));
-        }
-        if o.verdict != r.verdict {
-            let mut l = line(
-                ChangeKind::ResultChanged,
-                number,
-                range,
-                format!("{} → {}", o.verdict.label(), r.verdict.label()),
-            );
-            l.verdicts = Some((o.verdict, r.verdict));
-            out.push(l);
-        }
-        if !rig.is_empty() {
-            out.push(line(ChangeKind::RigChanged, number, range, rig.join("; ")));
-        }
-        let moved = estimate_moves(o, r, &limits);
-        if !moved.is_empty() {
-            out.push(line(
-                ChangeKind::ExceedanceMoved,
-                number,
-                range,
-                moved.join("; "),
-            ));
-        }
-    }
-    let n_old = old.rows.len();
-    for (i, o) in old.rows.iter().enumerate() {
-        if !new_rows.iter().any(|r| same_range(&o.row, &r.row)) {
-            out.push(line(
-                ChangeKind::Removed,
-                row_number(i),
-                MassRange::of_row(o.row.from_kg, o.row.to_kg, i + 1 == n_old),
-                format!(
-                    "row removed (was row {}, {})",
-                    row_number(i),
-                    o.verdict.label()
-                ),
-            ));
-        }
-    }
+    let mut out = row_changes(new, old);
+    out.extend(removed_rows(old, new_rows));
     let before: Vec<Span> = old
         .rows
         .iter()
@@ -259,6 +176,109 @@ pub fn compare(new: &Chart, previous: &Previous) -> Result<Changes, UnlikeCharts
     })
 }
 
+/// The changes of each row of `new`, in row order: a row added where `old` has no row
+/// of its range; else, against that row, its verdict, its rig and its estimates against
+/// the acceptance criteria.
+fn row_changes(new: &Chart, old: &Record) -> Vec<ChangeLine> {
+    let limits: Vec<f64> = new
+        .validation
+        .criteria
+        .criteria
+        .iter()
+        .map(|c| c.limit_mps)
+        .collect();
+    let mut out = Vec::new();
+    for (i, r) in new.validation.rows.iter().enumerate() {
+        let range = new
+            .rows
+            .get(i)
+            .map_or_else(|| r.row.mass_range(), chart_range);
+        let number = row_number(i);
+        let Some(o) = old.rows.iter().find(|o| same_range(&o.row, &r.row)) else {
+            let [p, pr, s] = rig_words(&r.row);
+            out.push(line(
+                ChangeKind::Added,
+                number,
+                range,
+                format!("new row: {p}; {pr}; {s}; {}", r.verdict.label()),
+            ));
+            continue;
+        };
+        if o.verdict != r.verdict {
+            let mut l = line(
+                ChangeKind::ResultChanged,
+                number,
+                range,
+                format!("{} → {}", o.verdict.label(), r.verdict.label()),
+            );
+            l.verdicts = Some((o.verdict, r.verdict));
+            out.push(l);
+        }
+        let rig = rig_changes(&o.row, &r.row);
+        if !rig.is_empty() {
+            out.push(line(ChangeKind::RigChanged, number, range, rig.join("; ")));
+        }
+        let moved = estimate_moves(o, r, &limits);
+        if !moved.is_empty() {
+            out.push(line(
+                ChangeKind::ExceedanceMoved,
+                number,
+                range,
+                moved.join("; "),
+            ));
+        }
+    }
+    out
+}
+
+/// What differs between the rig of a row `was` and of the row `is` of the same range,
+/// one phrase a setting ("probe 3.42 → 3.60 m").
+fn rig_changes(was: &RiggingRow, is: &RiggingRow) -> Vec<String> {
+    let (a, b) = (rig_words(was), rig_words(is));
+    let mut rig = Vec::new();
+    for ((what, x), y) in ["parachutes", "primary", "sustainer"]
+        .iter()
+        .zip(&a)
+        .zip(&b)
+    {
+        if x != y {
+            rig.push(format!("{what} {x} → {y}"));
+        }
+    }
+    if differs(was.probe_length_m, is.probe_length_m) {
+        rig.push(format!(
+            "probe {:.2} → {:.2} m",
+            was.probe_length_m, is.probe_length_m
+        ));
+    }
+    if differs(was.delay_s, is.delay_s) {
+        rig.push(format!("delay {:.2} → {:.2} s", was.delay_s, is.delay_s));
+    }
+    rig
+}
+
+/// The rows of `old` whose range no row of `new_rows` has, in row order.
+fn removed_rows(old: &Record, new_rows: &[RowResult]) -> Vec<ChangeLine> {
+    let n_old = old.rows.len();
+    old.rows
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| !new_rows.iter().any(|r| same_range(&o.row, &r.row)))
+        .map(|(i, o)| {
+            line(
+                ChangeKind::Removed,
+                row_number(i),
+                MassRange::of_row(o.row.from_kg, o.row.to_kg, i + 1 == n_old),
+                format!(
+                    "row removed (was row {}, {})",
+                    row_number(i),
+                    o.verdict.label()
+                ),
+            )
+        })
+        .collect()
+}
+
 /// The range a chart row prints.
 fn chart_range(c: &crate::chart::model::ChartRow) -> MassRange {
     c.range
@@ -278,11 +298,7 @@ struct Move(f64, f64, [f64; 2], f64, [f64; 2]);
 /// outside the new one (within either interval, two runs may differ by noise alone).
 /// One phrase a criterion: where it went up or down, and the largest move in full:
 /// "P(Vi > 3.5 m/s) up at 233, 288 K; most at 288 K: 1.77 % [1.41 %, 2.23 %] → …".
-fn estimate_moves(
-    o: &RecordRow,
-    r: &crate::verdict::validate::RowResult,
-    limits: &[f64],
-) -> Vec<String> {
+fn estimate_moves(o: &RecordRow, r: &RowResult, limits: &[f64]) -> Vec<String> {
     let mut out = Vec::new();
     for &limit in limits {
         let mut moves: Vec<Move> = Vec::new();
