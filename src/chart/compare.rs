@@ -394,92 +394,10 @@ fn data_differences(new: &Chart, old: &Record, kind: ChartKind) -> Vec<String> {
     let Some(op) = &old.provenance else {
         return vec!["the previous chart records no data files: causes cannot be named".into()];
     };
-    let mut probe = Pairs::default();
-    let mut delay = Pairs::default();
-    let mut burn = [Pairs::default(), Pairs::default()];
-    let mut sigma = [Pairs::default(), Pairs::default()];
-    let mut drag = Pairs::default();
-    for r in &new.validation.rows {
-        let Some(o) = old.rows.iter().find(|o| same_range(&o.row, &r.row)) else {
-            continue;
-        };
-        probe.add(
-            format!("{:.2}", o.row.probe_length_m),
-            format!("{:.2}", r.row.probe_length_m),
-        );
-        delay.add(
-            format!("{:.2}", o.row.delay_s),
-            format!("{:.2}", r.row.delay_s),
-        );
-        for (k, (a, b)) in [
-            (&o.row.primary, &r.row.primary),
-            (&o.row.sustainer, &r.row.sustainer),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            // A pack of the same motors whose burn time or tolerance differs: the
-            // motors' data changed (another mix of motors has another mean).
-            if same_motors(a, b) {
-                burn[k].add(
-                    wording::quantity(a.burn_time_s, 3),
-                    wording::quantity(b.burn_time_s, 3),
-                );
-                sigma[k].add(
-                    wording::quantity(100.0 * a.thrust_sigma_frac, 2),
-                    wording::quantity(100.0 * b.thrust_sigma_frac, 2),
-                );
-            }
-        }
-        let (a, b) = (&o.row.parachutes, &r.row.parachutes);
-        if a.canopy == b.canopy && a.count == b.count {
-            drag.add(
-                format!("{} {}", a.canopy, wording::quantity(a.drag_coefficient, 3)),
-                wording::quantity(b.drag_coefficient, 3),
-            );
-        }
-    }
-    let mut system = match kind {
-        ChartKind::Solver => vec![
-            probe.words("probe length", " m"),
-            delay.words("delay", " s"),
-        ],
-        ChartKind::Designed => Vec::new(),
-    };
-    system.extend(criteria_change(new, old));
-    system.extend(environment_change(new, old));
-    if let (Some(lo), Some(hi)) = (old.min_mass_kg, old.max_mass_kg) {
-        let v = &new.validation;
-        if differs(lo, v.min_mass_kg) || differs(hi, v.max_mass_kg) {
-            system.push(Some(format!(
-                "chart range {} → {}",
-                wording::span(lo, hi),
-                MassRange::chart(v.min_mass_kg, v.max_mass_kg).kg()
-            )));
-        }
-    }
-    let [pb, sb] = burn;
-    let [ps, ss] = sigma;
-    let known: Vec<(&str, Vec<Option<String>>)> = vec![
-        (SYSTEM_FILE, system),
-        (PARACHUTES_FILE, vec![drag.words("drag coefficient", "")]),
-        (
-            PRIMARY_MOTORS_FILE,
-            vec![
-                pb.words("primary burn time", " s"),
-                ps.words("primary thrust tolerance (1 σ)", " %"),
-            ],
-        ),
-        (
-            SUSTAINER_MOTORS_FILE,
-            vec![
-                sb.words("sustainer burn time", " s"),
-                ss.words("sustainer thrust tolerance (1 σ)", " %"),
-            ],
-        ),
-    ];
+    let quantities = RowQuantities::of(new, old);
+    let system = system_changes(new, old, kind, &quantities);
+    let known = quantities.by_file(system);
     let now = &new.provenance.data_files;
-    let mut out = Vec::new();
     let mut names: Vec<&str> = now.iter().map(|f| f.name.as_str()).collect();
     for f in &op.data_files {
         if !names.contains(&f.name.as_str()) {
@@ -490,6 +408,7 @@ fn data_differences(new: &Chart, old: &Record, kind: ChartKind) -> Vec<String> {
         .catalogue
         .as_ref()
         .zip(new.validation.catalogue.as_ref());
+    let mut out = Vec::new();
     for name in names {
         let was = op.data_files.iter().find(|f| f.name == name);
         let is = now.iter().find(|f| f.name == name);
@@ -507,23 +426,148 @@ fn data_differences(new: &Chart, old: &Record, kind: ChartKind) -> Vec<String> {
                         continue;
                     }
                 }
-                None => {
-                    let seen: Vec<String> = known
-                        .iter()
-                        .filter(|(n, _)| *n == name)
-                        .flat_map(|(_, q)| q.iter().flatten().cloned())
-                        .collect();
-                    if seen.is_empty() {
-                        format!("{name} changed (no quantity of it is recorded in validation.json)")
-                    } else {
-                        format!("{name}: {}", seen.join("; "))
-                    }
-                }
+                None => quantities_changed(name, &known),
             },
         };
         out.push(what);
     }
     out
+}
+
+/// A changed file `name` in the quantities of it the rows show (`known`, by file):
+/// "system.json: probe length 3.42 → 3.60 m", or that none of them is recorded.
+fn quantities_changed(name: &str, known: &[(&str, Vec<Option<String>>)]) -> String {
+    let seen: Vec<String> = known
+        .iter()
+        .filter(|(n, _)| *n == name)
+        .flat_map(|(_, q)| q.iter().flatten().cloned())
+        .collect();
+    if seen.is_empty() {
+        format!("{name} changed (no quantity of it is recorded in validation.json)")
+    } else {
+        format!("{name}: {}", seen.join("; "))
+    }
+}
+
+/// The quantities of the data that the matched rows of two charts show, each as its
+/// distinct `old → new` pairs: probe length, delay, each pack's burn time and thrust
+/// tolerance (primary, sustainer) where a row's pack has the same motors, the
+/// parachutes' drag coefficient where a row has the same cluster.
+#[derive(Default)]
+struct RowQuantities {
+    probe: Pairs,
+    delay: Pairs,
+    burn: [Pairs; 2],
+    sigma: [Pairs; 2],
+    drag: Pairs,
+}
+
+impl RowQuantities {
+    /// The pairs over the rows of `new` that `old` has a row of the same range for.
+    fn of(new: &Chart, old: &Record) -> RowQuantities {
+        let mut q = RowQuantities::default();
+        for r in &new.validation.rows {
+            let Some(o) = old.rows.iter().find(|o| same_range(&o.row, &r.row)) else {
+                continue;
+            };
+            q.probe.add(
+                format!("{:.2}", o.row.probe_length_m),
+                format!("{:.2}", r.row.probe_length_m),
+            );
+            q.delay.add(
+                format!("{:.2}", o.row.delay_s),
+                format!("{:.2}", r.row.delay_s),
+            );
+            for (k, (a, b)) in [
+                (&o.row.primary, &r.row.primary),
+                (&o.row.sustainer, &r.row.sustainer),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                // A pack of the same motors whose burn time or tolerance differs: the
+                // motors' data changed (another mix of motors has another mean).
+                if same_motors(a, b) {
+                    q.burn[k].add(
+                        wording::quantity(a.burn_time_s, 3),
+                        wording::quantity(b.burn_time_s, 3),
+                    );
+                    q.sigma[k].add(
+                        wording::quantity(100.0 * a.thrust_sigma_frac, 2),
+                        wording::quantity(100.0 * b.thrust_sigma_frac, 2),
+                    );
+                }
+            }
+            let (a, b) = (&o.row.parachutes, &r.row.parachutes);
+            if a.canopy == b.canopy && a.count == b.count {
+                q.drag.add(
+                    format!("{} {}", a.canopy, wording::quantity(a.drag_coefficient, 3)),
+                    wording::quantity(b.drag_coefficient, 3),
+                );
+            }
+        }
+        q
+    }
+
+    /// The changes of each data file in words, by file: `system`'s for system.json
+    /// ([`system_changes`]), the drag coefficients for the parachutes, the burn times
+    /// and thrust tolerances for each motor file.
+    fn by_file(self, system: Vec<Option<String>>) -> Vec<(&'static str, Vec<Option<String>>)> {
+        let [pb, sb] = self.burn;
+        let [ps, ss] = self.sigma;
+        vec![
+            (SYSTEM_FILE, system),
+            (
+                PARACHUTES_FILE,
+                vec![self.drag.words("drag coefficient", "")],
+            ),
+            (
+                PRIMARY_MOTORS_FILE,
+                vec![
+                    pb.words("primary burn time", " s"),
+                    ps.words("primary thrust tolerance (1 σ)", " %"),
+                ],
+            ),
+            (
+                SUSTAINER_MOTORS_FILE,
+                vec![
+                    sb.words("sustainer burn time", " s"),
+                    ss.words("sustainer thrust tolerance (1 σ)", " %"),
+                ],
+            ),
+        ]
+    }
+}
+
+/// What differs in system.json between the two charts (both of `kind`): the probe
+/// lengths and delays the rows show (`rows`; a chart of the solver's only), the
+/// acceptance criteria, the envelope and the chart's mass range.
+fn system_changes(
+    new: &Chart,
+    old: &Record,
+    kind: ChartKind,
+    rows: &RowQuantities,
+) -> Vec<Option<String>> {
+    let mut system = match kind {
+        ChartKind::Solver => vec![
+            rows.probe.words("probe length", " m"),
+            rows.delay.words("delay", " s"),
+        ],
+        ChartKind::Designed => Vec::new(),
+    };
+    system.extend(criteria_change(new, old));
+    system.extend(environment_change(new, old));
+    if let (Some(lo), Some(hi)) = (old.min_mass_kg, old.max_mass_kg) {
+        let v = &new.validation;
+        if differs(lo, v.min_mass_kg) || differs(hi, v.max_mass_kg) {
+            system.push(Some(format!(
+                "chart range {} → {}",
+                wording::span(lo, hi),
+                MassRange::chart(v.min_mass_kg, v.max_mass_kg).kg()
+            )));
+        }
+    }
+    system
 }
 
 /// The data files whose canopies and motors a chart's catalogue records.
