@@ -74,87 +74,9 @@ impl Chart {
             .criteria
             .first()
             .map_or((3.5, 0.01), |c| (c.limit_mps, c.max_fraction));
-        let env = &environment;
-        let (rows, instead) = with_ballast(rows, env.weighing_sd_rel);
-        let temps: Vec<String> = env
-            .temperatures_k
-            .iter()
-            .map(|&t| wording::quantity(t, 2))
-            .collect();
-        let n = |v: f64| wording::signed(v, 2);
-        let (t_lo, t_hi) = (
-            env.temperatures_k.first().copied().unwrap_or(f64::NAN),
-            env.temperatures_k.last().copied().unwrap_or(f64::NAN),
-        );
-        let f = |k: f64| (k - 273.15) * 9.0 / 5.0 + 32.0;
-        let envelope = vec![
-            (
-                "Ambient temperature".to_string(),
-                format!(
-                    "{}–{} K ({} to {} °F); validated at {} K",
-                    n(t_lo),
-                    n(t_hi),
-                    wording::signed(f(t_lo).round(), 0),
-                    wording::signed(f(t_hi).round(), 0),
-                    temps.join(", ")
-                ),
-            ),
-            (
-                "Drop-zone altitude".to_string(),
-                format!(
-                    "{} to {} m ({} to {} ft)",
-                    n(env.altitude_m[0]),
-                    n(env.altitude_m[1]),
-                    wording::signed((env.altitude_m[0] / 0.3048).round(), 0),
-                    wording::signed((env.altitude_m[1] / 0.3048).round(), 0)
-                ),
-            ),
-            (
-                "Horizontal velocity (wind)".to_string(),
-                format!("{}–{} m/s, uniform", n(env.wind_mps[0]), n(env.wind_mps[1])),
-            ),
-            (
-                "Terrain slope".to_string(),
-                format!(
-                    "{}° to {}° (ends at 3.5 σ)",
-                    n(env.slope_deg[0]),
-                    n(env.slope_deg[1])
-                ),
-            ),
-            (
-                "Oscillation angle".to_string(),
-                format!(
-                    "{}° to {}° (ends at 3.5 σ)",
-                    n(env.swing_deg[0]),
-                    n(env.swing_deg[1])
-                ),
-            ),
-            ("Weighing error".to_string(), weighing(env.weighing_sd_rel)),
-        ];
-        // The criteria as a handbook reader takes them; how a judgement is made (the
-        // sequential test and its error rate) is the engineering part's, and the
-        // chart's one figure is its promise ([`Claim::promise`]).
-        let loads = match criteria.loads {
-            LoadCriterion::Each => "for every load weighed into a row",
-            LoadCriterion::Uniform => "for loads spread evenly over a row",
-        };
-        let mut criteria_text: Vec<String> = criteria
-            .criteria
-            .iter()
-            .map(|c| {
-                let on = match c.judged_on {
-                    JudgedOn::UpperBound => String::new(),
-                    JudgedOn::Estimate => format!(", judged by {}", c.judged_on.describe(0.0)),
-                };
-                format!(
-                    "At every temperature and {loads}, {}{on}.",
-                    wording::criterion(c.limit_mps, c.max_fraction)
-                )
-            })
-            .collect();
-        if claim.judgements > 0 {
-            criteria_text.push(claim.promise());
-        }
+        let (rows, instead) = with_ballast(rows, environment.weighing_sd_rel);
+        let envelope = envelope_lines(&environment);
+        let criteria_text = criteria_lines(&criteria, &claim);
         Chart {
             title: "Retrorocket soft-landing rigging chart".to_string(),
             system_description: format!(
@@ -212,7 +134,97 @@ impl Chart {
     }
 }
 
-/// Percentile bands against temperature for the lightest, middle, heaviest and worst row.
+/// The envelope as the title page prints it: (label, value) pairs for the ambient
+/// temperature, the drop-zone altitude, the wind, the slope, the oscillation angle and
+/// the weighing error of `env`, in SI units with US units beside where a rigger reads
+/// them.
+fn envelope_lines(env: &Environment) -> Vec<(String, String)> {
+    let temps: Vec<String> = env
+        .temperatures_k
+        .iter()
+        .map(|&t| wording::quantity(t, 2))
+        .collect();
+    let n = |v: f64| wording::signed(v, 2);
+    let (t_lo, t_hi) = (
+        env.temperatures_k.first().copied().unwrap_or(f64::NAN),
+        env.temperatures_k.last().copied().unwrap_or(f64::NAN),
+    );
+    let f = |k: f64| (k - 273.15) * 9.0 / 5.0 + 32.0;
+    vec![
+        (
+            "Ambient temperature".to_string(),
+            format!(
+                "{}–{} K ({} to {} °F); validated at {} K",
+                n(t_lo),
+                n(t_hi),
+                wording::signed(f(t_lo).round(), 0),
+                wording::signed(f(t_hi).round(), 0),
+                temps.join(", ")
+            ),
+        ),
+        (
+            "Drop-zone altitude".to_string(),
+            format!(
+                "{} to {} m ({} to {} ft)",
+                n(env.altitude_m[0]),
+                n(env.altitude_m[1]),
+                wording::signed((env.altitude_m[0] / 0.3048).round(), 0),
+                wording::signed((env.altitude_m[1] / 0.3048).round(), 0)
+            ),
+        ),
+        (
+            "Horizontal velocity (wind)".to_string(),
+            format!("{}–{} m/s, uniform", n(env.wind_mps[0]), n(env.wind_mps[1])),
+        ),
+        (
+            "Terrain slope".to_string(),
+            format!(
+                "{}° to {}° (ends at 3.5 σ)",
+                n(env.slope_deg[0]),
+                n(env.slope_deg[1])
+            ),
+        ),
+        (
+            "Oscillation angle".to_string(),
+            format!(
+                "{}° to {}° (ends at 3.5 σ)",
+                n(env.swing_deg[0]),
+                n(env.swing_deg[1])
+            ),
+        ),
+        ("Weighing error".to_string(), weighing(env.weighing_sd_rel)),
+    ]
+}
+
+/// The criteria as a handbook reader takes them, one sentence each, then the chart's
+/// promise ([`Claim::promise`]) where it judged anything. How a judgement is made (the
+/// sequential test and its error rate) is the engineering part's, and the chart's one
+/// figure is its promise.
+fn criteria_lines(criteria: &Acceptance, claim: &Claim) -> Vec<String> {
+    let loads = match criteria.loads {
+        LoadCriterion::Each => "for every load weighed into a row",
+        LoadCriterion::Uniform => "for loads spread evenly over a row",
+    };
+    let mut lines: Vec<String> = criteria
+        .criteria
+        .iter()
+        .map(|c| {
+            let on = match c.judged_on {
+                JudgedOn::UpperBound => String::new(),
+                JudgedOn::Estimate => format!(", judged by {}", c.judged_on.describe(0.0)),
+            };
+            format!(
+                "At every temperature and {loads}, {}{on}.",
+                wording::criterion(c.limit_mps, c.max_fraction)
+            )
+        })
+        .collect();
+    if claim.judgements > 0 {
+        lines.push(claim.promise());
+    }
+    lines
+}
+
 /// The rigger's scale as the envelope states it: "σ 0.5 % of reading" (the rows are by
 /// measured weight), or "none (exact scale)" for σ = 0.
 pub fn weighing(sd_rel: f64) -> String {
@@ -223,6 +235,7 @@ pub fn weighing(sd_rel: f64) -> String {
     }
 }
 
+/// Percentile bands against temperature for the lightest, middle, heaviest and worst row.
 fn bands(rows: &[RowResult], limit: f64) -> Vec<TemperatureBand> {
     let n = rows.len();
     if n == 0 {
