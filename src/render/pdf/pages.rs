@@ -3,12 +3,16 @@
 //! Each builder appends its pages to the [`Book`].
 
 use crate::chart::compare;
-use crate::chart::model::{Chart, Verdict, DO_NOT_RIG, NOT_FOR_RIGGING};
+use crate::chart::model::{
+    Chart, DesignChange, HeldBackEntry, Verdict, DO_NOT_RIG, NOT_FOR_RIGGING,
+};
 use crate::data::JudgedOn;
 use crate::output::plot::{self, PlotSpec};
 use crate::output::wording::{self, MassRange};
 use crate::render::figures;
-use crate::render::layout::{Align, ColumnKey, Layout, RowsPerPage, Sections, MM_PER_PT};
+use crate::render::layout::{
+    Align, ColumnKey, FontSizes, Layout, RowsPerPage, Sections, MM_PER_PT,
+};
 
 use super::canvas::{Canvas, Face, Metrics, Rgb, TextRun};
 use super::flow::Flow;
@@ -675,15 +679,14 @@ pub(super) fn exceedance_page<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) -> Result<
 }
 
 // ---------------------------------------------------------------------------------
-// Changes
-// ---------------------------------------------------------------------------------
-
-// ---------------------------------------------------------------------------------
 // Design page
 // ---------------------------------------------------------------------------------
 
 /// The first column of the table of rows changed from the solver's rig, mm.
 const CHANGED_LABEL_MM: f64 = 40.0;
+
+/// How far a held-back row's parts are indented under its title, mm.
+const HELD_BACK_INDENT_MM: f64 = 4.5;
 
 /// What the design changed and spent (a designed chart only).
 pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
@@ -706,54 +709,7 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     flow.heading("Design space and search budget", f.heading);
     flow.key_values(&design.budget, f.body, 40.0);
     flow.gap(4.0);
-    flow.heading("Rows changed from the solver's rig", f.heading);
-    if design.changed.is_empty() {
-        flow.paragraph(
-            "None: every row keeps the solver's rig.",
-            Face::Regular,
-            f.body,
-            0.0,
-            None,
-        );
-    }
-    let lh = f.body * MM_PER_PT * 1.3;
-    let indent = 4.5;
-    // A table of two columns, each entry kept whole on a page: the row (its weights
-    // and verdict, a changed rig that does not pass named with DO NOT RIG), and what
-    // changed.
-    if !design.changed.is_empty() {
-        flow.key_values(
-            &[(
-                "Row · result".to_string(),
-                "Weights: what changed from the solver's rig".to_string(),
-            )],
-            f.body,
-            CHANGED_LABEL_MM,
-        );
-        flow.gap(0.8);
-        for c in &design.changed {
-            // The label on one line (a wrapped label would interleave with the value
-            // for a reader of the text); DO NOT RIG leads the value of a row not to rig.
-            let instead = match c.verdict {
-                Verdict::Pass => String::new(),
-                _ => format!("{DO_NOT_RIG} · "),
-            };
-            flow.key_values(
-                &[(
-                    format!("Row {} · {}", c.row, c.verdict.label()),
-                    format!(
-                        "{instead}{} ({}): {}",
-                        c.range.lb(),
-                        c.range.kg(),
-                        c.changes.join("; ")
-                    ),
-                )],
-                f.body,
-                CHANGED_LABEL_MM,
-            );
-            flow.gap(0.8);
-        }
-    }
+    changed_rows(&mut flow, &design.changed, f);
     if !design.held_back.is_empty() {
         flow.gap(3.2);
         flow.heading(
@@ -770,62 +726,131 @@ pub(super) fn design_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
         flow.gap(1.5);
     }
     for h in &design.held_back {
-        let range = h.range;
-        let title = format!(
-            "Row {} · {} ({}) · {DO_NOT_RIG} — {}",
-            h.row,
-            range.lb(),
-            range.kg(),
-            h.verdict.label()
-        );
-        // Each part a paragraph (indent) or a list of items under its label (deeper,
-        // dashed): the bounds and the families are lists, not run-on sentences.
-        let mut parts: Vec<(String, Vec<String>)> = Vec::new();
-        match h.bounds.as_slice() {
-            [] => {}
-            [one] => parts.push((format!("Held back by: {one}."), Vec::new())),
-            many => parts.push(("Held back by:".to_string(), many.to_vec())),
-        }
-        parts.push((format!("Fails: {}.", h.failure), Vec::new()));
-        if !h.braking.is_empty() {
-            parts.push((format!("Braking: {}.", h.braking), Vec::new()));
-        }
-        if let Some((lead, families)) = h.families.split_first() {
-            parts.push((format!("Families: {lead}"), families.to_vec()));
-        }
-        let item_indent = indent + 4.0;
-        let lines: usize = parts
-            .iter()
-            .map(|(p, items)| {
-                ctx.metrics
-                    .wrap(p, Face::Regular, f.body, ctx.width() - indent)
-                    .len()
-                    + items
-                        .iter()
-                        .map(|i| {
-                            ctx.metrics
-                                .wrap(i, Face::Regular, f.body, ctx.width() - item_indent)
-                                .len()
-                        })
-                        .sum::<usize>()
-            })
-            .sum();
-        flow.room(lh * (1 + lines) as f64 + 0.8);
-        flow.paragraph(&title, Face::Bold, f.body, 0.0, None);
-        for (p, items) in &parts {
-            flow.paragraph(p, Face::Regular, f.body, indent, None);
-            for item in items {
-                flow.paragraph(item, Face::Regular, f.body, item_indent, Some("–"));
-            }
-        }
-        flow.gap(0.8);
+        held_back_row(ctx, &mut flow, h);
     }
     book.extend(flow.finish());
 }
 
+/// The rows changed from the solver's rig under their heading (in the fonts `f`): a
+/// table of two columns, each entry kept whole on a page — the row (its
+/// weights and verdict, a changed rig that does not pass named with DO NOT RIG), and
+/// what changed; a sentence saying so where none changed.
+fn changed_rows(flow: &mut Flow<'_, '_>, changed: &[DesignChange], f: &FontSizes) {
+    flow.heading("Rows changed from the solver's rig", f.heading);
+    if changed.is_empty() {
+        flow.paragraph(
+            "None: every row keeps the solver's rig.",
+            Face::Regular,
+            f.body,
+            0.0,
+            None,
+        );
+        return;
+    }
+    flow.key_values(
+        &[(
+            "Row · result".to_string(),
+            "Weights: what changed from the solver's rig".to_string(),
+        )],
+        f.body,
+        CHANGED_LABEL_MM,
+    );
+    flow.gap(0.8);
+    for c in changed {
+        // The label on one line (a wrapped label would interleave with the value
+        // for a reader of the text); DO NOT RIG leads the value of a row not to rig.
+        let instead = match c.verdict {
+            Verdict::Pass => String::new(),
+            _ => format!("{DO_NOT_RIG} · "),
+        };
+        flow.key_values(
+            &[(
+                format!("Row {} · {}", c.row, c.verdict.label()),
+                format!(
+                    "{instead}{} ({}): {}",
+                    c.range.lb(),
+                    c.range.kg(),
+                    c.changes.join("; ")
+                ),
+            )],
+            f.body,
+            CHANGED_LABEL_MM,
+        );
+        flow.gap(0.8);
+    }
+}
+
+/// One row that does not pass, kept whole on a page: its title, then each part a
+/// paragraph (indented) or a list of items under its label (deeper, dashed) — the
+/// bounds and the families are lists, not run-on sentences.
+fn held_back_row(ctx: &Ctx<'_>, flow: &mut Flow<'_, '_>, h: &HeldBackEntry) {
+    let f = &ctx.layout.fonts;
+    let lh = f.body * MM_PER_PT * 1.3;
+    let indent = HELD_BACK_INDENT_MM;
+    let range = h.range;
+    let title = format!(
+        "Row {} · {} ({}) · {DO_NOT_RIG} — {}",
+        h.row,
+        range.lb(),
+        range.kg(),
+        h.verdict.label()
+    );
+    let parts = held_back_parts(h);
+    let item_indent = indent + 4.0;
+    let lines: usize = parts
+        .iter()
+        .map(|(p, items)| {
+            ctx.metrics
+                .wrap(p, Face::Regular, f.body, ctx.width() - indent)
+                .len()
+                + items
+                    .iter()
+                    .map(|i| {
+                        ctx.metrics
+                            .wrap(i, Face::Regular, f.body, ctx.width() - item_indent)
+                            .len()
+                    })
+                    .sum::<usize>()
+        })
+        .sum();
+    flow.room(lh * (1 + lines) as f64 + 0.8);
+    flow.paragraph(&title, Face::Bold, f.body, 0.0, None);
+    for (p, items) in &parts {
+        flow.paragraph(p, Face::Regular, f.body, indent, None);
+        for item in items {
+            flow.paragraph(item, Face::Regular, f.body, item_indent, Some("–"));
+        }
+    }
+    flow.gap(0.8);
+}
+
+/// The parts of a held-back row, each a paragraph and the items listed under it: what
+/// held it back (a list where more than one bound did), how it fails, its braking
+/// where known, and its families where no bound held it.
+fn held_back_parts(h: &HeldBackEntry) -> Vec<(String, Vec<String>)> {
+    let mut parts: Vec<(String, Vec<String>)> = Vec::new();
+    match h.bounds.as_slice() {
+        [] => {}
+        [one] => parts.push((format!("Held back by: {one}."), Vec::new())),
+        many => parts.push(("Held back by:".to_string(), many.to_vec())),
+    }
+    parts.push((format!("Fails: {}.", h.failure), Vec::new()));
+    if !h.braking.is_empty() {
+        parts.push((format!("Braking: {}.", h.braking), Vec::new()));
+    }
+    if let Some((lead, families)) = h.families.split_first() {
+        parts.push((format!("Families: {lead}"), families.to_vec()));
+    }
+    parts
+}
+
+// ---------------------------------------------------------------------------------
+// Changes
+// ---------------------------------------------------------------------------------
+
 /// The changes against a previous chart: the summary with directions, then each
-/// section of [`compare::sections`] (causes, verdicts, rigs, rows, estimates), every
-/// entry kept whole on a page.
+/// section of [`compare::sections`] (weights, causes, verdicts, rigs, rows,
+/// estimates), every entry kept whole on a page.
 pub(super) fn change_pages<'a>(ctx: &Ctx<'a>, book: &mut Book<'a>) {
     let Some(changes) = &ctx.doc.changes else {
         return;
