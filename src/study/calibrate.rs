@@ -176,18 +176,50 @@ pub fn tune(
 ) -> (Tuning, Scenario) {
     let mut s = scenario.clone();
     let tm = s.temperature_model;
-    let cold = Conditions::new(env.cold_k, &tm, slope_form);
-    let hot = Conditions::new(env.hot_k, &tm, slope_form);
-    let mut out = Vec::new();
+    let calibrator = Calibrator {
+        plan,
+        env,
+        cold: Conditions::new(env.cold_k, &tm, slope_form),
+        hot: Conditions::new(env.hot_k, &tm, slope_form),
+    };
+    // In this order: each calibration starts from the constants before it.
+    let calibrations = vec![
+        calibrator.probe_length(&mut s),
+        calibrator.primary_burn_time(&mut s),
+        calibrator.probe_length(&mut s),
+        calibrator.delay(&mut s),
+        calibrator.sustainer_burn_time(&mut s),
+    ];
+    (
+        Tuning {
+            cases: plan.cases,
+            seed: plan.seed,
+            calibrations,
+        },
+        s,
+    )
+}
 
-    let tune_probe = |s: &mut Scenario| -> Calibration {
+/// What every calibration runs on: the run plan, the envelope, and the conditions at
+/// its cold and hot ends.
+struct Calibrator<'p> {
+    plan: &'p RunPlan,
+    env: Envelope,
+    cold: Conditions,
+    hot: Conditions,
+}
+
+impl Calibrator<'_> {
+    /// L: the 2.5th percentile of H2 at the hot end is zero, found by up to six
+    /// one-for-one steps; sets it in `s`.
+    fn probe_length(&self, s: &mut Scenario) -> Calibration {
         let before = s.dist(Var::ProbeLength).mean();
         let mut p = f64::NAN;
         for _ in 0..6 {
             let (q, _) = quantiles_of(
                 s,
-                &hot,
-                plan,
+                &self.hot,
+                self.plan,
                 |l| l.h2,
                 Bins {
                     lo: -20.0,
@@ -208,125 +240,124 @@ pub fn tune(
             variable: Var::ProbeLength.key(),
             before,
             value: s.dist(Var::ProbeLength).mean(),
-            criterion: format!("2.5th percentile of H2 at {} K is zero", env.hot_k),
+            criterion: format!("2.5th percentile of H2 at {} K is zero", self.env.hot_k),
             reached: format!("H2 p2.5 = {:+.4} m before the last step", p),
         }
-    };
-    out.push(tune_probe(&mut s));
+    }
 
-    // tpn: minimise the worse of the 97.5th-percentile impact velocities at the two
-    // extremes (the tail the acceptance criteria judge); at the optimum they are about
-    // equal — the report's criterion.
-    let before = s.dist(Var::PrimaryBurnTime).mean();
-    let p97_5 = |s: &Scenario, c: &Conditions| {
-        quantiles_of(
+    /// tpn: minimise the worse of the 97.5th-percentile impact velocities at the two
+    /// extremes (the tail the acceptance criteria judge); at the optimum they are about
+    /// equal — the report's criterion. Sets it in `s`.
+    fn primary_burn_time(&self, s: &mut Scenario) -> Calibration {
+        let (plan, env) = (self.plan, self.env);
+        let before = s.dist(Var::PrimaryBurnTime).mean();
+        let p97_5 = |s: &Scenario, c: &Conditions| {
+            quantiles_of(
+                s,
+                c,
+                plan,
+                |l| l.vi,
+                Bins {
+                    lo: -10.0,
+                    width: 1e-3,
+                    count: 40_000,
+                },
+                &[0.975],
+            )
+            .0[0]
+        };
+        let objective = |tp: f64| {
+            let mut t = s.clone();
+            set_mean(&mut t, Var::PrimaryBurnTime, tp);
+            let (a, b) = (p97_5(&t, &self.cold), p97_5(&t, &self.hot));
+            (a.max(b), a, b)
+        };
+        let tp = golden_min(|x| objective(x).0, 0.5 * before, 1.5 * before, 1e-4);
+        let (_, vc, vh) = objective(tp);
+        set_mean(s, Var::PrimaryBurnTime, tp);
+        Calibration {
+            variable: Var::PrimaryBurnTime.key(),
+            before,
+            value: tp,
+            criterion: format!(
+                "97.5th-percentile impact velocity at {} K and {} K about equal and minimal",
+                env.cold_k, env.hot_k
+            ),
+            reached: format!(
+                "Vi p97.5 {vc:.3} m/s at {} K, {vh:.3} m/s at {} K",
+                env.cold_k, env.hot_k
+            ),
+        }
+    }
+
+    /// td: 70 % of the time gravity takes to stop the 2.5th-percentile (most upward)
+    /// V2 at the cold end. Sets it in `s`.
+    fn delay(&self, s: &mut Scenario) -> Calibration {
+        let before = s.dist(Var::Delay).mean();
+        let (q, _) = quantiles_of(
             s,
-            c,
-            plan,
-            |l| l.vi,
+            &self.cold,
+            self.plan,
+            |l| l.v2,
             Bins {
-                lo: -10.0,
-                width: 1e-3,
-                count: 40_000,
+                lo: -20.0,
+                width: 1e-4,
+                count: 400_000,
             },
-            &[0.975],
-        )
-        .0[0]
-    };
-    let objective = |tp: f64| {
-        let mut t = s.clone();
-        set_mean(&mut t, Var::PrimaryBurnTime, tp);
-        let (a, b) = (p97_5(&t, &cold), p97_5(&t, &hot));
-        (a.max(b), a, b)
-    };
-    let tp = golden_min(|x| objective(x).0, 0.5 * before, 1.5 * before, 1e-4);
-    let (_, vc, vh) = objective(tp);
-    set_mean(&mut s, Var::PrimaryBurnTime, tp);
-    out.push(Calibration {
-        variable: Var::PrimaryBurnTime.key(),
-        before,
-        value: tp,
-        criterion: format!(
-            "97.5th-percentile impact velocity at {} K and {} K about equal and minimal",
-            env.cold_k, env.hot_k
-        ),
-        reached: format!(
-            "Vi p97.5 {vc:.3} m/s at {} K, {vh:.3} m/s at {} K",
-            env.cold_k, env.hot_k
-        ),
-    });
-    out.push(tune_probe(&mut s));
+            &[0.025],
+        );
+        let v2 = q[0];
+        let td = if v2 < 0.0 { 0.7 * (-v2) / G } else { 0.0 };
+        set_mean(s, Var::Delay, td);
+        Calibration {
+            variable: Var::Delay.key(),
+            before,
+            value: td,
+            criterion: format!(
+                "70 % of the time that brings the 2.5th-percentile V2 at {} K to zero",
+                self.env.cold_k
+            ),
+            reached: format!(
+                "V2 p2.5 = {v2:+.3} m/s, stopped in {:.4} s",
+                (-v2).max(0.0) / G
+            ),
+        }
+    }
 
-    // td: 70 % of the time gravity takes to stop the 2.5th-percentile (most upward) V2
-    // at the cold end.
-    let before = s.dist(Var::Delay).mean();
-    let (q, _) = quantiles_of(
-        &s,
-        &cold,
-        plan,
-        |l| l.v2,
-        Bins {
-            lo: -20.0,
-            width: 1e-4,
-            count: 400_000,
-        },
-        &[0.025],
-    );
-    let v2 = q[0];
-    let td = if v2 < 0.0 { 0.7 * (-v2) / G } else { 0.0 };
-    set_mean(&mut s, Var::Delay, td);
-    out.push(Calibration {
-        variable: Var::Delay.key(),
-        before,
-        value: td,
-        criterion: format!(
-            "70 % of the time that brings the 2.5th-percentile V2 at {} K to zero",
-            env.cold_k
-        ),
-        reached: format!(
-            "V2 p2.5 = {v2:+.3} m/s, stopped in {:.4} s",
-            (-v2).max(0.0) / G
-        ),
-    });
-
-    // tsn: the sustainer must still burn at the 99th percentile of ti at the cold end
-    // (ti measured with a sustainer that never burns out).
-    let before = s.dist(Var::SustainerBurnTime).mean();
-    let mut long = s.clone();
-    set_mean(&mut long, Var::SustainerBurnTime, 1e3);
-    let (q, _) = quantiles_of(
-        &long,
-        &cold,
-        plan,
-        |l| l.ti,
-        Bins {
-            lo: 0.0,
-            width: 1e-4,
-            count: 400_000,
-        },
-        &[0.99],
-    );
-    let tsn = q[0] / cold.burn_factor;
-    set_mean(&mut s, Var::SustainerBurnTime, tsn);
-    out.push(Calibration {
-        variable: Var::SustainerBurnTime.key(),
-        before,
-        value: tsn,
-        criterion: format!(
-            "sustainer burn at {} K covers the 99th percentile of ti",
-            env.cold_k
-        ),
-        reached: format!("ti p99 = {:.4} s = tsn × {:.4}", q[0], cold.burn_factor),
-    });
-
-    (
-        Tuning {
-            cases: plan.cases,
-            seed: plan.seed,
-            calibrations: out,
-        },
-        s,
-    )
+    /// tsn: the sustainer must still burn at the 99th percentile of ti at the cold end
+    /// (ti measured with a sustainer that never burns out). Sets it in `s`.
+    fn sustainer_burn_time(&self, s: &mut Scenario) -> Calibration {
+        let before = s.dist(Var::SustainerBurnTime).mean();
+        let mut long = s.clone();
+        set_mean(&mut long, Var::SustainerBurnTime, 1e3);
+        let (q, _) = quantiles_of(
+            &long,
+            &self.cold,
+            self.plan,
+            |l| l.ti,
+            Bins {
+                lo: 0.0,
+                width: 1e-4,
+                count: 400_000,
+            },
+            &[0.99],
+        );
+        let tsn = q[0] / self.cold.burn_factor;
+        set_mean(s, Var::SustainerBurnTime, tsn);
+        Calibration {
+            variable: Var::SustainerBurnTime.key(),
+            before,
+            value: tsn,
+            criterion: format!(
+                "sustainer burn at {} K covers the 99th percentile of ti",
+                self.env.cold_k
+            ),
+            reached: format!(
+                "ti p99 = {:.4} s = tsn × {:.4}",
+                q[0], self.cold.burn_factor
+            ),
+        }
+    }
 }
 
 /// Golden-section minimum of a unimodal `f` on [a, b], to `tol`.
