@@ -1,34 +1,10 @@
-//! The rigging-chart solver: parachute classes, thrust classes, rigging rows.
+//! The rigging-chart solver: parachute classes, thrust classes, rigging rows, each
+//! table a nearest-target partition of the mass range with whole-kilogram boundaries.
+//! See docs/model.md §4 ("How the tables are partitioned") for the closed-form
+//! boundaries, the skipped levels, the rounding and the band check.
 //!
-//! Every table is a *nearest-target* partition of the mass range:
-//!
-//! - **Parachute classes** (report Table 4): for each mass, the cluster (canopy ×
-//!   allowed count) whose standard-atmosphere descent velocity V0 is nearest the
-//!   target. Because V0 ∝ √M for every cluster, the switch between two clusters whose
-//!   V0 at 1 kg are w₁ > w₂ is where V0₁ − v* = v* − V0₂, i.e. at
-//!   M = (2·v* / (w₁ + w₂))² — closed form, no search.
-//! - **Thrust classes** (Tables 8, 9): for each mass, the realisable level R whose
-//!   thrust/mass ratio R/(M·G) is nearest the target k G; between levels R₁ < R₂ the
-//!   boundary is M = (R₁ + R₂)/(2·k·G).
-//!
-//! A level of the schedule that no motor combination realises is *skipped*: its
-//! neighbours meet at their own midpoint and the level is listed in
-//! [`Tables::skipped_levels`]. The first class starts at the minimum mass and the last
-//! reaches the maximum mass.
-//!
-//! **Boundaries are whole kilograms.** Interior class boundaries are rounded to the
-//! nearest kilogram before anything else is derived from them (V0 and thrust/mass at
-//! the ends, the rigging rows), so that the printed chart and [`crate::lookup`] agree
-//! for every load: a class holds `from_kg ≤ M < to_kg`, the last one also `M = to_kg`.
-//! Rounding moves a boundary by at most 0.5 kg (Table 8 is matched to ±1 kg).
-//!
-//! **Band check.** A parachute class is in band if V0 at both ends, rounded to
-//! `descent_velocity.band_resolution_mps` of `system.json` (0.1 m/s by default, the
-//! precision the report prints), lies inside `band_mps`. The exact V0 is what the
-//! tables report: e.g. 3 × 6.5 m at 900 kg is 14.97 m/s, printed 15.0 by the report,
-//! and in band at 0.1 m/s resolution. A class out of band is kept in the tables with
-//! `in_band: false` (see [`Tables::out_of_band`]) so the chart can show it; it is not
-//! an error of the solver.
+//! This file holds the tables and their solving; `packs.rs` the motor combinations,
+//! `text.rs` the text and CSV tables.
 
 use serde::{Deserialize, Serialize};
 

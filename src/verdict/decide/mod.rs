@@ -1,36 +1,12 @@
-//! Sequential decisions on an exceedance probability, with a stated error rate.
+//! Sequential decisions on an exceedance probability, with a stated error rate:
+//! testing by betting, whose error rate holds however many looks are taken. See
+//! docs/model.md, "The sequential test in full" (§5) and "The bounded test in full"
+//! (§8), for the method, its guarantee and its stakes.
 //!
-//! A criterion says "at most `limit` of landings above 3.5 m/s". A row is judged by
-//! running cases in segments (the engine's chunks) and looking after each one; it stops
-//! at the first look that decides, or at a case cap. The looks are free: the error rate
-//! holds however many looks are taken and whenever the procedure stops.
-//!
-//! **Method: testing by betting** (G. Shafer and V. Vovk, *Game-Theoretic Foundations
-//! for Probability and Finance*, 2019; I. Waudby-Smith and A. Ramdas, "Estimating means
-//! of bounded random variables by betting", *J. R. Statist. Soc. B* 86 (2024) 1–27).
-//! To show that the exceedance p is *below* the limit m, a gambler starts with capital
-//! 1 and, on each case X (1 if the landing exceeded, else 0), multiplies it by
-//! 1 + λ·(m − X), with a stake λ ≥ 0 chosen from the earlier segments only. If p ≥ m,
-//! every factor has expectation at most 1, so the capital is a non-negative
-//! supermartingale and, by Ville's inequality, it ever reaches 1/α with probability at
-//! most α. PASS is declared when it does: **were the true exceedance at or above the
-//! limit, this procedure says PASS with probability at most α**, for any number of
-//! looks. FAIL is the mirror bet, 1 + λ·(X − m), with the same guarantee for a row
-//! whose true exceedance is at or below the limit. A row neither shows by the cap is
-//! UNDECIDED.
-//!
-//! The gambler does not know the right stake, so the capital is the average of
-//! [`STAKES`] gamblers, each with a fixed stake: a fraction c of the largest stake that
-//! cannot lose everything on one case, log-spaced up to 50 %. An average of
-//! supermartingales is one, so the guarantee holds; the gambler whose c is nearest the
-//! row's margin to the limit wins fastest, at the price of ln 16 ≈ 2.8 in log capital
-//! for not knowing it in advance. (For the FAIL bet c runs from a tenth of the limit.) With fixed stakes the capital depends only on
-//! the totals (cases, exceedances), so segments of any size and order give the same
-//! decision.
-//!
-//! The same capital, as a function of m, gives anytime-valid confidence bounds: the
-//! upper bound is the smallest m against which the PASS bet has won, found by bisection
-//! ([`Sequential::upper_bound`]).
+//! This file holds what the tests share (the fixed-stake gamblers' capital, the
+//! decision, the bounds' bisection); `sequential.rs` the test on plain cases
+//! ([`Sequential`]), `bounded.rs` the test on bounded, weighted observations
+//! ([`BoundedSequential`]).
 
 use serde::Serialize;
 

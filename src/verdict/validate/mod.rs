@@ -1,28 +1,12 @@
-//! Per-row validation (docs/model.md §5): every rigging row simulated with its own rig at every
-//! temperature of the envelope, judged against the acceptance criteria of the data.
+//! Per-row validation: every rigging row simulated with its own rig at every
+//! temperature of the envelope, judged against the acceptance criteria of the data by
+//! the sequential test of [`crate::verdict::decide`]. The row's scenario, the looks and
+//! what the error rate holds for: see docs/model.md §5 ("How a row is run").
 //!
-//! A row's scenario: the measured weight uniform over the row, the true mass measured ÷
-//! (1 + ε) with ε ~ normal(0, `environment.weighing_sd_rel`) (the loads riggers put on
-//! the row by their scale); drag area normal about the cluster's N·F·CD·S with the
-//! relative σ of the data's drag area; each pack's thrust = catalogue thrust ×
-//! temperature factor × a factor drawn from normal(1, σ_pack), one draw per pack and
-//! case, so thrust/mass = thrust / true mass; burn times about the pack's own; the
-//! probe length and delay of the row; the environment variables as the envelope of the
-//! data defines them (altitude and wind uniform over their ranges, slope and swing normal
-//! with the range ends at 3.5 σ).
-//!
-//! A criterion is judged by the sequential test of [`crate::verdict::decide`] (testing by
-//! betting, anytime-valid) at the per-judgement error rate of the [`Plan`], or on the
-//! estimate where the data say so. The cases grow look by look — each case simulated
-//! once, the first cases of a longer run the same ([`GrowingRun`]) — until every
-//! criterion is decided or the case cap is reached; a criterion still open then is
-//! "undecided". The looks are free: were a row's true exceedance above the limit, the
-//! test says PASS with probability at most α however many looks it took.
-//!
-//! Looks fall on whole batches of [`BATCH`] cases, where a run with random sampling
-//! is exactly the first cases of any longer one; with Latin hypercube sampling the
-//! cases within a chunk are not independent and the stated error rate is that of
-//! random sampling (see [`Claim::holds_for_sampling`]).
+//! This file holds the driver (the looks, the results, the deciding figure);
+//! `scenario.rs` a row's scenario, `loads.rs` the loads it is judged at,
+//! `judgement.rs` one criterion's judgement (the sequential test, or the tail
+//! estimator's continuation), `claim.rs` what the chart's verdicts claim as a whole.
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
