@@ -1,27 +1,7 @@
-//! The page layout and standard notes of the PDF chart, read from `templates/`.
-//!
-//! A handbook editor changes the chart's look and wording without recompiling:
-//!
-//! - `chart-layout.json`: page size, margins and the binding gutter, font sizes, table
-//!   columns (set, order, titles, widths, alignment), rows per page (a number, or
-//!   `"fill"`: as many as fit), header and footer text with placeholders, plot
-//!   resolution, and the sections printed (all, or the rigger's alone). Unknown
-//!   fields are rejected so a typo is caught.
-//! - `notes.md`: the standard notes, in two sections, `## Title page` and
-//!   `## Chart pages`; each `- ` line starts a note and indented lines continue it.
-//!
-//! Both files are embedded as defaults ([`Layout::embedded`]); [`Layout::load_dir`]
-//! reads an edited copy. Every error names the file, the line and the field, on one
-//! line, e.g. `chart-layout.json:3: margins_mm.top: must be positive`; the JSON is read
-//! as the data files are ([`crate::data::json`]).
-//!
-//! Placeholders (`{name}`) are checked when loading. Anywhere: `{title}`, `{system}`,
-//! `{tool_version}`, `{seed}`, `{cases}`, `{data_hash}`, `{limit}` (the exceedance
-//! limit, m/s), `{max_percent}` (the allowed share above it, %), `{chart_id}` (the
-//! chart's id), `{kind}` ("designed" or "solver's") and `{template_hash}` (short hash
-//! of the template files). Header and footer
-//! only: `{page}`, `{pages}` and `{page_range}` (on a chart page the weights and rows it
-//! holds, as its heading says; on any other page the chart's, `{system}`).
+//! The page layout and standard notes of the PDF chart, read from `templates/`
+//! (`chart-layout.json`, `notes.md`): embedded as defaults ([`Layout::embedded`]) or an
+//! edited copy ([`Layout::load_dir`]). The keys, the placeholders and the errors: see
+//! templates/README.md.
 //!
 //! This file holds the layout's keys and their reading; `layout/check.rs` the checks
 //! beyond the file's shape, `layout/notes.rs` the reading of `notes.md` and

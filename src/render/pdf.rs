@@ -1,42 +1,12 @@
-//! The rigging chart as a PDF for the field handbook.
+//! The rigging chart as a PDF for the field handbook. [`render`] is pure: the same
+//! [`Chart`] and [`Layout`] give the same bytes, with no clock, no randomness and no
+//! I/O. What the pages are, in which order, and how the bytes stay the same: see
+//! docs/outputs.md, "The chart's PDF".
 //!
-//! [`render`] is pure: the same [`Chart`] and [`Layout`] give the same bytes, with
-//! no clock, no randomness and no I/O. Two parts, in order:
-//!
-//! The rigger's part —
-//! 1. title page: system, environment envelope, acceptance criteria, the chart's
-//!    promise, summary, provenance (every data and template file with its SHA-256),
-//!    standard notes;
-//! 2. the chart: one line per rigging row, column headers repeated on every page,
-//!    rows that fail or are undecided shaded, barred in black and marked DO NOT RIG
-//!    with what to do instead in place of their rig, the standard chart notes under
-//!    the table;
-//! 3. what to do with a load on a row not to rig, one line for each run of such rows
-//!    (omitted when all pass).
-//!
-//! The engineering annex, behind a divider page that lists its sections —
-//! 4. why each row not to rig fails, with the rig it was tried with;
-//! 5. plots: impact-velocity percentile bands against temperature, and every row's
-//!    deciding figure against its mass (log axes), with how the verdicts were decided;
-//! 6. for a designed chart, the design: field settings, what changed from the
-//!    solver's rigs, the rows held back, the design space and what the search spent;
-//! 7. the changes against a previous chart, when the model has them.
-//!
-//! With `"sections": "rigger"` in the layout only the rigger's part is printed, 1 to 3,
-//! exactly as in the full chart.
-//!
-//! Every page has a running header (title; the weights on a chart page, the system
-//! elsewhere) and footer (provenance short form: the chart's kind and id, seed, data
-//! and template hashes; "Page N of M"), so two charts from different data, templates,
-//! seeds or commands differ on every page. Pages are laid out on
-//! a text block of the same width and shifted by the layout's gutter on odd pages, so
-//! the binding side is always the wider margin. Text is set in embedded, subset DejaVu
-//! Sans faces.
-//!
-//! Determinism: printpdf names fonts and images with a process-wide counter and
-//! writes a random document ID. Here fonts and images get fixed resource names, the
-//! document ID is derived from a SHA-256 of the model and layout, and the Info
-//! dictionary carries no dates.
+//! This file holds the document: its pages in order, the running header and footer,
+//! and the PDF written with fixed names and ID. `pdf/pages.rs` builds the prose and
+//! plot pages, `pdf/table.rs` the chart table, `pdf/flow.rs` flowing text,
+//! `pdf/canvas.rs` draws, and `pdf/sheet.rs` sets other documents on these pages.
 
 mod canvas;
 mod flow;
