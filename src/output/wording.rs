@@ -1,33 +1,8 @@
 //! Numbers and rigs in words: every mass, thrust, pack, parachute cluster, percentage
-//! and thousands separator that a person reads is written here, so that the chart, the
-//! `lookup` answer, the `tables`, the studies and the error messages say one quantity
-//! one way. The module knows numbers only (no catalogue or solver type), so every
-//! module can use it.
-//!
-//! The rules:
-//!
-//! - **Quantities** (masses, thrusts, diameters, limits) are grouped by thousands with
-//!   commas and carry no trailing zeros: `25,000 kg`, `3.6 kN`, `1,700 kN` ([`quantity`]).
-//! - **A mass** is given to 0.1 kg or 0.1 lb, a whole number without decimals:
-//!   `2,993.7 kg`, `6,600 lb` ([`mass`], [`kg`], [`lb`]).
-//! - **A mass range** (a chart row, the whole chart) is stated in kilograms and in whole
-//!   pounds, kilograms first: `2,886–3,061 kg (6,363–6,749 lb)` ([`MassRange`]). The
-//!   pounds are the whole-pound weights the range holds. A row holds `from ≤ M < to`, so
-//!   both ends are rounded up: a weight on a boundary belongs to the heavier row in pounds
-//!   as in kilograms. The whole chart also holds its maximum, so its upper end is rounded
-//!   down, and so is its last row's ([`MassRange::of_row`]). `lookup`, `tables`, the
-//!   chart and its PDF all state ranges this way.
-//! - **Packs and clusters**: `2 × 50 kN + 2 × 10 kN` (largest motor first, as the solver
-//!   lists them) and `4 × 9.8 m` ([`motors`], [`cluster`]).
-//! - **Percentages** of an estimate or an interval bound have two decimals, `1.77 %`
-//!   ([`percent`], [`percent_interval`]; in a table cell whose header says %,
-//!   [`percent_interval_number`]: `1.77 [1.41, 2.23]`); a setting such as a criterion's allowance is written as given, `1 %`
-//!   ([`percent_setting`]); the chart's narrow cells take two decimals below 10 % and one
-//!   above, without the sign ([`percent_brief`]).
-//! - **Counts** of cases are written as the flags take them (`20000 cases`), except on
-//!   the chart's printed pages, where they are grouped ([`count`]: `20,000`).
-//! - Files for programs (the CSV columns of numbers, JSON) carry plain numbers; only
-//!   their text cells use these words.
+//! and thousands separator that a person reads is written here, so that every output
+//! says one quantity one way. It knows numbers only (no catalogue or solver type), so
+//! every module can use it. The rules, with examples: see docs/outputs.md, "Numbers in
+//! words".
 
 use std::fmt;
 
