@@ -20,7 +20,11 @@
 //! Rows are matched by mass range. Because each row's random numbers are seeded from
 //! its mass range, an unchanged rig run with the same seed and cases reproduces its
 //! statistics exactly, so a change reported between such runs is a change of the inputs.
+//!
+//! `compare/weights.rs` compares weight by weight; `compare/report.rs` puts the changes
+//! in words for people: the sections, the summary and the terminal's text.
 
+mod report;
 mod weights;
 
 pub use crate::chart::identity::{ChartKind, ChartName};
@@ -30,7 +34,8 @@ use crate::chart::record::{Record, RecordCriterion, RecordRow};
 use crate::data::{PARACHUTES_FILE, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE, SYSTEM_FILE};
 use crate::output::wording::{self, percent_interval, MassRange};
 use crate::solver::{row_number, PackRig, RiggingRow};
-use crate::verdict::validate::Verdict;
+use crate::verdict::validate::{RowResult, Verdict};
+pub use report::{report_text, sections, summary, weights_lost, weights_summary, Section};
 use weights::{span, weight_changes, Span};
 
 /// Two charts of different kinds ([`ChartKind`]), which are not compared row by row.
@@ -142,91 +147,8 @@ pub fn compare(new: &Chart, previous: &Previous) -> Result<Changes, UnlikeCharts
     }
     let old = &previous.report;
     let new_rows = &new.validation.rows;
-    let limits: Vec<f64> = new
-        .validation
-        .criteria
-        .criteria
-        .iter()
-        .map(|c| c.limit_mps)
-        .collect();
-    let mut out = Vec::new();
-    for (i, r) in new_rows.iter().enumerate() {
-        let range = new
-            .rows
-            .get(i)
-            .map_or_else(|| r.row.mass_range(), chart_range);
-        let number = row_number(i);
-        let Some(o) = old.rows.iter().find(|o| same_range(&o.row, &r.row)) else {
-            let [p, pr, s] = rig_words(&r.row);
-            out.push(line(
-                ChangeKind::Added,
-                number,
-                range,
-                format!("new row: {p}; {pr}; {s}; {}", r.verdict.label()),
-            ));
-            continue;
-        };
-        let (a, b) = (rig_words(&o.row), rig_words(&r.row));
-        let mut rig = Vec::new();
-        for ((what, x), y) in ["parachutes", "primary", "sustainer"]
-            .iter()
-            .zip(&a)
-            .zip(&b)
-        {
-            if x != y {
-                rig.push(format!("{what} {x} → {y}"));
-            }
-        }
-        if differs(o.row.probe_length_m, r.row.probe_length_m) {
-            rig.push(format!(
-                "probe {:.2} → {:.2} m",
-                o.row.probe_length_m, r.row.probe_length_m
-            ));
-        }
-        if differs(o.row.delay_s, r.row.delay_s) {
-            rig.push(format!(
-                "delay {:.2} → {:.2} s",
-                o.row.delay_s, r.row.delay_s
-            ));
-        }
-        if o.verdict != r.verdict {
-            let mut l = line(
-                ChangeKind::ResultChanged,
-                number,
-                range,
-                format!("{} → {}", o.verdict.label(), r.verdict.label()),
-            );
-            l.verdicts = Some((o.verdict, r.verdict));
-            out.push(l);
-        }
-        if !rig.is_empty() {
-            out.push(line(ChangeKind::RigChanged, number, range, rig.join("; ")));
-        }
-        let moved = estimate_moves(o, r, &limits);
-        if !moved.is_empty() {
-            out.push(line(
-                ChangeKind::ExceedanceMoved,
-                number,
-                range,
-                moved.join("; "),
-            ));
-        }
-    }
-    let n_old = old.rows.len();
-    for (i, o) in old.rows.iter().enumerate() {
-        if !new_rows.iter().any(|r| same_range(&o.row, &r.row)) {
-            out.push(line(
-                ChangeKind::Removed,
-                row_number(i),
-                MassRange::of_row(o.row.from_kg, o.row.to_kg, i + 1 == n_old),
-                format!(
-                    "row removed (was row {}, {})",
-                    row_number(i),
-                    o.verdict.label()
-                ),
-            ));
-        }
-    }
+    let mut out = row_changes(new, old);
+    out.extend(removed_rows(old, new_rows));
     let before: Vec<Span> = old
         .rows
         .iter()
@@ -254,6 +176,109 @@ pub fn compare(new: &Chart, previous: &Previous) -> Result<Changes, UnlikeCharts
     })
 }
 
+/// The changes of each row of `new`, in row order: a row added where `old` has no row
+/// of its range; else, against that row, its verdict, its rig and its estimates against
+/// the acceptance criteria.
+fn row_changes(new: &Chart, old: &Record) -> Vec<ChangeLine> {
+    let limits: Vec<f64> = new
+        .validation
+        .criteria
+        .criteria
+        .iter()
+        .map(|c| c.limit_mps)
+        .collect();
+    let mut out = Vec::new();
+    for (i, r) in new.validation.rows.iter().enumerate() {
+        let range = new
+            .rows
+            .get(i)
+            .map_or_else(|| r.row.mass_range(), chart_range);
+        let number = row_number(i);
+        let Some(o) = old.rows.iter().find(|o| same_range(&o.row, &r.row)) else {
+            let [p, pr, s] = rig_words(&r.row);
+            out.push(line(
+                ChangeKind::Added,
+                number,
+                range,
+                format!("new row: {p}; {pr}; {s}; {}", r.verdict.label()),
+            ));
+            continue;
+        };
+        if o.verdict != r.verdict {
+            let mut l = line(
+                ChangeKind::ResultChanged,
+                number,
+                range,
+                format!("{} → {}", o.verdict.label(), r.verdict.label()),
+            );
+            l.verdicts = Some((o.verdict, r.verdict));
+            out.push(l);
+        }
+        let rig = rig_changes(&o.row, &r.row);
+        if !rig.is_empty() {
+            out.push(line(ChangeKind::RigChanged, number, range, rig.join("; ")));
+        }
+        let moved = estimate_moves(o, r, &limits);
+        if !moved.is_empty() {
+            out.push(line(
+                ChangeKind::ExceedanceMoved,
+                number,
+                range,
+                moved.join("; "),
+            ));
+        }
+    }
+    out
+}
+
+/// What differs between the rig of a row `was` and of the row `is` of the same range,
+/// one phrase a setting ("probe 3.42 → 3.60 m").
+fn rig_changes(was: &RiggingRow, is: &RiggingRow) -> Vec<String> {
+    let (a, b) = (rig_words(was), rig_words(is));
+    let mut rig = Vec::new();
+    for ((what, x), y) in ["parachutes", "primary", "sustainer"]
+        .iter()
+        .zip(&a)
+        .zip(&b)
+    {
+        if x != y {
+            rig.push(format!("{what} {x} → {y}"));
+        }
+    }
+    if differs(was.probe_length_m, is.probe_length_m) {
+        rig.push(format!(
+            "probe {:.2} → {:.2} m",
+            was.probe_length_m, is.probe_length_m
+        ));
+    }
+    if differs(was.delay_s, is.delay_s) {
+        rig.push(format!("delay {:.2} → {:.2} s", was.delay_s, is.delay_s));
+    }
+    rig
+}
+
+/// The rows of `old` whose range no row of `new_rows` has, in row order.
+fn removed_rows(old: &Record, new_rows: &[RowResult]) -> Vec<ChangeLine> {
+    let n_old = old.rows.len();
+    old.rows
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| !new_rows.iter().any(|r| same_range(&o.row, &r.row)))
+        .map(|(i, o)| {
+            line(
+                ChangeKind::Removed,
+                row_number(i),
+                MassRange::of_row(o.row.from_kg, o.row.to_kg, i + 1 == n_old),
+                format!(
+                    "row removed (was row {}, {})",
+                    row_number(i),
+                    o.verdict.label()
+                ),
+            )
+        })
+        .collect()
+}
+
 /// The range a chart row prints.
 fn chart_range(c: &crate::chart::model::ChartRow) -> MassRange {
     c.range
@@ -273,11 +298,7 @@ struct Move(f64, f64, [f64; 2], f64, [f64; 2]);
 /// outside the new one (within either interval, two runs may differ by noise alone).
 /// One phrase a criterion: where it went up or down, and the largest move in full:
 /// "P(Vi > 3.5 m/s) up at 233, 288 K; most at 288 K: 1.77 % [1.41 %, 2.23 %] → …".
-fn estimate_moves(
-    o: &RecordRow,
-    r: &crate::verdict::validate::RowResult,
-    limits: &[f64],
-) -> Vec<String> {
+fn estimate_moves(o: &RecordRow, r: &RowResult, limits: &[f64]) -> Vec<String> {
     let mut out = Vec::new();
     for &limit in limits {
         let mut moves: Vec<Move> = Vec::new();
@@ -373,92 +394,10 @@ fn data_differences(new: &Chart, old: &Record, kind: ChartKind) -> Vec<String> {
     let Some(op) = &old.provenance else {
         return vec!["the previous chart records no data files: causes cannot be named".into()];
     };
-    let mut probe = Pairs::default();
-    let mut delay = Pairs::default();
-    let mut burn = [Pairs::default(), Pairs::default()];
-    let mut sigma = [Pairs::default(), Pairs::default()];
-    let mut drag = Pairs::default();
-    for r in &new.validation.rows {
-        let Some(o) = old.rows.iter().find(|o| same_range(&o.row, &r.row)) else {
-            continue;
-        };
-        probe.add(
-            format!("{:.2}", o.row.probe_length_m),
-            format!("{:.2}", r.row.probe_length_m),
-        );
-        delay.add(
-            format!("{:.2}", o.row.delay_s),
-            format!("{:.2}", r.row.delay_s),
-        );
-        for (k, (a, b)) in [
-            (&o.row.primary, &r.row.primary),
-            (&o.row.sustainer, &r.row.sustainer),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            // A pack of the same motors whose burn time or tolerance differs: the
-            // motors' data changed (another mix of motors has another mean).
-            if same_motors(a, b) {
-                burn[k].add(
-                    wording::quantity(a.burn_time_s, 3),
-                    wording::quantity(b.burn_time_s, 3),
-                );
-                sigma[k].add(
-                    wording::quantity(100.0 * a.thrust_sigma_frac, 2),
-                    wording::quantity(100.0 * b.thrust_sigma_frac, 2),
-                );
-            }
-        }
-        let (a, b) = (&o.row.parachutes, &r.row.parachutes);
-        if a.canopy == b.canopy && a.count == b.count {
-            drag.add(
-                format!("{} {}", a.canopy, wording::quantity(a.drag_coefficient, 3)),
-                wording::quantity(b.drag_coefficient, 3),
-            );
-        }
-    }
-    let mut system = match kind {
-        ChartKind::Solver => vec![
-            probe.words("probe length", " m"),
-            delay.words("delay", " s"),
-        ],
-        ChartKind::Designed => Vec::new(),
-    };
-    system.extend(criteria_change(new, old));
-    system.extend(environment_change(new, old));
-    if let (Some(lo), Some(hi)) = (old.min_mass_kg, old.max_mass_kg) {
-        let v = &new.validation;
-        if differs(lo, v.min_mass_kg) || differs(hi, v.max_mass_kg) {
-            system.push(Some(format!(
-                "chart range {} → {}",
-                wording::span(lo, hi),
-                MassRange::chart(v.min_mass_kg, v.max_mass_kg).kg()
-            )));
-        }
-    }
-    let [pb, sb] = burn;
-    let [ps, ss] = sigma;
-    let known: Vec<(&str, Vec<Option<String>>)> = vec![
-        (SYSTEM_FILE, system),
-        (PARACHUTES_FILE, vec![drag.words("drag coefficient", "")]),
-        (
-            PRIMARY_MOTORS_FILE,
-            vec![
-                pb.words("primary burn time", " s"),
-                ps.words("primary thrust tolerance (1 σ)", " %"),
-            ],
-        ),
-        (
-            SUSTAINER_MOTORS_FILE,
-            vec![
-                sb.words("sustainer burn time", " s"),
-                ss.words("sustainer thrust tolerance (1 σ)", " %"),
-            ],
-        ),
-    ];
+    let quantities = RowQuantities::of(new, old);
+    let system = system_changes(new, old, kind, &quantities);
+    let known = quantities.by_file(system);
     let now = &new.provenance.data_files;
-    let mut out = Vec::new();
     let mut names: Vec<&str> = now.iter().map(|f| f.name.as_str()).collect();
     for f in &op.data_files {
         if !names.contains(&f.name.as_str()) {
@@ -469,6 +408,7 @@ fn data_differences(new: &Chart, old: &Record, kind: ChartKind) -> Vec<String> {
         .catalogue
         .as_ref()
         .zip(new.validation.catalogue.as_ref());
+    let mut out = Vec::new();
     for name in names {
         let was = op.data_files.iter().find(|f| f.name == name);
         let is = now.iter().find(|f| f.name == name);
@@ -486,23 +426,148 @@ fn data_differences(new: &Chart, old: &Record, kind: ChartKind) -> Vec<String> {
                         continue;
                     }
                 }
-                None => {
-                    let seen: Vec<String> = known
-                        .iter()
-                        .filter(|(n, _)| *n == name)
-                        .flat_map(|(_, q)| q.iter().flatten().cloned())
-                        .collect();
-                    if seen.is_empty() {
-                        format!("{name} changed (no quantity of it is recorded in validation.json)")
-                    } else {
-                        format!("{name}: {}", seen.join("; "))
-                    }
-                }
+                None => quantities_changed(name, &known),
             },
         };
         out.push(what);
     }
     out
+}
+
+/// A changed file `name` in the quantities of it the rows show (`known`, by file):
+/// "system.json: probe length 3.42 → 3.60 m", or that none of them is recorded.
+fn quantities_changed(name: &str, known: &[(&str, Vec<Option<String>>)]) -> String {
+    let seen: Vec<String> = known
+        .iter()
+        .filter(|(n, _)| *n == name)
+        .flat_map(|(_, q)| q.iter().flatten().cloned())
+        .collect();
+    if seen.is_empty() {
+        format!("{name} changed (no quantity of it is recorded in validation.json)")
+    } else {
+        format!("{name}: {}", seen.join("; "))
+    }
+}
+
+/// The quantities of the data that the matched rows of two charts show, each as its
+/// distinct `old → new` pairs: probe length, delay, each pack's burn time and thrust
+/// tolerance (primary, sustainer) where a row's pack has the same motors, the
+/// parachutes' drag coefficient where a row has the same cluster.
+#[derive(Default)]
+struct RowQuantities {
+    probe: Pairs,
+    delay: Pairs,
+    burn: [Pairs; 2],
+    sigma: [Pairs; 2],
+    drag: Pairs,
+}
+
+impl RowQuantities {
+    /// The pairs over the rows of `new` that `old` has a row of the same range for.
+    fn of(new: &Chart, old: &Record) -> RowQuantities {
+        let mut q = RowQuantities::default();
+        for r in &new.validation.rows {
+            let Some(o) = old.rows.iter().find(|o| same_range(&o.row, &r.row)) else {
+                continue;
+            };
+            q.probe.add(
+                format!("{:.2}", o.row.probe_length_m),
+                format!("{:.2}", r.row.probe_length_m),
+            );
+            q.delay.add(
+                format!("{:.2}", o.row.delay_s),
+                format!("{:.2}", r.row.delay_s),
+            );
+            for (k, (a, b)) in [
+                (&o.row.primary, &r.row.primary),
+                (&o.row.sustainer, &r.row.sustainer),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                // A pack of the same motors whose burn time or tolerance differs: the
+                // motors' data changed (another mix of motors has another mean).
+                if same_motors(a, b) {
+                    q.burn[k].add(
+                        wording::quantity(a.burn_time_s, 3),
+                        wording::quantity(b.burn_time_s, 3),
+                    );
+                    q.sigma[k].add(
+                        wording::quantity(100.0 * a.thrust_sigma_frac, 2),
+                        wording::quantity(100.0 * b.thrust_sigma_frac, 2),
+                    );
+                }
+            }
+            let (a, b) = (&o.row.parachutes, &r.row.parachutes);
+            if a.canopy == b.canopy && a.count == b.count {
+                q.drag.add(
+                    format!("{} {}", a.canopy, wording::quantity(a.drag_coefficient, 3)),
+                    wording::quantity(b.drag_coefficient, 3),
+                );
+            }
+        }
+        q
+    }
+
+    /// The changes of each data file in words, by file: `system`'s for system.json
+    /// ([`system_changes`]), the drag coefficients for the parachutes, the burn times
+    /// and thrust tolerances for each motor file.
+    fn by_file(self, system: Vec<Option<String>>) -> Vec<(&'static str, Vec<Option<String>>)> {
+        let [pb, sb] = self.burn;
+        let [ps, ss] = self.sigma;
+        vec![
+            (SYSTEM_FILE, system),
+            (
+                PARACHUTES_FILE,
+                vec![self.drag.words("drag coefficient", "")],
+            ),
+            (
+                PRIMARY_MOTORS_FILE,
+                vec![
+                    pb.words("primary burn time", " s"),
+                    ps.words("primary thrust tolerance (1 σ)", " %"),
+                ],
+            ),
+            (
+                SUSTAINER_MOTORS_FILE,
+                vec![
+                    sb.words("sustainer burn time", " s"),
+                    ss.words("sustainer thrust tolerance (1 σ)", " %"),
+                ],
+            ),
+        ]
+    }
+}
+
+/// What differs in system.json between the two charts (both of `kind`): the probe
+/// lengths and delays the rows show (`rows`; a chart of the solver's only), the
+/// acceptance criteria, the envelope and the chart's mass range.
+fn system_changes(
+    new: &Chart,
+    old: &Record,
+    kind: ChartKind,
+    rows: &RowQuantities,
+) -> Vec<Option<String>> {
+    let mut system = match kind {
+        ChartKind::Solver => vec![
+            rows.probe.words("probe length", " m"),
+            rows.delay.words("delay", " s"),
+        ],
+        ChartKind::Designed => Vec::new(),
+    };
+    system.extend(criteria_change(new, old));
+    system.extend(environment_change(new, old));
+    if let (Some(lo), Some(hi)) = (old.min_mass_kg, old.max_mass_kg) {
+        let v = &new.validation;
+        if differs(lo, v.min_mass_kg) || differs(hi, v.max_mass_kg) {
+            system.push(Some(format!(
+                "chart range {} → {}",
+                wording::span(lo, hi),
+                MassRange::chart(v.min_mass_kg, v.max_mass_kg).kg()
+            )));
+        }
+    }
+    system
 }
 
 /// The data files whose canopies and motors a chart's catalogue records.
@@ -625,344 +690,4 @@ fn run_differences(new: &Chart, old: &Record) -> Vec<String> {
         ));
     }
     out
-}
-
-/// One heading of the change report and its entries.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Section {
-    /// "Verdicts changed (2 rows)".
-    pub heading: String,
-    /// (title, detail) pairs: "Row 5 · 6,363–6,749 lb (2,886–3,061 kg)", "PASS → FAIL".
-    pub entries: Vec<(String, String)>,
-}
-
-/// "Row 5 · 6,363–6,749 lb (2,886–3,061 kg)": pounds first, as the chart's columns.
-fn row_title(c: &ChangeLine) -> String {
-    let range = c.range;
-    let which = if c.kind == ChangeKind::Removed {
-        "Previous row"
-    } else {
-        "Row"
-    };
-    format!("{which} {} · {} ({})", c.row, range.lb(), range.kg())
-}
-
-fn rows_noun(n: usize) -> &'static str {
-    if n == 1 {
-        "row"
-    } else {
-        "rows"
-    }
-}
-
-/// The report of `changes` for people, most important first, as stdout and the PDF
-/// print it: the causes (data, runs), then verdicts, rigs (rows with the same change
-/// together), rows added or removed, and estimates.
-pub fn sections(changes: &Changes) -> Vec<Section> {
-    let mut out = Vec::new();
-    for (kind, heading) in [
-        (
-            ChangeKind::WeightLost,
-            "Weights that passed and no longer pass",
-        ),
-        (
-            ChangeKind::WeightGained,
-            "Weights that did not pass and now pass",
-        ),
-        (
-            ChangeKind::WeightRigChanged,
-            "Weights passing in both, on another rig",
-        ),
-    ] {
-        let lines: Vec<&ChangeLine> = changes.lines.iter().filter(|l| l.kind == kind).collect();
-        if lines.is_empty() {
-            continue;
-        }
-        out.push(Section {
-            heading: format!("{heading} ({} kg)", wording::mass(kg_of(&lines))),
-            entries: lines
-                .iter()
-                .map(|l| {
-                    (
-                        format!("{} ({})", l.range.kg(), l.range.lb()),
-                        l.detail.clone(),
-                    )
-                })
-                .collect(),
-        });
-    }
-    if !changes.data.is_empty() {
-        out.push(Section {
-            heading: "The data differ".into(),
-            entries: changes
-                .data
-                .iter()
-                .map(|d| (String::new(), d.clone()))
-                .collect(),
-        });
-    }
-    if !changes.runs.is_empty() {
-        out.push(Section {
-            heading: "The runs differ".into(),
-            entries: changes
-                .runs
-                .iter()
-                .map(|d| (String::new(), d.clone()))
-                .collect(),
-        });
-    }
-    let of = |kind: ChangeKind| -> Vec<&ChangeLine> {
-        changes.lines.iter().filter(|l| l.kind == kind).collect()
-    };
-    let each = |lines: &[&ChangeLine]| -> Vec<(String, String)> {
-        lines
-            .iter()
-            .map(|l| (row_title(l), l.detail.clone()))
-            .collect()
-    };
-    let verdicts = of(ChangeKind::ResultChanged);
-    if !verdicts.is_empty() {
-        out.push(Section {
-            heading: format!(
-                "Verdicts changed ({} {})",
-                verdicts.len(),
-                rows_noun(verdicts.len())
-            ),
-            entries: each(&verdicts),
-        });
-    }
-    let rigs = of(ChangeKind::RigChanged);
-    if !rigs.is_empty() {
-        // Rows with the same change are one entry: "Rows 1–12, 15", "probe 3.42 → 3.60 m".
-        let mut groups: Vec<(String, Vec<&ChangeLine>)> = Vec::new();
-        for &l in &rigs {
-            match groups.iter_mut().find(|(d, _)| *d == l.detail) {
-                Some((_, ls)) => ls.push(l),
-                None => groups.push((l.detail.clone(), vec![l])),
-            }
-        }
-        let entries = groups
-            .into_iter()
-            .map(|(detail, ls)| {
-                let title = match ls.as_slice() {
-                    [one] => row_title(one),
-                    many => {
-                        let numbers: Vec<usize> = many.iter().map(|l| l.row).collect();
-                        format!("Rows {}", wording::number_list(&numbers))
-                    }
-                };
-                (title, detail)
-            })
-            .collect();
-        out.push(Section {
-            heading: format!("Rigs changed ({} {})", rigs.len(), rows_noun(rigs.len())),
-            entries,
-        });
-    }
-    let mut added = of(ChangeKind::Added);
-    added.extend(of(ChangeKind::Removed));
-    if !added.is_empty() {
-        out.push(Section {
-            heading: "Rows added or removed".into(),
-            entries: each(&added),
-        });
-    }
-    let moved = of(ChangeKind::ExceedanceMoved);
-    if !moved.is_empty() {
-        out.push(Section {
-            heading: format!(
-                "Estimates beyond both 95 % intervals ({} {})",
-                moved.len(),
-                rows_noun(moved.len())
-            ),
-            entries: each(&moved),
-        });
-    }
-    out
-}
-
-/// The change report in one sentence, directions stated: "Verdicts: 2 rows PASS →
-/// FAIL, 1 FAIL → PASS. Rigs: 12 rows changed. Estimates: 3 rows moved beyond both
-/// 95 % intervals."
-pub fn summary(changes: &Changes) -> String {
-    let weights = weights_summary(changes);
-    if changes.lines.is_empty() {
-        return format!("{weights} No row changed: same rigs, same verdicts, and no estimate moved beyond both 95 % intervals.");
-    }
-    let count = |kind: ChangeKind| changes.lines.iter().filter(|l| l.kind == kind).count();
-    let mut parts = Vec::new();
-    let mut directions: Vec<((Verdict, Verdict), usize)> = Vec::new();
-    for l in &changes.lines {
-        if let Some(pair) = l.verdicts {
-            match directions.iter_mut().find(|(p, _)| *p == pair) {
-                Some((_, n)) => *n += 1,
-                None => directions.push((pair, 1)),
-            }
-        }
-    }
-    // Towards not passing first: those are the rows a rigger must stop using.
-    directions.sort_by_key(|((was, now), _)| (*now == Verdict::Pass, *was != Verdict::Pass));
-    if !directions.is_empty() {
-        let words: Vec<String> = directions
-            .iter()
-            .enumerate()
-            .map(|(k, ((was, now), n))| {
-                let noun = if k == 0 {
-                    format!(" {}", rows_noun(*n))
-                } else {
-                    String::new()
-                };
-                format!("{n}{noun} {} → {}", was.label(), now.label())
-            })
-            .collect();
-        parts.push(format!("Verdicts: {}.", words.join(", ")));
-    }
-    let rigs = count(ChangeKind::RigChanged);
-    if rigs > 0 {
-        parts.push(format!("Rigs: {rigs} {} changed.", rows_noun(rigs)));
-    }
-    let (added, removed) = (count(ChangeKind::Added), count(ChangeKind::Removed));
-    if added + removed > 0 {
-        parts.push(format!("Rows: {added} added, {removed} removed."));
-    }
-    let moved = count(ChangeKind::ExceedanceMoved);
-    if moved > 0 {
-        parts.push(format!(
-            "Estimates: {moved} {} moved beyond both 95 % intervals.",
-            rows_noun(moved)
-        ));
-    }
-    format!("{weights} {}", parts.join(" "))
-}
-
-/// The kilograms the lines cover.
-fn kg_of(lines: &[&ChangeLine]) -> f64 {
-    lines.iter().map(|l| l.range.to_kg - l.range.from_kg).sum()
-}
-
-/// The kilograms that no longer pass, that now pass, and the kilograms not passing
-/// before and after: "Weights: 58 kg no longer pass, 312 kg now pass; not passing
-/// 546 → 292 kg."
-pub fn weights_summary(changes: &Changes) -> String {
-    let of = |kind: ChangeKind| -> Vec<&ChangeLine> {
-        changes.lines.iter().filter(|l| l.kind == kind).collect()
-    };
-    let (lost, gained) = (
-        kg_of(&of(ChangeKind::WeightLost)),
-        kg_of(&of(ChangeKind::WeightGained)),
-    );
-    let [before, after] = changes.kg_not_passing;
-    let moved = match (lost > 0.0, gained > 0.0) {
-        (false, false) => "no weight changed its instruction".to_string(),
-        (true, false) => format!("{} kg no longer pass", wording::mass(lost)),
-        (false, true) => format!("{} kg now pass", wording::mass(gained)),
-        (true, true) => format!(
-            "{} kg no longer pass, {} kg now pass",
-            wording::mass(lost),
-            wording::mass(gained)
-        ),
-    };
-    format!(
-        "Weights: {moved}; not passing {} → {} kg.",
-        wording::mass(before),
-        wording::mass(after)
-    )
-}
-
-/// The weights that passed in the previous chart and do not in this one, in words
-/// for a failing gate ("2,575–2,633 kg, 23,848–24,352 kg"); `None` when none.
-pub fn weights_lost(changes: &Changes) -> Option<String> {
-    let lost: Vec<String> = changes
-        .lines
-        .iter()
-        .filter(|l| l.kind == ChangeKind::WeightLost)
-        .map(|l| l.range.kg())
-        .collect();
-    (!lost.is_empty()).then(|| lost.join(", "))
-}
-
-/// The change report as text for the terminal: the summary, then every section.
-pub fn report_text(changes: &Changes) -> String {
-    let mut s = format!(
-        "Changes against the previous chart, {}:\n  {}\n",
-        changes.against,
-        summary(changes)
-    );
-    for sec in sections(changes) {
-        s += &format!("\n  {}:\n", sec.heading);
-        for (title, detail) in &sec.entries {
-            if title.is_empty() {
-                s += &format!("    {detail}\n");
-            } else {
-                s += &format!("    {title}: {detail}\n");
-            }
-        }
-    }
-    s
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn change(kind: ChangeKind, row: usize, detail: &str) -> ChangeLine {
-        let r = MassRange::row(1000.0 + 100.0 * row as f64, 1100.0 + 100.0 * row as f64);
-        let mut l = line(kind, row, r, detail.to_string());
-        if kind == ChangeKind::ResultChanged {
-            let (a, b) = detail.split_once(" → ").unwrap_or(("PASS", "FAIL"));
-            let v = |s: &str| match s {
-                "PASS" => Verdict::Pass,
-                "FAIL" => Verdict::Fail,
-                _ => Verdict::Undecided,
-            };
-            l.verdicts = Some((v(a), v(b)));
-        }
-        l
-    }
-
-    fn changes(lines: Vec<ChangeLine>) -> Changes {
-        Changes {
-            against: "the solver's chart of data 0123456789ab (validation.json)".into(),
-            data: vec!["system.json: probe length 3.42 → 3.60 m".into()],
-            runs: Vec::new(),
-            lines,
-            kg_not_passing: [0.0, 0.0],
-        }
-    }
-
-    #[test]
-    fn the_summary_states_the_direction_of_every_verdict_change() {
-        let c = changes(vec![
-            change(ChangeKind::ResultChanged, 2, "FAIL → PASS"),
-            change(ChangeKind::ResultChanged, 5, "PASS → FAIL"),
-            change(ChangeKind::ResultChanged, 7, "PASS → FAIL"),
-            change(ChangeKind::RigChanged, 5, "probe 3.42 → 3.60 m"),
-        ]);
-        let s = summary(&c);
-        assert!(
-            s.starts_with("Weights: no weight changed its instruction; not passing 0 → 0 kg. Verdicts: 2 rows PASS → FAIL, 1 FAIL → PASS."),
-            "{s}"
-        );
-        assert!(s.contains("Rigs: 1 row changed."), "{s}");
-    }
-
-    #[test]
-    fn the_report_puts_causes_and_verdicts_before_rigs_and_groups_equal_rig_changes() {
-        let mut lines: Vec<ChangeLine> = (1..=12)
-            .map(|i| change(ChangeKind::RigChanged, i, "probe 3.42 → 3.60 m"))
-            .collect();
-        lines.push(change(ChangeKind::ResultChanged, 9, "PASS → FAIL"));
-        let text = report_text(&changes(lines));
-        let at = |what: &str| text.find(what).unwrap_or(usize::MAX);
-        assert!(
-            at("probe length 3.42 → 3.60 m") < at("Verdicts changed"),
-            "{text}"
-        );
-        assert!(at("Verdicts changed") < at("Rigs changed"), "{text}");
-        assert!(
-            text.contains("Rows 1–12: probe 3.42 → 3.60 m"),
-            "one entry for the twelve rows: {text}"
-        );
-        assert_eq!(text.matches("probe 3.42 → 3.60 m").count(), 1, "{text}");
-    }
 }
