@@ -354,6 +354,16 @@ pub(crate) fn decimal(x: f64, decimals: usize) -> String {
     }
 }
 
+/// `x` with `decimals` digits and its sign always written, a real minus sign for a
+/// negative value: "+0.0123", "−2.299" (a calibration's residual).
+pub(crate) fn with_sign(x: f64, decimals: usize) -> String {
+    let s = format!("{x:+.decimals$}");
+    match s.strip_prefix('-') {
+        Some(rest) => format!("\u{2212}{rest}"),
+        None => s,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -488,5 +498,7 @@ mod tests {
         assert_eq!(decimal(2.5, 2), "2.50");
         assert_eq!(decimal(-0.2316, 3), "\u{2212}0.232");
         assert_eq!(decimal(-0.0001, 3), "0.000");
+        assert_eq!(with_sign(-2.2991, 3), "\u{2212}2.299");
+        assert_eq!(with_sign(0.01234, 4), "+0.0123");
     }
 }

@@ -241,7 +241,10 @@ impl Calibrator<'_> {
             before,
             value: s.dist(Var::ProbeLength).mean(),
             criterion: format!("2.5th percentile of H2 at {} K is zero", self.env.hot_k),
-            reached: format!("H2 p2.5 = {:+.4} m before the last step", p),
+            reached: format!(
+                "H2 p2.5 = {} m before the last step",
+                crate::output::wording::with_sign(p, 4)
+            ),
         }
     }
 
@@ -318,7 +321,8 @@ impl Calibrator<'_> {
                 self.env.cold_k
             ),
             reached: format!(
-                "V2 p2.5 = {v2:+.3} m/s, stopped in {:.4} s",
+                "V2 p2.5 = {} m/s, stopped in {:.4} s",
+                crate::output::wording::with_sign(v2, 3),
                 (-v2).max(0.0) / G
             ),
         }
