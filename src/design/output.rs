@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use crate::chart::model::{Chart, DesignChange, DesignPage, HeldBackEntry};
-use crate::data::design_space::SettingSpace;
+use crate::data::design_space::{DesignSpace, LevelSpace, SettingSpace};
 use crate::data::Dataset;
 use crate::design::eval::search_seed;
 use crate::design::result::{BudgetRecord, DesignReport, Totals};
@@ -96,6 +96,18 @@ fn list(values: &[f64], unit: &str) -> String {
 
 /// The design page of `chart`, designed as `d` records.
 pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
+    DesignPage {
+        summary: summary(d),
+        budget: budget(chart, d),
+        tradeoff: tradeoff(d),
+        changed: changed(chart, d),
+        held_back: held_back(chart, d),
+    }
+}
+
+/// The page's opening sentences: what was designed, on which random numbers, the rows
+/// that do not pass, and the field settings.
+fn summary(d: &DesignReport) -> Vec<String> {
     let t = &d.totals;
     let p = &d.provenance;
     let mut summary = vec![format!(
@@ -123,19 +135,19 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
             .find(|t| t.chosen)
             .map_or_else(|| "every row its own".to_string(), |t| format!("the chart's budget is {}", t.words()))
     ));
-    let space = &d.space;
-    let setting = |s: &SettingSpace, unit: &str| match (s.values.first(), s.values.last()) {
-        (Some(a), Some(b)) => format!(
-            "{a} to {b} {unit}, {} values{}",
-            s.values.len(),
-            match s.distinct {
-                None => ", per row".to_string(),
-                Some(n) => format!(", at most {n} in the chart"),
-            }
-        ),
-        _ => "the system's value".to_string(),
-    };
-    let b = &d.budget;
+    summary
+}
+
+/// The page's budget table, (label, value) in print order: what the design spent,
+/// then the search it ran and the space it searched.
+fn budget(chart: &Chart, d: &DesignReport) -> Vec<(String, String)> {
+    let mut budget = spent(&d.totals);
+    budget.extend(searched(chart, d));
+    budget
+}
+
+/// The rows designed and the rigs and cases they cost.
+fn spent(t: &Totals) -> Vec<(String, String)> {
     let mut budget = vec![
         (
             "Rows".to_string(),
@@ -160,7 +172,14 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
             wording::count(t.exploration_cases),
         ));
     }
-    budget.extend([
+    budget
+}
+
+/// The search's stages and limits, the design space it searched, what it minimised,
+/// and what the chart holds.
+fn searched(chart: &Chart, d: &DesignReport) -> Vec<(String, String)> {
+    let (t, b, space) = (&d.totals, &d.budget, &d.space);
+    vec![
         (
             "Search stages".to_string(),
             format!(
@@ -181,25 +200,7 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
         ),
         ("Probe length".to_string(), setting(&space.probe_length_m, "m")),
         ("Delay".to_string(), setting(&space.delay_s, "s")),
-        (
-            "Levels".to_string(),
-            {
-                let every = |l: &crate::data::design_space::LevelSpace| {
-                    if l.any_pack {
-                        " (any pack the motors make, where the table's levels fail)"
-                    } else {
-                        ""
-                    }
-                };
-                format!(
-                    "primary within {} G{} and sustainer within {} G{} of the target ratio",
-                    space.primary.ratio_within_g,
-                    every(&space.primary),
-                    space.sustainer.ratio_within_g,
-                    every(&space.sustainer)
-                )
-            },
-        ),
+        ("Levels".to_string(), levels(space)),
         (
             "Parachutes".to_string(),
             if space.any_cluster_in_band {
@@ -234,9 +235,46 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
                 t.distinct_delays
             ),
         ),
-    ]);
-    let changed = d
-        .rows
+    ]
+}
+
+/// A field setting's space in words: its first and last value, how many there are,
+/// and how many the chart may use.
+fn setting(s: &SettingSpace, unit: &str) -> String {
+    match (s.values.first(), s.values.last()) {
+        (Some(a), Some(b)) => format!(
+            "{a} to {b} {unit}, {} values{}",
+            s.values.len(),
+            match s.distinct {
+                None => ", per row".to_string(),
+                Some(n) => format!(", at most {n} in the chart"),
+            }
+        ),
+        _ => "the system's value".to_string(),
+    }
+}
+
+/// The level windows in words.
+fn levels(space: &DesignSpace) -> String {
+    let every = |l: &LevelSpace| {
+        if l.any_pack {
+            " (any pack the motors make, where the table's levels fail)"
+        } else {
+            ""
+        }
+    };
+    format!(
+        "primary within {} G{} and sustainer within {} G{} of the target ratio",
+        space.primary.ratio_within_g,
+        every(&space.primary),
+        space.sustainer.ratio_within_g,
+        every(&space.sustainer)
+    )
+}
+
+/// The rows whose rig or range differs from the solver's, with what changed.
+fn changed(chart: &Chart, d: &DesignReport) -> Vec<DesignChange> {
+    d.rows
         .iter()
         .zip(&chart.rows)
         .enumerate()
@@ -247,9 +285,12 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
             verdict: r.verdict,
             changes: r.changes.clone(),
         })
-        .collect();
-    let held_back = d
-        .rows
+        .collect()
+}
+
+/// The rows that do not pass: what held each back and how it fails, in words.
+fn held_back(chart: &Chart, d: &DesignReport) -> Vec<HeldBackEntry> {
+    d.rows
         .iter()
         .zip(&chart.rows)
         .enumerate()
@@ -264,9 +305,13 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
                 families: h.families_words(),
             })
         })
-        .collect();
-    let tradeoff = d
-        .tradeoff
+        .collect()
+}
+
+/// The trade-off table: each budget of distinct settings (the chart's marked) and what
+/// it passes.
+fn tradeoff(d: &DesignReport) -> Vec<(String, String)> {
+    d.tradeoff
         .iter()
         .map(|t| {
             (
@@ -287,12 +332,5 @@ pub fn design_page(chart: &Chart, d: &DesignReport) -> DesignPage {
                 ),
             )
         })
-        .collect();
-    DesignPage {
-        summary,
-        budget,
-        tradeoff,
-        changed,
-        held_back,
-    }
+        .collect()
 }
