@@ -25,7 +25,7 @@ use rayon::prelude::*;
 use crate::data::design_space::{DesignSpace, Objective};
 use crate::data::Dataset;
 use crate::design::eval::{search_seed, Judge, TallyCache};
-use crate::design::floor::{join_narrow, RowFloor};
+use crate::design::floor::{join_narrow, Joined, RowFloor};
 use crate::design::held_back::HeldBack;
 use crate::design::options::{Catalog, Options};
 use crate::design::result::{
@@ -179,122 +179,47 @@ pub fn design(
         probe_lengths_m: space.probe_length_m.with(sys.probe_length_m),
         delays_s: space.delay_s.with(sys.delay_s),
     };
-    let (marks_p, marks_d) = (&whole.probe_lengths_m, &whole.delays_s);
     let free = Designer::new(data, plan, budget, &whole, &cache, progress);
     let free_rows = free.chart(&segments);
     let mut confirmations = free.loads_confirmed.load(Ordering::Relaxed);
     let mut spent = cases_of(free_rows.iter().flatten());
     let (np, nd) = (space.probe_length_m.distinct, space.delay_s.distinct);
     let per_row = BudgetStep::of(None, None, &whole, &free_rows);
-    let (chosen, settings, tradeoff, last) = if np.is_none() && nd.is_none() {
-        let settings = whole.clone();
+    let (chosen, settings, tradeoff) = if np.is_none() && nd.is_none() {
         let mut step = per_row;
         step.chosen = true;
-        (free_rows, settings, vec![step], free)
+        (free_rows, whole.clone(), vec![step])
     } else {
-        // Grow the sets a pair at a time; a budget of `None` keeps the whole set.
-        let want = np.unwrap_or(1).max(nd.unwrap_or(1));
-        let limit = (want + EXTRA_BUDGETS).min(marks_p.len().max(marks_d.len()));
-        let (mut ps, mut ds): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
-        // The sets with the first `kp` and `kd` values grown (`None`: the whole set).
-        let sets = |ps: &[f64], ds: &[f64], kp: Option<usize>, kd: Option<usize>| {
-            let take = |all: &[f64], grown: &[f64], k: Option<usize>| match k {
-                None => all.to_vec(),
-                Some(k) => {
-                    let mut v: Vec<f64> = grown.iter().copied().take(k).collect();
-                    v.sort_by(f64::total_cmp);
-                    v
-                }
-            };
-            Held {
-                probe_lengths_m: take(marks_p, ps, kp),
-                delays_s: take(marks_d, ds, kd),
-            }
+        let mut budgets = Budgets {
+            data,
+            plan,
+            budget,
+            cache: &cache,
+            segments: &segments,
+            whole: &whole,
+            free: &free_rows,
+            np,
+            nd,
+            spent: 0,
+            confirmations: 0,
         };
-        // The segments designed within `held`, keeping `base`'s passing rows (or the
-        // free design's where they are settable): the rows, the cases the segments
-        // designed anew spent, and the confirmations made.
-        let within = |held: &Held, base: Option<&Vec<Vec<Row>>>, tick: &(dyn Fn() + Sync)| {
-            let designer = Designer::new(data, plan, budget, held, &cache, tick);
-            let (rows, new_cases) = designer.within(&segments, base, &free_rows);
-            (rows, new_cases, designer.loads_confirmed.into_inner())
-        };
-        let mut steps: Vec<(Vec<Vec<Row>>, Held)> = Vec::new();
-        let mut tradeoff = Vec::new();
-        for k in 1..=limit {
-            let base = steps.last().map(|(rows, _)| rows);
-            let failing: Vec<usize> = (0..segments.len())
-                .filter(|&i| base.is_none_or(|b| !all_pass(&b[i])))
-                .collect();
-            if failing.is_empty() && k > want {
-                break;
-            }
-            let (add_p, add_d) = next_pair(&free_rows, &failing, &ps, &ds, np, nd);
-            if k > 1 && add_p.is_none() && add_d.is_none() {
-                // No row not passing chose a value outside the sets when free: a larger
-                // budget would design the same chart.
-                break;
-            }
-            ps.extend(add_p);
-            ds.extend(add_d);
-            let held = sets(&ps, &ds, np.map(|_| k), nd.map(|_| k));
-            let tick: &(dyn Fn() + Sync) = if k == 1 { progress } else { &|| {} };
-            let (rows, new_cases, made) = within(&held, base, tick);
-            spent += new_cases;
-            confirmations += made;
-            tradeoff.push(BudgetStep::of(np.map(|_| k), nd.map(|_| k), &held, &rows));
-            steps.push((rows, held));
-        }
-        // The chart's budget: the step that reached it (or the last, where a larger
-        // budget gained nothing); where the two budgets differ, the sets at their
-        // budgets designed from the step of the smaller.
-        let equal = match (np, nd) {
-            (Some(a), Some(b)) => a == b,
-            _ => true,
-        };
-        let (chosen, settings) = if equal {
-            let i = (want - 1).min(steps.len() - 1);
-            tradeoff[i].chosen = true;
-            steps.swap_remove(i)
-        } else {
-            let low = np.unwrap_or(want).min(nd.unwrap_or(want));
-            let held = sets(&ps, &ds, np, nd);
-            let base = steps.get(low - 1).or(steps.last()).map(|s| &s.0);
-            let (rows, new_cases, made) = within(&held, base, &|| {});
-            spent += new_cases;
-            confirmations += made;
-            let mut step = BudgetStep::of(np, nd, &held, &rows);
-            step.chosen = true;
-            tradeoff.push(step);
-            (rows, held)
-        };
+        let (chosen, settings, mut tradeoff) = budgets.run(progress);
+        spent += budgets.spent;
+        confirmations += budgets.confirmations;
         tradeoff.push(per_row);
-        (chosen, settings, tradeoff, free)
+        (chosen, settings, tradeoff)
     };
-    // `last` confirms the merges; its confirmations so far are counted above.
-    let before = last.loads_confirmed.load(Ordering::Relaxed);
-    let rows = last.merged(chosen.into_iter().flatten().collect());
-    confirmations += last.loads_confirmed.load(Ordering::Relaxed) - before;
-    let before = last.loads_confirmed.load(Ordering::Relaxed);
-    let mut rows = rows;
-    for r in &mut rows {
-        let s = &r.design.solver_rig;
-        if let Some(j) = joins
-            .iter()
-            .find(|j| j.from_kg == s.from_kg && j.to_kg == s.to_kg)
-        {
-            // The row's "solver rig" is the joined rows': say so where a phrase names it.
-            for c in &mut r.design.changes {
-                *c = c.replace("the solver's row ", "the joined solver rows ");
-            }
-            r.design.changes.insert(0, j.words.clone());
-        }
-    }
+    // `free` confirms the merges; its confirmations so far are counted above.
+    let before = free.loads_confirmed.load(Ordering::Relaxed);
+    let mut rows = free.merged(chosen.into_iter().flatten().collect());
+    confirmations += free.loads_confirmed.load(Ordering::Relaxed) - before;
+    let before = free.loads_confirmed.load(Ordering::Relaxed);
+    name_joins(&mut rows, &joins);
     let (rows, kept) = match previous {
-        Some(old) => last.keep_what_passed(rows, old, &settings),
+        Some(old) => free.keep_what_passed(rows, old, &settings),
         None => (rows, Vec::new()),
     };
-    confirmations += last.loads_confirmed.load(Ordering::Relaxed) - before;
+    confirmations += free.loads_confirmed.load(Ordering::Relaxed) - before;
     let exploration_cases = spent.saturating_sub(cases_of(rows.iter()));
     let mut designed = for_the_chart(
         data,
@@ -311,6 +236,171 @@ pub fn design(
     );
     explain(data, plan, &whole, &mut designed);
     designed
+}
+
+/// Every row of `rows` whose solver rig is one of `joins` (solver rows joined because
+/// one was narrower than the scale tells apart) says so, first; its other changes name
+/// the joined rows where they name the solver's row.
+fn name_joins(rows: &mut [Row], joins: &[Joined]) {
+    for r in rows {
+        let s = &r.design.solver_rig;
+        if let Some(j) = joins
+            .iter()
+            .find(|j| j.from_kg == s.from_kg && j.to_kg == s.to_kg)
+        {
+            // The row's "solver rig" is the joined rows': say so where a phrase names it.
+            for c in &mut r.design.changes {
+                *c = c.replace("the solver's row ", "the joined solver rows ");
+            }
+            r.design.changes.insert(0, j.words.clone());
+        }
+    }
+}
+
+/// The designs of a chart under budgets of distinct field settings (see [`design`]):
+/// what they share, and what they spent.
+struct Budgets<'r, 'a> {
+    data: &'a Dataset,
+    plan: &'a Plan,
+    budget: Budget,
+    cache: &'r TallyCache,
+    /// The segments of the chart (the solver's rows, the narrow ones joined).
+    segments: &'r [RiggingRow],
+    /// The whole field sets.
+    whole: &'r Held,
+    /// The chart designed with every value of the sets free per row.
+    free: &'r [Vec<Row>],
+    /// Most distinct probe lengths (`None`: the whole set per row).
+    np: Option<usize>,
+    /// Most distinct delays (`None`: the whole set per row).
+    nd: Option<usize>,
+    /// Cases the segments designed anew spent, over every budget.
+    spent: u64,
+    /// Loads confirmed by those designs.
+    confirmations: u64,
+}
+
+/// The sets grown a pair of values at a time, and the design within each.
+struct Grown {
+    /// Each budget's design (its segments' rows) and its sets, from one value up.
+    steps: Vec<(Vec<Vec<Row>>, Held)>,
+    /// Each budget's step of the trade-off.
+    tradeoff: Vec<BudgetStep>,
+    /// The probe lengths grown, in the order they were added.
+    ps: Vec<f64>,
+    /// The delays grown, in the order they were added.
+    ds: Vec<f64>,
+}
+
+impl Budgets<'_, '_> {
+    /// The chart at the data's budget: its segments' rows, its field settings, and the
+    /// trade-off of every budget designed (without the per-row design). `progress` is
+    /// called once per segment of the first budget.
+    fn run(&mut self, progress: &(dyn Fn() + Sync)) -> (Vec<Vec<Row>>, Held, Vec<BudgetStep>) {
+        let want = self.np.unwrap_or(1).max(self.nd.unwrap_or(1));
+        let Grown {
+            mut steps,
+            mut tradeoff,
+            ps,
+            ds,
+        } = self.grow(want, progress);
+        // The chart's budget: the step that reached it (or the last, where a larger
+        // budget gained nothing); where the two budgets differ, the sets at their
+        // budgets designed from the step of the smaller.
+        let equal = match (self.np, self.nd) {
+            (Some(a), Some(b)) => a == b,
+            _ => true,
+        };
+        let (chosen, settings) = if equal {
+            let i = (want - 1).min(steps.len() - 1);
+            tradeoff[i].chosen = true;
+            steps.swap_remove(i)
+        } else {
+            let low = self.np.unwrap_or(want).min(self.nd.unwrap_or(want));
+            let held = self.sets(&ps, &ds, self.np, self.nd);
+            let base = steps.get(low - 1).or(steps.last()).map(|s| &s.0);
+            let rows = self.within(&held, base, &|| {});
+            let mut step = BudgetStep::of(self.np, self.nd, &held, &rows);
+            step.chosen = true;
+            tradeoff.push(step);
+            (rows, held)
+        };
+        (chosen, settings, tradeoff)
+    }
+
+    /// Grow the sets a pair at a time (a budget of `None` keeps the whole set), from
+    /// one value of each up to `want` and [`EXTRA_BUDGETS`] past it, designing the rows
+    /// not yet passing within each; stopped early where every row passes past `want`,
+    /// or where a larger budget would design the same chart.
+    fn grow(&mut self, want: usize, progress: &(dyn Fn() + Sync)) -> Grown {
+        let (np, nd) = (self.np, self.nd);
+        let (marks_p, marks_d) = (&self.whole.probe_lengths_m, &self.whole.delays_s);
+        let limit = (want + EXTRA_BUDGETS).min(marks_p.len().max(marks_d.len()));
+        let mut grown = Grown {
+            steps: Vec::new(),
+            tradeoff: Vec::new(),
+            ps: Vec::new(),
+            ds: Vec::new(),
+        };
+        for k in 1..=limit {
+            let base = grown.steps.last().map(|(rows, _)| rows);
+            let failing: Vec<usize> = (0..self.segments.len())
+                .filter(|&i| base.is_none_or(|b| !all_pass(&b[i])))
+                .collect();
+            if failing.is_empty() && k > want {
+                break;
+            }
+            let (add_p, add_d) = next_pair(self.free, &failing, &grown.ps, &grown.ds, np, nd);
+            if k > 1 && add_p.is_none() && add_d.is_none() {
+                // No row not passing chose a value outside the sets when free: a larger
+                // budget would design the same chart.
+                break;
+            }
+            grown.ps.extend(add_p);
+            grown.ds.extend(add_d);
+            let held = self.sets(&grown.ps, &grown.ds, np.map(|_| k), nd.map(|_| k));
+            let tick: &(dyn Fn() + Sync) = if k == 1 { progress } else { &|| {} };
+            let rows = self.within(&held, base, tick);
+            grown
+                .tradeoff
+                .push(BudgetStep::of(np.map(|_| k), nd.map(|_| k), &held, &rows));
+            grown.steps.push((rows, held));
+        }
+        grown
+    }
+
+    /// The sets with the first `kp` and `kd` values of `ps` and `ds` grown (`None`: the
+    /// whole set).
+    fn sets(&self, ps: &[f64], ds: &[f64], kp: Option<usize>, kd: Option<usize>) -> Held {
+        let take = |all: &[f64], grown: &[f64], k: Option<usize>| match k {
+            None => all.to_vec(),
+            Some(k) => {
+                let mut v: Vec<f64> = grown.iter().copied().take(k).collect();
+                v.sort_by(f64::total_cmp);
+                v
+            }
+        };
+        Held {
+            probe_lengths_m: take(&self.whole.probe_lengths_m, ps, kp),
+            delays_s: take(&self.whole.delays_s, ds, kd),
+        }
+    }
+
+    /// The segments designed within `held`, keeping `base`'s passing rows (or the
+    /// free design's where they are settable); the cases the segments designed anew
+    /// spent and the confirmations made are counted.
+    fn within(
+        &mut self,
+        held: &Held,
+        base: Option<&Vec<Vec<Row>>>,
+        tick: &(dyn Fn() + Sync),
+    ) -> Vec<Vec<Row>> {
+        let designer = Designer::new(self.data, self.plan, self.budget, held, self.cache, tick);
+        let (rows, new_cases) = designer.within(self.segments, base, self.free);
+        self.spent += new_cases;
+        self.confirmations += designer.loads_confirmed.into_inner();
+        rows
+    }
 }
 
 /// Every row of `designed` that does not pass given its [`HeldBack`]: the bounds of
