@@ -2,11 +2,12 @@
 //! where the new design lost their weights.
 
 use super::{Designer, Row};
+use crate::data::Criterion;
 use crate::design::result::Held;
 use crate::design::result::{margins, DesignedRow, SearchFigures, Spending};
 use crate::output::wording;
 use crate::solver::RiggingRow;
-use crate::verdict::validate::Verdict;
+use crate::verdict::validate::{RowResult, Verdict};
 
 /// A passing row of the chart a design replaces, whose weights the new design did
 /// not pass, tried again with its own rig.
@@ -84,9 +85,9 @@ impl Designer<'_> {
 
     /// Keep what passed: every passing row of the previous chart `old` whose weights
     /// `rows` do not all pass is tried with its own rig, over its own range, confirmed
-    /// on this chart's stream like any rig; where it passes it goes back into the
-    /// chart, the rows it overlaps trimmed around it and confirmed again. The rows and
-    /// what became of each previous row tried.
+    /// on this chart's stream like any rig ([`Designer::back`]); where it passes it goes
+    /// back into the chart, the rows it overlaps trimmed around it and confirmed again
+    /// ([`Designer::put_back`]). The rows and what became of each previous row tried.
     pub(super) fn keep_what_passed(
         &self,
         rows: Vec<Row>,
@@ -99,133 +100,165 @@ impl Designer<'_> {
             if *verdict != Verdict::Pass {
                 continue;
             }
-            let (a, b) = (rig.from_kg, rig.to_kg);
-            let overlapping = |r: &Row| r.result.row.from_kg < b && r.result.row.to_kg > a;
+            let range = (rig.from_kg, rig.to_kg);
             if rows
                 .iter()
-                .filter(|r| overlapping(r))
+                .filter(|r| overlaps(r, range))
                 .all(|r| r.result.verdict == Verdict::Pass)
             {
                 continue;
             }
-            let record = |outcome| Kept {
-                from_kg: a,
-                to_kg: b,
-                outcome,
+            let outcome = match self.back(&rows, rig, settings) {
+                Ok(back) => {
+                    rows = self.put_back(rows, back, range);
+                    KeptOutcome::Kept
+                }
+                Err(lost) => lost,
             };
-            if !self.in_catalogue(rig) {
-                kept.push(record(KeptOutcome::CatalogueChanged));
-                continue;
-            }
-            if !settings.probe_lengths_m.contains(&rig.probe_length_m)
-                || !settings.delays_s.contains(&rig.delay_s)
-            {
-                kept.push(record(KeptOutcome::SettingsBudget));
-                continue;
-            }
-            // The pieces of the overlapping rows left either side of the old range.
-            let pieces: Vec<(usize, f64, f64)> = rows
-                .iter()
-                .enumerate()
-                .filter(|(_, r)| overlapping(r))
-                .flat_map(|(i, r)| {
-                    let (f, t) = (r.result.row.from_kg, r.result.row.to_kg);
-                    [(i, f, a.min(t)), (i, b.max(f), t)]
-                })
-                .filter(|&(_, f, t)| t > f)
-                .collect();
-            if pieces.iter().any(|&(_, f, t)| !self.floor.allows(f, t)) {
-                kept.push(record(KeptOutcome::TooNarrow));
-                continue;
-            }
-            let result = self.confirm(rig);
-            if result.verdict != Verdict::Pass {
-                kept.push(record(KeptOutcome::NotConfirmed(result.verdict)));
-                continue;
-            }
-            let cases: u64 = result.temperatures.iter().map(|t| t.cases_run()).sum();
-            let mut back = DesignedRow::new(
-                rig,
-                &result,
-                &self.judge.acceptance.criteria,
-                // Not searched: its figures are the confirmation's.
-                result.deciding().map_or(
-                    SearchFigures {
-                        verdict: result.verdict,
-                        excess: 0.0,
-                        worst_temperature_k: 0.0,
-                        cases: 0,
-                    },
-                    |d| SearchFigures {
-                        verdict: result.verdict,
-                        excess: d.fraction - d.max_fraction,
-                        worst_temperature_k: d.temperature_k,
-                        cases: d.cases,
-                    },
-                ),
-                Spending {
-                    confirmation_cases: cases,
-                    confirmations: 1,
-                    ..Spending::default()
-                },
-            );
-            back.changes.push(format!(
-                "kept from the chart it replaces: its rig for {}–{} kg, confirmed on this chart's stream",
-                wording::mass(a),
-                wording::mass(b)
-            ));
-            let mut next: Vec<Row> = Vec::new();
-            let mut placed = false;
-            for (i, r) in rows.into_iter().enumerate() {
-                if !overlapping(&r) {
-                    if !placed && r.result.row.from_kg >= b {
-                        next.push(Row {
-                            design: back.clone(),
-                            result: result.clone(),
-                        });
-                        placed = true;
-                    }
-                    next.push(r);
-                    continue;
-                }
-                for &(_, f, t) in pieces.iter().filter(|p| p.0 == i) {
-                    if f >= b && !placed {
-                        next.push(Row {
-                            design: back.clone(),
-                            result: result.clone(),
-                        });
-                        placed = true;
-                    }
-                    let trimmed = RiggingRow {
-                        from_kg: f,
-                        to_kg: t,
-                        ..r.result.row.clone()
-                    };
-                    let again = self.confirm(&trimmed);
-                    let mut design = r.design.clone();
-                    design.changes.push(format!(
-                        "trimmed to {}–{} kg around the kept rig of the chart it replaces",
-                        wording::mass(f),
-                        wording::mass(t)
-                    ));
-                    design.verdict = again.verdict;
-                    design.margins = margins(&again, &self.judge.acceptance.criteria);
-                    next.push(Row {
-                        design,
-                        result: again,
-                    });
-                }
-            }
-            if !placed {
-                next.push(Row {
-                    design: back,
-                    result,
-                });
-            }
-            next.sort_by(|x, y| x.result.row.from_kg.total_cmp(&y.result.row.from_kg));
-            rows = next;
-            kept.push(record(KeptOutcome::Kept));
+            kept.push(Kept {
+                from_kg: range.0,
+                to_kg: range.1,
+                outcome,
+            });
         }
         (rows, kept)
     }
+
+    /// The previous chart's `rig`, confirmed on this chart's stream to go back into
+    /// `rows`, or why it does not: its canopy or motors changed, its settings are not
+    /// the chart's (`settings`), it would leave a piece of a row it overlaps narrower
+    /// than the floor, or its confirmation does not pass.
+    fn back(&self, rows: &[Row], rig: &RiggingRow, settings: &Held) -> Result<Back, KeptOutcome> {
+        if !self.in_catalogue(rig) {
+            return Err(KeptOutcome::CatalogueChanged);
+        }
+        if !settings.probe_lengths_m.contains(&rig.probe_length_m)
+            || !settings.delays_s.contains(&rig.delay_s)
+        {
+            return Err(KeptOutcome::SettingsBudget);
+        }
+        // The pieces of the overlapping rows left either side of the old range.
+        let (a, b) = (rig.from_kg, rig.to_kg);
+        let pieces: Vec<(usize, f64, f64)> = rows
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| overlaps(r, (a, b)))
+            .flat_map(|(i, r)| {
+                let (f, t) = (r.result.row.from_kg, r.result.row.to_kg);
+                [(i, f, a.min(t)), (i, b.max(f), t)]
+            })
+            .filter(|&(_, f, t)| t > f)
+            .collect();
+        if pieces.iter().any(|&(_, f, t)| !self.floor.allows(f, t)) {
+            return Err(KeptOutcome::TooNarrow);
+        }
+        let result = self.confirm(rig);
+        if result.verdict != Verdict::Pass {
+            return Err(KeptOutcome::NotConfirmed(result.verdict));
+        }
+        let design = kept_record(rig, &result, &self.judge.acceptance.criteria);
+        Ok(Back {
+            row: Row { design, result },
+            pieces,
+        })
+    }
+
+    /// `rows` with `back` (over `range`) in its place: the rows it overlaps replaced by
+    /// their pieces either side of it, each confirmed again; in mass order.
+    fn put_back(&self, rows: Vec<Row>, back: Back, range: (f64, f64)) -> Vec<Row> {
+        let b = range.1;
+        let Back { row, pieces } = back;
+        let mut back = Some(row);
+        let mut next: Vec<Row> = Vec::new();
+        for (i, r) in rows.into_iter().enumerate() {
+            if !overlaps(&r, range) {
+                if r.result.row.from_kg >= b {
+                    next.extend(back.take());
+                }
+                next.push(r);
+                continue;
+            }
+            for &(_, f, t) in pieces.iter().filter(|p| p.0 == i) {
+                if f >= b {
+                    next.extend(back.take());
+                }
+                next.push(self.trimmed(&r, f, t));
+            }
+        }
+        next.extend(back);
+        next.sort_by(|x, y| x.result.row.from_kg.total_cmp(&y.result.row.from_kg));
+        next
+    }
+
+    /// `r` trimmed to `from`–`to` kg around a kept rig, confirmed again.
+    fn trimmed(&self, r: &Row, from: f64, to: f64) -> Row {
+        let trimmed = RiggingRow {
+            from_kg: from,
+            to_kg: to,
+            ..r.result.row.clone()
+        };
+        let again = self.confirm(&trimmed);
+        let mut design = r.design.clone();
+        design.changes.push(format!(
+            "trimmed to {}–{} kg around the kept rig of the chart it replaces",
+            wording::mass(from),
+            wording::mass(to)
+        ));
+        design.verdict = again.verdict;
+        design.margins = margins(&again, &self.judge.acceptance.criteria);
+        Row {
+            design,
+            result: again,
+        }
+    }
+}
+
+/// A previous chart's rig confirmed to go back into the chart: its row, and the pieces
+/// of the rows it overlaps left either side of its range (each the index of its row
+/// and its range, kg).
+struct Back {
+    row: Row,
+    pieces: Vec<(usize, f64, f64)>,
+}
+
+/// Whether `r` overlaps the loads `range` (kg).
+fn overlaps(r: &Row, (a, b): (f64, f64)) -> bool {
+    r.result.row.from_kg < b && r.result.row.to_kg > a
+}
+
+/// The record of a previous chart's `rig` confirmed again as `result` on this chart's
+/// stream, judged by `criteria`: not searched, its figures are the confirmation's.
+fn kept_record(rig: &RiggingRow, result: &RowResult, criteria: &[Criterion]) -> DesignedRow {
+    let cases: u64 = result.temperatures.iter().map(|t| t.cases_run()).sum();
+    let mut back = DesignedRow::new(
+        rig,
+        result,
+        criteria,
+        // Not searched: its figures are the confirmation's.
+        result.deciding().map_or(
+            SearchFigures {
+                verdict: result.verdict,
+                excess: 0.0,
+                worst_temperature_k: 0.0,
+                cases: 0,
+            },
+            |d| SearchFigures {
+                verdict: result.verdict,
+                excess: d.fraction - d.max_fraction,
+                worst_temperature_k: d.temperature_k,
+                cases: d.cases,
+            },
+        ),
+        Spending {
+            confirmation_cases: cases,
+            confirmations: 1,
+            ..Spending::default()
+        },
+    );
+    back.changes.push(format!(
+        "kept from the chart it replaces: its rig for {}–{} kg, confirmed on this chart's stream",
+        wording::mass(rig.from_kg),
+        wording::mass(rig.to_kg)
+    ));
+    back
 }
