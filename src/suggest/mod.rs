@@ -37,9 +37,10 @@
 
 use serde::Serialize;
 
-use crate::data::design_space::ChangeKind;
+use crate::data::design_space::{ChangeKind, SuggestStep};
 use crate::data::edit::set_json;
 use crate::data::{DataFiles, Dataset, SYSTEM_FILE};
+use crate::design::result::Held;
 use crate::design::run::{Budget, Designed};
 use crate::montecarlo::streams::Stream;
 use crate::solver::Tables;
@@ -228,18 +229,8 @@ pub fn suggest(
     budget: Budget,
     progress: &(dyn Fn(&Trial) + Sync),
 ) -> Suggestions {
-    let not_passing: Vec<Unpassed> = designed
-        .rows
-        .iter()
-        .filter(|r| r.result.verdict != Verdict::Pass)
-        .map(|r| Unpassed {
-            from_kg: r.result.row.from_kg,
-            to_kg: r.result.row.to_kg,
-            verdict: r.result.verdict,
-        })
-        .collect();
     let mut out = Suggestions {
-        not_passing,
+        not_passing: unpassed(designed),
         trials: Vec::new(),
         bisections: Vec::new(),
         table: Vec::new(),
@@ -254,103 +245,177 @@ pub fn suggest(
         .iter()
         .map(|u| (u.from_kg, u.to_kg))
         .collect();
-    let held = designed.settings.clone();
     let space = &data.catalogue.system().design;
     let base_kg: f64 = ranges.iter().map(|(a, b)| b - a).sum();
-    let run = |changes: Vec<Change>, trials: &mut Vec<Trial>| -> bool {
-        let trial_plan = Plan {
-            seed: trial_seed(plan.seed, trials.len()),
-            ..plan.clone()
-        };
-        let loads = Loads {
-            ranges: &ranges,
-            plan: &trial_plan,
-            budget,
-            held: &held,
-        };
-        let trial = try_changes(&changes, files, data, tables.min_mass_kg, &loads);
-        progress(&trial);
-        let certifies = trial.certifies();
-        trials.push(trial);
-        certifies
+    let mut trials = Trials {
+        files,
+        data,
+        min_mass_kg: tables.min_mass_kg,
+        ranges: &ranges,
+        plan,
+        budget,
+        held: &designed.settings,
+        progress,
+        made: Vec::new(),
     };
     // Per kind: its smallest certifying change, if any.
     let mut certifying: Vec<Change> = Vec::new();
     for step in &space.suggest {
-        let kind = step.change;
         match step.up_to {
             Some(up_to) => {
-                // The goal is every row; where the largest size frees only some, the
-                // bisection goes on for those (the table's smallest change per row).
-                let mut goal: Option<Vec<bool>> = None;
-                let trials = &mut out.trials;
-                let b = bisect_on(up_to, step.probes, kind.resolution(), |value| {
-                    let all = run(vec![Change { kind, value }], trials);
-                    let freed = trials.last().map(|t| t.freed.clone()).unwrap_or_default();
-                    match &goal {
-                        None => {
-                            let some = freed.iter().any(|&f| f);
-                            goal = Some(if all { vec![true; freed.len()] } else { freed });
-                            all || some
-                        }
-                        Some(g) => g.iter().zip(&freed).all(|(&need, &got)| !need || got),
-                    }
-                });
-                let all = goal.is_some_and(|g| g.iter().all(|&x| x));
-                if let (true, Some(value)) = (all, b.smallest) {
-                    certifying.push(Change { kind, value });
-                }
-                out.bisections.push(KindBisection {
-                    kind,
-                    certifies: all,
-                    bisection: b,
-                });
+                let (bisection, certifies) = trials.bisected(step, up_to);
+                certifying.extend(certifies);
+                out.bisections.push(bisection);
             }
-            None => {
-                let mut tried: Vec<(f64, Outcome)> = Vec::new();
-                for &value in &step.values {
-                    let certifies = run(vec![Change { kind, value }], &mut out.trials);
-                    tried.push((value, Outcome::of(out.trials.last())));
-                    if certifies {
-                        break;
-                    }
-                }
-                let trials = &mut out.trials;
-                let r = refine_grid(
-                    &tried,
-                    kind.is_factor().then_some(1.0),
-                    base_kg,
-                    step.refine,
-                    kind.resolution(),
-                    |value| {
-                        run(vec![Change { kind, value }], trials);
-                        Outcome::of(trials.last())
-                    },
-                );
-                if let Some(value) = r.certifying {
-                    certifying.push(Change { kind, value });
-                }
-            }
+            None => certifying.extend(trials.grid(step, base_kg)),
         }
     }
-    out.kinds = reach(&out.trials, space, base_kg, &certifying);
-    out.table = table(&out.not_passing, &out.trials, &out.kinds);
-    if let Some(first) = certifying.first() {
-        out.suggestion = Some(vec![*first]);
-        return out;
-    }
-    // No single change: the one that came nearest takes the closest change of each
-    // other kind, closest first; the nearest of those pairs takes a third, and so on:
-    // each step tries at most one change of each kind left.
-    for n in 2..=MAX_CHANGES {
-        for more in extended(&out.trials, base_kg, n - 1) {
-            if run(more.clone(), &mut out.trials) {
-                out.suggestion = Some(more);
-                return out;
-            }
-        }
-    }
+    out.kinds = reach(&trials.made, space, base_kg, &certifying);
+    out.table = table(&out.not_passing, &trials.made, &out.kinds);
+    out.suggestion = match certifying.first() {
+        Some(first) => Some(vec![*first]),
+        None => trials.combined(base_kg),
+    };
+    out.trials = trials.made;
     out
+}
+
+/// The rows of `designed` that do not pass.
+fn unpassed(designed: &Designed) -> Vec<Unpassed> {
+    designed
+        .rows
+        .iter()
+        .filter(|r| r.result.verdict != Verdict::Pass)
+        .map(|r| Unpassed {
+            from_kg: r.result.row.from_kg,
+            to_kg: r.result.row.to_kg,
+            verdict: r.result.verdict,
+        })
+        .collect()
+}
+
+/// The trials of one [`suggest`]: what each reads, and those made so far.
+struct Trials<'a> {
+    /// The data files as they are.
+    files: &'a DataFiles,
+    /// The data set they give.
+    data: &'a Dataset,
+    /// The lightest load of the chart, kg (its tables' `min_mass_kg`).
+    min_mass_kg: f64,
+    /// The loads of the rows that do not pass.
+    ranges: &'a [(f64, f64)],
+    /// The chart's plan (each trial confirms on a seed of its own).
+    plan: &'a Plan,
+    budget: Budget,
+    /// The chart's field settings.
+    held: &'a Held,
+    /// Called once per change tried.
+    progress: &'a (dyn Fn(&Trial) + Sync),
+    /// The trials made, in order.
+    made: Vec<Trial>,
+}
+
+impl Trials<'_> {
+    /// Try `changes` together on the failing loads, confirmed on a stream of the
+    /// trial's own ([`trial_seed`]): whether they certify every failing row.
+    fn run(&mut self, changes: Vec<Change>) -> bool {
+        let trial_plan = Plan {
+            seed: trial_seed(self.plan.seed, self.made.len()),
+            ..self.plan.clone()
+        };
+        let loads = Loads {
+            ranges: self.ranges,
+            plan: &trial_plan,
+            budget: self.budget,
+            held: self.held,
+        };
+        let trial = try_changes(&changes, self.files, self.data, self.min_mass_kg, &loads);
+        (self.progress)(&trial);
+        let certifies = trial.certifies();
+        self.made.push(trial);
+        certifies
+    }
+
+    /// A bisected kind (`step`, up to its largest size `up_to`) tried by [`bisect_on`]:
+    /// towards every row where the largest size certifies them all, else towards the
+    /// rows it frees (the table's smallest change per row). Its bisection, and its
+    /// smallest certifying change, if any.
+    fn bisected(&mut self, step: &SuggestStep, up_to: f64) -> (KindBisection, Option<Change>) {
+        let kind = step.change;
+        // The goal is every row; where the largest size frees only some, the
+        // bisection goes on for those (the table's smallest change per row).
+        let mut goal: Option<Vec<bool>> = None;
+        let b = bisect_on(up_to, step.probes, kind.resolution(), |value| {
+            let all = self.run(vec![Change { kind, value }]);
+            let freed = self
+                .made
+                .last()
+                .map(|t| t.freed.clone())
+                .unwrap_or_default();
+            match &goal {
+                None => {
+                    let some = freed.iter().any(|&f| f);
+                    goal = Some(if all { vec![true; freed.len()] } else { freed });
+                    all || some
+                }
+                Some(g) => g.iter().zip(&freed).all(|(&need, &got)| !need || got),
+            }
+        });
+        let all = goal.is_some_and(|g| g.iter().all(|&x| x));
+        let certifying = match (all, b.smallest) {
+            (true, Some(value)) => Some(Change { kind, value }),
+            _ => None,
+        };
+        let bisection = KindBisection {
+            kind,
+            certifies: all,
+            bisection: b,
+        };
+        (bisection, certifying)
+    }
+
+    /// A grid kind (`step`) tried value by value, smallest change first, up to the
+    /// first that certifies, then refined between its grid points by [`refine_grid`]
+    /// (`base_kg` not passing as the data are): its smallest certifying change, if any.
+    fn grid(&mut self, step: &SuggestStep, base_kg: f64) -> Option<Change> {
+        let kind = step.change;
+        let mut tried: Vec<(f64, Outcome)> = Vec::new();
+        for &value in &step.values {
+            let certifies = self.run(vec![Change { kind, value }]);
+            tried.push((value, Outcome::of(self.made.last())));
+            if certifies {
+                break;
+            }
+        }
+        let r = refine_grid(
+            &tried,
+            kind.is_factor().then_some(1.0),
+            base_kg,
+            step.refine,
+            kind.resolution(),
+            |value| {
+                self.run(vec![Change { kind, value }]);
+                Outcome::of(self.made.last())
+            },
+        );
+        r.certifying.map(|value| Change { kind, value })
+    }
+
+    /// Where no single change certifies: the one that came nearest takes the closest
+    /// change of each other kind, closest first; the nearest of those pairs takes a
+    /// third, and so on up to [`MAX_CHANGES`] (`base_kg` not passing as the data are):
+    /// each step tries at most one change of each kind left. The first combination
+    /// that certifies, if any.
+    fn combined(&mut self, base_kg: f64) -> Option<Vec<Change>> {
+        for n in 2..=MAX_CHANGES {
+            for more in extended(&self.made, base_kg, n - 1) {
+                if self.run(more.clone()) {
+                    return Some(more);
+                }
+            }
+        }
+        None
+    }
 }
 
 /// The "what it would take" table: for each row of `not_passing` and each kind of
