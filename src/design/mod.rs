@@ -1,12 +1,6 @@
 //! Design: from a failing chart to one whose every row passes — catalogue in,
-//! certified chart out.
-//!
-//! The solver's rig of a row is the nearest-target choice of each table; the chart's
-//! validation judges it as it is. The design searches what the data allow a row to
-//! change ([`crate::data::design_space`]: levels near the target ratio, clusters in the band, probe length,
-//! delay, the narrowest row) for a rig that meets the acceptance criteria at every
-//! temperature of the envelope, splits a row where nothing passes it whole, and keeps
-//! the solver's rig wherever it already passes.
+//! certified chart out. What it searches and why it can be trusted: see docs/design.md,
+//! *How the design reaches its chart*.
 //!
 //! - [`crate::data::design_space`]: the `design` section of `system.json`, checked on load by the data layer;
 //! - [`options`]: what one row may choose;
@@ -20,9 +14,7 @@
 //!   how its landings fail;
 //! - [`held_back`]: what [`why`] finds, as the row record's `held_back`.
 //!
-//! The catalogue changes tried where no rig of the space passes a row are
-//! [`crate::suggest`]'s, a module above this one: it designs with [`run`], never the
-//! reverse.
+//! [`crate::suggest`], a module above this one, designs with [`run`], never the reverse.
 
 pub mod eval;
 pub mod floor;

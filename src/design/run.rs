@@ -1,24 +1,12 @@
 //! The design of a whole chart: every solver row searched ([`RowSearch`]), its chosen
 //! rig confirmed by the chart's own validation on the chart's random numbers, split
 //! where nothing passes it whole; the probe lengths and delays held to the field sets
-//! under the data's budget (see [`design`]), and adjacent rows of one rig merged.
+//! under the data's budget (see [`design`]), and adjacent rows of one rig merged. Why no
+//! figure of the search reaches the chart, and how rows are split: see docs/design.md,
+//! *How the design reaches its chart* (honest selection, splits).
 //!
-//! **Honest selection.** The search picks among many rigs on its own stream, and the
-//! best of many noisy estimates is biased low; so no figure of the search reaches the
-//! chart. Every row's verdict and figures are those of [`validate_rows`] with the
-//! chart's [`Plan`], whose stream the search never saw. A chosen rig whose confirmation
-//! fails sends the row back: the next rig that passed the search, then a split. A row
-//! that nothing passes keeps its best rig and its confirmation's FAIL, with where and
-//! by how much.
-//!
-//! **Splits.** Where nothing passes a row whole, it is cut around the widest part that
-//! one of its tested rigs passes with room ([`RowSearch::best_part`]: the mass is
-//! uniform over the row, so the cases of a run of mass slices are a sample of that
-//! rig on the narrower row). Cuts are whole kilograms and no part is narrower than the
-//! space allows; every part is designed afresh with its own levels and settings,
-//! starting from the settings that passed it. Where a row's levels are too coarse for
-//! its loads, no part passes and the row stays whole and fails: splitting never
-//! scatters a failure into many narrow rows.
+//! `run/keep.rs`: the rigs kept from the chart a design replaces; `run/settings.rs`: rows
+//! gathered onto the settings most rows use.
 
 use rayon::prelude::*;
 

@@ -1,27 +1,8 @@
 //! The search for one row: which rig of the row's options passes the criteria at every
-//! temperature, found with few cases where the answer is plain and more where it is
-//! close.
-//!
-//! 0. The **solver's rig** first: screened, and tested when it comes close; kept when
-//!    it passes (no change for nothing).
-//! 1. **Screen** with a pattern search over probe length and delay on the index grids,
-//!    at the screening budget: the four axis neighbours, then the four diagonal ones,
-//!    moving to the best strictly better rig, halving the steps when none is, down to
-//!    one grid step. Every cluster × primary level is screened with the solver's
-//!    sustainer level, then every sustainer level for the closest of those; each search
-//!    starts from the best settings so far and is given up when it stays far above the
-//!    best. Every rig of the row draws the same random numbers (common random
-//!    numbers), so the comparisons are of rigs, not of noise.
-//! 2. **Refine** the closest combinations (at most [`Budget::refine_combos`], fewest
-//!    motors first): the pattern search again from the screened optimum, one grid step
-//!    at a time, with the refining budget.
-//! 3. **Test** each refined optimum on the search's stream as the chart judges it — by
-//!    the sequential test at the chart's error rate — doubling the cases while it is
-//!    open, up to [`Budget::test_max_cases`].
-//!
-//! The rigs that pass the test are ranked by the objective (motors, settings changed,
-//! excess, in the data's order). When none passes, [`RowSearch::best_part`] tells where
-//! a rig passes part of the row, from the mass slices of the cases already run.
+//! temperature — the solver's rig first, then screening, refinement and the sequential
+//! test ([`RowSearch`]); where none passes, [`RowSearch::best_part`] tells where a rig
+//! passes part of the row. The steps and why: see docs/design.md, *How the design
+//! reaches its chart* (one row's search).
 
 use std::collections::HashMap;
 

@@ -1,38 +1,13 @@
 //! Suggestions (`design --suggest`): where the design space holds no rig that passes a
-//! row, try the changes the data list (`design.suggest`): relaxations of the design
-//! space (a level window widened, a range extended, the narrowest row lowered),
-//! catalogue additions (a primary or sustainer motor size, a canopy size), catalogue
-//! properties (every motor's thrust tolerance, the thrust- and burn-time-temperature
-//! coefficients, burn times) — and name, per failing row and kind, the smallest change
-//! tried that frees it, kind by kind how far it got, and the smallest single change (or
-//! the fewest changes together) that certifies them all, with the chart it gives.
+//! row, try the changes the data list (`design.suggest`) on the failing loads, and name
+//! the smallest change (or the fewest changes together) that certifies them all, with
+//! the chart it gives. The order of the trials and why their verdicts can be trusted:
+//! see docs/design.md, *How the suggestions are tried*.
 //!
-//! **Order.** Kinds are tried in the data's order. A grid kind's values go smallest
-//! change first (see [`SuggestStep`](crate::data::design_space::SuggestStep)) up to the
-//! first that certifies every failing row, then refined between its grid points
-//! ([`refine_grid`]); a bisected kind's size is found by [`bisect`]. The suggestion is the first kind that certifies, at its smallest
-//! certifying change. Where no single change does, the single change that came nearest
-//! takes the closest change of each other kind (among the kinds that freed some load
-//! alone), closest first, each pair tried the same way; where no pair does, the pair
-//! that came nearest takes a third the same way, and so on up to [`MAX_CHANGES`]: a
-//! greedy search, each step at most one trial per kind left, so the combinations cost
-//! about as many trials as there are kinds, not their pairs. A change is tried on the failing rows' loads only: the files are edited
-//! ([`Change::apply`], the same text a user would write), read again by the data layer
-//! (so they are checked like any data set), solved, and those loads designed as
-//! [`crate::design::run::design_ranges`] does.
-//!
-//! **Honest selection.** Every trial confirms on a chart stream of its own
-//! ([`trial_seed`]), so no trial's verdict rests on numbers another trial, or the
-//! chart, chose on. Picking the first of many changes whose confirmations pass would
-//! still let noise pick the winner; so the suggestion's chart is a whole new design of
-//! the changed data, confirmed on a chart stream of its own ([`suggestion_seed`]),
-//! which no trial saw. Its verdicts are the ones reported: a change that certifies the
-//! failing rows but fails others (a burn time moves every row) says so.
-//!
-//! **Files.** `change.rs`: a change, its words and size, and the edit of the data files
-//! that makes it; `trial.rs`: one trial, designed and confirmed on the failing loads;
-//! `probe.rs`: bisection and refinement between grid points; `combine.rs`: changes made
-//! together; this file: the order of the trials ([`suggest`]), what they found, and the
+//! `change.rs`: a change, its words and size, and the edit of the data files that makes
+//! it; `trial.rs`: one trial, designed and confirmed on the failing loads; `probe.rs`:
+//! bisection and refinement between grid points; `combine.rs`: changes made together;
+//! this file: the order of the trials ([`suggest`]), what they found, and the
 //! suggestion's chart ([`suggested_chart`]).
 
 use serde::Serialize;
