@@ -8,6 +8,8 @@
 //! cannot tell from its neighbours. The design never cuts a row narrower than that,
 //! and a solver row narrower than that is joined to a neighbour before the design.
 
+use std::fmt;
+
 use crate::data::System;
 use crate::output::wording;
 use crate::solver::RiggingRow;
@@ -60,15 +62,35 @@ impl RowFloor {
     }
 }
 
-/// A solver row joined with a neighbour because it is narrower than the floor.
+/// A solver row joined with a neighbour because it is narrower than the floor; in
+/// words (`Display`) for the design record.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Joined {
     /// The joined range, kg.
     pub from_kg: f64,
     /// Its heaviest load, kg.
     pub to_kg: f64,
-    /// In words, for the design record.
-    pub words: String,
+    /// The two rows joined, the lighter first: each its lightest and heaviest load, kg.
+    pub rows: [(f64, f64); 2],
+    /// The one of them narrower than the floor, kg.
+    pub narrow: (f64, f64),
+    /// The narrowest row the floor allows there, kg.
+    pub narrowest_kg: f64,
+}
+
+impl fmt::Display for Joined {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let range =
+            |(from, to): (f64, f64)| format!("{}–{} kg", wording::mass(from), wording::mass(to));
+        write!(
+            f,
+            "solver rows {} and {} joined: {} is narrower than the {} kg the scale tells apart there",
+            range(self.rows[0]),
+            range(self.rows[1]),
+            range(self.narrow),
+            wording::mass(self.narrowest_kg.ceil())
+        )
+    }
 }
 
 /// The solver's rows with every row narrower than `floor` joined to its narrower
@@ -105,20 +127,15 @@ pub fn join_narrow(rows: &[RiggingRow], floor: &RowFloor) -> (Vec<RiggingRow>, V
             to_kg: b.to_kg,
             ..rig.clone()
         };
-        let range =
-            |r: &RiggingRow| format!("{}–{} kg", wording::mass(r.from_kg), wording::mass(r.to_kg));
+        let range = |r: &RiggingRow| (r.from_kg, r.to_kg);
         let n = &out[i];
         joins.retain(|w: &Joined| !(w.from_kg >= joined.from_kg && w.to_kg <= joined.to_kg));
         joins.push(Joined {
             from_kg: joined.from_kg,
             to_kg: joined.to_kg,
-            words: format!(
-                "solver rows {} and {} joined: {} is narrower than the {} kg the scale tells apart there",
-                range(a),
-                range(b),
-                range(n),
-                wording::mass(floor.narrowest_kg(n.from_kg, n.to_kg).ceil())
-            ),
+            rows: [range(a), range(b)],
+            narrow: range(n),
+            narrowest_kg: floor.narrowest_kg(n.from_kg, n.to_kg),
         });
         out.splice(lo..=hi, [joined]);
     }

@@ -283,7 +283,7 @@ fn changed(chart: &Chart, d: &DesignReport) -> Vec<DesignChange> {
             row: i + 1,
             range: c.range,
             verdict: r.verdict,
-            changes: r.changes.clone(),
+            changes: r.changes.iter().map(ToString::to_string).collect(),
         })
         .collect()
 }

@@ -5,15 +5,18 @@
 //! Nothing here depends on the clock or the thread count: the same inputs and seed
 //! give the same bytes.
 
-use serde::Serialize;
+use std::fmt;
+
+use serde::{Serialize, Serializer};
 
 use crate::chart::model::Provenance;
 use crate::data::design_space::DesignSpace;
 use crate::data::{Criterion, JudgedOn};
+use crate::design::floor::Joined;
 use crate::design::held_back::HeldBack;
 use crate::design::search::{Found, Outcome};
 use crate::output::wording;
-use crate::solver::{PackRig, RiggingRow};
+use crate::solver::{PackRig, ParachuteRig, RiggingRow};
 use crate::verdict::validate::{RowResult, Verdict};
 
 /// What the search last found for the chosen rig, on its own stream (for the record:
@@ -76,8 +79,10 @@ pub struct DesignedRow {
     pub solver_rig: RiggingRow,
     /// The chosen rig.
     pub rig: RiggingRow,
-    /// What differs from the solver's rig, in words; empty when nothing does.
-    pub changes: Vec<String>,
+    /// What differs from the solver's rig, and what the design did to the row (written
+    /// in words); empty when nothing does.
+    #[serde(serialize_with = "in_words")]
+    pub changes: Vec<RowChange>,
     /// The margin to each criterion, from the confirmation.
     pub margins: Vec<Margin>,
     /// What the search found for the chosen rig.
@@ -202,58 +207,172 @@ pub struct Row {
     pub result: RowResult,
 }
 
+/// What differs between a designed row and the solver's rig, or what the design did to
+/// the row: its values, one phrase each in words (`Display`), as `design.json` and the
+/// design page give them.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RowChange {
+    /// The row's loads are not the solver row's: cut from it or reaching past it.
+    Range {
+        /// The row's lightest and heaviest load, kg.
+        row: (f64, f64),
+        /// The solver row's, kg.
+        solver: (f64, f64),
+        /// The solver row is solver rows joined ([`Joined`]).
+        joined: bool,
+    },
+    /// Another parachute cluster: the solver's, then the row's.
+    Parachutes(ParachuteRig, ParachuteRig),
+    /// Another primary pack: the solver's, then the row's.
+    Primary(PackRig, PackRig),
+    /// Another sustainer pack: the solver's, then the row's.
+    Sustainer(PackRig, PackRig),
+    /// Another probe length, m: the solver's, then the row's.
+    Probe(f64, f64),
+    /// Another delay, s: the solver's, then the row's.
+    Delay(f64, f64),
+    /// The row's solver rig is solver rows joined before the design.
+    Joined(Joined),
+    /// The row is these adjacent rows of the same rig, each its lightest and heaviest
+    /// load, kg, merged and validated as one.
+    Merged(Vec<(f64, f64)>),
+    /// The row and the next `others` rows of the same rig were not merged: as one row,
+    /// over `range` (kg), their validation gave `verdict`.
+    NotMerged {
+        /// Rows after this one.
+        others: usize,
+        /// The merged range, kg.
+        range: (f64, f64),
+        /// Its validation's verdict.
+        verdict: Verdict,
+    },
+    /// The rig of the chart the design replaces, for these loads (kg), kept.
+    Kept(f64, f64),
+    /// The row trimmed to these loads (kg) around a kept rig.
+    Trimmed(f64, f64),
+}
+
+/// A row's loads in words: "900–933".
+fn kg(from: f64, to: f64) -> String {
+    format!("{}–{}", wording::mass(from), wording::mass(to))
+}
+
 fn pack_words(p: &PackRig) -> String {
     format!("{} ({})", wording::kn(p.thrust_kn), p.words())
 }
 
-/// What differs between the solver's rig and `rig`, one phrase a setting.
-pub fn changes(solver: &RiggingRow, rig: &RiggingRow) -> Vec<String> {
+impl fmt::Display for RowChange {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RowChange::Range {
+                row,
+                solver,
+                joined,
+            } => {
+                let within = row.0 >= solver.0 && row.1 <= solver.1;
+                write!(
+                    f,
+                    "loads {} kg {} {} {} kg",
+                    kg(row.0, row.1),
+                    if within { "cut from" } else { "reaching past" },
+                    if *joined {
+                        "the joined solver rows"
+                    } else {
+                        "the solver's row"
+                    },
+                    kg(solver.0, solver.1)
+                )
+            }
+            RowChange::Parachutes(a, b) => write!(f, "parachutes {} → {}", a.words(), b.words()),
+            RowChange::Primary(a, b) => {
+                write!(f, "primary {} → {}", pack_words(a), pack_words(b))
+            }
+            RowChange::Sustainer(a, b) => {
+                write!(f, "sustainer {} → {}", pack_words(a), pack_words(b))
+            }
+            RowChange::Probe(a, b) => write!(
+                f,
+                "probe {} → {} m",
+                wording::setting(*a),
+                wording::setting(*b)
+            ),
+            RowChange::Delay(a, b) => write!(
+                f,
+                "delay {} → {} s",
+                wording::setting(*a),
+                wording::setting(*b)
+            ),
+            RowChange::Joined(j) => write!(f, "{j}"),
+            RowChange::Merged(rows) => write!(
+                f,
+                "rows {} merged: the same rig, validated as one row",
+                rows.iter()
+                    .map(|&(a, b)| format!("{} kg", kg(a, b)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            RowChange::NotMerged {
+                others,
+                range,
+                verdict,
+            } => write!(
+                f,
+                "not merged with the next {others} row(s) of the same rig: as one row, {} kg, it was {} in its validation",
+                kg(range.0, range.1),
+                verdict.label()
+            ),
+            RowChange::Kept(a, b) => write!(
+                f,
+                "kept from the chart it replaces: its rig for {} kg, confirmed on this chart's stream",
+                kg(*a, *b)
+            ),
+            RowChange::Trimmed(a, b) => write!(
+                f,
+                "trimmed to {} kg around the kept rig of the chart it replaces",
+                kg(*a, *b)
+            ),
+        }
+    }
+}
+
+/// `changes` as `design.json` holds them: one phrase each.
+fn in_words<S: Serializer>(changes: &[RowChange], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_seq(changes.iter().map(RowChange::to_string))
+}
+
+/// What differs between the solver's rig and `rig`, one change a setting.
+pub fn changes(solver: &RiggingRow, rig: &RiggingRow) -> Vec<RowChange> {
     let mut out = Vec::new();
     if (solver.from_kg, solver.to_kg) != (rig.from_kg, rig.to_kg) {
-        let within = rig.from_kg >= solver.from_kg && rig.to_kg <= solver.to_kg;
-        out.push(format!(
-            "loads {}–{} kg {} the solver's row {}–{} kg",
-            wording::mass(rig.from_kg),
-            wording::mass(rig.to_kg),
-            if within { "cut from" } else { "reaching past" },
-            wording::mass(solver.from_kg),
-            wording::mass(solver.to_kg)
-        ));
+        out.push(RowChange::Range {
+            row: (rig.from_kg, rig.to_kg),
+            solver: (solver.from_kg, solver.to_kg),
+            joined: false,
+        });
     }
     if solver.parachutes != rig.parachutes {
-        out.push(format!(
-            "parachutes {} → {}",
-            solver.parachutes.words(),
-            rig.parachutes.words()
+        out.push(RowChange::Parachutes(
+            solver.parachutes.clone(),
+            rig.parachutes.clone(),
         ));
     }
     if solver.primary != rig.primary {
-        out.push(format!(
-            "primary {} → {}",
-            pack_words(&solver.primary),
-            pack_words(&rig.primary)
+        out.push(RowChange::Primary(
+            solver.primary.clone(),
+            rig.primary.clone(),
         ));
     }
     if solver.sustainer != rig.sustainer {
-        out.push(format!(
-            "sustainer {} → {}",
-            pack_words(&solver.sustainer),
-            pack_words(&rig.sustainer)
+        out.push(RowChange::Sustainer(
+            solver.sustainer.clone(),
+            rig.sustainer.clone(),
         ));
     }
     if solver.probe_length_m != rig.probe_length_m {
-        out.push(format!(
-            "probe {} → {} m",
-            wording::setting(solver.probe_length_m),
-            wording::setting(rig.probe_length_m)
-        ));
+        out.push(RowChange::Probe(solver.probe_length_m, rig.probe_length_m));
     }
     if solver.delay_s != rig.delay_s {
-        out.push(format!(
-            "delay {} → {} s",
-            wording::setting(solver.delay_s),
-            wording::setting(rig.delay_s)
-        ));
+        out.push(RowChange::Delay(solver.delay_s, rig.delay_s));
     }
     out
 }

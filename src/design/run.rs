@@ -17,11 +17,11 @@ use crate::design::floor::{join_narrow, Joined, RowFloor};
 use crate::design::held_back::HeldBack;
 use crate::design::options::{Catalog, Options};
 use crate::design::result::{
-    confirmation_cases, margins, BudgetStep, DesignedRow, Held, Row, SearchFigures, Spending,
+    confirmation_cases, margins, BudgetStep, DesignedRow, Held, Row, RowChange, SearchFigures,
+    Spending,
 };
 use crate::design::search::{Found, Outcome, Part, RowSearch};
 use crate::design::why;
-use crate::output::wording;
 use crate::solver::{RiggingRow, Tables};
 use crate::verdict::validate::{
     judgements, per_judgement_rate, row_loads, validate_rows, Claim, Plan, RowResult, Verdict,
@@ -227,8 +227,8 @@ pub fn design(
 }
 
 /// Every row of `rows` whose solver rig is one of `joins` (solver rows joined because
-/// one was narrower than the scale tells apart) says so, first; its other changes name
-/// the joined rows where they name the solver's row.
+/// one was narrower than the scale tells apart) says so, first, and the change of its
+/// range names the joined rows instead of the solver's row.
 fn name_joins(rows: &mut [Row], joins: &[Joined]) {
     for r in rows {
         let s = &r.design.solver_rig;
@@ -236,11 +236,13 @@ fn name_joins(rows: &mut [Row], joins: &[Joined]) {
             .iter()
             .find(|j| j.from_kg == s.from_kg && j.to_kg == s.to_kg)
         {
-            // The row's "solver rig" is the joined rows': say so where a phrase names it.
+            // The row's "solver rig" is the joined rows'.
             for c in &mut r.design.changes {
-                *c = c.replace("the solver's row ", "the joined solver rows ");
+                if let RowChange::Range { joined, .. } = c {
+                    *joined = true;
+                }
             }
-            r.design.changes.insert(0, j.words.clone());
+            r.design.changes.insert(0, RowChange::Joined(j.clone()));
         }
     }
 }
@@ -770,7 +772,9 @@ impl<'a> Designer<'a> {
                     return run;
                 }
                 let first = &run[0];
-                let to = run.last().map_or(first.result.row.to_kg, |l| l.result.row.to_kg);
+                let to = run
+                    .last()
+                    .map_or(first.result.row.to_kg, |l| l.result.row.to_kg);
                 let rig = RiggingRow {
                     to_kg: to,
                     ..first.result.row.clone()
@@ -783,12 +787,11 @@ impl<'a> Designer<'a> {
                     run[0].design.confirmation_cases += cases;
                     run[0].design.confirmations += 1;
                     let others = run.len() - 1;
-                    run[0].design.changes.push(format!(
-                        "not merged with the next {others} row(s) of the same rig: as one row, {}–{} kg, it was {} in its validation",
-                        wording::mass(rig.from_kg),
-                        wording::mass(rig.to_kg),
-                        result.verdict.label()
-                    ));
+                    run[0].design.changes.push(RowChange::NotMerged {
+                        others,
+                        range: (rig.from_kg, rig.to_kg),
+                        verdict: result.verdict,
+                    });
                     return run;
                 }
                 let mut spent = Spending::default();
@@ -806,16 +809,10 @@ impl<'a> Designer<'a> {
                         ..Spending::default()
                     },
                 );
-                design.changes.push(format!(
-                    "rows {} merged: the same rig, validated as one row",
+                design.changes.push(RowChange::Merged(
                     run.iter()
-                        .map(|r| format!(
-                            "{}–{} kg",
-                            wording::mass(r.result.row.from_kg),
-                            wording::mass(r.result.row.to_kg)
-                        ))
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                        .map(|r| (r.result.row.from_kg, r.result.row.to_kg))
+                        .collect(),
                 ));
                 design.split_tried = run.iter().any(|r| r.design.split_tried);
                 design.gathered = run.iter().any(|r| r.design.gathered);

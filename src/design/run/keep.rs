@@ -4,8 +4,7 @@
 use super::{Designer, Row};
 use crate::data::Criterion;
 use crate::design::result::Held;
-use crate::design::result::{margins, DesignedRow, SearchFigures, Spending};
-use crate::output::wording;
+use crate::design::result::{margins, DesignedRow, RowChange, SearchFigures, Spending};
 use crate::solver::RiggingRow;
 use crate::verdict::validate::{RowResult, Verdict};
 
@@ -199,11 +198,7 @@ impl Designer<'_> {
         };
         let again = self.confirm(&trimmed);
         let mut design = r.design.clone();
-        design.changes.push(format!(
-            "trimmed to {}–{} kg around the kept rig of the chart it replaces",
-            wording::mass(from),
-            wording::mass(to)
-        ));
+        design.changes.push(RowChange::Trimmed(from, to));
         design.verdict = again.verdict;
         design.margins = margins(&again, &self.judge.acceptance.criteria);
         Row {
@@ -255,10 +250,6 @@ fn kept_record(rig: &RiggingRow, result: &RowResult, criteria: &[Criterion]) -> 
             ..Spending::default()
         },
     );
-    back.changes.push(format!(
-        "kept from the chart it replaces: its rig for {}–{} kg, confirmed on this chart's stream",
-        wording::mass(rig.from_kg),
-        wording::mass(rig.to_kg)
-    ));
+    back.changes.push(RowChange::Kept(rig.from_kg, rig.to_kg));
     back
 }
