@@ -154,7 +154,7 @@ fn a_row_that_does_not_pass_names_the_bound_it_sits_on_and_how_it_fails() {
         assert!(
             h.bounds
                 .iter()
-                .any(|b| b.kind == BoundKind::SustainerWindowOnly),
+                .any(|b| b.kind() == BoundKind::SustainerWindowOnly),
             "{:?}",
             h.bounds
         );

@@ -2,6 +2,8 @@
 //! `design.json` ([`HeldBack`]), and the words the chart prints of it. The explainer
 //! that lands the rig and fills it in is [`crate::design::why`]; this is the record
 //! alone, so that the design's records ([`crate::design::result`]) need not import it.
+//! `held_back/bound.rs`: a bound of the design space the rig sits on ([`Bound`]), as
+//! the values that place it there.
 
 use serde::Serialize;
 
@@ -9,50 +11,13 @@ use crate::model::descent::{Landing, Regime};
 use crate::montecarlo::sampling::Var;
 use crate::output::wording;
 
+mod bound;
+
+pub use bound::{BandBound, Bound, BoundKind, LeftOut, Level, NextPack, Setting, WindowBound};
+
 /// Landings above the limit below which the mode of an exceedance is not named:
 /// fewer say too little about how the landings fail.
 pub const MIN_MODE_CASES: u64 = 10;
-
-/// A kind of bound of the design space.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum BoundKind {
-    /// The primary is the strongest pack the primary window allows the row.
-    PrimaryWindowTop,
-    /// The primary is the weakest pack the window allows.
-    PrimaryWindowBottom,
-    /// The primary is the only pack the window allows (both edges).
-    PrimaryWindowOnly,
-    /// The sustainer is the strongest pack the sustainer window allows the row.
-    SustainerWindowTop,
-    /// The sustainer is the weakest pack the window allows.
-    SustainerWindowBottom,
-    /// The sustainer is the only pack the window allows (both edges).
-    SustainerWindowOnly,
-    /// The cluster is the largest the descent-velocity band allows.
-    LargestCluster,
-    /// The cluster is the smallest the band allows.
-    SmallestCluster,
-    /// The probe length is an end of the probe range.
-    ProbeRangeEnd,
-    /// The probe length is an end of the chart's few probe lengths, inside the range.
-    ProbeBudget,
-    /// The delay is an end of the delay range.
-    DelayRangeEnd,
-    /// The delay is an end of the chart's few delays, inside the range.
-    DelayBudget,
-    /// The row cannot be cut into two rows the floor allows.
-    NarrowestRow,
-}
-
-/// A bound the row's rig sits on.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Bound {
-    /// Its kind.
-    pub kind: BoundKind,
-    /// In words, with the values.
-    pub words: String,
-}
 
 /// How a landing above the limit came about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -508,7 +473,7 @@ impl HeldBack {
         if self.bounds.is_empty() {
             vec!["no bound of the design space: its rig lies inside every window and range".into()]
         } else {
-            self.bounds.iter().map(|b| b.words.clone()).collect()
+            self.bounds.iter().map(Bound::to_string).collect()
         }
     }
 
