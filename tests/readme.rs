@@ -12,8 +12,8 @@
 //! and after it as it showed); read the diff before committing it.
 //!
 //! Not run: `bench`, whose numbers are the machine's, and `design --suggest`, which
-//! designs the failing loads again for each of 74 changes and pairs and its design
-//! takes a minute first (two to three minutes on a 2-core machine; tests/design.rs
+//! designs the failing loads again for each change and combination it tries (131
+//! trials on the embedded data, most of an hour on a 2-core machine; tests/design.rs
 //! runs suggestions on small catalogues).
 
 use std::path::Path;

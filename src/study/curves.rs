@@ -294,7 +294,7 @@ impl Report for CurveStudy {
                 c.label.clone(),
                 decimal(p.x, self.x_decimals),
                 decimal(p.temperature_k, 0),
-                v.cases.to_string(),
+                crate::output::wording::count(v.cases),
                 format!("{:.3} ± {:.4}", v.mean, v.mean_se),
             ];
             if x_is_t {
