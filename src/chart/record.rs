@@ -333,7 +333,7 @@ impl RecordFault {
         RecordFault(message.into())
     }
 
-    /// The same fault found at `place` ("rows[3]"): "rows[3]: …".
+    /// The same fault found at `place` (`rows[3]`): `rows[3]: …`.
     pub fn at(self, place: impl std::fmt::Display) -> RecordFault {
         RecordFault(format!("{place}: {}", self.0))
     }
