@@ -23,22 +23,9 @@ fn data_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("data")
 }
 
-/// A copy of the default data for loads of 2770–3061 kg (two solver rows: 4 × 9.8 m,
-/// 180 and 200 kN) with `edit` applied to `system.json`.
+/// The light data (2770–3061 kg) with `edit` applied to `system.json`.
 fn data_with(edit: impl FnOnce(&mut Value)) -> tempfile::TempDir {
-    let dir = tempfile::tempdir().expect("temp dir");
-    for name in FILES {
-        fs::copy(data_dir().join(name), dir.path().join(name)).expect("copy data file");
-    }
-    let path = dir.path().join("system.json");
-    let mut sys: Value =
-        serde_json::from_str(&fs::read_to_string(&path).expect("read")).expect("json");
-    sys["min_mass_kg"] = 2770.into();
-    sys["max_mass_kg"] = 3061.into();
-    sys["aggregate_presets"] = Value::Array(Vec::new());
-    edit(&mut sys);
-    fs::write(&path, serde_json::to_string_pretty(&sys).expect("json")).expect("write");
-    dir
+    common::light_data_with(edit)
 }
 
 fn plan(cases: u64, seed: u64, data: &Dataset) -> Plan {

@@ -5,7 +5,7 @@
 mod common;
 
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use retrorig::chart::model::Chart;
 use retrorig::data::Dataset;
@@ -18,23 +18,10 @@ use retrorig::plan::DropConditions;
 use retrorig::render::export::{CsvChart, Exporter, JsonValidation};
 use retrorig::solver::solve;
 use retrorig::verdict::validate::Verdict;
-use serde_json::Value;
 
 /// A copy of the default data for loads of 2770–3061 kg (two solver rows).
 fn light_data() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
-    for name in common::DATA_FILES {
-        fs::copy(root.join(name), dir.path().join(name)).expect("copy data file");
-    }
-    let path = dir.path().join("system.json");
-    let mut sys: Value =
-        serde_json::from_str(&fs::read_to_string(&path).expect("read")).expect("json");
-    sys["min_mass_kg"] = 2770.into();
-    sys["max_mass_kg"] = 3061.into();
-    sys["aggregate_presets"] = Value::Array(Vec::new());
-    fs::write(&path, serde_json::to_string_pretty(&sys).expect("json")).expect("write");
-    dir
+    common::light_data_with(|_| {})
 }
 
 fn run(args: &[&str]) -> std::process::Output {

@@ -151,3 +151,22 @@ pub fn motors_sum_n(pack: &PackRig) -> i64 {
         .map(|m| (m.thrust_kn * 1e3).round() as i64 * i64::from(m.count))
         .sum()
 }
+
+/// A copy of the default data for loads of 2770–3061 kg (two solver rows: 4 × 9.8 m,
+/// 180 and 200 kN), no aggregate presets, with `edit` applied to `system.json`.
+pub fn light_data_with(edit: impl FnOnce(&mut Value)) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+    for name in DATA_FILES {
+        std::fs::copy(root.join(name), dir.path().join(name)).expect("copy data file");
+    }
+    let path = dir.path().join("system.json");
+    let mut sys: Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).expect("read")).expect("json");
+    sys["min_mass_kg"] = 2770.into();
+    sys["max_mass_kg"] = 3061.into();
+    sys["aggregate_presets"] = Value::Array(Vec::new());
+    edit(&mut sys);
+    std::fs::write(&path, serde_json::to_string_pretty(&sys).expect("json")).expect("write");
+    dir
+}
