@@ -274,18 +274,22 @@ fn blessed_lines(shown: &[String], printed: &[String], stderr: &str) -> Vec<Stri
     out
 }
 
+/// The README and the pages it points to, in the order a reader follows them (their
+/// blocks run in one directory: they read the chart the README's `design` wrote).
+const README_AND_ITS_PAGES: [&str; 6] = [
+    "README.md",
+    "docs/design.md",
+    "docs/lookup.md",
+    "docs/plan.md",
+    "docs/data.md",
+    "docs/commands.md",
+];
+
 #[test]
 fn the_readme_shows_what_the_commands_print() {
     // The README first, then the pages it points to, in one directory: their blocks
     // read the chart the README's `design` wrote, as a reader following them does.
-    check(&[
-        "README.md",
-        "docs/design.md",
-        "docs/lookup.md",
-        "docs/plan.md",
-        "docs/data.md",
-        "docs/commands.md",
-    ]);
+    check(&README_AND_ITS_PAGES);
 }
 
 #[test]
@@ -471,18 +475,9 @@ fn number_style_faults(line: &str) -> Vec<&'static str> {
 
 #[test]
 fn every_shown_output_keeps_one_number_style() {
-    let files = [
-        "README.md",
-        "docs/design.md",
-        "docs/lookup.md",
-        "docs/plan.md",
-        "docs/data.md",
-        "docs/commands.md",
-        "docs/studies.md",
-        "docs/reliability.md",
-    ];
     let mut faults = Vec::new();
-    for file in files {
+    let more = ["docs/studies.md", "docs/reliability.md"];
+    for file in README_AND_ITS_PAGES.into_iter().chain(more) {
         for b in blocks(file) {
             for (k, line) in b.expected.iter().enumerate() {
                 // The `--set` line is the syntax a user types back, not prose.
