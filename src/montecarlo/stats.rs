@@ -10,11 +10,22 @@
 use serde::Serialize;
 
 /// Fixed-width histogram with under/overflow counters and the exact extremes.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// Its counts are held only over the bins between the lowest and the highest value
+/// recorded (with some room either side), grown when a value lands outside: a run's
+/// values fill a small part of the range its bins cover, and a run of a few thousand
+/// cases then neither allocates nor clears nor copies the whole range. Every bin
+/// outside holds zero; equality, quantiles and rebinning read it as the full range.
+#[derive(Debug, Clone)]
 pub struct Histogram {
     lo: f64,
     width: f64,
     inv_width: f64,
+    /// Bins the histogram covers.
+    bins: usize,
+    /// The first bin held.
+    start: usize,
+    /// Counts of bins `start..start + counts.len()`.
     counts: Vec<u32>,
     under: u64,
     over: u64,
@@ -23,6 +34,9 @@ pub struct Histogram {
     max: f64,
 }
 
+/// Bins held past a new value at least, either side, when the bins held grow.
+const ROOM: usize = 1024;
+
 impl Histogram {
     /// `bins` bins of `width` starting at `lo`.
     pub fn new(lo: f64, width: f64, bins: usize) -> Histogram {
@@ -30,7 +44,9 @@ impl Histogram {
             lo,
             width,
             inv_width: 1.0 / width,
-            counts: vec![0; bins],
+            bins,
+            start: 0,
+            counts: Vec::new(),
             under: 0,
             over: 0,
             n: 0,
@@ -63,18 +79,71 @@ impl Histogram {
         let k = (x - self.lo) * self.inv_width;
         if k < 0.0 {
             self.under += 1;
-        } else if let Some(c) = self.counts.get_mut(k as usize) {
+            return;
+        }
+        let i = k as usize;
+        if let Some(c) = self.counts.get_mut(i.wrapping_sub(self.start)) {
             *c += 1;
+        } else if i < self.bins {
+            self.hold(i, i + 1, ROOM.max(self.counts.len()));
+            self.counts[i - self.start] += 1;
         } else {
             self.over += 1;
         }
     }
 
+    /// Hold the bins `from..to` (within the range) as well, with `room` more either
+    /// side where the held bins grow that way.
+    #[cold]
+    fn hold(&mut self, from: usize, to: usize, room: usize) {
+        let end = self.start + self.counts.len();
+        let (start, stop) = if self.counts.is_empty() {
+            (
+                from.saturating_sub(room),
+                to.saturating_add(room).min(self.bins),
+            )
+        } else {
+            (
+                if from < self.start {
+                    from.saturating_sub(room)
+                } else {
+                    self.start
+                },
+                if to > end {
+                    to.saturating_add(room).min(self.bins)
+                } else {
+                    end
+                },
+            )
+        };
+        if start == self.start && stop == end {
+            return;
+        }
+        let mut counts = vec![0; stop - start];
+        if !self.counts.is_empty() {
+            counts[self.start - start..end - start].copy_from_slice(&self.counts);
+        }
+        self.start = start;
+        self.counts = counts;
+    }
+
+    /// The count of bin `i`.
+    fn bin(&self, i: usize) -> u32 {
+        self.counts
+            .get(i.wrapping_sub(self.start))
+            .copied()
+            .unwrap_or(0)
+    }
+
     /// Add another histogram of the same shape.
     pub(crate) fn merge(&mut self, other: &Histogram) {
-        debug_assert!(self.counts.len() == other.counts.len() && self.lo == other.lo);
-        for (a, b) in self.counts.iter_mut().zip(&other.counts) {
-            *a += *b;
+        debug_assert!(self.bins == other.bins && self.lo == other.lo);
+        if !other.counts.is_empty() {
+            self.hold(other.start, other.start + other.counts.len(), 0);
+            let at = other.start - self.start;
+            for (a, b) in self.counts[at..].iter_mut().zip(&other.counts) {
+                *a += *b;
+            }
         }
         self.under += other.under;
         self.over += other.over;
@@ -108,7 +177,7 @@ impl Histogram {
 
     /// Upper edge of the last bin (values at or above go to the overflow counter).
     pub fn upper(&self) -> f64 {
-        self.lo + self.width * self.counts.len() as f64
+        self.lo + self.width * self.bins as f64
     }
 
     /// Values recorded below the first bin or above the last.
@@ -125,7 +194,8 @@ impl Histogram {
             return out;
         }
         let scale = bins as f64 / (hi - lo);
-        for (i, &c) in self.counts.iter().enumerate() {
+        for (j, &c) in self.counts.iter().enumerate() {
+            let i = self.start + j;
             let centre = self.lo + self.width * (i as f64 + 0.5);
             let k = (centre - lo) * scale;
             if c > 0 && k >= 0.0 && centre <= hi {
@@ -144,6 +214,9 @@ impl Histogram {
             return out;
         }
         let n = self.n as f64;
+        // The bins below those held hold zero: the walk would pass them without
+        // adding to `cum` (it stops only at a bin that reaches the target, never at an
+        // empty one), so it starts at the first bin held.
         let mut cum = self.under as f64;
         let mut bin = 0usize;
         for &f in fractions {
@@ -169,11 +242,25 @@ impl Histogram {
                 continue;
             }
             let c = f64::from(self.counts[bin]).max(1.0);
-            let x = self.lo + self.width * (bin as f64 + (target - cum) / c);
+            let at = (self.start + bin) as f64;
+            let x = self.lo + self.width * (at + (target - cum) / c);
             // max/min, not clamp: never a panic, whatever was recorded.
             out.push(x.max(self.min).min(self.max));
         }
         out
+    }
+}
+
+impl PartialEq for Histogram {
+    /// Equal shapes and equal counts in every bin, however many of them each holds.
+    fn eq(&self, o: &Histogram) -> bool {
+        let held = |h: &Histogram| (h.start, h.start + h.counts.len());
+        let ((a, b), (c, d)) = (held(self), held(o));
+        let bins_equal = (a.min(c)..b.max(d)).all(|i| self.bin(i) == o.bin(i));
+        (self.lo, self.width, self.bins) == (o.lo, o.width, o.bins)
+            && (self.under, self.over, self.n) == (o.under, o.over, o.n)
+            && (self.min, self.max) == (o.min, o.max)
+            && bins_equal
     }
 }
 
@@ -534,6 +621,64 @@ mod tests {
         assert_eq!(h.rebin(2.5, 5.0, 1), vec![250]);
         assert_eq!(h.outside(), 0);
         assert_eq!(h.upper(), 10.0);
+    }
+
+    /// The quantile walk over every bin of the range, as the histogram read before it
+    /// held only some.
+    fn dense_quantiles(h: &Histogram, fractions: &[f64]) -> Vec<f64> {
+        let n = h.n as f64;
+        let (mut cum, mut bin, mut out) = (h.under as f64, 0usize, Vec::new());
+        for &f in fractions {
+            let target = (f * n).clamp(0.0, n);
+            if f <= 0.0 || target <= h.under as f64 {
+                out.push(h.min);
+                continue;
+            }
+            if f >= 1.0 {
+                out.push(h.max);
+                continue;
+            }
+            while bin < h.bins && cum + f64::from(h.bin(bin)) < target {
+                cum += f64::from(h.bin(bin));
+                bin += 1;
+            }
+            if bin >= h.bins {
+                out.push(h.max);
+                continue;
+            }
+            let c = f64::from(h.bin(bin)).max(1.0);
+            let x = h.lo + h.width * (bin as f64 + (target - cum) / c);
+            out.push(x.max(h.min).min(h.max));
+        }
+        out
+    }
+
+    #[test]
+    fn the_bins_held_grow_both_ways_and_read_as_the_whole_range() {
+        let mut h = Histogram::impact_velocity();
+        let mut parts = [Histogram::impact_velocity(), Histogram::impact_velocity()];
+        // Values far apart, each landing outside the bins held so far, then inside.
+        let xs = [
+            2.0, 2.05, 1.0, 25.0, -9.99, -12.0, 31.0, 2.0, 7.5, 0.0, 3.25, 3.25,
+        ];
+        for (i, &x) in xs.iter().enumerate() {
+            h.add(x);
+            parts[i % 2].add(x);
+        }
+        let [mut a, b] = parts;
+        a.merge(&b);
+        assert_eq!(a, h);
+        assert!(h.counts.len() < h.bins, "holds {} bins", h.counts.len());
+        assert_eq!((h.under, h.over, h.count()), (1, 1, 12));
+        let fractions: Vec<f64> = (0..=400).map(|i| f64::from(i) / 400.0).collect();
+        let (got, want) = (h.quantiles(&fractions), dense_quantiles(&h, &fractions));
+        for (g, w) in got.iter().zip(&want) {
+            assert_eq!(g.to_bits(), w.to_bits(), "{g} vs {w}");
+        }
+        // An empty histogram equals one that held bins and had none counted in them.
+        let mut e = Histogram::impact_velocity();
+        e.hold(10, 20, 0);
+        assert_eq!(e, Histogram::impact_velocity());
     }
 
     #[test]
