@@ -2,7 +2,7 @@
 //! temperature of the envelope, on random numbers the chart's validation never sees.
 //!
 //! A candidate is judged on the row's scenario ([`row_scenario`]) with the engine's
-//! sampling and landing ([`for_each_case`]) chunk by chunk, so that `n` cases here are
+//! sampling and landing ([`for_each_case_drawn`]) chunk by chunk, so that `n` cases here are
 //! exactly the `n` cases [`crate::montecarlo::engine::simulate`] would run with the same seed;
 //! only the exceedance of the criteria's limits is counted (the search needs nothing
 //! else, and the histograms of a full run would cost more than a small run's landings).
@@ -17,7 +17,8 @@
 use crate::data::LoadCriterion;
 use crate::data::{Acceptance, Environment};
 use crate::model::descent::{Conditions, SlopeForm};
-use crate::montecarlo::engine::{for_each_case, RunPlan, CHUNK};
+use crate::montecarlo::draws::DrawCache;
+use crate::montecarlo::engine::{for_each_case_drawn, RunPlan, CHUNK};
 use crate::montecarlo::sampling::{Design, LhsBuffer, Scenario, Var};
 use crate::montecarlo::streams::Stream;
 use crate::solver::RiggingRow;
@@ -186,18 +187,29 @@ impl RigKey {
 /// free one, a part after its row — continues them instead of counting its cases
 /// again. No two searches running at once share a key (they design disjoint mass
 /// ranges), so what a search finds here does not depend on the thread count.
+///
+/// It keeps the chunks' standard draws as well ([`TallyCache::draws`]): the rigs of a
+/// row differ in their parameters, not in their streams.
 #[derive(Debug, Default)]
-pub struct TallyCache(std::sync::Mutex<std::collections::HashMap<RigKey, Vec<Tally>>>);
+pub struct TallyCache {
+    tallies: std::sync::Mutex<std::collections::HashMap<RigKey, Vec<Tally>>>,
+    draws: DrawCache,
+}
 
 impl TallyCache {
     /// The counts of `key`, if any search has made them.
     pub fn get(&self, key: &RigKey) -> Option<Vec<Tally>> {
-        self.0.lock().ok()?.get(key).cloned()
+        self.tallies.lock().ok()?.get(key).cloned()
+    }
+
+    /// The chunks' standard draws the searches of this design share.
+    pub fn draws(&self) -> &DrawCache {
+        &self.draws
     }
 
     /// Keep `tallies` as the counts of `key` (they only ever grow).
     pub fn put(&self, key: RigKey, tallies: &[Tally]) {
-        if let Ok(mut m) = self.0.lock() {
+        if let Ok(mut m) = self.tallies.lock() {
             let keep = m.get(&key).is_none_or(|old| {
                 old.iter()
                     .zip(tallies)
@@ -228,6 +240,9 @@ pub struct Judge<'a> {
     /// Error rate of the search's sequential tests (the chart's per-judgement rate:
     /// what passes here is what the confirmation is likely to pass).
     pub error_rate: f64,
+    /// The chunks' standard draws kept for the next rig (the same counts with or
+    /// without; with them, each row's streams are drawn once for all its rigs).
+    pub draws: Option<&'a DrawCache>,
 }
 
 /// A row's rig under evaluation: its scenario and its conditions at each temperature.
@@ -378,7 +393,8 @@ impl Judge<'_> {
         let chunk = CHUNK as u64;
         let count = |k: u64, len: usize, buf: &mut LhsBuffer| {
             let mut c = Counts::zero(limits.len());
-            for_each_case(&trial.scenario, &cond, &plan, k, len, buf, |s, l| {
+            let draws = self.draws;
+            for_each_case_drawn(&trial.scenario, &cond, &plan, k, len, draws, buf, |s, l| {
                 // The measured weight, as rows are chosen (see MASS_SLICES).
                 let m = s.0[Var::Mass.index()];
                 let slice =
@@ -430,7 +446,7 @@ impl Judge<'_> {
         let count = |k: u64, len: usize, buf: &mut LhsBuffer| {
             let mut above = vec![0u64; limits.len()];
             let mut n = 0u64;
-            for_each_case(scenario, cond, &plan, k, len, buf, |_, l| {
+            for_each_case_drawn(scenario, cond, &plan, k, len, self.draws, buf, |_, l| {
                 n += 1;
                 for (a, &lim) in above.iter_mut().zip(limits) {
                     *a += u64::from(l.vi > lim);
@@ -541,6 +557,7 @@ mod tests {
             slope_form: SlopeForm::Corrected,
             seed: search_seed(seed),
             error_rate: 0.025,
+            draws: None,
         }
     }
 

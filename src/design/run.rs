@@ -438,6 +438,7 @@ impl<'a> Designer<'a> {
                 slope_form: plan.slope_form,
                 seed: search_seed(plan.seed),
                 error_rate: plan.error_rate,
+                draws: Some(cache.draws()),
             },
             catalog: Catalog::new(
                 &data.catalogue,

@@ -18,8 +18,11 @@ use std::sync::{Mutex, PoisonError};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::model::descent::{land_batch, Conditions, Landing, LandingBatch, Regime};
-use crate::montecarlo::sampling::{for_each_batch, Design, LhsBuffer, Sample, Scenario};
+use crate::model::descent::{land_batch, Conditions, Landing, LandingBatch, Regime, BATCH};
+use crate::montecarlo::draws::DrawCache;
+use crate::montecarlo::sampling::{
+    for_each_batch, Design, LhsBuffer, Sample, SampleBatch, Scenario,
+};
 use crate::montecarlo::stats::{wilson95, Distribution, Histogram, Moments, PowerSums};
 
 /// Cases per chunk: the unit of seeding, of Latin hypercube stratification and of
@@ -201,6 +204,37 @@ pub fn for_each_case(
             }
         },
     );
+}
+
+/// [`for_each_case`], on the standard draws `draws` keeps where it can: the random
+/// design in whole batches (the same cases, bit for bit; see
+/// [`crate::montecarlo::draws`]). Without a cache, or for a Latin hypercube or a chunk
+/// that ends inside a batch, the chunk's streams are drawn as [`for_each_case`] does.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn for_each_case_drawn(
+    scenario: &Scenario,
+    cond: &Conditions,
+    plan: &RunPlan,
+    chunk: u64,
+    len: usize,
+    draws: Option<&DrawCache>,
+    buf: &mut LhsBuffer,
+    mut f: impl FnMut(&Sample, &Landing),
+) {
+    let Some(cache) = draws.filter(|_| plan.design == Design::Random && len % BATCH == 0) else {
+        return for_each_case(scenario, cond, plan, chunk, len, buf, f);
+    };
+    let kept = cache.get(scenario, plan.seed, chunk, len / BATCH);
+    let mut samples = SampleBatch::default();
+    let mut landed = LandingBatch::default();
+    for b in 0..len / BATCH {
+        kept.fill(b, scenario, &mut samples);
+        land_batch(&samples.cases(scenario), cond, &mut landed);
+        for i in 0..samples.len() {
+            f(&samples.get(i), &landed.get(i));
+        }
+    }
 }
 
 /// Per-worker integer tallies of a run.

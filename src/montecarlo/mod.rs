@@ -2,6 +2,7 @@
 //! ([`sampling`], changed by [`overrides`]), the chunked thread-count-independent runs
 //! ([`engine`]) and the bounded-memory statistics they fold into ([`stats`]).
 
+pub mod draws;
 pub mod engine;
 pub mod overrides;
 pub mod rng;

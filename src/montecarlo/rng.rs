@@ -117,31 +117,55 @@ impl Streams {
     #[inline]
     pub(crate) fn fill_uniform(&mut self, out: &mut [f64], min: f64, max: f64) {
         let width = max - min;
+        self.fill_uniform_with(out, |u| min + width * u);
+    }
+
+    /// Fill `out` with U itself, uniform on [0, 1): the draws [`Streams::fill_uniform`]
+    /// scales, from the same bits (its `min + (max − min)·U` of these is its output).
+    #[inline]
+    pub(crate) fn fill_unit(&mut self, out: &mut [f64]) {
+        self.fill_uniform_with(out, |u| u);
+    }
+
+    #[inline(always)]
+    fn fill_uniform_with(&mut self, out: &mut [f64], f: impl Fn(f64) -> f64) {
         let mut it = out.chunks_exact_mut(LANES);
         for block in &mut it {
             let bits = self.next4();
             for (x, b) in block.iter_mut().zip(bits) {
-                *x = min + width * unit(b);
+                *x = f(unit(b));
             }
         }
         for x in it.into_remainder() {
-            *x = min + width * self.uniform();
+            *x = f(self.uniform());
         }
     }
 
     /// Fill `out` with `mean + sd·Z`, Z standard normal.
     #[inline]
     pub fn fill_normal(&mut self, out: &mut [f64], mean: f64, sd: f64) {
+        self.fill_normal_with(out, |z| mean + sd * z);
+    }
+
+    /// Fill `out` with Z itself, standard normal: the draws [`Streams::fill_normal`]
+    /// scales, from the same bits (its `mean + sd·Z` of these is its output).
+    #[inline]
+    pub(crate) fn fill_std_normal(&mut self, out: &mut [f64]) {
+        self.fill_normal_with(out, |z| z);
+    }
+
+    #[inline(always)]
+    fn fill_normal_with(&mut self, out: &mut [f64], f: impl Fn(f64) -> f64) {
         let z = &*ZIGGURAT;
         let mut it = out.chunks_exact_mut(LANES);
         for block in &mut it {
             let bits = self.next4();
             for (x, b) in block.iter_mut().zip(bits) {
-                *x = mean + sd * z.draw(b, &mut self.spare);
+                *x = f(z.draw(b, &mut self.spare));
             }
         }
         for x in it.into_remainder() {
-            *x = mean + sd * self.normal();
+            *x = f(self.normal());
         }
     }
 

@@ -481,6 +481,12 @@ impl Scenario {
         }
     }
 
+    /// The distributions as the random design draws them, in [`Var::index`] order (the
+    /// thrusts' as their models hold them).
+    pub(crate) fn dists_in_order(&self) -> &[Dist; N_VARS] {
+        &self.dists
+    }
+
     /// The physical range of the values of `v` in this scenario (for the thrusts: the
     /// ratio's range in aggregate mode, the factor's in pack mode).
     pub fn range(&self, v: Var) -> Range {
@@ -733,7 +739,7 @@ pub(crate) fn for_each_batch(
 /// (it is then its mean, 0, exactly). The report's 14 variables always draw, constant or
 /// not, so that their streams are what they were.
 #[inline(always)]
-fn silent(v: Var, d: &Dist) -> bool {
+pub(crate) fn silent(v: Var, d: &Dist) -> bool {
     v == Var::WeighingError && d.sd() == 0.0
 }
 
