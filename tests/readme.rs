@@ -436,6 +436,7 @@ fn number_style_faults(line: &str) -> Vec<&'static str> {
                 i += 1;
             }
             let whole = i - start;
+            let mut decimals = false;
             if chars.get(i) == Some(&'.') {
                 let frac = (i + 1..chars.len())
                     .take_while(|&k| chars[k].is_ascii_digit())
@@ -443,7 +444,16 @@ fn number_style_faults(line: &str) -> Vec<&'static str> {
                 if frac >= 7 {
                     faults.push("a float's artefact");
                 }
+                decimals = frac > 0;
                 i += 1 + frac;
+            }
+            // A number with decimals is a quantity whatever follows it (a table's
+            // cell has its unit in the header): 2974.9 is never an id or a year. A
+            // value after `=` is the syntax a user types back.
+            let typed = start > 0 && chars[start - 1] == '=';
+            if decimals && whole >= 4 && !typed {
+                faults.push("thousands not grouped");
+                continue;
             }
             let rest: String = chars[i..].iter().collect();
             let unit = rest
@@ -503,6 +513,10 @@ fn the_number_style_check_sees_each_fault() {
     assert_eq!(
         number_style_faults("(min mass 1364 kg)"),
         ["thousands not grouped"]
+    );
+    assert_eq!(
+        number_style_faults("M  kg  2974.9 ± 0.59  2650.0"),
+        ["thousands not grouped", "thousands not grouped"]
     );
     assert_eq!(
         number_style_faults("x = 0.30000000000000004"),

@@ -338,17 +338,16 @@ pub fn criterion(limit_mps: f64, max_fraction: f64) -> String {
     )
 }
 
-/// `x` with `decimals` digits and a real minus sign (U+2212), for a person's table
-/// (a CSV keeps the ASCII hyphen), or `—` when it is not a finite number (a cell of a
-/// statistic that a run could not estimate).
+/// `x` with `decimals` digits, thousands grouped and a real minus sign (U+2212), for a
+/// person's table (a CSV keeps the plain number), or `—` when it is not a finite number
+/// (a cell of a statistic that a run could not estimate): "1,364", "−2.299". A value
+/// that rounds to zero has no sign: "0.000", not "−0.000".
 pub(crate) fn decimal(x: f64, decimals: usize) -> String {
     if !x.is_finite() {
         return "—".to_string();
     }
-    let s = format!("{x:.decimals$}");
+    let s = thousands(x, decimals);
     match s.strip_prefix('-') {
-        // A value that rounds to zero has no sign: "0.000", not "−0.000".
-        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
         Some(rest) => format!("\u{2212}{rest}"),
         None => s,
     }
@@ -498,6 +497,8 @@ mod tests {
         assert_eq!(decimal(2.5, 2), "2.50");
         assert_eq!(decimal(-0.2316, 3), "\u{2212}0.232");
         assert_eq!(decimal(-0.0001, 3), "0.000");
+        assert_eq!(decimal(1364.0, 0), "1,364");
+        assert_eq!(decimal(-2974.5, 1), "\u{2212}2,974.5");
         assert_eq!(with_sign(-2.2991, 3), "\u{2212}2.299");
         assert_eq!(with_sign(0.01234, 4), "+0.0123");
     }

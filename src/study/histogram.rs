@@ -344,12 +344,12 @@ fn histogram_panel(q: &QuantityHistogram, cases: u64, i: usize) -> PlotSpec {
     let d = decimals(q);
     let mut spec = PlotSpec::new(
         &format!(
-            "{}: mean {}, σ {}, g1 {:.2}, g2 {:.2}",
+            "{}: mean {}, σ {}, g1 {}, g2 {}",
             q.name,
             decimal(q.mean, d),
             decimal(q.std, d),
-            q.skewness,
-            q.excess_kurtosis
+            decimal(q.skewness, 2),
+            decimal(q.excess_kurtosis, 2)
         ),
         &format!("{}, {}", q.name, q.unit),
         "Cases, %",

@@ -8,14 +8,22 @@ use super::curves::{Curve, CurvePoint, CurveStudy};
 use super::{vi_point, Budget};
 use crate::montecarlo::overrides::{OverrideError, SweepSpec};
 use crate::montecarlo::sampling::{Dist, Scenario};
+use crate::output::wording::signed;
 
-/// "uniform 2650–3300 (mean 2975, σ 187.6)" or "normal, mean 3.42, σ 0.029".
+/// "uniform 2,650–3,300, mean 2,975, σ 187.6388" or "normal, mean 3.42, σ 0.029".
 fn describe(d: Dist) -> String {
+    let n = |v: f64| signed(v, 4);
     match d {
         Dist::Uniform { min, max } => {
-            format!("uniform {min}–{max}, mean {:.4}, σ {:.4}", d.mean(), d.sd())
+            format!(
+                "uniform {}–{}, mean {}, σ {}",
+                n(min),
+                n(max),
+                n(d.mean()),
+                n(d.sd())
+            )
         }
-        Dist::Normal { mean, sd } => format!("normal, mean {mean:.4}, σ {sd:.4}"),
+        Dist::Normal { mean, sd } => format!("normal, mean {}, σ {}", n(mean), n(sd)),
     }
 }
 

@@ -339,6 +339,8 @@ mod tests {
         }
         assert_eq!(TickFormat::default().format_log(0.5), "");
         assert_eq!(TickFormat::default().format_log(-2.0), "0.01");
+        assert_eq!(TickFormat::default().format_log(4.0), "10,000");
+        assert_eq!(TickFormat::default().format(2700.0), "2,700.0");
     }
 
     /// The `(x, y)` of each text element of an SVG whose text is `text`.

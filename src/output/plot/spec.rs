@@ -196,7 +196,8 @@ impl ReferenceLine {
 pub struct TickFormat {
     /// Digits after the decimal point.
     pub decimals: usize,
-    /// Group thousands with commas (1,234).
+    /// Group thousands with commas (1,234): on by default, as every number a person
+    /// reads is.
     pub thousands: bool,
     /// Appended to every tick label, e.g. " %".
     pub suffix: String,
@@ -206,7 +207,7 @@ impl Default for TickFormat {
     fn default() -> Self {
         Self {
             decimals: 1,
-            thousands: false,
+            thousands: true,
             suffix: String::new(),
         }
     }
@@ -261,7 +262,13 @@ impl TickFormat {
             return String::new();
         }
         let decimals = if k < 0.0 { (-k) as usize } else { 0 };
-        format!("{:.*}{}", decimals, 10f64.powf(k), self.suffix)
+        let x = 10f64.powf(k);
+        let text = if self.thousands {
+            thousands(x, decimals)
+        } else {
+            format!("{x:.decimals$}")
+        };
+        format!("{text}{}", self.suffix)
     }
 }
 
