@@ -16,7 +16,7 @@ use retrorig::data::{Criterion, JudgedOn};
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::sampling::Design;
 use retrorig::solver::solve;
-use retrorig::verdict::validate::{validate_rows, Plan, Verdict};
+use retrorig::verdict::validate::{validate_rows, ValidationPlan, Verdict};
 use serde_json::Value;
 
 mod common;
@@ -475,8 +475,8 @@ fn the_default_chart_pdf_reads_back_with_every_row_in_both_units() {
     assert!(text.matches("retrorig 0.").count() >= pages);
 }
 
-fn small_plan(cases: u64, max_cases: u64) -> Plan {
-    Plan {
+fn small_plan(cases: u64, max_cases: u64) -> ValidationPlan {
+    ValidationPlan {
         estimator: retrorig::verdict::validate::Estimator::Plain,
         cases,
         max_cases,
@@ -500,7 +500,7 @@ fn each_validation_outcome_pass_fail_and_undecided() {
         max_fraction,
         judged_on: JudgedOn::UpperBound,
     };
-    let run = |acc: &retrorig::data::Acceptance, plan: &Plan| {
+    let run = |acc: &retrorig::data::Acceptance, plan: &ValidationPlan| {
         validate_rows(&data.scenario, rows, &sys.environment, acc, plan, &|| {})
     };
     // Pass: the rows exceed in tens of percent at most, far below 99 %.

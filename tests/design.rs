@@ -13,7 +13,7 @@ use retrorig::design::run::{design, Budget, Designed};
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::sampling::Design;
 use retrorig::solver::{pack_rig, parachute_clusters, solve, standard_v0, v0_in_band, Tables};
-use retrorig::verdict::validate::{row_loads, validate_rows, Plan, Verdict};
+use retrorig::verdict::validate::{row_loads, validate_rows, ValidationPlan, Verdict};
 use serde_json::Value;
 
 mod common;
@@ -28,8 +28,8 @@ fn data_with(edit: impl FnOnce(&mut Value)) -> tempfile::TempDir {
     common::light_data_with(edit)
 }
 
-fn plan(cases: u64, seed: u64, data: &Dataset) -> Plan {
-    Plan {
+fn plan(cases: u64, seed: u64, data: &Dataset) -> ValidationPlan {
+    ValidationPlan {
         estimator: retrorig::verdict::validate::Estimator::Plain,
         cases,
         max_cases: 16 * cases,

@@ -12,7 +12,7 @@ use crate::design::result::{BudgetRecord, DesignReport, Totals};
 use crate::design::run::{Budget, Designed};
 use crate::output::wording;
 use crate::render::export::{ExportError, Exporter};
-use crate::verdict::validate::Plan;
+use crate::verdict::validate::ValidationPlan;
 
 /// A record a design writes beside the chart as pretty JSON: `design.json` (the
 /// [`DesignReport`]), `suggestions.json` (the [`crate::suggest::Suggestions`]).
@@ -42,7 +42,7 @@ impl<T: Serialize> Exporter for JsonFile<'_, T> {
 pub fn assemble(
     data: &Dataset,
     tables: &crate::solver::Tables,
-    plan: &Plan,
+    plan: &ValidationPlan,
     budget: &Budget,
     designed: Designed,
     templates: &[crate::chart::model::FileHash],

@@ -25,7 +25,8 @@ use crate::design::search::{Found, Outcome, Part, RowSearch};
 use crate::design::why;
 use crate::solver::{RiggingRow, Tables};
 use crate::verdict::validate::{
-    judgements, per_judgement_rate, row_loads, validate_rows, Claim, Plan, RowResult, Verdict,
+    judgements, per_judgement_rate, row_loads, validate_rows, Claim, RowResult, ValidationPlan,
+    Verdict,
 };
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -97,7 +98,7 @@ pub struct Designed {
 impl Designed {
     /// The claim of the designed chart: its judgements, and all those made on its
     /// random numbers.
-    pub fn claim(&self, data: &Dataset, plan: &Plan) -> Claim {
+    pub fn claim(&self, data: &Dataset, plan: &ValidationPlan) -> Claim {
         let acc = &data.catalogue.system().acceptance;
         Claim::new(
             acc,
@@ -111,7 +112,7 @@ impl Designed {
 
     /// Judgements made on the chart's random numbers: every confirmed load's, at
     /// every temperature of `plan` and criterion of `acc` the test decides.
-    fn judgements_made(&self, acc: &crate::data::Acceptance, plan: &Plan) -> u64 {
+    fn judgements_made(&self, acc: &crate::data::Acceptance, plan: &ValidationPlan) -> u64 {
         judgements(acc, 1, plan.temperatures_k.len()) * self.loads_confirmed
     }
 
@@ -128,7 +129,7 @@ impl Designed {
 /// Everything a design reads.
 pub struct Designer<'a> {
     data: &'a Dataset,
-    plan: &'a Plan,
+    plan: &'a ValidationPlan,
     /// Loads confirmed so far (any thread): every load of every confirmation.
     loads_confirmed: AtomicU64,
     budget: Budget,
@@ -156,7 +157,7 @@ pub struct Designer<'a> {
 pub fn design(
     data: &Dataset,
     tables: &Tables,
-    plan: &Plan,
+    plan: &ValidationPlan,
     budget: Budget,
     previous: Option<&[(RiggingRow, Verdict)]>,
     progress: &(dyn Fn() + Sync),
@@ -255,7 +256,7 @@ fn name_joins(rows: &mut [Row], joins: &[Joined]) {
 /// the space (the field sets `whole`, the chart's settings) its rig sits on, how it
 /// fails at the criterion and temperature of its least margin, its braking at the two
 /// ends of the temperature range, and, where no bound held it, its primary families.
-fn explain(data: &Dataset, plan: &Plan, whole: &Held, designed: &mut Designed) {
+fn explain(data: &Dataset, plan: &ValidationPlan, whole: &Held, designed: &mut Designed) {
     let sys = data.catalogue.system();
     let catalog = Catalog::new(
         &data.catalogue,
@@ -343,14 +344,14 @@ fn all_pass(rows: &[Row]) -> bool {
 /// shared among all the judgements made on the chart's random numbers — the same
 /// tests, continued on the same cases (the looks are free), so a row whose test has
 /// not yet reached the stricter threshold runs more cases or becomes UNDECIDED.
-fn for_the_chart(data: &Dataset, plan: &Plan, mut designed: Designed) -> Designed {
+fn for_the_chart(data: &Dataset, plan: &ValidationPlan, mut designed: Designed) -> Designed {
     let sys = data.catalogue.system();
     let acc = &sys.acceptance;
     let rate = per_judgement_rate(acc, designed.judgements_made(acc, plan));
     if rate == plan.error_rate {
         return designed;
     }
-    let strict = Plan {
+    let strict = ValidationPlan {
         error_rate: rate,
         ..plan.clone()
     };
@@ -387,7 +388,7 @@ pub fn design_ranges(
     data: &Dataset,
     tables: &Tables,
     ranges: &[(f64, f64)],
-    plan: &Plan,
+    plan: &ValidationPlan,
     budget: Budget,
     held: &Held,
     progress: &(dyn Fn() + Sync),
@@ -417,7 +418,7 @@ pub fn design_ranges(
 impl<'a> Designer<'a> {
     fn new(
         data: &'a Dataset,
-        plan: &'a Plan,
+        plan: &'a ValidationPlan,
         budget: Budget,
         settings: &Held,
         cache: &'a TallyCache,

@@ -6,7 +6,7 @@ use crate::design::run::Budget;
 use crate::model::descent::SlopeForm;
 use crate::montecarlo::engine::RunPlan;
 use crate::montecarlo::sampling::Design;
-use crate::verdict::validate::{whole_batches, Estimator, Plan};
+use crate::verdict::validate::{whole_batches, Estimator, ValidationPlan};
 
 /// Cases per row and temperature at the first look when no count is given: two whole
 /// chunks.
@@ -59,8 +59,8 @@ impl Cases {
 
     /// The validation plan over the envelope temperatures of `system`, each judgement
     /// at the data's error rate (a chart whose claim covers the whole chart sets
-    /// [`Plan::error_rate`] once it knows its judgements).
-    pub fn validation_plan(&self, system: &System) -> Plan {
+    /// [`ValidationPlan::error_rate`] once it knows its judgements).
+    pub fn validation_plan(&self, system: &System) -> ValidationPlan {
         let first = match self.estimator {
             Estimator::Plain => DEFAULT_ROW_CASES,
             Estimator::Tail => DEFAULT_TAIL_FIRST_CASES,
@@ -83,9 +83,9 @@ impl Cases {
 /// The validation plan of `run` (cases, seed, sampling) with the case cap `max_cases`
 /// (default 16 × the cases), both rounded up to whole batches where looks fall, over
 /// the envelope temperatures of `system`, with the plain estimator.
-pub fn row_plan(run: &RunPlan, max_cases: Option<u64>, system: &System) -> Plan {
+pub fn row_plan(run: &RunPlan, max_cases: Option<u64>, system: &System) -> ValidationPlan {
     let cases = whole_batches(run.cases);
-    Plan {
+    ValidationPlan {
         estimator: Estimator::Plain,
         cases,
         max_cases: whole_batches(max_cases.unwrap_or(cases.saturating_mul(16)).max(cases)),

@@ -10,7 +10,7 @@ use crate::data::Dataset;
 use crate::render::layout::{Layout, LayoutError};
 use crate::render::pdf::check_layout;
 use crate::solver::Tables;
-use crate::verdict::validate::{self, validate_rows, Claim, Plan};
+use crate::verdict::validate::{self, validate_rows, Claim, ValidationPlan};
 
 /// The templates of `dir`, or the embedded ones, checked as far as they can be before a
 /// chart exists (every glyph, the notes' room: [`check_layout`]), so that a bad template
@@ -30,7 +30,7 @@ pub fn templates(dir: Option<&Path>) -> Result<Layout, LayoutError> {
 /// The validation plan of a chart of the solver's rigs: `cases` over the data's
 /// temperatures, each judgement at the share of the chart's error rate that the
 /// judgements the chart makes leave it, and how many judgements that is.
-pub fn chart_plan(data: &Dataset, tables: &Tables, cases: &Cases) -> (Plan, u64) {
+pub fn chart_plan(data: &Dataset, tables: &Tables, cases: &Cases) -> (ValidationPlan, u64) {
     let system = data.catalogue.system();
     let mut plan = cases.validation_plan(system);
     let loads = validate::loads_judged(

@@ -12,7 +12,7 @@ use crate::design::run::{design, Budget, Designed};
 use crate::solver::{RiggingRow, Tables};
 use crate::suggest::Trial;
 use crate::suggest::{suggest, suggested_chart, Change, ChangeError, Suggested, Suggestions};
-use crate::verdict::validate::{Plan, Verdict};
+use crate::verdict::validate::{ValidationPlan, Verdict};
 
 /// One design of `data`'s catalogue, solved as `tables`, with `cases`.
 pub struct DesignJob<'a> {
@@ -21,7 +21,7 @@ pub struct DesignJob<'a> {
     /// Its solved tables.
     pub tables: &'a Tables,
     /// Its validation plan (the confirmations' cases, the chart's seed).
-    pub plan: Plan,
+    pub plan: ValidationPlan,
     /// The search's budget, following the first look's cases.
     pub budget: Budget,
     /// The template files the chart will be laid out with (its provenance).

@@ -34,7 +34,7 @@ use crate::montecarlo::sampling::{Design, Scenario, Var};
 use crate::solver::RiggingRow;
 use crate::verdict::validate::{
     judgements, per_judgement_rate, row_loads, row_scenario, validate_loads, validate_scenario,
-    Deciding, Estimator, Plan, RowResult, Verdict,
+    Deciding, Estimator, RowResult, ValidationPlan, Verdict,
 };
 
 pub use conditions::{
@@ -250,7 +250,7 @@ pub fn plan_rig(
     } = drop;
     let (scenario, overrides) = drop_scenario(base, rig, env, conds, loads)?;
     let temperatures_k = conds.temperatures(env);
-    let plan = Plan {
+    let plan = ValidationPlan {
         estimator: settings.estimator,
         cases: settings.cases,
         max_cases: settings.max_cases,

@@ -19,7 +19,7 @@ use crate::design::result::Held;
 use crate::design::run::{Budget, Designed};
 use crate::montecarlo::streams::Stream;
 use crate::solver::Tables;
-use crate::verdict::validate::{Plan, Verdict};
+use crate::verdict::validate::{ValidationPlan, Verdict};
 
 mod change;
 mod combine;
@@ -177,7 +177,7 @@ pub struct Suggested {
     /// Its tables.
     pub tables: Tables,
     /// The plan of its chart (a chart seed of its own, [`suggestion_seed`]).
-    pub plan: Plan,
+    pub plan: ValidationPlan,
     /// Its design.
     pub designed: Designed,
 }
@@ -200,7 +200,7 @@ pub fn suggest(
     data: &Dataset,
     tables: &Tables,
     designed: &Designed,
-    plan: &Plan,
+    plan: &ValidationPlan,
     budget: Budget,
     progress: &(dyn Fn(&Trial) + Sync),
 ) -> Suggestions {
@@ -280,7 +280,7 @@ struct Trials<'a> {
     /// The loads of the rows that do not pass.
     ranges: &'a [(f64, f64)],
     /// The chart's plan (each trial confirms on a seed of its own).
-    plan: &'a Plan,
+    plan: &'a ValidationPlan,
     budget: Budget,
     /// The chart's field settings.
     held: &'a Held,
@@ -294,7 +294,7 @@ impl Trials<'_> {
     /// Try `changes` together on the failing loads, confirmed on a stream of the
     /// trial's own ([`trial_seed`]): whether they certify every failing row.
     fn run(&mut self, changes: Vec<Change>) -> bool {
-        let trial_plan = Plan {
+        let trial_plan = ValidationPlan {
             seed: trial_seed(self.plan.seed, self.made.len()),
             ..self.plan.clone()
         };
@@ -448,7 +448,7 @@ pub fn suggested_chart(
     files: &DataFiles,
     data: &Dataset,
     tables: &Tables,
-    plan: &Plan,
+    plan: &ValidationPlan,
     budget: Budget,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Suggested, ChangeError> {
@@ -460,7 +460,7 @@ pub fn suggested_chart(
         &[("not_for_rigging", not_for_rigging(changes).into())],
     )?;
     let (data, tables) = read_solved(&files, tables.min_mass_kg)?;
-    let plan = Plan {
+    let plan = ValidationPlan {
         seed: suggestion_seed(plan.seed),
         ..plan.clone()
     };

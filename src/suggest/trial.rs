@@ -12,7 +12,7 @@ use crate::design::run::{design_ranges, Budget};
 use crate::montecarlo::rng::mix64;
 use crate::montecarlo::streams::Stream;
 use crate::solver::{solve, Tables};
-use crate::verdict::validate::{Plan, Verdict};
+use crate::verdict::validate::{ValidationPlan, Verdict};
 
 /// A row the design could not pass.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -90,7 +90,7 @@ pub(super) fn read_solved(
 /// budget and field settings.
 pub(super) struct Loads<'a> {
     pub(super) ranges: &'a [(f64, f64)],
-    pub(super) plan: &'a Plan,
+    pub(super) plan: &'a ValidationPlan,
     pub(super) budget: Budget,
     pub(super) held: &'a Held,
 }

@@ -7,7 +7,7 @@ use crate::data::Dataset;
 use crate::design::eval::TallyCache;
 use crate::design::result::{BudgetStep, Held};
 use crate::solver::RiggingRow;
-use crate::verdict::validate::{Plan, Verdict};
+use crate::verdict::validate::{ValidationPlan, Verdict};
 
 /// Budgets designed past the data's, for the trade-off (when they still gain).
 const EXTRA_BUDGETS: usize = 1;
@@ -16,7 +16,7 @@ const EXTRA_BUDGETS: usize = 1;
 /// what they share, and what they spent.
 pub(super) struct Budgets<'r, 'a> {
     pub(super) data: &'a Dataset,
-    pub(super) plan: &'a Plan,
+    pub(super) plan: &'a ValidationPlan,
     pub(super) budget: Budget,
     pub(super) cache: &'r TallyCache,
     /// The segments of the chart (the solver's rows, the narrow ones joined).

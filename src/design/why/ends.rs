@@ -6,10 +6,10 @@ use crate::data::Dataset;
 use crate::design::held_back::{Balance, Exceedance, Failure};
 use crate::montecarlo::streams::Stream;
 use crate::solver::RiggingRow;
-use crate::verdict::validate::Plan;
+use crate::verdict::validate::ValidationPlan;
 
 /// The coldest and the hottest temperature of `plan` (`None` without temperatures).
-fn ends(plan: &Plan) -> Option<(f64, f64)> {
+fn ends(plan: &ValidationPlan) -> Option<(f64, f64)> {
     let cold = plan.temperatures_k.iter().copied().reduce(f64::min)?;
     let hot = plan.temperatures_k.iter().copied().reduce(f64::max)?;
     Some((cold, hot))
@@ -21,7 +21,7 @@ fn ends(plan: &Plan) -> Option<(f64, f64)> {
 /// temperature. `None` when the plan has no temperatures.
 pub fn balance(
     data: &Dataset,
-    plan: &Plan,
+    plan: &ValidationPlan,
     rig: &RiggingRow,
     failure: &Failure,
 ) -> Option<Balance> {

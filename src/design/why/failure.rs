@@ -9,7 +9,7 @@ use crate::design::held_back::{Failure, Shift};
 use crate::montecarlo::engine::CHUNK;
 use crate::montecarlo::sampling::Var;
 use crate::solver::RiggingRow;
-use crate::verdict::validate::{Plan, RowLoad};
+use crate::verdict::validate::{RowLoad, ValidationPlan};
 
 /// Cases landed for a diagnosis: at a share of 1 % above the limit, some 650
 /// exceeding landings, whose mean shift is known to about 0.04 standard deviations.
@@ -71,7 +71,7 @@ fn shifts(sums: &Sums) -> Vec<Shift> {
 /// load that decided it (its measured weight, kg): the landings are of that load.
 pub fn failure(
     data: &Dataset,
-    plan: &Plan,
+    plan: &ValidationPlan,
     rig: &RiggingRow,
     at: (f64, Option<f64>),
     limit_mps: f64,

@@ -9,7 +9,7 @@ use crate::design::held_back::{Exceedance, Family};
 use crate::model::units::G;
 use crate::montecarlo::streams::Stream;
 use crate::solver::{PackRig, RiggingRow};
-use crate::verdict::validate::Plan;
+use crate::verdict::validate::ValidationPlan;
 
 /// Most primary families described for a row that no bound held.
 pub const MAX_FAMILIES: usize = 6;
@@ -23,7 +23,7 @@ pub const MAX_FAMILIES: usize = 6;
 /// thrust.
 pub fn families(
     data: &Dataset,
-    plan: &Plan,
+    plan: &ValidationPlan,
     rig: &RiggingRow,
     primary: &[PackRig],
     target_ratio_g: f64,

@@ -11,7 +11,7 @@ use crate::montecarlo::engine::{for_each_case, RunPlan, CHUNK};
 use crate::montecarlo::sampling::{LhsBuffer, Sample, N_VARS};
 use crate::montecarlo::streams::Stream;
 use crate::solver::RiggingRow;
-use crate::verdict::validate::{load_scenario, row_scenario, row_seed, Plan, RowLoad};
+use crate::verdict::validate::{load_scenario, row_scenario, row_seed, RowLoad, ValidationPlan};
 
 /// The diagnosis's master seed for a chart seeded with `seed`: neither the chart's
 /// nor the search's stream.
@@ -93,7 +93,7 @@ impl Sums {
 #[allow(clippy::too_many_arguments)]
 pub(super) fn land(
     data: &Dataset,
-    plan: &Plan,
+    plan: &ValidationPlan,
     rig: &RiggingRow,
     temperature_k: f64,
     load: RowLoad,
@@ -143,7 +143,7 @@ pub(super) fn modes_of(sums: &Sums) -> Vec<ModeShare> {
 /// `temperature_k`, on the stream `master`, and how they came about.
 pub(super) fn exceedance(
     data: &Dataset,
-    plan: &Plan,
+    plan: &ValidationPlan,
     rig: &RiggingRow,
     temperature_k: f64,
     limit_mps: f64,

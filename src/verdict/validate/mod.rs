@@ -73,7 +73,7 @@ pub enum Estimator {
 
 /// How a chart is validated.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Plan {
+pub struct ValidationPlan {
     /// How a judgement still open after the first look is carried on.
     pub estimator: Estimator,
     /// Cases per row and temperature at the first look (a whole number of batches).
@@ -379,7 +379,7 @@ fn validate_at(
     scenario: &Scenario,
     row: &RiggingRow,
     acc: &Acceptance,
-    plan: &Plan,
+    plan: &ValidationPlan,
     temperature_k: f64,
     seed: u64,
 ) -> TemperatureResult {
@@ -580,7 +580,7 @@ pub fn validate_scenario(
     scenario: &Scenario,
     row: &RiggingRow,
     acc: &Acceptance,
-    plan: &Plan,
+    plan: &ValidationPlan,
 ) -> RowResult {
     let temps: Vec<TemperatureResult> = plan
         .temperatures_k
@@ -601,7 +601,7 @@ pub fn validate_loads(
     row: &RiggingRow,
     env: &Environment,
     acc: &Acceptance,
-    plan: &Plan,
+    plan: &ValidationPlan,
 ) -> RowResult {
     let loads = row_loads(row, env, acc.loads);
     let jobs: Vec<(f64, RowLoad)> = plan
@@ -634,7 +634,7 @@ pub fn validate_rows(
     rows: &[RiggingRow],
     env: &Environment,
     acc: &Acceptance,
-    plan: &Plan,
+    plan: &ValidationPlan,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<RowResult> {
     rows.par_iter()
