@@ -66,8 +66,9 @@ fn parse_limit(s: &str) -> Result<f64, String> {
     }
 }
 
-/// What the command runs: the scenario, its name, the temperatures and the plan.
-struct Plan {
+/// What the command runs: the scenario and what it is (a preset, the tables or a
+/// chart row), its lightest mass, the run plan and the slope form.
+struct SimulationSetup {
     system: Option<String>,
     min_mass_kg: f64,
     scenario: Scenario,
@@ -77,8 +78,8 @@ struct Plan {
     mode: &'static str,
 }
 
-impl Plan {
-    fn new(a: &SimulateArgs) -> Result<Plan, Failure> {
+impl SimulationSetup {
+    fn new(a: &SimulateArgs) -> Result<SimulationSetup, Failure> {
         let data = a.source.data.load()?;
         if let (Some(path), Some(n)) = (&a.chart, a.row) {
             // Refused as bad input whatever the reason: an engineer's run, no rigger's gate.
@@ -102,7 +103,7 @@ impl Plan {
             let env = &data.catalogue.system().environment;
             let mut s = row_scenario(&data.scenario, rig, env);
             a.scenario.apply(&mut s)?;
-            return Ok(Plan {
+            return Ok(SimulationSetup {
                 system: Some(format!(
                     "row {n} of the {} chart {}",
                     held.kind.label(),
@@ -130,7 +131,7 @@ impl Plan {
                 (Some(p.name.clone()), p.min_mass_kg, s)
             }
         };
-        Ok(Plan {
+        Ok(SimulationSetup {
             system,
             min_mass_kg,
             scenario,
@@ -158,13 +159,13 @@ struct SimulateOutput {
 }
 
 pub(crate) fn run(a: SimulateArgs) -> Result<(), Failure> {
-    let plan = Plan::new(&a)?;
-    let scenario = &plan.scenario;
+    let setup = SimulationSetup::new(&a)?;
+    let scenario = &setup.scenario;
     let mut runs = Vec::new();
     let mut tables = Vec::new();
     for &t in &a.temperature {
-        let cond = Conditions::new(t, &scenario.temperature_model, plan.slope_form);
-        let r = simulate(scenario, &cond, &plan.run, &a.limits);
+        let cond = Conditions::new(t, &scenario.temperature_model, setup.slope_form);
+        let r = simulate(scenario, &cond, &setup.run, &a.limits);
         r.check_finite()
             .map_err(|m| Failure::usage(format!("simulate at {t} K: {m}")))?;
         if a.frequency_table {
@@ -173,13 +174,13 @@ pub(crate) fn run(a: SimulateArgs) -> Result<(), Failure> {
         runs.push(r.summary(t));
     }
     let out = SimulateOutput {
-        mode: plan.mode,
-        system: plan.system,
-        min_mass_kg: plan.min_mass_kg,
-        cases: plan.run.cases,
-        seed: plan.run.seed,
-        sampling: plan.run.design,
-        eq14: if plan.slope_form == SlopeForm::Printed {
+        mode: setup.mode,
+        system: setup.system,
+        min_mass_kg: setup.min_mass_kg,
+        cases: setup.run.cases,
+        seed: setup.run.seed,
+        sampling: setup.run.design,
+        eq14: if setup.slope_form == SlopeForm::Printed {
             "printed"
         } else {
             "corrected"
