@@ -14,7 +14,7 @@ use std::sync::OnceLock;
 use retrorig::data::Dataset;
 use retrorig::data::{Criterion, JudgedOn};
 use retrorig::model::descent::SlopeForm;
-use retrorig::montecarlo::sampling::Design;
+use retrorig::montecarlo::sampling::SamplingDesign;
 use retrorig::solver::solve;
 use retrorig::verdict::validate::{validate_rows, ValidationPlan, Verdict};
 use serde_json::Value;
@@ -482,7 +482,7 @@ fn small_plan(cases: u64, max_cases: u64) -> ValidationPlan {
         max_cases,
         error_rate: 0.025,
         seed: 7,
-        design: Design::Random,
+        design: SamplingDesign::Random,
         temperatures_k: vec![233.0, 311.0],
         slope_form: SlopeForm::Corrected,
     }
@@ -684,7 +684,7 @@ fn a_failed_render_writes_nothing() {
             rows_judged,
             rows_judged,
             0.025,
-            Design::Random,
+            SamplingDesign::Random,
             retrorig::verdict::validate::Estimator::Plain,
         ),
     );

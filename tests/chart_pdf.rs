@@ -169,7 +169,7 @@ fn sample_doc(layout: &Layout) -> Chart {
                 5 * ROWS as u64,
                 5 * ROWS as u64,
                 0.025,
-                retrorig::montecarlo::sampling::Design::Random,
+                retrorig::montecarlo::sampling::SamplingDesign::Random,
                 retrorig::verdict::validate::Estimator::Plain,
             ),
             catalogue: None,

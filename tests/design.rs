@@ -11,7 +11,7 @@ use retrorig::data::{Catalogue, Dataset};
 use retrorig::design::floor::RowFloor;
 use retrorig::design::run::{design, Budget, Designed};
 use retrorig::model::descent::SlopeForm;
-use retrorig::montecarlo::sampling::Design;
+use retrorig::montecarlo::sampling::SamplingDesign;
 use retrorig::solver::{pack_rig, parachute_clusters, solve, standard_v0, v0_in_band, Tables};
 use retrorig::verdict::validate::{row_loads, validate_rows, ValidationPlan, Verdict};
 use serde_json::Value;
@@ -35,7 +35,7 @@ fn plan(cases: u64, seed: u64, data: &Dataset) -> ValidationPlan {
         max_cases: 16 * cases,
         error_rate: data.catalogue.system().acceptance.error_rate,
         seed,
-        design: Design::Random,
+        design: SamplingDesign::Random,
         temperatures_k: data.catalogue.system().environment.temperatures_k.clone(),
         slope_form: SlopeForm::Corrected,
     }

@@ -9,7 +9,7 @@ use retrorig::data::{Dataset, Variables};
 use retrorig::model::descent::{land, Conditions, SlopeForm};
 use retrorig::montecarlo::engine::{simulate, RunPlan};
 use retrorig::montecarlo::overrides::{Field, Override};
-use retrorig::montecarlo::sampling::{Design, Scenario, Var};
+use retrorig::montecarlo::sampling::{SamplingDesign, Scenario, Var};
 use serde_json::Value;
 
 const REPORT: DesignSettings = DesignSettings {
@@ -41,7 +41,7 @@ fn non_finite_paths(v: &Value, path: &str, out: &mut Vec<String>) {
 
 /// A small run of `s` at `temperature_k` and its mean-case landing: every output
 /// finite, or the reason it is not.
-fn run_is_finite(s: &Scenario, temperature_k: f64, design: Design) -> Result<(), String> {
+fn run_is_finite(s: &Scenario, temperature_k: f64, design: SamplingDesign) -> Result<(), String> {
     let cond = Conditions::new(temperature_k, &s.temperature_model, SlopeForm::Corrected);
     let l = land(&s.case(&s.mean_sample()), &cond);
     for (name, x) in [("vi", l.vi), ("ti", l.ti), ("h2", l.h2), ("v2", l.v2)] {
@@ -126,7 +126,7 @@ proptest! {
             }
             Ok(()) => {
                 prop_assert!(s.check().is_ok(), "accepted {overrides:?} but {:?}", s.check());
-                let design = if lhs { Design::Lhs } else { Design::Random };
+                let design = if lhs { SamplingDesign::Lhs } else { SamplingDesign::Random };
                 let r = run_is_finite(&s, temperature_k, design);
                 prop_assert!(r.is_ok(), "{overrides:?} at {temperature_k} K: {r:?}");
             }
@@ -172,7 +172,7 @@ proptest! {
                 Err(e) => prop_assert!(e.to_string().starts_with("variables.json:"), "{e}"),
                 Ok(s) => {
                     prop_assert!(s.check().is_ok(), "{leaf:?} = {value}: {:?}", s.check());
-                    let r = run_is_finite(&s, temperature_k, Design::Random);
+                    let r = run_is_finite(&s, temperature_k, SamplingDesign::Random);
                     prop_assert!(r.is_ok(), "{leaf:?} = {value} at {temperature_k} K: {r:?}");
                 }
             },

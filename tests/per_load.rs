@@ -16,7 +16,7 @@
 use retrorig::data::{Dataset, LoadCriterion};
 use retrorig::model::descent::{Conditions, SlopeForm};
 use retrorig::montecarlo::engine::{simulate, RunPlan};
-use retrorig::montecarlo::sampling::Design;
+use retrorig::montecarlo::sampling::SamplingDesign;
 use retrorig::solver::{solve, RiggingRow};
 use retrorig::verdict::validate::{load_scenario, row_loads, row_scenario, row_seed, RowLoad};
 
@@ -28,7 +28,7 @@ fn share(data: &Dataset, row: &RiggingRow, kg: f64, t: f64) -> f64 {
     let env = &data.catalogue.system().environment;
     let s = load_scenario(&row_scenario(&data.scenario, row, env), RowLoad::At(kg));
     let cond = Conditions::new(t, &s.temperature_model, SlopeForm::Corrected);
-    let plan = RunPlan::new(CASES, row_seed(11, row, t), Design::Random);
+    let plan = RunPlan::new(CASES, row_seed(11, row, t), SamplingDesign::Random);
     let stats = simulate(&s, &cond, &plan, &[3.5]);
     stats.above[0] as f64 / stats.cases as f64
 }

@@ -21,7 +21,7 @@ use common::{json_of, pdftotext, refused, retrorig, small_data};
 
 use retrorig::chart::held::HeldChart;
 use retrorig::data::Dataset;
-use retrorig::montecarlo::sampling::Design;
+use retrorig::montecarlo::sampling::SamplingDesign;
 use retrorig::plan::{parse_condition, plan_drop, DropConditions, DropInputs, Loads, Settings};
 use retrorig::verdict::validate::{Estimator, Verdict};
 
@@ -131,7 +131,7 @@ fn a_plan_over_the_whole_envelope_reproduces_the_charts_verdict_for_every_row() 
         cases: 2048,
         max_cases: 262_144,
         seed: v["provenance"]["seed"].as_u64().unwrap(),
-        design: Design::Random,
+        design: SamplingDesign::Random,
     };
     let rate = v["claim"]["per_judgement_error_rate"].as_f64().unwrap();
     let r = |[lo, hi]: [f64; 2]| parse_condition(&format!("{lo}..{hi}")).ok();
@@ -871,7 +871,7 @@ fn no_load_on_a_pass_row_of_the_default_design_is_planned_no_go() {
         cases: 2048,
         max_cases: 262_144,
         seed: 1,
-        design: Design::Random,
+        design: SamplingDesign::Random,
     };
     let made = retrorig::plan::plan_judgements(&sys.acceptance, env.temperatures_k.len());
     let rate = retrorig::plan::error_rate(&sys.acceptance, made);

@@ -14,7 +14,7 @@ use retrorig::design::run::design;
 use retrorig::job::cases::{row_plan, Cases, DEFAULT_ROW_CASES, DEFAULT_TAIL_FIRST_CASES};
 use retrorig::model::descent::{Conditions, SlopeForm};
 use retrorig::montecarlo::engine::{default_threads, simulate, thread_pool, RunPlan};
-use retrorig::montecarlo::sampling::Design;
+use retrorig::montecarlo::sampling::SamplingDesign;
 use retrorig::solver::RiggingRow;
 use retrorig::verdict::validate::{validate_rows, whole_batches, Estimator, Judgement, Verdict};
 
@@ -284,7 +284,7 @@ fn bench_verdicts(
     let last = cmp.seed.saturating_add(cmp.seeds.max(1) - 1);
     for seed in cmp.seed..=last {
         let mut plan = row_plan(
-            &RunPlan::new(cmp.first_cases, seed, Design::Random),
+            &RunPlan::new(cmp.first_cases, seed, SamplingDesign::Random),
             cmp.max_cases,
             sys,
         );
@@ -454,7 +454,7 @@ fn bench_plan(data: &Dataset, label: &str, rows: &[RiggingRow]) -> Result<(), Fa
         cases: DEFAULT_TAIL_FIRST_CASES,
         max_cases: 16 * DEFAULT_ROW_CASES,
         seed: 1,
-        design: Design::Random,
+        design: SamplingDesign::Random,
     };
     let conds = DropConditions::default();
     let made = plan_judgements(&sys.acceptance, sys.environment.temperatures_k.len());

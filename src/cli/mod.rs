@@ -33,7 +33,7 @@ use retrorig::data::{DataError, DataFiles, Dataset};
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::engine::{thread_pool, RunPlan};
 use retrorig::montecarlo::overrides::{Override, OverrideError};
-use retrorig::montecarlo::sampling::{Design, Scenario};
+use retrorig::montecarlo::sampling::{SamplingDesign, Scenario};
 use retrorig::solver::{solve, SolveError, Tables};
 use retrorig::study::calibrate::DesignCondition;
 
@@ -469,7 +469,7 @@ fn parse_override(s: &str) -> Result<Override, String> {
     s.parse().map_err(|e: OverrideError| e.to_string())
 }
 
-/// The sampling designs (mirrors [`Design`]).
+/// The sampling designs (mirrors [`SamplingDesign`]).
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Sampling {
     /// Independent random draws.
@@ -478,11 +478,11 @@ pub(crate) enum Sampling {
     Lhs,
 }
 
-impl From<Sampling> for Design {
-    fn from(s: Sampling) -> Design {
+impl From<Sampling> for SamplingDesign {
+    fn from(s: Sampling) -> SamplingDesign {
         match s {
-            Sampling::Random => Design::Random,
-            Sampling::Lhs => Design::Lhs,
+            Sampling::Random => SamplingDesign::Random,
+            Sampling::Lhs => SamplingDesign::Lhs,
         }
     }
 }

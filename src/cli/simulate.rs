@@ -19,7 +19,7 @@ use super::{
 };
 use retrorig::model::descent::{Conditions, SlopeForm};
 use retrorig::montecarlo::engine::{simulate, RunPlan, RunSummary};
-use retrorig::montecarlo::sampling::{Design, Scenario, Var};
+use retrorig::montecarlo::sampling::{SamplingDesign, Scenario, Var};
 use retrorig::output::wording;
 use retrorig::verdict::validate::row_scenario;
 
@@ -149,7 +149,7 @@ struct SimulateOutput {
     min_mass_kg: f64,
     cases: u64,
     seed: u64,
-    sampling: Design,
+    sampling: SamplingDesign,
     eq14: &'static str,
     primary_tmr_sigma_g: f64,
     sustainer_tmr_sigma_g: f64,
@@ -221,7 +221,7 @@ fn simulate_text(o: &SimulateOutput) -> String {
         "{head}: {} cases per temperature, seed {}, {} sampling, eq. 14 {}",
         wording::count(o.cases),
         o.seed,
-        if o.sampling == Design::Lhs {
+        if o.sampling == SamplingDesign::Lhs {
             "Latin hypercube"
         } else {
             "random"

@@ -18,7 +18,7 @@ use crate::data::LoadCriterion;
 use crate::data::{Acceptance, Environment};
 use crate::model::descent::{Conditions, SlopeForm};
 use crate::montecarlo::engine::{for_each_case, RunPlan, CHUNK};
-use crate::montecarlo::sampling::{Design, LhsBuffer, Scenario, Var};
+use crate::montecarlo::sampling::{LhsBuffer, SamplingDesign, Scenario, Var};
 use crate::montecarlo::streams::Stream;
 use crate::solver::RiggingRow;
 use crate::verdict::validate::{
@@ -220,7 +220,7 @@ pub struct Judge<'a> {
     /// The criteria.
     pub acceptance: &'a Acceptance,
     /// Sampling design (the chart's).
-    pub design: Design,
+    pub design: SamplingDesign,
     /// Slope term of eq. 14 (the chart's).
     pub slope_form: SlopeForm,
     /// The search's master seed ([`search_seed`]).
@@ -537,7 +537,7 @@ mod tests {
             base: &data.scenario,
             environment: &sys.environment,
             acceptance: &sys.acceptance,
-            design: Design::Random,
+            design: SamplingDesign::Random,
             slope_form: SlopeForm::Corrected,
             seed: search_seed(seed),
             error_rate: 0.025,
@@ -555,7 +555,7 @@ mod tests {
         for cases in [512, 8192, 8192 + 640, 3 * 8192 + 64] {
             judge.extend(&trial, 0, &mut tally, cases);
             let (t, cond, seed) = trial.temperatures[0];
-            let plan = RunPlan::new(cases, seed, Design::Random);
+            let plan = RunPlan::new(cases, seed, SamplingDesign::Random);
             let full = simulate(&trial.scenario, &cond, &plan, &judge.limits());
             assert_eq!(tally.above, full.above, "{cases} cases at {t} K");
             assert_eq!(tally.cases, cases);

@@ -5,7 +5,7 @@ use crate::data::System;
 use crate::design::run::Budget;
 use crate::model::descent::SlopeForm;
 use crate::montecarlo::engine::RunPlan;
-use crate::montecarlo::sampling::Design;
+use crate::montecarlo::sampling::SamplingDesign;
 use crate::verdict::validate::{whole_batches, Estimator, ValidationPlan};
 
 /// Cases per row and temperature at the first look when no count is given: two whole
@@ -29,7 +29,7 @@ pub struct Cases {
     /// The chart's master seed.
     pub seed: u64,
     /// Random or Latin-hypercube sampling.
-    pub sampling: Design,
+    pub sampling: SamplingDesign,
     /// How a judgement still open after the first look goes on.
     pub estimator: Estimator,
 }
@@ -41,7 +41,7 @@ impl Default for Cases {
             first: None,
             max: None,
             seed: 1,
-            sampling: Design::Random,
+            sampling: SamplingDesign::Random,
             estimator: Estimator::Tail,
         }
     }

@@ -19,7 +19,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::model::descent::{land_batch, Conditions, Landing, LandingBatch, Regime};
-use crate::montecarlo::sampling::{for_each_batch, Design, LhsBuffer, Sample, Scenario};
+use crate::montecarlo::sampling::{for_each_batch, LhsBuffer, Sample, SamplingDesign, Scenario};
 use crate::montecarlo::stats::{wilson95, Distribution, Histogram, Moments, PowerSums};
 
 /// Cases per chunk: the unit of seeding, of Latin hypercube stratification and of
@@ -35,12 +35,12 @@ pub struct RunPlan {
     /// Master seed.
     pub seed: u64,
     /// Sampling design.
-    pub design: Design,
+    pub design: SamplingDesign,
 }
 
 impl RunPlan {
     /// A plan of `cases` cases from `seed`.
-    pub fn new(cases: u64, seed: u64, design: Design) -> RunPlan {
+    pub fn new(cases: u64, seed: u64, design: SamplingDesign) -> RunPlan {
         RunPlan {
             cases,
             seed,
@@ -341,7 +341,7 @@ pub struct GrowingRun<'a> {
     scenario: &'a Scenario,
     cond: &'a Conditions,
     seed: u64,
-    design: Design,
+    design: SamplingDesign,
     whole: RunStats,
     whole_chunks: u64,
 }
@@ -352,7 +352,7 @@ impl<'a> GrowingRun<'a> {
         scenario: &'a Scenario,
         cond: &'a Conditions,
         seed: u64,
-        design: Design,
+        design: SamplingDesign,
         limits: &[f64],
     ) -> GrowingRun<'a> {
         GrowingRun {
@@ -556,7 +556,7 @@ mod tests {
         let s = crate::data::Dataset::embedded()
             .expect("embedded data")
             .scenario;
-        for design in [Design::Random, Design::Lhs] {
+        for design in [SamplingDesign::Random, SamplingDesign::Lhs] {
             let plan = RunPlan::new(50_000, 9, design);
             let run = || simulate(&s, &cond(233.0), &plan, &[3.0, 3.5]).summary(233.0);
             let one = in_pool(1, run);
@@ -569,7 +569,7 @@ mod tests {
     /// chunk summaries still reach `fold` in chunk order, and every chunk once.
     #[test]
     fn chunk_summaries_are_folded_in_chunk_order() {
-        let plan = RunPlan::new(CHUNK as u64 * (WAVE + 3) - 5, 1, Design::Random);
+        let plan = RunPlan::new(CHUNK as u64 * (WAVE + 3) - 5, 1, SamplingDesign::Random);
         for threads in [1, 2, 5] {
             let mut seen = Vec::new();
             let workers = in_pool(threads, || {
@@ -595,7 +595,7 @@ mod tests {
             .expect("embedded data")
             .scenario;
         let c = cond(250.0);
-        for design in [Design::Random, Design::Lhs] {
+        for design in [SamplingDesign::Random, SamplingDesign::Lhs] {
             let mut g = GrowingRun::new(&s, &c, 5, design, &[3.0, 3.5]);
             for cases in [20_000, 3 * CHUNK as u64, 40_000, 40_000, 90_001] {
                 let grown = in_pool(2, || g.run_to(cases)).summary(250.0);
@@ -611,7 +611,7 @@ mod tests {
         let s = crate::data::Dataset::embedded()
             .expect("embedded data")
             .scenario;
-        let plan = RunPlan::new(20_001, 1, Design::Random);
+        let plan = RunPlan::new(20_001, 1, SamplingDesign::Random);
         let r = in_pool(2, || simulate(&s, &cond(288.0), &plan, &[3.5]));
         assert_eq!(r.vi.count(), 20_001);
         assert_eq!(r.vi_moments.count(), 20_001);

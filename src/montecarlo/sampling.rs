@@ -604,7 +604,7 @@ pub struct Sample(pub [f64; N_VARS]);
 /// Sampling design.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Design {
+pub enum SamplingDesign {
     /// Independent random draws.
     #[default]
     Random,
@@ -698,7 +698,7 @@ impl CaseSource for BatchCases<'_> {
 #[inline]
 pub(crate) fn for_each_batch(
     scenario: &Scenario,
-    design: Design,
+    design: SamplingDesign,
     seed: u64,
     chunk: u64,
     len: usize,
@@ -707,7 +707,7 @@ pub(crate) fn for_each_batch(
 ) {
     let mut rng = chunk_rng(seed, chunk);
     let mut batch = SampleBatch::default();
-    if design == Design::Lhs {
+    if design == SamplingDesign::Lhs {
         fill_lhs(scenario, &mut rng, len, buf);
     }
     let mut start = 0;
@@ -715,10 +715,10 @@ pub(crate) fn for_each_batch(
         let n = (len - start).min(BATCH);
         for (j, col) in batch.columns.iter_mut().enumerate() {
             match design {
-                Design::Random => {
+                SamplingDesign::Random => {
                     fill_column(Var::ALL[j], &scenario.dists[j], &mut rng, &mut col[..n])
                 }
-                Design::Lhs => {
+                SamplingDesign::Lhs => {
                     col[..n].copy_from_slice(&buf.columns[j * len + start..j * len + start + n])
                 }
             }
@@ -796,7 +796,7 @@ mod tests {
         let n = 1000;
         let mut seen = vec![false; n];
         let (lo, hi) = (2650.0, 3300.0);
-        for_each_batch(&s, Design::Lhs, 7, 0, n, &mut buf, |batch| {
+        for_each_batch(&s, SamplingDesign::Lhs, 7, 0, n, &mut buf, |batch| {
             for i in 0..batch.len() {
                 let m = batch.get(i).0[Var::Mass.index()];
                 let k = ((m - lo) / (hi - lo) * n as f64) as usize;
@@ -849,15 +849,23 @@ mod tests {
         let (mut n, mut m1, mut m2, mut m4) = (0.0f64, 0.0, 0.0, 0.0);
         let mut buf = LhsBuffer::default();
         for chunk in 0..16 {
-            for_each_batch(&s, Design::Random, 11, chunk, 1 << 16, &mut buf, |batch| {
-                for i in 0..batch.len() {
-                    let m = s.case(&batch.get(i)).mass_kg;
-                    n += 1.0;
-                    m1 += m;
-                    m2 += m * m;
-                    m4 += m * m * m * m;
-                }
-            });
+            for_each_batch(
+                &s,
+                SamplingDesign::Random,
+                11,
+                chunk,
+                1 << 16,
+                &mut buf,
+                |batch| {
+                    for i in 0..batch.len() {
+                        let m = s.case(&batch.get(i)).mass_kg;
+                        n += 1.0;
+                        m1 += m;
+                        m2 += m * m;
+                        m4 += m * m * m * m;
+                    }
+                },
+            );
         }
         let (m1, m2, m4) = (m1 / n, m2 / n, m4 / n);
         let se1 = ((m2 - m1 * m1) / n).sqrt();
@@ -884,36 +892,44 @@ mod tests {
         let mut before = chunk_rng(5, 3);
         let mut visited = false;
         let mut buf = LhsBuffer::default();
-        for_each_batch(&exact, Design::Random, 5, 3, len, &mut buf, |batch| {
-            let n = batch.len();
-            for (j, col) in batch.columns.iter().enumerate().take(14) {
-                let mut old = [0.0; BATCH];
-                exact.dists[j].fill(&mut before, &mut old[..n]);
-                let same = col[..n]
-                    .iter()
-                    .zip(&old[..n])
-                    .all(|(x, y)| x.to_bits() == y.to_bits());
-                assert!(same, "column {j} differs from the 14-variable draws");
-            }
-            for i in 0..n {
-                let smp = batch.get(i);
-                assert_eq!(
-                    smp.0[Var::WeighingError.index()].to_bits(),
-                    0.0f64.to_bits()
-                );
-                let c = exact.case(&smp);
-                assert_eq!(c.mass_kg.to_bits(), smp.0[Var::Mass.index()].to_bits());
-            }
-            visited = true;
-        });
+        for_each_batch(
+            &exact,
+            SamplingDesign::Random,
+            5,
+            3,
+            len,
+            &mut buf,
+            |batch| {
+                let n = batch.len();
+                for (j, col) in batch.columns.iter().enumerate().take(14) {
+                    let mut old = [0.0; BATCH];
+                    exact.dists[j].fill(&mut before, &mut old[..n]);
+                    let same = col[..n]
+                        .iter()
+                        .zip(&old[..n])
+                        .all(|(x, y)| x.to_bits() == y.to_bits());
+                    assert!(same, "column {j} differs from the 14-variable draws");
+                }
+                for i in 0..n {
+                    let smp = batch.get(i);
+                    assert_eq!(
+                        smp.0[Var::WeighingError.index()].to_bits(),
+                        0.0f64.to_bits()
+                    );
+                    let c = exact.case(&smp);
+                    assert_eq!(c.mass_kg.to_bits(), smp.0[Var::Mass.index()].to_bits());
+                }
+                visited = true;
+            },
+        );
         assert!(visited);
         // σ > 0: the first batch's 14 columns unchanged, ε drawn, the mass divided.
         let noisy = weighed(2650.0, 3300.0, 0.005);
         let mut seen = false;
-        for_each_batch(&exact, Design::Random, 5, 3, BATCH, &mut buf, |e| {
+        for_each_batch(&exact, SamplingDesign::Random, 5, 3, BATCH, &mut buf, |e| {
             for_each_batch(
                 &noisy,
-                Design::Random,
+                SamplingDesign::Random,
                 5,
                 3,
                 BATCH,

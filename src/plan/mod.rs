@@ -30,7 +30,7 @@ use serde::Serialize;
 use crate::chart::held::HeldRow;
 use crate::data::{Acceptance, Environment};
 use crate::montecarlo::overrides::{Override, OverrideError};
-use crate::montecarlo::sampling::{Design, Scenario, Var};
+use crate::montecarlo::sampling::{SamplingDesign, Scenario, Var};
 use crate::solver::RiggingRow;
 use crate::verdict::validate::{
     judgements, per_judgement_rate, row_loads, row_scenario, validate_loads, validate_scenario,
@@ -105,7 +105,7 @@ pub struct Settings {
     /// Most cases of a judgement.
     pub max_cases: u64,
     pub seed: u64,
-    pub design: Design,
+    pub design: SamplingDesign,
 }
 
 /// Why a plan could not be made.

@@ -405,12 +405,12 @@ impl Report for CurveStudy {
 mod tests {
     use super::*;
     use crate::montecarlo::engine::RunPlan;
-    use crate::montecarlo::sampling::Design;
+    use crate::montecarlo::sampling::SamplingDesign;
     use crate::study::temperature::temperature_study;
 
     fn study() -> CurveStudy {
         let data = crate::data::Dataset::embedded().expect("embedded data");
-        let budget = Budget::fixed(RunPlan::new(4_000, 1, Design::Random));
+        let budget = Budget::fixed(RunPlan::new(4_000, 1, SamplingDesign::Random));
         temperature_study(
             &[("system I".into(), data.scenario.clone())],
             &[233.0, 311.0],

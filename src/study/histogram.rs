@@ -379,7 +379,7 @@ fn histogram_panel(q: &QuantityHistogram, cases: u64, i: usize) -> PlotSpec {
 mod tests {
     use super::*;
     use crate::montecarlo::engine::RunPlan;
-    use crate::montecarlo::sampling::{Design, Var};
+    use crate::montecarlo::sampling::{SamplingDesign, Var};
 
     #[test]
     fn histograms_count_every_case_and_mass_moments_match_the_uniform() {
@@ -390,7 +390,7 @@ mod tests {
         let study = histogram_study(
             &s,
             288.0,
-            &Budget::fixed(RunPlan::new(n, 3, Design::Random)),
+            &Budget::fixed(RunPlan::new(n, 3, SamplingDesign::Random)),
             40,
         );
         for q in &study.quantities {

@@ -240,7 +240,7 @@ fn study(description: String, curves: Vec<Curve>, budget: &Budget) -> CurveStudy
 mod tests {
     use super::*;
     use crate::montecarlo::engine::RunPlan;
-    use crate::montecarlo::sampling::Design;
+    use crate::montecarlo::sampling::SamplingDesign;
 
     /// Two fixed rows above every Msm: the report's case and one with a weak primary.
     struct TwoRows;
@@ -263,7 +263,7 @@ mod tests {
 
     #[test]
     fn the_honest_way_reports_the_worst_row_and_names_it() {
-        let budget = Budget::fixed(RunPlan::new(5_000, 1, Design::Random));
+        let budget = Budget::fixed(RunPlan::new(5_000, 1, SamplingDesign::Random));
         let s = honest_min_mass_study(&TwoRows, &[900.0, 2000.0], &[288.0], &budget).unwrap();
         let weak = vi_point(
             &TwoRows.rows_at_or_above(900.0).unwrap()[1].1,
@@ -293,7 +293,7 @@ mod tests {
 
     #[test]
     fn the_reports_way_puts_one_point_per_system_at_its_min_mass() {
-        let budget = Budget::fixed(RunPlan::new(2_000, 1, Design::Random));
+        let budget = Budget::fixed(RunPlan::new(2_000, 1, SamplingDesign::Random));
         let systems: Vec<MinMassSystem> = [900.0, 3180.0]
             .iter()
             .map(|&m| MinMassSystem {

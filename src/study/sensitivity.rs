@@ -649,13 +649,13 @@ fn index_panel(title: &str, names: &[String], groups: &[BarGroup<'_>], y_label: 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::montecarlo::sampling::Design;
+    use crate::montecarlo::sampling::SamplingDesign;
 
     /// Y = Σ a_i X_i with X_i ~ N(0, σ_i): S_i = ST_i = a_i² σ_i² / Σ a_j² σ_j².
     fn toy(a: &[f64], sd: &[f64], n: u64, seed: u64) -> (SaltelliDesign, Vec<f64>) {
         let design = saltelli_design(
             a.len(),
-            &RunPlan::new(n, seed, Design::Random),
+            &RunPlan::new(n, seed, SamplingDesign::Random),
             |rng, x| {
                 for (xi, s) in x.iter_mut().zip(sd) {
                     *xi = s * rng.normal();
@@ -741,7 +741,7 @@ mod tests {
         let s = crate::data::Dataset::embedded()
             .expect("embedded data")
             .scenario;
-        let budget = Budget::fixed(RunPlan::new(10_000, 2, Design::Random));
+        let budget = Budget::fixed(RunPlan::new(10_000, 2, SamplingDesign::Random));
         let run = |threads| {
             crate::montecarlo::engine::thread_pool(Some(threads))
                 .expect("pool")

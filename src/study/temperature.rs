@@ -47,14 +47,14 @@ pub fn temperature_study(
 mod tests {
     use super::*;
     use crate::montecarlo::engine::{simulate, RunPlan};
-    use crate::montecarlo::sampling::Design;
+    use crate::montecarlo::sampling::SamplingDesign;
 
     #[test]
     fn percentiles_equal_those_of_simulate_for_the_same_seed() {
         let s = crate::data::Dataset::embedded()
             .expect("embedded data")
             .scenario;
-        let plan = RunPlan::new(20_000, 42, Design::Random);
+        let plan = RunPlan::new(20_000, 42, SamplingDesign::Random);
         let budget = Budget::fixed(plan);
         let study = temperature_study(&[("I".into(), s.clone())], &[233.0, 311.0], &budget);
         for p in &study.curves[0].points {

@@ -74,7 +74,7 @@ pub fn vary_study(
 mod tests {
     use super::*;
     use crate::montecarlo::engine::RunPlan;
-    use crate::montecarlo::sampling::{Design, Var};
+    use crate::montecarlo::sampling::{SamplingDesign, Var};
 
     #[test]
     fn each_value_of_the_sweep_is_run_on_its_own_scenario() {
@@ -82,7 +82,7 @@ mod tests {
             .expect("embedded data set")
             .scenario;
         let sweep: SweepSpec = "M.sd_scale=1:1.5:2".parse().unwrap();
-        let budget = Budget::fixed(RunPlan::new(2_000, 1, Design::Random));
+        let budget = Budget::fixed(RunPlan::new(2_000, 1, SamplingDesign::Random));
         let study = vary_study(&s, &sweep, &[288.0], &budget).unwrap();
         let json = serde_json::to_value(&study).unwrap();
         assert_eq!(json["curves"][0]["points"].as_array().unwrap().len(), 2);
@@ -98,7 +98,7 @@ mod tests {
             .expect("embedded data set")
             .scenario;
         let sweep: SweepSpec = "L.sd=-1:1:3".parse().unwrap();
-        let budget = Budget::fixed(RunPlan::new(100, 1, Design::Random));
+        let budget = Budget::fixed(RunPlan::new(100, 1, SamplingDesign::Random));
         assert!(vary_study(&s, &sweep, &[288.0], &budget).is_err());
     }
 }

@@ -166,7 +166,7 @@ fn kernel_body<S: CaseSource>(
 mod tests {
     use super::super::{land, SlopeForm, TemperatureModel};
     use super::*;
-    use crate::montecarlo::sampling::{for_each_batch, Design, LhsBuffer};
+    use crate::montecarlo::sampling::{for_each_batch, LhsBuffer, SamplingDesign};
 
     /// The embedded scenario with every σ tripled, so that every regime turns up (and
     /// once more with a sensor delay long enough to meet the ground before ignition),
@@ -195,7 +195,7 @@ mod tests {
             for t in [233.0, 288.0, 311.0] {
                 let cond = Conditions::new(t, &TemperatureModel::default(), form);
                 for k in 0..chunks {
-                    for_each_batch(s, Design::Random, 5, k, 8192, &mut buf, |b| {
+                    for_each_batch(s, SamplingDesign::Random, 5, k, 8192, &mut buf, |b| {
                         let cases = b.cases(s);
                         land_batch(&cases, &cond, &mut out);
                         assert_eq!(out.len(), b.len());
@@ -231,7 +231,7 @@ mod tests {
         let cond = Conditions::new(311.0, &TemperatureModel::default(), SlopeForm::Corrected);
         let mut buf = LhsBuffer::default();
         let (mut a, mut b) = (LandingBatch::default(), LandingBatch::default());
-        for_each_batch(&s, Design::Random, 11, 0, 8192, &mut buf, |batch| {
+        for_each_batch(&s, SamplingDesign::Random, 11, 0, 8192, &mut buf, |batch| {
             let cases = batch.cases(&s);
             let (mut va, mut vb) = ([false; BATCH], [false; BATCH]);
             kernel(&cases, &cond, &mut a, &mut va);

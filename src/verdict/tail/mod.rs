@@ -5,7 +5,7 @@
 //! estimator in full").
 
 use crate::model::descent::{land_batch, Conditions, LandingBatch, BATCH};
-use crate::montecarlo::sampling::{Design, SampleBatch, Scenario, Var};
+use crate::montecarlo::sampling::{SampleBatch, SamplingDesign, Scenario, Var};
 use crate::verdict::decide::{BoundedError, BoundedSequential, Decision, Segment};
 
 mod proposal;
@@ -96,7 +96,7 @@ pub struct FirstLook {
     /// The plain cases and how many exceeded the limit.
     pub plain: Segment,
     /// How the plain cases were sampled.
-    pub design: Design,
+    pub design: SamplingDesign,
 }
 
 /// What [`decide_tail`] concludes for one criterion at one temperature.
@@ -169,7 +169,7 @@ pub fn decide_tail(
     let test = BoundedSequential::new(max_fraction, alpha)?;
     let mut run = Run::new(scenario, &model, seed, test);
     run.last = run.test.push_plain(plain);
-    if plain_design == Design::Random {
+    if plain_design == SamplingDesign::Random {
         run.replay(seed, plain.cases);
     }
     run.go(max_cases, true);

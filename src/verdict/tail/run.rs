@@ -7,8 +7,8 @@ use crate::model::descent::BATCH;
 use crate::montecarlo::engine::CHUNK;
 use crate::montecarlo::rng::Streams;
 use crate::montecarlo::sampling::{
-    chunk_rng, fill_column, for_each_batch, Design, Dist, LhsBuffer, SampleBatch, Scenario, Var,
-    N_VARS,
+    chunk_rng, fill_column, for_each_batch, Dist, LhsBuffer, SampleBatch, SamplingDesign, Scenario,
+    Var, N_VARS,
 };
 use crate::montecarlo::streams::Stream;
 use crate::verdict::decide::{round_to_grid, Bounded, BoundedSequential, Decision, Segment};
@@ -427,12 +427,20 @@ pub(super) fn plain_margins<E: Exceeds>(
     mut on: impl FnMut(&SampleBatch, usize, f64),
 ) {
     let mut margins = [0.0; BATCH];
-    for_each_batch(scenario, Design::Random, seed, chunk, len, buf, |b| {
-        exceeds.margins(scenario, b, &mut margins);
-        for (i, &m) in margins.iter().enumerate().take(b.len()) {
-            on(b, i, m);
-        }
-    });
+    for_each_batch(
+        scenario,
+        SamplingDesign::Random,
+        seed,
+        chunk,
+        len,
+        buf,
+        |b| {
+            exceeds.margins(scenario, b, &mut margins);
+            for (i, &m) in margins.iter().enumerate().take(b.len()) {
+                on(b, i, m);
+            }
+        },
+    );
 }
 
 /// Which cases a chunk draws: chunk `index` of the stream of `seed`, `len` cases.

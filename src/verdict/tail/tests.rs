@@ -148,7 +148,7 @@ fn decide_near(
     let first = FirstLook {
         seed,
         plain,
-        design: Design::Random,
+        design: SamplingDesign::Random,
     };
     decide_tail(s, cond, criterion, first, max_cases)
 }
@@ -163,7 +163,7 @@ fn the_estimate_equals_plain_monte_carlo_on_a_row_near_the_limit() {
     let plain = simulate(
         &s,
         &cond,
-        &RunPlan::new(n_plain, seed, Design::Random),
+        &RunPlan::new(n_plain, seed, SamplingDesign::Random),
         &[3.5],
     );
     let p = plain.above[0] as f64 / n_plain as f64;
@@ -257,7 +257,7 @@ fn bad_parameters_are_refused() {
         let first = FirstLook {
             seed,
             plain,
-            design: Design::Random,
+            design: SamplingDesign::Random,
         };
         decide_tail(&s, &cond, criterion, first, 1000)
     };
@@ -328,7 +328,12 @@ fn the_replayed_first_look_finds_the_callers_exceedances() {
     // exceedances as the engine counted (all kept, below the fit's cap).
     let (s, cond, seed) = near_row();
     let n = 4096;
-    let plain = simulate(&s, &cond, &RunPlan::new(n, seed, Design::Random), &[3.5]);
+    let plain = simulate(
+        &s,
+        &cond,
+        &RunPlan::new(n, seed, SamplingDesign::Random),
+        &[3.5],
+    );
     let model = Model {
         cond: &cond,
         limit_mps: 3.5,

@@ -70,7 +70,7 @@ impl Claim {
         judgements: u64,
         made: u64,
         per_judgement: f64,
-        design: Design,
+        design: SamplingDesign,
         estimator: Estimator,
     ) -> Claim {
         let made = made.max(judgements);
@@ -88,8 +88,8 @@ impl Claim {
             judgements_made: made,
             family_wise_bound: (made as f64 * per_judgement).min(1.0),
             holds_for_sampling: match design {
-                Design::Random => "random sampling (as run)".to_string(),
-                Design::Lhs => "random sampling; this chart was run with Latin hypercube sampling, whose cases within a chunk are not independent, so the rate is not claimed exactly".to_string(),
+                SamplingDesign::Random => "random sampling (as run)".to_string(),
+                SamplingDesign::Lhs => "random sampling; this chart was run with Latin hypercube sampling, whose cases within a chunk are not independent, so the rate is not claimed exactly".to_string(),
             },
         }
     }

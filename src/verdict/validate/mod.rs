@@ -15,7 +15,7 @@ use crate::data::{Acceptance, Criterion, Environment, Family, JudgedOn};
 use crate::model::atmosphere::altitude_factor;
 use crate::model::descent::{Conditions, SlopeForm, BATCH};
 use crate::montecarlo::engine::{GrowingRun, RunSummary, CHUNK};
-use crate::montecarlo::sampling::{Design, Dist, Scenario, Thrust, Var};
+use crate::montecarlo::sampling::{Dist, SamplingDesign, Scenario, Thrust, Var};
 use crate::output::wording::{self, percent, percent_interval, points};
 use crate::solver::RiggingRow;
 use crate::verdict::decide::{Decision, Segment, Sequential};
@@ -86,7 +86,7 @@ pub struct ValidationPlan {
     /// Master seed.
     pub seed: u64,
     /// Sampling design.
-    pub design: Design,
+    pub design: SamplingDesign,
     /// Temperatures, K.
     pub temperatures_k: Vec<f64>,
     /// Slope term of eq. 14.
@@ -754,13 +754,13 @@ mod tests {
         acc.family = Family::PerJudgement;
         let per = per_judgement_rate(&acc, j);
         assert_eq!(per, 0.025);
-        let c = Claim::new(&acc, j, j, per, Design::Random, Estimator::Plain);
+        let c = Claim::new(&acc, j, j, per, SamplingDesign::Random, Estimator::Plain);
         assert_eq!(c.family_wise_bound, 1.0);
         assert!(c.statement().contains("bound nothing"), "{}", c.statement());
         acc.family = Family::Chart;
         let per = per_judgement_rate(&acc, 400);
         assert!((per - 0.025 / 400.0).abs() < 1e-15);
-        let c = Claim::new(&acc, j, 400, per, Design::Random, Estimator::Plain);
+        let c = Claim::new(&acc, j, 400, per, SamplingDesign::Random, Estimator::Plain);
         assert!((c.family_wise_bound - 0.025).abs() < 1e-12);
         let s = c.statement();
         // The conclusion first, in one sentence; then how it was reached.
