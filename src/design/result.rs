@@ -459,7 +459,7 @@ pub struct Totals {
 
 /// The chart's field settings: the probe lengths and delays its rows may use.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Held {
+pub struct FieldSettings {
     /// Probe lengths, m, ascending.
     pub probe_lengths_m: Vec<f64>,
     /// Delays, s, ascending.
@@ -476,7 +476,7 @@ pub struct BudgetStep {
     /// Most distinct delays (`None`: each row its own).
     pub delays: Option<usize>,
     /// The values the budget's sets held.
-    pub settings: Held,
+    pub settings: FieldSettings,
     /// Distinct probe lengths and delays the rows use.
     pub probe_lengths_used: usize,
     /// Distinct delays the rows use.
@@ -511,7 +511,7 @@ impl BudgetStep {
     pub fn of(
         probe_lengths: Option<usize>,
         delays: Option<usize>,
-        held: &Held,
+        held: &FieldSettings,
         rows: &[Vec<Row>],
     ) -> BudgetStep {
         let all: Vec<&RiggingRow> = rows.iter().flatten().map(|r| &r.result.row).collect();
@@ -567,7 +567,7 @@ pub struct DesignReport {
     /// The design space the search ran over.
     pub space: DesignSpace,
     /// The chart's field settings: the values its rows may use.
-    pub settings: Held,
+    pub settings: FieldSettings,
     /// Each budget of distinct settings and what it passes, on the search's stream.
     pub tradeoff: Vec<BudgetStep>,
     /// The search's spending.

@@ -18,8 +18,8 @@ use crate::design::floor::{join_narrow, Joined, RowFloor};
 use crate::design::held_back::HeldBack;
 use crate::design::options::{Catalog, Options};
 use crate::design::result::{
-    confirmation_cases, margins, BudgetStep, DesignedRow, Held, Row, RowChange, SearchFigures,
-    Spending,
+    confirmation_cases, margins, BudgetStep, DesignedRow, FieldSettings, Row, RowChange,
+    SearchFigures, Spending,
 };
 use crate::design::search::{Found, Outcome, Part, RowSearch};
 use crate::design::why;
@@ -78,7 +78,7 @@ pub struct Designed {
     pub rows: Vec<Row>,
     /// The chart's field settings: the probe lengths and delays its rows may use (the
     /// whole field set where the budget is per row).
-    pub settings: Held,
+    pub settings: FieldSettings,
     /// The trade-off: the chart designed under each budget of distinct settings, as
     /// the search's stream judges it, and per row.
     pub tradeoff: Vec<BudgetStep>,
@@ -168,7 +168,7 @@ pub fn design(
     let cache = TallyCache::default();
     // The field sets, with the system's own settings (the solver's rig stays a
     // candidate: no change for nothing).
-    let whole = Held {
+    let whole = FieldSettings {
         probe_lengths_m: space.probe_length_m.with(sys.probe_length_m),
         delays_s: space.delay_s.with(sys.delay_s),
     };
@@ -256,7 +256,7 @@ fn name_joins(rows: &mut [Row], joins: &[Joined]) {
 /// the space (the field sets `whole`, the chart's settings) its rig sits on, how it
 /// fails at the criterion and temperature of its least margin, its braking at the two
 /// ends of the temperature range, and, where no bound held it, its primary families.
-fn explain(data: &Dataset, plan: &ValidationPlan, whole: &Held, designed: &mut Designed) {
+fn explain(data: &Dataset, plan: &ValidationPlan, whole: &FieldSettings, designed: &mut Designed) {
     let sys = data.catalogue.system();
     let catalog = Catalog::new(
         &data.catalogue,
@@ -390,7 +390,7 @@ pub fn design_ranges(
     ranges: &[(f64, f64)],
     plan: &ValidationPlan,
     budget: Budget,
-    held: &Held,
+    held: &FieldSettings,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Row> {
     let cache = TallyCache::default();
@@ -420,7 +420,7 @@ impl<'a> Designer<'a> {
         data: &'a Dataset,
         plan: &'a ValidationPlan,
         budget: Budget,
-        settings: &Held,
+        settings: &FieldSettings,
         cache: &'a TallyCache,
         progress: &'a (dyn Fn() + Sync),
     ) -> Designer<'a> {

@@ -12,7 +12,7 @@ use crate::data::{
     json, DataFiles, Dataset, Pack, PARACHUTES_FILE, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE,
     SYSTEM_FILE, VARIABLES_FILE,
 };
-use crate::design::result::Held;
+use crate::design::result::FieldSettings;
 use crate::output::wording;
 
 /// One catalogue change.
@@ -472,7 +472,11 @@ pub(super) fn changed_files(
 /// would try nothing new. The trial's rows may then use a new mark besides the chart's
 /// settings; whether the whole chart keeps its budget of distinct values with it is
 /// for the suggestion's chart, designed anew, to say.
-pub(super) fn with_added_marks(held: &Held, before: &Dataset, after: &Dataset) -> Held {
+pub(super) fn with_added_marks(
+    held: &FieldSettings,
+    before: &Dataset,
+    after: &Dataset,
+) -> FieldSettings {
     let add = |held: &[f64], old: &[f64], new: &[f64]| {
         let mut v: Vec<f64> = held.to_vec();
         v.extend(
@@ -487,7 +491,7 @@ pub(super) fn with_added_marks(held: &Held, before: &Dataset, after: &Dataset) -
         &before.catalogue.system().design,
         &after.catalogue.system().design,
     );
-    Held {
+    FieldSettings {
         probe_lengths_m: add(
             &held.probe_lengths_m,
             &b.probe_length_m.values,
@@ -770,7 +774,7 @@ mod tests {
         assert_eq!(d.kind.class().words(), "design space");
         // A trial holds the chart's settings plus the marks the range gained (else it
         // would try nothing new), and nothing else.
-        let held = Held {
+        let held = FieldSettings {
             probe_lengths_m: vec![3.0, 3.42],
             delays_s: vec![0.15],
         };

@@ -15,7 +15,7 @@ use serde::Serialize;
 use crate::data::design_space::{ChangeKind, SuggestStep};
 use crate::data::edit::set_json;
 use crate::data::{DataFiles, Dataset, SYSTEM_FILE};
-use crate::design::result::Held;
+use crate::design::result::FieldSettings;
 use crate::design::run::{Budget, Designed};
 use crate::montecarlo::streams::Stream;
 use crate::solver::Tables;
@@ -283,7 +283,7 @@ struct Trials<'a> {
     plan: &'a ValidationPlan,
     budget: Budget,
     /// The chart's field settings.
-    held: &'a Held,
+    held: &'a FieldSettings,
     /// Called once per change tried.
     progress: &'a (dyn Fn(&Trial) + Sync),
     /// The trials made, in order.

@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::change::{changed_files, with_added_marks, words, Change, ChangeError};
 use crate::data::design_space::ChangeKind;
 use crate::data::{DataFiles, Dataset};
-use crate::design::result::Held;
+use crate::design::result::FieldSettings;
 use crate::design::run::{design_ranges, Budget};
 use crate::montecarlo::rng::mix64;
 use crate::montecarlo::streams::Stream;
@@ -92,7 +92,7 @@ pub(super) struct Loads<'a> {
     pub(super) ranges: &'a [(f64, f64)],
     pub(super) plan: &'a ValidationPlan,
     pub(super) budget: Budget,
-    pub(super) held: &'a Held,
+    pub(super) held: &'a FieldSettings,
 }
 
 pub(super) fn try_changes(

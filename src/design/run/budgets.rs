@@ -5,7 +5,7 @@
 use super::{all_pass, Budget, Designer, Row};
 use crate::data::Dataset;
 use crate::design::eval::TallyCache;
-use crate::design::result::{BudgetStep, Held};
+use crate::design::result::{BudgetStep, FieldSettings};
 use crate::solver::RiggingRow;
 use crate::verdict::validate::{ValidationPlan, Verdict};
 
@@ -22,7 +22,7 @@ pub(super) struct Budgets<'r, 'a> {
     /// The segments of the chart (the solver's rows, the narrow ones joined).
     pub(super) segments: &'r [RiggingRow],
     /// The whole field sets.
-    pub(super) whole: &'r Held,
+    pub(super) whole: &'r FieldSettings,
     /// The chart designed with every value of the sets free per row.
     pub(super) free: &'r [Vec<Row>],
     /// Most distinct probe lengths (`None`: the whole set per row).
@@ -38,7 +38,7 @@ pub(super) struct Budgets<'r, 'a> {
 /// The sets grown a pair of values at a time, and the design within each.
 struct Grown {
     /// Each budget's design (its segments' rows) and its sets, from one value up.
-    steps: Vec<(Vec<Vec<Row>>, Held)>,
+    steps: Vec<(Vec<Vec<Row>>, FieldSettings)>,
     /// Each budget's step of the trade-off.
     tradeoff: Vec<BudgetStep>,
     /// The probe lengths grown, in the order they were added.
@@ -54,7 +54,7 @@ impl Budgets<'_, '_> {
     pub(super) fn run(
         &mut self,
         progress: &(dyn Fn() + Sync),
-    ) -> (Vec<Vec<Row>>, Held, Vec<BudgetStep>) {
+    ) -> (Vec<Vec<Row>>, FieldSettings, Vec<BudgetStep>) {
         let want = self.np.unwrap_or(1).max(self.nd.unwrap_or(1));
         let Grown {
             mut steps,
@@ -129,7 +129,7 @@ impl Budgets<'_, '_> {
 
     /// The sets with the first `kp` and `kd` values of `ps` and `ds` grown (`None`: the
     /// whole set).
-    fn sets(&self, ps: &[f64], ds: &[f64], kp: Option<usize>, kd: Option<usize>) -> Held {
+    fn sets(&self, ps: &[f64], ds: &[f64], kp: Option<usize>, kd: Option<usize>) -> FieldSettings {
         let take = |all: &[f64], grown: &[f64], k: Option<usize>| match k {
             None => all.to_vec(),
             Some(k) => {
@@ -138,7 +138,7 @@ impl Budgets<'_, '_> {
                 v
             }
         };
-        Held {
+        FieldSettings {
             probe_lengths_m: take(&self.whole.probe_lengths_m, ps, kp),
             delays_s: take(&self.whole.delays_s, ds, kd),
         }
@@ -149,7 +149,7 @@ impl Budgets<'_, '_> {
     /// spent and the confirmations made are counted.
     fn within(
         &mut self,
-        held: &Held,
+        held: &FieldSettings,
         base: Option<&Vec<Vec<Row>>>,
         tick: &(dyn Fn() + Sync),
     ) -> Vec<Vec<Row>> {

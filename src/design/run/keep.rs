@@ -3,7 +3,7 @@
 
 use super::{Designer, Row};
 use crate::data::Criterion;
-use crate::design::result::Held;
+use crate::design::result::FieldSettings;
 use crate::design::result::{margins, DesignedRow, RowChange, SearchFigures, Spending};
 use crate::solver::RiggingRow;
 use crate::verdict::validate::{RowResult, Verdict};
@@ -91,7 +91,7 @@ impl Designer<'_> {
         &self,
         rows: Vec<Row>,
         old: &[(RiggingRow, Verdict)],
-        settings: &Held,
+        settings: &FieldSettings,
     ) -> (Vec<Row>, Vec<Kept>) {
         let mut rows = rows;
         let mut kept = Vec::new();
@@ -127,7 +127,12 @@ impl Designer<'_> {
     /// `rows`, or why it does not: its canopy or motors changed, its settings are not
     /// the chart's (`settings`), it would leave a piece of a row it overlaps narrower
     /// than the floor, or its confirmation does not pass.
-    fn back(&self, rows: &[Row], rig: &RiggingRow, settings: &Held) -> Result<Back, KeptOutcome> {
+    fn back(
+        &self,
+        rows: &[Row],
+        rig: &RiggingRow,
+        settings: &FieldSettings,
+    ) -> Result<Back, KeptOutcome> {
         if !self.in_catalogue(rig) {
             return Err(KeptOutcome::CatalogueChanged);
         }

@@ -8,7 +8,7 @@ use crate::data::System;
 use crate::design::floor::RowFloor;
 use crate::design::held_back::{BandBound, Bound, LeftOut, Level, NextPack, Setting, WindowBound};
 use crate::design::options::{Catalog, WindowEdge};
-use crate::design::result::Held;
+use crate::design::result::FieldSettings;
 use crate::model::units::G;
 use crate::solver::{standard_v0, PackRig, RiggingRow};
 
@@ -21,9 +21,9 @@ pub struct Space<'a> {
     /// The choice lists with the chart's field settings.
     pub catalog: &'a Catalog,
     /// The whole field sets (the ranges, with the system's own values).
-    pub whole: &'a Held,
+    pub whole: &'a FieldSettings,
     /// The chart's field settings.
-    pub held: &'a Held,
+    pub held: &'a FieldSettings,
 }
 
 /// The bounds of the design space `rig` sits on, for a row cut from the solver rig
