@@ -482,13 +482,13 @@ pub struct DesignPage {
     pub changed: Vec<DesignChange>,
     /// The rows that do not pass, in chart order: what held each back and how it
     /// fails.
-    pub held_back: Vec<HeldBackEntry>,
+    pub held_back: Vec<DiagnosedRow>,
 }
 
 /// One chart row that does not pass: the bounds of the design space its rig sits on
 /// and how its landings fail, in words.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct HeldBackEntry {
+pub struct DiagnosedRow {
     /// 1-based row number, as the chart prints it.
     pub row: usize,
     /// The row's masses and weights.

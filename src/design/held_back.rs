@@ -1,5 +1,5 @@
 //! What held a row back and how it fails: the row record's `held_back` in
-//! `design.json` ([`HeldBack`]), and the words the chart prints of it. The explainer
+//! `design.json` ([`RowDiagnosis`]), and the words the chart prints of it. The explainer
 //! that lands the rig and fills it in is [`crate::design::why`]; this is the record
 //! alone, so that the design's records ([`crate::design::result`]) need not import it.
 //! `held_back/bound.rs`: a bound of the design space the rig sits on ([`Bound`]), as
@@ -454,7 +454,7 @@ impl Family {
 
 /// What held a row back and how it fails: the row record's `held_back`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct HeldBack {
+pub struct RowDiagnosis {
     /// The bounds of the design space its rig sits on (empty: none).
     pub bounds: Vec<Bound>,
     /// How its rig fails at the deciding temperature.
@@ -467,7 +467,7 @@ pub struct HeldBack {
     pub families: Vec<Family>,
 }
 
-impl HeldBack {
+impl RowDiagnosis {
     /// The bounds in words, one phrase each, or that there was none.
     pub fn bounds_words(&self) -> Vec<String> {
         if self.bounds.is_empty() {
@@ -695,7 +695,7 @@ mod tests {
             own,
             worst: e,
         };
-        let mut h = HeldBack {
+        let mut h = RowDiagnosis {
             bounds: Vec::new(),
             failure: f,
             balance: None,

@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use crate::chart::model::{Chart, DesignChange, DesignPage, HeldBackEntry};
+use crate::chart::model::{Chart, DesignChange, DesignPage, DiagnosedRow};
 use crate::data::design_space::{DesignSpace, LevelSpace, SettingSpace};
 use crate::data::Dataset;
 use crate::design::eval::search_seed;
@@ -289,13 +289,13 @@ fn changed(chart: &Chart, d: &DesignReport) -> Vec<DesignChange> {
 }
 
 /// The rows that do not pass: what held each back and how it fails, in words.
-fn held_back(chart: &Chart, d: &DesignReport) -> Vec<HeldBackEntry> {
+fn held_back(chart: &Chart, d: &DesignReport) -> Vec<DiagnosedRow> {
     d.rows
         .iter()
         .zip(&chart.rows)
         .enumerate()
         .filter_map(|(i, (r, c))| {
-            r.held_back.as_ref().map(|h| HeldBackEntry {
+            r.held_back.as_ref().map(|h| DiagnosedRow {
                 row: i + 1,
                 range: c.range,
                 verdict: r.verdict,

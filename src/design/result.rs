@@ -13,7 +13,7 @@ use crate::chart::model::Provenance;
 use crate::data::design_space::DesignSpace;
 use crate::data::{Criterion, JudgedOn};
 use crate::design::floor::Joined;
-use crate::design::held_back::HeldBack;
+use crate::design::held_back::RowDiagnosis;
 use crate::design::search::{Found, Outcome};
 use crate::output::wording;
 use crate::solver::{PackRig, ParachuteRig, RiggingRow};
@@ -104,7 +104,7 @@ pub struct DesignedRow {
     /// and how its landings fail at the deciding temperature (absent for a row that
     /// passes).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub held_back: Option<HeldBack>,
+    pub held_back: Option<RowDiagnosis>,
 }
 
 /// What the design of a row spent: its record's counts.

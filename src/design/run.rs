@@ -15,7 +15,7 @@ use crate::data::design_space::{DesignSpace, Objective};
 use crate::data::Dataset;
 use crate::design::eval::{search_seed, Judge, TallyCache};
 use crate::design::floor::{join_narrow, Joined, RowFloor};
-use crate::design::held_back::HeldBack;
+use crate::design::held_back::RowDiagnosis;
 use crate::design::options::{Catalog, Options};
 use crate::design::result::{
     confirmation_cases, margins, BudgetStep, DesignedRow, FieldSettings, Row, RowChange,
@@ -252,7 +252,7 @@ fn name_joins(rows: &mut [Row], joins: &[Joined]) {
     }
 }
 
-/// Every row of `designed` that does not pass given its [`HeldBack`]: the bounds of
+/// Every row of `designed` that does not pass given its [`RowDiagnosis`]: the bounds of
 /// the space (the field sets `whole`, the chart's settings) its rig sits on, how it
 /// fails at the criterion and temperature of its least margin, its braking at the two
 /// ends of the temperature range, and, where no bound held it, its primary families.
@@ -271,7 +271,7 @@ fn explain(data: &Dataset, plan: &ValidationPlan, whole: &FieldSettings, designe
         whole,
         held: &designed.settings,
     };
-    let explained: Vec<Option<HeldBack>> = designed
+    let explained: Vec<Option<RowDiagnosis>> = designed
         .rows
         .par_iter()
         .map(|r| {
@@ -315,7 +315,7 @@ fn explain(data: &Dataset, plan: &ValidationPlan, whole: &FieldSettings, designe
             } else {
                 Vec::new()
             };
-            Some(HeldBack {
+            Some(RowDiagnosis {
                 bounds,
                 failure,
                 balance,

@@ -3,7 +3,7 @@
 //! ([`failure()`]), its braking at the coldest and the hottest temperature
 //! ([`balance()`]) and, where no bound held it, the primary families its search
 //! screened ([`families()`]) — what the row record's
-//! [`HeldBack`](crate::design::held_back::HeldBack) holds. Every landing here is on a
+//! [`RowDiagnosis`](crate::design::held_back::RowDiagnosis) holds. Every landing here is on a
 //! stream of its own ([`why_seed`]): a description, never a verdict.
 //!
 //! The reasoning (the failure modes, mean shifts rather than Sobol indices, the squeeze

@@ -4,7 +4,7 @@
 
 use crate::chart::compare;
 use crate::chart::model::{
-    Chart, DesignChange, HeldBackEntry, Verdict, DO_NOT_RIG, NOT_FOR_RIGGING,
+    Chart, DesignChange, DiagnosedRow, Verdict, DO_NOT_RIG, NOT_FOR_RIGGING,
 };
 use crate::data::JudgedOn;
 use crate::output::plot::{self, PlotSpec};
@@ -783,7 +783,7 @@ fn changed_rows(flow: &mut Flow<'_, '_>, changed: &[DesignChange], f: &FontSizes
 /// One row that does not pass, kept whole on a page: its title, then each part a
 /// paragraph (indented) or a list of items under its label (deeper, dashed) — the
 /// bounds and the families are lists, not run-on sentences.
-fn held_back_row(ctx: &Ctx<'_>, flow: &mut Flow<'_, '_>, h: &HeldBackEntry) {
+fn held_back_row(ctx: &Ctx<'_>, flow: &mut Flow<'_, '_>, h: &DiagnosedRow) {
     let f = &ctx.layout.fonts;
     let lh = f.body * MM_PER_PT * 1.3;
     let indent = HELD_BACK_INDENT_MM;
@@ -827,7 +827,7 @@ fn held_back_row(ctx: &Ctx<'_>, flow: &mut Flow<'_, '_>, h: &HeldBackEntry) {
 /// The parts of a held-back row, each a paragraph and the items listed under it: what
 /// held it back (a list where more than one bound did), how it fails, its braking
 /// where known, and its families where no bound held it.
-fn held_back_parts(h: &HeldBackEntry) -> Vec<(String, Vec<String>)> {
+fn held_back_parts(h: &DiagnosedRow) -> Vec<(String, Vec<String>)> {
     let mut parts: Vec<(String, Vec<String>)> = Vec::new();
     match h.bounds.as_slice() {
         [] => {}
