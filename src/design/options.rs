@@ -81,7 +81,7 @@ impl PackLevels {
     }
 }
 
-/// Where a pack sits in a row's window ([`Catalog::primary_edge`]): the window in G
+/// Where a pack sits in a row's window ([`ChartOptions::primary_edge`]): the window in G
 /// around the target, and the nearest pack of the motors the window leaves out above
 /// and below the pack, where the pack is the highest (lowest) the window allows.
 #[derive(Debug, Clone, PartialEq)]
@@ -134,7 +134,7 @@ impl PackLevels {
 }
 
 /// Where a cluster sits among those the descent-velocity band allows a row
-/// ([`Catalog::cluster_edge`]): the nearest clusters the band leaves out, smaller and
+/// ([`ChartOptions::cluster_edge`]): the nearest clusters the band leaves out, smaller and
 /// larger, where the row's cluster is the smallest (largest) allowed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClusterEdge {
@@ -144,9 +144,10 @@ pub struct ClusterEdge {
     pub larger: Option<ParachuteRig>,
 }
 
-/// The choice lists shared by every row of a chart.
+/// The choice lists shared by every row of a chart, from which
+/// [`ChartOptions::options`] takes one row's [`Options`].
 #[derive(Debug, Clone)]
-pub struct Catalog {
+pub struct ChartOptions {
     clusters: Vec<ParachuteRig>,
     any_cluster_in_band: bool,
     band: crate::data::DescentVelocity,
@@ -158,7 +159,7 @@ pub struct Catalog {
     pub delays_s: Vec<f64>,
 }
 
-impl Catalog {
+impl ChartOptions {
     /// The lists of `cat` under `space`, with the probe lengths and delays given (the
     /// field sets with the system's values, or the sets of a budget of them).
     pub fn new(
@@ -166,9 +167,9 @@ impl Catalog {
         space: &DesignSpace,
         probes_m: Vec<f64>,
         delays_s: Vec<f64>,
-    ) -> Catalog {
+    ) -> ChartOptions {
         let sys = cat.system();
-        Catalog {
+        ChartOptions {
             clusters: parachute_clusters(cat),
             any_cluster_in_band: space.any_cluster_in_band,
             band: sys.descent_velocity.clone(),
@@ -180,7 +181,7 @@ impl Catalog {
     }
 
     /// Whether the space allows packs between the table's levels
-    /// ([`Catalog::options_every_pack`] differs from [`Catalog::options`]).
+    /// ([`ChartOptions::options_every_pack`] differs from [`ChartOptions::options`]).
     pub fn has_every_pack(&self) -> bool {
         !self.primary.every.is_empty() || !self.sustainer.every.is_empty()
     }
@@ -239,7 +240,7 @@ impl Catalog {
         self.options_of(from_kg, to_kg, solver, false)
     }
 
-    /// As [`Catalog::options`], with every pack the motors make within the window
+    /// As [`ChartOptions::options`], with every pack the motors make within the window
     /// (for a pack whose space has `any_pack`).
     pub fn options_every_pack(&self, from_kg: f64, to_kg: f64, solver: &RiggingRow) -> Options {
         self.options_of(from_kg, to_kg, solver, true)

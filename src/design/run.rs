@@ -16,7 +16,7 @@ use crate::data::Dataset;
 use crate::design::eval::{search_seed, Judge, TallyCache};
 use crate::design::floor::{join_narrow, Joined, RowFloor};
 use crate::design::held_back::RowDiagnosis;
-use crate::design::options::{Catalog, Options};
+use crate::design::options::{ChartOptions, Options};
 use crate::design::result::{
     confirmation_cases, margins, BudgetStep, DesignedRow, FieldSettings, Row, RowChange,
     SearchFigures, Spending,
@@ -135,7 +135,7 @@ pub struct Designer<'a> {
     budget: Budget,
     space: &'a DesignSpace,
     judge: Judge<'a>,
-    catalog: Catalog,
+    chart_options: ChartOptions,
     floor: RowFloor,
     cache: &'a TallyCache,
     progress: &'a (dyn Fn() + Sync),
@@ -258,7 +258,7 @@ fn name_joins(rows: &mut [Row], joins: &[Joined]) {
 /// ends of the temperature range, and, where no bound held it, its primary families.
 fn explain(data: &Dataset, plan: &ValidationPlan, whole: &FieldSettings, designed: &mut Designed) {
     let sys = data.catalogue.system();
-    let catalog = Catalog::new(
+    let chart_options = ChartOptions::new(
         &data.catalogue,
         &sys.design,
         designed.settings.probe_lengths_m.clone(),
@@ -267,7 +267,7 @@ fn explain(data: &Dataset, plan: &ValidationPlan, whole: &FieldSettings, designe
     let space = why::Space {
         sys,
         space: &sys.design,
-        catalog: &catalog,
+        chart_options: &chart_options,
         whole,
         held: &designed.settings,
     };
@@ -296,13 +296,13 @@ fn explain(data: &Dataset, plan: &ValidationPlan, whole: &FieldSettings, designe
             let failure = why::failure(data, plan, rig, at, least.limit_mps);
             let balance = why::balance(data, plan, rig, &failure);
             // No bound held the row: the primaries its search could choose, as the
-            // catalog lists them (every pack the motors make where the space allows).
+            // chart's options list them (every pack the motors make where the space allows).
             let families = if bounds.is_empty() {
                 let (from, to, solver) = (rig.from_kg, rig.to_kg, &r.design.solver_rig);
-                let options = if catalog.has_every_pack() {
-                    catalog.options_every_pack(from, to, solver)
+                let options = if chart_options.has_every_pack() {
+                    chart_options.options_every_pack(from, to, solver)
                 } else {
-                    catalog.options(from, to, solver)
+                    chart_options.options(from, to, solver)
                 };
                 why::families(
                     data,
@@ -440,7 +440,7 @@ impl<'a> Designer<'a> {
                 seed: search_seed(plan.seed),
                 error_rate: plan.error_rate,
             },
-            catalog: Catalog::new(
+            chart_options: ChartOptions::new(
                 &data.catalogue,
                 &sys.design,
                 settings.probe_lengths_m.clone(),
@@ -480,7 +480,7 @@ impl<'a> Designer<'a> {
         base: Option<&Vec<Vec<Row>>>,
         free: &[Vec<Row>],
     ) -> (Vec<Vec<Row>>, u64) {
-        let c = &self.catalog;
+        let c = &self.chart_options;
         let settable = |r: &Row| {
             c.probes_m.contains(&r.result.row.probe_length_m)
                 && c.delays_s.contains(&r.result.row.delay_s)
@@ -629,11 +629,11 @@ impl<'a> Designer<'a> {
         start: Option<(f64, f64)>,
         depth: usize,
     ) -> Vec<Row> {
-        let table = self.catalog.options(from, to, solver);
+        let table = self.chart_options.options(from, to, solver);
         let every = self
-            .catalog
+            .chart_options
             .has_every_pack()
-            .then(|| self.catalog.options_every_pack(from, to, solver))
+            .then(|| self.chart_options.options_every_pack(from, to, solver))
             .filter(|e| e.size() > table.size());
         let attempts: Vec<&Options> = std::iter::once(&table).chain(every.as_ref()).collect();
         let mut spent = Spending::default();

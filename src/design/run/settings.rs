@@ -87,7 +87,7 @@ impl Designer<'_> {
         }
         let r = &row.result.row;
         let solver = &row.design.solver_rig;
-        let options = self.catalog.options(r.from_kg, r.to_kg, solver);
+        let options = self.chart_options.options(r.from_kg, r.to_kg, solver);
         let index = |values: &[f64], v: f64| values.iter().position(|&x| x == v);
         let Some(base) = (|| {
             Some(Choice {

@@ -7,7 +7,7 @@ use crate::data::design_space::DesignSpace;
 use crate::data::System;
 use crate::design::floor::RowFloor;
 use crate::design::held_back::{BandBound, Bound, LeftOut, Level, NextPack, Setting, WindowBound};
-use crate::design::options::{Catalog, WindowEdge};
+use crate::design::options::{ChartOptions, WindowEdge};
 use crate::design::result::FieldSettings;
 use crate::model::units::G;
 use crate::solver::{standard_v0, PackRig, RiggingRow};
@@ -19,7 +19,7 @@ pub struct Space<'a> {
     /// Its design space.
     pub space: &'a DesignSpace,
     /// The choice lists with the chart's field settings.
-    pub catalog: &'a Catalog,
+    pub chart_options: &'a ChartOptions,
     /// The whole field sets (the ranges, with the system's own values).
     pub whole: &'a FieldSettings,
     /// The chart's field settings.
@@ -33,14 +33,14 @@ pub fn bounds(s: &Space<'_>, rig: &RiggingRow, solver: &RiggingRow) -> Vec<Bound
     let mut out = Vec::new();
     out.extend(window(
         Level::Primary,
-        &s.catalog.primary_edge(rig, solver),
+        &s.chart_options.primary_edge(rig, solver),
         rig,
         &rig.primary,
         s.space.primary.ratio_within_g,
     ));
     out.extend(window(
         Level::Sustainer,
-        &s.catalog.sustainer_edge(rig, solver),
+        &s.chart_options.sustainer_edge(rig, solver),
         rig,
         &rig.sustainer,
         s.space.sustainer.ratio_within_g,
@@ -103,7 +103,7 @@ fn window(
 /// The bounds of the descent-velocity band `rig`'s cluster sits on: the largest
 /// cluster it allows, the smallest, or (both) the only one.
 fn band(s: &Space<'_>, rig: &RiggingRow, solver: &RiggingRow) -> Vec<Bound> {
-    let cluster = s.catalog.cluster_edge(rig, solver);
+    let cluster = s.chart_options.cluster_edge(rig, solver);
     let only = cluster.larger.is_some() && cluster.smaller.is_some();
     // A larger cluster left out descends too slowly at the heaviest load, a smaller
     // one too fast at the lightest.
