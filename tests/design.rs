@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use retrorig::data::design_space::Objective;
 use retrorig::data::{Catalogue, Dataset};
 use retrorig::design::floor::RowFloor;
-use retrorig::design::run::{design, Budget, Designed};
+use retrorig::design::run::{design, DesignCaseBudget, Designed};
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::sampling::SamplingDesign;
 use retrorig::solver::{pack_rig, parachute_clusters, solve, standard_v0, v0_in_band, Tables};
@@ -49,7 +49,7 @@ fn designed(dir: &Path, cases: u64, seed: u64) -> (Dataset, Tables, Designed) {
         &data,
         &tables,
         &plan,
-        Budget::for_cases(cases),
+        DesignCaseBudget::for_cases(cases),
         None,
         &|| {},
     );

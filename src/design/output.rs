@@ -8,8 +8,8 @@ use crate::chart::model::{Chart, DesignChange, DesignPage, DiagnosedRow};
 use crate::data::design_space::{DesignSpace, LevelSpace, SettingSpace};
 use crate::data::Dataset;
 use crate::design::eval::search_seed;
-use crate::design::result::{BudgetRecord, DesignReport, Totals};
-use crate::design::run::{Budget, Designed};
+use crate::design::result::{CaseBudgetRecord, DesignReport, Totals};
+use crate::design::run::{DesignCaseBudget, Designed};
 use crate::output::wording;
 use crate::render::export::{ExportError, Exporter};
 use crate::verdict::validate::ValidationPlan;
@@ -43,7 +43,7 @@ pub fn assemble(
     data: &Dataset,
     tables: &crate::solver::Tables,
     plan: &ValidationPlan,
-    budget: &Budget,
+    budget: &DesignCaseBudget,
     designed: Designed,
     templates: &[crate::chart::model::FileHash],
 ) -> (Chart, DesignReport) {
@@ -67,7 +67,7 @@ pub fn assemble(
         space: sys.design.clone(),
         settings: designed.settings.clone(),
         tradeoff: designed.tradeoff.clone(),
-        budget: BudgetRecord {
+        budget: CaseBudgetRecord {
             screen_cases: s.screen_cases,
             refine_cases: s.refine_cases,
             test_cases: [s.test_cases, s.test_max_cases],

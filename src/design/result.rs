@@ -405,9 +405,10 @@ pub fn margins(result: &RowResult, criteria: &[Criterion]) -> Vec<Margin> {
         .collect()
 }
 
-/// The search's spending, as the design ran it.
+/// The search's spending of Monte Carlo cases, as the design ran it
+/// (`design::run::DesignCaseBudget`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct BudgetRecord {
+pub struct CaseBudgetRecord {
     /// Cases of a screening evaluation, per temperature.
     pub screen_cases: u64,
     /// Cases of a refining evaluation, per temperature.
@@ -571,7 +572,7 @@ pub struct DesignReport {
     /// Each budget of distinct settings and what it passes, on the search's stream.
     pub tradeoff: Vec<BudgetStep>,
     /// The search's spending.
-    pub budget: BudgetRecord,
+    pub budget: CaseBudgetRecord,
     /// Sums over the chart.
     pub totals: Totals,
     /// Every row, in mass order.

@@ -30,7 +30,7 @@ use crate::verdict::validate::{
 };
 use std::sync::atomic::{AtomicU64, Ordering};
 
-pub use crate::design::search::Budget as SearchBudget;
+pub use crate::design::search::SearchCaseBudget;
 pub use keep::{Kept, KeptOutcome};
 
 mod budgets;
@@ -39,22 +39,23 @@ mod settings;
 
 use budgets::Budgets;
 
-/// The search's spending and its splitting rule.
+/// The search's spending of Monte Carlo cases and its splitting rule (a budget of
+/// cases; the budgets of field settings are `run/budgets.rs`'s).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Budget {
+pub struct DesignCaseBudget {
     /// Cases of each stage of a row's search.
-    pub search: SearchBudget,
+    pub search: SearchCaseBudget,
     /// Most confirmations of one row before it is split or failed.
     pub confirmations: usize,
     /// Most cuts from a solver row to one of its parts.
     pub max_depth: usize,
 }
 
-impl Budget {
+impl DesignCaseBudget {
     /// The budget for a chart of `cases` per row and temperature.
-    pub fn for_cases(cases: u64) -> Budget {
-        Budget {
-            search: SearchBudget::for_cases(cases),
+    pub fn for_cases(cases: u64) -> DesignCaseBudget {
+        DesignCaseBudget {
+            search: SearchCaseBudget::for_cases(cases),
             confirmations: 2,
             max_depth: 12,
         }
@@ -132,7 +133,7 @@ pub struct Designer<'a> {
     plan: &'a ValidationPlan,
     /// Loads confirmed so far (any thread): every load of every confirmation.
     loads_confirmed: AtomicU64,
-    budget: Budget,
+    budget: DesignCaseBudget,
     space: &'a DesignSpace,
     judge: Judge<'a>,
     chart_options: ChartOptions,
@@ -158,7 +159,7 @@ pub fn design(
     data: &Dataset,
     tables: &Tables,
     plan: &ValidationPlan,
-    budget: Budget,
+    budget: DesignCaseBudget,
     previous: Option<&[(RiggingRow, Verdict)]>,
     progress: &(dyn Fn() + Sync),
 ) -> Designed {
@@ -389,7 +390,7 @@ pub fn design_ranges(
     tables: &Tables,
     ranges: &[(f64, f64)],
     plan: &ValidationPlan,
-    budget: Budget,
+    budget: DesignCaseBudget,
     held: &FieldSettings,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Row> {
@@ -419,7 +420,7 @@ impl<'a> Designer<'a> {
     fn new(
         data: &'a Dataset,
         plan: &'a ValidationPlan,
-        budget: Budget,
+        budget: DesignCaseBudget,
         settings: &FieldSettings,
         cache: &'a TallyCache,
         progress: &'a (dyn Fn() + Sync),

@@ -16,7 +16,7 @@ use crate::verdict::validate::Verdict;
 
 /// How many cases the search spends at each stage (per row and temperature).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Budget {
+pub struct SearchCaseBudget {
     /// Cases of a screening evaluation.
     pub screen_cases: u64,
     /// Cases of a refining evaluation.
@@ -36,15 +36,15 @@ pub struct Budget {
     pub part_safety: f64,
 }
 
-impl Budget {
+impl SearchCaseBudget {
     /// The budget of a chart validated with `cases` per row and temperature: screening
     /// at 1/32, refining at 1/4, testing from the refined cases (the test looks first at
     /// what refining counted, so a clear verdict costs nothing more) to 4 × `cases`.
-    pub fn for_cases(cases: u64) -> Budget {
+    pub fn for_cases(cases: u64) -> SearchCaseBudget {
         let batch = crate::model::descent::BATCH as u64;
         let round = |n: u64| (n / batch).max(1) * batch;
         let refine_cases = round(cases / 4).max(512);
-        Budget {
+        SearchCaseBudget {
             screen_cases: round(cases / 32).max(256),
             refine_cases,
             test_cases: refine_cases.min(cases.max(1)),
@@ -90,7 +90,7 @@ pub struct Outcome {
 pub struct RowSearch<'a> {
     judge: &'a Judge<'a>,
     options: &'a Options,
-    budget: Budget,
+    budget: SearchCaseBudget,
     objective: &'a [Objective],
     tallies: HashMap<Choice, Vec<Tally>>,
     spent: u64,
@@ -116,7 +116,7 @@ impl<'a> RowSearch<'a> {
     pub fn new(
         judge: &'a Judge<'a>,
         options: &'a Options,
-        budget: Budget,
+        budget: SearchCaseBudget,
         objective: &'a [Objective],
     ) -> RowSearch<'a> {
         RowSearch {
@@ -506,7 +506,7 @@ impl<'a> RowSearch<'a> {
     }
 
     /// The widest part of the row that a rig refined or tested on it passes with room
-    /// (estimate at most [`Budget::part_safety`] × each allowance at every
+    /// (estimate at most [`SearchCaseBudget::part_safety`] × each allowance at every
     /// temperature), such that the part and what is left on either side are each empty
     /// or allowed by `floor`, and the part is not the whole row. A part at
     /// either end of the row is preferred (one cut, not two): a part in the middle is

@@ -2,7 +2,7 @@
 //! and the validation plan they give.
 
 use crate::data::System;
-use crate::design::run::Budget;
+use crate::design::run::DesignCaseBudget;
 use crate::model::descent::SlopeForm;
 use crate::montecarlo::engine::RunPlan;
 use crate::montecarlo::sampling::SamplingDesign;
@@ -75,8 +75,8 @@ impl Cases {
 
     /// The design search's budget: it follows the first look given, or the plain
     /// default when none is, whichever estimator confirms.
-    pub fn search_budget(&self) -> Budget {
-        Budget::for_cases(whole_batches(self.first.unwrap_or(DEFAULT_ROW_CASES)))
+    pub fn search_budget(&self) -> DesignCaseBudget {
+        DesignCaseBudget::for_cases(whole_batches(self.first.unwrap_or(DEFAULT_ROW_CASES)))
     }
 }
 

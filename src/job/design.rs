@@ -8,7 +8,7 @@ use crate::chart::model::{Chart, FileHash};
 use crate::data::{DataFiles, Dataset};
 use crate::design::output::assemble;
 use crate::design::result::DesignReport;
-use crate::design::run::{design, Budget, Designed};
+use crate::design::run::{design, DesignCaseBudget, Designed};
 use crate::solver::{RiggingRow, Tables};
 use crate::suggest::Trial;
 use crate::suggest::{suggest, suggested_chart, Change, ChangeError, Suggested, Suggestions};
@@ -23,7 +23,7 @@ pub struct DesignJob<'a> {
     /// Its validation plan (the confirmations' cases, the chart's seed).
     pub plan: ValidationPlan,
     /// The search's budget, following the first look's cases.
-    pub budget: Budget,
+    pub budget: DesignCaseBudget,
     /// The template files the chart will be laid out with (its provenance).
     pub templates: &'a [FileHash],
 }

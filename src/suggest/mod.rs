@@ -16,7 +16,7 @@ use crate::data::design_space::{ChangeKind, SuggestStep};
 use crate::data::edit::set_json;
 use crate::data::{DataFiles, Dataset, SYSTEM_FILE};
 use crate::design::result::FieldSettings;
-use crate::design::run::{Budget, Designed};
+use crate::design::run::{DesignCaseBudget, Designed};
 use crate::montecarlo::streams::Stream;
 use crate::solver::Tables;
 use crate::verdict::validate::{ValidationPlan, Verdict};
@@ -201,7 +201,7 @@ pub fn suggest(
     tables: &Tables,
     designed: &Designed,
     plan: &ValidationPlan,
-    budget: Budget,
+    budget: DesignCaseBudget,
     progress: &(dyn Fn(&Trial) + Sync),
 ) -> Suggestions {
     let mut out = Suggestions {
@@ -281,7 +281,7 @@ struct Trials<'a> {
     ranges: &'a [(f64, f64)],
     /// The chart's plan (each trial confirms on a seed of its own).
     plan: &'a ValidationPlan,
-    budget: Budget,
+    budget: DesignCaseBudget,
     /// The chart's field settings.
     held: &'a FieldSettings,
     /// Called once per change tried.
@@ -449,7 +449,7 @@ pub fn suggested_chart(
     data: &Dataset,
     tables: &Tables,
     plan: &ValidationPlan,
-    budget: Budget,
+    budget: DesignCaseBudget,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Suggested, ChangeError> {
     // The changed catalogue is not the hardware: its data, and every chart made from

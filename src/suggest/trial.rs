@@ -8,7 +8,7 @@ use super::change::{changed_files, with_added_marks, words, Change, ChangeError}
 use crate::data::design_space::ChangeKind;
 use crate::data::{DataFiles, Dataset};
 use crate::design::result::FieldSettings;
-use crate::design::run::{design_ranges, Budget};
+use crate::design::run::{design_ranges, DesignCaseBudget};
 use crate::montecarlo::rng::mix64;
 use crate::montecarlo::streams::Stream;
 use crate::solver::{solve, Tables};
@@ -91,7 +91,7 @@ pub(super) fn read_solved(
 pub(super) struct Loads<'a> {
     pub(super) ranges: &'a [(f64, f64)],
     pub(super) plan: &'a ValidationPlan,
-    pub(super) budget: Budget,
+    pub(super) budget: DesignCaseBudget,
     pub(super) held: &'a FieldSettings,
 }
 

@@ -2,7 +2,7 @@
 //! of values at a time from the free design's choices, the rows not yet passing
 //! designed within each, and the trade-off of every budget (see [`super::design`]).
 
-use super::{all_pass, Budget, Designer, Row};
+use super::{all_pass, DesignCaseBudget, Designer, Row};
 use crate::data::Dataset;
 use crate::design::eval::TallyCache;
 use crate::design::result::{BudgetStep, FieldSettings};
@@ -17,7 +17,7 @@ const EXTRA_BUDGETS: usize = 1;
 pub(super) struct Budgets<'r, 'a> {
     pub(super) data: &'a Dataset,
     pub(super) plan: &'a ValidationPlan,
-    pub(super) budget: Budget,
+    pub(super) budget: DesignCaseBudget,
     pub(super) cache: &'r TallyCache,
     /// The segments of the chart (the solver's rows, the narrow ones joined).
     pub(super) segments: &'r [RiggingRow],
