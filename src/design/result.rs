@@ -471,7 +471,7 @@ pub struct FieldSettings {
 /// lengths and delays, as the search's stream judges it (the chart's own figures are
 /// its confirmation's).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct BudgetStep {
+pub struct SettingsBudgetStep {
     /// Most distinct probe lengths (`None`: each row its own).
     pub probe_lengths: Option<usize>,
     /// Most distinct delays (`None`: each row its own).
@@ -507,14 +507,14 @@ fn distinct(values: impl Iterator<Item = f64>) -> usize {
     v.len()
 }
 
-impl BudgetStep {
+impl SettingsBudgetStep {
     /// The step of a design of segments `rows` under the budget given, its sets `held`.
     pub fn of(
         probe_lengths: Option<usize>,
         delays: Option<usize>,
         held: &FieldSettings,
         rows: &[Vec<Row>],
-    ) -> BudgetStep {
+    ) -> SettingsBudgetStep {
         let all: Vec<&RiggingRow> = rows.iter().flatten().map(|r| &r.result.row).collect();
         // Rows whose verdict `v` passes, and the kilograms of those it does not.
         let split = |v: &dyn Fn(&Row) -> Verdict| {
@@ -527,7 +527,7 @@ impl BudgetStep {
         };
         let (rows_passing, kg_not_passing) = split(&|r| r.design.search.verdict);
         let (rows_confirmed, kg_not_confirmed) = split(&|r| r.result.verdict);
-        BudgetStep {
+        SettingsBudgetStep {
             probe_lengths,
             delays,
             settings: held.clone(),
@@ -570,7 +570,7 @@ pub struct DesignReport {
     /// The chart's field settings: the values its rows may use.
     pub settings: FieldSettings,
     /// Each budget of distinct settings and what it passes, on the search's stream.
-    pub tradeoff: Vec<BudgetStep>,
+    pub tradeoff: Vec<SettingsBudgetStep>,
     /// The search's spending.
     pub budget: CaseBudgetRecord,
     /// Sums over the chart.

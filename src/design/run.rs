@@ -18,8 +18,8 @@ use crate::design::floor::{join_narrow, Joined, RowFloor};
 use crate::design::held_back::RowDiagnosis;
 use crate::design::options::{ChartOptions, Options};
 use crate::design::result::{
-    confirmation_cases, margins, BudgetStep, DesignedRow, FieldSettings, Row, RowChange,
-    SearchFigures, Spending,
+    confirmation_cases, margins, DesignedRow, FieldSettings, Row, RowChange, SearchFigures,
+    SettingsBudgetStep, Spending,
 };
 use crate::design::search::{Found, Outcome, Part, RowSearch};
 use crate::design::why;
@@ -37,7 +37,7 @@ mod budgets;
 mod keep;
 mod settings;
 
-use budgets::Budgets;
+use budgets::SettingsBudgets;
 
 /// The search's spending of Monte Carlo cases and its splitting rule (a budget of
 /// cases; the budgets of field settings are `run/budgets.rs`'s).
@@ -82,7 +82,7 @@ pub struct Designed {
     pub settings: FieldSettings,
     /// The trade-off: the chart designed under each budget of distinct settings, as
     /// the search's stream judges it, and per row.
-    pub tradeoff: Vec<BudgetStep>,
+    pub tradeoff: Vec<SettingsBudgetStep>,
     /// Cases spent on the designs of the other budgets (search and confirmation).
     pub exploration_cases: u64,
     /// Loads validated on the chart's random numbers: every load of every
@@ -178,13 +178,13 @@ pub fn design(
     let mut confirmations = free.loads_confirmed.load(Ordering::Relaxed);
     let mut spent = cases_of(free_rows.iter().flatten());
     let (np, nd) = (space.probe_length_m.distinct, space.delay_s.distinct);
-    let per_row = BudgetStep::of(None, None, &whole, &free_rows);
+    let per_row = SettingsBudgetStep::of(None, None, &whole, &free_rows);
     let (chosen, settings, tradeoff) = if np.is_none() && nd.is_none() {
         let mut step = per_row;
         step.chosen = true;
         (free_rows, whole.clone(), vec![step])
     } else {
-        let mut budgets = Budgets {
+        let mut budgets = SettingsBudgets {
             data,
             plan,
             budget,

@@ -5,7 +5,7 @@
 use super::{all_pass, DesignCaseBudget, Designer, Row};
 use crate::data::Dataset;
 use crate::design::eval::TallyCache;
-use crate::design::result::{BudgetStep, FieldSettings};
+use crate::design::result::{FieldSettings, SettingsBudgetStep};
 use crate::solver::RiggingRow;
 use crate::verdict::validate::{ValidationPlan, Verdict};
 
@@ -14,7 +14,7 @@ const EXTRA_BUDGETS: usize = 1;
 
 /// The designs of a chart under budgets of distinct field settings (see [`design`]):
 /// what they share, and what they spent.
-pub(super) struct Budgets<'r, 'a> {
+pub(super) struct SettingsBudgets<'r, 'a> {
     pub(super) data: &'a Dataset,
     pub(super) plan: &'a ValidationPlan,
     pub(super) budget: DesignCaseBudget,
@@ -40,21 +40,21 @@ struct Grown {
     /// Each budget's design (its segments' rows) and its sets, from one value up.
     steps: Vec<(Vec<Vec<Row>>, FieldSettings)>,
     /// Each budget's step of the trade-off.
-    tradeoff: Vec<BudgetStep>,
+    tradeoff: Vec<SettingsBudgetStep>,
     /// The probe lengths grown, in the order they were added.
     ps: Vec<f64>,
     /// The delays grown, in the order they were added.
     ds: Vec<f64>,
 }
 
-impl Budgets<'_, '_> {
+impl SettingsBudgets<'_, '_> {
     /// The chart at the data's budget: its segments' rows, its field settings, and the
     /// trade-off of every budget designed (without the per-row design). `progress` is
     /// called once per segment of the first budget.
     pub(super) fn run(
         &mut self,
         progress: &(dyn Fn() + Sync),
-    ) -> (Vec<Vec<Row>>, FieldSettings, Vec<BudgetStep>) {
+    ) -> (Vec<Vec<Row>>, FieldSettings, Vec<SettingsBudgetStep>) {
         let want = self.np.unwrap_or(1).max(self.nd.unwrap_or(1));
         let Grown {
             mut steps,
@@ -78,7 +78,7 @@ impl Budgets<'_, '_> {
             let held = self.sets(&ps, &ds, self.np, self.nd);
             let base = steps.get(low - 1).or(steps.last()).map(|s| &s.0);
             let rows = self.within(&held, base, &|| {});
-            let mut step = BudgetStep::of(self.np, self.nd, &held, &rows);
+            let mut step = SettingsBudgetStep::of(self.np, self.nd, &held, &rows);
             step.chosen = true;
             tradeoff.push(step);
             (rows, held)
@@ -119,9 +119,12 @@ impl Budgets<'_, '_> {
             let held = self.sets(&grown.ps, &grown.ds, np.map(|_| k), nd.map(|_| k));
             let tick: &(dyn Fn() + Sync) = if k == 1 { progress } else { &|| {} };
             let rows = self.within(&held, base, tick);
-            grown
-                .tradeoff
-                .push(BudgetStep::of(np.map(|_| k), nd.map(|_| k), &held, &rows));
+            grown.tradeoff.push(SettingsBudgetStep::of(
+                np.map(|_| k),
+                nd.map(|_| k),
+                &held,
+                &rows,
+            ));
             grown.steps.push((rows, held));
         }
         grown
