@@ -14,7 +14,7 @@ use crate::data::design_space::DesignSpace;
 use crate::data::{Criterion, JudgedOn};
 use crate::design::floor::Joined;
 use crate::design::held_back::RowDiagnosis;
-use crate::design::search::{Found, Outcome};
+use crate::design::search::{Found, RowSearchOutcome};
 use crate::output::wording;
 use crate::solver::{PackRig, ParachuteRig, RiggingRow};
 use crate::verdict::validate::{RowResult, Verdict};
@@ -123,7 +123,7 @@ pub struct Spending {
 /// What earlier searches of a row spent, carried into the row they end in.
 impl Spending {
     /// Add what a search (`outcome`) and its confirmations (`tried`) spent.
-    pub(super) fn add_search(&mut self, outcome: &Outcome, tried: &[(Found, RowResult)]) {
+    pub(super) fn add_search(&mut self, outcome: &RowSearchOutcome, tried: &[(Found, RowResult)]) {
         self.candidates_tried += outcome.candidates;
         self.search_cases += outcome.cases;
         self.confirmation_cases += confirmation_cases(tried);

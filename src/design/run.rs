@@ -21,7 +21,7 @@ use crate::design::result::{
     confirmation_cases, margins, DesignedRow, FieldSettings, Row, RowChange, SearchFigures,
     SettingsBudgetStep, Spending,
 };
-use crate::design::search::{Found, Outcome, Part, RowSearch};
+use crate::design::search::{Found, Part, RowSearch, RowSearchOutcome};
 use crate::design::why;
 use crate::solver::{RiggingRow, Tables};
 use crate::verdict::validate::{
@@ -67,7 +67,7 @@ impl DesignCaseBudget {
 struct Searched<'s, 'a> {
     options: &'s Options,
     search: &'s RowSearch<'a>,
-    outcome: &'s Outcome,
+    outcome: &'s RowSearchOutcome,
     tried: Vec<(Found, RowResult)>,
 }
 
@@ -761,7 +761,7 @@ impl<'a> Designer<'a> {
     fn failed(
         &self,
         options: &Options,
-        outcome: &Outcome,
+        outcome: &RowSearchOutcome,
         mut tried: Vec<(Found, RowResult)>,
     ) -> Row {
         if !tried.iter().any(|(f, _)| f.choice == outcome.best.choice) {
@@ -788,7 +788,12 @@ impl<'a> Designer<'a> {
     }
 
     /// The row of the last rig of `tried` (its confirmation is the chart's).
-    fn row(&self, options: &Options, outcome: &Outcome, tried: Vec<(Found, RowResult)>) -> Row {
+    fn row(
+        &self,
+        options: &Options,
+        outcome: &RowSearchOutcome,
+        tried: Vec<(Found, RowResult)>,
+    ) -> Row {
         let confirmation_cases = confirmation_cases(&tried);
         let confirmations = tried.len();
         let (found, result) = tried

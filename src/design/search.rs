@@ -73,7 +73,7 @@ pub struct Found {
 
 /// What the search of one row found.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Outcome {
+pub struct RowSearchOutcome {
     /// Rigs that passed the test, best first by the objective.
     pub passed: Vec<Found>,
     /// The rig with the smallest excess found (the row's best when nothing passes).
@@ -395,7 +395,7 @@ impl<'a> RowSearch<'a> {
     }
 
     /// Run the search (see the module documentation).
-    pub fn run(&mut self) -> Outcome {
+    pub fn run(&mut self) -> RowSearchOutcome {
         let o = self.options;
         let (np, nd) = (o.probes_m.len(), o.delays_s.len());
         let solver = o.solver_choice();
@@ -579,7 +579,7 @@ impl<'a> RowSearch<'a> {
         best
     }
 
-    fn outcome(&self, mut passed: Vec<Found>, tested: Vec<Found>) -> Outcome {
+    fn outcome(&self, mut passed: Vec<Found>, tested: Vec<Found>) -> RowSearchOutcome {
         passed.sort_by(|a, b| {
             let (ra, rb) = (self.rank(a), self.rank(b));
             ra.partial_cmp(&rb)
@@ -622,7 +622,7 @@ impl<'a> RowSearch<'a> {
         } else {
             best
         };
-        Outcome {
+        RowSearchOutcome {
             passed,
             best,
             tested,
