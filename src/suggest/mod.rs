@@ -28,7 +28,7 @@ mod trial;
 
 pub use change::{lowered_floor, widened, words, Change, ChangeError};
 pub use combine::MAX_CHANGES;
-pub use probe::{bisect, bisect_on, refine_grid, Bisection, Outcome, Refinement};
+pub use probe::{bisect, bisect_on, refine_grid, Bisection, Refinement, TrialOutcome};
 pub use trial::{trial_seed, Trial, Unpassed};
 
 use change::changed_files;
@@ -354,10 +354,10 @@ impl Trials<'_> {
     /// (`base_kg` not passing as the data are): its smallest certifying change, if any.
     fn grid(&mut self, step: &SuggestStep, base_kg: f64) -> Option<Change> {
         let kind = step.change;
-        let mut tried: Vec<(f64, Outcome)> = Vec::new();
+        let mut tried: Vec<(f64, TrialOutcome)> = Vec::new();
         for &value in &step.values {
             let certifies = self.run(vec![Change { kind, value }]);
-            tried.push((value, Outcome::of(self.made.last())));
+            tried.push((value, TrialOutcome::of(self.made.last())));
             if certifies {
                 break;
             }
@@ -370,7 +370,7 @@ impl Trials<'_> {
             kind.resolution(),
             |value| {
                 self.run(vec![Change { kind, value }]);
-                Outcome::of(self.made.last())
+                TrialOutcome::of(self.made.last())
             },
         );
         r.certifying.map(|value| Change { kind, value })

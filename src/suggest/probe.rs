@@ -70,22 +70,22 @@ pub fn bisect_on(
 
 /// What one trial did, as a search between grid points reads it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Outcome {
+pub struct TrialOutcome {
     /// Every failing load confirmed PASS.
     pub certifies: bool,
     /// Failing loads still not passing, kg (a refused change counts as no change).
     pub kg_left: f64,
 }
 
-impl Outcome {
+impl TrialOutcome {
     /// The outcome of `trial` (`None`, or refused: nothing freed).
-    pub(super) fn of(trial: Option<&Trial>) -> Outcome {
+    pub(super) fn of(trial: Option<&Trial>) -> TrialOutcome {
         match trial {
-            Some(t) if t.refused.is_none() => Outcome {
+            Some(t) if t.refused.is_none() => TrialOutcome {
                 certifies: t.certifies(),
                 kg_left: t.kg_not_passing,
             },
-            _ => Outcome {
+            _ => TrialOutcome {
                 certifies: false,
                 kg_left: f64::INFINITY,
             },
@@ -97,7 +97,7 @@ impl Outcome {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Refinement {
     /// (value, outcome) in the order probed.
-    pub probes: Vec<(f64, Outcome)>,
+    pub probes: Vec<(f64, TrialOutcome)>,
     /// The smallest change known to certify every failing row: a grid value or a
     /// probe (`None`: none did).
     pub certifying: Option<f64>,
@@ -122,12 +122,12 @@ pub struct Refinement {
 /// points; each probe is a fresh design and confirmation, so noise may break that, and
 /// what it finds is the smallest (or closest) value *probed*.
 pub fn refine_grid(
-    tried: &[(f64, Outcome)],
+    tried: &[(f64, TrialOutcome)],
     origin: Option<f64>,
     base_kg: f64,
     probes: usize,
     resolution: f64,
-    mut probe: impl FnMut(f64) -> Outcome,
+    mut probe: impl FnMut(f64) -> TrialOutcome,
 ) -> Refinement {
     let on_grid = |x: f64| round9((x / resolution).round() * resolution);
     let mut out = Refinement {
@@ -138,11 +138,11 @@ pub fn refine_grid(
         return out;
     }
     // Every point known: the grid values tried and the origin.
-    let mut points: Vec<(f64, Outcome)> = tried.to_vec();
+    let mut points: Vec<(f64, TrialOutcome)> = tried.to_vec();
     if let Some(o) = origin {
         points.push((
             o,
-            Outcome {
+            TrialOutcome {
                 certifies: false,
                 kg_left: base_kg,
             },
@@ -241,8 +241,8 @@ mod tests {
     use super::*;
 
     /// An outcome of a toy trial: certifies at `kg_left` 0.
-    fn toy(kg_left: f64) -> Outcome {
-        Outcome {
+    fn toy(kg_left: f64) -> TrialOutcome {
+        TrialOutcome {
             certifies: kg_left <= 0.0,
             kg_left,
         }
@@ -255,7 +255,7 @@ mod tests {
         // (certifies), and name 9.5, the smallest probed that certified: within half a
         // step (0.5 kN) above the true 9.3, never below it.
         let f = |x: f64| toy(if x >= 9.3 { 0.0 } else { 100.0 });
-        let tried: Vec<(f64, Outcome)> = [4.0, 8.0, 12.0].iter().map(|&x| (x, f(x))).collect();
+        let tried: Vec<(f64, TrialOutcome)> = [4.0, 8.0, 12.0].iter().map(|&x| (x, f(x))).collect();
         let mut seen = Vec::new();
         let r = refine_grid(&tried, None, 100.0, 3, 0.1, |x| {
             seen.push(x);
@@ -266,7 +266,7 @@ mod tests {
         // A factor refines towards 1 (no change): 1.3 certifies, 1.2 did not; a toy
         // certifying from 1.26 is found at 1.275 after two halvings.
         let g = |x: f64| toy(if x >= 1.26 { 0.0 } else { 50.0 });
-        let tried: Vec<(f64, Outcome)> = [1.1, 0.9, 1.2, 0.8, 1.3]
+        let tried: Vec<(f64, TrialOutcome)> = [1.1, 0.9, 1.2, 0.8, 1.3]
             .iter()
             .map(|&x| (x, g(x)))
             .collect();
@@ -291,7 +291,7 @@ mod tests {
             })
         };
         let grid = [0.75, 1.25, 0.5, 1.5, 0.25, 1.75, 0.0, 2.0];
-        let tried: Vec<(f64, Outcome)> = grid.iter().map(|&x| (x, f(x))).collect();
+        let tried: Vec<(f64, TrialOutcome)> = grid.iter().map(|&x| (x, f(x))).collect();
         assert!(tried.iter().all(|(_, o)| !o.certifies));
         let r = refine_grid(&tried, Some(1.0), 300.0, 4, 0.005, f);
         // Closest 0.5 (36 kg) and 0.75 (39 kg): probes 0.625 (certifies) first? The
@@ -301,12 +301,13 @@ mod tests {
         assert_eq!(probed, [0.375, 0.625]);
         assert_eq!(r.certifying, Some(0.625));
         // Where no value of the grid freed anything, nothing is probed.
-        let flat: Vec<(f64, Outcome)> = grid.iter().map(|&x| (x, toy(300.0))).collect();
+        let flat: Vec<(f64, TrialOutcome)> = grid.iter().map(|&x| (x, toy(300.0))).collect();
         let r = refine_grid(&flat, Some(1.0), 300.0, 4, 0.005, |_| unreachable!());
         assert!(r.probes.is_empty() && r.certifying.is_none());
         // Never beyond the grid's ends: the closest at the top end halves downward only.
         let up = |x: f64| toy(400.0 - 10.0 * x);
-        let tried: Vec<(f64, Outcome)> = [5.0, 10.0, 15.0].iter().map(|&x| (x, up(x))).collect();
+        let tried: Vec<(f64, TrialOutcome)> =
+            [5.0, 10.0, 15.0].iter().map(|&x| (x, up(x))).collect();
         let r = refine_grid(&tried, None, 400.0, 3, 0.1, up);
         assert!(r.probes.iter().all(|p| p.0 > 10.0 && p.0 < 15.0), "{r:?}");
     }
