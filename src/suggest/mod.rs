@@ -29,7 +29,7 @@ mod trial;
 pub use change::{lowered_floor, widened, words, Change, ChangeError};
 pub use combine::MAX_CHANGES;
 pub use probe::{bisect, bisect_on, refine_grid, Bisection, Refinement, TrialOutcome};
-pub use trial::{trial_seed, Trial, Unpassed};
+pub use trial::{trial_seed, NotPassingRow, Trial};
 
 use change::changed_files;
 use combine::extended;
@@ -124,9 +124,10 @@ pub struct KindBisection {
     pub bisection: Bisection,
 }
 
-/// What it would take to free one row, by one kind of change.
+/// What it would take to free one row, by one kind of change: a cell of the "what it
+/// would take" table ([`WouldTakeRow`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Take {
+pub struct WouldTakeCell {
     /// The kind.
     pub kind: ChangeKind,
     /// The smallest change of the kind tried that freed the row (`None`: none did).
@@ -137,26 +138,26 @@ pub struct Take {
 
 /// The "what it would take" table's row: one failing row, every kind.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RowTake {
+pub struct WouldTakeRow {
     /// Lightest load, kg.
     pub from_kg: f64,
     /// Heaviest load, kg.
     pub to_kg: f64,
     /// Per kind, in the data's order.
-    pub kinds: Vec<Take>,
+    pub kinds: Vec<WouldTakeCell>,
 }
 
 /// The outcome of `design --suggest`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Suggestions {
     /// The rows the design could not pass with the catalogue as it is.
-    pub not_passing: Vec<Unpassed>,
+    pub not_passing: Vec<NotPassingRow>,
     /// Every change tried, in order.
     pub trials: Vec<Trial>,
     /// Per bisected kind, its probes.
     pub bisections: Vec<KindBisection>,
     /// Per failing row, the smallest change of each kind tried that freed it.
-    pub table: Vec<RowTake>,
+    pub table: Vec<WouldTakeRow>,
     /// Kind by kind, how far its changes got: the largest tried, the closest, the
     /// rows freed.
     pub kinds: Vec<KindReach>,
@@ -205,7 +206,7 @@ pub fn suggest(
     progress: &(dyn Fn(&Trial) + Sync),
 ) -> Suggestions {
     let mut out = Suggestions {
-        not_passing: unpassed(designed),
+        not_passing: not_passing_rows(designed),
         trials: Vec::new(),
         bisections: Vec::new(),
         table: Vec::new(),
@@ -256,12 +257,12 @@ pub fn suggest(
 }
 
 /// The rows of `designed` that do not pass.
-fn unpassed(designed: &Designed) -> Vec<Unpassed> {
+fn not_passing_rows(designed: &Designed) -> Vec<NotPassingRow> {
     designed
         .rows
         .iter()
         .filter(|r| r.result.verdict != Verdict::Pass)
-        .map(|r| Unpassed {
+        .map(|r| NotPassingRow {
             from_kg: r.result.row.from_kg,
             to_kg: r.result.row.to_kg,
             verdict: r.result.verdict,
@@ -398,11 +399,15 @@ impl Trials<'_> {
 /// `trials` that freed the row (a grid kind's values and a bisection's probes are the
 /// sizes tried: the smallest that would free it lies at or below the one named), or the
 /// kind's largest tried ([`KindReach::largest`]) when none did.
-fn table(not_passing: &[Unpassed], trials: &[Trial], kinds: &[KindReach]) -> Vec<RowTake> {
+fn table(
+    not_passing: &[NotPassingRow],
+    trials: &[Trial],
+    kinds: &[KindReach],
+) -> Vec<WouldTakeRow> {
     not_passing
         .iter()
         .enumerate()
-        .map(|(i, u)| RowTake {
+        .map(|(i, u)| WouldTakeRow {
             from_kg: u.from_kg,
             to_kg: u.to_kg,
             kinds: kinds
@@ -414,7 +419,7 @@ fn table(not_passing: &[Unpassed], trials: &[Trial], kinds: &[KindReach]) -> Vec
                         .filter(|t| t.freed.get(i).copied().unwrap_or(false))
                         .filter_map(Trial::single)
                         .min_by(|a, b| a.size().total_cmp(&b.size()));
-                    Take {
+                    WouldTakeCell {
                         kind: k.kind,
                         change: freed,
                         words: match (freed, k.largest) {

@@ -16,7 +16,7 @@ use crate::verdict::validate::{ValidationPlan, Verdict};
 
 /// A row the design could not pass.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Unpassed {
+pub struct NotPassingRow {
     /// Lightest load, kg.
     pub from_kg: f64,
     /// Heaviest load, kg.
