@@ -358,21 +358,21 @@ impl Exceedance {
 /// cold and the other way hot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Squeeze {
+pub enum OppositeBraking {
     /// Over-braking cold, under-braking hot.
     OverColdUnderHot,
     /// Under-braking cold, over-braking hot.
     UnderColdOverHot,
 }
 
-impl Squeeze {
+impl OppositeBraking {
     /// In words, with what would help.
     pub fn words(self) -> &'static str {
         match self {
-            Squeeze::OverColdUnderHot => {
+            OppositeBraking::OverColdUnderHot => {
                 "squeezed between the two ends: a change that brakes harder hot and softer cold (a thrust that rises faster with temperature) is what this row needs"
             }
-            Squeeze::UnderColdOverHot => {
+            OppositeBraking::UnderColdOverHot => {
                 "squeezed between the two ends: a change that brakes harder cold and softer hot (a thrust that rises more slowly with temperature) is what this row needs"
             }
         }
@@ -388,15 +388,15 @@ pub struct Balance {
     pub hot: Exceedance,
     /// Braked wrong one way at one end and the other way at the other (each end's
     /// braking that of more than half its landings above the limit).
-    pub squeeze: Option<Squeeze>,
+    pub squeeze: Option<OppositeBraking>,
 }
 
 impl Balance {
     /// The balance of the two ends.
     pub fn new(cold: Exceedance, hot: Exceedance) -> Balance {
         let squeeze = match (cold.mostly(), hot.mostly()) {
-            (Some(Braking::Over), Some(Braking::Under)) => Some(Squeeze::OverColdUnderHot),
-            (Some(Braking::Under), Some(Braking::Over)) => Some(Squeeze::UnderColdOverHot),
+            (Some(Braking::Over), Some(Braking::Under)) => Some(OppositeBraking::OverColdUnderHot),
+            (Some(Braking::Under), Some(Braking::Over)) => Some(OppositeBraking::UnderColdOverHot),
             _ => None,
         };
         Balance { cold, hot, squeeze }
@@ -586,7 +586,7 @@ mod tests {
         let b = Balance::new(end(233.0, 100, 31), end(311.0, 137, 600));
         assert_eq!(b.cold.braking, Some(Braking::Over));
         assert_eq!(b.hot.mostly(), Some(Braking::Under));
-        assert_eq!(b.squeeze, Some(Squeeze::OverColdUnderHot));
+        assert_eq!(b.squeeze, Some(OppositeBraking::OverColdUnderHot));
         assert_eq!(
             b.words(),
             "at 233 K 0.80 % of landings above 3.5 m/s, mostly stopped too high and fell; \
@@ -596,7 +596,7 @@ mod tests {
         );
         // The reverse pattern has its own advice.
         let r = Balance::new(end(233.0, 31, 100), end(311.0, 600, 137));
-        assert_eq!(r.squeeze, Some(Squeeze::UnderColdOverHot));
+        assert_eq!(r.squeeze, Some(OppositeBraking::UnderColdOverHot));
         assert!(r
             .words()
             .ends_with("rises more slowly with temperature) is what this row needs"));
