@@ -3,7 +3,7 @@
 //! those whose mean over the exceeding landings is shifted from their mean over all by
 //! at least [`MIN_SHIFT_SD`] standard deviations and [`SHIFT_SE`] standard errors.
 
-use super::landings::{land, modes_of, why_seed, Sums};
+use super::landings::{land, modes_of, why_seed, LandingSums};
 use crate::data::Dataset;
 use crate::design::held_back::{Failure, Shift};
 use crate::montecarlo::engine::CHUNK;
@@ -27,7 +27,7 @@ const MAX_SHIFTS: usize = 5;
 
 /// The shifts of `sums` that are listed (see the module documentation), largest
 /// first.
-fn shifts(sums: &Sums) -> Vec<Shift> {
+fn shifts(sums: &LandingSums) -> Vec<Shift> {
     let (n, k) = (sums.n as f64, sums.k as f64);
     if sums.k < 2 || sums.n <= sums.k {
         return Vec::new();
@@ -106,8 +106,8 @@ mod tests {
     use super::*;
     use crate::montecarlo::sampling::N_VARS;
 
-    fn sums_of(rows: &[([f64; N_VARS], bool)]) -> Sums {
-        let mut s = Sums::zero();
+    fn sums_of(rows: &[([f64; N_VARS], bool)]) -> LandingSums {
+        let mut s = LandingSums::zero();
         for (x, above) in rows {
             s.n += 1;
             for (i, &v) in x.iter().enumerate() {

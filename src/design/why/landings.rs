@@ -25,9 +25,10 @@ pub fn why_seed(seed: u64) -> u64 {
 /// from them.
 pub const BALANCE_CASES: u64 = 2 * CHUNK as u64;
 
-/// Sums over some cases: all, and those above the limit.
+/// Sums of the sampled variables (and their squares) over some landings: all, and
+/// those above the limit, with the failure modes of these.
 #[derive(Debug, Clone)]
-pub(super) struct Sums {
+pub(super) struct LandingSums {
     pub(super) n: u64,
     pub(super) sum: [f64; N_VARS],
     pub(super) sq: [f64; N_VARS],
@@ -37,9 +38,9 @@ pub(super) struct Sums {
     pub(super) modes: [u64; 4],
 }
 
-impl Sums {
-    pub(super) fn zero() -> Sums {
-        Sums {
+impl LandingSums {
+    pub(super) fn zero() -> LandingSums {
+        LandingSums {
             n: 0,
             sum: [0.0; N_VARS],
             sq: [0.0; N_VARS],
@@ -69,7 +70,7 @@ impl Sums {
         }
     }
 
-    fn add(mut self, o: &Sums) -> Sums {
+    fn add(mut self, o: &LandingSums) -> LandingSums {
         self.n += o.n;
         self.k += o.k;
         for i in 0..N_VARS {
@@ -100,19 +101,19 @@ pub(super) fn land(
     limit_mps: f64,
     cases: u64,
     master: u64,
-) -> Sums {
+) -> LandingSums {
     let env = &data.catalogue.system().environment;
     let scenario = load_scenario(&row_scenario(&data.scenario, rig, env), load);
     let cond = Conditions::new(temperature_k, &scenario.temperature_model, plan.slope_form);
     let seed = row_seed(master, rig, temperature_k);
     let run = RunPlan::new(cases, seed, plan.design);
     let chunks = cases.div_ceil(CHUNK as u64);
-    let parts: Vec<Sums> = (0..chunks)
+    let parts: Vec<LandingSums> = (0..chunks)
         .into_par_iter()
         .map(|k| {
             let len = (cases - k * CHUNK as u64).min(CHUNK as u64) as usize;
             let mut buf = LhsBuffer::default();
-            let mut s = Sums::zero();
+            let mut s = LandingSums::zero();
             for_each_case(&scenario, &cond, &run, k, len, &mut buf, |x, l| {
                 s.add_case(x, l, limit_mps);
             });
@@ -120,11 +121,11 @@ pub(super) fn land(
         })
         .collect();
     // Summed in chunk order: the same bytes whatever the thread count.
-    parts.iter().fold(Sums::zero(), Sums::add)
+    parts.iter().fold(LandingSums::zero(), LandingSums::add)
 }
 
 /// The modes seen among the landings above the limit of `sums`, most common first.
-pub(super) fn modes_of(sums: &Sums) -> Vec<ModeShare> {
+pub(super) fn modes_of(sums: &LandingSums) -> Vec<ModeShare> {
     let mut modes: Vec<ModeShare> = FailureMode::ALL
         .iter()
         .zip(sums.modes)
