@@ -444,8 +444,8 @@ pub(crate) struct ScenarioArgs {
     #[arg(long = "set", value_name = "VAR.FIELD=VALUE", value_parser = parse_override)]
     pub(crate) set: Vec<Override>,
     /// Slope term of the sustainer equation: the corrected closing speed or the printed eq. 14.
-    #[arg(long, value_enum, value_name = "CHOICE", default_value_t = Eq14::Corrected)]
-    pub(crate) eq14: Eq14,
+    #[arg(long, value_enum, value_name = "CHOICE", default_value_t = SlopeFormChoice::Corrected)]
+    pub(crate) eq14: SlopeFormChoice,
 }
 
 impl ScenarioArgs {
@@ -489,16 +489,16 @@ impl From<Sampling> for SamplingDesign {
 
 /// The slope term of eq. 14 (mirrors [`SlopeForm`]).
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Eq14 {
+pub(crate) enum SlopeFormChoice {
     Corrected,
     Printed,
 }
 
-impl From<Eq14> for SlopeForm {
-    fn from(e: Eq14) -> SlopeForm {
+impl From<SlopeFormChoice> for SlopeForm {
+    fn from(e: SlopeFormChoice) -> SlopeForm {
         match e {
-            Eq14::Corrected => SlopeForm::Corrected,
-            Eq14::Printed => SlopeForm::Printed,
+            SlopeFormChoice::Corrected => SlopeForm::Corrected,
+            SlopeFormChoice::Printed => SlopeForm::Printed,
         }
     }
 }
