@@ -215,7 +215,7 @@ pub fn design(
     };
     confirmations += free.loads_confirmed.load(Ordering::Relaxed) - before;
     let exploration_cases = spent.saturating_sub(cases_of(rows.iter()));
-    let mut designed = for_the_chart(
+    let mut designed = rejudge_at_claim_rate(
         data,
         plan,
         Designed {
@@ -345,7 +345,11 @@ fn all_pass(rows: &[Row]) -> bool {
 /// shared among all the judgements made on the chart's random numbers — the same
 /// tests, continued on the same cases (the looks are free), so a row whose test has
 /// not yet reached the stricter threshold runs more cases or becomes UNDECIDED.
-fn for_the_chart(data: &Dataset, plan: &ValidationPlan, mut designed: Designed) -> Designed {
+fn rejudge_at_claim_rate(
+    data: &Dataset,
+    plan: &ValidationPlan,
+    mut designed: Designed,
+) -> Designed {
     let sys = data.catalogue.system();
     let acc = &sys.acceptance;
     let rate = per_judgement_rate(acc, designed.judgements_made(acc, plan));
