@@ -590,7 +590,11 @@ impl Scenario {
     pub fn draw(&self, rng: &mut Streams, out: &mut Sample) {
         // `dists` mirrors the thrust models' distributions (kept so by `set_dist`).
         for ((slot, d), v) in out.0.iter_mut().zip(&self.dists).zip(Var::ALL) {
-            *slot = if silent(v, d) { d.mean() } else { d.draw(rng) };
+            *slot = if draws_nothing(v, d) {
+                d.mean()
+            } else {
+                d.draw(rng)
+            };
         }
     }
 }
@@ -733,18 +737,18 @@ pub(crate) fn for_each_batch(
 /// (it is then its mean, 0, exactly). The report's 14 variables always draw, constant or
 /// not, so that their streams are what they were.
 #[inline(always)]
-fn silent(v: Var, d: &Dist) -> bool {
+fn draws_nothing(v: Var, d: &Dist) -> bool {
     v == Var::WeighingError && d.sd() == 0.0
 }
 
 /// Fill `out` with independent draws of `d`, the distribution of `v`: every batch
 /// column of the random design and of the tail estimator's constants is filled here.
-/// The weighing error draws nothing while its σ is 0 (`silent`), so that an
+/// The weighing error draws nothing while its σ is 0 (`draws_nothing`), so that an
 /// exact-scale run draws from each chunk's streams exactly the numbers it drew before
 /// the variable was added, and lands the same cases bit for bit.
 #[inline]
 pub fn fill_column(v: Var, d: &Dist, rng: &mut Streams, out: &mut [f64]) {
-    if silent(v, d) {
+    if draws_nothing(v, d) {
         out.fill(d.mean());
     } else {
         d.fill(rng, out);
@@ -762,7 +766,7 @@ fn fill_lhs(scenario: &Scenario, streams: &mut Streams, len: usize, buf: &mut Lh
     for v in Var::ALL {
         let d = scenario.dist(v);
         let col = &mut buf.columns[v.index() * len..(v.index() + 1) * len];
-        if silent(v, &d) {
+        if draws_nothing(v, &d) {
             // Last in the order, so skipping it changes no other column's draws.
             col.fill(d.mean());
             continue;
