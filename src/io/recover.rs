@@ -11,7 +11,7 @@ use super::read::read_regular;
 /// the files of the published set that a killed publish had moved aside
 /// ([`recover`]), and only then remove what killed runs left ([`clean_stale`]) — the
 /// other order would delete the saved copies the manifest's set lives in.
-pub(super) fn settle(dir: &Path) {
+pub(super) fn recover_then_clean(dir: &Path) {
     recover(dir);
     clean_stale(dir);
 }

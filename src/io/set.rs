@@ -19,7 +19,7 @@ use super::names::{
     dir_of, fail, is_plain_name, sync_dir, WriteError, PREVIOUS, RAND_LEN, STAGING_PREFIX,
 };
 use super::read::read_regular;
-use super::recover::{saved_copies, settle};
+use super::recover::{recover_then_clean, saved_copies};
 use super::write::write_atomic_locked;
 
 /// The files of a set read back: each name with its bytes, in the manifest's order.
@@ -218,7 +218,7 @@ fn settled(dir: &Path) -> Result<Option<super::lock::DirLock>, WriteError> {
     std::fs::create_dir_all(dir).map_err(fail(dir))?;
     let lock = lock_dir(dir)?;
     if lock.is_some() {
-        settle(dir);
+        recover_then_clean(dir);
     }
     Ok(lock)
 }
@@ -283,7 +283,7 @@ pub fn withdraw_set(dir: &Path, known: &[&str]) -> Result<(), WriteError> {
     }
     let lock = lock_dir(dir)?;
     if lock.is_some() {
-        settle(dir);
+        recover_then_clean(dir);
     }
     let old = read_manifest(dir).ok().flatten();
     let names: BTreeSet<&str> = known

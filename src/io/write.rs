@@ -9,7 +9,7 @@ use std::path::Path;
 use super::lock::lock_dir;
 pub use super::names::WriteError;
 use super::names::{dir_of, fail, RAND_LEN, TEMP_SUFFIX, TEMP_TAG};
-use super::recover::settle;
+use super::recover::recover_then_clean;
 
 /// Write `bytes` to `path` atomically; the directory must exist.
 ///
@@ -33,7 +33,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     let dir = dir_of(path);
     let lock = lock_dir(dir)?;
     if lock.is_some() {
-        settle(dir);
+        recover_then_clean(dir);
     }
     write_atomic_locked(path, bytes)
 }
