@@ -43,8 +43,9 @@ pub enum EditError {
     Data(#[from] DataError),
 }
 
-/// `x` rounded to 1e-9, so that 0.26 × 1.05 is written 0.273.
-pub fn round9(x: f64) -> f64 {
+/// `x` rounded to 9 decimals (1e-9): the float noise of a computed value taken out, so
+/// that it is written short (0.26 × 1.05 as 0.273).
+pub fn denoise_to_9_decimals(x: f64) -> f64 {
     (x * 1e9).round() / 1e9
 }
 
@@ -213,7 +214,7 @@ pub fn scale_column(
                 .get(at)
                 .and_then(|c| c.trim().parse().ok())
                 .ok_or(EditError::NotANumber { file })?;
-            let scaled = round9(x * factor).to_string();
+            let scaled = denoise_to_9_decimals(x * factor).to_string();
             *r = r
                 .iter()
                 .enumerate()

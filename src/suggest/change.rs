@@ -6,7 +6,8 @@ use serde::Serialize;
 
 use crate::data::design_space::ChangeKind;
 use crate::data::edit::{
-    column_of, edit_csv, json_of, round9, scale_column, set_json, with_design_section, EditError,
+    column_of, denoise_to_9_decimals, edit_csv, json_of, scale_column, set_json,
+    with_design_section, EditError,
 };
 use crate::data::{
     json, DataFiles, Dataset, Pack, PARACHUTES_FILE, PRIMARY_MOTORS_FILE, SUSTAINER_MOTORS_FILE,
@@ -28,7 +29,7 @@ impl Change {
     /// The change in words, e.g. "add a 25 kN primary motor", "primary burn time × 1.05",
     /// "widen the sustainer window by 0.2 G".
     pub fn words(&self) -> String {
-        let share = || wording::percent_setting(round9(self.value));
+        let share = || wording::percent_setting(denoise_to_9_decimals(self.value));
         match self.kind {
             ChangeKind::PrimaryWindow => format!(
                 "widen the primary window by {} G",
@@ -89,7 +90,10 @@ impl Change {
             ChangeKind::AddPrimaryMotor | ChangeKind::AddSustainerMotor => wording::kn(self.value),
             ChangeKind::AddCanopy => format!("{} m", wording::quantity(self.value, 3)),
             ChangeKind::NarrowestRow | ChangeKind::ThrustTolerance => {
-                format!("−{}", wording::percent_setting(round9(self.value)))
+                format!(
+                    "−{}",
+                    wording::percent_setting(denoise_to_9_decimals(self.value))
+                )
             }
             ChangeKind::ThrustTemperature
             | ChangeKind::BurnTimeTemperature
@@ -111,7 +115,7 @@ impl Change {
     /// # Errors
     /// Why the change cannot be made to these files.
     pub fn apply(&self, files: &DataFiles, data: &Dataset) -> Result<DataFiles, ChangeError> {
-        let cut = round9(1.0 - self.value);
+        let cut = denoise_to_9_decimals(1.0 - self.value);
         // A system without a design section designs with the embedded one: a change of
         // the space starts from that section, written into the file.
         let with_section;
@@ -134,7 +138,7 @@ impl Change {
                         data.catalogue.system().design.sustainer.ratio_within_g,
                     )
                 };
-                let wider = round9(now + self.value);
+                let wider = denoise_to_9_decimals(now + self.value);
                 Ok(set_json(
                     files,
                     SYSTEM_FILE,
@@ -210,7 +214,7 @@ impl Change {
                 } else {
                     ("burn_time_per_k", tm.burn_time_per_k)
                 };
-                let scaled = round9(now * self.value);
+                let scaled = denoise_to_9_decimals(now * self.value);
                 Ok(set_json(
                     files,
                     VARIABLES_FILE,
@@ -281,11 +285,11 @@ pub fn widened(values: &[f64], n: usize, (lo, hi, lo_in): (f64, f64, bool)) -> O
     );
     let ok_lo = |x: f64| if lo_in { x >= lo - 1e-9 } else { x > lo + 1e-9 };
     let below: Vec<f64> = (1..=n)
-        .map(|k| round9(first - k as f64 * g_lo))
+        .map(|k| denoise_to_9_decimals(first - k as f64 * g_lo))
         .take_while(|&x| ok_lo(x))
         .collect();
     let above: Vec<f64> = (1..=n)
-        .map(|k| round9(last + k as f64 * g_hi))
+        .map(|k| denoise_to_9_decimals(last + k as f64 * g_hi))
         .take_while(|&x| x <= hi + 1e-9)
         .collect();
     if below.is_empty() && above.is_empty() {
@@ -306,7 +310,7 @@ pub fn widened(values: &[f64], n: usize, (lo, hi, lo_in): (f64, f64, bool)) -> O
 pub fn lowered_floor(sys: &crate::data::System, cut: f64) -> Option<f64> {
     let now = sys.design.min_row_kg;
     let scale = sys.environment.narrowest_row_kg(sys.min_mass_kg);
-    (now > scale + 1e-9).then(|| round9((now * (1.0 - cut)).max(scale)))
+    (now > scale + 1e-9).then(|| denoise_to_9_decimals((now * (1.0 - cut)).max(scale)))
 }
 
 /// Why a catalogue change could not be made or read back.
@@ -371,7 +375,7 @@ fn added_canopy(
 ) -> Result<DataFiles, ChangeError> {
     let file = PARACHUTES_FILE;
     let canopies = data.catalogue.parachutes();
-    let d = round9(diameter_m);
+    let d = denoise_to_9_decimals(diameter_m);
     if canopies.iter().any(|c| (c.diameter_m - d).abs() < 1e-9) {
         return Err(ChangeError::Exists {
             file,
@@ -638,7 +642,7 @@ mod tests {
             .iter()
             .zip(&data.catalogue.sustainer().motors)
         {
-            assert_eq!(a.burn_time_s, round9(b.burn_time_s * 1.3));
+            assert_eq!(a.burn_time_s, denoise_to_9_decimals(b.burn_time_s * 1.3));
             assert_eq!(a.thrust_n, b.thrust_n);
         }
         assert_eq!(again.catalogue.primary(), data.catalogue.primary());

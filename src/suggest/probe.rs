@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use super::trial::Trial;
-use crate::data::edit::round9;
+use crate::data::edit::denoise_to_9_decimals;
 
 /// The probes of one bisection: its sizes in the order tried, and whether each
 /// certified.
@@ -36,7 +36,7 @@ pub fn bisect_on(
     resolution: f64,
     mut certifies: impl FnMut(f64) -> bool,
 ) -> Bisection {
-    let on_grid = |x: f64| round9((x / resolution).round() * resolution);
+    let on_grid = |x: f64| denoise_to_9_decimals((x / resolution).round() * resolution);
     let mut out = Bisection {
         probes: Vec::new(),
         smallest: None,
@@ -129,7 +129,7 @@ pub fn refine_grid(
     resolution: f64,
     mut probe: impl FnMut(f64) -> TrialOutcome,
 ) -> Refinement {
-    let on_grid = |x: f64| round9((x / resolution).round() * resolution);
+    let on_grid = |x: f64| denoise_to_9_decimals((x / resolution).round() * resolution);
     let mut out = Refinement {
         probes: Vec::new(),
         certifying: tried.iter().find(|(_, o)| o.certifies).map(|(v, _)| *v),
