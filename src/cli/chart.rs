@@ -100,7 +100,7 @@ impl From<EstimatorArg> for Estimator {
 /// The templates of `--templates`, or the embedded ones, checked before anything runs
 /// ([`job::chart::templates`]).
 pub(crate) fn load_layout(dir: Option<&std::path::Path>) -> Result<Layout, Failure> {
-    job::chart::templates(dir).map_err(|e| Failure::usage(e.to_string()))
+    Ok(job::chart::templates(dir)?)
 }
 
 /// A progress bar on stderr, hidden with `--quiet` or when stderr is not a terminal.

@@ -323,8 +323,7 @@ fn write_suggestion(
     // every reader of the chart refuses.
     let data_dir = dir.join("data");
     let data_files: Vec<(&str, &[u8])> = changed.iter().collect();
-    publish_set(&data_dir, &data_files, &DATA_FILE_NAMES)
-        .map_err(|e| Failure::io(e.to_string()))?;
+    publish_set(&data_dir, &data_files, &DATA_FILE_NAMES)?;
     let json = JsonFile {
         name: "design.json",
         value: &record,

@@ -30,10 +30,13 @@ use serde::Serialize;
 
 use retrorig::data::Preset;
 use retrorig::data::{DataError, DataFiles, Dataset};
+use retrorig::io::WriteError;
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::engine::{thread_pool, RunPlan};
 use retrorig::montecarlo::overrides::{Override, OverrideError};
 use retrorig::montecarlo::sampling::{SamplingDesign, Scenario};
+use retrorig::plan::mission::MissionError;
+use retrorig::render::layout::LayoutError;
 use retrorig::solver::{solve, SolveError, Tables};
 use retrorig::study::calibrate::DesignCondition;
 
@@ -109,6 +112,35 @@ impl Failure {
             DataError::Io { source, .. } => Failure::unreadable(source, e.to_string()),
             DataError::Invalid { .. } => Failure::usage(e.to_string()),
         }
+    }
+}
+
+/// A data set refused, as [`Failure::data`] reports it wherever a command loads one.
+impl From<DataError> for Failure {
+    fn from(e: DataError) -> Failure {
+        Failure::data(&e)
+    }
+}
+
+/// Templates refused (`--templates`, or the embedded ones): bad input (exit code 2).
+impl From<LayoutError> for Failure {
+    fn from(e: LayoutError) -> Failure {
+        Failure::usage(e.to_string())
+    }
+}
+
+/// Files the file system would not write (`retrorig::io`'s writers): I/O (exit code 3).
+impl From<WriteError> for Failure {
+    fn from(e: WriteError) -> Failure {
+        Failure::io(e.to_string())
+    }
+}
+
+/// A mission's loads or zones refused (`plan --loads`, `--zones`): bad input (exit code
+/// 2), the message naming the file and line.
+impl From<MissionError> for Failure {
+    fn from(e: MissionError) -> Failure {
+        Failure::usage(e.to_string())
     }
 }
 
@@ -342,7 +374,7 @@ pub(crate) struct DataArgs {
 impl DataArgs {
     /// The data set, loaded once per command.
     pub(crate) fn load(&self) -> Result<Dataset, Failure> {
-        Dataset::load(self.data.as_deref()).map_err(|e| Failure::data(&e))
+        Ok(Dataset::load(self.data.as_deref())?)
     }
 }
 
@@ -366,9 +398,8 @@ impl ChartSource {
     /// As [`ChartSource::load`], with the bytes the data set was read from (what a
     /// catalogue suggestion edits).
     pub(crate) fn load_with_files(&self) -> Result<(DataFiles, Dataset, Tables), Failure> {
-        let data_failure = |e: DataError| Failure::data(&e);
-        let files = DataFiles::load(self.data.data.as_deref()).map_err(data_failure)?;
-        let data = Dataset::from_files(&files).map_err(data_failure)?;
+        let files = DataFiles::load(self.data.data.as_deref())?;
+        let data = Dataset::from_files(&files)?;
         let tables = solve_tables(&data, self.min_mass)?;
         Ok((files, data, tables))
     }

@@ -332,12 +332,11 @@ fn read_mission(loads: &Path, zones: Option<&Path>) -> Result<Vec<MissionLoad>, 
         Some(z) => Some((read_text(z, "--zones")?, z.display().to_string())),
         None => None,
     };
-    parse_mission(
+    Ok(parse_mission(
         &text,
         &loads.display().to_string(),
         zones_text.as_ref().map(|(t, f)| (t.as_str(), f.as_str())),
-    )
-    .map_err(|e| Failure::usage(e.to_string()))
+    )?)
 }
 
 fn plan_one(
