@@ -9,11 +9,11 @@ use std::path::{Path, PathBuf};
 use retrorig::data::design_space::Objective;
 use retrorig::data::{Catalogue, Dataset};
 use retrorig::design::floor::RowFloor;
-use retrorig::design::run::{design, Budget, Designed};
+use retrorig::design::run::{design, DesignCaseBudget, Designed};
 use retrorig::model::descent::SlopeForm;
-use retrorig::montecarlo::sampling::Design;
+use retrorig::montecarlo::sampling::SamplingDesign;
 use retrorig::solver::{pack_rig, parachute_clusters, solve, standard_v0, v0_in_band, Tables};
-use retrorig::verdict::validate::{row_loads, validate_rows, Plan, Verdict};
+use retrorig::verdict::validate::{row_loads, validate_rows, ValidationPlan, Verdict};
 use serde_json::Value;
 
 mod common;
@@ -28,14 +28,14 @@ fn data_with(edit: impl FnOnce(&mut Value)) -> tempfile::TempDir {
     common::light_data_with(edit)
 }
 
-fn plan(cases: u64, seed: u64, data: &Dataset) -> Plan {
-    Plan {
+fn plan(cases: u64, seed: u64, data: &Dataset) -> ValidationPlan {
+    ValidationPlan {
         estimator: retrorig::verdict::validate::Estimator::Plain,
         cases,
         max_cases: 16 * cases,
         error_rate: data.catalogue.system().acceptance.error_rate,
         seed,
-        design: Design::Random,
+        design: SamplingDesign::Random,
         temperatures_k: data.catalogue.system().environment.temperatures_k.clone(),
         slope_form: SlopeForm::Corrected,
     }
@@ -49,7 +49,7 @@ fn designed(dir: &Path, cases: u64, seed: u64) -> (Dataset, Tables, Designed) {
         &data,
         &tables,
         &plan,
-        Budget::for_cases(cases),
+        DesignCaseBudget::for_cases(cases),
         None,
         &|| {},
     );

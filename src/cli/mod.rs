@@ -30,10 +30,13 @@ use serde::Serialize;
 
 use retrorig::data::Preset;
 use retrorig::data::{DataError, DataFiles, Dataset};
+use retrorig::io::WriteError;
 use retrorig::model::descent::SlopeForm;
 use retrorig::montecarlo::engine::{thread_pool, RunPlan};
 use retrorig::montecarlo::overrides::{Override, OverrideError};
-use retrorig::montecarlo::sampling::{Design, Scenario};
+use retrorig::montecarlo::sampling::{SamplingDesign, Scenario};
+use retrorig::plan::mission::MissionError;
+use retrorig::render::layout::LayoutError;
 use retrorig::solver::{solve, SolveError, Tables};
 use retrorig::study::calibrate::DesignCondition;
 
@@ -109,6 +112,35 @@ impl Failure {
             DataError::Io { source, .. } => Failure::unreadable(source, e.to_string()),
             DataError::Invalid { .. } => Failure::usage(e.to_string()),
         }
+    }
+}
+
+/// A data set refused, as [`Failure::data`] reports it wherever a command loads one.
+impl From<DataError> for Failure {
+    fn from(e: DataError) -> Failure {
+        Failure::data(&e)
+    }
+}
+
+/// Templates refused (`--templates`, or the embedded ones): bad input (exit code 2).
+impl From<LayoutError> for Failure {
+    fn from(e: LayoutError) -> Failure {
+        Failure::usage(e.to_string())
+    }
+}
+
+/// Files the file system would not write (`retrorig::io`'s writers): I/O (exit code 3).
+impl From<WriteError> for Failure {
+    fn from(e: WriteError) -> Failure {
+        Failure::io(e.to_string())
+    }
+}
+
+/// A mission's loads or zones refused (`plan --loads`, `--zones`): bad input (exit code
+/// 2), the message naming the file and line.
+impl From<MissionError> for Failure {
+    fn from(e: MissionError) -> Failure {
+        Failure::usage(e.to_string())
     }
 }
 
@@ -342,7 +374,7 @@ pub(crate) struct DataArgs {
 impl DataArgs {
     /// The data set, loaded once per command.
     pub(crate) fn load(&self) -> Result<Dataset, Failure> {
-        Dataset::load(self.data.as_deref()).map_err(|e| Failure::data(&e))
+        Ok(Dataset::load(self.data.as_deref())?)
     }
 }
 
@@ -366,9 +398,8 @@ impl ChartSource {
     /// As [`ChartSource::load`], with the bytes the data set was read from (what a
     /// catalogue suggestion edits).
     pub(crate) fn load_with_files(&self) -> Result<(DataFiles, Dataset, Tables), Failure> {
-        let data_failure = |e: DataError| Failure::data(&e);
-        let files = DataFiles::load(self.data.data.as_deref()).map_err(data_failure)?;
-        let data = Dataset::from_files(&files).map_err(data_failure)?;
+        let files = DataFiles::load(self.data.data.as_deref())?;
+        let data = Dataset::from_files(&files)?;
         let tables = solve_tables(&data, self.min_mass)?;
         Ok((files, data, tables))
     }
@@ -444,8 +475,8 @@ pub(crate) struct ScenarioArgs {
     #[arg(long = "set", value_name = "VAR.FIELD=VALUE", value_parser = parse_override)]
     pub(crate) set: Vec<Override>,
     /// Slope term of the sustainer equation: the corrected closing speed or the printed eq. 14.
-    #[arg(long, value_enum, value_name = "CHOICE", default_value_t = Eq14::Corrected)]
-    pub(crate) eq14: Eq14,
+    #[arg(long, value_enum, value_name = "CHOICE", default_value_t = SlopeFormChoice::Corrected)]
+    pub(crate) eq14: SlopeFormChoice,
 }
 
 impl ScenarioArgs {
@@ -469,7 +500,7 @@ fn parse_override(s: &str) -> Result<Override, String> {
     s.parse().map_err(|e: OverrideError| e.to_string())
 }
 
-/// The sampling designs (mirrors [`Design`]).
+/// The sampling designs (mirrors [`SamplingDesign`]).
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Sampling {
     /// Independent random draws.
@@ -478,27 +509,27 @@ pub(crate) enum Sampling {
     Lhs,
 }
 
-impl From<Sampling> for Design {
-    fn from(s: Sampling) -> Design {
+impl From<Sampling> for SamplingDesign {
+    fn from(s: Sampling) -> SamplingDesign {
         match s {
-            Sampling::Random => Design::Random,
-            Sampling::Lhs => Design::Lhs,
+            Sampling::Random => SamplingDesign::Random,
+            Sampling::Lhs => SamplingDesign::Lhs,
         }
     }
 }
 
 /// The slope term of eq. 14 (mirrors [`SlopeForm`]).
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Eq14 {
+pub(crate) enum SlopeFormChoice {
     Corrected,
     Printed,
 }
 
-impl From<Eq14> for SlopeForm {
-    fn from(e: Eq14) -> SlopeForm {
+impl From<SlopeFormChoice> for SlopeForm {
+    fn from(e: SlopeFormChoice) -> SlopeForm {
         match e {
-            Eq14::Corrected => SlopeForm::Corrected,
-            Eq14::Printed => SlopeForm::Printed,
+            SlopeFormChoice::Corrected => SlopeForm::Corrected,
+            SlopeFormChoice::Printed => SlopeForm::Printed,
         }
     }
 }

@@ -4,15 +4,15 @@
 
 use serde::Serialize;
 
-use crate::chart::model::{Chart, DesignChange, DesignPage, HeldBackEntry};
+use crate::chart::model::{Chart, DesignChange, DesignPage, DiagnosedRow};
 use crate::data::design_space::{DesignSpace, LevelSpace, SettingSpace};
 use crate::data::Dataset;
 use crate::design::eval::search_seed;
-use crate::design::result::{BudgetRecord, DesignReport, Totals};
-use crate::design::run::{Budget, Designed};
+use crate::design::result::{CaseBudgetRecord, DesignReport, Totals};
+use crate::design::run::{DesignCaseBudget, Designed};
 use crate::output::wording;
 use crate::render::export::{ExportError, Exporter};
-use crate::verdict::validate::Plan;
+use crate::verdict::validate::ValidationPlan;
 
 /// A record a design writes beside the chart as pretty JSON: `design.json` (the
 /// [`DesignReport`]), `suggestions.json` (the [`crate::suggest::Suggestions`]).
@@ -42,8 +42,8 @@ impl<T: Serialize> Exporter for JsonFile<'_, T> {
 pub fn assemble(
     data: &Dataset,
     tables: &crate::solver::Tables,
-    plan: &Plan,
-    budget: &Budget,
+    plan: &ValidationPlan,
+    budget: &DesignCaseBudget,
     designed: Designed,
     templates: &[crate::chart::model::FileHash],
 ) -> (Chart, DesignReport) {
@@ -67,7 +67,7 @@ pub fn assemble(
         space: sys.design.clone(),
         settings: designed.settings.clone(),
         tradeoff: designed.tradeoff.clone(),
-        budget: BudgetRecord {
+        budget: CaseBudgetRecord {
             screen_cases: s.screen_cases,
             refine_cases: s.refine_cases,
             test_cases: [s.test_cases, s.test_max_cases],
@@ -289,13 +289,13 @@ fn changed(chart: &Chart, d: &DesignReport) -> Vec<DesignChange> {
 }
 
 /// The rows that do not pass: what held each back and how it fails, in words.
-fn held_back(chart: &Chart, d: &DesignReport) -> Vec<HeldBackEntry> {
+fn held_back(chart: &Chart, d: &DesignReport) -> Vec<DiagnosedRow> {
     d.rows
         .iter()
         .zip(&chart.rows)
         .enumerate()
         .filter_map(|(i, (r, c))| {
-            r.held_back.as_ref().map(|h| HeldBackEntry {
+            r.held_back.as_ref().map(|h| DiagnosedRow {
                 row: i + 1,
                 range: c.range,
                 verdict: r.verdict,

@@ -13,8 +13,8 @@ use crate::chart::model::Provenance;
 use crate::data::design_space::DesignSpace;
 use crate::data::{Criterion, JudgedOn};
 use crate::design::floor::Joined;
-use crate::design::held_back::HeldBack;
-use crate::design::search::{Found, Outcome};
+use crate::design::held_back::RowDiagnosis;
+use crate::design::search::{Found, RowSearchOutcome};
 use crate::output::wording;
 use crate::solver::{PackRig, ParachuteRig, RiggingRow};
 use crate::verdict::validate::{RowResult, Verdict};
@@ -104,7 +104,7 @@ pub struct DesignedRow {
     /// and how its landings fail at the deciding temperature (absent for a row that
     /// passes).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub held_back: Option<HeldBack>,
+    pub held_back: Option<RowDiagnosis>,
 }
 
 /// What the design of a row spent: its record's counts.
@@ -123,7 +123,7 @@ pub struct Spending {
 /// What earlier searches of a row spent, carried into the row they end in.
 impl Spending {
     /// Add what a search (`outcome`) and its confirmations (`tried`) spent.
-    pub(super) fn add_search(&mut self, outcome: &Outcome, tried: &[(Found, RowResult)]) {
+    pub(super) fn add_search(&mut self, outcome: &RowSearchOutcome, tried: &[(Found, RowResult)]) {
         self.candidates_tried += outcome.candidates;
         self.search_cases += outcome.cases;
         self.confirmation_cases += confirmation_cases(tried);
@@ -405,9 +405,10 @@ pub fn margins(result: &RowResult, criteria: &[Criterion]) -> Vec<Margin> {
         .collect()
 }
 
-/// The search's spending, as the design ran it.
+/// The search's spending of Monte Carlo cases, as the design ran it
+/// (`design::run::DesignCaseBudget`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct BudgetRecord {
+pub struct CaseBudgetRecord {
     /// Cases of a screening evaluation, per temperature.
     pub screen_cases: u64,
     /// Cases of a refining evaluation, per temperature.
@@ -459,7 +460,7 @@ pub struct Totals {
 
 /// The chart's field settings: the probe lengths and delays its rows may use.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Held {
+pub struct FieldSettings {
     /// Probe lengths, m, ascending.
     pub probe_lengths_m: Vec<f64>,
     /// Delays, s, ascending.
@@ -470,13 +471,13 @@ pub struct Held {
 /// lengths and delays, as the search's stream judges it (the chart's own figures are
 /// its confirmation's).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct BudgetStep {
+pub struct SettingsBudgetStep {
     /// Most distinct probe lengths (`None`: each row its own).
     pub probe_lengths: Option<usize>,
     /// Most distinct delays (`None`: each row its own).
     pub delays: Option<usize>,
     /// The values the budget's sets held.
-    pub settings: Held,
+    pub settings: FieldSettings,
     /// Distinct probe lengths and delays the rows use.
     pub probe_lengths_used: usize,
     /// Distinct delays the rows use.
@@ -506,14 +507,14 @@ fn distinct(values: impl Iterator<Item = f64>) -> usize {
     v.len()
 }
 
-impl BudgetStep {
+impl SettingsBudgetStep {
     /// The step of a design of segments `rows` under the budget given, its sets `held`.
     pub fn of(
         probe_lengths: Option<usize>,
         delays: Option<usize>,
-        held: &Held,
+        held: &FieldSettings,
         rows: &[Vec<Row>],
-    ) -> BudgetStep {
+    ) -> SettingsBudgetStep {
         let all: Vec<&RiggingRow> = rows.iter().flatten().map(|r| &r.result.row).collect();
         // Rows whose verdict `v` passes, and the kilograms of those it does not.
         let split = |v: &dyn Fn(&Row) -> Verdict| {
@@ -526,7 +527,7 @@ impl BudgetStep {
         };
         let (rows_passing, kg_not_passing) = split(&|r| r.design.search.verdict);
         let (rows_confirmed, kg_not_confirmed) = split(&|r| r.result.verdict);
-        BudgetStep {
+        SettingsBudgetStep {
             probe_lengths,
             delays,
             settings: held.clone(),
@@ -567,11 +568,11 @@ pub struct DesignReport {
     /// The design space the search ran over.
     pub space: DesignSpace,
     /// The chart's field settings: the values its rows may use.
-    pub settings: Held,
+    pub settings: FieldSettings,
     /// Each budget of distinct settings and what it passes, on the search's stream.
-    pub tradeoff: Vec<BudgetStep>,
+    pub tradeoff: Vec<SettingsBudgetStep>,
     /// The search's spending.
-    pub budget: BudgetRecord,
+    pub budget: CaseBudgetRecord,
     /// Sums over the chart.
     pub totals: Totals,
     /// Every row, in mass order.

@@ -15,45 +15,47 @@ use crate::data::design_space::{DesignSpace, Objective};
 use crate::data::Dataset;
 use crate::design::eval::{search_seed, Judge, TallyCache};
 use crate::design::floor::{join_narrow, Joined, RowFloor};
-use crate::design::held_back::HeldBack;
-use crate::design::options::{Catalog, Options};
+use crate::design::held_back::RowDiagnosis;
+use crate::design::options::{ChartOptions, Options};
 use crate::design::result::{
-    confirmation_cases, margins, BudgetStep, DesignedRow, Held, Row, RowChange, SearchFigures,
-    Spending,
+    confirmation_cases, margins, DesignedRow, FieldSettings, Row, RowChange, SearchFigures,
+    SettingsBudgetStep, Spending,
 };
-use crate::design::search::{Found, Outcome, Part, RowSearch};
+use crate::design::search::{Found, Part, RowSearch, RowSearchOutcome};
 use crate::design::why;
 use crate::solver::{RiggingRow, Tables};
 use crate::verdict::validate::{
-    judgements, per_judgement_rate, row_loads, validate_rows, Claim, Plan, RowResult, Verdict,
+    judgements, per_judgement_rate, row_loads, validate_rows, Claim, RowResult, ValidationPlan,
+    Verdict,
 };
 use std::sync::atomic::{AtomicU64, Ordering};
 
-pub use crate::design::search::Budget as SearchBudget;
+pub use crate::design::search::SearchCaseBudget;
 pub use keep::{Kept, KeptOutcome};
 
 mod budgets;
 mod keep;
 mod settings;
 
-use budgets::Budgets;
+use budgets::SettingsBudgets;
 
-/// The search's spending and its splitting rule.
+/// The search's spending of Monte Carlo cases and its splitting rule (a budget of
+/// cases; the budgets of field settings are `run/budgets.rs`'s).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Budget {
+pub struct DesignCaseBudget {
     /// Cases of each stage of a row's search.
-    pub search: SearchBudget,
+    pub search: SearchCaseBudget,
     /// Most confirmations of one row before it is split or failed.
     pub confirmations: usize,
     /// Most cuts from a solver row to one of its parts.
     pub max_depth: usize,
 }
 
-impl Budget {
+impl DesignCaseBudget {
     /// The budget for a chart of `cases` per row and temperature.
-    pub fn for_cases(cases: u64) -> Budget {
-        Budget {
-            search: SearchBudget::for_cases(cases),
+    pub fn for_cases(cases: u64) -> DesignCaseBudget {
+        DesignCaseBudget {
+            search: SearchCaseBudget::for_cases(cases),
             confirmations: 2,
             max_depth: 12,
         }
@@ -65,7 +67,7 @@ impl Budget {
 struct Searched<'s, 'a> {
     options: &'s Options,
     search: &'s RowSearch<'a>,
-    outcome: &'s Outcome,
+    outcome: &'s RowSearchOutcome,
     tried: Vec<(Found, RowResult)>,
 }
 
@@ -77,10 +79,10 @@ pub struct Designed {
     pub rows: Vec<Row>,
     /// The chart's field settings: the probe lengths and delays its rows may use (the
     /// whole field set where the budget is per row).
-    pub settings: Held,
+    pub settings: FieldSettings,
     /// The trade-off: the chart designed under each budget of distinct settings, as
     /// the search's stream judges it, and per row.
-    pub tradeoff: Vec<BudgetStep>,
+    pub tradeoff: Vec<SettingsBudgetStep>,
     /// Cases spent on the designs of the other budgets (search and confirmation).
     pub exploration_cases: u64,
     /// Loads validated on the chart's random numbers: every load of every
@@ -97,7 +99,7 @@ pub struct Designed {
 impl Designed {
     /// The claim of the designed chart: its judgements, and all those made on its
     /// random numbers.
-    pub fn claim(&self, data: &Dataset, plan: &Plan) -> Claim {
+    pub fn claim(&self, data: &Dataset, plan: &ValidationPlan) -> Claim {
         let acc = &data.catalogue.system().acceptance;
         Claim::new(
             acc,
@@ -111,7 +113,7 @@ impl Designed {
 
     /// Judgements made on the chart's random numbers: every confirmed load's, at
     /// every temperature of `plan` and criterion of `acc` the test decides.
-    fn judgements_made(&self, acc: &crate::data::Acceptance, plan: &Plan) -> u64 {
+    fn judgements_made(&self, acc: &crate::data::Acceptance, plan: &ValidationPlan) -> u64 {
         judgements(acc, 1, plan.temperatures_k.len()) * self.loads_confirmed
     }
 
@@ -128,13 +130,13 @@ impl Designed {
 /// Everything a design reads.
 pub struct Designer<'a> {
     data: &'a Dataset,
-    plan: &'a Plan,
+    plan: &'a ValidationPlan,
     /// Loads confirmed so far (any thread): every load of every confirmation.
     loads_confirmed: AtomicU64,
-    budget: Budget,
+    budget: DesignCaseBudget,
     space: &'a DesignSpace,
     judge: Judge<'a>,
-    catalog: Catalog,
+    chart_options: ChartOptions,
     floor: RowFloor,
     cache: &'a TallyCache,
     progress: &'a (dyn Fn() + Sync),
@@ -156,8 +158,8 @@ pub struct Designer<'a> {
 pub fn design(
     data: &Dataset,
     tables: &Tables,
-    plan: &Plan,
-    budget: Budget,
+    plan: &ValidationPlan,
+    budget: DesignCaseBudget,
     previous: Option<&[(RiggingRow, Verdict)]>,
     progress: &(dyn Fn() + Sync),
 ) -> Designed {
@@ -167,7 +169,7 @@ pub fn design(
     let cache = TallyCache::default();
     // The field sets, with the system's own settings (the solver's rig stays a
     // candidate: no change for nothing).
-    let whole = Held {
+    let whole = FieldSettings {
         probe_lengths_m: space.probe_length_m.with(sys.probe_length_m),
         delays_s: space.delay_s.with(sys.delay_s),
     };
@@ -176,13 +178,13 @@ pub fn design(
     let mut confirmations = free.loads_confirmed.load(Ordering::Relaxed);
     let mut spent = cases_of(free_rows.iter().flatten());
     let (np, nd) = (space.probe_length_m.distinct, space.delay_s.distinct);
-    let per_row = BudgetStep::of(None, None, &whole, &free_rows);
+    let per_row = SettingsBudgetStep::of(None, None, &whole, &free_rows);
     let (chosen, settings, tradeoff) = if np.is_none() && nd.is_none() {
         let mut step = per_row;
         step.chosen = true;
         (free_rows, whole.clone(), vec![step])
     } else {
-        let mut budgets = Budgets {
+        let mut budgets = SettingsBudgets {
             data,
             plan,
             budget,
@@ -213,7 +215,7 @@ pub fn design(
     };
     confirmations += free.loads_confirmed.load(Ordering::Relaxed) - before;
     let exploration_cases = spent.saturating_sub(cases_of(rows.iter()));
-    let mut designed = for_the_chart(
+    let mut designed = rejudge_at_claim_rate(
         data,
         plan,
         Designed {
@@ -251,13 +253,13 @@ fn name_joins(rows: &mut [Row], joins: &[Joined]) {
     }
 }
 
-/// Every row of `designed` that does not pass given its [`HeldBack`]: the bounds of
+/// Every row of `designed` that does not pass given its [`RowDiagnosis`]: the bounds of
 /// the space (the field sets `whole`, the chart's settings) its rig sits on, how it
 /// fails at the criterion and temperature of its least margin, its braking at the two
 /// ends of the temperature range, and, where no bound held it, its primary families.
-fn explain(data: &Dataset, plan: &Plan, whole: &Held, designed: &mut Designed) {
+fn explain(data: &Dataset, plan: &ValidationPlan, whole: &FieldSettings, designed: &mut Designed) {
     let sys = data.catalogue.system();
-    let catalog = Catalog::new(
+    let chart_options = ChartOptions::new(
         &data.catalogue,
         &sys.design,
         designed.settings.probe_lengths_m.clone(),
@@ -266,11 +268,11 @@ fn explain(data: &Dataset, plan: &Plan, whole: &Held, designed: &mut Designed) {
     let space = why::Space {
         sys,
         space: &sys.design,
-        catalog: &catalog,
+        chart_options: &chart_options,
         whole,
         held: &designed.settings,
     };
-    let explained: Vec<Option<HeldBack>> = designed
+    let explained: Vec<Option<RowDiagnosis>> = designed
         .rows
         .par_iter()
         .map(|r| {
@@ -295,13 +297,13 @@ fn explain(data: &Dataset, plan: &Plan, whole: &Held, designed: &mut Designed) {
             let failure = why::failure(data, plan, rig, at, least.limit_mps);
             let balance = why::balance(data, plan, rig, &failure);
             // No bound held the row: the primaries its search could choose, as the
-            // catalog lists them (every pack the motors make where the space allows).
+            // chart's options list them (every pack the motors make where the space allows).
             let families = if bounds.is_empty() {
                 let (from, to, solver) = (rig.from_kg, rig.to_kg, &r.design.solver_rig);
-                let options = if catalog.has_every_pack() {
-                    catalog.options_every_pack(from, to, solver)
+                let options = if chart_options.has_every_pack() {
+                    chart_options.options_every_pack(from, to, solver)
                 } else {
-                    catalog.options(from, to, solver)
+                    chart_options.options(from, to, solver)
                 };
                 why::families(
                     data,
@@ -314,7 +316,7 @@ fn explain(data: &Dataset, plan: &Plan, whole: &Held, designed: &mut Designed) {
             } else {
                 Vec::new()
             };
-            Some(HeldBack {
+            Some(RowDiagnosis {
                 bounds,
                 failure,
                 balance,
@@ -343,14 +345,18 @@ fn all_pass(rows: &[Row]) -> bool {
 /// shared among all the judgements made on the chart's random numbers — the same
 /// tests, continued on the same cases (the looks are free), so a row whose test has
 /// not yet reached the stricter threshold runs more cases or becomes UNDECIDED.
-fn for_the_chart(data: &Dataset, plan: &Plan, mut designed: Designed) -> Designed {
+fn rejudge_at_claim_rate(
+    data: &Dataset,
+    plan: &ValidationPlan,
+    mut designed: Designed,
+) -> Designed {
     let sys = data.catalogue.system();
     let acc = &sys.acceptance;
     let rate = per_judgement_rate(acc, designed.judgements_made(acc, plan));
     if rate == plan.error_rate {
         return designed;
     }
-    let strict = Plan {
+    let strict = ValidationPlan {
         error_rate: rate,
         ..plan.clone()
     };
@@ -387,9 +393,9 @@ pub fn design_ranges(
     data: &Dataset,
     tables: &Tables,
     ranges: &[(f64, f64)],
-    plan: &Plan,
-    budget: Budget,
-    held: &Held,
+    plan: &ValidationPlan,
+    budget: DesignCaseBudget,
+    held: &FieldSettings,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Row> {
     let cache = TallyCache::default();
@@ -417,9 +423,9 @@ pub fn design_ranges(
 impl<'a> Designer<'a> {
     fn new(
         data: &'a Dataset,
-        plan: &'a Plan,
-        budget: Budget,
-        settings: &Held,
+        plan: &'a ValidationPlan,
+        budget: DesignCaseBudget,
+        settings: &FieldSettings,
         cache: &'a TallyCache,
         progress: &'a (dyn Fn() + Sync),
     ) -> Designer<'a> {
@@ -440,7 +446,7 @@ impl<'a> Designer<'a> {
                 error_rate: plan.error_rate,
                 draws: Some(cache.draws()),
             },
-            catalog: Catalog::new(
+            chart_options: ChartOptions::new(
                 &data.catalogue,
                 &sys.design,
                 settings.probe_lengths_m.clone(),
@@ -480,7 +486,7 @@ impl<'a> Designer<'a> {
         base: Option<&Vec<Vec<Row>>>,
         free: &[Vec<Row>],
     ) -> (Vec<Vec<Row>>, u64) {
-        let c = &self.catalog;
+        let c = &self.chart_options;
         let settable = |r: &Row| {
             c.probes_m.contains(&r.result.row.probe_length_m)
                 && c.delays_s.contains(&r.result.row.delay_s)
@@ -629,11 +635,11 @@ impl<'a> Designer<'a> {
         start: Option<(f64, f64)>,
         depth: usize,
     ) -> Vec<Row> {
-        let table = self.catalog.options(from, to, solver);
+        let table = self.chart_options.options(from, to, solver);
         let every = self
-            .catalog
+            .chart_options
             .has_every_pack()
-            .then(|| self.catalog.options_every_pack(from, to, solver))
+            .then(|| self.chart_options.options_every_pack(from, to, solver))
             .filter(|e| e.size() > table.size());
         let attempts: Vec<&Options> = std::iter::once(&table).chain(every.as_ref()).collect();
         let mut spent = Spending::default();
@@ -760,7 +766,7 @@ impl<'a> Designer<'a> {
     fn failed(
         &self,
         options: &Options,
-        outcome: &Outcome,
+        outcome: &RowSearchOutcome,
         mut tried: Vec<(Found, RowResult)>,
     ) -> Row {
         if !tried.iter().any(|(f, _)| f.choice == outcome.best.choice) {
@@ -787,7 +793,12 @@ impl<'a> Designer<'a> {
     }
 
     /// The row of the last rig of `tried` (its confirmation is the chart's).
-    fn row(&self, options: &Options, outcome: &Outcome, tried: Vec<(Found, RowResult)>) -> Row {
+    fn row(
+        &self,
+        options: &Options,
+        outcome: &RowSearchOutcome,
+        tried: Vec<(Found, RowResult)>,
+    ) -> Row {
         let confirmation_cases = confirmation_cases(&tried);
         let confirmations = tried.len();
         let (found, result) = tried

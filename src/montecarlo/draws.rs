@@ -22,7 +22,9 @@ use std::sync::{Arc, Mutex, PoisonError};
 
 use crate::model::descent::BATCH;
 use crate::montecarlo::rng::Streams;
-use crate::montecarlo::sampling::{chunk_rng, silent, Dist, SampleBatch, Scenario, Var, N_VARS};
+use crate::montecarlo::sampling::{
+    chunk_rng, draws_nothing, Dist, SampleBatch, Scenario, Var, N_VARS,
+};
 
 /// Most bytes of draws kept: about 270 full chunks of 8,192 cases, the working set of
 /// a few rows' searches at once.
@@ -42,7 +44,7 @@ enum Kind {
 fn kinds_of(scenario: &Scenario) -> [Kind; N_VARS] {
     std::array::from_fn(|j| {
         let d = scenario.dists_in_order()[j];
-        if silent(Var::ALL[j], &d) {
+        if draws_nothing(Var::ALL[j], &d) {
             Kind::Nothing
         } else {
             match d {
@@ -237,7 +239,7 @@ impl DrawCache {
 mod tests {
     use super::*;
     use crate::data::Dataset;
-    use crate::montecarlo::sampling::{for_each_batch, Design, LhsBuffer};
+    use crate::montecarlo::sampling::{for_each_batch, LhsBuffer, SamplingDesign};
 
     fn batches_of(
         scenario: &Scenario,
@@ -247,9 +249,17 @@ mod tests {
     ) -> Vec<[[f64; BATCH]; N_VARS]> {
         let mut out = Vec::new();
         let mut buf = LhsBuffer::default();
-        for_each_batch(scenario, Design::Random, seed, chunk, len, &mut buf, |b| {
-            out.push(b.columns);
-        });
+        for_each_batch(
+            scenario,
+            SamplingDesign::Random,
+            seed,
+            chunk,
+            len,
+            &mut buf,
+            |b| {
+                out.push(b.columns);
+            },
+        );
         out
     }
 
@@ -295,7 +305,7 @@ mod tests {
     }
 
     #[test]
-    fn a_silent_weighing_error_silent_here_either() {
+    fn an_exact_scale_draws_nothing_for_the_weighing_error_here_either() {
         let data = Dataset::embedded().expect("embedded data");
         let mut s = data.scenario.clone();
         s.set_dist(Var::WeighingError, Dist::Normal { mean: 0.0, sd: 0.0 });

@@ -21,7 +21,7 @@ use serde::Serialize;
 use crate::model::descent::{land_batch, Conditions, Landing, LandingBatch, Regime, BATCH};
 use crate::montecarlo::draws::DrawCache;
 use crate::montecarlo::sampling::{
-    for_each_batch, Design, LhsBuffer, Sample, SampleBatch, Scenario,
+    for_each_batch, LhsBuffer, Sample, SampleBatch, SamplingDesign, Scenario,
 };
 use crate::montecarlo::stats::{wilson95, Distribution, Histogram, Moments, PowerSums};
 
@@ -38,12 +38,12 @@ pub struct RunPlan {
     /// Master seed.
     pub seed: u64,
     /// Sampling design.
-    pub design: Design,
+    pub design: SamplingDesign,
 }
 
 impl RunPlan {
     /// A plan of `cases` cases from `seed`.
-    pub fn new(cases: u64, seed: u64, design: Design) -> RunPlan {
+    pub fn new(cases: u64, seed: u64, design: SamplingDesign) -> RunPlan {
         RunPlan {
             cases,
             seed,
@@ -222,7 +222,8 @@ pub fn for_each_case_drawn(
     buf: &mut LhsBuffer,
     mut f: impl FnMut(&Sample, &Landing),
 ) {
-    let Some(cache) = draws.filter(|_| plan.design == Design::Random && len % BATCH == 0) else {
+    let Some(cache) = draws.filter(|_| plan.design == SamplingDesign::Random && len % BATCH == 0)
+    else {
         return for_each_case(scenario, cond, plan, chunk, len, buf, f);
     };
     let kept = cache.get(scenario, plan.seed, chunk, len / BATCH);
@@ -375,7 +376,7 @@ pub struct GrowingRun<'a> {
     scenario: &'a Scenario,
     cond: &'a Conditions,
     seed: u64,
-    design: Design,
+    design: SamplingDesign,
     whole: RunStats,
     whole_chunks: u64,
 }
@@ -386,7 +387,7 @@ impl<'a> GrowingRun<'a> {
         scenario: &'a Scenario,
         cond: &'a Conditions,
         seed: u64,
-        design: Design,
+        design: SamplingDesign,
         limits: &[f64],
     ) -> GrowingRun<'a> {
         GrowingRun {
@@ -590,7 +591,7 @@ mod tests {
         let s = crate::data::Dataset::embedded()
             .expect("embedded data")
             .scenario;
-        for design in [Design::Random, Design::Lhs] {
+        for design in [SamplingDesign::Random, SamplingDesign::Lhs] {
             let plan = RunPlan::new(50_000, 9, design);
             let run = || simulate(&s, &cond(233.0), &plan, &[3.0, 3.5]).summary(233.0);
             let one = in_pool(1, run);
@@ -603,7 +604,7 @@ mod tests {
     /// chunk summaries still reach `fold` in chunk order, and every chunk once.
     #[test]
     fn chunk_summaries_are_folded_in_chunk_order() {
-        let plan = RunPlan::new(CHUNK as u64 * (WAVE + 3) - 5, 1, Design::Random);
+        let plan = RunPlan::new(CHUNK as u64 * (WAVE + 3) - 5, 1, SamplingDesign::Random);
         for threads in [1, 2, 5] {
             let mut seen = Vec::new();
             let workers = in_pool(threads, || {
@@ -629,7 +630,7 @@ mod tests {
             .expect("embedded data")
             .scenario;
         let c = cond(250.0);
-        for design in [Design::Random, Design::Lhs] {
+        for design in [SamplingDesign::Random, SamplingDesign::Lhs] {
             let mut g = GrowingRun::new(&s, &c, 5, design, &[3.0, 3.5]);
             for cases in [20_000, 3 * CHUNK as u64, 40_000, 40_000, 90_001] {
                 let grown = in_pool(2, || g.run_to(cases)).summary(250.0);
@@ -645,7 +646,7 @@ mod tests {
         let s = crate::data::Dataset::embedded()
             .expect("embedded data")
             .scenario;
-        let plan = RunPlan::new(20_001, 1, Design::Random);
+        let plan = RunPlan::new(20_001, 1, SamplingDesign::Random);
         let r = in_pool(2, || simulate(&s, &cond(288.0), &plan, &[3.5]));
         assert_eq!(r.vi.count(), 20_001);
         assert_eq!(r.vi_moments.count(), 20_001);

@@ -30,11 +30,11 @@ use serde::Serialize;
 use crate::chart::held::HeldRow;
 use crate::data::{Acceptance, Environment};
 use crate::montecarlo::overrides::{Override, OverrideError};
-use crate::montecarlo::sampling::{Design, Scenario, Var};
+use crate::montecarlo::sampling::{SamplingDesign, Scenario, Var};
 use crate::solver::RiggingRow;
 use crate::verdict::validate::{
     judgements, per_judgement_rate, row_loads, row_scenario, validate_loads, validate_scenario,
-    Deciding, Estimator, Plan, RowResult, Verdict,
+    Deciding, Estimator, RowResult, ValidationPlan, Verdict,
 };
 
 pub use conditions::{
@@ -105,7 +105,7 @@ pub struct Settings {
     /// Most cases of a judgement.
     pub max_cases: u64,
     pub seed: u64,
-    pub design: Design,
+    pub design: SamplingDesign,
 }
 
 /// Why a plan could not be made.
@@ -250,7 +250,7 @@ pub fn plan_rig(
     } = drop;
     let (scenario, overrides) = drop_scenario(base, rig, env, conds, loads)?;
     let temperatures_k = conds.temperatures(env);
-    let plan = Plan {
+    let plan = ValidationPlan {
         estimator: settings.estimator,
         cases: settings.cases,
         max_cases: settings.max_cases,

@@ -15,11 +15,11 @@ use serde::Serialize;
 use crate::data::design_space::{ChangeKind, SuggestStep};
 use crate::data::edit::set_json;
 use crate::data::{DataFiles, Dataset, SYSTEM_FILE};
-use crate::design::result::Held;
-use crate::design::run::{Budget, Designed};
+use crate::design::result::FieldSettings;
+use crate::design::run::{DesignCaseBudget, Designed};
 use crate::montecarlo::streams::Stream;
 use crate::solver::Tables;
-use crate::verdict::validate::{Plan, Verdict};
+use crate::verdict::validate::{ValidationPlan, Verdict};
 
 mod change;
 mod combine;
@@ -28,8 +28,8 @@ mod trial;
 
 pub use change::{lowered_floor, widened, words, Change, ChangeError};
 pub use combine::MAX_CHANGES;
-pub use probe::{bisect, bisect_on, refine_grid, Bisection, Outcome, Refinement};
-pub use trial::{trial_seed, Trial, Unpassed};
+pub use probe::{bisect, bisect_on, refine_grid, Bisection, Refinement, TrialOutcome};
+pub use trial::{trial_seed, NotPassingRow, Trial};
 
 use change::changed_files;
 use combine::extended;
@@ -124,9 +124,10 @@ pub struct KindBisection {
     pub bisection: Bisection,
 }
 
-/// What it would take to free one row, by one kind of change.
+/// What it would take to free one row, by one kind of change: a cell of the "what it
+/// would take" table ([`WouldTakeRow`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Take {
+pub struct WouldTakeCell {
     /// The kind.
     pub kind: ChangeKind,
     /// The smallest change of the kind tried that freed the row (`None`: none did).
@@ -137,26 +138,26 @@ pub struct Take {
 
 /// The "what it would take" table's row: one failing row, every kind.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RowTake {
+pub struct WouldTakeRow {
     /// Lightest load, kg.
     pub from_kg: f64,
     /// Heaviest load, kg.
     pub to_kg: f64,
     /// Per kind, in the data's order.
-    pub kinds: Vec<Take>,
+    pub kinds: Vec<WouldTakeCell>,
 }
 
 /// The outcome of `design --suggest`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Suggestions {
     /// The rows the design could not pass with the catalogue as it is.
-    pub not_passing: Vec<Unpassed>,
+    pub not_passing: Vec<NotPassingRow>,
     /// Every change tried, in order.
     pub trials: Vec<Trial>,
     /// Per bisected kind, its probes.
     pub bisections: Vec<KindBisection>,
     /// Per failing row, the smallest change of each kind tried that freed it.
-    pub table: Vec<RowTake>,
+    pub table: Vec<WouldTakeRow>,
     /// Kind by kind, how far its changes got: the largest tried, the closest, the
     /// rows freed.
     pub kinds: Vec<KindReach>,
@@ -177,7 +178,7 @@ pub struct Suggested {
     /// Its tables.
     pub tables: Tables,
     /// The plan of its chart (a chart seed of its own, [`suggestion_seed`]).
-    pub plan: Plan,
+    pub plan: ValidationPlan,
     /// Its design.
     pub designed: Designed,
 }
@@ -200,12 +201,12 @@ pub fn suggest(
     data: &Dataset,
     tables: &Tables,
     designed: &Designed,
-    plan: &Plan,
-    budget: Budget,
+    plan: &ValidationPlan,
+    budget: DesignCaseBudget,
     progress: &(dyn Fn(&Trial) + Sync),
 ) -> Suggestions {
     let mut out = Suggestions {
-        not_passing: unpassed(designed),
+        not_passing: not_passing_rows(designed),
         trials: Vec::new(),
         bisections: Vec::new(),
         table: Vec::new(),
@@ -256,12 +257,12 @@ pub fn suggest(
 }
 
 /// The rows of `designed` that do not pass.
-fn unpassed(designed: &Designed) -> Vec<Unpassed> {
+fn not_passing_rows(designed: &Designed) -> Vec<NotPassingRow> {
     designed
         .rows
         .iter()
         .filter(|r| r.result.verdict != Verdict::Pass)
-        .map(|r| Unpassed {
+        .map(|r| NotPassingRow {
             from_kg: r.result.row.from_kg,
             to_kg: r.result.row.to_kg,
             verdict: r.result.verdict,
@@ -280,10 +281,10 @@ struct Trials<'a> {
     /// The loads of the rows that do not pass.
     ranges: &'a [(f64, f64)],
     /// The chart's plan (each trial confirms on a seed of its own).
-    plan: &'a Plan,
-    budget: Budget,
+    plan: &'a ValidationPlan,
+    budget: DesignCaseBudget,
     /// The chart's field settings.
-    held: &'a Held,
+    held: &'a FieldSettings,
     /// Called once per change tried.
     progress: &'a (dyn Fn(&Trial) + Sync),
     /// The trials made, in order.
@@ -294,7 +295,7 @@ impl Trials<'_> {
     /// Try `changes` together on the failing loads, confirmed on a stream of the
     /// trial's own ([`trial_seed`]): whether they certify every failing row.
     fn run(&mut self, changes: Vec<Change>) -> bool {
-        let trial_plan = Plan {
+        let trial_plan = ValidationPlan {
             seed: trial_seed(self.plan.seed, self.made.len()),
             ..self.plan.clone()
         };
@@ -354,10 +355,10 @@ impl Trials<'_> {
     /// (`base_kg` not passing as the data are): its smallest certifying change, if any.
     fn grid(&mut self, step: &SuggestStep, base_kg: f64) -> Option<Change> {
         let kind = step.change;
-        let mut tried: Vec<(f64, Outcome)> = Vec::new();
+        let mut tried: Vec<(f64, TrialOutcome)> = Vec::new();
         for &value in &step.values {
             let certifies = self.run(vec![Change { kind, value }]);
-            tried.push((value, Outcome::of(self.made.last())));
+            tried.push((value, TrialOutcome::of(self.made.last())));
             if certifies {
                 break;
             }
@@ -370,7 +371,7 @@ impl Trials<'_> {
             kind.resolution(),
             |value| {
                 self.run(vec![Change { kind, value }]);
-                Outcome::of(self.made.last())
+                TrialOutcome::of(self.made.last())
             },
         );
         r.certifying.map(|value| Change { kind, value })
@@ -398,11 +399,15 @@ impl Trials<'_> {
 /// `trials` that freed the row (a grid kind's values and a bisection's probes are the
 /// sizes tried: the smallest that would free it lies at or below the one named), or the
 /// kind's largest tried ([`KindReach::largest`]) when none did.
-fn table(not_passing: &[Unpassed], trials: &[Trial], kinds: &[KindReach]) -> Vec<RowTake> {
+fn table(
+    not_passing: &[NotPassingRow],
+    trials: &[Trial],
+    kinds: &[KindReach],
+) -> Vec<WouldTakeRow> {
     not_passing
         .iter()
         .enumerate()
-        .map(|(i, u)| RowTake {
+        .map(|(i, u)| WouldTakeRow {
             from_kg: u.from_kg,
             to_kg: u.to_kg,
             kinds: kinds
@@ -414,7 +419,7 @@ fn table(not_passing: &[Unpassed], trials: &[Trial], kinds: &[KindReach]) -> Vec
                         .filter(|t| t.freed.get(i).copied().unwrap_or(false))
                         .filter_map(Trial::single)
                         .min_by(|a, b| a.size().total_cmp(&b.size()));
-                    Take {
+                    WouldTakeCell {
                         kind: k.kind,
                         change: freed,
                         words: match (freed, k.largest) {
@@ -448,8 +453,8 @@ pub fn suggested_chart(
     files: &DataFiles,
     data: &Dataset,
     tables: &Tables,
-    plan: &Plan,
-    budget: Budget,
+    plan: &ValidationPlan,
+    budget: DesignCaseBudget,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Suggested, ChangeError> {
     // The changed catalogue is not the hardware: its data, and every chart made from
@@ -460,7 +465,7 @@ pub fn suggested_chart(
         &[("not_for_rigging", not_for_rigging(changes).into())],
     )?;
     let (data, tables) = read_solved(&files, tables.min_mass_kg)?;
-    let plan = Plan {
+    let plan = ValidationPlan {
         seed: suggestion_seed(plan.seed),
         ..plan.clone()
     };

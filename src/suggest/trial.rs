@@ -7,16 +7,16 @@ use serde::Serialize;
 use super::change::{changed_files, with_added_marks, words, Change, ChangeError};
 use crate::data::design_space::ChangeKind;
 use crate::data::{DataFiles, Dataset};
-use crate::design::result::Held;
-use crate::design::run::{design_ranges, Budget};
+use crate::design::result::FieldSettings;
+use crate::design::run::{design_ranges, DesignCaseBudget};
 use crate::montecarlo::rng::mix64;
 use crate::montecarlo::streams::Stream;
 use crate::solver::{solve, Tables};
-use crate::verdict::validate::{Plan, Verdict};
+use crate::verdict::validate::{ValidationPlan, Verdict};
 
 /// A row the design could not pass.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Unpassed {
+pub struct NotPassingRow {
     /// Lightest load, kg.
     pub from_kg: f64,
     /// Heaviest load, kg.
@@ -90,9 +90,9 @@ pub(super) fn read_solved(
 /// budget and field settings.
 pub(super) struct Loads<'a> {
     pub(super) ranges: &'a [(f64, f64)],
-    pub(super) plan: &'a Plan,
-    pub(super) budget: Budget,
-    pub(super) held: &'a Held,
+    pub(super) plan: &'a ValidationPlan,
+    pub(super) budget: DesignCaseBudget,
+    pub(super) held: &'a FieldSettings,
 }
 
 pub(super) fn try_changes(

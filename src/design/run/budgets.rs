@@ -2,27 +2,27 @@
 //! of values at a time from the free design's choices, the rows not yet passing
 //! designed within each, and the trade-off of every budget (see [`super::design`]).
 
-use super::{all_pass, Budget, Designer, Row};
+use super::{all_pass, DesignCaseBudget, Designer, Row};
 use crate::data::Dataset;
 use crate::design::eval::TallyCache;
-use crate::design::result::{BudgetStep, Held};
+use crate::design::result::{FieldSettings, SettingsBudgetStep};
 use crate::solver::RiggingRow;
-use crate::verdict::validate::{Plan, Verdict};
+use crate::verdict::validate::{ValidationPlan, Verdict};
 
 /// Budgets designed past the data's, for the trade-off (when they still gain).
 const EXTRA_BUDGETS: usize = 1;
 
 /// The designs of a chart under budgets of distinct field settings (see [`design`]):
 /// what they share, and what they spent.
-pub(super) struct Budgets<'r, 'a> {
+pub(super) struct SettingsBudgets<'r, 'a> {
     pub(super) data: &'a Dataset,
-    pub(super) plan: &'a Plan,
-    pub(super) budget: Budget,
+    pub(super) plan: &'a ValidationPlan,
+    pub(super) budget: DesignCaseBudget,
     pub(super) cache: &'r TallyCache,
     /// The segments of the chart (the solver's rows, the narrow ones joined).
     pub(super) segments: &'r [RiggingRow],
     /// The whole field sets.
-    pub(super) whole: &'r Held,
+    pub(super) whole: &'r FieldSettings,
     /// The chart designed with every value of the sets free per row.
     pub(super) free: &'r [Vec<Row>],
     /// Most distinct probe lengths (`None`: the whole set per row).
@@ -38,23 +38,23 @@ pub(super) struct Budgets<'r, 'a> {
 /// The sets grown a pair of values at a time, and the design within each.
 struct Grown {
     /// Each budget's design (its segments' rows) and its sets, from one value up.
-    steps: Vec<(Vec<Vec<Row>>, Held)>,
+    steps: Vec<(Vec<Vec<Row>>, FieldSettings)>,
     /// Each budget's step of the trade-off.
-    tradeoff: Vec<BudgetStep>,
+    tradeoff: Vec<SettingsBudgetStep>,
     /// The probe lengths grown, in the order they were added.
     ps: Vec<f64>,
     /// The delays grown, in the order they were added.
     ds: Vec<f64>,
 }
 
-impl Budgets<'_, '_> {
+impl SettingsBudgets<'_, '_> {
     /// The chart at the data's budget: its segments' rows, its field settings, and the
     /// trade-off of every budget designed (without the per-row design). `progress` is
     /// called once per segment of the first budget.
     pub(super) fn run(
         &mut self,
         progress: &(dyn Fn() + Sync),
-    ) -> (Vec<Vec<Row>>, Held, Vec<BudgetStep>) {
+    ) -> (Vec<Vec<Row>>, FieldSettings, Vec<SettingsBudgetStep>) {
         let want = self.np.unwrap_or(1).max(self.nd.unwrap_or(1));
         let Grown {
             mut steps,
@@ -78,7 +78,7 @@ impl Budgets<'_, '_> {
             let held = self.sets(&ps, &ds, self.np, self.nd);
             let base = steps.get(low - 1).or(steps.last()).map(|s| &s.0);
             let rows = self.within(&held, base, &|| {});
-            let mut step = BudgetStep::of(self.np, self.nd, &held, &rows);
+            let mut step = SettingsBudgetStep::of(self.np, self.nd, &held, &rows);
             step.chosen = true;
             tradeoff.push(step);
             (rows, held)
@@ -119,9 +119,12 @@ impl Budgets<'_, '_> {
             let held = self.sets(&grown.ps, &grown.ds, np.map(|_| k), nd.map(|_| k));
             let tick: &(dyn Fn() + Sync) = if k == 1 { progress } else { &|| {} };
             let rows = self.within(&held, base, tick);
-            grown
-                .tradeoff
-                .push(BudgetStep::of(np.map(|_| k), nd.map(|_| k), &held, &rows));
+            grown.tradeoff.push(SettingsBudgetStep::of(
+                np.map(|_| k),
+                nd.map(|_| k),
+                &held,
+                &rows,
+            ));
             grown.steps.push((rows, held));
         }
         grown
@@ -129,7 +132,7 @@ impl Budgets<'_, '_> {
 
     /// The sets with the first `kp` and `kd` values of `ps` and `ds` grown (`None`: the
     /// whole set).
-    fn sets(&self, ps: &[f64], ds: &[f64], kp: Option<usize>, kd: Option<usize>) -> Held {
+    fn sets(&self, ps: &[f64], ds: &[f64], kp: Option<usize>, kd: Option<usize>) -> FieldSettings {
         let take = |all: &[f64], grown: &[f64], k: Option<usize>| match k {
             None => all.to_vec(),
             Some(k) => {
@@ -138,7 +141,7 @@ impl Budgets<'_, '_> {
                 v
             }
         };
-        Held {
+        FieldSettings {
             probe_lengths_m: take(&self.whole.probe_lengths_m, ps, kp),
             delays_s: take(&self.whole.delays_s, ds, kd),
         }
@@ -149,7 +152,7 @@ impl Budgets<'_, '_> {
     /// spent and the confirmations made are counted.
     fn within(
         &mut self,
-        held: &Held,
+        held: &FieldSettings,
         base: Option<&Vec<Vec<Row>>>,
         tick: &(dyn Fn() + Sync),
     ) -> Vec<Vec<Row>> {

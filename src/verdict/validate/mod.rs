@@ -15,7 +15,7 @@ use crate::data::{Acceptance, Criterion, Environment, Family, JudgedOn};
 use crate::model::atmosphere::altitude_factor;
 use crate::model::descent::{Conditions, SlopeForm, BATCH};
 use crate::montecarlo::engine::{GrowingRun, RunSummary, CHUNK};
-use crate::montecarlo::sampling::{Design, Dist, Scenario, Thrust, Var};
+use crate::montecarlo::sampling::{Dist, SamplingDesign, Scenario, Thrust, Var};
 use crate::output::wording::{self, percent, percent_interval, points};
 use crate::solver::RiggingRow;
 use crate::verdict::decide::{Decision, Segment, Sequential};
@@ -73,7 +73,7 @@ pub enum Estimator {
 
 /// How a chart is validated.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Plan {
+pub struct ValidationPlan {
     /// How a judgement still open after the first look is carried on.
     pub estimator: Estimator,
     /// Cases per row and temperature at the first look (a whole number of batches).
@@ -86,7 +86,7 @@ pub struct Plan {
     /// Master seed.
     pub seed: u64,
     /// Sampling design.
-    pub design: Design,
+    pub design: SamplingDesign,
     /// Temperatures, K.
     pub temperatures_k: Vec<f64>,
     /// Slope term of eq. 14.
@@ -379,7 +379,7 @@ fn validate_at(
     scenario: &Scenario,
     row: &RiggingRow,
     acc: &Acceptance,
-    plan: &Plan,
+    plan: &ValidationPlan,
     temperature_k: f64,
     seed: u64,
 ) -> TemperatureResult {
@@ -580,7 +580,7 @@ pub fn validate_scenario(
     scenario: &Scenario,
     row: &RiggingRow,
     acc: &Acceptance,
-    plan: &Plan,
+    plan: &ValidationPlan,
 ) -> RowResult {
     let temps: Vec<TemperatureResult> = plan
         .temperatures_k
@@ -601,7 +601,7 @@ pub fn validate_loads(
     row: &RiggingRow,
     env: &Environment,
     acc: &Acceptance,
-    plan: &Plan,
+    plan: &ValidationPlan,
 ) -> RowResult {
     let loads = row_loads(row, env, acc.loads);
     let jobs: Vec<(f64, RowLoad)> = plan
@@ -634,7 +634,7 @@ pub fn validate_rows(
     rows: &[RiggingRow],
     env: &Environment,
     acc: &Acceptance,
-    plan: &Plan,
+    plan: &ValidationPlan,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<RowResult> {
     rows.par_iter()
@@ -754,13 +754,13 @@ mod tests {
         acc.family = Family::PerJudgement;
         let per = per_judgement_rate(&acc, j);
         assert_eq!(per, 0.025);
-        let c = Claim::new(&acc, j, j, per, Design::Random, Estimator::Plain);
+        let c = Claim::new(&acc, j, j, per, SamplingDesign::Random, Estimator::Plain);
         assert_eq!(c.family_wise_bound, 1.0);
         assert!(c.statement().contains("bound nothing"), "{}", c.statement());
         acc.family = Family::Chart;
         let per = per_judgement_rate(&acc, 400);
         assert!((per - 0.025 / 400.0).abs() < 1e-15);
-        let c = Claim::new(&acc, j, 400, per, Design::Random, Estimator::Plain);
+        let c = Claim::new(&acc, j, 400, per, SamplingDesign::Random, Estimator::Plain);
         assert!((c.family_wise_bound - 0.025).abs() < 1e-12);
         let s = c.statement();
         // The conclusion first, in one sentence; then how it was reached.
