@@ -2,7 +2,7 @@
 //! temperature of the envelope, on random numbers the chart's validation never sees.
 //!
 //! A candidate is judged on the row's scenario ([`row_scenario`]) with the engine's
-//! sampling and landing ([`for_each_case_drawn`]) chunk by chunk, so that `n` cases here are
+//! sampling and landing ([`count_each_case`]) chunk by chunk, so that `n` cases here are
 //! exactly the `n` cases [`crate::montecarlo::engine::simulate`] would run with the same seed;
 //! only the exceedance of the criteria's limits is counted (the search needs nothing
 //! else, and the histograms of a full run would cost more than a small run's landings).
@@ -18,7 +18,7 @@ use crate::data::LoadCriterion;
 use crate::data::{Acceptance, Environment};
 use crate::model::descent::{Conditions, SlopeForm};
 use crate::montecarlo::draws::DrawCache;
-use crate::montecarlo::engine::{for_each_case_drawn, RunPlan, CHUNK};
+use crate::montecarlo::engine::{count_each_case, Counting, RunPlan, CHUNK};
 use crate::montecarlo::sampling::{LhsBuffer, SamplingDesign, Scenario, Var};
 use crate::montecarlo::streams::Stream;
 use crate::solver::RiggingRow;
@@ -258,7 +258,15 @@ pub struct Trial {
     ends: Vec<(RowLoad, Scenario, Vec<u64>)>,
 }
 
-impl Judge<'_> {
+impl<'a> Judge<'a> {
+    /// How its cases are counted against `limits`.
+    fn counting(&self, limits: &[f64]) -> Counting<'a> {
+        Counting {
+            draws: self.draws,
+            top_limit: limits.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+
     /// The limits counted: one per criterion.
     pub fn limits(&self) -> Vec<f64> {
         self.acceptance
@@ -393,20 +401,29 @@ impl Judge<'_> {
         let chunk = CHUNK as u64;
         let count = |k: u64, len: usize, buf: &mut LhsBuffer| {
             let mut c = Counts::zero(limits.len());
-            let draws = self.draws;
-            for_each_case_drawn(&trial.scenario, &cond, &plan, k, len, draws, buf, |s, l| {
-                // The measured weight, as rows are chosen (see MASS_SLICES).
-                let m = s.0[Var::Mass.index()];
-                let slice =
-                    (((m - from) / width * MASS_SLICES as f64) as usize).min(MASS_SLICES - 1);
-                c.cases += 1;
-                c.slice_cases[slice] += 1;
-                for ((a, sa), &lim) in c.above.iter_mut().zip(&mut c.slice_above).zip(&limits) {
-                    let over = u64::from(l.vi > lim);
-                    *a += over;
-                    sa[slice] += over;
-                }
-            });
+            let counting = self.counting(&limits);
+            count_each_case(
+                &trial.scenario,
+                &cond,
+                &plan,
+                k,
+                len,
+                counting,
+                buf,
+                |s, l| {
+                    // The measured weight, as rows are chosen (see MASS_SLICES).
+                    let m = s.0[Var::Mass.index()];
+                    let slice =
+                        (((m - from) / width * MASS_SLICES as f64) as usize).min(MASS_SLICES - 1);
+                    c.cases += 1;
+                    c.slice_cases[slice] += 1;
+                    for ((a, sa), &lim) in c.above.iter_mut().zip(&mut c.slice_above).zip(&limits) {
+                        let over = u64::from(l.vi > lim);
+                        *a += over;
+                        sa[slice] += over;
+                    }
+                },
+            );
             c
         };
         let full = cases / chunk;
@@ -446,7 +463,8 @@ impl Judge<'_> {
         let count = |k: u64, len: usize, buf: &mut LhsBuffer| {
             let mut above = vec![0u64; limits.len()];
             let mut n = 0u64;
-            for_each_case_drawn(scenario, cond, &plan, k, len, self.draws, buf, |_, l| {
+            let counting = self.counting(limits);
+            count_each_case(scenario, cond, &plan, k, len, counting, buf, |_, l| {
                 n += 1;
                 for (a, &lim) in above.iter_mut().zip(limits) {
                     *a += u64::from(l.vi > lim);

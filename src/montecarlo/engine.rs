@@ -18,7 +18,9 @@ use std::sync::{Mutex, PoisonError};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::model::descent::{land_batch, Conditions, Landing, LandingBatch, Regime, BATCH};
+use crate::model::descent::{
+    land_batch, land_batch_above, Conditions, Landing, LandingBatch, Regime, BATCH,
+};
 use crate::montecarlo::draws::DrawCache;
 use crate::montecarlo::sampling::{
     for_each_batch, LhsBuffer, Sample, SampleBatch, SamplingDesign, Scenario,
@@ -206,24 +208,36 @@ pub fn for_each_case(
     );
 }
 
-/// [`for_each_case`], on the standard draws `draws` keeps where it can: the random
-/// design in whole batches (the same cases, bit for bit; see
-/// [`crate::montecarlo::draws`]). Without a cache, or for a Latin hypercube or a chunk
-/// that ends inside a batch, the chunk's streams are drawn as [`for_each_case`] does.
+/// How a search counts its cases above limits ([`count_each_case`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Counting<'a> {
+    /// The chunks' standard draws kept for the next rig, if any.
+    pub draws: Option<&'a DrawCache>,
+    /// The highest limit counted against.
+    pub top_limit: f64,
+}
+
+/// [`for_each_case`] for counting impact velocities above limits of at most
+/// `counting.top_limit`, on the standard draws `counting.draws` keeps where it can: the
+/// random design in whole batches (the same cases, bit for bit; see
+/// [`crate::montecarlo::draws`]), landed by [`land_batch_above`], so `f` must read of a
+/// landing only whether `vi` is above a limit. Without a cache, or for a Latin
+/// hypercube or a chunk that ends inside a batch, the chunk is drawn and landed as
+/// [`for_each_case`] does.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-pub fn for_each_case_drawn(
+pub fn count_each_case(
     scenario: &Scenario,
     cond: &Conditions,
     plan: &RunPlan,
     chunk: u64,
     len: usize,
-    draws: Option<&DrawCache>,
+    counting: Counting<'_>,
     buf: &mut LhsBuffer,
     mut f: impl FnMut(&Sample, &Landing),
 ) {
-    let Some(cache) = draws.filter(|_| plan.design == SamplingDesign::Random && len % BATCH == 0)
-    else {
+    let random = plan.design == SamplingDesign::Random && len % BATCH == 0;
+    let Some(cache) = counting.draws.filter(|_| random) else {
         return for_each_case(scenario, cond, plan, chunk, len, buf, f);
     };
     let kept = cache.get(scenario, plan.seed, chunk, len / BATCH);
@@ -231,7 +245,12 @@ pub fn for_each_case_drawn(
     let mut landed = LandingBatch::default();
     for b in 0..len / BATCH {
         kept.fill(b, scenario, &mut samples);
-        land_batch(&samples.cases(scenario), cond, &mut landed);
+        land_batch_above(
+            &samples.cases(scenario),
+            cond,
+            counting.top_limit,
+            &mut landed,
+        );
         for i in 0..samples.len() {
             f(&samples.get(i), &landed.get(i));
         }

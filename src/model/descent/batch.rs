@@ -7,7 +7,7 @@
 //! [`land_common`] function, and vector lanes do the IEEE operations a scalar does, in
 //! the same order (Rust never fuses a multiply and an add unasked).
 
-use super::{land_common, land_general, Case, Conditions, Landing, Regime};
+use super::{land_common, land_general, land_general_above, Case, Conditions, Landing, Regime};
 
 /// Cases in a batch.
 pub const BATCH: usize = 64;
@@ -115,6 +115,24 @@ pub fn land_batch<S: CaseSource>(cases: &S, cond: &Conditions, out: &mut Landing
     }
 }
 
+/// [`land_batch`] for counting impact velocities above limits of at most `floor`: a
+/// case the ground reaches during a decelerating primary burn already above `floor`
+/// at burnout gets that burnout velocity, a lower bound of its impact velocity
+/// ([`land_general_above`]); every other case its exact landing.
+pub fn land_batch_above<S: CaseSource>(
+    cases: &S,
+    cond: &Conditions,
+    floor: f64,
+    out: &mut LandingBatch,
+) {
+    let mut valid = [false; BATCH];
+    kernel(cases, cond, out, &mut valid);
+    out.len = cases.len();
+    for (i, _) in valid[..out.len].iter().enumerate().filter(|(_, &v)| !v) {
+        out.set(i, &land_general_above(&cases.case(i), cond, floor));
+    }
+}
+
 /// The common paths over all `BATCH` slots (stale slots past `len` cost the same as
 /// live ones and are never read).
 fn kernel<S: CaseSource>(
@@ -172,6 +190,15 @@ mod tests {
     /// once more with a sensor delay long enough to meet the ground before ignition),
     /// and the cases of its first `chunks` chunks at each temperature and slope form.
     fn spread_cases(chunks: u64, mut visit: impl FnMut(&Case, &Conditions, &Landing)) {
+        spread_cases_counted(chunks, |case, cond, exact, _| visit(case, cond, exact));
+    }
+
+    /// [`spread_cases`], each case also as [`land_batch_above`] lands it for counting
+    /// above [`COUNTED_UP_TO`].
+    fn spread_cases_counted(
+        chunks: u64,
+        mut visit: impl FnMut(&Case, &Conditions, &Landing, &Landing),
+    ) {
         let mut wide = crate::data::Dataset::embedded()
             .expect("embedded data")
             .scenario;
@@ -186,7 +213,7 @@ mod tests {
         let mut late = wide.clone();
         late.apply(&"tr.mean=0.2".parse().unwrap()).unwrap();
         let mut buf = LhsBuffer::default();
-        let mut out = LandingBatch::default();
+        let (mut out, mut counted) = (LandingBatch::default(), LandingBatch::default());
         for (s, form) in [
             (&wide, SlopeForm::Corrected),
             (&wide, SlopeForm::Printed),
@@ -198,9 +225,10 @@ mod tests {
                     for_each_batch(s, SamplingDesign::Random, 5, k, 8192, &mut buf, |b| {
                         let cases = b.cases(s);
                         land_batch(&cases, &cond, &mut out);
+                        land_batch_above(&cases, &cond, COUNTED_UP_TO, &mut counted);
                         assert_eq!(out.len(), b.len());
                         for i in 0..b.len() {
-                            visit(&cases.case(i), &cond, &out.get(i));
+                            visit(&cases.case(i), &cond, &out.get(i), &counted.get(i));
                         }
                     });
                 }
@@ -218,6 +246,32 @@ mod tests {
         });
         // Every regime was exercised, the rare ones through the general path.
         assert!(seen.iter().all(|&n| n > 0), "{seen:?}");
+    }
+
+    /// The floor [`spread_cases_counted`] counts above.
+    const COUNTED_UP_TO: f64 = 3.5;
+
+    #[test]
+    fn counting_above_a_floor_counts_every_limit_under_it_as_the_exact_landing_does() {
+        // A wide spread of cases, many of them reaching the ground while the primary
+        // burns: landed for counting above 3.5 m/s, each is above every limit up to
+        // 3.5 exactly when its exact landing is, and only its impact velocity and time
+        // may differ (bounds), where the burnout velocity was already above.
+        let (mut bounded, mut burning) = (0u64, 0u64);
+        spread_cases_counted(2, |case, cond, exact, counted| {
+            for lim in [0.0, 1.5, 3.0, COUNTED_UP_TO] {
+                assert_eq!(counted.vi > lim, exact.vi > lim, "{case:?}");
+            }
+            burning += u64::from(exact.regime == Regime::PrimaryBurn);
+            if counted != exact {
+                assert_eq!(exact.regime, Regime::PrimaryBurn);
+                assert_eq!(*counted, land_general_above(case, cond, COUNTED_UP_TO));
+                assert!(counted.vi <= exact.vi && counted.vi > COUNTED_UP_TO);
+                assert!(counted.ti >= exact.ti);
+                bounded += 1;
+            }
+        });
+        assert!(bounded > 0 && bounded <= burning, "{bounded} of {burning}");
     }
 
     #[test]

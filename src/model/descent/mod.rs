@@ -23,7 +23,7 @@ use crate::model::units::G;
 
 mod batch;
 pub mod fastmath;
-pub use batch::{land_batch, CaseSource, LandingBatch, BATCH};
+pub use batch::{land_batch, land_batch_above, CaseSource, LandingBatch, BATCH};
 
 /// Independent variables of one landing, in SI units (angles in radians,
 /// thrust/mass as accelerations in m/s²). Burn times and thrusts are the nominal
@@ -532,6 +532,16 @@ fn land_common(case: &Case, cond: &Conditions) -> (Landing, bool) {
 
 /// Every regime, with the standard library's functions.
 fn land_general(case: &Case, cond: &Conditions) -> Landing {
+    land_general_above(case, cond, f64::INFINITY)
+}
+
+/// [`land_general`], except for a case the ground reaches during a primary burn that
+/// decelerates it (thrust above weight: the velocity only falls while it burns) whose
+/// velocity at burnout V2 is already above `floor`: its impact velocity is at least V2,
+/// so the impact time is not solved for and `vi` is V2, a lower bound (and `ti` the
+/// burn time, an upper bound). Enough to count the case above every limit up to
+/// `floor`, and nothing else.
+pub(crate) fn land_general_above(case: &Case, cond: &Conditions, floor: f64) -> Landing {
     // Region I: probe contact and sensor delay.
     let r1 = Approach::new(case, cond, case.slope_rad.tan(), case.swing_rad.sin_cos());
     let (w, v0, h0, h1) = (r1.w, r1.v0, r1.h0, r1.h1);
@@ -550,6 +560,16 @@ fn land_general(case: &Case, cond: &Conditions) -> Landing {
     out.v2 = v2;
     out.climbing = v2 < 0.0;
     if h2 < 0.0 {
+        // Far enough above the floor that the rounding of V(t) for a t just short of
+        // the burn time cannot take it below.
+        if burn.a < 0.0 && v2 > floor + 1e-9 * floor.abs().max(1.0) {
+            out.h3 = h2;
+            out.v3 = v2;
+            out.ti = tp;
+            out.vi = v2;
+            out.regime = Regime::PrimaryBurn;
+            return out;
+        }
         let t = burn_impact_time(&burn, h1, w, tp);
         out.h3 = h2;
         out.v3 = v2;
