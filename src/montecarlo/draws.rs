@@ -7,15 +7,13 @@
 //! chunk are a function of its seed, its chunk number and which variables draw, and can
 //! be drawn once and scaled for each rig. The scaled values are the very expressions
 //! [`Streams::fill_normal`] and `fill_uniform` compute, on the same Z and U: a batch
-//! filled here is bit for bit the batch [`for_each_batch`] fills.
+//! filled here is bit for bit the batch `sampling::for_each_batch` fills.
 //!
 //! A chunk's draws are kept batch by batch as far as a caller needed them, with the
 //! streams' state after the last, so a longer run of the same chunk draws only the
 //! batches it adds. The cache holds at most [`CAPACITY_BYTES`]; the entry used least
 //! recently goes first. What it holds changes only how much is drawn again, never a
 //! value, so the results do not depend on it, on its size or on the threads.
-//!
-//! [`for_each_batch`]: crate::montecarlo::sampling::for_each_batch
 
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, PoisonError};

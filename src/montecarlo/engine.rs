@@ -179,7 +179,7 @@ fn lock<V>(m: &Mutex<V>) -> std::sync::MutexGuard<'_, V> {
 }
 
 /// Visit every case of one chunk: sample, land, and hand both to `f`, in case order.
-/// Cases are sampled and landed [`BATCH`](crate::model::descent::BATCH) at a time ([`land_batch`]); nothing is
+/// Cases are sampled and landed [`BATCH`] at a time ([`land_batch`]); nothing is
 /// allocated per case.
 #[inline]
 pub fn for_each_case(

@@ -118,7 +118,7 @@ pub fn land_batch<S: CaseSource>(cases: &S, cond: &Conditions, out: &mut Landing
 /// [`land_batch`] for counting impact velocities above limits of at most `floor`: a
 /// case the ground reaches during a decelerating primary burn already above `floor`
 /// at burnout gets that burnout velocity, a lower bound of its impact velocity
-/// ([`land_general_above`]); every other case its exact landing.
+/// (`land_general_above`); every other case its exact landing.
 pub fn land_batch_above<S: CaseSource>(
     cases: &S,
     cond: &Conditions,
