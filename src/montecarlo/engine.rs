@@ -218,12 +218,12 @@ pub struct Counting<'a> {
 }
 
 /// [`for_each_case`] for counting impact velocities above limits of at most
-/// `counting.top_limit`, on the standard draws `counting.draws` keeps where it can: the
-/// random design in whole batches (the same cases, bit for bit; see
-/// [`crate::montecarlo::draws`]), landed by [`land_batch_above`], so `f` must read of a
-/// landing only whether `vi` is above a limit. Without a cache, or for a Latin
-/// hypercube or a chunk that ends inside a batch, the chunk is drawn and landed as
-/// [`for_each_case`] does.
+/// `counting.top_limit`: the cases are landed by [`land_batch_above`], so `f` must read
+/// of a landing only whether `vi` is above a limit. The random design in whole batches
+/// is sampled from the standard draws `counting.draws` keeps (the same cases, bit for
+/// bit; see [`crate::montecarlo::draws`]); without a cache, or for a Latin hypercube or
+/// a chunk that ends inside a batch, from the chunk's streams as [`for_each_case`]
+/// samples.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn count_each_case(
@@ -236,15 +236,8 @@ pub fn count_each_case(
     buf: &mut LhsBuffer,
     mut f: impl FnMut(&Sample, &Landing),
 ) {
-    let random = plan.design == SamplingDesign::Random && len % BATCH == 0;
-    let Some(cache) = counting.draws.filter(|_| random) else {
-        return for_each_case(scenario, cond, plan, chunk, len, buf, f);
-    };
-    let kept = cache.get(scenario, plan.seed, chunk, len / BATCH);
-    let mut samples = SampleBatch::default();
     let mut landed = LandingBatch::default();
-    for b in 0..len / BATCH {
-        kept.fill(b, scenario, &mut samples);
+    let mut land = |samples: &SampleBatch| {
         land_batch_above(
             &samples.cases(scenario),
             cond,
@@ -254,6 +247,18 @@ pub fn count_each_case(
         for i in 0..samples.len() {
             f(&samples.get(i), &landed.get(i));
         }
+    };
+    let random = plan.design == SamplingDesign::Random && len % BATCH == 0;
+    match counting.draws.filter(|_| random) {
+        Some(cache) => {
+            let kept = cache.get(scenario, plan.seed, chunk, len / BATCH);
+            let mut samples = SampleBatch::default();
+            for b in 0..len / BATCH {
+                kept.fill(b, scenario, &mut samples);
+                land(&samples);
+            }
+        }
+        None => for_each_batch(scenario, plan.design, plan.seed, chunk, len, buf, land),
     }
 }
 

@@ -7,7 +7,7 @@
 //! [`land_common`] function, and vector lanes do the IEEE operations a scalar does, in
 //! the same order (Rust never fuses a multiply and an add unasked).
 
-use super::{land_common, land_general, land_general_above, Case, Conditions, Landing, Regime};
+use super::{land_common, land_general_above, Case, Conditions, Landing, Regime};
 
 /// Cases in a batch.
 pub const BATCH: usize = 64;
@@ -107,18 +107,15 @@ impl LandingBatch {
 
 /// Land every case of `cases` into `out` (which then holds as many landings).
 pub fn land_batch<S: CaseSource>(cases: &S, cond: &Conditions, out: &mut LandingBatch) {
-    let mut valid = [false; BATCH];
-    kernel(cases, cond, out, &mut valid);
-    out.len = cases.len();
-    for (i, _) in valid[..out.len].iter().enumerate().filter(|(_, &v)| !v) {
-        out.set(i, &land_general(&cases.case(i), cond));
-    }
+    // No burnout velocity is above an infinite floor: every landing exact.
+    land_batch_above(cases, cond, f64::INFINITY, out);
 }
 
 /// [`land_batch`] for counting impact velocities above limits of at most `floor`: a
 /// case the ground reaches during a decelerating primary burn already above `floor`
 /// at burnout gets that burnout velocity, a lower bound of its impact velocity
-/// (`land_general_above`); every other case its exact landing.
+/// (`land_general_above`); every other case its exact landing (all of them for an
+/// infinite `floor`).
 pub fn land_batch_above<S: CaseSource>(
     cases: &S,
     cond: &Conditions,
@@ -182,7 +179,7 @@ fn kernel_body<S: CaseSource>(
 
 #[cfg(test)]
 mod tests {
-    use super::super::{land, SlopeForm, TemperatureModel};
+    use super::super::{land, land_general, SlopeForm, TemperatureModel};
     use super::*;
     use crate::montecarlo::sampling::{for_each_batch, LhsBuffer, SamplingDesign};
 

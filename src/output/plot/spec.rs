@@ -232,20 +232,20 @@ impl TickFormat {
     pub(super) fn format_log_value(&self, v: f64) -> String {
         let x = 10f64.powf(v);
         let decimals = (-(x.log10() + 1e-9).floor()).max(0.0) as usize;
-        let text = if self.thousands {
-            thousands(x, decimals)
+        format!("{}{}", self.number(x, decimals), self.suffix)
+    }
+
+    /// `v` with `decimals` digits, thousands grouped when the format says.
+    fn number(&self, v: f64, decimals: usize) -> String {
+        if self.thousands {
+            thousands(v, decimals)
         } else {
-            format!("{x:.decimals$}")
-        };
-        format!("{text}{}", self.suffix)
+            format!("{v:.decimals$}")
+        }
     }
 
     pub(super) fn format(&self, v: f64) -> String {
-        let text = if self.thousands {
-            thousands(v, self.decimals)
-        } else {
-            format!("{v:.*}", self.decimals)
-        };
+        let text = self.number(v, self.decimals);
         // A tick a rounding error below zero ("-0.00") is zero.
         let text = match text.strip_prefix('-') {
             Some(rest) if rest.bytes().all(|b| matches!(b, b'0' | b'.' | b',')) => rest,
@@ -262,13 +262,7 @@ impl TickFormat {
             return String::new();
         }
         let decimals = if k < 0.0 { (-k) as usize } else { 0 };
-        let x = 10f64.powf(k);
-        let text = if self.thousands {
-            thousands(x, decimals)
-        } else {
-            format!("{x:.decimals$}")
-        };
-        format!("{text}{}", self.suffix)
+        format!("{}{}", self.number(10f64.powf(k), decimals), self.suffix)
     }
 }
 
