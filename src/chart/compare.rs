@@ -93,6 +93,47 @@ impl Previous {
     }
 }
 
+/// Two charts' rows (each rig and its verdict, in mass order) compared weight by
+/// weight: the weights whose instruction or rig changed, worst first (no longer
+/// passing, now passing, rigged otherwise; lightest first within each), and the
+/// kilograms not passing before and after over what both cover. What `compare` leads
+/// with, for charts that are not written (a suggestion's chart against the chart it
+/// would change).
+pub fn weight_comparison(
+    old: &[(RiggingRow, Verdict)],
+    new: &[(RiggingRow, Verdict)],
+) -> (Vec<ChangeLine>, [f64; 2]) {
+    let spans = |rows: &[(RiggingRow, Verdict)]| -> Vec<Span> {
+        rows.iter()
+            .enumerate()
+            .map(|(i, (r, v))| span(r, row_number(i), *v))
+            .collect()
+    };
+    let (mut lines, kg) = weight_changes(&spans(old), &spans(new));
+    lines.sort_by(|a, b| {
+        rank(a.kind)
+            .cmp(&rank(b.kind))
+            .then(a.range.from_kg.total_cmp(&b.range.from_kg))
+    });
+    (lines, kg)
+}
+
+/// Give each weight of `changes` that no longer passes the first of `reasons` (each a
+/// range of loads, kg, and why its weights were lost there) that overlaps it; a weight
+/// no reason overlaps keeps the comparison's own.
+pub fn give_reasons(changes: &mut Changes, reasons: &[(f64, f64, String)]) {
+    for l in changes
+        .lines
+        .iter_mut()
+        .filter(|l| l.kind == ChangeKind::WeightLost)
+    {
+        let (a, b) = (l.range.from_kg, l.range.to_kg);
+        if let Some((_, _, why)) = reasons.iter().find(|(f, t, _)| *f < b && *t > a) {
+            l.reason = Some(why.clone());
+        }
+    }
+}
+
 fn same_range(a: &RiggingRow, b: &RiggingRow) -> bool {
     (a.from_kg - b.from_kg).abs() < 0.5 && (a.to_kg - b.to_kg).abs() < 0.5
 }
@@ -113,6 +154,7 @@ fn line(kind: ChangeKind, row: usize, range: MassRange, detail: String) -> Chang
         range,
         detail,
         verdicts: None,
+        reason: None,
     }
 }
 

@@ -465,6 +465,9 @@ pub struct ChangeLine {
     /// For a verdict change, the verdicts before and after.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub verdicts: Option<(Verdict, Verdict)>,
+    /// For a weight that no longer passes: why, in words.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
 }
 
 /// The design page: what the design changed from the solver's rigs and what its search

@@ -248,6 +248,7 @@ impl Exporter for ChangesCsv {
                     from_lb: c.range.from_lb,
                     to_lb: c.range.to_lb,
                     detail: &safe_cell(&c.detail),
+                    reason: &safe_cell(c.reason.as_deref().unwrap_or("")),
                 })
                 .map_err(e)?;
             }
@@ -261,8 +262,8 @@ impl Exporter for ChangesCsv {
 }
 
 /// Column names of `changes.csv` (the fields of `ChangeRecord`).
-pub const CHANGES_HEADER: [&str; 7] = [
-    "kind", "row", "from_kg", "to_kg", "from_lb", "to_lb", "detail",
+pub const CHANGES_HEADER: [&str; 8] = [
+    "kind", "row", "from_kg", "to_kg", "from_lb", "to_lb", "detail", "reason",
 ];
 
 #[derive(Serialize)]
@@ -274,6 +275,8 @@ struct ChangeRecord<'a> {
     from_lb: f64,
     to_lb: f64,
     detail: &'a str,
+    /// For a weight that no longer passes: why (empty otherwise).
+    reason: &'a str,
 }
 
 /// Every file the chart writers can put in an output directory (with `--compare`,

@@ -116,10 +116,11 @@ fn weight_sections(changes: &Changes) -> Vec<Section> {
             entries: lines
                 .iter()
                 .map(|l| {
-                    (
-                        format!("{} ({})", l.range.kg(), l.range.lb()),
-                        l.detail.clone(),
-                    )
+                    let detail = match &l.reason {
+                        Some(why) => format!("{}; why: {why}", l.detail),
+                        None => l.detail.clone(),
+                    };
+                    (format!("{} ({})", l.range.kg(), l.range.lb()), detail)
                 })
                 .collect(),
         });

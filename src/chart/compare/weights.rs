@@ -91,12 +91,25 @@ pub(super) fn weight_changes(old: &[Span], new: &[Span]) -> (Vec<ChangeLine>, [f
                     n.row
                 ),
             };
+            // Where nothing better is known (a design's own reasons replace it), what
+            // the two charts themselves tell.
+            let reason = (kind == ChangeKind::WeightLost).then(|| {
+                if o.rig == n.rig {
+                    format!(
+                        "the same rig, {} when judged again (the data or the runs differ)",
+                        n.verdict.label()
+                    )
+                } else {
+                    format!("the rig changed: {} → {}", o.rig, n.rig)
+                }
+            });
             ChangeLine {
                 kind,
                 row: n.row,
                 range: MassRange::row(from, to),
                 detail,
                 verdicts: (kind != ChangeKind::WeightRigChanged).then_some((o.verdict, n.verdict)),
+                reason,
             }
         })
         .collect();
