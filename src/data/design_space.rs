@@ -140,26 +140,30 @@ pub enum ChangeKind {
     SustainerBurnTime,
 }
 
-/// What a change edits, for the reader: the design space (no new hardware), the
-/// catalogue's list of sizes, or a property of the motors.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+/// What a change asks of its maker, in the order `design --suggest` ranks them:
+/// hardware (a motor or canopy size added to the catalogue: something a maker builds
+/// and the chart can use at once), the design space (the chart's own limits, no new
+/// hardware), then a specification (a property of the motors or their propellant that
+/// would have to be specified and met).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ChangeClass {
+    /// A motor or canopy size added to the catalogue.
+    Hardware,
     /// A bound of the design space (`system.json`'s `design`).
     DesignSpace,
-    /// A motor or canopy size added to the catalogue.
-    CatalogueAddition,
-    /// A property of the catalogue's motors or propellant.
-    CatalogueProperty,
+    /// A property of the catalogue's motors or propellant: a tolerance, a temperature
+    /// coefficient, a burn time.
+    Specification,
 }
 
 impl ChangeClass {
-    /// In words.
+    /// In words: "hardware", "design space", "specification".
     pub fn words(self) -> &'static str {
         match self {
+            ChangeClass::Hardware => "hardware",
             ChangeClass::DesignSpace => "design space",
-            ChangeClass::CatalogueAddition => "catalogue addition",
-            ChangeClass::CatalogueProperty => "catalogue property",
+            ChangeClass::Specification => "specification",
         }
     }
 }
@@ -247,16 +251,30 @@ impl ChangeKind {
         self.value_key().starts_with("up_to")
     }
 
-    /// The grid a bisection's sizes, or a grid kind's values refined between its
-    /// grid points, lie on: whole marks for a range, 0.1 kN for a thrust, 0.1 m for a
-    /// diameter, 0.005 for a factor, 1e-4 otherwise (sizes print with at most 4
-    /// decimals).
+    /// The grid every size the search makes up lies on (a bisection's probes below
+    /// the data's largest size, a grid kind's probes between the data's values): the
+    /// precision a maker could specify it to — 0.5 kN for an added motor's thrust,
+    /// 0.1 m for a canopy's diameter, 0.02 (2 %) for a factor or a cut, whole marks for
+    /// a range, 1e-4 G for a window (sizes print with at most 4 decimals). The data's
+    /// own values are tried as written.
     pub fn resolution(self) -> f64 {
         match self.value_key() {
             "up_to_marks" => 1.0,
-            "thrust_kn" | "diameter_m" => 0.1,
-            "factor" => 0.005,
+            "thrust_kn" => 0.5,
+            "diameter_m" => 0.1,
+            "factor" | "up_to_cut" => 0.02,
             _ => 1e-4,
+        }
+    }
+
+    /// The value that is no change: 1 for a factor, 0 for every other size (an added
+    /// size's "no change" is no size). A size the search makes up is rounded away from
+    /// it, to the larger change ([`ChangeKind::resolution`]).
+    pub fn no_change(self) -> f64 {
+        if self.is_factor() {
+            1.0
+        } else {
+            0.0
         }
     }
 
@@ -269,9 +287,9 @@ impl ChangeKind {
             | ChangeKind::DelayRange
             | ChangeKind::NarrowestRow => ChangeClass::DesignSpace,
             ChangeKind::AddPrimaryMotor | ChangeKind::AddSustainerMotor | ChangeKind::AddCanopy => {
-                ChangeClass::CatalogueAddition
+                ChangeClass::Hardware
             }
-            _ => ChangeClass::CatalogueProperty,
+            _ => ChangeClass::Specification,
         }
     }
 }

@@ -579,7 +579,7 @@ mod tests {
         assert_eq!(added.drag_coefficient, nearest.drag_coefficient);
         assert_eq!(added.cluster_factors, nearest.cluster_factors);
         assert_eq!(change.words(), "add a 8.5 m canopy");
-        assert_eq!(change.kind.class().words(), "catalogue addition");
+        assert_eq!(change.kind.class().words(), "hardware");
         for name in crate::data::DATA_FILE_NAMES {
             if name != PARACHUTES_FILE {
                 assert_eq!(changed.get(name), files.get(name), "{name}");
