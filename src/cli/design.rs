@@ -23,9 +23,9 @@ use retrorig::design::result::DesignReport;
 use retrorig::io::publish_set;
 use retrorig::job::design::{DesignJob, SuggestedChart};
 use retrorig::output::wording;
-use retrorig::render::export::KNOWN_FILES;
+use retrorig::render::export::{Exporter, JsonValidation, KNOWN_FILES};
 use retrorig::render::layout::Layout;
-use retrorig::suggest::{words, Suggestions, Trial};
+use retrorig::suggest::{words, Change, Role, Suggestions, Trial};
 
 #[derive(Args, Debug)]
 pub(crate) struct DesignArgs {
@@ -93,6 +93,9 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         name: "design.json",
         value: &record,
     };
+    // Each answer judged on its whole chart, against this chart as its validation.json
+    // records it: suggestions.json carries their figures.
+    let (suggestions, answers) = judged(&a, suggestions, &files, &job, &chart)?;
     let (written, _) = match &suggestions {
         Some(s) => {
             let sj = JsonFile {
@@ -125,31 +128,47 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     // A suggested chart of an earlier run describes another chart: it goes.
     remove_suggested(&a.job.out.join("suggested"))?;
     if let Some(s) = &suggestions {
-        write_suggestion(&a, s, &files, &job, &layout)?;
+        write_suggestion(&a, s, answers, &layout)?;
     }
     strict_gate(a.job.strict, record.totals.failed, record.totals.undecided)?;
     compare_gate(&chart)
 }
 
-/// Remove the suggested chart an earlier `--suggest` wrote in `dir`, and its data: each
-/// set withdrawn as the publishing path does it (manifest first, then only the names
-/// this tool writes there), and the directories when they are left empty; a directory
-/// without a manifest is not ours and is left alone.
+/// Remove the suggested charts an earlier `--suggest` wrote in `dir` (`OUT/suggested`),
+/// and their data: the hardware change's and the combination's
+/// ([`Role::dir`](retrorig::suggest::Role::dir)), and the one chart an earlier version
+/// wrote in `dir` itself. Each set is withdrawn as the publishing path does it
+/// (manifest first, then only the names this tool writes there), and the directories
+/// when they are left empty; a directory without a manifest is not ours and is left
+/// alone.
 fn remove_suggested(dir: &std::path::Path) -> Result<(), Failure> {
     use retrorig::io::{withdraw_set, MANIFEST};
-    let data = dir.join("data");
-    for (d, known) in [
-        (dir, &KNOWN_FILES[..]),
-        (data.as_path(), &DATA_FILE_NAMES[..]),
-    ] {
-        if d.join(MANIFEST).is_file() {
-            withdraw_set(d, known)
-                .map_err(|e| Failure::io(format!("cannot remove the earlier suggestion: {e}")))?;
+    let charts: Vec<PathBuf> = std::iter::once(dir.to_path_buf())
+        .chain(
+            [Role::Hardware, Role::Combination]
+                .iter()
+                .filter_map(|r| r.dir().strip_prefix("suggested/"))
+                .map(|d| dir.join(d)),
+        )
+        .collect();
+    for chart in &charts {
+        let data = chart.join("data");
+        for (d, known) in [
+            (chart.as_path(), &KNOWN_FILES[..]),
+            (data.as_path(), &DATA_FILE_NAMES[..]),
+        ] {
+            if d.join(MANIFEST).is_file() {
+                withdraw_set(d, known).map_err(|e| {
+                    Failure::io(format!("cannot remove the earlier suggestion: {e}"))
+                })?;
+            }
         }
     }
-    // Left only when something of the user's is in them.
-    let _ = std::fs::remove_dir(&data);
-    let _ = std::fs::remove_dir(dir);
+    // Left only when something of the user's is in them; the inner ones first.
+    for chart in charts.iter().rev() {
+        let _ = std::fs::remove_dir(chart.join("data"));
+        let _ = std::fs::remove_dir(chart);
+    }
     Ok(())
 }
 
@@ -272,13 +291,76 @@ fn progress_spinner(quiet: bool) -> indicatif::ProgressBar {
     spinner
 }
 
-/// Print what `--suggest` found and write the suggested chart, with its data, to
-/// OUT/suggested/.
+/// Judge each answer of `suggestions` (when `--suggest` ran) on its whole chart: the
+/// changed catalogue designed anew over the whole range, keeping the passing rigs of
+/// `chart` (the current chart, read back from its validation.json as a later `design
+/// --compare` would read it) where they still pass, and compared with it; the
+/// answers' figures go into the suggestions, their charts (with the comparison
+/// attached) are returned to be written.
+fn judged(
+    a: &DesignArgs,
+    suggestions: Option<Suggestions>,
+    files: &DataFiles,
+    job: &DesignJob<'_>,
+    chart: &Chart,
+) -> Result<(Option<Suggestions>, Vec<SuggestedChart>), Failure> {
+    let Some(mut s) = suggestions else {
+        return Ok((None, Vec::new()));
+    };
+    let to_design: Vec<(Role, Vec<Change>)> = s
+        .to_design()
+        .into_iter()
+        .map(|(r, c)| (r, c.to_vec()))
+        .collect();
+    if to_design.is_empty() {
+        return Ok((Some(s), Vec::new()));
+    }
+    // The current chart as its validation.json will record it: the rows a regenerating
+    // `design --compare OUT/validation.json` starts from, and what it compares with.
+    let text = JsonValidation
+        .render(chart)
+        .map_err(|e| Failure::usage(e.to_string()))?;
+    let current = retrorig::chart::compare::Previous::parse(
+        &String::from_utf8_lossy(&text),
+        "validation.json",
+        true,
+    )
+    .map_err(|e| Failure::usage(format!("--suggest: {e}")))?;
+    let rows = current.rows();
+    // About one tick per segment, twice over (the changed catalogue's rows are not
+    // solved yet: the current ones stand in).
+    let segments = join_narrow(
+        &job.tables.rigging_rows,
+        &RowFloor::of(job.data.catalogue.system()),
+    )
+    .0
+    .len() as u64;
+    let mut charts = Vec::new();
+    for (role, changes) in to_design {
+        let what = match role {
+            Role::Hardware => "designing the hardware change's chart",
+            Role::Combination => "designing the combination's chart",
+        };
+        let bar = progress_bar(2 * segments, a.job.quiet, what);
+        let tick = || bar.inc(1);
+        let mut sugg = job
+            .suggested(&changes, role, files, &rows, &tick)
+            .map_err(|e| Failure::usage(format!("--suggest: {}: {e}", words(&changes))))?;
+        bar.finish_and_clear();
+        attach_changes(&mut sugg.chart, &current)?;
+        s.judge(role, sugg.whole.clone());
+        charts.push(sugg);
+    }
+    Ok((Some(s), charts))
+}
+
+/// Print what `--suggest` found — the best hardware change and the best combination,
+/// each with its whole chart's figure — and write their charts, each with its data, to
+/// OUT/suggested/ ([`Role::dir`]), with the command that regenerates each.
 fn write_suggestion(
     a: &DesignArgs,
     s: &Suggestions,
-    files: &DataFiles,
-    job: &DesignJob<'_>,
+    charts: Vec<SuggestedChart>,
     layout: &Layout,
 ) -> Result<(), Failure> {
     // What --suggest finds is printed; with --quiet, not the files it wrote.
@@ -293,109 +375,109 @@ fn write_suggestion(
         return Ok(());
     }
     print_found(s, a.job.explain);
-    let Some(changes) = &s.suggestion else {
-        return Ok(());
-    };
-    // About one tick per segment, twice over (the changed catalogue's rows are not
-    // solved yet: the current ones stand in).
-    let segments = join_narrow(
-        &job.tables.rigging_rows,
-        &RowFloor::of(job.data.catalogue.system()),
-    )
-    .0
-    .len() as u64;
-    let bar = progress_bar(2 * segments, a.job.quiet, "designing the suggested chart");
-    let tick = || bar.inc(1);
-    let sugg = job
-        .suggested(changes, files, &tick)
-        .map_err(|e| Failure::usage(format!("--suggest: {}: {e}", words(changes))))?;
-    bar.finish_and_clear();
-    let SuggestedChart {
-        files: changed,
-        seed,
-        chart,
-        record,
-        ..
-    } = sugg;
-    let dir = a.job.out.join("suggested");
-    // The data first, as one set with its own manifest: a run killed between the two
-    // leaves a chart whose recorded data hashes differ from the data beside it, which
-    // every reader of the chart refuses.
-    let data_dir = dir.join("data");
-    let data_files: Vec<(&str, &[u8])> = changed.iter().collect();
-    publish_set(&data_dir, &data_files, &DATA_FILE_NAMES)?;
-    let json = JsonFile {
-        name: "design.json",
-        value: &record,
-    };
-    let (written, summary) = write_chart(&dir, &chart, layout, &[&json])?;
-    say(format!(
-        "Its chart ({}), designed anew over the whole range and confirmed on random numbers of its own (seed {}): {} rows, {} pass, {} fail, {} undecided.",
-        words(changes),
-        seed,
-        summary.rows,
-        summary.passed,
-        summary.failed,
-        summary.undecided
-    ));
-    wrote(format!(
-        "wrote {}/ (the changed data files)",
-        data_dir.display()
-    ));
-    for p in written {
-        wrote(format!("wrote {}", p.display()));
+    for sugg in charts {
+        let SuggestedChart {
+            role,
+            files: changed,
+            seed,
+            chart,
+            record,
+            ..
+        } = sugg;
+        let dir = a.job.out.join(role.dir());
+        // The data first, as one set with its own manifest: a run killed between the
+        // two leaves a chart whose recorded data hashes differ from the data beside
+        // it, which every reader of the chart refuses.
+        let data_dir = dir.join("data");
+        let data_files: Vec<(&str, &[u8])> = changed.iter().collect();
+        publish_set(&data_dir, &data_files, &DATA_FILE_NAMES)?;
+        let json = JsonFile {
+            name: "design.json",
+            value: &record,
+        };
+        let (written, _) = write_chart(&dir, &chart, layout, &[&json])?;
+        let whose = match role {
+            Role::Hardware => "the hardware change's",
+            Role::Combination => "the combination's",
+        };
+        if a.job.explain {
+            wrote(format!(
+                "wrote {}/ ({whose} changed data files)",
+                data_dir.display()
+            ));
+            for p in written {
+                wrote(format!("wrote {}", p.display()));
+            }
+        } else {
+            wrote(format!(
+                "wrote {}/ ({whose} chart and changed data, NOT FOR RIGGING)",
+                dir.display()
+            ));
+        }
+        say(format!(
+            "Regenerate {whose} chart with: retrorig design --data {} --seed {seed}{} --compare {} --out {}",
+            data_dir.display(),
+            run_flags(a),
+            a.job.out.join("validation.json").display(),
+            dir.join("regenerated").display()
+        ));
     }
-    let cases = a
-        .job
-        .mc
-        .cases
-        .map_or_else(String::new, |c| format!(" --cases {c}"));
-    let max = a
-        .job
-        .max_cases
-        .map_or_else(String::new, |c| format!(" --max-cases {c}"));
-    let min = a
-        .job
-        .source
-        .min_mass
-        .map_or_else(String::new, |m| format!(" --min-mass {m}"));
-    say(format!(
-        "Regenerate it with: retrorig design --data {} --seed {}{cases}{max}{min} --out {}",
-        data_dir.display(),
-        seed,
-        dir.join("regenerated").display()
-    ));
     Ok(())
 }
 
-/// What `--suggest` found, the answer first: the suggestion, or the closest change
-/// when none certifies; with `explain` every trial and both tables, else where they are.
+/// The flags of this run a regenerating `design` repeats: the cases, the case cap
+/// and the lightest load, where given.
+fn run_flags(a: &DesignArgs) -> String {
+    let mut f = String::new();
+    if let Some(c) = a.job.mc.cases {
+        f.push_str(&format!(" --cases {c}"));
+    }
+    if let Some(c) = a.job.max_cases {
+        f.push_str(&format!(" --max-cases {c}"));
+    }
+    if let Some(m) = a.job.source.min_mass {
+        f.push_str(&format!(" --min-mass {m}"));
+    }
+    f
+}
+
+/// The most weight ranges a line of the short answer names (the rest: `--explain`,
+/// suggestions.json).
+const RANGES_SHOWN: usize = 3;
+
+/// What `--suggest` found, the answer first: the best single hardware change and the
+/// best combination, each with its whole chart's figure (the screening's only where
+/// the two disagree, and then the whole chart's is the one that counts); with
+/// `explain` every weight changed, every trial and both tables, else where they are.
 fn print_found(s: &Suggestions, explain: bool) {
     let say = |line: String| outln!("{line}");
-    // The trials behind it with --explain (and in suggestions.json).
-    match &s.suggestion {
-        Some(changes) => say(format!(
-            "\nSuggestion: {} — it certifies the {} row(s) that do not pass; its whole chart follows.",
-            words(changes),
-            s.not_passing.len()
-        )),
-        None => {
-            let best = s
-                .trials
-                .iter()
-                .filter(|t| t.refused.is_none())
-                .min_by(|x, y| x.kg_not_passing.total_cmp(&y.kg_not_passing));
-            say(match best {
-                Some(b) => format!(
-                    "\nNo change of the list, alone or up to {} together, certifies the {} row(s) that do not pass; the closest, {}, leaves {} kg not passing.",
-                    retrorig::suggest::MAX_CHANGES,
-                    s.not_passing.len(),
-                    b.words,
-                    wording::mass(b.kg_not_passing)
-                ),
-                None => "\nNo change of the list could be made to this catalogue.".into(),
-            });
+    say(format!(
+        "\nSuggestions for the {} row(s) that do not pass ({} kg), each judged on its whole chart, designed anew over the whole range:",
+        s.not_passing.len(),
+        wording::mass(s.kg_not_passing())
+    ));
+    match &s.hardware {
+        Some(h) => {
+            say(format!("Best hardware change: {}", h.words));
+            print_answer(h, explain);
         }
+        None => say(no_hardware(s)),
+    }
+    match &s.combination {
+        Some(_) if s.combination_is_hardware() => say(
+            "Best combination: the hardware change alone (above); no other change is needed on the failing loads.".into(),
+        ),
+        Some(c) => {
+            let alone = if c.changes.len() == 1 { " alone" } else { "" };
+            let nearest = if c.screening.certifies {
+                ""
+            } else {
+                " (no change or combination tried certified the failing loads: the nearest)"
+            };
+            say(format!("Best combination: {}{alone}{nearest}", c.words));
+            print_answer(c, explain);
+        }
+        None => say("Best combination: no change or combination of the list freed any failing load.".into()),
     }
     if explain {
         say(format!(
@@ -415,10 +497,95 @@ fn print_found(s: &Suggestions, explain: bool) {
         print_reach(s);
     } else {
         say(format!(
-            "({} trial(s) behind it, and what each bound of the design space would take: suggestions.json, or --explain.)",
+            "({} trial(s) on the failing loads behind them, every weight changed, and what each bound of the design space would take: suggestions.json, or --explain.)",
             s.trials.len()
         ));
     }
+}
+
+/// The one line saying why there is no hardware answer: no hardware kind listed, or
+/// none of its sizes freed any failing load.
+fn no_hardware(s: &Suggestions) -> String {
+    use retrorig::data::design_space::ChangeClass;
+    let hardware: Vec<_> = s
+        .kinds
+        .iter()
+        .filter(|k| k.kind.class() == ChangeClass::Hardware)
+        .collect();
+    if hardware.is_empty() {
+        "Best hardware change: none listed (design.suggest adds no motor or canopy).".into()
+    } else {
+        format!(
+            "Best hardware change: none — no added motor or canopy of the {} size(s) tried freed any failing load.",
+            hardware.iter().map(|k| k.tried).sum::<usize>()
+        )
+    }
+}
+
+/// An answer's whole chart in three lines: its rows and the kg not passing before →
+/// after, then the weights lost and those gained (kg and lb ranges; with `explain`
+/// every range, with its verdicts and reason, else the first few).
+fn print_answer(a: &retrorig::suggest::Answer, explain: bool) {
+    let Some(c) = &a.chart else {
+        return;
+    };
+    let screening = if !a.disagrees() {
+        String::new()
+    } else if a.screening.certifies {
+        " — the screening on the failing loads alone certified them; the whole chart is the figure"
+            .to_string()
+    } else {
+        format!(
+            " — the screening on the failing loads alone left {} kg; the whole chart is the figure",
+            wording::mass(a.screening.kg_not_passing)
+        )
+    };
+    outln!(
+        "  its whole chart: {} of {} rows pass; {} → {} kg not passing{screening}",
+        c.passed,
+        c.rows,
+        wording::mass(c.kg_not_passing_before),
+        wording::mass(c.kg_not_passing_after)
+    );
+    print_weights("lost (PASS → not PASS)", c.kg_lost, &c.lost, explain);
+    print_weights("gained (not PASS → PASS)", c.kg_gained, &c.gained, explain);
+}
+
+/// One line of weights lost or gained: the kg and the ranges (with `explain` a line
+/// per range, with its verdicts and, for a loss, why).
+fn print_weights(what: &str, kg: f64, ranges: &[retrorig::suggest::WeightChange], explain: bool) {
+    if ranges.is_empty() {
+        outln!("  weights {what}: none");
+        return;
+    }
+    let range =
+        |w: &retrorig::suggest::WeightChange| format!("{} ({})", w.range.kg(), w.range.lb());
+    if explain {
+        outln!("  weights {what}: {} kg", wording::mass(kg));
+        for w in ranges {
+            let why = w
+                .reason
+                .as_ref()
+                .map_or_else(String::new, |r| format!("; {r}"));
+            outln!(
+                "    {}: {} → {}{why}",
+                range(w),
+                w.verdicts.0.label(),
+                w.verdicts.1.label()
+            );
+        }
+        return;
+    }
+    let shown: Vec<String> = ranges.iter().take(RANGES_SHOWN).map(range).collect();
+    let more = match ranges.len().saturating_sub(RANGES_SHOWN) {
+        0 => String::new(),
+        n => format!(" and {n} more range(s)"),
+    };
+    outln!(
+        "  weights {what}: {} kg — {}{more}",
+        wording::mass(kg),
+        shown.join(", ")
+    );
 }
 
 /// What `design` prints: by default a screen — the files written, the chart's promise

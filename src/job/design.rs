@@ -10,8 +10,10 @@ use crate::design::output::assemble;
 use crate::design::result::DesignReport;
 use crate::design::run::{design, DesignCaseBudget, Designed};
 use crate::solver::{RiggingRow, Tables};
-use crate::suggest::Trial;
-use crate::suggest::{suggest, suggested_chart, Change, ChangeError, Suggested, Suggestions};
+use crate::suggest::{
+    suggest, suggested_chart, Change, ChangeError, Current, Role, Suggested, Suggestions, Trial,
+    WholeChart,
+};
 use crate::verdict::validate::{ValidationPlan, Verdict};
 
 /// One design of `data`'s catalogue, solved as `tables`, with `cases`.
@@ -95,17 +97,30 @@ impl<'a> DesignJob<'a> {
         )
     }
 
-    /// The whole chart of `changes` made to `files`: the changed catalogue designed
-    /// anew on a stream of its own, and its chart and record.
+    /// The whole chart of `changes` made to `files`, the answer of `role`: the changed
+    /// catalogue designed anew over the whole range on a stream of its own, keeping
+    /// the passing rigs of `current` (the current chart's rows: each rig and its
+    /// verdict, as its validation.json records them) where they still pass; its chart,
+    /// record and figure against `current`.
     ///
     /// # Errors
     /// Why the catalogue refuses the changes.
     pub fn suggested(
         &self,
         changes: &[Change],
+        role: Role,
         files: &DataFiles,
+        current: &[(RiggingRow, Verdict)],
         progress: &(dyn Fn() + Sync),
     ) -> Result<SuggestedChart, ChangeError> {
+        let now = Current {
+            files,
+            data: self.data,
+            tables: self.tables,
+            plan: &self.plan,
+            budget: self.budget,
+            rows: current,
+        };
         let Suggested {
             changes,
             files,
@@ -113,15 +128,8 @@ impl<'a> DesignJob<'a> {
             tables,
             plan,
             designed,
-        } = suggested_chart(
-            changes,
-            files,
-            self.data,
-            self.tables,
-            &self.plan,
-            self.budget,
-            progress,
-        )?;
+            whole,
+        } = suggested_chart(changes, role, &now, progress)?;
         let (chart, record) = assemble(
             &data,
             &tables,
@@ -131,17 +139,21 @@ impl<'a> DesignJob<'a> {
             self.templates,
         );
         Ok(SuggestedChart {
+            role,
             changes,
             files,
             seed: plan.seed,
             chart,
             record,
+            whole,
         })
     }
 }
 
 /// A suggestion's whole chart, ready to write.
 pub struct SuggestedChart {
+    /// Which answer it is the chart of.
+    pub role: Role,
     /// The changes made.
     pub changes: Vec<Change>,
     /// The changed data files, marked not for rigging (write them beside the chart).
@@ -152,4 +164,6 @@ pub struct SuggestedChart {
     pub chart: Chart,
     /// Its `design.json` record.
     pub record: DesignReport,
+    /// Its figure against the current chart.
+    pub whole: WholeChart,
 }

@@ -1,6 +1,6 @@
-//! Changes made together, where no single change certifies the failing rows: the
-//! nearest single change, then the nearest pair, and so on, each extended by the
-//! closest change of each kind not in it ([`extended`]), up to [`MAX_CHANGES`].
+//! Changes made together, where no single change certifies the failing rows: a chain
+//! from one single change, each step extended by the closest change of each kind not
+//! in it ([`extended`]), the nearest of those extended again, up to [`MAX_CHANGES`].
 
 use super::change::Change;
 use super::trial::Trial;
@@ -8,31 +8,28 @@ use super::trial::Trial;
 /// The most changes made together in one trial.
 pub const MAX_CHANGES: usize = 4;
 
-/// The combination of `n` changes among `trials` that left the fewest kg not passing
-/// (the earlier on a tie), with the closest change of each kind not in it
-/// ([`closest_of_each_kind`]), closest first: where no combination of `n` certifies,
-/// one more change on the one that came nearest. A kind that freed nothing alone is
-/// not added: on the embedded data every such pair left what its other change left.
-pub(super) fn extended(trials: &[Trial], base_kg: f64, n: usize) -> Vec<Vec<Change>> {
-    let Some(pair) = trials
-        .iter()
-        .filter(|t| t.refused.is_none() && t.changes.len() == n)
-        .min_by(|a, b| a.kg_not_passing.total_cmp(&b.kg_not_passing))
-    else {
-        return Vec::new();
-    };
-    let mut third = closest_of_each_kind(trials, base_kg);
-    third.retain(|t| pair.changes.iter().all(|c| c.kind != t.changes[0].kind));
-    // Stable: equal kg keep the data's order.
-    third.sort_by(|a, b| a.kg_not_passing.total_cmp(&b.kg_not_passing));
-    third
-        .into_iter()
+/// `start` with the closest change of each kind not in it ([`closest_of_each_kind`]),
+/// closest first: the combinations one step of a chain tries. A kind that freed
+/// nothing alone is not added: on the embedded data every such pair left what its
+/// other change left. Equal kg keep the order the kinds were tried in (their rank,
+/// hardware first, then the data's order).
+pub(super) fn extended(start: &[Change], trials: &[Trial], base_kg: f64) -> Vec<Vec<Change>> {
+    let mut more = closest_of_each_kind(trials, base_kg);
+    more.retain(|t| start.iter().all(|c| c.kind != t.changes[0].kind));
+    // Stable: equal kg keep the order tried.
+    more.sort_by(|a, b| a.kg_not_passing.total_cmp(&b.kg_not_passing));
+    more.into_iter()
         .map(|t| {
-            let mut v = pair.changes.clone();
+            let mut v = start.to_vec();
             v.push(t.changes[0]);
             v
         })
         .collect()
+}
+
+/// The same changes, whatever their order.
+pub(super) fn same_changes(a: &[Change], b: &[Change]) -> bool {
+    a.len() == b.len() && a.iter().all(|c| b.contains(c))
 }
 
 /// For the trials of single changes: the closest trial of each kind (fewest kg left
@@ -89,41 +86,39 @@ mod tests {
             // Frees nothing alone (60 kg not passing as the data are): never added.
             trial(ThrustTolerance, 0.5, 60.0, false),
         ];
-        let pairs = extended(&trials, 60.0, 1);
-        let values: Vec<Vec<f64>> = pairs
-            .iter()
-            .map(|p| p.iter().map(|c| c.value).collect())
-            .collect();
-        // The nearest single change, 1.1 (10 kg), takes the closest of each other
-        // kind, closest first: 15 kN (30 kg; the refused 10 kN never), then 0.95 (the
+        let c = |kind, value| Change { kind, value };
+        let values = |v: &[Vec<Change>]| -> Vec<Vec<f64>> {
+            v.iter()
+                .map(|p| p.iter().map(|c| c.value).collect())
+                .collect()
+        };
+        // From the nearest single change, 1.1 (10 kg): the closest of each other kind,
+        // closest first: 15 kN (30 kg; the refused 10 kN never), then 0.95 (the
         // earlier of two at 50 kg). One pair per other kind, not every pair of kinds.
-        assert_eq!(values, [vec![1.1, 15.0], vec![1.1, 0.95]]);
+        let pairs = extended(&[c(SustainerBurnTime, 1.1)], &trials, 60.0);
+        assert_eq!(values(&pairs), [vec![1.1, 15.0], vec![1.1, 0.95]]);
         assert_eq!(
             words(&pairs[0]),
             "sustainer burn time × 1.1 and add a 15 kN primary motor"
         );
-        // No pair tried yet: no triple.
-        assert!(extended(&trials, 60.0, 2).is_empty());
-        // The pair that came nearest (1.1 with 0.95: 5 kg) takes the closest of each
-        // other kind that freed something: 15 kN.
-        let mut with_pairs = trials.to_vec();
-        for (p, kg) in pairs.iter().zip([8.0, 5.0]) {
-            with_pairs.push(Trial {
-                changes: p.clone(),
-                words: words(p),
-                kg_not_passing: kg,
-                ..trial(AddPrimaryMotor, 0.0, kg, false)
-            });
-        }
-        let triples = extended(&with_pairs, 60.0, 2);
-        let values: Vec<Vec<f64>> = triples
-            .iter()
-            .map(|p| p.iter().map(|c| c.value).collect())
-            .collect();
-        assert_eq!(values, [vec![1.1, 0.95, 15.0]]);
+        // From a hardware change (15 kN) the chain takes the others' closest.
+        let from_motor = extended(&[c(AddPrimaryMotor, 15.0)], &trials, 60.0);
+        assert_eq!(values(&from_motor), [vec![15.0, 1.1], vec![15.0, 0.95]]);
+        // A pair takes the closest of each kind it lacks.
+        let triples = extended(&pairs[1], &trials, 60.0);
+        assert_eq!(values(&triples), [vec![1.1, 0.95, 15.0]]);
         assert_eq!(
             words(&triples[0]),
             "sustainer burn time × 1.1, primary burn time × 0.95 and add a 15 kN primary motor"
         );
+        assert!(same_changes(
+            &triples[0],
+            &[
+                c(AddPrimaryMotor, 15.0),
+                c(PrimaryBurnTime, 0.95),
+                c(SustainerBurnTime, 1.1)
+            ]
+        ));
+        assert!(!same_changes(&pairs[0], &pairs[1]));
     }
 }

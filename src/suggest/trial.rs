@@ -5,6 +5,7 @@
 use serde::Serialize;
 
 use super::change::{changed_files, with_added_marks, words, Change, ChangeError};
+use super::whole::kg_sum;
 use crate::data::design_space::ChangeKind;
 use crate::data::{DataFiles, Dataset};
 use crate::design::result::FieldSettings;
@@ -115,7 +116,7 @@ pub(super) fn try_changes(
         seed: plan.seed,
         rows: 0,
         passed: 0,
-        kg_not_passing: ranges.iter().map(|(a, b)| b - a).sum(),
+        kg_not_passing: kg_sum(ranges.iter().map(|(a, b)| b - a)),
         freed: vec![false; ranges.len()],
         cases: 0,
     };
@@ -135,11 +136,11 @@ pub(super) fn try_changes(
         .iter()
         .filter(|r| r.result.verdict == Verdict::Pass)
         .count();
-    trial.kg_not_passing = rows
-        .iter()
-        .filter(|r| r.result.verdict != Verdict::Pass)
-        .map(|r| r.result.row.to_kg - r.result.row.from_kg)
-        .sum();
+    trial.kg_not_passing = kg_sum(
+        rows.iter()
+            .filter(|r| r.result.verdict != Verdict::Pass)
+            .map(|r| r.result.row.to_kg - r.result.row.from_kg),
+    );
     trial.freed = ranges
         .iter()
         .map(|&(a, b)| {
