@@ -14,7 +14,7 @@ use super::chart::{
     print_not_passing, progress_bar, strict_gate, write_chart, ChartJobArgs,
 };
 use super::Failure;
-use retrorig::chart::compare::ChartKind;
+use retrorig::chart::compare::{give_reasons, ChartKind};
 use retrorig::chart::model::Chart;
 use retrorig::data::{DataFiles, DATA_FILE_NAMES};
 use retrorig::design::floor::{join_narrow, RowFloor};
@@ -75,6 +75,8 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let old_rows = previous.as_ref().map(|p| p.rows());
     let designed = job.design(old_rows.as_deref(), &tick);
     let kept = designed.kept.clone();
+    let reasons = designed.loss_reasons();
+    let continued = continued_rows(&designed);
     bar.finish_and_clear();
     let suggestions = a.suggest.then(|| {
         // Each trial shows on a transient progress line (a terminal only); the list of
@@ -88,6 +90,9 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     let (mut chart, record) = job.chart(designed);
     if let Some(previous) = &previous {
         attach_changes(&mut chart, previous)?;
+        if let Some(changes) = chart.changes.as_mut() {
+            give_reasons(changes, &reasons);
+        }
     }
     let json = JsonFile {
         name: "design.json",
@@ -111,6 +116,12 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         a.job.quiet,
         a.job.explain,
     );
+    if !continued.is_empty() {
+        outln!("\nRows UNDECIDED at the run's cap, their tests continued on their own streams:");
+        for line in &continued {
+            outln!("  {line}");
+        }
+    }
     if !kept.is_empty() {
         outln!("\nRows of the chart it replaces whose weights this design did not pass:");
         for k in &kept {
@@ -129,6 +140,29 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     }
     strict_gate(a.job.strict, record.totals.failed, record.totals.undecided)?;
     compare_gate(&chart)
+}
+
+/// Each row of `designed` whose test was continued past the run's cap: its loads and
+/// what the continuation found, with the cases it took.
+fn continued_rows(designed: &retrorig::design::run::Designed) -> Vec<String> {
+    use retrorig::design::result::RowChange;
+    designed
+        .rows
+        .iter()
+        .flat_map(|r| {
+            r.design.changes.iter().filter_map(move |c| match c {
+                RowChange::Continued { cap, cases, to } => Some(format!(
+                    "{}–{} kg: {} after {} cases (at most {} a judgement)",
+                    wording::mass(r.design.from_kg),
+                    wording::mass(r.design.to_kg),
+                    to.label(),
+                    wording::count(*cases),
+                    wording::count(*cap)
+                )),
+                _ => None,
+            })
+        })
+        .collect()
 }
 
 /// Remove the suggested chart an earlier `--suggest` wrote in `dir`, and its data: each

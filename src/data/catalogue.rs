@@ -267,6 +267,10 @@ pub struct Acceptance {
     /// Which loads of a row a verdict is for: each load (the default) or loads
     /// uniform over the row (the report's).
     pub loads: LoadCriterion,
+    /// The most cases a judgement of a row left UNDECIDED at the run's cap is continued
+    /// to, on its own stream, before the chart prints it UNDECIDED (`None`: not
+    /// continued).
+    pub undecided_max_cases: Option<u64>,
     /// The criteria that are judged (each limit must be an exceedance limit).
     pub criteria: Vec<Criterion>,
 }

@@ -49,6 +49,9 @@ pub enum CheckError {
     /// A blank name.
     #[error("empty")]
     BlankName,
+    /// A case count outside 1..=`most`.
+    #[error("{n} must be a whole number of cases within 1..={most}")]
+    Cases { n: u64, most: u64 },
 }
 
 /// A number in an interval: the newtype, its test and the words for what it must be.
@@ -226,6 +229,30 @@ impl TryFrom<u32> for MaxMotors {
             Ok(MaxMotors(n))
         } else {
             Err(CheckError::MaxMotors { n, most })
+        }
+    }
+}
+
+/// A cap on the cases of one judgement: 1 to [`MAX_CASE_CAP`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(try_from = "u64")]
+pub struct CaseCap(pub u64);
+
+/// The most cases a data file may let one judgement run: about 10⁹, a quarter of an
+/// hour of one core for one judgement at today's speed.
+pub const MAX_CASE_CAP: u64 = 1 << 30;
+
+impl TryFrom<u64> for CaseCap {
+    type Error = CheckError;
+
+    fn try_from(n: u64) -> Result<Self, CheckError> {
+        if (1..=MAX_CASE_CAP).contains(&n) {
+            Ok(CaseCap(n))
+        } else {
+            Err(CheckError::Cases {
+                n,
+                most: MAX_CASE_CAP,
+            })
         }
     }
 }

@@ -11,9 +11,9 @@
 use serde::Deserialize;
 
 use super::checked::{
-    AltitudeRange, Confidence, Counts, DelayS, ErrorRate, Fraction, Limits, MassKg, MaxMotors,
-    Name, Newtons, Positive, RatioG, ResolutionMps, SigmaG, SlopeRange, SwingRange, Temperatures,
-    WeighingSdRel, WindRange,
+    AltitudeRange, CaseCap, Confidence, Counts, DelayS, ErrorRate, Fraction, Limits, MassKg,
+    MaxMotors, Name, Newtons, Positive, RatioG, ResolutionMps, SigmaG, SlopeRange, SwingRange,
+    Temperatures, WeighingSdRel, WindRange,
 };
 use super::json;
 use super::{
@@ -113,6 +113,8 @@ struct RawAcceptance {
     family: Option<Family>,
     #[serde(default)]
     loads: Option<LoadCriterion>,
+    #[serde(default)]
+    undecided_max_cases: Option<CaseCap>,
     criteria: Vec<RawCriterion>,
 }
 
@@ -299,6 +301,7 @@ fn acceptance(c: &Check, raw: &RawAcceptance) -> Result<Acceptance, DataError> {
         error_rate: raw.error_rate.map_or(DEFAULT_ERROR_RATE, |e| e.0),
         family: raw.family.unwrap_or_default(),
         loads: raw.loads.unwrap_or_default(),
+        undecided_max_cases: raw.undecided_max_cases.map(|c| c.0),
         criteria: raw
             .criteria
             .iter()

@@ -250,6 +250,26 @@ pub enum RowChange {
     Kept(f64, f64),
     /// The row trimmed to these loads (kg) around a kept rig.
     Trimmed(f64, f64),
+    /// Judged again at the chart-wide claim's error rate per judgement (`rate`): its
+    /// verdict was `from` at the data's rate, and is `to`.
+    Rejudged {
+        /// The verdict at the data's error rate.
+        from: Verdict,
+        /// The verdict at the claim's.
+        to: Verdict,
+        /// The claim's error rate per judgement.
+        rate: f64,
+    },
+    /// UNDECIDED at the run's cap, its test continued on its own stream up to `cap`
+    /// cases a judgement: `to` after `cases` (the most any judgement of the row took).
+    Continued {
+        /// The most cases a judgement may take when continued.
+        cap: u64,
+        /// The most cases any judgement of the row took.
+        cases: u64,
+        /// Its verdict after.
+        to: Verdict,
+    },
 }
 
 /// A row's loads in words: "900–933".
@@ -330,6 +350,20 @@ impl fmt::Display for RowChange {
                 f,
                 "trimmed to {} kg around the kept rig of the chart it replaces",
                 kg(*a, *b)
+            ),
+            RowChange::Rejudged { from, to, rate } => write!(
+                f,
+                "{} in its confirmation, {} when judged again at the chart-wide claim's error rate of {} a judgement (the claim spreads its error rate over every judgement made on the chart's numbers)",
+                from.label(),
+                to.label(),
+                crate::verdict::validate::rate_words(*rate)
+            ),
+            RowChange::Continued { cap, cases, to } => write!(
+                f,
+                "UNDECIDED at the run's cap, its test continued on its own stream up to {} cases a judgement: {} after {} cases",
+                wording::count(*cap),
+                to.label(),
+                wording::count(*cases)
             ),
         }
     }

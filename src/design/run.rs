@@ -25,8 +25,8 @@ use crate::design::search::{Found, Part, RowSearch, RowSearchOutcome};
 use crate::design::why;
 use crate::solver::{RiggingRow, Tables};
 use crate::verdict::validate::{
-    judgements, per_judgement_rate, row_loads, validate_rows, Claim, RowResult, ValidationPlan,
-    Verdict,
+    continue_undecided, judgements, per_judgement_rate, row_loads, validate_rows, whole_batches,
+    Claim, RowResult, ValidationPlan, Verdict,
 };
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -97,6 +97,44 @@ pub struct Designed {
 }
 
 impl Designed {
+    /// Why weights that passed in the chart this design replaces do not pass here,
+    /// each a range of loads (kg) and its reason, for
+    /// [`give_reasons`](crate::chart::compare::give_reasons): first the rows that
+    /// passed their confirmation and not when judged again at the chart-wide claim's
+    /// rate (with what their continuation found), then the previous rows whose rigs
+    /// could not be put back, and why.
+    pub fn loss_reasons(&self) -> Vec<(f64, f64, String)> {
+        let mut out = Vec::new();
+        for r in &self.rows {
+            let changes = &r.design.changes;
+            let rejudged = changes.iter().find(|c| {
+                matches!(
+                    c,
+                    RowChange::Rejudged {
+                        from: Verdict::Pass,
+                        ..
+                    }
+                )
+            });
+            if let Some(c) = rejudged {
+                let mut why = c.to_string();
+                if let Some(more) = changes
+                    .iter()
+                    .find(|c| matches!(c, RowChange::Continued { .. }))
+                {
+                    why = format!("{why}; {more}");
+                }
+                out.push((r.design.from_kg, r.design.to_kg, why));
+            }
+        }
+        out.extend(
+            self.kept
+                .iter()
+                .filter_map(|k| Some((k.from_kg, k.to_kg, k.outcome.reason()?))),
+        );
+        out
+    }
+
     /// The claim of the designed chart: its judgements, and all those made on its
     /// random numbers.
     pub fn claim(&self, data: &Dataset, plan: &ValidationPlan) -> Claim {
@@ -228,6 +266,7 @@ pub fn design(
             kept,
         },
     );
+    continue_undecided_rows(data, plan, &mut designed);
     explain(data, plan, &whole, &mut designed);
     designed
 }
@@ -370,19 +409,66 @@ fn rejudge_at_claim_rate(
         &|| {},
     );
     for (row, result) in designed.rows.iter_mut().zip(results) {
-        // Run again from the first case: all of them are spent.
-        row.design.confirmation_cases += result
-            .temperatures
-            .iter()
-            .map(|t| t.cases_run())
-            .sum::<u64>();
-        // The record says the verdict and margins the chart prints.
-        row.design.verdict = result.verdict;
-        row.design.margins = margins(&result, &acc.criteria);
-        row.result = result;
+        if result.verdict != row.result.verdict {
+            row.design.changes.push(RowChange::Rejudged {
+                from: row.result.verdict,
+                to: result.verdict,
+                rate,
+            });
+        }
+        replace_result(row, result, &acc.criteria);
     }
     designed.per_judgement_error_rate = rate;
     designed
+}
+
+/// `row` with the result of a validation run again from its first case (all of
+/// them spent): the record says the verdict and margins the chart prints.
+fn replace_result(row: &mut Row, result: RowResult, criteria: &[crate::data::Criterion]) {
+    row.design.confirmation_cases += result
+        .temperatures
+        .iter()
+        .map(|t| t.cases_run())
+        .sum::<u64>();
+    row.design.verdict = result.verdict;
+    row.design.margins = margins(&result, criteria);
+    row.result = result;
+}
+
+/// `designed` with every row UNDECIDED at the run's cap continued on its own stream
+/// up to the data's `acceptance.undecided_max_cases` cases a judgement, at the error
+/// rate its verdicts were printed at ([`continue_undecided`]); each such row's changes
+/// say so, with the cases it took.
+fn continue_undecided_rows(data: &Dataset, plan: &ValidationPlan, designed: &mut Designed) {
+    let sys = data.catalogue.system();
+    let acc = &sys.acceptance;
+    let Some(cap) = acc.undecided_max_cases else {
+        return;
+    };
+    let at = ValidationPlan {
+        error_rate: designed.per_judgement_error_rate,
+        ..plan.clone()
+    };
+    let rows: Vec<RiggingRow> = designed.rows.iter().map(|r| r.result.row.clone()).collect();
+    let results: Vec<&RowResult> = designed.rows.iter().map(|r| &r.result).collect();
+    let again = continue_undecided(
+        &data.scenario,
+        &rows,
+        &results,
+        &sys.environment,
+        acc,
+        &at,
+        cap,
+    );
+    for (i, result) in again {
+        let row = &mut designed.rows[i];
+        row.design.changes.push(RowChange::Continued {
+            cap: whole_batches(cap),
+            cases: result.most_cases(),
+            to: result.verdict,
+        });
+        replace_result(row, result, &acc.criteria);
+    }
 }
 
 /// Design the loads of `ranges` only, each cut at the boundaries of the rows of

@@ -56,7 +56,7 @@ pub fn make_chart(
 ) -> Chart {
     let system = data.catalogue.system();
     let (plan, judgements) = chart_plan(data, tables, cases);
-    let results = validate_rows(
+    let mut results = validate_rows(
         &data.scenario,
         &tables.rigging_rows,
         &system.environment,
@@ -64,6 +64,22 @@ pub fn make_chart(
         &plan,
         progress,
     );
+    // A row UNDECIDED at the cap goes on, on its own stream, as far as the data allow.
+    if let Some(cap) = system.acceptance.undecided_max_cases {
+        let open: Vec<&validate::RowResult> = results.iter().collect();
+        let again = validate::continue_undecided(
+            &data.scenario,
+            &tables.rigging_rows,
+            &open,
+            &system.environment,
+            &system.acceptance,
+            &plan,
+            cap,
+        );
+        for (i, r) in again {
+            results[i] = r;
+        }
+    }
     let claim = Claim::new(
         &system.acceptance,
         judgements,

@@ -38,27 +38,30 @@ pub enum KeptOutcome {
     TooNarrow,
 }
 
-impl std::fmt::Display for KeptOutcome {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            KeptOutcome::Kept => write!(f, "kept: its rig passes again on this chart's stream"),
-            KeptOutcome::NotConfirmed(v) => write!(
-                f,
-                "lost: its rig is {} on this chart's stream (the claim's error rate is shared among this chart's judgements, or it passed by its old stream's luck)",
+impl KeptOutcome {
+    /// Why the previous rig's weights were lost, in words; `None` where it was kept.
+    pub fn reason(&self) -> Option<String> {
+        Some(match self {
+            KeptOutcome::Kept => return None,
+            KeptOutcome::NotConfirmed(v) => format!(
+                "its previous rig, tried again, is {} on this chart's stream (the claim's error rate is shared among this chart's judgements, or it passed by its old stream's luck)",
                 v.label()
             ),
-            KeptOutcome::CatalogueChanged => write!(
-                f,
-                "lost: a canopy or motor of its rig is no longer in the catalogue as it was"
-            ),
-            KeptOutcome::SettingsBudget => write!(
-                f,
-                "lost: its probe length or delay is not one of this chart's field settings (the settings budget chose others)"
-            ),
-            KeptOutcome::TooNarrow => write!(
-                f,
-                "lost: put back, it would leave a neighbouring row narrower than the scale tells apart"
-            ),
+            KeptOutcome::CatalogueChanged => {
+                "a canopy or motor of its previous rig is no longer in the catalogue as it was"
+                    .to_string()
+            }
+            KeptOutcome::SettingsBudget => "the probe length or delay of its previous rig is not one of this chart's field settings (the settings budget chose others)".to_string(),
+            KeptOutcome::TooNarrow => "its previous rig, put back, would leave a neighbouring row narrower than the scale tells apart".to_string(),
+        })
+    }
+}
+
+impl std::fmt::Display for KeptOutcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.reason() {
+            None => write!(f, "kept: its rig passes again on this chart's stream"),
+            Some(why) => write!(f, "lost: {why}"),
         }
     }
 }

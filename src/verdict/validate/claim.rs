@@ -156,7 +156,7 @@ impl Claim {
 }
 
 /// A rate as a percentage with three significant digits (never rounded to zero).
-fn rate_words(x: f64) -> String {
+pub fn rate_words(x: f64) -> String {
     let pct = 100.0 * x;
     let decimals = if pct >= 1.0 {
         2

@@ -27,7 +27,7 @@ mod loads;
 mod scenario;
 
 pub use claim::{
-    judgements, per_judgement_rate, Claim, METHOD, METHOD_SHORT, REFERENCE, TAIL_METHOD,
+    judgements, per_judgement_rate, rate_words, Claim, METHOD, METHOD_SHORT, REFERENCE, TAIL_METHOD,
 };
 use judgement::judgement_by_tail;
 pub use judgement::{decide, judgement};
@@ -646,6 +646,63 @@ pub fn validate_rows(
             r
         })
         .collect()
+}
+
+/// The rows of `rows` whose `results` are UNDECIDED, validated again with their tests
+/// continued on their own streams up to `cap` cases a judgement instead of the plan's
+/// cap: the same seeds, the same looks a quarter apart, so each test goes on from where
+/// it stopped (its bounds hold at every look, so a test may go on as long as it is
+/// open) and no judgement is added to the chart's claim. Each pair is a row's index in
+/// `rows` and its new result; none where `cap` is not above the plan's cap.
+pub fn continue_undecided(
+    base: &Scenario,
+    rows: &[RiggingRow],
+    results: &[&RowResult],
+    env: &Environment,
+    acc: &Acceptance,
+    plan: &ValidationPlan,
+    cap: u64,
+) -> Vec<(usize, RowResult)> {
+    let cap = whole_batches(cap);
+    if cap <= plan.max_cases {
+        return Vec::new();
+    }
+    let longer = ValidationPlan {
+        max_cases: cap,
+        ..plan.clone()
+    };
+    let open: Vec<usize> = results
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.verdict == Verdict::Undecided)
+        .map(|(i, _)| i)
+        .collect();
+    open.par_iter()
+        .map(|&i| {
+            let row = &rows[i];
+            (
+                i,
+                validate_loads(&row_scenario(base, row, env), row, env, acc, &longer),
+            )
+        })
+        .collect()
+}
+
+impl RowResult {
+    /// The most cases any one judgement of the row rests on (any temperature, any
+    /// load).
+    pub fn most_cases(&self) -> u64 {
+        self.temperatures
+            .iter()
+            .flat_map(|t| {
+                t.judgements
+                    .iter()
+                    .chain(t.loads.iter().flat_map(|l| l.judgements.iter()))
+            })
+            .map(|j| j.cases)
+            .max()
+            .unwrap_or(0)
+    }
 }
 
 #[cfg(test)]
