@@ -1318,7 +1318,7 @@ fn a_design_keeps_the_rigs_that_passed_in_the_chart_it_replaces() {
     let o = run(shut.path(), &kept, &["--compare", old.to_str().unwrap()]);
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(
-        stdout.contains("Rows of the chart it replaces whose weights this design did not pass:"),
+        stdout.contains("Passing rigs of the chart it replaces, tried again where this design's rows did not pass their weights:"),
         "{stdout}"
     );
     assert!(stdout.contains(": kept: its rig passes again"), "{stdout}");

@@ -123,7 +123,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         }
     }
     if !kept.is_empty() {
-        outln!("\nRows of the chart it replaces whose weights this design did not pass:");
+        outln!("\nPassing rigs of the chart it replaces, tried again where this design's rows did not pass their weights:");
         for k in &kept {
             outln!(
                 "  {}–{} kg: {}",

@@ -250,6 +250,9 @@ pub enum RowChange {
     Kept(f64, f64),
     /// The row trimmed to these loads (kg) around a kept rig.
     Trimmed(f64, f64),
+    /// A kept rig's range widened to these loads (kg) over a neighbour's piece
+    /// narrower than the scale tells apart, and confirmed over them.
+    Widened(f64, f64),
     /// Judged again at the chart-wide claim's error rate per judgement (`rate`): its
     /// verdict was `from` at the data's rate, and is `to`.
     Rejudged {
@@ -349,6 +352,11 @@ impl fmt::Display for RowChange {
             RowChange::Trimmed(a, b) => write!(
                 f,
                 "trimmed to {} kg around the kept rig of the chart it replaces",
+                kg(*a, *b)
+            ),
+            RowChange::Widened(a, b) => write!(
+                f,
+                "widened to {} kg over a piece of its neighbour narrower than the scale tells apart, and confirmed over them",
                 kg(*a, *b)
             ),
             RowChange::Rejudged { from, to, rate } => write!(

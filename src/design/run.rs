@@ -707,6 +707,28 @@ impl<'a> Designer<'a> {
         r.swap_remove(0)
     }
 
+    /// [`Designer::confirm`], a test still open at the run's cap continued on the
+    /// row's own stream up to the data's `acceptance.undecided_max_cases` (as the
+    /// chart's rows are before they are printed): how a rig that passed in the chart
+    /// a design replaces, perhaps only after such a continuation, is judged again.
+    fn confirm_continued(&self, row: &RiggingRow) -> RowResult {
+        let first = self.confirm(row);
+        let sys = self.data.catalogue.system();
+        let Some(cap) = sys.acceptance.undecided_max_cases else {
+            return first;
+        };
+        let again = continue_undecided(
+            &self.data.scenario,
+            std::slice::from_ref(row),
+            &[&first],
+            &sys.environment,
+            &sys.acceptance,
+            self.plan,
+            cap,
+        );
+        again.into_iter().next().map_or(first, |(_, r)| r)
+    }
+
     /// Design the loads `from`–`to` cut from the solver row `solver`, the searches
     /// starting near `start` (probe, delay) when given; `depth` cuts made so far.
     ///

@@ -29,6 +29,9 @@ pub enum KeptOutcome {
     /// error rate is shared among more judgements, or it passed by its old stream's
     /// luck).
     NotConfirmed(Verdict),
+    /// Widened over a neighbour's piece narrower than the scale tells apart, to these
+    /// loads (kg), and confirmed over them on the new chart's stream, not as PASS.
+    WidenedNotConfirmed(Verdict, f64, f64),
     /// A canopy or motor of its rig is no longer in the catalogue as it was.
     CatalogueChanged,
     /// Its probe length or delay is not one of this chart's field settings (the
@@ -45,6 +48,12 @@ impl KeptOutcome {
             KeptOutcome::Kept => return None,
             KeptOutcome::NotConfirmed(v) => format!(
                 "its previous rig, tried again, is {} on this chart's stream (the claim's error rate is shared among this chart's judgements, or it passed by its old stream's luck)",
+                v.label()
+            ),
+            KeptOutcome::WidenedNotConfirmed(v, a, b) => format!(
+                "its previous rig, put back, would leave a neighbouring row narrower than the scale tells apart, and widened over that piece to {}–{} kg it is {} on this chart's stream",
+                crate::output::wording::mass(*a),
+                crate::output::wording::mass(*b),
                 v.label()
             ),
             KeptOutcome::CatalogueChanged => {
@@ -112,7 +121,9 @@ impl Designer<'_> {
             }
             let outcome = match self.back(&rows, rig, settings) {
                 Ok(back) => {
-                    rows = self.put_back(rows, back, range);
+                    // Over its range, or that range widened over a neighbour's sliver.
+                    let over = (back.row.result.row.from_kg, back.row.result.row.to_kg);
+                    rows = self.put_back(rows, back, over);
                     KeptOutcome::Kept
                 }
                 Err(lost) => lost,
@@ -144,26 +155,45 @@ impl Designer<'_> {
         {
             return Err(KeptOutcome::SettingsBudget);
         }
-        // The pieces of the overlapping rows left either side of the old range.
-        let (a, b) = (rig.from_kg, rig.to_kg);
-        let pieces: Vec<(usize, f64, f64)> = rows
+        // The pieces of the overlapping rows left either side of the old range; a
+        // piece narrower than the scale tells apart is taken into the kept rig's range
+        // (which its confirmation then covers), once a side.
+        let (mut a, mut b) = (rig.from_kg, rig.to_kg);
+        let mut pieces = pieces_around(rows, a, b);
+        if let Some(&(_, f, _)) = pieces
             .iter()
-            .enumerate()
-            .filter(|(_, r)| overlaps(r, (a, b)))
-            .flat_map(|(i, r)| {
-                let (f, t) = (r.result.row.from_kg, r.result.row.to_kg);
-                [(i, f, a.min(t)), (i, b.max(f), t)]
-            })
-            .filter(|&(_, f, t)| t > f)
-            .collect();
-        if pieces.iter().any(|&(_, f, t)| !self.floor.allows(f, t)) {
+            .find(|&&(_, f, t)| t <= a && !self.floor.allows(f, t))
+        {
+            a = f;
+        }
+        if let Some(&(_, _, t)) = pieces
+            .iter()
+            .find(|&&(_, f, t)| f >= b && !self.floor.allows(f, t))
+        {
+            b = t;
+        }
+        if (a, b) != (rig.from_kg, rig.to_kg) {
+            pieces = pieces_around(rows, a, b);
+        }
+        if a < b && !self.floor.allows(a, b)
+            || pieces.iter().any(|&(_, f, t)| !self.floor.allows(f, t))
+        {
             return Err(KeptOutcome::TooNarrow);
         }
-        let result = self.confirm(rig);
+        let widened = RiggingRow {
+            from_kg: a,
+            to_kg: b,
+            ..rig.clone()
+        };
+        let result = self.confirm_continued(&widened);
         if result.verdict != Verdict::Pass {
-            return Err(KeptOutcome::NotConfirmed(result.verdict));
+            return Err(if (a, b) == (rig.from_kg, rig.to_kg) {
+                KeptOutcome::NotConfirmed(result.verdict)
+            } else {
+                KeptOutcome::WidenedNotConfirmed(result.verdict, a, b)
+            });
         }
-        let design = kept_record(rig, &result, &self.judge.acceptance.criteria);
+        let design = kept_record(rig, &widened, &result, &self.judge.acceptance.criteria);
         Ok(Back {
             row: Row { design, result },
             pieces,
@@ -224,17 +254,38 @@ struct Back {
     pieces: Vec<(usize, f64, f64)>,
 }
 
+/// The pieces of the rows of `rows` overlapping `a`–`b` kg left either side of it:
+/// each the index of its row and its range, kg.
+fn pieces_around(rows: &[Row], a: f64, b: f64) -> Vec<(usize, f64, f64)> {
+    rows.iter()
+        .enumerate()
+        .filter(|(_, r)| overlaps(r, (a, b)))
+        .flat_map(|(i, r)| {
+            let (f, t) = (r.result.row.from_kg, r.result.row.to_kg);
+            [(i, f, a.min(t)), (i, b.max(f), t)]
+        })
+        .filter(|&(_, f, t)| t > f)
+        .collect()
+}
+
 /// Whether `r` overlaps the loads `range` (kg).
 fn overlaps(r: &Row, (a, b): (f64, f64)) -> bool {
     r.result.row.from_kg < b && r.result.row.to_kg > a
 }
 
-/// The record of a previous chart's `rig` confirmed again as `result` on this chart's
-/// stream, judged by `criteria`: not searched, its figures are the confirmation's.
-fn kept_record(rig: &RiggingRow, result: &RowResult, criteria: &[Criterion]) -> DesignedRow {
+/// The record of a previous chart's `rig`, over the loads of `row` (its range, or
+/// that range widened over a neighbour's sliver), confirmed again as `result` on this
+/// chart's stream, judged by `criteria`: not searched, its figures are the
+/// confirmation's.
+fn kept_record(
+    rig: &RiggingRow,
+    row: &RiggingRow,
+    result: &RowResult,
+    criteria: &[Criterion],
+) -> DesignedRow {
     let cases: u64 = result.temperatures.iter().map(|t| t.cases_run()).sum();
     let mut back = DesignedRow::new(
-        rig,
+        row,
         result,
         criteria,
         // Not searched: its figures are the confirmation's.
@@ -259,5 +310,9 @@ fn kept_record(rig: &RiggingRow, result: &RowResult, criteria: &[Criterion]) -> 
         },
     );
     back.changes.push(RowChange::Kept(rig.from_kg, rig.to_kg));
+    if (row.from_kg, row.to_kg) != (rig.from_kg, rig.to_kg) {
+        back.changes
+            .push(RowChange::Widened(row.from_kg, row.to_kg));
+    }
     back
 }
