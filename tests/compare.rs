@@ -453,3 +453,130 @@ fn a_comparison_leads_with_the_weights_lost_and_exits_1_on_them() {
         "{out}"
     );
 }
+
+/// The loads (kg) that pass in the chart of `old` and not in that of `new` (each a
+/// `validation.json`), compared weight by weight over what both cover.
+fn kg_lost(old: &Path, new: &Path) -> f64 {
+    let rows = |p: &Path| -> Vec<(f64, f64, bool)> {
+        json(p)["rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| {
+                (
+                    r["from_kg"].as_f64().unwrap(),
+                    r["to_kg"].as_f64().unwrap(),
+                    r["verdict"] == "pass",
+                )
+            })
+            .collect()
+    };
+    let (a, b) = (rows(old), rows(new));
+    let mut cuts: Vec<f64> = a.iter().chain(&b).flat_map(|r| [r.0, r.1]).collect();
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup();
+    let at =
+        |rs: &[(f64, f64, bool)], kg: f64| rs.iter().find(|r| r.0 <= kg && kg <= r.1).map(|r| r.2);
+    cuts.windows(2)
+        .filter(|w| {
+            let mid = 0.5 * (w[0] + w[1]);
+            at(&a, mid) == Some(true) && at(&b, mid) == Some(false)
+        })
+        .map(|w| w[1] - w[0])
+        .sum()
+}
+
+/// Adding a motor to a catalogue must not lose a passing weight without saying which
+/// and why. On 2,650–4,300 kg of the embedded data (seed 5, 2,000 cases), adding a
+/// 5 kN primary and designing afresh loses weights the first chart passed: the
+/// search, with more packs to choose from, ends elsewhere, and the settings budget
+/// spends its three probe lengths and delays on other rows (this is the fixture's
+/// purpose: the first assertion says so). Given the chart it replaces, the design
+/// starts from it: every passing rig of the old chart is tried again on the new
+/// chart's stream, so it loses less; and each weight still lost leads the comparison
+/// with the design's own reason, and the run exits 1.
+#[test]
+fn an_added_motor_loses_no_passing_weight_without_its_reason() {
+    let tmp = tempfile::tempdir().unwrap();
+    let base = small_data(&tmp.path().join("base"), |s| {
+        s["max_mass_kg"] = 4300.into();
+    });
+    let added = tmp.path().join("added");
+    std::fs::create_dir_all(&added).unwrap();
+    for f in std::fs::read_dir(&base).unwrap() {
+        let f = f.unwrap().path();
+        std::fs::copy(&f, added.join(f.file_name().unwrap())).unwrap();
+    }
+    let motors = added.join("primary-motors.csv");
+    let mut text = std::fs::read_to_string(&motors).unwrap();
+    text.push_str("P-5,5,0.26,0.018\n");
+    std::fs::write(&motors, text).unwrap();
+    let (old, alone, kept) = (
+        tmp.path().join("old"),
+        tmp.path().join("alone"),
+        tmp.path().join("kept"),
+    );
+    ok("design", &base, &old, &["--seed", "5"]);
+    ok("design", &added, &alone, &["--seed", "5"]);
+    let old_v = old.join("validation.json");
+    let lost_alone = kg_lost(&old_v, &alone.join("validation.json"));
+    assert!(
+        lost_alone > 0.0,
+        "the fixture: designed afresh, the added motor loses weight (it no longer does; pick another)"
+    );
+    let o = run(
+        "design",
+        &added,
+        &kept,
+        &["--seed", "5", "--compare", old_v.to_str().unwrap()],
+    );
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let lost_kept = kg_lost(&old_v, &kept.join("validation.json"));
+    assert!(
+        lost_kept < lost_alone,
+        "kept {lost_kept} kg, alone {lost_alone} kg: {stdout}"
+    );
+    let lines: Vec<&str> = stdout.lines().filter(|l| !l.trim().is_empty()).collect();
+    let at = lines
+        .iter()
+        .position(|l| l.starts_with("Changes against the previous chart"))
+        .expect("the change report");
+    // The first line of the comparison gives the kilograms lost and gained.
+    assert!(
+        lines[at + 1].trim_start().starts_with("Weights: "),
+        "{stdout}"
+    );
+    if lost_kept > 0.0 {
+        assert_eq!(o.status.code(), Some(1), "{stdout}");
+        assert!(lines[at + 1].contains("kg no longer pass"), "{stdout}");
+        assert!(
+            lines[at + 2].contains("Weights that passed and no longer pass"),
+            "{stdout}"
+        );
+        // Every weight lost, at the top, with the design's reason: not the fallback
+        // of two charts compared without a design.
+        let lost: Vec<&&str> = lines[at + 3..]
+            .iter()
+            .take_while(|l| l.starts_with("    "))
+            .collect();
+        assert!(!lost.is_empty(), "{stdout}");
+        for l in lost {
+            assert!(l.contains("; why: "), "{l}");
+            assert!(
+                !l.contains("when judged again (the data or the runs differ)"),
+                "{l}"
+            );
+        }
+        let csv = std::fs::read_to_string(kept.join("changes.csv")).unwrap();
+        let header = csv.lines().find(|l| !l.starts_with('#')).unwrap();
+        assert!(header.ends_with(",detail,reason"), "{header}");
+        assert!(
+            csv.lines()
+                .filter(|l| l.starts_with("weight no longer passes,"))
+                .all(|l| !l.ends_with(',')),
+            "every lost weight has its reason in changes.csv: {csv}"
+        );
+    } else {
+        assert!(o.status.success(), "{stdout}");
+    }
+}
