@@ -845,7 +845,7 @@ fn change_records(path: &Path) -> Vec<(String, usize, String)> {
     let mut r = csv::Reader::from_reader(body.as_bytes());
     assert_eq!(
         r.headers().unwrap().iter().collect::<Vec<_>>(),
-        ["kind", "row", "from_kg", "to_kg", "from_lb", "to_lb", "detail"]
+        ["kind", "row", "from_kg", "to_kg", "from_lb", "to_lb", "detail", "reason"]
     );
     r.records()
         .map(|x| {

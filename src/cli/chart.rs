@@ -415,8 +415,8 @@ pub(crate) fn print_head(chart: &Chart, written: &[PathBuf], explain: bool) {
     outln!("{}", passing_line(chart));
 }
 
-/// The rows and weight that pass, and under which criterion: "67 of 108 rows pass;
-/// 8,928 of 24,100 kg do not (every load of a row judged)".
+/// The rows and weight that pass, and under which criterion: "69 of 108 rows pass;
+/// 8,516 of 24,100 kg do not (every load of a row judged)".
 fn passing_line(chart: &Chart) -> String {
     let rows = &chart.validation.rows;
     let pass = rows.iter().filter(|r| r.verdict == Verdict::Pass).count();
