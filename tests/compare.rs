@@ -115,7 +115,10 @@ fn design_compare_compares_designed_charts_and_names_the_catalogue_changes() {
     );
     assert!(stdout.contains("No row changed"), "{stdout}");
     let (notes, lines) = changes(&same);
-    assert_eq!(lines, ["kind,row,from_kg,to_kg,from_lb,to_lb,detail"]);
+    assert_eq!(
+        lines,
+        ["kind,row,from_kg,to_kg,from_lb,to_lb,detail,reason"]
+    );
     assert!(!notes.iter().any(|l| l.starts_with("# data:")), "{notes:?}");
 
     let data2 = changed_data(&tmp.path().join("v2"));

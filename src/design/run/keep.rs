@@ -106,33 +106,56 @@ impl Designer<'_> {
         settings: &FieldSettings,
     ) -> (Vec<Row>, Vec<Kept>) {
         let mut rows = rows;
-        let mut kept = Vec::new();
-        for (rig, verdict) in old {
-            if *verdict != Verdict::Pass {
-                continue;
-            }
-            let range = (rig.from_kg, rig.to_kg);
-            if rows
-                .iter()
-                .filter(|r| overlaps(r, range))
-                .all(|r| r.result.verdict == Verdict::Pass)
-            {
-                continue;
-            }
-            let outcome = match self.back(&rows, rig, settings) {
-                Ok(back) => {
-                    // Over its range, or that range widened over a neighbour's sliver.
-                    let over = (back.row.result.row.from_kg, back.row.result.row.to_kg);
-                    rows = self.put_back(rows, back, over);
-                    KeptOutcome::Kept
+        let mut kept: Vec<Kept> = Vec::new();
+        // A second pass for the rigs a neighbour's piece stood in the way of: the
+        // neighbour may have been put back since, on the boundary the two shared.
+        for pass in 0..2 {
+            for (rig, verdict) in old {
+                if *verdict != Verdict::Pass {
+                    continue;
                 }
-                Err(lost) => lost,
-            };
-            kept.push(Kept {
-                from_kg: range.0,
-                to_kg: range.1,
-                outcome,
-            });
+                let range = (rig.from_kg, rig.to_kg);
+                let earlier = kept.iter().position(|k| (k.from_kg, k.to_kg) == range);
+                if pass == 1
+                    && !earlier.is_some_and(|i| {
+                        matches!(
+                            kept[i].outcome,
+                            KeptOutcome::TooNarrow | KeptOutcome::WidenedNotConfirmed(..)
+                        )
+                    })
+                {
+                    continue;
+                }
+                if rows
+                    .iter()
+                    .filter(|r| overlaps(r, range))
+                    .all(|r| r.result.verdict == Verdict::Pass)
+                {
+                    // Passed by the design's own rows (or by a neighbour put back).
+                    if let Some(i) = earlier {
+                        kept.remove(i);
+                    }
+                    continue;
+                }
+                let outcome = match self.back(&rows, rig, settings) {
+                    Ok(back) => {
+                        // Over its range, or that range widened over a neighbour's sliver.
+                        let over = (back.row.result.row.from_kg, back.row.result.row.to_kg);
+                        rows = self.put_back(rows, back, over);
+                        KeptOutcome::Kept
+                    }
+                    Err(lost) => lost,
+                };
+                let k = Kept {
+                    from_kg: range.0,
+                    to_kg: range.1,
+                    outcome,
+                };
+                match earlier {
+                    Some(i) => kept[i] = k,
+                    None => kept.push(k),
+                }
+            }
         }
         (rows, kept)
     }
