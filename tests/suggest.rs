@@ -477,6 +477,78 @@ fn a_suggested_chart_is_not_for_rigging() {
     assert!(!main_csv.contains("NOT FOR RIGGING"));
 }
 
+/// A weight the suggestion's chart loses is named first, with the design's own reason
+/// for it, in suggestions.json as in the chart's changes.csv. On 2,650–4,300 kg of the
+/// embedded data (seed 5, 2,000 cases), an added 5 kN primary frees failing loads and,
+/// designed anew, loses weights the current chart passed (the settings budget spends
+/// its values elsewhere): the fixture's purpose, which the first assertion checks.
+#[test]
+fn a_weight_the_suggestion_loses_is_named_first_with_its_reason() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let data = common::small_data(tmp.path(), |s| {
+        s["max_mass_kg"] = 4300.into();
+        s["design"]["suggest"] = serde_json::json!([
+            { "change": "add_primary_motor", "thrust_kn": { "values": [5] }, "refine": 0 }
+        ]);
+    });
+    let out = tmp.path().join("out");
+    let o = common::retrorig()
+        .args(["design", "--data"])
+        .arg(&data)
+        .arg("--out")
+        .arg(&out)
+        .args(["--cases", "2000", "--seed", "5", "--suggest", "--quiet"])
+        .output()
+        .expect("runs");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = json(&out.join("suggestions.json"));
+    let c = &s["hardware"]["chart"];
+    let lost = c["lost"].as_array().expect("lost");
+    assert!(!lost.is_empty(), "the fixture loses a weight: {stdout}");
+    // Each loss has its reason, the one the chart's own comparison gives it.
+    let csv = fs::read_to_string(
+        out.join(c["dir"].as_str().expect("dir"))
+            .join("changes.csv"),
+    )
+    .expect("the chart's comparison with the current one");
+    for w in lost {
+        let why = w["reason"].as_str().expect("a reason");
+        let line = csv
+            .lines()
+            .find(|l| {
+                l.starts_with("weight no longer passes,")
+                    && l.contains(&format!(",{:.1},", num(&w["from_kg"])))
+            })
+            .unwrap_or_else(|| panic!("{w} in\n{csv}"));
+        assert!(line.ends_with(why), "{line} / {why}");
+    }
+    // The short answer names the weights lost before those gained, in kg and lb.
+    let block = suggestion_block(&stdout);
+    let lost_line = block
+        .iter()
+        .position(|l| l.starts_with("  weights lost"))
+        .expect("the weights lost");
+    let first = &lost[0];
+    let shown = format!(
+        "{}–{} kg ({}–{} lb)",
+        mass(num(&first["from_kg"])),
+        mass(num(&first["to_kg"])),
+        mass(num(&first["from_lb"])),
+        mass(num(&first["to_lb"]))
+    );
+    assert!(block[lost_line].contains(&shown), "{shown} in {block:?}");
+    assert!(
+        block[lost_line + 1].starts_with("  weights gained"),
+        "{block:?}"
+    );
+    // Where the combination is the hardware change and certifies nothing, no line
+    // claims it is enough.
+    if s["combination"]["screening"]["certifies"] == false {
+        assert!(!stdout.contains("no other change is needed"), "{stdout}");
+    }
+}
+
 #[test]
 fn a_row_freed_by_a_design_space_relaxation_is_reported_as_such() {
     // Every level window shut (0 G: the solver's packs only), the solver's cluster

@@ -381,7 +381,12 @@ fn judged(
             .suggested(&changes, role, files, &rows, &tick)
             .map_err(|e| Failure::usage(format!("--suggest: {}: {e}", words(&changes))))?;
         bar.finish_and_clear();
+        // Its comparison with the current chart, with the design's reasons for the
+        // weights lost: what `design --compare` of its data attaches.
         attach_changes(&mut sugg.chart, &current)?;
+        if let Some(changes) = sugg.chart.changes.as_mut() {
+            give_reasons(changes, &sugg.reasons);
+        }
         s.judge(role, sugg.whole.clone());
         charts.push(sugg);
     }
@@ -498,9 +503,11 @@ fn print_found(s: &Suggestions, explain: bool) {
         None => say(no_hardware(s)),
     }
     match &s.combination {
-        Some(_) if s.combination_is_hardware() => say(
-            "Best combination: the hardware change alone (above); no other change is needed on the failing loads.".into(),
-        ),
+        Some(c) if s.combination_is_hardware() => say(if c.screening.certifies {
+            "Best combination: the hardware change alone (above); no other change is needed on the failing loads.".into()
+        } else {
+            "Best combination: none of the list certified the failing loads; the nearest tried is the hardware change alone (above).".into()
+        }),
         Some(c) => {
             let alone = if c.changes.len() == 1 { " alone" } else { "" };
             let nearest = if c.screening.certifies {
@@ -511,7 +518,9 @@ fn print_found(s: &Suggestions, explain: bool) {
             say(format!("Best combination: {}{alone}{nearest}", c.words));
             print_answer(c, explain);
         }
-        None => say("Best combination: no change or combination of the list freed any failing load.".into()),
+        None => say(
+            "Best combination: no change or combination of the list freed any failing load.".into(),
+        ),
     }
     if explain {
         say(format!(

@@ -129,6 +129,7 @@ impl<'a> DesignJob<'a> {
             plan,
             designed,
             whole,
+            reasons,
         } = suggested_chart(changes, role, &now, progress)?;
         let (chart, record) = assemble(
             &data,
@@ -146,6 +147,7 @@ impl<'a> DesignJob<'a> {
             chart,
             record,
             whole,
+            reasons,
         })
     }
 }
@@ -166,4 +168,7 @@ pub struct SuggestedChart {
     pub record: DesignReport,
     /// Its figure against the current chart.
     pub whole: WholeChart,
+    /// Why weights the current chart passed do not pass in it, as the design tells
+    /// (for [`give_reasons`](crate::chart::compare::give_reasons) on its comparison).
+    pub reasons: Vec<(f64, f64, String)>,
 }

@@ -346,6 +346,9 @@ pub struct Suggested {
     pub designed: Designed,
     /// Its figure against the current chart.
     pub whole: WholeChart,
+    /// Why weights the current chart passed do not pass in it, as the design tells
+    /// ([`Designed::loss_reasons`]): for its comparison with the current chart.
+    pub reasons: Vec<(f64, f64, String)>,
 }
 
 /// Screen the data's changes on the rows of `designed` that do not pass (the design
@@ -760,7 +763,14 @@ pub fn suggested_chart(
         Some(current.rows),
         progress,
     );
-    let whole = WholeChart::of(current.rows, &chart_rows(&designed), role.dir(), plan.seed);
+    let reasons = designed.loss_reasons();
+    let whole = WholeChart::of(
+        current.rows,
+        &chart_rows(&designed),
+        &reasons,
+        role.dir(),
+        plan.seed,
+    );
     Ok(Suggested {
         changes: changes.to_vec(),
         files,
@@ -769,6 +779,7 @@ pub fn suggested_chart(
         plan,
         designed,
         whole,
+        reasons,
     })
 }
 

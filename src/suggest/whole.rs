@@ -19,7 +19,9 @@ pub struct WeightChange {
     pub range: MassRange,
     /// The verdicts there, in the current chart and in the suggestion's.
     pub verdicts: (Verdict, Verdict),
-    /// For a weight lost, why (as the comparison of the two charts tells it).
+    /// For a weight lost, why: the design's own reason where it gives one
+    /// ([`Designed::loss_reasons`](crate::design::run::Designed::loss_reasons)), else
+    /// what the two charts themselves tell.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
 }
@@ -64,10 +66,14 @@ pub struct WholeChart {
 
 impl WholeChart {
     /// The whole chart whose rows are `new` (each rig and its verdict, in mass order),
-    /// written to `dir` and confirmed on `seed`, against the current chart's `current`.
+    /// written to `dir` and confirmed on `seed`, against the current chart's `current`;
+    /// each weight lost takes the first of `reasons` (the design's own, each a range of
+    /// loads, kg, and why) that overlaps it, as the chart's comparison does
+    /// ([`give_reasons`](crate::chart::compare::give_reasons)).
     pub fn of(
         current: &[(RiggingRow, Verdict)],
         new: &[(RiggingRow, Verdict)],
+        reasons: &[(f64, f64, String)],
         dir: &str,
         seed: u64,
     ) -> WholeChart {
@@ -77,10 +83,15 @@ impl WholeChart {
                 .iter()
                 .filter(|l| l.kind == kind)
                 .filter_map(|l| {
+                    let (a, b) = (l.range.from_kg, l.range.to_kg);
+                    let own = (kind == LineKind::WeightLost)
+                        .then(|| reasons.iter().find(|(f, t, _)| *f < b && *t > a))
+                        .flatten()
+                        .map(|(_, _, why)| why.clone());
                     Some(WeightChange {
                         range: l.range,
                         verdicts: l.verdicts?,
-                        reason: l.reason.clone(),
+                        reason: own.or_else(|| l.reason.clone()),
                     })
                 })
                 .collect()
@@ -173,7 +184,7 @@ mod tests {
         use Verdict::*;
         let current = rows(&[Pass, Fail, Fail, Pass]);
         let new = rows(&[Fail, Pass, Undecided, Pass]);
-        let w = WholeChart::of(&current, &new, "suggested/hardware", 7);
+        let w = WholeChart::of(&current, &new, &[], "suggested/hardware", 7);
         let width = |i: usize| current[i].0.to_kg - current[i].0.from_kg;
         // The first row lost, the second gained; the third not passing in both.
         assert_eq!(w.lost.len(), 1);
@@ -192,8 +203,27 @@ mod tests {
         assert_eq!((w.rows, w.passed, w.failed, w.undecided), (4, 2, 1, 1));
         assert!(!w.all_pass());
         // The same rows: nothing changes.
-        let same = WholeChart::of(&current, &current, "suggested/hardware", 7);
+        let same = WholeChart::of(&current, &current, &[], "suggested/hardware", 7);
         assert!(same.lost.is_empty() && same.gained.is_empty() && same.rigs_changed == 0);
         assert_eq!(same.kg_not_passing_before, same.kg_not_passing_after);
+        // A lost weight takes the design's reason where one overlaps it, else the
+        // comparison's own; a gained weight has none.
+        let (from, to) = (current[0].0.from_kg, current[0].0.to_kg);
+        let why = vec![(
+            from + 1.0,
+            to - 1.0,
+            "its rig did not pass again".to_string(),
+        )];
+        let w = WholeChart::of(&current, &new, &why, "suggested/hardware", 7);
+        assert_eq!(
+            w.lost[0].reason.as_deref(),
+            Some("its rig did not pass again")
+        );
+        assert_eq!(w.gained[0].reason, None);
+        let w = WholeChart::of(&current, &new, &[], "suggested/hardware", 7);
+        assert!(w.lost[0]
+            .reason
+            .as_ref()
+            .is_some_and(|r| r.contains("the same rig")));
     }
 }
