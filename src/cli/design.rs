@@ -34,8 +34,9 @@ pub(crate) struct DesignArgs {
     #[command(flatten)]
     pub(crate) job: ChartJobArgs,
     /// Where rows cannot pass, try the catalogue changes of system.json's
-    /// design.suggest, smallest first; write suggestions.json, and the chart of the
-    /// first change that certifies those rows, with its data, to OUT/suggested/.
+    /// design.suggest on them, hardware first, smallest first; name the best hardware
+    /// change and the best combination, each judged on its whole chart, designed anew;
+    /// write suggestions.json, and those charts with their data to OUT/suggested/.
     #[arg(long)]
     pub(crate) suggest: bool,
 }
