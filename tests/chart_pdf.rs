@@ -217,6 +217,7 @@ fn sample_doc(layout: &Layout) -> Chart {
                     range: MassRange::row(5600.0, 5715.0),
                     detail: "PASS → FAIL".into(),
                     verdicts: Some((Verdict::Pass, Verdict::Fail)),
+                    reason: None,
                 },
                 ChangeLine {
                     kind: ChangeKind::RigChanged,
@@ -224,6 +225,7 @@ fn sample_doc(layout: &Layout) -> Chart {
                     range: MassRange::row(2150.0, 2265.0),
                     detail: "primary 2 × 100 kN → 2 × 100 kN + 1 × 10 kN".into(),
                     verdicts: None,
+                    reason: None,
                 },
             ],
             kg_not_passing: [0.0, 0.0],
