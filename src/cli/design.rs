@@ -465,10 +465,30 @@ fn write_suggestion(
     Ok(())
 }
 
-/// The flags of this run a regenerating `design` repeats: the cases, the case cap
-/// and the lightest load, where given.
+/// The flags of this run a regenerating `design` repeats: the cases, the case cap,
+/// the lightest load and the templates where given, the sampling design and the
+/// estimator where not the default (each changes the chart's bytes).
 fn run_flags(a: &DesignArgs) -> String {
+    use clap::ValueEnum;
     let mut f = String::new();
+    let name = |v: Option<clap::builder::PossibleValue>| {
+        v.map_or_else(String::new, |v| v.get_name().to_string())
+    };
+    if a.job.mc.sampling != super::Sampling::Random {
+        f.push_str(&format!(
+            " --sampling {}",
+            name(a.job.mc.sampling.to_possible_value())
+        ));
+    }
+    if a.job.estimator != super::chart::EstimatorArg::Tail {
+        f.push_str(&format!(
+            " --estimator {}",
+            name(a.job.estimator.to_possible_value())
+        ));
+    }
+    if let Some(t) = &a.job.templates {
+        f.push_str(&format!(" --templates {}", t.display()));
+    }
     if let Some(c) = a.job.mc.cases {
         f.push_str(&format!(" --cases {c}"));
     }
