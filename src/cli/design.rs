@@ -26,6 +26,7 @@ use retrorig::output::wording;
 use retrorig::render::export::{Exporter, JsonValidation, KNOWN_FILES};
 use retrorig::render::layout::Layout;
 use retrorig::suggest::{words, Change, Role, Suggestions, Trial};
+use retrorig::verdict::validate::Verdict;
 
 #[derive(Args, Debug)]
 pub(crate) struct DesignArgs {
@@ -120,12 +121,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
         a.job.quiet,
         a.job.explain,
     );
-    if !continued.is_empty() {
-        outln!("\nRows UNDECIDED at the run's cap, their tests continued on their own streams:");
-        for line in &continued {
-            outln!("  {line}");
-        }
-    }
+    print_continued(&continued, a.job.explain);
     if !kept.is_empty() {
         outln!("\nPassing rigs of the chart it replaces, tried again where this design's rows did not pass their weights:");
         for k in &kept {
@@ -146,27 +142,84 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     compare_gate(&chart)
 }
 
+/// A row of the design whose test was continued past the run's cap.
+struct ContinuedRow {
+    /// Its loads, `6,924–7,074 kg`.
+    range: String,
+    /// Its verdict after.
+    to: Verdict,
+    /// The most cases any judgement of the row took.
+    cases: u64,
+    /// The most a judgement may take when continued.
+    cap: u64,
+}
+
 /// Each row of `designed` whose test was continued past the run's cap: its loads and
 /// what the continuation found, with the cases it took.
-fn continued_rows(designed: &retrorig::design::run::Designed) -> Vec<String> {
+fn continued_rows(designed: &retrorig::design::run::Designed) -> Vec<ContinuedRow> {
     use retrorig::design::result::RowChange;
     designed
         .rows
         .iter()
         .flat_map(|r| {
             r.design.changes.iter().filter_map(move |c| match c {
-                RowChange::Continued { cap, cases, to } => Some(format!(
-                    "{}–{} kg: {} after {} cases (at most {} a judgement)",
-                    wording::mass(r.design.from_kg),
-                    wording::mass(r.design.to_kg),
-                    to.label(),
-                    wording::count(*cases),
-                    wording::count(*cap)
-                )),
+                RowChange::Continued { cap, cases, to } => Some(ContinuedRow {
+                    range: format!(
+                        "{}–{} kg",
+                        wording::mass(r.design.from_kg),
+                        wording::mass(r.design.to_kg)
+                    ),
+                    to: *to,
+                    cases: *cases,
+                    cap: *cap,
+                }),
                 _ => None,
             })
         })
         .collect()
+}
+
+/// The most continued rows the default summary names on its one line; more are
+/// counted by verdict there and named under `--explain`.
+const CONTINUED_NAMED: usize = 3;
+
+/// What the continuation of rows UNDECIDED at the run's cap found, with the cases
+/// each took: one line by default (so the summary stays within a terminal's page),
+/// a line a row with `explain`.
+fn print_continued(rows: &[ContinuedRow], explain: bool) {
+    let Some(cap) = rows.iter().map(|r| r.cap).max() else {
+        return;
+    };
+    let head = format!(
+        "Rows UNDECIDED at the run's cap, their tests continued on their own streams (at most {} cases a judgement)",
+        wording::count(cap)
+    );
+    let entry = |r: &ContinuedRow| {
+        format!(
+            "{}: {} after {} cases",
+            r.range,
+            r.to.label(),
+            wording::count(r.cases)
+        )
+    };
+    if explain {
+        outln!("\n{head}:");
+        for r in rows {
+            outln!("  {}", entry(r));
+        }
+    } else if rows.len() <= CONTINUED_NAMED {
+        let named: Vec<String> = rows.iter().map(entry).collect();
+        outln!("\n{head}: {}", named.join("; "));
+    } else {
+        let count = |v: Verdict| rows.iter().filter(|r| r.to == v).count();
+        outln!(
+            "\n{head}: {} rows, {} now PASS, {} FAIL, {} still UNDECIDED (each row and its cases: --explain or the chart's design page)",
+            rows.len(),
+            count(Verdict::Pass),
+            count(Verdict::Fail),
+            count(Verdict::Undecided)
+        );
+    }
 }
 
 /// Remove the suggested charts an earlier `--suggest` wrote in `dir` (`OUT/suggested`),
