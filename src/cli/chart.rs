@@ -269,10 +269,11 @@ pub(crate) fn attach_changes(chart: &mut Chart, previous: &Previous) -> Result<(
     Ok(())
 }
 
-/// The change report of `chart`, when it has one, as stdout prints it.
-pub(crate) fn print_changes(chart: &Chart) {
+/// The change report of `chart`, when it has one, as stdout prints it: in full with
+/// `explain`, else its short form (every weight lost, the first gained, the causes).
+pub(crate) fn print_changes(chart: &Chart, explain: bool) {
     if let Some(c) = &chart.changes {
-        out!("\n{}", report_text(c));
+        out!("\n{}", report_text(c, explain));
     }
 }
 
@@ -395,7 +396,7 @@ fn print_summary(chart: &Chart, written: &[PathBuf], quiet: bool, explain: bool)
         print_head(chart, written, explain);
     }
     // The change report first: its verdict changes are what a re-run is for.
-    print_changes(chart);
+    print_changes(chart, explain);
     print_not_passing(chart, "Rows that do not pass", &|_| Vec::new(), !explain);
 }
 

@@ -720,7 +720,7 @@ fn print_summary(
     if !quiet {
         print_head(chart, written, explain);
     }
-    print_changes(chart);
+    print_changes(chart, explain);
     let heading = "Do not rig: no rig of the design space passes every load of these rows";
     let detail = |i: usize| -> Vec<String> {
         if !explain {

@@ -266,22 +266,68 @@ pub fn weights_lost(changes: &Changes) -> Option<String> {
     (!lost.is_empty()).then(|| lost.join(", "))
 }
 
-/// The change report as text for the terminal: the summary, then every section.
-pub fn report_text(changes: &Changes) -> String {
+/// The most weight ranges the short report names under "now pass"; the rest are
+/// counted (every range: changes.csv, the change page, `--explain`).
+pub const BRIEF_GAINED: usize = 8;
+
+/// The change report as text for the terminal: the summary, then every section with
+/// `full`; else the summary, every weight that no longer passes (with its reason), the
+/// first [`BRIEF_GAINED`] that now pass, the causes, and where the rest is.
+pub fn report_text(changes: &Changes, full: bool) -> String {
     let mut s = format!(
         "Changes against the previous chart, {}:\n  {}\n",
         changes.against,
         summary(changes)
     );
-    for sec in sections(changes) {
-        s += &format!("\n  {}:\n", sec.heading);
-        for (title, detail) in &sec.entries {
+    let write = |s: &mut String, sec: &Section, most: usize| {
+        *s += &format!("\n  {}:\n", sec.heading);
+        for (title, detail) in sec.entries.iter().take(most) {
             if title.is_empty() {
-                s += &format!("    {detail}\n");
+                *s += &format!("    {detail}\n");
             } else {
-                s += &format!("    {title}: {detail}\n");
+                *s += &format!("    {title}: {detail}\n");
             }
         }
+        if sec.entries.len() > most {
+            *s += &format!("    … and {} more\n", sec.entries.len() - most);
+        }
+    };
+    if full {
+        for sec in sections(changes) {
+            write(&mut s, &sec, usize::MAX);
+        }
+        return s;
+    }
+    let weights = weight_sections(changes);
+    let lost = of_kind(changes, ChangeKind::WeightLost);
+    let gained = of_kind(changes, ChangeKind::WeightGained);
+    let mut it = weights.iter();
+    if !lost.is_empty() {
+        if let Some(sec) = it.next() {
+            write(&mut s, sec, usize::MAX);
+        }
+    }
+    if !gained.is_empty() {
+        if let Some(sec) = it.next() {
+            write(&mut s, sec, BRIEF_GAINED);
+        }
+    }
+    for sec in cause_section("The data differ", &changes.data)
+        .iter()
+        .chain(cause_section("The runs differ", &changes.runs).iter())
+    {
+        write(&mut s, sec, usize::MAX);
+    }
+    if !changes.lines.is_empty() {
+        let same = kg_of(&of_kind(changes, ChangeKind::WeightRigChanged));
+        let rigs = if same > 0.0 {
+            format!("{} kg pass in both on another rig; ", wording::mass(same))
+        } else {
+            String::new()
+        };
+        s += &format!(
+            "\n  {rigs}every change, weight by weight and row by row: changes.csv, the chart's change page, or --explain.\n"
+        );
     }
     s
 }
@@ -339,7 +385,7 @@ mod tests {
             .map(|i| change(ChangeKind::RigChanged, i, "probe 3.42 → 3.60 m"))
             .collect();
         lines.push(change(ChangeKind::ResultChanged, 9, "PASS → FAIL"));
-        let text = report_text(&changes(lines));
+        let text = report_text(&changes(lines), true);
         let at = |what: &str| text.find(what).unwrap_or(usize::MAX);
         assert!(
             at("probe length 3.42 → 3.60 m") < at("Verdicts changed"),
@@ -351,5 +397,44 @@ mod tests {
             "one entry for the twelve rows: {text}"
         );
         assert_eq!(text.matches("probe 3.42 → 3.60 m").count(), 1, "{text}");
+    }
+
+    #[test]
+    fn the_short_report_keeps_every_lost_weight_and_points_to_the_rest() {
+        let mut lines: Vec<ChangeLine> = (1..=3)
+            .map(|i| change(ChangeKind::WeightLost, i, "PASS → FAIL"))
+            .collect();
+        lines.extend((10..=20).map(|i| change(ChangeKind::WeightGained, i, "FAIL → PASS")));
+        lines.extend((30..=40).map(|i| change(ChangeKind::RigChanged, i, "probe 3.42 → 3.60 m")));
+        lines.push(change(ChangeKind::WeightRigChanged, 50, "PASS in both"));
+        let c = changes(lines);
+        let short = report_text(&c, false);
+        // Each of the three lost ranges by itself, all of them: they are what stops a
+        // handbook's build.
+        assert_eq!(short.matches(": PASS → FAIL").count(), 3, "{short}");
+        // Eleven gained: the first BRIEF_GAINED named, the rest counted.
+        assert_eq!(
+            short.matches(": FAIL → PASS").count(),
+            BRIEF_GAINED,
+            "{short}"
+        );
+        assert!(
+            short.contains(&format!("… and {} more", 11 - BRIEF_GAINED)),
+            "{short}"
+        );
+        assert!(!short.contains("Rigs changed"), "{short}");
+        assert!(
+            short.contains("100 kg pass in both on another rig"),
+            "{short}"
+        );
+        assert!(
+            short.contains("changes.csv, the chart's change page, or --explain"),
+            "{short}"
+        );
+        // The summary line still counts everything, and the full report names it all.
+        assert!(short.contains("Rigs: 11 rows changed."), "{short}");
+        let full = report_text(&c, true);
+        assert_eq!(full.matches(": FAIL → PASS").count(), 11, "{full}");
+        assert!(full.contains("Rows 30–40: probe 3.42 → 3.60 m"), "{full}");
     }
 }
