@@ -272,7 +272,7 @@ pub const BRIEF_GAINED: usize = 8;
 
 /// The change report as text for the terminal: the summary, then every section with
 /// `full`; else the summary, every weight that no longer passes (with its reason), the
-/// first [`BRIEF_GAINED`] that now pass, the causes, and where the rest is.
+/// first `BRIEF_GAINED` (8) that now pass, the causes, and where the rest is.
 pub fn report_text(changes: &Changes, full: bool) -> String {
     let mut s = format!(
         "Changes against the previous chart, {}:\n  {}\n",
