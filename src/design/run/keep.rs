@@ -51,7 +51,7 @@ impl KeptOutcome {
                 v.label()
             ),
             KeptOutcome::WidenedNotConfirmed(v, a, b) => format!(
-                "its previous rig, put back, would leave a neighbouring row narrower than the scale tells apart, and widened over that piece to {}–{} kg it is {} on this chart's stream",
+                "its previous rig, put back, would leave a neighbouring row narrower than the scale tells apart, and that rig, widened over that piece to {}–{} kg, is {} on this chart's stream",
                 crate::output::wording::mass(*a),
                 crate::output::wording::mass(*b),
                 v.label()
