@@ -118,12 +118,12 @@ pub fn weight_comparison(
     (lines, kg)
 }
 
-/// Give each weight of `changes` that no longer passes the first of `reasons` (each a
-/// range of loads, kg, and why its weights were lost there) that overlaps it; a weight
-/// no reason overlaps keeps the comparison's own.
-pub fn give_reasons(changes: &mut Changes, reasons: &[(f64, f64, String)]) {
-    for l in changes
-        .lines
+/// Give each weight of `lines` (a comparison's, [`Changes::lines`] or
+/// [`weight_comparison`]'s) that no longer passes the first of `reasons` (each a range
+/// of loads, kg, and why its weights were lost there) that overlaps it; a weight no
+/// reason overlaps keeps the comparison's own.
+pub fn give_reasons(lines: &mut [ChangeLine], reasons: &[(f64, f64, String)]) {
+    for l in lines
         .iter_mut()
         .filter(|l| l.kind == ChangeKind::WeightLost)
     {

@@ -9,7 +9,9 @@ use std::time::Instant;
 use clap::Args;
 
 use super::{case_count, ChartSource, Failure, McArgs};
-use retrorig::chart::compare::{compare, report_text, weights_lost, ChartKind, Previous};
+use retrorig::chart::compare::{
+    compare, give_reasons, report_text, weights_lost, ChartKind, Previous,
+};
 use retrorig::chart::identity::holds_designed_set;
 use retrorig::chart::model::{Chart, Summary};
 use retrorig::data::LoadCriterion;
@@ -156,7 +158,7 @@ pub(crate) fn run(a: ChartArgs) -> Result<(), Failure> {
     let mut chart = job::chart::make_chart(&data, &tables, &cases, &layout.template_files, &tick);
     bar.finish_and_clear();
     if let Some(previous) = &previous {
-        attach_changes(&mut chart, previous)?;
+        attach_changes(&mut chart, previous, &[])?;
     }
     let (written, s) = write_chart(&a.job.out, &chart, &layout, &[])?;
     print_summary(&chart, &written, a.job.quiet, a.job.explain);
@@ -258,13 +260,20 @@ fn unlike(shown: &str, previous: ChartKind) -> Failure {
 }
 
 /// Put the changes of `chart` against `previous` on it (the PDF's change page and
-/// changes.csv come from them).
+/// changes.csv come from them), each weight lost with the first of `reasons` (a
+/// design's own: [`give_reasons`]) that overlaps it; none for a chart of the solver's
+/// rigs.
 ///
 /// # Errors
 /// Exit 2 when the two are of different kinds ([`previous_chart`] refuses that first).
-pub(crate) fn attach_changes(chart: &mut Chart, previous: &Previous) -> Result<(), Failure> {
-    let changes =
+pub(crate) fn attach_changes(
+    chart: &mut Chart,
+    previous: &Previous,
+    reasons: &[(f64, f64, String)],
+) -> Result<(), Failure> {
+    let mut changes =
         compare(chart, previous).map_err(|e| Failure::usage(format!("--compare: {e}")))?;
+    give_reasons(&mut changes.lines, reasons);
     chart.changes = Some(changes);
     Ok(())
 }

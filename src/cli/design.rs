@@ -14,7 +14,7 @@ use super::chart::{
     print_not_passing, progress_bar, strict_gate, write_chart, ChartJobArgs,
 };
 use super::Failure;
-use retrorig::chart::compare::{give_reasons, ChartKind};
+use retrorig::chart::compare::ChartKind;
 use retrorig::chart::model::Chart;
 use retrorig::data::{DataFiles, DATA_FILE_NAMES};
 use retrorig::design::floor::{join_narrow, RowFloor};
@@ -91,10 +91,7 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     });
     let (mut chart, record) = job.chart(designed);
     if let Some(previous) = &previous {
-        attach_changes(&mut chart, previous)?;
-        if let Some(changes) = chart.changes.as_mut() {
-            give_reasons(changes, &reasons);
-        }
+        attach_changes(&mut chart, previous, &reasons)?;
     }
     let json = JsonFile {
         name: "design.json",
@@ -437,10 +434,7 @@ fn judged(
         bar.finish_and_clear();
         // Its comparison with the current chart, with the design's reasons for the
         // weights lost: what `design --compare` of its data attaches.
-        attach_changes(&mut sugg.chart, &current)?;
-        if let Some(changes) = sugg.chart.changes.as_mut() {
-            give_reasons(changes, &sugg.reasons);
-        }
+        attach_changes(&mut sugg.chart, &current, &sugg.reasons)?;
         s.judge(role, sugg.whole.clone());
         charts.push(sugg);
     }

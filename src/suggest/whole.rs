@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use crate::chart::compare::weight_comparison;
+use crate::chart::compare::{give_reasons, weight_comparison};
 use crate::chart::model::ChangeKind as LineKind;
 use crate::output::wording::MassRange;
 use crate::solver::RiggingRow;
@@ -68,8 +68,7 @@ impl WholeChart {
     /// The whole chart whose rows are `new` (each rig and its verdict, in mass order),
     /// written to `dir` and confirmed on `seed`, against the current chart's `current`;
     /// each weight lost takes the first of `reasons` (the design's own, each a range of
-    /// loads, kg, and why) that overlaps it, as the chart's comparison does
-    /// ([`give_reasons`](crate::chart::compare::give_reasons)).
+    /// loads, kg, and why) that overlaps it ([`give_reasons`]).
     pub fn of(
         current: &[(RiggingRow, Verdict)],
         new: &[(RiggingRow, Verdict)],
@@ -77,21 +76,17 @@ impl WholeChart {
         dir: &str,
         seed: u64,
     ) -> WholeChart {
-        let (lines, _) = weight_comparison(current, new);
+        let (mut lines, _) = weight_comparison(current, new);
+        give_reasons(&mut lines, reasons);
         let changes = |kind: LineKind| -> Vec<WeightChange> {
             lines
                 .iter()
                 .filter(|l| l.kind == kind)
                 .filter_map(|l| {
-                    let (a, b) = (l.range.from_kg, l.range.to_kg);
-                    let own = (kind == LineKind::WeightLost)
-                        .then(|| reasons.iter().find(|(f, t, _)| *f < b && *t > a))
-                        .flatten()
-                        .map(|(_, _, why)| why.clone());
                     Some(WeightChange {
                         range: l.range,
                         verdicts: l.verdicts?,
-                        reason: own.or_else(|| l.reason.clone()),
+                        reason: l.reason.clone(),
                     })
                 })
                 .collect()
