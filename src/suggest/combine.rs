@@ -54,24 +54,10 @@ pub(super) fn closest_of_each_kind(trials: &[Trial], base_kg: f64) -> Vec<&Trial
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::trial;
     use super::*;
     use crate::data::design_space::ChangeKind;
     use crate::suggest::change::words;
-
-    fn trial(kind: ChangeKind, value: f64, kg: f64, refused: bool) -> Trial {
-        let changes = vec![Change { kind, value }];
-        Trial {
-            words: words(&changes),
-            changes,
-            refused: refused.then(|| "no".to_string()),
-            seed: 0,
-            rows: 2,
-            passed: 1,
-            kg_not_passing: kg,
-            freed: vec![true, false],
-            cases: 0,
-        }
-    }
 
     #[test]
     fn pairs_and_triples_extend_the_nearest_by_the_closest_change_of_each_other_kind() {

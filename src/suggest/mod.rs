@@ -8,74 +8,41 @@
 //! `change.rs`: a change, its words and size, and the edit of the data files that makes
 //! it; `trial.rs`: one trial, designed and confirmed on the failing loads; `probe.rs`:
 //! bisection and refinement between grid points; `combine.rs`: changes made together;
-//! `whole.rs`: an answer's whole chart against the current one; this file: the order
-//! of the trials ([`suggest`]), the answers they give, and their charts
-//! ([`suggested_chart`]).
+//! `answer.rs`: the two answers and how they are picked from the trials; `whole.rs`: an
+//! answer's whole chart ([`suggested_chart`], where it is written and its seed:
+//! [`Role`]) against the current one; this file: the order of the trials ([`suggest`])
+//! and what they found, kind by kind and row by row.
 
 use serde::Serialize;
 
-use crate::data::design_space::{ChangeClass, ChangeKind, DesignSpace, SuggestStep};
-use crate::data::edit::set_json;
-use crate::data::{DataFiles, Dataset, SYSTEM_FILE};
+use crate::data::design_space::{ChangeKind, DesignSpace, SuggestStep};
+use crate::data::DataFiles;
+use crate::data::Dataset;
 use crate::design::result::FieldSettings;
 use crate::design::run::{DesignCaseBudget, Designed};
-use crate::montecarlo::rng::mix64;
-use crate::montecarlo::streams::Stream;
-use crate::solver::{RiggingRow, Tables};
+use crate::solver::Tables;
 use crate::verdict::validate::{ValidationPlan, Verdict};
 
+mod answer;
 mod change;
 mod combine;
 mod probe;
 mod trial;
 mod whole;
 
+pub use answer::{Answer, Screening};
 pub use change::{lowered_floor, widened, words, Change, ChangeError};
 pub use combine::MAX_CHANGES;
 pub use probe::{bisect, bisect_on, refine_grid, to_grid, Bisection, Refinement, TrialOutcome};
 pub use trial::{trial_seed, NotPassingRow, Trial};
-pub use whole::{WeightChange, WholeChart};
+pub use whole::{
+    chart_rows, not_for_rigging, suggested_chart, suggestion_seed, Current, Role, Suggested,
+    WeightChange, WholeChart,
+};
 
-use change::changed_files;
+use answer::{best_hardware, nearest};
 use combine::{extended, same_changes};
-use trial::{read_solved, try_changes, Loads};
-
-/// The chart seed of a suggestion for a chart seeded with `seed` (the hardware
-/// answer's: [`Role::seed`]).
-pub fn suggestion_seed(seed: u64) -> u64 {
-    Stream::Suggest.seed(seed)
-}
-
-/// The two answers of `--suggest`, each with a whole chart of its own.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Role {
-    /// The best single hardware change.
-    Hardware,
-    /// The best combination.
-    Combination,
-}
-
-impl Role {
-    /// Where its chart, and its changed data under `data/`, are written, under the
-    /// output directory.
-    pub fn dir(self) -> &'static str {
-        match self {
-            Role::Hardware => "suggested/hardware",
-            Role::Combination => "suggested/combination",
-        }
-    }
-
-    /// The seed of its chart, for a chart seeded with `seed`: a stream of its own,
-    /// which neither the chart, nor any trial ([`trial_seed`]), nor the other answer
-    /// used.
-    pub fn seed(self, seed: u64) -> u64 {
-        match self {
-            Role::Hardware => suggestion_seed(seed),
-            Role::Combination => mix64(suggestion_seed(seed) ^ 1),
-        }
-    }
-}
+use trial::{try_changes, Loads};
 
 /// How far one kind's changes got, alone, on the failing rows.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -102,8 +69,9 @@ pub struct KindReach {
 }
 
 /// The kinds of `space` in the order they are tried and ranked: hardware first, then
-/// the design space, then specifications ([`ChangeClass`]), the data's order within a
-/// class.
+/// the design space, then specifications
+/// ([`ChangeClass`](crate::data::design_space::ChangeClass)), the data's order within
+/// a class.
 pub fn ranked(space: &DesignSpace) -> Vec<&SuggestStep> {
     let mut steps: Vec<&SuggestStep> = space.suggest.iter().collect();
     // Stable: the data's order within a class.
@@ -193,62 +161,6 @@ pub struct WouldTakeRow {
     pub kinds: Vec<WouldTakeCell>,
 }
 
-/// What the screening on the failing loads said of an answer's changes.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Screening {
-    /// Failing loads left not passing, kg.
-    pub kg_not_passing: f64,
-    /// Every failing row was confirmed PASS.
-    pub certifies: bool,
-}
-
-/// One answer of `--suggest`: its changes as the screening found them, and its whole
-/// chart, whose figure is the answer's.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Answer {
-    /// The changes, in the order made.
-    pub changes: Vec<Change>,
-    /// In words.
-    pub words: String,
-    /// Each change's class, in order: hardware, design space or specification.
-    pub classes: Vec<ChangeClass>,
-    /// The screening's trial of these changes (its index in
-    /// [`Suggestions::trials`]).
-    pub trial: usize,
-    /// What that trial found on the failing loads.
-    pub screening: Screening,
-    /// Its whole chart against the current one (`None` until designed:
-    /// [`Suggestions::judge`]).
-    pub chart: Option<WholeChart>,
-}
-
-impl Answer {
-    /// The answer of `trials[i]`.
-    fn of(trials: &[Trial], i: usize) -> Option<Answer> {
-        let t = trials.get(i)?;
-        Some(Answer {
-            changes: t.changes.clone(),
-            words: t.words.clone(),
-            classes: t.changes.iter().map(|c| c.kind.class()).collect(),
-            trial: i,
-            screening: Screening {
-                kg_not_passing: t.kg_not_passing,
-                certifies: t.certifies(),
-            },
-            chart: None,
-        })
-    }
-
-    /// Where the screening and the whole chart disagree: the screening certified every
-    /// failing row and the whole chart does not pass every row, or the screening left
-    /// some and the whole chart passes all (`false` before the chart is designed).
-    pub fn disagrees(&self) -> bool {
-        self.chart
-            .as_ref()
-            .is_some_and(|c| self.screening.certifies != (c.kg_not_passing_after <= 1e-9))
-    }
-}
-
 /// The outcome of `design --suggest`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Suggestions {
@@ -278,7 +190,7 @@ pub struct Suggestions {
 impl Suggestions {
     /// Failing loads as the data are, kg.
     pub fn kg_not_passing(&self) -> f64 {
-        whole::kg_sum(self.not_passing.iter().map(|u| u.to_kg - u.from_kg))
+        trial::kg_sum(self.not_passing.iter().map(|u| u.to_kg - u.from_kg))
     }
 
     /// The combination is the hardware change alone (one chart serves both).
@@ -328,27 +240,6 @@ impl Suggestions {
             }
         }
     }
-}
-
-/// A suggestion's whole chart: the changed data and its design.
-pub struct Suggested {
-    /// The changes.
-    pub changes: Vec<Change>,
-    /// The changed data files (write them to adopt the change).
-    pub files: DataFiles,
-    /// The changed data set.
-    pub data: Dataset,
-    /// Its tables.
-    pub tables: Tables,
-    /// The plan of its chart (a chart seed of its own, [`Role::seed`]).
-    pub plan: ValidationPlan,
-    /// Its design.
-    pub designed: Designed,
-    /// Its figure against the current chart.
-    pub whole: WholeChart,
-    /// Why weights the current chart passed do not pass in it, as the design tells
-    /// ([`Designed::loss_reasons`]): for its comparison with the current chart.
-    pub reasons: Vec<(f64, f64, String)>,
 }
 
 /// Screen the data's changes on the rows of `designed` that do not pass (the design
@@ -435,44 +326,6 @@ pub fn suggest(
     out
 }
 
-/// Of the hardware kinds' single-change `trials`, the one that left the fewest failing
-/// kg, if it freed some (`base_kg` as the data are): on a tie the kind ranked first
-/// (`steps`), then the smaller size.
-fn best_hardware(trials: &[Trial], steps: &[&SuggestStep], base_kg: f64) -> Option<usize> {
-    let rank = |k: ChangeKind| {
-        steps
-            .iter()
-            .position(|s| s.change == k)
-            .unwrap_or(usize::MAX)
-    };
-    trials
-        .iter()
-        .enumerate()
-        .filter(|(_, t)| t.refused.is_none() && t.kg_not_passing < base_kg - 1e-9)
-        .filter_map(|(i, t)| Some((i, t, t.single()?)))
-        .filter(|(_, _, c)| c.kind.class() == ChangeClass::Hardware)
-        .min_by(|(_, a, ca), (_, b, cb)| {
-            let kg = if (a.kg_not_passing - b.kg_not_passing).abs() <= 1e-9 {
-                std::cmp::Ordering::Equal
-            } else {
-                a.kg_not_passing.total_cmp(&b.kg_not_passing)
-            };
-            kg.then(rank(ca.kind).cmp(&rank(cb.kind)))
-                .then(ca.size().total_cmp(&cb.size()))
-        })
-        .map(|(i, _, _)| i)
-}
-
-/// The trial that left the fewest failing kg (the first on a tie), if it freed some.
-fn nearest(trials: &[Trial], base_kg: f64) -> Option<usize> {
-    trials
-        .iter()
-        .enumerate()
-        .filter(|(_, t)| t.refused.is_none() && t.kg_not_passing < base_kg - 1e-9)
-        .min_by(|(i, a), (j, b)| a.kg_not_passing.total_cmp(&b.kg_not_passing).then(i.cmp(j)))
-        .map(|(i, _)| i)
-}
-
 /// The rows of `designed` that do not pass.
 fn not_passing_rows(designed: &Designed) -> Vec<NotPassingRow> {
     designed
@@ -484,16 +337,6 @@ fn not_passing_rows(designed: &Designed) -> Vec<NotPassingRow> {
             to_kg: r.result.row.to_kg,
             verdict: r.result.verdict,
         })
-        .collect()
-}
-
-/// The rows of `designed` as a comparison reads them: each rig and its verdict, in
-/// mass order.
-pub fn chart_rows(designed: &Designed) -> Vec<(RiggingRow, Verdict)> {
-    designed
-        .rows
-        .iter()
-        .map(|r| (r.result.row.clone(), r.result.verdict))
         .collect()
 }
 
@@ -702,92 +545,11 @@ fn table(
         .collect()
 }
 
-/// The `not_for_rigging` reason of a suggestion's data: what was changed, and that it
-/// is not the hardware until it is.
-pub fn not_for_rigging(changes: &[Change]) -> String {
-    format!(
-        "a catalogue changed by retrorig design --suggest ({}); not for rigging until the changes are real hardware and data",
-        words(changes)
-    )
-}
-
-/// What a suggestion's whole chart is designed with: the data as they are, the
-/// chart's plan and budget, and the current chart's rows (each rig and its verdict),
-/// whose passing rigs it keeps where they still pass.
-pub struct Current<'a> {
-    /// The data files as they are (the changes edit them).
-    pub files: &'a DataFiles,
-    /// The data set they give.
-    pub data: &'a Dataset,
-    /// Its tables.
-    pub tables: &'a Tables,
-    /// The chart's plan (the suggestion's chart takes a seed of its own).
-    pub plan: &'a ValidationPlan,
-    /// The search's budget.
-    pub budget: DesignCaseBudget,
-    /// The current chart's rows.
-    pub rows: &'a [(RiggingRow, Verdict)],
-}
-
-/// The whole chart of `changes`, the answer of `role`: the changed catalogue designed
-/// anew over the whole range, keeping the current chart's passing rigs where they
-/// still pass ([`crate::design::run::design`] given the current rows), confirmed on the
-/// answer's own chart stream ([`Role::seed`]), its data marked not for rigging
-/// ([`not_for_rigging`]), and its figure against the current chart ([`WholeChart`]).
-///
-/// # Errors
-/// Why the catalogue refuses the change (not for a change [`suggest`] returned).
-pub fn suggested_chart(
-    changes: &[Change],
-    role: Role,
-    current: &Current<'_>,
-    progress: &(dyn Fn() + Sync),
-) -> Result<Suggested, ChangeError> {
-    // The changed catalogue is not the hardware: its data, and every chart made from
-    // them, say so.
-    let files = set_json(
-        &changed_files(changes, current.files, current.data)?,
-        SYSTEM_FILE,
-        &[("not_for_rigging", not_for_rigging(changes).into())],
-    )?;
-    let (data, tables) = read_solved(&files, current.tables.min_mass_kg)?;
-    let plan = ValidationPlan {
-        seed: role.seed(current.plan.seed),
-        ..current.plan.clone()
-    };
-    let designed = crate::design::run::design(
-        &data,
-        &tables,
-        &plan,
-        current.budget,
-        Some(current.rows),
-        progress,
-    );
-    let reasons = designed.loss_reasons();
-    let whole = WholeChart::of(
-        current.rows,
-        &chart_rows(&designed),
-        &reasons,
-        role.dir(),
-        plan.seed,
-    );
-    Ok(Suggested {
-        changes: changes.to_vec(),
-        files,
-        data,
-        tables,
-        plan,
-        designed,
-        whole,
-        reasons,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn embedded() -> (DataFiles, Dataset) {
+    pub(super) fn embedded() -> (DataFiles, Dataset) {
         let files = DataFiles::embedded();
         let data = Dataset::from_files(&files).expect("embedded data");
         (files, data)
@@ -846,7 +608,7 @@ mod tests {
     }
 
     /// A single-change trial of `kind` at `value` leaving `kg` of two failing rows.
-    fn trial(kind: ChangeKind, value: f64, kg: f64, refused: bool) -> Trial {
+    pub(super) fn trial(kind: ChangeKind, value: f64, kg: f64, refused: bool) -> Trial {
         let changes = vec![Change { kind, value }];
         Trial {
             words: words(&changes),
@@ -896,142 +658,5 @@ mod tests {
                 of(space.suggest.iter().map(|s| s.change).collect())
             );
         }
-    }
-
-    #[test]
-    fn the_best_hardware_change_is_the_closest_then_the_earlier_kind_then_the_smaller() {
-        use ChangeKind::*;
-        let (_, data) = embedded();
-        let steps = ranked(&data.catalogue.system().design);
-        let trials = [
-            trial(AddPrimaryMotor, 7.5, 40.0, false),
-            trial(AddPrimaryMotor, 5.0, 40.0, false),
-            // Refused: never the answer, whatever it would have freed.
-            trial(AddPrimaryMotor, 10.0, 0.0, true),
-            trial(AddCanopy, 8.5, 40.0, false),
-            // A specification change that certifies is not hardware.
-            trial(PrimaryBurnTime, 0.96, 0.0, false),
-        ];
-        // Three at 40 kg: the primary motor (ranked before the canopy), the smaller.
-        assert_eq!(best_hardware(&trials, &steps, 60.0), Some(1));
-        // Fewer kg left wins over rank and size.
-        let mut closer = trials.to_vec();
-        closer.push(trial(AddCanopy, 11.5, 20.0, false));
-        assert_eq!(best_hardware(&closer, &steps, 60.0), Some(5));
-        // Where no hardware change frees any failing load there is none to name.
-        assert_eq!(best_hardware(&trials, &steps, 40.0), None);
-        // The nearest of all trials: the certifying burn time (the refused motor not).
-        assert_eq!(nearest(&trials, 60.0), Some(4));
-        let a = Answer::of(&trials, 4).expect("a trial");
-        assert!(a.screening.certifies && a.chart.is_none() && !a.disagrees());
-        assert_eq!(
-            a.classes,
-            [crate::data::design_space::ChangeClass::Specification]
-        );
-    }
-
-    #[test]
-    fn an_answer_whose_chart_the_screening_misjudged_says_so() {
-        use ChangeKind::*;
-        let trials = [trial(PrimaryBurnTime, 0.96, 0.0, false)];
-        let mut s = Suggestions {
-            not_passing: vec![NotPassingRow {
-                from_kg: 1020.0,
-                to_kg: 1100.0,
-                verdict: Verdict::Fail,
-            }],
-            trials: trials.to_vec(),
-            bisections: Vec::new(),
-            table: Vec::new(),
-            kinds: Vec::new(),
-            hardware: None,
-            combination: Answer::of(&trials, 0),
-        };
-        assert_eq!(s.to_design().len(), 1);
-        let chart = |after: f64| WholeChart {
-            dir: Role::Combination.dir().to_string(),
-            seed: 1,
-            rows: 6,
-            passed: if after > 0.0 { 3 } else { 6 },
-            failed: if after > 0.0 { 3 } else { 0 },
-            undecided: 0,
-            kg_not_passing_before: 80.0,
-            kg_not_passing_after: after,
-            kg_lost: 0.0,
-            kg_gained: 0.0,
-            lost: Vec::new(),
-            gained: Vec::new(),
-            rigs_changed: 0,
-        };
-        // The screening certified the failing loads; the whole chart fails 120 kg.
-        s.judge(Role::Combination, chart(120.0));
-        let c = s.combination.as_ref().expect("an answer");
-        assert!(c.disagrees());
-        s.judge(Role::Combination, chart(0.0));
-        assert!(!s.combination.as_ref().is_some_and(Answer::disagrees));
-        // A hardware change that is also the combination: one chart serves both.
-        let hw = [trial(AddPrimaryMotor, 6.5, 0.0, false)];
-        s.trials = hw.to_vec();
-        s.hardware = Answer::of(&hw, 0);
-        s.combination = Answer::of(&hw, 0);
-        assert!(s.combination_is_hardware());
-        assert_eq!(s.to_design().len(), 1);
-        s.judge(Role::Hardware, chart(0.0));
-        assert_eq!(
-            s.combination.as_ref().and_then(|c| c.chart.clone()),
-            s.hardware.as_ref().and_then(|c| c.chart.clone())
-        );
-        // Each answer's chart on a stream of its own.
-        assert_ne!(Role::Hardware.seed(11), Role::Combination.seed(11));
-        assert_ne!(Role::Hardware.seed(11), 11);
-        assert!((0..200).all(|n| trial_seed(11, n) != Role::Combination.seed(11)));
-    }
-
-    #[test]
-    fn a_suggestions_data_are_marked_not_for_rigging_in_one_added_line() {
-        let (files, _) = embedded();
-        let why = not_for_rigging(&[Change {
-            kind: ChangeKind::AddCanopy,
-            value: 8.5,
-        }]);
-        let marked = set_json(
-            &files,
-            SYSTEM_FILE,
-            &[("not_for_rigging", why.clone().into())],
-        )
-        .expect("edits");
-        let text = |f: &DataFiles| {
-            String::from_utf8_lossy(f.get(SYSTEM_FILE).unwrap_or_default()).into_owned()
-        };
-        let (before, after) = (text(&files), text(&marked));
-        // The last member gains a comma, and one line is added before the closing
-        // brace: nothing else moves.
-        let member = format!(
-            ",\n  \"not_for_rigging\": {}",
-            serde_json::Value::from(why.as_str())
-        );
-        assert!(after.contains(&member), "{after}");
-        assert_eq!(after.replacen(&member, "", 1), before);
-        let data = Dataset::from_files(&marked).expect("reads");
-        assert_eq!(
-            data.catalogue.system().not_for_rigging.as_deref(),
-            Some(why.as_str())
-        );
-        assert!(why.contains("add a 8.5 m canopy") && why.contains("not for rigging"));
-        // A reason over two lines, or blank, is refused naming the key.
-        for bad in ["two\nlines", "  "] {
-            let f =
-                set_json(&files, SYSTEM_FILE, &[("not_for_rigging", bad.into())]).expect("edits");
-            let e = Dataset::from_files(&f).expect_err("refused").to_string();
-            assert!(e.contains("not_for_rigging"), "{e}");
-        }
-        assert_eq!(
-            Dataset::from_files(&files)
-                .expect("reads")
-                .catalogue
-                .system()
-                .not_for_rigging,
-            None
-        );
     }
 }

@@ -5,7 +5,6 @@
 use serde::Serialize;
 
 use super::change::{changed_files, with_added_marks, words, Change, ChangeError};
-use super::whole::kg_sum;
 use crate::data::design_space::ChangeKind;
 use crate::data::{DataFiles, Dataset};
 use crate::design::result::FieldSettings;
@@ -156,4 +155,9 @@ pub(super) fn try_changes(
         .map(|r| r.design.search_cases + r.design.confirmation_cases)
         .sum();
     trial
+}
+
+/// A sum of kilograms, 0 (never −0) when there are none.
+pub(super) fn kg_sum(kg: impl Iterator<Item = f64>) -> f64 {
+    kg.fold(0.0, |a, b| a + b)
 }

@@ -5,11 +5,55 @@
 
 use serde::Serialize;
 
+use super::change::{changed_files, words, Change, ChangeError};
+use super::trial::{kg_sum, read_solved};
 use crate::chart::compare::{give_reasons, weight_comparison};
 use crate::chart::model::ChangeKind as LineKind;
+use crate::data::edit::set_json;
+use crate::data::{DataFiles, Dataset, SYSTEM_FILE};
+use crate::design::run::{DesignCaseBudget, Designed};
+use crate::montecarlo::rng::mix64;
+use crate::montecarlo::streams::Stream;
 use crate::output::wording::MassRange;
-use crate::solver::RiggingRow;
-use crate::verdict::validate::Verdict;
+use crate::solver::{RiggingRow, Tables};
+use crate::verdict::validate::{ValidationPlan, Verdict};
+
+/// The chart seed of a suggestion for a chart seeded with `seed` (the hardware
+/// answer's: [`Role::seed`]).
+pub fn suggestion_seed(seed: u64) -> u64 {
+    Stream::Suggest.seed(seed)
+}
+
+/// The two answers of `--suggest`, each with a whole chart of its own.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Role {
+    /// The best single hardware change.
+    Hardware,
+    /// The best combination.
+    Combination,
+}
+
+impl Role {
+    /// Where its chart, and its changed data under `data/`, are written, under the
+    /// output directory.
+    pub fn dir(self) -> &'static str {
+        match self {
+            Role::Hardware => "suggested/hardware",
+            Role::Combination => "suggested/combination",
+        }
+    }
+
+    /// The seed of its chart, for a chart seeded with `seed`: a stream of its own,
+    /// which neither the chart, nor any trial ([`trial_seed`](super::trial_seed)), nor
+    /// the other answer used.
+    pub fn seed(self, seed: u64) -> u64 {
+        match self {
+            Role::Hardware => suggestion_seed(seed),
+            Role::Combination => mix64(suggestion_seed(seed) ^ 1),
+        }
+    }
+}
 
 /// A stretch of weights whose instruction the suggestion's chart changes.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -129,6 +173,118 @@ impl WholeChart {
     }
 }
 
+/// A suggestion's whole chart: the changed data and its design.
+pub struct Suggested {
+    /// The changes.
+    pub changes: Vec<Change>,
+    /// The changed data files (write them to adopt the change).
+    pub files: DataFiles,
+    /// The changed data set.
+    pub data: Dataset,
+    /// Its tables.
+    pub tables: Tables,
+    /// The plan of its chart (a chart seed of its own, [`Role::seed`]).
+    pub plan: ValidationPlan,
+    /// Its design.
+    pub designed: Designed,
+    /// Its figure against the current chart.
+    pub whole: WholeChart,
+    /// Why weights the current chart passed do not pass in it, as the design tells
+    /// ([`Designed::loss_reasons`]): for its comparison with the current chart.
+    pub reasons: Vec<(f64, f64, String)>,
+}
+
+/// The rows of `designed` as a comparison reads them: each rig and its verdict, in
+/// mass order.
+pub fn chart_rows(designed: &Designed) -> Vec<(RiggingRow, Verdict)> {
+    designed
+        .rows
+        .iter()
+        .map(|r| (r.result.row.clone(), r.result.verdict))
+        .collect()
+}
+
+/// The `not_for_rigging` reason of a suggestion's data: what was changed, and that it
+/// is not the hardware until it is.
+pub fn not_for_rigging(changes: &[Change]) -> String {
+    format!(
+        "a catalogue changed by retrorig design --suggest ({}); not for rigging until the changes are real hardware and data",
+        words(changes)
+    )
+}
+
+/// What a suggestion's whole chart is designed with: the data as they are, the
+/// chart's plan and budget, and the current chart's rows (each rig and its verdict),
+/// whose passing rigs it keeps where they still pass.
+pub struct Current<'a> {
+    /// The data files as they are (the changes edit them).
+    pub files: &'a DataFiles,
+    /// The data set they give.
+    pub data: &'a Dataset,
+    /// Its tables.
+    pub tables: &'a Tables,
+    /// The chart's plan (the suggestion's chart takes a seed of its own).
+    pub plan: &'a ValidationPlan,
+    /// The search's budget.
+    pub budget: DesignCaseBudget,
+    /// The current chart's rows.
+    pub rows: &'a [(RiggingRow, Verdict)],
+}
+
+/// The whole chart of `changes`, the answer of `role`: the changed catalogue designed
+/// anew over the whole range, keeping the current chart's passing rigs where they
+/// still pass ([`crate::design::run::design`] given the current rows), confirmed on the
+/// answer's own chart stream ([`Role::seed`]), its data marked not for rigging
+/// ([`not_for_rigging`]), and its figure against the current chart ([`WholeChart`]).
+///
+/// # Errors
+/// Why the catalogue refuses the change (not for a change [`suggest`](super::suggest()) returned).
+pub fn suggested_chart(
+    changes: &[Change],
+    role: Role,
+    current: &Current<'_>,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Suggested, ChangeError> {
+    // The changed catalogue is not the hardware: its data, and every chart made from
+    // them, say so.
+    let files = set_json(
+        &changed_files(changes, current.files, current.data)?,
+        SYSTEM_FILE,
+        &[("not_for_rigging", not_for_rigging(changes).into())],
+    )?;
+    let (data, tables) = read_solved(&files, current.tables.min_mass_kg)?;
+    let plan = ValidationPlan {
+        seed: role.seed(current.plan.seed),
+        ..current.plan.clone()
+    };
+    let designed = crate::design::run::design(
+        &data,
+        &tables,
+        &plan,
+        current.budget,
+        Some(current.rows),
+        progress,
+    );
+    let reasons = designed.loss_reasons();
+    let whole = WholeChart::of(
+        current.rows,
+        &chart_rows(&designed),
+        &reasons,
+        role.dir(),
+        plan.seed,
+    );
+    Ok(Suggested {
+        changes: changes.to_vec(),
+        files,
+        data,
+        tables,
+        plan,
+        designed,
+        whole,
+        reasons,
+    })
+}
+
 /// `changes` (lightest first) with neighbours that touch, changed alike (the same
 /// verdicts and reason), joined: a stretch the comparison cut at a boundary of either
 /// chart reads as one range of weights.
@@ -149,15 +305,11 @@ fn joined(changes: Vec<WeightChange>) -> Vec<WeightChange> {
     out
 }
 
-/// A sum of kilograms, 0 (never −0) when there are none.
-pub(super) fn kg_sum(kg: impl Iterator<Item = f64>) -> f64 {
-    kg.fold(0.0, |a, b| a + b)
-}
-
 #[cfg(test)]
 mod tests {
+    use super::super::tests::embedded;
     use super::*;
-    use crate::data::{DataFiles, Dataset};
+    use crate::data::design_space::ChangeKind;
     use crate::solver::solve;
 
     /// The embedded solver's rows from 900 kg, with `verdicts` in turn (the last
@@ -220,5 +372,53 @@ mod tests {
             .reason
             .as_ref()
             .is_some_and(|r| r.contains("the same rig")));
+    }
+
+    #[test]
+    fn a_suggestions_data_are_marked_not_for_rigging_in_one_added_line() {
+        let (files, _) = embedded();
+        let why = not_for_rigging(&[Change {
+            kind: ChangeKind::AddCanopy,
+            value: 8.5,
+        }]);
+        let marked = set_json(
+            &files,
+            SYSTEM_FILE,
+            &[("not_for_rigging", why.clone().into())],
+        )
+        .expect("edits");
+        let text = |f: &DataFiles| {
+            String::from_utf8_lossy(f.get(SYSTEM_FILE).unwrap_or_default()).into_owned()
+        };
+        let (before, after) = (text(&files), text(&marked));
+        // The last member gains a comma, and one line is added before the closing
+        // brace: nothing else moves.
+        let member = format!(
+            ",\n  \"not_for_rigging\": {}",
+            serde_json::Value::from(why.as_str())
+        );
+        assert!(after.contains(&member), "{after}");
+        assert_eq!(after.replacen(&member, "", 1), before);
+        let data = Dataset::from_files(&marked).expect("reads");
+        assert_eq!(
+            data.catalogue.system().not_for_rigging.as_deref(),
+            Some(why.as_str())
+        );
+        assert!(why.contains("add a 8.5 m canopy") && why.contains("not for rigging"));
+        // A reason over two lines, or blank, is refused naming the key.
+        for bad in ["two\nlines", "  "] {
+            let f =
+                set_json(&files, SYSTEM_FILE, &[("not_for_rigging", bad.into())]).expect("edits");
+            let e = Dataset::from_files(&f).expect_err("refused").to_string();
+            assert!(e.contains("not_for_rigging"), "{e}");
+        }
+        assert_eq!(
+            Dataset::from_files(&files)
+                .expect("reads")
+                .catalogue
+                .system()
+                .not_for_rigging,
+            None
+        );
     }
 }
