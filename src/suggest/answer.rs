@@ -82,7 +82,7 @@ pub(super) fn best_hardware(
     trials
         .iter()
         .enumerate()
-        .filter(|(_, t)| t.refused.is_none() && t.kg_not_passing < base_kg - 1e-9)
+        .filter(|(_, t)| t.frees_some(base_kg))
         .filter_map(|(i, t)| Some((i, t, t.single()?)))
         .filter(|(_, _, c)| c.kind.class() == ChangeClass::Hardware)
         .min_by(|(_, a, ca), (_, b, cb)| {
@@ -102,7 +102,7 @@ pub(super) fn nearest(trials: &[Trial], base_kg: f64) -> Option<usize> {
     trials
         .iter()
         .enumerate()
-        .filter(|(_, t)| t.refused.is_none() && t.kg_not_passing < base_kg - 1e-9)
+        .filter(|(_, t)| t.frees_some(base_kg))
         .min_by(|(i, a), (j, b)| a.kg_not_passing.total_cmp(&b.kg_not_passing).then(i.cmp(j)))
         .map(|(i, _)| i)
 }

@@ -48,7 +48,7 @@ pub(super) fn closest_of_each_kind(trials: &[Trial], base_kg: f64) -> Vec<&Trial
             None => best.push(t),
         }
     }
-    best.retain(|t| t.kg_not_passing < base_kg - 1e-9);
+    best.retain(|t| t.frees_some(base_kg));
     best
 }
 

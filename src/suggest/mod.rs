@@ -99,7 +99,7 @@ fn reach(
             // Only a size that freed something is the closest.
             let closest = made
                 .iter()
-                .filter(|t| t.kg_not_passing < base_kg - 1e-9)
+                .filter(|t| t.frees_some(base_kg))
                 .min_by(|a, b| {
                     a.kg_not_passing
                         .total_cmp(&b.kg_not_passing)
@@ -470,7 +470,7 @@ impl Trials<'_> {
         let nearest = self
             .made
             .iter()
-            .filter(|t| t.refused.is_none() && t.kg_not_passing < base_kg - 1e-9)
+            .filter(|t| t.frees_some(base_kg))
             .filter_map(|t| Some((t.single()?, t.kg_not_passing)))
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(c, _)| c);

@@ -63,6 +63,12 @@ impl Trial {
         self.single().is_some_and(|c| c.kind == kind)
     }
 
+    /// It could be made, and left fewer failing kg than `base_kg` (what the data as
+    /// they are leave): it freed some failing load.
+    pub fn frees_some(&self, base_kg: f64) -> bool {
+        self.refused.is_none() && self.kg_not_passing < base_kg - 1e-9
+    }
+
     /// Every failing load is confirmed PASS under the change.
     pub fn certifies(&self) -> bool {
         self.refused.is_none() && self.rows > 0 && self.passed == self.rows
