@@ -19,7 +19,7 @@ use retrorig::chart::model::Chart;
 use retrorig::data::{DataFiles, DATA_FILE_NAMES};
 use retrorig::design::floor::{join_narrow, RowFloor};
 use retrorig::design::output::JsonFile;
-use retrorig::design::result::DesignReport;
+use retrorig::design::result::{Continuation, DesignReport};
 use retrorig::io::publish_set;
 use retrorig::job::design::{DesignJob, SuggestedChart};
 use retrorig::output::wording;
@@ -139,38 +139,26 @@ pub(crate) fn run(a: DesignArgs) -> Result<(), Failure> {
     compare_gate(&chart)
 }
 
-/// A row of the design whose test was continued past the run's cap.
+/// A row of the design whose test was continued past the run's cap: its loads,
+/// `6,924–7,074 kg`, and what the continuation found.
 struct ContinuedRow {
-    /// Its loads, `6,924–7,074 kg`.
     range: String,
-    /// Its verdict after.
-    to: Verdict,
-    /// The most cases any judgement of the row took.
-    cases: u64,
-    /// The most a judgement may take when continued.
-    cap: u64,
+    continued: Continuation,
 }
 
-/// Each row of `designed` whose test was continued past the run's cap: its loads and
-/// what the continuation found, with the cases it took.
+/// Each row of `designed` whose test was continued past the run's cap.
 fn continued_rows(designed: &retrorig::design::run::Designed) -> Vec<ContinuedRow> {
-    use retrorig::design::result::RowChange;
     designed
         .rows
         .iter()
-        .flat_map(|r| {
-            r.design.changes.iter().filter_map(move |c| match c {
-                RowChange::Continued { cap, cases, to } => Some(ContinuedRow {
-                    range: format!(
-                        "{}–{} kg",
-                        wording::mass(r.design.from_kg),
-                        wording::mass(r.design.to_kg)
-                    ),
-                    to: *to,
-                    cases: *cases,
-                    cap: *cap,
-                }),
-                _ => None,
+        .filter_map(|r| {
+            Some(ContinuedRow {
+                range: format!(
+                    "{}–{} kg",
+                    wording::mass(r.design.from_kg),
+                    wording::mass(r.design.to_kg)
+                ),
+                continued: *r.design.continued()?,
             })
         })
         .collect()
@@ -184,7 +172,7 @@ const CONTINUED_NAMED: usize = 3;
 /// each took: one line by default (so the summary stays within a terminal's page),
 /// a line a row with `explain`.
 fn print_continued(rows: &[ContinuedRow], explain: bool) {
-    let Some(cap) = rows.iter().map(|r| r.cap).max() else {
+    let Some(cap) = rows.iter().map(|r| r.continued.cap).max() else {
         return;
     };
     let head = format!(
@@ -195,8 +183,8 @@ fn print_continued(rows: &[ContinuedRow], explain: bool) {
         format!(
             "{}: {} after {} cases",
             r.range,
-            r.to.label(),
-            wording::count(r.cases)
+            r.continued.to.label(),
+            wording::count(r.continued.cases)
         )
     };
     if explain {
@@ -208,7 +196,7 @@ fn print_continued(rows: &[ContinuedRow], explain: bool) {
         let named: Vec<String> = rows.iter().map(entry).collect();
         outln!("\n{head}: {}", named.join("; "));
     } else {
-        let count = |v: Verdict| rows.iter().filter(|r| r.to == v).count();
+        let count = |v: Verdict| rows.iter().filter(|r| r.continued.to == v).count();
         outln!(
             "\n{head}: {} rows, {} now PASS, {} FAIL, {} still UNDECIDED (each row and its cases: --explain or the chart's design page)",
             rows.len(),

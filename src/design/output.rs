@@ -8,7 +8,7 @@ use crate::chart::model::{Chart, DesignChange, DesignPage, DiagnosedRow};
 use crate::data::design_space::{DesignSpace, LevelSpace, SettingSpace};
 use crate::data::Dataset;
 use crate::design::eval::search_seed;
-use crate::design::result::{CaseBudgetRecord, DesignReport, Totals};
+use crate::design::result::{CaseBudgetRecord, Continuation, DesignReport, DesignedRow, Totals};
 use crate::design::run::{DesignCaseBudget, Designed};
 use crate::output::wording;
 use crate::render::export::{ExportError, Exporter};
@@ -120,25 +120,15 @@ fn summary(d: &DesignReport) -> Vec<String> {
         wording::count(p.cases_per_row_temperature),
         p.seed
     )];
-    let continued: Vec<(u64, u64, crate::verdict::validate::Verdict)> = d
-        .rows
-        .iter()
-        .flat_map(|r| r.changes.iter())
-        .filter_map(|c| match c {
-            crate::design::result::RowChange::Continued { cap, cases, to } => {
-                Some((*cap, *cases, *to))
-            }
-            _ => None,
-        })
-        .collect();
-    if let Some(&(cap, _, _)) = continued.first() {
-        let of = |v| continued.iter().filter(|c| c.2 == v).count();
+    let continued: Vec<&Continuation> = d.rows.iter().filter_map(DesignedRow::continued).collect();
+    if let Some(first) = continued.first() {
+        let of = |v| continued.iter().filter(|c| c.to == v).count();
         use crate::verdict::validate::Verdict;
         summary.push(format!(
             "{} row(s) were UNDECIDED at the run's cap; their tests were continued on their own random numbers up to {} cases a judgement, as the data allow (acceptance.undecided_max_cases), taking at most {} cases: {} now pass, {} fail, {} are still UNDECIDED.",
             continued.len(),
-            wording::count(cap),
-            wording::count(continued.iter().map(|c| c.1).max().unwrap_or(0)),
+            wording::count(first.cap),
+            wording::count(continued.iter().map(|c| c.cases).max().unwrap_or(0)),
             of(Verdict::Pass),
             of(Verdict::Fail),
             of(Verdict::Undecided)

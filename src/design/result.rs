@@ -157,6 +157,14 @@ pub(super) fn confirmation_cases(tried: &[(Found, RowResult)]) -> u64 {
 }
 
 impl DesignedRow {
+    /// Its test's continuation past the run's cap, where it was continued.
+    pub fn continued(&self) -> Option<&Continuation> {
+        self.changes.iter().find_map(|c| match c {
+            RowChange::Continued(c) => Some(c),
+            _ => None,
+        })
+    }
+
     /// The record of a row whose chosen rig was confirmed as `result`, after
     /// `spending`.
     pub fn new(
@@ -263,16 +271,32 @@ pub enum RowChange {
         /// The claim's error rate per judgement.
         rate: f64,
     },
-    /// UNDECIDED at the run's cap, its test continued on its own stream up to `cap`
-    /// cases a judgement: `to` after `cases` (the most any judgement of the row took).
-    Continued {
-        /// The most cases a judgement may take when continued.
-        cap: u64,
-        /// The most cases any judgement of the row took.
-        cases: u64,
-        /// Its verdict after.
-        to: Verdict,
-    },
+    /// UNDECIDED at the run's cap, its test continued on its own stream.
+    Continued(Continuation),
+}
+
+/// A row's test continued past the run's cap, on its own stream, up to `cap` cases a
+/// judgement: `to` after `cases` (the most any judgement of the row took).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Continuation {
+    /// The most cases a judgement may take when continued.
+    pub cap: u64,
+    /// The most cases any judgement of the row took.
+    pub cases: u64,
+    /// Its verdict after.
+    pub to: Verdict,
+}
+
+impl fmt::Display for Continuation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "UNDECIDED at the run's cap, its test continued on its own stream up to {} cases a judgement: {} after {} cases",
+            wording::count(self.cap),
+            self.to.label(),
+            wording::count(self.cases)
+        )
+    }
 }
 
 /// A row's loads in words: "900–933".
@@ -366,13 +390,7 @@ impl fmt::Display for RowChange {
                 to.label(),
                 crate::verdict::validate::rate_words(*rate)
             ),
-            RowChange::Continued { cap, cases, to } => write!(
-                f,
-                "UNDECIDED at the run's cap, its test continued on its own stream up to {} cases a judgement: {} after {} cases",
-                wording::count(*cap),
-                to.label(),
-                wording::count(*cases)
-            ),
+            RowChange::Continued(c) => c.fmt(f),
         }
     }
 }

@@ -18,8 +18,8 @@ use crate::design::floor::{join_narrow, Joined, RowFloor};
 use crate::design::held_back::RowDiagnosis;
 use crate::design::options::{ChartOptions, Options};
 use crate::design::result::{
-    confirmation_cases, margins, DesignedRow, FieldSettings, Row, RowChange, SearchFigures,
-    SettingsBudgetStep, Spending,
+    confirmation_cases, margins, Continuation, DesignedRow, FieldSettings, Row, RowChange,
+    SearchFigures, SettingsBudgetStep, Spending,
 };
 use crate::design::search::{Found, Part, RowSearch, RowSearchOutcome};
 use crate::design::why;
@@ -118,10 +118,7 @@ impl Designed {
             });
             if let Some(c) = rejudged {
                 let mut why = c.to_string();
-                if let Some(more) = changes
-                    .iter()
-                    .find(|c| matches!(c, RowChange::Continued { .. }))
-                {
+                if let Some(more) = r.design.continued() {
                     why = format!("{why}; {more}");
                 }
                 out.push((r.design.from_kg, r.design.to_kg, why));
@@ -462,11 +459,11 @@ fn continue_undecided_rows(data: &Dataset, plan: &ValidationPlan, designed: &mut
     );
     for (i, result) in again {
         let row = &mut designed.rows[i];
-        row.design.changes.push(RowChange::Continued {
+        row.design.changes.push(RowChange::Continued(Continuation {
             cap: whole_batches(cap),
             cases: result.most_cases(),
             to: result.verdict,
-        });
+        }));
         replace_result(row, result, &acc.criteria);
     }
 }
