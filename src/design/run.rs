@@ -439,7 +439,8 @@ fn replace_result(row: &mut Row, result: RowResult, criteria: &[crate::data::Cri
 fn continue_undecided_rows(data: &Dataset, plan: &ValidationPlan, designed: &mut Designed) {
     let sys = data.catalogue.system();
     let acc = &sys.acceptance;
-    let Some(cap) = acc.undecided_max_cases else {
+    // The cap the continuation ran to, for each row's record.
+    let Some(cap) = acc.undecided_max_cases.map(whole_batches) else {
         return;
     };
     let at = ValidationPlan {
@@ -448,19 +449,11 @@ fn continue_undecided_rows(data: &Dataset, plan: &ValidationPlan, designed: &mut
     };
     let rows: Vec<RiggingRow> = designed.rows.iter().map(|r| r.result.row.clone()).collect();
     let results: Vec<&RowResult> = designed.rows.iter().map(|r| &r.result).collect();
-    let again = continue_undecided(
-        &data.scenario,
-        &rows,
-        &results,
-        &sys.environment,
-        acc,
-        &at,
-        cap,
-    );
+    let again = continue_undecided(&data.scenario, &rows, &results, &sys.environment, acc, &at);
     for (i, result) in again {
         let row = &mut designed.rows[i];
         row.design.changes.push(RowChange::Continued(Continuation {
-            cap: whole_batches(cap),
+            cap,
             cases: result.most_cases(),
             to: result.verdict,
         }));
@@ -711,9 +704,6 @@ impl<'a> Designer<'a> {
     fn confirm_continued(&self, row: &RiggingRow) -> RowResult {
         let first = self.confirm(row);
         let sys = self.data.catalogue.system();
-        let Some(cap) = sys.acceptance.undecided_max_cases else {
-            return first;
-        };
         let again = continue_undecided(
             &self.data.scenario,
             std::slice::from_ref(row),
@@ -721,7 +711,6 @@ impl<'a> Designer<'a> {
             &sys.environment,
             &sys.acceptance,
             self.plan,
-            cap,
         );
         again.into_iter().next().map_or(first, |(_, r)| r)
     }

@@ -65,20 +65,17 @@ pub fn make_chart(
         progress,
     );
     // A row UNDECIDED at the cap goes on, on its own stream, as far as the data allow.
-    if let Some(cap) = system.acceptance.undecided_max_cases {
-        let open: Vec<&validate::RowResult> = results.iter().collect();
-        let again = validate::continue_undecided(
-            &data.scenario,
-            &tables.rigging_rows,
-            &open,
-            &system.environment,
-            &system.acceptance,
-            &plan,
-            cap,
-        );
-        for (i, r) in again {
-            results[i] = r;
-        }
+    let open: Vec<&validate::RowResult> = results.iter().collect();
+    let again = validate::continue_undecided(
+        &data.scenario,
+        &tables.rigging_rows,
+        &open,
+        &system.environment,
+        &system.acceptance,
+        &plan,
+    );
+    for (i, r) in again {
+        results[i] = r;
     }
     let claim = Claim::new(
         &system.acceptance,

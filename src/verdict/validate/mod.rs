@@ -649,11 +649,12 @@ pub fn validate_rows(
 }
 
 /// The rows of `rows` whose `results` are UNDECIDED, validated again with their tests
-/// continued on their own streams up to `cap` cases a judgement instead of the plan's
-/// cap: the same seeds, the same looks a quarter apart, so each test goes on from where
-/// it stopped (its bounds hold at every look, so a test may go on as long as it is
-/// open) and no judgement is added to the chart's claim. Each pair is a row's index in
-/// `rows` and its new result; none where `cap` is not above the plan's cap.
+/// continued on their own streams up to `acc.undecided_max_cases` cases a judgement
+/// (in whole batches) instead of the plan's cap: the same seeds, the same looks a
+/// quarter apart, so each test goes on from where it stopped (its bounds hold at every
+/// look, so a test may go on as long as it is open) and no judgement is added to the
+/// chart's claim. Each pair is a row's index in `rows` and its new result; none where
+/// the data set no such cap, or one not above the plan's.
 pub fn continue_undecided(
     base: &Scenario,
     rows: &[RiggingRow],
@@ -661,9 +662,10 @@ pub fn continue_undecided(
     env: &Environment,
     acc: &Acceptance,
     plan: &ValidationPlan,
-    cap: u64,
 ) -> Vec<(usize, RowResult)> {
-    let cap = whole_batches(cap);
+    let Some(cap) = acc.undecided_max_cases.map(whole_batches) else {
+        return Vec::new();
+    };
     if cap <= plan.max_cases {
         return Vec::new();
     }
