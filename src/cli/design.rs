@@ -410,11 +410,8 @@ fn judged(
     .len() as u64;
     let mut charts = Vec::new();
     for (role, changes) in to_design {
-        let what = match role {
-            Role::Hardware => "designing the hardware change's chart",
-            Role::Combination => "designing the combination's chart",
-        };
-        let bar = progress_bar(2 * segments, a.job.quiet, what);
+        let what = format!("designing {} chart", role.whose());
+        let bar = progress_bar(2 * segments, a.job.quiet, &what);
         let tick = || bar.inc(1);
         let mut sugg = job
             .suggested(&changes, role, files, &rows, &tick)
@@ -471,10 +468,7 @@ fn write_suggestion(
             value: &record,
         };
         let (written, _) = write_chart(&dir, &chart, layout, &[&json])?;
-        let whose = match role {
-            Role::Hardware => "the hardware change's",
-            Role::Combination => "the combination's",
-        };
+        let whose = role.whose();
         if a.job.explain {
             wrote(format!(
                 "wrote {}/ ({whose} changed data files)",

@@ -44,6 +44,14 @@ impl Role {
         }
     }
 
+    /// Whose chart it is, in words: "the hardware change's", "the combination's".
+    pub fn whose(self) -> &'static str {
+        match self {
+            Role::Hardware => "the hardware change's",
+            Role::Combination => "the combination's",
+        }
+    }
+
     /// The seed of its chart, for a chart seeded with `seed`: a stream of its own,
     /// which neither the chart, nor any trial ([`trial_seed`](super::trial_seed)), nor
     /// the other answer used.
