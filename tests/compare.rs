@@ -10,23 +10,17 @@ use retrorig::chart::model::{FileHash, Provenance};
 use serde_json::Value;
 
 mod common;
-use common::{pdftotext, refused, retrorig, small_data};
+use common::{pdftotext, refused, small_data};
 
 /// `chart` or `design` of `data` into `out` with few cases (2,048 per row and
 /// temperature at the first look) and `extra`; the run's output.
 fn run(command: &str, data: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
-    let mut args = vec![
+    common::on_data(
         command,
-        "--quiet",
-        "--cases",
-        "2000",
-        "--data",
-        data.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ];
-    args.extend_from_slice(extra);
-    retrorig().args(&args).output().unwrap()
+        data,
+        out,
+        &[&["--quiet", "--cases", "2000"], extra].concat(),
+    )
 }
 
 /// As [`run`], and it succeeds; its stdout.

@@ -626,14 +626,12 @@ fn bad_design_values_are_refused_with_line_and_key() {
 fn the_design_command_writes_the_chart_and_fails_strictly() {
     let dir = data_with(|s| s["acceptance"]["criteria"][0]["max_fraction"] = 0.0001.into());
     let out = tempfile::tempdir().expect("out");
-    let o = common::retrorig()
-        .args(["design", "--data"])
-        .arg(dir.path())
-        .arg("--out")
-        .arg(out.path())
-        .args(["--cases", "1000", "--seed", "3", "--quiet", "--strict"])
-        .output()
-        .expect("runs");
+    let o = common::on_data(
+        "design",
+        dir.path(),
+        out.path(),
+        &["--cases", "1000", "--seed", "3", "--quiet", "--strict"],
+    );
     assert_eq!(
         o.status.code(),
         Some(1),
@@ -805,15 +803,12 @@ fn a_design_keeps_the_rigs_that_passed_in_the_chart_it_replaces() {
         s["design"]["parachutes"] = serde_json::json!({ "any_in_band": false });
     });
     let run = |data: &Path, out: &Path, extra: &[&str]| {
-        common::retrorig()
-            .args(["design", "--data"])
-            .arg(data)
-            .arg("--out")
-            .arg(out)
-            .args(["--cases", "2000", "--seed", "5"])
-            .args(extra)
-            .output()
-            .expect("runs")
+        common::on_data(
+            "design",
+            data,
+            out,
+            &[&["--cases", "2000", "--seed", "5"], extra].concat(),
+        )
     };
     let kg_not = |out: &Path| -> f64 {
         let v: Value =

@@ -51,14 +51,12 @@ fn run() -> &'static Run {
         )
         .unwrap();
         let out = tmp.path().join("out");
-        let o = common::retrorig()
-            .args(["design", "--data"])
-            .arg(&data)
-            .arg("--out")
-            .arg(&out)
-            .args(["--cases", "1024", "--seed", "3", "--quiet"])
-            .output()
-            .expect("runs");
+        let o = common::on_data(
+            "design",
+            &data,
+            &out,
+            &["--cases", "1024", "--seed", "3", "--quiet"],
+        );
         assert!(
             o.status.success(),
             "design: {}",

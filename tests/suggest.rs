@@ -30,15 +30,12 @@ fn light_data(suggest: Value) -> tempfile::TempDir {
 /// `retrorig design --suggest` on `data` into `out` with `cases`, seed 11, and
 /// `extra`.
 fn run_suggest(data: &Path, out: &Path, cases: &str, extra: &[&str]) -> std::process::Output {
-    common::retrorig()
-        .args(["design", "--data"])
-        .arg(data)
-        .arg("--out")
-        .arg(out)
-        .args(["--cases", cases, "--seed", "11", "--suggest"])
-        .args(extra)
-        .output()
-        .expect("runs")
+    common::on_data(
+        "design",
+        data,
+        out,
+        &[&["--cases", cases, "--seed", "11", "--suggest"], extra].concat(),
+    )
 }
 
 fn json(path: &Path) -> Value {
@@ -384,14 +381,12 @@ fn hardware_first_on_a_makers_grid_short_answer_first() {
     }
     // A later run without --suggest takes the suggestions away with the set they
     // belonged to.
-    let o = common::retrorig()
-        .args(["design", "--data"])
-        .arg(dir.path())
-        .arg("--out")
-        .arg(&short)
-        .args(["--cases", "1000", "--seed", "5", "--quiet"])
-        .output()
-        .expect("runs");
+    let o = common::on_data(
+        "design",
+        dir.path(),
+        &short,
+        &["--cases", "1000", "--seed", "5", "--quiet"],
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(!short.join("suggestions.json").exists());
     assert!(
@@ -492,14 +487,12 @@ fn a_weight_the_suggestion_loses_is_named_first_with_its_reason() {
         ]);
     });
     let out = tmp.path().join("out");
-    let o = common::retrorig()
-        .args(["design", "--data"])
-        .arg(&data)
-        .arg("--out")
-        .arg(&out)
-        .args(["--cases", "2000", "--seed", "5", "--suggest", "--quiet"])
-        .output()
-        .expect("runs");
+    let o = common::on_data(
+        "design",
+        &data,
+        &out,
+        &["--cases", "2000", "--seed", "5", "--suggest", "--quiet"],
+    );
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let s = json(&out.join("suggestions.json"));

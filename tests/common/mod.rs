@@ -24,6 +24,19 @@ pub fn retrorig() -> Command {
     c
 }
 
+/// `retrorig COMMAND --data DATA --out OUT ARGS…`, run to its end.
+pub fn on_data(command: &str, data: &Path, out: &Path, args: &[&str]) -> std::process::Output {
+    retrorig()
+        .arg(command)
+        .arg("--data")
+        .arg(data)
+        .arg("--out")
+        .arg(out)
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
 /// The PDF's text as a reader's tool extracts it (poppler's `pdftotext -layout`).
 pub fn pdftotext(pdf: &Path) -> String {
     let out = std::process::Command::new("pdftotext")
